@@ -1,0 +1,37 @@
+"""The `symgen` command line. Each sub-command lives in its own module, which provides
+`add_arguments(parser)` and `run(args) -> int`."""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+COMMANDS = {
+    "check": ("symgen.check", "validate a robot file and print a summary"),
+    "generate": ("symgen.codegen.cli", "generate C code for a robot"),
+    "plan": ("symgen.planning.cli", "run a planning scenario"),
+    "optimize": ("symgen.nlp.cli", "optimize a whole path (CasADi + IPOPT)"),
+    "simulate": ("symgen.replay.cli", "replay a joint trajectory in MuJoCo"),
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="symgen", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+    modules = {}
+    for name, (modname, help_text) in COMMANDS.items():
+        try:
+            mod = importlib.import_module(modname)
+        except ModuleNotFoundError as e:
+            if e.name is not None and modname.startswith(e.name):
+                continue  # that part of symgen is not installed
+            raise
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        mod.add_arguments(p)
+        modules[name] = mod
+    args = parser.parse_args(argv)
+    return int(modules[args.command].run(args) or 0)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,180 @@
+"""The symbolic free-floating model (CasADi SX), equations (1)-(7) of the reference paper.
+
+Inputs of every Function: `quat` (base attitude, unit quaternion w x y z; the rotation is
+computed from q / |q| so a slightly denormalised quaternion still gives a rotation) and
+`theta` (n joint coordinates, rad or m). The inertial frame has its origin at the system
+CoM, so the base position follows from sum_i m_i r_i = 0. All outputs are in the inertial
+frame.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .robot import Robot
+
+INPUTS = ["quat", "theta"]
+
+
+def skew(v):
+    return ca.vertcat(
+        ca.horzcat(0, -v[2], v[1]),
+        ca.horzcat(v[2], 0, -v[0]),
+        ca.horzcat(-v[1], v[0], 0),
+    )
+
+
+def quat_to_rot(q):
+    """R(q / |q|) without a square root: every term is divided by |q|^2."""
+    w, x, y, z = q[0], q[1], q[2], q[3]
+    s = 1 / (w * w + x * x + y * y + z * z)
+    return s * ca.vertcat(
+        ca.horzcat(w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)),
+        ca.horzcat(2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)),
+        ca.horzcat(2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z),
+    )
+
+
+def axis_rot(axis: np.ndarray, angle):
+    """Rodrigues' rotation about a constant unit axis (zeros in the axis simplify away)."""
+    k = ca.DM(np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]]))
+    return ca.DM.eye(3) + ca.sin(angle) * k + (1 - ca.cos(angle)) * ca.mtimes(k, k)
+
+
+def inv3_sym(a):
+    """Inverse of a symmetric 3x3 matrix by its adjugate (6 cofactors, one division)."""
+    c00 = a[1, 1] * a[2, 2] - a[1, 2] * a[1, 2]
+    c01 = a[0, 2] * a[1, 2] - a[0, 1] * a[2, 2]
+    c02 = a[0, 1] * a[1, 2] - a[0, 2] * a[1, 1]
+    c11 = a[0, 0] * a[2, 2] - a[0, 2] * a[0, 2]
+    c12 = a[0, 1] * a[0, 2] - a[0, 0] * a[1, 2]
+    c22 = a[0, 0] * a[1, 1] - a[0, 1] * a[0, 1]
+    inv_det = 1 / (a[0, 0] * c00 + a[0, 1] * c01 + a[0, 2] * c02)
+    return inv_det * ca.vertcat(
+        ca.horzcat(c00, c01, c02), ca.horzcat(c01, c11, c12), ca.horzcat(c02, c12, c22)
+    )
+
+
+@dataclass
+class Expressions:
+    """The SX expressions of the model (for builders that need more than the Functions)."""
+
+    quat: ca.SX
+    theta: ca.SX
+    values: dict
+
+
+def expressions(robot: Robot) -> Expressions:
+    n = robot.n
+    quat = ca.SX.sym("quat", 4)
+    theta = ca.SX.sym("theta", n)
+    m = [l.body.mass for l in robot.links]
+    M = robot.total_mass
+
+    # Kinematics with the base CoM at the origin; shifted to the system CoM frame below.
+    R0 = quat_to_rot(quat)
+    A = R0
+    p_rel, k_list, r_rel, A_list = [], [], [], []
+    p = ca.mtimes(R0, ca.DM(robot.b0))
+    for i, link in enumerate(robot.links):
+        pre = ca.mtimes(A, ca.DM(link.rotation))
+        k = ca.mtimes(pre, ca.DM(link.axis))
+        if link.joint == "revolute":
+            A = ca.mtimes(pre, axis_rot(link.axis, theta[i]))
+            r = p + ca.mtimes(A, ca.DM(link.a))
+        else:
+            A = pre
+            r = p + k * theta[i] + ca.mtimes(A, ca.DM(link.a))
+        p_rel.append(p)
+        k_list.append(k)
+        r_rel.append(r)
+        A_list.append(A)
+        p = r + ca.mtimes(A, ca.DM(link.b))
+    pe_rel = p
+    Re = ca.mtimes(A, ca.DM(robot.ee_rotation))
+
+    # Centre-of-mass condition: r_g = (m0 r0 + sum m_i r_i) / M = 0.
+    r0 = -sum(m[i] * r_rel[i] for i in range(n)) / M
+    p_j = [r0 + x for x in p_rel]
+    r_b = [r0 + x for x in r_rel]
+    p_e = r0 + pe_rel
+
+    # Per-link Jacobians J_Ti (CoM translation) and J_Ri (rotation), eq. (2).
+    zero3 = ca.SX.zeros(3, 1)
+
+    def col_T(j, point):
+        if robot.links[j].joint == "revolute":
+            return ca.cross(k_list[j], point - p_j[j])
+        return k_list[j]
+
+    def col_R(j):
+        return k_list[j] if robot.links[j].joint == "revolute" else zero3
+
+    J_T = [ca.horzcat(*[col_T(j, r_b[i]) if j <= i else zero3 for j in range(n)]) for i in range(n)]
+    J_R = [ca.horzcat(*[col_R(j) if j <= i else zero3 for j in range(n)]) for i in range(n)]
+    J_m = ca.vertcat(ca.horzcat(*[col_T(j, p_e) for j in range(n)]), ca.horzcat(*[col_R(j) for j in range(n)]))
+
+    I0 = ca.mtimes([R0, ca.DM(robot.base.inertia), R0.T])
+    I_w = [ca.mtimes([A_list[i], ca.DM(l.body.inertia), A_list[i].T]) for i, l in enumerate(robot.links)]
+    r_0i = [r_b[i] - r0 for i in range(n)]
+    J_Tw = sum(m[i] * J_T[i] for i in range(n))
+    H_w = I0 + sum(I_w[i] + m[i] * ca.mtimes(skew(r_0i[i]).T, skew(r_0i[i])) for i in range(n))
+    H_wphi = sum(ca.mtimes(I_w[i], J_R[i]) + m[i] * ca.mtimes(skew(r_0i[i]), J_T[i]) for i in range(n))
+
+    r_0g = -r0  # r_g = 0
+    S = skew(r_0g)
+    H_s = M * ca.mtimes(S, S) + H_w          # eq. (4)-(5)
+    H = H_wphi - ca.mtimes(S, J_Tw)
+    Hs_inv_H = ca.mtimes(inv3_sym(H_s), H)
+    J_lm_w = -Hs_inv_H                         # eq. (6)
+    J_lm_v = -(J_Tw / M + ca.mtimes(S, Hs_inv_H))
+    p_0e = p_e - r0
+    J_b = ca.vertcat(ca.horzcat(ca.DM.eye(3), -skew(p_0e)), ca.horzcat(ca.DM.zeros(3, 3), ca.DM.eye(3)))
+    J_g = J_m + ca.mtimes(J_b, ca.vertcat(J_lm_v, J_lm_w))  # eq. (7)
+    G_v = ca.vertcat(H, J_g[0:3, :])
+    G_w = ca.vertcat(H, J_g[3:6, :])
+
+    values = dict(
+        r_0=r0, R_0=R0, p=ca.horzcat(*p_j), k=ca.horzcat(*k_list), r=ca.horzcat(*r_b),
+        p_e=p_e, R_e=Re, Jb=J_b, Jm=J_m, JTw=J_Tw, Hw=H_w, Hwphi=H_wphi, Hs=H_s, H=H,
+        Jlm_v=J_lm_v, Jlm_w=J_lm_w, Jg=J_g, Gv=G_v, Gw=G_w,
+    )
+    return Expressions(quat, theta, values)
+
+
+FK_OUTPUTS = ["r_0", "R_0", "p", "k", "r", "p_e", "R_e"]
+MATRIX_FUNCTIONS = ["Jb", "Jm", "JTw", "Hw", "Hwphi", "Hs", "H", "Jlm_v", "Jlm_w", "Jg", "Gv", "Gw"]
+# Everything one planner step needs, in one function so the expression graph is shared.
+STEP_OUTPUTS = ["Hs", "H", "Jg", "Jlm_w", "p_e", "R_e", "r_0"]
+
+
+class Model:
+    """casadi Functions of one robot: fk, Hs, H, Jg, Gv, Gw, Jlm_v, Jlm_w, Jb, Jm, JTw, Hw,
+    Hwphi and `step` (all planner inputs in one call). Every Function takes `quat`, `theta`."""
+
+    def __init__(self, robot: Robot):
+        self.robot = robot
+        ex = expressions(robot)
+        self.expr = ex
+        v = ex.values
+        args = [ex.quat, ex.theta]
+
+        def fn(name, outs):
+            return ca.Function(name, args, [ca.densify(v[o]) for o in outs], INPUTS, outs)
+
+        self.fk = fn("fk", FK_OUTPUTS)
+        for name in MATRIX_FUNCTIONS:
+            setattr(self, name, ca.Function(name, args, [ca.densify(v[name])], INPUTS, [name]))
+        self.step = fn("step", STEP_OUTPUTS)
+
+    @property
+    def functions(self) -> dict[str, ca.Function]:
+        out = {"fk": self.fk, "step": self.step}
+        out.update({name: getattr(self, name) for name in MATRIX_FUNCTIONS})
+        return out
+
+
+def build(robot: Robot) -> Model:
+    return Model(robot)
