@@ -1,0 +1,1 @@
+"""Independent references for the symbolic model: numpy, Pinocchio, MuJoCo."""
