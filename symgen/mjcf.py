@@ -1,0 +1,103 @@
+"""MJCF (MuJoCo XML) export of a Robot, for reference checks and physics replay.
+
+`robot_to_mjcf(robot, timestep=0.001)` returns a self-contained MJCF string:
+
+- zero gravity, RK4 integrator, contacts disabled, angles in radians, no geoms (bodies carry
+  explicit `<inertial>` elements only), no damping, armature or friction: the free-floating,
+  momentum-conserving system of the symbolic model.
+- Names (module constants below):
+
+  ============  =========================================================================
+  ``base``      the base body B0; its frame is the base CoM with orientation A_0
+                (the inertial `pos` is 0, so the free joint position *is* r_0)
+  ``base_free`` the base's free joint: qpos[0:3] = r_0 (world), qpos[3:7] = quaternion of
+                A_0 (w x y z); qvel[0:3] = base CoM velocity in world axes,
+                qvel[3:6] = base angular velocity in the *base* frame (A_0^T w_0)
+  ``link<i>``   body B_i (i = 1..n); frame at joint i (p_i; for a prismatic joint the frame
+                slides with the joint: p_i + k_i theta_i) with orientation A_i, CoM at a_i
+  ``joint<i>``  joint i: `hinge` (revolute) or `slide` (prismatic), axis = the link file's
+                `axis` in the link frame; qpos[7 + i - 1] = theta_i
+  ``ee``        site on ``link<n>`` at the end effector: position p_e, orientation R_e = A_n C_e
+  ============  =========================================================================
+
+- Joint ranges are the robot limits (rad or m), `limited="true"`.
+
+Numbers are written with `repr` (17 significant digits), so the model is exact to double
+precision (MuJoCo diagonalises each `fullinertia` itself, which costs round-off only).
+"""
+from __future__ import annotations
+
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from .robot import Robot
+from .rotations import matrix_to_quat
+
+BASE_BODY = "base"
+FREE_JOINT = "base_free"
+EE_SITE = "ee"
+
+
+def link_body(i: int) -> str:
+    """Name of body B_i (1-based, as in the paper)."""
+    return f"link{i}"
+
+
+def joint_name(i: int) -> str:
+    """Name of joint i (1-based)."""
+    return f"joint{i}"
+
+
+def _nums(v) -> str:
+    return " ".join(repr(float(x)) for x in np.asarray(v, dtype=float).ravel())
+
+
+def _quat(rot: np.ndarray) -> str:
+    return _nums(matrix_to_quat(np.asarray(rot, dtype=float)))
+
+
+def _fullinertia(m: np.ndarray) -> str:
+    # MuJoCo order: ixx iyy izz ixy ixz iyz (about the CoM, axes of the body frame)
+    return _nums([m[0, 0], m[1, 1], m[2, 2], m[0, 1], m[0, 2], m[1, 2]])
+
+
+def _inertial(pos, body) -> str:
+    return (f'<inertial pos="{_nums(pos)}" mass="{float(body.mass)!r}" '
+            f'fullinertia="{_fullinertia(body.inertia)}"/>')
+
+
+def robot_to_mjcf(robot: Robot, timestep: float = 0.001) -> str:
+    """The MJCF text of `robot` (see the module docstring for the names and conventions)."""
+    if not timestep > 0:
+        raise ValueError(f"timestep must be > 0, got {timestep!r}")
+    out = [
+        f"<mujoco model={quoteattr(robot.name or 'robot')}>",
+        '  <compiler angle="radian" autolimits="true" alignfree="false"/>',
+        f'  <option timestep="{float(timestep)!r}" gravity="0 0 0" integrator="RK4">',
+        '    <flag contact="disable"/>',
+        "  </option>",
+        "  <worldbody>",
+        f'    <body name="{BASE_BODY}" pos="0 0 0">',
+        f'      <freejoint name="{FREE_JOINT}"/>',
+        "      " + _inertial(np.zeros(3), robot.base),
+    ]
+    indent = "      "
+    offset = robot.b0  # position of joint i in the parent body's frame
+    for i, link in enumerate(robot.links, start=1):
+        jtype = "hinge" if link.joint == "revolute" else "slide"
+        lo, hi = link.limits
+        out += [
+            f'{indent}<body name="{link_body(i)}" pos="{_nums(offset)}" quat="{_quat(link.rotation)}">',
+            f'{indent}  <joint name="{joint_name(i)}" type="{jtype}" pos="0 0 0" axis="{_nums(link.axis)}" '
+            f'limited="true" range="{float(lo)!r} {float(hi)!r}"/>',
+            f"{indent}  " + _inertial(link.a, link.body),
+        ]
+        indent += "  "
+        offset = np.asarray(link.a) + np.asarray(link.b)
+    out.append(f'{indent}<site name="{EE_SITE}" pos="{_nums(offset)}" quat="{_quat(robot.ee_rotation)}"/>')
+    for _ in robot.links:
+        indent = indent[:-2]
+        out.append(f"{indent}</body>")
+    out += ["    </body>", "  </worldbody>", "</mujoco>", ""]
+    return "\n".join(out)
