@@ -1,0 +1,219 @@
+"""An independent numpy reference of the free-floating model (equations (1)-(7)).
+
+Written from the equations, not from symgen/model.py, and deliberately formulated
+differently where that is natural, so that comparing the two is a real cross-check:
+
+- Poses: an explicit loop over 4x4 homogeneous transforms (joint frame -> joint motion ->
+  CoM -> next joint), joint rotations from unit quaternions (not Rodrigues' formula).
+- The base position from the CoM condition sum_i m_i r_i = 0 (inertial origin at the
+  system CoM), applied by translating every pose.
+- J_Ti, J_Ri and J_m column by column from the motion each joint alone imposes on the
+  bodies outboard of it (a rotation about the line (p_j, k_j), or a slide along k_j).
+- H_w from the parallel-axis theorem |d|^2 E - d d^T about the base CoM, H_wphi with
+  explicit cross products.
+- H_s and H from the composite-body view: the locked system's inertia about the system
+  CoM, and the angular momentum about the system CoM per unit joint rate (the base
+  translation that keeps P = 0 contributes nothing there because sum m_i r_i = 0).
+- J_lm_v, J_lm_w by assembling the 6x6 momentum equations (2) from body-level sums
+  (P = sum m_i v_i, L_0 = sum I_i w_i + m_i (r_i - r_0) x v_i with
+  v_i = v_0 + w_0 x (r_i - r_0) + J_Ti qdot, w_i = w_0 + J_Ri qdot) and solving them with
+  numpy.linalg.solve, not the closed form (6).
+- J_g from the end-effector velocity of the moving base plus the arm, J_b and J_m.
+
+Conventions (as in symgen/robot.py): A_i = A_{i-1} C_i R(axis_i, theta_i) for a revolute
+joint, A_i = A_{i-1} C_i for a prismatic one; k_i = A_{i-1} C_i axis_i;
+p_1 = r_0 + A_0 b_0; r_i = p_i + A_i a_i (prismatic: + k_i theta_i); p_{i+1} = r_i + A_i b_i;
+p_e = r_n + A_n b_n; R_e = A_n C_e. Quaternions are w x y z and are normalised here.
+
+`kinematics` also accepts a base rotation matrix and complex-valued theta (everything in it
+is analytic), which lets tests differentiate poses by the complex-step method.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+KEYS = ["r_0", "R_0", "p", "k", "r", "p_e", "R_e", "Jb", "Jm", "JTw", "Hw", "Hwphi",
+        "Hs", "H", "Jlm_v", "Jlm_w", "Jg", "Gv", "Gw"]
+
+
+# --------------------------------------------------------------------------- small helpers
+
+
+def _quat_mul(a, b):
+    """Hamilton product of quaternions w x y z."""
+    aw, av = a[0], np.asarray(a[1:])
+    bw, bv = b[0], np.asarray(b[1:])
+    return np.concatenate([[aw * bw - av @ bv], aw * bv + bw * av + np.cross(av, bv)])
+
+
+def quat_matrix(q) -> np.ndarray:
+    """Rotation matrix of q (normalised) built by rotating the basis vectors: R e_j = q e_j q*."""
+    q = np.asarray(q, dtype=float)
+    q = q / np.sqrt(q @ q)
+    qc = q * np.array([1.0, -1.0, -1.0, -1.0])
+    cols = [_quat_mul(_quat_mul(q, np.concatenate([[0.0], e])), qc)[1:] for e in np.eye(3)]
+    return np.column_stack(cols)
+
+
+def axis_quat_matrix(axis, angle) -> np.ndarray:
+    """Rotation by `angle` about the unit `axis` via its quaternion (works for complex angle)."""
+    w = np.cos(angle / 2)
+    x, y, z = np.sin(angle / 2) * np.asarray(axis, dtype=float)
+    return np.array([
+        [w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z],
+    ])
+
+
+def _homog(rot=None, trans=None, dtype=float) -> np.ndarray:
+    t = np.eye(4, dtype=dtype)
+    if rot is not None:
+        t[:3, :3] = rot
+    if trans is not None:
+        t[:3, 3] = trans
+    return t
+
+
+def _cross_matrix(v) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _parallel_axis(m: float, d: np.ndarray) -> np.ndarray:
+    """Inertia of a point mass m at offset d about the origin: m (|d|^2 E - d d^T)."""
+    return m * ((d @ d) * np.eye(3) - np.outer(d, d))
+
+
+# --------------------------------------------------------------------------- kinematics
+
+
+def kinematics(robot, R0, theta) -> dict:
+    """Poses in the inertial frame with its origin at the system CoM.
+
+    Returns r_0, R_0, p (3xn joint positions), k (3xn joint axes), r (3xn link CoMs),
+    A (list of n link rotations), p_e, R_e. theta may be complex (complex-step derivatives).
+    """
+    theta = np.asarray(theta)
+    dt = np.result_type(theta.dtype, np.asarray(R0).dtype, float)
+    n = robot.n
+    # Start with the base CoM at the origin; the shift to the system CoM comes last.
+    T = _homog(np.asarray(R0), dtype=dt)            # base CoM frame
+    T = T @ _homog(trans=robot.b0, dtype=dt)        # joint 1 position, base orientation
+    p, k, r, A = [], [], [], []
+    for i, link in enumerate(robot.links):
+        Tj = T @ _homog(rot=link.rotation, dtype=dt)  # joint frame: orientation A_{i-1} C_i
+        p.append(Tj[:3, 3].copy())
+        k.append(Tj[:3, :3] @ link.axis)
+        if link.joint == "revolute":
+            Tm = _homog(rot=axis_quat_matrix(link.axis, theta[i]), dtype=dt)
+        else:
+            Tm = _homog(trans=link.axis * theta[i], dtype=dt)
+        Tl = Tj @ Tm                                   # link frame at the joint, orientation A_i
+        Tc = Tl @ _homog(trans=link.a, dtype=dt)       # link CoM
+        r.append(Tc[:3, 3].copy())
+        A.append(Tc[:3, :3].copy())
+        T = Tc @ _homog(trans=link.b, dtype=dt)        # next joint (or the end effector)
+    Te = T @ _homog(rot=robot.ee_rotation, dtype=dt)
+
+    masses = robot.masses
+    M = masses.sum()
+    # sum_i m_i (r_i_rel + shift) = 0 with the base CoM r_0_rel = 0
+    shift = -sum(masses[i + 1] * r[i] for i in range(n)) / M
+    return dict(
+        r_0=shift,
+        R_0=np.asarray(R0, dtype=dt),
+        p=np.column_stack([x + shift for x in p]),
+        k=np.column_stack(k),
+        r=np.column_stack([x + shift for x in r]),
+        A=A,
+        p_e=Te[:3, 3] + shift,
+        R_e=Te[:3, :3],
+    )
+
+
+def _point_jacobian(robot, kin, point, upto: int) -> np.ndarray:
+    """3xn: velocity of a point rigidly attached to link `upto` (0-based) per unit joint rate."""
+    n = robot.n
+    J = np.zeros((3, n))
+    for j in range(min(upto + 1, n)):
+        kj = kin["k"][:, j]
+        if robot.links[j].joint == "revolute":
+            J[:, j] = np.cross(kj, point - kin["p"][:, j])
+        else:
+            J[:, j] = kj
+    return J
+
+
+def _rot_jacobian(robot, kin, upto: int) -> np.ndarray:
+    n = robot.n
+    J = np.zeros((3, n))
+    for j in range(min(upto + 1, n)):
+        if robot.links[j].joint == "revolute":
+            J[:, j] = kin["k"][:, j]
+    return J
+
+
+# --------------------------------------------------------------------------- full model
+
+
+def numpy_model(robot, quat, theta) -> dict:
+    """Every quantity of symgen.model (keys in KEYS) at base attitude `quat` (w x y z) and
+    joint coordinates `theta`, computed with numpy from the equations."""
+    theta = np.asarray(theta, dtype=float).ravel()
+    n = robot.n
+    kin = kinematics(robot, quat_matrix(quat), theta)
+    R0, r0, pe = kin["R_0"], kin["r_0"], kin["p_e"]
+    masses = robot.masses
+    M = float(masses.sum())
+
+    # bodies 0..n: mass, world inertia about own CoM, CoM position, J_T, J_R
+    I_world = [R0 @ robot.base.inertia @ R0.T] + [
+        kin["A"][i] @ robot.links[i].body.inertia @ kin["A"][i].T for i in range(n)
+    ]
+    pos = [r0] + [kin["r"][:, i] for i in range(n)]
+    JT = [np.zeros((3, n))] + [_point_jacobian(robot, kin, kin["r"][:, i], i) for i in range(n)]
+    JR = [np.zeros((3, n))] + [_rot_jacobian(robot, kin, i) for i in range(n)]
+
+    # eq. (1)
+    Jm = np.vstack([_point_jacobian(robot, kin, pe, n - 1), _rot_jacobian(robot, kin, n - 1)])
+    Jb = np.eye(6)
+    Jb[0:3, 3:6] = -_cross_matrix(pe - r0)
+
+    # eq. (2) terms, about the base CoM
+    JTw = sum(masses[i] * JT[i] for i in range(n + 1))
+    Hw = sum(I_world[i] + _parallel_axis(masses[i], pos[i] - r0) for i in range(n + 1))
+    Hwphi = np.zeros((3, n))
+    for i in range(1, n + 1):
+        Hwphi += I_world[i] @ JR[i]
+        Hwphi += masses[i] * np.cross(pos[i] - r0, JT[i], axisa=0, axisb=0, axisc=0)
+
+    # eqs. (4)-(5), composite-body view about the system CoM (the origin)
+    Hs = sum(I_world[i] + _parallel_axis(masses[i], pos[i]) for i in range(n + 1))
+    H = np.zeros((3, n))
+    for i in range(1, n + 1):
+        H += I_world[i] @ JR[i] + masses[i] * np.cross(pos[i], JT[i], axisa=0, axisb=0, axisc=0)
+
+    # eq. (2) assembled from body sums and solved for [v_0; w_0] per unit joint rate
+    A_base = np.zeros((6, 6))   # momentum [P; L_0] per unit [v_0; w_0]
+    A_arm = np.zeros((6, n))    # momentum [P; L_0] per unit qdot
+    for i in range(n + 1):
+        d = pos[i] - r0
+        V_base = np.hstack([np.eye(3), -_cross_matrix(d)])   # v_i = v_0 + w_0 x d
+        W_base = np.hstack([np.zeros((3, 3)), np.eye(3)])    # w_i = w_0
+        A_base[0:3] += masses[i] * V_base
+        A_base[3:6] += I_world[i] @ W_base + masses[i] * _cross_matrix(d) @ V_base
+        A_arm[0:3] += masses[i] * JT[i]
+        A_arm[3:6] += I_world[i] @ JR[i] + masses[i] * _cross_matrix(d) @ JT[i]
+    base_rates = np.linalg.solve(A_base, -A_arm)
+    Jlm_v, Jlm_w = base_rates[0:3], base_rates[3:6]
+
+    # eq. (7)
+    Jg = Jm + Jb @ base_rates
+    Gv = np.vstack([H, Jg[0:3]])
+    Gw = np.vstack([H, Jg[3:6]])
+
+    return dict(
+        r_0=r0, R_0=R0, p=kin["p"], k=kin["k"], r=kin["r"], p_e=pe, R_e=kin["R_e"],
+        Jb=Jb, Jm=Jm, JTw=JTw, Hw=Hw, Hwphi=Hwphi, Hs=Hs, H=H,
+        Jlm_v=Jlm_v, Jlm_w=Jlm_w, Jg=Jg, Gv=Gv, Gw=Gw,
+    )
