@@ -20,3 +20,15 @@ venv: $(STAMP)
 
 test: $(STAMP)
 	$(PY) -m pytest -q -ra
+
+# Generated C for the paper's robot, double and float; committed, byte-identical on rerun.
+GEN_DEPS = symgen/robots/$(ROBOT).toml $(wildcard symgen/templates/*.jinja) \
+           $(wildcard symgen/codegen/*.py) symgen/model.py symgen/robot.py
+generated/$(ROBOT)/manifest.json: $(GEN_DEPS) | $(STAMP)
+	$(PY) -m symgen.cli generate $(ROBOT) --out generated/$(ROBOT) --precision double
+generated/$(ROBOT)_float/manifest.json: $(GEN_DEPS) | $(STAMP)
+	$(PY) -m symgen.cli generate $(ROBOT) --out generated/$(ROBOT)_float --precision float
+
+generate: $(STAMP)
+	$(PY) -m symgen.cli generate $(ROBOT) --out generated/$(ROBOT) --precision double
+	$(PY) -m symgen.cli generate $(ROBOT) --out generated/$(ROBOT)_float --precision float

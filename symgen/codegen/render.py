@@ -1,0 +1,63 @@
+"""Jinja2 glue: a plain dict of the robot and the generated functions -> header, glue C,
+build files. Templates only do glue; CasADi writes every expression."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import jinja2
+
+from ..robot import Robot
+
+TEMPLATES = {  # template -> output name ({p} is the robot prefix)
+    "model.h.jinja": "{p}_model.h",
+    "model.c.jinja": "{p}_model.c",
+    "robot.mk.jinja": "{p}.mk",
+    "CMakeLists.txt.jinja": "CMakeLists.txt",
+    "README.md.jinja": "README.md",
+}
+
+
+def c_literal(x: float, precision: str) -> str:
+    """An exact C literal: 17 significant digits in double, 9 plus `f` in float."""
+    text = f"{float(x):.17g}" if precision == "double" else f"{float(x):.9g}"
+    if not any(ch in text for ch in ".einfINF"):
+        text += ".0"
+    return text + ("f" if precision == "float" else "")
+
+
+def context(robot: Robot, precision: str, functions: list[dict], symgen_version: str, casadi_version: str) -> dict:
+    lit = lambda x: c_literal(x, precision)  # noqa: E731
+    return {
+        "robot": {
+            "name": robot.name, "NAME": robot.name.upper(), "n": robot.n,
+            "description": robot.description, "sha256": robot.sha256,
+            "total_mass": lit(robot.total_mass),
+            "joint_types": [l.joint for l in robot.links],
+            "link_names": [l.name for l in robot.links],
+            "lower": [lit(x) for x in robot.lower_limits],
+            "upper": [lit(x) for x in robot.upper_limits],
+            "rate_limit": [lit(x) for x in robot.rate_limits],
+            "masses": [lit(x) for x in robot.masses],
+        },
+        "precision": precision,
+        "is_float": precision == "float",
+        "functions": functions,
+        "symgen_version": symgen_version,
+        "casadi_version": casadi_version,
+    }
+
+
+def _env() -> jinja2.Environment:
+    return jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(Path(__file__).resolve().parent.parent / "templates")),
+        undefined=jinja2.StrictUndefined, keep_trailing_newline=True, trim_blocks=True,
+        lstrip_blocks=True, autoescape=False,
+    )
+
+
+def render_all(ctx: dict):
+    from .generator import GeneratedFile
+
+    env = _env()
+    return [GeneratedFile(out.format(p=ctx["robot"]["name"]), env.get_template(t).render(**ctx))
+            for t, out in TEMPLATES.items()]
