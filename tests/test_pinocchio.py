@@ -1,0 +1,112 @@
+"""The CasADi model (symgen.build) against an independent Pinocchio build of the same robot.
+
+Compared at N_STATES random states per robot: H_s (centroidal map and pin.ccrba), H, J_g,
+J_lm_v, J_lm_w, EE position and rotation, base CoM and attitude, link CoMs, and the
+system CoM (which the model puts at the origin). Robots: the paper's xu2008, random valid
+all-revolute robots n = 2..8 and random robots with prismatic joints n = 2..8.
+
+Error measure: rel_err(A, B) = ||A - B||_max / max(1, ||B||_max), B the reference.
+"""
+import dataclasses
+
+import numpy as np
+import pytest
+
+pin = pytest.importorskip("pinocchio")
+
+import symgen  # noqa: E402
+from symgen.random_robot import random_robot_file  # noqa: E402
+from symgen.reference.pinocchio_model import PinocchioReference  # noqa: E402
+
+REL_TOL = 1e-10        # rel_err bound for every compared quantity
+COM_ABS_TOL = 1e-12    # m: |system CoM| in Pinocchio at the configuration we build
+N_STATES = 200         # random states per robot
+# (robot id, n, prismatic, seed)
+ROBOTS = [("xu2008", 6, False, None)]
+ROBOTS += [(f"rand_r{n}", n, False, n) for n in range(2, 9)]
+ROBOTS += [(f"rand_p{n}", n, True, 100 + n) for n in range(2, 9)]
+ROBOTS += [("xu2008_mixed", 6, True, None)]  # aligned prismatic (PZ) and revolute (RX) joints
+
+
+def rel_err(a, b) -> float:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    assert a.shape == b.shape, (a.shape, b.shape)
+    return float(np.abs(a - b).max() / max(1.0, np.abs(b).max()))
+
+
+def make_robot(n, prismatic, seed):
+    if seed is not None:
+        return random_robot_file(n, seed, prismatic)
+    robot = symgen.load_robot("xu2008")
+    if not prismatic:
+        return robot
+    links = list(robot.links)
+    links[2] = dataclasses.replace(links[2], joint="prismatic", limits=(-0.3, 0.3))
+    links[4] = dataclasses.replace(links[4], axis=np.array([1.0, 0.0, 0.0]))
+    links[5] = dataclasses.replace(links[5], joint="prismatic", axis=np.array([0.0, 1.0, 0.0]), limits=(-0.2, 0.2))
+    return dataclasses.replace(robot, name="xu2008_mixed", links=tuple(links))
+
+
+def random_states(robot, count, seed):
+    """Random attitudes (some quaternions off unit length by up to 10 %: the model normalises)
+    and joint coordinates uniform within the robot limits."""
+    rng = np.random.default_rng(seed)
+    lo, hi = robot.lower_limits, robot.upper_limits
+    for k in range(count):
+        q = rng.normal(size=4)
+        q /= np.linalg.norm(q)
+        if k % 2:
+            q *= rng.uniform(0.9, 1.1)
+        yield q, rng.uniform(lo, hi)
+
+
+def test_prismatic_joints_are_covered():
+    kinds = [l.joint for _, n, p, s in ROBOTS for l in make_robot(n, p, s).links]
+    assert kinds.count("prismatic") >= 5, kinds.count("prismatic")
+
+
+def test_reference_detects_a_wrong_model():
+    """The comparison can fail: a robot with one link mass changed disagrees clearly."""
+    robot = symgen.load_robot("xu2008")
+    ref = PinocchioReference(robot)
+    links = list(robot.links)
+    links[2] = dataclasses.replace(links[2], body=dataclasses.replace(links[2].body, mass=5.5))
+    model = symgen.build(dataclasses.replace(robot, links=tuple(links)))
+    q, th = next(random_states(robot, 1, 0))
+    s = ref.evaluate(q, th)
+    assert rel_err(np.array(model.Jg(q, th)), s.Jg) > 1e-4
+    assert rel_err(np.array(model.Hs(q, th)), s.Hs) > 1e-4
+
+
+@pytest.mark.parametrize("rid,n,prismatic,seed", ROBOTS, ids=[r[0] for r in ROBOTS])
+def test_agrees_with_pinocchio(rid, n, prismatic, seed):
+    robot = make_robot(n, prismatic, seed)
+    model = symgen.build(robot)
+    ref = PinocchioReference(robot)
+    worst: dict[str, float] = {}
+
+    def check(name, a, b):
+        worst[name] = max(worst.get(name, 0.0), rel_err(a, b))
+
+    for q, th in random_states(robot, N_STATES, 1000 + (seed or 0)):
+        s = ref.evaluate(q, th)
+        assert np.abs(s.com).max() < COM_ABS_TOL, s.com
+        fk = model.fk(quat=q, theta=th)
+        check("r_0", np.array(fk["r_0"]).ravel(), s.r_0)
+        check("R_0", np.array(fk["R_0"]), s.R_0)
+        check("r", np.array(fk["r"]), s.r)
+        check("p_e", np.array(fk["p_e"]).ravel(), s.p_e)
+        check("R_e", np.array(fk["R_e"]), s.R_e)
+        Hs = np.array(model.Hs(q, th))
+        check("Hs", Hs, s.Hs)
+        check("Hs_ccrba", Hs, s.Hs_ccrba)
+        check("H", np.array(model.H(q, th)), s.H)
+        check("Jg", np.array(model.Jg(q, th)), s.Jg)
+        check("Jlm_v", np.array(model.Jlm_v(q, th)), s.Jlm_v)
+        check("Jlm_w", np.array(model.Jlm_w(q, th)), s.Jlm_w)
+        st = model.step(quat=q, theta=th)  # the planner's one-call function, same quantities
+        check("step", np.concatenate([np.array(st[k]).ravel() for k in ("Hs", "H", "Jg", "Jlm_w", "p_e", "R_e", "r_0")]),
+              np.concatenate([x.ravel() for x in (s.Hs, s.H, s.Jg, s.Jlm_w, s.p_e, s.R_e, s.r_0)]))
+    print(f"\n{rid}: worst rel_err " + ", ".join(f"{k}={v:.2e}" for k, v in worst.items()))
+    bad = {k: v for k, v in worst.items() if not v <= REL_TOL}
+    assert not bad, f"{rid}: rel_err above {REL_TOL}: {bad}"
