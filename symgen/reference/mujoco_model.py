@@ -1,0 +1,114 @@
+"""MuJoCo reference of the free-floating model, loaded from `symgen.mjcf.robot_to_mjcf`.
+
+Conventions (see symgen.mjcf): the base body's frame is its CoM (inertial pos = 0), so the
+free joint's qpos[0:3] is the base CoM r_0; qpos[3:7] is the base quaternion (w x y z);
+qpos[7:] = theta. qvel = [v_0 (world); A_0^T w_0 (base frame); theta_dot].
+
+- `set_state(quat, theta)` puts the system CoM at the origin (MuJoCo's subtree_com[0]).
+- J_g: after mj_forward the first 6 rows of the mass matrix (mj_fullM) are the free
+  joint's generalised momentum [P (world); L about the base origin (base frame)]; both are
+  zero, so the base velocity is -M[:6, :6]^-1 M[:6, 6:] qdot and
+  J_g = J[:, 6:] - J[:, :6] M[:6, :6]^-1 M[:6, 6:], J = [jacp; jacr] of the ee site
+  (and J_lm_v, J_lm_w from the same base velocity, the angular part rotated to world).
+- `momentum()`: mj_subtreeVel, P = body_subtreemass[0] subtree_linvel[0],
+  L = subtree_angmom[0] (about the system CoM, world axes).
+"""
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from ..mjcf import BASE_BODY, EE_SITE, robot_to_mjcf
+from ..robot import Robot
+
+
+class MujocoReference:
+    """A MuJoCo model + data of one robot."""
+
+    def __init__(self, robot: Robot, timestep: float = 0.001):
+        self.robot = robot
+        self.n = robot.n
+        self.model = mujoco.MjModel.from_xml_string(robot_to_mjcf(robot, timestep))
+        self.data = mujoco.MjData(self.model)
+        self.site = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, EE_SITE)
+        self.base = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, BASE_BODY)
+        if self.model.nq != 7 + self.n or self.model.nv != 6 + self.n:
+            raise RuntimeError(f"unexpected MuJoCo dimensions nq={self.model.nq} nv={self.model.nv}")
+
+    # ------------------------------------------------------------------ state
+    def set_state(self, quat, theta, qvel=None) -> None:
+        """Set qpos from (quat w x y z, theta) with the system CoM at the origin, qvel (or 0),
+        and run mj_forward."""
+        m, d = self.model, self.data
+        w = np.asarray(quat, dtype=float)
+        d.qpos[:3] = 0.0
+        d.qpos[3:7] = w / np.linalg.norm(w)
+        d.qpos[7:] = np.asarray(theta, dtype=float)
+        d.qvel[:] = 0.0 if qvel is None else np.asarray(qvel, dtype=float)
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        d.qpos[:3] = -d.subtree_com[0]  # translating the base translates the whole system
+        mujoco.mj_forward(m, d)
+
+    def base_qvel(self, v0, w0) -> np.ndarray:
+        """Free-joint qvel[0:6] for a world-frame base CoM velocity v0 and angular velocity w0
+        (uses the current base attitude)."""
+        R0 = self.data.xmat[self.base].reshape(3, 3)
+        return np.concatenate([np.asarray(v0, dtype=float), R0.T @ np.asarray(w0, dtype=float)])
+
+    # ------------------------------------------------------------------ readouts (current state)
+    def com(self) -> np.ndarray:
+        return self.data.subtree_com[0].copy()
+
+    def base_com(self) -> np.ndarray:
+        return self.data.xipos[self.base].copy()
+
+    def base_rotation(self) -> np.ndarray:
+        return self.data.xmat[self.base].reshape(3, 3).copy()
+
+    def link_coms(self) -> np.ndarray:
+        """3 x n CoMs of the links B1..Bn."""
+        return self.data.xipos[self.base + 1:self.base + 1 + self.n].T.copy()
+
+    def ee_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        d = self.data
+        return d.site_xpos[self.site].copy(), d.site_xmat[self.site].reshape(3, 3).copy()
+
+    def mass_matrix(self) -> np.ndarray:
+        M = np.zeros((self.model.nv, self.model.nv))
+        mujoco.mj_fullM(self.model, self.data, M)
+        return M
+
+    def site_jacobian(self) -> np.ndarray:
+        jacp = np.zeros((3, self.model.nv))
+        jacr = np.zeros((3, self.model.nv))
+        mujoco.mj_jacSite(self.model, self.data, jacp, jacr, self.site)
+        return np.vstack([jacp, jacr])
+
+    def base_map(self) -> np.ndarray:
+        """6 x n: free-joint qvel[0:6] per joint rate with zero total momentum."""
+        M = self.mass_matrix()
+        return -np.linalg.solve(M[:6, :6], M[:6, 6:])
+
+    def Jg(self) -> np.ndarray:
+        return self.site_jacobian() @ np.vstack([self.base_map(), np.eye(self.n)])
+
+    def Jlm(self) -> tuple[np.ndarray, np.ndarray]:
+        """(J_lm_v, J_lm_w): world-frame base CoM and angular velocity per joint rate."""
+        B = self.base_map()
+        return B[:3], self.base_rotation() @ B[3:]
+
+    def momentum(self) -> tuple[np.ndarray, np.ndarray]:
+        """Total linear momentum P and angular momentum L (about the system CoM), world axes."""
+        m, d = self.model, self.data
+        mujoco.mj_subtreeVel(m, d)
+        return m.body_subtreemass[0] * d.subtree_linvel[0].copy(), d.subtree_angmom[0].copy()
+
+    # ------------------------------------------------------------------ one call
+    def evaluate(self, quat, theta) -> dict:
+        """Set the state (zero velocity) and return r_0, R_0, r, p_e, R_e, Jg, Jlm_v, Jlm_w, com."""
+        self.set_state(quat, theta)
+        p_e, R_e = self.ee_pose()
+        Jlm_v, Jlm_w = self.Jlm()
+        return dict(r_0=self.base_com(), R_0=self.base_rotation(), r=self.link_coms(),
+                    p_e=p_e, R_e=R_e, Jg=self.Jg(), Jlm_v=Jlm_v, Jlm_w=Jlm_w, com=self.com())
