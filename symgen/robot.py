@@ -131,6 +131,8 @@ class _Checker:
     def number(self, v, fld: str):
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             return self.fail(fld, f"must be a number, got {v!r}")
+        if isinstance(v, int) and not -2**63 <= v < 2**63:  # TOML integers are 64-bit
+            return self.fail(fld, "must be finite, got an integer out of the 64-bit range")
         if not math.isfinite(v):
             return self.fail(fld, f"must be finite, got {v!r}")
         return float(v)
