@@ -1,0 +1,288 @@
+"""The robot file format: every malformed file is rejected with a RobotError whose message
+names the file, the field path and the reason; valid files round-trip; robots load by name
+and by path; `symgen check` prints the summary."""
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from symgen.random_robot import random_robot, robot_to_toml
+from symgen.robot import RobotError, available_robots, load_robot, parse_robot_text
+
+REPO = Path(__file__).resolve().parents[1]
+
+# A small valid robot: one revolute and one prismatic link, every optional field used.
+# Each line that a case below edits is unique in this text.
+VALID = """\
+name = "testbot"
+description = "two-link test robot"
+
+[base]
+mass = 100.0
+inertia = { ixx = 10.0, iyy = 11.0, izz = 12.0, ixy = 0.1, ixz = 0.0, iyz = 0.0 }
+b = [0.5, 0.0, 0.2]
+
+[[link]]
+name = "L1"
+joint = "revolute"
+axis = [0.0, 0.0, 1.0]
+rotation = "Rx(90)"
+mass = 5.0
+inertia = { ixx = 0.2, iyy = 0.2, izz = 0.1, ixy = 0.0, ixz = 0.0, iyz = 0.0 }
+a = [0.0, 0.0, 0.1]
+b = [0.0, 0.0, 0.15]
+limits = [-180.0, 180.0]
+rate_limit = 10.0
+
+[[link]]
+name = "L2"
+joint = "prismatic"
+axis = [1.0, 0.0, 0.0]
+rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+mass = 2.0
+inertia = { ixx = 0.05, iyy = 0.06, izz = 0.07, ixy = 0.0, ixz = 0.0, iyz = 0.0 }
+a = [0.1, 0.0, 0.0]
+b = [0.2, 0.0, 0.0]
+limits = [-0.3, 0.4]
+rate_limit = 0.05
+
+[end_effector]
+rotation = "Rz(90) Rx(-90)"
+"""
+
+L1_INERTIA = "inertia = { ixx = 0.2, iyy = 0.2, izz = 0.1, ixy = 0.0, ixz = 0.0, iyz = 0.0 }"
+L2_INERTIA = "inertia = { ixx = 0.05, iyy = 0.06, izz = 0.07, ixy = 0.0, ixz = 0.0, iyz = 0.0 }"
+BASE_INERTIA = "inertia = { ixx = 10.0, iyy = 11.0, izz = 12.0, ixy = 0.1, ixz = 0.0, iyz = 0.0 }"
+L2_ROT = "rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]"
+
+
+def _no_links(text):
+    head = text[: text.index("[[link]]")]
+    return head.replace('description = "two-link test robot"\n', 'description = "x"\nlink = []\n')
+
+
+def _without_links(text):
+    return text[: text.index("[[link]]")]
+
+
+# (id, edit, field path, reason): edit is (old, new) replaced exactly once, or a function.
+CASES = [
+    # missing / unknown fields
+    ("top-missing-name", ('name = "testbot"\n', ""), "name", "missing field"),
+    ("top-unknown", ('name = "testbot"\n', 'name = "testbot"\ncolour = "red"\n'), "colour", "unknown field"),
+    ("top-missing-link", _without_links, "link", "missing field"),
+    ("base-missing-mass", ("mass = 100.0\n", ""), "base.mass", "missing field"),
+    ("base-unknown", ("b = [0.5, 0.0, 0.2]\n", "b = [0.5, 0.0, 0.2]\nbb = 1.0\n"), "base.bb", "unknown field"),
+    ("link-missing-rate", ("rate_limit = 0.05\n", ""), "link[1].rate_limit", "missing field"),
+    ("link-missing-joint", ('joint = "prismatic"\n', ""), "link[1].joint", "missing field"),
+    ("link-unknown", ('name = "L1"\n', 'name = "L1"\ncolour = 3\n'), "link[0].colour", "unknown field"),
+    ("inertia-missing", (L1_INERTIA, L1_INERTIA.replace(", iyz = 0.0", "")), "link[0].inertia.iyz", "missing field"),
+    ("inertia-unknown", (BASE_INERTIA, BASE_INERTIA.replace(" }", ", ixx2 = 1.0 }")), "base.inertia.ixx2", "unknown field"),
+    ("ee-unknown", ('rotation = "Rz(90) Rx(-90)"', 'rotation = "I"\nscale = 2'), "end_effector.scale", "unknown field"),
+    # non-finite numbers
+    ("nan-mass", ("mass = 5.0\n", "mass = nan\n"), "link[0].mass", "must be finite"),
+    ("inf-vector", ("b = [0.5, 0.0, 0.2]", "b = [inf, 0.0, 0.2]"), "base.b[0]", "must be finite"),
+    ("neg-inf-inertia", (L2_INERTIA, L2_INERTIA.replace("izz = 0.07", "izz = -inf")), "link[1].inertia.izz", "must be finite"),
+    ("nan-rotation", (L2_ROT, L2_ROT.replace("[0.0, 0.0, 1.0]]", "[0.0, 0.0, nan]]")), "link[1].rotation[2][2]", "must be finite"),
+    # an integer too large for a float once crashed with OverflowError; TOML integers are 64-bit
+    ("huge-int", ("mass = 2.0\n", "mass = 1" + "0" * 400 + "\n"), "link[1].mass", "must be finite"),
+    ("int-above-64-bit", ("mass = 100.0\n", f"mass = {2**63}\n"), "base.mass", "out of the 64-bit range"),
+    ("inf-angle", ('rotation = "Rx(90)"', 'rotation = "Rx(1e999)"'), "link[0].rotation", "angle must be finite"),
+    # mass properties
+    ("mass-zero", ("mass = 2.0\n", "mass = 0.0\n"), "link[1].mass", "must be > 0"),
+    ("mass-negative", ("mass = 100.0\n", "mass = -1\n"), "base.mass", "must be > 0"),
+    ("inertia-not-pd", (L1_INERTIA, L1_INERTIA.replace("ixy = 0.0", "ixy = 0.3")), "link[0].inertia", "not positive definite"),
+    ("inertia-zero", (L2_INERTIA, "inertia = { ixx = 0, iyy = 0, izz = 0, ixy = 0, ixz = 0, iyz = 0 }"), "link[1].inertia", "not positive definite"),
+    ("inertia-triangle", (L1_INERTIA, L1_INERTIA.replace("izz = 0.1", "izz = 0.5")), "link[0].inertia", "triangle inequality"),
+    ("inertia-not-table", (BASE_INERTIA, "inertia = 5.0"), "base.inertia", "must be a table"),
+    # axes and rotations
+    ("axis-zero", ("axis = [1.0, 0.0, 0.0]", "axis = [0.0, 0.0, 0.0]"), "link[1].axis", "zero length"),
+    ("axis-non-unit", ("axis = [0.0, 0.0, 1.0]", "axis = [0.0, 0.0, 2.0]"), "link[0].axis", "must be a unit vector"),
+    ("axis-slightly-non-unit", ("axis = [0.0, 0.0, 1.0]", "axis = [0.0, 0.0, 1.000001]"), "link[0].axis", "must be a unit vector"),
+    ("rot-not-orthonormal", (L2_ROT, L2_ROT.replace("[[1.0, 0.0, 0.0]", "[[1.0, 0.1, 0.0]")), "link[1].rotation", "not orthonormal"),
+    ("rot-reflection", (L2_ROT, L2_ROT.replace("[0.0, 0.0, 1.0]]", "[0.0, 0.0, -1.0]]")), "link[1].rotation", "determinant -1"),
+    ("rot-rows", (L2_ROT, "rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]"), "link[1].rotation", "must have 3 rows"),
+    ("rot-row-length", (L2_ROT, L2_ROT.replace("[0.0, 1.0, 0.0]", "[0.0, 1.0]")), "link[1].rotation[1]", "must have 3 entries"),
+    ("rot-bad-letter", ('rotation = "Rx(90)"', 'rotation = "Rq(90)"'), "link[0].rotation", "cannot read rotation"),
+    ("rot-trailing", ('rotation = "Rz(90) Rx(-90)"', 'rotation = "Rz(90) Rx(-90) junk"'), "end_effector.rotation", "cannot read rotation"),
+    ("rot-bad-angle", ('rotation = "Rx(90)"', 'rotation = "Rx(1e)"'), "link[0].rotation", "bad angle"),
+    ("rot-type", ('rotation = "Rx(90)"', "rotation = 90"), "link[0].rotation", "must be a rotation string"),
+    # vectors and limits
+    ("vector-short", ("a = [0.0, 0.0, 0.1]", "a = [0.0, 0.1]"), "link[0].a", "must have 3 entries, got 2"),
+    ("vector-long", ("b = [0.2, 0.0, 0.0]", "b = [0.2, 0.0, 0.0, 0.0]"), "link[1].b", "must have 3 entries, got 4"),
+    ("vector-not-list", ("b = [0.5, 0.0, 0.2]", "b = 0.5"), "base.b", "must be a list of 3 numbers"),
+    ("limits-length", ("limits = [-0.3, 0.4]", "limits = [-0.3, 0.0, 0.4]"), "link[1].limits", "must have 2 entries, got 3"),
+    ("limits-reversed", ("limits = [-180.0, 180.0]", "limits = [180.0, -180.0]"), "link[0].limits", "lower limit must be below"),
+    ("limits-equal", ("limits = [-0.3, 0.4]", "limits = [0.4, 0.4]"), "link[1].limits", "lower limit must be below"),
+    ("rate-zero", ("rate_limit = 10.0", "rate_limit = 0.0"), "link[0].rate_limit", "must be > 0"),
+    ("rate-negative", ("rate_limit = 0.05", "rate_limit = -0.05"), "link[1].rate_limit", "must be > 0"),
+    # structure, types, names
+    ("n-zero", _no_links, "link", "at least one link (n = 0)"),
+    ("link-not-array", lambda t: _no_links(t).replace("link = []", "link = 3"), "link", "must be an array of tables"),
+    ("joint-type", ('joint = "revolute"', 'joint = "helical"'), "link[0].joint", "must be one of"),
+    ("name-space", ('name = "testbot"', 'name = "test bot"'), "name", "must be a C identifier"),
+    ("name-digit", ('name = "testbot"', 'name = "1bot"'), "name", "must be a C identifier"),
+    ("name-number", ('name = "testbot"', "name = 7"), "name", "must be a C identifier"),
+    ("link-name-number", ('name = "L2"', "name = 2"), "link[1].name", "must be a string"),
+    ("description-type", ('description = "two-link test robot"', "description = 1"), "description", "must be a string"),
+    ("string-for-number", ("mass = 5.0\n", 'mass = "5.0"\n'), "link[0].mass", "must be a number, got '5.0'"),
+    ("bool-for-number", ("rate_limit = 10.0", "rate_limit = true"), "link[0].rate_limit", "must be a number, got True"),
+    ("bool-in-vector", ("b = [0.5, 0.0, 0.2]", "b = [false, 0.0, 0.2]"), "base.b[0]", "must be a number, got False"),
+    ("string-in-inertia", (L2_INERTIA, L2_INERTIA.replace("ixz = 0.0", 'ixz = "0"')), "link[1].inertia.ixz", "must be a number"),
+    ("invalid-toml", ("limits = [-0.3, 0.4]", "limits = [-0.3, 0.4"), "<toml>", "not valid TOML"),
+    ("duplicate-key", ("mass = 2.0\n", "mass = 2.0\nmass = 3.0\n"), "<toml>", "not valid TOML"),
+]
+
+
+def _apply(edit, text):
+    if callable(edit):
+        return edit(text)
+    old, new = edit
+    assert text.count(old) == 1, f"test setup: {old!r} must occur once"
+    return text.replace(old, new)
+
+
+def test_valid_base_file_loads(tmp_path):
+    path = tmp_path / "testbot.toml"
+    path.write_text(VALID)
+    robot = load_robot(path)
+    assert robot.n == 2 and [l.joint for l in robot.links] == ["revolute", "prismatic"]
+    assert robot.total_mass == pytest.approx(107.0)
+    assert robot.links[0].limits == pytest.approx((-np.pi, np.pi))      # deg in the file
+    assert robot.links[0].rate_limit == pytest.approx(np.radians(10.0))
+    assert robot.links[1].limits == pytest.approx((-0.3, 0.4))          # m: not scaled
+    assert robot.links[1].rate_limit == pytest.approx(0.05)
+    assert np.allclose(robot.ee_rotation, [[0, 0, -1], [1, 0, 0], [0, -1, 0]], atol=1e-15)
+    assert np.allclose(robot.links[0].rotation, [[1, 0, 0], [0, 0, -1], [0, 1, 0]], atol=1e-15)
+
+
+assert len(CASES) >= 25
+
+
+@pytest.mark.parametrize("edit,field,reason", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+def test_malformed_file_is_rejected(tmp_path, edit, field, reason):
+    path = tmp_path / "bad_robot.toml"
+    path.write_text(_apply(edit, VALID))
+    with pytest.raises(RobotError) as info:
+        load_robot(path)
+    err = info.value
+    assert err.source == str(path)
+    # one message line names the file, the field path and the reason
+    lines = str(err).splitlines()
+    hits = [ln for ln in lines if ln.strip().startswith(f"{path}: {field}: ") and reason in ln]
+    assert hits, f"no line '{path}: {field}: ...{reason}...' in:\n{err}"
+    assert any(f == field and reason in why for f, why in err.problems)
+
+
+def test_all_problems_reported_together(tmp_path):
+    text = VALID.replace("mass = 5.0\n", "mass = -5.0\n").replace("rate_limit = 0.05", "rate_limit = 0")
+    text = text.replace('joint = "revolute"', 'joint = "ball"')
+    path = tmp_path / "three_problems.toml"
+    path.write_text(text)
+    with pytest.raises(RobotError) as info:
+        load_robot(path)
+    fields = [f for f, _ in info.value.problems]
+    assert {"link[0].mass", "link[1].rate_limit", "link[0].joint"} <= set(fields)
+
+
+def test_parse_text_names_its_source():
+    with pytest.raises(RobotError, match=r"my_source\.toml: link\[0\]\.mass: must be > 0"):
+        parse_robot_text(VALID.replace("mass = 5.0\n", "mass = 0\n"), "my_source.toml")
+
+
+# ----------------------------------------------------------------- valid files
+
+
+def _assert_same_robot(a, b):
+    assert a.name == b.name and a.description == b.description and a.n == b.n
+    assert a.base.mass == b.base.mass
+    assert np.array_equal(a.base.inertia, b.base.inertia) and np.array_equal(a.b0, b.b0)
+    assert np.array_equal(a.ee_rotation, b.ee_rotation)
+    for la, lb in zip(a.links, b.links):
+        assert (la.name, la.joint) == (lb.name, lb.joint)
+        for attr in ("axis", "rotation", "a", "b"):
+            assert np.array_equal(getattr(la, attr), getattr(lb, attr)), attr
+        assert la.body.mass == lb.body.mass and np.array_equal(la.body.inertia, lb.body.inertia)
+        # limits go through deg -> rad for revolute joints: equal to round-off
+        assert np.allclose(la.limits, lb.limits, rtol=1e-15, atol=0)
+        assert la.rate_limit == pytest.approx(lb.rate_limit, rel=1e-15)
+
+
+@pytest.mark.parametrize("n,seed,prismatic", [(1, 0, False), (3, 1, True), (6, 2, True), (8, 4, True)])
+def test_round_trip_random_robot(n, seed, prismatic):
+    robot = random_robot(n, seed, prismatic)
+    text = robot_to_toml(robot)
+    back = parse_robot_text(text, "<round trip>")
+    _assert_same_robot(back, robot)
+    assert robot_to_toml(back) == text  # the text is a fixed point too
+    _assert_same_robot(parse_robot_text(robot_to_toml(back)), back)
+
+
+def test_round_trip_paper_robot():
+    robot = load_robot("xu2008")
+    _assert_same_robot(parse_robot_text(robot_to_toml(robot), "<xu2008 round trip>"), robot)
+
+
+def test_load_by_name_and_by_path(tmp_path):
+    by_name = load_robot("xu2008")
+    assert Path(by_name.source).name == "xu2008.toml"
+    assert "xu2008" in available_robots()
+    copy = tmp_path / "copy_of_xu2008.toml"
+    copy.write_text(Path(by_name.source).read_text())
+    by_path = load_robot(copy)
+    by_str = load_robot(str(copy))
+    assert by_path.source == str(copy) == by_str.source
+    assert by_path.sha256 == by_name.sha256 == by_str.sha256 and len(by_name.sha256) == 64
+    _assert_same_robot(by_path, by_name)
+
+
+def test_unknown_robot_name_lists_shipped_robots():
+    with pytest.raises(FileNotFoundError) as info:
+        load_robot("no_such_robot")
+    msg = str(info.value)
+    assert "no_such_robot" in msg
+    for name in available_robots():
+        assert name in msg
+
+
+def test_missing_robot_path(tmp_path):
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        load_robot(tmp_path / "missing.toml")
+
+
+# ----------------------------------------------------------------- symgen check
+
+
+def _floats(text):
+    return [float(x) for x in re.findall(r"[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?", text)]
+
+
+def test_cli_check_paper_robot():
+    res = subprocess.run([sys.executable, "-m", "symgen.cli", "check", "xu2008"], cwd=REPO,
+                         capture_output=True, text=True, timeout=120)
+    assert res.returncode == 0, res.stderr
+    out = res.stdout
+    assert re.search(r"\bn = 6\b", out)
+    assert re.search(r"total 425 kg", out)
+    # docs/xu2008.md / the reconstruction: base CoM at [-0.06371, -0.00416, -0.04018] m in the
+    # system-CoM frame, so the system CoM sits at +[0.06371, 0.00416, 0.04018] from the base CoM
+    line = next(ln for ln in out.splitlines() if "system CoM offset" in ln)
+    offset = _floats(line.split(":", 1)[1])[:3]
+    assert np.allclose(offset, [0.06371, 0.00416, 0.04018], atol=1e-5), line
+    line = next(ln for ln in out.splitlines() if "end effector at" in ln)
+    assert np.allclose(_floats(line.split("at", 1)[1])[:3], [2.12399, -0.01366, 0.67882], atol=1e-5), line
+
+
+def test_cli_check_bad_file(tmp_path, capsys):
+    from symgen.cli import main
+
+    path = tmp_path / "broken.toml"
+    path.write_text(VALID.replace("mass = 2.0\n", "mass = 0\n"))
+    assert main(["check", str(path)]) == 1
+    err = capsys.readouterr().err
+    assert f"{path}: link[1].mass: must be > 0" in err
