@@ -1,0 +1,238 @@
+"""Code generation: determinism, committed files up to date, strict C build, C vs CasADi."""
+from __future__ import annotations
+
+import ctypes
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+import symgen
+from symgen.codegen import generator, postprocess
+from symgen.codegen.render import c_literal
+from symgen.random_robot import random_robot_file
+
+ROOT = Path(__file__).resolve().parent.parent
+GENERATED = ROOT / "generated"
+RUNTIME_INC = ROOT / "runtime_c" / "include"
+STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wconversion", "-Wshadow",
+          "-Wdouble-promotion", "-Werror"]
+# Generated C evaluates the same operation sequence as CasADi's virtual machine; without
+# FMA contraction the results agree to a few ulps. Relative to max(1, |reference|_max):
+C_VS_CASADI_TOL = 1e-12
+# (measured: bit-identical, 0.0, at 200 states for every function.)
+# Float build against the double reference: float's unit roundoff is 6e-8 and the
+# expressions are a few thousand operations deep; measured worst 7.3e-7 (H, Gv at 200
+# states), so 1e-5 leaves a margin of ~14x while still catching a double/float mix-up.
+FLOAT_VS_DOUBLE_TOL = 1e-5
+N_STATES = 200
+
+
+def rel_err(a, b) -> float:
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    return float(np.abs(a - b).max() / max(1.0, np.abs(b).max()))
+
+
+def random_states(robot, count, seed):
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        q = rng.normal(size=4)
+        q /= np.linalg.norm(q)
+        yield q, rng.uniform(robot.lower_limits, robot.upper_limits)
+
+
+@pytest.mark.parametrize("precision", ["double", "float"])
+def test_committed_generated_code_is_up_to_date(precision, tmp_path):
+    """The suite regenerates into a temporary folder; it must match generated/ byte for byte."""
+    robot = symgen.load_robot("xu2008")
+    out = tmp_path / "gen"
+    generator.write_folder(generator.generate(robot, precision), out)
+    committed = GENERATED / ("xu2008" if precision == "double" else "xu2008_float")
+    names = sorted(p.name for p in committed.iterdir())
+    assert names == sorted(p.name for p in out.iterdir())
+    for name in names:
+        assert (out / name).read_bytes() == (committed / name).read_bytes(), (
+            f"{committed / name} differs from what `make generate` writes now: run make generate")
+
+
+def test_generation_is_deterministic():
+    robot = symgen.load_robot("xu2008")
+    a = generator.generate(robot, "double")
+    b = generator.generate(robot, "double")
+    assert [(f.name, f.text) for f in a] == [(f.name, f.text) for f in b]
+
+
+def test_manifest_records_versions_and_hashes():
+    m = json.loads((GENERATED / "xu2008" / "manifest.json").read_text())
+    robot = symgen.load_robot("xu2008")
+    assert m["casadi_version"] == ca.__version__ == "3.8.2"
+    assert m["symgen_version"] == symgen.__version__
+    assert m["robot_sha256"] == robot.sha256
+    assert m["precision"] == "double" and m["n"] == 6
+    import hashlib
+    for name, digest in m["files"].items():
+        assert hashlib.sha256((GENERATED / "xu2008" / name).read_bytes()).hexdigest() == digest
+    text = "".join(p.read_text() for p in (GENERATED / "xu2008").iterdir())
+    for word in ("2026", "2025", "UTC", "generated on", "Date"):
+        assert word not in text
+
+
+def test_float_build_has_no_double_arithmetic():
+    for name in ("xu2008_expr.c", "xu2008_expr.h", "xu2008_model.c", "xu2008_model.h"):
+        code = (GENERATED / "xu2008_float" / name).read_text()
+        assert postprocess.double_precision_leftovers(code) == [], name
+    code = (GENERATED / "xu2008_float" / "xu2008_expr.c").read_text()
+    assert "sinf(" in code and "cosf(" in code and "30.f" in code
+    assert "#define casadi_real float" in code
+    # the double build is untouched by the float pass
+    dcode = (GENERATED / "xu2008" / "xu2008_expr.c").read_text()
+    assert "sinf(" not in dcode and "sin(" in dcode
+
+
+def test_float_checker_finds_double_leftovers():
+    assert postprocess.double_precision_leftovers("x = 2.5 * y;") == ["literal 2.5"]
+    assert postprocess.double_precision_leftovers("x = sqrt(y);") == ["call sqrt("]
+    assert postprocess.double_precision_leftovers("double x;") == ["type double"]
+    assert postprocess.double_precision_leftovers("/* 2.5 sqrt( double */ x = 1e-3f;") == []
+    assert postprocess.to_single_precision('a=1.5e-01*sin(b); s="2.0"; /* 3.0 */') == \
+        'a=1.5e-01f*sinf(b); s="2.0"; /* 3.0 */'
+    assert postprocess.to_single_precision("arg[0][1]+x1.y+2.") == "arg[0][1]+x1.y+2.f"
+
+
+def test_c_literal_is_exact():
+    for x in (0.1, 1 / 3, 425.0, -4.71238898038469, 1e-300):
+        assert float(c_literal(x, "double")) == x
+        assert np.float32(float(c_literal(x, "float")[:-1])) == np.float32(x)
+
+
+def test_bad_precision_and_bad_robot_write_nothing(tmp_path):
+    with pytest.raises(generator.CodegenError, match="precision"):
+        generator.generate(symgen.load_robot("xu2008"), "half")
+    bad = tmp_path / "bad.toml"
+    bad.write_text((ROOT / "symgen" / "robots" / "xu2008.toml").read_text().replace("mass = 400.0", "mass = -1.0"))
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("old")
+    r = subprocess.run([str(Path(ROOT / ".venv" / "bin" / "python")), "-m", "symgen.cli", "generate", str(bad),
+                        "--out", str(out)], capture_output=True, text=True)
+    assert r.returncode == 1 and "base.mass" in r.stderr and "bad.toml" in r.stderr
+    assert [p.name for p in out.iterdir()] == ["keep.txt"]
+
+
+def _compile_shared(gen_dir: Path, out: Path, extra=()):
+    srcs = sorted(str(p) for p in gen_dir.glob("*.c"))
+    cmd = ["cc", *STRICT, "-O2", "-fPIC", "-shared", "-ffp-contract=off", f"-I{RUNTIME_INC}",
+           f"-I{gen_dir}", *extra, *srcs, "-o", str(out), "-lm"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+@pytest.fixture(scope="module")
+def libs(tmp_path_factory):
+    d = tmp_path_factory.mktemp("cg")
+    return {
+        "double": _compile_shared(GENERATED / "xu2008", d / "libxu2008.so"),
+        "float": _compile_shared(GENERATED / "xu2008_float", d / "libxu2008f.so", ["-DSYMGEN_USE_FLOAT"]),
+    }
+
+
+def _eval_wrapper(lib, robot, fname, f, q, th, ctype):
+    dt = np.float64 if ctype is ctypes.c_double else np.float32
+    qa, ta = np.ascontiguousarray(q, dt), np.ascontiguousarray(th, dt)
+    outs = [np.zeros(f.sparsity_out(i).numel(), dt) for i in range(f.n_out())]
+    ptr = lambda a: a.ctypes.data_as(ctypes.POINTER(ctype))  # noqa: E731
+    rc = getattr(lib, f"{robot.name}_eval_{fname}")(ptr(qa), ptr(ta), *[ptr(o) for o in outs])
+    assert rc == 0
+    return outs
+
+
+def test_generated_c_matches_casadi(libs):
+    """Every dense wrapper, at 200 random states, against the CasADi Function."""
+    robot = symgen.load_robot("xu2008")
+    model = symgen.build(robot)
+    lib = ctypes.CDLL(str(libs["double"]))
+    worst = {}
+    for q, th in random_states(robot, N_STATES, 1):
+        for fname, f in model.functions.items():
+            if fname not in generator.EXPORTED:
+                continue
+            got = _eval_wrapper(lib, robot, fname, f, q, th, ctypes.c_double)
+            for i, g in enumerate(got):
+                e = rel_err(g, np.array(f.call([q, th])[i]).ravel(order="F"))
+                worst[fname] = max(worst.get(fname, 0.0), e)
+    assert max(worst.values()) <= C_VS_CASADI_TOL, worst
+
+
+def test_float_build_close_to_double(libs):
+    robot = symgen.load_robot("xu2008")
+    model = symgen.build(robot)
+    lib = ctypes.CDLL(str(libs["float"]))
+    worst = 0.0
+    for q, th in random_states(robot, N_STATES, 2):
+        for fname in ("step", "Jg", "Gv"):
+            f = model.functions[fname]
+            got = _eval_wrapper(lib, robot, fname, f, q, th, ctypes.c_float)
+            for i, g in enumerate(got):
+                worst = max(worst, rel_err(g, np.array(f.call([q, th])[i]).ravel(order="F")))
+    assert worst <= FLOAT_VS_DOUBLE_TOL, worst
+
+
+def test_null_arguments_are_rejected(libs):
+    lib = ctypes.CDLL(str(libs["double"]))
+    q = np.array([1.0, 0, 0, 0])
+    assert lib.xu2008_eval_Jg(q.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), None, None) == -1
+
+
+def test_casadi_external_round_trip(tmp_path):
+    """casadi.external loads the compiled expression code back into Python (CasADi's loader
+    reads sparsity patterns as 64-bit casadi_int, so this build overrides the int choice)."""
+    robot = symgen.load_robot("xu2008")
+    model = symgen.build(robot)
+    out = tmp_path / "libext.so"
+    r = subprocess.run(["cc", "-O2", "-fPIC", "-shared", "-Dcasadi_int=long long",
+                        str(GENERATED / "xu2008" / "xu2008_expr.c"), "-o", str(out), "-lm"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    ext = ca.external("xu2008_Jg", str(out))
+    for q, th in random_states(robot, 20, 3):
+        assert rel_err(ext(q, th), model.Jg(q, th)) <= C_VS_CASADI_TOL
+
+
+def test_two_robots_link_into_one_library(tmp_path):
+    """Symbols carry the robot prefix: two generated robots link together."""
+    other = random_robot_file(4, seed=11)
+    gen_other = tmp_path / other.name
+    generator.write_folder(generator.generate(other, "double"), gen_other)
+    srcs = sorted(str(p) for p in (GENERATED / "xu2008").glob("*.c")) + sorted(str(p) for p in gen_other.glob("*.c"))
+    out = tmp_path / "libboth.so"
+    r = subprocess.run(["cc", *STRICT, "-fPIC", "-shared", f"-I{RUNTIME_INC}", f"-I{GENERATED / 'xu2008'}",
+                        f"-I{gen_other}", *srcs, "-o", str(out), "-lm"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    lib = ctypes.CDLL(str(out))
+    assert lib.xu2008_eval_Jg and getattr(lib, f"{other.name}_eval_Jg")
+    nm = subprocess.run(["nm", "-g", "--defined-only", str(out)], capture_output=True, text=True).stdout
+    syms = [line.split()[-1] for line in nm.splitlines() if line.split()[1] in "TDRB"]
+    assert all(s.startswith(("xu2008_", other.name + "_")) or s.startswith("_") for s in syms), syms
+
+
+def test_random_robot_codegen_matches_casadi(tmp_path):
+    robot = random_robot_file(5, seed=4, prismatic=True)
+    gen = tmp_path / robot.name
+    generator.write_folder(generator.generate(robot, "double"), gen)
+    lib = ctypes.CDLL(str(_compile_shared(gen, tmp_path / "lib.so")))
+    model = symgen.build(robot)
+    for q, th in random_states(robot, 30, 5):
+        got = _eval_wrapper(lib, robot, "Jg", model.Jg, q, th, ctypes.c_double)[0]
+        assert rel_err(got, np.array(model.Jg(q, th)).ravel(order="F")) <= C_VS_CASADI_TOL
+
+
+@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")
+def test_cmake_fragment_exists():
+    text = (GENERATED / "xu2008" / "CMakeLists.txt").read_text()
+    assert "add_library(xu2008_model STATIC" in text
+    assert "xu2008_expr.c" in (GENERATED / "xu2008" / "xu2008.mk").read_text()
