@@ -1,0 +1,353 @@
+"""Scenario files (TOML, docs/planner.md "Scenario files"): loading, validation, targets.
+
+`load_scenario(name_or_path)` reads a shipped scenario by name (symgen/scenarios/NAME.toml)
+or a file, checks every field before anything runs (all problems are reported together,
+each naming the file, the field and why) and resolves the targets against the actual start
+pose of the robot: a `position_displacement` is added to p_e(theta_0, base_0), an absolute
+`position` is taken as given. Angles in the file are degrees; the Scenario holds radians
+(joint values: rad for revolute joints, m for prismatic ones).
+"""
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..model import Model, build
+from ..robot import ROBOTS_DIR, Robot, RobotError, available_robots, load_robot
+from ..rotations import euler_zyx_deg_to_quat, euler_zyx_to_matrix
+
+SCENARIOS_DIR = Path(__file__).resolve().parent.parent / "scenarios"
+
+MODES = {
+    1: "pose (position and orientation), base floats",
+    2: "position, base attitude undisturbed",
+    3: "orientation, base attitude undisturbed",
+    4: "position, base attitude steered",
+    5: "orientation, base attitude steered",
+}
+DAMPING = ("constant", "adaptive", "none")
+INTEGRATORS = ("euler", "rk4")
+DT_MULTIPLE_RTOL = 1e-9
+
+TOP_KEYS = {"name", "description", "robot", "mode", "initial", "target", "timing", "solver"}
+INITIAL_KEYS = {"theta_deg", "base_euler_zyx_deg"}
+TARGET_KEYS = {"position_displacement", "position", "orientation_euler_zyx_deg", "base_euler_zyx_deg"}
+TIMING_KEYS = {"t_f", "t_s", "dt"}
+SOLVER_KEYS = {"damping", "lambda", "epsilon", "lambda_max", "integrator", "feedback_gain"}
+
+
+def tracks_position(mode: int) -> bool:
+    return mode in (1, 2, 4)
+
+
+def tracks_orientation(mode: int) -> bool:
+    return mode in (1, 3, 5)
+
+
+def steers_base(mode: int) -> bool:
+    return mode in (4, 5)
+
+
+class ScenarioError(ValueError):
+    """A scenario file is invalid. `problems` lists (field, reason) pairs."""
+
+    def __init__(self, source: str, problems: list[tuple[str, str]]):
+        self.source = source
+        self.problems = problems
+        lines = [f"{source}: {fld}: {why}" for fld, why in problems]
+        super().__init__("invalid scenario file\n  " + "\n  ".join(lines))
+
+
+@dataclass(frozen=True, eq=False)
+class Scenario:
+    name: str
+    description: str
+    source: str
+    robot: Robot
+    model: Model = field(repr=False)
+    mode: int
+    # start
+    theta0: np.ndarray            # n, rad (revolute) / m (prismatic)
+    quat0: np.ndarray             # base attitude, w x y z
+    p_e0: np.ndarray              # actual end-effector start p_e(theta0, quat0)
+    R_e0: np.ndarray
+    # resolved targets (entries the mode does not track are the start values)
+    p_target: np.ndarray
+    R_target: np.ndarray
+    quat_target: np.ndarray
+    position_target_kind: str     # "displacement", "absolute" or "" (not tracked)
+    # timing
+    t_f: float
+    t_s: float
+    dt: float
+    steps: int                    # N = round(t_f / dt)
+    # solver
+    damping: str
+    lam: float                    # constant damping factor (0 unless damping = "constant")
+    epsilon: float
+    lambda_max: float             # adaptive damping ceiling (0 unless damping = "adaptive")
+    integrator: str
+    feedback_gain: float
+
+    @property
+    def tracks_position(self) -> bool:
+        return tracks_position(self.mode)
+
+    @property
+    def tracks_orientation(self) -> bool:
+        return tracks_orientation(self.mode)
+
+    @property
+    def steers_base(self) -> bool:
+        return steers_base(self.mode)
+
+
+class _Checker:
+    def __init__(self):
+        self.problems: list[tuple[str, str]] = []
+
+    def fail(self, fld: str, why: str):
+        self.problems.append((fld, why))
+        return None
+
+    def table(self, data: dict, key: str, allowed: set, required: set):
+        if key not in data:
+            return self.fail(key, "missing table")
+        t = data[key]
+        if not isinstance(t, dict):
+            return self.fail(key, f"must be a table [{key}], got {type(t).__name__}")
+        for k in sorted(set(t) - allowed):
+            self.fail(f"{key}.{k}", f"unknown field (allowed: {', '.join(sorted(allowed))})")
+        for k in sorted(required - set(t)):
+            self.fail(f"{key}.{k}", "missing field")
+        return t
+
+    def number(self, v, fld: str):
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            return self.fail(fld, f"must be a number, got {v!r}")
+        if not math.isfinite(v):
+            return self.fail(fld, f"must be finite, got {v!r}")
+        return float(v)
+
+    def vector(self, v, fld: str, length: int):
+        if not isinstance(v, list):
+            return self.fail(fld, f"must be a list of {length} numbers, got {v!r}")
+        if len(v) != length:
+            return self.fail(fld, f"must have {length} entries, got {len(v)}")
+        vals = [self.number(x, f"{fld}[{i}]") for i, x in enumerate(v)]
+        return None if any(x is None for x in vals) else np.array(vals)
+
+    def choice(self, v, fld: str, options):
+        if v not in options:
+            return self.fail(fld, f"must be one of {', '.join(repr(o) for o in options)}, got {v!r}")
+        return v
+
+
+def available_scenarios() -> list[str]:
+    return sorted(p.stem for p in SCENARIOS_DIR.glob("*.toml"))
+
+
+def resolve_scenario_path(name_or_path: str | Path) -> Path:
+    p = Path(name_or_path)
+    if p.suffix == ".toml" or p.is_file() or len(p.parts) > 1:
+        if not p.is_file():
+            raise FileNotFoundError(f"scenario file {p} does not exist")
+        return p
+    shipped = SCENARIOS_DIR / f"{name_or_path}.toml"
+    if shipped.is_file():
+        return shipped
+    raise FileNotFoundError(
+        f"no scenario named {name_or_path!r}; shipped scenarios: {', '.join(available_scenarios())}"
+    )
+
+
+def _resolve_robot(value: str, scenario_dir: Path, c: _Checker) -> Robot | None:
+    """A shipped robot name, or a path relative to the scenario file's folder."""
+    if not isinstance(value, str) or not value:
+        return c.fail("robot", f"must be a shipped robot name or a path to a robot TOML file, got {value!r}")
+    try:
+        if value.endswith(".toml") or "/" in value or "\\" in value:
+            path = Path(value) if Path(value).is_absolute() else scenario_dir / value
+            if not path.is_file():
+                return c.fail("robot", f"robot file {path} does not exist (paths are relative to the scenario file)")
+            return load_robot(path)
+        if value not in available_robots():
+            return c.fail("robot", f"no shipped robot named {value!r} (shipped: {', '.join(available_robots())}); "
+                                   "give a path ending in .toml for a robot file")
+        return load_robot(ROBOTS_DIR / f"{value}.toml")
+    except RobotError as e:
+        return c.fail("robot", f"the robot file is invalid: {e}")
+
+
+def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
+    c = _Checker()
+    for k in sorted(set(data) - TOP_KEYS):
+        c.fail(k, f"unknown field (allowed: {', '.join(sorted(TOP_KEYS))})")
+
+    name = data.get("name", Path(source).stem)
+    if not isinstance(name, str) or not name.strip():
+        c.fail("name", f"must be a non-empty string, got {name!r}")
+        name = Path(source).stem
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        c.fail("description", "must be a string")
+        description = ""
+
+    robot = _resolve_robot(data["robot"], base_dir, c) if "robot" in data else c.fail("robot", "missing field")
+
+    mode = data.get("mode")
+    if "mode" not in data:
+        c.fail("mode", "missing field (1..5)")
+    elif isinstance(mode, bool) or not isinstance(mode, int) or mode not in MODES:
+        c.fail("mode", "must be an integer 1..5 (" + "; ".join(f"{k}: {v}" for k, v in MODES.items()) + f"), got {mode!r}")
+        mode = None
+
+    # [initial]
+    theta0, base0 = None, np.zeros(3)
+    ini = c.table(data, "initial", INITIAL_KEYS, {"theta_deg"})
+    if ini is not None:
+        if "base_euler_zyx_deg" in ini:
+            base0 = c.vector(ini["base_euler_zyx_deg"], "initial.base_euler_zyx_deg", 3)
+        if "theta_deg" in ini and robot is not None:
+            raw = c.vector(ini["theta_deg"], "initial.theta_deg", robot.n)
+            if raw is not None:
+                scale = np.array([math.radians(1.0) if l.joint == "revolute" else 1.0 for l in robot.links])
+                theta0 = raw * scale
+                lo, hi = robot.lower_limits, robot.upper_limits
+                for i in np.flatnonzero((theta0 < lo) | (theta0 > hi)):
+                    c.fail(f"initial.theta_deg[{i}]",
+                           f"{raw[i]:g} is outside the joint range [{lo[i] / scale[i]:g}, {hi[i] / scale[i]:g}] "
+                           f"of {robot.links[i].name} (deg for revolute joints, m for prismatic)")
+                    theta0 = None
+
+    # [target]
+    tgt = c.table(data, "target", TARGET_KEYS, set())
+    pos_disp = pos_abs = orient = base_f = None
+    if tgt is not None and mode is not None:
+        what = MODES[mode]
+        if tracks_position(mode):
+            has_d, has_a = "position_displacement" in tgt, "position" in tgt
+            if has_d and has_a:
+                c.fail("target", "give either position_displacement (from the actual start) or position (absolute), not both")
+            elif not (has_d or has_a):
+                c.fail("target.position", f"mode {mode} ({what}) needs position_displacement or position")
+            elif has_d:
+                pos_disp = c.vector(tgt["position_displacement"], "target.position_displacement", 3)
+            else:
+                pos_abs = c.vector(tgt["position"], "target.position", 3)
+        else:
+            for k in ("position_displacement", "position"):
+                if k in tgt:
+                    c.fail(f"target.{k}", f"mode {mode} ({what}) does not track position: remove it")
+        if tracks_orientation(mode):
+            if "orientation_euler_zyx_deg" in tgt:
+                orient = c.vector(tgt["orientation_euler_zyx_deg"], "target.orientation_euler_zyx_deg", 3)
+            else:
+                c.fail("target.orientation_euler_zyx_deg", f"mode {mode} ({what}) needs the final orientation")
+        elif "orientation_euler_zyx_deg" in tgt:
+            c.fail("target.orientation_euler_zyx_deg", f"mode {mode} ({what}) does not track orientation: remove it")
+        if steers_base(mode):
+            if "base_euler_zyx_deg" in tgt:
+                base_f = c.vector(tgt["base_euler_zyx_deg"], "target.base_euler_zyx_deg", 3)
+            else:
+                c.fail("target.base_euler_zyx_deg", f"mode {mode} ({what}) needs the final base attitude")
+        elif "base_euler_zyx_deg" in tgt:
+            c.fail("target.base_euler_zyx_deg",
+                   f"mode {mode} ({what}) does not steer the base (only modes 4 and 5 do): remove it")
+
+    # [timing]
+    t_f = t_s = dt = None
+    steps = 0
+    tim = c.table(data, "timing", TIMING_KEYS, TIMING_KEYS)
+    if tim is not None:
+        vals = {k: c.number(tim[k], f"timing.{k}") for k in TIMING_KEYS if k in tim}
+        t_f, t_s, dt = vals.get("t_f"), vals.get("t_s"), vals.get("dt")
+        if t_f is not None and t_f <= 0:
+            t_f = c.fail("timing.t_f", f"must be > 0, got {t_f!r}")
+        if dt is not None and dt <= 0:
+            dt = c.fail("timing.dt", f"must be > 0, got {dt!r}")
+        if t_f is not None and t_s is not None and not 0 < t_s <= t_f / 2:
+            t_s = c.fail("timing.t_s", f"blend time must satisfy 0 < t_s <= t_f / 2 = {t_f / 2:g}, got {t_s!r}")
+        if t_f is not None and dt is not None:
+            steps = round(t_f / dt)
+            if steps < 1:
+                dt = c.fail("timing.dt", f"must not exceed t_f = {t_f:g}, got {dt!r}")
+            elif abs(steps * dt - t_f) > DT_MULTIPLE_RTOL * t_f:
+                dt = c.fail("timing.dt", f"t_f = {t_f:g} is not a whole multiple of dt = {dt:g} "
+                                          f"(t_f / dt = {t_f / dt:.12g}, tolerance {DT_MULTIPLE_RTOL:g} relative)")
+
+    # [solver]
+    damping, lam, eps, lam_max, integrator, gain = None, 0.0, None, 0.0, "euler", 0.0
+    sol = c.table(data, "solver", SOLVER_KEYS, {"damping", "epsilon"})
+    if sol is not None:
+        damping = c.choice(sol.get("damping"), "solver.damping", DAMPING) if "damping" in sol else None
+        if "epsilon" in sol:
+            eps = c.number(sol["epsilon"], "solver.epsilon")
+            if eps is not None and eps <= 0:
+                eps = c.fail("solver.epsilon", f"singular-region threshold on sigma must be > 0, got {eps!r}")
+        if damping is not None:
+            need = {"constant": "lambda", "adaptive": "lambda_max"}.get(damping)
+            for k in ("lambda", "lambda_max"):
+                if k == need and k not in sol:
+                    c.fail(f"solver.{k}", f"damping = {damping!r} needs {k}")
+                elif k != need and k in sol:
+                    used = "damping = 'constant'" if k == "lambda" else "damping = 'adaptive'"
+                    c.fail(f"solver.{k}", f"only used with {used}, not with damping = {damping!r}: remove it")
+        if "lambda" in sol and damping == "constant":
+            lam = c.number(sol["lambda"], "solver.lambda")
+            if lam is not None and not 0 <= lam < 1:
+                lam = c.fail("solver.lambda", f"damping factor must satisfy 0 <= lambda < 1, got {lam!r}")
+        if "lambda_max" in sol and damping == "adaptive":
+            lam_max = c.number(sol["lambda_max"], "solver.lambda_max")
+            if lam_max is not None and not 0 < lam_max < 1:
+                lam_max = c.fail("solver.lambda_max", f"must satisfy 0 < lambda_max < 1, got {lam_max!r}")
+        if "integrator" in sol:
+            integrator = c.choice(sol["integrator"], "solver.integrator", INTEGRATORS)
+        if "feedback_gain" in sol:
+            gain = c.number(sol["feedback_gain"], "solver.feedback_gain")
+            if gain is not None and gain < 0:
+                gain = c.fail("solver.feedback_gain", f"closed-loop gain (1/s) must be >= 0, got {gain!r}")
+
+    if c.problems:
+        raise ScenarioError(source, c.problems)
+
+    # Everything is valid: resolve the targets against the actual start pose.
+    model = build(robot)
+    quat0 = euler_zyx_deg_to_quat(base0)
+    fk = model.fk(quat=quat0, theta=theta0)
+    p_e0 = np.array(fk["p_e"]).ravel()
+    R_e0 = np.array(fk["R_e"])
+    if pos_disp is not None:
+        p_target, kind = p_e0 + pos_disp, "displacement"
+    elif pos_abs is not None:
+        p_target, kind = pos_abs, "absolute"
+    else:
+        p_target, kind = p_e0.copy(), ""
+    R_target = euler_zyx_to_matrix(np.radians(orient)) if orient is not None else R_e0.copy()
+    quat_target = euler_zyx_deg_to_quat(base_f) if base_f is not None else quat0.copy()
+    return Scenario(
+        name=name, description=description, source=source, robot=robot, model=model, mode=mode,
+        theta0=theta0, quat0=quat0, p_e0=p_e0, R_e0=R_e0,
+        p_target=p_target, R_target=R_target, quat_target=quat_target, position_target_kind=kind,
+        t_f=t_f, t_s=t_s, dt=dt, steps=steps,
+        damping=damping, lam=lam, epsilon=eps, lambda_max=lam_max, integrator=integrator,
+        feedback_gain=gain,
+    )
+
+
+def parse_scenario_text(text: str, source: str = "<string>", base_dir: str | Path = ".") -> Scenario:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise ScenarioError(source, [("<toml>", f"not valid TOML: {e}")]) from None
+    return parse_scenario(data, source, Path(base_dir))
+
+
+def load_scenario(name_or_path: str | Path) -> Scenario:
+    """Load and validate a scenario by shipped name (e.g. 'paper-4.1') or TOML file path."""
+    path = resolve_scenario_path(name_or_path)
+    return parse_scenario_text(path.read_text(), str(path), path.resolve().parent)
