@@ -173,7 +173,7 @@ class _Checker:
         ev = np.linalg.eigvalsh(m)
         if ev[0] <= 0:
             return self.fail(fld, f"inertia tensor is not positive definite (principal moments {ev.tolist()})")
-        tol = 1e-9 * ev[2]
+        tol = INERTIA_REL_TOL * ev[2]  # MuJoCo rejects violations from ~5e-10 relative
         if ev[0] + ev[1] < ev[2] - tol:
             return self.fail(
                 fld,
@@ -257,16 +257,20 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
         raw_links = []
     if "link" in data and isinstance(data["link"], list) and len(raw_links) == 0:
         c.fail("link", "the arm needs at least one link (n = 0)")
+    seen_names: dict[str, int] = {}
     for i, t in enumerate(raw_links):
         w = f"link[{i}]"
         if c.keys(t, LINK_KEYS, {"joint", "mass", "inertia", "a", "b", "limits", "rate_limit"}, w) is None:
             continue
         lname = t.get("name", f"link{i + 1}")
-        if not isinstance(lname, str):
-            c.fail(f"{w}.name", "must be a string")
+        if not isinstance(lname, str) or not lname.strip():
+            c.fail(f"{w}.name", "must be a non-empty string")
             lname = f"link{i + 1}"
+        elif lname in seen_names:
+            c.fail(f"{w}.name", f"duplicate link name {lname!r} (also link[{seen_names[lname]}])")
+        seen_names.setdefault(lname, i)
         joint = t.get("joint")
-        if joint not in JOINT_TYPES:
+        if "joint" in t and joint not in JOINT_TYPES:
             c.fail(f"{w}.joint", f"must be one of {JOINT_TYPES}, got {joint!r}")
         axis = c.axis(t.get("axis", [0.0, 0.0, 1.0]), f"{w}.axis")
         rot = c.rotation(t.get("rotation", "I"), f"{w}.rotation")

@@ -128,7 +128,7 @@ CASES = [
     ("name-space", ('name = "testbot"', 'name = "test bot"'), "name", "must be a C identifier"),
     ("name-digit", ('name = "testbot"', 'name = "1bot"'), "name", "must be a C identifier"),
     ("name-number", ('name = "testbot"', "name = 7"), "name", "must be a C identifier"),
-    ("link-name-number", ('name = "L2"', "name = 2"), "link[1].name", "must be a string"),
+    ("link-name-number", ('name = "L2"', "name = 2"), "link[1].name", "must be a non-empty string"),
     ("description-type", ('description = "two-link test robot"', "description = 1"), "description", "must be a string"),
     ("string-for-number", ("mass = 5.0\n", 'mass = "5.0"\n'), "link[0].mass", "must be a number, got '5.0'"),
     ("bool-for-number", ("rate_limit = 10.0", "rate_limit = true"), "link[0].rate_limit", "must be a number, got True"),
@@ -286,3 +286,19 @@ def test_cli_check_bad_file(tmp_path, capsys):
     assert main(["check", str(path)]) == 1
     err = capsys.readouterr().err
     assert f"{path}: link[1].mass: must be > 0" in err
+
+
+def test_duplicate_link_names_and_near_triangle_violation(tmp_path):
+    """Link names are unique; an inertia just past the triangle inequality (which MuJoCo
+    would reject) is refused at the robot file already."""
+    import symgen.robot as robot_mod
+
+    text = (robot_mod.ROBOTS_DIR / "xu2008.toml").read_text()
+    dup = tmp_path / "dup.toml"
+    dup.write_text(text.replace('name = "B2"', 'name = "B1"'))
+    with pytest.raises(robot_mod.RobotError, match=r"dup\.toml: link\[1\]\.name: duplicate link name 'B1'"):
+        robot_mod.load_robot(dup)
+    tri = tmp_path / "tri.toml"
+    tri.write_text(text.replace("ixx = 0.15, iyy = 0.15, izz = 0.075", "ixx = 0.5, iyy = 0.5, izz = 1.000000001"))
+    with pytest.raises(robot_mod.RobotError, match=r"tri\.toml: link\[0\]\.inertia: principal moments violate"):
+        robot_mod.load_robot(tri)
