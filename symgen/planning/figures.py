@@ -1,0 +1,189 @@
+"""Figures of a run (matplotlib, Agg), in the manner of the paper's Figures 3-5:
+end-effector tracking, base attitude, joints, damping and conditioning."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..rotations import quat_to_matrix
+from .output import base_rotations, euler_zyx_deg_rows, joint_scale, rotation_angles_deg
+from .planner import Status
+from .profiles import RotationPath, Trapezoid
+from .scenario import Scenario
+
+AXES = ("x", "y", "z")
+EULER = ("z (yaw)", "y (pitch)", "x (roll)")
+COLORS = ("tab:blue", "tab:orange", "tab:green")
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _unwrap_deg(a: np.ndarray) -> np.ndarray:
+    return np.degrees(np.unwrap(np.radians(a), axis=0))
+
+
+def _title(fig, sc: Scenario, log: dict, what: str):
+    status = Status(int(log["status"][-1]))
+    stop = "" if status == Status.OK else f", stopped at t = {log['t'][-1]:.2f} s: {status.name}"
+    fig.suptitle(f"{sc.name} (mode {sc.mode}): {what}{stop}", fontsize=11)
+
+
+def _mark_stop(ax, log: dict):
+    if int(log["status"][-1]) != 0:
+        ax.axvline(log["t"][-1], color="red", lw=0.8, ls=":")
+
+
+def ee_tracking(sc: Scenario, log: dict, path: Path, plt) -> Path:
+    t = log["t"]
+    fig, axs = plt.subplots(2, 2, figsize=(11, 7), sharex=True, gridspec_kw={"width_ratios": [1.6, 1]})
+    ax = axs[0, 0]
+    for i in range(3):
+        ax.plot(t, log["p_d"][:, i], ls="--", color=COLORS[i], lw=1.2, label=f"{AXES[i]} desired")
+        ax.plot(t, log["p_e"][:, i], color=COLORS[i], lw=2.2, alpha=0.6, label=f"{AXES[i]} achieved")
+    ax.set_ylabel("position / m")
+    ax.set_title("end-effector position" + ("" if sc.tracks_position else " (not tracked)"), fontsize=10)
+    ax.legend(fontsize=8, ncol=3, loc="best")
+
+    ax = axs[1, 0]
+    both = _unwrap_deg(np.concatenate([euler_zyx_deg_rows(log["R_d"]), euler_zyx_deg_rows(log["R_e"])]))
+    ed, ee = both[: len(t)], both[len(t):]
+    for i in range(3):
+        ax.plot(t, ed[:, i], ls="--", color=COLORS[i], lw=1.2, label=f"{EULER[i]} desired")
+        ax.plot(t, ee[:, i], color=COLORS[i], lw=2.2, alpha=0.6, label=f"{EULER[i]} achieved")
+    ax.set_ylabel("Z-Y-X Euler angle / deg")
+    ax.set_xlabel("t / s")
+    ax.set_title("end-effector orientation" + ("" if sc.tracks_orientation else " (not tracked)"), fontsize=10)
+    ax.legend(fontsize=8, ncol=3, loc="best")
+
+    ax = axs[0, 1]
+    ax.plot(t, 1e3 * np.linalg.norm(log["p_e"] - log["p_d"], axis=1), color="k")
+    ax.set_ylabel("|p_e - p_d| / mm")
+    ax.set_title("position deviation from the path", fontsize=10)
+    ax = axs[1, 1]
+    ax.plot(t, rotation_angles_deg(log["R_e"], log["R_d"]), color="k")
+    ax.set_ylabel("angle(R_e R_d^T) / deg")
+    ax.set_xlabel("t / s")
+    ax.set_title("orientation deviation from the path", fontsize=10)
+    for a in axs.flat:
+        a.grid(alpha=0.3)
+        _mark_stop(a, log)
+    _title(fig, sc, log, "end-effector tracking, desired (dashed) vs achieved")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def base_attitude(sc: Scenario, log: dict, path: Path, plt) -> Path:
+    t = log["t"]
+    R0 = base_rotations(log)
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
+    ax = axs[0]
+    if sc.steers_base:  # the planned base path, R_0d(t) = Rot(u_b, s(t) phi_b) R_0(0)
+        prof, rot = Trapezoid(sc.t_f, sc.t_s), RotationPath(R0[0], quat_to_matrix(log["quat_target"]))
+        R0d = np.array([rot.rotation(prof(x)[0]) for x in t])
+        both = _unwrap_deg(np.concatenate([euler_zyx_deg_rows(R0d), euler_zyx_deg_rows(R0)]))
+        desired, eul = both[: len(t)], both[len(t):]
+        for i in range(3):
+            ax.plot(t, desired[:, i], color=COLORS[i], ls="--", lw=1.2, label=f"{EULER[i]} desired")
+        dev, dev_label = rotation_angles_deg(R0, R0d), "deviation from the planned base path / deg"
+    else:
+        eul = _unwrap_deg(euler_zyx_deg_rows(R0))
+        dev, dev_label = rotation_angles_deg(R0, R0[0]), "rotation from the initial attitude / deg"
+    for i in range(3):
+        ax.plot(t, eul[:, i], color=COLORS[i], lw=2.2, alpha=0.6,
+                label=f"{EULER[i]} achieved" if sc.steers_base else EULER[i])
+    ax.set_ylabel("base Z-Y-X Euler angle / deg")
+    ax.set_title("base attitude" + (", desired (dashed) vs achieved" if sc.steers_base else ""), fontsize=10)
+    ax.legend(fontsize=8, ncol=2 if sc.steers_base else 1)
+    ax = axs[1]
+    ax.plot(t, dev, color="k")
+    ax.set_ylabel(dev_label)
+    ax.set_title(f"max = {dev.max():.3g} deg", fontsize=10)
+    ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
+    for a in axs:
+        a.set_xlabel("t / s")
+        a.grid(alpha=0.3)
+        _mark_stop(a, log)
+    _title(fig, sc, log, "base attitude")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def joints(sc: Scenario, log: dict, path: Path, plt) -> Path:
+    t = log["t"]
+    js = joint_scale(sc)
+    fig, axs = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+    names = [l.name for l in sc.robot.links]
+    cmap = plt.get_cmap("tab10")
+    for i in range(sc.robot.n):
+        axs[0].plot(t, log["theta"][:, i] * js[i], color=cmap(i), label=names[i])
+        axs[1].plot(t, log["qdot"][:, i] * js[i], color=cmap(i), label=names[i])
+    axs[0].set_ylabel("joint angle / deg")
+    axs[1].set_ylabel("joint rate / deg/s")
+    axs[1].set_xlabel("t / s")
+    rmax = np.abs(log["qdot"] * js).max()
+    axs[1].set_title(f"max |rate| = {rmax:.3g} deg/s (rate limits: "
+                     + ", ".join(f"{x:g}" for x in np.unique(sc.robot.rate_limits * js)) + ")", fontsize=10)
+    for a in axs:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=8, ncol=min(sc.robot.n, 6), loc="best")
+        _mark_stop(a, log)
+    _title(fig, sc, log, "joint angles and rates")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def conditioning(sc: Scenario, log: dict, path: Path, plt) -> Path:
+    t = log["t"]
+    fig, axs = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    ax = axs[0]
+    sigma = np.maximum(log["sigma"], 1e-300)
+    ax.semilogy(t, sigma, color="k", label="sigma_min estimate")
+    ax.axhline(sc.epsilon, color="red", ls="--", lw=1, label=f"epsilon = {sc.epsilon:g}")
+    ax.set_ylabel("smallest singular value")
+    ax.legend(fontsize=8)
+    ax = axs[1]
+    ax.plot(t, log["lam"], color="tab:purple", label="lambda (damping used)")
+    ax.set_ylabel("lambda")
+    ax.set_ylim(0.0, 1.15 * max(float(np.max(log["lam"])), sc.lam, sc.lambda_max, 1e-12))
+    ax.set_xlabel("t / s")
+    ax.legend(fontsize=8)
+    sing = np.asarray(log["singular"], dtype=bool)
+    for a in axs:
+        if sing.any():
+            a.fill_between(t, 0, 1, where=sing, transform=a.get_xaxis_transform(),
+                           color="red", alpha=0.12, lw=0, label="singular region")
+        a.grid(alpha=0.3)
+        _mark_stop(a, log)
+    _title(fig, sc, log, f"conditioning and damping ({sc.damping}; {int(sing.sum())} singular-region rows)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+FIGURES = {
+    "ee_tracking.png": ee_tracking,
+    "base_attitude.png": base_attitude,
+    "joints.png": joints,
+    "conditioning.png": conditioning,
+}
+
+
+def write_figures(out_dir: str | Path, sc: Scenario, log: dict) -> list[Path]:
+    plt = _plt()
+    out = Path(out_dir)
+    return [fn(sc, log, out / name, plt) for name, fn in FIGURES.items()]

@@ -1,0 +1,146 @@
+"""Run outputs: trajectory.csv (docs/planner.md "Logged per row") and summary.json."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..rotations import matrix_to_euler_zyx, quat_to_matrix
+from .planner import Status
+from .scenario import MODES, Scenario
+
+
+def euler_zyx_deg_rows(R: np.ndarray) -> np.ndarray:
+    """Z-Y-X Euler angles [z, y, x] in deg of each 3x3 matrix of R (K, 3, 3)."""
+    return np.degrees(np.array([matrix_to_euler_zyx(r) for r in R])).reshape(-1, 3)
+
+
+def base_rotations(log: dict) -> np.ndarray:
+    return np.array([quat_to_matrix(q) for q in log["quat"]]).reshape(-1, 3, 3)
+
+
+def wrap_deg(a):
+    """Angles (deg) wrapped to [-180, 180)."""
+    return (np.asarray(a) + 180.0) % 360.0 - 180.0
+
+
+def rotation_angles_deg(Ra: np.ndarray, Rb: np.ndarray) -> np.ndarray:
+    """Per row, the angle of the rotation Ra Rb^T in deg (Ra, Rb: (K, 3, 3), broadcast)."""
+    d = np.einsum("...ij,...lj->...il", Ra, Rb)
+    s = 0.5 * np.linalg.norm(np.stack([d[..., 2, 1] - d[..., 1, 2], d[..., 0, 2] - d[..., 2, 0],
+                                       d[..., 1, 0] - d[..., 0, 1]], axis=-1), axis=-1)
+    return np.degrees(np.arctan2(s, 0.5 * (np.trace(d, axis1=-2, axis2=-1) - 1.0)))
+
+
+def joint_scale(sc: Scenario) -> np.ndarray:
+    """rad -> deg for revolute joints, 1 for prismatic ones (m, m/s)."""
+    return np.array([math.degrees(1.0) if l.joint == "revolute" else 1.0 for l in sc.robot.links])
+
+
+def columns(n: int) -> list[str]:
+    return (["t", "status"] + [f"theta_{i + 1}" for i in range(n)] + [f"qdot_{i + 1}" for i in range(n)]
+            + ["q_w", "q_x", "q_y", "q_z", "base_z_deg", "base_y_deg", "base_x_deg",
+               "pe_x", "pe_y", "pe_z", "ee_z_deg", "ee_y_deg", "ee_x_deg"]
+            + [f"b_{i + 1}" for i in range(6)] + [f"Aqdot_{i + 1}" for i in range(6)]
+            + ["lambda", "sigma_min", "singular_region", "pd_x", "pd_y", "pd_z",
+               "ed_z_deg", "ed_y_deg", "ed_x_deg"])
+
+
+def trajectory_table(sc: Scenario, log: dict) -> np.ndarray:
+    """The rows of trajectory.csv (angles in deg, joint rates in deg/s; prismatic: m, m/s)."""
+    js = joint_scale(sc)
+    return np.column_stack([
+        log["t"], log["status"], log["theta"] * js, log["qdot"] * js, log["quat"],
+        euler_zyx_deg_rows(base_rotations(log)), log["p_e"], euler_zyx_deg_rows(log["R_e"]),
+        log["b"], log["Aqdot"], log["lam"], log["sigma"], log["singular"], log["p_d"],
+        euler_zyx_deg_rows(log["R_d"]),
+    ])
+
+
+def write_trajectory_csv(path: str | Path, sc: Scenario, log: dict) -> Path:
+    path = Path(path)
+    table = trajectory_table(sc, log)
+    cols = columns(sc.robot.n)
+    ints = {cols.index("status"), cols.index("singular_region")}
+    with path.open("w") as f:
+        f.write(",".join(cols) + "\n")
+        for row in table:
+            f.write(",".join(str(int(v)) if j in ints else repr(float(v)) for j, v in enumerate(row)) + "\n")
+    return path
+
+
+def _signed_extreme(d: np.ndarray) -> np.ndarray:
+    """Per column, the entry of largest magnitude (with its sign)."""
+    idx = np.argmax(np.abs(d), axis=0)
+    return d[idx, np.arange(d.shape[1])]
+
+
+def _r(x, digits=12):
+    """JSON-friendly float (rounded for readability; the CSV keeps full precision)."""
+    return None if x is None else float(f"{float(x):.{digits}g}")
+
+
+def summarize(sc: Scenario, log: dict, backend: str) -> dict:
+    K = len(log["t"]) - 1
+    status = Status(int(log["status"][-1]))
+    complete = status == Status.OK and K == sc.steps
+    # rows that are steps: all but the final state of a complete run (its values are copies)
+    steps_rows = slice(0, K) if complete else slice(0, K + 1)
+    js = joint_scale(sc)
+
+    R0 = base_rotations(log)
+    base_eul = euler_zyx_deg_rows(R0)
+    base_change = wrap_deg(base_eul - base_eul[0])
+    R0_target = quat_to_matrix(log["quat_target"])
+
+    pos_err = float(np.linalg.norm(log["p_e"][-1] - log["p_target"]))
+    ori_err = float(rotation_angles_deg(log["R_e"][-1], log["R_target"]))
+    path_pos = np.linalg.norm(log["p_e"] - log["p_d"], axis=1)
+    path_ori = rotation_angles_deg(log["R_e"], log["R_d"])
+    per_joint = (np.abs(log["qdot"][steps_rows]) * js).max(axis=0)
+    return {
+        "scenario": sc.name,
+        "description": sc.description,
+        "source": sc.source,
+        "robot": sc.robot.name,
+        "backend": backend,
+        "mode": sc.mode,
+        "mode_description": MODES[sc.mode],
+        "damping": sc.damping,
+        "integrator": sc.integrator,
+        "feedback_gain": sc.feedback_gain,
+        "status": status.name,
+        "status_code": int(status),
+        "complete": bool(complete),
+        "steps": int(K),
+        "steps_planned": int(sc.steps),
+        "t_end_s": _r(log["t"][-1]),
+        "base_euler_zyx_initial_deg": [_r(x) for x in base_eul[0]],
+        "base_euler_zyx_final_deg": [_r(x) for x in base_eul[-1]],
+        "base_euler_zyx_max_change_deg": [_r(x) for x in _signed_extreme(base_change)],
+        "base_final_attitude_error_deg": _r(rotation_angles_deg(R0[-1], R0_target)),
+        "ee_final_position_m": [_r(x) for x in log["p_e"][-1]],
+        "ee_final_euler_zyx_deg": [_r(x) for x in euler_zyx_deg_rows(log["R_e"][-1:])[0]],
+        "ee_target_position_m": [_r(x) for x in log["p_target"]],
+        "ee_target_euler_zyx_deg": [_r(x) for x in euler_zyx_deg_rows(log["R_target"][None])[0]],
+        "ee_final_position_error_m": _r(pos_err) if sc.tracks_position else None,
+        "ee_final_orientation_error_deg": _r(ori_err) if sc.tracks_orientation else None,
+        "ee_max_path_position_error_m": _r(path_pos.max()) if sc.tracks_position else None,
+        "ee_max_path_orientation_error_deg": _r(path_ori.max()) if sc.tracks_orientation else None,
+        "max_joint_rate_deg_s": _r(per_joint.max()),
+        "max_joint_rate_per_joint_deg_s": [_r(x) for x in per_joint],
+        "min_conditioning": _r(log["sigma"][steps_rows].min()),
+        "max_damping": _r(log["lam"][steps_rows].max()),
+        "singular_steps": int(log["singular"][steps_rows].sum()),
+        "epsilon": sc.epsilon,
+        "lambda": sc.lam if sc.damping == "constant" else None,
+        "lambda_max": sc.lambda_max if sc.damping == "adaptive" else None,
+    }
+
+
+def write_summary(path: str | Path, summary: dict) -> Path:
+    path = Path(path)
+    path.write_text(json.dumps(summary, indent=2) + "\n")
+    return path
