@@ -22,8 +22,9 @@ def base_rotations(log: dict) -> np.ndarray:
 
 
 def wrap_deg(a):
-    """Angles (deg) wrapped to [-180, 180)."""
-    return (np.asarray(a) + 180.0) % 360.0 - 180.0
+    """Angles (deg) wrapped to [-180, 180] (small angles stay exact)."""
+    a = np.asarray(a, dtype=float)
+    return a - 360.0 * np.round(a / 360.0)
 
 
 def rotation_angles_deg(Ra: np.ndarray, Rb: np.ndarray) -> np.ndarray:

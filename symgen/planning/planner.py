@@ -187,19 +187,16 @@ class Planner:
         self._theta = np.zeros(n)
         self._buf.set_arg(0, memoryview(self._quat))
         self._buf.set_arg(1, memoryview(self._theta))
-        outs = []
-        for i in range(f.n_out()):
-            o = np.zeros(f.size1_out(i) * f.size2_out(i))
+        sizes = [f.size1_out(i) * f.size2_out(i) for i in range(f.n_out())]
+        self._out = np.zeros(sum(sizes))   # all outputs in one array: one finiteness check
+        ends = np.cumsum(sizes)
+        outs = [self._out[e - k:e] for k, e in zip(sizes, ends)]
+        for i, o in enumerate(outs):
             self._buf.set_res(i, memoryview(o))
-            outs.append(o)
-        self._outs = outs
-        # column-major outputs seen as matrices (views on the buffers)
-        self.Hs = outs[0].reshape(3, 3, order="F")
-        self.H = outs[1].reshape(3, n, order="F")
-        self.Jg = outs[2].reshape(6, n, order="F")
-        self.Jlm_w = outs[3].reshape(3, n, order="F")
-        self.p_e = outs[4]
-        self.R_e = outs[5].reshape(3, 3, order="F")
+        # column-major outputs seen as matrices (views on the buffer)
+        out = {f.name_out(i): o.reshape(f.size1_out(i), f.size2_out(i), order="F") for i, o in enumerate(outs)}
+        self.Hs, self.H, self.Jg, self.Jlm_w, self.R_e = out["Hs"], out["H"], out["Jg"], out["Jlm_w"], out["R_e"]
+        self.p_e = out["p_e"].ravel()
 
         self.lower, self.upper = sc.robot.lower_limits, sc.robot.upper_limits
         self.rate_limit = sc.robot.rate_limits
@@ -219,7 +216,7 @@ class Planner:
         self._quat[:] = quat
         self._theta[:] = theta
         self._eval()
-        return all(np.isfinite(o).all() for o in self._outs)
+        return bool(np.isfinite(self._out).all())
 
     def desired(self, t: float):
         """(p_d, R_d) on the path at t."""
