@@ -1,0 +1,76 @@
+"""`symgen simulate --trajectory DIR/trajectory.csv --out DIR2`: replay a planned or
+NLP-optimised joint trajectory in MuJoCo (free-floating base, zero gravity, computed torque)
+and compare the physics with the trajectory's own prediction.
+
+Writes DIR2/replay.csv, DIR2/replay_summary.json and DIR2/replay_*.png; prints the summary.
+Exit status 0 on success, 2 if the trajectory or robot cannot be loaded."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from .interp import KINDS
+from .sim import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
+
+PRINTED = [
+    ("scenario", "scenario"), ("mode", "mode"), ("robot", "robot"), ("rows", "samples"),
+    ("sample_dt", "sample dt [s]"), ("physics_dt", "physics step [s]"), ("interpolation", "interpolation"),
+    ("max_base_attitude_diff_deg", "max base attitude diff [deg]"),
+    ("final_base_attitude_diff_deg", "final base attitude diff [deg]"),
+    ("max_base_attitude_change_sim_deg", "max base attitude change, MuJoCo [deg]"),
+    ("max_base_attitude_change_plan_deg", "max base attitude change, planned [deg]"),
+    ("max_ee_position_diff_m", "max EE position diff [m]"),
+    ("max_ee_attitude_diff_deg", "max EE attitude diff [deg]"),
+    ("max_linear_momentum", "max |P| [kg m/s]"), ("max_angular_momentum", "max |L| [kg m^2/s]"),
+    ("max_joint_tracking_error", "max joint tracking error [deg|m]"),
+    ("wall_time_s", "wall time [s]"),
+]
+
+
+def add_arguments(p):
+    p.add_argument("--trajectory", required=True, type=Path,
+                   help="trajectory.csv written by `symgen plan` or `symgen optimize` (or its folder)")
+    p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
+    p.add_argument("--robot", default=None,
+                   help="robot name or TOML path (default: from the summary.json beside the trajectory)")
+    p.add_argument("--physics-dt", type=float, default=DEFAULT_PHYSICS_DT,
+                   help=f"largest physics step [s] (default {DEFAULT_PHYSICS_DT:g}); each sample interval "
+                        "is split into equal steps")
+    p.add_argument("--interpolation", choices=KINDS, default="auto",
+                   help="joint interpolation through the samples (default auto: C2 spline for Euler "
+                        "samples, Hermite with the logged rates for piecewise-quadratic ones)")
+    p.add_argument("--integrator", choices=INTEGRATORS, default="rk4",
+                   help="rk4: RK4 with the control law at every stage (default); mujoco: mj_step, "
+                        "torque held over the step")
+    p.add_argument("--kp", type=float, default=DEFAULT_KP, help=f"PD position gain [1/s^2] (default {DEFAULT_KP:g})")
+    p.add_argument("--kd", type=float, default=DEFAULT_KD, help=f"PD rate gain [1/s] (default {DEFAULT_KD:g})")
+    p.add_argument("--nlp", action="store_true", help="label the trajectory as NLP-optimised in the summary")
+    p.add_argument("--no-figures", action="store_true", help="write only replay.csv and replay_summary.json")
+
+
+def _fmt(v):
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return "-" if v is None or v == "" else str(v)
+
+
+def run(args) -> int:
+    from ..robot import RobotError
+    from . import replay_file, replay_nlp
+    from .trajectory import TrajectoryError
+
+    fn = replay_nlp if args.nlp else replay_file
+    if not args.physics_dt > 0:
+        print("symgen simulate: --physics-dt must be > 0", file=sys.stderr)
+        return 2
+    try:
+        res = fn(args.trajectory, args.out, robot=args.robot, figures=not args.no_figures,
+                 physics_dt=args.physics_dt, kp=args.kp, kd=args.kd, interpolation=args.interpolation,
+                 integrator=args.integrator)
+    except (TrajectoryError, RobotError, FileNotFoundError, ValueError) as e:
+        print(f"symgen simulate: {e}", file=sys.stderr)
+        return 2
+    for key, label in PRINTED:
+        print(f"{label:42s} {_fmt(res.summary.get(key))}")
+    print("wrote " + ", ".join(str(p) for p in res.written))
+    return 0

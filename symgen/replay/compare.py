@@ -1,0 +1,107 @@
+"""Planner (or NLP) prediction against the physics replay: per-sample differences and the
+summary numbers."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..rotations import matrix_to_euler_zyx, quat_to_matrix
+from .trajectory import Trajectory, joint_scale, scenario_mode, scenario_name
+
+
+def quat_mul(a, b):
+    w1, x1, y1, z1 = a
+    w2, x2, y2, z2 = b
+    return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2,
+                     w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2,
+                     w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+
+
+def quat_angle_deg(qa, qb) -> np.ndarray:
+    """Rotation angle (deg) between attitudes qa and qb (rows w x y z), sign-insensitive,
+    accurate for tiny angles (2 atan2(|vec|, |w|) of qa qb^-1)."""
+    qa = np.atleast_2d(qa) / np.linalg.norm(np.atleast_2d(qa), axis=1, keepdims=True)
+    qb = np.atleast_2d(qb) / np.linalg.norm(np.atleast_2d(qb), axis=1, keepdims=True)
+    out = np.empty(max(len(qa), len(qb)))
+    for i in range(len(out)):
+        a = qa[min(i, len(qa) - 1)]
+        b = qb[min(i, len(qb) - 1)]
+        d = quat_mul(a, b * np.array([1.0, -1.0, -1.0, -1.0]))
+        out[i] = 2.0 * np.arctan2(np.linalg.norm(d[1:]), abs(d[0]))
+    return np.degrees(out)
+
+
+def rot_angle_deg(Ra, Rb) -> np.ndarray:
+    """Rotation angle (deg) of Ra Rb^T per row, accurate for tiny angles."""
+    out = np.empty(len(Ra))
+    for i in range(len(Ra)):
+        D = Ra[i] @ Rb[i].T
+        e = 0.5 * np.array([D[2, 1] - D[1, 2], D[0, 2] - D[2, 0], D[1, 0] - D[0, 1]])
+        out[i] = np.arctan2(np.linalg.norm(e), 0.5 * (np.trace(D) - 1.0))
+    return np.degrees(out)
+
+
+def euler_deg(quats) -> np.ndarray:
+    return np.degrees(np.array([matrix_to_euler_zyx(quat_to_matrix(q)) for q in quats]))
+
+
+def wrap_deg(x):
+    return (np.asarray(x) + 180.0) % 360.0 - 180.0
+
+
+def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
+    """(series, summary): per-sample comparison arrays and the summary dict."""
+    scale = joint_scale(robot)
+    s = {"t": sim["t"]}
+    s["base_euler_sim"] = euler_deg(sim["quat"])
+    s["base_euler_plan"] = euler_deg(traj.quat)
+    s["base_euler_diff"] = wrap_deg(s["base_euler_sim"] - s["base_euler_plan"])
+    s["base_att_diff"] = quat_angle_deg(sim["quat"], traj.quat)
+    s["base_change_sim"] = quat_angle_deg(sim["quat"], sim["quat"][0])
+    s["base_change_plan"] = quat_angle_deg(traj.quat, traj.quat[0])
+    s["theta_err"] = (sim["theta"] - traj.theta) / scale  # deg (revolute) / m
+    s["P"], s["L"] = sim["P"], sim["L"]
+    s["P_norm"] = np.linalg.norm(sim["P"], axis=1)
+    s["L_norm"] = np.linalg.norm(sim["L"], axis=1)
+    s["com_norm"] = np.linalg.norm(sim["com"], axis=1)
+    s["ee_pos_diff"] = np.linalg.norm(sim["p_e"] - traj.p_e, axis=1) if traj.p_e is not None else None
+    s["ee_att_diff"] = rot_angle_deg(sim["R_e"], traj.R_e) if traj.R_e is not None else None
+    s["ee_euler_sim"] = np.degrees(np.array([matrix_to_euler_zyx(R) for R in sim["R_e"]]))
+
+    def mx(x):
+        return None if x is None else float(np.max(np.abs(x)))
+
+    info = sim["info"]
+    summary = {
+        "trajectory": traj.source,
+        "producer": traj.meta.get("producer") or traj.meta.get("backend") or "",
+        "scenario": scenario_name(traj.meta),
+        "mode": scenario_mode(traj.meta),
+        "robot": robot.name,
+        "robot_source": robot.source,
+        "robot_sha256": robot.sha256,
+        "rows": int(len(traj.t)),
+        "t_f": float(traj.t[-1]),
+        "sample_dt": float(np.median(np.diff(traj.t))),
+        "trajectory_complete": bool(traj.complete),
+        **{k: info[k] for k in ("physics_dt", "physics_steps", "integrator", "interpolation", "kp", "kd",
+                                "mujoco_version")},
+        "max_base_attitude_diff_deg": mx(s["base_att_diff"]),
+        "final_base_attitude_diff_deg": float(s["base_att_diff"][-1]),
+        "max_base_euler_diff_deg": [float(v) for v in np.max(np.abs(s["base_euler_diff"]), axis=0)],
+        "max_base_attitude_change_sim_deg": mx(s["base_change_sim"]),
+        "max_base_attitude_change_plan_deg": mx(s["base_change_plan"]),
+        "max_ee_position_diff_m": mx(s["ee_pos_diff"]),
+        "max_ee_attitude_diff_deg": mx(s["ee_att_diff"]),
+        "max_linear_momentum": mx(s["P_norm"]),
+        "max_angular_momentum": mx(s["L_norm"]),
+        "max_com_offset_m": mx(s["com_norm"]),
+        "max_joint_tracking_error": mx(s["theta_err"]),
+        "max_joint_tracking_error_per_joint": [float(v) for v in np.max(np.abs(s["theta_err"]), axis=0)],
+        "max_joint_tracking_error_substep": float(np.max(sim["max_track_substep"] / scale)),
+        "joint_units": ["deg" if l.joint == "revolute" else "m" for l in robot.links],
+        "max_torque": [float(v) for v in np.max(np.abs(sim["tau"]), axis=0)],
+        "momentum_units": "P: kg m/s, L: kg m^2/s (about the system CoM, world axes)",
+        "wall_time_s": float(info["wall_time_s"]),
+    }
+    return s, summary

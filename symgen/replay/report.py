@@ -1,0 +1,163 @@
+"""Replay outputs: replay.csv, replay_summary.json and PNG figures."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+
+def csv_columns(n: int, units: list[str]) -> list[str]:
+    return (["t"] + [f"theta_{i}" for i in range(1, n + 1)] + [f"theta_err_{i}" for i in range(1, n + 1)]
+            + [f"tau_{i}" for i in range(1, n + 1)]
+            + ["q_w", "q_x", "q_y", "q_z", "base_z_deg", "base_y_deg", "base_x_deg",
+               "dbase_z_deg", "dbase_y_deg", "dbase_x_deg", "base_att_diff_deg", "base_change_deg",
+               "pe_x", "pe_y", "pe_z", "ee_z_deg", "ee_y_deg", "ee_x_deg", "ee_pos_diff_m", "ee_att_diff_deg",
+               "P_x", "P_y", "P_z", "L_x", "L_y", "L_z", "com_x", "com_y", "com_z"])
+
+
+CSV_DOC = """replay.csv columns (one row per trajectory sample; 'sim' = MuJoCo, 'plan' = the trajectory's producer):
+t [s]; theta_i sim joint coordinate [deg | m]; theta_err_i = sim - plan [deg | m];
+tau_i joint torque (force) at the sample [N m | N]; q_w..q_z sim base quaternion;
+base_*_deg sim base Z-Y-X Euler angles; dbase_*_deg = sim - plan Euler angles;
+base_att_diff_deg angle of R0_sim R0_plan^T; base_change_deg angle of R0_sim(t) R0_sim(0)^T;
+pe_* sim EE position [m]; ee_*_deg sim EE Z-Y-X Euler angles; ee_pos_diff_m |pe_sim - pe_plan|;
+ee_att_diff_deg angle of Re_sim Re_plan^T; P_* total linear momentum [kg m/s];
+L_* total angular momentum about the system CoM [kg m^2/s]; com_* system CoM [m] (world)."""
+
+
+def write_csv(path: str | Path, sim: dict, series: dict, scale: np.ndarray) -> Path:
+    path = Path(path)
+    n = sim["theta"].shape[1]
+    nan = np.full(len(sim["t"]), np.nan)
+
+    def opt(x):
+        return nan if x is None else x
+
+    table = np.column_stack([
+        sim["t"], sim["theta"] / scale, series["theta_err"], sim["tau"], sim["quat"], series["base_euler_sim"],
+        series["base_euler_diff"], series["base_att_diff"], series["base_change_sim"], sim["p_e"],
+        series["ee_euler_sim"], opt(series["ee_pos_diff"]), opt(series["ee_att_diff"]), sim["P"], sim["L"],
+        sim["com"],
+    ])
+    cols = csv_columns(n, [])
+    assert table.shape[1] == len(cols)
+    with path.open("w") as f:
+        f.write(",".join(cols) + "\n")
+        for row in table:
+            f.write(",".join(repr(float(v)) for v in row) + "\n")
+    return path
+
+
+def write_summary(path: str | Path, summary: dict) -> Path:
+    path = Path(path)
+    path.write_text(json.dumps(summary, indent=2) + "\n")
+    return path
+
+
+def _title(summary: dict) -> str:
+    bits = [summary.get("scenario") or Path(summary["trajectory"]).parent.name]
+    if summary.get("mode"):
+        bits.append(f"mode {summary['mode']}")
+    bits.append(f"samples every {summary['sample_dt']:g} s, physics step {summary['physics_dt']:g} s")
+    return " | ".join(bits)
+
+
+def write_figures(out_dir: str | Path, sim: dict, series: dict, summary: dict) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir = Path(out_dir)
+    t = sim["t"]
+    title = _title(summary)
+    written = []
+    labels = ["z (yaw)", "y (pitch)", "x (roll)"]
+    colors = ["tab:blue", "tab:orange", "tab:green"]
+
+    def save(fig, name):
+        fig.suptitle(title, fontsize=10)
+        fig.tight_layout()
+        p = out_dir / name
+        fig.savefig(p, dpi=110)
+        plt.close(fig)
+        written.append(p)
+
+    # 1. base attitude
+    fig, ax = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    for j in range(3):
+        ax[0].plot(t, series["base_euler_sim"][:, j], color=colors[j], lw=1.8, label=f"{labels[j]} MuJoCo")
+    for j in range(3):
+        ax[0].plot(t, series["base_euler_plan"][:, j], color="k", lw=0.9, ls="--",
+                   label="planned" if j == 0 else None)
+    ax[0].set_ylabel("base Z-Y-X Euler angle [deg]")
+    ax[0].legend(fontsize=8, ncol=4, loc="best")
+    ax[0].grid(alpha=0.3)
+    ax[0].ticklabel_format(axis="y", useOffset=False)
+    for j in range(3):
+        ax[1].plot(t, series["base_euler_diff"][:, j], color=colors[j], lw=1.2, label=f"{labels[j]}: MuJoCo - planned")
+    ax[1].plot(t, series["base_att_diff"], color="k", lw=1.5, label="attitude difference (angle)")
+    ax[1].set_ylabel("difference [deg]")
+    ax[1].set_xlabel("t [s]")
+    ax[1].legend(fontsize=8, loc="best")
+    ax[1].grid(alpha=0.3)
+    ax[1].set_title(f"max attitude difference {summary['max_base_attitude_diff_deg']:.3g} deg; "
+                    f"MuJoCo base turns {summary['max_base_attitude_change_sim_deg']:.3g} deg, "
+                    f"planned {summary['max_base_attitude_change_plan_deg']:.3g} deg", fontsize=9)
+    save(fig, "replay_base_attitude.png")
+
+    # 2. end effector
+    if series["ee_pos_diff"] is not None or series["ee_att_diff"] is not None:
+        fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+        if series["ee_pos_diff"] is not None:
+            ax[0].plot(t, 1e3 * series["ee_pos_diff"], color="tab:blue")
+            ax[0].set_title(f"max {summary['max_ee_position_diff_m']:.3g} m", fontsize=9)
+        ax[0].set_ylabel("|p_e MuJoCo - planned| [mm]")
+        ax[0].grid(alpha=0.3)
+        if series["ee_att_diff"] is not None:
+            ax[1].plot(t, series["ee_att_diff"], color="tab:red")
+            ax[1].set_title(f"max {summary['max_ee_attitude_diff_deg']:.3g} deg", fontsize=9)
+        ax[1].set_ylabel("EE attitude difference [deg]")
+        ax[1].set_xlabel("t [s]")
+        ax[1].grid(alpha=0.3)
+        save(fig, "replay_end_effector.png")
+
+    # 3. momentum
+    fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    def floor(*xs):  # exact zeros (the first sample) would stretch a log axis
+        pos = np.concatenate([x[x > 0] for x in xs])
+        return max(1e-20, 0.3 * pos.min()) if pos.size else 1e-20
+
+    fl = floor(series["P_norm"], series["L_norm"])
+    ax[0].semilogy(t, np.maximum(series["P_norm"], fl), label="|P| [kg m/s]")
+    ax[0].semilogy(t, np.maximum(series["L_norm"], fl), label="|L| about the CoM [kg m^2/s]")
+    ax[0].set_ylabel("total momentum")
+    ax[0].legend(fontsize=8)
+    ax[0].grid(alpha=0.3, which="both")
+    ax[0].set_title(f"max |P| {summary['max_linear_momentum']:.2g}, max |L| {summary['max_angular_momentum']:.2g} "
+                    "(zero up to the integrator's round-off)", fontsize=9)
+    ax[1].semilogy(t, np.maximum(series["com_norm"], floor(series["com_norm"])), color="tab:green")
+    ax[1].set_ylabel("|system CoM| [m]")
+    ax[1].set_xlabel("t [s]")
+    ax[1].grid(alpha=0.3, which="both")
+    save(fig, "replay_momentum.png")
+
+    # 4. joints
+    units = summary.get("joint_units", [])
+    n = sim["tau"].shape[1]
+    fig, ax = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    for i in range(n):
+        ax[0].plot(t, series["theta_err"][:, i], lw=1.0, label=f"joint {i + 1}")
+        ax[1].plot(t, sim["tau"][:, i], lw=1.0, label=f"joint {i + 1}")
+    u = "deg" if all(x == "deg" for x in units) else "deg | m"
+    ax[0].set_ylabel(f"theta MuJoCo - planned [{u}]")
+    ax[0].set_title(f"joint tracking at the samples, max {summary['max_joint_tracking_error']:.2g} {u}", fontsize=9)
+    ax[0].legend(fontsize=8, ncol=min(n, 6))
+    ax[0].grid(alpha=0.3)
+    ax[1].set_ylabel("joint torque [N m]")
+    ax[1].set_xlabel("t [s]")
+    ax[1].legend(fontsize=8, ncol=min(n, 6))
+    ax[1].grid(alpha=0.3)
+    save(fig, "replay_joints.png")
+    return written

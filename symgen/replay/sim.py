@@ -1,0 +1,190 @@
+"""Physics replay of a joint trajectory in MuJoCo: computed torque on the free-floating robot.
+
+The model is `symgen.mjcf.robot_to_mjcf(robot)` (zero gravity, no contacts, base free
+joint; qpos = [r_0; quat_0; theta], qvel = [v_0 (world); A_0^T w_0; theta_dot]).
+
+Control law (evaluated at every integrator stage, so the closed loop is integrated as one
+ODE): the desired joint acceleration
+    a = theta_ddot_d + K_d (theta_dot_d - theta_dot) + K_p (theta_d - theta)
+is produced by the joint torques of the free-floating inverse dynamics. With the mass
+matrix M and bias c = qfrc_bias (MuJoCo, at the current state) partitioned base b / joints j,
+    M_bb qacc_b + M_bj a + c_b = 0          (the base is unactuated)
+    tau = M_jb qacc_b + M_jj a + c_j,
+applied as qfrc_applied on the joint dofs; MuJoCo's forward dynamics then gives qacc (its
+joint part equals a to round-off). The torques are internal, so the total momentum stays
+at its initial value, zero.
+
+Integrators:
+- `rk4` (default): classic RK4 on (qpos, qvel), the control law re-evaluated at each stage,
+  positions advanced with mj_integratePos (the free joint's quaternion on the manifold),
+  exactly as MuJoCo's own RK4 combines its stages.
+- `mujoco`: `mj_step` with the model's RK4 integrator and the torque of the step start held
+  over the step (zero-order hold), as a cross-check.
+
+Every interval [t_k, t_k+1] of the trajectory is split into ceil((t_k+1 - t_k) / physics_dt)
+equal steps, so the samples fall on physics steps. The state is recorded at every sample.
+
+Initial state: theta_0 and the base attitude of the first row; base position such that the
+system CoM is at the origin; joint rates from the interpolant at t_0 (0 for the planner's
+trapezoidal paths) and the base velocity that makes the total momentum zero.
+"""
+from __future__ import annotations
+
+import math
+import time
+
+import mujoco
+import numpy as np
+
+from ..reference.mujoco_model import MujocoReference
+from ..robot import Robot
+from .interp import joint_interpolant
+from .trajectory import Trajectory
+
+INTEGRATORS = ("rk4", "mujoco")
+DEFAULT_PHYSICS_DT = 1e-3
+# light PD loop on top of the computed torque (acceleration units: 1/s^2 and 1/s),
+# natural frequency 10 rad/s, critically damped
+DEFAULT_KP = 100.0
+DEFAULT_KD = 20.0
+
+
+class ComputedTorque:
+    """MuJoCo model + data of a robot and the computed-torque control law."""
+
+    def __init__(self, robot: Robot, physics_dt: float = DEFAULT_PHYSICS_DT,
+                 kp: float = DEFAULT_KP, kd: float = DEFAULT_KD):
+        self.ref = MujocoReference(robot, physics_dt)
+        self.m, self.d = self.ref.model, self.ref.data
+        self.n = robot.n
+        self.kp, self.kd = float(kp), float(kd)
+        self.M = np.zeros((self.m.nv, self.m.nv))
+        self.tau = np.zeros(self.n)
+
+    def torque(self, des) -> np.ndarray:
+        """Joint torques at the state in `d` (mj_fwdPosition / mj_fwdVelocity already run)
+        that give the joint accelerations of the control law with the base free."""
+        m, d, M = self.m, self.d, self.M
+        pos, vel, acc = des
+        a = acc + self.kd * (vel - d.qvel[6:]) + self.kp * (pos - d.qpos[7:])
+        mujoco.mj_fullM(m, d, M)
+        c = d.qfrc_bias
+        qacc_b = -np.linalg.solve(M[:6, :6], c[:6] + M[:6, 6:] @ a)
+        return M[6:, :6] @ qacc_b + M[6:, 6:] @ a + c[6:]
+
+    def accel(self, qpos, qvel, des) -> np.ndarray:
+        """qacc of the closed loop at (qpos, qvel); sets self.tau."""
+        m, d = self.m, self.d
+        d.qpos[:] = qpos
+        d.qvel[:] = qvel
+        mujoco.mj_fwdPosition(m, d)
+        mujoco.mj_fwdVelocity(m, d)
+        self.tau = self.torque(des)
+        d.qfrc_applied[:6] = 0.0
+        d.qfrc_applied[6:] = self.tau
+        mujoco.mj_forwardSkip(m, d, mujoco.mjtStage.mjSTAGE_VEL, 1)
+        return d.qacc.copy()
+
+    def rk4_step(self, qpos, qvel, t, h, spline, k):
+        m = self.m
+        a1 = self.accel(qpos, qvel, spline(t, k))
+        tau1 = self.tau.copy()
+        v1 = qvel
+        q2 = qpos.copy()
+        mujoco.mj_integratePos(m, q2, v1, 0.5 * h)
+        v2 = qvel + 0.5 * h * a1
+        a2 = self.accel(q2, v2, spline(t + 0.5 * h, k))
+        q3 = qpos.copy()
+        mujoco.mj_integratePos(m, q3, v2, 0.5 * h)
+        v3 = qvel + 0.5 * h * a2
+        a3 = self.accel(q3, v3, spline(t + 0.5 * h, k))
+        q4 = qpos.copy()
+        mujoco.mj_integratePos(m, q4, v3, h)
+        v4 = qvel + h * a3
+        a4 = self.accel(q4, v4, spline(t + h, k))
+        qpos_n = qpos.copy()
+        mujoco.mj_integratePos(m, qpos_n, (v1 + 2.0 * v2 + 2.0 * v3 + v4) / 6.0, h)
+        qvel_n = qvel + (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        return qpos_n, qvel_n, tau1
+
+    def mujoco_step(self, qpos, qvel, t, h, spline, k):
+        m, d = self.m, self.d
+        self.accel(qpos, qvel, spline(t, k))  # sets qfrc_applied, held over the step
+        tau1 = self.tau.copy()
+        m.opt.timestep = h
+        mujoco.mj_step(m, d)
+        return d.qpos.copy(), d.qvel.copy(), tau1
+
+    # ------------------------------------------------------------ readouts at the state in d
+    def readout(self, qpos, qvel) -> dict:
+        m, d = self.m, self.d
+        d.qpos[:] = qpos
+        d.qvel[:] = qvel
+        d.qfrc_applied[:] = 0.0
+        mujoco.mj_fwdPosition(m, d)
+        mujoco.mj_fwdVelocity(m, d)
+        p_e, R_e = self.ref.ee_pose()
+        P, L = self.ref.momentum()
+        return dict(quat=qpos[3:7] / np.linalg.norm(qpos[3:7]), theta=qpos[7:].copy(),
+                    theta_dot=qvel[6:].copy(), p_e=p_e, R_e=R_e, P=P, L=L, com=self.ref.com(),
+                    w0=self.ref.base_rotation() @ qvel[3:6], r_0=qpos[:3].copy())
+
+
+def replay(traj: Trajectory, robot: Robot, physics_dt: float = DEFAULT_PHYSICS_DT,
+           kp: float = DEFAULT_KP, kd: float = DEFAULT_KD, interpolation: str = "auto",
+           integrator: str = "rk4") -> dict:
+    """Simulate the trajectory; returns the recorded series at the trajectory's samples
+    (numpy arrays, keys below) plus `info` (settings, runtime)."""
+    if integrator not in INTEGRATORS:
+        raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
+    if not physics_dt > 0:
+        raise ValueError(f"physics_dt must be > 0, got {physics_dt!r}")
+    if traj.n != robot.n:
+        raise ValueError(f"trajectory has {traj.n} joints, robot {robot.name} has {robot.n}")
+    t0_wall = time.perf_counter()
+    spline = joint_interpolant(traj.t, traj.theta, traj.qdot, traj.complete, interpolation)
+    sim = ComputedTorque(robot, physics_dt, kp, kd)
+    step = sim.rk4_step if integrator == "rk4" else sim.mujoco_step
+
+    # initial state: first row, CoM at the origin, zero momentum
+    ref = sim.ref
+    _, thd0, _ = spline(traj.t[0], 0)
+    ref.set_state(traj.quat[0], traj.theta[0])
+    qvel = np.concatenate([ref.base_map() @ thd0, thd0])
+    qpos = sim.d.qpos.copy()
+
+    K = len(traj.t) - 1
+    n = robot.n
+    rec = {key: [] for key in ("quat", "theta", "theta_dot", "p_e", "R_e", "P", "L", "com", "w0", "r_0")}
+    tau = np.zeros((K + 1, n))
+    max_track = np.zeros(n)  # |theta - theta_d| at every physics step, per joint
+    steps = 0
+    for k in range(K + 1):
+        r = sim.readout(qpos, qvel)
+        for key in rec:
+            rec[key].append(r[key])
+        if k == K:
+            tau[k] = sim.torque(spline(traj.t[k], K - 1))
+            break
+        tk, dtk = traj.t[k], traj.t[k + 1] - traj.t[k]
+        nsub = max(1, math.ceil(dtk / physics_dt - 1e-9))
+        h = dtk / nsub
+        for j in range(nsub):
+            t = tk + j * h if j else tk
+            qpos, qvel, tau_j = step(qpos, qvel, t, h, spline, k)
+            if j == 0:
+                tau[k] = tau_j
+            steps += 1
+            pos_d = spline(tk + (j + 1) * h, k)[0]
+            np.maximum(max_track, np.abs(qpos[7:] - pos_d), out=max_track)
+        if not (np.isfinite(qpos).all() and np.isfinite(qvel).all()):
+            raise FloatingPointError(f"simulation diverged at t = {traj.t[k + 1]:g} s")
+    out = {key: np.array(v) for key, v in rec.items()}
+    out["tau"] = tau
+    out["t"] = traj.t.copy()
+    out["max_track_substep"] = max_track
+    out["info"] = dict(physics_dt=float(physics_dt), physics_steps=steps, kp=sim.kp, kd=sim.kd,
+                       interpolation=spline.kind, integrator=integrator,
+                       mujoco_version=mujoco.__version__,
+                       wall_time_s=time.perf_counter() - t0_wall)
+    return out
