@@ -128,8 +128,8 @@ def quat_exp_left(w0: np.ndarray, dt: float, q: np.ndarray) -> np.ndarray:
     if nv < QUAT_SMALL_ANGLE:
         aw, ax, ay, az = 1.0, vx / 2.0, vy / 2.0, vz / 2.0
     else:
-        s = math.sin(nv / 2.0) / nv
-        aw, ax, ay, az = math.cos(nv / 2.0), s * vx, s * vy, s * vz
+        s = math.sin(nv / 2.0)
+        aw, ax, ay, az = math.cos(nv / 2.0), s * (vx / nv), s * (vy / nv), s * (vz / nv)
     bw, bx, by, bz = float(q[0]), float(q[1]), float(q[2]), float(q[3])
     return quat_normalise(np.array([
         aw * bw - ax * bx - ay * by - az * bz,
