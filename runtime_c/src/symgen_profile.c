@@ -1,0 +1,59 @@
+/* The trapezoidal path profile: see symgen_profile.h. */
+#include "symgen_profile.h"
+
+#include <stddef.h>
+
+#include "symgen_math.h"
+
+symgen_status_t symgen_profile_check(symgen_real t_f, symgen_real t_s)
+{
+    if (!SYMGEN_IS_FINITE(t_f) || !SYMGEN_IS_FINITE(t_s)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    if (!(t_f > SYMGEN_R(0.0)) || !(t_s > SYMGEN_R(0.0)) || !(t_s <= t_f / SYMGEN_R(2.0))) {
+        return SYMGEN_ERR_RANGE;
+    }
+    return SYMGEN_OK;
+}
+
+symgen_status_t symgen_profile_eval(symgen_real t_f, symgen_real t_s, symgen_real t,
+                                    symgen_real *s, symgen_real *sdot)
+{
+    symgen_real v;
+    symgen_real a;
+    symgen_real so;
+    symgen_real sd;
+    symgen_status_t st;
+    if ((s == NULL) || (sdot == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    st = symgen_profile_check(t_f, t_s);
+    if (st != SYMGEN_OK) {
+        return st;
+    }
+    if (!SYMGEN_IS_FINITE(t)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    v = SYMGEN_R(1.0) / (t_f - t_s);
+    a = v / t_s;
+    if (t <= SYMGEN_R(0.0)) {
+        so = SYMGEN_R(0.0);
+        sd = SYMGEN_R(0.0);
+    } else if (t < t_s) {
+        so = a * t * t / SYMGEN_R(2.0);
+        sd = a * t;
+    } else if (t <= t_f - t_s) {
+        so = a * t_s * t_s / SYMGEN_R(2.0) + v * (t - t_s);
+        sd = v;
+    } else if (t < t_f) {
+        symgen_real r = t_f - t;
+        so = SYMGEN_R(1.0) - a * r * r / SYMGEN_R(2.0);
+        sd = a * r;
+    } else {
+        so = SYMGEN_R(1.0);
+        sd = SYMGEN_R(0.0);
+    }
+    *s = so;
+    *sdot = sd;
+    return SYMGEN_OK;
+}

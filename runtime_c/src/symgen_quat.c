@@ -1,0 +1,364 @@
+/* Quaternions and rotations: see symgen_quat.h. */
+#include "symgen_quat.h"
+
+#include <stddef.h>
+
+#include "symgen_math.h"
+
+static int finite_n(int n, const symgen_real *x)
+{
+    int i;
+    int ok = 1;
+    for (i = 0; i < n; ++i) {
+        if (!SYMGEN_IS_FINITE(x[i])) {
+            ok = 0;
+        }
+    }
+    return ok;
+}
+
+static void hamilton(const symgen_real p[4], const symgen_real q[4], symgen_real r[4])
+{
+    r[0] = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];
+    r[1] = p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2];
+    r[2] = p[0] * q[2] - p[1] * q[3] + p[2] * q[0] + p[3] * q[1];
+    r[3] = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
+}
+
+static symgen_real norm4(const symgen_real q[4])
+{
+    return SYMGEN_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+}
+
+static void copy_n(int n, const symgen_real *src, symgen_real *dst)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        dst[i] = src[i];
+    }
+}
+
+symgen_status_t symgen_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real out[4])
+{
+    symgen_real r[4];
+    if ((p == NULL) || (q == NULL) || (out == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    if (!finite_n(4, p) || !finite_n(4, q)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    hamilton(p, q, r);
+    if (!finite_n(4, r)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    copy_n(4, r, out);
+    return SYMGEN_OK;
+}
+
+symgen_status_t symgen_quat_normalize(const symgen_real q[4], symgen_real out[4])
+{
+    symgen_real r[4];
+    symgen_real nq;
+    int i;
+    if ((q == NULL) || (out == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    if (!finite_n(4, q)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    nq = norm4(q);
+    if (!SYMGEN_IS_FINITE(nq)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    if (!(nq > SYMGEN_R(0.0))) {
+        return SYMGEN_ERR_RANGE;
+    }
+    for (i = 0; i < 4; ++i) {
+        r[i] = q[i] / nq;
+    }
+    copy_n(4, r, out);
+    return SYMGEN_OK;
+}
+
+symgen_status_t symgen_quat_exp_increment(const symgen_real v[3], symgen_real dq[4])
+{
+    symgen_real r[4];
+    symgen_real nv;
+    if ((v == NULL) || (dq == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    if (!finite_n(3, v)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    nv = SYMGEN_SQRT(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!SYMGEN_IS_FINITE(nv)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    if (nv < SYMGEN_R(SYMGEN_EXP_SMALL)) {
+        r[0] = SYMGEN_R(1.0);
+        r[1] = v[0] / SYMGEN_R(2.0);
+        r[2] = v[1] / SYMGEN_R(2.0);
+        r[3] = v[2] / SYMGEN_R(2.0);
+    } else {
+        symgen_real h = nv / SYMGEN_R(2.0);
+        symgen_real s = SYMGEN_SIN(h);
+        r[0] = SYMGEN_COS(h);
+        r[1] = s * (v[0] / nv);
+        r[2] = s * (v[1] / nv);
+        r[3] = s * (v[2] / nv);
+    }
+    copy_n(4, r, dq);
+    return SYMGEN_OK;
+}
+
+symgen_status_t symgen_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4])
+{
+    symgen_real p[4];
+    symgen_real r[4];
+    int i;
+    if ((w == NULL) || (q == NULL) || (dq == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    if (!finite_n(3, w) || !finite_n(4, q)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    p[0] = SYMGEN_R(0.0);
+    p[1] = w[0];
+    p[2] = w[1];
+    p[3] = w[2];
+    hamilton(p, q, r);
+    for (i = 0; i < 4; ++i) {
+        r[i] = SYMGEN_R(0.5) * r[i];
+    }
+    if (!finite_n(4, r)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    copy_n(4, r, dq);
+    return SYMGEN_OK;
+}
+
+symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9])
+{
+    symgen_real nq;
+    symgen_real w;
+    symgen_real x;
+    symgen_real y;
+    symgen_real z;
+    symgen_real T[9];
+    if ((q == NULL) || (R == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    if (!finite_n(4, q)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    nq = norm4(q);
+    if (!(SYMGEN_FABS(nq - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
+        return SYMGEN_ERR_RANGE;
+    }
+    w = q[0] / nq;
+    x = q[1] / nq;
+    y = q[2] / nq;
+    z = q[3] / nq;
+    /* column-major: T[i + 3 j] = R_ij */
+    T[0] = SYMGEN_R(1.0) - SYMGEN_R(2.0) * (y * y + z * z);
+    T[1] = SYMGEN_R(2.0) * (x * y + w * z);
+    T[2] = SYMGEN_R(2.0) * (x * z - w * y);
+    T[3] = SYMGEN_R(2.0) * (x * y - w * z);
+    T[4] = SYMGEN_R(1.0) - SYMGEN_R(2.0) * (x * x + z * z);
+    T[5] = SYMGEN_R(2.0) * (y * z + w * x);
+    T[6] = SYMGEN_R(2.0) * (x * z + w * y);
+    T[7] = SYMGEN_R(2.0) * (y * z - w * x);
+    T[8] = SYMGEN_R(1.0) - SYMGEN_R(2.0) * (x * x + y * y);
+    copy_n(9, T, R);
+    return SYMGEN_OK;
+}
+
+symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9])
+{
+    symgen_real K[9];
+    symgen_real KK[9];
+    symgen_real T[9];
+    symgen_real nu;
+    symgen_real s;
+    symgen_real c1;
+    int i;
+    int j;
+    int k;
+    if ((u == NULL) || (R == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    if (!finite_n(3, u) || !SYMGEN_IS_FINITE(angle)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    nu = SYMGEN_SQRT(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    if (!(SYMGEN_FABS(nu - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
+        return SYMGEN_ERR_RANGE;
+    }
+    /* K = skew(u), column-major */
+    K[0] = SYMGEN_R(0.0);
+    K[1] = u[2];
+    K[2] = -u[1];
+    K[3] = -u[2];
+    K[4] = SYMGEN_R(0.0);
+    K[5] = u[0];
+    K[6] = u[1];
+    K[7] = -u[0];
+    K[8] = SYMGEN_R(0.0);
+    for (j = 0; j < 3; ++j) {
+        for (i = 0; i < 3; ++i) {
+            symgen_real acc = SYMGEN_R(0.0);
+            for (k = 0; k < 3; ++k) {
+                acc += K[i + 3 * k] * K[k + 3 * j];
+            }
+            KK[i + 3 * j] = acc;
+        }
+    }
+    s = SYMGEN_SIN(angle);
+    c1 = SYMGEN_R(1.0) - SYMGEN_COS(angle);
+    for (j = 0; j < 3; ++j) {
+        for (i = 0; i < 3; ++i) {
+            symgen_real e = (i == j) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+            T[i + 3 * j] = e + s * K[i + 3 * j] + c1 * KK[i + 3 * j];
+        }
+    }
+    copy_n(9, T, R);
+    return SYMGEN_OK;
+}
+
+symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[9],
+                                  symgen_real u[3], symgen_real *phi)
+{
+    symgen_real D[9];
+    symgen_real e[3];
+    symgen_real ue[3];
+    symgen_real ne;
+    symgen_real c;
+    symgen_real ang;
+    int i;
+    int j;
+    int k;
+    if ((R0 == NULL) || (Rf == NULL) || (u == NULL) || (phi == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    if (!finite_n(9, R0) || !finite_n(9, Rf)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    /* D = Rf R0^T */
+    for (j = 0; j < 3; ++j) {
+        for (i = 0; i < 3; ++i) {
+            symgen_real acc = SYMGEN_R(0.0);
+            for (k = 0; k < 3; ++k) {
+                acc += Rf[i + 3 * k] * R0[j + 3 * k];
+            }
+            D[i + 3 * j] = acc;
+        }
+    }
+    if (!finite_n(9, D)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    /* e = vee((D - D^T) / 2): [D21 - D12, D02 - D20, D10 - D01] / 2 */
+    e[0] = SYMGEN_R(0.5) * (D[2 + 3 * 1] - D[1 + 3 * 2]);
+    e[1] = SYMGEN_R(0.5) * (D[0 + 3 * 2] - D[2 + 3 * 0]);
+    e[2] = SYMGEN_R(0.5) * (D[1 + 3 * 0] - D[0 + 3 * 1]);
+    c = SYMGEN_R(0.5) * ((D[0] + D[4] + D[8]) - SYMGEN_R(1.0));
+    ne = SYMGEN_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    if (ne > SYMGEN_R(SYMGEN_AXIS_EPS)) {
+        ang = SYMGEN_ATAN2(ne, c);
+        ue[0] = e[0] / ne;
+        ue[1] = e[1] / ne;
+        ue[2] = e[2] / ne;
+    } else if (c > SYMGEN_R(0.0)) {
+        ang = SYMGEN_R(0.0);
+        ue[0] = SYMGEN_R(1.0);
+        ue[1] = SYMGEN_R(0.0);
+        ue[2] = SYMGEN_R(0.0);
+    } else {
+        /* half turn: (D + I) / 2 = u u^T */
+        symgen_real m[9];
+        symgen_real sq;
+        symgen_real nu;
+        int jm = 0;
+        for (j = 0; j < 3; ++j) {
+            for (i = 0; i < 3; ++i) {
+                symgen_real eye = (i == j) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+                m[i + 3 * j] = SYMGEN_R(0.5) * (D[i + 3 * j] + eye);
+            }
+        }
+        for (j = 1; j < 3; ++j) {
+            if (m[j + 3 * j] > m[jm + 3 * jm]) {
+                jm = j;
+            }
+        }
+        if (!(m[jm + 3 * jm] > SYMGEN_R(0.0))) {
+            return SYMGEN_ERR_RANGE; /* not a rotation */
+        }
+        sq = SYMGEN_SQRT(m[jm + 3 * jm]);
+        for (i = 0; i < 3; ++i) {
+            ue[i] = m[i + 3 * jm] / sq;
+        }
+        nu = SYMGEN_SQRT(ue[0] * ue[0] + ue[1] * ue[1] + ue[2] * ue[2]);
+        for (i = 0; i < 3; ++i) {
+            ue[i] = ue[i] / nu;
+        }
+        ang = SYMGEN_PI;
+    }
+    if (!finite_n(3, ue) || !SYMGEN_IS_FINITE(ang)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    copy_n(3, ue, u);
+    *phi = ang;
+    return SYMGEN_OK;
+}
+
+symgen_status_t symgen_euler_zyx_from_matrix(const symgen_real R[9], symgen_real euler[3])
+{
+    symgen_real a;
+    symgen_real b;
+    symgen_real g;
+    if ((R == NULL) || (euler == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    if (!finite_n(9, R)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    /* R_ij at [i + 3 j] */
+    b = SYMGEN_ATAN2(-R[2], SYMGEN_HYPOT(R[0], R[1]));
+    a = SYMGEN_ATAN2(R[1], R[0]);
+    g = SYMGEN_ATAN2(R[5], R[8]);
+    euler[0] = a;
+    euler[1] = b;
+    euler[2] = g;
+    return SYMGEN_OK;
+}
+
+symgen_status_t symgen_rotation_check(const symgen_real R[9])
+{
+    symgen_real det;
+    int i;
+    int j;
+    int k;
+    if (R == NULL) {
+        return SYMGEN_ERR_NULL;
+    }
+    if (!finite_n(9, R)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    for (j = 0; j < 3; ++j) {
+        for (i = 0; i < 3; ++i) {
+            symgen_real acc = SYMGEN_R(0.0);
+            symgen_real eye = (i == j) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+            for (k = 0; k < 3; ++k) {
+                acc += R[k + 3 * i] * R[k + 3 * j];
+            }
+            if (!(SYMGEN_FABS(acc - eye) <= SYMGEN_UNIT_TOL)) {
+                return SYMGEN_ERR_RANGE;
+            }
+        }
+    }
+    det = R[0] * (R[4] * R[8] - R[7] * R[5]) - R[3] * (R[1] * R[8] - R[7] * R[2])
+        + R[6] * (R[1] * R[5] - R[4] * R[2]);
+    if (!(det > SYMGEN_R(0.0))) {
+        return SYMGEN_ERR_RANGE;
+    }
+    return SYMGEN_OK;
+}
