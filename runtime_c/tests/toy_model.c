@@ -1,0 +1,173 @@
+/* Toy models for the runtime tests: see toy_model.h. */
+#include "toy_model.h"
+
+#include "symgen_math.h"
+
+static const symgen_real HS_DIAG[3] = { SYMGEN_R(3.0), SYMGEN_R(2.8), SYMGEN_R(3.2) };
+
+/* H, 3x6 row-major for readability */
+static const symgen_real H_ROWS[3][6] = {
+    { SYMGEN_R(0.2), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0), SYMGEN_R(0.1), SYMGEN_R(0.0) },
+    { SYMGEN_R(0.0), SYMGEN_R(0.2), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0), SYMGEN_R(0.1) },
+    { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.2), SYMGEN_R(0.1), SYMGEN_R(0.0), SYMGEN_R(1.0) },
+};
+
+static void zero_terms(symgen_terms_t *out)
+{
+    int i;
+    for (i = 0; i < 9; ++i) {
+        out->Hs[i] = SYMGEN_R(0.0);
+        out->R_e[i] = SYMGEN_R(0.0);
+    }
+    for (i = 0; i < 3 * SYMGEN_MAX_N; ++i) {
+        out->H[i] = SYMGEN_R(0.0);
+        out->Jlm_w[i] = SYMGEN_R(0.0);
+    }
+    for (i = 0; i < 6 * SYMGEN_MAX_N; ++i) {
+        out->Jg[i] = SYMGEN_R(0.0);
+    }
+    for (i = 0; i < 3; ++i) {
+        out->p_e[i] = SYMGEN_R(0.0);
+        out->r_0[i] = SYMGEN_R(0.0);
+    }
+}
+
+/* The 6-joint kinematics (writes columns 0..5). */
+static void eval6(const symgen_real *theta, symgen_terms_t *out)
+{
+    const symgen_real ca = SYMGEN_COS(theta[3]);
+    const symgen_real sa = SYMGEN_SIN(theta[3]);
+    const symgen_real cb = SYMGEN_COS(theta[4]);
+    const symgen_real sb = SYMGEN_SIN(theta[4]);
+    const symgen_real cg = SYMGEN_COS(theta[5]);
+    const symgen_real sg = SYMGEN_SIN(theta[5]);
+    int i;
+    int j;
+    zero_terms(out);
+    for (i = 0; i < 3; ++i) {
+        out->Hs[i + 3 * i] = HS_DIAG[i];
+        for (j = 0; j < 6; ++j) {
+            out->H[i + 3 * j] = H_ROWS[i][j];
+            out->Jlm_w[i + 3 * j] = -H_ROWS[i][j] / HS_DIAG[i];
+        }
+    }
+    out->p_e[0] = SYMGEN_R(0.8) + theta[0] + SYMGEN_R(0.1) * theta[3];
+    out->p_e[1] = SYMGEN_R(0.1) + theta[1] + SYMGEN_R(0.1) * theta[4];
+    out->p_e[2] = SYMGEN_R(0.5) + theta[2] + SYMGEN_R(0.1) * theta[5];
+    /* R = Rz(a) Ry(b) Rx(g), column-major */
+    out->R_e[0] = ca * cb;
+    out->R_e[1] = sa * cb;
+    out->R_e[2] = -sb;
+    out->R_e[3] = ca * sb * sg - sa * cg;
+    out->R_e[4] = sa * sb * sg + ca * cg;
+    out->R_e[5] = cb * sg;
+    out->R_e[6] = ca * sb * cg + sa * sg;
+    out->R_e[7] = sa * sb * cg - ca * sg;
+    out->R_e[8] = cb * cg;
+    /* Jg: linear rows */
+    for (i = 0; i < 3; ++i) {
+        out->Jg[i + 6 * i] = SYMGEN_R(1.0);
+        out->Jg[i + 6 * (3 + i)] = SYMGEN_R(0.1);
+    }
+    /* angular rows: w = ez a' + Rz(a) ey b' + Rz(a) Ry(b) ex g' */
+    out->Jg[5 + 6 * 3] = SYMGEN_R(1.0);
+    out->Jg[3 + 6 * 4] = -sa;
+    out->Jg[4 + 6 * 4] = ca;
+    out->Jg[3 + 6 * 5] = ca * cb;
+    out->Jg[4 + 6 * 5] = sa * cb;
+    out->Jg[5 + 6 * 5] = -sb;
+    out->r_0[0] = SYMGEN_R(-0.05);
+}
+
+int toy_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    if ((quat == 0) || (theta == 0) || (out == 0)) {
+        return 1;
+    }
+    eval6(theta, out);
+    return 0;
+}
+
+#if SYMGEN_MAX_N >= 7
+/* A seventh joint that moves the end effector along x and the base a little. */
+static int toy7_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    int i;
+    if ((quat == 0) || (theta == 0) || (out == 0)) {
+        return 1;
+    }
+    eval6(theta, out);
+    out->p_e[0] += SYMGEN_R(0.5) * theta[6];
+    out->Jg[0 + 6 * 6] = SYMGEN_R(0.5);
+    out->Jg[5 + 6 * 6] = SYMGEN_R(0.3);
+    for (i = 0; i < 3; ++i) {
+        out->H[i + 3 * 6] = SYMGEN_R(0.05);
+        out->Jlm_w[i + 3 * 6] = SYMGEN_R(-0.05) / HS_DIAG[i];
+    }
+    return 0;
+}
+#endif
+
+static int singular_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    int i;
+    if (toy_eval_terms(quat, theta, out) != 0) {
+        return 1;
+    }
+    for (i = 0; i < 6; ++i) {
+        out->Jg[i + 6 * 1] = out->Jg[i + 6 * 0];
+    }
+    return 0;
+}
+
+static int fail_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    (void)quat;
+    (void)theta;
+    (void)out;
+    return 1;
+}
+
+static int nan_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    symgen_real zero = SYMGEN_R(0.0);
+    if (toy_eval_terms(quat, theta, out) != 0) {
+        return 1;
+    }
+    out->Jg[7] = zero / zero;
+    return 0;
+}
+
+static int late_fail_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    if ((theta != 0) && (theta[0] > SYMGEN_R(0.105))) {
+        return 1;
+    }
+    return toy_eval_terms(quat, theta, out);
+}
+
+#define WIDE SYMGEN_R(10.0)
+static const symgen_real LOWER[7] = { -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE };
+static const symgen_real UPPER[7] = { WIDE, WIDE, WIDE, WIDE, WIDE, WIDE, WIDE };
+static const symgen_real RATE[7] = { SYMGEN_R(5.0), SYMGEN_R(5.0), SYMGEN_R(5.0), SYMGEN_R(5.0),
+                                     SYMGEN_R(5.0), SYMGEN_R(5.0), SYMGEN_R(5.0) };
+static const symgen_real SLOW[6] = { SYMGEN_R(0.02), SYMGEN_R(0.02), SYMGEN_R(0.02),
+                                     SYMGEN_R(0.02), SYMGEN_R(0.02), SYMGEN_R(0.02) };
+static const symgen_real TINY_RATE[6] = { SYMGEN_R(1e-9), SYMGEN_R(1e-9), SYMGEN_R(1e-9),
+                                          SYMGEN_R(1e-9), SYMGEN_R(1e-9), SYMGEN_R(1e-9) };
+static const symgen_real TIGHT_UPPER[6] = { SYMGEN_R(0.102), WIDE, WIDE, WIDE, WIDE, WIDE };
+static const symgen_real TIGHT_LOWER[6] = { SYMGEN_R(-1.0), -WIDE, -WIDE, -WIDE, -WIDE, -WIDE };
+
+const symgen_model_t toy_model = { "toy", 6, toy_eval_terms, LOWER, UPPER, RATE };
+#if SYMGEN_MAX_N >= 7
+const symgen_model_t toy_model7 = { "toy7", 7, toy7_eval_terms, LOWER, UPPER, RATE };
+#else
+const symgen_model_t toy_model7 = { "toy7", 6, toy_eval_terms, LOWER, UPPER, RATE };
+#endif
+const symgen_model_t toy_singular_model = { "toy_singular", 6, singular_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_fail_model = { "toy_fail", 6, fail_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_nan_model = { "toy_nan", 6, nan_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_late_fail_model = { "toy_late_fail", 6, late_fail_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_slow_model = { "toy_slow", 6, toy_eval_terms, LOWER, UPPER, SLOW };
+const symgen_model_t toy_tiny_rate_model = { "toy_tiny_rate", 6, toy_eval_terms, LOWER, UPPER, TINY_RATE };
+const symgen_model_t toy_tight_model = { "toy_tight", 6, toy_eval_terms, TIGHT_LOWER, TIGHT_UPPER, RATE };
