@@ -1,0 +1,149 @@
+# Embedded target builds of the planner (issue 4). From the repository root:
+#   make -C target            build + run both targets under QEMU, write target/measured.json
+#   make -C target m4 | m7    one target (build/target/<t>/result.json)
+#   make -C target host       host reference vectors + callgrind instruction count
+#   make -C target longrun    1,000,000 host planner steps (quaternion norm, no NaN)
+# Needs: tools/ensure-apt.sh gcc-arm-none-eabi libnewlib-arm-none-eabi picolibc-arm-none-eabi
+#        qemu-system-arm valgrind   (the `toolchain` target runs it)
+# Outputs go to build/target/ (git-ignored); nothing here reads outside the repository.
+
+TARGET_DIR := $(patsubst %/,%,$(dir $(abspath $(lastword $(MAKEFILE_LIST)))))
+ROOT       := $(abspath $(TARGET_DIR)/..)
+# H_LIBM=portable (default): the host reference and the M7 build both link
+# target/portable_libm.c (bit-identical sin/cos/atan2/hypot), so the M7 check is 1e-12;
+# H_LIBM=native: each uses its own libm (glibc / picolibc), output in build/target-native.
+H_LIBM     ?= portable
+ifeq ($(H_LIBM),portable)
+B          ?= $(ROOT)/build/target
+LIBM_SRC    = $(TARGET_DIR)/portable_libm.c
+else
+B          ?= $(ROOT)/build/target-native
+LIBM_SRC    =
+endif
+PY         ?= $(ROOT)/.venv/bin/python
+
+APT_PACKAGES := gcc-arm-none-eabi libnewlib-arm-none-eabi picolibc-arm-none-eabi qemu-system-arm valgrind
+
+CC_HOST  ?= gcc
+CC_ARM   ?= arm-none-eabi-gcc
+AR_ARM   ?= arm-none-eabi-ar
+SIZE_ARM ?= arm-none-eabi-size
+QEMU     ?= qemu-system-arm
+# -icount shift=7: every instruction takes 2^7 ns of virtual time, so SysTick (board clock)
+# counts instructions exactly (the harness calibrates the ratio); it also makes runs repeatable.
+# Semihosting output arrives on QEMU's stderr.
+QEMU_FLAGS = -display none -monitor none -serial none \
+             -semihosting-config enable=on,target=native -icount shift=7
+QEMU_TIMEOUT ?= 300
+
+# Steps per scenario on the target (0 = the whole scenario).
+H_STEPS ?= 0
+
+WARN = -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion -Werror
+OPT  = -O2 -ffunction-sections -fdata-sections
+
+RUNTIME_SRC := $(sort $(wildcard $(ROOT)/runtime_c/src/*.c))
+RUNTIME_INC := $(ROOT)/runtime_c/include
+SCENARIOS   := $(sort $(wildcard $(ROOT)/symgen/scenarios/paper-4.*.toml))
+SCEN_NAMES  := $(basename $(notdir $(SCENARIOS)))
+
+# ---- per-target settings
+M4_CPU  = -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
+M4_DEFS = -DSYMGEN_USE_FLOAT -DSYMGEN_MAX_N=6
+M4_GEN  = $(ROOT)/generated/xu2008_float
+M4_MACHINE = mps2-an386
+M7_CPU  = -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-d16
+M7_DEFS = -DSYMGEN_MAX_N=6
+M7_GEN  = $(ROOT)/generated/xu2008
+M7_MACHINE = mps2-an500
+# The float build calls sinf/cosf/atan2f only: portable_libm.c does not apply to it.
+M4_LIBM =
+M7_LIBM = $(LIBM_SRC) $(if $(LIBM_SRC),-DH_PORTABLE_LIBM)
+
+# picolibc: its crt0 brings the vector table, FPU enable and semihosting exit(); the MPS2
+# boards have 4 MiB of code RAM at 0 and 4 MiB of data RAM at 0x20000000.
+ARM_LINK = --specs=picolibc.specs --oslib=semihost --crt0=semihost -Wl,--gc-sections \
+           -Wl,--defsym=__flash=0x0 -Wl,--defsym=__flash_size=0x400000 \
+           -Wl,--defsym=__ram=0x20000000 -Wl,--defsym=__ram_size=0x400000
+
+.PHONY: all m4 m7 host longrun toolchain measure clean FORCE
+all: measure
+
+toolchain:
+	sh $(ROOT)/tools/ensure-apt.sh $(APT_PACKAGES)
+
+# ---- scenario + reference headers (host double build of the same harness)
+$(B)/scenarios.h: $(TARGET_DIR)/gen_scenarios.py $(SCENARIOS)
+	@mkdir -p $(@D)
+	$(PY) $(TARGET_DIR)/gen_scenarios.py $@ $(SCEN_NAMES)
+
+HOST_OBJS := $(patsubst $(ROOT)/%.c,$(B)/host/%.o,$(RUNTIME_SRC) $(wildcard $(M7_GEN)/*.c))
+HOST_CFLAGS = $(WARN) $(OPT) -g -I$(RUNTIME_INC) -I$(M7_GEN) -I$(B)
+
+$(B)/host/%.o: $(ROOT)/%.c
+	@mkdir -p $(@D)
+	$(CC_HOST) $(HOST_CFLAGS) -c $< -o $@
+
+$(B)/host/harness_record: $(TARGET_DIR)/harness.c $(TARGET_DIR)/portable_libm.c $(B)/scenarios.h $(HOST_OBJS)
+	$(CC_HOST) $(HOST_CFLAGS) -ffp-contract=off -DH_RECORD -DH_STEPS=$(H_STEPS) $(TARGET_DIR)/harness.c \
+	    $(LIBM_SRC) $(HOST_OBJS) -lm -o $@
+
+$(B)/reference.h: $(B)/host/harness_record
+	$< > $@.tmp && mv $@.tmp $@
+
+# x86 instructions per planner step: callgrind counts only inside symgen_planner_step.
+$(B)/host/callgrind.json: $(B)/host/harness_record
+	cd $(B)/host && valgrind --tool=callgrind --callgrind-out-file=callgrind.out \
+	    --toggle-collect=symgen_planner_step ./harness_record > /dev/null 2> callgrind.log
+	$(PY) $(TARGET_DIR)/measure.py callgrind $(B)/host/callgrind.out $(B)/reference.h > $@
+
+host: $(B)/reference.h $(B)/host/callgrind.json
+
+$(B)/host/longrun: $(TARGET_DIR)/longrun.c $(B)/scenarios.h $(HOST_OBJS)
+	$(CC_HOST) $(HOST_CFLAGS) $(TARGET_DIR)/longrun.c $(HOST_OBJS) -lm -o $@
+
+longrun: $(B)/host/longrun
+	$<
+
+# ---- one ARM target: $(1) = m4 | m7, $(2) = M4 | M7
+define ARM_TARGET
+$(1)_GEN_SRC := $$(sort $$(wildcard $$($(2)_GEN)/*.c))
+$(1)_OBJS := $$(patsubst $$(ROOT)/%.c,$$(B)/$(1)/obj/%.o,$$(RUNTIME_SRC) $$($(1)_GEN_SRC))
+$(1)_CFLAGS = $$($(2)_CPU) $$($(2)_DEFS) $$(WARN) $$(OPT) -g \
+              -I$$(RUNTIME_INC) -I$$($(2)_GEN) -I$$(B) -I$$(TARGET_DIR)
+
+$$(B)/$(1)/obj/%.o: $$(ROOT)/%.c
+	@mkdir -p $$(@D)
+	$$(CC_ARM) $$($(1)_CFLAGS) --specs=picolibc.specs -fstack-usage -fcallgraph-info=su -c $$< -o $$@
+
+$$(B)/$(1)/libsymgen_planner.a: $$($(1)_OBJS)
+	rm -f $$@
+	$$(AR_ARM) rcs $$@ $$^
+
+$$(B)/$(1)/harness.elf: $$(TARGET_DIR)/harness.c $$(TARGET_DIR)/portable_libm.c $$(B)/scenarios.h $$(B)/reference.h $$(B)/$(1)/libsymgen_planner.a
+	$$(CC_ARM) $$($(1)_CFLAGS) -ffp-contract=off -DH_STEPS=$$(H_STEPS) $$(TARGET_DIR)/harness.c \
+	    $$($(2)_LIBM) $$(B)/$(1)/libsymgen_planner.a -lm $$(ARM_LINK) -Wl,-Map=$$(B)/$(1)/harness.map -o $$@
+
+# Footprint: a minimal program that calls init + step, minus the same program without them.
+$$(B)/$(1)/sizing.elf: $$(TARGET_DIR)/sizing.c $$(B)/$(1)/libsymgen_planner.a
+	$$(CC_ARM) $$($(1)_CFLAGS) $$< $$(B)/$(1)/libsymgen_planner.a -lm $$(ARM_LINK) -o $$@
+$$(B)/$(1)/sizing_empty.elf: $$(TARGET_DIR)/sizing.c
+	$$(CC_ARM) $$($(1)_CFLAGS) -DSIZING_EMPTY $$< $$(ARM_LINK) -o $$@
+
+$$(B)/$(1)/result.txt: $$(B)/$(1)/harness.elf
+	timeout $$(QEMU_TIMEOUT) $$(QEMU) -M $$($(2)_MACHINE) $$(QEMU_FLAGS) -kernel $$< > $$@.tmp 2>&1; \
+	    rc=$$$$?; mv $$@.tmp $$@; echo "exit $$$$rc" >> $$@; \
+	    if [ $$$$rc -ne 0 ]; then cat $$@; echo "$(1): harness failed (exit $$$$rc)"; exit 1; fi
+
+$(1): $$(B)/$(1)/result.txt $$(B)/$(1)/sizing.elf $$(B)/$(1)/sizing_empty.elf
+endef
+$(eval $(call ARM_TARGET,m4,M4))
+$(eval $(call ARM_TARGET,m7,M7))
+
+# Everything measured, in one machine-readable file (checked against target/budgets.json
+# by tests/test_target.py; target/report.py turns it into BENCHMARKS-target.md tables).
+measure: m4 m7 host
+	$(PY) $(TARGET_DIR)/measure.py collect --build $(B) --out $(TARGET_DIR)/measured.json
+
+clean:
+	rm -rf $(B)

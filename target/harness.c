@@ -1,0 +1,580 @@
+/* Target harness: runs the paper scenarios' planner steps and either records them as host
+ * reference vectors (H_RECORD, host double build: prints a C header on stdout) or compares
+ * them with those vectors (target builds; the exit status is the result).
+ *
+ * Built by target/Makefile. Inputs: build/scenarios.h (target/gen_scenarios.py) and, when
+ * comparing, build/reference.h (the H_RECORD run's output).
+ *
+ * Two passes per scenario:
+ *   traj    the planner runs free from the scenario's start, as in flight; each row is
+ *           compared with the reference row of the same step (errors accumulate).
+ *   reseed  before each step the planner state (theta, quat, k) is set to the REFERENCE
+ *           state of that step, so each row measures the error of one step alone.
+ *           (White-box: writes the planner struct, which flight code must not do.)
+ * Error of a quantity Q (theta, quat, qdot, b, Aqdot, lambda, sigma, p_e) over a scenario:
+ *   max over rows and components of |x - x_ref| / scale_Q, scale_Q = the largest |x_ref|
+ *   of Q over the whole reference run ("relative to full scale"; lambda's scale is at
+ *   least 1e-300 so a scenario that never damps compares lambda exactly).
+ * Rows compared: every recorded row while the statuses agree; a status or singular-region
+ * mismatch is counted (and fails the double build).
+ *
+ * On ARM it also measures, per planner step, the instructions executed (SysTick under
+ * `qemu -icount shift=7`, calibrated against a loop of known length: see count_begin) and
+ * the stack used (the stack below the caller is painted before each step and the lowest
+ * overwritten word found after it). Results go to stdout as one line "RESULT {json}". */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "symgen_planner.h"
+#include "xu2008_model.h"
+
+#define H_INTEGRATOR_EULER SYMGEN_INTEGRATOR_EULER
+#define H_INTEGRATOR_RK4 SYMGEN_INTEGRATOR_RK4
+#include "scenarios.h"
+
+#if H_N != XU2008_N
+#error "scenarios.h was generated for another robot"
+#endif
+
+/* At most this many steps per scenario (0: the whole scenario). */
+#ifndef H_STEPS
+#define H_STEPS 0
+#endif
+
+typedef struct {
+    int status, singular;
+    double theta[H_N], quat[4], qdot[H_N], b[6], Aqdot[6], lambda, sigma, p_e[3];
+} h_row_t;
+
+enum { Q_THETA, Q_QUAT, Q_QDOT, Q_B, Q_AQDOT, Q_LAMBDA, Q_SIGMA, Q_PE, Q_COUNT };
+
+
+static void to_real(int n, const double *src, symgen_real *dst)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        dst[i] = (symgen_real)src[i];
+    }
+}
+
+static void to_double(int n, const symgen_real *src, double *dst)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        dst[i] = (double)src[i];
+    }
+}
+
+static void make_config(const h_scenario_t *sc, symgen_config_t *c)
+{
+    memset(c, 0, sizeof *c);
+    c->mode = sc->mode;
+    c->damping = sc->damping;
+    c->integrator = sc->integrator;
+    c->dt = (symgen_real)sc->dt;
+    c->t_f = (symgen_real)sc->t_f;
+    c->t_s = (symgen_real)sc->t_s;
+    c->lambda = (symgen_real)sc->lambda;
+    c->epsilon = (symgen_real)sc->epsilon;
+    c->lambda_max = (symgen_real)sc->lambda_max;
+    c->feedback_gain = (symgen_real)sc->feedback_gain;
+    to_real(3, sc->p_target, c->p_target);
+    to_real(9, sc->R_target, c->R_target);
+    to_real(4, sc->quat_target, c->quat_base_target);
+}
+
+static void fill_row(int status, const symgen_planner_t *pl, const symgen_step_info_t *info,
+                     h_row_t *row)
+{
+    row->status = status;
+    row->singular = (int)info->singular_region;
+    to_double(H_N, pl->theta, row->theta);
+    to_double(4, pl->quat, row->quat);
+    to_double(H_N, info->qdot, row->qdot);
+    to_double(6, info->b, row->b);
+    to_double(6, info->Aqdot, row->Aqdot);
+    row->lambda = (double)info->lambda;
+    row->sigma = (double)info->sigma;
+    to_double(3, info->p_e, row->p_e);
+}
+
+/* ------------------------------------------------------------------ measurement (ARM) */
+#if defined(__arm__)
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define H_MEASURE 1
+
+static uint32_t tick_start;
+
+static void systick_init(void)
+{
+    SYST_RVR = 0x00FFFFFFu;
+    SYST_CVR = 0u;
+    SYST_CSR = 5u; /* enable, processor clock, no interrupt */
+}
+
+static void count_begin(void)
+{
+    tick_start = SYST_CVR;
+}
+
+/* SysTick ticks since count_begin, modulo 2^24 (the counter is 24 bits and counts down):
+ * exact for up to 2^24 ticks, about 5 million instructions at 3.2 ticks each. */
+static uint32_t count_end(void)
+{
+    uint32_t now = SYST_CVR;
+    return (tick_start - now) & 0x00FFFFFFu;
+}
+
+/* Exactly 2 n instructions (subs + bne per iteration). */
+__attribute__((noinline)) static void spin(uint32_t n)
+{
+    __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+}
+
+static double ticks_per_insn;
+static uint32_t empty_ticks;
+
+/* Under -icount shift=S every instruction takes 2^S ns of virtual time and SysTick counts
+ * the board clock, so ticks = instructions * 2^S ns * f_clk: calibrate the ratio with two
+ * spin lengths (their difference is exactly 200,000 instructions) and the empty measurement. */
+static void calibrate(void)
+{
+    uint32_t t1, t2;
+    count_begin();
+    spin(100000u);
+    t1 = count_end();
+    count_begin();
+    spin(200000u);
+    t2 = count_end();
+    ticks_per_insn = (double)(t2 - t1) / 200000.0;
+    count_begin();
+    empty_ticks = count_end();
+}
+
+static double insns(uint32_t ticks)
+{
+    return ticks_per_insn > 0.0 ? (double)(ticks - empty_ticks) / ticks_per_insn : 0.0;
+}
+
+typedef struct {
+    double min, max, sum;
+    long count;
+} h_stat_t;
+
+static void stat_add(h_stat_t *s, double x)
+{
+    if (s->count == 0 || x < s->min) {
+        s->min = x;
+    }
+    if (s->count == 0 || x > s->max) {
+        s->max = x;
+    }
+    s->sum += x;
+    s->count++;
+}
+
+static void stat_print(const char *name, const h_stat_t *s)
+{
+    printf("\"%s\": {\"min\": %.0f, \"max\": %.0f, \"mean\": %.1f, \"count\": %ld}", name,
+           s->min, s->max, s->count > 0 ? s->sum / (double)s->count : 0.0, s->count);
+}
+
+/* Stack painting: the words between (SP - H_PAINT_BYTES) and SP - 64 get a pattern before
+ * a run; the lowest overwritten word afterwards bounds the stack the calls used. */
+#define H_PAINT_BYTES 8192u
+#define H_PAINT 0xC5A5C5A5u
+
+static uintptr_t current_sp(void)
+{
+    uintptr_t sp;
+    __asm__ volatile("mov %0, sp" : "=r"(sp));
+    return sp;
+}
+
+static uintptr_t paint_top;
+
+__attribute__((noinline)) static void paint_stack(void)
+{
+    volatile uint32_t *p;
+    paint_top = (current_sp() - 64u) & ~(uintptr_t)3u;
+    for (p = (volatile uint32_t *)(paint_top - H_PAINT_BYTES); p < (volatile uint32_t *)paint_top; ++p) {
+        *p = H_PAINT;
+    }
+}
+
+/* Bytes of stack below the caller of paint_stack that were used since. */
+static uint32_t used_stack(uintptr_t caller_sp)
+{
+    const volatile uint32_t *p = (const volatile uint32_t *)(paint_top - H_PAINT_BYTES);
+    while (p < (const volatile uint32_t *)paint_top && *p == H_PAINT) {
+        ++p;
+    }
+    return (uint32_t)(caller_sp - (uintptr_t)p);
+}
+#else
+#define H_MEASURE 0
+#endif
+
+/* ------------------------------------------------------------------ record (host) */
+#ifdef H_RECORD
+
+static int steps_of(const h_scenario_t *sc)
+{
+    return (H_STEPS > 0 && H_STEPS < sc->steps) ? H_STEPS : sc->steps;
+}
+
+static void print_arr(int n, const double *x)
+{
+    int i;
+    printf("{");
+    for (i = 0; i < n; ++i) {
+        printf(i ? ", %a" : "%a", x[i]);
+    }
+    printf("}");
+}
+
+int main(void)
+{
+    int s;
+    int rows[H_NUM_SCENARIOS];
+    printf("/* Generated by a host run of target/harness.c (H_RECORD, double); do not edit. */\n");
+    printf("#ifndef HARNESS_REFERENCE_H\n#define HARNESS_REFERENCE_H\n\n");
+    for (s = 0; s < H_NUM_SCENARIOS; ++s) {
+        const h_scenario_t *sc = &h_scenarios[s];
+        symgen_planner_t pl;
+        symgen_config_t cfg;
+        symgen_real theta0[H_N], quat0[4];
+        symgen_status_t st;
+        int k, n = steps_of(sc);
+        make_config(sc, &cfg);
+        to_real(H_N, sc->theta0, theta0);
+        to_real(4, sc->quat0, quat0);
+        st = symgen_planner_init(&pl, &xu2008_model, &cfg, theta0, quat0);
+        if (st != SYMGEN_OK) {
+            fprintf(stderr, "%s: init failed (%d)\n", sc->name, (int)st);
+            return 1;
+        }
+        printf("static const h_row_t h_ref_%d[] = {\n", s);
+        for (k = 0; k < n; ++k) {
+            symgen_step_info_t info;
+            h_row_t row;
+            memset(&info, 0, sizeof info);
+            st = symgen_planner_step(&pl, &info);
+            fill_row((int)st, &pl, &info, &row);
+            printf("    {%d, %d, ", row.status, row.singular);
+            print_arr(H_N, row.theta); printf(", ");
+            print_arr(4, row.quat); printf(", ");
+            print_arr(H_N, row.qdot); printf(", ");
+            print_arr(6, row.b); printf(", ");
+            print_arr(6, row.Aqdot); printf(", ");
+            printf("%a, %a, ", row.lambda, row.sigma);
+            print_arr(3, row.p_e);
+            printf("},\n");
+            if (st != SYMGEN_OK) {
+                ++k;
+                break;
+            }
+        }
+        rows[s] = k;
+        printf("};\n\n");
+    }
+    printf("static const int h_ref_rows[H_NUM_SCENARIOS] = {");
+    for (s = 0; s < H_NUM_SCENARIOS; ++s) {
+        printf(s ? ", %d" : "%d", rows[s]);
+    }
+    printf("};\nstatic const h_row_t *const h_ref[H_NUM_SCENARIOS] = {");
+    for (s = 0; s < H_NUM_SCENARIOS; ++s) {
+        printf(s ? ", h_ref_%d" : "h_ref_%d", s);
+    }
+    printf("};\n\n#endif\n");
+    return 0;
+}
+
+/* ------------------------------------------------------------------ compare (target) */
+#else
+#include "reference.h"
+
+static const char *const q_names[Q_COUNT] = {"theta", "quat", "qdot", "b", "Aqdot",
+                                             "lambda", "sigma", "p_e"};
+
+/* Tolerance on the full-scale relative error of every quantity, per scenario:
+ * - H_PORTABLE_LIBM (double, the host reference and this build link the same
+ *   target/portable_libm.c): 1e-12. The two builds run the same IEEE operations, so
+ *   anything above rounding noise is a real difference (measured: exactly 0).
+ * - otherwise: max(1e-12, H_TOL_FACTOR * cond_Mc * u), u the unit roundoff of this build
+ *   (2^-24 float, 2^-53 double). A Cholesky solve of M_c = A A^T + lambda^2 I has a forward
+ *   error of order cond(M_c) u (Higham, Accuracy and Stability, thm. 10.4 with the
+ *   normal-equations squaring); cond_Mc is its maximum along the Python reference run
+ *   (scenarios.h). The same bound covers the integrated states: each step's error is a
+ *   bounded fraction of the qdot error, which does not accumulate faster over a
+ *   whole scenario (measured). Float for paper-4.1: cond 136, u cond = 8e-6.
+ * A scenario is "fit" for this precision when cond_Mc u <= H_FIT_LIMIT: there the statuses
+ * must match row for row and every error must be within tolerance. An unfit scenario
+ * (the float build on the G_v scenarios 4.3 and 4.5: cond 7.4e6, cond u = 0.44, i.e. no
+ * correct digit guaranteed) is run and reported but does not fail the harness. */
+#define H_TOL_FACTOR 4.0
+#define H_FIT_LIMIT 1e-2
+#if SYMGEN_REAL_IS_FLOAT
+#define H_UNIT_ROUNDOFF 5.9604644775390625e-08 /* 2^-24 */
+#else
+#define H_UNIT_ROUNDOFF 1.1102230246251565e-16 /* 2^-53 */
+#endif
+
+static double tolerance(const h_scenario_t *sc)
+{
+#ifdef H_PORTABLE_LIBM
+    (void)sc;
+    return 1e-12;
+#else
+    double t = H_TOL_FACTOR * sc->cond_Mc * H_UNIT_ROUNDOFF;
+    return t > 1e-12 ? t : 1e-12;
+#endif
+}
+
+static int fit(const h_scenario_t *sc)
+{
+    return sc->cond_Mc * H_UNIT_ROUNDOFF <= H_FIT_LIMIT;
+}
+
+typedef struct {
+    double err[Q_COUNT];
+    int rows, status_mismatch, singular_mismatch, first_mismatch;
+} h_cmp_t;
+
+static double max_abs(int n, const double *x, double m)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        double a = fabs(x[i]);
+        if (a > m || a != a) {
+            m = a;
+        }
+    }
+    return m;
+}
+
+static void scales(const h_row_t *ref, int rows, double sc[Q_COUNT])
+{
+    int k;
+    for (k = 0; k < Q_COUNT; ++k) {
+        sc[k] = 1e-300;
+    }
+    for (k = 0; k < rows; ++k) {
+        const h_row_t *r = &ref[k];
+        sc[Q_THETA] = max_abs(H_N, r->theta, sc[Q_THETA]);
+        sc[Q_QUAT] = max_abs(4, r->quat, sc[Q_QUAT]);
+        sc[Q_QDOT] = max_abs(H_N, r->qdot, sc[Q_QDOT]);
+        sc[Q_B] = max_abs(6, r->b, sc[Q_B]);
+        sc[Q_AQDOT] = max_abs(6, r->Aqdot, sc[Q_AQDOT]);
+        sc[Q_LAMBDA] = max_abs(1, &r->lambda, sc[Q_LAMBDA]);
+        sc[Q_SIGMA] = max_abs(1, &r->sigma, sc[Q_SIGMA]);
+        sc[Q_PE] = max_abs(3, r->p_e, sc[Q_PE]);
+    }
+}
+
+static void err_update(double *e, int n, const double *x, const double *r, double scale)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        double d = fabs(x[i] - r[i]) / scale;
+        if (d > *e || d != d) {
+            *e = d;
+        }
+    }
+}
+
+static void compare_row(const h_row_t *x, const h_row_t *r, const double sc[Q_COUNT], h_cmp_t *c)
+{
+    err_update(&c->err[Q_THETA], H_N, x->theta, r->theta, sc[Q_THETA]);
+    err_update(&c->err[Q_QUAT], 4, x->quat, r->quat, sc[Q_QUAT]);
+    err_update(&c->err[Q_QDOT], H_N, x->qdot, r->qdot, sc[Q_QDOT]);
+    err_update(&c->err[Q_B], 6, x->b, r->b, sc[Q_B]);
+    err_update(&c->err[Q_AQDOT], 6, x->Aqdot, r->Aqdot, sc[Q_AQDOT]);
+    err_update(&c->err[Q_LAMBDA], 1, &x->lambda, &r->lambda, sc[Q_LAMBDA]);
+    err_update(&c->err[Q_SIGMA], 1, &x->sigma, &r->sigma, sc[Q_SIGMA]);
+    err_update(&c->err[Q_PE], 3, x->p_e, r->p_e, sc[Q_PE]);
+}
+
+static int record_mismatch(const h_row_t *x, const h_row_t *r, int k, h_cmp_t *c)
+{
+    int bad = 0;
+    if (x->status != r->status) {
+        c->status_mismatch++;
+        bad = 1;
+    }
+    if (x->singular != r->singular) {
+        c->singular_mismatch++;
+    }
+    if (bad && c->first_mismatch < 0) {
+        c->first_mismatch = k;
+    }
+    return bad;
+}
+
+static h_stat_t st_step, st_eval;
+static uint32_t stack_step;
+
+/* One planner step, measured (instructions, stack) on ARM. */
+static symgen_status_t timed_step(symgen_planner_t *pl, symgen_step_info_t *info)
+{
+    symgen_status_t st;
+#if H_MEASURE
+    uint32_t t, used;
+    uintptr_t sp = current_sp();
+    paint_stack();
+    count_begin();
+    st = symgen_planner_step(pl, info);
+    t = count_end();
+    stat_add(&st_step, insns(t));
+    used = used_stack(sp);
+    if (used > stack_step) {
+        stack_step = used;
+    }
+#else
+    st = symgen_planner_step(pl, info);
+#endif
+    return st;
+}
+
+/* The model evaluation alone at the planner's state (where the step's cost goes). */
+static void timed_eval(const symgen_planner_t *pl)
+{
+#if H_MEASURE
+    symgen_terms_t terms;
+    uint32_t t;
+    int rc;
+    count_begin();
+    rc = xu2008_eval_terms(pl->quat, pl->theta, &terms);
+    t = count_end();
+    if (rc == 0) {
+        stat_add(&st_eval, insns(t));
+    }
+#else
+    (void)pl;
+#endif
+}
+
+static int run_scenario(int s, int reseed, h_cmp_t *c)
+{
+    const h_scenario_t *sc = &h_scenarios[s];
+    const h_row_t *ref = h_ref[s];
+    int rows = h_ref_rows[s];
+    double scale[Q_COUNT];
+    symgen_planner_t pl;
+    symgen_config_t cfg;
+    symgen_real theta0[H_N], quat0[4];
+    symgen_status_t st;
+    int k, q;
+    memset(c, 0, sizeof *c);
+    c->first_mismatch = -1;
+    scales(ref, rows, scale);
+    make_config(sc, &cfg);
+    to_real(H_N, sc->theta0, theta0);
+    to_real(4, sc->quat0, quat0);
+    st = symgen_planner_init(&pl, &xu2008_model, &cfg, theta0, quat0);
+    if (st != SYMGEN_OK) {
+        printf("%s: init failed (%d)\n", sc->name, (int)st);
+        return 1;
+    }
+    for (k = 0; k < rows; ++k) {
+        symgen_step_info_t info;
+        h_row_t row;
+        memset(&info, 0, sizeof info);
+        if (reseed && k > 0) {
+            to_real(H_N, ref[k - 1].theta, pl.theta);
+            to_real(4, ref[k - 1].quat, pl.quat);
+            pl.k = (int32_t)k;
+        }
+        if (!reseed) {
+            timed_eval(&pl);
+            st = timed_step(&pl, &info);
+        } else {
+            st = symgen_planner_step(&pl, &info);
+        }
+        fill_row((int)st, &pl, &info, &row);
+        c->rows++;
+        if (record_mismatch(&row, &ref[k], k, c)) {
+            break; /* the runs have parted: later rows are not comparable */
+        }
+        if (st == SYMGEN_OK) {
+            compare_row(&row, &ref[k], scale, c);
+        } else {
+            /* a failed step reports lambda, sigma and the pose it was evaluated at */
+            err_update(&c->err[Q_LAMBDA], 1, &row.lambda, &ref[k].lambda, scale[Q_LAMBDA]);
+            err_update(&c->err[Q_SIGMA], 1, &row.sigma, &ref[k].sigma, scale[Q_SIGMA]);
+            err_update(&c->err[Q_PE], 3, row.p_e, ref[k].p_e, scale[Q_PE]);
+            break;
+        }
+    }
+    if (!fit(sc)) {
+        return 0; /* reported only */
+    }
+    for (q = 0; q < Q_COUNT; ++q) {
+        if (!(c->err[q] <= tolerance(sc))) {
+            return 1;
+        }
+    }
+    return (c->status_mismatch || c->singular_mismatch) ? 1 : 0;
+}
+
+static void print_cmp(const h_cmp_t *c)
+{
+    int q;
+    printf("{\"rows\": %d, \"status_mismatch\": %d, \"singular_mismatch\": %d, "
+           "\"first_mismatch\": %d", c->rows, c->status_mismatch, c->singular_mismatch,
+           c->first_mismatch);
+    for (q = 0; q < Q_COUNT; ++q) {
+        printf(", \"%s\": %.3e", q_names[q], c->err[q]);
+    }
+    printf("}");
+}
+
+int main(void)
+{
+    int s, fail = 0;
+    h_cmp_t traj[H_NUM_SCENARIOS], reseed[H_NUM_SCENARIOS];
+    int fail_s[H_NUM_SCENARIOS];
+#if H_MEASURE
+    systick_init();
+    calibrate();
+#endif
+    for (s = 0; s < H_NUM_SCENARIOS; ++s) {
+        fail_s[s] = run_scenario(s, 0, &traj[s]);
+        fail_s[s] |= run_scenario(s, 1, &reseed[s]);
+        fail |= fail_s[s];
+    }
+    printf("RESULT {\"precision\": \"%s\", \"max_n\": %d, \"libm\": \"%s\", \"pass\": %s, "
+           "\"scenarios\": [", SYMGEN_REAL_IS_FLOAT ? "float" : "double", (int)SYMGEN_MAX_N,
+#ifdef H_PORTABLE_LIBM
+           "portable",
+#else
+           "native",
+#endif
+           fail ? "false" : "true");
+    for (s = 0; s < H_NUM_SCENARIOS; ++s) {
+        printf("%s{\"name\": \"%s\", \"pass\": %s, \"fit\": %s, \"cond_Mc\": %.4g, "
+               "\"tolerance\": %.3e, \"traj\": ", s ? ", " : "", h_scenarios[s].name,
+               fail_s[s] ? "false" : "true", fit(&h_scenarios[s]) ? "true" : "false",
+               h_scenarios[s].cond_Mc, tolerance(&h_scenarios[s]));
+        print_cmp(&traj[s]);
+        printf(", \"reseed\": ");
+        print_cmp(&reseed[s]);
+        printf("}");
+    }
+    printf("]");
+#if H_MEASURE
+    printf(", \"ticks_per_insn\": %.4f, \"instructions\": {", ticks_per_insn);
+    stat_print("step", &st_step);
+    printf(", ");
+    stat_print("eval_terms", &st_eval);
+    printf("}, \"stack_step_bytes\": %lu", (unsigned long)stack_step);
+#endif
+    printf("}\n");
+    return fail ? 2 : 0;
+}
+#endif
