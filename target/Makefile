@@ -42,8 +42,14 @@ H_STEPS ?= 0
 WARN = -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion -Werror
 OPT  = -O2 -ffunction-sections -fdata-sections
 
-RUNTIME_SRC := $(sort $(wildcard $(ROOT)/runtime_c/src/*.c))
-RUNTIME_INC := $(ROOT)/runtime_c/include
+# Sources from the build fragments the project ships (generated/<robot>/<robot>.mk includes
+# runtime_c/symgen_runtime.mk): the same lists a firmware Makefile would use.
+include $(ROOT)/generated/xu2008/xu2008.mk
+M7_GEN_SRC  := $(abspath $(XU2008_SRC))
+include $(ROOT)/generated/xu2008_float/xu2008.mk
+M4_GEN_SRC  := $(abspath $(XU2008_SRC))
+RUNTIME_SRC := $(abspath $(SYMGEN_RUNTIME_SRC))
+RUNTIME_INC := $(abspath $(SYMGEN_RUNTIME_INC))
 SCENARIOS   := $(sort $(wildcard $(ROOT)/symgen/scenarios/paper-4.*.toml))
 SCEN_NAMES  := $(basename $(notdir $(SCENARIOS)))
 
@@ -77,7 +83,7 @@ $(B)/scenarios.h: $(TARGET_DIR)/gen_scenarios.py $(SCENARIOS)
 	@mkdir -p $(@D)
 	$(PY) $(TARGET_DIR)/gen_scenarios.py $@ $(SCEN_NAMES)
 
-HOST_OBJS := $(patsubst $(ROOT)/%.c,$(B)/host/%.o,$(RUNTIME_SRC) $(wildcard $(M7_GEN)/*.c))
+HOST_OBJS := $(patsubst $(ROOT)/%.c,$(B)/host/%.o,$(RUNTIME_SRC) $(M7_GEN_SRC))
 HOST_CFLAGS = $(WARN) $(OPT) -g -I$(RUNTIME_INC) -I$(M7_GEN) -I$(B)
 
 $(B)/host/%.o: $(ROOT)/%.c
@@ -91,11 +97,15 @@ $(B)/host/harness_record: $(TARGET_DIR)/harness.c $(TARGET_DIR)/portable_libm.c 
 $(B)/reference.h: $(B)/host/harness_record
 	$< > $@.tmp && mv $@.tmp $@
 
-# x86 instructions per planner step: callgrind counts only inside symgen_planner_step.
-$(B)/host/callgrind.json: $(B)/host/harness_record
+# x86 instructions per planner step: the same run with the host's own libm (the flight
+# configuration), under callgrind counting only inside symgen_planner_step.
+$(B)/host/harness_bench: $(TARGET_DIR)/harness.c $(B)/scenarios.h $(HOST_OBJS)
+	$(CC_HOST) $(HOST_CFLAGS) -DH_RECORD -DH_STEPS=$(H_STEPS) $(TARGET_DIR)/harness.c $(HOST_OBJS) -lm -o $@
+
+$(B)/host/callgrind.json: $(B)/host/harness_bench $(TARGET_DIR)/measure.py
 	cd $(B)/host && valgrind --tool=callgrind --callgrind-out-file=callgrind.out \
-	    --toggle-collect=symgen_planner_step ./harness_record > /dev/null 2> callgrind.log
-	$(PY) $(TARGET_DIR)/measure.py callgrind $(B)/host/callgrind.out $(B)/reference.h > $@
+	    --toggle-collect=symgen_planner_step ./harness_bench > bench_reference.h 2> callgrind.log
+	$(PY) $(TARGET_DIR)/measure.py callgrind $(B)/host/callgrind.out $(B)/host/bench_reference.h > $@
 
 host: $(B)/reference.h $(B)/host/callgrind.json
 
@@ -107,8 +117,7 @@ longrun: $(B)/host/longrun
 
 # ---- one ARM target: $(1) = m4 | m7, $(2) = M4 | M7
 define ARM_TARGET
-$(1)_GEN_SRC := $$(sort $$(wildcard $$($(2)_GEN)/*.c))
-$(1)_OBJS := $$(patsubst $$(ROOT)/%.c,$$(B)/$(1)/obj/%.o,$$(RUNTIME_SRC) $$($(1)_GEN_SRC))
+$(1)_OBJS := $$(patsubst $$(ROOT)/%.c,$$(B)/$(1)/obj/%.o,$$(RUNTIME_SRC) $$($(2)_GEN_SRC))
 $(1)_CFLAGS = $$($(2)_CPU) $$($(2)_DEFS) $$(WARN) $$(OPT) -g \
               -I$$(RUNTIME_INC) -I$$($(2)_GEN) -I$$(B) -I$$(TARGET_DIR)
 
@@ -142,8 +151,12 @@ $(eval $(call ARM_TARGET,m7,M7))
 
 # Everything measured, in one machine-readable file (checked against target/budgets.json
 # by tests/test_target.py; target/report.py turns it into BENCHMARKS-target.md tables).
+# The M7 runs twice: with the portable libm (the 1e-12 check) and with picolibc's (the
+# flight configuration: its instruction counts and the native-libm differences).
 measure: m4 m7 host
-	$(PY) $(TARGET_DIR)/measure.py collect --build $(B) --out $(TARGET_DIR)/measured.json
+	$(MAKE) -f $(TARGET_DIR)/Makefile H_LIBM=native m7
+	$(PY) $(TARGET_DIR)/measure.py collect --build $(B) --native $(ROOT)/build/target-native \
+	    --out $(TARGET_DIR)/measured.json
 
 clean:
 	rm -rf $(B)

@@ -441,21 +441,82 @@ static symgen_status_t timed_step(symgen_planner_t *pl, symgen_step_info_t *info
     return st;
 }
 
-/* The model evaluation alone at the planner's state (where the step's cost goes). */
-static void timed_eval(const symgen_planner_t *pl)
+/* Where a step's cost goes: the parts the step is made of, timed alone at the same state
+ * (the model evaluation through the validating symgen_model_eval, the path at t_k, and the
+ * DLS solve of the step's task matrix and right-hand side). */
+static h_stat_t st_model, st_path, st_dls;
+static symgen_terms_t last_terms;
+static int have_terms;
+
+static void timed_parts_before(const symgen_planner_t *pl)
 {
 #if H_MEASURE
-    symgen_terms_t terms;
+    symgen_real p_d[3], R_d[9], v_d[3], w_d[3], w0_d[3];
     uint32_t t;
     int rc;
     count_begin();
-    rc = xu2008_eval_terms(pl->quat, pl->theta, &terms);
+    rc = xu2008_eval_terms(pl->quat, pl->theta, &last_terms);
     t = count_end();
     if (rc == 0) {
         stat_add(&st_eval, insns(t));
     }
+    count_begin();
+    have_terms = symgen_model_eval(pl->model, pl->quat, pl->theta, &last_terms) == SYMGEN_OK;
+    t = count_end();
+    if (have_terms) {
+        stat_add(&st_model, insns(t));
+    }
+    count_begin();
+    rc = (int)symgen_planner_path(pl, (symgen_real)pl->k * pl->config.dt, p_d, R_d, v_d, w_d, w0_d);
+    t = count_end();
+    if (rc == 0) {
+        stat_add(&st_path, insns(t));
+    }
 #else
     (void)pl;
+    have_terms = 0;
+#endif
+}
+
+static void timed_parts_after(const symgen_planner_t *pl, const symgen_step_info_t *info)
+{
+#if H_MEASURE
+    symgen_real A[6 * H_N], qdot[H_N];
+    symgen_dls_options_t opt;
+    symgen_dls_report_t rep;
+    uint32_t t;
+    int i, j, rc;
+    if (!have_terms) {
+        return;
+    }
+    for (j = 0; j < H_N; ++j) {
+        for (i = 0; i < 6; ++i) {
+            const int mode = pl->config.mode;
+            symgen_real a;
+            if (mode == SYMGEN_MODE_POSE) {
+                a = last_terms.Jg[i + 6 * j];
+            } else if (i < 3) {
+                a = last_terms.H[i + 3 * j];
+            } else {
+                const int off = (mode == SYMGEN_MODE_POSITION || mode == SYMGEN_MODE_POSITION_BASE) ? 0 : 3;
+                a = last_terms.Jg[(i - 3 + off) + 6 * j];
+            }
+            A[i + 6 * j] = a;
+        }
+    }
+    opt.damping = pl->config.damping;
+    opt.lambda = pl->config.lambda;
+    opt.epsilon = pl->config.epsilon;
+    opt.lambda_max = pl->config.lambda_max;
+    count_begin();
+    rc = (int)symgen_dls_solve(H_N, A, info->b, &opt, qdot, &rep);
+    t = count_end();
+    if (rc == 0) {
+        stat_add(&st_dls, insns(t));
+    }
+#else
+    (void)pl;
+    (void)info;
 #endif
 }
 
@@ -491,8 +552,11 @@ static int run_scenario(int s, int reseed, h_cmp_t *c)
             pl.k = (int32_t)k;
         }
         if (!reseed) {
-            timed_eval(&pl);
+            timed_parts_before(&pl);
             st = timed_step(&pl, &info);
+            if (st == SYMGEN_OK) {
+                timed_parts_after(&pl, &info);
+            }
         } else {
             st = symgen_planner_step(&pl, &info);
         }
@@ -572,6 +636,12 @@ int main(void)
     stat_print("step", &st_step);
     printf(", ");
     stat_print("eval_terms", &st_eval);
+    printf(", ");
+    stat_print("model_eval", &st_model);
+    printf(", ");
+    stat_print("path", &st_path);
+    printf(", ");
+    stat_print("dls_solve", &st_dls);
     printf("}, \"stack_step_bytes\": %lu", (unsigned long)stack_step);
 #endif
     printf("}\n");

@@ -85,6 +85,21 @@ def elf_frames(elf: str, objdump: str) -> tuple[dict[str, int], dict[str, set[st
             t = re.search(r"<([^>+]+)(\+0x[0-9a-f]+)?>", args)
             if t and t.group(1) != cur and (op in ("bl", "blx") or t.group(2) is None):
                 calls[cur].add(t.group(1))
+    # aliases (memcpy = __aeabi_memcpy, cosf = _cosf ...): objdump labels each address
+    # with one of its names; map every name nm knows to that label.
+    labels = {}
+    for line in out.splitlines():
+        m = fn_re.match(line)
+        if m:
+            labels[int(line.split()[0], 16)] = m.group(1)
+    nm = objdump[: -len("objdump")] + "nm" if objdump.endswith("objdump") else "nm"
+    for line in subprocess.run([nm, elf], check=True, capture_output=True, text=True).stdout.splitlines():
+        parts = line.split()
+        if len(parts) == 3 and parts[1] in "TtWw":
+            label = labels.get(int(parts[0], 16) & ~1)
+            if label is not None and parts[2] not in frames:
+                frames[parts[2]] = frames[label]
+                calls[parts[2]] = calls[label]
     return frames, calls
 
 
