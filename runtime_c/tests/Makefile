@@ -4,6 +4,9 @@
 #   make -C runtime_c/tests float      -DSYMGEN_USE_FLOAT
 #   make -C runtime_c/tests asan       double and float with -fsanitize=address,undefined
 #   make -C runtime_c/tests maxn6      double with -DSYMGEN_MAX_N=6
+#   make -C runtime_c/tests lint       library sources: flight warning set plus extra warnings
+#                                      (double, float, MAX_N 1 and 64), -fanalyzer, and a
+#                                      grep for allocation / stdio / exit calls
 # Every configuration compiles the runtime and the tests with the flight warning set and
 # -Werror; each run prints "N passed, N failed" as its last line and fails on any failure.
 CC      ?= cc
@@ -15,9 +18,9 @@ SRC     := $(wildcard $(RT)/src/*.c) toy_model.c test_runtime.c
 HDR     := $(wildcard $(RT)/include/*.h) toy_model.h
 SAN     := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
-.PHONY: all double float asan asan-double asan-float maxn6 clean
+.PHONY: all double float asan asan-double asan-float maxn6 lint clean
 
-all: double float asan maxn6
+all: lint double float asan maxn6
 
 $(BUILD):
 	mkdir -p $(BUILD)
@@ -44,6 +47,23 @@ asan-float: $(BUILD)/test_asan_float
 asan: asan-double asan-float
 maxn6: $(BUILD)/test_maxn6
 	./$(BUILD)/test_maxn6
+
+LIB_SRC := $(wildcard $(RT)/src/*.c)
+EXTRA_WARN := -Wmissing-prototypes -Wstrict-prototypes -Wcast-qual -Wundef -Wvla \
+              -Wredundant-decls -Wswitch-default
+lint: | $(BUILD)
+	@for defs in "" "-DSYMGEN_USE_FLOAT" "-DSYMGEN_MAX_N=1" "-DSYMGEN_MAX_N=64" \
+	             "-DSYMGEN_USE_FLOAT -DSYMGEN_MAX_N=1"; do \
+	  for f in $(LIB_SRC); do \
+	    $(CC) $(WARN) $(EXTRA_WARN) -O2 $$defs -I$(RT)/include -c $$f -o $(BUILD)/lint.o || exit 1; \
+	  done; \
+	done
+	@for f in $(LIB_SRC); do \
+	  $(CC) -std=c99 -O2 -fanalyzer -Werror -I$(RT)/include -c $$f -o $(BUILD)/lint.o || exit 1; \
+	done
+	@if grep -nE '\b(malloc|calloc|realloc|free|printf|fprintf|sprintf|puts|exit|abort)[[:space:]]*\(' \
+	    $(LIB_SRC) $(RT)/include/*.h; then echo "lint: forbidden call in the runtime"; exit 1; fi
+	@echo "lint: runtime sources clean"
 
 clean:
 	rm -rf $(BUILD)
