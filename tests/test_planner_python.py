@@ -434,10 +434,14 @@ C_CASES = [(name, {}) for name in list(PAPER) + [SINGULAR, SINGULAR_EXACT]] + [
 @pytest.mark.parametrize("name, solver", C_CASES, ids=[f"{n}{''.join('-' + str(v) for v in s.values())}" for n, s in C_CASES])
 def test_c_backend_agrees_with_python(c_build, name, solver):
     """docs/planner.md: the C runtime agrees with the reference planner to 1e-12 over whole
-    scenarios (shipped robot, so runs that stop at a limit are compared too)."""
-    sc = parse_scenario_text(with_solver((SCENARIOS_DIR / f"{name}.toml").read_text(), **solver),
-                             name, SCENARIOS_DIR)
-    py = run_python(sc)
+    scenarios (shipped robot, so runs that stop at a limit are compared too). Both do the
+    same floating-point operations in the same order, so in practice they agree bit for bit."""
+    if solver:
+        sc = parse_scenario_text(with_solver((SCENARIOS_DIR / f"{name}.toml").read_text(), **solver),
+                                 name, SCENARIOS_DIR)
+        py = run_python(sc)
+    else:
+        sc, py, _ = run(name)
     c = backends.run(sc, "c", build_dir=c_build)
     assert len(c["t"]) == len(py["t"]), f"C ran {len(c['t'])} rows, Python {len(py['t'])}"
     np.testing.assert_array_equal(c["status"], py["status"])

@@ -15,6 +15,7 @@ BACKENDS = ("python", "c")
 REPO_ROOT = Path(__file__).resolve().parents[2]
 RUN_LOG_KEYS = ("t", "status", "theta", "qdot", "quat", "p_e", "R_e", "b", "Aqdot",
                 "lam", "sigma", "singular", "p_d", "R_d")
+_LIBS: dict = {}   # (generated dir, build dir) -> library built in this process
 
 
 def c_config(sc: Scenario) -> dict:
@@ -38,7 +39,7 @@ def c_config(sc: Scenario) -> dict:
 
 def run_c(sc: Scenario, build_dir: str | Path | None = None,
           generated_dir: str | Path | None = None) -> dict:
-    """Build (once per build_dir) the C planner with the robot's generated model and run.
+    """Build (once per process and build_dir) the C planner with the robot's generated model and run.
 
     generated_dir defaults to generated/<robot> in the repository, build_dir to
     build/cplanner/<robot>."""
@@ -56,7 +57,10 @@ def run_c(sc: Scenario, build_dir: str | Path | None = None,
                                f"({sc.robot.source}): regenerate it")
     out = Path(build_dir) if build_dir is not None else REPO_ROOT / "build" / "cplanner" / name
     out.mkdir(parents=True, exist_ok=True)
-    lib = cplanner.build_shared_library(gen, out, precision="double")
+    key = (gen.resolve(), out.resolve())
+    lib = _LIBS.get(key)
+    if lib is None or not lib.is_file():
+        lib = _LIBS[key] = cplanner.build_shared_library(gen, out, precision="double")
     log = dict(cplanner.run(lib, f"{name}_model", c_config(sc), np.array(sc.theta0, dtype=float),
                             np.array(sc.quat0, dtype=float)))
     missing = [k for k in RUN_LOG_KEYS if k not in log]

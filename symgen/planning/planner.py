@@ -13,8 +13,7 @@ from enum import IntEnum
 
 import numpy as np
 
-from ..rotations import quat_to_matrix
-from .profiles import LinePath, RotationPath, Trapezoid, axis_angle
+from .profiles import LinePath, RotationPath, Trapezoid, axis_angle, quat_matrix
 from .scenario import Scenario
 
 TASK_DIM = 6
@@ -151,14 +150,10 @@ def quat_rate(w0: np.ndarray, q: np.ndarray) -> np.ndarray:
     ])
 
 
-def quat_normalise(q: np.ndarray) -> np.ndarray:
-    return q / math.sqrt(float(q @ q))
-
-
-def orientation_error(R_e: np.ndarray, R_d: np.ndarray) -> np.ndarray:
-    """e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] (eq. (11) form)."""
-    return 0.5 * (np.cross(R_e[:, 0], R_d[:, 0]) + np.cross(R_e[:, 1], R_d[:, 1])
-                  + np.cross(R_e[:, 2], R_d[:, 2]))
+def quat_normalise(q) -> np.ndarray:
+    q0, q1, q2, q3 = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    nq = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    return np.array([q0 / nq, q1 / nq, q2 / nq, q3 / nq])
 
 
 # ----------------------------------------------------------------- the planner
@@ -169,13 +164,23 @@ class Rates:
 
     __slots__ = ("status", "qdot", "w0", "b", "Aqdot", "lam", "sigma", "singular")
 
-    def __init__(self, status, qdot, w0, b, Aqdot, lam, sigma, singular):
+    def __init__(self, status, qdot=None, w0=None, b=None, Aqdot=None, lam=0.0, sigma=0.0, singular=0):
         self.status, self.qdot, self.w0, self.b, self.Aqdot = status, qdot, w0, b, Aqdot
         self.lam, self.sigma, self.singular = lam, sigma, singular
 
 
 class Planner:
-    """One scenario's planner: init (paths, model buffers) and `step`."""
+    """One scenario's planner: init (paths, model buffers) and `step`.
+
+    Steps 2-8 run on Python floats: every sum is accumulated left to right from 0.0 in the
+    order below (the C runtime's loops), every product is a plain multiply. With this
+    robot's G_v (cond ~ 3e3 .. 1e5) the normal equations amplify a one-ulp difference by
+    cond(A)^2, so agreement to 1e-12 over a run needs the same operations, not just the
+    same formulas:
+      M_ij = sum_k A_ik A_jk;  qdot_k = sum_i A_ik y_i;  (A qdot)_i = sum_k A_ik qdot_k;
+      w_0i = sum_k Jlm_w_ik qdot_k;  (H_s w_0d)_i = sum_k H_s,ik w_0d,k;
+      e_o = 1/2 ((0 + c_0) + c_1) + c_2), c_j = R_e[:, j] x R_d[:, j].
+    """
 
     def __init__(self, sc: Scenario):
         self.sc = sc
@@ -193,23 +198,30 @@ class Planner:
         outs = [self._out[e - k:e] for k, e in zip(sizes, ends)]
         for i, o in enumerate(outs):
             self._buf.set_res(i, memoryview(o))
-        # column-major outputs seen as matrices (views on the buffer)
-        out = {f.name_out(i): o.reshape(f.size1_out(i), f.size2_out(i), order="F") for i, o in enumerate(outs)}
-        self.Hs, self.H, self.Jg, self.Jlm_w, self.R_e = out["Hs"], out["H"], out["Jg"], out["Jlm_w"], out["R_e"]
-        self.p_e = out["p_e"].ravel()
+        # offsets of the (column-major) outputs in the buffer, and numpy views of the pose
+        self._at = {f.name_out(i): int(e - k) for i, (k, e) in enumerate(zip(sizes, ends))}
+        self.p_e = outs[f.index_out("p_e")]
+        self.R_e = outs[f.index_out("R_e")].reshape(3, 3, order="F")
+        # rows of A as slices of the buffer (start, stop, step) over the n columns
+        at = self._at
+        jg = [(at["Jg"] + r, at["Jg"] + 6 * n, 6) for r in range(6)]
+        h = [(at["H"] + r, at["H"] + 3 * n, 3) for r in range(3)]
+        self._rows = jg if sc.mode == 1 else h + (jg[0:3] if sc.mode in (2, 4) else jg[3:6])
 
         self.lower, self.upper = sc.robot.lower_limits, sc.robot.upper_limits
-        self.rate_limit = sc.robot.rate_limits
+        self._rate_limit = sc.robot.rate_limits.tolist()
         self.profile = Trapezoid(sc.t_f, sc.t_s)
         # paths start at the model's own start pose (what the C runtime computes at init)
         self.eval_terms(sc.quat0, sc.theta0)
         self.line = LinePath(self.p_e.copy(), np.asarray(sc.p_target, dtype=float))
-        self.rot = RotationPath(self.R_e.copy(), sc.R_target)
+        self.rot = RotationPath(self.R_e.tolist(), sc.R_target)
+        self._p0, self._d = self.line.p0.tolist(), self.line.d.tolist()
+        self._w_dir = self.rot._u_phi.tolist()      # u phi
         if sc.steers_base:
-            u_b, phi_b = axis_angle(quat_to_matrix(sc.quat0), quat_to_matrix(sc.quat_target))
-            self._base_u_phi = u_b * phi_b
+            u_b, phi_b = axis_angle(quat_matrix(sc.quat0), quat_matrix(sc.quat_target))
+            self._base_dir = [x * phi_b for x in u_b]
         else:
-            self._base_u_phi = np.zeros(3)
+            self._base_dir = [0.0, 0.0, 0.0]
 
     # step 1
     def eval_terms(self, quat, theta) -> bool:
@@ -227,28 +239,57 @@ class Planner:
         """Steps 1-8 at state (quat, theta), time t."""
         sc = self.sc
         if not self.eval_terms(quat, theta):
-            return Rates(Status.MODEL, None, None, None, None, 0.0, 0.0, 0)
-        mode = sc.mode
+            return Rates(Status.MODEL)
+        v = self._out.tolist()
+        at, n, mode = self._at, self.n, sc.mode
         s, sdot = self.profile(t)
         K = sc.feedback_gain
-        # step 2: task matrix and right-hand side
+        # step 2: right-hand side b and task matrix A (rows)
         if mode in (1, 2, 4):
-            lin = self.line.velocity(sdot)
+            d = self._d
+            task = [sdot * d[0], sdot * d[1], sdot * d[2]]
             if K != 0.0:
-                lin = lin + K * (self.line.position(s) - self.p_e)
+                p0, pe = self._p0, v[at["p_e"]:at["p_e"] + 3]
+                task = [task[i] + K * ((p0[i] + s * d[i]) - pe[i]) for i in range(3)]
         if mode in (1, 3, 5):
-            ang = self.rot.angular_velocity(sdot)
+            wd = self._w_dir
+            ang = [wd[0] * sdot, wd[1] * sdot, wd[2] * sdot]
             if K != 0.0:
-                ang = ang + K * orientation_error(self.R_e, self.rot.rotation(s))
+                Rd, re = self.rot.rotation_rows(s), at["R_e"]
+                eo = [0.0, 0.0, 0.0]
+                for j in range(3):
+                    a0, a1, a2 = v[re + 3 * j], v[re + 3 * j + 1], v[re + 3 * j + 2]
+                    b0, b1, b2 = Rd[0][j], Rd[1][j], Rd[2][j]
+                    eo[0] += a1 * b2 - a2 * b1
+                    eo[1] += a2 * b0 - a0 * b2
+                    eo[2] += a0 * b1 - a1 * b0
+                ang = [ang[i] + K * (0.5 * eo[i]) for i in range(3)]
+            task = ang if mode != 1 else task + ang
         if mode == 1:
-            A = self.Jg
-            b = np.concatenate((lin, ang))
+            b = task
         else:
-            A = np.vstack((self.H, self.Jg[0:3] if mode in (2, 4) else self.Jg[3:6]))
-            top = -(self.Hs @ (self._base_u_phi * sdot)) if mode in (4, 5) else np.zeros(3)
-            b = np.concatenate((top, lin if mode in (2, 4) else ang))
-        # step 3
-        M = (A @ A.T).tolist()
+            top = [0.0, 0.0, 0.0]
+            if mode in (4, 5):
+                w0d = [x * sdot for x in self._base_dir]
+                hs = at["Hs"]
+                for i in range(3):
+                    acc = 0.0
+                    for k in range(3):
+                        acc += v[hs + i + 3 * k] * w0d[k]
+                    top[i] = -acc
+            b = top + task
+        A = [v[i:j:k] for i, j, k in self._rows]
+        # step 3: M = A A^T
+        M = [[0.0] * 6 for _ in range(6)]
+        for j in range(6):
+            Aj = A[j]
+            for i in range(j, 6):
+                Ai = A[i]
+                acc = 0.0
+                for k in range(n):
+                    acc += Ai[k] * Aj[k]
+                M[i][j] = acc
+                M[j][i] = acc
         # steps 4-6: factorisation, conditioning, damping
         eps = sc.epsilon
         damping = sc.damping
@@ -258,7 +299,7 @@ class Planner:
             mc = with_diagonal(M, lam2)
             L = cholesky(mc)
             if L is None:
-                return Rates(Status.FACTOR, None, None, None, None, lam, 0.0, 1)
+                return Rates(Status.FACTOR, lam=lam, sigma=0.0, singular=1)
             sigma = sigma_estimate(L, mc, lam2)
         else:
             L = cholesky(M)
@@ -266,7 +307,7 @@ class Planner:
             lam = 0.0
             if damping == "none":
                 if L is None or sigma < eps:
-                    return Rates(Status.SINGULAR, None, None, None, None, 0.0, sigma, 1)
+                    return Rates(Status.SINGULAR, lam=0.0, sigma=sigma, singular=1)
             elif sigma < eps:
                 r = sigma / eps
                 lam2 = sc.lambda_max * sc.lambda_max * (1.0 - r * r)
@@ -274,16 +315,34 @@ class Planner:
                 if lam > 0.0:
                     L = cholesky(with_diagonal(M, lam2))
                     if L is None:
-                        return Rates(Status.FACTOR, None, None, None, None, lam, sigma, 1)
+                        return Rates(Status.FACTOR, lam=lam, sigma=sigma, singular=1)
         singular = 1 if sigma < eps else 0
-        # step 7
-        y = cho_solve(L, b.tolist())
-        qdot = A.T @ np.array(y)
-        Aqdot = A @ qdot
+        # step 7: y = (M + lambda^2 I)^-1 b, qdot = A^T y, achieved A qdot
+        y = cho_solve(L, b)
+        qdot = [0.0] * n
+        for k in range(n):
+            acc = 0.0
+            for i in range(6):
+                acc += A[i][k] * y[i]
+            qdot[k] = acc
+        Aqdot = [0.0] * 6
+        for i in range(6):
+            Ai = A[i]
+            acc = 0.0
+            for k in range(n):
+                acc += Ai[k] * qdot[k]
+            Aqdot[i] = acc
+        jw = at["Jlm_w"]
+        w0 = [0.0, 0.0, 0.0]
+        for i in range(3):
+            acc = 0.0
+            for k in range(n):
+                acc += v[jw + i + 3 * k] * qdot[k]
+            w0[i] = acc
         # step 8
-        status = Status.RATE_LIMIT if (np.abs(qdot) > self.rate_limit).any() else Status.OK
-        w0 = self.Jlm_w @ qdot
-        return Rates(status, qdot, w0, b, Aqdot, lam, sigma, singular)
+        limit = self._rate_limit
+        status = Status.RATE_LIMIT if any(abs(qdot[k]) > limit[k] for k in range(n)) else Status.OK
+        return Rates(status, np.array(qdot), w0, np.array(b), np.array(Aqdot), lam, sigma, singular)
 
     def step(self, quat, theta, k: int):
         """One step from (quat, theta) at t_k = k dt. Returns (info, quat_next, theta_next,
@@ -298,8 +357,9 @@ class Planner:
             theta_n = theta + dt * r1.qdot
             quat_n = quat_exp_left(r1.w0, dt, quat)
         else:
+            h2 = dt / 2.0
             kt, kq = [r1.qdot], [quat_rate(r1.w0, quat)]
-            for c, tc in ((0.5 * dt, t + 0.5 * dt), (0.5 * dt, t + 0.5 * dt), (dt, t + dt)):
+            for c, tc in ((h2, t + h2), (h2, t + h2), (dt, t + dt)):
                 q_c, theta_c = quat + c * kq[-1], theta + c * kt[-1]
                 ri = self.rates(q_c, theta_c, tc)
                 if ri.status != Status.OK:
@@ -307,8 +367,9 @@ class Planner:
                     return r1, None, None, p_e, R_e
                 kt.append(ri.qdot)
                 kq.append(quat_rate(ri.w0, q_c))
-            theta_n = theta + (dt / 6.0) * (kt[0] + 2.0 * kt[1] + 2.0 * kt[2] + kt[3])
-            quat_n = quat_normalise(quat + (dt / 6.0) * (kq[0] + 2.0 * kq[1] + 2.0 * kq[2] + kq[3]))
+            h6 = dt / 6.0
+            theta_n = theta + h6 * (kt[0] + 2.0 * kt[1] + 2.0 * kt[2] + kt[3])
+            quat_n = quat_normalise(quat + h6 * (kq[0] + 2.0 * kq[1] + 2.0 * kq[2] + kq[3]))
         # step 10
         if ((theta_n < self.lower) | (theta_n > self.upper)).any():
             r1.status = Status.JOINT_LIMIT
