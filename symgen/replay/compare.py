@@ -49,6 +49,10 @@ def wrap_deg(x):
     return (np.asarray(x) + 180.0) % 360.0 - 180.0
 
 
+def _rel(a, scale):
+    return None if a is None or scale is None else (a / scale if scale > 0 else a)
+
+
 def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
     """(series, summary): per-sample comparison arrays and the summary dict."""
     scale = joint_scale(robot)
@@ -95,13 +99,17 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
         "max_ee_attitude_diff_deg": mx(s["ee_att_diff"]),
         "max_linear_momentum": mx(s["P_norm"]),
         "max_angular_momentum": mx(s["L_norm"]),
+        "arm_momentum_scale": [mx(sim["P_arm"]), mx(sim["L_arm"])],
+        "max_linear_momentum_rel": _rel(mx(s["P_norm"]), mx(sim["P_arm"])),
+        "max_angular_momentum_rel": _rel(mx(s["L_norm"]), mx(sim["L_arm"])),
         "max_com_offset_m": mx(s["com_norm"]),
         "max_joint_tracking_error": mx(s["theta_err"]),
         "max_joint_tracking_error_per_joint": [float(v) for v in np.max(np.abs(s["theta_err"]), axis=0)],
         "max_joint_tracking_error_substep": float(np.max(sim["max_track_substep"] / scale)),
         "joint_units": ["deg" if l.joint == "revolute" else "m" for l in robot.links],
         "max_torque": [float(v) for v in np.max(np.abs(sim["tau"]), axis=0)],
-        "momentum_units": "P: kg m/s, L: kg m^2/s (about the system CoM, world axes)",
+        "momentum_units": "P: kg m/s, L: kg m^2/s (about the system CoM, world axes); arm_momentum_scale: "
+                      "max |P|, |L| of the joint motion with the base held still; *_rel = max / scale",
         "wall_time_s": float(info["wall_time_s"]),
     }
     return s, summary

@@ -76,6 +76,7 @@ class PiecewiseCubic:
         self.c2 = (3.0 * dy / h - 2.0 * m[:-1] - m[1:]) / h
         self.c3 = (m[:-1] + m[1:] - 2.0 * dy / h) / (h * h)
         self.y_end, self.m_end = y[-1], m[-1]
+        self._C = np.ascontiguousarray(np.stack([self.c0, self.c1, self.c2, self.c3], axis=1))  # (K, 4, n)
 
     @property
     def intervals(self) -> int:
@@ -89,11 +90,9 @@ class PiecewiseCubic:
         if k is None:
             k = self.interval(t)
         s = t - self.t[k]
-        c1, c2, c3 = self.c1[k], self.c2[k], self.c3[k]
-        pos = self.c0[k] + s * (c1 + s * (c2 + s * c3))
-        vel = c1 + s * (2.0 * c2 + 3.0 * s * c3)
-        acc = 2.0 * c2 + 6.0 * s * c3
-        return pos, vel, acc
+        s2 = s * s
+        basis = np.array([[1.0, s, s2, s2 * s], [0.0, 1.0, 2.0 * s, 3.0 * s2], [0.0, 0.0, 2.0, 6.0 * s]])
+        return basis @ self._C[k]  # rows: theta, theta_dot, theta_ddot
 
 
 def sample_rule_residuals(t, theta, qdot) -> tuple[float, float]:

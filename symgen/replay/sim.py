@@ -60,6 +60,8 @@ class ComputedTorque:
         self.kp, self.kd = float(kp), float(kd)
         self.M = np.zeros((self.m.nv, self.m.nv))
         self.tau = np.zeros(self.n)
+        self._Lbb = np.zeros((6, 6))
+        self._qacc_b = np.zeros(6)
 
     def torque(self, des) -> np.ndarray:
         """Joint torques at the state in `d` (mj_fwdPosition / mj_fwdVelocity already run)
@@ -68,9 +70,13 @@ class ComputedTorque:
         pos, vel, acc = des
         a = acc + self.kd * (vel - d.qvel[6:]) + self.kp * (pos - d.qpos[7:])
         mujoco.mj_fullM(m, d, M)
-        c = d.qfrc_bias
-        qacc_b = -np.linalg.solve(M[:6, :6], c[:6] + M[:6, 6:] @ a)
-        return M[6:, :6] @ qacc_b + M[6:, 6:] @ a + c[6:]
+        y = M[:, 6:] @ a + d.qfrc_bias           # generalised force for qacc = [0; a]
+        Lbb = self._Lbb
+        Lbb[:] = M[:6, :6]
+        if mujoco.mju_cholFactor(Lbb, 0.0) != 6:
+            raise FloatingPointError("base block of the mass matrix is not positive definite")
+        mujoco.mju_cholSolve(self._qacc_b, Lbb, y[:6])
+        return y[6:] - M[6:, :6] @ self._qacc_b  # qacc_b = -M_bb^-1 y_b
 
     def accel(self, qpos, qvel, des) -> np.ndarray:
         """qacc of the closed loop at (qpos, qvel); sets self.tau."""
@@ -125,9 +131,14 @@ class ComputedTorque:
         mujoco.mj_fwdVelocity(m, d)
         p_e, R_e = self.ref.ee_pose()
         P, L = self.ref.momentum()
+        # scale for the momentum: what the joint motion would carry with the base held still
+        # (rows of the free joint: linear momentum, angular momentum about the base CoM)
+        mujoco.mj_fullM(m, d, self.M)
+        arm = self.M[:6, 6:] @ qvel[6:]
         return dict(quat=qpos[3:7] / np.linalg.norm(qpos[3:7]), theta=qpos[7:].copy(),
                     theta_dot=qvel[6:].copy(), p_e=p_e, R_e=R_e, P=P, L=L, com=self.ref.com(),
-                    w0=self.ref.base_rotation() @ qvel[3:6], r_0=qpos[:3].copy())
+                    w0=self.ref.base_rotation() @ qvel[3:6], r_0=qpos[:3].copy(),
+                    P_arm=np.linalg.norm(arm[:3]), L_arm=np.linalg.norm(arm[3:]))
 
 
 def replay(traj: Trajectory, robot: Robot, physics_dt: float = DEFAULT_PHYSICS_DT,
@@ -155,7 +166,8 @@ def replay(traj: Trajectory, robot: Robot, physics_dt: float = DEFAULT_PHYSICS_D
 
     K = len(traj.t) - 1
     n = robot.n
-    rec = {key: [] for key in ("quat", "theta", "theta_dot", "p_e", "R_e", "P", "L", "com", "w0", "r_0")}
+    rec = {key: [] for key in ("quat", "theta", "theta_dot", "p_e", "R_e", "P", "L", "com", "w0", "r_0",
+                               "P_arm", "L_arm")}
     tau = np.zeros((K + 1, n))
     max_track = np.zeros(n)  # |theta - theta_d| at every physics step, per joint
     steps = 0

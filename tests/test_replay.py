@@ -1,0 +1,328 @@
+"""Physics replay (symgen.replay): planned joint trajectories driven by computed torque on the
+free-floating robot in MuJoCo, the base left free, against the planner's own prediction.
+
+Runs: the shipped paper scenarios 4.1 (mode 1), 4.2 (mode 3) and 4.3 (mode 2), planned with
+`symgen plan` at the shipped dt = 0.01 s and at dt = 0.001 s (the same scenario files with
+only timing.dt changed, in tmp_path), each replayed at a 1e-3 s physics step.
+
+paper-4.3 needs joint 6 at up to 210 deg/s (it is the reaction wheel that holds the base)
+and joint 4 slightly above 10 deg/s at dt = 0.001, beyond the shipped robot's 10 deg/s
+planner limits (the plan stops with RATE_LIMIT after 0.79 s). Its runs here use a copy of
+the shipped robot file with only the planner limits widened (rate limits 400 deg/s, joint 6
+range +-3600 deg): masses, inertias and geometry are the shipped ones (checked), and the
+scenario names the copy, so planner and replay read the same file.
+
+The planner integrates with explicit Euler (eq. (16)); that O(dt) error is what the replay
+measures. Bounds (deg): base attitude, MuJoCo vs planned, <= 2e-3 at dt = 0.01 and <= 2e-4
+at dt = 0.001 for modes 1, 2 and 3 (for 2 and 3 also the base's own change, the planner
+predicting none); the ratio of the two is close to 10 (first order). Measured
+(mode 1 / 2 / 3, dt = 0.01): 7.6e-4 / 8.6e-4 / 4.1e-5 deg, ten times less at dt = 0.001.
+"""
+import dataclasses
+import json
+import math
+import re
+import shutil
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+mujoco = pytest.importorskip("mujoco")
+
+import symgen  # noqa: E402
+from symgen.cli import main as symgen_main  # noqa: E402
+from symgen.planning.scenario import SCENARIOS_DIR, load_scenario  # noqa: E402
+from symgen.reference.mujoco_model import MujocoReference  # noqa: E402
+from symgen.replay import (REPLAY_CSV, REPLAY_SUMMARY, TrajectoryError, load_trajectory,  # noqa: E402
+                           replay_file, replay_nlp, replay_trajectory)
+from symgen.replay.compare import quat_mul  # noqa: E402
+from symgen.replay.demo import replay_all  # noqa: E402
+from symgen.robot import ROBOTS_DIR  # noqa: E402
+
+DTS = (0.01, 0.001)
+BASE_TOL_DEG = {0.01: 2e-3, 0.001: 2e-4}   # base attitude, MuJoCo vs planner
+RUNS = {1: "paper-4.1", 2: "paper-4.3", 3: "paper-4.2"}  # mode -> shipped scenario
+WIDE_ROBOT = "xu2008_wide_limits.toml"
+MOMENTUM_REL_TOL = 1e-9     # max |P|, |L| over the arm's own momentum (base held still)
+MOMENTUM_ABS_TOL = 1e-9     # kg m/s, kg m^2/s
+COM_TOL = 1e-9              # m
+TRACK_TOL_DEG = 1e-6        # joint tracking error at the samples
+LEVER_M = 2.5               # EE position difference <= LEVER_M * base attitude difference (rad)
+
+
+def wide_limits_robot(path: Path) -> Path:
+    """The shipped xu2008 file with only the planner limits widened (see the module doc)."""
+    text = (ROBOTS_DIR / "xu2008.toml").read_text()
+    text, n_rate = re.subn(r"(?m)^rate_limit\s*=.*$", "rate_limit = 400.0", text)
+    head, sep, tail = text.partition('name = "B6"')
+    tail, n_lim = re.subn(r"(?m)^limits\s*=.*$", "limits = [-3600.0, 3600.0]", tail, count=1)
+    assert n_rate == 6 and n_lim == 1 and sep
+    path.write_text(head + sep + tail)
+    return path
+
+
+def scenario_copy(name: str, dt: float, folder: Path, robot: str | None = None) -> Path:
+    """The shipped scenario with timing.dt (and optionally robot) replaced."""
+    text = (SCENARIOS_DIR / f"{name}.toml").read_text()
+    text, n = re.subn(r"(?m)^dt\s*=.*$", f"dt = {dt!r}", text)
+    assert n == 1
+    if robot is not None:
+        text, n = re.subn(r'(?m)^robot\s*=.*$', f'robot = "{robot}"', text)
+        assert n == 1
+    path = folder / f"{name}.toml"
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """{dt: {"plans": folder, "replays": {mode: summary}, "scenarios": {mode: path}}}."""
+    root = tmp_path_factory.mktemp("replay")
+    out = {}
+    for dt in DTS:
+        tag = f"dt{dt:g}"
+        scen_dir = root / "scenarios" / tag
+        scen_dir.mkdir(parents=True)
+        wide_limits_robot(scen_dir / WIDE_ROBOT)
+        plans = root / "plans" / tag
+        scen = {}
+        for mode, name in RUNS.items():
+            scen[mode] = scenario_copy(name, dt, scen_dir, WIDE_ROBOT if mode == 2 else None)
+            rc = symgen_main(["plan", "--scenario", str(scen[mode]), "--out", str(plans / name), "--no-figures"])
+            assert rc == 0, f"{name} at dt = {dt}: the plan did not complete"
+        rows = replay_all(plans, root / "replays" / tag, figures=False, verbose=False)
+        by_name = {r["run"]: r for r in rows}
+        assert all("error" not in r for r in rows), rows
+        out[dt] = {"plans": plans, "replays": {m: by_name[n] for m, n in RUNS.items()}, "scenarios": scen,
+                   "out": root / "replays" / tag}
+    return out
+
+
+# ------------------------------------------------------------------ planner vs physics
+
+
+@pytest.mark.parametrize("dt", DTS)
+@pytest.mark.parametrize("mode", [2, 3])
+def test_base_still_modes_2_3(runs, mode, dt):
+    s = runs[dt]["replays"][mode]
+    assert s["mode"] == mode and s["trajectory_complete"] and s["t_f"] == pytest.approx(20.0)
+    tol = BASE_TOL_DEG[dt]
+    assert s["max_base_attitude_diff_deg"] <= tol, s["max_base_attitude_diff_deg"]
+    # the base itself stays still (the planner predicts a still base, up to its own damping)
+    assert s["max_base_attitude_change_sim_deg"] <= tol + s["max_base_attitude_change_plan_deg"]
+
+
+@pytest.mark.parametrize("dt", DTS)
+def test_base_follows_planner_mode_1(runs, dt):
+    s = runs[dt]["replays"][1]
+    assert s["trajectory_complete"]
+    assert s["max_base_attitude_change_sim_deg"] > 1.0  # the base really turns (3.58 deg)
+    assert s["max_base_attitude_diff_deg"] <= BASE_TOL_DEG[dt], s["max_base_attitude_diff_deg"]
+
+
+@pytest.mark.parametrize("mode", [1, 2, 3])
+def test_first_order_convergence(runs, mode):
+    """The planner's Euler step is the error source: dt / 10 gives a tenth of the difference."""
+    coarse = runs[0.01]["replays"][mode]["max_base_attitude_diff_deg"]
+    fine = runs[0.001]["replays"][mode]["max_base_attitude_diff_deg"]
+    assert 7.0 < coarse / fine < 13.0, (coarse, fine)
+
+
+@pytest.mark.parametrize("dt", DTS)
+@pytest.mark.parametrize("mode", [1, 2, 3])
+def test_momentum_tracking_and_end_effector(runs, mode, dt):
+    s = runs[dt]["replays"][mode]
+    assert s["max_linear_momentum"] <= MOMENTUM_ABS_TOL and s["max_angular_momentum"] <= MOMENTUM_ABS_TOL
+    assert s["max_linear_momentum_rel"] <= MOMENTUM_REL_TOL and s["max_angular_momentum_rel"] <= MOMENTUM_REL_TOL
+    assert min(s["arm_momentum_scale"]) > 1e-4  # the scale is the arm's real momentum
+    assert s["max_com_offset_m"] <= COM_TOL
+    assert s["max_joint_tracking_error"] <= TRACK_TOL_DEG
+    assert s["max_joint_tracking_error_substep"] <= TRACK_TOL_DEG
+    # the joints match, so the EE difference is the base attitude difference times a lever
+    assert s["max_ee_position_diff_m"] <= LEVER_M * math.radians(s["max_base_attitude_diff_deg"]) + 1e-9
+    assert s["max_ee_attitude_diff_deg"] <= s["max_base_attitude_diff_deg"] * 1.01 + 1e-9
+
+
+def test_same_robot_file(runs):
+    """The replay loads the robot file the planner used (from summary.json), and its MuJoCo
+    model carries that file's mass properties."""
+    for dt in DTS:
+        for mode, path in runs[dt]["scenarios"].items():
+            s = runs[dt]["replays"][mode]
+            robot = load_scenario(path).robot
+            assert s["robot_sha256"] == robot.sha256 and Path(s["robot_source"]) == Path(robot.source)
+    wide = load_scenario(runs[0.01]["scenarios"][2]).robot
+    shipped = symgen.load_robot("xu2008")
+    assert wide.sha256 != shipped.sha256
+    for a, b in zip(wide.links, shipped.links):
+        assert a.body.mass == b.body.mass and np.array_equal(a.body.inertia, b.body.inertia)
+        assert np.array_equal(a.a, b.a) and np.array_equal(a.b, b.b) and np.array_equal(a.axis, b.axis)
+    ref = MujocoReference(wide)
+    assert np.allclose(ref.model.body_mass[1:], shipped.masses, rtol=0, atol=1e-12)
+
+
+# ------------------------------------------------------------------ physics settings
+
+
+def truncated(plan_dir: Path, rows: int, dest: Path) -> Path:
+    """A copy of a plan with only its first `rows` rows (and its summary.json)."""
+    dest.mkdir(parents=True)
+    lines = (plan_dir / "trajectory.csv").read_text().splitlines()
+    (dest / "trajectory.csv").write_text("\n".join(lines[:rows + 1]) + "\n")
+    shutil.copy(plan_dir / "summary.json", dest / "summary.json")
+    return dest / "trajectory.csv"
+
+
+def test_physics_converged(runs, tmp_path):
+    """On the first 5 s of paper-4.1 (the base turns): physics step 1e-3 vs 2.5e-3, own RK4
+    vs MuJoCo's mj_step (torque held over the step), spline vs Hermite interpolation all give
+    the same base attitude far below the planner's difference."""
+    csv = truncated(runs[0.01]["plans"] / RUNS[1], 501, tmp_path / "m1_5s")
+    ref = replay_file(csv)
+    assert ref.summary["interpolation"] == "spline" and ref.summary["physics_steps"] == 5000
+    assert ref.summary["max_base_attitude_change_sim_deg"] > 0.5
+    variants = {
+        "coarse step": replay_file(csv, physics_dt=2.5e-3),
+        "mj_step": replay_file(csv, integrator="mujoco"),
+        "hermite": replay_file(csv, interpolation="hermite"),
+    }
+    for name, res in variants.items():
+        d = np.degrees(2 * np.arcsin(np.minimum(1.0, np.linalg.norm(
+            [quat_mul(a, b * [1, -1, -1, -1])[1:] for a, b in zip(res.sim["quat"], ref.sim["quat"])], axis=1))))
+        # measured: 2e-10 (coarse step), 3e-6 (mj_step: the zero-order hold), 6e-11 (hermite) deg
+        assert d.max() <= 0.05 * ref.summary["max_base_attitude_diff_deg"], (name, d.max())
+        assert d.max() <= (1e-5 if name == "mj_step" else 1e-8), (name, d.max())
+        assert res.summary["max_linear_momentum"] <= MOMENTUM_ABS_TOL
+
+
+def nlp_like_trajectory(folder: Path, n_int: int = 40, t_f: float = 8.0) -> Path:
+    """A trajectory.csv the way the NLP transcription defines it: piecewise-constant joint
+    accelerations (theta piecewise quadratic, rates C0), start and end at rest, the base
+    quaternion from w_0 = J_lm_w qdot integrated with RK4 (20 steps per interval)."""
+    robot = symgen.load_robot("xu2008")
+    model = symgen.build(robot)
+    n = robot.n
+    t = np.linspace(0.0, t_f, n_int + 1)
+    h = t_f / n_int
+    amp = np.radians([6.0, -8.0, 9.0, 5.0, -7.0, 9.5])
+    qdot = amp * np.sin(np.pi * t / t_f)[:, None] ** 2
+    theta = np.zeros((n_int + 1, n))
+    theta[0] = np.radians([0.0, 47.72, -43.82, 0.0, -93.91, 0.0])
+    for k in range(n_int):
+        theta[k + 1] = theta[k] + 0.5 * h * (qdot[k] + qdot[k + 1])
+    quat = np.zeros((n_int + 1, 4))
+    quat[0] = [1.0, 0.0, 0.0, 0.0]
+
+    def qrate(q, tt, k):
+        s = tt - t[k]
+        u = (qdot[k + 1] - qdot[k]) / h
+        th, thd = theta[k] + qdot[k] * s + 0.5 * u * s * s, qdot[k] + u * s
+        w = np.array(model.Jlm_w(q, th)) @ thd
+        return 0.5 * quat_mul(np.concatenate([[0.0], w]), q)
+
+    for k in range(n_int):
+        q, m = quat[k].copy(), 20
+        for j in range(m):
+            tt, dd = t[k] + j * h / m, h / m
+            k1 = qrate(q, tt, k)
+            k2 = qrate(q + 0.5 * dd * k1, tt + 0.5 * dd, k)
+            k3 = qrate(q + 0.5 * dd * k2, tt + 0.5 * dd, k)
+            k4 = qrate(q + dd * k3, tt + dd, k)
+            q = q + dd / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        quat[k + 1] = q / np.linalg.norm(q)
+    from symgen.rotations import matrix_to_euler_zyx
+
+    cols = (["t", "status"] + [f"theta_{i}" for i in range(1, n + 1)] + [f"qdot_{i}" for i in range(1, n + 1)]
+            + ["q_w", "q_x", "q_y", "q_z", "pe_x", "pe_y", "pe_z", "ee_z_deg", "ee_y_deg", "ee_x_deg"])
+    lines = [",".join(cols)]
+    for k in range(n_int + 1):
+        fk = model.fk(quat=quat[k], theta=theta[k])
+        pe, Re = np.array(fk["p_e"]).ravel(), np.array(fk["R_e"])
+        row = [t[k], 0, *np.degrees(theta[k]), *np.degrees(qdot[k]), *quat[k], *pe,
+               *np.degrees(matrix_to_euler_zyx(Re))]
+        lines.append(",".join(repr(float(v)) for v in row))
+    folder.mkdir(parents=True)
+    (folder / "trajectory.csv").write_text("\n".join(lines) + "\n")
+    (folder / "summary.json").write_text(json.dumps({"robot": "xu2008", "producer": "nlp-test", "mode": 1}))
+    return folder / "trajectory.csv"
+
+
+def test_nlp_piecewise_quadratic_replay(tmp_path):
+    """A piecewise-quadratic (NLP-style) trajectory is replayed on its exact joint path
+    (auto -> Hermite with the logged rates), so MuJoCo and the RK4-integrated prediction
+    agree to integration accuracy, not just to the Euler planner's O(dt)."""
+    csv = nlp_like_trajectory(tmp_path / "nlp")
+    res = replay_nlp(csv, tmp_path / "nlp_replay", figures=False)
+    s = res.summary
+    assert s["interpolation"] == "hermite" and s["producer"] == "nlp"
+    assert s["max_base_attitude_change_sim_deg"] > 0.3
+    assert s["max_base_attitude_diff_deg"] <= 1e-7, s["max_base_attitude_diff_deg"]
+    assert s["max_ee_position_diff_m"] <= 1e-8
+    assert s["max_linear_momentum_rel"] <= MOMENTUM_REL_TOL and s["max_angular_momentum_rel"] <= MOMENTUM_REL_TOL
+    assert (tmp_path / "nlp_replay" / REPLAY_SUMMARY).is_file()
+
+
+# ------------------------------------------------------------------ command line, outputs, demo
+
+
+def test_cli_simulate_outputs(runs, tmp_path, capsys):
+    csv = truncated(runs[0.01]["plans"] / RUNS[3], 301, tmp_path / "m3_3s")
+    out = tmp_path / "sim"
+    assert symgen_main(["simulate", "--trajectory", str(csv), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert "max base attitude diff [deg]" in printed
+    s = json.loads((out / REPLAY_SUMMARY).read_text())
+    for key in ("max_base_attitude_diff_deg", "max_ee_position_diff_m", "max_linear_momentum",
+                "max_angular_momentum", "max_joint_tracking_error", "scenario", "robot_sha256"):
+        assert key in s
+    assert s["scenario"] == RUNS[3] and s["rows"] == 301
+    header = (out / REPLAY_CSV).read_text().splitlines()[0].split(",")
+    for c in ("t", "q_w", "base_att_diff_deg", "ee_pos_diff_m", "P_x", "L_z", "theta_err_6", "tau_1"):
+        assert c in header
+    data = np.loadtxt(out / REPLAY_CSV, delimiter=",", skiprows=1)
+    assert data.shape == (301, len(header)) and np.isfinite(data).all()
+    for png in ("replay_base_attitude.png", "replay_end_effector.png", "replay_momentum.png", "replay_joints.png"):
+        assert (out / png).stat().st_size > 10_000
+    # an explicit robot with the wrong joint count, a trajectory without its columns
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,theta_1\n0,0\n1,0\n")
+    assert symgen_main(["simulate", "--trajectory", str(bad), "--out", str(tmp_path / "x"), "--robot", "xu2008"]) == 2
+    assert symgen_main(["simulate", "--trajectory", str(tmp_path / "missing.csv"), "--out", str(tmp_path / "x")]) == 2
+    assert "symgen simulate:" in capsys.readouterr().err
+
+
+def test_load_trajectory_rejects(tmp_path):
+    (tmp_path / "trajectory.csv").write_text("t,theta_1,q_w,q_x,q_y,q_z\n0,0,1,0,0,0\n1,0,1,0,0,0\n")
+    with pytest.raises(TrajectoryError, match="summary.json names no robot"):
+        load_trajectory(tmp_path / "trajectory.csv")
+    with pytest.raises(TrajectoryError, match="missing columns"):
+        load_trajectory(tmp_path / "trajectory.csv", "xu2008")
+    (tmp_path / "summary.json").write_text(json.dumps({"robot": "xu2008", "robot_sha256": "0" * 64}))
+    with pytest.raises(TrajectoryError, match="sha256"):
+        load_trajectory(tmp_path)
+
+
+def test_demo_table(runs, capsys):
+    out = runs[0.01]["out"]
+    table = (out / "replay_table.md").read_text()
+    for name in RUNS.values():
+        assert name in table
+    rows = json.loads((out / "replay_table.json").read_text())
+    assert {r["run"] for r in rows} == set(RUNS.values())
+    from symgen.replay.demo import format_table
+
+    assert format_table(rows).count("\n") == len(rows) + 1
+
+
+def test_initial_state_matches_first_row(runs):
+    """Base attitude of the first row, system CoM at the origin, zero momentum at t = 0."""
+    traj, robot = load_trajectory(runs[0.01]["plans"] / RUNS[1] / "trajectory.csv")
+    first = {k: getattr(traj, k)[:3] for k in ("t", "theta", "quat", "qdot", "status", "p_e", "R_e")}
+    res = replay_trajectory(dataclasses.replace(traj, **first), robot)
+    assert np.allclose(res.sim["quat"][0], traj.quat[0], atol=1e-15)
+    assert np.allclose(res.sim["theta"][0], traj.theta[0], atol=1e-15)
+    assert np.linalg.norm(res.sim["com"][0]) <= 1e-15
+    assert np.linalg.norm(res.sim["P"][0]) == 0.0 and np.linalg.norm(res.sim["L"][0]) == 0.0
+    assert np.linalg.norm(res.sim["p_e"][0] - traj.p_e[0]) <= 1e-12
