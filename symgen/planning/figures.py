@@ -126,15 +126,21 @@ def joints(sc: Scenario, log: dict, path: Path, plt) -> Path:
     fig, axs = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
     names = [l.name for l in sc.robot.links]
     cmap = plt.get_cmap("tab10")
+    # a stopped run's last row has no rates (the refused step): leave it out of the rate plot
+    r = slice(None, -1) if int(log["status"][-1]) != 0 else slice(None)
     for i in range(sc.robot.n):
         axs[0].plot(t, log["theta"][:, i] * js[i], color=cmap(i), label=names[i])
-        axs[1].plot(t, log["qdot"][:, i] * js[i], color=cmap(i), label=names[i])
+        axs[1].plot(t[r], log["qdot"][r, i] * js[i], color=cmap(i), label=names[i])
+    limits = np.unique(sc.robot.rate_limits * js)
+    rmax = np.abs(log["qdot"] * js).max()
+    for lim in limits[limits < 3 * max(rmax, 1e-300)]:
+        for sign in (1, -1):
+            axs[1].axhline(sign * lim, color="red", ls="--", lw=0.8)
     axs[0].set_ylabel("joint angle / deg")
     axs[1].set_ylabel("joint rate / deg/s")
     axs[1].set_xlabel("t / s")
-    rmax = np.abs(log["qdot"] * js).max()
     axs[1].set_title(f"max |rate| = {rmax:.3g} deg/s (rate limits: "
-                     + ", ".join(f"{x:g}" for x in np.unique(sc.robot.rate_limits * js)) + ")", fontsize=10)
+                     + ", ".join(f"{x:g}" for x in limits) + ", dashed when in range)", fontsize=10)
     for a in axs:
         a.grid(alpha=0.3)
         a.legend(fontsize=8, ncol=min(sc.robot.n, 6), loc="best")
@@ -168,7 +174,8 @@ def conditioning(sc: Scenario, log: dict, path: Path, plt) -> Path:
                            color="red", alpha=0.12, lw=0, label="singular region")
         a.grid(alpha=0.3)
         _mark_stop(a, log)
-    _title(fig, sc, log, f"conditioning and damping ({sc.damping}; {int(sing.sum())} singular-region rows)")
+    steps = sing[:-1] if int(log["status"][-1]) == 0 else sing   # a complete run's last row is a copy
+    _title(fig, sc, log, f"conditioning and damping ({sc.damping}; {int(steps.sum())} singular-region steps)")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
