@@ -1,9 +1,10 @@
 """The pure-Python reference planner: docs/planner.md "One planner step", literally.
 
 The model terms come from the CasADi `step` Function (evaluated through its buffer
-interface into preallocated numpy arrays); the 6x6 linear algebra (Cholesky, triangular
-solves, inverse iteration) is written out on Python floats in the order the page states,
-which is both the reference for the C runtime and faster than numpy at this size.
+interface into one preallocated numpy array). Everything after that (task matrix, A A^T,
+Cholesky, triangular solves, inverse iteration, rates, quaternion update) is written out
+on Python floats in a fixed operation order (see `Planner`), which makes it the bit-exact
+reference for the C runtime and is faster than numpy at this size.
 """
 from __future__ import annotations
 
@@ -16,7 +17,6 @@ import numpy as np
 from .profiles import LinePath, RotationPath, Trapezoid, axis_angle, quat_matrix
 from .scenario import Scenario
 
-TASK_DIM = 6
 SIGMA_ITERATIONS = 8
 PIVOT_RTOL = 1e-13
 TINY = sys.float_info.min          # "tiny" of the pivot test: the smallest normal double
@@ -216,7 +216,7 @@ class Planner:
         self.line = LinePath(self.p_e.copy(), np.asarray(sc.p_target, dtype=float))
         self.rot = RotationPath(self.R_e.tolist(), sc.R_target)
         self._p0, self._d = self.line.p0.tolist(), self.line.d.tolist()
-        self._w_dir = self.rot._u_phi.tolist()      # u phi
+        self._w_dir = self.rot.angular_velocity(1.0).tolist()      # u phi
         if sc.steers_base:
             u_b, phi_b = axis_angle(quat_matrix(sc.quat0), quat_matrix(sc.quat_target))
             self._base_dir = [x * phi_b for x in u_b]
@@ -371,6 +371,9 @@ class Planner:
             theta_n = theta + h6 * (kt[0] + 2.0 * kt[1] + 2.0 * kt[2] + kt[3])
             quat_n = quat_normalise(quat + h6 * (kq[0] + 2.0 * kq[1] + 2.0 * kq[2] + kq[3]))
         # step 10
+        if not (np.isfinite(theta_n).all() and np.isfinite(quat_n).all()):
+            r1.status = Status.NONFINITE
+            return r1, None, None, p_e, R_e
         if ((theta_n < self.lower) | (theta_n > self.upper)).any():
             r1.status = Status.JOINT_LIMIT
             return r1, None, None, p_e, R_e

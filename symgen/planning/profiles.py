@@ -130,7 +130,7 @@ def axis_angle(r0, rf) -> tuple[list[float], float]:
 
 @dataclass(frozen=True)
 class LinePath:
-    """p_d(t) = p_0 + s(t) d, v_d = sdot(t) d, d = p_f - p_0."""
+    """p_d(t) = p_0 + s(t) d, d = p_f - p_0 (the planner's v_d = sdot(t) d)."""
 
     p0: np.ndarray
     pf: np.ndarray
@@ -141,9 +141,6 @@ class LinePath:
 
     def position(self, s: float) -> np.ndarray:
         return self.p0 + s * self.d
-
-    def velocity(self, sdot: float) -> np.ndarray:
-        return sdot * self.d
 
 
 class RotationPath:
