@@ -31,9 +31,9 @@
 #error "xu2008_Gw needs work arrays; regenerate with a symgen that provides them"
 #endif
 
-static const symgen_real xu2008_lower[6] = { -4.71238898f, -4.71238898f, -4.71238898f, -4.71238898f, -4.71238898f, -4.71238898f };
-static const symgen_real xu2008_upper[6] = { 4.71238898f, 4.71238898f, 4.71238898f, 4.71238898f, 4.71238898f, 4.71238898f };
-static const symgen_real xu2008_rate_limit[6] = { 0.174532925f, 0.174532925f, 0.174532925f, 0.174532925f, 0.174532925f, 0.174532925f };
+static const symgen_real xu2008_lower[6] = { -4.71238898f, -4.71238898f, -4.71238898f, -4.71238898f, -4.71238898f, -62.8318531f };
+static const symgen_real xu2008_upper[6] = { 4.71238898f, 4.71238898f, 4.71238898f, 4.71238898f, 4.71238898f, 62.8318531f };
+static const symgen_real xu2008_rate_limit[6] = { 0.523598776f, 0.523598776f, 0.523598776f, 0.523598776f, 0.523598776f, 6.28318531f };
 
 const symgen_model_t xu2008_model = {
     XU2008_NAME,
