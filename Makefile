@@ -32,3 +32,9 @@ generated/$(ROBOT)_float/manifest.json: $(GEN_DEPS) | $(STAMP)
 generate: $(STAMP)
 	$(PY) -m symgen.cli generate $(ROBOT) --out generated/$(ROBOT) --precision double
 	$(PY) -m symgen.cli generate $(ROBOT) --out generated/$(ROBOT)_float --precision float
+
+# The main job: regenerate the paper robot's C, build the C planner, run the paper's five
+# scenarios through it, print the table and write the figures, replay them in MuJoCo.
+demo: $(STAMP)
+	$(MAKE) --no-print-directory generate
+	$(PY) -m symgen.demo --out out/demo

@@ -1,0 +1,82 @@
+"""`python -m symgen.demo --out DIR`: the paper's five scenarios through the C planner.
+
+Builds the C planner from generated/xu2008 + runtime_c, runs paper-4.1 .. paper-4.5 with
+the C backend, writes each run's trajectory.csv, summary.json and figures to DIR/<scenario>/,
+prints one summary table, then replays the five plans in MuJoCo and prints the
+planner-vs-physics differences (`make demo` calls this after `make generate`)."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .planning.backends import run as run_backend
+from .planning.output import summarize, write_summary, write_trajectory_csv
+from .planning.scenario import load_scenario
+
+PAPER = ["paper-4.1", "paper-4.2", "paper-4.3", "paper-4.4", "paper-4.5"]
+MODE_TEXT = {1: "EE pose", 2: "EE position, base still", 3: "EE orientation, base still",
+             4: "EE position, base steered", 5: "EE orientation, base steered"}
+
+
+def _vec(v, fmt="{:+.4f}") -> str:
+    return "[" + ", ".join(fmt.format(x) for x in v) + "]"
+
+
+def _opt(v, fmt) -> str:
+    return "-" if v is None else fmt.format(v)
+
+
+def table(rows: list[dict]) -> str:
+    head = ["scenario", "mode", "status", "base max change z,y,x (deg)", "base final z,y,x (deg)",
+            "EE pos err (m)", "EE ori err (deg)", "max rate (deg/s)", "min sigma"]
+    cells = [head] + [[
+        s["scenario"], f"{s['mode']} {MODE_TEXT[s['mode']]}", s["status"],
+        _vec(s["base_euler_zyx_max_change_deg"]), _vec(s["base_euler_zyx_final_deg"]),
+        _opt(s["ee_final_position_error_m"], "{:.2e}"), _opt(s["ee_final_orientation_error_deg"], "{:.2e}"),
+        f"{s['max_joint_rate_deg_s']:.1f}", f"{s['min_conditioning']:.2e}"] for s in rows]
+    w = [max(len(c[j]) for c in cells) for j in range(len(head))]
+    lines = ["| " + " | ".join(c.ljust(x) for c, x in zip(cells[0], w)) + " |",
+             "|" + "|".join("-" * (x + 2) for x in w) + "|"]
+    lines += ["| " + " | ".join(c.ljust(x) for c, x in zip(r, w)) + " |" for r in cells[1:]]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m symgen.demo", description=__doc__.splitlines()[0])
+    p.add_argument("--out", type=Path, default=Path("out/demo"))
+    p.add_argument("--backend", choices=["c", "python"], default="c")
+    p.add_argument("--no-replay", action="store_true", help="skip the MuJoCo physics replay")
+    p.add_argument("--no-figures", action="store_true")
+    args = p.parse_args(argv)
+    rows, ok = [], True
+    for name in PAPER:
+        sc = load_scenario(name)
+        log = run_backend(sc, args.backend, build_dir=args.out / "build")
+        out = args.out / name
+        out.mkdir(parents=True, exist_ok=True)
+        summary = summarize(sc, log, args.backend)
+        write_trajectory_csv(out / "trajectory.csv", sc, log)
+        write_summary(out / "summary.json", summary)
+        if not args.no_figures:
+            from .planning.figures import write_figures
+
+            write_figures(out, sc, log)
+        rows.append(summary)
+        ok = ok and bool(summary["complete"])
+        print(f"planned {name} ({args.backend} backend) -> {out}", flush=True)
+    print()
+    print(f"The paper's five scenarios, {args.backend} planner (xu2008, dt = 0.01 s, explicit Euler, open loop):")
+    print(table(rows))
+    print(f"\ntrajectory.csv, summary.json and figures in {args.out}/<scenario>/")
+    if not args.no_replay:
+        from .replay.demo import replay_all
+
+        print("\nMuJoCo physics replay of the five plans:")
+        replay = replay_all(args.out, args.out / "replay", figures=not args.no_figures, verbose=True)
+        ok = ok and not any("error" in r for r in replay)
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
