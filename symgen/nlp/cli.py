@@ -1,0 +1,96 @@
+"""`symgen optimize --scenario NAME_OR_PATH --out DIR`: optimize a whole path with IPOPT,
+verify it by an independent integration and write what `symgen plan` writes
+(trajectory.csv, summary.json, figures) plus knots.csv, the optimized joint table that
+the C playback (runtime_c/src/symgen_playback.c) interpolates."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..planning.output import joint_scale, write_summary, write_trajectory_csv
+from ..planning.scenario import ScenarioError, available_scenarios
+from .config import load_nlp_scenario
+from .optimize import NLPStatus, optimize
+
+
+def add_arguments(p):
+    shipped = [s for s in available_scenarios() if s.startswith("paper-nlp") or "nlp" in s]
+    p.add_argument("--scenario", required=True,
+                   help="shipped NLP scenario name (" + ", ".join(shipped) + ") or path to a scenario TOML "
+                        "file with an [nlp] table")
+    p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
+    p.add_argument("--no-figures", action="store_true", help="write only the CSV files and summary.json")
+    p.add_argument("--verbose", action="store_true", help="print IPOPT's iteration log")
+
+
+def knot_columns(n: int) -> list[str]:
+    return (["t"] + [f"theta_{i + 1}" for i in range(n)] + [f"qdot_{i + 1}" for i in range(n)]
+            + [f"qddot_{i + 1}" for i in range(n)])
+
+
+def write_knots_csv(path: Path, nsc, sol) -> Path:
+    """The optimized joint table: knot times, theta (deg), qdot (deg/s) and the constant
+    qddot of the interval that starts at the knot (deg/s^2; 0 on the last row); prismatic
+    joints in m, m/s, m/s^2."""
+    js = joint_scale(nsc.scenario)
+    qdd = np.vstack([sol.qddot, np.zeros((1, sol.qddot.shape[1]))])
+    table = np.column_stack([sol.t, sol.theta * js, sol.qdot * js, qdd * js])
+    with path.open("w") as f:
+        f.write(",".join(knot_columns(sol.theta.shape[1])) + "\n")
+        for row in table:
+            f.write(",".join(repr(float(v)) for v in row) + "\n")
+    return path
+
+
+def _fmt(v):
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, list):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    return str(v)
+
+
+def run(args) -> int:
+    try:
+        nsc = load_nlp_scenario(args.scenario)
+    except (ScenarioError, FileNotFoundError) as e:
+        print(f"symgen optimize: {e}", file=sys.stderr)
+        return 2
+    res = optimize(nsc, verbose=args.verbose)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    if res.log is not None:
+        written.append(write_trajectory_csv(out / "trajectory.csv", nsc.scenario, res.log))
+    if res.solution is not None:
+        written.append(write_knots_csv(out / "knots.csv", nsc, res.solution))
+    written.append(write_summary(out / "summary.json", res.summary))
+    if res.log is not None and not args.no_figures:
+        from ..planning.figures import write_figures
+
+        written += write_figures(out, nsc.scenario, res.log)
+    s = res.summary
+    ip = s["nlp"].get("ipopt", {})
+    ver = s.get("verification") or {}
+    lines = [
+        ("scenario", s["scenario"]), ("problem", s["nlp"]["problem"]), ("status", s["status"]),
+        ("message", s["message"]),
+        ("ipopt_status", ip.get("ipopt_status")), ("iterations", ip.get("iterations")),
+        ("solve_time_s", ip.get("solve_time_s")), ("objective", ip.get("objective")),
+        ("constraint_violation", ip.get("constraint_violation")),
+        ("warm_start", s["nlp"].get("warm_start", {}).get("used")),
+    ]
+    for k in ("ee_final_position_error_m", "ee_final_orientation_error_deg", "base_final_attitude_error_deg",
+              "base_euler_zyx_max_change_deg", "nlp_vs_verified_max_quat_diff_deg",
+              "nlp_vs_verified_final_position_diff_m", "max_rate_ratio", "passed"):
+        if k in ver:
+            lines.append(("verified " + k, ver[k]))
+    for k, v in lines:
+        print(f"{k:46s} {_fmt(v)}")
+    print("wrote " + ", ".join(str(p) for p in written))
+    if res.status != NLPStatus.OK:
+        print(f"symgen optimize: {s['status']}: {s['message']}", file=sys.stderr)
+        return 1
+    return 0

@@ -1,0 +1,308 @@
+"""Run one NLP scenario: reachability check, warm start, IPOPT, independent verification,
+and the planner-compatible run log and summary (symgen.planning.output)."""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from enum import IntEnum
+
+import numpy as np
+
+from ..planning.output import rotation_angles_deg, summarize, wrap_deg
+from ..planning.planner import Planner, Status, run_python
+from ..rotations import matrix_to_euler_zyx, quat_to_matrix, rotation_axis_angle
+from . import warmstart
+from .config import NLPScenario
+from .problem import Solution, Targets, Transcription
+from .verify import JointTable, integrate, quat_angle_deg
+
+REACH_MARGIN = 1.0 + 1e-9
+LIMIT_STATUSES = ("Maximum_Iterations_Exceeded", "Maximum_CpuTime_Exceeded", "Maximum_WallTime_Exceeded")
+INFEASIBLE_STATUSES = ("Infeasible_Problem_Detected",)
+
+
+class NLPStatus(IntEnum):
+    """Outcome of `symgen optimize` (summary.json "status" / "status_code"). Positive, so
+    they never collide with the runtime's negative symgen_status_t codes."""
+
+    OK = 0
+    UNREACHABLE = 101          # target beyond the arm's reach (checked before solving)
+    NLP_INFEASIBLE = 102       # IPOPT: Infeasible_Problem_Detected
+    NLP_LIMIT = 103            # IPOPT: iteration or time limit
+    NLP_FAILED = 104           # IPOPT: any other unsuccessful return
+    VERIFICATION_FAILED = 105  # IPOPT converged but the independent integration misses a tolerance
+
+
+@dataclass
+class Result:
+    status: NLPStatus
+    message: str
+    summary: dict
+    log: dict | None = None                 # run log (docs/planner.md) of the verification
+    solution: Solution | None = None        # knots
+    extra: dict = field(default_factory=dict)
+
+
+# ------------------------------------------------------------------ setup
+
+
+def targets_of(nsc: NLPScenario) -> Targets:
+    sc, o = nsc.scenario, nsc.nlp
+    robot = sc.robot
+    path = None
+    if o.problem == "track":
+        planner = Planner(sc)
+
+        def path(t, _p=planner):
+            p_d, R_d = _p.desired(t)
+            return np.asarray(p_d, dtype=float), np.asarray(R_d, dtype=float)
+
+    return Targets(
+        theta0=np.array(sc.theta0, dtype=float), quat0=np.array(sc.quat0, dtype=float),
+        p_target=np.array(sc.p_target, dtype=float), R_target=np.array(sc.R_target, dtype=float),
+        quat_base_target=None if o.quat_base_target is None else np.array(o.quat_base_target, dtype=float),
+        t_f=sc.t_f, t_s=sc.t_s, lower=robot.lower_limits, upper=robot.upper_limits,
+        rate_limit=robot.rate_limits, path=path,
+    )
+
+
+def reach_bound(robot) -> float:
+    """An upper bound on |p_e| over all configurations and base attitudes (origin at the
+    system CoM): |p_e - r_0| <= L = |b_0| + sum(|a_i| + |b_i|) (+ prismatic travel) and
+    |r_0| <= (m_arm / M) L, since r_0 = -sum m_i (r_i - r_0) / M."""
+    L = float(np.linalg.norm(robot.b0))
+    for l in robot.links:
+        L += float(np.linalg.norm(l.a) + np.linalg.norm(l.b))
+        if l.joint == "prismatic":
+            L += max(abs(l.limits[0]), abs(l.limits[1]))
+    m_arm = robot.total_mass - robot.base.mass
+    return L * (1.0 + m_arm / robot.total_mass)
+
+
+def warm_start(nsc: NLPScenario, tr: Transcription):
+    """Knot arrays for IPOPT and a description of where they came from."""
+    sc, o, tg = nsc.scenario, nsc.nlp, tr.tg
+    info = {"requested": o.warm_start}
+    if o.warm_start == "dls":
+        t0 = time.perf_counter()
+        log = run_python(sc)
+        info["dls_time_s"] = time.perf_counter() - t0
+        status = Status(int(log["status"][-1]))
+        info["dls_status"] = status.name
+        if status == Status.OK and len(log["t"]) == sc.steps + 1:
+            eul = np.degrees(np.array([matrix_to_euler_zyx(quat_to_matrix(q)) for q in log["quat"]]))
+            info["dls_base_euler_zyx_max_change_deg"] = np.abs(wrap_deg(eul - eul[0])).max(axis=0).tolist()
+            info["used"] = "dls"
+            return warmstart.from_samples(tr, log["t"], log["qdot"]), info
+        info["fallback_reason"] = f"the DLS run stopped at t = {log['t'][-1]:.2f} s with {status.name}"
+    quat_ik = tg.quat_base_target if o.problem == "pose+base" else tg.quat0
+    theta_f = warmstart.static_ik(tr, quat_ik, tg.theta0, tg.p_target, tg.R_target)
+    info["used"] = "interpolate"
+    return warmstart.interpolate(tr, theta_f), info
+
+
+# ------------------------------------------------------------------ verification
+
+
+def verification_grid(nsc: NLPScenario) -> tuple[int, float]:
+    """(steps, dt) of the independent integration: the scenario's dt when it divides every
+    interval into at least verify_substeps steps, else verify_substeps steps per interval."""
+    sc, o = nsc.scenario, nsc.nlp
+    N = o.intervals
+    if sc.steps % N == 0 and sc.steps // N >= o.verify_substeps:
+        return sc.steps, sc.dt
+    steps = N * o.verify_substeps
+    return steps, sc.t_f / steps
+
+
+def run_log(nsc: NLPScenario, ts, theta, qdot, quat, quat_target) -> dict:
+    """The planner's run log (docs/planner.md "Run log") of a verified trajectory: pose,
+    achieved task velocity Aqdot = J_g qdot, sigma = smallest singular value of J_g, the
+    planner's straight-line path (p_d, R_d) and its task velocity b = [v_d; w_d]."""
+    sc = nsc.scenario
+    model = sc.model
+    K = len(ts)
+    out = model.step.map(K)(quat.T, theta.T)
+    names = model.step.name_out()
+    val = {nm: np.array(v) for nm, v in zip(names, out)}
+    n = sc.robot.n
+    p_e = val["p_e"].T
+    R_e = val["R_e"].reshape(3, K, 3).transpose(1, 0, 2)           # columns of each 3x3 block
+    Jg = val["Jg"].reshape(6, K, n).transpose(1, 0, 2)
+    Aqdot = np.einsum("kij,kj->ki", Jg, qdot)
+    sigma = np.array([np.linalg.svd(J, compute_uv=False).min() for J in Jg])
+    planner = Planner(sc)
+    p_d = np.empty((K, 3))
+    R_d = np.empty((K, 3, 3))
+    b = np.empty((K, 6))
+    d = np.asarray(sc.p_target, dtype=float) - np.asarray(planner.line.p0, dtype=float)
+    u, phi = rotation_axis_angle(np.asarray(planner.rot.r0), np.asarray(sc.R_target))
+    for k, t in enumerate(ts):
+        pdk, Rdk = planner.desired(t)
+        p_d[k], R_d[k] = pdk, Rdk
+        _, sdot = planner.profile(t)
+        b[k] = np.concatenate([sdot * d, u * phi * sdot])
+    b[-1] = 0.0
+    return {
+        "t": np.asarray(ts, dtype=float), "status": np.zeros(K, dtype=int),
+        "theta": theta, "qdot": qdot, "quat": quat, "p_e": p_e, "R_e": R_e,
+        "b": b, "Aqdot": Aqdot, "lam": np.zeros(K), "sigma": sigma,
+        "singular": (sigma < sc.epsilon).astype(int), "p_d": p_d, "R_d": R_d,
+        "p_target": np.array(sc.p_target, dtype=float), "R_target": np.array(sc.R_target, dtype=float),
+        "quat_target": np.array(quat_target, dtype=float),
+    }
+
+
+def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
+    """Integrate the optimized joint table independently (verify.integrate, RK4 on a finer
+    grid) and measure what the acceptance needs. Returns (log, report)."""
+    sc, o = nsc.scenario, nsc.nlp
+    steps, dt = verification_grid(nsc)
+    table = JointTable(sol.t, sol.theta, sol.qdot)
+    t0 = time.perf_counter()
+    ts, theta, qdot, quat = integrate(sc.model, table, sc.quat0, dt, steps, "rk4")
+    t_int = time.perf_counter() - t0
+    quat_target = o.quat_base_target if o.problem == "pose+base" else sc.quat0
+    log = run_log(nsc, ts, theta, qdot, quat, quat_target)
+
+    per = steps // o.intervals if steps % o.intervals == 0 else None
+    knot_diff = None
+    if per is not None:
+        knot_diff = max(quat_angle_deg(sol.quat[k], quat[k * per]) for k in range(o.intervals + 1))
+    pe_nlp, Re_nlp = (np.array(v) for v in tr.pose(np.concatenate([sol.theta[-1], sol.qdot[-1], sol.quat[-1]])))
+    pos_err = float(np.linalg.norm(log["p_e"][-1] - sc.p_target))
+    ori_err = float(rotation_angles_deg(log["R_e"][-1], np.asarray(sc.R_target)))
+    base_R = np.array([quat_to_matrix(q) for q in quat])
+    eul = np.degrees(np.array([matrix_to_euler_zyx(R) for R in base_R]))
+    change = wrap_deg(eul - eul[0])
+    base_err = float(rotation_angles_deg(base_R[-1], quat_to_matrix(quat_target)))
+    rate_lim = sc.robot.rate_limits * o.rate_limit_scale
+    lo, hi = sc.robot.lower_limits, sc.robot.upper_limits
+    rep = {
+        "integrator": "rk4",
+        "dt_s": dt,
+        "steps": steps,
+        "substeps_per_interval": per,
+        "time_s": t_int,
+        "ee_final_position_error_m": pos_err,
+        "ee_final_orientation_error_deg": ori_err,
+        "base_final_attitude_error_deg": base_err,
+        "base_euler_zyx_max_change_deg": np.abs(change).max(axis=0).tolist(),
+        "base_max_change_deg": float(np.abs(change).max()),
+        "nlp_vs_verified_max_quat_diff_deg": knot_diff,
+        "nlp_vs_verified_final_position_diff_m": float(np.linalg.norm(pe_nlp.ravel() - log["p_e"][-1])),
+        "nlp_vs_verified_final_orientation_diff_deg": float(rotation_angles_deg(Re_nlp, log["R_e"][-1])),
+        "max_rate_ratio": float(np.max(np.abs(qdot) / rate_lim)),
+        "joint_limit_margin": float(np.min(np.minimum(theta - lo, hi - theta))),
+    }
+    checks = {
+        "ee_position": pos_err <= o.verify_position_tol,
+        "ee_orientation": ori_err <= o.verify_orientation_tol_deg,
+        "rate_limits": rep["max_rate_ratio"] <= 1.0,
+        "joint_limits": rep["joint_limit_margin"] >= 0.0,
+    }
+    if o.problem == "pose+base":
+        checks["base_attitude"] = base_err <= o.verify_orientation_tol_deg
+    if o.problem == "track":
+        path_pos = np.linalg.norm(log["p_e"] - log["p_d"], axis=1)
+        path_ori = rotation_angles_deg(log["R_e"], log["R_d"])
+        rep["tube_max_position_error_m"] = float(path_pos.max())
+        rep["tube_max_orientation_error_deg"] = float(path_ori.max())
+        # the tube is imposed at the knots; between them the verified path may leave it a little
+        rep["tube_position_ratio"] = float(path_pos.max() / o.position_tolerance)
+        rep["tube_orientation_ratio"] = float(path_ori.max() / math.degrees(o.orientation_tolerance))
+    rep["checks"] = checks
+    rep["passed"] = bool(all(checks.values()))
+    return log, rep
+
+
+# ------------------------------------------------------------------ driver
+
+
+def _nlp_section(nsc: NLPScenario) -> dict:
+    o = nsc.nlp
+    d = {
+        "problem": o.problem, "intervals": o.intervals, "rk4_substeps": o.rk4_substeps,
+        "interval_s": nsc.scenario.t_f / o.intervals,
+        "rate_limit_scale": o.rate_limit_scale,
+        "accel_limit": None if o.accel_limit is None else o.accel_limit.tolist(),
+        "tol": o.tol, "max_iter": o.max_iter,
+    }
+    if o.problem == "pose+base":
+        d["base_target_quat"] = o.quat_base_target.tolist()
+    else:
+        d["deviation"] = o.deviation
+        d["smooth_weight"] = o.smooth_weight
+    if o.problem == "track":
+        d["position_tolerance_m"] = o.position_tolerance
+        d["orientation_tolerance_deg"] = math.degrees(o.orientation_tolerance)
+    return d
+
+
+def _base_summary(nsc: NLPScenario, status: NLPStatus, message: str) -> dict:
+    sc = nsc.scenario
+    return {
+        "scenario": sc.name, "description": sc.description, "source": nsc.source,
+        "robot": sc.robot.name, "backend": "nlp", "status": status.name, "status_code": int(status),
+        "complete": status == NLPStatus.OK, "message": message, "nlp": _nlp_section(nsc),
+    }
+
+
+def optimize(nsc: NLPScenario, verbose: bool = False) -> Result:
+    sc, o = nsc.scenario, nsc.nlp
+    tg = targets_of(nsc)
+    bound = reach_bound(sc.robot)
+    if np.linalg.norm(tg.p_target) > bound * REACH_MARGIN:
+        msg = (f"target position {np.round(tg.p_target, 6).tolist()} m is {np.linalg.norm(tg.p_target):.4g} m "
+               f"from the system CoM, beyond the arm's reach bound {bound:.4g} m: not solved")
+        return Result(NLPStatus.UNREACHABLE, msg, _base_summary(nsc, NLPStatus.UNREACHABLE, msg))
+
+    t_setup = time.perf_counter()
+    tr = Transcription(sc.model, tg, o)
+    t_setup = time.perf_counter() - t_setup
+    ws, ws_info = warm_start(nsc, tr)
+    v0 = tr.initial_guess(*ws)
+    sol = tr.solve(v0, verbose=verbose)
+    st = sol.stats
+    st["transcription_time_s"] = t_setup
+    ipopt = {k: st[k] for k in ("ipopt_status", "iterations", "solve_time_s", "setup_time_s", "transcription_time_s",
+                                "objective", "constraint_violation", "constraint_violation_by_kind",
+                                "bound_violation", "variables", "constraints", "function_time_s")}
+    if "max_deviation_epigraph_deg" in st:
+        ipopt["max_deviation_epigraph_deg"] = st["max_deviation_epigraph_deg"]
+
+    if st["success"]:
+        status, msg = NLPStatus.OK, f"IPOPT: {st['ipopt_status']}"
+    elif st["ipopt_status"] in INFEASIBLE_STATUSES:
+        status, msg = NLPStatus.NLP_INFEASIBLE, f"IPOPT found the problem locally infeasible ({st['ipopt_status']})"
+    elif st["ipopt_status"] in LIMIT_STATUSES:
+        status, msg = NLPStatus.NLP_LIMIT, f"IPOPT stopped at a limit ({st['ipopt_status']})"
+    else:
+        status, msg = NLPStatus.NLP_FAILED, f"IPOPT failed ({st['ipopt_status']})"
+
+    finite = all(np.all(np.isfinite(a)) for a in (sol.theta, sol.qdot, sol.quat))
+    log = rep = None
+    if finite:
+        log, rep = verify(nsc, tr, sol)
+        if status == NLPStatus.OK and not rep["passed"]:
+            failed = [k for k, ok in rep["checks"].items() if not ok]
+            status, msg = NLPStatus.VERIFICATION_FAILED, "the independent integration misses: " + ", ".join(failed)
+
+    if log is not None:
+        summary = summarize(sc, log, "nlp")
+        summary.update({
+            "source": nsc.source, "status": status.name, "status_code": int(status),
+            "complete": status == NLPStatus.OK, "message": msg,
+            "integrator": "rk4 (verification of the optimized joint table)",
+            "damping": None, "lambda": None, "lambda_max": None, "feedback_gain": None,
+            "steps_planned": int(len(log["t"]) - 1),
+        })
+        # the summary's end-effector numbers are the verified ones; the NLP always reaches the pose
+        summary["nlp"] = _nlp_section(nsc)
+    else:
+        summary = _base_summary(nsc, status, msg)
+    summary["nlp"]["ipopt"] = ipopt
+    summary["nlp"]["warm_start"] = ws_info
+    summary["verification"] = rep
+    return Result(status, msg, summary, log, sol)
