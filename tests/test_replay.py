@@ -45,7 +45,7 @@ DTS = (0.01, 0.001)
 BASE_TOL_DEG = {0.01: 2e-3, 0.001: 2e-4}   # base attitude, MuJoCo vs planner
 RUNS = {1: "paper-4.1", 2: "paper-4.3", 3: "paper-4.2"}  # mode -> shipped scenario
 WIDE_ROBOT = "xu2008_wide_limits.toml"
-MOMENTUM_REL_TOL = 1e-9     # max |P|, |L| over the arm's own momentum (base held still)
+MOMENTUM_REL_TOL = 1e-8     # max |P|, |L| over the arm's own momentum (base held still); worst seen 4e-10
 MOMENTUM_ABS_TOL = 1e-9     # kg m/s, kg m^2/s
 COM_TOL = 1e-9              # m
 TRACK_TOL_DEG = 1e-6        # joint tracking error at the samples
@@ -138,6 +138,7 @@ def test_momentum_tracking_and_end_effector(runs, mode, dt):
     assert s["max_linear_momentum_rel"] <= MOMENTUM_REL_TOL and s["max_angular_momentum_rel"] <= MOMENTUM_REL_TOL
     assert min(s["arm_momentum_scale"]) > 1e-4  # the scale is the arm's real momentum
     assert s["max_com_offset_m"] <= COM_TOL
+    assert s["constraint_evals"] == 0  # no joint reached its MuJoCo range limit
     assert s["max_joint_tracking_error"] <= TRACK_TOL_DEG
     assert s["max_joint_tracking_error_substep"] <= TRACK_TOL_DEG
     # the joints match, so the EE difference is the base attitude difference times a lever

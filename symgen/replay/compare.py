@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..rotations import matrix_to_euler_zyx, quat_to_matrix
 from .trajectory import Trajectory, joint_scale, scenario_mode, scenario_name
 
 
@@ -18,31 +17,47 @@ def quat_mul(a, b):
 
 
 def quat_angle_deg(qa, qb) -> np.ndarray:
-    """Rotation angle (deg) between attitudes qa and qb (rows w x y z), sign-insensitive,
-    accurate for tiny angles (2 atan2(|vec|, |w|) of qa qb^-1)."""
-    qa = np.atleast_2d(qa) / np.linalg.norm(np.atleast_2d(qa), axis=1, keepdims=True)
-    qb = np.atleast_2d(qb) / np.linalg.norm(np.atleast_2d(qb), axis=1, keepdims=True)
-    out = np.empty(max(len(qa), len(qb)))
-    for i in range(len(out)):
-        a = qa[min(i, len(qa) - 1)]
-        b = qb[min(i, len(qb) - 1)]
-        d = quat_mul(a, b * np.array([1.0, -1.0, -1.0, -1.0]))
-        out[i] = 2.0 * np.arctan2(np.linalg.norm(d[1:]), abs(d[0]))
-    return np.degrees(out)
+    """Rotation angle (deg) between attitudes qa and qb (rows w x y z, broadcast),
+    sign-insensitive, accurate for tiny angles: 2 atan2(|vec|, |w|) of qa qb^-1."""
+    qa = np.atleast_2d(np.asarray(qa, dtype=float))
+    qb = np.atleast_2d(np.asarray(qb, dtype=float))
+    qa = qa / np.linalg.norm(qa, axis=1, keepdims=True)
+    qb = qb / np.linalg.norm(qb, axis=1, keepdims=True)
+    w1, v1 = qa[:, :1], qa[:, 1:]
+    w2, v2 = qb[:, :1], -qb[:, 1:]       # conjugate
+    w = w1[:, 0] * w2[:, 0] - np.sum(v1 * v2, axis=1)
+    v = w1 * v2 + w2 * v1 + np.cross(v1, v2)
+    return np.degrees(2.0 * np.arctan2(np.linalg.norm(v, axis=1), np.abs(w)))
 
 
 def rot_angle_deg(Ra, Rb) -> np.ndarray:
     """Rotation angle (deg) of Ra Rb^T per row, accurate for tiny angles."""
-    out = np.empty(len(Ra))
-    for i in range(len(Ra)):
-        D = Ra[i] @ Rb[i].T
-        e = 0.5 * np.array([D[2, 1] - D[1, 2], D[0, 2] - D[2, 0], D[1, 0] - D[0, 1]])
-        out[i] = np.arctan2(np.linalg.norm(e), 0.5 * (np.trace(D) - 1.0))
-    return np.degrees(out)
+    D = np.einsum("kij,klj->kil", Ra, Rb)
+    e = 0.5 * np.stack([D[:, 2, 1] - D[:, 1, 2], D[:, 0, 2] - D[:, 2, 0], D[:, 1, 0] - D[:, 0, 1]], axis=1)
+    return np.degrees(np.arctan2(np.linalg.norm(e, axis=1), 0.5 * (np.trace(D, axis1=1, axis2=2) - 1.0)))
+
+
+def quats_to_matrices(q) -> np.ndarray:
+    q = np.asarray(q, dtype=float)
+    w, x, y, z = (q / np.linalg.norm(q, axis=1, keepdims=True)).T
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], axis=1),
+        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], axis=1),
+        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=1),
+    ], axis=1)
+
+
+def matrices_to_euler_deg(R) -> np.ndarray:
+    """Z-Y-X Euler angles [z, y, x] (deg) per row, as symgen.rotations.matrix_to_euler_zyx."""
+    R = np.asarray(R, dtype=float)
+    beta = np.arctan2(-R[:, 2, 0], np.hypot(R[:, 0, 0], R[:, 1, 0]))
+    alpha = np.arctan2(R[:, 1, 0], R[:, 0, 0])
+    gamma = np.arctan2(R[:, 2, 1], R[:, 2, 2])
+    return np.degrees(np.stack([alpha, beta, gamma], axis=1))
 
 
 def euler_deg(quats) -> np.ndarray:
-    return np.degrees(np.array([matrix_to_euler_zyx(quat_to_matrix(q)) for q in quats]))
+    return matrices_to_euler_deg(quats_to_matrices(quats))
 
 
 def wrap_deg(x):
@@ -61,8 +76,8 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
     s["base_euler_plan"] = euler_deg(traj.quat)
     s["base_euler_diff"] = wrap_deg(s["base_euler_sim"] - s["base_euler_plan"])
     s["base_att_diff"] = quat_angle_deg(sim["quat"], traj.quat)
-    s["base_change_sim"] = quat_angle_deg(sim["quat"], sim["quat"][0])
-    s["base_change_plan"] = quat_angle_deg(traj.quat, traj.quat[0])
+    s["base_change_sim"] = quat_angle_deg(sim["quat"], sim["quat"][:1])
+    s["base_change_plan"] = quat_angle_deg(traj.quat, traj.quat[:1])
     s["theta_err"] = (sim["theta"] - traj.theta) / scale  # deg (revolute) / m
     s["P"], s["L"] = sim["P"], sim["L"]
     s["P_norm"] = np.linalg.norm(sim["P"], axis=1)
@@ -70,7 +85,7 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
     s["com_norm"] = np.linalg.norm(sim["com"], axis=1)
     s["ee_pos_diff"] = np.linalg.norm(sim["p_e"] - traj.p_e, axis=1) if traj.p_e is not None else None
     s["ee_att_diff"] = rot_angle_deg(sim["R_e"], traj.R_e) if traj.R_e is not None else None
-    s["ee_euler_sim"] = np.degrees(np.array([matrix_to_euler_zyx(R) for R in sim["R_e"]]))
+    s["ee_euler_sim"] = matrices_to_euler_deg(sim["R_e"])
 
     def mx(x):
         return None if x is None else float(np.max(np.abs(x)))
@@ -89,7 +104,7 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
         "sample_dt": float(np.median(np.diff(traj.t))),
         "trajectory_complete": bool(traj.complete),
         **{k: info[k] for k in ("physics_dt", "physics_steps", "integrator", "interpolation", "kp", "kd",
-                                "mujoco_version")},
+                                "constraint_evals", "mujoco_version")},
         "max_base_attitude_diff_deg": mx(s["base_att_diff"]),
         "final_base_attitude_diff_deg": float(s["base_att_diff"][-1]),
         "max_base_euler_diff_deg": [float(v) for v in np.max(np.abs(s["base_euler_diff"]), axis=0)],

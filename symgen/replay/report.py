@@ -42,10 +42,8 @@ def write_csv(path: str | Path, sim: dict, series: dict, scale: np.ndarray) -> P
     ])
     cols = csv_columns(n, [])
     assert table.shape[1] == len(cols)
-    with path.open("w") as f:
-        f.write(",".join(cols) + "\n")
-        for row in table:
-            f.write(",".join(repr(float(v)) for v in row) + "\n")
+    # %.17g: every double round-trips exactly
+    np.savetxt(path, table, fmt="%.17g", delimiter=",", header=",".join(cols), comments="")
     return path
 
 

@@ -24,6 +24,9 @@ Integrators:
 Every interval [t_k, t_k+1] of the trajectory is split into ceil((t_k+1 - t_k) / physics_dt)
 equal steps, so the samples fall on physics steps. The state is recorded at every sample.
 
+The MJCF keeps the robot's joint ranges: a trajectory that leaves them meets MuJoCo's limit
+constraint (counted as `constraint_evals` in the info; 0 for a valid plan).
+
 Initial state: theta_0 and the base attitude of the first row; base position such that the
 system CoM is at the origin; joint rates from the interpolant at t_0 (0 for the planner's
 trapezoidal paths) and the base velocity that makes the total momentum zero.
@@ -62,6 +65,7 @@ class ComputedTorque:
         self.tau = np.zeros(self.n)
         self._Lbb = np.zeros((6, 6))
         self._qacc_b = np.zeros(6)
+        self.constraint_evals = 0  # control-law evaluations with an active joint-limit constraint
 
     def torque(self, des) -> np.ndarray:
         """Joint torques at the state in `d` (mj_fwdPosition / mj_fwdVelocity already run)
@@ -89,6 +93,8 @@ class ComputedTorque:
         d.qfrc_applied[:6] = 0.0
         d.qfrc_applied[6:] = self.tau
         mujoco.mj_forwardSkip(m, d, mujoco.mjtStage.mjSTAGE_VEL, 1)
+        if d.nefc:  # a joint at its range limit: MuJoCo adds constraint forces
+            self.constraint_evals += 1
         return d.qacc.copy()
 
     def rk4_step(self, qpos, qvel, t, h, spline, k):
@@ -196,6 +202,7 @@ def replay(traj: Trajectory, robot: Robot, physics_dt: float = DEFAULT_PHYSICS_D
     out["t"] = traj.t.copy()
     out["max_track_substep"] = max_track
     out["info"] = dict(physics_dt=float(physics_dt), physics_steps=steps, kp=sim.kp, kd=sim.kd,
+                       constraint_evals=sim.constraint_evals,
                        interpolation=spline.kind, integrator=integrator,
                        mujoco_version=mujoco.__version__,
                        wall_time_s=time.perf_counter() - t0_wall)

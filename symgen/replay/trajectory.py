@@ -17,7 +17,6 @@ name. A `robot_sha256` (or `robot.sha256`) in the summary must match the file.
 """
 from __future__ import annotations
 
-import csv
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,7 +24,6 @@ from pathlib import Path
 import numpy as np
 
 from ..robot import Robot, load_robot
-from ..rotations import euler_zyx_to_matrix
 
 
 class TrajectoryError(ValueError):
@@ -54,6 +52,16 @@ class Trajectory:
         return self.status is None or int(self.status[-1]) == 0
 
 
+def euler_zyx_matrices(a, b, g) -> np.ndarray:
+    """Rz(a) Ry(b) Rx(g) per element (vectorised symgen.rotations.euler_zyx_to_matrix)."""
+    ca, sa, cb, sb, cg, sg = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(g), np.sin(g)
+    return np.stack([
+        np.stack([ca * cb, ca * sb * sg - sa * cg, ca * sb * cg + sa * sg], axis=-1),
+        np.stack([sa * cb, sa * sb * sg + ca * cg, sa * sb * cg - ca * sg], axis=-1),
+        np.stack([-sb, cb * sg, cb * cg], axis=-1),
+    ], axis=-2)
+
+
 def joint_scale(robot: Robot) -> np.ndarray:
     """Factor from the CSV's joint units to rad / m (deg -> rad for revolute joints)."""
     return np.array([np.pi / 180.0 if l.joint == "revolute" else 1.0 for l in robot.links])
@@ -62,15 +70,20 @@ def joint_scale(robot: Robot) -> np.ndarray:
 def read_csv_columns(path: str | Path) -> dict[str, np.ndarray]:
     """All columns of a CSV with a header row, as float arrays (lines starting with # skipped)."""
     path = Path(path)
-    with path.open(newline="") as fh:
-        rows = [r for r in csv.reader(fh) if r and not r[0].lstrip().startswith("#")]
-    if len(rows) < 2:
+    with path.open() as fh:
+        header = None
+        for line in fh:
+            if line.strip() and not line.lstrip().startswith("#"):
+                header = [h.strip() for h in line.split(",")]
+                break
+        if header is None:
+            raise TrajectoryError(f"{path}: needs a header row and at least one data row")
+        try:
+            data = np.loadtxt(fh, delimiter=",", comments="#", ndmin=2)
+        except ValueError as e:
+            raise TrajectoryError(f"{path}: {e}") from None
+    if data.shape[0] < 1:
         raise TrajectoryError(f"{path}: needs a header row and at least one data row")
-    header = [h.strip() for h in rows[0]]
-    try:
-        data = np.array([[float(x) for x in r] for r in rows[1:]], dtype=float)
-    except ValueError as e:
-        raise TrajectoryError(f"{path}: non-numeric value: {e}") from None
     if data.shape[1] != len(header):
         raise TrajectoryError(f"{path}: {data.shape[1]} values per row, {len(header)} column names")
     return {h: data[:, j] for j, h in enumerate(header)}
@@ -207,8 +220,8 @@ def load_trajectory(csv_path: str | Path, robot: Robot | str | Path | None = Non
         c in cols for c in ("pe_x", "pe_y", "pe_z")) else None
     R_e = None
     if all(c in cols for c in ("ee_z_deg", "ee_y_deg", "ee_x_deg")):
-        eul = np.radians(np.column_stack([cols["ee_z_deg"], cols["ee_y_deg"], cols["ee_x_deg"]]))
-        R_e = np.array([euler_zyx_to_matrix(e) for e in eul])
+        a, b, g = np.radians([cols["ee_z_deg"], cols["ee_y_deg"], cols["ee_x_deg"]])
+        R_e = euler_zyx_matrices(a, b, g)
     for name, arr in (("theta", theta), ("quat", quat)):
         if not np.isfinite(arr).all():
             raise TrajectoryError(f"{csv_path}: non-finite {name} values")
