@@ -72,7 +72,7 @@ ARM_LINK = --specs=picolibc.specs --oslib=semihost --crt0=semihost -Wl,--gc-sect
            -Wl,--defsym=__flash=0x0 -Wl,--defsym=__flash_size=0x400000 \
            -Wl,--defsym=__ram=0x20000000 -Wl,--defsym=__ram_size=0x400000
 
-.PHONY: all m4 m7 host longrun toolchain measure clean FORCE
+.PHONY: all m4 m7 host longrun toolchain measure clean libs selftest selftest-m4 selftest-m7 libs-m4 libs-m7
 all: measure
 
 toolchain:
@@ -145,9 +145,23 @@ $$(B)/$(1)/result.txt: $$(B)/$(1)/harness.elf
 	    if [ $$$$rc -ne 0 ]; then cat $$@; echo "$(1): harness failed (exit $$$$rc)"; exit 1; fi
 
 $(1): $$(B)/$(1)/result.txt $$(B)/$(1)/sizing.elf $$(B)/$(1)/sizing_empty.elf
+
+# Self-test of the comparison: the same harness with every qdot off by 1e-11 of full scale
+# must fail (exit status 2).
+$$(B)/$(1)/perturbed.elf: $$(TARGET_DIR)/harness.c $$(TARGET_DIR)/portable_libm.c $$(B)/scenarios.h $$(B)/reference.h $$(B)/$(1)/libsymgen_planner.a
+	$$(CC_ARM) $$($(1)_CFLAGS) -ffp-contract=off -DH_STEPS=$$(H_STEPS) -DH_PERTURB=1e-11 $$(TARGET_DIR)/harness.c \
+	    $$($(2)_LIBM) $$(B)/$(1)/libsymgen_planner.a -lm $$(ARM_LINK) -o $$@
+selftest-$(1): $$(B)/$(1)/perturbed.elf
+	timeout $$(QEMU_TIMEOUT) $$(QEMU) -M $$($(2)_MACHINE) $$(QEMU_FLAGS) -kernel $$< > $$(B)/$(1)/perturbed.txt 2>&1; \
+	    rc=$$$$?; if [ $$$$rc -ne 2 ]; then echo "$(1): perturbed harness exited $$$$rc, expected 2"; exit 1; fi; \
+	    echo "$(1): the harness rejects a 1e-11 difference (exit 2)"
+libs-$(1): $$(B)/$(1)/libsymgen_planner.a
 endef
 $(eval $(call ARM_TARGET,m4,M4))
 $(eval $(call ARM_TARGET,m7,M7))
+
+libs: libs-m4 libs-m7
+selftest: selftest-m7
 
 # Everything measured, in one machine-readable file (checked against target/budgets.json
 # by tests/test_target.py; target/report.py turns it into BENCHMARKS-target.md tables).

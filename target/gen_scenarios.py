@@ -33,17 +33,19 @@ def arr(a) -> str:
 
 
 def cond_mc(sc) -> float:
-    """max over the reference run of cond(A A^T + lambda^2 I), A the step's task matrix."""
-    from symgen.planning.planner import Planner, run_python
+    """max over the reference run of cond(A A^T + lambda^2 I), A the step's task matrix
+    (built from the model's CasADi step function, as docs/planner.md step 2 says)."""
+    from symgen.planning.planner import run_python
     log = run_python(sc)
-    pl = Planner(sc)
+    f = sc.model.step
     worst = 1.0
     for k in range(len(log["t"]) - 1):  # the last row of a complete run takes no step
-        pl.eval_terms(log["quat"][k], log["theta"][k])
+        out = f.call({"quat": log["quat"][k], "theta": log["theta"][k]})
+        Jg, H = np.array(out["Jg"]), np.array(out["H"])
         if sc.mode == 1:
-            A = pl.Jg
+            A = Jg
         else:
-            A = np.vstack((pl.H, pl.Jg[0:3] if sc.mode in (2, 4) else pl.Jg[3:6]))
+            A = np.vstack((H, Jg[0:3] if sc.mode in (2, 4) else Jg[3:6]))
         s = np.linalg.svd(A, compute_uv=False)
         lam2 = float(log["lam"][k]) ** 2
         worst = max(worst, (s[0] ** 2 + lam2) / (s[-1] ** 2 + lam2))

@@ -561,6 +561,9 @@ static int run_scenario(int s, int reseed, h_cmp_t *c)
             st = symgen_planner_step(&pl, &info);
         }
         fill_row((int)st, &pl, &info, &row);
+#ifdef H_PERTURB /* self-test of the comparison (make -C target selftest): must fail */
+        row.qdot[0] += H_PERTURB * scale[Q_QDOT];
+#endif
         c->rows++;
         if (record_mismatch(&row, &ref[k], k, c)) {
             break; /* the runs have parted: later rows are not comparable */
