@@ -314,18 +314,21 @@ MODE_DAMPING = {"constant": 1, "adaptive": 2, "none": 3}
 MODE_INTEGRATOR = {"euler": 1, "rk4": 2}
 
 
-def scenario_config(robot, model, scenario: str | Path = "paper-4.1") -> tuple[np.ndarray, dict]:
-    """The flat configuration array of bench_planner.c for a scenario TOML (shipped name or
-    path), resolved here from the file (targets against the model's own start pose) so the
+def scenario_config(robot, model, scenario: str | Path | dict = "paper-4.1") -> tuple[np.ndarray, dict]:
+    """The flat configuration array of bench_planner.c for a scenario (shipped name, TOML path
+    or the parsed dict), resolved here (targets against the model's own start pose) so the
     benchmark does not depend on the Python planner package."""
     import tomllib
 
     from symgen.rotations import euler_zyx_deg_to_quat, euler_zyx_to_matrix
 
-    path = Path(scenario)
-    if not path.exists():
-        path = ROOT / "symgen" / "scenarios" / f"{scenario}.toml"
-    d = tomllib.loads(path.read_text())
+    if isinstance(scenario, dict):
+        d = scenario
+    else:
+        path = Path(scenario)
+        if not path.exists():
+            path = ROOT / "symgen" / "scenarios" / f"{scenario}.toml"
+        d = tomllib.loads(path.read_text())
     ini, tgt, tim, sol = d["initial"], d.get("target", {}), d["timing"], d.get("solver", {})
     theta0 = np.radians(np.asarray(ini["theta_deg"], dtype=float))
     quat0 = euler_zyx_deg_to_quat(ini.get("base_euler_zyx_deg", [0.0, 0.0, 0.0]))

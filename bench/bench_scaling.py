@@ -1,0 +1,168 @@
+"""Scaling with the number of joints: random valid robots (symgen.random_robot.random_robot_file)
+with n = 3, 6, 9, 12. Per robot: generation time (`python -m symgen.cli generate`, double and
+float, as `make generate` runs it), generated C size, compile time (-O2), ns per J_g, per
+step terms and per planner step (C), Pinocchio C++ ns per J_g, and callgrind instructions per
+planner step and per J_g. Writes bench/scaling.png.
+
+    .venv/bin/python bench/bench_scaling.py [--n 3 6 9 12] [--quick] [--no-plot]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import callgrind  # noqa: E402
+import common  # noqa: E402
+
+SEED = 1
+PNG = common.BENCH / "scaling.png"
+
+
+def planner_scenario(robot, seed: int = SEED) -> dict:
+    """A mode-1 scenario for a random robot: start at random joints within +-30 deg, move the
+    end effector by 2 cm per axis and keep its orientation, t_f 10 s, dt 0.01 s, DLS 0.01."""
+    rng = np.random.default_rng(seed + 100)
+    return {
+        "name": f"scaling-{robot.name}", "mode": 1,
+        "initial": {"theta_deg": list(rng.uniform(-30.0, 30.0, robot.n)),
+                    "base_euler_zyx_deg": [0.0, 0.0, 0.0]},
+        "target": {"position_displacement": [0.02, -0.02, 0.02]},
+        "timing": {"t_f": 10.0, "t_s": 2.0, "dt": 0.01},
+        "solver": {"damping": "constant", "lambda": 0.01, "epsilon": 1e-3, "integrator": "euler"},
+    }
+
+
+def one(n: int, quick: bool, pin_exe: Path | None) -> dict:
+    from symgen.model import build
+    from symgen.random_robot import random_robot_file, robot_to_toml
+
+    robot = random_robot_file(n, SEED)
+    toml = common.BUILD / "robots" / f"{robot.name}.toml"
+    toml.parent.mkdir(parents=True, exist_ok=True)
+    toml.write_text(robot_to_toml(robot))
+    gen = common.BUILD / f"gen-{robot.name}"
+    gen_f = common.BUILD / f"gen-{robot.name}_float"
+    row: dict = {"n": n, "robot": robot.name}
+    row["generate_double_s"] = common.generate(toml, gen, "double")
+    row["generate_float_s"] = common.generate(toml, gen_f, "float")
+    row["generate_total_s"] = row["generate_double_s"] + row["generate_float_s"]
+    expr = gen / f"{robot.name}_expr.c"
+    row["expr_c_bytes"] = expr.stat().st_size
+    row["expr_c_lines"] = expr.read_text().count("\n")
+    row["step_n_instructions"] = common.manifest(gen)["functions"]["step"]["n_instructions"]
+    lib = common.ModelLib(gen, robot.name, f"scaling-{robot.name}")
+    row["compile_expr_s"] = lib.compile_times[expr.name]
+    row["compile_model_s"] = lib.compile_times[f"{robot.name}_model.c"]
+    obj = lib.outdir / f"{robot.name}_expr.o"
+    row["expr_o_bytes"] = obj.stat().st_size
+    states = common.random_states(robot, 8 if quick else 64)
+    K = states.shape[0]
+    reps = 2 if quick else max(1, 4000 // K)
+    row["jg_c_ns"] = common.median([lib.time("jg", states, reps) for _ in range(3 if quick else 9)])
+    row["terms_c_ns"] = common.median([lib.time("terms", states, reps) for _ in range(3 if quick else 9)])
+    model = build(robot)
+    if lib.with_planner:
+        cfg, meta = common.scenario_config(robot, model, planner_scenario(robot))
+        lib.planner_setup(cfg)
+        steps = 50 if quick else meta["steps"]
+        samples = []
+        for _ in range(3 if quick else 9):
+            lib.lib.bench_planner_reset()
+            samples.append(lib.time_steps(steps))
+        row["step_c_ns"] = common.median(samples)
+        row["step_restarts"] = int(lib.lib.bench_restarts())
+        if callgrind.available() is None:
+            cg = callgrind.count_step(lib, cfg, 20 if quick else 200)
+            row["step_instructions"] = cg["per_step"]
+            row["step_expr_instructions"] = cg["inclusive_per_step"].get(f"{robot.name}_step")
+    if callgrind.available() is None:
+        row["jg_c_instructions"] = callgrind.count_jg(lib, states[:4], 1)["per_call"]
+    if pin_exe is not None:
+        inp = common.write_pinocchio_input(robot, states, common.BUILD / f"pin-{robot.name}.txt")
+        out = common.run_pinocchio(pin_exe, inp, reps, 3 if quick else 7)
+        c_jg = [lib.jg(s[:4], s[4:]) for s in states]
+        pj = [np.asarray(v).reshape(6, n, order="F") for v in out["jg"]]
+        row["jg_pin_max_abs_diff"] = max(float(np.abs(a - b).max()) for a, b in zip(pj, c_jg))
+        if not row["jg_pin_max_abs_diff"] < 1e-9:
+            raise RuntimeError(f"n={n}: Pinocchio and C J_g disagree ({row['jg_pin_max_abs_diff']})")
+        row["jg_pin_ns"] = common.median(out["jg_ns"])
+        if callgrind.available() is None:
+            row["jg_pin_instructions"] = callgrind.count_pinocchio_jg(pin_exe, inp, 1)["per_call"]
+    return row
+
+
+def plot(rows: list[dict], path: Path = PNG) -> Path | None:
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return None
+    ns = [r["n"] for r in rows]
+    fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+    for key, label, style in [("step_c_ns", "C planner step", "o-"), ("terms_c_ns", "C step terms (expr code)", "s--"),
+                              ("jg_c_ns", "C J_g", "^-"), ("jg_pin_ns", "Pinocchio C++ J_g", "v-")]:
+        ys = [r.get(key) for r in rows]
+        if all(y is not None for y in ys):
+            ax[0].plot(ns, [y / 1e3 for y in ys], style, label=label)
+    ax[0].axhline(1.0, color="gray", lw=0.8, ls=":", label="1 us goal")
+    ax[0].set(xlabel="joints n", ylabel="us per call (median)", title="Wall time")
+    ax[0].legend(fontsize=8)
+    for key, label, style in [("step_instructions", "C planner step", "o-"),
+                              ("step_expr_instructions", "  of which expression code", "s--"),
+                              ("jg_c_instructions", "C J_g", "^-"), ("jg_pin_instructions", "Pinocchio J_g", "v-")]:
+        ys = [r.get(key) for r in rows]
+        if all(y is not None for y in ys):
+            ax[1].plot(ns, [y / 1e3 for y in ys], style, label=label)
+    ax[1].set(xlabel="joints n", ylabel="thousand instructions per call", title="Instructions (callgrind)")
+    ax[1].legend(fontsize=8)
+    ax[2].plot(ns, [r["generate_total_s"] for r in rows], "o-", label="generate (double + float)")
+    ax[2].plot(ns, [r["compile_expr_s"] for r in rows], "s-", label="compile expr.c -O2")
+    ax2 = ax[2].twinx()
+    ax2.plot(ns, [r["expr_c_bytes"] / 1e6 for r in rows], "k:", label="expr.c size (MB)")
+    ax2.set_ylabel("expr.c MB")
+    ax[2].set(xlabel="joints n", ylabel="s", title="Generation, compile, size")
+    h1, l1 = ax[2].get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax[2].legend(h1 + h2, l1 + l2, fontsize=8, loc="upper left")
+    for a in ax:
+        a.set_xticks(ns)
+        a.grid(alpha=0.3)
+    fig.suptitle("symgen scaling, random robots (seed 1)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90, metadata={"Software": None})
+    plt.close(fig)
+    return path
+
+
+def run(ns=(3, 6, 9, 12), quick: bool = False, make_plot: bool = True) -> dict:
+    pin_exe = None
+    note = common.pinocchio_missing()
+    if note is None:
+        pin_exe = common.pinocchio_bench_binary()
+    rows = [one(n, quick, pin_exe) for n in ns]
+    res = {"rows": rows, "seed": SEED, "notes": [note] if note else []}
+    if make_plot and not quick:
+        p = plot(rows)
+        res["plot"] = str(p.relative_to(common.ROOT)) if p else None
+    return res
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, nargs="+", default=[3, 6, 9, 12])
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--no-plot", action="store_true")
+    a = ap.parse_args(argv)
+    print(json.dumps(run(a.n, a.quick, not a.no_plot), indent=2, sort_keys=True))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
