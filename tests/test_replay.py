@@ -5,12 +5,9 @@ Runs: the shipped paper scenarios 4.1 (mode 1), 4.2 (mode 3) and 4.3 (mode 2), p
 `symgen plan` at the shipped dt = 0.01 s and at dt = 0.001 s (the same scenario files with
 only timing.dt changed, in tmp_path), each replayed at a 1e-3 s physics step.
 
-paper-4.3 needs joint 6 at up to 210 deg/s (it is the reaction wheel that holds the base)
-and joint 4 slightly above 10 deg/s at dt = 0.001, beyond the shipped robot's 10 deg/s
-planner limits (the plan stops with RATE_LIMIT after 0.79 s). Its runs here use a copy of
-the shipped robot file with only the planner limits widened (rate limits 400 deg/s, joint 6
-range +-3600 deg): masses, inertias and geometry are the shipped ones (checked), and the
-scenario names the copy, so planner and replay read the same file.
+All runs use the shipped robot file (summary.json names it; the replay loads it from there
+and builds its MJCF from it). A separate short run checks that a robot file named by a
+scenario outside the shipped folder is the one replayed.
 
 The planner integrates with explicit Euler (eq. (16)); that O(dt) error is what the replay
 measures. Bounds (deg): base attitude, MuJoCo vs planned, <= 2e-3 at dt = 0.01 and <= 2e-4
@@ -23,7 +20,6 @@ import json
 import math
 import re
 import shutil
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -44,23 +40,11 @@ from symgen.robot import ROBOTS_DIR  # noqa: E402
 DTS = (0.01, 0.001)
 BASE_TOL_DEG = {0.01: 2e-3, 0.001: 2e-4}   # base attitude, MuJoCo vs planner
 RUNS = {1: "paper-4.1", 2: "paper-4.3", 3: "paper-4.2"}  # mode -> shipped scenario
-WIDE_ROBOT = "xu2008_wide_limits.toml"
 MOMENTUM_REL_TOL = 1e-8     # max |P|, |L| over the arm's own momentum (base held still); worst seen 4e-10
 MOMENTUM_ABS_TOL = 1e-9     # kg m/s, kg m^2/s
 COM_TOL = 1e-9              # m
 TRACK_TOL_DEG = 1e-6        # joint tracking error at the samples
 LEVER_M = 2.5               # EE position difference <= LEVER_M * base attitude difference (rad)
-
-
-def wide_limits_robot(path: Path) -> Path:
-    """The shipped xu2008 file with only the planner limits widened (see the module doc)."""
-    text = (ROBOTS_DIR / "xu2008.toml").read_text()
-    text, n_rate = re.subn(r"(?m)^rate_limit\s*=.*$", "rate_limit = 400.0", text)
-    head, sep, tail = text.partition('name = "B6"')
-    tail, n_lim = re.subn(r"(?m)^limits\s*=.*$", "limits = [-3600.0, 3600.0]", tail, count=1)
-    assert n_rate == 6 and n_lim == 1 and sep
-    path.write_text(head + sep + tail)
-    return path
 
 
 def scenario_copy(name: str, dt: float, folder: Path, robot: str | None = None) -> Path:
@@ -85,11 +69,10 @@ def runs(tmp_path_factory):
         tag = f"dt{dt:g}"
         scen_dir = root / "scenarios" / tag
         scen_dir.mkdir(parents=True)
-        wide_limits_robot(scen_dir / WIDE_ROBOT)
         plans = root / "plans" / tag
         scen = {}
         for mode, name in RUNS.items():
-            scen[mode] = scenario_copy(name, dt, scen_dir, WIDE_ROBOT if mode == 2 else None)
+            scen[mode] = scenario_copy(name, dt, scen_dir)
             rc = symgen_main(["plan", "--scenario", str(scen[mode]), "--out", str(plans / name), "--no-figures"])
             assert rc == 0, f"{name} at dt = {dt}: the plan did not complete"
         rows = replay_all(plans, root / "replays" / tag, figures=False, verbose=False)
@@ -149,19 +132,42 @@ def test_momentum_tracking_and_end_effector(runs, mode, dt):
 def test_same_robot_file(runs):
     """The replay loads the robot file the planner used (from summary.json), and its MuJoCo
     model carries that file's mass properties."""
+    shipped = symgen.load_robot("xu2008")
     for dt in DTS:
         for mode, path in runs[dt]["scenarios"].items():
             s = runs[dt]["replays"][mode]
             robot = load_scenario(path).robot
+            assert robot.sha256 == shipped.sha256
             assert s["robot_sha256"] == robot.sha256 and Path(s["robot_source"]) == Path(robot.source)
-    wide = load_scenario(runs[0.01]["scenarios"][2]).robot
-    shipped = symgen.load_robot("xu2008")
-    assert wide.sha256 != shipped.sha256
-    for a, b in zip(wide.links, shipped.links):
-        assert a.body.mass == b.body.mass and np.array_equal(a.body.inertia, b.body.inertia)
-        assert np.array_equal(a.a, b.a) and np.array_equal(a.b, b.b) and np.array_equal(a.axis, b.axis)
-    ref = MujocoReference(wide)
+    ref = MujocoReference(shipped)
     assert np.allclose(ref.model.body_mass[1:], shipped.masses, rtol=0, atol=1e-12)
+
+
+def test_robot_file_beside_the_scenario(tmp_path):
+    """A scenario naming a robot file of its own (here: the shipped file with a 500 kg base of
+    twice the inertia, same robot name): summary.json names the robot only as "xu2008", the replay finds the
+    file through the scenario and replays that robot (the shipped one would disagree)."""
+    text = (ROBOTS_DIR / "xu2008.toml").read_text()
+    text, n = re.subn(r"(?ms)^(\[base\]\s*\nmass\s*=\s*)400\.0", r"\g<1>500.0", text)
+    text, m = re.subn(r"ixx = 30\.0, iyy = 28\.0, izz = 32\.0", "ixx = 60.0, iyy = 56.0, izz = 64.0", text)
+    assert n == 1 and m == 1
+    (tmp_path / "heavy.toml").write_text(text)
+    sc = (SCENARIOS_DIR / "paper-4.1.toml").read_text()
+    sc = re.sub(r'(?m)^robot\s*=.*$', 'robot = "heavy.toml"', sc)
+    sc = re.sub(r"(?m)^t_f\s*=.*$", "t_f = 5.0", sc)
+    sc = re.sub(r"(?m)^t_s\s*=.*$", "t_s = 1.25", sc)
+    (tmp_path / "short.toml").write_text(sc)
+    assert symgen_main(["plan", "--scenario", str(tmp_path / "short.toml"), "--out", str(tmp_path / "plan"),
+                        "--no-figures"]) == 0
+    assert json.loads((tmp_path / "plan" / "summary.json").read_text())["robot"] == "xu2008"
+    res = replay_file(tmp_path / "plan" / "trajectory.csv")
+    heavy = symgen.load_robot(tmp_path / "heavy.toml")
+    assert res.summary["robot_sha256"] == heavy.sha256 and res.robot.base.mass == 500.0
+    assert res.summary["max_base_attitude_change_sim_deg"] > 0.01
+    assert res.summary["max_base_attitude_diff_deg"] <= 1e-2  # 3.0e-3: 4x faster than paper-4.1
+    wrong = replay_file(tmp_path / "plan" / "trajectory.csv", robot="xu2008")  # the shipped robot
+    assert wrong.summary["max_base_attitude_diff_deg"] > 10 * res.summary["max_base_attitude_diff_deg"], (
+        wrong.summary["max_base_attitude_diff_deg"])
 
 
 # ------------------------------------------------------------------ physics settings
