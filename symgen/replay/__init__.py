@@ -17,10 +17,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..robot import Robot
-from .compare import compare
+from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS  # noqa: F401
 from .interp import KINDS as INTERPOLATIONS  # noqa: F401
-from .sim import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS, replay  # noqa: F401
 from .trajectory import Trajectory, TrajectoryError, load_trajectory  # noqa: F401
+
+# MuJoCo (symgen.replay.sim) and matplotlib (symgen.replay.report) are imported on first use.
 
 REPLAY_CSV = "replay.csv"
 REPLAY_SUMMARY = "replay_summary.json"
@@ -42,6 +43,8 @@ def replay_trajectory(traj: Trajectory, robot: Robot, out_dir=None, figures: boo
                       producer: str | None = None) -> ReplayResult:
     """Replay a loaded trajectory; write the outputs to out_dir if given. `producer` labels
     where the trajectory came from (default: summary.json's `producer` / `backend`)."""
+    from .compare import compare
+    from .sim import replay
     from .trajectory import joint_scale
 
     sim = replay(traj, robot, physics_dt=physics_dt, kp=kp, kd=kd, interpolation=interpolation,

@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 from .interp import KINDS
-from .sim import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
+from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
 
 PRINTED = [
     ("scenario", "scenario"), ("mode", "mode"), ("robot", "robot"), ("rows", "samples"),
@@ -58,6 +58,12 @@ def run(args) -> int:
     from ..robot import RobotError
     from . import replay_file, replay_nlp
     from .trajectory import TrajectoryError
+
+    try:
+        import mujoco  # noqa: F401
+    except ModuleNotFoundError:
+        print("symgen simulate: needs MuJoCo (pip install mujoco==4.0.1)", file=sys.stderr)
+        return 2
 
     fn = replay_nlp if args.nlp else replay_file
     if not args.physics_dt > 0:

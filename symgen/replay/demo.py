@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 from . import REPLAY_SUMMARY, replay_file
-from .sim import DEFAULT_PHYSICS_DT
+from .defaults import DEFAULT_PHYSICS_DT
 
 TABLE = [
     # (header, summary key, format)

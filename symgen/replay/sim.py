@@ -41,15 +41,10 @@ import numpy as np
 
 from ..reference.mujoco_model import MujocoReference
 from ..robot import Robot
+from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS  # noqa: F401
 from .interp import joint_interpolant
 from .trajectory import Trajectory
 
-INTEGRATORS = ("rk4", "mujoco")
-DEFAULT_PHYSICS_DT = 1e-3
-# light PD loop on top of the computed torque (acceleration units: 1/s^2 and 1/s),
-# natural frequency 10 rad/s, critically damped
-DEFAULT_KP = 100.0
-DEFAULT_KD = 20.0
 
 
 class ComputedTorque:
