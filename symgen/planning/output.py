@@ -106,6 +106,8 @@ def summarize(sc: Scenario, log: dict, backend: str) -> dict:
         "description": sc.description,
         "source": sc.source,
         "robot": sc.robot.name,
+        "robot_source": str(sc.robot.source),
+        "robot_sha256": sc.robot.sha256,
         "backend": backend,
         "mode": sc.mode,
         "mode_description": MODES[sc.mode],
