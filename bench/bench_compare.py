@@ -5,6 +5,8 @@
 - the numpy reference (symgen/reference/numpy_model.py, computes every model quantity),
 - the CasADi Function called from Python (plain call f(q, theta) and the buffer interface),
 - Pinocchio C++ (bench/src/pinocchio_bench.cpp against the pin wheel's libpinocchio_default),
+- for the planner step also a lean C prototype of the same step (bench/src/lean_step.c,
+  checked against symgen_planner_step along the whole path),
 - the Python reference planner (symgen.planning, CasADi step terms) when it is importable.
 
 Every engine's J_g is checked against the C one at every state before anything is timed.
@@ -122,6 +124,12 @@ def run(robot_name: str = "xu2008", gen_dir: Path | None = None, quick: bool = F
         lib.planner_setup(cfg)
         res["scenario"] = meta
         c_steps = meta["steps"] if not quick else 50
+        lean = bool(lib.lib.bench_lean_supported())
+        if lean:
+            res["lean_max_abs_diff_vs_runtime"] = d = lib.lib.bench_lean_check()
+            if not 0.0 <= d < 1e-10:
+                raise RuntimeError(f"lean step disagrees with symgen_planner_step: {d}")
+            lib.lib.bench_planner_reset()
     else:
         res["notes"].append("C planner not built (runtime_c/include/symgen_planner.h or "
                             "runtime_c/src/symgen_planner.c missing): C step column empty")
@@ -155,6 +163,8 @@ def run(robot_name: str = "xu2008", gen_dir: Path | None = None, quick: bool = F
             for _ in range(3):
                 lib.lib.bench_planner_reset()
                 add("step/c", lib.time_steps(c_steps))
+                if lean:
+                    add("step/c_lean", lib.lib.bench_lean_time(c_steps))
 
     res["median_ns"] = {k: common.median(v) for k, v in sorted(samples.items())}
     res["range_ns"] = {k: common.spread(v) for k, v in sorted(samples.items())}
@@ -171,6 +181,10 @@ def run(robot_name: str = "xu2008", gen_dir: Path | None = None, quick: bool = F
     ratios["casadi_buffer_jg / c_jg"] = m["jg/casadi_buffer"] / m["jg/c"]
     if "step/c" in m:
         ratios["numpy_step / c_step"] = m["step/numpy"] / m["step/c"]
+        if "step/c_lean" in m:
+            ratios["c_step / c_lean_step"] = m["step/c"] / m["step/c_lean"]
+            if "jg/pinocchio" in m:
+                ratios["pinocchio_jg / c_lean_step"] = m["jg/pinocchio"] / m["step/c_lean"]
         ratios["casadi_buffer_step / c_step"] = m["step/casadi_buffer"] / m["step/c"]
         if "step/python_planner" in m:
             ratios["python_planner_step / c_step"] = m["step/python_planner"] / m["step/c"]

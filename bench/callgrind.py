@@ -3,6 +3,7 @@ a noisy machine, unlike wall time.
 
 - C planner step: `symgen_planner_step` over a scenario's steps, with a per-function
   (inclusive) breakdown of where one step's instructions go.
+- lean C step prototype: `lean_step` (bench/src/lean_step.c).
 - C J_g: `<robot>_eval_Jg` (the dense wrapper around the CasADi code).
 - Pinocchio C++ J_g: `bench_pin_jg` in bench/src/pinocchio_bench.cpp.
 
@@ -84,6 +85,15 @@ def count_step(lib: common.ModelLib, cfg: np.ndarray, steps: int) -> dict:
             "per_step": total / calls, "inclusive_per_step": breakdown}
 
 
+def count_lean(lib: common.ModelLib, cfg: np.ndarray, steps: int) -> dict:
+    exe = driver(lib)
+    cfg_path = common.write_config_text(cfg, lib.outdir / "planner_cfg.txt")
+    out = lib.outdir / "callgrind.lean.out"
+    total, stdout = run_callgrind([str(exe), "lean", str(cfg_path), str(steps)], "lean_step", out)
+    calls = json.loads(stdout)["calls"]
+    return {"calls": calls, "instructions": total, "per_step": total / calls}
+
+
 def count_jg(lib: common.ModelLib, states: np.ndarray, reps: int) -> dict:
     exe = driver(lib)
     path = lib.outdir / "states.txt"
@@ -122,6 +132,8 @@ def run(robot_name: str = "xu2008", quick: bool = False, scenario: str = "paper-
         cfg, meta = common.scenario_config(robot, model, scenario)
         res["scenario"] = meta
         res["step_c"] = count_step(lib, cfg, 20 if quick else meta["steps"])
+        if lib.lib.bench_lean_supported():
+            res["step_lean"] = count_lean(lib, cfg, 20 if quick else meta["steps"])
     else:
         res["step_c"] = {"skipped": "C planner not available yet"}
     if common.pinocchio_missing() is None:

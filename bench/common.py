@@ -153,6 +153,14 @@ def link_shared(objs: list[Path], out: Path, libs: list[str] = ()) -> Path:
 
 
 def runtime_sources() -> list[Path]:
+    """The runtime's C files as its Makefile fragment lists them (SYMGEN_RUNTIME_SRC)."""
+    import re
+
+    mk = RUNTIME / "symgen_runtime.mk"
+    if mk.exists():
+        names = re.findall(r"\$\(SYMGEN_RUNTIME_DIR\)/(src/[A-Za-z0-9_]+\.c)", mk.read_text())
+        if names:
+            return [RUNTIME / x for x in names]
     return sorted((RUNTIME / "src").glob("*.c"))
 
 
@@ -176,7 +184,7 @@ class ModelLib:
         objs, self.compile_times = compile_objects(gen_src, self.outdir, flags, include=inc)
         extra = [SRC / "bench_model.c"]
         if self.with_planner:
-            extra += runtime_sources() + [SRC / "bench_planner.c"]
+            extra += runtime_sources() + [SRC / "bench_planner.c", SRC / "lean_step.c"]
         bflags = flags + [f"-DBENCH_PREFIX={prefix}"]
         objs2, _ = compile_objects(extra, self.outdir, bflags, include=inc)
         self.objects = objs + objs2
@@ -198,6 +206,9 @@ class ModelLib:
             self.lib.bench_run_steps.argtypes = [lp]
             self.lib.bench_restarts.restype = lp
             self.lib.bench_planner_state.argtypes = [dp, dp]
+            self.lib.bench_lean_time.restype = ctypes.c_double
+            self.lib.bench_lean_time.argtypes = [lp]
+            self.lib.bench_lean_check.restype = ctypes.c_double
 
     def planner_setup(self, cfg: np.ndarray) -> None:
         c = np.ascontiguousarray(cfg, dtype=float)
@@ -245,6 +256,8 @@ def cmeel_prefix() -> Path | None:
 
 def pinocchio_missing() -> str | None:
     """Why the Pinocchio C++ benchmark cannot be built here, or None."""
+    if os.environ.get("SYMGEN_BENCH_PINOCCHIO", "1") == "0":
+        return "disabled by SYMGEN_BENCH_PINOCCHIO=0"
     p = cmeel_prefix()
     if p is None:
         return "the `pin` wheel (Pinocchio headers, libpinocchio_default.so) is not installed"

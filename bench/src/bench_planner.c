@@ -71,6 +71,8 @@ long bench_run_steps(long steps)
 
 long bench_restarts(void) { return bench_restart_count; }
 
+const symgen_planner_t *bench_planner_initial(void) { return &bench_initial; }
+
 /* Copy out the current state: theta (n), quat (4); returns k. */
 int bench_planner_state(double *theta, double *quat)
 {

@@ -1,6 +1,7 @@
 /* Driver for instruction counts under valgrind (bench/callgrind.py), linked with
  * bench_model.o (and bench_planner.o + the runtime for `step`):
  *   valgrind --tool=callgrind --toggle-collect=symgen_planner_step ./callgrind_main step CFG STEPS
+ *   valgrind --tool=callgrind --toggle-collect=lean_step ./callgrind_main lean CFG STEPS
  *   valgrind --tool=callgrind --toggle-collect=<robot>_eval_Jg ./callgrind_main jg STATES K REPS
  * CFG: the numbers of bench_planner.c's configuration array; STATES: K rows of quat(4)
  * theta(n). Steps that end the path restart the planner (outside the toggled function). */
@@ -12,6 +13,8 @@
 int bench_planner_setup(const double *c, int len);
 long bench_run_steps(long steps);
 long bench_restarts(void);
+long bench_lean_run(long steps);
+void bench_lean_reset(void);
 #endif
 int bench_n(void);
 int bench_eval_jg(const double *quat, const double *theta, double *jg);
@@ -45,6 +48,20 @@ int main(int argc, char **argv)
         return 0;
 #else
         fprintf(stderr, "built without the planner\n");
+        return 2;
+#endif
+    }
+    if (argc >= 4 && strcmp(argv[1], "lean") == 0) {
+#ifdef BENCH_WITH_PLANNER
+        long steps = atol(argv[3]), ok;
+        int len = read_numbers(argv[2]), st;
+        st = bench_planner_setup(vals, len);
+        if (st != 0) return 1;
+        bench_lean_reset();
+        ok = bench_lean_run(steps);
+        printf("{\"calls\": %ld, \"ok\": %ld}\n", steps, ok);
+        return 0;
+#else
         return 2;
 #endif
     }

@@ -1,0 +1,107 @@
+"""The benchmark scripts (bench/) in tiny configurations, so that they do not rot.
+
+No timing assertions: speed is measured by `make bench` (bench/run_all.py), not tested.
+The Pinocchio C++ program is not compiled here (about a minute): SYMGEN_BENCH_PINOCCHIO=0.
+"""
+from __future__ import annotations
+
+import importlib
+import json
+import shutil
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+BENCH = ROOT / "bench"
+
+
+@pytest.fixture
+def bench(tmp_path, monkeypatch):
+    """The bench modules with their build folder in tmp_path and Pinocchio C++ disabled."""
+    monkeypatch.setenv("SYMGEN_BENCH_PINOCCHIO", "0")
+    monkeypatch.syspath_prepend(str(BENCH))
+    mods = {}
+    for name in ("common", "steps", "callgrind", "bench_compare", "bench_options", "bench_scaling", "run_all"):
+        mods[name] = importlib.import_module(name)
+    monkeypatch.setattr(mods["common"], "BUILD", tmp_path / "build")
+    return mods
+
+
+def test_compare_quick(bench):
+    res = bench["bench_compare"].run("xu2008", quick=True)
+    m = res["median_ns"]
+    for key in ("jg/c", "jg/numpy", "jg/casadi_call", "jg/casadi_buffer", "terms/c", "step/numpy"):
+        assert m[key] > 0
+    assert res["jg_max_abs_diff_vs_c"]["numpy"] < 1e-9
+    assert any("Pinocchio C++ skipped" in s for s in res["notes"])
+    if res["planner"]:
+        assert m["step/c"] > 0
+        assert 0.0 <= res["lean_max_abs_diff_vs_runtime"] < 1e-10
+
+
+def test_options_quick(bench):
+    res = bench["bench_options"].run(None, random_n=2, quick=True)
+    v = res["variants"]
+    assert set(v) >= {"baseline", "cse", "split", "runtime_tail", "composite"}
+    assert all(x["max_rel_diff"] < 1e-12 and x["ns"] > 0 for x in v.values())
+
+
+@pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind not installed")
+def test_scaling_and_callgrind_quick(bench):
+    res = bench["bench_scaling"].run((2,), quick=True, make_plot=False)
+    row = res["rows"][0]
+    assert row["n"] == 2 and row["expr_c_bytes"] > 0 and row["jg_c_instructions"] > 0
+    if bench["common"].planner_available():
+        assert row["step_instructions"] > row["step_expr_instructions"] > 0
+
+
+def test_render(bench, tmp_path, monkeypatch):
+    """BENCHMARKS.md from a small fake result set: sections, goals, verbatim includes."""
+    ra = bench["run_all"]
+    target = tmp_path / "BENCHMARKS-target.md"
+    target.write_text("## Embedded target\n\nverbatim line 42\n")
+    nlp = tmp_path / "nlp_times.json"
+    nlp.write_text(json.dumps({"runs": [{"name": "paper-4.1", "solve_s": 1.5, "iterations": 30}]}))
+    monkeypatch.setattr(ra, "TARGET_MD", target)
+    monkeypatch.setattr(ra, "NLP_JSON", nlp)
+    med = {"jg/c": 600.0, "jg/pinocchio": 1800.0, "step/c": 3000.0, "jg/numpy": 2e6,
+           "jg/casadi_call": 9e4, "jg/casadi_buffer": 1.5e4}
+    res = {
+        "machine": bench["common"].machine_info(),
+        "compare": {"robot": "xu2008", "n": 6, "K": 4, "rounds": 1, "median_ns": med,
+                    "range_ns": {k: (v, v) for k, v in med.items()},
+                    "jg_max_abs_diff_vs_c": {"numpy": 1e-15}, "notes": [],
+                    "scenario": {"scenario": "paper-4.1", "mode": 1, "damping": "constant",
+                                 "integrator": "euler", "steps": 2000}},
+        "callgrind": {"robot": "xu2008", "scenario": {"scenario": "paper-4.1"},
+                      "step_c": {"per_step": 21000.0, "calls": 20, "inclusive_per_step": {"xu2008_step": 5800.0}},
+                      "jg_c": {"per_call": 5900.0, "calls": 4},
+                      "jg_pinocchio": {"per_call": 19000.0, "calls": 12}},
+        "scaling": {"seed": 1, "rows": [{"n": 6, "generate_double_s": 1.0, "generate_float_s": 1.0,
+                                         "generate_total_s": 2.0, "expr_c_bytes": 600000, "expr_c_lines": 30000,
+                                         "compile_expr_s": 5.0, "step_n_instructions": 4000}]},
+        "options": [{"robot": "xu2008", "n": 6, "variants": {
+            "baseline": {"casadi_instructions": 2783, "c_bytes": 60000, "compile_s": 1.0, "ns": 600.0,
+                         "x86_instructions": 6000.0}}}],
+    }
+    text = ra.render(res)
+    assert "verbatim line 42" in text and "<!-- END embedded target section -->" in text
+    assert "paper-4.1" in text and "solve_s" in text
+    assert "**not met**" in text and "**met**" in text
+    target.unlink()
+    nlp.unlink()
+    text = ra.render(res)
+    assert "target/BENCHMARKS-target.md not present yet" in text
+    assert "bench/nlp_times.json not present yet" in text
+
+
+def test_modules_importable_as_scripts():
+    """Each script keeps a main() for `python bench/<script>.py`."""
+    sys.path.insert(0, str(BENCH))
+    try:
+        for name in ("bench_compare", "bench_options", "bench_scaling", "callgrind", "run_all"):
+            assert callable(importlib.import_module(name).main)
+    finally:
+        sys.path.remove(str(BENCH))
