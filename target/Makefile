@@ -79,7 +79,10 @@ toolchain:
 	sh $(ROOT)/tools/ensure-apt.sh $(APT_PACKAGES)
 
 # ---- scenario + reference headers (host double build of the same harness)
-$(B)/scenarios.h: $(TARGET_DIR)/gen_scenarios.py $(SCENARIOS)
+# (cond_Mc comes from a Python reference run: rebuild when the robot, model or planner changes)
+SCEN_DEPS := $(SCENARIOS) $(wildcard $(ROOT)/symgen/robots/*.toml $(ROOT)/symgen/planning/*.py) \
+             $(ROOT)/symgen/model.py $(ROOT)/generated/xu2008/manifest.json
+$(B)/scenarios.h: $(TARGET_DIR)/gen_scenarios.py $(SCEN_DEPS)
 	@mkdir -p $(@D)
 	$(PY) $(TARGET_DIR)/gen_scenarios.py $@ $(SCEN_NAMES)
 

@@ -14,7 +14,7 @@
  * Error of a quantity Q (theta, quat, qdot, b, Aqdot, lambda, sigma, p_e) over a scenario:
  *   max over rows and components of |x - x_ref| / scale_Q, scale_Q = the largest |x_ref|
  *   of Q over the whole reference run ("relative to full scale"; lambda's scale is at
- *   least 1e-300 so a scenario that never damps compares lambda exactly).
+ *   least the scenario's lambda or lambda_max).
  * Rows compared: every recorded row while the statuses agree; a status or singular-region
  * mismatch is counted (and fails the double build).
  *
@@ -358,11 +358,17 @@ static double max_abs(int n, const double *x, double m)
     return m;
 }
 
-static void scales(const h_row_t *ref, int rows, double sc[Q_COUNT])
+static void scales(const h_scenario_t *scn, const h_row_t *ref, int rows, double sc[Q_COUNT])
 {
     int k;
     for (k = 0; k < Q_COUNT; ++k) {
         sc[k] = 1e-300;
+    }
+    /* lambda: at least the scenario's own damping scale (a run that never damps would
+     * otherwise compare lambda against 0) */
+    sc[Q_LAMBDA] = scn->lambda > scn->lambda_max ? scn->lambda : scn->lambda_max;
+    if (sc[Q_LAMBDA] < 1e-300) {
+        sc[Q_LAMBDA] = 1e-300;
     }
     for (k = 0; k < rows; ++k) {
         const h_row_t *r = &ref[k];
@@ -533,7 +539,7 @@ static int run_scenario(int s, int reseed, h_cmp_t *c)
     int k, q;
     memset(c, 0, sizeof *c);
     c->first_mismatch = -1;
-    scales(ref, rows, scale);
+    scales(sc, ref, rows, scale);
     make_config(sc, &cfg);
     to_real(H_N, sc->theta0, theta0);
     to_real(4, sc->quat0, quat0);

@@ -138,7 +138,7 @@ int main(void) {
         e = ulps(hypot(y, x), gh(y, x)); if (e > w[3]) w[3] = e;
     }
     printf("%g %g %g %g\n", w[0], w[1], w[2], w[3]);
-    printf("%d %d %g %g %g\n", sin(INFINITY) != sin(INFINITY), cos(NAN) != cos(NAN),
+    printf("%d %d %.17g %.17g %g\n", sin(INFINITY) != sin(INFINITY), cos(NAN) != cos(NAN),
            atan2(0.0, -1.0), atan2(-1.0, 0.0), hypot(INFINITY, NAN));
     return 0;
 }
