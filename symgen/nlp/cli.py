@@ -47,7 +47,7 @@ def write_knots_csv(path: Path, nsc, sol) -> Path:
 def _fmt(v):
     if isinstance(v, float):
         return f"{v:.6g}"
-    if isinstance(v, list):
+    if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_fmt(x) for x in v) + "]"
     return str(v)
 
@@ -78,7 +78,12 @@ def run(args) -> int:
         ("scenario", s["scenario"]), ("problem", s["nlp"]["problem"]), ("status", s["status"]),
         ("message", s["message"]),
         ("ipopt_status", ip.get("ipopt_status")), ("iterations", ip.get("iterations")),
-        ("solve_time_s", ip.get("solve_time_s")), ("objective", ip.get("objective")),
+        ("solve_time_s", ip.get("solve_time_s")),
+        ("presolve (iterations, s)", (ip["presolve"]["iterations"], round(ip["presolve"]["solve_time_s"], 3))
+         if "presolve" in ip else None),
+        ("total iterations, solve time s", (ip.get("total_iterations"), ip.get("total_solve_time_s"))
+         if ip else None),
+        ("objective", ip.get("objective")),
         ("constraint_violation", ip.get("constraint_violation")),
         ("warm_start", s["nlp"].get("warm_start", {}).get("used")),
     ]

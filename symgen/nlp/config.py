@@ -3,26 +3,34 @@
 The planner's loader (`symgen.planning.scenario`) rejects unknown tables, so this module
 takes the `[nlp]` table out of the TOML data, hands the rest to `parse_scenario` (all its
 checks, target resolution and the robot model are reused) and validates `[nlp]` here. The
-planner part of the file (mode, [solver]) describes the DLS run used as the warm start.
+planner part of the file must be mode 1 (the NLP reaches the full end-effector pose of
+[target]); with [solver] it describes the DLS run used as the warm start. Defaults below:
 
     [nlp]
-    problem = "pose+base"           # pose+base | min-disturbance | track
-    intervals = 40                  # shooting intervals N over [0, t_f]
+    problem = "pose+base"           # pose+base | min-disturbance | track (required)
+    intervals = 40                  # shooting intervals N over [0, t_f] (at most t_f / dt)
     rk4_substeps = 1                # RK4 steps per interval inside the NLP
-    base_target_euler_zyx_deg = [0.0, 0.0, 0.0]   # pose+base only (required there)
-    deviation = "max"               # min-disturbance, track: "max" or "integral"
-    smooth_weight = 1e-3            # weight of the smoothness term next to the base cost
+    base_target_euler_zyx_deg = [0.0, 0.0, 0.0]   # pose+base only, and required there
+    deviation = "max"               # min-disturbance, track: "max", "integral" or "rate"
+                                    # (max: largest Z-Y-X angle change over the knots;
+                                    # integral: its mean square; rate: mean |w_0|^2)
+    presolve = "integral"           # deviation "max": first solve the "integral" problem and
+                                    # start the max problem from its solution ("none": don't)
+    smooth_weight = 1e-3            # min-disturbance, track: weight of the smoothness term
     position_tolerance = 0.005      # track: tube radius about the straight line, m
-    orientation_tolerance_deg = 0.5 # track: tube about the orientation path, deg
-    accel_limit_deg_s2 = 1.0        # optional bound on |qddot| (deg/s^2, m/s^2 prismatic)
-    rate_limit_scale = 1.0          # multiplies the robot's rate limits (0 < scale)
+    orientation_tolerance_deg = 0.5 # track: tube about the orientation path, deg (< 90)
+    tube_points = 4                 # track: tube checks per interval (the knot and 3 between)
+    accel_limit_deg_s2 = 1.0        # optional bound on |qddot|, a number or one per joint
+                                    # (deg/s^2; m/s^2 for prismatic joints); default none
+    rate_limit_scale = 1.0          # multiplies the robot's rate limits (> 0)
     warm_start = "dls"              # dls (the scenario's planner run) | interpolate
-    verify_substeps = 10            # independent check: RK4 steps per interval (>= 10)
+    verify_substeps = 10            # independent check: RK4 steps per interval (>= 10; the
+                                    # scenario's dt is used when it is finer and divides h)
     verify_position_tol = 1e-4      # verified end-effector position error allowed, m
     verify_orientation_tol_deg = 0.01  # verified orientation / base attitude error, deg
     max_iter = 500                  # IPOPT
     tol = 1e-10                     # IPOPT tol and constr_viol_tol
-    max_wall_time = 120.0           # IPOPT, s
+    max_wall_time = 120.0           # IPOPT, s (per solve)
 """
 from __future__ import annotations
 
@@ -37,21 +45,24 @@ from ..planning.scenario import Scenario, ScenarioError, parse_scenario, resolve
 from ..rotations import euler_zyx_deg_to_quat
 
 PROBLEMS = ("pose+base", "min-disturbance", "track")
-DEVIATIONS = ("max", "integral")
+PRESOLVES = ("integral", "none")
+DEVIATIONS = ("max", "integral", "rate")
 WARM_STARTS = ("dls", "interpolate")
 
 NLP_KEYS = {
     "problem", "intervals", "rk4_substeps", "base_target_euler_zyx_deg", "deviation",
     "smooth_weight", "position_tolerance", "orientation_tolerance_deg", "accel_limit_deg_s2",
     "rate_limit_scale", "warm_start", "verify_substeps", "max_iter", "tol", "max_wall_time",
-    "verify_position_tol", "verify_orientation_tol_deg",
+    "verify_position_tol", "verify_orientation_tol_deg", "presolve", "tube_points",
 }
 # Entries only some problems use; giving one to another problem is an error.
 ONLY_FOR = {
     "base_target_euler_zyx_deg": ("pose+base",),
     "deviation": ("min-disturbance", "track"),
+    "presolve": ("min-disturbance", "track"),
     "position_tolerance": ("track",),
     "orientation_tolerance_deg": ("track",),
+    "tube_points": ("track",),
 }
 
 
@@ -62,9 +73,11 @@ class NLPOptions:
     rk4_substeps: int = 1
     quat_base_target: np.ndarray | None = None   # pose+base: target base attitude (w x y z)
     deviation: str = "max"
+    presolve: str = "integral"
     smooth_weight: float = 1e-3
     position_tolerance: float = 0.005            # m
     orientation_tolerance: float = math.radians(0.5)
+    tube_points: int = 4
     accel_limit: np.ndarray | None = None        # n, rad/s^2 (m/s^2)
     rate_limit_scale: float = 1.0
     warm_start: str = "dls"
@@ -135,6 +148,8 @@ def parse_nlp_table(t, n: int, revolute: np.ndarray) -> tuple[dict, list]:
         kw["intervals"] = _integer(c, t["intervals"], "nlp.intervals", 2, 2000)
     if "rk4_substeps" in t:
         kw["rk4_substeps"] = _integer(c, t["rk4_substeps"], "nlp.rk4_substeps", 1, 50)
+    if "tube_points" in t:
+        kw["tube_points"] = _integer(c, t["tube_points"], "nlp.tube_points", 1, 100)
     if "verify_substeps" in t:
         kw["verify_substeps"] = _integer(c, t["verify_substeps"], "nlp.verify_substeps", 10, 10000)
     if "max_iter" in t:
@@ -152,6 +167,11 @@ def parse_nlp_table(t, n: int, revolute: np.ndarray) -> tuple[dict, list]:
             c.append(("nlp.deviation", f"must be one of {', '.join(repr(d) for d in DEVIATIONS)}, got {t['deviation']!r}"))
         else:
             kw["deviation"] = t["deviation"]
+    if "presolve" in t:
+        if t["presolve"] not in PRESOLVES:
+            c.append(("nlp.presolve", f"must be one of {', '.join(repr(d) for d in PRESOLVES)}, got {t['presolve']!r}"))
+        else:
+            kw["presolve"] = t["presolve"]
     if "warm_start" in t:
         if t["warm_start"] not in WARM_STARTS:
             c.append(("nlp.warm_start", f"must be one of {', '.join(repr(d) for d in WARM_STARTS)}, got {t['warm_start']!r}"))

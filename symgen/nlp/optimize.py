@@ -2,6 +2,7 @@
 and the planner-compatible run log and summary (symgen.planning.output)."""
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -18,6 +19,7 @@ from .problem import Solution, Targets, Transcription
 from .verify import JointTable, integrate, quat_angle_deg
 
 REACH_MARGIN = 1.0 + 1e-9
+TUBE_SLACK = 0.02     # track: the verified path may leave the tube by 2 % between the checked times
 LIMIT_STATUSES = ("Maximum_Iterations_Exceeded", "Maximum_CpuTime_Exceeded", "Maximum_WallTime_Exceeded")
 INFEASIBLE_STATUSES = ("Infeasible_Problem_Detected",)
 
@@ -209,9 +211,10 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
         path_ori = rotation_angles_deg(log["R_e"], log["R_d"])
         rep["tube_max_position_error_m"] = float(path_pos.max())
         rep["tube_max_orientation_error_deg"] = float(path_ori.max())
-        # the tube is imposed at the knots; between them the verified path may leave it a little
         rep["tube_position_ratio"] = float(path_pos.max() / o.position_tolerance)
         rep["tube_orientation_ratio"] = float(path_ori.max() / math.degrees(o.orientation_tolerance))
+        # the tube is imposed at tube_points times per interval: allow TUBE_SLACK between them
+        checks["tube"] = max(rep["tube_position_ratio"], rep["tube_orientation_ratio"]) <= 1.0 + TUBE_SLACK
     rep["checks"] = checks
     rep["passed"] = bool(all(checks.values()))
     return log, rep
@@ -233,6 +236,7 @@ def _nlp_section(nsc: NLPScenario) -> dict:
         d["base_target_quat"] = o.quat_base_target.tolist()
     else:
         d["deviation"] = o.deviation
+        d["presolve"] = o.presolve if o.deviation == "max" else None
         d["smooth_weight"] = o.smooth_weight
     if o.problem == "track":
         d["position_tolerance_m"] = o.position_tolerance
@@ -262,6 +266,23 @@ def optimize(nsc: NLPScenario, verbose: bool = False) -> Result:
     tr = Transcription(sc.model, tg, o)
     t_setup = time.perf_counter() - t_setup
     ws, ws_info = warm_start(nsc, tr)
+    presolve = None
+    if o.problem != "pose+base" and o.deviation == "max" and o.presolve == "integral":
+        # the max problem (an epigraph over every angle and knot) converges faster and to a
+        # better point from the smooth mean-square problem's solution
+        t0 = time.perf_counter()
+        tr1 = Transcription(sc.model, tg, dataclasses.replace(o, deviation="integral"))
+        t1 = time.perf_counter() - t0
+        sol1 = tr1.solve(tr1.initial_guess(*ws), verbose=verbose)
+        presolve = {k: sol1.stats[k] for k in ("ipopt_status", "iterations", "solve_time_s", "setup_time_s",
+                                               "objective", "constraint_violation")}
+        presolve["deviation"] = "integral"
+        presolve["transcription_time_s"] = t1
+        if all(np.all(np.isfinite(a)) for a in (sol1.theta, sol1.qdot, sol1.quat, sol1.qddot)):
+            ws = (sol1.theta, sol1.qdot, sol1.quat, sol1.qddot)
+            presolve["used"] = True
+        else:
+            presolve["used"] = False
     v0 = tr.initial_guess(*ws)
     sol = tr.solve(v0, verbose=verbose)
     st = sol.stats
@@ -271,6 +292,10 @@ def optimize(nsc: NLPScenario, verbose: bool = False) -> Result:
                                 "bound_violation", "variables", "constraints", "function_time_s")}
     if "max_deviation_epigraph_deg" in st:
         ipopt["max_deviation_epigraph_deg"] = st["max_deviation_epigraph_deg"]
+    ipopt["total_iterations"] = st["iterations"] + (presolve["iterations"] if presolve else 0)
+    ipopt["total_solve_time_s"] = st["solve_time_s"] + (presolve["solve_time_s"] if presolve else 0.0)
+    if presolve is not None:
+        ipopt["presolve"] = presolve
 
     if st["success"]:
         status, msg = NLPStatus.OK, f"IPOPT: {st['ipopt_status']}"

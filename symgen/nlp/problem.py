@@ -26,9 +26,10 @@ Transcription over N intervals of length h = t_f / N:
   from the start (Z-Y-X Euler angle changes in deg at the knots), its maximum (epigraph
   variable s >= |delta_j(t_k)| for every angle j and knot k) or its mean square
   (1/t_f int |delta|^2 dt, trapezoid rule), plus smooth_weight times the smoothness term;
-- `track`: as min-disturbance, and at every interior knot the end effector stays in a tube
-  about the planner's path (docs/planner.md "Path profile"): |p_e - p_d(t_k)| <= tol_p and
-  angle(R_d(t_k)^T R_e) <= tol_o.
+- `track`: as min-disturbance, and the end effector stays in a tube about the planner's path
+  (docs/planner.md "Path profile"): |p_e - p_d(t)| <= tol_p and angle(R_d(t)^T R_e) <= tol_o
+  at every knot and at tube_points - 1 equally spaced times inside every interval (there
+  with theta(t) exact and q(t) the normalised linear interpolation of the knots' q).
 
 The orientation end condition is vee((R_t^T R_e - R_e^T R_t) / 2) = 0 with
 tr(R_t^T R_e) >= 0 (which excludes the half-turn root); the base end condition is
@@ -250,10 +251,25 @@ class Transcription:
         pr = ca.SX.sym("pr", 12)
         Rd = ca.reshape(pr[3:], 3, 3)
         fns["tube"] = ca.Function("tube", [x, pr], [ca.vertcat(ca.sumsqr(pe - pr[:3]), ca.trace(ca.mtimes(Rd.T, Re)))])
+        # ... between the knots: theta(tau) exact, q(tau) the normalised linear interpolation
+        # of q_k and q_{k+1} (the base turns slowly: its error is second order in the base's
+        # rotation over the interval); z = (theta_k, qdot_k, u_k, q_k, q_{k+1}),
+        # p = (tau, tau / h, p_d, vec(R_d))
+        z = ca.SX.sym("z", 3 * n + 8)
+        pt = ca.SX.sym("pt", 14)
+        tau_, sig = pt[0], pt[1]
+        th_t = z[:n] + z[n:2 * n] * tau_ + z[2 * n:3 * n] * (tau_ * tau_ / 2)
+        q_t = (1 - sig) * z[3 * n:3 * n + 4] + sig * z[3 * n + 4:]
+        pe_t, Re_t = self.pose(ca.vertcat(th_t, ca.SX.zeros(n), q_t / ca.norm_2(q_t)))
+        Rd_t = ca.reshape(pt[5:], 3, 3)
+        fns["tube_interior"] = ca.Function(
+            "tubei", [z, pt], [ca.vertcat(ca.sumsqr(pe_t - pt[2:5]), ca.trace(ca.mtimes(Rd_t.T, Re_t)))])
         # smoothness: c |u|^2
         uu = ca.SX.sym("u", n)
         c = ca.SX.sym("c", 1)
         fns["smooth"] = ca.Function("smooth", [uu, c], [c * ca.sumsqr(uu)])
+        w3 = ca.SX.sym("w", 3)
+        fns["smooth3"] = ca.Function("smooth3", [w3, c], [c * ca.sumsqr(w3)])
         return fns
 
     # ------------------------------------------------------------------ the NLP
@@ -328,10 +344,21 @@ class Transcription:
                 stage("deviation_max", [np.concatenate([self.iq(k), [self.o_s]]) for k in range(1, N + 1)],
                       None, np.zeros(6), np.full(6, np.inf))
                 J = J + V[self.o_s]
-            else:
+            elif o.deviation == "integral":
                 w = np.full(N, h / tg.t_f)
                 w[-1] = h / 2 / tg.t_f                  # trapezoid rule (delta_0 = 0)
                 J = J + stage("deviation_integral", [self.iq(k) for k in range(1, N + 1)], w[None, :],
+                              objective=True)
+            else:                                       # "rate": 1/t_f int |w_0|^2 dt, (deg/s)^2
+                simpson = np.ones(2 * M + 1)
+                simpson[1::2], simpson[2:-1:2] = 4.0, 2.0
+                simpson *= (h / (6 * M)) / tg.t_f * (180.0 / math.pi) ** 2
+                wk = np.zeros(N + 1)
+                wk[:-1] += simpson[0]
+                wk[1:] += simpson[-1]
+                J = J + stage("smooth3", [self.iwk(k) for k in range(N + 1)], wk[None, :], objective=True)
+                wi = np.tile(simpson[1:-1], N)
+                J = J + stage("smooth3", [self.iwi(k, j) for k in range(N) for j in range(ni)], wi[None, :],
                               objective=True)
         if o.problem == "track" and N > 1:
             P = []
@@ -339,9 +366,20 @@ class Transcription:
                 p_d, R_d = tg.path(self.t[k])
                 P.append(np.concatenate([np.asarray(p_d, dtype=float), np.asarray(R_d, dtype=float).ravel(order="F")]))
             min_trace = 1.0 + 2.0 * math.cos(o.orientation_tolerance)
-            stage("tube", [self.ix(k) for k in range(1, N)], np.array(P).T,
-                  np.array([-np.inf, min_trace]), np.array([o.position_tolerance ** 2, np.inf]),
+            lo, hi = np.array([-np.inf, min_trace]), np.array([o.position_tolerance ** 2, np.inf])
+            stage("tube", [self.ix(k) for k in range(1, N)], np.array(P).T, lo, hi,
                   names=["tube_position", "tube_orientation"])
+            if o.tube_points > 1:
+                idx, P = [], []
+                for k in range(N):
+                    for j in range(1, o.tube_points):
+                        tau_j = h * j / o.tube_points
+                        p_d, R_d = tg.path(self.t[k] + tau_j)
+                        idx.append(np.concatenate([self.ith(k), self.iu(k), self.iq(k), self.iq(k + 1)]))
+                        P.append(np.concatenate([[tau_j, tau_j / h], np.asarray(p_d, dtype=float),
+                                                 np.asarray(R_d, dtype=float).ravel(order="F")]))
+                stage("tube_interior", idx, np.array(P).T, lo, hi,
+                      names=["tube_position_between_knots", "tube_orientation_between_knots"])
 
         self.G = ca.vertcat(*g)
         self.lbg = np.concatenate(lbg)
@@ -512,7 +550,8 @@ class Transcription:
         return self.pack(theta, qdot, quat, qddot, s0)
 
     # ------------------------------------------------------------------ solve
-    def solve(self, v0: np.ndarray, verbose: bool = False, hessian: str = "assembled") -> Solution:
+    def solve(self, v0: np.ndarray, verbose: bool = False, hessian: str = "assembled",
+              extra_options: dict | None = None) -> Solution:
         """hessian: "assembled" (the block Hessian of `_hessian`) or "casadi" (CasADi's own
         AD of the Lagrangian: the same numbers, several times slower)."""
         o = self.opts
@@ -529,6 +568,7 @@ class Transcription:
         if hessian == "assembled":
             ipopt["hess_lag"] = self.hess_lag
             ipopt["jac_g"] = self.jac_g
+        ipopt.update(extra_options or {})
         t_build = time.perf_counter()
         solver = ca.nlpsol("nlp", "ipopt", self.nlp, ipopt)
         t_build = time.perf_counter() - t_build

@@ -1,0 +1,312 @@
+"""The whole-path NLP optimizer (symgen/nlp): acceptance on the paper's robot, infeasible
+requests, the assembled derivatives, scenario validation, and the C playback against the
+Python integration.
+
+The acceptance numbers are the *verified* ones: the optimized joint table integrated again
+by symgen.nlp.verify (RK4 on the scenario's 0.01 s grid, the model's J_lm_w Function),
+which shares no code with the NLP's integrator."""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from symgen.nlp import optimize as nlp_optimize
+from symgen.nlp.cli import run as cli_run
+from symgen.nlp.config import NLPOptions, load_nlp_scenario, parse_nlp_scenario_text
+from symgen.nlp.optimize import NLPStatus, optimize
+from symgen.nlp.problem import Transcription
+from symgen.nlp.verify import JointTable, integrate
+from symgen.planning.output import summarize
+from symgen.planning.planner import run_python
+from symgen.planning.scenario import ScenarioError, load_scenario
+from symgen.rotations import euler_zyx_to_matrix, quat_to_euler_zyx_deg
+
+REPO = Path(__file__).resolve().parent.parent
+SCENARIOS = REPO / "symgen" / "scenarios"
+
+
+@pytest.fixture(scope="module")
+def pose_base():
+    nsc = load_nlp_scenario("paper-nlp-pose-base")
+    return nsc, optimize(nsc)
+
+
+@pytest.fixture(scope="module")
+def min_disturbance():
+    nsc = load_nlp_scenario("paper-nlp-min-disturbance")
+    return nsc, optimize(nsc)
+
+
+def _report(res, label):
+    ip = res.summary["nlp"]["ipopt"]
+    print(f"\n{label}: {ip['ipopt_status']}, {ip['total_iterations']} iterations, "
+          f"{ip['total_solve_time_s']:.2f} s IPOPT")
+
+
+# ---------------------------------------------------------------- acceptance
+
+
+def test_pose_base_acceptance(pose_base):
+    nsc, res = pose_base
+    _report(res, "pose+base")
+    sc = nsc.scenario
+    assert res.status == NLPStatus.OK, res.message
+    # the scenario is the one the issue states
+    assert np.allclose(np.degrees(sc.theta0), [0, 47.72, -43.82, 0, -93.91, 0])
+    assert np.allclose(quat_to_euler_zyx_deg(sc.quat0), [5, 5, -5])
+    assert np.allclose(sc.p_target, [1.51068, 0.05634, 0.71712])
+    assert np.allclose(sc.R_target, euler_zyx_to_matrix(np.radians([31.44, -20.31, 153.12])))
+    assert np.allclose(nsc.nlp.quat_base_target, [1, 0, 0, 0])
+    v = res.summary["verification"]
+    assert v["passed"]
+    assert v["ee_final_position_error_m"] <= 1e-4
+    assert v["ee_final_orientation_error_deg"] <= 0.01
+    assert v["base_final_attitude_error_deg"] <= 0.01
+    assert v["max_rate_ratio"] <= 1.0 and v["joint_limit_margin"] >= 0.0
+    # the summary (same keys as symgen plan's) holds the verified numbers
+    s = res.summary
+    assert s["ee_final_position_error_m"] == pytest.approx(v["ee_final_position_error_m"], rel=1e-6, abs=1e-12)
+    assert abs(s["base_final_attitude_error_deg"]) <= 0.01
+    assert max(abs(x) for x in s["base_euler_zyx_final_deg"]) <= 0.01
+    ip = s["nlp"]["ipopt"]
+    assert ip["constraint_violation"] < 1e-8
+    assert ip["iterations"] > 0 and ip["solve_time_s"] > 0
+
+
+def test_min_disturbance_acceptance(min_disturbance):
+    nsc, res = min_disturbance
+    _report(res, "min-disturbance")
+    assert res.status == NLPStatus.OK, res.message
+    # scenario 4.1's start and target
+    sc41 = load_scenario("paper-4.1")
+    sc = nsc.scenario
+    assert np.allclose(sc.theta0, sc41.theta0) and np.allclose(sc.quat0, sc41.quat0)
+    assert np.allclose(sc.p_target, sc41.p_target) and np.allclose(sc.R_target, sc41.R_target)
+    # mode 1's straight-line DLS result, t_f 20 s, as symgen plan summarizes it
+    dls = np.abs(summarize(sc41, run_python(sc41), "python")["base_euler_zyx_max_change_deg"])
+    assert dls.max() > 1.0                                  # the paper's drift of a few degrees
+    v = res.summary["verification"]
+    assert v["passed"]
+    assert v["ee_final_position_error_m"] <= 1e-4
+    assert v["ee_final_orientation_error_deg"] <= 0.01
+    nlp = np.abs(res.summary["base_euler_zyx_max_change_deg"])
+    assert np.allclose(nlp, v["base_euler_zyx_max_change_deg"], rtol=1e-9, atol=1e-12)
+    print(f"max base change per Euler angle: DLS {dls.round(4)} deg, NLP {nlp.round(5)} deg, "
+          f"ratio {(dls / nlp).round(1)}")
+    assert np.all(nlp * 10.0 <= dls)
+
+
+def test_outputs_match_symgen_plan(tmp_path, min_disturbance):
+    """symgen optimize writes what symgen plan writes (same CSV columns, same summary keys)."""
+    from symgen.planning.output import columns
+
+    nsc, res = min_disturbance
+    sc41 = load_scenario("paper-4.1")
+    plan_keys = set(summarize(sc41, run_python(sc41), "python"))
+    assert plan_keys <= set(res.summary)
+    from symgen.nlp.cli import write_knots_csv
+    from symgen.planning.output import write_trajectory_csv
+
+    write_trajectory_csv(tmp_path / "trajectory.csv", nsc.scenario, res.log)
+    header = (tmp_path / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert header == columns(nsc.scenario.robot.n)
+    write_knots_csv(tmp_path / "knots.csv", nsc, res.solution)
+    knots = np.loadtxt(tmp_path / "knots.csv", delimiter=",", skiprows=1)
+    assert knots.shape == (nsc.nlp.intervals + 1, 1 + 3 * nsc.scenario.robot.n)
+
+
+# ---------------------------------------------------------------- infeasible requests
+
+
+def _variant(tmp_path, base: str, replace: dict[str, str], name="variant.toml") -> Path:
+    text = (SCENARIOS / f"{base}.toml").read_text()
+    for old, new in replace.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+def _cli(scenario: Path, out: Path) -> tuple[int, dict]:
+    import argparse
+
+    rc = cli_run(argparse.Namespace(scenario=str(scenario), out=out, no_figures=True, verbose=False))
+    return rc, json.loads((out / "summary.json").read_text())
+
+
+def test_unreachable_target_is_refused(tmp_path):
+    p = _variant(tmp_path, "paper-nlp-pose-base", {"position = [1.51068, 0.05634, 0.71712]": "position = [5.0, 0.0, 0.0]"})
+    rc, s = _cli(p, tmp_path / "out")
+    assert rc == 1
+    assert s["status"] == "UNREACHABLE" and s["status_code"] == int(NLPStatus.UNREACHABLE)
+    assert s["complete"] is False and "reach" in s["message"]
+
+
+def test_rate_limits_too_tight(tmp_path):
+    p = _variant(tmp_path, "paper-nlp-pose-base", {
+        "intervals = 40": "intervals = 20\nrate_limit_scale = 0.02\nmax_iter = 200",
+    })
+    rc, s = _cli(p, tmp_path / "out")
+    assert rc == 1
+    assert s["status"] in ("NLP_INFEASIBLE", "NLP_FAILED", "NLP_LIMIT")
+    assert s["complete"] is False
+    assert s["nlp"]["ipopt"]["ipopt_status"] not in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    assert s["verification"]["passed"] is False       # what it got is also checked, and misses
+
+
+# ---------------------------------------------------------------- derivatives, validation
+
+
+@pytest.mark.parametrize("problem,deviation", [("pose+base", "max"), ("min-disturbance", "max"),
+                                               ("min-disturbance", "integral"), ("track", "rate")])
+def test_assembled_derivatives_match_casadi(problem, deviation):
+    """The hand-assembled exact Hessian and Jacobian equal CasADi's AD of the same NLP."""
+    base = "paper-nlp-pose-base" if problem == "pose+base" else "paper-nlp-min-disturbance"
+    nsc = load_nlp_scenario(base)
+    kw = dict(problem=problem, intervals=4, rk4_substeps=2)
+    if problem == "pose+base":
+        kw["quat_base_target"] = nsc.nlp.quat_base_target
+    else:
+        kw["deviation"] = deviation
+    if problem == "track":
+        kw["position_tolerance"], kw["orientation_tolerance"], kw["tube_points"] = 0.01, math.radians(1.0), 3
+    nsc = dataclasses.replace(nsc, nlp=NLPOptions(**kw))
+    tr = Transcription(nsc.scenario.model, nlp_optimize.targets_of(nsc), nsc.nlp)
+    rng = np.random.default_rng(1)
+    N, n = tr.N, tr.n
+    qdd = 0.01 * rng.standard_normal((N, n))
+    v = tr.initial_guess(*tr.propagate(qdd), qdd) + 1e-3 * rng.standard_normal(tr.nv)
+    lam = rng.standard_normal(tr.G.shape[0])
+    lf = ca.MX.sym("lf")
+    lg = ca.MX.sym("lg", tr.G.shape[0])
+    L = lf * tr.J + ca.dot(lg, tr.G)
+    H_ad = ca.Function("h", [tr.V, lf, lg], [ca.triu(ca.hessian(L, tr.V)[0])])(v, 0.7, lam)
+    H_as = tr.hess_lag(v, [], 0.7, lam)
+    assert np.abs(np.array(ca.densify(H_ad - H_as))).max() <= 1e-12 * max(1.0, np.abs(np.array(H_ad)).max())
+    J_ad = ca.Function("j", [tr.V], [ca.jacobian(tr.G, tr.V)])(v)
+    g_as, J_as = tr.jac_g(v, [])
+    assert np.abs(np.array(ca.densify(J_ad - J_as))).max() <= 1e-12 * max(1.0, np.abs(np.array(J_ad)).max())
+
+
+def test_nlp_table_validation():
+    text = (SCENARIOS / "paper-nlp-pose-base.toml").read_text()
+    with pytest.raises(ScenarioError) as e:
+        parse_nlp_scenario_text(text.replace('problem = "pose+base"', 'problem = "pose+base"\nbogus = 1'),
+                                base_dir=SCENARIOS)
+    assert "nlp.bogus" in str(e.value)
+    with pytest.raises(ScenarioError) as e:
+        parse_nlp_scenario_text(text.replace("base_target_euler_zyx_deg = [0.0, 0.0, 0.0]\n", ""), base_dir=SCENARIOS)
+    assert "nlp.base_target_euler_zyx_deg" in str(e.value)
+    with pytest.raises(ScenarioError) as e:
+        parse_nlp_scenario_text(text.replace('problem = "pose+base"', 'problem = "pose+base"\ndeviation = "max"'),
+                                base_dir=SCENARIOS)
+    assert "nlp.deviation" in str(e.value)
+    with pytest.raises(ScenarioError) as e:
+        parse_nlp_scenario_text(text.split("[nlp]")[0], base_dir=SCENARIOS)
+    assert "[nlp]" in str(e.value)
+    for name in ("paper-nlp-pose-base", "paper-nlp-min-disturbance", "paper-nlp-track"):
+        assert load_nlp_scenario(name).scenario.mode == 1
+
+
+# ---------------------------------------------------------------- C playback
+
+
+def _build(tmp_path_factory, folder: str, precision: str):
+    playback = pytest.importorskip("symgen.nlp.playback")
+    gen = REPO / "generated" / folder
+    if not (gen / f"{folder.split('_')[0]}_model.h").is_file():
+        pytest.skip(f"no generated model in {gen}")
+    return playback, playback.build_library(gen, tmp_path_factory.mktemp(f"playback_{precision}"), precision)
+
+
+@pytest.fixture(scope="module")
+def lib_double(tmp_path_factory):
+    return _build(tmp_path_factory, "xu2008", "double")
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "euler"])
+def test_playback_c_matches_python(lib_double, pose_base, integrator):
+    playback, lib = lib_double
+    nsc, res = pose_base
+    sol, sc = res.solution, nsc.scenario
+    out = playback.play(lib, "xu2008_model", sol.t, sol.theta, sol.qdot, sc.quat0, sc.dt, integrator)
+    assert out["status"] == 0 and out["steps"] == sc.steps
+    ts, theta, qdot, quat = integrate(sc.model, JointTable(sol.t, sol.theta, sol.qdot), sc.quat0, sc.dt,
+                                      sc.steps, integrator)
+    err_q = np.abs(out["quat"] - quat).max()
+    err_th = np.abs(out["theta"] - theta).max()
+    print(f"\nC playback ({integrator}) vs Python: quat {err_q:.2e}, theta {err_th:.2e}")
+    assert np.abs(out["t"] - ts).max() <= 1e-12
+    assert err_th <= 1e-12 and np.abs(out["qdot"] - qdot).max() <= 1e-12
+    assert err_q <= 1e-12
+    if integrator == "rk4":   # the verification's own integration of the same table
+        assert np.abs(out["quat"] - res.log["quat"]).max() <= 1e-12
+
+
+def test_playback_c_float(tmp_path_factory, pose_base):
+    playback, lib = _build(tmp_path_factory, "xu2008_float", "float")
+    nsc, res = pose_base
+    sol, sc = res.solution, nsc.scenario
+    out = playback.play(lib, "xu2008_model", sol.t, sol.theta, sol.qdot, sc.quat0, sc.dt, "rk4")
+    assert out["status"] == 0 and out["steps"] == sc.steps
+    err = np.abs(out["quat"] - res.log["quat"]).max()
+    print(f"\nC playback (float, rk4) vs Python double: quat {err:.2e}")
+    assert err <= 1e-4
+
+
+def test_playback_c_rejects_bad_tables(lib_double, pose_base):
+    playback, lib = lib_double
+    nsc, res = pose_base
+    sol, sc = res.solution, nsc.scenario
+    PlaybackError = playback.PlaybackError
+
+    def init_status(t=sol.t, theta=sol.theta, qdot=sol.qdot, quat=sc.quat0, dt=sc.dt, integrator="rk4"):
+        try:
+            playback.play(lib, "xu2008_model", t, theta, qdot, quat, dt, integrator, max_steps=0)
+        except PlaybackError as e:
+            return e.status
+        return 0
+
+    assert init_status() == 0
+    bad = sol.theta.copy()
+    bad[3, 2] = np.nan
+    assert init_status(theta=bad) == -2                              # NONFINITE
+    t = sol.t.copy()
+    t[5] = t[4]
+    assert init_status(t=t) == -3                                    # not increasing: RANGE
+    fast = sol.qdot.copy()
+    fast[7, 0] = 2.0 * sc.robot.rate_limits[0]
+    assert init_status(qdot=fast) == -3                              # above the rate limit: RANGE
+    assert init_status(dt=0.0123) == -3                              # duration not a multiple of dt
+    assert init_status(quat=np.array([1.0, 0.1, 0.0, 0.0])) == -3    # not unit
+    assert init_status(theta=sol.theta[:, :5], qdot=sol.qdot[:, :5]) == -3   # n mismatch
+    # the C Hermite interpolation reproduces the NLP's piecewise-quadratic joints
+    k = 7
+    tau = 0.3 * (sol.t[k + 1] - sol.t[k])
+    st, th, qd = playback.table_eval(lib, sol.t, sol.theta, sol.qdot, sol.t[k] + tau)
+    assert st == 0
+    assert np.allclose(th, sol.theta[k] + sol.qdot[k] * tau + sol.qddot[k] * tau * tau / 2, rtol=0, atol=1e-12)
+    assert np.allclose(qd, sol.qdot[k] + sol.qddot[k] * tau, rtol=0, atol=1e-12)
+    assert playback.table_eval(lib, sol.t, sol.theta, sol.qdot, sol.t[-1] + 1.0)[0] == -3
+
+
+def test_playback_stops_at_rate_limit(lib_double):
+    """A table whose Hermite interpolant overshoots the rate limit between knots is stopped
+    (state unchanged), not played."""
+    playback, lib = lib_double
+    sc = load_scenario("paper-4.1")
+    lim = sc.robot.rate_limits
+    t = np.array([0.0, 1.0, 2.0])
+    theta = np.tile(sc.theta0, (3, 1))
+    theta[1, 0] += 0.9 * lim[0] * 1.0 * 1.4      # a bump the cubic reaches with |qdot| > limit
+    qdot = np.zeros((3, sc.robot.n))
+    out = playback.play(lib, "xu2008_model", t, theta, qdot, sc.quat0, 0.01, "euler")
+    assert out["status"] == -7                     # SYMGEN_ERR_RATE_LIMIT
+    assert out["steps"] < 200
