@@ -23,6 +23,13 @@ def add_arguments(p):
     p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
     p.add_argument("--no-figures", action="store_true", help="write only the CSV files and summary.json")
     p.add_argument("--verbose", action="store_true", help="print IPOPT's iteration log")
+    p.add_argument("--c-playback", action="store_true",
+                   help="also play the optimized joint table in the C runtime (symgen_playback.c, built with "
+                        "the robot's generated model) and record its difference from the verification")
+    p.add_argument("--build-dir", type=Path, default=None,
+                   help="--c-playback: where to build the shared library (default build/playback/<robot>)")
+    p.add_argument("--generated-dir", type=Path, default=None,
+                   help="--c-playback: the robot's generated model folder (default generated/<robot>)")
 
 
 def knot_columns(n: int) -> list[str]:
@@ -44,6 +51,31 @@ def write_knots_csv(path: Path, nsc, sol) -> Path:
     return path
 
 
+def c_playback(nsc, res, build_dir=None, generated_dir=None) -> dict:
+    """Play the optimized table in C (RK4 at the verification's dt) and compare it with the
+    verification's Python integration of the same table."""
+    from ..planning.backends import REPO_ROOT
+    from . import playback
+
+    name = nsc.scenario.robot.name
+    gen = Path(generated_dir) if generated_dir is not None else REPO_ROOT / "generated" / name
+    out = Path(build_dir) if build_dir is not None else REPO_ROOT / "build" / "playback" / name
+    try:
+        lib = playback.build_library(gen, out)
+        ver = res.summary["verification"]
+        sol = res.solution
+        c = playback.play(lib, f"{name}_model", sol.t, sol.theta, sol.qdot, nsc.scenario.quat0, ver["dt_s"], "rk4")
+    except (OSError, RuntimeError) as e:
+        return {"ok": False, "error": str(e)}
+    k = min(len(c["quat"]), len(res.log["quat"]))
+    return {
+        "ok": c["status"] == 0 and c["steps"] == ver["steps"],
+        "status": int(c["status"]), "steps": int(c["steps"]), "library": str(lib),
+        "max_quat_diff": float(np.abs(c["quat"][:k] - res.log["quat"][:k]).max()),
+        "max_theta_diff": float(np.abs(c["theta"][:k] - res.log["theta"][:k]).max()),
+    }
+
+
 def _fmt(v):
     if isinstance(v, float):
         return f"{v:.6g}"
@@ -59,6 +91,8 @@ def run(args) -> int:
         print(f"symgen optimize: {e}", file=sys.stderr)
         return 2
     res = optimize(nsc, verbose=args.verbose)
+    if getattr(args, "c_playback", False) and res.solution is not None and res.log is not None:
+        res.summary["c_playback"] = c_playback(nsc, res, args.build_dir, args.generated_dir)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
@@ -92,6 +126,9 @@ def run(args) -> int:
               "nlp_vs_verified_final_position_diff_m", "max_rate_ratio", "passed"):
         if k in ver:
             lines.append(("verified " + k, ver[k]))
+    if "c_playback" in s:
+        cp = s["c_playback"]
+        lines.append(("C playback vs verification (max |dq|)", cp.get("max_quat_diff", cp.get("error"))))
     for k, v in lines:
         print(f"{k:46s} {_fmt(v)}")
     print("wrote " + ", ".join(str(p) for p in written))
