@@ -78,6 +78,8 @@ def run(robot_name: str = "xu2008", gen_dir: Path | None = None, quick: bool = F
         out = common.run_pinocchio(pin_exe, pin_in, 1, 1)
         pj = [np.asarray(v).reshape(6, n, order="F") for v in out["jg"]]
         err["pinocchio"] = max(float(np.abs(a - b).max()) for a, b in zip(pj, jg_c))
+        p1 = [np.asarray(v).reshape(6, n, order="F") for v in out["jg_1pass"]]
+        err["pinocchio_1pass"] = max(float(np.abs(a - b).max()) for a, b in zip(p1, jg_c))
     else:
         res["notes"].append(f"Pinocchio C++ skipped: {why}")
     res["jg_max_abs_diff_vs_c"] = err
@@ -157,6 +159,8 @@ def run(robot_name: str = "xu2008", gen_dir: Path | None = None, quick: bool = F
             out = common.run_pinocchio(pin_exe, pin_in, max(1, c_reps // (4 * K)), 3)
             for v in out["jg_ns"]:
                 add("jg/pinocchio", v)
+            for v in out["jg_1pass_ns"]:
+                add("jg/pinocchio_1pass", v)
             for v in out["step_ns"]:
                 add("step/pinocchio", v)
         if cfg is not None:

@@ -63,8 +63,10 @@ def one(n: int, quick: bool, pin_exe: Path | None) -> dict:
     states = common.random_states(robot, 8 if quick else 64)
     K = states.shape[0]
     reps = 2 if quick else max(1, 4000 // K)
-    row["jg_c_ns"] = common.median([lib.time("jg", states, reps) for _ in range(3 if quick else 9)])
-    row["terms_c_ns"] = common.median([lib.time("terms", states, reps) for _ in range(3 if quick else 9)])
+    jg = [lib.time("jg", states, reps) for _ in range(3 if quick else 9)]
+    terms = [lib.time("terms", states, reps) for _ in range(3 if quick else 9)]
+    row["jg_c_ns"], row["jg_c_min_ns"] = common.median(jg), min(jg)
+    row["terms_c_ns"], row["terms_c_min_ns"] = common.median(terms), min(terms)
     model = build(robot)
     if lib.with_planner:
         cfg, meta = common.scenario_config(robot, model, planner_scenario(robot))
@@ -74,7 +76,7 @@ def one(n: int, quick: bool, pin_exe: Path | None) -> dict:
         for _ in range(3 if quick else 9):
             lib.lib.bench_planner_reset()
             samples.append(lib.time_steps(steps))
-        row["step_c_ns"] = common.median(samples)
+        row["step_c_ns"], row["step_c_min_ns"] = common.median(samples), min(samples)
         row["step_restarts"] = int(lib.lib.bench_restarts())
         if callgrind.available() is None:
             cg = callgrind.count_step(lib, cfg, 20 if quick else 200)
@@ -90,7 +92,7 @@ def one(n: int, quick: bool, pin_exe: Path | None) -> dict:
         row["jg_pin_max_abs_diff"] = max(float(np.abs(a - b).max()) for a, b in zip(pj, c_jg))
         if not row["jg_pin_max_abs_diff"] < 1e-9:
             raise RuntimeError(f"n={n}: Pinocchio and C J_g disagree ({row['jg_pin_max_abs_diff']})")
-        row["jg_pin_ns"] = common.median(out["jg_ns"])
+        row["jg_pin_ns"], row["jg_pin_min_ns"] = common.median(out["jg_ns"]), min(out["jg_ns"])
         if callgrind.available() is None:
             row["jg_pin_instructions"] = callgrind.count_pinocchio_jg(pin_exe, inp, 1)["per_call"]
     return row

@@ -5,7 +5,7 @@ a noisy machine, unlike wall time.
   (inclusive) breakdown of where one step's instructions go.
 - lean C step prototype: `lean_step` (bench/src/lean_step.c).
 - C J_g: `<robot>_eval_Jg` (the dense wrapper around the CasADi code).
-- Pinocchio C++ J_g: `bench_pin_jg` in bench/src/pinocchio_bench.cpp.
+- Pinocchio C++ J_g: `bench_pin_jg` in bench/src/pinocchio_bench.cpp (and `bench_pin_jg_1pass`).
 
     .venv/bin/python bench/callgrind.py [--robot xu2008] [--quick]
 """
@@ -105,10 +105,14 @@ def count_jg(lib: common.ModelLib, states: np.ndarray, reps: int) -> dict:
     return {"calls": calls, "instructions": total, "per_call": total / calls}
 
 
-def count_pinocchio_jg(exe: Path, input_path: Path, reps: int) -> dict:
-    out = common.BUILD / "callgrind.pin.out"
-    total, stdout = run_callgrind([str(exe), str(input_path), str(reps), "1"], "bench_pin_jg", out)
-    calls = json.loads(stdout)["jg_calls"]
+def count_pinocchio_jg(exe: Path, input_path: Path, reps: int, one_pass: bool = False) -> dict:
+    """bench_pin_jg (two kinematics passes, as symgen/reference/pinocchio_model.py) or
+    bench_pin_jg_1pass. The program calls the first K + 2 K reps times, the second K + K reps."""
+    out = common.BUILD / ("callgrind.pin1.out" if one_pass else "callgrind.pin.out")
+    fn = "bench_pin_jg_1pass" if one_pass else "bench_pin_jg"
+    total, stdout = run_callgrind([str(exe), str(input_path), str(reps), "1"], fn, out)
+    info = json.loads(stdout)
+    calls = info["jg_calls"] if not one_pass else info["K"] * (1 + reps)
     return {"calls": calls, "instructions": total, "per_call": total / calls}
 
 
@@ -132,6 +136,7 @@ def run(robot_name: str = "xu2008", quick: bool = False, scenario: str = "paper-
         cfg, meta = common.scenario_config(robot, model, scenario)
         res["scenario"] = meta
         res["step_c"] = count_step(lib, cfg, 20 if quick else meta["steps"])
+        lib.planner_setup(cfg)  # in-process, to ask whether the lean prototype covers cfg
         if lib.lib.bench_lean_supported():
             res["step_lean"] = count_lean(lib, cfg, 20 if quick else meta["steps"])
     else:
@@ -140,6 +145,7 @@ def run(robot_name: str = "xu2008", quick: bool = False, scenario: str = "paper-
         exe = common.pinocchio_bench_binary()
         inp = common.write_pinocchio_input(robot, states, common.BUILD / f"pin-cg-{robot.name}.txt")
         res["jg_pinocchio"] = count_pinocchio_jg(exe, inp, 1 if quick else 4)
+        res["jg_pinocchio_1pass"] = count_pinocchio_jg(exe, inp, 1 if quick else 4, one_pass=True)
     else:
         res["jg_pinocchio"] = {"skipped": common.pinocchio_missing()}
     return res

@@ -41,6 +41,7 @@ ENGINE_LABELS = {
     "casadi_call": "CasADi Function from Python, f(q, theta)",
     "casadi_buffer": "CasADi Function from Python, buffer interface",
     "pinocchio": "Pinocchio C++ (centroidal map + frame Jacobian)",
+    "pinocchio_1pass": "Pinocchio C++, one kinematics pass (centroidal map, getFrameJacobian)",
     "python_planner": "Python reference planner (symgen.planning, CasADi terms)",
     "c_lean": "lean C prototype of the same step (bench/src/lean_step.c)",
 }
@@ -117,6 +118,9 @@ def section_callgrind(cg: dict) -> list[str]:
     if "per_call" in cg.get("jg_pinocchio", {}):
         rows.append(["Pinocchio C++ J_g (`bench_pin_jg`)", f"{cg['jg_pinocchio']['per_call']:,.0f}",
                      f"{cg['jg_pinocchio']['calls']} calls"])
+    if "per_call" in cg.get("jg_pinocchio_1pass", {}):
+        rows.append(["Pinocchio C++ J_g, one pass (`bench_pin_jg_1pass`)",
+                     f"{cg['jg_pinocchio_1pass']['per_call']:,.0f}", f"{cg['jg_pinocchio_1pass']['calls']} calls"])
     L += _table(["function", "instructions per call", "sample"], rows) + [""]
     if "inclusive_per_step" in st:
         tot = st["per_step"]
@@ -127,6 +131,13 @@ def section_callgrind(cg: dict) -> list[str]:
         L += _table(["function", "instructions per step", "share"],
                     [[f"`{k}`", f"{v:,.0f}", f"{100 * v / tot:.1f}%"] for k, v in items]) + [""]
     return L
+
+
+def _mm(r: dict, key: str) -> str:
+    med, mn = r.get(f"{key}_ns"), r.get(f"{key}_min_ns")
+    if med is None:
+        return "n/a"
+    return common.fmt_ns(med) + (f" ({common.fmt_ns(mn)})" if mn is not None else "")
 
 
 def section_scaling(sc: dict) -> list[str]:
@@ -144,13 +155,14 @@ def section_scaling(sc: dict) -> list[str]:
     for r in rows:
         body.append([r["n"], f"{r['generate_double_s']:.2f} + {r['generate_float_s']:.2f}",
                      f"{r['expr_c_bytes'] / 1024:,.0f} / {r['expr_c_lines']:,}", f"{r['compile_expr_s']:.1f}",
-                     f"{r['step_n_instructions']:,}", common.fmt_ns(r.get("jg_c_ns")), common.fmt_ns(r.get("terms_c_ns")),
-                     common.fmt_ns(r.get("step_c_ns")), common.fmt_ns(r.get("jg_pin_ns")),
+                     f"{r['step_n_instructions']:,}", _mm(r, "jg_c"), _mm(r, "terms_c"),
+                     _mm(r, "step_c"), _mm(r, "jg_pin"),
                      _g(r.get("step_instructions") and round(r["step_instructions"])),
                      _g(r.get("step_expr_instructions") and round(r["step_expr_instructions"])),
                      _g(r.get("jg_c_instructions") and round(r["jg_c_instructions"])),
                      _g(r.get("jg_pin_instructions") and round(r["jg_pin_instructions"]))])
-    L += _table(hdr, body) + [""]
+    L += _table(hdr, body) + ["", "Times: median (minimum) of the samples; the minimum is the better "
+                              "estimate of the intrinsic cost when the machine is busy.", ""]
     if sc.get("plot"):
         L += [f"![cost against n]({sc['plot']})", ""]
     return L
@@ -191,12 +203,21 @@ def section_goals(c: dict, cg: dict, sc: dict) -> list[str]:
     rows.append(["one full planner step <= 1 us (paper robot, C, median)", common.fmt_ns(step),
                  _ok(None if step is None else step <= GOAL_STEP_NS)])
     ratio = pin / step if (pin and step) else None
-    rows.append(["C step >= 3x faster than Pinocchio's J_g alone (wall time)",
+    rows.append(["C step >= 3x faster than Pinocchio's J_g alone (wall time, Pinocchio J_g / C step)",
                  "n/a" if ratio is None else f"{ratio:.2f}x", _ok(None if ratio is None else ratio >= GOAL_PIN_RATIO)])
     st, pj = cg.get("step_c", {}), cg.get("jg_pinocchio", {})
     if "per_step" in st and "per_call" in pj:
         r2 = pj["per_call"] / st["per_step"]
         rows.append(["the same in instructions (Pinocchio J_g / C step)", f"{r2:.2f}x", _ok(r2 >= GOAL_PIN_RATIO)])
+    lean = m.get("step/c_lean")
+    if lean is not None:
+        rows.append(["(prototype) lean C step <= 1 us", common.fmt_ns(lean), _ok(lean <= GOAL_STEP_NS)])
+        if pin:
+            rows.append(["(prototype) lean C step vs Pinocchio J_g", f"{pin / lean:.2f}x",
+                         _ok(pin / lean >= GOAL_PIN_RATIO)])
+    if "per_step" in cg.get("step_lean", {}) and "per_call" in pj:
+        r3 = pj["per_call"] / cg["step_lean"]["per_step"]
+        rows.append(["(prototype) the same in instructions", f"{r3:.2f}x", _ok(r3 >= GOAL_PIN_RATIO)])
     jr = pin / m["jg/c"] if pin else None
     rows.append(["(for reference) C J_g vs Pinocchio J_g", "n/a" if jr is None else f"{jr:.2f}x faster", ""])
     for n, lim in GOAL_GEN_S.items():
@@ -205,6 +226,51 @@ def section_goals(c: dict, cg: dict, sc: dict) -> list[str]:
             rows.append([f"`make generate` (double + float) <= {lim:.0f} s for n = {n}",
                          f"{r['generate_total_s']:.1f} s", _ok(r["generate_total_s"] <= lim)])
     return L + _table(["goal", "measured", ""], rows) + [""]
+
+
+def section_findings(c: dict, cg: dict, opts: list[dict]) -> list[str]:
+    """Statements computed from this run's numbers (no hand-written claims)."""
+    L = ["## Findings (computed from the numbers above)", ""]
+    st = cg.get("step_c", {})
+    inc = st.get("inclusive_per_step", {})
+    expr = inc.get(f"{cg.get('robot')}_step")
+    if "per_step" in st and expr:
+        tot = st["per_step"]
+        L.append(f"- The expression code is {expr:,.0f} of the {tot:,.0f} instructions of one C step "
+                 f"({100 * expr / tot:.0f}%); the runtime around it is the other {tot - expr:,.0f}.")
+        for fn, what in (("symgen_dls_solve", "the DLS solve"), ("symgen_sigma_min6", "the sigma estimate (8 sweeps)"),
+                         ("path_eval", "one path evaluation")):
+            if fn in inc:
+                L.append(f"  - {what} (`{fn}`): {inc[fn]:,.0f}")
+        if "path_eval" in inc and "stage_rates" in inc:
+            L.append("  - `path_eval` runs twice per step (in `symgen_planner_step` and in `stage_rates`); "
+                     "the inclusive count above is both calls.")
+    ls = cg.get("step_lean", {})
+    if "per_step" in ls and "per_step" in st:
+        L.append(f"- The lean prototype of the same step (bench/src/lean_step.c, same outputs, agreement "
+                 f"{c.get('lean_max_abs_diff_vs_runtime', float('nan')):.1e} along the whole path) takes "
+                 f"{ls['per_step']:,.0f} instructions ({100 * (ls['per_step'] / st['per_step'] - 1):+.0f}%)"
+                 + (f" and {common.fmt_ns(c['median_ns']['step/c_lean'])} median"
+                    if "step/c_lean" in c.get("median_ns", {}) else "") + ".")
+    for o in opts:
+        v = o["variants"]
+        base = v["baseline"].get("x86_instructions")
+        best = min((k for k in v if v[k].get("x86_instructions")), key=lambda k: v[k]["x86_instructions"], default=None)
+        if base and best:
+            L.append(f"- {o['robot']} (n = {o['n']}): best expression variant `{best}`, "
+                     f"{v[best]['x86_instructions']:,.0f} x86 instructions per evaluation against "
+                     f"{base:,.0f} ({100 * (v[best]['x86_instructions'] / base - 1):+.0f}%); "
+                     + ", ".join(f"{k} {100 * (v[k]['x86_instructions'] / base - 1):+.0f}%"
+                                 for k in v if k not in ("baseline", best) and v[k].get("x86_instructions")) + ".")
+    pj = cg.get("jg_pinocchio", {})
+    if "per_step" in ls and "per_call" in pj and opts and expr:
+        v = opts[0]["variants"]
+        if "composite_cse" in v and v["baseline"].get("x86_instructions"):
+            saved = v["baseline"]["x86_instructions"] - v["composite_cse"]["x86_instructions"]
+            proj = ls["per_step"] - saved
+            L.append(f"- Lean runtime + composite_cse expressions, estimated: {proj:,.0f} instructions per "
+                     f"step, {pj['per_call'] / proj:.2f}x fewer than Pinocchio's J_g ({pj['per_call']:,.0f}).")
+    return L + [""]
 
 
 def section_target() -> list[str]:
@@ -273,6 +339,7 @@ def render(results: dict) -> str:
     L += ["", "Wall times are medians on a shared 2-core machine: expect tens of percent of noise "
           "between runs; the callgrind counts are exact and repeatable.", ""]
     L += section_goals(c, cg, sc)
+    L += section_findings(c, cg, opts)
     L += section_compare(c) + section_callgrind(cg) + section_scaling(sc) + section_options(opts)
     L += section_target() + section_nlp()
     return "\n".join(L).rstrip("\n") + "\n"

@@ -9,7 +9,8 @@
 // qdot = Jg^T y, w_0 = Jlm_w qdot, theta += dt qdot, quaternion update.
 //
 // usage: pinocchio_bench INPUT REPS BATCHES   (INPUT: see bench/pinocchio.py write_input)
-// prints one JSON object: {"n", "jg": [K x 6n column-major], "jg_ns": [...], "step_ns": [...]}
+// prints one JSON object: {"n", "jg": [K x 6n column-major], "jg_1pass": [...], "jg_ns": [...],
+// "jg_1pass_ns": [...], "step_ns": [...], "jg_calls"}
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/centroidal.hpp>
 #include <pinocchio/algorithm/frames.hpp>
@@ -118,6 +119,23 @@ extern "C" __attribute__((noinline)) void bench_pin_jg(
     Jg.noalias() -= J.leftCols<6>() * base_map;
 }
 
+// The same J_g with one kinematics pass: computeCentroidalMap also fills data.oMi and the
+// joint Jacobians data.J, so the frame Jacobian can be read from them (getFrameJacobian).
+extern "C" __attribute__((noinline)) void bench_pin_jg_1pass(
+    const pin::Model &model, pin::Data &data, const Eigen::VectorXd &q, pin::FrameIndex fid,
+    int n, pin::Data::Matrix6x &J, Eigen::PartialPivLU<Mat6> &lu, pin::Data::Matrix6x &base_map,
+    pin::Data::Matrix6x &Jg)
+{
+    const auto &Ag = pin::computeCentroidalMap(model, data, q);
+    pin::updateFramePlacement(model, data, fid);
+    J.setZero();
+    pin::getFrameJacobian(model, data, fid, pin::LOCAL_WORLD_ALIGNED, J);
+    lu.compute(Ag.leftCols<6>());
+    base_map.noalias() = lu.solve(Ag.rightCols(n));
+    Jg = J.rightCols(n);
+    Jg.noalias() -= J.leftCols<6>() * base_map;
+}
+
 int main(int argc, char **argv)
 {
     if (argc != 4) {
@@ -167,6 +185,14 @@ int main(int argc, char **argv)
             for (int i = 0; i < 6; ++i) std::printf("%s%.17g", (i || j) ? ", " : "", Jg(i, j));
         std::printf("]");
     }
+    std::printf("], \"jg_1pass\": [");
+    for (int k = 0; k < K; ++k) {
+        bench_pin_jg_1pass(model, data, qs[k], b.fid, n, J, lu, base_map, Jg);
+        std::printf("%s[", k ? ", " : "");
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < 6; ++i) std::printf("%s%.17g", (i || j) ? ", " : "", Jg(i, j));
+        std::printf("]");
+    }
     std::printf("], \"jg_ns\": [");
     using clk = std::chrono::steady_clock;
     for (int bt = 0; bt < batches; ++bt) {
@@ -174,6 +200,18 @@ int main(int argc, char **argv)
         for (int r = 0; r < reps; ++r)
             for (int k = 0; k < K; ++k) {
                 eval_jg(qs[k]);
+                sink += Jg(0, 0);
+            }
+        auto t1 = clk::now();
+        std::printf("%s%.3f", bt ? ", " : "",
+                    std::chrono::duration<double, std::nano>(t1 - t0).count() / (double(reps) * K));
+    }
+    std::printf("], \"jg_1pass_ns\": [");
+    for (int bt = 0; bt < batches; ++bt) {
+        auto t0 = clk::now();
+        for (int r = 0; r < reps; ++r)
+            for (int k = 0; k < K; ++k) {
+                bench_pin_jg_1pass(model, data, qs[k], b.fid, n, J, lu, base_map, Jg);
                 sink += Jg(0, 0);
             }
         auto t1 = clk::now();
