@@ -310,3 +310,101 @@ def test_playback_stops_at_rate_limit(lib_double):
     out = playback.play(lib, "xu2008_model", t, theta, qdot, sc.quat0, 0.01, "euler")
     assert out["status"] == -7                     # SYMGEN_ERR_RATE_LIMIT
     assert out["steps"] < 200
+
+
+PLAYBACK_HARNESS = r"""
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "symgen_playback.h"
+#include "toy_model.h"
+static int fails = 0;
+#define CHECK(c) do { if (!(c)) { printf("FAIL line %d: %s\n", __LINE__, #c); ++fails; } } while (0)
+int main(void)
+{
+    symgen_real t[5] = {0, 0.5, 1.0, 1.5, 2.0};
+    symgen_real th[30], qd[30], q0[4] = {1, 0, 0, 0}, out[6], before[6];
+    symgen_joint_table_t tab;
+    symgen_playback_t pb, copy;
+    int i, j, steps = 0;
+    symgen_status_t st;
+    for (j = 0; j < 5; ++j) {
+        for (i = 0; i < 6; ++i) {
+            th[j * 6 + i] = (symgen_real)(0.01 * j * (i + 1));
+            qd[j * 6 + i] = (symgen_real)(0.02 * (i + 1));
+        }
+    }
+    tab.n = 6; tab.num_knots = 5; tab.t = t; tab.theta = th; tab.qdot = qd;
+    CHECK(symgen_playback_init(&pb, &toy_model, &tab, q0, (symgen_real)0.01, SYMGEN_INTEGRATOR_RK4) == SYMGEN_OK);
+    while ((st = symgen_playback_step(&pb)) == SYMGEN_OK) { ++steps; }
+    CHECK(st == SYMGEN_ERR_DONE && steps == 200 && pb.k == 200);
+    CHECK(fabs((double)pb.t - 2.0) < 1e-6);
+    memcpy(&copy, &pb, sizeof pb);
+    /* failing calls leave the state (and outputs) untouched */
+    CHECK(symgen_playback_step(&pb) == SYMGEN_ERR_DONE);
+    CHECK(symgen_playback_init(&pb, &toy_model, &tab, q0, (symgen_real)0.01, 7) == SYMGEN_ERR_MODE);
+    CHECK(symgen_playback_init(&pb, &toy_fail_model, &tab, q0, (symgen_real)0.01, 1) == SYMGEN_ERR_MODEL);
+    CHECK(symgen_playback_init(&pb, &toy_slow_model, &tab, q0, (symgen_real)0.01, 1) == SYMGEN_ERR_RANGE);
+    CHECK(symgen_playback_init(&pb, &toy_model, &tab, q0, (symgen_real)0.0, 1) == SYMGEN_ERR_RANGE);
+    CHECK(symgen_playback_init(&pb, &toy_model, &tab, q0, (symgen_real)0.03, 1) == SYMGEN_ERR_RANGE);
+    CHECK(symgen_playback_init(&pb, &toy_model, &tab, q0, (symgen_real)INFINITY, 1) == SYMGEN_ERR_NONFINITE);
+    CHECK(symgen_playback_init(&pb, &toy_model, NULL, q0, (symgen_real)0.01, 1) == SYMGEN_ERR_NULL);
+    tab.num_knots = 1;
+    CHECK(symgen_playback_init(&pb, &toy_model, &tab, q0, (symgen_real)0.01, 1) == SYMGEN_ERR_RANGE);
+    tab.num_knots = 5; tab.n = 5;
+    CHECK(symgen_playback_init(&pb, &toy_model, &tab, q0, (symgen_real)0.01, 1) == SYMGEN_ERR_RANGE);
+    tab.n = 6;
+    q0[1] = (symgen_real)0.1;
+    CHECK(symgen_playback_init(&pb, &toy_model, &tab, q0, (symgen_real)0.01, 1) == SYMGEN_ERR_RANGE);
+    q0[1] = (symgen_real)NAN;
+    CHECK(symgen_playback_init(&pb, &toy_model, &tab, q0, (symgen_real)0.01, 1) == SYMGEN_ERR_NONFINITE);
+    q0[1] = 0;
+    th[7] = (symgen_real)NAN;
+    CHECK(symgen_playback_init(&pb, &toy_model, &tab, q0, (symgen_real)0.01, 1) == SYMGEN_ERR_NONFINITE);
+    th[7] = (symgen_real)0.02;
+    t[2] = t[1];
+    CHECK(symgen_joint_table_check(&tab, &toy_model) == SYMGEN_ERR_RANGE);
+    t[2] = 1.0;
+    CHECK(memcmp(&copy, &pb, sizeof pb) == 0);
+    for (i = 0; i < 6; ++i) { out[i] = before[i] = (symgen_real)(-7.0); }
+    CHECK(symgen_joint_table_eval(&tab, (symgen_real)2.5, out, NULL) == SYMGEN_ERR_RANGE);
+    CHECK(symgen_joint_table_eval(&tab, (symgen_real)NAN, out, NULL) == SYMGEN_ERR_NONFINITE);
+    CHECK(memcmp(out, before, sizeof out) == 0);
+    CHECK(symgen_joint_table_eval(&tab, (symgen_real)0.75, out, NULL) == SYMGEN_OK);
+    CHECK(symgen_playback_get_state(&pb, NULL, NULL, NULL, NULL, NULL) == SYMGEN_ERR_NULL);
+    {
+        symgen_playback_t zero;
+        memset(&zero, 0, sizeof zero);
+        CHECK(symgen_playback_step(&zero) == SYMGEN_ERR_RANGE);
+    }
+    printf("%d failed\n", fails);
+    return fails != 0;
+}
+"""
+
+
+@pytest.mark.parametrize("defs", ["", "-DSYMGEN_USE_FLOAT"])
+def test_playback_c_unit(tmp_path, defs):
+    """symgen_playback.c on the runtime's toy model: flight warning set, sanitizers where
+    available, every failure leaves the state and outputs untouched."""
+    import shutil
+    import subprocess
+
+    rt = REPO / "runtime_c"
+    if not (rt / "tests" / "toy_model.c").is_file():
+        pytest.skip("runtime_c/tests/toy_model.c not present")
+    cc = shutil.which("clang") or shutil.which("gcc") or shutil.which("cc")
+    if cc is None:
+        pytest.skip("no C compiler")
+    (tmp_path / "harness.c").write_text(PLAYBACK_HARNESS)
+    warn = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wconversion", "-Wshadow", "-Wdouble-promotion", "-Werror"]
+    # the playback itself with the flight flags
+    subprocess.run([cc, *warn, *defs.split(), f"-I{rt / 'include'}", "-c", str(rt / "src" / "symgen_playback.c"),
+                    "-o", str(tmp_path / "pb.o")], check=True)
+    san = ["-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
+    srcs = [str(p) for p in sorted((rt / "src").glob("*.c"))] + [str(rt / "tests" / "toy_model.c"), str(tmp_path / "harness.c")]
+    cmd = [cc, "-std=c99", *defs.split(), f"-I{rt / 'include'}", f"-I{rt / 'tests'}", *srcs, "-o", str(tmp_path / "h"), "-lm"]
+    if subprocess.run(cmd[:1] + san + cmd[1:], capture_output=True).returncode != 0:
+        subprocess.run(cmd, check=True)      # no sanitizer runtime on this machine
+    proc = subprocess.run([str(tmp_path / "h")], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
