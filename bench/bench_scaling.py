@@ -108,13 +108,16 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
         return None
     ns = [r["n"] for r in rows]
     fig, ax = plt.subplots(1, 3, figsize=(13, 4))
-    for key, label, style in [("step_c_ns", "C planner step", "o-"), ("terms_c_ns", "C step terms (expr code)", "s--"),
-                              ("jg_c_ns", "C J_g", "^-"), ("jg_pin_ns", "Pinocchio C++ J_g", "v-")]:
-        ys = [r.get(key) for r in rows]
-        if all(y is not None for y in ys):
-            ax[0].plot(ns, [y / 1e3 for y in ys], style, label=label)
+    for key, label, style in [("step_c", "C planner step", "o-"), ("terms_c", "C step terms (expr code)", "s--"),
+                              ("jg_c", "C J_g", "^-"), ("jg_pin", "Pinocchio C++ J_g", "v-")]:
+        med = [r.get(f"{key}_ns") for r in rows]
+        mins = [r.get(f"{key}_min_ns") for r in rows]
+        if all(y is not None for y in med):
+            line, = ax[0].plot(ns, [y / 1e3 for y in med], style, label=label + " (median)")
+            if all(y is not None for y in mins):
+                ax[0].plot(ns, [y / 1e3 for y in mins], ".", color=line.get_color(), alpha=0.6)
     ax[0].axhline(1.0, color="gray", lw=0.8, ls=":", label="1 us goal")
-    ax[0].set(xlabel="joints n", ylabel="us per call (median)", title="Wall time")
+    ax[0].set(xlabel="joints n", ylabel="us per call", title="Wall time (dots: minimum of the samples)")
     ax[0].legend(fontsize=8)
     for key, label, style in [("step_instructions", "C planner step", "o-"),
                               ("step_expr_instructions", "  of which expression code", "s--"),
