@@ -5,7 +5,13 @@ PY      = $(VENV)/bin/python
 STAMP   = $(VENV)/.symgen-installed
 ROBOT  ?= xu2008
 
-.PHONY: all venv test demo generate clean-build
+.PHONY: all venv test demo generate target bench
+
+# Debian packages: the embedded toolchain and QEMU (make target, tests/test_target.py) and
+# the C quality gates (cppcheck, clang/libFuzzer, valgrind). tools/ensure-apt.sh installs
+# only what dpkg reports missing.
+TARGET_APT = gcc-arm-none-eabi libnewlib-arm-none-eabi picolibc-arm-none-eabi qemu-system-arm valgrind
+TEST_APT   = $(TARGET_APT) cppcheck clang libclang-rt-14-dev
 
 all: demo
 
@@ -19,6 +25,7 @@ $(STAMP): pyproject.toml
 venv: $(STAMP)
 
 test: $(STAMP)
+	sh tools/ensure-apt.sh $(TEST_APT)
 	$(PY) -m pytest -q -ra
 
 # Generated C for the paper's robot, double and float; committed, byte-identical on rerun.
@@ -38,3 +45,8 @@ generate: $(STAMP)
 demo: $(STAMP)
 	$(MAKE) --no-print-directory generate
 	$(PY) -m symgen.demo --out out/demo
+
+# Cross-compile for Cortex-M4F (float) and Cortex-M7 (double), run under QEMU, measure.
+target: $(STAMP)
+	sh tools/ensure-apt.sh $(TARGET_APT)
+	$(MAKE) -C target -j2 PY=$(abspath $(PY))
