@@ -121,6 +121,19 @@ def test_outputs_match_symgen_plan(tmp_path, min_disturbance):
     assert knots.shape == (nsc.nlp.intervals + 1, 1 + 3 * nsc.scenario.robot.n)
 
 
+def test_run_log_matches_planner():
+    """The NLP's run log (pose, J_g qdot, the planner's path and task velocity) computed on a
+    DLS run reproduces the planner's own log of that run."""
+    from symgen.nlp.optimize import run_log
+
+    nsc = load_nlp_scenario("paper-nlp-min-disturbance")
+    sc = nsc.scenario
+    log = run_python(sc)
+    mine = run_log(nsc, log["t"], log["theta"], log["qdot"], log["quat"], sc.quat0)
+    for k in ("p_e", "R_e", "p_d", "R_d", "b", "Aqdot"):
+        assert np.abs(mine[k][:-1] - log[k][:-1]).max() <= 1e-12, k
+
+
 # ---------------------------------------------------------------- infeasible requests
 
 

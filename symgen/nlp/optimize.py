@@ -138,8 +138,8 @@ def run_log(nsc: NLPScenario, ts, theta, qdot, quat, quat_target) -> dict:
     p_d = np.empty((K, 3))
     R_d = np.empty((K, 3, 3))
     b = np.empty((K, 6))
-    d = np.asarray(sc.p_target, dtype=float) - np.asarray(planner.line.p0, dtype=float)
-    u, phi = rotation_axis_angle(np.asarray(planner.rot.r0), np.asarray(sc.R_target))
+    d = np.asarray(sc.p_target, dtype=float) - np.asarray(sc.p_e0, dtype=float)
+    u, phi = rotation_axis_angle(np.asarray(sc.R_e0, dtype=float), np.asarray(sc.R_target, dtype=float))
     for k, t in enumerate(ts):
         pdk, Rdk = planner.desired(t)
         p_d[k], R_d[k] = pdk, Rdk
