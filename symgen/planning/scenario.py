@@ -34,6 +34,9 @@ INTEGRATORS = ("euler", "rk4")
 DT_MULTIPLE_RTOL = 1e-9
 
 TOP_KEYS = {"name", "description", "robot", "mode", "initial", "target", "timing", "solver"}
+# Tables other symgen commands read from the same file; the planner leaves them alone
+# (`nlp`: symgen optimize, validated by symgen.nlp.config).
+FOREIGN_TABLES = {"nlp"}
 INITIAL_KEYS = {"theta_deg", "base_euler_zyx_deg"}
 TARGET_KEYS = {"position_displacement", "position", "orientation_euler_zyx_deg", "base_euler_zyx_deg"}
 TIMING_KEYS = {"t_f", "t_s", "dt"}
@@ -185,7 +188,7 @@ def _resolve_robot(value: str, scenario_dir: Path, c: _Checker) -> Robot | None:
 
 def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
     c = _Checker()
-    for k in sorted(set(data) - TOP_KEYS):
+    for k in sorted(set(data) - TOP_KEYS - FOREIGN_TABLES):
         c.fail(k, f"unknown field (allowed: {', '.join(sorted(TOP_KEYS))})")
 
     name = data.get("name", Path(source).stem)
