@@ -66,6 +66,10 @@ def machine_info() -> dict:
         "cc": _first([CC, "--version"]),
         "cxx": _first([CXX, "--version"]),
         "valgrind": _first(["valgrind", "--version"]) if shutil.which("valgrind") else "not installed",
+        # numpy here runs tiny arrays (Python overhead dominates), so the BLAS kernel hardly
+        # matters; recorded because these variables slow a current OpenBLAS when set
+        "openblas_env": ", ".join(f"{k}={os.environ[k]}" for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")
+                                  if k in os.environ) or "OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE unset",
     }
     try:
         import pinocchio

@@ -21,6 +21,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_compare  # noqa: E402
+import bench_lean  # noqa: E402
 import bench_options  # noqa: E402
 import bench_scaling  # noqa: E402
 import callgrind  # noqa: E402
@@ -194,6 +195,28 @@ def section_options(opts: list[dict]) -> list[str]:
     return L
 
 
+def section_lean(le: dict | None, cg: dict) -> list[str]:
+    if not le or "variants" not in le:
+        return []
+    L = ["## 5. Lean step prototype with other expression code", "",
+         "bench/src/lean_step.c (the same step, mode 1 / constant damping / Euler, without the "
+         "runtime's overheads: path once per step, no re-validation in the 6x6 helpers, one "
+         "triangle of M, reciprocal pivots, unrolled 6x6 solves), fed by the step terms of an "
+         f"expression variant of section 4, along scenario `{le['scenario']}` (`bench/bench_lean.py`). "
+         "'vs runtime' is the largest difference from `symgen_planner_step` over the whole path "
+         "(theta, quat, qdot, sigma, R_d, Aqdot).", ""]
+    rows = []
+    ref = cg.get("step_c", {}).get("per_step")
+    for name, v in le["variants"].items():
+        ips = v.get("instructions_per_step")
+        rows.append([name, "yes" if v["contract_exact"] else "**no**", f"{v['max_abs_diff_vs_runtime']:.1e}",
+                     _g(ips and round(ips)), f"{100 * (ips / ref - 1):+.0f}%" if (ips and ref) else "n/a",
+                     common.fmt_ns(v["ns"]), common.fmt_ns(v["min_ns"])])
+    L += _table(["configuration", "contract", "vs runtime", "instr / step", "vs runtime step", "median", "min"], rows)
+    return L + ["", "The 2-sweep row is outside docs/planner.md (8 sweeps): it shows what the serial "
+                "chain of the sigma estimate costs, not a drop-in result.", ""]
+
+
 def section_goals(c: dict, cg: dict, sc: dict) -> list[str]:
     m = c["median_ns"]
     step = m.get("step/c")
@@ -228,7 +251,7 @@ def section_goals(c: dict, cg: dict, sc: dict) -> list[str]:
     return L + _table(["goal", "measured", ""], rows) + [""]
 
 
-def section_findings(c: dict, cg: dict, opts: list[dict]) -> list[str]:
+def section_findings(c: dict, cg: dict, opts: list[dict], lean: dict | None = None) -> list[str]:
     """Statements computed from this run's numbers (no hand-written claims)."""
     L = ["## Findings (computed from the numbers above)", ""]
     st = cg.get("step_c", {})
@@ -263,13 +286,13 @@ def section_findings(c: dict, cg: dict, opts: list[dict]) -> list[str]:
                      + ", ".join(f"{k} {100 * (v[k]['x86_instructions'] / base - 1):+.0f}%"
                                  for k in v if k not in ("baseline", best) and v[k].get("x86_instructions")) + ".")
     pj = cg.get("jg_pinocchio", {})
-    if "per_step" in ls and "per_call" in pj and opts and expr:
-        v = opts[0]["variants"]
-        if "composite_cse" in v and v["baseline"].get("x86_instructions"):
-            saved = v["baseline"]["x86_instructions"] - v["composite_cse"]["x86_instructions"]
-            proj = ls["per_step"] - saved
-            L.append(f"- Lean runtime + composite_cse expressions, estimated: {proj:,.0f} instructions per "
-                     f"step, {pj['per_call'] / proj:.2f}x fewer than Pinocchio's J_g ({pj['per_call']:,.0f}).")
+    for name, v in (lean or {}).get("variants", {}).items():
+        if v.get("instructions_per_step") and "per_call" in pj:
+            L.append(f"- Lean step + `{v['expressions']}` expressions"
+                     + ("" if v["contract_exact"] else " (outside the contract: 2 sigma sweeps)")
+                     + f": {v['instructions_per_step']:,.0f} instructions per step "
+                     f"({pj['per_call'] / v['instructions_per_step']:.2f}x fewer than Pinocchio's J_g), "
+                     f"{common.fmt_ns(v['ns'])} median.")
     return L + [""]
 
 
@@ -330,17 +353,18 @@ def render(results: dict) -> str:
          "asserted in tests.", "",
          "Regenerate: `.venv/bin/python bench/run_all.py` (or `make bench`); single parts: "
          "`bench/bench_compare.py`, `bench/callgrind.py`, `bench/bench_scaling.py`, "
-         "`bench/bench_options.py [--random 12]`.", "",
+         "`bench/bench_options.py [--random 12]`, `bench/bench_lean.py`.", "",
          "## Machine", ""]
     L += _table(["", ""], [["CPU", mi["cpu"]], ["nproc", mi["nproc"]], ["kernel", mi["kernel"]],
                            ["C compiler", mi["cc"]], ["C++ compiler", mi["cxx"]], ["Python", mi["python"]],
                            ["CasADi", mi["casadi"]], ["numpy", mi["numpy"]], ["Pinocchio", mi["pinocchio"]],
-                           ["valgrind", mi["valgrind"]]])
+                           ["valgrind", mi["valgrind"]], ["OpenBLAS env", mi.get("openblas_env", "?")]])
     L += ["", "Wall times are medians on a shared 2-core machine: expect tens of percent of noise "
           "between runs; the callgrind counts are exact and repeatable.", ""]
     L += section_goals(c, cg, sc)
-    L += section_findings(c, cg, opts)
+    L += section_findings(c, cg, opts, results.get("lean"))
     L += section_compare(c) + section_callgrind(cg) + section_scaling(sc) + section_options(opts)
+    L += section_lean(results.get("lean"), cg)
     L += section_target() + section_nlp()
     return "\n".join(L).rstrip("\n") + "\n"
 
@@ -355,6 +379,7 @@ def run(quick: bool = False) -> dict:
     if not quick:
         opts.append(bench_options.run(None, random_n=12))
     res["options"] = opts
+    res["lean"] = bench_lean.run("xu2008", quick=quick)
     res["elapsed_s"] = time.perf_counter() - t0
     return res
 

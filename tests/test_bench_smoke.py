@@ -23,7 +23,8 @@ def bench(tmp_path, monkeypatch):
     monkeypatch.setenv("SYMGEN_BENCH_PINOCCHIO", "0")
     monkeypatch.syspath_prepend(str(BENCH))
     mods = {}
-    for name in ("common", "steps", "callgrind", "bench_compare", "bench_options", "bench_scaling", "run_all"):
+    for name in ("common", "steps", "callgrind", "bench_compare", "bench_options", "bench_scaling", "bench_lean",
+                 "run_all"):
         mods[name] = importlib.import_module(name)
     monkeypatch.setattr(mods["common"], "BUILD", tmp_path / "build")
     return mods
@@ -86,7 +87,11 @@ def test_render(bench, tmp_path, monkeypatch):
             "baseline": {"casadi_instructions": 2783, "c_bytes": 60000, "compile_s": 1.0, "ns": 600.0,
                          "x86_instructions": 6000.0}}}],
     }
+    res["lean"] = {"robot": "xu2008", "scenario": "paper-4.1", "variants": {
+        "baseline": {"contract_exact": True, "expressions": "baseline", "instructions_per_step": 11000.0,
+                     "max_abs_diff_vs_runtime": 1e-15, "ns": 1300.0, "min_ns": 1200.0}}}
     text = ra.render(res)
+    assert "Lean step prototype" in text and "Lean step + `baseline`" in text
     assert "verbatim line 42" in text and "<!-- END embedded target section -->" in text
     assert "paper-4.1" in text and "solve_s" in text
     assert "**not met**" in text and "**met**" in text
@@ -101,7 +106,7 @@ def test_modules_importable_as_scripts():
     """Each script keeps a main() for `python bench/<script>.py`."""
     sys.path.insert(0, str(BENCH))
     try:
-        for name in ("bench_compare", "bench_options", "bench_scaling", "callgrind", "run_all"):
+        for name in ("bench_compare", "bench_options", "bench_scaling", "bench_lean", "callgrind", "run_all"):
             assert callable(importlib.import_module(name).main)
     finally:
         sys.path.remove(str(BENCH))

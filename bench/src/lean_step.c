@@ -25,6 +25,10 @@
 #include "symgen_linalg.h"
 #include "symgen_profile.h"
 
+#ifndef LEAN_SIGMA_SWEEPS
+#define LEAN_SIGMA_SWEEPS SYMGEN_SIGMA_ITERATIONS /* the contract; fewer only for experiments */
+#endif
+
 #define BENCH_CAT2(a, b) a##b
 #define BENCH_CAT(a, b) BENCH_CAT2(a, b)
 #define BENCH_FN(suffix) BENCH_CAT(BENCH_PREFIX, suffix)
@@ -133,7 +137,7 @@ __attribute__((noinline)) int lean_step(const symgen_planner_t *pl, lean_state_t
             }
         }
         for (i = 0; i < 6; ++i) x[i] = 0.40824829046386302; /* 1/sqrt(6) */
-        for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
+        for (it = 0; it < LEAN_SIGMA_SWEEPS; ++it) {
             solve6(Lr, rd, x, y);
             nrm = 0.0;
             for (i = 0; i < 6; ++i) nrm += y[i] * y[i];
