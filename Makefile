@@ -50,3 +50,9 @@ demo: $(STAMP)
 target: $(STAMP)
 	sh tools/ensure-apt.sh $(TARGET_APT)
 	$(MAKE) -C target -j2 PY=$(abspath $(PY))
+
+# Side-by-side benchmarks (generated C, numpy, CasADi from Python, Pinocchio C++), scaling
+# with n, expression-code options; rewrites BENCHMARKS.md.
+bench: $(STAMP)
+	$(VENV)/bin/pip install --quiet cmeel-eigen
+	$(PY) bench/run_all.py
