@@ -132,8 +132,9 @@ def build_shared_library(generated_dir, out_dir, precision: str = "double", *,
 # ---------------------------------------------------------------------------- struct mirrors
 
 @lru_cache(maxsize=None)
-def _structs(real_size: int, max_n: int):
-    """ctypes mirrors of the runtime's structs for one precision and SYMGEN_MAX_N."""
+def _structs(real_size: int, max_n: int, scratch_reals: int):
+    """ctypes mirrors of the runtime's structs for one precision and SYMGEN_MAX_N; the
+    planner's scratch area (its last member, internal) is an opaque array of reals."""
     real = ctypes.c_float if real_size == 4 else ctypes.c_double
 
     class Terms(ctypes.Structure):
@@ -160,7 +161,8 @@ def _structs(real_size: int, max_n: int):
                     ("n_steps", ctypes.c_int32), ("model", ctypes.POINTER(Model)),
                     ("config", Config), ("theta", real * max_n), ("quat", real * 4),
                     ("p0", real * 3), ("d", real * 3), ("R0e", real * 9), ("u_e", real * 3),
-                    ("phi_e", real), ("R0b", real * 9), ("u_b", real * 3), ("phi_b", real)]
+                    ("phi_e", real), ("R0b", real * 9), ("u_b", real * 3), ("phi_b", real),
+                    ("scratch", real * scratch_reals)]
 
     class StepInfo(ctypes.Structure):
         _fields_ = [("k", ctypes.c_int32), ("singular_region", ctypes.c_int32), ("t", real),
@@ -174,13 +176,15 @@ def _structs(real_size: int, max_n: int):
 def _load(lib_path):
     lib = ctypes.CDLL(str(Path(lib_path).resolve()))
     for fn in ("symgen_sizeof_real", "symgen_max_n", "symgen_sizeof_terms", "symgen_sizeof_model",
-               "symgen_sizeof_config", "symgen_sizeof_planner", "symgen_sizeof_step_info"):
+               "symgen_sizeof_config", "symgen_sizeof_planner", "symgen_sizeof_planner_scratch",
+               "symgen_sizeof_step_info"):
         getattr(lib, fn).restype = ctypes.c_size_t
         getattr(lib, fn).argtypes = []
     real_size, max_n = int(lib.symgen_sizeof_real()), int(lib.symgen_max_n())
     if real_size not in (4, 8):
         raise CPlannerError(f"{lib_path}: unexpected sizeof(symgen_real) = {real_size}")
-    real, Terms, Model, Config, Planner, StepInfo = _structs(real_size, max_n)
+    scratch_reals = int(lib.symgen_sizeof_planner_scratch()) // real_size
+    real, Terms, Model, Config, Planner, StepInfo = _structs(real_size, max_n, scratch_reals)
     for cls, fn in ((Terms, "symgen_sizeof_terms"), (Model, "symgen_sizeof_model"),
                     (Config, "symgen_sizeof_config"), (Planner, "symgen_sizeof_planner"),
                     (StepInfo, "symgen_sizeof_step_info")):

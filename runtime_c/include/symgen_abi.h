@@ -13,6 +13,9 @@ size_t symgen_sizeof_terms(void);       /* symgen_terms_t */
 size_t symgen_sizeof_model(void);       /* symgen_model_t */
 size_t symgen_sizeof_config(void);      /* symgen_config_t */
 size_t symgen_sizeof_planner(void);     /* symgen_planner_t */
+size_t symgen_sizeof_planner_scratch(void); /* symgen_planner_scratch_t: the last member of
+                                               symgen_planner_t, a multiple of the real size
+                                               (a binding may mirror it as an array of reals) */
 size_t symgen_sizeof_step_info(void);   /* symgen_step_info_t */
 size_t symgen_sizeof_dls_options(void); /* symgen_dls_options_t */
 size_t symgen_sizeof_dls_report(void);  /* symgen_dls_report_t */

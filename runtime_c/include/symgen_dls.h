@@ -18,6 +18,17 @@ typedef struct {
     symgen_real lambda_max;  /* adaptive ceiling, 0 <= lambda_max < 1 (> 0 for adaptive) */
 } symgen_dls_options_t;
 
+/* Workspace of one DLS step (the planner keeps one in its scratch area, see
+ * symgen_planner.h; symgen_dls_solve uses one on its stack). Contents are undefined
+ * between calls and have no meaning to callers. */
+typedef struct {
+    symgen_real M[36];       /* A A^T, lower triangle (the strict upper triangle is unused) */
+    symgen_real dg[6];       /* diagonal of the factorised M_c = M + lambda_c^2 I */
+    symgen_real L[36];       /* Cholesky factor of M_c, lower triangle */
+    symgen_real rd[6];       /* 1 / L_jj */
+    symgen_real y[6];        /* M_c^-1 b */
+} symgen_dls_work_t;
+
 typedef struct {
     symgen_real lambda;      /* damping used (or attempted) */
     symgen_real sigma;       /* smallest-singular-value estimate of A (0 if M failed to factor) */

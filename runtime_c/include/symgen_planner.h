@@ -9,8 +9,21 @@
  *
  * The state (theta, quat, k) may be read directly from the struct or copied out with
  * symgen_planner_get_state(); it must not be written except through these functions.
- * Functions never allocate, print or keep global state; each call uses a few KB of stack
- * (RK4: four symgen_terms_t plus 6x6 work matrices). The model must outlive the planner. */
+ * Functions never allocate, print or keep global state. The model must outlive the planner.
+ *
+ * Memory (OSQP-style workspace): everything a step computes (the model terms, which the
+ * model writes in place, the task matrix, A A^T and its factor, the path at the stage
+ * time, the RK4 stage rates) lives in planner->scratch, inside the caller-owned struct, so
+ * the stack holds only a few scalars and small vectors per call. Measured on the embedded
+ * targets (target/BENCHMARKS-target.md, the paper scenarios, stack below the caller of
+ * symgen_planner_step, including the generated model and libm):
+ *   Cortex-M4F float, SYMGEN_MAX_N 6:  @@M4_STATIC@@ B static worst case, @@M4_MEASURED@@ B measured;
+ *   Cortex-M7 double, SYMGEN_MAX_N 6:  @@M7_STATIC@@ B static worst case, @@M7_MEASURED@@ B measured;
+ * sizeof(symgen_planner_t) is @@M4_SIZE@@ B and @@M7_SIZE@@ B there (symgen_sizeof_planner()).
+ * symgen_planner_init keeps one symgen_terms_t on its stack (it must not touch *planner
+ * before everything is validated). A planner is used by one caller at a time (the scratch
+ * makes step, and every other function that takes a non-const planner, non-reentrant for
+ * the same planner; different planners are independent). */
 #ifndef SYMGEN_PLANNER_H
 #define SYMGEN_PLANNER_H
 
@@ -64,6 +77,28 @@ typedef struct {
                                         validated: pass quat0 when unused) */
 } symgen_config_t;
 
+/* The per-step workspace inside symgen_planner_t (see "Memory" above). Its contents are
+ * undefined between calls: nothing may read or write it but the planner, and a failed
+ * step may leave anything in it. */
+typedef struct {
+    symgen_terms_t terms;               /* step terms at the stage state (model output) */
+    symgen_real A[6 * SYMGEN_MAX_N];    /* task matrix, modes 2-5 (mode 1 uses terms.Jg) */
+    symgen_dls_work_t dls;              /* A A^T, its Cholesky factor, M_c^-1 b */
+    symgen_dls_report_t rep;            /* lambda, sigma, flag of the last stage */
+    symgen_real p_d[3];                 /* the path at the stage time */
+    symgen_real R_d[9];
+    symgen_real v_d[3];
+    symgen_real w_d[3];
+    symgen_real w0_d[3];
+    symgen_real b[6];                   /* task velocity of the last stage */
+    symgen_real Aqdot[6];               /* A qdot of the last stage */
+    symgen_real w0[3];                  /* base angular velocity of the last stage */
+    symgen_real qdot[4][SYMGEN_MAX_N];  /* joint rates of the stages (Euler: [0] only) */
+    symgen_real kq[4][4];               /* quaternion rates of the RK4 stages */
+    symgen_real theta[SYMGEN_MAX_N];    /* stage state, then the next state */
+    symgen_real quat[4];
+} symgen_planner_scratch_t;
+
 typedef struct {
     uint32_t magic;                  /* set by a successful init */
     int32_t n;                       /* joints (= model->n) */
@@ -83,6 +118,8 @@ typedef struct {
     symgen_real R0b[9];              /* R(quat0) */
     symgen_real u_b[3];              /* axis-angle of R(quat_base_target) R0b^T */
     symgen_real phi_b;
+    /* workspace (last, so that everything above is the planner's state and path) */
+    symgen_planner_scratch_t scratch;
 } symgen_planner_t;
 
 /* Diagnostics of one step (or of the current state, symgen_planner_observe). */
@@ -112,7 +149,8 @@ typedef struct {
  * R_target not a rotation within 1e-6, theta0 outside [lower, upper]); then one model
  * evaluation at the start (SYMGEN_ERR_MODEL if it fails or returns NaN/Inf).
  * theta0 holds model->n values; quat0 is kept as given (not renormalised).
- * On failure *planner is not modified. */
+ * On failure *planner is not modified (not even its scratch area); on success the scratch
+ * area is zeroed. */
 symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_model_t *model,
                                     const symgen_config_t *config, const symgen_real *theta0,
                                     const symgen_real quat0[4]);
@@ -120,7 +158,9 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
 /* One control period from t_k = k dt. SYMGEN_OK: the state advanced to k + 1 and info
  * describes the step. SYMGEN_ERR_DONE (k = N): nothing written. Step failures
  * (SYMGEN_ERR_MODEL, _SINGULAR, _FACTOR, _RATE_LIMIT, _JOINT_LIMIT, _NONFINITE): the
- * state is unchanged and info holds what was computed (t, p_d, R_d always; p_e, R_e once
+ * planner STATE is unchanged (theta, quat, k and so t, the path set up at init, the
+ * config: every field before scratch), the scratch area is undefined (as after any call),
+ * and info holds what was computed (t, p_d, R_d always; p_e, R_e once
  * the model was evaluated; lambda, sigma, singular_region once the solve was attempted;
  * qdot, b, Aqdot once solved; everything else 0). With RK4 the diagnostics are those of
  * stage 1, whichever stage failed. SYMGEN_ERR_NULL, or SYMGEN_ERR_RANGE for a planner that

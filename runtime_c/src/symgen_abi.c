@@ -36,6 +36,11 @@ size_t symgen_sizeof_planner(void)
     return sizeof(symgen_planner_t);
 }
 
+size_t symgen_sizeof_planner_scratch(void)
+{
+    return sizeof(symgen_planner_scratch_t);
+}
+
 size_t symgen_sizeof_step_info(void)
 {
     return sizeof(symgen_step_info_t);

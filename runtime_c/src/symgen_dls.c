@@ -3,6 +3,7 @@
 
 #include <stddef.h>
 
+#include "symgen_kernels.h"
 #include "symgen_linalg.h"
 #include "symgen_math.h"
 
@@ -34,27 +35,103 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt)
     return SYMGEN_OK;
 }
 
-/* Mc = M + lam2 I, L = chol(Mc); sigma from L. Returns SYMGEN_OK or SYMGEN_ERR_FACTOR. */
-static symgen_status_t factor_shifted(const symgen_real M[36], symgen_real lam2,
-                                      symgen_real Mc[36], symgen_real L[36], symgen_real *sigma)
+/* Factorise M_c = M + lam2 I (the strict lower triangle of work->M, diagonal
+ * work->dg = M_ii + lam2) into work->L, work->rd; with sigma != NULL also estimate sigma
+ * from that factor. SYMGEN_OK or SYMGEN_ERR_FACTOR. */
+static symgen_status_t factor_shifted(symgen_dls_work_t *w, symgen_real lam2, symgen_real *sigma)
 {
-    symgen_status_t st;
     int i;
-    for (i = 0; i < 36; ++i) {
-        Mc[i] = M[i];
-    }
     for (i = 0; i < 6; ++i) {
-        Mc[i + 6 * i] = M[i + 6 * i] + lam2;
+        w->dg[i] = w->M[i + 6 * i] + lam2;
     }
-    for (i = 0; i < 36; ++i) {
-        L[i] = Mc[i];
-    }
-    st = symgen_chol6(L);
-    if (st != SYMGEN_OK) {
+    if (symgen_k_chol6(w->M, w->dg, w->L, w->rd) != SYMGEN_OK) {
         return SYMGEN_ERR_FACTOR;
     }
-    st = symgen_sigma_min6(Mc, L, lam2, sigma);
-    if (st != SYMGEN_OK) {
+    if ((sigma != NULL) && (symgen_k_sigma6(w->M, w->dg, w->L, w->rd, lam2, sigma) != SYMGEN_OK)) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    return SYMGEN_OK;
+}
+
+symgen_status_t symgen_k_dls(int n, const symgen_real *A, const symgen_real b[6],
+                             const symgen_dls_options_t *opt, symgen_dls_work_t *work,
+                             symgen_real *qdot, symgen_dls_report_t *report)
+{
+    symgen_real sigma = SYMGEN_R(0.0);
+    symgen_real lam;
+    symgen_real check;
+    const symgen_real eps = opt->epsilon;
+    symgen_status_t fst;
+    int i;
+    int j;
+    int k;
+
+    /* 3. M = A A^T (lower triangle); finite entries of A can still overflow */
+    symgen_k_aat6(n, A, work->M);
+    check = SYMGEN_R(0.0);
+    for (j = 0; j < 6; ++j) {
+        check = symgen_k_sum(6 - j, &work->M[j + 6 * j], check);
+    }
+    if (!SYMGEN_IS_FINITE(check)) {
+        for (j = 0; j < 6; ++j) {
+            if (!symgen_k_finite(6 - j, &work->M[j + 6 * j])) {
+                return SYMGEN_ERR_NONFINITE;
+            }
+        }
+    }
+
+    /* 4.-6. damping, factor, conditioning */
+    if (opt->damping == SYMGEN_DAMPING_CONSTANT) {
+        lam = opt->lambda;
+        fst = factor_shifted(work, opt->lambda * opt->lambda, &sigma);
+        if (fst != SYMGEN_OK) {
+            sigma = SYMGEN_R(0.0);
+        }
+    } else if (opt->damping == SYMGEN_DAMPING_ADAPTIVE) {
+        symgen_real lam2 = SYMGEN_R(0.0);
+        fst = factor_shifted(work, SYMGEN_R(0.0), &sigma);
+        if (fst != SYMGEN_OK) {
+            sigma = SYMGEN_R(0.0);
+        }
+        if (!(sigma >= eps)) {
+            symgen_real r = sigma / eps;
+            lam2 = opt->lambda_max * opt->lambda_max * (SYMGEN_R(1.0) - r * r);
+        }
+        lam = SYMGEN_SQRT(lam2);
+        if (lam > SYMGEN_R(0.0)) {
+            /* the damped factor for the solve; sigma stays that of the undamped M */
+            fst = factor_shifted(work, lam2, NULL);
+        }
+    } else { /* SYMGEN_DAMPING_NONE */
+        lam = SYMGEN_R(0.0);
+        fst = factor_shifted(work, SYMGEN_R(0.0), &sigma);
+        if (fst != SYMGEN_OK) {
+            sigma = SYMGEN_R(0.0);
+        }
+    }
+    report->lambda = lam;
+    report->sigma = sigma;
+    report->singular_region = (sigma < eps) ? 1 : 0;
+
+    if (opt->damping == SYMGEN_DAMPING_NONE) {
+        if ((fst != SYMGEN_OK) || (report->singular_region != 0)) {
+            return SYMGEN_ERR_SINGULAR;
+        }
+    } else if (fst != SYMGEN_OK) {
+        return SYMGEN_ERR_FACTOR;
+    }
+
+    /* 7. y = (M + lambda^2 I)^-1 b, qdot = A^T y. A non-finite y_i makes every qdot_k
+     * non-finite (A_ik y_i is Inf or NaN), so checking qdot covers y. */
+    symgen_k_solve6(work->L, work->rd, b, work->y);
+    for (k = 0; k < n; ++k) {
+        symgen_real s = SYMGEN_R(0.0);
+        for (i = 0; i < 6; ++i) {
+            s += A[i + 6 * k] * work->y[i];
+        }
+        qdot[k] = s;
+    }
+    if (!symgen_k_finite(n, qdot)) {
         return SYMGEN_ERR_FACTOR;
     }
     return SYMGEN_OK;
@@ -64,17 +141,10 @@ symgen_status_t symgen_dls_solve(int n, const symgen_real *A, const symgen_real 
                                  const symgen_dls_options_t *opt, symgen_real *qdot,
                                  symgen_dls_report_t *report)
 {
-    symgen_real M[36];
-    symgen_real Mc[36];
-    symgen_real L[36];
-    symgen_real y[6];
+    symgen_dls_work_t work;
     symgen_real q[SYMGEN_MAX_N];
-    symgen_real sigma = SYMGEN_R(0.0);
-    symgen_real lam = SYMGEN_R(0.0);
-    symgen_real eps;
     symgen_dls_report_t rep;
     symgen_status_t st;
-    symgen_status_t fst;
     int i;
 
     if ((A == NULL) || (b == NULL) || (opt == NULL) || (qdot == NULL) || (report == NULL)) {
@@ -95,70 +165,16 @@ symgen_status_t symgen_dls_solve(int n, const symgen_real *A, const symgen_real 
     if (st != SYMGEN_OK) {
         return st;
     }
-    eps = opt->epsilon;
-
-    /* 3. M = A A^T */
-    st = symgen_aat6(n, A, M);
-    if (st != SYMGEN_OK) {
+    st = symgen_k_dls(n, A, b, opt, &work, q, &rep);
+    if (st == SYMGEN_ERR_NONFINITE) {
         return st;
     }
-
-    /* 4.-6. damping, factor, conditioning */
-    if (opt->damping == SYMGEN_DAMPING_CONSTANT) {
-        symgen_real lam2 = opt->lambda * opt->lambda;
-        lam = opt->lambda;
-        fst = factor_shifted(M, lam2, Mc, L, &sigma);
-        if (fst != SYMGEN_OK) {
-            sigma = SYMGEN_R(0.0);
-        }
-    } else if (opt->damping == SYMGEN_DAMPING_ADAPTIVE) {
-        symgen_real lam2 = SYMGEN_R(0.0);
-        fst = factor_shifted(M, SYMGEN_R(0.0), Mc, L, &sigma);
-        if (fst != SYMGEN_OK) {
-            sigma = SYMGEN_R(0.0);
-        }
-        if (!(sigma >= eps)) {
-            symgen_real r = sigma / eps;
-            lam2 = opt->lambda_max * opt->lambda_max * (SYMGEN_R(1.0) - r * r);
-        }
-        lam = SYMGEN_SQRT(lam2);
-        if (lam > SYMGEN_R(0.0)) {
-            symgen_real sig_damped;
-            fst = factor_shifted(M, lam2, Mc, L, &sig_damped);
-        }
-    } else { /* SYMGEN_DAMPING_NONE */
-        lam = SYMGEN_R(0.0);
-        fst = factor_shifted(M, SYMGEN_R(0.0), Mc, L, &sigma);
-        if (fst != SYMGEN_OK) {
-            sigma = SYMGEN_R(0.0);
-        }
-    }
-    rep.lambda = lam;
-    rep.sigma = sigma;
-    rep.singular_region = (sigma < eps) ? 1 : 0;
-
-    if (opt->damping == SYMGEN_DAMPING_NONE) {
-        if ((fst != SYMGEN_OK) || (rep.singular_region != 0)) {
-            *report = rep;
-            return SYMGEN_ERR_SINGULAR;
-        }
-    } else if (fst != SYMGEN_OK) {
-        *report = rep;
-        return SYMGEN_ERR_FACTOR;
-    }
-
-    /* 7. y = (M + lambda^2 I)^-1 b, qdot = A^T y */
-    st = symgen_chol6_solve(L, b, y);
-    if (st == SYMGEN_OK) {
-        st = symgen_atv6(n, A, y, q);
-    }
+    *report = rep;
     if (st != SYMGEN_OK) {
-        *report = rep;
-        return SYMGEN_ERR_FACTOR;
+        return st;
     }
     for (i = 0; i < n; ++i) {
         qdot[i] = q[i];
     }
-    *report = rep;
     return SYMGEN_OK;
 }

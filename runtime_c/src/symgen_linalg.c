@@ -1,6 +1,9 @@
-/* Small dense linear algebra: see symgen_linalg.h. */
+/* Small dense linear algebra: see symgen_linalg.h. The public functions check their
+ * arguments and call the kernels of symgen_kernels.h (defined at the end of this file),
+ * which the planner step also calls directly on data it has validated. */
 #include "symgen_linalg.h"
 
+#include "symgen_kernels.h"
 #include "symgen_math.h"
 
 static int all_finite(int n, const symgen_real *x)
@@ -44,32 +47,6 @@ static symgen_status_t check_factor(const symgen_real L[36])
         }
     }
     return SYMGEN_OK;
-}
-
-static void forward6(const symgen_real L[36], const symgen_real b[6], symgen_real y[6])
-{
-    int i;
-    int k;
-    for (i = 0; i < 6; ++i) {
-        symgen_real s = SYMGEN_R(0.0);
-        for (k = 0; k < i; ++k) {
-            s += L[i + 6 * k] * y[k];
-        }
-        y[i] = (b[i] - s) / L[i + 6 * i];
-    }
-}
-
-static void backward6(const symgen_real L[36], const symgen_real y[6], symgen_real x[6])
-{
-    int i;
-    int k;
-    for (i = 5; i >= 0; --i) {
-        symgen_real s = SYMGEN_R(0.0);
-        for (k = i + 1; k < 6; ++k) {
-            s += L[k + 6 * i] * x[k];
-        }
-        x[i] = (y[i] - s) / L[i + 6 * i];
-    }
 }
 
 symgen_status_t symgen_vec_finite(int n, const symgen_real *x)
@@ -145,23 +122,13 @@ symgen_status_t symgen_mat3_mul(const symgen_real A[9], const symgen_real B[9], 
 {
     symgen_real T[9];
     int i;
-    int j;
-    int k;
     if ((A == NULL) || (B == NULL) || (C == NULL)) {
         return SYMGEN_ERR_NULL;
     }
     if (!all_finite(9, A) || !all_finite(9, B)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    for (j = 0; j < 3; ++j) {
-        for (i = 0; i < 3; ++i) {
-            symgen_real s = SYMGEN_R(0.0);
-            for (k = 0; k < 3; ++k) {
-                s += A[i + 3 * k] * B[k + 3 * j];
-            }
-            T[i + 3 * j] = s;
-        }
-    }
+    symgen_k_mat3_mul(A, B, T);
     if (!all_finite(9, T)) {
         return SYMGEN_ERR_NONFINITE;
     }
@@ -228,15 +195,22 @@ symgen_status_t symgen_mat3_vec(const symgen_real A[9], const symgen_real x[3], 
     return SYMGEN_OK;
 }
 
+/* The reciprocal pivots 1 / L_jj of a factor that passed check_factor. */
+static void reciprocal_pivots(const symgen_real L[36], symgen_real rd[6])
+{
+    int j;
+    for (j = 0; j < 6; ++j) {
+        rd[j] = SYMGEN_R(1.0) / L[j + 6 * j];
+    }
+}
+
 symgen_status_t symgen_chol6(symgen_real M[36])
 {
     symgen_real L[36];
-    symgen_real trace = SYMGEN_R(0.0);
-    symgen_real scale;
-    symgen_real thr;
+    symgen_real dg[6];
+    symgen_real rd[6];
     int i;
     int j;
-    int k;
     if (M == NULL) {
         return SYMGEN_ERR_NULL;
     }
@@ -244,114 +218,56 @@ symgen_status_t symgen_chol6(symgen_real M[36])
         return SYMGEN_ERR_NONFINITE;
     }
     for (j = 0; j < 6; ++j) {
-        trace += M[j + 6 * j];
+        dg[j] = M[j + 6 * j];
     }
-    scale = trace / SYMGEN_R(6.0);
-    if (!(scale > SYMGEN_REAL_TINY)) {
-        scale = SYMGEN_REAL_TINY;
-    }
-    thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * scale;
-    for (i = 0; i < 36; ++i) {
-        L[i] = SYMGEN_R(0.0);
+    if (symgen_k_chol6(M, dg, L, rd) != SYMGEN_OK) {
+        return SYMGEN_ERR_FACTOR;
     }
     for (j = 0; j < 6; ++j) {
-        symgen_real s = SYMGEN_R(0.0);
-        symgen_real d;
-        symgen_real ljj;
-        for (k = 0; k < j; ++k) {
-            s += L[j + 6 * k] * L[j + 6 * k];
+        for (i = 0; i < 6; ++i) {
+            M[i + 6 * j] = (i >= j) ? L[i + 6 * j] : SYMGEN_R(0.0);
         }
-        d = M[j + 6 * j] - s;
-        if (!SYMGEN_IS_FINITE(d) || !(d > thr)) {
-            return SYMGEN_ERR_FACTOR;
-        }
-        ljj = SYMGEN_SQRT(d);
-        L[j + 6 * j] = ljj;
-        for (i = j + 1; i < 6; ++i) {
-            symgen_real t = SYMGEN_R(0.0);
-            for (k = 0; k < j; ++k) {
-                t += L[i + 6 * k] * L[j + 6 * k];
-            }
-            L[i + 6 * j] = (M[i + 6 * j] - t) / ljj;
-            if (!SYMGEN_IS_FINITE(L[i + 6 * j])) {
-                return SYMGEN_ERR_FACTOR;
-            }
-        }
-    }
-    for (i = 0; i < 36; ++i) {
-        M[i] = L[i];
     }
     return SYMGEN_OK;
 }
 
-symgen_status_t symgen_chol6_forward(const symgen_real L[36], const symgen_real b[6], symgen_real y[6])
+/* Checks shared by the three solves: SYMGEN_OK and rd filled when L is a factor and b is
+ * finite. */
+static symgen_status_t check_solve(const symgen_real L[36], const symgen_real b[6], symgen_real rd[6])
 {
-    symgen_real t[6];
     symgen_status_t st;
-    int i;
-    if ((L == NULL) || (b == NULL) || (y == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
     if (!all_finite(6, b)) {
         return SYMGEN_ERR_NONFINITE;
     }
     st = check_factor(L);
-    if (st != SYMGEN_OK) {
-        return st;
+    if (st == SYMGEN_OK) {
+        reciprocal_pivots(L, rd);
     }
-    forward6(L, b, t);
-    if (!all_finite(6, t)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    for (i = 0; i < 6; ++i) {
-        y[i] = t[i];
-    }
-    return SYMGEN_OK;
+    return st;
 }
 
-symgen_status_t symgen_chol6_backward(const symgen_real L[36], const symgen_real y[6], symgen_real x[6])
+/* 0 = forward, 1 = backward, 2 = both. */
+static symgen_status_t solve_checked(int which, const symgen_real L[36], const symgen_real b[6],
+                                     symgen_real x[6])
 {
-    symgen_real t[6];
-    symgen_status_t st;
-    int i;
-    if ((L == NULL) || (y == NULL) || (x == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    if (!all_finite(6, y)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    st = check_factor(L);
-    if (st != SYMGEN_OK) {
-        return st;
-    }
-    backward6(L, y, t);
-    if (!all_finite(6, t)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    for (i = 0; i < 6; ++i) {
-        x[i] = t[i];
-    }
-    return SYMGEN_OK;
-}
-
-symgen_status_t symgen_chol6_solve(const symgen_real L[36], const symgen_real b[6], symgen_real x[6])
-{
-    symgen_real z[6];
+    symgen_real rd[6];
     symgen_real t[6];
     symgen_status_t st;
     int i;
     if ((L == NULL) || (b == NULL) || (x == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!all_finite(6, b)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    st = check_factor(L);
+    st = check_solve(L, b, rd);
     if (st != SYMGEN_OK) {
         return st;
     }
-    forward6(L, b, z);
-    backward6(L, z, t);
+    if (which == 0) {
+        symgen_k_forward6(L, rd, b, t);
+    } else if (which == 1) {
+        symgen_k_backward6(L, rd, b, t);
+    } else {
+        symgen_k_solve6(L, rd, b, t);
+    }
     if (!all_finite(6, t)) {
         return SYMGEN_ERR_NONFINITE;
     }
@@ -359,6 +275,21 @@ symgen_status_t symgen_chol6_solve(const symgen_real L[36], const symgen_real b[
         x[i] = t[i];
     }
     return SYMGEN_OK;
+}
+
+symgen_status_t symgen_chol6_forward(const symgen_real L[36], const symgen_real b[6], symgen_real y[6])
+{
+    return solve_checked(0, L, b, y);
+}
+
+symgen_status_t symgen_chol6_backward(const symgen_real L[36], const symgen_real y[6], symgen_real x[6])
+{
+    return solve_checked(1, L, y, x);
+}
+
+symgen_status_t symgen_chol6_solve(const symgen_real L[36], const symgen_real b[6], symgen_real x[6])
+{
+    return solve_checked(2, L, b, x);
 }
 
 symgen_status_t symgen_aat6(int n, const symgen_real *A, symgen_real M[36])
@@ -366,7 +297,6 @@ symgen_status_t symgen_aat6(int n, const symgen_real *A, symgen_real M[36])
     symgen_real T[36];
     int i;
     int j;
-    int k;
     if ((A == NULL) || (M == NULL)) {
         return SYMGEN_ERR_NULL;
     }
@@ -376,21 +306,15 @@ symgen_status_t symgen_aat6(int n, const symgen_real *A, symgen_real M[36])
     if (!all_finite(6 * n, A)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    for (j = 0; j < 6; ++j) {
-        for (i = j; i < 6; ++i) {
-            symgen_real s = SYMGEN_R(0.0);
-            for (k = 0; k < n; ++k) {
-                s += A[i + 6 * k] * A[j + 6 * k];
-            }
-            T[i + 6 * j] = s;
-            T[j + 6 * i] = s;
-        }
-    }
-    if (!all_finite(36, T)) {
+    symgen_k_aat6(n, A, T);
+    if (!lower6_finite(T)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    for (i = 0; i < 36; ++i) {
-        M[i] = T[i];
+    for (j = 0; j < 6; ++j) {
+        for (i = j; i < 6; ++i) {
+            M[i + 6 * j] = T[i + 6 * j];
+            M[j + 6 * i] = T[i + 6 * j];
+        }
     }
     return SYMGEN_OK;
 }
@@ -458,16 +382,11 @@ symgen_status_t symgen_av6(int n, const symgen_real *A, const symgen_real *x, sy
 symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[36],
                                   symgen_real lambda_c2, symgen_real *sigma)
 {
-    symgen_real x[6];
-    symgen_real y[6];
-    symgen_real z[6];
-    symgen_real x0;
-    symgen_real mu;
-    symgen_real s2;
+    symgen_real dg[6];
+    symgen_real rd[6];
+    symgen_real s;
     symgen_status_t st;
-    int i;
     int j;
-    int it;
     if ((Mc == NULL) || (L == NULL) || (sigma == NULL)) {
         return SYMGEN_ERR_NULL;
     }
@@ -481,14 +400,170 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
     if (st != SYMGEN_OK) {
         return st;
     }
+    reciprocal_pivots(L, rd);
+    for (j = 0; j < 6; ++j) {
+        dg[j] = Mc[j + 6 * j];
+    }
+    st = symgen_k_sigma6(Mc, dg, L, rd, lambda_c2, &s);
+    if (st != SYMGEN_OK) {
+        return st;
+    }
+    *sigma = s;
+    return SYMGEN_OK;
+}
+
+/* ======================================================================== kernels
+ * (symgen_kernels.h: no argument checks; the operation order is part of the contract
+ * shared with the Python reference planner, symgen/planning/planner.py) */
+
+symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        acc += x[i];
+    }
+    return acc;
+}
+
+int symgen_k_finite(int n, const symgen_real *x)
+{
+    if (SYMGEN_IS_FINITE(symgen_k_sum(n, x, SYMGEN_R(0.0)))) {
+        return 1;
+    }
+    return all_finite(n, x);
+}
+
+void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_real C[9])
+{
+    int i;
+    int j;
+    int k;
+    for (j = 0; j < 3; ++j) {
+        for (i = 0; i < 3; ++i) {
+            symgen_real s = SYMGEN_R(0.0);
+            for (k = 0; k < 3; ++k) {
+                s += A[i + 3 * k] * B[k + 3 * j];
+            }
+            C[i + 3 * j] = s;
+        }
+    }
+}
+
+void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36])
+{
+    int i;
+    int j;
+    int k;
+    for (j = 0; j < 6; ++j) {
+        for (i = j; i < 6; ++i) {
+            symgen_real s = SYMGEN_R(0.0);
+            for (k = 0; k < n; ++k) {
+                s += A[i + 6 * k] * A[j + 6 * k];
+            }
+            M[i + 6 * j] = s;
+        }
+    }
+}
+
+symgen_status_t symgen_k_chol6(const symgen_real M[36], const symgen_real dg[6], symgen_real L[36],
+                               symgen_real rd[6])
+{
+    symgen_real trace = SYMGEN_R(0.0);
+    symgen_real scale;
+    symgen_real thr;
+    int i;
+    int j;
+    int k;
+    for (j = 0; j < 6; ++j) {
+        trace += dg[j];
+    }
+    scale = trace / SYMGEN_R(6.0);
+    if (!(scale > SYMGEN_REAL_TINY)) {
+        scale = SYMGEN_REAL_TINY;
+    }
+    thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * scale;
+    for (j = 0; j < 6; ++j) {
+        symgen_real s = SYMGEN_R(0.0);
+        symgen_real d;
+        symgen_real ljj;
+        for (k = 0; k < j; ++k) {
+            s += L[j + 6 * k] * L[j + 6 * k];
+        }
+        d = dg[j] - s;
+        if (!SYMGEN_IS_FINITE(d) || !(d > thr)) {
+            return SYMGEN_ERR_FACTOR;
+        }
+        ljj = SYMGEN_SQRT(d);
+        L[j + 6 * j] = ljj;
+        rd[j] = SYMGEN_R(1.0) / ljj;
+        for (i = j + 1; i < 6; ++i) {
+            symgen_real t = SYMGEN_R(0.0);
+            for (k = 0; k < j; ++k) {
+                t += L[i + 6 * k] * L[j + 6 * k];
+            }
+            L[i + 6 * j] = (M[i + 6 * j] - t) / ljj;
+        }
+    }
+    return SYMGEN_OK;
+}
+
+void symgen_k_forward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
+                       symgen_real y[6])
+{
+    int i;
+    int k;
+    (void)rd;
+    for (i = 0; i < 6; ++i) {
+        symgen_real s = SYMGEN_R(0.0);
+        for (k = 0; k < i; ++k) {
+            s += L[i + 6 * k] * y[k];
+        }
+        y[i] = (b[i] - s) / L[i + 6 * i];
+    }
+}
+
+void symgen_k_backward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real y[6],
+                        symgen_real x[6])
+{
+    int i;
+    int k;
+    (void)rd;
+    for (i = 5; i >= 0; --i) {
+        symgen_real s = SYMGEN_R(0.0);
+        for (k = i + 1; k < 6; ++k) {
+            s += L[k + 6 * i] * x[k];
+        }
+        x[i] = (y[i] - s) / L[i + 6 * i];
+    }
+}
+
+void symgen_k_solve6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
+                     symgen_real x[6])
+{
+    symgen_real z[6];
+    symgen_k_forward6(L, rd, b, z);
+    symgen_k_backward6(L, rd, z, x);
+}
+
+symgen_status_t symgen_k_sigma6(const symgen_real M[36], const symgen_real dg[6],
+                                const symgen_real L[36], const symgen_real rd[6],
+                                symgen_real lambda_c2, symgen_real *sigma)
+{
+    symgen_real x[6];
+    symgen_real y[6];
+    symgen_real x0;
+    symgen_real mu;
+    symgen_real s2;
+    int i;
+    int j;
+    int it;
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(6.0));
     for (i = 0; i < 6; ++i) {
         x[i] = x0;
     }
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
         symgen_real ny = SYMGEN_R(0.0);
-        forward6(L, x, z);
-        backward6(L, z, y);
+        symgen_k_solve6(L, rd, x, y);
         for (i = 0; i < 6; ++i) {
             ny += y[i] * y[i];
         }
@@ -500,12 +575,16 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
             x[i] = y[i] / ny;
         }
     }
-    /* Rayleigh quotient mu = x^T (M_c x). */
+    /* Rayleigh quotient mu = x^T (M_c x), rows of the symmetric M_c from its lower triangle */
     mu = SYMGEN_R(0.0);
     for (i = 0; i < 6; ++i) {
         symgen_real s = SYMGEN_R(0.0);
-        for (j = 0; j < 6; ++j) {
-            s += Mc[i + 6 * j] * x[j];
+        for (j = 0; j < i; ++j) {
+            s += M[i + 6 * j] * x[j];
+        }
+        s += dg[i] * x[i];
+        for (j = i + 1; j < 6; ++j) {
+            s += M[j + 6 * i] * x[j];
         }
         mu += x[i] * s;
     }

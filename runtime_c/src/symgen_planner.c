@@ -1,8 +1,15 @@
-/* The velocity-level planner: see symgen_planner.h and docs/planner.md. */
+/* The velocity-level planner: see symgen_planner.h and docs/planner.md.
+ *
+ * Validation happens once, at the public functions; the step then runs the kernels of
+ * symgen_kernels.h on validated data, in the workspace planner->scratch. The checks that
+ * remain inside a step are the data-dependent ones of docs/planner.md (model output,
+ * overflow of A A^T, of b, of the rates, the pivots, the limits), each a combined test
+ * (symgen_k_finite) with exactly the statuses of a per-entry test. */
 #include "symgen_planner.h"
 
 #include <stddef.h>
 
+#include "symgen_kernels.h"
 #include "symgen_linalg.h"
 #include "symgen_math.h"
 #include "symgen_profile.h"
@@ -10,19 +17,11 @@
 
 #define SYMGEN_PLANNER_MAGIC 0x53475031UL /* "SGP1" */
 
-/* Everything one evaluation of steps 1-8 produces at one (state, t). */
-typedef struct {
-    symgen_real qdot[SYMGEN_MAX_N];
-    symgen_real w0[3];     /* base angular velocity Jlm_w qdot */
-    symgen_real b[6];
-    symgen_real Aqdot[6];
-    symgen_real p_e[3];
-    symgen_real R_e[9];
-    symgen_dls_report_t rep;
-    int have_pose;         /* model evaluated: p_e, R_e valid */
-    int have_report;       /* solve attempted: rep valid */
-    int have_rates;        /* solved: qdot, b, Aqdot, w0 valid */
-} stage_t;
+/* How far one evaluation of steps 1-8 got (what of the scratch is valid for the info). */
+#define PROGRESS_NONE 0   /* nothing */
+#define PROGRESS_POSE 1   /* model evaluated: terms.p_e, terms.R_e */
+#define PROGRESS_REPORT 2 /* solve attempted: rep */
+#define PROGRESS_RATES 3  /* solved: qdot, b, Aqdot, w0 */
 
 /* ---- small local helpers (inputs already validated) ---- */
 
@@ -121,6 +120,50 @@ static symgen_status_t check_planner(const symgen_planner_t *pl)
 
 /* ---- the model ---- */
 
+/* Every term (the first n columns) finite: one sum over all of them, entry tests only if
+ * that sum is not finite. */
+static int terms_all_finite(const symgen_terms_t *t, int n)
+{
+    symgen_real s = symgen_k_sum(9, t->Hs, SYMGEN_R(0.0));
+    s = symgen_k_sum(3 * n, t->H, s);
+    s = symgen_k_sum(6 * n, t->Jg, s);
+    s = symgen_k_sum(3 * n, t->Jlm_w, s);
+    s = symgen_k_sum(3, t->p_e, s);
+    s = symgen_k_sum(9, t->R_e, s);
+    s = symgen_k_sum(3, t->r_0, s);
+    if (SYMGEN_IS_FINITE(s)) {
+        return 1;
+    }
+    return symgen_k_finite(9, t->Hs) && symgen_k_finite(3 * n, t->H)
+        && symgen_k_finite(6 * n, t->Jg) && symgen_k_finite(3 * n, t->Jlm_w)
+        && symgen_k_finite(3, t->p_e) && symgen_k_finite(9, t->R_e)
+        && symgen_k_finite(3, t->r_0);
+}
+
+/* The terms a step of this mode uses finite (docs/planner.md step 1): Jg, Jlm_w, p_e, R_e
+ * always, H in modes 2-5, Hs in modes 4-5 (r_0 is never used by a step). */
+static int terms_used_finite(const symgen_terms_t *t, int n, int mode)
+{
+    const int use_H = (mode != SYMGEN_MODE_POSE);
+    const int use_Hs = (mode == SYMGEN_MODE_POSITION_BASE) || (mode == SYMGEN_MODE_ORIENTATION_BASE);
+    symgen_real s = symgen_k_sum(6 * n, t->Jg, SYMGEN_R(0.0));
+    s = symgen_k_sum(3 * n, t->Jlm_w, s);
+    s = symgen_k_sum(3, t->p_e, s);
+    s = symgen_k_sum(9, t->R_e, s);
+    if (use_H) {
+        s = symgen_k_sum(3 * n, t->H, s);
+    }
+    if (use_Hs) {
+        s = symgen_k_sum(9, t->Hs, s);
+    }
+    if (SYMGEN_IS_FINITE(s)) {
+        return 1;
+    }
+    return symgen_k_finite(6 * n, t->Jg) && symgen_k_finite(3 * n, t->Jlm_w)
+        && symgen_k_finite(3, t->p_e) && symgen_k_finite(9, t->R_e)
+        && (!use_H || symgen_k_finite(3 * n, t->H)) && (!use_Hs || symgen_k_finite(9, t->Hs));
+}
+
 symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real quat[4],
                                   const symgen_real *theta, symgen_terms_t *terms)
 {
@@ -141,9 +184,7 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
     if (model->eval_terms(quat, theta, &t) != 0) {
         return SYMGEN_ERR_MODEL;
     }
-    if (!finite_n(9, t.Hs) || !finite_n(3 * n, t.H) || !finite_n(6 * n, t.Jg)
-        || !finite_n(3 * n, t.Jlm_w) || !finite_n(3, t.p_e) || !finite_n(9, t.R_e)
-        || !finite_n(3, t.r_0)) {
+    if (!terms_all_finite(&t, n)) {
         return SYMGEN_ERR_MODEL;
     }
     *terms = t;
@@ -152,31 +193,30 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
 
 /* ---- the path ---- */
 
-/* p_d, R_d, v_d, w_d, w0_d at t (all outputs required). */
-static symgen_status_t path_eval(const symgen_planner_t *pl, symgen_real t, symgen_real p_d[3],
-                                 symgen_real R_d[9], symgen_real v_d[3], symgen_real w_d[3],
-                                 symgen_real w0_d[3])
+/* p_d, R_d, v_d, w_d, w0_d at a finite t (the path was validated at init). */
+static void path_at(const symgen_planner_t *pl, symgen_real t, symgen_real p_d[3],
+                    symgen_real R_d[9], symgen_real v_d[3], symgen_real w_d[3], symgen_real w0_d[3])
 {
     symgen_real s;
     symgen_real sdot;
     symgen_real Rot[9];
-    symgen_status_t st;
     int i;
-    st = symgen_profile_eval(pl->config.t_f, pl->config.t_s, t, &s, &sdot);
-    if (st != SYMGEN_OK) {
-        return st;
-    }
+    symgen_k_profile(pl->config.t_f, pl->config.t_s, t, &s, &sdot);
     for (i = 0; i < 3; ++i) {
         p_d[i] = pl->p0[i] + s * pl->d[i];
         v_d[i] = sdot * pl->d[i];
         w_d[i] = (pl->u_e[i] * pl->phi_e) * sdot;
         w0_d[i] = (pl->u_b[i] * pl->phi_b) * sdot;
     }
-    st = symgen_rot_axis_angle(pl->u_e, s * pl->phi_e, Rot);
-    if (st != SYMGEN_OK) {
-        return st;
-    }
-    return symgen_mat3_mul(Rot, pl->R0e, R_d);
+    symgen_k_rot_axis_angle(pl->u_e, s * pl->phi_e, Rot);
+    symgen_k_mat3_mul(Rot, pl->R0e, R_d);
+}
+
+/* The path at t into the scratch area (what stage_rates reads). */
+static void path_to_scratch(symgen_planner_t *pl, symgen_real t)
+{
+    symgen_planner_scratch_t *sc = &pl->scratch;
+    path_at(pl, t, sc->p_d, sc->R_d, sc->v_d, sc->w_d, sc->w0_d);
 }
 
 symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real t,
@@ -200,10 +240,7 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
     if (!SYMGEN_IS_FINITE(t)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    st = path_eval(planner, t, pd, Rd, vd, wd, w0d);
-    if (st != SYMGEN_OK) {
-        return st;
-    }
+    path_at(planner, t, pd, Rd, vd, wd, w0d);
     if (p_d != NULL) {
         copy_n(3, pd, p_d);
     }
@@ -222,118 +259,108 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
     return SYMGEN_OK;
 }
 
-/* ---- steps 1-8 at one (quat, theta, t) ---- */
+/* ---- steps 1-8 at one (quat, theta) and the path in the scratch area ---- */
 
-static symgen_status_t stage_rates(const symgen_planner_t *pl, const symgen_real quat[4],
-                                   const symgen_real *theta, symgen_real t, stage_t *out)
+/* qdot (n entries, in the scratch area) receives the joint rates; the rest of the results
+ * go to the scratch area (terms, rep, b, Aqdot, w0). *progress tells how far it got. */
+static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[4],
+                                   const symgen_real *theta, symgen_real *qdot, int *progress)
 {
-    symgen_terms_t terms;
-    symgen_real A[6 * SYMGEN_MAX_N];
-    symgen_real p_d[3];
-    symgen_real R_d[9];
-    symgen_real v_d[3];
-    symgen_real w_d[3];
-    symgen_real w0_d[3];
-    symgen_real lin[3];   /* v_d + K e_p */
-    symgen_real ang[3];   /* w_d + K e_o */
-    symgen_real top[3];   /* momentum rows (modes 2-5) */
-    symgen_dls_options_t opt;
-    symgen_status_t st;
+    symgen_planner_scratch_t *sc = &pl->scratch;
+    const symgen_terms_t *T = &sc->terms;
     const symgen_real K = pl->config.feedback_gain;
     const int n = pl->n;
     const int mode = pl->config.mode;
+    const symgen_real *A;
+    symgen_real lin[3];   /* v_d + K e_p */
+    symgen_real ang[3];   /* w_d + K e_o */
+    symgen_real top[3];   /* momentum rows (modes 2-5) */
+    symgen_real chk;
+    symgen_dls_options_t opt;
+    symgen_status_t st;
     int i;
     int j;
 
-    out->have_pose = 0;
-    out->have_report = 0;
-    out->have_rates = 0;
+    *progress = PROGRESS_NONE;
 
-    st = path_eval(pl, t, p_d, R_d, v_d, w_d, w0_d);
-    if (st != SYMGEN_OK) {
-        return st;
+    /* 1. step terms, written by the model straight into the scratch area */
+    if (!symgen_k_finite(4, quat) || !symgen_k_finite(n, theta)) {
+        return SYMGEN_ERR_NONFINITE;
     }
-
-    /* 1. step terms */
-    st = symgen_model_eval(pl->model, quat, theta, &terms);
-    if (st != SYMGEN_OK) {
-        return (st == SYMGEN_ERR_NONFINITE) ? SYMGEN_ERR_NONFINITE : SYMGEN_ERR_MODEL;
+    if (pl->model->eval_terms(quat, theta, &sc->terms) != 0) {
+        return SYMGEN_ERR_MODEL;
     }
-    copy_n(3, terms.p_e, out->p_e);
-    copy_n(9, terms.R_e, out->R_e);
-    out->have_pose = 1;
+    if (!terms_used_finite(T, n, mode)) {
+        return SYMGEN_ERR_MODEL;
+    }
+    *progress = PROGRESS_POSE;
 
     /* 2. task velocities, with the optional closed-loop terms */
     for (i = 0; i < 3; ++i) {
-        lin[i] = v_d[i];
-        ang[i] = w_d[i];
+        lin[i] = sc->v_d[i];
+        ang[i] = sc->w_d[i];
     }
     if (K > SYMGEN_R(0.0)) {
         if ((mode == SYMGEN_MODE_POSE) || (mode == SYMGEN_MODE_POSITION)
             || (mode == SYMGEN_MODE_POSITION_BASE)) {
             for (i = 0; i < 3; ++i) {
-                symgen_real e_p = p_d[i] - terms.p_e[i];
-                lin[i] = v_d[i] + K * e_p;
+                symgen_real e_p = sc->p_d[i] - T->p_e[i];
+                lin[i] = sc->v_d[i] + K * e_p;
             }
         }
         if ((mode == SYMGEN_MODE_POSE) || (mode == SYMGEN_MODE_ORIENTATION)
             || (mode == SYMGEN_MODE_ORIENTATION_BASE)) {
+            /* e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] */
             symgen_real e_o[3] = { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
             for (j = 0; j < 3; ++j) {
-                symgen_real c[3];
-                st = symgen_vec3_cross(&terms.R_e[3 * j], &R_d[3 * j], c);
-                if (st != SYMGEN_OK) {
-                    return st;
-                }
-                for (i = 0; i < 3; ++i) {
-                    e_o[i] += c[i];
-                }
+                const symgen_real *a = &T->R_e[3 * j];
+                const symgen_real *r = &sc->R_d[3 * j];
+                e_o[0] += a[1] * r[2] - a[2] * r[1];
+                e_o[1] += a[2] * r[0] - a[0] * r[2];
+                e_o[2] += a[0] * r[1] - a[1] * r[0];
             }
             for (i = 0; i < 3; ++i) {
                 e_o[i] = SYMGEN_R(0.5) * e_o[i];
-                ang[i] = w_d[i] + K * e_o[i];
+                ang[i] = sc->w_d[i] + K * e_o[i];
             }
         }
     }
     if ((mode == SYMGEN_MODE_POSITION_BASE) || (mode == SYMGEN_MODE_ORIENTATION_BASE)) {
-        symgen_real hw[3];
-        st = symgen_mat3_vec(terms.Hs, w0_d, hw);
-        if (st != SYMGEN_OK) {
-            return st;
-        }
         for (i = 0; i < 3; ++i) {
-            top[i] = -hw[i];
+            symgen_real s = SYMGEN_R(0.0);
+            for (j = 0; j < 3; ++j) {
+                s += T->Hs[i + 3 * j] * sc->w0_d[j];
+            }
+            top[i] = -s;
         }
     } else {
         zero_n(3, top);
     }
 
     /* task matrix A (6xn) and right-hand side b */
-    for (j = 0; j < n; ++j) {
+    if (mode == SYMGEN_MODE_POSE) {
+        A = T->Jg;
         for (i = 0; i < 3; ++i) {
-            if (mode == SYMGEN_MODE_POSE) {
-                A[i + 6 * j] = terms.Jg[i + 6 * j];
-                A[3 + i + 6 * j] = terms.Jg[3 + i + 6 * j];
-            } else if ((mode == SYMGEN_MODE_POSITION) || (mode == SYMGEN_MODE_POSITION_BASE)) {
-                A[i + 6 * j] = terms.H[i + 3 * j];
-                A[3 + i + 6 * j] = terms.Jg[i + 6 * j];
-            } else {
-                A[i + 6 * j] = terms.H[i + 3 * j];
-                A[3 + i + 6 * j] = terms.Jg[3 + i + 6 * j];
+            sc->b[i] = lin[i];
+            sc->b[3 + i] = ang[i];
+        }
+    } else {
+        const int pos = (mode == SYMGEN_MODE_POSITION) || (mode == SYMGEN_MODE_POSITION_BASE);
+        const int row = pos ? 0 : 3; /* G_v: Jg rows 0-2, G_w: rows 3-5 */
+        for (j = 0; j < n; ++j) {
+            for (i = 0; i < 3; ++i) {
+                sc->A[i + 6 * j] = T->H[i + 3 * j];
+                sc->A[3 + i + 6 * j] = T->Jg[row + i + 6 * j];
             }
         }
-    }
-    for (i = 0; i < 3; ++i) {
-        if (mode == SYMGEN_MODE_POSE) {
-            out->b[i] = lin[i];
-            out->b[3 + i] = ang[i];
-        } else if ((mode == SYMGEN_MODE_POSITION) || (mode == SYMGEN_MODE_POSITION_BASE)) {
-            out->b[i] = top[i];
-            out->b[3 + i] = lin[i];
-        } else {
-            out->b[i] = top[i];
-            out->b[3 + i] = ang[i];
+        A = sc->A;
+        for (i = 0; i < 3; ++i) {
+            sc->b[i] = top[i];
+            sc->b[3 + i] = pos ? lin[i] : ang[i];
         }
+    }
+    if (!symgen_k_finite(6, sc->b)) {
+        return SYMGEN_ERR_NONFINITE;
     }
 
     /* 3.-7. damped least squares */
@@ -341,53 +368,72 @@ static symgen_status_t stage_rates(const symgen_planner_t *pl, const symgen_real
     opt.lambda = pl->config.lambda;
     opt.epsilon = pl->config.epsilon;
     opt.lambda_max = pl->config.lambda_max;
-    st = symgen_dls_solve(n, A, out->b, &opt, out->qdot, &out->rep);
-    if ((st == SYMGEN_OK) || (st == SYMGEN_ERR_SINGULAR) || (st == SYMGEN_ERR_FACTOR)) {
-        out->have_report = 1;
+    st = symgen_k_dls(n, A, sc->b, &opt, &sc->dls, qdot, &sc->rep);
+    if (st == SYMGEN_ERR_NONFINITE) {
+        return st;
     }
+    *progress = PROGRESS_REPORT;
     if (st != SYMGEN_OK) {
         return st;
     }
-    st = symgen_av6(n, A, out->qdot, out->Aqdot);
-    if (st != SYMGEN_OK) {
-        return st;
+    for (i = 0; i < 6; ++i) {
+        symgen_real s = SYMGEN_R(0.0);
+        for (j = 0; j < n; ++j) {
+            s += A[i + 6 * j] * qdot[j];
+        }
+        sc->Aqdot[i] = s;
     }
     for (i = 0; i < 3; ++i) {
         symgen_real s = SYMGEN_R(0.0);
         for (j = 0; j < n; ++j) {
-            s += terms.Jlm_w[i + 3 * j] * out->qdot[j];
+            s += T->Jlm_w[i + 3 * j] * qdot[j];
         }
-        out->w0[i] = s;
+        sc->w0[i] = s;
     }
-    if (!finite_n(3, out->w0)) {
+    chk = symgen_k_sum(6, sc->Aqdot, symgen_k_sum(3, sc->w0, SYMGEN_R(0.0)));
+    if (!SYMGEN_IS_FINITE(chk) && (!symgen_k_finite(6, sc->Aqdot) || !symgen_k_finite(3, sc->w0))) {
         return SYMGEN_ERR_NONFINITE;
     }
-    out->have_rates = 1;
+    *progress = PROGRESS_RATES;
 
     /* 8. rate limits */
     for (j = 0; j < n; ++j) {
-        if (SYMGEN_FABS(out->qdot[j]) > pl->model->rate_limit[j]) {
+        if (SYMGEN_FABS(qdot[j]) > pl->model->rate_limit[j]) {
             return SYMGEN_ERR_RATE_LIMIT;
         }
     }
     return SYMGEN_OK;
 }
 
-static void stage_to_info(const stage_t *s, int n, symgen_step_info_t *info)
+/* Everything of info but k, t, p_d, R_d from stage 1 (what was computed; 0 otherwise). */
+static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int progress,
+                          symgen_step_info_t *info)
 {
-    if (s->have_pose) {
-        copy_n(3, s->p_e, info->p_e);
-        copy_n(9, s->R_e, info->R_e);
+    if (progress >= PROGRESS_POSE) {
+        copy_n(3, sc->terms.p_e, info->p_e);
+        copy_n(9, sc->terms.R_e, info->R_e);
+    } else {
+        zero_n(3, info->p_e);
+        zero_n(9, info->R_e);
     }
-    if (s->have_report) {
-        info->lambda = s->rep.lambda;
-        info->sigma = s->rep.sigma;
-        info->singular_region = (int32_t)s->rep.singular_region;
+    if (progress >= PROGRESS_REPORT) {
+        info->lambda = sc->rep.lambda;
+        info->sigma = sc->rep.sigma;
+        info->singular_region = (int32_t)sc->rep.singular_region;
+    } else {
+        info->lambda = SYMGEN_R(0.0);
+        info->sigma = SYMGEN_R(0.0);
+        info->singular_region = 0;
     }
-    if (s->have_rates) {
-        copy_n(n, s->qdot, info->qdot);
-        copy_n(6, s->b, info->b);
-        copy_n(6, s->Aqdot, info->Aqdot);
+    if (progress >= PROGRESS_RATES) {
+        copy_n(n, sc->qdot[0], info->qdot);
+        zero_n(SYMGEN_MAX_N - n, &info->qdot[n]);
+        copy_n(6, sc->b, info->b);
+        copy_n(6, sc->Aqdot, info->Aqdot);
+    } else {
+        zero_n(SYMGEN_MAX_N, info->qdot);
+        zero_n(6, info->b);
+        zero_n(6, info->Aqdot);
     }
 }
 
@@ -397,10 +443,14 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
                                     const symgen_config_t *config, const symgen_real *theta0,
                                     const symgen_real quat0[4])
 {
-    symgen_planner_t pl;
     symgen_terms_t terms;
     symgen_dls_options_t opt;
+    symgen_real u_e[3];
+    symgen_real phi_e;
+    symgen_real R0b[9];
     symgen_real Rfb[9];
+    symgen_real u_b[3];
+    symgen_real phi_b;
     symgen_real ratio;
     symgen_real n_dt;
     symgen_status_t st;
@@ -478,59 +528,63 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
         }
     }
 
-    /* the start pose */
-    st = symgen_model_eval(model, quat0, theta0, &terms);
-    if (st != SYMGEN_OK) {
+    /* the start pose: the model writes into this local (inputs validated above) */
+    if ((model->eval_terms(quat0, theta0, &terms) != 0) || !terms_all_finite(&terms, n)) {
         return SYMGEN_ERR_MODEL;
     }
-
-    /* everything valid: build the planner in a local and commit */
-    pl.magic = (uint32_t)SYMGEN_PLANNER_MAGIC;
-    pl.n = (int32_t)n;
-    pl.k = 0;
-    pl.n_steps = n_steps;
-    pl.model = model;
-    pl.config = *config;
-    zero_n(SYMGEN_MAX_N, pl.theta);
-    copy_n(n, theta0, pl.theta);
-    copy_n(4, quat0, pl.quat);
-    for (i = 0; i < 3; ++i) {
-        pl.p0[i] = terms.p_e[i];
-        pl.d[i] = config->p_target[i] - terms.p_e[i];
-    }
-    copy_n(9, terms.R_e, pl.R0e);
-    st = symgen_axis_angle(pl.R0e, config->R_target, pl.u_e, &pl.phi_e);
+    /* the paths */
+    st = symgen_axis_angle(terms.R_e, config->R_target, u_e, &phi_e);
     if (st != SYMGEN_OK) {
         return SYMGEN_ERR_MODEL; /* the model's R_e is not a rotation */
     }
-    st = symgen_quat_to_matrix(quat0, pl.R0b);
+    st = symgen_quat_to_matrix(quat0, R0b);
     if (st == SYMGEN_OK) {
         st = symgen_quat_to_matrix(config->quat_base_target, Rfb);
     }
     if (st == SYMGEN_OK) {
-        st = symgen_axis_angle(pl.R0b, Rfb, pl.u_b, &pl.phi_b);
+        st = symgen_axis_angle(R0b, Rfb, u_b, &phi_b);
     }
     if (st != SYMGEN_OK) {
         return st;
     }
-    *planner = pl;
+
+    /* everything valid: commit */
+    planner->magic = (uint32_t)SYMGEN_PLANNER_MAGIC;
+    planner->n = (int32_t)n;
+    planner->k = 0;
+    planner->n_steps = n_steps;
+    planner->model = model;
+    planner->config = *config;
+    zero_n(SYMGEN_MAX_N, planner->theta);
+    copy_n(n, theta0, planner->theta);
+    copy_n(4, quat0, planner->quat);
+    for (i = 0; i < 3; ++i) {
+        planner->p0[i] = terms.p_e[i];
+        planner->d[i] = config->p_target[i] - terms.p_e[i];
+    }
+    copy_n(9, terms.R_e, planner->R0e);
+    copy_n(3, u_e, planner->u_e);
+    planner->phi_e = phi_e;
+    copy_n(9, R0b, planner->R0b);
+    copy_n(3, u_b, planner->u_b);
+    planner->phi_b = phi_b;
+    {
+        unsigned char *p = (unsigned char *)&planner->scratch;
+        size_t b;
+        for (b = 0; b < sizeof planner->scratch; ++b) {
+            p[b] = 0u;
+        }
+    }
     return SYMGEN_OK;
 }
 
 symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_t *info)
 {
-    symgen_step_info_t inf;
-    stage_t s1;
-    symgen_real theta_new[SYMGEN_MAX_N];
-    symgen_real q_new[4];
-    symgen_real p_d[3];
-    symgen_real R_d[9];
-    symgen_real v_d[3];
-    symgen_real w_d[3];
-    symgen_real w0_d[3];
+    symgen_planner_scratch_t *sc;
     symgen_real t;
     symgen_real dt;
     symgen_status_t st;
+    int progress;
     int n;
     int i;
 
@@ -544,25 +598,21 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     if (planner->k >= planner->n_steps) {
         return SYMGEN_ERR_DONE;
     }
+    /* Validated: from here on info is always written in full. */
+    sc = &planner->scratch;
     n = planner->n;
     dt = planner->config.dt;
     t = (symgen_real)planner->k * dt;
 
-    zero_info(&inf);
-    inf.k = planner->k;
-    inf.t = t;
-    st = path_eval(planner, t, p_d, R_d, v_d, w_d, w0_d);
-    if (st != SYMGEN_OK) {
-        *info = inf;
-        return st;
-    }
-    copy_n(3, p_d, inf.p_d);
-    copy_n(9, R_d, inf.R_d);
+    info->k = planner->k;
+    info->t = t;
+    path_to_scratch(planner, t);
+    copy_n(3, sc->p_d, info->p_d);
+    copy_n(9, sc->R_d, info->R_d);
 
-    st = stage_rates(planner, planner->quat, planner->theta, t, &s1);
-    stage_to_info(&s1, n, &inf);
+    st = stage_rates(planner, planner->quat, planner->theta, sc->qdot[0], &progress);
+    stage_to_info(sc, n, progress, info);
     if (st != SYMGEN_OK) {
-        *info = inf;
         return st;
     }
 
@@ -572,118 +622,71 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
         symgen_real dq[4];
         symgen_real qp[4];
         for (i = 0; i < n; ++i) {
-            theta_new[i] = planner->theta[i] + dt * s1.qdot[i];
+            sc->theta[i] = planner->theta[i] + dt * sc->qdot[0][i];
         }
         for (i = 0; i < 3; ++i) {
-            v[i] = s1.w0[i] * dt;
+            v[i] = sc->w0[i] * dt;
         }
-        st = symgen_quat_exp_increment(v, dq);
-        if (st == SYMGEN_OK) {
-            st = symgen_quat_mul(dq, planner->quat, qp);
-        }
-        if (st == SYMGEN_OK) {
-            st = symgen_quat_normalize(qp, q_new);
-        }
-        if (st != SYMGEN_OK) {
-            *info = inf;
+        /* a NaN/Inf v (or |v|) gives a NaN increment: the normalisation then fails */
+        symgen_k_quat_exp_increment(v, dq);
+        symgen_k_quat_mul(dq, planner->quat, qp);
+        if (!symgen_k_quat_normalize(qp, sc->quat)) {
             return SYMGEN_ERR_NONFINITE;
         }
     } else {
-        /* classic RK4 on x = (theta, q), f = (qdot, 1/2 [0; w0] * q) */
-        stage_t s2;
-        stage_t s3;
-        stage_t s4;
-        symgen_real kq1[4];
-        symgen_real kq2[4];
-        symgen_real kq3[4];
-        symgen_real kq4[4];
-        symgen_real th[SYMGEN_MAX_N];
-        symgen_real qs[4];
-        symgen_real qsum[4];
+        /* classic RK4 on x = (theta, q), f = (qdot, 1/2 [0; w0] * q); a NaN/Inf quaternion
+         * rate makes the next stage's state (or the sum) non-finite, which is caught there */
         const symgen_real h2 = dt / SYMGEN_R(2.0);
         const symgen_real h6 = dt / SYMGEN_R(6.0);
+        symgen_real qsum[4];
+        int s;
 
-        st = symgen_quat_derivative(s1.w0, planner->quat, kq1);
-        if (st != SYMGEN_OK) {
-            *info = inf;
-            return st;
-        }
-        /* stage 2 at t + dt/2 */
-        for (i = 0; i < n; ++i) {
-            th[i] = planner->theta[i] + h2 * s1.qdot[i];
-        }
-        for (i = 0; i < 4; ++i) {
-            qs[i] = planner->quat[i] + h2 * kq1[i];
-        }
-        st = stage_rates(planner, qs, th, t + h2, &s2);
-        if (st == SYMGEN_OK) {
-            st = symgen_quat_derivative(s2.w0, qs, kq2);
-        }
-        if (st != SYMGEN_OK) {
-            *info = inf;
-            return st;
-        }
-        /* stage 3 at t + dt/2 */
-        for (i = 0; i < n; ++i) {
-            th[i] = planner->theta[i] + h2 * s2.qdot[i];
-        }
-        for (i = 0; i < 4; ++i) {
-            qs[i] = planner->quat[i] + h2 * kq2[i];
-        }
-        st = stage_rates(planner, qs, th, t + h2, &s3);
-        if (st == SYMGEN_OK) {
-            st = symgen_quat_derivative(s3.w0, qs, kq3);
-        }
-        if (st != SYMGEN_OK) {
-            *info = inf;
-            return st;
-        }
-        /* stage 4 at t + dt */
-        for (i = 0; i < n; ++i) {
-            th[i] = planner->theta[i] + dt * s3.qdot[i];
-        }
-        for (i = 0; i < 4; ++i) {
-            qs[i] = planner->quat[i] + dt * kq3[i];
-        }
-        st = stage_rates(planner, qs, th, t + dt, &s4);
-        if (st == SYMGEN_OK) {
-            st = symgen_quat_derivative(s4.w0, qs, kq4);
-        }
-        if (st != SYMGEN_OK) {
-            *info = inf;
-            return st;
+        symgen_k_quat_derivative(sc->w0, planner->quat, sc->kq[0]);
+        for (s = 1; s < 4; ++s) {
+            /* stages 2, 3 at t + dt/2 from x + (dt/2) k_(s-1), stage 4 at t + dt from x + dt k_3 */
+            const symgen_real c = (s < 3) ? h2 : dt;
+            if (s != 2) {
+                path_to_scratch(planner, t + c);
+            }
+            for (i = 0; i < n; ++i) {
+                sc->theta[i] = planner->theta[i] + c * sc->qdot[s - 1][i];
+            }
+            for (i = 0; i < 4; ++i) {
+                sc->quat[i] = planner->quat[i] + c * sc->kq[s - 1][i];
+            }
+            st = stage_rates(planner, sc->quat, sc->theta, sc->qdot[s], &progress);
+            if (st != SYMGEN_OK) {
+                return st; /* info keeps stage 1's diagnostics */
+            }
+            symgen_k_quat_derivative(sc->w0, sc->quat, sc->kq[s]);
         }
         for (i = 0; i < n; ++i) {
-            theta_new[i] = planner->theta[i]
-                + h6 * (s1.qdot[i] + SYMGEN_R(2.0) * s2.qdot[i] + SYMGEN_R(2.0) * s3.qdot[i]
-                        + s4.qdot[i]);
+            sc->theta[i] = planner->theta[i]
+                + h6 * (sc->qdot[0][i] + SYMGEN_R(2.0) * sc->qdot[1][i]
+                        + SYMGEN_R(2.0) * sc->qdot[2][i] + sc->qdot[3][i]);
         }
         for (i = 0; i < 4; ++i) {
             qsum[i] = planner->quat[i]
-                + h6 * (kq1[i] + SYMGEN_R(2.0) * kq2[i] + SYMGEN_R(2.0) * kq3[i] + kq4[i]);
+                + h6 * (sc->kq[0][i] + SYMGEN_R(2.0) * sc->kq[1][i] + SYMGEN_R(2.0) * sc->kq[2][i]
+                        + sc->kq[3][i]);
         }
-        st = symgen_quat_normalize(qsum, q_new);
-        if (st != SYMGEN_OK) {
-            *info = inf;
+        if (!symgen_k_quat_normalize(qsum, sc->quat)) {
             return SYMGEN_ERR_NONFINITE;
         }
     }
 
     /* 10. joint limits, then commit */
-    if (!finite_n(n, theta_new)) {
-        *info = inf;
+    if (!symgen_k_finite(n, sc->theta)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (i = 0; i < n; ++i) {
-        if ((theta_new[i] < planner->model->lower[i]) || (theta_new[i] > planner->model->upper[i])) {
-            *info = inf;
+        if ((sc->theta[i] < planner->model->lower[i]) || (sc->theta[i] > planner->model->upper[i])) {
             return SYMGEN_ERR_JOINT_LIMIT;
         }
     }
-    copy_n(n, theta_new, planner->theta);
-    copy_n(4, q_new, planner->quat);
+    copy_n(n, sc->theta, planner->theta);
+    copy_n(4, sc->quat, planner->quat);
     planner->k = planner->k + 1;
-    *info = inf;
     return SYMGEN_OK;
 }
 
@@ -708,10 +711,7 @@ symgen_status_t symgen_planner_observe(const symgen_planner_t *planner, symgen_s
     zero_info(&inf);
     inf.k = planner->k;
     inf.t = t;
-    st = path_eval(planner, t, inf.p_d, inf.R_d, v_d, w_d, w0_d);
-    if (st != SYMGEN_OK) {
-        return st;
-    }
+    path_at(planner, t, inf.p_d, inf.R_d, v_d, w_d, w0_d);
     st = symgen_model_eval(planner->model, planner->quat, planner->theta, &terms);
     if (st != SYMGEN_OK) {
         *info = inf;

@@ -3,6 +3,7 @@
 
 #include <stddef.h>
 
+#include "symgen_kernels.h"
 #include "symgen_math.h"
 
 symgen_status_t symgen_profile_check(symgen_real t_f, symgen_real t_s)
@@ -19,8 +20,6 @@ symgen_status_t symgen_profile_check(symgen_real t_f, symgen_real t_s)
 symgen_status_t symgen_profile_eval(symgen_real t_f, symgen_real t_s, symgen_real t,
                                     symgen_real *s, symgen_real *sdot)
 {
-    symgen_real v;
-    symgen_real a;
     symgen_real so;
     symgen_real sd;
     symgen_status_t st;
@@ -34,26 +33,32 @@ symgen_status_t symgen_profile_eval(symgen_real t_f, symgen_real t_s, symgen_rea
     if (!SYMGEN_IS_FINITE(t)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    v = SYMGEN_R(1.0) / (t_f - t_s);
-    a = v / t_s;
-    if (t <= SYMGEN_R(0.0)) {
-        so = SYMGEN_R(0.0);
-        sd = SYMGEN_R(0.0);
-    } else if (t < t_s) {
-        so = a * t * t / SYMGEN_R(2.0);
-        sd = a * t;
-    } else if (t <= t_f - t_s) {
-        so = a * t_s * t_s / SYMGEN_R(2.0) + v * (t - t_s);
-        sd = v;
-    } else if (t < t_f) {
-        symgen_real r = t_f - t;
-        so = SYMGEN_R(1.0) - a * r * r / SYMGEN_R(2.0);
-        sd = a * r;
-    } else {
-        so = SYMGEN_R(1.0);
-        sd = SYMGEN_R(0.0);
-    }
+    symgen_k_profile(t_f, t_s, t, &so, &sd);
     *s = so;
     *sdot = sd;
     return SYMGEN_OK;
+}
+
+void symgen_k_profile(symgen_real t_f, symgen_real t_s, symgen_real t, symgen_real *s,
+                      symgen_real *sdot)
+{
+    const symgen_real v = SYMGEN_R(1.0) / (t_f - t_s);
+    const symgen_real a = v / t_s;
+    if (t <= SYMGEN_R(0.0)) {
+        *s = SYMGEN_R(0.0);
+        *sdot = SYMGEN_R(0.0);
+    } else if (t < t_s) {
+        *s = a * t * t / SYMGEN_R(2.0);
+        *sdot = a * t;
+    } else if (t <= t_f - t_s) {
+        *s = a * t_s * t_s / SYMGEN_R(2.0) + v * (t - t_s);
+        *sdot = v;
+    } else if (t < t_f) {
+        const symgen_real r = t_f - t;
+        *s = SYMGEN_R(1.0) - a * r * r / SYMGEN_R(2.0);
+        *sdot = a * r;
+    } else {
+        *s = SYMGEN_R(1.0);
+        *sdot = SYMGEN_R(0.0);
+    }
 }

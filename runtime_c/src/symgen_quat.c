@@ -3,6 +3,7 @@
 
 #include <stddef.h>
 
+#include "symgen_kernels.h"
 #include "symgen_math.h"
 
 static int finite_n(int n, const symgen_real *x)
@@ -17,7 +18,7 @@ static int finite_n(int n, const symgen_real *x)
     return ok;
 }
 
-static void hamilton(const symgen_real p[4], const symgen_real q[4], symgen_real r[4])
+void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real r[4])
 {
     r[0] = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];
     r[1] = p[0] * q[1] + p[1] * q[0] + p[2] * q[3] - p[3] * q[2];
@@ -47,7 +48,7 @@ symgen_status_t symgen_quat_mul(const symgen_real p[4], const symgen_real q[4], 
     if (!finite_n(4, p) || !finite_n(4, q)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    hamilton(p, q, r);
+    symgen_k_quat_mul(p, q, r);
     if (!finite_n(4, r)) {
         return SYMGEN_ERR_NONFINITE;
     }
@@ -59,7 +60,6 @@ symgen_status_t symgen_quat_normalize(const symgen_real q[4], symgen_real out[4]
 {
     symgen_real r[4];
     symgen_real nq;
-    int i;
     if ((q == NULL) || (out == NULL)) {
         return SYMGEN_ERR_NULL;
     }
@@ -73,11 +73,22 @@ symgen_status_t symgen_quat_normalize(const symgen_real q[4], symgen_real out[4]
     if (!(nq > SYMGEN_R(0.0))) {
         return SYMGEN_ERR_RANGE;
     }
-    for (i = 0; i < 4; ++i) {
-        r[i] = q[i] / nq;
-    }
+    (void)symgen_k_quat_normalize(q, r);
     copy_n(4, r, out);
     return SYMGEN_OK;
+}
+
+int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4])
+{
+    const symgen_real nq = norm4(q);
+    int i;
+    if (!SYMGEN_IS_FINITE(nq) || !(nq > SYMGEN_R(0.0))) {
+        return 0;
+    }
+    for (i = 0; i < 4; ++i) {
+        out[i] = q[i] / nq;
+    }
+    return 1;
 }
 
 symgen_status_t symgen_quat_exp_increment(const symgen_real v[3], symgen_real dq[4])
@@ -94,47 +105,58 @@ symgen_status_t symgen_quat_exp_increment(const symgen_real v[3], symgen_real dq
     if (!SYMGEN_IS_FINITE(nv)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    if (nv < SYMGEN_R(SYMGEN_EXP_SMALL)) {
-        r[0] = SYMGEN_R(1.0);
-        r[1] = v[0] / SYMGEN_R(2.0);
-        r[2] = v[1] / SYMGEN_R(2.0);
-        r[3] = v[2] / SYMGEN_R(2.0);
-    } else {
-        symgen_real h = nv / SYMGEN_R(2.0);
-        symgen_real s = SYMGEN_SIN(h);
-        r[0] = SYMGEN_COS(h);
-        r[1] = s * (v[0] / nv);
-        r[2] = s * (v[1] / nv);
-        r[3] = s * (v[2] / nv);
-    }
+    symgen_k_quat_exp_increment(v, r);
     copy_n(4, r, dq);
     return SYMGEN_OK;
 }
 
+void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4])
+{
+    const symgen_real nv = SYMGEN_SQRT(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (nv < SYMGEN_R(SYMGEN_EXP_SMALL)) {
+        dq[0] = SYMGEN_R(1.0);
+        dq[1] = v[0] / SYMGEN_R(2.0);
+        dq[2] = v[1] / SYMGEN_R(2.0);
+        dq[3] = v[2] / SYMGEN_R(2.0);
+    } else {
+        const symgen_real h = nv / SYMGEN_R(2.0);
+        const symgen_real s = SYMGEN_SIN(h);
+        dq[0] = SYMGEN_COS(h);
+        dq[1] = s * (v[0] / nv);
+        dq[2] = s * (v[1] / nv);
+        dq[3] = s * (v[2] / nv);
+    }
+}
+
 symgen_status_t symgen_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4])
 {
-    symgen_real p[4];
     symgen_real r[4];
-    int i;
     if ((w == NULL) || (q == NULL) || (dq == NULL)) {
         return SYMGEN_ERR_NULL;
     }
     if (!finite_n(3, w) || !finite_n(4, q)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    p[0] = SYMGEN_R(0.0);
-    p[1] = w[0];
-    p[2] = w[1];
-    p[3] = w[2];
-    hamilton(p, q, r);
-    for (i = 0; i < 4; ++i) {
-        r[i] = SYMGEN_R(0.5) * r[i];
-    }
+    symgen_k_quat_derivative(w, q, r);
     if (!finite_n(4, r)) {
         return SYMGEN_ERR_NONFINITE;
     }
     copy_n(4, r, dq);
     return SYMGEN_OK;
+}
+
+void symgen_k_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4])
+{
+    symgen_real p[4];
+    int i;
+    p[0] = SYMGEN_R(0.0);
+    p[1] = w[0];
+    p[2] = w[1];
+    p[3] = w[2];
+    symgen_k_quat_mul(p, q, dq);
+    for (i = 0; i < 4; ++i) {
+        dq[i] = SYMGEN_R(0.5) * dq[i];
+    }
 }
 
 symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9])
@@ -175,15 +197,8 @@ symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9])
 
 symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9])
 {
-    symgen_real K[9];
-    symgen_real KK[9];
     symgen_real T[9];
     symgen_real nu;
-    symgen_real s;
-    symgen_real c1;
-    int i;
-    int j;
-    int k;
     if ((u == NULL) || (R == NULL)) {
         return SYMGEN_ERR_NULL;
     }
@@ -194,6 +209,20 @@ symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle,
     if (!(SYMGEN_FABS(nu - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
         return SYMGEN_ERR_RANGE;
     }
+    symgen_k_rot_axis_angle(u, angle, T);
+    copy_n(9, T, R);
+    return SYMGEN_OK;
+}
+
+void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9])
+{
+    symgen_real K[9];
+    symgen_real KK[9];
+    symgen_real s;
+    symgen_real c1;
+    int i;
+    int j;
+    int k;
     /* K = skew(u), column-major */
     K[0] = SYMGEN_R(0.0);
     K[1] = u[2];
@@ -218,11 +247,9 @@ symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle,
     for (j = 0; j < 3; ++j) {
         for (i = 0; i < 3; ++i) {
             symgen_real e = (i == j) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
-            T[i + 3 * j] = e + s * K[i + 3 * j] + c1 * KK[i + 3 * j];
+            R[i + 3 * j] = e + s * K[i + 3 * j] + c1 * KK[i + 3 * j];
         }
     }
-    copy_n(9, T, R);
-    return SYMGEN_OK;
 }
 
 symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[9],

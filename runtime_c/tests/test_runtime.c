@@ -1,6 +1,7 @@
 /* Unit tests of the symgen runtime: linear algebra, quaternions, profile, DLS, planner.
  * Plain C99, one executable; prints "N passed, N failed" last and exits 0 on success.
  * Builds in double and with -DSYMGEN_USE_FLOAT (tolerances follow the precision). */
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -1000,6 +1001,14 @@ static const symgen_real THETA0[7] = { SYMGEN_R(0.1), SYMGEN_R(0.0), SYMGEN_R(0.
                                        SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
 static const symgen_real QUAT0[4] = { SYMGEN_R(1.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
 
+/* Two planners with the same STATE: every byte before the scratch area (symgen_planner.h:
+ * a failed step leaves theta, quat, k, the path and the config unchanged, while the
+ * scratch area is undefined after any step). */
+static int same_state(const symgen_planner_t *a, const symgen_planner_t *b)
+{
+    return memcmp(a, b, offsetof(symgen_planner_t, scratch)) == 0;
+}
+
 /* Run to the end; returns the status that stopped the run (SYMGEN_ERR_DONE when complete). */
 static symgen_status_t run_all(symgen_planner_t *pl, symgen_step_info_t *last_ok, int32_t *steps)
 {
@@ -1510,7 +1519,7 @@ static void test_planner_failures(void)
     CHECK_ST(symgen_planner_init(&pl, &toy_singular_model, &c, THETA0, QUAT0), SYMGEN_OK);
     memcpy(&snap, &pl, sizeof pl);
     CHECK_ST(symgen_planner_step(&pl, &info), SYMGEN_ERR_SINGULAR);
-    CHECK(memcmp(&pl, &snap, sizeof pl) == 0);
+    CHECK(same_state(&pl, &snap));
     CHECK(info.k == 0 && info.singular_region == 1 && info.sigma < TOL(1e-6, 1e-2) && info.lambda == SYMGEN_R(0.0));
     CHECK(near(info.p_e[0], SYMGEN_R(0.9), TOL(1e-15, 1e-6)) && info.R_d[0] != SYMGEN_R(0.0));
     CHECK(all_eq(6, info.qdot, SYMGEN_R(0.0)));
@@ -1531,21 +1540,21 @@ static void test_planner_failures(void)
         st = symgen_planner_step(&pl, &info);
     }
     CHECK(st == SYMGEN_ERR_RATE_LIMIT && k > 1 && k < 400);
-    CHECK(memcmp(&pl, &snap, sizeof pl) == 0);
+    CHECK(same_state(&pl, &snap));
     CHECK(info.k == pl.k && info.qdot[0] != SYMGEN_R(0.0) && info.b[0] != SYMGEN_R(0.0));
     CHECK(SYMGEN_FABS(info.qdot[0]) > SYMGEN_R(0.02) || SYMGEN_FABS(info.qdot[3]) > SYMGEN_R(0.02)
           || SYMGEN_FABS(info.qdot[4]) > SYMGEN_R(0.02) || SYMGEN_FABS(info.qdot[5]) > SYMGEN_R(0.02)
           || SYMGEN_FABS(info.qdot[1]) > SYMGEN_R(0.02) || SYMGEN_FABS(info.qdot[2]) > SYMGEN_R(0.02));
     /* the failing step is repeatable: same status, state still unchanged */
     CHECK_ST(symgen_planner_step(&pl, &info), SYMGEN_ERR_RATE_LIMIT);
-    CHECK(memcmp(&pl, &snap, sizeof pl) == 0);
+    CHECK(same_state(&pl, &snap));
 
     /* RK4 checks the limits at every stage: stage 1 at t = 0 has qdot = 0, stage 2 does not */
     c.integrator = SYMGEN_INTEGRATOR_RK4;
     CHECK_ST(symgen_planner_init(&pl, &toy_tiny_rate_model, &c, THETA0, QUAT0), SYMGEN_OK);
     memcpy(&snap, &pl, sizeof pl);
     CHECK_ST(symgen_planner_step(&pl, &info), SYMGEN_ERR_RATE_LIMIT);
-    CHECK(memcmp(&pl, &snap, sizeof pl) == 0 && all_eq(6, info.qdot, SYMGEN_R(0.0)) && info.sigma > SYMGEN_R(0.0));
+    CHECK(same_state(&pl, &snap) && all_eq(6, info.qdot, SYMGEN_R(0.0)) && info.sigma > SYMGEN_R(0.0));
     /* with Euler the first step passes (qdot = 0) and the second fails */
     c.integrator = SYMGEN_INTEGRATOR_EULER;
     CHECK_ST(symgen_planner_init(&pl, &toy_tiny_rate_model, &c, THETA0, QUAT0), SYMGEN_OK);
@@ -1561,7 +1570,7 @@ static void test_planner_failures(void)
         st = symgen_planner_step(&pl, &info);
     }
     CHECK(st == SYMGEN_ERR_JOINT_LIMIT && k > 1 && k < 400);
-    CHECK(memcmp(&pl, &snap, sizeof pl) == 0 && pl.theta[0] <= SYMGEN_R(0.102));
+    CHECK(same_state(&pl, &snap) && pl.theta[0] <= SYMGEN_R(0.102));
     CHECK(pl.theta[0] + c.dt * info.qdot[0] > SYMGEN_R(0.102));
 
     /* MODEL during the run: info keeps t, p_d, R_d; p_e is 0 */
@@ -1573,7 +1582,7 @@ static void test_planner_failures(void)
         st = symgen_planner_step(&pl, &info);
     }
     CHECK(st == SYMGEN_ERR_MODEL && k > 1);
-    CHECK(memcmp(&pl, &snap, sizeof pl) == 0);
+    CHECK(same_state(&pl, &snap));
     CHECK(info.k == pl.k && info.t > SYMGEN_R(0.0) && info.p_d[0] > SYMGEN_R(0.9) && info.p_e[0] == SYMGEN_R(0.0));
     CHECK(info.sigma == SYMGEN_R(0.0) && info.R_d[8] != SYMGEN_R(0.0));
     {
@@ -1588,6 +1597,14 @@ static void test_abi(void)
     CHECK(symgen_sizeof_real() == sizeof(symgen_real));
     CHECK(symgen_max_n() == (size_t)SYMGEN_MAX_N);
     CHECK(symgen_sizeof_planner() == sizeof(symgen_planner_t));
+    CHECK(symgen_sizeof_planner_scratch() == sizeof(symgen_planner_scratch_t));
+    /* the scratch area is the last member (only padding after it), real-aligned and a whole
+     * number of reals: a binding mirrors it as an array of reals (symgen/cplanner.py) */
+    CHECK(offsetof(symgen_planner_t, scratch) + sizeof(symgen_planner_scratch_t) <= sizeof(symgen_planner_t));
+    CHECK(sizeof(symgen_planner_t) - (offsetof(symgen_planner_t, scratch) + sizeof(symgen_planner_scratch_t))
+          < sizeof(void *));
+    CHECK(offsetof(symgen_planner_t, scratch) % sizeof(symgen_real) == 0);
+    CHECK(sizeof(symgen_planner_scratch_t) % sizeof(symgen_real) == 0);
     CHECK(symgen_sizeof_config() == sizeof(symgen_config_t));
     CHECK(symgen_sizeof_step_info() == sizeof(symgen_step_info_t));
     CHECK(symgen_sizeof_terms() == sizeof(symgen_terms_t));
