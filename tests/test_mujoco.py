@@ -10,7 +10,6 @@ Error measure: rel_err(A, B) = ||A - B||_max / max(1, ||B||_max), B the referenc
 Momentum measure: ||P||_max / max(1, ||P_arm||_max) (same for L), P_arm the momentum of the
 same joint rates with the base held still (what the base motion has to cancel).
 """
-import dataclasses
 
 import numpy as np
 import pytest
@@ -18,50 +17,15 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 
 import symgen  # noqa: E402
-from symgen.mjcf import BASE_BODY, EE_SITE, FREE_JOINT, joint_name, link_body, robot_to_mjcf  # noqa: E402
+from _helpers import ROBOTS, make_robot, rel_err, random_states  # noqa: E402
 from symgen.random_robot import random_robot_file  # noqa: E402
+from symgen.mjcf import BASE_BODY, EE_SITE, FREE_JOINT, joint_name, link_body, robot_to_mjcf  # noqa: E402
 from symgen.reference.mujoco_model import MujocoReference  # noqa: E402
 
 REL_TOL = 1e-10           # rel_err bound for every compared quantity
 MOMENTUM_REL_TOL = 1e-10  # bound on the momentum measure above (P and L)
 COM_ABS_TOL = 1e-12       # m: |system CoM| in MuJoCo at the state we set
 N_STATES = 200            # random states per robot
-# (robot id, n, prismatic, seed); xu2008_mixed: aligned slide and x-axis hinge joints
-ROBOTS = [("xu2008", 6, False, None), ("xu2008_mixed", 6, True, None)]
-ROBOTS += [(f"rand_r{n}", n, False, n) for n in range(2, 9)]
-ROBOTS += [(f"rand_p{n}", n, True, 100 + n) for n in range(2, 9)]
-
-
-def rel_err(a, b) -> float:
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    assert a.shape == b.shape, (a.shape, b.shape)
-    return float(np.abs(a - b).max() / max(1.0, np.abs(b).max()))
-
-
-def make_robot(n, prismatic, seed):
-    if seed is not None:
-        return random_robot_file(n, seed, prismatic)
-    robot = symgen.load_robot("xu2008")
-    if not prismatic:
-        return robot
-    links = list(robot.links)
-    links[2] = dataclasses.replace(links[2], joint="prismatic", limits=(-0.3, 0.3))
-    links[4] = dataclasses.replace(links[4], axis=np.array([1.0, 0.0, 0.0]))
-    links[5] = dataclasses.replace(links[5], joint="prismatic", axis=np.array([0.0, 1.0, 0.0]), limits=(-0.2, 0.2))
-    return dataclasses.replace(robot, name="xu2008_mixed", links=tuple(links))
-
-
-def random_states(robot, count, seed):
-    """Random attitudes (some quaternions off unit length by up to 10 %: both sides
-    normalise), joint coordinates uniform within the limits, joint rates in [-1, 1]."""
-    rng = np.random.default_rng(seed)
-    lo, hi = robot.lower_limits, robot.upper_limits
-    for k in range(count):
-        q = rng.normal(size=4)
-        q /= np.linalg.norm(q)
-        if k % 2:
-            q *= rng.uniform(0.9, 1.1)
-        yield q, rng.uniform(lo, hi), rng.uniform(-1.0, 1.0, robot.n)
 
 
 def momentum_measure(ref, q, th, base6, qd):
@@ -109,7 +73,7 @@ def test_momentum_test_can_fail():
     momentum test would flag."""
     robot = symgen.load_robot("xu2008")
     model, ref = symgen.build(robot), MujocoReference(robot)
-    for q, th, qd in random_states(robot, 5, 7):
+    for q, th, qd in random_states(robot, 5, 7, rates=True):
         v0 = np.array(model.Jlm_v(q, th)) @ qd
         w0 = np.array(model.Jlm_w(q, th)) @ qd
         mp, ml, scale = momentum_measure(ref, q, th, np.zeros(6), qd)
@@ -128,7 +92,7 @@ def test_agrees_with_mujoco(rid, n, prismatic, seed):
     def check(name, a, b):
         worst[name] = max(worst.get(name, 0.0), rel_err(a, b))
 
-    for q, th, qd in random_states(robot, N_STATES, 2000 + (seed or 0)):
+    for q, th, qd in random_states(robot, N_STATES, 2000 + (seed or 0), rates=True):
         s = ref.evaluate(q, th)
         assert np.abs(s["com"]).max() < COM_ABS_TOL, s["com"]
         fk = model.fk(quat=q, theta=th)

@@ -7,6 +7,7 @@ all-revolute robots n = 2..8 and random robots with prismatic joints n = 2..8.
 
 Error measure: rel_err(A, B) = ||A - B||_max / max(1, ||B||_max), B the reference.
 """
+
 import dataclasses
 
 import numpy as np
@@ -15,49 +16,13 @@ import pytest
 pin = pytest.importorskip("pinocchio")
 
 import symgen  # noqa: E402
+from _helpers import ROBOTS, make_robot, rel_err, random_states  # noqa: E402
 from symgen.random_robot import random_robot_file  # noqa: E402
 from symgen.reference.pinocchio_model import PinocchioReference  # noqa: E402
 
 REL_TOL = 1e-10        # rel_err bound for every compared quantity
 COM_ABS_TOL = 1e-12    # m: |system CoM| in Pinocchio at the configuration we build
 N_STATES = 200         # random states per robot
-# (robot id, n, prismatic, seed)
-ROBOTS = [("xu2008", 6, False, None)]
-ROBOTS += [(f"rand_r{n}", n, False, n) for n in range(2, 9)]
-ROBOTS += [(f"rand_p{n}", n, True, 100 + n) for n in range(2, 9)]
-ROBOTS += [("xu2008_mixed", 6, True, None)]  # aligned prismatic (PZ) and revolute (RX) joints
-
-
-def rel_err(a, b) -> float:
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    assert a.shape == b.shape, (a.shape, b.shape)
-    return float(np.abs(a - b).max() / max(1.0, np.abs(b).max()))
-
-
-def make_robot(n, prismatic, seed):
-    if seed is not None:
-        return random_robot_file(n, seed, prismatic)
-    robot = symgen.load_robot("xu2008")
-    if not prismatic:
-        return robot
-    links = list(robot.links)
-    links[2] = dataclasses.replace(links[2], joint="prismatic", limits=(-0.3, 0.3))
-    links[4] = dataclasses.replace(links[4], axis=np.array([1.0, 0.0, 0.0]))
-    links[5] = dataclasses.replace(links[5], joint="prismatic", axis=np.array([0.0, 1.0, 0.0]), limits=(-0.2, 0.2))
-    return dataclasses.replace(robot, name="xu2008_mixed", links=tuple(links))
-
-
-def random_states(robot, count, seed):
-    """Random attitudes (some quaternions off unit length by up to 10 %: the model normalises)
-    and joint coordinates uniform within the robot limits."""
-    rng = np.random.default_rng(seed)
-    lo, hi = robot.lower_limits, robot.upper_limits
-    for k in range(count):
-        q = rng.normal(size=4)
-        q /= np.linalg.norm(q)
-        if k % 2:
-            q *= rng.uniform(0.9, 1.1)
-        yield q, rng.uniform(lo, hi)
 
 
 def test_prismatic_joints_are_covered():
