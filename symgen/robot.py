@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .errors import InputFileError
 from .rotations import ELEMENTARY
 
 ROBOTS_DIR = Path(__file__).parent / "robots"
@@ -38,14 +39,10 @@ INERTIA_KEYS = ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
 _ROT_TOKEN = re.compile(r"R([xyz])\(\s*([-+0-9.eE]+)\s*\)")
 
 
-class RobotError(ValueError):
+class RobotError(InputFileError):
     """A robot file is invalid. `problems` lists (field, reason) pairs."""
 
-    def __init__(self, source: str, problems: list[tuple[str, str]]):
-        self.source = source
-        self.problems = problems
-        lines = [f"{source}: {fld}: {why}" for fld, why in problems]
-        super().__init__("invalid robot file\n  " + "\n  ".join(lines))
+    kind = "robot file"
 
 
 @dataclass(frozen=True)

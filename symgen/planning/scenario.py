@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..model import Model, build
+from ..errors import InputFileError
 from ..robot import ROBOTS_DIR, Robot, RobotError, available_robots, load_robot
 from ..rotations import euler_zyx_deg_to_quat, euler_zyx_to_matrix
 
@@ -55,14 +56,10 @@ def steers_base(mode: int) -> bool:
     return mode in (4, 5)
 
 
-class ScenarioError(ValueError):
+class ScenarioError(InputFileError):
     """A scenario file is invalid. `problems` lists (field, reason) pairs."""
 
-    def __init__(self, source: str, problems: list[tuple[str, str]]):
-        self.source = source
-        self.problems = problems
-        lines = [f"{source}: {fld}: {why}" for fld, why in problems]
-        super().__init__("invalid scenario file\n  " + "\n  ".join(lines))
+    kind = "scenario file"
 
 
 @dataclass(frozen=True, eq=False)
