@@ -116,17 +116,44 @@ def expressions(robot: Robot) -> Expressions:
     J_R = [ca.horzcat(*[col_R(j) if j <= i else zero3 for j in range(n)]) for i in range(n)]
     J_m = ca.vertcat(ca.horzcat(*[col_T(j, p_e) for j in range(n)]), ca.horzcat(*[col_R(j) for j in range(n)]))
 
+    # The paper's per-link form of eq. (2): H_w and H_wphi about the base CoM (exported as
+    # Functions of their own; O(n^2) terms, evaluated only where asked for).
     I0 = ca.mtimes([R0, ca.DM(robot.base.inertia), R0.T])
     I_w = [ca.mtimes([A_list[i], ca.DM(l.body.inertia), A_list[i].T]) for i, l in enumerate(robot.links)]
     r_0i = [r_b[i] - r0 for i in range(n)]
-    J_Tw = sum(m[i] * J_T[i] for i in range(n))
     H_w = I0 + sum(I_w[i] + m[i] * ca.mtimes(skew(r_0i[i]).T, skew(r_0i[i])) for i in range(n))
     H_wphi = sum(ca.mtimes(I_w[i], J_R[i]) + m[i] * ca.mtimes(skew(r_0i[i]), J_T[i]) for i in range(n))
 
-    r_0g = -r0  # r_g = 0
-    S = skew(r_0g)
-    H_s = M * ca.mtimes(S, S) + H_w          # eq. (4)-(5)
-    H = H_wphi - ca.mtimes(S, J_Tw)
+    # J_Tw, H_s and H from composite bodies, from the tip inwards (O(n)): for the links j..n
+    # outboard of joint j, their mass M_j, first moment c_j = sum m_i r_i and inertia about
+    # the origin (the system CoM) I_j. Then
+    #   J_Tw[:, j] = k_j x (c_j - M_j p_j)            (prismatic: M_j k_j)
+    #   H[:, j]    = I_j k_j - c_j x (k_j x p_j)      (prismatic: c_j x k_j)
+    # (the angular momentum about the system CoM of joint j's motion with the base held,
+    # which equals H_wphi - ~r_0g J_Tw of eq. (4)), and H_s is the inertia of the whole
+    # system about its CoM (= M ~r_0g ~r_0g + H_w). tests/test_model_numpy.py checks both
+    # forms against the independent reference.
+    def inertia_about_origin(rot, inertia, mass, r):
+        return ca.mtimes([rot, ca.DM(inertia), rot.T]) + mass * (ca.dot(r, r) * ca.DM.eye(3) - ca.mtimes(r, r.T))
+
+    T_cols, H_cols = [None] * n, [None] * n
+    M_j, c_j, I_j = 0.0, ca.SX.zeros(3, 1), ca.SX.zeros(3, 3)
+    for j in range(n - 1, -1, -1):
+        link = robot.links[j]
+        M_j = M_j + m[j]
+        c_j = c_j + m[j] * r_b[j]
+        I_j = I_j + inertia_about_origin(A_list[j], link.body.inertia, m[j], r_b[j])
+        k = k_list[j]
+        if link.joint == "revolute":
+            T_cols[j] = ca.cross(k, c_j - M_j * p_j[j])
+            H_cols[j] = ca.mtimes(I_j, k) - ca.cross(c_j, ca.cross(k, p_j[j]))
+        else:
+            T_cols[j] = M_j * k
+            H_cols[j] = ca.cross(c_j, k)
+    J_Tw = ca.horzcat(*T_cols)
+    H = ca.horzcat(*H_cols)
+    H_s = I_j + inertia_about_origin(R0, robot.base.inertia, robot.base.mass, r0)
+    S = skew(-r0)  # ~r_0g, r_g = 0
     Hs_inv_H = ca.mtimes(inv3_sym(H_s), H)
     J_lm_w = -Hs_inv_H                         # eq. (6)
     J_lm_v = -(J_Tw / M + ca.mtimes(S, Hs_inv_H))
