@@ -1,7 +1,7 @@
 """The lean step prototype (bench/src/lean_step.c) with other expression code: measured, not
 estimated, what a leaner runtime plus a reformulated model give per planner step.
 
-For each expression variant of bench_options (default: baseline and composite_cse) a
+For each expression variant of bench_options (default: baseline and cse) a
 library is built from the shipped generated model and runtime (for symgen_planner_init and
 the reference step) plus lean_step.c compiled against an adapter `alt_eval_terms` that
 fills symgen_terms_t from the variant's generated `bopt_step`. The lean step is checked
@@ -81,10 +81,10 @@ def build(robot, fn: ca.Function, tag: str, defines: list[str] = ()) -> tuple[ct
 # (label, expression variant of bench_options, extra defines for lean_step.c, contract-exact)
 CONFIGS = [
     ("baseline", "baseline", [], True),
-    ("composite_cse", "composite_cse", [], True),
+    ("cse", "cse", [], True),
     # NOT the contract: 2 inverse-iteration sweeps instead of 8 (docs/planner.md step 4), to
     # show what the sigma estimate costs; sigma then differs from the contract's value.
-    ("composite_cse, 2 sigma sweeps", "composite_cse", ["-DLEAN_SIGMA_SWEEPS=2"], False),
+    ("cse, 2 sigma sweeps", "cse", ["-DLEAN_SIGMA_SWEEPS=2"], False),
 ]
 
 

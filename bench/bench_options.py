@@ -9,9 +9,10 @@ symgen.model's expressions and generated with CasADi's CodeGenerator, double, as
   f2 (those) -> Jg, Jlm_w (the H_s^-1 H tail, eqs. (6)-(7), symbolically on f1's outputs);
 - runtime_tail: f1 generated, the tail (Hs^-1 H by the symmetric adjugate, J_lm, J_g) in
   plain C (bench/src/runtime_tail.c), as the runtime would do it;
-- composite: a reformulation (composite_step): H_s, H and the momentum Jacobian from
-  composite bodies accumulated from the tip inwards, O(n) instead of O(n^2);
-- composite_cse: composite with `casadi.cse`.
+
+(symgen.model builds H_s, H and J_Tw from composite bodies accumulated from the tip
+inwards, O(n); that reformulation measured -19% (n = 6) and -32% (n = 12) x86 instructions
+against the earlier per-link O(n^2) sums and became the baseline.)
 
 For each: CasADi instruction count, C size, compile time (-O2), ns per evaluation (timing
 loop in C) and, when valgrind is there, x86 instructions per evaluation; outputs are checked
@@ -61,79 +62,6 @@ def _tail(n: int, M: float):
                        ["Hs", "H", "JTw", "Jm", "p_e", "r_0"], ["Jg", "Jlm_w"])
 
 
-def composite_step(robot, cse: bool = False) -> ca.Function:
-    """The step terms from composite bodies, O(n) instead of the O(n^2) per-link Jacobian
-    sums of symgen.model: the same kinematics, then, from the last link inwards, the mass,
-    first moment c_j and inertia about the system CoM I_j of the bodies outboard of joint j:
-      JTw[:, j] = k_j x (c_j - M_j p_j)     (prismatic: M_j k_j)
-      H[:, j]   = I_j k_j - c_j x (k_j x p_j)  (prismatic: c_j x k_j)
-      H_s       = I_0 (all bodies, base included),
-    then the same tail (eqs. (6)-(7)) as symgen.model."""
-    from symgen.model import axis_rot, inv3_sym, quat_to_rot, skew
-
-    n = robot.n
-    quat = ca.SX.sym("quat", 4)
-    theta = ca.SX.sym("theta", n)
-    m = [l.body.mass for l in robot.links]
-    M = robot.total_mass
-    R0 = quat_to_rot(quat)
-    A = R0
-    p_rel, k_list, r_rel, A_list = [], [], [], []
-    p = ca.mtimes(R0, ca.DM(robot.b0))
-    for i, link in enumerate(robot.links):
-        pre = ca.mtimes(A, ca.DM(link.rotation))
-        k = ca.mtimes(pre, ca.DM(link.axis))
-        if link.joint == "revolute":
-            A = ca.mtimes(pre, axis_rot(link.axis, theta[i]))
-            r = p + ca.mtimes(A, ca.DM(link.a))
-        else:
-            A = pre
-            r = p + k * theta[i] + ca.mtimes(A, ca.DM(link.a))
-        p_rel.append(p)
-        k_list.append(k)
-        r_rel.append(r)
-        A_list.append(A)
-        p = r + ca.mtimes(A, ca.DM(link.b))
-    Re = ca.mtimes(A, ca.DM(robot.ee_rotation))
-    r0 = -sum(m[i] * r_rel[i] for i in range(n)) / M
-    pj = [r0 + x for x in p_rel]
-    rb = [r0 + x for x in r_rel]
-    p_e = r0 + p
-
-    def body_inertia(Rw, I, mass, r):  # about the origin (system CoM)
-        return ca.mtimes([Rw, ca.DM(I), Rw.T]) + mass * (ca.dot(r, r) * ca.DM.eye(3) - ca.mtimes(r, r.T))
-
-    Hcols, Tcols, Jcols = [None] * n, [None] * n, [None] * n
-    Mc, c, Ic = 0.0, ca.SX.zeros(3, 1), ca.SX.zeros(3, 3)
-    for j in range(n - 1, -1, -1):
-        Mc = Mc + m[j]
-        c = c + m[j] * rb[j]
-        Ic = Ic + body_inertia(A_list[j], robot.links[j].body.inertia, m[j], rb[j])
-        kj = k_list[j]
-        if robot.links[j].joint == "revolute":
-            Tcols[j] = ca.cross(kj, c - Mc * pj[j])
-            Hcols[j] = ca.mtimes(Ic, kj) - ca.cross(c, ca.cross(kj, pj[j]))
-            Jcols[j] = ca.vertcat(ca.cross(kj, p_e - pj[j]), kj)
-        else:
-            Tcols[j] = Mc * kj
-            Hcols[j] = ca.cross(c, kj)
-            Jcols[j] = ca.vertcat(kj, ca.SX.zeros(3, 1))
-    Hs = Ic + body_inertia(R0, robot.base.inertia, robot.base.mass, r0)
-    H = ca.horzcat(*Hcols)
-    JTw = ca.horzcat(*Tcols)
-    Jm = ca.horzcat(*Jcols)
-    S = skew(-r0)
-    X = ca.mtimes(inv3_sym(Hs), H)
-    J_lm_w = -X
-    J_lm_v = -(JTw / M + ca.mtimes(S, X))
-    J_b = ca.vertcat(ca.horzcat(ca.DM.eye(3), -skew(p_e - r0)), ca.horzcat(ca.DM.zeros(3, 3), ca.DM.eye(3)))
-    J_g = Jm + ca.mtimes(J_b, ca.vertcat(J_lm_v, J_lm_w))
-    outs = [ca.densify(o) for o in (Hs, H, J_g, J_lm_w, p_e, Re, r0)]
-    if cse:
-        outs = ca.cse(outs)
-    return ca.Function("bopt_step", [quat, theta], outs, ["quat", "theta"], STEP)
-
-
 def variants(model) -> dict[str, list[ca.Function]]:
     ex = model.expr
     v = ex.values
@@ -147,8 +75,6 @@ def variants(model) -> dict[str, list[ca.Function]]:
         "cse_opt": [ca.Function("bopt_step", args, outs, ["quat", "theta"], STEP, {"cse": True})],
         "split": [f1, _tail(n, M)],
         "runtime_tail": [f1],
-        "composite": [composite_step(model.robot)],
-        "composite_cse": [composite_step(model.robot, cse=True)],
     }
 
 

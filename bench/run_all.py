@@ -188,10 +188,9 @@ def section_options(opts: list[dict]) -> list[str]:
     L += ["- baseline: the `step` Function as symgen builds it; cse: `casadi.cse` on the outputs; "
           "cse_opt: Function option `{\"cse\": True}`; split: f1 (Hs, H, JTw, Jm, poses) + f2 (the "
           "H_s^-1 H tail) as two generated functions; runtime_tail: f1 generated, the tail in "
-          "plain C (bench/src/runtime_tail.c); composite: H_s, H and the momentum Jacobian "
-          "from composite bodies accumulated from the tip inwards (O(n) instead of the O(n^2) "
-          "per-link Jacobian sums), `bench_options.composite_step`; composite_cse: the same "
-          "with `casadi.cse`.", ""]
+          "plain C (bench/src/runtime_tail.c). The baseline already builds H_s, H and J_Tw from "
+          "composite bodies accumulated from the tip inwards (O(n)); against the earlier "
+          "per-link O(n^2) sums that measured -19% (n = 6) and -32% (n = 12) x86 instructions.", ""]
     return L
 
 

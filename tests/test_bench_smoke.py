@@ -45,7 +45,7 @@ def test_compare_quick(bench):
 def test_options_quick(bench):
     res = bench["bench_options"].run(None, random_n=2, quick=True)
     v = res["variants"]
-    assert set(v) >= {"baseline", "cse", "split", "runtime_tail", "composite"}
+    assert set(v) >= {"baseline", "cse", "split", "runtime_tail"}
     assert all(x["max_rel_diff"] < 1e-12 and x["ns"] > 0 for x in v.values())
 
 
