@@ -22,8 +22,8 @@ typedef struct {
  * symgen_planner.h; symgen_dls_solve uses one on its stack). Contents are undefined
  * between calls and have no meaning to callers. */
 typedef struct {
-    symgen_real M[36];       /* A A^T, lower triangle (the strict upper triangle is unused) */
-    symgen_real dg[6];       /* diagonal of the factorised M_c = M + lambda_c^2 I */
+    symgen_real M[36];       /* M_c = A A^T + lambda_c^2 I (both triangles), the matrix factorised */
+    symgen_real md[6];       /* diagonal of A A^T */
     symgen_real L[36];       /* Cholesky factor of M_c, lower triangle */
     symgen_real rd[6];       /* 1 / L_jj */
     symgen_real y[6];        /* M_c^-1 b */

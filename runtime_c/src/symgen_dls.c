@@ -35,19 +35,19 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt)
     return SYMGEN_OK;
 }
 
-/* Factorise M_c = M + lam2 I (the strict lower triangle of work->M, diagonal
- * work->dg = M_ii + lam2) into work->L, work->rd; with sigma != NULL also estimate sigma
- * from that factor. SYMGEN_OK or SYMGEN_ERR_FACTOR. */
+/* Factorise M_c = A A^T + lam2 I (work->M with its diagonal set to work->md + lam2) into
+ * work->L, work->rd; with sigma != NULL also estimate sigma from that factor.
+ * SYMGEN_OK or SYMGEN_ERR_FACTOR. */
 static symgen_status_t factor_shifted(symgen_dls_work_t *w, symgen_real lam2, symgen_real *sigma)
 {
     int i;
     for (i = 0; i < 6; ++i) {
-        w->dg[i] = w->M[i + 6 * i] + lam2;
+        w->M[i + 6 * i] = w->md[i] + lam2;
     }
-    if (symgen_k_chol6(w->M, w->dg, w->L, w->rd) != SYMGEN_OK) {
+    if (symgen_k_chol6(w->M, w->L, w->rd) != SYMGEN_OK) {
         return SYMGEN_ERR_FACTOR;
     }
-    if ((sigma != NULL) && (symgen_k_sigma6(w->M, w->dg, w->L, w->rd, lam2, sigma) != SYMGEN_OK)) {
+    if ((sigma != NULL) && (symgen_k_sigma6(w->M, w->L, w->rd, lam2, sigma) != SYMGEN_OK)) {
         return SYMGEN_ERR_FACTOR;
     }
     return SYMGEN_OK;
@@ -59,25 +59,18 @@ symgen_status_t symgen_k_dls(int n, const symgen_real *A, const symgen_real b[6]
 {
     symgen_real sigma = SYMGEN_R(0.0);
     symgen_real lam;
-    symgen_real check;
     const symgen_real eps = opt->epsilon;
     symgen_status_t fst;
     int i;
-    int j;
     int k;
 
-    /* 3. M = A A^T (lower triangle); finite entries of A can still overflow */
+    /* 3. M = A A^T (finite entries of A can still overflow) */
     symgen_k_aat6(n, A, work->M);
-    check = SYMGEN_R(0.0);
-    for (j = 0; j < 6; ++j) {
-        check = symgen_k_sum(6 - j, &work->M[j + 6 * j], check);
+    if (!symgen_k_finite(36, work->M)) {
+        return SYMGEN_ERR_NONFINITE;
     }
-    if (!SYMGEN_IS_FINITE(check)) {
-        for (j = 0; j < 6; ++j) {
-            if (!symgen_k_finite(6 - j, &work->M[j + 6 * j])) {
-                return SYMGEN_ERR_NONFINITE;
-            }
-        }
+    for (i = 0; i < 6; ++i) {
+        work->md[i] = work->M[i + 6 * i];
     }
 
     /* 4.-6. damping, factor, conditioning */
@@ -125,11 +118,7 @@ symgen_status_t symgen_k_dls(int n, const symgen_real *A, const symgen_real b[6]
      * non-finite (A_ik y_i is Inf or NaN), so checking qdot covers y. */
     symgen_k_solve6(work->L, work->rd, b, work->y);
     for (k = 0; k < n; ++k) {
-        symgen_real s = SYMGEN_R(0.0);
-        for (i = 0; i < 6; ++i) {
-            s += A[i + 6 * k] * work->y[i];
-        }
-        qdot[k] = s;
+        qdot[k] = symgen_k_dot6(&A[6 * k], work->y);
     }
     if (!symgen_k_finite(n, qdot)) {
         return SYMGEN_ERR_FACTOR;

@@ -36,22 +36,19 @@ void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_re
 
 /* ---- 6x6 and 6xn (n in 1..SYMGEN_MAX_N) ---- */
 
-/* The lower triangle of M = A A^T: M[i + 6 j] = sum_k A_ik A_jk (k order) for i >= j; the
- * strict upper triangle is not written. */
+/* M = A A^T, both triangles: M_ij = M_ji = sum_k A_ik A_jk (k order, from 0) for i >= j. */
 void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36]);
 
-/* Cholesky factor of the symmetric M_c whose strict lower triangle is that of M (the
- * strict upper triangle of M and its diagonal are not read) and whose diagonal is dg:
- * docs/planner.md step 6, pivot d_j = dg_j - sum_k L_jk^2 (k order) must be finite and
- * > SYMGEN_CHOL_PIVOT_REL * max(sum_j dg_j / 6, SYMGEN_REAL_TINY) (trace summed in j
- * order); L_ij = (M_ij - sum_k L_ik L_jk) / L_jj. Writes the lower triangle of L with its
- * diagonal (the strict upper triangle is not written) and rd_j = 1 / L_jj. L may be M
- * (factorisation in place); L must not alias dg or rd.
+/* Cholesky factor of the symmetric Mc (its lower triangle with the diagonal is read):
+ * docs/planner.md step 6, pivot d_j = Mc_jj - sum_k L_jk^2 (k order) must be finite and
+ * > SYMGEN_CHOL_PIVOT_REL * max(trace(Mc) / 6, SYMGEN_REAL_TINY) (trace summed in j
+ * order); L_ij = (Mc_ij - sum_k L_ik L_jk) / L_jj. Writes the lower triangle of L with its
+ * diagonal (the strict upper triangle is not written) and rd_j = 1 / L_jj. L may be Mc
+ * (factorisation in place); L and rd must not overlap.
  * Returns SYMGEN_OK or SYMGEN_ERR_FACTOR (then L and rd hold a partial factor).
- * Precondition: M (strict lower) and dg finite. A non-finite off-diagonal L_ij (i > j) makes
- * the pivot of row i fail, so it needs no test of its own. */
-symgen_status_t symgen_k_chol6(const symgen_real M[36], const symgen_real dg[6], symgen_real L[36],
-                               symgen_real rd[6]);
+ * Precondition: Mc (lower) finite. A non-finite off-diagonal L_ij (i > j) makes the pivot
+ * of row i fail, so it needs no test of its own. */
+symgen_status_t symgen_k_chol6(const symgen_real Mc[36], symgen_real L[36], symgen_real rd[6]);
 
 /* Forward substitution L y = b with the reciprocal pivots rd from symgen_k_chol6:
  * y_i = (b_i - sum_(k<i) L_ik y_k) * rd_i (k order). y may alias b. */
@@ -65,15 +62,18 @@ void symgen_k_backward6(const symgen_real L[36], const symgen_real rd[6], const 
 void symgen_k_solve6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
                      symgen_real x[6]);
 
-/* Smallest singular value estimate of docs/planner.md step 4 from the factor (L, rd) of
- * M_c (strict lower triangle of M, diagonal dg) and the shift lambda_c2:
- * x = [1..1]/sqrt(6); SYMGEN_SIGMA_ITERATIONS times: y = M_c^-1 x (symgen_k_solve6),
- * x = y / |y|; mu = sum_i x_i (sum_j (M_c)_ij x_j) (i, j ascending);
+/* 0 + a_0 x_0 + ... + a_5 x_5, summed in index order. */
+symgen_real symgen_k_dot6(const symgen_real a[6], const symgen_real x[6]);
+
+/* Smallest singular value estimate of docs/planner.md step 4 from the symmetric Mc (both
+ * triangles), its factor (L, rd) and the shift lambda_c2 (Mc = A A^T + lambda_c2 I):
+ * x = [1..1]/sqrt(6); SYMGEN_SIGMA_ITERATIONS times: y = Mc^-1 x (symgen_k_solve6),
+ * x = y / |y|; mu = sum_i x_i (sum_j Mc_ij x_j) (i, j ascending);
  * *sigma = sqrt(max(mu - lambda_c2, 0)). SYMGEN_ERR_FACTOR if |y| is not finite or
  * vanishes, or mu - lambda_c2 is not finite. */
-symgen_status_t symgen_k_sigma6(const symgen_real M[36], const symgen_real dg[6],
-                                const symgen_real L[36], const symgen_real rd[6],
-                                symgen_real lambda_c2, symgen_real *sigma);
+symgen_status_t symgen_k_sigma6(const symgen_real Mc[36], const symgen_real L[36],
+                                const symgen_real rd[6], symgen_real lambda_c2,
+                                symgen_real *sigma);
 
 /* The damped-least-squares step of docs/planner.md steps 3-7 (symgen_dls_solve without
  * its argument checks). Preconditions: n in 1..SYMGEN_MAX_N, A (6xn) and b finite, *opt

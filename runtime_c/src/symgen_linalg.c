@@ -207,7 +207,6 @@ static void reciprocal_pivots(const symgen_real L[36], symgen_real rd[6])
 symgen_status_t symgen_chol6(symgen_real M[36])
 {
     symgen_real L[36];
-    symgen_real dg[6];
     symgen_real rd[6];
     int i;
     int j;
@@ -217,10 +216,7 @@ symgen_status_t symgen_chol6(symgen_real M[36])
     if (!lower6_finite(M)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    for (j = 0; j < 6; ++j) {
-        dg[j] = M[j + 6 * j];
-    }
-    if (symgen_k_chol6(M, dg, L, rd) != SYMGEN_OK) {
+    if (symgen_k_chol6(M, L, rd) != SYMGEN_OK) {
         return SYMGEN_ERR_FACTOR;
     }
     for (j = 0; j < 6; ++j) {
@@ -296,7 +292,6 @@ symgen_status_t symgen_aat6(int n, const symgen_real *A, symgen_real M[36])
 {
     symgen_real T[36];
     int i;
-    int j;
     if ((A == NULL) || (M == NULL)) {
         return SYMGEN_ERR_NULL;
     }
@@ -307,14 +302,11 @@ symgen_status_t symgen_aat6(int n, const symgen_real *A, symgen_real M[36])
         return SYMGEN_ERR_NONFINITE;
     }
     symgen_k_aat6(n, A, T);
-    if (!lower6_finite(T)) {
+    if (!all_finite(36, T)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    for (j = 0; j < 6; ++j) {
-        for (i = j; i < 6; ++i) {
-            M[i + 6 * j] = T[i + 6 * j];
-            M[j + 6 * i] = T[i + 6 * j];
-        }
+    for (i = 0; i < 36; ++i) {
+        M[i] = T[i];
     }
     return SYMGEN_OK;
 }
@@ -382,11 +374,9 @@ symgen_status_t symgen_av6(int n, const symgen_real *A, const symgen_real *x, sy
 symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[36],
                                   symgen_real lambda_c2, symgen_real *sigma)
 {
-    symgen_real dg[6];
     symgen_real rd[6];
     symgen_real s;
     symgen_status_t st;
-    int j;
     if ((Mc == NULL) || (L == NULL) || (sigma == NULL)) {
         return SYMGEN_ERR_NULL;
     }
@@ -401,10 +391,7 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
         return st;
     }
     reciprocal_pivots(L, rd);
-    for (j = 0; j < 6; ++j) {
-        dg[j] = Mc[j + 6 * j];
-    }
-    st = symgen_k_sigma6(Mc, dg, L, rd, lambda_c2, &s);
+    st = symgen_k_sigma6(Mc, L, rd, lambda_c2, &s);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -419,7 +406,13 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
 symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc)
 {
     int i;
-    for (i = 0; i < n; ++i) {
+    for (i = 0; i + 4 <= n; i += 4) {
+        acc += x[i];
+        acc += x[i + 1];
+        acc += x[i + 2];
+        acc += x[i + 3];
+    }
+    for (; i < n; ++i) {
         acc += x[i];
     }
     return acc;
@@ -451,90 +444,202 @@ void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_re
 
 void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36])
 {
+    /* The 21 sums of the lower triangle accumulate together over the columns of A (each
+     * still k = 0, 1, ... from 0, as in the contract), one load per entry of A. */
+    symgen_real m[21];
     int i;
     int j;
     int k;
+    for (i = 0; i < 21; ++i) {
+        m[i] = SYMGEN_R(0.0);
+    }
+    for (k = 0; k < n; ++k) {
+        const symgen_real *a = &A[6 * k];
+        const symgen_real a0 = a[0];
+        const symgen_real a1 = a[1];
+        const symgen_real a2 = a[2];
+        const symgen_real a3 = a[3];
+        const symgen_real a4 = a[4];
+        const symgen_real a5 = a[5];
+        m[0] += a0 * a0;
+        m[1] += a1 * a0;
+        m[2] += a2 * a0;
+        m[3] += a3 * a0;
+        m[4] += a4 * a0;
+        m[5] += a5 * a0;
+        m[6] += a1 * a1;
+        m[7] += a2 * a1;
+        m[8] += a3 * a1;
+        m[9] += a4 * a1;
+        m[10] += a5 * a1;
+        m[11] += a2 * a2;
+        m[12] += a3 * a2;
+        m[13] += a4 * a2;
+        m[14] += a5 * a2;
+        m[15] += a3 * a3;
+        m[16] += a4 * a3;
+        m[17] += a5 * a3;
+        m[18] += a4 * a4;
+        m[19] += a5 * a4;
+        m[20] += a5 * a5;
+    }
+    /* m lists the lower triangle column by column: (0,0) (1,0) .. (5,0) (1,1) .. (5,5) */
+    k = 0;
     for (j = 0; j < 6; ++j) {
         for (i = j; i < 6; ++i) {
-            symgen_real s = SYMGEN_R(0.0);
-            for (k = 0; k < n; ++k) {
-                s += A[i + 6 * k] * A[j + 6 * k];
-            }
-            M[i + 6 * j] = s;
+            M[i + 6 * j] = m[k];
+            M[j + 6 * i] = m[k];
+            ++k;
         }
     }
 }
 
-symgen_status_t symgen_k_chol6(const symgen_real M[36], const symgen_real dg[6], symgen_real L[36],
-                               symgen_real rd[6])
+/* The fixed-size substitutions written out: every sum starts from 0 and adds its terms
+ * in ascending k (the contract's loops, docs/planner.md), so Z + ... is deliberate. */
+#define Z SYMGEN_R(0.0)
+
+/* The pivot rule of docs/planner.md step 6. */
+static int pivot_ok(symgen_real d, symgen_real thr)
 {
-    symgen_real trace = SYMGEN_R(0.0);
+    return SYMGEN_IS_FINITE(d) && (d > thr);
+}
+
+symgen_status_t symgen_k_chol6(const symgen_real Mc[36], symgen_real L[36], symgen_real rd[6])
+{
+    /* Column by column, l_ij = L_ij in registers (Mc_ij at Mc[i + 6 j]); a first sum
+     * "Mc_i0 - 0" is Mc_i0 exactly, so column 0 has no Z. */
+    symgen_real trace;
     symgen_real scale;
     symgen_real thr;
-    int i;
-    int j;
-    int k;
-    for (j = 0; j < 6; ++j) {
-        trace += dg[j];
-    }
+    symgen_real d;
+    symgen_real l00, l10, l20, l30, l40, l50, l11, l21, l31, l41, l51, l22, l32, l42, l52;
+    symgen_real l33, l43, l53, l44, l54, l55;
+    trace = Z + Mc[0] + Mc[7] + Mc[14] + Mc[21] + Mc[28] + Mc[35];
     scale = trace / SYMGEN_R(6.0);
     if (!(scale > SYMGEN_REAL_TINY)) {
         scale = SYMGEN_REAL_TINY;
     }
     thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * scale;
-    for (j = 0; j < 6; ++j) {
-        symgen_real s = SYMGEN_R(0.0);
-        symgen_real d;
-        symgen_real ljj;
-        for (k = 0; k < j; ++k) {
-            s += L[j + 6 * k] * L[j + 6 * k];
-        }
-        d = dg[j] - s;
-        if (!SYMGEN_IS_FINITE(d) || !(d > thr)) {
-            return SYMGEN_ERR_FACTOR;
-        }
-        ljj = SYMGEN_SQRT(d);
-        L[j + 6 * j] = ljj;
-        rd[j] = SYMGEN_R(1.0) / ljj;
-        for (i = j + 1; i < 6; ++i) {
-            symgen_real t = SYMGEN_R(0.0);
-            for (k = 0; k < j; ++k) {
-                t += L[i + 6 * k] * L[j + 6 * k];
-            }
-            L[i + 6 * j] = (M[i + 6 * j] - t) / ljj;
-        }
+
+    d = Mc[0];
+    if (!pivot_ok(d, thr)) {
+        return SYMGEN_ERR_FACTOR;
     }
+    l00 = SYMGEN_SQRT(d);
+    l10 = Mc[1] / l00;
+    l20 = Mc[2] / l00;
+    l30 = Mc[3] / l00;
+    l40 = Mc[4] / l00;
+    l50 = Mc[5] / l00;
+
+    d = Mc[7] - (Z + l10 * l10);
+    if (!pivot_ok(d, thr)) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    l11 = SYMGEN_SQRT(d);
+    l21 = (Mc[8] - (Z + l20 * l10)) / l11;
+    l31 = (Mc[9] - (Z + l30 * l10)) / l11;
+    l41 = (Mc[10] - (Z + l40 * l10)) / l11;
+    l51 = (Mc[11] - (Z + l50 * l10)) / l11;
+
+    d = Mc[14] - (Z + l20 * l20 + l21 * l21);
+    if (!pivot_ok(d, thr)) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    l22 = SYMGEN_SQRT(d);
+    l32 = (Mc[15] - (Z + l30 * l20 + l31 * l21)) / l22;
+    l42 = (Mc[16] - (Z + l40 * l20 + l41 * l21)) / l22;
+    l52 = (Mc[17] - (Z + l50 * l20 + l51 * l21)) / l22;
+
+    d = Mc[21] - (Z + l30 * l30 + l31 * l31 + l32 * l32);
+    if (!pivot_ok(d, thr)) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    l33 = SYMGEN_SQRT(d);
+    l43 = (Mc[22] - (Z + l40 * l30 + l41 * l31 + l42 * l32)) / l33;
+    l53 = (Mc[23] - (Z + l50 * l30 + l51 * l31 + l52 * l32)) / l33;
+
+    d = Mc[28] - (Z + l40 * l40 + l41 * l41 + l42 * l42 + l43 * l43);
+    if (!pivot_ok(d, thr)) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    l44 = SYMGEN_SQRT(d);
+    l54 = (Mc[29] - (Z + l50 * l40 + l51 * l41 + l52 * l42 + l53 * l43)) / l44;
+
+    d = Mc[35] - (Z + l50 * l50 + l51 * l51 + l52 * l52 + l53 * l53 + l54 * l54);
+    if (!pivot_ok(d, thr)) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    l55 = SYMGEN_SQRT(d);
+
+    L[0] = l00;
+    L[1] = l10;
+    L[2] = l20;
+    L[3] = l30;
+    L[4] = l40;
+    L[5] = l50;
+    L[7] = l11;
+    L[8] = l21;
+    L[9] = l31;
+    L[10] = l41;
+    L[11] = l51;
+    L[14] = l22;
+    L[15] = l32;
+    L[16] = l42;
+    L[17] = l52;
+    L[21] = l33;
+    L[22] = l43;
+    L[23] = l53;
+    L[28] = l44;
+    L[29] = l54;
+    L[35] = l55;
+    rd[0] = SYMGEN_R(1.0) / l00;
+    rd[1] = SYMGEN_R(1.0) / l11;
+    rd[2] = SYMGEN_R(1.0) / l22;
+    rd[3] = SYMGEN_R(1.0) / l33;
+    rd[4] = SYMGEN_R(1.0) / l44;
+    rd[5] = SYMGEN_R(1.0) / l55;
     return SYMGEN_OK;
 }
 
 void symgen_k_forward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
                        symgen_real y[6])
 {
-    int i;
-    int k;
+    /* y_i = (b_i - sum_(k<i) L_ik y_k) / L_ii, L_ik at L[i + 6 k] */
+    const symgen_real y0 = b[0] / L[0];
+    const symgen_real y1 = (b[1] - (Z + L[1] * y0)) / L[7];
+    const symgen_real y2 = (b[2] - (Z + L[2] * y0 + L[8] * y1)) / L[14];
+    const symgen_real y3 = (b[3] - (Z + L[3] * y0 + L[9] * y1 + L[15] * y2)) / L[21];
+    const symgen_real y4 = (b[4] - (Z + L[4] * y0 + L[10] * y1 + L[16] * y2 + L[22] * y3)) / L[28];
+    const symgen_real y5 =
+        (b[5] - (Z + L[5] * y0 + L[11] * y1 + L[17] * y2 + L[23] * y3 + L[29] * y4)) / L[35];
     (void)rd;
-    for (i = 0; i < 6; ++i) {
-        symgen_real s = SYMGEN_R(0.0);
-        for (k = 0; k < i; ++k) {
-            s += L[i + 6 * k] * y[k];
-        }
-        y[i] = (b[i] - s) / L[i + 6 * i];
-    }
+    y[0] = y0;
+    y[1] = y1;
+    y[2] = y2;
+    y[3] = y3;
+    y[4] = y4;
+    y[5] = y5;
 }
 
 void symgen_k_backward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real y[6],
                         symgen_real x[6])
 {
-    int i;
-    int k;
+    /* x_i = (y_i - sum_(k>i) L_ki x_k) / L_ii, k ascending; L_ki at L[k + 6 i] */
+    const symgen_real x5 = y[5] / L[35];
+    const symgen_real x4 = (y[4] - (Z + L[29] * x5)) / L[28];
+    const symgen_real x3 = (y[3] - (Z + L[22] * x4 + L[23] * x5)) / L[21];
+    const symgen_real x2 = (y[2] - (Z + L[15] * x3 + L[16] * x4 + L[17] * x5)) / L[14];
+    const symgen_real x1 = (y[1] - (Z + L[8] * x2 + L[9] * x3 + L[10] * x4 + L[11] * x5)) / L[7];
+    const symgen_real x0 =
+        (y[0] - (Z + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5)) / L[0];
     (void)rd;
-    for (i = 5; i >= 0; --i) {
-        symgen_real s = SYMGEN_R(0.0);
-        for (k = i + 1; k < 6; ++k) {
-            s += L[k + 6 * i] * x[k];
-        }
-        x[i] = (y[i] - s) / L[i + 6 * i];
-    }
+    x[0] = x0;
+    x[1] = x1;
+    x[2] = x2;
+    x[3] = x3;
+    x[4] = x4;
+    x[5] = x5;
 }
 
 void symgen_k_solve6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
@@ -545,9 +650,15 @@ void symgen_k_solve6(const symgen_real L[36], const symgen_real rd[6], const sym
     symgen_k_backward6(L, rd, z, x);
 }
 
-symgen_status_t symgen_k_sigma6(const symgen_real M[36], const symgen_real dg[6],
-                                const symgen_real L[36], const symgen_real rd[6],
-                                symgen_real lambda_c2, symgen_real *sigma)
+symgen_real symgen_k_dot6(const symgen_real a[6], const symgen_real x[6])
+{
+    return Z + a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3] + a[4] * x[4] + a[5] * x[5];
+}
+
+#undef Z
+
+symgen_status_t symgen_k_sigma6(const symgen_real Mc[36], const symgen_real L[36],
+                                const symgen_real rd[6], symgen_real lambda_c2, symgen_real *sigma)
 {
     symgen_real x[6];
     symgen_real y[6];
@@ -555,19 +666,15 @@ symgen_status_t symgen_k_sigma6(const symgen_real M[36], const symgen_real dg[6]
     symgen_real mu;
     symgen_real s2;
     int i;
-    int j;
     int it;
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(6.0));
     for (i = 0; i < 6; ++i) {
         x[i] = x0;
     }
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
-        symgen_real ny = SYMGEN_R(0.0);
+        symgen_real ny;
         symgen_k_solve6(L, rd, x, y);
-        for (i = 0; i < 6; ++i) {
-            ny += y[i] * y[i];
-        }
-        ny = SYMGEN_SQRT(ny);
+        ny = SYMGEN_SQRT(symgen_k_dot6(y, y));
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
@@ -575,18 +682,10 @@ symgen_status_t symgen_k_sigma6(const symgen_real M[36], const symgen_real dg[6]
             x[i] = y[i] / ny;
         }
     }
-    /* Rayleigh quotient mu = x^T (M_c x), rows of the symmetric M_c from its lower triangle */
+    /* Rayleigh quotient mu = x^T (M_c x); row i of the symmetric M_c is its column i */
     mu = SYMGEN_R(0.0);
     for (i = 0; i < 6; ++i) {
-        symgen_real s = SYMGEN_R(0.0);
-        for (j = 0; j < i; ++j) {
-            s += M[i + 6 * j] * x[j];
-        }
-        s += dg[i] * x[i];
-        for (j = i + 1; j < 6; ++j) {
-            s += M[j + 6 * i] * x[j];
-        }
-        mu += x[i] * s;
+        mu += x[i] * symgen_k_dot6(&Mc[6 * i], x);
     }
     s2 = mu - lambda_c2;
     if (!(s2 > SYMGEN_R(0.0))) {

@@ -376,19 +376,41 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     if (st != SYMGEN_OK) {
         return st;
     }
-    for (i = 0; i < 6; ++i) {
-        symgen_real s = SYMGEN_R(0.0);
+    /* A qdot and w0 = Jlm_w qdot: the nine sums accumulate together over the joints (each
+     * in joint order from 0, as in the contract) */
+    {
+        symgen_real q0 = SYMGEN_R(0.0);
+        symgen_real q1 = SYMGEN_R(0.0);
+        symgen_real q2 = SYMGEN_R(0.0);
+        symgen_real q3 = SYMGEN_R(0.0);
+        symgen_real q4 = SYMGEN_R(0.0);
+        symgen_real q5 = SYMGEN_R(0.0);
+        symgen_real w0 = SYMGEN_R(0.0);
+        symgen_real w1 = SYMGEN_R(0.0);
+        symgen_real w2 = SYMGEN_R(0.0);
         for (j = 0; j < n; ++j) {
-            s += A[i + 6 * j] * qdot[j];
+            const symgen_real q = qdot[j];
+            const symgen_real *a = &A[6 * j];
+            const symgen_real *w = &T->Jlm_w[3 * j];
+            q0 += a[0] * q;
+            q1 += a[1] * q;
+            q2 += a[2] * q;
+            q3 += a[3] * q;
+            q4 += a[4] * q;
+            q5 += a[5] * q;
+            w0 += w[0] * q;
+            w1 += w[1] * q;
+            w2 += w[2] * q;
         }
-        sc->Aqdot[i] = s;
-    }
-    for (i = 0; i < 3; ++i) {
-        symgen_real s = SYMGEN_R(0.0);
-        for (j = 0; j < n; ++j) {
-            s += T->Jlm_w[i + 3 * j] * qdot[j];
-        }
-        sc->w0[i] = s;
+        sc->Aqdot[0] = q0;
+        sc->Aqdot[1] = q1;
+        sc->Aqdot[2] = q2;
+        sc->Aqdot[3] = q3;
+        sc->Aqdot[4] = q4;
+        sc->Aqdot[5] = q5;
+        sc->w0[0] = w0;
+        sc->w0[1] = w1;
+        sc->w0[2] = w2;
     }
     chk = symgen_k_sum(6, sc->Aqdot, symgen_k_sum(3, sc->w0, SYMGEN_R(0.0)));
     if (!SYMGEN_IS_FINITE(chk) && (!symgen_k_finite(6, sc->Aqdot) || !symgen_k_finite(3, sc->w0))) {
