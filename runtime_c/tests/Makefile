@@ -11,7 +11,9 @@
 # -Werror; each run prints "N passed, N failed" as its last line and fails on any failure.
 CC      ?= cc
 RT      := ..
-BUILD   ?= build
+# BUILD may be relative (to this folder) or absolute: the test binaries are run as
+# $(BUILD)/test_*, which is a path either way.
+BUILD   ?= ./build
 WARN    := -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion -Werror
 CFLAGS_COMMON := $(WARN) -ffp-contract=off -I$(RT)/include -I.
 SRC     := $(wildcard $(RT)/src/*.c) toy_model.c test_runtime.c
@@ -37,16 +39,16 @@ $(BUILD)/test_maxn6: $(SRC) $(HDR) | $(BUILD)
 	$(CC) $(CFLAGS_COMMON) -O2 -DSYMGEN_MAX_N=6 $(SRC) -o $@ -lm
 
 double: $(BUILD)/test_double
-	./$(BUILD)/test_double
+	$(BUILD)/test_double
 float: $(BUILD)/test_float
-	./$(BUILD)/test_float
+	$(BUILD)/test_float
 asan-double: $(BUILD)/test_asan_double
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1 ./$(BUILD)/test_asan_double
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1 $(BUILD)/test_asan_double
 asan-float: $(BUILD)/test_asan_float
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1 ./$(BUILD)/test_asan_float
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1 $(BUILD)/test_asan_float
 asan: asan-double asan-float
 maxn6: $(BUILD)/test_maxn6
-	./$(BUILD)/test_maxn6
+	$(BUILD)/test_maxn6
 
 LIB_SRC := $(wildcard $(RT)/src/*.c)
 EXTRA_WARN := -Wmissing-prototypes -Wstrict-prototypes -Wcast-qual -Wundef -Wvla \
