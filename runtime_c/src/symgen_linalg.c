@@ -444,15 +444,17 @@ void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_re
 
 void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36])
 {
-    /* The 21 sums of the lower triangle accumulate together over the columns of A (each
-     * still k = 0, 1, ... from 0, as in the contract), one load per entry of A. */
-    symgen_real m[21];
-    int i;
-    int j;
+    /* The 21 sums of the lower triangle (m_ij = M_ij, i >= j) accumulate together over the
+     * columns of A, each still k = 0, 1, ... from 0 as in the contract, with one load per
+     * entry of A; then both triangles are written. */
+    symgen_real m00 = SYMGEN_R(0.0), m10 = SYMGEN_R(0.0), m20 = SYMGEN_R(0.0);
+    symgen_real m30 = SYMGEN_R(0.0), m40 = SYMGEN_R(0.0), m50 = SYMGEN_R(0.0);
+    symgen_real m11 = SYMGEN_R(0.0), m21 = SYMGEN_R(0.0), m31 = SYMGEN_R(0.0);
+    symgen_real m41 = SYMGEN_R(0.0), m51 = SYMGEN_R(0.0), m22 = SYMGEN_R(0.0);
+    symgen_real m32 = SYMGEN_R(0.0), m42 = SYMGEN_R(0.0), m52 = SYMGEN_R(0.0);
+    symgen_real m33 = SYMGEN_R(0.0), m43 = SYMGEN_R(0.0), m53 = SYMGEN_R(0.0);
+    symgen_real m44 = SYMGEN_R(0.0), m54 = SYMGEN_R(0.0), m55 = SYMGEN_R(0.0);
     int k;
-    for (i = 0; i < 21; ++i) {
-        m[i] = SYMGEN_R(0.0);
-    }
     for (k = 0; k < n; ++k) {
         const symgen_real *a = &A[6 * k];
         const symgen_real a0 = a[0];
@@ -461,37 +463,64 @@ void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36])
         const symgen_real a3 = a[3];
         const symgen_real a4 = a[4];
         const symgen_real a5 = a[5];
-        m[0] += a0 * a0;
-        m[1] += a1 * a0;
-        m[2] += a2 * a0;
-        m[3] += a3 * a0;
-        m[4] += a4 * a0;
-        m[5] += a5 * a0;
-        m[6] += a1 * a1;
-        m[7] += a2 * a1;
-        m[8] += a3 * a1;
-        m[9] += a4 * a1;
-        m[10] += a5 * a1;
-        m[11] += a2 * a2;
-        m[12] += a3 * a2;
-        m[13] += a4 * a2;
-        m[14] += a5 * a2;
-        m[15] += a3 * a3;
-        m[16] += a4 * a3;
-        m[17] += a5 * a3;
-        m[18] += a4 * a4;
-        m[19] += a5 * a4;
-        m[20] += a5 * a5;
+        m00 += a0 * a0;
+        m10 += a1 * a0;
+        m20 += a2 * a0;
+        m30 += a3 * a0;
+        m40 += a4 * a0;
+        m50 += a5 * a0;
+        m11 += a1 * a1;
+        m21 += a2 * a1;
+        m31 += a3 * a1;
+        m41 += a4 * a1;
+        m51 += a5 * a1;
+        m22 += a2 * a2;
+        m32 += a3 * a2;
+        m42 += a4 * a2;
+        m52 += a5 * a2;
+        m33 += a3 * a3;
+        m43 += a4 * a3;
+        m53 += a5 * a3;
+        m44 += a4 * a4;
+        m54 += a5 * a4;
+        m55 += a5 * a5;
     }
-    /* m lists the lower triangle column by column: (0,0) (1,0) .. (5,0) (1,1) .. (5,5) */
-    k = 0;
-    for (j = 0; j < 6; ++j) {
-        for (i = j; i < 6; ++i) {
-            M[i + 6 * j] = m[k];
-            M[j + 6 * i] = m[k];
-            ++k;
-        }
-    }
+    M[0] = m00;
+    M[1] = m10;
+    M[2] = m20;
+    M[3] = m30;
+    M[4] = m40;
+    M[5] = m50;
+    M[6] = m10;
+    M[7] = m11;
+    M[8] = m21;
+    M[9] = m31;
+    M[10] = m41;
+    M[11] = m51;
+    M[12] = m20;
+    M[13] = m21;
+    M[14] = m22;
+    M[15] = m32;
+    M[16] = m42;
+    M[17] = m52;
+    M[18] = m30;
+    M[19] = m31;
+    M[20] = m32;
+    M[21] = m33;
+    M[22] = m43;
+    M[23] = m53;
+    M[24] = m40;
+    M[25] = m41;
+    M[26] = m42;
+    M[27] = m43;
+    M[28] = m44;
+    M[29] = m54;
+    M[30] = m50;
+    M[31] = m51;
+    M[32] = m52;
+    M[33] = m53;
+    M[34] = m54;
+    M[35] = m55;
 }
 
 /* The fixed-size substitutions written out: every sum starts from 0 and adds its terms
@@ -602,18 +631,17 @@ symgen_status_t symgen_k_chol6(const symgen_real Mc[36], symgen_real L[36], symg
     return SYMGEN_OK;
 }
 
-void symgen_k_forward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
-                       symgen_real y[6])
+static inline void forward6(const symgen_real L[36], const symgen_real rd[6],
+                            const symgen_real b[6], symgen_real y[6])
 {
-    /* y_i = (b_i - sum_(k<i) L_ik y_k) / L_ii, L_ik at L[i + 6 k] */
-    const symgen_real y0 = b[0] / L[0];
-    const symgen_real y1 = (b[1] - (Z + L[1] * y0)) / L[7];
-    const symgen_real y2 = (b[2] - (Z + L[2] * y0 + L[8] * y1)) / L[14];
-    const symgen_real y3 = (b[3] - (Z + L[3] * y0 + L[9] * y1 + L[15] * y2)) / L[21];
-    const symgen_real y4 = (b[4] - (Z + L[4] * y0 + L[10] * y1 + L[16] * y2 + L[22] * y3)) / L[28];
+    /* y_i = (b_i - sum_(k<i) L_ik y_k) rd_i, L_ik at L[i + 6 k]; b_0 - 0 is b_0 exactly */
+    const symgen_real y0 = b[0] * rd[0];
+    const symgen_real y1 = (b[1] - (Z + L[1] * y0)) * rd[1];
+    const symgen_real y2 = (b[2] - (Z + L[2] * y0 + L[8] * y1)) * rd[2];
+    const symgen_real y3 = (b[3] - (Z + L[3] * y0 + L[9] * y1 + L[15] * y2)) * rd[3];
+    const symgen_real y4 = (b[4] - (Z + L[4] * y0 + L[10] * y1 + L[16] * y2 + L[22] * y3)) * rd[4];
     const symgen_real y5 =
-        (b[5] - (Z + L[5] * y0 + L[11] * y1 + L[17] * y2 + L[23] * y3 + L[29] * y4)) / L[35];
-    (void)rd;
+        (b[5] - (Z + L[5] * y0 + L[11] * y1 + L[17] * y2 + L[23] * y3 + L[29] * y4)) * rd[5];
     y[0] = y0;
     y[1] = y1;
     y[2] = y2;
@@ -622,18 +650,17 @@ void symgen_k_forward6(const symgen_real L[36], const symgen_real rd[6], const s
     y[5] = y5;
 }
 
-void symgen_k_backward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real y[6],
-                        symgen_real x[6])
+static inline void backward6(const symgen_real L[36], const symgen_real rd[6],
+                             const symgen_real y[6], symgen_real x[6])
 {
-    /* x_i = (y_i - sum_(k>i) L_ki x_k) / L_ii, k ascending; L_ki at L[k + 6 i] */
-    const symgen_real x5 = y[5] / L[35];
-    const symgen_real x4 = (y[4] - (Z + L[29] * x5)) / L[28];
-    const symgen_real x3 = (y[3] - (Z + L[22] * x4 + L[23] * x5)) / L[21];
-    const symgen_real x2 = (y[2] - (Z + L[15] * x3 + L[16] * x4 + L[17] * x5)) / L[14];
-    const symgen_real x1 = (y[1] - (Z + L[8] * x2 + L[9] * x3 + L[10] * x4 + L[11] * x5)) / L[7];
+    /* x_i = (y_i - sum_(k>i) L_ki x_k) rd_i, k ascending; L_ki at L[k + 6 i] */
+    const symgen_real x5 = y[5] * rd[5];
+    const symgen_real x4 = (y[4] - (Z + L[29] * x5)) * rd[4];
+    const symgen_real x3 = (y[3] - (Z + L[22] * x4 + L[23] * x5)) * rd[3];
+    const symgen_real x2 = (y[2] - (Z + L[15] * x3 + L[16] * x4 + L[17] * x5)) * rd[2];
+    const symgen_real x1 = (y[1] - (Z + L[8] * x2 + L[9] * x3 + L[10] * x4 + L[11] * x5)) * rd[1];
     const symgen_real x0 =
-        (y[0] - (Z + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5)) / L[0];
-    (void)rd;
+        (y[0] - (Z + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5)) * rd[0];
     x[0] = x0;
     x[1] = x1;
     x[2] = x2;
@@ -642,17 +669,40 @@ void symgen_k_backward6(const symgen_real L[36], const symgen_real rd[6], const 
     x[5] = x5;
 }
 
+static inline void solve6(const symgen_real L[36], const symgen_real rd[6],
+                          const symgen_real b[6], symgen_real x[6])
+{
+    symgen_real z[6];
+    forward6(L, rd, b, z);
+    backward6(L, rd, z, x);
+}
+
+static inline symgen_real dot6(const symgen_real a[6], const symgen_real x[6])
+{
+    return Z + a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3] + a[4] * x[4] + a[5] * x[5];
+}
+
+void symgen_k_forward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
+                       symgen_real y[6])
+{
+    forward6(L, rd, b, y);
+}
+
+void symgen_k_backward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real y[6],
+                        symgen_real x[6])
+{
+    backward6(L, rd, y, x);
+}
+
 void symgen_k_solve6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
                      symgen_real x[6])
 {
-    symgen_real z[6];
-    symgen_k_forward6(L, rd, b, z);
-    symgen_k_backward6(L, rd, z, x);
+    solve6(L, rd, b, x);
 }
 
 symgen_real symgen_k_dot6(const symgen_real a[6], const symgen_real x[6])
 {
-    return Z + a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3] + a[4] * x[4] + a[5] * x[5];
+    return dot6(a, x);
 }
 
 #undef Z
@@ -673,8 +723,8 @@ symgen_status_t symgen_k_sigma6(const symgen_real Mc[36], const symgen_real L[36
     }
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
         symgen_real ny;
-        symgen_k_solve6(L, rd, x, y);
-        ny = SYMGEN_SQRT(symgen_k_dot6(y, y));
+        solve6(L, rd, x, y);
+        ny = SYMGEN_SQRT(dot6(y, y));
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
@@ -685,7 +735,7 @@ symgen_status_t symgen_k_sigma6(const symgen_real Mc[36], const symgen_real L[36
     /* Rayleigh quotient mu = x^T (M_c x); row i of the symmetric M_c is its column i */
     mu = SYMGEN_R(0.0);
     for (i = 0; i < 6; ++i) {
-        mu += x[i] * symgen_k_dot6(&Mc[6 * i], x);
+        mu += x[i] * dot6(&Mc[6 * i], x);
     }
     s2 = mu - lambda_c2;
     if (!(s2 > SYMGEN_R(0.0))) {

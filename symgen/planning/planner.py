@@ -43,14 +43,15 @@ class Status(IntEnum):
 
 
 def cholesky(mc: list[list[float]]):
-    """Lower Cholesky factor of mc (list of rows), or None if a pivot is not
-    > PIVOT_RTOL * max(trace / 6, TINY) or not finite (step 6)."""
+    """Lower Cholesky factor of mc (list of rows) and its reciprocal pivots 1 / L_jj, or
+    None if a pivot is not > PIVOT_RTOL * max(trace / 6, TINY) or not finite (step 6)."""
     m = len(mc)
     tr = 0.0
     for i in range(m):
         tr += mc[i][i]
     thr = PIVOT_RTOL * max(tr / m, TINY)
     L = [[0.0] * m for _ in range(m)]
+    rinv = [0.0] * m
     for j in range(m):
         Lj = L[j]
         acc = 0.0
@@ -61,17 +62,20 @@ def cholesky(mc: list[list[float]]):
             return None
         ljj = math.sqrt(d)
         Lj[j] = ljj
+        rinv[j] = 1.0 / ljj
         for i in range(j + 1, m):
             Li = L[i]
             acc = 0.0
             for k in range(j):
                 acc += Li[k] * Lj[k]
             Li[j] = (mc[i][j] - acc) / ljj
-    return L
+    return L, rinv
 
 
-def cho_solve(L, x):
-    """Solve L L^T y = x: forward then back substitution."""
+def cho_solve(factor, x):
+    """Solve L L^T y = x: forward then back substitution, each step multiplied by the
+    reciprocal pivot 1 / L_ii (factor = cholesky(...))."""
+    L, rinv = factor
     m = len(L)
     z = [0.0] * m
     for i in range(m):
@@ -79,22 +83,22 @@ def cho_solve(L, x):
         acc = 0.0
         for k in range(i):
             acc += Li[k] * z[k]
-        z[i] = (x[i] - acc) / Li[i]
+        z[i] = (x[i] - acc) * rinv[i]
     y = [0.0] * m
     for i in range(m - 1, -1, -1):
         acc = 0.0
         for k in range(i + 1, m):
             acc += L[k][i] * y[k]
-        y[i] = (z[i] - acc) / L[i][i]
+        y[i] = (z[i] - acc) * rinv[i]
     return y
 
 
-def sigma_estimate(L, mc, lam_c2: float) -> float:
+def sigma_estimate(factor, mc, lam_c2: float) -> float:
     """Smallest singular value of A from the factor of M_c = A A^T + lam_c2 I (step 4)."""
-    m = len(L)
+    m = len(mc)
     x = [1.0 / math.sqrt(m)] * m
     for _ in range(SIGMA_ITERATIONS):
-        y = cho_solve(L, x)
+        y = cho_solve(factor, x)
         acc = 0.0
         for v in y:
             acc += v * v
@@ -179,7 +183,9 @@ class Planner:
     same formulas:
       M_ij = sum_k A_ik A_jk;  qdot_k = sum_i A_ik y_i;  (A qdot)_i = sum_k A_ik qdot_k;
       w_0i = sum_k Jlm_w_ik qdot_k;  (H_s w_0d)_i = sum_k H_s,ik w_0d,k;
-      e_o = 1/2 ((0 + c_0) + c_1) + c_2), c_j = R_e[:, j] x R_d[:, j].
+      e_o = 1/2 ((0 + c_0) + c_1) + c_2), c_j = R_e[:, j] x R_d[:, j];
+      triangular solves: z_i = (x_i - sum_k L_ik z_k) * (1 / L_ii), the reciprocal pivots
+      computed once per factorisation (cholesky), L_ij itself divided by L_jj.
     """
 
     def __init__(self, sc: Scenario):
@@ -207,6 +213,10 @@ class Planner:
         jg = [(at["Jg"] + r, at["Jg"] + 6 * n, 6) for r in range(6)]
         h = [(at["H"] + r, at["H"] + 3 * n, 3) for r in range(3)]
         self._rows = jg if sc.mode == 1 else h + (jg[0:3] if sc.mode in (2, 4) else jg[3:6])
+        # the outputs a step of this mode uses (step 1: only these must be finite)
+        used = ["Jg", "Jlm_w", "p_e", "R_e"] + (["H"] if sc.mode != 1 else []) + (["Hs"] if sc.mode in (4, 5) else [])
+        size = dict(zip((f.name_out(i) for i in range(f.n_out())), sizes))
+        self._used = np.concatenate([np.arange(at[nm], at[nm] + size[nm]) for nm in used])
 
         self.lower, self.upper = sc.robot.lower_limits, sc.robot.upper_limits
         self._rate_limit = sc.robot.rate_limits.tolist()
@@ -224,11 +234,13 @@ class Planner:
             self._base_dir = [0.0, 0.0, 0.0]
 
     # step 1
-    def eval_terms(self, quat, theta) -> bool:
+    def eval_terms(self, quat, theta, used_only: bool = False) -> bool:
+        """Evaluate the model at (quat, theta); True when its outputs are finite (all of
+        them, or with used_only those the step of this mode uses, as the C step checks)."""
         self._quat[:] = quat
         self._theta[:] = theta
         self._eval()
-        return bool(np.isfinite(self._out).all())
+        return bool(np.isfinite(self._out[self._used] if used_only else self._out).all())
 
     def desired(self, t: float):
         """(p_d, R_d) on the path at t."""
@@ -238,7 +250,7 @@ class Planner:
     def rates(self, quat, theta, t: float) -> Rates:
         """Steps 1-8 at state (quat, theta), time t."""
         sc = self.sc
-        if not self.eval_terms(quat, theta):
+        if not self.eval_terms(quat, theta, used_only=True):
             return Rates(Status.MODEL)
         v = self._out.tolist()
         at, n, mode = self._at, self.n, sc.mode
@@ -297,28 +309,28 @@ class Planner:
             lam = sc.lam
             lam2 = lam * lam
             mc = with_diagonal(M, lam2)
-            L = cholesky(mc)
-            if L is None:
+            F = cholesky(mc)
+            if F is None:
                 return Rates(Status.FACTOR, lam=lam, sigma=0.0, singular=1)
-            sigma = sigma_estimate(L, mc, lam2)
+            sigma = sigma_estimate(F, mc, lam2)
         else:
-            L = cholesky(M)
-            sigma = 0.0 if L is None else sigma_estimate(L, M, 0.0)
+            F = cholesky(M)
+            sigma = 0.0 if F is None else sigma_estimate(F, M, 0.0)
             lam = 0.0
             if damping == "none":
-                if L is None or sigma < eps:
+                if F is None or sigma < eps:
                     return Rates(Status.SINGULAR, lam=0.0, sigma=sigma, singular=1)
             elif sigma < eps:
                 r = sigma / eps
                 lam2 = sc.lambda_max * sc.lambda_max * (1.0 - r * r)
                 lam = math.sqrt(lam2)
                 if lam > 0.0:
-                    L = cholesky(with_diagonal(M, lam2))
-                    if L is None:
+                    F = cholesky(with_diagonal(M, lam2))
+                    if F is None:
                         return Rates(Status.FACTOR, lam=lam, sigma=sigma, singular=1)
         singular = 1 if sigma < eps else 0
         # step 7: y = (M + lambda^2 I)^-1 b, qdot = A^T y, achieved A qdot
-        y = cho_solve(L, b)
+        y = cho_solve(F, b)
         qdot = [0.0] * n
         for k in range(n):
             acc = 0.0
