@@ -428,17 +428,15 @@ int symgen_k_finite(int n, const symgen_real *x)
 
 void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_real C[9])
 {
-    int i;
+    /* C_ij = 0 + A_i0 B_0j + A_i1 B_1j + A_i2 B_2j (k order, from 0) */
     int j;
-    int k;
     for (j = 0; j < 3; ++j) {
-        for (i = 0; i < 3; ++i) {
-            symgen_real s = SYMGEN_R(0.0);
-            for (k = 0; k < 3; ++k) {
-                s += A[i + 3 * k] * B[k + 3 * j];
-            }
-            C[i + 3 * j] = s;
-        }
+        const symgen_real b0 = B[3 * j];
+        const symgen_real b1 = B[3 * j + 1];
+        const symgen_real b2 = B[3 * j + 2];
+        C[3 * j] = SYMGEN_R(0.0) + A[0] * b0 + A[3] * b1 + A[6] * b2;
+        C[3 * j + 1] = SYMGEN_R(0.0) + A[1] * b0 + A[4] * b1 + A[7] * b2;
+        C[3 * j + 2] = SYMGEN_R(0.0) + A[2] * b0 + A[5] * b1 + A[8] * b2;
     }
 }
 
@@ -653,8 +651,13 @@ static inline void forward6(const symgen_real L[36], const symgen_real rd[6],
 static inline void backward6(const symgen_real L[36], const symgen_real rd[6],
                              const symgen_real y[6], symgen_real x[6])
 {
-    /* x_i = (y_i - sum_(k>i) L_ki x_k) rd_i, k ascending; L_ki at L[k + 6 i] */
+    /* x_i = (y_i - sum_(k>i) L_ki x_k) rd_i, k ascending; L_ki at L[k + 6 i].
+     * (ctuArrayIndex: a cppcheck 2.10 false positive when it checks all configurations:
+     * its whole-program pass takes the caller's buffer size from the float build and the
+     * offset from the double build. The indices are constants below 6 and 36.) */
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real x5 = y[5] * rd[5];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real x4 = (y[4] - (Z + L[29] * x5)) * rd[4];
     const symgen_real x3 = (y[3] - (Z + L[22] * x4 + L[23] * x5)) * rd[3];
     const symgen_real x2 = (y[2] - (Z + L[15] * x3 + L[16] * x4 + L[17] * x5)) * rd[2];

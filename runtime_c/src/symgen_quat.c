@@ -216,40 +216,36 @@ symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle,
 
 void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9])
 {
+    const symgen_real z = SYMGEN_R(0.0);
     symgen_real K[9];
     symgen_real KK[9];
     symgen_real s;
     symgen_real c1;
-    int i;
-    int j;
-    int k;
     /* K = skew(u), column-major */
-    K[0] = SYMGEN_R(0.0);
+    K[0] = z;
+    /* (ctuArrayIndex: the cppcheck 2.10 false positive explained in symgen_linalg.c) */
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     K[1] = u[2];
     K[2] = -u[1];
     K[3] = -u[2];
-    K[4] = SYMGEN_R(0.0);
+    K[4] = z;
     K[5] = u[0];
     K[6] = u[1];
     K[7] = -u[0];
-    K[8] = SYMGEN_R(0.0);
-    for (j = 0; j < 3; ++j) {
-        for (i = 0; i < 3; ++i) {
-            symgen_real acc = SYMGEN_R(0.0);
-            for (k = 0; k < 3; ++k) {
-                acc += K[i + 3 * k] * K[k + 3 * j];
-            }
-            KK[i + 3 * j] = acc;
-        }
-    }
+    K[8] = z;
+    symgen_k_mat3_mul(K, K, KK); /* every product, the zero entries' too */
     s = SYMGEN_SIN(angle);
     c1 = SYMGEN_R(1.0) - SYMGEN_COS(angle);
-    for (j = 0; j < 3; ++j) {
-        for (i = 0; i < 3; ++i) {
-            symgen_real e = (i == j) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
-            R[i + 3 * j] = e + s * K[i + 3 * j] + c1 * KK[i + 3 * j];
-        }
-    }
+    /* R_ij = [i == j] + s K_ij + c1 KK_ij */
+    R[0] = SYMGEN_R(1.0) + s * K[0] + c1 * KK[0];
+    R[1] = z + s * K[1] + c1 * KK[1];
+    R[2] = z + s * K[2] + c1 * KK[2];
+    R[3] = z + s * K[3] + c1 * KK[3];
+    R[4] = SYMGEN_R(1.0) + s * K[4] + c1 * KK[4];
+    R[5] = z + s * K[5] + c1 * KK[5];
+    R[6] = z + s * K[6] + c1 * KK[6];
+    R[7] = z + s * K[7] + c1 * KK[7];
+    R[8] = SYMGEN_R(1.0) + s * K[8] + c1 * KK[8];
 }
 
 symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[9],
