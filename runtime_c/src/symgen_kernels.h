@@ -50,15 +50,9 @@ void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36]);
  * of row i fail, so it needs no test of its own. */
 symgen_status_t symgen_k_chol6(const symgen_real Mc[36], symgen_real L[36], symgen_real rd[6]);
 
-/* Forward substitution L y = b with the reciprocal pivots rd from symgen_k_chol6:
- * y_i = (b_i - sum_(k<i) L_ik y_k) * rd_i (k order). y may alias b. */
-void symgen_k_forward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
-                       symgen_real y[6]);
-/* Back substitution L^T x = y: x_i = (y_i - sum_(k>i) L_ki x_k) * rd_i (k ascending).
- * x may alias y. */
-void symgen_k_backward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real y[6],
-                        symgen_real x[6]);
-/* L L^T x = b: forward then back substitution. x may alias b. */
+/* L L^T x = b with the reciprocal pivots rd from symgen_k_chol6 (docs/planner.md step 6):
+ * forward z_i = (b_i - sum_(k<i) L_ik z_k) * rd_i, then back
+ * x_i = (z_i - sum_(k>i) L_ki x_k) * rd_i, each sum from 0 in ascending k. x may alias b. */
 void symgen_k_solve6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
                      symgen_real x[6]);
 

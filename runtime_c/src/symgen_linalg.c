@@ -1,6 +1,7 @@
 /* Small dense linear algebra: see symgen_linalg.h. The public functions check their
- * arguments and call the kernels of symgen_kernels.h (defined at the end of this file),
- * which the planner step also calls directly on data it has validated. */
+ * arguments and call the kernels of symgen_kernels.h (at the end of this file; their inline
+ * 6x6 building blocks are at the top), which the planner step also calls directly on data
+ * it has validated. */
 #include "symgen_linalg.h"
 
 #include "symgen_kernels.h"
@@ -47,6 +48,72 @@ static symgen_status_t check_factor(const symgen_real L[36])
         }
     }
     return SYMGEN_OK;
+}
+
+/* The fixed-size substitutions written out: every sum starts from 0 and adds its terms
+ * in ascending k (the contract's loops, docs/planner.md), so Z + ... is deliberate. */
+#define Z SYMGEN_R(0.0)
+
+/* The pivot rule of docs/planner.md step 6. */
+static int pivot_ok(symgen_real d, symgen_real thr)
+{
+    return SYMGEN_IS_FINITE(d) && (d > thr);
+}
+
+static inline void forward6(const symgen_real L[36], const symgen_real rd[6],
+                            const symgen_real b[6], symgen_real y[6])
+{
+    /* y_i = (b_i - sum_(k<i) L_ik y_k) rd_i, L_ik at L[i + 6 k]; b_0 - 0 is b_0 exactly */
+    const symgen_real y0 = b[0] * rd[0];
+    const symgen_real y1 = (b[1] - (Z + L[1] * y0)) * rd[1];
+    const symgen_real y2 = (b[2] - (Z + L[2] * y0 + L[8] * y1)) * rd[2];
+    const symgen_real y3 = (b[3] - (Z + L[3] * y0 + L[9] * y1 + L[15] * y2)) * rd[3];
+    const symgen_real y4 = (b[4] - (Z + L[4] * y0 + L[10] * y1 + L[16] * y2 + L[22] * y3)) * rd[4];
+    const symgen_real y5 =
+        (b[5] - (Z + L[5] * y0 + L[11] * y1 + L[17] * y2 + L[23] * y3 + L[29] * y4)) * rd[5];
+    y[0] = y0;
+    y[1] = y1;
+    y[2] = y2;
+    y[3] = y3;
+    y[4] = y4;
+    y[5] = y5;
+}
+
+static inline void backward6(const symgen_real L[36], const symgen_real rd[6],
+                             const symgen_real y[6], symgen_real x[6])
+{
+    /* x_i = (y_i - sum_(k>i) L_ki x_k) rd_i, k ascending; L_ki at L[k + 6 i].
+     * (ctuArrayIndex: a cppcheck 2.10 false positive when it checks all configurations:
+     * its whole-program pass takes the caller's buffer size from the float build and the
+     * offset from the double build. The indices are constants below 6 and 36.) */
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
+    const symgen_real x5 = y[5] * rd[5];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
+    const symgen_real x4 = (y[4] - (Z + L[29] * x5)) * rd[4];
+    const symgen_real x3 = (y[3] - (Z + L[22] * x4 + L[23] * x5)) * rd[3];
+    const symgen_real x2 = (y[2] - (Z + L[15] * x3 + L[16] * x4 + L[17] * x5)) * rd[2];
+    const symgen_real x1 = (y[1] - (Z + L[8] * x2 + L[9] * x3 + L[10] * x4 + L[11] * x5)) * rd[1];
+    const symgen_real x0 =
+        (y[0] - (Z + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5)) * rd[0];
+    x[0] = x0;
+    x[1] = x1;
+    x[2] = x2;
+    x[3] = x3;
+    x[4] = x4;
+    x[5] = x5;
+}
+
+static inline void solve6(const symgen_real L[36], const symgen_real rd[6],
+                          const symgen_real b[6], symgen_real x[6])
+{
+    symgen_real z[6];
+    forward6(L, rd, b, z);
+    backward6(L, rd, z, x);
+}
+
+static inline symgen_real dot6(const symgen_real a[6], const symgen_real x[6])
+{
+    return Z + a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3] + a[4] * x[4] + a[5] * x[5];
 }
 
 symgen_status_t symgen_vec_finite(int n, const symgen_real *x)
@@ -258,11 +325,11 @@ static symgen_status_t solve_checked(int which, const symgen_real L[36], const s
         return st;
     }
     if (which == 0) {
-        symgen_k_forward6(L, rd, b, t);
+        forward6(L, rd, b, t);
     } else if (which == 1) {
-        symgen_k_backward6(L, rd, b, t);
+        backward6(L, rd, b, t);
     } else {
-        symgen_k_solve6(L, rd, b, t);
+        solve6(L, rd, b, t);
     }
     if (!all_finite(6, t)) {
         return SYMGEN_ERR_NONFINITE;
@@ -405,17 +472,18 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
 
 symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc)
 {
+    symgen_real s = acc;
     int i;
-    for (i = 0; i + 4 <= n; i += 4) {
-        acc += x[i];
-        acc += x[i + 1];
-        acc += x[i + 2];
-        acc += x[i + 3];
+    for (i = 0; (i + 4) <= n; i += 4) {
+        s += x[i];
+        s += x[i + 1];
+        s += x[i + 2];
+        s += x[i + 3];
     }
     for (; i < n; ++i) {
-        acc += x[i];
+        s += x[i];
     }
-    return acc;
+    return s;
 }
 
 int symgen_k_finite(int n, const symgen_real *x)
@@ -445,13 +513,27 @@ void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36])
     /* The 21 sums of the lower triangle (m_ij = M_ij, i >= j) accumulate together over the
      * columns of A, each still k = 0, 1, ... from 0 as in the contract, with one load per
      * entry of A; then both triangles are written. */
-    symgen_real m00 = SYMGEN_R(0.0), m10 = SYMGEN_R(0.0), m20 = SYMGEN_R(0.0);
-    symgen_real m30 = SYMGEN_R(0.0), m40 = SYMGEN_R(0.0), m50 = SYMGEN_R(0.0);
-    symgen_real m11 = SYMGEN_R(0.0), m21 = SYMGEN_R(0.0), m31 = SYMGEN_R(0.0);
-    symgen_real m41 = SYMGEN_R(0.0), m51 = SYMGEN_R(0.0), m22 = SYMGEN_R(0.0);
-    symgen_real m32 = SYMGEN_R(0.0), m42 = SYMGEN_R(0.0), m52 = SYMGEN_R(0.0);
-    symgen_real m33 = SYMGEN_R(0.0), m43 = SYMGEN_R(0.0), m53 = SYMGEN_R(0.0);
-    symgen_real m44 = SYMGEN_R(0.0), m54 = SYMGEN_R(0.0), m55 = SYMGEN_R(0.0);
+    symgen_real m00 = SYMGEN_R(0.0);
+    symgen_real m10 = SYMGEN_R(0.0);
+    symgen_real m20 = SYMGEN_R(0.0);
+    symgen_real m30 = SYMGEN_R(0.0);
+    symgen_real m40 = SYMGEN_R(0.0);
+    symgen_real m50 = SYMGEN_R(0.0);
+    symgen_real m11 = SYMGEN_R(0.0);
+    symgen_real m21 = SYMGEN_R(0.0);
+    symgen_real m31 = SYMGEN_R(0.0);
+    symgen_real m41 = SYMGEN_R(0.0);
+    symgen_real m51 = SYMGEN_R(0.0);
+    symgen_real m22 = SYMGEN_R(0.0);
+    symgen_real m32 = SYMGEN_R(0.0);
+    symgen_real m42 = SYMGEN_R(0.0);
+    symgen_real m52 = SYMGEN_R(0.0);
+    symgen_real m33 = SYMGEN_R(0.0);
+    symgen_real m43 = SYMGEN_R(0.0);
+    symgen_real m53 = SYMGEN_R(0.0);
+    symgen_real m44 = SYMGEN_R(0.0);
+    symgen_real m54 = SYMGEN_R(0.0);
+    symgen_real m55 = SYMGEN_R(0.0);
     int k;
     for (k = 0; k < n; ++k) {
         const symgen_real *a = &A[6 * k];
@@ -521,16 +603,6 @@ void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36])
     M[35] = m55;
 }
 
-/* The fixed-size substitutions written out: every sum starts from 0 and adds its terms
- * in ascending k (the contract's loops, docs/planner.md), so Z + ... is deliberate. */
-#define Z SYMGEN_R(0.0)
-
-/* The pivot rule of docs/planner.md step 6. */
-static int pivot_ok(symgen_real d, symgen_real thr)
-{
-    return SYMGEN_IS_FINITE(d) && (d > thr);
-}
-
 symgen_status_t symgen_k_chol6(const symgen_real Mc[36], symgen_real L[36], symgen_real rd[6])
 {
     /* Column by column, l_ij = L_ij in registers (Mc_ij at Mc[i + 6 j]); a first sum
@@ -539,8 +611,27 @@ symgen_status_t symgen_k_chol6(const symgen_real Mc[36], symgen_real L[36], symg
     symgen_real scale;
     symgen_real thr;
     symgen_real d;
-    symgen_real l00, l10, l20, l30, l40, l50, l11, l21, l31, l41, l51, l22, l32, l42, l52;
-    symgen_real l33, l43, l53, l44, l54, l55;
+    symgen_real l00;
+    symgen_real l10;
+    symgen_real l20;
+    symgen_real l30;
+    symgen_real l40;
+    symgen_real l50;
+    symgen_real l11;
+    symgen_real l21;
+    symgen_real l31;
+    symgen_real l41;
+    symgen_real l51;
+    symgen_real l22;
+    symgen_real l32;
+    symgen_real l42;
+    symgen_real l52;
+    symgen_real l33;
+    symgen_real l43;
+    symgen_real l53;
+    symgen_real l44;
+    symgen_real l54;
+    symgen_real l55;
     trace = Z + Mc[0] + Mc[7] + Mc[14] + Mc[21] + Mc[28] + Mc[35];
     scale = trace / SYMGEN_R(6.0);
     if (!(scale > SYMGEN_REAL_TINY)) {
@@ -629,74 +720,6 @@ symgen_status_t symgen_k_chol6(const symgen_real Mc[36], symgen_real L[36], symg
     return SYMGEN_OK;
 }
 
-static inline void forward6(const symgen_real L[36], const symgen_real rd[6],
-                            const symgen_real b[6], symgen_real y[6])
-{
-    /* y_i = (b_i - sum_(k<i) L_ik y_k) rd_i, L_ik at L[i + 6 k]; b_0 - 0 is b_0 exactly */
-    const symgen_real y0 = b[0] * rd[0];
-    const symgen_real y1 = (b[1] - (Z + L[1] * y0)) * rd[1];
-    const symgen_real y2 = (b[2] - (Z + L[2] * y0 + L[8] * y1)) * rd[2];
-    const symgen_real y3 = (b[3] - (Z + L[3] * y0 + L[9] * y1 + L[15] * y2)) * rd[3];
-    const symgen_real y4 = (b[4] - (Z + L[4] * y0 + L[10] * y1 + L[16] * y2 + L[22] * y3)) * rd[4];
-    const symgen_real y5 =
-        (b[5] - (Z + L[5] * y0 + L[11] * y1 + L[17] * y2 + L[23] * y3 + L[29] * y4)) * rd[5];
-    y[0] = y0;
-    y[1] = y1;
-    y[2] = y2;
-    y[3] = y3;
-    y[4] = y4;
-    y[5] = y5;
-}
-
-static inline void backward6(const symgen_real L[36], const symgen_real rd[6],
-                             const symgen_real y[6], symgen_real x[6])
-{
-    /* x_i = (y_i - sum_(k>i) L_ki x_k) rd_i, k ascending; L_ki at L[k + 6 i].
-     * (ctuArrayIndex: a cppcheck 2.10 false positive when it checks all configurations:
-     * its whole-program pass takes the caller's buffer size from the float build and the
-     * offset from the double build. The indices are constants below 6 and 36.) */
-    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
-    const symgen_real x5 = y[5] * rd[5];
-    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
-    const symgen_real x4 = (y[4] - (Z + L[29] * x5)) * rd[4];
-    const symgen_real x3 = (y[3] - (Z + L[22] * x4 + L[23] * x5)) * rd[3];
-    const symgen_real x2 = (y[2] - (Z + L[15] * x3 + L[16] * x4 + L[17] * x5)) * rd[2];
-    const symgen_real x1 = (y[1] - (Z + L[8] * x2 + L[9] * x3 + L[10] * x4 + L[11] * x5)) * rd[1];
-    const symgen_real x0 =
-        (y[0] - (Z + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5)) * rd[0];
-    x[0] = x0;
-    x[1] = x1;
-    x[2] = x2;
-    x[3] = x3;
-    x[4] = x4;
-    x[5] = x5;
-}
-
-static inline void solve6(const symgen_real L[36], const symgen_real rd[6],
-                          const symgen_real b[6], symgen_real x[6])
-{
-    symgen_real z[6];
-    forward6(L, rd, b, z);
-    backward6(L, rd, z, x);
-}
-
-static inline symgen_real dot6(const symgen_real a[6], const symgen_real x[6])
-{
-    return Z + a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3] + a[4] * x[4] + a[5] * x[5];
-}
-
-void symgen_k_forward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
-                       symgen_real y[6])
-{
-    forward6(L, rd, b, y);
-}
-
-void symgen_k_backward6(const symgen_real L[36], const symgen_real rd[6], const symgen_real y[6],
-                        symgen_real x[6])
-{
-    backward6(L, rd, y, x);
-}
-
 void symgen_k_solve6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
                      symgen_real x[6])
 {
@@ -707,8 +730,6 @@ symgen_real symgen_k_dot6(const symgen_real a[6], const symgen_real x[6])
 {
     return dot6(a, x);
 }
-
-#undef Z
 
 symgen_status_t symgen_k_sigma6(const symgen_real Mc[36], const symgen_real L[36],
                                 const symgen_real rd[6], symgen_real lambda_c2, symgen_real *sigma)

@@ -144,16 +144,17 @@ static int terms_all_finite(const symgen_terms_t *t, int n)
  * always, H in modes 2-5, Hs in modes 4-5 (r_0 is never used by a step). */
 static int terms_used_finite(const symgen_terms_t *t, int n, int mode)
 {
-    const int use_H = (mode != SYMGEN_MODE_POSE);
-    const int use_Hs = (mode == SYMGEN_MODE_POSITION_BASE) || (mode == SYMGEN_MODE_ORIENTATION_BASE);
+    const int use_H = (mode != SYMGEN_MODE_POSE) ? 1 : 0;
+    const int use_Hs =
+        ((mode == SYMGEN_MODE_POSITION_BASE) || (mode == SYMGEN_MODE_ORIENTATION_BASE)) ? 1 : 0;
     symgen_real s = symgen_k_sum(6 * n, t->Jg, SYMGEN_R(0.0));
     s = symgen_k_sum(3 * n, t->Jlm_w, s);
     s = symgen_k_sum(3, t->p_e, s);
     s = symgen_k_sum(9, t->R_e, s);
-    if (use_H) {
+    if (use_H != 0) {
         s = symgen_k_sum(3 * n, t->H, s);
     }
-    if (use_Hs) {
+    if (use_Hs != 0) {
         s = symgen_k_sum(9, t->Hs, s);
     }
     if (SYMGEN_IS_FINITE(s)) {
@@ -161,7 +162,8 @@ static int terms_used_finite(const symgen_terms_t *t, int n, int mode)
     }
     return symgen_k_finite(6 * n, t->Jg) && symgen_k_finite(3 * n, t->Jlm_w)
         && symgen_k_finite(3, t->p_e) && symgen_k_finite(9, t->R_e)
-        && (!use_H || symgen_k_finite(3 * n, t->H)) && (!use_Hs || symgen_k_finite(9, t->Hs));
+        && ((use_H == 0) || symgen_k_finite(3 * n, t->H))
+        && ((use_Hs == 0) || symgen_k_finite(9, t->Hs));
 }
 
 symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real quat[4],
@@ -345,8 +347,8 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
             sc->b[3 + i] = ang[i];
         }
     } else {
-        const int pos = (mode == SYMGEN_MODE_POSITION) || (mode == SYMGEN_MODE_POSITION_BASE);
-        const int row = pos ? 0 : 3; /* G_v: Jg rows 0-2, G_w: rows 3-5 */
+        const int pos = ((mode == SYMGEN_MODE_POSITION) || (mode == SYMGEN_MODE_POSITION_BASE)) ? 1 : 0;
+        const int row = (pos != 0) ? 0 : 3; /* G_v: Jg rows 0-2, G_w: rows 3-5 */
         for (j = 0; j < n; ++j) {
             for (i = 0; i < 3; ++i) {
                 sc->A[i + 6 * j] = T->H[i + 3 * j];
@@ -356,7 +358,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
         A = sc->A;
         for (i = 0; i < 3; ++i) {
             sc->b[i] = top[i];
-            sc->b[3 + i] = pos ? lin[i] : ang[i];
+            sc->b[3 + i] = (pos != 0) ? lin[i] : ang[i];
         }
     }
     if (!symgen_k_finite(6, sc->b)) {
