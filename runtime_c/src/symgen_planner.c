@@ -120,8 +120,9 @@ static symgen_status_t check_planner(const symgen_planner_t *pl)
 
 /* ---- the model ---- */
 
-/* Every term (the first n columns) finite: one sum over all of them, entry tests only if
- * that sum is not finite. */
+/* Every term (its first n columns) finite, as docs/planner.md step 1 and the public
+ * symgen_model_eval require (r_0, and H, H_s in the modes that do not use them, included):
+ * one sum over all of them, entry tests only if that sum is not finite. */
 static int terms_all_finite(const symgen_terms_t *t, int n)
 {
     symgen_real s = symgen_k_sum(9, t->Hs, SYMGEN_R(0.0));
@@ -138,32 +139,6 @@ static int terms_all_finite(const symgen_terms_t *t, int n)
         && symgen_k_finite(6 * n, t->Jg) && symgen_k_finite(3 * n, t->Jlm_w)
         && symgen_k_finite(3, t->p_e) && symgen_k_finite(9, t->R_e)
         && symgen_k_finite(3, t->r_0);
-}
-
-/* The terms a step of this mode uses finite (docs/planner.md step 1): Jg, Jlm_w, p_e, R_e
- * always, H in modes 2-5, Hs in modes 4-5 (r_0 is never used by a step). */
-static int terms_used_finite(const symgen_terms_t *t, int n, int mode)
-{
-    const int use_H = (mode != SYMGEN_MODE_POSE) ? 1 : 0;
-    const int use_Hs =
-        ((mode == SYMGEN_MODE_POSITION_BASE) || (mode == SYMGEN_MODE_ORIENTATION_BASE)) ? 1 : 0;
-    symgen_real s = symgen_k_sum(6 * n, t->Jg, SYMGEN_R(0.0));
-    s = symgen_k_sum(3 * n, t->Jlm_w, s);
-    s = symgen_k_sum(3, t->p_e, s);
-    s = symgen_k_sum(9, t->R_e, s);
-    if (use_H != 0) {
-        s = symgen_k_sum(3 * n, t->H, s);
-    }
-    if (use_Hs != 0) {
-        s = symgen_k_sum(9, t->Hs, s);
-    }
-    if (SYMGEN_IS_FINITE(s)) {
-        return 1;
-    }
-    return symgen_k_finite(6 * n, t->Jg) && symgen_k_finite(3 * n, t->Jlm_w)
-        && symgen_k_finite(3, t->p_e) && symgen_k_finite(9, t->R_e)
-        && ((use_H == 0) || symgen_k_finite(3 * n, t->H))
-        && ((use_Hs == 0) || symgen_k_finite(9, t->Hs));
 }
 
 symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real quat[4],
@@ -195,12 +170,20 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
 
 /* ---- the path ---- */
 
-/* p_d, R_d, v_d, w_d, w0_d at a finite t (the path was validated at init). */
-static void path_at(const symgen_planner_t *pl, symgen_real t, symgen_real p_d[3],
-                    symgen_real R_d[9], symgen_real v_d[3], symgen_real w_d[3], symgen_real w0_d[3])
+/* p_d, R_d, v_d, w_d, w0_d at a finite t. The checks are those of the public
+ * symgen_rot_axis_angle and symgen_mat3_mul this used to call, which data can fail although
+ * init validated the configuration: SYMGEN_ERR_NONFINITE when the angle s(t) phi_e is not
+ * finite (s overflows for extreme t_s: a = v / t_s) or R_d is not, SYMGEN_ERR_RANGE when
+ * u_e is not a unit vector (init accepts the axis-angle of any finite R_e of the model; for
+ * a huge one |e| overflows and u_e = e / |e| is 0). Outputs are then partly written. */
+static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen_real p_d[3],
+                               symgen_real R_d[9], symgen_real v_d[3], symgen_real w_d[3],
+                               symgen_real w0_d[3])
 {
     symgen_real s;
     symgen_real sdot;
+    symgen_real angle;
+    symgen_real nu;
     symgen_real Rot[9];
     int i;
     symgen_k_profile(pl->config.t_f, pl->config.t_s, t, &s, &sdot);
@@ -210,15 +193,24 @@ static void path_at(const symgen_planner_t *pl, symgen_real t, symgen_real p_d[3
         w_d[i] = (pl->u_e[i] * pl->phi_e) * sdot;
         w0_d[i] = (pl->u_b[i] * pl->phi_b) * sdot;
     }
-    symgen_k_rot_axis_angle(pl->u_e, s * pl->phi_e, Rot);
+    angle = s * pl->phi_e;
+    if (!SYMGEN_IS_FINITE(angle)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    nu = SYMGEN_SQRT(pl->u_e[0] * pl->u_e[0] + pl->u_e[1] * pl->u_e[1] + pl->u_e[2] * pl->u_e[2]);
+    if (!(SYMGEN_FABS(nu - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
+        return SYMGEN_ERR_RANGE;
+    }
+    symgen_k_rot_axis_angle(pl->u_e, angle, Rot);
     symgen_k_mat3_mul(Rot, pl->R0e, R_d);
+    return symgen_k_finite(9, R_d) ? SYMGEN_OK : SYMGEN_ERR_NONFINITE;
 }
 
 /* The path at t into the scratch area (what stage_rates reads). */
-static void path_to_scratch(symgen_planner_t *pl, symgen_real t)
+static symgen_status_t path_to_scratch(symgen_planner_t *pl, symgen_real t)
 {
     symgen_planner_scratch_t *sc = &pl->scratch;
-    path_at(pl, t, sc->p_d, sc->R_d, sc->v_d, sc->w_d, sc->w0_d);
+    return path_at(pl, t, sc->p_d, sc->R_d, sc->v_d, sc->w_d, sc->w0_d);
 }
 
 symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real t,
@@ -242,7 +234,10 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
     if (!SYMGEN_IS_FINITE(t)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    path_at(planner, t, pd, Rd, vd, wd, w0d);
+    st = path_at(planner, t, pd, Rd, vd, wd, w0d);
+    if (st != SYMGEN_OK) {
+        return st;
+    }
     if (p_d != NULL) {
         copy_n(3, pd, p_d);
     }
@@ -292,7 +287,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     if (pl->model->eval_terms(quat, theta, &sc->terms) != 0) {
         return SYMGEN_ERR_MODEL;
     }
-    if (!terms_used_finite(T, n, mode)) {
+    if (!terms_all_finite(T, n)) {
         return SYMGEN_ERR_MODEL;
     }
     *progress = PROGRESS_POSE;
@@ -593,9 +588,11 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     copy_n(3, u_b, planner->u_b);
     planner->phi_b = phi_b;
     {
-        unsigned char *p = (unsigned char *)&planner->scratch;
+        /* the scratch area and the struct's trailing padding (so that every byte of a
+         * planner is defined after init: callers may copy or compare whole structs) */
+        unsigned char *p = (unsigned char *)planner;
         size_t b;
-        for (b = 0; b < sizeof planner->scratch; ++b) {
+        for (b = offsetof(symgen_planner_t, scratch); b < sizeof *planner; ++b) {
             p[b] = 0u;
         }
     }
@@ -628,9 +625,15 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     dt = planner->config.dt;
     t = (symgen_real)planner->k * dt;
 
+    st = path_to_scratch(planner, t);
+    if (st != SYMGEN_OK) {
+        zero_info(info);
+        info->k = planner->k;
+        info->t = t;
+        return st;
+    }
     info->k = planner->k;
     info->t = t;
-    path_to_scratch(planner, t);
     copy_n(3, sc->p_d, info->p_d);
     copy_n(9, sc->R_d, info->R_d);
 
@@ -670,7 +673,10 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
             /* stages 2, 3 at t + dt/2 from x + (dt/2) k_(s-1), stage 4 at t + dt from x + dt k_3 */
             const symgen_real c = (s < 3) ? h2 : dt;
             if (s != 2) {
-                path_to_scratch(planner, t + c);
+                st = path_to_scratch(planner, t + c);
+                if (st != SYMGEN_OK) {
+                    return st; /* info keeps stage 1's diagnostics */
+                }
             }
             for (i = 0; i < n; ++i) {
                 sc->theta[i] = planner->theta[i] + c * sc->qdot[s - 1][i];
@@ -735,7 +741,10 @@ symgen_status_t symgen_planner_observe(const symgen_planner_t *planner, symgen_s
     zero_info(&inf);
     inf.k = planner->k;
     inf.t = t;
-    path_at(planner, t, inf.p_d, inf.R_d, v_d, w_d, w0_d);
+    st = path_at(planner, t, inf.p_d, inf.R_d, v_d, w_d, w0_d);
+    if (st != SYMGEN_OK) {
+        return st;
+    }
     st = symgen_model_eval(planner->model, planner->quat, planner->theta, &terms);
     if (st != SYMGEN_OK) {
         *info = inf;

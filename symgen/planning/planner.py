@@ -213,10 +213,6 @@ class Planner:
         jg = [(at["Jg"] + r, at["Jg"] + 6 * n, 6) for r in range(6)]
         h = [(at["H"] + r, at["H"] + 3 * n, 3) for r in range(3)]
         self._rows = jg if sc.mode == 1 else h + (jg[0:3] if sc.mode in (2, 4) else jg[3:6])
-        # the outputs a step of this mode uses (step 1: only these must be finite)
-        used = ["Jg", "Jlm_w", "p_e", "R_e"] + (["H"] if sc.mode != 1 else []) + (["Hs"] if sc.mode in (4, 5) else [])
-        size = dict(zip((f.name_out(i) for i in range(f.n_out())), sizes))
-        self._used = np.concatenate([np.arange(at[nm], at[nm] + size[nm]) for nm in used])
 
         self.lower, self.upper = sc.robot.lower_limits, sc.robot.upper_limits
         self._rate_limit = sc.robot.rate_limits.tolist()
@@ -234,13 +230,11 @@ class Planner:
             self._base_dir = [0.0, 0.0, 0.0]
 
     # step 1
-    def eval_terms(self, quat, theta, used_only: bool = False) -> bool:
-        """Evaluate the model at (quat, theta); True when its outputs are finite (all of
-        them, or with used_only those the step of this mode uses, as the C step checks)."""
+    def eval_terms(self, quat, theta) -> bool:
         self._quat[:] = quat
         self._theta[:] = theta
         self._eval()
-        return bool(np.isfinite(self._out[self._used] if used_only else self._out).all())
+        return bool(np.isfinite(self._out).all())
 
     def desired(self, t: float):
         """(p_d, R_d) on the path at t."""
@@ -250,7 +244,7 @@ class Planner:
     def rates(self, quat, theta, t: float) -> Rates:
         """Steps 1-8 at state (quat, theta), time t."""
         sc = self.sc
-        if not self.eval_terms(quat, theta, used_only=True):
+        if not self.eval_terms(quat, theta):
             return Rates(Status.MODEL)
         v = self._out.tolist()
         at, n, mode = self._at, self.n, sc.mode
