@@ -19,10 +19,10 @@
  * five paper scenarios, bytes below the caller, the generated xu2008 model and libm
  * included; static = worst case from -fstack-usage along the call graph, measured = stack
  * painting over all 10,000 steps):
- *   Cortex-M4F, float, SYMGEN_MAX_N 6:   1,664 B static, 1,228 B measured
- *     (symgen_planner_step 176 + stage_rates 152 + model glue 64 + CasADi code 800 +
+ *   Cortex-M4F, float, SYMGEN_MAX_N 6:   1,656 B static, 1,220 B measured
+ *     (symgen_planner_step 184 + stage_rates 136 + model glue 64 + CasADi code 800 +
  *      cosf argument reduction 472, the last never reached by the paper angles);
- *   Cortex-M7, double, SYMGEN_MAX_N 6:   2,940 B static, 2,252 B measured.
+ *   Cortex-M7, double, SYMGEN_MAX_N 6:   2,932 B static, 2,244 B measured.
  * sizeof(symgen_planner_t) there: 1,536 B (M4 float) and 3,048 B (M7 double), of which
  * the scratch area is 1,244 B and 2,488 B (symgen_sizeof_planner(),
  * symgen_sizeof_planner_scratch()). Other builds: the frames scale with sizeof(symgen_real),
