@@ -379,6 +379,10 @@ def run(quick: bool = False) -> dict:
         opts.append(bench_options.run(None, random_n=12))
     res["options"] = opts
     res["lean"] = bench_lean.run("xu2008", quick=quick)
+    if not quick:
+        import bench_nlp
+
+        bench_nlp.main()  # writes bench/nlp_times.json, rendered in the NLP section
     res["elapsed_s"] = time.perf_counter() - t0
     return res
 

@@ -14,6 +14,7 @@ add_library(symgen_runtime STATIC
   src/symgen_abi.c
   src/symgen_dls.c
   src/symgen_linalg.c
+  src/symgen_playback.c
   src/symgen_planner.c
   src/symgen_profile.c
   src/symgen_quat.c)

@@ -11,6 +11,7 @@ SYMGEN_RUNTIME_SRC := \
     $(SYMGEN_RUNTIME_DIR)/src/symgen_abi.c \
     $(SYMGEN_RUNTIME_DIR)/src/symgen_dls.c \
     $(SYMGEN_RUNTIME_DIR)/src/symgen_linalg.c \
+    $(SYMGEN_RUNTIME_DIR)/src/symgen_playback.c \
     $(SYMGEN_RUNTIME_DIR)/src/symgen_planner.c \
     $(SYMGEN_RUNTIME_DIR)/src/symgen_profile.c \
     $(SYMGEN_RUNTIME_DIR)/src/symgen_quat.c
