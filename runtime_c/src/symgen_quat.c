@@ -4,6 +4,7 @@
 #include <stddef.h>
 
 #include "symgen_kernels.h"
+#include "symgen_linalg.h"
 #include "symgen_math.h"
 
 static int finite_n(int n, const symgen_real *x)
@@ -257,27 +258,16 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
     symgen_real ne;
     symgen_real c;
     symgen_real ang;
+    symgen_status_t st;
     int i;
     int j;
-    int k;
     if ((R0 == NULL) || (Rf == NULL) || (u == NULL) || (phi == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!finite_n(9, R0) || !finite_n(9, Rf)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    /* D = Rf R0^T */
-    for (j = 0; j < 3; ++j) {
-        for (i = 0; i < 3; ++i) {
-            symgen_real acc = SYMGEN_R(0.0);
-            for (k = 0; k < 3; ++k) {
-                acc += Rf[i + 3 * k] * R0[j + 3 * k];
-            }
-            D[i + 3 * j] = acc;
-        }
-    }
-    if (!finite_n(9, D)) {
-        return SYMGEN_ERR_NONFINITE;
+    /* D = Rf R0^T (SYMGEN_ERR_NONFINITE for non-finite inputs or product) */
+    st = symgen_mat3_mul_bt(Rf, R0, D);
+    if (st != SYMGEN_OK) {
+        return st;
     }
     /* e = vee((D - D^T) / 2): [D21 - D12, D02 - D20, D10 - D01] / 2 */
     e[0] = SYMGEN_R(0.5) * (D[2 + 3 * 1] - D[1 + 3 * 2]);
