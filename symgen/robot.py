@@ -23,10 +23,10 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputFileError
+from .joints import JOINT_TYPES, JointKind, kinds_of
 from .rotations import ELEMENTARY
 
 ROBOTS_DIR = Path(__file__).parent / "robots"
-JOINT_TYPES = ("revolute", "prismatic")
 ORTHONORMAL_TOL = 1e-9
 UNIT_AXIS_TOL = 1e-9
 INERTIA_REL_TOL = 1e-12
@@ -101,6 +101,11 @@ class Robot:
     @property
     def rate_limits(self) -> np.ndarray:
         return np.array([l.rate_limit for l in self.links])
+
+    @property
+    def joint_kinds(self) -> tuple[JointKind, ...]:
+        """The joint kinds (symgen/joints.py), in joint order."""
+        return kinds_of(self.links)
 
 
 # --------------------------------------------------------------------------- validation
