@@ -28,24 +28,31 @@ class JointKind:
     translates: bool       # theta translates the child frame along the axis
     unit: str              # SI unit of theta: "rad" or "m"
     rate_unit: str         # SI unit of theta-dot
-    display_unit: str      # unit shown to people (CSV columns, tables, figures, scenario files)
+    display_unit: str      # unit shown to people and written in files (robot and scenario
+                           # files, CSV columns, tables, figures)
     display_rate_unit: str
     display_scale: float   # display value = SI value * display_scale
+    # SI value = display value * si_scale. Stored, not computed as 1 / display_scale, so that
+    # from_display is exactly np.radians (x * (pi / 180)): x / (180 / pi) differs from it in
+    # the last bit for about one value in nine, which would move limits and planner results.
+    si_scale: float
 
     def to_display(self, value):
-        """SI -> display units (also for rates and accelerations: the scale is the same)."""
+        """SI -> display units (also for rates and accelerations: the scale is the same);
+        for revolute joints exactly np.degrees."""
         return value * self.display_scale
 
     def from_display(self, value):
-        """Display units (as in scenario files) -> SI."""
-        return value / self.display_scale
+        """Display units (as in robot and scenario files) -> SI; for revolute joints exactly
+        np.radians."""
+        return value * self.si_scale
 
 
 REVOLUTE = JointKind("revolute", rotates=True, translates=False, unit="rad", rate_unit="rad/s",
                      display_unit="deg", display_rate_unit="deg/s",
-                     display_scale=math.degrees(1.0))
+                     display_scale=math.degrees(1.0), si_scale=math.radians(1.0))
 PRISMATIC = JointKind("prismatic", rotates=False, translates=True, unit="m", rate_unit="m/s",
-                      display_unit="m", display_rate_unit="m/s", display_scale=1.0)
+                      display_unit="m", display_rate_unit="m/s", display_scale=1.0, si_scale=1.0)
 
 KINDS: dict[str, JointKind] = {k.name: k for k in (REVOLUTE, PRISMATIC)}
 JOINT_TYPES = tuple(KINDS)
