@@ -57,6 +57,16 @@ def inv3_sym(a):
     )
 
 
+def _motion(kind, rotation, translation):
+    """A joint column: the part of the joint's rotation (about its axis) plus the part of its
+    translation (along it), as `kind` (symgen.joints) says; each built only when present,
+    so a revolute or prismatic joint gives exactly its one term."""
+    parts = ([rotation()] if kind.rotates else []) + ([translation()] if kind.translates else [])
+    if not parts:
+        raise ValueError(f"joint kind {kind.name!r} neither rotates nor translates")
+    return parts[0] if len(parts) == 1 else parts[0] + parts[1]
+
+
 @dataclass
 class Expressions:
     """The SX expressions of the model (for builders that need more than the Functions)."""
@@ -78,15 +88,13 @@ def expressions(robot: Robot) -> Expressions:
     A = R0
     p_rel, k_list, r_rel, A_list = [], [], [], []
     p = ca.mtimes(R0, ca.DM(robot.b0))
+    kinds = robot.joint_kinds
     for i, link in enumerate(robot.links):
         pre = ca.mtimes(A, ca.DM(link.rotation))
         k = ca.mtimes(pre, ca.DM(link.axis))
-        if link.joint == "revolute":
-            A = ca.mtimes(pre, axis_rot(link.axis, theta[i]))
-            r = p + ca.mtimes(A, ca.DM(link.a))
-        else:
-            A = pre
-            r = p + k * theta[i] + ca.mtimes(A, ca.DM(link.a))
+        A = ca.mtimes(pre, axis_rot(link.axis, theta[i])) if kinds[i].rotates else pre
+        r = p + k * theta[i] if kinds[i].translates else p
+        r = r + ca.mtimes(A, ca.DM(link.a))
         p_rel.append(p)
         k_list.append(k)
         r_rel.append(r)
@@ -105,12 +113,11 @@ def expressions(robot: Robot) -> Expressions:
     zero3 = ca.SX.zeros(3, 1)
 
     def col_T(j, point):
-        if robot.links[j].joint == "revolute":
-            return ca.cross(k_list[j], point - p_j[j])
-        return k_list[j]
+        """Velocity of `point` (on a link outboard of joint j) per unit rate of joint j."""
+        return _motion(kinds[j], lambda: ca.cross(k_list[j], point - p_j[j]), lambda: k_list[j])
 
     def col_R(j):
-        return k_list[j] if robot.links[j].joint == "revolute" else zero3
+        return k_list[j] if kinds[j].rotates else zero3
 
     J_T = [ca.horzcat(*[col_T(j, r_b[i]) if j <= i else zero3 for j in range(n)]) for i in range(n)]
     J_R = [ca.horzcat(*[col_R(j) if j <= i else zero3 for j in range(n)]) for i in range(n)]
@@ -144,12 +151,9 @@ def expressions(robot: Robot) -> Expressions:
         c_j = c_j + m[j] * r_b[j]
         I_j = I_j + inertia_about_origin(A_list[j], link.body.inertia, m[j], r_b[j])
         k = k_list[j]
-        if link.joint == "revolute":
-            T_cols[j] = ca.cross(k, c_j - M_j * p_j[j])
-            H_cols[j] = ca.mtimes(I_j, k) - ca.cross(c_j, ca.cross(k, p_j[j]))
-        else:
-            T_cols[j] = M_j * k
-            H_cols[j] = ca.cross(c_j, k)
+        T_cols[j] = _motion(kinds[j], lambda: ca.cross(k, c_j - M_j * p_j[j]), lambda: M_j * k)
+        H_cols[j] = _motion(kinds[j], lambda: ca.mtimes(I_j, k) - ca.cross(c_j, ca.cross(k, p_j[j])),
+                            lambda: ca.cross(c_j, k))
     J_Tw = ca.horzcat(*T_cols)
     H = ca.horzcat(*H_cols)
     H_s = I_j + inertia_about_origin(R0, robot.base.inertia, robot.base.mass, r0)
@@ -175,6 +179,21 @@ FK_OUTPUTS = ["r_0", "R_0", "p", "k", "r", "p_e", "R_e"]
 MATRIX_FUNCTIONS = ["Jb", "Jm", "JTw", "Hw", "Hwphi", "Hs", "H", "Jlm_v", "Jlm_w", "Jg", "Gv", "Gw"]
 # Everything one planner step needs, in one function so the expression graph is shared.
 STEP_OUTPUTS = ["Hs", "H", "Jg", "Jlm_w", "p_e", "R_e", "r_0"]
+# Function name -> its outputs: fk, the matrices (one output each, named as the function), step.
+FUNCTION_OUTPUTS = {"fk": FK_OUTPUTS, **{name: [name] for name in MATRIX_FUNCTIONS}, "step": STEP_OUTPUTS}
+
+
+def function(ex: Expressions, name: str, outputs: list[str], symbol: str | None = None) -> ca.Function:
+    """The casadi Function `symbol` (default `name`) of (quat, theta) -> the dense `outputs`.
+
+    Built with CasADi's common-subexpression elimination (`cse`, SXFunction option since
+    3.6): the expressions are written for reading, so the same subexpression is often built
+    twice (the w*w of R_0 in every diagonal entry, the inertia rotations of eq. (2) and of
+    the composite bodies, ...); cse merges nodes that compute the same operation on the
+    same operands, which changes no value (measured: step 2053 -> 1998 instructions, fk
+    545 -> 507, outputs bit-identical at 2000 random states)."""
+    return ca.Function(symbol or name, [ex.quat, ex.theta], [ca.densify(ex.values[o]) for o in outputs],
+                       INPUTS, outputs, {"cse": True})
 
 
 class Model:
@@ -183,24 +202,13 @@ class Model:
 
     def __init__(self, robot: Robot):
         self.robot = robot
-        ex = expressions(robot)
-        self.expr = ex
-        v = ex.values
-        args = [ex.quat, ex.theta]
-
-        def fn(name, outs):
-            return ca.Function(name, args, [ca.densify(v[o]) for o in outs], INPUTS, outs)
-
-        self.fk = fn("fk", FK_OUTPUTS)
-        for name in MATRIX_FUNCTIONS:
-            setattr(self, name, ca.Function(name, args, [ca.densify(v[name])], INPUTS, [name]))
-        self.step = fn("step", STEP_OUTPUTS)
+        self.expr = expressions(robot)
+        for name, outs in FUNCTION_OUTPUTS.items():
+            setattr(self, name, function(self.expr, name, outs))
 
     @property
     def functions(self) -> dict[str, ca.Function]:
-        out = {"fk": self.fk, "step": self.step}
-        out.update({name: getattr(self, name) for name in MATRIX_FUNCTIONS})
-        return out
+        return {name: getattr(self, name) for name in FUNCTION_OUTPUTS}
 
 
 def build(robot: Robot) -> Model:

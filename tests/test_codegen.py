@@ -1,10 +1,13 @@
-"""Code generation: determinism, committed files up to date, strict C build, C vs CasADi."""
+"""Code generation: determinism, committed files up to date, strict C build, C vs CasADi,
+what is exported by default and with --functions."""
 from __future__ import annotations
 
 import ctypes
 import json
+import re
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import casadi as ca
@@ -30,6 +33,9 @@ C_VS_CASADI_TOL = 1e-12
 # states), so 1e-5 leaves a margin of ~14x while still catching a double/float mix-up.
 FLOAT_VS_DOUBLE_TOL = 1e-5
 N_STATES = 200
+# The committed paper-robot expression code (step + fk only); issue 10 target.
+MAX_EXPR_LINES = 3000
+OPT_IN = [f for f in generator.KNOWN_FUNCTIONS if f not in generator.DEFAULT_FUNCTIONS]
 
 
 def rel_err(a, b) -> float:
@@ -109,6 +115,11 @@ def test_c_literal_is_exact():
         assert np.float32(float(c_literal(x, "float")[:-1])) == np.float32(x)
 
 
+def _cli_generate(*args):
+    return subprocess.run([sys.executable, "-m", "symgen.cli", "generate", *map(str, args)],
+                          capture_output=True, text=True, cwd=ROOT)
+
+
 def test_bad_precision_and_bad_robot_write_nothing(tmp_path):
     with pytest.raises(generator.CodegenError, match="precision"):
         generator.generate(symgen.load_robot("xu2008"), "half")
@@ -117,10 +128,61 @@ def test_bad_precision_and_bad_robot_write_nothing(tmp_path):
     out = tmp_path / "out"
     out.mkdir()
     (out / "keep.txt").write_text("old")
-    r = subprocess.run([str(Path(ROOT / ".venv" / "bin" / "python")), "-m", "symgen.cli", "generate", str(bad),
-                        "--out", str(out)], capture_output=True, text=True)
+    r = _cli_generate(bad, "--out", out)
     assert r.returncode == 1 and "base.mass" in r.stderr and "bad.toml" in r.stderr
     assert [p.name for p in out.iterdir()] == ["keep.txt"]
+
+
+def test_default_exports_only_what_the_runtime_calls():
+    """generated/ holds step (the planner's call, through <robot>_eval_terms) and fk only."""
+    m = json.loads((GENERATED / "xu2008" / "manifest.json").read_text())
+    assert sorted(m["functions"]) == sorted(generator.DEFAULT_FUNCTIONS) and m["opt_in_functions"] == []
+    for d in ("xu2008", "xu2008_float"):
+        expr = (GENERATED / d / "xu2008_expr.c").read_text()
+        assert expr.count("\n") <= MAX_EXPR_LINES, expr.count("\n")
+        exported = set(re.findall(r"CASADI_SYMBOL_EXPORT int (xu2008_\w+)\(const casadi_real\*\* arg", expr))
+        assert exported == {"xu2008_step", "xu2008_fk"}, exported
+        glue = (GENERATED / d / "xu2008_model.c").read_text() + (GENERATED / d / "xu2008_model.h").read_text()
+        assert set(re.findall(r"xu2008_eval_(\w+)\(", glue)) == {"terms", "step", "fk"}
+
+
+def test_opt_in_functions_are_exported_and_recorded(tmp_path):
+    out = tmp_path / "gen"
+    r = _cli_generate("xu2008", "--out", out, "--functions", "Gv, Jg")
+    assert r.returncode == 0, r.stderr
+    m = json.loads((out / "manifest.json").read_text())
+    assert list(m["functions"]) == ["Gv", "Jg", "fk", "step"]  # sorted keys
+    assert m["opt_in_functions"] == ["Jg", "Gv"]                # emission order (KNOWN_FUNCTIONS)
+    glue = (out / "xu2008_model.c").read_text()
+    assert "int xu2008_eval_Jg(" in glue and "int xu2008_eval_Gv(" in glue and "xu2008_eval_H(" not in glue
+    assert "--functions Jg,Gv" in (out / "README.md").read_text()
+    # the API takes the same names, as a list or one string, and gives the same files
+    robot = symgen.load_robot("xu2008")
+    files = {f.name: f.text for f in generator.generate(robot, "double", ["Gv", "Jg"])}
+    assert files == {f.name: f.text for f in generator.generate(robot, "double", "Jg,Gv")}
+    assert files == {p.name: p.read_text() for p in out.iterdir()}
+
+
+def test_unknown_function_is_one_line_and_writes_nothing(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "keep.txt").write_text("old")
+    r = _cli_generate("xu2008", "--out", out, "--functions", "Jg,Jacobian")
+    assert r.returncode == 1 and r.stdout == ""
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in r.stderr, r.stderr
+    assert "--functions" in lines[0] and "'Jacobian'" in lines[0] and "Gv" in lines[0], lines[0]
+    assert [p.name for p in out.iterdir()] == ["keep.txt"]
+    with pytest.raises(generator.CodegenError, match="unknown function 'nope'.*known: step, fk"):
+        generator.generate(symgen.load_robot("xu2008"), "double", ["nope"])
+
+
+def test_write_failure_is_one_line(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    r = _cli_generate("xu2008", "--out", blocker / "gen")
+    assert r.returncode == 1 and len(r.stderr.strip().splitlines()) == 1 and "cannot write" in r.stderr, r.stderr
+    assert blocker.read_text() == "not a folder"
 
 
 def _compile_shared(gen_dir: Path, out: Path, extra=()):
@@ -133,12 +195,18 @@ def _compile_shared(gen_dir: Path, out: Path, extra=()):
 
 
 @pytest.fixture(scope="module")
-def libs(tmp_path_factory):
+def full(tmp_path_factory):
+    """xu2008 with every function (--functions all the opt-in ones), double and float, in a
+    temporary folder, built as shared libraries."""
     d = tmp_path_factory.mktemp("cg")
-    return {
-        "double": _compile_shared(GENERATED / "xu2008", d / "libxu2008.so"),
-        "float": _compile_shared(GENERATED / "xu2008_float", d / "libxu2008f.so", ["-DSYMGEN_USE_FLOAT"]),
-    }
+    robot = symgen.load_robot("xu2008")
+    out = {}
+    for precision, extra in (("double", []), ("float", ["-DSYMGEN_USE_FLOAT"])):
+        gen = d / f"gen_{precision}"
+        generator.write_folder(generator.generate(robot, precision, OPT_IN), gen)
+        out[precision] = _compile_shared(gen, d / f"libxu2008_{precision}.so", extra)
+        out[f"{precision}_dir"] = gen
+    return out
 
 
 def _eval_wrapper(lib, robot, fname, f, q, th, ctype):
@@ -151,27 +219,26 @@ def _eval_wrapper(lib, robot, fname, f, q, th, ctype):
     return outs
 
 
-def test_generated_c_matches_casadi(libs):
+def test_generated_c_matches_casadi(full):
     """Every dense wrapper, at 200 random states, against the CasADi Function."""
     robot = symgen.load_robot("xu2008")
     model = symgen.build(robot)
-    lib = ctypes.CDLL(str(libs["double"]))
+    lib = ctypes.CDLL(str(full["double"]))
     worst = {}
     for q, th in random_states(robot, N_STATES, 1):
         for fname, f in model.functions.items():
-            if fname not in generator.EXPORTED:
-                continue
             got = _eval_wrapper(lib, robot, fname, f, q, th, ctypes.c_double)
             for i, g in enumerate(got):
                 e = rel_err(g, np.array(f.call([q, th])[i]).ravel(order="F"))
                 worst[fname] = max(worst.get(fname, 0.0), e)
+    assert sorted(worst) == sorted(generator.KNOWN_FUNCTIONS)
     assert max(worst.values()) <= C_VS_CASADI_TOL, worst
 
 
-def test_float_build_close_to_double(libs):
+def test_float_build_close_to_double(full):
     robot = symgen.load_robot("xu2008")
     model = symgen.build(robot)
-    lib = ctypes.CDLL(str(libs["float"]))
+    lib = ctypes.CDLL(str(full["float"]))
     worst = 0.0
     for q, th in random_states(robot, N_STATES, 2):
         for fname in ("step", "Jg", "Gv"):
@@ -182,20 +249,37 @@ def test_float_build_close_to_double(libs):
     assert worst <= FLOAT_VS_DOUBLE_TOL, worst
 
 
-def test_null_arguments_are_rejected(libs):
-    lib = ctypes.CDLL(str(libs["double"]))
+def test_null_arguments_are_rejected(full, tmp_path):
+    lib = ctypes.CDLL(str(full["double"]))
     q = np.array([1.0, 0, 0, 0])
     assert lib.xu2008_eval_Jg(q.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), None, None) == -1
+    committed = ctypes.CDLL(str(_compile_shared(GENERATED / "xu2008", tmp_path / "lib.so")))
+    assert committed.xu2008_eval_fk(q.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), None, *[None] * 7) == -1
+    assert committed.xu2008_eval_terms(q.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), None, None) == -1
 
 
-def test_casadi_external_round_trip(tmp_path):
+def test_committed_c_matches_casadi(tmp_path):
+    """The committed (default) folder: step and fk against CasADi."""
+    robot = symgen.load_robot("xu2008")
+    model = symgen.build(robot)
+    lib = ctypes.CDLL(str(_compile_shared(GENERATED / "xu2008", tmp_path / "lib.so")))
+    worst = 0.0
+    for q, th in random_states(robot, 50, 6):
+        for fname in generator.DEFAULT_FUNCTIONS:
+            f = model.functions[fname]
+            for i, g in enumerate(_eval_wrapper(lib, robot, fname, f, q, th, ctypes.c_double)):
+                worst = max(worst, rel_err(g, np.array(f.call([q, th])[i]).ravel(order="F")))
+    assert worst <= C_VS_CASADI_TOL, worst
+
+
+def test_casadi_external_round_trip(full, tmp_path):
     """casadi.external loads the compiled expression code back into Python (CasADi's loader
     reads sparsity patterns as 64-bit casadi_int, so this build overrides the int choice)."""
     robot = symgen.load_robot("xu2008")
     model = symgen.build(robot)
     out = tmp_path / "libext.so"
     r = subprocess.run(["cc", "-O2", "-fPIC", "-shared", "-Dcasadi_int=long long",
-                        str(GENERATED / "xu2008" / "xu2008_expr.c"), "-o", str(out), "-lm"],
+                        str(full["double_dir"] / "xu2008_expr.c"), "-o", str(out), "-lm"],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     ext = ca.external("xu2008_Jg", str(out))
@@ -214,7 +298,7 @@ def test_two_robots_link_into_one_library(tmp_path):
                         f"-I{gen_other}", *srcs, "-o", str(out), "-lm"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     lib = ctypes.CDLL(str(out))
-    assert lib.xu2008_eval_Jg and getattr(lib, f"{other.name}_eval_Jg")
+    assert lib.xu2008_eval_step and getattr(lib, f"{other.name}_eval_step")
     nm = subprocess.run(["nm", "-g", "--defined-only", str(out)], capture_output=True, text=True).stdout
     syms = [line.split()[-1] for line in nm.splitlines() if line.split()[1] in "TDRB"]
     assert all(s.startswith(("xu2008_", other.name + "_")) or s.startswith("_") for s in syms), syms
@@ -223,7 +307,7 @@ def test_two_robots_link_into_one_library(tmp_path):
 def test_random_robot_codegen_matches_casadi(tmp_path):
     robot = random_robot_file(5, seed=4, prismatic=True)
     gen = tmp_path / robot.name
-    generator.write_folder(generator.generate(robot, "double"), gen)
+    generator.write_folder(generator.generate(robot, "double", ["Jg"]), gen)
     lib = ctypes.CDLL(str(_compile_shared(gen, tmp_path / "lib.so")))
     model = symgen.build(robot)
     for q, th in random_states(robot, 30, 5):

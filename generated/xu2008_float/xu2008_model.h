@@ -21,7 +21,9 @@
 #error "xu2008 was generated in float: define SYMGEN_USE_FLOAT"
 #endif
 
-/* Output sizes (numbers of reals) of the dense wrappers below. */
+/* Output sizes (numbers of reals) of the dense wrappers below, one block per exported
+ * function (step and fk always; others when generated with --functions). */
+#define XU2008_HAS_step 1
 #define XU2008_step_SZ_Hs 9
 #define XU2008_step_SZ_H 18
 #define XU2008_step_SZ_Jg 36
@@ -29,6 +31,7 @@
 #define XU2008_step_SZ_p_e 3
 #define XU2008_step_SZ_R_e 9
 #define XU2008_step_SZ_r_0 3
+#define XU2008_HAS_fk 1
 #define XU2008_fk_SZ_r_0 3
 #define XU2008_fk_SZ_R_0 9
 #define XU2008_fk_SZ_p 18
@@ -36,13 +39,6 @@
 #define XU2008_fk_SZ_r 18
 #define XU2008_fk_SZ_p_e 3
 #define XU2008_fk_SZ_R_e 9
-#define XU2008_Hs_SZ_Hs 9
-#define XU2008_H_SZ_H 18
-#define XU2008_Jlm_v_SZ_Jlm_v 18
-#define XU2008_Jlm_w_SZ_Jlm_w 18
-#define XU2008_Jg_SZ_Jg 36
-#define XU2008_Gv_SZ_Gv 36
-#define XU2008_Gw_SZ_Gw 36
 
 /* The planner's model: n, limits and eval_terms (Hs, H, Jg, Jlm_w, p_e, R_e, r_0). */
 extern const symgen_model_t xu2008_model;
@@ -54,12 +50,5 @@ int xu2008_eval_terms(const symgen_real quat[4], const symgen_real *theta, symge
  * hold the *_SZ_* reals above. They return SYMGEN_OK, SYMGEN_ERR_NULL or SYMGEN_ERR_MODEL. */
 int xu2008_eval_step(const symgen_real quat[4], const symgen_real theta[6], symgen_real Hs[9], symgen_real H[18], symgen_real Jg[36], symgen_real Jlm_w[18], symgen_real p_e[3], symgen_real R_e[9], symgen_real r_0[3]);
 int xu2008_eval_fk(const symgen_real quat[4], const symgen_real theta[6], symgen_real r_0[3], symgen_real R_0[9], symgen_real p[18], symgen_real k[18], symgen_real r[18], symgen_real p_e[3], symgen_real R_e[9]);
-int xu2008_eval_Hs(const symgen_real quat[4], const symgen_real theta[6], symgen_real Hs[9]);
-int xu2008_eval_H(const symgen_real quat[4], const symgen_real theta[6], symgen_real H[18]);
-int xu2008_eval_Jlm_v(const symgen_real quat[4], const symgen_real theta[6], symgen_real Jlm_v[18]);
-int xu2008_eval_Jlm_w(const symgen_real quat[4], const symgen_real theta[6], symgen_real Jlm_w[18]);
-int xu2008_eval_Jg(const symgen_real quat[4], const symgen_real theta[6], symgen_real Jg[36]);
-int xu2008_eval_Gv(const symgen_real quat[4], const symgen_real theta[6], symgen_real Gv[36]);
-int xu2008_eval_Gw(const symgen_real quat[4], const symgen_real theta[6], symgen_real Gw[36]);
 
 #endif /* XU2008_MODEL_H */

@@ -1,4 +1,5 @@
-"""`generate(robot, precision)`: the generated C folder for one robot, as in-memory files.
+"""`generate(robot, precision, functions)`: the generated C folder for one robot, as in-memory
+files. It exports what the runtime calls (step, fk) and the opt-in `functions`.
 
 Stages (nothing is written until all succeed):
 1. the robot is already validated (symgen.robot); the model is built (symgen.model);
@@ -20,13 +21,17 @@ from pathlib import Path
 import casadi as ca
 
 from .. import __version__
-from ..model import FK_OUTPUTS, MATRIX_FUNCTIONS, STEP_OUTPUTS, Model, build
+from ..model import FUNCTION_OUTPUTS, Expressions, expressions, function
 from ..robot import Robot
 from . import postprocess, render
 
 PRECISIONS = ("double", "float")
-# The Functions exported to C, beside `step` (the planner's single call).
-EXPORTED = ["step", "fk"] + [f for f in MATRIX_FUNCTIONS if f not in ("Jb", "Jm", "JTw", "Hw", "Hwphi")]
+# Always exported: what the runtime calls (`step` through <robot>_eval_terms, one call per
+# planner step) and the forward kinematics.
+DEFAULT_FUNCTIONS = ("step", "fk")
+# Every function `functions=` / `--functions` may add (symgen.model's Functions), in the
+# order they are emitted.
+KNOWN_FUNCTIONS = tuple(DEFAULT_FUNCTIONS) + tuple(f for f in FUNCTION_OUTPUTS if f not in DEFAULT_FUNCTIONS)
 
 
 @dataclass(frozen=True)
@@ -51,15 +56,25 @@ def _function_info(prefix: str, name: str, f: ca.Function) -> dict:
             "sz_arg": int(f.sz_arg()), "sz_res": int(f.sz_res()), "n_instructions": int(f.n_instructions())}
 
 
-def _casadi_code(prefix: str, model: Model, precision: str, workdir: Path) -> tuple[str, str, list[dict]]:
-    v, ex = model.expr.values, model.expr
-    outputs = {"step": STEP_OUTPUTS, "fk": FK_OUTPUTS}
+def exported_functions(functions=()) -> list[str]:
+    """The defaults plus the opt-in `functions` (names, or one comma-separated string), in
+    KNOWN_FUNCTIONS order; CodegenError naming the unknown ones and the known names."""
+    if isinstance(functions, str):
+        functions = [f.strip() for f in functions.split(",") if f.strip()]
+    unknown = [f for f in functions if f not in KNOWN_FUNCTIONS]
+    if unknown:
+        raise CodegenError(f"--functions: unknown function{'s' if len(unknown) > 1 else ''} "
+                           f"{', '.join(map(repr, unknown))} (known: {', '.join(KNOWN_FUNCTIONS)})")
+    wanted = set(DEFAULT_FUNCTIONS) | set(functions)
+    return [f for f in KNOWN_FUNCTIONS if f in wanted]
+
+
+def _casadi_code(prefix: str, ex: Expressions, names: list[str], precision: str,
+                 workdir: Path) -> tuple[str, str, list[dict]]:
     infos, cg = [], ca.CodeGenerator(f"{prefix}_expr.c", {
         "with_header": True, "casadi_real": precision, "casadi_int": "int", "verbose": False})
-    for name in EXPORTED:
-        outs = outputs.get(name, [name])
-        f = ca.Function(f"{prefix}_{name}", [ex.quat, ex.theta], [ca.densify(v[o]) for o in outs],
-                        ["quat", "theta"], outs)
+    for name in names:
+        f = function(ex, name, FUNCTION_OUTPUTS[name], symbol=f"{prefix}_{name}")
         cg.add(f)
         infos.append(_function_info(prefix, name, f))
     cg.generate(str(workdir) + os.sep)
@@ -68,13 +83,16 @@ def _casadi_code(prefix: str, model: Model, precision: str, workdir: Path) -> tu
     return c_text, h_text, infos
 
 
-def generate(robot: Robot, precision: str = "double") -> list[GeneratedFile]:
+def generate(robot: Robot, precision: str = "double", functions=()) -> list[GeneratedFile]:
+    """The generated folder's files. Exports DEFAULT_FUNCTIONS plus the opt-in `functions`
+    (e.g. ("Jg", "Gv") or "Jg,Gv"; see KNOWN_FUNCTIONS), each with its dense wrapper
+    <robot>_eval_<name>."""
     if precision not in PRECISIONS:
         raise CodegenError(f"precision must be one of {PRECISIONS}, got {precision!r}")
+    names = exported_functions(functions)
     prefix = robot.name
-    model = build(robot)
     with tempfile.TemporaryDirectory(prefix="symgen-cg-") as tmp:
-        c_text, h_text, infos = _casadi_code(prefix, model, precision, Path(tmp))
+        c_text, h_text, infos = _casadi_code(prefix, expressions(robot), names, precision, Path(tmp))
     c_text = postprocess.mark_unused_parameters(c_text)
     if precision == "float":
         c_text = postprocess.to_single_precision(c_text)
@@ -83,7 +101,8 @@ def generate(robot: Robot, precision: str = "double") -> list[GeneratedFile]:
         if left:
             raise CodegenError(f"float build still computes in double: {sorted(set(left))[:10]}")
     files = [GeneratedFile(f"{prefix}_expr.c", c_text), GeneratedFile(f"{prefix}_expr.h", h_text)]
-    context = render.context(robot, precision, infos, __version__, ca.__version__)
+    context = render.context(robot, precision, infos, __version__, ca.__version__,
+                             [f for f in names if f not in DEFAULT_FUNCTIONS])
     files += render.render_all(context)
     files.append(GeneratedFile("manifest.json", _manifest(context, files)))
     return files
@@ -95,6 +114,8 @@ def _manifest(context: dict, files: list[GeneratedFile]) -> str:
         "casadi_version": context["casadi_version"], "robot": context["robot"]["name"],
         "robot_sha256": context["robot"]["sha256"], "precision": context["precision"],
         "n": context["robot"]["n"],
+        # what `--functions` added to the defaults (regenerate with the same list)
+        "opt_in_functions": context["opt_in_functions"],
         "functions": {f["name"]: {"symbol": f["symbol"], "n_instructions": f["n_instructions"],
                                   "outputs": [o["name"] for o in f["outputs"]]} for f in context["functions"]},
         "files": {f.name: hashlib.sha256(f.text.encode()).hexdigest() for f in sorted(files, key=lambda f: f.name)},

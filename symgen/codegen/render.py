@@ -25,14 +25,15 @@ def c_literal(x: float, precision: str) -> str:
     return text + ("f" if precision == "float" else "")
 
 
-def context(robot: Robot, precision: str, functions: list[dict], symgen_version: str, casadi_version: str) -> dict:
+def context(robot: Robot, precision: str, functions: list[dict], symgen_version: str, casadi_version: str,
+            opt_in_functions: list[str] = ()) -> dict:
     lit = lambda x: c_literal(x, precision)  # noqa: E731
     return {
         "robot": {
             "name": robot.name, "NAME": robot.name.upper(), "n": robot.n,
             "description": robot.description, "sha256": robot.sha256,
             "total_mass": lit(robot.total_mass),
-            "joint_types": [l.joint for l in robot.links],
+            "joint_types": [kind.name for kind in robot.joint_kinds],
             "link_names": [l.name for l in robot.links],
             "lower": [lit(x) for x in robot.lower_limits],
             "upper": [lit(x) for x in robot.upper_limits],
@@ -42,6 +43,7 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
         "precision": precision,
         "is_float": precision == "float",
         "functions": functions,
+        "opt_in_functions": list(opt_in_functions),
         "symgen_version": symgen_version,
         "casadi_version": casadi_version,
     }
