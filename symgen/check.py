@@ -15,7 +15,7 @@ def summary(robot) -> str:
     fk = m.fk(quat=np.array([1.0, 0.0, 0.0, 0.0]), theta=np.zeros(robot.n))
     r0 = np.array(fk["r_0"]).ravel()
     pe = np.array(fk["p_e"]).ravel()
-    joints = ", ".join(f"{l.name}:{l.joint[0]}" for l in robot.links)
+    joints = ", ".join(f"{l.name}:{l.kind.name[0]}" for l in robot.links)
     return "\n".join([
         f"robot      {robot.name}  ({robot.source})",
         f"           {robot.description}",

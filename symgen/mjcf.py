@@ -67,6 +67,14 @@ def _inertial(pos, body) -> str:
             f'fullinertia="{_fullinertia(body.inertia)}"/>')
 
 
+def _mjcf_joint_type(link) -> str:
+    """MuJoCo's one-coordinate joints: `hinge` rotates about the axis, `slide` translates."""
+    kind = link.kind
+    if kind.rotates != kind.translates:
+        return "hinge" if kind.rotates else "slide"
+    raise ValueError(f"link {link.name!r}: MuJoCo has no single joint for joint kind {kind.name!r}")
+
+
 def robot_to_mjcf(robot: Robot, timestep: float = 0.001) -> str:
     """The MJCF text of `robot` (see the module docstring for the names and conventions)."""
     if not timestep > 0:
@@ -85,7 +93,7 @@ def robot_to_mjcf(robot: Robot, timestep: float = 0.001) -> str:
     indent = "      "
     offset = robot.b0  # position of joint i in the parent body's frame
     for i, link in enumerate(robot.links, start=1):
-        jtype = "hinge" if link.joint == "revolute" else "slide"
+        jtype = _mjcf_joint_type(link)
         lo, hi = link.limits
         out += [
             f'{indent}<body name="{link_body(i)}" pos="{_nums(offset)}" quat="{_quat(link.rotation)}">',

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .joints import PRISMATIC, REVOLUTE
 from .robot import Body, Link, Robot, parse_robot_text
 from .rotations import axis_angle_matrix
 
@@ -32,11 +33,11 @@ def random_robot(n: int, seed: int = 0, prismatic: bool = False) -> Robot:
     for i in range(n):
         axis = rng.normal(size=3)
         axis /= np.linalg.norm(axis)
-        joint = "prismatic" if prismatic and rng.uniform() < 1 / 3 else "revolute"
-        lim = (-np.pi, np.pi) if joint == "revolute" else (-0.5, 0.5)
+        kind = PRISMATIC if prismatic and rng.uniform() < 1 / 3 else REVOLUTE
+        lim = (-np.pi, np.pi) if kind.rotates else (-0.5, 0.5)  # rad or m
         links.append(
             Link(
-                name=f"L{i + 1}", joint=joint, axis=axis, rotation=_random_rotation(rng),
+                name=f"L{i + 1}", joint=kind.name, axis=axis, rotation=_random_rotation(rng),
                 body=Body(float(rng.uniform(1, 10)), _random_inertia(rng, 0.1)),
                 a=rng.uniform(-0.4, 0.4, 3), b=rng.uniform(-0.4, 0.4, 3),
                 limits=lim, rate_limit=1.0,
@@ -64,11 +65,11 @@ def robot_to_toml(robot: Robot) -> str:
     out = [f'name = "{robot.name}"', f'description = "{robot.description}"', "", "[base]",
            f"mass = {float(robot.base.mass)!r}", f"inertia = {_inertia(robot.base.inertia)}", f"b = {_vec(robot.b0)}"]
     for l in robot.links:
-        scale = np.degrees(1.0) if l.joint == "revolute" else 1.0
+        disp = l.kind.to_display  # robot files give limits and rates in display units
         out += ["", "[[link]]", f'name = "{l.name}"', f'joint = "{l.joint}"', f"axis = {_vec(l.axis)}",
                 f"rotation = {_mat(l.rotation)}", f"mass = {float(l.body.mass)!r}",
                 f"inertia = {_inertia(l.body.inertia)}", f"a = {_vec(l.a)}", f"b = {_vec(l.b)}",
-                f"limits = {_vec(np.array(l.limits) * scale)}", f"rate_limit = {float(l.rate_limit * scale)!r}"]
+                f"limits = {_vec(disp(np.array(l.limits)))}", f"rate_limit = {float(disp(l.rate_limit))!r}"]
     out += ["", "[end_effector]", f"rotation = {_mat(robot.ee_rotation)}", ""]
     return "\n".join(out)
 

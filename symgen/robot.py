@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputFileError
-from .joints import JOINT_TYPES, JointKind, kinds_of
+from .joints import JOINT_TYPES, JointKind, joint_kind, kinds_of
 from .rotations import ELEMENTARY
 
 ROBOTS_DIR = Path(__file__).parent / "robots"
@@ -56,14 +56,18 @@ class Body:
 @dataclass(frozen=True)
 class Link:
     name: str
-    joint: str            # "revolute" or "prismatic"
+    joint: str            # a joint kind name (symgen/joints.py JOINT_TYPES)
     axis: np.ndarray      # unit joint axis in the link frame (after C_i)
     rotation: np.ndarray  # C_i, fixed rotation from the parent frame
     body: Body
     a: np.ndarray         # joint i -> CoM i, link frame
     b: np.ndarray         # CoM i -> joint i+1 (or the end effector for the last link), link frame
-    limits: tuple[float, float]  # rad (revolute) or m (prismatic)
-    rate_limit: float     # rad/s or m/s
+    limits: tuple[float, float]  # SI: the kind's unit (rad, m)
+    rate_limit: float     # the kind's rate unit (rad/s, m/s)
+
+    @property
+    def kind(self) -> JointKind:
+        return joint_kind(self.joint)
 
 
 @dataclass(frozen=True)
@@ -287,10 +291,10 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
         rate = c.positive(t["rate_limit"], f"{w}.rate_limit") if "rate_limit" in t else None
         if any(x is None for x in (axis, rot, mass, inertia, a, b, lim, rate)) or joint not in JOINT_TYPES:
             continue
-        scale = math.radians(1.0) if joint == "revolute" else 1.0  # file: deg, deg/s or m, m/s
+        kind = joint_kind(joint)  # the file gives limits and rates in the kind's display units
         links.append(
             Link(lname, joint, axis, rot, Body(mass, inertia), a, b,
-                 (float(lim[0]) * scale, float(lim[1]) * scale), rate * scale)
+                 (kind.from_display(float(lim[0])), kind.from_display(float(lim[1]))), kind.from_display(rate))
         )
 
     ee = data.get("end_effector", {})

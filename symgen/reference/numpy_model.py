@@ -30,6 +30,9 @@ is analytic), which lets tests differentiate poses by the complex-step method.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Callable
+
 import numpy as np
 
 KEYS = ["r_0", "R_0", "p", "k", "r", "p_e", "R_e", "Jb", "Jm", "JTw", "Hw", "Hwphi",
@@ -84,6 +87,39 @@ def _parallel_axis(m: float, d: np.ndarray) -> np.ndarray:
     return m * ((d @ d) * np.eye(3) - np.outer(d, d))
 
 
+# --------------------------------------------------------------------------- joint kinds
+
+
+@dataclass(frozen=True)
+class _JointMotion:
+    """What one joint kind does, written here from its definition (not from symgen.joints):
+    its motion as a 4x4 transform in the joint frame, and the velocity of a point / the
+    angular velocity per unit joint rate, for the joint at p with world axis k."""
+
+    motion: Callable
+    point_velocity: Callable
+    angular_velocity: Callable
+
+
+_JOINT_MOTIONS = {
+    "revolute": _JointMotion(
+        motion=lambda axis, q, dt: _homog(rot=axis_quat_matrix(axis, q), dtype=dt),
+        point_velocity=lambda k, p, point: np.cross(k, point - p),
+        angular_velocity=lambda k: k),
+    "prismatic": _JointMotion(
+        motion=lambda axis, q, dt: _homog(trans=axis * q, dtype=dt),
+        point_velocity=lambda k, p, point: k,
+        angular_velocity=lambda k: np.zeros(3)),
+}
+
+
+def _kind(link) -> _JointMotion:
+    try:
+        return _JOINT_MOTIONS[link.joint]
+    except KeyError:
+        raise ValueError(f"numpy reference: no kinematics for joint kind {link.joint!r}") from None
+
+
 # --------------------------------------------------------------------------- kinematics
 
 
@@ -104,10 +140,7 @@ def kinematics(robot, R0, theta) -> dict:
         Tj = T @ _homog(rot=link.rotation, dtype=dt)  # joint frame: orientation A_{i-1} C_i
         p.append(Tj[:3, 3].copy())
         k.append(Tj[:3, :3] @ link.axis)
-        if link.joint == "revolute":
-            Tm = _homog(rot=axis_quat_matrix(link.axis, theta[i]), dtype=dt)
-        else:
-            Tm = _homog(trans=link.axis * theta[i], dtype=dt)
+        Tm = _kind(link).motion(link.axis, theta[i], dt)
         Tl = Tj @ Tm                                   # link frame at the joint, orientation A_i
         Tc = Tl @ _homog(trans=link.a, dtype=dt)       # link CoM
         r.append(Tc[:3, 3].copy())
@@ -136,11 +169,7 @@ def _point_jacobian(robot, kin, point, upto: int) -> np.ndarray:
     n = robot.n
     J = np.zeros((3, n))
     for j in range(min(upto + 1, n)):
-        kj = kin["k"][:, j]
-        if robot.links[j].joint == "revolute":
-            J[:, j] = np.cross(kj, point - kin["p"][:, j])
-        else:
-            J[:, j] = kj
+        J[:, j] = _kind(robot.links[j]).point_velocity(kin["k"][:, j], kin["p"][:, j], point)
     return J
 
 
@@ -148,8 +177,7 @@ def _rot_jacobian(robot, kin, upto: int) -> np.ndarray:
     n = robot.n
     J = np.zeros((3, n))
     for j in range(min(upto + 1, n)):
-        if robot.links[j].joint == "revolute":
-            J[:, j] = kin["k"][:, j]
+        J[:, j] = _kind(robot.links[j]).angular_velocity(kin["k"][:, j])
     return J
 
 

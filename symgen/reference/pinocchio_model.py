@@ -41,17 +41,21 @@ def _skew(v) -> np.ndarray:
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
+# Pinocchio's joint models per joint kind (by name): aligned with x, y, z, and unaligned.
+_JOINT_MODELS = {
+    "revolute": ((pin.JointModelRX, pin.JointModelRY, pin.JointModelRZ), pin.JointModelRevoluteUnaligned),
+    "prismatic": ((pin.JointModelPX, pin.JointModelPY, pin.JointModelPZ), pin.JointModelPrismaticUnaligned),
+}
+
+
 def _joint_model(joint: str, axis: np.ndarray):
-    aligned = {
-        "revolute": (pin.JointModelRX, pin.JointModelRY, pin.JointModelRZ),
-        "prismatic": (pin.JointModelPX, pin.JointModelPY, pin.JointModelPZ),
-    }[joint]
+    if joint not in _JOINT_MODELS:
+        raise ValueError(f"Pinocchio reference: no joint model for joint kind {joint!r}")
+    aligned, unaligned = _JOINT_MODELS[joint]
     for k in range(3):
         if np.array_equal(axis, np.eye(3)[k]):
             return aligned[k]()
-    if joint == "revolute":
-        return pin.JointModelRevoluteUnaligned(np.asarray(axis, dtype=float))
-    return pin.JointModelPrismaticUnaligned(np.asarray(axis, dtype=float))
+    return unaligned(np.asarray(axis, dtype=float))
 
 
 def build_pinocchio_model(robot: Robot) -> tuple[pin.Model, int]:
