@@ -63,7 +63,7 @@ def joint_kind(name: str) -> JointKind:
     try:
         return KINDS[name]
     except KeyError:
-        raise KeyError(f"unknown joint kind {name!r} (known: {', '.join(JOINT_TYPES)})") from None
+        raise KeyError(f"unknown joint kind {name!r} (known: {', '.join(KINDS)})") from None
 
 
 def kinds_of(links: Iterable) -> tuple[JointKind, ...]:

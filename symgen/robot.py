@@ -23,7 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputFileError
-from .joints import JOINT_TYPES, JointKind, joint_kind, kinds_of
+from . import joints
+from .joints import JointKind, joint_kind, kinds_of
 from .rotations import ELEMENTARY
 
 ROBOTS_DIR = Path(__file__).parent / "robots"
@@ -237,6 +238,12 @@ class _Checker:
         return self.fail(fld, f"must be a rotation string like 'Rz(90) Rx(-90)' or a 3x3 matrix, got {v!r}")
 
 
+def _known_kind(joint) -> bool:
+    """A joint kind symgen/joints.py defines (looked up at call time, so a kind registered
+    there is accepted without touching this file)."""
+    return isinstance(joint, str) and joint in joints.KINDS
+
+
 def _parse(data: dict, source: str, sha: str) -> Robot:
     c = _Checker()
     c.keys(data, TOP_KEYS, {"name", "base", "link"}, "")
@@ -276,8 +283,8 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
             c.fail(f"{w}.name", f"duplicate link name {lname!r} (also link[{seen_names[lname]}])")
         seen_names.setdefault(lname, i)
         joint = t.get("joint")
-        if "joint" in t and joint not in JOINT_TYPES:
-            c.fail(f"{w}.joint", f"must be one of {JOINT_TYPES}, got {joint!r}")
+        if "joint" in t and not _known_kind(joint):
+            c.fail(f"{w}.joint", f"must be one of {tuple(joints.KINDS)}, got {joint!r}")
         axis = c.axis(t.get("axis", [0.0, 0.0, 1.0]), f"{w}.axis")
         rot = c.rotation(t.get("rotation", "I"), f"{w}.rotation")
         mass = c.positive(t["mass"], f"{w}.mass") if "mass" in t else None
@@ -289,7 +296,7 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
             c.fail(f"{w}.limits", f"lower limit must be below the upper limit, got {lim.tolist()}")
             lim = None
         rate = c.positive(t["rate_limit"], f"{w}.rate_limit") if "rate_limit" in t else None
-        if any(x is None for x in (axis, rot, mass, inertia, a, b, lim, rate)) or joint not in JOINT_TYPES:
+        if any(x is None for x in (axis, rot, mass, inertia, a, b, lim, rate)) or not _known_kind(joint):
             continue
         kind = joint_kind(joint)  # the file gives limits and rates in the kind's display units
         links.append(
