@@ -10,16 +10,21 @@ option(SYMGEN_RUNTIME_FLOAT "Build the runtime in single precision" OFF)
 set(SYMGEN_RUNTIME_MAX_N "12" CACHE STRING "Largest number of joints the planner is sized for")
 option(SYMGEN_RUNTIME_TESTS "Build the runtime unit tests" OFF)
 
-add_library(symgen_runtime STATIC
-  src/symgen_abi.c
-  src/symgen_dls.c
-  src/symgen_linalg.c
-  src/symgen_playback.c
-  src/symgen_planner.c
-  src/symgen_profile.c
-  src/symgen_quat.c)
+# The sources: the one list in sources.mk (its lines "    src/<file>.c \\"; the trailing
+# backslash escapes CMake's list separator, hence one MATCHALL over the matched lines).
+file(STRINGS "${CMAKE_CURRENT_LIST_DIR}/sources.mk" SYMGEN_RUNTIME_SOURCE_LINES REGEX "^[ \t]+src/[A-Za-z0-9_]+\\.c")
+string(REGEX MATCHALL "src/[A-Za-z0-9_]+\\.c" SYMGEN_RUNTIME_SOURCE_NAMES "${SYMGEN_RUNTIME_SOURCE_LINES}")
+set(SYMGEN_RUNTIME_SOURCES "")
+foreach(src IN LISTS SYMGEN_RUNTIME_SOURCE_NAMES)
+  list(APPEND SYMGEN_RUNTIME_SOURCES "${CMAKE_CURRENT_LIST_DIR}/${src}")
+endforeach()
+if(NOT SYMGEN_RUNTIME_SOURCES)
+  message(FATAL_ERROR "no sources found in ${CMAKE_CURRENT_LIST_DIR}/sources.mk")
+endif()
+add_library(symgen_runtime STATIC ${SYMGEN_RUNTIME_SOURCES})
 set_target_properties(symgen_runtime PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-target_include_directories(symgen_runtime PUBLIC "${CMAKE_CURRENT_LIST_DIR}/include")
+target_include_directories(symgen_runtime PUBLIC "${CMAKE_CURRENT_LIST_DIR}/include"
+                           PRIVATE "${CMAKE_CURRENT_LIST_DIR}/src")
 target_compile_definitions(symgen_runtime PUBLIC SYMGEN_MAX_N=${SYMGEN_RUNTIME_MAX_N})
 if(SYMGEN_RUNTIME_FLOAT)
   target_compile_definitions(symgen_runtime PUBLIC SYMGEN_USE_FLOAT)
@@ -35,9 +40,11 @@ endif()
 
 if(SYMGEN_RUNTIME_TESTS)
   enable_testing()
-  add_executable(symgen_runtime_tests tests/test_runtime.c tests/toy_model.c)
+  file(GLOB SYMGEN_RUNTIME_TEST_SOURCES "${CMAKE_CURRENT_LIST_DIR}/tests/test_*.c")
+  add_executable(symgen_runtime_tests ${SYMGEN_RUNTIME_TEST_SOURCES} tests/toy_model.c)
   set_target_properties(symgen_runtime_tests PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
-  target_include_directories(symgen_runtime_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}/tests")
+  target_include_directories(symgen_runtime_tests PRIVATE "${CMAKE_CURRENT_LIST_DIR}/tests"
+                             "${CMAKE_CURRENT_LIST_DIR}/src")
   target_link_libraries(symgen_runtime_tests PRIVATE symgen_runtime)
   add_test(NAME symgen_runtime_tests COMMAND symgen_runtime_tests)
 endif()

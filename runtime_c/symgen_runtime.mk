@@ -2,17 +2,15 @@
 #   include path/to/runtime_c/symgen_runtime.mk
 #   SRC    += $(SYMGEN_RUNTIME_SRC)
 #   CFLAGS += $(addprefix -I,$(SYMGEN_RUNTIME_INC))
-# Precision and size are compile-time options of every file that includes the headers:
+# Precision and size are compile-time options of every file that includes symgen.h:
 #   CFLAGS += -DSYMGEN_USE_FLOAT        single precision (the generated model must match)
 #   CFLAGS += -DSYMGEN_MAX_N=<n>        size the planner for at most n joints (default 12)
+#   CFLAGS += -DSYMGEN_MAX_M=<m>        largest task dimension (default 6)
 # The runtime needs only <math.h> (link with -lm on hosted targets) and C99.
+# SYMGEN_RUNTIME_INC is the public include directory (symgen.h); the sources find their
+# private header (src/internal.h) by themselves.
 SYMGEN_RUNTIME_DIR := $(patsubst %/,%,$(dir $(lastword $(MAKEFILE_LIST))))
-SYMGEN_RUNTIME_SRC := \
-    $(SYMGEN_RUNTIME_DIR)/src/symgen_abi.c \
-    $(SYMGEN_RUNTIME_DIR)/src/symgen_dls.c \
-    $(SYMGEN_RUNTIME_DIR)/src/symgen_linalg.c \
-    $(SYMGEN_RUNTIME_DIR)/src/symgen_playback.c \
-    $(SYMGEN_RUNTIME_DIR)/src/symgen_planner.c \
-    $(SYMGEN_RUNTIME_DIR)/src/symgen_profile.c \
-    $(SYMGEN_RUNTIME_DIR)/src/symgen_quat.c
+include $(SYMGEN_RUNTIME_DIR)/sources.mk
+SYMGEN_RUNTIME_SRC := $(addprefix $(SYMGEN_RUNTIME_DIR)/,$(SYMGEN_RUNTIME_SOURCES))
 SYMGEN_RUNTIME_INC := $(SYMGEN_RUNTIME_DIR)/include
+SYMGEN_RUNTIME_PRIVATE_INC := $(SYMGEN_RUNTIME_DIR)/src

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symgen.planning.planner import run_python
+from symgen.planning.backends import run as run_backend
 from symgen.planning.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -94,7 +94,7 @@ def _firmware_tree(tmp: Path, sc, runtime_dir: str | None) -> Path:
 
 
 def _check_output(out: str, sc):
-    ref = run_python(sc)
+    ref = run_backend(sc, "python")
     vals = out.split()
     assert int(vals[0]) == sc.steps
     theta = np.array([float(v) for v in vals[1:7]])

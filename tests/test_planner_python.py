@@ -182,7 +182,7 @@ def test_run_log_shapes_and_last_row(paper):
 
 
 def test_status_enum_matches_c_header():
-    text = (REPO / "runtime_c" / "include" / "symgen_status.h").read_text()
+    text = (REPO / "runtime_c" / "include" / "symgen.h").read_text()
     c = {m.group(1): int(m.group(2)) for m in re.finditer(r"SYMGEN_(?:ERR_)?(\w+)\s*=\s*(-?\d+)", text)}
     assert c == {s.name: int(s) for s in Status}
 

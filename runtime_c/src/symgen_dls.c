@@ -1,11 +1,8 @@
 /* The damped-least-squares step: see symgen_dls.h. */
-#include "symgen_dls.h"
+#include "internal.h"
 
 #include <stddef.h>
 
-#include "symgen_kernels.h"
-#include "symgen_linalg.h"
-#include "symgen_math.h"
 
 symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt)
 {

@@ -2,10 +2,8 @@
  * arguments and call the kernels of symgen_kernels.h (at the end of this file; their inline
  * 6x6 building blocks are at the top), which the planner step also calls directly on data
  * it has validated. */
-#include "symgen_linalg.h"
+#include "internal.h"
 
-#include "symgen_kernels.h"
-#include "symgen_math.h"
 
 static int all_finite(int n, const symgen_real *x)
 {

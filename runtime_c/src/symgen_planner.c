@@ -5,15 +5,10 @@
  * remain inside a step are the data-dependent ones of docs/planner.md (model output,
  * overflow of A A^T, of b, of the rates, the pivots, the limits), each a combined test
  * (symgen_k_finite) with exactly the statuses of a per-entry test. */
-#include "symgen_planner.h"
+#include "internal.h"
 
 #include <stddef.h>
 
-#include "symgen_kernels.h"
-#include "symgen_linalg.h"
-#include "symgen_math.h"
-#include "symgen_profile.h"
-#include "symgen_quat.h"
 
 #define SYMGEN_PLANNER_MAGIC 0x53475031UL /* "SGP1" */
 

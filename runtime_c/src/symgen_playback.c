@@ -1,10 +1,8 @@
 /* Playback of an optimized joint table: see symgen_playback.h. */
-#include "symgen_playback.h"
+#include "internal.h"
 
 #include <stddef.h>
 
-#include "symgen_math.h"
-#include "symgen_quat.h"
 
 #define SYMGEN_PLAYBACK_MAGIC 0x53475042UL /* "SGPB" */
 #define SYMGEN_PLAYBACK_BISECT 32          /* 2^32 > SYMGEN_PLAYBACK_MAX_KNOTS */
@@ -441,14 +439,4 @@ symgen_status_t symgen_playback_get_state(const symgen_playback_t *pb, symgen_re
         *k = pb->k;
     }
     return SYMGEN_OK;
-}
-
-size_t symgen_sizeof_playback(void)
-{
-    return sizeof(symgen_playback_t);
-}
-
-size_t symgen_sizeof_joint_table(void)
-{
-    return sizeof(symgen_joint_table_t);
 }

@@ -1,10 +1,8 @@
 /* The trapezoidal path profile: see symgen_profile.h. */
-#include "symgen_profile.h"
+#include "internal.h"
 
 #include <stddef.h>
 
-#include "symgen_kernels.h"
-#include "symgen_math.h"
 
 symgen_status_t symgen_profile_check(symgen_real t_f, symgen_real t_s)
 {

@@ -1,11 +1,8 @@
 /* Quaternions and rotations: see symgen_quat.h. */
-#include "symgen_quat.h"
+#include "internal.h"
 
 #include <stddef.h>
 
-#include "symgen_kernels.h"
-#include "symgen_linalg.h"
-#include "symgen_math.h"
 
 static int finite_n(int n, const symgen_real *x)
 {

@@ -15,9 +15,13 @@ RT      := ..
 # $(BUILD)/test_*, which is a path either way.
 BUILD   ?= ./build
 WARN    := -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion -Werror
-CFLAGS_COMMON := $(WARN) -ffp-contract=off -I$(RT)/include -I.
-SRC     := $(wildcard $(RT)/src/*.c) toy_model.c test_runtime.c
-HDR     := $(wildcard $(RT)/include/*.h) toy_model.h
+# the runtime's sources: the one list, runtime_c/sources.mk
+include $(RT)/sources.mk
+LIB_SRC := $(addprefix $(RT)/,$(SYMGEN_RUNTIME_SOURCES))
+CFLAGS_COMMON := $(WARN) -ffp-contract=off -I$(RT)/include -I$(RT)/src -I.
+TEST_SRC := $(sort $(wildcard test_*.c))
+SRC     := $(LIB_SRC) toy_model.c $(TEST_SRC)
+HDR     := $(wildcard $(RT)/include/*.h) $(wildcard $(RT)/src/*.h) $(wildcard *.h)
 SAN     := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
 .PHONY: all double float asan asan-double asan-float maxn6 lint clean
@@ -50,21 +54,20 @@ asan: asan-double asan-float
 maxn6: $(BUILD)/test_maxn6
 	$(BUILD)/test_maxn6
 
-LIB_SRC := $(wildcard $(RT)/src/*.c)
 EXTRA_WARN := -Wmissing-prototypes -Wstrict-prototypes -Wcast-qual -Wundef -Wvla \
               -Wredundant-decls -Wswitch-default
 lint: | $(BUILD)
 	@for defs in "" "-DSYMGEN_USE_FLOAT" "-DSYMGEN_MAX_N=1" "-DSYMGEN_MAX_N=64" \
 	             "-DSYMGEN_USE_FLOAT -DSYMGEN_MAX_N=1"; do \
 	  for f in $(LIB_SRC); do \
-	    $(CC) $(WARN) $(EXTRA_WARN) -O2 $$defs -I$(RT)/include -c $$f -o $(BUILD)/lint.o || exit 1; \
+	    $(CC) $(WARN) $(EXTRA_WARN) -O2 $$defs -I$(RT)/include -I$(RT)/src -c $$f -o $(BUILD)/lint.o || exit 1; \
 	  done; \
 	done
 	@for f in $(LIB_SRC); do \
-	  $(CC) -std=c99 -O2 -fanalyzer -Werror -I$(RT)/include -c $$f -o $(BUILD)/lint.o || exit 1; \
+	  $(CC) -std=c99 -O2 -fanalyzer -Werror -I$(RT)/include -I$(RT)/src -c $$f -o $(BUILD)/lint.o || exit 1; \
 	done
 	@if grep -nE '\b(malloc|calloc|realloc|free|printf|fprintf|sprintf|puts|exit|abort)[[:space:]]*\(' \
-	    $(LIB_SRC) $(RT)/include/*.h; then echo "lint: forbidden call in the runtime"; exit 1; fi
+	    $(LIB_SRC) $(RT)/include/*.h $(RT)/src/*.h; then echo "lint: forbidden call in the runtime"; exit 1; fi
 	@echo "lint: runtime sources clean"
 
 clean:

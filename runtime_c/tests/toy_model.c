@@ -1,7 +1,7 @@
 /* Toy models for the runtime tests: see toy_model.h. */
 #include "toy_model.h"
 
-#include "symgen_math.h"
+#include "internal.h"
 
 static const symgen_real HS_DIAG[3] = { SYMGEN_R(3.0), SYMGEN_R(2.8), SYMGEN_R(3.2) };
 

@@ -8,7 +8,7 @@
 #ifndef TOY_MODEL_H
 #define TOY_MODEL_H
 
-#include "symgen_model.h"
+#include "symgen.h"
 
 extern const symgen_model_t toy_model;          /* n = 6, wide limits */
 extern const symgen_model_t toy_model7;         /* n = 7, redundant (if SYMGEN_MAX_N >= 7) */

@@ -1,0 +1,442 @@
+/* symgen runtime: the one public header.
+ *
+ * The velocity-level Cartesian path planner (docs/planner.md), the playback of an
+ * optimized joint trajectory, one validated model evaluation, the status names and the
+ * build/mode/field introspection a language binding reads instead of mirroring C.
+ *
+ * Build options (the same for every file that includes this header):
+ *   -DSYMGEN_USE_FLOAT       single precision (the generated model must be the float build)
+ *   -DSYMGEN_MAX_N=<n>       size the planner for at most n joints (default 12, 1..64)
+ *   -DSYMGEN_MAX_M=<m>       largest task dimension (rows of A; default 6, 6..16)
+ *
+ * Rules: C99, caller-owned memory, no allocation, no global state, no recursion, bounded
+ * loops. Every function returns a status; SYMGEN_OK means every output is finite and in
+ * its domain; on failure the caller's state is unchanged (exceptions stated per function).
+ * Storage is dense column-major: element (i, j) of an r x c matrix is at [i + r * j].
+ * Quaternions are [w x y z]. */
+#ifndef SYMGEN_H
+#define SYMGEN_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* ======================================================================== build options */
+
+#ifndef SYMGEN_MAX_N
+#define SYMGEN_MAX_N 12
+#endif
+#if (SYMGEN_MAX_N < 1) || (SYMGEN_MAX_N > 64)
+#error "SYMGEN_MAX_N must be in 1..64"
+#endif
+
+#ifndef SYMGEN_MAX_M
+#define SYMGEN_MAX_M 6
+#endif
+#if (SYMGEN_MAX_M < 6) || (SYMGEN_MAX_M > 16)
+#error "SYMGEN_MAX_M must be in 6..16 (the paper modes have m = 6)"
+#endif
+
+#ifdef SYMGEN_USE_FLOAT
+typedef float symgen_real;
+#define SYMGEN_REAL_IS_FLOAT 1
+#else
+typedef double symgen_real;
+#define SYMGEN_REAL_IS_FLOAT 0
+#endif
+
+/* ======================================================================== status */
+
+/* Returned by every runtime function: 0 is success, errors are negative. */
+typedef enum {
+    SYMGEN_OK = 0,
+    SYMGEN_ERR_NULL = -1,        /* null pointer argument */
+    SYMGEN_ERR_NONFINITE = -2,   /* NaN or Inf in an input */
+    SYMGEN_ERR_RANGE = -3,       /* out-of-range parameter or value */
+    SYMGEN_ERR_MODE = -4,        /* unknown mode, damping or integrator */
+    SYMGEN_ERR_SINGULAR = -5,    /* exact solve refused near a singularity */
+    SYMGEN_ERR_FACTOR = -6,      /* Cholesky failed although damping was applied */
+    SYMGEN_ERR_RATE_LIMIT = -7,  /* a joint rate exceeds its limit */
+    SYMGEN_ERR_JOINT_LIMIT = -8, /* a joint would leave its range */
+    SYMGEN_ERR_MODEL = -9,       /* the generated model returned an error */
+    SYMGEN_ERR_DONE = -10        /* the path is complete; no step left */
+} symgen_status_t;
+
+/* "SYMGEN_OK", ..., "SYMGEN_ERR_DONE"; "SYMGEN_STATUS_UNKNOWN" for any other value. */
+const char *symgen_status_name(symgen_status_t status);
+
+/* ======================================================================== the model */
+
+/* Everything one planner step needs at one state; only the first n columns are used. */
+typedef struct {
+    symgen_real Hs[9];                   /* H_s, 3x3 */
+    symgen_real H[3 * SYMGEN_MAX_N];     /* H, 3xn */
+    symgen_real Jg[6 * SYMGEN_MAX_N];    /* generalized Jacobian, 6xn */
+    symgen_real Jlm_w[3 * SYMGEN_MAX_N]; /* base angular velocity map, 3xn */
+    symgen_real p_e[3];                  /* end-effector position */
+    symgen_real R_e[9];                  /* end-effector rotation, 3x3 */
+    symgen_real r_0[3];                  /* base CoM position */
+} symgen_terms_t;
+
+/* Returns 0 on success, nonzero if the expression code failed. */
+typedef int (*symgen_eval_terms_fn)(const symgen_real quat[4], const symgen_real *theta,
+                                    symgen_terms_t *out);
+
+/* A generated folder (generated/<robot>/) defines one const symgen_model_t <robot>_model. */
+typedef struct {
+    const char *name;                /* robot name */
+    int n;                           /* number of joints, 1..SYMGEN_MAX_N */
+    symgen_eval_terms_fn eval_terms;
+    const symgen_real *lower;        /* n joint lower limits (rad or m) */
+    const symgen_real *upper;        /* n joint upper limits */
+    const symgen_real *rate_limit;   /* n joint rate limits (rad/s or m/s) */
+} symgen_model_t;
+
+/* One validated model evaluation: SYMGEN_ERR_NULL, SYMGEN_ERR_RANGE (model n),
+ * SYMGEN_ERR_NONFINITE (quat, theta), SYMGEN_ERR_MODEL (eval_terms returned nonzero or
+ * a NaN/Inf term). *terms is written only on SYMGEN_OK. */
+symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real quat[4],
+                                  const symgen_real *theta, symgen_terms_t *terms);
+
+/* ======================================================================== options */
+
+/* Damping (the zero value is deliberately invalid). */
+#define SYMGEN_DAMPING_CONSTANT 1 /* lambda = lambda_0 always */
+#define SYMGEN_DAMPING_ADAPTIVE 2 /* lambda^2 = lambda_max^2 (1 - (sigma/eps)^2) when sigma < eps */
+#define SYMGEN_DAMPING_NONE 3     /* exact solve; SYMGEN_ERR_SINGULAR when sigma < eps */
+
+/* Integrators (the zero value is deliberately invalid). */
+#define SYMGEN_INTEGRATOR_EULER 1 /* eq. (16) */
+#define SYMGEN_INTEGRATOR_RK4 2
+
+/* Paper modes (docs/planner.md; symgen_mode_info lists them with their task rows). */
+#define SYMGEN_MODE_POSE 1
+#define SYMGEN_MODE_POSITION 2
+#define SYMGEN_MODE_ORIENTATION 3
+#define SYMGEN_MODE_POSITION_BASE 4
+#define SYMGEN_MODE_ORIENTATION_BASE 5
+
+/* Largest number of steps of one run (t_f / dt). */
+#define SYMGEN_MAX_STEPS 2000000000L
+
+/* Relative tolerance on t_f being a whole multiple of dt: |N dt - t_f| <= rtol t_f
+ * (docs/planner.md: 1e-9; the float build uses 1e-6, since 2000 * 0.01f is already
+ * 1e-8 off). */
+#ifndef SYMGEN_DT_MULTIPLE_RTOL
+#if SYMGEN_REAL_IS_FLOAT
+#define SYMGEN_DT_MULTIPLE_RTOL 1e-6
+#else
+#define SYMGEN_DT_MULTIPLE_RTOL 1e-9
+#endif
+#endif
+
+/* ======================================================================== the planner
+ *
+ * Usage:
+ *   symgen_planner_t planner;              caller-owned, no allocation anywhere
+ *   symgen_config_t config = {...};
+ *   st = symgen_planner_init(&planner, &<robot>_model, &config, theta0, quat0);
+ *   while ((st = symgen_planner_step(&planner, &info)) == SYMGEN_OK) { ... }
+ *   st == SYMGEN_ERR_DONE after the last of symgen_planner_steps_total() steps.
+ *
+ * The state (theta, quat, k) may be read from the struct or copied out with
+ * symgen_planner_get_state(); it must not be written except through these functions. The
+ * model must outlive the planner. Everything a step computes lives in planner->scratch
+ * (OSQP-style workspace inside the caller-owned struct), so a step's stack holds only a
+ * few scalars and small vectors (measured stack and sizes: target/BENCHMARKS-target.md).
+ * One planner must not be stepped from two contexts at once; different planners are
+ * independent. */
+
+typedef struct {
+    int mode;                        /* a mode id of symgen_mode_info (1..5) */
+    int damping;                     /* SYMGEN_DAMPING_* */
+    int integrator;                  /* SYMGEN_INTEGRATOR_* */
+    symgen_real dt;                  /* control period, s, > 0 */
+    symgen_real t_f;                 /* total time, s, a whole multiple of dt */
+    symgen_real t_s;                 /* blend time, 0 < t_s <= t_f / 2 */
+    symgen_real lambda;              /* constant damping, 0 <= lambda < 1 */
+    symgen_real epsilon;             /* singular-region threshold on sigma, > 0 */
+    symgen_real lambda_max;          /* adaptive ceiling, 0 <= . < 1 (> 0 if adaptive) */
+    symgen_real feedback_gain;       /* closed-loop gain K, 1/s, >= 0 (0: open loop) */
+    symgen_real p_target[3];         /* absolute end-effector target position */
+    symgen_real R_target[9];         /* end-effector target rotation, column-major */
+    symgen_real quat_base_target[4]; /* base target attitude [w x y z] (steered modes;
+                                        always validated: pass quat0 when unused) */
+} symgen_config_t;
+
+/* Internal workspace types (members of symgen_planner_t so that the caller owns all the
+ * memory; their contents have no meaning to callers). */
+typedef struct {
+    symgen_real M[SYMGEN_MAX_M * SYMGEN_MAX_M]; /* M_c = A A^T + lambda_c^2 I, both triangles */
+    symgen_real md[SYMGEN_MAX_M];               /* diagonal of A A^T */
+    symgen_real L[SYMGEN_MAX_M * SYMGEN_MAX_M]; /* Cholesky factor of M_c, lower triangle */
+    symgen_real rd[SYMGEN_MAX_M];               /* 1 / L_jj */
+    symgen_real y[SYMGEN_MAX_M];                /* M_c^-1 b */
+} symgen_dls_work_t;
+
+typedef struct {
+    symgen_real lambda;      /* damping used (or attempted) */
+    symgen_real sigma;       /* smallest-singular-value estimate of A (0 if M failed to factor) */
+    int singular_region;     /* 1 when sigma < epsilon */
+} symgen_dls_report_t;
+
+typedef struct {
+    symgen_terms_t terms;                          /* step terms at the stage state */
+    symgen_real A[SYMGEN_MAX_M * SYMGEN_MAX_N];    /* task matrix, m x n, leading dim m */
+    symgen_dls_work_t dls;                         /* A A^T, its factor, M_c^-1 b */
+    symgen_dls_report_t rep;                       /* lambda, sigma, flag of the last stage */
+    symgen_real p_d[3];                            /* the path at the stage time */
+    symgen_real R_d[9];
+    symgen_real v_d[3];
+    symgen_real w_d[3];
+    symgen_real w0_d[3];
+    symgen_real b[SYMGEN_MAX_M];                   /* task velocity of the last stage */
+    symgen_real Aqdot[SYMGEN_MAX_M];               /* A qdot of the last stage */
+    symgen_real w0[3];                             /* base angular velocity of the last stage */
+    symgen_real qdot[4][SYMGEN_MAX_N];             /* joint rates of the stages (Euler: [0]) */
+    symgen_real kq[4][4];                          /* quaternion rates of the RK4 stages */
+    symgen_real theta[SYMGEN_MAX_N];               /* stage state, then the next state */
+    symgen_real quat[4];
+} symgen_planner_scratch_t;
+
+typedef struct {
+    uint32_t magic;                  /* set by a successful init */
+    int32_t n;                       /* joints (= model->n) */
+    int32_t k;                       /* steps taken; t_k = k dt */
+    int32_t n_steps;                 /* N = round(t_f / dt) */
+    const symgen_model_t *model;
+    symgen_config_t config;
+    /* state */
+    symgen_real theta[SYMGEN_MAX_N];
+    symgen_real quat[4];
+    /* the path, set up at init */
+    symgen_real p0[3];               /* p_e at the start */
+    symgen_real d[3];                /* p_target - p0 */
+    symgen_real R0e[9];              /* R_e at the start */
+    symgen_real u_e[3];              /* axis-angle of R_target R0e^T */
+    symgen_real phi_e;
+    symgen_real R0b[9];              /* R(quat0) */
+    symgen_real u_b[3];              /* axis-angle of R(quat_base_target) R0b^T */
+    symgen_real phi_b;
+    /* workspace (last, so that everything above is the planner's state and path) */
+    symgen_planner_scratch_t scratch;
+} symgen_planner_t;
+
+/* Diagnostics of one step (or of the current state, symgen_planner_observe). b and Aqdot
+ * hold the mode's m task rows (order: base rows, EE position, EE orientation, see
+ * symgen_mode_info); entries m..SYMGEN_MAX_M-1 are 0. */
+typedef struct {
+    int32_t k;                       /* step index of the state this row describes */
+    int32_t singular_region;         /* sigma < epsilon */
+    symgen_real t;                   /* t_k = k dt */
+    symgen_real qdot[SYMGEN_MAX_N];  /* joint rates (RK4: stage 1) */
+    symgen_real b[SYMGEN_MAX_M];     /* desired task velocity */
+    symgen_real Aqdot[SYMGEN_MAX_M]; /* achieved task velocity A qdot */
+    symgen_real lambda;              /* damping used */
+    symgen_real sigma;               /* smallest-singular-value estimate of A */
+    symgen_real p_e[3];              /* end-effector pose at the state before the step */
+    symgen_real R_e[9];
+    symgen_real p_d[3];              /* desired pose on the path at t */
+    symgen_real R_d[9];
+} symgen_step_info_t;
+
+/* Validate everything and set up the path. Checks, in this order: NULL pointers
+ * (SYMGEN_ERR_NULL, including the model's eval_terms and limit arrays); model n outside
+ * 1..SYMGEN_MAX_N (SYMGEN_ERR_RANGE); mode, damping, integrator (SYMGEN_ERR_MODE); NaN/Inf
+ * in the config, theta0, quat0 or the model's limits (SYMGEN_ERR_NONFINITE); ranges
+ * (SYMGEN_ERR_RANGE: lower >= upper, rate_limit <= 0, dt <= 0, t_f <= 0,
+ * t_s outside (0, t_f/2], t_f not a whole multiple of dt, more than SYMGEN_MAX_STEPS
+ * steps, lambda or lambda_max outside [0, 1), lambda_max = 0 with adaptive damping,
+ * epsilon <= 0, feedback_gain < 0, | |quat0| - 1 | or | |quat_base_target| - 1 | > 1e-6,
+ * R_target not a rotation within 1e-6, theta0 outside [lower, upper]); then one model
+ * evaluation at the start (SYMGEN_ERR_MODEL if it fails or returns NaN/Inf).
+ * theta0 holds model->n values; quat0 is kept as given (not renormalised).
+ * On failure *planner is not modified (not even its scratch area); on success the scratch
+ * area is zeroed. */
+symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_model_t *model,
+                                    const symgen_config_t *config, const symgen_real *theta0,
+                                    const symgen_real quat0[4]);
+
+/* One control period from t_k = k dt. SYMGEN_OK: the state advanced to k + 1 and info
+ * describes the step. SYMGEN_ERR_DONE (k = N): nothing written. Step failures
+ * (SYMGEN_ERR_MODEL, _SINGULAR, _FACTOR, _RATE_LIMIT, _JOINT_LIMIT, _NONFINITE): the
+ * planner STATE is unchanged (theta, quat, k and so t, the path set up at init, the
+ * config: every field before scratch), the scratch area is undefined (as after any call),
+ * and info holds what was computed (t, p_d, R_d always; p_e, R_e once
+ * the model was evaluated; lambda, sigma, singular_region once the solve was attempted;
+ * qdot, b, Aqdot once solved; everything else 0). With RK4 the diagnostics are those of
+ * stage 1, whichever stage failed. SYMGEN_ERR_NULL, or SYMGEN_ERR_RANGE for a planner that
+ * was not initialised: nothing written. */
+symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_t *info);
+
+/* Diagnostics of the current state without stepping: k, t, p_e, R_e (one model
+ * evaluation), p_d, R_d at t; qdot, b, Aqdot, lambda, sigma, singular_region are 0.
+ * Valid also after the last step (k = N). SYMGEN_ERR_MODEL: info has t, p_d, R_d only. */
+symgen_status_t symgen_planner_observe(const symgen_planner_t *planner, symgen_step_info_t *info);
+
+/* Copy the state out: theta (planner n values), quat (4), k. Any of theta, quat, k may be
+ * NULL to skip it (but not all three). */
+symgen_status_t symgen_planner_get_state(const symgen_planner_t *planner, symgen_real *theta,
+                                         symgen_real quat[4], int32_t *k);
+
+/* *n_steps = N, the number of steps of the run. */
+symgen_status_t symgen_planner_steps_total(const symgen_planner_t *planner, int32_t *n_steps);
+
+/* The desired path at time t (any finite t): p_d, R_d and the feed-forward velocities
+ * v_d, w_d (end effector) and w_0d (base). Any output may be NULL to skip it. */
+symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real t,
+                                    symgen_real p_d[3], symgen_real R_d[9], symgen_real v_d[3],
+                                    symgen_real w_d[3], symgen_real w0_d[3]);
+
+/* ======================================================================== playback
+ *
+ * Playback of an optimized joint trajectory (symgen optimize, symgen/nlp/). The joint
+ * table holds knots t_j (strictly increasing), theta_j and qdot_j; between knots the joints
+ * follow the cubic Hermite interpolant of (theta, qdot). Every period dt the base
+ * quaternion is integrated from w_0 = J_lm_w(q, theta(t)) qdot(t) with the planner's
+ * update (docs/planner.md step 9): Euler q_{k+1} = normalise(exp(w_0 dt / 2) * q_k), or
+ * classic RK4 with stages at t, t + dt/2, t + dt/2, t + dt, normalised at the end.
+ *
+ * Usage:
+ *   symgen_joint_table_t table = {n, num_knots, t, theta, qdot};   caller-owned arrays
+ *   symgen_playback_t pb;                                          caller-owned state
+ *   st = symgen_playback_init(&pb, &<robot>_model, &table, quat0, dt, SYMGEN_INTEGRATOR_RK4);
+ *   while ((st = symgen_playback_step(&pb)) == SYMGEN_OK) { read pb.theta, pb.qdot, pb.quat }
+ *   st == SYMGEN_ERR_DONE after the last of pb.n_steps steps.
+ * The model and the table's arrays must outlive the playback. */
+
+/* Largest number of knots of a joint table (the bisection needs at most 32 halvings). */
+#ifndef SYMGEN_PLAYBACK_MAX_KNOTS
+#define SYMGEN_PLAYBACK_MAX_KNOTS 1000000L
+#endif
+#if (SYMGEN_PLAYBACK_MAX_KNOTS < 2) || (SYMGEN_PLAYBACK_MAX_KNOTS > 1000000000L)
+#error "SYMGEN_PLAYBACK_MAX_KNOTS must be in 2..1e9"
+#endif
+
+typedef struct {
+    int32_t n;                /* joints per knot (= model->n) */
+    int32_t num_knots;        /* 2..SYMGEN_PLAYBACK_MAX_KNOTS */
+    const symgen_real *t;     /* num_knots knot times, strictly increasing, s */
+    const symgen_real *theta; /* num_knots x n joint values, knot j at [j * n] (rad or m) */
+    const symgen_real *qdot;  /* num_knots x n joint rates, same layout (rad/s or m/s) */
+} symgen_joint_table_t;
+
+typedef struct {
+    uint32_t magic;           /* set by a successful init */
+    int32_t n;                /* joints */
+    int32_t k;                /* steps taken; t = t_0 + k dt (clamped to the last knot) */
+    int32_t n_steps;          /* round((t_last - t_0) / dt) */
+    int32_t integrator;       /* SYMGEN_INTEGRATOR_EULER or SYMGEN_INTEGRATOR_RK4 */
+    const symgen_model_t *model;
+    symgen_joint_table_t table; /* copy of the descriptor (the arrays are the caller's) */
+    symgen_real dt;
+    /* state at step k */
+    symgen_real t;
+    symgen_real quat[4];
+    symgen_real theta[SYMGEN_MAX_N];
+    symgen_real qdot[SYMGEN_MAX_N];
+    symgen_real w0[3];        /* base angular velocity at the state (inertial frame) */
+} symgen_playback_t;
+
+/* Validate a joint table against a model: SYMGEN_ERR_NULL (table, model, its arrays, the
+ * model's eval_terms or limit arrays), SYMGEN_ERR_RANGE (n != model->n or outside
+ * 1..SYMGEN_MAX_N, num_knots outside 2..SYMGEN_PLAYBACK_MAX_KNOTS, times not strictly
+ * increasing, a knot theta outside [lower, upper] or |qdot| above rate_limit),
+ * SYMGEN_ERR_NONFINITE (NaN/Inf in the table or the model's limits). */
+symgen_status_t symgen_joint_table_check(const symgen_joint_table_t *table, const symgen_model_t *model);
+
+/* theta(t) and qdot(t) (table n values each) of the cubic Hermite interpolant, for
+ * t_0 <= t <= t_last (SYMGEN_ERR_RANGE outside, SYMGEN_ERR_NONFINITE for a NaN/Inf t or
+ * result). The table is assumed valid (symgen_joint_table_check): only the pointers and
+ * sizes are checked here. qdot may be NULL to skip it. */
+symgen_status_t symgen_joint_table_eval(const symgen_joint_table_t *table, symgen_real t,
+                                        symgen_real *theta, symgen_real *qdot);
+
+/* Validate and set up: NULL pointers (SYMGEN_ERR_NULL); integrator (SYMGEN_ERR_MODE); the
+ * table (symgen_joint_table_check); NaN/Inf in quat0 or dt (SYMGEN_ERR_NONFINITE);
+ * SYMGEN_ERR_RANGE for dt <= 0, | |quat0| - 1 | > 1e-6, the table's duration not a whole
+ * multiple of dt (relative SYMGEN_DT_MULTIPLE_RTOL) or more than SYMGEN_MAX_STEPS steps;
+ * SYMGEN_ERR_MODEL if the model fails at the start state. quat0 is kept as given.
+ * On failure *pb is not modified. */
+symgen_status_t symgen_playback_init(symgen_playback_t *pb, const symgen_model_t *model,
+                                     const symgen_joint_table_t *table, const symgen_real quat0[4],
+                                     symgen_real dt, int integrator);
+
+/* One control period: SYMGEN_OK advances (t, theta, qdot, quat, w0, k) to step k + 1.
+ * SYMGEN_ERR_DONE when k = n_steps; SYMGEN_ERR_RANGE for an uninitialised playback;
+ * SYMGEN_ERR_MODEL if a model evaluation fails; SYMGEN_ERR_RATE_LIMIT if an interpolated
+ * rate (at any RK4 stage or the new state) exceeds the model's rate limit;
+ * SYMGEN_ERR_JOINT_LIMIT if the new theta leaves [lower, upper]; SYMGEN_ERR_NONFINITE for
+ * a NaN/Inf result. On any failure the state is unchanged. */
+symgen_status_t symgen_playback_step(symgen_playback_t *pb);
+
+/* Copy the state out; any output may be NULL to skip it (but not all of them). */
+symgen_status_t symgen_playback_get_state(const symgen_playback_t *pb, symgen_real *t, symgen_real *theta,
+                                          symgen_real *qdot, symgen_real quat[4], int32_t *k);
+
+/* ======================================================================== introspection
+ * (for bindings: read sizes, modes, names and struct layouts from C, never mirror them) */
+
+/* Build parameters. */
+typedef struct {
+    int32_t sizeof_real;        /* 4 or 8 */
+    int32_t max_n;              /* SYMGEN_MAX_N */
+    int32_t max_m;              /* SYMGEN_MAX_M, largest task dimension */
+    int32_t sizeof_planner;     /* bytes of symgen_planner_t */
+    int32_t alignof_planner;    /* alignment a caller-owned buffer needs */
+    int32_t sizeof_config;
+    int32_t sizeof_step_info;
+    int32_t sizeof_playback;    /* symgen_playback_t */
+    int32_t sizeof_terms;
+    int32_t sizeof_model;
+} symgen_build_info_t;
+
+/* SYMGEN_ERR_NULL or SYMGEN_OK (*info written). */
+symgen_status_t symgen_build_info(symgen_build_info_t *info);
+
+/* The mode (task) table. Row order of A and b: base rows first (when present), then EE
+ * position, then EE orientation. */
+#define SYMGEN_TASK_EE_POSITION    1   /* bit: end-effector linear velocity rows (J_g rows 0-2) */
+#define SYMGEN_TASK_EE_ORIENTATION 2   /* bit: end-effector angular velocity rows (J_g rows 3-5) */
+#define SYMGEN_BASE_FREE    0          /* base attitude not constrained: no momentum rows */
+#define SYMGEN_BASE_HELD    1          /* rows H qdot = 0 */
+#define SYMGEN_BASE_STEERED 2          /* rows H qdot = -H_s w_0d */
+
+typedef struct {
+    int32_t id;          /* the config.mode value (1..5 paper modes; test-only rows only in
+                            builds with -DSYMGEN_TEST_MODES) */
+    const char *name;    /* "pose", "position", "orientation", "position_base", "orientation_base" */
+    int32_t ee_tasks;    /* SYMGEN_TASK_* bits */
+    int32_t base;        /* SYMGEN_BASE_* */
+    int32_t m;           /* task dimension = 3*popcount(ee_tasks) + (base != FREE ? 3 : 0) */
+} symgen_mode_info_t;
+
+/* Number of rows of the mode table (SYMGEN_ERR_NULL or SYMGEN_OK). */
+symgen_status_t symgen_mode_count(int32_t *count);
+/* Row index 0..count-1 (SYMGEN_ERR_RANGE otherwise, SYMGEN_ERR_NULL). */
+symgen_status_t symgen_mode_info(int32_t index, symgen_mode_info_t *info);
+
+/* Names of the config enumerations: "constant", "adaptive", "none" for
+ * SYMGEN_DAMPING_CONSTANT (1), _ADAPTIVE (2), _NONE (3); "euler", "rk4" for
+ * SYMGEN_INTEGRATOR_EULER (1), _RK4 (2). SYMGEN_ERR_MODE for any other value, SYMGEN_ERR_NULL. */
+symgen_status_t symgen_damping_name(int32_t damping, const char **name);
+symgen_status_t symgen_integrator_name(int32_t integrator, const char **name);
+
+/* Field tables: name, byte offset, element type and count of every field of the public
+ * structs a binding fills or reads. */
+#define SYMGEN_FIELD_REAL  1   /* symgen_real */
+#define SYMGEN_FIELD_INT32 2   /* int32_t */
+#define SYMGEN_FIELD_INT   3   /* int */
+typedef struct {
+    const char *name;
+    int32_t offset;
+    int32_t type;
+    int32_t count;
+} symgen_field_t;
+#define SYMGEN_STRUCT_CONFIG    1   /* symgen_config_t: mode, damping, integrator, dt, t_f, t_s, lambda, epsilon, lambda_max, feedback_gain, p_target[3], R_target[9], quat_base_target[4] */
+#define SYMGEN_STRUCT_STEP_INFO 2   /* symgen_step_info_t: k, singular_region, t, qdot[MAX_N], b[MAX_M], Aqdot[MAX_M], lambda, sigma, p_e[3], R_e[9], p_d[3], R_d[9] */
+
+/* *fields = the table of struct `which`, *count its length (SYMGEN_ERR_RANGE for an
+ * unknown `which`, SYMGEN_ERR_NULL). */
+symgen_status_t symgen_struct_fields(int32_t which, const symgen_field_t **fields, int32_t *count);
+
+#endif /* SYMGEN_H */

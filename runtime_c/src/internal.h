@@ -1,0 +1,387 @@
+/* Private header of the symgen runtime (not installed; runtime_c/src is the private
+ * include directory): scalar helpers, the internal kernels and helpers shared by the
+ * planner and the playback. Nothing here is part of the public API (include/symgen.h). */
+#ifndef SYMGEN_INTERNAL_H
+#define SYMGEN_INTERNAL_H
+
+#include <float.h>
+#include <math.h>
+#include <stddef.h>
+
+#include "symgen.h"
+
+/* ======================================================================== (was symgen_math.h) */
+
+/* Precision-independent scalar helpers for the symgen runtime.
+ *
+ * Every literal goes through SYMGEN_R() and every libm call through the SYMGEN_<FN>()
+ * macros below, so the same source builds warning-free in double and, with
+ * -DSYMGEN_USE_FLOAT, in float without any implicit promotion to double. */
+
+
+
+/* A literal in the runtime's precision. */
+#define SYMGEN_R(x) ((symgen_real)(x))
+
+#if SYMGEN_REAL_IS_FLOAT
+#define SYMGEN_SQRT(x) sqrtf(x)
+#define SYMGEN_SIN(x) sinf(x)
+#define SYMGEN_COS(x) cosf(x)
+#define SYMGEN_ATAN2(y, x) atan2f((y), (x))
+#define SYMGEN_FABS(x) fabsf(x)
+#define SYMGEN_HYPOT(x, y) hypotf((x), (y))
+#define SYMGEN_FLOOR(x) floorf(x)
+#define SYMGEN_REAL_TINY FLT_MIN    /* smallest positive normal number */
+#define SYMGEN_REAL_MAX FLT_MAX
+#define SYMGEN_PI SYMGEN_R(3.14159265358979323846)
+#else
+#define SYMGEN_SQRT(x) sqrt(x)
+#define SYMGEN_SIN(x) sin(x)
+#define SYMGEN_COS(x) cos(x)
+#define SYMGEN_ATAN2(y, x) atan2((y), (x))
+#define SYMGEN_FABS(x) fabs(x)
+#define SYMGEN_HYPOT(x, y) hypot((x), (y))
+#define SYMGEN_FLOOR(x) floor(x)
+#define SYMGEN_REAL_TINY DBL_MIN
+#define SYMGEN_REAL_MAX DBL_MAX
+#define SYMGEN_PI SYMGEN_R(3.14159265358979323846)
+#endif
+
+/* True when x is neither NaN nor +-Inf. Written as x - x == 0 (NaN - NaN and Inf - Inf
+ * are NaN) so that it needs no isfinite() and no promotion in the float build. Requires
+ * IEEE semantics: do not build the runtime with -ffast-math / -ffinite-math-only. */
+#define SYMGEN_IS_FINITE(x) (((x) - (x)) == SYMGEN_R(0.0))
+
+/* Tolerance on |q| - 1 for an input quaternion, on |u| - 1 for an input axis and on the
+ * orthonormality of an input rotation matrix (docs/planner.md: 1e-6). */
+#define SYMGEN_UNIT_TOL SYMGEN_R(1e-6)
+
+
+/* ======================================================================== (was symgen_dls.h) */
+
+/* The damped-least-squares step qdot = A^T (A A^T + lambda^2 I)^-1 b
+ * (docs/planner.md steps 3-7) for a 6xn task matrix A (column-major, leading dimension 6). */
+
+
+
+typedef struct {
+    int damping;             /* SYMGEN_DAMPING_* */
+    symgen_real lambda;      /* constant damping factor, 0 <= lambda < 1 */
+    symgen_real epsilon;     /* singular-region threshold on sigma, > 0 */
+    symgen_real lambda_max;  /* adaptive ceiling, 0 <= lambda_max < 1 (> 0 for adaptive) */
+} symgen_dls_options_t;
+
+
+
+/* SYMGEN_OK for valid options: SYMGEN_ERR_NULL, SYMGEN_ERR_MODE (damping),
+ * SYMGEN_ERR_NONFINITE, SYMGEN_ERR_RANGE (the ranges above) otherwise. */
+symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt);
+
+/* One DLS step. Inputs: n in 1..SYMGEN_MAX_N, A (6xn), b (6), options.
+ * Returns:
+ *   SYMGEN_OK: qdot (n) and report written.
+ *   SYMGEN_ERR_SINGULAR (damping none: M did not factor or sigma < epsilon) and
+ *   SYMGEN_ERR_FACTOR (damped matrix did not factor): report written (lambda attempted,
+ *   sigma, flag), qdot untouched.
+ *   SYMGEN_ERR_NULL / _NONFINITE / _RANGE / _MODE on bad input: nothing written.
+ * qdot must not alias A or b. */
+symgen_status_t symgen_dls_solve(int n, const symgen_real *A, const symgen_real b[6],
+                                 const symgen_dls_options_t *opt, symgen_real *qdot,
+                                 symgen_dls_report_t *report);
+
+
+/* ======================================================================== (was symgen_linalg.h) */
+
+/* Small dense linear algebra for the planner: 6x6 Cholesky and solves, the 6xn task-matrix
+ * products, the smallest-singular-value estimate, and 3-vector / 3x3 helpers.
+ *
+ * Storage is dense column-major everywhere: element (i, j) of an r x c matrix is at
+ * [i + r * j]; a "6xn" matrix has leading dimension 6.
+ *
+ * Every function validates its arguments (NULL -> SYMGEN_ERR_NULL, NaN/Inf ->
+ * SYMGEN_ERR_NONFINITE, bad sizes -> SYMGEN_ERR_RANGE) and writes its outputs only when it
+ * returns SYMGEN_OK (results are computed into locals and committed at the end), so an
+ * output may alias an input of the same shape unless stated otherwise. */
+
+
+
+/* Longest vector accepted by the generic vector helpers. */
+#define SYMGEN_VEC_MAX (16 * SYMGEN_MAX_N + 64)
+
+/* Cholesky pivot rule (docs/planner.md step 6): a pivot d_j = M_jj - sum_k L_jk^2 must be
+ * finite and > SYMGEN_CHOL_PIVOT_REL * max(trace(M) / 6, SYMGEN_REAL_TINY).
+ * The contract's 1e-13 is below single-precision resolution, so the float build uses 1e-6
+ * (about 8 FLT_EPSILON) unless overridden. */
+#ifndef SYMGEN_CHOL_PIVOT_REL
+#if SYMGEN_REAL_IS_FLOAT
+#define SYMGEN_CHOL_PIVOT_REL 1e-6
+#else
+#define SYMGEN_CHOL_PIVOT_REL 1e-13
+#endif
+#endif
+
+/* Inverse-iteration sweeps of the smallest-singular-value estimate (docs/planner.md step 4). */
+#define SYMGEN_SIGMA_ITERATIONS 8
+
+/* ---- vectors (n in 1..SYMGEN_VEC_MAX) ---- */
+
+/* SYMGEN_OK when all n entries of x are finite, SYMGEN_ERR_NONFINITE otherwise. */
+symgen_status_t symgen_vec_finite(int n, const symgen_real *x);
+/* *out = sum_i a_i b_i (summed in index order). */
+symgen_status_t symgen_vec_dot(int n, const symgen_real *a, const symgen_real *b, symgen_real *out);
+/* *out = sqrt(sum_i x_i^2). */
+symgen_status_t symgen_vec_norm(int n, const symgen_real *x, symgen_real *out);
+/* out = a x b. */
+symgen_status_t symgen_vec3_cross(const symgen_real a[3], const symgen_real b[3], symgen_real out[3]);
+
+/* ---- 3x3 matrices ---- */
+
+/* C = A B. */
+symgen_status_t symgen_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_real C[9]);
+/* C = A B^T. */
+symgen_status_t symgen_mat3_mul_bt(const symgen_real A[9], const symgen_real B[9], symgen_real C[9]);
+/* y = A x. */
+symgen_status_t symgen_mat3_vec(const symgen_real A[9], const symgen_real x[3], symgen_real y[3]);
+
+/* ---- 6x6 Cholesky ---- */
+
+/* In-place Cholesky M = L L^T of a symmetric 6x6 matrix (only the lower triangle is read).
+ * On SYMGEN_OK, M holds L: lower triangle including the diagonal, upper triangle zeroed.
+ * No pivoting. Fails with SYMGEN_ERR_FACTOR (M unchanged) when a pivot breaks the rule
+ * above; SYMGEN_ERR_NONFINITE if M (lower triangle) has NaN/Inf. */
+symgen_status_t symgen_chol6(symgen_real M[36]);
+/* Solve L y = b (forward substitution) with the factor from symgen_chol6.
+ * SYMGEN_ERR_RANGE if a diagonal entry of L is not > 0. */
+symgen_status_t symgen_chol6_forward(const symgen_real L[36], const symgen_real b[6], symgen_real y[6]);
+/* Solve L^T x = y (back substitution). */
+symgen_status_t symgen_chol6_backward(const symgen_real L[36], const symgen_real y[6], symgen_real x[6]);
+/* Solve L L^T x = b (both substitutions). */
+symgen_status_t symgen_chol6_solve(const symgen_real L[36], const symgen_real b[6], symgen_real x[6]);
+
+/* ---- 6xn task matrices (n in 1..SYMGEN_MAX_N) ---- */
+
+/* M = A A^T (6x6, both triangles written; M_ij = sum_k A_ik A_jk in k order). */
+symgen_status_t symgen_aat6(int n, const symgen_real *A, symgen_real M[36]);
+/* x = A^T y (x has n entries). x must not alias A. */
+symgen_status_t symgen_atv6(int n, const symgen_real *A, const symgen_real y[6], symgen_real *x);
+/* y = A x (x has n entries). */
+symgen_status_t symgen_av6(int n, const symgen_real *A, const symgen_real *x, symgen_real y[6]);
+
+/* Smallest singular value of A from M_c = A A^T + lambda_c2 I and its Cholesky factor L
+ * (docs/planner.md step 4): x = [1..1]/sqrt(6); SYMGEN_SIGMA_ITERATIONS times solve
+ * M_c y = x and set x = y / |y|; mu = x^T M_c x; *sigma = sqrt(max(mu - lambda_c2, 0)).
+ * Mc must hold both triangles. lambda_c2 >= 0. SYMGEN_ERR_FACTOR if an iterate is not
+ * finite or vanishes (not reachable with a factor accepted by symgen_chol6). */
+symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[36],
+                                  symgen_real lambda_c2, symgen_real *sigma);
+
+
+/* ======================================================================== (was symgen_quat.h) */
+
+/* Quaternions and rotations (docs/planner.md "Conventions").
+ *
+ * Quaternions are [w, x, y, z]; R(q) maps base-frame vectors to the inertial frame.
+ * Matrices are 3x3 column-major (element (i, j) at [i + 3 * j]). Z-Y-X Euler angles
+ * [alpha, beta, gamma] (rad): R = Rz(alpha) Ry(beta) Rx(gamma).
+ *
+ * Every function validates its inputs (NULL, NaN/Inf, and the documented ranges) and writes
+ * its outputs only on SYMGEN_OK; outputs may alias inputs. */
+
+
+/* Below this |e| = |vee((D - D^T) / 2)| the axis-angle of D is a null or a half turn
+ * (docs/planner.md: 1e-8). In float, e of a rounded half turn is ~1e-7 of noise and
+ * e / |e| is meaningless well above 1e-8, so the float build uses 1e-4. */
+#ifndef SYMGEN_AXIS_EPS
+#if SYMGEN_REAL_IS_FLOAT
+#define SYMGEN_AXIS_EPS 1e-4
+#else
+#define SYMGEN_AXIS_EPS 1e-8
+#endif
+#endif
+/* Below this |v| the exponential increment uses the first-order form [1, v / 2]. */
+#define SYMGEN_EXP_SMALL 1e-8
+
+/* out = p * q (Hamilton product). */
+symgen_status_t symgen_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real out[4]);
+
+/* out = q / |q| (component-wise division by the norm). SYMGEN_ERR_RANGE if |q| is 0. */
+symgen_status_t symgen_quat_normalize(const symgen_real q[4], symgen_real out[4]);
+
+/* The increment exp(v / 2) of a rotation vector v = w dt (docs/planner.md step 9):
+ * [cos(|v|/2), sin(|v|/2) v/|v|] for |v| >= SYMGEN_EXP_SMALL, [1, v/2] (not normalised)
+ * below. */
+symgen_status_t symgen_quat_exp_increment(const symgen_real v[3], symgen_real dq[4]);
+
+/* dq = 1/2 [0; w] * q: the time derivative of q under the inertial-frame angular
+ * velocity w (q need not be unit). */
+symgen_status_t symgen_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4]);
+
+/* R = R(q / |q|). SYMGEN_ERR_RANGE unless | |q| - 1 | <= 1e-6. */
+symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9]);
+
+/* R = Rot(u, angle) = I + sin(angle) K + (1 - cos(angle)) K K, K = skew(u) (Rodrigues).
+ * SYMGEN_ERR_RANGE unless | |u| - 1 | <= 1e-6. */
+symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9]);
+
+/* Exact axis-angle (u, phi), phi in [0, pi], of D = Rf R0^T, so Rf = Rot(u, phi) R0
+ * (docs/planner.md "Path profile"): e = vee((D - D^T)/2), c = (tr D - 1)/2,
+ * phi = atan2(|e|, c), u = e/|e| if |e| > 1e-8; else if c > 0: phi = 0, u = [1, 0, 0];
+ * else phi = pi exactly and u = column j of (D + I)/2 divided by the square root of its
+ * diagonal entry j (j the largest diagonal entry, first on ties), normalised. */
+symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[9],
+                                  symgen_real u[3], symgen_real *phi);
+
+/* Z-Y-X Euler angles (rad) of R: beta = atan2(-R20, hypot(R00, R10)),
+ * alpha = atan2(R10, R00), gamma = atan2(R21, R22). */
+symgen_status_t symgen_euler_zyx_from_matrix(const symgen_real R[9], symgen_real euler[3]);
+
+/* SYMGEN_OK when R is a rotation: |R^T R - I| <= 1e-6 entry-wise and det R > 0;
+ * SYMGEN_ERR_RANGE otherwise (SYMGEN_ERR_NONFINITE / SYMGEN_ERR_NULL as usual). */
+symgen_status_t symgen_rotation_check(const symgen_real R[9]);
+
+
+/* ======================================================================== (was symgen_profile.h) */
+
+/* The trapezoidal path profile s(t) (docs/planner.md "Path profile").
+ *
+ * With total time t_f and blend time t_s (0 < t_s <= t_f / 2), v = 1 / (t_f - t_s),
+ * a = v / t_s:
+ *   t <= 0:                 s = 0,                           sdot = 0
+ *   0 < t < t_s:            s = a t t / 2,                   sdot = a t
+ *   t_s <= t <= t_f - t_s:  s = a t_s t_s / 2 + v (t - t_s), sdot = v
+ *   t_f - t_s < t < t_f:    s = 1 - a r r / 2, r = t_f - t,  sdot = a r
+ *   t >= t_f:               s = 1,                           sdot = 0 */
+
+
+/* SYMGEN_OK when t_f, t_s are finite with t_f > 0 and 0 < t_s <= t_f / 2. */
+symgen_status_t symgen_profile_check(symgen_real t_f, symgen_real t_s);
+
+/* s(t) and sdot(t). Validates t_f, t_s as above and t finite (any finite t is accepted:
+ * s is 0 before the start and 1 after the end). Writes *s and *sdot only on SYMGEN_OK. */
+symgen_status_t symgen_profile_eval(symgen_real t_f, symgen_real t_s, symgen_real t,
+                                    symgen_real *s, symgen_real *sdot);
+
+
+/* ======================================================================== (was symgen_kernels.h) */
+
+/* Internal kernels of the runtime (not part of the public API; not installed with include/).
+ *
+ * The public functions (symgen_linalg.h, symgen_quat.h, symgen_profile.h, symgen_dls.h)
+ * validate their arguments and then call these kernels; the planner step validates its
+ * inputs once at its boundary (symgen_planner_step) and calls the kernels directly on data
+ * it knows to be valid. Kernels therefore check nothing: no NULL pointers, finite inputs,
+ * sizes in range, unit axes, a valid factor... as stated per function. They compute exactly
+ * the floating-point operations of the public functions, in the same order (the public
+ * functions are these kernels plus checks), so both paths give bit-identical results.
+ *
+ * Storage as in the public headers: dense column-major, element (i, j) of an r x c matrix
+ * at [i + r * j]; 6x6 matrices have leading dimension 6. */
+
+
+/* ---- finiteness ---- */
+
+/* 1 when all n >= 0 entries of x are finite. Sums the entries (a NaN or Inf entry makes the
+ * sum NaN or Inf, and it stays so); only when the sum is not finite, which also happens for
+ * finite entries whose sum overflows, does it test the entries one by one. Exact: the
+ * result is the same as testing every entry. */
+int symgen_k_finite(int n, const symgen_real *x);
+
+/* acc + x_0 + ... + x_(n-1), summed in index order (for combined checks over several
+ * arrays: test the total with SYMGEN_IS_FINITE, then fall back to symgen_k_finite on each). */
+symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc);
+
+/* ---- 3-vectors, 3x3 ---- */
+
+/* C = A B (C must not alias A or B). */
+void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_real C[9]);
+
+/* ---- 6x6 and 6xn (n in 1..SYMGEN_MAX_N) ---- */
+
+/* M = A A^T, both triangles: M_ij = M_ji = sum_k A_ik A_jk (k order, from 0) for i >= j. */
+void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36]);
+
+/* Cholesky factor of the symmetric Mc (its lower triangle with the diagonal is read):
+ * docs/planner.md step 6, pivot d_j = Mc_jj - sum_k L_jk^2 (k order) must be finite and
+ * > SYMGEN_CHOL_PIVOT_REL * max(trace(Mc) / 6, SYMGEN_REAL_TINY) (trace summed in j
+ * order); L_ij = (Mc_ij - sum_k L_ik L_jk) / L_jj. Writes the lower triangle of L with its
+ * diagonal (the strict upper triangle is not written) and rd_j = 1 / L_jj. L may be Mc
+ * (factorisation in place); L and rd must not overlap.
+ * Returns SYMGEN_OK or SYMGEN_ERR_FACTOR (then L and rd hold a partial factor).
+ * Precondition: Mc (lower) finite. A non-finite off-diagonal L_ij (i > j) makes the pivot
+ * of row i fail, so it needs no test of its own. */
+symgen_status_t symgen_k_chol6(const symgen_real Mc[36], symgen_real L[36], symgen_real rd[6]);
+
+/* L L^T x = b with the reciprocal pivots rd from symgen_k_chol6 (docs/planner.md step 6):
+ * forward z_i = (b_i - sum_(k<i) L_ik z_k) * rd_i, then back
+ * x_i = (z_i - sum_(k>i) L_ki x_k) * rd_i, each sum from 0 in ascending k. x may alias b. */
+void symgen_k_solve6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
+                     symgen_real x[6]);
+
+/* 0 + a_0 x_0 + ... + a_5 x_5, summed in index order. */
+symgen_real symgen_k_dot6(const symgen_real a[6], const symgen_real x[6]);
+
+/* Smallest singular value estimate of docs/planner.md step 4 from the symmetric Mc (both
+ * triangles), its factor (L, rd) and the shift lambda_c2 (Mc = A A^T + lambda_c2 I):
+ * x = [1..1]/sqrt(6); SYMGEN_SIGMA_ITERATIONS times: y = Mc^-1 x (symgen_k_solve6),
+ * x = y / |y|; mu = sum_i x_i (sum_j Mc_ij x_j) (i, j ascending);
+ * *sigma = sqrt(max(mu - lambda_c2, 0)). SYMGEN_ERR_FACTOR if |y| is not finite or
+ * vanishes, or mu - lambda_c2 is not finite. */
+symgen_status_t symgen_k_sigma6(const symgen_real Mc[36], const symgen_real L[36],
+                                const symgen_real rd[6], symgen_real lambda_c2,
+                                symgen_real *sigma);
+
+/* The damped-least-squares step of docs/planner.md steps 3-7 (symgen_dls_solve without
+ * its argument checks). Preconditions: n in 1..SYMGEN_MAX_N, A (6xn) and b finite, *opt
+ * valid (symgen_dls_options_check). Uses *work as scratch (M, the shifted diagonal, the
+ * factor; contents undefined afterwards).
+ * Returns SYMGEN_ERR_NONFINITE (A A^T overflowed; nothing written), or writes *report and
+ * returns SYMGEN_OK (qdot written), SYMGEN_ERR_SINGULAR, SYMGEN_ERR_FACTOR (qdot may have
+ * been written with non-finite values when the final solve overflowed). */
+symgen_status_t symgen_k_dls(int n, const symgen_real *A, const symgen_real b[6],
+                             const symgen_dls_options_t *opt, symgen_dls_work_t *work,
+                             symgen_real *qdot, symgen_dls_report_t *report);
+
+/* ---- quaternions and rotations (symgen_quat.h without the checks) ---- */
+
+/* r = p * q (Hamilton product); r must not alias p or q. */
+void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real r[4]);
+/* dq = exp(v / 2) (symgen_quat_exp_increment); v finite. */
+void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4]);
+/* dq = 1/2 [0; w] * q (symgen_quat_derivative); dq must not alias q. */
+void symgen_k_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4]);
+/* out = q / |q|; returns 0 (out not written) when |q| is not finite or not > 0. out may
+ * alias q. */
+int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4]);
+/* R = Rot(u, angle) (symgen_rot_axis_angle); u unit, angle finite. */
+void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9]);
+
+/* ---- the profile (symgen_profile_eval without the checks) ---- */
+
+/* s(t), sdot(t) for validated t_f, t_s and a finite t. */
+void symgen_k_profile(symgen_real t_f, symgen_real t_s, symgen_real t, symgen_real *s,
+                      symgen_real *sdot);
+
+
+/* ======================================================================== legacy ABI
+ * Size queries of the pre-symgen.h binding (symgen/cplanner.py, symgen/nlp/playback.py),
+ * exported until the binding reads symgen_build_info() and the field tables instead.
+ * Not part of the public API (CHANGELOG.md). */
+size_t symgen_sizeof_real(void);
+size_t symgen_max_n(void);
+size_t symgen_sizeof_terms(void);
+size_t symgen_sizeof_model(void);
+size_t symgen_sizeof_config(void);
+size_t symgen_sizeof_planner(void);
+size_t symgen_sizeof_planner_scratch(void);
+size_t symgen_sizeof_step_info(void);
+size_t symgen_sizeof_dls_options(void);
+size_t symgen_sizeof_dls_report(void);
+size_t symgen_sizeof_playback(void);
+size_t symgen_sizeof_joint_table(void);
+
+/* ======================================================================== the mode table */
+
+/* The row of mode id `mode` of the task table (symgen_abi.c), NULL if there is none. */
+const symgen_mode_info_t *symgen_i_mode(int mode);
+
+#endif /* SYMGEN_INTERNAL_H */
