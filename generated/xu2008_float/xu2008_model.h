@@ -6,8 +6,7 @@
 #ifndef XU2008_MODEL_H
 #define XU2008_MODEL_H
 
-#include "symgen_model.h"
-#include "symgen_status.h"
+#include "symgen.h"
 
 #define XU2008_N 6
 #define XU2008_NAME "xu2008"
