@@ -25,6 +25,8 @@ from symgen.mjcf import robot_to_mjcf
 from symgen.reference import numpy_model as npref
 from symgen.robot import RobotError, parse_robot_text
 
+from _helpers import TWO_LINK_ROBOT
+
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "symgen"
 KIND_WORDS = {"revolute", "prismatic"}
@@ -125,36 +127,10 @@ def test_from_display_is_exactly_numpy_radians():
 SLIDE_MM = dataclasses.replace(joints.PRISMATIC, name="slide_mm", display_unit="mm",
                                display_rate_unit="mm/s", display_scale=1000.0, si_scale=1e-3)
 
-ROBOT = """
-name = "kinds"
-[base]
-mass = 300.0
-inertia = { ixx = 40.0, iyy = 45.0, izz = 50.0, ixy = 0.5, ixz = 0.0, iyz = 0.2 }
-b = [0.5, 0.1, 0.2]
-[[link]]
-joint = "revolute"
-axis = [0.0, 0.0, 1.0]
-mass = 8.0
-inertia = { ixx = 0.4, iyy = 0.5, izz = 0.3, ixy = 0.0, ixz = 0.01, iyz = 0.0 }
-a = [0.3, 0.0, 0.0]
-b = [0.3, 0.05, 0.0]
-limits = [-170.0, 170.0]
-rate_limit = 10.0
-[[link]]
-joint = "JOINT"
-axis = [0.6, 0.0, 0.8]
-rotation = "Rz(30) Rx(-20)"
-mass = 5.0
-inertia = { ixx = 0.2, iyy = 0.25, izz = 0.15, ixy = 0.01, ixz = 0.0, iyz = 0.0 }
-a = [0.2, 0.0, 0.1]
-b = [0.25, 0.0, 0.0]
-limits = [LO, HI]
-rate_limit = RATE
-"""
-
-
 def _robot(joint, lo, hi, rate):
-    text = ROBOT.replace("JOINT", joint).replace("LO", lo).replace("HI", hi).replace("RATE", rate)
+    """The two-link test robot with its second (sliding) joint of kind `joint`."""
+    text = (TWO_LINK_ROBOT.replace('joint = "prismatic"', f'joint = "{joint}"')
+            .replace("limits = [-0.3, 0.4]", f"limits = [{lo}, {hi}]").replace("rate_limit = 0.05", f"rate_limit = {rate}"))
     return parse_robot_text(text, f"<{joint}>")
 
 
@@ -166,12 +142,12 @@ def slide_mm(monkeypatch):
 
 def test_unregistered_kind_is_rejected_by_the_file_check():
     with pytest.raises(RobotError, match=r"link\[1\]\.joint.*must be one of.*'slide_mm'"):
-        _robot("slide_mm", "-300.0", "300.0", "50.0")
+        _robot("slide_mm", "-300.0", "400.0", "50.0")
 
 
 def test_a_kind_registered_in_joints_goes_through_model_and_reference(slide_mm, monkeypatch):
-    robot = _robot("slide_mm", "-300.0", "300.0", "50.0")          # file: mm, mm/s
-    same = _robot("prismatic", "-0.3", "0.3", "0.05")               # file: m, m/s
+    robot = _robot("slide_mm", "-300.0", "400.0", "50.0")          # file: mm, mm/s
+    same = _robot("prismatic", "-0.3", "0.4", "0.05")               # file: m, m/s
     assert robot.joint_kinds[1] is slide_mm
     assert np.allclose(robot.lower_limits, same.lower_limits, rtol=1e-15, atol=0)
     assert np.isclose(robot.rate_limits[1], 0.05, rtol=1e-15)

@@ -14,46 +14,11 @@ import pytest
 from symgen.random_robot import random_robot, robot_to_toml
 from symgen.robot import RobotError, available_robots, load_robot, parse_robot_text
 
+from _helpers import TWO_LINK_ROBOT
+
 REPO = Path(__file__).resolve().parents[1]
 
-# A small valid robot: one revolute and one prismatic link, every optional field used.
-# Each line that a case below edits is unique in this text.
-VALID = """\
-name = "testbot"
-description = "two-link test robot"
-
-[base]
-mass = 100.0
-inertia = { ixx = 10.0, iyy = 11.0, izz = 12.0, ixy = 0.1, ixz = 0.0, iyz = 0.0 }
-b = [0.5, 0.0, 0.2]
-
-[[link]]
-name = "L1"
-joint = "revolute"
-axis = [0.0, 0.0, 1.0]
-rotation = "Rx(90)"
-mass = 5.0
-inertia = { ixx = 0.2, iyy = 0.2, izz = 0.1, ixy = 0.0, ixz = 0.0, iyz = 0.0 }
-a = [0.0, 0.0, 0.1]
-b = [0.0, 0.0, 0.15]
-limits = [-180.0, 180.0]
-rate_limit = 10.0
-
-[[link]]
-name = "L2"
-joint = "prismatic"
-axis = [1.0, 0.0, 0.0]
-rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-mass = 2.0
-inertia = { ixx = 0.05, iyy = 0.06, izz = 0.07, ixy = 0.0, ixz = 0.0, iyz = 0.0 }
-a = [0.1, 0.0, 0.0]
-b = [0.2, 0.0, 0.0]
-limits = [-0.3, 0.4]
-rate_limit = 0.05
-
-[end_effector]
-rotation = "Rz(90) Rx(-90)"
-"""
+VALID = TWO_LINK_ROBOT  # one revolute and one prismatic link, every optional field used
 
 L1_INERTIA = "inertia = { ixx = 0.2, iyy = 0.2, izz = 0.1, ixy = 0.0, ixz = 0.0, iyz = 0.0 }"
 L2_INERTIA = "inertia = { ixx = 0.05, iyy = 0.06, izz = 0.07, ixy = 0.0, ixz = 0.0, iyz = 0.0 }"
