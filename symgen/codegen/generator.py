@@ -59,6 +59,7 @@ def _function_info(prefix: str, name: str, f: ca.Function) -> dict:
 def exported_functions(functions=()) -> list[str]:
     """The defaults plus the opt-in `functions` (names, or one comma-separated string), in
     KNOWN_FUNCTIONS order; CodegenError naming the unknown ones and the known names."""
+    functions = functions or ()
     if isinstance(functions, str):
         functions = [f.strip() for f in functions.split(",") if f.strip()]
     unknown = [f for f in functions if f not in KNOWN_FUNCTIONS]
