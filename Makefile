@@ -30,7 +30,7 @@ test: $(STAMP)
 
 # Generated C for the paper's robot, double and float; committed, byte-identical on rerun.
 GEN_DEPS = symgen/robots/$(ROBOT).toml $(wildcard symgen/templates/*.jinja) \
-           $(wildcard symgen/codegen/*.py) symgen/model.py symgen/robot.py
+           $(wildcard symgen/codegen/*.py) symgen/model.py symgen/robot.py symgen/joints.py
 generated/$(ROBOT)/manifest.json: $(GEN_DEPS) | $(STAMP)
 	$(PY) -m symgen.cli generate $(ROBOT) --out generated/$(ROBOT) --precision double
 generated/$(ROBOT)_float/manifest.json: $(GEN_DEPS) | $(STAMP)
