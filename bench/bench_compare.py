@@ -110,7 +110,7 @@ def run(robot_name: str = "xu2008", gen_dir: Path | None = None, quick: bool = F
 
     py_planner = None
     try:
-        from symgen.planning.planner import Planner
+        from symgen.reference.planner_numpy import Planner
         from symgen.planning.scenario import load_scenario
 
         sc = load_scenario(scenario)

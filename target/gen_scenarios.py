@@ -35,7 +35,7 @@ def arr(a) -> str:
 def cond_mc(sc) -> float:
     """max over the reference run of cond(A A^T + lambda^2 I), A the step's task matrix
     (built from the model's CasADi step function, as docs/planner.md step 2 says)."""
-    from symgen.planning.planner import run_python
+    from symgen.reference.planner_numpy import run as run_python
     log = run_python(sc)
     f = sc.model.step
     worst = 1.0

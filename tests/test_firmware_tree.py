@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symgen.planning.planner import run_python
+from symgen.reference.planner_numpy import run as run_python
 from symgen.planning.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parent.parent

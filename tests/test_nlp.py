@@ -23,7 +23,7 @@ from symgen.nlp.optimize import NLPStatus, optimize
 from symgen.nlp.problem import Transcription
 from symgen.nlp.verify import JointTable, integrate
 from symgen.planning.output import summarize
-from symgen.planning.planner import run_python
+from symgen.reference.planner_numpy import run as run_python
 from symgen.planning.scenario import ScenarioError, load_scenario
 from symgen.rotations import euler_zyx_to_matrix, quat_to_euler_zyx_deg
 

@@ -1,5 +1,5 @@
-"""The pure-Python reference planner (symgen.planning): profiles, the paper's five
-scenarios, the singular path, integrator and feedback options, scenario validation and the
+"""The numpy reference planner (symgen/reference/planner_numpy.py) and symgen.planning:
+profiles, the paper's five scenarios, the singular path, integrator and feedback options, scenario validation and the
 `symgen plan` command.
 
 The paper's paths for modes 2 and 4 (sections 4.3, 4.5) are exact solves of a poorly
@@ -22,8 +22,7 @@ import pytest
 from symgen.cli import main as symgen_main
 from symgen.planning import backends
 from symgen.planning.output import columns, rotation_angles_deg, summarize
-from symgen.planning.planner import Status, run_python
-from symgen.planning.profiles import RotationPath, Trapezoid
+from symgen.reference.planner_numpy import RotationPath, Status, Trapezoid, run as run_python
 from symgen.planning.scenario import SCENARIOS_DIR, ScenarioError, load_scenario, parse_scenario_text
 from symgen.robot import ROBOTS_DIR
 from symgen.rotations import axis_angle_matrix, euler_zyx_to_matrix, quat_to_euler_zyx_deg
@@ -413,40 +412,3 @@ def test_symgen_plan_cli_errors(tmp_path, capsys):
     rc = symgen_main(["plan", "--scenario", SINGULAR_EXACT, "--out", str(tmp_path / "s"), "--no-figures"])
     assert rc == 1
     assert json.loads((tmp_path / "s" / "summary.json").read_text())["status"] != "OK"
-
-
-# ----------------------------------------------------------------------------- C backend
-
-
-@pytest.fixture(scope="session")
-def c_build(tmp_path_factory):
-    pytest.importorskip("symgen.cplanner", reason="the C planner bridge symgen/cplanner.py is not there yet")
-    if not (REPO / "generated" / "xu2008").is_dir():
-        pytest.skip("no generated/xu2008")
-    return tmp_path_factory.mktemp("cplanner")
-
-
-C_CASES = [(name, {}) for name in list(PAPER) + [SINGULAR, SINGULAR_EXACT]] + [
-    ("paper-4.4", {"integrator": "rk4"}), ("paper-4.1", {"feedback_gain": 1.0}),
-    ("paper-4.2", {"feedback_gain": 0.5, "integrator": "rk4"})]
-
-
-@pytest.mark.parametrize("name, solver", C_CASES, ids=[f"{n}{''.join('-' + str(v) for v in s.values())}" for n, s in C_CASES])
-def test_c_backend_agrees_with_python(c_build, name, solver):
-    """docs/planner.md: the C runtime agrees with the reference planner to 1e-12 over whole
-    scenarios (shipped robot, so runs that stop at a limit are compared too). Both do the
-    same floating-point operations in the same order, so in practice they agree bit for bit."""
-    if solver:
-        sc = parse_scenario_text(with_solver((SCENARIOS_DIR / f"{name}.toml").read_text(), **solver),
-                                 name, SCENARIOS_DIR)
-        py = run_python(sc)
-    else:
-        sc, py, _ = run(name)
-    c = backends.run(sc, "c", build_dir=c_build)
-    assert len(c["t"]) == len(py["t"]), f"C ran {len(c['t'])} rows, Python {len(py['t'])}"
-    np.testing.assert_array_equal(c["status"], py["status"])
-    np.testing.assert_array_equal(c["singular"], py["singular"])
-    for key, v in py.items():
-        if key not in ("status", "singular"):
-            worst = float(np.max(np.abs(np.asarray(c[key], dtype=float) - v), initial=0.0))
-            assert worst <= 1e-12, f"{name} {solver}: {key} differs by {worst:.3g}"

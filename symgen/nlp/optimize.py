@@ -11,7 +11,7 @@ from enum import IntEnum
 import numpy as np
 
 from ..planning.output import rotation_angles_deg, summarize, wrap_deg
-from ..planning.planner import Planner, Status, run_python
+from ..reference.planner_numpy import Planner, Status, run as run_python
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix, rotation_axis_angle
 from . import warmstart
 from .config import NLPScenario

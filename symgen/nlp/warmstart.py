@@ -8,7 +8,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ..planning.profiles import Trapezoid
+from ..reference.planner_numpy import Trapezoid
 from .problem import Transcription, vee_skew
 
 

@@ -1,6 +1,6 @@
-"""Run a scenario with either planner: the Python reference ("python") or the C runtime
-("c", through the ctypes bridge symgen.cplanner). Both return the run log of
-docs/planner.md "Run log"."""
+"""Run a scenario with either planner: the numpy reference ("python",
+symgen/reference/planner_numpy.py) or the C runtime ("c", the one implementation, through
+the binding symgen.cbind). Both return the run log of docs/planner.md "Run log"."""
 from __future__ import annotations
 
 import json
@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .planner import run_python
+from ..reference.planner_numpy import run as run_reference
 from .scenario import Scenario
 
 BACKENDS = ("python", "c")
@@ -75,7 +75,7 @@ def run_c(sc: Scenario, build_dir: str | Path | None = None,
 def run(sc: Scenario, backend: str = "python", build_dir: str | Path | None = None,
         generated_dir: str | Path | None = None) -> dict:
     if backend == "python":
-        return run_python(sc)
+        return run_reference(sc)
     if backend == "c":
         return run_c(sc, build_dir, generated_dir)
     raise ValueError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")

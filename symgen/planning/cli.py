@@ -14,7 +14,10 @@ def add_arguments(p):
     p.add_argument("--scenario", required=True,
                    help="shipped scenario name (" + ", ".join(available_scenarios()) + ") or path to a scenario TOML file")
     p.add_argument("--backend", choices=BACKENDS, default="python",
-                   help="planner implementation: the Python reference or the C runtime (default: python)")
+                   help="planner: 'c' runs the C runtime (the implementation flight code uses, built "
+                        "with the robot's generated model); 'python' runs the numpy reference planner "
+                        "(symgen/reference/planner_numpy.py: the same algorithm written for clarity, agreeing "
+                        "with C to rounding times the task matrix's conditioning) (default: python)")
     p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
     p.add_argument("--no-figures", action="store_true", help="write only trajectory.csv and summary.json")
     p.add_argument("--build-dir", type=Path, default=None, help="C backend: where to build the shared library")

@@ -8,8 +8,7 @@ import numpy as np
 
 from ..rotations import quat_to_matrix
 from .output import base_rotations, euler_zyx_deg_rows, joint_scale, rotation_angles_deg
-from .planner import Status
-from .profiles import RotationPath, Trapezoid
+from ..reference.planner_numpy import RotationPath, Status, Trapezoid
 from .scenario import Scenario
 
 AXES = ("x", "y", "z")

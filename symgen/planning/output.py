@@ -2,14 +2,14 @@
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 
+from ..joints import display_scales
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix
-from .planner import Status
-from .scenario import MODES, Scenario
+from ..reference.planner_numpy import Status
+from .scenario import Scenario
 
 
 def euler_zyx_deg_rows(R: np.ndarray) -> np.ndarray:
@@ -36,15 +36,16 @@ def rotation_angles_deg(Ra: np.ndarray, Rb: np.ndarray) -> np.ndarray:
 
 
 def joint_scale(sc: Scenario) -> np.ndarray:
-    """rad -> deg for revolute joints, 1 for prismatic ones (m, m/s)."""
-    return np.array([math.degrees(1.0) if l.joint == "revolute" else 1.0 for l in sc.robot.links])
+    """SI -> display units per joint (rad -> deg for revolute joints, 1 for prismatic ones)."""
+    return display_scales(sc.robot.joint_kinds)
 
 
-def columns(n: int) -> list[str]:
+def columns(n: int, m: int = 6) -> list[str]:
+    """trajectory.csv columns for n joints and a task of dimension m (6 in the paper's modes)."""
     return (["t", "status"] + [f"theta_{i + 1}" for i in range(n)] + [f"qdot_{i + 1}" for i in range(n)]
             + ["q_w", "q_x", "q_y", "q_z", "base_z_deg", "base_y_deg", "base_x_deg",
                "pe_x", "pe_y", "pe_z", "ee_z_deg", "ee_y_deg", "ee_x_deg"]
-            + [f"b_{i + 1}" for i in range(6)] + [f"Aqdot_{i + 1}" for i in range(6)]
+            + [f"b_{i + 1}" for i in range(m)] + [f"Aqdot_{i + 1}" for i in range(m)]
             + ["lambda", "sigma_min", "singular_region", "pd_x", "pd_y", "pd_z",
                "ed_z_deg", "ed_y_deg", "ed_x_deg"])
 
@@ -63,7 +64,7 @@ def trajectory_table(sc: Scenario, log: dict) -> np.ndarray:
 def write_trajectory_csv(path: str | Path, sc: Scenario, log: dict) -> Path:
     path = Path(path)
     table = trajectory_table(sc, log)
-    cols = columns(sc.robot.n)
+    cols = columns(sc.robot.n, np.shape(log["b"])[1])
     ints = {cols.index("status"), cols.index("singular_region")}
     with path.open("w") as f:
         f.write(",".join(cols) + "\n")
@@ -110,7 +111,7 @@ def summarize(sc: Scenario, log: dict, backend: str) -> dict:
         "robot_sha256": sc.robot.sha256,
         "backend": backend,
         "mode": sc.mode,
-        "mode_description": MODES[sc.mode],
+        "mode_description": sc.mode_info.description,
         "damping": sc.damping,
         "integrator": sc.integrator,
         "feedback_gain": sc.feedback_gain,

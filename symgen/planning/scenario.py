@@ -18,18 +18,15 @@ import numpy as np
 
 from ..model import Model, build
 from ..errors import InputFileError
+from ..joints import display_scales
 from ..robot import ROBOTS_DIR, Robot, RobotError, available_robots, load_robot
 from ..rotations import euler_zyx_deg_to_quat, euler_zyx_to_matrix
+from .modes import DESCRIBED_MODES, Mode, mode_of
 
 SCENARIOS_DIR = Path(__file__).resolve().parent.parent / "scenarios"
 
-MODES = {
-    1: "pose (position and orientation), base floats",
-    2: "position, base attitude undisturbed",
-    3: "orientation, base attitude undisturbed",
-    4: "position, base attitude steered",
-    5: "orientation, base attitude steered",
-}
+# the paper's modes (symgen.planning.modes: the C runtime's mode table, written out)
+MODES = {m.id: m.description for m in DESCRIBED_MODES}
 DAMPING = ("constant", "adaptive", "none")
 INTEGRATORS = ("euler", "rk4")
 DT_MULTIPLE_RTOL = 1e-9
@@ -45,15 +42,15 @@ SOLVER_KEYS = {"damping", "lambda", "epsilon", "lambda_max", "integrator", "feed
 
 
 def tracks_position(mode: int) -> bool:
-    return mode in (1, 2, 4)
+    return mode_of(mode).tracks_position
 
 
 def tracks_orientation(mode: int) -> bool:
-    return mode in (1, 3, 5)
+    return mode_of(mode).tracks_orientation
 
 
 def steers_base(mode: int) -> bool:
-    return mode in (4, 5)
+    return mode_of(mode).steers_base
 
 
 class ScenarioError(InputFileError):
@@ -92,18 +89,25 @@ class Scenario:
     lambda_max: float             # adaptive damping ceiling (0 unless damping = "adaptive")
     integrator: str
     feedback_gain: float
+    # the mode table `mode` refers to (default: the paper's modes; tests put a C build's
+    # table here, test-only rows included, with dataclasses.replace)
+    modes: tuple[Mode, ...] = DESCRIBED_MODES
+
+    @property
+    def mode_info(self) -> Mode:
+        return mode_of(self.mode, self.modes)
 
     @property
     def tracks_position(self) -> bool:
-        return tracks_position(self.mode)
+        return self.mode_info.tracks_position
 
     @property
     def tracks_orientation(self) -> bool:
-        return tracks_orientation(self.mode)
+        return self.mode_info.tracks_orientation
 
     @property
     def steers_base(self) -> bool:
-        return steers_base(self.mode)
+        return self.mode_info.steers_base
 
 
 class _Checker:
@@ -215,8 +219,8 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
         if "theta_deg" in ini and robot is not None:
             raw = c.vector(ini["theta_deg"], "initial.theta_deg", robot.n)
             if raw is not None:
-                scale = np.array([math.radians(1.0) if l.joint == "revolute" else 1.0 for l in robot.links])
-                theta0 = raw * scale
+                scale = display_scales(robot.joint_kinds)
+                theta0 = raw * (1.0 / scale)   # 1 / degrees(1) == radians(1) exactly
                 lo, hi = robot.lower_limits, robot.upper_limits
                 for i in np.flatnonzero((theta0 < lo) | (theta0 > hi)):
                     c.fail(f"initial.theta_deg[{i}]",
