@@ -1,0 +1,174 @@
+"""The C runtime against the numpy reference planner (symgen/reference/planner_numpy.py) over
+whole runs: every shipped scenario, solver variants, random robots in every mode.
+
+Tolerance. Per logged quantity q (theta, qdot, quat, p_e, R_e, b, Aqdot, lam, sigma, p_d,
+R_d) and row k:
+
+    |q_c[k] - q_ref[k]| <= K_TOL * eps * C_k * scale_q,
+
+eps the double epsilon, scale_q = max over the run of |q_c|, C_k = max over rows j <= k of
+cond(M_c[j]) = (s_max^2 + lam^2) / (s_min^2 + lam^2), from the SVD of the task matrix A at
+C's logged state j (M_c = A A^T + lam^2 I is what a step factorises; an error made at row j
+is carried by the state to the rows after it, hence the running maximum). Statuses must be
+equal row for row, the singular-region flags too except where sigma is within the
+tolerance of epsilon.
+
+Why K_TOL = 64: the two implementations round differently (numpy/LAPACK order vs the C
+loops), and solving the normal equations amplifies a relative perturbation of the data by
+cond(M_c): the forward error of a Cholesky solve is bounded by about c(m) eps cond(M_c)
+with c(m) of order m^2 = 36 for the worst-case rounding (Higham, Accuracy and Stability
+of Numerical Algorithms, 2nd ed., Thm 10.4 with the usual gamma_{m+1} bounds). Typical
+rounding stays far below that bound: the worst ratio seen on this machine over every case
+here is 1.6 (the test prints it). 64 ~ 2 m^2 is the worst-case constant with a margin of
+40x over what is seen, while an algorithmic difference is far outside it (one inverse-
+iteration sweep fewer gives a ratio of 1.8e9 on paper-4.1: test_tolerance_rejects_...).
+"""
+from __future__ import annotations
+
+import json
+import re
+
+import numpy as np
+import pytest
+
+import symgen.reference.planner_numpy as ref
+from agreement import EPS, conditioning, ratios
+from symgen.planning import backends
+from symgen.planning.scenario import SCENARIOS_DIR, available_scenarios, load_scenario, parse_scenario_text
+from symgen.random_robot import random_robot, robot_to_toml
+from symgen.rotations import axis_angle_matrix, matrix_to_euler_zyx
+
+K_TOL = 64.0
+WORST: dict[str, tuple[float, str]] = {}     # case -> (worst ratio, quantity), printed at the end
+
+
+def with_solver(text: str, **solver) -> str:
+    for k, v in solver.items():
+        text, n = re.subn(rf"(?m)^{k} = .*$", f"{k} = {json.dumps(v)}", text)
+        assert n == 1, k
+    return text
+
+
+def compare(case: str, sc, c_log, ref_log) -> dict:
+    """Assert the agreement stated above; return the ratios."""
+    mode = sc.mode_info
+    assert len(c_log["t"]) == len(ref_log["t"]), \
+        f"{case}: C ran {len(c_log['t'])} rows, the reference {len(ref_log['t'])}"
+    np.testing.assert_array_equal(c_log["status"], ref_log["status"], err_msg=f"{case}: statuses")
+    cond = conditioning(sc, c_log, mode)
+    C = np.maximum.accumulate(np.where(np.isfinite(cond), cond, np.inf))
+    sigma_tol = K_TOL * EPS * C * max(np.abs(c_log["sigma"]).max(), 1.0)
+    flips = (c_log["singular"] != ref_log["singular"]) & (np.abs(c_log["sigma"] - sc.epsilon) > sigma_tol)
+    assert not flips.any(), f"{case}: singular-region flags differ at rows {np.flatnonzero(flips)[:10]}"
+    r = ratios(c_log, ref_log, cond)
+    worst = max(r, key=r.get)
+    WORST[case] = (r[worst], worst)
+    bad = {k: v for k, v in r.items() if not v <= K_TOL}
+    assert not bad, (f"{case}: C and the reference differ by more than {K_TOL:g} eps cond(M_c) scale "
+                     f"(ratios {bad}; max cond(M_c) {np.nanmax(cond):.3g})")
+    return r
+
+
+@pytest.fixture(scope="module")
+def c_build(tmp_path_factory):
+    return tmp_path_factory.mktemp("reference_c")
+
+
+# ------------------------------------------------------------------ shipped scenarios
+
+CASES = [(name, {}) for name in available_scenarios()] + [
+    ("paper-4.4", {"integrator": "rk4"}), ("paper-4.1", {"feedback_gain": 1.0}),
+    ("paper-4.2", {"feedback_gain": 0.5, "integrator": "rk4"})]
+
+
+def case_id(name, solver):
+    return name + "".join(f"-{k}-{v}" for k, v in solver.items())
+
+
+@pytest.mark.parametrize("name, solver", CASES, ids=[case_id(*c) for c in CASES])
+def test_c_agrees_with_reference(c_build, name, solver):
+    sc = parse_scenario_text(with_solver((SCENARIOS_DIR / f"{name}.toml").read_text(), **solver),
+                             str(SCENARIOS_DIR / f"{name}.toml"), SCENARIOS_DIR)
+    compare(case_id(name, solver), sc, backends.run(sc, "c", build_dir=c_build), ref.run(sc))
+
+
+def test_tolerance_rejects_an_algorithmic_difference(c_build, monkeypatch):
+    """The tolerance is not loose: one inverse-iteration sweep fewer is far outside it."""
+    sc = load_scenario("paper-4.1")
+    c_log = backends.run(sc, "c", build_dir=c_build)
+    monkeypatch.setattr(ref, "SIGMA_ITERATIONS", ref.SIGMA_ITERATIONS - 1)
+    r = ratios(c_log, ref.run(sc), conditioning(sc, c_log, sc.mode_info))
+    assert r["sigma"] > 1e6 * K_TOL, r
+
+
+# ------------------------------------------------------------------ random robots
+
+
+RANDOM_SOLVERS = {1: ("constant", "euler", 0.0), 2: ("adaptive", "euler", 0.0), 3: ("constant", "rk4", 0.0),
+                  4: ("adaptive", "euler", 1.0), 5: ("constant", "euler", 0.5)}   # damping, integrator, K
+
+
+def scenario_text(robot_file: str, mode: int, theta_deg, base_deg, target: list[str], solver) -> str:
+    """A 1 s path (dt 0.01) for a random robot."""
+    damping, integrator, gain = solver
+    damp = "lambda = 0.02" if damping == "constant" else "lambda_max = 0.05"
+    return "\n".join([
+        f'name = "random-mode{mode}"', f'robot = "{robot_file}"', f"mode = {mode}",
+        "[initial]", f"theta_deg = {list(theta_deg)}", f"base_euler_zyx_deg = {list(base_deg)}",
+        "[target]", *target, "[timing]", "t_f = 1.0", "t_s = 0.25", "dt = 0.01",
+        "[solver]", f'damping = "{damping}"', damp, "epsilon = 0.02", f'integrator = "{integrator}"',
+        f"feedback_gain = {gain}", ""])
+
+
+def random_scenarios(tmp_path, n: int, seed: int):
+    """A random robot (rate limits widened so that the short paths run through) and one
+    scenario per paper mode: 2 cm and 5 deg from a random start, base steered by 3 deg."""
+    rng = np.random.default_rng(seed)
+    robot = random_robot(n, seed)
+    robot_file = f"{robot.name}.toml"
+    (tmp_path / robot_file).write_text(re.sub(r"rate_limit = \S+", "rate_limit = 2000.0", robot_to_toml(robot)))
+    theta_deg = rng.uniform(-60.0, 60.0, n).tolist()
+    base_deg = rng.uniform(-10.0, 10.0, 3)
+    start = parse_scenario_text(scenario_text(robot_file, 2, theta_deg, base_deg.tolist(),
+                                              ["position_displacement = [0.0, 0.0, 0.0]"], RANDOM_SOLVERS[2]),
+                                "start.toml", tmp_path)
+    R_f = axis_angle_matrix(np.array([0.6, -0.48, 0.64]), np.radians(5.0)) @ start.R_e0
+    targets = {"position": "position_displacement = [0.02, -0.01, 0.015]",
+               "orientation": f"orientation_euler_zyx_deg = {np.degrees(matrix_to_euler_zyx(R_f)).tolist()}",
+               "base": f"base_euler_zyx_deg = {(base_deg + [3.0, -2.0, 1.0]).tolist()}"}
+    out = []
+    for mode, solver in RANDOM_SOLVERS.items():
+        info = start.modes[mode - 1]
+        target = ([targets["position"]] if info.tracks_position else []) + \
+            ([targets["orientation"]] if info.tracks_orientation else []) + \
+            ([targets["base"]] if info.steers_base else [])
+        out.append(parse_scenario_text(scenario_text(robot_file, mode, theta_deg, base_deg.tolist(), target, solver),
+                                       str(tmp_path / f"mode{mode}.toml"), tmp_path))
+    return out
+
+
+@pytest.fixture(scope="module")
+def random_robot_runs(tmp_path_factory):
+    from symgen.codegen import generator
+
+    tmp = tmp_path_factory.mktemp("random_robot")
+    scenarios = random_scenarios(tmp, 6, seed=11)
+    gen = tmp / "generated" / scenarios[0].robot.name
+    generator.write_folder(generator.generate(scenarios[0].robot, "double"), gen)
+    return [(sc, backends.run(sc, "c", build_dir=tmp / "build", generated_dir=gen)) for sc in scenarios]
+
+
+@pytest.mark.parametrize("mode", [1, 2, 3, 4, 5])
+def test_random_robot_c_agrees_with_reference(random_robot_runs, mode):
+    sc, c_log = random_robot_runs[mode - 1]
+    assert sc.mode == mode
+    compare(f"random6_11 mode {mode}", sc, c_log, ref.run(sc))
+
+
+def test_report_worst_ratio():
+    """Prints the worst ratio |c - ref| / (eps C_k scale) of the cases above (run with -s)."""
+    assert WORST, "no comparison ran"
+    case, (r, key) = max(WORST.items(), key=lambda kv: kv[1][0])
+    print(f"\nC vs reference: worst ratio {r:.3g} (of the allowed {K_TOL:g}) in {case}, {key}; "
+          f"{len(WORST)} cases")
+    assert r <= K_TOL
