@@ -4,22 +4,23 @@ the binding symgen.cbind). Both return the run log of docs/planner.md "Run log".
 from __future__ import annotations
 
 import json
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
 from ..reference.planner_numpy import run as run_reference
+from .modes import DESCRIBED_MODES
 from .scenario import Scenario
 
 BACKENDS = ("python", "c")
 REPO_ROOT = Path(__file__).resolve().parents[2]
 RUN_LOG_KEYS = ("t", "status", "theta", "qdot", "quat", "p_e", "R_e", "b", "Aqdot",
                 "lam", "sigma", "singular", "p_d", "R_d")
-_LIBS: dict = {}   # (generated dir, build dir) -> library built in this process
 
 
 def c_config(sc: Scenario) -> dict:
-    """The planner configuration the C runtime takes (symgen.cplanner.run)."""
+    """The planner configuration the C runtime takes (symgen.cbind.planner.run)."""
     return {
         "mode": sc.mode,
         "damping": sc.damping,
@@ -37,13 +38,12 @@ def c_config(sc: Scenario) -> dict:
     }
 
 
-def run_c(sc: Scenario, build_dir: str | Path | None = None,
-          generated_dir: str | Path | None = None) -> dict:
-    """Build (once per process and build_dir) the C planner with the robot's generated model and run.
-
-    generated_dir defaults to generated/<robot> in the repository, build_dir to
-    build/cplanner/<robot>."""
-    from .. import cplanner  # the ctypes bridge; imported here so the Python backend needs no C
+def c_library(sc: Scenario, build_dir: str | Path | None = None,
+              generated_dir: str | Path | None = None, defines=()) -> Path:
+    """The C planner built (symgen.cbind.build: cached by content) with the robot's
+    generated model: generated_dir defaults to generated/<robot> in the repository, the
+    cache folder build_dir to symgen.cbind.build.default_cache_dir()."""
+    from ..cbind.build import build_library
 
     name = sc.robot.name
     gen = Path(generated_dir) if generated_dir is not None else REPO_ROOT / "generated" / name
@@ -55,27 +55,40 @@ def run_c(sc: Scenario, build_dir: str | Path | None = None,
         if sha and sc.robot.sha256 and sha != sc.robot.sha256:
             raise RuntimeError(f"{gen} was generated from another version of robot {name!r} "
                                f"({sc.robot.source}): regenerate it")
-    out = Path(build_dir) if build_dir is not None else REPO_ROOT / "build" / "cplanner" / name
-    out.mkdir(parents=True, exist_ok=True)
-    key = (gen.resolve(), out.resolve())
-    lib = _LIBS.get(key)
-    if lib is None or not lib.is_file():
-        lib = _LIBS[key] = cplanner.build_shared_library(gen, out, precision="double")
-    log = dict(cplanner.run(lib, f"{name}_model", c_config(sc), np.array(sc.theta0, dtype=float),
-                            np.array(sc.quat0, dtype=float)))
+    return build_library(gen, cache_dir=build_dir, defines=defines)
+
+
+def run_c(sc: Scenario, build_dir: str | Path | None = None,
+          generated_dir: str | Path | None = None, defines=()) -> dict:
+    """The scenario through the C planner (symgen.cbind.planner.run)."""
+    from ..cbind import planner as cplanner
+
+    lib = c_library(sc, build_dir, generated_dir, defines)
+    log = cplanner.run(lib, f"{sc.robot.name}_model", c_config(sc), np.array(sc.theta0, dtype=float),
+                       np.array(sc.quat0, dtype=float))
     missing = [k for k in RUN_LOG_KEYS if k not in log]
     if missing:
         raise RuntimeError(f"the C backend's run log lacks {', '.join(missing)}")
-    log.setdefault("p_target", np.array(sc.p_target, dtype=float))
-    log.setdefault("R_target", np.array(sc.R_target, dtype=float))
-    log.setdefault("quat_target", np.array(sc.quat_target, dtype=float))
     return log
+
+
+@lru_cache(maxsize=None)
+def reference_modes() -> tuple:
+    """The mode table the reference planner reads: the C runtime's (a runtime-only build,
+    cached), or the same table written out (symgen.planning.modes) when no C compiler works."""
+    from ..cbind.build import BuildError, build_library
+    from ..cbind.planner import mode_table
+
+    try:
+        return mode_table(build_library(None))
+    except (BuildError, OSError):
+        return DESCRIBED_MODES
 
 
 def run(sc: Scenario, backend: str = "python", build_dir: str | Path | None = None,
         generated_dir: str | Path | None = None) -> dict:
     if backend == "python":
-        return run_reference(sc)
+        return run_reference(sc, reference_modes() if sc.modes is DESCRIBED_MODES else None)
     if backend == "c":
         return run_c(sc, build_dir, generated_dir)
     raise ValueError(f"unknown backend {backend!r}; choose one of {', '.join(BACKENDS)}")

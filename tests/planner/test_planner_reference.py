@@ -25,6 +25,7 @@ iteration sweep fewer gives a ratio of 1.8e9 on paper-4.1: test_tolerance_reject
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 
@@ -33,7 +34,10 @@ import pytest
 
 import symgen.reference.planner_numpy as ref
 from agreement import EPS, conditioning, ratios
+from symgen.cbind import planner as cplanner
+from symgen.cbind.build import build_library
 from symgen.planning import backends
+from symgen.planning.modes import DESCRIBED_MODES, PAPER_MODES
 from symgen.planning.scenario import SCENARIOS_DIR, available_scenarios, load_scenario, parse_scenario_text
 from symgen.random_robot import random_robot, robot_to_toml
 from symgen.rotations import axis_angle_matrix, matrix_to_euler_zyx
@@ -149,20 +153,55 @@ def random_scenarios(tmp_path, n: int, seed: int):
 
 @pytest.fixture(scope="module")
 def random_robot_runs(tmp_path_factory):
+    """The random robot's library, built with -DSYMGEN_TEST_MODES (the paper modes are the
+    same rows there), its mode table, and per mode (paper and test-only; a test-only row
+    runs the mode-2 scenario with the mode replaced: position target only) the scenario and
+    a function that runs it in C."""
     from symgen.codegen import generator
 
     tmp = tmp_path_factory.mktemp("random_robot")
     scenarios = random_scenarios(tmp, 6, seed=11)
     gen = tmp / "generated" / scenarios[0].robot.name
     generator.write_folder(generator.generate(scenarios[0].robot, "double"), gen)
-    return [(sc, backends.run(sc, "c", build_dir=tmp / "build", generated_dir=gen)) for sc in scenarios]
+    lib = backends.c_library(scenarios[0], generated_dir=gen, defines=["SYMGEN_TEST_MODES"])
+    table = cplanner.mode_table(lib)
+    test_only = [m for m in table if m.id not in PAPER_MODES]
+    scenarios += [dataclasses.replace(scenarios[1], mode=m.id, modes=table) for m in test_only]
+    return table, {sc.mode: (sc, lambda sc=sc: backends.run_c(sc, generated_dir=gen, defines=["SYMGEN_TEST_MODES"]))
+                   for sc in scenarios}
 
 
 @pytest.mark.parametrize("mode", [1, 2, 3, 4, 5])
 def test_random_robot_c_agrees_with_reference(random_robot_runs, mode):
-    sc, c_log = random_robot_runs[mode - 1]
+    sc, c_run = random_robot_runs[1][mode]
     assert sc.mode == mode
+    c_log = c_run()
     compare(f"random6_11 mode {mode}", sc, c_log, ref.run(sc))
+
+
+def test_test_only_mode(random_robot_runs):
+    """Adding a mode is one row of the C table: the test-only rows (-DSYMGEN_TEST_MODES) run
+    in C and in the reference, which reads the row from the table and nothing else."""
+    table, runs = random_robot_runs
+    test_only = [m for m in table if m.id not in PAPER_MODES]
+    assert test_only, "the -DSYMGEN_TEST_MODES build lists no test-only mode"
+    for mode in test_only:
+        sc, c_run = runs[mode.id]
+        c_log = c_run()
+        assert c_log["b"].shape == (len(c_log["t"]), mode.m), "b holds the mode's m rows"
+        assert np.all(c_log["status"] == 0), f"mode {mode.id} stopped: {c_log['status'][-1]}"
+        compare(f"random6_11 test-only mode {mode.id} ({mode.name}, m = {mode.m})", sc, c_log, ref.run(sc))
+        # the end effector reaches the target (position tasks) as the paper modes do
+        if mode.tracks_position:
+            assert np.linalg.norm(c_log["p_e"][-1] - sc.p_target) < 1e-3
+
+
+def test_described_modes_are_the_c_table(random_robot_runs):
+    """symgen.planning.modes.DESCRIBED_MODES (what Python uses without a C build) is the C
+    table's paper rows, and a plain build has no test-only rows."""
+    table, _ = random_robot_runs
+    assert tuple(m for m in table if m.id in PAPER_MODES) == DESCRIBED_MODES
+    assert cplanner.mode_table(build_library(None)) == DESCRIBED_MODES
 
 
 def test_report_worst_ratio():

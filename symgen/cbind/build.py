@@ -1,0 +1,128 @@
+"""The one compiler driver for the C runtime's shared libraries (what Python loads).
+
+    lib = build_library("generated/xu2008")                      # runtime + the robot's model
+    lib = build_library(None, extra_sources=["toy_model.c"], defines=["SYMGEN_TEST_MODES"])
+
+Sources: runtime_c/sources.mk (the one list, SPEC C: lines matching `^\\s+(src/\\S+\\.c)`),
+then every *.c of the generated folder, then extra_sources. Flags:
+`cc -std=c99 -O2 -fPIC -shared -ffp-contract=off` (no FMA contraction: host results are
+reproducible), -DSYMGEN_USE_FLOAT for precision "float", -D<define> for each define,
+-I runtime_c/include -I runtime_c/src (+ the generated and extra folders), -lm.
+
+The library lands in a cache folder (default: $SYMGEN_CACHE_DIR, else
+$XDG_CACHE_HOME/symgen/cbind, else ~/.cache/symgen/cbind) under a name that holds a hash
+of the compiler, the flags and the content of every source and header that goes in, so a
+repeated build with nothing changed is a lookup, and a changed source gets a new file
+(ctypes never sees two different libraries under one path). The .so is written to a
+temporary file in the same folder and moved into place with os.replace (atomic).
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+RUNTIME_DIR = Path(__file__).resolve().parents[2] / "runtime_c"
+SOURCE_LINE = re.compile(r"^\s+(src/\S+\.c)")
+BASE_FLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off")
+DEFINE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(=[A-Za-z0-9_.+-]*)?$")
+
+
+class BuildError(RuntimeError):
+    """The runtime or a source is missing, or the compiler failed (its output attached)."""
+
+
+def runtime_sources(runtime_dir: str | Path | None = None) -> list[Path]:
+    """The runtime's C sources, from runtime_c/sources.mk (paths relative to runtime_c/)."""
+    runtime = Path(runtime_dir) if runtime_dir is not None else RUNTIME_DIR
+    mk = runtime / "sources.mk"
+    if not mk.is_file():
+        raise BuildError(f"{mk}: the runtime's source list is missing")
+    sources = [runtime / m.group(1) for line in mk.read_text().splitlines() if (m := SOURCE_LINE.match(line))]
+    if not sources:
+        raise BuildError(f"{mk}: no source lines (expected lines like '    src/symgen_planner.c \\')")
+    missing = [str(s) for s in sources if not s.is_file()]
+    if missing:
+        raise BuildError(f"{mk}: listed sources do not exist: {', '.join(missing)}")
+    return sources
+
+
+def default_cache_dir() -> Path:
+    if os.environ.get("SYMGEN_CACHE_DIR"):
+        return Path(os.environ["SYMGEN_CACHE_DIR"])
+    base = Path(os.environ["XDG_CACHE_HOME"]) if os.environ.get("XDG_CACHE_HOME") else Path.home() / ".cache"
+    return base / "symgen" / "cbind"
+
+
+def find_compiler(cc: str | None = None) -> str:
+    compiler = cc or os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+    if not compiler or shutil.which(compiler) is None:
+        raise BuildError(f"no C compiler found ({compiler or 'cc, gcc'}; set CC)")
+    return compiler
+
+
+def _digest(compiler: str, flags: list[str], files: list[Path]) -> str:
+    h = hashlib.sha256()
+    version = subprocess.run([compiler, "--version"], capture_output=True, text=True).stdout
+    for part in [compiler, version, *flags]:
+        h.update(part.encode() + b"\0")
+    for f in files:
+        h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
+    return h.hexdigest()[:20]
+
+
+def build_library(generated_dir: str | Path | None = None, *, precision: str = "double",
+                  defines=(), extra_sources=(), cache_dir: str | Path | None = None,
+                  runtime_dir: str | Path | None = None, cc: str | None = None) -> Path:
+    """Compile (or find in the cache) the runtime + generated_dir/*.c + extra_sources into one
+    shared library; returns its path. generated_dir None: the runtime (and extra_sources)
+    only. defines: names or NAME=VALUE (e.g. "SYMGEN_TEST_MODES", "SYMGEN_MAX_N=6")."""
+    if precision not in ("double", "float"):
+        raise ValueError(f"precision must be 'double' or 'float', got {precision!r}")
+    runtime = Path(runtime_dir) if runtime_dir is not None else RUNTIME_DIR
+    sources = runtime_sources(runtime)
+    includes = [runtime / "include", runtime / "src"]
+    name = "symgen_runtime"
+    if generated_dir is not None:
+        gen = Path(generated_dir)
+        gen_sources = sorted(gen.glob("*.c"))
+        if not gen_sources:
+            raise BuildError(f"{gen}: no C sources in the generated folder (run `symgen generate`)")
+        sources += gen_sources
+        includes.append(gen)
+        name = gen.name
+    for s in map(Path, extra_sources):
+        if not s.is_file():
+            raise BuildError(f"extra source {s} does not exist")
+        sources.append(s)
+        if s.parent not in includes:
+            includes.append(s.parent)
+    for d in defines:
+        if not DEFINE.match(str(d)):
+            raise ValueError(f"bad define {d!r} (expected NAME or NAME=VALUE)")
+    compiler = find_compiler(cc)
+    flags = list(BASE_FLAGS) + (["-DSYMGEN_USE_FLOAT"] if precision == "float" else []) \
+        + [f"-D{d}" for d in defines]
+    headers = sorted({h for d in includes for h in Path(d).glob("*.h")})
+    key = _digest(compiler, flags, sources + headers)
+    out_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    lib = out_dir / f"lib{name}_{precision}-{key}.so"
+    if lib.is_file():
+        return lib
+    fd, tmp = tempfile.mkstemp(prefix=f".{lib.stem}-", suffix=".so.tmp", dir=out_dir)
+    os.close(fd)
+    cmd = [compiler, *flags, *[f"-I{p}" for p in includes], *map(str, sources), "-o", tmp, "-lm"]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise BuildError(f"compiling {lib.name} failed:\n{' '.join(cmd)}\n{proc.stderr}")
+        os.replace(tmp, lib)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return lib

@@ -1,0 +1,243 @@
+"""The C planner (symgen_planner_*) through the binding: whole runs and single steps.
+
+    lib = load(build_library("generated/xu2008"))
+    log = run(lib, "xu2008_model", config, theta0, quat0)       # docs/planner.md "Run log"
+
+The planner, config and step-info structs are opaque buffers of the sizes C reports
+(symgen_build_info), aligned as C says; the config is filled and the step info read
+through C's field tables, the state read with symgen_planner_get_state. The mode table,
+the status names and the damping / integrator names all come from the library.
+
+`config` keys are the symgen_config_t field names C lists (mode, damping, integrator, dt,
+t_f, t_s, lambda, epsilon, lambda_max, feedback_gain, p_target, R_target,
+quat_base_target), with the aliases lam -> lambda and quat_target -> quat_base_target:
+
+| key | default | meaning |
+| --- | --- | --- |
+| `mode` | required | a mode id of the library's mode table (or its name) |
+| `damping` | required | a name C gives ("constant", "adaptive", "none") or the C integer |
+| `integrator` | "euler" | a name C gives ("euler", "rk4") or the C integer |
+| `dt`, `t_f`, `t_s`, `epsilon` | required | timing (s), singular-region threshold |
+| `lambda`, `lambda_max`, `feedback_gain` | 0 | damping factor, adaptive ceiling, gain K (1/s) |
+| `p_target`, `R_target` | the start pose | end-effector target (3; 3x3, row index first) |
+| `quat_base_target` | quat0 | base target attitude [w x y z] |
+
+Values go to C unchanged (C validates: a bad value raises CError with the C status).
+"""
+from __future__ import annotations
+
+import ctypes
+import numpy as np
+
+from ..planning.modes import Mode
+from .library import CError, Library, load
+
+ALIASES = {"lam": "lambda", "quat_target": "quat_base_target"}
+REQUIRED = ("mode", "damping", "dt", "t_f", "t_s", "epsilon")
+DEFAULTS = {"integrator": "euler", "lambda": 0.0, "lambda_max": 0.0, "feedback_gain": 0.0}
+RUN_LOG_KEYS = ("t", "status", "theta", "qdot", "quat", "p_e", "R_e", "b", "Aqdot",
+                "lam", "sigma", "singular", "p_d", "R_d")
+
+_P = ctypes.c_void_p
+
+
+def _library(lib) -> Library:
+    return lib if isinstance(lib, Library) else load(lib)
+
+
+def _declare(lib: Library) -> None:
+    d, preal = lib.dll, ctypes.POINTER(lib.real)
+    for fn, args in (("symgen_planner_init", [_P, _P, _P, preal, preal]),
+                     ("symgen_planner_step", [_P, _P]),
+                     ("symgen_planner_observe", [_P, _P]),
+                     ("symgen_planner_get_state", [_P, preal, preal, ctypes.POINTER(ctypes.c_int32)]),
+                     ("symgen_planner_steps_total", [_P, ctypes.POINTER(ctypes.c_int32)])):
+        getattr(d, fn).restype = ctypes.c_int
+        getattr(d, fn).argtypes = args
+
+
+def mode_table(lib) -> tuple[Mode, ...]:
+    """The library's mode table (symgen_mode_info rows, test-only rows included in a
+    -DSYMGEN_TEST_MODES build)."""
+    return _library(lib).modes
+
+
+def _option(lib: Library, value, names: dict[str, int], what: str) -> int:
+    if isinstance(value, str):
+        if value not in names:
+            raise CError(f"unknown {what} {value!r} (the library knows {', '.join(names)})",
+                         lib.statuses["SYMGEN_ERR_MODE"], "SYMGEN_ERR_MODE")
+        return names[value]
+    if isinstance(value, (bool, float)) or not isinstance(value, (int, np.integer)):
+        raise CError(f"{what} must be a name or the C integer, got {value!r}",
+                     lib.statuses["SYMGEN_ERR_MODE"], "SYMGEN_ERR_MODE")
+    return int(value)
+
+
+def _normalise(lib: Library, config: dict) -> dict:
+    cfg = {}
+    for key, value in config.items():
+        name = ALIASES.get(key, key)
+        if name not in lib.config_fields:
+            raise ValueError(f"unknown config key {key!r} (symgen_config_t has "
+                             f"{', '.join(lib.config_fields)}; aliases {', '.join(ALIASES)})")
+        if name in cfg:
+            raise ValueError(f"config key {name!r} given twice (as {key!r} and its alias)")
+        cfg[name] = value
+    missing = [k for k in REQUIRED if k not in cfg]
+    if missing:
+        raise ValueError(f"config is missing {', '.join(missing)}")
+    modes = {m.name: m.id for m in lib.modes}
+    cfg["mode"] = modes[cfg["mode"]] if isinstance(cfg["mode"], str) and cfg["mode"] in modes else cfg["mode"]
+    cfg["mode"] = _option(lib, cfg["mode"], {}, "mode")
+    cfg["damping"] = _option(lib, cfg["damping"], lib.dampings, "damping")
+    cfg["integrator"] = _option(lib, cfg.get("integrator", DEFAULTS["integrator"]), lib.integrators, "integrator")
+    for k, v in DEFAULTS.items():
+        cfg.setdefault(k, v)
+    return cfg
+
+
+class CPlanner:
+    """One initialised C planner (symgen_planner_t in a caller-owned buffer)."""
+
+    def __init__(self, lib, model_symbol: str, config: dict, theta0, quat0):
+        self.lib = lib = _library(lib)
+        _declare(lib)
+        self.model = lib.symbol(model_symbol)
+        self.model_symbol = model_symbol
+        theta0 = np.asarray(theta0, dtype=float).ravel()
+        if not 1 <= theta0.size <= lib.max_n:
+            raise CError(f"theta0 has {theta0.size} values; this build takes 1..{lib.max_n} joints",
+                         lib.statuses["SYMGEN_ERR_RANGE"], "SYMGEN_ERR_RANGE")
+        quat0 = np.asarray(quat0, dtype=float).ravel()
+        if quat0.size != 4:
+            raise CError(f"quat0 must have 4 entries, got {quat0.size}",
+                         lib.statuses["SYMGEN_ERR_RANGE"], "SYMGEN_ERR_RANGE")
+        cfg = _normalise(lib, config)
+        self.mode = next((m for m in lib.modes if m.id == cfg["mode"]), None)   # None: init refuses
+        self.n = theta0.size                    # checked against the model's n after init
+        self._theta0 = lib.reals(np.concatenate([theta0, np.zeros(lib.max_n - theta0.size)]))
+        self._quat0 = lib.reals(quat0)
+        self.info = lib.step_info()
+        self.planner = lib.opaque("sizeof_planner")
+        cfg.setdefault("quat_base_target", quat0)
+        if "p_target" not in cfg or "R_target" not in cfg:   # the start pose, as C sees it
+            self._init({**cfg, "p_target": np.zeros(3), "R_target": np.eye(3)})
+            start = self.observe()
+            cfg.setdefault("p_target", start["p_e"])
+            cfg.setdefault("R_target", start["R_e"])
+        self._init(cfg)
+        self.config = cfg
+        # n: the entries symgen_planner_get_state writes (the model's n)
+        probe = lib.reals(np.full(lib.max_n, np.nan))
+        self._get_state(probe, lib.reals(count=4))
+        n = int(np.count_nonzero(~np.isnan(probe)))
+        if n != theta0.size:
+            raise CError(f"theta0 has {theta0.size} values, model {model_symbol} has n = {n}",
+                         lib.statuses["SYMGEN_ERR_RANGE"], "SYMGEN_ERR_RANGE")
+        steps = ctypes.c_int32()
+        lib.check(lib.dll.symgen_planner_steps_total(self.planner.ptr, ctypes.byref(steps)),
+                  "symgen_planner_steps_total")
+        self.steps_total = int(steps.value)
+        self._theta, self._quat = lib.reals(count=lib.max_n), lib.reals(count=4)
+
+    def _init(self, cfg: dict) -> None:
+        lib = self.lib
+        c = lib.config()
+        for name, value in cfg.items():
+            if name == "R_target":   # column-major in C
+                value = np.asarray(value, dtype=float).reshape(3, 3).ravel(order="F")
+            c[name] = value
+        preal = ctypes.POINTER(lib.real)
+        lib.check(lib.dll.symgen_planner_init(self.planner.ptr, ctypes.c_void_p(self.model), c.ptr,
+                                              self._theta0.ctypes.data_as(preal),
+                                              self._quat0.ctypes.data_as(preal)), "symgen_planner_init")
+
+    def _get_state(self, theta, quat) -> int:
+        k = ctypes.c_int32()
+        preal = ctypes.POINTER(self.lib.real)
+        self.lib.check(self.lib.dll.symgen_planner_get_state(
+            self.planner.ptr, theta.ctypes.data_as(preal), quat.ctypes.data_as(preal), ctypes.byref(k)),
+            "symgen_planner_get_state")
+        return int(k.value)
+
+    def state(self) -> tuple[np.ndarray, np.ndarray, int]:
+        """(theta, quat, k) of the planner now."""
+        k = self._get_state(self._theta, self._quat)
+        return self._theta[: self.n].astype(float), self._quat.astype(float), k
+
+    def _read_info(self) -> dict:
+        v = self.info.views
+        m = self.mode.m if self.mode is not None else self.lib.max_m
+        return {"k": int(v["k"][0]), "singular": int(v["singular_region"][0]), "t": float(v["t"][0]),
+                "qdot": v["qdot"][: self.n].astype(float), "b": v["b"][:m].astype(float),
+                "Aqdot": v["Aqdot"][:m].astype(float), "lam": float(v["lambda"][0]),
+                "sigma": float(v["sigma"][0]), "p_e": v["p_e"].astype(float),
+                "R_e": v["R_e"].reshape(3, 3, order="F").astype(float), "p_d": v["p_d"].astype(float),
+                "R_d": v["R_d"].reshape(3, 3, order="F").astype(float)}
+
+    def step(self) -> tuple[int, dict]:
+        """One symgen_planner_step: (the C status, the step info)."""
+        st = self.lib.dll.symgen_planner_step(self.planner.ptr, self.info.ptr)
+        return int(st), self._read_info()
+
+    def observe(self) -> dict:
+        """symgen_planner_observe: the current state's info (CError if it fails)."""
+        st = self.lib.dll.symgen_planner_observe(self.planner.ptr, self.info.ptr)
+        info = self._read_info()
+        info["status"] = int(st)
+        if st != 0 and self.lib.status_name(st) != "SYMGEN_ERR_MODEL":
+            self.lib.check(st, "symgen_planner_observe")
+        return info
+
+
+def run(lib, model_symbol: str, config: dict, theta0, quat0) -> dict:
+    """Run the C planner from (theta0, quat0) to the end or the first failing step: the run
+    log of docs/planner.md (one row per state k = 0..K; b and Aqdot the mode's m rows) plus
+    the resolved targets p_target, R_target, quat_target. CError when the library, the
+    model symbol or the config is unusable (init's status attached)."""
+    P = CPlanner(lib, model_symbol, config, theta0, quat0)
+    n, m = P.n, P.mode.m
+    model_failed = P.lib.statuses["SYMGEN_ERR_MODEL"]
+    rows = {key: [] for key in RUN_LOG_KEYS}
+
+    def record(info, status, theta, quat, moving: bool, lam, sigma, singular, pose_valid=True):
+        rows["t"].append(info["t"])
+        rows["status"].append(int(status))
+        rows["theta"].append(theta)
+        rows["quat"].append(quat)
+        rows["qdot"].append(info["qdot"] if moving else np.zeros(n))
+        rows["b"].append(info["b"] if moving else np.zeros(m))
+        rows["Aqdot"].append(info["Aqdot"] if moving else np.zeros(m))
+        rows["p_e"].append(info["p_e"] if pose_valid else np.full(3, np.nan))
+        rows["R_e"].append(info["R_e"] if pose_valid else np.full((3, 3), np.nan))
+        rows["p_d"].append(info["p_d"])
+        rows["R_d"].append(info["R_d"])
+        rows["lam"].append(float(lam))
+        rows["sigma"].append(float(sigma))
+        rows["singular"].append(int(singular))
+
+    stopped = False
+    for _ in range(P.steps_total):
+        theta, quat, _k = P.state()
+        st, info = P.step()
+        if st == 0:
+            record(info, 0, theta, quat, True, info["lam"], info["sigma"], info["singular"])
+            continue
+        # stopped: the state is unchanged; the row carries the failed attempt's diagnostics
+        record(info, st, theta, quat, False, info["lam"], info["sigma"], info["singular"],
+               pose_valid=st != model_failed)
+        stopped = True
+        break
+    if not stopped:
+        final = P.observe()
+        st = final["status"]
+        theta, quat, _k = P.state()
+        prev = (rows["lam"][-1], rows["sigma"][-1], rows["singular"][-1]) if rows["t"] else (0.0, 0.0, 0)
+        record(final, st, theta, quat, False, *prev, pose_valid=st == 0)
+    log = {key: np.array(v, dtype=int if key in ("status", "singular") else float) for key, v in rows.items()}
+    log["p_target"] = np.asarray(P.config["p_target"], dtype=float).ravel().copy()
+    log["R_target"] = np.asarray(P.config["R_target"], dtype=float).reshape(3, 3).copy()
+    log["quat_target"] = np.asarray(P.config["quat_base_target"], dtype=float).ravel().copy()
+    return log
+
