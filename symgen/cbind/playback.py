@@ -1,0 +1,124 @@
+"""The C playback (symgen_playback_*, symgen_joint_table_eval) through the binding.
+
+    out = play(lib, "xu2008_model", t, theta, qdot, quat0, dt, "rk4")
+
+The playback state is an opaque buffer of sizeof_playback bytes (symgen_build_info), read
+through symgen_playback_get_state; the integrator value comes from C's names.
+
+The one struct filled here is the joint-table descriptor symgen_joint_table_t (int32 n,
+int32 num_knots, then the three const symgen_real pointers t, theta, qdot, symgen.h):
+the runtime has no field table for it (SYMGEN_STRUCT_* covers the config and the step
+info), so `_JointTable` declares it, and `_table` checks its size against the library's
+symgen_sizeof_joint_table when the library exports it.
+"""
+from __future__ import annotations
+
+import ctypes
+
+import numpy as np
+
+from .library import CError, Library, load
+
+_P = ctypes.c_void_p
+
+
+class PlaybackError(CError):
+    """A playback call returned a non-OK status (`status`, the C integer)."""
+
+
+def _library(lib) -> Library:
+    lib = lib if isinstance(lib, Library) else load(lib)
+    if not getattr(lib, "_playback_declared", False):
+        d, preal = lib.dll, ctypes.POINTER(lib.real)
+        for fn, args in (("symgen_playback_init", [_P, _P, _P, preal, lib.real, ctypes.c_int]),
+                         ("symgen_playback_step", [_P]),
+                         ("symgen_playback_get_state", [_P, preal, preal, preal, preal,
+                                                        ctypes.POINTER(ctypes.c_int32)]),
+                         ("symgen_joint_table_eval", [_P, lib.real, preal, preal])):
+            getattr(d, fn).restype = ctypes.c_int
+            getattr(d, fn).argtypes = args
+        lib._playback_declared = True
+    return lib
+
+
+class _JointTable(ctypes.Structure):
+    _fields_ = [("n", ctypes.c_int32), ("num_knots", ctypes.c_int32),
+                ("t", ctypes.c_void_p), ("theta", ctypes.c_void_p), ("qdot", ctypes.c_void_p)]
+
+
+def _table(lib: Library, t, theta, qdot):
+    """The descriptor and the arrays it points into (keep both alive while C uses them)."""
+    size = getattr(lib.dll, "symgen_sizeof_joint_table", None)
+    if size is not None:
+        size.restype, size.argtypes = ctypes.c_size_t, []
+        if size() != ctypes.sizeof(_JointTable):
+            raise PlaybackError(f"{lib.path}: symgen_joint_table_t has {size()} bytes, "
+                                f"the binding's declaration {ctypes.sizeof(_JointTable)}")
+    theta = np.atleast_2d(np.asarray(theta, dtype=float))
+    K, n = theta.shape
+    arrays = (lib.reals(t), lib.reals(theta), lib.reals(qdot))
+    table = _JointTable(n, K, *(a.ctypes.data for a in arrays))
+    return table, arrays
+
+
+def _raise(lib: Library, what: str, st: int):
+    raise PlaybackError(what, st, lib.status_name(st))
+
+
+def play(lib, model_symbol: str, t, theta, qdot, quat0, dt: float, integrator: str = "rk4",
+         max_steps: int | None = None) -> dict:
+    """Initialise the C playback on the joint table (t: K knots, theta / qdot: K x n), step it
+    to the end (or the first failing step) and return t (rows), theta, qdot, quat (one row
+    per state, the start included), the number of steps, and the final status (0 when the
+    table was played to its end). A failing init raises PlaybackError with the C status."""
+    lib = _library(lib)
+    if integrator not in lib.integrators:
+        raise ValueError(f"integrator must be one of {', '.join(lib.integrators)}, got {integrator!r}")
+    table, arrays = _table(lib, t, theta, qdot)
+    n = table.n
+    quat = lib.reals(quat0)
+    pb = lib.opaque("sizeof_playback")
+    preal = ctypes.POINTER(lib.real)
+    st = lib.dll.symgen_playback_init(pb.ptr, ctypes.c_void_p(lib.symbol(model_symbol)), ctypes.byref(table),
+                                      quat.ctypes.data_as(preal), lib.real(dt), lib.integrators[integrator])
+    if st != 0:
+        _raise(lib, "symgen_playback_init failed", st)
+    tt, th, qd, qq = lib.reals(count=1), lib.reals(count=n), lib.reals(count=n), lib.reals(count=4)
+    k = ctypes.c_int32()
+    rows: dict[str, list] = {"t": [], "theta": [], "qdot": [], "quat": []}
+
+    def record():
+        st_ = lib.dll.symgen_playback_get_state(pb.ptr, *(a.ctypes.data_as(preal) for a in (tt, th, qd, qq)),
+                                                ctypes.byref(k))
+        if st_ != 0:
+            _raise(lib, "symgen_playback_get_state failed", st_)
+        for key, a in (("t", tt), ("theta", th), ("qdot", qd), ("quat", qq)):
+            rows[key].append(a.astype(float))
+
+    record()
+    done = lib.statuses["SYMGEN_ERR_DONE"]
+    status, steps = 0, 0
+    while max_steps is None or steps < max_steps:
+        st = lib.dll.symgen_playback_step(pb.ptr)
+        if st == done:
+            break
+        if st != 0:
+            status = st
+            break
+        steps += 1
+        record()
+    del arrays   # (the C side pointed into them until here)
+    return {"t": np.concatenate(rows["t"]), "theta": np.array(rows["theta"]), "qdot": np.array(rows["qdot"]),
+            "quat": np.array(rows["quat"]), "steps": steps, "status": status}
+
+
+def table_eval(lib, t_knots, theta, qdot, t: float):
+    """(status, theta(t), qdot(t)) of the C Hermite interpolation of the joint table."""
+    lib = _library(lib)
+    table, arrays = _table(lib, t_knots, theta, qdot)
+    out_th, out_qd = lib.reals(count=table.n), lib.reals(count=table.n)
+    preal = ctypes.POINTER(lib.real)
+    st = lib.dll.symgen_joint_table_eval(ctypes.byref(table), lib.real(t), out_th.ctypes.data_as(preal),
+                                         out_qd.ctypes.data_as(preal))
+    del arrays
+    return int(st), out_th.astype(float), out_qd.astype(float)
