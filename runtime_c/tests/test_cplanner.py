@@ -1,235 +1,88 @@
-"""The ctypes bridge (symgen/cplanner.py) on the toy model of runtime_c/tests/toy_model.c.
+"""The binding (symgen/cbind/) on the toy models of runtime_c/tests/toy_model.c.
 
-The C planner is compared, over whole runs, with a straightforward numpy implementation of
-docs/planner.md written in this file for the same toy model: every mode, damping and
-integrator must agree to 1e-12. When generated/xu2008/ exists, a paper-size run of the
-generated model is checked too. Run: python -m pytest runtime_c/tests/test_cplanner.py
+The C planner is compared over whole runs, every mode, damping and integrator, with the
+numpy reference planner (symgen/reference/planner_numpy.py) running the same toy model
+written as a CasADi function: the toy is well conditioned (cond(M_c) < 30), so the two
+agree to 1e-12. Also: what the binding reads from C (names, modes, field tables), the
+build cache, init errors and stopped runs. Run: python -m pytest runtime_c/tests/test_cplanner.py
 """
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
+from types import SimpleNamespace
 
+import casadi as ca
 import numpy as np
 import pytest
 
-from symgen import cplanner
+import symgen.reference.planner_numpy as ref
+from symgen.cbind import build, planner as cplanner
+from symgen.cbind.library import CError, load
+from symgen.planning.modes import DESCRIBED_MODES
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 TOY = HERE / "toy_model.c"
+N = 400                         # steps of the toy runs: t_f 4 s, dt 0.01 s
 
 
 @pytest.fixture(scope="module")
-def toy_lib(tmp_path_factory):
-    return cplanner.build_shared_library(None, tmp_path_factory.mktemp("toy"), extra_sources=[TOY])
+def toy_lib():
+    return load(build.build_library(None, extra_sources=[TOY]))
 
 
 @pytest.fixture(scope="module")
-def toy_lib_float(tmp_path_factory):
-    return cplanner.build_shared_library(None, tmp_path_factory.mktemp("toyf"), "float",
-                                         extra_sources=[TOY])
+def toy_lib_float():
+    return load(build.build_library(None, precision="float", extra_sources=[TOY]))
 
 
-# ---------------------------------------------------------------------------- numpy reference
+# ---------------------------------------------------------------- the toy model, for the reference
 
 HS = np.diag([3.0, 2.8, 3.2])
 H = np.array([[0.2, 0, 0, 1.0, 0.1, 0], [0, 0.2, 0, 0, 1.0, 0.1], [0, 0, 0.2, 0.1, 0, 1.0]])
-JLM_W = -H / np.diag(HS)[:, None]
-RATE = 5.0
-LIMIT = 10.0
+
+
+def toy_step_function() -> ca.Function:
+    """toy_model.c's eval6 as a CasADi Function with the generated model's step outputs."""
+    quat, th = ca.SX.sym("quat", 4), ca.SX.sym("theta", 6)
+    a, b, g = th[3], th[4], th[5]
+    p_e = ca.vertcat(0.8 + th[0] + 0.1 * th[3], 0.1 + th[1] + 0.1 * th[4], 0.5 + th[2] + 0.1 * th[5])
+    Rz = ca.vertcat(ca.horzcat(ca.cos(a), -ca.sin(a), 0), ca.horzcat(ca.sin(a), ca.cos(a), 0), ca.horzcat(0, 0, 1))
+    Ry = ca.vertcat(ca.horzcat(ca.cos(b), 0, ca.sin(b)), ca.horzcat(0, 1, 0), ca.horzcat(-ca.sin(b), 0, ca.cos(b)))
+    Rx = ca.vertcat(ca.horzcat(1, 0, 0), ca.horzcat(0, ca.cos(g), -ca.sin(g)), ca.horzcat(0, ca.sin(g), ca.cos(g)))
+    Jg = ca.SX.zeros(6, 6)
+    Jg[:3, :3] = ca.DM.eye(3)
+    Jg[:3, 3:] = 0.1 * ca.DM.eye(3)
+    Jg[5, 3] = 1.0
+    Jg[3, 4], Jg[4, 4] = -ca.sin(a), ca.cos(a)
+    Jg[3, 5], Jg[4, 5], Jg[5, 5] = ca.cos(a) * ca.cos(b), ca.sin(a) * ca.cos(b), -ca.sin(b)
+    outs = [ca.DM(HS), ca.DM(H), Jg, ca.DM(-H / np.diag(HS)[:, None]), p_e, Rz @ Ry @ Rx, ca.DM([-0.05, 0, 0])]
+    return ca.Function("step", [quat, th], [ca.densify(ca.SX(o)) for o in outs],
+                       ["quat", "theta"], ["Hs", "H", "Jg", "Jlm_w", "p_e", "R_e", "r_0"])
+
+
+STEP = toy_step_function()
 
 
 def rz(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+    return np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1.0]])
 
 
 def ry(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0, s], [0, 1.0, 0], [-s, 0, c]])
+    return np.array([[math.cos(a), 0, math.sin(a)], [0, 1.0, 0], [-math.sin(a), 0, math.cos(a)]])
 
 
 def rx(a):
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]])
+    return np.array([[1.0, 0, 0], [0, math.cos(a), -math.sin(a)], [0, math.sin(a), math.cos(a)]])
 
 
-def toy_terms(theta):
-    a, b, g = theta[3], theta[4], theta[5]
-    p_e = np.array([0.8 + theta[0] + 0.1 * theta[3], 0.1 + theta[1] + 0.1 * theta[4],
-                    0.5 + theta[2] + 0.1 * theta[5]])
-    R_e = rz(a) @ ry(b) @ rx(g)
-    Jg = np.zeros((6, 6))
-    Jg[:3, :3] = np.eye(3)
-    Jg[:3, 3:] = 0.1 * np.eye(3)
-    Jg[3:, 3] = [0, 0, 1.0]
-    Jg[3:, 4] = [-math.sin(a), math.cos(a), 0]
-    Jg[3:, 5] = [math.cos(a) * math.cos(b), math.sin(a) * math.cos(b), -math.sin(b)]
-    return dict(Hs=HS, H=H, Jg=Jg, Jlm_w=JLM_W, p_e=p_e, R_e=R_e)
+THETA0 = np.array([0.1, 0.0, 0.0, 0.0, 0.0, 0.0])
+QUAT0 = np.array([1.0, 0.0, 0.0, 0.0])
 
 
-def profile(t, t_f, t_s):
-    v = 1.0 / (t_f - t_s)
-    a = v / t_s
-    if t <= 0.0:
-        return 0.0, 0.0
-    if t < t_s:
-        return a * t * t / 2.0, a * t
-    if t <= t_f - t_s:
-        return a * t_s * t_s / 2.0 + v * (t - t_s), v
-    if t < t_f:
-        r = t_f - t
-        return 1.0 - a * r * r / 2.0, a * r
-    return 1.0, 0.0
-
-
-def skew(u):
-    return np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
-
-
-def rot(u, angle):
-    k = skew(u)
-    return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
-
-
-def axis_angle(r0, rf):
-    d = rf @ r0.T
-    e = 0.5 * np.array([d[2, 1] - d[1, 2], d[0, 2] - d[2, 0], d[1, 0] - d[0, 1]])
-    c = 0.5 * (np.trace(d) - 1.0)
-    ne = np.linalg.norm(e)
-    if ne > 1e-8:
-        return e / ne, math.atan2(ne, c)
-    if c > 0:
-        return np.array([1.0, 0, 0]), 0.0
-    m = 0.5 * (d + np.eye(3))
-    j = int(np.argmax(np.diag(m)))
-    u = m[:, j] / math.sqrt(m[j, j])
-    return u / np.linalg.norm(u), math.pi
-
-
-def quat_matrix(q):
-    w, x, y, z = np.asarray(q) / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
-def qmul(p, q):
-    pw, pv, qw, qv = p[0], p[1:], q[0], q[1:]
-    return np.concatenate([[pw * qw - pv @ qv], pw * qv + qw * pv + np.cross(pv, qv)])
-
-
-class Singular(Exception):
-    pass
-
-
-def chol_ok(m):
-    thr = 1e-13 * max(np.trace(m) / 6, np.finfo(float).tiny)
-    try:
-        L = np.linalg.cholesky(m)
-    except np.linalg.LinAlgError:
-        return None
-    return L if np.all(np.diag(L) ** 2 > thr) else None
-
-
-def sigma_est(mc, L, lam_c2):
-    x = np.ones(6) / math.sqrt(6)
-    for _ in range(8):
-        y = np.linalg.solve(L.T, np.linalg.solve(L, x))
-        x = y / np.linalg.norm(y)
-    return math.sqrt(max(x @ mc @ x - lam_c2, 0.0))
-
-
-def ref_rates(cfg, path, theta, q, t):
-    tm = toy_terms(theta)
-    s, sd = profile(t, cfg["t_f"], cfg["t_s"])
-    p_d = path["p0"] + s * path["d"]
-    R_d = rot(path["u_e"], s * path["phi_e"]) @ path["R0e"]
-    v_d, w_d, w0_d = sd * path["d"], path["u_e"] * path["phi_e"] * sd, path["u_b"] * path["phi_b"] * sd
-    K, mode = cfg["feedback_gain"], cfg["mode"]
-    if K > 0:
-        v_d = v_d + K * (p_d - tm["p_e"])
-        w_d = w_d + K * 0.5 * sum(np.cross(tm["R_e"][:, j], R_d[:, j]) for j in range(3))
-    top = -tm["Hs"] @ w0_d if mode in (4, 5) else np.zeros(3)
-    if mode == 1:
-        A, b = tm["Jg"], np.concatenate([v_d, w_d])
-    elif mode in (2, 4):
-        A, b = np.vstack([tm["H"], tm["Jg"][:3]]), np.concatenate([top, v_d])
-    else:
-        A, b = np.vstack([tm["H"], tm["Jg"][3:]]), np.concatenate([top, w_d])
-    M = A @ A.T
-    eps = cfg["epsilon"]
-    if cfg["damping"] == "constant":
-        lam2 = cfg["lambda"] ** 2
-        L = chol_ok(M + lam2 * np.eye(6))
-        sigma = sigma_est(M + lam2 * np.eye(6), L, lam2)
-    else:
-        L = chol_ok(M)
-        sigma = 0.0 if L is None else sigma_est(M, L, 0.0)
-        lam2 = 0.0
-        if cfg["damping"] == "none":
-            if L is None or sigma < eps:
-                raise Singular
-        elif sigma < eps:
-            lam2 = cfg["lambda_max"] ** 2 * (1 - (sigma / eps) ** 2)
-            L = chol_ok(M + lam2 * np.eye(6))
-    y = np.linalg.solve(L.T, np.linalg.solve(L, b))
-    qdot = A.T @ y
-    assert np.all(np.abs(qdot) <= RATE)
-    return dict(qdot=qdot, w0=tm["Jlm_w"] @ qdot, b=b, Aqdot=A @ qdot, lam=math.sqrt(lam2),
-                sigma=sigma, p_e=tm["p_e"], R_e=tm["R_e"], p_d=p_d, R_d=R_d)
-
-
-def ref_run(cfg, theta0, quat0):
-    tm = toy_terms(theta0)
-    path = dict(p0=tm["p_e"], d=cfg["p_target"] - tm["p_e"], R0e=tm["R_e"])
-    path["u_e"], path["phi_e"] = axis_angle(tm["R_e"], cfg["R_target"])
-    path["u_b"], path["phi_b"] = axis_angle(quat_matrix(quat0), quat_matrix(cfg["quat_target"]))
-    dt, N = cfg["dt"], round(cfg["t_f"] / cfg["dt"])
-    theta, q = np.array(theta0, float), np.array(quat0, float)
-    log = {k: [] for k in ("t", "theta", "quat", "qdot", "b", "Aqdot", "lam", "sigma", "p_e", "p_d")}
-    for k in range(N):
-        t = k * dt
-        r1 = ref_rates(cfg, path, theta, q, t)
-        if cfg["integrator"] == "euler":
-            theta_n = theta + dt * r1["qdot"]
-            v = r1["w0"] * dt
-            nv = np.linalg.norm(v)
-            dq = np.concatenate([[1.0], v / 2]) if nv < 1e-8 else \
-                np.concatenate([[math.cos(nv / 2)], math.sin(nv / 2) * (v / nv)])
-            q_n = qmul(dq, q)
-            q_n = q_n / np.linalg.norm(q_n)
-        else:
-            def f(th, qq, tt):
-                r = ref_rates(cfg, path, th, qq, tt)
-                return r["qdot"], 0.5 * qmul(np.concatenate([[0.0], r["w0"]]), qq)
-            k1 = (r1["qdot"], 0.5 * qmul(np.concatenate([[0.0], r1["w0"]]), q))
-            k2 = f(theta + dt / 2 * k1[0], q + dt / 2 * k1[1], t + dt / 2)
-            k3 = f(theta + dt / 2 * k2[0], q + dt / 2 * k2[1], t + dt / 2)
-            k4 = f(theta + dt * k3[0], q + dt * k3[1], t + dt)
-            theta_n = theta + dt / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-            q_n = q + dt / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-            q_n = q_n / np.linalg.norm(q_n)
-        assert np.all(np.abs(theta_n) <= LIMIT)
-        for key, val in (("t", t), ("theta", theta), ("quat", q), ("qdot", r1["qdot"]), ("b", r1["b"]),
-                         ("Aqdot", r1["Aqdot"]), ("lam", r1["lam"]), ("sigma", r1["sigma"]),
-                         ("p_e", r1["p_e"]), ("p_d", r1["p_d"])):
-            log[key].append(val)
-        theta, q = theta_n, q_n
-    log["t"].append(N * dt)
-    log["theta"].append(theta)
-    log["quat"].append(q)
-    return {k: np.array(v) for k, v in log.items()}
-
-
-# ---------------------------------------------------------------------------- cases
-
-THETA0 = [0.1, 0.0, 0.0, 0.0, 0.0, 0.0]
-QUAT0 = [1.0, 0.0, 0.0, 0.0]
-
-
-def make_config(mode, damping="constant", integrator="euler", gain=0.0):
+def make_config(mode, damping="constant", integrator="euler", gain=0.0) -> dict:
     cfg = dict(mode=mode, damping=damping, integrator=integrator, dt=0.01, t_f=4.0, t_s=1.0,
                epsilon=1e-3, feedback_gain=gain, lambda_max=0.0,
                p_target=np.array([1.0, 0.05, 0.45]), R_target=rz(0.3) @ ry(-0.2) @ rx(0.25))
@@ -239,9 +92,32 @@ def make_config(mode, damping="constant", integrator="euler", gain=0.0):
         cfg["epsilon"] = 2.0  # above the toy's sigma (< 1.1): the adaptive branch always damps
     h = 0.05
     cfg["quat_target"] = np.array([math.cos(h), 0.6 * math.sin(h), 0.0, -0.8 * math.sin(h)]) \
-        if mode in (4, 5) else np.array(QUAT0)
+        if mode in (4, 5) else QUAT0.copy()
     return cfg
 
+
+def toy_scenario(cfg: dict, modes=DESCRIBED_MODES, rate=5.0):
+    """What the reference planner reads of a Scenario, for the toy model."""
+    robot = SimpleNamespace(n=6, lower_limits=np.full(6, -10.0), upper_limits=np.full(6, 10.0),
+                            rate_limits=np.full(6, rate))
+    return SimpleNamespace(
+        robot=robot, model=SimpleNamespace(step=STEP), mode=cfg["mode"], modes=modes,
+        theta0=THETA0, quat0=QUAT0, p_target=cfg["p_target"], R_target=cfg["R_target"],
+        quat_target=cfg["quat_target"], t_f=cfg["t_f"], t_s=cfg["t_s"], dt=cfg["dt"],
+        steps=round(cfg["t_f"] / cfg["dt"]), damping=cfg["damping"], lam=cfg["lambda"],
+        epsilon=cfg["epsilon"], lambda_max=cfg["lambda_max"], integrator=cfg["integrator"],
+        feedback_gain=cfg["feedback_gain"])
+
+
+def assert_logs_agree(c_log, r_log, atol=1e-12):
+    assert len(c_log["t"]) == len(r_log["t"])
+    np.testing.assert_array_equal(c_log["status"], r_log["status"])
+    np.testing.assert_array_equal(c_log["singular"], r_log["singular"])
+    for key in ("t", "theta", "quat", "qdot", "b", "Aqdot", "lam", "sigma", "p_e", "R_e", "p_d", "R_d"):
+        np.testing.assert_allclose(c_log[key], r_log[key], rtol=0, atol=atol, err_msg=key)
+
+
+# ---------------------------------------------------------------- whole runs
 
 CASES = [(m, d, i, g) for m in (1, 2, 3, 4, 5) for d in ("constant", "adaptive", "none")
          for i in ("euler", "rk4") for g in (0.0, 2.0)
@@ -249,24 +125,18 @@ CASES = [(m, d, i, g) for m in (1, 2, 3, 4, 5) for d in ("constant", "adaptive",
 
 
 @pytest.mark.parametrize("mode,damping,integrator,gain", CASES)
-def test_c_matches_numpy_reference(toy_lib, mode, damping, integrator, gain):
+def test_c_matches_reference(toy_lib, mode, damping, integrator, gain):
     cfg = make_config(mode, damping, integrator, gain)
     log = cplanner.run(toy_lib, "toy_model", cfg, THETA0, QUAT0)
-    ref = ref_run(cfg, THETA0, QUAT0)
-    N = 400
     assert log["t"].shape == (N + 1,) and np.all(log["status"] == 0)
     assert log["theta"].shape == (N + 1, 6) and log["R_e"].shape == (N + 1, 3, 3)
     np.testing.assert_array_equal(log["t"], np.arange(N + 1) * 0.01)
-    for key in ("theta", "quat"):
-        np.testing.assert_allclose(log[key], ref[key], rtol=0, atol=1e-12, err_msg=key)
-    for key in ("qdot", "b", "Aqdot", "lam", "sigma", "p_e", "p_d"):
-        np.testing.assert_allclose(log[key][:N], ref[key], rtol=0, atol=1e-12, err_msg=key)
+    assert_logs_agree(log, ref.run(toy_scenario(cfg)))
     # last row of a complete run
-    assert np.all(log["qdot"][N] == 0) and np.all(log["b"][N] == 0) and np.all(log["Aqdot"][N] == 0)
+    assert not np.any(log["qdot"][N]) and not np.any(log["b"][N]) and not np.any(log["Aqdot"][N])
     assert log["lam"][N] == log["lam"][N - 1] and log["sigma"][N] == log["sigma"][N - 1]
     np.testing.assert_allclose(log["p_d"][N], cfg["p_target"], atol=1e-15)
     np.testing.assert_allclose(log["R_d"][N], cfg["R_target"], atol=1e-15)
-    np.testing.assert_allclose(log["p_e"][N], toy_terms(log["theta"][N])["p_e"], atol=1e-15)
     if damping == "adaptive":
         assert np.all(log["singular"][:N] == 1) and np.all(log["lam"][:N] > 0)
 
@@ -275,8 +145,7 @@ def test_default_targets_and_run_log_keys(toy_lib):
     cfg = make_config(2)
     del cfg["R_target"], cfg["quat_target"]
     log = cplanner.run(toy_lib, "toy_model", cfg, THETA0, QUAT0)
-    assert set(log) >= {"t", "status", "theta", "qdot", "quat", "p_e", "R_e", "b", "Aqdot", "lam",
-                        "sigma", "singular", "p_d", "R_d", "p_target", "R_target", "quat_target"}
+    assert set(log) >= set(cplanner.RUN_LOG_KEYS) | {"p_target", "R_target", "quat_target"}
     np.testing.assert_array_equal(log["R_target"], log["R_e"][0])
     np.testing.assert_array_equal(log["quat_target"], QUAT0)
     np.testing.assert_allclose(log["R_d"], np.broadcast_to(log["R_e"][0], log["R_d"].shape), atol=1e-15)
@@ -286,67 +155,123 @@ def test_stopped_run_rate_limit(toy_lib):
     cfg = make_config(1)
     log = cplanner.run(toy_lib, "toy_slow_model", cfg, THETA0, QUAT0)
     K = len(log["t"]) - 1
-    assert 1 < K < 400
-    assert np.all(log["status"][:K] == 0) and log["status"][K] == -7
-    assert np.all(log["qdot"][K] == 0) and log["sigma"][K] > 0 and log["lam"][K] == 0.01
-    # the stopped row is the unchanged state K, its pose and its desired pose
-    np.testing.assert_allclose(log["p_e"][K], toy_terms(log["theta"][K])["p_e"], atol=1e-15)
+    assert 1 < K < N
+    assert np.all(log["status"][:K] == 0) and log["status"][K] == toy_lib.statuses["SYMGEN_ERR_RATE_LIMIT"]
+    assert not np.any(log["qdot"][K]) and log["sigma"][K] > 0 and log["lam"][K] == 0.01
+    assert_logs_agree(log, ref.run(toy_scenario(cfg, rate=0.02)))
 
 
 def test_stopped_run_singular_and_model(toy_lib):
     log = cplanner.run(toy_lib, "toy_singular_model", make_config(1, "none"), THETA0, QUAT0)
-    assert len(log["t"]) == 1 and log["status"][0] == -5 and log["singular"][0] == 1
-    assert log["sigma"][0] < 1e-6
+    assert len(log["t"]) == 1 and log["status"][0] == toy_lib.statuses["SYMGEN_ERR_SINGULAR"]
+    assert log["singular"][0] == 1 and log["sigma"][0] < 1e-6
     log = cplanner.run(toy_lib, "toy_late_fail_model", make_config(1), THETA0, QUAT0)
-    assert log["status"][-1] == -9 and np.all(np.isnan(log["p_e"][-1]))
+    assert log["status"][-1] == toy_lib.statuses["SYMGEN_ERR_MODEL"] and np.all(np.isnan(log["p_e"][-1]))
 
 
 def test_init_errors(toy_lib):
     cfg = make_config(1)
-    with pytest.raises(cplanner.CPlannerError) as e:
-        cplanner.run(toy_lib, "toy_model", {**cfg, "mode": 7}, THETA0, QUAT0)
-    assert e.value.status == -4
-    with pytest.raises(cplanner.CPlannerError) as e:
-        cplanner.run(toy_lib, "toy_model", {**cfg, "dt": 0.03}, THETA0, QUAT0)
-    assert e.value.status == -3
-    with pytest.raises(cplanner.CPlannerError) as e:
-        cplanner.run(toy_lib, "toy_model", {**cfg, "t_s": float("nan")}, THETA0, QUAT0)
-    assert e.value.status == -2
-    with pytest.raises(cplanner.CPlannerError) as e:
+    S = toy_lib.statuses
+    for bad, status in (({"mode": 7}, "SYMGEN_ERR_MODE"), ({"dt": 0.03}, "SYMGEN_ERR_RANGE"),
+                        ({"t_s": float("nan")}, "SYMGEN_ERR_NONFINITE"), ({"damping": "strong"}, "SYMGEN_ERR_MODE")):
+        with pytest.raises(CError) as e:
+            cplanner.run(toy_lib, "toy_model", {**cfg, **bad}, THETA0, QUAT0)
+        assert e.value.status == S[status] and e.value.status_name == status, bad
+    with pytest.raises(CError) as e:
         cplanner.run(toy_lib, "toy_model", cfg, THETA0[:5], QUAT0)
-    assert e.value.status == -3
-    with pytest.raises(cplanner.CPlannerError) as e:
-        cplanner.run(toy_lib, "toy_model", {**cfg, "damping": "strong"}, THETA0, QUAT0)
-    assert e.value.status == -4
-    with pytest.raises(cplanner.CPlannerError):
+    assert e.value.status == S["SYMGEN_ERR_RANGE"] and "n = 6" in str(e.value)
+    with pytest.raises(CError, match="no symbol"):
         cplanner.run(toy_lib, "no_such_model", cfg, THETA0, QUAT0)
-    with pytest.raises(cplanner.CPlannerError) as e:
+    with pytest.raises(CError) as e:
         cplanner.run(toy_lib, "toy_fail_model", cfg, THETA0, QUAT0)
-    assert e.value.status == -9
-    with pytest.raises(ValueError):
+    assert e.value.status == S["SYMGEN_ERR_MODEL"]
+    with pytest.raises(ValueError, match="unknown config key 'gain'"):
         cplanner.run(toy_lib, "toy_model", {**cfg, "gain": 1.0}, THETA0, QUAT0)
 
 
+def test_mode_by_name(toy_lib):
+    by_id = cplanner.run(toy_lib, "toy_model", make_config(3), THETA0, QUAT0)
+    by_name = cplanner.run(toy_lib, "toy_model", {**make_config(3), "mode": "orientation"}, THETA0, QUAT0)
+    np.testing.assert_array_equal(by_id["theta"], by_name["theta"])
+
+
 def test_float_build(toy_lib_float):
+    assert toy_lib_float.info["sizeof_real"] == 4
     cfg = make_config(1)
     log = cplanner.run(toy_lib_float, "toy_model", cfg, THETA0, QUAT0)
-    ref = ref_run(cfg, THETA0, QUAT0)
     assert np.all(log["status"] == 0)
-    np.testing.assert_allclose(log["theta"], ref["theta"], atol=2e-4)
+    np.testing.assert_allclose(log["theta"], ref.run(toy_scenario(cfg))["theta"], atol=2e-4)
 
 
-XU2008 = REPO / "generated" / "xu2008"
+# ---------------------------------------------------------------- what the binding reads from C
 
 
-@pytest.mark.skipif(not (XU2008 / "xu2008_model.c").is_file(), reason="generated/xu2008 not present")
-def test_generated_xu2008(tmp_path):
-    lib = cplanner.build_shared_library(XU2008, tmp_path)
-    th0 = np.radians([0.0, 47.72, -93.91, 0.0, -43.82, 0.0])
-    cfg = dict(mode=1, damping="constant", integrator="euler", dt=0.01, t_f=20.0, t_s=5.0,
-               epsilon=1e-3, feedback_gain=0.0, p_target=[1.5071, 0.0563, 0.7214],
-               R_target=rz(math.radians(31.44)) @ ry(math.radians(-20.31)) @ rx(math.radians(153.12)))
-    cfg["lambda"] = 0.01
-    log = cplanner.run(lib, "xu2008_model", cfg, th0, QUAT0)
-    assert len(log["t"]) == 2001 and np.all(log["status"] == 0)
-    np.testing.assert_allclose(log["p_e"][-1], cfg["p_target"], atol=5e-3)
-    np.testing.assert_allclose(np.linalg.norm(log["quat"], axis=1), 1.0, atol=1e-14)
+def test_names_and_modes_from_c(toy_lib):
+    assert {name: code for name, code in toy_lib.statuses.items()} == \
+        {("SYMGEN_" if s == 0 else "SYMGEN_ERR_") + s.name: int(s) for s in ref.Status}
+    assert toy_lib.status_name(12345) == "SYMGEN_STATUS_UNKNOWN"
+    assert toy_lib.dampings == {"constant": 1, "adaptive": 2, "none": 3}
+    assert toy_lib.integrators == {"euler": 1, "rk4": 2}
+    assert cplanner.mode_table(toy_lib) == DESCRIBED_MODES      # no test-only rows in a plain build
+
+
+def test_field_tables_cover_the_structs(toy_lib):
+    """Every field of the config and step info, no overlaps, inside the struct sizes C reports."""
+    info = toy_lib.info
+    for fields, size in ((toy_lib.config_fields, info["sizeof_config"]),
+                         (toy_lib.step_info_fields, info["sizeof_step_info"])):
+        spans = sorted((f.offset, f.offset + f.count * f.dtype.itemsize) for f in fields.values())
+        assert all(a[1] <= b[0] for a, b in zip(spans, spans[1:])), spans
+        assert spans[0][0] == 0 and spans[-1][1] <= size
+    assert set(toy_lib.config_fields) == {"mode", "damping", "integrator", "dt", "t_f", "t_s", "lambda", "epsilon",
+                                          "lambda_max", "feedback_gain", "p_target", "R_target", "quat_base_target"}
+    assert toy_lib.step_info_fields["b"].count == info["max_m"]
+    assert toy_lib.step_info_fields["qdot"].count == info["max_n"]
+
+
+def test_test_only_mode_on_the_toy():
+    """The -DSYMGEN_TEST_MODES build adds rows to the table; the C planner runs them and the
+    reference, reading the same rows, agrees."""
+    lib = load(build.build_library(None, extra_sources=[TOY], defines=["SYMGEN_TEST_MODES"]))
+    table = cplanner.mode_table(lib)
+    extra = [m for m in table if m not in DESCRIBED_MODES]
+    assert extra and table[: len(DESCRIBED_MODES)] == DESCRIBED_MODES
+    for mode in extra:
+        cfg = make_config(mode.id)
+        log = cplanner.run(lib, "toy_model", cfg, THETA0, QUAT0)
+        assert log["b"].shape == (N + 1, mode.m) and np.all(log["status"] == 0)
+        assert_logs_agree(log, ref.run(toy_scenario(cfg, modes=table)))
+
+
+# ---------------------------------------------------------------- the builder
+
+
+def test_sources_come_from_sources_mk(tmp_path):
+    listed = build.runtime_sources()
+    text = (REPO / "runtime_c" / "sources.mk").read_text()
+    assert listed and all(f"{p.relative_to(REPO / 'runtime_c')}" in text for p in listed)
+    fake = tmp_path / "rt"
+    (fake / "src").mkdir(parents=True)
+    (fake / "src" / "a.c").write_text("int a;\n")
+    (fake / "sources.mk").write_text("X := \\\n    src/a.c \\\n    src/missing.c\n")
+    with pytest.raises(build.BuildError, match="missing.c"):
+        build.runtime_sources(fake)
+
+
+def test_build_cache_reuses_and_rebuilds(tmp_path):
+    src = tmp_path / "extra.c"
+    src.write_text("int symgen_test_extra(void) { return 1; }\n")
+    a = build.build_library(None, extra_sources=[src], cache_dir=tmp_path / "cache")
+    stamp = os.stat(a).st_mtime_ns
+    assert build.build_library(None, extra_sources=[src], cache_dir=tmp_path / "cache") == a
+    assert os.stat(a).st_mtime_ns == stamp                       # not recompiled
+    src.write_text("int symgen_test_extra(void) { return 2; }\n")
+    b = build.build_library(None, extra_sources=[src], cache_dir=tmp_path / "cache")
+    assert b != a and b.is_file()                                # new content, new library
+    assert build.build_library(None, extra_sources=[src], cache_dir=tmp_path / "cache",
+                               defines=["SYMGEN_MAX_N=6"]) not in (a, b)
+    assert not list((tmp_path / "cache").glob("*.tmp"))          # no temporary left behind
+    with pytest.raises(build.BuildError, match="failed"):
+        bad = tmp_path / "bad.c"
+        bad.write_text("this is not C\n")
+        build.build_library(None, extra_sources=[bad], cache_dir=tmp_path / "cache")

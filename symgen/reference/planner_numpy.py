@@ -292,6 +292,8 @@ class Planner:
         self.terms: dict[str, np.ndarray] = {}      # views of _out, (rows, cols) as the model's
         at = 0
         for i in range(f.n_out()):
+            if not f.sparsity_out(i).is_dense():
+                raise ValueError(f"the model's step output {f.name_out(i)} is not dense")
             view = self._out[at:at + f.nnz_out(i)]
             self._buf.set_res(i, memoryview(view))
             shape = f.size_out(i)
