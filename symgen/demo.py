@@ -15,8 +15,6 @@ from .planning.output import summarize, write_summary, write_trajectory_csv
 from .planning.scenario import load_scenario
 
 PAPER = ["paper-4.1", "paper-4.2", "paper-4.3", "paper-4.4", "paper-4.5"]
-MODE_TEXT = {1: "EE pose", 2: "EE position, base still", 3: "EE orientation, base still",
-             4: "EE position, base steered", 5: "EE orientation, base steered"}
 
 
 def _vec(v, fmt="{:+.4f}") -> str:
@@ -31,7 +29,7 @@ def table(rows: list[dict]) -> str:
     head = ["scenario", "mode", "status", "base max change z,y,x (deg)", "base final z,y,x (deg)",
             "EE pos err (m)", "EE ori err (deg)", "max rate (deg/s)", "min sigma"]
     cells = [head] + [[
-        s["scenario"], f"{s['mode']} {MODE_TEXT[s['mode']]}", s["status"],
+        s["scenario"], f"{s['mode']} {s['mode_description']}", s["status"],
         _vec(s["base_euler_zyx_max_change_deg"]), _vec(s["base_euler_zyx_final_deg"]),
         _opt(s["ee_final_position_error_m"], "{:.2e}"), _opt(s["ee_final_orientation_error_deg"], "{:.2e}"),
         f"{s['max_joint_rate_deg_s']:.1f}", f"{s['min_conditioning']:.2e}"] for s in rows]

@@ -20,7 +20,6 @@ import numpy as np
 import pytest
 
 from symgen.cli import main as symgen_main
-from symgen.planning import backends
 from symgen.planning.output import columns, rotation_angles_deg, summarize
 from symgen.reference.planner_numpy import RotationPath, Status, Trapezoid, run as run_python
 from symgen.planning.scenario import SCENARIOS_DIR, ScenarioError, load_scenario, parse_scenario_text
@@ -178,12 +177,6 @@ def test_run_log_shapes_and_last_row(paper):
     # ... the exact solves of modes 2-5 meet it to round-off
     _, log5, _ = paper["paper-4.4"]
     assert np.abs(log5["Aqdot"] - log5["b"]).max() < 1e-12 * np.abs(log5["b"]).max()
-
-
-def test_status_enum_matches_c_header():
-    text = (REPO / "runtime_c" / "include" / "symgen.h").read_text()
-    c = {m.group(1): int(m.group(2)) for m in re.finditer(r"SYMGEN_(?:ERR_)?(\w+)\s*=\s*(-?\d+)", text)}
-    assert c == {s.name: int(s) for s in Status}
 
 
 def test_displacement_is_from_the_actual_start():

@@ -1,3 +1,4 @@
-"""Velocity-level Cartesian path planning (docs/planner.md): scenario files, the pure-Python
-reference planner, the C backend bridge, outputs and figures."""
+"""Velocity-level Cartesian path planning (docs/planner.md): scenario files, the mode table,
+running a scenario with the C runtime or the numpy reference (backends), outputs, figures
+and the recorded C results (golden)."""
 from .scenario import Scenario, ScenarioError, load_scenario  # noqa: F401
