@@ -2,6 +2,7 @@
 #   make -C fuzz                 build build/fuzz/fuzz_planner_{double,float}
 #   make -C fuzz run SECONDS=5   bounded run of both over fuzz/corpus (the test suite's run)
 # Needs: tools/ensure-apt.sh clang libclang-rt-14-dev
+# The runtime's sources come from runtime_c/sources.mk (through the generated xu2008.mk).
 FUZZ_DIR := $(patsubst %/,%,$(dir $(abspath $(lastword $(MAKEFILE_LIST)))))
 ROOT     := $(abspath $(FUZZ_DIR)/..)
 B        ?= $(ROOT)/build/fuzz
@@ -14,9 +15,10 @@ include $(ROOT)/generated/xu2008_float/xu2008.mk
 F_GEN := $(abspath $(XU2008_SRC))
 RT_SRC := $(abspath $(SYMGEN_RUNTIME_SRC))
 RT_INC := $(abspath $(SYMGEN_RUNTIME_INC))
+RT_PRIVATE_INC := $(abspath $(SYMGEN_RUNTIME_PRIVATE_INC))
 
 SAN    = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-CFLAGS = -std=c99 -g -O1 -Wall -Wextra -Werror -I$(RT_INC)
+CFLAGS = -std=c99 -g -O1 -Wall -Wextra -Werror -I$(RT_INC) -I$(RT_PRIVATE_INC)
 # The generated expression code is straight-line (no branches to cover): sanitized but
 # without coverage instrumentation, which keeps the build fast.
 EXPR_FLAGS = $(CFLAGS) $(SAN)

@@ -1,4 +1,4 @@
-/* libFuzzer target over the planner's public API (symgen_planner.h): init with an arbitrary
+/* libFuzzer target over the planner's public API (symgen.h): init with an arbitrary
  * configuration, model limits, start state and model faults, then up to 200 steps with
  * observe / get_state / path / steps_total between them.
  *
@@ -40,9 +40,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "symgen_math.h"
-#include "symgen_planner.h"
-#include "symgen_quat.h"
+#include "symgen.h"
+#include "internal.h" /* the runtime's own helpers: symgen_k_finite, symgen_quat_to_matrix, SYMGEN_R */
 #include "xu2008_model.h"
 
 #define FZ_MAX_STEPS 200
@@ -151,13 +150,7 @@ static int fz_eval(const symgen_real quat[4], const symgen_real *theta, symgen_t
 
 static int finite_n(int n, const symgen_real *x)
 {
-    int i;
-    for (i = 0; i < n; ++i) {
-        if (!SYMGEN_IS_FINITE(x[i])) {
-            return 0;
-        }
-    }
-    return 1;
+    return symgen_k_finite(n, x);
 }
 
 static void require(int cond)
@@ -187,9 +180,31 @@ static void normalise(int n, symgen_real *q)
     }
 }
 
-static void check_info(int n, const symgen_step_info_t *info)
+/* The task dimension of a mode id, from the runtime's mode table (0: no such mode). */
+static int mode_rows(int mode)
 {
-    require(finite_n(n, info->qdot) && finite_n(6, info->b) && finite_n(6, info->Aqdot));
+    symgen_mode_info_t mi;
+    int32_t count = 0;
+    int32_t i;
+    require(symgen_mode_count(&count) == SYMGEN_OK && count > 0);
+    for (i = 0; i < count; ++i) {
+        require(symgen_mode_info(i, &mi) == SYMGEN_OK);
+        if (mi.id == (int32_t)mode) {
+            return (int)mi.m;
+        }
+    }
+    return 0;
+}
+
+/* A successful step's info: finite, b and A qdot hold the mode's m rows and zeros after. */
+static void check_info(int n, int m, const symgen_step_info_t *info)
+{
+    int i;
+    require(m >= 1 && m <= SYMGEN_MAX_M);
+    require(finite_n(n, info->qdot) && finite_n(m, info->b) && finite_n(m, info->Aqdot));
+    for (i = m; i < SYMGEN_MAX_M; ++i) {
+        require(info->b[i] == SYMGEN_R(0.0) && info->Aqdot[i] == SYMGEN_R(0.0));
+    }
     require(SYMGEN_IS_FINITE(info->lambda) && SYMGEN_IS_FINITE(info->sigma) && SYMGEN_IS_FINITE(info->t));
     require(finite_n(3, info->p_e) && finite_n(9, info->R_e));
     require(finite_n(3, info->p_d) && finite_n(9, info->R_d));
@@ -344,7 +359,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         require(pl.k == before_k + 1);
         require(finite_n(n, pl.theta) && finite_n(4, pl.quat));
-        check_info(n, &info);
+        check_info(n, mode_rows(cfg.mode), &info);
         norm = 0.0;
         for (i = 0; i < 4; ++i) {
             norm += (double)pl.quat[i] * (double)pl.quat[i];

@@ -50,6 +50,8 @@ include $(ROOT)/generated/xu2008_float/xu2008.mk
 M4_GEN_SRC  := $(abspath $(XU2008_SRC))
 RUNTIME_SRC := $(abspath $(SYMGEN_RUNTIME_SRC))
 RUNTIME_INC := $(abspath $(SYMGEN_RUNTIME_INC))
+# the private header (src/internal.h): only the harness, to time the DLS kernel alone
+RUNTIME_PRIVATE_INC := $(abspath $(SYMGEN_RUNTIME_PRIVATE_INC))
 SCENARIOS   := $(sort $(wildcard $(ROOT)/symgen/scenarios/paper-4.*.toml))
 SCEN_NAMES  := $(basename $(notdir $(SCENARIOS)))
 
@@ -87,7 +89,7 @@ $(B)/scenarios.h: $(TARGET_DIR)/gen_scenarios.py $(SCEN_DEPS)
 	$(PY) $(TARGET_DIR)/gen_scenarios.py $@ $(SCEN_NAMES)
 
 HOST_OBJS := $(patsubst $(ROOT)/%.c,$(B)/host/%.o,$(RUNTIME_SRC) $(M7_GEN_SRC))
-HOST_CFLAGS = $(WARN) $(OPT) -g -I$(RUNTIME_INC) -I$(M7_GEN) -I$(B)
+HOST_CFLAGS = $(WARN) $(OPT) -g -I$(RUNTIME_INC) -I$(RUNTIME_PRIVATE_INC) -I$(M7_GEN) -I$(B)
 
 $(B)/host/%.o: $(ROOT)/%.c
 	@mkdir -p $(@D)
@@ -133,7 +135,7 @@ $$(B)/$(1)/libsymgen_planner.a: $$($(1)_OBJS)
 	$$(AR_ARM) rcs $$@ $$^
 
 $$(B)/$(1)/harness.elf: $$(TARGET_DIR)/harness.c $$(TARGET_DIR)/portable_libm.c $$(B)/scenarios.h $$(B)/reference.h $$(B)/$(1)/libsymgen_planner.a
-	$$(CC_ARM) $$($(1)_CFLAGS) -ffp-contract=off -DH_STEPS=$$(H_STEPS) $$(TARGET_DIR)/harness.c \
+	$$(CC_ARM) $$($(1)_CFLAGS) -I$$(RUNTIME_PRIVATE_INC) -ffp-contract=off -DH_STEPS=$$(H_STEPS) $$(TARGET_DIR)/harness.c \
 	    $$($(2)_LIBM) $$(B)/$(1)/libsymgen_planner.a -lm $$(ARM_LINK) -Wl,-Map=$$(B)/$(1)/harness.map -o $$@
 
 # Footprint: a minimal program that calls init + step, minus the same program without them.
@@ -152,7 +154,7 @@ $(1): $$(B)/$(1)/result.txt $$(B)/$(1)/sizing.elf $$(B)/$(1)/sizing_empty.elf
 # Self-test of the comparison: the same harness with every qdot off by 1e-11 of full scale
 # must fail (exit status 2).
 $$(B)/$(1)/perturbed.elf: $$(TARGET_DIR)/harness.c $$(TARGET_DIR)/portable_libm.c $$(B)/scenarios.h $$(B)/reference.h $$(B)/$(1)/libsymgen_planner.a
-	$$(CC_ARM) $$($(1)_CFLAGS) -ffp-contract=off -DH_STEPS=$$(H_STEPS) -DH_PERTURB=1e-11 $$(TARGET_DIR)/harness.c \
+	$$(CC_ARM) $$($(1)_CFLAGS) -I$$(RUNTIME_PRIVATE_INC) -ffp-contract=off -DH_STEPS=$$(H_STEPS) -DH_PERTURB=1e-11 $$(TARGET_DIR)/harness.c \
 	    $$($(2)_LIBM) $$(B)/$(1)/libsymgen_planner.a -lm $$(ARM_LINK) -o $$@
 selftest-$(1): $$(B)/$(1)/perturbed.elf
 	timeout $$(QEMU_TIMEOUT) $$(QEMU) -M $$($(2)_MACHINE) $$(QEMU_FLAGS) -kernel $$< > $$(B)/$(1)/perturbed.txt 2>&1; \

@@ -28,7 +28,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "symgen_planner.h"
+#include "symgen.h"
+#include "internal.h" /* symgen_k_dls: the DLS part timed alone (H_MEASURE) */
 #include "xu2008_model.h"
 
 #define H_INTEGRATOR_EULER SYMGEN_INTEGRATOR_EULER
@@ -484,45 +485,34 @@ static void timed_parts_before(const symgen_planner_t *pl)
 #endif
 }
 
-static void timed_parts_after(const symgen_planner_t *pl, const symgen_step_info_t *info)
+static void timed_parts_after(symgen_planner_t *pl)
 {
 #if H_MEASURE
-    symgen_real A[6 * H_N], qdot[H_N];
+    /* the runtime's own DLS kernel (private header) on the task matrix and right-hand side
+     * the step assembled last (scratch.A, scratch.b: the mode's m rows), into a copy of the
+     * workspace so that nothing of the planner's state is touched */
+    static symgen_dls_work_t work;
+    symgen_real qdot[H_N];
     symgen_dls_options_t opt;
     symgen_dls_report_t rep;
+    const symgen_mode_info_t *mode = symgen_i_mode(pl->config.mode);
     uint32_t t;
-    int i, j, rc;
-    if (!have_terms) {
+    int rc;
+    if (!have_terms || (mode == NULL)) {
         return;
-    }
-    for (j = 0; j < H_N; ++j) {
-        for (i = 0; i < 6; ++i) {
-            const int mode = pl->config.mode;
-            symgen_real a;
-            if (mode == SYMGEN_MODE_POSE) {
-                a = last_terms.Jg[i + 6 * j];
-            } else if (i < 3) {
-                a = last_terms.H[i + 3 * j];
-            } else {
-                const int off = (mode == SYMGEN_MODE_POSITION || mode == SYMGEN_MODE_POSITION_BASE) ? 0 : 3;
-                a = last_terms.Jg[(i - 3 + off) + 6 * j];
-            }
-            A[i + 6 * j] = a;
-        }
     }
     opt.damping = pl->config.damping;
     opt.lambda = pl->config.lambda;
     opt.epsilon = pl->config.epsilon;
     opt.lambda_max = pl->config.lambda_max;
     count_begin();
-    rc = (int)symgen_dls_solve(H_N, A, info->b, &opt, qdot, &rep);
+    rc = (int)symgen_k_dls((int)mode->m, H_N, pl->scratch.A, pl->scratch.b, &opt, &work, qdot, &rep);
     t = count_end();
     if (rc == 0) {
         stat_add(&st_dls, insns(t));
     }
 #else
     (void)pl;
-    (void)info;
 #endif
 }
 
@@ -561,7 +551,7 @@ static int run_scenario(int s, int reseed, h_cmp_t *c)
             timed_parts_before(&pl);
             st = timed_step(&pl, &info);
             if (st == SYMGEN_OK) {
-                timed_parts_after(&pl, &info);
+                timed_parts_after(&pl);
             }
         } else {
             st = symgen_planner_step(&pl, &info);

@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "symgen_planner.h"
+#include "symgen.h"
 #include "xu2008_model.h"
 
 #define H_INTEGRATOR_EULER SYMGEN_INTEGRATOR_EULER

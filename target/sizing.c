@@ -4,7 +4,7 @@
  * planner, the generated model and the libm/libgcc routines they pull in cost. */
 #include <string.h>
 
-#include "symgen_planner.h"
+#include "symgen.h"
 #include "xu2008_model.h"
 
 static volatile symgen_real sink;

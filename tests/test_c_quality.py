@@ -133,6 +133,14 @@ def test_cppcheck_misra_advisory():
           + ", ".join(f"{k}: {v}" for k, v in sorted(rules.items(), key=lambda kv: -kv[1])))
 
 
+# ---------------------------------------------------------------- generated kernels
+
+def test_unrolled_kernels_are_generated():
+    """runtime_c/src/kernels_unrolled.h is exactly what runtime_c/gen_kernels.py writes."""
+    r = run([sys.executable, ROOT / "runtime_c" / "gen_kernels.py", "--check"], check=False)
+    assert r.returncode == 0, r.stderr
+
+
 # ---------------------------------------------------------------- runtime unit tests
 
 RT_TESTS = ROOT / "runtime_c" / "tests"

@@ -295,49 +295,68 @@ symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc);
 /* C = A B (C must not alias A or B). */
 void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_real C[9]);
 
-/* ---- 6x6 and 6xn (n in 1..SYMGEN_MAX_N) ---- */
+/* ---- the DLS kernels: task dimension m in 1..SYMGEN_MAX_M, n in 1..SYMGEN_MAX_N ----
+ * A is m x n and m x m matrices have leading dimension m. Every sum starts from 0 and adds
+ * its terms in ascending index order (docs/planner.md). */
 
-/* M = A A^T, both triangles: M_ij = M_ji = sum_k A_ik A_jk (k order, from 0) for i >= j. */
-void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36]);
+/* M = A A^T, both triangles: M_ij = M_ji = sum_k A_ik A_jk (k ascending) for i >= j. */
+void symgen_k_aat(int m, int n, const symgen_real *A, symgen_real *M);
 
 /* Cholesky factor of the symmetric Mc (its lower triangle with the diagonal is read):
- * docs/planner.md step 6, pivot d_j = Mc_jj - sum_k L_jk^2 (k order) must be finite and
- * > SYMGEN_CHOL_PIVOT_REL * max(trace(Mc) / 6, SYMGEN_REAL_TINY) (trace summed in j
- * order); L_ij = (Mc_ij - sum_k L_ik L_jk) / L_jj. Writes the lower triangle of L with its
+ * docs/planner.md step 6, pivot d_j = Mc_jj - sum_k L_jk^2 must be finite and
+ * > SYMGEN_CHOL_PIVOT_REL * max(trace(Mc) / m, SYMGEN_REAL_TINY);
+ * L_ij = (Mc_ij - sum_k L_ik L_jk) / L_jj. Writes the lower triangle of L with its
  * diagonal (the strict upper triangle is not written) and rd_j = 1 / L_jj. L may be Mc
  * (factorisation in place); L and rd must not overlap.
  * Returns SYMGEN_OK or SYMGEN_ERR_FACTOR (then L and rd hold a partial factor).
  * Precondition: Mc (lower) finite. A non-finite off-diagonal L_ij (i > j) makes the pivot
  * of row i fail, so it needs no test of its own. */
-symgen_status_t symgen_k_chol6(const symgen_real Mc[36], symgen_real L[36], symgen_real rd[6]);
+symgen_status_t symgen_k_chol(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd);
 
-/* L L^T x = b with the reciprocal pivots rd from symgen_k_chol6 (docs/planner.md step 6):
- * forward z_i = (b_i - sum_(k<i) L_ik z_k) * rd_i, then back
- * x_i = (z_i - sum_(k>i) L_ki x_k) * rd_i, each sum from 0 in ascending k. x may alias b. */
-void symgen_k_solve6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
-                     symgen_real x[6]);
+/* L L^T x = b: forward z_i = (b_i - sum_(k<i) L_ik z_k) * rd_i, then back
+ * x_i = (z_i - sum_(k>i) L_ki x_k) * rd_i with the reciprocal pivots rd of symgen_k_chol
+ * (x may alias b). */
+void symgen_k_solve(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
+                    symgen_real *x);
 
-/* 0 + a_0 x_0 + ... + a_5 x_5, summed in index order. */
-symgen_real symgen_k_dot6(const symgen_real a[6], const symgen_real x[6]);
+/* 0 + a_0 x_0 + ... + a_(m-1) x_(m-1), summed in index order. */
+symgen_real symgen_k_dot(int m, const symgen_real *a, const symgen_real *x);
+/* y = A x for an m x n A (m in 1..SYMGEN_MAX_M): y_i = 0 + A_i0 x_0 + ... in column
+ * order. y must not alias A or x. */
+void symgen_k_av(int m, int n, const symgen_real *A, const symgen_real *x, symgen_real *y);
+
+/* The loop kernels: the definition of the kernels above for any m (each of those runs the
+ * generated unrolled code of src/kernels_unrolled.h when there is one for m, these loops
+ * otherwise). Exported for the unit tests, which check the two bit for bit. */
+void symgen_k_aat_loops(int m, int n, const symgen_real *A, symgen_real *M);
+symgen_status_t symgen_k_chol_loops(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd);
+void symgen_k_forward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
+                            symgen_real *y);
+void symgen_k_backward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *y,
+                             symgen_real *x);
+symgen_real symgen_k_dot_loops(int m, const symgen_real *a, const symgen_real *x);
+symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *Mc, const symgen_real *L,
+                                     const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma);
+void symgen_k_av_loops(int m, int n, const symgen_real *A, const symgen_real *x, symgen_real *y);
 
 /* Smallest singular value estimate of docs/planner.md step 4 from the symmetric Mc (both
  * triangles), its factor (L, rd) and the shift lambda_c2 (Mc = A A^T + lambda_c2 I):
- * x = [1..1]/sqrt(6); SYMGEN_SIGMA_ITERATIONS times: y = Mc^-1 x (symgen_k_solve6),
+ * x = [1..1]/sqrt(m); SYMGEN_SIGMA_ITERATIONS times: y = Mc^-1 x (symgen_k_solve),
  * x = y / |y|; mu = sum_i x_i (sum_j Mc_ij x_j) (i, j ascending);
  * *sigma = sqrt(max(mu - lambda_c2, 0)). SYMGEN_ERR_FACTOR if |y| is not finite or
  * vanishes, or mu - lambda_c2 is not finite. */
-symgen_status_t symgen_k_sigma6(const symgen_real Mc[36], const symgen_real L[36],
-                                const symgen_real rd[6], symgen_real lambda_c2,
-                                symgen_real *sigma);
+symgen_status_t symgen_k_sigma(int m, const symgen_real *Mc, const symgen_real *L,
+                               const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma);
 
 /* The damped-least-squares step of docs/planner.md steps 3-7 (symgen_dls_solve without
- * its argument checks). Preconditions: n in 1..SYMGEN_MAX_N, A (6xn) and b finite, *opt
+ * its argument checks). Preconditions: m in 1..SYMGEN_MAX_M, n in 1..SYMGEN_MAX_N,
+ * A (m x n) and b (m) finite, *opt
  * valid (symgen_dls_options_check). Uses *work as scratch (M, the shifted diagonal, the
  * factor; contents undefined afterwards).
  * Returns SYMGEN_ERR_NONFINITE (A A^T overflowed; nothing written), or writes *report and
  * returns SYMGEN_OK (qdot written), SYMGEN_ERR_SINGULAR, SYMGEN_ERR_FACTOR (qdot may have
  * been written with non-finite values when the final solve overflowed). */
-symgen_status_t symgen_k_dls(int n, const symgen_real *A, const symgen_real b[6],
+symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_real *b,
                              const symgen_dls_options_t *opt, symgen_dls_work_t *work,
                              symgen_real *qdot, symgen_dls_report_t *report);
 

@@ -35,22 +35,22 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt)
 /* Factorise M_c = A A^T + lam2 I (work->M with its diagonal set to work->md + lam2) into
  * work->L, work->rd; with sigma != NULL also estimate sigma from that factor.
  * SYMGEN_OK or SYMGEN_ERR_FACTOR. */
-static symgen_status_t factor_shifted(symgen_dls_work_t *w, symgen_real lam2, symgen_real *sigma)
+static symgen_status_t factor_shifted(int m, symgen_dls_work_t *w, symgen_real lam2, symgen_real *sigma)
 {
     int i;
-    for (i = 0; i < 6; ++i) {
-        w->M[i + 6 * i] = w->md[i] + lam2;
+    for (i = 0; i < m; ++i) {
+        w->M[i + m * i] = w->md[i] + lam2;
     }
-    if (symgen_k_chol6(w->M, w->L, w->rd) != SYMGEN_OK) {
+    if (symgen_k_chol(m, w->M, w->L, w->rd) != SYMGEN_OK) {
         return SYMGEN_ERR_FACTOR;
     }
-    if ((sigma != NULL) && (symgen_k_sigma6(w->M, w->L, w->rd, lam2, sigma) != SYMGEN_OK)) {
+    if ((sigma != NULL) && (symgen_k_sigma(m, w->M, w->L, w->rd, lam2, sigma) != SYMGEN_OK)) {
         return SYMGEN_ERR_FACTOR;
     }
     return SYMGEN_OK;
 }
 
-symgen_status_t symgen_k_dls(int n, const symgen_real *A, const symgen_real b[6],
+symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_real *b,
                              const symgen_dls_options_t *opt, symgen_dls_work_t *work,
                              symgen_real *qdot, symgen_dls_report_t *report)
 {
@@ -62,24 +62,24 @@ symgen_status_t symgen_k_dls(int n, const symgen_real *A, const symgen_real b[6]
     int k;
 
     /* 3. M = A A^T (finite entries of A can still overflow) */
-    symgen_k_aat6(n, A, work->M);
-    if (!symgen_k_finite(36, work->M)) {
+    symgen_k_aat(m, n, A, work->M);
+    if (!symgen_k_finite(m * m, work->M)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    for (i = 0; i < 6; ++i) {
-        work->md[i] = work->M[i + 6 * i];
+    for (i = 0; i < m; ++i) {
+        work->md[i] = work->M[i + m * i];
     }
 
     /* 4.-6. damping, factor, conditioning */
     if (opt->damping == SYMGEN_DAMPING_CONSTANT) {
         lam = opt->lambda;
-        fst = factor_shifted(work, opt->lambda * opt->lambda, &sigma);
+        fst = factor_shifted(m, work, opt->lambda * opt->lambda, &sigma);
         if (fst != SYMGEN_OK) {
             sigma = SYMGEN_R(0.0);
         }
     } else if (opt->damping == SYMGEN_DAMPING_ADAPTIVE) {
         symgen_real lam2 = SYMGEN_R(0.0);
-        fst = factor_shifted(work, SYMGEN_R(0.0), &sigma);
+        fst = factor_shifted(m, work, SYMGEN_R(0.0), &sigma);
         if (fst != SYMGEN_OK) {
             sigma = SYMGEN_R(0.0);
         }
@@ -90,11 +90,11 @@ symgen_status_t symgen_k_dls(int n, const symgen_real *A, const symgen_real b[6]
         lam = SYMGEN_SQRT(lam2);
         if (lam > SYMGEN_R(0.0)) {
             /* the damped factor for the solve; sigma stays that of the undamped M */
-            fst = factor_shifted(work, lam2, NULL);
+            fst = factor_shifted(m, work, lam2, NULL);
         }
     } else { /* SYMGEN_DAMPING_NONE */
         lam = SYMGEN_R(0.0);
-        fst = factor_shifted(work, SYMGEN_R(0.0), &sigma);
+        fst = factor_shifted(m, work, SYMGEN_R(0.0), &sigma);
         if (fst != SYMGEN_OK) {
             sigma = SYMGEN_R(0.0);
         }
@@ -113,9 +113,9 @@ symgen_status_t symgen_k_dls(int n, const symgen_real *A, const symgen_real b[6]
 
     /* 7. y = (M + lambda^2 I)^-1 b, qdot = A^T y. A non-finite y_i makes every qdot_k
      * non-finite (A_ik y_i is Inf or NaN), so checking qdot covers y. */
-    symgen_k_solve6(work->L, work->rd, b, work->y);
+    symgen_k_solve(m, work->L, work->rd, b, work->y);
     for (k = 0; k < n; ++k) {
-        qdot[k] = symgen_k_dot6(&A[6 * k], work->y);
+        qdot[k] = symgen_k_dot(m, &A[m * k], work->y);
     }
     if (!symgen_k_finite(n, qdot)) {
         return SYMGEN_ERR_FACTOR;
@@ -151,7 +151,7 @@ symgen_status_t symgen_dls_solve(int n, const symgen_real *A, const symgen_real 
     if (st != SYMGEN_OK) {
         return st;
     }
-    st = symgen_k_dls(n, A, b, opt, &work, q, &rep);
+    st = symgen_k_dls(6, n, A, b, opt, &work, q, &rep);
     if (st == SYMGEN_ERR_NONFINITE) {
         return st;
     }

@@ -48,71 +48,14 @@ static symgen_status_t check_factor(const symgen_real L[36])
     return SYMGEN_OK;
 }
 
-/* The fixed-size substitutions written out: every sum starts from 0 and adds its terms
- * in ascending k (the contract's loops, docs/planner.md), so Z + ... is deliberate. */
-#define Z SYMGEN_R(0.0)
-
 /* The pivot rule of docs/planner.md step 6. */
-static int pivot_ok(symgen_real d, symgen_real thr)
+static int symgen_k_pivot_ok(symgen_real d, symgen_real thr)
 {
     return SYMGEN_IS_FINITE(d) && (d > thr);
 }
 
-static inline void forward6(const symgen_real L[36], const symgen_real rd[6],
-                            const symgen_real b[6], symgen_real y[6])
-{
-    /* y_i = (b_i - sum_(k<i) L_ik y_k) rd_i, L_ik at L[i + 6 k]; b_0 - 0 is b_0 exactly */
-    const symgen_real y0 = b[0] * rd[0];
-    const symgen_real y1 = (b[1] - (Z + L[1] * y0)) * rd[1];
-    const symgen_real y2 = (b[2] - (Z + L[2] * y0 + L[8] * y1)) * rd[2];
-    const symgen_real y3 = (b[3] - (Z + L[3] * y0 + L[9] * y1 + L[15] * y2)) * rd[3];
-    const symgen_real y4 = (b[4] - (Z + L[4] * y0 + L[10] * y1 + L[16] * y2 + L[22] * y3)) * rd[4];
-    const symgen_real y5 =
-        (b[5] - (Z + L[5] * y0 + L[11] * y1 + L[17] * y2 + L[23] * y3 + L[29] * y4)) * rd[5];
-    y[0] = y0;
-    y[1] = y1;
-    y[2] = y2;
-    y[3] = y3;
-    y[4] = y4;
-    y[5] = y5;
-}
-
-static inline void backward6(const symgen_real L[36], const symgen_real rd[6],
-                             const symgen_real y[6], symgen_real x[6])
-{
-    /* x_i = (y_i - sum_(k>i) L_ki x_k) rd_i, k ascending; L_ki at L[k + 6 i].
-     * (ctuArrayIndex: a cppcheck 2.10 false positive when it checks all configurations:
-     * its whole-program pass takes the caller's buffer size from the float build and the
-     * offset from the double build. The indices are constants below 6 and 36.) */
-    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
-    const symgen_real x5 = y[5] * rd[5];
-    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
-    const symgen_real x4 = (y[4] - (Z + L[29] * x5)) * rd[4];
-    const symgen_real x3 = (y[3] - (Z + L[22] * x4 + L[23] * x5)) * rd[3];
-    const symgen_real x2 = (y[2] - (Z + L[15] * x3 + L[16] * x4 + L[17] * x5)) * rd[2];
-    const symgen_real x1 = (y[1] - (Z + L[8] * x2 + L[9] * x3 + L[10] * x4 + L[11] * x5)) * rd[1];
-    const symgen_real x0 =
-        (y[0] - (Z + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5)) * rd[0];
-    x[0] = x0;
-    x[1] = x1;
-    x[2] = x2;
-    x[3] = x3;
-    x[4] = x4;
-    x[5] = x5;
-}
-
-static inline void solve6(const symgen_real L[36], const symgen_real rd[6],
-                          const symgen_real b[6], symgen_real x[6])
-{
-    symgen_real z[6];
-    forward6(L, rd, b, z);
-    backward6(L, rd, z, x);
-}
-
-static inline symgen_real dot6(const symgen_real a[6], const symgen_real x[6])
-{
-    return Z + a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3] + a[4] * x[4] + a[5] * x[5];
-}
+/* the kernels below unrolled for m = 6 (generated: runtime_c/gen_kernels.py) */
+#include "kernels_unrolled.h"
 
 symgen_status_t symgen_vec_finite(int n, const symgen_real *x)
 {
@@ -281,7 +224,7 @@ symgen_status_t symgen_chol6(symgen_real M[36])
     if (!lower6_finite(M)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    if (symgen_k_chol6(M, L, rd) != SYMGEN_OK) {
+    if (symgen_k_chol(6, M, L, rd) != SYMGEN_OK) {
         return SYMGEN_ERR_FACTOR;
     }
     for (j = 0; j < 6; ++j) {
@@ -323,11 +266,11 @@ static symgen_status_t solve_checked(int which, const symgen_real L[36], const s
         return st;
     }
     if (which == 0) {
-        forward6(L, rd, b, t);
+        symgen_k_forward_loops(6, L, rd, b, t);
     } else if (which == 1) {
-        backward6(L, rd, b, t);
+        symgen_k_backward_loops(6, L, rd, b, t);
     } else {
-        solve6(L, rd, b, t);
+        symgen_k_solve(6, L, rd, b, t);
     }
     if (!all_finite(6, t)) {
         return SYMGEN_ERR_NONFINITE;
@@ -366,7 +309,7 @@ symgen_status_t symgen_aat6(int n, const symgen_real *A, symgen_real M[36])
     if (!all_finite(6 * n, A)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    symgen_k_aat6(n, A, T);
+    symgen_k_aat(6, n, A, T);
     if (!all_finite(36, T)) {
         return SYMGEN_ERR_NONFINITE;
     }
@@ -456,7 +399,7 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
         return st;
     }
     reciprocal_pivots(L, rd);
-    st = symgen_k_sigma6(Mc, L, rd, lambda_c2, &s);
+    st = symgen_k_sigma(6, Mc, L, rd, lambda_c2, &s);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -506,258 +449,153 @@ void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_re
     }
 }
 
-void symgen_k_aat6(int n, const symgen_real *A, symgen_real M[36])
+/* The kernels of the DLS step for a task dimension m in 1..SYMGEN_MAX_M (m x m matrices
+ * with leading dimension m). Every sum starts from 0 and adds its terms in ascending index
+ * order, as docs/planner.md fixes it (for m = 6 these are the operations of the 6x6 code
+ * they replace, so results are bit for bit those of before). */
+
+void symgen_k_aat_loops(int m, int n, const symgen_real *A, symgen_real *M)
 {
-    /* The 21 sums of the lower triangle (m_ij = M_ij, i >= j) accumulate together over the
-     * columns of A, each still k = 0, 1, ... from 0 as in the contract, with one load per
-     * entry of A; then both triangles are written. */
-    symgen_real m00 = SYMGEN_R(0.0);
-    symgen_real m10 = SYMGEN_R(0.0);
-    symgen_real m20 = SYMGEN_R(0.0);
-    symgen_real m30 = SYMGEN_R(0.0);
-    symgen_real m40 = SYMGEN_R(0.0);
-    symgen_real m50 = SYMGEN_R(0.0);
-    symgen_real m11 = SYMGEN_R(0.0);
-    symgen_real m21 = SYMGEN_R(0.0);
-    symgen_real m31 = SYMGEN_R(0.0);
-    symgen_real m41 = SYMGEN_R(0.0);
-    symgen_real m51 = SYMGEN_R(0.0);
-    symgen_real m22 = SYMGEN_R(0.0);
-    symgen_real m32 = SYMGEN_R(0.0);
-    symgen_real m42 = SYMGEN_R(0.0);
-    symgen_real m52 = SYMGEN_R(0.0);
-    symgen_real m33 = SYMGEN_R(0.0);
-    symgen_real m43 = SYMGEN_R(0.0);
-    symgen_real m53 = SYMGEN_R(0.0);
-    symgen_real m44 = SYMGEN_R(0.0);
-    symgen_real m54 = SYMGEN_R(0.0);
-    symgen_real m55 = SYMGEN_R(0.0);
+    int i;
+    int j;
     int k;
-    for (k = 0; k < n; ++k) {
-        const symgen_real *a = &A[6 * k];
-        const symgen_real a0 = a[0];
-        const symgen_real a1 = a[1];
-        const symgen_real a2 = a[2];
-        const symgen_real a3 = a[3];
-        const symgen_real a4 = a[4];
-        const symgen_real a5 = a[5];
-        m00 += a0 * a0;
-        m10 += a1 * a0;
-        m20 += a2 * a0;
-        m30 += a3 * a0;
-        m40 += a4 * a0;
-        m50 += a5 * a0;
-        m11 += a1 * a1;
-        m21 += a2 * a1;
-        m31 += a3 * a1;
-        m41 += a4 * a1;
-        m51 += a5 * a1;
-        m22 += a2 * a2;
-        m32 += a3 * a2;
-        m42 += a4 * a2;
-        m52 += a5 * a2;
-        m33 += a3 * a3;
-        m43 += a4 * a3;
-        m53 += a5 * a3;
-        m44 += a4 * a4;
-        m54 += a5 * a4;
-        m55 += a5 * a5;
+    for (j = 0; j < m; ++j) {
+        for (i = j; i < m; ++i) {
+            symgen_real s = SYMGEN_R(0.0);
+            for (k = 0; k < n; ++k) {
+                s += A[i + m * k] * A[j + m * k];
+            }
+            M[i + m * j] = s;
+            M[j + m * i] = s;
+        }
     }
-    M[0] = m00;
-    M[1] = m10;
-    M[2] = m20;
-    M[3] = m30;
-    M[4] = m40;
-    M[5] = m50;
-    M[6] = m10;
-    M[7] = m11;
-    M[8] = m21;
-    M[9] = m31;
-    M[10] = m41;
-    M[11] = m51;
-    M[12] = m20;
-    M[13] = m21;
-    M[14] = m22;
-    M[15] = m32;
-    M[16] = m42;
-    M[17] = m52;
-    M[18] = m30;
-    M[19] = m31;
-    M[20] = m32;
-    M[21] = m33;
-    M[22] = m43;
-    M[23] = m53;
-    M[24] = m40;
-    M[25] = m41;
-    M[26] = m42;
-    M[27] = m43;
-    M[28] = m44;
-    M[29] = m54;
-    M[30] = m50;
-    M[31] = m51;
-    M[32] = m52;
-    M[33] = m53;
-    M[34] = m54;
-    M[35] = m55;
 }
 
-symgen_status_t symgen_k_chol6(const symgen_real Mc[36], symgen_real L[36], symgen_real rd[6])
+symgen_status_t symgen_k_chol_loops(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd)
 {
-    /* Column by column, l_ij = L_ij in registers (Mc_ij at Mc[i + 6 j]); a first sum
-     * "Mc_i0 - 0" is Mc_i0 exactly, so column 0 has no Z. */
-    symgen_real trace;
+    symgen_real trace = SYMGEN_R(0.0);
     symgen_real scale;
     symgen_real thr;
-    symgen_real d;
-    symgen_real l00;
-    symgen_real l10;
-    symgen_real l20;
-    symgen_real l30;
-    symgen_real l40;
-    symgen_real l50;
-    symgen_real l11;
-    symgen_real l21;
-    symgen_real l31;
-    symgen_real l41;
-    symgen_real l51;
-    symgen_real l22;
-    symgen_real l32;
-    symgen_real l42;
-    symgen_real l52;
-    symgen_real l33;
-    symgen_real l43;
-    symgen_real l53;
-    symgen_real l44;
-    symgen_real l54;
-    symgen_real l55;
-    trace = Z + Mc[0] + Mc[7] + Mc[14] + Mc[21] + Mc[28] + Mc[35];
-    scale = trace / SYMGEN_R(6.0);
+    int i;
+    int j;
+    int k;
+    for (j = 0; j < m; ++j) {
+        trace += Mc[j + m * j];
+    }
+    scale = trace / (symgen_real)m;
     if (!(scale > SYMGEN_REAL_TINY)) {
         scale = SYMGEN_REAL_TINY;
     }
     thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * scale;
-
-    d = Mc[0];
-    if (!pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
+    for (j = 0; j < m; ++j) {
+        symgen_real s = SYMGEN_R(0.0);
+        symgen_real d;
+        symgen_real ljj;
+        for (k = 0; k < j; ++k) {
+            s += L[j + m * k] * L[j + m * k];
+        }
+        d = Mc[j + m * j] - s;
+        if (!symgen_k_pivot_ok(d, thr)) {
+            return SYMGEN_ERR_FACTOR;
+        }
+        ljj = SYMGEN_SQRT(d);
+        for (i = j + 1; i < m; ++i) {
+            symgen_real r = SYMGEN_R(0.0);
+            for (k = 0; k < j; ++k) {
+                r += L[i + m * k] * L[j + m * k];
+            }
+            L[i + m * j] = (Mc[i + m * j] - r) / ljj;
+        }
+        L[j + m * j] = ljj;
     }
-    l00 = SYMGEN_SQRT(d);
-    l10 = Mc[1] / l00;
-    l20 = Mc[2] / l00;
-    l30 = Mc[3] / l00;
-    l40 = Mc[4] / l00;
-    l50 = Mc[5] / l00;
-
-    d = Mc[7] - (Z + l10 * l10);
-    if (!pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
+    for (j = 0; j < m; ++j) {
+        rd[j] = SYMGEN_R(1.0) / L[j + m * j];
     }
-    l11 = SYMGEN_SQRT(d);
-    l21 = (Mc[8] - (Z + l20 * l10)) / l11;
-    l31 = (Mc[9] - (Z + l30 * l10)) / l11;
-    l41 = (Mc[10] - (Z + l40 * l10)) / l11;
-    l51 = (Mc[11] - (Z + l50 * l10)) / l11;
-
-    d = Mc[14] - (Z + l20 * l20 + l21 * l21);
-    if (!pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l22 = SYMGEN_SQRT(d);
-    l32 = (Mc[15] - (Z + l30 * l20 + l31 * l21)) / l22;
-    l42 = (Mc[16] - (Z + l40 * l20 + l41 * l21)) / l22;
-    l52 = (Mc[17] - (Z + l50 * l20 + l51 * l21)) / l22;
-
-    d = Mc[21] - (Z + l30 * l30 + l31 * l31 + l32 * l32);
-    if (!pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l33 = SYMGEN_SQRT(d);
-    l43 = (Mc[22] - (Z + l40 * l30 + l41 * l31 + l42 * l32)) / l33;
-    l53 = (Mc[23] - (Z + l50 * l30 + l51 * l31 + l52 * l32)) / l33;
-
-    d = Mc[28] - (Z + l40 * l40 + l41 * l41 + l42 * l42 + l43 * l43);
-    if (!pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l44 = SYMGEN_SQRT(d);
-    l54 = (Mc[29] - (Z + l50 * l40 + l51 * l41 + l52 * l42 + l53 * l43)) / l44;
-
-    d = Mc[35] - (Z + l50 * l50 + l51 * l51 + l52 * l52 + l53 * l53 + l54 * l54);
-    if (!pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l55 = SYMGEN_SQRT(d);
-
-    L[0] = l00;
-    L[1] = l10;
-    L[2] = l20;
-    L[3] = l30;
-    L[4] = l40;
-    L[5] = l50;
-    L[7] = l11;
-    L[8] = l21;
-    L[9] = l31;
-    L[10] = l41;
-    L[11] = l51;
-    L[14] = l22;
-    L[15] = l32;
-    L[16] = l42;
-    L[17] = l52;
-    L[21] = l33;
-    L[22] = l43;
-    L[23] = l53;
-    L[28] = l44;
-    L[29] = l54;
-    L[35] = l55;
-    rd[0] = SYMGEN_R(1.0) / l00;
-    rd[1] = SYMGEN_R(1.0) / l11;
-    rd[2] = SYMGEN_R(1.0) / l22;
-    rd[3] = SYMGEN_R(1.0) / l33;
-    rd[4] = SYMGEN_R(1.0) / l44;
-    rd[5] = SYMGEN_R(1.0) / l55;
     return SYMGEN_OK;
 }
 
-void symgen_k_solve6(const symgen_real L[36], const symgen_real rd[6], const symgen_real b[6],
-                     symgen_real x[6])
+void symgen_k_forward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
+                      symgen_real *y)
 {
-    solve6(L, rd, b, x);
+    int i;
+    int k;
+    for (i = 0; i < m; ++i) {
+        symgen_real s = SYMGEN_R(0.0);
+        for (k = 0; k < i; ++k) {
+            s += L[i + m * k] * y[k];
+        }
+        y[i] = (b[i] - s) * rd[i];
+    }
 }
 
-symgen_real symgen_k_dot6(const symgen_real a[6], const symgen_real x[6])
+void symgen_k_backward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *y,
+                       symgen_real *x)
 {
-    return dot6(a, x);
+    int i;
+    int k;
+    for (i = m - 1; i >= 0; --i) {
+        symgen_real s = SYMGEN_R(0.0);
+        for (k = i + 1; k < m; ++k) {
+            s += L[k + m * i] * x[k];
+        }
+        x[i] = (y[i] - s) * rd[i];
+    }
 }
 
-symgen_status_t symgen_k_sigma6(const symgen_real Mc[36], const symgen_real L[36],
-                                const symgen_real rd[6], symgen_real lambda_c2, symgen_real *sigma)
+symgen_real symgen_k_dot_loops(int m, const symgen_real *a, const symgen_real *x)
 {
-    symgen_real x[6];
-    symgen_real y[6];
+    symgen_real s = SYMGEN_R(0.0);
+    int i;
+    for (i = 0; i < m; ++i) {
+        s += a[i] * x[i];
+    }
+    return s;
+}
+
+void symgen_k_av_loops(int m, int n, const symgen_real *A, const symgen_real *x, symgen_real *y)
+{
+    int i;
+    int j;
+    for (i = 0; i < m; ++i) {
+        symgen_real s = SYMGEN_R(0.0);
+        for (j = 0; j < n; ++j) {
+            s += A[i + m * j] * x[j];
+        }
+        y[i] = s;
+    }
+}
+
+symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *Mc, const symgen_real *L,
+                               const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma)
+{
+    symgen_real x[SYMGEN_MAX_M];
+    symgen_real y[SYMGEN_MAX_M];
     symgen_real x0;
     symgen_real mu;
     symgen_real s2;
     int i;
     int it;
-    x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(6.0));
-    for (i = 0; i < 6; ++i) {
+    x0 = SYMGEN_R(1.0) / SYMGEN_SQRT((symgen_real)m);
+    for (i = 0; i < m; ++i) {
         x[i] = x0;
     }
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
         symgen_real ny;
-        solve6(L, rd, x, y);
-        ny = SYMGEN_SQRT(dot6(y, y));
+        symgen_real z[SYMGEN_MAX_M];
+        symgen_k_forward_loops(m, L, rd, x, z);
+        symgen_k_backward_loops(m, L, rd, z, y);
+        ny = SYMGEN_SQRT(symgen_k_dot_loops(m, y, y));
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
-        for (i = 0; i < 6; ++i) {
+        for (i = 0; i < m; ++i) {
             x[i] = y[i] / ny;
         }
     }
     /* Rayleigh quotient mu = x^T (M_c x); row i of the symmetric M_c is its column i */
     mu = SYMGEN_R(0.0);
-    for (i = 0; i < 6; ++i) {
-        mu += x[i] * dot6(&Mc[6 * i], x);
+    for (i = 0; i < m; ++i) {
+        mu += x[i] * symgen_k_dot_loops(m, &Mc[m * i], x);
     }
     s2 = mu - lambda_c2;
     if (!(s2 > SYMGEN_R(0.0))) {
@@ -768,4 +606,61 @@ symgen_status_t symgen_k_sigma6(const symgen_real Mc[36], const symgen_real L[36
     }
     *sigma = SYMGEN_SQRT(s2);
     return SYMGEN_OK;
+}
+
+/* ---- the kernels the runtime calls: the unrolled (generated) code when there is one for
+ * m, the loops otherwise (the same operations either way) ---- */
+
+void symgen_k_aat(int m, int n, const symgen_real *A, symgen_real *M)
+{
+    if (!symgen_k_aat_fixed(m, n, A, M)) {
+        symgen_k_aat_loops(m, n, A, M);
+    }
+}
+
+symgen_status_t symgen_k_chol(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd)
+{
+    symgen_status_t st = SYMGEN_OK;
+    if (!symgen_k_chol_fixed(m, Mc, L, rd, &st)) {
+        st = symgen_k_chol_loops(m, Mc, L, rd);
+    }
+    return st;
+}
+
+void symgen_k_solve(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
+                    symgen_real *x)
+{
+    symgen_real z[SYMGEN_MAX_M];
+    if (!symgen_k_forward_fixed(m, L, rd, b, z)) {
+        symgen_k_forward_loops(m, L, rd, b, z);
+    }
+    if (!symgen_k_backward_fixed(m, L, rd, z, x)) {
+        symgen_k_backward_loops(m, L, rd, z, x);
+    }
+}
+
+symgen_real symgen_k_dot(int m, const symgen_real *a, const symgen_real *x)
+{
+    symgen_real s = SYMGEN_R(0.0);
+    if (!symgen_k_dot_fixed(m, a, x, &s)) {
+        s = symgen_k_dot_loops(m, a, x);
+    }
+    return s;
+}
+
+symgen_status_t symgen_k_sigma(int m, const symgen_real *Mc, const symgen_real *L,
+                               const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma)
+{
+    symgen_status_t st = SYMGEN_OK;
+    if (!symgen_k_sigma_fixed(m, Mc, L, rd, lambda_c2, sigma, &st)) {
+        st = symgen_k_sigma_loops(m, Mc, L, rd, lambda_c2, sigma);
+    }
+    return st;
+}
+
+void symgen_k_av(int m, int n, const symgen_real *A, const symgen_real *x, symgen_real *y)
+{
+    if (!symgen_k_av_fixed(m, n, A, x, y)) {
+        symgen_k_av_loops(m, n, A, x, y);
+    }
 }

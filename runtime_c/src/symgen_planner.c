@@ -65,8 +65,8 @@ static void zero_info(symgen_step_info_t *info)
     info->singular_region = 0;
     info->t = SYMGEN_R(0.0);
     zero_n(SYMGEN_MAX_N, info->qdot);
-    zero_n(6, info->b);
-    zero_n(6, info->Aqdot);
+    zero_n(SYMGEN_MAX_M, info->b);
+    zero_n(SYMGEN_MAX_M, info->Aqdot);
     info->lambda = SYMGEN_R(0.0);
     info->sigma = SYMGEN_R(0.0);
     zero_n(3, info->p_e);
@@ -77,7 +77,7 @@ static void zero_info(symgen_step_info_t *info)
 
 static int valid_mode(int mode)
 {
-    return (mode >= SYMGEN_MODE_POSE) && (mode <= SYMGEN_MODE_ORIENTATION_BASE);
+    return symgen_i_mode(mode) != NULL;
 }
 
 static int valid_damping(int damping)
@@ -107,7 +107,7 @@ static symgen_status_t check_planner(const symgen_planner_t *pl)
     if ((pl->magic != (uint32_t)SYMGEN_PLANNER_MAGIC) || (pl->model == NULL)
         || (pl->model->eval_terms == NULL) || (pl->n < 1) || (pl->n > SYMGEN_MAX_N)
         || (pl->n != pl->model->n) || (pl->n_steps < 1) || (pl->k < 0)
-        || (pl->k > pl->n_steps)) {
+        || (pl->k > pl->n_steps) || !valid_mode(pl->config.mode)) {
         return SYMGEN_ERR_RANGE;
     }
     return SYMGEN_OK;
@@ -262,14 +262,19 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     const symgen_terms_t *T = &sc->terms;
     const symgen_real K = pl->config.feedback_gain;
     const int n = pl->n;
-    const int mode = pl->config.mode;
-    const symgen_real *A;
-    symgen_real lin[3];   /* v_d + K e_p */
-    symgen_real ang[3];   /* w_d + K e_o */
-    symgen_real top[3];   /* momentum rows (modes 2-5) */
+    const symgen_mode_info_t *mode = symgen_i_mode(pl->config.mode); /* valid: check_planner */
+    const int m = (int)mode->m;
+    /* the rows are those of J_g in its order when the mode has both end-effector tasks and
+     * a free base: then A is J_g itself (no copy) */
+    const int a_is_jg = (mode->base == SYMGEN_BASE_FREE)
+        && (mode->ee_tasks == (SYMGEN_TASK_EE_POSITION | SYMGEN_TASK_EE_ORIENTATION));
+    const symgen_real *A = a_is_jg ? T->Jg : sc->A;
+    symgen_real *Aw = sc->A;
+    symgen_real *b = sc->b;
     symgen_real chk;
     symgen_dls_options_t opt;
     symgen_status_t st;
+    int row = 0;
     int i;
     int j;
 
@@ -287,23 +292,39 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     }
     *progress = PROGRESS_POSE;
 
-    /* 2. task velocities, with the optional closed-loop terms */
-    for (i = 0; i < 3; ++i) {
-        lin[i] = sc->v_d[i];
-        ang[i] = sc->w_d[i];
-    }
-    if (K > SYMGEN_R(0.0)) {
-        if ((mode == SYMGEN_MODE_POSE) || (mode == SYMGEN_MODE_POSITION)
-            || (mode == SYMGEN_MODE_POSITION_BASE)) {
-            for (i = 0; i < 3; ++i) {
-                symgen_real e_p = sc->p_d[i] - T->p_e[i];
-                lin[i] = sc->v_d[i] + K * e_p;
+    /* 2. the task matrix A (m x n) and right-hand side b from the mode's row of the task
+     * table: base rows first, then end-effector position, then orientation */
+    if (mode->base != SYMGEN_BASE_FREE) {
+        /* momentum rows H qdot = 0 (held) or -H_s w_0d (steered) */
+        for (i = 0; i < 3; ++i) {
+            symgen_real s = SYMGEN_R(0.0);
+            if (mode->base == SYMGEN_BASE_STEERED) {
+                for (j = 0; j < 3; ++j) {
+                    s += T->Hs[i + 3 * j] * sc->w0_d[j];
+                }
+                s = -s;
+            }
+            b[i] = s;
+            for (j = 0; j < n; ++j) {
+                Aw[i + m * j] = T->H[i + 3 * j];
             }
         }
-        if ((mode == SYMGEN_MODE_POSE) || (mode == SYMGEN_MODE_ORIENTATION)
-            || (mode == SYMGEN_MODE_ORIENTATION_BASE)) {
-            /* e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] */
-            symgen_real e_o[3] = { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
+        row = 3;
+    }
+    if ((mode->ee_tasks & SYMGEN_TASK_EE_POSITION) != 0) {
+        /* v_d + K e_p, e_p = p_d - p_e (not computed when K = 0) */
+        for (i = 0; i < 3; ++i) {
+            b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->v_d[i] + K * (sc->p_d[i] - T->p_e[i])) : sc->v_d[i];
+            for (j = 0; (j < n) && !a_is_jg; ++j) {
+                Aw[row + i + m * j] = T->Jg[i + 6 * j];
+            }
+        }
+        row += 3;
+    }
+    if ((mode->ee_tasks & SYMGEN_TASK_EE_ORIENTATION) != 0) {
+        /* w_d + K e_o, e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] (not computed when K = 0) */
+        symgen_real e_o[3] = { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
+        if (K > SYMGEN_R(0.0)) {
             for (j = 0; j < 3; ++j) {
                 const symgen_real *a = &T->R_e[3 * j];
                 const symgen_real *r = &sc->R_d[3 * j];
@@ -311,47 +332,15 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
                 e_o[1] += a[2] * r[0] - a[0] * r[2];
                 e_o[2] += a[0] * r[1] - a[1] * r[0];
             }
-            for (i = 0; i < 3; ++i) {
-                e_o[i] = SYMGEN_R(0.5) * e_o[i];
-                ang[i] = sc->w_d[i] + K * e_o[i];
+        }
+        for (i = 0; i < 3; ++i) {
+            b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->w_d[i] + K * (SYMGEN_R(0.5) * e_o[i])) : sc->w_d[i];
+            for (j = 0; (j < n) && !a_is_jg; ++j) {
+                Aw[row + i + m * j] = T->Jg[3 + i + 6 * j];
             }
         }
     }
-    if ((mode == SYMGEN_MODE_POSITION_BASE) || (mode == SYMGEN_MODE_ORIENTATION_BASE)) {
-        for (i = 0; i < 3; ++i) {
-            symgen_real s = SYMGEN_R(0.0);
-            for (j = 0; j < 3; ++j) {
-                s += T->Hs[i + 3 * j] * sc->w0_d[j];
-            }
-            top[i] = -s;
-        }
-    } else {
-        zero_n(3, top);
-    }
-
-    /* task matrix A (6xn) and right-hand side b */
-    if (mode == SYMGEN_MODE_POSE) {
-        A = T->Jg;
-        for (i = 0; i < 3; ++i) {
-            sc->b[i] = lin[i];
-            sc->b[3 + i] = ang[i];
-        }
-    } else {
-        const int pos = ((mode == SYMGEN_MODE_POSITION) || (mode == SYMGEN_MODE_POSITION_BASE)) ? 1 : 0;
-        const int row = (pos != 0) ? 0 : 3; /* G_v: Jg rows 0-2, G_w: rows 3-5 */
-        for (j = 0; j < n; ++j) {
-            for (i = 0; i < 3; ++i) {
-                sc->A[i + 6 * j] = T->H[i + 3 * j];
-                sc->A[3 + i + 6 * j] = T->Jg[row + i + 6 * j];
-            }
-        }
-        A = sc->A;
-        for (i = 0; i < 3; ++i) {
-            sc->b[i] = top[i];
-            sc->b[3 + i] = (pos != 0) ? lin[i] : ang[i];
-        }
-    }
-    if (!symgen_k_finite(6, sc->b)) {
+    if (!symgen_k_finite(m, b)) {
         return SYMGEN_ERR_NONFINITE;
     }
 
@@ -360,7 +349,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     opt.lambda = pl->config.lambda;
     opt.epsilon = pl->config.epsilon;
     opt.lambda_max = pl->config.lambda_max;
-    st = symgen_k_dls(n, A, sc->b, &opt, &sc->dls, qdot, &sc->rep);
+    st = symgen_k_dls(m, n, A, b, &opt, &sc->dls, qdot, &sc->rep);
     if (st == SYMGEN_ERR_NONFINITE) {
         return st;
     }
@@ -368,44 +357,11 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     if (st != SYMGEN_OK) {
         return st;
     }
-    /* A qdot and w0 = Jlm_w qdot: the nine sums accumulate together over the joints (each
-     * in joint order from 0, as in the contract) */
-    {
-        symgen_real q0 = SYMGEN_R(0.0);
-        symgen_real q1 = SYMGEN_R(0.0);
-        symgen_real q2 = SYMGEN_R(0.0);
-        symgen_real q3 = SYMGEN_R(0.0);
-        symgen_real q4 = SYMGEN_R(0.0);
-        symgen_real q5 = SYMGEN_R(0.0);
-        symgen_real w0 = SYMGEN_R(0.0);
-        symgen_real w1 = SYMGEN_R(0.0);
-        symgen_real w2 = SYMGEN_R(0.0);
-        for (j = 0; j < n; ++j) {
-            const symgen_real q = qdot[j];
-            const symgen_real *a = &A[6 * j];
-            const symgen_real *w = &T->Jlm_w[3 * j];
-            q0 += a[0] * q;
-            q1 += a[1] * q;
-            q2 += a[2] * q;
-            q3 += a[3] * q;
-            q4 += a[4] * q;
-            q5 += a[5] * q;
-            w0 += w[0] * q;
-            w1 += w[1] * q;
-            w2 += w[2] * q;
-        }
-        sc->Aqdot[0] = q0;
-        sc->Aqdot[1] = q1;
-        sc->Aqdot[2] = q2;
-        sc->Aqdot[3] = q3;
-        sc->Aqdot[4] = q4;
-        sc->Aqdot[5] = q5;
-        sc->w0[0] = w0;
-        sc->w0[1] = w1;
-        sc->w0[2] = w2;
-    }
-    chk = symgen_k_sum(6, sc->Aqdot, symgen_k_sum(3, sc->w0, SYMGEN_R(0.0)));
-    if (!SYMGEN_IS_FINITE(chk) && (!symgen_k_finite(6, sc->Aqdot) || !symgen_k_finite(3, sc->w0))) {
+    /* A qdot and w0 = Jlm_w qdot, each sum in joint order from 0 (the contract) */
+    symgen_k_av(m, n, A, qdot, sc->Aqdot);
+    symgen_k_av(3, n, T->Jlm_w, qdot, sc->w0);
+    chk = symgen_k_sum(m, sc->Aqdot, symgen_k_sum(3, sc->w0, SYMGEN_R(0.0)));
+    if (!SYMGEN_IS_FINITE(chk) && (!symgen_k_finite(m, sc->Aqdot) || !symgen_k_finite(3, sc->w0))) {
         return SYMGEN_ERR_NONFINITE;
     }
     *progress = PROGRESS_RATES;
@@ -420,7 +376,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
 }
 
 /* Everything of info but k, t, p_d, R_d from stage 1 (what was computed; 0 otherwise). */
-static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int progress,
+static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int m, int progress,
                           symgen_step_info_t *info)
 {
     if (progress >= PROGRESS_POSE) {
@@ -442,12 +398,14 @@ static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int progres
     if (progress >= PROGRESS_RATES) {
         copy_n(n, sc->qdot[0], info->qdot);
         zero_n(SYMGEN_MAX_N - n, &info->qdot[n]);
-        copy_n(6, sc->b, info->b);
-        copy_n(6, sc->Aqdot, info->Aqdot);
+        copy_n(m, sc->b, info->b);
+        zero_n(SYMGEN_MAX_M - m, &info->b[m]);
+        copy_n(m, sc->Aqdot, info->Aqdot);
+        zero_n(SYMGEN_MAX_M - m, &info->Aqdot[m]);
     } else {
         zero_n(SYMGEN_MAX_N, info->qdot);
-        zero_n(6, info->b);
-        zero_n(6, info->Aqdot);
+        zero_n(SYMGEN_MAX_M, info->b);
+        zero_n(SYMGEN_MAX_M, info->Aqdot);
     }
 }
 
@@ -633,7 +591,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     copy_n(9, sc->R_d, info->R_d);
 
     st = stage_rates(planner, planner->quat, planner->theta, sc->qdot[0], &progress);
-    stage_to_info(sc, n, progress, info);
+    stage_to_info(sc, n, (int)symgen_i_mode(planner->config.mode)->m, progress, info);
     if (st != SYMGEN_OK) {
         return st;
     }

@@ -19,6 +19,8 @@ WARN    := -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-prom
 include $(RT)/sources.mk
 LIB_SRC := $(addprefix $(RT)/,$(SYMGEN_RUNTIME_SOURCES))
 CFLAGS_COMMON := $(WARN) -ffp-contract=off -I$(RT)/include -I$(RT)/src -I.
+# the test-only mode (one row of the mode table) in every configuration but maxn6
+TEST_MODES := -DSYMGEN_TEST_MODES
 TEST_SRC := $(sort $(wildcard test_*.c))
 SRC     := $(LIB_SRC) toy_model.c $(TEST_SRC)
 HDR     := $(wildcard $(RT)/include/*.h) $(wildcard $(RT)/src/*.h) $(wildcard *.h)
@@ -32,13 +34,13 @@ $(BUILD):
 	mkdir -p $(BUILD)
 
 $(BUILD)/test_double: $(SRC) $(HDR) | $(BUILD)
-	$(CC) $(CFLAGS_COMMON) -O2 $(SRC) -o $@ -lm
+	$(CC) $(CFLAGS_COMMON) $(TEST_MODES) -O2 $(SRC) -o $@ -lm
 $(BUILD)/test_float: $(SRC) $(HDR) | $(BUILD)
-	$(CC) $(CFLAGS_COMMON) -O2 -DSYMGEN_USE_FLOAT $(SRC) -o $@ -lm
+	$(CC) $(CFLAGS_COMMON) $(TEST_MODES) -O2 -DSYMGEN_USE_FLOAT $(SRC) -o $@ -lm
 $(BUILD)/test_asan_double: $(SRC) $(HDR) | $(BUILD)
-	$(CC) $(CFLAGS_COMMON) -O1 -g $(SAN) $(SRC) -o $@ -lm
+	$(CC) $(CFLAGS_COMMON) $(TEST_MODES) -O1 -g $(SAN) $(SRC) -o $@ -lm
 $(BUILD)/test_asan_float: $(SRC) $(HDR) | $(BUILD)
-	$(CC) $(CFLAGS_COMMON) -O1 -g $(SAN) -DSYMGEN_USE_FLOAT $(SRC) -o $@ -lm
+	$(CC) $(CFLAGS_COMMON) $(TEST_MODES) -O1 -g $(SAN) -DSYMGEN_USE_FLOAT $(SRC) -o $@ -lm
 $(BUILD)/test_maxn6: $(SRC) $(HDR) | $(BUILD)
 	$(CC) $(CFLAGS_COMMON) -O2 -DSYMGEN_MAX_N=6 $(SRC) -o $@ -lm
 

@@ -1089,7 +1089,13 @@ static void test_planner_init_validation(void)
     c = c0;
     c.mode = 0;
     INIT_FAIL(&toy_model, &c, THETA0, QUAT0, SYMGEN_ERR_MODE);
+    c.mode = 7; /* past the table (6 is the test-only row in -DSYMGEN_TEST_MODES builds) */
+    INIT_FAIL(&toy_model, &c, THETA0, QUAT0, SYMGEN_ERR_MODE);
+#ifndef SYMGEN_TEST_MODES
     c.mode = 6;
+    INIT_FAIL(&toy_model, &c, THETA0, QUAT0, SYMGEN_ERR_MODE);
+#endif
+    c.mode = -1;
     INIT_FAIL(&toy_model, &c, THETA0, QUAT0, SYMGEN_ERR_MODE);
     c = c0;
     c.damping = 0;
@@ -1748,6 +1754,197 @@ static void test_abi(void)
     }
 }
 
+
+/* ======================================================================== kernels: generated vs loops */
+
+/* The generated unrolled kernels (m = 6, src/kernels_unrolled.h) and the loop kernels they
+ * replace compute the same operations in the same order: equal bit for bit. */
+static void test_kernels_unrolled_vs_loops(void)
+{
+    static const symgen_real s[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
+                                      SYMGEN_R(0.3), SYMGEN_R(0.01) };
+    symgen_real A[6 * 6];
+    symgen_real M1[36];
+    symgen_real M2[36];
+    symgen_real L1[36];
+    symgen_real L2[36];
+    symgen_real r1[6];
+    symgen_real r2[6];
+    symgen_real b[6];
+    symgen_real x1[6];
+    symgen_real x2[6];
+    symgen_real z[6];
+    symgen_real s1;
+    symgen_real s2;
+    int i;
+    int n;
+    make_svd_matrix(6, s, A);
+    for (i = 0; i < 6; ++i) {
+        b[i] = SYMGEN_R(0.3) * (symgen_real)(i + 1) - SYMGEN_R(1.0);
+    }
+    for (n = 1; n <= 6; ++n) {
+        memset(M1, 0, sizeof M1);
+        memset(M2, 0, sizeof M2);
+        symgen_k_aat(6, n, A, M1);
+        symgen_k_aat_loops(6, n, A, M2);
+        CHECK(memcmp(M1, M2, sizeof M1) == 0);
+        CHECK(symgen_k_dot(6, &A[6 * (n - 1)], b) == symgen_k_dot_loops(6, &A[6 * (n - 1)], b));
+        symgen_k_av(6, n, A, b, x1);
+        symgen_k_av_loops(6, n, A, b, x2);
+        CHECK(memcmp(x1, x2, sizeof x1) == 0);
+        symgen_k_av(3, n, A, b, x1);
+        symgen_k_av_loops(3, n, A, b, x2);
+        CHECK(memcmp(x1, x2, 3 * sizeof x1[0]) == 0);
+    }
+    symgen_k_aat(6, 6, A, M1);
+    for (i = 0; i < 6; ++i) {
+        M1[i + 6 * i] += SYMGEN_R(1e-4);
+    }
+    memset(L1, 0, sizeof L1);
+    memset(L2, 0, sizeof L2);
+    CHECK_ST(symgen_k_chol(6, M1, L1, r1), SYMGEN_OK);
+    CHECK_ST(symgen_k_chol_loops(6, M1, L2, r2), SYMGEN_OK);
+    CHECK(memcmp(L1, L2, sizeof L1) == 0 && memcmp(r1, r2, sizeof r1) == 0);
+    symgen_k_solve(6, L1, r1, b, x1);
+    symgen_k_forward_loops(6, L1, r1, b, z);
+    symgen_k_backward_loops(6, L1, r1, z, x2);
+    CHECK(memcmp(x1, x2, sizeof x1) == 0);
+    CHECK_ST(symgen_k_sigma(6, M1, L1, r1, SYMGEN_R(1e-4), &s1), SYMGEN_OK);
+    CHECK_ST(symgen_k_sigma_loops(6, M1, L1, r1, SYMGEN_R(1e-4), &s2), SYMGEN_OK);
+    CHECK(s1 == s2);
+    /* a failing pivot fails both ways */
+    memset(M2, 0, sizeof M2);
+    CHECK_ST(symgen_k_chol(6, M2, L1, r1), SYMGEN_ERR_FACTOR);
+    CHECK_ST(symgen_k_chol_loops(6, M2, L2, r2), SYMGEN_ERR_FACTOR);
+}
+
+#ifdef SYMGEN_TEST_MODES
+/* ======================================================================== the test-only mode */
+
+/* qdot = A^T (A A^T + lam^2 I)^-1 b for a 3 x n A, computed here independently of the
+ * runtime: A A^T in double, the 3x3 solve by Cramer's rule. */
+static void dls3_reference(int n, const double *A, const double *b, double lam, double *qdot)
+{
+    double M[3][3];
+    double y[3];
+    double det;
+    int i;
+    int j;
+    int k;
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 3; ++j) {
+            double s = 0.0;
+            for (k = 0; k < n; ++k) {
+                s += A[i + 3 * k] * A[j + 3 * k];
+            }
+            M[i][j] = s + ((i == j) ? lam * lam : 0.0);
+        }
+    }
+    det = M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0])
+        + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+    for (i = 0; i < 3; ++i) {
+        double C[3][3];
+        int r;
+        for (r = 0; r < 3; ++r) {
+            for (j = 0; j < 3; ++j) {
+                C[r][j] = (j == i) ? b[r] : M[r][j];
+            }
+        }
+        y[i] = (C[0][0] * (C[1][1] * C[2][2] - C[1][2] * C[2][1]) - C[0][1] * (C[1][0] * C[2][2] - C[1][2] * C[2][0])
+                + C[0][2] * (C[1][0] * C[2][1] - C[1][1] * C[2][0])) / det;
+    }
+    for (k = 0; k < n; ++k) {
+        qdot[k] = A[3 * k] * y[0] + A[1 + 3 * k] * y[1] + A[2 + 3 * k] * y[2];
+    }
+}
+
+/* Mode 6 "position_free" (one table row, -DSYMGEN_TEST_MODES): the end-effector position
+ * alone with a free base, m = 3. Checked step by step against the 3 x n DLS problem built
+ * here from the model terms and the path, and A qdot against the achieved velocity. */
+static void test_planner_test_mode(void)
+{
+    symgen_planner_t pl;
+    symgen_step_info_t info;
+    symgen_mode_info_t mi;
+    symgen_terms_t T;
+    symgen_config_t c;
+    symgen_real v_d[3];
+    symgen_real p_d[3];
+    int32_t count = 0;
+    int32_t i;
+    int found = 0;
+    int k;
+    int gain;
+    CHECK_ST(symgen_mode_count(&count), SYMGEN_OK);
+    for (i = 0; i < count; ++i) {
+        CHECK_ST(symgen_mode_info(i, &mi), SYMGEN_OK);
+        if (mi.id == 6) {
+            found = 1;
+            CHECK(strcmp(mi.name, "position_free") == 0);
+            CHECK(mi.ee_tasks == SYMGEN_TASK_EE_POSITION && mi.base == SYMGEN_BASE_FREE && mi.m == 3);
+        }
+    }
+    CHECK(found);
+    for (gain = 0; gain <= 1; ++gain) {
+        c = base_config(6);
+        c.lambda = SYMGEN_R(0.05);
+        c.feedback_gain = (gain != 0) ? SYMGEN_R(2.0) : SYMGEN_R(0.0);
+        CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_OK);
+        for (k = 0; k < 150; ++k) {
+            double A[3 * 6];
+            double b[3];
+            double q[6];
+            double aq[3];
+            symgen_real theta[6];
+            symgen_real quat[4];
+            symgen_real t = (symgen_real)k * c.dt;
+            int j;
+            int r;
+            CHECK_ST(symgen_planner_get_state(&pl, theta, quat, NULL), SYMGEN_OK);
+            CHECK_ST(symgen_model_eval(&toy_model, quat, theta, &T), SYMGEN_OK);
+            CHECK_ST(symgen_planner_path(&pl, t, p_d, NULL, v_d, NULL, NULL), SYMGEN_OK);
+            for (j = 0; j < 6; ++j) {
+                for (r = 0; r < 3; ++r) {
+                    A[r + 3 * j] = (double)T.Jg[r + 6 * j];
+                }
+            }
+            for (r = 0; r < 3; ++r) {
+                b[r] = (double)v_d[r] + (double)c.feedback_gain * ((double)p_d[r] - (double)T.p_e[r]);
+            }
+            dls3_reference(6, A, b, (double)c.lambda, q);
+            CHECK_ST(symgen_planner_step(&pl, &info), SYMGEN_OK);
+            for (r = 0; r < 3; ++r) {
+                aq[r] = 0.0;
+                for (j = 0; j < 6; ++j) {
+                    aq[r] += A[r + 3 * j] * (double)info.qdot[j];
+                }
+                CHECK(SYMGEN_FABS(info.b[r] - (symgen_real)b[r]) <= TOL(1e-15, 1e-6));
+                CHECK(SYMGEN_FABS(info.Aqdot[r] - (symgen_real)aq[r]) <= TOL(1e-14, 1e-6));
+            }
+            for (r = 3; r < SYMGEN_MAX_M; ++r) {
+                CHECK(info.b[r] == SYMGEN_R(0.0) && info.Aqdot[r] == SYMGEN_R(0.0));
+            }
+            for (j = 0; j < 6; ++j) {
+                CHECK(SYMGEN_FABS(info.qdot[j] - (symgen_real)q[j]) <= TOL(1e-13, 2e-5));
+            }
+            /* Euler: theta_(k+1) = theta_k + dt qdot */
+            {
+                symgen_real th1[6];
+                CHECK_ST(symgen_planner_get_state(&pl, th1, NULL, NULL), SYMGEN_OK);
+                for (j = 0; j < 6; ++j) {
+                    CHECK(th1[j] == theta[j] + c.dt * info.qdot[j]);
+                }
+            }
+            CHECK(info.lambda == c.lambda && info.sigma > SYMGEN_R(0.0));
+        }
+        /* the position tracks (damping 0.05 lags behind a little), orientation is free */
+        CHECK(run_all(&pl, &info, &count) == SYMGEN_ERR_DONE);
+        CHECK_ST(symgen_planner_observe(&pl, &info), SYMGEN_OK);
+        CHECK(near_n(3, info.p_e, c.p_target, (gain != 0) ? TOL(1e-4, 1e-3) : TOL(2e-3, 3e-3)));
+    }
+}
+#endif
+
 int main(void)
 {
     test_vec_helpers();
@@ -1764,6 +1961,10 @@ int main(void)
     test_planner_modes_2_to_5();
     test_planner_failures();
     test_abi();
+    test_kernels_unrolled_vs_loops();
+#ifdef SYMGEN_TEST_MODES
+    test_planner_test_mode();
+#endif
     printf("%d passed, %d failed\n", g_passed, g_failed);
     return (g_failed == 0) ? 0 : 1;
 }

@@ -1,0 +1,218 @@
+"""Generate runtime_c/src/kernels_unrolled.h: the DLS kernels of src/symgen_linalg.c
+unrolled for fixed task dimensions (default m = 6, the paper modes).
+
+The loop kernels (symgen_k_aat, _chol, _forward, _backward, _dot) are the definition; these
+are the same floating-point operations in the same order (every sum from 0, terms in
+ascending index order, divisions by L_jj in the factor, multiplications by the reciprocal
+pivots in the solves), written out so that the compiler keeps everything in registers.
+They exist because a measurement showed that this pays (runtime_c/README.md "Kernels"):
+the loop kernels cost about 5,000 more x86 instructions per paper step.
+
+    python runtime_c/gen_kernels.py            rewrite src/kernels_unrolled.h
+    python runtime_c/gen_kernels.py --check    exit 1 if the file is not what this writes
+
+runtime_c/tests/test_linalg.c checks the unrolled kernels against the loop kernels bit for bit.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+OUT = Path(__file__).resolve().parent / "src" / "kernels_unrolled.h"
+SIZES = (6,)          # the DLS kernels (m x m factor, solves, sigma)
+AV_SIZES = (3, 6)     # y = A x for an r x n matrix: the task rows (m = 6) and w_0 = J_lm_w qdot (3)
+
+
+def _sum(terms: list[str]) -> str:
+    """0 + t_0 + t_1 + ... (left to right), as the loop `s = 0; s += t_k` computes it."""
+    return "(Z" + "".join(f" + {t}" for t in terms) + ")"
+
+
+def _aat(m: int) -> str:
+    pairs = [(i, j) for j in range(m) for i in range(j, m)]
+    lines = [f"static inline void symgen_k_aat_{m}(int n, const symgen_real *A, symgen_real *M)", "{"]
+    lines += [f"    symgen_real m{i}_{j} = Z;" for i, j in pairs]
+    lines += ["    int k;", "    for (k = 0; k < n; ++k) {", f"        const symgen_real *a = &A[{m} * k];"]
+    lines += [f"        const symgen_real a{i} = a[{i}];" for i in range(m)]
+    lines += [f"        m{i}_{j} += a{i} * a{j};" for i, j in pairs]
+    lines += ["    }"]
+    for j in range(m):
+        for i in range(m):
+            lo, hi = (i, j) if i >= j else (j, i)
+            lines.append(f"    M[{i + m * j}] = m{lo}_{hi};")
+    lines.append("}")
+    return "\n".join(lines)
+
+
+def _chol(m: int) -> str:
+    lines = [f"static inline symgen_status_t symgen_k_chol_{m}(const symgen_real *Mc, symgen_real *L, symgen_real *rd)",
+             "{", "    symgen_real scale;", "    symgen_real thr;", "    symgen_real d;"]
+    lines += [f"    symgen_real l{i}_{j};" for j in range(m) for i in range(j, m)]
+    lines.append(f"    const symgen_real trace = {_sum([f'Mc[{j + m * j}]' for j in range(m)])};")
+    lines += [f"    scale = trace / SYMGEN_R({m}.0);",
+              "    if (!(scale > SYMGEN_REAL_TINY)) {", "        scale = SYMGEN_REAL_TINY;", "    }",
+              "    thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * scale;"]
+    for j in range(m):
+        s = _sum([f"l{j}_{k} * l{j}_{k}" for k in range(j)])
+        lines += [f"    d = Mc[{j + m * j}] - {s};", "    if (!symgen_k_pivot_ok(d, thr)) {",
+                  "        return SYMGEN_ERR_FACTOR;", "    }", f"    l{j}_{j} = SYMGEN_SQRT(d);"]
+        for i in range(j + 1, m):
+            r = _sum([f"l{i}_{k} * l{j}_{k}" for k in range(j)])
+            lines.append(f"    l{i}_{j} = (Mc[{i + m * j}] - {r}) / l{j}_{j};")
+    lines += [f"    L[{i + m * j}] = l{i}_{j};" for j in range(m) for i in range(j, m)]
+    lines += [f"    rd[{j}] = SYMGEN_R(1.0) / l{j}_{j};" for j in range(m)]
+    lines += ["    return SYMGEN_OK;", "}"]
+    return "\n".join(lines)
+
+
+def _forward(m: int) -> str:
+    lines = [f"static inline void symgen_k_forward_{m}(const symgen_real *L, const symgen_real *rd, const symgen_real *b,",
+             f"{' ' * (len(f'static inline void symgen_k_forward_{m}('))}symgen_real *y)", "{"]
+    for i in range(m):
+        s = _sum([f"L[{i + m * k}] * y{k}" for k in range(i)])
+        lines.append(f"    const symgen_real y{i} = (b[{i}] - {s}) * rd[{i}];")
+    lines += [f"    y[{i}] = y{i};" for i in range(m)]
+    lines.append("}")
+    return "\n".join(lines)
+
+
+def _backward(m: int) -> str:
+    lines = [f"static inline void symgen_k_backward_{m}(const symgen_real *L, const symgen_real *rd, const symgen_real *y,",
+             f"{' ' * (len(f'static inline void symgen_k_backward_{m}('))}symgen_real *x)", "{"]
+    for i in reversed(range(m)):
+        s = _sum([f"L[{k + m * i}] * x{k}" for k in range(i + 1, m)])
+        lines.append(f"    const symgen_real x{i} = (y[{i}] - {s}) * rd[{i}];")
+    lines += [f"    x[{i}] = x{i};" for i in range(m)]
+    lines.append("}")
+    return "\n".join(lines)
+
+
+def _sigma(m: int) -> str:
+    """symgen_k_sigma with the unrolled solve and dots inlined (same operations)."""
+    return f"""static inline symgen_status_t symgen_k_sigma_{m}(const symgen_real *Mc, const symgen_real *L, const symgen_real *rd,
+                                              symgen_real lambda_c2, symgen_real *sigma)
+{{
+    symgen_real x[{m}];
+    symgen_real y[{m}];
+    symgen_real z[{m}];
+    symgen_real x0;
+    symgen_real mu;
+    symgen_real s2;
+    int i;
+    int it;
+    x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R({m}.0));
+    for (i = 0; i < {m}; ++i) {{
+        x[i] = x0;
+    }}
+    for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {{
+        symgen_real ny;
+        symgen_k_forward_{m}(L, rd, x, z);
+        symgen_k_backward_{m}(L, rd, z, y);
+        ny = SYMGEN_SQRT(symgen_k_dot_{m}(y, y));
+        if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {{
+            return SYMGEN_ERR_FACTOR;
+        }}
+        for (i = 0; i < {m}; ++i) {{
+            x[i] = y[i] / ny;
+        }}
+    }}
+    mu = SYMGEN_R(0.0);
+    for (i = 0; i < {m}; ++i) {{
+        mu += x[i] * symgen_k_dot_{m}(&Mc[{m} * i], x);
+    }}
+    s2 = mu - lambda_c2;
+    if (!(s2 > SYMGEN_R(0.0))) {{
+        s2 = SYMGEN_R(0.0);
+    }}
+    if (!SYMGEN_IS_FINITE(s2)) {{
+        return SYMGEN_ERR_FACTOR;
+    }}
+    *sigma = SYMGEN_SQRT(s2);
+    return SYMGEN_OK;
+}}"""
+
+
+def _av(m: int) -> str:
+    """y = A x, A m x n (leading dimension m): the m sums accumulate together over the
+    columns, each still from 0 in column order."""
+    lines = [f"static inline void symgen_k_av_{m}(int n, const symgen_real *A, const symgen_real *x, symgen_real *y)", "{"]
+    lines += [f"    symgen_real y{i} = Z;" for i in range(m)]
+    lines += ["    int j;", "    for (j = 0; j < n; ++j) {", "        const symgen_real q = x[j];",
+              f"        const symgen_real *a = &A[{m} * j];"]
+    lines += [f"        y{i} += a[{i}] * q;" for i in range(m)]
+    lines += ["    }"] + [f"    y[{i}] = y{i};" for i in range(m)] + ["}"]
+    return "\n".join(lines)
+
+
+def _dot(m: int) -> str:
+    return "\n".join([f"static inline symgen_real symgen_k_dot_{m}(const symgen_real *a, const symgen_real *x)", "{",
+                      f"    return {_sum([f'a[{i}] * x[{i}]' for i in range(m)])};", "}"])
+
+
+DISPATCH = {
+    # name: (return type, parameters without m, arguments, body on a hit)
+    "aat": ("int", "int n, const symgen_real *A, symgen_real *M", "n, A, M", "symgen_k_aat_{m}({args});\n        return 1;"),
+    "chol": ("int", "const symgen_real *Mc, symgen_real *L, symgen_real *rd, symgen_status_t *st", "Mc, L, rd",
+             "*st = symgen_k_chol_{m}({args});\n        return 1;"),
+    "forward": ("int", "const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *y",
+                "L, rd, b, y", "symgen_k_forward_{m}({args});\n        return 1;"),
+    "backward": ("int", "const symgen_real *L, const symgen_real *rd, const symgen_real *y, symgen_real *x",
+                 "L, rd, y, x", "symgen_k_backward_{m}({args});\n        return 1;"),
+    "dot": ("int", "const symgen_real *a, const symgen_real *x, symgen_real *out", "a, x",
+            "*out = symgen_k_dot_{m}({args});\n        return 1;"),
+    "sigma": ("int", "const symgen_real *Mc, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, "
+              "symgen_real *sigma, symgen_status_t *st", "Mc, L, rd, lambda_c2, sigma",
+              "*st = symgen_k_sigma_{m}({args});\n        return 1;"),
+    "av": ("int", "int n, const symgen_real *A, const symgen_real *x, symgen_real *y", "n, A, x, y",
+           "symgen_k_av_{m}({args});\n        return 1;"),
+}
+
+
+def _dispatch(name: str, sizes) -> str:
+    """symgen_k_<name>_fixed(m, ...): run the unrolled kernel when there is one for m (1),
+    else 0 (the caller runs its loops)."""
+    ret, params, args, body = DISPATCH[name]
+    lines = [f"static inline {ret} symgen_k_{name}_fixed(int m, {params})", "{"]
+    for m in (AV_SIZES if name == "av" else sizes):
+        lines += [f"    if (m == {m}) {{", "        " + body.format(m=m, args=args), "    }"]
+    lines += ["    return 0;", "}"]
+    return "\n".join(lines)
+
+
+def render(sizes=SIZES) -> str:
+    parts = ["/* Generated by runtime_c/gen_kernels.py; do not edit (regenerate instead).",
+             " * The DLS kernels of symgen_linalg.c unrolled for m = " + ", ".join(map(str, sizes))
+             + " (and A x for " + ", ".join(map(str, AV_SIZES)) + " rows): the same operations",
+             " * in the same order as the loop kernels (see gen_kernels.py). Included by symgen_linalg.c only. */",
+             "#ifndef SYMGEN_KERNELS_UNROLLED_H", "#define SYMGEN_KERNELS_UNROLLED_H", "",
+             '#include "internal.h"', "",
+             "#define Z SYMGEN_R(0.0)", ""]
+    for m in sizes:
+        for fn in (_aat, _chol, _forward, _backward, _dot, _sigma):
+            parts += [fn(m), ""]
+    for m in AV_SIZES:
+        parts += [_av(m), ""]
+    parts += ["/* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */", ""]
+    for name in DISPATCH:
+        parts += [_dispatch(name, sizes), ""]
+    parts += ["#undef Z", "", "#endif /* SYMGEN_KERNELS_UNROLLED_H */", ""]
+    return "\n".join(parts)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="fail if the file differs")
+    args = ap.parse_args(argv)
+    text = render()
+    if args.check:
+        if not OUT.is_file() or OUT.read_text() != text:
+            print(f"{OUT}: out of date (run python runtime_c/gen_kernels.py)", file=sys.stderr)
+            return 1
+        return 0
+    OUT.write_text(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
