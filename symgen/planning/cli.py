@@ -20,7 +20,8 @@ def add_arguments(p):
                         "with C to rounding times the task matrix's conditioning) (default: python)")
     p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
     p.add_argument("--no-figures", action="store_true", help="write only trajectory.csv and summary.json")
-    p.add_argument("--build-dir", type=Path, default=None, help="C backend: where to build the shared library")
+    p.add_argument("--build-dir", type=Path, default=None, help="C backend: the build cache folder (default $SYMGEN_CACHE_DIR or ~/.cache/symgen/cbind; "
+                        "libraries are named by a hash of their sources and flags)")
     p.add_argument("--generated-dir", type=Path, default=None,
                    help="C backend: the robot's generated model folder (default generated/<robot>)")
 
