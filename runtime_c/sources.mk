@@ -4,6 +4,7 @@
 # quality gates. One file per line; keep it sorted.
 SYMGEN_RUNTIME_SOURCES := \
     src/symgen_abi.c \
+    src/symgen_common.c \
     src/symgen_dls.c \
     src/symgen_linalg.c \
     src/symgen_planner.c \

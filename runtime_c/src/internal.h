@@ -278,18 +278,6 @@ symgen_status_t symgen_profile_eval(symgen_real t_f, symgen_real t_s, symgen_rea
  * at [i + r * j]; 6x6 matrices have leading dimension 6. */
 
 
-/* ---- finiteness ---- */
-
-/* 1 when all n >= 0 entries of x are finite. Sums the entries (a NaN or Inf entry makes the
- * sum NaN or Inf, and it stays so); only when the sum is not finite, which also happens for
- * finite entries whose sum overflows, does it test the entries one by one. Exact: the
- * result is the same as testing every entry. */
-int symgen_k_finite(int n, const symgen_real *x);
-
-/* acc + x_0 + ... + x_(n-1), summed in index order (for combined checks over several
- * arrays: test the total with SYMGEN_IS_FINITE, then fall back to symgen_k_finite on each). */
-symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc);
-
 /* ---- 3-vectors, 3x3 ---- */
 
 /* C = A B (C must not alias A or B). */
@@ -380,6 +368,40 @@ void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_r
 void symgen_k_profile(symgen_real t_f, symgen_real t_s, symgen_real t, symgen_real *s,
                       symgen_real *sdot);
 
+
+/* ======================================================================== shared helpers
+ * (src/symgen_common.c: used by the planner, the playback and the kernels; inputs are
+ * validated by the caller) */
+
+/* 1 when all n >= 0 entries of x are finite. Sums the entries (a NaN or Inf entry makes the
+ * sum NaN or Inf, and it stays so); only when the sum is not finite, which also happens for
+ * finite entries whose sum overflows, does it test the entries one by one. Exact: the
+ * result is the same as testing every entry. */
+int symgen_k_finite(int n, const symgen_real *x);
+/* acc + x_0 + ... + x_(n-1), summed in index order (for combined checks over several
+ * arrays: test the total with SYMGEN_IS_FINITE, then fall back to symgen_k_finite on each). */
+symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc);
+/* dst = src (n entries; no overlap), x = 0. */
+void symgen_k_copy(int n, const symgen_real *src, symgen_real *dst);
+void symgen_k_zero(int n, symgen_real *x);
+/* |q| and | |q| - 1 | <= SYMGEN_UNIT_TOL. */
+symgen_real symgen_k_norm4(const symgen_real q[4]);
+int symgen_k_unit_quat(const symgen_real q[4]);
+/* The Euler attitude update of docs/planner.md step 9 (eq. (16)):
+ * out = normalise(exp(w0 dt / 2) * q). Returns 0 (out not written) when the result is not
+ * finite (a NaN/Inf w0 dt gives a NaN increment). out may alias q. */
+int symgen_k_attitude_euler(const symgen_real w0[3], symgen_real dt, const symgen_real q[4],
+                            symgen_real out[4]);
+/* The classic RK4 combination out_i = x_i + h6 (k1_i + 2 k2_i + 2 k3_i + k4_i) (h6 = dt / 6;
+ * the quaternion derivative of a stage is symgen_k_quat_derivative). */
+void symgen_k_rk4_sum(int n, const symgen_real *x, symgen_real h6, const symgen_real *k1,
+                      const symgen_real *k2, const symgen_real *k3, const symgen_real *k4,
+                      symgen_real *out);
+/* SYMGEN_INTEGRATOR_EULER or _RK4. */
+int symgen_k_valid_integrator(int integrator);
+/* A model's limits (n valid, arrays non-NULL): SYMGEN_ERR_NONFINITE for a NaN/Inf lower,
+ * upper or rate_limit, SYMGEN_ERR_RANGE unless lower < upper and rate_limit > 0. */
+symgen_status_t symgen_i_model_limits(const symgen_model_t *model);
 
 /* ======================================================================== legacy ABI
  * Size queries of the pre-symgen.h binding (symgen/cplanner.py, symgen/nlp/playback.py),

@@ -5,18 +5,6 @@
 #include "internal.h"
 
 
-static int all_finite(int n, const symgen_real *x)
-{
-    int i;
-    int ok = 1;
-    for (i = 0; i < n; ++i) {
-        if (!SYMGEN_IS_FINITE(x[i])) {
-            ok = 0;
-        }
-    }
-    return ok;
-}
-
 /* Lower triangle (with diagonal) of a 6x6 matrix finite. */
 static int lower6_finite(const symgen_real M[36])
 {
@@ -65,7 +53,7 @@ symgen_status_t symgen_vec_finite(int n, const symgen_real *x)
     if ((n < 1) || (n > SYMGEN_VEC_MAX)) {
         return SYMGEN_ERR_RANGE;
     }
-    return all_finite(n, x) ? SYMGEN_OK : SYMGEN_ERR_NONFINITE;
+    return symgen_k_finite(n, x) ? SYMGEN_OK : SYMGEN_ERR_NONFINITE;
 }
 
 symgen_status_t symgen_vec_dot(int n, const symgen_real *a, const symgen_real *b, symgen_real *out)
@@ -78,7 +66,7 @@ symgen_status_t symgen_vec_dot(int n, const symgen_real *a, const symgen_real *b
     if ((n < 1) || (n > SYMGEN_VEC_MAX)) {
         return SYMGEN_ERR_RANGE;
     }
-    if (!all_finite(n, a) || !all_finite(n, b)) {
+    if (!symgen_k_finite(n, a) || !symgen_k_finite(n, b)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (i = 0; i < n; ++i) {
@@ -111,13 +99,13 @@ symgen_status_t symgen_vec3_cross(const symgen_real a[3], const symgen_real b[3]
     if ((a == NULL) || (b == NULL) || (out == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!all_finite(3, a) || !all_finite(3, b)) {
+    if (!symgen_k_finite(3, a) || !symgen_k_finite(3, b)) {
         return SYMGEN_ERR_NONFINITE;
     }
     c[0] = a[1] * b[2] - a[2] * b[1];
     c[1] = a[2] * b[0] - a[0] * b[2];
     c[2] = a[0] * b[1] - a[1] * b[0];
-    if (!all_finite(3, c)) {
+    if (!symgen_k_finite(3, c)) {
         return SYMGEN_ERR_NONFINITE;
     }
     out[0] = c[0];
@@ -133,11 +121,11 @@ symgen_status_t symgen_mat3_mul(const symgen_real A[9], const symgen_real B[9], 
     if ((A == NULL) || (B == NULL) || (C == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!all_finite(9, A) || !all_finite(9, B)) {
+    if (!symgen_k_finite(9, A) || !symgen_k_finite(9, B)) {
         return SYMGEN_ERR_NONFINITE;
     }
     symgen_k_mat3_mul(A, B, T);
-    if (!all_finite(9, T)) {
+    if (!symgen_k_finite(9, T)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (i = 0; i < 9; ++i) {
@@ -155,7 +143,7 @@ symgen_status_t symgen_mat3_mul_bt(const symgen_real A[9], const symgen_real B[9
     if ((A == NULL) || (B == NULL) || (C == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!all_finite(9, A) || !all_finite(9, B)) {
+    if (!symgen_k_finite(9, A) || !symgen_k_finite(9, B)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (j = 0; j < 3; ++j) {
@@ -167,7 +155,7 @@ symgen_status_t symgen_mat3_mul_bt(const symgen_real A[9], const symgen_real B[9
             T[i + 3 * j] = s;
         }
     }
-    if (!all_finite(9, T)) {
+    if (!symgen_k_finite(9, T)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (i = 0; i < 9; ++i) {
@@ -184,7 +172,7 @@ symgen_status_t symgen_mat3_vec(const symgen_real A[9], const symgen_real x[3], 
     if ((A == NULL) || (x == NULL) || (y == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!all_finite(9, A) || !all_finite(3, x)) {
+    if (!symgen_k_finite(9, A) || !symgen_k_finite(3, x)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (i = 0; i < 3; ++i) {
@@ -194,7 +182,7 @@ symgen_status_t symgen_mat3_vec(const symgen_real A[9], const symgen_real x[3], 
         }
         t[i] = s;
     }
-    if (!all_finite(3, t)) {
+    if (!symgen_k_finite(3, t)) {
         return SYMGEN_ERR_NONFINITE;
     }
     y[0] = t[0];
@@ -240,7 +228,7 @@ symgen_status_t symgen_chol6(symgen_real M[36])
 static symgen_status_t check_solve(const symgen_real L[36], const symgen_real b[6], symgen_real rd[6])
 {
     symgen_status_t st;
-    if (!all_finite(6, b)) {
+    if (!symgen_k_finite(6, b)) {
         return SYMGEN_ERR_NONFINITE;
     }
     st = check_factor(L);
@@ -272,7 +260,7 @@ static symgen_status_t solve_checked(int which, const symgen_real L[36], const s
     } else {
         symgen_k_solve(6, L, rd, b, t);
     }
-    if (!all_finite(6, t)) {
+    if (!symgen_k_finite(6, t)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (i = 0; i < 6; ++i) {
@@ -306,11 +294,11 @@ symgen_status_t symgen_aat6(int n, const symgen_real *A, symgen_real M[36])
     if ((n < 1) || (n > SYMGEN_MAX_N)) {
         return SYMGEN_ERR_RANGE;
     }
-    if (!all_finite(6 * n, A)) {
+    if (!symgen_k_finite(6 * n, A)) {
         return SYMGEN_ERR_NONFINITE;
     }
     symgen_k_aat(6, n, A, T);
-    if (!all_finite(36, T)) {
+    if (!symgen_k_finite(36, T)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (i = 0; i < 36; ++i) {
@@ -330,7 +318,7 @@ symgen_status_t symgen_atv6(int n, const symgen_real *A, const symgen_real y[6],
     if ((n < 1) || (n > SYMGEN_MAX_N)) {
         return SYMGEN_ERR_RANGE;
     }
-    if (!all_finite(6 * n, A) || !all_finite(6, y)) {
+    if (!symgen_k_finite(6 * n, A) || !symgen_k_finite(6, y)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (k = 0; k < n; ++k) {
@@ -340,7 +328,7 @@ symgen_status_t symgen_atv6(int n, const symgen_real *A, const symgen_real y[6],
         }
         t[k] = s;
     }
-    if (!all_finite(n, t)) {
+    if (!symgen_k_finite(n, t)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (k = 0; k < n; ++k) {
@@ -360,7 +348,7 @@ symgen_status_t symgen_av6(int n, const symgen_real *A, const symgen_real *x, sy
     if ((n < 1) || (n > SYMGEN_MAX_N)) {
         return SYMGEN_ERR_RANGE;
     }
-    if (!all_finite(6 * n, A) || !all_finite(n, x)) {
+    if (!symgen_k_finite(6 * n, A) || !symgen_k_finite(n, x)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (i = 0; i < 6; ++i) {
@@ -370,7 +358,7 @@ symgen_status_t symgen_av6(int n, const symgen_real *A, const symgen_real *x, sy
         }
         t[i] = s;
     }
-    if (!all_finite(6, t)) {
+    if (!symgen_k_finite(6, t)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (i = 0; i < 6; ++i) {
@@ -388,7 +376,7 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
     if ((Mc == NULL) || (L == NULL) || (sigma == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!all_finite(36, Mc) || !SYMGEN_IS_FINITE(lambda_c2)) {
+    if (!symgen_k_finite(36, Mc) || !SYMGEN_IS_FINITE(lambda_c2)) {
         return SYMGEN_ERR_NONFINITE;
     }
     if (lambda_c2 < SYMGEN_R(0.0)) {
@@ -410,30 +398,6 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
 /* ======================================================================== kernels
  * (symgen_kernels.h: no argument checks; the operation order is part of the contract
  * shared with the Python reference planner, symgen/planning/planner.py) */
-
-symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc)
-{
-    symgen_real s = acc;
-    int i;
-    for (i = 0; (i + 4) <= n; i += 4) {
-        s += x[i];
-        s += x[i + 1];
-        s += x[i + 2];
-        s += x[i + 3];
-    }
-    for (; i < n; ++i) {
-        s += x[i];
-    }
-    return s;
-}
-
-int symgen_k_finite(int n, const symgen_real *x)
-{
-    if (SYMGEN_IS_FINITE(symgen_k_sum(n, x, SYMGEN_R(0.0)))) {
-        return 1;
-    }
-    return all_finite(n, x);
-}
 
 void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_real C[9])
 {

@@ -20,43 +20,15 @@
 
 /* ---- small local helpers (inputs already validated) ---- */
 
-static int finite_n(int n, const symgen_real *x)
-{
-    int i;
-    int ok = 1;
-    for (i = 0; i < n; ++i) {
-        if (!SYMGEN_IS_FINITE(x[i])) {
-            ok = 0;
-        }
-    }
-    return ok;
-}
-
-static void copy_n(int n, const symgen_real *src, symgen_real *dst)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        dst[i] = src[i];
-    }
-}
-
-static void zero_n(int n, symgen_real *x)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        x[i] = SYMGEN_R(0.0);
-    }
-}
-
 static void zero_terms(symgen_terms_t *t)
 {
-    zero_n(9, t->Hs);
-    zero_n(3 * SYMGEN_MAX_N, t->H);
-    zero_n(6 * SYMGEN_MAX_N, t->Jg);
-    zero_n(3 * SYMGEN_MAX_N, t->Jlm_w);
-    zero_n(3, t->p_e);
-    zero_n(9, t->R_e);
-    zero_n(3, t->r_0);
+    symgen_k_zero(9, t->Hs);
+    symgen_k_zero(3 * SYMGEN_MAX_N, t->H);
+    symgen_k_zero(6 * SYMGEN_MAX_N, t->Jg);
+    symgen_k_zero(3 * SYMGEN_MAX_N, t->Jlm_w);
+    symgen_k_zero(3, t->p_e);
+    symgen_k_zero(9, t->R_e);
+    symgen_k_zero(3, t->r_0);
 }
 
 static void zero_info(symgen_step_info_t *info)
@@ -64,15 +36,15 @@ static void zero_info(symgen_step_info_t *info)
     info->k = 0;
     info->singular_region = 0;
     info->t = SYMGEN_R(0.0);
-    zero_n(SYMGEN_MAX_N, info->qdot);
-    zero_n(SYMGEN_MAX_M, info->b);
-    zero_n(SYMGEN_MAX_M, info->Aqdot);
+    symgen_k_zero(SYMGEN_MAX_N, info->qdot);
+    symgen_k_zero(SYMGEN_MAX_M, info->b);
+    symgen_k_zero(SYMGEN_MAX_M, info->Aqdot);
     info->lambda = SYMGEN_R(0.0);
     info->sigma = SYMGEN_R(0.0);
-    zero_n(3, info->p_e);
-    zero_n(9, info->R_e);
-    zero_n(3, info->p_d);
-    zero_n(9, info->R_d);
+    symgen_k_zero(3, info->p_e);
+    symgen_k_zero(9, info->R_e);
+    symgen_k_zero(3, info->p_d);
+    symgen_k_zero(9, info->R_d);
 }
 
 static int valid_mode(int mode)
@@ -84,21 +56,6 @@ static int valid_damping(int damping)
 {
     return (damping == SYMGEN_DAMPING_CONSTANT) || (damping == SYMGEN_DAMPING_ADAPTIVE)
         || (damping == SYMGEN_DAMPING_NONE);
-}
-
-static int valid_integrator(int integrator)
-{
-    return (integrator == SYMGEN_INTEGRATOR_EULER) || (integrator == SYMGEN_INTEGRATOR_RK4);
-}
-
-static symgen_real norm4(const symgen_real q[4])
-{
-    return SYMGEN_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-}
-
-static int unit_quat(const symgen_real q[4])
-{
-    return SYMGEN_FABS(norm4(q) - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL;
 }
 
 /* A planner that went through a successful init (and was not scribbled over). */
@@ -149,7 +106,7 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
     if ((n < 1) || (n > SYMGEN_MAX_N)) {
         return SYMGEN_ERR_RANGE;
     }
-    if (!finite_n(4, quat) || !finite_n(n, theta)) {
+    if (!symgen_k_finite(4, quat) || !symgen_k_finite(n, theta)) {
         return SYMGEN_ERR_NONFINITE;
     }
     zero_terms(&t);
@@ -234,19 +191,19 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
         return st;
     }
     if (p_d != NULL) {
-        copy_n(3, pd, p_d);
+        symgen_k_copy(3, pd, p_d);
     }
     if (R_d != NULL) {
-        copy_n(9, Rd, R_d);
+        symgen_k_copy(9, Rd, R_d);
     }
     if (v_d != NULL) {
-        copy_n(3, vd, v_d);
+        symgen_k_copy(3, vd, v_d);
     }
     if (w_d != NULL) {
-        copy_n(3, wd, w_d);
+        symgen_k_copy(3, wd, w_d);
     }
     if (w0_d != NULL) {
-        copy_n(3, w0d, w0_d);
+        symgen_k_copy(3, w0d, w0_d);
     }
     return SYMGEN_OK;
 }
@@ -380,11 +337,11 @@ static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int m, int 
                           symgen_step_info_t *info)
 {
     if (progress >= PROGRESS_POSE) {
-        copy_n(3, sc->terms.p_e, info->p_e);
-        copy_n(9, sc->terms.R_e, info->R_e);
+        symgen_k_copy(3, sc->terms.p_e, info->p_e);
+        symgen_k_copy(9, sc->terms.R_e, info->R_e);
     } else {
-        zero_n(3, info->p_e);
-        zero_n(9, info->R_e);
+        symgen_k_zero(3, info->p_e);
+        symgen_k_zero(9, info->R_e);
     }
     if (progress >= PROGRESS_REPORT) {
         info->lambda = sc->rep.lambda;
@@ -396,16 +353,16 @@ static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int m, int 
         info->singular_region = 0;
     }
     if (progress >= PROGRESS_RATES) {
-        copy_n(n, sc->qdot[0], info->qdot);
-        zero_n(SYMGEN_MAX_N - n, &info->qdot[n]);
-        copy_n(m, sc->b, info->b);
-        zero_n(SYMGEN_MAX_M - m, &info->b[m]);
-        copy_n(m, sc->Aqdot, info->Aqdot);
-        zero_n(SYMGEN_MAX_M - m, &info->Aqdot[m]);
+        symgen_k_copy(n, sc->qdot[0], info->qdot);
+        symgen_k_zero(SYMGEN_MAX_N - n, &info->qdot[n]);
+        symgen_k_copy(m, sc->b, info->b);
+        symgen_k_zero(SYMGEN_MAX_M - m, &info->b[m]);
+        symgen_k_copy(m, sc->Aqdot, info->Aqdot);
+        symgen_k_zero(SYMGEN_MAX_M - m, &info->Aqdot[m]);
     } else {
-        zero_n(SYMGEN_MAX_N, info->qdot);
-        zero_n(SYMGEN_MAX_M, info->b);
-        zero_n(SYMGEN_MAX_M, info->Aqdot);
+        symgen_k_zero(SYMGEN_MAX_N, info->qdot);
+        symgen_k_zero(SYMGEN_MAX_M, info->b);
+        symgen_k_zero(SYMGEN_MAX_M, info->Aqdot);
     }
 }
 
@@ -440,22 +397,20 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
         return SYMGEN_ERR_RANGE;
     }
     if (!valid_mode(config->mode) || !valid_damping(config->damping)
-        || !valid_integrator(config->integrator)) {
+        || !symgen_k_valid_integrator(config->integrator)) {
         return SYMGEN_ERR_MODE;
     }
     if (!SYMGEN_IS_FINITE(config->dt) || !SYMGEN_IS_FINITE(config->t_f)
         || !SYMGEN_IS_FINITE(config->t_s) || !SYMGEN_IS_FINITE(config->lambda)
         || !SYMGEN_IS_FINITE(config->epsilon) || !SYMGEN_IS_FINITE(config->lambda_max)
-        || !SYMGEN_IS_FINITE(config->feedback_gain) || !finite_n(3, config->p_target)
-        || !finite_n(9, config->R_target) || !finite_n(4, config->quat_base_target)
-        || !finite_n(n, theta0) || !finite_n(4, quat0) || !finite_n(n, model->lower)
-        || !finite_n(n, model->upper) || !finite_n(n, model->rate_limit)) {
+        || !SYMGEN_IS_FINITE(config->feedback_gain) || !symgen_k_finite(3, config->p_target)
+        || !symgen_k_finite(9, config->R_target) || !symgen_k_finite(4, config->quat_base_target)
+        || !symgen_k_finite(n, theta0) || !symgen_k_finite(4, quat0)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    for (i = 0; i < n; ++i) {
-        if (!(model->lower[i] < model->upper[i]) || !(model->rate_limit[i] > SYMGEN_R(0.0))) {
-            return SYMGEN_ERR_RANGE;
-        }
+    st = symgen_i_model_limits(model); /* NaN/Inf limits, then their ranges */
+    if (st != SYMGEN_OK) {
+        return st;
     }
     if (!(config->dt > SYMGEN_R(0.0))) {
         return SYMGEN_ERR_RANGE;
@@ -487,7 +442,7 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     if (!(config->feedback_gain >= SYMGEN_R(0.0))) {
         return SYMGEN_ERR_RANGE;
     }
-    if (!unit_quat(quat0) || !unit_quat(config->quat_base_target)) {
+    if (!symgen_k_unit_quat(quat0) || !symgen_k_unit_quat(config->quat_base_target)) {
         return SYMGEN_ERR_RANGE;
     }
     st = symgen_rotation_check(config->R_target);
@@ -527,18 +482,18 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     planner->n_steps = n_steps;
     planner->model = model;
     planner->config = *config;
-    zero_n(SYMGEN_MAX_N, planner->theta);
-    copy_n(n, theta0, planner->theta);
-    copy_n(4, quat0, planner->quat);
+    symgen_k_zero(SYMGEN_MAX_N, planner->theta);
+    symgen_k_copy(n, theta0, planner->theta);
+    symgen_k_copy(4, quat0, planner->quat);
     for (i = 0; i < 3; ++i) {
         planner->p0[i] = terms.p_e[i];
         planner->d[i] = config->p_target[i] - terms.p_e[i];
     }
-    copy_n(9, terms.R_e, planner->R0e);
-    copy_n(3, u_e, planner->u_e);
+    symgen_k_copy(9, terms.R_e, planner->R0e);
+    symgen_k_copy(3, u_e, planner->u_e);
     planner->phi_e = phi_e;
-    copy_n(9, R0b, planner->R0b);
-    copy_n(3, u_b, planner->u_b);
+    symgen_k_copy(9, R0b, planner->R0b);
+    symgen_k_copy(3, u_b, planner->u_b);
     planner->phi_b = phi_b;
     {
         /* the scratch area and the struct's trailing padding (so that every byte of a
@@ -587,8 +542,8 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     }
     info->k = planner->k;
     info->t = t;
-    copy_n(3, sc->p_d, info->p_d);
-    copy_n(9, sc->R_d, info->R_d);
+    symgen_k_copy(3, sc->p_d, info->p_d);
+    symgen_k_copy(9, sc->R_d, info->R_d);
 
     st = stage_rates(planner, planner->quat, planner->theta, sc->qdot[0], &progress);
     stage_to_info(sc, n, (int)symgen_i_mode(planner->config.mode)->m, progress, info);
@@ -598,19 +553,10 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
 
     if (planner->config.integrator == SYMGEN_INTEGRATOR_EULER) {
         /* eq. (16): theta += dt qdot; q = normalise(exp(w0 dt / 2) * q) */
-        symgen_real v[3];
-        symgen_real dq[4];
-        symgen_real qp[4];
         for (i = 0; i < n; ++i) {
             sc->theta[i] = planner->theta[i] + dt * sc->qdot[0][i];
         }
-        for (i = 0; i < 3; ++i) {
-            v[i] = sc->w0[i] * dt;
-        }
-        /* a NaN/Inf v (or |v|) gives a NaN increment: the normalisation then fails */
-        symgen_k_quat_exp_increment(v, dq);
-        symgen_k_quat_mul(dq, planner->quat, qp);
-        if (!symgen_k_quat_normalize(qp, sc->quat)) {
+        if (!symgen_k_attitude_euler(sc->w0, dt, planner->quat, sc->quat)) {
             return SYMGEN_ERR_NONFINITE;
         }
     } else {
@@ -643,16 +589,9 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
             }
             symgen_k_quat_derivative(sc->w0, sc->quat, sc->kq[s]);
         }
-        for (i = 0; i < n; ++i) {
-            sc->theta[i] = planner->theta[i]
-                + h6 * (sc->qdot[0][i] + SYMGEN_R(2.0) * sc->qdot[1][i]
-                        + SYMGEN_R(2.0) * sc->qdot[2][i] + sc->qdot[3][i]);
-        }
-        for (i = 0; i < 4; ++i) {
-            qsum[i] = planner->quat[i]
-                + h6 * (sc->kq[0][i] + SYMGEN_R(2.0) * sc->kq[1][i] + SYMGEN_R(2.0) * sc->kq[2][i]
-                        + sc->kq[3][i]);
-        }
+        symgen_k_rk4_sum(n, planner->theta, h6, sc->qdot[0], sc->qdot[1], sc->qdot[2], sc->qdot[3],
+                         sc->theta);
+        symgen_k_rk4_sum(4, planner->quat, h6, sc->kq[0], sc->kq[1], sc->kq[2], sc->kq[3], qsum);
         if (!symgen_k_quat_normalize(qsum, sc->quat)) {
             return SYMGEN_ERR_NONFINITE;
         }
@@ -667,8 +606,8 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
             return SYMGEN_ERR_JOINT_LIMIT;
         }
     }
-    copy_n(n, sc->theta, planner->theta);
-    copy_n(4, sc->quat, planner->quat);
+    symgen_k_copy(n, sc->theta, planner->theta);
+    symgen_k_copy(4, sc->quat, planner->quat);
     planner->k = planner->k + 1;
     return SYMGEN_OK;
 }
@@ -703,8 +642,8 @@ symgen_status_t symgen_planner_observe(const symgen_planner_t *planner, symgen_s
         *info = inf;
         return SYMGEN_ERR_MODEL;
     }
-    copy_n(3, terms.p_e, inf.p_e);
-    copy_n(9, terms.R_e, inf.R_e);
+    symgen_k_copy(3, terms.p_e, inf.p_e);
+    symgen_k_copy(9, terms.R_e, inf.R_e);
     *info = inf;
     return SYMGEN_OK;
 }
@@ -721,10 +660,10 @@ symgen_status_t symgen_planner_get_state(const symgen_planner_t *planner, symgen
         return st;
     }
     if (theta != NULL) {
-        copy_n(planner->n, planner->theta, theta);
+        symgen_k_copy(planner->n, planner->theta, theta);
     }
     if (quat != NULL) {
-        copy_n(4, planner->quat, quat);
+        symgen_k_copy(4, planner->quat, quat);
     }
     if (k != NULL) {
         *k = planner->k;

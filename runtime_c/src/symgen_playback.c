@@ -9,37 +9,9 @@
 
 /* ---- small local helpers ---- */
 
-static int finite_n(int32_t n, const symgen_real *x)
-{
-    int32_t i;
-    int ok = 1;
-    for (i = 0; i < n; ++i) {
-        if (!SYMGEN_IS_FINITE(x[i])) {
-            ok = 0;
-        }
-    }
-    return ok;
-}
-
-static void copy_n(int32_t n, const symgen_real *src, symgen_real *dst)
-{
-    int32_t i;
-    for (i = 0; i < n; ++i) {
-        dst[i] = src[i];
-    }
-}
-
-static int unit_quat(const symgen_real q[4])
-{
-    symgen_real nq = SYMGEN_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    return SYMGEN_FABS(nq - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL;
-}
-
 /* The model's pointers, n and limits (finite, lower < upper, rate_limit > 0). */
 static symgen_status_t check_model(const symgen_model_t *model)
 {
-    int32_t i;
-    int32_t n;
     if ((model == NULL) || (model->eval_terms == NULL) || (model->lower == NULL)
         || (model->upper == NULL) || (model->rate_limit == NULL)) {
         return SYMGEN_ERR_NULL;
@@ -47,16 +19,7 @@ static symgen_status_t check_model(const symgen_model_t *model)
     if ((model->n < 1) || (model->n > SYMGEN_MAX_N)) {
         return SYMGEN_ERR_RANGE;
     }
-    n = (int32_t)model->n;
-    if (!finite_n(n, model->lower) || !finite_n(n, model->upper) || !finite_n(n, model->rate_limit)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    for (i = 0; i < n; ++i) {
-        if (!(model->lower[i] < model->upper[i]) || !(model->rate_limit[i] > SYMGEN_R(0.0))) {
-            return SYMGEN_ERR_RANGE;
-        }
-    }
-    return SYMGEN_OK;
+    return symgen_i_model_limits(model);
 }
 
 static symgen_status_t check_table_shape(const symgen_joint_table_t *table)
@@ -170,7 +133,7 @@ static symgen_status_t stage(const symgen_playback_t *pb, symgen_real t, const s
                              symgen_real *theta, symgen_real *qdot, symgen_real w0[3])
 {
     hermite(&pb->table, t, theta, qdot);
-    if (!finite_n(pb->n, theta) || !finite_n(pb->n, qdot)) {
+    if (!symgen_k_finite(pb->n, theta) || !symgen_k_finite(pb->n, qdot)) {
         return SYMGEN_ERR_NONFINITE;
     }
     if (!rates_ok(pb->model, pb->n, qdot)) {
@@ -185,7 +148,7 @@ static symgen_status_t check_playback(const symgen_playback_t *pb)
         || (pb->model->eval_terms == NULL) || (pb->n < 1) || (pb->n > SYMGEN_MAX_N)
         || (pb->n != pb->model->n) || (pb->n != pb->table.n) || (pb->n_steps < 1)
         || (pb->k < 0) || (pb->k > pb->n_steps)
-        || ((pb->integrator != SYMGEN_INTEGRATOR_EULER) && (pb->integrator != SYMGEN_INTEGRATOR_RK4))
+        || !symgen_k_valid_integrator((int)pb->integrator)
         || (check_table_shape(&pb->table) != SYMGEN_OK)) {
         return SYMGEN_ERR_RANGE;
     }
@@ -215,8 +178,8 @@ symgen_status_t symgen_joint_table_check(const symgen_joint_table_t *table, cons
         return SYMGEN_ERR_RANGE;
     }
     n = table->n;
-    if (!finite_n(table->num_knots, table->t) || !finite_n(table->num_knots * n, table->theta)
-        || !finite_n(table->num_knots * n, table->qdot)) {
+    if (!symgen_k_finite(table->num_knots, table->t) || !symgen_k_finite(table->num_knots * n, table->theta)
+        || !symgen_k_finite(table->num_knots * n, table->qdot)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (j = 0; j < table->num_knots; ++j) {
@@ -254,12 +217,12 @@ symgen_status_t symgen_joint_table_eval(const symgen_joint_table_t *table, symge
         return SYMGEN_ERR_RANGE;
     }
     hermite(table, t, th, qd);
-    if (!finite_n(table->n, th) || !finite_n(table->n, qd)) {
+    if (!symgen_k_finite(table->n, th) || !symgen_k_finite(table->n, qd)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    copy_n(table->n, th, theta);
+    symgen_k_copy(table->n, th, theta);
     if (qdot != NULL) {
-        copy_n(table->n, qd, qdot);
+        symgen_k_copy(table->n, qd, qdot);
     }
     return SYMGEN_OK;
 }
@@ -276,17 +239,17 @@ symgen_status_t symgen_playback_init(symgen_playback_t *pb, const symgen_model_t
     if ((pb == NULL) || (model == NULL) || (table == NULL) || (quat0 == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if ((integrator != SYMGEN_INTEGRATOR_EULER) && (integrator != SYMGEN_INTEGRATOR_RK4)) {
+    if (!symgen_k_valid_integrator(integrator)) {
         return SYMGEN_ERR_MODE;
     }
     st = symgen_joint_table_check(table, model);
     if (st != SYMGEN_OK) {
         return st;
     }
-    if (!finite_n(4, quat0) || !SYMGEN_IS_FINITE(dt)) {
+    if (!symgen_k_finite(4, quat0) || !SYMGEN_IS_FINITE(dt)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    if (!(dt > SYMGEN_R(0.0)) || !unit_quat(quat0)) {
+    if (!(dt > SYMGEN_R(0.0)) || !symgen_k_unit_quat(quat0)) {
         return SYMGEN_ERR_RANGE;
     }
     duration = table->t[table->num_knots - 1] - table->t[0];
@@ -308,9 +271,9 @@ symgen_status_t symgen_playback_init(symgen_playback_t *pb, const symgen_model_t
     p.table = *table;
     p.dt = dt;
     p.t = table->t[0];
-    copy_n(4, quat0, p.quat);
-    copy_n(p.n, table->theta, p.theta);
-    copy_n(p.n, table->qdot, p.qdot);
+    symgen_k_copy(4, quat0, p.quat);
+    symgen_k_copy(p.n, table->theta, p.theta);
+    symgen_k_copy(p.n, table->qdot, p.qdot);
     st = base_rate(model, p.n, p.quat, p.theta, p.qdot, p.w0);
     if (st != SYMGEN_OK) {
         return SYMGEN_ERR_MODEL;
@@ -345,50 +308,44 @@ symgen_status_t symgen_playback_step(symgen_playback_t *pb)
     t = pb->t;
     t1 = step_time(pb, pb->k + 1);
     if (pb->integrator == SYMGEN_INTEGRATOR_EULER) {
-        symgen_real v[3];
-        symgen_real dq[4];
-        for (i = 0; i < 3; ++i) {
-            v[i] = pb->w0[i] * dt;
-        }
-        st = symgen_quat_exp_increment(v, dq);
-        if (st == SYMGEN_OK) {
-            st = symgen_quat_mul(dq, pb->quat, q);
+        /* the planner's Euler update (docs/planner.md step 9) */
+        if (!symgen_k_attitude_euler(pb->w0, dt, pb->quat, qn)) {
+            return SYMGEN_ERR_NONFINITE;
         }
     } else {
+        /* classic RK4 on q with the planner's stage rates and combination */
         symgen_real kq[4][4];
         symgen_real qs[4];
         symgen_real h2 = dt / SYMGEN_R(2.0);
         static const symgen_real frac[3] = {SYMGEN_R(0.5), SYMGEN_R(0.5), SYMGEN_R(1.0)};
         int32_t s;
-        st = symgen_quat_derivative(pb->w0, pb->quat, kq[0]);
-        for (s = 0; (s < 3) && (st == SYMGEN_OK); ++s) {
+        symgen_k_quat_derivative(pb->w0, pb->quat, kq[0]);
+        if (!symgen_k_finite(4, kq[0])) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        for (s = 0; s < 3; ++s) {
             symgen_real c = frac[s] * dt;
             symgen_real ts = (s < 2) ? (t + h2) : t1;
             for (i = 0; i < 4; ++i) {
                 qs[i] = pb->quat[i] + c * kq[s][i];
             }
             st = stage(pb, ts, qs, th, qd, w);
-            if (st == SYMGEN_OK) {
-                st = symgen_quat_derivative(w, qs, kq[s + 1]);
+            if (st != SYMGEN_OK) {
+                return st;
+            }
+            symgen_k_quat_derivative(w, qs, kq[s + 1]);
+            if (!symgen_k_finite(4, kq[s + 1])) {
+                return SYMGEN_ERR_NONFINITE;
             }
         }
-        if (st == SYMGEN_OK) {
-            symgen_real h6 = dt / SYMGEN_R(6.0);
-            for (i = 0; i < 4; ++i) {
-                q[i] = pb->quat[i] + h6 * (kq[0][i] + SYMGEN_R(2.0) * kq[1][i] + SYMGEN_R(2.0) * kq[2][i] + kq[3][i]);
-            }
+        symgen_k_rk4_sum(4, pb->quat, dt / SYMGEN_R(6.0), kq[0], kq[1], kq[2], kq[3], q);
+        if (!symgen_k_quat_normalize(q, qn)) {
+            return SYMGEN_ERR_NONFINITE;
         }
-    }
-    if (st != SYMGEN_OK) {
-        return st;
-    }
-    st = symgen_quat_normalize(q, qn);
-    if (st != SYMGEN_OK) {
-        return (st == SYMGEN_ERR_RANGE) ? SYMGEN_ERR_NONFINITE : st;
     }
     /* the new state: joints from the table at t_{k+1}, w_0 there */
     hermite(&pb->table, t1, th, qd);
-    if (!finite_n(pb->n, th) || !finite_n(pb->n, qd)) {
+    if (!symgen_k_finite(pb->n, th) || !symgen_k_finite(pb->n, qd)) {
         return SYMGEN_ERR_NONFINITE;
     }
     if (!rates_ok(pb->model, pb->n, qd)) {
@@ -405,10 +362,10 @@ symgen_status_t symgen_playback_step(symgen_playback_t *pb)
     }
     pb->k += 1;
     pb->t = t1;
-    copy_n(4, qn, pb->quat);
-    copy_n(pb->n, th, pb->theta);
-    copy_n(pb->n, qd, pb->qdot);
-    copy_n(3, w, pb->w0);
+    symgen_k_copy(4, qn, pb->quat);
+    symgen_k_copy(pb->n, th, pb->theta);
+    symgen_k_copy(pb->n, qd, pb->qdot);
+    symgen_k_copy(3, w, pb->w0);
     return SYMGEN_OK;
 }
 
@@ -427,13 +384,13 @@ symgen_status_t symgen_playback_get_state(const symgen_playback_t *pb, symgen_re
         *t = pb->t;
     }
     if (theta != NULL) {
-        copy_n(pb->n, pb->theta, theta);
+        symgen_k_copy(pb->n, pb->theta, theta);
     }
     if (qdot != NULL) {
-        copy_n(pb->n, pb->qdot, qdot);
+        symgen_k_copy(pb->n, pb->qdot, qdot);
     }
     if (quat != NULL) {
-        copy_n(4, pb->quat, quat);
+        symgen_k_copy(4, pb->quat, quat);
     }
     if (k != NULL) {
         *k = pb->k;

@@ -4,18 +4,6 @@
 #include <stddef.h>
 
 
-static int finite_n(int n, const symgen_real *x)
-{
-    int i;
-    int ok = 1;
-    for (i = 0; i < n; ++i) {
-        if (!SYMGEN_IS_FINITE(x[i])) {
-            ok = 0;
-        }
-    }
-    return ok;
-}
-
 void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real r[4])
 {
     r[0] = p[0] * q[0] - p[1] * q[1] - p[2] * q[2] - p[3] * q[3];
@@ -24,33 +12,20 @@ void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_re
     r[3] = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
 }
 
-static symgen_real norm4(const symgen_real q[4])
-{
-    return SYMGEN_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-}
-
-static void copy_n(int n, const symgen_real *src, symgen_real *dst)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        dst[i] = src[i];
-    }
-}
-
 symgen_status_t symgen_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real out[4])
 {
     symgen_real r[4];
     if ((p == NULL) || (q == NULL) || (out == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!finite_n(4, p) || !finite_n(4, q)) {
+    if (!symgen_k_finite(4, p) || !symgen_k_finite(4, q)) {
         return SYMGEN_ERR_NONFINITE;
     }
     symgen_k_quat_mul(p, q, r);
-    if (!finite_n(4, r)) {
+    if (!symgen_k_finite(4, r)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    copy_n(4, r, out);
+    symgen_k_copy(4, r, out);
     return SYMGEN_OK;
 }
 
@@ -61,10 +36,10 @@ symgen_status_t symgen_quat_normalize(const symgen_real q[4], symgen_real out[4]
     if ((q == NULL) || (out == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!finite_n(4, q)) {
+    if (!symgen_k_finite(4, q)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    nq = norm4(q);
+    nq = symgen_k_norm4(q);
     if (!SYMGEN_IS_FINITE(nq)) {
         return SYMGEN_ERR_NONFINITE;
     }
@@ -72,13 +47,13 @@ symgen_status_t symgen_quat_normalize(const symgen_real q[4], symgen_real out[4]
         return SYMGEN_ERR_RANGE;
     }
     (void)symgen_k_quat_normalize(q, r);
-    copy_n(4, r, out);
+    symgen_k_copy(4, r, out);
     return SYMGEN_OK;
 }
 
 int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4])
 {
-    const symgen_real nq = norm4(q);
+    const symgen_real nq = symgen_k_norm4(q);
     int i;
     if (!SYMGEN_IS_FINITE(nq) || !(nq > SYMGEN_R(0.0))) {
         return 0;
@@ -96,7 +71,7 @@ symgen_status_t symgen_quat_exp_increment(const symgen_real v[3], symgen_real dq
     if ((v == NULL) || (dq == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!finite_n(3, v)) {
+    if (!symgen_k_finite(3, v)) {
         return SYMGEN_ERR_NONFINITE;
     }
     nv = SYMGEN_SQRT(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
@@ -104,7 +79,7 @@ symgen_status_t symgen_quat_exp_increment(const symgen_real v[3], symgen_real dq
         return SYMGEN_ERR_NONFINITE;
     }
     symgen_k_quat_exp_increment(v, r);
-    copy_n(4, r, dq);
+    symgen_k_copy(4, r, dq);
     return SYMGEN_OK;
 }
 
@@ -132,14 +107,14 @@ symgen_status_t symgen_quat_derivative(const symgen_real w[3], const symgen_real
     if ((w == NULL) || (q == NULL) || (dq == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!finite_n(3, w) || !finite_n(4, q)) {
+    if (!symgen_k_finite(3, w) || !symgen_k_finite(4, q)) {
         return SYMGEN_ERR_NONFINITE;
     }
     symgen_k_quat_derivative(w, q, r);
-    if (!finite_n(4, r)) {
+    if (!symgen_k_finite(4, r)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    copy_n(4, r, dq);
+    symgen_k_copy(4, r, dq);
     return SYMGEN_OK;
 }
 
@@ -168,10 +143,10 @@ symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9])
     if ((q == NULL) || (R == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!finite_n(4, q)) {
+    if (!symgen_k_finite(4, q)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    nq = norm4(q);
+    nq = symgen_k_norm4(q);
     if (!(SYMGEN_FABS(nq - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
         return SYMGEN_ERR_RANGE;
     }
@@ -189,7 +164,7 @@ symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9])
     T[6] = SYMGEN_R(2.0) * (x * z + w * y);
     T[7] = SYMGEN_R(2.0) * (y * z - w * x);
     T[8] = SYMGEN_R(1.0) - SYMGEN_R(2.0) * (x * x + y * y);
-    copy_n(9, T, R);
+    symgen_k_copy(9, T, R);
     return SYMGEN_OK;
 }
 
@@ -200,7 +175,7 @@ symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle,
     if ((u == NULL) || (R == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!finite_n(3, u) || !SYMGEN_IS_FINITE(angle)) {
+    if (!symgen_k_finite(3, u) || !SYMGEN_IS_FINITE(angle)) {
         return SYMGEN_ERR_NONFINITE;
     }
     nu = SYMGEN_SQRT(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
@@ -208,7 +183,7 @@ symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle,
         return SYMGEN_ERR_RANGE;
     }
     symgen_k_rot_axis_angle(u, angle, T);
-    copy_n(9, T, R);
+    symgen_k_copy(9, T, R);
     return SYMGEN_OK;
 }
 
@@ -312,10 +287,10 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
         }
         ang = SYMGEN_PI;
     }
-    if (!finite_n(3, ue) || !SYMGEN_IS_FINITE(ang)) {
+    if (!symgen_k_finite(3, ue) || !SYMGEN_IS_FINITE(ang)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    copy_n(3, ue, u);
+    symgen_k_copy(3, ue, u);
     *phi = ang;
     return SYMGEN_OK;
 }
@@ -328,7 +303,7 @@ symgen_status_t symgen_euler_zyx_from_matrix(const symgen_real R[9], symgen_real
     if ((R == NULL) || (euler == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    if (!finite_n(9, R)) {
+    if (!symgen_k_finite(9, R)) {
         return SYMGEN_ERR_NONFINITE;
     }
     /* R_ij at [i + 3 j] */
@@ -350,7 +325,7 @@ symgen_status_t symgen_rotation_check(const symgen_real R[9])
     if (R == NULL) {
         return SYMGEN_ERR_NULL;
     }
-    if (!finite_n(9, R)) {
+    if (!symgen_k_finite(9, R)) {
         return SYMGEN_ERR_NONFINITE;
     }
     for (j = 0; j < 3; ++j) {

@@ -1,46 +1,57 @@
 /* Toy models for the runtime tests: see toy_model.h. */
 #include "toy_model.h"
 
-#include "internal.h"
+#include <math.h>
 
-static const symgen_real HS_DIAG[3] = { SYMGEN_R(3.0), SYMGEN_R(2.8), SYMGEN_R(3.2) };
+/* the toy model needs only the public header (it is also built outside the runtime's
+ * tests, e.g. by tests/test_nlp.py) */
+#define TOY_R(x) ((symgen_real)(x))
+#if SYMGEN_REAL_IS_FLOAT
+#define TOY_SIN(x) sinf(x)
+#define TOY_COS(x) cosf(x)
+#else
+#define TOY_SIN(x) sin(x)
+#define TOY_COS(x) cos(x)
+#endif
+
+static const symgen_real HS_DIAG[3] = { TOY_R(3.0), TOY_R(2.8), TOY_R(3.2) };
 
 /* H, 3x6 row-major for readability */
 static const symgen_real H_ROWS[3][6] = {
-    { SYMGEN_R(0.2), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0), SYMGEN_R(0.1), SYMGEN_R(0.0) },
-    { SYMGEN_R(0.0), SYMGEN_R(0.2), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0), SYMGEN_R(0.1) },
-    { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.2), SYMGEN_R(0.1), SYMGEN_R(0.0), SYMGEN_R(1.0) },
+    { TOY_R(0.2), TOY_R(0.0), TOY_R(0.0), TOY_R(1.0), TOY_R(0.1), TOY_R(0.0) },
+    { TOY_R(0.0), TOY_R(0.2), TOY_R(0.0), TOY_R(0.0), TOY_R(1.0), TOY_R(0.1) },
+    { TOY_R(0.0), TOY_R(0.0), TOY_R(0.2), TOY_R(0.1), TOY_R(0.0), TOY_R(1.0) },
 };
 
 static void zero_terms(symgen_terms_t *out)
 {
     int i;
     for (i = 0; i < 9; ++i) {
-        out->Hs[i] = SYMGEN_R(0.0);
-        out->R_e[i] = SYMGEN_R(0.0);
+        out->Hs[i] = TOY_R(0.0);
+        out->R_e[i] = TOY_R(0.0);
     }
     for (i = 0; i < 3 * SYMGEN_MAX_N; ++i) {
-        out->H[i] = SYMGEN_R(0.0);
-        out->Jlm_w[i] = SYMGEN_R(0.0);
+        out->H[i] = TOY_R(0.0);
+        out->Jlm_w[i] = TOY_R(0.0);
     }
     for (i = 0; i < 6 * SYMGEN_MAX_N; ++i) {
-        out->Jg[i] = SYMGEN_R(0.0);
+        out->Jg[i] = TOY_R(0.0);
     }
     for (i = 0; i < 3; ++i) {
-        out->p_e[i] = SYMGEN_R(0.0);
-        out->r_0[i] = SYMGEN_R(0.0);
+        out->p_e[i] = TOY_R(0.0);
+        out->r_0[i] = TOY_R(0.0);
     }
 }
 
 /* The 6-joint kinematics (writes columns 0..5). */
 static void eval6(const symgen_real *theta, symgen_terms_t *out)
 {
-    const symgen_real ca = SYMGEN_COS(theta[3]);
-    const symgen_real sa = SYMGEN_SIN(theta[3]);
-    const symgen_real cb = SYMGEN_COS(theta[4]);
-    const symgen_real sb = SYMGEN_SIN(theta[4]);
-    const symgen_real cg = SYMGEN_COS(theta[5]);
-    const symgen_real sg = SYMGEN_SIN(theta[5]);
+    const symgen_real ca = TOY_COS(theta[3]);
+    const symgen_real sa = TOY_SIN(theta[3]);
+    const symgen_real cb = TOY_COS(theta[4]);
+    const symgen_real sb = TOY_SIN(theta[4]);
+    const symgen_real cg = TOY_COS(theta[5]);
+    const symgen_real sg = TOY_SIN(theta[5]);
     int i;
     int j;
     zero_terms(out);
@@ -51,9 +62,9 @@ static void eval6(const symgen_real *theta, symgen_terms_t *out)
             out->Jlm_w[i + 3 * j] = -H_ROWS[i][j] / HS_DIAG[i];
         }
     }
-    out->p_e[0] = SYMGEN_R(0.8) + theta[0] + SYMGEN_R(0.1) * theta[3];
-    out->p_e[1] = SYMGEN_R(0.1) + theta[1] + SYMGEN_R(0.1) * theta[4];
-    out->p_e[2] = SYMGEN_R(0.5) + theta[2] + SYMGEN_R(0.1) * theta[5];
+    out->p_e[0] = TOY_R(0.8) + theta[0] + TOY_R(0.1) * theta[3];
+    out->p_e[1] = TOY_R(0.1) + theta[1] + TOY_R(0.1) * theta[4];
+    out->p_e[2] = TOY_R(0.5) + theta[2] + TOY_R(0.1) * theta[5];
     /* R = Rz(a) Ry(b) Rx(g), column-major */
     out->R_e[0] = ca * cb;
     out->R_e[1] = sa * cb;
@@ -66,17 +77,17 @@ static void eval6(const symgen_real *theta, symgen_terms_t *out)
     out->R_e[8] = cb * cg;
     /* Jg: linear rows */
     for (i = 0; i < 3; ++i) {
-        out->Jg[i + 6 * i] = SYMGEN_R(1.0);
-        out->Jg[i + 6 * (3 + i)] = SYMGEN_R(0.1);
+        out->Jg[i + 6 * i] = TOY_R(1.0);
+        out->Jg[i + 6 * (3 + i)] = TOY_R(0.1);
     }
     /* angular rows: w = ez a' + Rz(a) ey b' + Rz(a) Ry(b) ex g' */
-    out->Jg[5 + 6 * 3] = SYMGEN_R(1.0);
+    out->Jg[5 + 6 * 3] = TOY_R(1.0);
     out->Jg[3 + 6 * 4] = -sa;
     out->Jg[4 + 6 * 4] = ca;
     out->Jg[3 + 6 * 5] = ca * cb;
     out->Jg[4 + 6 * 5] = sa * cb;
     out->Jg[5 + 6 * 5] = -sb;
-    out->r_0[0] = SYMGEN_R(-0.05);
+    out->r_0[0] = TOY_R(-0.05);
 }
 
 int toy_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
@@ -97,12 +108,12 @@ static int toy7_eval_terms(const symgen_real quat[4], const symgen_real *theta, 
         return 1;
     }
     eval6(theta, out);
-    out->p_e[0] += SYMGEN_R(0.5) * theta[6];
-    out->Jg[0 + 6 * 6] = SYMGEN_R(0.5);
-    out->Jg[5 + 6 * 6] = SYMGEN_R(0.3);
+    out->p_e[0] += TOY_R(0.5) * theta[6];
+    out->Jg[0 + 6 * 6] = TOY_R(0.5);
+    out->Jg[5 + 6 * 6] = TOY_R(0.3);
     for (i = 0; i < 3; ++i) {
-        out->H[i + 3 * 6] = SYMGEN_R(0.05);
-        out->Jlm_w[i + 3 * 6] = SYMGEN_R(-0.05) / HS_DIAG[i];
+        out->H[i + 3 * 6] = TOY_R(0.05);
+        out->Jlm_w[i + 3 * 6] = TOY_R(-0.05) / HS_DIAG[i];
     }
     return 0;
 }
@@ -130,7 +141,7 @@ static int fail_eval_terms(const symgen_real quat[4], const symgen_real *theta, 
 
 static int nan_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
 {
-    symgen_real zero = SYMGEN_R(0.0);
+    symgen_real zero = TOY_R(0.0);
     if (toy_eval_terms(quat, theta, out) != 0) {
         return 1;
     }
@@ -140,23 +151,23 @@ static int nan_eval_terms(const symgen_real quat[4], const symgen_real *theta, s
 
 static int late_fail_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
 {
-    if ((theta != 0) && (theta[0] > SYMGEN_R(0.105))) {
+    if ((theta != 0) && (theta[0] > TOY_R(0.105))) {
         return 1;
     }
     return toy_eval_terms(quat, theta, out);
 }
 
-#define WIDE SYMGEN_R(10.0)
+#define WIDE TOY_R(10.0)
 static const symgen_real LOWER[7] = { -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE };
 static const symgen_real UPPER[7] = { WIDE, WIDE, WIDE, WIDE, WIDE, WIDE, WIDE };
-static const symgen_real RATE[7] = { SYMGEN_R(5.0), SYMGEN_R(5.0), SYMGEN_R(5.0), SYMGEN_R(5.0),
-                                     SYMGEN_R(5.0), SYMGEN_R(5.0), SYMGEN_R(5.0) };
-static const symgen_real SLOW[6] = { SYMGEN_R(0.02), SYMGEN_R(0.02), SYMGEN_R(0.02),
-                                     SYMGEN_R(0.02), SYMGEN_R(0.02), SYMGEN_R(0.02) };
-static const symgen_real TINY_RATE[6] = { SYMGEN_R(1e-9), SYMGEN_R(1e-9), SYMGEN_R(1e-9),
-                                          SYMGEN_R(1e-9), SYMGEN_R(1e-9), SYMGEN_R(1e-9) };
-static const symgen_real TIGHT_UPPER[6] = { SYMGEN_R(0.102), WIDE, WIDE, WIDE, WIDE, WIDE };
-static const symgen_real TIGHT_LOWER[6] = { SYMGEN_R(-1.0), -WIDE, -WIDE, -WIDE, -WIDE, -WIDE };
+static const symgen_real RATE[7] = { TOY_R(5.0), TOY_R(5.0), TOY_R(5.0), TOY_R(5.0),
+                                     TOY_R(5.0), TOY_R(5.0), TOY_R(5.0) };
+static const symgen_real SLOW[6] = { TOY_R(0.02), TOY_R(0.02), TOY_R(0.02),
+                                     TOY_R(0.02), TOY_R(0.02), TOY_R(0.02) };
+static const symgen_real TINY_RATE[6] = { TOY_R(1e-9), TOY_R(1e-9), TOY_R(1e-9),
+                                          TOY_R(1e-9), TOY_R(1e-9), TOY_R(1e-9) };
+static const symgen_real TIGHT_UPPER[6] = { TOY_R(0.102), WIDE, WIDE, WIDE, WIDE, WIDE };
+static const symgen_real TIGHT_LOWER[6] = { TOY_R(-1.0), -WIDE, -WIDE, -WIDE, -WIDE, -WIDE };
 
 const symgen_model_t toy_model = { "toy", 6, toy_eval_terms, LOWER, UPPER, RATE };
 #if SYMGEN_MAX_N >= 7

@@ -1,0 +1,116 @@
+/* The helpers the planner, the playback and the kernels share (internal.h "shared
+ * helpers"): finiteness, copies, unit quaternions, the attitude integrator and the
+ * validation of a model's limits. Each exists once, here. */
+#include "internal.h"
+
+/* ---- finiteness, copies ---- */
+
+symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc)
+{
+    symgen_real s = acc;
+    int i;
+    for (i = 0; (i + 4) <= n; i += 4) {
+        s += x[i];
+        s += x[i + 1];
+        s += x[i + 2];
+        s += x[i + 3];
+    }
+    for (; i < n; ++i) {
+        s += x[i];
+    }
+    return s;
+}
+
+int symgen_k_finite(int n, const symgen_real *x)
+{
+    int i;
+    int ok = 1;
+    if (SYMGEN_IS_FINITE(symgen_k_sum(n, x, SYMGEN_R(0.0)))) {
+        return 1;
+    }
+    for (i = 0; i < n; ++i) {
+        if (!SYMGEN_IS_FINITE(x[i])) {
+            ok = 0;
+        }
+    }
+    return ok;
+}
+
+void symgen_k_copy(int n, const symgen_real *src, symgen_real *dst)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        dst[i] = src[i];
+    }
+}
+
+void symgen_k_zero(int n, symgen_real *x)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = SYMGEN_R(0.0);
+    }
+}
+
+/* ---- quaternions ---- */
+
+symgen_real symgen_k_norm4(const symgen_real q[4])
+{
+    return SYMGEN_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+}
+
+int symgen_k_unit_quat(const symgen_real q[4])
+{
+    return SYMGEN_FABS(symgen_k_norm4(q) - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL;
+}
+
+/* ---- the attitude integrator (docs/planner.md step 9) ---- */
+
+int symgen_k_attitude_euler(const symgen_real w0[3], symgen_real dt, const symgen_real q[4],
+                            symgen_real out[4])
+{
+    symgen_real v[3];
+    symgen_real dq[4];
+    symgen_real qp[4];
+    int i;
+    for (i = 0; i < 3; ++i) {
+        v[i] = w0[i] * dt;
+    }
+    /* a NaN/Inf v (or |v|) gives a NaN increment: the normalisation then fails */
+    symgen_k_quat_exp_increment(v, dq);
+    symgen_k_quat_mul(dq, q, qp);
+    return symgen_k_quat_normalize(qp, out);
+}
+
+void symgen_k_rk4_sum(int n, const symgen_real *x, symgen_real h6, const symgen_real *k1,
+                      const symgen_real *k2, const symgen_real *k3, const symgen_real *k4,
+                      symgen_real *out)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        out[i] = x[i] + h6 * (k1[i] + SYMGEN_R(2.0) * k2[i] + SYMGEN_R(2.0) * k3[i] + k4[i]);
+    }
+}
+
+int symgen_k_valid_integrator(int integrator)
+{
+    return (integrator == SYMGEN_INTEGRATOR_EULER) || (integrator == SYMGEN_INTEGRATOR_RK4);
+}
+
+/* ---- the model ---- */
+
+symgen_status_t symgen_i_model_limits(const symgen_model_t *model)
+{
+    const int n = model->n;
+    int i;
+    if (!symgen_k_finite(n, model->lower) || !symgen_k_finite(n, model->upper)
+        || !symgen_k_finite(n, model->rate_limit)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    for (i = 0; i < n; ++i) {
+        if (!(model->lower[i] < model->upper[i]) || !(model->rate_limit[i] > SYMGEN_R(0.0))) {
+            return SYMGEN_ERR_RANGE;
+        }
+    }
+    return SYMGEN_OK;
+}
