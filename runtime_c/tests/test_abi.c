@@ -1,0 +1,165 @@
+/* The introspection API (symgen.h): build info, names, the mode table, field tables;
+ * the legacy size queries. */
+#include "test_util.h"
+
+void test_abi(void)
+{
+    symgen_build_info_t bi;
+    symgen_mode_info_t mi;
+    const symgen_field_t *f = NULL;
+    const char *name = NULL;
+    int32_t count = -1;
+    int32_t i;
+    int32_t k;
+    /* legacy size queries (the pre-symgen.h binding) */
+    CHECK(symgen_sizeof_real() == sizeof(symgen_real));
+    CHECK(symgen_max_n() == (size_t)SYMGEN_MAX_N);
+    CHECK(symgen_sizeof_planner() == sizeof(symgen_planner_t));
+    CHECK(symgen_sizeof_planner_scratch() == sizeof(symgen_planner_scratch_t));
+    /* the scratch area is the last member (only padding after it), real-aligned and a whole
+     * number of reals: a binding mirrors it as an array of reals (symgen/cplanner.py) */
+    CHECK(offsetof(symgen_planner_t, scratch) + sizeof(symgen_planner_scratch_t) <= sizeof(symgen_planner_t));
+    CHECK(sizeof(symgen_planner_t) - (offsetof(symgen_planner_t, scratch) + sizeof(symgen_planner_scratch_t))
+          < sizeof(void *));
+    CHECK(offsetof(symgen_planner_t, scratch) % sizeof(symgen_real) == 0);
+    CHECK(sizeof(symgen_planner_scratch_t) % sizeof(symgen_real) == 0);
+    CHECK(symgen_sizeof_config() == sizeof(symgen_config_t));
+    CHECK(symgen_sizeof_step_info() == sizeof(symgen_step_info_t));
+    CHECK(symgen_sizeof_terms() == sizeof(symgen_terms_t));
+    CHECK(symgen_sizeof_model() == sizeof(symgen_model_t));
+    CHECK(symgen_sizeof_dls_options() == sizeof(symgen_dls_options_t));
+    CHECK(symgen_sizeof_dls_report() == sizeof(symgen_dls_report_t));
+
+    /* build info */
+    CHECK_ST(symgen_build_info(NULL), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_build_info(&bi), SYMGEN_OK);
+    CHECK(bi.sizeof_real == (int32_t)sizeof(symgen_real));
+    CHECK(bi.max_n == SYMGEN_MAX_N);
+    CHECK(bi.max_m == SYMGEN_MAX_M);
+    CHECK(bi.sizeof_planner == (int32_t)sizeof(symgen_planner_t));
+    CHECK(bi.alignof_planner >= (int32_t)sizeof(symgen_real) || bi.alignof_planner >= (int32_t)sizeof(void *));
+    CHECK((bi.sizeof_planner % bi.alignof_planner) == 0);
+    CHECK(bi.sizeof_config == (int32_t)sizeof(symgen_config_t));
+    CHECK(bi.sizeof_step_info == (int32_t)sizeof(symgen_step_info_t));
+    CHECK(bi.sizeof_playback == (int32_t)sizeof(symgen_playback_t));
+    CHECK(bi.sizeof_terms == (int32_t)sizeof(symgen_terms_t));
+    CHECK(bi.sizeof_model == (int32_t)sizeof(symgen_model_t));
+
+    /* status names */
+    CHECK(strcmp(symgen_status_name(SYMGEN_OK), "SYMGEN_OK") == 0);
+    CHECK(strcmp(symgen_status_name(SYMGEN_ERR_NULL), "SYMGEN_ERR_NULL") == 0);
+    CHECK(strcmp(symgen_status_name(SYMGEN_ERR_FACTOR), "SYMGEN_ERR_FACTOR") == 0);
+    CHECK(strcmp(symgen_status_name(SYMGEN_ERR_DONE), "SYMGEN_ERR_DONE") == 0);
+    CHECK(strcmp(symgen_status_name((symgen_status_t)1), "SYMGEN_STATUS_UNKNOWN") == 0);
+    CHECK(strcmp(symgen_status_name((symgen_status_t)-11), "SYMGEN_STATUS_UNKNOWN") == 0);
+
+    /* option names */
+    CHECK_ST(symgen_damping_name(SYMGEN_DAMPING_CONSTANT, NULL), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_damping_name(0, &name), SYMGEN_ERR_MODE);
+    CHECK_ST(symgen_damping_name(4, &name), SYMGEN_ERR_MODE);
+    CHECK_ST(symgen_damping_name(SYMGEN_DAMPING_CONSTANT, &name), SYMGEN_OK);
+    CHECK(strcmp(name, "constant") == 0);
+    CHECK_ST(symgen_damping_name(SYMGEN_DAMPING_ADAPTIVE, &name), SYMGEN_OK);
+    CHECK(strcmp(name, "adaptive") == 0);
+    CHECK_ST(symgen_damping_name(SYMGEN_DAMPING_NONE, &name), SYMGEN_OK);
+    CHECK(strcmp(name, "none") == 0);
+    CHECK_ST(symgen_integrator_name(SYMGEN_INTEGRATOR_EULER, NULL), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_integrator_name(0, &name), SYMGEN_ERR_MODE);
+    CHECK_ST(symgen_integrator_name(3, &name), SYMGEN_ERR_MODE);
+    CHECK_ST(symgen_integrator_name(SYMGEN_INTEGRATOR_EULER, &name), SYMGEN_OK);
+    CHECK(strcmp(name, "euler") == 0);
+    CHECK_ST(symgen_integrator_name(SYMGEN_INTEGRATOR_RK4, &name), SYMGEN_OK);
+    CHECK(strcmp(name, "rk4") == 0);
+
+    /* the mode table: the five paper modes first, m from the rows */
+    CHECK_ST(symgen_mode_count(NULL), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_mode_count(&count), SYMGEN_OK);
+#ifdef SYMGEN_TEST_MODES
+    CHECK(count == 6);
+#else
+    CHECK(count == 5);
+#endif
+    CHECK_ST(symgen_mode_info(0, NULL), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_mode_info(-1, &mi), SYMGEN_ERR_RANGE);
+    CHECK_ST(symgen_mode_info(count, &mi), SYMGEN_ERR_RANGE);
+    for (i = 0; i < count; ++i) {
+        int32_t m;
+        CHECK_ST(symgen_mode_info(i, &mi), SYMGEN_OK);
+        m = (((mi.ee_tasks & SYMGEN_TASK_EE_POSITION) != 0) ? 3 : 0)
+            + (((mi.ee_tasks & SYMGEN_TASK_EE_ORIENTATION) != 0) ? 3 : 0)
+            + ((mi.base != SYMGEN_BASE_FREE) ? 3 : 0);
+        CHECK(mi.m == m);
+        CHECK((mi.m >= 1) && (mi.m <= SYMGEN_MAX_M));
+        CHECK(mi.name != NULL);
+        for (k = 0; k < i; ++k) {
+            symgen_mode_info_t other;
+            CHECK_ST(symgen_mode_info(k, &other), SYMGEN_OK);
+            CHECK(other.id != mi.id);
+        }
+    }
+    {
+        static const struct {
+            int32_t id;
+            const char *name;
+            int32_t tasks;
+            int32_t base;
+        } paper[5] = {
+            { SYMGEN_MODE_POSE, "pose", SYMGEN_TASK_EE_POSITION | SYMGEN_TASK_EE_ORIENTATION, SYMGEN_BASE_FREE },
+            { SYMGEN_MODE_POSITION, "position", SYMGEN_TASK_EE_POSITION, SYMGEN_BASE_HELD },
+            { SYMGEN_MODE_ORIENTATION, "orientation", SYMGEN_TASK_EE_ORIENTATION, SYMGEN_BASE_HELD },
+            { SYMGEN_MODE_POSITION_BASE, "position_base", SYMGEN_TASK_EE_POSITION, SYMGEN_BASE_STEERED },
+            { SYMGEN_MODE_ORIENTATION_BASE, "orientation_base", SYMGEN_TASK_EE_ORIENTATION, SYMGEN_BASE_STEERED },
+        };
+        for (i = 0; i < 5; ++i) {
+            CHECK_ST(symgen_mode_info(i, &mi), SYMGEN_OK);
+            CHECK(mi.id == paper[i].id);
+            CHECK(strcmp(mi.name, paper[i].name) == 0);
+            CHECK(mi.ee_tasks == paper[i].tasks);
+            CHECK(mi.base == paper[i].base);
+            CHECK(mi.m == 6);
+        }
+    }
+
+    /* field tables */
+    CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_CONFIG, NULL, &count), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_CONFIG, &f, NULL), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_struct_fields(0, &f, &count), SYMGEN_ERR_RANGE);
+    CHECK_ST(symgen_struct_fields(3, &f, &count), SYMGEN_ERR_RANGE);
+    CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_CONFIG, &f, &count), SYMGEN_OK);
+    CHECK(count == 13);
+    if (count == 13) {
+        static const char *const names[13] = { "mode", "damping", "integrator", "dt", "t_f", "t_s",
+                                               "lambda", "epsilon", "lambda_max", "feedback_gain",
+                                               "p_target", "R_target", "quat_base_target" };
+        size_t end = 0;
+        for (i = 0; i < count; ++i) {
+            size_t esz = (f[i].type == SYMGEN_FIELD_REAL) ? sizeof(symgen_real) : sizeof(int);
+            CHECK(strcmp(f[i].name, names[i]) == 0);
+            CHECK((size_t)f[i].offset >= end);
+            end = (size_t)f[i].offset + esz * (size_t)f[i].count;
+        }
+        CHECK(end <= sizeof(symgen_config_t));
+        CHECK(f[0].offset == (int32_t)offsetof(symgen_config_t, mode) && f[0].type == SYMGEN_FIELD_INT);
+        CHECK(f[3].offset == (int32_t)offsetof(symgen_config_t, dt) && f[3].type == SYMGEN_FIELD_REAL);
+        CHECK(f[11].offset == (int32_t)offsetof(symgen_config_t, R_target) && f[11].count == 9);
+        CHECK(f[12].offset == (int32_t)offsetof(symgen_config_t, quat_base_target) && f[12].count == 4);
+    }
+    CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_STEP_INFO, &f, &count), SYMGEN_OK);
+    CHECK(count == 12);
+    if (count == 12) {
+        static const char *const names[12] = { "k", "singular_region", "t", "qdot", "b", "Aqdot",
+                                               "lambda", "sigma", "p_e", "R_e", "p_d", "R_d" };
+        size_t end = 0;
+        for (i = 0; i < count; ++i) {
+            size_t esz = (f[i].type == SYMGEN_FIELD_REAL) ? sizeof(symgen_real) : sizeof(int32_t);
+            CHECK(strcmp(f[i].name, names[i]) == 0);
+            CHECK((size_t)f[i].offset >= end);
+            end = (size_t)f[i].offset + esz * (size_t)f[i].count;
+        }
+        CHECK(end <= sizeof(symgen_step_info_t));
+        CHECK(f[0].type == SYMGEN_FIELD_INT32 && f[1].type == SYMGEN_FIELD_INT32);
+        CHECK(f[3].count == SYMGEN_MAX_N && f[4].count == SYMGEN_MAX_M && f[5].count == SYMGEN_MAX_M);
+        CHECK(f[4].offset == (int32_t)offsetof(symgen_step_info_t, b));
+        CHECK(f[11].offset == (int32_t)offsetof(symgen_step_info_t, R_d) && f[11].count == 9);
+    }
+}

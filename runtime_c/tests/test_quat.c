@@ -1,0 +1,212 @@
+/* Quaternions and rotations. */
+#include "test_util.h"
+
+static void test_quat(void)
+{
+    const symgen_real qi[4] = { SYMGEN_R(0.0), SYMGEN_R(1.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
+    const symgen_real qj[4] = { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0), SYMGEN_R(0.0) };
+    const symgen_real id[4] = { SYMGEN_R(1.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
+    const symgen_real h = SYMGEN_SQRT(SYMGEN_R(0.5));
+    const symgen_real qz90[4] = { h, SYMGEN_R(0.0), SYMGEN_R(0.0), h };
+    symgen_real q[4];
+    symgen_real r[4];
+    symgen_real R[9];
+    symgen_real Rr[9];
+    symgen_real bad[4];
+    symgen_real v[3];
+    int i;
+
+    /* products */
+    CHECK_ST(symgen_quat_mul(qi, qj, q), SYMGEN_OK); /* i j = k */
+    CHECK(near(q[0], SYMGEN_R(0.0), TOL(0.0, 0.0)) && near(q[3], SYMGEN_R(1.0), TOL(0.0, 0.0)));
+    CHECK_ST(symgen_quat_mul(qj, qi, q), SYMGEN_OK); /* j i = -k */
+    CHECK(near(q[3], SYMGEN_R(-1.0), TOL(0.0, 0.0)));
+    CHECK_ST(symgen_quat_mul(id, qz90, q), SYMGEN_OK);
+    CHECK(near_n(4, q, qz90, TOL(0.0, 0.0)));
+    memcpy(q, qz90, sizeof q);
+    CHECK_ST(symgen_quat_mul(q, q, q), SYMGEN_OK); /* aliasing: 180 about z */
+    CHECK(near(q[0], SYMGEN_R(0.0), TOL(1e-15, 1e-7)) && near(q[3], SYMGEN_R(1.0), TOL(1e-15, 1e-7)));
+
+    /* normalisation */
+    bad[0] = SYMGEN_R(2.0);
+    bad[1] = SYMGEN_R(0.0);
+    bad[2] = SYMGEN_R(0.0);
+    bad[3] = SYMGEN_R(0.0);
+    CHECK_ST(symgen_quat_normalize(bad, q), SYMGEN_OK);
+    CHECK(near_n(4, q, id, TOL(0.0, 0.0)));
+    fill(4, r, SENTINEL);
+    fill(4, bad, SYMGEN_R(0.0));
+    CHECK_ST(symgen_quat_normalize(bad, r), SYMGEN_ERR_RANGE);
+    bad[2] = nan_value();
+    CHECK_ST(symgen_quat_normalize(bad, r), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(symgen_quat_mul(bad, qi, r), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(symgen_quat_mul(qi, bad, r), SYMGEN_ERR_NONFINITE);
+    CHECK(all_eq(4, r, SENTINEL));
+    CHECK_ST(symgen_quat_mul(NULL, qi, r), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_quat_mul(qi, qj, NULL), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_quat_normalize(NULL, r), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_quat_normalize(qi, NULL), SYMGEN_ERR_NULL);
+
+    /* exponential increment */
+    v[0] = SYMGEN_R(0.0);
+    v[1] = SYMGEN_R(0.0);
+    v[2] = SYMGEN_PI / SYMGEN_R(2.0);
+    CHECK_ST(symgen_quat_exp_increment(v, q), SYMGEN_OK);
+    CHECK(near_n(4, q, qz90, TOL(1e-15, 1e-7)));
+    v[0] = SYMGEN_R(2e-9);
+    v[1] = SYMGEN_R(-4e-9);
+    v[2] = SYMGEN_R(0.0);
+    CHECK_ST(symgen_quat_exp_increment(v, q), SYMGEN_OK); /* first-order branch, exact */
+    CHECK(q[0] == SYMGEN_R(1.0) && q[1] == v[0] / SYMGEN_R(2.0) && q[2] == v[1] / SYMGEN_R(2.0)
+          && q[3] == SYMGEN_R(0.0));
+    fill(3, v, SYMGEN_R(0.0));
+    CHECK_ST(symgen_quat_exp_increment(v, q), SYMGEN_OK);
+    CHECK(near_n(4, q, id, TOL(0.0, 0.0)));
+    fill(4, r, SENTINEL);
+    v[1] = inf_value();
+    CHECK_ST(symgen_quat_exp_increment(v, r), SYMGEN_ERR_NONFINITE);
+    CHECK(all_eq(4, r, SENTINEL));
+    CHECK_ST(symgen_quat_exp_increment(NULL, r), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_quat_exp_increment(qi, NULL), SYMGEN_ERR_NULL);
+
+    /* derivative: 1/2 [0; w] * q */
+    v[0] = SYMGEN_R(0.0);
+    v[1] = SYMGEN_R(0.0);
+    v[2] = SYMGEN_R(2.0);
+    CHECK_ST(symgen_quat_derivative(v, id, q), SYMGEN_OK);
+    CHECK(q[0] == SYMGEN_R(0.0) && q[3] == SYMGEN_R(1.0));
+    fill(4, r, SENTINEL);
+    v[0] = nan_value();
+    CHECK_ST(symgen_quat_derivative(v, id, r), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(symgen_quat_derivative(NULL, id, r), SYMGEN_ERR_NULL);
+    CHECK(all_eq(4, r, SENTINEL));
+
+    /* rotation matrix */
+    CHECK_ST(symgen_quat_to_matrix(qz90, R), SYMGEN_OK);
+    rot_zyx(SYMGEN_PI / SYMGEN_R(2.0), SYMGEN_R(0.0), SYMGEN_R(0.0), Rr);
+    CHECK(near_n(9, R, Rr, TOL(1e-15, 1e-6)));
+    memcpy(q, qz90, sizeof q);
+    for (i = 0; i < 4; ++i) {
+        q[i] *= SYMGEN_R(1.0) + SYMGEN_R(4e-7); /* within 1e-6: accepted, normalised first */
+    }
+    CHECK_ST(symgen_quat_to_matrix(q, R), SYMGEN_OK);
+    CHECK(near_n(9, R, Rr, TOL(1e-15, 1e-6)));
+    fill(9, R, SENTINEL);
+    q[0] = qz90[0] * (SYMGEN_R(1.0) + SYMGEN_R(1e-5)) * SYMGEN_R(1.0);
+    q[3] = qz90[3] * (SYMGEN_R(1.0) + SYMGEN_R(1e-5));
+    CHECK_ST(symgen_quat_to_matrix(q, R), SYMGEN_ERR_RANGE);
+    q[3] = nan_value();
+    CHECK_ST(symgen_quat_to_matrix(q, R), SYMGEN_ERR_NONFINITE);
+    CHECK(all_eq(9, R, SENTINEL));
+    CHECK_ST(symgen_quat_to_matrix(NULL, R), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_quat_to_matrix(qz90, NULL), SYMGEN_ERR_NULL);
+}
+
+static void test_rotations(void)
+{
+    symgen_real u[3];
+    symgen_real R[9];
+    symgen_real R0[9];
+    symgen_real Rf[9];
+    symgen_real Q[9];
+    symgen_real e[3];
+    symgen_real phi = SENTINEL;
+    symgen_real q[4];
+    symgen_real nu;
+    int i;
+
+    /* Rot(u, angle) equals R(q) of the same rotation */
+    u[0] = SYMGEN_R(1.0);
+    u[1] = SYMGEN_R(-2.0);
+    u[2] = SYMGEN_R(0.5);
+    nu = SYMGEN_SQRT(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+    for (i = 0; i < 3; ++i) {
+        u[i] /= nu;
+    }
+    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_R(0.7), R), SYMGEN_OK);
+    q[0] = SYMGEN_COS(SYMGEN_R(0.35));
+    for (i = 0; i < 3; ++i) {
+        q[1 + i] = SYMGEN_SIN(SYMGEN_R(0.35)) * u[i];
+    }
+    CHECK_ST(symgen_quat_to_matrix(q, Q), SYMGEN_OK);
+    CHECK(near_n(9, R, Q, TOL(1e-15, 1e-6)));
+    CHECK_ST(symgen_rotation_check(R), SYMGEN_OK);
+
+    /* axis-angle of Rf R0^T recovers (u, phi) */
+    rot_zyx(SYMGEN_R(0.3), SYMGEN_R(-0.4), SYMGEN_R(2.9), R0);
+    CHECK_ST(symgen_mat3_mul(R, R0, Rf), SYMGEN_OK);
+    CHECK_ST(symgen_axis_angle(R0, Rf, e, &phi), SYMGEN_OK);
+    CHECK(near_n(3, e, u, TOL(1e-14, 1e-5)) && near(phi, SYMGEN_R(0.7), TOL(1e-14, 1e-5)));
+    /* beyond 90 degrees, exact up to 180 */
+    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_R(2.8), R), SYMGEN_OK);
+    CHECK_ST(symgen_mat3_mul(R, R0, Rf), SYMGEN_OK);
+    CHECK_ST(symgen_axis_angle(R0, Rf, e, &phi), SYMGEN_OK);
+    CHECK(near_n(3, e, u, TOL(1e-13, 1e-4)) && near(phi, SYMGEN_R(2.8), TOL(1e-14, 1e-5)));
+    /* null rotation: phi = 0, u = x */
+    CHECK_ST(symgen_axis_angle(R0, R0, e, &phi), SYMGEN_OK);
+    CHECK(phi == SYMGEN_R(0.0) && e[0] == SYMGEN_R(1.0) && e[1] == SYMGEN_R(0.0) && e[2] == SYMGEN_R(0.0));
+    /* half turn: phi = pi exactly, u up to sign (largest diagonal entry positive) */
+    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_PI, R), SYMGEN_OK);
+    CHECK_ST(symgen_mat3_mul(R, R0, Rf), SYMGEN_OK);
+    CHECK_ST(symgen_axis_angle(R0, Rf, e, &phi), SYMGEN_OK);
+    CHECK(phi == SYMGEN_PI);
+    CHECK(near(e[0], -u[0], TOL(1e-7, 1e-3)) && near(e[1], -u[1], TOL(1e-7, 1e-3))
+          && near(e[2], -u[2], TOL(1e-7, 1e-3))); /* u_1 is the largest |.|, negative */    {
+        /* exact half turn about z */
+        symgen_real I3[9] = { SYMGEN_R(1.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0),
+                              SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0) };
+        symgen_real Rz[9] = { SYMGEN_R(-1.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(-1.0),
+                              SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0) };
+        CHECK_ST(symgen_axis_angle(I3, Rz, e, &phi), SYMGEN_OK);
+        CHECK(phi == SYMGEN_PI && e[0] == SYMGEN_R(0.0) && e[1] == SYMGEN_R(0.0) && e[2] == SYMGEN_R(1.0));
+    }
+
+    /* Z-Y-X Euler angles */
+    rot_zyx(SYMGEN_R(0.5), SYMGEN_R(-0.3), SYMGEN_R(2.0), R);
+    CHECK_ST(symgen_euler_zyx_from_matrix(R, e), SYMGEN_OK);
+    CHECK(near(e[0], SYMGEN_R(0.5), TOL(1e-15, 1e-6)) && near(e[1], SYMGEN_R(-0.3), TOL(1e-15, 1e-6))
+          && near(e[2], SYMGEN_R(2.0), TOL(1e-15, 1e-6)));
+
+    /* bad inputs */
+    fill(9, Q, SENTINEL);
+    fill(3, e, SENTINEL);
+    phi = SENTINEL;
+    u[0] = SYMGEN_R(2.0);
+    u[1] = SYMGEN_R(0.0);
+    u[2] = SYMGEN_R(0.0);
+    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_R(0.1), Q), SYMGEN_ERR_RANGE);
+    u[0] = SYMGEN_R(1.0) + SYMGEN_R(2e-6);
+    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_R(0.1), Q), SYMGEN_ERR_RANGE);
+    u[0] = SYMGEN_R(1.0);
+    CHECK_ST(symgen_rot_axis_angle(u, nan_value(), Q), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(symgen_rot_axis_angle(u, inf_value(), Q), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(symgen_rot_axis_angle(NULL, SYMGEN_R(0.1), Q), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_R(0.1), NULL), SYMGEN_ERR_NULL);
+    CHECK(all_eq(9, Q, SENTINEL));
+    R0[4] = nan_value();
+    CHECK_ST(symgen_axis_angle(R0, Rf, e, &phi), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(symgen_axis_angle(Rf, R0, e, &phi), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(symgen_axis_angle(NULL, Rf, e, &phi), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_axis_angle(Rf, Rf, e, NULL), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_euler_zyx_from_matrix(R0, e), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(symgen_euler_zyx_from_matrix(NULL, e), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_euler_zyx_from_matrix(Rf, NULL), SYMGEN_ERR_NULL);
+    CHECK(all_eq(3, e, SENTINEL) && phi == SENTINEL);
+    /* rotation check */
+    CHECK_ST(symgen_rotation_check(R0), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(symgen_rotation_check(NULL), SYMGEN_ERR_NULL);
+    rot_zyx(SYMGEN_R(0.5), SYMGEN_R(-0.3), SYMGEN_R(2.0), R);
+    R[0] += SYMGEN_R(1e-5);
+    CHECK_ST(symgen_rotation_check(R), SYMGEN_ERR_RANGE);
+    rot_zyx(SYMGEN_R(0.5), SYMGEN_R(-0.3), SYMGEN_R(2.0), R);
+    for (i = 0; i < 3; ++i) {
+        R[6 + i] = -R[6 + i]; /* a reflection */
+    }
+    CHECK_ST(symgen_rotation_check(R), SYMGEN_ERR_RANGE);
+}
+
+void test_quaternions(void)
+{
+    test_quat();
+    test_rotations();
+}
