@@ -20,43 +20,15 @@
 
 /* ---- small local helpers (inputs already validated) ---- */
 
-static int finite_n(int n, const symgen_real *x)
-{
-    int i;
-    int ok = 1;
-    for (i = 0; i < n; ++i) {
-        if (!SYMGEN_IS_FINITE(x[i])) {
-            ok = 0;
-        }
-    }
-    return ok;
-}
-
-static void copy_n(int n, const symgen_real *src, symgen_real *dst)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        dst[i] = src[i];
-    }
-}
-
-static void zero_n(int n, symgen_real *x)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        x[i] = SYMGEN_R(0.0);
-    }
-}
-
 static void zero_terms(symgen_terms_t *t)
 {
-    zero_n(9, t->Hs);
-    zero_n(3 * SYMGEN_MAX_N, t->H);
-    zero_n(6 * SYMGEN_MAX_N, t->Jg);
-    zero_n(3 * SYMGEN_MAX_N, t->Jlm_w);
-    zero_n(3, t->p_e);
-    zero_n(9, t->R_e);
-    zero_n(3, t->r_0);
+    symgen_k_zero(9, t->Hs);
+    symgen_k_zero(3 * SYMGEN_MAX_N, t->H);
+    symgen_k_zero(6 * SYMGEN_MAX_N, t->Jg);
+    symgen_k_zero(3 * SYMGEN_MAX_N, t->Jlm_w);
+    symgen_k_zero(3, t->p_e);
+    symgen_k_zero(9, t->R_e);
+    symgen_k_zero(3, t->r_0);
 }
 
 static void zero_info(symgen_step_info_t *info)
@@ -64,20 +36,20 @@ static void zero_info(symgen_step_info_t *info)
     info->k = 0;
     info->singular_region = 0;
     info->t = SYMGEN_R(0.0);
-    zero_n(SYMGEN_MAX_N, info->qdot);
-    zero_n(6, info->b);
-    zero_n(6, info->Aqdot);
+    symgen_k_zero(SYMGEN_MAX_N, info->qdot);
+    symgen_k_zero(SYMGEN_MAX_M, info->b);
+    symgen_k_zero(SYMGEN_MAX_M, info->Aqdot);
     info->lambda = SYMGEN_R(0.0);
     info->sigma = SYMGEN_R(0.0);
-    zero_n(3, info->p_e);
-    zero_n(9, info->R_e);
-    zero_n(3, info->p_d);
-    zero_n(9, info->R_d);
+    symgen_k_zero(3, info->p_e);
+    symgen_k_zero(9, info->R_e);
+    symgen_k_zero(3, info->p_d);
+    symgen_k_zero(9, info->R_d);
 }
 
 static int valid_mode(int mode)
 {
-    return (mode >= SYMGEN_MODE_POSE) && (mode <= SYMGEN_MODE_ORIENTATION_BASE);
+    return symgen_i_mode(mode) != NULL;
 }
 
 static int valid_damping(int damping)
@@ -86,28 +58,13 @@ static int valid_damping(int damping)
         || (damping == SYMGEN_DAMPING_NONE);
 }
 
-static int valid_integrator(int integrator)
-{
-    return (integrator == SYMGEN_INTEGRATOR_EULER) || (integrator == SYMGEN_INTEGRATOR_RK4);
-}
-
-static symgen_real norm4(const symgen_real q[4])
-{
-    return SYMGEN_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-}
-
-static int unit_quat(const symgen_real q[4])
-{
-    return SYMGEN_FABS(norm4(q) - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL;
-}
-
 /* A planner that went through a successful init (and was not scribbled over). */
 static symgen_status_t check_planner(const symgen_planner_t *pl)
 {
     if ((pl->magic != (uint32_t)SYMGEN_PLANNER_MAGIC) || (pl->model == NULL)
         || (pl->model->eval_terms == NULL) || (pl->n < 1) || (pl->n > SYMGEN_MAX_N)
         || (pl->n != pl->model->n) || (pl->n_steps < 1) || (pl->k < 0)
-        || (pl->k > pl->n_steps)) {
+        || (pl->k > pl->n_steps) || !valid_mode(pl->config.mode)) {
         return SYMGEN_ERR_RANGE;
     }
     return SYMGEN_OK;
@@ -149,7 +106,7 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
     if ((n < 1) || (n > SYMGEN_MAX_N)) {
         return SYMGEN_ERR_RANGE;
     }
-    if (!finite_n(4, quat) || !finite_n(n, theta)) {
+    if (!symgen_k_finite(4, quat) || !symgen_k_finite(n, theta)) {
         return SYMGEN_ERR_NONFINITE;
     }
     zero_terms(&t);
@@ -234,19 +191,19 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
         return st;
     }
     if (p_d != NULL) {
-        copy_n(3, pd, p_d);
+        symgen_k_copy(3, pd, p_d);
     }
     if (R_d != NULL) {
-        copy_n(9, Rd, R_d);
+        symgen_k_copy(9, Rd, R_d);
     }
     if (v_d != NULL) {
-        copy_n(3, vd, v_d);
+        symgen_k_copy(3, vd, v_d);
     }
     if (w_d != NULL) {
-        copy_n(3, wd, w_d);
+        symgen_k_copy(3, wd, w_d);
     }
     if (w0_d != NULL) {
-        copy_n(3, w0d, w0_d);
+        symgen_k_copy(3, w0d, w0_d);
     }
     return SYMGEN_OK;
 }
@@ -262,14 +219,19 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     const symgen_terms_t *T = &sc->terms;
     const symgen_real K = pl->config.feedback_gain;
     const int n = pl->n;
-    const int mode = pl->config.mode;
-    const symgen_real *A;
-    symgen_real lin[3];   /* v_d + K e_p */
-    symgen_real ang[3];   /* w_d + K e_o */
-    symgen_real top[3];   /* momentum rows (modes 2-5) */
+    const symgen_mode_info_t *mode = symgen_i_mode(pl->config.mode); /* valid: check_planner */
+    const int m = (int)mode->m;
+    /* the rows are those of J_g in its order when the mode has both end-effector tasks and
+     * a free base: then A is J_g itself (no copy) */
+    const int a_is_jg = (mode->base == SYMGEN_BASE_FREE)
+        && (mode->ee_tasks == (SYMGEN_TASK_EE_POSITION | SYMGEN_TASK_EE_ORIENTATION));
+    const symgen_real *A = a_is_jg ? T->Jg : sc->A;
+    symgen_real *Aw = sc->A;
+    symgen_real *b = sc->b;
     symgen_real chk;
     symgen_dls_options_t opt;
     symgen_status_t st;
+    int row = 0;
     int i;
     int j;
 
@@ -287,23 +249,39 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     }
     *progress = PROGRESS_POSE;
 
-    /* 2. task velocities, with the optional closed-loop terms */
-    for (i = 0; i < 3; ++i) {
-        lin[i] = sc->v_d[i];
-        ang[i] = sc->w_d[i];
-    }
-    if (K > SYMGEN_R(0.0)) {
-        if ((mode == SYMGEN_MODE_POSE) || (mode == SYMGEN_MODE_POSITION)
-            || (mode == SYMGEN_MODE_POSITION_BASE)) {
-            for (i = 0; i < 3; ++i) {
-                symgen_real e_p = sc->p_d[i] - T->p_e[i];
-                lin[i] = sc->v_d[i] + K * e_p;
+    /* 2. the task matrix A (m x n) and right-hand side b from the mode's row of the task
+     * table: base rows first, then end-effector position, then orientation */
+    if (mode->base != SYMGEN_BASE_FREE) {
+        /* momentum rows H qdot = 0 (held) or -H_s w_0d (steered) */
+        for (i = 0; i < 3; ++i) {
+            symgen_real s = SYMGEN_R(0.0);
+            if (mode->base == SYMGEN_BASE_STEERED) {
+                for (j = 0; j < 3; ++j) {
+                    s += T->Hs[i + 3 * j] * sc->w0_d[j];
+                }
+                s = -s;
+            }
+            b[i] = s;
+            for (j = 0; j < n; ++j) {
+                Aw[i + m * j] = T->H[i + 3 * j];
             }
         }
-        if ((mode == SYMGEN_MODE_POSE) || (mode == SYMGEN_MODE_ORIENTATION)
-            || (mode == SYMGEN_MODE_ORIENTATION_BASE)) {
-            /* e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] */
-            symgen_real e_o[3] = { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
+        row = 3;
+    }
+    if ((mode->ee_tasks & SYMGEN_TASK_EE_POSITION) != 0) {
+        /* v_d + K e_p, e_p = p_d - p_e (not computed when K = 0) */
+        for (i = 0; i < 3; ++i) {
+            b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->v_d[i] + K * (sc->p_d[i] - T->p_e[i])) : sc->v_d[i];
+            for (j = 0; (j < n) && !a_is_jg; ++j) {
+                Aw[row + i + m * j] = T->Jg[i + 6 * j];
+            }
+        }
+        row += 3;
+    }
+    if ((mode->ee_tasks & SYMGEN_TASK_EE_ORIENTATION) != 0) {
+        /* w_d + K e_o, e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] (not computed when K = 0) */
+        symgen_real e_o[3] = { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
+        if (K > SYMGEN_R(0.0)) {
             for (j = 0; j < 3; ++j) {
                 const symgen_real *a = &T->R_e[3 * j];
                 const symgen_real *r = &sc->R_d[3 * j];
@@ -311,47 +289,15 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
                 e_o[1] += a[2] * r[0] - a[0] * r[2];
                 e_o[2] += a[0] * r[1] - a[1] * r[0];
             }
-            for (i = 0; i < 3; ++i) {
-                e_o[i] = SYMGEN_R(0.5) * e_o[i];
-                ang[i] = sc->w_d[i] + K * e_o[i];
+        }
+        for (i = 0; i < 3; ++i) {
+            b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->w_d[i] + K * (SYMGEN_R(0.5) * e_o[i])) : sc->w_d[i];
+            for (j = 0; (j < n) && !a_is_jg; ++j) {
+                Aw[row + i + m * j] = T->Jg[3 + i + 6 * j];
             }
         }
     }
-    if ((mode == SYMGEN_MODE_POSITION_BASE) || (mode == SYMGEN_MODE_ORIENTATION_BASE)) {
-        for (i = 0; i < 3; ++i) {
-            symgen_real s = SYMGEN_R(0.0);
-            for (j = 0; j < 3; ++j) {
-                s += T->Hs[i + 3 * j] * sc->w0_d[j];
-            }
-            top[i] = -s;
-        }
-    } else {
-        zero_n(3, top);
-    }
-
-    /* task matrix A (6xn) and right-hand side b */
-    if (mode == SYMGEN_MODE_POSE) {
-        A = T->Jg;
-        for (i = 0; i < 3; ++i) {
-            sc->b[i] = lin[i];
-            sc->b[3 + i] = ang[i];
-        }
-    } else {
-        const int pos = ((mode == SYMGEN_MODE_POSITION) || (mode == SYMGEN_MODE_POSITION_BASE)) ? 1 : 0;
-        const int row = (pos != 0) ? 0 : 3; /* G_v: Jg rows 0-2, G_w: rows 3-5 */
-        for (j = 0; j < n; ++j) {
-            for (i = 0; i < 3; ++i) {
-                sc->A[i + 6 * j] = T->H[i + 3 * j];
-                sc->A[3 + i + 6 * j] = T->Jg[row + i + 6 * j];
-            }
-        }
-        A = sc->A;
-        for (i = 0; i < 3; ++i) {
-            sc->b[i] = top[i];
-            sc->b[3 + i] = (pos != 0) ? lin[i] : ang[i];
-        }
-    }
-    if (!symgen_k_finite(6, sc->b)) {
+    if (!symgen_k_finite(m, b)) {
         return SYMGEN_ERR_NONFINITE;
     }
 
@@ -360,7 +306,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     opt.lambda = pl->config.lambda;
     opt.epsilon = pl->config.epsilon;
     opt.lambda_max = pl->config.lambda_max;
-    st = symgen_k_dls(n, A, sc->b, &opt, &sc->dls, qdot, &sc->rep);
+    st = symgen_k_dls(m, n, A, b, &opt, &sc->dls, qdot, &sc->rep);
     if (st == SYMGEN_ERR_NONFINITE) {
         return st;
     }
@@ -368,44 +314,11 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     if (st != SYMGEN_OK) {
         return st;
     }
-    /* A qdot and w0 = Jlm_w qdot: the nine sums accumulate together over the joints (each
-     * in joint order from 0, as in the contract) */
-    {
-        symgen_real q0 = SYMGEN_R(0.0);
-        symgen_real q1 = SYMGEN_R(0.0);
-        symgen_real q2 = SYMGEN_R(0.0);
-        symgen_real q3 = SYMGEN_R(0.0);
-        symgen_real q4 = SYMGEN_R(0.0);
-        symgen_real q5 = SYMGEN_R(0.0);
-        symgen_real w0 = SYMGEN_R(0.0);
-        symgen_real w1 = SYMGEN_R(0.0);
-        symgen_real w2 = SYMGEN_R(0.0);
-        for (j = 0; j < n; ++j) {
-            const symgen_real q = qdot[j];
-            const symgen_real *a = &A[6 * j];
-            const symgen_real *w = &T->Jlm_w[3 * j];
-            q0 += a[0] * q;
-            q1 += a[1] * q;
-            q2 += a[2] * q;
-            q3 += a[3] * q;
-            q4 += a[4] * q;
-            q5 += a[5] * q;
-            w0 += w[0] * q;
-            w1 += w[1] * q;
-            w2 += w[2] * q;
-        }
-        sc->Aqdot[0] = q0;
-        sc->Aqdot[1] = q1;
-        sc->Aqdot[2] = q2;
-        sc->Aqdot[3] = q3;
-        sc->Aqdot[4] = q4;
-        sc->Aqdot[5] = q5;
-        sc->w0[0] = w0;
-        sc->w0[1] = w1;
-        sc->w0[2] = w2;
-    }
-    chk = symgen_k_sum(6, sc->Aqdot, symgen_k_sum(3, sc->w0, SYMGEN_R(0.0)));
-    if (!SYMGEN_IS_FINITE(chk) && (!symgen_k_finite(6, sc->Aqdot) || !symgen_k_finite(3, sc->w0))) {
+    /* A qdot and w0 = Jlm_w qdot, each sum in joint order from 0 (the contract) */
+    symgen_k_av(m, n, A, qdot, sc->Aqdot);
+    symgen_k_av(3, n, T->Jlm_w, qdot, sc->w0);
+    chk = symgen_k_sum(m, sc->Aqdot, symgen_k_sum(3, sc->w0, SYMGEN_R(0.0)));
+    if (!SYMGEN_IS_FINITE(chk) && (!symgen_k_finite(m, sc->Aqdot) || !symgen_k_finite(3, sc->w0))) {
         return SYMGEN_ERR_NONFINITE;
     }
     *progress = PROGRESS_RATES;
@@ -420,15 +333,15 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
 }
 
 /* Everything of info but k, t, p_d, R_d from stage 1 (what was computed; 0 otherwise). */
-static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int progress,
+static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int m, int progress,
                           symgen_step_info_t *info)
 {
     if (progress >= PROGRESS_POSE) {
-        copy_n(3, sc->terms.p_e, info->p_e);
-        copy_n(9, sc->terms.R_e, info->R_e);
+        symgen_k_copy(3, sc->terms.p_e, info->p_e);
+        symgen_k_copy(9, sc->terms.R_e, info->R_e);
     } else {
-        zero_n(3, info->p_e);
-        zero_n(9, info->R_e);
+        symgen_k_zero(3, info->p_e);
+        symgen_k_zero(9, info->R_e);
     }
     if (progress >= PROGRESS_REPORT) {
         info->lambda = sc->rep.lambda;
@@ -440,14 +353,16 @@ static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int progres
         info->singular_region = 0;
     }
     if (progress >= PROGRESS_RATES) {
-        copy_n(n, sc->qdot[0], info->qdot);
-        zero_n(SYMGEN_MAX_N - n, &info->qdot[n]);
-        copy_n(6, sc->b, info->b);
-        copy_n(6, sc->Aqdot, info->Aqdot);
+        symgen_k_copy(n, sc->qdot[0], info->qdot);
+        symgen_k_zero(SYMGEN_MAX_N - n, &info->qdot[n]);
+        symgen_k_copy(m, sc->b, info->b);
+        symgen_k_zero(SYMGEN_MAX_M - m, &info->b[m]);
+        symgen_k_copy(m, sc->Aqdot, info->Aqdot);
+        symgen_k_zero(SYMGEN_MAX_M - m, &info->Aqdot[m]);
     } else {
-        zero_n(SYMGEN_MAX_N, info->qdot);
-        zero_n(6, info->b);
-        zero_n(6, info->Aqdot);
+        symgen_k_zero(SYMGEN_MAX_N, info->qdot);
+        symgen_k_zero(SYMGEN_MAX_M, info->b);
+        symgen_k_zero(SYMGEN_MAX_M, info->Aqdot);
     }
 }
 
@@ -482,22 +397,20 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
         return SYMGEN_ERR_RANGE;
     }
     if (!valid_mode(config->mode) || !valid_damping(config->damping)
-        || !valid_integrator(config->integrator)) {
+        || !symgen_k_valid_integrator(config->integrator)) {
         return SYMGEN_ERR_MODE;
     }
     if (!SYMGEN_IS_FINITE(config->dt) || !SYMGEN_IS_FINITE(config->t_f)
         || !SYMGEN_IS_FINITE(config->t_s) || !SYMGEN_IS_FINITE(config->lambda)
         || !SYMGEN_IS_FINITE(config->epsilon) || !SYMGEN_IS_FINITE(config->lambda_max)
-        || !SYMGEN_IS_FINITE(config->feedback_gain) || !finite_n(3, config->p_target)
-        || !finite_n(9, config->R_target) || !finite_n(4, config->quat_base_target)
-        || !finite_n(n, theta0) || !finite_n(4, quat0) || !finite_n(n, model->lower)
-        || !finite_n(n, model->upper) || !finite_n(n, model->rate_limit)) {
+        || !SYMGEN_IS_FINITE(config->feedback_gain) || !symgen_k_finite(3, config->p_target)
+        || !symgen_k_finite(9, config->R_target) || !symgen_k_finite(4, config->quat_base_target)
+        || !symgen_k_finite(n, theta0) || !symgen_k_finite(4, quat0)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    for (i = 0; i < n; ++i) {
-        if (!(model->lower[i] < model->upper[i]) || !(model->rate_limit[i] > SYMGEN_R(0.0))) {
-            return SYMGEN_ERR_RANGE;
-        }
+    st = symgen_i_model_limits(model); /* NaN/Inf limits, then their ranges */
+    if (st != SYMGEN_OK) {
+        return st;
     }
     if (!(config->dt > SYMGEN_R(0.0))) {
         return SYMGEN_ERR_RANGE;
@@ -529,7 +442,7 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     if (!(config->feedback_gain >= SYMGEN_R(0.0))) {
         return SYMGEN_ERR_RANGE;
     }
-    if (!unit_quat(quat0) || !unit_quat(config->quat_base_target)) {
+    if (!symgen_k_unit_quat(quat0) || !symgen_k_unit_quat(config->quat_base_target)) {
         return SYMGEN_ERR_RANGE;
     }
     st = symgen_rotation_check(config->R_target);
@@ -569,18 +482,18 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     planner->n_steps = n_steps;
     planner->model = model;
     planner->config = *config;
-    zero_n(SYMGEN_MAX_N, planner->theta);
-    copy_n(n, theta0, planner->theta);
-    copy_n(4, quat0, planner->quat);
+    symgen_k_zero(SYMGEN_MAX_N, planner->theta);
+    symgen_k_copy(n, theta0, planner->theta);
+    symgen_k_copy(4, quat0, planner->quat);
     for (i = 0; i < 3; ++i) {
         planner->p0[i] = terms.p_e[i];
         planner->d[i] = config->p_target[i] - terms.p_e[i];
     }
-    copy_n(9, terms.R_e, planner->R0e);
-    copy_n(3, u_e, planner->u_e);
+    symgen_k_copy(9, terms.R_e, planner->R0e);
+    symgen_k_copy(3, u_e, planner->u_e);
     planner->phi_e = phi_e;
-    copy_n(9, R0b, planner->R0b);
-    copy_n(3, u_b, planner->u_b);
+    symgen_k_copy(9, R0b, planner->R0b);
+    symgen_k_copy(3, u_b, planner->u_b);
     planner->phi_b = phi_b;
     {
         /* the scratch area and the struct's trailing padding (so that every byte of a
@@ -629,30 +542,21 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     }
     info->k = planner->k;
     info->t = t;
-    copy_n(3, sc->p_d, info->p_d);
-    copy_n(9, sc->R_d, info->R_d);
+    symgen_k_copy(3, sc->p_d, info->p_d);
+    symgen_k_copy(9, sc->R_d, info->R_d);
 
     st = stage_rates(planner, planner->quat, planner->theta, sc->qdot[0], &progress);
-    stage_to_info(sc, n, progress, info);
+    stage_to_info(sc, n, (int)symgen_i_mode(planner->config.mode)->m, progress, info);
     if (st != SYMGEN_OK) {
         return st;
     }
 
     if (planner->config.integrator == SYMGEN_INTEGRATOR_EULER) {
         /* eq. (16): theta += dt qdot; q = normalise(exp(w0 dt / 2) * q) */
-        symgen_real v[3];
-        symgen_real dq[4];
-        symgen_real qp[4];
         for (i = 0; i < n; ++i) {
             sc->theta[i] = planner->theta[i] + dt * sc->qdot[0][i];
         }
-        for (i = 0; i < 3; ++i) {
-            v[i] = sc->w0[i] * dt;
-        }
-        /* a NaN/Inf v (or |v|) gives a NaN increment: the normalisation then fails */
-        symgen_k_quat_exp_increment(v, dq);
-        symgen_k_quat_mul(dq, planner->quat, qp);
-        if (!symgen_k_quat_normalize(qp, sc->quat)) {
+        if (!symgen_k_attitude_euler(sc->w0, dt, planner->quat, sc->quat)) {
             return SYMGEN_ERR_NONFINITE;
         }
     } else {
@@ -685,16 +589,9 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
             }
             symgen_k_quat_derivative(sc->w0, sc->quat, sc->kq[s]);
         }
-        for (i = 0; i < n; ++i) {
-            sc->theta[i] = planner->theta[i]
-                + h6 * (sc->qdot[0][i] + SYMGEN_R(2.0) * sc->qdot[1][i]
-                        + SYMGEN_R(2.0) * sc->qdot[2][i] + sc->qdot[3][i]);
-        }
-        for (i = 0; i < 4; ++i) {
-            qsum[i] = planner->quat[i]
-                + h6 * (sc->kq[0][i] + SYMGEN_R(2.0) * sc->kq[1][i] + SYMGEN_R(2.0) * sc->kq[2][i]
-                        + sc->kq[3][i]);
-        }
+        symgen_k_rk4_sum(n, planner->theta, h6, sc->qdot[0], sc->qdot[1], sc->qdot[2], sc->qdot[3],
+                         sc->theta);
+        symgen_k_rk4_sum(4, planner->quat, h6, sc->kq[0], sc->kq[1], sc->kq[2], sc->kq[3], qsum);
         if (!symgen_k_quat_normalize(qsum, sc->quat)) {
             return SYMGEN_ERR_NONFINITE;
         }
@@ -709,8 +606,8 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
             return SYMGEN_ERR_JOINT_LIMIT;
         }
     }
-    copy_n(n, sc->theta, planner->theta);
-    copy_n(4, sc->quat, planner->quat);
+    symgen_k_copy(n, sc->theta, planner->theta);
+    symgen_k_copy(4, sc->quat, planner->quat);
     planner->k = planner->k + 1;
     return SYMGEN_OK;
 }
@@ -745,8 +642,8 @@ symgen_status_t symgen_planner_observe(const symgen_planner_t *planner, symgen_s
         *info = inf;
         return SYMGEN_ERR_MODEL;
     }
-    copy_n(3, terms.p_e, inf.p_e);
-    copy_n(9, terms.R_e, inf.R_e);
+    symgen_k_copy(3, terms.p_e, inf.p_e);
+    symgen_k_copy(9, terms.R_e, inf.R_e);
     *info = inf;
     return SYMGEN_OK;
 }
@@ -763,10 +660,10 @@ symgen_status_t symgen_planner_get_state(const symgen_planner_t *planner, symgen
         return st;
     }
     if (theta != NULL) {
-        copy_n(planner->n, planner->theta, theta);
+        symgen_k_copy(planner->n, planner->theta, theta);
     }
     if (quat != NULL) {
-        copy_n(4, planner->quat, quat);
+        symgen_k_copy(4, planner->quat, quat);
     }
     if (k != NULL) {
         *k = planner->k;
