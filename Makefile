@@ -5,7 +5,7 @@ PY      = $(VENV)/bin/python
 STAMP   = $(VENV)/.symgen-installed
 ROBOT  ?= xu2008
 
-.PHONY: all venv test demo generate target bench
+.PHONY: all venv test demo generate golden target bench
 
 # Debian packages: the embedded toolchain and QEMU (make target, tests/test_target.py) and
 # the C quality gates (cppcheck, clang/libFuzzer, valgrind). tools/ensure-apt.sh installs
@@ -39,6 +39,11 @@ generated/$(ROBOT)_float/manifest.json: $(GEN_DEPS) | $(STAMP)
 generate: $(STAMP)
 	$(PY) -m symgen.cli generate $(ROBOT) --out generated/$(ROBOT) --precision double
 	$(PY) -m symgen.cli generate $(ROBOT) --out generated/$(ROBOT)_float --precision float
+
+# Golden C run logs of the planner scenarios (tests/planner/golden): regenerated on purpose,
+# like generated/, after a change that is meant to change the C planner's results.
+golden: $(STAMP)
+	$(PY) -m symgen.planning.golden --regenerate
 
 # The main job: regenerate the paper robot's C, build the C planner, run the paper's five
 # scenarios through it, print the table and write the figures, replay them in MuJoCo.
