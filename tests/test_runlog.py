@@ -1,0 +1,245 @@
+"""symgen.runlog: the run-log file between the planner, the NLP and replay (save/load round
+trip, atomic writes, and one RunLogError line for each kind of malformed file)."""
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from symgen import runlog
+from symgen.errors import InputFileError
+from symgen.planning.backends import run as run_backend
+from symgen.planning.scenario import load_scenario
+from symgen.robot import ROBOTS_DIR, load_robot
+from symgen.runlog import RunLogError
+
+
+@pytest.fixture(scope="module")
+def planned():
+    """(scenario, run log) of paper-4.1 by the Python reference planner (0.3 s)."""
+    sc = load_scenario("paper-4.1")
+    return sc, run_backend(sc, "python")
+
+
+@pytest.fixture
+def robot_copy(tmp_path):
+    p = tmp_path / "robots" / "arm.toml"
+    p.parent.mkdir()
+    shutil.copy(ROBOTS_DIR / "xu2008.toml", p)
+    return p
+
+
+@pytest.fixture
+def saved(tmp_path, planned, robot_copy):
+    sc, log = planned
+    return runlog.save(tmp_path / "run" / "runlog.npz", log, robot=load_robot(robot_copy), scenario=sc,
+                       backend="python")
+
+
+def raw(path: Path) -> dict:
+    with np.load(path, allow_pickle=False) as z:
+        return {k: z[k] for k in z.files}
+
+
+def rewrite(path: Path, arrays: dict, meta: dict | None = None) -> Path:
+    d = dict(arrays)
+    if meta is not None:
+        d["meta"] = np.array(json.dumps(meta))
+    np.savez_compressed(path, **d)
+    return path
+
+
+def meta_of(path: Path) -> dict:
+    return json.loads(str(raw(path)["meta"]))
+
+
+def expect(path, fld: str, why: str, **kw):
+    with pytest.raises(RunLogError) as ei:
+        runlog.load(path, **kw)
+    e = ei.value
+    msg = str(e)
+    shown = Path(path) / "runlog.npz" if Path(path).is_dir() else path
+    assert "\n" not in msg, msg
+    assert msg.startswith(f"{shown}: {fld}: "), msg
+    assert why in msg, msg
+    assert isinstance(e, InputFileError) and e.field == fld
+    return msg
+
+
+def test_round_trip(saved, planned, robot_copy):
+    sc, log = planned
+    r = runlog.load(saved.parent)                       # a folder holding runlog.npz
+    for k in runlog.ARRAY_FIELDS:
+        np.testing.assert_array_equal(r.arrays[k], np.asarray(log[k]), err_msg=k)
+    assert r.arrays["status"].dtype == np.int64 and r.arrays["theta"].dtype == np.float64
+    m = r.meta
+    assert m["format"] == "symgen-runlog" and m["version"] == 1
+    assert m["robot"] == "xu2008" and m["robot_path"] == str(robot_copy.resolve())
+    assert m["robot_sha256"] == sc.robot.sha256 == r.robot.sha256 == r.robot_sha256
+    assert m["joint_names"] == [l.name for l in sc.robot.links]
+    assert m["joint_kinds"] == ["revolute"] * 6
+    assert (m["scenario"], m["backend"], m["status"], m["status_code"]) == ("paper-4.1", "python", "OK", 0)
+    assert m["dt"] == sc.dt and m["mode"] == sc.mode == 1
+    assert r.complete and r.n == 6 and r.t.shape == (sc.steps + 1,)
+    assert [p.name for p in saved.parent.iterdir()] == ["runlog.npz"]      # no temp file left
+
+
+def test_save_is_atomic_on_failure(saved, planned):
+    sc, log = planned
+    before = saved.read_bytes()
+    theta = np.array(log["theta"])
+    theta[3, 2] = np.nan
+    bad = dict(log, theta=theta)
+    with pytest.raises(RunLogError, match="theta: non-finite row 3"):
+        runlog.save(saved, bad, robot=sc.robot, scenario=sc, backend="python")
+    assert saved.read_bytes() == before
+    assert [p.name for p in saved.parent.iterdir()] == ["runlog.npz"]
+
+
+def test_stopped_run_may_hold_non_finite_values_on_its_last_row(tmp_path, planned, robot_copy):
+    sc, log = planned
+    k = 50
+    stopped = {key: (np.array(v[:k + 1]) if key in runlog.ROW_FIELDS else v) for key, v in log.items()}
+    stopped["status"][-1] = -7
+    stopped["lam"][-1] = np.nan
+    p = runlog.save(tmp_path / "r.npz", stopped, robot=load_robot(robot_copy), scenario="x", backend="c")
+    r = runlog.load(p)
+    assert not r.complete and r.meta["status"] == "RATE_LIMIT" and r.meta["status_code"] == -7
+    stopped["lam"][k - 1] = np.nan                      # a row whose step succeeded: refused
+    a = raw(p)
+    a["lam"] = stopped["lam"]
+    expect(rewrite(p, a), "lam", f"non-finite row {k - 1}")
+
+
+def test_missing_and_not_an_archive(tmp_path):
+    expect(tmp_path / "none.npz", "<file>", "no such file")
+    expect(tmp_path, "<file>", "no such file")              # a folder without runlog.npz
+    p = tmp_path / "text.npz"
+    p.write_text("t,theta_1\n0,1\n")
+    expect(p, "<file>", "not a zip file")
+    q = tmp_path / "array.npz"
+    with q.open("wb") as fh:
+        np.save(fh, np.zeros(3))
+    expect(q, "<file>", "not a zip file")
+
+
+@pytest.mark.parametrize("key", ["theta", "quat", "status", "R_d"])
+def test_missing_array(saved, key):
+    a = raw(saved)
+    del a[key]
+    expect(rewrite(saved, a), key, "missing array")
+
+
+def test_missing_or_bad_meta(saved):
+    a = raw(saved)
+    meta = a.pop("meta")
+    expect(rewrite(saved, a), "meta", "missing")
+    a["meta"] = np.array("{not json")
+    expect(rewrite(saved, a), "meta", "not valid JSON")
+    a["meta"] = np.arange(3.0)
+    expect(rewrite(saved, a), "meta", "one JSON string")
+    a["meta"] = meta
+    a["extra"] = np.zeros(2)
+    expect(rewrite(saved, a), "extra", "unknown array")
+
+
+@pytest.mark.parametrize("key,value,why", [
+    ("theta", lambda a: a["theta"][:, :5], "qdot: shape (2001, 6) does not match the other arrays (n = 5)"),
+    ("quat", lambda a: a["quat"][:, :3], "expected (K+1, 4)"),
+    ("qdot", lambda a: a["qdot"][:-1], "does not match the other arrays"),
+    ("t", lambda a: a["t"][:, None], "has 2 dimensions, expected 1"),
+    ("R_target", lambda a: a["R_target"][:2], "expected (3, 3)"),
+    ("status", lambda a: a["status"].astype(float), "is not an integer type"),
+    ("theta", lambda a: a["theta"].astype(str), "is not a float type"),
+])
+def test_wrong_shape_or_dtype(saved, key, value, why):
+    a = raw(saved)
+    a[key] = value(a)
+    fld = "qdot" if key == "theta" and "qdot" in why else key
+    expect(rewrite(saved, a), fld, why.replace("qdot: ", ""))
+
+
+def test_joint_count_differs_from_the_robot(saved):
+    a = raw(saved)
+    for k in ("theta", "qdot"):
+        a[k] = a[k][:, :5]
+    expect(rewrite(saved, a), "meta.joint_names", "has 6 entries, theta has 5 columns")
+
+
+@pytest.mark.parametrize("key", ["t", "theta", "quat", "p_d", "qdot", "p_target"])
+def test_non_finite(saved, key):
+    a = raw(saved)
+    v = a[key].astype(float)
+    v.reshape(-1)[7 if v.size > 7 else 0] = np.inf
+    a[key] = v
+    expect(rewrite(saved, a), key, "non-finite")
+
+
+def test_row_checks(saved):
+    a = raw(saved)
+    s = a["status"].copy()
+    s[10] = -5
+    expect(rewrite(saved, dict(a, status=s)), "status", "row 10 is -5")
+    t = a["t"].copy()
+    t[3] = t[2]
+    expect(rewrite(saved, dict(a, t=t)), "t", "not strictly increasing (row 3")
+    q = a["quat"].copy()
+    q[4] *= 1.01
+    expect(rewrite(saved, dict(a, quat=q)), "quat", "row 4 has norm 1.01")
+
+
+@pytest.mark.parametrize("change,fld,why", [
+    ({"format": "csv"}, "meta.format", "expected 'symgen-runlog'"),
+    ({"version": 2}, "meta.version", "unknown version 2"),
+    ({"backend": None}, "meta.backend", "non-empty string"),
+    ({"robot_sha256": "abc"}, "meta.robot_sha256", "64 lowercase hex"),
+    ({"joint_kinds": ["revolute"] * 5 + ["helical"]}, "meta.joint_kinds", "unknown joint kind 'helical'"),
+    ({"dt": -0.01}, "meta.dt", "> 0"),
+    ({"mode": 1.5}, "meta.mode", "integer or null"),
+    ({"status_code": "0"}, "meta.status_code", "must be an integer"),
+    ({"joint_names": None}, "meta.joint_names", "list of strings"),
+])
+def test_bad_meta_fields(saved, change, fld, why):
+    m = dict(meta_of(saved), **change)
+    expect(rewrite(saved, raw(saved), m), fld, why)
+
+
+def test_meta_field_missing(saved):
+    m = meta_of(saved)
+    del m["robot_path"]
+    expect(rewrite(saved, raw(saved), m), "meta.robot_path", "missing")
+
+
+def test_version_reported_before_array_problems(saved):
+    a = raw(saved)
+    del a["theta"]
+    expect(rewrite(saved, a, dict(meta_of(saved), version=99)), "meta.version", "unknown version 99")
+
+
+def test_robot_file_changed(saved, robot_copy):
+    robot_copy.write_text(robot_copy.read_text() + "\n# edited\n")
+    msg = expect(saved, "meta.robot_sha256", "the file changed since the run")
+    assert str(robot_copy.resolve()) in msg
+    assert runlog.load(saved, check_robot_file=False).robot is None
+
+
+def test_robot_file_moved(saved, robot_copy, tmp_path):
+    moved = tmp_path / "elsewhere.toml"
+    robot_copy.rename(moved)
+    expect(saved, "meta.robot_path", "does not exist")
+    r = runlog.load(saved, robot=moved)                 # the same content elsewhere: accepted
+    assert r.robot.source == str(moved)
+    moved.write_text(moved.read_text().replace("mass = ", "mass = 1", 1))
+    expect(saved, "meta.robot_sha256", "the given robot", robot=moved)
+    expect(saved, "robot (override)", "does not exist", robot=tmp_path / "nope.toml")
+
+
+def test_robot_object_override_is_checked(saved, robot_copy):
+    other = load_robot("xu2008")
+    assert other.sha256 == runlog.load(saved, robot=other).robot_sha256
+    changed = robot_copy.read_text() + "\n"
+    robot_copy.write_text(changed)
+    expect(saved, "meta.robot_sha256", "the given robot", robot=load_robot(robot_copy))
