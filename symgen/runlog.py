@@ -118,6 +118,18 @@ class RunLog:
         return self.arrays["status"]
 
     @property
+    def p_e(self) -> np.ndarray:
+        return self.arrays["p_e"]
+
+    @property
+    def R_e(self) -> np.ndarray:
+        return self.arrays["R_e"]
+
+    @property
+    def mode(self) -> int | None:
+        return self.meta["mode"]
+
+    @property
     def n(self) -> int:
         return int(self.theta.shape[1])
 
@@ -141,6 +153,13 @@ class RunLog:
     def complete(self) -> bool:
         """False if the producer stopped early (non-zero status on the last row)."""
         return int(self.status[-1]) == 0
+
+    def head(self, rows: int) -> "RunLog":
+        """The first `rows` rows (a shorter run with the same metadata and robot)."""
+        if not 1 <= rows <= len(self.t):
+            raise ValueError(f"rows must be 1..{len(self.t)}, got {rows}")
+        arrays = {k: (v[:rows].copy() if k in ROW_FIELDS else v) for k, v in self.arrays.items()}
+        return RunLog(arrays, dict(self.meta), f"{self.source}[:{rows}]", self.robot)
 
 
 # ------------------------------------------------------------------ status names
@@ -322,23 +341,23 @@ def _load_robot(meta: dict, source, robot) -> Robot:
 # ------------------------------------------------------------------ save / load
 
 
-def save(path, log: dict, *, robot: Robot, scenario=None, backend: str, dt: float | None = None,
-         mode: int | None = None, status: str | None = None) -> Path:
-    """Write the run log `log` (docs/planner.md "Run log") to `path` (a .npz, or a folder:
-    FOLDER/runlog.npz) atomically. `scenario`: a name, None, or a Scenario (its name, dt and
-    mode are used unless given). `dt` defaults to t[1] - t[0]; `status` (the final status name)
-    to the planner Status name of log["status"][-1]. Keys other than the run-log keys are not
-    saved. Returns the path written."""
-    path = _resolve(path)
+def make(log: dict, *, robot: Robot, scenario=None, backend: str, dt: float | None = None,
+         mode: int | None = None, status: str | None = None, status_code: int | None = None,
+         source: str = "<memory>") -> RunLog:
+    """A checked in-memory RunLog of the run-log dict `log` (docs/planner.md "Run log"; keys
+    other than the run-log keys are dropped), with the metadata `save` writes. `scenario`: a
+    name, None, or a Scenario (its name, dt and mode are used unless given). `dt` defaults to
+    t[1] - t[0]; `status` / `status_code` (the producer's final status) to the planner Status
+    of log["status"][-1]. RunLog.robot is `robot`."""
     if scenario is not None and not isinstance(scenario, str):
         dt = scenario.dt if dt is None else dt
         mode = scenario.mode if mode is None else mode
         scenario = scenario.name
-    arrays = _check_arrays({k: log[k] for k in ARRAY_FIELDS if k in log}, path)
+    arrays = _check_arrays({k: log[k] for k in ARRAY_FIELDS if k in log}, source)
     if dt is None:
         t = arrays["t"]
         dt = float(t[1] - t[0]) if t.size > 1 else 0.0
-    code = int(arrays["status"][-1])
+    code = int(arrays["status"][-1]) if status_code is None else int(status_code)
     src = Path(robot.source)
     meta = {
         "format": FORMAT, "version": VERSION, "robot": robot.name, "robot_sha256": robot.sha256,
@@ -347,12 +366,26 @@ def save(path, log: dict, *, robot: Robot, scenario=None, backend: str, dt: floa
         "scenario": scenario, "backend": backend, "status": status or status_name(code),
         "status_code": code, "dt": float(dt), "mode": None if mode is None else int(mode),
     }
-    _check_meta(meta, arrays["theta"].shape[1], path)
+    _check_meta(meta, arrays["theta"].shape[1], source)
+    return RunLog(arrays, meta, source, robot)
+
+
+def save(path, log, *, robot: Robot | None = None, scenario=None, backend: str | None = None, **meta) -> Path:
+    """Write a run log to `path` (a .npz, or a folder: FOLDER/runlog.npz) atomically and return
+    the path. `log`: a RunLog (written as it is), or a run-log dict with the keyword arguments
+    of `make` (robot, scenario, backend, dt, mode, status, status_code)."""
+    path = _resolve(path)
+    if isinstance(log, RunLog):
+        rl = log
+    else:
+        if robot is None or backend is None:
+            raise TypeError("save(path, dict, ...) needs robot= and backend=")
+        rl = make(log, robot=robot, scenario=scenario, backend=backend, source=str(path), **meta)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as fh:
-            np.savez_compressed(fh, **arrays, **{META_KEY: np.array(json.dumps(meta))})
+            np.savez_compressed(fh, **rl.arrays, **{META_KEY: np.array(json.dumps(rl.meta))})
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)

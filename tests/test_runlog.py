@@ -243,3 +243,18 @@ def test_robot_object_override_is_checked(saved, robot_copy):
     changed = robot_copy.read_text() + "\n"
     robot_copy.write_text(changed)
     expect(saved, "meta.robot_sha256", "the given robot", robot=load_robot(robot_copy))
+
+
+def test_in_memory_run_log_and_head(tmp_path, planned):
+    sc, log = planned
+    rl = runlog.make(log, robot=sc.robot, scenario=sc, backend="nlp", status="VERIFICATION_FAILED",
+                     status_code=105, dt=0.005)
+    assert rl.robot is sc.robot and rl.meta["status"] == "VERIFICATION_FAILED" and rl.meta["status_code"] == 105
+    assert rl.meta["dt"] == 0.005 and rl.complete                  # every row integrated
+    short = rl.head(11)
+    assert short.t.shape == (11,) and short.arrays["R_target"].shape == (3, 3)
+    p = runlog.save(tmp_path, short)                                # a RunLog is written as it is
+    back = runlog.load(p)
+    assert back.meta == short.meta and np.array_equal(back.theta, log["theta"][:11])
+    with pytest.raises(RunLogError, match=r"<memory>: quat: row 0 has norm"):
+        runlog.make(dict(log, quat=2 * np.asarray(log["quat"])), robot=sc.robot, backend="c")
