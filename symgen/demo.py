@@ -10,6 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from . import runlog
 from .planning.backends import run as run_backend
 from .planning.output import summarize, write_summary, write_trajectory_csv
 from .planning.scenario import load_scenario
@@ -58,6 +59,7 @@ def main(argv: list[str] | None = None) -> int:
         summary = summarize(sc, log, args.backend)
         write_trajectory_csv(out / "trajectory.csv", sc, log)
         write_summary(out / "summary.json", summary)
+        runlog.save(out / runlog.FILENAME, log, robot=sc.robot, scenario=sc, backend=args.backend)
         if not args.no_figures:
             from .planning.figures import write_figures
 

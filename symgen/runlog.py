@@ -183,9 +183,10 @@ def status_name(code: int) -> str:
 # ------------------------------------------------------------------ checks
 
 
-def _resolve(path) -> Path:
+def _resolve(path, writing: bool = False) -> Path:
+    """A folder means FOLDER/runlog.npz (when writing: any path not ending in .npz)."""
     p = Path(path)
-    return p / FILENAME if p.is_dir() else p
+    return p / FILENAME if p.is_dir() or (writing and p.suffix != ".npz") else p
 
 
 def _check_arrays(arrays: dict, source) -> dict:
@@ -371,10 +372,11 @@ def make(log: dict, *, robot: Robot, scenario=None, backend: str, dt: float | No
 
 
 def save(path, log, *, robot: Robot | None = None, scenario=None, backend: str | None = None, **meta) -> Path:
-    """Write a run log to `path` (a .npz, or a folder: FOLDER/runlog.npz) atomically and return
+    """Write a run log to `path` (a .npz, or a folder, created if needed: FOLDER/runlog.npz)
+    atomically and return
     the path. `log`: a RunLog (written as it is), or a run-log dict with the keyword arguments
     of `make` (robot, scenario, backend, dt, mode, status, status_code)."""
-    path = _resolve(path)
+    path = _resolve(path, writing=True)
     if isinstance(log, RunLog):
         rl = log
     else:

@@ -2,12 +2,15 @@
 free-floating robot in MuJoCo, the base left free, against the planner's own prediction.
 
 Runs: the shipped paper scenarios 4.1 (mode 1), 4.2 (mode 3) and 4.3 (mode 2), planned with
-`symgen plan` at the shipped dt = 0.01 s and at dt = 0.001 s (the same scenario files with
-only timing.dt changed, in tmp_path), each replayed at a 1e-3 s physics step.
+the Python reference planner (symgen.planning.backends.run) at the shipped dt = 0.01 s and
+at dt = 0.001 s (the same scenario files with only timing.dt changed, in tmp_path), saved as
+run logs (symgen.runlog) and each replayed at a 1e-3 s physics step. A short run of the C
+backend is replayed beside the Python one.
 
-All runs use the shipped robot file (summary.json names it; the replay loads it from there
-and builds its MJCF from it). A separate short run checks that a robot file named by a
-scenario outside the shipped folder is the one replayed.
+Replay reads only the run log: the robot is the file its robot_path names, checked against
+its robot_sha256 (a changed or moved robot file is refused; `--robot` points at a moved
+copy). A separate short run checks that a robot file named by a scenario outside the
+shipped folder is the one replayed.
 
 The planner integrates with explicit Euler (eq. (16)); that O(dt) error is what the replay
 measures. Bounds (deg): base attitude, MuJoCo vs planned, <= 2e-3 at dt = 0.01 and <= 2e-4
@@ -15,11 +18,9 @@ at dt = 0.001 for modes 1, 2 and 3 (for 2 and 3 also the base's own change, the 
 predicting none); the ratio of the two is close to 10 (first order). Measured
 (mode 1 / 2 / 3, dt = 0.01): 7.6e-4 / 8.6e-4 / 4.1e-5 deg, ten times less at dt = 0.001.
 """
-import dataclasses
 import json
 import math
 import re
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -28,14 +29,17 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 
 import symgen  # noqa: E402
+from symgen import runlog  # noqa: E402
 from symgen.cli import main as symgen_main  # noqa: E402
+from symgen.planning.backends import run as run_backend  # noqa: E402
 from symgen.planning.scenario import SCENARIOS_DIR, load_scenario  # noqa: E402
 from symgen.reference.mujoco_model import MujocoReference  # noqa: E402
-from symgen.replay import (REPLAY_CSV, REPLAY_SUMMARY, TrajectoryError, load_trajectory,  # noqa: E402
-                           replay_file, replay_nlp, replay_trajectory)
+from symgen.replay import (REPLAY_CSV, REPLAY_SUMMARY, load_trajectory, replay_runlog,  # noqa: E402
+                           replay_trajectory)
 from symgen.replay.compare import quat_mul  # noqa: E402
 from symgen.replay.demo import replay_all  # noqa: E402
 from symgen.robot import ROBOTS_DIR  # noqa: E402
+from symgen.runlog import RunLogError  # noqa: E402
 
 DTS = (0.01, 0.001)
 BASE_TOL_DEG = {0.01: 2e-3, 0.001: 2e-4}   # base attitude, MuJoCo vs planner
@@ -47,17 +51,29 @@ TRACK_TOL_DEG = 1e-6        # joint tracking error at the samples
 LEVER_M = 2.5               # EE position difference <= LEVER_M * base attitude difference (rad)
 
 
-def scenario_copy(name: str, dt: float, folder: Path, robot: str | None = None) -> Path:
-    """The shipped scenario with timing.dt (and optionally robot) replaced."""
+def scenario_copy(name: str, dt: float, folder: Path, robot: str | None = None, t_f: float | None = None) -> Path:
+    """The shipped scenario with timing.dt (and optionally robot, t_f with t_s = t_f / 4) replaced."""
     text = (SCENARIOS_DIR / f"{name}.toml").read_text()
     text, n = re.subn(r"(?m)^dt\s*=.*$", f"dt = {dt!r}", text)
     assert n == 1
     if robot is not None:
         text, n = re.subn(r'(?m)^robot\s*=.*$', f'robot = "{robot}"', text)
         assert n == 1
+    if t_f is not None:
+        text, n = re.subn(r"(?m)^t_f\s*=.*$", f"t_f = {t_f!r}", text)
+        text, m = re.subn(r"(?m)^t_s\s*=.*$", f"t_s = {t_f / 4!r}", text)
+        assert n == 1 and m == 1
     path = folder / f"{name}.toml"
     path.write_text(text)
     return path
+
+
+def plan(scenario: Path, out: Path, backend: str = "python", **kw) -> Path:
+    """What `symgen plan --out OUT` writes for the tools: OUT/runlog.npz."""
+    sc = load_scenario(scenario)
+    log = run_backend(sc, backend, **kw)
+    assert int(log["status"][-1]) == 0 and len(log["t"]) == sc.steps + 1, f"{scenario}: the plan did not complete"
+    return runlog.save(out / "runlog.npz", log, robot=sc.robot, scenario=sc, backend=backend)
 
 
 @pytest.fixture(scope="module")
@@ -73,8 +89,7 @@ def runs(tmp_path_factory):
         scen = {}
         for mode, name in RUNS.items():
             scen[mode] = scenario_copy(name, dt, scen_dir)
-            rc = symgen_main(["plan", "--scenario", str(scen[mode]), "--out", str(plans / name), "--no-figures"])
-            assert rc == 0, f"{name} at dt = {dt}: the plan did not complete"
+            plan(scen[mode], plans / name)
         rows = replay_all(plans, root / "replays" / tag, figures=False, verbose=False)
         by_name = {r["run"]: r for r in rows}
         assert all("error" not in r for r in rows), rows
@@ -130,70 +145,121 @@ def test_momentum_tracking_and_end_effector(runs, mode, dt):
 
 
 def test_same_robot_file(runs):
-    """The replay loads the robot file the planner used (from summary.json), and its MuJoCo
-    model carries that file's mass properties."""
+    """The replay loads the robot file the planner used (the run log's robot_path), and its
+    MuJoCo model carries that file's mass properties."""
     shipped = symgen.load_robot("xu2008")
     for dt in DTS:
         for mode, path in runs[dt]["scenarios"].items():
             s = runs[dt]["replays"][mode]
             robot = load_scenario(path).robot
             assert robot.sha256 == shipped.sha256
-            assert s["robot_sha256"] == robot.sha256 and Path(s["robot_source"]) == Path(robot.source)
+            assert s["robot_sha256"] == robot.sha256
+            assert Path(s["robot_source"]).resolve() == Path(robot.source).resolve()
+            assert s["producer"] == "python" and s["scenario"] == RUNS[mode]
     ref = MujocoReference(shipped)
     assert np.allclose(ref.model.body_mass[1:], shipped.masses, rtol=0, atol=1e-12)
 
 
-def test_robot_file_beside_the_scenario(tmp_path):
-    """A scenario naming a robot file of its own (here: the shipped file with a 500 kg base of
-    twice the inertia, same robot name): summary.json names the robot only as "xu2008", the replay finds the
-    file through the scenario and replays that robot (the shipped one would disagree)."""
+def heavy_robot(folder: Path) -> Path:
+    """The shipped robot file with a 500 kg base of twice the inertia, same robot name."""
     text = (ROBOTS_DIR / "xu2008.toml").read_text()
     text, n = re.subn(r"(?ms)^(\[base\]\s*\nmass\s*=\s*)400\.0", r"\g<1>500.0", text)
     text, m = re.subn(r"ixx = 30\.0, iyy = 28\.0, izz = 32\.0", "ixx = 60.0, iyy = 56.0, izz = 64.0", text)
     assert n == 1 and m == 1
-    (tmp_path / "heavy.toml").write_text(text)
-    sc = (SCENARIOS_DIR / "paper-4.1.toml").read_text()
-    sc = re.sub(r'(?m)^robot\s*=.*$', 'robot = "heavy.toml"', sc)
-    sc = re.sub(r"(?m)^t_f\s*=.*$", "t_f = 5.0", sc)
-    sc = re.sub(r"(?m)^t_s\s*=.*$", "t_s = 1.25", sc)
-    (tmp_path / "short.toml").write_text(sc)
-    assert symgen_main(["plan", "--scenario", str(tmp_path / "short.toml"), "--out", str(tmp_path / "plan"),
-                        "--no-figures"]) == 0
-    assert json.loads((tmp_path / "plan" / "summary.json").read_text())["robot"] == "xu2008"
-    res = replay_file(tmp_path / "plan" / "trajectory.csv")
-    heavy = symgen.load_robot(tmp_path / "heavy.toml")
+    (folder / "heavy.toml").write_text(text)
+    return folder / "heavy.toml"
+
+
+def heavy_plan_in(folder: Path) -> tuple[Path, Path]:
+    """A 5 s paper-4.1 run of a scenario naming a robot file of its own (heavy.toml beside it)."""
+    heavy_robot(folder)
+    scen = scenario_copy("paper-4.1", 0.01, folder, robot="heavy.toml", t_f=5.0)
+    return folder, plan(scen, folder / "plan")
+
+
+@pytest.fixture(scope="module")
+def heavy_plan(tmp_path_factory):
+    return heavy_plan_in(tmp_path_factory.mktemp("heavy"))
+
+
+def test_robot_file_beside_the_scenario(heavy_plan):
+    """The run log names the robot file the planner used (not just the robot's name, which is
+    "xu2008" as for the shipped file): the replay loads that file."""
+    folder, log = heavy_plan
+    assert runlog.load(log).meta["robot"] == "xu2008"
+    res = replay_runlog(log.parent, figures=False)
+    heavy = symgen.load_robot(folder / "heavy.toml")
     assert res.summary["robot_sha256"] == heavy.sha256 and res.robot.base.mass == 500.0
     assert res.summary["max_base_attitude_change_sim_deg"] > 0.01
     assert res.summary["max_base_attitude_diff_deg"] <= 1e-2  # 3.0e-3: 4x faster than paper-4.1
-    wrong = replay_file(tmp_path / "plan" / "trajectory.csv", robot="xu2008")  # the shipped robot
-    assert wrong.summary["max_base_attitude_diff_deg"] > 10 * res.summary["max_base_attitude_diff_deg"], (
-        wrong.summary["max_base_attitude_diff_deg"])
+    # the shipped robot (another sha256) is refused, not silently replayed
+    with pytest.raises(RunLogError, match=r"meta.robot_sha256: the given robot .*xu2008.toml has sha256"):
+        replay_runlog(log, robot=ROBOTS_DIR / "xu2008.toml")
+
+
+def test_changed_or_moved_robot_file(tmp_path, capsys):
+    """A robot file edited after the run is refused (sha256), a moved one is not found; the CLI's
+    --robot points at the moved copy, and only an unchanged copy is accepted."""
+    _, log = heavy_plan_in(tmp_path)
+    rl = runlog.load(log)
+    robot_file = Path(rl.robot_path)
+    moved = tmp_path / "moved.toml"
+    out = tmp_path / "sim"
+    saved = robot_file.read_text()
+    robot_file.write_text(saved.replace("mass = 500.0", "mass = 501.0", 1))
+    assert symgen_main(["simulate", "--runlog", str(log), "--out", str(out), "--no-figures"]) == 2
+    err = capsys.readouterr().err
+    assert f"{log}: meta.robot_sha256: the robot file {robot_file}" in err and "changed since the run" in err
+    robot_file.rename(moved)
+    assert symgen_main(["simulate", "--runlog", str(log.parent), "--out", str(out), "--no-figures"]) == 2
+    assert f"{log}: meta.robot_path: robot file {robot_file} does not exist" in capsys.readouterr().err
+    assert symgen_main(["simulate", "--runlog", str(log), "--robot", str(moved), "--out", str(out),
+                        "--no-figures"]) == 2          # moved, but still the edited content
+    assert "meta.robot_sha256: the given robot" in capsys.readouterr().err
+    moved.write_text(saved)                               # the original content, elsewhere
+    assert symgen_main(["simulate", "--runlog", str(log), "--robot", str(moved), "--out", str(out),
+                        "--no-figures"]) == 0
+    s = json.loads((out / REPLAY_SUMMARY).read_text())
+    assert s["robot_source"] == str(moved) and s["robot_sha256"] == rl.robot_sha256
+    assert not out.joinpath("replay_joints.png").exists()
+
+
+def test_c_backend_run_log(tmp_path):
+    """A C-backend run log replays like the Python reference's (in memory, as a mapping; the
+    first 4 s of paper-4.3)."""
+    sc = load_scenario("paper-4.3")
+    logs = {b: runlog.make(run_backend(sc, b, build_dir=tmp_path / "build"), robot=sc.robot, scenario=sc,
+                           backend=b).head(401) for b in ("python", "c")}
+    rows = {r["run"]: r for r in replay_all(logs, tmp_path / "replay", figures=False, verbose=False)}
+    assert all("error" not in r for r in rows.values()), rows
+    py, c = rows["python"], rows["c"]
+    assert c["producer"] == "c" and c["mode"] == 2 and c["rows"] == 401 and c["trajectory_complete"]
+    assert 0 < c["max_base_attitude_diff_deg"] <= BASE_TOL_DEG[0.01]
+    # the two planners agree to round-off, so do their replays
+    assert c["max_base_attitude_diff_deg"] == pytest.approx(py["max_base_attitude_diff_deg"], rel=1e-6)
+    assert (tmp_path / "replay" / "c" / REPLAY_SUMMARY).is_file()
 
 
 # ------------------------------------------------------------------ physics settings
 
 
-def truncated(plan_dir: Path, rows: int, dest: Path) -> Path:
-    """A copy of a plan with only its first `rows` rows (and its summary.json)."""
-    dest.mkdir(parents=True)
-    lines = (plan_dir / "trajectory.csv").read_text().splitlines()
-    (dest / "trajectory.csv").write_text("\n".join(lines[:rows + 1]) + "\n")
-    shutil.copy(plan_dir / "summary.json", dest / "summary.json")
-    return dest / "trajectory.csv"
+def truncated(plan_dir: Path, rows: int):
+    """The run log of a plan with only its first `rows` rows (in memory)."""
+    return runlog.load(plan_dir).head(rows)
 
 
 def test_physics_converged(runs, tmp_path):
     """On the first 5 s of paper-4.1 (the base turns): physics step 1e-3 vs 2.5e-3, own RK4
     vs MuJoCo's mj_step (torque held over the step), spline vs Hermite interpolation all give
     the same base attitude far below the planner's difference."""
-    csv = truncated(runs[0.01]["plans"] / RUNS[1], 501, tmp_path / "m1_5s")
-    ref = replay_file(csv)
+    rl = truncated(runs[0.01]["plans"] / RUNS[1], 501)
+    ref = replay_runlog(rl)
     assert ref.summary["interpolation"] == "spline" and ref.summary["physics_steps"] == 5000
     assert ref.summary["max_base_attitude_change_sim_deg"] > 0.5
     variants = {
-        "coarse step": replay_file(csv, physics_dt=2.5e-3),
-        "mj_step": replay_file(csv, integrator="mujoco"),
-        "hermite": replay_file(csv, interpolation="hermite"),
+        "coarse step": replay_runlog(rl, physics_dt=2.5e-3),
+        "mj_step": replay_runlog(rl, integrator="mujoco"),
+        "hermite": replay_runlog(rl, interpolation="hermite"),
     }
     for name, res in variants.items():
         d = np.degrees(2 * np.arcsin(np.minimum(1.0, np.linalg.norm(
@@ -205,7 +271,7 @@ def test_physics_converged(runs, tmp_path):
 
 
 def nlp_like_trajectory(folder: Path, n_int: int = 40, t_f: float = 8.0) -> Path:
-    """A trajectory.csv the way the NLP transcription defines it: piecewise-constant joint
+    """A run log (folder/runlog.npz, backend "nlp") the way the NLP transcription defines it: piecewise-constant joint
     accelerations (theta piecewise quadratic, rates C0), start and end at rest, the base
     quaternion from w_0 = J_lm_w qdot integrated with RK4 (20 steps per interval)."""
     robot = symgen.load_robot("xu2008")
@@ -239,31 +305,27 @@ def nlp_like_trajectory(folder: Path, n_int: int = 40, t_f: float = 8.0) -> Path
             k4 = qrate(q + dd * k3, tt + dd, k)
             q = q + dd / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         quat[k + 1] = q / np.linalg.norm(q)
-    from symgen.rotations import matrix_to_euler_zyx
-
-    cols = (["t", "status"] + [f"theta_{i}" for i in range(1, n + 1)] + [f"qdot_{i}" for i in range(1, n + 1)]
-            + ["q_w", "q_x", "q_y", "q_z", "pe_x", "pe_y", "pe_z", "ee_z_deg", "ee_y_deg", "ee_x_deg"])
-    lines = [",".join(cols)]
-    for k in range(n_int + 1):
+    K = n_int + 1
+    p_e, R_e = np.zeros((K, 3)), np.zeros((K, 3, 3))
+    for k in range(K):
         fk = model.fk(quat=quat[k], theta=theta[k])
-        pe, Re = np.array(fk["p_e"]).ravel(), np.array(fk["R_e"])
-        row = [t[k], 0, *np.degrees(theta[k]), *np.degrees(qdot[k]), *quat[k], *pe,
-               *np.degrees(matrix_to_euler_zyx(Re))]
-        lines.append(",".join(repr(float(v)) for v in row))
-    folder.mkdir(parents=True)
-    (folder / "trajectory.csv").write_text("\n".join(lines) + "\n")
-    (folder / "summary.json").write_text(json.dumps({"robot": "xu2008", "producer": "nlp-test", "mode": 1}))
-    return folder / "trajectory.csv"
+        p_e[k], R_e[k] = np.array(fk["p_e"]).ravel(), np.array(fk["R_e"])
+    # the task-space entries replay does not read: the path is the pose itself, b = Aqdot = 0
+    log = {"t": t, "status": np.zeros(K, dtype=int), "theta": theta, "qdot": qdot, "quat": quat,
+           "p_e": p_e, "R_e": R_e, "b": np.zeros((K, 6)), "Aqdot": np.zeros((K, 6)), "lam": np.zeros(K),
+           "sigma": np.ones(K), "singular": np.zeros(K, dtype=int), "p_d": p_e, "R_d": R_e}
+    return runlog.save(folder / "runlog.npz", log, robot=robot, scenario="nlp-like", backend="nlp",
+                       dt=t_f / n_int / 20, mode=1)
 
 
 def test_nlp_piecewise_quadratic_replay(tmp_path):
     """A piecewise-quadratic (NLP-style) trajectory is replayed on its exact joint path
     (auto -> Hermite with the logged rates), so MuJoCo and the RK4-integrated prediction
     agree to integration accuracy, not just to the Euler planner's O(dt)."""
-    csv = nlp_like_trajectory(tmp_path / "nlp")
-    res = replay_nlp(csv, tmp_path / "nlp_replay", figures=False)
+    log = nlp_like_trajectory(tmp_path / "nlp")
+    res = replay_runlog(log, tmp_path / "nlp_replay", figures=False)
     s = res.summary
-    assert s["interpolation"] == "hermite" and s["producer"] == "nlp"
+    assert s["interpolation"] == "hermite" and s["producer"] == "nlp" and s["scenario"] == "nlp-like"
     assert s["max_base_attitude_change_sim_deg"] > 0.3
     assert s["max_base_attitude_diff_deg"] <= 1e-7, s["max_base_attitude_diff_deg"]
     assert s["max_ee_position_diff_m"] <= 1e-8
@@ -275,40 +337,44 @@ def test_nlp_piecewise_quadratic_replay(tmp_path):
 
 
 def test_cli_simulate_outputs(runs, tmp_path, capsys):
-    csv = truncated(runs[0.01]["plans"] / RUNS[3], 301, tmp_path / "m3_3s")
+    log = runlog.save(tmp_path / "m3_3s", truncated(runs[0.01]["plans"] / RUNS[3], 301))
     out = tmp_path / "sim"
-    assert symgen_main(["simulate", "--trajectory", str(csv), "--out", str(out)]) == 0
+    assert symgen_main(["simulate", "--runlog", str(log.parent), "--out", str(out)]) == 0
     printed = capsys.readouterr().out
     assert "max base attitude diff [deg]" in printed
     s = json.loads((out / REPLAY_SUMMARY).read_text())
     for key in ("max_base_attitude_diff_deg", "max_ee_position_diff_m", "max_linear_momentum",
                 "max_angular_momentum", "max_joint_tracking_error", "scenario", "robot_sha256"):
         assert key in s
-    assert s["scenario"] == RUNS[3] and s["rows"] == 301
+    assert s["scenario"] == RUNS[3] and s["rows"] == 301 and s["runlog"] == str(log)
+    assert s["joint_units"] == ["deg"] * 6
     header = (out / REPLAY_CSV).read_text().splitlines()[0].split(",")
     for c in ("t", "q_w", "base_att_diff_deg", "ee_pos_diff_m", "P_x", "L_z", "theta_err_6", "tau_1"):
         assert c in header
     data = np.loadtxt(out / REPLAY_CSV, delimiter=",", skiprows=1)
     assert data.shape == (301, len(header)) and np.isfinite(data).all()
+    theta = runlog.load(log).theta
+    np.testing.assert_allclose(data[:, 1:7], np.degrees(theta), atol=1e-9)   # joints shown in deg
     for png in ("replay_base_attitude.png", "replay_end_effector.png", "replay_momentum.png", "replay_joints.png"):
         assert (out / png).stat().st_size > 10_000
-    # an explicit robot with the wrong joint count, a trajectory without its columns
-    bad = tmp_path / "bad.csv"
-    bad.write_text("t,theta_1\n0,0\n1,0\n")
-    assert symgen_main(["simulate", "--trajectory", str(bad), "--out", str(tmp_path / "x"), "--robot", "xu2008"]) == 2
-    assert symgen_main(["simulate", "--trajectory", str(tmp_path / "missing.csv"), "--out", str(tmp_path / "x")]) == 2
-    assert "symgen simulate:" in capsys.readouterr().err
 
 
-def test_load_trajectory_rejects(tmp_path):
-    (tmp_path / "trajectory.csv").write_text("t,theta_1,q_w,q_x,q_y,q_z\n0,0,1,0,0,0\n1,0,1,0,0,0\n")
-    with pytest.raises(TrajectoryError, match="summary.json names no robot"):
-        load_trajectory(tmp_path / "trajectory.csv")
-    with pytest.raises(TrajectoryError, match="missing columns"):
-        load_trajectory(tmp_path / "trajectory.csv", "xu2008")
-    (tmp_path / "summary.json").write_text(json.dumps({"robot": "xu2008", "robot_sha256": "0" * 64}))
-    with pytest.raises(TrajectoryError, match="sha256"):
-        load_trajectory(tmp_path)
+def test_cli_refuses_what_is_not_a_run_log(runs, tmp_path, capsys):
+    """The CSV is for people: a trajectory.csv, a plan folder without runlog.npz, a missing
+    file and a one-row run log all exit 2 with one line naming the file."""
+    csv = tmp_path / "trajectory.csv"
+    csv.write_text("t,theta_1\n0,0\n1,0\n")
+    x = str(tmp_path / "x")
+    assert symgen_main(["simulate", "--runlog", str(csv), "--out", x]) == 2
+    assert f"symgen simulate: {csv}: <file>: not an .npz archive" in capsys.readouterr().err
+    assert symgen_main(["simulate", "--runlog", str(tmp_path), "--out", x]) == 2
+    assert f"{tmp_path / 'runlog.npz'}: <file>: no such file" in capsys.readouterr().err
+    one = runlog.save(tmp_path / "one.npz", truncated(runs[0.01]["plans"] / RUNS[3], 1))
+    assert symgen_main(["simulate", "--runlog", str(one), "--out", x]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f"{one}: t: 1 row: replay needs at least two" in err
+    with pytest.raises(RunLogError, match="carries no robot"):
+        load_trajectory(runlog.load(one, check_robot_file=False))
 
 
 def test_demo_table(runs, capsys):
@@ -325,9 +391,8 @@ def test_demo_table(runs, capsys):
 
 def test_initial_state_matches_first_row(runs):
     """Base attitude of the first row, system CoM at the origin, zero momentum at t = 0."""
-    traj, robot = load_trajectory(runs[0.01]["plans"] / RUNS[1] / "trajectory.csv")
-    first = {k: getattr(traj, k)[:3] for k in ("t", "theta", "quat", "qdot", "status", "p_e", "R_e")}
-    res = replay_trajectory(dataclasses.replace(traj, **first), robot)
+    traj, robot = load_trajectory(runs[0.01]["plans"] / RUNS[1] / "runlog.npz")
+    res = replay_trajectory(traj.head(3), robot)
     assert np.allclose(res.sim["quat"][0], traj.quat[0], atol=1e-15)
     assert np.allclose(res.sim["theta"][0], traj.theta[0], atol=1e-15)
     assert np.linalg.norm(res.sim["com"][0]) <= 1e-15

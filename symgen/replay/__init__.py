@@ -1,12 +1,13 @@
 """Physics replay in MuJoCo of planned (`symgen plan`) or NLP-optimised (`symgen optimize`)
-joint trajectories: computed torque on the free-floating robot, the base left free.
+joint trajectories, read from their run logs (symgen.runlog: SI units, quaternions, the
+robot's path and sha256): computed torque on the free-floating robot, the base left free.
 
-- `replay_file(trajectory_csv, out_dir)`: replay one trajectory.csv (robot from the
-  summary.json beside it, or `robot=`), write replay.csv, replay_summary.json and the
-  figures, return a `ReplayResult`.
-- `replay_nlp(...)`: the same for an NLP optimiser's output (same files).
-- `replay_all(plans_dir, out_dir)` (symgen.replay.demo): every plan folder below a folder,
-  and a table of planner-vs-physics differences.
+- `replay_runlog(source, out_dir)`: replay one run log (DIR/runlog.npz, DIR, or a RunLog in
+  memory, e.g. symgen.runlog.make(log, robot=..., ...)); the robot is the run log's,
+  checked against its sha256 (`robot=` a moved copy). Writes replay.csv,
+  replay_summary.json and the figures, returns a `ReplayResult`.
+- `replay_all(runs, out_dir)` (symgen.replay.demo): every run log below a folder (or a
+  mapping name -> run log), and a table of planner-vs-physics differences.
 
 See symgen/replay/sim.py for the physics (control law, integrator, initial state) and
 symgen/replay/interp.py for the joint interpolation.
@@ -16,10 +17,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..joints import display_scales
 from ..robot import Robot
+from ..runlog import RunLog, RunLogError  # noqa: F401
 from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS  # noqa: F401
 from .interp import KINDS as INTERPOLATIONS  # noqa: F401
-from .trajectory import Trajectory, TrajectoryError, load_trajectory  # noqa: F401
+from .trajectory import load_trajectory  # noqa: F401
 
 # MuJoCo (symgen.replay.sim) and matplotlib (symgen.replay.report) are imported on first use.
 
@@ -32,52 +35,40 @@ class ReplayResult:
     summary: dict
     series: dict = field(repr=False)      # per-sample comparison (symgen.replay.compare)
     sim: dict = field(repr=False)         # per-sample MuJoCo state (symgen.replay.sim.replay)
-    trajectory: Trajectory = field(repr=False)
+    trajectory: RunLog = field(repr=False)
     robot: Robot = field(repr=False)
     written: list = field(default_factory=list)
 
 
-def replay_trajectory(traj: Trajectory, robot: Robot, out_dir=None, figures: bool = True,
+def replay_trajectory(traj: RunLog, robot: Robot, out_dir=None, figures: bool = True,
                       physics_dt: float = DEFAULT_PHYSICS_DT, kp: float = DEFAULT_KP, kd: float = DEFAULT_KD,
-                      interpolation: str = "auto", integrator: str = "rk4",
-                      producer: str | None = None) -> ReplayResult:
-    """Replay a loaded trajectory; write the outputs to out_dir if given. `producer` labels
-    where the trajectory came from (default: summary.json's `producer` / `backend`)."""
+                      interpolation: str = "auto", integrator: str = "rk4") -> ReplayResult:
+    """Replay a run log with a robot already checked against it (load_trajectory); write the
+    outputs to out_dir if given."""
     from .compare import compare
     from .sim import replay
-    from .trajectory import joint_scale
 
     sim = replay(traj, robot, physics_dt=physics_dt, kp=kp, kd=kd, interpolation=interpolation,
                  integrator=integrator)
     series, summary = compare(traj, sim, robot)
-    if producer:
-        summary["producer"] = producer
     res = ReplayResult(summary, series, sim, traj, robot)
     if out_dir is not None:
         from .report import write_csv, write_figures, write_summary
 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        res.written.append(write_csv(out / REPLAY_CSV, sim, series, joint_scale(robot)))
+        res.written.append(write_csv(out / REPLAY_CSV, sim, series, display_scales(robot.joint_kinds)))
         res.written.append(write_summary(out / REPLAY_SUMMARY, summary))
         if figures:
             res.written += write_figures(out, sim, series, summary)
     return res
 
 
-def replay_file(trajectory_csv, out_dir=None, robot=None, **options) -> ReplayResult:
-    """Replay DIR/trajectory.csv (or DIR). `robot`: Robot, name or path; default from the
-    summary.json beside the trajectory. `options`: see replay_trajectory."""
-    traj, rob = load_trajectory(trajectory_csv, robot)
-    return replay_trajectory(traj, rob, out_dir, **options)
-
-
-def replay_nlp(trajectory_csv, out_dir=None, robot=None, **options) -> ReplayResult:
-    """Replay an NLP-optimised trajectory (`symgen optimize` output: the same trajectory.csv
-    columns and a summary.json). The comparison is against the optimiser's own predicted
-    base attitude and EE pose in the CSV."""
-    traj, rob = load_trajectory(trajectory_csv, robot)
-    options.setdefault("producer", "nlp")
+def replay_runlog(source, out_dir=None, robot=None, **options) -> ReplayResult:
+    """Replay a run log: DIR/runlog.npz, DIR, or a RunLog. `robot`: a robot file or Robot to
+    use instead of the run log's robot_path (same sha256 required). `options`: see
+    replay_trajectory."""
+    traj, rob = load_trajectory(source, robot)
     return replay_trajectory(traj, rob, out_dir, **options)
 
 

@@ -1,9 +1,11 @@
-"""`symgen simulate --trajectory DIR/trajectory.csv --out DIR2`: replay a planned or
-NLP-optimised joint trajectory in MuJoCo (free-floating base, zero gravity, computed torque)
-and compare the physics with the trajectory's own prediction.
+"""`symgen simulate --runlog DIR/runlog.npz --out DIR2`: replay a planned or NLP-optimised
+joint trajectory (its run log, symgen.runlog) in MuJoCo (free-floating base, zero gravity,
+computed torque) and compare the physics with the run's own prediction.
 
-Writes DIR2/replay.csv, DIR2/replay_summary.json and DIR2/replay_*.png; prints the summary.
-Exit status 0 on success, 2 if the trajectory or robot cannot be loaded."""
+The robot is the run log's (its robot_path, checked against its robot_sha256); `--robot FILE`
+points at a moved copy of that file (same sha256). Writes DIR2/replay.csv,
+DIR2/replay_summary.json and DIR2/replay_*.png; prints the summary.
+Exit status 0 on success, 2 if the run log or robot cannot be loaded."""
 from __future__ import annotations
 
 import sys
@@ -13,7 +15,7 @@ from .interp import KINDS
 from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
 
 PRINTED = [
-    ("scenario", "scenario"), ("mode", "mode"), ("robot", "robot"), ("rows", "samples"),
+    ("scenario", "scenario"), ("producer", "backend"), ("mode", "mode"), ("robot", "robot"), ("rows", "samples"),
     ("sample_dt", "sample dt [s]"), ("physics_dt", "physics step [s]"), ("interpolation", "interpolation"),
     ("max_base_attitude_diff_deg", "max base attitude diff [deg]"),
     ("final_base_attitude_diff_deg", "final base attitude diff [deg]"),
@@ -28,11 +30,12 @@ PRINTED = [
 
 
 def add_arguments(p):
-    p.add_argument("--trajectory", required=True, type=Path,
-                   help="trajectory.csv written by `symgen plan` or `symgen optimize` (or its folder)")
+    p.add_argument("--runlog", required=True, type=Path,
+                   help="runlog.npz written by `symgen plan` or `symgen optimize` (or the folder holding it)")
     p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
-    p.add_argument("--robot", default=None,
-                   help="robot name or TOML path (default: from the summary.json beside the trajectory)")
+    p.add_argument("--robot", default=None, type=Path, metavar="FILE",
+                   help="robot TOML file to use instead of the run log's robot_path (e.g. the file moved); "
+                        "it must have the sha256 the run log records")
     p.add_argument("--physics-dt", type=float, default=DEFAULT_PHYSICS_DT,
                    help=f"largest physics step [s] (default {DEFAULT_PHYSICS_DT:g}); each sample interval "
                         "is split into equal steps")
@@ -44,7 +47,6 @@ def add_arguments(p):
                         "torque held over the step")
     p.add_argument("--kp", type=float, default=DEFAULT_KP, help=f"PD position gain [1/s^2] (default {DEFAULT_KP:g})")
     p.add_argument("--kd", type=float, default=DEFAULT_KD, help=f"PD rate gain [1/s] (default {DEFAULT_KD:g})")
-    p.add_argument("--nlp", action="store_true", help="label the trajectory as NLP-optimised in the summary")
     p.add_argument("--no-figures", action="store_true", help="write only replay.csv and replay_summary.json")
 
 
@@ -55,9 +57,8 @@ def _fmt(v):
 
 
 def run(args) -> int:
-    from ..robot import RobotError
-    from . import replay_file, replay_nlp
-    from .trajectory import TrajectoryError
+    from ..errors import InputFileError
+    from . import replay_runlog
 
     try:
         import mujoco  # noqa: F401
@@ -65,15 +66,14 @@ def run(args) -> int:
         print("symgen simulate: needs MuJoCo (pip install mujoco==4.0.1)", file=sys.stderr)
         return 2
 
-    fn = replay_nlp if args.nlp else replay_file
     if not args.physics_dt > 0:
         print("symgen simulate: --physics-dt must be > 0", file=sys.stderr)
         return 2
     try:
-        res = fn(args.trajectory, args.out, robot=args.robot, figures=not args.no_figures,
-                 physics_dt=args.physics_dt, kp=args.kp, kd=args.kd, interpolation=args.interpolation,
-                 integrator=args.integrator)
-    except (TrajectoryError, RobotError, FileNotFoundError, ValueError) as e:
+        res = replay_runlog(args.runlog, args.out, robot=args.robot, figures=not args.no_figures,
+                            physics_dt=args.physics_dt, kp=args.kp, kd=args.kd, interpolation=args.interpolation,
+                            integrator=args.integrator)
+    except (InputFileError, FileNotFoundError, ValueError) as e:
         print(f"symgen simulate: {e}", file=sys.stderr)
         return 2
     for key, label in PRINTED:

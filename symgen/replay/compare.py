@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .trajectory import Trajectory, joint_scale, scenario_mode, scenario_name
+from ..joints import display_scales, display_units
+from .trajectory import Trajectory
 
 
 def quat_mul(a, b):
@@ -70,7 +71,8 @@ def _rel(a, scale):
 
 def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
     """(series, summary): per-sample comparison arrays and the summary dict."""
-    scale = joint_scale(robot)
+    kinds = robot.joint_kinds
+    scale = display_scales(kinds)       # SI -> display units (deg for revolute joints, m for prismatic)
     s = {"t": sim["t"]}
     s["base_euler_sim"] = euler_deg(sim["quat"])
     s["base_euler_plan"] = euler_deg(traj.quat)
@@ -78,13 +80,13 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
     s["base_att_diff"] = quat_angle_deg(sim["quat"], traj.quat)
     s["base_change_sim"] = quat_angle_deg(sim["quat"], sim["quat"][:1])
     s["base_change_plan"] = quat_angle_deg(traj.quat, traj.quat[:1])
-    s["theta_err"] = (sim["theta"] - traj.theta) / scale  # deg (revolute) / m
+    s["theta_err"] = (sim["theta"] - traj.theta) * scale
     s["P"], s["L"] = sim["P"], sim["L"]
     s["P_norm"] = np.linalg.norm(sim["P"], axis=1)
     s["L_norm"] = np.linalg.norm(sim["L"], axis=1)
     s["com_norm"] = np.linalg.norm(sim["com"], axis=1)
-    s["ee_pos_diff"] = np.linalg.norm(sim["p_e"] - traj.p_e, axis=1) if traj.p_e is not None else None
-    s["ee_att_diff"] = rot_angle_deg(sim["R_e"], traj.R_e) if traj.R_e is not None else None
+    s["ee_pos_diff"] = np.linalg.norm(sim["p_e"] - traj.p_e, axis=1)
+    s["ee_att_diff"] = rot_angle_deg(sim["R_e"], traj.R_e)
     s["ee_euler_sim"] = matrices_to_euler_deg(sim["R_e"])
 
     def mx(x):
@@ -92,10 +94,10 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
 
     info = sim["info"]
     summary = {
-        "trajectory": traj.source,
-        "producer": traj.meta.get("producer") or traj.meta.get("backend") or "",
-        "scenario": scenario_name(traj.meta),
-        "mode": scenario_mode(traj.meta),
+        "runlog": traj.source,
+        "producer": traj.meta["backend"],
+        "scenario": traj.meta["scenario"],
+        "mode": traj.meta["mode"],
         "robot": robot.name,
         "robot_source": robot.source,
         "robot_sha256": robot.sha256,
@@ -120,8 +122,8 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
         "max_com_offset_m": mx(s["com_norm"]),
         "max_joint_tracking_error": mx(s["theta_err"]),
         "max_joint_tracking_error_per_joint": [float(v) for v in np.max(np.abs(s["theta_err"]), axis=0)],
-        "max_joint_tracking_error_substep": float(np.max(sim["max_track_substep"] / scale)),
-        "joint_units": ["deg" if l.joint == "revolute" else "m" for l in robot.links],
+        "max_joint_tracking_error_substep": float(np.max(sim["max_track_substep"] * scale)),
+        "joint_units": display_units(kinds),
         "max_torque": [float(v) for v in np.max(np.abs(sim["tau"]), axis=0)],
         "momentum_units": "P: kg m/s, L: kg m^2/s (about the system CoM, world axes); arm_momentum_scale: "
                       "max |P|, |L| of the joint motion with the base held still; *_rel = max / scale",

@@ -1,12 +1,14 @@
-"""Replay every plan (or NLP) output below a folder and print a planner-vs-physics table.
+"""Replay every run log (plan or NLP output) below a folder and print a planner-vs-physics table.
 
     python -m symgen.replay.demo PLANS_DIR [--out OUT_DIR] [--physics-dt 0.001] [--no-figures]
 
-PLANS_DIR holds one folder per run (e.g. PLANS_DIR/paper-4.1/trajectory.csv, as written by
+PLANS_DIR holds one folder per run (e.g. PLANS_DIR/paper-4.1/runlog.npz, as written by
 `symgen plan --scenario paper-4.1 --out PLANS_DIR/paper-4.1`); PLANS_DIR itself may be one.
-Each replay goes to OUT_DIR/<folder name> (default OUT_DIR = PLANS_DIR/replay); the table
+From Python, `replay_all` also takes a mapping run name -> run log (a RunLog in memory,
+e.g. symgen.runlog.make(...), or a run-log path).
+Each replay goes to OUT_DIR/<run name> (default OUT_DIR = PLANS_DIR/replay); the table
 is printed and written to OUT_DIR/replay_table.md and OUT_DIR/replay_table.json.
-Exit status: 0 if every trajectory replayed, 1 otherwise.
+Exit status: 0 if every run log replayed, 1 otherwise.
 """
 from __future__ import annotations
 
@@ -15,7 +17,8 @@ import json
 import sys
 from pathlib import Path
 
-from . import REPLAY_SUMMARY, replay_file
+from ..runlog import FILENAME as RUNLOG
+from . import REPLAY_SUMMARY, replay_runlog
 from .defaults import DEFAULT_PHYSICS_DT
 
 TABLE = [
@@ -36,12 +39,11 @@ TABLE = [
 ]
 
 
-def find_runs(plans_dir: Path) -> list[Path]:
-    """trajectory.csv files: PLANS_DIR's own, then those of its sub-folders (sorted)."""
+def find_runs(plans_dir: Path) -> dict[str, Path]:
+    """run name -> run log: PLANS_DIR's own runlog.npz, then those of its sub-folders (sorted)."""
     plans_dir = Path(plans_dir)
-    runs = [plans_dir / "trajectory.csv"] if (plans_dir / "trajectory.csv").is_file() else []
-    runs += sorted(p / "trajectory.csv" for p in plans_dir.iterdir()
-                   if p.is_dir() and (p / "trajectory.csv").is_file())
+    runs = {plans_dir.name: plans_dir / RUNLOG} if (plans_dir / RUNLOG).is_file() else {}
+    runs.update((p.name, p / RUNLOG) for p in sorted(plans_dir.iterdir()) if p.is_dir() and (p / RUNLOG).is_file())
     return runs
 
 
@@ -60,21 +62,26 @@ def format_table(rows: list[dict]) -> str:
     return "\n".join(out)
 
 
-def replay_all(plans_dir, out_dir=None, figures: bool = True, verbose: bool = True, **options) -> list[dict]:
-    """Replay every run below plans_dir (see the module docstring). Returns one summary per
-    run (with `run` = the folder name; a failed replay has `error` instead of the numbers)."""
-    plans_dir = Path(plans_dir)
-    out_dir = Path(out_dir) if out_dir is not None else plans_dir / "replay"
-    runs = find_runs(plans_dir)
-    if not runs:
-        raise FileNotFoundError(f"no trajectory.csv in {plans_dir} or its sub-folders")
+def replay_all(runs, out_dir=None, figures: bool = True, verbose: bool = True, **options) -> list[dict]:
+    """Replay every run: `runs` is a folder (see the module docstring; out_dir defaults to
+    runs/replay) or a mapping run name -> RunLog or run-log path (out_dir required). Returns
+    one summary per run (with `run` = its name; a failed replay has `error` instead of the
+    numbers)."""
+    if isinstance(runs, (str, Path)):
+        plans_dir = Path(runs)
+        out_dir = Path(out_dir) if out_dir is not None else plans_dir / "replay"
+        runs = find_runs(plans_dir)
+        if not runs:
+            raise FileNotFoundError(f"no {RUNLOG} in {plans_dir} or its sub-folders")
+    elif out_dir is None:
+        raise ValueError("replay_all(mapping of run logs) needs out_dir")
+    out_dir = Path(out_dir)
     rows = []
-    for csv in runs:
-        name = csv.parent.name
+    for name, log in runs.items():
         if verbose:
-            print(f"replaying {csv} ...", flush=True)
+            print(f"replaying {getattr(log, 'source', log)} ...", flush=True)
         try:
-            res = replay_file(csv, out_dir / name, figures=figures, **options)
+            res = replay_runlog(log, out_dir / name, figures=figures, **options)
             row = dict(res.summary)
         except Exception as e:  # keep going: the table reports it
             row = {"error": f"{type(e).__name__}: {e}"}

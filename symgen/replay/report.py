@@ -27,17 +27,13 @@ L_* total angular momentum about the system CoM [kg m^2/s]; com_* system CoM [m]
 
 
 def write_csv(path: str | Path, sim: dict, series: dict, scale: np.ndarray) -> Path:
+    """replay.csv; `scale`: per-joint SI -> display factors (symgen.joints.display_scales)."""
     path = Path(path)
     n = sim["theta"].shape[1]
-    nan = np.full(len(sim["t"]), np.nan)
-
-    def opt(x):
-        return nan if x is None else x
-
     table = np.column_stack([
-        sim["t"], sim["theta"] / scale, series["theta_err"], sim["tau"], sim["quat"], series["base_euler_sim"],
+        sim["t"], sim["theta"] * scale, series["theta_err"], sim["tau"], sim["quat"], series["base_euler_sim"],
         series["base_euler_diff"], series["base_att_diff"], series["base_change_sim"], sim["p_e"],
-        series["ee_euler_sim"], opt(series["ee_pos_diff"]), opt(series["ee_att_diff"]), sim["P"], sim["L"],
+        series["ee_euler_sim"], series["ee_pos_diff"], series["ee_att_diff"], sim["P"], sim["L"],
         sim["com"],
     ])
     cols = csv_columns(n, [])
@@ -54,7 +50,7 @@ def write_summary(path: str | Path, summary: dict) -> Path:
 
 
 def _title(summary: dict) -> str:
-    bits = [summary.get("scenario") or Path(summary["trajectory"]).parent.name]
+    bits = [summary.get("scenario") or Path(summary["runlog"]).parent.name]
     if summary.get("mode"):
         bits.append(f"mode {summary['mode']}")
     bits.append(f"samples every {summary['sample_dt']:g} s, physics step {summary['physics_dt']:g} s")
@@ -106,20 +102,17 @@ def write_figures(out_dir: str | Path, sim: dict, series: dict, summary: dict) -
     save(fig, "replay_base_attitude.png")
 
     # 2. end effector
-    if series["ee_pos_diff"] is not None or series["ee_att_diff"] is not None:
-        fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
-        if series["ee_pos_diff"] is not None:
-            ax[0].plot(t, 1e3 * series["ee_pos_diff"], color="tab:blue")
-            ax[0].set_title(f"max {summary['max_ee_position_diff_m']:.3g} m", fontsize=9)
-        ax[0].set_ylabel("|p_e MuJoCo - planned| [mm]")
-        ax[0].grid(alpha=0.3)
-        if series["ee_att_diff"] is not None:
-            ax[1].plot(t, series["ee_att_diff"], color="tab:red")
-            ax[1].set_title(f"max {summary['max_ee_attitude_diff_deg']:.3g} deg", fontsize=9)
-        ax[1].set_ylabel("EE attitude difference [deg]")
-        ax[1].set_xlabel("t [s]")
-        ax[1].grid(alpha=0.3)
-        save(fig, "replay_end_effector.png")
+    fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    ax[0].plot(t, 1e3 * series["ee_pos_diff"], color="tab:blue")
+    ax[0].set_title(f"max {summary['max_ee_position_diff_m']:.3g} m", fontsize=9)
+    ax[0].set_ylabel("|p_e MuJoCo - planned| [mm]")
+    ax[0].grid(alpha=0.3)
+    ax[1].plot(t, series["ee_att_diff"], color="tab:red")
+    ax[1].set_title(f"max {summary['max_ee_attitude_diff_deg']:.3g} deg", fontsize=9)
+    ax[1].set_ylabel("EE attitude difference [deg]")
+    ax[1].set_xlabel("t [s]")
+    ax[1].grid(alpha=0.3)
+    save(fig, "replay_end_effector.png")
 
     # 3. momentum
     fig, ax = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
@@ -148,7 +141,7 @@ def write_figures(out_dir: str | Path, sim: dict, series: dict, summary: dict) -
     for i in range(n):
         ax[0].plot(t, series["theta_err"][:, i], lw=1.0, label=f"joint {i + 1}")
         ax[1].plot(t, sim["tau"][:, i], lw=1.0, label=f"joint {i + 1}")
-    u = "deg" if all(x == "deg" for x in units) else "deg | m"
+    u = " | ".join(dict.fromkeys(units)) or "SI"
     ax[0].set_ylabel(f"theta MuJoCo - planned [{u}]")
     ax[0].set_title(f"joint tracking at the samples, max {summary['max_joint_tracking_error']:.2g} {u}", fontsize=9)
     ax[0].legend(fontsize=8, ncol=min(n, 6))

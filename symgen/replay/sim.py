@@ -46,7 +46,6 @@ from .interp import joint_interpolant
 from .trajectory import Trajectory
 
 
-
 class ComputedTorque:
     """MuJoCo model + data of a robot and the computed-torque control law."""
 
