@@ -22,8 +22,9 @@ from symgen.nlp.config import NLPOptions, load_nlp_scenario, parse_nlp_scenario_
 from symgen.nlp.optimize import NLPStatus, optimize
 from symgen.nlp.problem import Transcription
 from symgen.nlp.verify import JointTable, integrate
+from symgen import runlog
+from symgen.planning.backends import run as run_backend
 from symgen.planning.output import summarize
-from symgen.planning.planner import run_python
 from symgen.planning.scenario import ScenarioError, load_scenario
 from symgen.rotations import euler_zyx_to_matrix, quat_to_euler_zyx_deg
 
@@ -89,7 +90,7 @@ def test_min_disturbance_acceptance(min_disturbance):
     assert np.allclose(sc.theta0, sc41.theta0) and np.allclose(sc.quat0, sc41.quat0)
     assert np.allclose(sc.p_target, sc41.p_target) and np.allclose(sc.R_target, sc41.R_target)
     # mode 1's straight-line DLS result, t_f 20 s, as symgen plan summarizes it
-    dls = np.abs(summarize(sc41, run_python(sc41), "python")["base_euler_zyx_max_change_deg"])
+    dls = np.abs(summarize(sc41, run_backend(sc41, "python"), "python")["base_euler_zyx_max_change_deg"])
     assert dls.max() > 1.0                                  # the paper's drift of a few degrees
     v = res.summary["verification"]
     assert v["passed"]
@@ -108,7 +109,7 @@ def test_outputs_match_symgen_plan(tmp_path, min_disturbance):
 
     nsc, res = min_disturbance
     sc41 = load_scenario("paper-4.1")
-    plan_keys = set(summarize(sc41, run_python(sc41), "python"))
+    plan_keys = set(summarize(sc41, run_backend(sc41, "python"), "python"))
     assert plan_keys <= set(res.summary)
     from symgen.nlp.cli import write_knots_csv
     from symgen.planning.output import write_trajectory_csv
@@ -128,10 +129,51 @@ def test_run_log_matches_planner():
 
     nsc = load_nlp_scenario("paper-nlp-min-disturbance")
     sc = nsc.scenario
-    log = run_python(sc)
+    log = run_backend(sc, "python")
     mine = run_log(nsc, log["t"], log["theta"], log["qdot"], log["quat"], sc.quat0)
     for k in ("p_e", "R_e", "p_d", "R_d", "b", "Aqdot"):
         assert np.abs(mine[k][:-1] - log[k][:-1]).max() <= 1e-12, k
+
+
+# ---------------------------------------------------------------- run logs
+
+
+def test_run_log_written_and_replayed(tmp_path, capsys):
+    """symgen optimize warm-started from a planner run log (paper-4.1, the same start, target
+    and horizon) writes DIR/runlog.npz (backend "nlp"), which `symgen simulate --runlog DIR`
+    replays on its exact piecewise-quadratic joint path."""
+    sc41 = load_scenario("paper-4.1")
+    planned = runlog.save(tmp_path / "plan", run_backend(sc41, "python"), robot=sc41.robot, scenario=sc41,
+                          backend="python")
+    rc, s = _cli(SCENARIOS / "paper-nlp-min-disturbance.toml", tmp_path / "out", warm_start=planned.parent)
+    assert rc == 0, s["message"]
+    ws = s["nlp"]["warm_start"]
+    assert ws["used"] == "dls" and ws["requested"] == "runlog" and ws["dls_source"] == str(planned)
+    rl = runlog.load(tmp_path / "out")
+    m = rl.meta
+    assert (m["backend"], m["status"], m["status_code"], m["scenario"]) == ("nlp", "OK", 0, "paper-nlp-min-disturbance")
+    assert m["dt"] == s["verification"]["dt_s"] and rl.robot.sha256 == sc41.robot.sha256
+    assert rl.t[-1] == pytest.approx(20.0) and rl.complete
+    np.testing.assert_allclose(rl.p_e[-1], s["ee_final_position_m"], rtol=1e-11, atol=0)
+
+    pytest.importorskip("mujoco")
+    from symgen.cli import main as symgen_main
+
+    assert symgen_main(["simulate", "--runlog", str(tmp_path / "out"), "--out", str(tmp_path / "sim"),
+                        "--no-figures"]) == 0
+    r = json.loads((tmp_path / "sim" / "replay_summary.json").read_text())
+    assert r["producer"] == "nlp" and r["interpolation"] == "hermite" and r["rows"] == len(rl.t)
+    # the NLP's base is still to 1e-3 deg; MuJoCo agrees with its RK4 prediction far closer
+    assert r["max_base_attitude_diff_deg"] <= 1e-5, r["max_base_attitude_diff_deg"]
+
+    # a run of another horizon is refused as a warm start, before any solving
+    other = runlog.save(tmp_path / "other", runlog.load(planned).head(501))
+    capsys.readouterr()
+    assert cli_run(__import__("argparse").Namespace(
+        scenario="paper-nlp-min-disturbance", out=tmp_path / "x", no_figures=True, verbose=False,
+        warm_start=other)) == 2
+    assert (f"{other}: warm start: not a run of paper-nlp-min-disturbance: it ends at t = 5 s, "
+            "the scenario at t_f = 20 s") in capsys.readouterr().err
 
 
 # ---------------------------------------------------------------- infeasible requests
@@ -147,10 +189,11 @@ def _variant(tmp_path, base: str, replace: dict[str, str], name="variant.toml") 
     return p
 
 
-def _cli(scenario: Path, out: Path) -> tuple[int, dict]:
+def _cli(scenario: Path, out: Path, warm_start: Path | None = None) -> tuple[int, dict]:
     import argparse
 
-    rc = cli_run(argparse.Namespace(scenario=str(scenario), out=out, no_figures=True, verbose=False))
+    rc = cli_run(argparse.Namespace(scenario=str(scenario), out=out, no_figures=True, verbose=False,
+                                    warm_start=warm_start))
     return rc, json.loads((out / "summary.json").read_text())
 
 

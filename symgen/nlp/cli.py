@@ -1,7 +1,10 @@
 """`symgen optimize --scenario NAME_OR_PATH --out DIR`: optimize a whole path with IPOPT,
-verify it by an independent integration and write what `symgen plan` writes
-(trajectory.csv, summary.json, figures) plus knots.csv, the optimized joint table that
-the C playback (runtime_c/src/symgen_playback.c) interpolates."""
+verify it by an independent integration and write what `symgen plan` writes (runlog.npz
+for the tools, backend "nlp": the verified trajectory, which `symgen simulate --runlog DIR`
+replays; trajectory.csv, summary.json and figures for people) plus knots.csv, the
+optimized joint table that the C playback (runtime_c/src/symgen_playback.c) interpolates.
+`--warm-start RUNLOG` starts IPOPT from a planner run log (`symgen plan` output) instead of
+the scenario's own warm start."""
 from __future__ import annotations
 
 import sys
@@ -9,8 +12,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..planning.output import joint_scale, write_summary, write_trajectory_csv
-from ..planning.scenario import ScenarioError, available_scenarios
+from .. import runlog
+from ..errors import InputFileError
+from ..joints import display_scales
+from ..planning.output import write_summary, write_trajectory_csv
+from ..planning.scenario import available_scenarios
 from .config import load_nlp_scenario
 from .optimize import NLPStatus, optimize
 
@@ -21,7 +27,10 @@ def add_arguments(p):
                    help="shipped NLP scenario name (" + ", ".join(shipped) + ") or path to a scenario TOML "
                         "file with an [nlp] table")
     p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
-    p.add_argument("--no-figures", action="store_true", help="write only the CSV files and summary.json")
+    p.add_argument("--no-figures", action="store_true", help="write only runlog.npz, the CSV files and summary.json")
+    p.add_argument("--warm-start", type=Path, default=None, metavar="RUNLOG",
+                   help="start from this planner run log (runlog.npz of `symgen plan` on the same scenario, "
+                        "or its folder) instead of the scenario's [nlp].warm_start")
     p.add_argument("--verbose", action="store_true", help="print IPOPT's iteration log")
     p.add_argument("--c-playback", action="store_true",
                    help="also play the optimized joint table in the C runtime (symgen_playback.c, built with "
@@ -41,7 +50,7 @@ def write_knots_csv(path: Path, nsc, sol) -> Path:
     """The optimized joint table: knot times, theta (deg), qdot (deg/s) and the constant
     qddot of the interval that starts at the knot (deg/s^2; 0 on the last row); prismatic
     joints in m, m/s, m/s^2."""
-    js = joint_scale(nsc.scenario)
+    js = display_scales(nsc.scenario.robot.joint_kinds)
     qdd = np.vstack([sol.qddot, np.zeros((1, sol.qddot.shape[1]))])
     table = np.column_stack([sol.t, sol.theta * js, sol.qdot * js, qdd * js])
     with path.open("w") as f:
@@ -84,19 +93,31 @@ def _fmt(v):
     return str(v)
 
 
+def write_runlog(path: Path, nsc, res) -> Path:
+    """DIR/runlog.npz: the verified trajectory (res.log) in SI units, backend "nlp", the NLP's
+    final status, the verification's time step."""
+    ver = res.summary["verification"]
+    return runlog.save(path, res.log, robot=nsc.scenario.robot, scenario=nsc.scenario, backend="nlp",
+                       dt=ver["dt_s"], status=res.status.name, status_code=int(res.status))
+
+
 def run(args) -> int:
     try:
         nsc = load_nlp_scenario(args.scenario)
-    except (ScenarioError, FileNotFoundError) as e:
+        warm = None
+        if getattr(args, "warm_start", None) is not None:
+            warm = runlog.load(args.warm_start)
+        res = optimize(nsc, verbose=args.verbose, planned=warm)
+    except (InputFileError, FileNotFoundError) as e:
         print(f"symgen optimize: {e}", file=sys.stderr)
         return 2
-    res = optimize(nsc, verbose=args.verbose)
     if getattr(args, "c_playback", False) and res.solution is not None and res.log is not None:
         res.summary["c_playback"] = c_playback(nsc, res, args.build_dir, args.generated_dir)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     written = []
     if res.log is not None:
+        written.append(write_runlog(out / runlog.FILENAME, nsc, res))
         written.append(write_trajectory_csv(out / "trajectory.csv", nsc.scenario, res.log))
     if res.solution is not None:
         written.append(write_knots_csv(out / "knots.csv", nsc, res.solution))

@@ -1,5 +1,5 @@
 """Run one NLP scenario: reachability check, warm start, IPOPT, independent verification,
-and the planner-compatible run log and summary (symgen.planning.output)."""
+and the planner-compatible run log (symgen.runlog) and summary (symgen.planning.output)."""
 from __future__ import annotations
 
 import dataclasses
@@ -10,8 +10,10 @@ from enum import IntEnum
 
 import numpy as np
 
+from .. import runlog
+from ..planning.backends import run as run_backend
 from ..planning.output import rotation_angles_deg, summarize, wrap_deg
-from ..planning.planner import Planner, Status, run_python
+from ..planning.planner import Planner
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix, rotation_axis_angle
 from . import warmstart
 from .config import NLPScenario
@@ -74,30 +76,52 @@ def reach_bound(robot) -> float:
     system CoM): |p_e - r_0| <= L = |b_0| + sum(|a_i| + |b_i|) (+ prismatic travel) and
     |r_0| <= (m_arm / M) L, since r_0 = -sum m_i (r_i - r_0) / M."""
     L = float(np.linalg.norm(robot.b0))
-    for l in robot.links:
+    for l, kind in zip(robot.links, robot.joint_kinds):
         L += float(np.linalg.norm(l.a) + np.linalg.norm(l.b))
-        if l.joint == "prismatic":
+        if kind.translates:
             L += max(abs(l.limits[0]), abs(l.limits[1]))
     m_arm = robot.total_mass - robot.base.mass
     return L * (1.0 + m_arm / robot.total_mass)
 
 
-def warm_start(nsc: NLPScenario, tr: Transcription):
-    """Knot arrays for IPOPT and a description of where they came from."""
-    sc, o, tg = nsc.scenario, nsc.nlp, tr.tg
-    info = {"requested": o.warm_start}
-    if o.warm_start == "dls":
+def planner_run(nsc: NLPScenario, planned: runlog.RunLog | None = None) -> tuple[runlog.RunLog, dict]:
+    """The DLS planner's run of the scenario as a RunLog: `planned` (a run log of `symgen plan`,
+    checked to be of this scenario's robot, start and horizon) or the Python reference planner
+    run in-process (symgen.planning.backends.run). Returns (run log, info)."""
+    sc = nsc.scenario
+    if planned is None:
         t0 = time.perf_counter()
-        log = run_python(sc)
-        info["dls_time_s"] = time.perf_counter() - t0
-        status = Status(int(log["status"][-1]))
-        info["dls_status"] = status.name
-        if status == Status.OK and len(log["t"]) == sc.steps + 1:
-            eul = np.degrees(np.array([matrix_to_euler_zyx(quat_to_matrix(q)) for q in log["quat"]]))
+        planned = runlog.make(run_backend(sc, "python"), robot=sc.robot, scenario=sc, backend="python")
+        return planned, {"dls_time_s": time.perf_counter() - t0, "dls_source": "python reference planner"}
+    why = None
+    if planned.robot_sha256 != sc.robot.sha256:
+        why = f"robot sha256 {planned.robot_sha256[:12]}... is not the scenario robot's {sc.robot.sha256[:12]}..."
+    elif not np.allclose(planned.theta[0], sc.theta0, rtol=0, atol=1e-12) or \
+            not np.allclose(planned.quat[0], sc.quat0, rtol=0, atol=1e-12):
+        why = "its first row is not the scenario's start (theta0, quat0)"
+    elif planned.complete and abs(planned.t[-1] - sc.t_f) > 1e-9 * max(1.0, sc.t_f):
+        why = f"it ends at t = {planned.t[-1]:g} s, the scenario at t_f = {sc.t_f:g} s"
+    if why:
+        raise runlog.RunLogError(planned.source, "warm start", f"not a run of {sc.name}: {why}")
+    return planned, {"dls_source": planned.source, "dls_backend": planned.backend}
+
+
+def warm_start(nsc: NLPScenario, tr: Transcription, planned: runlog.RunLog | None = None):
+    """Knot arrays for IPOPT and a description of where they came from. `planned`: the
+    planner's run log to start from (default: run the reference planner)."""
+    sc, o, tg = nsc.scenario, nsc.nlp, tr.tg
+    info = {"requested": o.warm_start if planned is None else "runlog"}
+    if o.warm_start == "dls" or planned is not None:
+        log, more = planner_run(nsc, planned)
+        info.update(more)
+        code = int(log.status[-1])
+        info["dls_status"] = runlog.status_name(code)
+        if log.complete and abs(log.t[-1] - sc.t_f) <= 1e-9 * max(1.0, sc.t_f):
+            eul = np.degrees(np.array([matrix_to_euler_zyx(quat_to_matrix(q)) for q in log.quat]))
             info["dls_base_euler_zyx_max_change_deg"] = np.abs(wrap_deg(eul - eul[0])).max(axis=0).tolist()
             info["used"] = "dls"
-            return warmstart.from_samples(tr, log["t"], log["qdot"]), info
-        info["fallback_reason"] = f"the DLS run stopped at t = {log['t'][-1]:.2f} s with {status.name}"
+            return warmstart.from_samples(tr, log.t, log.qdot), info
+        info["fallback_reason"] = f"the DLS run stopped at t = {log.t[-1]:.2f} s with {info['dls_status']}"
     quat_ik = tg.quat_base_target if o.problem == "pose+base" else tg.quat0
     theta_f = warmstart.static_ik(tr, quat_ik, tg.theta0, tg.p_target, tg.R_target)
     info["used"] = "interpolate"
@@ -253,7 +277,9 @@ def _base_summary(nsc: NLPScenario, status: NLPStatus, message: str) -> dict:
     }
 
 
-def optimize(nsc: NLPScenario, verbose: bool = False) -> Result:
+def optimize(nsc: NLPScenario, verbose: bool = False, planned: runlog.RunLog | None = None) -> Result:
+    """Solve, verify and summarise one NLP scenario. `planned`: a planner run log to warm-start
+    from (default: the scenario's [nlp].warm_start; "dls" runs the reference planner)."""
     sc, o = nsc.scenario, nsc.nlp
     tg = targets_of(nsc)
     bound = reach_bound(sc.robot)
@@ -265,7 +291,7 @@ def optimize(nsc: NLPScenario, verbose: bool = False) -> Result:
     t_setup = time.perf_counter()
     tr = Transcription(sc.model, tg, o)
     t_setup = time.perf_counter() - t_setup
-    ws, ws_info = warm_start(nsc, tr)
+    ws, ws_info = warm_start(nsc, tr, planned)
     presolve = None
     if o.problem != "pose+base" and o.deviation == "max" and o.presolve == "integral":
         # the max problem (an epigraph over every angle and knot) converges faster and to a
