@@ -97,57 +97,23 @@ class RunLog:
     def __contains__(self, key):
         return key in self.arrays
 
-    @property
-    def t(self) -> np.ndarray:
-        return self.arrays["t"]
-
-    @property
-    def theta(self) -> np.ndarray:
-        return self.arrays["theta"]
-
-    @property
-    def qdot(self) -> np.ndarray:
-        return self.arrays["qdot"]
-
-    @property
-    def quat(self) -> np.ndarray:
-        return self.arrays["quat"]
-
-    @property
-    def status(self) -> np.ndarray:
-        return self.arrays["status"]
-
-    @property
-    def p_e(self) -> np.ndarray:
-        return self.arrays["p_e"]
-
-    @property
-    def R_e(self) -> np.ndarray:
-        return self.arrays["R_e"]
-
-    @property
-    def mode(self) -> int | None:
-        return self.meta["mode"]
+    # the arrays the tools read, and the metadata entries, as attributes
+    t = property(lambda self: self.arrays["t"])
+    status = property(lambda self: self.arrays["status"])
+    theta = property(lambda self: self.arrays["theta"])
+    qdot = property(lambda self: self.arrays["qdot"])
+    quat = property(lambda self: self.arrays["quat"])
+    p_e = property(lambda self: self.arrays["p_e"])
+    R_e = property(lambda self: self.arrays["R_e"])
+    robot_sha256 = property(lambda self: self.meta["robot_sha256"])
+    robot_path = property(lambda self: self.meta["robot_path"])
+    backend = property(lambda self: self.meta["backend"])
+    scenario = property(lambda self: self.meta["scenario"])
+    mode = property(lambda self: self.meta["mode"])
 
     @property
     def n(self) -> int:
         return int(self.theta.shape[1])
-
-    @property
-    def robot_sha256(self) -> str:
-        return self.meta["robot_sha256"]
-
-    @property
-    def robot_path(self) -> str:
-        return self.meta["robot_path"]
-
-    @property
-    def backend(self) -> str:
-        return self.meta["backend"]
-
-    @property
-    def scenario(self) -> str | None:
-        return self.meta["scenario"]
 
     @property
     def complete(self) -> bool:
