@@ -356,6 +356,9 @@ def save(path, log, *, robot: Robot | None = None, scenario=None, backend: str |
             np.savez_compressed(fh, **rl.arrays, **{META_KEY: np.array(json.dumps(rl.meta))})
             fh.flush()
             os.fsync(fh.fileno())
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)        # mkstemp makes 0600; give what open() would
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -85,6 +85,9 @@ def test_round_trip(saved, planned, robot_copy):
     assert m["dt"] == sc.dt and m["mode"] == sc.mode == 1
     assert r.complete and r.n == 6 and r.t.shape == (sc.steps + 1,)
     assert [p.name for p in saved.parent.iterdir()] == ["runlog.npz"]      # no temp file left
+    plain = saved.parent.parent / "plain.txt"
+    plain.write_text("")
+    assert saved.stat().st_mode & 0o777 == plain.stat().st_mode & 0o777     # not mkstemp's 0600
 
 
 def test_save_is_atomic_on_failure(saved, planned):
