@@ -269,6 +269,14 @@ def test_nlp_table_validation():
     assert "[nlp]" in str(e.value)
     for name in ("paper-nlp-pose-base", "paper-nlp-min-disturbance", "paper-nlp-track"):
         assert load_nlp_scenario(name).scenario.mode == 1
+    # joint values in the table are in the joints' display units (deg/s^2 for revolute joints)
+    acc = [10.0, 20.0, 30.0, 40.0, 50.0, 60.0]
+    nsc = parse_nlp_scenario_text(text.replace('problem = "pose+base"', f'problem = "pose+base"\naccel_limit_deg_s2 = {acc}'),
+                                  base_dir=SCENARIOS)
+    np.testing.assert_allclose(nsc.nlp.accel_limit, np.radians(acc), rtol=1e-15, atol=0)
+    with pytest.raises(ScenarioError, match=r"nlp.accel_limit_deg_s2: must be a number or a list of 6"):
+        parse_nlp_scenario_text(text.replace('problem = "pose+base"', 'problem = "pose+base"\naccel_limit_deg_s2 = [1.0]'),
+                                base_dir=SCENARIOS)
 
 
 # ---------------------------------------------------------------- C playback

@@ -41,7 +41,6 @@ from pathlib import Path
 
 import numpy as np
 
-from ..joints import display_scales
 from ..planning.scenario import Scenario, ScenarioError, parse_scenario, resolve_scenario_path
 from ..rotations import euler_zyx_deg_to_quat
 
@@ -124,10 +123,10 @@ def _positive(c, v, fld):
     return x
 
 
-def parse_nlp_table(t, n: int, display_scale: np.ndarray) -> tuple[dict, list]:
+def parse_nlp_table(t, n: int, kinds) -> tuple[dict, list]:
     """Validate the [nlp] table; returns (keyword arguments of NLPOptions, problems).
-    `display_scale`: per-joint SI -> display factors (symgen.joints.display_scales), the
-    units the table's joint values are written in (deg for revolute joints, m for prismatic)."""
+    `kinds`: the robot's joint kinds (symgen.joints), whose display units the table's joint
+    values are written in (deg for revolute joints, m for prismatic)."""
     c: list[tuple[str, str]] = []
     if not isinstance(t, dict):
         return {}, [("nlp", f"must be a table [nlp], got {type(t).__name__}")]
@@ -202,7 +201,7 @@ def parse_nlp_table(t, n: int, display_scale: np.ndarray) -> tuple[dict, list]:
         else:
             xs = [_positive(c, x, f"nlp.accel_limit_deg_s2[{i}]") for i, x in enumerate(vals)]
             if all(x is not None for x in xs):
-                kw["accel_limit"] = np.array(xs, dtype=float) / display_scale
+                kw["accel_limit"] = np.array([k.from_display(float(x)) for k, x in zip(kinds, xs)])
     return {k: v for k, v in kw.items() if v is not None}, c
 
 
@@ -220,7 +219,7 @@ def parse_nlp_scenario(data: dict, source: str, base_dir: Path) -> NLPScenario:
         raise ScenarioError(source, problems)
     if scenario is not None:
         robot = scenario.robot
-        kw, more = parse_nlp_table(nlp_table, robot.n, display_scales(robot.joint_kinds))
+        kw, more = parse_nlp_table(nlp_table, robot.n, robot.joint_kinds)
         problems.extend(more)
         if scenario.mode != 1:
             problems.append(("mode", "an NLP scenario's planner part is the DLS warm start and must be mode 1 "
