@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import re
 from pathlib import Path
 
 import casadi as ca
@@ -463,11 +464,15 @@ def test_playback_c_unit(tmp_path, defs):
     (tmp_path / "harness.c").write_text(PLAYBACK_HARNESS)
     warn = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wconversion", "-Wshadow", "-Wdouble-promotion", "-Werror"]
     # the playback itself with the flight flags
-    subprocess.run([cc, *warn, *defs.split(), f"-I{rt / 'include'}", "-c", str(rt / "src" / "symgen_playback.c"),
+    inc = [f"-I{rt / 'include'}", f"-I{rt / 'src'}"]      # public and private (src/internal.h) headers
+    subprocess.run([cc, *warn, *defs.split(), *inc, "-c", str(rt / "src" / "symgen_playback.c"),
                     "-o", str(tmp_path / "pb.o")], check=True)
     san = ["-g", "-O1", "-fsanitize=address,undefined", "-fno-sanitize-recover=all"]
-    srcs = [str(p) for p in sorted((rt / "src").glob("*.c"))] + [str(rt / "tests" / "toy_model.c"), str(tmp_path / "harness.c")]
-    cmd = [cc, "-std=c99", *defs.split(), f"-I{rt / 'include'}", f"-I{rt / 'tests'}", *srcs, "-o", str(tmp_path / "h"), "-lm"]
+    mk = rt / "sources.mk"     # the one runtime source list (its glob until the runtime branch lands)
+    runtime = ([rt / s for s in re.findall(r"(?m)^\s+(src/\S+\.c)", mk.read_text())] if mk.is_file()
+               else sorted((rt / "src").glob("*.c")))
+    srcs = [str(p) for p in runtime] + [str(rt / "tests" / "toy_model.c"), str(tmp_path / "harness.c")]
+    cmd = [cc, "-std=c99", *defs.split(), *inc, f"-I{rt / 'tests'}", *srcs, "-o", str(tmp_path / "h"), "-lm"]
     if subprocess.run(cmd[:1] + san + cmd[1:], capture_output=True).returncode != 0:
         subprocess.run(cmd, check=True)      # no sanitizer runtime on this machine
     proc = subprocess.run([str(tmp_path / "h")], capture_output=True, text=True)
