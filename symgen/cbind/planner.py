@@ -31,6 +31,7 @@ import numpy as np
 
 from ..planning.modes import Mode
 from .library import CError, Library, load
+from .validate import check_config
 
 ALIASES = {"lam": "lambda", "quat_target": "quat_base_target"}
 REQUIRED = ("mode", "damping", "dt", "t_f", "t_s", "epsilon")
@@ -39,6 +40,15 @@ RUN_LOG_KEYS = ("t", "status", "theta", "qdot", "quat", "p_e", "R_e", "b", "Aqdo
                 "lam", "sigma", "singular", "p_d", "R_d")
 
 _P = ctypes.c_void_p
+
+
+class ConfigError(CError):
+    """A config symgen_planner_init would refuse (symgen.cbind.validate): `field` is the
+    symgen_config_t field (or theta0, theta0[i], quat0), `why` the rule it breaks."""
+
+    def __init__(self, lib: Library, field: str, status_name: str, why: str):
+        self.field, self.why = field, why
+        super().__init__(f"config {field}: {why}", lib.statuses.get(status_name), status_name)
 
 
 def _library(lib) -> Library:
@@ -100,20 +110,21 @@ def _normalise(lib: Library, config: dict) -> dict:
 class CPlanner:
     """One initialised C planner (symgen_planner_t in a caller-owned buffer)."""
 
-    def __init__(self, lib, model_symbol: str, config: dict, theta0, quat0):
+    def __init__(self, lib, model_symbol: str, config: dict, theta0, quat0, limits=None):
         self.lib = lib = _library(lib)
         _declare(lib)
         self.model = lib.symbol(model_symbol)
         self.model_symbol = model_symbol
         theta0 = np.asarray(theta0, dtype=float).ravel()
-        if not 1 <= theta0.size <= lib.max_n:
-            raise CError(f"theta0 has {theta0.size} values; this build takes 1..{lib.max_n} joints",
-                         lib.statuses["SYMGEN_ERR_RANGE"], "SYMGEN_ERR_RANGE")
         quat0 = np.asarray(quat0, dtype=float).ravel()
         if quat0.size != 4:
-            raise CError(f"quat0 must have 4 entries, got {quat0.size}",
-                         lib.statuses["SYMGEN_ERR_RANGE"], "SYMGEN_ERR_RANGE")
+            raise ConfigError(lib, "quat0", "SYMGEN_ERR_RANGE", f"must have 4 entries, got {quat0.size}")
         cfg = _normalise(lib, config)
+        # symgen_planner_init's rules first, in Python, so a refusal names its field
+        probe = {"quat_base_target": quat0, "p_target": np.zeros(3), "R_target": np.eye(3), **cfg}
+        problems = check_config(lib, probe, theta0, quat0, *(limits or (None, None)))
+        if problems:
+            raise ConfigError(lib, *problems[0])
         self.mode = next((m for m in lib.modes if m.id == cfg["mode"]), None)   # None: init refuses
         self.n = theta0.size                    # checked against the model's n after init
         self._theta0 = lib.reals(np.concatenate([theta0, np.zeros(lib.max_n - theta0.size)]))
@@ -191,12 +202,14 @@ class CPlanner:
         return info
 
 
-def run(lib, model_symbol: str, config: dict, theta0, quat0) -> dict:
+def run(lib, model_symbol: str, config: dict, theta0, quat0, limits=None) -> dict:
     """Run the C planner from (theta0, quat0) to the end or the first failing step: the run
     log of docs/planner.md (one row per state k = 0..K; b and Aqdot the mode's m rows) plus
     the resolved targets p_target, R_target, quat_target. CError when the library, the
-    model symbol or the config is unusable (init's status attached)."""
-    P = CPlanner(lib, model_symbol, config, theta0, quat0)
+    model symbol or the config is unusable (init's status attached; ConfigError naming the
+    field when a rule of init is broken). limits: (lower, upper) of the model's joints, to
+    name a theta0 outside them before C is called."""
+    P = CPlanner(lib, model_symbol, config, theta0, quat0, limits)
     n, m = P.n, P.mode.m
     model_failed = P.lib.statuses["SYMGEN_ERR_MODEL"]
     rows = {key: [] for key in RUN_LOG_KEYS}

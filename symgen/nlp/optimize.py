@@ -12,6 +12,7 @@ import numpy as np
 
 from .. import runlog
 from ..planning.backends import run as run_backend
+from ..planning.preflight import REACH_MARGIN, reach_bound
 from ..planning.output import rotation_angles_deg, summarize, wrap_deg
 from ..reference.planner_numpy import Planner
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix, rotation_axis_angle
@@ -20,7 +21,6 @@ from .config import NLPScenario
 from .problem import Solution, Targets, Transcription
 from .verify import JointTable, integrate, quat_angle_deg
 
-REACH_MARGIN = 1.0 + 1e-9
 TUBE_SLACK = 0.02     # track: the verified path may leave the tube by 2 % between the checked times
 LIMIT_STATUSES = ("Maximum_Iterations_Exceeded", "Maximum_CpuTime_Exceeded", "Maximum_WallTime_Exceeded")
 INFEASIBLE_STATUSES = ("Infeasible_Problem_Detected",)
@@ -69,19 +69,6 @@ def targets_of(nsc: NLPScenario) -> Targets:
         t_f=sc.t_f, t_s=sc.t_s, lower=robot.lower_limits, upper=robot.upper_limits,
         rate_limit=robot.rate_limits, path=path,
     )
-
-
-def reach_bound(robot) -> float:
-    """An upper bound on |p_e| over all configurations and base attitudes (origin at the
-    system CoM): |p_e - r_0| <= L = |b_0| + sum(|a_i| + |b_i|) (+ prismatic travel) and
-    |r_0| <= (m_arm / M) L, since r_0 = -sum m_i (r_i - r_0) / M."""
-    L = float(np.linalg.norm(robot.b0))
-    for l, kind in zip(robot.links, robot.joint_kinds):
-        L += float(np.linalg.norm(l.a) + np.linalg.norm(l.b))
-        if kind.translates:
-            L += max(abs(l.limits[0]), abs(l.limits[1]))
-    m_arm = robot.total_mass - robot.base.mass
-    return L * (1.0 + m_arm / robot.total_mass)
 
 
 def planner_run(nsc: NLPScenario, planned: runlog.RunLog | None = None) -> tuple[runlog.RunLog, dict]:

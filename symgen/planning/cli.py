@@ -1,29 +1,77 @@
-"""`symgen plan --scenario NAME_OR_PATH [--backend python|c] --out DIR`: run a planning
-scenario, write trajectory.csv, summary.json and the figures, print the summary."""
+"""`symgen plan --scenario NAME_OR_PATH [--backend python|c] [--precision double|float] --out DIR`:
+run a planning scenario, write trajectory.csv, summary.json, runlog.npz and the figures
+(docs/output.md), print the summary; a stopped run says why on stderr.
+
+Bad input (scenario, robot, --out, generated folder, a target out of reach, a mode the robot
+cannot serve) is one line per problem on stderr, exit code 2, nothing written."""
 from __future__ import annotations
 
 import sys
 from pathlib import Path
 
+from .. import runlog
+from ..cbind.build import BuildError
+from ..cbind.library import CError
+from . import preflight
 from .backends import BACKENDS, run as run_backend
+from .generated import PRECISIONS, GeneratedError
+from .outdir import OutDirError, check_out_dir
 from .output import summarize, write_summary, write_trajectory_csv
 from .scenario import ScenarioError, available_scenarios, load_scenario
+
+PROG = "symgen plan"
 
 
 def add_arguments(p):
     p.add_argument("--scenario", required=True,
                    help="shipped scenario name (" + ", ".join(available_scenarios()) + ") or path to a scenario TOML file")
-    p.add_argument("--backend", choices=BACKENDS, default="python",
+    p.add_argument("--backend", choices=BACKENDS, default=None,
                    help="planner: 'c' runs the C runtime (the implementation flight code uses, built "
                         "with the robot's generated model); 'python' runs the numpy reference planner "
                         "(symgen/reference/planner_numpy.py: the same algorithm written for clarity, agreeing "
-                        "with C to rounding times the task matrix's conditioning) (default: python)")
+                        "with C to rounding times the task matrix's conditioning) (default: python, "
+                        "c with --precision float)")
+    p.add_argument("--precision", choices=PRECISIONS, default="double",
+                   help="C backend: the precision of the model and runtime build (float: the single-precision "
+                        "build flight code may use, run on this computer) (default: double)")
     p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
-    p.add_argument("--no-figures", action="store_true", help="write only trajectory.csv and summary.json")
+    p.add_argument("--no-figures", action="store_true", help="write only trajectory.csv, summary.json and runlog.npz")
     p.add_argument("--build-dir", type=Path, default=None, help="C backend: the build cache folder (default $SYMGEN_CACHE_DIR or ~/.cache/symgen/cbind; "
                         "libraries are named by a hash of their sources and flags)")
     p.add_argument("--generated-dir", type=Path, default=None,
-                   help="C backend: the robot's generated model folder (default generated/<robot>)")
+                   help="C backend: the robot's generated model folder (default: the first of "
+                        "<scenario folder>/generated/<robot>[_float], <robot file folder>/generated/..., "
+                        "<repository>/generated/... when run from a checkout, else generated into the user "
+                        "cache; docs/planner.md)")
+
+
+def _backend(args) -> str:
+    backend = args.backend or ("c" if args.precision == "float" or args.generated_dir is not None else "python")
+    if backend == "python" and args.precision != "double":
+        raise _Usage(f"--precision {args.precision} needs --backend c (the python reference planner computes in double)")
+    if backend == "python" and args.generated_dir is not None:
+        raise _Usage("--generated-dir is for --backend c (the python backend builds its model in memory)")
+    return backend
+
+
+class _Usage(ValueError):
+    pass
+
+
+def _lines(e: BaseException) -> list[str]:
+    if isinstance(e, ScenarioError):
+        return [f"{e.source}: {fld}: {why}" for fld, why in e.problems]
+    if isinstance(e, BuildError):   # the compiler's output is long: its first error line
+        text = str(e).splitlines()
+        first = next((line for line in text if "error" in line), text[-1] if text else "")
+        return [f"the C build failed: {text[0] if text else ''} {first.strip()}".strip()]
+    return [line for line in str(e).splitlines() if line.strip()][:1] or [type(e).__name__]
+
+
+def _fail(e: BaseException) -> int:
+    for line in _lines(e):
+        print(f"{PROG}: {line}", file=sys.stderr)
+    return 2
 
 
 def _fmt(v):
@@ -36,23 +84,28 @@ def _fmt(v):
 
 def run(args) -> int:
     try:
+        check_out_dir(args.out)
+        backend = _backend(args)
         sc = load_scenario(args.scenario)
-    except (ScenarioError, FileNotFoundError) as e:
-        print(f"symgen plan: {e}", file=sys.stderr)
-        return 2
-    try:
-        log = run_backend(sc, args.backend, build_dir=args.build_dir, generated_dir=args.generated_dir)
-    except (FileNotFoundError, RuntimeError, OSError) as e:
-        print(f"symgen plan: the {args.backend} backend failed: {e}", file=sys.stderr)
-        return 2
+        preflight.check(sc)
+        log = run_backend(sc, backend, build_dir=args.build_dir, generated_dir=args.generated_dir,
+                          precision=args.precision)
+    except (OutDirError, _Usage, ScenarioError, FileNotFoundError, GeneratedError, BuildError, CError) as e:
+        return _fail(e)
+    label = backend if args.precision == "double" else f"{backend}-{args.precision}"
+    summary = summarize(sc, log, label)
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    summary = summarize(sc, log, args.backend)
-    written = [write_trajectory_csv(out / "trajectory.csv", sc, log), write_summary(out / "summary.json", summary)]
-    if not args.no_figures:
-        from .figures import write_figures
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        written = [write_trajectory_csv(out / "trajectory.csv", sc, log), write_summary(out / "summary.json", summary),
+                   runlog.save(out / runlog.FILENAME, log, robot=sc.robot, scenario=sc, backend=label)]
+        if not args.no_figures:
+            from .figures import write_figures
 
-        written += write_figures(out, sc, log)
+            written += write_figures(out, sc, log)
+    except OSError as e:
+        print(f"{PROG}: --out {out}: cannot write: {e.strerror or e}", file=sys.stderr)
+        return 2
     keys = ["scenario", "backend", "mode", "status", "steps", "t_end_s", "base_euler_zyx_max_change_deg",
             "base_euler_zyx_final_deg", "base_final_attitude_error_deg", "ee_final_position_error_m",
             "ee_final_orientation_error_deg", "max_joint_rate_deg_s", "min_conditioning", "max_damping",
@@ -60,4 +113,6 @@ def run(args) -> int:
     for k in keys:
         print(f"{k:32s} {_fmt(summary[k])}")
     print("wrote " + ", ".join(str(p) for p in written))
+    if summary["stop"] is not None:
+        print(f"{PROG}: {sc.source}: {summary['stop']['message']}", file=sys.stderr)
     return 0 if summary["complete"] else 1

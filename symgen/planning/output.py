@@ -6,10 +6,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..joints import display_scales
+from ..joints import REVOLUTE, display_scales
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix
 from ..reference.planner_numpy import Status
 from .scenario import Scenario
+from .stops import stop_report
 
 
 def euler_zyx_deg_rows(R: np.ndarray) -> np.ndarray:
@@ -40,13 +41,25 @@ def joint_scale(sc: Scenario) -> np.ndarray:
     return display_scales(sc.robot.joint_kinds)
 
 
-def columns(n: int, m: int = 6) -> list[str]:
-    """trajectory.csv columns for n joints and a task of dimension m (6 in the paper's modes)."""
-    return (["t", "status"] + [f"theta_{i + 1}" for i in range(n)] + [f"qdot_{i + 1}" for i in range(n)]
+def unit_suffix(unit: str) -> str:
+    """A unit as a column-name suffix: "deg" -> "_deg", "deg/s" -> "_deg_s", "m/s" -> "_m_s"."""
+    return "_" + unit.replace("/", "_")
+
+
+def columns(n: int, m: int = 6, kinds=None) -> list[str]:
+    """trajectory.csv columns (docs/output.md) for n joints of `kinds` (JointKind, default
+    all revolute) and a task of dimension m (6 in the paper's modes); every name ends in its
+    unit (joint columns: the kind's display unit, deg / deg/s or m / m/s)."""
+    kinds = tuple(kinds) if kinds is not None else (REVOLUTE,) * n
+    if len(kinds) != n:
+        raise ValueError(f"{len(kinds)} joint kinds for {n} joints")
+    theta = [f"theta_{i + 1}{unit_suffix(k.display_unit)}" for i, k in enumerate(kinds)]
+    qdot = [f"qdot_{i + 1}{unit_suffix(k.display_rate_unit)}" for i, k in enumerate(kinds)]
+    return (["t_s", "status"] + theta + qdot
             + ["q_w", "q_x", "q_y", "q_z", "base_z_deg", "base_y_deg", "base_x_deg",
-               "pe_x", "pe_y", "pe_z", "ee_z_deg", "ee_y_deg", "ee_x_deg"]
+               "pe_x_m", "pe_y_m", "pe_z_m", "ee_z_deg", "ee_y_deg", "ee_x_deg"]
             + [f"b_{i + 1}" for i in range(m)] + [f"Aqdot_{i + 1}" for i in range(m)]
-            + ["lambda", "sigma_min", "singular_region", "pd_x", "pd_y", "pd_z",
+            + ["lambda", "sigma_min", "singular_region", "pd_x_m", "pd_y_m", "pd_z_m",
                "ed_z_deg", "ed_y_deg", "ed_x_deg"])
 
 
@@ -64,7 +77,7 @@ def trajectory_table(sc: Scenario, log: dict) -> np.ndarray:
 def write_trajectory_csv(path: str | Path, sc: Scenario, log: dict) -> Path:
     path = Path(path)
     table = trajectory_table(sc, log)
-    cols = columns(sc.robot.n, np.shape(log["b"])[1])
+    cols = columns(sc.robot.n, np.shape(log["b"])[1], sc.robot.joint_kinds)
     ints = {cols.index("status"), cols.index("singular_region")}
     with path.open("w") as f:
         f.write(",".join(cols) + "\n")
@@ -141,6 +154,8 @@ def summarize(sc: Scenario, log: dict, backend: str) -> dict:
         "epsilon": sc.epsilon,
         "lambda": sc.lam if sc.damping == "constant" else None,
         "lambda_max": sc.lambda_max if sc.damping == "adaptive" else None,
+        # why a stopped run stopped (symgen.planning.stops; null for a complete run)
+        "stop": stop_report(sc, log),
     }
 
 

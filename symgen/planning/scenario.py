@@ -30,6 +30,9 @@ MODES = {m.id: m.description for m in DESCRIBED_MODES}
 DAMPING = ("constant", "adaptive", "none")
 INTEGRATORS = ("euler", "rk4")
 DT_MULTIPLE_RTOL = 1e-9
+# the most steps a run may have (refused before anything is allocated): at about 0.5 KiB a
+# row for a 6-joint arm the run log then needs ~0.5 GiB
+MAX_STEPS = 1_000_000
 
 TOP_KEYS = {"name", "description", "robot", "mode", "initial", "target", "timing", "solver"}
 # Tables other symgen commands read from the same file; the planner leaves them alone
@@ -149,6 +152,13 @@ class _Checker:
         if v not in options:
             return self.fail(fld, f"must be one of {', '.join(repr(o) for o in options)}, got {v!r}")
         return v
+
+
+def run_log_bytes(steps: float, robot: Robot | None) -> float:
+    """About how many bytes the run log of `steps` steps needs (float64 rows: t, status,
+    theta, qdot, quat, p_e, R_e, b, Aqdot (m = 6), lam, sigma, singular, p_d, R_d)."""
+    n = robot.n if robot is not None else 6
+    return (float(steps) + 1.0) * 8.0 * (1 + 1 + 2 * n + 4 + 3 + 9 + 2 * 6 + 3 + 3 + 9)
 
 
 def available_scenarios() -> list[str]:
@@ -277,8 +287,13 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
         if t_f is not None and t_s is not None and not 0 < t_s <= t_f / 2:
             t_s = c.fail("timing.t_s", f"blend time must satisfy 0 < t_s <= t_f / 2 = {t_f / 2:g}, got {t_s!r}")
         if t_f is not None and dt is not None:
-            steps = round(t_f / dt)
-            if steps < 1:
+            ratio = t_f / dt
+            steps = round(ratio) if ratio <= MAX_STEPS + 0.5 else 0
+            if ratio > MAX_STEPS + 0.5:
+                dt = c.fail("timing.dt", f"t_f / dt = {t_f:g} / {dt:g} = {ratio:.4g} steps, more than the "
+                                          f"{MAX_STEPS:,} a run may have (the run log is kept in memory, "
+                                          f"about {run_log_bytes(ratio, robot) / 2**30:.3g} GiB); use a larger dt")
+            elif steps < 1:
                 dt = c.fail("timing.dt", f"must not exceed t_f = {t_f:g}, got {dt!r}")
             elif abs(steps * dt - t_f) > DT_MULTIPLE_RTOL * t_f:
                 dt = c.fail("timing.dt", f"t_f = {t_f:g} is not a whole multiple of dt = {dt:g} "
@@ -354,4 +369,20 @@ def parse_scenario_text(text: str, source: str = "<string>", base_dir: str | Pat
 def load_scenario(name_or_path: str | Path) -> Scenario:
     """Load and validate a scenario by shipped name (e.g. 'paper-4.1') or TOML file path."""
     path = resolve_scenario_path(name_or_path)
-    return parse_scenario_text(path.read_text(), str(path), path.resolve().parent)
+    return parse_scenario_text(_read_text(path), str(path), path.resolve().parent)
+
+
+def _read_text(path: Path) -> str:
+    """The file's UTF-8 text; ScenarioError (one line) when it is unreadable, binary or not UTF-8."""
+    try:
+        data = path.read_bytes()
+    except OSError as e:
+        raise ScenarioError(str(path), [("<file>", f"cannot read it: {e.strerror or e}")]) from None
+    nul = data.find(b"\0")
+    if nul >= 0:
+        raise ScenarioError(str(path), [("<file>", f"is a binary file (NUL byte at offset {nul}), not a TOML text file")])
+    try:
+        return data.decode("utf-8").replace("\r\n", "\n")
+    except UnicodeDecodeError as e:
+        raise ScenarioError(str(path), [("<file>", f"is not UTF-8 text (byte 0x{data[e.start]:02x} at offset "
+                                                   f"{e.start}); save it as UTF-8")]) from None

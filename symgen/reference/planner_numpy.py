@@ -274,6 +274,10 @@ class Rates:
     lam: float = 0.0
     sigma: float = 0.0
     singular: int = 0
+    # what broke a limit (for the stop report): the joint rates that exceeded a rate limit
+    # (RATE_LIMIT, from the failing RK4 stage), the next joint values outside a joint limit
+    # (JOINT_LIMIT)
+    attempted: np.ndarray | None = None
 
 
 class Planner:
@@ -378,8 +382,9 @@ class Planner:
         if not (np.isfinite(Aqdot).all() and np.isfinite(w0).all()):
             fail.status = Status.NONFINITE
             return fail
-        status = Status.RATE_LIMIT if np.any(np.abs(qdot) > self.rate_limit) else Status.OK
-        return Rates(status, qdot, w0, b, Aqdot, f.lam, f.sigma, f.singular)
+        if np.any(np.abs(qdot) > self.rate_limit):
+            return Rates(Status.RATE_LIMIT, qdot, w0, b, Aqdot, f.lam, f.sigma, f.singular, attempted=qdot)
+        return Rates(Status.OK, qdot, w0, b, Aqdot, f.lam, f.sigma, f.singular)
 
     def step(self, quat, theta, k: int):
         """One step from (quat, theta) at t_k = k dt: (info, quat_next, theta_next, p_e, R_e),
@@ -405,7 +410,7 @@ class Planner:
                 q_c, theta_c = quat + c * k_quat[-1], theta + c * k_theta[-1]
                 ri = self.rates(q_c, theta_c, t + c)
                 if ri.status != Status.OK:
-                    r1.status = ri.status
+                    r1.status, r1.attempted = ri.status, ri.qdot
                     return r1, None, None, p_e, R_e
                 k_theta.append(ri.qdot)
                 k_quat.append(quat_rate(ri.w0, q_c))
@@ -417,7 +422,7 @@ class Planner:
             r1.status = Status.NONFINITE
             return r1, None, None, p_e, R_e
         if np.any((theta_n < self.lower) | (theta_n > self.upper)):
-            r1.status = Status.JOINT_LIMIT
+            r1.status, r1.attempted = Status.JOINT_LIMIT, theta_n
             return r1, None, None, p_e, R_e
         return r1, quat_n, theta_n, p_e, R_e
 

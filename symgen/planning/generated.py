@@ -1,0 +1,141 @@
+"""Which generated model folder the C backend builds with (docs/planner.md "The generated
+model folder").
+
+    folder, how = find_generated(sc, "float")                 # search order below
+    folder, how = find_generated(sc, "double", "my/xu2008")   # a given folder, checked
+
+With a folder given (`symgen plan --generated-dir DIR`) that folder is used. Otherwise the
+first of these that exists, for folder name F = <robot> (double) or <robot>_float (float),
+the names `symgen generate` and the repository use:
+
+1. <scenario file's folder>/generated/F
+2. <robot file's folder>/generated/F (when the robot file lives elsewhere)
+3. <repository>/generated/F, when symgen runs from a checkout (shipped robots)
+4. the user cache, <cache>/generated/F-<robot sha256[:16]>-<symgen version>, generated there
+   on first use (cache: $SYMGEN_CACHE_DIR/.., else $XDG_CACHE_HOME/symgen, else
+   ~/.cache/symgen), so a robot of one's own plans with the C backend without a
+   `symgen generate` step.
+
+A folder found or given must be symgen's output for this robot file and precision (its
+manifest.json's robot, robot_sha256 and precision); otherwise GeneratedError, one line
+saying what differs and how to fix it. Nothing is written except the cache entry of step 4.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from .. import __version__
+from .scenario import Scenario
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+PRECISIONS = ("double", "float")
+
+
+class GeneratedError(RuntimeError):
+    """A generated folder is missing, not symgen's, stale or of the other precision."""
+
+
+def folder_name(robot_name: str, precision: str) -> str:
+    return robot_name if precision == "double" else f"{robot_name}_float"
+
+
+def in_checkout() -> bool:
+    """True when symgen runs from its source tree (not an installed copy)."""
+    return (REPO_ROOT / "pyproject.toml").is_file() and (REPO_ROOT / "runtime_c").is_dir()
+
+
+def cache_root() -> Path:
+    from ..cbind.build import default_cache_dir
+
+    return default_cache_dir().parent / "generated"
+
+
+def candidates(sc: Scenario, precision: str) -> list[Path]:
+    """The search order (steps 1-3) for the scenario's robot and `precision`."""
+    name = folder_name(sc.robot.name, precision)
+    out = []
+    if sc.source and Path(sc.source).is_file():
+        out.append(Path(sc.source).resolve().parent / "generated" / name)
+    if sc.robot.source and Path(str(sc.robot.source)).is_file():
+        out.append(Path(str(sc.robot.source)).resolve().parent / "generated" / name)
+    if in_checkout():
+        out.append(REPO_ROOT / "generated" / name)
+    seen, unique = set(), []
+    for p in out:
+        if p not in seen:
+            seen.add(p)
+            unique.append(p)
+    return unique
+
+
+def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
+    """GeneratedError unless `folder` is symgen's output for this robot and precision."""
+    robot = sc.robot
+    if not folder.is_dir():
+        raise GeneratedError(f"{folder}: no such folder (make it with `symgen generate {robot.source} "
+                             f"--out {folder}{' --precision float' if precision == 'float' else ''}`)")
+    manifest = folder / "manifest.json"
+    try:
+        meta = json.loads(manifest.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:
+        raise GeneratedError(f"{manifest}: not a symgen generated folder (manifest.json unreadable: "
+                             f"{getattr(e, 'strerror', None) or e})") from None
+    if not isinstance(meta, dict):
+        raise GeneratedError(f"{manifest}: not a symgen generated folder (manifest.json is not an object)")
+    regen = f"regenerate it: symgen generate {robot.source} --out {folder} --precision {precision}"
+    if meta.get("robot") != robot.name:
+        raise GeneratedError(f"{folder}: generated for robot {meta.get('robot')!r}, the scenario's robot is "
+                             f"{robot.name!r}")
+    if meta.get("precision") != precision:
+        raise GeneratedError(f"{folder}: generated in {meta.get('precision')} precision, --precision {precision} "
+                             f"asked for (pass --precision {meta.get('precision')}, or {regen})")
+    if robot.sha256 and meta.get("robot_sha256") != robot.sha256:
+        raise GeneratedError(f"{folder}: stale, generated from another version of {robot.source} "
+                             f"(robot sha256 {str(meta.get('robot_sha256'))[:12]}..., the file's is "
+                             f"{robot.sha256[:12]}...): {regen}")
+
+
+def generate_cached(sc: Scenario, precision: str) -> Path:
+    """The robot's model generated into the user cache (once per robot file, precision and
+    symgen version; written to a temporary folder and renamed into place)."""
+    from ..codegen.generator import generate
+
+    root = cache_root()
+    final = root / f"{folder_name(sc.robot.name, precision)}-{(sc.robot.sha256 or 'nosha')[:16]}-{__version__}"
+    if (final / "manifest.json").is_file():
+        return final
+    root.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}-", dir=root))
+    try:
+        for f in generate(sc.robot, precision):
+            (tmp / f.name).write_text(f.text, encoding="utf-8")
+        try:
+            os.rename(tmp, final)
+        except OSError:
+            if not (final / "manifest.json").is_file():   # not another process's finished copy
+                raise
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
+    return final
+
+
+def find_generated(sc: Scenario, precision: str = "double", given: str | Path | None = None) -> tuple[Path, str]:
+    """(folder, how it was found): `given` checked, else the search order of the module doc."""
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}, got {precision!r}")
+    if given is not None:
+        folder = Path(given)
+        check_folder(folder, sc, precision)
+        return folder, "--generated-dir"
+    for folder in candidates(sc, precision):
+        if folder.is_dir():
+            check_folder(folder, sc, precision)
+            return folder, "found"
+    folder = generate_cached(sc, precision)
+    check_folder(folder, sc, precision)
+    return folder, "generated into the cache"
