@@ -10,13 +10,15 @@ the names `symgen generate` and the repository use:
 
 1. <scenario file's folder>/generated/F
 2. <robot file's folder>/generated/F (when the robot file lives elsewhere)
-3. <repository>/generated/F, when symgen runs from a checkout (shipped robots)
+3. <repository>/generated/F, when symgen runs from a checkout and that folder was generated
+   from this very robot file (sha256; the shipped robots): a same-named robot of one's own
+   skips it
 4. the user cache, <cache>/generated/F-<robot sha256[:16]>-<symgen version>, generated there
    on first use (cache: $SYMGEN_CACHE_DIR/.., else $XDG_CACHE_HOME/symgen, else
    ~/.cache/symgen), so a robot of one's own plans with the C backend without a
    `symgen generate` step.
 
-A folder found or given must be symgen's output for this robot file and precision (its
+A folder given, or found in steps 1-2, must be symgen's output for this robot file and precision (its
 manifest.json's robot, robot_sha256 and precision); otherwise GeneratedError, one line
 saying what differs and how to fix it. Nothing is written except the cache entry of step 4.
 """
@@ -99,6 +101,13 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
                              f"{robot.sha256[:12]}...): {regen}")
 
 
+def _manifest_sha(folder: Path):
+    try:
+        return json.loads((folder / "manifest.json").read_text(encoding="utf-8")).get("robot_sha256")
+    except (OSError, ValueError, AttributeError):
+        return None
+
+
 def generate_cached(sc: Scenario, precision: str) -> Path:
     """The robot's model generated into the user cache (once per robot file, precision and
     symgen version; written to a temporary folder and renamed into place)."""
@@ -132,10 +141,14 @@ def find_generated(sc: Scenario, precision: str = "double", given: str | Path | 
         folder = Path(given)
         check_folder(folder, sc, precision)
         return folder, "--generated-dir"
+    checkout = REPO_ROOT / "generated"
     for folder in candidates(sc, precision):
-        if folder.is_dir():
-            check_folder(folder, sc, precision)
-            return folder, "found"
+        if not folder.is_dir():
+            continue
+        if folder.parent == checkout and _manifest_sha(folder) != sc.robot.sha256:
+            continue   # the repository's model of another robot file of that name (e.g. an edited copy)
+        check_folder(folder, sc, precision)
+        return folder, "found"
     folder = generate_cached(sc, precision)
     check_folder(folder, sc, precision)
     return folder, "generated into the cache"

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .modes import PAPER_MODES
 from .scenario import Scenario, ScenarioError
 
 REACH_MARGIN = 1.0 + 1e-9
@@ -34,10 +35,13 @@ def problems(sc: Scenario) -> list[tuple[str, str]]:
     out = []
     mode, n = sc.mode_info, sc.robot.n
     if mode.m > n:
-        fit = [f"{m.id} ({m.name}, {m.m} rows)" for m in sc.modes if m.m <= n and m.id <= 5]
+        paper = [m for m in sc.modes if m.id in PAPER_MODES]
+        fit = [f"{m.id} ({m.name}, {m.m} rows)" for m in paper if m.m <= n]
         out.append(("mode", f"mode {mode.id} ({mode.name}) has {mode.m} task rows but robot {sc.robot.name} has "
                             f"{n} joints: the damped least squares can never track it (sigma = 0 at every "
-                            f"step); modes that fit: {', '.join(fit) or 'none'}"))
+                            f"step); " + (f"modes that fit: {', '.join(fit)}" if fit else
+                                          f"no mode has {n} rows or fewer: give the arm at least "
+                                          f"{min(m.m for m in paper)} joints")))
     if sc.tracks_position:
         bound = reach_bound(sc.robot)
         dist = float(np.linalg.norm(sc.p_target))

@@ -1,0 +1,264 @@
+"""`symgen plan` as a user meets it (issue 14): the run log it writes and replays, the float
+build from the command line, the generated-folder search, and every refusal: one line per
+problem on stderr naming the file, the field and why, exit code 2, no traceback, nothing
+written. Short scenarios (1 s, 100 steps) keep it fast."""
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from symgen import runlog
+from symgen.cli import main as symgen_main
+from symgen.planning import backends, generated, outdir
+from symgen.planning.output import columns
+from symgen.planning.scenario import MAX_STEPS, ScenarioError, load_scenario
+from symgen.robot import ROBOTS_DIR
+
+REPO = Path(__file__).resolve().parents[2]
+XU = ROBOTS_DIR / "xu2008.toml"
+
+SHORT = """
+name = "{name}"
+robot = "{robot}"
+mode = {mode}
+[initial]
+theta_deg = {theta}
+[target]
+{target}
+[timing]
+t_f = {t_f}
+t_s = 0.25
+dt = {dt}
+[solver]
+damping = "constant"
+lambda = 0.01
+epsilon = 1e-3
+"""
+POSE = 'position_displacement = [-0.01, 0.01, -0.03]\norientation_euler_zyx_deg = [2.0, -1.0, 178.0]'
+THETA6 = "[0.0, 47.72, -43.82, 0.0, -93.91, 0.0]"
+
+
+def scenario(tmp_path, name="short", robot=None, mode=1, theta=THETA6, target=POSE, t_f=1.0, dt=0.01) -> Path:
+    p = tmp_path / f"{name}.toml"
+    p.write_text(SHORT.format(name=name, robot=robot or XU, mode=mode, theta=theta, target=target, t_f=t_f, dt=dt))
+    return p
+
+
+def plan(*argv) -> int:
+    return symgen_main(["plan", *map(str, argv)])
+
+
+def refused(capsys, rc, out: Path, *needles):
+    """rc 2, one stderr line (no traceback) holding every needle, nothing written."""
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert rc == 2, err
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    for n in needles:
+        assert n in lines[0], lines[0]
+    assert not out.exists()
+    return lines[0]
+
+
+@pytest.fixture(scope="module")
+def build(tmp_path_factory):
+    return tmp_path_factory.mktemp("plan_cli_build")
+
+
+# ------------------------------------------------------------------ outputs
+
+
+def test_plan_writes_a_run_log_that_replays(tmp_path, capsys):
+    out = tmp_path / "plan"
+    assert plan("--scenario", scenario(tmp_path), "--out", out, "--no-figures") == 0
+    assert sorted(p.name for p in out.iterdir()) == ["runlog.npz", "summary.json", "trajectory.csv"]
+    rl = runlog.load(out)
+    assert rl.meta["backend"] == "python" and rl.meta["status"] == "OK" and len(rl.t) == 101
+    header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert header[:3] == ["t_s", "status", "theta_1_deg"] and "qdot_6_deg_s" in header and "pe_x_m" in header
+    assert json.loads((out / "summary.json").read_text())["stop"] is None
+    capsys.readouterr()
+    rc = symgen_main(["simulate", "--runlog", str(out), "--out", str(tmp_path / "replay"), "--no-figures"])
+    assert rc == 0, capsys.readouterr().err
+    assert (tmp_path / "replay" / "replay_summary.json").is_file()
+
+
+def test_csv_units_follow_the_joint_kinds():
+    from symgen.joints import PRISMATIC, REVOLUTE
+
+    cols = columns(2, 3, (REVOLUTE, PRISMATIC))
+    assert cols[2:6] == ["theta_1_deg", "theta_2_m", "qdot_1_deg_s", "qdot_2_m_s"]
+    assert cols[-6:-3] == ["pd_x_m", "pd_y_m", "pd_z_m"] and len(cols) == 2 + 4 + 13 + 6 + 9
+    doc = (REPO / "docs" / "output.md").read_text()
+    generic = {"theta_1_deg": "theta_<i>_deg", "qdot_1_deg_s": "qdot_<i>_deg_s", "b_1": "b_<r>", "Aqdot_1": "Aqdot_<r>"}
+    for c in columns(1, 1) + ["theta_<i>_m", "qdot_<i>_m_s"]:
+        assert f"`{generic.get(c, c)}`" in doc, f"docs/output.md does not list {generic.get(c, c)}"
+
+
+# ------------------------------------------------------------------ float and generated folders
+
+
+def test_precision_float_runs_the_float_build(tmp_path, build, capsys):
+    sc_path = scenario(tmp_path)
+    out = tmp_path / "float"
+    assert plan("--scenario", sc_path, "--precision", "float", "--build-dir", build, "--out", out, "--no-figures") == 0
+    f = runlog.load(out)
+    assert f.meta["backend"] == "c-float"
+    ref = backends.run(load_scenario(sc_path), "python")
+    # float rounding (2^-24 ~ 6e-8 relative) over 100 steps, not a different algorithm
+    assert np.abs(f.theta - ref["theta"]).max() < 1e-4
+    assert np.abs(f.theta - ref["theta"]).max() > 0.0
+
+
+def test_wrong_precision_folder_is_one_line(tmp_path, capsys):
+    out = tmp_path / "out"
+    rc = plan("--scenario", scenario(tmp_path), "--precision", "float", "--generated-dir",
+              REPO / "generated" / "xu2008", "--out", out)
+    refused(capsys, rc, out, "generated in double precision", "--precision float")
+
+
+def test_stale_folder_is_one_line(tmp_path, capsys):
+    gen = tmp_path / "generated" / "xu2008"     # the scenario folder's generated/ comes first
+    shutil.copytree(REPO / "generated" / "xu2008", gen)
+    meta = json.loads((gen / "manifest.json").read_text())
+    meta["robot_sha256"] = "0" * 64
+    (gen / "manifest.json").write_text(json.dumps(meta))
+    out = tmp_path / "out"
+    rc = plan("--scenario", scenario(tmp_path), "--backend", "c", "--out", out)
+    refused(capsys, rc, out, str(gen), "stale", "symgen generate")
+
+
+def test_search_order_and_the_cache(tmp_path, monkeypatch):
+    sc = load_scenario(scenario(tmp_path))
+    assert generated.find_generated(sc, "double") == (REPO / "generated" / "xu2008", "found")
+    # an edited copy of the robot: the checkout's folder is another robot file's, so skipped
+    robot = tmp_path / "xu2008.toml"
+    robot.write_text(XU.read_text().replace("rate_limit = 30.0", "rate_limit = 29.0", 1))
+    monkeypatch.setenv("SYMGEN_CACHE_DIR", str(tmp_path / "cache" / "cbind"))
+    edited = load_scenario(scenario(tmp_path, robot=robot))
+    folder, how = generated.find_generated(edited, "float")
+    assert how == "generated into the cache" and folder.parent == tmp_path / "cache" / "generated"
+    assert json.loads((folder / "manifest.json").read_text())["robot_sha256"] == edited.robot.sha256
+    assert generated.find_generated(edited, "float") == (folder, "generated into the cache")   # reused
+
+
+def test_python_backend_has_no_float(tmp_path, capsys):
+    out = tmp_path / "out"
+    rc = plan("--scenario", scenario(tmp_path), "--backend", "python", "--precision", "float", "--out", out)
+    refused(capsys, rc, out, "--precision float needs --backend c")
+
+
+# ------------------------------------------------------------------ stops say why
+
+
+def edited_robot(tmp_path, old, new) -> Path:
+    p = tmp_path / "arm.toml"
+    text = XU.read_text().replace('name = "xu2008"', 'name = "arm"')
+    assert old in text
+    p.write_text(text.replace(old, new, 1))
+    return p
+
+
+def test_rate_limit_stop_names_the_joint(tmp_path, capsys):
+    robot = edited_robot(tmp_path, "rate_limit = 30.0", "rate_limit = 0.5")     # B1
+    out = tmp_path / "out"
+    assert plan("--scenario", scenario(tmp_path, robot=robot), "--out", out, "--no-figures") == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    stop = json.loads((out / "summary.json").read_text())["stop"]
+    rl = runlog.load(out)
+    # the trapezoid starts at rest: the limit is passed a few steps in
+    assert stop["status"] == "RATE_LIMIT" and stop["step"] == len(rl.t) - 1 > 0
+    assert stop["time_s"] == pytest.approx(rl.t[-1])
+    assert stop["joint"] == {"index": 1, "name": "B1", "kind": "revolute"}
+    assert stop["limit"] == pytest.approx(0.5) and abs(stop["value"]) > 0.5 and stop["unit"] == "deg/s"
+    assert "reevaluated_status" not in stop
+    assert len(err) == 1 and err[0].endswith(
+        f"stopped with RATE_LIMIT at step {stop['step']}, t = {stop['time_s']:.6g} s: joint 1 (B1) rate "
+        f"{stop['value']:+.6g} deg/s beyond its limit 0.5 deg/s"), err
+
+
+def test_joint_limit_stop_names_the_joint_and_bound(tmp_path, capsys):
+    robot = edited_robot(tmp_path, "limits = [-270.0, 270.0]", "limits = [-0.01, 0.01]")   # B1, starts at 0
+    out = tmp_path / "out"
+    assert plan("--scenario", scenario(tmp_path, robot=robot), "--out", out, "--no-figures") == 1
+    stop = json.loads((out / "summary.json").read_text())["stop"]
+    assert stop["status"] == "JOINT_LIMIT" and stop["joint"]["name"] == "B1" and stop["unit"] == "deg"
+    assert stop["step"] > 0 and stop["limit"] == pytest.approx(0.01 if stop["bound"] == "upper" else -0.01)
+    assert abs(stop["value"]) > 0.01
+    assert f"JOINT_LIMIT at step {stop['step']}" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ refused before planning
+
+
+def test_unreachable_target_is_refused_with_the_reach(tmp_path, capsys):
+    out = tmp_path / "out"
+    sc = scenario(tmp_path, target='position = [50.0, 0.0, 0.0]\norientation_euler_zyx_deg = [0.0, 0.0, 180.0]')
+    line = refused(capsys, plan("--scenario", sc, "--out", out), out, str(sc), "target.position:", "50 m", "reach of")
+
+
+def test_more_task_rows_than_joints_is_refused(tmp_path, capsys):
+    text = XU.read_text().replace('name = "xu2008"', 'name = "arm3"')
+    robot = tmp_path / "arm3.toml"
+    robot.write_text(text[: [i for i in range(len(text)) if text.startswith("[[link]]", i)][3]])   # links B1-B3
+    out = tmp_path / "out"
+    sc = scenario(tmp_path, robot=robot, theta="[0.0, 10.0, -20.0]")
+    refused(capsys, plan("--scenario", sc, "--out", out), out, "mode:", "6 task rows", "3 joints",
+            "at least 6 joints")
+
+
+def test_absurd_step_count_is_refused_before_allocating(tmp_path, capsys):
+    out = tmp_path / "out"
+    sc = scenario(tmp_path, t_f=1000.0, dt=1e-9)
+    refused(capsys, plan("--scenario", sc, "--out", out), out, "timing.dt:", f"{MAX_STEPS:,}", "GiB")
+
+
+def test_c_init_rules_name_the_scenario_field(tmp_path, build):
+    sc = load_scenario(scenario(tmp_path))
+    for change, fld in (({"t_s": 0.75}, "timing.t_s"), ({"feedback_gain": -1.0}, "solver.feedback_gain"),
+                        ({"theta0": sc.theta0 + np.r_[10.0, 0, 0, 0, 0, 0]}, "initial.theta_deg[0]")):
+        with pytest.raises(ScenarioError) as e:
+            backends.run_c(dataclasses.replace(sc, **change), build_dir=build)
+        (got, why), = e.value.problems
+        assert got == fld and "SYMGEN_ERR_RANGE" in why, (got, why)
+
+
+@pytest.mark.parametrize("content", [b"\x00\x01binary", b"name = \"caf\xe9\"\n"])
+def test_binary_or_non_utf8_scenario_is_one_line(tmp_path, capsys, content):
+    sc = tmp_path / "bad.toml"
+    sc.write_bytes(content)
+    out = tmp_path / "out"
+    refused(capsys, plan("--scenario", sc, "--out", out), out, str(sc), "<file>:")
+
+
+# ------------------------------------------------------------------ --out
+
+
+def test_out_that_is_a_file_or_under_a_file(tmp_path, capsys):
+    sc = scenario(tmp_path)
+    f = tmp_path / "file.txt"
+    f.write_text("mine\n")
+    for out, why in ((f, "is a file"), (f / "sub", "is a file, not a folder")):
+        rc = plan("--scenario", sc, "--out", out)
+        err = capsys.readouterr().err.strip().splitlines()
+        assert rc == 2 and len(err) == 1 and f"--out {out}" in err[0] and why in err[0], err
+    assert f.read_text() == "mine\n"
+
+
+def test_out_not_writable(tmp_path, capsys, monkeypatch):
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    if os.geteuid() != 0:
+        locked.chmod(0o500)
+    else:   # root writes anywhere: make the check see what a user would
+        monkeypatch.setattr(outdir.os, "access", lambda p, mode: Path(p) != locked)
+    out = locked / "out"
+    rc = plan("--scenario", scenario(tmp_path), "--out", out)
+    refused(capsys, rc, out, f"--out {out}", "not writable")
