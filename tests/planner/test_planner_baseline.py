@@ -20,6 +20,9 @@ from symgen.planning.output import summarize
 from symgen.planning.scenario import load_scenario
 
 RTOL = 1e-12
+# keys added to the summary since the baseline was recorded (nothing recorded to compare):
+# "stop" (issue 14: why a run stopped; tests/planner/test_plan_cli.py)
+ADDED_KEYS = ("stop",)
 RECORDED = json.loads(BASELINE.read_text())["summaries"]
 
 
@@ -53,7 +56,7 @@ def c_build(tmp_path_factory):
 def test_c_summary_unchanged(c_build, name):
     sc = load_scenario(name)
     new = {k: v for k, v in summarize(sc, backends.run(sc, "c", build_dir=c_build), "c").items()
-           if k not in MACHINE_KEYS}
+           if k not in MACHINE_KEYS + ADDED_KEYS}
     bad = differences(new, RECORDED[name]["c"])
     assert not bad, f"{name}: the C summary changed:\n" + "\n".join(bad)
 
