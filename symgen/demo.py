@@ -1,7 +1,7 @@
 """`python -m symgen.demo --out DIR`: the paper's five scenarios through the C planner.
 
 Builds the C planner from generated/xu2008 + runtime_c, runs paper-4.1 .. paper-4.5 with
-the C backend, writes each run's trajectory.csv, summary.json and figures to DIR/<scenario>/,
+the C backend, writes each run's trajectory.csv, summary.json, runlog.npz and figures (docs/output.md) to DIR/<scenario>/,
 prints one summary table, then replays the five plans in MuJoCo and prints the
 planner-vs-physics differences (`make demo` calls this after `make generate`)."""
 from __future__ import annotations
@@ -12,6 +12,7 @@ from pathlib import Path
 
 from . import runlog
 from .planning.backends import run as run_backend
+from .planning.outdir import OutDirError, check_out_dir
 from .planning.output import summarize, write_summary, write_trajectory_csv
 from .planning.scenario import load_scenario
 
@@ -48,6 +49,11 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-replay", action="store_true", help="skip the MuJoCo physics replay")
     p.add_argument("--no-figures", action="store_true")
     args = p.parse_args(argv)
+    try:
+        check_out_dir(args.out)
+    except OutDirError as e:
+        print(f"{p.prog}: {e}", file=sys.stderr)
+        return 2
     rows, ok = [], True
     for name in PAPER:
         sc = load_scenario(name)
@@ -62,6 +68,8 @@ def main(argv: list[str] | None = None) -> int:
             from .planning.figures import write_figures
 
             write_figures(out, sc, log)
+        if summary["stop"] is not None:
+            print(f"{p.prog}: {name}: {summary['stop']['message']}", file=sys.stderr)
         rows.append(summary)
         ok = ok and bool(summary["complete"])
         print(f"planned {name} ({args.backend} backend) -> {out}", flush=True)
