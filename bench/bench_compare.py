@@ -1,18 +1,18 @@
-"""Side by side, in one process run: J_g evaluation and one planner step for one robot
-(default: the paper's xu2008, from the committed generated/xu2008) with
+"""Side by side, in one process run, for one scenario's robot (default `paper-4.1`, the
+paper's xu2008): J_g, the step terms and one planner step, each timed in the real thing:
 
-- generated C (double, -O2; timing loops inside C, loaded by ctypes),
-- the numpy reference (symgen/reference/numpy_model.py, computes every model quantity),
-- the CasADi Function called from Python (plain call f(q, theta) and the buffer interface),
-- Pinocchio C++ (bench/src/pinocchio_bench.cpp against the pin wheel's libpinocchio_default),
-- for the planner step also a lean C prototype of the same step (bench/src/lean_step.c,
-  checked against symgen_planner_step along the whole path),
-- the Python reference planner (symgen.planning, CasADi step terms) when it is importable.
+- generated C (the package's build of the runtime + generated model; timing loops in C,
+  bench/src/bench_timing.c): `<robot>_eval_Jg`, `<robot>_eval_terms`, `symgen_planner_step`;
+- the C planner through the package's Python binding (a whole run of the scenario);
+- the Python reference planner (`symgen.planning.backends.run(..., "python")`, a whole run);
+- the numpy reference model (symgen/reference/numpy_model.py, computes every model quantity);
+- the CasADi Functions of symgen.model called from Python (plain call and buffer interface);
+- Pinocchio C++ J_g (bench/pinocchio_cpp.py: two formulations, library and header-only builds).
 
 Every engine's J_g is checked against the C one at every state before anything is timed.
 The engines run interleaved, `rounds` times; each reports its median over all samples.
 
-    .venv/bin/python bench/bench_compare.py [--robot xu2008] [--quick] [--json OUT]
+    .venv/bin/python bench/bench_compare.py [--scenario paper-4.1] [--quick] [--json OUT]
 """
 from __future__ import annotations
 
@@ -25,8 +25,9 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import clib  # noqa: E402
 import common  # noqa: E402
-import steps  # noqa: E402
+import pinocchio_cpp  # noqa: E402
 
 
 def _py_time(fn, states, n, loops: int = 1) -> float:
@@ -37,28 +38,62 @@ def _py_time(fn, states, n, loops: int = 1) -> float:
     return (time.perf_counter() - t0) * 1e9 / (loops * len(states))
 
 
-def run(robot_name: str = "xu2008", gen_dir: Path | None = None, quick: bool = False,
-        K: int = 64, rounds: int = 7, scenario: str = "paper-4.1") -> dict:
-    import casadi as ca
+def _run_time(fn, steps: int) -> float:
+    """ns per step of one whole planner run fn()."""
+    t0 = time.perf_counter()
+    fn()
+    return (time.perf_counter() - t0) * 1e9 / steps
 
-    from symgen.model import build
+
+class CasadiBuffer:
+    """A CasADi Function through its buffer interface into preallocated arrays (the fastest way
+    to call it from Python)."""
+
+    def __init__(self, f, n: int):
+        self.buf, self.eval = f.buffer()
+        self.quat, self.theta = np.zeros(4), np.zeros(n)
+        self.buf.set_arg(0, memoryview(self.quat))
+        self.buf.set_arg(1, memoryview(self.theta))
+        self.outs = [np.zeros(f.size1_out(i) * f.size2_out(i)) for i in range(f.n_out())]
+        for i, o in enumerate(self.outs):
+            self.buf.set_res(i, memoryview(o))
+
+    def __call__(self, quat, theta):
+        self.quat[:] = quat
+        self.theta[:] = theta
+        self.eval()
+
+
+def _pinocchio(robot, states, res) -> dict:
+    """{build: (exe, inputs)} of the Pinocchio builds that compiled; the agreement goes to res."""
+    why = pinocchio_cpp.missing()
+    if why:
+        res["notes"].append(f"Pinocchio C++ skipped: {why}")
+        return {}
+    inputs = pinocchio_cpp.write_inputs(robot, states, common.BUILD / f"pin-{robot.name}")
+    out = {}
+    for build in pinocchio_cpp.BUILDS:
+        try:
+            out[build] = (pinocchio_cpp.binary(build), inputs)
+        except RuntimeError as e:
+            res["notes"].append(f"Pinocchio C++ {build} build failed: {str(e).splitlines()[0]}")
+    return out
+
+
+def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: int = 7) -> dict:
+    from symgen.planning.backends import run as run_planner
+    from symgen.planning.scenario import load_scenario
     from symgen.reference.numpy_model import numpy_model
-    from symgen.robot import load_robot
 
     if quick:
         K, rounds = 4, 2
-    robot = load_robot(robot_name)
-    n = robot.n
-    model = build(robot)
+    sc = load_scenario(scenario)
+    robot, model, n = sc.robot, sc.model, sc.robot.n
     states = common.random_states(robot, K)
-    if gen_dir is None:
-        gen_dir = common.ROOT / "generated" / robot.name
-        if not (gen_dir / "manifest.json").exists():
-            gen_dir = common.BUILD / f"gen-{robot.name}"
-            common.generate(robot_name, gen_dir)
-    lib = common.ModelLib(gen_dir, robot.name, f"compare-{robot.name}")
-    res: dict = {"robot": robot.name, "n": n, "K": K, "rounds": rounds, "quick": quick,
-                 "planner": lib.with_planner, "notes": []}
+    lib = clib.build(common.model_dir(robot.name), f"compare-{robot.name}")
+    res: dict = {"robot": robot.name, "n": n, "K": K, "rounds": rounds, "quick": quick, "notes": [],
+                 "scenario": {"scenario": sc.name, "mode": sc.mode, "damping": sc.damping,
+                              "integrator": sc.integrator, "steps": sc.steps}}
 
     # ---------------------------------------------------------------- agreement
     jg_c = [lib.jg(s[:4], s[4:]) for s in states]
@@ -66,78 +101,27 @@ def run(robot_name: str = "xu2008", gen_dir: Path | None = None, quick: bool = F
     for s, ref in zip(states, jg_c):
         err["numpy"] = max(err["numpy"], float(np.abs(numpy_model(robot, s[:4], s[4:])["Jg"] - ref).max()))
         err["casadi"] = max(err["casadi"], float(np.abs(np.asarray(model.Jg(s[:4], s[4:])) - ref).max()))
-    pin_exe = None
-    why = common.pinocchio_missing()
-    if why is None:
-        try:
-            pin_exe = common.pinocchio_bench_binary()
-        except Exception as e:  # noqa: BLE001 - reported, not fatal
-            why = f"Pinocchio C++ build failed: {e}"
-    pin_in = common.write_pinocchio_input(robot, states, common.BUILD / f"pin-{robot.name}.txt")
-    if pin_exe is not None:
-        out = common.run_pinocchio(pin_exe, pin_in, 1, 1)
-        pj = [np.asarray(v).reshape(6, n, order="F") for v in out["jg"]]
-        err["pinocchio"] = max(float(np.abs(a - b).max()) for a, b in zip(pj, jg_c))
-        p1 = [np.asarray(v).reshape(6, n, order="F") for v in out["jg_1pass"]]
-        err["pinocchio_1pass"] = max(float(np.abs(a - b).max()) for a, b in zip(p1, jg_c))
-    else:
-        res["notes"].append(f"Pinocchio C++ skipped: {why}")
+    pins = _pinocchio(robot, states, res)
+    for build, (exe, inputs) in pins.items():
+        out = pinocchio_cpp.run(exe, inputs, 1, 1)
+        for form in ("jg", "jg_1pass"):
+            err[f"pinocchio_{build}{form[2:]}"] = max(float(np.abs(a - b).max()) for a, b in zip(out[form], jg_c))
     res["jg_max_abs_diff_vs_c"] = err
     bad = {k: v for k, v in err.items() if not v < 1e-9}
     if bad:
         raise RuntimeError(f"J_g disagrees with the generated C: {bad}")
 
     # ---------------------------------------------------------------- engines
-    fJg = model.Jg
-    buf, ev = fJg.buffer()
-    qb, tb, ob = np.zeros(4), np.zeros(n), np.zeros(6 * n)
-    buf.set_arg(0, memoryview(qb))
-    buf.set_arg(1, memoryview(tb))
-    buf.set_res(0, memoryview(ob))
-
-    def casadi_buffer_jg(q, th):
-        qb[:] = q
-        tb[:] = th
-        ev()
-
-    cstep = steps.CasadiStep(model)
-    nstep = steps.numpy_step_fn(robot)
-    # numpy and CasADi steps agree (same linear algebra, different terms)
-    for s in states[: min(K, 8)]:
-        a, b = nstep(s[:4], s[4:]), cstep(s[:4], s[4:])
-        if not (np.abs(a[0] - b[0]).max() < 1e-9 and np.abs(a[1] - b[1]).max() < 1e-9):
-            raise RuntimeError("numpy and CasADi steps disagree")
-
-    py_planner = None
-    try:
-        from symgen.planning.planner import Planner
-        from symgen.planning.scenario import load_scenario
-
-        sc = load_scenario(scenario)
-        if sc.robot.name == robot.name:
-            P = Planner(sc)
-            py_planner = P
-    except Exception as e:  # noqa: BLE001 - the Python planner is optional here
-        res["notes"].append(f"Python reference planner skipped: {type(e).__name__}: {e}")
-
-    cfg = None
-    if lib.with_planner:
-        cfg, meta = common.scenario_config(robot, model, scenario)
-        lib.planner_setup(cfg)
-        res["scenario"] = meta
-        c_steps = meta["steps"] if not quick else 50
-        lean = bool(lib.lib.bench_lean_supported())
-        if lean:
-            res["lean_max_abs_diff_vs_runtime"] = d = lib.lib.bench_lean_check()
-            if not 0.0 <= d < 1e-10:
-                raise RuntimeError(f"lean step disagrees with symgen_planner_step: {d}")
-            lib.lib.bench_planner_reset()
-    else:
-        res["notes"].append("C planner not built (runtime_c/include/symgen_planner.h or "
-                            "runtime_c/src/symgen_planner.c missing): C step column empty")
+    jg_buffer = CasadiBuffer(model.Jg, n)
+    terms_buffer = CasadiBuffer(model.step, n)
+    planner = lib.planner(sc)
+    c_steps = 50 if quick else sc.steps
+    backend_dir = common.BUILD / f"backend-c-{robot.name}"
+    run_planner(sc, "c", build_dir=backend_dir)   # builds the binding's library outside the timing
 
     c_reps = 2000 if not quick else 10
     samples: dict[str, list[float]] = {}
+    restarts = 0
 
     def add(key, v):
         samples.setdefault(key, []).append(v)
@@ -146,66 +130,36 @@ def run(robot_name: str = "xu2008", gen_dir: Path | None = None, quick: bool = F
         for _ in range(3):
             add("jg/c", lib.time("jg", states, max(1, c_reps // K)))
             add("terms/c", lib.time("terms", states, max(1, c_reps // K)))
+            ns, r = lib.time_steps(planner, c_steps)
+            add("step/c", ns)
+            restarts += r
         add("jg/numpy", _py_time(lambda q, t: numpy_model(robot, q, t)["Jg"], states, n))
-        add("jg/casadi_call", _py_time(lambda q, t: fJg(q, t), states, n))
-        add("jg/casadi_buffer", _py_time(casadi_buffer_jg, states, n, loops=5))
-        add("terms/casadi_buffer", _py_time(cstep.terms, states, n, loops=5))
-        add("step/numpy", _py_time(nstep, states, n))
-        add("step/casadi_buffer", _py_time(cstep, states, n, loops=2))
-        if py_planner is not None:
-            add("step/python_planner",
-                _py_time(lambda q, t: py_planner.step(q, t, 100), states, n, loops=2))
-        if pin_exe is not None:
-            out = common.run_pinocchio(pin_exe, pin_in, max(1, c_reps // (4 * K)), 3)
+        add("jg/casadi_call", _py_time(lambda q, t: model.Jg(q, t), states, n))
+        add("jg/casadi_buffer", _py_time(jg_buffer, states, n, loops=5))
+        add("terms/casadi_buffer", _py_time(terms_buffer, states, n, loops=5))
+        add("step/c_binding", _run_time(lambda: run_planner(sc, "c", build_dir=backend_dir), sc.steps))
+        add("step/python", _run_time(lambda: run_planner(sc, "python"), sc.steps))
+        for build, (exe, inputs) in pins.items():
+            out = pinocchio_cpp.run(exe, inputs, max(1, c_reps // (4 * K)), 3)
             for v in out["jg_ns"]:
-                add("jg/pinocchio", v)
+                add(f"jg/pinocchio_{build}", v)
             for v in out["jg_1pass_ns"]:
-                add("jg/pinocchio_1pass", v)
-            for v in out["step_ns"]:
-                add("step/pinocchio", v)
-        if cfg is not None:
-            for _ in range(3):
-                lib.lib.bench_planner_reset()
-                add("step/c", lib.time_steps(c_steps))
-                if lean:
-                    add("step/c_lean", lib.lib.bench_lean_time(c_steps))
+                add(f"jg/pinocchio_{build}_1pass", v)
 
+    res["step_restarts"] = restarts
     res["median_ns"] = {k: common.median(v) for k, v in sorted(samples.items())}
     res["range_ns"] = {k: common.spread(v) for k, v in sorted(samples.items())}
     res["samples"] = {k: len(v) for k, v in sorted(samples.items())}
-    m = res["median_ns"]
-    ratios = {}
-    if "jg/pinocchio" in m:
-        ratios["pinocchio_jg / c_jg"] = m["jg/pinocchio"] / m["jg/c"]
-        if "step/c" in m:
-            ratios["pinocchio_jg / c_step"] = m["jg/pinocchio"] / m["step/c"]
-            ratios["pinocchio_step / c_step"] = m["step/pinocchio"] / m["step/c"]
-    ratios["numpy_jg / c_jg"] = m["jg/numpy"] / m["jg/c"]
-    ratios["casadi_call_jg / c_jg"] = m["jg/casadi_call"] / m["jg/c"]
-    ratios["casadi_buffer_jg / c_jg"] = m["jg/casadi_buffer"] / m["jg/c"]
-    if "step/c" in m:
-        ratios["numpy_step / c_step"] = m["step/numpy"] / m["step/c"]
-        if "step/c_lean" in m:
-            ratios["c_step / c_lean_step"] = m["step/c"] / m["step/c_lean"]
-            if "jg/pinocchio" in m:
-                ratios["pinocchio_jg / c_lean_step"] = m["jg/pinocchio"] / m["step/c_lean"]
-        ratios["casadi_buffer_step / c_step"] = m["step/casadi_buffer"] / m["step/c"]
-        if "step/python_planner" in m:
-            ratios["python_planner_step / c_step"] = m["step/python_planner"] / m["step/c"]
-    res["ratios"] = ratios
-    res["manifest_n_instructions"] = {k: v["n_instructions"] for k, v in common.manifest(gen_dir)["functions"].items()}
-    _ = ca  # casadi imported for its side effect of failing early when missing
     return res
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--robot", default="xu2008")
     ap.add_argument("--scenario", default="paper-4.1")
     ap.add_argument("--quick", action="store_true", help="tiny configuration (smoke test)")
     ap.add_argument("--json", type=Path, help="write the results here")
     a = ap.parse_args(argv)
-    res = run(a.robot, quick=a.quick, scenario=a.scenario)
+    res = run(a.scenario, quick=a.quick)
     text = json.dumps(res, indent=2, sort_keys=True)
     if a.json:
         a.json.parent.mkdir(parents=True, exist_ok=True)

@@ -1,8 +1,10 @@
 """Scaling with the number of joints: random valid robots (symgen.random_robot.random_robot_file)
 with n = 3, 6, 9, 12. Per robot: generation time (`python -m symgen.cli generate`, double and
 float, as `make generate` runs it), generated C size, compile time (-O2), ns per J_g, per
-step terms and per planner step (C), Pinocchio C++ ns per J_g, and callgrind instructions per
-planner step and per J_g. Writes bench/scaling.png.
+step terms and per planner step (C, the package's build; the planner along a mode-1 scenario
+loaded by symgen.planning.scenario), Pinocchio C++ ns per J_g (one pass, both builds of
+bench/pinocchio_cpp.py), and callgrind instructions per planner step and per J_g. Writes
+bench/scaling.png.
 
     .venv/bin/python bench/bench_scaling.py [--n 3 6 9 12] [--quick] [--no-plot]
 """
@@ -17,28 +19,37 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import callgrind  # noqa: E402
+import clib  # noqa: E402
 import common  # noqa: E402
+import pinocchio_cpp  # noqa: E402
 
 SEED = 1
 PNG = common.BENCH / "scaling.png"
 
 
-def planner_scenario(robot, seed: int = SEED) -> dict:
-    """A mode-1 scenario for a random robot: start at random joints within +-30 deg, move the
-    end effector by 2 cm per axis and keep its orientation, t_f 10 s, dt 0.01 s, DLS 0.01."""
-    rng = np.random.default_rng(seed + 100)
-    return {
-        "name": f"scaling-{robot.name}", "mode": 1,
-        "initial": {"theta_deg": list(rng.uniform(-30.0, 30.0, robot.n)),
-                    "base_euler_zyx_deg": [0.0, 0.0, 0.0]},
-        "target": {"position_displacement": [0.02, -0.02, 0.02]},
-        "timing": {"t_f": 10.0, "t_s": 2.0, "dt": 0.01},
-        "solver": {"damping": "constant", "lambda": 0.01, "epsilon": 1e-3, "integrator": "euler"},
-    }
+def planner_scenario(robot_toml: Path, n: int, seed: int = SEED):
+    """A mode-1 scenario for a random robot, loaded by symgen.planning.scenario: start at
+    random joints within +-30 deg, move the end effector by 2 cm per axis and keep its
+    orientation, t_f 10 s, dt 0.01 s, DLS 0.01, Euler."""
+    from symgen.planning.scenario import load_scenario
+    from symgen.reference.numpy_model import numpy_model
+    from symgen.robot import load_robot
+    from symgen.rotations import matrix_to_euler_zyx
+
+    theta = np.random.default_rng(seed + 100).uniform(-30.0, 30.0, n)
+    R_e0 = numpy_model(load_robot(robot_toml), np.array([1.0, 0, 0, 0]), np.radians(theta))["R_e"]
+    keep = ", ".join(repr(float(x)) for x in np.degrees(matrix_to_euler_zyx(R_e0)))
+    path = robot_toml.with_name(f"scaling-{robot_toml.stem}.toml")
+    path.write_text(
+        f'name = "scaling-{robot_toml.stem}"\nrobot = "{robot_toml.name}"\nmode = 1\n'
+        f"[initial]\ntheta_deg = [{', '.join(repr(float(x)) for x in theta)}]\nbase_euler_zyx_deg = [0.0, 0.0, 0.0]\n"
+        f"[target]\nposition_displacement = [0.02, -0.02, 0.02]\norientation_euler_zyx_deg = [{keep}]\n"
+        "[timing]\nt_f = 10.0\nt_s = 2.0\ndt = 0.01\n"
+        '[solver]\ndamping = "constant"\nlambda = 0.01\nepsilon = 1e-3\nintegrator = "euler"\n')
+    return load_scenario(path)
 
 
-def one(n: int, quick: bool, pin_exe: Path | None) -> dict:
-    from symgen.model import build
+def one(n: int, quick: bool, pins: dict) -> dict:
     from symgen.random_robot import random_robot_file, robot_to_toml
 
     robot = random_robot_file(n, SEED)
@@ -55,46 +66,43 @@ def one(n: int, quick: bool, pin_exe: Path | None) -> dict:
     row["expr_c_bytes"] = expr.stat().st_size
     row["expr_c_lines"] = expr.read_text().count("\n")
     row["step_n_instructions"] = common.manifest(gen)["functions"]["step"]["n_instructions"]
-    lib = common.ModelLib(gen, robot.name, f"scaling-{robot.name}")
-    row["compile_expr_s"] = lib.compile_times[expr.name]
-    row["compile_model_s"] = lib.compile_times[f"{robot.name}_model.c"]
-    obj = lib.outdir / f"{robot.name}_expr.o"
-    row["expr_o_bytes"] = obj.stat().st_size
+    row["compile_expr_s"] = common.compile_seconds(expr, [gen, common.ROOT / "runtime_c" / "include"])
+    if "Jg" not in common.manifest(gen)["functions"]:   # the default export is the step terms and fk
+        gen = common.BUILD / f"gen-{robot.name}-Jg"
+        common.generate(toml, gen, "double", functions="Jg")
+    lib = clib.build(gen, f"scaling-{robot.name}")
     states = common.random_states(robot, 8 if quick else 64)
-    K = states.shape[0]
-    reps = 2 if quick else max(1, 4000 // K)
+    reps = 2 if quick else max(1, 4000 // states.shape[0])
     jg = [lib.time("jg", states, reps) for _ in range(3 if quick else 9)]
     terms = [lib.time("terms", states, reps) for _ in range(3 if quick else 9)]
     row["jg_c_ns"], row["jg_c_min_ns"] = common.median(jg), min(jg)
     row["terms_c_ns"], row["terms_c_min_ns"] = common.median(terms), min(terms)
-    model = build(robot)
-    if lib.with_planner:
-        cfg, meta = common.scenario_config(robot, model, planner_scenario(robot))
-        lib.planner_setup(cfg)
-        steps = 50 if quick else meta["steps"]
-        samples = []
-        for _ in range(3 if quick else 9):
-            lib.lib.bench_planner_reset()
-            samples.append(lib.time_steps(steps))
-        row["step_c_ns"], row["step_c_min_ns"] = common.median(samples), min(samples)
-        row["step_restarts"] = int(lib.lib.bench_restarts())
-        if callgrind.available() is None:
-            cg = callgrind.count_step(lib, cfg, 20 if quick else 200)
-            row["step_instructions"] = cg["per_step"]
-            row["step_expr_instructions"] = cg["inclusive_per_step"].get(f"{robot.name}_step")
+    sc = planner_scenario(toml, n)
+    planner = lib.planner(sc)
+    steps = 50 if quick else sc.steps
+    samples, restarts = [], 0
+    for _ in range(3 if quick else 9):
+        ns, r = lib.time_steps(planner, steps)
+        samples.append(ns)
+        restarts += r
+    row["step_c_ns"], row["step_c_min_ns"] = common.median(samples), min(samples)
+    row["step_restarts"] = restarts
     if callgrind.available() is None:
+        cg = callgrind.count_step(lib, sc, 20 if quick else 200)
+        row["step_instructions"] = cg["per_step"]
+        row["step_expr_instructions"] = cg["inclusive_per_step"].get(f"{robot.name}_step")
         row["jg_c_instructions"] = callgrind.count_jg(lib, states[:4], 1)["per_call"]
-    if pin_exe is not None:
-        inp = common.write_pinocchio_input(robot, states, common.BUILD / f"pin-{robot.name}.txt")
-        out = common.run_pinocchio(pin_exe, inp, reps, 3 if quick else 7)
+    if pins:
+        inputs = pinocchio_cpp.write_inputs(robot, states, common.BUILD / f"pin-{robot.name}")
         c_jg = [lib.jg(s[:4], s[4:]) for s in states]
-        pj = [np.asarray(v).reshape(6, n, order="F") for v in out["jg"]]
-        row["jg_pin_max_abs_diff"] = max(float(np.abs(a - b).max()) for a, b in zip(pj, c_jg))
-        if not row["jg_pin_max_abs_diff"] < 1e-9:
-            raise RuntimeError(f"n={n}: Pinocchio and C J_g disagree ({row['jg_pin_max_abs_diff']})")
-        row["jg_pin_ns"], row["jg_pin_min_ns"] = common.median(out["jg_ns"]), min(out["jg_ns"])
-        if callgrind.available() is None:
-            row["jg_pin_instructions"] = callgrind.count_pinocchio_jg(pin_exe, inp, 1)["per_call"]
+        for build, exe in pins.items():
+            out = pinocchio_cpp.run(exe, inputs, reps, 3 if quick else 7)
+            diff = max(float(np.abs(a - b).max()) for a, b in zip(out["jg_1pass"], c_jg))
+            if not diff < 1e-9:
+                raise RuntimeError(f"n={n}: Pinocchio ({build}) and C J_g disagree ({diff})")
+            row[f"jg_pin_{build}_ns"], row[f"jg_pin_{build}_min_ns"] = common.median(out["jg_1pass_ns"]), min(out["jg_1pass_ns"])
+            if callgrind.available() is None:
+                row[f"jg_pin_{build}_instructions"] = callgrind.count_pinocchio_jg(exe, inputs, 1, True)["per_call"]
     return row
 
 
@@ -109,7 +117,9 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
     ns = [r["n"] for r in rows]
     fig, ax = plt.subplots(1, 3, figsize=(13, 4))
     for key, label, style in [("step_c", "C planner step", "o-"), ("terms_c", "C step terms (expr code)", "s--"),
-                              ("jg_c", "C J_g", "^-"), ("jg_pin", "Pinocchio C++ J_g", "v-")]:
+                              ("jg_c", "C J_g", "^-"),
+                              ("jg_pin_library", "Pinocchio J_g, 1 pass, library -O2", "v-"),
+                              ("jg_pin_header_only", "Pinocchio J_g, 1 pass, header-only -O3 native", "D-")]:
         med = [r.get(f"{key}_ns") for r in rows]
         mins = [r.get(f"{key}_min_ns") for r in rows]
         if all(y is not None for y in med):
@@ -121,7 +131,9 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
     ax[0].legend(fontsize=8)
     for key, label, style in [("step_instructions", "C planner step", "o-"),
                               ("step_expr_instructions", "  of which expression code", "s--"),
-                              ("jg_c_instructions", "C J_g", "^-"), ("jg_pin_instructions", "Pinocchio J_g", "v-")]:
+                              ("jg_c_instructions", "C J_g", "^-"),
+                              ("jg_pin_library_instructions", "Pinocchio J_g, library", "v-"),
+                              ("jg_pin_header_only_instructions", "Pinocchio J_g, header-only", "D-")]:
         ys = [r.get(key) for r in rows]
         if all(y is not None for y in ys):
             ax[1].plot(ns, [y / 1e3 for y in ys], style, label=label)
@@ -147,11 +159,9 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
 
 
 def run(ns=(3, 6, 9, 12), quick: bool = False, make_plot: bool = True) -> dict:
-    pin_exe = None
-    note = common.pinocchio_missing()
-    if note is None:
-        pin_exe = common.pinocchio_bench_binary()
-    rows = [one(n, quick, pin_exe) for n in ns]
+    note = pinocchio_cpp.missing()
+    pins = {} if note else {b: pinocchio_cpp.binary(b) for b in pinocchio_cpp.BUILDS}
+    rows = [one(n, quick, pins) for n in ns]
     res = {"rows": rows, "seed": SEED, "notes": [note] if note else []}
     if make_plot and not quick:
         p = plot(rows)

@@ -3,11 +3,13 @@
     .venv/bin/python bench/run_all.py              # full run (several minutes), rewrites BENCHMARKS.md
     .venv/bin/python bench/run_all.py --quick --out /tmp/B.md   # tiny configuration (smoke test)
 
-Sections: the paper robot side by side (J_g and one planner step: generated C, numpy
-reference, CasADi from Python, Pinocchio C++, Python reference planner), callgrind
-instruction counts, scaling over random robots (n = 3, 6, 9, 12; bench/scaling.png),
-expression-code options, then verbatim the embedded-target section
-(target/BENCHMARKS-target.md) and the NLP solve times (bench/nlp_times.json) when present.
+Sections: the paper robot side by side (J_g, the step terms and one planner step: the
+package's generated C and C runtime, the C planner through the Python binding, the Python
+reference planner, the numpy reference model, CasADi from Python, Pinocchio C++ in two
+builds), callgrind instruction counts, scaling over random robots (n = 3, 6, 9, 12;
+bench/scaling.png), CasADi code-generation options, the earlier measurements of prototypes
+that were removed, then verbatim the embedded-target section (target/BENCHMARKS-target.md)
+and the NLP solve times (bench/nlp_times.json) when present.
 Raw results go to bench/build/results.json. The page carries no date: it changes only when
 the numbers (or the machine) do.
 """
@@ -21,11 +23,11 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_compare  # noqa: E402
-import bench_lean  # noqa: E402
 import bench_options  # noqa: E402
 import bench_scaling  # noqa: E402
 import callgrind  # noqa: E402
 import common  # noqa: E402
+import pinocchio_cpp  # noqa: E402
 
 ROOT = common.ROOT
 TARGET_MD = ROOT / "target" / "BENCHMARKS-target.md"
@@ -37,15 +39,50 @@ GOAL_PIN_RATIO = 3.0
 GOAL_GEN_S = {6: 10.0, 12: 60.0}
 
 ENGINE_LABELS = {
-    "c": "generated C (double, -O2), loop in C",
+    "c": "generated C / C runtime (the package's build, -O2), loop in C",
+    "c_binding": "C runtime through the Python binding (whole run)",
+    "python": "Python reference planner (`symgen.planning.backends.run(..., \"python\")`, whole run)",
     "numpy": "numpy reference (numpy_model: all terms)",
     "casadi_call": "CasADi Function from Python, f(q, theta)",
     "casadi_buffer": "CasADi Function from Python, buffer interface",
-    "pinocchio": "Pinocchio C++ (centroidal map + frame Jacobian)",
-    "pinocchio_1pass": "Pinocchio C++, one kinematics pass (centroidal map, getFrameJacobian)",
-    "python_planner": "Python reference planner (symgen.planning, CasADi terms)",
-    "c_lean": "lean C prototype of the same step (bench/src/lean_step.c)",
 }
+for _b, _spec in pinocchio_cpp.BUILDS.items():
+    ENGINE_LABELS[f"pinocchio_{_b}"] = f"Pinocchio C++ {_spec['label']}, 2 passes (centroidal map + computeFrameJacobian)"
+    ENGINE_LABELS[f"pinocchio_{_b}_1pass"] = f"Pinocchio C++ {_spec['label']}, 1 pass (centroidal map + getFrameJacobian)"
+STRONGEST_PIN = f"jg/pinocchio_{pinocchio_cpp.STRONGEST}_1pass"
+LIBRARY_PIN = "jg/pinocchio_library"
+
+# The prototypes removed in issue 10 (bench/src/lean_step.c, bench/bench_lean.py, the split and
+# runtime_tail expression variants): what they measured, kept as text. Numbers from the
+# BENCHMARKS.md of commit 288ed65 (make bench on the bench machine before the redesign).
+EARLIER = """## Earlier measurements (prototypes removed in issue 10)
+
+These prototypes no longer pay and were removed from bench/ in issue 10; their findings are
+kept here as text. The numbers are from the earlier measurement (`make bench`, BENCHMARKS.md
+of commit 288ed65, before the redesign, same machine) and are not re-measured.
+
+- **Lean step** (bench/src/lean_step.c: the same mode-1 / constant damping / Euler step without
+  the runtime's overheads: path once per step, no re-validation in the 6x6 helpers, one
+  triangle of M, reciprocal pivots, unrolled 6x6 solves; agreement with
+  `symgen_planner_step` 1.1e-15 along the whole of paper-4.1): 10,132 instructions per step
+  against the runtime's 10,437 (-3%), 1569 ns median against 1748 ns. Pinocchio J_g
+  (library build, 2 passes) / lean step: 1.33x in wall time, 1.84x in instructions. Removing
+  those overheads saved 3% of the instructions.
+- **Lean step with other expression code** (bench/bench_lean.py): with the `baseline` step
+  terms 10,122 instructions per step (1398 ns median); with `cse` 9,977 (-4% against the
+  runtime step, 1423 ns); with `cse` and 2 sigma sweeps instead of 8 (outside the contract of
+  docs/planner.md: largest difference from the runtime 3.4e-03) 8,935 (-14%, 1045 ns): the
+  serial chain of the sigma estimate is what costs (issue 13).
+- **Split expression code** (f1: Hs, H, JTw, Jm, poses; f2: the H_s^-1 H tail, as two generated
+  functions): +7.2% x86 instructions per evaluation of the step terms for xu2008 (5,211
+  against 4,860), +3.0% for random12_1 (13,011 against 12,628).
+- **runtime_tail** (f1 generated, the H_s^-1 H tail in plain C, bench/src/runtime_tail.c):
+  +4.6% for xu2008 (5,084 against 4,860), +1.6% for random12_1 (12,828 against 12,628),
+  although CasADi counted fewer operations (1,715 against 2,053).
+- **Composite bodies** (H_s, H and J_Tw accumulated from the tip inwards, O(n), now the
+  baseline of symgen.model) against the earlier per-link O(n^2) sums: -19% (n = 6) and -32%
+  (n = 12) x86 instructions.
+"""
 
 
 def _g(x, digits=3):
@@ -74,9 +111,10 @@ def section_compare(c: dict) -> list[str]:
          "median of all samples (each sample averages a whole batch), min-max beside it. "
          "Every engine's J_g is checked against the C one first (max abs difference: "
          + ", ".join(f"{k} {v:.1e}" for k, v in sorted(c["jg_max_abs_diff_vs_c"].items())) + ").", ""]
-    for what, title, base in [("jg", "J_g evaluation", "jg/c"), ("terms", "All step terms (Hs, H, Jg, Jlm_w, p_e, R_e, r_0)", "terms/c"),
-                              ("step", "One planner step", "step/c")]:
+    for what, title in [("jg", "J_g evaluation"), ("terms", "All step terms (Hs, H, Jg, Jlm_w, p_e, R_e, r_0)"),
+                        ("step", "One planner step")]:
         keys = [k for k in m if k.startswith(what + "/")]
+        base = f"{what}/c"
         if not keys:
             continue
         rows = []
@@ -87,13 +125,15 @@ def section_compare(c: dict) -> list[str]:
                          f"{common.fmt_ns(rng[k][0])} - {common.fmt_ns(rng[k][1])}",
                          "1" if k == base else (_g(ratio) + "x" if ratio else "n/a")])
         L += [f"### {title}", ""] + _table(["engine", "median", "min - max", "vs C"], rows) + [""]
-    if "scenario" in c:
-        s = c["scenario"]
-        L += [f"The C step runs the planner (`symgen_planner_step`) along scenario `{s['scenario']}` "
-              f"(mode {s['mode']}, {s['damping']} damping, {s['integrator']}, {s['steps']} steps, "
-              "restarted at the end of the path). The Python steps (numpy, CasADi buffer) are the "
-              "same mode-1 step in numpy at the random states (bench/steps.py); the Pinocchio step "
-              "adds the same arithmetic in Eigen to its J_g (bench/src/pinocchio_bench.cpp).", ""]
+    s = c["scenario"]
+    L += [f"Every step row runs the planner along scenario `{s['scenario']}` (mode {s['mode']}, "
+          f"{s['damping']} damping, {s['integrator']}, {s['steps']} steps) as loaded by "
+          "`symgen.planning.scenario.load_scenario`: the C row is `symgen_planner_step` in a loop "
+          "in C (restarted at the end of the path), the binding and Python rows are whole runs of "
+          "`symgen.planning.backends.run` divided by the number of steps. The C build is the "
+          "package's own (its library builder: -O2 -std=c99 -ffp-contract=off -fPIC); the "
+          "Pinocchio programs are bench/src/pinocchio_bench.cpp on the model of "
+          "symgen/reference/pinocchio_model.py (`bench/pinocchio_cpp.py`).", ""]
     for note in c.get("notes", []):
         L.append(f"- {note}")
     if c.get("notes"):
@@ -104,33 +144,30 @@ def section_compare(c: dict) -> list[str]:
 def section_callgrind(cg: dict) -> list[str]:
     L = ["## 2. Instruction counts (callgrind)", "",
          "`valgrind --tool=callgrind --toggle-collect=FUNC`: counts only inside FUNC (and what it "
-         "calls), exact and repeatable on a noisy machine (`bench/callgrind.py`).", ""]
+         "calls), exact and repeatable on a noisy machine (`bench/callgrind.py`; the C functions "
+         "in the package's shared library, symbols bound at load time).", ""]
     if "skipped" in cg:
         return L + [f"Skipped: {cg['skipped']}", ""]
-    rows = []
-    st = cg.get("step_c", {})
-    if "per_step" in st:
-        rows.append(["C planner step (`symgen_planner_step`)", f"{st['per_step']:,.0f}",
-                     f"{st['calls']} steps of {cg['scenario']['scenario']}"])
-    if "per_step" in cg.get("step_lean", {}):
-        rows.append(["lean C step prototype (`lean_step`)", f"{cg['step_lean']['per_step']:,.0f}",
-                     f"{cg['step_lean']['calls']} steps"])
-    rows.append([f"C J_g (`{cg['robot']}_eval_Jg`)", f"{cg['jg_c']['per_call']:,.0f}", f"{cg['jg_c']['calls']} calls"])
-    if "per_call" in cg.get("jg_pinocchio", {}):
-        rows.append(["Pinocchio C++ J_g (`bench_pin_jg`)", f"{cg['jg_pinocchio']['per_call']:,.0f}",
-                     f"{cg['jg_pinocchio']['calls']} calls"])
-    if "per_call" in cg.get("jg_pinocchio_1pass", {}):
-        rows.append(["Pinocchio C++ J_g, one pass (`bench_pin_jg_1pass`)",
-                     f"{cg['jg_pinocchio_1pass']['per_call']:,.0f}", f"{cg['jg_pinocchio_1pass']['calls']} calls"])
+    st = cg["step_c"]
+    rows = [["C planner step (`symgen_planner_step`)", f"{st['per_step']:,.0f}",
+             f"{st['calls']} steps of {cg['scenario']['scenario']}"],
+            [f"C J_g (`{cg['robot']}_eval_Jg`)", f"{cg['jg_c']['per_call']:,.0f}", f"{cg['jg_c']['calls']} calls"]]
+    for build, forms in cg.get("jg_pinocchio", {}).items():
+        if not isinstance(forms, dict):
+            continue
+        for form, fn, what in (("jg", "bench_pin_jg", "2 passes"), ("jg_1pass", "bench_pin_jg_1pass", "1 pass")):
+            rows.append([f"Pinocchio C++ J_g, {pinocchio_cpp.BUILDS[build]['label']}, {what} (`{fn}`)",
+                         f"{forms[form]['per_call']:,.0f}", f"{forms[form]['calls']} calls"])
     L += _table(["function", "instructions per call", "sample"], rows) + [""]
-    if "inclusive_per_step" in st:
-        tot = st["per_step"]
-        items = sorted(st["inclusive_per_step"].items(), key=lambda kv: -kv[1])
-        items = [(k, v) for k, v in items if k != "symgen_planner_step"]
-        L += ["Where one C step's instructions go (inclusive: a function's count includes its "
-              "callees, so rows overlap; functions below 2% left out):", ""]
-        L += _table(["function", "instructions per step", "share"],
-                    [[f"`{k}`", f"{v:,.0f}", f"{100 * v / tot:.1f}%"] for k, v in items]) + [""]
+    if "skipped" in cg.get("jg_pinocchio", {}):
+        L += [f"- Pinocchio C++ skipped: {cg['jg_pinocchio']['skipped']}", ""]
+    tot = st["per_step"]
+    items = sorted(((k, v) for k, v in st["inclusive_per_step"].items() if k != "symgen_planner_step"),
+                   key=lambda kv: -kv[1])
+    L += ["Where one C step's instructions go (inclusive: a function's count includes its "
+          "callees, so rows overlap; functions below 2% left out):", ""]
+    L += _table(["function", "instructions per step", "share"],
+                [[f"`{k}`", f"{v:,.0f}", f"{100 * v / tot:.1f}%"] for k, v in items]) + [""]
     return L
 
 
@@ -148,20 +185,20 @@ def section_scaling(sc: dict) -> list[str]:
          "`python -m symgen.cli generate` (as `make generate`, interpreter start-up included), "
          "double then float; compile is `cc -O2 -std=c99 -c` of the expression file; the planner "
          "step runs a mode-1 scenario (2 cm move, DLS 0.01, Euler, 1000 steps) "
-         "(`bench/bench_scaling.py`).", ""]
+         "(`bench/bench_scaling.py`); Pinocchio J_g is the one-pass formulation in both builds.", ""]
     hdr = ["n", "generate double + float (s)", "expr.c (KB / lines)", "compile expr.c (s)",
-           "CasADi ops (step)", "C J_g", "C terms", "C step", "Pinocchio J_g",
-           "instr / step", "of which expr", "instr / J_g (C)", "instr / J_g (Pinocchio)"]
+           "CasADi ops (step)", "C J_g", "C terms", "C step", "Pinocchio J_g (library)",
+           "Pinocchio J_g (header-only)", "instr / step", "of which expr", "instr / J_g (C)",
+           "instr / J_g (Pinocchio library)", "instr / J_g (Pinocchio header-only)"]
     body = []
     for r in rows:
         body.append([r["n"], f"{r['generate_double_s']:.2f} + {r['generate_float_s']:.2f}",
                      f"{r['expr_c_bytes'] / 1024:,.0f} / {r['expr_c_lines']:,}", f"{r['compile_expr_s']:.1f}",
                      f"{r['step_n_instructions']:,}", _mm(r, "jg_c"), _mm(r, "terms_c"),
-                     _mm(r, "step_c"), _mm(r, "jg_pin"),
-                     _g(r.get("step_instructions") and round(r["step_instructions"])),
-                     _g(r.get("step_expr_instructions") and round(r["step_expr_instructions"])),
-                     _g(r.get("jg_c_instructions") and round(r["jg_c_instructions"])),
-                     _g(r.get("jg_pin_instructions") and round(r["jg_pin_instructions"]))])
+                     _mm(r, "step_c"), _mm(r, "jg_pin_library"), _mm(r, "jg_pin_header_only")]
+                    + [_g(r.get(k) and round(r[k])) for k in
+                       ("step_instructions", "step_expr_instructions", "jg_c_instructions",
+                        "jg_pin_library_instructions", "jg_pin_header_only_instructions")])
     L += _table(hdr, body) + ["", "Times: median (minimum) of the samples; the minimum is the better "
                               "estimate of the intrinsic cost when the machine is busy.", ""]
     if sc.get("plot"):
@@ -170,11 +207,11 @@ def section_scaling(sc: dict) -> list[str]:
 
 
 def section_options(opts: list[dict]) -> list[str]:
-    L = ["## 4. Expression-code options (step terms)", "",
-         "Each variant generated here from symgen.model's expressions (symgen/model.py and "
-         "symgen/codegen/ unchanged), checked against the baseline at every state to 1e-12 "
-         "(`bench/bench_options.py`). C size, compile time and x86 instructions are of the step "
-         "terms alone (the shipped expr.c also holds the other exported functions).", ""]
+    L = ["## 4. CasADi code-generation options (step terms)", "",
+         "Each variant is the `step` Function of symgen.model generated here with CasADi's "
+         "CodeGenerator (symgen/model.py and symgen/codegen/ unchanged), checked against the "
+         "baseline at every state to 1e-12 (`bench/bench_options.py`). C size, compile time and "
+         "x86 instructions are of the step terms alone.", ""]
     for o in opts:
         base = o["variants"]["baseline"]
         rows = []
@@ -186,62 +223,28 @@ def section_options(opts: list[dict]) -> list[str]:
         L += [f"### {o['robot']} (n = {o['n']})", ""]
         L += _table(["variant", "CasADi ops", "C KB", "compile (s)", "ns / eval", "x86 instr / eval", "vs baseline"], rows) + [""]
     L += ["- baseline: the `step` Function as symgen builds it; cse: `casadi.cse` on the outputs; "
-          "cse_opt: Function option `{\"cse\": True}`; split: f1 (Hs, H, JTw, Jm, poses) + f2 (the "
-          "H_s^-1 H tail) as two generated functions; runtime_tail: f1 generated, the tail in "
-          "plain C (bench/src/runtime_tail.c). The baseline already builds H_s, H and J_Tw from "
-          "composite bodies accumulated from the tip inwards (O(n)); against the earlier "
-          "per-link O(n^2) sums that measured -19% (n = 6) and -32% (n = 12) x86 instructions.", ""]
+          "cse_opt: Function option `{\"cse\": True}`.", ""]
     return L
-
-
-def section_lean(le: dict | None, cg: dict) -> list[str]:
-    if not le or "variants" not in le:
-        return []
-    L = ["## 5. Lean step prototype with other expression code", "",
-         "bench/src/lean_step.c (the same step, mode 1 / constant damping / Euler, without the "
-         "runtime's overheads: path once per step, no re-validation in the 6x6 helpers, one "
-         "triangle of M, reciprocal pivots, unrolled 6x6 solves), fed by the step terms of an "
-         f"expression variant of section 4, along scenario `{le['scenario']}` (`bench/bench_lean.py`). "
-         "'vs runtime' is the largest difference from `symgen_planner_step` over the whole path "
-         "(theta, quat, qdot, sigma, R_d, Aqdot).", ""]
-    rows = []
-    ref = cg.get("step_c", {}).get("per_step")
-    for name, v in le["variants"].items():
-        ips = v.get("instructions_per_step")
-        rows.append([name, "yes" if v["contract_exact"] else "**no**", f"{v['max_abs_diff_vs_runtime']:.1e}",
-                     _g(ips and round(ips)), f"{100 * (ips / ref - 1):+.0f}%" if (ips and ref) else "n/a",
-                     common.fmt_ns(v["ns"]), common.fmt_ns(v["min_ns"])])
-    L += _table(["configuration", "contract", "vs runtime", "instr / step", "vs runtime step", "median", "min"], rows)
-    return L + ["", "The 2-sweep row is outside docs/planner.md (8 sweeps): it shows what the serial "
-                "chain of the sigma estimate costs, not a drop-in result.", ""]
 
 
 def section_goals(c: dict, cg: dict, sc: dict) -> list[str]:
     m = c["median_ns"]
-    step = m.get("step/c")
-    pin = m.get("jg/pinocchio")
+    step, strongest, library = m.get("step/c"), m.get(STRONGEST_PIN), m.get(LIBRARY_PIN)
     L = ["## Goals", ""]
-    rows = []
-    rows.append(["one full planner step <= 1 us (paper robot, C, median)", common.fmt_ns(step),
-                 _ok(None if step is None else step <= GOAL_STEP_NS)])
-    ratio = pin / step if (pin and step) else None
-    rows.append(["C step >= 3x faster than Pinocchio's J_g alone (wall time, Pinocchio J_g / C step)",
-                 "n/a" if ratio is None else f"{ratio:.2f}x", _ok(None if ratio is None else ratio >= GOAL_PIN_RATIO)])
-    st, pj = cg.get("step_c", {}), cg.get("jg_pinocchio", {})
-    if "per_step" in st and "per_call" in pj:
-        r2 = pj["per_call"] / st["per_step"]
-        rows.append(["the same in instructions (Pinocchio J_g / C step)", f"{r2:.2f}x", _ok(r2 >= GOAL_PIN_RATIO)])
-    lean = m.get("step/c_lean")
-    if lean is not None:
-        rows.append(["(prototype) lean C step <= 1 us", common.fmt_ns(lean), _ok(lean <= GOAL_STEP_NS)])
+    rows = [["one full planner step <= 1 us (paper robot, C, median)", common.fmt_ns(step),
+             _ok(None if step is None else step <= GOAL_STEP_NS)]]
+    for pin, what in ((strongest, "the strongest Pinocchio J_g build (header-only, -O3 -march=native, 1 pass)"),
+                      (library, "Pinocchio's J_g, library build, 2 passes (the reference's formulation)")):
+        ratio = pin / step if (pin and step) else None
+        rows.append([f"C step >= 3x faster than {what}, wall time",
+                     "n/a" if ratio is None else f"{ratio:.2f}x", _ok(None if ratio is None else ratio >= GOAL_PIN_RATIO)])
+    pj = cg.get("jg_pinocchio", {}).get(pinocchio_cpp.STRONGEST, {})
+    if "per_step" in cg.get("step_c", {}) and "jg_1pass" in pj:
+        r2 = pj["jg_1pass"]["per_call"] / cg["step_c"]["per_step"]
+        rows.append(["the same against the strongest build in instructions", f"{r2:.2f}x", _ok(r2 >= GOAL_PIN_RATIO)])
+    for pin, what in ((strongest, "strongest Pinocchio J_g"), (library, "Pinocchio J_g, library, 2 passes")):
         if pin:
-            rows.append(["(prototype) lean C step vs Pinocchio J_g", f"{pin / lean:.2f}x",
-                         _ok(pin / lean >= GOAL_PIN_RATIO)])
-    if "per_step" in cg.get("step_lean", {}) and "per_call" in pj:
-        r3 = pj["per_call"] / cg["step_lean"]["per_step"]
-        rows.append(["(prototype) the same in instructions", f"{r3:.2f}x", _ok(r3 >= GOAL_PIN_RATIO)])
-    jr = pin / m["jg/c"] if pin else None
-    rows.append(["(for reference) C J_g vs Pinocchio J_g", "n/a" if jr is None else f"{jr:.2f}x faster", ""])
+            rows.append([f"(for reference) C J_g vs {what}", f"{pin / m['jg/c']:.2f}x faster", ""])
     for n, lim in GOAL_GEN_S.items():
         r = next((r for r in sc["rows"] if r["n"] == n), None)
         if r:
@@ -250,48 +253,34 @@ def section_goals(c: dict, cg: dict, sc: dict) -> list[str]:
     return L + _table(["goal", "measured", ""], rows) + [""]
 
 
-def section_findings(c: dict, cg: dict, opts: list[dict], lean: dict | None = None) -> list[str]:
+def section_findings(c: dict, cg: dict, opts: list[dict]) -> list[str]:
     """Statements computed from this run's numbers (no hand-written claims)."""
     L = ["## Findings (computed from the numbers above)", ""]
     st = cg.get("step_c", {})
-    inc = st.get("inclusive_per_step", {})
-    expr = inc.get(f"{cg.get('robot')}_step")
+    expr = st.get("inclusive_per_step", {}).get(f"{cg.get('robot')}_step")
     if "per_step" in st and expr:
         tot = st["per_step"]
         L.append(f"- The expression code is {expr:,.0f} of the {tot:,.0f} instructions of one C step "
                  f"({100 * expr / tot:.0f}%); the runtime around it is the other {tot - expr:,.0f}.")
-        for fn, what in (("symgen_dls_solve", "the DLS solve"), ("symgen_sigma_min6", "the sigma estimate (8 sweeps)"),
-                         ("path_eval", "one path evaluation")):
-            if fn in inc:
-                L.append(f"  - {what} (`{fn}`): {inc[fn]:,.0f}")
-        if "path_eval" in inc and "stage_rates" in inc:
-            L.append("  - `path_eval` runs twice per step (in `symgen_planner_step` and in `stage_rates`); "
-                     "the inclusive count above is both calls.")
-    ls = cg.get("step_lean", {})
-    if "per_step" in ls and "per_step" in st:
-        L.append(f"- The lean prototype of the same step (bench/src/lean_step.c, same outputs, agreement "
-                 f"{c.get('lean_max_abs_diff_vs_runtime', float('nan')):.1e} along the whole path) takes "
-                 f"{ls['per_step']:,.0f} instructions ({100 * (ls['per_step'] / st['per_step'] - 1):+.0f}%)"
-                 + (f" and {common.fmt_ns(c['median_ns']['step/c_lean'])} median"
-                    if "step/c_lean" in c.get("median_ns", {}) else "") + ".")
+    m = c["median_ns"]
+    pins = {k: v for k, v in m.items() if k.startswith("jg/pinocchio_")}
+    if pins:
+        fastest = min(pins, key=pins.get)
+        L.append(f"- Fastest Pinocchio J_g measured: {ENGINE_LABELS.get(fastest[3:], fastest)}, "
+                 f"{common.fmt_ns(pins[fastest])} median ({pins[fastest] / m['jg/c']:.2f}x the generated C J_g, "
+                 f"{pins[fastest] / m['step/c']:.2f}x one C planner step).")
+    if "step/c_binding" in m and "step/python" in m:
+        L.append(f"- Per step, the C planner through the Python binding costs {m['step/c_binding'] / m['step/c']:.1f}x "
+                 f"the C loop (the Python side of each step), the Python reference planner "
+                 f"{m['step/python'] / m['step/c']:.0f}x.")
     for o in opts:
         v = o["variants"]
         base = v["baseline"].get("x86_instructions")
         best = min((k for k in v if v[k].get("x86_instructions")), key=lambda k: v[k]["x86_instructions"], default=None)
         if base and best:
-            L.append(f"- {o['robot']} (n = {o['n']}): best expression variant `{best}`, "
+            L.append(f"- {o['robot']} (n = {o['n']}): best code-generation variant `{best}`, "
                      f"{v[best]['x86_instructions']:,.0f} x86 instructions per evaluation against "
-                     f"{base:,.0f} ({100 * (v[best]['x86_instructions'] / base - 1):+.0f}%); "
-                     + ", ".join(f"{k} {100 * (v[k]['x86_instructions'] / base - 1):+.0f}%"
-                                 for k in v if k not in ("baseline", best) and v[k].get("x86_instructions")) + ".")
-    pj = cg.get("jg_pinocchio", {})
-    for name, v in (lean or {}).get("variants", {}).items():
-        if v.get("instructions_per_step") and "per_call" in pj:
-            L.append(f"- Lean step + `{v['expressions']}` expressions"
-                     + ("" if v["contract_exact"] else " (outside the contract: 2 sigma sweeps)")
-                     + f": {v['instructions_per_step']:,.0f} instructions per step "
-                     f"({pj['per_call'] / v['instructions_per_step']:.2f}x fewer than Pinocchio's J_g), "
-                     f"{common.fmt_ns(v['ns'])} median.")
+                     f"{base:,.0f} ({100 * (v[best]['x86_instructions'] / base - 1):+.0f}%).")
     return L + [""]
 
 
@@ -352,7 +341,7 @@ def render(results: dict) -> str:
          "asserted in tests.", "",
          "Regenerate: `.venv/bin/python bench/run_all.py` (or `make bench`); single parts: "
          "`bench/bench_compare.py`, `bench/callgrind.py`, `bench/bench_scaling.py`, "
-         "`bench/bench_options.py [--random 12]`, `bench/bench_lean.py`.", "",
+         "`bench/bench_options.py [--random 12]`.", "",
          "## Machine", ""]
     L += _table(["", ""], [["CPU", mi["cpu"]], ["nproc", mi["nproc"]], ["kernel", mi["kernel"]],
                            ["C compiler", mi["cc"]], ["C++ compiler", mi["cxx"]], ["Python", mi["python"]],
@@ -361,9 +350,9 @@ def render(results: dict) -> str:
     L += ["", "Wall times are medians on a shared 2-core machine: expect tens of percent of noise "
           "between runs; the callgrind counts are exact and repeatable.", ""]
     L += section_goals(c, cg, sc)
-    L += section_findings(c, cg, opts, results.get("lean"))
+    L += section_findings(c, cg, opts)
     L += section_compare(c) + section_callgrind(cg) + section_scaling(sc) + section_options(opts)
-    L += section_lean(results.get("lean"), cg)
+    L += [EARLIER]
     L += section_target() + section_nlp()
     return "\n".join(L).rstrip("\n") + "\n"
 
@@ -371,14 +360,13 @@ def render(results: dict) -> str:
 def run(quick: bool = False) -> dict:
     t0 = time.perf_counter()
     res = {"machine": common.machine_info()}
-    res["compare"] = bench_compare.run("xu2008", quick=quick)
-    res["callgrind"] = callgrind.run("xu2008", quick=quick)
+    res["compare"] = bench_compare.run("paper-4.1", quick=quick)
+    res["callgrind"] = callgrind.run("paper-4.1", quick=quick)
     res["scaling"] = bench_scaling.run((3, 6) if quick else (3, 6, 9, 12), quick=quick, make_plot=not quick)
     opts = [bench_options.run("xu2008", quick=quick)]
     if not quick:
         opts.append(bench_options.run(None, random_n=12))
     res["options"] = opts
-    res["lean"] = bench_lean.run("xu2008", quick=quick)
     if not quick:
         import bench_nlp
 

@@ -23,7 +23,7 @@ def bench(tmp_path, monkeypatch):
     monkeypatch.setenv("SYMGEN_BENCH_PINOCCHIO", "0")
     monkeypatch.syspath_prepend(str(BENCH))
     mods = {}
-    for name in ("common", "steps", "callgrind", "bench_compare", "bench_options", "bench_scaling", "bench_lean",
+    for name in ("common", "clib", "pinocchio_cpp", "callgrind", "bench_compare", "bench_options", "bench_scaling",
                  "run_all"):
         mods[name] = importlib.import_module(name)
     monkeypatch.setattr(mods["common"], "BUILD", tmp_path / "build")
@@ -31,21 +31,20 @@ def bench(tmp_path, monkeypatch):
 
 
 def test_compare_quick(bench):
-    res = bench["bench_compare"].run("xu2008", quick=True)
+    res = bench["bench_compare"].run("paper-4.1", quick=True)
     m = res["median_ns"]
-    for key in ("jg/c", "jg/numpy", "jg/casadi_call", "jg/casadi_buffer", "terms/c", "step/numpy"):
+    for key in ("jg/c", "jg/numpy", "jg/casadi_call", "jg/casadi_buffer", "terms/c", "terms/casadi_buffer",
+                "step/c", "step/c_binding", "step/python"):
         assert m[key] > 0
     assert res["jg_max_abs_diff_vs_c"]["numpy"] < 1e-9
+    assert res["step_restarts"] == 0  # 50 steps of a 2000-step path
     assert any("Pinocchio C++ skipped" in s for s in res["notes"])
-    if res["planner"]:
-        assert m["step/c"] > 0
-        assert 0.0 <= res["lean_max_abs_diff_vs_runtime"] < 1e-10
 
 
 def test_options_quick(bench):
     res = bench["bench_options"].run(None, random_n=2, quick=True)
     v = res["variants"]
-    assert set(v) >= {"baseline", "cse", "split", "runtime_tail"}
+    assert set(v) == {"baseline", "cse", "cse_opt"}
     assert all(x["max_rel_diff"] < 1e-12 and x["ns"] > 0 for x in v.values())
 
 
@@ -54,8 +53,8 @@ def test_scaling_and_callgrind_quick(bench):
     res = bench["bench_scaling"].run((2,), quick=True, make_plot=False)
     row = res["rows"][0]
     assert row["n"] == 2 and row["expr_c_bytes"] > 0 and row["jg_c_instructions"] > 0
-    if bench["common"].planner_available():
-        assert row["step_instructions"] > row["step_expr_instructions"] > 0
+    assert row["step_instructions"] > row["step_expr_instructions"] > 0
+    assert row["step_restarts"] == 0
 
 
 def test_render(bench, tmp_path, monkeypatch):
@@ -67,7 +66,8 @@ def test_render(bench, tmp_path, monkeypatch):
     nlp.write_text(json.dumps({"runs": [{"name": "paper-4.1", "solve_s": 1.5, "iterations": 30}]}))
     monkeypatch.setattr(ra, "TARGET_MD", target)
     monkeypatch.setattr(ra, "NLP_JSON", nlp)
-    med = {"jg/c": 600.0, "jg/pinocchio": 1800.0, "step/c": 3000.0, "jg/numpy": 2e6,
+    med = {"jg/c": 600.0, "jg/pinocchio_library": 1800.0, "jg/pinocchio_header_only_1pass": 1200.0,
+           "step/c": 3000.0, "step/python": 1e5, "step/c_binding": 2e4, "jg/numpy": 2e6,
            "jg/casadi_call": 9e4, "jg/casadi_buffer": 1.5e4}
     res = {
         "machine": bench["common"].machine_info(),
@@ -79,7 +79,8 @@ def test_render(bench, tmp_path, monkeypatch):
         "callgrind": {"robot": "xu2008", "scenario": {"scenario": "paper-4.1"},
                       "step_c": {"per_step": 21000.0, "calls": 20, "inclusive_per_step": {"xu2008_step": 5800.0}},
                       "jg_c": {"per_call": 5900.0, "calls": 4},
-                      "jg_pinocchio": {"per_call": 19000.0, "calls": 12}},
+                      "jg_pinocchio": {"header_only": {"jg": {"per_call": 19000.0, "calls": 12},
+                                                       "jg_1pass": {"per_call": 15000.0, "calls": 12}}}},
         "scaling": {"seed": 1, "rows": [{"n": 6, "generate_double_s": 1.0, "generate_float_s": 1.0,
                                          "generate_total_s": 2.0, "expr_c_bytes": 600000, "expr_c_lines": 30000,
                                          "compile_expr_s": 5.0, "step_n_instructions": 4000}]},
@@ -87,11 +88,10 @@ def test_render(bench, tmp_path, monkeypatch):
             "baseline": {"casadi_instructions": 2783, "c_bytes": 60000, "compile_s": 1.0, "ns": 600.0,
                          "x86_instructions": 6000.0}}}],
     }
-    res["lean"] = {"robot": "xu2008", "scenario": "paper-4.1", "variants": {
-        "baseline": {"contract_exact": True, "expressions": "baseline", "instructions_per_step": 11000.0,
-                     "max_abs_diff_vs_runtime": 1e-15, "ns": 1300.0, "min_ns": 1200.0}}}
     text = ra.render(res)
-    assert "Lean step prototype" in text and "Lean step + `baseline`" in text
+    assert "Earlier measurements" in text and "lean_step.c" in text
+    assert "0.40x" in text  # the strongest Pinocchio J_g (1200 ns) / the C step (3000 ns)
+    assert "0.71x" in text  # the same in instructions (15000 / 21000)
     assert "verbatim line 42" in text and "<!-- END embedded target section -->" in text
     assert "paper-4.1" in text and "solve_s" in text
     assert "**not met**" in text and "**met**" in text
@@ -106,7 +106,7 @@ def test_modules_importable_as_scripts():
     """Each script keeps a main() for `python bench/<script>.py`."""
     sys.path.insert(0, str(BENCH))
     try:
-        for name in ("bench_compare", "bench_options", "bench_scaling", "bench_lean", "callgrind", "run_all"):
+        for name in ("bench_compare", "bench_options", "bench_scaling", "callgrind", "run_all"):
             assert callable(importlib.import_module(name).main)
     finally:
         sys.path.remove(str(BENCH))

@@ -1,0 +1,108 @@
+"""Pinocchio C++ J_g (bench/src/pinocchio_bench.cpp) in two builds, side by side with symgen:
+
+- `library`: against the `pin` wheel's libpinocchio_default (explicit template
+  instantiations), -O2, as a user linking the installed library gets it;
+- `header_only`: every Pinocchio template compiled here, -O3 -march=native: the strongest
+  build (issue 13).
+
+The model is symgen.reference.pinocchio_model.build_pinocchio_model(robot), saved with
+Model.saveToText and loaded by the C++ program. Each binary is cached in bench/build/ on the
+hash of its source and flags (a build takes a minute or two).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import subprocess
+import sysconfig
+from pathlib import Path
+
+import numpy as np
+
+import common
+
+SRC = common.SRC / "pinocchio_bench.cpp"
+CXX = os.environ.get("CXX", "c++")
+# Pinocchio's CMake config (lib/cmake/pinocchio) puts these on every consumer.
+PIN_DEFINES = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30",
+               "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]
+BUILDS = {
+    "library": {"flags": ["-O2", "-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION"], "link_pinocchio": True,
+                "label": "library (libpinocchio_default), -O2"},
+    "header_only": {"flags": ["-O3", "-march=native"], "link_pinocchio": False,
+                    "label": "header-only, -O3 -march=native"},
+}
+STRONGEST = "header_only"
+
+
+def prefix() -> Path | None:
+    """The cmeel prefix of the `pin` wheel (Pinocchio, Boost and, with cmeel-eigen, Eigen)."""
+    for base in (sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]):
+        p = Path(base) / "cmeel.prefix"
+        if (p / "include" / "pinocchio").is_dir():
+            return p
+    return None
+
+
+def missing() -> str | None:
+    """Why the Pinocchio C++ benchmark cannot be built here, or None."""
+    if os.environ.get("SYMGEN_BENCH_PINOCCHIO", "1") == "0":
+        return "disabled by SYMGEN_BENCH_PINOCCHIO=0"
+    p = prefix()
+    if p is None:
+        return "the `pin` wheel (Pinocchio headers, libpinocchio_default.so) is not installed"
+    if not (p / "include" / "eigen3" / "Eigen").is_dir():
+        return "Eigen headers missing: `.venv/bin/pip install cmeel-eigen`"
+    if not (p / "lib" / "libpinocchio_default.so").exists():
+        return "libpinocchio_default.so not found in the pin wheel"
+    if shutil.which(CXX) is None:
+        return f"no C++ compiler ({CXX})"
+    return None
+
+
+def binary(build: str) -> Path:
+    """The compiled program for `build` (a key of BUILDS), compiled when not cached."""
+    why = missing()
+    if why:
+        raise RuntimeError(why)
+    spec, p = BUILDS[build], prefix()
+    flags = [*spec["flags"], "-DNDEBUG", "-std=c++17", *PIN_DEFINES]
+    key = hashlib.sha256(SRC.read_bytes() + " ".join(flags + [str(p)]).encode()).hexdigest()[:12]
+    exe = common.BUILD / f"pinocchio_bench-{build}-{key}"
+    if not exe.exists():
+        common.BUILD.mkdir(parents=True, exist_ok=True)
+        lib = p / "lib"
+        libs = ["-lpinocchio_default"] if spec["link_pinocchio"] else []
+        cmd = [CXX, *flags, f"-I{p / 'include'}", f"-I{p / 'include' / 'eigen3'}", str(SRC),
+               "-o", f"{exe}.tmp", f"-L{lib}", *libs, "-lboost_serialization", f"-Wl,-rpath,{lib.resolve()}"]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise RuntimeError(f"compiling {SRC.name} ({build}) failed:\n{proc.stderr[-3000:]}")
+        os.replace(f"{exe}.tmp", exe)
+    return exe
+
+
+def write_inputs(robot, states: np.ndarray, stem: Path) -> tuple[Path, Path]:
+    """stem.model.txt (the reference's Pinocchio model) and stem.states.txt."""
+    from symgen.reference.pinocchio_model import build_pinocchio_model
+
+    stem.parent.mkdir(parents=True, exist_ok=True)
+    model_path, states_path = stem.with_suffix(".model.txt"), stem.with_suffix(".states.txt")
+    build_pinocchio_model(robot)[0].saveToText(str(model_path))
+    rows = [" ".join(repr(float(x)) for x in s) for s in states]
+    states_path.write_text("\n".join([str(states.shape[0]), *rows]) + "\n")
+    return model_path, states_path
+
+
+def run(exe: Path, inputs: tuple[Path, Path], reps: int, batches: int) -> dict:
+    """One run of the program: J_g at every state (K x 6 x n, both formulations) and the
+    per-evaluation times (ns) of `batches` batches of reps x K evaluations each."""
+    out = subprocess.run([str(exe), *map(str, inputs), str(reps), str(batches)], check=True,
+                         capture_output=True, text=True)
+    res = json.loads(out.stdout)
+    n = res["n"]
+    for key in ("jg", "jg_1pass"):
+        res[key] = [np.asarray(v).reshape(6, n, order="F") for v in res[key]]
+    return res
