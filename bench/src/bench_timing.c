@@ -10,7 +10,7 @@
 #define _POSIX_C_SOURCE 199309L
 #include <time.h>
 
-#include "symgen_planner.h"
+#include "symgen.h"
 
 typedef int (*bench_jg_fn)(const symgen_real quat[4], const symgen_real *theta, symgen_real *Jg);
 typedef int (*bench_terms_fn)(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out);

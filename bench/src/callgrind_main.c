@@ -14,7 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "symgen_planner.h"
+#include "symgen.h"
 
 typedef int (*bench_jg_fn)(const symgen_real quat[4], const symgen_real *theta, symgen_real *Jg);
 long bench_run_steps(const symgen_planner_t *initial, symgen_planner_t *work, long steps, long *restarts);
