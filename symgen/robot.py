@@ -23,7 +23,8 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputFileError
-from .joints import JOINT_TYPES, JointKind, kinds_of
+from . import joints
+from .joints import JointKind, joint_kind, kinds_of
 from .rotations import ELEMENTARY
 
 ROBOTS_DIR = Path(__file__).parent / "robots"
@@ -56,14 +57,18 @@ class Body:
 @dataclass(frozen=True)
 class Link:
     name: str
-    joint: str            # "revolute" or "prismatic"
+    joint: str            # a joint kind name (symgen/joints.py JOINT_TYPES)
     axis: np.ndarray      # unit joint axis in the link frame (after C_i)
     rotation: np.ndarray  # C_i, fixed rotation from the parent frame
     body: Body
     a: np.ndarray         # joint i -> CoM i, link frame
     b: np.ndarray         # CoM i -> joint i+1 (or the end effector for the last link), link frame
-    limits: tuple[float, float]  # rad (revolute) or m (prismatic)
-    rate_limit: float     # rad/s or m/s
+    limits: tuple[float, float]  # SI: the kind's unit (rad, m)
+    rate_limit: float     # the kind's rate unit (rad/s, m/s)
+
+    @property
+    def kind(self) -> JointKind:
+        return joint_kind(self.joint)
 
 
 @dataclass(frozen=True)
@@ -233,6 +238,12 @@ class _Checker:
         return self.fail(fld, f"must be a rotation string like 'Rz(90) Rx(-90)' or a 3x3 matrix, got {v!r}")
 
 
+def _known_kind(joint) -> bool:
+    """A joint kind symgen/joints.py defines (looked up at call time, so a kind registered
+    there is accepted without touching this file)."""
+    return isinstance(joint, str) and joint in joints.KINDS
+
+
 def _parse(data: dict, source: str, sha: str) -> Robot:
     c = _Checker()
     c.keys(data, TOP_KEYS, {"name", "base", "link"}, "")
@@ -272,8 +283,8 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
             c.fail(f"{w}.name", f"duplicate link name {lname!r} (also link[{seen_names[lname]}])")
         seen_names.setdefault(lname, i)
         joint = t.get("joint")
-        if "joint" in t and joint not in JOINT_TYPES:
-            c.fail(f"{w}.joint", f"must be one of {JOINT_TYPES}, got {joint!r}")
+        if "joint" in t and not _known_kind(joint):
+            c.fail(f"{w}.joint", f"must be one of {tuple(joints.KINDS)}, got {joint!r}")
         axis = c.axis(t.get("axis", [0.0, 0.0, 1.0]), f"{w}.axis")
         rot = c.rotation(t.get("rotation", "I"), f"{w}.rotation")
         mass = c.positive(t["mass"], f"{w}.mass") if "mass" in t else None
@@ -285,12 +296,12 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
             c.fail(f"{w}.limits", f"lower limit must be below the upper limit, got {lim.tolist()}")
             lim = None
         rate = c.positive(t["rate_limit"], f"{w}.rate_limit") if "rate_limit" in t else None
-        if any(x is None for x in (axis, rot, mass, inertia, a, b, lim, rate)) or joint not in JOINT_TYPES:
+        if any(x is None for x in (axis, rot, mass, inertia, a, b, lim, rate)) or not _known_kind(joint):
             continue
-        scale = math.radians(1.0) if joint == "revolute" else 1.0  # file: deg, deg/s or m, m/s
+        kind = joint_kind(joint)  # the file gives limits and rates in the kind's display units
         links.append(
             Link(lname, joint, axis, rot, Body(mass, inertia), a, b,
-                 (float(lim[0]) * scale, float(lim[1]) * scale), rate * scale)
+                 (kind.from_display(float(lim[0])), kind.from_display(float(lim[1]))), kind.from_display(rate))
         )
 
     ee = data.get("end_effector", {})
