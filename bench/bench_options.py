@@ -2,9 +2,10 @@
 (nothing in symgen/model.py or symgen/codegen/ is changed; each variant is the `step` Function
 of symgen.model, generated with CasADi's CodeGenerator, double, as codegen does):
 
-- baseline: the `step` Function as symgen builds it (Hs, H, Jg, Jlm_w, p_e, R_e, r_0);
-- cse: `casadi.cse` applied to the step outputs before building the Function;
-- cse_opt: the Function option {"cse": True}.
+- baseline: the `step` Function as symgen builds it (Hs, H, Jg, Jlm_w, p_e, R_e, r_0; with
+  the Function option {"cse": True});
+- no_cse: the same outputs without that option;
+- cse_outputs: `casadi.cse` applied to the outputs before building the Function.
 
 For each: CasADi instruction count, C size, compile time (-O2), ns per evaluation (timing
 loop in C) and, when valgrind is there, x86 instructions per evaluation; outputs are checked
@@ -33,13 +34,17 @@ STEP = ["Hs", "H", "Jg", "Jlm_w", "p_e", "R_e", "r_0"]
 
 
 def variants(model) -> dict[str, ca.Function]:
+    from symgen.model import STEP_OUTPUTS, function
+
+    if STEP_OUTPUTS != STEP:
+        raise RuntimeError(f"symgen.model's step outputs changed: {STEP_OUTPUTS}")
     ex = model.expr
     args = [ex.quat, ex.theta]
     outs = [ca.densify(ex.values[o]) for o in STEP]
     return {
-        "baseline": ca.Function("bopt_step", args, outs, ["quat", "theta"], STEP),
-        "cse": ca.Function("bopt_step", args, ca.cse(outs), ["quat", "theta"], STEP),
-        "cse_opt": ca.Function("bopt_step", args, outs, ["quat", "theta"], STEP, {"cse": True}),
+        "baseline": function(ex, "step", STEP, symbol="bopt_step"),   # symgen.model's own builder
+        "no_cse": ca.Function("bopt_step", args, outs, ["quat", "theta"], STEP),
+        "cse_outputs": ca.Function("bopt_step", args, ca.cse(outs), ["quat", "theta"], STEP),
     }
 
 

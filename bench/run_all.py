@@ -222,8 +222,9 @@ def section_options(opts: list[dict]) -> list[str]:
                          f"{v['compile_s']:.2f}", common.fmt_ns(v["ns"]), _g(xi and round(xi)), rel])
         L += [f"### {o['robot']} (n = {o['n']})", ""]
         L += _table(["variant", "CasADi ops", "C KB", "compile (s)", "ns / eval", "x86 instr / eval", "vs baseline"], rows) + [""]
-    L += ["- baseline: the `step` Function as symgen builds it; cse: `casadi.cse` on the outputs; "
-          "cse_opt: Function option `{\"cse\": True}`.", ""]
+    L += ["- baseline: the `step` Function as symgen.model builds it (Function option "
+          "`{\"cse\": True}`); no_cse: the same outputs without that option; cse_outputs: "
+          "`casadi.cse` on the outputs instead.", ""]
     return L
 
 

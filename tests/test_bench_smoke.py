@@ -44,7 +44,7 @@ def test_compare_quick(bench):
 def test_options_quick(bench):
     res = bench["bench_options"].run(None, random_n=2, quick=True)
     v = res["variants"]
-    assert set(v) == {"baseline", "cse", "cse_opt"}
+    assert set(v) == {"baseline", "no_cse", "cse_outputs"}
     assert all(x["max_rel_diff"] < 1e-12 and x["ns"] > 0 for x in v.values())
 
 
