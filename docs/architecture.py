@@ -78,6 +78,7 @@ def arrow(ax, a, b, label="", dashed=False, both=False, rad=0.0, label_at=0.5, d
 
 def main() -> None:
     plt.rcParams["svg.hashsalt"] = "symgen-architecture"
+    plt.rcParams["svg.fonttype"] = "none"   # text stays text: small, searchable, diffable
     fig = plt.figure(figsize=(W, H))
     ax = fig.add_axes([0, 0, 1, 1])
     ax.set_xlim(0, W)
