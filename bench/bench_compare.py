@@ -116,8 +116,15 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     terms_buffer = CasadiBuffer(model.step, n)
     planner = lib.planner(sc)
     c_steps = 50 if quick else sc.steps
-    backend_dir = common.BUILD / f"backend-c-{robot.name}"
-    run_planner(sc, "c", build_dir=backend_dir)   # builds the binding's library outside the timing
+    backend_dir = common.BUILD / "cbind"   # the binding's library cache
+    log = run_planner(sc, "c", build_dir=backend_dir)   # builds (or finds) the backend's library outside the timing
+    # the timed loop steps the same planner as the backend: its state after c_steps steps
+    lib.time_steps(planner, c_steps)
+    theta, quat, k = lib.state(planner)
+    res["step_c_vs_backend_max_abs_diff"] = d = float(max(np.abs(theta - log["theta"][k]).max(),
+                                                          np.abs(quat - log["quat"][k]).max()))
+    if k != c_steps or not d <= 1e-12:
+        raise RuntimeError(f"the timed C loop and the C backend disagree after {k} steps: {d}")
 
     c_reps = 2000 if not quick else 10
     samples: dict[str, list[float]] = {}

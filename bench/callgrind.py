@@ -70,7 +70,7 @@ def run_callgrind(cmd: list[str], toggle: str, outfile: Path) -> tuple[int, str]
 
 def driver(lib: clib.BenchLib) -> Path:
     """bench/src/callgrind_main.c linked with the bench library `lib`."""
-    exe = lib.path.parent / "callgrind_main"
+    exe = lib.workdir / "callgrind_main"
     subprocess.run([common.CC, *common.CFLAGS, f"-I{RUNTIME_INCLUDE}", "-o", str(exe),
                     str(common.SRC / "callgrind_main.c"), str(lib.path), f"-Wl,-rpath,{lib.path.parent}",
                     "-ldl", "-lm"], check=True, capture_output=True, text=True)
@@ -80,9 +80,9 @@ def driver(lib: clib.BenchLib) -> Path:
 def count_step(lib: clib.BenchLib, sc, steps: int) -> dict:
     """symgen_planner_step over `steps` steps of scenario `sc` (restarted at the path's end)."""
     exe = driver(lib)
-    init = lib.path.parent / "planner_init.bin"
+    init = lib.workdir / "planner_init.bin"
     init.write_bytes(lib.planner(sc).init)
-    out = lib.path.parent / "callgrind.step.out"
+    out = lib.workdir / "callgrind.step.out"
     total, stdout = run_callgrind([str(exe), "step", f"{lib.prefix}_model", str(init), str(steps)],
                                   "symgen_planner_step", out)
     info = json.loads(stdout)
@@ -96,12 +96,12 @@ def count_step(lib: clib.BenchLib, sc, steps: int) -> dict:
 
 def count_jg(lib: clib.BenchLib, states: np.ndarray, reps: int) -> dict:
     exe = driver(lib)
-    path = lib.path.parent / "states.txt"
+    path = lib.workdir / "states.txt"
     path.write_text("\n".join(" ".join(repr(float(x)) for x in s) for s in states) + "\n")
     fn = f"{lib.prefix}_eval_Jg"
     K = states.shape[0]
     total, stdout = run_callgrind([str(exe), "jg", fn, str(path), str(K), str(reps), str(lib.n)], fn,
-                                  lib.path.parent / "callgrind.jg.out")
+                                  lib.workdir / "callgrind.jg.out")
     calls = json.loads(stdout)["calls"]
     return {"calls": calls, "instructions": total, "per_call": total / calls}
 

@@ -2,8 +2,9 @@
 timing loops (bench/src/bench_timing.c) in one shared library, built by the package's own
 library builder; planners initialised through the package's own binding.
 
-This module is the one place that knows which builder and which binding those are; the
-timing scripts only see `build()` and `BenchLib`.
+Builder: symgen.cbind.build (runtime_c/sources.mk + the generated folder + extra sources);
+binding: symgen.cbind (opaque buffers, config through C's field tables). The timing scripts
+only see `build()` and `BenchLib`.
 """
 from __future__ import annotations
 
@@ -21,13 +22,13 @@ _dp = ctypes.POINTER(ctypes.c_double)
 
 
 def build(gen_dir: Path, tag: str) -> "BenchLib":
-    """Build gen_dir's model + the runtime + the timing loops into bench/build/<tag>/."""
-    from symgen.cplanner import build_shared_library
+    """gen_dir's model + the runtime + the timing loops, by symgen.cbind.build (cached by
+    content in bench/build/cbind/); `tag` names the folder of the bench's own files."""
+    from symgen.cbind.build import build_library
 
-    out = common.BUILD / tag
-    path = build_shared_library(gen_dir, out, "double", extra_sources=[HARNESS])
+    path = build_library(gen_dir, extra_sources=[HARNESS], cache_dir=common.BUILD / "cbind")
     man = common.manifest(gen_dir)
-    return BenchLib(path, man["robot"], int(man["n"]))
+    return BenchLib(path, man["robot"], int(man["n"]), common.BUILD / tag)
 
 
 @dataclass
@@ -36,16 +37,24 @@ class Planner:
     copy the timing loop steps (restarted from `initial` at the end of the path); `init` is
     what a separate process needs to initialise the same planner (callgrind_main.c)."""
 
-    initial: ctypes.Structure | ctypes.Array   # opaque: only its address and size are used
-    work: ctypes.Structure | ctypes.Array
+    initial: object     # symgen.cbind.library.Struct buffers: only their addresses are used
+    work: object
     init: bytes
     steps: int
+    owner: object       # the binding's CPlanner that owns `initial`
 
 
 class BenchLib:
-    def __init__(self, path: Path, prefix: str, n: int):
-        self.path, self.prefix, self.n = Path(path), prefix, n
-        self.lib = lib = ctypes.CDLL(str(self.path))
+    """One bench library: `path` (the shared library), `prefix` (the robot's symbol prefix),
+    `n`, `workdir` (bench/build/<tag>/, for the bench's own files)."""
+
+    def __init__(self, path: Path, prefix: str, n: int, workdir: Path):
+        from symgen.cbind.library import load
+
+        self.path, self.prefix, self.n, self.workdir = Path(path), prefix, n, Path(workdir)
+        self.workdir.mkdir(parents=True, exist_ok=True)
+        self.c = load(self.path)          # the binding's view of the library
+        self.lib = lib = self.c.dll
         ip, lp, vp = ctypes.c_int, ctypes.c_long, ctypes.c_void_p
         for name in ("bench_time_jg", "bench_time_terms"):
             getattr(lib, name).restype = ctypes.c_double
@@ -85,36 +94,34 @@ class BenchLib:
 
     def time_steps(self, p: Planner, steps: int) -> tuple[float, int]:
         """(ns per step, restarts) over `steps` steps from p.initial, loop in C."""
-        initial, work = ctypes.addressof(p.initial), ctypes.addressof(p.work)
-        ctypes.memmove(work, initial, ctypes.sizeof(p.initial))
+        ctypes.memmove(p.work.address, p.initial.address, self.c.info["sizeof_planner"])
         restarts = ctypes.c_long(0)
-        ns = self.lib.bench_time_steps(initial, work, steps, ctypes.byref(restarts))
+        ns = self.lib.bench_time_steps(p.initial.ptr, p.work.ptr, steps, ctypes.byref(restarts))
         return ns, int(restarts.value)
+
+    def state(self, p: Planner) -> tuple[np.ndarray, np.ndarray, int]:
+        """(theta, quat, k) of p.work (symgen_planner_get_state)."""
+        theta, quat, k = self.c.reals(count=self.c.max_n), self.c.reals(count=4), ctypes.c_int32()
+        preal = ctypes.POINTER(self.c.real)
+        self.c.check(self.lib.symgen_planner_get_state(p.work.ptr, theta.ctypes.data_as(preal),
+                                                       quat.ctypes.data_as(preal), ctypes.byref(k)),
+                     "symgen_planner_get_state")
+        return theta[: self.n].astype(float), quat.astype(float), int(k.value)
 
 
 def _init_planner(blib: BenchLib, sc) -> Planner:
-    """Today through symgen.cplanner's struct mirrors and symgen.planning.backends.c_config."""
-    from symgen import cplanner
+    """symgen_planner_init through the binding (symgen.cbind.planner.CPlanner) with the
+    configuration the C backend uses (symgen.planning.backends.c_config)."""
+    from symgen.cbind.planner import CPlanner
     from symgen.planning.backends import c_config
 
-    lib, real, _terms, Model, Config, PlannerT, _info = cplanner._load(blib.path)
-    cfg = c_config(sc)
-    c = Config()
-    c.mode = sc.mode
-    c.damping = cplanner.DAMPING[cfg["damping"]]
-    c.integrator = cplanner.INTEGRATORS[cfg["integrator"]]
-    c.dt, c.t_f, c.t_s = cfg["dt"], cfg["t_f"], cfg["t_s"]
-    c.lambda_, c.epsilon, c.lambda_max = cfg["lambda"], cfg["epsilon"], cfg["lambda_max"]
-    c.feedback_gain = cfg["feedback_gain"]
-    c.p_target = (real * 3)(*cfg["p_target"])
-    c.R_target = (real * 9)(*np.asarray(cfg["R_target"]).ravel(order="F"))
-    c.quat_base_target = (real * 4)(*cfg["quat_base_target"])
-    theta0 = (real * sc.robot.n)(*sc.theta0)
-    quat0 = (real * 4)(*sc.quat0)
-    initial = PlannerT()
-    model = Model.in_dll(lib, f"{blib.prefix}_model")
-    st = lib.symgen_planner_init(ctypes.byref(initial), ctypes.byref(model), ctypes.byref(c), theta0, quat0)
-    if st != 0:
-        raise cplanner.CPlannerError("symgen_planner_init failed", st)
-    init = struct.pack("<ii", sc.robot.n, ctypes.sizeof(c)) + bytes(c) + bytes(theta0) + bytes(quat0)
-    return Planner(initial, PlannerT(), init, sc.steps)
+    P = CPlanner(blib.c, f"{blib.prefix}_model", c_config(sc), sc.theta0, sc.quat0)
+    # the same config as bytes, for a separate process (callgrind_main.c): the binding's
+    # resolved config written through C's field table (R_target is column-major in C)
+    cfg = blib.c.config()
+    for name, value in P.config.items():
+        cfg[name] = np.asarray(value, dtype=float).reshape(3, 3).ravel(order="F") if name == "R_target" else value
+    size = blib.c.info["sizeof_config"]
+    init = (struct.pack("<ii", P.n, size) + ctypes.string_at(cfg.address, size)
+            + blib.c.reals(sc.theta0).tobytes() + blib.c.reals(sc.quat0).tobytes())
+    return Planner(P.planner, blib.c.opaque("sizeof_planner"), init, sc.steps, P)

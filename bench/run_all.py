@@ -133,7 +133,10 @@ def section_compare(c: dict) -> list[str]:
           "`symgen.planning.backends.run` divided by the number of steps. The C build is the "
           "package's own (its library builder: -O2 -std=c99 -ffp-contract=off -fPIC); the "
           "Pinocchio programs are bench/src/pinocchio_bench.cpp on the model of "
-          "symgen/reference/pinocchio_model.py (`bench/pinocchio_cpp.py`).", ""]
+          "symgen/reference/pinocchio_model.py (`bench/pinocchio_cpp.py`)."
+          + (f" The timed C loop steps the same planner as the C backend: its state after the "
+             f"first steps differs from the backend's run log by {c['step_c_vs_backend_max_abs_diff']:.1e}."
+             if "step_c_vs_backend_max_abs_diff" in c else ""), ""]
     for note in c.get("notes", []):
         L.append(f"- {note}")
     if c.get("notes"):

@@ -38,6 +38,7 @@ def test_compare_quick(bench):
         assert m[key] > 0
     assert res["jg_max_abs_diff_vs_c"]["numpy"] < 1e-9
     assert res["step_restarts"] == 0  # 50 steps of a 2000-step path
+    assert res["step_c_vs_backend_max_abs_diff"] <= 1e-12  # the timed loop runs the backend's planner
     assert any("Pinocchio C++ skipped" in s for s in res["notes"])
 
 
