@@ -56,9 +56,8 @@ class BenchLib:
         self.c = load(self.path)          # the binding's view of the library
         self.lib = lib = self.c.dll
         ip, lp, vp = ctypes.c_int, ctypes.c_long, ctypes.c_void_p
-        for name in ("bench_time_jg", "bench_time_terms"):
-            getattr(lib, name).restype = ctypes.c_double
-            getattr(lib, name).argtypes = [vp, ip, _dp, ip, ip]
+        lib.bench_time_eval.restype = ctypes.c_double
+        lib.bench_time_eval.argtypes = [vp, vp, ip, _dp, ip, ip]
         lib.bench_time_steps.restype = ctypes.c_double
         lib.bench_time_steps.argtypes = [vp, vp, lp, ctypes.POINTER(lp)]
         self.eval_Jg = getattr(lib, f"{prefix}_eval_Jg")
@@ -82,9 +81,11 @@ class BenchLib:
     def time(self, what: str, states: np.ndarray, reps: int) -> float:
         """ns per evaluation of `what` (jg | terms) over every state, `reps` times, loop in C."""
         s = np.ascontiguousarray(states, dtype=float)
-        fn = {"jg": self.eval_Jg, "terms": self.eval_terms}[what]
-        addr = ctypes.cast(fn, ctypes.c_void_p)
-        return getattr(self.lib, f"bench_time_{what}")(addr, self.n, self._p(s), s.shape[0], reps)
+        jg = ctypes.cast(self.eval_Jg, ctypes.c_void_p) if what == "jg" else None
+        terms = ctypes.cast(self.eval_terms, ctypes.c_void_p) if what == "terms" else None
+        if jg is None and terms is None:
+            raise ValueError(f"what must be 'jg' or 'terms', got {what!r}")
+        return self.lib.bench_time_eval(jg, terms, self.n, self._p(s), s.shape[0], reps)
 
     # ------------------------------------------------------------ the planner
 

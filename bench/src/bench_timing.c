@@ -1,8 +1,8 @@
 /* Timing loops of bench/ (not part of the runtime). Compiled by the package's library
  * builder into one shared library with the runtime and one generated model; it calls only
  * their public API, so what it times is what firmware runs:
- *   - a generated function (`<robot>_eval_Jg`, `<robot>_eval_terms`, passed by address),
- *     every one of K states `reps` times;
+ *   - a generated function (`<robot>_eval_Jg` or `<robot>_eval_terms`, passed by address),
+ *     at every one of K states `reps` times;
  *   - `symgen_planner_step` along a planner initialised by the caller (bench/clib.py), which
  *     restarts from the caller's initial copy whenever a step does not return SYMGEN_OK
  *     (end of the path, or a failure).
@@ -24,25 +24,9 @@ static double now_ns(void)
     return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
 }
 
-/* states: K rows of [quat(4), theta(n)]; ns per evaluation */
-double bench_time_jg(bench_jg_fn f, int n, const symgen_real *states, int K, int reps)
-{
-    symgen_real jg[6 * SYMGEN_MAX_N];
-    double acc = 0.0, t0;
-    int r, k;
-    t0 = now_ns();
-    for (r = 0; r < reps; ++r) {
-        for (k = 0; k < K; ++k) {
-            const symgen_real *s = states + (long)k * (4 + n);
-            (void)f(s, s + 4, jg);
-            acc += (double)jg[0];
-        }
-    }
-    bench_sink = acc;
-    return (now_ns() - t0) / ((double)reps * (double)K);
-}
-
-double bench_time_terms(bench_terms_fn f, int n, const symgen_real *states, int K, int reps)
+/* ns per evaluation of `jg` (when not NULL) or else `terms`, each of K states
+ * (rows [quat(4), theta(n)]) `reps` times */
+double bench_time_eval(bench_jg_fn jg, bench_terms_fn terms, int n, const symgen_real *states, int K, int reps)
 {
     symgen_terms_t t;
     double acc = 0.0, t0;
@@ -51,7 +35,7 @@ double bench_time_terms(bench_terms_fn f, int n, const symgen_real *states, int 
     for (r = 0; r < reps; ++r) {
         for (k = 0; k < K; ++k) {
             const symgen_real *s = states + (long)k * (4 + n);
-            (void)f(s, s + 4, &t);
+            (void)(jg != NULL ? jg(s, s + 4, t.Jg) : terms(s, s + 4, &t));
             acc += (double)t.Jg[0];
         }
     }

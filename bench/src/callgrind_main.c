@@ -17,8 +17,9 @@
 #include "symgen.h"
 
 typedef int (*bench_jg_fn)(const symgen_real quat[4], const symgen_real *theta, symgen_real *Jg);
+typedef int (*bench_terms_fn)(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out);
 long bench_run_steps(const symgen_planner_t *initial, symgen_planner_t *work, long steps, long *restarts);
-double bench_time_jg(bench_jg_fn f, int n, const symgen_real *states, int K, int reps);
+double bench_time_eval(bench_jg_fn jg, bench_terms_fn terms, int n, const symgen_real *states, int K, int reps);
 
 #define MAXV 65536
 static symgen_real vals[MAXV];
@@ -70,7 +71,7 @@ static int jg(const char *fn_name, const char *states_path, int K, int reps, int
     while (f != NULL && len < MAXV && fscanf(f, "%lf", &v) == 1) vals[len++] = (symgen_real)v;
     if (f != NULL) fclose(f);
     if (fn == NULL || K < 1 || len != K * (4 + n)) return 2;
-    (void)bench_time_jg(fn, n, vals, K, reps);
+    (void)bench_time_eval(fn, NULL, n, vals, K, reps);
     printf("{\"calls\": %d}\n", K * reps);
     return 0;
 }
