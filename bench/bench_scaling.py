@@ -101,7 +101,7 @@ def one(n: int, quick: bool, pins: dict) -> dict:
             if not diff < 1e-9:
                 raise RuntimeError(f"n={n}: Pinocchio ({build}) and C J_g disagree ({diff})")
             row[f"jg_pin_{build}_ns"], row[f"jg_pin_{build}_min_ns"] = common.median(out["jg_1pass_ns"]), min(out["jg_1pass_ns"])
-            if callgrind.available() is None:
+            if callgrind.available() is None and pinocchio_cpp.BUILDS[build]["valgrind"]:
                 row[f"jg_pin_{build}_instructions"] = callgrind.count_pinocchio_jg(exe, inputs, 1, True)["per_call"]
     return row
 

@@ -123,7 +123,10 @@ def count_pinocchio(robot, states: np.ndarray, reps: int) -> dict:
         return {"skipped": why}
     inputs = pinocchio_cpp.write_inputs(robot, states, common.BUILD / f"pin-cg-{robot.name}")
     out = {}
-    for build in pinocchio_cpp.BUILDS:
+    for build, spec in pinocchio_cpp.BUILDS.items():
+        if not spec["valgrind"]:
+            out[build] = {"skipped": pinocchio_cpp.NO_VALGRIND}
+            continue
         exe = pinocchio_cpp.binary(build)
         out[build] = {"jg": count_pinocchio_jg(exe, inputs, reps, False),
                       "jg_1pass": count_pinocchio_jg(exe, inputs, reps, True)}

@@ -30,10 +30,12 @@ PIN_DEFINES = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=
                "-DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", "-DBOOST_FUSION_INVOKE_MAX_ARITY=12"]
 BUILDS = {
     "library": {"flags": ["-O2", "-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION"], "link_pinocchio": True,
-                "label": "library (libpinocchio_default), -O2"},
+                "label": "library (libpinocchio_default), -O2", "valgrind": True},
+    # valgrind (3.19) stops with SIGILL on the AVX-512 code -march=native emits on this machine
     "header_only": {"flags": ["-O3", "-march=native"], "link_pinocchio": False,
-                    "label": "header-only, -O3 -march=native"},
+                    "label": "header-only, -O3 -march=native", "valgrind": False},
 }
+NO_VALGRIND = "valgrind cannot run its -march=native (AVX-512) code"
 STRONGEST = "header_only"
 
 

@@ -158,6 +158,9 @@ def section_callgrind(cg: dict) -> list[str]:
     for build, forms in cg.get("jg_pinocchio", {}).items():
         if not isinstance(forms, dict):
             continue
+        if "skipped" in forms:
+            rows.append([f"Pinocchio C++ J_g, {pinocchio_cpp.BUILDS[build]['label']}", "n/a", forms["skipped"]])
+            continue
         for form, fn, what in (("jg", "bench_pin_jg", "2 passes"), ("jg_1pass", "bench_pin_jg_1pass", "1 pass")):
             rows.append([f"Pinocchio C++ J_g, {pinocchio_cpp.BUILDS[build]['label']}, {what} (`{fn}`)",
                          f"{forms[form]['per_call']:,.0f}", f"{forms[form]['calls']} calls"])
@@ -242,10 +245,14 @@ def section_goals(c: dict, cg: dict, sc: dict) -> list[str]:
         ratio = pin / step if (pin and step) else None
         rows.append([f"C step >= 3x faster than {what}, wall time",
                      "n/a" if ratio is None else f"{ratio:.2f}x", _ok(None if ratio is None else ratio >= GOAL_PIN_RATIO)])
-    pj = cg.get("jg_pinocchio", {}).get(pinocchio_cpp.STRONGEST, {})
-    if "per_step" in cg.get("step_c", {}) and "jg_1pass" in pj:
-        r2 = pj["jg_1pass"]["per_call"] / cg["step_c"]["per_step"]
-        rows.append(["the same against the strongest build in instructions", f"{r2:.2f}x", _ok(r2 >= GOAL_PIN_RATIO)])
+    for build, spec in pinocchio_cpp.BUILDS.items():
+        pj = cg.get("jg_pinocchio", {}).get(build, {})
+        if "per_step" in cg.get("step_c", {}) and "jg_1pass" in pj:
+            r2 = pj["jg_1pass"]["per_call"] / cg["step_c"]["per_step"]
+            rows.append([f"the same in instructions, Pinocchio {spec['label']}, 1 pass", f"{r2:.2f}x",
+                         _ok(r2 >= GOAL_PIN_RATIO)])
+        elif "skipped" in pj:
+            rows.append([f"the same in instructions, Pinocchio {spec['label']}", "n/a", pj["skipped"]])
     for pin, what in ((strongest, "strongest Pinocchio J_g"), (library, "Pinocchio J_g, library, 2 passes")):
         if pin:
             rows.append([f"(for reference) C J_g vs {what}", f"{pin / m['jg/c']:.2f}x faster", ""])
@@ -361,12 +368,18 @@ def render(results: dict) -> str:
     return "\n".join(L).rstrip("\n") + "\n"
 
 
-def run(quick: bool = False) -> dict:
+def run(quick: bool = False, save=None) -> dict:
+    """Every benchmark; `save(res)` is called after each one (the partial results survive a
+    failure in a later one)."""
     t0 = time.perf_counter()
+    save = save or (lambda r: None)
     res = {"machine": common.machine_info()}
     res["compare"] = bench_compare.run("paper-4.1", quick=quick)
+    save(res)
     res["callgrind"] = callgrind.run("paper-4.1", quick=quick)
+    save(res)
     res["scaling"] = bench_scaling.run((3, 6) if quick else (3, 6, 9, 12), quick=quick, make_plot=not quick)
+    save(res)
     opts = [bench_options.run("xu2008", quick=quick)]
     if not quick:
         opts.append(bench_options.run(None, random_n=12))
@@ -388,10 +401,14 @@ def main(argv=None) -> int:
     if a.from_json:
         res = json.loads(a.from_json.read_text())
     else:
-        res = run(a.quick)
-        common.BUILD.mkdir(parents=True, exist_ok=True)
-        (common.BUILD / ("results-quick.json" if a.quick else "results.json")).write_text(
-            json.dumps(res, indent=2, sort_keys=True) + "\n")
+        out = common.BUILD / ("results-quick.json" if a.quick else "results.json")
+        out.parent.mkdir(parents=True, exist_ok=True)
+
+        def save(r):
+            out.write_text(json.dumps(r, indent=2, sort_keys=True) + "\n")
+
+        res = run(a.quick, save)
+        save(res)
     a.out.write_text(render(res))
     print(f"bench: wrote {a.out} ({res.get('elapsed_s', 0):.0f} s)")
     return 0
