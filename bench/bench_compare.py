@@ -115,7 +115,7 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     jg_buffer = CasadiBuffer(model.Jg, n)
     terms_buffer = CasadiBuffer(model.step, n)
     planner = lib.planner(sc)
-    c_steps = 50 if quick else sc.steps
+    c_steps = 50 if quick else 250   # steps per sample: 8 samples per round cover the path
     backend_dir = common.BUILD / "cbind"   # the binding's library cache
     log = run_planner(sc, "c", build_dir=backend_dir)   # builds (or finds) the backend's library outside the timing
     # the timed loop steps the same planner as the backend: its state after c_steps steps
@@ -137,6 +137,7 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
         for _ in range(3):
             add("jg/c", lib.time("jg", states, max(1, c_reps // K)))
             add("terms/c", lib.time("terms", states, max(1, c_reps // K)))
+        for _ in range(max(1, sc.steps // c_steps) if not quick else 3):
             ns, r = lib.time_steps(planner, c_steps)
             add("step/c", ns)
             restarts += r

@@ -34,7 +34,8 @@ def build(gen_dir: Path, tag: str) -> "BenchLib":
 @dataclass
 class Planner:
     """One initialised planner: `initial` (the state after symgen_planner_init) and a `work`
-    copy the timing loop steps (restarted from `initial` at the end of the path); `init` is
+    copy the timing loops step on from where the last one stopped (restarted from `initial`
+    at the end of the path); `init` is
     what a separate process needs to initialise the same planner (callgrind_main.c)."""
 
     initial: object     # symgen.cbind.library.Struct buffers: only their addresses are used
@@ -94,8 +95,8 @@ class BenchLib:
         return _init_planner(self, sc)
 
     def time_steps(self, p: Planner, steps: int) -> tuple[float, int]:
-        """(ns per step, restarts) over `steps` steps from p.initial, loop in C."""
-        ctypes.memmove(p.work.address, p.initial.address, self.c.info["sizeof_planner"])
+        """(ns per step, restarts) over the next `steps` steps of p.work (restarted from
+        p.initial at the end of the path), loop in C."""
         restarts = ctypes.c_long(0)
         ns = self.lib.bench_time_steps(p.initial.ptr, p.work.ptr, steps, ctypes.byref(restarts))
         return ns, int(restarts.value)
@@ -125,4 +126,6 @@ def _init_planner(blib: BenchLib, sc) -> Planner:
     size = blib.c.info["sizeof_config"]
     init = (struct.pack("<ii", P.n, size) + ctypes.string_at(cfg.address, size)
             + blib.c.reals(sc.theta0).tobytes() + blib.c.reals(sc.quat0).tobytes())
-    return Planner(P.planner, blib.c.opaque("sizeof_planner"), init, sc.steps, P)
+    work = blib.c.opaque("sizeof_planner")
+    ctypes.memmove(work.address, P.planner.address, blib.c.info["sizeof_planner"])
+    return Planner(P.planner, work, init, sc.steps, P)

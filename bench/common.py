@@ -38,6 +38,11 @@ def _first(cmd: list[str]) -> str:
         return "?"
 
 
+def load_average() -> str:
+    """The 1, 5 and 15 minute load averages: how busy the (shared) machine was."""
+    return " / ".join(f"{x:.1f}" for x in os.getloadavg())
+
+
 def machine_info() -> dict:
     cpu = "?"
     try:
@@ -59,6 +64,7 @@ def machine_info() -> dict:
         "cc": _first([CC, "--version"]),
         "cxx": _first([os.environ.get("CXX", "c++"), "--version"]),
         "valgrind": _first(["valgrind", "--version"]) if shutil.which("valgrind") else "not installed",
+        "loadavg_start": load_average(),
         # numpy here runs tiny arrays (Python overhead dominates), so the BLAS kernel hardly
         # matters; recorded because these variables slow a current OpenBLAS when set
         "openblas_env": ", ".join(f"{k}={os.environ[k]}" for k in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")

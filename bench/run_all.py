@@ -59,7 +59,8 @@ EARLIER = """## Earlier measurements (prototypes removed in issue 10)
 
 These prototypes no longer pay and were removed from bench/ in issue 10; their findings are
 kept here as text. The numbers are from the earlier measurement (`make bench`, BENCHMARKS.md
-of commit 288ed65, before the redesign, same machine) and are not re-measured.
+of commit 288ed65, before the redesign, on the bench machine of that time: AMD EPYC, 2 cores)
+and are not re-measured.
 
 - **Lean step** (bench/src/lean_step.c: the same mode-1 / constant damping / Euler step without
   the runtime's overheads: path once per step, no re-validation in the 6x6 helpers, one
@@ -129,7 +130,7 @@ def section_compare(c: dict) -> list[str]:
     L += [f"Every step row runs the planner along scenario `{s['scenario']}` (mode {s['mode']}, "
           f"{s['damping']} damping, {s['integrator']}, {s['steps']} steps) as loaded by "
           "`symgen.planning.scenario.load_scenario`: the C row is `symgen_planner_step` in a loop "
-          "in C (restarted at the end of the path), the binding and Python rows are whole runs of "
+          "in C (samples of 250 steps along the path, restarted at its end), the binding and Python rows are whole runs of "
           "`symgen.planning.backends.run` divided by the number of steps. The C build is the "
           "package's own (its library builder: -O2 -std=c99 -ffp-contract=off -fPIC); the "
           "Pinocchio programs are bench/src/pinocchio_bench.cpp on the model of "
@@ -235,16 +236,19 @@ def section_options(opts: list[dict]) -> list[str]:
 
 
 def section_goals(c: dict, cg: dict, sc: dict) -> list[str]:
-    m = c["median_ns"]
-    step, strongest, library = m.get("step/c"), m.get(STRONGEST_PIN), m.get(LIBRARY_PIN)
+    m, lo = c["median_ns"], {k: v[0] for k, v in c["range_ns"].items()}
+    step = m.get("step/c")
     L = ["## Goals", ""]
-    rows = [["one full planner step <= 1 us (paper robot, C, median)", common.fmt_ns(step),
+    rows = [["one full planner step <= 1 us (paper robot, C, median; minimum in brackets)",
+             f"{common.fmt_ns(step)} ({common.fmt_ns(lo.get('step/c'))})",
              _ok(None if step is None else step <= GOAL_STEP_NS)]]
-    for pin, what in ((strongest, "the strongest Pinocchio J_g build (header-only, -O3 -march=native, 1 pass)"),
-                      (library, "Pinocchio's J_g, library build, 2 passes (the reference's formulation)")):
-        ratio = pin / step if (pin and step) else None
-        rows.append([f"C step >= 3x faster than {what}, wall time",
-                     "n/a" if ratio is None else f"{ratio:.2f}x", _ok(None if ratio is None else ratio >= GOAL_PIN_RATIO)])
+    for key, what in ((STRONGEST_PIN, "the strongest Pinocchio J_g build (header-only, -O3 -march=native, 1 pass)"),
+                      (LIBRARY_PIN, "Pinocchio's J_g, library build, 2 passes (the reference's formulation)")):
+        ratio = m[key] / step if (key in m and step) else None
+        rmin = lo[key] / lo["step/c"] if ratio is not None else None
+        rows.append([f"C step >= 3x faster than {what}, wall time (ratio of medians; of minima in brackets)",
+                     "n/a" if ratio is None else f"{ratio:.2f}x ({rmin:.2f}x)",
+                     _ok(None if ratio is None else ratio >= GOAL_PIN_RATIO)])
     for build, spec in pinocchio_cpp.BUILDS.items():
         pj = cg.get("jg_pinocchio", {}).get(build, {})
         if "per_step" in cg.get("step_c", {}) and "jg_1pass" in pj:
@@ -253,9 +257,10 @@ def section_goals(c: dict, cg: dict, sc: dict) -> list[str]:
                          _ok(r2 >= GOAL_PIN_RATIO)])
         elif "skipped" in pj:
             rows.append([f"the same in instructions, Pinocchio {spec['label']}", "n/a", pj["skipped"]])
-    for pin, what in ((strongest, "strongest Pinocchio J_g"), (library, "Pinocchio J_g, library, 2 passes")):
-        if pin:
-            rows.append([f"(for reference) C J_g vs {what}", f"{pin / m['jg/c']:.2f}x faster", ""])
+    for key, what in ((STRONGEST_PIN, "strongest Pinocchio J_g"), (LIBRARY_PIN, "Pinocchio J_g, library, 2 passes")):
+        if key in m:
+            rows.append([f"(for reference) C J_g vs {what}",
+                         f"{m[key] / m['jg/c']:.2f}x faster ({lo[key] / lo['jg/c']:.2f}x)", ""])
     for n, lim in GOAL_GEN_S.items():
         r = next((r for r in sc["rows"] if r["n"] == n), None)
         if r:
@@ -287,11 +292,11 @@ def section_findings(c: dict, cg: dict, opts: list[dict]) -> list[str]:
     for o in opts:
         v = o["variants"]
         base = v["baseline"].get("x86_instructions")
-        best = min((k for k in v if v[k].get("x86_instructions")), key=lambda k: v[k]["x86_instructions"], default=None)
-        if base and best:
-            L.append(f"- {o['robot']} (n = {o['n']}): best code-generation variant `{best}`, "
-                     f"{v[best]['x86_instructions']:,.0f} x86 instructions per evaluation against "
-                     f"{base:,.0f} ({100 * (v[best]['x86_instructions'] / base - 1):+.0f}%).")
+        if base:
+            L.append(f"- {o['robot']} (n = {o['n']}): the step terms as symgen generates them take {base:,.0f} "
+                     "x86 instructions per evaluation; "
+                     + ", ".join(f"{k} {100 * (v[k]['x86_instructions'] / base - 1):+.1f}%"
+                                 for k in v if k != "baseline" and v[k].get("x86_instructions")) + ".")
     return L + [""]
 
 
@@ -357,9 +362,13 @@ def render(results: dict) -> str:
     L += _table(["", ""], [["CPU", mi["cpu"]], ["nproc", mi["nproc"]], ["kernel", mi["kernel"]],
                            ["C compiler", mi["cc"]], ["C++ compiler", mi["cxx"]], ["Python", mi["python"]],
                            ["CasADi", mi["casadi"]], ["numpy", mi["numpy"]], ["Pinocchio", mi["pinocchio"]],
-                           ["valgrind", mi["valgrind"]], ["OpenBLAS env", mi.get("openblas_env", "?")]])
+                           ["valgrind", mi["valgrind"]], ["OpenBLAS env", mi.get("openblas_env", "?")],
+                           ["load average (1 / 5 / 15 min), start and end of the run",
+                            f"{mi.get('loadavg_start', '?')}; {results.get('loadavg_end', '?')}"]])
     L += ["", "Wall times are medians on a shared 2-core machine: expect tens of percent of noise "
-          "between runs; the callgrind counts are exact and repeatable.", ""]
+          "between runs (more when the load average is above the core count); the minima are the "
+          "better estimate of the intrinsic cost on a busy machine; the callgrind counts are exact "
+          "and repeatable.", ""]
     L += section_goals(c, cg, sc)
     L += section_findings(c, cg, opts)
     L += section_compare(c) + section_callgrind(cg) + section_scaling(sc) + section_options(opts)
@@ -389,6 +398,7 @@ def run(quick: bool = False, save=None) -> dict:
 
         bench_nlp.main()  # writes bench/nlp_times.json, rendered in the NLP section
     res["elapsed_s"] = time.perf_counter() - t0
+    res["loadavg_end"] = common.load_average()
     return res
 
 
