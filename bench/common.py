@@ -43,15 +43,19 @@ def load_average() -> str:
     return " / ".join(f"{x:.1f}" for x in os.getloadavg())
 
 
-def machine_info() -> dict:
-    cpu = "?"
+def machine_cpu() -> str:
+    """The CPU model name (/proc/cpuinfo), or "?"."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
+                return line.split(":", 1)[1].strip()
     except OSError:
         pass
+    return "?"
+
+
+def machine_info() -> dict:
+    cpu = machine_cpu()
     import casadi
 
     info = {

@@ -71,7 +71,9 @@ def binary(build: str) -> Path:
         raise RuntimeError(why)
     spec, p = BUILDS[build], prefix()
     flags = [*spec["flags"], "-DNDEBUG", "-std=c++17", *PIN_DEFINES]
-    key = hashlib.sha256(SRC.read_bytes() + " ".join(flags + [str(p)]).encode()).hexdigest()[:12]
+    # -march=native code belongs to this CPU: its model is part of the cache key
+    cpu = [common.machine_cpu()] if "-march=native" in flags else []
+    key = hashlib.sha256(SRC.read_bytes() + " ".join(flags + [str(p)] + cpu).encode()).hexdigest()[:12]
     exe = common.BUILD / f"pinocchio_bench-{build}-{key}"
     if not exe.exists():
         common.BUILD.mkdir(parents=True, exist_ok=True)
