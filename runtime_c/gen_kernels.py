@@ -24,6 +24,12 @@ SIZES = (6,)          # the DLS kernels (m x m factor, solves, sigma)
 AV_SIZES = (3, 6)     # y = A x for an r x n matrix: the task rows (m = 6) and w_0 = J_lm_w qdot (3)
 
 
+# cppcheck 2.10's whole-program pass (ctuArrayIndex) takes a caller's buffer size from the
+# float build and the offset from the double build when it checks all configurations: a
+# false positive; the indices are constants below m and m * m.
+CTU_SUPPRESS = "    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */"
+
+
 def _sum(terms: list[str]) -> str:
     """0 + t_0 + t_1 + ... (left to right), as the loop `s = 0; s += t_k` computes it."""
     return "(Z" + "".join(f" + {t}" for t in terms) + ")"
@@ -71,6 +77,7 @@ def _forward(m: int) -> str:
              f"{' ' * (len(f'static inline void symgen_k_forward_{m}('))}symgen_real *y)", "{"]
     for i in range(m):
         s = _sum([f"L[{i + m * k}] * y{k}" for k in range(i)])
+        lines.append(CTU_SUPPRESS)
         lines.append(f"    const symgen_real y{i} = (b[{i}] - {s}) * rd[{i}];")
     lines += [f"    y[{i}] = y{i};" for i in range(m)]
     lines.append("}")
@@ -82,6 +89,7 @@ def _backward(m: int) -> str:
              f"{' ' * (len(f'static inline void symgen_k_backward_{m}('))}symgen_real *x)", "{"]
     for i in reversed(range(m)):
         s = _sum([f"L[{k + m * i}] * x{k}" for k in range(i + 1, m)])
+        lines.append(CTU_SUPPRESS)
         lines.append(f"    const symgen_real x{i} = (y[{i}] - {s}) * rd[{i}];")
     lines += [f"    x[{i}] = x{i};" for i in range(m)]
     lines.append("}")
@@ -169,14 +177,21 @@ DISPATCH = {
 }
 
 
+def params_names(params: str) -> list[str]:
+    """The parameter names of a C parameter list."""
+    return [p.split()[-1].lstrip("*") for p in params.split(",")]
+
+
 def _dispatch(name: str, sizes) -> str:
     """symgen_k_<name>_fixed(m, ...): run the unrolled kernel when there is one for m (1),
-    else 0 (the caller runs its loops)."""
+    else 0 (the caller runs its loops). -DSYMGEN_KERNELS_LOOPS_ONLY turns them off (to
+    measure what the unrolling saves: runtime_c/README.md "Kernels")."""
     ret, params, args, body = DISPATCH[name]
-    lines = [f"static inline {ret} symgen_k_{name}_fixed(int m, {params})", "{"]
+    lines = [f"static inline {ret} symgen_k_{name}_fixed(int m, {params})", "{",
+             "#ifndef SYMGEN_KERNELS_LOOPS_ONLY"]
     for m in (AV_SIZES if name == "av" else sizes):
         lines += [f"    if (m == {m}) {{", "        " + body.format(m=m, args=args), "    }"]
-    lines += ["    return 0;", "}"]
+    lines += ["#else", "    (void)m;"] + [f"    (void){a.strip()};" for a in params_names(params)] + ["#endif", "    return 0;", "}"]
     return "\n".join(lines)
 
 

@@ -52,6 +52,8 @@ RUNTIME_SRC := $(abspath $(SYMGEN_RUNTIME_SRC))
 RUNTIME_INC := $(abspath $(SYMGEN_RUNTIME_INC))
 # the private header (src/internal.h): only the harness, to time the DLS kernel alone
 RUNTIME_PRIVATE_INC := $(abspath $(SYMGEN_RUNTIME_PRIVATE_INC))
+# every object is rebuilt when a runtime header changes
+RUNTIME_HDR := $(wildcard $(RUNTIME_INC)/*.h $(RUNTIME_PRIVATE_INC)/*.h)
 SCENARIOS   := $(sort $(wildcard $(ROOT)/symgen/scenarios/paper-4.*.toml))
 SCEN_NAMES  := $(basename $(notdir $(SCENARIOS)))
 
@@ -91,7 +93,7 @@ $(B)/scenarios.h: $(TARGET_DIR)/gen_scenarios.py $(SCEN_DEPS)
 HOST_OBJS := $(patsubst $(ROOT)/%.c,$(B)/host/%.o,$(RUNTIME_SRC) $(M7_GEN_SRC))
 HOST_CFLAGS = $(WARN) $(OPT) -g -I$(RUNTIME_INC) -I$(RUNTIME_PRIVATE_INC) -I$(M7_GEN) -I$(B)
 
-$(B)/host/%.o: $(ROOT)/%.c
+$(B)/host/%.o: $(ROOT)/%.c $(RUNTIME_HDR)
 	@mkdir -p $(@D)
 	$(CC_HOST) $(HOST_CFLAGS) -c $< -o $@
 
@@ -126,7 +128,7 @@ $(1)_OBJS := $$(patsubst $$(ROOT)/%.c,$$(B)/$(1)/obj/%.o,$$(RUNTIME_SRC) $$($(2)
 $(1)_CFLAGS = $$($(2)_CPU) $$($(2)_DEFS) $$(WARN) $$(OPT) -g \
               -I$$(RUNTIME_INC) -I$$($(2)_GEN) -I$$(B) -I$$(TARGET_DIR)
 
-$$(B)/$(1)/obj/%.o: $$(ROOT)/%.c
+$$(B)/$(1)/obj/%.o: $$(ROOT)/%.c $$(RUNTIME_HDR)
 	@mkdir -p $$(@D)
 	$$(CC_ARM) $$($(1)_CFLAGS) --specs=picolibc.specs -fstack-usage -fcallgraph-info=su -c $$< -o $$@
 

@@ -47,7 +47,7 @@
 
 typedef struct {
     int status, singular;
-    double theta[H_N], quat[4], qdot[H_N], b[6], Aqdot[6], lambda, sigma, p_e[3];
+    double theta[H_N], quat[4], qdot[H_N], b[SYMGEN_MAX_M], Aqdot[SYMGEN_MAX_M], lambda, sigma, p_e[3];
 } h_row_t;
 
 enum { Q_THETA, Q_QUAT, Q_QDOT, Q_B, Q_AQDOT, Q_LAMBDA, Q_SIGMA, Q_PE, Q_COUNT };
@@ -69,24 +69,6 @@ static void to_double(int n, const symgen_real *src, double *dst)
     }
 }
 
-static void make_config(const h_scenario_t *sc, symgen_config_t *c)
-{
-    memset(c, 0, sizeof *c);
-    c->mode = sc->mode;
-    c->damping = sc->damping;
-    c->integrator = sc->integrator;
-    c->dt = (symgen_real)sc->dt;
-    c->t_f = (symgen_real)sc->t_f;
-    c->t_s = (symgen_real)sc->t_s;
-    c->lambda = (symgen_real)sc->lambda;
-    c->epsilon = (symgen_real)sc->epsilon;
-    c->lambda_max = (symgen_real)sc->lambda_max;
-    c->feedback_gain = (symgen_real)sc->feedback_gain;
-    to_real(3, sc->p_target, c->p_target);
-    to_real(9, sc->R_target, c->R_target);
-    to_real(4, sc->quat_target, c->quat_base_target);
-}
-
 static void fill_row(int status, const symgen_planner_t *pl, const symgen_step_info_t *info,
                      h_row_t *row)
 {
@@ -95,8 +77,8 @@ static void fill_row(int status, const symgen_planner_t *pl, const symgen_step_i
     to_double(H_N, pl->theta, row->theta);
     to_double(4, pl->quat, row->quat);
     to_double(H_N, info->qdot, row->qdot);
-    to_double(6, info->b, row->b);
-    to_double(6, info->Aqdot, row->Aqdot);
+    to_double(SYMGEN_MAX_M, info->b, row->b);
+    to_double(SYMGEN_MAX_M, info->Aqdot, row->Aqdot);
     row->lambda = (double)info->lambda;
     row->sigma = (double)info->sigma;
     to_double(3, info->p_e, row->p_e);
@@ -252,7 +234,7 @@ int main(void)
         symgen_real theta0[H_N], quat0[4];
         symgen_status_t st;
         int k, n = steps_of(sc);
-        make_config(sc, &cfg);
+        h_make_config(sc, &cfg);
         to_real(H_N, sc->theta0, theta0);
         to_real(4, sc->quat0, quat0);
         st = symgen_planner_init(&pl, &xu2008_model, &cfg, theta0, quat0);
@@ -271,8 +253,8 @@ int main(void)
             print_arr(H_N, row.theta); printf(", ");
             print_arr(4, row.quat); printf(", ");
             print_arr(H_N, row.qdot); printf(", ");
-            print_arr(6, row.b); printf(", ");
-            print_arr(6, row.Aqdot); printf(", ");
+            print_arr(SYMGEN_MAX_M, row.b); printf(", ");
+            print_arr(SYMGEN_MAX_M, row.Aqdot); printf(", ");
             printf("%a, %a, ", row.lambda, row.sigma);
             print_arr(3, row.p_e);
             printf("},\n");
@@ -376,8 +358,8 @@ static void scales(const h_scenario_t *scn, const h_row_t *ref, int rows, double
         sc[Q_THETA] = max_abs(H_N, r->theta, sc[Q_THETA]);
         sc[Q_QUAT] = max_abs(4, r->quat, sc[Q_QUAT]);
         sc[Q_QDOT] = max_abs(H_N, r->qdot, sc[Q_QDOT]);
-        sc[Q_B] = max_abs(6, r->b, sc[Q_B]);
-        sc[Q_AQDOT] = max_abs(6, r->Aqdot, sc[Q_AQDOT]);
+        sc[Q_B] = max_abs(SYMGEN_MAX_M, r->b, sc[Q_B]);
+        sc[Q_AQDOT] = max_abs(SYMGEN_MAX_M, r->Aqdot, sc[Q_AQDOT]);
         sc[Q_LAMBDA] = max_abs(1, &r->lambda, sc[Q_LAMBDA]);
         sc[Q_SIGMA] = max_abs(1, &r->sigma, sc[Q_SIGMA]);
         sc[Q_PE] = max_abs(3, r->p_e, sc[Q_PE]);
@@ -400,8 +382,8 @@ static void compare_row(const h_row_t *x, const h_row_t *r, const double sc[Q_CO
     err_update(&c->err[Q_THETA], H_N, x->theta, r->theta, sc[Q_THETA]);
     err_update(&c->err[Q_QUAT], 4, x->quat, r->quat, sc[Q_QUAT]);
     err_update(&c->err[Q_QDOT], H_N, x->qdot, r->qdot, sc[Q_QDOT]);
-    err_update(&c->err[Q_B], 6, x->b, r->b, sc[Q_B]);
-    err_update(&c->err[Q_AQDOT], 6, x->Aqdot, r->Aqdot, sc[Q_AQDOT]);
+    err_update(&c->err[Q_B], SYMGEN_MAX_M, x->b, r->b, sc[Q_B]);
+    err_update(&c->err[Q_AQDOT], SYMGEN_MAX_M, x->Aqdot, r->Aqdot, sc[Q_AQDOT]);
     err_update(&c->err[Q_LAMBDA], 1, &x->lambda, &r->lambda, sc[Q_LAMBDA]);
     err_update(&c->err[Q_SIGMA], 1, &x->sigma, &r->sigma, sc[Q_SIGMA]);
     err_update(&c->err[Q_PE], 3, x->p_e, r->p_e, sc[Q_PE]);
@@ -530,7 +512,7 @@ static int run_scenario(int s, int reseed, h_cmp_t *c)
     memset(c, 0, sizeof *c);
     c->first_mismatch = -1;
     scales(sc, ref, rows, scale);
-    make_config(sc, &cfg);
+    h_make_config(sc, &cfg);
     to_real(H_N, sc->theta0, theta0);
     to_real(4, sc->quat0, quat0);
     st = symgen_planner_init(&pl, &xu2008_model, &cfg, theta0, quat0);

@@ -31,24 +31,6 @@ static int all_finite(int n, const double *x)
     return 1;
 }
 
-static void make_config(const h_scenario_t *sc, int integrator, symgen_config_t *c)
-{
-    memset(c, 0, sizeof *c);
-    c->mode = sc->mode;
-    c->damping = sc->damping;
-    c->integrator = integrator;
-    c->dt = sc->dt;
-    c->t_f = sc->t_f;
-    c->t_s = sc->t_s;
-    c->lambda = sc->lambda;
-    c->epsilon = sc->epsilon;
-    c->lambda_max = sc->lambda_max;
-    c->feedback_gain = sc->feedback_gain;
-    memcpy(c->p_target, sc->p_target, sizeof c->p_target);
-    memcpy(c->R_target, sc->R_target, sizeof c->R_target);
-    memcpy(c->quat_base_target, sc->quat_target, sizeof c->quat_base_target);
-}
-
 int main(int argc, char **argv)
 {
     long target = argc > 1 ? atol(argv[1]) : 1000000L;
@@ -62,7 +44,8 @@ int main(int argc, char **argv)
         symgen_planner_t pl;
         symgen_config_t cfg;
         symgen_status_t st;
-        make_config(sc, rk4 ? SYMGEN_INTEGRATOR_RK4 : SYMGEN_INTEGRATOR_EULER, &cfg);
+        h_make_config(sc, &cfg);
+        cfg.integrator = rk4 ? SYMGEN_INTEGRATOR_RK4 : SYMGEN_INTEGRATOR_EULER;
         st = symgen_planner_init(&pl, &xu2008_model, &cfg, sc->theta0, quat);
         if (st != SYMGEN_OK) {
             printf("segment %ld (%s): init failed with status %d\n", segments, sc->name, (int)st);

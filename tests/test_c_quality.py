@@ -24,7 +24,18 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 ENSURE_APT = ROOT / "tools" / "ensure-apt.sh"
 OUT = ROOT / "build" / "c_quality"
-RUNTIME_SRC = sorted((ROOT / "runtime_c" / "src").glob("*.c"))
+
+
+def runtime_sources() -> list[Path]:
+    """The runtime's sources: the one list, runtime_c/sources.mk (lines "    src/<file>.c")."""
+    text = (ROOT / "runtime_c" / "sources.mk").read_text()
+    found = [ROOT / "runtime_c" / m for m in re.findall(r"^\s+(src/\S+\.c)", text, flags=re.M)]
+    if not found:
+        raise RuntimeError("runtime_c/sources.mk lists no sources")
+    return found
+
+
+RUNTIME_SRC = runtime_sources()
 RUNTIME_INC = ROOT / "runtime_c" / "include"
 GEN = {"double": ROOT / "generated" / "xu2008", "float": ROOT / "generated" / "xu2008_float"}
 DEFS = {"double": [], "float": ["-DSYMGEN_USE_FLOAT", "-DSYMGEN_MAX_N=6"]}
@@ -134,6 +145,13 @@ def test_cppcheck_misra_advisory():
 
 
 # ---------------------------------------------------------------- generated kernels
+
+def test_source_list_is_complete():
+    """Every runtime_c/src/*.c is in the one source list (runtime_c/sources.mk), once."""
+    listed = [p.name for p in RUNTIME_SRC]
+    assert len(listed) == len(set(listed)), listed
+    assert set(listed) == {p.name for p in (ROOT / "runtime_c" / "src").glob("*.c")}
+
 
 def test_unrolled_kernels_are_generated():
     """runtime_c/src/kernels_unrolled.h is exactly what runtime_c/gen_kernels.py writes."""

@@ -381,9 +381,22 @@ int symgen_k_finite(int n, const symgen_real *x);
 /* acc + x_0 + ... + x_(n-1), summed in index order (for combined checks over several
  * arrays: test the total with SYMGEN_IS_FINITE, then fall back to symgen_k_finite on each). */
 symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc);
-/* dst = src (n entries; no overlap), x = 0. */
-void symgen_k_copy(int n, const symgen_real *src, symgen_real *dst);
-void symgen_k_zero(int n, symgen_real *x);
+/* dst = src (n entries; no overlap), x = 0 (inline: the step calls them on small arrays). */
+static inline void symgen_k_copy(int n, const symgen_real *src, symgen_real *dst)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        dst[i] = src[i];
+    }
+}
+
+static inline void symgen_k_zero(int n, symgen_real *x)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        x[i] = SYMGEN_R(0.0);
+    }
+}
 /* |q| and | |q| - 1 | <= SYMGEN_UNIT_TOL. */
 symgen_real symgen_k_norm4(const symgen_real q[4]);
 int symgen_k_unit_quat(const symgen_real q[4]);

@@ -210,11 +210,17 @@ static inline symgen_status_t symgen_k_chol_6(const symgen_real *Mc, symgen_real
 static inline void symgen_k_forward_6(const symgen_real *L, const symgen_real *rd, const symgen_real *b,
                                       symgen_real *y)
 {
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real y0 = (b[0] - (Z)) * rd[0];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real y1 = (b[1] - (Z + L[1] * y0)) * rd[1];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real y2 = (b[2] - (Z + L[2] * y0 + L[8] * y1)) * rd[2];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real y3 = (b[3] - (Z + L[3] * y0 + L[9] * y1 + L[15] * y2)) * rd[3];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real y4 = (b[4] - (Z + L[4] * y0 + L[10] * y1 + L[16] * y2 + L[22] * y3)) * rd[4];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real y5 = (b[5] - (Z + L[5] * y0 + L[11] * y1 + L[17] * y2 + L[23] * y3 + L[29] * y4)) * rd[5];
     y[0] = y0;
     y[1] = y1;
@@ -227,11 +233,17 @@ static inline void symgen_k_forward_6(const symgen_real *L, const symgen_real *r
 static inline void symgen_k_backward_6(const symgen_real *L, const symgen_real *rd, const symgen_real *y,
                                        symgen_real *x)
 {
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real x5 = (y[5] - (Z)) * rd[5];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real x4 = (y[4] - (Z + L[29] * x5)) * rd[4];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real x3 = (y[3] - (Z + L[22] * x4 + L[23] * x5)) * rd[3];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real x2 = (y[2] - (Z + L[15] * x3 + L[16] * x4 + L[17] * x5)) * rd[2];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real x1 = (y[1] - (Z + L[8] * x2 + L[9] * x3 + L[10] * x4 + L[11] * x5)) * rd[1];
+    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     const symgen_real x0 = (y[0] - (Z + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5)) * rd[0];
     x[0] = x0;
     x[1] = x1;
@@ -337,60 +349,109 @@ static inline void symgen_k_av_6(int n, const symgen_real *A, const symgen_real 
 
 static inline int symgen_k_aat_fixed(int m, int n, const symgen_real *A, symgen_real *M)
 {
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
     if (m == 6) {
         symgen_k_aat_6(n, A, M);
         return 1;
     }
+#else
+    (void)m;
+    (void)n;
+    (void)A;
+    (void)M;
+#endif
     return 0;
 }
 
 static inline int symgen_k_chol_fixed(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd, symgen_status_t *st)
 {
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
     if (m == 6) {
         *st = symgen_k_chol_6(Mc, L, rd);
         return 1;
     }
+#else
+    (void)m;
+    (void)Mc;
+    (void)L;
+    (void)rd;
+    (void)st;
+#endif
     return 0;
 }
 
 static inline int symgen_k_forward_fixed(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *y)
 {
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
     if (m == 6) {
         symgen_k_forward_6(L, rd, b, y);
         return 1;
     }
+#else
+    (void)m;
+    (void)L;
+    (void)rd;
+    (void)b;
+    (void)y;
+#endif
     return 0;
 }
 
 static inline int symgen_k_backward_fixed(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *y, symgen_real *x)
 {
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
     if (m == 6) {
         symgen_k_backward_6(L, rd, y, x);
         return 1;
     }
+#else
+    (void)m;
+    (void)L;
+    (void)rd;
+    (void)y;
+    (void)x;
+#endif
     return 0;
 }
 
 static inline int symgen_k_dot_fixed(int m, const symgen_real *a, const symgen_real *x, symgen_real *out)
 {
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
     if (m == 6) {
         *out = symgen_k_dot_6(a, x);
         return 1;
     }
+#else
+    (void)m;
+    (void)a;
+    (void)x;
+    (void)out;
+#endif
     return 0;
 }
 
 static inline int symgen_k_sigma_fixed(int m, const symgen_real *Mc, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma, symgen_status_t *st)
 {
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
     if (m == 6) {
         *st = symgen_k_sigma_6(Mc, L, rd, lambda_c2, sigma);
         return 1;
     }
+#else
+    (void)m;
+    (void)Mc;
+    (void)L;
+    (void)rd;
+    (void)lambda_c2;
+    (void)sigma;
+    (void)st;
+#endif
     return 0;
 }
 
 static inline int symgen_k_av_fixed(int m, int n, const symgen_real *A, const symgen_real *x, symgen_real *y)
 {
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
     if (m == 3) {
         symgen_k_av_3(n, A, x, y);
         return 1;
@@ -399,6 +460,13 @@ static inline int symgen_k_av_fixed(int m, int n, const symgen_real *A, const sy
         symgen_k_av_6(n, A, x, y);
         return 1;
     }
+#else
+    (void)m;
+    (void)n;
+    (void)A;
+    (void)x;
+    (void)y;
+#endif
     return 0;
 }
 

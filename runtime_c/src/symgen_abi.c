@@ -116,8 +116,8 @@ symgen_status_t symgen_integrator_name(int32_t integrator, const char **name)
 
 /* The alignment of a planner: the offset of one after a char. */
 typedef struct {
-    char c;
-    symgen_planner_t x;
+    char c;              /* cppcheck-suppress unusedStructMember ; (read by offsetof only) */
+    symgen_planner_t x;  /* cppcheck-suppress unusedStructMember */
 } planner_align_t;
 
 symgen_status_t symgen_build_info(symgen_build_info_t *info)

@@ -3,7 +3,7 @@
  * validation of a model's limits. Each exists once, here. */
 #include "internal.h"
 
-/* ---- finiteness, copies ---- */
+/* ---- finiteness ---- */
 
 symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc)
 {
@@ -34,22 +34,6 @@ int symgen_k_finite(int n, const symgen_real *x)
         }
     }
     return ok;
-}
-
-void symgen_k_copy(int n, const symgen_real *src, symgen_real *dst)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        dst[i] = src[i];
-    }
-}
-
-void symgen_k_zero(int n, symgen_real *x)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        x[i] = SYMGEN_R(0.0);
-    }
 }
 
 /* ---- quaternions ---- */

@@ -287,7 +287,6 @@ symgen_status_t symgen_playback_step(symgen_playback_t *pb)
     symgen_real th[SYMGEN_MAX_N];
     symgen_real qd[SYMGEN_MAX_N];
     symgen_real w[3];
-    symgen_real q[4];
     symgen_real qn[4];
     symgen_real t;
     symgen_real t1;
@@ -316,6 +315,7 @@ symgen_status_t symgen_playback_step(symgen_playback_t *pb)
         /* classic RK4 on q with the planner's stage rates and combination */
         symgen_real kq[4][4];
         symgen_real qs[4];
+        symgen_real q[4];
         symgen_real h2 = dt / SYMGEN_R(2.0);
         static const symgen_real frac[3] = {SYMGEN_R(0.5), SYMGEN_R(0.5), SYMGEN_R(1.0)};
         int32_t s;

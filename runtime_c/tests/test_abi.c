@@ -2,6 +2,22 @@
  * the legacy size queries. */
 #include "test_util.h"
 
+/* A field table: the names in order, fields ascending and not overlapping, inside the struct. */
+static void check_field_table(const symgen_field_t *f, int32_t count, const char *const *names, size_t size)
+{
+    size_t end = 0;
+    int32_t i;
+    for (i = 0; i < count; ++i) {
+        size_t esz = (f[i].type == SYMGEN_FIELD_REAL) ? sizeof(symgen_real)
+            : ((f[i].type == SYMGEN_FIELD_INT32) ? sizeof(int32_t) : sizeof(int));
+        CHECK(strcmp(f[i].name, names[i]) == 0);
+        CHECK((f[i].type >= SYMGEN_FIELD_REAL) && (f[i].type <= SYMGEN_FIELD_INT) && (f[i].count >= 1));
+        CHECK((size_t)f[i].offset >= end);
+        end = (size_t)f[i].offset + esz * (size_t)f[i].count;
+    }
+    CHECK(end <= size);
+}
+
 void test_abi(void)
 {
     symgen_build_info_t bi;
@@ -131,14 +147,7 @@ void test_abi(void)
         static const char *const names[13] = { "mode", "damping", "integrator", "dt", "t_f", "t_s",
                                                "lambda", "epsilon", "lambda_max", "feedback_gain",
                                                "p_target", "R_target", "quat_base_target" };
-        size_t end = 0;
-        for (i = 0; i < count; ++i) {
-            size_t esz = (f[i].type == SYMGEN_FIELD_REAL) ? sizeof(symgen_real) : sizeof(int);
-            CHECK(strcmp(f[i].name, names[i]) == 0);
-            CHECK((size_t)f[i].offset >= end);
-            end = (size_t)f[i].offset + esz * (size_t)f[i].count;
-        }
-        CHECK(end <= sizeof(symgen_config_t));
+        check_field_table(f, count, names, sizeof(symgen_config_t));
         CHECK(f[0].offset == (int32_t)offsetof(symgen_config_t, mode) && f[0].type == SYMGEN_FIELD_INT);
         CHECK(f[3].offset == (int32_t)offsetof(symgen_config_t, dt) && f[3].type == SYMGEN_FIELD_REAL);
         CHECK(f[11].offset == (int32_t)offsetof(symgen_config_t, R_target) && f[11].count == 9);
@@ -149,14 +158,7 @@ void test_abi(void)
     if (count == 12) {
         static const char *const names[12] = { "k", "singular_region", "t", "qdot", "b", "Aqdot",
                                                "lambda", "sigma", "p_e", "R_e", "p_d", "R_d" };
-        size_t end = 0;
-        for (i = 0; i < count; ++i) {
-            size_t esz = (f[i].type == SYMGEN_FIELD_REAL) ? sizeof(symgen_real) : sizeof(int32_t);
-            CHECK(strcmp(f[i].name, names[i]) == 0);
-            CHECK((size_t)f[i].offset >= end);
-            end = (size_t)f[i].offset + esz * (size_t)f[i].count;
-        }
-        CHECK(end <= sizeof(symgen_step_info_t));
+        check_field_table(f, count, names, sizeof(symgen_step_info_t));
         CHECK(f[0].type == SYMGEN_FIELD_INT32 && f[1].type == SYMGEN_FIELD_INT32);
         CHECK(f[3].count == SYMGEN_MAX_N && f[4].count == SYMGEN_MAX_M && f[5].count == SYMGEN_MAX_M);
         CHECK(f[4].offset == (int32_t)offsetof(symgen_step_info_t, b));
