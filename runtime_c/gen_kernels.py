@@ -106,7 +106,6 @@ def _sigma(m: int) -> str:
     symgen_real z[{m}];
     symgen_real x0;
     symgen_real mu;
-    symgen_real s2;
     int i;
     int it;
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R({m}.0));
@@ -129,15 +128,7 @@ def _sigma(m: int) -> str:
     for (i = 0; i < {m}; ++i) {{
         mu += x[i] * symgen_k_dot_{m}(&Mc[{m} * i], x);
     }}
-    s2 = mu - lambda_c2;
-    if (!(s2 > SYMGEN_R(0.0))) {{
-        s2 = SYMGEN_R(0.0);
-    }}
-    if (!SYMGEN_IS_FINITE(s2)) {{
-        return SYMGEN_ERR_FACTOR;
-    }}
-    *sigma = SYMGEN_SQRT(s2);
-    return SYMGEN_OK;
+    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
 }}"""
 
 

@@ -10,15 +10,13 @@
 
 #include "symgen.h"
 
-/* ======================================================================== (was symgen_math.h) */
+/* ======================================================================== scalar macros (were symgen_math.h) */
 
 /* Precision-independent scalar helpers for the symgen runtime.
  *
  * Every literal goes through SYMGEN_R() and every libm call through the SYMGEN_<FN>()
  * macros below, so the same source builds warning-free in double and, with
  * -DSYMGEN_USE_FLOAT, in float without any implicit promotion to double. */
-
-
 
 /* A literal in the runtime's precision. */
 #define SYMGEN_R(x) ((symgen_real)(x))
@@ -56,13 +54,17 @@
  * orthonormality of an input rotation matrix (docs/planner.md: 1e-6). */
 #define SYMGEN_UNIT_TOL SYMGEN_R(1e-6)
 
+/* ======================================================================== checked functions
+ * (were the public symgen_dls.h, symgen_linalg.h, symgen_quat.h, symgen_profile.h; CHANGELOG.md)
+ * Each validates its arguments and calls the kernels below. The runtime itself calls
+ * symgen_dls_options_check, symgen_profile_check, symgen_rotation_check,
+ * symgen_quat_to_matrix, symgen_axis_angle and symgen_mat3_mul_bt (at init); the others are
+ * kept as checked entry points of the unit tests (runtime_c/tests). */
 
-/* ======================================================================== (was symgen_dls.h) */
+/* ---- DLS options, the checked DLS step ---- */
 
 /* The damped-least-squares step qdot = A^T (A A^T + lambda^2 I)^-1 b
  * (docs/planner.md steps 3-7) for a 6xn task matrix A (column-major, leading dimension 6). */
-
-
 
 typedef struct {
     int damping;             /* SYMGEN_DAMPING_* */
@@ -70,8 +72,6 @@ typedef struct {
     symgen_real epsilon;     /* singular-region threshold on sigma, > 0 */
     symgen_real lambda_max;  /* adaptive ceiling, 0 <= lambda_max < 1 (> 0 for adaptive) */
 } symgen_dls_options_t;
-
-
 
 /* SYMGEN_OK for valid options: SYMGEN_ERR_NULL, SYMGEN_ERR_MODE (damping),
  * SYMGEN_ERR_NONFINITE, SYMGEN_ERR_RANGE (the ranges above) otherwise. */
@@ -89,8 +89,7 @@ symgen_status_t symgen_dls_solve(int n, const symgen_real *A, const symgen_real 
                                  const symgen_dls_options_t *opt, symgen_real *qdot,
                                  symgen_dls_report_t *report);
 
-
-/* ======================================================================== (was symgen_linalg.h) */
+/* ---- small dense linear algebra ---- */
 
 /* Small dense linear algebra for the planner: 6x6 Cholesky and solves, the 6xn task-matrix
  * products, the smallest-singular-value estimate, and 3-vector / 3x3 helpers.
@@ -102,8 +101,6 @@ symgen_status_t symgen_dls_solve(int n, const symgen_real *A, const symgen_real 
  * SYMGEN_ERR_NONFINITE, bad sizes -> SYMGEN_ERR_RANGE) and writes its outputs only when it
  * returns SYMGEN_OK (results are computed into locals and committed at the end), so an
  * output may alias an input of the same shape unless stated otherwise. */
-
-
 
 /* Longest vector accepted by the generic vector helpers. */
 #define SYMGEN_VEC_MAX (16 * SYMGEN_MAX_N + 64)
@@ -175,8 +172,7 @@ symgen_status_t symgen_av6(int n, const symgen_real *A, const symgen_real *x, sy
 symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[36],
                                   symgen_real lambda_c2, symgen_real *sigma);
 
-
-/* ======================================================================== (was symgen_quat.h) */
+/* ---- quaternions and rotations ---- */
 
 /* Quaternions and rotations (docs/planner.md "Conventions").
  *
@@ -186,7 +182,6 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
  *
  * Every function validates its inputs (NULL, NaN/Inf, and the documented ranges) and writes
  * its outputs only on SYMGEN_OK; outputs may alias inputs. */
-
 
 /* Below this |e| = |vee((D - D^T) / 2)| the axis-angle of D is a null or a half turn
  * (docs/planner.md: 1e-8). In float, e of a rounded half turn is ~1e-7 of noise and
@@ -239,8 +234,7 @@ symgen_status_t symgen_euler_zyx_from_matrix(const symgen_real R[9], symgen_real
  * SYMGEN_ERR_RANGE otherwise (SYMGEN_ERR_NONFINITE / SYMGEN_ERR_NULL as usual). */
 symgen_status_t symgen_rotation_check(const symgen_real R[9]);
 
-
-/* ======================================================================== (was symgen_profile.h) */
+/* ---- the path profile ---- */
 
 /* The trapezoidal path profile s(t) (docs/planner.md "Path profile").
  *
@@ -252,7 +246,6 @@ symgen_status_t symgen_rotation_check(const symgen_real R[9]);
  *   t_f - t_s < t < t_f:    s = 1 - a r r / 2, r = t_f - t,  sdot = a r
  *   t >= t_f:               s = 1,                           sdot = 0 */
 
-
 /* SYMGEN_OK when t_f, t_s are finite with t_f > 0 and 0 < t_s <= t_f / 2. */
 symgen_status_t symgen_profile_check(symgen_real t_f, symgen_real t_s);
 
@@ -261,8 +254,7 @@ symgen_status_t symgen_profile_check(symgen_real t_f, symgen_real t_s);
 symgen_status_t symgen_profile_eval(symgen_real t_f, symgen_real t_s, symgen_real t,
                                     symgen_real *s, symgen_real *sdot);
 
-
-/* ======================================================================== (was symgen_kernels.h) */
+/* ======================================================================== kernels */
 
 /* Internal kernels of the runtime (not part of the public API; not installed with include/).
  *
@@ -276,7 +268,6 @@ symgen_status_t symgen_profile_eval(symgen_real t_f, symgen_real t_s, symgen_rea
  *
  * Storage as in the public headers: dense column-major, element (i, j) of an r x c matrix
  * at [i + r * j]; 6x6 matrices have leading dimension 6. */
-
 
 /* ---- 3-vectors, 3x3 ---- */
 
@@ -327,6 +318,21 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *Mc, const symgen_
                                      const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma);
 void symgen_k_av_loops(int m, int n, const symgen_real *A, const symgen_real *x, symgen_real *y);
 
+/* The end of the sigma estimate from the Rayleigh quotient mu of M_c = A A^T + lambda_c2 I:
+ * *sigma = sqrt(max(mu - lambda_c2, 0)); SYMGEN_ERR_FACTOR if that is not finite. */
+static inline symgen_status_t symgen_k_sigma_finish(symgen_real mu, symgen_real lambda_c2, symgen_real *sigma)
+{
+    symgen_real s2 = mu - lambda_c2;
+    if (!(s2 > SYMGEN_R(0.0))) {
+        s2 = SYMGEN_R(0.0);
+    }
+    if (!SYMGEN_IS_FINITE(s2)) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    *sigma = SYMGEN_SQRT(s2);
+    return SYMGEN_OK;
+}
+
 /* Smallest singular value estimate of docs/planner.md step 4 from the symmetric Mc (both
  * triangles), its factor (L, rd) and the shift lambda_c2 (Mc = A A^T + lambda_c2 I):
  * x = [1..1]/sqrt(m); SYMGEN_SIGMA_ITERATIONS times: y = Mc^-1 x (symgen_k_solve),
@@ -367,7 +373,6 @@ void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_r
 /* s(t), sdot(t) for validated t_f, t_s and a finite t. */
 void symgen_k_profile(symgen_real t_f, symgen_real t_s, symgen_real t, symgen_real *s,
                       symgen_real *sdot);
-
 
 /* ======================================================================== shared helpers
  * (src/symgen_common.c: used by the planner, the playback and the kernels; inputs are

@@ -266,7 +266,6 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *Mc, const symg
     symgen_real z[6];
     symgen_real x0;
     symgen_real mu;
-    symgen_real s2;
     int i;
     int it;
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(6.0));
@@ -289,15 +288,7 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *Mc, const symg
     for (i = 0; i < 6; ++i) {
         mu += x[i] * symgen_k_dot_6(&Mc[6 * i], x);
     }
-    s2 = mu - lambda_c2;
-    if (!(s2 > SYMGEN_R(0.0))) {
-        s2 = SYMGEN_R(0.0);
-    }
-    if (!SYMGEN_IS_FINITE(s2)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    *sigma = SYMGEN_SQRT(s2);
-    return SYMGEN_OK;
+    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
 }
 
 static inline void symgen_k_av_3(int n, const symgen_real *A, const symgen_real *x, symgen_real *y)

@@ -536,7 +536,6 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *Mc, const symgen_
     symgen_real y[SYMGEN_MAX_M];
     symgen_real x0;
     symgen_real mu;
-    symgen_real s2;
     int i;
     int it;
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT((symgen_real)m);
@@ -561,15 +560,7 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *Mc, const symgen_
     for (i = 0; i < m; ++i) {
         mu += x[i] * symgen_k_dot_loops(m, &Mc[m * i], x);
     }
-    s2 = mu - lambda_c2;
-    if (!(s2 > SYMGEN_R(0.0))) {
-        s2 = SYMGEN_R(0.0);
-    }
-    if (!SYMGEN_IS_FINITE(s2)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    *sigma = SYMGEN_SQRT(s2);
-    return SYMGEN_OK;
+    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
 }
 
 /* ---- the kernels the runtime calls: the unrolled (generated) code when there is one for
