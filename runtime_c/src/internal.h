@@ -256,18 +256,15 @@ symgen_status_t symgen_profile_eval(symgen_real t_f, symgen_real t_s, symgen_rea
 
 /* ======================================================================== kernels */
 
-/* Internal kernels of the runtime (not part of the public API; not installed with include/).
- *
- * The public functions (symgen_linalg.h, symgen_quat.h, symgen_profile.h, symgen_dls.h)
- * validate their arguments and then call these kernels; the planner step validates its
+/* The kernels: the checked functions above validate their arguments and then call them; the planner step validates its
  * inputs once at its boundary (symgen_planner_step) and calls the kernels directly on data
  * it knows to be valid. Kernels therefore check nothing: no NULL pointers, finite inputs,
  * sizes in range, unit axes, a valid factor... as stated per function. They compute exactly
  * the floating-point operations of the public functions, in the same order (the public
  * functions are these kernels plus checks), so both paths give bit-identical results.
  *
- * Storage as in the public headers: dense column-major, element (i, j) of an r x c matrix
- * at [i + r * j]; 6x6 matrices have leading dimension 6. */
+ * Storage: dense column-major, element (i, j) of an r x c matrix at [i + r * j]; the
+ * task matrix and the m x m matrices of the DLS step have leading dimension m. */
 
 /* ---- 3-vectors, 3x3 ---- */
 
@@ -354,7 +351,7 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
                              const symgen_dls_options_t *opt, symgen_dls_work_t *work,
                              symgen_real *qdot, symgen_dls_report_t *report);
 
-/* ---- quaternions and rotations (symgen_quat.h without the checks) ---- */
+/* ---- quaternions and rotations (the checked functions without the checks) ---- */
 
 /* r = p * q (Hamilton product); r must not alias p or q. */
 void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real r[4]);

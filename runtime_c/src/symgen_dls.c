@@ -1,4 +1,5 @@
-/* The damped-least-squares step: see symgen_dls.h. */
+/* The damped-least-squares step (internal.h): docs/planner.md steps 3-7 for a task
+ * dimension m. */
 #include "internal.h"
 
 #include <stddef.h>

@@ -1,7 +1,7 @@
-/* Small dense linear algebra: see symgen_linalg.h. The public functions check their
- * arguments and call the kernels of symgen_kernels.h (at the end of this file; their inline
- * 6x6 building blocks are at the top), which the planner step also calls directly on data
- * it has validated. */
+/* Small dense linear algebra (internal.h): the checked functions, which validate their
+ * arguments and call the kernels; the kernels (at the end of this file), which the planner
+ * step calls directly on data it has validated; the DLS kernels for any task dimension m
+ * (loops) with the generated unrolled code for m = 6 (kernels_unrolled.h). */
 #include "internal.h"
 
 
@@ -396,8 +396,8 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
 }
 
 /* ======================================================================== kernels
- * (symgen_kernels.h: no argument checks; the operation order is part of the contract
- * shared with the Python reference planner, symgen/planning/planner.py) */
+ * (internal.h: no argument checks; every sum from 0 in ascending index order, as
+ * docs/planner.md fixes it) */
 
 void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_real C[9])
 {

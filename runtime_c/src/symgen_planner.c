@@ -1,7 +1,7 @@
-/* The velocity-level planner: see symgen_planner.h and docs/planner.md.
+/* The velocity-level planner: see symgen.h and docs/planner.md.
  *
  * Validation happens once, at the public functions; the step then runs the kernels of
- * symgen_kernels.h on validated data, in the workspace planner->scratch. The checks that
+ * internal.h on validated data, in the workspace planner->scratch. The checks that
  * remain inside a step are the data-dependent ones of docs/planner.md (model output,
  * overflow of A A^T, of b, of the rates, the pivots, the limits), each a combined test
  * (symgen_k_finite) with exactly the statuses of a per-entry test. */

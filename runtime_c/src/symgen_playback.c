@@ -1,4 +1,4 @@
-/* Playback of an optimized joint table: see symgen_playback.h. */
+/* Playback of an optimized joint table: see symgen.h "playback". */
 #include "internal.h"
 
 #include <stddef.h>

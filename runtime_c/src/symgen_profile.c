@@ -1,4 +1,4 @@
-/* The trapezoidal path profile: see symgen_profile.h. */
+/* The trapezoidal path profile (internal.h, docs/planner.md "Path profile"). */
 #include "internal.h"
 
 #include <stddef.h>

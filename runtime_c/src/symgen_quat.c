@@ -1,4 +1,4 @@
-/* Quaternions and rotations: see symgen_quat.h. */
+/* Quaternions and rotations (internal.h, docs/planner.md "Conventions"). */
 #include "internal.h"
 
 #include <stddef.h>

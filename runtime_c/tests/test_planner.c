@@ -34,7 +34,7 @@ const symgen_real THETA0[7] = { SYMGEN_R(0.1), SYMGEN_R(0.0), SYMGEN_R(0.0), SYM
                                        SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
 const symgen_real QUAT0[4] = { SYMGEN_R(1.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
 
-/* Two planners with the same STATE: every byte before the scratch area (symgen_planner.h:
+/* Two planners with the same STATE: every byte before the scratch area (symgen.h:
  * a failed step leaves theta, quat, k, the path and the config unchanged, while the
  * scratch area is undefined after any step). */
 int same_state(const symgen_planner_t *a, const symgen_planner_t *b)
