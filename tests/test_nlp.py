@@ -117,7 +117,7 @@ def test_outputs_match_symgen_plan(tmp_path, min_disturbance):
 
     write_trajectory_csv(tmp_path / "trajectory.csv", nsc.scenario, res.log)
     header = (tmp_path / "trajectory.csv").read_text().splitlines()[0].split(",")
-    assert header == columns(nsc.scenario.robot.n)
+    assert header == columns(nsc.scenario.robot.joint_kinds)
     write_knots_csv(tmp_path / "knots.csv", nsc, res.solution)
     knots = np.loadtxt(tmp_path / "knots.csv", delimiter=",", skiprows=1)
     assert knots.shape == (nsc.nlp.intervals + 1, 1 + 3 * nsc.scenario.robot.n)

@@ -23,7 +23,7 @@ from symgen.cli import main as symgen_main
 from symgen.planning.output import columns, rotation_angles_deg, summarize
 from symgen.reference.planner_numpy import RotationPath, Status, Trapezoid, run as run_python
 from symgen.planning.scenario import SCENARIOS_DIR, ScenarioError, load_scenario, parse_scenario_text
-from symgen.robot import ROBOTS_DIR
+from symgen.robot import ROBOTS_DIR, load_robot
 from symgen.rotations import axis_angle_matrix, euler_zyx_to_matrix, quat_to_euler_zyx_deg
 
 PAPER = {"paper-4.1": 1, "paper-4.2": 3, "paper-4.3": 2, "paper-4.4": 5, "paper-4.5": 4}
@@ -381,7 +381,7 @@ def test_symgen_plan_cli(tmp_path, wide_dir, capsys):
     printed = capsys.readouterr().out
     assert "ee_final_orientation_error_deg" in printed
     lines = (out / "trajectory.csv").read_text().splitlines()
-    assert lines[0].split(",") == columns(6)
+    assert lines[0].split(",") == columns(load_robot("xu2008").joint_kinds)
     assert len(lines) == 2002
     row = np.array(lines[-1].split(","), dtype=float)
     assert row[0] == pytest.approx(20.0)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..joints import REVOLUTE, display_scales
+from ..joints import display_scales
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix
 from ..reference.planner_numpy import Status
 from .scenario import Scenario
@@ -46,13 +46,10 @@ def unit_suffix(unit: str) -> str:
     return "_" + unit.replace("/", "_")
 
 
-def columns(n: int, m: int = 6, kinds=None) -> list[str]:
-    """trajectory.csv columns (docs/output.md) for n joints of `kinds` (JointKind, default
-    all revolute) and a task of dimension m (6 in the paper's modes); every name ends in its
-    unit (joint columns: the kind's display unit, deg / deg/s or m / m/s)."""
-    kinds = tuple(kinds) if kinds is not None else (REVOLUTE,) * n
-    if len(kinds) != n:
-        raise ValueError(f"{len(kinds)} joint kinds for {n} joints")
+def columns(kinds, m: int = 6) -> list[str]:
+    """trajectory.csv columns (docs/output.md) for joints of `kinds` (robot.joint_kinds) and a
+    task of dimension m (6 in the paper's modes); every name ends in its unit (joint
+    columns: the kind's display unit, deg / deg/s or m / m/s)."""
     theta = [f"theta_{i + 1}{unit_suffix(k.display_unit)}" for i, k in enumerate(kinds)]
     qdot = [f"qdot_{i + 1}{unit_suffix(k.display_rate_unit)}" for i, k in enumerate(kinds)]
     return (["t_s", "status"] + theta + qdot
@@ -77,7 +74,7 @@ def trajectory_table(sc: Scenario, log: dict) -> np.ndarray:
 def write_trajectory_csv(path: str | Path, sc: Scenario, log: dict) -> Path:
     path = Path(path)
     table = trajectory_table(sc, log)
-    cols = columns(sc.robot.n, np.shape(log["b"])[1], sc.robot.joint_kinds)
+    cols = columns(sc.robot.joint_kinds, np.shape(log["b"])[1])
     ints = {cols.index("status"), cols.index("singular_region")}
     with path.open("w") as f:
         f.write(",".join(cols) + "\n")

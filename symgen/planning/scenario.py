@@ -195,6 +195,10 @@ def _resolve_robot(value: str, scenario_dir: Path, c: _Checker) -> Robot | None:
         return load_robot(ROBOTS_DIR / f"{value}.toml")
     except RobotError as e:
         return c.fail("robot", f"the robot file is invalid: {e}")
+    except UnicodeDecodeError as e:
+        return c.fail("robot", f"the robot file is not UTF-8 text (byte 0x{e.object[e.start]:02x} at offset {e.start})")
+    except OSError as e:
+        return c.fail("robot", f"cannot read the robot file: {e.strerror or e}")
 
 
 def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:

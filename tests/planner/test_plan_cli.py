@@ -93,12 +93,12 @@ def test_plan_writes_a_run_log_that_replays(tmp_path, capsys):
 def test_csv_units_follow_the_joint_kinds():
     from symgen.joints import PRISMATIC, REVOLUTE
 
-    cols = columns(2, 3, (REVOLUTE, PRISMATIC))
+    cols = columns((REVOLUTE, PRISMATIC), 3)
     assert cols[2:6] == ["theta_1_deg", "theta_2_m", "qdot_1_deg_s", "qdot_2_m_s"]
     assert cols[-6:-3] == ["pd_x_m", "pd_y_m", "pd_z_m"] and len(cols) == 2 + 4 + 13 + 6 + 9
     doc = (REPO / "docs" / "output.md").read_text()
     generic = {"theta_1_deg": "theta_<i>_deg", "qdot_1_deg_s": "qdot_<i>_deg_s", "b_1": "b_<r>", "Aqdot_1": "Aqdot_<r>"}
-    for c in columns(1, 1) + ["theta_<i>_m", "qdot_<i>_m_s"]:
+    for c in columns((REVOLUTE,), 1) + ["theta_<i>_m", "qdot_<i>_m_s"]:
         assert f"`{generic.get(c, c)}`" in doc, f"docs/output.md does not list {generic.get(c, c)}"
 
 
@@ -262,3 +262,10 @@ def test_out_not_writable(tmp_path, capsys, monkeypatch):
     out = locked / "out"
     rc = plan("--scenario", scenario(tmp_path), "--out", out)
     refused(capsys, rc, out, f"--out {out}", "not writable")
+
+
+def test_non_utf8_robot_file_is_one_line(tmp_path, capsys):
+    robot = tmp_path / "arm.toml"
+    robot.write_bytes(b'name = "caf\xe9"\n')
+    out = tmp_path / "out"
+    refused(capsys, plan("--scenario", scenario(tmp_path, robot=robot), "--out", out), out, "robot:", "not UTF-8")
