@@ -14,7 +14,7 @@ from ..cbind.build import BuildError
 from ..cbind.library import CError
 from . import preflight
 from .backends import BACKENDS, run as run_backend
-from .generated import PRECISIONS, GeneratedError
+from .generated import PRECISIONS, GeneratedError, folder_precision
 from .outdir import OutDirError, check_out_dir
 from .output import summarize, write_summary, write_trajectory_csv
 from .scenario import ScenarioError, available_scenarios, load_scenario
@@ -31,9 +31,10 @@ def add_arguments(p):
                         "(symgen/reference/planner_numpy.py: the same algorithm written for clarity, agreeing "
                         "with C to rounding times the task matrix's conditioning) (default: python, "
                         "c with --precision float)")
-    p.add_argument("--precision", choices=PRECISIONS, default="double",
+    p.add_argument("--precision", choices=PRECISIONS, default=None,
                    help="C backend: the precision of the model and runtime build (float: the single-precision "
-                        "build flight code may use, run on this computer) (default: double)")
+                        "build flight code may use, run on this computer) (default: the --generated-dir "
+                        "folder's, else double)")
     p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
     p.add_argument("--no-figures", action="store_true", help="write only trajectory.csv, summary.json and runlog.npz")
     p.add_argument("--build-dir", type=Path, default=None, help="C backend: the build cache folder (default $SYMGEN_CACHE_DIR or ~/.cache/symgen/cbind; "
@@ -43,6 +44,13 @@ def add_arguments(p):
                         "<scenario folder>/generated/<robot>[_float], <robot file folder>/generated/..., "
                         "<repository>/generated/... when run from a checkout, else generated into the user "
                         "cache; docs/planner.md)")
+
+
+def _precision(args) -> str:
+    """--precision, else the precision the --generated-dir folder was generated in, else double."""
+    if args.precision is None and args.generated_dir is not None:
+        return folder_precision(args.generated_dir) or "double"
+    return args.precision or "double"
 
 
 def _backend(args) -> str:
@@ -85,6 +93,7 @@ def _fmt(v):
 def run(args) -> int:
     try:
         check_out_dir(args.out)
+        args.precision = _precision(args)
         backend = _backend(args)
         sc = load_scenario(args.scenario)
         preflight.check(sc)

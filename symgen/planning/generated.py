@@ -101,11 +101,18 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
                              f"{robot.sha256[:12]}...): {regen}")
 
 
-def _manifest_sha(folder: Path):
+def _manifest_get(folder: Path, key: str):
+    """manifest.json's `key` (None when the folder has no readable manifest)."""
     try:
-        return json.loads((folder / "manifest.json").read_text(encoding="utf-8")).get("robot_sha256")
+        return json.loads((Path(folder) / "manifest.json").read_text(encoding="utf-8")).get(key)
     except (OSError, ValueError, AttributeError):
         return None
+
+
+def folder_precision(folder) -> str | None:
+    """The precision a generated folder's manifest records (None: unknown)."""
+    p = _manifest_get(folder, "precision")
+    return p if p in PRECISIONS else None
 
 
 def generate_cached(sc: Scenario, precision: str) -> Path:
@@ -145,7 +152,7 @@ def find_generated(sc: Scenario, precision: str = "double", given: str | Path | 
     for folder in candidates(sc, precision):
         if not folder.is_dir():
             continue
-        if folder.parent == checkout and _manifest_sha(folder) != sc.robot.sha256:
+        if folder.parent == checkout and _manifest_get(folder, "robot_sha256") != sc.robot.sha256:
             continue   # the repository's model of another robot file of that name (e.g. an edited copy)
         check_folder(folder, sc, precision)
         return folder, "found"

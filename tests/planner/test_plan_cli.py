@@ -115,6 +115,12 @@ def test_precision_float_runs_the_float_build(tmp_path, build, capsys):
     # float rounding (2^-24 ~ 6e-8 relative) over 100 steps, not a different algorithm
     assert np.abs(f.theta - ref["theta"]).max() < 1e-4
     assert np.abs(f.theta - ref["theta"]).max() > 0.0
+    # a float folder given alone: its manifest's precision (the failing command)
+    out2 = tmp_path / "float2"
+    assert plan("--scenario", sc_path, "--generated-dir", REPO / "generated" / "xu2008_float", "--build-dir", build,
+                "--out", out2, "--no-figures") == 0
+    assert runlog.load(out2).meta["backend"] == "c-float"
+    assert np.array_equal(runlog.load(out2).theta, f.theta)
 
 
 def test_wrong_precision_folder_is_one_line(tmp_path, capsys):
