@@ -71,7 +71,7 @@ def _lines(e: BaseException) -> list[str]:
         return [f"{e.source}: {fld}: {why}" for fld, why in e.problems]
     if isinstance(e, BuildError):   # the compiler's output is long: its first error line
         text = str(e).splitlines()
-        first = next((line for line in text if "error" in line), text[-1] if text else "")
+        first = next((line for line in text[2:] if "error" in line), text[-1] if text else "")   # after the command
         return [f"the C build failed: {text[0] if text else ''} {first.strip()}".strip()]
     return [line for line in str(e).splitlines() if line.strip()][:1] or [type(e).__name__]
 
