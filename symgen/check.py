@@ -1,11 +1,10 @@
 """`symgen check ROBOT`: validate a robot file and print a summary."""
 from __future__ import annotations
 
-import sys
-
 import numpy as np
 
-from .robot import RobotError, load_robot
+from .errors import reports_errors
+from .robot import load_robot
 
 
 def summary(robot) -> str:
@@ -32,11 +31,7 @@ def add_arguments(p):
     p.add_argument("robot", help="shipped robot name (e.g. xu2008) or path to a robot TOML file")
 
 
+@reports_errors("symgen check")
 def run(args) -> int:
-    try:
-        robot = load_robot(args.robot)
-    except (RobotError, FileNotFoundError) as e:
-        print(f"symgen check: {e}", file=sys.stderr)
-        return 1
-    print(summary(robot))
+    print(summary(load_robot(args.robot)))
     return 0

@@ -1,5 +1,7 @@
-"""The `symgen` command line. Each sub-command lives in its own module, which provides
-`add_arguments(parser)` and `run(args) -> int`."""
+"""The `symgen` command line (also `python -m symgen`).
+
+Each sub-command lives in its own module, which provides `add_arguments(parser)` and
+`run(args) -> int`."""
 from __future__ import annotations
 
 import argparse
@@ -14,9 +16,12 @@ COMMANDS = {
     "simulate": ("symgen.replay.cli", "replay a joint trajectory in MuJoCo"),
 }
 
+DESCRIPTION = ("Symbolic free-floating space-robot models: check a robot file, generate its C code, "
+               "plan, optimize and replay paths. `symgen COMMAND --help` describes each command.")
+
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="symgen", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="symgen", description=DESCRIPTION)
     sub = parser.add_subparsers(dest="command", required=True)
     modules = {}
     for name, (modname, help_text) in COMMANDS.items():

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputFileError
+from .errors import InputFileError, read_input_text
 from . import joints
 from .joints import JointKind, joint_kind, kinds_of
 from .rotations import ELEMENTARY
@@ -38,6 +38,13 @@ LINK_KEYS = {"name", "joint", "axis", "rotation", "mass", "inertia", "a", "b", "
 EE_KEYS = {"rotation"}
 INERTIA_KEYS = ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
 _ROT_TOKEN = re.compile(r"R([xyz])\(\s*([-+0-9.eE]+)\s*\)")
+# Prefixes of names the generated C shares with others: the C runtime's headers
+# (runtime_c/include/symgen*.h), functions and types (symgen_*) and macros (SYMGEN_*), and
+# CasADi's generated helpers (casadi_*). A robot NAME prefixes the generated files
+# (NAME_model.h, NAME_expr.h, ...), symbols (NAME_model, NAME_eval_*) and macros (NAME_N,
+# ...), so NAME must not be one of these nor start with one and "_" (any case: file names
+# compare without case on some systems).
+RESERVED_NAME_PREFIXES = ("symgen", "casadi")
 
 
 class RobotError(InputFileError):
@@ -244,12 +251,22 @@ def _known_kind(joint) -> bool:
     return isinstance(joint, str) and joint in joints.KINDS
 
 
+def reserved_name_prefix(name: str) -> str | None:
+    """The reserved prefix (RESERVED_NAME_PREFIXES) robot name `name` would clash with, or None."""
+    low = name.lower() + "_"
+    return next((p for p in RESERVED_NAME_PREFIXES if low.startswith(p + "_")), None)
+
+
 def _parse(data: dict, source: str, sha: str) -> Robot:
     c = _Checker()
     c.keys(data, TOP_KEYS, {"name", "base", "link"}, "")
     name = data.get("name")
     if name is not None and (not isinstance(name, str) or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name)):
         c.fail("name", f"must be a C identifier (letters, digits, _; starting with a letter), got {name!r}")
+    elif name is not None and (reserved := reserved_name_prefix(name)):
+        c.fail("name", f"{name!r} would clash with the {'C runtime' if reserved == 'symgen' else 'CasADi code'}'s "
+                       f"names ({reserved}.h, {reserved}_*): a robot name must not be {reserved!r} "
+                       f"or start with '{reserved}_' (any case)")
     description = data.get("description", "")
     if not isinstance(description, str):
         c.fail("description", "must be a string")
@@ -329,6 +346,8 @@ def available_robots() -> list[str]:
 def resolve_robot_path(name_or_path: str | Path) -> Path:
     p = Path(name_or_path)
     if p.suffix == ".toml" or p.exists():
+        if p.is_dir():
+            raise RobotError(str(p), [("<file>", "is a folder, not a robot file")])
         if not p.is_file():
             raise FileNotFoundError(f"robot file {p} does not exist")
         return p
@@ -341,4 +360,4 @@ def resolve_robot_path(name_or_path: str | Path) -> Path:
 def load_robot(name_or_path: str | Path = "xu2008") -> Robot:
     """Load and validate a robot by shipped name (e.g. 'xu2008') or by TOML file path."""
     path = resolve_robot_path(name_or_path)
-    return parse_robot_text(path.read_text(), str(path))
+    return parse_robot_text(read_input_text(path, RobotError), str(path))

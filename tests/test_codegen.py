@@ -177,14 +177,6 @@ def test_unknown_function_is_one_line_and_writes_nothing(tmp_path):
         generator.generate(symgen.load_robot("xu2008"), "double", ["nope"])
 
 
-def test_write_failure_is_one_line(tmp_path):
-    blocker = tmp_path / "file"
-    blocker.write_text("not a folder")
-    r = _cli_generate("xu2008", "--out", blocker / "gen")
-    assert r.returncode == 1 and len(r.stderr.strip().splitlines()) == 1 and "cannot write" in r.stderr, r.stderr
-    assert blocker.read_text() == "not a folder"
-
-
 def _compile_shared(gen_dir: Path, out: Path, extra=()):
     srcs = sorted(str(p) for p in gen_dir.glob("*.c"))
     cmd = ["cc", *STRICT, "-O2", "-fPIC", "-shared", "-ffp-contract=off", f"-I{RUNTIME_INC}",

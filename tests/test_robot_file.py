@@ -267,3 +267,87 @@ def test_duplicate_link_names_and_near_triangle_violation(tmp_path):
     tri.write_text(text.replace("ixx = 0.15, iyy = 0.15, izz = 0.075", "ixx = 0.5, iyy = 0.5, izz = 1.000000001"))
     with pytest.raises(robot_mod.RobotError, match=r"tri\.toml: link\[0\]\.inertia: principal moments violate"):
         robot_mod.load_robot(tri)
+
+
+# ----------------------------------------------------------------- files that are not robot text
+
+
+def _check_cli(path):
+    """`symgen check PATH` in a fresh interpreter: (exit code, stderr lines, stdout)."""
+    res = subprocess.run([sys.executable, "-m", "symgen", "check", str(path)], cwd=REPO,
+                         capture_output=True, text=True, timeout=120)
+    return res.returncode, res.stderr.strip().splitlines(), res.stdout
+
+
+@pytest.mark.parametrize("data, why", [
+    (b"\x7fELF\x02\x01\x01\x00\x00\x00" + bytes(range(256)), "is a binary file (NUL byte at offset 7)"),
+    (VALID.replace('"two-link test robot"', '"caf\u00e9"').encode("latin-1"), "is not UTF-8 text (byte 0xe9 at offset"),
+    (b"\xff\xfe" + VALID.encode("utf-16-le"), "is a binary file"),  # UTF-16: NUL bytes
+    (VALID.encode()[:40] + b"\xc3", "is not UTF-8 text (byte 0xc3 at offset 40)"),  # cut mid-character
+], ids=["elf", "latin-1", "utf-16", "truncated"])
+def test_binary_or_non_utf8_robot_file_is_one_line(tmp_path, data, why):
+    path = tmp_path / "robot.toml"
+    path.write_bytes(data)
+    with pytest.raises(RobotError) as info:
+        load_robot(path)
+    assert info.value.problems[0][0] == "<file>" and why in info.value.problems[0][1], info.value.problems
+    rc, err, out = _check_cli(path)
+    assert rc == 1 and out == "" and len(err) == 1, err
+    assert err[0].startswith(f"symgen check: {path}: <file>: {why}"), err
+
+
+def test_robot_path_that_is_a_folder(tmp_path):
+    (tmp_path / "arm.toml").mkdir()
+    rc, err, _ = _check_cli(tmp_path / "arm.toml")
+    assert rc == 1 and err == [f"symgen check: {tmp_path / 'arm.toml'}: <file>: is a folder, not a robot file"]
+
+
+def test_crlf_robot_file_reads_like_lf(tmp_path):
+    """Windows line ends are read as newlines (the same text, so the same sha256)."""
+    lf, crlf = tmp_path / "lf.toml", tmp_path / "crlf.toml"
+    lf.write_bytes(VALID.encode())
+    crlf.write_bytes(VALID.replace("\n", "\r\n").encode())
+    assert load_robot(crlf).sha256 == load_robot(lf).sha256 == parse_robot_text(VALID).sha256
+
+
+# ----------------------------------------------------------------- names the generated C shares
+
+
+@pytest.mark.parametrize("name", ["symgen", "Symgen", "SYMGEN", "symgen_arm", "SymGen_Planner", "symgen_",
+                                  "casadi", "casadi_f0", "CasADi_Real"])
+def test_robot_name_reserved_by_runtime_or_casadi_is_refused(name):
+    with pytest.raises(RobotError) as info:
+        parse_robot_text(VALID.replace('name = "testbot"', f'name = "{name}"'), "arm.toml")
+    assert info.value.problems == [("name", info.value.problems[0][1])], info.value.problems
+    why = info.value.problems[0][1]
+    assert repr(name) in why and "must not be" in why and "clash" in why, why
+
+
+@pytest.mark.parametrize("name", ["symgenbot", "my_symgen", "casadibot", "arm_symgen_x"])
+def test_robot_names_near_the_reserved_ones_are_fine(name):
+    assert parse_robot_text(VALID.replace('name = "testbot"', f'name = "{name}"')).name == name
+
+
+def test_no_runtime_header_can_be_a_generated_file_name():
+    """Read from the runtime: every header a build puts on the include path
+    (runtime_c/include, runtime_c/src) that has the form of a generated header
+    (NAME_model.h, NAME_expr.h) has a NAME the validation refuses, and every public header
+    is in the reserved namespace."""
+    from symgen.codegen.render import TEMPLATES
+    from symgen.robot import reserved_name_prefix
+
+    headers = sorted((REPO / "runtime_c" / "include").glob("*.h")) + sorted((REPO / "runtime_c" / "src").glob("*.h"))
+    assert any(h.name == "symgen.h" for h in headers)
+    generated = [out for out in TEMPLATES.values() if out.endswith(".h")] + ["{p}_expr.h"]
+    patterns = [re.compile(re.escape(g).replace(re.escape("{p}"), "(.+)") + "$", re.IGNORECASE) for g in generated]
+    clashes = 0
+    for h in headers:
+        for pat in patterns:
+            m = pat.match(h.name)
+            if m and re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", m.group(1)):
+                clashes += 1
+                with pytest.raises(RobotError, match="clash"):
+                    parse_robot_text(VALID.replace('name = "testbot"', f'name = "{m.group(1)}"'))
+    assert clashes >= 1  # symgen_model.h: the compatibility shim a robot named "symgen" would hide
+    for h in (REPO / "runtime_c" / "include").glob("*.h"):
+        assert reserved_name_prefix(h.stem) == "symgen", h.name

@@ -1,17 +1,38 @@
 """`symgen generate ROBOT --out DIR [--precision double|float] [--functions Jg,Gv]`."""
 from __future__ import annotations
 
+import argparse
 import sys
-from pathlib import Path
 
-from ..robot import RobotError, load_robot
+from ..errors import REPORTED, OutputPathError, reports_errors
+from ..robot import load_robot
+from . import output
 from .generator import (DEFAULT_FUNCTIONS, KNOWN_FUNCTIONS, PRECISIONS, CodegenError, exported_functions,
-                        generate, write_folder)
+                        generate, runtime_max_n)
+
+PROG = "symgen generate"
+OUT_RULE = """\
+--out DIR: what symgen writes and never touches
+  - DIR does not exist: it is created with the generated files (written beside it, then
+    renamed into place: all or nothing).
+  - DIR is empty, or holds a manifest.json symgen wrote (a previous output): the files that
+    manifest lists are symgen's, every other file in DIR is yours and is never changed,
+    moved or removed. The new files are all written first, then each replaces its old
+    version in one rename; files of the old output that the new one no longer has are
+    removed; the new manifest goes in last.
+  - Refused, with nothing written: a non-empty DIR without a symgen manifest (e.g. `.` in a
+    project folder), a file, a path under a file, a folder that cannot be written, and a
+    previous output in which a file symgen would replace or remove was changed since, or
+    a file symgen would write that its manifest does not list.
+"""
 
 
 def add_arguments(p):
+    p.formatter_class = argparse.RawDescriptionHelpFormatter
+    p.epilog = OUT_RULE
     p.add_argument("robot", help="shipped robot name or robot TOML path")
-    p.add_argument("--out", required=True, help="output folder (replaced), e.g. generated/xu2008")
+    p.add_argument("--out", required=True, metavar="DIR",
+                   help="output folder, e.g. generated/xu2008 (never touches files symgen did not write: see below)")
     p.add_argument("--precision", choices=PRECISIONS, default="double")
     extra = [f for f in KNOWN_FUNCTIONS if f not in DEFAULT_FUNCTIONS]
     p.add_argument("--functions", default="", metavar="F1,F2",
@@ -19,18 +40,20 @@ def add_arguments(p):
                         f"known: {', '.join(extra)})")
 
 
+@reports_errors(PROG, errors=REPORTED + (CodegenError,))
 def run(args) -> int:
+    exported_functions(args.functions)  # the options first: nothing is loaded or written on a typo
+    robot = load_robot(args.robot)
+    max_n = runtime_max_n(robot)
+    output.check_folder(args.out)       # before the (slow) generation; checked again when writing
+    files = generate(robot, args.precision, args.functions)
     try:
-        exported_functions(args.functions)  # the option first: nothing is loaded or written on a typo
-        robot = load_robot(args.robot)
-        files = generate(robot, args.precision, args.functions)
-    except (RobotError, FileNotFoundError, CodegenError) as e:
-        print(f"symgen generate: {e}", file=sys.stderr)
-        return 1
-    try:
-        write_folder(files, Path(args.out))
-    except OSError as e:
-        print(f"symgen generate: cannot write {args.out}: {e.strerror or e}", file=sys.stderr)
-        return 1
-    print(f"symgen generate: {robot.name} ({args.precision}) -> {args.out} ({len(files)} files)")
+        output.write_folder(files, args.out)
+    except OSError as e:  # the disk failed mid-way: every file is still whole
+        raise OutputPathError("--out", args.out, f"cannot write: {e.strerror or e}") from None
+    print(f"{PROG}: {robot.name} ({args.precision}) -> {args.out} ({len(files)} files)")
+    if max_n is not None:
+        print(f"{PROG}: note: {robot.name} has n = {robot.n} joints, above the runtime's default SYMGEN_MAX_N; "
+              f"the generated {robot.name}.mk and CMakeLists.txt set SYMGEN_MAX_N = {max_n}: compile every file "
+              f"that includes symgen.h with -DSYMGEN_MAX_N={max_n} (or more)", file=sys.stderr)
     return 0

@@ -6,14 +6,14 @@ Stages (nothing is written until all succeed):
 2. CasADi's CodeGenerator writes the expression code (into a private temporary folder);
 3. post-processing for the build rules and precision, then a check of the emitted code;
 4. Jinja2 renders the glue from a plain dict (symgen.codegen.render);
-5. `write_folder` replaces the output folder atomically.
+5. `write_folder` (symgen.codegen.output) writes the folder, never touching a file symgen
+   did not write.
 """
 from __future__ import annotations
 
 import hashlib
 import json
 import os
-import shutil
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,8 +22,9 @@ import casadi as ca
 
 from .. import __version__
 from ..model import FUNCTION_OUTPUTS, Expressions, expressions, function
-from ..robot import Robot
-from . import postprocess, render
+from ..robot import Robot, RobotError
+from . import postprocess, render, runtime_bounds
+from .output import write_folder  # noqa: F401  (the folder writer, here for callers of generate)
 
 PRECISIONS = ("double", "float")
 # Always exported: what the runtime calls (`step` through <robot>_eval_terms, one call per
@@ -42,6 +43,20 @@ class GeneratedFile:
 
 class CodegenError(RuntimeError):
     pass
+
+
+def runtime_max_n(robot: Robot) -> int | None:
+    """The SYMGEN_MAX_N the generated build files must set for `robot` (None: the runtime's
+    default serves); RobotError when n is above the largest bound the runtime accepts.
+    Both bounds are read from the runtime header (symgen.codegen.runtime_bounds)."""
+    try:
+        bounds = runtime_bounds.max_n()
+    except runtime_bounds.RuntimeHeaderError as e:
+        raise CodegenError(str(e)) from None
+    if robot.n > bounds.largest:
+        raise RobotError(robot.source, [("link", f"the arm has n = {robot.n} joints; the C runtime supports "
+                                                 f"at most SYMGEN_MAX_N = {bounds.largest} ({bounds.header})")])
+    return runtime_bounds.needed_max_n(robot.n, bounds)
 
 
 def _function_info(prefix: str, name: str, f: ca.Function) -> dict:
@@ -91,6 +106,7 @@ def generate(robot: Robot, precision: str = "double", functions=()) -> list[Gene
     if precision not in PRECISIONS:
         raise CodegenError(f"precision must be one of {PRECISIONS}, got {precision!r}")
     names = exported_functions(functions)
+    max_n = runtime_max_n(robot)
     prefix = robot.name
     with tempfile.TemporaryDirectory(prefix="symgen-cg-") as tmp:
         c_text, h_text, infos = _casadi_code(prefix, expressions(robot), names, precision, Path(tmp))
@@ -103,7 +119,7 @@ def generate(robot: Robot, precision: str = "double", functions=()) -> list[Gene
             raise CodegenError(f"float build still computes in double: {sorted(set(left))[:10]}")
     files = [GeneratedFile(f"{prefix}_expr.c", c_text), GeneratedFile(f"{prefix}_expr.h", h_text)]
     context = render.context(robot, precision, infos, __version__, ca.__version__,
-                             [f for f in names if f not in DEFAULT_FUNCTIONS])
+                             [f for f in names if f not in DEFAULT_FUNCTIONS], max_n)
     files += render.render_all(context)
     files.append(GeneratedFile("manifest.json", _manifest(context, files)))
     return files
@@ -122,26 +138,3 @@ def _manifest(context: dict, files: list[GeneratedFile]) -> str:
         "files": {f.name: hashlib.sha256(f.text.encode()).hexdigest() for f in sorted(files, key=lambda f: f.name)},
     }
     return json.dumps(m, indent=2, sort_keys=True) + "\n"
-
-
-def write_folder(files: list[GeneratedFile], out: Path) -> None:
-    """Replace folder `out` with exactly `files` (written beside it, then renamed)."""
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
-    tmp.chmod(0o755)
-    try:
-        for f in files:
-            (tmp / f.name).write_text(f.text)
-        if out.exists():
-            old = out.with_name(f".{out.name}-old")
-            if old.exists():
-                shutil.rmtree(old)
-            out.rename(old)
-            tmp.rename(out)
-            shutil.rmtree(old)
-        else:
-            tmp.rename(out)
-    finally:
-        if tmp.exists():
-            shutil.rmtree(tmp)

@@ -26,7 +26,8 @@ def c_literal(x: float, precision: str) -> str:
 
 
 def context(robot: Robot, precision: str, functions: list[dict], symgen_version: str, casadi_version: str,
-            opt_in_functions: list[str] = ()) -> dict:
+            opt_in_functions: list[str] = (), max_n: int | None = None) -> dict:
+    """`max_n`: the SYMGEN_MAX_N the build files set (None: the runtime's default serves)."""
     lit = lambda x: c_literal(x, precision)  # noqa: E731
     return {
         "robot": {
@@ -44,6 +45,7 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
         "is_float": precision == "float",
         "functions": functions,
         "opt_in_functions": list(opt_in_functions),
+        "max_n": max_n,
         "symgen_version": symgen_version,
         "casadi_version": casadi_version,
     }

@@ -1,0 +1,183 @@
+"""Writing a generated folder without ever touching what symgen did not write.
+
+The rule (`symgen generate --help` and docs/api.md say the same):
+
+- DIR does not exist: its files are written into a hidden folder beside it, which is then
+  renamed to DIR (all or nothing).
+- DIR is an empty folder, or holds a manifest.json written by symgen (a previous output):
+  the files that manifest lists are symgen's; everything else in DIR is the user's and is
+  never changed, moved or removed. The new files are all written to a hidden staging
+  folder inside DIR first; only then is each renamed over its old version (one atomic
+  rename per file, so no file is ever half-written), the files the old manifest lists and
+  the new output no longer has are removed, and the new manifest goes in last.
+  Refused (nothing written) when a file symgen would replace or remove was changed since
+  symgen wrote it, or when a file symgen would write exists but is not in the manifest.
+- Anything else (a non-empty folder without a symgen manifest, a file, a path under a
+  file, a folder that cannot be written): OutputPathError, one line, nothing written.
+
+A rerun after an interrupted write is accepted: a file that already holds exactly what is
+about to be written counts as symgen's.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from ..errors import OutputPathError
+
+MANIFEST = "manifest.json"
+STAGING_PREFIX = ".symgen-staging-"
+
+
+def _sha256(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
+
+
+def _fail(path, why: str, option: str):
+    raise OutputPathError(option, path, why)
+
+
+def _writable_dir(d: Path, out: Path, option: str) -> None:
+    if not os.access(d, os.W_OK | os.X_OK):
+        _fail(out, f"folder {d} is not writable" if d != out else "folder is not writable", option)
+
+
+def _nearest_existing(out: Path, option: str) -> Path:
+    """The closest ancestor of `out` (out excluded) that exists; it must be a writable folder."""
+    for parent in out.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                _fail(out, f"{parent} is a file, not a folder", option)
+            _writable_dir(parent, out, option)
+            return parent
+        if parent.is_symlink():
+            _fail(out, f"{parent} is a broken symbolic link", option)
+    _fail(out, "no folder above it exists", option)
+
+
+def previous_manifest(out: Path, option: str = "--out") -> dict[str, str] | None:
+    """The `files` (name -> sha256) of the symgen manifest in folder `out`; None when there
+    is none; OutputPathError when a manifest.json is there but symgen did not write it."""
+    path = out / MANIFEST
+    if not path.exists():
+        return None
+    try:
+        m = json.loads(path.read_bytes().decode("utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        m = None
+    files = m.get("files") if isinstance(m, dict) and m.get("generator") == "symgen" else None
+    if not (isinstance(files, dict) and all(isinstance(k, str) and isinstance(v, str) for k, v in files.items())
+            and all(k == Path(k).name and k not in ("", ".", "..") for k in files)):
+        _fail(out, f"holds a {MANIFEST} that symgen did not write; choose another folder", option)
+    return files
+
+
+def check_folder(out, option: str = "--out") -> dict[str, str] | None:
+    """The checks that need no file contents, run before generating (OutputPathError when
+    `out` cannot be written by the rule above). Returns the previous manifest's files, None
+    when `out` does not exist yet."""
+    out = Path(out)
+    if out.is_symlink() and not out.exists():
+        _fail(out, "is a broken symbolic link", option)
+    if out.exists() and not out.is_dir():
+        _fail(out, "is a file, not a folder", option)
+    if not out.exists():
+        _nearest_existing(out, option)
+        return None
+    _writable_dir(out, out, option)
+    old = previous_manifest(out, option)
+    if old is None:
+        if any(out.iterdir()):
+            _fail(out, f"folder is not empty and holds no symgen {MANIFEST} (symgen writes only into a "
+                       "new or empty folder, or over its own previous output); choose another folder", option)
+        old = {}
+    return old
+
+
+def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option: str) -> list[Path]:
+    """Check that writing `new` into existing folder `out` (with the previous manifest's
+    files `old`) touches only symgen's files; return the old symgen files to remove."""
+    stale = []
+    for name in sorted((set(old) | set(new)) - {MANIFEST}):  # the manifest itself was checked above
+        p = out / name
+        if not (p.exists() or p.is_symlink()):
+            continue
+        if p.is_symlink() or not p.is_file():
+            _fail(out, f"{name} is not a regular file; move it away first", option)
+        data = p.read_bytes()
+        if name in new and data == new[name]:
+            continue  # already what is about to be written
+        if name not in old:
+            _fail(out, f"{name} exists and symgen did not write it (not in its {MANIFEST}); move it away first",
+                  option)
+        if _sha256(data) != old[name]:
+            _fail(out, f"{name} was changed since symgen wrote it; move it away or delete it first", option)
+        if name not in new:
+            stale.append(p)
+    return stale
+
+
+def _stage(files: dict[str, bytes], parent: Path, prefix: str) -> Path:
+    """A new hidden folder in `parent` holding `files`; removed again if writing fails."""
+    tmp = Path(tempfile.mkdtemp(prefix=prefix, dir=parent))
+    try:
+        tmp.chmod(0o755)
+        for name, data in files.items():
+            (tmp / name).write_bytes(data)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return tmp
+
+
+def _create(new: dict[str, bytes], out: Path, option: str) -> None:
+    """A new folder `out` holding `new`: staged beside it, then renamed (all or nothing; the
+    missing parent folders it created are removed again on failure)."""
+    existing = _nearest_existing(out, option)  # checked again: it may have changed since
+    created = [p for p in out.parents if p not in existing.parents and p != existing][::-1]
+    tmp = None
+    try:
+        for d in created:
+            d.mkdir()
+        tmp = _stage(new, out.parent, f".{out.name}{STAGING_PREFIX}")
+        tmp.rename(out)
+    except OSError as e:
+        if tmp is not None:
+            shutil.rmtree(tmp, ignore_errors=True)
+        for d in reversed(created):
+            try:
+                d.rmdir()
+            except OSError:
+                pass
+        _fail(out, f"cannot create the folder: {e.strerror or e}", option)
+
+
+def write_folder(files, out, option: str = "--out") -> list[Path]:
+    """Write the generated `files` (objects with .name and .text) into folder `out` by the
+    rule above; return the paths written. OutputPathError (nothing written) when refused;
+    another OSError only when the disk fails mid-way (every file is still whole)."""
+    out = Path(out)  # as given: messages name it so (a relative path's parents end at ".")
+    new = {f.name: f.text.encode("utf-8") for f in files}
+    names = sorted(new, key=lambda n: n == MANIFEST)  # the manifest last
+    old = check_folder(out, option)
+    if old is None:
+        _create(new, out, option)
+        return [out / n for n in names]
+    stale = _plan_existing(out, new, old, option)
+    try:
+        tmp = _stage(new, out, STAGING_PREFIX)
+    except OSError as e:
+        _fail(out, f"cannot write: {e.strerror or e}", option)
+    try:
+        for name in names:
+            if name == MANIFEST:
+                for p in stale:  # before the manifest: a rerun still knows them as symgen's
+                    p.unlink()
+            os.replace(tmp / name, out / name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return [out / n for n in names]

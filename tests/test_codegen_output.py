@@ -1,0 +1,271 @@
+"""`symgen generate --out DIR` is safe with the user's files (symgen/codegen/output.py): it
+writes only into a new or empty folder or over its own previous output, never changes,
+moves or removes a file it did not write, and refuses everything else in one line with
+nothing written or moved."""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from symgen.cli import main
+from symgen.codegen import output
+from symgen.codegen.generator import GeneratedFile
+from symgen.errors import OutputPathError
+
+ROOT = Path(__file__).resolve().parent.parent
+USER_FILES = {"main.c": "int main(void) { return 0; }\n", "notes.txt": "my notes\n"}
+
+
+def _files(tag: str, names=("arm_model.c", "arm_model.h", "README.md")) -> list[GeneratedFile]:
+    """A generated folder's files as generate() returns them: texts and a manifest of their hashes."""
+    files = [GeneratedFile(n, f"/* {n} {tag} */\n") for n in names]
+    manifest = {"generator": "symgen", "files": {f.name: hashlib.sha256(f.text.encode()).hexdigest() for f in files}}
+    return files + [GeneratedFile("manifest.json", json.dumps(manifest, indent=2) + "\n")]
+
+
+def _snapshot(folder: Path) -> dict:
+    """Every entry below `folder` (hidden ones too) with its bytes and mtime."""
+    return {str(p.relative_to(folder)): (p.read_bytes() if p.is_file() else None, p.stat().st_mtime_ns)
+            for p in sorted(folder.rglob("*"))}
+
+
+def _user_folder(path: Path) -> Path:
+    path.mkdir(parents=True, exist_ok=True)
+    for name, text in USER_FILES.items():
+        (path / name).write_text(text)
+    return path
+
+
+def _contents(folder: Path) -> dict[str, str]:
+    return {p.name: p.read_text() for p in folder.iterdir() if p.is_file()}
+
+
+def _generate_cli(*args, cwd=ROOT):
+    r = subprocess.run([sys.executable, "-m", "symgen", "generate", *map(str, args)], capture_output=True,
+                       text=True, cwd=cwd, env={**os.environ, "PYTHONPATH": str(ROOT)}, timeout=300)
+    return r.returncode, r.stderr.strip().splitlines(), r.stdout
+
+
+# ----------------------------------------------------------------- refused: nothing written or moved
+
+
+def test_generate_into_a_users_folder_leaves_main_c_and_notes_intact(tmp_path):
+    fw = _user_folder(tmp_path / "firmware")
+    before, around = _snapshot(fw), sorted(p.name for p in tmp_path.iterdir())
+    rc, err, out = _generate_cli("xu2008", "--out", fw)
+    assert rc == 1 and out == "" and len(err) == 1, err
+    assert err[0] == (f"symgen generate: --out {fw}: folder is not empty and holds no symgen manifest.json "
+                      "(symgen writes only into a new or empty folder, or over its own previous output); "
+                      "choose another folder"), err
+    assert _snapshot(fw) == before and sorted(p.name for p in tmp_path.iterdir()) == around
+
+
+def test_out_dot_in_a_users_folder_is_refused(tmp_path):
+    fw = _user_folder(tmp_path / "firmware")
+    before = _snapshot(tmp_path)
+    rc, err, _ = _generate_cli(ROOT / "symgen" / "robots" / "xu2008.toml", "--out", ".", cwd=fw)
+    assert rc == 1 and len(err) == 1 and err[0].startswith("symgen generate: --out .: folder is not empty"), err
+    assert _snapshot(tmp_path) == before
+
+
+def test_out_file_is_refused_and_not_moved(tmp_path):
+    target = tmp_path / "notes.txt"
+    target.write_text("my notes\n")
+    before = _snapshot(tmp_path)
+    rc, err, _ = _generate_cli("xu2008", "--out", target)
+    assert rc == 1 and err == [f"symgen generate: --out {target}: is a file, not a folder"], err
+    assert _snapshot(tmp_path) == before  # no hidden copy beside it either
+
+
+def test_out_under_a_file_is_refused(tmp_path):
+    blocker = tmp_path / "notes.txt"
+    blocker.write_text("my notes\n")
+    before = _snapshot(tmp_path)
+    rc, err, _ = _generate_cli("xu2008", "--out", blocker / "gen" / "xu2008")
+    assert rc == 1 and err == [f"symgen generate: --out {blocker / 'gen' / 'xu2008'}: {blocker} is a file, "
+                               "not a folder"], err
+    assert _snapshot(tmp_path) == before
+
+
+def test_out_in_a_folder_that_cannot_be_written(tmp_path):
+    # /proc/sys refuses new entries even to root (os.access reports it, mkdir would fail)
+    rc, err, _ = _generate_cli("xu2008", "--out", "/proc/sys/symgen-out")
+    assert rc == 1 and err == ["symgen generate: --out /proc/sys/symgen-out: folder /proc/sys is not writable"], err
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
+def test_out_read_only_folders(tmp_path):
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    try:
+        with pytest.raises(OutputPathError, match="is not writable"):
+            output.write_folder(_files("a"), ro / "gen")
+        with pytest.raises(OutputPathError, match="folder is not writable"):
+            output.write_folder(_files("a"), ro)
+        assert list(ro.iterdir()) == []
+    finally:
+        ro.chmod(0o755)
+
+
+def test_not_writable_is_reported_in_one_line(tmp_path, monkeypatch, capsys):
+    """The same refusal in-process (the check asks os.access, which root passes otherwise)."""
+    out = tmp_path / "gen"
+    real = os.access
+    monkeypatch.setattr(output.os, "access", lambda p, mode: False if Path(p) == tmp_path else real(p, mode))
+    assert main(["generate", "xu2008", "--out", str(out)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"symgen generate: --out {out}: folder {tmp_path} is not writable"]
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_broken_symlink_and_foreign_manifest_are_refused(tmp_path):
+    link = tmp_path / "gen"
+    link.symlink_to(tmp_path / "nowhere")
+    with pytest.raises(OutputPathError, match="broken symbolic link"):
+        output.write_folder(_files("a"), link)
+    foreign = _user_folder(tmp_path / "web")
+    (foreign / "manifest.json").write_text('{"name": "my-web-app", "files": {}}\n')
+    before = _snapshot(foreign)
+    with pytest.raises(OutputPathError, match="holds a manifest.json that symgen did not write"):
+        output.write_folder(_files("a"), foreign)
+    assert _snapshot(foreign) == before
+
+
+def test_manifest_naming_paths_outside_the_folder_is_not_symgens(tmp_path):
+    out = tmp_path / "gen"
+    output.write_folder(_files("a"), out)
+    m = json.loads((out / "manifest.json").read_text())
+    m["files"]["../notes.txt"] = "0" * 64
+    (out / "manifest.json").write_text(json.dumps(m))
+    with pytest.raises(OutputPathError, match="did not write"):
+        output.write_folder(_files("b"), out)
+
+
+# ----------------------------------------------------------------- written
+
+
+def test_new_folder_and_parents_are_created(tmp_path):
+    out = tmp_path / "a" / "b" / "gen"
+    files = _files("a")
+    written = output.write_folder(files, out)
+    assert _contents(out) == {f.name: f.text for f in files}
+    assert written[-1].name == "manifest.json" and sorted(p.name for p in tmp_path.iterdir()) == ["a"]
+    assert [p.name for p in (tmp_path / "a" / "b").iterdir()] == ["gen"]  # no staging folder left
+
+
+def test_empty_folder_and_empty_dot(tmp_path):
+    out = tmp_path / "gen"
+    out.mkdir()
+    output.write_folder(_files("a"), out)
+    assert _contents(out) == {f.name: f.text for f in _files("a")}
+    empty = tmp_path / "fw"
+    empty.mkdir()
+    rc, err, stdout = _generate_cli("xu2008", "--out", ".", cwd=empty)
+    assert rc == 0, err
+    m = json.loads((empty / "manifest.json").read_text())
+    assert sorted(p.name for p in empty.iterdir()) == sorted([*m["files"], "manifest.json"])
+
+
+def test_regenerate_keeps_the_users_files_beside_the_output(tmp_path):
+    """The firmware case: the user's files next to a previous output survive a regeneration,
+    and the symgen files are the new ones."""
+    out = tmp_path / "gen"
+    output.write_folder(_files("a"), out)
+    _user_folder(out)
+    (out / "src").mkdir()
+    (out / "src" / "app.c").write_text("void app(void) {}\n")
+    output.write_folder(_files("b"), out)
+    got = _contents(out)
+    assert {k: got[k] for k in USER_FILES} == USER_FILES and (out / "src" / "app.c").exists()
+    assert {k: v for k, v in got.items() if k not in USER_FILES} == {f.name: f.text for f in _files("b")}
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]
+
+
+def test_regenerate_with_the_cli_keeps_main_c_and_notes(tmp_path):
+    out = tmp_path / "gen"
+    assert _generate_cli("xu2008", "--out", out)[0] == 0
+    _user_folder(out)
+    rc, err, stdout = _generate_cli("xu2008", "--out", out, "--functions", "Jg")
+    assert rc == 0, err
+    assert {k: (out / k).read_text() for k in USER_FILES} == USER_FILES
+    m = json.loads((out / "manifest.json").read_text())
+    assert m["opt_in_functions"] == ["Jg"]
+    for name, digest in m["files"].items():
+        assert hashlib.sha256((out / name).read_bytes()).hexdigest() == digest
+
+
+def test_files_the_new_output_no_longer_has_are_removed_only_if_symgens(tmp_path):
+    out = tmp_path / "gen"
+    output.write_folder(_files("a", ("old_model.c", "old_model.h")), out)
+    _user_folder(out)
+    output.write_folder(_files("b", ("new_model.c", "new_model.h")), out)
+    assert sorted(p.name for p in out.iterdir()) == sorted(["manifest.json", "new_model.c", "new_model.h", *USER_FILES])
+
+
+def test_a_changed_generated_file_is_not_overwritten(tmp_path):
+    out = tmp_path / "gen"
+    output.write_folder(_files("a"), out)
+    (out / "arm_model.c").write_text("/* my fix */\n")
+    before = _snapshot(out)
+    with pytest.raises(OutputPathError, match="arm_model.c was changed since symgen wrote it"):
+        output.write_folder(_files("b"), out)
+    assert _snapshot(out) == before
+    # also when the new output would only remove it
+    with pytest.raises(OutputPathError, match="arm_model.c was changed"):
+        output.write_folder(_files("b", ("arm_model.h",)), out)
+    assert _snapshot(out) == before
+
+
+def test_a_users_file_with_a_generated_name_is_not_overwritten(tmp_path):
+    out = tmp_path / "gen"
+    output.write_folder(_files("a", ("arm_model.c",)), out)
+    (out / "README.md").write_text("my readme\n")
+    before = _snapshot(out)
+    with pytest.raises(OutputPathError, match="README.md exists and symgen did not write it"):
+        output.write_folder(_files("b", ("arm_model.c", "README.md")), out)
+    assert _snapshot(out) == before
+
+
+def test_an_interrupted_write_leaves_whole_files_and_can_be_rerun(tmp_path, monkeypatch):
+    out = tmp_path / "gen"
+    output.write_folder(_files("a"), out)
+    _user_folder(out)
+    real, calls = os.replace, []
+
+    def failing_replace(src, dst):
+        calls.append(dst)
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        real(src, dst)
+
+    monkeypatch.setattr(output.os, "replace", failing_replace)
+    with pytest.raises(OSError, match="No space"):
+        output.write_folder(_files("b"), out)
+    monkeypatch.setattr(output.os, "replace", real)
+    old, new = ({f.name: f.text for f in _files(t)} for t in "ab")
+    for name, text in _contents(out).items():  # every file is whole: the old or the new version
+        assert text in (old.get(name), new.get(name), USER_FILES.get(name)), name
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]  # staging removed
+    output.write_folder(_files("b"), out)  # the rerun accepts its own half-done work
+    assert {k: v for k, v in _contents(out).items() if k not in USER_FILES} == new
+
+
+def test_disk_failure_is_one_line_from_the_cli(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "gen"
+    out.mkdir()
+
+    def no_space(*a, **k):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(output.os, "replace", no_space)
+    assert main(["generate", "xu2008", "--out", str(out)]) == 1
+    assert capsys.readouterr().err.strip().splitlines() == [f"symgen generate: --out {out}: cannot write: "
+                                                            "No space left on device"]
+    assert list(out.iterdir()) == []
