@@ -3,7 +3,8 @@
 An invalid input file raises InputFileError (all problems found, each as FILE: FIELD: WHY);
 an output path that cannot be written as asked raises OutputPathError (nothing written).
 `read_input_text` reads an input file's text, turning an unreadable, binary or non-UTF-8
-file into the loader's InputFileError.
+file into the loader's InputFileError; `check_output_folder` checks an --out folder before
+anything is written.
 A command reports either as one line per problem on stderr, prefixed by its name, and
 returns its exit code: never a traceback.
 
@@ -15,6 +16,7 @@ returns its exit code: never a traceback.
 from __future__ import annotations
 
 import functools
+import os
 import sys
 from pathlib import Path
 
@@ -60,6 +62,32 @@ def read_input_text(path, error=InputFileError) -> str:
     except UnicodeDecodeError as e:
         raise error(str(path), [("<file>", f"is not UTF-8 text (byte 0x{data[e.start]:02x} at offset {e.start}); "
                                            "save it as UTF-8")]) from None
+
+
+def check_output_folder(path, option: str = "--out") -> Path:
+    """The folder `path` is, or the closest existing folder above it when it does not exist
+    yet; OutputPathError (for command-line option `option`) when `path` is a file, lies under
+    a file or a broken symbolic link, or that folder cannot be written."""
+    path = Path(path)
+    if path.is_symlink() and not path.exists():
+        raise OutputPathError(option, path, "is a broken symbolic link")
+    if path.exists() and not path.is_dir():
+        raise OutputPathError(option, path, "is a file, not a folder")
+    folder = path if path.exists() else None
+    for parent in () if folder else path.parents:  # a relative path's parents end at "."
+        if parent.is_symlink() and not parent.exists():
+            raise OutputPathError(option, path, f"{parent} is a broken symbolic link")
+        if parent.exists():
+            if not parent.is_dir():
+                raise OutputPathError(option, path, f"{parent} is a file, not a folder")
+            folder = parent
+            break
+    if folder is None:
+        raise OutputPathError(option, path, "no folder above it exists")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise OutputPathError(option, path, "folder is not writable" if folder == path else
+                              f"folder {folder} is not writable")
+    return folder
 
 
 # What a command reports as bad input rather than crashing on. FileNotFoundError covers a

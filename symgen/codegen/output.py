@@ -27,7 +27,7 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from ..errors import OutputPathError
+from ..errors import OutputPathError, check_output_folder
 
 MANIFEST = "manifest.json"
 STAGING_PREFIX = ".symgen-staging-"
@@ -39,24 +39,6 @@ def _sha256(data: bytes) -> str:
 
 def _fail(path, why: str, option: str):
     raise OutputPathError(option, path, why)
-
-
-def _writable_dir(d: Path, out: Path, option: str) -> None:
-    if not os.access(d, os.W_OK | os.X_OK):
-        _fail(out, f"folder {d} is not writable" if d != out else "folder is not writable", option)
-
-
-def _nearest_existing(out: Path, option: str) -> Path:
-    """The closest ancestor of `out` (out excluded) that exists; it must be a writable folder."""
-    for parent in out.parents:
-        if parent.exists():
-            if not parent.is_dir():
-                _fail(out, f"{parent} is a file, not a folder", option)
-            _writable_dir(parent, out, option)
-            return parent
-        if parent.is_symlink():
-            _fail(out, f"{parent} is a broken symbolic link", option)
-    _fail(out, "no folder above it exists", option)
 
 
 def previous_manifest(out: Path, option: str = "--out") -> dict[str, str] | None:
@@ -81,14 +63,9 @@ def check_folder(out, option: str = "--out") -> dict[str, str] | None:
     `out` cannot be written by the rule above). Returns the previous manifest's files, None
     when `out` does not exist yet."""
     out = Path(out)
-    if out.is_symlink() and not out.exists():
-        _fail(out, "is a broken symbolic link", option)
-    if out.exists() and not out.is_dir():
-        _fail(out, "is a file, not a folder", option)
+    check_output_folder(out, option)
     if not out.exists():
-        _nearest_existing(out, option)
         return None
-    _writable_dir(out, out, option)
     old = previous_manifest(out, option)
     if old is None:
         if any(out.iterdir()):
@@ -137,7 +114,7 @@ def _stage(files: dict[str, bytes], parent: Path, prefix: str) -> Path:
 def _create(new: dict[str, bytes], out: Path, option: str) -> None:
     """A new folder `out` holding `new`: staged beside it, then renamed (all or nothing; the
     missing parent folders it created are removed again on failure)."""
-    existing = _nearest_existing(out, option)  # checked again: it may have changed since
+    existing = check_output_folder(out, option)  # checked again: it may have changed since
     created = [p for p in out.parents if p not in existing.parents and p != existing][::-1]
     tmp = None
     try:
