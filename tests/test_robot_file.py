@@ -351,3 +351,29 @@ def test_no_runtime_header_can_be_a_generated_file_name():
     assert clashes >= 1  # symgen_model.h: the compatibility shim a robot named "symgen" would hide
     for h in (REPO / "runtime_c" / "include").glob("*.h"):
         assert reserved_name_prefix(h.stem) == "symgen", h.name
+
+
+# ----------------------------------------------------------------- the command line itself
+
+
+def test_python_m_symgen_help_is_whole_sentences():
+    from symgen.cli import COMMANDS, DESCRIPTION
+
+    res = subprocess.run([sys.executable, "-m", "symgen", "--help"], cwd=REPO, capture_output=True, text=True,
+                         timeout=120)
+    assert res.returncode == 0, res.stderr
+    text = " ".join(res.stdout.split())
+    assert DESCRIPTION.endswith(".") and " ".join(DESCRIPTION.split()) in text
+    for name in COMMANDS:
+        assert name in text
+
+
+def test_every_problem_is_its_own_line(tmp_path, capsys):
+    from symgen.cli import main
+
+    path = tmp_path / "two.toml"
+    path.write_text(VALID.replace("mass = 2.0\n", "mass = 0\n").replace('name = "testbot"', 'name = "symgen"'))
+    assert main(["check", str(path)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 2 and all(line.startswith(f"symgen check: {path}: ") for line in err), err
+    assert {line.split(": ")[2] for line in err} == {"name", "link[1].mass"}
