@@ -50,7 +50,7 @@ NOT_JOINT_UNITS = {
 # known exceptions for the lead to remove as those branches land. A listed file that is
 # clean fails the test too, so that the list only shrinks.
 KNOWN_EXCEPTIONS = {
-    "nlp/config.py", "nlp/optimize.py", "planning/output.py", "planning/scenario.py",
+    "nlp/config.py", "nlp/optimize.py",
     "replay/compare.py", "replay/trajectory.py",
 }
 
