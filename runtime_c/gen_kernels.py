@@ -24,6 +24,12 @@ SIZES = (6,)          # the DLS kernels (m x m factor, solves, sigma)
 AV_SIZES = (3, 6)     # y = A x for an r x n matrix: the task rows (m = 6) and w_0 = J_lm_w qdot (3)
 
 
+# cppcheck 2.10's whole-program pass (ctuArrayIndex) takes a caller's buffer size from the
+# float build and the offset from the double build when it checks all configurations: a
+# false positive; the indices are constants below m and m * m.
+CTU_SUPPRESS = "    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */"
+
+
 def _sum(terms: list[str]) -> str:
     """0 + t_0 + t_1 + ... (left to right), as the loop `s = 0; s += t_k` computes it."""
     return "(Z" + "".join(f" + {t}" for t in terms) + ")"
@@ -71,6 +77,7 @@ def _forward(m: int) -> str:
              f"{' ' * (len(f'static inline void symgen_k_forward_{m}('))}symgen_real *y)", "{"]
     for i in range(m):
         s = _sum([f"L[{i + m * k}] * y{k}" for k in range(i)])
+        lines.append(CTU_SUPPRESS)
         lines.append(f"    const symgen_real y{i} = (b[{i}] - {s}) * rd[{i}];")
     lines += [f"    y[{i}] = y{i};" for i in range(m)]
     lines.append("}")
@@ -82,6 +89,7 @@ def _backward(m: int) -> str:
              f"{' ' * (len(f'static inline void symgen_k_backward_{m}('))}symgen_real *x)", "{"]
     for i in reversed(range(m)):
         s = _sum([f"L[{k + m * i}] * x{k}" for k in range(i + 1, m)])
+        lines.append(CTU_SUPPRESS)
         lines.append(f"    const symgen_real x{i} = (y[{i}] - {s}) * rd[{i}];")
     lines += [f"    x[{i}] = x{i};" for i in range(m)]
     lines.append("}")
@@ -98,7 +106,6 @@ def _sigma(m: int) -> str:
     symgen_real z[{m}];
     symgen_real x0;
     symgen_real mu;
-    symgen_real s2;
     int i;
     int it;
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R({m}.0));
@@ -121,15 +128,7 @@ def _sigma(m: int) -> str:
     for (i = 0; i < {m}; ++i) {{
         mu += x[i] * symgen_k_dot_{m}(&Mc[{m} * i], x);
     }}
-    s2 = mu - lambda_c2;
-    if (!(s2 > SYMGEN_R(0.0))) {{
-        s2 = SYMGEN_R(0.0);
-    }}
-    if (!SYMGEN_IS_FINITE(s2)) {{
-        return SYMGEN_ERR_FACTOR;
-    }}
-    *sigma = SYMGEN_SQRT(s2);
-    return SYMGEN_OK;
+    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
 }}"""
 
 
@@ -169,14 +168,21 @@ DISPATCH = {
 }
 
 
+def params_names(params: str) -> list[str]:
+    """The parameter names of a C parameter list."""
+    return [p.split()[-1].lstrip("*") for p in params.split(",")]
+
+
 def _dispatch(name: str, sizes) -> str:
     """symgen_k_<name>_fixed(m, ...): run the unrolled kernel when there is one for m (1),
-    else 0 (the caller runs its loops)."""
+    else 0 (the caller runs its loops). -DSYMGEN_KERNELS_LOOPS_ONLY turns them off (to
+    measure what the unrolling saves: runtime_c/README.md "Kernels")."""
     ret, params, args, body = DISPATCH[name]
-    lines = [f"static inline {ret} symgen_k_{name}_fixed(int m, {params})", "{"]
+    lines = [f"static inline {ret} symgen_k_{name}_fixed(int m, {params})", "{",
+             "#ifndef SYMGEN_KERNELS_LOOPS_ONLY"]
     for m in (AV_SIZES if name == "av" else sizes):
         lines += [f"    if (m == {m}) {{", "        " + body.format(m=m, args=args), "    }"]
-    lines += ["    return 0;", "}"]
+    lines += ["#else", "    (void)m;"] + [f"    (void){a.strip()};" for a in params_names(params)] + ["#endif", "    return 0;", "}"]
     return "\n".join(lines)
 
 
