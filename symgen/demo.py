@@ -11,8 +11,8 @@ import sys
 from pathlib import Path
 
 from . import runlog
+from .errors import OutputPathError, check_output_folder, report
 from .planning.backends import run as run_backend
-from .planning.outdir import OutDirError, check_out_dir
 from .planning.output import summarize, write_summary, write_trajectory_csv
 from .planning.scenario import load_scenario
 
@@ -50,10 +50,9 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--no-figures", action="store_true")
     args = p.parse_args(argv)
     try:
-        check_out_dir(args.out)
-    except OutDirError as e:
-        print(f"{p.prog}: {e}", file=sys.stderr)
-        return 2
+        check_output_folder(args.out)
+    except OutputPathError as e:
+        return report(e, p.prog, 2)
     rows, ok = [], True
     for name in PAPER:
         sc = load_scenario(name)

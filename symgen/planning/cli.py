@@ -11,13 +11,13 @@ from pathlib import Path
 
 from .. import runlog
 from ..cbind.build import BuildError
+from ..errors import REPORTED, check_output_folder, report
 from ..cbind.library import CError
 from . import preflight
 from .backends import BACKENDS, run as run_backend
 from .generated import PRECISIONS, GeneratedError, folder_precision
-from .outdir import OutDirError, check_out_dir
 from .output import summarize, write_summary, write_trajectory_csv
-from .scenario import ScenarioError, available_scenarios, load_scenario
+from .scenario import available_scenarios, load_scenario
 
 PROG = "symgen plan"
 
@@ -66,20 +66,13 @@ class _Usage(ValueError):
     pass
 
 
-def _lines(e: BaseException) -> list[str]:
-    if isinstance(e, ScenarioError):
-        return [f"{e.source}: {fld}: {why}" for fld, why in e.problems]
-    if isinstance(e, BuildError):   # the compiler's output is long: its first error line
+def _one_line(e: BaseException) -> BaseException:
+    """A failed C build reports the compiler's first error, not its whole output."""
+    if isinstance(e, BuildError):
         text = str(e).splitlines()
         first = next((line for line in text[2:] if "error" in line), text[-1] if text else "")   # after the command
-        return [f"the C build failed: {text[0] if text else ''} {first.strip()}".strip()]
-    return [line for line in str(e).splitlines() if line.strip()][:1] or [type(e).__name__]
-
-
-def _fail(e: BaseException) -> int:
-    for line in _lines(e):
-        print(f"{PROG}: {line}", file=sys.stderr)
-    return 2
+        return BuildError(f"the C build failed: {text[0] if text else ''} {first.strip()}".strip())
+    return e
 
 
 def _fmt(v):
@@ -92,15 +85,15 @@ def _fmt(v):
 
 def run(args) -> int:
     try:
-        check_out_dir(args.out)
+        check_output_folder(args.out)
         args.precision = _precision(args)
         backend = _backend(args)
         sc = load_scenario(args.scenario)
         preflight.check(sc)
         log = run_backend(sc, backend, build_dir=args.build_dir, generated_dir=args.generated_dir,
                           precision=args.precision)
-    except (OutDirError, _Usage, ScenarioError, FileNotFoundError, GeneratedError, BuildError, CError) as e:
-        return _fail(e)
+    except REPORTED + (_Usage, GeneratedError, BuildError, CError) as e:
+        return report(_one_line(e), PROG, 2)
     label = backend if args.precision == "double" else f"{backend}-{args.precision}"
     summary = summarize(sc, log, label)
     out = Path(args.out)

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from ..model import Model, build
-from ..errors import InputFileError
+from ..errors import InputFileError, read_input_text
 from ..joints import display_scales
 from ..robot import ROBOTS_DIR, Robot, RobotError, available_robots, load_robot
 from ..rotations import euler_zyx_deg_to_quat, euler_zyx_to_matrix
@@ -194,11 +194,7 @@ def _resolve_robot(value: str, scenario_dir: Path, c: _Checker) -> Robot | None:
                                    "give a path ending in .toml for a robot file")
         return load_robot(ROBOTS_DIR / f"{value}.toml")
     except RobotError as e:
-        return c.fail("robot", f"the robot file is invalid: {e}")
-    except UnicodeDecodeError as e:
-        return c.fail("robot", f"the robot file is not UTF-8 text (byte 0x{e.object[e.start]:02x} at offset {e.start})")
-    except OSError as e:
-        return c.fail("robot", f"cannot read the robot file: {e.strerror or e}")
+        return c.fail("robot", "the robot file is invalid: " + "; ".join(e.lines()))
 
 
 def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
@@ -373,20 +369,4 @@ def parse_scenario_text(text: str, source: str = "<string>", base_dir: str | Pat
 def load_scenario(name_or_path: str | Path) -> Scenario:
     """Load and validate a scenario by shipped name (e.g. 'paper-4.1') or TOML file path."""
     path = resolve_scenario_path(name_or_path)
-    return parse_scenario_text(_read_text(path), str(path), path.resolve().parent)
-
-
-def _read_text(path: Path) -> str:
-    """The file's UTF-8 text; ScenarioError (one line) when it is unreadable, binary or not UTF-8."""
-    try:
-        data = path.read_bytes()
-    except OSError as e:
-        raise ScenarioError(str(path), [("<file>", f"cannot read it: {e.strerror or e}")]) from None
-    nul = data.find(b"\0")
-    if nul >= 0:
-        raise ScenarioError(str(path), [("<file>", f"is a binary file (NUL byte at offset {nul}), not a TOML text file")])
-    try:
-        return data.decode("utf-8").replace("\r\n", "\n")
-    except UnicodeDecodeError as e:
-        raise ScenarioError(str(path), [("<file>", f"is not UTF-8 text (byte 0x{data[e.start]:02x} at offset "
-                                                   f"{e.start}); save it as UTF-8")]) from None
+    return parse_scenario_text(read_input_text(path, ScenarioError), str(path), path.resolve().parent)

@@ -15,7 +15,8 @@ import pytest
 
 from symgen import runlog
 from symgen.cli import main as symgen_main
-from symgen.planning import backends, generated, outdir
+from symgen import errors
+from symgen.planning import backends, generated
 from symgen.planning.output import columns
 from symgen.planning.scenario import MAX_STEPS, ScenarioError, load_scenario
 from symgen.robot import ROBOTS_DIR
@@ -264,7 +265,7 @@ def test_out_not_writable(tmp_path, capsys, monkeypatch):
     if os.geteuid() != 0:
         locked.chmod(0o500)
     else:   # root writes anywhere: make the check see what a user would
-        monkeypatch.setattr(outdir.os, "access", lambda p, mode: Path(p) != locked)
+        monkeypatch.setattr(errors.os, "access", lambda p, mode: Path(p) != locked)
     out = locked / "out"
     rc = plan("--scenario", scenario(tmp_path), "--out", out)
     refused(capsys, rc, out, f"--out {out}", "not writable")
