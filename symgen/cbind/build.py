@@ -26,7 +26,19 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-RUNTIME_DIR = Path(__file__).resolve().parents[2] / "runtime_c"
+
+def _find_runtime_dir() -> Path:
+    """runtime_c/ of the source checkout (also what an editable install uses) when this file
+    is in one, else the copy a built wheel carries in the package (symgen/_runtime_c, put
+    there by setup.py's build_py; when it is missing, runtime_sources names it in its error)."""
+    here = Path(__file__).resolve()
+    checkout = here.parents[2]
+    if (checkout / "pyproject.toml").is_file() and (checkout / "runtime_c" / "sources.mk").is_file():
+        return checkout / "runtime_c"
+    return here.parents[1] / "_runtime_c"
+
+
+RUNTIME_DIR = _find_runtime_dir()
 SOURCE_LINE = re.compile(r"^\s+(src/\S+\.c)")
 BASE_FLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off")
 DEFINE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(=[A-Za-z0-9_.+-]*)?$")
