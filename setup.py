@@ -22,7 +22,8 @@ RUNTIME_FILES = ("include/*.h", "src/*.c", "src/*.h", "sources.mk", "symgen_runt
 def runtime_files() -> list[Path]:
     """The runtime files a wheel carries, relative to runtime_c/."""
     if not (RUNTIME_SOURCE / "sources.mk").is_file():
-        raise SystemExit(f"{RUNTIME_SOURCE / 'sources.mk'}: missing (build from a checkout or an sdist that holds runtime_c/)")
+        raise SystemExit(f"{RUNTIME_SOURCE / 'sources.mk'}: missing "
+                         "(build from a checkout or an sdist that holds runtime_c/)")
     return sorted({p.relative_to(RUNTIME_SOURCE) for pattern in RUNTIME_FILES for p in RUNTIME_SOURCE.glob(pattern)})
 
 

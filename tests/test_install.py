@@ -4,13 +4,13 @@ The module fixture builds the wheel from a copy of the checkout (a build in plac
 write build/ and symgen.egg-info into the repository) and installs it, with its
 dependencies from the package index, into a fresh virtualenv under a temporary folder. The
 tests check that the wheel carries the C runtime and the data files, then run the installed
-`symgen check`, `generate` and `plan --backend c` (double by path; double and float through
-the generated-folder search, which generates into the cache) from an empty folder, with HOME
-and XDG_CACHE_HOME in tmp_path and no PYTHONPATH. They assert the statuses and outputs, that
-the models and libraries went to the XDG cache, and that nothing was written into the
-repository, the working folder or HOME. About 30 s on an idle 2-core machine (60 s under
-load), most of it pip. The two fast tests check the cache folder's environment variables
-and the runtime lookup of an installed layout.
+`symgen check` (and `python -m symgen check`), `generate` and `plan --backend c` (double by
+path; double and float through the generated-folder search, which generates into the
+cache) from an empty folder, with HOME and XDG_CACHE_HOME in tmp_path and no PYTHONPATH.
+They assert the statuses and outputs, that the models and libraries went to the XDG cache,
+and that nothing was written into the repository, the working folder or HOME. About 30 s
+on an idle 2-core machine (60 s under load), most of it pip. The two fast tests check the
+cache folder's environment variables and the runtime lookup of an installed layout.
 """
 from __future__ import annotations
 
@@ -39,7 +39,8 @@ CLEAN_ENV = ("PYTHONPATH", "PYTHONHOME", "PYTHONSTARTUP", "PYTHONUSERBASE", "VIR
 
 def _run(cmd, *, cwd, env=None, timeout=600):
     proc = subprocess.run([str(c) for c in cmd], cwd=cwd, env=env, capture_output=True, text=True, timeout=timeout)
-    assert proc.returncode == 0, f"{' '.join(map(str, cmd))} exited {proc.returncode}:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
+    assert proc.returncode == 0, \
+        f"{' '.join(map(str, cmd))} exited {proc.returncode}:\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
     return proc.stdout
 
 
@@ -159,12 +160,14 @@ def test_installed_symgen_runs_the_c_backend_from_any_folder(installed, tmp_path
     assert all(Path(p).is_relative_to(installed.venv) for p in where), f"the fresh venv imports symgen from {where}"
 
     assert "sha256" in _run([installed.symgen, "check", "xu2008"], cwd=cwd, env=env)
+    assert "sha256" in _run([installed.venv / "bin" / "python", "-m", "symgen", "check", "xu2008"], cwd=cwd, env=env)
     _run([installed.symgen, "generate", "xu2008", "--out", out / "gen" / "xu2008"], cwd=cwd, env=env)
     _run([installed.symgen, "plan", "--scenario", "paper-4.2", "--backend", "c",
           "--generated-dir", out / "gen" / "xu2008", "--out", out / "plan", "--no-figures"], cwd=cwd, env=env)
     summary = json.loads((out / "plan" / "summary.json").read_text())
     assert (summary["backend"], summary["status"], summary["complete"]) == ("c", "OK", True)
-    assert len((out / "plan" / "trajectory.csv").read_text().splitlines()) == summary["steps"] + 2  # header, k = 0..steps
+    rows = (out / "plan" / "trajectory.csv").read_text().splitlines()
+    assert len(rows) == summary["steps"] + 2   # the header, then k = 0..steps
     assert len(list((xdg / "symgen" / "cbind").glob("libxu2008_double-*.so"))) == 1
     installed.assert_untouched(cwd, home)
 

@@ -16,7 +16,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-RUNTIME_DIR = Path(__file__).resolve().parents[2] / "runtime_c"
+from ..cbind.build import RUNTIME_DIR  # the checkout's runtime_c/, or the copy an installed wheel carries
+
 HEADER = RUNTIME_DIR / "include" / "symgen.h"
 
 _DEFAULT = re.compile(r"#\s*ifndef\s+SYMGEN_MAX_N\s*\n\s*#\s*define\s+SYMGEN_MAX_N\s+(\d+)")
