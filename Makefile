@@ -16,7 +16,7 @@ TEST_APT   = $(TARGET_APT) cppcheck clang libclang-rt-14-dev
 all: demo
 
 # Virtualenv with the package and its test + plot extras (re-run when pyproject changes).
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml setup.py
 	$(PYTHON) -m venv $(VENV)
 	$(VENV)/bin/pip install --quiet --upgrade pip
 	$(VENV)/bin/pip install --quiet -e '.[test,plot]'
