@@ -6,6 +6,7 @@ Bad input (scenario, robot, --out, generated folder, a target out of reach, a mo
 cannot serve) is one line per problem on stderr, exit code 2, nothing written."""
 from __future__ import annotations
 
+import importlib.util
 import sys
 from pathlib import Path
 
@@ -86,6 +87,8 @@ def _fmt(v):
 def run(args) -> int:
     try:
         check_output_folder(args.out)
+        if not args.no_figures and importlib.util.find_spec("matplotlib") is None:
+            raise _Usage("the figures need matplotlib: install symgen[plot], or pass --no-figures")
         args.precision = _precision(args)
         backend = _backend(args)
         sc = load_scenario(args.scenario)

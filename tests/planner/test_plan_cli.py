@@ -276,3 +276,15 @@ def test_non_utf8_robot_file_is_one_line(tmp_path, capsys):
     robot.write_bytes(b'name = "caf\xe9"\n')
     out = tmp_path / "out"
     refused(capsys, plan("--scenario", scenario(tmp_path, robot=robot), "--out", out), out, "robot:", "not UTF-8")
+
+
+def test_figures_without_matplotlib_are_one_line_before_planning(tmp_path, capsys, monkeypatch):
+    """An install without the [plot] extra: plan refuses before running, naming the way out."""
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a, **k: None if name == "matplotlib" else real(name, *a, **k))
+    out = tmp_path / "out"
+    rc = plan("--scenario", scenario(tmp_path), "--backend", "python", "--out", out)
+    refused(capsys, rc, out, "matplotlib", "--no-figures")
