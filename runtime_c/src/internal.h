@@ -55,16 +55,12 @@
 #define SYMGEN_UNIT_TOL SYMGEN_R(1e-6)
 
 /* ======================================================================== checked functions
- * (were the public symgen_dls.h, symgen_linalg.h, symgen_quat.h, symgen_profile.h; CHANGELOG.md)
- * Each validates its arguments and calls the kernels below. The runtime itself calls
- * symgen_dls_options_check, symgen_profile_check, symgen_rotation_check,
- * symgen_quat_to_matrix, symgen_axis_angle and symgen_mat3_mul_bt (at init); the others are
- * kept as checked entry points of the unit tests (runtime_c/tests). */
+ * (what is left of the public symgen_dls.h, symgen_linalg.h, symgen_quat.h,
+ * symgen_profile.h; CHANGELOG.md): the validations and set-up computations of
+ * symgen_planner_init, which validate their arguments. Everything the step runs is a kernel
+ * (below); the unit tests call the kernels. */
 
-/* ---- DLS options, the checked DLS step ---- */
-
-/* The damped-least-squares step qdot = A^T (A A^T + lambda^2 I)^-1 b
- * (docs/planner.md steps 3-7) for a 6xn task matrix A (column-major, leading dimension 6). */
+/* ---- DLS options ---- */
 
 typedef struct {
     int damping;             /* SYMGEN_DAMPING_* */
@@ -77,36 +73,10 @@ typedef struct {
  * SYMGEN_ERR_NONFINITE, SYMGEN_ERR_RANGE (the ranges above) otherwise. */
 symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt);
 
-/* One DLS step. Inputs: n in 1..SYMGEN_MAX_N, A (6xn), b (6), options.
- * Returns:
- *   SYMGEN_OK: qdot (n) and report written.
- *   SYMGEN_ERR_SINGULAR (damping none: M did not factor or sigma < epsilon) and
- *   SYMGEN_ERR_FACTOR (damped matrix did not factor): report written (lambda attempted,
- *   sigma, flag), qdot untouched.
- *   SYMGEN_ERR_NULL / _NONFINITE / _RANGE / _MODE on bad input: nothing written.
- * qdot must not alias A or b. */
-symgen_status_t symgen_dls_solve(int n, const symgen_real *A, const symgen_real b[6],
-                                 const symgen_dls_options_t *opt, symgen_real *qdot,
-                                 symgen_dls_report_t *report);
-
-/* ---- small dense linear algebra ---- */
-
-/* Small dense linear algebra for the planner: 6x6 Cholesky and solves, the 6xn task-matrix
- * products, the smallest-singular-value estimate, and 3-vector / 3x3 helpers.
- *
- * Storage is dense column-major everywhere: element (i, j) of an r x c matrix is at
- * [i + r * j]; a "6xn" matrix has leading dimension 6.
- *
- * Every function validates its arguments (NULL -> SYMGEN_ERR_NULL, NaN/Inf ->
- * SYMGEN_ERR_NONFINITE, bad sizes -> SYMGEN_ERR_RANGE) and writes its outputs only when it
- * returns SYMGEN_OK (results are computed into locals and committed at the end), so an
- * output may alias an input of the same shape unless stated otherwise. */
-
-/* Longest vector accepted by the generic vector helpers. */
-#define SYMGEN_VEC_MAX (16 * SYMGEN_MAX_N + 64)
+/* ---- the Cholesky pivot rule and the sigma estimate (constants of the DLS kernels) ---- */
 
 /* Cholesky pivot rule (docs/planner.md step 6): a pivot d_j = M_jj - sum_k L_jk^2 must be
- * finite and > SYMGEN_CHOL_PIVOT_REL * max(trace(M) / 6, SYMGEN_REAL_TINY).
+ * finite and > SYMGEN_CHOL_PIVOT_REL * max(trace(M) / m, SYMGEN_REAL_TINY).
  * The contract's 1e-13 is below single-precision resolution, so the float build uses 1e-6
  * (about 8 FLT_EPSILON) unless overridden. */
 #ifndef SYMGEN_CHOL_PIVOT_REL
@@ -120,58 +90,6 @@ symgen_status_t symgen_dls_solve(int n, const symgen_real *A, const symgen_real 
 /* Inverse-iteration sweeps of the smallest-singular-value estimate (docs/planner.md step 4). */
 #define SYMGEN_SIGMA_ITERATIONS 8
 
-/* ---- vectors (n in 1..SYMGEN_VEC_MAX) ---- */
-
-/* SYMGEN_OK when all n entries of x are finite, SYMGEN_ERR_NONFINITE otherwise. */
-symgen_status_t symgen_vec_finite(int n, const symgen_real *x);
-/* *out = sum_i a_i b_i (summed in index order). */
-symgen_status_t symgen_vec_dot(int n, const symgen_real *a, const symgen_real *b, symgen_real *out);
-/* *out = sqrt(sum_i x_i^2). */
-symgen_status_t symgen_vec_norm(int n, const symgen_real *x, symgen_real *out);
-/* out = a x b. */
-symgen_status_t symgen_vec3_cross(const symgen_real a[3], const symgen_real b[3], symgen_real out[3]);
-
-/* ---- 3x3 matrices ---- */
-
-/* C = A B. */
-symgen_status_t symgen_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_real C[9]);
-/* C = A B^T. */
-symgen_status_t symgen_mat3_mul_bt(const symgen_real A[9], const symgen_real B[9], symgen_real C[9]);
-/* y = A x. */
-symgen_status_t symgen_mat3_vec(const symgen_real A[9], const symgen_real x[3], symgen_real y[3]);
-
-/* ---- 6x6 Cholesky ---- */
-
-/* In-place Cholesky M = L L^T of a symmetric 6x6 matrix (only the lower triangle is read).
- * On SYMGEN_OK, M holds L: lower triangle including the diagonal, upper triangle zeroed.
- * No pivoting. Fails with SYMGEN_ERR_FACTOR (M unchanged) when a pivot breaks the rule
- * above; SYMGEN_ERR_NONFINITE if M (lower triangle) has NaN/Inf. */
-symgen_status_t symgen_chol6(symgen_real M[36]);
-/* Solve L y = b (forward substitution) with the factor from symgen_chol6.
- * SYMGEN_ERR_RANGE if a diagonal entry of L is not > 0. */
-symgen_status_t symgen_chol6_forward(const symgen_real L[36], const symgen_real b[6], symgen_real y[6]);
-/* Solve L^T x = y (back substitution). */
-symgen_status_t symgen_chol6_backward(const symgen_real L[36], const symgen_real y[6], symgen_real x[6]);
-/* Solve L L^T x = b (both substitutions). */
-symgen_status_t symgen_chol6_solve(const symgen_real L[36], const symgen_real b[6], symgen_real x[6]);
-
-/* ---- 6xn task matrices (n in 1..SYMGEN_MAX_N) ---- */
-
-/* M = A A^T (6x6, both triangles written; M_ij = sum_k A_ik A_jk in k order). */
-symgen_status_t symgen_aat6(int n, const symgen_real *A, symgen_real M[36]);
-/* x = A^T y (x has n entries). x must not alias A. */
-symgen_status_t symgen_atv6(int n, const symgen_real *A, const symgen_real y[6], symgen_real *x);
-/* y = A x (x has n entries). */
-symgen_status_t symgen_av6(int n, const symgen_real *A, const symgen_real *x, symgen_real y[6]);
-
-/* Smallest singular value of A from M_c = A A^T + lambda_c2 I and its Cholesky factor L
- * (docs/planner.md step 4): x = [1..1]/sqrt(6); SYMGEN_SIGMA_ITERATIONS times solve
- * M_c y = x and set x = y / |y|; mu = x^T M_c x; *sigma = sqrt(max(mu - lambda_c2, 0)).
- * Mc must hold both triangles. lambda_c2 >= 0. SYMGEN_ERR_FACTOR if an iterate is not
- * finite or vanishes (not reachable with a factor accepted by symgen_chol6). */
-symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[36],
-                                  symgen_real lambda_c2, symgen_real *sigma);
-
 /* ---- quaternions and rotations ---- */
 
 /* Quaternions and rotations (docs/planner.md "Conventions").
@@ -180,8 +98,8 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
  * Matrices are 3x3 column-major (element (i, j) at [i + 3 * j]). Z-Y-X Euler angles
  * [alpha, beta, gamma] (rad): R = Rz(alpha) Ry(beta) Rx(gamma).
  *
- * Every function validates its inputs (NULL, NaN/Inf, and the documented ranges) and writes
- * its outputs only on SYMGEN_OK; outputs may alias inputs. */
+ * The checked functions validate their inputs (NULL, NaN/Inf, and the documented ranges)
+ * and write their outputs only on SYMGEN_OK; outputs may alias inputs. */
 
 /* Below this |e| = |vee((D - D^T) / 2)| the axis-angle of D is a null or a half turn
  * (docs/planner.md: 1e-8). In float, e of a rounded half turn is ~1e-7 of noise and
@@ -196,27 +114,8 @@ symgen_status_t symgen_sigma_min6(const symgen_real Mc[36], const symgen_real L[
 /* Below this |v| the exponential increment uses the first-order form [1, v / 2]. */
 #define SYMGEN_EXP_SMALL 1e-8
 
-/* out = p * q (Hamilton product). */
-symgen_status_t symgen_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real out[4]);
-
-/* out = q / |q| (component-wise division by the norm). SYMGEN_ERR_RANGE if |q| is 0. */
-symgen_status_t symgen_quat_normalize(const symgen_real q[4], symgen_real out[4]);
-
-/* The increment exp(v / 2) of a rotation vector v = w dt (docs/planner.md step 9):
- * [cos(|v|/2), sin(|v|/2) v/|v|] for |v| >= SYMGEN_EXP_SMALL, [1, v/2] (not normalised)
- * below. */
-symgen_status_t symgen_quat_exp_increment(const symgen_real v[3], symgen_real dq[4]);
-
-/* dq = 1/2 [0; w] * q: the time derivative of q under the inertial-frame angular
- * velocity w (q need not be unit). */
-symgen_status_t symgen_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4]);
-
 /* R = R(q / |q|). SYMGEN_ERR_RANGE unless | |q| - 1 | <= 1e-6. */
 symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9]);
-
-/* R = Rot(u, angle) = I + sin(angle) K + (1 - cos(angle)) K K, K = skew(u) (Rodrigues).
- * SYMGEN_ERR_RANGE unless | |u| - 1 | <= 1e-6. */
-symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9]);
 
 /* Exact axis-angle (u, phi), phi in [0, pi], of D = Rf R0^T, so Rf = Rot(u, phi) R0
  * (docs/planner.md "Path profile"): e = vee((D - D^T)/2), c = (tr D - 1)/2,
@@ -225,10 +124,6 @@ symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle,
  * diagonal entry j (j the largest diagonal entry, first on ties), normalised. */
 symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[9],
                                   symgen_real u[3], symgen_real *phi);
-
-/* Z-Y-X Euler angles (rad) of R: beta = atan2(-R20, hypot(R00, R10)),
- * alpha = atan2(R10, R00), gamma = atan2(R21, R22). */
-symgen_status_t symgen_euler_zyx_from_matrix(const symgen_real R[9], symgen_real euler[3]);
 
 /* SYMGEN_OK when R is a rotation: |R^T R - I| <= 1e-6 entry-wise and det R > 0;
  * SYMGEN_ERR_RANGE otherwise (SYMGEN_ERR_NONFINITE / SYMGEN_ERR_NULL as usual). */
@@ -249,19 +144,13 @@ symgen_status_t symgen_rotation_check(const symgen_real R[9]);
 /* SYMGEN_OK when t_f, t_s are finite with t_f > 0 and 0 < t_s <= t_f / 2. */
 symgen_status_t symgen_profile_check(symgen_real t_f, symgen_real t_s);
 
-/* s(t) and sdot(t). Validates t_f, t_s as above and t finite (any finite t is accepted:
- * s is 0 before the start and 1 after the end). Writes *s and *sdot only on SYMGEN_OK. */
-symgen_status_t symgen_profile_eval(symgen_real t_f, symgen_real t_s, symgen_real t,
-                                    symgen_real *s, symgen_real *sdot);
-
 /* ======================================================================== kernels */
 
-/* The kernels: the checked functions above validate their arguments and then call them; the planner step validates its
- * inputs once at its boundary (symgen_planner_step) and calls the kernels directly on data
- * it knows to be valid. Kernels therefore check nothing: no NULL pointers, finite inputs,
- * sizes in range, unit axes, a valid factor... as stated per function. They compute exactly
- * the floating-point operations of the public functions, in the same order (the public
- * functions are these kernels plus checks), so both paths give bit-identical results.
+/* The kernels: the planner step validates its inputs once at its boundary
+ * (symgen_planner_step) and calls the kernels directly on data it knows to be valid.
+ * Kernels therefore check nothing: no NULL pointers, finite inputs, sizes in range, unit
+ * axes, a valid factor... as stated per function. Each algorithm exists once, here; the
+ * unit tests (runtime_c/tests) call these functions.
  *
  * Storage: dense column-major, element (i, j) of an r x c matrix at [i + r * j]; the
  * task matrix and the m x m matrices of the DLS step have leading dimension m. */
@@ -339,8 +228,8 @@ static inline symgen_status_t symgen_k_sigma_finish(symgen_real mu, symgen_real 
 symgen_status_t symgen_k_sigma(int m, const symgen_real *Mc, const symgen_real *L,
                                const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma);
 
-/* The damped-least-squares step of docs/planner.md steps 3-7 (symgen_dls_solve without
- * its argument checks). Preconditions: m in 1..SYMGEN_MAX_M, n in 1..SYMGEN_MAX_N,
+/* The damped-least-squares step qdot = A^T (A A^T + lambda^2 I)^-1 b of docs/planner.md
+ * steps 3-7. Preconditions: m in 1..SYMGEN_MAX_M, n in 1..SYMGEN_MAX_N,
  * A (m x n) and b (m) finite, *opt
  * valid (symgen_dls_options_check). Uses *work as scratch (M, the shifted diagonal, the
  * factor; contents undefined afterwards).
@@ -351,21 +240,25 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
                              const symgen_dls_options_t *opt, symgen_dls_work_t *work,
                              symgen_real *qdot, symgen_dls_report_t *report);
 
-/* ---- quaternions and rotations (the checked functions without the checks) ---- */
+/* ---- quaternions and rotations ---- */
 
 /* r = p * q (Hamilton product); r must not alias p or q. */
 void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real r[4]);
-/* dq = exp(v / 2) (symgen_quat_exp_increment); v finite. */
+/* dq = exp(v / 2) of a rotation vector v = w dt (docs/planner.md step 9), v finite:
+ * [cos(|v|/2), sin(|v|/2) v/|v|] for |v| >= SYMGEN_EXP_SMALL, [1, v/2] (not normalised)
+ * below. */
 void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4]);
-/* dq = 1/2 [0; w] * q (symgen_quat_derivative); dq must not alias q. */
+/* dq = 1/2 [0; w] * q, the time derivative of q under the inertial-frame angular velocity
+ * w (q need not be unit); dq must not alias q. */
 void symgen_k_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4]);
 /* out = q / |q|; returns 0 (out not written) when |q| is not finite or not > 0. out may
  * alias q. */
 int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4]);
-/* R = Rot(u, angle) (symgen_rot_axis_angle); u unit, angle finite. */
+/* R = Rot(u, angle) = I + sin(angle) K + (1 - cos(angle)) K K, K = skew(u) (Rodrigues);
+ * u unit, angle finite. */
 void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9]);
 
-/* ---- the profile (symgen_profile_eval without the checks) ---- */
+/* ---- the profile ---- */
 
 /* s(t), sdot(t) for validated t_f, t_s and a finite t. */
 void symgen_k_profile(symgen_real t_f, symgen_real t_s, symgen_real t, symgen_real *s,
@@ -419,20 +312,9 @@ int symgen_k_valid_integrator(int integrator);
 symgen_status_t symgen_i_model_limits(const symgen_model_t *model);
 
 /* ======================================================================== legacy ABI
- * Size queries of the pre-symgen.h binding (symgen/cplanner.py, symgen/nlp/playback.py),
- * exported until the binding reads symgen_build_info() and the field tables instead.
- * Not part of the public API (CHANGELOG.md). */
-size_t symgen_sizeof_real(void);
-size_t symgen_max_n(void);
-size_t symgen_sizeof_terms(void);
-size_t symgen_sizeof_model(void);
-size_t symgen_sizeof_config(void);
-size_t symgen_sizeof_planner(void);
-size_t symgen_sizeof_planner_scratch(void);
-size_t symgen_sizeof_step_info(void);
-size_t symgen_sizeof_dls_options(void);
-size_t symgen_sizeof_dls_report(void);
-size_t symgen_sizeof_playback(void);
+ * The one size query left of the pre-symgen.h binding: symgen/cbind/playback.py checks its
+ * declaration of symgen_joint_table_t against it (the joint table has no field table and
+ * symgen_build_info no sizeof_joint_table). Not part of the public API (CHANGELOG.md). */
 size_t symgen_sizeof_joint_table(void);
 
 /* ======================================================================== the mode table */

@@ -15,28 +15,6 @@ symgen_status_t symgen_profile_check(symgen_real t_f, symgen_real t_s)
     return SYMGEN_OK;
 }
 
-symgen_status_t symgen_profile_eval(symgen_real t_f, symgen_real t_s, symgen_real t,
-                                    symgen_real *s, symgen_real *sdot)
-{
-    symgen_real so;
-    symgen_real sd;
-    symgen_status_t st;
-    if ((s == NULL) || (sdot == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    st = symgen_profile_check(t_f, t_s);
-    if (st != SYMGEN_OK) {
-        return st;
-    }
-    if (!SYMGEN_IS_FINITE(t)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    symgen_k_profile(t_f, t_s, t, &so, &sd);
-    *s = so;
-    *sdot = sd;
-    return SYMGEN_OK;
-}
-
 void symgen_k_profile(symgen_real t_f, symgen_real t_s, symgen_real t, symgen_real *s,
                       symgen_real *sdot)
 {

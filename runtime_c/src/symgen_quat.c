@@ -12,45 +12,6 @@ void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_re
     r[3] = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
 }
 
-symgen_status_t symgen_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real out[4])
-{
-    symgen_real r[4];
-    if ((p == NULL) || (q == NULL) || (out == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    if (!symgen_k_finite(4, p) || !symgen_k_finite(4, q)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    symgen_k_quat_mul(p, q, r);
-    if (!symgen_k_finite(4, r)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    symgen_k_copy(4, r, out);
-    return SYMGEN_OK;
-}
-
-symgen_status_t symgen_quat_normalize(const symgen_real q[4], symgen_real out[4])
-{
-    symgen_real r[4];
-    symgen_real nq;
-    if ((q == NULL) || (out == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    if (!symgen_k_finite(4, q)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    nq = symgen_k_norm4(q);
-    if (!SYMGEN_IS_FINITE(nq)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    if (!(nq > SYMGEN_R(0.0))) {
-        return SYMGEN_ERR_RANGE;
-    }
-    (void)symgen_k_quat_normalize(q, r);
-    symgen_k_copy(4, r, out);
-    return SYMGEN_OK;
-}
-
 int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4])
 {
     const symgen_real nq = symgen_k_norm4(q);
@@ -62,25 +23,6 @@ int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4])
         out[i] = q[i] / nq;
     }
     return 1;
-}
-
-symgen_status_t symgen_quat_exp_increment(const symgen_real v[3], symgen_real dq[4])
-{
-    symgen_real r[4];
-    symgen_real nv;
-    if ((v == NULL) || (dq == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    if (!symgen_k_finite(3, v)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    nv = SYMGEN_SQRT(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (!SYMGEN_IS_FINITE(nv)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    symgen_k_quat_exp_increment(v, r);
-    symgen_k_copy(4, r, dq);
-    return SYMGEN_OK;
 }
 
 void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4])
@@ -99,23 +41,6 @@ void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4])
         dq[2] = s * (v[1] / nv);
         dq[3] = s * (v[2] / nv);
     }
-}
-
-symgen_status_t symgen_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4])
-{
-    symgen_real r[4];
-    if ((w == NULL) || (q == NULL) || (dq == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    if (!symgen_k_finite(3, w) || !symgen_k_finite(4, q)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    symgen_k_quat_derivative(w, q, r);
-    if (!symgen_k_finite(4, r)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    symgen_k_copy(4, r, dq);
-    return SYMGEN_OK;
 }
 
 void symgen_k_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4])
@@ -168,25 +93,6 @@ symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9])
     return SYMGEN_OK;
 }
 
-symgen_status_t symgen_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9])
-{
-    symgen_real T[9];
-    symgen_real nu;
-    if ((u == NULL) || (R == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    if (!symgen_k_finite(3, u) || !SYMGEN_IS_FINITE(angle)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    nu = SYMGEN_SQRT(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
-    if (!(SYMGEN_FABS(nu - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
-        return SYMGEN_ERR_RANGE;
-    }
-    symgen_k_rot_axis_angle(u, angle, T);
-    symgen_k_copy(9, T, R);
-    return SYMGEN_OK;
-}
-
 void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9])
 {
     const symgen_real z = SYMGEN_R(0.0);
@@ -196,7 +102,7 @@ void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_r
     symgen_real c1;
     /* K = skew(u), column-major */
     K[0] = z;
-    /* (ctuArrayIndex: the cppcheck 2.10 false positive explained in symgen_linalg.c) */
+    /* (ctuArrayIndex: the cppcheck 2.10 false positive explained in runtime_c/gen_kernels.py) */
     /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
     K[1] = u[2];
     K[2] = -u[1];
@@ -221,6 +127,34 @@ void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_r
     R[8] = SYMGEN_R(1.0) + s * K[8] + c1 * KK[8];
 }
 
+/* C = A B^T with every product finite (the one 3x3 product of checked inputs: D of
+ * symgen_axis_angle). SYMGEN_ERR_NONFINITE for NaN/Inf inputs or an overflowing product;
+ * C is written only on SYMGEN_OK. */
+static symgen_status_t mat3_mul_bt(const symgen_real A[9], const symgen_real B[9], symgen_real C[9])
+{
+    symgen_real T[9];
+    int i;
+    int j;
+    int k;
+    if (!symgen_k_finite(9, A) || !symgen_k_finite(9, B)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    for (j = 0; j < 3; ++j) {
+        for (i = 0; i < 3; ++i) {
+            symgen_real s = SYMGEN_R(0.0);
+            for (k = 0; k < 3; ++k) {
+                s += A[i + 3 * k] * B[j + 3 * k];
+            }
+            T[i + 3 * j] = s;
+        }
+    }
+    if (!symgen_k_finite(9, T)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
+    symgen_k_copy(9, T, C);
+    return SYMGEN_OK;
+}
+
 symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[9],
                                   symgen_real u[3], symgen_real *phi)
 {
@@ -237,7 +171,7 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
         return SYMGEN_ERR_NULL;
     }
     /* D = Rf R0^T (SYMGEN_ERR_NONFINITE for non-finite inputs or product) */
-    st = symgen_mat3_mul_bt(Rf, R0, D);
+    st = mat3_mul_bt(Rf, R0, D);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -292,27 +226,6 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
     }
     symgen_k_copy(3, ue, u);
     *phi = ang;
-    return SYMGEN_OK;
-}
-
-symgen_status_t symgen_euler_zyx_from_matrix(const symgen_real R[9], symgen_real euler[3])
-{
-    symgen_real a;
-    symgen_real b;
-    symgen_real g;
-    if ((R == NULL) || (euler == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    if (!symgen_k_finite(9, R)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    /* R_ij at [i + 3 j] */
-    b = SYMGEN_ATAN2(-R[2], SYMGEN_HYPOT(R[0], R[1]));
-    a = SYMGEN_ATAN2(R[1], R[0]);
-    g = SYMGEN_ATAN2(R[5], R[8]);
-    euler[0] = a;
-    euler[1] = b;
-    euler[2] = g;
     return SYMGEN_OK;
 }
 

@@ -1,5 +1,5 @@
 /* The introspection API (symgen.h): build info, names, the mode table, field tables;
- * the legacy size queries. */
+ * the one legacy size query. */
 #include "test_util.h"
 
 /* A field table: the names in order, fields ascending and not overlapping, inside the struct. */
@@ -27,24 +27,15 @@ void test_abi(void)
     int32_t count = -1;
     int32_t i;
     int32_t k;
-    /* legacy size queries (the pre-symgen.h binding) */
-    CHECK(symgen_sizeof_real() == sizeof(symgen_real));
-    CHECK(symgen_max_n() == (size_t)SYMGEN_MAX_N);
-    CHECK(symgen_sizeof_planner() == sizeof(symgen_planner_t));
-    CHECK(symgen_sizeof_planner_scratch() == sizeof(symgen_planner_scratch_t));
+    /* the one legacy size query left (symgen/cbind/playback.py checks its joint table) */
+    CHECK(symgen_sizeof_joint_table() == sizeof(symgen_joint_table_t));
     /* the scratch area is the last member (only padding after it), real-aligned and a whole
-     * number of reals: a binding mirrors it as an array of reals (symgen/cplanner.py) */
+     * number of reals: init zeroes it and the trailing padding as one byte range */
     CHECK(offsetof(symgen_planner_t, scratch) + sizeof(symgen_planner_scratch_t) <= sizeof(symgen_planner_t));
     CHECK(sizeof(symgen_planner_t) - (offsetof(symgen_planner_t, scratch) + sizeof(symgen_planner_scratch_t))
           < sizeof(void *));
     CHECK(offsetof(symgen_planner_t, scratch) % sizeof(symgen_real) == 0);
     CHECK(sizeof(symgen_planner_scratch_t) % sizeof(symgen_real) == 0);
-    CHECK(symgen_sizeof_config() == sizeof(symgen_config_t));
-    CHECK(symgen_sizeof_step_info() == sizeof(symgen_step_info_t));
-    CHECK(symgen_sizeof_terms() == sizeof(symgen_terms_t));
-    CHECK(symgen_sizeof_model() == sizeof(symgen_model_t));
-    CHECK(symgen_sizeof_dls_options() == sizeof(symgen_dls_options_t));
-    CHECK(symgen_sizeof_dls_report() == sizeof(symgen_dls_report_t));
 
     /* build info */
     CHECK_ST(symgen_build_info(NULL), SYMGEN_ERR_NULL);

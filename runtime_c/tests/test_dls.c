@@ -1,4 +1,4 @@
-/* The damped-least-squares step. */
+/* The damped-least-squares step (the kernel symgen_k_dls) and its options. */
 #include "test_util.h"
 
 static symgen_dls_options_t dls_opt(int damping, symgen_real lambda, symgen_real eps, symgen_real lmax)
@@ -9,6 +9,15 @@ static symgen_dls_options_t dls_opt(int damping, symgen_real lambda, symgen_real
     o.epsilon = eps;
     o.lambda_max = lmax;
     return o;
+}
+
+/* The DLS kernel for a 6 x n A (its own workspace). */
+static symgen_status_t dls6(int n, const symgen_real *A, const symgen_real *b, const symgen_dls_options_t *o,
+                            symgen_real *q, symgen_dls_report_t *rep)
+{
+    symgen_dls_work_t work;
+    memset(&work, 0, sizeof work);
+    return symgen_k_dls(6, n, A, b, o, &work, q, rep);
 }
 
 /* |(A^T A + lam^2 I) q - A^T b|_inf: the normal equations of the damped problem */
@@ -60,25 +69,25 @@ void test_dls(void)
     /* constant damping */
     make_svd_matrix(n, s_ok, A);
     o = dls_opt(SYMGEN_DAMPING_CONSTANT, SYMGEN_R(0.05), SYMGEN_R(1e-3), SYMGEN_R(0.0));
-    CHECK_ST(symgen_dls_solve(n, A, b, &o, q, &rep), SYMGEN_OK);
+    CHECK_ST(dls6(n, A, b, &o, q, &rep), SYMGEN_OK);
     CHECK(rep.lambda == SYMGEN_R(0.05) && near(rep.sigma, SYMGEN_R(0.2), TOL(1e-9, 1e-3))
           && rep.singular_region == 0);
     CHECK(dls_residual(n, A, b, q, SYMGEN_R(0.05)) < TOL(1e-13, 1e-5));
     /* none: exact */
     o = dls_opt(SYMGEN_DAMPING_NONE, SYMGEN_R(0.0), SYMGEN_R(1e-3), SYMGEN_R(0.0));
-    CHECK_ST(symgen_dls_solve(n, A, b, &o, q, &rep), SYMGEN_OK);
+    CHECK_ST(dls6(n, A, b, &o, q, &rep), SYMGEN_OK);
     matmul(6, n, 1, A, q, Aq);
     CHECK(near_n(6, Aq, b, TOL(1e-13, 1e-5)) && rep.lambda == SYMGEN_R(0.0) && rep.singular_region == 0);
     /* adaptive far from singular: lambda = 0 */
     o = dls_opt(SYMGEN_DAMPING_ADAPTIVE, SYMGEN_R(0.0), SYMGEN_R(1e-3), SYMGEN_R(0.05));
-    CHECK_ST(symgen_dls_solve(n, A, b, &o, q, &rep), SYMGEN_OK);
+    CHECK_ST(dls6(n, A, b, &o, q, &rep), SYMGEN_OK);
     matmul(6, n, 1, A, q, Aq);
     CHECK(near_n(6, Aq, b, TOL(1e-13, 1e-5)) && rep.lambda == SYMGEN_R(0.0));
 
     /* near-singular, sigma = eps / 2: adaptive lambda = lambda_max sqrt(3/4) */
     make_svd_matrix(n, s_near, A);
     o = dls_opt(SYMGEN_DAMPING_ADAPTIVE, SYMGEN_R(0.0), SYMGEN_R(0.01), SYMGEN_R(0.05));
-    CHECK_ST(symgen_dls_solve(n, A, b, &o, q, &rep), SYMGEN_OK);
+    CHECK_ST(dls6(n, A, b, &o, q, &rep), SYMGEN_OK);
 #if !SYMGEN_REAL_IS_FLOAT
     CHECK(near(rep.sigma, SYMGEN_R(0.005), TOL(1e-9, 1e-3)));
     CHECK(near(rep.lambda, SYMGEN_R(0.05) * SYMGEN_SQRT(SYMGEN_R(0.75)), TOL(1e-8, 1e-3)));
@@ -89,7 +98,7 @@ void test_dls(void)
     o = dls_opt(SYMGEN_DAMPING_NONE, SYMGEN_R(0.0), SYMGEN_R(0.01), SYMGEN_R(0.0));
     fill(SYMGEN_MAX_N, q, SENTINEL);
     rep = rep0;
-    CHECK_ST(symgen_dls_solve(n, A, b, &o, q, &rep), SYMGEN_ERR_SINGULAR);
+    CHECK_ST(dls6(n, A, b, &o, q, &rep), SYMGEN_ERR_SINGULAR);
     CHECK(all_eq(SYMGEN_MAX_N, q, SENTINEL) && rep.singular_region == 1 && rep.sigma < SYMGEN_R(0.01)
           && rep.lambda == SYMGEN_R(0.0));
 
@@ -97,21 +106,21 @@ void test_dls(void)
     make_svd_matrix(6, s_sing, A);
     o = dls_opt(SYMGEN_DAMPING_NONE, SYMGEN_R(0.0), SYMGEN_R(1e-3), SYMGEN_R(0.0));
     rep = rep0;
-    CHECK_ST(symgen_dls_solve(6, A, b, &o, q, &rep), SYMGEN_ERR_SINGULAR);
+    CHECK_ST(dls6(6, A, b, &o, q, &rep), SYMGEN_ERR_SINGULAR);
     CHECK(all_eq(SYMGEN_MAX_N, q, SENTINEL) && rep.singular_region == 1 && rep.sigma < TOL(1e-6, 1e-2));
     o = dls_opt(SYMGEN_DAMPING_ADAPTIVE, SYMGEN_R(0.0), SYMGEN_R(1e-3), SYMGEN_R(0.05));
-    CHECK_ST(symgen_dls_solve(6, A, b, &o, q, &rep), SYMGEN_OK);
+    CHECK_ST(dls6(6, A, b, &o, q, &rep), SYMGEN_OK);
     CHECK(near(rep.lambda, SYMGEN_R(0.05), TOL(1e-6, 1e-3)) && rep.singular_region == 1);
     CHECK(dls_residual(6, A, b, q, rep.lambda) < TOL(1e-12, 1e-4));
     o = dls_opt(SYMGEN_DAMPING_CONSTANT, SYMGEN_R(0.01), SYMGEN_R(1e-3), SYMGEN_R(0.0));
-    CHECK_ST(symgen_dls_solve(6, A, b, &o, q, &rep), SYMGEN_OK);
+    CHECK_ST(dls6(6, A, b, &o, q, &rep), SYMGEN_OK);
     CHECK(rep.singular_region == 1 && rep.lambda == SYMGEN_R(0.01));
     /* undamped "constant" on a singular matrix: the factor fails */
     fill(SYMGEN_MAX_N, q, SENTINEL);
     o = dls_opt(SYMGEN_DAMPING_CONSTANT, SYMGEN_R(0.0), SYMGEN_R(1e-3), SYMGEN_R(0.0));
     fill(36, A, SYMGEN_R(0.0)); /* A = 0: M = 0 */
     rep = rep0;
-    CHECK_ST(symgen_dls_solve(6, A, b, &o, q, &rep), SYMGEN_ERR_FACTOR);
+    CHECK_ST(dls6(6, A, b, &o, q, &rep), SYMGEN_ERR_FACTOR);
     CHECK(all_eq(SYMGEN_MAX_N, q, SENTINEL) && rep.sigma == SYMGEN_R(0.0) && rep.singular_region == 1);
 
     /* options */
@@ -141,26 +150,13 @@ void test_dls(void)
     o.lambda_max = nan_value();
     CHECK_ST(symgen_dls_options_check(&o), SYMGEN_ERR_NONFINITE);
 
-    /* bad inputs to the solve: nothing written */
+    /* A A^T overflows (finite A): SYMGEN_ERR_NONFINITE, nothing written */
     make_svd_matrix(n, s_ok, A);
+    A[3] = SYMGEN_R(0.5) * SYMGEN_REAL_MAX;
     o = dls_opt(SYMGEN_DAMPING_CONSTANT, SYMGEN_R(0.01), SYMGEN_R(1e-3), SYMGEN_R(0.0));
     fill(SYMGEN_MAX_N, q, SENTINEL);
     rep = rep0;
-    CHECK_ST(symgen_dls_solve(0, A, b, &o, q, &rep), SYMGEN_ERR_RANGE);
-    CHECK_ST(symgen_dls_solve(SYMGEN_MAX_N + 1, A, b, &o, q, &rep), SYMGEN_ERR_RANGE);
-    CHECK_ST(symgen_dls_solve(n, NULL, b, &o, q, &rep), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_dls_solve(n, A, NULL, &o, q, &rep), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_dls_solve(n, A, b, NULL, q, &rep), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_dls_solve(n, A, b, &o, NULL, &rep), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_dls_solve(n, A, b, &o, q, NULL), SYMGEN_ERR_NULL);
-    o.damping = 9;
-    CHECK_ST(symgen_dls_solve(n, A, b, &o, q, &rep), SYMGEN_ERR_MODE);
-    o.damping = SYMGEN_DAMPING_CONSTANT;
-    A[3] = nan_value();
-    CHECK_ST(symgen_dls_solve(n, A, b, &o, q, &rep), SYMGEN_ERR_NONFINITE);
-    A[3] = SYMGEN_R(0.0);
-    b[5] = inf_value();
-    CHECK_ST(symgen_dls_solve(n, A, b, &o, q, &rep), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(dls6(n, A, b, &o, q, &rep), SYMGEN_ERR_NONFINITE);
     CHECK(all_eq(SYMGEN_MAX_N, q, SENTINEL) && rep.lambda == SENTINEL && rep.sigma == SENTINEL
           && rep.singular_region == 77);
 }

@@ -17,14 +17,13 @@ static void test_quat(void)
     int i;
 
     /* products */
-    CHECK_ST(symgen_quat_mul(qi, qj, q), SYMGEN_OK); /* i j = k */
-    CHECK(near(q[0], SYMGEN_R(0.0), TOL(0.0, 0.0)) && near(q[3], SYMGEN_R(1.0), TOL(0.0, 0.0)));
-    CHECK_ST(symgen_quat_mul(qj, qi, q), SYMGEN_OK); /* j i = -k */
-    CHECK(near(q[3], SYMGEN_R(-1.0), TOL(0.0, 0.0)));
-    CHECK_ST(symgen_quat_mul(id, qz90, q), SYMGEN_OK);
+    symgen_k_quat_mul(qi, qj, q); /* i j = k */
+    CHECK(q[0] == SYMGEN_R(0.0) && q[3] == SYMGEN_R(1.0));
+    symgen_k_quat_mul(qj, qi, q); /* j i = -k */
+    CHECK(q[3] == SYMGEN_R(-1.0));
+    symgen_k_quat_mul(id, qz90, q);
     CHECK(near_n(4, q, qz90, TOL(0.0, 0.0)));
-    memcpy(q, qz90, sizeof q);
-    CHECK_ST(symgen_quat_mul(q, q, q), SYMGEN_OK); /* aliasing: 180 about z */
+    symgen_k_quat_mul(qz90, qz90, q); /* 180 about z */
     CHECK(near(q[0], SYMGEN_R(0.0), TOL(1e-15, 1e-7)) && near(q[3], SYMGEN_R(1.0), TOL(1e-15, 1e-7)));
 
     /* normalisation */
@@ -32,54 +31,41 @@ static void test_quat(void)
     bad[1] = SYMGEN_R(0.0);
     bad[2] = SYMGEN_R(0.0);
     bad[3] = SYMGEN_R(0.0);
-    CHECK_ST(symgen_quat_normalize(bad, q), SYMGEN_OK);
+    CHECK(symgen_k_quat_normalize(bad, q) == 1);
     CHECK(near_n(4, q, id, TOL(0.0, 0.0)));
+    memcpy(r, bad, sizeof r);
+    CHECK(symgen_k_quat_normalize(r, r) == 1 && near_n(4, r, id, TOL(0.0, 0.0))); /* in place */
     fill(4, r, SENTINEL);
     fill(4, bad, SYMGEN_R(0.0));
-    CHECK_ST(symgen_quat_normalize(bad, r), SYMGEN_ERR_RANGE);
+    CHECK(symgen_k_quat_normalize(bad, r) == 0);
     bad[2] = nan_value();
-    CHECK_ST(symgen_quat_normalize(bad, r), SYMGEN_ERR_NONFINITE);
-    CHECK_ST(symgen_quat_mul(bad, qi, r), SYMGEN_ERR_NONFINITE);
-    CHECK_ST(symgen_quat_mul(qi, bad, r), SYMGEN_ERR_NONFINITE);
+    CHECK(symgen_k_quat_normalize(bad, r) == 0);
+    bad[2] = inf_value();
+    CHECK(symgen_k_quat_normalize(bad, r) == 0);
     CHECK(all_eq(4, r, SENTINEL));
-    CHECK_ST(symgen_quat_mul(NULL, qi, r), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_quat_mul(qi, qj, NULL), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_quat_normalize(NULL, r), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_quat_normalize(qi, NULL), SYMGEN_ERR_NULL);
 
     /* exponential increment */
     v[0] = SYMGEN_R(0.0);
     v[1] = SYMGEN_R(0.0);
     v[2] = SYMGEN_PI / SYMGEN_R(2.0);
-    CHECK_ST(symgen_quat_exp_increment(v, q), SYMGEN_OK);
+    symgen_k_quat_exp_increment(v, q);
     CHECK(near_n(4, q, qz90, TOL(1e-15, 1e-7)));
     v[0] = SYMGEN_R(2e-9);
     v[1] = SYMGEN_R(-4e-9);
     v[2] = SYMGEN_R(0.0);
-    CHECK_ST(symgen_quat_exp_increment(v, q), SYMGEN_OK); /* first-order branch, exact */
+    symgen_k_quat_exp_increment(v, q); /* first-order branch, exact */
     CHECK(q[0] == SYMGEN_R(1.0) && q[1] == v[0] / SYMGEN_R(2.0) && q[2] == v[1] / SYMGEN_R(2.0)
           && q[3] == SYMGEN_R(0.0));
     fill(3, v, SYMGEN_R(0.0));
-    CHECK_ST(symgen_quat_exp_increment(v, q), SYMGEN_OK);
+    symgen_k_quat_exp_increment(v, q);
     CHECK(near_n(4, q, id, TOL(0.0, 0.0)));
-    fill(4, r, SENTINEL);
-    v[1] = inf_value();
-    CHECK_ST(symgen_quat_exp_increment(v, r), SYMGEN_ERR_NONFINITE);
-    CHECK(all_eq(4, r, SENTINEL));
-    CHECK_ST(symgen_quat_exp_increment(NULL, r), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_quat_exp_increment(qi, NULL), SYMGEN_ERR_NULL);
 
     /* derivative: 1/2 [0; w] * q */
     v[0] = SYMGEN_R(0.0);
     v[1] = SYMGEN_R(0.0);
     v[2] = SYMGEN_R(2.0);
-    CHECK_ST(symgen_quat_derivative(v, id, q), SYMGEN_OK);
-    CHECK(q[0] == SYMGEN_R(0.0) && q[3] == SYMGEN_R(1.0));
-    fill(4, r, SENTINEL);
-    v[0] = nan_value();
-    CHECK_ST(symgen_quat_derivative(v, id, r), SYMGEN_ERR_NONFINITE);
-    CHECK_ST(symgen_quat_derivative(NULL, id, r), SYMGEN_ERR_NULL);
-    CHECK(all_eq(4, r, SENTINEL));
+    symgen_k_quat_derivative(v, id, q);
+    CHECK(q[0] == SYMGEN_R(0.0) && q[1] == SYMGEN_R(0.0) && q[2] == SYMGEN_R(0.0) && q[3] == SYMGEN_R(1.0));
 
     /* rotation matrix */
     CHECK_ST(symgen_quat_to_matrix(qz90, R), SYMGEN_OK);
@@ -123,7 +109,7 @@ static void test_rotations(void)
     for (i = 0; i < 3; ++i) {
         u[i] /= nu;
     }
-    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_R(0.7), R), SYMGEN_OK);
+    symgen_k_rot_axis_angle(u, SYMGEN_R(0.7), R);
     q[0] = SYMGEN_COS(SYMGEN_R(0.35));
     for (i = 0; i < 3; ++i) {
         q[1 + i] = SYMGEN_SIN(SYMGEN_R(0.35)) * u[i];
@@ -134,24 +120,25 @@ static void test_rotations(void)
 
     /* axis-angle of Rf R0^T recovers (u, phi) */
     rot_zyx(SYMGEN_R(0.3), SYMGEN_R(-0.4), SYMGEN_R(2.9), R0);
-    CHECK_ST(symgen_mat3_mul(R, R0, Rf), SYMGEN_OK);
+    symgen_k_mat3_mul(R, R0, Rf);
     CHECK_ST(symgen_axis_angle(R0, Rf, e, &phi), SYMGEN_OK);
     CHECK(near_n(3, e, u, TOL(1e-14, 1e-5)) && near(phi, SYMGEN_R(0.7), TOL(1e-14, 1e-5)));
     /* beyond 90 degrees, exact up to 180 */
-    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_R(2.8), R), SYMGEN_OK);
-    CHECK_ST(symgen_mat3_mul(R, R0, Rf), SYMGEN_OK);
+    symgen_k_rot_axis_angle(u, SYMGEN_R(2.8), R);
+    symgen_k_mat3_mul(R, R0, Rf);
     CHECK_ST(symgen_axis_angle(R0, Rf, e, &phi), SYMGEN_OK);
     CHECK(near_n(3, e, u, TOL(1e-13, 1e-4)) && near(phi, SYMGEN_R(2.8), TOL(1e-14, 1e-5)));
     /* null rotation: phi = 0, u = x */
     CHECK_ST(symgen_axis_angle(R0, R0, e, &phi), SYMGEN_OK);
     CHECK(phi == SYMGEN_R(0.0) && e[0] == SYMGEN_R(1.0) && e[1] == SYMGEN_R(0.0) && e[2] == SYMGEN_R(0.0));
     /* half turn: phi = pi exactly, u up to sign (largest diagonal entry positive) */
-    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_PI, R), SYMGEN_OK);
-    CHECK_ST(symgen_mat3_mul(R, R0, Rf), SYMGEN_OK);
+    symgen_k_rot_axis_angle(u, SYMGEN_PI, R);
+    symgen_k_mat3_mul(R, R0, Rf);
     CHECK_ST(symgen_axis_angle(R0, Rf, e, &phi), SYMGEN_OK);
     CHECK(phi == SYMGEN_PI);
     CHECK(near(e[0], -u[0], TOL(1e-7, 1e-3)) && near(e[1], -u[1], TOL(1e-7, 1e-3))
-          && near(e[2], -u[2], TOL(1e-7, 1e-3))); /* u_1 is the largest |.|, negative */    {
+          && near(e[2], -u[2], TOL(1e-7, 1e-3))); /* u_1 is the largest |.|, negative */
+    {
         /* exact half turn about z */
         symgen_real I3[9] = { SYMGEN_R(1.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0),
                               SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0) };
@@ -161,36 +148,23 @@ static void test_rotations(void)
         CHECK(phi == SYMGEN_PI && e[0] == SYMGEN_R(0.0) && e[1] == SYMGEN_R(0.0) && e[2] == SYMGEN_R(1.0));
     }
 
-    /* Z-Y-X Euler angles */
-    rot_zyx(SYMGEN_R(0.5), SYMGEN_R(-0.3), SYMGEN_R(2.0), R);
-    CHECK_ST(symgen_euler_zyx_from_matrix(R, e), SYMGEN_OK);
-    CHECK(near(e[0], SYMGEN_R(0.5), TOL(1e-15, 1e-6)) && near(e[1], SYMGEN_R(-0.3), TOL(1e-15, 1e-6))
-          && near(e[2], SYMGEN_R(2.0), TOL(1e-15, 1e-6)));
-
     /* bad inputs */
-    fill(9, Q, SENTINEL);
     fill(3, e, SENTINEL);
     phi = SENTINEL;
-    u[0] = SYMGEN_R(2.0);
-    u[1] = SYMGEN_R(0.0);
-    u[2] = SYMGEN_R(0.0);
-    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_R(0.1), Q), SYMGEN_ERR_RANGE);
-    u[0] = SYMGEN_R(1.0) + SYMGEN_R(2e-6);
-    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_R(0.1), Q), SYMGEN_ERR_RANGE);
-    u[0] = SYMGEN_R(1.0);
-    CHECK_ST(symgen_rot_axis_angle(u, nan_value(), Q), SYMGEN_ERR_NONFINITE);
-    CHECK_ST(symgen_rot_axis_angle(u, inf_value(), Q), SYMGEN_ERR_NONFINITE);
-    CHECK_ST(symgen_rot_axis_angle(NULL, SYMGEN_R(0.1), Q), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_rot_axis_angle(u, SYMGEN_R(0.1), NULL), SYMGEN_ERR_NULL);
-    CHECK(all_eq(9, Q, SENTINEL));
     R0[4] = nan_value();
     CHECK_ST(symgen_axis_angle(R0, Rf, e, &phi), SYMGEN_ERR_NONFINITE);
     CHECK_ST(symgen_axis_angle(Rf, R0, e, &phi), SYMGEN_ERR_NONFINITE);
+    {
+        /* finite inputs whose product D = Rf R0^T overflows */
+        symgen_real Big[9];
+        for (i = 0; i < 9; ++i) {
+            Big[i] = SYMGEN_R(0.5) * SYMGEN_REAL_MAX;
+        }
+        CHECK_ST(symgen_axis_angle(Big, Big, e, &phi), SYMGEN_ERR_NONFINITE);
+    }
     CHECK_ST(symgen_axis_angle(NULL, Rf, e, &phi), SYMGEN_ERR_NULL);
     CHECK_ST(symgen_axis_angle(Rf, Rf, e, NULL), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_euler_zyx_from_matrix(R0, e), SYMGEN_ERR_NONFINITE);
-    CHECK_ST(symgen_euler_zyx_from_matrix(NULL, e), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_euler_zyx_from_matrix(Rf, NULL), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_axis_angle(Rf, Rf, NULL, &phi), SYMGEN_ERR_NULL);
     CHECK(all_eq(3, e, SENTINEL) && phi == SENTINEL);
     /* rotation check */
     CHECK_ST(symgen_rotation_check(R0), SYMGEN_ERR_NONFINITE);
