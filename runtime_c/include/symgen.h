@@ -247,11 +247,18 @@ typedef struct {
  * t_s outside (0, t_f/2], t_f not a whole multiple of dt, more than SYMGEN_MAX_STEPS
  * steps, lambda or lambda_max outside [0, 1), lambda_max = 0 with adaptive damping,
  * epsilon <= 0, feedback_gain < 0, | |quat0| - 1 | or | |quat_base_target| - 1 | > 1e-6,
- * R_target not a rotation within 1e-6, theta0 outside [lower, upper]); then one model
- * evaluation at the start (SYMGEN_ERR_MODEL if it fails or returns NaN/Inf).
+ * R_target not a rotation within 1e-6, theta0 outside [lower, upper], and t_f, t_s so
+ * small that the profile's rate v = 1 / (t_f - t_s) or acceleration v / t_s overflows);
+ * then one model evaluation at the start (SYMGEN_ERR_MODEL if it fails or returns
+ * NaN/Inf, or its R_e has no unit axis-angle to R_target); then SYMGEN_ERR_RANGE if a peak
+ * path velocity overflows (v |p_target - p_e0| per axis, v phi_e, v phi_b: a target near
+ * the largest finite value, or times too short for the path).
  * theta0 holds model->n values; quat0 is kept as given (not renormalised).
- * On failure *planner is not modified (not even its scratch area); on success the scratch
- * area is zeroed. */
+ * Aliasing: theta0, quat0 and config may point into *planner (e.g. re-initialising from
+ * planner->theta, planner->quat, &planner->config, with or without a mode change): init
+ * copies them before it writes anything, so this works.
+ * On failure *planner is not modified (not even its scratch area); on success every byte
+ * of *planner is defined (padding, theta past n and the scratch area are 0). */
 symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_model_t *model,
                                     const symgen_config_t *config, const symgen_real *theta0,
                                     const symgen_real quat0[4]);
@@ -282,7 +289,9 @@ symgen_status_t symgen_planner_get_state(const symgen_planner_t *planner, symgen
 symgen_status_t symgen_planner_steps_total(const symgen_planner_t *planner, int32_t *n_steps);
 
 /* The desired path at time t (any finite t): p_d, R_d and the feed-forward velocities
- * v_d, w_d (end effector) and w_0d (base). Any output may be NULL to skip it. */
+ * v_d, w_d (end effector) and w_0d (base). Any output may be NULL to skip it.
+ * SYMGEN_OK means every output is finite; SYMGEN_ERR_NONFINITE (nothing written) if one
+ * is not (init refuses the set-ups where that can happen short of the last rounding). */
 symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real t,
                                     symgen_real p_d[3], symgen_real R_d[9], symgen_real v_d[3],
                                     symgen_real w_d[3], symgen_real w0_d[3]);
@@ -356,7 +365,9 @@ symgen_status_t symgen_joint_table_eval(const symgen_joint_table_t *table, symge
  * SYMGEN_ERR_RANGE for dt <= 0, | |quat0| - 1 | > 1e-6, the table's duration not a whole
  * multiple of dt (relative SYMGEN_DT_MULTIPLE_RTOL) or more than SYMGEN_MAX_STEPS steps;
  * SYMGEN_ERR_MODEL if the model fails at the start state. quat0 is kept as given.
- * On failure *pb is not modified. */
+ * quat0 and table may point into *pb (they are read before *pb is written).
+ * On failure *pb is not modified; on success every byte of *pb is defined (padding and
+ * theta, qdot past n are 0). */
 symgen_status_t symgen_playback_init(symgen_playback_t *pb, const symgen_model_t *model,
                                      const symgen_joint_table_t *table, const symgen_real quat0[4],
                                      symgen_real dt, int integrator);

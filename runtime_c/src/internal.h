@@ -31,6 +31,7 @@
 #define SYMGEN_FLOOR(x) floorf(x)
 #define SYMGEN_REAL_TINY FLT_MIN    /* smallest positive normal number */
 #define SYMGEN_REAL_MAX FLT_MAX
+#define SYMGEN_REAL_EPS FLT_EPSILON
 #define SYMGEN_PI SYMGEN_R(3.14159265358979323846)
 #else
 #define SYMGEN_SQRT(x) sqrt(x)
@@ -42,6 +43,7 @@
 #define SYMGEN_FLOOR(x) floor(x)
 #define SYMGEN_REAL_TINY DBL_MIN
 #define SYMGEN_REAL_MAX DBL_MAX
+#define SYMGEN_REAL_EPS DBL_EPSILON
 #define SYMGEN_PI SYMGEN_R(3.14159265358979323846)
 #endif
 
@@ -49,6 +51,11 @@
  * are NaN) so that it needs no isfinite() and no promotion in the float build. Requires
  * IEEE semantics: do not build the runtime with -ffast-math / -ffinite-math-only. */
 #define SYMGEN_IS_FINITE(x) (((x) - (x)) == SYMGEN_R(0.0))
+
+/* Squares that underflow into denormals change a sum of n squares by at most n 2^-1075
+ * (float: n 2^-150); relative to a sum at or above this bound (2^-970, float 2^-103) that
+ * is n 2^-105 (n 2^-47), far below rounding: symgen_k_norm uses the plain formula there. */
+#define SYMGEN_NORM_SAFE_MIN (SYMGEN_REAL_TINY / SYMGEN_REAL_EPS)
 
 /* Tolerance on |q| - 1 for an input quaternion, on |u| - 1 for an input axis and on the
  * orthonormality of an input rotation matrix (docs/planner.md: 1e-6). */
@@ -121,7 +128,10 @@ symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9]);
  * (docs/planner.md "Path profile"): e = vee((D - D^T)/2), c = (tr D - 1)/2,
  * phi = atan2(|e|, c), u = e/|e| if |e| > 1e-8; else if c > 0: phi = 0, u = [1, 0, 0];
  * else phi = pi exactly and u = column j of (D + I)/2 divided by the square root of its
- * diagonal entry j (j the largest diagonal entry, first on ties), normalised. */
+ * diagonal entry j (j the largest diagonal entry, first on ties), normalised. The norms
+ * are scaled (symgen_k_norm: no zero axis when |e|^2 overflows). SYMGEN_ERR_NONFINITE for
+ * NaN/Inf inputs or when D, e or c overflow; SYMGEN_ERR_RANGE when no unit axis results
+ * (D far from a rotation). On SYMGEN_OK u is unit within 1e-6 and phi in [0, pi]. */
 symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[9],
                                   symgen_real u[3], symgen_real *phi);
 
@@ -141,7 +151,9 @@ symgen_status_t symgen_rotation_check(const symgen_real R[9]);
  *   t_f - t_s < t < t_f:    s = 1 - a r r / 2, r = t_f - t,  sdot = a r
  *   t >= t_f:               s = 1,                           sdot = 0 */
 
-/* SYMGEN_OK when t_f, t_s are finite with t_f > 0 and 0 < t_s <= t_f / 2. */
+/* SYMGEN_OK when t_f, t_s are finite with t_f > 0 and 0 < t_s <= t_f / 2 and the peak
+ * rate v = 1 / (t_f - t_s) and the acceleration a = v / t_s are finite (SYMGEN_ERR_RANGE
+ * otherwise: tiny or denormal times); s(t), sdot(t) are then finite at every finite t. */
 symgen_status_t symgen_profile_check(symgen_real t_f, symgen_real t_s);
 
 /* ======================================================================== kernels */
@@ -292,7 +304,13 @@ static inline void symgen_k_zero(int n, symgen_real *x)
         x[i] = SYMGEN_R(0.0);
     }
 }
-/* |q| and | |q| - 1 | <= SYMGEN_UNIT_TOL. */
+/* |x| (n >= 0 entries) without underflow or overflow in the squares: sqrt(0 + x_0^2 + ...)
+ * (index order) when that sum is in [SYMGEN_NORM_SAFE_MIN, SYMGEN_REAL_MAX], where no
+ * square can have lost relative accuracy (every common case: its bits are the plain
+ * formula's); otherwise m sqrt(sum (x_i / m)^2), m = max |x_i|. 0 for a zero vector,
+ * NaN / Inf when an entry is. */
+symgen_real symgen_k_norm(int n, const symgen_real *x);
+/* |q| (symgen_k_norm) and | |q| - 1 | <= SYMGEN_UNIT_TOL. */
 symgen_real symgen_k_norm4(const symgen_real q[4]);
 int symgen_k_unit_quat(const symgen_real q[4]);
 /* The Euler attitude update of docs/planner.md step 9 (eq. (16)):

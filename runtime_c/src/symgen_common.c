@@ -38,9 +38,38 @@ int symgen_k_finite(int n, const symgen_real *x)
 
 /* ---- quaternions ---- */
 
+symgen_real symgen_k_norm(int n, const symgen_real *x)
+{
+    symgen_real s = SYMGEN_R(0.0);
+    symgen_real m = SYMGEN_R(0.0);
+    int i;
+    for (i = 0; i < n; ++i) {
+        s += x[i] * x[i];
+    }
+    if ((s >= SYMGEN_NORM_SAFE_MIN) && (s <= SYMGEN_REAL_MAX)) {
+        return SYMGEN_SQRT(s); /* no square lost accuracy: the plain formula, its bits */
+    }
+    /* a square underflowed or overflowed (or an entry is NaN/Inf): scale by max |x_i| */
+    for (i = 0; i < n; ++i) {
+        const symgen_real a = SYMGEN_FABS(x[i]);
+        if (!(a <= m)) {
+            m = a; /* a NaN entry makes m NaN */
+        }
+    }
+    if (!(m > SYMGEN_R(0.0)) || !SYMGEN_IS_FINITE(m)) {
+        return m; /* 0, or NaN / Inf */
+    }
+    s = SYMGEN_R(0.0);
+    for (i = 0; i < n; ++i) {
+        const symgen_real r = x[i] / m;
+        s += r * r;
+    }
+    return m * SYMGEN_SQRT(s);
+}
+
 symgen_real symgen_k_norm4(const symgen_real q[4])
 {
-    return SYMGEN_SQRT(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    return symgen_k_norm(4, q);
 }
 
 int symgen_k_unit_quat(const symgen_real q[4])

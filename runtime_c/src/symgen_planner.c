@@ -122,12 +122,10 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
 
 /* ---- the path ---- */
 
-/* p_d, R_d, v_d, w_d, w0_d at a finite t. The checks are those of the public
- * symgen_rot_axis_angle and symgen_mat3_mul this used to call, which data can fail although
- * init validated the configuration: SYMGEN_ERR_NONFINITE when the angle s(t) phi_e is not
- * finite (s overflows for extreme t_s: a = v / t_s) or R_d is not, SYMGEN_ERR_RANGE when
- * u_e is not a unit vector (init accepts the axis-angle of any finite R_e of the model; for
- * a huge one |e| overflows and u_e = e / |e| is 0). Outputs are then partly written. */
+/* p_d, R_d, v_d, w_d, w0_d at a finite t. Init refuses set-ups whose peak path velocities
+ * overflow; these checks hold whatever the data: SYMGEN_ERR_NONFINITE when the angle
+ * s(t) phi_e or an output is not finite, SYMGEN_ERR_RANGE when u_e is not a unit vector.
+ * Outputs are then partly written. */
 static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen_real p_d[3],
                                symgen_real R_d[9], symgen_real v_d[3], symgen_real w_d[3],
                                symgen_real w0_d[3])
@@ -136,6 +134,7 @@ static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen
     symgen_real sdot;
     symgen_real angle;
     symgen_real nu;
+    symgen_real chk;
     symgen_real Rot[9];
     int i;
     symgen_k_profile(pl->config.t_f, pl->config.t_s, t, &s, &sdot);
@@ -149,13 +148,20 @@ static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen
     if (!SYMGEN_IS_FINITE(angle)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    nu = SYMGEN_SQRT(pl->u_e[0] * pl->u_e[0] + pl->u_e[1] * pl->u_e[1] + pl->u_e[2] * pl->u_e[2]);
+    nu = symgen_k_norm(3, pl->u_e);
     if (!(SYMGEN_FABS(nu - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
         return SYMGEN_ERR_RANGE;
     }
     symgen_k_rot_axis_angle(pl->u_e, angle, Rot);
     symgen_k_mat3_mul(Rot, pl->R0e, R_d);
-    return symgen_k_finite(9, R_d) ? SYMGEN_OK : SYMGEN_ERR_NONFINITE;
+    /* every output finite: one sum, the per-array tests only when it is not */
+    chk = symgen_k_sum(9, R_d, symgen_k_sum(3, p_d, SYMGEN_R(0.0)));
+    chk = symgen_k_sum(3, v_d, symgen_k_sum(3, w_d, symgen_k_sum(3, w0_d, chk)));
+    if (SYMGEN_IS_FINITE(chk)) {
+        return SYMGEN_OK;
+    }
+    return (symgen_k_finite(9, R_d) && symgen_k_finite(3, p_d) && symgen_k_finite(3, v_d)
+            && symgen_k_finite(3, w_d) && symgen_k_finite(3, w0_d)) ? SYMGEN_OK : SYMGEN_ERR_NONFINITE;
 }
 
 /* The path at t into the scratch area (what stage_rates reads). */
@@ -368,10 +374,31 @@ static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int m, int 
 
 /* ---- public API ---- */
 
+/* dst = src field by field (so that no padding byte of dst is written from src). */
+static void copy_config(symgen_config_t *dst, const symgen_config_t *src)
+{
+    dst->mode = src->mode;
+    dst->damping = src->damping;
+    dst->integrator = src->integrator;
+    dst->dt = src->dt;
+    dst->t_f = src->t_f;
+    dst->t_s = src->t_s;
+    dst->lambda = src->lambda;
+    dst->epsilon = src->epsilon;
+    dst->lambda_max = src->lambda_max;
+    dst->feedback_gain = src->feedback_gain;
+    symgen_k_copy(3, src->p_target, dst->p_target);
+    symgen_k_copy(9, src->R_target, dst->R_target);
+    symgen_k_copy(4, src->quat_base_target, dst->quat_base_target);
+}
+
 symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_model_t *model,
                                     const symgen_config_t *config, const symgen_real *theta0,
                                     const symgen_real quat0[4])
 {
+    symgen_config_t cfg;
+    symgen_real th0[SYMGEN_MAX_N];
+    symgen_real q0[4];
     symgen_terms_t terms;
     symgen_dls_options_t opt;
     symgen_real u_e[3];
@@ -380,6 +407,8 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     symgen_real Rfb[9];
     symgen_real u_b[3];
     symgen_real phi_b;
+    symgen_real d[3];
+    symgen_real v;
     symgen_real ratio;
     symgen_real n_dt;
     symgen_status_t st;
@@ -396,30 +425,36 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     if ((n < 1) || (n > SYMGEN_MAX_N)) {
         return SYMGEN_ERR_RANGE;
     }
-    if (!valid_mode(config->mode) || !valid_damping(config->damping)
-        || !symgen_k_valid_integrator(config->integrator)) {
+    /* the inputs are copied before anything else: they may alias the planner's own state
+     * (re-initialising from planner->theta, planner->quat, &planner->config) */
+    copy_config(&cfg, config);
+    symgen_k_copy(n, theta0, th0);
+    symgen_k_copy(4, quat0, q0);
+
+    if (!valid_mode(cfg.mode) || !valid_damping(cfg.damping)
+        || !symgen_k_valid_integrator(cfg.integrator)) {
         return SYMGEN_ERR_MODE;
     }
-    if (!SYMGEN_IS_FINITE(config->dt) || !SYMGEN_IS_FINITE(config->t_f)
-        || !SYMGEN_IS_FINITE(config->t_s) || !SYMGEN_IS_FINITE(config->lambda)
-        || !SYMGEN_IS_FINITE(config->epsilon) || !SYMGEN_IS_FINITE(config->lambda_max)
-        || !SYMGEN_IS_FINITE(config->feedback_gain) || !symgen_k_finite(3, config->p_target)
-        || !symgen_k_finite(9, config->R_target) || !symgen_k_finite(4, config->quat_base_target)
-        || !symgen_k_finite(n, theta0) || !symgen_k_finite(4, quat0)) {
+    if (!SYMGEN_IS_FINITE(cfg.dt) || !SYMGEN_IS_FINITE(cfg.t_f)
+        || !SYMGEN_IS_FINITE(cfg.t_s) || !SYMGEN_IS_FINITE(cfg.lambda)
+        || !SYMGEN_IS_FINITE(cfg.epsilon) || !SYMGEN_IS_FINITE(cfg.lambda_max)
+        || !SYMGEN_IS_FINITE(cfg.feedback_gain) || !symgen_k_finite(3, cfg.p_target)
+        || !symgen_k_finite(9, cfg.R_target) || !symgen_k_finite(4, cfg.quat_base_target)
+        || !symgen_k_finite(n, th0) || !symgen_k_finite(4, q0)) {
         return SYMGEN_ERR_NONFINITE;
     }
     st = symgen_i_model_limits(model); /* NaN/Inf limits, then their ranges */
     if (st != SYMGEN_OK) {
         return st;
     }
-    if (!(config->dt > SYMGEN_R(0.0))) {
+    if (!(cfg.dt > SYMGEN_R(0.0))) {
         return SYMGEN_ERR_RANGE;
     }
-    st = symgen_profile_check(config->t_f, config->t_s);
+    st = symgen_profile_check(cfg.t_f, cfg.t_s); /* also: the profile cannot overflow */
     if (st != SYMGEN_OK) {
         return st;
     }
-    ratio = config->t_f / config->dt;
+    ratio = cfg.t_f / cfg.dt;
     if (!(ratio < SYMGEN_R(SYMGEN_MAX_STEPS))) {
         return SYMGEN_ERR_RANGE;
     }
@@ -427,46 +462,46 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     if (n_steps < 1) {
         return SYMGEN_ERR_RANGE;
     }
-    n_dt = (symgen_real)n_steps * config->dt;
-    if (!(SYMGEN_FABS(n_dt - config->t_f) <= SYMGEN_R(SYMGEN_DT_MULTIPLE_RTOL) * config->t_f)) {
+    n_dt = (symgen_real)n_steps * cfg.dt;
+    if (!(SYMGEN_FABS(n_dt - cfg.t_f) <= SYMGEN_R(SYMGEN_DT_MULTIPLE_RTOL) * cfg.t_f)) {
         return SYMGEN_ERR_RANGE;
     }
-    opt.damping = config->damping;
-    opt.lambda = config->lambda;
-    opt.epsilon = config->epsilon;
-    opt.lambda_max = config->lambda_max;
+    opt.damping = cfg.damping;
+    opt.lambda = cfg.lambda;
+    opt.epsilon = cfg.epsilon;
+    opt.lambda_max = cfg.lambda_max;
     st = symgen_dls_options_check(&opt);
     if (st != SYMGEN_OK) {
         return st;
     }
-    if (!(config->feedback_gain >= SYMGEN_R(0.0))) {
+    if (!(cfg.feedback_gain >= SYMGEN_R(0.0))) {
         return SYMGEN_ERR_RANGE;
     }
-    if (!symgen_k_unit_quat(quat0) || !symgen_k_unit_quat(config->quat_base_target)) {
+    if (!symgen_k_unit_quat(q0) || !symgen_k_unit_quat(cfg.quat_base_target)) {
         return SYMGEN_ERR_RANGE;
     }
-    st = symgen_rotation_check(config->R_target);
+    st = symgen_rotation_check(cfg.R_target);
     if (st != SYMGEN_OK) {
         return st;
     }
     for (i = 0; i < n; ++i) {
-        if ((theta0[i] < model->lower[i]) || (theta0[i] > model->upper[i])) {
+        if ((th0[i] < model->lower[i]) || (th0[i] > model->upper[i])) {
             return SYMGEN_ERR_RANGE;
         }
     }
 
     /* the start pose: the model writes into this local (inputs validated above) */
-    if ((model->eval_terms(quat0, theta0, &terms) != 0) || !terms_all_finite(&terms, n)) {
+    if ((model->eval_terms(q0, th0, &terms) != 0) || !terms_all_finite(&terms, n)) {
         return SYMGEN_ERR_MODEL;
     }
     /* the paths */
-    st = symgen_axis_angle(terms.R_e, config->R_target, u_e, &phi_e);
+    st = symgen_axis_angle(terms.R_e, cfg.R_target, u_e, &phi_e);
     if (st != SYMGEN_OK) {
         return SYMGEN_ERR_MODEL; /* the model's R_e is not a rotation */
     }
-    st = symgen_quat_to_matrix(quat0, R0b);
+    st = symgen_quat_to_matrix(q0, R0b);
     if (st == SYMGEN_OK) {
-        st = symgen_quat_to_matrix(config->quat_base_target, Rfb);
+        st = symgen_quat_to_matrix(cfg.quat_base_target, Rfb);
     }
     if (st == SYMGEN_OK) {
         st = symgen_axis_angle(R0b, Rfb, u_b, &phi_b);
@@ -474,36 +509,47 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     if (st != SYMGEN_OK) {
         return st;
     }
+    /* the path's peak velocities v |d_i|, v phi_e, v phi_b (v = 1 / (t_f - t_s), the
+     * cruise rate of the profile) must be finite: a target so far or times so short that
+     * they overflow are refused here rather than at a step */
+    v = SYMGEN_R(1.0) / (cfg.t_f - cfg.t_s);
+    for (i = 0; i < 3; ++i) {
+        d[i] = cfg.p_target[i] - terms.p_e[i];
+        if (!SYMGEN_IS_FINITE(v * d[i])) {
+            return SYMGEN_ERR_RANGE;
+        }
+    }
+    if (!SYMGEN_IS_FINITE(v * phi_e) || !SYMGEN_IS_FINITE(v * phi_b)) {
+        return SYMGEN_ERR_RANGE;
+    }
 
-    /* everything valid: commit */
+    /* everything valid: commit. The struct is zeroed first (its padding, the theta entries
+     * past n, the scratch area), so that every byte of a planner is defined after init:
+     * callers may copy or compare whole structs. Only the local copies are read from here
+     * on (the inputs may have been in *planner). */
+    {
+        unsigned char *p = (unsigned char *)planner;
+        size_t b;
+        for (b = 0; b < sizeof *planner; ++b) {
+            p[b] = 0u;
+        }
+    }
     planner->magic = (uint32_t)SYMGEN_PLANNER_MAGIC;
     planner->n = (int32_t)n;
     planner->k = 0;
     planner->n_steps = n_steps;
     planner->model = model;
-    planner->config = *config;
-    symgen_k_zero(SYMGEN_MAX_N, planner->theta);
-    symgen_k_copy(n, theta0, planner->theta);
-    symgen_k_copy(4, quat0, planner->quat);
-    for (i = 0; i < 3; ++i) {
-        planner->p0[i] = terms.p_e[i];
-        planner->d[i] = config->p_target[i] - terms.p_e[i];
-    }
+    copy_config(&planner->config, &cfg);
+    symgen_k_copy(n, th0, planner->theta);
+    symgen_k_copy(4, q0, planner->quat);
+    symgen_k_copy(3, terms.p_e, planner->p0);
+    symgen_k_copy(3, d, planner->d);
     symgen_k_copy(9, terms.R_e, planner->R0e);
     symgen_k_copy(3, u_e, planner->u_e);
     planner->phi_e = phi_e;
     symgen_k_copy(9, R0b, planner->R0b);
     symgen_k_copy(3, u_b, planner->u_b);
     planner->phi_b = phi_b;
-    {
-        /* the scratch area and the struct's trailing padding (so that every byte of a
-         * planner is defined after init: callers may copy or compare whole structs) */
-        unsigned char *p = (unsigned char *)planner;
-        size_t b;
-        for (b = offsetof(symgen_planner_t, scratch); b < sizeof *planner; ++b) {
-            p[b] = 0u;
-        }
-    }
     return SYMGEN_OK;
 }
 

@@ -9,6 +9,22 @@
 
 /* ---- small local helpers ---- */
 
+static void bytes_zero(unsigned char *p, size_t size)
+{
+    size_t b;
+    for (b = 0; b < size; ++b) {
+        p[b] = 0u;
+    }
+}
+
+static void bytes_copy(const unsigned char *src, unsigned char *dst, size_t size)
+{
+    size_t b;
+    for (b = 0; b < size; ++b) {
+        dst[b] = src[b];
+    }
+}
+
 /* The model's pointers, n and limits (finite, lower < upper, rate_limit > 0). */
 static symgen_status_t check_model(const symgen_model_t *model)
 {
@@ -262,13 +278,20 @@ symgen_status_t symgen_playback_init(symgen_playback_t *pb, const symgen_model_t
         || !(SYMGEN_FABS((symgen_real)n_steps * dt - duration) <= SYMGEN_R(SYMGEN_DT_MULTIPLE_RTOL) * duration)) {
         return SYMGEN_ERR_RANGE;
     }
+    /* built in a zeroed local (its padding and the entries past n included) and copied out
+     * byte for byte, so that every byte of *pb is defined after init */
+    bytes_zero((unsigned char *)&p, sizeof p);
     p.magic = (uint32_t)SYMGEN_PLAYBACK_MAGIC;
     p.n = table->n;
     p.k = 0;
     p.n_steps = n_steps;
     p.integrator = (int32_t)integrator;
     p.model = model;
-    p.table = *table;
+    p.table.n = table->n;
+    p.table.num_knots = table->num_knots;
+    p.table.t = table->t;
+    p.table.theta = table->theta;
+    p.table.qdot = table->qdot;
     p.dt = dt;
     p.t = table->t[0];
     symgen_k_copy(4, quat0, p.quat);
@@ -278,7 +301,7 @@ symgen_status_t symgen_playback_init(symgen_playback_t *pb, const symgen_model_t
     if (st != SYMGEN_OK) {
         return SYMGEN_ERR_MODEL;
     }
-    *pb = p;
+    bytes_copy((const unsigned char *)&p, (unsigned char *)pb, sizeof p);
     return SYMGEN_OK;
 }
 

@@ -180,7 +180,10 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
     e[1] = SYMGEN_R(0.5) * (D[0 + 3 * 2] - D[2 + 3 * 0]);
     e[2] = SYMGEN_R(0.5) * (D[1 + 3 * 0] - D[0 + 3 * 1]);
     c = SYMGEN_R(0.5) * ((D[0] + D[4] + D[8]) - SYMGEN_R(1.0));
-    ne = SYMGEN_SQRT(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    if (!symgen_k_finite(3, e) || !SYMGEN_IS_FINITE(c)) {
+        return SYMGEN_ERR_NONFINITE; /* differences of finite entries of D overflowed */
+    }
+    ne = symgen_k_norm(3, e); /* scaled: no zero axis when the squares overflow */
     if (ne > SYMGEN_R(SYMGEN_AXIS_EPS)) {
         ang = SYMGEN_ATAN2(ne, c);
         ue[0] = e[0] / ne;
@@ -215,7 +218,7 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
         for (i = 0; i < 3; ++i) {
             ue[i] = m[i + 3 * jm] / sq;
         }
-        nu = SYMGEN_SQRT(ue[0] * ue[0] + ue[1] * ue[1] + ue[2] * ue[2]);
+        nu = symgen_k_norm(3, ue);
         for (i = 0; i < 3; ++i) {
             ue[i] = ue[i] / nu;
         }
@@ -223,6 +226,9 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
     }
     if (!symgen_k_finite(3, ue) || !SYMGEN_IS_FINITE(ang)) {
         return SYMGEN_ERR_NONFINITE;
+    }
+    if (!(SYMGEN_FABS(symgen_k_norm(3, ue) - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
+        return SYMGEN_ERR_RANGE; /* OK means a unit axis */
     }
     symgen_k_copy(3, ue, u);
     *phi = ang;

@@ -105,6 +105,7 @@ int main(void)
     test_planner();
     test_modes();
     test_abi();
+    test_adversarial();
     printf("%d passed, %d failed\n", g_passed, g_failed);
     return (g_failed == 0) ? 0 : 1;
 }

@@ -110,5 +110,6 @@ void test_planner(void);
 void test_planner_init(void);
 void test_modes(void);
 void test_abi(void);
+void test_adversarial(void);
 
 #endif /* TEST_UTIL_H */
