@@ -23,7 +23,8 @@
  *   [5] steps to attempt (at most 200)
  *   [6] flags: bit0 normalise quat0, bit1 normalise quat_base_target, bit2 build R_target
  *       from a normalised quaternion (4 values) instead of 9 raw values, bit3 NULL-argument
- *       checks, bit4 call observe and path between steps
+ *       checks, bit4 call observe and path between steps, bit5 re-initialise half-way from
+ *       the planner's own theta, quat and config (aliasing inputs; mode 1 + [7] % 5)
  *   [7] term index (mod the number of reals in symgen_terms_t) that a NaN/Inf fault hits
  * Values, in order: dt, t_f, t_s, lambda, epsilon, lambda_max, feedback_gain, p_target[3],
  * R_target (9, or 4 with flag bit2), quat_base_target[4], theta0[6], quat0[4], lower[6],
@@ -180,6 +181,34 @@ static void normalise(int n, symgen_real *q)
     }
 }
 
+/* Re-init from the planner's own theta, quat and config (aliasing inputs) with the mode
+ * switched to `mode`: the same status as a re-init from copies of those inputs, and on
+ * SYMGEN_OK the same bytes. Returns the planner's mode afterwards. */
+static int reinit_aliased(symgen_planner_t *pl, const symgen_model_t *model, int mode)
+{
+    static symgen_planner_t ref;
+    symgen_config_t c2 = pl->config;
+    symgen_real th[SYMGEN_MAX_N], q[4];
+    symgen_status_t st, st_ref;
+    const int old_mode = pl->config.mode;
+    c2.mode = mode;
+    memcpy(th, pl->theta, sizeof th);
+    memcpy(q, pl->quat, sizeof q);
+    memcpy(&ref, pl, sizeof ref);
+    st_ref = symgen_planner_init(&ref, model, &c2, th, q);
+    pl->config.mode = mode;
+    st = symgen_planner_init(pl, model, &pl->config, pl->theta, pl->quat);
+    check_status(st);
+    require(st == st_ref);
+    FZ_LOG(" reinit %d", (int)st);
+    if (st != SYMGEN_OK) {
+        pl->config.mode = old_mode; /* init left the rest of the planner as it was */
+        return old_mode;
+    }
+    require(memcmp(pl, &ref, sizeof ref) == 0);
+    return mode;
+}
+
 /* The task dimension of a mode id, from the runtime's mode table (0: no such mode). */
 static int mode_rows(int mode)
 {
@@ -326,8 +355,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     for (k = 0; k < steps; ++k) {
         symgen_step_info_t info;
         symgen_real before_theta[SYMGEN_MAX_N], before_quat[4];
-        const int32_t before_k = pl.k;
+        int32_t before_k;
         double norm;
+        if ((flags & 32) && (k == steps / 2)) {
+            cfg.mode = reinit_aliased(&pl, &model, 1 + (int)(h[7] % 5));
+        }
+        before_k = pl.k;
         memcpy(before_theta, pl.theta, sizeof before_theta);
         memcpy(before_quat, pl.quat, sizeof before_quat);
         if (flags & 16) {

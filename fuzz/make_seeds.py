@@ -90,6 +90,10 @@ def main() -> int:
     seeds["singular-exact"] = seed(sc, damping=3, theta0=[0.0] * 6, steps=10)
     seeds["singular-adaptive"] = seed(load_scenario("paper-4.3"), theta0=[0.0] * 6, steps=10)
     seeds["huge-target"] = seed(sc, override={7: tag(8)})
+    # re-init half-way from the planner's own state (flag bit5), mode 1 + fault_index % 5
+    seeds["reinit-alias-mode2"] = seed(sc, flags=0x30, steps=40, fault_index=1)
+    seeds["reinit-alias-4.5-rk4"] = seed(load_scenario("paper-4.5"), integrator=2, flags=0x20, steps=20,
+                                         fault_index=0)
     for k, v in seeds.items():
         (corpus / f"{k}.bin").write_bytes(v)
     print(f"{len(seeds)} seeds in {corpus}")
