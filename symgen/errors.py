@@ -3,8 +3,9 @@
 An invalid input file raises InputFileError (all problems found, each as FILE: FIELD: WHY);
 an output path that cannot be written as asked raises OutputPathError (nothing written).
 `read_input_text` reads an input file's text, turning an unreadable, binary or non-UTF-8
-file into the loader's InputFileError; `check_output_folder` checks an --out folder before
-anything is written.
+file into the loader's InputFileError; `parse_toml` turns invalid TOML into it; a `Checker`
+collects the (field, why) problems while a loader reads the values; `check_output_folder`
+checks an --out folder before anything is written.
 A command reports either as one line per problem on stderr, prefixed by its name, and
 returns its exit code: never a traceback.
 
@@ -16,9 +17,13 @@ returns its exit code: never a traceback.
 from __future__ import annotations
 
 import functools
+import math
 import os
 import sys
+import tomllib
 from pathlib import Path
+
+import numpy as np
 
 
 class InputFileError(ValueError):
@@ -62,6 +67,87 @@ def read_input_text(path, error=InputFileError) -> str:
     except UnicodeDecodeError as e:
         raise error(str(path), [("<file>", f"is not UTF-8 text (byte 0x{data[e.start]:02x} at offset {e.start}); "
                                            "save it as UTF-8")]) from None
+
+
+def shipped_names(folder: Path) -> list[str]:
+    """The names of the TOML files shipped in `folder` (robots/, scenarios/), sorted."""
+    return sorted(p.stem for p in Path(folder).glob("*.toml"))
+
+
+def resolve_input_path(name_or_path, folder: Path, what: str, error=InputFileError) -> Path:
+    """The input file a command-line argument names: a path when it ends in .toml, exists or
+    has a folder part, else the file NAME.toml shipped in `folder`. FileNotFoundError (naming
+    the file, or listing the shipped `what`s) when there is none; `error` for a folder."""
+    p = Path(name_or_path)
+    if p.suffix == ".toml" or p.exists() or len(p.parts) > 1:
+        if p.is_dir():
+            raise error(str(p), [("<file>", f"is a folder, not a {what} file")])
+        if not p.is_file():
+            raise FileNotFoundError(f"{what} file {p} does not exist")
+        return p
+    shipped = Path(folder) / f"{name_or_path}.toml"
+    if shipped.is_file():
+        return shipped
+    raise FileNotFoundError(f"no {what} named {name_or_path!r}; shipped {what}s: {', '.join(shipped_names(folder))}")
+
+
+def parse_toml(text: str, source: str, error=InputFileError) -> dict:
+    """The table TOML text `text` (of input file `source`) holds; `error(source, [("<toml>",
+    why)])` when it is not valid TOML."""
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise error(source, [("<toml>", f"not valid TOML: {e}")]) from None
+
+
+class Checker:
+    """Collects an input file's problems, (field, why) pairs, while a loader converts its raw
+    TOML values: each check returns the converted value, or None after recording why not (so
+    a loader reports every problem at once)."""
+
+    def __init__(self):
+        self.problems: list[tuple[str, str]] = []
+
+    def fail(self, fld: str, why: str):
+        self.problems.append((fld, why))
+        return None
+
+    def number(self, v, fld: str):
+        """A finite float from a TOML integer or float (not a bool)."""
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            return self.fail(fld, f"must be a number, got {v!r}")
+        if isinstance(v, int) and not -2**63 <= v < 2**63:  # TOML integers are 64-bit
+            return self.fail(fld, "must be finite, got an integer out of the 64-bit range")
+        if not math.isfinite(v):
+            return self.fail(fld, f"must be finite, got {v!r}")
+        return float(v)
+
+    def positive(self, v, fld: str):
+        x = self.number(v, fld)
+        if x is not None and x <= 0:
+            return self.fail(fld, f"must be > 0, got {x!r}")
+        return x
+
+    def integer(self, v, fld: str, lo: int, hi: int):
+        if isinstance(v, bool) or not isinstance(v, int):
+            return self.fail(fld, f"must be an integer, got {v!r}")
+        if not lo <= v <= hi:
+            return self.fail(fld, f"must be in {lo}..{hi}, got {v!r}")
+        return v
+
+    def vector(self, v, fld: str, length: int = 3):
+        """A numpy array of `length` numbers from a TOML list."""
+        if not isinstance(v, list):
+            return self.fail(fld, f"must be a list of {length} numbers, got {v!r}")
+        if len(v) != length:
+            return self.fail(fld, f"must have {length} entries, got {len(v)}")
+        vals = [self.number(x, f"{fld}[{i}]") for i, x in enumerate(v)]
+        return None if any(x is None for x in vals) else np.array(vals)
+
+    def choice(self, v, fld: str, options):
+        if v not in options:
+            return self.fail(fld, f"must be one of {', '.join(repr(o) for o in options)}, got {v!r}")
+        return v
 
 
 def check_output_folder(path, option: str = "--out") -> Path:

@@ -16,13 +16,12 @@ from __future__ import annotations
 import hashlib
 import math
 import re
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .errors import InputFileError, read_input_text
+from .errors import Checker, InputFileError, parse_toml, read_input_text, resolve_input_path, shipped_names
 from . import joints
 from .joints import JointKind, joint_kind, kinds_of
 from .rotations import ELEMENTARY
@@ -123,15 +122,9 @@ class Robot:
 # --------------------------------------------------------------------------- validation
 
 
-class _Checker:
-    """Collects problems while converting raw TOML values into numpy data."""
-
-    def __init__(self):
-        self.problems: list[tuple[str, str]] = []
-
-    def fail(self, fld: str, why: str):
-        self.problems.append((fld, why))
-        return None
+class _Checker(Checker):
+    """Collects problems while converting raw TOML values into numpy data (the number,
+    vector and positive checks are symgen.errors.Checker's)."""
 
     def keys(self, table, allowed: set, required: set, where: str):
         if not isinstance(table, dict):
@@ -141,29 +134,6 @@ class _Checker:
         for k in sorted(required - set(table)):
             self.fail(f"{where}.{k}" if where else k, "missing field")
         return table
-
-    def number(self, v, fld: str):
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            return self.fail(fld, f"must be a number, got {v!r}")
-        if isinstance(v, int) and not -2**63 <= v < 2**63:  # TOML integers are 64-bit
-            return self.fail(fld, "must be finite, got an integer out of the 64-bit range")
-        if not math.isfinite(v):
-            return self.fail(fld, f"must be finite, got {v!r}")
-        return float(v)
-
-    def vector(self, v, fld: str, length: int = 3):
-        if not isinstance(v, list):
-            return self.fail(fld, f"must be a list of {length} numbers, got {v!r}")
-        if len(v) != length:
-            return self.fail(fld, f"must have {length} entries, got {len(v)}")
-        vals = [self.number(x, f"{fld}[{i}]") for i, x in enumerate(v)]
-        return None if any(x is None for x in vals) else np.array(vals)
-
-    def positive(self, v, fld: str):
-        x = self.number(v, fld)
-        if x is not None and x <= 0:
-            return self.fail(fld, f"must be > 0, got {x!r}")
-        return x
 
     def inertia(self, v, fld: str):
         if not isinstance(v, dict):
@@ -332,29 +302,16 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
 
 
 def parse_robot_text(text: str, source: str = "<string>") -> Robot:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise RobotError(source, [("<toml>", f"not valid TOML: {e}")]) from None
+    data = parse_toml(text, source, RobotError)
     return _parse(data, source, hashlib.sha256(text.encode()).hexdigest())
 
 
 def available_robots() -> list[str]:
-    return sorted(p.stem for p in ROBOTS_DIR.glob("*.toml"))
+    return shipped_names(ROBOTS_DIR)
 
 
 def resolve_robot_path(name_or_path: str | Path) -> Path:
-    p = Path(name_or_path)
-    if p.suffix == ".toml" or p.exists():
-        if p.is_dir():
-            raise RobotError(str(p), [("<file>", "is a folder, not a robot file")])
-        if not p.is_file():
-            raise FileNotFoundError(f"robot file {p} does not exist")
-        return p
-    shipped = ROBOTS_DIR / f"{name_or_path}.toml"
-    if shipped.is_file():
-        return shipped
-    raise FileNotFoundError(f"no robot named {name_or_path!r}; shipped robots: {', '.join(available_robots())}")
+    return resolve_input_path(name_or_path, ROBOTS_DIR, "robot", RobotError)
 
 
 def load_robot(name_or_path: str | Path = "xu2008") -> Robot:
