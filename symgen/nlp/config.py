@@ -35,12 +35,12 @@ planner part of the file must be mode 1 (the NLP reaches the full end-effector p
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from ..errors import Checker, parse_toml, read_input_text
 from ..planning.scenario import Scenario, ScenarioError, parse_scenario, resolve_scenario_path
 from ..rotations import euler_zyx_deg_to_quat
 
@@ -48,6 +48,11 @@ PROBLEMS = ("pose+base", "min-disturbance", "track")
 PRESOLVES = ("integral", "none")
 DEVIATIONS = ("max", "integral", "rate")
 WARM_STARTS = ("dls", "interpolate")
+CHOICES = {"deviation": DEVIATIONS, "presolve": PRESOLVES, "warm_start": WARM_STARTS}  # [nlp] key -> options
+INTEGER_RANGES = {  # [nlp] key -> (lowest, highest)
+    "intervals": (2, 2000), "rk4_substeps": (1, 50), "tube_points": (1, 100),
+    "verify_substeps": (10, 10000), "max_iter": (1, 100000),
+}
 
 NLP_KEYS = {
     "problem", "intervals", "rk4_substeps", "base_target_euler_zyx_deg", "deviation",
@@ -100,109 +105,61 @@ class NLPScenario:
         return self.scenario.name
 
 
-def _number(c, v, fld):
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        return c.append((fld, f"must be a number, got {v!r}"))
-    if not math.isfinite(v):
-        return c.append((fld, f"must be finite, got {v!r}"))
-    return float(v)
-
-
-def _integer(c, v, fld, lo, hi):
-    if isinstance(v, bool) or not isinstance(v, int):
-        return c.append((fld, f"must be an integer, got {v!r}"))
-    if not lo <= v <= hi:
-        return c.append((fld, f"must be in {lo}..{hi}, got {v!r}"))
-    return v
-
-
-def _positive(c, v, fld):
-    x = _number(c, v, fld)
-    if x is not None and x <= 0:
-        return c.append((fld, f"must be > 0, got {x!r}"))
-    return x
-
-
 def parse_nlp_table(t, n: int, kinds) -> tuple[dict, list]:
     """Validate the [nlp] table; returns (keyword arguments of NLPOptions, problems).
     `kinds`: the robot's joint kinds (symgen.joints), whose display units the table's joint
     values are written in (deg for revolute joints, m for prismatic)."""
-    c: list[tuple[str, str]] = []
+    c = Checker()
     if not isinstance(t, dict):
         return {}, [("nlp", f"must be a table [nlp], got {type(t).__name__}")]
     for k in sorted(set(t) - NLP_KEYS):
-        c.append((f"nlp.{k}", f"unknown field (allowed: {', '.join(sorted(NLP_KEYS))})"))
+        c.fail(f"nlp.{k}", f"unknown field (allowed: {', '.join(sorted(NLP_KEYS))})")
     kw: dict = {}
-    problem = t.get("problem")
     if "problem" not in t:
-        c.append(("nlp.problem", f"missing field ({', '.join(PROBLEMS)})"))
-    elif problem not in PROBLEMS:
-        c.append(("nlp.problem", f"must be one of {', '.join(repr(p) for p in PROBLEMS)}, got {problem!r}"))
-        problem = None
+        problem = c.fail("nlp.problem", f"missing field ({', '.join(PROBLEMS)})")
+    else:
+        problem = c.choice(t["problem"], "nlp.problem", PROBLEMS)
     kw["problem"] = problem
     if problem is not None:
         for k, users in ONLY_FOR.items():
             if k in t and problem not in users:
-                c.append((f"nlp.{k}", f"only used by problem {' / '.join(users)}, not {problem!r}: remove it"))
+                c.fail(f"nlp.{k}", f"only used by problem {' / '.join(users)}, not {problem!r}: remove it")
         if problem == "pose+base" and "base_target_euler_zyx_deg" not in t:
-            c.append(("nlp.base_target_euler_zyx_deg", "problem 'pose+base' needs the final base attitude"))
-    if "intervals" in t:
-        kw["intervals"] = _integer(c, t["intervals"], "nlp.intervals", 2, 2000)
-    if "rk4_substeps" in t:
-        kw["rk4_substeps"] = _integer(c, t["rk4_substeps"], "nlp.rk4_substeps", 1, 50)
-    if "tube_points" in t:
-        kw["tube_points"] = _integer(c, t["tube_points"], "nlp.tube_points", 1, 100)
-    if "verify_substeps" in t:
-        kw["verify_substeps"] = _integer(c, t["verify_substeps"], "nlp.verify_substeps", 10, 10000)
-    if "max_iter" in t:
-        kw["max_iter"] = _integer(c, t["max_iter"], "nlp.max_iter", 1, 100000)
+            c.fail("nlp.base_target_euler_zyx_deg", "problem 'pose+base' needs the final base attitude")
+    for k, (lo, hi) in INTEGER_RANGES.items():
+        if k in t:
+            kw[k] = c.integer(t[k], f"nlp.{k}", lo, hi)
     if "base_target_euler_zyx_deg" in t:
-        v = t["base_target_euler_zyx_deg"]
-        if not isinstance(v, list) or len(v) != 3:
-            c.append(("nlp.base_target_euler_zyx_deg", f"must be a list of 3 numbers, got {v!r}"))
-        else:
-            vals = [_number(c, x, f"nlp.base_target_euler_zyx_deg[{i}]") for i, x in enumerate(v)]
-            if all(x is not None for x in vals):
-                kw["quat_base_target"] = euler_zyx_deg_to_quat(np.array(vals))
-    if "deviation" in t:
-        if t["deviation"] not in DEVIATIONS:
-            c.append(("nlp.deviation", f"must be one of {', '.join(repr(d) for d in DEVIATIONS)}, got {t['deviation']!r}"))
-        else:
-            kw["deviation"] = t["deviation"]
-    if "presolve" in t:
-        if t["presolve"] not in PRESOLVES:
-            c.append(("nlp.presolve", f"must be one of {', '.join(repr(d) for d in PRESOLVES)}, got {t['presolve']!r}"))
-        else:
-            kw["presolve"] = t["presolve"]
-    if "warm_start" in t:
-        if t["warm_start"] not in WARM_STARTS:
-            c.append(("nlp.warm_start", f"must be one of {', '.join(repr(d) for d in WARM_STARTS)}, got {t['warm_start']!r}"))
-        else:
-            kw["warm_start"] = t["warm_start"]
+        v = c.vector(t["base_target_euler_zyx_deg"], "nlp.base_target_euler_zyx_deg")
+        if v is not None:
+            kw["quat_base_target"] = euler_zyx_deg_to_quat(v)
+    for k, options in CHOICES.items():
+        if k in t:
+            kw[k] = c.choice(t[k], f"nlp.{k}", options)
     if "smooth_weight" in t:
-        x = _number(c, t["smooth_weight"], "nlp.smooth_weight")
+        x = c.number(t["smooth_weight"], "nlp.smooth_weight")
         if x is not None and x < 0:
-            x = c.append(("nlp.smooth_weight", f"must be >= 0, got {x!r}"))
+            x = c.fail("nlp.smooth_weight", f"must be >= 0, got {x!r}")
         kw["smooth_weight"] = x
     for k in ("position_tolerance", "rate_limit_scale", "tol", "max_wall_time", "verify_position_tol",
               "verify_orientation_tol_deg"):
         if k in t:
-            kw[k] = _positive(c, t[k], f"nlp.{k}")
+            kw[k] = c.positive(t[k], f"nlp.{k}")
     if "orientation_tolerance_deg" in t:
-        x = _positive(c, t["orientation_tolerance_deg"], "nlp.orientation_tolerance_deg")
+        x = c.positive(t["orientation_tolerance_deg"], "nlp.orientation_tolerance_deg")
         if x is not None and x >= 90:
-            x = c.append(("nlp.orientation_tolerance_deg", f"must be < 90, got {x!r}"))
+            x = c.fail("nlp.orientation_tolerance_deg", f"must be < 90, got {x!r}")
         kw["orientation_tolerance"] = None if x is None else math.radians(x)
     if "accel_limit_deg_s2" in t:
         v = t["accel_limit_deg_s2"]
         vals = v if isinstance(v, list) else [v] * n
         if len(vals) != n:
-            c.append(("nlp.accel_limit_deg_s2", f"must be a number or a list of {n} numbers, got {v!r}"))
+            c.fail("nlp.accel_limit_deg_s2", f"must be a number or a list of {n} numbers, got {v!r}")
         else:
-            xs = [_positive(c, x, f"nlp.accel_limit_deg_s2[{i}]") for i, x in enumerate(vals)]
+            xs = [c.positive(x, f"nlp.accel_limit_deg_s2[{i}]") for i, x in enumerate(vals)]
             if all(x is not None for x in xs):
                 kw["accel_limit"] = np.array([k.from_display(float(x)) for k, x in zip(kinds, xs)])
-    return {k: v for k, v in kw.items() if v is not None}, c
+    return {k: v for k, v in kw.items() if v is not None}, c.problems
 
 
 def parse_nlp_scenario(data: dict, source: str, base_dir: Path) -> NLPScenario:
@@ -235,14 +192,10 @@ def parse_nlp_scenario(data: dict, source: str, base_dir: Path) -> NLPScenario:
 
 
 def parse_nlp_scenario_text(text: str, source: str = "<string>", base_dir: str | Path = ".") -> NLPScenario:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ScenarioError(source, [("<toml>", f"not valid TOML: {e}")]) from None
-    return parse_nlp_scenario(data, source, Path(base_dir))
+    return parse_nlp_scenario(parse_toml(text, source, ScenarioError), source, Path(base_dir))
 
 
 def load_nlp_scenario(name_or_path: str | Path) -> NLPScenario:
     """Load an NLP scenario by shipped name (symgen/scenarios/NAME.toml) or TOML path."""
     path = resolve_scenario_path(name_or_path)
-    return parse_nlp_scenario_text(path.read_text(), str(path), path.resolve().parent)
+    return parse_nlp_scenario_text(read_input_text(path, ScenarioError), str(path), path.resolve().parent)
