@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import runlog
-from ..errors import InputFileError
+from ..errors import reports_errors
 from ..joints import display_scales
 from ..planning.output import write_summary, write_trajectory_csv
 from ..planning.scenario import available_scenarios
@@ -101,16 +101,13 @@ def write_runlog(path: Path, nsc, res) -> Path:
                        dt=ver["dt_s"], status=res.status.name, status_code=int(res.status))
 
 
+@reports_errors("symgen optimize", code=2)
 def run(args) -> int:
-    try:
-        nsc = load_nlp_scenario(args.scenario)
-        warm = None
-        if getattr(args, "warm_start", None) is not None:
-            warm = runlog.load(args.warm_start)
-        res = optimize(nsc, verbose=args.verbose, planned=warm)
-    except (InputFileError, FileNotFoundError) as e:
-        print(f"symgen optimize: {e}", file=sys.stderr)
-        return 2
+    nsc = load_nlp_scenario(args.scenario)
+    warm = None
+    if getattr(args, "warm_start", None) is not None:
+        warm = runlog.load(args.warm_start)
+    res = optimize(nsc, verbose=args.verbose, planned=warm)
     if getattr(args, "c_playback", False) and res.solution is not None and res.log is not None:
         res.summary["c_playback"] = c_playback(nsc, res, args.build_dir, args.generated_dir)
     out = Path(args.out)

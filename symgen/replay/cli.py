@@ -11,6 +11,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from ..errors import REPORTED, reports_errors
 from .interp import KINDS
 from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
 
@@ -56,8 +57,8 @@ def _fmt(v):
     return "-" if v is None or v == "" else str(v)
 
 
+@reports_errors("symgen simulate", code=2, errors=REPORTED + (ValueError,))
 def run(args) -> int:
-    from ..errors import InputFileError
     from . import replay_runlog
 
     try:
@@ -67,15 +68,10 @@ def run(args) -> int:
         return 2
 
     if not args.physics_dt > 0:
-        print("symgen simulate: --physics-dt must be > 0", file=sys.stderr)
-        return 2
-    try:
-        res = replay_runlog(args.runlog, args.out, robot=args.robot, figures=not args.no_figures,
-                            physics_dt=args.physics_dt, kp=args.kp, kd=args.kd, interpolation=args.interpolation,
-                            integrator=args.integrator)
-    except (InputFileError, FileNotFoundError, ValueError) as e:
-        print(f"symgen simulate: {e}", file=sys.stderr)
-        return 2
+        raise ValueError("--physics-dt must be > 0")
+    res = replay_runlog(args.runlog, args.out, robot=args.robot, figures=not args.no_figures,
+                        physics_dt=args.physics_dt, kp=args.kp, kd=args.kd, interpolation=args.interpolation,
+                        integrator=args.integrator)
     for key, label in PRINTED:
         print(f"{label:42s} {_fmt(res.summary.get(key))}")
     print("wrote " + ", ".join(str(p) for p in res.written))
