@@ -1,8 +1,9 @@
-"""Helpers shared by the reference-comparison tests: the relative error measure, the test
-robots and random states."""
+"""Helpers shared by the reference-comparison tests: the relative error measure and the
+worst-error record, the test robots and random states."""
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 
@@ -22,6 +23,40 @@ def rel_err(a, b) -> float:
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     assert a.shape == b.shape, (a.shape, b.shape)
     return float(np.abs(a - b).max() / max(1.0, np.abs(b).max()))
+
+
+FK_TERMS = ("r_0", "R_0", "r", "p_e", "R_e")  # the model's fk outputs a reference gives too
+
+
+class WorstErrors:
+    """The largest error per compared quantity over one robot's states, against a reference."""
+
+    def __init__(self, rid: str):
+        self.rid = rid
+        self.worst: dict[str, float] = {}
+
+    def note(self, name: str, err: float):
+        self.worst[name] = max(self.worst.get(name, 0.0), err)
+
+    def check(self, name: str, a, b):
+        """Record rel_err(a, b), b the reference."""
+        self.note(name, rel_err(a, b))
+
+    def check_model(self, model, q, th, ref, names=FK_TERMS + ("Jg", "Jlm_v", "Jlm_w")):
+        """The model's quantities `names` at (q, th) against ref[name]: the fk outputs
+        (FK_TERMS) from model.fk, the others from the model function of that name."""
+        fk = model.fk(quat=q, theta=th)
+        for name in names:
+            a = np.array(fk[name] if name in FK_TERMS else getattr(model, name)(q, th))
+            b = np.asarray(ref[name])
+            self.check(name, a.ravel() if b.ndim == 1 else a, b)
+
+    def assert_within(self, tol: float, tols: dict | None = None):
+        """Print the worst errors; fail naming each above its bound (tols[name], else tol)."""
+        tols = tols or {}
+        print(f"\n{self.rid}: worst " + ", ".join(f"{k}={v:.2e}" for k, v in self.worst.items()))
+        bad = {k: v for k, v in self.worst.items() if not v <= tols.get(k, tol)}
+        assert not bad, f"{self.rid}: above tolerance {tol} (or its own bound {tols}): {bad}"
 
 
 def make_robot(n, prismatic, seed):
@@ -52,41 +87,6 @@ def random_states(robot, count, seed, rates: bool = False):
         yield (q, th, rng.uniform(-1.0, 1.0, robot.n)) if rates else (q, th)
 
 
-# A small valid robot: one revolute and one prismatic link, every optional field used.
+# A small valid robot file: one revolute and one prismatic link, every optional field used.
 # Each line that a test edits is unique in this text (tests/test_robot_file.py).
-TWO_LINK_ROBOT = """\
-name = "testbot"
-description = "two-link test robot"
-
-[base]
-mass = 100.0
-inertia = { ixx = 10.0, iyy = 11.0, izz = 12.0, ixy = 0.1, ixz = 0.0, iyz = 0.0 }
-b = [0.5, 0.0, 0.2]
-
-[[link]]
-name = "L1"
-joint = "revolute"
-axis = [0.0, 0.0, 1.0]
-rotation = "Rx(90)"
-mass = 5.0
-inertia = { ixx = 0.2, iyy = 0.2, izz = 0.1, ixy = 0.0, ixz = 0.0, iyz = 0.0 }
-a = [0.0, 0.0, 0.1]
-b = [0.0, 0.0, 0.15]
-limits = [-180.0, 180.0]
-rate_limit = 10.0
-
-[[link]]
-name = "L2"
-joint = "prismatic"
-axis = [1.0, 0.0, 0.0]
-rotation = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
-mass = 2.0
-inertia = { ixx = 0.05, iyy = 0.06, izz = 0.07, ixy = 0.0, ixz = 0.0, iyz = 0.0 }
-a = [0.1, 0.0, 0.0]
-b = [0.2, 0.0, 0.0]
-limits = [-0.3, 0.4]
-rate_limit = 0.05
-
-[end_effector]
-rotation = "Rz(90) Rx(-90)"
-"""
+TWO_LINK_ROBOT = (Path(__file__).parent / "data" / "two_link_robot.toml").read_text()

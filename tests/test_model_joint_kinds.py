@@ -46,13 +46,9 @@ ALLOWED = {
 NOT_JOINT_UNITS = {
     "nlp/problem.py": "Z-Y-X Euler angles of the base attitude, in deg",
 }
-# Modules other helpers of issue 10 are converting at the same time (planning/, replay/, nlp/):
-# known exceptions for the lead to remove as those branches land. A listed file that is
-# clean fails the test too, so that the list only shrinks.
-KNOWN_EXCEPTIONS = {
-    "nlp/config.py", "nlp/optimize.py",
-    "replay/compare.py", "replay/trajectory.py",
-}
+# Modules still being converted by other helpers of issue 10 (none left since the runlog
+# branch landed). A listed file that is clean fails the test too, so that the list only shrinks.
+KNOWN_EXCEPTIONS: set[str] = set()
 
 
 def _code_and_strings(src: str):

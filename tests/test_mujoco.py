@@ -17,7 +17,7 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 
 import symgen  # noqa: E402
-from _helpers import ROBOTS, make_robot, rel_err, random_states  # noqa: E402
+from _helpers import ROBOTS, WorstErrors, make_robot, rel_err, random_states  # noqa: E402
 from symgen.random_robot import random_robot_file  # noqa: E402
 from symgen.mjcf import BASE_BODY, EE_SITE, FREE_JOINT, joint_name, link_body, robot_to_mjcf  # noqa: E402
 from symgen.reference.mujoco_model import MujocoReference  # noqa: E402
@@ -87,33 +87,17 @@ def test_agrees_with_mujoco(rid, n, prismatic, seed):
     robot = make_robot(n, prismatic, seed)
     model = symgen.build(robot)
     ref = MujocoReference(robot)
-    worst: dict[str, float] = {}
-
-    def check(name, a, b):
-        worst[name] = max(worst.get(name, 0.0), rel_err(a, b))
-
+    worst = WorstErrors(rid)
     for q, th, qd in random_states(robot, N_STATES, 2000 + (seed or 0), rates=True):
         s = ref.evaluate(q, th)
         assert np.abs(s["com"]).max() < COM_ABS_TOL, s["com"]
-        fk = model.fk(quat=q, theta=th)
-        check("r_0", np.array(fk["r_0"]).ravel(), s["r_0"])
-        check("R_0", np.array(fk["R_0"]), s["R_0"])
-        check("r", np.array(fk["r"]), s["r"])
-        check("p_e", np.array(fk["p_e"]).ravel(), s["p_e"])
-        check("R_e", np.array(fk["R_e"]), s["R_e"])
-        check("Jg", np.array(model.Jg(q, th)), s["Jg"])
-        Jlm_v, Jlm_w = np.array(model.Jlm_v(q, th)), np.array(model.Jlm_w(q, th))
-        check("Jlm_v", Jlm_v, s["Jlm_v"])
-        check("Jlm_w", Jlm_w, s["Jlm_w"])
-
-        base6 = ref.base_qvel(Jlm_v @ qd, Jlm_w @ qd)  # [v_0 world; A_0^T w_0]
+        worst.check_model(model, q, th, s)
+        v0, w0 = np.array(model.Jlm_v(q, th)) @ qd, np.array(model.Jlm_w(q, th)) @ qd  # the model's, not MuJoCo's
+        base6 = ref.base_qvel(v0, w0)  # [v_0 world; A_0^T w_0]
         mp, ml, _ = momentum_measure(ref, q, th, base6, qd)
-        worst["P"] = max(worst.get("P", 0.0), mp)
-        worst["L"] = max(worst.get("L", 0.0), ml)
-    print(f"\n{rid}: worst " + ", ".join(f"{k}={v:.2e}" for k, v in worst.items()))
-    tol = {"P": MOMENTUM_REL_TOL, "L": MOMENTUM_REL_TOL}
-    bad = {k: v for k, v in worst.items() if not v <= tol.get(k, REL_TOL)}
-    assert not bad, f"{rid}: above tolerance: {bad}"
+        worst.note("P", mp)
+        worst.note("L", ml)
+    worst.assert_within(REL_TOL, {"P": MOMENTUM_REL_TOL, "L": MOMENTUM_REL_TOL})
 
 
 def test_mjcf_reproduces_xu2008_numbers():

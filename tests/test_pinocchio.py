@@ -16,7 +16,7 @@ import pytest
 pin = pytest.importorskip("pinocchio")
 
 import symgen  # noqa: E402
-from _helpers import ROBOTS, make_robot, rel_err, random_states  # noqa: E402
+from _helpers import FK_TERMS, ROBOTS, WorstErrors, make_robot, rel_err, random_states  # noqa: E402
 from symgen.random_robot import random_robot_file  # noqa: E402
 from symgen.reference.pinocchio_model import PinocchioReference  # noqa: E402
 
@@ -41,6 +41,10 @@ def test_reference_detects_a_wrong_model():
     s = ref.evaluate(q, th)
     assert rel_err(np.array(model.Jg(q, th)), s.Jg) > 1e-4
     assert rel_err(np.array(model.Hs(q, th)), s.Hs) > 1e-4
+    worst = WorstErrors("xu2008 with a heavier link")  # and the record test_agrees_with_pinocchio keeps fails
+    worst.check_model(model, q, th, vars(s), FK_TERMS + ("Hs", "Jg"))
+    with pytest.raises(AssertionError, match="'Jg'"):
+        worst.assert_within(REL_TOL)
 
 
 @pytest.mark.parametrize("rid,n,prismatic,seed", ROBOTS, ids=[r[0] for r in ROBOTS])
@@ -48,30 +52,13 @@ def test_agrees_with_pinocchio(rid, n, prismatic, seed):
     robot = make_robot(n, prismatic, seed)
     model = symgen.build(robot)
     ref = PinocchioReference(robot)
-    worst: dict[str, float] = {}
-
-    def check(name, a, b):
-        worst[name] = max(worst.get(name, 0.0), rel_err(a, b))
-
+    worst = WorstErrors(rid)
     for q, th in random_states(robot, N_STATES, 1000 + (seed or 0)):
         s = ref.evaluate(q, th)
         assert np.abs(s.com).max() < COM_ABS_TOL, s.com
-        fk = model.fk(quat=q, theta=th)
-        check("r_0", np.array(fk["r_0"]).ravel(), s.r_0)
-        check("R_0", np.array(fk["R_0"]), s.R_0)
-        check("r", np.array(fk["r"]), s.r)
-        check("p_e", np.array(fk["p_e"]).ravel(), s.p_e)
-        check("R_e", np.array(fk["R_e"]), s.R_e)
-        Hs = np.array(model.Hs(q, th))
-        check("Hs", Hs, s.Hs)
-        check("Hs_ccrba", Hs, s.Hs_ccrba)
-        check("H", np.array(model.H(q, th)), s.H)
-        check("Jg", np.array(model.Jg(q, th)), s.Jg)
-        check("Jlm_v", np.array(model.Jlm_v(q, th)), s.Jlm_v)
-        check("Jlm_w", np.array(model.Jlm_w(q, th)), s.Jlm_w)
+        worst.check_model(model, q, th, vars(s), FK_TERMS + ("Hs", "H", "Jg", "Jlm_v", "Jlm_w"))
+        worst.check("Hs_ccrba", np.array(model.Hs(q, th)), s.Hs_ccrba)
         st = model.step(quat=q, theta=th)  # the planner's one-call function, same quantities
-        check("step", np.concatenate([np.array(st[k]).ravel() for k in ("Hs", "H", "Jg", "Jlm_w", "p_e", "R_e", "r_0")]),
-              np.concatenate([x.ravel() for x in (s.Hs, s.H, s.Jg, s.Jlm_w, s.p_e, s.R_e, s.r_0)]))
-    print(f"\n{rid}: worst rel_err " + ", ".join(f"{k}={v:.2e}" for k, v in worst.items()))
-    bad = {k: v for k, v in worst.items() if not v <= REL_TOL}
-    assert not bad, f"{rid}: rel_err above {REL_TOL}: {bad}"
+        worst.check("step", np.concatenate([np.array(st[k]).ravel() for k in ("Hs", "H", "Jg", "Jlm_w", "p_e", "R_e", "r_0")]),
+                    np.concatenate([x.ravel() for x in (s.Hs, s.H, s.Jg, s.Jlm_w, s.p_e, s.R_e, s.r_0)]))
+    worst.assert_within(REL_TOL)
