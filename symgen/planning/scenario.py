@@ -10,14 +10,13 @@ pose of the robot: a `position_displacement` is added to p_e(theta_0, base_0), a
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from ..model import Model, build
-from ..errors import InputFileError, read_input_text
+from ..errors import Checker, InputFileError, parse_toml, read_input_text, resolve_input_path, shipped_names
 from ..joints import display_scales
 from ..robot import ROBOTS_DIR, Robot, RobotError, available_robots, load_robot
 from ..rotations import euler_zyx_deg_to_quat, euler_zyx_to_matrix
@@ -113,14 +112,7 @@ class Scenario:
         return self.mode_info.steers_base
 
 
-class _Checker:
-    def __init__(self):
-        self.problems: list[tuple[str, str]] = []
-
-    def fail(self, fld: str, why: str):
-        self.problems.append((fld, why))
-        return None
-
+class _Checker(Checker):
     def table(self, data: dict, key: str, allowed: set, required: set):
         if key not in data:
             return self.fail(key, "missing table")
@@ -133,26 +125,6 @@ class _Checker:
             self.fail(f"{key}.{k}", "missing field")
         return t
 
-    def number(self, v, fld: str):
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            return self.fail(fld, f"must be a number, got {v!r}")
-        if not math.isfinite(v):
-            return self.fail(fld, f"must be finite, got {v!r}")
-        return float(v)
-
-    def vector(self, v, fld: str, length: int):
-        if not isinstance(v, list):
-            return self.fail(fld, f"must be a list of {length} numbers, got {v!r}")
-        if len(v) != length:
-            return self.fail(fld, f"must have {length} entries, got {len(v)}")
-        vals = [self.number(x, f"{fld}[{i}]") for i, x in enumerate(v)]
-        return None if any(x is None for x in vals) else np.array(vals)
-
-    def choice(self, v, fld: str, options):
-        if v not in options:
-            return self.fail(fld, f"must be one of {', '.join(repr(o) for o in options)}, got {v!r}")
-        return v
-
 
 def run_log_bytes(steps: float, robot: Robot | None) -> float:
     """About how many bytes the run log of `steps` steps needs (float64 rows: t, status,
@@ -162,21 +134,11 @@ def run_log_bytes(steps: float, robot: Robot | None) -> float:
 
 
 def available_scenarios() -> list[str]:
-    return sorted(p.stem for p in SCENARIOS_DIR.glob("*.toml"))
+    return shipped_names(SCENARIOS_DIR)
 
 
 def resolve_scenario_path(name_or_path: str | Path) -> Path:
-    p = Path(name_or_path)
-    if p.suffix == ".toml" or p.is_file() or len(p.parts) > 1:
-        if not p.is_file():
-            raise FileNotFoundError(f"scenario file {p} does not exist")
-        return p
-    shipped = SCENARIOS_DIR / f"{name_or_path}.toml"
-    if shipped.is_file():
-        return shipped
-    raise FileNotFoundError(
-        f"no scenario named {name_or_path!r}; shipped scenarios: {', '.join(available_scenarios())}"
-    )
+    return resolve_input_path(name_or_path, SCENARIOS_DIR, "scenario", ScenarioError)
 
 
 def _resolve_robot(value: str, scenario_dir: Path, c: _Checker) -> Robot | None:
@@ -359,11 +321,7 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
 
 
 def parse_scenario_text(text: str, source: str = "<string>", base_dir: str | Path = ".") -> Scenario:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as e:
-        raise ScenarioError(source, [("<toml>", f"not valid TOML: {e}")]) from None
-    return parse_scenario(data, source, Path(base_dir))
+    return parse_scenario(parse_toml(text, source, ScenarioError), source, Path(base_dir))
 
 
 def load_scenario(name_or_path: str | Path) -> Scenario:
