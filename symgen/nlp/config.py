@@ -123,8 +123,10 @@ def _positive(c, v, fld):
     return x
 
 
-def parse_nlp_table(t, n: int, revolute: np.ndarray) -> tuple[dict, list]:
-    """Validate the [nlp] table; returns (keyword arguments of NLPOptions, problems)."""
+def parse_nlp_table(t, n: int, kinds) -> tuple[dict, list]:
+    """Validate the [nlp] table; returns (keyword arguments of NLPOptions, problems).
+    `kinds`: the robot's joint kinds (symgen.joints), whose display units the table's joint
+    values are written in (deg for revolute joints, m for prismatic)."""
     c: list[tuple[str, str]] = []
     if not isinstance(t, dict):
         return {}, [("nlp", f"must be a table [nlp], got {type(t).__name__}")]
@@ -199,7 +201,7 @@ def parse_nlp_table(t, n: int, revolute: np.ndarray) -> tuple[dict, list]:
         else:
             xs = [_positive(c, x, f"nlp.accel_limit_deg_s2[{i}]") for i, x in enumerate(vals)]
             if all(x is not None for x in xs):
-                kw["accel_limit"] = np.where(revolute, np.radians(xs), np.array(xs, dtype=float))
+                kw["accel_limit"] = np.array([k.from_display(float(x)) for k, x in zip(kinds, xs)])
     return {k: v for k, v in kw.items() if v is not None}, c
 
 
@@ -217,8 +219,7 @@ def parse_nlp_scenario(data: dict, source: str, base_dir: Path) -> NLPScenario:
         raise ScenarioError(source, problems)
     if scenario is not None:
         robot = scenario.robot
-        revolute = np.array([l.joint == "revolute" for l in robot.links])
-        kw, more = parse_nlp_table(nlp_table, robot.n, revolute)
+        kw, more = parse_nlp_table(nlp_table, robot.n, robot.joint_kinds)
         problems.extend(more)
         if scenario.mode != 1:
             problems.append(("mode", "an NLP scenario's planner part is the DLS warm start and must be mode 1 "
