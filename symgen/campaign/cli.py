@@ -1,0 +1,76 @@
+"""`symgen campaign`: run (or resume) a Monte Carlo campaign on Dask (docs/campaign.md)."""
+from __future__ import annotations
+
+import dataclasses
+import sys
+from pathlib import Path
+
+from ..errors import InputFileError
+
+
+def add_arguments(p):
+    p.add_argument("--config", required=True, metavar="NAME_OR_FILE",
+                   help="a shipped campaign (symgen/campaigns/NAME.toml) or a campaign TOML file")
+    p.add_argument("--out", required=True, type=Path,
+                   help="output folder: new, empty, or one this campaign wrote (then it resumes)")
+    p.add_argument("--runs", type=int, default=None, help="number of runs (default: the config's `runs`)")
+    p.add_argument("--seed", type=int, default=None, help="campaign seed (default: the config's `seed`)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--workers", type=int, default=2,
+                   help="worker processes of the LocalCluster started here (default 2; 0: run serially, no Dask)")
+    g.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help="run on an existing Dask cluster (its workers need symgen importable)")
+    p.add_argument("--batch-size", type=int, default=None,
+                   help="runs per Dask task (default: the config's batch_size, else automatic)")
+    p.add_argument("--no-figures", action="store_true", help="write runs.parquet and summary.json only")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _fail(msg: str) -> int:
+    print(f"symgen campaign: {msg}", file=sys.stderr)
+    return 2
+
+
+def run(args) -> int:
+    from .config import MAX_RUNS, load_config
+    from .engine import run_campaign
+    from .store import OutputError
+
+    try:
+        cfg = load_config(args.config)
+    except FileNotFoundError as e:
+        return _fail(str(e))
+    except InputFileError as e:
+        print(e, file=sys.stderr)
+        return 2
+    if args.runs is not None:
+        if not 1 <= args.runs <= MAX_RUNS:
+            return _fail(f"--runs must be 1..{MAX_RUNS}, got {args.runs}")
+        cfg = dataclasses.replace(cfg, runs=args.runs)
+    if args.seed is not None:
+        if not 0 <= args.seed < 2**63:
+            return _fail(f"--seed must be 0..2^63-1, got {args.seed}")
+        cfg = dataclasses.replace(cfg, seed=args.seed)
+    if args.workers < 0:
+        return _fail(f"--workers must be >= 0, got {args.workers}")
+    if args.batch_size is not None and args.batch_size < 1:
+        return _fail(f"--batch-size must be >= 1, got {args.batch_size}")
+    try:
+        s = run_campaign(cfg, args.out, workers=args.workers, scheduler=args.scheduler,
+                         batch_size=args.batch_size, progress=not args.no_progress,
+                         figures=not args.no_figures)
+    except OutputError as e:
+        return _fail(str(e))
+    except KeyboardInterrupt:
+        print(f"symgen campaign: interrupted; finished batches are in {args.out}/parts: "
+              "run the same command again to resume", file=sys.stderr)
+        return 130
+    e = s["engine"]
+    counts = ", ".join(f"{k} {v}" for k, v in s["status_counts"].items())
+    print(f"{s['campaign']}: {s['runs_completed']} of {s['runs_requested']} runs ({counts}); "
+          f"this session ran {e['runs_run']} runs in {e['wall_s']:.1f} s on {e['workers']} worker(s): "
+          f"{e['runs_per_s'] or 0:.1f} runs/s, scheduler overhead {e['scheduler_overhead_pct']}%")
+    print(f"wrote {args.out}/runs.parquet, {args.out}/summary.json"
+          + (f", {len(s['figures'])} figures" if s["figures"] else "")
+          + (f", {len(s['worst_runs'])} worst runs in {args.out}/worst" if s["worst_runs"] else ""))
+    return 0

@@ -1,0 +1,334 @@
+"""Campaign config files (TOML, docs/campaign.md "Config"): loading and validation.
+
+`load_config(name_or_path)` reads a shipped campaign (symgen/campaigns/NAME.toml) or a file
+and checks every field before anything runs: all problems are reported together, each as
+`FILE: FIELD: REASON` (CampaignConfigError, an InputFileError). The base scenario is loaded
+(and validated) with symgen.planning.scenario.
+"""
+from __future__ import annotations
+
+import hashlib
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputFileError
+from ..planning.modes import DESCRIBED_MODES
+from ..planning.scenario import Scenario, ScenarioError, load_scenario
+from .distributions import Distribution, parse as parse_dist
+
+CAMPAIGNS_DIR = Path(__file__).resolve().parent.parent / "campaigns"
+TOP_KEYS = {"name", "description", "scenario", "runs", "seed", "batch_size", "payload", "replay", "dispersion"}
+PAYLOAD_KEYS = {"mass", "inertia", "com", "planner", "mass_quantum", "inertia_quantum_rel"}
+INERTIA_KEYS = ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
+REPLAY_KEYS = {"enabled", "physics_dt", "kp", "kd", "integrator"}
+MAX_RUNS = 10_000_000
+MAX_BATCH = 100_000
+
+# Every dispersion key, in a FIXED order: the key's position k picks its random stream
+# (SeedSequence(seed, spawn_key=(i, k)), symgen.campaign.draws), so adding keys at the end
+# never changes the draws of the others. Meaning of one draw (docs/campaign.md):
+DISPERSION_KEYS = (
+    "initial.theta_deg",          # n offsets added to the start joint values (deg; m for prismatic)
+    "initial.base_euler_zyx_deg",  # 3 offsets added to the start base attitude (Z-Y-X Euler, deg)
+    "target.position_m",           # region (box / ball): offset of the end-effector target position (m)
+    "target.orientation_deg",      # region: box = Z-Y-X Euler offsets, ball = rotation vector (deg)
+    "payload.mass_rel",            # payload mass = nominal * (1 + draw) (+ payload.mass_kg)
+    "payload.mass_kg",             # payload mass offset (kg) added; a negative total lightens the end body
+    "payload.inertia_rel",         # payload inertia = nominal * (1 + draw)
+    "mass_error.mass_rel",         # n + 1 draws: true mass of base, link 1..n = model * (1 + draw)
+    "mass_error.inertia_rel",      # n + 1 draws: true inertia = model * (1 + draw)
+    "timing.dt",                   # dt (s), snapped to t_f / round(t_f / dt)
+    "solver.lambda",               # constant damping factor
+    "solver.lambda_max",           # adaptive damping ceiling
+    "solver.epsilon",              # singular-region threshold
+    "solver.feedback_gain",        # closed-loop gain (1/s)
+    "mode",                        # a mode id (choice)
+)
+REGION_KEYS = {"target.position_m", "target.orientation_deg"}
+# (lowest allowed, highest allowed, inclusive low?) for keys whose draws must stay in a range
+BOUNDS = {
+    "payload.mass_rel": (-1.0, math.inf, False), "payload.inertia_rel": (-1.0, math.inf, False),
+    "mass_error.mass_rel": (-1.0, math.inf, False), "mass_error.inertia_rel": (-1.0, math.inf, False),
+    "timing.dt": (0.0, math.inf, False), "solver.lambda": (0.0, 1.0, True),
+    "solver.lambda_max": (0.0, 1.0, False), "solver.epsilon": (0.0, math.inf, False),
+    "solver.feedback_gain": (0.0, math.inf, True),
+}
+
+
+class CampaignConfigError(InputFileError):
+    kind = "campaign config"
+
+
+@dataclass(frozen=True)
+class Payload:
+    mass: float                   # kg, nominal
+    inertia: np.ndarray           # 3x3 about its CoM, last link frame (kg m^2), nominal
+    com: np.ndarray               # payload CoM from the end-effector point, last link frame (m)
+    planner: str                  # "drawn": the planner's model carries the run's payload; "nominal"
+    mass_quantum: float           # kg: planner-model payload mass = draw rounded to a multiple (0: exact)
+    inertia_quantum_rel: float    # planner-model inertia_rel = draw rounded to a multiple (0: exact)
+
+
+@dataclass(frozen=True)
+class ReplayOptions:
+    enabled: bool = False
+    options: dict = field(default_factory=dict)   # physics_dt, kp, kd, integrator (symgen.replay)
+
+
+@dataclass(frozen=True, eq=False)
+class CampaignConfig:
+    name: str
+    description: str
+    source: str
+    text_sha256: str
+    scenario: Scenario
+    runs: int
+    seed: int
+    batch_size: int               # 0: automatic
+    payload: Payload | None
+    replay: ReplayOptions
+    dispersions: dict = field(default_factory=dict)   # key -> Distribution (DISPERSION_KEYS order)
+
+    @property
+    def n(self) -> int:
+        return self.scenario.robot.n
+
+
+class _Checker:
+    def __init__(self):
+        self.problems: list[tuple[str, str]] = []
+
+    def fail(self, fld: str, why: str):
+        self.problems.append((fld, why))
+        return None
+
+    def number(self, v, fld: str):
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            return self.fail(fld, f"must be a number, got {v!r}")
+        if not math.isfinite(v):
+            return self.fail(fld, f"must be finite, got {v!r}")
+        return float(v)
+
+    def integer(self, v, fld: str, lo: int, hi: int):
+        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
+            return self.fail(fld, f"must be an integer {lo}..{hi}, got {v!r}")
+        return v
+
+    def unknown(self, table: dict, allowed, prefix: str):
+        for k in sorted(set(table) - set(allowed)):
+            self.fail(f"{prefix}{k}", f"unknown field (allowed: {', '.join(sorted(allowed))})")
+
+
+def available_campaigns() -> list[str]:
+    return sorted(p.stem for p in CAMPAIGNS_DIR.glob("*.toml"))
+
+
+def resolve_config_path(name_or_path: str | Path) -> Path:
+    p = Path(name_or_path)
+    if p.suffix == ".toml" or p.is_file() or len(p.parts) > 1:
+        if not p.is_file():
+            raise FileNotFoundError(f"campaign config {p} does not exist")
+        return p
+    shipped = CAMPAIGNS_DIR / f"{name_or_path}.toml"
+    if shipped.is_file():
+        return shipped
+    raise FileNotFoundError(f"no campaign named {name_or_path!r}; shipped campaigns: "
+                            f"{', '.join(available_campaigns()) or 'none'}")
+
+
+def _scenario(c: _Checker, value, base_dir: Path) -> Scenario | None:
+    if not isinstance(value, str) or not value:
+        return c.fail("scenario", f"must be a shipped scenario name or a path to a scenario TOML file, got {value!r}")
+    is_path = value.endswith(".toml") or "/" in value or "\\" in value
+    target = (Path(value) if Path(value).is_absolute() else base_dir / value) if is_path else value
+    try:
+        return load_scenario(target)
+    except FileNotFoundError as e:
+        return c.fail("scenario", f"{e} (paths are relative to the campaign file)")
+    except ScenarioError as e:
+        return c.fail("scenario", "the base scenario is invalid: " + "; ".join(f"{e.source}: {f}: {w}" for f, w in e.problems))
+
+
+def _payload(c: _Checker, p) -> Payload | None:
+    if not isinstance(p, dict):
+        return c.fail("payload", f"must be a table [payload], got {p!r}")
+    c.unknown(p, PAYLOAD_KEYS, "payload.")
+    mass = c.number(p["mass"], "payload.mass") if "mass" in p else c.fail("payload.mass", "missing field (kg)")
+    if mass is not None and mass < 0:
+        mass = c.fail("payload.mass", f"must be >= 0 kg, got {mass!r}")
+    inertia = np.zeros((3, 3))
+    if "inertia" in p:
+        t = p["inertia"]
+        if not isinstance(t, dict):
+            c.fail("payload.inertia", "must be an inline table { ixx = ..., iyy = ..., izz = ..., ixy = ..., ixz = ..., iyz = ... }")
+        else:
+            c.unknown(t, INERTIA_KEYS, "payload.inertia.")
+            v = {k: (c.number(t[k], f"payload.inertia.{k}") if k in t else 0.0) for k in INERTIA_KEYS}
+            if all(x is not None for x in v.values()):
+                inertia = np.array([[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]],
+                                    [v["ixz"], v["iyz"], v["izz"]]])
+                if np.linalg.eigvalsh(inertia).min() < -1e-12:
+                    c.fail("payload.inertia", "must be positive semi-definite")
+    com = np.zeros(3)
+    if "com" in p:
+        v = p["com"]
+        if not isinstance(v, list) or len(v) != 3:
+            c.fail("payload.com", f"must be a list of 3 numbers (m), got {v!r}")
+        else:
+            vals = [c.number(x, f"payload.com[{i}]") for i, x in enumerate(v)]
+            com = np.array(vals, dtype=float) if all(x is not None for x in vals) else com
+    planner = p.get("planner", "drawn")
+    if planner not in ("drawn", "nominal"):
+        c.fail("payload.planner", f"must be 'drawn' (the planner's model carries each run's payload) "
+                                  f"or 'nominal' (only the true robot does), got {planner!r}")
+    quantum = c.number(p.get("mass_quantum", 0.0), "payload.mass_quantum")
+    if quantum is not None and quantum < 0:
+        quantum = c.fail("payload.mass_quantum", f"must be >= 0 kg, got {quantum!r}")
+    iq = c.number(p.get("inertia_quantum_rel", 0.0), "payload.inertia_quantum_rel")
+    if iq is not None and iq < 0:
+        iq = c.fail("payload.inertia_quantum_rel", f"must be >= 0, got {iq!r}")
+    if mass is None or quantum is None or iq is None:
+        return None
+    return Payload(mass, inertia, com, planner, quantum, iq)
+
+
+def _replay(c: _Checker, r) -> ReplayOptions:
+    if not isinstance(r, dict):
+        c.fail("replay", f"must be a table [replay], got {r!r}")
+        return ReplayOptions()
+    c.unknown(r, REPLAY_KEYS, "replay.")
+    enabled = r.get("enabled", False)
+    if not isinstance(enabled, bool):
+        c.fail("replay.enabled", f"must be true or false, got {enabled!r}")
+        enabled = False
+    opts = {}
+    for k in ("physics_dt", "kp", "kd"):
+        if k in r:
+            v = c.number(r[k], f"replay.{k}")
+            if v is not None and v <= 0:
+                v = c.fail(f"replay.{k}", f"must be > 0, got {v!r}")
+            if v is not None:
+                opts[k] = v
+    if "integrator" in r:
+        from ..replay import INTEGRATORS
+
+        if r["integrator"] not in INTEGRATORS:
+            c.fail("replay.integrator", f"must be one of {', '.join(map(repr, INTEGRATORS))}, got {r['integrator']!r}")
+        else:
+            opts["integrator"] = r["integrator"]
+    return ReplayOptions(enabled, opts)
+
+
+def _size(key: str, n: int) -> int:
+    return {"initial.theta_deg": n, "initial.base_euler_zyx_deg": 3, "target.position_m": 3,
+            "target.orientation_deg": 3, "mass_error.mass_rel": n + 1, "mass_error.inertia_rel": n + 1}.get(key, 1)
+
+
+def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOptions) -> dict:
+    if not isinstance(d, dict):
+        c.fail("dispersion", f"must be a table [dispersion], got {d!r}")
+        return {}
+    raw = {}
+    groups = sorted({k.split(".")[0] for k in DISPERSION_KEYS if "." in k})
+    for g, v in d.items():
+        if g == "mode":
+            raw["mode"] = v
+        elif g in groups:
+            if not isinstance(v, dict):
+                c.fail(f"dispersion.{g}", f"must be a table [dispersion.{g}], got {v!r}")
+                continue
+            names = [k.split(".", 1)[1] for k in DISPERSION_KEYS if k.startswith(g + ".")]
+            c.unknown(v, names, f"dispersion.{g}.")
+            raw.update({f"{g}.{k}": x for k, x in v.items() if k in names})
+        else:
+            c.fail(f"dispersion.{g}", f"unknown group (allowed: {', '.join(groups + ['mode'])})")
+    if sc is None:
+        return {}
+    out = {}
+    for key in DISPERSION_KEYS:
+        if key not in raw:
+            continue
+        fld = f"dispersion.{key}"
+        dist = parse_dist(c, raw[key], fld, _size(key, sc.robot.n), shapes=key in REGION_KEYS)
+        if dist is None:
+            continue
+        lo, hi = dist.support
+        if key in BOUNDS:
+            blo, bhi, incl = BOUNDS[key]
+            low_ok = lo >= blo if incl else lo > blo
+            if not low_ok or hi >= bhi:
+                c.fail(fld, f"every draw must lie in {'[' if incl else '('}{blo:g}, {bhi:g}); this distribution "
+                            f"reaches [{lo:g}, {hi:g}] (use uniform, truncnormal or choice with bounds inside)")
+                continue
+        out[key] = dist
+    modes = {m.id for m in DESCRIBED_MODES}
+    run_modes = {sc.mode}
+    if "mode" in out:
+        vals = out["mode"].params.get("values")
+        if out["mode"].kind != "choice":
+            c.fail("dispersion.mode.dist", "mode must be drawn with dist = 'choice'")
+            del out["mode"]
+        elif any(v not in modes for v in vals):
+            c.fail("dispersion.mode.values", f"must be mode ids {sorted(modes)}, got {[float(v) for v in vals]}")
+            del out["mode"]
+        else:
+            run_modes = {int(v) for v in vals}
+    by_id = {m.id: m for m in DESCRIBED_MODES}
+    if "target.position_m" in out and not any(by_id[m].tracks_position for m in run_modes):
+        c.fail("dispersion.target.position_m", f"mode(s) {sorted(run_modes)} do not track the end-effector position")
+    if "target.orientation_deg" in out and not any(by_id[m].tracks_orientation for m in run_modes):
+        c.fail("dispersion.target.orientation_deg", f"mode(s) {sorted(run_modes)} do not track the end-effector orientation")
+    for key in ("payload.mass_rel", "payload.mass_kg", "payload.inertia_rel"):
+        if key in out and payload is None:
+            c.fail(f"dispersion.{key}", "needs a [payload] table (the nominal payload)")
+    for key in ("mass_error.mass_rel", "mass_error.inertia_rel"):
+        if key in out and not replay.enabled:
+            c.fail(f"dispersion.{key}", "mass-property errors change only the true robot, which only the MuJoCo "
+                                        "replay uses: set [replay] enabled = true")
+    need = {"solver.lambda": "constant", "solver.lambda_max": "adaptive"}
+    for key, damping in need.items():
+        if key in out and sc.damping != damping:
+            c.fail(f"dispersion.{key}", f"only used with damping = {damping!r}; the base scenario has {sc.damping!r}")
+    if "timing.dt" in out and out["timing.dt"].support[1] > sc.t_f:
+        c.fail("dispersion.timing.dt", f"draws reach {out['timing.dt'].support[1]:g} s, above t_f = {sc.t_f:g} s")
+    return out
+
+
+def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "") -> CampaignConfig:
+    c = _Checker()
+    c.unknown(data, TOP_KEYS, "")
+    name = data.get("name", Path(source).stem)
+    if not isinstance(name, str) or not name.strip() or any(ch in name for ch in "/\\"):
+        c.fail("name", f"must be a non-empty string without slashes, got {name!r}")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        c.fail("description", f"must be a string, got {description!r}")
+    sc = _scenario(c, data["scenario"], base_dir) if "scenario" in data else c.fail(
+        "scenario", "missing field (the base scenario: a shipped name or a path)")
+    runs = c.integer(data["runs"], "runs", 1, MAX_RUNS) if "runs" in data else c.fail("runs", "missing field")
+    seed = c.integer(data["seed"], "seed", 0, 2**63 - 1) if "seed" in data else c.fail("seed", "missing field")
+    batch = c.integer(data.get("batch_size", 0), "batch_size", 0, MAX_BATCH)
+    payload = _payload(c, data["payload"]) if "payload" in data else None
+    replay = _replay(c, data.get("replay", {}))
+    disp = _dispersions(c, data.get("dispersion", {}), sc, payload, replay)
+    if c.problems:
+        raise CampaignConfigError(source, c.problems)
+    return CampaignConfig(name, description, source, text_sha256, sc, runs, seed, batch, payload, replay, disp)
+
+
+def parse_config_text(text: str, source: str = "<string>", base_dir: str | Path = ".") -> CampaignConfig:
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise CampaignConfigError(source, [("<toml>", f"not valid TOML: {e}")]) from None
+    return parse_config(data, source, Path(base_dir), hashlib.sha256(text.encode()).hexdigest())
+
+
+def load_config(name_or_path: str | Path) -> CampaignConfig:
+    """Load and validate a campaign by shipped name (e.g. 'paper-4.3-dispersion') or path."""
+    path = resolve_config_path(name_or_path)
+    return parse_config_text(path.read_text(), str(path), path.resolve().parent)

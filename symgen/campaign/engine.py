@@ -1,0 +1,176 @@
+"""Running a campaign: batches of runs as Dask tasks (dask.distributed), results written per
+batch as they complete, resumable.
+
+`run_campaign(cfg, out, ...)`:
+- the runs not yet in DIR/parts are cut into batches of consecutive indices (batch_size, or
+  automatic: about 4 batches per worker, at most AUTO_BATCH_MAX runs each);
+- workers = 0 (and no scheduler/client): the batches run here, one after the other (the
+  serial reference); otherwise each batch is one task on a Dask cluster: a LocalCluster of
+  `workers` single-threaded worker processes by default, the cluster of `scheduler`
+  (tcp://HOST:PORT) or an existing `client`. A worker that dies takes its task with it and
+  the scheduler runs it again elsewhere (Dask's allowed-failures, 3 by default);
+- each finished batch is written at once (symgen.campaign.store.write_part, atomic), so an
+  interrupted campaign loses at most the batches in flight and resumes without them;
+- the engine timing: busy_s (time inside the tasks, summed), wall_s (first submit to last
+  result), overhead = 1 - busy_s / (wall_s * workers).
+"""
+from __future__ import annotations
+
+import logging
+import math
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import report, store
+from .config import CampaignConfig
+from .runner import INT_COLUMNS, columns, run_batch
+
+AUTO_BATCH_MAX = 250
+BATCHES_PER_WORKER = 4
+
+
+@dataclass
+class EngineStats:
+    workers: int
+    batch_size: int
+    batches: int = 0
+    runs: int = 0
+    busy_s: float = 0.0
+    wall_s: float = 0.0
+    startup_s: float = 0.0
+    lost_tasks: int = 0
+    batch_busy: list = field(default_factory=list)
+
+    def as_dict(self) -> dict:
+        cap = self.wall_s * self.workers
+        return {
+            "workers": self.workers, "batch_size": self.batch_size, "batches_run": self.batches,
+            "runs_run": self.runs, "cluster_startup_s": round(self.startup_s, 3),
+            "wall_s": round(self.wall_s, 3), "busy_s": round(self.busy_s, 3),
+            "runs_per_s": round(self.runs / self.wall_s, 3) if self.wall_s > 0 else None,
+            "scheduler_overhead_pct": round(100.0 * (1.0 - self.busy_s / cap), 2) if cap > 0 else None,
+            "overhead_per_run_ms": round(1e3 * (cap - self.busy_s) / self.runs, 3) if self.runs else None,
+        }
+
+
+def auto_batch_size(pending: int, workers: int) -> int:
+    return max(1, min(AUTO_BATCH_MAX, math.ceil(pending / (BATCHES_PER_WORKER * max(1, workers)))))
+
+
+def batches_of(pending: list[int], size: int) -> list[list[int]]:
+    return [pending[i:i + size] for i in range(0, len(pending), size)]
+
+
+class Progress:
+    """tqdm on a terminal, nothing otherwise."""
+
+    def __init__(self, total: int, done: int, enabled: bool):
+        self.bar = None
+        if enabled and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, initial=done, unit="run", dynamic_ncols=True, smoothing=0.05)
+
+    def update(self, n: int):
+        if self.bar is not None:
+            self.bar.update(n)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+def spec_of(cfg: CampaignConfig) -> tuple:
+    """What a worker needs to rebuild the config: (text, source, base_dir, runs, seed)."""
+    path = Path(cfg.source)
+    return (path.read_text(), cfg.source, str(path.resolve().parent), cfg.runs, cfg.seed)
+
+
+def _serial(spec, batches, on_result):
+    for b in batches:
+        on_result(run_batch(spec, b))
+
+
+def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    t0 = time.perf_counter()
+    own = client is None
+    if own:
+        if scheduler:
+            client = Client(scheduler, timeout="30s")
+        else:
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None, silence_logs=logging.ERROR)
+            client = Client(cluster)
+    try:
+        stats.workers = len(client.scheduler_info().get("workers", {})) or workers
+        stats.startup_s = time.perf_counter() - t0
+        token = f"{spec[3]}-{spec[4]}-{time.time_ns()}"
+        futures = [client.submit(run_batch, spec, b, key=f"symgen-campaign-{b[0]}-{b[-1]}-{token}",
+                                 pure=False) for b in batches]
+        t1 = time.perf_counter()
+        try:
+            for fut in as_completed(futures):
+                on_result(fut.result())
+                fut.release()
+        finally:
+            stats.wall_s = time.perf_counter() - t1
+            for f in futures:
+                f.cancel()
+    finally:
+        if own:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+
+
+def run_campaign(cfg: CampaignConfig, out, *, workers: int = 2, scheduler: str | None = None,
+                 client=None, batch_size: int | None = None, progress: bool = True,
+                 figures: bool = True, on_part=None, log=print) -> dict:
+    """Run (or resume) the campaign into folder `out`; returns summary.json's content.
+    on_part(path, done, total) is called after every part file written (tests use it)."""
+    manifest = {"config": cfg.name, "config_source": cfg.source, "config_sha256": cfg.text_sha256,
+                "seed": cfg.seed, "runs_requested": cfg.runs}
+    out, resumed = store.prepare(out, manifest)
+    store.atomic_write_text(out / "config.toml", Path(cfg.source).read_text())
+    sch = store.schema(columns(cfg), INT_COLUMNS)
+    done = {i for i in store.done_indices(out) if i < cfg.runs}
+    pending = [i for i in range(cfg.runs) if i not in done]
+    distributed = bool(scheduler) or client is not None or workers > 0
+    nworkers = workers if distributed else 1
+    size = batch_size or cfg.batch_size or auto_batch_size(len(pending), nworkers)
+    batches = batches_of(pending, size)
+    stats = EngineStats(workers=nworkers, batch_size=size)
+    if resumed and log:
+        log(f"resuming {out}: {len(done)} of {cfg.runs} runs already done, {len(pending)} to run")
+    bar = Progress(cfg.runs, len(done), progress)
+    count = [len(done)]
+
+    def on_result(res):
+        path = store.write_part(out, res["rows"], sch)
+        stats.batches += 1
+        stats.runs += len(res["rows"])
+        stats.busy_s += res["busy_s"]
+        count[0] += len(res["rows"])
+        bar.update(len(res["rows"]))
+        if on_part is not None:
+            on_part(path, count[0], cfg.runs)
+
+    spec = spec_of(cfg)
+    try:
+        if batches:
+            if distributed:
+                _dask(spec, batches, on_result, workers=workers, scheduler=scheduler, client=client, stats=stats)
+            else:
+                t1 = time.perf_counter()
+                try:
+                    _serial(spec, batches, on_result)
+                finally:
+                    stats.wall_s = time.perf_counter() - t1
+    finally:
+        bar.close()
+    return report.finish(cfg, out, sch, stats.as_dict(), figures=figures)

@@ -1,0 +1,169 @@
+"""A campaign's outputs from its part files: DIR/runs.parquet, DIR/summary.json, the figures
+(DIR/figures/) and the worst runs (DIR/worst/run-NNNNNNN/scenario.toml, rerun alone with
+`symgen plan`)."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pyarrow as pa
+
+from ..joints import display_scales
+from ..robot import ROBOTS_DIR
+from ..rotations import matrix_to_euler_zyx, quat_to_euler_zyx_deg
+from . import store, tomlw
+from .runner import draw_columns, metric_columns, setup
+
+QUANTILES = (0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99)
+WORST_PER_KIND = 3
+SUCCESS_BINS = 10
+
+
+def _values(t: pa.Table, col: str) -> np.ndarray:
+    return np.asarray(t.column(col).to_numpy(zero_copy_only=False), dtype=float)
+
+
+def quantiles(t: pa.Table, cols: list[str]) -> dict:
+    out = {}
+    for c in cols:
+        v = _values(t, c)
+        v = v[np.isfinite(v)]
+        if v.size == 0:
+            out[c] = {"count": 0}
+            continue
+        q = np.quantile(v, QUANTILES)
+        out[c] = {"count": int(v.size), "min": float(v.min()),
+                  **{f"p{round(100 * p):02d}": float(x) for p, x in zip(QUANTILES, q)},
+                  "max": float(v.max()), "mean": float(v.mean())}
+    return out
+
+
+def base_disturbance(t: pa.Table) -> np.ndarray:
+    """max_j |base_euler_zyx_max_change_deg[j]| per run (deg): the planner's base-attitude
+    disturbance."""
+    return np.nanmax(np.abs(np.stack([_values(t, f"base_euler_zyx_max_change_deg[{j}]") for j in range(3)])), axis=0) \
+        if t.num_rows else np.zeros(0)
+
+
+def ee_error(cfg, t: pa.Table) -> tuple[str, np.ndarray]:
+    """The end-effector error the campaign ranks by: final position error (m) when the base
+    mode tracks position, else final orientation error (deg)."""
+    name = "ee_final_position_error_m" if cfg.scenario.tracks_position else "ee_final_orientation_error_deg"
+    return name, _values(t, name)
+
+
+def _scenario_data(cfg, rs, robot_ref: str) -> dict:
+    sc = rs.scenario
+    scale = display_scales(sc.robot.joint_kinds)
+    target = {}
+    if sc.tracks_position:
+        target["position"] = [float(x) for x in sc.p_target]
+    if sc.tracks_orientation:
+        target["orientation_euler_zyx_deg"] = [math.degrees(x) for x in matrix_to_euler_zyx(sc.R_target)]
+    if sc.steers_base:
+        target["base_euler_zyx_deg"] = [float(x) for x in quat_to_euler_zyx_deg(sc.quat_target)]
+    solver = {"damping": sc.damping, "epsilon": sc.epsilon}
+    if sc.damping == "constant":
+        solver["lambda"] = sc.lam
+    if sc.damping == "adaptive":
+        solver["lambda_max"] = sc.lambda_max
+    solver.update(integrator=sc.integrator, feedback_gain=sc.feedback_gain)
+    return {
+        "name": sc.name,
+        "description": f"run {rs.index} of campaign {cfg.name} (seed {cfg.seed}), base scenario {cfg.scenario.name}",
+        "robot": robot_ref, "mode": int(sc.mode),
+        "initial": {"theta_deg": [float(x) for x in sc.theta0 * scale],
+                    "base_euler_zyx_deg": [float(x) for x in quat_to_euler_zyx_deg(sc.quat0)]},
+        "target": target,
+        "timing": {"t_f": sc.t_f, "t_s": sc.t_s, "dt": sc.dt},
+        "solver": solver,
+    }
+
+
+def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> dict:
+    """folder/scenario.toml of run `index` (+ robot.toml and generated/ when the planner's
+    robot is not the base robot); returns {"scenario": path, "rerun": command}."""
+    from .models import robot_text
+
+    rs = setup(cfg, index)
+    folder.mkdir(parents=True, exist_ok=True)
+    base = cfg.scenario.robot
+    gen_dir = None
+    if rs.planner_robot is base:
+        src = Path(str(base.source)).resolve()
+        robot_ref = src.stem if src.parent == ROBOTS_DIR.resolve() else str(src)
+    else:
+        robot_ref = "robot.toml"
+        store.atomic_write_text(folder / "robot.toml", robot_text(rs.planner_robot))
+        if generated:
+            from ..codegen.generator import generate, write_folder
+
+            gen_dir = folder / "generated"
+            write_folder(generate(rs.planner_robot), gen_dir)
+    path = store.atomic_write_text(folder / "scenario.toml", tomlw.dumps(
+        _scenario_data(cfg, rs, robot_ref), f"symgen campaign {cfg.name}: run {index}, rerun alone with symgen plan"))
+    cmd = f"symgen plan --scenario {path} --backend c --out {folder / 'plan'}"
+    if gen_dir is not None:
+        cmd += f" --generated-dir {gen_dir}"
+    return {"scenario": str(path), "rerun": cmd}
+
+
+def worst_runs(cfg, t: pa.Table) -> list[dict]:
+    """Failed runs first (by index), then the largest end-effector errors, then the largest
+    base-attitude disturbances (planner, and replay when enabled): WORST_PER_KIND of each."""
+    if t.num_rows == 0:
+        return []
+    idx = t.column("index").to_pylist()
+    status = t.column("status").to_pylist()
+    reason = t.column("reason").to_pylist()
+    picks = []
+
+    def add(rows, why):
+        for r in rows[:WORST_PER_KIND]:
+            if all(p["index"] != idx[r] for p in picks):
+                picks.append({"index": int(idx[r]), "status": status[r], "reason": reason[r], "why": why})
+
+    add([r for r in range(len(idx)) if status[r] != "OK"], "failed")
+    name, err = ee_error(cfg, t)
+    ranked = [int(r) for r in np.argsort(-np.nan_to_num(err, nan=-np.inf), kind="stable") if np.isfinite(err[r])]
+    add(ranked, f"largest {name}")
+    dist = base_disturbance(t)
+    ranked = [int(r) for r in np.argsort(-np.nan_to_num(dist, nan=-np.inf), kind="stable") if np.isfinite(dist[r])]
+    add(ranked, "largest base attitude disturbance (max |base_euler_zyx_max_change_deg|)")
+    if cfg.replay.enabled:
+        rep = _values(t, "replay.max_base_attitude_diff_deg")
+        ranked = [int(r) for r in np.argsort(-np.nan_to_num(rep, nan=-np.inf), kind="stable") if np.isfinite(rep[r])]
+        add(ranked, "largest replay.max_base_attitude_diff_deg (model error)")
+    return picks
+
+
+def finish(cfg, out: Path, sch, engine: dict, figures: bool = True) -> dict:
+    """runs.parquet, summary.json, figures and worst runs from the part files."""
+    t = store.read_runs(out, sch, cfg.runs)
+    store.write_runs(out, t)
+    status = t.column("status").to_pylist()
+    counts = {s: status.count(s) for s in sorted(set(status))}
+    worst = worst_runs(cfg, t)
+    for w in worst:
+        w.update(write_run_files(cfg, w["index"], out / "worst" / f"run-{w['index']:07d}"))
+    summary = {
+        "campaign": cfg.name, "description": cfg.description, "config": cfg.source,
+        "config_sha256": cfg.text_sha256, "base_scenario": cfg.scenario.name, "seed": cfg.seed,
+        "runs_requested": cfg.runs, "runs_completed": t.num_rows,
+        "status_counts": counts,
+        "success_rate": counts.get("OK", 0) / t.num_rows if t.num_rows else None,
+        "dispersed": draw_columns(cfg),
+        "quantiles": quantiles(t, metric_columns(cfg)),
+        "worst_runs": worst,
+        "engine": engine,
+    }
+    written = []
+    if figures and t.num_rows:
+        from .figures import write_figures
+
+        written = write_figures(cfg, t, out / "figures")
+    summary["figures"] = [str(p) for p in written]
+    store.atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    return summary

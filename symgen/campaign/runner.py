@@ -1,0 +1,219 @@
+"""One campaign run: its draws, its scenario and robots, the C planner, the metrics.
+
+`draw(cfg, i)` depends only on (cfg.seed, i) and the config: key k of DISPERSION_KEYS draws
+from numpy's PCG64 seeded with SeedSequence(seed, spawn_key=(i, k)), i.e. child k of child i
+of SeedSequence(seed) (SeedSequence.spawn by index). `run_one(cfg, i)` returns the run's row
+(docs/campaign.md "runs.parquet"); every exception and every status other than OK ends up
+in the row (status, reason), never out of it. `run_batch` runs a list of indices (one Dask
+task) and is what workers execute.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from functools import lru_cache
+
+import numpy as np
+
+from ..joints import display_scales
+from ..planning.output import summarize
+from ..rotations import axis_angle_matrix, euler_zyx_deg_to_quat, euler_zyx_to_matrix, quat_to_euler_zyx_deg
+from .config import DISPERSION_KEYS, CampaignConfig, parse_config_text
+from .models import planner_library, variant
+
+# summary.json metrics (symgen plan) kept per run, under the same names; list-valued ones
+# as NAME[j]
+PLAN_SCALARS = ("steps", "t_end_s", "base_final_attitude_error_deg", "ee_final_position_error_m",
+                "ee_final_orientation_error_deg", "ee_max_path_position_error_m",
+                "ee_max_path_orientation_error_deg", "max_joint_rate_deg_s", "min_conditioning",
+                "max_damping", "singular_steps")
+PLAN_VECTORS = (("base_euler_zyx_max_change_deg", 3),)
+# replay_summary.json metrics (symgen simulate), prefixed "replay."
+REPLAY_SCALARS = ("max_base_attitude_diff_deg", "final_base_attitude_diff_deg",
+                  "max_base_attitude_change_sim_deg", "max_ee_position_diff_m", "max_ee_attitude_diff_deg")
+INT_COLUMNS = {"index", "seed", "status_code", "steps", "singular_steps", "mode"}
+
+
+def metric_columns(cfg: CampaignConfig) -> list[str]:
+    cols = list(PLAN_SCALARS) + [f"{n}[{j}]" for n, k in PLAN_VECTORS for j in range(k)]
+    if cfg.replay.enabled:
+        cols += [f"replay.{n}" for n in REPLAY_SCALARS]
+    return cols
+
+
+def draw_columns(cfg: CampaignConfig) -> list[str]:
+    cols = []
+    for key, d in cfg.dispersions.items():
+        cols += [key] if d.size == 1 else [f"{key}[{j}]" for j in range(d.size)]
+    if cfg.payload is not None:
+        cols += ["payload.true_mass_kg", "payload.planner_mass_kg"]
+    return cols
+
+
+def columns(cfg: CampaignConfig) -> list[str]:
+    """Every column of runs.parquet, in order."""
+    return (["index", "seed", "status", "status_code", "complete", "reason"] + draw_columns(cfg)
+            + metric_columns(cfg) + ["run_time_s"])
+
+
+def draw(cfg: CampaignConfig, index: int) -> dict[str, np.ndarray]:
+    out = {}
+    for k, key in enumerate(DISPERSION_KEYS):
+        if key in cfg.dispersions:
+            ss = np.random.SeedSequence(cfg.seed, spawn_key=(int(index), k))
+            out[key] = cfg.dispersions[key].sample(np.random.Generator(np.random.PCG64(ss)))
+    return out
+
+
+def _quantise(x: float, q: float) -> float:
+    return float(f"{round(x / q) * q:.12g}") if q > 0 else float(x)
+
+
+@dataclasses.dataclass
+class RunSetup:
+    index: int
+    draws: dict
+    scenario: object              # symgen.planning.scenario.Scenario of this run (planner robot)
+    planner_robot: object
+    true_robot: object
+    derived: dict                 # payload masses
+
+
+def setup(cfg: CampaignConfig, index: int) -> RunSetup:
+    """The run's draws, its scenario (the base scenario with the draws applied) and robots."""
+    d = draw(cfg, index)
+    base = cfg.scenario
+    sc_fields = {}
+    if "initial.theta_deg" in d:
+        sc_fields["theta0"] = base.theta0 + d["initial.theta_deg"] / display_scales(base.robot.joint_kinds)
+    quat0 = base.quat0
+    if "initial.base_euler_zyx_deg" in d:
+        quat0 = euler_zyx_deg_to_quat(quat_to_euler_zyx_deg(base.quat0) + d["initial.base_euler_zyx_deg"])
+        sc_fields["quat0"] = quat0
+    if "target.position_m" in d:
+        sc_fields["p_target"] = base.p_target + d["target.position_m"]
+    if "target.orientation_deg" in d:
+        dr = d["target.orientation_deg"]
+        if cfg.dispersions["target.orientation_deg"].kind == "box":
+            R = euler_zyx_to_matrix(np.radians(dr))
+        else:
+            angle = float(np.linalg.norm(dr))
+            R = axis_angle_matrix(dr / angle, math.radians(angle)) if angle > 0 else np.eye(3)
+        sc_fields["R_target"] = R @ base.R_target
+    if "mode" in d:
+        sc_fields["mode"] = int(d["mode"][0])
+    mode = sc_fields.get("mode", base.mode)
+    if not dataclasses.replace(base, mode=mode).steers_base:
+        sc_fields["quat_target"] = quat0      # held or free base: the target is the start attitude
+    if "timing.dt" in d:
+        steps = max(1, round(base.t_f / float(d["timing.dt"][0])))
+        sc_fields["dt"], sc_fields["steps"] = base.t_f / steps, steps
+        d["timing.dt"] = np.array([base.t_f / steps])          # the value used
+    for key, name in (("solver.lambda", "lam"), ("solver.lambda_max", "lambda_max"),
+                      ("solver.epsilon", "epsilon"), ("solver.feedback_gain", "feedback_gain")):
+        if key in d:
+            sc_fields[name] = float(d[key][0])
+
+    derived = {}
+    planner_payload = true_payload = None
+    p = cfg.payload
+    if p is not None:
+        m_rel = float(d["payload.mass_rel"][0]) if "payload.mass_rel" in d else 0.0
+        i_rel = float(d["payload.inertia_rel"][0]) if "payload.inertia_rel" in d else 0.0
+        m_true = p.mass * (1.0 + m_rel) + (float(d["payload.mass_kg"][0]) if "payload.mass_kg" in d else 0.0)
+        true_payload = (m_true, p.inertia * (1.0 + i_rel), p.com)
+        if p.planner == "drawn":
+            m_plan = _quantise(m_true, p.mass_quantum)
+            planner_payload = (m_plan, p.inertia * (1.0 + _quantise(i_rel, p.inertia_quantum_rel)), p.com)
+        else:
+            m_plan = p.mass
+            planner_payload = (p.mass, p.inertia, p.com)
+        derived = {"payload.true_mass_kg": m_true, "payload.planner_mass_kg": m_plan}
+    if planner_payload is not None and planner_payload[0] == 0 and not planner_payload[1].any():
+        planner_payload = None            # no payload: the robot itself
+    planner_robot = variant(base.robot, payload=planner_payload,
+                            label=f"payload {planner_payload[0]!r} kg" if planner_payload else "")
+    true_robot = planner_robot
+    if cfg.replay.enabled:
+        mrel, irel = d.get("mass_error.mass_rel"), d.get("mass_error.inertia_rel")
+        if true_payload != planner_payload or mrel is not None or irel is not None:
+            true_robot = variant(base.robot, payload=true_payload, mass_rel=mrel, inertia_rel=irel,
+                                 label=f"true robot of run {index}")
+    sc = dataclasses.replace(base, robot=planner_robot, name=f"{cfg.name}-run-{index}", **sc_fields)
+    return RunSetup(index, d, sc, planner_robot, true_robot, derived)
+
+
+def _status_reason(summary: dict, sc) -> str:
+    if summary["status"] == "OK":
+        return "" if summary["complete"] else f"stopped after {summary['steps']} of {sc.steps} steps"
+    return (f"planner stopped with {summary['status']} at t = {summary['t_end_s']:g} s "
+            f"(step {summary['steps']} of {sc.steps})")
+
+
+def run_one(cfg: CampaignConfig, index: int) -> dict:
+    """The row of run `index` (every column of `columns(cfg)`)."""
+    t0 = time.perf_counter()
+    row = dict.fromkeys(columns(cfg))
+    row.update(index=int(index), seed=int(cfg.seed))
+    try:
+        rs = setup(cfg, index)
+        for key, v in rs.draws.items():
+            if v.size == 1:
+                row[key] = float(v[0])
+            else:
+                row.update({f"{key}[{j}]": float(x) for j, x in enumerate(v)})
+        row.update(rs.derived)
+        _plan(cfg, rs, row)
+    except Exception as e:   # recorded, the campaign goes on
+        from ..cbind.library import CError
+
+        if isinstance(e, CError) and e.status_name:
+            row["status"] = e.status_name.removeprefix("SYMGEN_ERR_")
+            row["status_code"] = int(e.status)
+        else:
+            row["status"], row["status_code"] = "EXCEPTION", None
+        row["complete"] = False
+        row["reason"] = f"{type(e).__name__}: {e}".replace("\n", " ")
+    row["run_time_s"] = time.perf_counter() - t0
+    return row
+
+
+def _plan(cfg: CampaignConfig, rs: RunSetup, row: dict) -> None:
+    from ..cbind import planner as cplanner
+    from ..planning.backends import c_config
+
+    sc = rs.scenario
+    lib = planner_library(rs.planner_robot)
+    log = cplanner.run(lib, f"{sc.robot.name}_model", c_config(sc), sc.theta0, sc.quat0)
+    sc = dataclasses.replace(sc, p_e0=log["p_e"][0].copy(), R_e0=log["R_e"][0].copy())
+    s = summarize(sc, log, "c")
+    row.update(status=s["status"], status_code=s["status_code"], complete=s["complete"],
+               reason=_status_reason(s, sc))
+    for name in PLAN_SCALARS:
+        row[name] = s[name]
+    for name, k in PLAN_VECTORS:
+        for j in range(k):
+            row[f"{name}[{j}]"] = s[name][j]
+    if cfg.replay.enabled:
+        from .. import runlog
+        from ..replay import replay_trajectory
+
+        traj = runlog.make(log, robot=rs.true_robot, scenario=sc, backend="c")
+        rep = replay_trajectory(traj, rs.true_robot, None, figures=False, **cfg.replay.options).summary
+        for name in REPLAY_SCALARS:
+            row[f"replay.{name}"] = rep[name]
+
+
+@lru_cache(maxsize=4)
+def _config(text: str, source: str, base_dir: str, runs: int, seed: int) -> CampaignConfig:
+    cfg = parse_config_text(text, source, base_dir)
+    return dataclasses.replace(cfg, runs=runs, seed=seed)
+
+
+def run_batch(spec: tuple, indices: list[int]) -> dict:
+    """A Dask task: the rows of `indices`. spec = (config text, source, base_dir, runs, seed)."""
+    t0 = time.perf_counter()
+    cfg = _config(*spec)
+    rows = [run_one(cfg, i) for i in indices]
+    return {"rows": rows, "busy_s": time.perf_counter() - t0, "first": int(indices[0])}

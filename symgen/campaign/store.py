@@ -1,0 +1,146 @@
+"""The campaign folder: its safety checks, the manifest, the Parquet part files.
+
+    DIR/campaign.json        what campaign this folder holds (config name, sha256, seed, runs)
+    DIR/config.toml          the config text
+    DIR/parts/part-FIRST-LAST.parquet   one per finished batch, written atomically
+    DIR/runs.parquet, DIR/summary.json, DIR/figures/, DIR/worst/   (symgen.campaign.report)
+
+Nothing here deletes a file. A folder that exists, is not empty and holds no campaign.json
+is refused; one that holds another campaign (other config text or seed) too.
+"""
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+
+import pyarrow as pa
+import pyarrow.compute as pc
+import pyarrow.parquet as pq
+
+FORMAT = "symgen-campaign"
+VERSION = 1
+MANIFEST = "campaign.json"
+PARTS = "parts"
+
+
+class OutputError(RuntimeError):
+    """--out cannot be used (one line: the folder and why)."""
+
+
+def atomic_write_bytes(path: Path, data: bytes) -> Path:
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return path
+
+
+def atomic_write_text(path: Path, text: str) -> Path:
+    return atomic_write_bytes(path, text.encode())
+
+
+def prepare(out: str | Path, manifest: dict) -> tuple[Path, bool]:
+    """Check and create the campaign folder; (path, resumed). `manifest` holds config_sha256
+    and seed, compared with an existing campaign.json."""
+    out = Path(out)
+    for parent in [out, *out.parents]:
+        if parent.exists() and not parent.is_dir():
+            what = "is a file, not a folder" if parent == out else f"cannot be created: {parent} is a file"
+            raise OutputError(f"--out {out}: {what}")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise OutputError(f"--out {out}: cannot create the folder ({e.strerror or e})") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise OutputError(f"--out {out}: the folder is not writable")
+    path = out / MANIFEST
+    resumed = False
+    if path.is_file():
+        try:
+            old = json.loads(path.read_text())
+        except (OSError, ValueError) as e:
+            raise OutputError(f"--out {out}: {MANIFEST} is unreadable ({e}); give another folder") from None
+        if old.get("format") != FORMAT:
+            raise OutputError(f"--out {out}: {MANIFEST} is not a symgen campaign manifest; give another folder")
+        for key in ("config_sha256", "seed"):
+            if old.get(key) != manifest[key]:
+                raise OutputError(f"--out {out}: holds a campaign with another {key.replace('_', ' ')} "
+                                  f"({old.get(key)!r}, now {manifest[key]!r}); give another folder to start a new one")
+        resumed = True
+    elif any(out.iterdir()):
+        raise OutputError(f"--out {out}: the folder is not empty and holds no {MANIFEST} (not a campaign "
+                          "folder); give a new or empty folder (nothing is deleted)")
+    try:
+        atomic_write_text(path, json.dumps({"format": FORMAT, "version": VERSION, **manifest}, indent=2) + "\n")
+        (out / PARTS).mkdir(exist_ok=True)
+    except OSError as e:
+        raise OutputError(f"--out {out}: cannot write ({e.strerror or e})") from None
+    return out, resumed
+
+
+def schema(columns: list[str], int_columns: set) -> pa.Schema:
+    types = {"status": pa.string(), "reason": pa.string(), "complete": pa.bool_()}
+    return pa.schema([(c, types.get(c, pa.int64() if c in int_columns else pa.float64())) for c in columns])
+
+
+def table(rows: list[dict], sch: pa.Schema) -> pa.Table:
+    cols = {f.name: pa.array([r.get(f.name) for r in rows], type=f.type) for f in sch}
+    return pa.table(cols, schema=sch)
+
+
+def write_part(out: Path, rows: list[dict], sch: pa.Schema) -> Path:
+    """One batch's rows as parts/part-FIRST-LAST.parquet (temp file + os.replace)."""
+    idx = sorted(r["index"] for r in rows)
+    path = Path(out) / PARTS / f"part-{idx[0]:09d}-{idx[-1]:09d}.parquet"
+    buf = pa.BufferOutputStream()
+    pq.write_table(table(sorted(rows, key=lambda r: r["index"]), sch), buf)
+    return atomic_write_bytes(path, buf.getvalue().to_pybytes())
+
+
+def part_files(out: Path) -> list[Path]:
+    return sorted((Path(out) / PARTS).glob("part-*.parquet"))
+
+
+def done_indices(out: Path) -> set[int]:
+    """Run indices already in part files (an unreadable part is ignored: its runs rerun)."""
+    done = set()
+    for p in part_files(out):
+        try:
+            done.update(pq.read_table(p, columns=["index"]).column("index").to_pylist())
+        except (OSError, pa.ArrowException):
+            continue
+    return done
+
+
+def read_runs(out: Path, sch: pa.Schema, runs: int) -> pa.Table:
+    """Every run < runs of the part files, one row per index (the first part holding it),
+    sorted by index."""
+    tables, seen = [], set()
+    for p in part_files(out):
+        try:
+            t = pq.read_table(p)
+        except (OSError, pa.ArrowException):
+            continue
+        if t.schema.names != sch.names:
+            continue
+        keep = [i for i, x in enumerate(t.column("index").to_pylist()) if x < runs and x not in seen]
+        seen.update(t.column("index").to_pylist())
+        if keep:
+            tables.append(t.take(pa.array(keep)).cast(sch))
+    if not tables:
+        return sch.empty_table()
+    t = pa.concat_tables(tables)
+    return t.take(pc.sort_indices(t, [("index", "ascending")]))
+
+
+def write_runs(out: Path, t: pa.Table) -> Path:
+    buf = pa.BufferOutputStream()
+    pq.write_table(t, buf)
+    return atomic_write_bytes(Path(out) / "runs.parquet", buf.getvalue().to_pybytes())
