@@ -43,8 +43,13 @@ def quantiles(t: pa.Table, cols: list[str]) -> dict:
 def base_disturbance(t: pa.Table) -> np.ndarray:
     """max_j |base_euler_zyx_max_change_deg[j]| per run (deg): the planner's base-attitude
     disturbance."""
-    return np.nanmax(np.abs(np.stack([_values(t, f"base_euler_zyx_max_change_deg[{j}]") for j in range(3)])), axis=0) \
-        if t.num_rows else np.zeros(0)
+    if t.num_rows == 0:
+        return np.zeros(0)
+    v = np.abs(np.stack([_values(t, f"base_euler_zyx_max_change_deg[{j}]") for j in range(3)]))
+    out = np.full(t.num_rows, np.nan)
+    ok = np.isfinite(v).any(axis=0)
+    out[ok] = np.nanmax(v[:, ok], axis=0)
+    return out
 
 
 def ee_error(cfg, t: pa.Table) -> tuple[str, np.ndarray]:
@@ -147,7 +152,10 @@ def finish(cfg, out: Path, sch, engine: dict, figures: bool = True) -> dict:
     counts = {s: status.count(s) for s in sorted(set(status))}
     worst = worst_runs(cfg, t)
     for w in worst:
-        w.update(write_run_files(cfg, w["index"], out / "worst" / f"run-{w['index']:07d}"))
+        try:
+            w.update(write_run_files(cfg, w["index"], out / "worst" / f"run-{w['index']:07d}"))
+        except Exception as e:   # e.g. the run's robot itself is invalid: nothing to rerun
+            w.update(scenario=None, rerun=None, note=" ".join(f"no scenario file: {type(e).__name__}: {e}".split()))
     summary = {
         "campaign": cfg.name, "description": cfg.description, "config": cfg.source,
         "config_sha256": cfg.text_sha256, "base_scenario": cfg.scenario.name, "seed": cfg.seed,

@@ -80,9 +80,45 @@ class RunSetup:
     derived: dict                 # payload masses
 
 
+def draws_used(cfg: CampaignConfig, index: int) -> dict[str, np.ndarray]:
+    """draw(cfg, index) with timing.dt replaced by the value used (t_f / round(t_f / dt))."""
+    d = draw(cfg, index)
+    if "timing.dt" in d:
+        steps = max(1, round(cfg.scenario.t_f / float(d["timing.dt"][0])))
+        d["timing.dt"] = np.array([cfg.scenario.t_f / steps])
+    return d
+
+
+def payloads(cfg: CampaignConfig, d: dict) -> tuple:
+    """(planner payload, true payload, derived columns); payloads as (mass, inertia, com) or None."""
+    p = cfg.payload
+    if p is None:
+        return None, None, {}
+    m_rel = float(d["payload.mass_rel"][0]) if "payload.mass_rel" in d else 0.0
+    i_rel = float(d["payload.inertia_rel"][0]) if "payload.inertia_rel" in d else 0.0
+    m_true = p.mass * (1.0 + m_rel) + (float(d["payload.mass_kg"][0]) if "payload.mass_kg" in d else 0.0)
+    true_payload = (m_true, p.inertia * (1.0 + i_rel), p.com)
+    if p.planner == "drawn":
+        m_plan = _quantise(m_true, p.mass_quantum)
+        planner_payload = (m_plan, p.inertia * (1.0 + _quantise(i_rel, p.inertia_quantum_rel)), p.com)
+    else:
+        m_plan = p.mass
+        planner_payload = (p.mass, p.inertia, p.com)
+    if planner_payload[0] == 0 and not planner_payload[1].any():
+        planner_payload = None            # no payload: the robot itself
+    return planner_payload, true_payload, {"payload.true_mass_kg": m_true, "payload.planner_mass_kg": m_plan}
+
+
+def _same_payload(a, b) -> bool:
+    empty = lambda p: p is None or (p[0] == 0 and not np.asarray(p[1]).any())  # noqa: E731
+    if empty(a) or empty(b):
+        return empty(a) and empty(b)
+    return a[0] == b[0] and np.array_equal(a[1], b[1]) and np.array_equal(a[2], b[2])
+
+
 def setup(cfg: CampaignConfig, index: int) -> RunSetup:
     """The run's draws, its scenario (the base scenario with the draws applied) and robots."""
-    d = draw(cfg, index)
+    d = draws_used(cfg, index)
     base = cfg.scenario
     sc_fields = {}
     if "initial.theta_deg" in d:
@@ -107,37 +143,20 @@ def setup(cfg: CampaignConfig, index: int) -> RunSetup:
     if not dataclasses.replace(base, mode=mode).steers_base:
         sc_fields["quat_target"] = quat0      # held or free base: the target is the start attitude
     if "timing.dt" in d:
-        steps = max(1, round(base.t_f / float(d["timing.dt"][0])))
-        sc_fields["dt"], sc_fields["steps"] = base.t_f / steps, steps
-        d["timing.dt"] = np.array([base.t_f / steps])          # the value used
+        sc_fields["dt"] = float(d["timing.dt"][0])
+        sc_fields["steps"] = round(base.t_f / sc_fields["dt"])
     for key, name in (("solver.lambda", "lam"), ("solver.lambda_max", "lambda_max"),
                       ("solver.epsilon", "epsilon"), ("solver.feedback_gain", "feedback_gain")):
         if key in d:
             sc_fields[name] = float(d[key][0])
 
-    derived = {}
-    planner_payload = true_payload = None
-    p = cfg.payload
-    if p is not None:
-        m_rel = float(d["payload.mass_rel"][0]) if "payload.mass_rel" in d else 0.0
-        i_rel = float(d["payload.inertia_rel"][0]) if "payload.inertia_rel" in d else 0.0
-        m_true = p.mass * (1.0 + m_rel) + (float(d["payload.mass_kg"][0]) if "payload.mass_kg" in d else 0.0)
-        true_payload = (m_true, p.inertia * (1.0 + i_rel), p.com)
-        if p.planner == "drawn":
-            m_plan = _quantise(m_true, p.mass_quantum)
-            planner_payload = (m_plan, p.inertia * (1.0 + _quantise(i_rel, p.inertia_quantum_rel)), p.com)
-        else:
-            m_plan = p.mass
-            planner_payload = (p.mass, p.inertia, p.com)
-        derived = {"payload.true_mass_kg": m_true, "payload.planner_mass_kg": m_plan}
-    if planner_payload is not None and planner_payload[0] == 0 and not planner_payload[1].any():
-        planner_payload = None            # no payload: the robot itself
+    planner_payload, true_payload, derived = payloads(cfg, d)
     planner_robot = variant(base.robot, payload=planner_payload,
                             label=f"payload {planner_payload[0]!r} kg" if planner_payload else "")
     true_robot = planner_robot
     if cfg.replay.enabled:
         mrel, irel = d.get("mass_error.mass_rel"), d.get("mass_error.inertia_rel")
-        if true_payload != planner_payload or mrel is not None or irel is not None:
+        if not _same_payload(true_payload, planner_payload) or mrel is not None or irel is not None:
             true_robot = variant(base.robot, payload=true_payload, mass_rel=mrel, inertia_rel=irel,
                                  label=f"true robot of run {index}")
     sc = dataclasses.replace(base, robot=planner_robot, name=f"{cfg.name}-run-{index}", **sc_fields)
@@ -157,14 +176,13 @@ def run_one(cfg: CampaignConfig, index: int) -> dict:
     row = dict.fromkeys(columns(cfg))
     row.update(index=int(index), seed=int(cfg.seed))
     try:
-        rs = setup(cfg, index)
-        for key, v in rs.draws.items():
+        for key, v in draws_used(cfg, index).items():
             if v.size == 1:
                 row[key] = float(v[0])
             else:
                 row.update({f"{key}[{j}]": float(x) for j, x in enumerate(v)})
-        row.update(rs.derived)
-        _plan(cfg, rs, row)
+        row.update(payloads(cfg, draw(cfg, index))[2])
+        _plan(cfg, setup(cfg, index), row)
     except Exception as e:   # recorded, the campaign goes on
         from ..cbind.library import CError
 
@@ -174,7 +192,7 @@ def run_one(cfg: CampaignConfig, index: int) -> dict:
         else:
             row["status"], row["status_code"] = "EXCEPTION", None
         row["complete"] = False
-        row["reason"] = f"{type(e).__name__}: {e}".replace("\n", " ")
+        row["reason"] = " ".join(f"{type(e).__name__}: {e}".split())
     row["run_time_s"] = time.perf_counter() - t0
     return row
 

@@ -1,0 +1,151 @@
+"""The engine: per-run results bit-identical for any number of workers and batch size, a
+resumed campaign equal to an uninterrupted one, a killed worker loses nothing, failed runs
+are recorded and the campaign goes on, --out never harms user files."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+
+import pytest
+
+from symgen.campaign import OutputError, load_config, run_campaign
+
+from conftest import rows, write_config
+
+RUNS = 200
+
+
+@pytest.fixture(scope="module")
+def cfg_path(tmp_path_factory):
+    return write_config(tmp_path_factory.mktemp("cfg"), runs=RUNS)
+
+
+@pytest.fixture(scope="module")
+def serial(cfg_path, tmp_path_factory):
+    """The reference: every run in this process, one batch after the other."""
+    out = tmp_path_factory.mktemp("serial") / "out"
+    s = run_campaign(load_config(cfg_path), out, workers=0, batch_size=23, progress=False, figures=False)
+    return out, s
+
+
+@pytest.fixture(scope="module")
+def client():
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as c:
+        yield c
+
+
+def test_serial_campaign_is_complete(serial):
+    out, s = serial
+    assert s["runs_requested"] == s["runs_completed"] == RUNS
+    assert sum(s["status_counts"].values()) == RUNS
+    r = rows(out / "runs.parquet")
+    assert r["index"] == list(range(RUNS))
+    assert s["status_counts"].get("OK", 0) > RUNS // 2
+    # the payload draws reach both quantised planner models
+    assert set(r["payload.planner_mass_kg"]) == {0.0, 0.02}
+    # summary quantiles over the runs' own values
+    q = s["quantiles"]["ee_final_position_error_m"]
+    vals = sorted(v for v in r["ee_final_position_error_m"] if v is not None)
+    assert q["count"] == len(vals) and q["min"] == vals[0] and q["max"] == vals[-1]
+
+
+@pytest.mark.parametrize("batch", [17, 64])
+def test_two_workers_equal_serial_bit_for_bit(serial, cfg_path, client, tmp_path, batch):
+    s = run_campaign(load_config(cfg_path), tmp_path / "out", client=client, batch_size=batch,
+                     progress=False, figures=False)
+    assert s["engine"]["workers"] == 2 and s["engine"]["batches_run"] == -(-RUNS // batch)
+    assert rows(tmp_path / "out" / "runs.parquet") == rows(serial[0] / "runs.parquet")
+
+
+def test_resumed_campaign_equals_uninterrupted(serial, cfg_path, tmp_path):
+    out = tmp_path / "out"
+
+    class Stop(Exception):
+        pass
+
+    def stop_after_three(path, done, total):
+        if done >= 3 * 29:
+            raise Stop
+
+    with pytest.raises(Stop):
+        run_campaign(load_config(cfg_path), out, workers=0, batch_size=29, progress=False,
+                     figures=False, on_part=stop_after_three)
+    assert len(list((out / "parts").glob("*.parquet"))) == 3 and not (out / "runs.parquet").exists()
+    # resumed with another batch size: only the missing runs run
+    s = run_campaign(load_config(cfg_path), out, workers=0, batch_size=50, progress=False, figures=False)
+    assert s["engine"]["runs_run"] == RUNS - 3 * 29
+    assert rows(out / "runs.parquet") == rows(serial[0] / "runs.parquet")
+    # a third call finds everything done
+    s = run_campaign(load_config(cfg_path), out, workers=0, progress=False, figures=False)
+    assert s["engine"]["runs_run"] == 0 and s["runs_completed"] == RUNS
+
+
+def test_killed_worker_loses_no_results(serial, cfg_path, tmp_path):
+    from dask.distributed import Client, LocalCluster
+
+    killed = []
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+            Client(cluster) as c:
+        def kill_one(path, done, total):
+            if not killed:
+                pids = c.run(os.getpid)       # loopback cluster: worker address -> its process id
+                busy = c.processing()         # worker address -> the task keys it holds
+                addr = next(a for a in sorted(pids) if busy.get(a))
+                os.kill(pids[addr], signal.SIGKILL)
+                killed.append((addr, len(busy[addr]), done))
+
+        s = run_campaign(load_config(cfg_path), tmp_path / "out", client=c, batch_size=10,
+                         progress=False, figures=False, on_part=kill_one)
+    # killed while it held tasks and most batches were pending
+    assert killed and killed[0][1] >= 1 and killed[0][2] < RUNS // 2
+    assert s["runs_completed"] == RUNS
+    assert rows(tmp_path / "out" / "runs.parquet") == rows(serial[0] / "runs.parquet")
+
+
+def test_failed_runs_are_recorded_and_the_campaign_goes_on(tmp_path):
+    # joint 1 far off, and payloads that make the last link's mass negative (an exception
+    # while building the robot) or too light to plan with
+    path = write_config(tmp_path / "cfg", """
+[payload]
+mass = 0.0
+mass_quantum = 0.5
+
+[dispersion.payload]
+mass_kg = { dist = "uniform", low = -3.0, high = 0.0 }
+""", runs=20)
+    s = run_campaign(load_config(path), tmp_path / "out", workers=0, progress=False, figures=True)
+    r = rows(tmp_path / "out" / "runs.parquet")
+    assert s["runs_completed"] == 20 and len(r["index"]) == 20
+    failed = [i for i, st in enumerate(r["status"]) if st != "OK"]
+    assert "EXCEPTION" in s["status_counts"] and failed
+    for i in failed:
+        assert r["reason"][i], r["status"][i]
+    exc = [i for i, st in enumerate(r["status"]) if st == "EXCEPTION"]
+    assert all(r["reason"][i].startswith(("ValueError: payload", "RobotError: invalid robot file")) for i in exc)
+    assert all(r["payload.planner_mass_kg"][i] <= -2.0 for i in exc if "leaves the last link" in r["reason"][i])
+    assert all(r["payload.true_mass_kg"][i] is not None for i in exc)      # the draws are kept
+    assert any(w["why"] == "failed" for w in s["worst_runs"])
+    assert (tmp_path / "out" / "figures" / "success_vs_parameters.png").is_file()
+
+
+def test_out_safety(tmp_path, cfg_path):
+    cfg = load_config(cfg_path)
+    f = tmp_path / "a-file"
+    f.write_text("mine")
+    for out, why in ((f, "is a file"), (f / "sub", "is a file"), (tmp_path, "not empty")):
+        with pytest.raises(OutputError, match=why) as e:
+            run_campaign(cfg, out, workers=0, progress=False)
+        assert "\n" not in str(e.value)
+    assert f.read_text() == "mine"
+    # a folder of another campaign (other seed) is refused, not overwritten
+    out = tmp_path / "c"
+    run_campaign(load_config(write_config(tmp_path / "small", runs=3)), out, workers=0, progress=False, figures=False)
+    before = (out / "runs.parquet").read_bytes()
+    with pytest.raises(OutputError, match="another config sha256|another seed"):
+        run_campaign(load_config(write_config(tmp_path / "small2", runs=3, seed=99)), out, workers=0, progress=False)
+    assert (out / "runs.parquet").read_bytes() == before
+    assert json.loads((out / "campaign.json").read_text())["seed"] == 7
