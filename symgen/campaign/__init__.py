@@ -12,5 +12,18 @@ their compiled planners), engine (Dask, batching, timing), store (the folder, pa
 report (runs.parquet, summary.json, worst runs), figures, cli (`symgen campaign`).
 """
 from .config import CampaignConfig, CampaignConfigError, load_config, parse_config_text  # noqa: F401
-from .engine import run_campaign  # noqa: F401
-from .store import OutputError  # noqa: F401
+
+# the engine needs the `campaign` extra (dask[distributed], pyarrow): imported on first use,
+# so that `symgen` without it still starts
+
+
+def __getattr__(name):
+    if name == "run_campaign":
+        from .engine import run_campaign
+
+        return run_campaign
+    if name == "OutputError":
+        from .store import OutputError
+
+        return OutputError
+    raise AttributeError(name)

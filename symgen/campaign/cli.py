@@ -33,6 +33,12 @@ def _fail(msg: str) -> int:
 
 def run(args) -> int:
     from .config import MAX_RUNS, load_config
+
+    try:
+        import dask.distributed  # noqa: F401
+        import pyarrow  # noqa: F401
+    except ModuleNotFoundError as e:
+        return _fail(f"needs {e.name} (the campaign extra: pip install 'symgen[campaign]')")
     from .engine import run_campaign
     from .store import OutputError
 
