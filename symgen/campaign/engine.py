@@ -104,7 +104,7 @@ def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
             client = Client(scheduler, timeout="30s")
         else:
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=logging.ERROR)
+                                   dashboard_address=":0", silence_logs=logging.ERROR)
             client = Client(cluster)
     try:
         stats.workers = len(client.scheduler_info().get("workers", {})) or workers

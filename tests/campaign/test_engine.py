@@ -33,7 +33,7 @@ def serial(cfg_path, tmp_path_factory):
 def client():
     from dask.distributed import Client, LocalCluster
 
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster, \
             Client(cluster) as c:
         yield c
 
@@ -53,10 +53,12 @@ def test_serial_campaign_is_complete(serial):
     assert q["count"] == len(vals) and q["min"] == vals[0] and q["max"] == vals[-1]
 
 
-@pytest.mark.parametrize("batch", [17, 64])
-def test_two_workers_equal_serial_bit_for_bit(serial, cfg_path, client, tmp_path, batch):
-    s = run_campaign(load_config(cfg_path), tmp_path / "out", client=client, batch_size=batch,
-                     progress=False, figures=False)
+@pytest.mark.parametrize("batch, how", [(17, "client"), (64, "scheduler")])
+def test_two_workers_equal_serial_bit_for_bit(serial, cfg_path, client, tmp_path, batch, how):
+    # "scheduler": as `--scheduler tcp://HOST:PORT` does, on the loopback cluster
+    where = {"client": client} if how == "client" else {"scheduler": client.scheduler.address}
+    s = run_campaign(load_config(cfg_path), tmp_path / "out", batch_size=batch, progress=False,
+                     figures=False, **where)
     assert s["engine"]["workers"] == 2 and s["engine"]["batches_run"] == -(-RUNS // batch)
     assert rows(tmp_path / "out" / "runs.parquet") == rows(serial[0] / "runs.parquet")
 
@@ -88,7 +90,7 @@ def test_killed_worker_loses_no_results(serial, cfg_path, tmp_path):
     from dask.distributed import Client, LocalCluster
 
     killed = []
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster, \
             Client(cluster) as c:
         def kill_one(path, done, total):
             if not killed:
