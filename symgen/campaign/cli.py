@@ -79,4 +79,8 @@ def run(args) -> int:
     print(f"wrote {args.out}/runs.parquet, {args.out}/summary.json"
           + (f", {len(s['figures'])} figures" if s["figures"] else "")
           + (f", {len(s['worst_runs'])} worst runs in {args.out}/worst" if s["worst_runs"] else ""))
+    if e["tasks_failed"]:
+        print(f"symgen campaign: {len(e['tasks_failed'])} task(s) failed for good (first: {e['tasks_failed'][0]}); "
+              "their runs are missing: run the same command again to resume", file=sys.stderr)
+        return 1
     return 0

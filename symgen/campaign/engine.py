@@ -40,8 +40,7 @@ class EngineStats:
     busy_s: float = 0.0
     wall_s: float = 0.0
     startup_s: float = 0.0
-    lost_tasks: int = 0
-    batch_busy: list = field(default_factory=list)
+    lost: list = field(default_factory=list)      # tasks that failed for good (their runs are not in parts)
 
     def as_dict(self) -> dict:
         cap = self.wall_s * self.workers
@@ -52,6 +51,7 @@ class EngineStats:
             "runs_per_s": round(self.runs / self.wall_s, 3) if self.wall_s > 0 else None,
             "scheduler_overhead_pct": round(100.0 * (1.0 - self.busy_s / cap), 2) if cap > 0 else None,
             "overhead_per_run_ms": round(1e3 * (cap - self.busy_s) / self.runs, 3) if self.runs else None,
+            "tasks_failed": self.lost,
         }
 
 
@@ -115,7 +115,12 @@ def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
         t1 = time.perf_counter()
         try:
             for fut in as_completed(futures):
-                on_result(fut.result())
+                try:
+                    res = fut.result()
+                except Exception as e:   # the task itself failed (e.g. KilledWorker after retries)
+                    stats.lost.append(" ".join(f"{fut.key}: {type(e).__name__}: {e}".split()))
+                    continue
+                on_result(res)
                 fut.release()
         finally:
             stats.wall_s = time.perf_counter() - t1
