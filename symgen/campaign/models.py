@@ -102,6 +102,12 @@ def robot_text(robot: Robot) -> str:
     return _TEXTS.get(robot.sha256) or Path(str(robot.source)).read_text()
 
 
+def model_folder_name(robot: Robot) -> str:
+    """The generated folder's name for a robot: the build cache names libraries after it, so
+    the same name for the same robot finds the library already built."""
+    return f"{robot.name}-{robot.sha256[:16]}"
+
+
 _LIBS: dict = {}
 _GEN_ROOT: list = []
 
@@ -118,7 +124,7 @@ def planner_library(robot: Robot, cache_dir=None):
 
     if not _GEN_ROOT:
         _GEN_ROOT.append(tempfile.TemporaryDirectory(prefix="symgen-campaign-models-"))
-    folder = Path(_GEN_ROOT[0].name) / f"{robot.name}-{key[:16]}"
+    folder = Path(_GEN_ROOT[0].name) / model_folder_name(robot)
     write_folder(generate(robot), folder)
     _LIBS[key] = load(build_library(folder, cache_dir=cache_dir))
     return _LIBS[key]

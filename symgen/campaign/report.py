@@ -90,7 +90,7 @@ def _scenario_data(cfg, rs, robot_ref: str) -> dict:
 def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> dict:
     """folder/scenario.toml of run `index` (+ robot.toml and generated/ when the planner's
     robot is not the base robot); returns {"scenario": path, "rerun": command}."""
-    from .models import robot_text
+    from .models import model_folder_name, robot_text
 
     rs = setup(cfg, index)
     folder.mkdir(parents=True, exist_ok=True)
@@ -105,7 +105,7 @@ def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> di
         if generated:
             from ..codegen.generator import generate, write_folder
 
-            gen_dir = folder / "generated"
+            gen_dir = folder / model_folder_name(rs.planner_robot)
             write_folder(generate(rs.planner_robot), gen_dir)
     path = store.atomic_write_text(folder / "scenario.toml", tomlw.dumps(
         _scenario_data(cfg, rs, robot_ref), f"symgen campaign {cfg.name}: run {index}, rerun alone with symgen plan"))
