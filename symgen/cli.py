@@ -13,7 +13,8 @@ COMMANDS = {
     "generate": ("symgen.codegen.cli", "generate C code for a robot"),
     "plan": ("symgen.planning.cli", "run a planning scenario"),
     "optimize": ("symgen.nlp.cli", "optimize a whole path (CasADi + IPOPT)"),
-    "simulate": ("symgen.replay.cli", "replay a joint trajectory in MuJoCo"),
+    "simulate": ("symgen.replay.cli", "replay a run log in MuJoCo"),
+    "campaign": ("symgen.campaign.cli", "run a Monte Carlo campaign on Dask (docs/campaign.md)"),
 }
 
 DESCRIPTION = ("Symbolic free-floating space-robot models: check a robot file, generate its C code, "
