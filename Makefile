@@ -7,7 +7,7 @@ ROBOT  ?= xu2008
 
 .PHONY: all venv test demo generate golden target bench
 
-# Debian packages: the embedded toolchain and QEMU (make target, tests/test_target.py) and
+# Debian packages: the embedded toolchain and QEMU (make target, tests/gates/test_target.py) and
 # the C quality gates (cppcheck, clang/libFuzzer, valgrind). tools/ensure-apt.sh installs
 # only what dpkg reports missing.
 TARGET_APT = gcc-arm-none-eabi libnewlib-arm-none-eabi picolibc-arm-none-eabi qemu-system-arm valgrind

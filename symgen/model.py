@@ -138,7 +138,7 @@ def expressions(robot: Robot) -> Expressions:
     #   H[:, j]    = I_j k_j - c_j x (k_j x p_j)      (prismatic: c_j x k_j)
     # (the angular momentum about the system CoM of joint j's motion with the base held,
     # which equals H_wphi - ~r_0g J_Tw of eq. (4)), and H_s is the inertia of the whole
-    # system about its CoM (= M ~r_0g ~r_0g + H_w). tests/test_model_numpy.py checks both
+    # system about its CoM (= M ~r_0g ~r_0g + H_w). tests/model/test_model_numpy.py checks both
     # forms against the independent reference.
     def inertia_about_origin(rot, inertia, mass, r):
         return ca.mtimes([rot, ca.DM(inertia), rot.T]) + mass * (ca.dot(r, r) * ca.DM.eye(3) - ca.mtimes(r, r.T))

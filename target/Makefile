@@ -171,7 +171,7 @@ libs: libs-m4 libs-m7
 selftest: selftest-m7
 
 # Everything measured, in one machine-readable file (checked against target/budgets.json
-# by tests/test_target.py; target/report.py turns it into BENCHMARKS-target.md tables).
+# by tests/gates/test_target.py; target/report.py turns it into BENCHMARKS-target.md tables).
 # The M7 runs twice: with the portable libm (the 1e-12 check) and with picolibc's (the
 # flight configuration: its instruction counts and the native-libm differences).
 measure: m4 m7 host

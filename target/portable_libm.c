@@ -10,7 +10,7 @@
  * with -ffp-contract=off, so they return bit-identical results on both machines.
  * (The native-libm difference is measured too: `make -C target m7 H_LIBM=native`.)
  *
- * Accuracy (checked against glibc by tests/test_target.py::test_portable_libm_accuracy):
+ * Accuracy (checked against glibc by tests/gates/test_target.py::test_portable_libm_accuracy):
  * a few ulp for |x| < 1e5 (Cody-Waite reduction with a 3-part pi/2); the planner's
  * angles stay far inside that. NaN and Inf give NaN (sin, cos) as in C99.
  * Not for flight use: the flight build uses the platform libm. */

@@ -88,5 +88,5 @@ def random_states(robot, count, seed, rates: bool = False):
 
 
 # A small valid robot file: one revolute and one prismatic link, every optional field used.
-# Each line that a test edits is unique in this text (tests/test_robot_file.py).
+# Each line that a test edits is unique in this text (tests/model/test_robot_file.py).
 TWO_LINK_ROBOT = (Path(__file__).parent / "data" / "two_link_robot.toml").read_text()

@@ -4,7 +4,7 @@
 #include <math.h>
 
 /* the toy model needs only the public header (it is also built outside the runtime's
- * tests, e.g. by tests/test_nlp.py) */
+ * tests, e.g. by tests/nlp/test_nlp.py) */
 #define TOY_R(x) ((symgen_real)(x))
 #if SYMGEN_REAL_IS_FLOAT
 #define TOY_SIN(x) sinf(x)

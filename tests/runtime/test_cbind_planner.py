@@ -4,7 +4,7 @@ The C planner is compared over whole runs, every mode, damping and integrator, w
 numpy reference planner (symgen/reference/planner_numpy.py) running the same toy model
 written as a CasADi function: the toy is well conditioned (cond(M_c) < 30), so the two
 agree to 1e-12. Also: what the binding reads from C (names, modes, field tables), the
-build cache, init errors and stopped runs. Run: python -m pytest runtime_c/tests/test_cplanner.py
+build cache, init errors and stopped runs. Run: python -m pytest tests/runtime/test_cbind_planner.py
 """
 from __future__ import annotations
 
@@ -22,8 +22,9 @@ from symgen.cbind import build, planner as cplanner
 from symgen.cbind.library import CError, load
 from symgen.planning.modes import DESCRIBED_MODES
 
-HERE = Path(__file__).resolve().parent
-REPO = HERE.parent.parent
+REPO = Path(__file__).resolve().parents[2]
+HERE = REPO / "runtime_c" / "tests"
+
 TOY = HERE / "toy_model.c"
 N = 400                         # steps of the toy runs: t_f 4 s, dt 0.01 s
 

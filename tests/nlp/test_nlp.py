@@ -29,7 +29,7 @@ from symgen.planning.output import summarize
 from symgen.planning.scenario import ScenarioError, load_scenario
 from symgen.rotations import euler_zyx_to_matrix, quat_to_euler_zyx_deg
 
-REPO = Path(__file__).resolve().parent.parent
+REPO = Path(__file__).resolve().parents[2]
 SCENARIOS = REPO / "symgen" / "scenarios"
 
 

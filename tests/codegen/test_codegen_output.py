@@ -18,7 +18,7 @@ from symgen.codegen import output
 from symgen.codegen.generator import GeneratedFile
 from symgen.errors import OutputPathError
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 USER_FILES = {"main.c": "int main(void) { return 0; }\n", "notes.txt": "my notes\n"}
 
 

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 ENSURE_APT = ROOT / "tools" / "ensure-apt.sh"
 OUT = ROOT / "build" / "c_quality"
 

@@ -16,7 +16,7 @@ from symgen.robot import RobotError, available_robots, load_robot, parse_robot_t
 
 from _helpers import TWO_LINK_ROBOT
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 VALID = TWO_LINK_ROBOT  # one revolute and one prismatic link, every optional field used
 

@@ -20,7 +20,7 @@ from symgen.robot import Link, Robot
 
 from _helpers import TWO_LINK_ROBOT
 
-DOC = (Path(__file__).resolve().parents[1] / "docs" / "api.md").read_text()
+DOC = (Path(__file__).resolve().parents[2] / "docs" / "api.md").read_text()
 
 
 def _resolve(dotted: str):

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 TARGET = ROOT / "target"
 ENSURE_APT = ROOT / "tools" / "ensure-apt.sh"
 ARM_PACKAGES = ["gcc-arm-none-eabi", "libnewlib-arm-none-eabi", "picolibc-arm-none-eabi",

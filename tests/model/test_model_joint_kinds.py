@@ -27,7 +27,7 @@ from symgen.robot import RobotError, parse_robot_text
 
 from _helpers import TWO_LINK_ROBOT
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "symgen"
 KIND_WORDS = {"revolute", "prismatic"}
 KIND_CONSTANTS = {"REVOLUTE", "PRISMATIC"}

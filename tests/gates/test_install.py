@@ -28,7 +28,7 @@ import pytest
 
 from symgen.cbind import build
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 # What a wheel build reads; build outputs and environments are left out of the copy.
 COPY_IGNORE = shutil.ignore_patterns(".git", ".venv", "build", "dist", "out", "__pycache__", "*.egg-info",
                                      ".pytest_cache", "*.so", "*.o")

@@ -13,7 +13,7 @@ import pytest
 from symgen.planning.backends import run as run_backend
 from symgen.planning.scenario import load_scenario
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 # The firmware build uses the same compiler flags as the ctypes bridge (-O2, no FMA
 # contraction), so it reproduces the Python reference to the last bit; allow a few ulps.
 TOL = 1e-12

@@ -19,7 +19,7 @@ from symgen.codegen import generator, postprocess
 from symgen.codegen.render import c_literal
 from symgen.random_robot import random_robot_file
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 GENERATED = ROOT / "generated"
 RUNTIME_INC = ROOT / "runtime_c" / "include"
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wconversion", "-Wshadow",

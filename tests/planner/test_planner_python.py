@@ -33,7 +33,7 @@ SINGULAR_EXACT = "singular-4.5-absolute-exact"
 # 210 deg/s with ~1485 deg of J6 travel; the damped singular path J4 18.4, J6 281 deg/s.
 PAPER_LIMITS = {"rate": [30.0] * 5 + [360.0], "travel": [270.0] * 5 + [3600.0]}
 SINGULAR_RATE_BOUND_DEG_S = 300.0   # the damped singular path stays below (281 deg/s seen)
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 # ----------------------------------------------------------------------------- fixtures
