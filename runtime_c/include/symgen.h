@@ -399,6 +399,8 @@ typedef struct {
     int32_t sizeof_playback;    /* symgen_playback_t */
     int32_t sizeof_terms;
     int32_t sizeof_model;
+    int32_t sizeof_joint_table; /* symgen_joint_table_t (SYMGEN_STRUCT_JOINT_TABLE) */
+    int32_t alignof_joint_table; /* alignment of a symgen_joint_table_t buffer */
 } symgen_build_info_t;
 
 /* SYMGEN_ERR_NULL or SYMGEN_OK (*info written). */
@@ -437,6 +439,8 @@ symgen_status_t symgen_integrator_name(int32_t integrator, const char **name);
 #define SYMGEN_FIELD_REAL  1   /* symgen_real */
 #define SYMGEN_FIELD_INT32 2   /* int32_t */
 #define SYMGEN_FIELD_INT   3   /* int */
+#define SYMGEN_FIELD_PTR_REAL 4 /* const symgen_real * (a data pointer, sizeof(void *) bytes): the
+                                   binding stores the address of caller-owned symgen_real data */
 typedef struct {
     const char *name;
     int32_t offset;
@@ -445,6 +449,7 @@ typedef struct {
 } symgen_field_t;
 #define SYMGEN_STRUCT_CONFIG    1   /* symgen_config_t: mode, damping, integrator, dt, t_f, t_s, lambda, epsilon, lambda_max, feedback_gain, p_target[3], R_target[9], quat_base_target[4] */
 #define SYMGEN_STRUCT_STEP_INFO 2   /* symgen_step_info_t: k, singular_region, t, qdot[MAX_N], b[MAX_M], Aqdot[MAX_M], lambda, sigma, p_e[3], R_e[9], p_d[3], R_d[9] */
+#define SYMGEN_STRUCT_JOINT_TABLE 3 /* symgen_joint_table_t: n, num_knots (INT32), t, theta, qdot (PTR_REAL, count 1 each) */
 
 /* *fields = the table of struct `which`, *count its length (SYMGEN_ERR_RANGE for an
  * unknown `which`, SYMGEN_ERR_NULL). */

@@ -329,12 +329,6 @@ int symgen_k_valid_integrator(int integrator);
  * upper or rate_limit, SYMGEN_ERR_RANGE unless lower < upper and rate_limit > 0. */
 symgen_status_t symgen_i_model_limits(const symgen_model_t *model);
 
-/* ======================================================================== legacy ABI
- * The one size query left of the pre-symgen.h binding: symgen/cbind/playback.py checks its
- * declaration of symgen_joint_table_t against it (the joint table has no field table and
- * symgen_build_info no sizeof_joint_table). Not part of the public API (CHANGELOG.md). */
-size_t symgen_sizeof_joint_table(void);
-
 /* ======================================================================== the mode table */
 
 /* The row of mode id `mode` of the task table (symgen_abi.c), NULL if there is none. */

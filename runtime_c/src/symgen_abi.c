@@ -120,6 +120,12 @@ typedef struct {
     symgen_planner_t x;  /* cppcheck-suppress unusedStructMember */
 } planner_align_t;
 
+/* The alignment of a joint table, the same way. */
+typedef struct {
+    char c;                  /* cppcheck-suppress unusedStructMember ; (read by offsetof only) */
+    symgen_joint_table_t x;  /* cppcheck-suppress unusedStructMember */
+} joint_table_align_t;
+
 symgen_status_t symgen_build_info(symgen_build_info_t *info)
 {
     if (info == NULL) {
@@ -135,6 +141,8 @@ symgen_status_t symgen_build_info(symgen_build_info_t *info)
     info->sizeof_playback = (int32_t)sizeof(symgen_playback_t);
     info->sizeof_terms = (int32_t)sizeof(symgen_terms_t);
     info->sizeof_model = (int32_t)sizeof(symgen_model_t);
+    info->sizeof_joint_table = (int32_t)sizeof(symgen_joint_table_t);
+    info->alignof_joint_table = (int32_t)offsetof(joint_table_align_t, x);
     return SYMGEN_OK;
 }
 
@@ -174,6 +182,14 @@ static const symgen_field_t STEP_INFO_FIELDS[] = {
     FIELD(symgen_step_info_t, R_d, R, 9),
 };
 
+static const symgen_field_t JOINT_TABLE_FIELDS[] = {
+    FIELD(symgen_joint_table_t, n, SYMGEN_FIELD_INT32, 1),
+    FIELD(symgen_joint_table_t, num_knots, SYMGEN_FIELD_INT32, 1),
+    FIELD(symgen_joint_table_t, t, SYMGEN_FIELD_PTR_REAL, 1),
+    FIELD(symgen_joint_table_t, theta, SYMGEN_FIELD_PTR_REAL, 1),
+    FIELD(symgen_joint_table_t, qdot, SYMGEN_FIELD_PTR_REAL, 1),
+};
+
 symgen_status_t symgen_struct_fields(int32_t which, const symgen_field_t **fields, int32_t *count)
 {
     if ((fields == NULL) || (count == NULL)) {
@@ -185,15 +201,11 @@ symgen_status_t symgen_struct_fields(int32_t which, const symgen_field_t **field
     } else if (which == SYMGEN_STRUCT_STEP_INFO) {
         *fields = STEP_INFO_FIELDS;
         *count = (int32_t)(sizeof STEP_INFO_FIELDS / sizeof STEP_INFO_FIELDS[0]);
+    } else if (which == SYMGEN_STRUCT_JOINT_TABLE) {
+        *fields = JOINT_TABLE_FIELDS;
+        *count = (int32_t)(sizeof JOINT_TABLE_FIELDS / sizeof JOINT_TABLE_FIELDS[0]);
     } else {
         return SYMGEN_ERR_RANGE;
     }
     return SYMGEN_OK;
-}
-
-/* ---- legacy ABI (internal.h) ---- */
-
-size_t symgen_sizeof_joint_table(void)
-{
-    return sizeof(symgen_joint_table_t);
 }

@@ -1,5 +1,5 @@
 /* The introspection API (symgen.h): build info, names, the mode table, field tables;
- * the one legacy size query. */
+ * the joint-table field table that replaced the legacy size query. */
 #include "test_util.h"
 
 /* A field table: the names in order, fields ascending and not overlapping, inside the struct. */
@@ -9,9 +9,12 @@ static void check_field_table(const symgen_field_t *f, int32_t count, const char
     int32_t i;
     for (i = 0; i < count; ++i) {
         size_t esz = (f[i].type == SYMGEN_FIELD_REAL) ? sizeof(symgen_real)
-            : ((f[i].type == SYMGEN_FIELD_INT32) ? sizeof(int32_t) : sizeof(int));
+            : ((f[i].type == SYMGEN_FIELD_INT32) ? sizeof(int32_t)
+               : ((f[i].type == SYMGEN_FIELD_PTR_REAL) ? sizeof(const symgen_real *) : sizeof(int)));
         CHECK(strcmp(f[i].name, names[i]) == 0);
-        CHECK((f[i].type >= SYMGEN_FIELD_REAL) && (f[i].type <= SYMGEN_FIELD_INT) && (f[i].count >= 1));
+        CHECK((f[i].type >= SYMGEN_FIELD_REAL) && (f[i].type <= SYMGEN_FIELD_PTR_REAL) && (f[i].count >= 1));
+        /* every element aligned for its type */
+        CHECK(((size_t)f[i].offset % esz) == 0 || f[i].type == SYMGEN_FIELD_INT);
         CHECK((size_t)f[i].offset >= end);
         end = (size_t)f[i].offset + esz * (size_t)f[i].count;
     }
@@ -27,8 +30,6 @@ void test_abi(void)
     int32_t count = -1;
     int32_t i;
     int32_t k;
-    /* the one legacy size query left (symgen/cbind/playback.py checks its joint table) */
-    CHECK(symgen_sizeof_joint_table() == sizeof(symgen_joint_table_t));
     /* the scratch area is the last member (only padding after it), real-aligned and a whole
      * number of reals: init zeroes it and the trailing padding as one byte range */
     CHECK(offsetof(symgen_planner_t, scratch) + sizeof(symgen_planner_scratch_t) <= sizeof(symgen_planner_t));
@@ -51,6 +52,10 @@ void test_abi(void)
     CHECK(bi.sizeof_playback == (int32_t)sizeof(symgen_playback_t));
     CHECK(bi.sizeof_terms == (int32_t)sizeof(symgen_terms_t));
     CHECK(bi.sizeof_model == (int32_t)sizeof(symgen_model_t));
+    CHECK(bi.sizeof_joint_table == (int32_t)sizeof(symgen_joint_table_t));
+    CHECK(bi.alignof_joint_table >= (int32_t)sizeof(int32_t));
+    CHECK(bi.alignof_joint_table <= bi.alignof_planner); /* the binding's buffers are planner-aligned */
+    CHECK((bi.sizeof_joint_table % bi.alignof_joint_table) == 0);
 
     /* status names */
     CHECK(strcmp(symgen_status_name(SYMGEN_OK), "SYMGEN_OK") == 0);
@@ -131,7 +136,8 @@ void test_abi(void)
     CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_CONFIG, NULL, &count), SYMGEN_ERR_NULL);
     CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_CONFIG, &f, NULL), SYMGEN_ERR_NULL);
     CHECK_ST(symgen_struct_fields(0, &f, &count), SYMGEN_ERR_RANGE);
-    CHECK_ST(symgen_struct_fields(3, &f, &count), SYMGEN_ERR_RANGE);
+    CHECK_ST(symgen_struct_fields(4, &f, &count), SYMGEN_ERR_RANGE);
+    CHECK_ST(symgen_struct_fields(-1, &f, &count), SYMGEN_ERR_RANGE);
     CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_CONFIG, &f, &count), SYMGEN_OK);
     CHECK(count == 13);
     if (count == 13) {
@@ -154,5 +160,41 @@ void test_abi(void)
         CHECK(f[3].count == SYMGEN_MAX_N && f[4].count == SYMGEN_MAX_M && f[5].count == SYMGEN_MAX_M);
         CHECK(f[4].offset == (int32_t)offsetof(symgen_step_info_t, b));
         CHECK(f[11].offset == (int32_t)offsetof(symgen_step_info_t, R_d) && f[11].count == 9);
+    }
+    CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_JOINT_TABLE, &f, NULL), SYMGEN_ERR_NULL);
+    CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_JOINT_TABLE, &f, &count), SYMGEN_OK);
+    CHECK(count == 5);
+    if (count == 5) {
+        static const char *const names[5] = { "n", "num_knots", "t", "theta", "qdot" };
+        static const symgen_real kt[2] = { 0, 1 };
+        static const symgen_real kth[4] = { 0, 0, 1, 1 };
+        static const symgen_real kqd[4] = { 0, 0, 0, 0 };
+        symgen_real out_th[2] = { -1, -1 };
+        union { symgen_joint_table_t table; unsigned char bytes[sizeof(symgen_joint_table_t)]; } buf;
+        const symgen_real *p;
+        check_field_table(f, count, names, sizeof(symgen_joint_table_t));
+        CHECK(f[0].offset == (int32_t)offsetof(symgen_joint_table_t, n) && f[0].type == SYMGEN_FIELD_INT32);
+        CHECK(f[1].offset == (int32_t)offsetof(symgen_joint_table_t, num_knots) && f[1].type == SYMGEN_FIELD_INT32);
+        CHECK(f[2].offset == (int32_t)offsetof(symgen_joint_table_t, t) && f[2].type == SYMGEN_FIELD_PTR_REAL);
+        CHECK(f[3].offset == (int32_t)offsetof(symgen_joint_table_t, theta) && f[3].type == SYMGEN_FIELD_PTR_REAL);
+        CHECK(f[4].offset == (int32_t)offsetof(symgen_joint_table_t, qdot) && f[4].type == SYMGEN_FIELD_PTR_REAL);
+        for (i = 0; i < 5; ++i) {
+            CHECK(f[i].count == 1);
+        }
+        /* a table filled byte-wise through the field table, as a binding does, is the table */
+        memset(buf.bytes, 0, sizeof buf.bytes);
+        count = 2;
+        memcpy(buf.bytes + f[0].offset, &count, sizeof count);
+        memcpy(buf.bytes + f[1].offset, &count, sizeof count);
+        p = kt;
+        memcpy(buf.bytes + f[2].offset, &p, sizeof p);
+        p = kth;
+        memcpy(buf.bytes + f[3].offset, &p, sizeof p);
+        p = kqd;
+        memcpy(buf.bytes + f[4].offset, &p, sizeof p);
+        CHECK(buf.table.n == 2 && buf.table.num_knots == 2);
+        CHECK(buf.table.t == kt && buf.table.theta == kth && buf.table.qdot == kqd);
+        CHECK_ST(symgen_joint_table_eval(&buf.table, (symgen_real)0.5, out_th, NULL), SYMGEN_OK);
+        CHECK(fabs((double)out_th[0] - 0.5) < 1e-6 && fabs((double)out_th[1] - 0.5) < 1e-6);
     }
 }
