@@ -1,8 +1,8 @@
 """A loaded runtime library and what it says about itself (symgen.h "introspection").
 
 Everything a binding needs to know about the build is read from C: sizes and alignment
-(symgen_build_info), the field tables of symgen_config_t and symgen_step_info_t
-(symgen_struct_fields), the mode table (symgen_mode_count / symgen_mode_info), and the
+(symgen_build_info), the field tables of symgen_config_t, symgen_step_info_t and
+symgen_joint_table_t (symgen_struct_fields), the mode table (symgen_mode_count / symgen_mode_info), and the
 names of the statuses, damping options and integrators. Structs are opaque byte buffers
 read and written through the field tables; nothing here mirrors a C struct.
 """
@@ -18,8 +18,8 @@ import numpy as np
 from ..planning.modes import Mode
 
 SYMGEN_OK = 0
-STRUCT_CONFIG, STRUCT_STEP_INFO = 1, 2          # SYMGEN_STRUCT_*
-FIELD_REAL, FIELD_INT32, FIELD_INT = 1, 2, 3     # SYMGEN_FIELD_*
+STRUCT_CONFIG, STRUCT_STEP_INFO, STRUCT_JOINT_TABLE = 1, 2, 3   # SYMGEN_STRUCT_*
+FIELD_REAL, FIELD_INT32, FIELD_INT, FIELD_PTR_REAL = 1, 2, 3, 4  # SYMGEN_FIELD_*
 MAX_ENUM = 64                                    # option values probed for a name: 0..MAX_ENUM
 
 
@@ -103,6 +103,7 @@ class Library:
         self.max_n, self.max_m = self.info["max_n"], self.info["max_m"]
         self.config_fields = self._fields(STRUCT_CONFIG)
         self.step_info_fields = self._fields(STRUCT_STEP_INFO)
+        self.joint_table_fields = self._fields(STRUCT_JOINT_TABLE)
         self.modes = self._modes()
         self.dampings = self._names(d.symgen_damping_name)
         self.integrators = self._names(d.symgen_integrator_name)
@@ -121,7 +122,8 @@ class Library:
 
     def _build_info(self) -> dict[str, int]:
         names = ("sizeof_real", "max_n", "max_m", "sizeof_planner", "alignof_planner", "sizeof_config",
-                 "sizeof_step_info", "sizeof_playback", "sizeof_terms", "sizeof_model")
+                 "sizeof_step_info", "sizeof_playback", "sizeof_terms", "sizeof_model",
+                 "sizeof_joint_table", "alignof_joint_table")
         buf = (ctypes.c_int32 * len(names))()
         self.check(self.dll.symgen_build_info(ctypes.cast(buf, ctypes.c_void_p)), "symgen_build_info")
         return dict(zip(names, (int(x) for x in buf)))
@@ -131,7 +133,8 @@ class Library:
         self.check(self.dll.symgen_struct_fields(which, ctypes.byref(table), ctypes.byref(count)),
                    f"symgen_struct_fields({which})")
         dtypes = {FIELD_REAL: self.np_real, FIELD_INT32: np.dtype(np.int32),
-                  FIELD_INT: np.dtype(f"i{ctypes.sizeof(ctypes.c_int)}")}
+                  FIELD_INT: np.dtype(f"i{ctypes.sizeof(ctypes.c_int)}"),
+                  FIELD_PTR_REAL: np.dtype(np.uintp)}   # an address (const symgen_real *)
         out = {}
         for i in range(count.value):
             f = table[i]

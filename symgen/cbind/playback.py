@@ -5,11 +5,10 @@
 The playback state is an opaque buffer of sizeof_playback bytes (symgen_build_info), read
 through symgen_playback_get_state; the integrator value comes from C's names.
 
-The one struct filled here is the joint-table descriptor symgen_joint_table_t (int32 n,
-int32 num_knots, then the three const symgen_real pointers t, theta, qdot, symgen.h):
-the runtime has no field table for it (SYMGEN_STRUCT_* covers the config and the step
-info), so `_JointTable` declares it, and `_table` checks its size against the library's
-symgen_sizeof_joint_table when the library exports it.
+The joint-table descriptor symgen_joint_table_t is an opaque buffer too (sizeof_joint_table,
+alignof_joint_table), filled through its field table (SYMGEN_STRUCT_JOINT_TABLE: n and
+num_knots int32, t, theta and qdot the addresses of caller-owned symgen_real arrays), like
+the planner's config: nothing here mirrors a C struct.
 """
 from __future__ import annotations
 
@@ -17,7 +16,7 @@ import ctypes
 
 import numpy as np
 
-from .library import CError, Library, load
+from .library import CError, Library, Struct, load
 
 _P = ctypes.c_void_p
 
@@ -41,24 +40,17 @@ def _library(lib) -> Library:
     return lib
 
 
-class _JointTable(ctypes.Structure):
-    _fields_ = [("n", ctypes.c_int32), ("num_knots", ctypes.c_int32),
-                ("t", ctypes.c_void_p), ("theta", ctypes.c_void_p), ("qdot", ctypes.c_void_p)]
-
-
 def _table(lib: Library, t, theta, qdot):
-    """The descriptor and the arrays it points into (keep both alive while C uses them)."""
-    size = getattr(lib.dll, "symgen_sizeof_joint_table", None)
-    if size is not None:
-        size.restype, size.argtypes = ctypes.c_size_t, []
-        if size() != ctypes.sizeof(_JointTable):
-            raise PlaybackError(f"{lib.path}: symgen_joint_table_t has {size()} bytes, "
-                                f"the binding's declaration {ctypes.sizeof(_JointTable)}")
+    """The descriptor (a Struct filled through the joint-table field table), its n, and the
+    arrays it points into (keep all alive while C uses them)."""
     theta = np.atleast_2d(np.asarray(theta, dtype=float))
     K, n = theta.shape
     arrays = (lib.reals(t), lib.reals(theta), lib.reals(qdot))
-    table = _JointTable(n, K, *(a.ctypes.data for a in arrays))
-    return table, arrays
+    table = Struct(lib.info["sizeof_joint_table"], lib.info["alignof_joint_table"], lib.joint_table_fields)
+    table["n"], table["num_knots"] = n, K
+    for name, a in zip(("t", "theta", "qdot"), arrays):
+        table[name].fill(a.ctypes.data)   # an address: stored as an integer, never through float
+    return table, n, arrays
 
 
 def _raise(lib: Library, what: str, st: int):
@@ -74,12 +66,11 @@ def play(lib, model_symbol: str, t, theta, qdot, quat0, dt: float, integrator: s
     lib = _library(lib)
     if integrator not in lib.integrators:
         raise ValueError(f"integrator must be one of {', '.join(lib.integrators)}, got {integrator!r}")
-    table, arrays = _table(lib, t, theta, qdot)
-    n = table.n
+    table, n, arrays = _table(lib, t, theta, qdot)
     quat = lib.reals(quat0)
     pb = lib.opaque("sizeof_playback")
     preal = ctypes.POINTER(lib.real)
-    st = lib.dll.symgen_playback_init(pb.ptr, ctypes.c_void_p(lib.symbol(model_symbol)), ctypes.byref(table),
+    st = lib.dll.symgen_playback_init(pb.ptr, ctypes.c_void_p(lib.symbol(model_symbol)), table.ptr,
                                       quat.ctypes.data_as(preal), lib.real(dt), lib.integrators[integrator])
     if st != 0:
         _raise(lib, "symgen_playback_init failed", st)
@@ -107,7 +98,7 @@ def play(lib, model_symbol: str, t, theta, qdot, quat0, dt: float, integrator: s
             break
         steps += 1
         record()
-    del arrays   # (the C side pointed into them until here)
+    del table, arrays   # (the C side pointed into them until here)
     return {"t": np.concatenate(rows["t"]), "theta": np.array(rows["theta"]), "qdot": np.array(rows["qdot"]),
             "quat": np.array(rows["quat"]), "steps": steps, "status": status}
 
@@ -115,10 +106,10 @@ def play(lib, model_symbol: str, t, theta, qdot, quat0, dt: float, integrator: s
 def table_eval(lib, t_knots, theta, qdot, t: float):
     """(status, theta(t), qdot(t)) of the C Hermite interpolation of the joint table."""
     lib = _library(lib)
-    table, arrays = _table(lib, t_knots, theta, qdot)
-    out_th, out_qd = lib.reals(count=table.n), lib.reals(count=table.n)
+    table, n, arrays = _table(lib, t_knots, theta, qdot)
+    out_th, out_qd = lib.reals(count=n), lib.reals(count=n)
     preal = ctypes.POINTER(lib.real)
-    st = lib.dll.symgen_joint_table_eval(ctypes.byref(table), lib.real(t), out_th.ctypes.data_as(preal),
+    st = lib.dll.symgen_joint_table_eval(table.ptr, lib.real(t), out_th.ctypes.data_as(preal),
                                          out_qd.ctypes.data_as(preal))
-    del arrays
+    del table, arrays
     return int(st), out_th.astype(float), out_qd.astype(float)
