@@ -12,6 +12,7 @@ COMMANDS = {
     "check": ("symgen.check", "validate a robot file and print a summary"),
     "generate": ("symgen.codegen.cli", "generate C code for a robot"),
     "plan": ("symgen.planning.cli", "run a planning scenario"),
+    "export-config": ("symgen.planning.export_config", "write a scenario as a C header (symgen_config_t initializer, start state)"),
     "optimize": ("symgen.nlp.cli", "optimize a whole path (CasADi + IPOPT)"),
     "simulate": ("symgen.replay.cli", "replay a joint trajectory in MuJoCo"),
 }
