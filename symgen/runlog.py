@@ -97,19 +97,16 @@ class RunLog:
     def __contains__(self, key):
         return key in self.arrays
 
-    # the arrays the tools read, and the metadata entries, as attributes
-    t = property(lambda self: self.arrays["t"])
-    status = property(lambda self: self.arrays["status"])
-    theta = property(lambda self: self.arrays["theta"])
-    qdot = property(lambda self: self.arrays["qdot"])
-    quat = property(lambda self: self.arrays["quat"])
-    p_e = property(lambda self: self.arrays["p_e"])
-    R_e = property(lambda self: self.arrays["R_e"])
-    robot_sha256 = property(lambda self: self.meta["robot_sha256"])
-    robot_path = property(lambda self: self.meta["robot_path"])
-    backend = property(lambda self: self.meta["backend"])
-    scenario = property(lambda self: self.meta["scenario"])
-    mode = property(lambda self: self.meta["mode"])
+    # the arrays the tools read, and the metadata entries, as attributes (log.t, log.backend)
+    ARRAY_ATTRIBUTES = ("t", "status", "theta", "qdot", "quat", "p_e", "R_e")
+    META_ATTRIBUTES = ("robot_sha256", "robot_path", "backend", "scenario", "mode")
+
+    def __getattr__(self, name):
+        if name in RunLog.ARRAY_ATTRIBUTES:
+            return self.arrays[name]
+        if name in RunLog.META_ATTRIBUTES:
+            return self.meta[name]
+        raise AttributeError(f"RunLog has no attribute {name!r}")
 
     @property
     def n(self) -> int:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import InputFileError
+from ..errors import Checker, InputFileError, resolve_input_path, shipped_names
 from ..planning.modes import DESCRIBED_MODES
 from ..planning.scenario import Scenario, ScenarioError, load_scenario
 from .distributions import Distribution, parse as parse_dist
@@ -98,46 +98,18 @@ class CampaignConfig:
         return self.scenario.robot.n
 
 
-class _Checker:
-    def __init__(self):
-        self.problems: list[tuple[str, str]] = []
-
-    def fail(self, fld: str, why: str):
-        self.problems.append((fld, why))
-        return None
-
-    def number(self, v, fld: str):
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            return self.fail(fld, f"must be a number, got {v!r}")
-        if not math.isfinite(v):
-            return self.fail(fld, f"must be finite, got {v!r}")
-        return float(v)
-
-    def integer(self, v, fld: str, lo: int, hi: int):
-        if isinstance(v, bool) or not isinstance(v, int) or not lo <= v <= hi:
-            return self.fail(fld, f"must be an integer {lo}..{hi}, got {v!r}")
-        return v
-
+class _Checker(Checker):
     def unknown(self, table: dict, allowed, prefix: str):
         for k in sorted(set(table) - set(allowed)):
             self.fail(f"{prefix}{k}", f"unknown field (allowed: {', '.join(sorted(allowed))})")
 
 
 def available_campaigns() -> list[str]:
-    return sorted(p.stem for p in CAMPAIGNS_DIR.glob("*.toml"))
+    return shipped_names(CAMPAIGNS_DIR)
 
 
 def resolve_config_path(name_or_path: str | Path) -> Path:
-    p = Path(name_or_path)
-    if p.suffix == ".toml" or p.is_file() or len(p.parts) > 1:
-        if not p.is_file():
-            raise FileNotFoundError(f"campaign config {p} does not exist")
-        return p
-    shipped = CAMPAIGNS_DIR / f"{name_or_path}.toml"
-    if shipped.is_file():
-        return shipped
-    raise FileNotFoundError(f"no campaign named {name_or_path!r}; shipped campaigns: "
-                            f"{', '.join(available_campaigns()) or 'none'}")
+    return resolve_input_path(name_or_path, CAMPAIGNS_DIR, "campaign config", CampaignConfigError)
 
 
 def _scenario(c: _Checker, value, base_dir: Path) -> Scenario | None:

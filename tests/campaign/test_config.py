@@ -18,7 +18,7 @@ def test_shipped_config_loads():
 
 
 BAD = [
-    ("runs = 0\n", "runs", "integer"),
+    ("runs = 0\n", "runs", "must be in 1.."),
     ("colour = 1\n", "colour", "unknown field"),
     ("[dispersion.initial]\ntheta_deg = { dist = \"gauss\", mean = 0, std = 1 }\n", "dispersion.initial.theta_deg.dist", "must be one of"),
     ("[dispersion.initial]\ntheta_deg = { dist = \"uniform\", low = 2, high = 1 }\n", "dispersion.initial.theta_deg.low", "below high"),
