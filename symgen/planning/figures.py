@@ -40,6 +40,18 @@ def _mark_stop(ax, log: dict):
         ax.axvline(log["t"][-1], color="red", lw=0.8, ls=":")
 
 
+def _finish(fig, axes, sc: Scenario, log: dict, what: str, path: Path, plt) -> Path:
+    """Grid and stop marker on every axis, the title, then write and close the figure."""
+    for a in axes:
+        a.grid(alpha=0.3)
+        _mark_stop(a, log)
+    _title(fig, sc, log, what)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def ee_tracking(sc: Scenario, log: dict, path: Path, plt) -> Path:
     t = log["t"]
     fig, axs = plt.subplots(2, 2, figsize=(11, 7), sharex=True, gridspec_kw={"width_ratios": [1.6, 1]})
@@ -71,14 +83,7 @@ def ee_tracking(sc: Scenario, log: dict, path: Path, plt) -> Path:
     ax.set_ylabel("angle(R_e R_d^T) / deg")
     ax.set_xlabel("t / s")
     ax.set_title("orientation deviation from the path", fontsize=10)
-    for a in axs.flat:
-        a.grid(alpha=0.3)
-        _mark_stop(a, log)
-    _title(fig, sc, log, "end-effector tracking, desired (dashed) vs achieved")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _finish(fig, axs.flat, sc, log, "end-effector tracking, desired (dashed) vs achieved", path, plt)
 
 
 def base_attitude(sc: Scenario, log: dict, path: Path, plt) -> Path:
@@ -110,13 +115,7 @@ def base_attitude(sc: Scenario, log: dict, path: Path, plt) -> Path:
     ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
     for a in axs:
         a.set_xlabel("t / s")
-        a.grid(alpha=0.3)
-        _mark_stop(a, log)
-    _title(fig, sc, log, "base attitude")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _finish(fig, axs, sc, log, "base attitude", path, plt)
 
 
 def joints(sc: Scenario, log: dict, path: Path, plt) -> Path:
@@ -141,14 +140,8 @@ def joints(sc: Scenario, log: dict, path: Path, plt) -> Path:
     axs[1].set_title(f"max |rate| = {rmax:.3g} deg/s (rate limits: "
                      + ", ".join(f"{x:g}" for x in limits) + ", dashed when in range)", fontsize=10)
     for a in axs:
-        a.grid(alpha=0.3)
         a.legend(fontsize=8, ncol=min(sc.robot.n, 6), loc="best")
-        _mark_stop(a, log)
-    _title(fig, sc, log, "joint angles and rates")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _finish(fig, axs, sc, log, "joint angles and rates", path, plt)
 
 
 def conditioning(sc: Scenario, log: dict, path: Path, plt) -> Path:
@@ -171,14 +164,9 @@ def conditioning(sc: Scenario, log: dict, path: Path, plt) -> Path:
         if sing.any():
             a.fill_between(t, 0, 1, where=sing, transform=a.get_xaxis_transform(),
                            color="red", alpha=0.12, lw=0, label="singular region")
-        a.grid(alpha=0.3)
-        _mark_stop(a, log)
     steps = sing[:-1] if int(log["status"][-1]) == 0 else sing   # a complete run's last row is a copy
-    _title(fig, sc, log, f"conditioning and damping ({sc.damping}; {int(steps.sum())} singular-region steps)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _finish(fig, axs, sc, log,
+                   f"conditioning and damping ({sc.damping}; {int(steps.sum())} singular-region steps)", path, plt)
 
 
 FIGURES = {

@@ -159,6 +159,18 @@ def _resolve_robot(value: str, scenario_dir: Path, c: _Checker) -> Robot | None:
         return c.fail("robot", "the robot file is invalid: " + "; ".join(e.lines()))
 
 
+def _mode_target(c: _Checker, tgt: dict, key: str, needed: bool, need_why: str, unused_why: str):
+    """The 3-vector target.<key> when the mode needs it (missing: a problem), None otherwise
+    (present although the mode does not use it: a problem)."""
+    if needed:
+        if key in tgt:
+            return c.vector(tgt[key], f"target.{key}", 3)
+        c.fail(f"target.{key}", need_why)
+    elif key in tgt:
+        c.fail(f"target.{key}", unused_why)
+    return None
+
+
 def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
     c = _Checker()
     for k in sorted(set(data) - TOP_KEYS - FOREIGN_TABLES):
@@ -219,21 +231,12 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
             for k in ("position_displacement", "position"):
                 if k in tgt:
                     c.fail(f"target.{k}", f"mode {mode} ({what}) does not track position: remove it")
-        if tracks_orientation(mode):
-            if "orientation_euler_zyx_deg" in tgt:
-                orient = c.vector(tgt["orientation_euler_zyx_deg"], "target.orientation_euler_zyx_deg", 3)
-            else:
-                c.fail("target.orientation_euler_zyx_deg", f"mode {mode} ({what}) needs the final orientation")
-        elif "orientation_euler_zyx_deg" in tgt:
-            c.fail("target.orientation_euler_zyx_deg", f"mode {mode} ({what}) does not track orientation: remove it")
-        if steers_base(mode):
-            if "base_euler_zyx_deg" in tgt:
-                base_f = c.vector(tgt["base_euler_zyx_deg"], "target.base_euler_zyx_deg", 3)
-            else:
-                c.fail("target.base_euler_zyx_deg", f"mode {mode} ({what}) needs the final base attitude")
-        elif "base_euler_zyx_deg" in tgt:
-            c.fail("target.base_euler_zyx_deg",
-                   f"mode {mode} ({what}) does not steer the base (only modes 4 and 5 do): remove it")
+        orient = _mode_target(c, tgt, "orientation_euler_zyx_deg", tracks_orientation(mode),
+                              f"mode {mode} ({what}) needs the final orientation",
+                              f"mode {mode} ({what}) does not track orientation: remove it")
+        base_f = _mode_target(c, tgt, "base_euler_zyx_deg", steers_base(mode),
+                              f"mode {mode} ({what}) needs the final base attitude",
+                              f"mode {mode} ({what}) does not steer the base (only modes 4 and 5 do): remove it")
 
     # [timing]
     t_f = t_s = dt = None
