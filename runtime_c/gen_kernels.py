@@ -72,28 +72,27 @@ def _chol(m: int) -> str:
     return "\n".join(lines)
 
 
-def _forward(m: int) -> str:
-    lines = [f"static inline void symgen_k_forward_{m}(const symgen_real *L, const symgen_real *rd, const symgen_real *b,",
-             f"{' ' * (len(f'static inline void symgen_k_forward_{m}('))}symgen_real *y)", "{"]
-    for i in range(m):
-        s = _sum([f"L[{i + m * k}] * y{k}" for k in range(i)])
+def _substitute(m: int, name: str, rhs: str, var: str, rows, cols, l_index) -> str:
+    """One triangular substitution (forward or backward): var_i = (rhs[i] - sum L * var_k) * rd[i]."""
+    head = f"static inline void symgen_k_{name}_{m}("
+    lines = [f"{head}const symgen_real *L, const symgen_real *rd, const symgen_real *{rhs},",
+             f"{' ' * len(head)}symgen_real *{var})", "{"]
+    for i in rows:
+        s = _sum([f"L[{l_index(i, k)}] * {var}{k}" for k in cols(i)])
         lines.append(CTU_SUPPRESS)
-        lines.append(f"    const symgen_real y{i} = (b[{i}] - {s}) * rd[{i}];")
-    lines += [f"    y[{i}] = y{i};" for i in range(m)]
+        lines.append(f"    const symgen_real {var}{i} = ({rhs}[{i}] - {s}) * rd[{i}];")
+    lines += [f"    {var}[{i}] = {var}{i};" for i in range(m)]
     lines.append("}")
     return "\n".join(lines)
+
+
+def _forward(m: int) -> str:
+    return _substitute(m, "forward", "b", "y", range(m), range, lambda i, k: i + m * k)
 
 
 def _backward(m: int) -> str:
-    lines = [f"static inline void symgen_k_backward_{m}(const symgen_real *L, const symgen_real *rd, const symgen_real *y,",
-             f"{' ' * (len(f'static inline void symgen_k_backward_{m}('))}symgen_real *x)", "{"]
-    for i in reversed(range(m)):
-        s = _sum([f"L[{k + m * i}] * x{k}" for k in range(i + 1, m)])
-        lines.append(CTU_SUPPRESS)
-        lines.append(f"    const symgen_real x{i} = (y[{i}] - {s}) * rd[{i}];")
-    lines += [f"    x[{i}] = x{i};" for i in range(m)]
-    lines.append("}")
-    return "\n".join(lines)
+    return _substitute(m, "backward", "y", "x", reversed(range(m)), lambda i: range(i + 1, m),
+                       lambda i, k: k + m * i)
 
 
 def _sigma(m: int) -> str:

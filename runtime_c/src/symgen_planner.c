@@ -70,6 +70,16 @@ static symgen_status_t check_planner(const symgen_planner_t *pl)
     return SYMGEN_OK;
 }
 
+/* The entry check of the functions that take a planner and one output: SYMGEN_ERR_NULL when
+ * either pointer is NULL, else check_planner. */
+static symgen_status_t check_call(const symgen_planner_t *pl, const void *out)
+{
+    if ((pl == NULL) || (out == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    return check_planner(pl);
+}
+
 /* ---- the model ---- */
 
 /* Every term (its first n columns) finite, as docs/planner.md step 1 and the public
@@ -563,10 +573,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     int n;
     int i;
 
-    if ((planner == NULL) || (info == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    st = check_planner(planner);
+    st = check_call(planner, info);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -668,10 +675,7 @@ symgen_status_t symgen_planner_observe(const symgen_planner_t *planner, symgen_s
     symgen_real t;
     symgen_status_t st;
 
-    if ((planner == NULL) || (info == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    st = check_planner(planner);
+    st = check_call(planner, info);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -720,10 +724,7 @@ symgen_status_t symgen_planner_get_state(const symgen_planner_t *planner, symgen
 symgen_status_t symgen_planner_steps_total(const symgen_planner_t *planner, int32_t *n_steps)
 {
     symgen_status_t st;
-    if ((planner == NULL) || (n_steps == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    st = check_planner(planner);
+    st = check_call(planner, n_steps);
     if (st != SYMGEN_OK) {
         return st;
     }
