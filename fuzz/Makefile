@@ -2,23 +2,17 @@
 #   make -C fuzz                 build build/fuzz/fuzz_planner_{double,float}
 #   make -C fuzz run SECONDS=5   bounded run of both over fuzz/corpus (the test suite's run)
 # Needs: tools/ensure-apt.sh clang libclang-rt-14-dev
-# The runtime's sources come from runtime_c/sources.mk (through the generated xu2008.mk).
+# The sources come from target/xu2008_builds.mk (the generated xu2008.mk, runtime_c/sources.mk).
 FUZZ_DIR := $(patsubst %/,%,$(dir $(abspath $(lastword $(MAKEFILE_LIST)))))
 ROOT     := $(abspath $(FUZZ_DIR)/..)
 B        ?= $(ROOT)/build/fuzz
 CLANG    ?= clang
 SECONDS  ?= 5
 
-include $(ROOT)/generated/xu2008/xu2008.mk
-D_GEN := $(abspath $(XU2008_SRC))
-include $(ROOT)/generated/xu2008_float/xu2008.mk
-F_GEN := $(abspath $(XU2008_SRC))
-RT_SRC := $(abspath $(SYMGEN_RUNTIME_SRC))
-RT_INC := $(abspath $(SYMGEN_RUNTIME_INC))
-RT_PRIVATE_INC := $(abspath $(SYMGEN_RUNTIME_PRIVATE_INC))
+include $(ROOT)/target/xu2008_builds.mk
 
 SAN    = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
-CFLAGS = -std=c99 -g -O1 -Wall -Wextra -Werror -I$(RT_INC) -I$(RT_PRIVATE_INC)
+CFLAGS = -std=c99 -g -O1 -Wall -Wextra -Werror -I$(RUNTIME_INC) -I$(RUNTIME_PRIVATE_INC)
 # The generated expression code is straight-line (no branches to cover): sanitized but
 # without coverage instrumentation, which keeps the build fast.
 EXPR_FLAGS = $(CFLAGS) $(SAN)
@@ -26,19 +20,19 @@ EXPR_FLAGS = $(CFLAGS) $(SAN)
 .PHONY: all run clean
 all: $(B)/fuzz_planner_double $(B)/fuzz_planner_float
 
-$(B)/double/expr.o: $(filter %_expr.c,$(D_GEN))
+$(B)/double/expr.o: $(filter %_expr.c,$(XU2008_DOUBLE_SRC))
 	@mkdir -p $(@D)
 	$(CLANG) $(EXPR_FLAGS) -I$(ROOT)/generated/xu2008 -c $< -o $@
-$(B)/float/expr.o: $(filter %_expr.c,$(F_GEN))
+$(B)/float/expr.o: $(filter %_expr.c,$(XU2008_FLOAT_SRC))
 	@mkdir -p $(@D)
 	$(CLANG) $(EXPR_FLAGS) -DSYMGEN_USE_FLOAT -DSYMGEN_MAX_N=6 -I$(ROOT)/generated/xu2008_float -c $< -o $@
 
-$(B)/fuzz_planner_double: $(FUZZ_DIR)/fuzz_planner.c $(B)/double/expr.o $(RT_SRC) $(filter-out %_expr.c,$(D_GEN))
+$(B)/fuzz_planner_double: $(FUZZ_DIR)/fuzz_planner.c $(B)/double/expr.o $(RUNTIME_SRC) $(filter-out %_expr.c,$(XU2008_DOUBLE_SRC))
 	$(CLANG) $(CFLAGS) $(SAN) -fsanitize=fuzzer -I$(ROOT)/generated/xu2008 \
-	    $(FUZZ_DIR)/fuzz_planner.c $(RT_SRC) $(filter-out %_expr.c,$(D_GEN)) $(B)/double/expr.o -lm -o $@
-$(B)/fuzz_planner_float: $(FUZZ_DIR)/fuzz_planner.c $(B)/float/expr.o $(RT_SRC) $(filter-out %_expr.c,$(F_GEN))
+	    $(FUZZ_DIR)/fuzz_planner.c $(RUNTIME_SRC) $(filter-out %_expr.c,$(XU2008_DOUBLE_SRC)) $(B)/double/expr.o -lm -o $@
+$(B)/fuzz_planner_float: $(FUZZ_DIR)/fuzz_planner.c $(B)/float/expr.o $(RUNTIME_SRC) $(filter-out %_expr.c,$(XU2008_FLOAT_SRC))
 	$(CLANG) $(CFLAGS) $(SAN) -fsanitize=fuzzer -DSYMGEN_USE_FLOAT -DSYMGEN_MAX_N=6 -I$(ROOT)/generated/xu2008_float \
-	    $(FUZZ_DIR)/fuzz_planner.c $(RT_SRC) $(filter-out %_expr.c,$(F_GEN)) $(B)/float/expr.o -lm -o $@
+	    $(FUZZ_DIR)/fuzz_planner.c $(RUNTIME_SRC) $(filter-out %_expr.c,$(XU2008_FLOAT_SRC)) $(B)/float/expr.o -lm -o $@
 
 # A bounded run: the committed corpus is read-only input; new inputs go to build/fuzz.
 run: all

@@ -42,16 +42,8 @@ H_STEPS ?= 0
 WARN = -std=c99 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion -Werror
 OPT  = -O2 -ffunction-sections -fdata-sections
 
-# Sources from the build fragments the project ships (generated/<robot>/<robot>.mk includes
-# runtime_c/symgen_runtime.mk): the same lists a firmware Makefile would use.
-include $(ROOT)/generated/xu2008/xu2008.mk
-M7_GEN_SRC  := $(abspath $(XU2008_SRC))
-include $(ROOT)/generated/xu2008_float/xu2008.mk
-M4_GEN_SRC  := $(abspath $(XU2008_SRC))
-RUNTIME_SRC := $(abspath $(SYMGEN_RUNTIME_SRC))
-RUNTIME_INC := $(abspath $(SYMGEN_RUNTIME_INC))
-# the private header (src/internal.h): only the harness, to time the DLS kernel alone
-RUNTIME_PRIVATE_INC := $(abspath $(SYMGEN_RUNTIME_PRIVATE_INC))
+# the paper robot's double and float builds and the runtime (absolute paths)
+include $(ROOT)/target/xu2008_builds.mk
 # every object is rebuilt when a runtime header changes
 RUNTIME_HDR := $(wildcard $(RUNTIME_INC)/*.h $(RUNTIME_PRIVATE_INC)/*.h)
 SCENARIOS   := $(sort $(wildcard $(ROOT)/symgen/scenarios/paper-4.*.toml))
@@ -61,10 +53,12 @@ SCEN_NAMES  := $(basename $(notdir $(SCENARIOS)))
 M4_CPU  = -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16
 M4_DEFS = -DSYMGEN_USE_FLOAT -DSYMGEN_MAX_N=6
 M4_GEN  = $(ROOT)/generated/xu2008_float
+M4_GEN_SRC = $(XU2008_FLOAT_SRC)
 M4_MACHINE = mps2-an386
 M7_CPU  = -mcpu=cortex-m7 -mthumb -mfloat-abi=hard -mfpu=fpv5-d16
 M7_DEFS = -DSYMGEN_MAX_N=6
 M7_GEN  = $(ROOT)/generated/xu2008
+M7_GEN_SRC = $(XU2008_DOUBLE_SRC)
 M7_MACHINE = mps2-an500
 # The float build calls sinf/cosf/atan2f only: portable_libm.c does not apply to it.
 M4_LIBM =
@@ -90,7 +84,7 @@ $(B)/scenarios.h: $(TARGET_DIR)/gen_scenarios.py $(SCEN_DEPS)
 	@mkdir -p $(@D)
 	$(PY) $(TARGET_DIR)/gen_scenarios.py $@ $(SCEN_NAMES)
 
-HOST_OBJS := $(patsubst $(ROOT)/%.c,$(B)/host/%.o,$(RUNTIME_SRC) $(M7_GEN_SRC))
+HOST_OBJS := $(patsubst $(ROOT)/%.c,$(B)/host/%.o,$(RUNTIME_SRC) $(XU2008_DOUBLE_SRC))
 HOST_CFLAGS = $(WARN) $(OPT) -g -I$(RUNTIME_INC) -I$(RUNTIME_PRIVATE_INC) -I$(M7_GEN) -I$(B)
 
 $(B)/host/%.o: $(ROOT)/%.c $(RUNTIME_HDR)
