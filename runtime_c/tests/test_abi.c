@@ -21,6 +21,20 @@ static void check_field_table(const symgen_field_t *f, int32_t count, const char
     CHECK(end <= size);
 }
 
+/* the config enumerations and their names: valid values are 1..count, in this order */
+typedef struct {
+    symgen_status_t (*fn)(int32_t value, const char **name);
+    int32_t count;
+    int32_t values[3];
+    const char *names[3];
+} option_names_t;
+
+static const option_names_t OPTIONS[] = {
+    {symgen_damping_name, 3, {SYMGEN_DAMPING_CONSTANT, SYMGEN_DAMPING_ADAPTIVE, SYMGEN_DAMPING_NONE},
+     {"constant", "adaptive", "none"}},
+    {symgen_integrator_name, 2, {SYMGEN_INTEGRATOR_EULER, SYMGEN_INTEGRATOR_RK4, 0}, {"euler", "rk4", NULL}},
+};
+
 void test_abi(void)
 {
     symgen_build_info_t bi;
@@ -65,23 +79,19 @@ void test_abi(void)
     CHECK(strcmp(symgen_status_name((symgen_status_t)1), "SYMGEN_STATUS_UNKNOWN") == 0);
     CHECK(strcmp(symgen_status_name((symgen_status_t)-11), "SYMGEN_STATUS_UNKNOWN") == 0);
 
-    /* option names */
-    CHECK_ST(symgen_damping_name(SYMGEN_DAMPING_CONSTANT, NULL), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_damping_name(0, &name), SYMGEN_ERR_MODE);
-    CHECK_ST(symgen_damping_name(4, &name), SYMGEN_ERR_MODE);
-    CHECK_ST(symgen_damping_name(SYMGEN_DAMPING_CONSTANT, &name), SYMGEN_OK);
-    CHECK(strcmp(name, "constant") == 0);
-    CHECK_ST(symgen_damping_name(SYMGEN_DAMPING_ADAPTIVE, &name), SYMGEN_OK);
-    CHECK(strcmp(name, "adaptive") == 0);
-    CHECK_ST(symgen_damping_name(SYMGEN_DAMPING_NONE, &name), SYMGEN_OK);
-    CHECK(strcmp(name, "none") == 0);
-    CHECK_ST(symgen_integrator_name(SYMGEN_INTEGRATOR_EULER, NULL), SYMGEN_ERR_NULL);
-    CHECK_ST(symgen_integrator_name(0, &name), SYMGEN_ERR_MODE);
-    CHECK_ST(symgen_integrator_name(3, &name), SYMGEN_ERR_MODE);
-    CHECK_ST(symgen_integrator_name(SYMGEN_INTEGRATOR_EULER, &name), SYMGEN_OK);
-    CHECK(strcmp(name, "euler") == 0);
-    CHECK_ST(symgen_integrator_name(SYMGEN_INTEGRATOR_RK4, &name), SYMGEN_OK);
-    CHECK(strcmp(name, "rk4") == 0);
+    /* option names: each function rejects NULL and the values just outside its range */
+    for (i = 0; i < (int32_t)(sizeof OPTIONS / sizeof OPTIONS[0]); ++i) {
+        const option_names_t *o = &OPTIONS[i];
+        int32_t v;
+        CHECK_ST(o->fn(1, NULL), SYMGEN_ERR_NULL);
+        CHECK_ST(o->fn(0, &name), SYMGEN_ERR_MODE);
+        CHECK_ST(o->fn(o->count + 1, &name), SYMGEN_ERR_MODE);
+        for (v = 0; v < o->count; ++v) {
+            CHECK(o->values[v] == v + 1);
+            CHECK_ST(o->fn(o->values[v], &name), SYMGEN_OK);
+            CHECK(strcmp(name, o->names[v]) == 0);
+        }
+    }
 
     /* the mode table: the five paper modes first, m from the rows */
     CHECK_ST(symgen_mode_count(NULL), SYMGEN_ERR_NULL);

@@ -300,6 +300,21 @@ static void test_planner_modes_2_to_5(void)
     }
 }
 
+/* Step until a status other than OK (at most 400 steps): snap holds the state before the last
+ * step, *k the number of steps taken. */
+static symgen_status_t step_until_failure(symgen_planner_t *pl, symgen_planner_t *snap,
+                                          symgen_step_info_t *info, int *k)
+{
+    symgen_status_t st = SYMGEN_OK;
+    int i;
+    for (i = 0; i < 400 && st == SYMGEN_OK; ++i) {
+        memcpy(snap, pl, sizeof *pl);
+        st = symgen_planner_step(pl, info);
+    }
+    *k = i;
+    return st;
+}
+
 static void test_planner_failures(void)
 {
     symgen_config_t c = base_config(1);
@@ -331,11 +346,7 @@ static void test_planner_failures(void)
     /* RATE_LIMIT with slow joints: the run stops on the ramp; state as before that step */
     c = base_config(1);
     CHECK_ST(symgen_planner_init(&pl, &toy_slow_model, &c, THETA0, QUAT0), SYMGEN_OK);
-    st = SYMGEN_OK;
-    for (k = 0; k < 400 && st == SYMGEN_OK; ++k) {
-        memcpy(&snap, &pl, sizeof pl);
-        st = symgen_planner_step(&pl, &info);
-    }
+    st = step_until_failure(&pl, &snap, &info, &k);
     CHECK(st == SYMGEN_ERR_RATE_LIMIT && k > 1 && k < 400);
     CHECK(same_state(&pl, &snap));
     CHECK(info.k == pl.k && info.qdot[0] != SYMGEN_R(0.0) && info.b[0] != SYMGEN_R(0.0));
@@ -361,11 +372,7 @@ static void test_planner_failures(void)
     /* JOINT_LIMIT: joint 0 may not pass 0.102 (the path needs about +0.1) */
     c = base_config(2);
     CHECK_ST(symgen_planner_init(&pl, &toy_tight_model, &c, THETA0, QUAT0), SYMGEN_OK);
-    st = SYMGEN_OK;
-    for (k = 0; k < 400 && st == SYMGEN_OK; ++k) {
-        memcpy(&snap, &pl, sizeof pl);
-        st = symgen_planner_step(&pl, &info);
-    }
+    st = step_until_failure(&pl, &snap, &info, &k);
     CHECK(st == SYMGEN_ERR_JOINT_LIMIT && k > 1 && k < 400);
     CHECK(same_state(&pl, &snap) && pl.theta[0] <= SYMGEN_R(0.102));
     CHECK(pl.theta[0] + c.dt * info.qdot[0] > SYMGEN_R(0.102));
@@ -373,11 +380,7 @@ static void test_planner_failures(void)
     /* MODEL during the run: info keeps t, p_d, R_d; p_e is 0 */
     c = base_config(1);
     CHECK_ST(symgen_planner_init(&pl, &toy_late_fail_model, &c, THETA0, QUAT0), SYMGEN_OK);
-    st = SYMGEN_OK;
-    for (k = 0; k < 400 && st == SYMGEN_OK; ++k) {
-        memcpy(&snap, &pl, sizeof pl);
-        st = symgen_planner_step(&pl, &info);
-    }
+    st = step_until_failure(&pl, &snap, &info, &k);
     CHECK(st == SYMGEN_ERR_MODEL && k > 1);
     CHECK(same_state(&pl, &snap));
     CHECK(info.k == pl.k && info.t > SYMGEN_R(0.0) && info.p_d[0] > SYMGEN_R(0.9) && info.p_e[0] == SYMGEN_R(0.0));
