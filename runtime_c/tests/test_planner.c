@@ -62,6 +62,21 @@ symgen_status_t run_all(symgen_planner_t *pl, symgen_step_info_t *last_ok, int32
     return st;
 }
 
+/* Step until a status other than OK (at most 400 steps): snap holds the state before the last
+ * step, *k the number of steps taken. */
+static symgen_status_t step_until_failure(symgen_planner_t *pl, symgen_planner_t *snap,
+                                          symgen_step_info_t *info, int *k)
+{
+    symgen_status_t st = SYMGEN_OK;
+    int i;
+    for (i = 0; i < 400 && st == SYMGEN_OK; ++i) {
+        memcpy(snap, pl, sizeof *pl);
+        st = symgen_planner_step(pl, info);
+    }
+    *k = i;
+    return st;
+}
+
 static void test_planner_api_validation(void)
 {
     symgen_config_t c = base_config(1);
@@ -298,21 +313,6 @@ static void test_planner_modes_2_to_5(void)
             }
         }
     }
-}
-
-/* Step until a status other than OK (at most 400 steps): snap holds the state before the last
- * step, *k the number of steps taken. */
-static symgen_status_t step_until_failure(symgen_planner_t *pl, symgen_planner_t *snap,
-                                          symgen_step_info_t *info, int *k)
-{
-    symgen_status_t st = SYMGEN_OK;
-    int i;
-    for (i = 0; i < 400 && st == SYMGEN_OK; ++i) {
-        memcpy(snap, pl, sizeof *pl);
-        st = symgen_planner_step(pl, info);
-    }
-    *k = i;
-    return st;
 }
 
 static void test_planner_failures(void)
