@@ -54,6 +54,29 @@ LIBRARY_PIN = "jg/pinocchio_library"
 
 # The prototypes removed in issue 10 (bench/src/lean_step.c, bench/bench_lean.py, the split and
 # runtime_tail expression variants): what they measured, kept as text. Numbers from the
+# Measured by hand (symgen campaign; docs/campaigns.md): kept as text, not rerun here.
+CAMPAIGNS = """## Monte Carlo campaigns (symgen campaign, Dask)
+
+Measured by hand with the commands below (not rerun by `make bench`, which would take half
+an hour); `engine` in each campaign's summary.json holds the timings. Scheduler overhead =
+(wall time - time inside runs / workers) per run, from those timings.
+
+| command | workers | wall | runs/s | scheduler overhead |
+| --- | --- | --- | --- | --- |
+| `symgen campaign --config paper-4.3-dispersion --runs 600 --workers 1 --no-figures --out DIR` | 1 | 63.9 s | 9.4 | 0.1 % (0.11 ms/run) |
+| `symgen campaign --config paper-4.3-dispersion --runs 600 --workers 2 --no-figures --out DIR` | 2 | 27.9 s | 21.5 | 3.4 % (3.2 ms/run) |
+| `symgen campaign --config paper-4.3-dispersion --runs 10000 --workers 2 --out DIR` | 2 | 1730.9 s | 5.8 | 0.05 % (0.18 ms/run) |
+
+The two 600-run campaigns ran on a nearly idle 2-core machine, the 10,000-run one while the
+machine was loaded (load average 5-9), hence its lower rate. All three give the same
+runs.parquet bit for bit (every column but run_time_s; the 600-run ones against the first 600
+rows of the 10,000-run one). Projection for 10^6 runs: about 93,000 s / N on N workers (13 h
+on 2, 24 min on 64), assuming one core per worker as fast as this machine unloaded (the
+1-worker rate) and the overhead measured here. The figures of the 10,000-run campaign are in
+docs/campaigns.md.
+
+"""
+
 # BENCHMARKS.md of commit 288ed65 (make bench on the bench machine before the redesign).
 EARLIER = """## Earlier measurements (prototypes removed in issue 10)
 
@@ -372,7 +395,7 @@ def render(results: dict) -> str:
     L += section_goals(c, cg, sc)
     L += section_findings(c, cg, opts)
     L += section_compare(c) + section_callgrind(cg) + section_scaling(sc) + section_options(opts)
-    L += [EARLIER]
+    L += [CAMPAIGNS, EARLIER]
     L += section_target() + section_nlp()
     return "\n".join(L).rstrip("\n") + "\n"
 

@@ -15,7 +15,7 @@ COMMANDS = {
     "export-config": ("symgen.planning.export_config", "write a scenario as a C header (symgen_config_t initializer, start state)"),
     "optimize": ("symgen.nlp.cli", "optimize a whole path (CasADi + IPOPT)"),
     "simulate": ("symgen.replay.cli", "replay a run log in MuJoCo"),
-    "campaign": ("symgen.campaign.cli", "run a Monte Carlo campaign on Dask (docs/campaign.md)"),
+    "campaign": ("symgen.campaign.cli", "run a Monte Carlo campaign on Dask (docs/campaigns.md)"),
 }
 
 DESCRIPTION = ("Symbolic free-floating space-robot models: check a robot file, generate its C code, "

@@ -1,4 +1,4 @@
-"""Monte Carlo campaigns on Dask (docs/campaign.md): a base scenario run across dispersions
+"""Monte Carlo campaigns on Dask (docs/campaigns.md): a base scenario run across dispersions
 (start state, target, payload, mass-property errors, timing, damping, mode), every run
 through the C planner, batches of runs as tasks of a dask.distributed cluster, results in
 Parquet part files written as batches complete (resumable).

@@ -1,4 +1,4 @@
-"""`symgen campaign`: run (or resume) a Monte Carlo campaign on Dask (docs/campaign.md)."""
+"""`symgen campaign`: run (or resume) a Monte Carlo campaign on Dask (docs/campaigns.md)."""
 from __future__ import annotations
 
 import dataclasses

@@ -1,4 +1,4 @@
-"""Campaign config files (TOML, docs/campaign.md "Config"): loading and validation.
+"""Campaign config files (TOML, docs/campaigns.md "Config"): loading and validation.
 
 `load_config(name_or_path)` reads a shipped campaign (symgen/campaigns/NAME.toml) or a file
 and checks every field before anything runs: all problems are reported together, each as
@@ -30,7 +30,7 @@ MAX_BATCH = 100_000
 
 # Every dispersion key, in a FIXED order: the key's position k picks its random stream
 # (SeedSequence(seed, spawn_key=(i, k)), symgen.campaign.draws), so adding keys at the end
-# never changes the draws of the others. Meaning of one draw (docs/campaign.md):
+# never changes the draws of the others. Meaning of one draw (docs/campaigns.md):
 DISPERSION_KEYS = (
     "initial.theta_deg",          # n offsets added to the start joint values (deg; m for prismatic)
     "initial.base_euler_zyx_deg",  # 3 offsets added to the start base attitude (Z-Y-X Euler, deg)

@@ -1,4 +1,4 @@
-"""Distributions a campaign draws from (docs/campaign.md "Distributions").
+"""Distributions a campaign draws from (docs/campaigns.md "Distributions").
 
 A distribution is an inline table of the config, e.g.
 `{ dist = "uniform", low = -2.0, high = 2.0 }`. Parameters are a number (every entry of the

@@ -3,7 +3,7 @@
 A payload at the end effector, or a mass-property error, is a different robot: the payload
 is merged into the last link's body (mass, CoM, inertia by the parallel-axis theorem), the
 mass errors scale the masses and inertias of the bodies. The planner's robot and the true
-robot (what the MuJoCo replay simulates) can differ (docs/campaign.md "Models").
+robot (what the MuJoCo replay simulates) can differ (docs/campaigns.md "Models").
 
 The planner's robot needs its own generated model and C library: `planner_library(robot)`
 generates it (symgen.codegen.generate, about 0.05 s) and builds it (symgen.cbind.build, about

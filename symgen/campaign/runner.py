@@ -3,7 +3,7 @@
 `draw(cfg, i)` depends only on (cfg.seed, i) and the config: key k of DISPERSION_KEYS draws
 from numpy's PCG64 seeded with SeedSequence(seed, spawn_key=(i, k)), i.e. child k of child i
 of SeedSequence(seed) (SeedSequence.spawn by index). `run_one(cfg, i)` returns the run's row
-(docs/campaign.md "runs.parquet"); every exception and every status other than OK ends up
+(docs/campaigns.md "runs.parquet"); every exception and every status other than OK ends up
 in the row (status, reason), never out of it. `run_batch` runs a list of indices (one Dask
 task) and is what workers execute.
 """
