@@ -36,9 +36,9 @@ def add_arguments(p):
                    help="also play the optimized joint table in the C runtime (symgen_playback.c, built with "
                         "the robot's generated model) and record its difference from the verification")
     p.add_argument("--build-dir", type=Path, default=None,
-                   help="--c-playback: where to build the shared library (default build/playback/<robot>)")
+                   help="--c-playback: the build cache for the shared library (default: the binding's user cache)")
     p.add_argument("--generated-dir", type=Path, default=None,
-                   help="--c-playback: the robot's generated model folder (default generated/<robot>)")
+                   help="--c-playback: the robot's generated model folder (default: found as `symgen plan` finds it)")
 
 
 def knot_columns(n: int) -> list[str]:
@@ -63,18 +63,18 @@ def write_knots_csv(path: Path, nsc, sol) -> Path:
 def c_playback(nsc, res, build_dir=None, generated_dir=None) -> dict:
     """Play the optimized table in C (RK4 at the verification's dt) and compare it with the
     verification's Python integration of the same table."""
-    from ..planning.backends import REPO_ROOT
+    from ..planning.generated import GeneratedError, find_generated
     from . import playback
 
     name = nsc.scenario.robot.name
-    gen = Path(generated_dir) if generated_dir is not None else REPO_ROOT / "generated" / name
-    out = Path(build_dir) if build_dir is not None else REPO_ROOT / "build" / "playback" / name
     try:
-        lib = playback.build_library(gen, out)
+        # the generated model as `symgen plan` finds it; the library in the binding's cache
+        gen, _ = find_generated(nsc.scenario, "double", generated_dir)
+        lib = playback.build_library(gen, build_dir)
         ver = res.summary["verification"]
         sol = res.solution
         c = playback.play(lib, f"{name}_model", sol.t, sol.theta, sol.qdot, nsc.scenario.quat0, ver["dt_s"], "rk4")
-    except (OSError, RuntimeError) as e:
+    except (OSError, RuntimeError, GeneratedError) as e:
         return {"ok": False, "error": str(e)}
     k = min(len(c["quat"]), len(res.log["quat"]))
     return {
