@@ -1,12 +1,13 @@
-"""`symgen generate ROBOT --out DIR [--precision double|float] [--functions Jg,Gv]`."""
+"""`symgen generate ROBOT --out DIR [--precision double|float] [--functions Jg,Gv] [--with-runtime]`."""
 from __future__ import annotations
 
 import argparse
 import sys
 
+from ..cbind.build import BuildError
 from ..errors import REPORTED, OutputPathError, reports_errors
 from ..robot import load_robot
-from . import output
+from . import bundle, output
 from .generator import (DEFAULT_FUNCTIONS, KNOWN_FUNCTIONS, PRECISIONS, CodegenError, exported_functions,
                         generate, runtime_max_n)
 
@@ -24,6 +25,12 @@ OUT_RULE = """\
     project folder), a file, a path under a file, a folder that cannot be written, and a
     previous output in which a file symgen would replace or remove was changed since, or
     a file symgen would write that its manifest does not list.
+
+--with-runtime: the folder builds on its own
+  The C runtime's sources, headers and build files are copied into DIR/symgen_runtime/ (and
+  listed in the manifest). The generated <robot>.mk and CMakeLists.txt use, in this order:
+  SYMGEN_RUNTIME_DIR when set, DIR/symgen_runtime/, a runtime_c/ beside DIR, runtime_c/ two
+  levels above DIR (the symgen repository's generated/<robot>).
 """
 
 
@@ -38,15 +45,21 @@ def add_arguments(p):
     p.add_argument("--functions", default="", metavar="F1,F2",
                    help=f"also export these functions, comma-separated (always: {', '.join(DEFAULT_FUNCTIONS)}; "
                         f"known: {', '.join(extra)})")
+    p.add_argument("--with-runtime", action="store_true",
+                   help=f"also copy the C runtime into DIR/{bundle.RUNTIME_SUBDIR}/: the folder then builds with "
+                        "its .mk or CMakeLists.txt and nothing else (see below)")
 
 
-@reports_errors(PROG, errors=REPORTED + (CodegenError,))
+@reports_errors(PROG, errors=REPORTED + (CodegenError, BuildError))
 def run(args) -> int:
     exported_functions(args.functions)  # the options first: nothing is loaded or written on a typo
     robot = load_robot(args.robot)
     max_n = runtime_max_n(robot)
     output.check_folder(args.out)       # before the (slow) generation; checked again when writing
+    runtime = bundle.runtime_files() if args.with_runtime else None
     files = generate(robot, args.precision, args.functions)
+    if runtime is not None:
+        files = bundle.with_runtime(files, runtime)
     try:
         output.write_folder(files, args.out)
     except OSError as e:  # the disk failed mid-way: every file is still whole

@@ -17,6 +17,11 @@ The rule (`symgen generate --help` and docs/api.md say the same):
 
 A rerun after an interrupted write is accepted: a file that already holds exactly what is
 about to be written counts as symgen's.
+
+File names may name a subfolder ("symgen_runtime/src/symgen_planner.c": the runtime copy of
+`generate --with-runtime`, symgen.codegen.bundle): relative, "/"-separated, no "." or ".."
+part. Subfolders are created as needed; one that the removal of old symgen files leaves
+empty is removed, one that still holds a file of the user's is kept.
 """
 from __future__ import annotations
 
@@ -25,7 +30,7 @@ import json
 import os
 import shutil
 import tempfile
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 from ..errors import OutputPathError, check_output_folder
 
@@ -41,6 +46,13 @@ def _fail(path, why: str, option: str):
     raise OutputPathError(option, path, why)
 
 
+def valid_name(name: str) -> bool:
+    """A file name a generated folder (and its manifest) may hold: relative, "/"-separated,
+    every part a plain name (no "", ".", ".." or backslash)."""
+    return (isinstance(name, str) and "\\" not in name and not PurePosixPath(name).is_absolute()
+            and all(part not in ("", ".", "..") for part in name.split("/")))
+
+
 def previous_manifest(out: Path, option: str = "--out") -> dict[str, str] | None:
     """The `files` (name -> sha256) of the symgen manifest in folder `out`; None when there
     is none; OutputPathError when a manifest.json is there but symgen did not write it."""
@@ -53,7 +65,7 @@ def previous_manifest(out: Path, option: str = "--out") -> dict[str, str] | None
         m = None
     files = m.get("files") if isinstance(m, dict) and m.get("generator") == "symgen" else None
     if not (isinstance(files, dict) and all(isinstance(k, str) and isinstance(v, str) for k, v in files.items())
-            and all(k == Path(k).name and k not in ("", ".", "..") for k in files)):
+            and all(valid_name(k) for k in files)):
         _fail(out, f"holds a {MANIFEST} that symgen did not write; choose another folder", option)
     return files
 
@@ -81,6 +93,9 @@ def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option
     stale = []
     for name in sorted((set(old) | set(new)) - {MANIFEST}):  # the manifest itself was checked above
         p = out / name
+        for d in list(reversed(p.relative_to(out).parents))[1:]:  # the subfolders, outermost first
+            if (out / d).is_symlink() or ((out / d).exists() and not (out / d).is_dir()):
+                _fail(out, f"{d.as_posix()} is not a folder; move it away first", option)
         if not (p.exists() or p.is_symlink()):
             continue
         if p.is_symlink() or not p.is_file():
@@ -104,6 +119,7 @@ def _stage(files: dict[str, bytes], parent: Path, prefix: str) -> Path:
     try:
         tmp.chmod(0o755)
         for name, data in files.items():
+            (tmp / name).parent.mkdir(parents=True, exist_ok=True)
             (tmp / name).write_bytes(data)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -133,12 +149,25 @@ def _create(new: dict[str, bytes], out: Path, option: str) -> None:
         _fail(out, f"cannot create the folder: {e.strerror or e}", option)
 
 
+def _remove_empty_folders(out: Path, removed: list[Path]) -> None:
+    """The subfolders of `out` that held the `removed` files and are empty now, innermost first."""
+    folders = {d for p in removed for d in p.parents if d != out and d.is_relative_to(out)}
+    for d in sorted(folders, key=lambda d: len(d.parts), reverse=True):
+        try:
+            d.rmdir()
+        except OSError:
+            pass  # not empty: it holds a file that is not symgen's (or a new one)
+
+
 def write_folder(files, out, option: str = "--out") -> list[Path]:
     """Write the generated `files` (objects with .name and .text) into folder `out` by the
     rule above; return the paths written. OutputPathError (nothing written) when refused;
     another OSError only when the disk fails mid-way (every file is still whole)."""
     out = Path(out)  # as given: messages name it so (a relative path's parents end at ".")
     new = {f.name: f.text.encode("utf-8") for f in files}
+    bad = [n for n in new if not valid_name(n)]
+    if bad:
+        raise ValueError(f"not a file name of a generated folder: {bad[0]!r}")
     names = sorted(new, key=lambda n: n == MANIFEST)  # the manifest last
     old = check_folder(out, option)
     if old is None:
@@ -154,6 +183,8 @@ def write_folder(files, out, option: str = "--out") -> list[Path]:
             if name == MANIFEST:
                 for p in stale:  # before the manifest: a rerun still knows them as symgen's
                     p.unlink()
+                _remove_empty_folders(out, stale)
+            (out / name).parent.mkdir(parents=True, exist_ok=True)
             os.replace(tmp / name, out / name)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
