@@ -10,4 +10,5 @@ SYMGEN_RUNTIME_SOURCES := \
     src/symgen_planner.c \
     src/symgen_playback.c \
     src/symgen_profile.c \
-    src/symgen_quat.c
+    src/symgen_quat.c \
+    src/symgen_rotation.c

@@ -455,4 +455,39 @@ typedef struct {
  * unknown `which`, SYMGEN_ERR_NULL). */
 symgen_status_t symgen_struct_fields(int32_t which, const symgen_field_t **fields, int32_t *count);
 
+/* ======================================================================== rotation helpers */
+
+/* Conversions between rotation matrices, unit quaternions, Z-Y-X Euler angles and
+ * axis-angle, for firmware that receives attitudes in another form (e.g. a target as Euler
+ * angles from a telecommand). The conventions of symgen/rotations.py, against which
+ * tests/runtime/test_rotation_helpers.py checks every function at many random inputs:
+ *   R maps body to parent coordinates, column-major: R[i + 3 j] = R_ij;
+ *   q = [w x y z], unit (an input within 1e-6 of unit is normalised first);
+ *   euler = [alpha beta gamma] in rad: R = Rz(alpha) Ry(beta) Rx(gamma).
+ * Every function: SYMGEN_ERR_NULL for a null pointer, SYMGEN_ERR_NONFINITE for NaN/Inf
+ * in an input, SYMGEN_ERR_RANGE as stated. SYMGEN_OK means the output is finite and in its
+ * domain: a rotation (|R^T R - I| <= 1e-6 entry-wise, det R > 0), a unit quaternion
+ * (| |q| - 1 | <= 1e-6) with w >= 0, alpha and gamma in [-pi, pi], beta in [-pi/2, pi/2].
+ * The output is written only on SYMGEN_OK (and after every input was read: it may alias
+ * an input). Source: runtime_c/src/symgen_rotation.c. */
+
+/* R = Rz(alpha) Ry(beta) Rx(gamma); any finite angles. */
+symgen_status_t symgen_rot_euler_zyx_to_matrix(const symgen_real euler[3], symgen_real R[9]);
+/* The Z-Y-X angles of R: beta = atan2(-R_20, hypot(R_00, R_10)), alpha = atan2(R_10, R_00),
+ * gamma = atan2(R_21, R_22) (at beta = +-pi/2 the split between alpha and gamma is that
+ * formula's). SYMGEN_ERR_RANGE unless R is a rotation (within 1e-6). */
+symgen_status_t symgen_rot_matrix_to_euler_zyx(const symgen_real R[9], symgen_real euler[3]);
+/* R(q / |q|). SYMGEN_ERR_RANGE unless | |q| - 1 | <= 1e-6. */
+symgen_status_t symgen_rot_quat_to_matrix(const symgen_real q[4], symgen_real R[9]);
+/* The unit quaternion with w >= 0 of R (Shepperd's method). SYMGEN_ERR_RANGE unless R is
+ * a rotation (within 1e-6). */
+symgen_status_t symgen_rot_matrix_to_quat(const symgen_real R[9], symgen_real q[4]);
+/* symgen_rot_matrix_to_quat(symgen_rot_euler_zyx_to_matrix(euler)). */
+symgen_status_t symgen_rot_euler_zyx_to_quat(const symgen_real euler[3], symgen_real q[4]);
+/* symgen_rot_matrix_to_euler_zyx(symgen_rot_quat_to_matrix(q)); SYMGEN_ERR_RANGE as there. */
+symgen_status_t symgen_rot_quat_to_euler_zyx(const symgen_real q[4], symgen_real euler[3]);
+/* Rodrigues: the rotation by `angle` (rad, finite) about `axis` (normalised first).
+ * SYMGEN_ERR_RANGE unless | |axis| - 1 | <= 1e-6. */
+symgen_status_t symgen_rot_axis_angle_to_matrix(const symgen_real axis[3], symgen_real angle, symgen_real R[9]);
+
 #endif /* SYMGEN_H */

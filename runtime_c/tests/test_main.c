@@ -99,6 +99,7 @@ int main(void)
 {
     test_linalg();
     test_quaternions();
+    test_rotation_helpers();
     test_profile();
     test_dls();
     test_planner_init();
