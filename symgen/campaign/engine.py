@@ -18,11 +18,11 @@ from __future__ import annotations
 
 import logging
 import math
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .. import progress
 from . import report, store
 from .config import CampaignConfig
 from .runner import INT_COLUMNS, columns, run_batch
@@ -64,22 +64,17 @@ def batches_of(pending: list[int], size: int) -> list[list[int]]:
 
 
 class Progress:
-    """tqdm on a terminal, nothing otherwise."""
+    """A bar on a terminal, nothing otherwise (symgen.progress)."""
 
     def __init__(self, total: int, done: int, enabled: bool):
-        self.bar = None
-        if enabled and sys.stderr.isatty():
-            from tqdm import tqdm
-
-            self.bar = tqdm(total=total, initial=done, unit="run", dynamic_ncols=True, smoothing=0.05)
+        self._bar = progress.bar(total=total, initial=done, unit="run", show=enabled)
+        self.bar = self._bar.__enter__()
 
     def update(self, n: int):
-        if self.bar is not None:
-            self.bar.update(n)
+        self.bar.update(n)
 
     def close(self):
-        if self.bar is not None:
-            self.bar.close()
+        self._bar.__exit__(None, None, None)
 
 
 def spec_of(cfg: CampaignConfig) -> tuple:

@@ -10,7 +10,7 @@ from enum import IntEnum
 
 import numpy as np
 
-from .. import runlog
+from .. import progress, runlog
 from ..planning.backends import run as run_backend
 from ..planning.preflight import REACH_MARGIN, reach_bound
 from ..planning.output import rotation_angles_deg, summarize, wrap_deg
@@ -286,7 +286,8 @@ def optimize(nsc: NLPScenario, verbose: bool = False, planned: runlog.RunLog | N
         t0 = time.perf_counter()
         tr1 = Transcription(sc.model, tg, dataclasses.replace(o, deviation="integral"))
         t1 = time.perf_counter() - t0
-        sol1 = tr1.solve(tr1.initial_guess(*ws), verbose=verbose)
+        with progress.bar(desc="IPOPT presolve", unit="iter", show=not verbose) as b:
+            sol1 = tr1.solve(tr1.initial_guess(*ws), verbose=verbose, extra_options=progress.ipopt_options(tr1.nlp, b))
         presolve = {k: sol1.stats[k] for k in ("ipopt_status", "iterations", "solve_time_s", "setup_time_s",
                                                "objective", "constraint_violation")}
         presolve["deviation"] = "integral"
@@ -297,7 +298,8 @@ def optimize(nsc: NLPScenario, verbose: bool = False, planned: runlog.RunLog | N
         else:
             presolve["used"] = False
     v0 = tr.initial_guess(*ws)
-    sol = tr.solve(v0, verbose=verbose)
+    with progress.bar(desc="IPOPT", unit="iter", show=not verbose) as b:
+        sol = tr.solve(v0, verbose=verbose, extra_options=progress.ipopt_options(tr.nlp, b))
     st = sol.stats
     st["transcription_time_s"] = t_setup
     ipopt = {k: st[k] for k in ("ipopt_status", "iterations", "solve_time_s", "setup_time_s", "transcription_time_s",

@@ -39,6 +39,7 @@ import time
 import mujoco
 import numpy as np
 
+from .. import progress
 from ..reference.mujoco_model import MujocoReference
 from ..robot import Robot
 from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS  # noqa: F401
@@ -171,7 +172,7 @@ def replay(traj: Trajectory, robot: Robot, physics_dt: float = DEFAULT_PHYSICS_D
     tau = np.zeros((K + 1, n))
     max_track = np.zeros(n)  # |theta - theta_d| at every physics step, per joint
     steps = 0
-    for k in range(K + 1):
+    for k in progress.iterate(range(K + 1), desc="MuJoCo replay", unit="sample"):
         r = sim.readout(qpos, qvel)
         for key in rec:
             rec[key].append(r[key])
