@@ -10,7 +10,7 @@ import importlib.util
 import sys
 from pathlib import Path
 
-from .. import runlog
+from .. import animate, runlog
 from ..cbind.build import BuildError
 from ..errors import REPORTED, check_output_folder, report
 from ..cbind.library import CError
@@ -38,6 +38,9 @@ def add_arguments(p):
                         "folder's, else double)")
     p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
     p.add_argument("--no-figures", action="store_true", help="write only trajectory.csv, summary.json and runlog.npz")
+    p.add_argument("--animate", nargs="?", const="animation.gif", default=None, metavar="FILE",
+                   help="also write an animation of the robot (base box, arm, end-effector path, target): "
+                        "FILE .gif (default animation.gif) or .mp4 (needs ffmpeg), in --out unless a path")
     p.add_argument("--build-dir", type=Path, default=None, help="C backend: the build cache folder (default $SYMGEN_CACHE_DIR or ~/.cache/symgen/cbind; "
                         "libraries are named by a hash of their sources and flags)")
     p.add_argument("--generated-dir", type=Path, default=None,
@@ -89,13 +92,14 @@ def run(args) -> int:
         check_output_folder(args.out)
         if not args.no_figures and importlib.util.find_spec("matplotlib") is None:
             raise _Usage("the figures need matplotlib: install symgen[plot], or pass --no-figures")
+        animation = None if args.animate is None else animate.check(Path(args.out) / args.animate)
         args.precision = _precision(args)
         backend = _backend(args)
         sc = load_scenario(args.scenario)
         preflight.check(sc)
         log = run_backend(sc, backend, build_dir=args.build_dir, generated_dir=args.generated_dir,
                           precision=args.precision)
-    except REPORTED + (_Usage, GeneratedError, BuildError, CError) as e:
+    except REPORTED + (_Usage, GeneratedError, BuildError, CError, animate.AnimationError) as e:
         return report(_one_line(e), PROG, 2)
     label = backend if args.precision == "double" else f"{backend}-{args.precision}"
     summary = summarize(sc, log, label)
@@ -108,6 +112,8 @@ def run(args) -> int:
             from .figures import write_figures
 
             written += write_figures(out, sc, log)
+        if animation is not None:
+            written.append(animate.write_animation(animation, sc, log))
     except OSError as e:
         print(f"{PROG}: --out {out}: cannot write: {e.strerror or e}", file=sys.stderr)
         return 2

@@ -1,0 +1,76 @@
+"""`symgen plan --animate` (symgen/animate.py): a valid GIF with one frame per sampled state,
+frames that change as the robot moves, the base box with the base's mass and moments; a bad
+format or a missing writer is one line before planning, nothing written."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PIL import Image, ImageChops
+
+from symgen import animate
+from symgen.cli import main
+from symgen.planning.backends import run as run_backend
+from symgen.planning.scenario import load_scenario
+
+pytest.importorskip("matplotlib")
+
+
+@pytest.fixture(scope="module")
+def run41():
+    sc = load_scenario("paper-4.1")
+    return sc, run_backend(sc, "python")
+
+
+def test_gif_has_the_frames_and_they_move(tmp_path, run41):
+    sc, log = run41
+    path = animate.write_animation(tmp_path / "a.gif", sc, log, frames=8, dpi=50)
+    im = Image.open(path)
+    assert im.format == "GIF" and im.n_frames == 8
+    frames = []
+    for i in (0, im.n_frames - 1):
+        im.seek(i)
+        frames.append(im.convert("RGB"))
+    assert ImageChops.difference(*frames).getbbox() is not None   # the arm moved between first and last
+    assert [p.name for p in tmp_path.iterdir()] == ["a.gif"]       # no temporary file left
+
+
+def test_frame_rows_cover_the_run():
+    rows = animate.frame_indices(2000, 60)
+    assert rows[0] == 0 and rows[-1] == 2000 and len(rows) == 60 and np.all(np.diff(rows) > 0)
+    assert list(animate.frame_indices(3, 60)) == [0, 1, 2, 3]
+
+
+def test_base_box_has_the_base_moments(run41):
+    sc, _ = run41
+    half, axes = animate.base_box_half_sizes(sc.robot.base.inertia, sc.robot.base.mass)
+    a, b, c = 2 * half
+    m = sc.robot.base.mass
+    box = axes @ np.diag([m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12]) @ axes.T
+    np.testing.assert_allclose(box, sc.robot.base.inertia, atol=1e-9)
+
+
+def test_plan_animate_writes_the_gif_beside_the_run(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["plan", "--scenario", "paper-4.2", "--out", str(out), "--no-figures", "--animate"]) == 0
+    assert str(out / "animation.gif") in capsys.readouterr().out
+    im = Image.open(out / "animation.gif")
+    assert im.format == "GIF" and im.n_frames == 60
+
+
+@pytest.mark.parametrize("name, why", [("a.avi", "unknown format '.avi'"), ("a", "unknown format '(none)'")])
+def test_bad_format_is_one_line_before_planning(tmp_path, capsys, name, why):
+    out = tmp_path / "run"
+    assert main(["plan", "--scenario", "paper-4.2", "--out", str(out), "--no-figures", "--animate", name]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"symgen plan: --animate {out / name}: {why} (known: .gif, .mp4)"]
+    assert not out.exists()
+
+
+def test_mp4_without_ffmpeg_is_one_line(tmp_path, capsys, monkeypatch):
+    from matplotlib import animation
+
+    monkeypatch.setattr(animation.writers, "is_available", lambda name: name != "ffmpeg")
+    out = tmp_path / "run"
+    assert main(["plan", "--scenario", "paper-4.2", "--out", str(out), "--no-figures", "--animate", "a.mp4"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "ffmpeg writer is not installed" in err[0] and not out.exists()
