@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import runlog
-from ..errors import reports_errors
+from ..errors import check_output_folder, reports_errors
 from ..joints import display_scales
 from ..planning.output import write_summary, write_trajectory_csv
 from ..planning.scenario import available_scenarios
@@ -103,6 +103,7 @@ def write_runlog(path: Path, nsc, res) -> Path:
 
 @reports_errors("symgen optimize", code=2)
 def run(args) -> int:
+    check_output_folder(args.out)   # a file, under a file, not writable: one line before the solve
     nsc = load_nlp_scenario(args.scenario)
     warm = None
     if getattr(args, "warm_start", None) is not None:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..errors import REPORTED, reports_errors
+from ..errors import REPORTED, check_output_folder, reports_errors
 from .interp import KINDS
 from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
 
@@ -69,6 +69,7 @@ def run(args) -> int:
 
     if not args.physics_dt > 0:
         raise ValueError("--physics-dt must be > 0")
+    check_output_folder(args.out)   # a file, under a file, not writable: one line before the replay
     res = replay_runlog(args.runlog, args.out, robot=args.robot, figures=not args.no_figures,
                         physics_dt=args.physics_dt, kp=args.kp, kd=args.kd, interpolation=args.interpolation,
                         integrator=args.integrator)
