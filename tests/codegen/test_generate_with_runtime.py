@@ -112,3 +112,22 @@ def test_names_outside_the_folder_are_not_symgens(tmp_path, name):
     with pytest.raises(ValueError, match="not a file name"):
         output.write_folder([GeneratedFile(name, "x")], tmp_path / "other")
     assert not (tmp_path / "other").exists()
+
+
+def test_an_installed_runtime_gives_the_same_copy(tmp_path):
+    """From the runtime a wheel carries (setup.py's RUNTIME_FILES patterns, read without running
+    setup.py), --with-runtime copies the same files as from the checkout's runtime_c/."""
+    import ast
+    import shutil
+
+    root = RUNTIME_DIR.parent
+    tree = ast.parse((root / "setup.py").read_text())
+    (patterns,) = [ast.literal_eval(n.value) for n in tree.body if isinstance(n, ast.Assign)
+                   and any(getattr(t, "id", "") == "RUNTIME_FILES" for t in n.targets)]
+    installed = tmp_path / "site-packages" / "symgen" / "_runtime_c"
+    for pattern in patterns:
+        for p in RUNTIME_DIR.glob(pattern):
+            (installed / p.relative_to(RUNTIME_DIR)).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy(p, installed / p.relative_to(RUNTIME_DIR))
+    from_wheel = {f.name: f.text for f in bundle.runtime_files(installed)}
+    assert from_wheel == {f.name: f.text for f in bundle.runtime_files()}
