@@ -2,9 +2,10 @@
 
 Each frame shows, in the inertial frame: the base as a box (the uniform box with the base's
 mass and principal moments, turned by the base attitude R_0, with its body axes), the arm
-as the polyline base CoM -> joint 1 -> ... -> joint n -> end effector (from the model's fk
-at the frame's state), the end-effector path so far, the desired path (dashed) and the
-target (a star); the title carries the time and the base's Z-Y-X Euler angles. GIF through
+as segments from each joint to its parent's (the base CoM for a link on the base) and from
+each end effector's link joint to the end effector (the model's fk at the frame's state;
+for a serial arm the polyline r_0 -> joint 1 -> ... -> joint n -> p_e), each end
+effector's path so far, the desired paths (dashed) and the targets (stars); the title carries the time and the base's Z-Y-X Euler angles. GIF through
 Pillow (always there with matplotlib); MP4 through ffmpeg when it is installed.
 
     write_animation(path, sc, log, frames=60, fps=15)
@@ -61,18 +62,50 @@ def frame_indices(steps: int, frames: int) -> np.ndarray:
     return np.unique(np.linspace(0, steps, max(2, min(frames, steps + 1))).round().astype(int))
 
 
+def _points(a, rows: int, k: int) -> np.ndarray:
+    """End-effector points as (rows, 3, k) from (rows, 3), (rows, 3, k) or (rows, 3k) stacked [p_1; p_2; ...]."""
+    a = np.asarray(a, dtype=float)
+    if a.ndim == 3:
+        return a
+    return a.reshape(rows, k, 3).transpose(0, 2, 1)
+
+
+def skeleton(robot, links: int, k: int) -> list[tuple[int, int]]:
+    """The drawn segments as index pairs into the frame points [r_0, p_1 .. p_links, p_e1 .. p_ek]:
+    each link's joint from its parent's (the base CoM for a link on the base), each end
+    effector from its link's joint. Serial chains (and robots without a tree): r_0 -> p_1 ->
+    ... -> p_n -> p_e."""
+    tree = getattr(robot, "tree", None)
+    parents = list(getattr(tree, "parents", []))
+    if len(parents) != links:
+        parents = [i - 1 for i in range(links)]
+    segs = [(0 if par < 0 else 1 + par, 1 + i) for i, par in enumerate(parents)]
+    ees = [e.link for e in getattr(robot, "end_effector_frames", ())]
+    if len(ees) != k:
+        ees = [links - 1] * k
+    return segs + [(0 if l < 0 else 1 + l, 1 + links + j) for j, l in enumerate(ees)]
+
+
 def _geometry(sc, log: dict, rows: np.ndarray) -> dict:
-    """Per frame: base CoM r_0, R_0, the arm polyline points (3 x (n + 2))."""
+    """fk at every logged state (at most 2001, spread over the run) and at the frame rows:
+    base CoM r_0, R_0, the frame points [r_0, p, p_e] (3 x (1 + links + k)), the end-effector path."""
     fk = sc.model.fk
-    out = {"r_0": [], "R_0": [], "arm": []}
-    for k in rows:
+
+    def at(k):
         f = fk(quat=log["quat"][k], theta=log["theta"][k])
-        r0 = np.asarray(f["r_0"]).ravel()
-        pe = np.asarray(f["p_e"]).reshape(3, -1)[:, 0]
+        return np.asarray(f["r_0"]).ravel(), np.asarray(f["R_0"]), np.asarray(f["p"]), np.asarray(f["p_e"])
+
+    path_rows = frame_indices(len(log["t"]) - 1, 2001)
+    path = np.array([at(k)[3] for k in path_rows])          # (rows, 3, k)
+    out = {"r_0": [], "R_0": [], "points": []}
+    for k in rows:
+        r0, R0, p, pe = at(k)
         out["r_0"].append(r0)
-        out["R_0"].append(np.asarray(f["R_0"]))
-        out["arm"].append(np.column_stack([r0, np.asarray(f["p"]), pe]))
-    return {k: np.array(v) for k, v in out.items()}
+        out["R_0"].append(R0)
+        out["points"].append(np.column_stack([r0, p, pe]))
+    geo = {key: np.array(v) for key, v in out.items()}
+    geo.update(path=path, path_rows=path_rows, links=p.shape[1], k=pe.shape[1])
+    return geo
 
 
 def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int = 15, dpi: int = 80) -> Path:
@@ -88,10 +121,14 @@ def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int 
     half, axes = base_box_half_sizes(sc.robot.base.inertia, sc.robot.base.mass)
     corners = np.array([[(1 if c & 1 else -1) * half[0], (1 if c & 2 else -1) * half[1],
                          (1 if c & 4 else -1) * half[2]] for c in range(8)]) @ axes.T   # base frame
-    p_e, p_d = np.asarray(log["p_e"]).reshape(len(log["t"]), 3, -1)[:, :, 0], np.asarray(log["p_d"])
-    target = np.asarray(sc.p_target, dtype=float).reshape(3, -1)[:, 0]
+    k_ee, ee_path = geo["k"], geo["path"]
+    p_d = _points(log["p_d"], len(log["t"]), k_ee)
+    target = np.asarray(sc.p_target, dtype=float)
+    target = target if target.ndim == 2 else target.reshape(k_ee, 3).T          # 3 x k
+    segs = skeleton(sc.robot, geo["links"], k_ee)
 
-    pts = [geo["arm"].transpose(0, 2, 1).reshape(-1, 3), p_e, p_d, target[None, :]]
+    pts = [geo["points"].transpose(0, 2, 1).reshape(-1, 3), ee_path.transpose(0, 2, 1).reshape(-1, 3),
+           p_d.transpose(0, 2, 1).reshape(-1, 3), target.T]
     pts += [r0 + corners @ R.T for r0, R in zip(geo["r_0"], geo["R_0"])]
     allp = np.vstack(pts)
     center, radius = 0.5 * (allp.min(0) + allp.max(0)), 0.55 * (allp.max(0) - allp.min(0)).max()
@@ -106,10 +143,13 @@ def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int 
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
         ax.set_zlabel("z [m]")
-        ax.plot(*p_d.T, ls="--", lw=0.8, color="0.5", label="desired path")
+        for e in range(k_ee):
+            ax.plot(*p_d[:, :, e].T, ls="--", lw=0.8, color="0.5", label="desired path" if e == 0 else None)
         ax.scatter(*target, marker="*", s=120, color="tab:red", label="target", depthshade=False)
-        (path_line,) = ax.plot([], [], [], color="tab:orange", lw=1.5, label="end-effector path")
-        (arm_line,) = ax.plot([], [], [], "-o", color="tab:blue", lw=2.5, ms=4, label="arm")
+        path_lines = [ax.plot([], [], [], color="tab:orange", lw=1.5, label="end-effector path" if e == 0 else None)[0]
+                      for e in range(k_ee)]
+        arm_lines = [ax.plot([], [], [], "-o", color="tab:blue", lw=2.5, ms=4, label="arm" if j == 0 else None)[0]
+                     for j in range(len(segs))]
         box_lines = [ax.plot([], [], [], color="k", lw=1.0)[0] for _ in _EDGES]
         triad = [ax.plot([], [], [], color=c, lw=1.5)[0] for c in ("tab:red", "tab:green", "tab:blue")]
         ax.legend(loc="upper left", fontsize=8)
@@ -122,12 +162,15 @@ def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int 
                 line.set_data_3d(*np.column_stack([box[a], box[b]]))
             for j, line in enumerate(triad):
                 line.set_data_3d(*np.column_stack([r0, r0 + 1.2 * half.max() * R[:, j]]))
-            arm_line.set_data_3d(*geo["arm"][i])
-            path_line.set_data_3d(*p_e[: k + 1].T)
+            for line, (a, b) in zip(arm_lines, segs):
+                line.set_data_3d(*geo["points"][i][:, [a, b]])
+            upto = int(np.searchsorted(geo["path_rows"], k, side="right"))
+            for e, line in enumerate(path_lines):
+                line.set_data_3d(*ee_path[:upto, :, e].T)
             euler = np.degrees(matrix_to_euler_zyx(quat_to_matrix(log["quat"][k])))
             title.set_text(f"{sc.name}: t = {log['t'][k]:.2f} s, base Z-Y-X "
                            f"[{euler[0]:+.2f}, {euler[1]:+.2f}, {euler[2]:+.2f}] deg")
-            return [*box_lines, *triad, arm_line, path_line, title]
+            return [*box_lines, *triad, *arm_lines, *path_lines, title]
 
         anim = animation.FuncAnimation(fig, draw, frames=len(rows), blit=False)
         writer = animation.PillowWriter(fps=fps) if path.suffix.lower() == ".gif" else \

@@ -74,3 +74,22 @@ def test_mp4_without_ffmpeg_is_one_line(tmp_path, capsys, monkeypatch):
     assert main(["plan", "--scenario", "paper-4.2", "--out", str(out), "--no-figures", "--animate", "a.mp4"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "ffmpeg writer is not installed" in err[0] and not out.exists()
+
+
+def test_skeleton_of_a_chain_and_of_a_tree():
+    from types import SimpleNamespace as NS
+
+    # a serial arm (no tree): r_0 -> p_1 -> p_2 -> p_3 -> p_e
+    assert animate.skeleton(NS(), 3, 1) == [(0, 1), (1, 2), (2, 3), (3, 4)]
+    # two arms on the base (links 0-1 and 2-3), an end effector on each: points [r_0, p_1..p_4, pe_1, pe_2]
+    tree = NS(tree=NS(parents=[-1, 0, -1, 2]), end_effector_frames=(NS(link=1), NS(link=3)))
+    assert animate.skeleton(tree, 4, 2) == [(0, 1), (1, 2), (0, 3), (3, 4), (2, 5), (4, 6)]
+
+
+def test_end_effector_points_of_every_layout():
+    rows, k = 5, 2
+    p = np.arange(rows * 3 * k, dtype=float).reshape(rows, 3, k)
+    stacked = p.transpose(0, 2, 1).reshape(rows, 3 * k)        # [p_1; p_2] per row
+    np.testing.assert_array_equal(animate._points(stacked, rows, k), p)
+    np.testing.assert_array_equal(animate._points(p, rows, k), p)
+    np.testing.assert_array_equal(animate._points(p[:, :, 0], rows, 1)[:, :, 0], p[:, :, 0])
