@@ -13,14 +13,20 @@
   ``base_free`` the base's free joint: qpos[0:3] = r_0 (world), qpos[3:7] = quaternion of
                 A_0 (w x y z); qvel[0:3] = base CoM velocity in world axes,
                 qvel[3:6] = base angular velocity in the *base* frame (A_0^T w_0)
-  ``link<i>``   body B_i (i = 1..n); frame at joint i (p_i; for a prismatic joint the frame
-                slides with the joint: p_i + k_i theta_i) with orientation A_i, CoM at a_i
+  ``link<i>``   body B_i (i = 1..L, the robot's links in order, nested as its tree);
+                frame at joint i (p_i; for a prismatic joint the frame slides with the
+                joint: p_i + k_i q_i) with orientation A_i, CoM at a_i
   ``joint<i>``  joint i: `hinge` (revolute) or `slide` (prismatic), axis = the link file's
-                `axis` in the link frame; qpos[7 + i - 1] = theta_i
-  ``ee``        site on ``link<n>`` at the end effector: position p_e, orientation R_e = A_n C_e
+                `axis` in the link frame; qpos[7 + i - 1] = q_i, link i's own coordinate
+                (for a robot without mimic joints q = theta)
+  ``ee``        site of the end effector (one end effector): position p_e, orientation
+                R_e = A_L C_e; with k > 1 end effectors ``ee1`` .. ``ee<k>`` (`ee_site`)
   ============  =========================================================================
 
 - Joint ranges are the robot limits (rad or m), `limited="true"`.
+- A mimic link's joint is tied to its master's by a joint equality
+  (q = multiplier q_master + offset), so a physics replay keeps it; MujocoReference maps
+  theta to the full coordinates with the same constant map instead.
 
 Numbers are written with `repr` (17 significant digits), so the model is exact to double
 precision (MuJoCo diagonalises each `fullinertia` itself, which costs round-off only).
@@ -47,6 +53,11 @@ def link_body(i: int) -> str:
 def joint_name(i: int) -> str:
     """Name of joint i (1-based)."""
     return f"joint{i}"
+
+
+def ee_site(j: int, k: int) -> str:
+    """Name of the site of end effector j (0-based) of k."""
+    return EE_SITE if k == 1 else f"{EE_SITE}{j + 1}"
 
 
 def _nums(v) -> str:
@@ -90,22 +101,42 @@ def robot_to_mjcf(robot: Robot, timestep: float = 0.001) -> str:
         f'      <freejoint name="{FREE_JOINT}"/>',
         "      " + _inertial(np.zeros(3), robot.base),
     ]
-    indent = "      "
-    offset = robot.b0  # position of joint i in the parent body's frame
-    for i, link in enumerate(robot.links, start=1):
-        jtype = _mjcf_joint_type(link)
+    tree = robot.tree
+    ees = robot.end_effector_frames
+    sites = {i: [] for i in range(-1, len(robot.links))}
+    for j, e in enumerate(ees):
+        sites[e.link].append((j, e))
+
+    def site_lines(body: int, com, indent: str) -> list[str]:
+        return [f'{indent}<site name="{ee_site(j, len(ees))}" pos="{_nums(np.asarray(com) + e.offset)}" '
+                f'quat="{_quat(e.rotation)}"/>' for j, e in sites[body]]
+
+    def body_lines(i: int, indent: str) -> list[str]:
+        link = robot.links[i]
+        par = tree.parents[i]
+        offset = tree.attach[i] + (np.asarray(robot.links[par].a) if par >= 0 else 0.0)  # in the parent body frame
         lo, hi = link.limits
-        out += [
-            f'{indent}<body name="{link_body(i)}" pos="{_nums(offset)}" quat="{_quat(link.rotation)}">',
-            f'{indent}  <joint name="{joint_name(i)}" type="{jtype}" pos="0 0 0" axis="{_nums(link.axis)}" '
-            f'limited="true" range="{float(lo)!r} {float(hi)!r}"/>',
+        lines = [
+            f'{indent}<body name="{link_body(i + 1)}" pos="{_nums(offset)}" quat="{_quat(link.rotation)}">',
+            f'{indent}  <joint name="{joint_name(i + 1)}" type="{_mjcf_joint_type(link)}" pos="0 0 0" '
+            f'axis="{_nums(link.axis)}" limited="true" range="{float(lo)!r} {float(hi)!r}"/>',
             f"{indent}  " + _inertial(link.a, link.body),
         ]
-        indent += "  "
-        offset = np.asarray(link.a) + np.asarray(link.b)
-    out.append(f'{indent}<site name="{EE_SITE}" pos="{_nums(offset)}" quat="{_quat(robot.ee_rotation)}"/>')
-    for _ in robot.links:
-        indent = indent[:-2]
-        out.append(f"{indent}</body>")
-    out += ["    </body>", "  </worldbody>", "</mujoco>", ""]
+        for c in tree.children[i]:
+            lines += body_lines(c, indent + "  ")
+        lines += site_lines(i, link.a, indent + "  ")
+        return lines + [f"{indent}</body>"]
+
+    for c in tree.children[-1]:
+        out += body_lines(c, "      ")
+    out += site_lines(-1, np.zeros(3), "      ")
+    out.append("    </body>")
+    out += ["  </worldbody>"]
+    mimics = [(i, l.mimic) for i, l in enumerate(robot.links) if l.mimic is not None]
+    if mimics:
+        out.append("  <equality>")
+        out += [f'    <joint joint1="{joint_name(i + 1)}" joint2="{joint_name(m.master + 1)}" '
+                f'polycoef="{float(m.offset)!r} {float(m.multiplier)!r} 0 0 0"/>' for i, m in mimics]
+        out.append("  </equality>")
+    out += ["</mujoco>", ""]
     return "\n".join(out)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .robot import Robot
+from .robot import BASE, Robot
 
 INPUTS = ["quat", "theta"]
 
@@ -77,40 +77,70 @@ class Expressions:
 
 
 def expressions(robot: Robot) -> Expressions:
+    """The model's SX expressions on the robot's kinematic tree (symgen.robot: links in
+    parent-before-child order, mimic links sharing their master's column, k end effectors).
+    For a serial chain without mimic joints the graph is the serial one, node for node."""
     n = robot.n
+    tree = robot.tree
+    L = len(robot.links)
     quat = ca.SX.sym("quat", 4)
     theta = ca.SX.sym("theta", n)
     m = [l.body.mass for l in robot.links]
     M = robot.total_mass
+    kinds = [l.kind for l in robot.links]   # per link (a mimic link moves as its own kind)
+
+    def coord(i):
+        """Link i's joint coordinate: theta[col] or multiplier * theta[master col] + offset."""
+        col, mult, off = tree.coord[i]
+        if mult is None:
+            return theta[col]
+        q = theta[col] if mult == 1.0 else mult * theta[col]
+        return q + off if off != 0.0 else q
 
     # Kinematics with the base CoM at the origin; shifted to the system CoM frame below.
     R0 = quat_to_rot(quat)
-    A = R0
     p_rel, k_list, r_rel, A_list = [], [], [], []
-    p = ca.mtimes(R0, ca.DM(robot.b0))
-    kinds = robot.joint_kinds
     for i, link in enumerate(robot.links):
-        pre = ca.mtimes(A, ca.DM(link.rotation))
+        par = tree.parents[i]
+        if par == BASE:
+            A_par = R0
+            p = ca.mtimes(R0, ca.DM(tree.attach[i]))
+        else:
+            A_par = A_list[par]
+            p = r_rel[par] + ca.mtimes(A_par, ca.DM(tree.attach[i]))
+        q_i = coord(i)
+        pre = ca.mtimes(A_par, ca.DM(link.rotation))
         k = ca.mtimes(pre, ca.DM(link.axis))
-        A = ca.mtimes(pre, axis_rot(link.axis, theta[i])) if kinds[i].rotates else pre
-        r = p + k * theta[i] if kinds[i].translates else p
+        A = ca.mtimes(pre, axis_rot(link.axis, q_i)) if kinds[i].rotates else pre
+        r = p + k * q_i if kinds[i].translates else p
         r = r + ca.mtimes(A, ca.DM(link.a))
         p_rel.append(p)
         k_list.append(k)
         r_rel.append(r)
         A_list.append(A)
-        p = r + ca.mtimes(A, ca.DM(link.b))
-    pe_rel = p
-    Re = ca.mtimes(A, ca.DM(robot.ee_rotation))
+    ees = robot.end_effector_frames
+    pe_rel, Re = [], []
+    for e in ees:
+        if e.link == BASE:
+            pe_rel.append(ca.mtimes(R0, ca.DM(e.offset)))
+            Re.append(ca.mtimes(R0, ca.DM(e.rotation)))
+        else:
+            pe_rel.append(r_rel[e.link] + ca.mtimes(A_list[e.link], ca.DM(e.offset)))
+            Re.append(ca.mtimes(A_list[e.link], ca.DM(e.rotation)))
 
     # Centre-of-mass condition: r_g = (m0 r0 + sum m_i r_i) / M = 0.
-    r0 = -sum(m[i] * r_rel[i] for i in range(n)) / M
+    r0 = -sum(m[i] * r_rel[i] for i in range(L)) / M
     p_j = [r0 + x for x in p_rel]
     r_b = [r0 + x for x in r_rel]
-    p_e = r0 + pe_rel
+    p_e = [r0 + x for x in pe_rel]
 
-    # Per-link Jacobians J_Ti (CoM translation) and J_Ri (rotation), eq. (2).
+    # Per-link Jacobians J_Ti (CoM translation) and J_Ri (rotation), eq. (2). A column
+    # gathers the joints of that column (an independent joint and the mimic joints that
+    # follow it, each times its multiplier) that move the body.
     zero3 = ca.SX.zeros(3, 1)
+    cols_links = [[] for _ in range(n)]   # column -> the links whose coordinate it drives
+    for i in range(L):
+        cols_links[tree.coord[i][0]].append(i)
 
     def col_T(j, point):
         """Velocity of `point` (on a link outboard of joint j) per unit rate of joint j."""
@@ -119,58 +149,98 @@ def expressions(robot: Robot) -> Expressions:
     def col_R(j):
         return k_list[j] if kinds[j].rotates else zero3
 
-    J_T = [ca.horzcat(*[col_T(j, r_b[i]) if j <= i else zero3 for j in range(n)]) for i in range(n)]
-    J_R = [ca.horzcat(*[col_R(j) if j <= i else zero3 for j in range(n)]) for i in range(n)]
-    J_m = ca.vertcat(ca.horzcat(*[col_T(j, p_e) for j in range(n)]), ca.horzcat(*[col_R(j) for j in range(n)]))
+    def column(c, moved, per_link):
+        """Column c: sum over its links j in `moved` of multiplier_j * per_link(j)."""
+        terms = []
+        for j in cols_links[c]:
+            if j in moved:
+                mult = tree.coord[j][1]
+                t = per_link(j)
+                terms.append(t if mult is None or mult == 1.0 else mult * t)
+        if not terms:
+            return zero3
+        return terms[0] if len(terms) == 1 else sum(terms[1:], terms[0])
+
+    J_T = [ca.horzcat(*[column(c, tree.ancestors[i], lambda j: col_T(j, r_b[i])) for c in range(n)])
+           for i in range(L)]
+    J_R = [ca.horzcat(*[column(c, tree.ancestors[i], col_R) for c in range(n)]) for i in range(L)]
+    J_m_blocks = []
+    for e, pe in zip(ees, p_e):
+        moved = tree.chain(e.link)
+        J_m_blocks.append(ca.horzcat(*[column(c, moved, lambda j: col_T(j, pe)) for c in range(n)]))
+        J_m_blocks.append(ca.horzcat(*[column(c, moved, col_R) for c in range(n)]))
+    J_m = ca.vertcat(*J_m_blocks)
 
     # The paper's per-link form of eq. (2): H_w and H_wphi about the base CoM (exported as
     # Functions of their own; O(n^2) terms, evaluated only where asked for).
     I0 = ca.mtimes([R0, ca.DM(robot.base.inertia), R0.T])
     I_w = [ca.mtimes([A_list[i], ca.DM(l.body.inertia), A_list[i].T]) for i, l in enumerate(robot.links)]
-    r_0i = [r_b[i] - r0 for i in range(n)]
-    H_w = I0 + sum(I_w[i] + m[i] * ca.mtimes(skew(r_0i[i]).T, skew(r_0i[i])) for i in range(n))
-    H_wphi = sum(ca.mtimes(I_w[i], J_R[i]) + m[i] * ca.mtimes(skew(r_0i[i]), J_T[i]) for i in range(n))
+    r_0i = [r_b[i] - r0 for i in range(L)]
+    H_w = I0 + sum(I_w[i] + m[i] * ca.mtimes(skew(r_0i[i]).T, skew(r_0i[i])) for i in range(L))
+    H_wphi = sum(ca.mtimes(I_w[i], J_R[i]) + m[i] * ca.mtimes(skew(r_0i[i]), J_T[i]) for i in range(L))
 
-    # J_Tw, H_s and H from composite bodies, from the tip inwards (O(n)): for the links j..n
-    # outboard of joint j, their mass M_j, first moment c_j = sum m_i r_i and inertia about
-    # the origin (the system CoM) I_j. Then
+    # J_Tw, H_s and H from composite bodies, from the tips inwards (O(L)): for the subtree
+    # outboard of joint j (link j and its descendants), its mass M_j, first moment
+    # c_j = sum m_i r_i and inertia about the origin (the system CoM) I_j. Then
     #   J_Tw[:, j] = k_j x (c_j - M_j p_j)            (prismatic: M_j k_j)
     #   H[:, j]    = I_j k_j - c_j x (k_j x p_j)      (prismatic: c_j x k_j)
     # (the angular momentum about the system CoM of joint j's motion with the base held,
     # which equals H_wphi - ~r_0g J_Tw of eq. (4)), and H_s is the inertia of the whole
-    # system about its CoM (= M ~r_0g ~r_0g + H_w). tests/model/test_model_numpy.py checks both
-    # forms against the independent reference.
+    # system about its CoM (= M ~r_0g ~r_0g + H_w). A mimic link's column adds to its
+    # master's, times its multiplier. tests/model/test_model_numpy.py checks both forms
+    # against the independent reference.
     def inertia_about_origin(rot, inertia, mass, r):
         return ca.mtimes([rot, ca.DM(inertia), rot.T]) + mass * (ca.dot(r, r) * ca.DM.eye(3) - ca.mtimes(r, r.T))
 
-    T_cols, H_cols = [None] * n, [None] * n
-    M_j, c_j, I_j = 0.0, ca.SX.zeros(3, 1), ca.SX.zeros(3, 3)
-    for j in range(n - 1, -1, -1):
+    def children_sum(parent, sub):
+        """The sums (M, c, I) of the subtrees of `parent`'s children (zeros for a leaf); for
+        one child exactly its sums."""
+        acc = None
+        for ch in tree.children[parent]:
+            acc = sub[ch] if acc is None else tuple(x + y for x, y in zip(acc, sub[ch]))
+        return acc if acc is not None else (0.0, ca.SX.zeros(3, 1), ca.SX.zeros(3, 3))
+
+    sub = [None] * L
+    T_link, H_link = [None] * L, [None] * L
+    for j in range(L - 1, -1, -1):
         link = robot.links[j]
+        M_j, c_j, I_j = children_sum(j, sub)
         M_j = M_j + m[j]
         c_j = c_j + m[j] * r_b[j]
         I_j = I_j + inertia_about_origin(A_list[j], link.body.inertia, m[j], r_b[j])
+        sub[j] = (M_j, c_j, I_j)
         k = k_list[j]
-        T_cols[j] = _motion(kinds[j], lambda: ca.cross(k, c_j - M_j * p_j[j]), lambda: M_j * k)
-        H_cols[j] = _motion(kinds[j], lambda: ca.mtimes(I_j, k) - ca.cross(c_j, ca.cross(k, p_j[j])),
+        T_link[j] = _motion(kinds[j], lambda: ca.cross(k, c_j - M_j * p_j[j]), lambda: M_j * k)
+        H_link[j] = _motion(kinds[j], lambda: ca.mtimes(I_j, k) - ca.cross(c_j, ca.cross(k, p_j[j])),
                             lambda: ca.cross(c_j, k))
-    J_Tw = ca.horzcat(*T_cols)
-    H = ca.horzcat(*H_cols)
-    H_s = I_j + inertia_about_origin(R0, robot.base.inertia, robot.base.mass, r0)
+    everything = set(range(L))
+    J_Tw = ca.horzcat(*[column(c, everything, lambda j: T_link[j]) for c in range(n)])
+    H = ca.horzcat(*[column(c, everything, lambda j: H_link[j]) for c in range(n)])
+    I_all = children_sum(BASE, sub)[2]
+    H_s = I_all + inertia_about_origin(R0, robot.base.inertia, robot.base.mass, r0)
     S = skew(-r0)  # ~r_0g, r_g = 0
     Hs_inv_H = ca.mtimes(inv3_sym(H_s), H)
     J_lm_w = -Hs_inv_H                         # eq. (6)
     J_lm_v = -(J_Tw / M + ca.mtimes(S, Hs_inv_H))
-    p_0e = p_e - r0
-    J_b = ca.vertcat(ca.horzcat(ca.DM.eye(3), -skew(p_0e)), ca.horzcat(ca.DM.zeros(3, 3), ca.DM.eye(3)))
-    J_g = J_m + ca.mtimes(J_b, ca.vertcat(J_lm_v, J_lm_w))  # eq. (7)
-    G_v = ca.vertcat(H, J_g[0:3, :])
-    G_w = ca.vertcat(H, J_g[3:6, :])
+    J_b_blocks = []
+    for pe in p_e:
+        p_0e = pe - r0
+        J_b_blocks.append(ca.vertcat(ca.horzcat(ca.DM.eye(3), -skew(p_0e)), ca.horzcat(ca.DM.zeros(3, 3), ca.DM.eye(3))))
+    k_ee = len(p_e)
+    if k_ee == 1:   # the serial graph: one product on the stacked J_m
+        J_b = J_b_blocks[0]
+        J_g = J_m + ca.mtimes(J_b, ca.vertcat(J_lm_v, J_lm_w))  # eq. (7)
+    else:
+        J_b = ca.vertcat(*J_b_blocks)
+        J_g = ca.vertcat(*[ca.vertcat(*J_m_blocks[2 * e: 2 * e + 2])
+                           + ca.mtimes(J_b_blocks[e], ca.vertcat(J_lm_v, J_lm_w)) for e in range(k_ee)])
+    G_v = ca.vertcat(H, *[J_g[6 * e: 6 * e + 3, :] for e in range(k_ee)])
+    G_w = ca.vertcat(H, *[J_g[6 * e + 3: 6 * e + 6, :] for e in range(k_ee)])
 
     values = dict(
         r_0=r0, R_0=R0, p=ca.horzcat(*p_j), k=ca.horzcat(*k_list), r=ca.horzcat(*r_b),
-        p_e=p_e, R_e=Re, Jb=J_b, Jm=J_m, JTw=J_Tw, Hw=H_w, Hwphi=H_wphi, Hs=H_s, H=H,
-        Jlm_v=J_lm_v, Jlm_w=J_lm_w, Jg=J_g, Gv=G_v, Gw=G_w,
+        p_e=ca.horzcat(*p_e), R_e=ca.horzcat(*Re), Jb=J_b, Jm=J_m, JTw=J_Tw, Hw=H_w, Hwphi=H_wphi,
+        Hs=H_s, H=H, Jlm_v=J_lm_v, Jlm_w=J_lm_w, Jg=J_g, Gv=G_v, Gw=G_w,
     )
     return Expressions(quat, theta, values)
 

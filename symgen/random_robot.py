@@ -1,10 +1,11 @@
-"""Random valid robots (for tests and scaling benchmarks) and a TOML writer for any Robot."""
+"""Random valid robots and kinematic trees (for tests and scaling benchmarks) and a TOML
+writer for any Robot."""
 from __future__ import annotations
 
 import numpy as np
 
 from .joints import PRISMATIC, REVOLUTE
-from .robot import Body, Link, Robot, parse_robot_text
+from .robot import BASE, BASE_NAME, Body, EndEffector, Link, Mimic, Robot, parse_robot_text
 from .rotations import axis_angle_matrix
 
 
@@ -47,6 +48,52 @@ def random_robot(n: int, seed: int = 0, prismatic: bool = False) -> Robot:
                  tuple(links), _random_rotation(rng), source=f"<random n={n} seed={seed}>")
 
 
+def random_tree(n_links: int, seed: int = 0, prismatic: bool = False, mimic: bool = False,
+                effectors: bool = True) -> Robot:
+    """A random valid kinematic tree of `n_links` links: each link hangs from the base (about
+    one in five) or a random earlier link, at a random attachment; with prismatic=True about
+    a third of the joints are prismatic, with mimic=True about a quarter of the links (not
+    the first) follow an earlier independent joint (multiplier in [-2, 2], offset). With
+    effectors=True the end effectors are given explicitly: every leaf link at a random
+    offset and rotation, plus one on an inner link; else the default (every leaf link)."""
+    rng = np.random.default_rng(seed)
+    base = Body(float(rng.uniform(100, 500)), _random_inertia(rng, 20.0))
+    links = []
+    for i in range(n_links):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        kind = PRISMATIC if prismatic and rng.uniform() < 1 / 3 else REVOLUTE
+        lim = (-np.pi, np.pi) if kind.rotates else (-0.5, 0.5)  # rad or m
+        parent = BASE if i == 0 or rng.uniform() < 0.2 else int(rng.integers(0, i))
+        masters = [j for j, l in enumerate(links) if l.mimic is None]
+        mim = None
+        if mimic and i > 0 and masters and rng.uniform() < 0.25:
+            master = int(rng.choice(masters))
+            mim = Mimic(master, float(rng.uniform(-2, 2)), float(rng.uniform(-0.2, 0.2)))
+            ml = links[master]
+            ends = sorted(mim.multiplier * x + mim.offset for x in ml.limits)
+            lim, rate = (ends[0], ends[1]), abs(mim.multiplier) * ml.rate_limit
+        else:
+            rate = 1.0
+        links.append(
+            Link(
+                name=f"L{i + 1}", joint=kind.name, axis=axis, rotation=_random_rotation(rng),
+                body=Body(float(rng.uniform(1, 10)), _random_inertia(rng, 0.1)),
+                a=rng.uniform(-0.4, 0.4, 3), b=rng.uniform(-0.4, 0.4, 3),
+                limits=lim, rate_limit=rate, parent=parent, attach=rng.uniform(-0.5, 0.5, 3), mimic=mim,
+            )
+        )
+    ees = ()
+    if effectors:
+        parents = {l.parent for l in links}
+        chosen = [i for i in range(n_links) if i not in parents] + [int(rng.integers(0, n_links))]
+        chosen = list(dict.fromkeys(chosen))
+        ees = tuple(EndEffector(f"ee_{links[i].name}", i, rng.uniform(-0.3, 0.3, 3), _random_rotation(rng))
+                    for i in chosen)
+    return Robot(f"tree{n_links}_{seed}", "random test tree", base, rng.uniform(-0.5, 0.5, 3),
+                 tuple(links), np.eye(3), source=f"<random tree n={n_links} seed={seed}>", effectors=ees)
+
+
 def _vec(v) -> str:
     return "[" + ", ".join(repr(float(x)) for x in v) + "]"
 
@@ -64,14 +111,38 @@ def robot_to_toml(robot: Robot) -> str:
     """The robot file text for a Robot (round-trips exactly through parse_robot_text)."""
     out = [f'name = "{robot.name}"', f'description = "{robot.description}"', "", "[base]",
            f"mass = {float(robot.base.mass)!r}", f"inertia = {_inertia(robot.base.inertia)}", f"b = {_vec(robot.b0)}"]
-    for l in robot.links:
+    names = [l.name for l in robot.links]
+    for i, l in enumerate(robot.links):
         disp = l.kind.to_display  # robot files give limits and rates in display units
         out += ["", "[[link]]", f'name = "{l.name}"', f'joint = "{l.joint}"', f"axis = {_vec(l.axis)}",
                 f"rotation = {_mat(l.rotation)}", f"mass = {float(l.body.mass)!r}",
-                f"inertia = {_inertia(l.body.inertia)}", f"a = {_vec(l.a)}", f"b = {_vec(l.b)}",
-                f"limits = {_vec(disp(np.array(l.limits)))}", f"rate_limit = {float(disp(l.rate_limit))!r}"]
-    out += ["", "[end_effector]", f"rotation = {_mat(robot.ee_rotation)}", ""]
+                f"inertia = {_inertia(l.body.inertia)}", f"a = {_vec(l.a)}", f"b = {_vec(l.b)}"]
+        if l.parent is not None and l.parent != i - 1:
+            out.append(f'parent = "{BASE_NAME if l.parent == BASE else names[l.parent]}"')
+        if l.attach is not None:
+            out.append(f"attach = {_vec(l.attach)}")
+        if l.mimic is not None:
+            m = l.mimic
+            out.append(f'mimic = {{ master = "{names[m.master]}", multiplier = {float(m.multiplier)!r}, '
+                       f"offset = {float(disp(m.offset))!r} }}")
+        else:
+            out += [f"limits = {_vec(disp(np.array(l.limits)))}", f"rate_limit = {float(disp(l.rate_limit))!r}"]
+    if robot.effectors:
+        for e in robot.effectors:
+            out += ["", "[[end_effector]]", f'name = "{e.name}"',
+                    f'link = "{BASE_NAME if e.link == BASE else names[e.link]}"',
+                    f"offset = {_vec(e.offset)}", f"rotation = {_mat(e.rotation)}"]
+        out.append("")
+    else:
+        out += ["", "[end_effector]", f"rotation = {_mat(robot.ee_rotation)}", ""]
     return "\n".join(out)
+
+
+def random_tree_file(n_links: int, seed: int = 0, prismatic: bool = False, mimic: bool = False,
+                     effectors: bool = True) -> Robot:
+    """A random tree that went through the file format and its validation."""
+    return parse_robot_text(robot_to_toml(random_tree(n_links, seed, prismatic, mimic, effectors)),
+                            f"<random tree n={n_links} seed={seed}>")
 
 
 def random_robot_file(n: int, seed: int = 0, prismatic: bool = False) -> Robot:

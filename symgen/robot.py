@@ -1,12 +1,20 @@
 """Robot description: the TOML robot file format, its validation and the Robot data class.
 
-A robot is a base body B0 plus an n-joint serial chain B1..Bn (SpaceDyn convention):
+A robot is a base body B0 plus a kinematic tree of bodies B1..BL, each moved by one joint
+(SpaceDyn convention generalised to trees: every link names its parent P(i), the base is
+the root, and each link carries the attachment vector c_i from its parent's CoM to its
+joint, in the parent's frame; in a serial chain c_1 = b_0 and c_i = b_{i-1}):
 
-    A_i = A_{i-1} C_i R(axis_i, theta_i)      (revolute; prismatic: A_i = A_{i-1} C_i)
-    p_1 = r_0 + A_0 b_0
-    r_i = p_i + A_i a_i            (prismatic: r_i = p_i + k_i theta_i + A_i a_i)
-    p_{i+1} = r_i + A_i b_i,       p_e = r_n + A_n b_n,   R_e = A_n C_e
-    k_i = A_{i-1} C_i axis_i       (the joint axis in the inertial frame)
+    A_i = A_P C_i R(axis_i, q_i)      (revolute; prismatic: A_i = A_P C_i)
+    p_i = r_P + A_P c_i               (r_base = r_0, A_base = A_0)
+    r_i = p_i + A_i a_i            (prismatic: r_i = p_i + k_i q_i + A_i a_i)
+    k_i = A_P C_i axis_i           (the joint axis in the inertial frame)
+    end effector e on link L:  p_e = r_L + A_L d_e,  R_e = A_L C_e
+
+q_i is the joint coordinate theta_j of link i's own column j, or for a mimic link
+q_i = multiplier * theta_master + offset (no column of its own). The n independent joints
+(links without mimic, in link order) are the columns of theta and J_g; the k end effectors
+(default: every leaf link, at its b, rotation [end_effector].rotation) are J_g's row blocks.
 
 The file format is documented in docs/robot-format.md. Every check runs before anything is
 built; all problems found are reported together, each naming the file, the field and why.
@@ -33,8 +41,12 @@ INERTIA_REL_TOL = 1e-12
 
 TOP_KEYS = {"name", "description", "base", "link", "end_effector"}
 BASE_KEYS = {"mass", "inertia", "b"}
-LINK_KEYS = {"name", "joint", "axis", "rotation", "mass", "inertia", "a", "b", "limits", "rate_limit"}
-EE_KEYS = {"rotation"}
+LINK_KEYS = {"name", "joint", "axis", "rotation", "mass", "inertia", "a", "b", "limits", "rate_limit",
+             "parent", "attach", "mimic"}
+EE_KEYS = {"rotation", "link", "offset", "name"}
+MIMIC_KEYS = {"master", "multiplier", "offset"}
+BASE = -1              # the parent index of a link attached to the base
+BASE_NAME = "base"     # how a robot file names the base (as a parent or end-effector link)
 INERTIA_KEYS = ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
 _ROT_TOKEN = re.compile(r"R([xyz])\(\s*([-+0-9.eE]+)\s*\)")
 # Prefixes of names the generated C shares with others: the C runtime's headers
@@ -61,6 +73,15 @@ class Body:
 
 
 @dataclass(frozen=True)
+class Mimic:
+    """A joint that follows another: q = multiplier * theta_master + offset."""
+
+    master: int           # index (into Robot.links) of the link whose joint this one follows
+    multiplier: float
+    offset: float         # the kind's SI unit (rad, m)
+
+
+@dataclass(frozen=True)
 class Link:
     name: str
     joint: str            # a joint kind name (symgen/joints.py JOINT_TYPES)
@@ -68,13 +89,76 @@ class Link:
     rotation: np.ndarray  # C_i, fixed rotation from the parent frame
     body: Body
     a: np.ndarray         # joint i -> CoM i, link frame
-    b: np.ndarray         # CoM i -> joint i+1 (or the end effector for the last link), link frame
+    b: np.ndarray         # CoM i -> the default attachment of its children and its default
+                          # end-effector point (serial chain: joint i+1 or the end effector), link frame
     limits: tuple[float, float]  # SI: the kind's unit (rad, m)
     rate_limit: float     # the kind's rate unit (rad/s, m/s)
+    parent: int | None = None        # index of the parent link, BASE (-1), or None: the previous link
+    attach: np.ndarray | None = None  # parent CoM -> joint i, parent frame; None: the parent's b (base: b0)
+    mimic: Mimic | None = None       # None: an independent joint (a column of theta)
+    joint_name: str | None = None    # the joint's name (default: the link name)
 
     @property
     def kind(self) -> JointKind:
         return joint_kind(self.joint)
+
+
+@dataclass(frozen=True)
+class EndEffector:
+    """An end-effector frame rigidly attached to a link (or the base, link = BASE)."""
+
+    name: str
+    link: int             # index into Robot.links, or BASE
+    offset: np.ndarray    # link CoM -> end-effector point, link frame
+    rotation: np.ndarray  # C_e: the end-effector frame in the link frame
+
+
+class _Tree:
+    """The resolved tree of a Robot: parent indices, attachment vectors, children, the
+    joint column and multiplier/offset of each link's coordinate, and the end effectors."""
+
+    def __init__(self, robot: "Robot"):
+        links = robot.links
+        L = len(links)
+        self.parents, self.attach = [], []
+        for i, l in enumerate(links):
+            par = (i - 1 if i > 0 else BASE) if l.parent is None else int(l.parent)
+            if not BASE <= par < i:
+                raise ValueError(f"link {l.name!r}: parent index {par} must be the base or an earlier link")
+            self.parents.append(par)
+            if l.attach is not None:
+                self.attach.append(np.asarray(l.attach, dtype=float))
+            else:
+                self.attach.append(np.asarray(robot.b0 if par == BASE else links[par].b, dtype=float))
+        self.children = {i: [c for c in range(L) if self.parents[c] == i] for i in [BASE] + list(range(L))}
+        self.columns = [i for i, l in enumerate(links) if l.mimic is None]
+        col_of = {i: j for j, i in enumerate(self.columns)}
+        self.coord = []   # per link: (column, multiplier, offset); multiplier None = independent
+        for i, l in enumerate(links):
+            if l.mimic is None:
+                self.coord.append((col_of[i], None, 0.0))
+            else:
+                m = l.mimic
+                if m.master not in col_of:
+                    raise ValueError(f"link {l.name!r}: mimic master {m.master} is not an independent joint")
+                self.coord.append((col_of[m.master], float(m.multiplier), float(m.offset)))
+        self.ancestors = []  # per link: the set of links from it to the base (itself included)
+        for i in range(L):
+            par = self.parents[i]
+            self.ancestors.append({i} | (self.ancestors[par] if par != BASE else set()))
+        if robot.effectors:
+            self.effectors = tuple(robot.effectors)
+        else:  # every leaf link, at its b, with the file's [end_effector] rotation
+            self.effectors = tuple(EndEffector(links[i].name, i, np.asarray(links[i].b, dtype=float),
+                                               np.asarray(robot.ee_rotation, dtype=float))
+                                   for i in range(L) if not self.children[i])
+        for e in self.effectors:
+            if not BASE <= e.link < L:
+                raise ValueError(f"end effector {e.name!r}: link index {e.link} out of range")
+
+    def chain(self, link: int) -> set:
+        """The links whose joints move `link` (its ancestors and itself; empty for the base)."""
+        return set() if link == BASE else self.ancestors[link]
 
 
 @dataclass(frozen=True)
@@ -84,14 +168,48 @@ class Robot:
     base: Body
     b0: np.ndarray        # base CoM -> joint 1, base frame
     links: tuple[Link, ...]
-    ee_rotation: np.ndarray
+    ee_rotation: np.ndarray          # the default end effectors' rotation C_e
     source: str = "<memory>"
     sha256: str = ""
     extra: dict = field(default_factory=dict)
+    effectors: tuple = ()            # EndEffector frames; () = every leaf link (see _Tree)
+
+    @property
+    def tree(self) -> _Tree:
+        """The resolved kinematic tree (computed once per Robot)."""
+        t = self.__dict__.get("_tree")
+        if t is None:
+            t = self.__dict__["_tree"] = _Tree(self)  # a cache: not a field, not compared
+        return t
 
     @property
     def n(self) -> int:
-        return len(self.links)
+        """The number of independent joints (columns of theta and J_g)."""
+        return len(self.tree.columns)
+
+    @property
+    def joint_links(self) -> tuple[Link, ...]:
+        """The links of the independent joints, in column order."""
+        return tuple(self.links[i] for i in self.tree.columns)
+
+    @property
+    def joint_names(self) -> list[str]:
+        """The independent joints' names, in the column order of theta and J_g."""
+        return [l.joint_name or l.name for l in self.joint_links]
+
+    @property
+    def end_effector_frames(self) -> tuple[EndEffector, ...]:
+        return self.tree.effectors
+
+    @property
+    def end_effectors(self) -> list[str]:
+        """The end-effector names, in the row-block order of J_g."""
+        return [e.name for e in self.tree.effectors]
+
+    @property
+    def k(self) -> int:
+        """The number of end effectors."""
+        return len(self.tree.effectors)
 
     @property
     def total_mass(self) -> float:
@@ -103,20 +221,20 @@ class Robot:
 
     @property
     def lower_limits(self) -> np.ndarray:
-        return np.array([l.limits[0] for l in self.links])
+        return np.array([l.limits[0] for l in self.joint_links])
 
     @property
     def upper_limits(self) -> np.ndarray:
-        return np.array([l.limits[1] for l in self.links])
+        return np.array([l.limits[1] for l in self.joint_links])
 
     @property
     def rate_limits(self) -> np.ndarray:
-        return np.array([l.rate_limit for l in self.links])
+        return np.array([l.rate_limit for l in self.joint_links])
 
     @property
     def joint_kinds(self) -> tuple[JointKind, ...]:
-        """The joint kinds (symgen/joints.py), in joint order."""
-        return kinds_of(self.links)
+        """The joint kinds (symgen/joints.py) of the independent joints, in column order."""
+        return kinds_of(self.joint_links)
 
 
 # --------------------------------------------------------------------------- validation
@@ -258,14 +376,20 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
     if "link" in data and isinstance(data["link"], list) and len(raw_links) == 0:
         c.fail("link", "the arm needs at least one link (n = 0)")
     seen_names: dict[str, int] = {}
+    index_of: dict[str, int] = {}   # link name -> its index in `links` (parsed so far)
+    raw_of: dict[str, dict] = {}
     for i, t in enumerate(raw_links):
         w = f"link[{i}]"
-        if c.keys(t, LINK_KEYS, {"joint", "mass", "inertia", "a", "b", "limits", "rate_limit"}, w) is None:
+        mimic_raw = t.get("mimic") if isinstance(t, dict) else None
+        required = {"joint", "mass", "inertia", "a", "b"} | (set() if mimic_raw is not None else {"limits", "rate_limit"})
+        if c.keys(t, LINK_KEYS, required, w) is None:
             continue
         lname = t.get("name", f"link{i + 1}")
         if not isinstance(lname, str) or not lname.strip():
             c.fail(f"{w}.name", "must be a non-empty string")
             lname = f"link{i + 1}"
+        elif lname == BASE_NAME:
+            c.fail(f"{w}.name", f"{BASE_NAME!r} names the base (as a parent or end-effector link); pick another name")
         elif lname in seen_names:
             c.fail(f"{w}.name", f"duplicate link name {lname!r} (also link[{seen_names[lname]}])")
         seen_names.setdefault(lname, i)
@@ -278,27 +402,118 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
         inertia = c.inertia(t["inertia"], f"{w}.inertia") if "inertia" in t else None
         a = c.vector(t["a"], f"{w}.a") if "a" in t else None
         b = c.vector(t["b"], f"{w}.b") if "b" in t else None
-        lim = c.vector(t["limits"], f"{w}.limits", 2) if "limits" in t else None
-        if lim is not None and not lim[0] < lim[1]:
-            c.fail(f"{w}.limits", f"lower limit must be below the upper limit, got {lim.tolist()}")
-            lim = None
-        rate = c.positive(t["rate_limit"], f"{w}.rate_limit") if "rate_limit" in t else None
-        if any(x is None for x in (axis, rot, mass, inertia, a, b, lim, rate)) or not _known_kind(joint):
+        parent, parent_ok = None, True
+        if "parent" in t:
+            pn = t["parent"]
+            if pn == BASE_NAME:
+                parent = BASE
+            elif isinstance(pn, str) and pn in index_of:
+                parent = index_of[pn]
+            else:
+                parent_ok = c.fail(f"{w}.parent", f"must be {BASE_NAME!r} or the name of a link listed before this one, "
+                                                  f"got {pn!r}") is not None
+        attach = None
+        if "attach" in t:
+            attach = c.vector(t["attach"], f"{w}.attach")
+            parent_ok = parent_ok and attach is not None
+        mimic, mimic_ok = None, True
+        if mimic_raw is not None:
+            mimic_ok = False
+            if c.keys(mimic_raw, MIMIC_KEYS, {"master"}, f"{w}.mimic") is not None:
+                master = mimic_raw.get("master")
+                mult = c.number(mimic_raw.get("multiplier", 1.0), f"{w}.mimic.multiplier")
+                off = c.number(mimic_raw.get("offset", 0.0), f"{w}.mimic.offset")
+                if not (isinstance(master, str) and master in index_of):
+                    c.fail(f"{w}.mimic.master", f"must name a link listed before this one, got {master!r}")
+                elif links[index_of[master]].mimic is not None:
+                    c.fail(f"{w}.mimic.master", f"{master!r} is itself a mimic joint; name the joint it follows")
+                elif mult is not None and off is not None and _known_kind(joint):
+                    mimic = Mimic(index_of[master], mult, joint_kind(joint).from_display(off))
+                    mimic_ok = True
+            for k in ("limits", "rate_limit"):
+                if k in t:
+                    c.fail(f"{w}.{k}", "a mimic joint has no limits of its own (its master's apply)")
+                    mimic_ok = False
+        if mimic is None and mimic_raw is None:
+            lim = c.vector(t["limits"], f"{w}.limits", 2) if "limits" in t else None
+            if lim is not None and not lim[0] < lim[1]:
+                c.fail(f"{w}.limits", f"lower limit must be below the upper limit, got {lim.tolist()}")
+                lim = None
+            rate = c.positive(t["rate_limit"], f"{w}.rate_limit") if "rate_limit" in t else None
+        else:
+            lim, rate = np.zeros(2), 1.0  # replaced by the master's below
+        if any(x is None for x in (axis, rot, mass, inertia, a, b, lim, rate)) or not _known_kind(joint) \
+                or not parent_ok or not mimic_ok:
             continue
         kind = joint_kind(joint)  # the file gives limits and rates in the kind's display units
-        links.append(
-            Link(lname, joint, axis, rot, Body(mass, inertia), a, b,
-                 (kind.from_display(float(lim[0])), kind.from_display(float(lim[1]))), kind.from_display(rate))
-        )
+        if mimic is not None:
+            ml = links[mimic.master]
+            ends = sorted(mimic.multiplier * x + mimic.offset for x in ml.limits)
+            limits, rate_si = (ends[0], ends[1]), abs(mimic.multiplier) * ml.rate_limit
+        else:
+            limits = (kind.from_display(float(lim[0])), kind.from_display(float(lim[1])))
+            rate_si = kind.from_display(rate)
+        index_of[lname] = len(links)
+        raw_of[lname] = t
+        links.append(Link(lname, joint, axis, rot, Body(mass, inertia), a, b, limits, rate_si,
+                          parent=parent, attach=attach, mimic=mimic))
 
     ee = data.get("end_effector", {})
     ee_rot = np.eye(3)
-    if "end_effector" in data and c.keys(ee, EE_KEYS, set(), "end_effector") is not None:
+    effectors = ()
+    if isinstance(ee, list):   # [[end_effector]]: several
+        if not ee:
+            c.fail("end_effector", "the array of end effectors is empty")
+        found, names = [], set()
+        for j, t in enumerate(ee):
+            w = f"end_effector[{j}]"
+            if c.keys(t, EE_KEYS, {"link"}, w) is None:
+                continue
+            e = _end_effector(c, t, w, links, index_of, data.get("base", {}), default_link=None)
+            if e is not None and e.name in names:
+                c.fail(f"{w}.name", f"duplicate end-effector name {e.name!r}")
+            elif e is not None:
+                names.add(e.name)
+                found.append(e)
+        effectors = tuple(found)
+    elif "end_effector" in data and c.keys(ee, EE_KEYS, set(), "end_effector") is not None:
+        if set(ee) - {"rotation"}:   # a link, offset or name: one explicit end effector
+            e = _end_effector(c, ee, "end_effector", links, index_of, data.get("base", {}),
+                              default_link=len(links) - 1 if links else None)
+            effectors = (e,) if e is not None else ()
         ee_rot = c.rotation(ee.get("rotation", "I"), "end_effector.rotation")
 
     if c.problems:
         raise RobotError(source, c.problems)
-    return Robot(name, description, base, b0, tuple(links), ee_rot, source, sha)
+    return Robot(name, description, base, b0, tuple(links), ee_rot, source, sha, effectors=effectors)
+
+
+def _end_effector(c: _Checker, t: dict, w: str, links: list, index_of: dict, base_raw, default_link):
+    """One end effector of the file (table `t` at field `w`), or None after recording why."""
+    lname = t.get("link")
+    if lname is None:
+        idx = default_link
+        if idx is None:
+            return None
+    elif lname == BASE_NAME:
+        idx = BASE
+    elif isinstance(lname, str) and lname in index_of:
+        idx = index_of[lname]
+    else:
+        return c.fail(f"{w}.link", f"no link named {lname!r} (links: {', '.join([BASE_NAME, *index_of])})")
+    rot = c.rotation(t.get("rotation", "I"), f"{w}.rotation")
+    if "offset" in t:
+        off = c.vector(t["offset"], f"{w}.offset")
+    elif idx == BASE:
+        off = c.vector(base_raw.get("b"), f"{w}.offset") if isinstance(base_raw, dict) and "b" in base_raw else None
+    else:
+        off = links[idx].b
+    ename = t.get("name", BASE_NAME if idx == BASE else links[idx].name)
+    if not isinstance(ename, str) or not ename.strip():
+        return c.fail(f"{w}.name", "must be a non-empty string")
+    if rot is None or off is None:
+        return None
+    return EndEffector(ename, idx, np.asarray(off, dtype=float), rot)
 
 
 def parse_robot_text(text: str, source: str = "<string>") -> Robot:

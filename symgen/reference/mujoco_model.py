@@ -10,6 +10,11 @@ qpos[7:] = theta. qvel = [v_0 (world); A_0^T w_0 (base frame); theta_dot].
   zero, so the base velocity is -M[:6, :6]^-1 M[:6, 6:] qdot and
   J_g = J[:, 6:] - J[:, :6] M[:6, :6]^-1 M[:6, 6:], J = [jacp; jacr] of the ee site
   (and J_lm_v, J_lm_w from the same base velocity, the angular part rotated to world).
+- Trees: MuJoCo numbers bodies and dofs depth-first, so link i's body, joint, qpos and dof
+  are looked up by name (`link<i>`, `joint<i>`). With mimic joints every link keeps its
+  own joint in MuJoCo; theta maps to the full coordinates q = G theta + offset (the robot's
+  constant mimic map) and the Jacobians are multiplied by G. Several end effectors: one
+  site each (`symgen.mjcf.ee_site`), p_e 3 x k, R_e 3 x 3k, J_g 6k x n.
 - `momentum()`: mj_subtreeVel, P = body_subtreemass[0] subtree_linvel[0],
   L = subtree_angmom[0] (about the system CoM, world axes).
 """
@@ -18,33 +23,70 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from ..mjcf import BASE_BODY, EE_SITE, robot_to_mjcf
+from ..mjcf import BASE_BODY, ee_site, joint_name, link_body, robot_to_mjcf
 from ..robot import Robot
+
+
+def mimic_map(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
+    """(G, offset): every link's coordinate q = G theta + offset (L x n; identity without mimic)."""
+    cols = [i for i, l in enumerate(robot.links) if l.mimic is None]
+    G = np.zeros((len(robot.links), len(cols)))
+    off = np.zeros(len(robot.links))
+    for i, l in enumerate(robot.links):
+        if l.mimic is None:
+            G[i, cols.index(i)] = 1.0
+        else:
+            G[i, cols.index(l.mimic.master)] = l.mimic.multiplier
+            off[i] = l.mimic.offset
+    return G, off
 
 
 class MujocoReference:
     """A MuJoCo model + data of one robot."""
 
-    def __init__(self, robot: Robot, timestep: float = 0.001):
+    def __init__(self, robot: Robot, timestep: float = 0.001, xml: str | None = None):
         self.robot = robot
         self.n = robot.n
-        self.model = mujoco.MjModel.from_xml_string(robot_to_mjcf(robot, timestep))
+        self.model = mujoco.MjModel.from_xml_string(robot_to_mjcf(robot, timestep) if xml is None else xml)
         self.data = mujoco.MjData(self.model)
-        self.site = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, EE_SITE)
+        L = len(robot.links)
+        k = robot.k
+        self.sites = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_SITE, ee_site(j, k)) for j in range(k)]
+        self.site = self.sites[0]
         self.base = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, BASE_BODY)
-        if self.model.nq != 7 + self.n or self.model.nv != 6 + self.n:
-            raise RuntimeError(f"unexpected MuJoCo dimensions nq={self.model.nq} nv={self.model.nv}")
+        self.bodies = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, link_body(i + 1)) for i in range(L)]
+        jids = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, joint_name(i + 1)) for i in range(L)]
+        self.qadr = np.array([self.model.jnt_qposadr[j] for j in jids], dtype=int)
+        self.vadr = np.array([self.model.jnt_dofadr[j] for j in jids], dtype=int)
+        self.G, self.q_off = mimic_map(robot)
+        # qvel of the joints per unit theta_dot: nv-6 x n
+        self.Gv = np.zeros((self.model.nv - 6, self.n))
+        self.Gv[self.vadr - 6] = self.G
+        if self.model.nq != 7 + L or self.model.nv != 6 + L or min(self.sites + self.bodies) < 0:
+            raise RuntimeError(f"unexpected MuJoCo model: nq={self.model.nq} nv={self.model.nv}")
 
     # ------------------------------------------------------------------ state
+    def full_qpos(self, theta) -> np.ndarray:
+        """qpos[7:] for the independent joint coordinates theta."""
+        q = np.zeros(self.model.nq - 7)
+        q[self.qadr - 7] = self.G @ np.asarray(theta, dtype=float) + self.q_off
+        return q
+
     def set_state(self, quat, theta, qvel=None) -> None:
-        """Set qpos from (quat w x y z, theta) with the system CoM at the origin, qvel (or 0),
-        and run mj_forward."""
+        """Set qpos from (quat w x y z, theta) with the system CoM at the origin, qvel (or 0;
+        6 + n entries: the base, then theta_dot, mapped to every link's joint), and run
+        mj_forward."""
         m, d = self.model, self.data
         w = np.asarray(quat, dtype=float)
         d.qpos[:3] = 0.0
         d.qpos[3:7] = w / np.linalg.norm(w)
-        d.qpos[7:] = np.asarray(theta, dtype=float)
-        d.qvel[:] = 0.0 if qvel is None else np.asarray(qvel, dtype=float)
+        d.qpos[7:] = self.full_qpos(theta)
+        if qvel is None:
+            d.qvel[:] = 0.0
+        else:
+            qv = np.asarray(qvel, dtype=float)
+            d.qvel[:6] = qv[:6]
+            d.qvel[6:] = self.Gv @ qv[6:]
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)
         d.qpos[:3] = -d.subtree_com[0]  # translating the base translates the whole system
@@ -67,12 +109,16 @@ class MujocoReference:
         return self.data.xmat[self.base].reshape(3, 3).copy()
 
     def link_coms(self) -> np.ndarray:
-        """3 x n CoMs of the links B1..Bn."""
-        return self.data.xipos[self.base + 1:self.base + 1 + self.n].T.copy()
+        """3 x L CoMs of the links B1..BL (the robot's link order)."""
+        return self.data.xipos[self.bodies].T.copy()
 
     def ee_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """(p_e, R_e): 3-vector and 3x3 for one end effector, else 3 x k and 3 x 3k."""
         d = self.data
-        return d.site_xpos[self.site].copy(), d.site_xmat[self.site].reshape(3, 3).copy()
+        if len(self.sites) == 1:
+            return d.site_xpos[self.site].copy(), d.site_xmat[self.site].reshape(3, 3).copy()
+        return (np.column_stack([d.site_xpos[s] for s in self.sites]),
+                np.hstack([d.site_xmat[s].reshape(3, 3) for s in self.sites]))
 
     def mass_matrix(self) -> np.ndarray:
         M = np.zeros((self.model.nv, self.model.nv))
@@ -80,18 +126,23 @@ class MujocoReference:
         return M
 
     def site_jacobian(self) -> np.ndarray:
-        jacp = np.zeros((3, self.model.nv))
-        jacr = np.zeros((3, self.model.nv))
-        mujoco.mj_jacSite(self.model, self.data, jacp, jacr, self.site)
-        return np.vstack([jacp, jacr])
+        """6k x nv: [jacp; jacr] of each end-effector site, stacked."""
+        blocks = []
+        for s in self.sites:
+            jacp = np.zeros((3, self.model.nv))
+            jacr = np.zeros((3, self.model.nv))
+            mujoco.mj_jacSite(self.model, self.data, jacp, jacr, s)
+            blocks += [jacp, jacr]
+        return np.vstack(blocks)
 
     def base_map(self) -> np.ndarray:
         """6 x n: free-joint qvel[0:6] per joint rate with zero total momentum."""
         M = self.mass_matrix()
-        return -np.linalg.solve(M[:6, :6], M[:6, 6:])
+        return -np.linalg.solve(M[:6, :6], M[:6, 6:] @ self.Gv)
 
     def Jg(self) -> np.ndarray:
-        return self.site_jacobian() @ np.vstack([self.base_map(), np.eye(self.n)])
+        J = self.site_jacobian()
+        return J[:, :6] @ self.base_map() + J[:, 6:] @ self.Gv
 
     def Jlm(self) -> tuple[np.ndarray, np.ndarray]:
         """(J_lm_v, J_lm_w): world-frame base CoM and angular velocity per joint rate."""

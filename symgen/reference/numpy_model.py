@@ -20,10 +20,17 @@ differently where that is natural, so that comparing the two is a real cross-che
   numpy.linalg.solve, not the closed form (6).
 - J_g from the end-effector velocity of the moving base plus the arm, J_b and J_m.
 
-Conventions (as in symgen/robot.py): A_i = A_{i-1} C_i R(axis_i, theta_i) for a revolute
-joint, A_i = A_{i-1} C_i for a prismatic one; k_i = A_{i-1} C_i axis_i;
-p_1 = r_0 + A_0 b_0; r_i = p_i + A_i a_i (prismatic: + k_i theta_i); p_{i+1} = r_i + A_i b_i;
-p_e = r_n + A_n b_n; R_e = A_n C_e. Quaternions are w x y z and are normalised here.
+Conventions (as in symgen/robot.py), on a kinematic tree: link i hangs from its parent P
+(the base or an earlier link) at the attachment c_i (parent CoM -> joint, parent frame);
+A_i = A_P C_i R(axis_i, q_i) for a revolute joint, A_i = A_P C_i for a prismatic one;
+k_i = A_P C_i axis_i; p_i = r_P + A_P c_i; r_i = p_i + A_i a_i (prismatic: + k_i q_i);
+end effector e on link L: p_e = r_L + A_L d_e, R_e = A_L C_e. q_i = theta of the link's own
+column, or multiplier * theta_master + offset for a mimic link. The reference works with
+every link's coordinate as a variable of its own ("full" coordinates) and maps to the
+independent joints at the end with the constant matrix dq_full/dtheta (a mimic link's
+column is its master's times its multiplier). Quaternions are w x y z and are normalised here.
+Several end effectors: p_e 3 x k, R_e 3 x 3k, J_g and J_m 6k x n with row blocks
+[v_1; w_1; v_2; w_2; ...], J_b 6k x 6, G_v = [H; v_1; ...; v_k], G_w = [H; w_1; ...; w_k].
 
 `kinematics` also accepts a base rotation matrix and complex-valued theta (everything in it
 is analytic), which lets tests differentiate poses by the complex-step method.
@@ -123,35 +130,75 @@ def _kind(link) -> _JointMotion:
 # --------------------------------------------------------------------------- kinematics
 
 
+def _tree(robot):
+    """Parents, attachments and the coordinate map from the Robot's link data, resolved here
+    (parent None = the previous link, attach None = the parent's b, or b0 for the base)."""
+    parents, attach = [], []
+    for i, link in enumerate(robot.links):
+        par = (i - 1 if link.parent is None else link.parent)
+        parents.append(par)
+        if link.attach is not None:
+            attach.append(np.asarray(link.attach, dtype=float))
+        else:
+            attach.append(np.asarray(robot.b0 if par < 0 else robot.links[par].b, dtype=float))
+    independent = [i for i, l in enumerate(robot.links) if l.mimic is None]
+    G = np.zeros((len(robot.links), len(independent)))   # dq_full / dtheta
+    offset = np.zeros(len(robot.links))
+    for i, l in enumerate(robot.links):
+        if l.mimic is None:
+            G[i, independent.index(i)] = 1.0
+        else:
+            G[i, independent.index(l.mimic.master)] = l.mimic.multiplier
+            offset[i] = l.mimic.offset
+    return parents, attach, G, offset
+
+
+def _effectors(robot):
+    """(link, offset, rotation) per end effector: the robot's list, else every leaf link at
+    its b with rotation ee_rotation."""
+    if robot.effectors:
+        return [(e.link, np.asarray(e.offset), np.asarray(e.rotation)) for e in robot.effectors]
+    parents = _tree(robot)[0]
+    return [(i, np.asarray(l.b), np.asarray(robot.ee_rotation)) for i, l in enumerate(robot.links) if i not in parents]
+
+
 def kinematics(robot, R0, theta) -> dict:
     """Poses in the inertial frame with its origin at the system CoM.
 
-    Returns r_0, R_0, p (3xn joint positions), k (3xn joint axes), r (3xn link CoMs),
-    A (list of n link rotations), p_e, R_e. theta may be complex (complex-step derivatives).
+    Returns r_0, R_0, p (3xL joint positions), k (3xL joint axes), r (3xL link CoMs),
+    A (list of L link rotations), p_e (3xk), R_e (3x3k), L the number of links. theta (n,
+    the independent joints) may be complex (complex-step derivatives).
     """
     theta = np.asarray(theta)
     dt = np.result_type(theta.dtype, np.asarray(R0).dtype, float)
-    n = robot.n
+    parents, attach, G, off = _tree(robot)
+    q_full = G @ theta + off
+    L = len(robot.links)
     # Start with the base CoM at the origin; the shift to the system CoM comes last.
-    T = _homog(np.asarray(R0), dtype=dt)            # base CoM frame
-    T = T @ _homog(trans=robot.b0, dtype=dt)        # joint 1 position, base orientation
-    p, k, r, A = [], [], [], []
+    T_base = _homog(np.asarray(R0), dtype=dt)         # base CoM frame
+    p, k, r, A, T_com = [], [], [], [], []
     for i, link in enumerate(robot.links):
-        Tj = T @ _homog(rot=link.rotation, dtype=dt)  # joint frame: orientation A_{i-1} C_i
+        T_par = T_base if parents[i] < 0 else T_com[parents[i]]
+        T = T_par @ _homog(trans=attach[i], dtype=dt)  # joint position, parent orientation
+        Tj = T @ _homog(rot=link.rotation, dtype=dt)   # joint frame: orientation A_P C_i
         p.append(Tj[:3, 3].copy())
         k.append(Tj[:3, :3] @ link.axis)
-        Tm = _kind(link).motion(link.axis, theta[i], dt)
+        Tm = _kind(link).motion(link.axis, q_full[i], dt)
         Tl = Tj @ Tm                                   # link frame at the joint, orientation A_i
         Tc = Tl @ _homog(trans=link.a, dtype=dt)       # link CoM
+        T_com.append(Tc)
         r.append(Tc[:3, 3].copy())
         A.append(Tc[:3, :3].copy())
-        T = Tc @ _homog(trans=link.b, dtype=dt)        # next joint (or the end effector)
-    Te = T @ _homog(rot=robot.ee_rotation, dtype=dt)
+    pe, Re = [], []
+    for link_i, d, C in _effectors(robot):
+        Te = (T_base if link_i < 0 else T_com[link_i]) @ _homog(trans=d, dtype=dt) @ _homog(rot=C, dtype=dt)
+        pe.append(Te[:3, 3])
+        Re.append(Te[:3, :3])
 
     masses = robot.masses
     M = masses.sum()
     # sum_i m_i (r_i_rel + shift) = 0 with the base CoM r_0_rel = 0
-    shift = -sum(masses[i + 1] * r[i] for i in range(n)) / M
+    shift = -sum(masses[i + 1] * r[i] for i in range(L)) / M
     return dict(
         r_0=shift,
         R_0=np.asarray(R0, dtype=dt),
@@ -159,26 +206,40 @@ def kinematics(robot, R0, theta) -> dict:
         k=np.column_stack(k),
         r=np.column_stack([x + shift for x in r]),
         A=A,
-        p_e=Te[:3, 3] + shift,
-        R_e=Te[:3, :3],
+        p_e=np.column_stack([x + shift for x in pe]),
+        R_e=np.hstack(Re),
+        parents=parents,
+        G=G,
     )
 
 
-def _point_jacobian(robot, kin, point, upto: int) -> np.ndarray:
-    """3xn: velocity of a point rigidly attached to link `upto` (0-based) per unit joint rate."""
-    n = robot.n
-    J = np.zeros((3, n))
-    for j in range(min(upto + 1, n)):
-        J[:, j] = _kind(robot.links[j]).point_velocity(kin["k"][:, j], kin["p"][:, j], point)
-    return J
+def _moved_by(kin, j: int, link: int) -> bool:
+    """Whether joint j (of link j) moves link `link` (-1 the base): j is on its path to the base."""
+    while link >= 0:
+        if link == j:
+            return True
+        link = kin["parents"][link]
+    return False
 
 
-def _rot_jacobian(robot, kin, upto: int) -> np.ndarray:
-    n = robot.n
-    J = np.zeros((3, n))
-    for j in range(min(upto + 1, n)):
-        J[:, j] = _kind(robot.links[j]).angular_velocity(kin["k"][:, j])
-    return J
+def _point_jacobian(robot, kin, point, body: int) -> np.ndarray:
+    """3xn: velocity of a point rigidly attached to link `body` (0-based, -1 the base) per
+    unit rate of the independent joints."""
+    L = len(robot.links)
+    J = np.zeros((3, L))
+    for j in range(L):
+        if _moved_by(kin, j, body):
+            J[:, j] = _kind(robot.links[j]).point_velocity(kin["k"][:, j], kin["p"][:, j], point)
+    return J @ kin["G"]
+
+
+def _rot_jacobian(robot, kin, body: int) -> np.ndarray:
+    L = len(robot.links)
+    J = np.zeros((3, L))
+    for j in range(L):
+        if _moved_by(kin, j, body):
+            J[:, j] = _kind(robot.links[j]).angular_velocity(kin["k"][:, j])
+    return J @ kin["G"]
 
 
 # --------------------------------------------------------------------------- full model
@@ -188,43 +249,45 @@ def numpy_model(robot, quat, theta) -> dict:
     """Every quantity of symgen.model (keys in KEYS) at base attitude `quat` (w x y z) and
     joint coordinates `theta`, computed with numpy from the equations."""
     theta = np.asarray(theta, dtype=float).ravel()
-    n = robot.n
+    n = theta.size
     kin = kinematics(robot, quat_matrix(quat), theta)
-    R0, r0, pe = kin["R_0"], kin["r_0"], kin["p_e"]
+    R0, r0 = kin["R_0"], kin["r_0"]
+    L = len(robot.links)
     masses = robot.masses
-    M = float(masses.sum())
+    ees = _effectors(robot)
 
-    # bodies 0..n: mass, world inertia about own CoM, CoM position, J_T, J_R
+    # bodies 0..L: mass, world inertia about own CoM, CoM position, J_T, J_R
     I_world = [R0 @ robot.base.inertia @ R0.T] + [
-        kin["A"][i] @ robot.links[i].body.inertia @ kin["A"][i].T for i in range(n)
+        kin["A"][i] @ robot.links[i].body.inertia @ kin["A"][i].T for i in range(L)
     ]
-    pos = [r0] + [kin["r"][:, i] for i in range(n)]
-    JT = [np.zeros((3, n))] + [_point_jacobian(robot, kin, kin["r"][:, i], i) for i in range(n)]
-    JR = [np.zeros((3, n))] + [_rot_jacobian(robot, kin, i) for i in range(n)]
+    pos = [r0] + [kin["r"][:, i] for i in range(L)]
+    JT = [np.zeros((3, n))] + [_point_jacobian(robot, kin, kin["r"][:, i], i) for i in range(L)]
+    JR = [np.zeros((3, n))] + [_rot_jacobian(robot, kin, i) for i in range(L)]
 
-    # eq. (1)
-    Jm = np.vstack([_point_jacobian(robot, kin, pe, n - 1), _rot_jacobian(robot, kin, n - 1)])
-    Jb = np.eye(6)
-    Jb[0:3, 3:6] = -_cross_matrix(pe - r0)
+    # eq. (1), per end effector
+    Jm = np.vstack([np.vstack([_point_jacobian(robot, kin, kin["p_e"][:, e], link), _rot_jacobian(robot, kin, link)])
+                    for e, (link, _, _) in enumerate(ees)])
+    Jb = np.vstack([np.block([[np.eye(3), -_cross_matrix(kin["p_e"][:, e] - r0)], [np.zeros((3, 3)), np.eye(3)]])
+                    for e in range(len(ees))])
 
     # eq. (2) terms, about the base CoM
-    JTw = sum(masses[i] * JT[i] for i in range(n + 1))
-    Hw = sum(I_world[i] + _parallel_axis(masses[i], pos[i] - r0) for i in range(n + 1))
+    JTw = sum(masses[i] * JT[i] for i in range(L + 1))
+    Hw = sum(I_world[i] + _parallel_axis(masses[i], pos[i] - r0) for i in range(L + 1))
     Hwphi = np.zeros((3, n))
-    for i in range(1, n + 1):
+    for i in range(1, L + 1):
         Hwphi += I_world[i] @ JR[i]
         Hwphi += masses[i] * np.cross(pos[i] - r0, JT[i], axisa=0, axisb=0, axisc=0)
 
     # eqs. (4)-(5), composite-body view about the system CoM (the origin)
-    Hs = sum(I_world[i] + _parallel_axis(masses[i], pos[i]) for i in range(n + 1))
+    Hs = sum(I_world[i] + _parallel_axis(masses[i], pos[i]) for i in range(L + 1))
     H = np.zeros((3, n))
-    for i in range(1, n + 1):
+    for i in range(1, L + 1):
         H += I_world[i] @ JR[i] + masses[i] * np.cross(pos[i], JT[i], axisa=0, axisb=0, axisc=0)
 
     # eq. (2) assembled from body sums and solved for [v_0; w_0] per unit joint rate
     A_base = np.zeros((6, 6))   # momentum [P; L_0] per unit [v_0; w_0]
     A_arm = np.zeros((6, n))    # momentum [P; L_0] per unit qdot
-    for i in range(n + 1):
+    for i in range(L + 1):
         d = pos[i] - r0
         V_base = np.hstack([np.eye(3), -_cross_matrix(d)])   # v_i = v_0 + w_0 x d
         W_base = np.hstack([np.zeros((3, 3)), np.eye(3)])    # w_i = w_0
@@ -235,10 +298,12 @@ def numpy_model(robot, quat, theta) -> dict:
     base_rates = np.linalg.solve(A_base, -A_arm)
     Jlm_v, Jlm_w = base_rates[0:3], base_rates[3:6]
 
-    # eq. (7)
+    # eq. (7), per end effector
     Jg = Jm + Jb @ base_rates
-    Gv = np.vstack([H, Jg[0:3]])
-    Gw = np.vstack([H, Jg[3:6]])
+    k = len(ees)
+    Gv = np.vstack([H] + [Jg[6 * e: 6 * e + 3] for e in range(k)])
+    Gw = np.vstack([H] + [Jg[6 * e + 3: 6 * e + 6] for e in range(k)])
+    pe = kin["p_e"][:, 0] if k == 1 else kin["p_e"]
 
     return dict(
         r_0=r0, R_0=R0, p=kin["p"], k=kin["k"], r=kin["r"], p_e=pe, R_e=kin["R_e"],
