@@ -1,4 +1,5 @@
-"""`symgen check ROBOT`: validate a robot file and print a summary."""
+"""`symgen check ROBOT [--end-effector LINK ...]`: validate a robot file (TOML or URDF) and
+print a summary."""
 from __future__ import annotations
 
 import numpy as np
@@ -13,25 +14,42 @@ def summary(robot) -> str:
     m = build(robot)
     fk = m.fk(quat=np.array([1.0, 0.0, 0.0, 0.0]), theta=np.zeros(robot.n))
     r0 = np.array(fk["r_0"]).ravel()
-    pe = np.array(fk["p_e"]).ravel()
-    joints = ", ".join(f"{l.name}:{l.kind.name[0]}" for l in robot.links)
-    return "\n".join([
+    pe = np.array(fk["p_e"]).reshape(3, robot.k, order="F")
+    joints = ", ".join(f"{nm}:{k.name[0]}" for nm, k in zip(robot.joint_names, robot.joint_kinds))
+    mimics = [(l, robot.links[l.mimic.master]) for l in robot.links if l.mimic is not None]
+    lines = [
         f"robot      {robot.name}  ({robot.source})",
         f"           {robot.description}",
         f"joints     n = {robot.n}  [{joints}]",
+    ]
+    if mimics:
+        lines.append("mimic      " + ", ".join(f"{l.joint_name or l.name} = {l.mimic.multiplier:g} * "
+                                               f"{ml.joint_name or ml.name} + {l.mimic.offset:g}" for l, ml in mimics))
+    if len(robot.links) != robot.n or any(p != i - 1 for i, p in enumerate(robot.tree.parents)):
+        lines.append(f"tree       {len(robot.links)} moving links, {len(robot.tree.children[-1])} on the base")
+    lines += [
         f"mass       total {robot.total_mass:.6g} kg (base {robot.base.mass:.6g} kg)",
         "zero pose  (base attitude identity, theta = 0; origin at the system CoM)",
         f"           system CoM offset from the base CoM: {np.array2string(-r0, precision=5)} m",
-        f"           end effector at {np.array2string(pe, precision=5)} m",
-        f"sha256     {robot.sha256}",
-    ])
+    ]
+    if robot.k == 1:
+        lines.append(f"           end effector at {np.array2string(pe[:, 0], precision=5)} m")
+    else:
+        lines.append(f"           k = {robot.k} end effectors:")
+        lines += [f"             {nm} at {np.array2string(pe[:, j], precision=5)} m"
+                  for j, nm in enumerate(robot.end_effectors)]
+    lines.append(f"sha256     {robot.sha256}")
+    return "\n".join(lines)
 
 
 def add_arguments(p):
-    p.add_argument("robot", help="shipped robot name (e.g. xu2008) or path to a robot TOML file")
+    p.add_argument("robot", help="shipped robot name (e.g. xu2008), or path to a robot TOML or URDF file")
+    p.add_argument("--end-effector", action="append", metavar="LINK", dest="end_effectors",
+                   help="an end effector (URDF: a link name; TOML: an end-effector or link name); "
+                        "repeat for several, in row-block order (default: the file's, or every leaf link)")
 
 
 @reports_errors("symgen check")
 def run(args) -> int:
-    print(summary(load_robot(args.robot)))
+    print(summary(load_robot(args.robot, getattr(args, "end_effectors", None))))
     return 0

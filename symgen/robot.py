@@ -529,7 +529,46 @@ def resolve_robot_path(name_or_path: str | Path) -> Path:
     return resolve_input_path(name_or_path, ROBOTS_DIR, "robot", RobotError)
 
 
-def load_robot(name_or_path: str | Path = "xu2008") -> Robot:
-    """Load and validate a robot by shipped name (e.g. 'xu2008') or by TOML file path."""
+def load_robot(name_or_path: str | Path = "xu2008", end_effectors=None) -> Robot:
+    """Load and validate a robot by shipped name (e.g. 'xu2008'), by TOML file path or by
+    URDF file path (`.urdf`: symgen.urdf). `end_effectors`: the end-effector names to use,
+    in row-block order (URDF: link names, default every leaf link; TOML: the file's end
+    effectors or link names, default the file's)."""
+    if Path(name_or_path).suffix.lower() == ".urdf":
+        from .urdf import load_urdf
+
+        p = Path(name_or_path)
+        if p.is_dir():
+            raise RobotError(str(p), [("<file>", "is a folder, not a robot file")])
+        if not p.is_file():
+            raise FileNotFoundError(f"robot file {p} does not exist")
+        return load_urdf(p, end_effectors)
     path = resolve_robot_path(name_or_path)
-    return parse_robot_text(read_input_text(path, RobotError), str(path))
+    robot = parse_robot_text(read_input_text(path, RobotError), str(path))
+    return robot if end_effectors is None else select_end_effectors(robot, end_effectors)
+
+
+def select_end_effectors(robot: Robot, names) -> Robot:
+    """`robot` with the end effectors `names` (in this order): each one of the robot's end
+    effectors or a link (at its b, rotation ee_rotation). RobotError naming unknown ones."""
+    import dataclasses
+
+    have = {e.name: e for e in robot.end_effector_frames}
+    links = {l.name: i for i, l in enumerate(robot.links)}
+    chosen, problems = [], []
+    for nm in names:
+        if nm in have:
+            chosen.append(have[nm])
+        elif nm in links:
+            i = links[nm]
+            chosen.append(EndEffector(nm, i, np.asarray(robot.links[i].b, dtype=float), np.asarray(robot.ee_rotation)))
+        else:
+            problems.append((f"end effector {nm!r}", f"no end effector or link named {nm!r} "
+                                                     f"(end effectors: {', '.join(have)}; links: {', '.join(links)})"))
+    if not chosen and not problems:
+        problems.append(("end effector", "the list of end effectors is empty"))
+    if len(set(e.name for e in chosen)) != len(chosen):
+        problems.append(("end effector", "an end effector is named twice"))
+    if problems:
+        raise RobotError(robot.source, problems)
+    return dataclasses.replace(robot, effectors=tuple(chosen))

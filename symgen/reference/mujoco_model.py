@@ -15,6 +15,13 @@ qpos[7:] = theta. qvel = [v_0 (world); A_0^T w_0 (base frame); theta_dot].
   own joint in MuJoCo; theta maps to the full coordinates q = G theta + offset (the robot's
   constant mimic map) and the Jacobians are multiplied by G. Several end effectors: one
   site each (`symgen.mjcf.ee_site`), p_e 3 x k, R_e 3 x 3k, J_g 6k x n.
+- `MujocoUrdfReference`: MuJoCo's own URDF import of a file (its <mujoco><compiler> element
+  should keep static bodies, fusestatic="false", so every link is a body) with a free joint
+  added to the root body (mjSpec); H_s and H from mj_subtreeVel's angular momentum about
+  the system CoM per unit base angular velocity (joints held) and per unit joint rate
+  (base held), J_g from the mass matrix's free-joint rows (zero momentum) and mj_jacBody.
+  Mimic joints are independent joints in MuJoCo: theta maps through the robot's constant
+  mimic map (by joint name).
 - `momentum()`: mj_subtreeVel, P = body_subtreemass[0] subtree_linvel[0],
   L = subtree_angmom[0] (about the system CoM, world axes).
 """
@@ -163,3 +170,101 @@ class MujocoReference:
         Jlm_v, Jlm_w = self.Jlm()
         return dict(r_0=self.base_com(), R_0=self.base_rotation(), r=self.link_coms(),
                     p_e=p_e, R_e=R_e, Jg=self.Jg(), Jlm_v=Jlm_v, Jlm_w=Jlm_w, com=self.com())
+
+
+class MujocoUrdfReference:
+    """MuJoCo's import of a URDF file with a free joint on its root body; `evaluate(quat,
+    theta)` -> dict r_0, R_0, p_e (3 x k), R_e (3 x 3k), Hs, H, Jg (6k x n), com, in the
+    joint order `robot.joint_names`, end effectors `robot.end_effectors` (link = body names)."""
+
+    def __init__(self, robot: Robot, urdf_path):
+        spec = mujoco.MjSpec.from_file(str(urdf_path))
+        root = spec.worldbody.first_body()
+        root.add_freejoint()
+        spec.option.gravity = [0.0, 0.0, 0.0]
+        self.model = m = spec.compile()
+        self.data = mujoco.MjData(m)
+        self.robot = robot
+        self.root = root.name
+        self.root_id = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, root.name)
+        self.ee = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name) for name in robot.end_effectors]
+        if min(self.ee) < 0:
+            raise KeyError(f"MuJoCo's model of {urdf_path} lacks a body of {robot.end_effectors}")
+        G, off = mimic_map(robot)
+        self.Gq = np.zeros((m.nq - 7, robot.n))
+        self.off = np.zeros(m.nq - 7)
+        self.Gv = np.zeros((m.nv - 6, robot.n))
+        for i, link in enumerate(robot.links):
+            jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, link.joint_name or link.name)
+            if jid < 0:
+                raise KeyError(f"MuJoCo's model of {urdf_path} has no joint {link.joint_name!r}")
+            self.Gq[m.jnt_qposadr[jid] - 7] = G[i]
+            self.off[m.jnt_qposadr[jid] - 7] = off[i]
+            self.Gv[m.jnt_dofadr[jid] - 6] = G[i]
+        # the base: the root body and the bodies fixed to it (no joint on the way to the root)
+        self.base_bodies = [b for b in range(1, m.nbody) if self._fixed_to_root(b)]
+        if m.nq != 7 + len(robot.links):
+            raise RuntimeError(f"MuJoCo: nq = {m.nq}, symgen: 7 + {len(robot.links)} moving links")
+
+    def _fixed_to_root(self, b: int) -> bool:
+        m = self.model
+        while b != self.root_id:
+            if b == 0 or m.body_jntnum[b] > 0:
+                return False
+            b = m.body_parentid[b]
+        return True
+
+    def base_com(self) -> np.ndarray:
+        """The CoM of the base (the root body and the bodies fixed to it)."""
+        m, d = self.model, self.data
+        w = m.body_mass[self.base_bodies]
+        return (w[:, None] * d.xipos[self.base_bodies]).sum(axis=0) / w.sum()
+
+    def set_state(self, quat, theta, qvel=None):
+        m, d = self.model, self.data
+        w = np.asarray(quat, dtype=float)
+        d.qpos[:3] = 0.0
+        d.qpos[3:7] = w / np.linalg.norm(w)
+        d.qpos[7:] = self.Gq @ np.asarray(theta, dtype=float) + self.off
+        d.qvel[:] = 0.0 if qvel is None else qvel
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        d.qpos[:3] = -d.subtree_com[0]
+        mujoco.mj_forward(m, d)
+
+    def _angmom(self, qvel) -> np.ndarray:
+        self.data.qvel[:] = qvel
+        mujoco.mj_comVel(self.model, self.data)      # cvel for this qvel (positions unchanged)
+        mujoco.mj_subtreeVel(self.model, self.data)
+        return self.data.subtree_angmom[0].copy()
+
+    def evaluate(self, quat, theta) -> dict:
+        m, d = self.model, self.data
+        self.set_state(quat, theta)
+        R0 = d.xmat[self.root_id].reshape(3, 3).copy()
+        M = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, M)
+        B = -np.linalg.solve(M[:6, :6], M[:6, 6:] @ self.Gv)
+        Jg = []
+        for b in self.ee:
+            jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+            mujoco.mj_jacBody(m, d, jacp, jacr, b)
+            J = np.vstack([jacp, jacr])
+            Jg.append(J[:, 6:] @ self.Gv + J[:, :6] @ B)
+        n = self.robot.n
+        Hs = np.zeros((3, 3))
+        for a in range(3):
+            qv = np.zeros(m.nv)
+            qv[3:6] = R0.T[:, a]         # base angular velocity e_a (world) in the body frame
+            Hs[:, a] = self._angmom(qv)
+        H = np.zeros((3, n))
+        for j in range(n):
+            qv = np.zeros(m.nv)
+            qv[6:] = self.Gv[:, j]
+            H[:, j] = self._angmom(qv)
+        d.qvel[:] = 0.0
+        k = len(self.ee)
+        p_e = np.column_stack([d.xpos[b] for b in self.ee])
+        R_e = np.hstack([d.xmat[b].reshape(3, 3) for b in self.ee])
+        return dict(r_0=self.base_com(), R_0=R0, p_e=p_e[:, 0] if k == 1 else p_e, R_e=R_e,
+                    Hs=Hs, H=H, Jg=np.vstack(Jg), com=d.subtree_com[0].copy())

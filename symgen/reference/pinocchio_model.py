@@ -10,8 +10,17 @@ exactly +x, +y or +z, else the Unaligned joint), a body Inertia(m_i, a_i, I_i) a
 it, and an operational frame per end effector at SE3(C_e, a_L + d_e) on its link's joint
 ("ee" for one end effector, "ee1".."eek" for several). Every link keeps a joint of its
 own; mimic joints enter through the robot's constant map q = G theta + offset (the
-Jacobians times G), not through Pinocchio's mimic support (which
-`symgen.reference.pinocchio_urdf` exercises on real URDFs).
+Jacobians times G), not through Pinocchio's mimic support (which `PinocchioUrdfReference`
+exercises on real URDFs).
+
+`PinocchioUrdfReference` is the independent check of symgen's URDF import: the model is
+Pinocchio's own parse of the file (`buildModelFromUrdf` with a free-flyer root and
+`mimic=True`: Pinocchio's JointModelMimic, no velocity of its own), the end effectors are
+its frames of the same link names, and the quantities come from its centroidal algorithms:
+H_s = the angular block of the centroidal composite inertia (`ccrba`), H = the angular
+rows of the centroidal map's joint columns (base held), J_g = J_joints + J_base B with
+B = -Ag_base^-1 Ag_joints (zero momentum). Nothing of symgen's import is used but the joint
+and link names (to line up the columns and the end effectors).
 
 Nothing here shares code with symgen.model: the paper's quantities are obtained from
 Pinocchio's centroidal momentum map Ag (6 x nv, [P; L about the system CoM], world axes)
@@ -128,26 +137,16 @@ class PinocchioState:
 
 
 class PinocchioReference:
-    """Pinocchio model of one robot; `evaluate(quat, theta)` gives a PinocchioState.
+    """Pinocchio model of one robot; `evaluate(quat, theta)` gives a PinocchioState."""
 
-    The model comes from the Robot (`build_pinocchio_model`) or is given: `model`,
-    `ee_frames` (frame ids, row-block order), `bodies` (joint ids whose body CoMs are `r`),
-    `q_of_theta` (theta -> the joint part of Pinocchio's q) and `G` (the joint part of
-    Pinocchio's velocity per unit theta_dot), as `symgen.reference.pinocchio_urdf` does
-    for a model Pinocchio parsed from a URDF."""
-
-    def __init__(self, robot: Robot, model: pin.Model | None = None, ee_frames=None, bodies=None,
-                 q_of_theta=None, G=None):
+    def __init__(self, robot: Robot):
         self.robot = robot
         self.n = robot.n
-        if model is None:
-            model, ee_frames = build_pinocchio_model(robot)
-            bodies = list(range(2, 2 + len(robot.links)))
-            G, off = _mimic_map(robot)
-            q_of_theta = lambda th: G @ th + off  # noqa: E731
-        self.model, self.ee_frames = model, list(ee_frames)
+        self.model, self.ee_frames = build_pinocchio_model(robot)
         self.ee_frame = self.ee_frames[0]
-        self.bodies, self.q_of_theta, self.G = list(bodies), q_of_theta, np.asarray(G, dtype=float)
+        self.bodies = list(range(2, 2 + len(robot.links)))
+        self.G, off = _mimic_map(robot)
+        self.q_of_theta = lambda th: self.G @ th + off
         self.data = self.model.createData()
 
     def configuration(self, quat, theta) -> np.ndarray:
@@ -214,3 +213,69 @@ class PinocchioReference:
 
     def base_com(self, quat, theta) -> np.ndarray:
         return self.evaluate(quat, theta).r_0
+
+
+class PinocchioUrdfReference:
+    """Pinocchio's own parse of a URDF file (free-flyer root, mimic=True); `evaluate(quat,
+    theta)` -> dict r_0, R_0, p_e (3 x k), R_e (3 x 3k), Hs, H, Jg (6k x n), com, for the
+    joint order `robot.joint_names` and the end effectors `robot.end_effectors` (link names)."""
+
+    def __init__(self, robot: Robot, urdf_path):
+        self.robot = robot
+        self.model = pin.buildModelFromUrdf(str(urdf_path), pin.JointModelFreeFlyer(), mimic=True)
+        self.model.gravity = pin.Motion.Zero()
+        self.data = self.model.createData()
+        m = self.model
+        self.frames = []
+        for name in robot.end_effectors:
+            if not m.existFrame(name):
+                raise KeyError(f"Pinocchio's model of {urdf_path} has no frame {name!r}")
+            self.frames.append(m.getFrameId(name))
+        self.iq, self.iv, self.unbounded = [], [], []
+        for name in robot.joint_names:
+            jid = m.getJointId(name)
+            if jid >= m.njoints or m.joints[jid].nv != 1:
+                raise KeyError(f"Pinocchio's model of {urdf_path}: joint {name!r} is not a one-dof joint")
+            self.iq.append(m.joints[jid].idx_q)
+            self.iv.append(m.joints[jid].idx_v)
+            self.unbounded.append(m.joints[jid].nq == 2)   # continuous: q = (cos, sin)
+        if m.nv != 6 + robot.n:
+            raise RuntimeError(f"Pinocchio: nv = {m.nv}, symgen: 6 + {robot.n} independent joints")
+        self.G = np.zeros((m.nv - 6, robot.n))
+        self.G[np.array(self.iv) - 6, np.arange(robot.n)] = 1.0
+
+    def configuration(self, quat, theta) -> np.ndarray:
+        w = np.asarray(quat, dtype=float)
+        w = w / np.linalg.norm(w)
+        q = pin.neutral(self.model)
+        q[3:7] = [w[1], w[2], w[3], w[0]]
+        for iq, unb, th in zip(self.iq, self.unbounded, np.asarray(theta, dtype=float)):
+            if unb:
+                q[iq], q[iq + 1] = np.cos(th), np.sin(th)
+            else:
+                q[iq] = th
+        q[:3] = 0.0
+        q[:3] = -pin.centerOfMass(self.model, self.data, q)
+        return q
+
+    def evaluate(self, quat, theta) -> dict:
+        m, d = self.model, self.data
+        q = self.configuration(quat, theta)
+        com = pin.centerOfMass(m, d, q).copy()
+        pin.forwardKinematics(m, d, q)
+        pin.updateFramePlacements(m, d)
+        Ag = pin.computeCentroidalMap(m, d, q).copy()
+        B = -np.linalg.solve(Ag[:, :6], Ag[:, 6:] @ self.G)
+        Jg = []
+        for f in self.frames:
+            J = pin.computeFrameJacobian(m, d, q, f, pin.LOCAL_WORLD_ALIGNED)
+            Jg.append(J[:, 6:] @ self.G + J[:, :6] @ B)
+        pin.ccrba(m, d, q, np.zeros(m.nv))
+        Hs = np.array(d.Ig.inertia)
+        base = d.oMi[1]
+        k = len(self.frames)
+        p_e = np.column_stack([d.oMf[f].translation for f in self.frames])
+        R_e = np.hstack([d.oMf[f].rotation for f in self.frames])
+        return dict(r_0=base.act(m.inertias[1].lever), R_0=base.rotation.copy(),
+                    p_e=p_e[:, 0] if k == 1 else p_e, R_e=R_e, Hs=Hs, H=Ag[3:, 6:] @ self.G,
+                    Jg=np.vstack(Jg), com=com)

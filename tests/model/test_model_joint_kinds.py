@@ -41,6 +41,7 @@ ALLOWED = {
     "reference/numpy_model.py": "independent reference: its own per-kind kinematics, keyed by name",
     "reference/pinocchio_model.py": "independent reference: Pinocchio's joint model per kind name",
     "random_robot.py": "picks REVOLUTE / PRISMATIC for random test robots",
+    "urdf.py": "maps URDF's joint types (revolute, continuous, prismatic) to kinds",
 }
 # Degree scales that are not joint units.
 NOT_JOINT_UNITS = {

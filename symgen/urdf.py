@@ -1,0 +1,368 @@
+"""URDF input: a URDF robot (read with yourdfpy, no meshes loaded) as a symgen Robot.
+
+- The root link is the free-floating base; the base attitude (`quat`) is the root link
+  frame's, the base CoM its merged CoM.
+- revolute and continuous joints are revolute, prismatic ones prismatic; each moves one body.
+- A fixed joint merges its child link into the parent's body exactly: masses add, the CoM
+  is the mass-weighted mean, the inertias (each rotated from its <inertial> frame into the
+  body frame) add about the common CoM by the parallel-axis theorem. Every merged link
+  keeps its name as a frame that can be an end effector.
+- A mimic joint (q = multiplier * q_master + offset) moves its body but has no column of its
+  own: its master's column absorbs it (symgen.robot.Mimic).
+- floating and planar joints inside the tree are refused with a clear error.
+- Origins (xyz, rpy), arbitrary axes (normalised), rotated <inertial> frames, position limits
+  and velocity limits are read. A continuous joint has no position limits: it gets the
+  bookkeeping range +-CONTINUOUS_RANGE rad; a joint without a velocity limit gets
+  DEFAULT_RATE_LIMIT.
+- End effectors: each a URDF link name (a moving link or one merged into a body); the point
+  is the link frame origin and the orientation the link frame (the URDF convention). The
+  default is every leaf body (a body no other body hangs from), at its link frame.
+
+Internal frames (symgen.robot): a body's frame is its URDF link frame (the frame of the link
+its joint moves); a = the merged CoM in that frame, b = -a (so a body's default end effector
+is its link frame origin); the attachment of a child joint is its origin's position (in the
+parent body's frame) minus the parent's CoM, and C_i the origin's rotation.
+
+Every problem is reported as one `FILE: ELEMENT: REASON` line (a RobotError), before any
+Robot is built.
+"""
+from __future__ import annotations
+
+import hashlib
+import io
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import read_input_text
+from .joints import PRISMATIC, REVOLUTE
+from .robot import BASE, Body, EndEffector, Link, Mimic, Robot, RobotError, _Checker, reserved_name_prefix
+
+CONTINUOUS_RANGE = 20 * math.pi      # rad: +-3600 deg, as the xu2008 wrist roll's bookkeeping range
+DEFAULT_RATE_LIMIT = 1.0             # rad/s or m/s, for a joint whose <limit> gives no velocity
+PSD_TOL = 1e-12                      # relative: an <inertial>'s smallest principal moment >= -tol * largest
+MOVING = {"revolute": REVOLUTE, "continuous": REVOLUTE, "prismatic": PRISMATIC}
+UNSUPPORTED = {"floating", "planar"}
+
+
+@dataclass
+class UJoint:
+    """One URDF joint as read (SI units, origin a 4x4 transform parent link -> joint frame)."""
+
+    name: str
+    type: str
+    parent: str | None
+    child: str | None
+    origin: np.ndarray
+    axis: np.ndarray
+    lower: float | None = None
+    upper: float | None = None
+    velocity: float | None = None
+    mimic: tuple | None = None      # (master joint name, multiplier, offset)
+
+
+@dataclass
+class UInertial:
+    mass: float
+    origin: np.ndarray              # 4x4: link frame -> inertial frame
+    inertia: np.ndarray             # 3x3 about the CoM, inertial frame axes
+
+
+@dataclass
+class UModel:
+    """A URDF robot as plain data: link name -> inertial (or None), joints in file order."""
+
+    name: str
+    links: dict
+    joints: list
+    where: dict = field(default_factory=dict)   # link / joint name -> where it came from (arms)
+
+
+def _el(kind: str, name: str, sub: str = "") -> str:
+    return f'<{kind} name="{name}">' + (f"<{sub}>" if sub else "")
+
+
+def _tf(m) -> np.ndarray:
+    return np.eye(4) if m is None else np.asarray(m, dtype=float)
+
+
+def read_urdf_text(text: str, source: str) -> UModel:
+    """The URDF text of file `source` as a UModel; RobotError when it is not well-formed XML,
+    not a <robot>, or yourdfpy cannot read it."""
+    from lxml import etree
+    import yourdfpy
+
+    try:
+        root = etree.fromstring(text.encode(), parser=etree.XMLParser(remove_blank_text=True))
+    except etree.XMLSyntaxError as e:
+        raise RobotError(source, [("<xml>", f"not well-formed XML: {e}")]) from None
+    if root.tag != "robot":
+        raise RobotError(source, [(f"<{root.tag}>", "the root element must be <robot>")])
+    try:  # strict parse done: yourdfpy reads the same text (no scene graph, no meshes)
+        u = yourdfpy.URDF.load(io.BytesIO(text.encode()), build_scene_graph=False, load_meshes=False,
+                               build_collision_scene_graph=False, load_collision_meshes=False)
+    except Exception as e:  # noqa: BLE001 - yourdfpy raises ValueError, KeyError, its URDFError...
+        raise RobotError(source, [("<robot>", f"yourdfpy cannot read it: {type(e).__name__}: {e}")]) from None
+    r = u.robot
+    links = {}
+    problems = []
+    for l in r.links:
+        if l.name in links:
+            problems.append((_el("link", l.name), "duplicate link name"))
+        ine = l.inertial
+        links[l.name] = None if ine is None else UInertial(
+            float(ine.mass if ine.mass is not None else 0.0), _tf(ine.origin),
+            np.zeros((3, 3)) if ine.inertia is None else np.asarray(ine.inertia, dtype=float))
+    joints, seen = [], set()
+    for j in r.joints:
+        if j.name in seen:
+            problems.append((_el("joint", j.name), "duplicate joint name"))
+        seen.add(j.name)
+        lim = j.limit
+        mim = None if j.mimic is None else (j.mimic.joint, float(1.0 if j.mimic.multiplier is None else j.mimic.multiplier),
+                                            float(0.0 if j.mimic.offset is None else j.mimic.offset))
+        joints.append(UJoint(j.name, j.type, j.parent, j.child, _tf(j.origin),
+                             np.array([1.0, 0.0, 0.0]) if j.axis is None else np.asarray(j.axis, dtype=float),
+                             None if lim is None or lim.lower is None else float(lim.lower),
+                             None if lim is None or lim.upper is None else float(lim.upper),
+                             None if lim is None or lim.velocity is None else float(lim.velocity), mim))
+    if problems:
+        raise RobotError(source, problems)
+    return UModel(r.name or "robot", links, joints)
+
+
+def _rot_to_4(R, t) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = R
+    T[:3, 3] = t
+    return T
+
+
+def rpy_matrix(rpy) -> np.ndarray:
+    """URDF's fixed-axis roll-pitch-yaw: R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    r, p, y = (float(x) for x in rpy)
+    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])
+
+
+def c_identifier(name: str) -> str:
+    """`name` as a robot name (a C identifier starting with a letter, not reserved)."""
+    s = re.sub(r"[^A-Za-z0-9_]", "_", name) or "robot"
+    if not s[0].isalpha():
+        s = "r_" + s
+    return s + "_robot" if reserved_name_prefix(s) else s
+
+
+def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str | None = None,
+                description: str | None = None) -> Robot:
+    """The Robot of URDF model `um` (see the module docstring); RobotError listing every problem."""
+    c = _Checker()
+    links, joints = um.links, um.joints
+
+    # ---- structure: one root, every link reached once, known joint types
+    child_of: dict[str, UJoint] = {}
+    for j in joints:
+        w = _el("joint", j.name)
+        if j.type in UNSUPPORTED:
+            c.fail(w, f"{j.type} joints are not supported inside the tree: only the root link floats "
+                      "(revolute, continuous, prismatic and fixed joints are)")
+        elif j.type not in MOVING and j.type != "fixed":
+            c.fail(w, f"unknown joint type {j.type!r} (known: revolute, continuous, prismatic, fixed)")
+        for role, ln in (("parent", j.parent), ("child", j.child)):
+            if not ln:
+                c.fail(w, f"has no <{role} link=...>")
+            elif ln not in links:
+                c.fail(w, f"{role} link {ln!r} does not exist")
+        if j.child not in links:
+            continue
+        if j.child in child_of:
+            c.fail(_el("link", j.child), f"is the child of two joints ({child_of[j.child].name!r} and {j.name!r}): "
+                                         "a joint cycle or a link with two parents")
+        elif j.child:
+            child_of[j.child] = j
+    if c.problems:   # roots and cycles only mean something once every joint names known links
+        raise RobotError(source, c.problems)
+    roots = [ln for ln in links if ln not in child_of]
+    if not links:
+        c.fail("<robot>", "has no <link>")
+    elif not roots:
+        c.fail("<robot>", "no root link: every link is a joint's child (a joint cycle)")
+    elif len(roots) > 1:
+        c.fail("<robot>", f"two roots: links {', '.join(repr(r) for r in roots)} are no joint's child "
+                          "(a robot has one root link, the free-floating base)")
+    if c.problems:
+        raise RobotError(source, c.problems)
+    root = roots[0]
+    kids: dict[str, list[UJoint]] = {ln: [] for ln in links}
+    for j in joints:
+        kids[j.parent].append(j)
+    order, stack = [], [root]     # depth-first preorder, children in file order
+    while stack:
+        ln = stack.pop()
+        order.append(ln)
+        stack.extend(j.child for j in reversed(kids[ln]))
+    unreached = [ln for ln in links if ln not in set(order)]
+    if unreached:
+        raise RobotError(source, [(_el("joint", child_of[unreached[0]].name),
+                                   f"joint cycle: links {', '.join(repr(x) for x in unreached)} are not reachable "
+                                   f"from the root link {root!r}")])
+
+    # ---- inertials: finite, mass >= 0, inertia symmetric positive semi-definite
+    for ln, ine in links.items():
+        if ine is None:
+            continue
+        w = _el("link", ln, "inertial")
+        if not (math.isfinite(ine.mass) and np.all(np.isfinite(ine.inertia)) and np.all(np.isfinite(ine.origin))):
+            c.fail(w, "mass, origin and inertia must be finite")
+            continue
+        if ine.mass < 0:
+            c.fail(w, f"mass must be >= 0, got {ine.mass!r}")
+        ev = np.linalg.eigvalsh(0.5 * (ine.inertia + ine.inertia.T))
+        if ev[0] < -PSD_TOL * max(float(np.abs(ev).max()), 1e-300):
+            c.fail(w, f"inertia is not positive semi-definite (principal moments {ev.tolist()})")
+
+    if c.problems:   # merged bodies only mean something once every inertial is valid
+        raise RobotError(source, c.problems)
+
+    # ---- bodies: the base (the root and links fixed to it) and one per moving joint
+    body_of: dict[str, tuple[int, np.ndarray]] = {root: (BASE, np.eye(4))}   # link -> (body, T body->link)
+    moving: list[UJoint] = []
+    parent_T: list[tuple[int, np.ndarray]] = []    # per moving body: (parent body, T parent body -> joint)
+    for ln in order[1:]:
+        j = child_of[ln]
+        pb, T_pl = body_of[j.parent]
+        T_pj = T_pl @ j.origin
+        if j.type == "fixed" or j.type not in MOVING:
+            body_of[ln] = (pb, T_pj)
+        else:
+            body_of[ln] = (len(moving), np.eye(4))
+            moving.append(j)
+            parent_T.append((pb, T_pj))
+    jindex = {j.name: i for i, j in enumerate(moving)}
+
+    pieces: dict[int, list] = {b: [] for b in [BASE] + list(range(len(moving)))}
+    for ln, ine in links.items():
+        if ine is not None and ine.mass > 0 and ln in body_of:
+            b, T = body_of[ln]
+            Ti = T @ ine.origin
+            R = Ti[:3, :3]
+            pieces[b].append((ine.mass, Ti[:3, 3], R @ ine.inertia @ R.T, ln))
+    bodies: dict[int, tuple] = {}
+    for b, ps in pieces.items():
+        head = root if b == BASE else moving[b].child
+        merged = [p[3] for p in ps if p[3] != head]
+        w = _el("link", head, "inertial") + (f" (with the fixed links {', '.join(merged)})" if merged else "")
+        M = sum(p[0] for p in ps)
+        if M <= 0:
+            c.fail(_el("link", head), "the root link (the free-floating base) has no mass: no <inertial> with "
+                   "mass > 0 on it or on the links fixed to it" if b == BASE else
+                   f"is moved by joint {moving[b].name!r} but has no <inertial> with mass > 0 "
+                   "(nor does any link fixed to it)")
+            continue
+        com = sum(p[0] * p[1] for p in ps) / M
+        inertia = sum(p[2] + p[0] * ((p[1] - com) @ (p[1] - com) * np.eye(3) - np.outer(p[1] - com, p[1] - com))
+                      for p in ps)
+        inertia = 0.5 * (inertia + inertia.T)
+        if c.inertia_matrix(inertia, w) is not None:
+            bodies[b] = (M, com, inertia)
+
+    # ---- joints: axis, limits, mimic
+    out_links = []
+    for i, j in enumerate(moving):
+        w = _el("joint", j.name)
+        kind = MOVING[j.type]
+        nrm = float(np.linalg.norm(j.axis)) if np.all(np.isfinite(j.axis)) else float("nan")
+        if not nrm > 0:
+            c.fail(w + "<axis>", f"axis must be a finite non-zero vector, got {j.axis.tolist()}")
+            continue
+        axis = j.axis / nrm
+        mimic = None
+        if j.mimic is not None:
+            master, mult, off = j.mimic
+            mw = w + "<mimic>"
+            mj = next((x for x in joints if x.name == master), None)
+            if mj is None:
+                c.fail(mw, f"master joint {master!r} does not exist")
+            elif mj.mimic is not None:
+                c.fail(mw, f"master joint {master!r} is itself a mimic joint")
+            elif master not in jindex:
+                c.fail(mw, f"master joint {master!r} is a {mj.type} joint, not a moving one")
+            elif not (math.isfinite(mult) and math.isfinite(off)) or mult == 0:
+                c.fail(mw, f"multiplier must be finite and non-zero and offset finite, got {mult!r}, {off!r}")
+            else:
+                mimic = Mimic(jindex[master], mult, off)
+            if mimic is None:
+                continue
+        if j.type == "continuous":
+            lo, hi = -CONTINUOUS_RANGE, CONTINUOUS_RANGE
+        else:
+            lo, hi = j.lower, j.upper
+            if mimic is None and (lo is None or hi is None):
+                c.fail(w + "<limit>", f"a {j.type} joint needs <limit lower=... upper=...>")
+                continue
+            if mimic is None and not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+                c.fail(w + "<limit>", f"lower limit must be below the upper limit, got [{lo!r}, {hi!r}]")
+                continue
+        rate = DEFAULT_RATE_LIMIT if j.velocity is None or j.velocity == 0 else j.velocity
+        if not (math.isfinite(rate) and rate > 0):
+            c.fail(w + "<limit>", f"velocity must be > 0, got {j.velocity!r}")
+            continue
+        pb, T_pj = parent_T[i]
+        if i not in bodies or pb not in bodies:
+            continue
+        M, com, inertia = bodies[i]
+        attach = T_pj[:3, 3] - bodies[pb][1]
+        if mimic is not None:
+            ml = moving[mimic.master]
+            mlo, mhi = ((-CONTINUOUS_RANGE, CONTINUOUS_RANGE) if ml.type == "continuous" else (ml.lower, ml.upper))
+            if mlo is None or mhi is None:
+                continue   # reported at the master
+            ends = sorted(mult * x + off for x in (mlo, mhi))
+            lo, hi = ends
+            mrate = DEFAULT_RATE_LIMIT if ml.velocity is None or ml.velocity == 0 else ml.velocity
+            rate = abs(mult) * mrate
+        out_links.append(Link(j.child, kind.name, axis, T_pj[:3, :3].copy(), Body(M, inertia), com, -com,
+                              (float(lo), float(hi)), float(rate), parent=pb, attach=attach, mimic=mimic,
+                              joint_name=j.name))
+    if BASE not in bodies and not c.problems:
+        c.fail(_el("link", root), "the base inertia is invalid")
+
+    # ---- end effectors
+    leaves = [i for i in range(len(moving)) if not any(p[0] == i for p in parent_T)]
+    names = list(end_effectors) if end_effectors else [moving[i].child for i in leaves]
+    if not names:
+        c.fail("<robot>", "no moving joint: nothing to plan for (the tree has only fixed joints)")
+    ees, seen = [], set()
+    for ename in names:
+        if ename not in body_of:
+            sample = ", ".join(repr(moving[i].child) for i in leaves[:6])
+            c.fail(f"end effector {ename!r}", f"no link named {ename!r} in the URDF (leaf links: {sample}{', ...' if len(leaves) > 6 else ''})")
+            continue
+        if ename in seen:
+            c.fail(f"end effector {ename!r}", "named twice")
+            continue
+        seen.add(ename)
+        b, T = body_of[ename]
+        if b in bodies:
+            ees.append(EndEffector(ename, b, T[:3, 3] - bodies[b][1], T[:3, :3].copy()))
+    if c.problems:
+        raise RobotError(source, c.problems)
+    M0, c0, I0 = bodies[BASE]
+    robot_name = name or c_identifier(um.name)
+    return Robot(robot_name, description if description is not None else f"URDF robot {um.name!r} ({Path(source).name})",
+                 Body(M0, I0), -c0, tuple(out_links), np.eye(3), source, sha,
+                 extra={"urdf_root": root, "frames": list(body_of)}, effectors=tuple(ees))
+
+
+def load_urdf(path, end_effectors=None) -> Robot:
+    """The Robot of the URDF file `path` (root link = free-floating base); `end_effectors`:
+    URDF link names (default: every leaf body)."""
+    path = Path(path)
+    text = read_input_text(path, RobotError)
+    um = read_urdf_text(text, str(path))
+    return build_robot(um, str(path), hashlib.sha256(text.encode()).hexdigest(), end_effectors)

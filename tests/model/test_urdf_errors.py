@@ -1,0 +1,102 @@
+"""Bad URDF input (issue 11 point 7): each case is one line `symgen check: FILE: ELEMENT:
+REASON` on stderr, exit code 1, no traceback, and `symgen generate` writes nothing.
+
+The cases edit tests/data/urdf/small_tree.urdf, a valid tree (each edited text occurs once
+in it)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from symgen.cli import main
+from symgen.robot import RobotError, load_robot
+
+VALID = (Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf").read_text()
+FINGER_INERTIAL = '''<inertial>
+      <origin xyz="0.0 0.0 0.05" rpy="0 0 0"/>
+      <mass value="0.3"/>
+      <inertia ixx="0.001" iyy="0.001" izz="0.0005" ixy="0.0" ixz="0.0" iyz="0.0"/>
+    </inertial>'''
+STRAY = '''  <link name="stray">
+    <inertial><mass value="1.0"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+</robot>'''
+LOOP = '''  <link name="a"/>
+  <link name="b"/>
+  <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint>
+</robot>'''
+
+# (id, (old, new) replaced once, expected element, expected words in the reason, end effectors)
+CASES = [
+    ("xml-does-not-parse", ("</robot>", "</robo"), "<xml>", "not well-formed XML", None),
+    ("moved-link-without-inertial", (FINGER_INERTIAL, ""), '<link name="finger">', "is moved by joint 'finger_joint' but has no <inertial>", None),
+    ("joint-cycle", ("</robot>", LOOP), '<joint name="ba">', "joint cycle", None),
+    ("root-is-a-child", ('<parent link="upper"/>\n    <child link="fore"/>', '<parent link="upper"/>\n    <child link="base"/>'),
+     '<joint name="elbow">', "joint cycle: links 'base', 'payload', 'upper'", None),
+    ("two-roots", ("</robot>", STRAY), "<robot>", "two roots: links 'base', 'stray'", None),
+    ("missing-child-link", ('<child link="slider"/>', '<child link="slidr"/>'), '<joint name="slide">', "child link 'slidr' does not exist", None),
+    ("missing-parent-link", ('<parent link="slider"/>', '<parent link="sliderr"/>'), '<joint name="finger_joint">', "parent link 'sliderr' does not exist", None),
+    ("unknown-joint-type", ('name="elbow" type="continuous"', 'name="elbow" type="ball"'), '<joint name="elbow">', "unknown joint type 'ball'", None),
+    ("floating-inside", ('name="elbow" type="continuous"', 'name="elbow" type="floating"'), '<joint name="elbow">', "floating joints are not supported inside the tree", None),
+    ("planar-inside", ('name="slide" type="prismatic"', 'name="slide" type="planar"'), '<joint name="slide">', "planar joints are not supported", None),
+    ("mimic-master-missing", ('<mimic joint="shoulder"', '<mimic joint="shouldr"'), '<joint name="finger_joint"><mimic>', "master joint 'shouldr' does not exist", None),
+    ("mimic-master-is-mimic", ('<axis xyz="0.3 0.4 1.2"/>', '<axis xyz="0.3 0.4 1.2"/>\n    <mimic joint="elbow"/>'),
+     '<joint name="finger_joint"><mimic>', "master joint 'shoulder' is itself a mimic joint", None),
+    ("non-spd-inertia", ('ixx="0.02" iyy="0.03"', 'ixx="-0.02" iyy="0.03"'), '<link name="fore"><inertial>', "not positive semi-definite", None),
+    ("triangle-inequality", ('ixx="0.02" iyy="0.03" izz="0.02"', 'ixx="0.01" iyy="0.03" izz="0.01"'), '<link name="fore"><inertial>', "triangle inequality", None),
+    ("unknown-end-effector", None, "end effector 'gripper'", "no link named 'gripper' in the URDF", ["tool", "gripper"]),
+    ("revolute-without-limit", ('<limit lower="-0.2" upper="0.3" velocity="0.1" effort="50"/>', ""), '<joint name="slide"><limit>', "needs <limit lower=... upper=...>", None),
+    ("zero-axis", ('<axis xyz="1 0 0"/>', '<axis xyz="0 0 0"/>'), '<joint name="finger_joint"><axis>', "non-zero", None),
+]
+
+
+def _case(rid):
+    return next(c for c in CASES if c[0] == rid)
+
+
+def _write(tmp_path, rid) -> Path:
+    _, edit, *_ = _case(rid)
+    text = VALID
+    if edit is not None:
+        assert VALID.count(edit[0]) == 1, edit[0]
+        text = VALID.replace(*edit)
+    path = tmp_path / f"{rid}.urdf"
+    path.write_text(text)
+    return path
+
+
+def test_valid_file_loads():
+    robot = load_robot(Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf")
+    assert robot.n == 3 and robot.joint_names == ["shoulder", "elbow", "slide"]
+
+
+@pytest.mark.parametrize("rid", [c[0] for c in CASES])
+def test_bad_urdf_is_one_line_naming_file_element_reason(rid, tmp_path, capsys):
+    _, _, element, reason, ees = _case(rid)
+    path = _write(tmp_path, rid)
+    ee_args = [a for e in (ees or []) for a in ("--end-effector", e)]
+    assert main(["check", str(path), *ee_args]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    assert err[0].startswith(f"symgen check: {path}: {element}: "), err[0]
+    assert reason in err[0], err[0]
+    assert "Traceback" not in err[0]
+    with pytest.raises(RobotError):
+        load_robot(path, ees)
+
+
+@pytest.mark.parametrize("rid", ["xml-does-not-parse", "joint-cycle", "non-spd-inertia"])
+def test_generate_writes_nothing(rid, tmp_path, capsys):
+    path = _write(tmp_path, rid)
+    out = tmp_path / "out"
+    assert main(["generate", str(path), "--out", str(out)]) == 1
+    assert not out.exists()
+    assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+def test_missing_urdf_file(tmp_path, capsys):
+    assert main(["check", str(tmp_path / "nothere.urdf")]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "does not exist" in err[0]
