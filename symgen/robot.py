@@ -39,7 +39,7 @@ ORTHONORMAL_TOL = 1e-9
 UNIT_AXIS_TOL = 1e-9
 INERTIA_REL_TOL = 1e-12
 
-TOP_KEYS = {"name", "description", "base", "link", "end_effector"}
+TOP_KEYS = {"name", "description", "base", "link", "end_effector", "arm"}
 BASE_KEYS = {"mass", "inertia", "b"}
 LINK_KEYS = {"name", "joint", "axis", "rotation", "mass", "inertia", "a", "b", "limits", "rate_limit",
              "parent", "attach", "mimic"}
@@ -347,7 +347,8 @@ def reserved_name_prefix(name: str) -> str | None:
 
 def _parse(data: dict, source: str, sha: str) -> Robot:
     c = _Checker()
-    c.keys(data, TOP_KEYS, {"name", "base", "link"}, "")
+    arms = "arm" in data
+    c.keys(data, TOP_KEYS, {"name", "base"} | (set() if arms else {"link"}), "")
     name = data.get("name")
     if name is not None and (not isinstance(name, str) or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name)):
         c.fail("name", f"must be a C identifier (letters, digits, _; starting with a letter), got {name!r}")
@@ -360,13 +361,24 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
         c.fail("description", "must be a string")
 
     base, b0 = None, None
-    if "base" in data and c.keys(data["base"], BASE_KEYS, BASE_KEYS, "base") is not None:
+    if "base" in data and c.keys(data["base"], BASE_KEYS, BASE_KEYS - ({"b"} if arms else set()), "base") is not None:
         t = data["base"]
         mass = c.positive(t["mass"], "base.mass") if "mass" in t else None
         inertia = c.inertia(t["inertia"], "base.inertia") if "inertia" in t else None
         b0 = c.vector(t["b"], "base.b") if "b" in t else None
         if mass is not None and inertia is not None:
             base = Body(mass, inertia)
+
+    if arms:   # a TOML base carrying URDF arms (symgen.urdf.robot_from_arms)
+        for k in ("link", "end_effector"):
+            if k in data:
+                c.fail(k, "a robot file with [[arm]] tables describes its links and end effectors in the "
+                          "arms (each arm's end_effector), not here")
+        if c.problems or base is None:
+            raise RobotError(source, c.problems)
+        from .urdf import robot_from_arms
+
+        return robot_from_arms(data["arm"], name, description, base, source, sha)
 
     links = []
     raw_links = data.get("link", [])

@@ -158,16 +158,16 @@ def c_identifier(name: str) -> str:
     return s + "_robot" if reserved_name_prefix(s) else s
 
 
-def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str | None = None,
-                description: str | None = None) -> Robot:
-    """The Robot of URDF model `um` (see the module docstring); RobotError listing every problem."""
+def structure(um: UModel, source: str, el=None) -> tuple[str, list, dict]:
+    """(root link, links in depth-first order, link -> the joint whose child it is) of URDF
+    model `um`; RobotError for unknown or unsupported joint types, links that do not exist,
+    a link with two parents, no root or two roots, and joint cycles."""
+    el = el or _el
     c = _Checker()
     links, joints = um.links, um.joints
-
-    # ---- structure: one root, every link reached once, known joint types
     child_of: dict[str, UJoint] = {}
     for j in joints:
-        w = _el("joint", j.name)
+        w = el("joint", j.name)
         if j.type in UNSUPPORTED:
             c.fail(w, f"{j.type} joints are not supported inside the tree: only the root link floats "
                       "(revolute, continuous, prismatic and fixed joints are)")
@@ -181,7 +181,7 @@ def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str
         if j.child not in links:
             continue
         if j.child in child_of:
-            c.fail(_el("link", j.child), f"is the child of two joints ({child_of[j.child].name!r} and {j.name!r}): "
+            c.fail(el("link", j.child), f"is the child of two joints ({child_of[j.child].name!r} and {j.name!r}): "
                                          "a joint cycle or a link with two parents")
         elif j.child:
             child_of[j.child] = j
@@ -208,15 +208,30 @@ def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str
         stack.extend(j.child for j in reversed(kids[ln]))
     unreached = [ln for ln in links if ln not in set(order)]
     if unreached:
-        raise RobotError(source, [(_el("joint", child_of[unreached[0]].name),
+        raise RobotError(source, [(el("joint", child_of[unreached[0]].name),
                                    f"joint cycle: links {', '.join(repr(x) for x in unreached)} are not reachable "
                                    f"from the root link {root!r}")])
 
+    return root, order, child_of
+
+
+def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str | None = None,
+                description: str | None = None) -> Robot:
+    """The Robot of URDF model `um` (see the module docstring); RobotError listing every problem."""
+    c = _Checker()
+    links, joints = um.links, um.joints
+
+    def el(kind: str, nm: str, sub: str = "") -> str:
+        """The element, prefixed by the file it came from when um merges several (arms)."""
+        where = um.where.get(nm)
+        return f"{where}: {_el(kind, nm, sub)}" if where else _el(kind, nm, sub)
+
+    root, order, child_of = structure(um, source, el)
     # ---- inertials: finite, mass >= 0, inertia symmetric positive semi-definite
     for ln, ine in links.items():
         if ine is None:
             continue
-        w = _el("link", ln, "inertial")
+        w = el("link", ln, "inertial")
         if not (math.isfinite(ine.mass) and np.all(np.isfinite(ine.inertia)) and np.all(np.isfinite(ine.origin))):
             c.fail(w, "mass, origin and inertia must be finite")
             continue
@@ -256,10 +271,10 @@ def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str
     for b, ps in pieces.items():
         head = root if b == BASE else moving[b].child
         merged = [p[3] for p in ps if p[3] != head]
-        w = _el("link", head, "inertial") + (f" (with the fixed links {', '.join(merged)})" if merged else "")
+        w = el("link", head, "inertial") + (f" (with the fixed links {', '.join(merged)})" if merged else "")
         M = sum(p[0] for p in ps)
         if M <= 0:
-            c.fail(_el("link", head), "the root link (the free-floating base) has no mass: no <inertial> with "
+            c.fail(el("link", head), "the root link (the free-floating base) has no mass: no <inertial> with "
                    "mass > 0 on it or on the links fixed to it" if b == BASE else
                    f"is moved by joint {moving[b].name!r} but has no <inertial> with mass > 0 "
                    "(nor does any link fixed to it)")
@@ -274,7 +289,7 @@ def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str
     # ---- joints: axis, limits, mimic
     out_links = []
     for i, j in enumerate(moving):
-        w = _el("joint", j.name)
+        w = el("joint", j.name)
         kind = MOVING[j.type]
         nrm = float(np.linalg.norm(j.axis)) if np.all(np.isfinite(j.axis)) else float("nan")
         if not nrm > 0:
@@ -330,7 +345,7 @@ def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str
                               (float(lo), float(hi)), float(rate), parent=pb, attach=attach, mimic=mimic,
                               joint_name=j.name))
     if BASE not in bodies and not c.problems:
-        c.fail(_el("link", root), "the base inertia is invalid")
+        c.fail(el("link", root), "the base inertia is invalid")
 
     # ---- end effectors
     leaves = [i for i in range(len(moving)) if not any(p[0] == i for p in parent_T)]
@@ -366,3 +381,77 @@ def load_urdf(path, end_effectors=None) -> Robot:
     text = read_input_text(path, RobotError)
     um = read_urdf_text(text, str(path))
     return build_robot(um, str(path), hashlib.sha256(text.encode()).hexdigest(), end_effectors)
+
+
+ARM_KEYS = {"urdf", "mount", "end_effector", "prefix"}
+MOUNT_KEYS = {"xyz", "rpy"}
+
+
+def robot_from_arms(arms, name: str, description: str, base: Body, source: str, sha: str) -> Robot:
+    """A TOML base (`base`: mass, inertia about its CoM, base frame) carrying URDF arms: each
+    arm table {urdf, mount = {xyz (m), rpy (deg)}, end_effector (a link name or a list),
+    prefix} mounts its URDF's root link at `mount` in the base CoM frame through a fixed
+    joint (so the root link and the links fixed to it merge into the base body). `prefix`
+    is put before every link and joint name of the arm (needed when two arms share names).
+    Paths are relative to the TOML file's folder. RobotError for every problem (a URDF's own
+    problems name the URDF file)."""
+    c = _Checker()
+    if not isinstance(arms, list) or not arms:
+        raise RobotError(source, [("arm", "must be a non-empty array of tables ([[arm]])")])
+    links = {"base": UInertial(base.mass, np.eye(4), np.asarray(base.inertia, dtype=float))}
+    joints, where, ees = [], {}, []
+    owner = {"base": "the base"}
+    for i, t in enumerate(arms):
+        w = f"arm[{i}]"
+        if c.keys(t, ARM_KEYS, {"urdf", "mount", "end_effector"}, w) is None:
+            continue
+        rel = t.get("urdf")
+        prefix = t.get("prefix", "")
+        if not isinstance(prefix, str):
+            c.fail(f"{w}.prefix", f"must be a string, got {prefix!r}")
+            continue
+        if not isinstance(rel, str) or not rel:
+            c.fail(f"{w}.urdf", f"must be a path to a URDF file, got {rel!r}")
+            continue
+        path = Path(rel) if Path(rel).is_absolute() else Path(source).parent / rel
+        if not path.is_file():
+            c.fail(f"{w}.urdf", f"URDF file {path} does not exist (paths are relative to the robot file)")
+            continue
+        um = read_urdf_text(read_input_text(path, RobotError), str(path))   # a bad URDF names its file
+        root, _, _ = structure(um, str(path))
+        mount = t.get("mount")
+        T = None
+        if c.keys(mount, MOUNT_KEYS, set(), f"{w}.mount") is not None:
+            xyz = c.vector(mount.get("xyz", [0.0, 0.0, 0.0]), f"{w}.mount.xyz")
+            rpy = c.vector(mount.get("rpy", [0.0, 0.0, 0.0]), f"{w}.mount.rpy")
+            if xyz is not None and rpy is not None:
+                T = _rot_to_4(rpy_matrix(np.radians(rpy)), xyz)
+        eo = t.get("end_effector")
+        enames = [eo] if isinstance(eo, str) else eo
+        if not (isinstance(enames, list) and enames and all(isinstance(x, str) for x in enames)):
+            c.fail(f"{w}.end_effector", f"must be a link name of the arm or a list of them, got {eo!r}")
+            enames = []
+        for e in enames:
+            if e not in um.links:
+                c.fail(f"{w}.end_effector", f"no link named {e!r} in {path}")
+        if T is None:
+            continue
+        for kind, names in (("link", list(um.links)), ("joint", [j.name for j in um.joints] + ["mount"])):
+            for nm in names:
+                full = prefix + nm
+                if full in owner:
+                    c.fail(f"{w}.prefix", f"{kind} name {full!r} of {path.name} is also in {owner[full]}: "
+                                          "give the arms different prefixes")
+                owner[full] = f"arm[{i}] ({path.name})"
+                where[full] = f"{w} {path}"
+        for ln, ine in um.links.items():
+            links[prefix + ln] = ine
+        joints.append(UJoint(prefix + "mount", "fixed", "base", prefix + root, T, np.array([1.0, 0.0, 0.0])))
+        for j in um.joints:
+            mim = None if j.mimic is None else (prefix + j.mimic[0], j.mimic[1], j.mimic[2])
+            joints.append(UJoint(prefix + j.name, j.type, prefix + j.parent, prefix + j.child, j.origin, j.axis,
+                                 j.lower, j.upper, j.velocity, mim))
+        ees += [prefix + e for e in enames if e in um.links]
+    if c.problems:
+        raise RobotError(source, c.problems)
+    return build_robot(UModel(name, links, joints, where), source, sha, ees, name=name, description=description)

@@ -1,0 +1,108 @@
+"""A TOML base carrying URDF arms ([[arm]] tables): the robot equals the one URDF that
+mounts the same arms on the same base by fixed joints (checked against Pinocchio's parse
+of that URDF at N_STATES random states, 1e-10), and bad arm tables are one-line errors."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import symgen
+from _helpers import WorstErrors, random_states
+from symgen.robot import RobotError, parse_robot_text
+
+SMALL_TREE = Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf"
+REL_TOL = 1e-10
+N_STATES = 200
+BASE = dict(mass=500.0, ixx=50.0, iyy=55.0, izz=60.0, ixy=0.5, ixz=-0.3, iyz=0.2)
+MOUNTS = [("left_", [0.8, 0.3, 0.5], [0.0, 90.0, 0.0], ["tool"]),
+          ("right_", [0.8, -0.3, 0.5], [10.0, 90.0, 30.0], ["tool", "finger"])]
+
+
+def _toml(urdf: Path, mounts=MOUNTS) -> str:
+    b = BASE
+    out = ['name = "servicer"', "[base]", f"mass = {b['mass']}",
+           "inertia = { " + ", ".join(f"{k} = {b[k]}" for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")) + " }"]
+    for prefix, xyz, rpy, ees in mounts:
+        out += ["", "[[arm]]", f'urdf = "{urdf}"', f"mount = {{ xyz = {xyz}, rpy = {rpy} }}",
+                "end_effector = [" + ", ".join(f'"{e}"' for e in ees) + "]", f'prefix = "{prefix}"']
+    return "\n".join(out) + "\n"
+
+
+def _combined_urdf(out: Path) -> Path:
+    """The same robot as one URDF: a base link, each arm's links and joints renamed with its
+    prefix and its root fixed to the base at the mount (rpy in rad)."""
+    from lxml import etree
+
+    b = BASE
+    robot = etree.fromstring(
+        f'<robot name="servicer"><link name="base"><inertial><origin xyz="0 0 0" rpy="0 0 0"/>'
+        f'<mass value="{b["mass"]}"/><inertia ixx="{b["ixx"]}" iyy="{b["iyy"]}" izz="{b["izz"]}" '
+        f'ixy="{b["ixy"]}" ixz="{b["ixz"]}" iyz="{b["iyz"]}"/></inertial></link></robot>')
+    for prefix, xyz, rpy, _ in MOUNTS:
+        arm = etree.parse(str(SMALL_TREE)).getroot()
+        for el in list(arm.iter("visual")):
+            el.getparent().remove(el)
+        for el in arm.iter("link", "joint"):
+            el.set("name", prefix + el.get("name"))
+        for el in arm.iter("parent", "child"):
+            el.set("link", prefix + el.get("link"))
+        for el in arm.iter("mimic"):
+            el.set("joint", prefix + el.get("joint"))
+        robot.extend(list(arm))
+        robot.append(etree.fromstring(
+            f'<joint name="{prefix}mount" type="fixed"><parent link="base"/><child link="{prefix}base"/>'
+            f'<origin xyz="{" ".join(map(repr, xyz))}" rpy="{" ".join(repr(float(x)) for x in np.radians(rpy))}"/></joint>'))
+    out.write_bytes(etree.tostring(robot, pretty_print=True))
+    return out
+
+
+def test_arms_on_a_base_match_pinocchio_on_the_combined_urdf(tmp_path):
+    pytest.importorskip("pinocchio")
+    from symgen.reference.pinocchio_model import PinocchioUrdfReference
+
+    robot = parse_robot_text(_toml(SMALL_TREE), str(tmp_path / "servicer.toml"))
+    assert robot.end_effectors == ["left_tool", "right_tool", "right_finger"]
+    assert robot.n == 6 and robot.k == 3 and len(robot.links) == 8
+    combined = _combined_urdf(tmp_path / "servicer.urdf")
+    same = symgen.load_robot(combined, robot.end_effectors)
+    assert same.joint_names == robot.joint_names
+    model, ref = symgen.build(robot), PinocchioUrdfReference(robot, combined)
+    worst = WorstErrors("servicer (TOML base + 2 URDF arms) vs Pinocchio on the combined URDF")
+    for q, th in random_states(robot, N_STATES, 8):
+        worst.check_model(model, q, th, ref.evaluate(q, th), ("r_0", "R_0", "p_e", "R_e", "Hs", "H", "Jg"))
+    worst.assert_within(REL_TOL)
+
+
+def test_relative_urdf_path(tmp_path):
+    (tmp_path / "arms").mkdir()
+    (tmp_path / "arms" / "small_tree.urdf").write_text(SMALL_TREE.read_text())
+    toml = tmp_path / "servicer.toml"
+    toml.write_text(_toml(Path("arms/small_tree.urdf")))
+    assert symgen.load_robot(toml).k == 3
+
+
+@pytest.mark.parametrize("edit,field,reason", [
+    (('prefix = "right_"', 'prefix = "left_"'), "arm[1].prefix", "give the arms different prefixes"),
+    (('end_effector = ["tool"]', 'end_effector = ["toool"]'), "arm[0].end_effector", "no link named 'toool'"),
+    (("mount = { xyz = [0.8, 0.3, 0.5]", "mount = { xyz = [0.8, 0.3]"), "arm[0].mount.xyz", "must have 3 entries"),
+    (('name = "servicer"', 'name = "servicer"\n[[link]]\nname = "x"'), "link", "describes its links and end effectors in the arms"),
+])
+def test_bad_arm_tables(edit, field, reason, tmp_path):
+    text = _toml(SMALL_TREE)
+    assert text.count(edit[0]) == 1
+    with pytest.raises(RobotError) as e:
+        parse_robot_text(text.replace(*edit), "servicer.toml")
+    assert any(f == field and reason in why for f, why in e.value.problems), e.value.problems
+
+
+def test_missing_and_bad_arm_urdf(tmp_path):
+    with pytest.raises(RobotError) as e:
+        parse_robot_text(_toml(tmp_path / "none.urdf"), "servicer.toml")
+    assert e.value.problems[0][0] == "arm[0].urdf" and "does not exist" in e.value.problems[0][1]
+    bad = tmp_path / "bad.urdf"
+    bad.write_text(SMALL_TREE.read_text().replace("</robot>", "</robo"))
+    with pytest.raises(RobotError) as e:
+        parse_robot_text(_toml(bad), "servicer.toml")
+    assert e.value.lines()[0].startswith(f"{bad}: <xml>: not well-formed XML")
