@@ -153,9 +153,9 @@ def rpy_matrix(rpy) -> np.ndarray:
 def c_identifier(name: str) -> str:
     """`name` as a robot name (a C identifier starting with a letter, not reserved)."""
     s = re.sub(r"[^A-Za-z0-9_]", "_", name) or "robot"
-    if not s[0].isalpha():
+    if not s[0].isalpha() or reserved_name_prefix(s):
         s = "r_" + s
-    return s + "_robot" if reserved_name_prefix(s) else s
+    return s
 
 
 def structure(um: UModel, source: str, el=None) -> tuple[str, list, dict]:

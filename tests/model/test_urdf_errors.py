@@ -67,9 +67,26 @@ def _write(tmp_path, rid) -> Path:
     return path
 
 
-def test_valid_file_loads():
+def test_valid_file_loads_with_its_limits_masses_and_names():
+    import math
+
+    import numpy as np
+
+    from symgen.urdf import CONTINUOUS_RANGE, c_identifier
+
     robot = load_robot(Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf")
     assert robot.n == 3 and robot.joint_names == ["shoulder", "elbow", "slide"]
+    assert [l.name for l in robot.links] == ["upper", "fore", "slider", "finger"]
+    assert robot.end_effectors == ["fore", "finger"]                      # the leaf bodies
+    np.testing.assert_array_equal(robot.lower_limits, [-2.5, -CONTINUOUS_RANGE, -0.2])
+    np.testing.assert_array_equal(robot.upper_limits, [2.5, CONTINUOUS_RANGE, 0.3])
+    np.testing.assert_array_equal(robot.rate_limits, [0.5, 0.8, 0.1])
+    finger = robot.links[3]
+    assert (finger.mimic.master, finger.mimic.multiplier, finger.mimic.offset) == (0, -0.5, 0.1)
+    assert finger.limits == (-0.5 * 2.5 + 0.1, 0.5 * 2.5 + 0.1) and finger.rate_limit == 0.25
+    assert robot.base.mass == 220.0                                       # base + the fixed payload
+    assert math.isclose(np.linalg.norm(robot.links[0].axis), 1.0, rel_tol=1e-15)
+    assert robot.name == "small_tree" and c_identifier("symgen-arm") == "r_symgen_arm"
 
 
 @pytest.mark.parametrize("rid", [c[0] for c in CASES])
