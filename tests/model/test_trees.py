@@ -211,3 +211,16 @@ link = "L8"
     lines = e.value.lines()
     assert any("link[4].mimic.master: 'L4' is itself a mimic joint" in x for x in lines), lines
     assert any(x.startswith("bad.toml: end_effector[0].link: no link named 'L8'") for x in lines), lines
+
+
+def test_load_robot_end_effectors_for_a_toml_file(tmp_path):
+    path = tmp_path / "branch.toml"
+    path.write_text(BRANCH)
+    robot = symgen.load_robot(path, ["L4", "L1"])
+    assert robot.end_effectors == ["L4", "L1"]
+    e = robot.end_effector_frames[1]
+    assert e.link == 0
+    np.testing.assert_array_equal(e.offset, robot.links[0].b)
+    with pytest.raises(RobotError) as err:
+        symgen.load_robot(path, ["L1", "nope"])
+    assert err.value.problems[0][0] == "end effector 'nope'" and "no end effector or link named" in err.value.problems[0][1]
