@@ -212,6 +212,22 @@ class Robot:
         return len(self.tree.effectors)
 
     @property
+    def chain_lengths(self) -> np.ndarray:
+        """(k,): per end effector an upper bound on |p_e - r_0| over every joint value: the
+        sum along its chain of |c_i| + |a_i| (+ the largest |q_i| of a prismatic joint),
+        plus |d_e| (serial: |b_0| + sum |a_i| + |b_i| + prismatic travel)."""
+        t, out = self.tree, []
+        for e in t.effectors:
+            L = 0.0
+            for i in sorted(t.chain(e.link)):
+                link = self.links[i]
+                L += float(np.linalg.norm(t.attach[i]) + np.linalg.norm(link.a))
+                if link.kind.translates:
+                    L += max(abs(link.limits[0]), abs(link.limits[1]))
+            out.append(L + float(np.linalg.norm(e.offset)))
+        return np.array(out)
+
+    @property
     def total_mass(self) -> float:
         return self.base.mass + sum(l.body.mass for l in self.links)
 

@@ -224,3 +224,18 @@ def test_load_robot_end_effectors_for_a_toml_file(tmp_path):
     with pytest.raises(RobotError) as err:
         symgen.load_robot(path, ["L1", "nope"])
     assert err.value.problems[0][0] == "end effector 'nope'" and "no end effector or link named" in err.value.problems[0][1]
+
+
+def test_chain_lengths_bound_every_end_effector():
+    """|p_e - r_0| <= robot.chain_lengths at random states (and the serial formula for xu2008)."""
+    xu = symgen.load_robot("xu2008")
+    serial = np.linalg.norm(xu.b0) + sum(np.linalg.norm(l.a) + np.linalg.norm(l.b) for l in xu.links)
+    assert xu.chain_lengths == pytest.approx([serial], rel=1e-14)
+    for rid in ("tree_p", "tree_pm_ee"):
+        robot = _tree(rid)
+        worst = 0.0
+        for q, th in random_states(robot, 200, 5):
+            ref = numpy_model(robot, q, th)
+            d = np.linalg.norm(ref["p_e"].reshape(3, -1) - ref["r_0"][:, None], axis=0)
+            worst = max(worst, float((d / robot.chain_lengths).max()))
+        assert 0.3 < worst <= 1.0, (rid, worst)
