@@ -383,8 +383,32 @@ def load_urdf(path, end_effectors=None) -> Robot:
     return build_robot(um, str(path), hashlib.sha256(text.encode()).hexdigest(), end_effectors)
 
 
-ARM_KEYS = {"urdf", "mount", "end_effector", "prefix"}
+ARM_KEYS = {"urdf", "mount", "end_effector", "prefix", "lock"}
 MOUNT_KEYS = {"xyz", "rpy"}
+
+
+def _joint_motion(j: UJoint, q: float) -> np.ndarray:
+    """The 4x4 motion of moving joint j at coordinate q (about / along its unit axis)."""
+    a = j.axis / np.linalg.norm(j.axis)
+    if MOVING[j.type].translates:
+        return _rot_to_4(np.eye(3), a * q)
+    K = np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+    return _rot_to_4(np.eye(3) + math.sin(q) * K + (1.0 - math.cos(q)) * (K @ K), np.zeros(3))
+
+
+def _locked(um: UModel, lock: set) -> UModel:
+    """`um` with the joints `lock` (held at 0) and the mimic joints following them (held at
+    their offset) made fixed."""
+    if not lock:
+        return um
+    joints = []
+    for j in um.joints:
+        q = 0.0 if j.name in lock else (j.mimic[2] if j.mimic is not None and j.mimic[0] in lock else None)
+        if q is None:
+            joints.append(j)
+        else:
+            joints.append(UJoint(j.name, "fixed", j.parent, j.child, j.origin @ _joint_motion(j, q), j.axis))
+    return UModel(um.name, um.links, joints, um.where)
 
 
 def robot_from_arms(arms, name: str, description: str, base: Body, source: str, sha: str) -> Robot:
@@ -393,6 +417,8 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
     prefix} mounts its URDF's root link at `mount` in the base CoM frame through a fixed
     joint (so the root link and the links fixed to it merge into the base body). `prefix`
     is put before every link and joint name of the arm (needed when two arms share names).
+    `lock`: joint names of the arm held at q = 0 (e.g. gripper fingers): each becomes a fixed
+    joint, and so does a mimic joint following a locked one (at q = its offset).
     Paths are relative to the TOML file's folder. RobotError for every problem (a URDF's own
     problems name the URDF file)."""
     c = _Checker()
@@ -434,8 +460,17 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
         for e in enames:
             if e not in um.links:
                 c.fail(f"{w}.end_effector", f"no link named {e!r} in {path}")
-        if T is None:
+        lock = t.get("lock", [])
+        if not (isinstance(lock, list) and all(isinstance(x, str) for x in lock)):
+            c.fail(f"{w}.lock", f"must be a list of joint names, got {lock!r}")
+            lock = []
+        by_name = {j.name: j for j in um.joints}
+        for x in lock:
+            if x not in by_name or by_name[x].type not in MOVING:
+                c.fail(f"{w}.lock", f"{x!r} is not a revolute, continuous or prismatic joint of {path}")
+        if T is None or c.problems:
             continue
+        um = _locked(um, set(lock))
         for kind, names in (("link", list(um.links)), ("joint", [j.name for j in um.joints] + ["mount"])):
             for nm in names:
                 full = prefix + nm

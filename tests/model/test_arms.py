@@ -106,3 +106,34 @@ def test_missing_and_bad_arm_urdf(tmp_path):
     with pytest.raises(RobotError) as e:
         parse_robot_text(_toml(bad), "servicer.toml")
     assert e.value.lines()[0].startswith(f"{bad}: <xml>: not well-formed XML")
+
+
+@pytest.mark.parametrize("lock", [["shoulder"], ["slide", "elbow"]])
+def test_locked_joints_equal_the_free_robot_at_zero(lock, tmp_path):
+    """An arm with `lock` joints equals the unlocked robot with those joints at 0 (and a
+    mimic joint of a locked master at its offset): the other columns of J_g, H_s, H, p_e and
+    R_e (not r_0: a locked body next to the base merges into it and moves the base CoM)."""
+    mounts = [MOUNTS[0][:3] + (["fore", "finger"],)]
+    free = parse_robot_text(_toml(SMALL_TREE, mounts), "free.toml")
+    text = _toml(SMALL_TREE, mounts).replace('prefix = "left_"', 'prefix = "left_"\nlock = [' + ", ".join(f'"{x}"' for x in lock) + "]")
+    locked = parse_robot_text(text, "locked.toml")
+    keep = [i for i, nm in enumerate(free.joint_names) if nm.removeprefix("left_") not in lock]
+    assert locked.joint_names == [free.joint_names[i] for i in keep] and locked.n == free.n - len(lock)
+    mf, ml = symgen.build(free), symgen.build(locked)
+    worst = 0.0
+    for q, th in random_states(locked, 20, 4):
+        th_free = np.zeros(free.n)
+        th_free[keep] = th
+        a, b = mf.step(quat=q, theta=th_free), ml.step(quat=q, theta=th)
+        for name in ("Hs", "p_e", "R_e"):
+            worst = max(worst, float(np.abs(np.array(a[name]) - np.array(b[name])).max()))
+        for name in ("H", "Jg"):
+            worst = max(worst, float(np.abs(np.array(a[name])[:, keep] - np.array(b[name])).max()))
+    assert worst < 1e-12, worst
+
+
+def test_lock_names_a_moving_joint():
+    text = _toml(SMALL_TREE).replace('prefix = "left_"', 'prefix = "left_"\nlock = ["tool_frame"]')
+    with pytest.raises(RobotError) as e:
+        parse_robot_text(text, "servicer.toml")
+    assert e.value.problems[0][0] == "arm[0].lock" and "'tool_frame' is not a revolute" in e.value.problems[0][1]
