@@ -9,7 +9,9 @@
   keeps its name as a frame that can be an end effector.
 - A mimic joint (q = multiplier * q_master + offset) moves its body but has no column of its
   own: its master's column absorbs it (symgen.robot.Mimic).
-- floating and planar joints inside the tree are refused with a clear error.
+- floating and planar joints inside the tree are refused with a clear error; a massless root
+  link whose only joint is floating (a "world" link marking the floating base) is dropped,
+  its child being the base.
 - Origins (xyz, rpy), arbitrary axes (normalised), rotated <inertial> frames, position limits
   and velocity limits are read. A continuous joint has no position limits: it gets the
   bookkeeping range +-CONTINUOUS_RANGE rad; a joint without a velocity limit gets
@@ -156,6 +158,22 @@ def c_identifier(name: str) -> str:
     if not s[0].isalpha() or reserved_name_prefix(s):
         s = "r_" + s
     return s
+
+
+def drop_floating_root(um: UModel) -> UModel:
+    """`um` without a massless root link ("world") whose only joint is a floating one: that
+    joint's child is the free-floating base then (the URDF way of marking a floating base)."""
+    children = {j.child for j in um.joints}
+    roots = [ln for ln in um.links if ln not in children]
+    if len(roots) != 1:
+        return um
+    root = roots[0]
+    out = [j for j in um.joints if j.parent == root]
+    ine = um.links[root]
+    if len(out) == 1 and out[0].type == "floating" and (ine is None or ine.mass == 0):
+        links = {k: v for k, v in um.links.items() if k != root}
+        return UModel(um.name, links, [j for j in um.joints if j is not out[0]], um.where)
+    return um
 
 
 def structure(um: UModel, source: str, el=None) -> tuple[str, list, dict]:
@@ -379,7 +397,7 @@ def load_urdf(path, end_effectors=None) -> Robot:
     URDF link names (default: every leaf body)."""
     path = Path(path)
     text = read_input_text(path, RobotError)
-    um = read_urdf_text(text, str(path))
+    um = drop_floating_root(read_urdf_text(text, str(path)))
     return build_robot(um, str(path), hashlib.sha256(text.encode()).hexdigest(), end_effectors)
 
 
@@ -443,7 +461,7 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
         if not path.is_file():
             c.fail(f"{w}.urdf", f"URDF file {path} does not exist (paths are relative to the robot file)")
             continue
-        um = read_urdf_text(read_input_text(path, RobotError), str(path))   # a bad URDF names its file
+        um = drop_floating_root(read_urdf_text(read_input_text(path, RobotError), str(path)))  # errors name the URDF
         root, _, _ = structure(um, str(path))
         mount = t.get("mount")
         T = None

@@ -117,3 +117,22 @@ def test_missing_urdf_file(tmp_path, capsys):
     assert main(["check", str(tmp_path / "nothere.urdf")]) == 1
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "does not exist" in err[0]
+
+
+def test_a_world_link_with_a_floating_joint_marks_the_base(tmp_path):
+    """A massless root "world" whose only joint is floating is dropped; a floating joint
+    anywhere else stays an error."""
+    import numpy as np
+
+    world = VALID.replace('<link name="base">', '<link name="world"/>\n  <joint name="float" type="floating">'
+                          '<parent link="world"/><child link="base"/></joint>\n  <link name="base">')
+    path = tmp_path / "world.urdf"
+    path.write_text(world)
+    a, b = load_robot(path), load_robot(Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf")
+    assert a.joint_names == b.joint_names and a.base.mass == b.base.mass
+    np.testing.assert_array_equal(a.base.inertia, b.base.inertia)
+    heavy = tmp_path / "heavy_world.urdf"
+    heavy.write_text(world.replace('<link name="world"/>', '<link name="world"><inertial><mass value="1"/>'
+                                   '<inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>'))
+    with pytest.raises(RobotError, match="floating joints are not supported inside the tree"):
+        load_robot(heavy)
