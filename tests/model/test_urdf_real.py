@@ -20,7 +20,7 @@ import symgen  # noqa: E402
 from _helpers import WorstErrors, random_states, rel_err  # noqa: E402
 from symgen.reference.mujoco_model import MujocoUrdfReference  # noqa: E402
 from symgen.reference.pinocchio_model import PinocchioUrdfReference  # noqa: E402
-from urdf_fixtures import REAL_ROBOTS, SPACECRAFT_MASS, spacecraft_urdf, urdf_path  # noqa: E402
+from urdf_fixtures import PINOCCHIO_ONLY, REAL_ROBOTS, SPACECRAFT_MASS, spacecraft_urdf, urdf_path  # noqa: E402
 
 REL_TOL = 1e-10
 COM_ABS_TOL = 1e-12   # m: the system CoM each reference puts at the origin
@@ -37,7 +37,7 @@ CASES = [r[0] for r in REAL_ROBOTS] + ["small_tree"]
 def _mounted(rid, tmp_path) -> tuple[Path, list]:
     if rid == "small_tree":
         return spacecraft_urdf(SMALL_TREE, tmp_path / "small_tree_on_spacecraft.urdf"), ["tool", "payload", "finger"]
-    rel, ees = next((r, e) for i, r, e in REAL_ROBOTS if i == rid)
+    rel, ees = next((r, e) for i, r, e in REAL_ROBOTS + PINOCCHIO_ONLY if i == rid)
     src = urdf_path(rel)
     if src is None:
         pytest.skip(f"example-robot-data has no {rel}")
@@ -59,6 +59,19 @@ def test_real_urdf_agrees_with_pinocchio_and_mujoco(rid, tmp_path):
             worst[name].check_model(model, q, th, s, TERMS)
     for w in worst.values():
         w.assert_within(REL_TOL)
+
+
+@pytest.mark.parametrize("rid", [r[0] for r in PINOCCHIO_ONLY])
+def test_real_urdf_agrees_with_pinocchio(rid, tmp_path):
+    path, ees = _mounted(rid, tmp_path)
+    robot = symgen.load_robot(path, ees)
+    model, ref = symgen.build(robot), PinocchioUrdfReference(robot, path)
+    worst = WorstErrors(f"{rid} (n={robot.n}, k={robot.k}, {sum(l.mimic is not None for l in robot.links)} mimic) vs pinocchio")
+    for q, th in random_states(robot, N_STATES, 78):
+        s = ref.evaluate(q, th)
+        assert np.abs(s["com"]).max() < COM_ABS_TOL, s["com"]
+        worst.check_model(model, q, th, s, TERMS)
+    worst.assert_within(REL_TOL)
 
 
 def test_robots_are_what_the_issue_asks_for(tmp_path):

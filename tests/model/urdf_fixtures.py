@@ -48,6 +48,11 @@ REAL_ROBOTS = [
     ("panda", "panda_description/urdf/panda.urdf", ["panda_hand", "panda_leftfinger", "panda_rightfinger"]),
     ("baxter", "baxter_description/urdf/baxter.urdf", ["left_gripper", "right_gripper", "l_gripper_r_finger", "head"]),
 ]
+# Compared with Pinocchio only: MuJoCo refuses one of PR2's links (sensor_mount_link, fixed
+# to the head, so merged into a body by symgen and Pinocchio) as violating A + B >= C.
+PINOCCHIO_ONLY = [
+    ("pr2", "pr2_description/urdf/pr2.urdf", ["l_gripper_tool_frame", "r_gripper_tool_frame"]),
+]
 
 
 def urdf_path(rel: str) -> Path | None:
