@@ -1,8 +1,9 @@
 """The symbolic model (CasADi Functions) against the independent numpy reference
 (symgen/reference/numpy_model.py), and against momentum conservation and finite differences.
 
-Robots: the paper robot xu2008 and random valid robots (through the file format) with
-n = 1..8, revolute and prismatic joints.
+Robots: the paper robot xu2008, random valid robots (through the file format) with
+n = 1..8, revolute and prismatic joints, and random kinematic trees with mimic joints and
+several end effectors.
 """
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import numpy as np
 import pytest
 
 import symgen
-from symgen.random_robot import random_robot_file
+from symgen.random_robot import random_robot_file, random_tree_file
 from symgen.reference.numpy_model import axis_quat_matrix, kinematics, numpy_model, quat_matrix
 
 # Relative error of a model output A against the reference B at one state:
@@ -47,6 +48,8 @@ ROBOTS = {
     "n6_rrrrrr": lambda: random_robot_file(6, 5, prismatic=False),
     "n7_prrrrpr": lambda: random_robot_file(7, 1, prismatic=True),
     "n8_rrrprprr": lambda: random_robot_file(8, 2, prismatic=True),
+    "tree8_pm": lambda: random_tree_file(8, 11, prismatic=True, mimic=True),        # explicit end effectors
+    "tree7_m": lambda: random_tree_file(7, 12, prismatic=False, mimic=True, effectors=False),  # leaves
 }
 
 _CACHE: dict = {}
@@ -95,9 +98,11 @@ def test_robot_set_covers_joint_types():
     """Each random robot's label names its joint pattern (r revolute, p prismatic)."""
     patterns = {label: "".join(l.joint[0] for l in robot_and_model(label)[0].links) for label in ROBOTS}
     for label, pat in patterns.items():
-        if label != "xu2008":
+        if label != "xu2008" and not label.startswith("tree"):
             assert pat == label.split("_")[1], (label, pat)
     assert patterns["xu2008"] == "rrrrrr"
+    trees = [robot_and_model(label)[0] for label in ROBOTS if label.startswith("tree")]
+    assert all(r.k > 1 and r.n < len(r.links) for r in trees)
     assert sum("p" in p for p in patterns.values()) >= 5
     assert {len(p) for p in patterns.values()} == set(range(1, 9))
 
@@ -196,15 +201,15 @@ def test_momentum_is_conserved(label):
         # the origin stays the system CoM: the base CoM moves exactly as eq. (6) says
         worst_v0 = max(worst_v0, rel_err(dpos[0], v0))
         # body velocities: the base moves at v0 (eq. 6), the bodies relative to it
-        vel = [v0 + (dpos[i] - dpos[0]) for i in range(robot.n + 1)]
-        omg = [_vee(drot[i] @ rot[i].T) for i in range(robot.n + 1)]
+        vel = [v0 + (dpos[i] - dpos[0]) for i in range(len(robot.links) + 1)]
+        omg = [_vee(drot[i] @ rot[i].T) for i in range(len(robot.links) + 1)]
         assert np.allclose(omg[0], w0, rtol=0, atol=1e-13 * max(1, np.abs(w0).max()))
-        P = sum(masses[i] * vel[i] for i in range(robot.n + 1))
+        P = sum(masses[i] * vel[i] for i in range(len(robot.links) + 1))
         L = sum(rot[i] @ inertias[i] @ rot[i].T @ omg[i] + masses[i] * np.cross(pos[i], vel[i])
-                for i in range(robot.n + 1))
-        scale_P = sum(masses[i] * np.linalg.norm(vel[i]) for i in range(robot.n + 1))
+                for i in range(len(robot.links) + 1))
+        scale_P = sum(masses[i] * np.linalg.norm(vel[i]) for i in range(len(robot.links) + 1))
         scale_L = sum(np.linalg.norm(rot[i] @ inertias[i] @ rot[i].T @ omg[i])
-                      + masses[i] * np.linalg.norm(pos[i]) * np.linalg.norm(vel[i]) for i in range(robot.n + 1))
+                      + masses[i] * np.linalg.norm(pos[i]) * np.linalg.norm(vel[i]) for i in range(len(robot.links) + 1))
         worst_P = max(worst_P, np.abs(P).max() / scale_P)
         worst_L = max(worst_L, np.abs(L).max() / scale_L)
     print(f"{label}: |P|/scale {worst_P:.3g}, |L|/scale {worst_L:.3g}, v0 err {worst_v0:.3g}")
@@ -261,9 +266,12 @@ def test_jg_matches_central_difference(label):
     fm = eval_mapped(model.fk, qm, th - h * qdot)
     worst = 0.0
     for s in range(N_DYN_STATES):
-        ve = (fp["p_e"][s] - fm["p_e"][s]).ravel() / (2 * h)
-        we = _vee((fp["R_e"][s] - fm["R_e"][s]) / (2 * h) @ sym["R_e"][s].T)
+        fd = []
+        for e in range(robot.k):   # row blocks [v_e; w_e] per end effector
+            R = slice(3 * e, 3 * e + 3)
+            fd.append((fp["p_e"][s][:, e] - fm["p_e"][s][:, e]) / (2 * h))
+            fd.append(_vee((fp["R_e"][s][:, R] - fm["R_e"][s][:, R]) / (2 * h) @ sym["R_e"][s][:, R].T))
         twist = sym["Jg"][s] @ qdot[s]
-        worst = max(worst, rel_err(np.concatenate([ve, we]), twist))
+        worst = max(worst, rel_err(np.concatenate(fd), twist))
     print(f"{label}: J_g vs central difference {worst:.3g}")
     assert worst <= FD_TOL
