@@ -89,7 +89,11 @@ def test_multi_end_effector_shapes_and_row_blocks():
     step = model.step(quat=q, theta=th)
     assert np.array(step["Jg"]).shape == (6 * k, n)
     assert np.array(step["p_e"]).shape == (3, k) and np.array(step["R_e"]).shape == (3, 3 * k)
-    assert np.array(model.Gv(q, th)).shape == (3 + 3 * k, n)
+    assert np.array(model.Gv(q, th)).shape == np.array(model.Gw(q, th)).shape == (3 + 3 * k, n)
+    assert np.array(model.Jm(q, th)).shape == (6 * k, n) and np.array(model.Jb(q, th)).shape == (6 * k, 6)
+    fk = model.fk(quat=q, theta=th)
+    L = len(robot.links)
+    assert all(np.array(fk[x]).shape == (3, L) for x in ("p", "k", "r"))
     for j, e in enumerate(robot.end_effector_frames):
         alone = symgen.build(dataclasses.replace(robot, effectors=(e,)))
         assert alone.robot.k == 1
