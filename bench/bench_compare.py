@@ -7,7 +7,8 @@ paper's xu2008): J_g, the step terms and one planner step, each timed in the rea
 - the Python reference planner (`symgen.planning.backends.run(..., "python")`, a whole run);
 - the numpy reference model (symgen/reference/numpy_model.py, computes every model quantity);
 - the CasADi Functions of symgen.model called from Python (plain call and buffer interface);
-- Pinocchio C++ J_g (bench/pinocchio_cpp.py: two formulations, library and header-only builds).
+- Pinocchio C++ J_g (bench/pinocchio_cpp.py: two formulations, library and header-only builds),
+  loaded into this same process as shared libraries (ctypes), timing loops in C++.
 
 Every engine's J_g is checked against the C one at every state before anything is timed.
 The engines run interleaved, `rounds` times; each reports its median over all samples.
@@ -65,16 +66,16 @@ class CasadiBuffer:
 
 
 def _pinocchio(robot, states, res) -> dict:
-    """{build: (exe, inputs)} of the Pinocchio builds that compiled; the agreement goes to res."""
+    """{build: pinocchio_cpp.InProcess} of the Pinocchio builds that compiled, loaded into this
+    process beside the C library; the agreement goes to res."""
     why = pinocchio_cpp.missing()
     if why:
         res["notes"].append(f"Pinocchio C++ skipped: {why}")
         return {}
-    inputs = pinocchio_cpp.write_inputs(robot, states, common.BUILD / f"pin-{robot.name}")
     out = {}
     for build in pinocchio_cpp.BUILDS:
         try:
-            out[build] = (pinocchio_cpp.binary(build), inputs)
+            out[build] = pinocchio_cpp.InProcess(build, robot, states, common.BUILD / f"pin-{robot.name}")
         except RuntimeError as e:
             res["notes"].append(f"Pinocchio C++ {build} build failed: {str(e).splitlines()[0]}")
     return out
@@ -102,10 +103,10 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
         err["numpy"] = max(err["numpy"], float(np.abs(numpy_model(robot, s[:4], s[4:])["Jg"] - ref).max()))
         err["casadi"] = max(err["casadi"], float(np.abs(np.asarray(model.Jg(s[:4], s[4:])) - ref).max()))
     pins = _pinocchio(robot, states, res)
-    for build, (exe, inputs) in pins.items():
-        out = pinocchio_cpp.run(exe, inputs, 1, 1)
-        for form in ("jg", "jg_1pass"):
-            err[f"pinocchio_{build}{form[2:]}"] = max(float(np.abs(a - b).max()) for a, b in zip(out[form], jg_c))
+    for build, pin in pins.items():
+        for form, one_pass in (("jg", False), ("jg_1pass", True)):
+            err[f"pinocchio_{build}{form[2:]}"] = max(float(np.abs(pin.jg(k, one_pass) - ref).max())
+                                                      for k, ref in enumerate(jg_c))
     res["jg_max_abs_diff_vs_c"] = err
     bad = {k: v for k, v in err.items() if not v < 1e-9}
     if bad:
@@ -130,14 +131,20 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     samples: dict[str, list[float]] = {}
     restarts = 0
 
+    paired: list[tuple[float, float]] = []   # per round: (Pinocchio J_g / C step, Pinocchio J_g / C J_g)
+
     def add(key, v):
         samples.setdefault(key, []).append(v)
+
+    def add_paired(step_ratio, jg_ratio):
+        paired.append((step_ratio, jg_ratio))
 
     for _ in range(rounds):
         for _ in range(3):
             add("jg/c", lib.time("jg", states, max(1, c_reps // K)))
             add("terms/c", lib.time("terms", states, max(1, c_reps // K)))
-        for _ in range(max(1, sc.steps // c_steps) if not quick else 3):
+        step_samples = max(1, sc.steps // c_steps) if not quick else 3
+        for _ in range(step_samples):
             ns, r = lib.time_steps(planner, c_steps)
             add("step/c", ns)
             restarts += r
@@ -147,14 +154,23 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
         add("terms/casadi_buffer", _py_time(terms_buffer, states, n, loops=5))
         add("step/c_binding", _run_time(lambda: run_planner(sc, "c", build_dir=backend_dir), sc.steps))
         add("step/python", _run_time(lambda: run_planner(sc, "python"), sc.steps))
-        for build, (exe, inputs) in pins.items():
-            out = pinocchio_cpp.run(exe, inputs, max(1, c_reps // (4 * K)), 3)
-            for v in out["jg_ns"]:
-                add(f"jg/pinocchio_{build}", v)
-            for v in out["jg_1pass_ns"]:
-                add(f"jg/pinocchio_{build}_1pass", v)
+        for build, pin in pins.items():
+            for _ in range(3):
+                add(f"jg/pinocchio_{build}", pin.time(max(1, c_reps // (4 * K)), one_pass=False))
+                add(f"jg/pinocchio_{build}_1pass", pin.time(max(1, c_reps // (4 * K)), one_pass=True))
+        # paired, within the round: one C step against the strongest Pinocchio J_g
+        strongest = f"jg/pinocchio_{pinocchio_cpp.STRONGEST}_1pass"
+        if strongest in samples:
+            add_paired(common.median(samples[strongest][-3:]) / common.median(samples["step/c"][-step_samples:]),
+                       common.median(samples[strongest][-3:]) / common.median(samples["jg/c"][-3:]))
 
+    for pin in pins.values():
+        pin.close()
     res["step_restarts"] = restarts
+    if paired:
+        res["paired_strongest"] = {"pin_over_step": [a for a, _ in paired], "pin_over_jg": [b for _, b in paired],
+                                   "pin_over_step_median": common.median([a for a, _ in paired]),
+                                   "pin_over_jg_median": common.median([b for _, b in paired])}
     res["median_ns"] = {k: common.median(v) for k, v in sorted(samples.items())}
     res["range_ns"] = {k: common.spread(v) for k, v in sorted(samples.items())}
     res["samples"] = {k: len(v) for k, v in sorted(samples.items())}

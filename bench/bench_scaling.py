@@ -1,17 +1,20 @@
 """Scaling with the number of joints: random valid robots (symgen.random_robot.random_robot_file)
-with n = 3, 6, 9, 12. Per robot: generation time (`python -m symgen.cli generate`, double and
+with n = 3, 6, 9, 12, 14, 16. Per robot: generation time (`python -m symgen.cli generate`, double and
 float, as `make generate` runs it), generated C size, compile time (-O2), ns per J_g, per
 step terms and per planner step (C, the package's build; the planner along a mode-1 scenario
 loaded by symgen.planning.scenario), Pinocchio C++ ns per J_g (one pass, both builds of
-bench/pinocchio_cpp.py), and callgrind instructions per planner step and per J_g. Writes
-bench/scaling.png.
+bench/pinocchio_cpp.py), callgrind instructions per planner step and per J_g, the L1
+instruction-cache misses per step (callgrind --cache-sim=yes) and the x86 code size of the
+expression function (nm; the L1 instruction cache is 32 KiB here): where a cliff in time
+per instruction comes from. Writes bench/scaling.png.
 
-    .venv/bin/python bench/bench_scaling.py [--n 3 6 9 12] [--quick] [--no-plot]
+    .venv/bin/python bench/bench_scaling.py [--n 3 6 9 12 14 16] [--quick] [--no-plot]
 """
 from __future__ import annotations
 
 import argparse
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -87,23 +90,50 @@ def one(n: int, quick: bool, pins: dict) -> dict:
         restarts += r
     row["step_c_ns"], row["step_c_min_ns"] = common.median(samples), min(samples)
     row["step_restarts"] = restarts
+    row["expr_text_bytes"] = symbol_size(lib.path, f"{robot.name}_step")
     if callgrind.available() is None:
         cg = callgrind.count_step(lib, sc, 20 if quick else 200)
         row["step_instructions"] = cg["per_step"]
         row["step_expr_instructions"] = cg["inclusive_per_step"].get(f"{robot.name}_step")
         row["jg_c_instructions"] = callgrind.count_jg(lib, states[:4], 1)["per_call"]
+        cache = callgrind.cache_step(lib, sc, 20 if quick else 200)
+        row["step_I1_misses"] = cache["I1mr"]
+        row["step_D1_misses"] = cache["D1mr"]
+        row["I1_config"] = cache["I1_config"]
     if pins:
         inputs = pinocchio_cpp.write_inputs(robot, states, common.BUILD / f"pin-{robot.name}")
         c_jg = [lib.jg(s[:4], s[4:]) for s in states]
         for build, exe in pins.items():
-            out = pinocchio_cpp.run(exe, inputs, reps, 3 if quick else 7)
-            diff = max(float(np.abs(a - b).max()) for a, b in zip(out["jg_1pass"], c_jg))
+            # in this process, beside the C library (pinocchio_cpp.InProcess)
+            pin = pinocchio_cpp.InProcess(build, robot, states, common.BUILD / f"pin-{robot.name}")
+            diff = max(float(np.abs(pin.jg(k) - b).max()) for k, b in enumerate(c_jg))
             if not diff < 1e-9:
                 raise RuntimeError(f"n={n}: Pinocchio ({build}) and C J_g disagree ({diff})")
-            row[f"jg_pin_{build}_ns"], row[f"jg_pin_{build}_min_ns"] = common.median(out["jg_1pass_ns"]), min(out["jg_1pass_ns"])
+            ts = [pin.time(reps) for _ in range(3 if quick else 7)]
+            pin.close()
+            row[f"jg_pin_{build}_ns"], row[f"jg_pin_{build}_min_ns"] = common.median(ts), min(ts)
             if callgrind.available() is None and pinocchio_cpp.BUILDS[build]["valgrind"]:
-                row[f"jg_pin_{build}_instructions"] = callgrind.count_pinocchio_jg(exe, inputs, 1, True)["per_call"]
+                try:
+                    row[f"jg_pin_{build}_instructions"] = callgrind.count_pinocchio_jg(exe, inputs, 1, True)["per_call"]
+                except subprocess.CalledProcessError:
+                    pass   # valgrind cannot run this build's code (pinocchio_cpp.NO_VALGRIND)
     return row
+
+
+def symbol_size(lib_path: Path, name: str) -> int | None:
+    """Bytes of machine code of function `name` in the library (nm --size), or None. The
+    CasADi body is a static function (<robot>_expr_f0) the exported one calls or inlines:
+    the larger of the two is reported."""
+    out = subprocess.run(["nm", "--size-sort", "-S", str(lib_path)], capture_output=True, text=True).stdout
+    sizes = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[2] in "tT":
+            sizes[parts[3]] = int(parts[1], 16)
+    if name not in sizes:
+        return None
+    body = max((v for k, v in sizes.items() if k.startswith(name.rsplit("_", 1)[0] + "_expr_f")), default=0)
+    return max(sizes[name], body)
 
 
 def plot(rows: list[dict], path: Path = PNG) -> Path | None:
@@ -138,7 +168,13 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
         if all(y is not None for y in ys):
             ax[1].plot(ns, [y / 1e3 for y in ys], style, label=label)
     ax[1].set(xlabel="joints n", ylabel="thousand instructions per call", title="Instructions (callgrind)")
-    ax[1].legend(fontsize=8)
+    ax[1].legend(fontsize=8, loc="upper left")
+    miss = [r.get("step_I1_misses") for r in rows]
+    if all(y is not None for y in miss):
+        ax1b = ax[1].twinx()
+        ax1b.plot(ns, miss, "r:", marker="x", label="L1i misses / step (right)")
+        ax1b.set_ylabel("L1i misses per step")
+        ax1b.legend(fontsize=8, loc="lower right")
     ax[2].plot(ns, [r["generate_total_s"] for r in rows], "o-", label="generate (double + float)")
     ax[2].plot(ns, [r["compile_expr_s"] for r in rows], "s-", label="compile expr.c -O2")
     ax2 = ax[2].twinx()
@@ -158,7 +194,7 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
     return path
 
 
-def run(ns=(3, 6, 9, 12), quick: bool = False, make_plot: bool = True) -> dict:
+def run(ns=(3, 6, 9, 12, 14, 16), quick: bool = False, make_plot: bool = True) -> dict:
     note = pinocchio_cpp.missing()
     pins = {} if note else {b: pinocchio_cpp.binary(b) for b in pinocchio_cpp.BUILDS}
     rows = [one(n, quick, pins) for n in ns]
@@ -171,7 +207,7 @@ def run(ns=(3, 6, 9, 12), quick: bool = False, make_plot: bool = True) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n", type=int, nargs="+", default=[3, 6, 9, 12])
+    ap.add_argument("--n", type=int, nargs="+", default=[3, 6, 9, 12, 14, 16])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-plot", action="store_true")
     a = ap.parse_args(argv)

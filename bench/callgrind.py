@@ -60,9 +60,9 @@ def _inclusive(outfile: Path) -> dict[str, int]:
     return out
 
 
-def run_callgrind(cmd: list[str], toggle: str, outfile: Path) -> tuple[int, str]:
+def run_callgrind(cmd: list[str], toggle: str, outfile: Path, extra=()) -> tuple[int, str]:
     full = ["valgrind", "--tool=callgrind", f"--toggle-collect={toggle}",
-            f"--callgrind-out-file={outfile}", *cmd]
+            f"--callgrind-out-file={outfile}", *extra, *cmd]
     # LD_BIND_NOW: resolve the shared library's symbols at load time, not in the counted calls
     p = subprocess.run(full, capture_output=True, text=True, check=True, env={**os.environ, "LD_BIND_NOW": "1"})
     return _collected(p.stderr), p.stdout
@@ -92,6 +92,35 @@ def count_step(lib: clib.BenchLib, sc, steps: int) -> dict:
                  if fn not in skip and not fn.startswith(("0x", "(", "__libc_start")) and v / total >= 0.02}
     return {"calls": calls, "restarts": info["restarts"], "instructions": total,
             "per_step": total / calls, "inclusive_per_step": breakdown}
+
+
+def summary_events(outfile: Path) -> dict[str, int]:
+    """The totals of a callgrind file: {event: count} from its `events:` and `summary:` lines."""
+    names, vals = [], []
+    for line in outfile.read_text().splitlines():
+        if line.startswith("events:"):
+            names = line.split()[1:]
+        elif line.startswith("summary:"):
+            vals = [int(x) for x in line.split()[1:]]
+    return dict(zip(names, vals))
+
+
+def cache_step(lib: clib.BenchLib, sc, steps: int) -> dict:
+    """symgen_planner_step under callgrind's cache simulator (--cache-sim=yes: the host's
+    L1 instruction and data caches as valgrind detects them): instruction fetches and L1
+    instruction-cache misses per step."""
+    exe = driver(lib)
+    init = lib.workdir / "planner_init.bin"
+    init.write_bytes(lib.planner(sc).init)
+    out = lib.workdir / "callgrind.step-cache.out"
+    subprocess.run(["valgrind", "--tool=callgrind", "--cache-sim=yes", "--toggle-collect=symgen_planner_step",
+                        f"--callgrind-out-file={out}", str(exe), "step", f"{lib.prefix}_model", str(init), str(steps)],
+                       capture_output=True, text=True, check=True, env={**os.environ, "LD_BIND_NOW": "1"})
+    ev = summary_events(out)
+    m = re.search(r"^desc: I1 cache:\s*(.+)$", out.read_text(), re.M)
+    cfg = m.group(1).strip() if m else "?"
+    return {"steps": steps, "Ir": ev.get("Ir", 0) / steps, "I1mr": ev.get("I1mr", 0) / steps,
+            "D1mr": (ev.get("D1mr", 0) + ev.get("D1mw", 0)) / steps, "I1_config": cfg}
 
 
 def count_jg(lib: clib.BenchLib, states: np.ndarray, reps: int) -> dict:
@@ -128,8 +157,11 @@ def count_pinocchio(robot, states: np.ndarray, reps: int) -> dict:
             out[build] = {"skipped": pinocchio_cpp.NO_VALGRIND}
             continue
         exe = pinocchio_cpp.binary(build)
-        out[build] = {"jg": count_pinocchio_jg(exe, inputs, reps, False),
-                      "jg_1pass": count_pinocchio_jg(exe, inputs, reps, True)}
+        try:
+            out[build] = {"jg": count_pinocchio_jg(exe, inputs, reps, False),
+                          "jg_1pass": count_pinocchio_jg(exe, inputs, reps, True)}
+        except subprocess.CalledProcessError:   # SIGILL on an instruction valgrind does not know
+            out[build] = {"skipped": pinocchio_cpp.NO_VALGRIND}
     return out
 
 

@@ -21,12 +21,13 @@ HARNESS = common.SRC / "bench_timing.c"
 _dp = ctypes.POINTER(ctypes.c_double)
 
 
-def build(gen_dir: Path, tag: str) -> "BenchLib":
+def build(gen_dir: Path, tag: str, cc: str | None = None) -> "BenchLib":
     """gen_dir's model + the runtime + the timing loops, by symgen.cbind.build (cached by
-    content in bench/build/cbind/); `tag` names the folder of the bench's own files."""
+    content in bench/build/cbind/); `tag` names the folder of the bench's own files; `cc`
+    another compiler (bench/flags_study.py: a wrapper adding flags)."""
     from symgen.cbind.build import build_library
 
-    path = build_library(gen_dir, extra_sources=[HARNESS], cache_dir=common.BUILD / "cbind")
+    path = build_library(gen_dir, extra_sources=[HARNESS], cache_dir=common.BUILD / "cbind", cc=cc)
     man = common.manifest(gen_dir)
     return BenchLib(path, man["robot"], int(man["n"]), common.BUILD / tag)
 

@@ -11,6 +11,7 @@ hash of its source and flags (a build takes a minute or two).
 """
 from __future__ import annotations
 
+import ctypes
 import hashlib
 import json
 import os
@@ -31,11 +32,12 @@ PIN_DEFINES = ["-DBOOST_MPL_LIMIT_LIST_SIZE=30", "-DBOOST_MPL_LIMIT_VECTOR_SIZE=
 BUILDS = {
     "library": {"flags": ["-O2", "-DPINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION"], "link_pinocchio": True,
                 "label": "library (libpinocchio_default), -O2", "valgrind": True},
-    # valgrind (3.19) stops with SIGILL on the AVX-512 code -march=native emits on this machine
+    # valgrind (3.19) stops with SIGILL on AVX-512 code, which -march=native emits on CPUs that
+    # have it (bench/callgrind.py then reports n/a); AVX2 code it runs
     "header_only": {"flags": ["-O3", "-march=native"], "link_pinocchio": False,
-                    "label": "header-only, -O3 -march=native", "valgrind": False},
+                    "label": "header-only, -O3 -march=native", "valgrind": True},
 }
-NO_VALGRIND = "valgrind cannot run its -march=native (AVX-512) code"
+NO_VALGRIND = "valgrind cannot run its -march=native code on this CPU (AVX-512)"
 STRONGEST = "header_only"
 
 
@@ -64,17 +66,21 @@ def missing() -> str | None:
     return None
 
 
-def binary(build: str) -> Path:
-    """The compiled program for `build` (a key of BUILDS), compiled when not cached."""
+def binary(build: str, shared: bool = False) -> Path:
+    """The compiled program for `build` (a key of BUILDS), compiled when not cached; with
+    `shared` the same code as a shared library with the C interface pinb_* (InProcess)."""
     why = missing()
     if why:
         raise RuntimeError(why)
     spec, p = BUILDS[build], prefix()
     flags = [*spec["flags"], "-DNDEBUG", "-std=c++17", *PIN_DEFINES]
+    if shared:
+        flags += ["-DPIN_BENCH_SHARED", "-fPIC", "-shared", "-fvisibility=hidden", "-fvisibility-inlines-hidden",
+                  "-Wl,-Bsymbolic"]
     # -march=native code belongs to this CPU: its model is part of the cache key
     cpu = [common.machine_cpu()] if "-march=native" in flags else []
     key = hashlib.sha256(SRC.read_bytes() + " ".join(flags + [str(p)] + cpu).encode()).hexdigest()[:12]
-    exe = common.BUILD / f"pinocchio_bench-{build}-{key}"
+    exe = common.BUILD / (f"libpinocchio_bench-{build}-{key}.so" if shared else f"pinocchio_bench-{build}-{key}")
     if not exe.exists():
         common.BUILD.mkdir(parents=True, exist_ok=True)
         lib = p / "lib"
@@ -110,3 +116,38 @@ def run(exe: Path, inputs: tuple[Path, Path], reps: int, batches: int) -> dict:
     for key in ("jg", "jg_1pass"):
         res[key] = [np.asarray(v).reshape(6, n, order="F") for v in res[key]]
     return res
+
+
+class InProcess:
+    """The shared-library build of `build` loaded into this process (ctypes), on the states
+    `states` (K rows quat, theta) of `robot`: timed beside the symgen C library, interleaved,
+    in one process (bench/bench_compare.py)."""
+
+    def __init__(self, build: str, robot, states: np.ndarray, stem: Path):
+        model_path, _ = write_inputs(robot, states, stem)
+        self.lib = lib = ctypes.CDLL(str(binary(build, shared=True)))
+        vp, dp = ctypes.c_void_p, ctypes.POINTER(ctypes.c_double)
+        lib.pinb_open.restype, lib.pinb_open.argtypes = vp, [ctypes.c_char_p, dp, ctypes.c_int, ctypes.c_int]
+        lib.pinb_jg.restype, lib.pinb_jg.argtypes = ctypes.c_int, [vp, ctypes.c_int, ctypes.c_int, dp]
+        lib.pinb_time.restype, lib.pinb_time.argtypes = ctypes.c_double, [vp, ctypes.c_int, ctypes.c_int]
+        lib.pinb_close.restype, lib.pinb_close.argtypes = None, [vp]
+        self.states = np.ascontiguousarray(states, dtype=float)
+        self.n, self.K = robot.n, self.states.shape[0]
+        self.h = lib.pinb_open(str(model_path).encode(), self.states.ctypes.data_as(dp), self.K, self.n)
+        if not self.h:
+            raise RuntimeError(f"pinb_open failed on {model_path}")
+
+    def jg(self, k: int, one_pass: bool = True) -> np.ndarray:
+        out = np.zeros(6 * self.n)
+        if self.lib.pinb_jg(self.h, int(one_pass), k, out.ctypes.data_as(ctypes.POINTER(ctypes.c_double))) != 0:
+            raise RuntimeError("pinb_jg failed")
+        return out.reshape(6, self.n, order="F")
+
+    def time(self, reps: int, one_pass: bool = True) -> float:
+        """ns per J_g over every state, reps times (loop in C++)."""
+        return self.lib.pinb_time(self.h, int(one_pass), reps)
+
+    def close(self):
+        if self.h:
+            self.lib.pinb_close(self.h)
+            self.h = None

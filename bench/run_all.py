@@ -22,11 +22,13 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+import arith_bound  # noqa: E402
 import bench_compare  # noqa: E402
 import bench_options  # noqa: E402
 import bench_scaling  # noqa: E402
 import callgrind  # noqa: E402
 import common  # noqa: E402
+import flags_study  # noqa: E402
 import pinocchio_cpp  # noqa: E402
 
 ROOT = common.ROOT
@@ -34,9 +36,20 @@ TARGET_MD = ROOT / "target" / "BENCHMARKS-target.md"
 NLP_JSON = common.BENCH / "nlp_times.json"
 OUT_MD = ROOT / "BENCHMARKS.md"
 
-GOAL_STEP_NS = 1000.0
+# issue 13's goals
+GOAL_STEP_NS = 350.0
 GOAL_PIN_RATIO = 3.0
-GOAL_GEN_S = {6: 10.0, 12: 60.0}
+# (n = 6 and 12: the earlier issues' goals, still tracked; n = 16: issue 13's)
+GOAL_GEN_S = {6: 10.0, 12: 60.0, 16: 10.0}
+GOAL_M4_INSTR = 5000
+# "Cortex-M7 double: same ratio": the M4 aim over the M4 count of the issue's table (8,938),
+# applied to the M7 count of the same table (9,150)
+ISSUE_M4, ISSUE_M7 = 8938, 9150
+GOAL_M7_INSTR = GOAL_M4_INSTR * ISSUE_M7 / ISSUE_M4
+# "linear, no cliff": ns per instruction of the step at every n within this factor of the
+# smallest n's
+GOAL_CLIFF = 1.5
+SCALING_NS = (3, 6, 9, 12, 14, 16)
 
 ENGINE_LABELS = {
     "c": "generated C / C runtime (the package's build, -O2), loop in C",
@@ -219,7 +232,8 @@ def section_scaling(sc: dict) -> list[str]:
     hdr = ["n", "generate double + float (s)", "expr.c (KB / lines)", "compile expr.c (s)",
            "CasADi ops (step)", "C J_g", "C terms", "C step", "Pinocchio J_g (library)",
            "Pinocchio J_g (header-only)", "instr / step", "of which expr", "instr / J_g (C)",
-           "instr / J_g (Pinocchio library)", "instr / J_g (Pinocchio header-only)"]
+           "instr / J_g (Pinocchio library)", "instr / J_g (Pinocchio header-only)",
+           "expr x86 code (KB)", "L1i misses / step", "step ns / 1k instr (min)"]
     body = []
     for r in rows:
         body.append([r["n"], f"{r['generate_double_s']:.2f} + {r['generate_float_s']:.2f}",
@@ -228,9 +242,15 @@ def section_scaling(sc: dict) -> list[str]:
                      _mm(r, "step_c"), _mm(r, "jg_pin_library"), _mm(r, "jg_pin_header_only")]
                     + [_g(r.get(k) and round(r[k])) for k in
                        ("step_instructions", "step_expr_instructions", "jg_c_instructions",
-                        "jg_pin_library_instructions", "jg_pin_header_only_instructions")])
+                        "jg_pin_library_instructions", "jg_pin_header_only_instructions")]
+                    + [f"{r['expr_text_bytes'] / 1024:.0f}" if r.get("expr_text_bytes") else "n/a",
+                       _g(r.get("step_I1_misses") and round(r["step_I1_misses"])),
+                       f"{1000 * r['step_c_min_ns'] / r['step_instructions']:.0f}" if r.get("step_instructions") else "n/a"])
     L += _table(hdr, body) + ["", "Times: median (minimum) of the samples; the minimum is the better "
-                              "estimate of the intrinsic cost when the machine is busy.", ""]
+                              "estimate of the intrinsic cost when the machine is busy. L1i misses: "
+                              "callgrind --cache-sim=yes over 200 steps (simulated I1: "
+                              f"{rows[0].get('I1_config', '?')}); expr x86 code: nm size of the "
+                              "expression function in the package's -O2 build.", ""]
     if sc.get("plot"):
         L += [f"![cost against n]({sc['plot']})", ""]
     return L
@@ -258,38 +278,152 @@ def section_options(opts: list[dict]) -> list[str]:
     return L
 
 
-def section_goals(c: dict, cg: dict, sc: dict) -> list[str]:
+def _cliff(rows: list[dict]) -> float | None:
+    """Largest ratio of (step ns per step instruction) at some n to that at the smallest n."""
+    pts = [(r["n"], r["step_c_min_ns"] / r["step_instructions"]) for r in rows
+           if r.get("step_c_min_ns") and r.get("step_instructions")]
+    if len(pts) < 2:
+        return None
+    pts.sort()
+    return max(v for _, v in pts) / pts[0][1]
+
+
+def section_goals(c: dict, cg: dict, sc: dict, fl: dict) -> list[str]:
     m, lo = c["median_ns"], {k: v[0] for k, v in c["range_ns"].items()}
     step = m.get("step/c")
-    L = ["## Goals", ""]
-    rows = [["one full planner step <= 1 us (paper robot, C, median; minimum in brackets)",
-             f"{common.fmt_ns(step)} ({common.fmt_ns(lo.get('step/c'))})",
-             _ok(None if step is None else step <= GOAL_STEP_NS)]]
-    for key, what in ((STRONGEST_PIN, "the strongest Pinocchio J_g build (header-only, -O3 -march=native, 1 pass)"),
-                      (LIBRARY_PIN, "Pinocchio's J_g, library build, 2 passes (the reference's formulation)")):
-        ratio = m[key] / step if (key in m and step) else None
-        rmin = lo[key] / lo["step/c"] if ratio is not None else None
-        rows.append([f"C step >= 3x faster than {what}, wall time (ratio of medians; of minima in brackets)",
-                     "n/a" if ratio is None else f"{ratio:.2f}x ({rmin:.2f}x)",
-                     _ok(None if ratio is None else ratio >= GOAL_PIN_RATIO)])
-    for build, spec in pinocchio_cpp.BUILDS.items():
-        pj = cg.get("jg_pinocchio", {}).get(build, {})
-        if "per_step" in cg.get("step_c", {}) and "jg_1pass" in pj:
-            r2 = pj["jg_1pass"]["per_call"] / cg["step_c"]["per_step"]
-            rows.append([f"the same in instructions, Pinocchio {spec['label']}, 1 pass", f"{r2:.2f}x",
-                         _ok(r2 >= GOAL_PIN_RATIO)])
-        elif "skipped" in pj:
-            rows.append([f"the same in instructions, Pinocchio {spec['label']}", "n/a", pj["skipped"]])
+    L = ["## Goals (issue 13)", "",
+         "Ratios are measured side by side in one process (the Pinocchio builds are loaded into "
+         "the Python process beside the C library and timed in the same rounds); the paired "
+         "ratio is the median over rounds of (Pinocchio J_g median / C step median) within the "
+         "round.", ""]
+    rows = []
+    ps = c.get("paired_strongest")
+    if ps:
+        rows.append(["one full planner step vs the strongest Pinocchio J_g build alone (header-only, "
+                     "-O3 -march=native, 1 pass) >= 3x faster, paired ratio (ratio of minima in brackets)",
+                     f"{ps['pin_over_step_median']:.2f}x ({lo[STRONGEST_PIN] / lo['step/c']:.2f}x)",
+                     _ok(ps["pin_over_step_median"] >= GOAL_PIN_RATIO)])
+    else:
+        rows.append(["one full planner step vs the strongest Pinocchio J_g build >= 3x faster", "n/a",
+                     "Pinocchio not built"])
+    rows.append([f"one step on the bench machine <= {GOAL_STEP_NS / 1000:.2f} us (paper-4.1, C, the package's "
+                 "build; median, minimum in brackets)",
+                 f"{common.fmt_ns(step)} ({common.fmt_ns(lo.get('step/c'))})",
+                 _ok(None if step is None else step <= GOAL_STEP_NS)])
+    tg = fl.get("targets", {}).get("O2", {})
+    for t, goal, what in (("m4", GOAL_M4_INSTR, "Cortex-M4F float, instructions per step (QEMU count, mean)"),
+                          ("m7", GOAL_M7_INSTR, "Cortex-M7 double, instructions per step (same ratio: "
+                           f"{GOAL_M4_INSTR:,} x {ISSUE_M7:,} / {ISSUE_M4:,})")):
+        v = tg.get(t, {}).get("instructions_step_mean")
+        rows.append([f"{what} <= {goal:,.0f}, the target build (-O2)", _g(v and round(v)),
+                     _ok(None if v is None else v <= goal)])
+    cl = _cliff(sc["rows"])
+    nmax = max(r["n"] for r in sc["rows"])
+    rows.append([f"cost per step linear in n up to {nmax}, no cliff: step ns per step instruction within "
+                 f"{GOAL_CLIFF}x of the smallest n's (minima; section 3)",
+                 "n/a" if cl is None else f"{cl:.2f}x", _ok(None if cl is None else cl <= GOAL_CLIFF)])
+    for n, lim in GOAL_GEN_S.items():
+        r = next((r for r in sc["rows"] if r["n"] == n), None)
+        if r is None and n != max(GOAL_GEN_S):
+            continue
+        rows.append([f"`make generate` (double + float) <= {lim:.0f} s for n = {n}",
+                     f"{r['generate_total_s']:.1f} s" if r else "n/a (not run)",
+                     _ok(r["generate_total_s"] <= lim) if r else "n/a"])
     for key, what in ((STRONGEST_PIN, "strongest Pinocchio J_g"), (LIBRARY_PIN, "Pinocchio J_g, library, 2 passes")):
         if key in m:
             rows.append([f"(for reference) C J_g vs {what}",
                          f"{m[key] / m['jg/c']:.2f}x faster ({lo[key] / lo['jg/c']:.2f}x)", ""])
-    for n, lim in GOAL_GEN_S.items():
-        r = next((r for r in sc["rows"] if r["n"] == n), None)
-        if r:
-            rows.append([f"`make generate` (double + float) <= {lim:.0f} s for n = {n}",
-                         f"{r['generate_total_s']:.1f} s", _ok(r["generate_total_s"] <= lim)])
+    if LIBRARY_PIN in m and step:
+        rows.append(["(for reference) C step vs Pinocchio J_g, library, 2 passes (the reference's formulation)",
+                     f"{m[LIBRARY_PIN] / step:.2f}x", ""])
+    for build, spec in pinocchio_cpp.BUILDS.items():
+        pj = cg.get("jg_pinocchio", {}).get(build, {})
+        if "per_step" in cg.get("step_c", {}) and "jg_1pass" in pj:
+            r2 = pj["jg_1pass"]["per_call"] / cg["step_c"]["per_step"]
+            rows.append([f"(for reference) in instructions: Pinocchio J_g {spec['label']}, 1 pass / C step",
+                         f"{r2:.2f}x", ""])
     return L + _table(["goal", "measured", ""], rows) + [""]
+
+
+def section_bound(ab: dict, c: dict) -> list[str]:
+    """The arithmetic lower bound of each part against its measured time."""
+    L = ["## Arithmetic lower bound", "",
+         "bound = a part's floating-point operations / the machine's scalar FP throughput "
+         "(`bench/arith_bound.py`). Operations are counted, not estimated: the runtime, the "
+         "generated model and the bench drivers linked statically with the package's flags "
+         "(-O2 -std=c99 -ffp-contract=off), `callgrind --dump-instr=yes --toggle-collect=FUNC` "
+         "for how often each instruction ran (libm's included), objdump for which are FP "
+         "arithmetic (add/sub/mul/min/max, FMA, div, sqrt; moves, sign flips, compares and "
+         "conversions are not counted). Throughput is measured on this machine by "
+         "bench/src/fp_throughput.c (independent dependency chains, so it is throughput, not "
+         "latency; best of several runs). bound = max(N_am t_am, N_div t_div + N_sqrt t_sqrt): "
+         "the adders/multipliers and the divider work in parallel.", ""]
+    if "skipped" in ab:
+        return L + [f"Skipped: {ab['skipped']}", ""]
+    tp = ab["throughput"]
+    L += [f"Measured throughput: t_am = {tp['t_am_ns']:.3f} ns per scalar add or multiply "
+          f"({tp['am_per_ns']:.1f} per ns), t_div = {tp['t_div_ns']:.2f} ns per division, "
+          f"t_sqrt = {tp['t_sqrt_ns']:.2f} ns per square root.", ""]
+    m, lo = c["median_ns"], {k: v[0] for k, v in c["range_ns"].items()}
+    measured = {"step": "step/c", "J_g": "jg/c"}
+    rows = []
+    for name, p in ab["parts"].items():
+        key = measured.get(name)
+        t = m.get(key) if key else None
+        rows.append([name, f"{p['instructions']:,.0f}", f"{p['am']:,.0f}", f"{p['fma']:,.0f}",
+                     f"{p['div']:,.0f}", f"{p['sqrt']:,.0f}", common.fmt_ns(p["bound_ns"]),
+                     common.fmt_ns(t) if t else "", f"{t / p['bound_ns']:.1f}x ({lo[key] / p['bound_ns']:.1f}x)"
+                     if t else ""])
+    L += _table(["part", "x86 instructions", "add/sub/mul/min/max", "FMA", "div", "sqrt", "bound",
+                 "measured (median)", "measured / bound (minimum)"], rows)
+    L += ["", f"Operation counts per call over {ab['steps']} steps of {ab['scenario']} (the step and its "
+          "parts) and 64 J_g calls at random states. The FMA instructions are glibc's "
+          "`__sincos_fma` (its FMA variant, chosen at run time), not the package's code "
+          "(-ffp-contract=off).", ""]
+    return L
+
+
+def section_flags(fl: dict) -> list[str]:
+    L = ["## Compiler flags", "",
+         "`bench/flags_study.py`: the same code under other flags, checked against the tolerance "
+         "contract before its speed counts; docs/firmware-flags.md draws the conclusions.", ""]
+    h = fl.get("host")
+    if h:
+        base = h["variants"]["O2"]
+        rows = []
+        for name, v in h["variants"].items():
+            ct = v["contract"]
+            rows.append([name, f"`{v['flags']}`", common.fmt_ns(v["step_ns_median"]),
+                         common.fmt_ns(v["step_ns_min"]),
+                         f"{100 * (v['step_ns_min'] / base['step_ns_min'] - 1):+.0f}%",
+                         _g(v.get("instructions_per_step") and round(v["instructions_per_step"])),
+                         v["fma_instructions_in_library"],
+                         f"{ct['worst_ratio']:.2f} ({'yes' if ct['within_contract'] else 'NO'})"])
+        L += [f"### Host (x86-64, {fl['machine']['cpu']}, {fl['machine']['cc']})", "",
+              f"One process, the variants interleaved over {h['rounds']} rounds along {h['scenario']}; "
+              "contract: the five paper scenarios against the numpy reference planner as "
+              "tests/planner/test_planner_reference.py (statuses equal, worst ratio <= K_TOL = 64).", ""]
+        L += _table(["variant", "flags", "step median", "step min", "min vs O2", "instructions / step",
+                     "FMA instructions in the library", "worst ratio (within contract)"], rows) + [""]
+    tg = fl.get("targets")
+    if tg:
+        rows = []
+        for name, v in tg.items():
+            for t in ("m4", "m7"):
+                x = v.get(t, {})
+                unfit = [k for k, sc in x.get("scenarios", {}).items() if not sc["fit"]]
+                rows.append([name, t.upper(), f"`{v['opt']}`", _g(x.get("instructions_step_mean") and round(x["instructions_step_mean"])),
+                             _g(x.get("instructions_step_max")), _g(x.get("footprint_text")),
+                             _g(x.get("stack_step_bytes")),
+                             {True: "yes", False: "NO", None: "n/a"}[x.get("pass")]
+                             + (f" (not fit for float, reported only: {', '.join(unfit)})" if unfit else "")])
+        L += [f"### Cortex-M4F float / Cortex-M7 double ({fl['machine']['arm_cc']}, QEMU)", "",
+              "`make -C target m4 m7 OPT=...` into bench/build/flags/, every variant compared by the "
+              "harness with the same host reference (-O2 -ffp-contract=off); pass = every scenario "
+              "fit for the precision within 4 cond(M_c) u with equal statuses (target/BENCHMARKS-target.md).", ""]
+        L += _table(["variant", "target", "OPT", "instructions / step (mean)", "max", "footprint text (B)",
+                     "stack / step measured (B)", "harness check passes"], rows) + [""]
+    return L
 
 
 def section_findings(c: dict, cg: dict, opts: list[dict]) -> list[str]:
@@ -374,13 +508,14 @@ def section_nlp() -> list[str]:
 def render(results: dict) -> str:
     mi = results["machine"]
     c, cg, sc, opts = results["compare"], results["callgrind"], results["scaling"], results["options"]
+    ab, fl = results.get("bound", {"skipped": "not run"}), results.get("flags", {})
     L = ["# symgen benchmarks", "",
          "Written by `bench/run_all.py` (`make bench`); do not edit by hand (the embedded-target "
          "and NLP sections are included from their own files). Speed is measured here, not "
          "asserted in tests.", "",
          "Regenerate: `.venv/bin/python bench/run_all.py` (or `make bench`); single parts: "
-         "`bench/bench_compare.py`, `bench/callgrind.py`, `bench/bench_scaling.py`, "
-         "`bench/bench_options.py [--random 12]`.", "",
+         "`bench/bench_compare.py`, `bench/arith_bound.py`, `bench/callgrind.py`, `bench/bench_scaling.py`, "
+         "`bench/bench_options.py [--random 12]`, `bench/flags_study.py`.", "",
          "## Machine", ""]
     L += _table(["", ""], [["CPU", mi["cpu"]], ["nproc", mi["nproc"]], ["kernel", mi["kernel"]],
                            ["C compiler", mi["cc"]], ["C++ compiler", mi["cxx"]], ["Python", mi["python"]],
@@ -392,9 +527,10 @@ def render(results: dict) -> str:
           "between runs (more when the load average is above the core count); the minima are the "
           "better estimate of the intrinsic cost on a busy machine; the callgrind counts are exact "
           "and repeatable.", ""]
-    L += section_goals(c, cg, sc)
+    L += section_goals(c, cg, sc, fl)
     L += section_findings(c, cg, opts)
-    L += section_compare(c) + section_callgrind(cg) + section_scaling(sc) + section_options(opts)
+    L += section_compare(c) + section_bound(ab, c) + section_callgrind(cg) + section_scaling(sc)
+    L += section_options(opts) + section_flags(fl)
     L += [CAMPAIGNS, EARLIER]
     L += section_target() + section_nlp()
     return "\n".join(L).rstrip("\n") + "\n"
@@ -410,7 +546,11 @@ def run(quick: bool = False, save=None) -> dict:
     save(res)
     res["callgrind"] = callgrind.run("paper-4.1", quick=quick)
     save(res)
-    res["scaling"] = bench_scaling.run((3, 6) if quick else (3, 6, 9, 12), quick=quick, make_plot=not quick)
+    res["bound"] = arith_bound.run("paper-4.1", quick=quick)
+    save(res)
+    res["scaling"] = bench_scaling.run((3, 6) if quick else SCALING_NS, quick=quick, make_plot=not quick)
+    save(res)
+    res["flags"] = flags_study.run(quick=quick)
     save(res)
     opts = [bench_options.run("xu2008", quick=quick)]
     if not quick:

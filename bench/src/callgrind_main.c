@@ -6,9 +6,17 @@
  * file written by bench/clib.py: int32 n, int32 sizeof(symgen_config_t), the config bytes,
  * theta0 (n reals), quat0 (4 reals); FUNC: a generated `<robot>_eval_Jg`; STATES: K rows of
  * quat(4) theta(n). Steps that end the path restart the planner (outside the counted
- * function). */
+ * function).
+ * Static build (bench/arith_bound.py: -static -no-pie, so that callgrind's instruction
+ * addresses are objdump's): -DBENCH_STATIC_HEADER='"xu2008_model.h"'
+ * -DBENCH_STATIC_SYMBOLS='X(xu2008_model) X(xu2008_eval_Jg)' names the symbols looked up,
+ * without dlsym. */
 #define _GNU_SOURCE
+#ifdef BENCH_STATIC_HEADER
+#include BENCH_STATIC_HEADER
+#else
 #include <dlfcn.h>
+#endif
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,7 +35,14 @@ static symgen_planner_t initial, work;
 
 static void *symbol(const char *name)
 {
+#ifdef BENCH_STATIC_SYMBOLS
+#define X(sym) if (strcmp(name, #sym) == 0) return (void *)(uintptr_t)&sym;
+    BENCH_STATIC_SYMBOLS
+#undef X
+    void *p = NULL;
+#else
     void *p = dlsym(RTLD_DEFAULT, name);
+#endif
     if (p == NULL) fprintf(stderr, "no symbol %s\n", name);
     return p;
 }

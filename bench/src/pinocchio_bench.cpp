@@ -11,6 +11,10 @@
 // bench/pinocchio_cpp.py compiles this file twice: against libpinocchio_default (-O2) and
 // header-only (-O3 -march=native), the strongest build.
 //
+// Also built as a shared library (-DPIN_BENCH_SHARED -fPIC -shared) that bench/ loads into
+// the Python process beside the symgen C library, so that both are timed in one process,
+// interleaved (bench/bench_compare.py): pinb_open / pinb_jg / pinb_time / pinb_close below.
+//
 // usage: pinocchio_bench MODEL.txt STATES.txt REPS BATCHES
 //   STATES.txt: K, then K rows quat (w x y z) theta (n)
 // prints one JSON object: {"n", "K", "jg": [K x 6n column-major], "jg_1pass": [...],
@@ -100,6 +104,65 @@ static double time_jg(JgFn fn, const pin::Model &model, pin::Data &data,
     return std::chrono::duration<double, std::nano>(t1 - t0).count() / (double(reps) * double(qs.size()));
 }
 
+// ---- the in-process interface (a C ABI for ctypes). The shared build hides every other
+// symbol (-fvisibility=hidden, -Bsymbolic): the Python process may already hold the pin
+// wheel's libpinocchio_default with the same inline templates built with other flags.
+#define PINB_API extern "C" __attribute__((visibility("default")))
+struct PinBench {
+    pin::Model model;
+    pin::Data data;
+    std::vector<Eigen::VectorXd> qs;
+    pin::FrameIndex fid;
+    int n;
+    Work w;
+    double sink;
+    PinBench(const pin::Model &m, std::vector<Eigen::VectorXd> q)
+        : model(m), data(m), qs(std::move(q)), fid(m.getFrameId("ee")), n(m.nv - 6), w(m.nv, m.nv - 6),
+          sink(0.0) {}
+};
+
+// states: K rows quat (w x y z) theta (n), as the states file; returns NULL on any error
+PINB_API void *pinb_open(const char *model_path, const double *states, int K, int n)
+{
+    try {
+        pin::Model model;
+        model.loadFromText(model_path);
+        if (!model.existFrame("ee") || model.nv - 6 != n || K < 1) return nullptr;
+        std::vector<Eigen::VectorXd> qs(K, Eigen::VectorXd::Zero(model.nq));
+        for (int k = 0; k < K; ++k) {
+            const double *s = states + long(k) * (4 + n);
+            const double r = 1.0 / std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2] + s[3] * s[3]);
+            qs[k](3) = s[1] * r; qs[k](4) = s[2] * r; qs[k](5) = s[3] * r; qs[k](6) = s[0] * r;
+            for (int i = 0; i < n; ++i) qs[k](7 + i) = s[4 + i];
+        }
+        return new PinBench(model, std::move(qs));
+    } catch (...) {
+        return nullptr;
+    }
+}
+
+PINB_API void pinb_close(void *h) { delete static_cast<PinBench *>(h); }
+
+// J_g at state k (6 x n column-major) of the formulation one_pass (1) or two passes (0)
+PINB_API int pinb_jg(void *h, int one_pass, int k, double *out)
+{
+    PinBench &b = *static_cast<PinBench *>(h);
+    if (k < 0 || k >= int(b.qs.size())) return 1;
+    (one_pass ? bench_pin_jg_1pass : bench_pin_jg)(b.model, b.data, b.qs[k], b.fid, b.n, b.w);
+    for (int j = 0; j < b.n; ++j)
+        for (int i = 0; i < 6; ++i) out[j * 6 + i] = b.w.Jg(i, j);
+    return 0;
+}
+
+// ns per J_g evaluation over every state, reps times (loop in C++)
+PINB_API double pinb_time(void *h, int one_pass, int reps)
+{
+    PinBench &b = *static_cast<PinBench *>(h);
+    return time_jg(one_pass ? bench_pin_jg_1pass : bench_pin_jg, b.model, b.data, b.qs, b.fid, b.n, b.w,
+                   reps, b.sink);
+}
+
+#ifndef PIN_BENCH_SHARED
 int main(int argc, char **argv)
 {
     if (argc != 5) {
@@ -150,3 +213,4 @@ int main(int argc, char **argv)
     std::printf(", \"calls_per_function\": %ld, \"sink\": %.3g}\n", long(K) * (1 + long(reps) * batches), sink);
     return 0;
 }
+#endif
