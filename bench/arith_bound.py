@@ -57,8 +57,9 @@ def classify(mnemonic: str) -> str | None:
     return "am" if m.group(1) in _AM else m.group(1)
 
 
-def throughput(reps: int = 5) -> dict:
-    """ns per scalar add/multiply, division and square root (best of `reps` runs)."""
+def throughput(reps: int = 40) -> dict:
+    """ns per scalar add/multiply, division and square root: the best of `reps` short runs
+    (a few ms each, so that some run is not preempted on a shared machine)."""
     so = common.BUILD / "fp_throughput.so"
     so.parent.mkdir(parents=True, exist_ok=True)
     subprocess.run([common.CC, *THROUGHPUT_FLAGS, str(THROUGHPUT_SRC), "-o", str(so), "-lm"], check=True,
@@ -68,11 +69,11 @@ def throughput(reps: int = 5) -> dict:
     lib.fp_addmul.restype, lib.fp_addmul.argtypes = d, [L, d, d]
     lib.fp_div.restype, lib.fp_div.argtypes = d, [L, d]
     lib.fp_sqrt.restype, lib.fp_sqrt.argtypes = d, [L, d]
-    am = min(lib.fp_addmul(20_000_000, 0.999999, 1e-7) for _ in range(reps))
-    div = min(lib.fp_div(4_000_000, 1.0000001) for _ in range(reps))
-    sq = min(lib.fp_sqrt(4_000_000, 0.5) for _ in range(reps))
+    am = min(lib.fp_addmul(1_000_000, 0.999999, 1e-7) for _ in range(reps))
+    div = min(lib.fp_div(300_000, 1.0000001) for _ in range(reps))
+    sq = min(lib.fp_sqrt(200_000, 0.5) for _ in range(reps))
     return {"t_am_ns": am, "t_div_ns": div, "t_sqrt_ns": sq, "am_per_ns": 1.0 / am,
-            "how": "bench/src/fp_throughput.c, -O2 -fno-tree-vectorize, best of %d" % reps}
+            "how": "bench/src/fp_throughput.c, -O2 -fno-tree-vectorize, best of %d short runs" % reps}
 
 
 def static_driver(gen_dir: Path, prefix: str) -> Path:
@@ -125,6 +126,32 @@ def instruction_counts(outfile: Path) -> dict[int, int]:
     return counts
 
 
+_TRIG = re.compile(r"^cfn=(?:__)?(sin|cos|sincos)f?(?:_\w+)?$")
+
+
+def trig_calls(outfile: Path) -> int:
+    """Calls of libm's sin / cos / sincos (any variant) recorded in a callgrind file."""
+    total, pending = 0, False
+    for line in outfile.read_text().splitlines():
+        if line.startswith("cfn="):
+            pending = bool(_TRIG.match(line))
+        elif line.startswith("calls=") and pending:
+            total += int(line.split("=", 1)[1].split()[0])
+            pending = False
+    return total
+
+
+def source_trig_calls(expr_c: Path, symbol: str) -> dict:
+    """sin( and cos( calls in the C source of the CasADi body that `symbol` runs."""
+    text = expr_c.read_text()
+    m = re.search(r"^CASADI_SYMBOL_EXPORT int " + re.escape(symbol) + r"\(.*?\n\s*return (casadi_f\d+)\(", text, re.M | re.S)
+    body = ""
+    if m:
+        b = re.search(r"^static int " + m.group(1) + r"\(.*?^\}", text, re.M | re.S)
+        body = b.group(0) if b else ""
+    return {"sin": len(re.findall(r"\bsinf?\(", body)), "cos": len(re.findall(r"\bcosf?\(", body))}
+
+
 def count(exe: Path, args: list[str], toggle: str, calls: int, asm: dict[int, str]) -> dict:
     out = exe.parent / f"callgrind.{toggle}.out"
     cmd = ["valgrind", "--tool=callgrind", "--dump-instr=yes", "--dump-line=no", "--compress-pos=no", "--compress-strings=no",
@@ -140,6 +167,7 @@ def count(exe: Path, args: list[str], toggle: str, calls: int, asm: dict[int, st
         k = classify(mn)
         if k:
             tot[k] += c
+    tot["trig_calls"] = trig_calls(out)
     return {k: v / calls for k, v in tot.items()}
 
 
@@ -173,10 +201,15 @@ def run(scenario: str = "paper-4.1", quick: bool = False) -> dict:
     reps = 1 if quick else 4
     parts["J_g"] = count(exe, ["jg", f"{prefix}_eval_Jg", str(spath), "16", str(reps), str(robot.n)],
                          f"{prefix}_eval_Jg", 16 * reps, asm)
-    tp = throughput(2 if quick else 7)
+    expr_calls = steps + 1   # symgen_planner_init evaluates the model once too
+    e = parts["expression code (inside the step)"]
+    e.update({k: v * steps / expr_calls for k, v in e.items()})   # per evaluation
+    trig_src = source_trig_calls(gen / f"{prefix}_expr.c", f"{prefix}_step")
+    tp = throughput(10 if quick else 40)
     for p in parts.values():
         p["bound_ns"] = bound_ns(p, tp)
-    return {"robot": robot.name, "scenario": sc.name, "steps": steps, "throughput": tp, "parts": parts}
+    return {"robot": robot.name, "n": robot.n, "scenario": sc.name, "steps": steps, "throughput": tp,
+            "parts": parts, "expr_source_trig": trig_src}
 
 
 def main(argv=None) -> int:

@@ -52,7 +52,8 @@ def planner_scenario(robot_toml: Path, n: int, seed: int = SEED):
     return load_scenario(path)
 
 
-def one(n: int, quick: bool, pins: dict) -> dict:
+def prepare(n: int, quick: bool) -> tuple[dict, dict]:
+    """Generate (timed), build and initialise one random robot of n joints: (row, context)."""
     from symgen.random_robot import random_robot_file, robot_to_toml
 
     robot = random_robot_file(n, SEED)
@@ -75,21 +76,29 @@ def one(n: int, quick: bool, pins: dict) -> dict:
         common.generate(toml, gen, "double", functions="Jg")
     lib = clib.build(gen, f"scaling-{robot.name}")
     states = common.random_states(robot, 8 if quick else 64)
-    reps = 2 if quick else max(1, 4000 // states.shape[0])
-    jg = [lib.time("jg", states, reps) for _ in range(3 if quick else 9)]
-    terms = [lib.time("terms", states, reps) for _ in range(3 if quick else 9)]
-    row["jg_c_ns"], row["jg_c_min_ns"] = common.median(jg), min(jg)
-    row["terms_c_ns"], row["terms_c_min_ns"] = common.median(terms), min(terms)
     sc = planner_scenario(toml, n)
-    planner = lib.planner(sc)
-    steps = 50 if quick else sc.steps
-    samples, restarts = [], 0
-    for _ in range(3 if quick else 9):
-        ns, r = lib.time_steps(planner, steps)
-        samples.append(ns)
-        restarts += r
-    row["step_c_ns"], row["step_c_min_ns"] = common.median(samples), min(samples)
-    row["step_restarts"] = restarts
+    ctx = {"lib": lib, "states": states, "reps": 2 if quick else max(1, 4000 // states.shape[0]), "sc": sc,
+           "planner": lib.planner(sc), "steps": 50 if quick else sc.steps, "robot": robot, "toml": toml,
+           "samples": {"jg_c": [], "terms_c": [], "step_c": []}, "restarts": 0}
+    return row, ctx
+
+
+def time_round(ctx: dict) -> None:
+    """One sample of each C timing of one robot (run() interleaves the robots)."""
+    lib, st, reps, smp = ctx["lib"], ctx["states"], ctx["reps"], ctx["samples"]
+    smp["jg_c"].append(lib.time("jg", st, reps))
+    smp["terms_c"].append(lib.time("terms", st, reps))
+    ns, r = lib.time_steps(ctx["planner"], ctx["steps"])
+    smp["step_c"].append(ns)
+    ctx["restarts"] += r
+
+
+def finish(row: dict, ctx: dict, quick: bool, pins: dict) -> dict:
+    """The timings' statistics, then the counts (callgrind, cache simulation) and Pinocchio."""
+    lib, states, reps, sc, robot, n = ctx["lib"], ctx["states"], ctx["reps"], ctx["sc"], ctx["robot"], row["n"]
+    for key, v in ctx["samples"].items():
+        row[f"{key}_ns"], row[f"{key}_min_ns"] = common.median(v), min(v)
+    row["step_restarts"] = ctx["restarts"]
     row["expr_text_bytes"] = symbol_size(lib.path, f"{robot.name}_step")
     if callgrind.available() is None:
         cg = callgrind.count_step(lib, sc, 20 if quick else 200)
@@ -197,7 +206,13 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
 def run(ns=(3, 6, 9, 12, 14, 16), quick: bool = False, make_plot: bool = True) -> dict:
     note = pinocchio_cpp.missing()
     pins = {} if note else {b: pinocchio_cpp.binary(b) for b in pinocchio_cpp.BUILDS}
-    rows = [one(n, quick, pins) for n in ns]
+    prepared = [prepare(n, quick) for n in ns]
+    # the C timings of all robots interleaved, round by round, in this one process: a slow
+    # moment of the shared machine then hits every n alike, not one n's whole sample
+    for _ in range(3 if quick else 9):
+        for _row, ctx in prepared:
+            time_round(ctx)
+    rows = [finish(row, ctx, quick, pins) for row, ctx in prepared]
     res = {"rows": rows, "seed": SEED, "notes": [note] if note else []}
     if make_plot and not quick:
         p = plot(rows)

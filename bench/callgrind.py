@@ -71,7 +71,7 @@ def run_callgrind(cmd: list[str], toggle: str, outfile: Path, extra=()) -> tuple
 def driver(lib: clib.BenchLib) -> Path:
     """bench/src/callgrind_main.c linked with the bench library `lib`."""
     exe = lib.workdir / "callgrind_main"
-    subprocess.run([common.CC, *common.CFLAGS, f"-I{RUNTIME_INCLUDE}", "-o", str(exe),
+    subprocess.run([common.CC, *common.CFLAGS, *[f"-D{d}" for d in lib.defines], f"-I{RUNTIME_INCLUDE}", "-o", str(exe),
                     str(common.SRC / "callgrind_main.c"), str(lib.path), f"-Wl,-rpath,{lib.path.parent}",
                     "-ldl", "-lm"], check=True, capture_output=True, text=True)
     return exe

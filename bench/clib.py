@@ -19,6 +19,7 @@ import common
 
 HARNESS = common.SRC / "bench_timing.c"
 _dp = ctypes.POINTER(ctypes.c_double)
+DEFAULT_MAX_N = 12   # symgen.h's default SYMGEN_MAX_N
 
 
 def build(gen_dir: Path, tag: str, cc: str | None = None) -> "BenchLib":
@@ -27,9 +28,14 @@ def build(gen_dir: Path, tag: str, cc: str | None = None) -> "BenchLib":
     another compiler (bench/flags_study.py: a wrapper adding flags)."""
     from symgen.cbind.build import build_library
 
-    path = build_library(gen_dir, extra_sources=[HARNESS], cache_dir=common.BUILD / "cbind", cc=cc)
     man = common.manifest(gen_dir)
-    return BenchLib(path, man["robot"], int(man["n"]), common.BUILD / tag)
+    # above the runtime's default bound the generated build files set SYMGEN_MAX_N = n
+    # (symgen.codegen.generator.runtime_max_n): the same here
+    defines = [f"SYMGEN_MAX_N={man['n']}"] if int(man["n"]) > DEFAULT_MAX_N else []
+    path = build_library(gen_dir, extra_sources=[HARNESS], cache_dir=common.BUILD / "cbind", cc=cc, defines=defines)
+    lib = BenchLib(path, man["robot"], int(man["n"]), common.BUILD / tag)
+    lib.defines = defines
+    return lib
 
 
 @dataclass
@@ -54,6 +60,7 @@ class BenchLib:
         from symgen.cbind.library import load
 
         self.path, self.prefix, self.n, self.workdir = Path(path), prefix, n, Path(workdir)
+        self.defines: list[str] = []   # the -D the library was built with (build())
         self.workdir.mkdir(parents=True, exist_ok=True)
         self.c = load(self.path)          # the binding's view of the library
         self.lib = lib = self.c.dll
