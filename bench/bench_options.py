@@ -5,7 +5,10 @@ of symgen.model, generated with CasADi's CodeGenerator, double, as codegen does)
 - baseline: the `step` Function as symgen builds it (Hs, H, Jg, Jlm_w, p_e, R_e, r_0; with
   the Function option {"cse": True});
 - no_cse: the same outputs without that option;
-- cse_outputs: `casadi.cse` applied to the outputs before building the Function.
+- cse_outputs: `casadi.cse` applied to the outputs before building the Function;
+- with --more (issue 13; run_all uses it): no_live_variables (Function option live_variables
+  False), avoid_stack and max_declarations_per_line_1 (CodeGenerator options), compiled_Os
+  (the baseline's C compiled with -Os: the code-size lever of the compiler, for comparison).
 
 For each: CasADi instruction count, C size, compile time (-O2), ns per evaluation (timing
 loop in C) and, when valgrind is there, x86 instructions per evaluation; outputs are checked
@@ -33,7 +36,8 @@ import common  # noqa: E402
 STEP = ["Hs", "H", "Jg", "Jlm_w", "p_e", "R_e", "r_0"]
 
 
-def variants(model) -> dict[str, ca.Function]:
+def variants(model, more: bool = False) -> dict[str, ca.Function]:
+    """baseline, no_cse, cse_outputs; with `more` also the options of issue 13 (CODEGEN)."""
     from symgen.model import STEP_OUTPUTS, function
 
     if STEP_OUTPUTS != STEP:
@@ -41,14 +45,27 @@ def variants(model) -> dict[str, ca.Function]:
     ex = model.expr
     args = [ex.quat, ex.theta]
     outs = [ca.densify(ex.values[o]) for o in STEP]
-    return {
+    out = {
         "baseline": function(ex, "step", STEP, symbol="bopt_step"),   # symgen.model's own builder
         "no_cse": ca.Function("bopt_step", args, outs, ["quat", "theta"], STEP),
         "cse_outputs": ca.Function("bopt_step", args, ca.cse(outs), ["quat", "theta"], STEP),
+        # the baseline Function with other CasADi (or compiler) options: CODEGEN below
+        "no_live_variables": ca.Function("bopt_step", args, outs, ["quat", "theta"], STEP,
+                                         {"cse": True, "live_variables": False}),
+        "avoid_stack": function(ex, "step", STEP, symbol="bopt_step"),
+        "max_declarations_per_line_1": function(ex, "step", STEP, symbol="bopt_step"),
+        "compiled_Os": function(ex, "step", STEP, symbol="bopt_step"),
     }
+    return out if more else {k: out[k] for k in ("baseline", "no_cse", "cse_outputs")}
 
 
-def _harness(n: int) -> str:
+# variant -> (extra CodeGenerator options, compiler flags instead of common.CFLAGS)
+CODEGEN = {"avoid_stack": ({"avoid_stack": True}, None),
+           "max_declarations_per_line_1": ({"max_declarations_per_line": 1}, None),
+           "compiled_Os": ({}, ["-Os", "-std=c99"])}
+
+
+def _harness(n: int, sz_w: int = 0, sz_iw: int = 0) -> str:
     """C around bopt_step: bench_eval (outputs packed Hs H Jg Jlm_w p_e R_e r_0), bench_time
     (ns per evaluation over K states, reps times) and bench_callgrind (each state once through
     bench_eval1, the function callgrind counts)."""
@@ -57,10 +74,12 @@ def _harness(n: int) -> str:
     L = ["#define _POSIX_C_SOURCE 199309L", "#include <time.h>", '#include "variant.h"',
          "typedef double real;", "int bench_eval1(const real *quat, const real *theta);"]
     L += [f"static real b_{o}[{sizes[o]}];" for o in STEP]
+    L += [f"static real b_w[{max(1, sz_w)}];", f"static int b_iw[{max(1, sz_iw)}];"]
     L += ["int bench_eval1(const real *quat, const real *theta) {",
           "    const real *arg[2]; real *res[7];", "    arg[0] = quat; arg[1] = theta;"]
     L += [f"    res[{i}] = b_{o};" for i, o in enumerate(STEP)]
-    L += ["    return bopt_step(arg, res, 0, 0, 0); }",
+    # the work arrays the Function asks for (avoid_stack puts its variables in w)
+    L += ["    return bopt_step(arg, res, b_iw, b_w, 0); }",
           "int bench_eval(const real *quat, const real *theta, real *out) {",
           "    int k = 0, i, rc = bench_eval1(quat, theta);"]
     L += [f"    for (i = 0; i < {sizes[o]}; ++i) out[k++] = b_{o}[i];" for o in STEP]
@@ -79,21 +98,28 @@ def _harness(n: int) -> str:
 def build_variant(name: str, f: ca.Function, n: int, tag: str) -> dict:
     out = common.BUILD / f"options-{tag}" / name
     out.mkdir(parents=True, exist_ok=True)
-    cg = ca.CodeGenerator("variant.c", {"with_header": True, "casadi_real": "double", "casadi_int": "int"})
+    cg_opts, cflags = CODEGEN.get(name, ({}, None))
+    cflags = cflags or common.CFLAGS
+    from symgen.codegen.casadi_options import codegen_options
+
+    cg = ca.CodeGenerator("variant.c", {**codegen_options("double"), **cg_opts})   # symgen's options + the variant's
     cg.add(f)
     cg.generate(str(out) + "/")
-    (out / "harness.c").write_text(_harness(n))
+    (out / "harness.c").write_text(_harness(n, int(f.sz_w()), int(f.sz_iw())))
     # CasADi's output and its harness alone (no runtime, no generated model: nothing of the package)
     path = out / "libvariant.so"
-    subprocess.run([common.CC, *common.CFLAGS, "-fPIC", "-shared", str(out / "variant.c"), str(out / "harness.c"),
+    subprocess.run([common.CC, *cflags, "-fPIC", "-shared", str(out / "variant.c"), str(out / "harness.c"),
                     f"-I{out}", "-o", str(path), "-lm"], check=True, capture_output=True, text=True)
+    nm = subprocess.run(["nm", "-S", str(path)], capture_output=True, text=True).stdout
+    code = max((int(f[1], 16) for f in (l.split() for l in nm.splitlines())
+                if len(f) == 4 and f[2] in "tT" and (f[3] == "bopt_step" or f[3].startswith("variant_f"))), default=None)
     lib = ctypes.CDLL(str(path))
     dp = ctypes.POINTER(ctypes.c_double)
     lib.bench_time.restype = ctypes.c_double
     lib.bench_time.argtypes = [dp, ctypes.c_int, ctypes.c_int]
     lib.bench_eval.argtypes = [dp, dp, dp]
     return {"lib": lib, "path": path, "dir": out,
-            "compile_s": common.compile_seconds(out / "variant.c", [out]),
+            "compile_s": common.compile_seconds(out / "variant.c", [out], cflags), "x86_code_bytes": code,
             "c_bytes": (out / "variant.c").stat().st_size,
             "casadi_instructions": int(f.n_instructions())}
 
@@ -112,7 +138,8 @@ def _instructions(v: dict, states: np.ndarray) -> float | None:
     return total / states.shape[0]
 
 
-def run(robot_name: str | None = "xu2008", random_n: int | None = None, quick: bool = False) -> dict:
+def run(robot_name: str | None = "xu2008", random_n: int | None = None, quick: bool = False,
+        more: bool = False) -> dict:
     from symgen.model import build
     from symgen.random_robot import random_robot_file
     from symgen.robot import load_robot
@@ -126,7 +153,7 @@ def run(robot_name: str | None = "xu2008", random_n: int | None = None, quick: b
     dp = ctypes.POINTER(ctypes.c_double)
     size = 9 + 3 * n + 6 * n + 3 * n + 3 + 9 + 3
     res = {"robot": robot.name, "n": n, "variants": {}}
-    built = {name: build_variant(name, f, n, robot.name) for name, f in variants(model).items()}
+    built = {name: build_variant(name, f, n, robot.name) for name, f in variants(model, more).items()}
     ref = None
     for name, v in built.items():
         outs = np.zeros((K, size))
@@ -138,7 +165,7 @@ def run(robot_name: str | None = "xu2008", random_n: int | None = None, quick: b
         diff = float(np.abs(outs - ref).max() / max(1.0, np.abs(ref).max()))
         if not diff < 1e-12:
             raise RuntimeError(f"variant {name} disagrees with the baseline: {diff}")
-        res["variants"][name] = {k: v[k] for k in ("compile_s", "c_bytes", "casadi_instructions")}
+        res["variants"][name] = {k: v[k] for k in ("compile_s", "c_bytes", "casadi_instructions", "x86_code_bytes")}
         res["variants"][name]["max_rel_diff"] = diff
     samples: dict[str, list] = {k: [] for k in built}
     sp = states.ctypes.data_as(dp)
@@ -156,8 +183,9 @@ def main(argv=None) -> int:
     ap.add_argument("--robot", default="xu2008")
     ap.add_argument("--random", type=int, help="use random_robot_file(N, 1) instead")
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--more", action="store_true", help="also the issue-13 options (CODEGEN)")
     a = ap.parse_args(argv)
-    print(json.dumps(run(a.robot, a.random, a.quick), indent=2, sort_keys=True))
+    print(json.dumps(run(a.robot, a.random, a.quick, a.more), indent=2, sort_keys=True))
     return 0
 
 

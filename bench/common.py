@@ -140,12 +140,12 @@ def manifest(gen_dir: Path) -> dict:
 # ------------------------------------------------------------------ compiling
 
 
-def compile_seconds(src: Path, include: list[Path] = ()) -> float:
-    """Wall time (s) of `cc -O2 -std=c99 -c src` alone (a measurement; libraries are built by
-    clib.build with the package's builder)."""
+def compile_seconds(src: Path, include: list[Path] = (), flags: list[str] | None = None) -> float:
+    """Wall time (s) of `cc -O2 -std=c99 -c src` (or `flags` instead of -O2 -std=c99) alone (a
+    measurement; libraries are built by clib.build with the package's builder)."""
     out = BUILD / "compile-timing" / (Path(src).stem + ".o")
     out.parent.mkdir(parents=True, exist_ok=True)
-    cmd = [CC, *CFLAGS, "-c", str(src), "-o", str(out)] + [f"-I{p}" for p in include]
+    cmd = [CC, *(flags or CFLAGS), "-c", str(src), "-o", str(out)] + [f"-I{p}" for p in include]
     t0 = time.perf_counter()
     subprocess.run(cmd, check=True, capture_output=True, text=True)
     return time.perf_counter() - t0

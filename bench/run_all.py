@@ -268,13 +268,21 @@ def section_options(opts: list[dict]) -> list[str]:
         for name, v in o["variants"].items():
             xi = v.get("x86_instructions")
             rel = f"{100 * (xi / base['x86_instructions'] - 1):+.1f}%" if xi and base.get("x86_instructions") else "n/a"
+            code = v.get("x86_code_bytes")
             rows.append([name, f"{v['casadi_instructions']:,}", f"{v['c_bytes'] / 1024:.0f}",
+                         f"{code / 1024:.0f}" if code else "n/a",
                          f"{v['compile_s']:.2f}", common.fmt_ns(v["ns"]), _g(xi and round(xi)), rel])
         L += [f"### {o['robot']} (n = {o['n']})", ""]
-        L += _table(["variant", "CasADi ops", "C KB", "compile (s)", "ns / eval", "x86 instr / eval", "vs baseline"], rows) + [""]
+        L += _table(["variant", "CasADi ops", "C KB", "x86 code KB", "compile (s)", "ns / eval", "x86 instr / eval",
+                     "vs baseline"], rows) + [""]
     L += ["- baseline: the `step` Function as symgen.model builds it (Function option "
           "`{\"cse\": True}`); no_cse: the same outputs without that option; cse_outputs: "
-          "`casadi.cse` on the outputs instead.", ""]
+          "`casadi.cse` on the outputs instead; no_live_variables: Function option "
+          "`live_variables: False` (every operation its own variable); avoid_stack: CodeGenerator "
+          "option `avoid_stack: True` (the work variables in the work array w instead of locals); "
+          "max_declarations_per_line_1: CodeGenerator option `max_declarations_per_line: 1`; "
+          "compiled_Os: the baseline's C compiled with -Os instead of -O2 (a build flag, for the "
+          "code size). x86 code KB: nm size of the function in the variant's library.", ""]
     return L
 
 
@@ -426,9 +434,41 @@ def section_flags(fl: dict) -> list[str]:
     return L
 
 
-def section_findings(c: dict, cg: dict, opts: list[dict]) -> list[str]:
+def section_findings(c: dict, cg: dict, opts: list[dict], ab: dict | None = None, sc: dict | None = None) -> list[str]:
     """Statements computed from this run's numbers (no hand-written claims)."""
     L = ["## Findings (computed from the numbers above)", ""]
+    ab, sc = ab or {}, sc or {}
+    if "parts" in ab and "expr_source_trig" in ab:
+        e, src = ab["parts"]["expression code (inside the step)"], ab["expr_source_trig"]
+        L.append(f"- sin/cos once per joint: the C source of `{ab['robot']}_step` calls sin {src['sin']} and cos "
+                 f"{src['cos']} times for n = {ab['n']} joints; GCC merges each pair into one sincos, so one "
+                 f"evaluation makes {e['trig_calls']:.0f} libm calls (callgrind).")
+    if "parts" in ab:
+        st, tp = ab["parts"]["step"], ab["throughput"]
+        m = c["median_ns"]
+        if "step/c" in m:
+            L.append(f"- One step does {st['am'] + st['fma']:,.0f} FP add/sub/mul/FMA, {st['div']:.0f} divisions and "
+                     f"{st['sqrt']:.0f} square roots: {common.fmt_ns(st['bound_ns'])} at this machine's measured "
+                     f"throughput; the measured step ({common.fmt_ns(m['step/c'])}) is "
+                     f"{m['step/c'] / st['bound_ns']:.1f}x that bound. Even at the bound it would not reach the "
+                     f"{GOAL_STEP_NS:.0f} ns goal unless the bound itself is below it "
+                     f"({'it is' if st['bound_ns'] <= GOAL_STEP_NS else 'it is not'}).")
+    rows = [r for r in sc.get("rows", []) if r.get("step_instructions") and r.get("expr_text_bytes")]
+    if len(rows) >= 2:
+        per = ", ".join(f"n = {r['n']}: {1000 * r['step_c_min_ns'] / r['step_instructions']:.0f}" for r in rows)
+        miss = ", ".join(f"{r['step_I1_misses']:,.0f} / {r['expr_text_bytes'] / 64:,.0f}" for r in rows
+                         if r.get("step_I1_misses") is not None)
+        L.append(f"- Instruction cache: step ns per 1,000 instructions (minima, all n timed interleaved): {per}. "
+                 f"L1i misses per step / 64-byte lines of expression code, same n: {miss}: from the n where the "
+                 "expression code exceeds the 32 KiB L1i, every step fetches all of it again from L2 (about one "
+                 "miss per line), which grows linearly with n.")
+    inc = cg.get("step_c", {}).get("inclusive_per_step", {})
+    chk = {k: inc[k] for k in ("terms_all_finite", "symgen_k_finite") if k in inc}
+    if chk and "per_step" in cg.get("step_c", {}):
+        L.append("- Per-step finiteness checks (inclusive, callgrind): "
+                 + ", ".join(f"`{k}` {v:,.0f}" for k, v in chk.items())
+                 + f" instructions of {cg['step_c']['per_step']:,.0f} ("
+                 + f"{100 * sum(chk.values()) / cg['step_c']['per_step']:.0f}%).")
     st = cg.get("step_c", {})
     expr = st.get("inclusive_per_step", {}).get(f"{cg.get('robot')}_step")
     if "per_step" in st and expr:
@@ -528,7 +568,7 @@ def render(results: dict) -> str:
           "better estimate of the intrinsic cost on a busy machine; the callgrind counts are exact "
           "and repeatable.", ""]
     L += section_goals(c, cg, sc, fl)
-    L += section_findings(c, cg, opts)
+    L += section_findings(c, cg, opts, ab, sc)
     L += section_compare(c) + section_bound(ab, c) + section_callgrind(cg) + section_scaling(sc)
     L += section_options(opts) + section_flags(fl)
     L += [CAMPAIGNS, EARLIER]
@@ -552,9 +592,9 @@ def run(quick: bool = False, save=None) -> dict:
     save(res)
     res["flags"] = flags_study.run(quick=quick)
     save(res)
-    opts = [bench_options.run("xu2008", quick=quick)]
+    opts = [bench_options.run("xu2008", quick=quick, more=not quick)]
     if not quick:
-        opts.append(bench_options.run(None, random_n=12))
+        opts += [bench_options.run(None, random_n=12, more=True), bench_options.run(None, random_n=16, more=True)]
     res["options"] = opts
     if not quick:
         import bench_nlp

@@ -24,6 +24,7 @@ from .. import __version__
 from ..model import FUNCTION_OUTPUTS, Expressions, expressions, function
 from ..robot import Robot, RobotError
 from . import postprocess, render, runtime_bounds
+from .casadi_options import codegen_options
 from .output import write_folder  # noqa: F401  (the folder writer, here for callers of generate)
 
 PRECISIONS = ("double", "float")
@@ -87,8 +88,7 @@ def exported_functions(functions=()) -> list[str]:
 
 def _casadi_code(prefix: str, ex: Expressions, names: list[str], precision: str,
                  workdir: Path) -> tuple[str, str, list[dict]]:
-    infos, cg = [], ca.CodeGenerator(f"{prefix}_expr.c", {
-        "with_header": True, "casadi_real": precision, "casadi_int": "int", "verbose": False})
+    infos, cg = [], ca.CodeGenerator(f"{prefix}_expr.c", codegen_options(precision))
     for name in names:
         f = function(ex, name, FUNCTION_OUTPUTS[name], symbol=f"{prefix}_{name}")
         cg.add(f)
