@@ -27,6 +27,7 @@ import common  # noqa: E402
 import pinocchio_cpp  # noqa: E402
 
 SEED = 1
+ROUNDS = 40   # timing rounds, every robot once per round
 PNG = common.BENCH / "scaling.png"
 
 
@@ -77,8 +78,12 @@ def prepare(n: int, quick: bool) -> tuple[dict, dict]:
     lib = clib.build(gen, f"scaling-{robot.name}")
     states = common.random_states(robot, 8 if quick else 64)
     sc = planner_scenario(toml, n)
-    ctx = {"lib": lib, "states": states, "reps": 2 if quick else max(1, 4000 // states.shape[0]), "sc": sc,
-           "planner": lib.planner(sc), "steps": 50 if quick else sc.steps, "robot": robot, "toml": toml,
+    # short samples (well under a millisecond: 256 evaluations, 100 steps), many rounds: on a
+    # loaded machine a sample of several ms is mostly preempted at least once (time slices of
+    # other processes showed up as 2x and 3.5x steps in the samples), a short one often not,
+    # so the minimum over many short samples is the unpreempted cost
+    ctx = {"lib": lib, "states": states, "reps": 2 if quick else max(1, 256 // states.shape[0]), "sc": sc,
+           "planner": lib.planner(sc), "steps": 50 if quick else 100, "robot": robot, "toml": toml,
            "samples": {"jg_c": [], "terms_c": [], "step_c": []}, "restarts": 0}
     return row, ctx
 
@@ -118,7 +123,7 @@ def finish(row: dict, ctx: dict, quick: bool, pins: dict) -> dict:
             diff = max(float(np.abs(pin.jg(k) - b).max()) for k, b in enumerate(c_jg))
             if not diff < 1e-9:
                 raise RuntimeError(f"n={n}: Pinocchio ({build}) and C J_g disagree ({diff})")
-            ts = [pin.time(reps) for _ in range(3 if quick else 7)]
+            ts = [pin.time(reps) for _ in range(3 if quick else ROUNDS)]
             pin.close()
             row[f"jg_pin_{build}_ns"], row[f"jg_pin_{build}_min_ns"] = common.median(ts), min(ts)
             if callgrind.available() is None and pinocchio_cpp.BUILDS[build]["valgrind"]:
@@ -165,7 +170,7 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
             line, = ax[0].plot(ns, [y / 1e3 for y in med], style, label=label + " (median)")
             if all(y is not None for y in mins):
                 ax[0].plot(ns, [y / 1e3 for y in mins], ".", color=line.get_color(), alpha=0.6)
-    ax[0].axhline(1.0, color="gray", lw=0.8, ls=":", label="1 us goal")
+    ax[0].axhline(0.35, color="gray", lw=0.8, ls=":", label="0.35 us goal (issue 13, one step)")
     ax[0].set(xlabel="joints n", ylabel="us per call", title="Wall time (dots: minimum of the samples)")
     ax[0].legend(fontsize=8)
     for key, label, style in [("step_instructions", "C planner step", "o-"),
@@ -209,7 +214,7 @@ def run(ns=(3, 6, 9, 12, 14, 16), quick: bool = False, make_plot: bool = True) -
     prepared = [prepare(n, quick) for n in ns]
     # the C timings of all robots interleaved, round by round, in this one process: a slow
     # moment of the shared machine then hits every n alike, not one n's whole sample
-    for _ in range(3 if quick else 9):
+    for _ in range(3 if quick else ROUNDS):
         for _row, ctx in prepared:
             time_round(ctx)
     rows = [finish(row, ctx, quick, pins) for row, ctx in prepared]
