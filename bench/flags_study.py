@@ -119,14 +119,21 @@ def host(rounds: int) -> dict:
         fma = subprocess.run(["objdump", "-d", str(lib.path)], capture_output=True, text=True).stdout
         res[name]["fma_instructions_in_library"] = len(re.findall(r"\bvfn?m(?:add|sub)\d+[sp][sd]\b", fma))
     planners = {name: lib.planner(sc) for name, lib in libs.items()}
+    states = common.random_states(sc.robot, 64)
     samples: dict[str, list[float]] = {name: [] for name in libs}
+    jg: dict[str, list[float]] = {name: [] for name in libs}
     for _ in range(rounds):
         for name, lib in libs.items():
             for _ in range(4):
                 samples[name].append(lib.time_steps(planners[name], 250)[0])
+                jg[name].append(lib.time("jg", states, 8))   # J_g alone (vectorised by -O3 -march=native?)
     for name in libs:
         res[name]["step_ns_median"] = common.median(samples[name])
         res[name]["step_ns_min"] = min(samples[name])
+        res[name]["jg_ns_median"] = common.median(jg[name])
+        res[name]["jg_ns_min"] = min(jg[name])
+        asm = subprocess.run(["objdump", "-d", str(libs[name].path)], capture_output=True, text=True).stdout
+        res[name]["packed_fp_instructions_in_library"] = len(re.findall(r"\bv?(?:add|sub|mul|div)p[sd]\b", asm))
     return {"scenario": "paper-4.1", "rounds": rounds, "variants": res, "loadavg": common.load_average()}
 
 
