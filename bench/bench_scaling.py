@@ -1,17 +1,20 @@
 """Scaling with the number of joints: random valid robots (symgen.random_robot.random_robot_file)
-with n = 3, 6, 9, 12. Per robot: generation time (`python -m symgen.cli generate`, double and
+with n = 3, 6, 9, 12, 14, 16. Per robot: generation time (`python -m symgen.cli generate`, double and
 float, as `make generate` runs it), generated C size, compile time (-O2), ns per J_g, per
 step terms and per planner step (C, the package's build; the planner along a mode-1 scenario
 loaded by symgen.planning.scenario), Pinocchio C++ ns per J_g (one pass, both builds of
-bench/pinocchio_cpp.py), and callgrind instructions per planner step and per J_g. Writes
-bench/scaling.png.
+bench/pinocchio_cpp.py), callgrind instructions per planner step and per J_g, the L1
+instruction-cache misses per step (callgrind --cache-sim=yes) and the x86 code size of the
+expression function (nm; the L1 instruction cache is 32 KiB here): where a cliff in time
+per instruction comes from. Writes bench/scaling.png.
 
-    .venv/bin/python bench/bench_scaling.py [--n 3 6 9 12] [--quick] [--no-plot]
+    .venv/bin/python bench/bench_scaling.py [--n 3 6 9 12 14 16] [--quick] [--no-plot]
 """
 from __future__ import annotations
 
 import argparse
 import json
+import subprocess
 import sys
 from pathlib import Path
 
@@ -24,6 +27,7 @@ import common  # noqa: E402
 import pinocchio_cpp  # noqa: E402
 
 SEED = 1
+ROUNDS = 40   # timing rounds, every robot once per round
 PNG = common.BENCH / "scaling.png"
 
 
@@ -49,7 +53,8 @@ def planner_scenario(robot_toml: Path, n: int, seed: int = SEED):
     return load_scenario(path)
 
 
-def one(n: int, quick: bool, pins: dict) -> dict:
+def prepare(n: int, quick: bool) -> tuple[dict, dict]:
+    """Generate (timed), build and initialise one random robot of n joints: (row, context)."""
     from symgen.random_robot import random_robot_file, robot_to_toml
 
     robot = random_robot_file(n, SEED)
@@ -72,38 +77,77 @@ def one(n: int, quick: bool, pins: dict) -> dict:
         common.generate(toml, gen, "double", functions="Jg")
     lib = clib.build(gen, f"scaling-{robot.name}")
     states = common.random_states(robot, 8 if quick else 64)
-    reps = 2 if quick else max(1, 4000 // states.shape[0])
-    jg = [lib.time("jg", states, reps) for _ in range(3 if quick else 9)]
-    terms = [lib.time("terms", states, reps) for _ in range(3 if quick else 9)]
-    row["jg_c_ns"], row["jg_c_min_ns"] = common.median(jg), min(jg)
-    row["terms_c_ns"], row["terms_c_min_ns"] = common.median(terms), min(terms)
     sc = planner_scenario(toml, n)
-    planner = lib.planner(sc)
-    steps = 50 if quick else sc.steps
-    samples, restarts = [], 0
-    for _ in range(3 if quick else 9):
-        ns, r = lib.time_steps(planner, steps)
-        samples.append(ns)
-        restarts += r
-    row["step_c_ns"], row["step_c_min_ns"] = common.median(samples), min(samples)
-    row["step_restarts"] = restarts
+    # short samples (well under a millisecond: 256 evaluations, 100 steps), many rounds: on a
+    # loaded machine a sample of several ms is mostly preempted at least once (time slices of
+    # other processes showed up as 2x and 3.5x steps in the samples), a short one often not,
+    # so the minimum over many short samples is the unpreempted cost
+    ctx = {"lib": lib, "states": states, "reps": 2 if quick else max(1, 256 // states.shape[0]), "sc": sc,
+           "planner": lib.planner(sc), "steps": 50 if quick else 100, "robot": robot, "toml": toml,
+           "samples": {"jg_c": [], "terms_c": [], "step_c": []}, "restarts": 0}
+    return row, ctx
+
+
+def time_round(ctx: dict) -> None:
+    """One sample of each C timing of one robot (run() interleaves the robots)."""
+    lib, st, reps, smp = ctx["lib"], ctx["states"], ctx["reps"], ctx["samples"]
+    smp["jg_c"].append(lib.time("jg", st, reps))
+    smp["terms_c"].append(lib.time("terms", st, reps))
+    ns, r = lib.time_steps(ctx["planner"], ctx["steps"])
+    smp["step_c"].append(ns)
+    ctx["restarts"] += r
+
+
+def finish(row: dict, ctx: dict, quick: bool, pins: dict) -> dict:
+    """The timings' statistics, then the counts (callgrind, cache simulation) and Pinocchio."""
+    lib, states, reps, sc, robot, n = ctx["lib"], ctx["states"], ctx["reps"], ctx["sc"], ctx["robot"], row["n"]
+    for key, v in ctx["samples"].items():
+        row[f"{key}_ns"], row[f"{key}_min_ns"] = common.median(v), min(v)
+    row["step_restarts"] = ctx["restarts"]
+    row["expr_text_bytes"] = symbol_size(lib.path, f"{robot.name}_step")
     if callgrind.available() is None:
         cg = callgrind.count_step(lib, sc, 20 if quick else 200)
         row["step_instructions"] = cg["per_step"]
         row["step_expr_instructions"] = cg["inclusive_per_step"].get(f"{robot.name}_step")
         row["jg_c_instructions"] = callgrind.count_jg(lib, states[:4], 1)["per_call"]
+        cache = callgrind.cache_step(lib, sc, 20 if quick else 200)
+        row["step_I1_misses"] = cache["I1mr"]
+        row["step_D1_misses"] = cache["D1mr"]
+        row["I1_config"] = cache["I1_config"]
     if pins:
         inputs = pinocchio_cpp.write_inputs(robot, states, common.BUILD / f"pin-{robot.name}")
         c_jg = [lib.jg(s[:4], s[4:]) for s in states]
         for build, exe in pins.items():
-            out = pinocchio_cpp.run(exe, inputs, reps, 3 if quick else 7)
-            diff = max(float(np.abs(a - b).max()) for a, b in zip(out["jg_1pass"], c_jg))
+            # in this process, beside the C library (pinocchio_cpp.InProcess)
+            pin = pinocchio_cpp.InProcess(build, robot, states, common.BUILD / f"pin-{robot.name}")
+            diff = max(float(np.abs(pin.jg(k) - b).max()) for k, b in enumerate(c_jg))
             if not diff < 1e-9:
                 raise RuntimeError(f"n={n}: Pinocchio ({build}) and C J_g disagree ({diff})")
-            row[f"jg_pin_{build}_ns"], row[f"jg_pin_{build}_min_ns"] = common.median(out["jg_1pass_ns"]), min(out["jg_1pass_ns"])
+            ts = [pin.time(reps) for _ in range(3 if quick else ROUNDS)]
+            pin.close()
+            row[f"jg_pin_{build}_ns"], row[f"jg_pin_{build}_min_ns"] = common.median(ts), min(ts)
             if callgrind.available() is None and pinocchio_cpp.BUILDS[build]["valgrind"]:
-                row[f"jg_pin_{build}_instructions"] = callgrind.count_pinocchio_jg(exe, inputs, 1, True)["per_call"]
+                try:
+                    row[f"jg_pin_{build}_instructions"] = callgrind.count_pinocchio_jg(exe, inputs, 1, True)["per_call"]
+                except subprocess.CalledProcessError:
+                    pass   # valgrind cannot run this build's code (pinocchio_cpp.NO_VALGRIND)
     return row
+
+
+def symbol_size(lib_path: Path, name: str) -> int | None:
+    """Bytes of machine code of function `name` in the library (nm --size), or None. The
+    CasADi body is a static function (<robot>_expr_f0) the exported one calls or inlines:
+    the larger of the two is reported."""
+    out = subprocess.run(["nm", "--size-sort", "-S", str(lib_path)], capture_output=True, text=True).stdout
+    sizes = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 4 and parts[2] in "tT":
+            sizes[parts[3]] = int(parts[1], 16)
+    if name not in sizes:
+        return None
+    body = max((v for k, v in sizes.items() if k.startswith(name.rsplit("_", 1)[0] + "_expr_f")), default=0)
+    return max(sizes[name], body)
 
 
 def plot(rows: list[dict], path: Path = PNG) -> Path | None:
@@ -126,7 +170,7 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
             line, = ax[0].plot(ns, [y / 1e3 for y in med], style, label=label + " (median)")
             if all(y is not None for y in mins):
                 ax[0].plot(ns, [y / 1e3 for y in mins], ".", color=line.get_color(), alpha=0.6)
-    ax[0].axhline(1.0, color="gray", lw=0.8, ls=":", label="1 us goal")
+    ax[0].axhline(0.35, color="gray", lw=0.8, ls=":", label="0.35 us goal (issue 13, one step)")
     ax[0].set(xlabel="joints n", ylabel="us per call", title="Wall time (dots: minimum of the samples)")
     ax[0].legend(fontsize=8)
     for key, label, style in [("step_instructions", "C planner step", "o-"),
@@ -138,7 +182,13 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
         if all(y is not None for y in ys):
             ax[1].plot(ns, [y / 1e3 for y in ys], style, label=label)
     ax[1].set(xlabel="joints n", ylabel="thousand instructions per call", title="Instructions (callgrind)")
-    ax[1].legend(fontsize=8)
+    ax[1].legend(fontsize=8, loc="upper left")
+    miss = [r.get("step_I1_misses") for r in rows]
+    if all(y is not None for y in miss):
+        ax1b = ax[1].twinx()
+        ax1b.plot(ns, miss, "r:", marker="x", label="L1i misses / step (right)")
+        ax1b.set_ylabel("L1i misses per step")
+        ax1b.legend(fontsize=8, loc="lower right")
     ax[2].plot(ns, [r["generate_total_s"] for r in rows], "o-", label="generate (double + float)")
     ax[2].plot(ns, [r["compile_expr_s"] for r in rows], "s-", label="compile expr.c -O2")
     ax2 = ax[2].twinx()
@@ -158,10 +208,16 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
     return path
 
 
-def run(ns=(3, 6, 9, 12), quick: bool = False, make_plot: bool = True) -> dict:
+def run(ns=(3, 6, 9, 12, 14, 16), quick: bool = False, make_plot: bool = True) -> dict:
     note = pinocchio_cpp.missing()
     pins = {} if note else {b: pinocchio_cpp.binary(b) for b in pinocchio_cpp.BUILDS}
-    rows = [one(n, quick, pins) for n in ns]
+    prepared = [prepare(n, quick) for n in ns]
+    # the C timings of all robots interleaved, round by round, in this one process: a slow
+    # moment of the shared machine then hits every n alike, not one n's whole sample
+    for _ in range(3 if quick else ROUNDS):
+        for _row, ctx in prepared:
+            time_round(ctx)
+    rows = [finish(row, ctx, quick, pins) for row, ctx in prepared]
     res = {"rows": rows, "seed": SEED, "notes": [note] if note else []}
     if make_plot and not quick:
         p = plot(rows)
@@ -171,7 +227,7 @@ def run(ns=(3, 6, 9, 12), quick: bool = False, make_plot: bool = True) -> dict:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--n", type=int, nargs="+", default=[3, 6, 9, 12])
+    ap.add_argument("--n", type=int, nargs="+", default=[3, 6, 9, 12, 14, 16])
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-plot", action="store_true")
     a = ap.parse_args(argv)
