@@ -2,12 +2,15 @@
 #   add_subdirectory(path/to/runtime_c)            then link against symgen_runtime
 #   -DSYMGEN_RUNTIME_FLOAT=ON                       single precision (SYMGEN_USE_FLOAT)
 #   -DSYMGEN_RUNTIME_MAX_N=<n>                      planner sized for at most n joints
+#   -DSYMGEN_RUNTIME_MAX_EE=<k> -DSYMGEN_RUNTIME_MAX_M=<m>  end effectors, task rows
 #   -DSYMGEN_RUNTIME_TESTS=ON                       build the unit tests (ctest)
 cmake_minimum_required(VERSION 3.13)
 project(symgen_runtime C)
 
 option(SYMGEN_RUNTIME_FLOAT "Build the runtime in single precision" OFF)
 set(SYMGEN_RUNTIME_MAX_N "12" CACHE STRING "Largest number of joints the planner is sized for")
+set(SYMGEN_RUNTIME_MAX_EE "1" CACHE STRING "Most end effectors the planner is sized for")
+set(SYMGEN_RUNTIME_MAX_M "6" CACHE STRING "Most task rows the planner is sized for")
 option(SYMGEN_RUNTIME_TESTS "Build the runtime unit tests" OFF)
 
 # The sources: the one list in sources.mk (its lines "    src/<file>.c \\"; the trailing
@@ -25,7 +28,8 @@ add_library(symgen_runtime STATIC ${SYMGEN_RUNTIME_SOURCES})
 set_target_properties(symgen_runtime PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(symgen_runtime PUBLIC "${CMAKE_CURRENT_LIST_DIR}/include"
                            PRIVATE "${CMAKE_CURRENT_LIST_DIR}/src")
-target_compile_definitions(symgen_runtime PUBLIC SYMGEN_MAX_N=${SYMGEN_RUNTIME_MAX_N})
+target_compile_definitions(symgen_runtime PUBLIC SYMGEN_MAX_N=${SYMGEN_RUNTIME_MAX_N}
+                           SYMGEN_MAX_EE=${SYMGEN_RUNTIME_MAX_EE} SYMGEN_MAX_M=${SYMGEN_RUNTIME_MAX_M})
 if(SYMGEN_RUNTIME_FLOAT)
   target_compile_definitions(symgen_runtime PUBLIC SYMGEN_USE_FLOAT)
 endif()

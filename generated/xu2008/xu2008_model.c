@@ -17,6 +17,7 @@ static const symgen_real xu2008_rate_limit[6] = { 0.52359877559829882, 0.5235987
 const symgen_model_t xu2008_model = {
     XU2008_NAME,
     XU2008_N,
+    XU2008_NEE,
     xu2008_eval_terms,
     xu2008_lower,
     xu2008_upper,

@@ -9,6 +9,7 @@
 #include "symgen.h"
 
 #define XU2008_N 6
+#define XU2008_NEE 1
 #define XU2008_NAME "xu2008"
 #define XU2008_TOTAL_MASS 425.0
 #define XU2008_PRECISION_IS_FLOAT 0
@@ -39,7 +40,7 @@
 #define XU2008_fk_SZ_p_e 3
 #define XU2008_fk_SZ_R_e 9
 
-/* The planner's model: n, limits and eval_terms (Hs, H, Jg, Jlm_w, p_e, R_e, r_0). */
+/* The planner's model: n, k, limits and eval_terms (Hs, H, Jg, Jlm_w, p_e, R_e, r_0). */
 extern const symgen_model_t xu2008_model;
 
 /* Planner step terms at one state. Returns SYMGEN_OK, SYMGEN_ERR_NULL or SYMGEN_ERR_MODEL. */

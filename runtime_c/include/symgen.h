@@ -8,6 +8,9 @@
  *   -DSYMGEN_USE_FLOAT       single precision (the generated model must be the float build)
  *   -DSYMGEN_MAX_N=<n>       size the planner for at most n joints (default 12, 1..64)
  *   -DSYMGEN_MAX_M=<m>       largest task dimension (rows of A; default 6, 6..16)
+ *   -DSYMGEN_MAX_EE=<k>      size the terms, config, path and step info for at most k end
+ *                            effectors (default 1, 1..8; a generated model with k > 1 end
+ *                            effectors sets it in its build files, with SYMGEN_MAX_M)
  *
  * Rules: C99, caller-owned memory, no allocation, no global state, no recursion, bounded
  * loops. Every function returns a status; SYMGEN_OK means every output is finite and in
@@ -34,6 +37,13 @@
 #endif
 #if (SYMGEN_MAX_M < 6) || (SYMGEN_MAX_M > 16)
 #error "SYMGEN_MAX_M must be in 6..16 (the paper modes have m = 6)"
+#endif
+
+#ifndef SYMGEN_MAX_EE
+#define SYMGEN_MAX_EE 1
+#endif
+#if (SYMGEN_MAX_EE < 1) || (SYMGEN_MAX_EE > 8)
+#error "SYMGEN_MAX_EE must be in 1..8"
 #endif
 
 #ifdef SYMGEN_USE_FLOAT
@@ -66,15 +76,19 @@ const char *symgen_status_name(symgen_status_t status);
 
 /* ======================================================================== the model */
 
-/* Everything one planner step needs at one state; only the first n columns are used. */
+/* Everything one planner step needs at one state, for a model with n joints and k end
+ * effectors: only the first n columns and the first k end-effector blocks are used. */
 typedef struct {
-    symgen_real Hs[9];                   /* H_s, 3x3 */
-    symgen_real H[3 * SYMGEN_MAX_N];     /* H, 3xn */
-    symgen_real Jg[6 * SYMGEN_MAX_N];    /* generalized Jacobian, 6xn */
-    symgen_real Jlm_w[3 * SYMGEN_MAX_N]; /* base angular velocity map, 3xn */
-    symgen_real p_e[3];                  /* end-effector position */
-    symgen_real R_e[9];                  /* end-effector rotation, 3x3 */
-    symgen_real r_0[3];                  /* base CoM position */
+    symgen_real Hs[9];                                  /* H_s, 3x3 */
+    symgen_real H[3 * SYMGEN_MAX_N];                    /* H, 3xn */
+    symgen_real Jg[6 * SYMGEN_MAX_EE * SYMGEN_MAX_N];   /* generalized Jacobian, 6k x n (leading
+                                                           dimension 6k), row blocks
+                                                           [v_1; w_1; v_2; w_2; ...] */
+    symgen_real Jlm_w[3 * SYMGEN_MAX_N];                /* base angular velocity map, 3xn */
+    symgen_real p_e[3 * SYMGEN_MAX_EE];                 /* end-effector positions, 3 x k */
+    symgen_real R_e[9 * SYMGEN_MAX_EE];                 /* end-effector rotations, 3 x 3k
+                                                           (R_e of end effector e at [9 e]) */
+    symgen_real r_0[3];                                 /* base CoM position */
 } symgen_terms_t;
 
 /* Returns 0 on success, nonzero if the expression code failed. */
@@ -85,13 +99,14 @@ typedef int (*symgen_eval_terms_fn)(const symgen_real quat[4], const symgen_real
 typedef struct {
     const char *name;                /* robot name */
     int n;                           /* number of joints, 1..SYMGEN_MAX_N */
+    int k;                           /* number of end effectors, 1..SYMGEN_MAX_EE */
     symgen_eval_terms_fn eval_terms;
     const symgen_real *lower;        /* n joint lower limits (rad or m) */
     const symgen_real *upper;        /* n joint upper limits */
     const symgen_real *rate_limit;   /* n joint rate limits (rad/s or m/s) */
 } symgen_model_t;
 
-/* One validated model evaluation: SYMGEN_ERR_NULL, SYMGEN_ERR_RANGE (model n),
+/* One validated model evaluation: SYMGEN_ERR_NULL, SYMGEN_ERR_RANGE (model n or k),
  * SYMGEN_ERR_NONFINITE (quat, theta), SYMGEN_ERR_MODEL (eval_terms returned nonzero or
  * a NaN/Inf term). *terms is written only on SYMGEN_OK. */
 symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real quat[4],
@@ -114,6 +129,10 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
 #define SYMGEN_MODE_ORIENTATION 3
 #define SYMGEN_MODE_POSITION_BASE 4
 #define SYMGEN_MODE_ORIENTATION_BASE 5
+/* Modes with two end effectors (need a model with k >= 2 and SYMGEN_MAX_M >= m). */
+#define SYMGEN_MODE_POSE_BALANCE 7   /* end effector 1 pose, base attitude held: m = 9 */
+#define SYMGEN_MODE_DUAL_POSE 8      /* both poses, base free: m = 12 */
+#define SYMGEN_MODE_DUAL_POSE_HELD 9 /* both poses, base attitude held: m = 15 */
 
 /* Largest number of steps of one run (t_f / dt). */
 #define SYMGEN_MAX_STEPS 2000000000L
@@ -146,8 +165,11 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
  * One planner must not be stepped from two contexts at once; different planners are
  * independent. */
 
+/* Targets per end effector: p_target holds 3 values and R_target 9 (column-major) per end
+ * effector, end effector e at [3 e] and [9 e]; only the model's first k are read (and
+ * validated). With SYMGEN_MAX_EE = 1 the struct is the single-end-effector layout. */
 typedef struct {
-    int mode;                        /* a mode id of symgen_mode_info (1..5) */
+    int mode;                        /* a mode id of symgen_mode_info */
     int damping;                     /* SYMGEN_DAMPING_* */
     int integrator;                  /* SYMGEN_INTEGRATOR_* */
     symgen_real dt;                  /* control period, s, > 0 */
@@ -157,8 +179,8 @@ typedef struct {
     symgen_real epsilon;             /* singular-region threshold on sigma, > 0 */
     symgen_real lambda_max;          /* adaptive ceiling, 0 <= . < 1 (> 0 if adaptive) */
     symgen_real feedback_gain;       /* closed-loop gain K, 1/s, >= 0 (0: open loop) */
-    symgen_real p_target[3];         /* absolute end-effector target position */
-    symgen_real R_target[9];         /* end-effector target rotation, column-major */
+    symgen_real p_target[3 * SYMGEN_MAX_EE]; /* absolute end-effector target positions */
+    symgen_real R_target[9 * SYMGEN_MAX_EE]; /* end-effector target rotations, column-major */
     symgen_real quat_base_target[4]; /* base target attitude [w x y z] (steered modes;
                                         always validated: pass quat0 when unused) */
 } symgen_config_t;
@@ -184,10 +206,10 @@ typedef struct {
     symgen_real A[SYMGEN_MAX_M * SYMGEN_MAX_N];    /* task matrix, m x n, leading dim m */
     symgen_dls_work_t dls;                         /* A A^T, its factor, M_c^-1 b */
     symgen_dls_report_t rep;                       /* lambda, sigma, flag of the last stage */
-    symgen_real p_d[3];                            /* the path at the stage time */
-    symgen_real R_d[9];
-    symgen_real v_d[3];
-    symgen_real w_d[3];
+    symgen_real p_d[3 * SYMGEN_MAX_EE];            /* the paths at the stage time */
+    symgen_real R_d[9 * SYMGEN_MAX_EE];
+    symgen_real v_d[3 * SYMGEN_MAX_EE];
+    symgen_real w_d[3 * SYMGEN_MAX_EE];
     symgen_real w0_d[3];
     symgen_real b[SYMGEN_MAX_M];                   /* task velocity of the last stage */
     symgen_real Aqdot[SYMGEN_MAX_M];               /* A qdot of the last stage */
@@ -203,17 +225,18 @@ typedef struct {
     int32_t n;                       /* joints (= model->n) */
     int32_t k;                       /* steps taken; t_k = k dt */
     int32_t n_steps;                 /* N = round(t_f / dt) */
+    int32_t n_ee;                    /* end effectors (= model->k) */
     const symgen_model_t *model;
     symgen_config_t config;
     /* state */
     symgen_real theta[SYMGEN_MAX_N];
     symgen_real quat[4];
-    /* the path, set up at init */
-    symgen_real p0[3];               /* p_e at the start */
-    symgen_real d[3];                /* p_target - p0 */
-    symgen_real R0e[9];              /* R_e at the start */
-    symgen_real u_e[3];              /* axis-angle of R_target R0e^T */
-    symgen_real phi_e;
+    /* the paths, set up at init (one block per end effector) */
+    symgen_real p0[3 * SYMGEN_MAX_EE];  /* p_e at the start */
+    symgen_real d[3 * SYMGEN_MAX_EE];   /* p_target - p0 */
+    symgen_real R0e[9 * SYMGEN_MAX_EE]; /* R_e at the start */
+    symgen_real u_e[3 * SYMGEN_MAX_EE]; /* axis-angle of R_target R0e^T */
+    symgen_real phi_e[SYMGEN_MAX_EE];
     symgen_real R0b[9];              /* R(quat0) */
     symgen_real u_b[3];              /* axis-angle of R(quat_base_target) R0b^T */
     symgen_real phi_b;
@@ -222,35 +245,42 @@ typedef struct {
 } symgen_planner_t;
 
 /* Diagnostics of one step (or of the current state, symgen_planner_observe). b and Aqdot
- * hold the mode's m task rows (order: base rows, EE position, EE orientation, see
- * symgen_mode_info); entries m..SYMGEN_MAX_M-1 are 0. */
+ * hold the mode's m task rows (order: base rows, then per end effector its position and
+ * orientation rows, see symgen_mode_info); entries m..SYMGEN_MAX_M-1 are 0. The poses hold
+ * the model's k end effectors (3 and 9 values each, as the config's targets); the entries
+ * past k are 0. */
 typedef struct {
     int32_t k;                       /* step index of the state this row describes */
     int32_t singular_region;         /* sigma < epsilon */
+    int32_t least_squares;           /* 1 when the mode has more task rows than the model has
+                                        joints (m > n): qdot is then the damped
+                                        least-squares solution, which cannot track every row */
     symgen_real t;                   /* t_k = k dt */
     symgen_real qdot[SYMGEN_MAX_N];  /* joint rates (RK4: stage 1) */
     symgen_real b[SYMGEN_MAX_M];     /* desired task velocity */
     symgen_real Aqdot[SYMGEN_MAX_M]; /* achieved task velocity A qdot */
     symgen_real lambda;              /* damping used */
     symgen_real sigma;               /* smallest-singular-value estimate of A */
-    symgen_real p_e[3];              /* end-effector pose at the state before the step */
-    symgen_real R_e[9];
-    symgen_real p_d[3];              /* desired pose on the path at t */
-    symgen_real R_d[9];
+    symgen_real p_e[3 * SYMGEN_MAX_EE]; /* end-effector poses at the state before the step */
+    symgen_real R_e[9 * SYMGEN_MAX_EE];
+    symgen_real p_d[3 * SYMGEN_MAX_EE]; /* desired poses on the paths at t */
+    symgen_real R_d[9 * SYMGEN_MAX_EE];
 } symgen_step_info_t;
 
 /* Validate everything and set up the path. Checks, in this order: NULL pointers
  * (SYMGEN_ERR_NULL, including the model's eval_terms and limit arrays); model n outside
- * 1..SYMGEN_MAX_N (SYMGEN_ERR_RANGE); mode, damping, integrator (SYMGEN_ERR_MODE); NaN/Inf
+ * 1..SYMGEN_MAX_N or k outside 1..SYMGEN_MAX_EE (SYMGEN_ERR_RANGE); mode (not in the
+ * table, more task rows than SYMGEN_MAX_M, or an end effector the model does not have),
+ * damping, integrator (SYMGEN_ERR_MODE); NaN/Inf
  * in the config, theta0, quat0 or the model's limits (SYMGEN_ERR_NONFINITE); ranges
  * (SYMGEN_ERR_RANGE: lower >= upper, rate_limit <= 0, dt <= 0, t_f <= 0,
  * t_s outside (0, t_f/2], t_f not a whole multiple of dt, more than SYMGEN_MAX_STEPS
  * steps, lambda or lambda_max outside [0, 1), lambda_max = 0 with adaptive damping,
  * epsilon <= 0, feedback_gain < 0, | |quat0| - 1 | or | |quat_base_target| - 1 | > 1e-6,
- * R_target not a rotation within 1e-6, theta0 outside [lower, upper], and t_f, t_s so
+ * an R_target (of the model's k) not a rotation within 1e-6, theta0 outside [lower, upper], and t_f, t_s so
  * small that the profile's rate v = 1 / (t_f - t_s) or acceleration v / t_s overflows);
  * then one model evaluation at the start (SYMGEN_ERR_MODEL if it fails or returns
- * NaN/Inf, or its R_e has no unit axis-angle to R_target); then SYMGEN_ERR_RANGE if a peak
+ * NaN/Inf, or an R_e has no unit axis-angle to its R_target); then SYMGEN_ERR_RANGE if a peak
  * path velocity overflows (v |p_target - p_e0| per axis, v phi_e, v phi_b: a target near
  * the largest finite value, or times too short for the path).
  * theta0 holds model->n values; quat0 is kept as given (not renormalised).
@@ -289,12 +319,13 @@ symgen_status_t symgen_planner_get_state(const symgen_planner_t *planner, symgen
 symgen_status_t symgen_planner_steps_total(const symgen_planner_t *planner, int32_t *n_steps);
 
 /* The desired path at time t (any finite t): p_d, R_d and the feed-forward velocities
- * v_d, w_d (end effector) and w_0d (base). Any output may be NULL to skip it.
+ * v_d, w_d (end effectors: 3, 9, 3, 3 values per end effector of the model, as the
+ * config's targets) and w_0d (base). Any output may be NULL to skip it.
  * SYMGEN_OK means every output is finite; SYMGEN_ERR_NONFINITE (nothing written) if one
  * is not (init refuses the set-ups where that can happen short of the last rounding). */
 symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real t,
-                                    symgen_real p_d[3], symgen_real R_d[9], symgen_real v_d[3],
-                                    symgen_real w_d[3], symgen_real w0_d[3]);
+                                    symgen_real *p_d, symgen_real *R_d, symgen_real *v_d,
+                                    symgen_real *w_d, symgen_real w0_d[3]);
 
 /* ======================================================================== playback
  *
@@ -401,26 +432,33 @@ typedef struct {
     int32_t sizeof_model;
     int32_t sizeof_joint_table; /* symgen_joint_table_t (SYMGEN_STRUCT_JOINT_TABLE) */
     int32_t alignof_joint_table; /* alignment of a symgen_joint_table_t buffer */
+    int32_t max_ee;             /* SYMGEN_MAX_EE, most end effectors */
 } symgen_build_info_t;
 
 /* SYMGEN_ERR_NULL or SYMGEN_OK (*info written). */
 symgen_status_t symgen_build_info(symgen_build_info_t *info);
 
-/* The mode (task) table. Row order of A and b: base rows first (when present), then EE
- * position, then EE orientation. */
+/* The mode (task) table. Row order of A and b: base rows first (when present), then for
+ * each end effector e = 0, 1, ... its position rows, then its orientation rows. ee_tasks
+ * holds two bits per end effector: SYMGEN_TASK_EE_POSITION << (2 e) selects J_g rows
+ * 6e..6e+2, SYMGEN_TASK_EE_ORIENTATION << (2 e) rows 6e+3..6e+5 (the single-end-effector
+ * bits are those of e = 0). */
 #define SYMGEN_TASK_EE_POSITION    1   /* bit: end-effector linear velocity rows (J_g rows 0-2) */
 #define SYMGEN_TASK_EE_ORIENTATION 2   /* bit: end-effector angular velocity rows (J_g rows 3-5) */
+#define SYMGEN_TASK_EE(e, bits) ((bits) << (2 * (e))) /* the bits of end effector e */
 #define SYMGEN_BASE_FREE    0          /* base attitude not constrained: no momentum rows */
 #define SYMGEN_BASE_HELD    1          /* rows H qdot = 0 */
 #define SYMGEN_BASE_STEERED 2          /* rows H qdot = -H_s w_0d */
 
 typedef struct {
-    int32_t id;          /* the config.mode value (1..5 paper modes; test-only rows only in
-                            builds with -DSYMGEN_TEST_MODES) */
-    const char *name;    /* "pose", "position", "orientation", "position_base", "orientation_base" */
-    int32_t ee_tasks;    /* SYMGEN_TASK_* bits */
+    int32_t id;          /* the config.mode value (1..5 paper modes, 7..9 two-end-effector
+                            modes; test-only rows only in builds with -DSYMGEN_TEST_MODES) */
+    const char *name;    /* "pose", "position", "orientation", "position_base",
+                            "orientation_base", "pose_balance", "dual_pose", "dual_pose_held" */
+    int32_t ee_tasks;    /* SYMGEN_TASK_EE(e, SYMGEN_TASK_*) bits */
     int32_t base;        /* SYMGEN_BASE_* */
-    int32_t m;           /* task dimension = 3*popcount(ee_tasks) + (base != FREE ? 3 : 0) */
+    int32_t m;           /* task dimension = 3*popcount(ee_tasks) + (base != FREE ? 3 : 0); a
+                            row with m > SYMGEN_MAX_M is listed but init refuses it */
 } symgen_mode_info_t;
 
 /* Number of rows of the mode table (SYMGEN_ERR_NULL or SYMGEN_OK). */
@@ -447,8 +485,8 @@ typedef struct {
     int32_t type;
     int32_t count;
 } symgen_field_t;
-#define SYMGEN_STRUCT_CONFIG    1   /* symgen_config_t: mode, damping, integrator, dt, t_f, t_s, lambda, epsilon, lambda_max, feedback_gain, p_target[3], R_target[9], quat_base_target[4] */
-#define SYMGEN_STRUCT_STEP_INFO 2   /* symgen_step_info_t: k, singular_region, t, qdot[MAX_N], b[MAX_M], Aqdot[MAX_M], lambda, sigma, p_e[3], R_e[9], p_d[3], R_d[9] */
+#define SYMGEN_STRUCT_CONFIG    1   /* symgen_config_t: mode, damping, integrator, dt, t_f, t_s, lambda, epsilon, lambda_max, feedback_gain, p_target[3 MAX_EE], R_target[9 MAX_EE], quat_base_target[4] */
+#define SYMGEN_STRUCT_STEP_INFO 2   /* symgen_step_info_t: k, singular_region, least_squares, t, qdot[MAX_N], b[MAX_M], Aqdot[MAX_M], lambda, sigma, p_e[3 MAX_EE], R_e[9 MAX_EE], p_d[3 MAX_EE], R_d[9 MAX_EE] */
 #define SYMGEN_STRUCT_JOINT_TABLE 3 /* symgen_joint_table_t: n, num_knots (INT32), t, theta, qdot (PTR_REAL, count 1 each) */
 
 /* *fields = the table of struct `which`, *count its length (SYMGEN_ERR_RANGE for an

@@ -5,16 +5,19 @@
 
 /* ---- the mode (task) table: one row per mode ---- */
 
-/* m from the row's tasks: 3 rows per end-effector task, 3 momentum rows unless the base
- * is free. */
+/* m from the row's tasks: 3 rows per end-effector task bit (two bits per end effector,
+ * up to 4 end effectors in a row), 3 momentum rows unless the base is free. */
+#define MODE_BIT(tasks, b) ((((tasks) >> (b)) & 1) != 0 ? 3 : 0)
 #define MODE_M(tasks, base)                                                                \
-    ((3 * ((((tasks) & SYMGEN_TASK_EE_POSITION) != 0) ? 1 : 0))                            \
-     + (3 * ((((tasks) & SYMGEN_TASK_EE_ORIENTATION) != 0) ? 1 : 0))                       \
+    (MODE_BIT(tasks, 0) + MODE_BIT(tasks, 1) + MODE_BIT(tasks, 2) + MODE_BIT(tasks, 3)     \
+     + MODE_BIT(tasks, 4) + MODE_BIT(tasks, 5) + MODE_BIT(tasks, 6) + MODE_BIT(tasks, 7)   \
      + (((base) != SYMGEN_BASE_FREE) ? 3 : 0))
 #define MODE_ROW(id, name, tasks, base) { (id), (name), (tasks), (base), MODE_M((tasks), (base)) }
 
 #define EE_POS SYMGEN_TASK_EE_POSITION
 #define EE_ORI SYMGEN_TASK_EE_ORIENTATION
+/* both tasks of end effector e */
+#define EE_POSE(e) SYMGEN_TASK_EE((e), EE_POS | EE_ORI)
 
 static const symgen_mode_info_t MODES[] = {
     MODE_ROW(SYMGEN_MODE_POSE, "pose", EE_POS | EE_ORI, SYMGEN_BASE_FREE),
@@ -22,6 +25,11 @@ static const symgen_mode_info_t MODES[] = {
     MODE_ROW(SYMGEN_MODE_ORIENTATION, "orientation", EE_ORI, SYMGEN_BASE_HELD),
     MODE_ROW(SYMGEN_MODE_POSITION_BASE, "position_base", EE_POS, SYMGEN_BASE_STEERED),
     MODE_ROW(SYMGEN_MODE_ORIENTATION_BASE, "orientation_base", EE_ORI, SYMGEN_BASE_STEERED),
+    /* two end effectors: the first tracks its pose, every joint keeps the base attitude (the
+     * second arm balances); both poses with the base free; both poses with the base held */
+    MODE_ROW(SYMGEN_MODE_POSE_BALANCE, "pose_balance", EE_POSE(0), SYMGEN_BASE_HELD),
+    MODE_ROW(SYMGEN_MODE_DUAL_POSE, "dual_pose", EE_POSE(0) | EE_POSE(1), SYMGEN_BASE_FREE),
+    MODE_ROW(SYMGEN_MODE_DUAL_POSE_HELD, "dual_pose_held", EE_POSE(0) | EE_POSE(1), SYMGEN_BASE_HELD),
 #ifdef SYMGEN_TEST_MODES
     /* test-only: the end-effector position alone with a free base: m = 3 */
     MODE_ROW(6, "position_free", EE_POS, SYMGEN_BASE_FREE),
@@ -143,6 +151,7 @@ symgen_status_t symgen_build_info(symgen_build_info_t *info)
     info->sizeof_model = (int32_t)sizeof(symgen_model_t);
     info->sizeof_joint_table = (int32_t)sizeof(symgen_joint_table_t);
     info->alignof_joint_table = (int32_t)offsetof(joint_table_align_t, x);
+    info->max_ee = (int32_t)SYMGEN_MAX_EE;
     return SYMGEN_OK;
 }
 
@@ -162,24 +171,25 @@ static const symgen_field_t CONFIG_FIELDS[] = {
     FIELD(symgen_config_t, epsilon, R, 1),
     FIELD(symgen_config_t, lambda_max, R, 1),
     FIELD(symgen_config_t, feedback_gain, R, 1),
-    FIELD(symgen_config_t, p_target, R, 3),
-    FIELD(symgen_config_t, R_target, R, 9),
+    FIELD(symgen_config_t, p_target, R, 3 * SYMGEN_MAX_EE),
+    FIELD(symgen_config_t, R_target, R, 9 * SYMGEN_MAX_EE),
     FIELD(symgen_config_t, quat_base_target, R, 4),
 };
 
 static const symgen_field_t STEP_INFO_FIELDS[] = {
     FIELD(symgen_step_info_t, k, SYMGEN_FIELD_INT32, 1),
     FIELD(symgen_step_info_t, singular_region, SYMGEN_FIELD_INT32, 1),
+    FIELD(symgen_step_info_t, least_squares, SYMGEN_FIELD_INT32, 1),
     FIELD(symgen_step_info_t, t, R, 1),
     FIELD(symgen_step_info_t, qdot, R, SYMGEN_MAX_N),
     FIELD(symgen_step_info_t, b, R, SYMGEN_MAX_M),
     FIELD(symgen_step_info_t, Aqdot, R, SYMGEN_MAX_M),
     FIELD(symgen_step_info_t, lambda, R, 1),
     FIELD(symgen_step_info_t, sigma, R, 1),
-    FIELD(symgen_step_info_t, p_e, R, 3),
-    FIELD(symgen_step_info_t, R_e, R, 9),
-    FIELD(symgen_step_info_t, p_d, R, 3),
-    FIELD(symgen_step_info_t, R_d, R, 9),
+    FIELD(symgen_step_info_t, p_e, R, 3 * SYMGEN_MAX_EE),
+    FIELD(symgen_step_info_t, R_e, R, 9 * SYMGEN_MAX_EE),
+    FIELD(symgen_step_info_t, p_d, R, 3 * SYMGEN_MAX_EE),
+    FIELD(symgen_step_info_t, R_d, R, 9 * SYMGEN_MAX_EE),
 };
 
 static const symgen_field_t JOINT_TABLE_FIELDS[] = {

@@ -24,10 +24,10 @@ static void zero_terms(symgen_terms_t *t)
 {
     symgen_k_zero(9, t->Hs);
     symgen_k_zero(3 * SYMGEN_MAX_N, t->H);
-    symgen_k_zero(6 * SYMGEN_MAX_N, t->Jg);
+    symgen_k_zero(6 * SYMGEN_MAX_EE * SYMGEN_MAX_N, t->Jg);
     symgen_k_zero(3 * SYMGEN_MAX_N, t->Jlm_w);
-    symgen_k_zero(3, t->p_e);
-    symgen_k_zero(9, t->R_e);
+    symgen_k_zero(3 * SYMGEN_MAX_EE, t->p_e);
+    symgen_k_zero(9 * SYMGEN_MAX_EE, t->R_e);
     symgen_k_zero(3, t->r_0);
 }
 
@@ -35,21 +35,45 @@ static void zero_info(symgen_step_info_t *info)
 {
     info->k = 0;
     info->singular_region = 0;
+    info->least_squares = 0;
     info->t = SYMGEN_R(0.0);
     symgen_k_zero(SYMGEN_MAX_N, info->qdot);
     symgen_k_zero(SYMGEN_MAX_M, info->b);
     symgen_k_zero(SYMGEN_MAX_M, info->Aqdot);
     info->lambda = SYMGEN_R(0.0);
     info->sigma = SYMGEN_R(0.0);
-    symgen_k_zero(3, info->p_e);
-    symgen_k_zero(9, info->R_e);
-    symgen_k_zero(3, info->p_d);
-    symgen_k_zero(9, info->R_d);
+    symgen_k_zero(3 * SYMGEN_MAX_EE, info->p_e);
+    symgen_k_zero(9 * SYMGEN_MAX_EE, info->R_e);
+    symgen_k_zero(3 * SYMGEN_MAX_EE, info->p_d);
+    symgen_k_zero(9 * SYMGEN_MAX_EE, info->R_d);
 }
 
-static int valid_mode(int mode)
+/* The number of end effectors a mode row uses: 1 + the highest e with a task bit (1 for a
+ * row without end-effector tasks). */
+static int mode_ee_needed(const symgen_mode_info_t *mode)
 {
-    return symgen_i_mode(mode) != NULL;
+    int e;
+    int needed = 1;
+    for (e = 0; e < 15; ++e) {
+        if (((mode->ee_tasks >> (2 * e)) & 3) != 0) {
+            needed = e + 1;
+        }
+    }
+    return needed;
+}
+
+/* A mode of the table this build can run on a model with k end effectors: m within
+ * SYMGEN_MAX_M, every end effector it names present. */
+static int valid_mode(int mode, int k)
+{
+    const symgen_mode_info_t *row = symgen_i_mode(mode);
+    return (row != NULL) && (row->m >= 1) && (row->m <= SYMGEN_MAX_M) && (mode_ee_needed(row) <= k);
+}
+
+/* A model's k in 1..SYMGEN_MAX_EE. */
+static int valid_k(int k)
+{
+    return (k >= 1) && (k <= SYMGEN_MAX_EE);
 }
 
 static int valid_damping(int damping)
@@ -63,8 +87,9 @@ static symgen_status_t check_planner(const symgen_planner_t *pl)
 {
     if ((pl->magic != (uint32_t)SYMGEN_PLANNER_MAGIC) || (pl->model == NULL)
         || (pl->model->eval_terms == NULL) || (pl->n < 1) || (pl->n > SYMGEN_MAX_N)
-        || (pl->n != pl->model->n) || (pl->n_steps < 1) || (pl->k < 0)
-        || (pl->k > pl->n_steps) || !valid_mode(pl->config.mode)) {
+        || (pl->n != pl->model->n) || !valid_k(pl->n_ee) || (pl->n_ee != pl->model->k)
+        || (pl->n_steps < 1) || (pl->k < 0)
+        || (pl->k > pl->n_steps) || !valid_mode(pl->config.mode, pl->n_ee)) {
         return SYMGEN_ERR_RANGE;
     }
     return SYMGEN_OK;
@@ -82,24 +107,25 @@ static symgen_status_t check_call(const symgen_planner_t *pl, const void *out)
 
 /* ---- the model ---- */
 
-/* Every term (its first n columns) finite, as docs/planner.md step 1 and the public
- * symgen_model_eval require (r_0, and H, H_s in the modes that do not use them, included):
- * one sum over all of them, entry tests only if that sum is not finite. */
-static int terms_all_finite(const symgen_terms_t *t, int n)
+/* Every term (its first n columns, its first k end-effector blocks) finite, as
+ * docs/planner.md step 1 and the public symgen_model_eval require (r_0, and H, H_s in the
+ * modes that do not use them, included): one sum over all of them, entry tests only if
+ * that sum is not finite. */
+static int terms_all_finite(const symgen_terms_t *t, int n, int k)
 {
     symgen_real s = symgen_k_sum(9, t->Hs, SYMGEN_R(0.0));
     s = symgen_k_sum(3 * n, t->H, s);
-    s = symgen_k_sum(6 * n, t->Jg, s);
+    s = symgen_k_sum(6 * k * n, t->Jg, s);
     s = symgen_k_sum(3 * n, t->Jlm_w, s);
-    s = symgen_k_sum(3, t->p_e, s);
-    s = symgen_k_sum(9, t->R_e, s);
+    s = symgen_k_sum(3 * k, t->p_e, s);
+    s = symgen_k_sum(9 * k, t->R_e, s);
     s = symgen_k_sum(3, t->r_0, s);
     if (SYMGEN_IS_FINITE(s)) {
         return 1;
     }
     return symgen_k_finite(9, t->Hs) && symgen_k_finite(3 * n, t->H)
-        && symgen_k_finite(6 * n, t->Jg) && symgen_k_finite(3 * n, t->Jlm_w)
-        && symgen_k_finite(3, t->p_e) && symgen_k_finite(9, t->R_e)
+        && symgen_k_finite(6 * k * n, t->Jg) && symgen_k_finite(3 * n, t->Jlm_w)
+        && symgen_k_finite(3 * k, t->p_e) && symgen_k_finite(9 * k, t->R_e)
         && symgen_k_finite(3, t->r_0);
 }
 
@@ -113,7 +139,7 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
         return SYMGEN_ERR_NULL;
     }
     n = model->n;
-    if ((n < 1) || (n > SYMGEN_MAX_N)) {
+    if ((n < 1) || (n > SYMGEN_MAX_N) || !valid_k(model->k)) {
         return SYMGEN_ERR_RANGE;
     }
     if (!symgen_k_finite(4, quat) || !symgen_k_finite(n, theta)) {
@@ -123,7 +149,7 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
     if (model->eval_terms(quat, theta, &t) != 0) {
         return SYMGEN_ERR_MODEL;
     }
-    if (!terms_all_finite(&t, n)) {
+    if (!terms_all_finite(&t, n, model->k)) {
         return SYMGEN_ERR_MODEL;
     }
     *terms = t;
@@ -132,14 +158,16 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
 
 /* ---- the path ---- */
 
-/* p_d, R_d, v_d, w_d, w0_d at a finite t. Init refuses set-ups whose peak path velocities
- * overflow; these checks hold whatever the data: SYMGEN_ERR_NONFINITE when the angle
- * s(t) phi_e or an output is not finite, SYMGEN_ERR_RANGE when u_e is not a unit vector.
- * Outputs are then partly written. */
-static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen_real p_d[3],
-                               symgen_real R_d[9], symgen_real v_d[3], symgen_real w_d[3],
+/* p_d, R_d, v_d, w_d (the k = pl->n_ee end-effector paths: 3, 9, 3, 3 values each) and
+ * w0_d at a finite t. Init refuses set-ups whose peak path velocities overflow; these
+ * checks hold whatever the data: SYMGEN_ERR_NONFINITE when an angle s(t) phi_e or an
+ * output is not finite, SYMGEN_ERR_RANGE when a u_e is not a unit vector. Outputs are then
+ * partly written. */
+static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen_real *p_d,
+                               symgen_real *R_d, symgen_real *v_d, symgen_real *w_d,
                                symgen_real w0_d[3])
 {
+    const int k = pl->n_ee;
     symgen_real s;
     symgen_real sdot;
     symgen_real angle;
@@ -147,31 +175,37 @@ static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen
     symgen_real chk;
     symgen_real Rot[9];
     int i;
+    int e;
     symgen_k_profile(pl->config.t_f, pl->config.t_s, t, &s, &sdot);
     for (i = 0; i < 3; ++i) {
-        p_d[i] = pl->p0[i] + s * pl->d[i];
-        v_d[i] = sdot * pl->d[i];
-        w_d[i] = (pl->u_e[i] * pl->phi_e) * sdot;
         w0_d[i] = (pl->u_b[i] * pl->phi_b) * sdot;
     }
-    angle = s * pl->phi_e;
-    if (!SYMGEN_IS_FINITE(angle)) {
-        return SYMGEN_ERR_NONFINITE;
+    for (e = 0; e < k; ++e) {
+        const int o = 3 * e;
+        for (i = 0; i < 3; ++i) {
+            p_d[o + i] = pl->p0[o + i] + s * pl->d[o + i];
+            v_d[o + i] = sdot * pl->d[o + i];
+            w_d[o + i] = (pl->u_e[o + i] * pl->phi_e[e]) * sdot;
+        }
+        angle = s * pl->phi_e[e];
+        if (!SYMGEN_IS_FINITE(angle)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        nu = symgen_k_norm(3, &pl->u_e[o]);
+        if (!(SYMGEN_FABS(nu - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
+            return SYMGEN_ERR_RANGE;
+        }
+        symgen_k_rot_axis_angle(&pl->u_e[o], angle, Rot);
+        symgen_k_mat3_mul(Rot, &pl->R0e[9 * e], &R_d[9 * e]);
     }
-    nu = symgen_k_norm(3, pl->u_e);
-    if (!(SYMGEN_FABS(nu - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
-        return SYMGEN_ERR_RANGE;
-    }
-    symgen_k_rot_axis_angle(pl->u_e, angle, Rot);
-    symgen_k_mat3_mul(Rot, pl->R0e, R_d);
     /* every output finite: one sum, the per-array tests only when it is not */
-    chk = symgen_k_sum(9, R_d, symgen_k_sum(3, p_d, SYMGEN_R(0.0)));
-    chk = symgen_k_sum(3, v_d, symgen_k_sum(3, w_d, symgen_k_sum(3, w0_d, chk)));
+    chk = symgen_k_sum(9 * k, R_d, symgen_k_sum(3 * k, p_d, SYMGEN_R(0.0)));
+    chk = symgen_k_sum(3 * k, v_d, symgen_k_sum(3 * k, w_d, symgen_k_sum(3, w0_d, chk)));
     if (SYMGEN_IS_FINITE(chk)) {
         return SYMGEN_OK;
     }
-    return (symgen_k_finite(9, R_d) && symgen_k_finite(3, p_d) && symgen_k_finite(3, v_d)
-            && symgen_k_finite(3, w_d) && symgen_k_finite(3, w0_d)) ? SYMGEN_OK : SYMGEN_ERR_NONFINITE;
+    return (symgen_k_finite(9 * k, R_d) && symgen_k_finite(3 * k, p_d) && symgen_k_finite(3 * k, v_d)
+            && symgen_k_finite(3 * k, w_d) && symgen_k_finite(3, w0_d)) ? SYMGEN_OK : SYMGEN_ERR_NONFINITE;
 }
 
 /* The path at t into the scratch area (what stage_rates reads). */
@@ -182,15 +216,16 @@ static symgen_status_t path_to_scratch(symgen_planner_t *pl, symgen_real t)
 }
 
 symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real t,
-                                    symgen_real p_d[3], symgen_real R_d[9], symgen_real v_d[3],
-                                    symgen_real w_d[3], symgen_real w0_d[3])
+                                    symgen_real *p_d, symgen_real *R_d, symgen_real *v_d,
+                                    symgen_real *w_d, symgen_real w0_d[3])
 {
-    symgen_real pd[3];
-    symgen_real Rd[9];
-    symgen_real vd[3];
-    symgen_real wd[3];
+    symgen_real pd[3 * SYMGEN_MAX_EE];
+    symgen_real Rd[9 * SYMGEN_MAX_EE];
+    symgen_real vd[3 * SYMGEN_MAX_EE];
+    symgen_real wd[3 * SYMGEN_MAX_EE];
     symgen_real w0d[3];
     symgen_status_t st;
+    int k;
     if ((planner == NULL)
         || ((p_d == NULL) && (R_d == NULL) && (v_d == NULL) && (w_d == NULL) && (w0_d == NULL))) {
         return SYMGEN_ERR_NULL;
@@ -206,17 +241,18 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
     if (st != SYMGEN_OK) {
         return st;
     }
+    k = planner->n_ee;
     if (p_d != NULL) {
-        symgen_k_copy(3, pd, p_d);
+        symgen_k_copy(3 * k, pd, p_d);
     }
     if (R_d != NULL) {
-        symgen_k_copy(9, Rd, R_d);
+        symgen_k_copy(9 * k, Rd, R_d);
     }
     if (v_d != NULL) {
-        symgen_k_copy(3, vd, v_d);
+        symgen_k_copy(3 * k, vd, v_d);
     }
     if (w_d != NULL) {
-        symgen_k_copy(3, wd, w_d);
+        symgen_k_copy(3 * k, wd, w_d);
     }
     if (w0_d != NULL) {
         symgen_k_copy(3, w0d, w0_d);
@@ -225,6 +261,50 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
 }
 
 /* ---- steps 1-8 at one (quat, theta) and the path in the scratch area ---- */
+
+/* The end-effector rows of e's task bits into A (leading dimension m, from row `row`) and b:
+ * position v_d + K e_p, e_p = p_d - p_e; orientation w_d + K e_o,
+ * e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] (the errors are not computed when K = 0). A is not
+ * written when a_is_jg (then A is J_g itself). Returns the next row. */
+static int ee_rows(const symgen_planner_scratch_t *sc, int n, int k, int m, int e, int bits,
+                   symgen_real K, int a_is_jg, symgen_real *Aw, symgen_real *b, int row)
+{
+    const symgen_terms_t *T = &sc->terms;
+    const int ldj = 6 * k; /* J_g is 6k x n */
+    const int o = 3 * e;
+    int i;
+    int j;
+    if ((bits & SYMGEN_TASK_EE_POSITION) != 0) {
+        for (i = 0; i < 3; ++i) {
+            b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->v_d[o + i] + K * (sc->p_d[o + i] - T->p_e[o + i]))
+                                             : sc->v_d[o + i];
+            for (j = 0; (j < n) && !a_is_jg; ++j) {
+                Aw[row + i + m * j] = T->Jg[6 * e + i + ldj * j];
+            }
+        }
+        row += 3;
+    }
+    if ((bits & SYMGEN_TASK_EE_ORIENTATION) != 0) {
+        symgen_real e_o[3] = { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
+        if (K > SYMGEN_R(0.0)) {
+            for (j = 0; j < 3; ++j) {
+                const symgen_real *a = &T->R_e[9 * e + 3 * j];
+                const symgen_real *r = &sc->R_d[9 * e + 3 * j];
+                e_o[0] += a[1] * r[2] - a[2] * r[1];
+                e_o[1] += a[2] * r[0] - a[0] * r[2];
+                e_o[2] += a[0] * r[1] - a[1] * r[0];
+            }
+        }
+        for (i = 0; i < 3; ++i) {
+            b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->w_d[o + i] + K * (SYMGEN_R(0.5) * e_o[i])) : sc->w_d[o + i];
+            for (j = 0; (j < n) && !a_is_jg; ++j) {
+                Aw[row + i + m * j] = T->Jg[6 * e + 3 + i + ldj * j];
+            }
+        }
+        row += 3;
+    }
+    return row;
+}
 
 /* qdot (n entries, in the scratch area) receives the joint rates; the rest of the results
  * go to the scratch area (terms, rep, b, Aqdot, w0). *progress tells how far it got. */
@@ -235,12 +315,13 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     const symgen_terms_t *T = &sc->terms;
     const symgen_real K = pl->config.feedback_gain;
     const int n = pl->n;
+    const int k = pl->n_ee;
     const symgen_mode_info_t *mode = symgen_i_mode(pl->config.mode); /* valid: check_planner */
     const int m = (int)mode->m;
-    /* the rows are those of J_g in its order when the mode has both end-effector tasks and
-     * a free base: then A is J_g itself (no copy) */
+    /* the rows are those of J_g in its order when the mode has every end-effector task of
+     * the model and a free base: then A is J_g itself (no copy) */
     const int a_is_jg = (mode->base == SYMGEN_BASE_FREE)
-        && (mode->ee_tasks == (SYMGEN_TASK_EE_POSITION | SYMGEN_TASK_EE_ORIENTATION));
+        && (mode->ee_tasks == (int32_t)((1u << (unsigned)(2 * k)) - 1u));
     const symgen_real *A = a_is_jg ? T->Jg : sc->A;
     symgen_real *Aw = sc->A;
     symgen_real *b = sc->b;
@@ -248,6 +329,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     symgen_dls_options_t opt;
     symgen_status_t st;
     int row = 0;
+    int e;
     int i;
     int j;
 
@@ -260,13 +342,13 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     if (pl->model->eval_terms(quat, theta, &sc->terms) != 0) {
         return SYMGEN_ERR_MODEL;
     }
-    if (!terms_all_finite(T, n)) {
+    if (!terms_all_finite(T, n, k)) {
         return SYMGEN_ERR_MODEL;
     }
     *progress = PROGRESS_POSE;
 
     /* 2. the task matrix A (m x n) and right-hand side b from the mode's row of the task
-     * table: base rows first, then end-effector position, then orientation */
+     * table: base rows first, then per end effector its position and orientation rows */
     if (mode->base != SYMGEN_BASE_FREE) {
         /* momentum rows H qdot = 0 (held) or -H_s w_0d (steered) */
         for (i = 0; i < 3; ++i) {
@@ -284,34 +366,8 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
         }
         row = 3;
     }
-    if ((mode->ee_tasks & SYMGEN_TASK_EE_POSITION) != 0) {
-        /* v_d + K e_p, e_p = p_d - p_e (not computed when K = 0) */
-        for (i = 0; i < 3; ++i) {
-            b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->v_d[i] + K * (sc->p_d[i] - T->p_e[i])) : sc->v_d[i];
-            for (j = 0; (j < n) && !a_is_jg; ++j) {
-                Aw[row + i + m * j] = T->Jg[i + 6 * j];
-            }
-        }
-        row += 3;
-    }
-    if ((mode->ee_tasks & SYMGEN_TASK_EE_ORIENTATION) != 0) {
-        /* w_d + K e_o, e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] (not computed when K = 0) */
-        symgen_real e_o[3] = { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
-        if (K > SYMGEN_R(0.0)) {
-            for (j = 0; j < 3; ++j) {
-                const symgen_real *a = &T->R_e[3 * j];
-                const symgen_real *r = &sc->R_d[3 * j];
-                e_o[0] += a[1] * r[2] - a[2] * r[1];
-                e_o[1] += a[2] * r[0] - a[0] * r[2];
-                e_o[2] += a[0] * r[1] - a[1] * r[0];
-            }
-        }
-        for (i = 0; i < 3; ++i) {
-            b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->w_d[i] + K * (SYMGEN_R(0.5) * e_o[i])) : sc->w_d[i];
-            for (j = 0; (j < n) && !a_is_jg; ++j) {
-                Aw[row + i + m * j] = T->Jg[3 + i + 6 * j];
-            }
-        }
+    for (e = 0; e < k; ++e) {
+        row = ee_rows(sc, n, k, m, e, (int)((mode->ee_tasks >> (2 * e)) & 3), K, a_is_jg, Aw, b, row);
     }
     if (!symgen_k_finite(m, b)) {
         return SYMGEN_ERR_NONFINITE;
@@ -349,15 +405,18 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
 }
 
 /* Everything of info but k, t, p_d, R_d from stage 1 (what was computed; 0 otherwise). */
-static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int m, int progress,
+static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int k, int m, int progress,
                           symgen_step_info_t *info)
 {
+    info->least_squares = (m > n) ? 1 : 0;
     if (progress >= PROGRESS_POSE) {
-        symgen_k_copy(3, sc->terms.p_e, info->p_e);
-        symgen_k_copy(9, sc->terms.R_e, info->R_e);
+        symgen_k_copy(3 * k, sc->terms.p_e, info->p_e);
+        symgen_k_zero(3 * (SYMGEN_MAX_EE - k), &info->p_e[3 * k]);
+        symgen_k_copy(9 * k, sc->terms.R_e, info->R_e);
+        symgen_k_zero(9 * (SYMGEN_MAX_EE - k), &info->R_e[9 * k]);
     } else {
-        symgen_k_zero(3, info->p_e);
-        symgen_k_zero(9, info->R_e);
+        symgen_k_zero(3 * SYMGEN_MAX_EE, info->p_e);
+        symgen_k_zero(9 * SYMGEN_MAX_EE, info->R_e);
     }
     if (progress >= PROGRESS_REPORT) {
         info->lambda = sc->rep.lambda;
@@ -397,8 +456,8 @@ static void copy_config(symgen_config_t *dst, const symgen_config_t *src)
     dst->epsilon = src->epsilon;
     dst->lambda_max = src->lambda_max;
     dst->feedback_gain = src->feedback_gain;
-    symgen_k_copy(3, src->p_target, dst->p_target);
-    symgen_k_copy(9, src->R_target, dst->R_target);
+    symgen_k_copy(3 * SYMGEN_MAX_EE, src->p_target, dst->p_target);
+    symgen_k_copy(9 * SYMGEN_MAX_EE, src->R_target, dst->R_target);
     symgen_k_copy(4, src->quat_base_target, dst->quat_base_target);
 }
 
@@ -411,19 +470,21 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     symgen_real q0[4];
     symgen_terms_t terms;
     symgen_dls_options_t opt;
-    symgen_real u_e[3];
-    symgen_real phi_e;
+    symgen_real u_e[3 * SYMGEN_MAX_EE];
+    symgen_real phi_e[SYMGEN_MAX_EE];
     symgen_real R0b[9];
     symgen_real Rfb[9];
     symgen_real u_b[3];
     symgen_real phi_b;
-    symgen_real d[3];
+    symgen_real d[3 * SYMGEN_MAX_EE];
     symgen_real v;
     symgen_real ratio;
     symgen_real n_dt;
     symgen_status_t st;
     int32_t n_steps;
     int n;
+    int k;
+    int e;
     int i;
 
     if ((planner == NULL) || (model == NULL) || (config == NULL) || (theta0 == NULL)
@@ -432,7 +493,8 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
         return SYMGEN_ERR_NULL;
     }
     n = model->n;
-    if ((n < 1) || (n > SYMGEN_MAX_N)) {
+    k = model->k;
+    if ((n < 1) || (n > SYMGEN_MAX_N) || !valid_k(k)) {
         return SYMGEN_ERR_RANGE;
     }
     /* the inputs are copied before anything else: they may alias the planner's own state
@@ -441,15 +503,15 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     symgen_k_copy(n, theta0, th0);
     symgen_k_copy(4, quat0, q0);
 
-    if (!valid_mode(cfg.mode) || !valid_damping(cfg.damping)
+    if (!valid_mode(cfg.mode, k) || !valid_damping(cfg.damping)
         || !symgen_k_valid_integrator(cfg.integrator)) {
         return SYMGEN_ERR_MODE;
     }
     if (!SYMGEN_IS_FINITE(cfg.dt) || !SYMGEN_IS_FINITE(cfg.t_f)
         || !SYMGEN_IS_FINITE(cfg.t_s) || !SYMGEN_IS_FINITE(cfg.lambda)
         || !SYMGEN_IS_FINITE(cfg.epsilon) || !SYMGEN_IS_FINITE(cfg.lambda_max)
-        || !SYMGEN_IS_FINITE(cfg.feedback_gain) || !symgen_k_finite(3, cfg.p_target)
-        || !symgen_k_finite(9, cfg.R_target) || !symgen_k_finite(4, cfg.quat_base_target)
+        || !SYMGEN_IS_FINITE(cfg.feedback_gain) || !symgen_k_finite(3 * k, cfg.p_target)
+        || !symgen_k_finite(9 * k, cfg.R_target) || !symgen_k_finite(4, cfg.quat_base_target)
         || !symgen_k_finite(n, th0) || !symgen_k_finite(4, q0)) {
         return SYMGEN_ERR_NONFINITE;
     }
@@ -490,9 +552,11 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     if (!symgen_k_unit_quat(q0) || !symgen_k_unit_quat(cfg.quat_base_target)) {
         return SYMGEN_ERR_RANGE;
     }
-    st = symgen_rotation_check(cfg.R_target);
-    if (st != SYMGEN_OK) {
-        return st;
+    for (e = 0; e < k; ++e) {
+        st = symgen_rotation_check(&cfg.R_target[9 * e]);
+        if (st != SYMGEN_OK) {
+            return st;
+        }
     }
     for (i = 0; i < n; ++i) {
         if ((th0[i] < model->lower[i]) || (th0[i] > model->upper[i])) {
@@ -501,13 +565,15 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     }
 
     /* the start pose: the model writes into this local (inputs validated above) */
-    if ((model->eval_terms(q0, th0, &terms) != 0) || !terms_all_finite(&terms, n)) {
+    if ((model->eval_terms(q0, th0, &terms) != 0) || !terms_all_finite(&terms, n, k)) {
         return SYMGEN_ERR_MODEL;
     }
     /* the paths */
-    st = symgen_axis_angle(terms.R_e, cfg.R_target, u_e, &phi_e);
-    if (st != SYMGEN_OK) {
-        return SYMGEN_ERR_MODEL; /* the model's R_e is not a rotation */
+    for (e = 0; e < k; ++e) {
+        st = symgen_axis_angle(&terms.R_e[9 * e], &cfg.R_target[9 * e], &u_e[3 * e], &phi_e[e]);
+        if (st != SYMGEN_OK) {
+            return SYMGEN_ERR_MODEL; /* the model's R_e is not a rotation */
+        }
     }
     st = symgen_quat_to_matrix(q0, R0b);
     if (st == SYMGEN_OK) {
@@ -523,13 +589,18 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
      * cruise rate of the profile) must be finite: a target so far or times so short that
      * they overflow are refused here rather than at a step */
     v = SYMGEN_R(1.0) / (cfg.t_f - cfg.t_s);
-    for (i = 0; i < 3; ++i) {
+    for (i = 0; i < 3 * k; ++i) {
         d[i] = cfg.p_target[i] - terms.p_e[i];
         if (!SYMGEN_IS_FINITE(v * d[i])) {
             return SYMGEN_ERR_RANGE;
         }
     }
-    if (!SYMGEN_IS_FINITE(v * phi_e) || !SYMGEN_IS_FINITE(v * phi_b)) {
+    for (e = 0; e < k; ++e) {
+        if (!SYMGEN_IS_FINITE(v * phi_e[e])) {
+            return SYMGEN_ERR_RANGE;
+        }
+    }
+    if (!SYMGEN_IS_FINITE(v * phi_b)) {
         return SYMGEN_ERR_RANGE;
     }
 
@@ -548,15 +619,16 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     planner->n = (int32_t)n;
     planner->k = 0;
     planner->n_steps = n_steps;
+    planner->n_ee = (int32_t)k;
     planner->model = model;
     copy_config(&planner->config, &cfg);
     symgen_k_copy(n, th0, planner->theta);
     symgen_k_copy(4, q0, planner->quat);
-    symgen_k_copy(3, terms.p_e, planner->p0);
-    symgen_k_copy(3, d, planner->d);
-    symgen_k_copy(9, terms.R_e, planner->R0e);
-    symgen_k_copy(3, u_e, planner->u_e);
-    planner->phi_e = phi_e;
+    symgen_k_copy(3 * k, terms.p_e, planner->p0);
+    symgen_k_copy(3 * k, d, planner->d);
+    symgen_k_copy(9 * k, terms.R_e, planner->R0e);
+    symgen_k_copy(3 * k, u_e, planner->u_e);
+    symgen_k_copy(k, phi_e, planner->phi_e);
     symgen_k_copy(9, R0b, planner->R0b);
     symgen_k_copy(3, u_b, planner->u_b);
     planner->phi_b = phi_b;
@@ -595,11 +667,13 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     }
     info->k = planner->k;
     info->t = t;
-    symgen_k_copy(3, sc->p_d, info->p_d);
-    symgen_k_copy(9, sc->R_d, info->R_d);
+    symgen_k_copy(3 * planner->n_ee, sc->p_d, info->p_d);
+    symgen_k_zero(3 * (SYMGEN_MAX_EE - planner->n_ee), &info->p_d[3 * planner->n_ee]);
+    symgen_k_copy(9 * planner->n_ee, sc->R_d, info->R_d);
+    symgen_k_zero(9 * (SYMGEN_MAX_EE - planner->n_ee), &info->R_d[9 * planner->n_ee]);
 
     st = stage_rates(planner, planner->quat, planner->theta, sc->qdot[0], &progress);
-    stage_to_info(sc, n, (int)symgen_i_mode(planner->config.mode)->m, progress, info);
+    stage_to_info(sc, n, planner->n_ee, (int)symgen_i_mode(planner->config.mode)->m, progress, info);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -669,8 +743,8 @@ symgen_status_t symgen_planner_observe(const symgen_planner_t *planner, symgen_s
 {
     symgen_step_info_t inf;
     symgen_terms_t terms;
-    symgen_real v_d[3];
-    symgen_real w_d[3];
+    symgen_real v_d[3 * SYMGEN_MAX_EE];
+    symgen_real w_d[3 * SYMGEN_MAX_EE];
     symgen_real w0_d[3];
     symgen_real t;
     symgen_status_t st;
@@ -692,8 +766,8 @@ symgen_status_t symgen_planner_observe(const symgen_planner_t *planner, symgen_s
         *info = inf;
         return SYMGEN_ERR_MODEL;
     }
-    symgen_k_copy(3, terms.p_e, inf.p_e);
-    symgen_k_copy(9, terms.R_e, inf.R_e);
+    symgen_k_copy(3 * planner->n_ee, terms.p_e, inf.p_e);
+    symgen_k_copy(9 * planner->n_ee, terms.R_e, inf.R_e);
     *info = inf;
     return SYMGEN_OK;
 }

@@ -4,6 +4,9 @@
 #   make -C runtime_c/tests float      -DSYMGEN_USE_FLOAT
 #   make -C runtime_c/tests asan       double and float with -fsanitize=address,undefined
 #   make -C runtime_c/tests maxn6      double with -DSYMGEN_MAX_N=6
+#   make -C runtime_c/tests dualee     double and float sized for two end effectors, 16 joints
+#                                      and 15 task rows (-DSYMGEN_MAX_EE=2 -DSYMGEN_MAX_N=16
+#                                      -DSYMGEN_MAX_M=15: the two-end-effector modes run)
 #   make -C runtime_c/tests lint       library sources: flight warning set plus extra warnings
 #                                      (double, float, MAX_N 1 and 64), -fanalyzer, and a
 #                                      grep for allocation / stdio / exit calls
@@ -26,9 +29,11 @@ SRC     := $(LIB_SRC) toy_model.c $(TEST_SRC)
 HDR     := $(wildcard $(RT)/include/*.h) $(wildcard $(RT)/src/*.h) $(wildcard *.h)
 SAN     := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
-.PHONY: all double float asan asan-double asan-float maxn6 lint clean
+.PHONY: all double float asan asan-double asan-float maxn6 dualee lint clean
 
-all: lint double float asan maxn6
+DUAL    := -DSYMGEN_MAX_EE=2 -DSYMGEN_MAX_N=16 -DSYMGEN_MAX_M=15
+
+all: lint double float asan maxn6 dualee
 
 $(BUILD):
 	mkdir -p $(BUILD)
@@ -41,6 +46,10 @@ $(BUILD)/test_asan_double: $(SRC) $(HDR) | $(BUILD)
 	$(CC) $(CFLAGS_COMMON) $(TEST_MODES) -O1 -g $(SAN) $(SRC) -o $@ -lm
 $(BUILD)/test_asan_float: $(SRC) $(HDR) | $(BUILD)
 	$(CC) $(CFLAGS_COMMON) $(TEST_MODES) -O1 -g $(SAN) -DSYMGEN_USE_FLOAT $(SRC) -o $@ -lm
+$(BUILD)/test_dualee_double: $(SRC) $(HDR) | $(BUILD)
+	$(CC) $(CFLAGS_COMMON) $(TEST_MODES) $(DUAL) -O1 -g $(SAN) $(SRC) -o $@ -lm
+$(BUILD)/test_dualee_float: $(SRC) $(HDR) | $(BUILD)
+	$(CC) $(CFLAGS_COMMON) $(TEST_MODES) $(DUAL) -O2 -DSYMGEN_USE_FLOAT $(SRC) -o $@ -lm
 $(BUILD)/test_maxn6: $(SRC) $(HDR) | $(BUILD)
 	$(CC) $(CFLAGS_COMMON) -O2 -DSYMGEN_MAX_N=6 $(SRC) -o $@ -lm
 
@@ -55,12 +64,15 @@ asan-float: $(BUILD)/test_asan_float
 asan: asan-double asan-float
 maxn6: $(BUILD)/test_maxn6
 	$(BUILD)/test_maxn6
+dualee: $(BUILD)/test_dualee_double $(BUILD)/test_dualee_float
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1 $(BUILD)/test_dualee_double
+	$(BUILD)/test_dualee_float
 
 EXTRA_WARN := -Wmissing-prototypes -Wstrict-prototypes -Wcast-qual -Wundef -Wvla \
               -Wredundant-decls -Wswitch-default
 lint: | $(BUILD)
 	@for defs in "" "-DSYMGEN_USE_FLOAT" "-DSYMGEN_MAX_N=1" "-DSYMGEN_MAX_N=64" \
-	             "-DSYMGEN_USE_FLOAT -DSYMGEN_MAX_N=1"; do \
+	             "-DSYMGEN_USE_FLOAT -DSYMGEN_MAX_N=1" "$(DUAL)" "-DSYMGEN_MAX_EE=8 -DSYMGEN_MAX_M=16"; do \
 	  for f in $(LIB_SRC); do \
 	    $(CC) $(WARN) $(EXTRA_WARN) -O2 $$defs -I$(RT)/include -I$(RT)/src -c $$f -o $(BUILD)/lint.o || exit 1; \
 	  done; \

@@ -58,6 +58,7 @@ void test_abi(void)
     CHECK(bi.sizeof_real == (int32_t)sizeof(symgen_real));
     CHECK(bi.max_n == SYMGEN_MAX_N);
     CHECK(bi.max_m == SYMGEN_MAX_M);
+    CHECK(bi.max_ee == SYMGEN_MAX_EE);
     CHECK(bi.sizeof_planner == (int32_t)sizeof(symgen_planner_t));
     CHECK(bi.alignof_planner >= (int32_t)sizeof(symgen_real) || bi.alignof_planner >= (int32_t)sizeof(void *));
     CHECK((bi.sizeof_planner % bi.alignof_planner) == 0);
@@ -93,25 +94,29 @@ void test_abi(void)
         }
     }
 
-    /* the mode table: the five paper modes first, m from the rows */
+    /* the mode table: the five paper modes first, then the three two-end-effector modes,
+     * m from the rows (rows with m > SYMGEN_MAX_M are listed; init refuses them) */
     CHECK_ST(symgen_mode_count(NULL), SYMGEN_ERR_NULL);
     CHECK_ST(symgen_mode_count(&count), SYMGEN_OK);
 #ifdef SYMGEN_TEST_MODES
-    CHECK(count == 6);
+    CHECK(count == 9);
 #else
-    CHECK(count == 5);
+    CHECK(count == 8);
 #endif
     CHECK_ST(symgen_mode_info(0, NULL), SYMGEN_ERR_NULL);
     CHECK_ST(symgen_mode_info(-1, &mi), SYMGEN_ERR_RANGE);
     CHECK_ST(symgen_mode_info(count, &mi), SYMGEN_ERR_RANGE);
     for (i = 0; i < count; ++i) {
         int32_t m;
+        int32_t e;
         CHECK_ST(symgen_mode_info(i, &mi), SYMGEN_OK);
-        m = (((mi.ee_tasks & SYMGEN_TASK_EE_POSITION) != 0) ? 3 : 0)
-            + (((mi.ee_tasks & SYMGEN_TASK_EE_ORIENTATION) != 0) ? 3 : 0)
-            + ((mi.base != SYMGEN_BASE_FREE) ? 3 : 0);
+        m = (mi.base != SYMGEN_BASE_FREE) ? 3 : 0;
+        for (e = 0; e < 8; ++e) {
+            m += (((mi.ee_tasks & SYMGEN_TASK_EE(e, SYMGEN_TASK_EE_POSITION)) != 0) ? 3 : 0)
+                + (((mi.ee_tasks & SYMGEN_TASK_EE(e, SYMGEN_TASK_EE_ORIENTATION)) != 0) ? 3 : 0);
+        }
         CHECK(mi.m == m);
-        CHECK((mi.m >= 1) && (mi.m <= SYMGEN_MAX_M));
+        CHECK((mi.m >= 1) && (mi.m <= 16));
         CHECK(mi.name != NULL);
         for (k = 0; k < i; ++k) {
             symgen_mode_info_t other;
@@ -141,6 +146,27 @@ void test_abi(void)
             CHECK(mi.m == 6);
         }
     }
+    {
+        static const struct {
+            int32_t id;
+            const char *name;
+            int32_t tasks;
+            int32_t base;
+            int32_t m;
+        } dual[3] = {
+            { SYMGEN_MODE_POSE_BALANCE, "pose_balance", 3, SYMGEN_BASE_HELD, 9 },
+            { SYMGEN_MODE_DUAL_POSE, "dual_pose", 15, SYMGEN_BASE_FREE, 12 },
+            { SYMGEN_MODE_DUAL_POSE_HELD, "dual_pose_held", 15, SYMGEN_BASE_HELD, 15 },
+        };
+        for (i = 0; i < 3; ++i) {
+            CHECK_ST(symgen_mode_info(5 + i, &mi), SYMGEN_OK);
+            CHECK(mi.id == dual[i].id);
+            CHECK(strcmp(mi.name, dual[i].name) == 0);
+            CHECK(mi.ee_tasks == dual[i].tasks);
+            CHECK(mi.base == dual[i].base);
+            CHECK(mi.m == dual[i].m);
+        }
+    }
 
     /* field tables */
     CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_CONFIG, NULL, &count), SYMGEN_ERR_NULL);
@@ -157,19 +183,21 @@ void test_abi(void)
         check_field_table(f, count, names, sizeof(symgen_config_t));
         CHECK(f[0].offset == (int32_t)offsetof(symgen_config_t, mode) && f[0].type == SYMGEN_FIELD_INT);
         CHECK(f[3].offset == (int32_t)offsetof(symgen_config_t, dt) && f[3].type == SYMGEN_FIELD_REAL);
-        CHECK(f[11].offset == (int32_t)offsetof(symgen_config_t, R_target) && f[11].count == 9);
+        CHECK(f[10].offset == (int32_t)offsetof(symgen_config_t, p_target) && f[10].count == 3 * SYMGEN_MAX_EE);
+        CHECK(f[11].offset == (int32_t)offsetof(symgen_config_t, R_target) && f[11].count == 9 * SYMGEN_MAX_EE);
         CHECK(f[12].offset == (int32_t)offsetof(symgen_config_t, quat_base_target) && f[12].count == 4);
     }
     CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_STEP_INFO, &f, &count), SYMGEN_OK);
-    CHECK(count == 12);
-    if (count == 12) {
-        static const char *const names[12] = { "k", "singular_region", "t", "qdot", "b", "Aqdot",
-                                               "lambda", "sigma", "p_e", "R_e", "p_d", "R_d" };
+    CHECK(count == 13);
+    if (count == 13) {
+        static const char *const names[13] = { "k", "singular_region", "least_squares", "t", "qdot", "b",
+                                               "Aqdot", "lambda", "sigma", "p_e", "R_e", "p_d", "R_d" };
         check_field_table(f, count, names, sizeof(symgen_step_info_t));
-        CHECK(f[0].type == SYMGEN_FIELD_INT32 && f[1].type == SYMGEN_FIELD_INT32);
-        CHECK(f[3].count == SYMGEN_MAX_N && f[4].count == SYMGEN_MAX_M && f[5].count == SYMGEN_MAX_M);
-        CHECK(f[4].offset == (int32_t)offsetof(symgen_step_info_t, b));
-        CHECK(f[11].offset == (int32_t)offsetof(symgen_step_info_t, R_d) && f[11].count == 9);
+        CHECK(f[0].type == SYMGEN_FIELD_INT32 && f[1].type == SYMGEN_FIELD_INT32 && f[2].type == SYMGEN_FIELD_INT32);
+        CHECK(f[4].count == SYMGEN_MAX_N && f[5].count == SYMGEN_MAX_M && f[6].count == SYMGEN_MAX_M);
+        CHECK(f[5].offset == (int32_t)offsetof(symgen_step_info_t, b));
+        CHECK(f[9].offset == (int32_t)offsetof(symgen_step_info_t, p_e) && f[9].count == 3 * SYMGEN_MAX_EE);
+        CHECK(f[12].offset == (int32_t)offsetof(symgen_step_info_t, R_d) && f[12].count == 9 * SYMGEN_MAX_EE);
     }
     CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_JOINT_TABLE, &f, NULL), SYMGEN_ERR_NULL);
     CHECK_ST(symgen_struct_fields(SYMGEN_STRUCT_JOINT_TABLE, &f, &count), SYMGEN_OK);

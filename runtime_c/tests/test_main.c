@@ -104,6 +104,7 @@ int main(void)
     test_planner_init();
     test_planner();
     test_modes();
+    test_multi_ee();
     test_abi();
     test_adversarial();
     printf("%d passed, %d failed\n", g_passed, g_failed);

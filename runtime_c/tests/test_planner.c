@@ -180,7 +180,7 @@ static void test_planner_mode1(void)
     CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_OK);
     /* the path at t = 0 is the start, at t_f the target */
     CHECK(near(pl.p0[0], SYMGEN_R(0.9), TOL(1e-15, 1e-6)) && pl.R0e[0] == SYMGEN_R(1.0));
-    CHECK(pl.phi_e > SYMGEN_R(0.0) && pl.phi_b == SYMGEN_R(0.0));
+    CHECK(pl.phi_e[0] > SYMGEN_R(0.0) && pl.phi_b == SYMGEN_R(0.0));
     {
         symgen_real pd[3];
         symgen_real Rd[9];

@@ -87,7 +87,10 @@ MUTATION(n_above_max, x->model.n = SYMGEN_MAX_N + 1)
 MUTATION(n_negative, x->model.n = -3)
 /* mode, damping, integrator */
 MUTATION(mode_zero, x->config.mode = 0)
-MUTATION(mode_past_table, x->config.mode = 7) /* 6 is the test-only row in -DSYMGEN_TEST_MODES builds */
+MUTATION(k_zero, x->model.k = 0)
+MUTATION(k_above_max, x->model.k = SYMGEN_MAX_EE + 1)
+MUTATION(mode_past_table, x->config.mode = 10) /* 6 is the test-only row in -DSYMGEN_TEST_MODES builds */
+MUTATION(mode_two_ee, x->config.mode = SYMGEN_MODE_DUAL_POSE) /* the toy model has one end effector */
 MUTATION(mode_six, x->config.mode = 6)
 MUTATION(mode_negative, x->config.mode = -1)
 MUTATION(damping_zero, x->config.damping = 0)
@@ -159,7 +162,10 @@ static const init_row_t ROWS[] = {
     { "n = SYMGEN_MAX_N + 1", n_above_max, 1, SYMGEN_ERR_RANGE },
     { "n = -3", n_negative, 1, SYMGEN_ERR_RANGE },
     { "mode 0", mode_zero, 1, SYMGEN_ERR_MODE },
-    { "mode 7", mode_past_table, 1, SYMGEN_ERR_MODE },
+    { "k = 0", k_zero, 1, SYMGEN_ERR_RANGE },
+    { "k = SYMGEN_MAX_EE + 1", k_above_max, 1, SYMGEN_ERR_RANGE },
+    { "mode 10", mode_past_table, 1, SYMGEN_ERR_MODE },
+    { "a two-end-effector mode on a one-end-effector model", mode_two_ee, 1, SYMGEN_ERR_MODE },
 #ifndef SYMGEN_TEST_MODES
     { "mode 6 (no test modes)", mode_six, 1, SYMGEN_ERR_MODE },
 #else

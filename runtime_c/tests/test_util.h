@@ -109,6 +109,7 @@ void test_dls(void);
 void test_planner(void);
 void test_planner_init(void);
 void test_modes(void);
+void test_multi_ee(void);
 void test_abi(void);
 void test_adversarial(void);
 

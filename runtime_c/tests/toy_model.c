@@ -169,16 +169,109 @@ static const symgen_real TINY_RATE[6] = { TOY_R(1e-9), TOY_R(1e-9), TOY_R(1e-9),
 static const symgen_real TIGHT_UPPER[6] = { TOY_R(0.102), WIDE, WIDE, WIDE, WIDE, WIDE };
 static const symgen_real TIGHT_LOWER[6] = { TOY_R(-1.0), -WIDE, -WIDE, -WIDE, -WIDE, -WIDE };
 
-const symgen_model_t toy_model = { "toy", 6, toy_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_model = { "toy", 6, 1, toy_eval_terms, LOWER, UPPER, RATE };
 #if SYMGEN_MAX_N >= 7
-const symgen_model_t toy_model7 = { "toy7", 7, toy7_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_model7 = { "toy7", 7, 1, toy7_eval_terms, LOWER, UPPER, RATE };
 #else
-const symgen_model_t toy_model7 = { "toy7", 6, toy_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_model7 = { "toy7", 6, 1, toy_eval_terms, LOWER, UPPER, RATE };
 #endif
-const symgen_model_t toy_singular_model = { "toy_singular", 6, singular_eval_terms, LOWER, UPPER, RATE };
-const symgen_model_t toy_fail_model = { "toy_fail", 6, fail_eval_terms, LOWER, UPPER, RATE };
-const symgen_model_t toy_nan_model = { "toy_nan", 6, nan_eval_terms, LOWER, UPPER, RATE };
-const symgen_model_t toy_late_fail_model = { "toy_late_fail", 6, late_fail_eval_terms, LOWER, UPPER, RATE };
-const symgen_model_t toy_slow_model = { "toy_slow", 6, toy_eval_terms, LOWER, UPPER, SLOW };
-const symgen_model_t toy_tiny_rate_model = { "toy_tiny_rate", 6, toy_eval_terms, LOWER, UPPER, TINY_RATE };
-const symgen_model_t toy_tight_model = { "toy_tight", 6, toy_eval_terms, TIGHT_LOWER, TIGHT_UPPER, RATE };
+const symgen_model_t toy_singular_model = { "toy_singular", 6, 1, singular_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_fail_model = { "toy_fail", 6, 1, fail_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_nan_model = { "toy_nan", 6, 1, nan_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_late_fail_model = { "toy_late_fail", 6, 1, late_fail_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_slow_model = { "toy_slow", 6, 1, toy_eval_terms, LOWER, UPPER, SLOW };
+const symgen_model_t toy_tiny_rate_model = { "toy_tiny_rate", 6, 1, toy_eval_terms, LOWER, UPPER, TINY_RATE };
+const symgen_model_t toy_tight_model = { "toy_tight", 6, 1, toy_eval_terms, TIGHT_LOWER, TIGHT_UPPER, RATE };
+
+#if (SYMGEN_MAX_EE >= 2) && (SYMGEN_MAX_N >= 12)
+/* Two end effectors (k = 2): end effector 0 is the 6-joint toy on joints 0-5, end effector 1
+ * the same kinematics on joints 6-11 from another start point, J_g (12 x n) block diagonal;
+ * with n = 16, joint 12 moves end effector 0 along z, joint 13 end effector 1, and 14, 15
+ * only the base (reaction wheels), so that the 15 rows of both poses with the base held
+ * have full rank. H = [H_6, 0.5 H_6, H16], Jlm_w = -Hs^-1 H. */
+static const symgen_real H16[3][4] = {
+    { TOY_R(0.05), TOY_R(0.0), TOY_R(2.0), TOY_R(0.0) },
+    { TOY_R(0.0), TOY_R(0.05), TOY_R(0.0), TOY_R(2.0) },
+    { TOY_R(0.6), TOY_R(0.0), TOY_R(0.4), TOY_R(0.4) },
+};
+static void eval_dual(const symgen_real *theta, int n, symgen_terms_t *out)
+{
+    symgen_terms_t one;
+    int i;
+    int j;
+    eval6(&theta[6], &one);   /* end effector 1's block, from joints 6-11 */
+    eval6(theta, out);        /* Hs, H, Jlm_w, r_0 and end effector 0's block */
+    for (j = 5; j >= 0; --j) { /* J_g 6 x 6 (leading dimension 6) -> 12 x n (leading 12) */
+        for (i = 0; i < 6; ++i) {
+            out->Jg[i + 12 * j] = out->Jg[i + 6 * j];
+        }
+    }
+    for (j = 0; j < 6; ++j) {
+        for (i = 0; i < 6; ++i) {
+            out->Jg[6 + i + 12 * j] = TOY_R(0.0);
+            out->Jg[i + 12 * (6 + j)] = TOY_R(0.0);
+            out->Jg[6 + i + 12 * (6 + j)] = one.Jg[i + 6 * j];
+        }
+    }
+    for (j = 12; j < n; ++j) {
+        for (i = 0; i < 12; ++i) {
+            out->Jg[i + 12 * j] = TOY_R(0.0);
+        }
+    }
+    if (n > 12) {
+        out->Jg[2 + 12 * 12] = TOY_R(0.2);   /* joint 12: end effector 0 along z */
+        out->Jg[8 + 12 * 13] = TOY_R(-0.2);  /* joint 13: end effector 1 along z */
+    }
+    for (i = 0; i < 3; ++i) {
+        out->p_e[3 + i] = one.p_e[i] + ((i == 1) ? TOY_R(-0.6) : TOY_R(0.0));
+    }
+    if (n > 12) {
+        out->p_e[2] += TOY_R(0.2) * theta[12];
+        out->p_e[5] -= TOY_R(0.2) * theta[13];
+    }
+    for (i = 0; i < 9; ++i) {
+        out->R_e[9 + i] = one.R_e[i];
+    }
+    for (i = 0; i < 3; ++i) {
+        for (j = 0; j < 6; ++j) {
+            out->H[i + 3 * (6 + j)] = TOY_R(0.5) * H_ROWS[i][j];
+            out->Jlm_w[i + 3 * (6 + j)] = -(TOY_R(0.5) * H_ROWS[i][j]) / HS_DIAG[i];
+        }
+        for (j = 12; j < n; ++j) {
+            out->H[i + 3 * j] = H16[i][j - 12];
+            out->Jlm_w[i + 3 * j] = -H16[i][j - 12] / HS_DIAG[i];
+        }
+    }
+}
+
+static int dual_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    if ((quat == 0) || (theta == 0) || (out == 0)) {
+        return 1;
+    }
+    eval_dual(theta, 12, out);
+    return 0;
+}
+
+static const symgen_real LOWER16[16] = { -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE,
+                                         -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE };
+static const symgen_real UPPER16[16] = { WIDE, WIDE, WIDE, WIDE, WIDE, WIDE, WIDE, WIDE,
+                                         WIDE, WIDE, WIDE, WIDE, WIDE, WIDE, WIDE, WIDE };
+static const symgen_real RATE16[16] = { TOY_R(5.0), TOY_R(5.0), TOY_R(5.0), TOY_R(5.0),
+                                        TOY_R(5.0), TOY_R(5.0), TOY_R(5.0), TOY_R(5.0),
+                                        TOY_R(5.0), TOY_R(5.0), TOY_R(5.0), TOY_R(5.0),
+                                        TOY_R(5.0), TOY_R(5.0), TOY_R(5.0), TOY_R(5.0) };
+const symgen_model_t toy_dual_model = { "toy_dual", 12, 2, dual_eval_terms, LOWER16, UPPER16, RATE16 };
+
+#if SYMGEN_MAX_N >= 16
+static int dual16_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    if ((quat == 0) || (theta == 0) || (out == 0)) {
+        return 1;
+    }
+    eval_dual(theta, 16, out);
+    return 0;
+}
+const symgen_model_t toy_dual16_model = { "toy_dual16", 16, 2, dual16_eval_terms, LOWER16, UPPER16, RATE16 };
+#endif
+#endif

@@ -20,6 +20,13 @@ extern const symgen_model_t toy_slow_model;     /* rate limits 0.02 rad/s */
 extern const symgen_model_t toy_tiny_rate_model;/* rate limits 1e-9 rad/s */
 extern const symgen_model_t toy_tight_model;    /* joint 0 limited to [-1, 0.102] */
 
+#if (SYMGEN_MAX_EE >= 2) && (SYMGEN_MAX_N >= 12)
+extern const symgen_model_t toy_dual_model;     /* n = 12, k = 2 end effectors */
+#if SYMGEN_MAX_N >= 16
+extern const symgen_model_t toy_dual16_model;   /* n = 16, k = 2 */
+#endif
+#endif
+
 int toy_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out);
 
 #endif /* TOY_MODEL_H */

@@ -6,7 +6,10 @@
 Sources: runtime_c/sources.mk (the one list, SPEC C: lines matching `^\\s+(src/\\S+\\.c)`),
 then every *.c of the generated folder, then extra_sources. Flags:
 `cc -std=c99 -O2 -fPIC -shared -ffp-contract=off` (no FMA contraction: host results are
-reproducible), -DSYMGEN_USE_FLOAT for precision "float", -D<define> for each define,
+reproducible), -DSYMGEN_USE_FLOAT for precision "float", the build-size macros the generated
+folder's manifest.json lists under "runtime_defines" (SYMGEN_MAX_N, SYMGEN_MAX_EE,
+SYMGEN_MAX_M of a model above the runtime's defaults; a define given by the caller wins),
+-D<define> for each define,
 -I runtime_c/include -I runtime_c/src (+ the generated and extra folders), -lm.
 
 The library lands in a cache folder (default: $SYMGEN_CACHE_DIR, else
@@ -19,6 +22,7 @@ temporary file in the same folder and moved into place with os.replace (atomic).
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import re
 import shutil
@@ -87,6 +91,19 @@ def _digest(compiler: str, flags: list[str], files: list[Path]) -> str:
     return h.hexdigest()[:20]
 
 
+def manifest_defines(generated_dir: str | Path) -> list[str]:
+    """NAME=VALUE of the build-size macros the generated folder's manifest asks for ([] when
+    it has none or no readable manifest: the compiler then names what is missing)."""
+    try:
+        m = json.loads((Path(generated_dir) / "manifest.json").read_text())
+    except (OSError, ValueError):
+        return []
+    defs = m.get("runtime_defines") if isinstance(m, dict) else None
+    if not isinstance(defs, dict):
+        return []
+    return [f"{k}={int(v)}" for k, v in sorted(defs.items()) if isinstance(v, int) and DEFINE.match(f"{k}={v}")]
+
+
 def build_library(generated_dir: str | Path | None = None, *, precision: str = "double",
                   defines=(), extra_sources=(), cache_dir: str | Path | None = None,
                   runtime_dir: str | Path | None = None, cc: str | None = None) -> Path:
@@ -107,6 +124,8 @@ def build_library(generated_dir: str | Path | None = None, *, precision: str = "
         sources += gen_sources
         includes.append(gen)
         name = gen.name
+        given = {str(d).partition("=")[0] for d in defines}
+        defines = [d for d in manifest_defines(gen) if d.partition("=")[0] not in given] + list(defines)
     for s in map(Path, extra_sources):
         if not s.is_file():
             raise BuildError(f"extra source {s} does not exist")

@@ -100,7 +100,7 @@ class Library:
             raise CError(f"{self.path}: sizeof(symgen_real) = {self.info['sizeof_real']}")
         self.real = ctypes.c_float if self.info["sizeof_real"] == 4 else ctypes.c_double
         self.np_real = np.dtype(np.float32 if self.info["sizeof_real"] == 4 else np.float64)
-        self.max_n, self.max_m = self.info["max_n"], self.info["max_m"]
+        self.max_n, self.max_m, self.max_ee = self.info["max_n"], self.info["max_m"], self.info["max_ee"]
         self.config_fields = self._fields(STRUCT_CONFIG)
         self.step_info_fields = self._fields(STRUCT_STEP_INFO)
         self.joint_table_fields = self._fields(STRUCT_JOINT_TABLE)
@@ -123,7 +123,7 @@ class Library:
     def _build_info(self) -> dict[str, int]:
         names = ("sizeof_real", "max_n", "max_m", "sizeof_planner", "alignof_planner", "sizeof_config",
                  "sizeof_step_info", "sizeof_playback", "sizeof_terms", "sizeof_model",
-                 "sizeof_joint_table", "alignof_joint_table")
+                 "sizeof_joint_table", "alignof_joint_table", "max_ee")
         buf = (ctypes.c_int32 * len(names))()
         self.check(self.dll.symgen_build_info(ctypes.cast(buf, ctypes.c_void_p)), "symgen_build_info")
         return dict(zip(names, (int(x) for x in buf)))

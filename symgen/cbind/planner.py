@@ -19,10 +19,12 @@ quat_base_target), with the aliases lam -> lambda and quat_target -> quat_base_t
 | `integrator` | "euler" | a name C gives ("euler", "rk4") or the C integer |
 | `dt`, `t_f`, `t_s`, `epsilon` | required | timing (s), singular-region threshold |
 | `lambda`, `lambda_max`, `feedback_gain` | 0 | damping factor, adaptive ceiling, gain K (1/s) |
-| `p_target`, `R_target` | the start pose | end-effector target (3; 3x3, row index first) |
+| `p_target`, `R_target` | the start pose | end-effector target (3; 3x3, row index first); with k end effectors (k, 3) and (k, 3, 3), end effector e in row e |
 | `quat_base_target` | quat0 | base target attitude [w x y z] |
 
 Values go to C unchanged (C validates: a bad value raises CError with the C status).
+The config's target arrays hold SYMGEN_MAX_EE blocks (symgen_build_info max_ee); the
+binding fills the model's k (argument `k`, default 1) and leaves the rest 0.
 """
 from __future__ import annotations
 
@@ -38,6 +40,9 @@ REQUIRED = ("mode", "damping", "dt", "t_f", "t_s", "epsilon")
 DEFAULTS = {"integrator": "euler", "lambda": 0.0, "lambda_max": 0.0, "feedback_gain": 0.0}
 RUN_LOG_KEYS = ("t", "status", "theta", "qdot", "quat", "p_e", "R_e", "b", "Aqdot",
                 "lam", "sigma", "singular", "p_d", "R_d")
+
+# with k > 1 end effectors: every end effector's pose and path (p_e ... are end effector 0's)
+MULTI_EE_KEYS = ("p_e_ee", "R_e_ee", "p_d_ee", "R_d_ee")
 
 _P = ctypes.c_void_p
 
@@ -110,8 +115,12 @@ def _normalise(lib: Library, config: dict) -> dict:
 class CPlanner:
     """One initialised C planner (symgen_planner_t in a caller-owned buffer)."""
 
-    def __init__(self, lib, model_symbol: str, config: dict, theta0, quat0, limits=None):
+    def __init__(self, lib, model_symbol: str, config: dict, theta0, quat0, limits=None, k: int = 1):
         self.lib = lib = _library(lib)
+        if not 1 <= k <= lib.max_ee:
+            raise CError(f"the model has k = {k} end effectors; this build takes 1..{lib.max_ee} "
+                         f"(SYMGEN_MAX_EE = {lib.max_ee})", lib.statuses["SYMGEN_ERR_RANGE"], "SYMGEN_ERR_RANGE")
+        self.k = k
         _declare(lib)
         self.model = lib.symbol(model_symbol)
         self.model_symbol = model_symbol
@@ -121,7 +130,7 @@ class CPlanner:
             raise ConfigError(lib, "quat0", "SYMGEN_ERR_RANGE", f"must have 4 entries, got {quat0.size}")
         cfg = _normalise(lib, config)
         # symgen_planner_init's rules first, in Python, so a refusal names its field
-        probe = {"quat_base_target": quat0, "p_target": np.zeros(3), "R_target": np.eye(3), **cfg}
+        probe = {"quat_base_target": quat0, "p_target": np.zeros((k, 3)), "R_target": np.tile(np.eye(3), (k, 1, 1)), **cfg}
         problems = check_config(lib, probe, theta0, quat0, *(limits or (None, None)))
         if problems:
             raise ConfigError(lib, *problems[0])
@@ -133,10 +142,10 @@ class CPlanner:
         self.planner = lib.opaque("sizeof_planner")
         cfg.setdefault("quat_base_target", quat0)
         if "p_target" not in cfg or "R_target" not in cfg:   # the start pose, as C sees it
-            self._init({**cfg, "p_target": np.zeros(3), "R_target": np.eye(3)})
+            self._init({**cfg, "p_target": np.zeros((k, 3)), "R_target": np.tile(np.eye(3), (k, 1, 1))})
             start = self.observe()
-            cfg.setdefault("p_target", start["p_e"])
-            cfg.setdefault("R_target", start["R_e"])
+            cfg.setdefault("p_target", start["p_e_ee"] if k > 1 else start["p_e"])
+            cfg.setdefault("R_target", start["R_e_ee"] if k > 1 else start["R_e"])
         self._init(cfg)
         self.config = cfg
         # n: the entries symgen_planner_get_state writes (the model's n)
@@ -156,8 +165,12 @@ class CPlanner:
         lib = self.lib
         c = lib.config()
         for name, value in cfg.items():
-            if name == "R_target":   # column-major in C
-                value = np.asarray(value, dtype=float).reshape(3, 3).ravel(order="F")
+            if name == "R_target":   # per end effector, column-major in C
+                value = np.asarray(value, dtype=float).reshape(-1, 3, 3).transpose(0, 2, 1).ravel()
+            if name in ("p_target", "R_target"):   # SYMGEN_MAX_EE blocks, the model's k first
+                value = np.asarray(value, dtype=float).ravel()
+                if value.size < c[name].size:
+                    value = np.concatenate([value, np.zeros(c[name].size - value.size)])
             c[name] = value
         preal = ctypes.POINTER(lib.real)
         lib.check(lib.dll.symgen_planner_init(self.planner.ptr, ctypes.c_void_p(self.model), c.ptr,
@@ -178,14 +191,24 @@ class CPlanner:
         return self._theta[: self.n].astype(float), self._quat.astype(float), k
 
     def _read_info(self) -> dict:
+        """The step info; p_e, R_e, p_d, R_d of end effector 0, and with k > 1 end effectors
+        also p_e_ee, p_d_ee (k, 3) and R_e_ee, R_d_ee (k, 3, 3) of all of them."""
         v = self.info.views
         m = self.mode.m if self.mode is not None else self.lib.max_m
-        return {"k": int(v["k"][0]), "singular": int(v["singular_region"][0]), "t": float(v["t"][0]),
-                "qdot": v["qdot"][: self.n].astype(float), "b": v["b"][:m].astype(float),
-                "Aqdot": v["Aqdot"][:m].astype(float), "lam": float(v["lambda"][0]),
-                "sigma": float(v["sigma"][0]), "p_e": v["p_e"].astype(float),
-                "R_e": v["R_e"].reshape(3, 3, order="F").astype(float), "p_d": v["p_d"].astype(float),
-                "R_d": v["R_d"].reshape(3, 3, order="F").astype(float)}
+        k = self.k
+        pe = v["p_e"][: 3 * k].reshape(k, 3).astype(float)
+        pd = v["p_d"][: 3 * k].reshape(k, 3).astype(float)
+        Re = v["R_e"][: 9 * k].reshape(k, 3, 3).transpose(0, 2, 1).astype(float)   # column-major blocks
+        Rd = v["R_d"][: 9 * k].reshape(k, 3, 3).transpose(0, 2, 1).astype(float)
+        out = {"k": int(v["k"][0]), "singular": int(v["singular_region"][0]), "t": float(v["t"][0]),
+               "least_squares": int(v["least_squares"][0]),
+               "qdot": v["qdot"][: self.n].astype(float), "b": v["b"][:m].astype(float),
+               "Aqdot": v["Aqdot"][:m].astype(float), "lam": float(v["lambda"][0]),
+               "sigma": float(v["sigma"][0]), "p_e": pe[0].copy(), "R_e": Re[0].copy(),
+               "p_d": pd[0].copy(), "R_d": Rd[0].copy()}
+        if k > 1:
+            out.update(p_e_ee=pe, R_e_ee=Re, p_d_ee=pd, R_d_ee=Rd)
+        return out
 
     def step(self) -> tuple[int, dict]:
         """One symgen_planner_step: (the C status, the step info)."""
@@ -202,17 +225,20 @@ class CPlanner:
         return info
 
 
-def run(lib, model_symbol: str, config: dict, theta0, quat0, limits=None) -> dict:
+def run(lib, model_symbol: str, config: dict, theta0, quat0, limits=None, k: int = 1) -> dict:
     """Run the C planner from (theta0, quat0) to the end or the first failing step: the run
     log of docs/planner.md (one row per state k = 0..K; b and Aqdot the mode's m rows) plus
     the resolved targets p_target, R_target, quat_target. CError when the library, the
     model symbol or the config is unusable (init's status attached; ConfigError naming the
     field when a rule of init is broken). limits: (lower, upper) of the model's joints, to
-    name a theta0 outside them before C is called."""
-    P = CPlanner(lib, model_symbol, config, theta0, quat0, limits)
+    name a theta0 outside them before C is called. k: the model's end effectors; with k > 1
+    the log also holds p_e_ee, p_d_ee (K+1, k, 3), R_e_ee, R_d_ee (K+1, k, 3, 3) and the
+    targets p_target_ee (k, 3), R_target_ee (k, 3, 3) (p_e, R_e, ... are end effector 0's)."""
+    P = CPlanner(lib, model_symbol, config, theta0, quat0, limits, k=k)
     n, m = P.n, P.mode.m
     model_failed = P.lib.statuses["SYMGEN_ERR_MODEL"]
-    rows = {key: [] for key in RUN_LOG_KEYS}
+    ee_keys = MULTI_EE_KEYS if k > 1 else ()
+    rows = {key: [] for key in RUN_LOG_KEYS + ee_keys}
 
     def record(info, status, theta, quat, moving: bool, lam, sigma, singular, pose_valid=True):
         rows["t"].append(info["t"])
@@ -229,6 +255,9 @@ def run(lib, model_symbol: str, config: dict, theta0, quat0, limits=None) -> dic
         rows["lam"].append(float(lam))
         rows["sigma"].append(float(sigma))
         rows["singular"].append(int(singular))
+        for key in ee_keys:
+            pose = key.startswith(("p_e", "R_e"))
+            rows[key].append(info[key] if pose_valid or not pose else np.full(info[key].shape, np.nan))
 
     stopped = False
     for _ in range(P.steps_total):
@@ -249,8 +278,11 @@ def run(lib, model_symbol: str, config: dict, theta0, quat0, limits=None) -> dic
         prev = (rows["lam"][-1], rows["sigma"][-1], rows["singular"][-1]) if rows["t"] else (0.0, 0.0, 0)
         record(final, st, theta, quat, False, *prev, pose_valid=st == 0)
     log = {key: np.array(v, dtype=int if key in ("status", "singular") else float) for key, v in rows.items()}
-    log["p_target"] = np.asarray(P.config["p_target"], dtype=float).ravel().copy()
-    log["R_target"] = np.asarray(P.config["R_target"], dtype=float).reshape(3, 3).copy()
+    p_t = np.asarray(P.config["p_target"], dtype=float).reshape(k, 3)
+    R_t = np.asarray(P.config["R_target"], dtype=float).reshape(k, 3, 3)
+    log["p_target"], log["R_target"] = p_t[0].copy(), R_t[0].copy()
+    if k > 1:
+        log["p_target_ee"], log["R_target_ee"] = p_t.copy(), R_t.copy()
     log["quat_target"] = np.asarray(P.config["quat_base_target"], dtype=float).ravel().copy()
     return log
 

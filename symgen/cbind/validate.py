@@ -82,9 +82,10 @@ def check_config(lib, cfg: dict, theta0, quat0, lower=None, upper=None) -> list[
     for key, q in (("quat0", quat0), ("quat_base_target", np.asarray(cfg["quat_base_target"], dtype=float))):
         if q.size != 4 or abs(np.linalg.norm(q) - 1.0) > UNIT_TOL:
             out.append((key, rng, f"must be a unit quaternion [w x y z] (| |q| - 1 | <= {UNIT_TOL:g}), got {q.tolist()}"))
-    R = np.asarray(cfg["R_target"], dtype=float).reshape(3, 3)
-    if np.abs(R.T @ R - np.eye(3)).max() > UNIT_TOL or not np.linalg.det(R) > 0:
-        out.append(("R_target", rng, f"must be a rotation matrix (orthonormal within {UNIT_TOL:g}, det > 0)"))
+    for e, R in enumerate(np.asarray(cfg["R_target"], dtype=float).reshape(-1, 3, 3)):
+        if np.abs(R.T @ R - np.eye(3)).max() > UNIT_TOL or not np.linalg.det(R) > 0:
+            where = "R_target" if np.size(cfg["R_target"]) == 9 else f"R_target[{e}]"
+            out.append((where, rng, f"must be a rotation matrix (orthonormal within {UNIT_TOL:g}, det > 0)"))
     if lower is not None and upper is not None:
         lo, hi = np.asarray(lower, dtype=float), np.asarray(upper, dtype=float)
         for i in np.flatnonzero((theta0 < lo) | (theta0 > hi)):

@@ -59,6 +59,41 @@ def runtime_max_n(robot: Robot) -> int | None:
     return runtime_bounds.needed_max_n(robot.n, bounds)
 
 
+def robot_k(robot: Robot) -> int:
+    """The robot's number of end effectors (1 for a serial arm)."""
+    return int(getattr(robot, "k", 1))
+
+
+def runtime_sizes(robot: Robot) -> dict[str, int]:
+    """The build-size macros the generated build files must set for `robot`, {} when the
+    runtime's defaults serve: SYMGEN_MAX_N (n above the default), SYMGEN_MAX_EE (k > 1) and
+    SYMGEN_MAX_M (k > 1: the most task rows of a mode of the task table the robot's k end
+    effectors can run). Bounds read from the runtime header;
+    RobotError when the robot needs more than a build may set."""
+    from ..planning.modes import DESCRIBED_MODES
+
+    out = {}
+    max_n = runtime_max_n(robot)
+    if max_n:
+        out["SYMGEN_MAX_N"] = max_n
+    k = robot_k(robot)
+    try:
+        ee, mm = runtime_bounds.bounds_of("SYMGEN_MAX_EE"), runtime_bounds.bounds_of("SYMGEN_MAX_M")
+    except runtime_bounds.RuntimeHeaderError as e:
+        raise CodegenError(str(e)) from None
+    if k > ee.largest:
+        raise RobotError(robot.source, [("end_effectors", f"the robot has k = {k} end effectors; the C runtime "
+                                                          f"supports at most SYMGEN_MAX_EE = {ee.largest} ({ee.header})")])
+    if k > ee.default:
+        out["SYMGEN_MAX_EE"] = k
+    # several end effectors: room for every mode of the table they can run (a serial arm
+    # keeps the default, the paper modes' m = 6; set SYMGEN_MAX_M to run the 9-row mode on it)
+    m = max(md.m for md in DESCRIBED_MODES if md.ee_count <= k) if k > 1 else 0
+    if m > mm.default:
+        out["SYMGEN_MAX_M"] = min(m, mm.largest)
+    return out
+
+
 def _function_info(prefix: str, name: str, f: ca.Function) -> dict:
     outs = []
     for i in range(f.n_out()):
@@ -106,7 +141,7 @@ def generate(robot: Robot, precision: str = "double", functions=()) -> list[Gene
     if precision not in PRECISIONS:
         raise CodegenError(f"precision must be one of {PRECISIONS}, got {precision!r}")
     names = exported_functions(functions)
-    max_n = runtime_max_n(robot)
+    sizes = runtime_sizes(robot)
     prefix = robot.name
     with tempfile.TemporaryDirectory(prefix="symgen-cg-") as tmp:
         c_text, h_text, infos = _casadi_code(prefix, expressions(robot), names, precision, Path(tmp))
@@ -119,7 +154,8 @@ def generate(robot: Robot, precision: str = "double", functions=()) -> list[Gene
             raise CodegenError(f"float build still computes in double: {sorted(set(left))[:10]}")
     files = [GeneratedFile(f"{prefix}_expr.c", c_text), GeneratedFile(f"{prefix}_expr.h", h_text)]
     context = render.context(robot, precision, infos, __version__, ca.__version__,
-                             [f for f in names if f not in DEFAULT_FUNCTIONS], max_n)
+                             [f for f in names if f not in DEFAULT_FUNCTIONS], sizes.get("SYMGEN_MAX_N"),
+                             k=robot_k(robot), max_ee=sizes.get("SYMGEN_MAX_EE"), max_m=sizes.get("SYMGEN_MAX_M"))
     files += render.render_all(context)
     files.append(GeneratedFile("manifest.json", _manifest(context, files)))
     return files
@@ -137,4 +173,8 @@ def _manifest(context: dict, files: list[GeneratedFile]) -> str:
                                   "outputs": [o["name"] for o in f["outputs"]]} for f in context["functions"]},
         "files": {f.name: hashlib.sha256(f.text.encode()).hexdigest() for f in sorted(files, key=lambda f: f.name)},
     }
+    if context["runtime_defines"]:
+        # the build-size macros every file that includes symgen.h needs for this model
+        # (symgen.cbind.build adds them when it compiles this folder)
+        m["runtime_defines"] = context["runtime_defines"]
     return json.dumps(m, indent=2, sort_keys=True) + "\n"

@@ -26,12 +26,15 @@ def c_literal(x: float, precision: str) -> str:
 
 
 def context(robot: Robot, precision: str, functions: list[dict], symgen_version: str, casadi_version: str,
-            opt_in_functions: list[str] = (), max_n: int | None = None) -> dict:
-    """`max_n`: the SYMGEN_MAX_N the build files set (None: the runtime's default serves)."""
+            opt_in_functions: list[str] = (), max_n: int | None = None, *, k: int = 1,
+            max_ee: int | None = None, max_m: int | None = None) -> dict:
+    """`max_n`, `max_ee`, `max_m`: the SYMGEN_MAX_N, SYMGEN_MAX_EE, SYMGEN_MAX_M the build
+    files set (None: the runtime's default serves); `k` the number of end effectors."""
     lit = lambda x: c_literal(x, precision)  # noqa: E731
     return {
         "robot": {
-            "name": robot.name, "NAME": robot.name.upper(), "n": robot.n,
+            "name": robot.name, "NAME": robot.name.upper(), "n": robot.n, "k": k,
+            "end_effectors": list(getattr(robot, "end_effectors", ())),
             "description": robot.description, "sha256": robot.sha256,
             "total_mass": lit(robot.total_mass),
             "joint_types": [kind.name for kind in robot.joint_kinds],
@@ -46,6 +49,10 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
         "functions": functions,
         "opt_in_functions": list(opt_in_functions),
         "max_n": max_n,
+        "max_ee": max_ee,
+        "max_m": max_m,
+        "runtime_defines": {name: v for name, v in (("SYMGEN_MAX_N", max_n), ("SYMGEN_MAX_EE", max_ee),
+                                                     ("SYMGEN_MAX_M", max_m)) if v},
         "symgen_version": symgen_version,
         "casadi_version": casadi_version,
     }

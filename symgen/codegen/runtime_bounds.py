@@ -48,6 +48,20 @@ def max_n(header: Path = HEADER) -> MaxN:
     return MaxN(int(d.group(1)), int(r.group(2)), str(header))
 
 
+def bounds_of(macro: str, header: Path = HEADER) -> MaxN:
+    """The default and largest value of a build-size macro of symgen.h (SYMGEN_MAX_N,
+    SYMGEN_MAX_M, SYMGEN_MAX_EE), read the same way as max_n."""
+    try:
+        text = Path(header).read_text(encoding="utf-8")
+    except OSError as e:
+        raise RuntimeHeaderError(f"cannot read the runtime header {header}: {e.strerror or e}") from None
+    d = re.search(rf"#\s*ifndef\s+{macro}\s*\n\s*#\s*define\s+{macro}\s+(\d+)", text)
+    r = re.search(rf"#\s*if\s*\(\s*{macro}\s*<\s*(\d+)\s*\)\s*\|\|\s*\(\s*{macro}\s*>\s*(\d+)\s*\)", text)
+    if d is None or r is None:
+        raise RuntimeHeaderError(f"{header}: no {macro} default and range found")
+    return MaxN(int(d.group(1)), int(r.group(2)), str(header))
+
+
 def needed_max_n(n: int, bounds: MaxN) -> int | None:
     """The SYMGEN_MAX_N a build of an n-joint model must set: None when the default serves."""
     return n if n > bounds.default else None

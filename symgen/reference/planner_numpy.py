@@ -14,7 +14,10 @@ Modes come from a mode table (symgen.planning.modes.Mode rows: end-effector task
 what the base does): the C runtime's table when the caller passes it
 (symgen.cbind.planner.mode_table), else the scenario's (the paper's modes written out).
 Any row is handled the same way: A and b stack the base rows (held: H qdot = 0, steered:
-H qdot = -H_s w_0d), then the end-effector position rows, then the orientation rows.
+H qdot = -H_s w_0d), then per end effector e its position rows (J_g rows 6e..6e+2) and its
+orientation rows (6e+3..6e+5). With k end effectors every one has its own line and rotation
+path to its target (the scenario's p_targets / R_targets; one not tracked keeps its start
+pose as its target).
 """
 from __future__ import annotations
 
@@ -305,20 +308,40 @@ class Planner:
             at += f.nnz_out(i)
         self.lower, self.upper = sc.robot.lower_limits, sc.robot.upper_limits
         self.rate_limit = sc.robot.rate_limits
+        self.k = int(getattr(sc.robot, "k", 1))
         self.profile = Trapezoid(sc.t_f, sc.t_s)
-        # the paths start at the model's own start pose
+        # the paths start at the model's own start pose, one per end effector
         self.eval_terms(sc.quat0, sc.theta0)
-        self.line = LinePath(self.p_e.copy(), np.asarray(sc.p_target, dtype=float))
-        self.rot = RotationPath(self.R_e.copy(), sc.R_target)
+        p_t = getattr(sc, "p_targets", None)
+        R_t = getattr(sc, "R_targets", None)
+        p_t = np.reshape(sc.p_target if p_t is None else p_t, (self.k, 3))
+        R_t = np.reshape(sc.R_target if R_t is None else R_t, (self.k, 3, 3))
+        self.lines = [LinePath(self.p_e_of(e).copy(), np.asarray(p_t[e], dtype=float)) for e in range(self.k)]
+        self.rots = [RotationPath(self.R_e_of(e).copy(), R_t[e]) for e in range(self.k)]
+        self.line, self.rot = self.lines[0], self.rots[0]
         self.base_rot = RotationPath(quat_matrix(sc.quat0), quat_matrix(sc.quat_target))
+
+    def p_e_of(self, e: int) -> np.ndarray:
+        """End effector e's position (column e of the model's 3 x k p_e)."""
+        p = self.terms["p_e"]
+        return p if p.ndim == 1 else p[:, e]
+
+    def R_e_of(self, e: int) -> np.ndarray:
+        """End effector e's rotation (columns 3e..3e+2 of the model's 3 x 3k R_e)."""
+        return self.terms["R_e"][:, 3 * e:3 * e + 3]
 
     @property
     def p_e(self) -> np.ndarray:
-        return self.terms["p_e"]
+        return self.p_e_of(0)
 
     @property
     def R_e(self) -> np.ndarray:
-        return self.terms["R_e"]
+        return self.R_e_of(0)
+
+    def poses(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every end effector's (p_e (k, 3), R_e (k, 3, 3)) at the state last evaluated."""
+        return (np.array([self.p_e_of(e) for e in range(self.k)]),
+                np.array([self.R_e_of(e) for e in range(self.k)]))
 
     def eval_terms(self, quat, theta) -> bool:
         """Step 1: the model's step terms at (quat, theta); False if any is not finite."""
@@ -328,9 +351,14 @@ class Planner:
         return bool(np.isfinite(self._out).all())
 
     def desired(self, t: float) -> tuple[np.ndarray, np.ndarray]:
-        """(p_d, R_d) on the path at t."""
+        """(p_d, R_d) of end effector 0 on its path at t."""
         s, _ = self.profile(t)
         return self.line.position(s), self.rot.rotation(s)
+
+    def desired_all(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Every end effector's (p_d (k, 3), R_d (k, 3, 3)) at t."""
+        s, _ = self.profile(t)
+        return (np.array([ln.position(s) for ln in self.lines]), np.array([r.rotation(s) for r in self.rots]))
 
     def task(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Step 2: the task matrix A (m x n) and right-hand side b (m) of the mode's rows, at
@@ -338,22 +366,24 @@ class Planner:
         T, K = self.terms, self.sc.feedback_gain
         s, sdot = self.profile(t)
         rows, rhs = [], []
-        for block in self.mode.blocks:
+        for block, e in self.mode.blocks:
             if block == "base":
                 rows.append(T["H"])
                 w0_d = self.base_rot.angular_velocity(sdot)
                 rhs.append(-T["Hs"] @ w0_d if self.mode.base == BASE_STEERED else np.zeros(3))
             elif block == "position":
-                v = sdot * self.line.d
+                line = self.lines[e]
+                v = sdot * line.d
                 if K > 0.0:
-                    v = v + K * (self.line.position(s) - self.p_e)
-                rows.append(T["Jg"][:3])
+                    v = v + K * (line.position(s) - self.p_e_of(e))
+                rows.append(T["Jg"][6 * e:6 * e + 3])
                 rhs.append(v)
             else:
-                w = self.rot.angular_velocity(sdot)
+                rot = self.rots[e]
+                w = rot.angular_velocity(sdot)
                 if K > 0.0:     # e_o = 1/2 sum_j R_e[:, j] x R_d[:, j]
-                    w = w + K * 0.5 * np.cross(self.R_e, self.rot.rotation(s), axis=0).sum(axis=1)
-                rows.append(T["Jg"][3:])
+                    w = w + K * 0.5 * np.cross(self.R_e_of(e), rot.rotation(s), axis=0).sum(axis=1)
+                rows.append(T["Jg"][6 * e + 3:6 * e + 6])
                 rhs.append(w)
         return np.vstack(rows), np.concatenate(rhs)
 
@@ -388,7 +418,8 @@ class Planner:
 
     def step(self, quat, theta, k: int):
         """One step from (quat, theta) at t_k = k dt: (info, quat_next, theta_next, p_e, R_e),
-        p_e and R_e at the given state (NaN when the model failed there); the next state is
+        p_e (k, 3) and R_e (k, 3, 3) of every end effector at the given state (NaN when the
+        model failed there); the next state is
         None unless info.status is OK (RK4: info is stage 1's, the status the first failing
         stage's)."""
         dt = self.sc.dt
@@ -396,9 +427,9 @@ class Planner:
         quat, theta = np.asarray(quat, dtype=float), np.asarray(theta, dtype=float)
         r1 = self.rates(quat, theta, t)
         if r1.status == Status.MODEL:
-            p_e, R_e = np.full(3, np.nan), np.full((3, 3), np.nan)
+            p_e, R_e = np.full((self.k, 3), np.nan), np.full((self.k, 3, 3), np.nan)
         else:
-            p_e, R_e = self.p_e.copy(), self.R_e.copy()
+            p_e, R_e = self.poses()
         if r1.status != Status.OK:
             return r1, None, None, p_e, R_e
         if self.sc.integrator == "euler":      # eq. (16)
@@ -430,31 +461,31 @@ class Planner:
 def run(sc, modes=None) -> dict:
     """A whole scenario with the reference planner: the run log of docs/planner.md."""
     P = Planner(sc, modes)
-    n, m, N = sc.robot.n, P.mode.m, sc.steps
+    n, m, N, ne = sc.robot.n, P.mode.m, sc.steps, P.k
     rows = {
         "t": np.zeros(N + 1), "status": np.zeros(N + 1, dtype=int),
         "theta": np.zeros((N + 1, n)), "qdot": np.zeros((N + 1, n)), "quat": np.zeros((N + 1, 4)),
-        "p_e": np.zeros((N + 1, 3)), "R_e": np.zeros((N + 1, 3, 3)),
+        "p_e_ee": np.zeros((N + 1, ne, 3)), "R_e_ee": np.zeros((N + 1, ne, 3, 3)),
         "b": np.zeros((N + 1, m)), "Aqdot": np.zeros((N + 1, m)),
         "lam": np.zeros(N + 1), "sigma": np.zeros(N + 1), "singular": np.zeros(N + 1, dtype=int),
-        "p_d": np.zeros((N + 1, 3)), "R_d": np.zeros((N + 1, 3, 3)),
+        "p_d_ee": np.zeros((N + 1, ne, 3)), "R_d_ee": np.zeros((N + 1, ne, 3, 3)),
     }
     quat, theta = np.array(sc.quat0, dtype=float), np.array(sc.theta0, dtype=float)
     last = N
     for k in range(N + 1):
         t = k * sc.dt
         rows["t"][k], rows["theta"][k], rows["quat"][k] = t, theta, quat
-        rows["p_d"][k], rows["R_d"][k] = P.desired(t)
+        rows["p_d_ee"][k], rows["R_d_ee"][k] = P.desired_all(t)
         if k == N:     # the final state: its pose; lam, sigma, singular copied from the row before
             if P.eval_terms(quat, theta):
-                rows["p_e"][k], rows["R_e"][k] = P.p_e, P.R_e
+                rows["p_e_ee"][k], rows["R_e_ee"][k] = P.poses()
             else:
-                rows["p_e"][k], rows["R_e"][k], rows["status"][k] = np.nan, np.nan, Status.MODEL
+                rows["p_e_ee"][k], rows["R_e_ee"][k], rows["status"][k] = np.nan, np.nan, Status.MODEL
             if k > 0:
                 for key in ("lam", "sigma", "singular"):
                     rows[key][k] = rows[key][k - 1]
             break
-        info, quat_n, theta_n, rows["p_e"][k], rows["R_e"][k] = P.step(quat, theta, k)
+        info, quat_n, theta_n, rows["p_e_ee"][k], rows["R_e_ee"][k] = P.step(quat, theta, k)
         rows["lam"][k], rows["sigma"][k], rows["singular"][k] = info.lam, info.sigma, info.singular
         rows["status"][k] = int(info.status)
         if info.status != Status.OK:
@@ -463,7 +494,19 @@ def run(sc, modes=None) -> dict:
         rows["qdot"][k], rows["b"][k], rows["Aqdot"][k] = info.qdot, info.b, info.Aqdot
         quat, theta = quat_n, theta_n
     log = {key: v[: last + 1].copy() for key, v in rows.items()}
-    log["p_target"] = np.array(sc.p_target, dtype=float)
-    log["R_target"] = np.array(sc.R_target, dtype=float)
+    # p_e, R_e, p_d, R_d: end effector 0 (the run log of docs/planner.md); with k > 1 the
+    # *_ee arrays of every end effector stay in the log, else they are dropped
+    for key in ("p_e", "R_e", "p_d", "R_d"):
+        log[key] = log[key + "_ee"][:, 0].copy()
+        if ne == 1:
+            del log[key + "_ee"]
+    order = ("t", "status", "theta", "qdot", "quat", "p_e", "R_e", "b", "Aqdot", "lam", "sigma",
+             "singular", "p_d", "R_d")
+    log = {**{key: log.pop(key) for key in order}, **log}
+    p_t = np.array([ln.pf for ln in P.lines])
+    R_t = np.array([r.rf for r in P.rots])
+    log["p_target"], log["R_target"] = p_t[0].copy(), R_t[0].copy()
+    if ne > 1:
+        log["p_target_ee"], log["R_target_ee"] = p_t, R_t
     log["quat_target"] = np.array(sc.quat_target, dtype=float)
     return log
