@@ -19,7 +19,9 @@ RUN_LOG_KEYS = ("t", "status", "theta", "qdot", "quat", "p_e", "R_e", "b", "Aqdo
 
 
 def c_config(sc: Scenario) -> dict:
-    """The planner configuration the C runtime takes (symgen.cbind.planner.run)."""
+    """The planner configuration the C runtime takes (symgen.cbind.planner.run); with k > 1
+    end effectors p_target (k, 3) and R_target (k, 3, 3)."""
+    p_t, R_t = sc.targets()
     return {
         "mode": sc.mode,
         "damping": sc.damping,
@@ -31,8 +33,8 @@ def c_config(sc: Scenario) -> dict:
         "epsilon": sc.epsilon,
         "lambda_max": sc.lambda_max,
         "feedback_gain": sc.feedback_gain,
-        "p_target": np.array(sc.p_target, dtype=float),
-        "R_target": np.array(sc.R_target, dtype=float),
+        "p_target": p_t if sc.k > 1 else np.array(sc.p_target, dtype=float),
+        "R_target": R_t if sc.k > 1 else np.array(sc.R_target, dtype=float),
         "quat_base_target": np.array(sc.quat_target, dtype=float),
     }
 
@@ -77,7 +79,8 @@ def run_c(sc: Scenario, build_dir: str | Path | None = None,
     lib = c_library(sc, build_dir, generated_dir, defines, precision)
     try:
         log = cplanner.run(lib, f"{sc.robot.name}_model", c_config(sc), np.array(sc.theta0, dtype=float),
-                           np.array(sc.quat0, dtype=float), limits=(sc.robot.lower_limits, sc.robot.upper_limits))
+                           np.array(sc.quat0, dtype=float), limits=(sc.robot.lower_limits, sc.robot.upper_limits),
+                           k=sc.k)
     except cplanner.ConfigError as e:
         raise ScenarioError(sc.source, [(scenario_field(e.field), f"the C planner ({lib.name}) refuses it: "
                                                                   f"{e.why} ({e.status_name})")]) from None

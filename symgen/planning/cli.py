@@ -93,6 +93,8 @@ def run(args) -> int:
         backend = _backend(args)
         sc = load_scenario(args.scenario)
         preflight.check(sc)
+        for field, why in preflight.warnings(sc):
+            print(f"{PROG}: warning: {sc.source}: {field}: {why}", file=sys.stderr)
         log = run_backend(sc, backend, build_dir=args.build_dir, generated_dir=args.generated_dir,
                           precision=args.precision)
     except REPORTED + (_Usage, GeneratedError, BuildError, CError) as e:

@@ -1,13 +1,14 @@
 """Checks of a valid scenario against its robot before anything is planned (docs/planner.md
-"Refused before planning"): a target the arm cannot reach, a mode with more task rows than
-the robot has joints. Each problem is a (scenario field, why) pair; `check` raises them
-together as one ScenarioError (one line each, naming the file and the field).
+"Refused before planning"): a target the arm cannot reach, an exact solve of a mode with
+more task rows than the robot has joints. Each problem is a (scenario field, why) pair;
+`check` raises them together as one ScenarioError (one line each, naming the file and the
+field). `warnings` lists what runs but is worth saying: a mode with more task rows than
+joints is a (damped) least-squares problem that cannot track every row.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from .modes import PAPER_MODES
 from .scenario import Scenario, ScenarioError
 
 REACH_MARGIN = 1.0 + 1e-9
@@ -17,40 +18,64 @@ def reach_bound(robot) -> float:
     """An upper bound on |p_e| over all configurations and base attitudes (origin at the
     system CoM): |p_e - r_0| <= L = |b_0| + sum(|a_i| + |b_i|) (+ prismatic travel) and
     |r_0| <= (m_arm / M) L, since r_0 = -sum m_i (r_i - r_0) / M."""
-    L = float(np.linalg.norm(robot.b0))
-    for link, kind in zip(robot.links, robot.joint_kinds):
+    # a tree: the longest way out is at most the largest base attachment plus every link's
+    # |a| + |b| and every attachment given explicitly (a serial chain: |b_0| + sum)
+    attach = [np.asarray(l.attach, dtype=float) for l in robot.links if getattr(l, "attach", None) is not None]
+    L = max([float(np.linalg.norm(robot.b0))] + [float(np.linalg.norm(a)) for a in attach])
+    L += sum(float(np.linalg.norm(a)) for a in attach)
+    for link in robot.links:
         L += float(np.linalg.norm(link.a) + np.linalg.norm(link.b))
+    for link, kind in zip(robot.joint_links, robot.joint_kinds):
         if kind.translates:
             L += max(abs(link.limits[0]), abs(link.limits[1]))
     m_arm = robot.total_mass - robot.base.mass
     return L * (1.0 + m_arm / robot.total_mass)
 
 
-def _position_field(sc: Scenario) -> str:
-    return "target.position_displacement" if sc.position_target_kind == "displacement" else "target.position"
+def _position_field(sc: Scenario, e: int = 0) -> str:
+    kinds = sc.position_target_kinds or (sc.position_target_kind,)
+    key = "position_displacement" if kinds[e] == "displacement" else "position"
+    return f"target.{key}" if sc.position_target_kinds is None else f"target[{sc.robot.end_effectors[e]}].{key}"
+
+
+def _fitting_modes(sc: Scenario, n: int) -> str:
+    fit = [f"{m.id} ({m.name}, {m.m} rows)" for m in sc.modes if m.m <= n and m.ee_count <= sc.k]
+    return f"modes that fit: {', '.join(fit)}" if fit else f"no mode has {n} rows or fewer"
 
 
 def problems(sc: Scenario) -> list[tuple[str, str]]:
     """What makes the scenario impossible for its robot (empty: nothing found)."""
     out = []
     mode, n = sc.mode_info, sc.robot.n
-    if mode.m > n:
-        paper = [m for m in sc.modes if m.id in PAPER_MODES]
-        fit = [f"{m.id} ({m.name}, {m.m} rows)" for m in paper if m.m <= n]
-        out.append(("mode", f"mode {mode.id} ({mode.name}) has {mode.m} task rows but robot {sc.robot.name} has "
-                            f"{n} joints: the damped least squares can never track it (sigma = 0 at every "
-                            f"step); " + (f"modes that fit: {', '.join(fit)}" if fit else
-                                          f"no mode has {n} rows or fewer: give the arm at least "
-                                          f"{min(m.m for m in paper)} joints")))
-    if sc.tracks_position:
+    if mode.m > n and sc.damping == "none":
+        out.append(("solver.damping", f"mode {mode.id} ({mode.name}) has {mode.m} task rows but robot {sc.robot.name} "
+                                      f"has {n} joints: A A^T is singular at every state, so the exact solve "
+                                      f"(damping = 'none') refuses every step; use damping 'constant' or 'adaptive' "
+                                      f"for the damped least-squares solution, or a mode with fewer rows "
+                                      f"({_fitting_modes(sc, n)})"))
+    p_t, _ = sc.targets()
+    for e in range(len(p_t)):
+        if not mode.tracks_position_of(e):
+            continue
         bound = reach_bound(sc.robot)
-        dist = float(np.linalg.norm(sc.p_target))
+        dist = float(np.linalg.norm(p_t[e]))
         if dist > bound * REACH_MARGIN:
-            out.append((_position_field(sc),
-                        f"the target {np.round(sc.p_target, 6).tolist()} m is {dist:.4g} m from the system centre "
+            out.append((_position_field(sc, e),
+                        f"the target {np.round(p_t[e], 6).tolist()} m is {dist:.4g} m from the system centre "
                         f"of mass, beyond the arm's reach of {bound:.4g} m (|b_0| + sum |a_i| + |b_i|, "
                         f"scaled by 1 + m_arm / M): unreachable"))
     return out
+
+
+def warnings(sc: Scenario) -> list[tuple[str, str]]:
+    """What runs but is worth saying: (scenario field, why)."""
+    mode, n = sc.mode_info, sc.robot.n
+    if mode.m > n and sc.damping != "none":
+        return [("mode", f"mode {mode.id} ({mode.name}) has {mode.m} task rows but robot {sc.robot.name} has {n} "
+                         f"joints: a least-squares problem (rank <= {n} < {mode.m}); the damped solution "
+                         f"minimises |A qdot - b|^2 + lambda^2 |qdot|^2 and cannot track every row, sigma = 0 "
+                         f"at every step (the C step info's least_squares flag is 1); {_fitting_modes(sc, n)}")]
+    return []
 
 
 def check(sc: Scenario) -> None:

@@ -6,6 +6,12 @@ each naming the file, the field and why) and resolves the targets against the ac
 pose of the robot: a `position_displacement` is added to p_e(theta_0, base_0), an absolute
 `position` is taken as given. Angles in the file are degrees; the Scenario holds radians
 (joint values: rad for revolute joints, m for prismatic ones).
+
+Targets: a `[target]` table (a robot with one end effector, or the first end effector of
+several), or per end effector an array of `[[target]]` tables, each naming its
+`end_effector` (a name of robot.end_effectors) with the keys of `[target]` for it; a steered
+base's `base_euler_zyx_deg` then goes in a `[[target]]` table of its own without
+`end_effector`. An end effector the mode does not track keeps its start pose.
 """
 from __future__ import annotations
 
@@ -39,6 +45,7 @@ TOP_KEYS = {"name", "description", "robot", "mode", "initial", "target", "timing
 FOREIGN_TABLES = {"nlp"}
 INITIAL_KEYS = {"theta_deg", "base_euler_zyx_deg"}
 TARGET_KEYS = {"position_displacement", "position", "orientation_euler_zyx_deg", "base_euler_zyx_deg"}
+EE_TARGET_KEYS = {"end_effector", "position_displacement", "position", "orientation_euler_zyx_deg"}
 TIMING_KEYS = {"t_f", "t_s", "dt"}
 SOLVER_KEYS = {"damping", "lambda", "epsilon", "lambda_max", "integrator", "feedback_gain"}
 
@@ -94,6 +101,14 @@ class Scenario:
     # the mode table `mode` refers to (default: the paper's modes; tests put a C build's
     # table here, test-only rows included, with dataclasses.replace)
     modes: tuple[Mode, ...] = DESCRIBED_MODES
+    # every end effector's start pose and resolved target, in robot.end_effectors order
+    # (k, 3) and (k, 3, 3); None: the robot's one end effector (p_e0, p_target ... above)
+    p_e0_ee: np.ndarray | None = None
+    R_e0_ee: np.ndarray | None = None
+    p_targets: np.ndarray | None = None
+    R_targets: np.ndarray | None = None
+    # per end effector: "displacement", "absolute" or "" (None: position_target_kind)
+    position_target_kinds: tuple[str, ...] | None = None
 
     @property
     def mode_info(self) -> Mode:
@@ -110,6 +125,16 @@ class Scenario:
     @property
     def steers_base(self) -> bool:
         return self.mode_info.steers_base
+
+    @property
+    def k(self) -> int:
+        return int(getattr(self.robot, "k", 1))
+
+    def targets(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every end effector's target: p (k, 3), R (k, 3, 3)."""
+        if self.p_targets is not None:
+            return np.asarray(self.p_targets, dtype=float), np.asarray(self.R_targets, dtype=float)
+        return np.asarray(self.p_target, dtype=float)[None], np.asarray(self.R_target, dtype=float)[None]
 
 
 class _Checker(Checker):
@@ -159,16 +184,92 @@ def _resolve_robot(value: str, scenario_dir: Path, c: _Checker) -> Robot | None:
         return c.fail("robot", "the robot file is invalid: " + "; ".join(e.lines()))
 
 
-def _mode_target(c: _Checker, tgt: dict, key: str, needed: bool, need_why: str, unused_why: str):
-    """The 3-vector target.<key> when the mode needs it (missing: a problem), None otherwise
+def _mode_target(c: _Checker, tgt: dict, key: str, needed: bool, where: str, need_why: str = "",
+                 unused_why: str = ""):
+    """The 3-vector <where>.<key> when the mode needs it (missing: a problem), None otherwise
     (present although the mode does not use it: a problem)."""
     if needed:
         if key in tgt:
-            return c.vector(tgt[key], f"target.{key}", 3)
-        c.fail(f"target.{key}", need_why)
+            return c.vector(tgt[key], f"{where}.{key}", 3)
+        c.fail(f"{where}.{key}", need_why)
     elif key in tgt:
-        c.fail(f"target.{key}", unused_why)
+        c.fail(f"{where}.{key}", unused_why)
     return None
+
+
+def _one_target(c: _Checker, tgt: dict, where: str, mode: int, e: int, single: bool):
+    """(displacement, absolute position, orientation) of end effector e from its target
+    table `where` (None for what the mode does not track; a key it does not use: a problem)."""
+    md, what = mode_of(mode), MODES[mode]
+    who = "" if single else f" for end effector {e + 1}"
+    pos_disp = pos_abs = None
+    if md.tracks_position_of(e):
+        has_d, has_a = "position_displacement" in tgt, "position" in tgt
+        if has_d and has_a:
+            c.fail(where, "give either position_displacement (from the actual start) or position (absolute), not both")
+        elif not (has_d or has_a):
+            c.fail(f"{where}.position", f"mode {mode} ({what}) needs position_displacement or position{who}")
+        elif has_d:
+            pos_disp = c.vector(tgt["position_displacement"], f"{where}.position_displacement", 3)
+        else:
+            pos_abs = c.vector(tgt["position"], f"{where}.position", 3)
+    else:
+        for key in ("position_displacement", "position"):
+            if key in tgt:
+                c.fail(f"{where}.{key}", f"mode {mode} ({what}) does not track position{who}: remove it")
+    orient = _mode_target(c, tgt, "orientation_euler_zyx_deg", md.tracks_orientation_of(e), where,
+                          f"mode {mode} ({what}) needs the final orientation{who}",
+                          f"mode {mode} ({what}) does not track orientation{who}: remove it")
+    return pos_disp, pos_abs, orient
+
+
+def _ee_targets(c: _Checker, tables: list, mode: int, ee_names: list[str]):
+    """The [[target]] array: per end effector (displacement, absolute, orientation), and the
+    base target of a steered mode (its own table, without end_effector)."""
+    md, what = mode_of(mode), MODES[mode]
+    k = max(len(ee_names), 1)
+    out: list[tuple] = [(None, None, None)] * k
+    seen: dict[int, int] = {}
+    base_f = None
+    for i, t in enumerate(tables):
+        w = f"target[{i}]"
+        if not isinstance(t, dict):
+            c.fail(w, f"must be a table [[target]], got {type(t).__name__}")
+            continue
+        if "end_effector" not in t:
+            for key in sorted(set(t) - {"base_euler_zyx_deg"}):
+                c.fail(f"{w}.{key}", "a [[target]] table without end_effector holds only base_euler_zyx_deg "
+                                     "(name the end effector with end_effector = \"<name>\")")
+            if base_f is not None:
+                c.fail(w, "a second base target: give base_euler_zyx_deg once")
+            base_f = _mode_target(c, t, "base_euler_zyx_deg", md.steers_base, w,
+                                  f"mode {mode} ({what}) needs the final base attitude",
+                                  f"mode {mode} ({what}) does not steer the base (only modes 4 and 5 do): remove it")
+            continue
+        for key in sorted(set(t) - EE_TARGET_KEYS):
+            c.fail(f"{w}.{key}", f"unknown field (allowed: {', '.join(sorted(EE_TARGET_KEYS))}; a steered base's "
+                                 "base_euler_zyx_deg goes in a [[target]] table of its own)")
+        name = t["end_effector"]
+        if name not in ee_names:
+            c.fail(f"{w}.end_effector", f"no end effector named {name!r} (the robot has {', '.join(ee_names) or 'one, unnamed'})")
+            continue
+        e = ee_names.index(name)
+        if e in seen:
+            c.fail(f"{w}.end_effector", f"{name!r} already has a target (target[{seen[e]}])")
+            continue
+        seen[e] = i
+        if not md.ee_bits(e):
+            c.fail(f"{w}.end_effector", f"mode {mode} ({what}) does not track {name!r}: remove this table")
+            continue
+        out[e] = _one_target(c, t, w, mode, e, False)
+    for e in range(md.ee_count):
+        if md.ee_bits(e) and e not in seen and e < len(ee_names):
+            c.fail("target", f"mode {mode} ({what}) tracks {ee_names[e]!r}: add a [[target]] table with "
+                             f"end_effector = {ee_names[e]!r}")
+    if md.steers_base and base_f is None:
+        c.fail("target", f"mode {mode} ({what}) needs the final base attitude: a [[target]] table with "
+                         "base_euler_zyx_deg")
+    return out, base_f
 
 
 def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
@@ -188,10 +289,15 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
     robot = _resolve_robot(data["robot"], base_dir, c) if "robot" in data else c.fail("robot", "missing field")
 
     mode = data.get("mode")
+    ids = ", ".join(str(k) for k in MODES)
     if "mode" not in data:
-        c.fail("mode", "missing field (1..5)")
+        c.fail("mode", f"missing field ({ids})")
     elif isinstance(mode, bool) or not isinstance(mode, int) or mode not in MODES:
-        c.fail("mode", "must be an integer 1..5 (" + "; ".join(f"{k}: {v}" for k, v in MODES.items()) + f"), got {mode!r}")
+        c.fail("mode", f"must be a mode id {ids} (" + "; ".join(f"{k}: {v}" for k, v in MODES.items()) + f"), got {mode!r}")
+        mode = None
+    elif robot is not None and mode_of(mode).ee_count > getattr(robot, "k", 1):
+        c.fail("mode", f"mode {mode} ({MODES[mode]}) needs {mode_of(mode).ee_count} end effectors; robot "
+                       f"{robot.name} has {getattr(robot, 'k', 1)} ({', '.join(getattr(robot, 'end_effectors', ()))})")
         mode = None
 
     # [initial]
@@ -206,37 +312,32 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
                 scale = display_scales(robot.joint_kinds)
                 theta0 = raw * (1.0 / scale)   # 1 / degrees(1) == radians(1) exactly
                 lo, hi = robot.lower_limits, robot.upper_limits
+                names = getattr(robot, "joint_names", None) or [l.name for l in robot.links]
                 for i in np.flatnonzero((theta0 < lo) | (theta0 > hi)):
                     c.fail(f"initial.theta_deg[{i}]",
                            f"{raw[i]:g} is outside the joint range [{lo[i] / scale[i]:g}, {hi[i] / scale[i]:g}] "
-                           f"of {robot.links[i].name} (deg for revolute joints, m for prismatic)")
+                           f"of {names[i]} (deg for revolute joints, m for prismatic)")
                     theta0 = None
 
-    # [target]
-    tgt = c.table(data, "target", TARGET_KEYS, set())
-    pos_disp = pos_abs = orient = base_f = None
-    if tgt is not None and mode is not None:
-        what = MODES[mode]
-        if tracks_position(mode):
-            has_d, has_a = "position_displacement" in tgt, "position" in tgt
-            if has_d and has_a:
-                c.fail("target", "give either position_displacement (from the actual start) or position (absolute), not both")
-            elif not (has_d or has_a):
-                c.fail("target.position", f"mode {mode} ({what}) needs position_displacement or position")
-            elif has_d:
-                pos_disp = c.vector(tgt["position_displacement"], "target.position_displacement", 3)
-            else:
-                pos_abs = c.vector(tgt["position"], "target.position", 3)
-        else:
-            for k in ("position_displacement", "position"):
-                if k in tgt:
-                    c.fail(f"target.{k}", f"mode {mode} ({what}) does not track position: remove it")
-        orient = _mode_target(c, tgt, "orientation_euler_zyx_deg", tracks_orientation(mode),
-                              f"mode {mode} ({what}) needs the final orientation",
-                              f"mode {mode} ({what}) does not track orientation: remove it")
-        base_f = _mode_target(c, tgt, "base_euler_zyx_deg", steers_base(mode),
-                              f"mode {mode} ({what}) needs the final base attitude",
-                              f"mode {mode} ({what}) does not steer the base (only modes 4 and 5 do): remove it")
+    # [target] or [[target]]
+    ee_names = list(getattr(robot, "end_effectors", ())) if robot is not None else []
+    k = len(ee_names) if ee_names else 1
+    ee_targets: list[tuple] = [(None, None, None)] * k   # (displacement, absolute, orientation)
+    base_f = None
+    if isinstance(data.get("target"), list) and mode is not None:
+        ee_targets, base_f = _ee_targets(c, data["target"], mode, ee_names)
+    else:
+        tgt = c.table(data, "target", TARGET_KEYS, set())
+        if tgt is not None and mode is not None:
+            md = mode_of(mode)
+            for e in range(1, md.ee_count):
+                if md.ee_bits(e):
+                    c.fail("target", f"mode {mode} ({MODES[mode]}) tracks {ee_names[e] if e < len(ee_names) else e}: "
+                                     "give one [[target]] table per end effector, with end_effector = \"<name>\"")
+            ee_targets[0] = _one_target(c, tgt, "target", mode, 0, True)
+            base_f = _mode_target(c, tgt, "base_euler_zyx_deg", steers_base(mode), "target",
+                                  f"mode {mode} ({MODES[mode]}) needs the final base attitude",
+                                  f"mode {mode} ({MODES[mode]}) does not steer the base (only modes 4 and 5 do): remove it")
 
     # [timing]
     t_f = t_s = dt = None
@@ -303,23 +404,32 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
     model = build(robot)
     quat0 = euler_zyx_deg_to_quat(base0)
     fk = model.fk(quat=quat0, theta=theta0)
-    p_e0 = np.array(fk["p_e"]).ravel()
-    R_e0 = np.array(fk["R_e"])
-    if pos_disp is not None:
-        p_target, kind = p_e0 + pos_disp, "displacement"
-    elif pos_abs is not None:
-        p_target, kind = pos_abs, "absolute"
-    else:
-        p_target, kind = p_e0.copy(), ""
-    R_target = euler_zyx_to_matrix(np.radians(orient)) if orient is not None else R_e0.copy()
+    p_all = np.array(fk["p_e"]).reshape(3, -1, order="F").T            # (k, 3)
+    R_all = np.array(fk["R_e"]).reshape(3, -1, 3).transpose(1, 0, 2)   # 3 x 3k -> (k, 3, 3)
+    p_t, R_t, kinds = [], [], []
+    for e, (pos_disp, pos_abs, orient) in enumerate(ee_targets):
+        if pos_disp is not None:
+            p_t.append(p_all[e] + pos_disp)
+            kinds.append("displacement")
+        elif pos_abs is not None:
+            p_t.append(np.asarray(pos_abs, dtype=float))
+            kinds.append("absolute")
+        else:
+            p_t.append(p_all[e].copy())
+            kinds.append("")
+        R_t.append(euler_zyx_to_matrix(np.radians(orient)) if orient is not None else R_all[e].copy())
     quat_target = euler_zyx_deg_to_quat(base_f) if base_f is not None else quat0.copy()
+    multi = len(ee_targets) > 1
     return Scenario(
         name=name, description=description, source=source, robot=robot, model=model, mode=mode,
-        theta0=theta0, quat0=quat0, p_e0=p_e0, R_e0=R_e0,
-        p_target=p_target, R_target=R_target, quat_target=quat_target, position_target_kind=kind,
+        theta0=theta0, quat0=quat0, p_e0=p_all[0].copy(), R_e0=R_all[0].copy(),
+        p_target=p_t[0], R_target=R_t[0], quat_target=quat_target, position_target_kind=kinds[0],
         t_f=t_f, t_s=t_s, dt=dt, steps=steps,
         damping=damping, lam=lam, epsilon=eps, lambda_max=lam_max, integrator=integrator,
         feedback_gain=gain,
+        p_e0_ee=p_all if multi else None, R_e0_ee=R_all if multi else None,
+        p_targets=np.array(p_t) if multi else None, R_targets=np.array(R_t) if multi else None,
+        position_target_kinds=tuple(kinds) if multi else None,
     )
 
 

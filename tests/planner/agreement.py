@@ -8,6 +8,8 @@ EPS = np.finfo(float).eps
 # the logged quantities compared (status and singular are compared exactly, t and the
 # resolved targets are inputs)
 QUANTITIES = ("theta", "qdot", "quat", "p_e", "R_e", "b", "Aqdot", "lam", "sigma", "p_d", "R_d")
+# with several end effectors, every end effector's poses too (when both logs have them)
+EE_QUANTITIES = ("p_e_ee", "R_e_ee", "p_d_ee", "R_d_ee")
 
 
 def task_matrices(sc, log, mode) -> np.ndarray:
@@ -16,9 +18,11 @@ def task_matrices(sc, log, mode) -> np.ndarray:
     out = sc.model.step.map(K)(np.asarray(log["quat"]).T, np.asarray(log["theta"]).T)
     val = {name: np.array(v) for name, v in zip(sc.model.step.name_out(), out)}
     H = val["H"].reshape(3, K, n).transpose(1, 0, 2)
-    Jg = val["Jg"].reshape(6, K, n).transpose(1, 0, 2)
-    blocks = {"base": H, "position": Jg[:, :3], "orientation": Jg[:, 3:]}
-    return np.concatenate([blocks[b] for b in mode.blocks], axis=1)
+    rows = val["Jg"].shape[0]                      # 6 k
+    Jg = val["Jg"].reshape(rows, K, n).transpose(1, 0, 2)
+    parts = {"base": lambda e: H, "position": lambda e: Jg[:, 6 * e:6 * e + 3],
+             "orientation": lambda e: Jg[:, 6 * e + 3:6 * e + 6]}
+    return np.concatenate([parts[b](e) for b, e in mode.blocks], axis=1)
 
 
 def conditioning(sc, log, mode) -> np.ndarray:
@@ -40,7 +44,7 @@ def ratios(c_log, ref_log, cond) -> dict:
     after it) and scale_q = max over the run of |c|."""
     C = np.maximum.accumulate(np.where(np.isfinite(cond), cond, np.inf))
     out = {}
-    for key in QUANTITIES:
+    for key in QUANTITIES + tuple(k for k in EE_QUANTITIES if k in c_log and k in ref_log):
         c, r = np.asarray(c_log[key], dtype=float), np.asarray(ref_log[key], dtype=float)
         both_nan = np.isnan(c) & np.isnan(r)
         dev = np.where(both_nan, 0.0, np.abs(c - r)).reshape(len(c), -1).max(axis=1)

@@ -211,14 +211,32 @@ def test_unreachable_target_is_refused_with_the_reach(tmp_path, capsys):
     line = refused(capsys, plan("--scenario", sc, "--out", out), out, str(sc), "target.position:", "50 m", "reach of")
 
 
-def test_more_task_rows_than_joints_is_refused(tmp_path, capsys):
+def _arm3(tmp_path) -> Path:
     text = XU.read_text().replace('name = "xu2008"', 'name = "arm3"')
     robot = tmp_path / "arm3.toml"
     robot.write_text(text[: [i for i in range(len(text)) if text.startswith("[[link]]", i)][3]])   # links B1-B3
+    return robot
+
+
+def test_more_task_rows_than_joints_exact_solve_is_refused(tmp_path, capsys):
+    """m > n with damping 'none': A A^T is singular at every state, every step would fail."""
     out = tmp_path / "out"
-    sc = scenario(tmp_path, robot=robot, theta="[0.0, 10.0, -20.0]")
-    refused(capsys, plan("--scenario", sc, "--out", out), out, "mode:", "6 task rows", "3 joints",
-            "at least 6 joints")
+    sc = scenario(tmp_path, robot=_arm3(tmp_path), theta="[0.0, 10.0, -20.0]")
+    sc.write_text(sc.read_text().replace('damping = "constant"', 'damping = "none"').replace("lambda = 0.01\n", ""))
+    refused(capsys, plan("--scenario", sc, "--out", out), out, "solver.damping:", "6 task rows", "3 joints",
+            "damped least-squares")
+
+
+def test_more_task_rows_than_joints_is_a_least_squares_warning(tmp_path, capsys):
+    """m > n with damping: the damped least-squares run goes ahead, with one warning line."""
+    out = tmp_path / "out"
+    sc = scenario(tmp_path, robot=_arm3(tmp_path), theta="[0.0, 10.0, -20.0]")
+    rc = plan("--scenario", sc, "--out", out, "--no-figures")
+    err = capsys.readouterr().err
+    warn = [line for line in err.splitlines() if "warning:" in line]
+    assert rc == 0, err
+    assert len(warn) == 1 and "mode:" in warn[0] and "least-squares" in warn[0] and "6 task rows" in warn[0], err
+    assert (out / "summary.json").is_file()
 
 
 def test_absurd_step_count_is_refused_before_allocating(tmp_path, capsys):

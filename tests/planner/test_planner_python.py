@@ -305,7 +305,7 @@ def test_feedback_gain_reduces_error(wide_dir, paper):
 
 BAD = [
     # (description, replace this, with this, field named, words in the reason)
-    ("mode out of range", "mode = 1", "mode = 6", "mode", "1..5"),
+    ("mode out of range", "mode = 1", "mode = 6", "mode", "1, 2, 3, 4, 5, 7, 8, 9"),
     ("t_s above t_f / 2", "t_s = 5.0", "t_s = 12.0", "timing.t_s", "t_f / 2"),
     ("t_f not a multiple of dt", "dt = 0.01", "dt = 0.03", "timing.dt", "whole multiple"),
     ("negative dt", "dt = 0.01", "dt = -0.01", "timing.dt", "> 0"),

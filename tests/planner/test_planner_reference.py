@@ -33,7 +33,7 @@ import numpy as np
 import pytest
 
 import symgen.reference.planner_numpy as ref
-from agreement import EPS, conditioning, ratios
+from agreement import EPS, conditioning, ratios, task_matrices
 from symgen.cbind import planner as cplanner
 from symgen.cbind.build import build_library
 from symgen.planning import backends
@@ -65,6 +65,16 @@ def compare(case: str, sc, c_log, ref_log) -> dict:
     flips = (c_log["singular"] != ref_log["singular"]) & (np.abs(c_log["sigma"] - sc.epsilon) > sigma_tol)
     assert not flips.any(), f"{case}: singular-region flags differ at rows {np.flatnonzero(flips)[:10]}"
     r = ratios(c_log, ref_log, cond)
+    if mode.m > sc.robot.n:
+        # least squares (more task rows than joints): the true sigma is 0 at every state and
+        # both estimates are rounding noise of sqrt(max(mu - lam^2, 0)), mu = lam^2 up to
+        # eps |M_c|; each must stay below sqrt(K_TOL eps (s_max^2 + lam^2)) instead
+        A = task_matrices(sc, c_log, mode)
+        s_max = np.linalg.svd(A, compute_uv=False)[:, 0]
+        bound = np.sqrt(K_TOL * EPS * (s_max ** 2 + np.asarray(c_log["lam"]) ** 2))
+        for name, log in (("C", c_log), ("reference", ref_log)):
+            assert np.all(np.abs(log["sigma"]) <= bound), f"{case}: {name} sigma above the rounding bound"
+        r["sigma"] = 0.0
     worst = max(r, key=r.get)
     WORST[case] = (r[worst], worst)
     bad = {k: v for k, v in r.items() if not v <= K_TOL}
