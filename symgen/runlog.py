@@ -11,6 +11,8 @@ holds the run-log arrays of docs/planner.md "Run log" and one JSON string `meta`
     b, Aqdot (K+1, m)          lam, sigma (K+1,)     singular (K+1,) int
     p_d (K+1, 3)               R_d (K+1, 3, 3)
     optional: p_target (3,), R_target (3, 3), quat_target (4,)
+    optional, k > 1 end effectors (p_e ... above are end effector 0's):
+    p_e_ee, p_d_ee (K+1, k, 3), R_e_ee, R_d_ee (K+1, k, 3, 3), p_target_ee (k, 3), R_target_ee (k, 3, 3)
 
     meta = {"format": "symgen-runlog", "version": 1, "robot": name, "robot_sha256": ...,
             "robot_path": absolute path of the robot file, "joint_names": [...],
@@ -61,11 +63,19 @@ ROW_FIELDS: dict[str, tuple[tuple, str, str]] = {
     "singular": (("K",), "i", "all"),
     "p_d": (("K", 3), "f", "all"),
     "R_d": (("K", 3, 3), "f", "all"),
+    # several end effectors (optional)
+    "p_e_ee": (("K", "k", 3), "f", "ok"),
+    "R_e_ee": (("K", "k", 3, 3), "f", "ok"),
+    "p_d_ee": (("K", "k", 3), "f", "all"),
+    "R_d_ee": (("K", "k", 3, 3), "f", "all"),
 }
+OPTIONAL_ROW_FIELDS = ("p_e_ee", "R_e_ee", "p_d_ee", "R_d_ee")
 TARGET_FIELDS: dict[str, tuple[tuple, str, str]] = {
     "p_target": ((3,), "f", "all"),
     "R_target": ((3, 3), "f", "all"),
     "quat_target": ((4,), "f", "all"),
+    "p_target_ee": (("k", 3), "f", "all"),
+    "R_target_ee": (("k", 3, 3), "f", "all"),
 }
 ARRAY_FIELDS = {**ROW_FIELDS, **TARGET_FIELDS}
 META_KEY = "meta"
@@ -158,7 +168,7 @@ def _check_arrays(arrays: dict, source) -> dict:
         raise RunLogError(source, fld, why)
 
     for key in ROW_FIELDS:
-        if key not in arrays:
+        if key not in arrays and key not in OPTIONAL_ROW_FIELDS:
             fail(key, "missing array")
     dims: dict[str, int] = {}
     out = {}

@@ -125,7 +125,8 @@ def render(sc: Scenario, precision: str = "double", prefix: str | None = None) -
         raise _Usage(f"--prefix {p!r}: is not a C identifier ([A-Za-z_][A-Za-z0-9_]*)")
     names, fields, source = option_names(sc)
     cfg = c_config(sc)
-    cfg["R_target"] = np.asarray(cfg["R_target"], dtype=float).reshape(3, 3).ravel(order="F")  # column-major
+    # column-major, one block per end effector (k > 1: p_target 3k, R_target 9k values)
+    cfg["R_target"] = np.asarray(cfg["R_target"], dtype=float).reshape(-1, 3, 3).transpose(0, 2, 1).ravel()
     robot, n = sc.robot, len(sc.theta0)
     R = robot.name.upper()
     steps = int(round(sc.t_f / sc.dt))
@@ -167,7 +168,7 @@ def render(sc: Scenario, precision: str = "double", prefix: str | None = None) -
 #error "{p}_CONFIG_INIT was exported in {precision}: this build's symgen_real is {other} (re-export with --precision {other})"
 #endif
 
-#define {p}_N {n}
+{_ee_check(sc, p)}#define {p}_N {n}
 #define {p}_STEPS {steps}L
 #define {p}_CONFIG_INIT {{ \\
     {init} \\
@@ -177,6 +178,19 @@ def render(sc: Scenario, precision: str = "double", prefix: str | None = None) -
 
 #endif /* {guard} */
 """
+
+
+def _ee_check(sc: Scenario, p: str) -> str:
+    """With k > 1 end effectors: stop a build of the header with the wrong model or too small
+    a SYMGEN_MAX_EE / SYMGEN_MAX_M."""
+    if sc.k == 1:
+        return ""
+    R = sc.robot.name.upper()
+    return (f"#if !defined({R}_NEE) || {R}_NEE != {sc.k}\n"
+            f"#error \"{p}_CONFIG_INIT holds targets for the {sc.k} end effectors of {sc.robot.name}\"\n#endif\n"
+            f"#if SYMGEN_MAX_EE < {sc.k} || SYMGEN_MAX_M < {sc.mode_info.m}\n"
+            f"#error \"{p}_CONFIG_INIT needs -DSYMGEN_MAX_EE={sc.k} -DSYMGEN_MAX_M={sc.mode_info.m} (or more)\"\n#endif\n"
+            f"#define {p}_NEE {sc.k}\n")
 
 
 def check_output_file(path: Path, option: str = "--out") -> None:

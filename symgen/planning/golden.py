@@ -66,8 +66,9 @@ def golden_rows(n_rows: int) -> np.ndarray:
 def subsample(log: dict) -> dict:
     """The golden part of a run log: its rows at golden_rows, the targets whole."""
     rows = golden_rows(len(log["t"]))
-    out = {k: np.asarray(v)[rows] for k, v in log.items() if k not in ("p_target", "R_target", "quat_target")}
-    out.update({k: np.asarray(log[k]) for k in ("p_target", "R_target", "quat_target")})
+    targets = [k for k in log if k.startswith(("p_target", "R_target", "quat_target"))]
+    out = {k: np.asarray(v)[rows] for k, v in log.items() if k not in targets}
+    out.update({k: np.asarray(log[k]) for k in targets})
     out["rows"] = rows
     out["n_rows"] = np.array(len(log["t"]))
     return out
@@ -77,14 +78,18 @@ def golden_path(name: str, solver: dict) -> Path:
     return GOLDEN_DIR / f"{case_name(name, solver)}.npz"
 
 
-def write_golden(build_dir: str | Path | None = None) -> list[Path]:
-    """Run every golden case through the C backend and rewrite tests/planner/golden/."""
+def write_golden(build_dir: str | Path | None = None, only_missing: bool = False) -> list[Path]:
+    """Run every golden case through the C backend and rewrite tests/planner/golden/
+    (only_missing: write only the cases that have no golden log yet, keep the others)."""
     from .backends import run_c
 
     GOLDEN_DIR.mkdir(parents=True, exist_ok=True)
     written = []
     keep = set()
     for name, solver in golden_cases():
+        if only_missing and golden_path(name, solver).is_file():
+            keep.add(golden_path(name, solver).name)
+            continue
         sc = scenario_variant(name, **solver)
         path = golden_path(name, solver)
         data = subsample(run_c(sc, build_dir))
@@ -101,13 +106,13 @@ def write_golden(build_dir: str | Path | None = None) -> list[Path]:
     return written
 
 
-def baseline_summaries(build_dir: str | Path | None = None) -> dict:
-    """{scenario: {backend: summary}} of every shipped scenario through both backends."""
+def baseline_summaries(build_dir: str | Path | None = None, names=None) -> dict:
+    """{scenario: {backend: summary}} of every shipped scenario (or of `names`) through both backends."""
     from .backends import BACKENDS, run
     from .output import summarize
 
     out = {}
-    for name in shipped_scenarios():
+    for name in (shipped_scenarios() if names is None else names):
         sc = load_scenario(name)
         out[name] = {}
         for be in BACKENDS:
@@ -116,11 +121,19 @@ def baseline_summaries(build_dir: str | Path | None = None) -> dict:
     return out
 
 
-def write_baseline(path: Path = BASELINE) -> Path:
+def write_baseline(path: Path = BASELINE, only_missing: bool = False) -> Path:
+    """Rewrite the baseline (only_missing: add the shipped scenarios it lacks, keep the rest)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     data = {"note": "summaries of the shipped scenarios, recorded before the issue-10 redesign "
-                    "(python -m symgen.planning.golden --baseline)",
-            "summaries": baseline_summaries()}
+                    "(python -m symgen.planning.golden --baseline); scenarios added later are "
+                    "recorded when they are added (--baseline --only-missing)",
+            "summaries": {}}
+    if only_missing and path.is_file():
+        data["summaries"] = json.loads(path.read_text())["summaries"]
+        missing = [n for n in shipped_scenarios() if n not in data["summaries"]]
+        data["summaries"].update(baseline_summaries(names=missing))
+    else:
+        data["summaries"] = baseline_summaries()
     tmp = path.with_suffix(".tmp")
     tmp.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
     tmp.replace(path)
@@ -132,15 +145,17 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--regenerate", action="store_true",
                    help=f"rerun the C planner and rewrite {GOLDEN_DIR.relative_to(REPO_ROOT)}/*.npz")
     p.add_argument("--baseline", action="store_true", help=f"rewrite {BASELINE.relative_to(REPO_ROOT)}")
+    p.add_argument("--only-missing", action="store_true",
+                   help="record only the cases that have none yet (new scenarios); keep the rest as they are")
     args = p.parse_args(argv)
     if not (args.regenerate or args.baseline):
         p.error("nothing to do: give --regenerate and/or --baseline")
     if args.regenerate:
-        paths = write_golden()
+        paths = write_golden(only_missing=args.only_missing)
         size = sum(q.stat().st_size for q in paths)
         print(f"wrote {len(paths)} golden run logs ({size / 1e6:.2f} MB) to {GOLDEN_DIR}")
     if args.baseline:
-        print(f"wrote {write_baseline()}")
+        print(f"wrote {write_baseline(only_missing=args.only_missing)}")
     return 0
 
 

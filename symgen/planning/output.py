@@ -112,7 +112,7 @@ def summarize(sc: Scenario, log: dict, backend: str) -> dict:
     path_pos = np.linalg.norm(log["p_e"] - log["p_d"], axis=1)
     path_ori = rotation_angles_deg(log["R_e"], log["R_d"])
     per_joint = (np.abs(log["qdot"][steps_rows]) * js).max(axis=0)
-    return {
+    out = {
         "scenario": sc.name,
         "description": sc.description,
         "source": sc.source,
@@ -154,6 +154,34 @@ def summarize(sc: Scenario, log: dict, backend: str) -> dict:
         # why a stopped run stopped (symgen.planning.stops; null for a complete run)
         "stop": stop_report(sc, log),
     }
+    if "p_e_ee" in log:
+        out["end_effectors"] = _per_end_effector(sc, log)
+        out["least_squares"] = bool(sc.mode_info.m > sc.robot.n)
+    return out
+
+
+def _per_end_effector(sc: Scenario, log: dict) -> list[dict]:
+    """Every end effector's final pose, target and errors (robot.end_effectors order; the
+    errors null for what the mode does not track)."""
+    md, rows = sc.mode_info, []
+    for e, name in enumerate(sc.robot.end_effectors):
+        pe, Re = log["p_e_ee"][:, e], log["R_e_ee"][:, e]
+        pd, Rd = log["p_d_ee"][:, e], log["R_d_ee"][:, e]
+        pt, Rt = log["p_target_ee"][e], log["R_target_ee"][e]
+        tp, to = md.tracks_position_of(e), md.tracks_orientation_of(e)
+        rows.append({
+            "name": name, "tracks_position": tp, "tracks_orientation": to,
+            "final_position_m": [_r(x) for x in pe[-1]],
+            "final_euler_zyx_deg": [_r(x) for x in euler_zyx_deg_rows(Re[-1:])[0]],
+            "target_position_m": [_r(x) for x in pt],
+            "target_euler_zyx_deg": [_r(x) for x in euler_zyx_deg_rows(Rt[None])[0]],
+            "final_position_error_m": _r(float(np.linalg.norm(pe[-1] - pt))) if tp else None,
+            "final_orientation_error_deg": _r(float(rotation_angles_deg(Re[-1], Rt))) if to else None,
+            "max_path_position_error_m": _r(float(np.linalg.norm(pe - pd, axis=1).max())) if tp else None,
+            "max_path_orientation_error_deg": _r(float(rotation_angles_deg(Re, Rd).max())) if to else None,
+            "max_position_change_m": _r(float(np.linalg.norm(pe - pe[0], axis=1).max())),
+        })
+    return rows
 
 
 def write_summary(path: str | Path, summary: dict) -> Path:

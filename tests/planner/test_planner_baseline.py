@@ -57,7 +57,7 @@ def test_c_summary_unchanged(c_build, name):
     sc = load_scenario(name)
     new = {k: v for k, v in summarize(sc, backends.run(sc, "c", build_dir=c_build), "c").items()
            if k not in MACHINE_KEYS + ADDED_KEYS}
-    bad = differences(new, RECORDED[name]["c"])
+    bad = differences(new, {k: v for k, v in RECORDED[name]["c"].items() if k not in ADDED_KEYS})
     assert not bad, f"{name}: the C summary changed:\n" + "\n".join(bad)
 
 
