@@ -122,7 +122,7 @@ def joints(sc: Scenario, log: dict, path: Path, plt) -> Path:
     t = log["t"]
     js = joint_scale(sc)
     fig, axs = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
-    names = [l.name for l in sc.robot.links]
+    names = list(getattr(sc.robot, "joint_names", None) or [l.name for l in sc.robot.links])
     cmap = plt.get_cmap("tab10")
     # a stopped run's last row has no rates (the refused step): leave it out of the rate plot
     r = slice(None, -1) if int(log["status"][-1]) != 0 else slice(None)
@@ -169,6 +169,45 @@ def conditioning(sc: Scenario, log: dict, path: Path, plt) -> Path:
                    f"conditioning and damping ({sc.damping}; {int(steps.sum())} singular-region steps)", path, plt)
 
 
+def end_effectors(sc: Scenario, log: dict, path: Path, plt) -> Path:
+    """Several end effectors: each one's position (desired dashed) and its deviation from
+    its path, and the base rotation from its start (the balance / held-base story)."""
+    t = log["t"]
+    names = sc.robot.end_effectors
+    k = len(names)
+    fig, axs = plt.subplots(2, k + 1, figsize=(4.2 * (k + 1), 7), sharex=True)
+    md = sc.mode_info
+    for e, name in enumerate(names):
+        ax = axs[0, e]
+        for i in range(3):
+            ax.plot(t, log["p_d_ee"][:, e, i], ls="--", color=COLORS[i], lw=1.2)
+            ax.plot(t, log["p_e_ee"][:, e, i], color=COLORS[i], lw=2.2, alpha=0.6, label=AXES[i])
+        tracked = [w for w, on in (("position", md.tracks_position_of(e)), ("orientation", md.tracks_orientation_of(e))) if on]
+        ax.set_title(f"{name}: " + (" + ".join(tracked) + " tracked" if tracked else "not tracked (free)"), fontsize=10)
+        ax.set_ylabel("position / m")
+        ax.legend(fontsize=8, ncol=3)
+        ax = axs[1, e]
+        ax.plot(t, 1e3 * np.linalg.norm(log["p_e_ee"][:, e] - log["p_d_ee"][:, e], axis=1), color="k",
+                label="|p_e - p_d| / mm")
+        ax.plot(t, rotation_angles_deg(log["R_e_ee"][:, e], log["R_d_ee"][:, e]), color="tab:purple",
+                label="angle(R_e R_d^T) / deg")
+        ax.set_xlabel("t / s")
+        ax.set_title("deviation from its path" if tracked else "moves with the other arm", fontsize=10)
+        ax.legend(fontsize=8)
+    R0 = base_rotations(log)
+    dev = rotation_angles_deg(R0, R0[0])
+    axs[0, k].plot(t, dev, color="k")
+    axs[0, k].set_ylabel("base rotation from the start / deg")
+    axs[0, k].set_title(f"base attitude: max {dev.max():.3g} deg", fontsize=10)
+    axs[0, k].ticklabel_format(axis="y", style="sci", scilimits=(-3, 4))
+    axs[1, k].semilogy(t, np.maximum(log["sigma"], 1e-300), color="k")
+    axs[1, k].set_title("sigma_min estimate" + (" (m > n: 0, least squares)" if md.m > sc.robot.n else ""),
+                        fontsize=10)
+    axs[1, k].set_xlabel("t / s")
+    return _finish(fig, axs.flat, sc, log, f"{k} end effectors, m = {md.m} task rows, n = {sc.robot.n} joints",
+                   path, plt)
+
+
 FIGURES = {
     "ee_tracking.png": ee_tracking,
     "base_attitude.png": base_attitude,
@@ -180,4 +219,7 @@ FIGURES = {
 def write_figures(out_dir: str | Path, sc: Scenario, log: dict) -> list[Path]:
     plt = _plt()
     out = Path(out_dir)
-    return [fn(sc, log, out / name, plt) for name, fn in FIGURES.items()]
+    written = [fn(sc, log, out / name, plt) for name, fn in FIGURES.items()]
+    if "p_e_ee" in log:
+        written.append(end_effectors(sc, log, out / "end_effectors.png", plt))
+    return written

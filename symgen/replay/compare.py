@@ -85,8 +85,14 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
     s["P_norm"] = np.linalg.norm(sim["P"], axis=1)
     s["L_norm"] = np.linalg.norm(sim["L"], axis=1)
     s["com_norm"] = np.linalg.norm(sim["com"], axis=1)
-    s["ee_pos_diff"] = np.linalg.norm(sim["p_e"] - traj.p_e, axis=1)
-    s["ee_att_diff"] = rot_angle_deg(sim["R_e"], traj.R_e)
+    if "p_e_ee" in traj:   # several end effectors: the largest difference over all of them
+        k = traj["p_e_ee"].shape[1]
+        s["ee_pos_diff"] = np.max([np.linalg.norm(sim["p_e_ee"][:, e] - traj["p_e_ee"][:, e], axis=1)
+                                   for e in range(k)], axis=0)
+        s["ee_att_diff"] = np.max([rot_angle_deg(sim["R_e_ee"][:, e], traj["R_e_ee"][:, e]) for e in range(k)], axis=0)
+    else:
+        s["ee_pos_diff"] = np.linalg.norm(sim["p_e"] - traj.p_e, axis=1)
+        s["ee_att_diff"] = rot_angle_deg(sim["R_e"], traj.R_e)
     s["ee_euler_sim"] = matrices_to_euler_deg(sim["R_e"])
 
     def mx(x):

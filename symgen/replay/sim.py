@@ -130,13 +130,17 @@ class ComputedTorque:
         mujoco.mj_fwdPosition(m, d)
         mujoco.mj_fwdVelocity(m, d)
         p_e, R_e = self.ref.ee_pose()
+        # every end effector: (k, 3), (k, 3, 3) (a tree robot's sites; p_e, R_e: the first)
+        p_ee = np.asarray(p_e).reshape(3, -1).T
+        R_ee = np.asarray(R_e).reshape(3, -1, 3).transpose(1, 0, 2)
         P, L = self.ref.momentum()
         # scale for the momentum: what the joint motion would carry with the base held still
         # (rows of the free joint: linear momentum, angular momentum about the base CoM)
         mujoco.mj_fullM(m, d, self.M)
         arm = self.M[:6, 6:] @ qvel[6:]
         return dict(quat=qpos[3:7] / np.linalg.norm(qpos[3:7]), theta=qpos[7:].copy(),
-                    theta_dot=qvel[6:].copy(), p_e=p_e, R_e=R_e, P=P, L=L, com=self.ref.com(),
+                    theta_dot=qvel[6:].copy(), p_e=p_ee[0].copy(), R_e=R_ee[0].copy(), p_e_ee=p_ee, R_e_ee=R_ee,
+                    P=P, L=L, com=self.ref.com(),
                     w0=self.ref.base_rotation() @ qvel[3:6], r_0=qpos[:3].copy(),
                     P_arm=np.linalg.norm(arm[:3]), L_arm=np.linalg.norm(arm[3:]))
 
@@ -166,8 +170,8 @@ def replay(traj: Trajectory, robot: Robot, physics_dt: float = DEFAULT_PHYSICS_D
 
     K = len(traj.t) - 1
     n = robot.n
-    rec = {key: [] for key in ("quat", "theta", "theta_dot", "p_e", "R_e", "P", "L", "com", "w0", "r_0",
-                               "P_arm", "L_arm")}
+    rec = {key: [] for key in ("quat", "theta", "theta_dot", "p_e", "R_e", "p_e_ee", "R_e_ee", "P", "L", "com",
+                               "w0", "r_0", "P_arm", "L_arm")}
     tau = np.zeros((K + 1, n))
     max_track = np.zeros(n)  # |theta - theta_d| at every physics step, per joint
     steps = 0
