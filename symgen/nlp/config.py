@@ -178,6 +178,12 @@ def parse_nlp_scenario(data: dict, source: str, base_dir: Path) -> NLPScenario:
         robot = scenario.robot
         kw, more = parse_nlp_table(nlp_table, robot.n, robot.joint_kinds)
         problems.extend(more)
+        if getattr(robot, "k", 1) > 1:
+            problems.append(("robot", f"robot {robot.name} has {robot.k} end effectors "
+                                      f"({', '.join(robot.end_effectors)}); the NLP problems (pose+base, track, "
+                                      "min-disturbance) constrain one end effector: give a robot with one "
+                                      "(a tree with a single [end_effector] works), or plan several end "
+                                      "effectors with symgen plan (modes 7-9)"))
         if scenario.mode != 1:
             problems.append(("mode", "an NLP scenario's planner part is the DLS warm start and must be mode 1 "
                                      "(pose): the NLP reaches the full end-effector pose; put the base target "
