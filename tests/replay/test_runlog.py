@@ -73,6 +73,9 @@ def test_round_trip(saved, planned, robot_copy):
     sc, log = planned
     r = runlog.load(saved.parent)                       # a folder holding runlog.npz
     for k in runlog.ARRAY_FIELDS:
+        if k in runlog.OPTIONAL_ROW_FIELDS + ("p_target_ee", "R_target_ee"):   # several end effectors only
+            assert k not in log and k not in r.arrays, k
+            continue
         np.testing.assert_array_equal(r.arrays[k], np.asarray(log[k]), err_msg=k)
     assert r.arrays["status"].dtype == np.int64 and r.arrays["theta"].dtype == np.float64
     m = r.meta
@@ -261,3 +264,24 @@ def test_in_memory_run_log_and_head(tmp_path, planned):
     assert back.meta == short.meta and np.array_equal(back.theta, log["theta"][:11])
     with pytest.raises(RunLogError, match=r"<memory>: quat: row 0 has norm"):
         runlog.make(dict(log, quat=2 * np.asarray(log["quat"])), robot=sc.robot, backend="c")
+
+
+def test_round_trip_several_end_effectors(tmp_path):
+    """A dual-arm run log keeps every end effector's poses and targets (optional fields)."""
+    from symgen.planning import backends
+    from symgen.planning.scenario import SCENARIOS_DIR, parse_scenario_text
+
+    text = (SCENARIOS_DIR / "dualarm-dual-pose.toml").read_text().replace("t_f = 20.0", "t_f = 2.0").replace(
+        "t_s = 5.0", "t_s = 0.5")
+    sc = parse_scenario_text(text, str(SCENARIOS_DIR / "dualarm-dual-pose.toml"), SCENARIOS_DIR)
+    log = backends.run(sc, "c")
+    path = runlog.save(tmp_path / "runlog.npz", log, robot=sc.robot, scenario=sc, backend="c")
+    r = runlog.load(path)
+    for k in runlog.OPTIONAL_ROW_FIELDS + ("p_target_ee", "R_target_ee"):
+        np.testing.assert_array_equal(r.arrays[k], np.asarray(log[k]), err_msg=k)
+    assert r.arrays["p_e_ee"].shape == (sc.steps + 1, 2, 3)
+    # the end effectors' count must agree between the arrays
+    bad = dict(log)
+    bad["p_target_ee"] = np.asarray(log["p_target_ee"])[:1]
+    with pytest.raises(runlog.RunLogError, match="p_target_ee"):
+        runlog.make(bad, robot=sc.robot, scenario=sc, backend="c")
