@@ -170,10 +170,7 @@ static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen
     const int k = pl->n_ee;
     symgen_real s;
     symgen_real sdot;
-    symgen_real angle;
-    symgen_real nu;
     symgen_real chk;
-    symgen_real Rot[9];
     int i;
     int e;
     symgen_k_profile(pl->config.t_f, pl->config.t_s, t, &s, &sdot);
@@ -182,6 +179,9 @@ static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen
     }
     for (e = 0; e < k; ++e) {
         const int o = 3 * e;
+        symgen_real angle;
+        symgen_real nu;
+        symgen_real Rot[9];
         for (i = 0; i < 3; ++i) {
             p_d[o + i] = pl->p0[o + i] + s * pl->d[o + i];
             v_d[o + i] = sdot * pl->d[o + i];
@@ -330,7 +330,6 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     symgen_status_t st;
     int row = 0;
     int e;
-    int i;
     int j;
 
     *progress = PROGRESS_NONE;
@@ -351,6 +350,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
      * table: base rows first, then per end effector its position and orientation rows */
     if (mode->base != SYMGEN_BASE_FREE) {
         /* momentum rows H qdot = 0 (held) or -H_s w_0d (steered) */
+        int i;
         for (i = 0; i < 3; ++i) {
             symgen_real s = SYMGEN_R(0.0);
             if (mode->base == SYMGEN_BASE_STEERED) {
