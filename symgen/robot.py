@@ -39,7 +39,7 @@ ORTHONORMAL_TOL = 1e-9
 UNIT_AXIS_TOL = 1e-9
 INERTIA_REL_TOL = 1e-12
 
-TOP_KEYS = {"name", "description", "base", "link", "end_effector"}
+TOP_KEYS = {"name", "description", "base", "link", "end_effector", "arm"}
 BASE_KEYS = {"mass", "inertia", "b"}
 LINK_KEYS = {"name", "joint", "axis", "rotation", "mass", "inertia", "a", "b", "limits", "rate_limit",
              "parent", "attach", "mimic"}
@@ -212,6 +212,22 @@ class Robot:
         return len(self.tree.effectors)
 
     @property
+    def chain_lengths(self) -> np.ndarray:
+        """(k,): per end effector an upper bound on |p_e - r_0| over every joint value: the
+        sum along its chain of |c_i| + |a_i| (+ the largest |q_i| of a prismatic joint),
+        plus |d_e| (serial: |b_0| + sum |a_i| + |b_i| + prismatic travel)."""
+        t, out = self.tree, []
+        for e in t.effectors:
+            L = 0.0
+            for i in sorted(t.chain(e.link)):
+                link = self.links[i]
+                L += float(np.linalg.norm(t.attach[i]) + np.linalg.norm(link.a))
+                if link.kind.translates:
+                    L += max(abs(link.limits[0]), abs(link.limits[1]))
+            out.append(L + float(np.linalg.norm(e.offset)))
+        return np.array(out)
+
+    @property
     def total_mass(self) -> float:
         return self.base.mass + sum(l.body.mass for l in self.links)
 
@@ -347,7 +363,8 @@ def reserved_name_prefix(name: str) -> str | None:
 
 def _parse(data: dict, source: str, sha: str) -> Robot:
     c = _Checker()
-    c.keys(data, TOP_KEYS, {"name", "base", "link"}, "")
+    arms = "arm" in data
+    c.keys(data, TOP_KEYS, {"name", "base"} | (set() if arms else {"link"}), "")
     name = data.get("name")
     if name is not None and (not isinstance(name, str) or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name)):
         c.fail("name", f"must be a C identifier (letters, digits, _; starting with a letter), got {name!r}")
@@ -360,13 +377,24 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
         c.fail("description", "must be a string")
 
     base, b0 = None, None
-    if "base" in data and c.keys(data["base"], BASE_KEYS, BASE_KEYS, "base") is not None:
+    if "base" in data and c.keys(data["base"], BASE_KEYS, BASE_KEYS - ({"b"} if arms else set()), "base") is not None:
         t = data["base"]
         mass = c.positive(t["mass"], "base.mass") if "mass" in t else None
         inertia = c.inertia(t["inertia"], "base.inertia") if "inertia" in t else None
         b0 = c.vector(t["b"], "base.b") if "b" in t else None
         if mass is not None and inertia is not None:
             base = Body(mass, inertia)
+
+    if arms:   # a TOML base carrying URDF arms (symgen.urdf.robot_from_arms)
+        for k in ("link", "end_effector"):
+            if k in data:
+                c.fail(k, "a robot file with [[arm]] tables describes its links and end effectors in the "
+                          "arms (each arm's end_effector), not here")
+        if c.problems or base is None:
+            raise RobotError(source, c.problems)
+        from .urdf import robot_from_arms
+
+        return robot_from_arms(data["arm"], name, description, base, source, sha)
 
     links = []
     raw_links = data.get("link", [])
@@ -529,7 +557,46 @@ def resolve_robot_path(name_or_path: str | Path) -> Path:
     return resolve_input_path(name_or_path, ROBOTS_DIR, "robot", RobotError)
 
 
-def load_robot(name_or_path: str | Path = "xu2008") -> Robot:
-    """Load and validate a robot by shipped name (e.g. 'xu2008') or by TOML file path."""
+def load_robot(name_or_path: str | Path = "xu2008", end_effectors=None) -> Robot:
+    """Load and validate a robot by shipped name (e.g. 'xu2008'), by TOML file path or by
+    URDF file path (`.urdf`: symgen.urdf). `end_effectors`: the end-effector names to use,
+    in row-block order (URDF: link names, default every leaf link; TOML: the file's end
+    effectors or link names, default the file's)."""
+    if Path(name_or_path).suffix.lower() == ".urdf":
+        from .urdf import load_urdf
+
+        p = Path(name_or_path)
+        if p.is_dir():
+            raise RobotError(str(p), [("<file>", "is a folder, not a robot file")])
+        if not p.is_file():
+            raise FileNotFoundError(f"robot file {p} does not exist")
+        return load_urdf(p, end_effectors)
     path = resolve_robot_path(name_or_path)
-    return parse_robot_text(read_input_text(path, RobotError), str(path))
+    robot = parse_robot_text(read_input_text(path, RobotError), str(path))
+    return robot if end_effectors is None else select_end_effectors(robot, end_effectors)
+
+
+def select_end_effectors(robot: Robot, names) -> Robot:
+    """`robot` with the end effectors `names` (in this order): each one of the robot's end
+    effectors or a link (at its b, rotation ee_rotation). RobotError naming unknown ones."""
+    import dataclasses
+
+    have = {e.name: e for e in robot.end_effector_frames}
+    links = {l.name: i for i, l in enumerate(robot.links)}
+    chosen, problems = [], []
+    for nm in names:
+        if nm in have:
+            chosen.append(have[nm])
+        elif nm in links:
+            i = links[nm]
+            chosen.append(EndEffector(nm, i, np.asarray(robot.links[i].b, dtype=float), np.asarray(robot.ee_rotation)))
+        else:
+            problems.append((f"end effector {nm!r}", f"no end effector or link named {nm!r} "
+                                                     f"(end effectors: {', '.join(have)}; links: {', '.join(links)})"))
+    if not chosen and not problems:
+        problems.append(("end effector", "the list of end effectors is empty"))
+    if len(set(e.name for e in chosen)) != len(chosen):
+        problems.append(("end effector", "an end effector is named twice"))
+    if problems:
+        raise RobotError(robot.source, problems)
+    return dataclasses.replace(robot, effectors=tuple(chosen))

@@ -89,7 +89,11 @@ def test_multi_end_effector_shapes_and_row_blocks():
     step = model.step(quat=q, theta=th)
     assert np.array(step["Jg"]).shape == (6 * k, n)
     assert np.array(step["p_e"]).shape == (3, k) and np.array(step["R_e"]).shape == (3, 3 * k)
-    assert np.array(model.Gv(q, th)).shape == (3 + 3 * k, n)
+    assert np.array(model.Gv(q, th)).shape == np.array(model.Gw(q, th)).shape == (3 + 3 * k, n)
+    assert np.array(model.Jm(q, th)).shape == (6 * k, n) and np.array(model.Jb(q, th)).shape == (6 * k, 6)
+    fk = model.fk(quat=q, theta=th)
+    L = len(robot.links)
+    assert all(np.array(fk[x]).shape == (3, L) for x in ("p", "k", "r"))
     for j, e in enumerate(robot.end_effector_frames):
         alone = symgen.build(dataclasses.replace(robot, effectors=(e,)))
         assert alone.robot.k == 1
@@ -211,3 +215,31 @@ link = "L8"
     lines = e.value.lines()
     assert any("link[4].mimic.master: 'L4' is itself a mimic joint" in x for x in lines), lines
     assert any(x.startswith("bad.toml: end_effector[0].link: no link named 'L8'") for x in lines), lines
+
+
+def test_load_robot_end_effectors_for_a_toml_file(tmp_path):
+    path = tmp_path / "branch.toml"
+    path.write_text(BRANCH)
+    robot = symgen.load_robot(path, ["L4", "L1"])
+    assert robot.end_effectors == ["L4", "L1"]
+    e = robot.end_effector_frames[1]
+    assert e.link == 0
+    np.testing.assert_array_equal(e.offset, robot.links[0].b)
+    with pytest.raises(RobotError) as err:
+        symgen.load_robot(path, ["L1", "nope"])
+    assert err.value.problems[0][0] == "end effector 'nope'" and "no end effector or link named" in err.value.problems[0][1]
+
+
+def test_chain_lengths_bound_every_end_effector():
+    """|p_e - r_0| <= robot.chain_lengths at random states (and the serial formula for xu2008)."""
+    xu = symgen.load_robot("xu2008")
+    serial = np.linalg.norm(xu.b0) + sum(np.linalg.norm(l.a) + np.linalg.norm(l.b) for l in xu.links)
+    assert xu.chain_lengths == pytest.approx([serial], rel=1e-14)
+    for rid in ("tree_p", "tree_pm_ee"):
+        robot = _tree(rid)
+        worst = 0.0
+        for q, th in random_states(robot, 200, 5):
+            ref = numpy_model(robot, q, th)
+            d = np.linalg.norm(ref["p_e"].reshape(3, -1) - ref["r_0"][:, None], axis=0)
+            worst = max(worst, float((d / robot.chain_lengths).max()))
+        assert 0.3 < worst <= 1.0, (rid, worst)
