@@ -39,7 +39,7 @@ DT_MULTIPLE_RTOL = 1e-9
 # row for a 6-joint arm the run log then needs ~0.5 GiB
 MAX_STEPS = 1_000_000
 
-TOP_KEYS = {"name", "description", "robot", "mode", "initial", "target", "timing", "solver"}
+TOP_KEYS = {"name", "description", "robot", "end_effectors", "mode", "initial", "target", "timing", "solver"}
 # Tables other symgen commands read from the same file; the planner leaves them alone
 # (`nlp`: symgen optimize, validated by symgen.nlp.config).
 FOREIGN_TABLES = {"nlp"}
@@ -166,22 +166,28 @@ def resolve_scenario_path(name_or_path: str | Path) -> Path:
     return resolve_input_path(name_or_path, SCENARIOS_DIR, "scenario", ScenarioError)
 
 
-def _resolve_robot(value: str, scenario_dir: Path, c: _Checker) -> Robot | None:
-    """A shipped robot name, or a path relative to the scenario file's folder."""
+def _resolve_robot(value: str, scenario_dir: Path, c: _Checker, end_effectors=None) -> Robot | None:
+    """A shipped robot name, or a path (robot TOML or URDF file) relative to the scenario
+    file's folder; `end_effectors`: the scenario's end_effectors list (row-block order)."""
     if not isinstance(value, str) or not value:
-        return c.fail("robot", f"must be a shipped robot name or a path to a robot TOML file, got {value!r}")
+        return c.fail("robot", f"must be a shipped robot name or a path to a robot TOML or URDF file, got {value!r}")
+    if end_effectors is not None and (not isinstance(end_effectors, list) or not end_effectors
+                                      or not all(isinstance(e, str) and e for e in end_effectors)):
+        return c.fail("end_effectors", f"must be a non-empty list of link / end-effector names, got {end_effectors!r}")
     try:
-        if value.endswith(".toml") or "/" in value or "\\" in value:
+        if value.endswith((".toml", ".urdf")) or "/" in value or "\\" in value:
             path = Path(value) if Path(value).is_absolute() else scenario_dir / value
             if not path.is_file():
                 return c.fail("robot", f"robot file {path} does not exist (paths are relative to the scenario file)")
-            return load_robot(path)
+            return load_robot(path, end_effectors)
         if value not in available_robots():
             return c.fail("robot", f"no shipped robot named {value!r} (shipped: {', '.join(available_robots())}); "
-                                   "give a path ending in .toml for a robot file")
-        return load_robot(ROBOTS_DIR / f"{value}.toml")
-    except RobotError as e:
-        return c.fail("robot", "the robot file is invalid: " + "; ".join(e.lines()))
+                                   "give a path ending in .toml or .urdf for a robot file")
+        return load_robot(ROBOTS_DIR / f"{value}.toml", end_effectors)
+    except (RobotError, InputFileError) as e:
+        field = "end_effectors" if end_effectors is not None and "end" in " ".join(e.lines()).lower() \
+            and "effector" in " ".join(e.lines()).lower() else "robot"
+        return c.fail(field, "the robot file is invalid: " + "; ".join(e.lines()))
 
 
 def _mode_target(c: _Checker, tgt: dict, key: str, needed: bool, where: str, need_why: str = "",
@@ -286,7 +292,8 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
         c.fail("description", "must be a string")
         description = ""
 
-    robot = _resolve_robot(data["robot"], base_dir, c) if "robot" in data else c.fail("robot", "missing field")
+    robot = _resolve_robot(data["robot"], base_dir, c, data.get("end_effectors")) if "robot" in data \
+        else c.fail("robot", "missing field")
 
     mode = data.get("mode")
     ids = ", ".join(str(k) for k in MODES)

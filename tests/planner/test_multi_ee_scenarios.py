@@ -105,3 +105,30 @@ def test_c_agrees_with_reference_on_the_dual_arm(case):
     # the tracked end effector reaches its target (2 cm, 2 s)
     p_t, _ = sc.targets()
     assert np.linalg.norm(c_log["p_e_ee"][-1, 0] - p_t[0]) < 1e-3
+
+
+URDF = SCENARIOS_DIR.parents[1] / "tests" / "data" / "urdf" / "small_tree.urdf"
+
+
+def test_urdf_robot_in_a_scenario_with_chosen_end_effectors():
+    """A scenario's robot may be a URDF file (root link = the free-floating base) and
+    `end_effectors` picks and orders its end effectors; C and the reference agree on it
+    (mode 2, base held: 6 rows on 3 joints, the least-squares case, a preflight warning)."""
+    from symgen.planning import preflight
+
+    text = (f'name = "urdf"\nrobot = "{URDF}"\nend_effectors = ["finger"]\nmode = 2\n'
+            "[initial]\ntheta_deg = [10.0, 20.0, 0.05]\n[target]\nposition_displacement = [0.0, 0.0, -0.01]\n"
+            "[timing]\nt_f = 0.5\nt_s = 0.1\ndt = 0.01\n"
+            '[solver]\ndamping = "constant"\nlambda = 0.05\nepsilon = 1e-3\n')
+    sc = parse_scenario_text(text, "urdf.toml", SCENARIOS_DIR)
+    assert sc.robot.end_effectors == ["finger"] and sc.k == 1 and sc.robot.n == 3
+    assert [f for f, _ in preflight.warnings(sc)] == ["mode"] and not preflight.problems(sc)
+    c_log, r_log = backends.run(sc, "c"), ref.run(sc)
+    np.testing.assert_array_equal(c_log["status"], r_log["status"])
+    r = ratios(c_log, r_log, conditioning(sc, c_log, sc.mode_info))
+    r.pop("sigma")      # m > n: the true sigma is 0, both estimates rounding noise (see test_planner_reference)
+    assert max(r.values()) <= K_TOL, r
+    bad = text.replace('end_effectors = ["finger"]', 'end_effectors = ["no_such_link"]')
+    with pytest.raises(ScenarioError) as e:
+        parse_scenario_text(bad, "urdf.toml", SCENARIOS_DIR)
+    assert "no_such_link" in str(e.value) and len(e.value.problems) == 1, e.value.problems
