@@ -48,27 +48,19 @@ static void zero_info(symgen_step_info_t *info)
     symgen_k_zero(9 * SYMGEN_MAX_EE, info->R_d);
 }
 
-/* The number of end effectors a mode row uses: 1 + the highest e with a task bit (1 for a
- * row without end-effector tasks). */
-static int mode_ee_needed(const symgen_mode_info_t *mode)
-{
-    int e;
-    int needed = 1;
-    for (e = 0; e < 15; ++e) {
-        if (((mode->ee_tasks >> (2 * e)) & 3) != 0) {
-            needed = e + 1;
-        }
-    }
-    return needed;
-}
-
 /* A mode of the table this build can run on a model with k end effectors: m within
- * SYMGEN_MAX_M, every end effector it names present. */
+ * SYMGEN_MAX_M, no task bit of an end effector e >= k (k in 1..SYMGEN_MAX_EE <= 8). */
 static int valid_mode(int mode, int k)
 {
     const symgen_mode_info_t *row = symgen_i_mode(mode);
-    return (row != NULL) && (row->m >= 1) && (row->m <= SYMGEN_MAX_M) && (mode_ee_needed(row) <= k);
+    return (row != NULL) && (row->m >= 1) && (row->m <= SYMGEN_MAX_M) && (row->ee_tasks >= 0)
+        && ((row->ee_tasks >> (2 * k)) == 0);
 }
+
+/* The number of end effectors of a validated planner or model: a constant 1 in the default
+ * build (SYMGEN_MAX_EE = 1, where a valid k is 1), so that its loops compile as the
+ * single-end-effector code they are. */
+#define EE_K(k) ((SYMGEN_MAX_EE == 1) ? 1 : (int)(k))
 
 /* A model's k in 1..SYMGEN_MAX_EE. */
 static int valid_k(int k)
@@ -149,7 +141,7 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
     if (model->eval_terms(quat, theta, &t) != 0) {
         return SYMGEN_ERR_MODEL;
     }
-    if (!terms_all_finite(&t, n, model->k)) {
+    if (!terms_all_finite(&t, n, EE_K(model->k))) {
         return SYMGEN_ERR_MODEL;
     }
     *terms = t;
@@ -167,7 +159,7 @@ static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen
                                symgen_real *R_d, symgen_real *v_d, symgen_real *w_d,
                                symgen_real w0_d[3])
 {
-    const int k = pl->n_ee;
+    const int k = EE_K(pl->n_ee);
     symgen_real s;
     symgen_real sdot;
     symgen_real chk;
@@ -241,7 +233,7 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
     if (st != SYMGEN_OK) {
         return st;
     }
-    k = planner->n_ee;
+    k = EE_K(planner->n_ee);
     if (p_d != NULL) {
         symgen_k_copy(3 * k, pd, p_d);
     }
@@ -315,7 +307,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     const symgen_terms_t *T = &sc->terms;
     const symgen_real K = pl->config.feedback_gain;
     const int n = pl->n;
-    const int k = pl->n_ee;
+    const int k = EE_K(pl->n_ee);
     const symgen_mode_info_t *mode = symgen_i_mode(pl->config.mode); /* valid: check_planner */
     const int m = (int)mode->m;
     /* the rows are those of J_g in its order when the mode has every end-effector task of
@@ -493,7 +485,7 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
         return SYMGEN_ERR_NULL;
     }
     n = model->n;
-    k = model->k;
+    k = model->k;   /* checked below; EE_K(k) once valid */
     if ((n < 1) || (n > SYMGEN_MAX_N) || !valid_k(k)) {
         return SYMGEN_ERR_RANGE;
     }
@@ -565,6 +557,7 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     }
 
     /* the start pose: the model writes into this local (inputs validated above) */
+    k = EE_K(k);
     if ((model->eval_terms(q0, th0, &terms) != 0) || !terms_all_finite(&terms, n, k)) {
         return SYMGEN_ERR_MODEL;
     }
@@ -667,13 +660,13 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     }
     info->k = planner->k;
     info->t = t;
-    symgen_k_copy(3 * planner->n_ee, sc->p_d, info->p_d);
-    symgen_k_zero(3 * (SYMGEN_MAX_EE - planner->n_ee), &info->p_d[3 * planner->n_ee]);
-    symgen_k_copy(9 * planner->n_ee, sc->R_d, info->R_d);
-    symgen_k_zero(9 * (SYMGEN_MAX_EE - planner->n_ee), &info->R_d[9 * planner->n_ee]);
+    symgen_k_copy(3 * EE_K(planner->n_ee), sc->p_d, info->p_d);
+    symgen_k_zero(3 * (SYMGEN_MAX_EE - EE_K(planner->n_ee)), &info->p_d[3 * EE_K(planner->n_ee)]);
+    symgen_k_copy(9 * EE_K(planner->n_ee), sc->R_d, info->R_d);
+    symgen_k_zero(9 * (SYMGEN_MAX_EE - EE_K(planner->n_ee)), &info->R_d[9 * EE_K(planner->n_ee)]);
 
     st = stage_rates(planner, planner->quat, planner->theta, sc->qdot[0], &progress);
-    stage_to_info(sc, n, planner->n_ee, (int)symgen_i_mode(planner->config.mode)->m, progress, info);
+    stage_to_info(sc, n, EE_K(planner->n_ee), (int)symgen_i_mode(planner->config.mode)->m, progress, info);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -766,8 +759,8 @@ symgen_status_t symgen_planner_observe(const symgen_planner_t *planner, symgen_s
         *info = inf;
         return SYMGEN_ERR_MODEL;
     }
-    symgen_k_copy(3 * planner->n_ee, terms.p_e, inf.p_e);
-    symgen_k_copy(9 * planner->n_ee, terms.R_e, inf.R_e);
+    symgen_k_copy(3 * EE_K(planner->n_ee), terms.p_e, inf.p_e);
+    symgen_k_copy(9 * EE_K(planner->n_ee), terms.R_e, inf.R_e);
     *info = inf;
     return SYMGEN_OK;
 }
