@@ -32,6 +32,19 @@ def reach_bound(robot) -> float:
     return L * (1.0 + m_arm / robot.total_mass)
 
 
+def reach_bound_of(robot, e: int) -> float:
+    """The bound of reach_bound for end effector e of a tree: its own chain
+    (robot.chain_lengths: |p_e - r_0| <= L_e) plus |r_0| <= (m_arm / M) L, L the whole-tree
+    bound of reach_bound (every link's CoM is within it); a serial arm's is reach_bound."""
+    lengths = getattr(robot, "chain_lengths", None)
+    if lengths is None or getattr(robot, "k", 1) == 1:
+        return reach_bound(robot)
+    m_arm = robot.total_mass - robot.base.mass
+    whole = reach_bound(robot) / (1.0 + m_arm / robot.total_mass)
+    lengths = lengths() if callable(lengths) else lengths
+    return float(lengths[e]) + whole * m_arm / robot.total_mass
+
+
 def _position_field(sc: Scenario, e: int = 0) -> str:
     kinds = sc.position_target_kinds or (sc.position_target_kind,)
     key = "position_displacement" if kinds[e] == "displacement" else "position"
@@ -57,13 +70,14 @@ def problems(sc: Scenario) -> list[tuple[str, str]]:
     for e in range(len(p_t)):
         if not mode.tracks_position_of(e):
             continue
-        bound = reach_bound(sc.robot)
+        bound = reach_bound_of(sc.robot, e)
         dist = float(np.linalg.norm(p_t[e]))
         if dist > bound * REACH_MARGIN:
             out.append((_position_field(sc, e),
                         f"the target {np.round(p_t[e], 6).tolist()} m is {dist:.4g} m from the system centre "
                         f"of mass, beyond the arm's reach of {bound:.4g} m (|b_0| + sum |a_i| + |b_i|, "
-                        f"scaled by 1 + m_arm / M): unreachable"))
+                        f"scaled by 1 + m_arm / M" + ("" if sc.k == 1 else "; its own chain, robot.chain_lengths")
+                        + "): unreachable"))
     return out
 
 

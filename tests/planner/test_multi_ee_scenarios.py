@@ -132,3 +132,18 @@ def test_urdf_robot_in_a_scenario_with_chosen_end_effectors():
     with pytest.raises(ScenarioError) as e:
         parse_scenario_text(bad, "urdf.toml", SCENARIOS_DIR)
     assert "no_such_link" in str(e.value) and len(e.value.problems) == 1, e.value.problems
+
+
+def test_unreachable_target_of_one_arm_is_refused_with_its_reach():
+    """The reach bound is per end effector on a tree (its own chain, robot.chain_lengths):
+    a right-tool target 5 m out is refused naming that table, within the whole-tree bound."""
+    from symgen.planning import preflight
+
+    far = RIGHT.replace("position_displacement = [-0.02, -0.01, -0.03]", "position = [0.0, -5.0, 0.0]")
+    sc = parse(8, LEFT + far)
+    found = dict(preflight.problems(sc))
+    assert list(found) == ["target[right_tool].position"], found
+    assert "5 m from the system centre" in found["target[right_tool].position"]
+    own, whole = preflight.reach_bound_of(sc.robot, 1), preflight.reach_bound(sc.robot)
+    assert own < 5.0 < whole       # the whole-tree bound would have let it through
+    assert not preflight.problems(parse(8, LEFT + RIGHT))
