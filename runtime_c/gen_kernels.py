@@ -1,10 +1,10 @@
 """Generate runtime_c/src/kernels_unrolled.h: the DLS kernels of src/symgen_linalg.c
 unrolled for fixed task dimensions (default m = 6, the paper modes).
 
-The loop kernels (symgen_k_aat, _chol, _forward, _backward, _dot) are the definition; these
+The loop kernels (symgen_k_forward, _backward, _dot, _sigma, _av) are the definition; these
 are the same floating-point operations in the same order (every sum from 0, terms in
-ascending index order, divisions by L_jj in the factor, multiplications by the reciprocal
-pivots in the solves), written out so that the compiler keeps everything in registers.
+ascending index order, multiplications by the reciprocal pivots in the solves), written out
+so that the compiler keeps everything in registers.
 They exist because a measurement showed that this pays (runtime_c/README.md "Kernels"):
 the loop kernels cost about 5,000 more x86 instructions per paper step.
 
@@ -35,43 +35,6 @@ def _sum(terms: list[str]) -> str:
     return "(Z" + "".join(f" + {t}" for t in terms) + ")"
 
 
-def _aat(m: int) -> str:
-    pairs = [(i, j) for j in range(m) for i in range(j, m)]
-    lines = [f"static inline void symgen_k_aat_{m}(int n, const symgen_real *A, symgen_real *M)", "{"]
-    lines += [f"    symgen_real m{i}_{j} = Z;" for i, j in pairs]
-    lines += ["    int k;", "    for (k = 0; k < n; ++k) {", f"        const symgen_real *a = &A[{m} * k];"]
-    lines += [f"        const symgen_real a{i} = a[{i}];" for i in range(m)]
-    lines += [f"        m{i}_{j} += a{i} * a{j};" for i, j in pairs]
-    lines += ["    }"]
-    for j in range(m):
-        for i in range(m):
-            lo, hi = (i, j) if i >= j else (j, i)
-            lines.append(f"    M[{i + m * j}] = m{lo}_{hi};")
-    lines.append("}")
-    return "\n".join(lines)
-
-
-def _chol(m: int) -> str:
-    lines = [f"static inline symgen_status_t symgen_k_chol_{m}(const symgen_real *Mc, symgen_real *L, symgen_real *rd)",
-             "{", "    symgen_real scale;", "    symgen_real thr;", "    symgen_real d;"]
-    lines += [f"    symgen_real l{i}_{j};" for j in range(m) for i in range(j, m)]
-    lines.append(f"    const symgen_real trace = {_sum([f'Mc[{j + m * j}]' for j in range(m)])};")
-    lines += [f"    scale = trace / SYMGEN_R({m}.0);",
-              "    if (!(scale > SYMGEN_REAL_TINY)) {", "        scale = SYMGEN_REAL_TINY;", "    }",
-              "    thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * scale;"]
-    for j in range(m):
-        s = _sum([f"l{j}_{k} * l{j}_{k}" for k in range(j)])
-        lines += [f"    d = Mc[{j + m * j}] - {s};", "    if (!symgen_k_pivot_ok(d, thr)) {",
-                  "        return SYMGEN_ERR_FACTOR;", "    }", f"    l{j}_{j} = SYMGEN_SQRT(d);"]
-        for i in range(j + 1, m):
-            r = _sum([f"l{i}_{k} * l{j}_{k}" for k in range(j)])
-            lines.append(f"    l{i}_{j} = (Mc[{i + m * j}] - {r}) / l{j}_{j};")
-    lines += [f"    L[{i + m * j}] = l{i}_{j};" for j in range(m) for i in range(j, m)]
-    lines += [f"    rd[{j}] = SYMGEN_R(1.0) / l{j}_{j};" for j in range(m)]
-    lines += ["    return SYMGEN_OK;", "}"]
-    return "\n".join(lines)
-
-
 def _substitute(m: int, name: str, rhs: str, var: str, rows, cols, l_index) -> str:
     """One triangular substitution (forward or backward): var_i = (rhs[i] - sum L * var_k) * rd[i]."""
     head = f"static inline void symgen_k_{name}_{m}("
@@ -97,8 +60,8 @@ def _backward(m: int) -> str:
 
 def _sigma(m: int) -> str:
     """symgen_k_sigma with the unrolled solve and dots inlined (same operations)."""
-    return f"""static inline symgen_status_t symgen_k_sigma_{m}(const symgen_real *Mc, const symgen_real *L, const symgen_real *rd,
-                                              symgen_real lambda_c2, symgen_real *sigma)
+    return f"""static inline symgen_status_t symgen_k_sigma_{m}(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
+                                              symgen_real *sigma)
 {{
     symgen_real x[{m}];
     symgen_real y[{m}];
@@ -106,6 +69,7 @@ def _sigma(m: int) -> str:
     symgen_real x0;
     symgen_real mu;
     int i;
+    int k;
     int it;
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R({m}.0));
     for (i = 0; i < {m}; ++i) {{
@@ -125,7 +89,11 @@ def _sigma(m: int) -> str:
     }}
     mu = SYMGEN_R(0.0);
     for (i = 0; i < {m}; ++i) {{
-        mu += x[i] * symgen_k_dot_{m}(&Mc[{m} * i], x);
+        symgen_real r = SYMGEN_R(0.0);
+        for (k = i; k < {m}; ++k) {{
+            r += L[k + {m} * i] * x[k];
+        }}
+        mu += r * r;
     }}
     return symgen_k_sigma_finish(mu, lambda_c2, sigma);
 }}"""
@@ -150,17 +118,14 @@ def _dot(m: int) -> str:
 
 DISPATCH = {
     # name: (return type, parameters without m, arguments, body on a hit)
-    "aat": ("int", "int n, const symgen_real *A, symgen_real *M", "n, A, M", "symgen_k_aat_{m}({args});\n        return 1;"),
-    "chol": ("int", "const symgen_real *Mc, symgen_real *L, symgen_real *rd, symgen_status_t *st", "Mc, L, rd",
-             "*st = symgen_k_chol_{m}({args});\n        return 1;"),
     "forward": ("int", "const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *y",
                 "L, rd, b, y", "symgen_k_forward_{m}({args});\n        return 1;"),
     "backward": ("int", "const symgen_real *L, const symgen_real *rd, const symgen_real *y, symgen_real *x",
                  "L, rd, y, x", "symgen_k_backward_{m}({args});\n        return 1;"),
     "dot": ("int", "const symgen_real *a, const symgen_real *x, symgen_real *out", "a, x",
             "*out = symgen_k_dot_{m}({args});\n        return 1;"),
-    "sigma": ("int", "const symgen_real *Mc, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, "
-              "symgen_real *sigma, symgen_status_t *st", "Mc, L, rd, lambda_c2, sigma",
+    "sigma": ("int", "const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, "
+              "symgen_real *sigma, symgen_status_t *st", "L, rd, lambda_c2, sigma",
               "*st = symgen_k_sigma_{m}({args});\n        return 1;"),
     "av": ("int", "int n, const symgen_real *A, const symgen_real *x, symgen_real *y", "n, A, x, y",
            "symgen_k_av_{m}({args});\n        return 1;"),
@@ -194,7 +159,7 @@ def render(sizes=SIZES) -> str:
              '#include "internal.h"', "",
              "#define Z SYMGEN_R(0.0)", ""]
     for m in sizes:
-        for fn in (_aat, _chol, _forward, _backward, _dot, _sigma):
+        for fn in (_forward, _backward, _dot, _sigma):
             parts += [fn(m), ""]
     for m in AV_SIZES:
         parts += [_av(m), ""]

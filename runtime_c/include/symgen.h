@@ -166,11 +166,11 @@ typedef struct {
 /* Internal workspace types (members of symgen_planner_t so that the caller owns all the
  * memory; their contents have no meaning to callers). */
 typedef struct {
-    symgen_real M[SYMGEN_MAX_M * SYMGEN_MAX_M]; /* M_c = A A^T + lambda_c^2 I, both triangles */
-    symgen_real md[SYMGEN_MAX_M];               /* diagonal of A A^T */
-    symgen_real L[SYMGEN_MAX_M * SYMGEN_MAX_M]; /* Cholesky factor of M_c, lower triangle */
+    symgen_real V[(SYMGEN_MAX_N + SYMGEN_MAX_M) * SYMGEN_MAX_M]; /* Householder vectors of [A^T; lambda I] */
+    symgen_real tau[SYMGEN_MAX_M];              /* their factors 2 / (v^T v) */
+    symgen_real L[SYMGEN_MAX_M * SYMGEN_MAX_M]; /* R^T (lower triangle): L L^T = A A^T + lambda^2 I */
     symgen_real rd[SYMGEN_MAX_M];               /* 1 / L_jj */
-    symgen_real y[SYMGEN_MAX_M];                /* M_c^-1 b */
+    symgen_real y[SYMGEN_MAX_N + SYMGEN_MAX_M]; /* Q [R^-T b; 0] */
 } symgen_dls_work_t;
 
 typedef struct {
@@ -182,7 +182,7 @@ typedef struct {
 typedef struct {
     symgen_terms_t terms;                          /* step terms at the stage state */
     symgen_real A[SYMGEN_MAX_M * SYMGEN_MAX_N];    /* task matrix, m x n, leading dim m */
-    symgen_dls_work_t dls;                         /* A A^T, its factor, M_c^-1 b */
+    symgen_dls_work_t dls;                         /* the QR factor of [A^T; lambda I] */
     symgen_dls_report_t rep;                       /* lambda, sigma, flag of the last stage */
     symgen_real p_d[3];                            /* the path at the stage time */
     symgen_real R_d[9];

@@ -82,15 +82,19 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt);
 
 /* ---- the Cholesky pivot rule and the sigma estimate (constants of the DLS kernels) ---- */
 
-/* Cholesky pivot rule (docs/planner.md step 6): a pivot d_j = M_jj - sum_k L_jk^2 must be
- * finite and > SYMGEN_CHOL_PIVOT_REL * max(trace(M) / m, SYMGEN_REAL_TINY).
- * The contract's 1e-13 is below single-precision resolution, so the float build uses 1e-6
- * (about 8 FLT_EPSILON) unless overridden. */
-#ifndef SYMGEN_CHOL_PIVOT_REL
+/* Pivot rule (docs/planner.md step 6): a pivot d_j = R_jj^2 of the QR factor of
+ * [A^T; lambda I] (the Cholesky pivot of M_c = A A^T + lambda^2 I) must be finite and
+ * > SYMGEN_PIVOT_REL * max((M_c)_jj, SYMGEN_REAL_TINY), (M_c)_jj = |a_j|^2 + lambda^2: the
+ * squared sine of the angle between row j of [A, lambda I] and the rows before it, so the
+ * rule is invariant to row scaling, as the factorisation is. R_jj carries an absolute error
+ * of O(u |a_j|) (column-wise backward stability), so the float build refuses a sine below
+ * 1e-6 (about 8 FLT_EPSILON: 1e-12 on the square); the double build keeps the contract's
+ * 1e-13 (a sine of 3e-7). */
+#ifndef SYMGEN_PIVOT_REL
 #if SYMGEN_REAL_IS_FLOAT
-#define SYMGEN_CHOL_PIVOT_REL 1e-6
+#define SYMGEN_PIVOT_REL 1e-12
 #else
-#define SYMGEN_CHOL_PIVOT_REL 1e-13
+#define SYMGEN_PIVOT_REL 1e-13
 #endif
 #endif
 
@@ -176,22 +180,27 @@ void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_re
  * A is m x n and m x m matrices have leading dimension m. Every sum starts from 0 and adds
  * its terms in ascending index order (docs/planner.md). */
 
-/* M = A A^T, both triangles: M_ij = M_ji = sum_k A_ik A_jk (k ascending) for i >= j. */
-void symgen_k_aat(int m, int n, const symgen_real *A, symgen_real *M);
-
-/* Cholesky factor of the symmetric Mc (its lower triangle with the diagonal is read):
- * docs/planner.md step 6, pivot d_j = Mc_jj - sum_k L_jk^2 must be finite and
- * > SYMGEN_CHOL_PIVOT_REL * max(trace(Mc) / m, SYMGEN_REAL_TINY);
- * L_ij = (Mc_ij - sum_k L_ik L_jk) / L_jj. Writes the lower triangle of L with its
- * diagonal (the strict upper triangle is not written) and rd_j = 1 / L_jj. L may be Mc
- * (factorisation in place); L and rd must not overlap.
- * Returns SYMGEN_OK or SYMGEN_ERR_FACTOR (then L and rd hold a partial factor).
- * Precondition: Mc (lower) finite. A non-finite off-diagonal L_ij (i > j) makes the pivot
- * of row i fail, so it needs no test of its own. */
-symgen_status_t symgen_k_chol(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd);
+/* The factor of the damped problem without A A^T (docs/planner.md step 6): Householder QR
+ * of B = [A^T; lam I] ((n + m) x m, lam >= 0), B = Q [R; 0]. Writes w->V (the reflectors
+ * v_k in rows k..hi_k of column k, hi_k = n + k if lam > 0 else n - 1), w->tau
+ * (2 / v_k^T v_k), w->L = R^T (lower triangle with the diagonal; L L^T = A A^T + lam^2 I)
+ * and w->rd (1 / L_jj). The pivot R_kk^2 (the Cholesky pivot d_k of A A^T + lam^2 I) must
+ * be finite and > SYMGEN_PIVOT_REL * max(|a_k|^2 + lam^2, SYMGEN_REAL_TINY), a_k row k
+ * of A (the squared sine of the angle between column k of B and the previous columns
+ * exceeds SYMGEN_PIVOT_REL); otherwise SYMGEN_ERR_FACTOR (a partial factor is left). Householder QR is column-wise backward
+ * stable: the computed factor is exact for a B whose columns (the rows of A) are each
+ * perturbed by O(u) of their own norm, so the accuracy depends on the condition number of
+ * A with its rows equilibrated, not on cond(A A^T) = cond(A)^2. */
+symgen_status_t symgen_k_qr(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w);
+/* qdot = the first n rows of Q [z; 0] with the reflectors of symgen_k_qr (same lam); uses
+ * w->y as scratch. With z = R^-T b this is qdot = A^T (A A^T + lam^2 I)^-1 b. */
+void symgen_k_qr_apply(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z,
+                       symgen_real *qdot);
+/* z = L^-1 b (forward substitution with the reciprocal pivots rd). z must not alias b. */
+void symgen_k_forward(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *z);
 
 /* L L^T x = b: forward z_i = (b_i - sum_(k<i) L_ik z_k) * rd_i, then back
- * x_i = (z_i - sum_(k>i) L_ki x_k) * rd_i with the reciprocal pivots rd of symgen_k_chol
+ * x_i = (z_i - sum_(k>i) L_ki x_k) * rd_i with the reciprocal pivots rd of symgen_k_qr
  * (x may alias b). */
 void symgen_k_solve(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
                     symgen_real *x);
@@ -205,15 +214,16 @@ void symgen_k_av(int m, int n, const symgen_real *A, const symgen_real *x, symge
 /* The loop kernels: the definition of the kernels above for any m (each of those runs the
  * generated unrolled code of src/kernels_unrolled.h when there is one for m, these loops
  * otherwise). Exported for the unit tests, which check the two bit for bit. */
-void symgen_k_aat_loops(int m, int n, const symgen_real *A, symgen_real *M);
-symgen_status_t symgen_k_chol_loops(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd);
+symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w);
+void symgen_k_qr_apply_loops(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z,
+                             symgen_real *qdot);
 void symgen_k_forward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
                             symgen_real *y);
 void symgen_k_backward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *y,
                              symgen_real *x);
 symgen_real symgen_k_dot_loops(int m, const symgen_real *a, const symgen_real *x);
-symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *Mc, const symgen_real *L,
-                                     const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma);
+symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_real *rd,
+                                     symgen_real lambda_c2, symgen_real *sigma);
 void symgen_k_av_loops(int m, int n, const symgen_real *A, const symgen_real *x, symgen_real *y);
 
 /* The end of the sigma estimate from the Rayleigh quotient mu of M_c = A A^T + lambda_c2 I:
@@ -231,21 +241,21 @@ static inline symgen_status_t symgen_k_sigma_finish(symgen_real mu, symgen_real 
     return SYMGEN_OK;
 }
 
-/* Smallest singular value estimate of docs/planner.md step 4 from the symmetric Mc (both
- * triangles), its factor (L, rd) and the shift lambda_c2 (Mc = A A^T + lambda_c2 I):
- * x = [1..1]/sqrt(m); SYMGEN_SIGMA_ITERATIONS times: y = Mc^-1 x (symgen_k_solve),
- * x = y / |y|; mu = sum_i x_i (sum_j Mc_ij x_j) (i, j ascending);
+/* Smallest singular value estimate of docs/planner.md step 4 from the factor L (L L^T = M_c
+ * = A A^T + lambda_c2 I, reciprocal pivots rd): x = [1..1]/sqrt(m);
+ * SYMGEN_SIGMA_ITERATIONS times: y = M_c^-1 x (symgen_k_solve), x = y / |y|;
+ * mu = |L^T x|^2 = x^T M_c x (row i of L^T: sum_(k>=i) L_ki x_k, k ascending; i ascending);
  * *sigma = sqrt(max(mu - lambda_c2, 0)). SYMGEN_ERR_FACTOR if |y| is not finite or
  * vanishes, or mu - lambda_c2 is not finite. */
-symgen_status_t symgen_k_sigma(int m, const symgen_real *Mc, const symgen_real *L,
-                               const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma);
+symgen_status_t symgen_k_sigma(int m, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
+                               symgen_real *sigma);
 
 /* The damped-least-squares step qdot = A^T (A A^T + lambda^2 I)^-1 b of docs/planner.md
  * steps 3-7. Preconditions: m in 1..SYMGEN_MAX_M, n in 1..SYMGEN_MAX_N,
  * A (m x n) and b (m) finite, *opt
- * valid (symgen_dls_options_check). Uses *work as scratch (M, the shifted diagonal, the
- * factor; contents undefined afterwards).
- * Returns SYMGEN_ERR_NONFINITE (A A^T overflowed; nothing written), or writes *report and
+ * valid (symgen_dls_options_check). Uses *work as scratch (the QR factor of [A^T; lambda I];
+ * contents undefined afterwards); A A^T is never formed.
+ * Returns SYMGEN_ERR_NONFINITE (the sum of the squares of A overflowed; nothing written), or writes *report and
  * returns SYMGEN_OK (qdot written), SYMGEN_ERR_SINGULAR, SYMGEN_ERR_FACTOR (qdot may have
  * been written with non-finite values when the final solve overflowed). */
 symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_real *b,

@@ -8,205 +8,6 @@
 
 #define Z SYMGEN_R(0.0)
 
-static inline void symgen_k_aat_6(int n, const symgen_real *A, symgen_real *M)
-{
-    symgen_real m0_0 = Z;
-    symgen_real m1_0 = Z;
-    symgen_real m2_0 = Z;
-    symgen_real m3_0 = Z;
-    symgen_real m4_0 = Z;
-    symgen_real m5_0 = Z;
-    symgen_real m1_1 = Z;
-    symgen_real m2_1 = Z;
-    symgen_real m3_1 = Z;
-    symgen_real m4_1 = Z;
-    symgen_real m5_1 = Z;
-    symgen_real m2_2 = Z;
-    symgen_real m3_2 = Z;
-    symgen_real m4_2 = Z;
-    symgen_real m5_2 = Z;
-    symgen_real m3_3 = Z;
-    symgen_real m4_3 = Z;
-    symgen_real m5_3 = Z;
-    symgen_real m4_4 = Z;
-    symgen_real m5_4 = Z;
-    symgen_real m5_5 = Z;
-    int k;
-    for (k = 0; k < n; ++k) {
-        const symgen_real *a = &A[6 * k];
-        const symgen_real a0 = a[0];
-        const symgen_real a1 = a[1];
-        const symgen_real a2 = a[2];
-        const symgen_real a3 = a[3];
-        const symgen_real a4 = a[4];
-        const symgen_real a5 = a[5];
-        m0_0 += a0 * a0;
-        m1_0 += a1 * a0;
-        m2_0 += a2 * a0;
-        m3_0 += a3 * a0;
-        m4_0 += a4 * a0;
-        m5_0 += a5 * a0;
-        m1_1 += a1 * a1;
-        m2_1 += a2 * a1;
-        m3_1 += a3 * a1;
-        m4_1 += a4 * a1;
-        m5_1 += a5 * a1;
-        m2_2 += a2 * a2;
-        m3_2 += a3 * a2;
-        m4_2 += a4 * a2;
-        m5_2 += a5 * a2;
-        m3_3 += a3 * a3;
-        m4_3 += a4 * a3;
-        m5_3 += a5 * a3;
-        m4_4 += a4 * a4;
-        m5_4 += a5 * a4;
-        m5_5 += a5 * a5;
-    }
-    M[0] = m0_0;
-    M[1] = m1_0;
-    M[2] = m2_0;
-    M[3] = m3_0;
-    M[4] = m4_0;
-    M[5] = m5_0;
-    M[6] = m1_0;
-    M[7] = m1_1;
-    M[8] = m2_1;
-    M[9] = m3_1;
-    M[10] = m4_1;
-    M[11] = m5_1;
-    M[12] = m2_0;
-    M[13] = m2_1;
-    M[14] = m2_2;
-    M[15] = m3_2;
-    M[16] = m4_2;
-    M[17] = m5_2;
-    M[18] = m3_0;
-    M[19] = m3_1;
-    M[20] = m3_2;
-    M[21] = m3_3;
-    M[22] = m4_3;
-    M[23] = m5_3;
-    M[24] = m4_0;
-    M[25] = m4_1;
-    M[26] = m4_2;
-    M[27] = m4_3;
-    M[28] = m4_4;
-    M[29] = m5_4;
-    M[30] = m5_0;
-    M[31] = m5_1;
-    M[32] = m5_2;
-    M[33] = m5_3;
-    M[34] = m5_4;
-    M[35] = m5_5;
-}
-
-static inline symgen_status_t symgen_k_chol_6(const symgen_real *Mc, symgen_real *L, symgen_real *rd)
-{
-    symgen_real scale;
-    symgen_real thr;
-    symgen_real d;
-    symgen_real l0_0;
-    symgen_real l1_0;
-    symgen_real l2_0;
-    symgen_real l3_0;
-    symgen_real l4_0;
-    symgen_real l5_0;
-    symgen_real l1_1;
-    symgen_real l2_1;
-    symgen_real l3_1;
-    symgen_real l4_1;
-    symgen_real l5_1;
-    symgen_real l2_2;
-    symgen_real l3_2;
-    symgen_real l4_2;
-    symgen_real l5_2;
-    symgen_real l3_3;
-    symgen_real l4_3;
-    symgen_real l5_3;
-    symgen_real l4_4;
-    symgen_real l5_4;
-    symgen_real l5_5;
-    const symgen_real trace = (Z + Mc[0] + Mc[7] + Mc[14] + Mc[21] + Mc[28] + Mc[35]);
-    scale = trace / SYMGEN_R(6.0);
-    if (!(scale > SYMGEN_REAL_TINY)) {
-        scale = SYMGEN_REAL_TINY;
-    }
-    thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * scale;
-    d = Mc[0] - (Z);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l0_0 = SYMGEN_SQRT(d);
-    l1_0 = (Mc[1] - (Z)) / l0_0;
-    l2_0 = (Mc[2] - (Z)) / l0_0;
-    l3_0 = (Mc[3] - (Z)) / l0_0;
-    l4_0 = (Mc[4] - (Z)) / l0_0;
-    l5_0 = (Mc[5] - (Z)) / l0_0;
-    d = Mc[7] - (Z + l1_0 * l1_0);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l1_1 = SYMGEN_SQRT(d);
-    l2_1 = (Mc[8] - (Z + l2_0 * l1_0)) / l1_1;
-    l3_1 = (Mc[9] - (Z + l3_0 * l1_0)) / l1_1;
-    l4_1 = (Mc[10] - (Z + l4_0 * l1_0)) / l1_1;
-    l5_1 = (Mc[11] - (Z + l5_0 * l1_0)) / l1_1;
-    d = Mc[14] - (Z + l2_0 * l2_0 + l2_1 * l2_1);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l2_2 = SYMGEN_SQRT(d);
-    l3_2 = (Mc[15] - (Z + l3_0 * l2_0 + l3_1 * l2_1)) / l2_2;
-    l4_2 = (Mc[16] - (Z + l4_0 * l2_0 + l4_1 * l2_1)) / l2_2;
-    l5_2 = (Mc[17] - (Z + l5_0 * l2_0 + l5_1 * l2_1)) / l2_2;
-    d = Mc[21] - (Z + l3_0 * l3_0 + l3_1 * l3_1 + l3_2 * l3_2);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l3_3 = SYMGEN_SQRT(d);
-    l4_3 = (Mc[22] - (Z + l4_0 * l3_0 + l4_1 * l3_1 + l4_2 * l3_2)) / l3_3;
-    l5_3 = (Mc[23] - (Z + l5_0 * l3_0 + l5_1 * l3_1 + l5_2 * l3_2)) / l3_3;
-    d = Mc[28] - (Z + l4_0 * l4_0 + l4_1 * l4_1 + l4_2 * l4_2 + l4_3 * l4_3);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l4_4 = SYMGEN_SQRT(d);
-    l5_4 = (Mc[29] - (Z + l5_0 * l4_0 + l5_1 * l4_1 + l5_2 * l4_2 + l5_3 * l4_3)) / l4_4;
-    d = Mc[35] - (Z + l5_0 * l5_0 + l5_1 * l5_1 + l5_2 * l5_2 + l5_3 * l5_3 + l5_4 * l5_4);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l5_5 = SYMGEN_SQRT(d);
-    L[0] = l0_0;
-    L[1] = l1_0;
-    L[2] = l2_0;
-    L[3] = l3_0;
-    L[4] = l4_0;
-    L[5] = l5_0;
-    L[7] = l1_1;
-    L[8] = l2_1;
-    L[9] = l3_1;
-    L[10] = l4_1;
-    L[11] = l5_1;
-    L[14] = l2_2;
-    L[15] = l3_2;
-    L[16] = l4_2;
-    L[17] = l5_2;
-    L[21] = l3_3;
-    L[22] = l4_3;
-    L[23] = l5_3;
-    L[28] = l4_4;
-    L[29] = l5_4;
-    L[35] = l5_5;
-    rd[0] = SYMGEN_R(1.0) / l0_0;
-    rd[1] = SYMGEN_R(1.0) / l1_1;
-    rd[2] = SYMGEN_R(1.0) / l2_2;
-    rd[3] = SYMGEN_R(1.0) / l3_3;
-    rd[4] = SYMGEN_R(1.0) / l4_4;
-    rd[5] = SYMGEN_R(1.0) / l5_5;
-    return SYMGEN_OK;
-}
-
 static inline void symgen_k_forward_6(const symgen_real *L, const symgen_real *rd, const symgen_real *b,
                                       symgen_real *y)
 {
@@ -258,8 +59,8 @@ static inline symgen_real symgen_k_dot_6(const symgen_real *a, const symgen_real
     return (Z + a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3] + a[4] * x[4] + a[5] * x[5]);
 }
 
-static inline symgen_status_t symgen_k_sigma_6(const symgen_real *Mc, const symgen_real *L, const symgen_real *rd,
-                                              symgen_real lambda_c2, symgen_real *sigma)
+static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
+                                              symgen_real *sigma)
 {
     symgen_real x[6];
     symgen_real y[6];
@@ -267,6 +68,7 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *Mc, const symg
     symgen_real x0;
     symgen_real mu;
     int i;
+    int k;
     int it;
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(6.0));
     for (i = 0; i < 6; ++i) {
@@ -286,7 +88,11 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *Mc, const symg
     }
     mu = SYMGEN_R(0.0);
     for (i = 0; i < 6; ++i) {
-        mu += x[i] * symgen_k_dot_6(&Mc[6 * i], x);
+        symgen_real r = SYMGEN_R(0.0);
+        for (k = i; k < 6; ++k) {
+            r += L[k + 6 * i] * x[k];
+        }
+        mu += r * r;
     }
     return symgen_k_sigma_finish(mu, lambda_c2, sigma);
 }
@@ -338,39 +144,6 @@ static inline void symgen_k_av_6(int n, const symgen_real *A, const symgen_real 
 
 /* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */
 
-static inline int symgen_k_aat_fixed(int m, int n, const symgen_real *A, symgen_real *M)
-{
-#ifndef SYMGEN_KERNELS_LOOPS_ONLY
-    if (m == 6) {
-        symgen_k_aat_6(n, A, M);
-        return 1;
-    }
-#else
-    (void)m;
-    (void)n;
-    (void)A;
-    (void)M;
-#endif
-    return 0;
-}
-
-static inline int symgen_k_chol_fixed(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd, symgen_status_t *st)
-{
-#ifndef SYMGEN_KERNELS_LOOPS_ONLY
-    if (m == 6) {
-        *st = symgen_k_chol_6(Mc, L, rd);
-        return 1;
-    }
-#else
-    (void)m;
-    (void)Mc;
-    (void)L;
-    (void)rd;
-    (void)st;
-#endif
-    return 0;
-}
-
 static inline int symgen_k_forward_fixed(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *y)
 {
 #ifndef SYMGEN_KERNELS_LOOPS_ONLY
@@ -421,16 +194,15 @@ static inline int symgen_k_dot_fixed(int m, const symgen_real *a, const symgen_r
     return 0;
 }
 
-static inline int symgen_k_sigma_fixed(int m, const symgen_real *Mc, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma, symgen_status_t *st)
+static inline int symgen_k_sigma_fixed(int m, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma, symgen_status_t *st)
 {
 #ifndef SYMGEN_KERNELS_LOOPS_ONLY
     if (m == 6) {
-        *st = symgen_k_sigma_6(Mc, L, rd, lambda_c2, sigma);
+        *st = symgen_k_sigma_6(L, rd, lambda_c2, sigma);
         return 1;
     }
 #else
     (void)m;
-    (void)Mc;
     (void)L;
     (void)rd;
     (void)lambda_c2;

@@ -33,19 +33,15 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt)
     return SYMGEN_OK;
 }
 
-/* Factorise M_c = A A^T + lam2 I (work->M with its diagonal set to work->md + lam2) into
- * work->L, work->rd; with sigma != NULL also estimate sigma from that factor.
- * SYMGEN_OK or SYMGEN_ERR_FACTOR. */
-static symgen_status_t factor_shifted(int m, symgen_dls_work_t *w, symgen_real lam2, symgen_real *sigma)
+/* Factorise B = [A^T; lam I] (symgen_k_qr: B^T B = M_c = A A^T + lam^2 I, L = R^T); with
+ * sigma != NULL also estimate sigma from that factor. SYMGEN_OK or SYMGEN_ERR_FACTOR. */
+static symgen_status_t factor_damped(int m, int n, const symgen_real *A, symgen_real lam,
+                                     symgen_dls_work_t *w, symgen_real *sigma)
 {
-    int i;
-    for (i = 0; i < m; ++i) {
-        w->M[i + m * i] = w->md[i] + lam2;
-    }
-    if (symgen_k_chol(m, w->M, w->L, w->rd) != SYMGEN_OK) {
+    if (symgen_k_qr(m, n, A, lam, w) != SYMGEN_OK) {
         return SYMGEN_ERR_FACTOR;
     }
-    if ((sigma != NULL) && (symgen_k_sigma(m, w->M, w->L, w->rd, lam2, sigma) != SYMGEN_OK)) {
+    if ((sigma != NULL) && (symgen_k_sigma(m, w->L, w->rd, lam * lam, sigma) != SYMGEN_OK)) {
         return SYMGEN_ERR_FACTOR;
     }
     return SYMGEN_OK;
@@ -57,30 +53,27 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
 {
     symgen_real sigma = SYMGEN_R(0.0);
     symgen_real lam;
+    symgen_real sa2;
+    symgen_real z[SYMGEN_MAX_M];
     const symgen_real eps = opt->epsilon;
     symgen_status_t fst;
-    int i;
-    int k;
 
-    /* 3. M = A A^T (finite entries of A can still overflow) */
-    symgen_k_aat(m, n, A, work->M);
-    if (!symgen_k_finite(m * m, work->M)) {
+    /* 3. trace(A A^T) = sum of the squares of A (finite entries can still overflow) */
+    sa2 = symgen_k_dot_loops(m * n, A, A);
+    if (!SYMGEN_IS_FINITE(sa2)) {
         return SYMGEN_ERR_NONFINITE;
-    }
-    for (i = 0; i < m; ++i) {
-        work->md[i] = work->M[i + m * i];
     }
 
     /* 4.-6. damping, factor, conditioning */
     if (opt->damping == SYMGEN_DAMPING_CONSTANT) {
         lam = opt->lambda;
-        fst = factor_shifted(m, work, opt->lambda * opt->lambda, &sigma);
+        fst = factor_damped(m, n, A, lam, work, &sigma);
         if (fst != SYMGEN_OK) {
             sigma = SYMGEN_R(0.0);
         }
     } else if (opt->damping == SYMGEN_DAMPING_ADAPTIVE) {
         symgen_real lam2 = SYMGEN_R(0.0);
-        fst = factor_shifted(m, work, SYMGEN_R(0.0), &sigma);
+        fst = factor_damped(m, n, A, SYMGEN_R(0.0), work, &sigma);
         if (fst != SYMGEN_OK) {
             sigma = SYMGEN_R(0.0);
         }
@@ -90,12 +83,12 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
         }
         lam = SYMGEN_SQRT(lam2);
         if (lam > SYMGEN_R(0.0)) {
-            /* the damped factor for the solve; sigma stays that of the undamped M */
-            fst = factor_shifted(m, work, lam2, NULL);
+            /* the damped factor for the solve; sigma stays that of the undamped A */
+            fst = factor_damped(m, n, A, lam, work, NULL);
         }
     } else { /* SYMGEN_DAMPING_NONE */
         lam = SYMGEN_R(0.0);
-        fst = factor_shifted(m, work, SYMGEN_R(0.0), &sigma);
+        fst = factor_damped(m, n, A, SYMGEN_R(0.0), work, &sigma);
         if (fst != SYMGEN_OK) {
             sigma = SYMGEN_R(0.0);
         }
@@ -112,15 +105,13 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
         return SYMGEN_ERR_FACTOR;
     }
 
-    /* 7. y = (M + lambda^2 I)^-1 b, qdot = A^T y. A non-finite y_i makes every qdot_k
-     * non-finite (A_ik y_i is Inf or NaN), so checking qdot covers y. */
-    symgen_k_solve(m, work->L, work->rd, b, work->y);
-    for (k = 0; k < n; ++k) {
-        qdot[k] = symgen_k_dot(m, &A[m * k], work->y);
-    }
+    /* 7. qdot = A^T (A A^T + lam^2 I)^-1 b = Q_1 R^-T b: z = R^-T b (forward substitution
+     * with L = R^T), then the first n rows of Q [z; 0]. A non-finite z_i makes qdot
+     * non-finite (the reflectors mix every z_i into every row), so checking qdot covers z. */
+    symgen_k_forward(m, work->L, work->rd, b, z);
+    symgen_k_qr_apply(m, n, lam, work, z, qdot);
     if (!symgen_k_finite(n, qdot)) {
         return SYMGEN_ERR_FACTOR;
     }
     return SYMGEN_OK;
 }
-

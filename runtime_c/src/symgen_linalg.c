@@ -36,64 +36,105 @@ void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_re
  * order, as docs/planner.md fixes it (for m = 6 these are the operations of the 6x6 code
  * they replace, so results are bit for bit those of before). */
 
-void symgen_k_aat_loops(int m, int n, const symgen_real *A, symgen_real *M)
+/* The damped factor of docs/planner.md step 6: Householder QR of the (n + m) x m matrix
+ * B = [A^T; lam I] (never formed in full). Reflector k acts on the rows k..hi_k of B,
+ * hi_k = n + k (lam > 0: the rows of A^T below k and the damping rows filled so far) or
+ * n - 1 (lam = 0); every sum from 0 in ascending row order. The pivot threshold of column k
+ * is relative to that column's own norm |a_k|^2 + lam^2 (a_k: row k of A), so the rule is
+ * invariant to row scaling, as the factorisation is. */
+symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)
 {
+    const int ld = n + m;
+    const int lam_rows = (lam > SYMGEN_R(0.0)) ? 1 : 0;
+    symgen_real thr[SYMGEN_MAX_M];
     int i;
     int j;
     int k;
     for (j = 0; j < m; ++j) {
-        for (i = j; i < m; ++i) {
-            symgen_real s = SYMGEN_R(0.0);
-            for (k = 0; k < n; ++k) {
-                s += A[i + m * k] * A[j + m * k];
-            }
-            M[i + m * j] = s;
-            M[j + m * i] = s;
+        symgen_real *v = &w->V[ld * j];
+        symgen_real nb = lam * lam;
+        for (i = 0; i < n; ++i) {
+            v[i] = A[j + m * i];
+            nb += v[i] * v[i];
         }
+        for (i = 0; i < m; ++i) {
+            v[n + i] = (i == j) ? lam : SYMGEN_R(0.0);
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[j] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
     }
-}
-
-symgen_status_t symgen_k_chol_loops(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd)
-{
-    symgen_real trace = SYMGEN_R(0.0);
-    symgen_real scale;
-    symgen_real thr;
-    int i;
-    int j;
-    int k;
-    for (j = 0; j < m; ++j) {
-        trace += Mc[j + m * j];
-    }
-    scale = trace / (symgen_real)m;
-    if (!(scale > SYMGEN_REAL_TINY)) {
-        scale = SYMGEN_REAL_TINY;
-    }
-    thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * scale;
-    for (j = 0; j < m; ++j) {
+    for (k = 0; k < m; ++k) {
+        symgen_real *v = &w->V[ld * k];
+        const int hi = lam_rows ? (n + k) : (n - 1);
         symgen_real s = SYMGEN_R(0.0);
-        symgen_real d;
-        symgen_real ljj;
-        for (k = 0; k < j; ++k) {
-            s += L[j + m * k] * L[j + m * k];
-        }
-        d = Mc[j + m * j] - s;
-        if (!symgen_k_pivot_ok(d, thr)) {
+        symgen_real x0;
+        symgen_real alpha;
+        symgen_real tau;
+        if (k > hi) { /* lam = 0 and m > n: nothing left below the diagonal, R_kk = 0 */
             return SYMGEN_ERR_FACTOR;
         }
-        ljj = SYMGEN_SQRT(d);
-        for (i = j + 1; i < m; ++i) {
-            symgen_real r = SYMGEN_R(0.0);
-            for (k = 0; k < j; ++k) {
-                r += L[i + m * k] * L[j + m * k];
-            }
-            L[i + m * j] = (Mc[i + m * j] - r) / ljj;
+        x0 = v[k];
+        for (i = k + 1; i <= hi; ++i) {
+            s += v[i] * v[i];
         }
-        L[j + m * j] = ljj;
-    }
-    for (j = 0; j < m; ++j) {
-        rd[j] = SYMGEN_R(1.0) / L[j + m * j];
+        s += x0 * x0;
+        /* R_kk^2 = s is the pivot d_k of the Cholesky factor of B^T B = A A^T + lam^2 I */
+        if (!symgen_k_pivot_ok(s, thr[k])) {
+            return SYMGEN_ERR_FACTOR;
+        }
+        alpha = SYMGEN_SQRT(s);
+        if (x0 >= SYMGEN_R(0.0)) {
+            alpha = -alpha;
+        }
+        v[k] = x0 - alpha;               /* |v_k| = |x0| + |alpha|: no cancellation */
+        tau = SYMGEN_R(-1.0) / (alpha * v[k]); /* 2 / (v^T v) */
+        w->tau[k] = tau;
+        w->L[k + m * k] = alpha;
+        w->rd[k] = SYMGEN_R(1.0) / alpha;
+        for (j = k + 1; j < m; ++j) {
+            symgen_real *c = &w->V[ld * j];
+            symgen_real t = SYMGEN_R(0.0);
+            for (i = k; i <= hi; ++i) {
+                t += v[i] * c[i];
+            }
+            t *= tau;
+            for (i = k; i <= hi; ++i) {
+                c[i] -= t * v[i];
+            }
+            w->L[j + m * k] = c[k]; /* L = R^T: L_jk = R_kj */
+        }
     }
     return SYMGEN_OK;
+}
+
+void symgen_k_qr_apply_loops(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z,
+                             symgen_real *qdot)
+{
+    const int ld = n + m;
+    const int lam_rows = (lam > SYMGEN_R(0.0)) ? 1 : 0;
+    symgen_real *y = w->y;
+    int i;
+    int k;
+    for (i = 0; i < ld; ++i) {
+        y[i] = (i < m) ? z[i] : SYMGEN_R(0.0);
+    }
+    for (k = m - 1; k >= 0; --k) {
+        const symgen_real *v = &w->V[ld * k];
+        const int hi = lam_rows ? (n + k) : (n - 1);
+        symgen_real t = SYMGEN_R(0.0);
+        for (i = k; i <= hi; ++i) {
+            t += v[i] * y[i];
+        }
+        t *= w->tau[k];
+        for (i = k; i <= hi; ++i) {
+            y[i] -= t * v[i];
+        }
+    }
+    for (i = 0; i < n; ++i) {
+        qdot[i] = y[i];
+    }
 }
 
 void symgen_k_forward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
@@ -147,14 +188,15 @@ void symgen_k_av_loops(int m, int n, const symgen_real *A, const symgen_real *x,
     }
 }
 
-symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *Mc, const symgen_real *L,
-                               const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma)
+symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_real *rd,
+                                     symgen_real lambda_c2, symgen_real *sigma)
 {
     symgen_real x[SYMGEN_MAX_M];
     symgen_real y[SYMGEN_MAX_M];
     symgen_real x0;
     symgen_real mu;
     int i;
+    int k;
     int it;
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT((symgen_real)m);
     for (i = 0; i < m; ++i) {
@@ -173,10 +215,14 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *Mc, const symgen_
             x[i] = y[i] / ny;
         }
     }
-    /* Rayleigh quotient mu = x^T (M_c x); row i of the symmetric M_c is its column i */
+    /* Rayleigh quotient mu = x^T M_c x = |L^T x|^2 (M_c = L L^T, never formed) */
     mu = SYMGEN_R(0.0);
     for (i = 0; i < m; ++i) {
-        mu += x[i] * symgen_k_dot_loops(m, &Mc[m * i], x);
+        symgen_real r = SYMGEN_R(0.0);
+        for (k = i; k < m; ++k) {
+            r += L[k + m * i] * x[k];
+        }
+        mu += r * r;
     }
     return symgen_k_sigma_finish(mu, lambda_c2, sigma);
 }
@@ -184,20 +230,22 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *Mc, const symgen_
 /* ---- the kernels the runtime calls: the unrolled (generated) code when there is one for
  * m, the loops otherwise (the same operations either way) ---- */
 
-void symgen_k_aat(int m, int n, const symgen_real *A, symgen_real *M)
+symgen_status_t symgen_k_qr(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)
 {
-    if (!symgen_k_aat_fixed(m, n, A, M)) {
-        symgen_k_aat_loops(m, n, A, M);
-    }
+    return symgen_k_qr_loops(m, n, A, lam, w);
 }
 
-symgen_status_t symgen_k_chol(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd)
+void symgen_k_qr_apply(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z,
+                       symgen_real *qdot)
 {
-    symgen_status_t st = SYMGEN_OK;
-    if (!symgen_k_chol_fixed(m, Mc, L, rd, &st)) {
-        st = symgen_k_chol_loops(m, Mc, L, rd);
+    symgen_k_qr_apply_loops(m, n, lam, w, z, qdot);
+}
+
+void symgen_k_forward(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *z)
+{
+    if (!symgen_k_forward_fixed(m, L, rd, b, z)) {
+        symgen_k_forward_loops(m, L, rd, b, z);
     }
-    return st;
 }
 
 void symgen_k_solve(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
@@ -221,12 +269,12 @@ symgen_real symgen_k_dot(int m, const symgen_real *a, const symgen_real *x)
     return s;
 }
 
-symgen_status_t symgen_k_sigma(int m, const symgen_real *Mc, const symgen_real *L,
-                               const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma)
+symgen_status_t symgen_k_sigma(int m, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
+                               symgen_real *sigma)
 {
     symgen_status_t st = SYMGEN_OK;
-    if (!symgen_k_sigma_fixed(m, Mc, L, rd, lambda_c2, sigma, &st)) {
-        st = symgen_k_sigma_loops(m, Mc, L, rd, lambda_c2, sigma);
+    if (!symgen_k_sigma_fixed(m, L, rd, lambda_c2, sigma, &st)) {
+        st = symgen_k_sigma_loops(m, L, rd, lambda_c2, sigma);
     }
     return st;
 }

@@ -1,6 +1,6 @@
-/* Linear algebra kernels: the 3x3 product, the Cholesky factor and solves, the task-matrix
- * products, the sigma estimate (m = 6 and a loop-only m), and the generated m = 6 kernels
- * against the loop kernels. */
+/* Linear algebra kernels: the 3x3 product, the QR factor of [A^T; lambda I] and its solve,
+ * the task-matrix products, the sigma estimate (m = 6 and a loop-only m), and the generated
+ * m = 6 kernels against the loop kernels. */
 #include "test_util.h"
 
 static void test_mat3(void)
@@ -14,20 +14,6 @@ static void test_mat3(void)
     symgen_k_mat3_mul(A, B, C);
     matmul(3, 3, 3, A, B, ref);
     CHECK(near_n(9, C, ref, TOL(1e-15, 1e-6)));
-}
-
-/* L0 (m x m): a known lower-triangular factor with positive diagonal, zero upper triangle. */
-static void known_factor(int m, symgen_real *L0)
-{
-    int i;
-    int j;
-    fill(m * m, L0, SYMGEN_R(0.0));
-    for (j = 0; j < m; ++j) {
-        L0[j + m * j] = SYMGEN_R(1.0) + SYMGEN_R(0.5) * (symgen_real)j;
-        for (i = j + 1; i < m; ++i) {
-            L0[i + m * j] = SYMGEN_R(0.1) * (symgen_real)(i - 2 * j) + SYMGEN_R(0.05);
-        }
-    }
 }
 
 /* Lower triangles (with the diagonal) of two m x m matrices within tol. */
@@ -45,128 +31,215 @@ static int lower_near(int m, const symgen_real *A, const symgen_real *B, symgen_
     return 1;
 }
 
-/* The factor and solves of M = L0 L0^T for m = 6 (the generated code) and m = 3 (loops). */
-static void test_cholesky_m(int m)
+/* A = D U diag(s) V^T (6 x n, U, V orthogonal as make_svd_matrix builds them, D = diag(d))
+ * and the exact damped solution q = A^T (A A^T + lam^2 I)^-1 b, from the SVD when D = I. */
+static void svd_problem(int n, const symgen_real s[6], symgen_real lam, const symgen_real *b,
+                        symgen_real *A, symgen_real *q)
 {
-    symgen_real L0[36];
-    symgen_real L0t[36];
-    symgen_real M[36];
-    symgen_real F[36];
-    symgen_real rd[6];
-    symgen_real b[6];
-    symgen_real x[6];
-    symgen_real y[6];
-    symgen_real r[6];
+    symgen_real U[36];
+    symgen_real V[SYMGEN_MAX_N * SYMGEN_MAX_N];
     int i;
     int j;
-
-    known_factor(m, L0);
-    for (j = 0; j < m; ++j) {
-        for (i = 0; i < m; ++i) {
-            L0t[i + m * j] = L0[j + m * i];
+    int k;
+    make_svd_matrix(n, s, A);
+    orthogonal(6, 1, U);
+    orthogonal(n, 2, V);
+    fill(n, q, SYMGEN_R(0.0));
+    for (k = 0; k < 6; ++k) {
+        symgen_real ub = SYMGEN_R(0.0);
+        const symgen_real f = s[k] / (s[k] * s[k] + lam * lam);
+        for (i = 0; i < 6; ++i) {
+            ub += U[i + 6 * k] * b[i];
         }
-    }
-    matmul(m, m, m, L0, L0t, M);
-    fill(36, F, SENTINEL);
-    CHECK_ST(symgen_k_chol(m, M, F, rd), SYMGEN_OK);
-    CHECK(lower_near(m, F, L0, TOL(1e-14, 1e-5)));
-    CHECK(F[0 + m * (m - 1)] == SENTINEL); /* the strict upper triangle is not written */
-    for (j = 0; j < m; ++j) {
-        CHECK(rd[j] == SYMGEN_R(1.0) / F[j + m * j]);
-    }
-    /* in place (L = Mc) gives the same factor */
-    {
-        symgen_real G[36];
-        symgen_real rg[6];
-        memcpy(G, M, sizeof G);
-        CHECK_ST(symgen_k_chol(m, G, G, rg), SYMGEN_OK);
-        CHECK(lower_near(m, G, F, TOL(0.0, 0.0)) && memcmp(rg, rd, (size_t)m * sizeof rd[0]) == 0);
-    }
-
-    /* solves: M x = b, L y = b, L^T x = y */
-    for (i = 0; i < m; ++i) {
-        b[i] = SYMGEN_R(1.0) - SYMGEN_R(0.3) * (symgen_real)i;
-    }
-    symgen_k_solve(m, F, rd, b, x);
-    matmul(m, m, 1, M, x, r);
-    CHECK(near_n(m, r, b, TOL(1e-13, 1e-4)));
-    symgen_k_forward_loops(m, F, rd, b, y);
-    matmul(m, m, 1, L0, y, r);
-    CHECK(near_n(m, r, b, TOL(1e-13, 1e-5)));
-    symgen_k_backward_loops(m, F, rd, y, r);
-    CHECK(near_n(m, r, x, TOL(1e-13, 1e-4)));
-    /* in-place solve (x aliases b) */
-    memcpy(y, b, sizeof y);
-    symgen_k_solve(m, F, rd, y, y);
-    CHECK(memcmp(y, x, (size_t)m * sizeof x[0]) == 0);
-
-    /* the strict upper triangle of Mc is not read */
-    memcpy(F, M, sizeof F);
-    F[0 + m * (m - 1)] = nan_value();
-    {
-        symgen_real G[36];
-        symgen_real rg[6];
-        CHECK_ST(symgen_k_chol(m, F, G, rg), SYMGEN_OK);
-        CHECK(lower_near(m, G, L0, TOL(1e-14, 1e-5)));
+        for (j = 0; j < n; ++j) {
+            q[j] += V[j + n * k] * f * ub;
+        }
     }
 }
 
-static void test_cholesky(void)
+/* The damped solve through the QR factor: qdot = Q_1 R^-T b. */
+static symgen_status_t qr_solve(int m, int n, const symgen_real *A, symgen_real lam, const symgen_real *b,
+                                symgen_dls_work_t *w, symgen_real *q)
 {
-    symgen_real F[36];
-    symgen_real L[36];
-    symgen_real rd[6];
+    symgen_real z[SYMGEN_MAX_M];
+    symgen_status_t st = symgen_k_qr(m, n, A, lam, w);
+    if (st == SYMGEN_OK) {
+        symgen_k_forward(m, w->L, w->rd, b, z);
+        symgen_k_qr_apply(m, n, lam, w, z, q);
+    }
+    return st;
+}
+
+/* The QR factor: L L^T = A A^T + lam^2 I, rd = 1 / L_jj, the solve against the SVD
+ * solution, for m = 6 (n = 6 and n > 6) and a loop-only m = 3, with and without damping. */
+static void test_qr(void)
+{
+    const symgen_real s[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
+                               SYMGEN_R(0.5), SYMGEN_R(0.1) };
+    const symgen_real lams[2] = { SYMGEN_R(0.0), SYMGEN_R(0.05) };
+    symgen_dls_work_t w;
+    symgen_real A[6 * SYMGEN_MAX_N];
+    symgen_real At[6 * SYMGEN_MAX_N];
+    symgen_real M[36];
+    symgen_real q[SYMGEN_MAX_N];
+    symgen_real qr[SYMGEN_MAX_N];
+    symgen_real b[6];
+    int ns[2];
+    int c;
+    int l;
     int i;
     int j;
-
-    test_cholesky_m(6);
-    test_cholesky_m(3);
-
-    /* not positive definite: rank one */
+    ns[0] = 6;
+    ns[1] = (SYMGEN_MAX_N >= 9) ? 9 : 6;
+    for (i = 0; i < 6; ++i) {
+        b[i] = SYMGEN_R(0.3) * (symgen_real)(i + 1) - SYMGEN_R(1.0);
+    }
+    for (c = 0; c < 2; ++c) {
+        const int n = ns[c];
+        for (l = 0; l < 2; ++l) {
+            const symgen_real lam = lams[l];
+            svd_problem(n, s, lam, b, A, qr);
+            memset(&w, 0, sizeof w);
+            CHECK_ST(qr_solve(6, n, A, lam, b, &w, q), SYMGEN_OK);
+            CHECK(near_n(n, q, qr, TOL(1e-12, 1e-4)));
+            for (j = 0; j < n; ++j) {
+                for (i = 0; i < 6; ++i) {
+                    At[j + n * i] = A[i + 6 * j];
+                }
+            }
+            matmul(6, n, 6, A, At, M);
+            for (i = 0; i < 6; ++i) {
+                M[i + 6 * i] += lam * lam;
+            }
+            matmul(6, 6, 6, w.L, w.L, At); /* (not used: L L^T below by hand) */
+            {
+                symgen_real LLt[36];
+                int k;
+                for (j = 0; j < 6; ++j) {
+                    for (i = 0; i < 6; ++i) {
+                        symgen_real acc = SYMGEN_R(0.0);
+                        for (k = 0; k <= ((i < j) ? i : j); ++k) {
+                            acc += w.L[i + 6 * k] * w.L[j + 6 * k];
+                        }
+                        LLt[i + 6 * j] = acc;
+                    }
+                }
+                CHECK(lower_near(6, LLt, M, TOL(1e-13, 1e-5)));
+            }
+            for (j = 0; j < 6; ++j) {
+                CHECK(w.rd[j] == SYMGEN_R(1.0) / w.L[j + 6 * j]);
+            }
+        }
+    }
+    /* m = 3 (loops), n = 4: against the normal equations (A A^T + lam^2 I) y = b, q = A^T y */
+    {
+        symgen_real A3[12];
+        symgen_real M3[9];
+        symgen_real y[3];
+        symgen_real r[4];
+        for (j = 0; j < 4; ++j) {
+            for (i = 0; i < 3; ++i) {
+                A3[i + 3 * j] = SYMGEN_SIN(SYMGEN_R(0.7) * (symgen_real)(i + 3 * j) + SYMGEN_R(0.2));
+            }
+        }
+        CHECK_ST(qr_solve(3, 4, A3, SYMGEN_R(0.1), b, &w, q), SYMGEN_OK);
+        /* y = (b - A q) / lam^2 must reproduce q = A^T y */
+        symgen_k_av_loops(3, 4, A3, q, y);
+        for (i = 0; i < 3; ++i) {
+            y[i] = (b[i] - y[i]) / SYMGEN_R(0.01);
+        }
+        for (j = 0; j < 4; ++j) {
+            r[j] = symgen_k_dot_loops(3, &A3[3 * j], y);
+        }
+        CHECK(near_n(4, r, q, TOL(1e-12, 2e-4)));
+        (void)M3;
+    }
+    /* failures: the zero matrix, a rank-one A without damping, m > n without damping */
+    fill(6 * SYMGEN_MAX_N, A, SYMGEN_R(0.0));
+    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
     for (j = 0; j < 6; ++j) {
         for (i = 0; i < 6; ++i) {
-            F[i + 6 * j] = (symgen_real)(i + 1) * (symgen_real)(j + 1);
+            A[i + 6 * j] = (symgen_real)(i + 1) * (symgen_real)(j + 1);
         }
     }
-    CHECK_ST(symgen_k_chol(6, F, L, rd), SYMGEN_ERR_FACTOR);
-    /* indefinite */
-    fill(36, F, SYMGEN_R(0.0));
-    for (i = 0; i < 6; ++i) {
-        F[i + 6 * i] = (i == 3) ? SYMGEN_R(-1.0) : SYMGEN_R(1.0);
+    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.5), &w), SYMGEN_OK);
+    make_svd_matrix(6, s, A);
+    CHECK_ST(symgen_k_qr(6, 3, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+    CHECK_ST(qr_solve(6, 3, A, SYMGEN_R(0.1), b, &w, q), SYMGEN_OK); /* damped m > n works */
+    {   /* ... and solves the damped normal equations */
+        symgen_real y[6];
+        symgen_real r[3];
+        symgen_k_av_loops(6, 3, A, q, y);
+        for (i = 0; i < 6; ++i) {
+            y[i] = (b[i] - y[i]) / SYMGEN_R(0.01);
+        }
+        for (j = 0; j < 3; ++j) {
+            r[j] = symgen_k_dot_loops(6, &A[6 * j], y);
+        }
+        CHECK(near_n(3, r, q, TOL(1e-11, 1e-3)));
     }
-    CHECK_ST(symgen_k_chol(6, F, L, rd), SYMGEN_ERR_FACTOR);
-    /* the zero matrix: threshold falls back to tiny, pivot 0 is not > it */
-    fill(36, F, SYMGEN_R(0.0));
-    CHECK_ST(symgen_k_chol(6, F, L, rd), SYMGEN_ERR_FACTOR);
-    /* a non-finite off-diagonal entry makes a later pivot fail */
-    fill(36, F, SYMGEN_R(0.0));
-    for (i = 0; i < 6; ++i) {
-        F[i + 6 * i] = SYMGEN_R(1.0);
-    }
-    F[3 + 6 * 1] = inf_value();
-    CHECK_ST(symgen_k_chol(6, F, L, rd), SYMGEN_ERR_FACTOR);
-
-    /* the pivot rule: d > REL * trace / 6 */
+    /* the pivot rule: R_55^2 > REL |a_5|^2: row 5 = (1, 0, 0, 0, 0, t), the others unit
+     * rows e_0..e_4, so R_55 = t and |a_5|^2 = 1 + t^2 */
     {
-        symgen_real thr;
-        fill(36, F, SYMGEN_R(0.0));
+        const symgen_real thr = SYMGEN_R(SYMGEN_PIVOT_REL);
+        fill(36, A, SYMGEN_R(0.0));
         for (i = 0; i < 5; ++i) {
-            F[i + 6 * i] = SYMGEN_R(1.2);
+            A[i + 6 * i] = SYMGEN_R(1.0);
         }
-        thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * (SYMGEN_R(6.0) / SYMGEN_R(6.0));
-        F[35] = SYMGEN_R(0.1) * thr; /* trace ~ 6, threshold ~ REL */
-        CHECK_ST(symgen_k_chol(6, F, L, rd), SYMGEN_ERR_FACTOR);
-        F[35] = SYMGEN_R(10.0) * thr;
-        CHECK_ST(symgen_k_chol(6, F, L, rd), SYMGEN_OK);
-        CHECK(near(L[35], SYMGEN_SQRT(SYMGEN_R(10.0) * thr), TOL(1e-20, 1e-9)));
+        A[5] = SYMGEN_R(1.0);
+        A[35] = SYMGEN_SQRT(SYMGEN_R(0.1) * thr);
+        CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+        A[35] = SYMGEN_SQRT(SYMGEN_R(10.0) * thr);
+        CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
+        CHECK(near(SYMGEN_FABS(w.L[35]), A[35], TOL(1e-20, 1e-9)));
+    }
+    /* a non-finite entry fails a pivot */
+    make_svd_matrix(6, s, A);
+    A[8] = inf_value();
+    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+}
+
+/* What the QR solve is for: rows of very different scale (the base rows H against the
+ * end-effector rows of G_v). A = D A0 with cond(A0) = 30 and D = diag(1e3, 1e3, 1e3, 1, 1,
+ * 1e-2): cond(A) ~ 3e6, cond(A A^T) ~ 1e13 (a Cholesky of it has no correct float digit),
+ * but the QR solve is as accurate as for A0 (column-wise backward stability). */
+static void test_qr_row_scaling(void)
+{
+    const symgen_real s[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
+                               SYMGEN_R(0.5), SYMGEN_R(0.1) };
+    const symgen_real d[6] = { SYMGEN_R(1e3), SYMGEN_R(1e3), SYMGEN_R(1e3), SYMGEN_R(1.0),
+                               SYMGEN_R(1.0), SYMGEN_R(1e-2) };
+    symgen_dls_work_t w;
+    symgen_real A[36];
+    symgen_real q0[6];
+    symgen_real q[6];
+    symgen_real b0[6];
+    symgen_real b[6];
+    symgen_real scale = SYMGEN_R(0.0);
+    int i;
+    int j;
+    for (i = 0; i < 6; ++i) {
+        b0[i] = SYMGEN_R(0.3) * (symgen_real)(i + 1) - SYMGEN_R(1.0);
+        b[i] = d[i] * b0[i];
+    }
+    svd_problem(6, s, SYMGEN_R(0.0), b0, A, q0); /* the exact solution of A0 q = b0 */
+    for (j = 0; j < 6; ++j) {
+        for (i = 0; i < 6; ++i) {
+            A[i + 6 * j] *= d[i];
+        }
+        scale = (SYMGEN_FABS(q0[j]) > scale) ? SYMGEN_FABS(q0[j]) : scale;
+    }
+    CHECK_ST(qr_solve(6, 6, A, SYMGEN_R(0.0), b, &w, q), SYMGEN_OK);
+    for (j = 0; j < 6; ++j) {
+        CHECK(SYMGEN_FABS(q[j] - q0[j]) <= TOL(1e-12, 2e-4) * scale);
     }
 }
 
-/* M = A A^T, qdot_k = A_k . y (the DLS step's A^T y), y = A x for an m x n A. */
+/* qdot_k = A_k . y (A^T y), y = A x for an m x n A. */
 static void test_task_products_m(int m)
 {
     symgen_real A[6 * SYMGEN_MAX_N];
-    symgen_real M[36];
     symgen_real ref[6 * SYMGEN_MAX_N];
     symgen_real At[6 * SYMGEN_MAX_N];
     symgen_real x[SYMGEN_MAX_N];
@@ -185,14 +258,6 @@ static void test_task_products_m(int m)
     }
     for (i = 0; i < m; ++i) {
         y[i] = SYMGEN_R(1.0) + SYMGEN_R(0.2) * (symgen_real)i;
-    }
-    symgen_k_aat(m, n, A, M);
-    matmul(m, n, m, A, At, ref);
-    CHECK(near_n(m * m, M, ref, TOL(1e-14, 1e-5)));
-    for (j = 0; j < m; ++j) {
-        for (i = 0; i < m; ++i) {
-            CHECK(M[i + m * j] == M[j + m * i]);
-        }
     }
     matmul(n, m, 1, At, y, ref);
     for (j = 0; j < n; ++j) {
@@ -213,32 +278,25 @@ static void test_sigma(void)
 {
     const symgen_real s[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
                                SYMGEN_R(0.5), SYMGEN_R(0.1) };
+    symgen_dls_work_t w;
     symgen_real A[6 * SYMGEN_MAX_N];
-    symgen_real M[36];
-    symgen_real Mc[36];
-    symgen_real L[36];
-    symgen_real rd[6];
+    symgen_real L[9];
+    symgen_real rd[3];
     symgen_real sigma = SENTINEL;
     int ns[2];
     int c;
-    int i;
     ns[0] = 6;
     ns[1] = (SYMGEN_MAX_N >= 9) ? 9 : 6;
     for (c = 0; c < 2; ++c) {
         const int n = ns[c];
         make_svd_matrix(n, s, A);
-        symgen_k_aat(6, n, A, M);
         /* lambda_c = 0 */
-        CHECK_ST(symgen_k_chol(6, M, L, rd), SYMGEN_OK);
-        CHECK_ST(symgen_k_sigma(6, M, L, rd, SYMGEN_R(0.0), &sigma), SYMGEN_OK);
+        CHECK_ST(symgen_k_qr(6, n, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
+        CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.0), &sigma), SYMGEN_OK);
         CHECK(near(sigma, SYMGEN_R(0.1), TOL(1e-10, 2e-3)));
         /* lambda_c = 0.1: M_c = M + 0.01 I, the estimate removes the shift */
-        memcpy(Mc, M, sizeof Mc);
-        for (i = 0; i < 6; ++i) {
-            Mc[i + 6 * i] += SYMGEN_R(0.01);
-        }
-        CHECK_ST(symgen_k_chol(6, Mc, L, rd), SYMGEN_OK);
-        CHECK_ST(symgen_k_sigma(6, Mc, L, rd, SYMGEN_R(0.01), &sigma), SYMGEN_OK);
+        CHECK_ST(symgen_k_qr(6, n, A, SYMGEN_R(0.1), &w), SYMGEN_OK);
+        CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.01), &sigma), SYMGEN_OK);
         CHECK(near(sigma, SYMGEN_R(0.1), TOL(1e-8, 2e-3)));
     }
     /* a singular A with damping: sigma^2 = max(mu - lambda^2, 0) ~ 0 */
@@ -246,27 +304,24 @@ static void test_sigma(void)
         const symgen_real s0[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
                                     SYMGEN_R(0.5), SYMGEN_R(0.0) };
         make_svd_matrix(6, s0, A);
-        symgen_k_aat(6, 6, A, M);
-        memcpy(Mc, M, sizeof Mc);
-        for (i = 0; i < 6; ++i) {
-            Mc[i + 6 * i] += SYMGEN_R(1e-4);
-        }
-        CHECK_ST(symgen_k_chol(6, Mc, L, rd), SYMGEN_OK);
-        CHECK_ST(symgen_k_sigma(6, Mc, L, rd, SYMGEN_R(1e-4), &sigma), SYMGEN_OK);
+        CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.01), &w), SYMGEN_OK);
+        CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(1e-4), &sigma), SYMGEN_OK);
         CHECK(sigma < TOL(1e-6, 1e-2));
     }
-    /* m = 3 (loops): diag(4, 1, 0.25) has sigma = sqrt(0.25) */
-    fill(9, Mc, SYMGEN_R(0.0));
-    Mc[0] = SYMGEN_R(4.0);
-    Mc[4] = SYMGEN_R(1.0);
-    Mc[8] = SYMGEN_R(0.25);
-    CHECK_ST(symgen_k_chol(3, Mc, L, rd), SYMGEN_OK);
-    CHECK_ST(symgen_k_sigma(3, Mc, L, rd, SYMGEN_R(0.0), &sigma), SYMGEN_OK);
+    /* m = 3 (loops): L = diag(2, 1, 0.5), M_c = diag(4, 1, 0.25), sigma = 0.5 */
+    fill(9, L, SYMGEN_R(0.0));
+    L[0] = SYMGEN_R(2.0);
+    L[4] = SYMGEN_R(1.0);
+    L[8] = SYMGEN_R(0.5);
+    rd[0] = SYMGEN_R(0.5);
+    rd[1] = SYMGEN_R(1.0);
+    rd[2] = SYMGEN_R(2.0);
+    CHECK_ST(symgen_k_sigma(3, L, rd, SYMGEN_R(0.0), &sigma), SYMGEN_OK);
     CHECK(near(sigma, SYMGEN_R(0.5), TOL(1e-9, 1e-3))); /* 8 sweeps: error ~ (1/4)^16 */
     /* a non-finite iterate: SYMGEN_ERR_FACTOR, sigma untouched */
     sigma = SENTINEL;
     rd[1] = inf_value();
-    CHECK_ST(symgen_k_sigma(3, Mc, L, rd, SYMGEN_R(0.0), &sigma), SYMGEN_ERR_FACTOR);
+    CHECK_ST(symgen_k_sigma(3, L, rd, SYMGEN_R(0.0), &sigma), SYMGEN_ERR_FACTOR);
     CHECK(sigma == SENTINEL);
 }
 
@@ -278,13 +333,8 @@ static void test_kernels_unrolled_vs_loops(void)
 {
     static const symgen_real s[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
                                       SYMGEN_R(0.3), SYMGEN_R(0.01) };
+    symgen_dls_work_t w;
     symgen_real A[6 * 6];
-    symgen_real M1[36];
-    symgen_real M2[36];
-    symgen_real L1[36];
-    symgen_real L2[36];
-    symgen_real r1[6];
-    symgen_real r2[6];
     symgen_real b[6];
     symgen_real x1[6];
     symgen_real x2[6];
@@ -298,11 +348,6 @@ static void test_kernels_unrolled_vs_loops(void)
         b[i] = SYMGEN_R(0.3) * (symgen_real)(i + 1) - SYMGEN_R(1.0);
     }
     for (n = 1; n <= 6; ++n) {
-        memset(M1, 0, sizeof M1);
-        memset(M2, 0, sizeof M2);
-        symgen_k_aat(6, n, A, M1);
-        symgen_k_aat_loops(6, n, A, M2);
-        CHECK(memcmp(M1, M2, sizeof M1) == 0);
         CHECK(symgen_k_dot(6, &A[6 * (n - 1)], b) == symgen_k_dot_loops(6, &A[6 * (n - 1)], b));
         symgen_k_av(6, n, A, b, x1);
         symgen_k_av_loops(6, n, A, b, x2);
@@ -311,32 +356,24 @@ static void test_kernels_unrolled_vs_loops(void)
         symgen_k_av_loops(3, n, A, b, x2);
         CHECK(memcmp(x1, x2, 3 * sizeof x1[0]) == 0);
     }
-    symgen_k_aat(6, 6, A, M1);
-    for (i = 0; i < 6; ++i) {
-        M1[i + 6 * i] += SYMGEN_R(1e-4);
-    }
-    memset(L1, 0, sizeof L1);
-    memset(L2, 0, sizeof L2);
-    CHECK_ST(symgen_k_chol(6, M1, L1, r1), SYMGEN_OK);
-    CHECK_ST(symgen_k_chol_loops(6, M1, L2, r2), SYMGEN_OK);
-    CHECK(memcmp(L1, L2, sizeof L1) == 0 && memcmp(r1, r2, sizeof r1) == 0);
-    symgen_k_solve(6, L1, r1, b, x1);
-    symgen_k_forward_loops(6, L1, r1, b, z);
-    symgen_k_backward_loops(6, L1, r1, z, x2);
+    memset(&w, 0, sizeof w);
+    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(1e-2), &w), SYMGEN_OK);
+    symgen_k_solve(6, w.L, w.rd, b, x1);
+    symgen_k_forward_loops(6, w.L, w.rd, b, z);
+    symgen_k_backward_loops(6, w.L, w.rd, z, x2);
     CHECK(memcmp(x1, x2, sizeof x1) == 0);
-    CHECK_ST(symgen_k_sigma(6, M1, L1, r1, SYMGEN_R(1e-4), &s1), SYMGEN_OK);
-    CHECK_ST(symgen_k_sigma_loops(6, M1, L1, r1, SYMGEN_R(1e-4), &s2), SYMGEN_OK);
+    symgen_k_forward(6, w.L, w.rd, b, x1);
+    CHECK(memcmp(x1, z, sizeof x1) == 0);
+    CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(1e-4), &s1), SYMGEN_OK);
+    CHECK_ST(symgen_k_sigma_loops(6, w.L, w.rd, SYMGEN_R(1e-4), &s2), SYMGEN_OK);
     CHECK(s1 == s2);
-    /* a failing pivot fails both ways */
-    memset(M2, 0, sizeof M2);
-    CHECK_ST(symgen_k_chol(6, M2, L1, r1), SYMGEN_ERR_FACTOR);
-    CHECK_ST(symgen_k_chol_loops(6, M2, L2, r2), SYMGEN_ERR_FACTOR);
 }
 
 void test_linalg(void)
 {
     test_mat3();
-    test_cholesky();
+    test_qr();
+    test_qr_row_scaling();
     test_task_products();
     test_sigma();
     test_kernels_unrolled_vs_loops();
