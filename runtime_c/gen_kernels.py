@@ -22,6 +22,8 @@ from pathlib import Path
 OUT = Path(__file__).resolve().parent / "src" / "kernels_unrolled.h"
 SIZES = (6,)          # the DLS kernels (m x m factor, solves, sigma)
 AV_SIZES = (3, 6)     # y = A x for an r x n matrix: the task rows (m = 6) and w_0 = J_lm_w qdot (3)
+QR_SIZES = ((6, 6),)  # (m, n) of the QR factor of [A^T; lambda I] and its apply: the paper robot
+                      # (n = 6) in the paper modes; the loops serve every other size
 
 
 # cppcheck 2.10's whole-program pass (ctuArrayIndex) takes a caller's buffer size from the
@@ -99,6 +101,103 @@ def _sigma(m: int) -> str:
 }}"""
 
 
+def _qr_pattern(m: int, n: int, damped: bool):
+    """The reflectors' rows: per k the support rows (k..hi_k) and which of them can be
+    nonzero in each column as the factorisation proceeds (structural zeros of the damping
+    block are skipped: adding a product with an exact zero does not change a sum that starts
+    from +0 in round-to-nearest, so the result is bit for bit that of the loops)."""
+    nz = [set(range(n)) | ({n + j} if damped else set()) for j in range(m)]
+    steps = []
+    for k in range(m):
+        hi = n + k if damped else n - 1
+        S = [i for i in range(k, hi + 1)]
+        vrows = [i for i in S if i in nz[k]]
+        cols = []
+        for j in range(k + 1, m):
+            dot = [i for i in vrows if i in nz[j]]
+            new = [i for i in vrows if i not in nz[j]]
+            cols.append((j, dot, new))
+            nz[j] |= set(vrows)
+        steps.append((k, S, vrows, cols))
+    return steps
+
+
+def _qr(m: int, n: int, damped: bool) -> str:
+    """symgen_k_qr_loops for fixed m, n (damped: lam > 0) written out (same operations)."""
+    sfx = "d" if damped else "u"
+    ld = n + m
+    head = f"static inline symgen_status_t symgen_k_qr_{m}x{n}{sfx}("
+    L = [f"{head}const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)", "{",
+         "    symgen_real s;", "    symgen_real t;", "    symgen_real x0;", "    symgen_real alpha;",
+         "    symgen_real tau;", f"    symgen_real thr[{m}];"]
+    L += [f"    symgen_real b{i}_{j} = A[{j + m * i}];" for j in range(m) for i in range(n)]
+    if damped:
+        L += [f"    symgen_real b{n + j}_{j} = lam;" for j in range(m)]
+    else:
+        L.append("    (void)lam;")
+    for j in range(m):
+        start = "lam * lam" if damped else "SYMGEN_R(0.0) * SYMGEN_R(0.0)"
+        terms = "".join(f" + b{i}_{j} * b{i}_{j}" for i in range(n))
+        L += ["    {", f"        symgen_real nb = ({start}{terms});",
+              "        if (!SYMGEN_IS_FINITE(nb)) {", "            return SYMGEN_ERR_NONFINITE;", "        }",
+              "        if (!(nb > SYMGEN_REAL_TINY)) {", "            nb = SYMGEN_REAL_TINY;", "        }",
+              f"        thr[{j}] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;", "    }"]
+    declared = {(i, j) for j in range(m) for i in range(n)} | ({(n + j, j) for j in range(m)} if damped else set())
+    for k, S, vrows, cols in _qr_pattern(m, n, damped):
+        v = [f"b{i}_{k} * b{i}_{k}" for i in vrows if i > k]
+        L += [f"    x0 = b{k}_{k};", f"    s = {_sum(v + ['x0 * x0'])};",
+              f"    if (!symgen_k_pivot_ok(s, thr[{k}])) {{", "        return SYMGEN_ERR_FACTOR;", "    }",
+              "    alpha = SYMGEN_SQRT(s);", "    if (x0 >= SYMGEN_R(0.0)) {", "        alpha = -alpha;", "    }",
+              f"    b{k}_{k} = x0 - alpha;", f"    tau = SYMGEN_R(-1.0) / (alpha * b{k}_{k});",
+              f"    w->tau[{k}] = tau;", f"    w->L[{k + m * k}] = alpha;", f"    w->rd[{k}] = SYMGEN_R(1.0) / alpha;"]
+        for j, dot, new in cols:
+            L.append(f"    t = {_sum([f'b{i}_{k} * b{i}_{j}' for i in dot])};")
+            L.append("    t = t * tau;")
+            for i in vrows:
+                if i in dot:
+                    L.append(f"    b{i}_{j} = b{i}_{j} - t * b{i}_{k};")
+                else:
+                    decl = "" if (i, j) in declared else "symgen_real "
+                    declared.add((i, j))
+                    L.append(f"    {decl}b{i}_{j} = Z - t * b{i}_{k};")
+            L.append(f"    w->L[{j + m * k}] = b{k}_{j};")
+        L += [CTU_SUPPRESS.replace("    ", "    ", 1) if False else "",]
+        L.pop()
+        for i in S:
+            L.append(f"    w->V[{i + ld * k}] = {f'b{i}_{k}' if i in vrows else 'Z'};")
+    L += ["    return SYMGEN_OK;", "}"]
+    return "\n".join(L)
+
+
+def _qr_apply(m: int, n: int, damped: bool) -> str:
+    """symgen_k_qr_apply_loops for fixed m, n written out (same operations)."""
+    sfx = "d" if damped else "u"
+    ld = n + m
+    steps = _qr_pattern(m, n, damped)
+    head = f"static inline void symgen_k_qr_apply_{m}x{n}{sfx}("
+    L = [f"{head}symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)", "{",
+         "    symgen_real t;", f"    symgen_real *y = w->y;"]
+    L += [f"    symgen_real y{i} = z[{i}];" for i in range(m)]
+    ynz = set(range(m))
+    declared = set(range(m))
+    for k, S, vrows, _cols in reversed(steps):
+        dot = [i for i in vrows if i in ynz]
+        L.append(f"    t = {_sum([f'w->V[{i + ld * k}] * y{i}' for i in dot])};")
+        L.append(f"    t = t * w->tau[{k}];")
+        for i in vrows:
+            if i in ynz:
+                L.append(f"    y{i} = y{i} - t * w->V[{i + ld * k}];")
+            else:
+                L.append(f"    {'' if i in declared else 'symgen_real '}y{i} = Z - t * w->V[{i + ld * k}];")
+                declared.add(i)
+                ynz.add(i)
+    for i in range(ld):
+        L.append(f"    y[{i}] = {f'y{i}' if i in ynz else 'Z'};")
+    L += [f"    qdot[{i}] = y[{i}];" for i in range(n)]
+    L.append("}")
+    return "\n".join(L)
+
+
 def _av(m: int) -> str:
     """y = A x, A m x n (leading dimension m): the m sums accumulate together over the
     columns, each still from 0 in column order."""
@@ -150,6 +249,24 @@ def _dispatch(name: str, sizes) -> str:
     return "\n".join(lines)
 
 
+def _qr_dispatch() -> str:
+    """symgen_k_qr_fixed / symgen_k_qr_apply_fixed: 1 when an unrolled kernel ran for (m, n)."""
+    out = []
+    for name, params, args, ret in (
+            ("qr", "int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w, symgen_status_t *st",
+             "A, lam, w", "*st = "),
+            ("qr_apply", "int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot",
+             "w, z, qdot", "")):
+        lines = [f"static inline int symgen_k_{name}_fixed({params})", "{", "#ifndef SYMGEN_KERNELS_LOOPS_ONLY"]
+        for m, n in QR_SIZES:
+            lines += [f"    if ((m == {m}) && (n == {n})) {{", "        if (lam > SYMGEN_R(0.0)) {",
+                      f"            {ret}symgen_k_{name}_{m}x{n}d({args});", "        } else {",
+                      f"            {ret}symgen_k_{name}_{m}x{n}u({args});", "        }", "        return 1;", "    }"]
+        lines += ["#else"] + [f"    (void){a.strip()};" for a in params_names(params)] + ["#endif", "    return 0;", "}"]
+        out.append("\n".join(lines))
+    return "\n\n".join(out)
+
+
 def render(sizes=SIZES) -> str:
     parts = ["/* Generated by runtime_c/gen_kernels.py; do not edit (regenerate instead).",
              " * The DLS kernels of symgen_linalg.c unrolled for m = " + ", ".join(map(str, sizes))
@@ -163,9 +280,13 @@ def render(sizes=SIZES) -> str:
             parts += [fn(m), ""]
     for m in AV_SIZES:
         parts += [_av(m), ""]
+    for m, n in QR_SIZES:
+        for damped in (False, True):
+            parts += [_qr(m, n, damped), "", _qr_apply(m, n, damped), ""]
     parts += ["/* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */", ""]
     for name in DISPATCH:
         parts += [_dispatch(name, sizes), ""]
+    parts += [_qr_dispatch(), ""]
     parts += ["#undef Z", "", "#endif /* SYMGEN_KERNELS_UNROLLED_H */", ""]
     return "\n".join(parts)
 

@@ -187,7 +187,8 @@ void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_re
  * and w->rd (1 / L_jj). The pivot R_kk^2 (the Cholesky pivot d_k of A A^T + lam^2 I) must
  * be finite and > SYMGEN_PIVOT_REL * max(|a_k|^2 + lam^2, SYMGEN_REAL_TINY), a_k row k
  * of A (the squared sine of the angle between column k of B and the previous columns
- * exceeds SYMGEN_PIVOT_REL); otherwise SYMGEN_ERR_FACTOR (a partial factor is left). Householder QR is column-wise backward
+ * exceeds SYMGEN_PIVOT_REL); otherwise SYMGEN_ERR_FACTOR (a partial factor is left).
+ * SYMGEN_ERR_NONFINITE (nothing factorised) when some |a_k|^2 + lam^2 is not finite. Householder QR is column-wise backward
  * stable: the computed factor is exact for a B whose columns (the rows of A) are each
  * perturbed by O(u) of their own norm, so the accuracy depends on the condition number of
  * A with its rows equilibrated, not on cond(A A^T) = cond(A)^2. */
@@ -255,7 +256,7 @@ symgen_status_t symgen_k_sigma(int m, const symgen_real *L, const symgen_real *r
  * A (m x n) and b (m) finite, *opt
  * valid (symgen_dls_options_check). Uses *work as scratch (the QR factor of [A^T; lambda I];
  * contents undefined afterwards); A A^T is never formed.
- * Returns SYMGEN_ERR_NONFINITE (the sum of the squares of A overflowed; nothing written), or writes *report and
+ * Returns SYMGEN_ERR_NONFINITE (a row norm of A overflowed; nothing written), or writes *report and
  * returns SYMGEN_OK (qdot written), SYMGEN_ERR_SINGULAR, SYMGEN_ERR_FACTOR (qdot may have
  * been written with non-finite values when the final solve overflowed). */
 symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_real *b,

@@ -142,6 +142,870 @@ static inline void symgen_k_av_6(int n, const symgen_real *A, const symgen_real 
     y[5] = y5;
 }
 
+static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)
+{
+    symgen_real s;
+    symgen_real t;
+    symgen_real x0;
+    symgen_real alpha;
+    symgen_real tau;
+    symgen_real thr[6];
+    symgen_real b0_0 = A[0];
+    symgen_real b1_0 = A[6];
+    symgen_real b2_0 = A[12];
+    symgen_real b3_0 = A[18];
+    symgen_real b4_0 = A[24];
+    symgen_real b5_0 = A[30];
+    symgen_real b0_1 = A[1];
+    symgen_real b1_1 = A[7];
+    symgen_real b2_1 = A[13];
+    symgen_real b3_1 = A[19];
+    symgen_real b4_1 = A[25];
+    symgen_real b5_1 = A[31];
+    symgen_real b0_2 = A[2];
+    symgen_real b1_2 = A[8];
+    symgen_real b2_2 = A[14];
+    symgen_real b3_2 = A[20];
+    symgen_real b4_2 = A[26];
+    symgen_real b5_2 = A[32];
+    symgen_real b0_3 = A[3];
+    symgen_real b1_3 = A[9];
+    symgen_real b2_3 = A[15];
+    symgen_real b3_3 = A[21];
+    symgen_real b4_3 = A[27];
+    symgen_real b5_3 = A[33];
+    symgen_real b0_4 = A[4];
+    symgen_real b1_4 = A[10];
+    symgen_real b2_4 = A[16];
+    symgen_real b3_4 = A[22];
+    symgen_real b4_4 = A[28];
+    symgen_real b5_4 = A[34];
+    symgen_real b0_5 = A[5];
+    symgen_real b1_5 = A[11];
+    symgen_real b2_5 = A[17];
+    symgen_real b3_5 = A[23];
+    symgen_real b4_5 = A[29];
+    symgen_real b5_5 = A[35];
+    (void)lam;
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_0 * b0_0 + b1_0 * b1_0 + b2_0 * b2_0 + b3_0 * b3_0 + b4_0 * b4_0 + b5_0 * b5_0);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[0] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_1 * b0_1 + b1_1 * b1_1 + b2_1 * b2_1 + b3_1 * b3_1 + b4_1 * b4_1 + b5_1 * b5_1);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[1] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_2 * b0_2 + b1_2 * b1_2 + b2_2 * b2_2 + b3_2 * b3_2 + b4_2 * b4_2 + b5_2 * b5_2);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[2] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_3 * b0_3 + b1_3 * b1_3 + b2_3 * b2_3 + b3_3 * b3_3 + b4_3 * b4_3 + b5_3 * b5_3);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[3] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_4 * b0_4 + b1_4 * b1_4 + b2_4 * b2_4 + b3_4 * b3_4 + b4_4 * b4_4 + b5_4 * b5_4);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[4] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_5 * b0_5 + b1_5 * b1_5 + b2_5 * b2_5 + b3_5 * b3_5 + b4_5 * b4_5 + b5_5 * b5_5);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[5] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    x0 = b0_0;
+    s = (Z + b1_0 * b1_0 + b2_0 * b2_0 + b3_0 * b3_0 + b4_0 * b4_0 + b5_0 * b5_0 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[0])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b0_0 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b0_0);
+    w->tau[0] = tau;
+    w->L[0] = alpha;
+    w->rd[0] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b0_0 * b0_1 + b1_0 * b1_1 + b2_0 * b2_1 + b3_0 * b3_1 + b4_0 * b4_1 + b5_0 * b5_1);
+    t = t * tau;
+    b0_1 = b0_1 - t * b0_0;
+    b1_1 = b1_1 - t * b1_0;
+    b2_1 = b2_1 - t * b2_0;
+    b3_1 = b3_1 - t * b3_0;
+    b4_1 = b4_1 - t * b4_0;
+    b5_1 = b5_1 - t * b5_0;
+    w->L[1] = b0_1;
+    t = (Z + b0_0 * b0_2 + b1_0 * b1_2 + b2_0 * b2_2 + b3_0 * b3_2 + b4_0 * b4_2 + b5_0 * b5_2);
+    t = t * tau;
+    b0_2 = b0_2 - t * b0_0;
+    b1_2 = b1_2 - t * b1_0;
+    b2_2 = b2_2 - t * b2_0;
+    b3_2 = b3_2 - t * b3_0;
+    b4_2 = b4_2 - t * b4_0;
+    b5_2 = b5_2 - t * b5_0;
+    w->L[2] = b0_2;
+    t = (Z + b0_0 * b0_3 + b1_0 * b1_3 + b2_0 * b2_3 + b3_0 * b3_3 + b4_0 * b4_3 + b5_0 * b5_3);
+    t = t * tau;
+    b0_3 = b0_3 - t * b0_0;
+    b1_3 = b1_3 - t * b1_0;
+    b2_3 = b2_3 - t * b2_0;
+    b3_3 = b3_3 - t * b3_0;
+    b4_3 = b4_3 - t * b4_0;
+    b5_3 = b5_3 - t * b5_0;
+    w->L[3] = b0_3;
+    t = (Z + b0_0 * b0_4 + b1_0 * b1_4 + b2_0 * b2_4 + b3_0 * b3_4 + b4_0 * b4_4 + b5_0 * b5_4);
+    t = t * tau;
+    b0_4 = b0_4 - t * b0_0;
+    b1_4 = b1_4 - t * b1_0;
+    b2_4 = b2_4 - t * b2_0;
+    b3_4 = b3_4 - t * b3_0;
+    b4_4 = b4_4 - t * b4_0;
+    b5_4 = b5_4 - t * b5_0;
+    w->L[4] = b0_4;
+    t = (Z + b0_0 * b0_5 + b1_0 * b1_5 + b2_0 * b2_5 + b3_0 * b3_5 + b4_0 * b4_5 + b5_0 * b5_5);
+    t = t * tau;
+    b0_5 = b0_5 - t * b0_0;
+    b1_5 = b1_5 - t * b1_0;
+    b2_5 = b2_5 - t * b2_0;
+    b3_5 = b3_5 - t * b3_0;
+    b4_5 = b4_5 - t * b4_0;
+    b5_5 = b5_5 - t * b5_0;
+    w->L[5] = b0_5;
+    w->V[0] = b0_0;
+    w->V[1] = b1_0;
+    w->V[2] = b2_0;
+    w->V[3] = b3_0;
+    w->V[4] = b4_0;
+    w->V[5] = b5_0;
+    x0 = b1_1;
+    s = (Z + b2_1 * b2_1 + b3_1 * b3_1 + b4_1 * b4_1 + b5_1 * b5_1 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[1])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b1_1 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b1_1);
+    w->tau[1] = tau;
+    w->L[7] = alpha;
+    w->rd[1] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b1_1 * b1_2 + b2_1 * b2_2 + b3_1 * b3_2 + b4_1 * b4_2 + b5_1 * b5_2);
+    t = t * tau;
+    b1_2 = b1_2 - t * b1_1;
+    b2_2 = b2_2 - t * b2_1;
+    b3_2 = b3_2 - t * b3_1;
+    b4_2 = b4_2 - t * b4_1;
+    b5_2 = b5_2 - t * b5_1;
+    w->L[8] = b1_2;
+    t = (Z + b1_1 * b1_3 + b2_1 * b2_3 + b3_1 * b3_3 + b4_1 * b4_3 + b5_1 * b5_3);
+    t = t * tau;
+    b1_3 = b1_3 - t * b1_1;
+    b2_3 = b2_3 - t * b2_1;
+    b3_3 = b3_3 - t * b3_1;
+    b4_3 = b4_3 - t * b4_1;
+    b5_3 = b5_3 - t * b5_1;
+    w->L[9] = b1_3;
+    t = (Z + b1_1 * b1_4 + b2_1 * b2_4 + b3_1 * b3_4 + b4_1 * b4_4 + b5_1 * b5_4);
+    t = t * tau;
+    b1_4 = b1_4 - t * b1_1;
+    b2_4 = b2_4 - t * b2_1;
+    b3_4 = b3_4 - t * b3_1;
+    b4_4 = b4_4 - t * b4_1;
+    b5_4 = b5_4 - t * b5_1;
+    w->L[10] = b1_4;
+    t = (Z + b1_1 * b1_5 + b2_1 * b2_5 + b3_1 * b3_5 + b4_1 * b4_5 + b5_1 * b5_5);
+    t = t * tau;
+    b1_5 = b1_5 - t * b1_1;
+    b2_5 = b2_5 - t * b2_1;
+    b3_5 = b3_5 - t * b3_1;
+    b4_5 = b4_5 - t * b4_1;
+    b5_5 = b5_5 - t * b5_1;
+    w->L[11] = b1_5;
+    w->V[13] = b1_1;
+    w->V[14] = b2_1;
+    w->V[15] = b3_1;
+    w->V[16] = b4_1;
+    w->V[17] = b5_1;
+    x0 = b2_2;
+    s = (Z + b3_2 * b3_2 + b4_2 * b4_2 + b5_2 * b5_2 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[2])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b2_2 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b2_2);
+    w->tau[2] = tau;
+    w->L[14] = alpha;
+    w->rd[2] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b2_2 * b2_3 + b3_2 * b3_3 + b4_2 * b4_3 + b5_2 * b5_3);
+    t = t * tau;
+    b2_3 = b2_3 - t * b2_2;
+    b3_3 = b3_3 - t * b3_2;
+    b4_3 = b4_3 - t * b4_2;
+    b5_3 = b5_3 - t * b5_2;
+    w->L[15] = b2_3;
+    t = (Z + b2_2 * b2_4 + b3_2 * b3_4 + b4_2 * b4_4 + b5_2 * b5_4);
+    t = t * tau;
+    b2_4 = b2_4 - t * b2_2;
+    b3_4 = b3_4 - t * b3_2;
+    b4_4 = b4_4 - t * b4_2;
+    b5_4 = b5_4 - t * b5_2;
+    w->L[16] = b2_4;
+    t = (Z + b2_2 * b2_5 + b3_2 * b3_5 + b4_2 * b4_5 + b5_2 * b5_5);
+    t = t * tau;
+    b2_5 = b2_5 - t * b2_2;
+    b3_5 = b3_5 - t * b3_2;
+    b4_5 = b4_5 - t * b4_2;
+    b5_5 = b5_5 - t * b5_2;
+    w->L[17] = b2_5;
+    w->V[26] = b2_2;
+    w->V[27] = b3_2;
+    w->V[28] = b4_2;
+    w->V[29] = b5_2;
+    x0 = b3_3;
+    s = (Z + b4_3 * b4_3 + b5_3 * b5_3 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[3])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b3_3 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b3_3);
+    w->tau[3] = tau;
+    w->L[21] = alpha;
+    w->rd[3] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b3_3 * b3_4 + b4_3 * b4_4 + b5_3 * b5_4);
+    t = t * tau;
+    b3_4 = b3_4 - t * b3_3;
+    b4_4 = b4_4 - t * b4_3;
+    b5_4 = b5_4 - t * b5_3;
+    w->L[22] = b3_4;
+    t = (Z + b3_3 * b3_5 + b4_3 * b4_5 + b5_3 * b5_5);
+    t = t * tau;
+    b3_5 = b3_5 - t * b3_3;
+    b4_5 = b4_5 - t * b4_3;
+    b5_5 = b5_5 - t * b5_3;
+    w->L[23] = b3_5;
+    w->V[39] = b3_3;
+    w->V[40] = b4_3;
+    w->V[41] = b5_3;
+    x0 = b4_4;
+    s = (Z + b5_4 * b5_4 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[4])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b4_4 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b4_4);
+    w->tau[4] = tau;
+    w->L[28] = alpha;
+    w->rd[4] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b4_4 * b4_5 + b5_4 * b5_5);
+    t = t * tau;
+    b4_5 = b4_5 - t * b4_4;
+    b5_5 = b5_5 - t * b5_4;
+    w->L[29] = b4_5;
+    w->V[52] = b4_4;
+    w->V[53] = b5_4;
+    x0 = b5_5;
+    s = (Z + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[5])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b5_5 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b5_5);
+    w->tau[5] = tau;
+    w->L[35] = alpha;
+    w->rd[5] = SYMGEN_R(1.0) / alpha;
+    w->V[65] = b5_5;
+    return SYMGEN_OK;
+}
+
+static inline void symgen_k_qr_apply_6x6u(symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
+{
+    symgen_real t;
+    symgen_real *y = w->y;
+    symgen_real y0 = z[0];
+    symgen_real y1 = z[1];
+    symgen_real y2 = z[2];
+    symgen_real y3 = z[3];
+    symgen_real y4 = z[4];
+    symgen_real y5 = z[5];
+    t = (Z + w->V[65] * y5);
+    t = t * w->tau[5];
+    y5 = y5 - t * w->V[65];
+    t = (Z + w->V[52] * y4 + w->V[53] * y5);
+    t = t * w->tau[4];
+    y4 = y4 - t * w->V[52];
+    y5 = y5 - t * w->V[53];
+    t = (Z + w->V[39] * y3 + w->V[40] * y4 + w->V[41] * y5);
+    t = t * w->tau[3];
+    y3 = y3 - t * w->V[39];
+    y4 = y4 - t * w->V[40];
+    y5 = y5 - t * w->V[41];
+    t = (Z + w->V[26] * y2 + w->V[27] * y3 + w->V[28] * y4 + w->V[29] * y5);
+    t = t * w->tau[2];
+    y2 = y2 - t * w->V[26];
+    y3 = y3 - t * w->V[27];
+    y4 = y4 - t * w->V[28];
+    y5 = y5 - t * w->V[29];
+    t = (Z + w->V[13] * y1 + w->V[14] * y2 + w->V[15] * y3 + w->V[16] * y4 + w->V[17] * y5);
+    t = t * w->tau[1];
+    y1 = y1 - t * w->V[13];
+    y2 = y2 - t * w->V[14];
+    y3 = y3 - t * w->V[15];
+    y4 = y4 - t * w->V[16];
+    y5 = y5 - t * w->V[17];
+    t = (Z + w->V[0] * y0 + w->V[1] * y1 + w->V[2] * y2 + w->V[3] * y3 + w->V[4] * y4 + w->V[5] * y5);
+    t = t * w->tau[0];
+    y0 = y0 - t * w->V[0];
+    y1 = y1 - t * w->V[1];
+    y2 = y2 - t * w->V[2];
+    y3 = y3 - t * w->V[3];
+    y4 = y4 - t * w->V[4];
+    y5 = y5 - t * w->V[5];
+    y[0] = y0;
+    y[1] = y1;
+    y[2] = y2;
+    y[3] = y3;
+    y[4] = y4;
+    y[5] = y5;
+    y[6] = Z;
+    y[7] = Z;
+    y[8] = Z;
+    y[9] = Z;
+    y[10] = Z;
+    y[11] = Z;
+    qdot[0] = y[0];
+    qdot[1] = y[1];
+    qdot[2] = y[2];
+    qdot[3] = y[3];
+    qdot[4] = y[4];
+    qdot[5] = y[5];
+}
+
+static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)
+{
+    symgen_real s;
+    symgen_real t;
+    symgen_real x0;
+    symgen_real alpha;
+    symgen_real tau;
+    symgen_real thr[6];
+    symgen_real b0_0 = A[0];
+    symgen_real b1_0 = A[6];
+    symgen_real b2_0 = A[12];
+    symgen_real b3_0 = A[18];
+    symgen_real b4_0 = A[24];
+    symgen_real b5_0 = A[30];
+    symgen_real b0_1 = A[1];
+    symgen_real b1_1 = A[7];
+    symgen_real b2_1 = A[13];
+    symgen_real b3_1 = A[19];
+    symgen_real b4_1 = A[25];
+    symgen_real b5_1 = A[31];
+    symgen_real b0_2 = A[2];
+    symgen_real b1_2 = A[8];
+    symgen_real b2_2 = A[14];
+    symgen_real b3_2 = A[20];
+    symgen_real b4_2 = A[26];
+    symgen_real b5_2 = A[32];
+    symgen_real b0_3 = A[3];
+    symgen_real b1_3 = A[9];
+    symgen_real b2_3 = A[15];
+    symgen_real b3_3 = A[21];
+    symgen_real b4_3 = A[27];
+    symgen_real b5_3 = A[33];
+    symgen_real b0_4 = A[4];
+    symgen_real b1_4 = A[10];
+    symgen_real b2_4 = A[16];
+    symgen_real b3_4 = A[22];
+    symgen_real b4_4 = A[28];
+    symgen_real b5_4 = A[34];
+    symgen_real b0_5 = A[5];
+    symgen_real b1_5 = A[11];
+    symgen_real b2_5 = A[17];
+    symgen_real b3_5 = A[23];
+    symgen_real b4_5 = A[29];
+    symgen_real b5_5 = A[35];
+    symgen_real b6_0 = lam;
+    symgen_real b7_1 = lam;
+    symgen_real b8_2 = lam;
+    symgen_real b9_3 = lam;
+    symgen_real b10_4 = lam;
+    symgen_real b11_5 = lam;
+    {
+        symgen_real nb = (lam * lam + b0_0 * b0_0 + b1_0 * b1_0 + b2_0 * b2_0 + b3_0 * b3_0 + b4_0 * b4_0 + b5_0 * b5_0);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[0] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (lam * lam + b0_1 * b0_1 + b1_1 * b1_1 + b2_1 * b2_1 + b3_1 * b3_1 + b4_1 * b4_1 + b5_1 * b5_1);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[1] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (lam * lam + b0_2 * b0_2 + b1_2 * b1_2 + b2_2 * b2_2 + b3_2 * b3_2 + b4_2 * b4_2 + b5_2 * b5_2);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[2] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (lam * lam + b0_3 * b0_3 + b1_3 * b1_3 + b2_3 * b2_3 + b3_3 * b3_3 + b4_3 * b4_3 + b5_3 * b5_3);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[3] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (lam * lam + b0_4 * b0_4 + b1_4 * b1_4 + b2_4 * b2_4 + b3_4 * b3_4 + b4_4 * b4_4 + b5_4 * b5_4);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[4] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (lam * lam + b0_5 * b0_5 + b1_5 * b1_5 + b2_5 * b2_5 + b3_5 * b3_5 + b4_5 * b4_5 + b5_5 * b5_5);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[5] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    x0 = b0_0;
+    s = (Z + b1_0 * b1_0 + b2_0 * b2_0 + b3_0 * b3_0 + b4_0 * b4_0 + b5_0 * b5_0 + b6_0 * b6_0 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[0])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b0_0 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b0_0);
+    w->tau[0] = tau;
+    w->L[0] = alpha;
+    w->rd[0] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b0_0 * b0_1 + b1_0 * b1_1 + b2_0 * b2_1 + b3_0 * b3_1 + b4_0 * b4_1 + b5_0 * b5_1);
+    t = t * tau;
+    b0_1 = b0_1 - t * b0_0;
+    b1_1 = b1_1 - t * b1_0;
+    b2_1 = b2_1 - t * b2_0;
+    b3_1 = b3_1 - t * b3_0;
+    b4_1 = b4_1 - t * b4_0;
+    b5_1 = b5_1 - t * b5_0;
+    symgen_real b6_1 = Z - t * b6_0;
+    w->L[1] = b0_1;
+    t = (Z + b0_0 * b0_2 + b1_0 * b1_2 + b2_0 * b2_2 + b3_0 * b3_2 + b4_0 * b4_2 + b5_0 * b5_2);
+    t = t * tau;
+    b0_2 = b0_2 - t * b0_0;
+    b1_2 = b1_2 - t * b1_0;
+    b2_2 = b2_2 - t * b2_0;
+    b3_2 = b3_2 - t * b3_0;
+    b4_2 = b4_2 - t * b4_0;
+    b5_2 = b5_2 - t * b5_0;
+    symgen_real b6_2 = Z - t * b6_0;
+    w->L[2] = b0_2;
+    t = (Z + b0_0 * b0_3 + b1_0 * b1_3 + b2_0 * b2_3 + b3_0 * b3_3 + b4_0 * b4_3 + b5_0 * b5_3);
+    t = t * tau;
+    b0_3 = b0_3 - t * b0_0;
+    b1_3 = b1_3 - t * b1_0;
+    b2_3 = b2_3 - t * b2_0;
+    b3_3 = b3_3 - t * b3_0;
+    b4_3 = b4_3 - t * b4_0;
+    b5_3 = b5_3 - t * b5_0;
+    symgen_real b6_3 = Z - t * b6_0;
+    w->L[3] = b0_3;
+    t = (Z + b0_0 * b0_4 + b1_0 * b1_4 + b2_0 * b2_4 + b3_0 * b3_4 + b4_0 * b4_4 + b5_0 * b5_4);
+    t = t * tau;
+    b0_4 = b0_4 - t * b0_0;
+    b1_4 = b1_4 - t * b1_0;
+    b2_4 = b2_4 - t * b2_0;
+    b3_4 = b3_4 - t * b3_0;
+    b4_4 = b4_4 - t * b4_0;
+    b5_4 = b5_4 - t * b5_0;
+    symgen_real b6_4 = Z - t * b6_0;
+    w->L[4] = b0_4;
+    t = (Z + b0_0 * b0_5 + b1_0 * b1_5 + b2_0 * b2_5 + b3_0 * b3_5 + b4_0 * b4_5 + b5_0 * b5_5);
+    t = t * tau;
+    b0_5 = b0_5 - t * b0_0;
+    b1_5 = b1_5 - t * b1_0;
+    b2_5 = b2_5 - t * b2_0;
+    b3_5 = b3_5 - t * b3_0;
+    b4_5 = b4_5 - t * b4_0;
+    b5_5 = b5_5 - t * b5_0;
+    symgen_real b6_5 = Z - t * b6_0;
+    w->L[5] = b0_5;
+    w->V[0] = b0_0;
+    w->V[1] = b1_0;
+    w->V[2] = b2_0;
+    w->V[3] = b3_0;
+    w->V[4] = b4_0;
+    w->V[5] = b5_0;
+    w->V[6] = b6_0;
+    x0 = b1_1;
+    s = (Z + b2_1 * b2_1 + b3_1 * b3_1 + b4_1 * b4_1 + b5_1 * b5_1 + b6_1 * b6_1 + b7_1 * b7_1 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[1])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b1_1 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b1_1);
+    w->tau[1] = tau;
+    w->L[7] = alpha;
+    w->rd[1] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b1_1 * b1_2 + b2_1 * b2_2 + b3_1 * b3_2 + b4_1 * b4_2 + b5_1 * b5_2 + b6_1 * b6_2);
+    t = t * tau;
+    b1_2 = b1_2 - t * b1_1;
+    b2_2 = b2_2 - t * b2_1;
+    b3_2 = b3_2 - t * b3_1;
+    b4_2 = b4_2 - t * b4_1;
+    b5_2 = b5_2 - t * b5_1;
+    b6_2 = b6_2 - t * b6_1;
+    symgen_real b7_2 = Z - t * b7_1;
+    w->L[8] = b1_2;
+    t = (Z + b1_1 * b1_3 + b2_1 * b2_3 + b3_1 * b3_3 + b4_1 * b4_3 + b5_1 * b5_3 + b6_1 * b6_3);
+    t = t * tau;
+    b1_3 = b1_3 - t * b1_1;
+    b2_3 = b2_3 - t * b2_1;
+    b3_3 = b3_3 - t * b3_1;
+    b4_3 = b4_3 - t * b4_1;
+    b5_3 = b5_3 - t * b5_1;
+    b6_3 = b6_3 - t * b6_1;
+    symgen_real b7_3 = Z - t * b7_1;
+    w->L[9] = b1_3;
+    t = (Z + b1_1 * b1_4 + b2_1 * b2_4 + b3_1 * b3_4 + b4_1 * b4_4 + b5_1 * b5_4 + b6_1 * b6_4);
+    t = t * tau;
+    b1_4 = b1_4 - t * b1_1;
+    b2_4 = b2_4 - t * b2_1;
+    b3_4 = b3_4 - t * b3_1;
+    b4_4 = b4_4 - t * b4_1;
+    b5_4 = b5_4 - t * b5_1;
+    b6_4 = b6_4 - t * b6_1;
+    symgen_real b7_4 = Z - t * b7_1;
+    w->L[10] = b1_4;
+    t = (Z + b1_1 * b1_5 + b2_1 * b2_5 + b3_1 * b3_5 + b4_1 * b4_5 + b5_1 * b5_5 + b6_1 * b6_5);
+    t = t * tau;
+    b1_5 = b1_5 - t * b1_1;
+    b2_5 = b2_5 - t * b2_1;
+    b3_5 = b3_5 - t * b3_1;
+    b4_5 = b4_5 - t * b4_1;
+    b5_5 = b5_5 - t * b5_1;
+    b6_5 = b6_5 - t * b6_1;
+    symgen_real b7_5 = Z - t * b7_1;
+    w->L[11] = b1_5;
+    w->V[13] = b1_1;
+    w->V[14] = b2_1;
+    w->V[15] = b3_1;
+    w->V[16] = b4_1;
+    w->V[17] = b5_1;
+    w->V[18] = b6_1;
+    w->V[19] = b7_1;
+    x0 = b2_2;
+    s = (Z + b3_2 * b3_2 + b4_2 * b4_2 + b5_2 * b5_2 + b6_2 * b6_2 + b7_2 * b7_2 + b8_2 * b8_2 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[2])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b2_2 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b2_2);
+    w->tau[2] = tau;
+    w->L[14] = alpha;
+    w->rd[2] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b2_2 * b2_3 + b3_2 * b3_3 + b4_2 * b4_3 + b5_2 * b5_3 + b6_2 * b6_3 + b7_2 * b7_3);
+    t = t * tau;
+    b2_3 = b2_3 - t * b2_2;
+    b3_3 = b3_3 - t * b3_2;
+    b4_3 = b4_3 - t * b4_2;
+    b5_3 = b5_3 - t * b5_2;
+    b6_3 = b6_3 - t * b6_2;
+    b7_3 = b7_3 - t * b7_2;
+    symgen_real b8_3 = Z - t * b8_2;
+    w->L[15] = b2_3;
+    t = (Z + b2_2 * b2_4 + b3_2 * b3_4 + b4_2 * b4_4 + b5_2 * b5_4 + b6_2 * b6_4 + b7_2 * b7_4);
+    t = t * tau;
+    b2_4 = b2_4 - t * b2_2;
+    b3_4 = b3_4 - t * b3_2;
+    b4_4 = b4_4 - t * b4_2;
+    b5_4 = b5_4 - t * b5_2;
+    b6_4 = b6_4 - t * b6_2;
+    b7_4 = b7_4 - t * b7_2;
+    symgen_real b8_4 = Z - t * b8_2;
+    w->L[16] = b2_4;
+    t = (Z + b2_2 * b2_5 + b3_2 * b3_5 + b4_2 * b4_5 + b5_2 * b5_5 + b6_2 * b6_5 + b7_2 * b7_5);
+    t = t * tau;
+    b2_5 = b2_5 - t * b2_2;
+    b3_5 = b3_5 - t * b3_2;
+    b4_5 = b4_5 - t * b4_2;
+    b5_5 = b5_5 - t * b5_2;
+    b6_5 = b6_5 - t * b6_2;
+    b7_5 = b7_5 - t * b7_2;
+    symgen_real b8_5 = Z - t * b8_2;
+    w->L[17] = b2_5;
+    w->V[26] = b2_2;
+    w->V[27] = b3_2;
+    w->V[28] = b4_2;
+    w->V[29] = b5_2;
+    w->V[30] = b6_2;
+    w->V[31] = b7_2;
+    w->V[32] = b8_2;
+    x0 = b3_3;
+    s = (Z + b4_3 * b4_3 + b5_3 * b5_3 + b6_3 * b6_3 + b7_3 * b7_3 + b8_3 * b8_3 + b9_3 * b9_3 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[3])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b3_3 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b3_3);
+    w->tau[3] = tau;
+    w->L[21] = alpha;
+    w->rd[3] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b3_3 * b3_4 + b4_3 * b4_4 + b5_3 * b5_4 + b6_3 * b6_4 + b7_3 * b7_4 + b8_3 * b8_4);
+    t = t * tau;
+    b3_4 = b3_4 - t * b3_3;
+    b4_4 = b4_4 - t * b4_3;
+    b5_4 = b5_4 - t * b5_3;
+    b6_4 = b6_4 - t * b6_3;
+    b7_4 = b7_4 - t * b7_3;
+    b8_4 = b8_4 - t * b8_3;
+    symgen_real b9_4 = Z - t * b9_3;
+    w->L[22] = b3_4;
+    t = (Z + b3_3 * b3_5 + b4_3 * b4_5 + b5_3 * b5_5 + b6_3 * b6_5 + b7_3 * b7_5 + b8_3 * b8_5);
+    t = t * tau;
+    b3_5 = b3_5 - t * b3_3;
+    b4_5 = b4_5 - t * b4_3;
+    b5_5 = b5_5 - t * b5_3;
+    b6_5 = b6_5 - t * b6_3;
+    b7_5 = b7_5 - t * b7_3;
+    b8_5 = b8_5 - t * b8_3;
+    symgen_real b9_5 = Z - t * b9_3;
+    w->L[23] = b3_5;
+    w->V[39] = b3_3;
+    w->V[40] = b4_3;
+    w->V[41] = b5_3;
+    w->V[42] = b6_3;
+    w->V[43] = b7_3;
+    w->V[44] = b8_3;
+    w->V[45] = b9_3;
+    x0 = b4_4;
+    s = (Z + b5_4 * b5_4 + b6_4 * b6_4 + b7_4 * b7_4 + b8_4 * b8_4 + b9_4 * b9_4 + b10_4 * b10_4 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[4])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b4_4 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b4_4);
+    w->tau[4] = tau;
+    w->L[28] = alpha;
+    w->rd[4] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b4_4 * b4_5 + b5_4 * b5_5 + b6_4 * b6_5 + b7_4 * b7_5 + b8_4 * b8_5 + b9_4 * b9_5);
+    t = t * tau;
+    b4_5 = b4_5 - t * b4_4;
+    b5_5 = b5_5 - t * b5_4;
+    b6_5 = b6_5 - t * b6_4;
+    b7_5 = b7_5 - t * b7_4;
+    b8_5 = b8_5 - t * b8_4;
+    b9_5 = b9_5 - t * b9_4;
+    symgen_real b10_5 = Z - t * b10_4;
+    w->L[29] = b4_5;
+    w->V[52] = b4_4;
+    w->V[53] = b5_4;
+    w->V[54] = b6_4;
+    w->V[55] = b7_4;
+    w->V[56] = b8_4;
+    w->V[57] = b9_4;
+    w->V[58] = b10_4;
+    x0 = b5_5;
+    s = (Z + b6_5 * b6_5 + b7_5 * b7_5 + b8_5 * b8_5 + b9_5 * b9_5 + b10_5 * b10_5 + b11_5 * b11_5 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[5])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b5_5 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b5_5);
+    w->tau[5] = tau;
+    w->L[35] = alpha;
+    w->rd[5] = SYMGEN_R(1.0) / alpha;
+    w->V[65] = b5_5;
+    w->V[66] = b6_5;
+    w->V[67] = b7_5;
+    w->V[68] = b8_5;
+    w->V[69] = b9_5;
+    w->V[70] = b10_5;
+    w->V[71] = b11_5;
+    return SYMGEN_OK;
+}
+
+static inline void symgen_k_qr_apply_6x6d(symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
+{
+    symgen_real t;
+    symgen_real *y = w->y;
+    symgen_real y0 = z[0];
+    symgen_real y1 = z[1];
+    symgen_real y2 = z[2];
+    symgen_real y3 = z[3];
+    symgen_real y4 = z[4];
+    symgen_real y5 = z[5];
+    t = (Z + w->V[65] * y5);
+    t = t * w->tau[5];
+    y5 = y5 - t * w->V[65];
+    symgen_real y6 = Z - t * w->V[66];
+    symgen_real y7 = Z - t * w->V[67];
+    symgen_real y8 = Z - t * w->V[68];
+    symgen_real y9 = Z - t * w->V[69];
+    symgen_real y10 = Z - t * w->V[70];
+    symgen_real y11 = Z - t * w->V[71];
+    t = (Z + w->V[52] * y4 + w->V[53] * y5 + w->V[54] * y6 + w->V[55] * y7 + w->V[56] * y8 + w->V[57] * y9 + w->V[58] * y10);
+    t = t * w->tau[4];
+    y4 = y4 - t * w->V[52];
+    y5 = y5 - t * w->V[53];
+    y6 = y6 - t * w->V[54];
+    y7 = y7 - t * w->V[55];
+    y8 = y8 - t * w->V[56];
+    y9 = y9 - t * w->V[57];
+    y10 = y10 - t * w->V[58];
+    t = (Z + w->V[39] * y3 + w->V[40] * y4 + w->V[41] * y5 + w->V[42] * y6 + w->V[43] * y7 + w->V[44] * y8 + w->V[45] * y9);
+    t = t * w->tau[3];
+    y3 = y3 - t * w->V[39];
+    y4 = y4 - t * w->V[40];
+    y5 = y5 - t * w->V[41];
+    y6 = y6 - t * w->V[42];
+    y7 = y7 - t * w->V[43];
+    y8 = y8 - t * w->V[44];
+    y9 = y9 - t * w->V[45];
+    t = (Z + w->V[26] * y2 + w->V[27] * y3 + w->V[28] * y4 + w->V[29] * y5 + w->V[30] * y6 + w->V[31] * y7 + w->V[32] * y8);
+    t = t * w->tau[2];
+    y2 = y2 - t * w->V[26];
+    y3 = y3 - t * w->V[27];
+    y4 = y4 - t * w->V[28];
+    y5 = y5 - t * w->V[29];
+    y6 = y6 - t * w->V[30];
+    y7 = y7 - t * w->V[31];
+    y8 = y8 - t * w->V[32];
+    t = (Z + w->V[13] * y1 + w->V[14] * y2 + w->V[15] * y3 + w->V[16] * y4 + w->V[17] * y5 + w->V[18] * y6 + w->V[19] * y7);
+    t = t * w->tau[1];
+    y1 = y1 - t * w->V[13];
+    y2 = y2 - t * w->V[14];
+    y3 = y3 - t * w->V[15];
+    y4 = y4 - t * w->V[16];
+    y5 = y5 - t * w->V[17];
+    y6 = y6 - t * w->V[18];
+    y7 = y7 - t * w->V[19];
+    t = (Z + w->V[0] * y0 + w->V[1] * y1 + w->V[2] * y2 + w->V[3] * y3 + w->V[4] * y4 + w->V[5] * y5 + w->V[6] * y6);
+    t = t * w->tau[0];
+    y0 = y0 - t * w->V[0];
+    y1 = y1 - t * w->V[1];
+    y2 = y2 - t * w->V[2];
+    y3 = y3 - t * w->V[3];
+    y4 = y4 - t * w->V[4];
+    y5 = y5 - t * w->V[5];
+    y6 = y6 - t * w->V[6];
+    y[0] = y0;
+    y[1] = y1;
+    y[2] = y2;
+    y[3] = y3;
+    y[4] = y4;
+    y[5] = y5;
+    y[6] = y6;
+    y[7] = y7;
+    y[8] = y8;
+    y[9] = y9;
+    y[10] = y10;
+    y[11] = y11;
+    qdot[0] = y[0];
+    qdot[1] = y[1];
+    qdot[2] = y[2];
+    qdot[3] = y[3];
+    qdot[4] = y[4];
+    qdot[5] = y[5];
+}
+
 /* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */
 
 static inline int symgen_k_forward_fixed(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *y)
@@ -229,6 +1093,50 @@ static inline int symgen_k_av_fixed(int m, int n, const symgen_real *A, const sy
     (void)A;
     (void)x;
     (void)y;
+#endif
+    return 0;
+}
+
+static inline int symgen_k_qr_fixed(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w, symgen_status_t *st)
+{
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
+    if ((m == 6) && (n == 6)) {
+        if (lam > SYMGEN_R(0.0)) {
+            *st = symgen_k_qr_6x6d(A, lam, w);
+        } else {
+            *st = symgen_k_qr_6x6u(A, lam, w);
+        }
+        return 1;
+    }
+#else
+    (void)m;
+    (void)n;
+    (void)A;
+    (void)lam;
+    (void)w;
+    (void)st;
+#endif
+    return 0;
+}
+
+static inline int symgen_k_qr_apply_fixed(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
+{
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
+    if ((m == 6) && (n == 6)) {
+        if (lam > SYMGEN_R(0.0)) {
+            symgen_k_qr_apply_6x6d(w, z, qdot);
+        } else {
+            symgen_k_qr_apply_6x6u(w, z, qdot);
+        }
+        return 1;
+    }
+#else
+    (void)m;
+    (void)n;
+    (void)lam;
+    (void)w;
+    (void)z;
+    (void)qdot;
 #endif
     return 0;
 }

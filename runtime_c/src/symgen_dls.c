@@ -34,12 +34,14 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt)
 }
 
 /* Factorise B = [A^T; lam I] (symgen_k_qr: B^T B = M_c = A A^T + lam^2 I, L = R^T); with
- * sigma != NULL also estimate sigma from that factor. SYMGEN_OK or SYMGEN_ERR_FACTOR. */
+ * sigma != NULL also estimate sigma from that factor. SYMGEN_OK, SYMGEN_ERR_NONFINITE (a
+ * row norm of A overflowed) or SYMGEN_ERR_FACTOR. */
 static symgen_status_t factor_damped(int m, int n, const symgen_real *A, symgen_real lam,
                                      symgen_dls_work_t *w, symgen_real *sigma)
 {
-    if (symgen_k_qr(m, n, A, lam, w) != SYMGEN_OK) {
-        return SYMGEN_ERR_FACTOR;
+    const symgen_status_t st = symgen_k_qr(m, n, A, lam, w);
+    if (st != SYMGEN_OK) {
+        return st;
     }
     if ((sigma != NULL) && (symgen_k_sigma(m, w->L, w->rd, lam * lam, sigma) != SYMGEN_OK)) {
         return SYMGEN_ERR_FACTOR;
@@ -53,27 +55,28 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
 {
     symgen_real sigma = SYMGEN_R(0.0);
     symgen_real lam;
-    symgen_real sa2;
     symgen_real z[SYMGEN_MAX_M];
     const symgen_real eps = opt->epsilon;
     symgen_status_t fst;
 
-    /* 3. trace(A A^T) = sum of the squares of A (finite entries can still overflow) */
-    sa2 = symgen_k_dot_loops(m * n, A, A);
-    if (!SYMGEN_IS_FINITE(sa2)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-
-    /* 4.-6. damping, factor, conditioning */
+    /* 3.-6. damping, factor (QR of [A^T; lam I]: A A^T is never formed), conditioning. The
+     * first factorisation also checks that no row norm of A overflows (finite entries can):
+     * SYMGEN_ERR_NONFINITE, nothing written. */
     if (opt->damping == SYMGEN_DAMPING_CONSTANT) {
         lam = opt->lambda;
         fst = factor_damped(m, n, A, lam, work, &sigma);
+        if (fst == SYMGEN_ERR_NONFINITE) {
+            return fst;
+        }
         if (fst != SYMGEN_OK) {
             sigma = SYMGEN_R(0.0);
         }
     } else if (opt->damping == SYMGEN_DAMPING_ADAPTIVE) {
         symgen_real lam2 = SYMGEN_R(0.0);
         fst = factor_damped(m, n, A, SYMGEN_R(0.0), work, &sigma);
+        if (fst == SYMGEN_ERR_NONFINITE) {
+            return fst;
+        }
         if (fst != SYMGEN_OK) {
             sigma = SYMGEN_R(0.0);
         }
@@ -89,6 +92,9 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
     } else { /* SYMGEN_DAMPING_NONE */
         lam = SYMGEN_R(0.0);
         fst = factor_damped(m, n, A, SYMGEN_R(0.0), work, &sigma);
+        if (fst == SYMGEN_ERR_NONFINITE) {
+            return fst;
+        }
         if (fst != SYMGEN_OK) {
             sigma = SYMGEN_R(0.0);
         }

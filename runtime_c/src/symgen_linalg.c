@@ -60,6 +60,9 @@ symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_rea
         for (i = 0; i < m; ++i) {
             v[n + i] = (i == j) ? lam : SYMGEN_R(0.0);
         }
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
         if (!(nb > SYMGEN_REAL_TINY)) {
             nb = SYMGEN_REAL_TINY;
         }
@@ -232,13 +235,19 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_r
 
 symgen_status_t symgen_k_qr(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)
 {
-    return symgen_k_qr_loops(m, n, A, lam, w);
+    symgen_status_t st = SYMGEN_OK;
+    if (!symgen_k_qr_fixed(m, n, A, lam, w, &st)) {
+        st = symgen_k_qr_loops(m, n, A, lam, w);
+    }
+    return st;
 }
 
 void symgen_k_qr_apply(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z,
                        symgen_real *qdot)
 {
-    symgen_k_qr_apply_loops(m, n, lam, w, z, qdot);
+    if (!symgen_k_qr_apply_fixed(m, n, lam, w, z, qdot)) {
+        symgen_k_qr_apply_loops(m, n, lam, w, z, qdot);
+    }
 }
 
 void symgen_k_forward(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *z)

@@ -194,10 +194,10 @@ static void test_qr(void)
         CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
         CHECK(near(SYMGEN_FABS(w.L[35]), A[35], TOL(1e-20, 1e-9)));
     }
-    /* a non-finite entry fails a pivot */
+    /* a non-finite entry: its row norm is not finite */
     make_svd_matrix(6, s, A);
     A[8] = inf_value();
-    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_NONFINITE);
 }
 
 /* What the QR solve is for: rows of very different scale (the base rows H against the
@@ -329,6 +329,26 @@ static void test_sigma(void)
 
 /* The generated unrolled kernels (m = 6, src/kernels_unrolled.h) and the loop kernels they
  * replace compute the same operations in the same order: equal bit for bit. */
+/* What symgen_k_qr defines, bit for bit: tau, rd, the lower triangle of L and the
+ * reflectors in their rows k..hi_k (the loops also leave R and zeros elsewhere in V). */
+static int same_factor(int m, int n, symgen_real lam, const symgen_dls_work_t *a, const symgen_dls_work_t *b)
+{
+    int i;
+    int k;
+    int ok = (memcmp(a->tau, b->tau, (size_t)m * sizeof a->tau[0]) == 0)
+             && (memcmp(a->rd, b->rd, (size_t)m * sizeof a->rd[0]) == 0);
+    for (k = 0; k < m; ++k) {
+        const int hi = (lam > SYMGEN_R(0.0)) ? (n + k) : (n - 1);
+        for (i = k; i < m; ++i) {
+            ok = ok && (memcmp(&a->L[i + m * k], &b->L[i + m * k], sizeof a->L[0]) == 0);
+        }
+        for (i = k; i <= hi; ++i) {
+            ok = ok && (memcmp(&a->V[i + (n + m) * k], &b->V[i + (n + m) * k], sizeof a->V[0]) == 0);
+        }
+    }
+    return ok;
+}
+
 static void test_kernels_unrolled_vs_loops(void)
 {
     static const symgen_real s[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
@@ -367,6 +387,31 @@ static void test_kernels_unrolled_vs_loops(void)
     CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(1e-4), &s1), SYMGEN_OK);
     CHECK_ST(symgen_k_sigma_loops(6, w.L, w.rd, SYMGEN_R(1e-4), &s2), SYMGEN_OK);
     CHECK(s1 == s2);
+    /* the QR factor and its apply (m = n = 6, without and with damping) */
+    {
+        static symgen_dls_work_t w2;
+        const symgen_real lams[2] = { SYMGEN_R(0.0), SYMGEN_R(0.03) };
+        int l;
+        for (l = 0; l < 2; ++l) {
+            symgen_real q1[6];
+            symgen_real q2[6];
+            memset(&w, 0, sizeof w);
+            memset(&w2, 0, sizeof w2);
+            CHECK_ST(symgen_k_qr(6, 6, A, lams[l], &w), SYMGEN_OK);
+            CHECK_ST(symgen_k_qr_loops(6, 6, A, lams[l], &w2), SYMGEN_OK);
+            CHECK(same_factor(6, 6, lams[l], &w, &w2));
+            symgen_k_qr_apply(6, 6, lams[l], &w, b, q1);
+            symgen_k_qr_apply_loops(6, 6, lams[l], &w2, b, q2);
+            CHECK(memcmp(q1, q2, sizeof q1) == 0 && memcmp(w.y, w2.y, 12 * sizeof w.y[0]) == 0);
+        }
+        /* overflow of a row norm, a failing pivot: the same status both ways */
+        A[3] = SYMGEN_R(1e30) * SYMGEN_R(1e30) * SYMGEN_R(1e30) * SYMGEN_R(1e-60) * SYMGEN_REAL_MAX;
+        CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_NONFINITE);
+        CHECK_ST(symgen_k_qr_loops(6, 6, A, SYMGEN_R(0.0), &w2), SYMGEN_ERR_NONFINITE);
+        fill(36, A, SYMGEN_R(0.0));
+        CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+        CHECK_ST(symgen_k_qr_loops(6, 6, A, SYMGEN_R(0.0), &w2), SYMGEN_ERR_FACTOR);
+    }
 }
 
 void test_linalg(void)
