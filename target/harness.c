@@ -47,7 +47,7 @@
 
 typedef struct {
     int status, singular;
-    double theta[H_N], quat[4], qdot[H_N], b[SYMGEN_MAX_M], Aqdot[SYMGEN_MAX_M], lambda, sigma, p_e[3];
+    double theta[H_N], quat[4], qdot[H_N], b[SYMGEN_MAX_M], Aqdot[SYMGEN_MAX_M], lambda, sigma, p_e[3], R_e[9];
 } h_row_t;
 
 enum { Q_THETA, Q_QUAT, Q_QDOT, Q_B, Q_AQDOT, Q_LAMBDA, Q_SIGMA, Q_PE, Q_COUNT };
@@ -82,6 +82,7 @@ static void fill_row(int status, const symgen_planner_t *pl, const symgen_step_i
     row->lambda = (double)info->lambda;
     row->sigma = (double)info->sigma;
     to_double(3, info->p_e, row->p_e);
+    to_double(9, info->R_e, row->R_e);
 }
 
 /* ------------------------------------------------------------------ measurement (ARM) */
@@ -256,7 +257,8 @@ int main(void)
             print_arr(SYMGEN_MAX_M, row.b); printf(", ");
             print_arr(SYMGEN_MAX_M, row.Aqdot); printf(", ");
             printf("%a, %a, ", row.lambda, row.sigma);
-            print_arr(3, row.p_e);
+            print_arr(3, row.p_e); printf(", ");
+            print_arr(9, row.R_e);
             printf("},\n");
             if (st != SYMGEN_OK) {
                 ++k;
@@ -289,18 +291,20 @@ static const char *const q_names[Q_COUNT] = {"theta", "quat", "qdot", "b", "Aqdo
  * - H_PORTABLE_LIBM (double, the host reference and this build link the same
  *   target/portable_libm.c): 1e-12. The two builds run the same IEEE operations, so
  *   anything above rounding noise is a real difference (measured: exactly 0).
- * - otherwise: max(1e-12, H_TOL_FACTOR * cond_Mc * u), u the unit roundoff of this build
- *   (2^-24 float, 2^-53 double). A Cholesky solve of M_c = A A^T + lambda^2 I has a forward
- *   error of order cond(M_c) u (Higham, Accuracy and Stability, thm. 10.4 with the
- *   normal-equations squaring); cond_Mc is its maximum along the Python reference run
- *   (scenarios.h). The same bound covers the integrated states: each step's error is a
- *   bounded fraction of the qdot error, which does not accumulate faster over a
- *   whole scenario (measured). Float for paper-4.1: cond 136, u cond = 8e-6.
- * A scenario is "fit" for this precision when cond_Mc u <= H_FIT_LIMIT: there the statuses
- * must match row for row and every error must be within tolerance. An unfit scenario
- * (the float build on the G_v scenarios 4.3 and 4.5: cond 7.4e6, cond u = 0.44, i.e. no
- * correct digit guaranteed) is run and reported but does not fail the harness. */
-#define H_TOL_FACTOR 4.0
+ * - otherwise: max(1e-12, H_TOL_FACTOR * cond_s * u), u the unit roundoff of this build
+ *   (2^-24 float, 2^-53 double). The QR solve of [A^T; lambda I] is column-wise backward
+ *   stable (Higham, Accuracy and Stability, thm. 19.4): its forward error, and that of the
+ *   model terms' own rounding (O(u) of each row of A: measured <= 4e-7 = 7 u of the row
+ *   norm in float at the paper states, target/float_study.py), is of order cond_s u, with
+ *   cond_s the condition number of [A, lambda I] with its rows scaled to unit norm, at most
+ *   along the Python reference run (scenarios.h). H_TOL_FACTOR = 16 covers those ~7 u of
+ *   the terms times a small constant. The integrated states follow (measured).
+ * A scenario is "fit" for this precision when cond_s u <= H_FIT_LIMIT: there the statuses
+ * must match row for row and every error must be within tolerance. In float every paper
+ * scenario is fit now (the largest cond_s, paper 4.3, is 2.3e4: cond_s u = 1.4e-3); under
+ * the Cholesky solve before issue 12 the bound was cond(M_c) u = 321 for 4.3.
+ * Separately, fit_issue12 is the issue's own criterion (H_FIT_*), reported per scenario. */
+#define H_TOL_FACTOR 16.0
 #define H_FIT_LIMIT 1e-2
 #if SYMGEN_REAL_IS_FLOAT
 #define H_UNIT_ROUNDOFF 5.9604644775390625e-08 /* 2^-24 */
@@ -314,20 +318,58 @@ static double tolerance(const h_scenario_t *sc)
     (void)sc;
     return 1e-12;
 #else
-    double t = H_TOL_FACTOR * sc->cond_Mc * H_UNIT_ROUNDOFF;
+    double t = H_TOL_FACTOR * sc->cond_s * H_UNIT_ROUNDOFF;
     return t > 1e-12 ? t : 1e-12;
 #endif
 }
 
 static int fit(const h_scenario_t *sc)
 {
-    return sc->cond_Mc * H_UNIT_ROUNDOFF <= H_FIT_LIMIT;
+    return sc->cond_s * H_UNIT_ROUNDOFF <= H_FIT_LIMIT;
 }
 
 typedef struct {
     double err[Q_COUNT];
     int rows, status_mismatch, singular_mismatch, first_mismatch;
+    double final_pos_mm, final_ori_deg; /* the last row's end-effector pose difference (-1: none) */
 } h_cmp_t;
+
+/* Float fit (issue 12): the whole scenario runs with the reference's statuses, qdot within
+ * 1e-3 of full scale, the final end-effector pose within 1 mm and 0.01 deg. */
+#define H_FIT_QDOT 1e-3
+#define H_FIT_POS_MM 1.0
+#define H_FIT_ORI_DEG 0.01
+
+/* |p - p_ref| in mm and the angle of R_ref^T R in degrees, from its skew part
+ * (asin |vee((D - D^T) / 2)|: well conditioned near 0, where the trace formula turns the
+ * 1e-7 orthonormality error of a float rotation into 0.03 deg). */
+static void pose_error(const h_row_t *x, const h_row_t *r, double *mm, double *deg)
+{
+    double D[9], e[3], s;
+    int i, j, k;
+    for (j = 0; j < 3; ++j) {
+        for (i = 0; i < 3; ++i) {
+            double acc = 0.0;
+            for (k = 0; k < 3; ++k) {
+                acc += r->R_e[k + 3 * i] * x->R_e[k + 3 * j];
+            }
+            D[i + 3 * j] = acc;
+        }
+    }
+    e[0] = 0.5 * (D[5] - D[7]);
+    e[1] = 0.5 * (D[6] - D[2]);
+    e[2] = 0.5 * (D[1] - D[3]);
+    s = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+    *deg = asin(s < 1.0 ? s : 1.0) * 57.29577951308232;
+    *mm = 1e3 * sqrt((x->p_e[0] - r->p_e[0]) * (x->p_e[0] - r->p_e[0]) + (x->p_e[1] - r->p_e[1]) * (x->p_e[1] - r->p_e[1])
+                     + (x->p_e[2] - r->p_e[2]) * (x->p_e[2] - r->p_e[2]));
+}
+
+static int fit12(const h_cmp_t *c, int rows)
+{
+    return (c->rows == rows) && (c->status_mismatch == 0) && (c->err[Q_QDOT] <= H_FIT_QDOT)
+           && (c->final_pos_mm >= 0.0) && (c->final_pos_mm <= H_FIT_POS_MM) && (c->final_ori_deg <= H_FIT_ORI_DEG);
+}
 
 static double max_abs(int n, const double *x, double m)
 {
@@ -511,6 +553,8 @@ static int run_scenario(int s, int reseed, h_cmp_t *c)
     int k, q;
     memset(c, 0, sizeof *c);
     c->first_mismatch = -1;
+    c->final_pos_mm = -1.0;
+    c->final_ori_deg = -1.0;
     scales(sc, ref, rows, scale);
     h_make_config(sc, &cfg);
     to_real(H_N, sc->theta0, theta0);
@@ -548,6 +592,7 @@ static int run_scenario(int s, int reseed, h_cmp_t *c)
         }
         if (st == SYMGEN_OK) {
             compare_row(&row, &ref[k], scale, c);
+            pose_error(&row, &ref[k], &c->final_pos_mm, &c->final_ori_deg);
         } else {
             /* a failed step reports lambda, sigma and the pose it was evaluated at */
             err_update(&c->err[Q_LAMBDA], 1, &row.lambda, &ref[k].lambda, scale[Q_LAMBDA]);
@@ -576,7 +621,7 @@ static void print_cmp(const h_cmp_t *c)
     for (q = 0; q < Q_COUNT; ++q) {
         printf(", \"%s\": %.3e", q_names[q], c->err[q]);
     }
-    printf("}");
+    printf(", \"final_pos_mm\": %.3e, \"final_ori_deg\": %.3e}", c->final_pos_mm, c->final_ori_deg);
 }
 
 int main(void)
@@ -602,10 +647,11 @@ int main(void)
 #endif
            fail ? "false" : "true");
     for (s = 0; s < H_NUM_SCENARIOS; ++s) {
-        printf("%s{\"name\": \"%s\", \"pass\": %s, \"fit\": %s, \"cond_Mc\": %.4g, "
+        printf("%s{\"name\": \"%s\", \"pass\": %s, \"fit\": %s, \"fit_issue12\": %s, \"cond_Mc\": %.4g, \"cond_s\": %.4g, "
                "\"tolerance\": %.3e, \"traj\": ", s ? ", " : "", h_scenarios[s].name,
                fail_s[s] ? "false" : "true", fit(&h_scenarios[s]) ? "true" : "false",
-               h_scenarios[s].cond_Mc, tolerance(&h_scenarios[s]));
+               fit12(&traj[s], h_ref_rows[s]) ? "true" : "false",
+               h_scenarios[s].cond_Mc, h_scenarios[s].cond_s, tolerance(&h_scenarios[s]));
         print_cmp(&traj[s]);
         printf(", \"reseed\": ");
         print_cmp(&reseed[s]);

@@ -92,7 +92,8 @@ def tool_version(cmd: list[str]) -> str:
 def accuracy(result: dict) -> list[dict]:
     rows = []
     for s in result["scenarios"]:
-        rows.append({k: s[k] for k in ("name", "pass", "fit", "cond_Mc", "tolerance", "traj", "reseed")})
+        rows.append({k: s[k] for k in ("name", "pass", "fit", "fit_issue12", "cond_Mc", "cond_s", "tolerance",
+                                       "traj", "reseed")})
     return rows
 
 
@@ -164,15 +165,17 @@ def report(m: dict) -> str:
             continue
         L.append(f"{label}:")
         L.append("")
-        L.append("| scenario | cond(M_c) | fit | tolerance | " + " | ".join(QUANTITIES) + " | status |")
-        L.append("| --- | --- | --- | --- | " + " | ".join("---" for _ in QUANTITIES) + " | --- |")
+        L.append("| scenario | cond(M_c) | cond_s | fit | tolerance | " + " | ".join(QUANTITIES)
+                 + " | status | final p_e (mm) | final R_e (deg) | issue-12 fit |")
+        L.append("| --- | --- | --- | --- | --- | " + " | ".join("---" for _ in QUANTITIES) + " | --- | --- | --- | --- |")
         for s in m[t][key]:
             tr = s["traj"]
             status = ("same" if tr["status_mismatch"] == 0 else
                       f"differs from step {tr['first_mismatch']}")
-            L.append(f"| {s['name']} | {s['cond_Mc']:.3g} | {'yes' if s['fit'] else 'no'} | "
+            L.append(f"| {s['name']} | {s['cond_Mc']:.3g} | {s['cond_s']:.3g} | {'yes' if s['fit'] else 'no'} | "
                      f"{s['tolerance']:.1e} | " + " | ".join(f"{tr[q]:.1e}" for q in QUANTITIES)
-                     + f" | {status} |")
+                     + f" | {status} | {tr['final_pos_mm']:.1e} | {tr['final_ori_deg']:.1e} | "
+                     f"{'yes' if s['fit_issue12'] else 'no'} |")
         L.append("")
     return "\n".join(L) + "\n"
 

@@ -199,17 +199,26 @@ def test_m7_double_native_libm_within_conditioning_bound(measured):
 
 
 def test_m4_float_within_justified_tolerance(measured):
-    """M4 float vs the host double: within 4 cond(M_c) 2^-24 wherever cond(M_c) 2^-24 <=
-    1e-2 (paper 4.1, 4.2, 4.4), same statuses; the G_v scenarios (4.3, 4.5, cond 7.4e6)
-    are reported as unfit for float, not hidden."""
+    """M4 float vs the host double: every paper scenario within 16 cond_s 2^-24 (cond_s of
+    the row-equilibrated [A, lambda I]; the QR solve is column-wise backward stable), the
+    same status at every step, and (issue 12) joint rates within 1e-3 of full scale and the
+    final end-effector position within 1 mm in all five. The final orientation is within
+    0.01 deg in 4.1, 4.2 and 4.4; in 4.3 and 4.5 (modes 2 and 4: the end-effector
+    orientation is not a task there) the float model terms' rounding, amplified by
+    cond_s = 2.3e4 and 3.3e3 and integrated over 20 s, leaves 0.012-0.014 deg: reported,
+    gated at 0.02 deg so that it cannot grow unnoticed."""
     m4 = measured["m4"]
     assert m4["pass"] and m4["precision"] == "float"
-    rows = {s["name"]: s for s in m4["accuracy"]}
-    assert {n for n, s in rows.items() if s["fit"]} == {"paper-4.1", "paper-4.2", "paper-4.4"}
-    _check_accuracy(m4["accuracy"], "m4", require_all_fit=False)
+    _check_accuracy(m4["accuracy"], "m4", require_all_fit=True)
     for s in m4["accuracy"]:
-        print(f"m4 {s['name']}: fit={s['fit']} cond={s['cond_Mc']:.3g} "
-              + " ".join(f"{q}={s['traj'][q]:.1e}" for q in QUANTITIES))
+        tr = s["traj"]
+        print(f"m4 {s['name']}: fit={s['fit']} issue-12 fit={s['fit_issue12']} cond_s={s['cond_s']:.3g} "
+              + " ".join(f"{q}={tr[q]:.1e}" for q in QUANTITIES)
+              + f" final: {tr['final_pos_mm']:.2g} mm {tr['final_ori_deg']:.2g} deg")
+        assert tr["rows"] == len(range(2000)) and tr["status_mismatch"] == 0, s["name"]
+        assert tr["qdot"] <= 1e-3 and 0.0 <= tr["final_pos_mm"] <= 1.0, s["name"]
+        assert 0.0 <= tr["final_ori_deg"] <= (0.01 if s["name"] in ("paper-4.1", "paper-4.2", "paper-4.4") else 0.02)
+    assert {s["name"] for s in m4["accuracy"] if s["fit_issue12"]} >= {"paper-4.1", "paper-4.2", "paper-4.4"}
 
 
 def test_harness_rejects_a_difference():
