@@ -80,6 +80,44 @@ def candidate_solve(cand: str, A: np.ndarray, b: np.ndarray, lam: float, dt) -> 
     return q.astype(float) if np.all(np.isfinite(q)) else None
 
 
+def exact_solve(A: np.ndarray, b: np.ndarray, lam: float) -> np.ndarray:
+    """qdot = A^T (A A^T + lam^2 I)^-1 b in exact rational arithmetic (fractions) on the
+    double entries: the reference for the double solves' own error."""
+    from fractions import Fraction as F
+    m, n = A.shape
+    Af = [[F(float(A[i, j])) for j in range(n)] for i in range(m)]
+    l2 = F(float(lam)) ** 2
+    M = [[sum((Af[i][k] * Af[j][k] for k in range(n)), F(0)) + (l2 if i == j else 0) for j in range(m)]
+         + [F(float(b[i]))] for i in range(m)]
+    for c in range(m):     # Gauss-Jordan (M is positive definite: no pivoting needed)
+        p = M[c][c]
+        M[c] = [x / p for x in M[c]]
+        for r in range(m):
+            if r != c and M[r][c] != 0:
+                f = M[r][c]
+                M[r] = [x - f * y for x, y in zip(M[r], M[c])]
+    y = [M[i][m] for i in range(m)]
+    return np.array([float(sum((Af[i][j] * y[i] for i in range(m)), F(0))) for j in range(n)])
+
+
+def double_part(sc, log, every: int = 20) -> dict:
+    """The double solves' own error against the exact solve on the double run's (A, b,
+    lambda), every `every`-th row: max |qdot - qdot_exact| / full scale."""
+    P = Planner(sc)
+    err = {"cholesky": 0.0, "qr": 0.0}
+    scale = max(np.abs(log["qdot"]).max(), 1e-300)
+    for k in range(0, len(log["t"]) - 1, every):
+        if log["status"][k] != 0:
+            break
+        P.eval_terms(log["quat"][k], log["theta"][k])
+        A, b = P.task(k * sc.dt)
+        ex = exact_solve(A, b, log["lam"][k])
+        for c in err:
+            q = candidate_solve(c, A, b, log["lam"][k], np.float64)
+            err[c] = max(err[c], math.inf if q is None else float(np.abs(q - ex).max() / scale))
+    return err
+
+
 def solve_part(sc, log) -> dict:
     """The candidates' float errors on the double run's (A, b, lambda), and the conditioning."""
     P = Planner(sc)
@@ -239,6 +277,14 @@ def summary(results: list[dict]) -> str:
                  + " | ".join("fails" if s[k] is None else f"{s[k]['qdot_err']:.2g}" for k in CANDIDATES)
                  + f" | {c['qdot_err']:.2g} | {c.get('pos_err_mm', float('nan')):.2g} | "
                  f"{c.get('ori_err_deg', float('nan')):.2g} | {'yes' if c['fit'] else 'no: ' + c['why_not']} |")
+    paper = [r for r in results if "double_solve_vs_exact" in r]
+    if paper:
+        L += ["", "Double: the solves' own error against the exact (rational) solve of the same A, b, lambda "
+              "(every 20th row of the double run), relative to full scale:", "",
+              "| case | cholesky (before) | qr (now) |", "| --- | --- | --- |"]
+        for r in paper:
+            e = r["double_solve_vs_exact"]
+            L.append(f"| {r['name']} | {e['cholesky']:.2g} | {e['qr']:.2g} |")
     rand = [r for r in results if not r["name"].startswith("paper")]
     if rand:
         L.append("")
@@ -282,6 +328,8 @@ def main(argv=None) -> int:
             f = run_c(sc, gen_f, "float", args.runtime, cache)
             results.append({"name": name, "mode": sc.mode, "n": sc.robot.n, "damping": sc.damping,
                             "solve": solve_part(sc, d), "run": compare_runs(sc, d, f)})
+            if name.startswith("paper"):
+                results[-1]["double_solve_vs_exact"] = double_part(sc, d)
             print(f"{name}: run {results[-1]['run']['why_not'] or 'fit'}", file=sys.stderr)
     if args.out:
         args.out.write_text(json.dumps(results, indent=1) + "\n")
