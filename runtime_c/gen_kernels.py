@@ -24,6 +24,12 @@ SIZES = (6,)          # the DLS kernels (m x m factor, solves, sigma)
 AV_SIZES = (3, 6)     # y = A x for an r x n matrix: the task rows (m = 6) and w_0 = J_lm_w qdot (3)
 QR_SIZES = ((6, 6),)  # (m, n) of the QR factor of [A^T; lambda I] and its apply: the paper robot
                       # (n = 6) in the paper modes; the loops serve every other size
+QR_DAMPED = (False, True)  # both variants written out: lambda = 0 (adaptive damping outside the
+                      # singular region, damping none) and lambda > 0 (constant damping, the
+                      # damped refactorisation). Measured on the M4 (target/BENCHMARKS-target.md):
+                      # the damped variant alone (it serves lambda = 0 too, bit for bit) is 3.4 KB
+                      # less text and 204 more instructions per step; the undamped alone 4.4 KB
+                      # less text and 537 more (the constant-damping steps then run loops)
 
 
 # cppcheck 2.10's whole-program pass (ctuArrayIndex) takes a caller's buffer size from the
@@ -259,9 +265,11 @@ def _qr_dispatch() -> str:
              "w, z, qdot", "")):
         lines = [f"static inline int symgen_k_{name}_fixed({params})", "{", "#ifndef SYMGEN_KERNELS_LOOPS_ONLY"]
         for m, n in QR_SIZES:
-            lines += [f"    if ((m == {m}) && (n == {n})) {{", "        if (lam > SYMGEN_R(0.0)) {",
-                      f"            {ret}symgen_k_{name}_{m}x{n}d({args});", "        } else {",
-                      f"            {ret}symgen_k_{name}_{m}x{n}u({args});", "        }", "        return 1;", "    }"]
+            for damped in QR_DAMPED:
+                cond = "(lam > SYMGEN_R(0.0))" if damped else "!(lam > SYMGEN_R(0.0))"
+                lines += [f"    if ((m == {m}) && (n == {n}) && {cond}) {{",
+                          f"        {ret}symgen_k_{name}_{m}x{n}{'d' if damped else 'u'}({args});",
+                          "        return 1;", "    }"]
         lines += ["#else"] + [f"    (void){a.strip()};" for a in params_names(params)] + ["#endif", "    return 0;", "}"]
         out.append("\n".join(lines))
     return "\n\n".join(out)
@@ -281,7 +289,7 @@ def render(sizes=SIZES) -> str:
     for m in AV_SIZES:
         parts += [_av(m), ""]
     for m, n in QR_SIZES:
-        for damped in (False, True):
+        for damped in QR_DAMPED:
             parts += [_qr(m, n, damped), "", _qr_apply(m, n, damped), ""]
     parts += ["/* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */", ""]
     for name in DISPATCH:

@@ -1100,12 +1100,12 @@ static inline int symgen_k_av_fixed(int m, int n, const symgen_real *A, const sy
 static inline int symgen_k_qr_fixed(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w, symgen_status_t *st)
 {
 #ifndef SYMGEN_KERNELS_LOOPS_ONLY
-    if ((m == 6) && (n == 6)) {
-        if (lam > SYMGEN_R(0.0)) {
-            *st = symgen_k_qr_6x6d(A, lam, w);
-        } else {
-            *st = symgen_k_qr_6x6u(A, lam, w);
-        }
+    if ((m == 6) && (n == 6) && !(lam > SYMGEN_R(0.0))) {
+        *st = symgen_k_qr_6x6u(A, lam, w);
+        return 1;
+    }
+    if ((m == 6) && (n == 6) && (lam > SYMGEN_R(0.0))) {
+        *st = symgen_k_qr_6x6d(A, lam, w);
         return 1;
     }
 #else
@@ -1122,12 +1122,12 @@ static inline int symgen_k_qr_fixed(int m, int n, const symgen_real *A, symgen_r
 static inline int symgen_k_qr_apply_fixed(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
 {
 #ifndef SYMGEN_KERNELS_LOOPS_ONLY
-    if ((m == 6) && (n == 6)) {
-        if (lam > SYMGEN_R(0.0)) {
-            symgen_k_qr_apply_6x6d(w, z, qdot);
-        } else {
-            symgen_k_qr_apply_6x6u(w, z, qdot);
-        }
+    if ((m == 6) && (n == 6) && !(lam > SYMGEN_R(0.0))) {
+        symgen_k_qr_apply_6x6u(w, z, qdot);
+        return 1;
+    }
+    if ((m == 6) && (n == 6) && (lam > SYMGEN_R(0.0))) {
+        symgen_k_qr_apply_6x6d(w, z, qdot);
         return 1;
     }
 #else
