@@ -2,7 +2,8 @@
 #   make -C target            build + run both targets under QEMU, write target/measured.json
 #   make -C target m4 | m7    one target (build/target/<t>/result.json)
 #   make -C target host       host reference vectors + callgrind instruction count
-#   make -C target longrun    1,000,000 host planner steps (quaternion norm, no NaN)
+#   make -C target longrun    1,000,000 host planner steps, double and float (quaternion norm, no
+#                             NaN) and the longest supported run's step times
 # Needs: tools/ensure-apt.sh gcc-arm-none-eabi libnewlib-arm-none-eabi picolibc-arm-none-eabi
 #        qemu-system-arm valgrind   (the `toolchain` target runs it)
 # Outputs go to build/target/ (git-ignored); nothing here reads outside the repository.
@@ -113,8 +114,18 @@ host: $(B)/reference.h $(B)/host/callgrind.json
 $(B)/host/longrun: $(TARGET_DIR)/longrun.c $(B)/scenarios.h $(HOST_OBJS)
 	$(CC_HOST) $(HOST_CFLAGS) $(TARGET_DIR)/longrun.c $(HOST_OBJS) -lm -o $@
 
-longrun: $(B)/host/longrun
-	$<
+longrun: $(B)/host/longrun $(B)/host-float/longrun
+	$(B)/host/longrun
+	$(B)/host-float/longrun
+
+# the float build of the same runtime and the paper robot's float model, on the host
+HOST_FLOAT_OBJS := $(patsubst $(ROOT)/%.c,$(B)/host-float/%.o,$(RUNTIME_SRC) $(XU2008_FLOAT_SRC))
+HOST_FLOAT_CFLAGS = $(WARN) $(OPT) -g -DSYMGEN_USE_FLOAT -I$(RUNTIME_INC) -I$(RUNTIME_PRIVATE_INC) -I$(M4_GEN) -I$(B)
+$(B)/host-float/%.o: $(ROOT)/%.c $(RUNTIME_HDR)
+	@mkdir -p $(@D)
+	$(CC_HOST) $(HOST_FLOAT_CFLAGS) -c $< -o $@
+$(B)/host-float/longrun: $(TARGET_DIR)/longrun.c $(B)/scenarios.h $(HOST_FLOAT_OBJS)
+	$(CC_HOST) $(HOST_FLOAT_CFLAGS) $(TARGET_DIR)/longrun.c $(HOST_FLOAT_OBJS) -lm -o $@
 
 # ---- one ARM target: $(1) = m4 | m7, $(2) = M4 | M7
 define ARM_TARGET

@@ -281,13 +281,20 @@ def test_counts_are_repeatable(measured):
 
 
 def test_long_run_quaternion_norm():
-    """1,000,000 planner steps (host, double; paths restarted, quaternion carried over):
-    | |q| - 1 | <= 1e-12 after every step and no NaN/Inf."""
-    r = make_target("longrun", timeout=600)
-    assert "1 passed, 0 failed" in r.stdout
-    line = next(x for x in r.stdout.splitlines() if x.startswith("longrun:"))
-    print(line)
-    assert "1000000 steps" in line
+    """1,000,000 planner steps in double and in float (host; paths restarted, quaternion
+    carried over): | |q| - 1 | <= 1e-12 (float 1e-6) after every step and no NaN/Inf. And the
+    longest supported run (issue 12, target/longrun.c): N = 2^22 steps in float,
+    SYMGEN_MAX_STEPS - 1 in double; over its last 1,000 steps every step time is within dt / 2
+    of k dt, strictly increasing, and the run ends after exactly N steps; in float the limit
+    is shown to be real (two steps share a time at k = 2^25)."""
+    r = make_target("longrun", timeout=900)
+    assert r.stdout.count("1 passed, 0 failed") == 2
+    lines = [x for x in r.stdout.splitlines() if x.startswith(("longrun (", "longest run:"))]
+    print("\n".join(lines))
+    assert any(x.startswith("longrun (double): 1000000 steps") for x in lines)
+    assert any(x.startswith("longrun (float): 1000000 steps") for x in lines)
+    assert any(x.startswith("longest run: N = 4194304 steps") for x in lines)
+    assert any(x.startswith("longest run: N = 1999999999 steps") for x in lines)
 
 
 def test_no_allocation_or_stdio_in_the_target_libraries(measured):
