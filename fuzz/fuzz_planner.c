@@ -248,6 +248,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     symgen_model_t model;
     symgen_config_t cfg;
     symgen_planner_t pl, fresh;
+    static symgen_planner_t pl2, pl3, snap;
+    int others = 0;
     symgen_real theta0[SYMGEN_MAX_N], quat0[4];
     symgen_status_t st;
     int i, k, n, steps, flags;
@@ -352,6 +354,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         require(symgen_planner_get_state(&pl, th, q, &k0) == SYMGEN_OK && k0 == 0);
         require(memcmp(th, theta0, (size_t)n * sizeof(symgen_real)) == 0);
     }
+    if (flags & 128) {
+        symgen_config_t c2 = cfg;
+        symgen_status_t s2, s3;
+        c2.mode = 1 + (int)((h[7] / 5) % 5);
+        memcpy(&snap, &pl, sizeof snap);
+        s2 = symgen_planner_init(&pl2, &model, &c2, theta0, quat0);
+        s3 = symgen_planner_init(&pl3, &model, &c2, theta0, quat0);
+        check_status(s2);
+        require(memcmp(&snap, &pl, sizeof snap) == 0);
+        require(s2 == s3 || fz_fault_kind != 0);
+        others = (s2 == SYMGEN_OK) && (s3 == SYMGEN_OK);
+        FZ_LOG(" others %d", (int)s2);
+    }
     for (k = 0; k < steps; ++k) {
         symgen_step_info_t info;
         symgen_real before_theta[SYMGEN_MAX_N], before_quat[4];
@@ -382,6 +397,24 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         st = symgen_planner_step(&pl, &info);
         check_status(st);
         FZ_LOG(" %d", (int)st);
+        if (others) {
+            symgen_step_info_t i2, i3;
+            symgen_status_t s2, s3;
+            memcpy(&snap, &pl, sizeof snap);
+            s2 = symgen_planner_step(&pl2, &i2);
+            check_status(s2);
+            require(memcmp(&snap, &pl, sizeof snap) == 0); /* the first planner untouched */
+            s3 = symgen_planner_step(&pl3, &i3);
+            check_status(s3);
+            if (fz_fault_kind == 0) {
+                require(s2 == s3 && pl2.k == pl3.k);
+                require(memcmp(pl2.theta, pl3.theta, sizeof pl2.theta) == 0);
+                require(memcmp(pl2.quat, pl3.quat, sizeof pl2.quat) == 0);
+            }
+            if (s2 == SYMGEN_OK) {
+                require(finite_n(n, pl2.theta) && finite_n(4, pl2.quat));
+            }
+        }
         if (st != SYMGEN_OK) {
             require(memcmp(before_theta, pl.theta, sizeof before_theta) == 0);
             require(memcmp(before_quat, pl.quat, sizeof before_quat) == 0 && pl.k == before_k);

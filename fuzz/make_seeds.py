@@ -3,6 +3,7 @@
     .venv/bin/python fuzz/make_seeds.py
 
 One seed per paper scenario (the real configuration, 60 steps, with observe/path calls),
+several planners stepped together (with a re-init mode switch, and with a model fault),
 each also with RK4, with feedback, and with a model fault; plus edge cases: dt <= 0, bad
 modes, NaN/Inf in the config, a singular pose (arm stretched: theta = 0) with the exact
 solve, an unnormalised quaternion, a short path that runs to SYMGEN_ERR_DONE, NULL checks.
@@ -92,6 +93,10 @@ def main() -> int:
     seeds["huge-target"] = seed(sc, override={7: tag(8)})
     # re-init half-way from the planner's own state (flag bit5), mode 1 + fault_index % 5
     seeds["reinit-alias-mode2"] = seed(sc, flags=0x30, steps=40, fault_index=1)
+    # several planners (flag bit7): a second and third planner in mode 1 + (index / 5) % 5,
+    # with a re-init mode switch of the first (bit5) half-way
+    seeds["several-planners"] = seed(sc, flags=0xB0, steps=40, fault_index=1 + 5 * 3)
+    seeds["several-planners-fault"] = seed(sc, flags=0x90, steps=20, fault=0x32, fault_index=2 + 5 * 1)
     seeds["reinit-alias-4.5-rk4"] = seed(load_scenario("paper-4.5"), integrator=2, flags=0x20, steps=20,
                                          fault_index=0)
     for k, v in seeds.items():

@@ -228,3 +228,21 @@ def test_fuzz_planner_bounded_run():
     done = re.findall(r"Done (\d+) runs", out)
     assert len(done) == 2 and all(int(d) > 100 for d in done), out[-2000:]
     print("\nfuzz runs: " + ", ".join(done))
+
+
+def test_property_extremes_every_public_function():
+    """fuzz/properties.c under ASan + UBSan, double and float (issue 12): every public
+    function called with finite inputs across the whole range of the precision (denormals
+    to the largest value, both signs), one argument at a time and whole vectors scaled,
+    the planner also with a mode switch; after every call: a documented status, on OK every
+    output finite and in its domain (unit quaternions, rotations, limits), on an error the
+    documented state unchanged. No check may fail."""
+    ensure_apt("clang", "libclang-rt-14-dev")
+    r = run(["make", "-C", ROOT / "fuzz", "properties"], timeout=1800)
+    out = r.stdout + r.stderr
+    assert "runtime error" not in out and "ERROR:" not in out, out[-4000:]
+    lines = re.findall(r"properties \((double|float)\): (\d+) passed, (\d+) failed", out)
+    assert sorted(p for p, _, _ in lines) == ["double", "float"], out[-2000:]
+    for p, ok, bad in lines:
+        print(f"\nproperties {p}: {ok} passed, {bad} failed")
+        assert int(bad) == 0 and int(ok) > 20000
