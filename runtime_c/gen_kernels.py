@@ -67,44 +67,30 @@ def _backward(m: int) -> str:
 
 
 def _sigma(m: int) -> str:
-    """symgen_k_sigma with the unrolled solve and dots inlined (same operations)."""
-    return f"""static inline symgen_status_t symgen_k_sigma_{m}(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
-                                              symgen_real *sigma)
-{{
-    symgen_real x[{m}];
-    symgen_real y[{m}];
-    symgen_real z[{m}];
-    symgen_real x0;
-    symgen_real mu;
-    int i;
-    int k;
-    int it;
-    x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R({m}.0));
-    for (i = 0; i < {m}; ++i) {{
-        x[i] = x0;
-    }}
-    for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {{
-        symgen_real ny;
-        symgen_k_forward_{m}(L, rd, x, z);
-        symgen_k_backward_{m}(L, rd, z, y);
-        ny = SYMGEN_SQRT(symgen_k_dot_{m}(y, y));
-        if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {{
-            return SYMGEN_ERR_FACTOR;
-        }}
-        for (i = 0; i < {m}; ++i) {{
-            x[i] = y[i] / ny;
-        }}
-    }}
-    mu = SYMGEN_R(0.0);
-    for (i = 0; i < {m}; ++i) {{
-        symgen_real r = SYMGEN_R(0.0);
-        for (k = i; k < {m}; ++k) {{
-            r += L[k + {m} * i] * x[k];
-        }}
-        mu += r * r;
-    }}
-    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
-}}"""
+    """symgen_k_sigma_loops written out (same operations): W = R^-1 from L and rd, then the
+    sweeps y = W (W^T x) as independent sums (no substitution chain), x = y * (1 / |y|)."""
+    L = [f"static inline symgen_status_t symgen_k_sigma_{m}(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,",
+         f"{' ' * 46}symgen_real *sigma)", "{", "    symgen_real x_init;", "    symgen_real ny;", "    symgen_real r;",
+         "    symgen_real mu;", "    int it;"]
+    for j in range(m):
+        L.append(f"    const symgen_real w{j}_{j} = rd[{j}];")
+        for i in range(j - 1, -1, -1):
+            L.append(f"    const symgen_real w{i}_{j} = -(rd[{i}] * {_sum([f'L[{k + m * i}] * w{k}_{j}' for k in range(i + 1, j + 1)])});")
+    L += [f"    symgen_real x{i};" for i in range(m)]
+    L += [f"    x_init = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R({m}.0));"] + [f"    x{i} = x_init;" for i in range(m)]
+    L += ["    for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {"]
+    L += [f"        const symgen_real z{j} = {_sum([f'w{i}_{j} * x{i}' for i in range(j + 1)])};" for j in range(m)]
+    L += [f"        const symgen_real y{i} = {_sum([f'w{i}_{j} * z{j}' for j in range(i, m)])};" for i in range(m)]
+    L += [f"        ny = SYMGEN_SQRT({_sum([f'y{i} * y{i}' for i in range(m)])});",
+          "        if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {", "            return SYMGEN_ERR_FACTOR;", "        }",
+          "        r = SYMGEN_R(1.0) / ny;"]
+    L += [f"        x{i} = y{i} * r;" for i in range(m)]
+    L += ["    }", "    mu = SYMGEN_R(0.0);"]
+    for i in range(m):
+        L.append(f"    r = {_sum([f'L[{k + m * i}] * x{k}' for k in range(i, m)])};")
+        L.append("    mu += r * r;")
+    L += ["    return symgen_k_sigma_finish(mu, lambda_c2, sigma);", "}"]
+    return "\n".join(L)
 
 
 def _qr_pattern(m: int, n: int, damped: bool):

@@ -243,8 +243,10 @@ static inline symgen_status_t symgen_k_sigma_finish(symgen_real mu, symgen_real 
 }
 
 /* Smallest singular value estimate of docs/planner.md step 4 from the factor L (L L^T = M_c
- * = A A^T + lambda_c2 I, reciprocal pivots rd): x = [1..1]/sqrt(m);
- * SYMGEN_SIGMA_ITERATIONS times: y = M_c^-1 x (symgen_k_solve), x = y / |y|;
+ * = A A^T + lambda_c2 I, reciprocal pivots rd): W = R^-1 = L^-T (W_ii = rd_i,
+ * W_ij = -rd_i sum_(k=i+1..j) L_ki W_kj, k ascending); x = [1..1]/sqrt(m);
+ * SYMGEN_SIGMA_ITERATIONS times: y = M_c^-1 x = W (W^T x) (each entry one independent sum,
+ * ascending), x = y * (1 / |y|);
  * mu = |L^T x|^2 = x^T M_c x (row i of L^T: sum_(k>=i) L_ki x_k, k ascending; i ascending);
  * *sigma = sqrt(max(mu - lambda_c2, 0)). SYMGEN_ERR_FACTOR if |y| is not finite or
  * vanishes, or mu - lambda_c2 is not finite. */

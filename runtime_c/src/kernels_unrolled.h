@@ -62,38 +62,83 @@ static inline symgen_real symgen_k_dot_6(const symgen_real *a, const symgen_real
 static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
                                               symgen_real *sigma)
 {
-    symgen_real x[6];
-    symgen_real y[6];
-    symgen_real z[6];
-    symgen_real x0;
+    symgen_real x_init;
+    symgen_real ny;
+    symgen_real r;
     symgen_real mu;
-    int i;
-    int k;
     int it;
-    x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(6.0));
-    for (i = 0; i < 6; ++i) {
-        x[i] = x0;
-    }
+    const symgen_real w0_0 = rd[0];
+    const symgen_real w1_1 = rd[1];
+    const symgen_real w0_1 = -(rd[0] * (Z + L[1] * w1_1));
+    const symgen_real w2_2 = rd[2];
+    const symgen_real w1_2 = -(rd[1] * (Z + L[8] * w2_2));
+    const symgen_real w0_2 = -(rd[0] * (Z + L[1] * w1_2 + L[2] * w2_2));
+    const symgen_real w3_3 = rd[3];
+    const symgen_real w2_3 = -(rd[2] * (Z + L[15] * w3_3));
+    const symgen_real w1_3 = -(rd[1] * (Z + L[8] * w2_3 + L[9] * w3_3));
+    const symgen_real w0_3 = -(rd[0] * (Z + L[1] * w1_3 + L[2] * w2_3 + L[3] * w3_3));
+    const symgen_real w4_4 = rd[4];
+    const symgen_real w3_4 = -(rd[3] * (Z + L[22] * w4_4));
+    const symgen_real w2_4 = -(rd[2] * (Z + L[15] * w3_4 + L[16] * w4_4));
+    const symgen_real w1_4 = -(rd[1] * (Z + L[8] * w2_4 + L[9] * w3_4 + L[10] * w4_4));
+    const symgen_real w0_4 = -(rd[0] * (Z + L[1] * w1_4 + L[2] * w2_4 + L[3] * w3_4 + L[4] * w4_4));
+    const symgen_real w5_5 = rd[5];
+    const symgen_real w4_5 = -(rd[4] * (Z + L[29] * w5_5));
+    const symgen_real w3_5 = -(rd[3] * (Z + L[22] * w4_5 + L[23] * w5_5));
+    const symgen_real w2_5 = -(rd[2] * (Z + L[15] * w3_5 + L[16] * w4_5 + L[17] * w5_5));
+    const symgen_real w1_5 = -(rd[1] * (Z + L[8] * w2_5 + L[9] * w3_5 + L[10] * w4_5 + L[11] * w5_5));
+    const symgen_real w0_5 = -(rd[0] * (Z + L[1] * w1_5 + L[2] * w2_5 + L[3] * w3_5 + L[4] * w4_5 + L[5] * w5_5));
+    symgen_real x0;
+    symgen_real x1;
+    symgen_real x2;
+    symgen_real x3;
+    symgen_real x4;
+    symgen_real x5;
+    x_init = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(6.0));
+    x0 = x_init;
+    x1 = x_init;
+    x2 = x_init;
+    x3 = x_init;
+    x4 = x_init;
+    x5 = x_init;
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
-        symgen_real ny;
-        symgen_k_forward_6(L, rd, x, z);
-        symgen_k_backward_6(L, rd, z, y);
-        ny = SYMGEN_SQRT(symgen_k_dot_6(y, y));
+        const symgen_real z0 = (Z + w0_0 * x0);
+        const symgen_real z1 = (Z + w0_1 * x0 + w1_1 * x1);
+        const symgen_real z2 = (Z + w0_2 * x0 + w1_2 * x1 + w2_2 * x2);
+        const symgen_real z3 = (Z + w0_3 * x0 + w1_3 * x1 + w2_3 * x2 + w3_3 * x3);
+        const symgen_real z4 = (Z + w0_4 * x0 + w1_4 * x1 + w2_4 * x2 + w3_4 * x3 + w4_4 * x4);
+        const symgen_real z5 = (Z + w0_5 * x0 + w1_5 * x1 + w2_5 * x2 + w3_5 * x3 + w4_5 * x4 + w5_5 * x5);
+        const symgen_real y0 = (Z + w0_0 * z0 + w0_1 * z1 + w0_2 * z2 + w0_3 * z3 + w0_4 * z4 + w0_5 * z5);
+        const symgen_real y1 = (Z + w1_1 * z1 + w1_2 * z2 + w1_3 * z3 + w1_4 * z4 + w1_5 * z5);
+        const symgen_real y2 = (Z + w2_2 * z2 + w2_3 * z3 + w2_4 * z4 + w2_5 * z5);
+        const symgen_real y3 = (Z + w3_3 * z3 + w3_4 * z4 + w3_5 * z5);
+        const symgen_real y4 = (Z + w4_4 * z4 + w4_5 * z5);
+        const symgen_real y5 = (Z + w5_5 * z5);
+        ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5));
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
-        for (i = 0; i < 6; ++i) {
-            x[i] = y[i] / ny;
-        }
+        r = SYMGEN_R(1.0) / ny;
+        x0 = y0 * r;
+        x1 = y1 * r;
+        x2 = y2 * r;
+        x3 = y3 * r;
+        x4 = y4 * r;
+        x5 = y5 * r;
     }
     mu = SYMGEN_R(0.0);
-    for (i = 0; i < 6; ++i) {
-        symgen_real r = SYMGEN_R(0.0);
-        for (k = i; k < 6; ++k) {
-            r += L[k + 6 * i] * x[k];
-        }
-        mu += r * r;
-    }
+    r = (Z + L[0] * x0 + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5);
+    mu += r * r;
+    r = (Z + L[7] * x1 + L[8] * x2 + L[9] * x3 + L[10] * x4 + L[11] * x5);
+    mu += r * r;
+    r = (Z + L[14] * x2 + L[15] * x3 + L[16] * x4 + L[17] * x5);
+    mu += r * r;
+    r = (Z + L[21] * x3 + L[22] * x4 + L[23] * x5);
+    mu += r * r;
+    r = (Z + L[28] * x4 + L[29] * x5);
+    mu += r * r;
+    r = (Z + L[35] * x5);
+    mu += r * r;
     return symgen_k_sigma_finish(mu, lambda_c2, sigma);
 }
 

@@ -194,28 +194,57 @@ void symgen_k_av_loops(int m, int n, const symgen_real *A, const symgen_real *x,
 symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_real *rd,
                                      symgen_real lambda_c2, symgen_real *sigma)
 {
+    /* W = R^-1 = L^-T (upper triangle, column-major, leading dimension m): W_ii = rd_i,
+     * W_ij = -rd_i sum_(k=i+1..j) L_ki W_kj (k ascending) for i < j, rows from the bottom */
+    symgen_real W[SYMGEN_MAX_M * SYMGEN_MAX_M];
     symgen_real x[SYMGEN_MAX_M];
     symgen_real y[SYMGEN_MAX_M];
+    symgen_real z[SYMGEN_MAX_M];
     symgen_real x0;
     symgen_real mu;
     int i;
+    int j;
     int k;
     int it;
+    for (j = 0; j < m; ++j) {
+        W[j + m * j] = rd[j];
+        for (i = j - 1; i >= 0; --i) {
+            symgen_real s = SYMGEN_R(0.0);
+            for (k = i + 1; k <= j; ++k) {
+                s += L[k + m * i] * W[k + m * j];
+            }
+            W[i + m * j] = -(rd[i] * s);
+        }
+    }
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT((symgen_real)m);
     for (i = 0; i < m; ++i) {
         x[i] = x0;
     }
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
         symgen_real ny;
-        symgen_real z[SYMGEN_MAX_M];
-        symgen_k_forward_loops(m, L, rd, x, z);
-        symgen_k_backward_loops(m, L, rd, z, y);
+        symgen_real r;
+        /* y = M_c^-1 x = W (W^T x): two triangular products, every entry an independent sum */
+        for (j = 0; j < m; ++j) {
+            symgen_real s = SYMGEN_R(0.0);
+            for (i = 0; i <= j; ++i) {
+                s += W[i + m * j] * x[i];
+            }
+            z[j] = s;
+        }
+        for (i = 0; i < m; ++i) {
+            symgen_real s = SYMGEN_R(0.0);
+            for (j = i; j < m; ++j) {
+                s += W[i + m * j] * z[j];
+            }
+            y[i] = s;
+        }
         ny = SYMGEN_SQRT(symgen_k_dot_loops(m, y, y));
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
+        r = SYMGEN_R(1.0) / ny;
         for (i = 0; i < m; ++i) {
-            x[i] = y[i] / ny;
+            x[i] = y[i] * r;
         }
     }
     /* Rayleigh quotient mu = x^T M_c x = |L^T x|^2 (M_c = L L^T, never formed) */
