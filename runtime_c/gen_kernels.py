@@ -70,7 +70,7 @@ def _sigma(m: int) -> str:
     """symgen_k_sigma_loops written out (same operations): W = R^-1 from L and rd, then the
     sweeps y = W (W^T x) as independent sums (no substitution chain), x = y * (1 / |y|)."""
     L = [f"static inline symgen_status_t symgen_k_sigma_{m}(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,",
-         f"{' ' * 46}symgen_real *sigma)", "{", "    symgen_real x_init;", "    symgen_real ny;", "    symgen_real r;",
+         f"{' ' * 46}symgen_real *sigma)", "{", "    symgen_real x_init;", "    symgen_real r;",
          "    symgen_real mu;", "    int it;"]
     for j in range(m):
         L.append(f"    const symgen_real w{j}_{j} = rd[{j}];")
@@ -81,10 +81,11 @@ def _sigma(m: int) -> str:
     L += ["    for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {"]
     L += [f"        const symgen_real z{j} = {_sum([f'w{i}_{j} * x{i}' for i in range(j + 1)])};" for j in range(m)]
     L += [f"        const symgen_real y{i} = {_sum([f'w{i}_{j} * z{j}' for j in range(i, m)])};" for i in range(m)]
-    L += [f"        ny = SYMGEN_SQRT({_sum([f'y{i} * y{i}' for i in range(m)])});",
+    L += [f"        const symgen_real ny = SYMGEN_SQRT({_sum([f'y{i} * y{i}' for i in range(m)])});",
+          "        symgen_real rn;",
           "        if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {", "            return SYMGEN_ERR_FACTOR;", "        }",
-          "        r = SYMGEN_R(1.0) / ny;"]
-    L += [f"        x{i} = y{i} * r;" for i in range(m)]
+          "        rn = SYMGEN_R(1.0) / ny;"]
+    L += [f"        x{i} = y{i} * rn;" for i in range(m)]
     L += ["    }", "    mu = SYMGEN_R(0.0);"]
     for i in range(m):
         L.append(f"    r = {_sum([f'L[{k + m * i}] * x{k}' for k in range(i, m)])};")
@@ -250,12 +251,16 @@ def _qr_dispatch() -> str:
             ("qr_apply", "int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot",
              "w, z, qdot", "")):
         lines = [f"static inline int symgen_k_{name}_fixed({params})", "{", "#ifndef SYMGEN_KERNELS_LOOPS_ONLY"]
+        # (the arguments a build without a written-out size does not use)
+        lines += [f"    (void){a.strip()};" for a in params_names(params)]
         for m, n in QR_SIZES:
+            lines.append(f"#if (SYMGEN_MAX_N >= {n}) && (SYMGEN_MAX_M >= {m})")
             for damped in QR_DAMPED:
                 cond = "(lam > SYMGEN_R(0.0))" if damped else "!(lam > SYMGEN_R(0.0))"
                 lines += [f"    if ((m == {m}) && (n == {n}) && {cond}) {{",
                           f"        {ret}symgen_k_{name}_{m}x{n}{'d' if damped else 'u'}({args});",
                           "        return 1;", "    }"]
+            lines.append("#endif")
         lines += ["#else"] + [f"    (void){a.strip()};" for a in params_names(params)] + ["#endif", "    return 0;", "}"]
         out.append("\n".join(lines))
     return "\n\n".join(out)
@@ -275,8 +280,11 @@ def render(sizes=SIZES) -> str:
     for m in AV_SIZES:
         parts += [_av(m), ""]
     for m, n in QR_SIZES:
+        # only where the workspace can hold it (a build for fewer joints never calls it)
+        parts += [f"#if (SYMGEN_MAX_N >= {n}) && (SYMGEN_MAX_M >= {m})"]
         for damped in QR_DAMPED:
             parts += [_qr(m, n, damped), "", _qr_apply(m, n, damped), ""]
+        parts += [f"#endif", ""]
     parts += ["/* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */", ""]
     for name in DISPATCH:
         parts += [_dispatch(name, sizes), ""]

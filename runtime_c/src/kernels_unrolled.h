@@ -63,7 +63,6 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symge
                                               symgen_real *sigma)
 {
     symgen_real x_init;
-    symgen_real ny;
     symgen_real r;
     symgen_real mu;
     int it;
@@ -114,17 +113,18 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symge
         const symgen_real y3 = (Z + w3_3 * z3 + w3_4 * z4 + w3_5 * z5);
         const symgen_real y4 = (Z + w4_4 * z4 + w4_5 * z5);
         const symgen_real y5 = (Z + w5_5 * z5);
-        ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5));
+        const symgen_real ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5));
+        symgen_real rn;
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
-        r = SYMGEN_R(1.0) / ny;
-        x0 = y0 * r;
-        x1 = y1 * r;
-        x2 = y2 * r;
-        x3 = y3 * r;
-        x4 = y4 * r;
-        x5 = y5 * r;
+        rn = SYMGEN_R(1.0) / ny;
+        x0 = y0 * rn;
+        x1 = y1 * rn;
+        x2 = y2 * rn;
+        x3 = y3 * rn;
+        x4 = y4 * rn;
+        x5 = y5 * rn;
     }
     mu = SYMGEN_R(0.0);
     r = (Z + L[0] * x0 + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5);
@@ -187,6 +187,7 @@ static inline void symgen_k_av_6(int n, const symgen_real *A, const symgen_real 
     y[5] = y5;
 }
 
+#if (SYMGEN_MAX_N >= 6) && (SYMGEN_MAX_M >= 6)
 static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)
 {
     symgen_real s;
@@ -1051,6 +1052,8 @@ static inline void symgen_k_qr_apply_6x6d(symgen_dls_work_t *w, const symgen_rea
     qdot[5] = y[5];
 }
 
+#endif
+
 /* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */
 
 static inline int symgen_k_forward_fixed(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *y)
@@ -1145,6 +1148,13 @@ static inline int symgen_k_av_fixed(int m, int n, const symgen_real *A, const sy
 static inline int symgen_k_qr_fixed(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w, symgen_status_t *st)
 {
 #ifndef SYMGEN_KERNELS_LOOPS_ONLY
+    (void)m;
+    (void)n;
+    (void)A;
+    (void)lam;
+    (void)w;
+    (void)st;
+#if (SYMGEN_MAX_N >= 6) && (SYMGEN_MAX_M >= 6)
     if ((m == 6) && (n == 6) && !(lam > SYMGEN_R(0.0))) {
         *st = symgen_k_qr_6x6u(A, lam, w);
         return 1;
@@ -1153,6 +1163,7 @@ static inline int symgen_k_qr_fixed(int m, int n, const symgen_real *A, symgen_r
         *st = symgen_k_qr_6x6d(A, lam, w);
         return 1;
     }
+#endif
 #else
     (void)m;
     (void)n;
@@ -1167,6 +1178,13 @@ static inline int symgen_k_qr_fixed(int m, int n, const symgen_real *A, symgen_r
 static inline int symgen_k_qr_apply_fixed(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
 {
 #ifndef SYMGEN_KERNELS_LOOPS_ONLY
+    (void)m;
+    (void)n;
+    (void)lam;
+    (void)w;
+    (void)z;
+    (void)qdot;
+#if (SYMGEN_MAX_N >= 6) && (SYMGEN_MAX_M >= 6)
     if ((m == 6) && (n == 6) && !(lam > SYMGEN_R(0.0))) {
         symgen_k_qr_apply_6x6u(w, z, qdot);
         return 1;
@@ -1175,6 +1193,7 @@ static inline int symgen_k_qr_apply_fixed(int m, int n, symgen_real lam, symgen_
         symgen_k_qr_apply_6x6d(w, z, qdot);
         return 1;
     }
+#endif
 #else
     (void)m;
     (void)n;
