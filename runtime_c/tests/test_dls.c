@@ -150,6 +150,38 @@ void test_dls(void)
     o.lambda_max = nan_value();
     CHECK_ST(symgen_dls_options_check(&o), SYMGEN_ERR_NONFINITE);
 
+    /* rows of very different scale (the G_v modes: base rows H ~ 1e3 times the end-effector
+     * rows): A = D A0, cond(A0) = 30, D = diag(1e3, 1e3, 1e3, 1, 1, 1), so cond(A) ~ 3e4
+     * and cond(A A^T) ~ 1e9. Adaptive damping stays off (sigma(A) = 0.2 > eps), and the
+     * exact solve is as accurate as for A0: the QR solve is invariant to row scaling (the
+     * Cholesky solve before gave a float error of order 1 here, or FACTOR) */
+    {
+        const symgen_real d[6] = { SYMGEN_R(1e3), SYMGEN_R(1e3), SYMGEN_R(1e3), SYMGEN_R(1.0),
+                                   SYMGEN_R(1.0), SYMGEN_R(1.0) };
+        symgen_real bs[6];
+        symgen_real q0[6];
+        symgen_real scale = SYMGEN_R(0.0);
+        int j;
+        make_svd_matrix(6, s_ok, A);
+        o = dls_opt(SYMGEN_DAMPING_NONE, SYMGEN_R(0.0), SYMGEN_R(1e-3), SYMGEN_R(0.0));
+        CHECK_ST(dls6(6, A, b, &o, q0, &rep), SYMGEN_OK); /* A0 q0 = b */
+        for (j = 0; j < 6; ++j) {
+            for (i = 0; i < 6; ++i) {
+                A[i + 6 * j] *= d[i];
+            }
+            scale = (SYMGEN_FABS(q0[j]) > scale) ? SYMGEN_FABS(q0[j]) : scale;
+        }
+        for (i = 0; i < 6; ++i) {
+            bs[i] = d[i] * b[i];
+        }
+        o = dls_opt(SYMGEN_DAMPING_ADAPTIVE, SYMGEN_R(0.0), SYMGEN_R(1e-3), SYMGEN_R(0.05));
+        CHECK_ST(dls6(6, A, bs, &o, q, &rep), SYMGEN_OK);
+        CHECK(rep.lambda == SYMGEN_R(0.0) && rep.singular_region == 0 && rep.sigma > SYMGEN_R(0.1));
+        for (j = 0; j < 6; ++j) {
+            CHECK(SYMGEN_FABS(q[j] - q0[j]) <= TOL(1e-12, 1e-4) * scale);
+        }
+    }
+
     /* A A^T overflows (finite A): SYMGEN_ERR_NONFINITE, nothing written */
     make_svd_matrix(n, s_ok, A);
     A[3] = SYMGEN_R(0.5) * SYMGEN_REAL_MAX;
