@@ -200,6 +200,67 @@ static void test_qr(void)
     CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_NONFINITE);
 }
 
+/* A general task dimension (several arms: m up to SYMGEN_MAX_M, loops): the largest m the
+ * build holds up to 15 and n = min(SYMGEN_MAX_N, m + 2), damped and (n >= m) undamped,
+ * against the damped normal equations q = A^T y, y = (b - A q) / lambda^2, and L L^T =
+ * A A^T + lambda^2 I; with n < m and lambda = 0 the factor must fail. */
+static void test_qr_general_m(void)
+{
+    static symgen_dls_work_t w;
+    static symgen_real A[SYMGEN_MAX_M * SYMGEN_MAX_N];
+    symgen_real b[SYMGEN_MAX_M];
+    symgen_real y[SYMGEN_MAX_M];
+    symgen_real q[SYMGEN_MAX_N];
+    symgen_real r[SYMGEN_MAX_N];
+    const int m = (SYMGEN_MAX_M < 15) ? SYMGEN_MAX_M : 15;
+    const int n = (SYMGEN_MAX_N < m + 2) ? SYMGEN_MAX_N : m + 2;
+    const symgen_real lam = SYMGEN_R(0.5);
+    uint32_t seed = 12345u;
+    int i;
+    int j;
+    int k;
+    for (j = 0; j < n; ++j) {
+        for (i = 0; i < m; ++i) {
+            /* pseudo-random entries in [-1, 1) (a 32-bit LCG), every third row 20 times larger */
+            seed = seed * 1664525u + 1013904223u;
+            A[i + m * j] = ((symgen_real)(seed >> 8) / SYMGEN_R(8388608.0) - SYMGEN_R(1.0))
+                           * ((i % 3 == 0) ? SYMGEN_R(20.0) : SYMGEN_R(1.0));
+        }
+    }
+    for (i = 0; i < m; ++i) {
+        b[i] = SYMGEN_R(0.2) * (symgen_real)(i % 5) - SYMGEN_R(0.3);
+    }
+    CHECK_ST(qr_solve(m, n, A, lam, b, &w, q), SYMGEN_OK);
+    symgen_k_av_loops(m, n, A, q, y);
+    for (i = 0; i < m; ++i) {
+        y[i] = (b[i] - y[i]) / (lam * lam);
+    }
+    for (j = 0; j < n; ++j) {
+        r[j] = symgen_k_dot_loops(m, &A[m * j], y);
+    }
+    CHECK(near_n(n, r, q, TOL(1e-10, 2e-3)));
+    for (j = 0; j < m; ++j) {
+        for (i = j; i < m; ++i) {
+            symgen_real llt = SYMGEN_R(0.0);
+            symgen_real aat = (i == j) ? lam * lam : SYMGEN_R(0.0);
+            for (k = 0; k <= j; ++k) {
+                llt += w.L[i + m * k] * w.L[j + m * k];
+            }
+            for (k = 0; k < n; ++k) {
+                aat += A[i + m * k] * A[j + m * k];
+            }
+            CHECK(near(llt, aat, TOL(1e-11, 1e-3) * (SYMGEN_R(1.0) + SYMGEN_FABS(aat))));
+        }
+    }
+    if (n >= m) { /* undamped: A q = b exactly */
+        CHECK_ST(qr_solve(m, n, A, SYMGEN_R(0.0), b, &w, q), SYMGEN_OK);
+        symgen_k_av_loops(m, n, A, q, y);
+        CHECK(near_n(m, y, b, TOL(1e-10, 1e-3)));
+    } else {
+        CHECK_ST(symgen_k_qr(m, n, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+    }
+}
+
 /* What the QR solve is for: rows of very different scale (the base rows H against the
  * end-effector rows of G_v). A = D A0 with cond(A0) = 30 and D = diag(1e3, 1e3, 1e3, 1, 1,
  * 1e-2): cond(A) ~ 3e6, cond(A A^T) ~ 1e13 (a Cholesky of it has no correct float digit),
@@ -419,6 +480,7 @@ void test_linalg(void)
     test_mat3();
     test_qr();
     test_qr_row_scaling();
+    test_qr_general_m();
     test_task_products();
     test_sigma();
     test_kernels_unrolled_vs_loops();
