@@ -1,10 +1,10 @@
 """Generate runtime_c/src/kernels_unrolled.h: the DLS kernels of src/symgen_linalg.c
 unrolled for fixed task dimensions (default m = 6, the paper modes).
 
-The loop kernels (symgen_k_aat, _chol, _forward, _backward, _dot) are the definition; these
+The loop kernels (symgen_k_forward, _backward, _dot, _sigma, _av) are the definition; these
 are the same floating-point operations in the same order (every sum from 0, terms in
-ascending index order, divisions by L_jj in the factor, multiplications by the reciprocal
-pivots in the solves), written out so that the compiler keeps everything in registers.
+ascending index order, multiplications by the reciprocal pivots in the solves), written out
+so that the compiler keeps everything in registers.
 They exist because a measurement showed that this pays (runtime_c/README.md "Kernels"):
 the loop kernels cost about 5,000 more x86 instructions per paper step.
 
@@ -22,6 +22,14 @@ from pathlib import Path
 OUT = Path(__file__).resolve().parent / "src" / "kernels_unrolled.h"
 SIZES = (6,)          # the DLS kernels (m x m factor, solves, sigma)
 AV_SIZES = (3, 6)     # y = A x for an r x n matrix: the task rows (m = 6) and w_0 = J_lm_w qdot (3)
+QR_SIZES = ((6, 6),)  # (m, n) of the QR factor of [A^T; lambda I] and its apply: the paper robot
+                      # (n = 6) in the paper modes; the loops serve every other size
+QR_DAMPED = (False, True)  # both variants written out: lambda = 0 (adaptive damping outside the
+                      # singular region, damping none) and lambda > 0 (constant damping, the
+                      # damped refactorisation). Measured on the M4 (target/BENCHMARKS-target.md):
+                      # the damped variant alone (it serves lambda = 0 too, bit for bit) is 3.4 KB
+                      # less text and 204 more instructions per step; the undamped alone 4.4 KB
+                      # less text and 537 more (the constant-damping steps then run loops)
 
 
 # cppcheck 2.10's whole-program pass (ctuArrayIndex) takes a caller's buffer size from the
@@ -33,43 +41,6 @@ CTU_SUPPRESS = "    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] *
 def _sum(terms: list[str]) -> str:
     """0 + t_0 + t_1 + ... (left to right), as the loop `s = 0; s += t_k` computes it."""
     return "(Z" + "".join(f" + {t}" for t in terms) + ")"
-
-
-def _aat(m: int) -> str:
-    pairs = [(i, j) for j in range(m) for i in range(j, m)]
-    lines = [f"static inline void symgen_k_aat_{m}(int n, const symgen_real *A, symgen_real *M)", "{"]
-    lines += [f"    symgen_real m{i}_{j} = Z;" for i, j in pairs]
-    lines += ["    int k;", "    for (k = 0; k < n; ++k) {", f"        const symgen_real *a = &A[{m} * k];"]
-    lines += [f"        const symgen_real a{i} = a[{i}];" for i in range(m)]
-    lines += [f"        m{i}_{j} += a{i} * a{j};" for i, j in pairs]
-    lines += ["    }"]
-    for j in range(m):
-        for i in range(m):
-            lo, hi = (i, j) if i >= j else (j, i)
-            lines.append(f"    M[{i + m * j}] = m{lo}_{hi};")
-    lines.append("}")
-    return "\n".join(lines)
-
-
-def _chol(m: int) -> str:
-    lines = [f"static inline symgen_status_t symgen_k_chol_{m}(const symgen_real *Mc, symgen_real *L, symgen_real *rd)",
-             "{", "    symgen_real scale;", "    symgen_real thr;", "    symgen_real d;"]
-    lines += [f"    symgen_real l{i}_{j};" for j in range(m) for i in range(j, m)]
-    lines.append(f"    const symgen_real trace = {_sum([f'Mc[{j + m * j}]' for j in range(m)])};")
-    lines += [f"    scale = trace / SYMGEN_R({m}.0);",
-              "    if (!(scale > SYMGEN_REAL_TINY)) {", "        scale = SYMGEN_REAL_TINY;", "    }",
-              "    thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * scale;"]
-    for j in range(m):
-        s = _sum([f"l{j}_{k} * l{j}_{k}" for k in range(j)])
-        lines += [f"    d = Mc[{j + m * j}] - {s};", "    if (!symgen_k_pivot_ok(d, thr)) {",
-                  "        return SYMGEN_ERR_FACTOR;", "    }", f"    l{j}_{j} = SYMGEN_SQRT(d);"]
-        for i in range(j + 1, m):
-            r = _sum([f"l{i}_{k} * l{j}_{k}" for k in range(j)])
-            lines.append(f"    l{i}_{j} = (Mc[{i + m * j}] - {r}) / l{j}_{j};")
-    lines += [f"    L[{i + m * j}] = l{i}_{j};" for j in range(m) for i in range(j, m)]
-    lines += [f"    rd[{j}] = SYMGEN_R(1.0) / l{j}_{j};" for j in range(m)]
-    lines += ["    return SYMGEN_OK;", "}"]
-    return "\n".join(lines)
 
 
 def _substitute(m: int, name: str, rhs: str, var: str, rows, cols, l_index) -> str:
@@ -96,39 +67,128 @@ def _backward(m: int) -> str:
 
 
 def _sigma(m: int) -> str:
-    """symgen_k_sigma with the unrolled solve and dots inlined (same operations)."""
-    return f"""static inline symgen_status_t symgen_k_sigma_{m}(const symgen_real *Mc, const symgen_real *L, const symgen_real *rd,
-                                              symgen_real lambda_c2, symgen_real *sigma)
-{{
-    symgen_real x[{m}];
-    symgen_real y[{m}];
-    symgen_real z[{m}];
-    symgen_real x0;
-    symgen_real mu;
-    int i;
-    int it;
-    x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R({m}.0));
-    for (i = 0; i < {m}; ++i) {{
-        x[i] = x0;
-    }}
-    for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {{
-        symgen_real ny;
-        symgen_k_forward_{m}(L, rd, x, z);
-        symgen_k_backward_{m}(L, rd, z, y);
-        ny = SYMGEN_SQRT(symgen_k_dot_{m}(y, y));
-        if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {{
-            return SYMGEN_ERR_FACTOR;
-        }}
-        for (i = 0; i < {m}; ++i) {{
-            x[i] = y[i] / ny;
-        }}
-    }}
-    mu = SYMGEN_R(0.0);
-    for (i = 0; i < {m}; ++i) {{
-        mu += x[i] * symgen_k_dot_{m}(&Mc[{m} * i], x);
-    }}
-    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
-}}"""
+    """symgen_k_sigma_loops written out (same operations): W = R^-1 from L and rd, then the
+    sweeps y = W (W^T x) as independent sums (no substitution chain), x = y * (1 / |y|)."""
+    L = [f"static inline symgen_status_t symgen_k_sigma_{m}(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,",
+         f"{' ' * 46}symgen_real *sigma)", "{", "    symgen_real x_init;", "    symgen_real r;",
+         "    symgen_real mu;", "    int it;"]
+    for j in range(m):
+        L.append(f"    const symgen_real w{j}_{j} = rd[{j}];")
+        for i in range(j - 1, -1, -1):
+            L.append(f"    const symgen_real w{i}_{j} = -(rd[{i}] * {_sum([f'L[{k + m * i}] * w{k}_{j}' for k in range(i + 1, j + 1)])});")
+    L += [f"    symgen_real x{i};" for i in range(m)]
+    L += [f"    x_init = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R({m}.0));"] + [f"    x{i} = x_init;" for i in range(m)]
+    L += ["    for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {"]
+    L += [f"        const symgen_real z{j} = {_sum([f'w{i}_{j} * x{i}' for i in range(j + 1)])};" for j in range(m)]
+    L += [f"        const symgen_real y{i} = {_sum([f'w{i}_{j} * z{j}' for j in range(i, m)])};" for i in range(m)]
+    L += [f"        const symgen_real ny = SYMGEN_SQRT({_sum([f'y{i} * y{i}' for i in range(m)])});",
+          "        symgen_real rn;",
+          "        if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {", "            return SYMGEN_ERR_FACTOR;", "        }",
+          "        rn = SYMGEN_R(1.0) / ny;"]
+    L += [f"        x{i} = y{i} * rn;" for i in range(m)]
+    L += ["    }", "    mu = SYMGEN_R(0.0);"]
+    for i in range(m):
+        L.append(f"    r = {_sum([f'L[{k + m * i}] * x{k}' for k in range(i, m)])};")
+        L.append("    mu += r * r;")
+    L += ["    return symgen_k_sigma_finish(mu, lambda_c2, sigma);", "}"]
+    return "\n".join(L)
+
+
+def _qr_pattern(m: int, n: int, damped: bool):
+    """The reflectors' rows: per k the support rows (k..hi_k) and which of them can be
+    nonzero in each column as the factorisation proceeds (structural zeros of the damping
+    block are skipped: adding a product with an exact zero does not change a sum that starts
+    from +0 in round-to-nearest, so the result is bit for bit that of the loops)."""
+    nz = [set(range(n)) | ({n + j} if damped else set()) for j in range(m)]
+    steps = []
+    for k in range(m):
+        hi = n + k if damped else n - 1
+        S = [i for i in range(k, hi + 1)]
+        vrows = [i for i in S if i in nz[k]]
+        cols = []
+        for j in range(k + 1, m):
+            dot = [i for i in vrows if i in nz[j]]
+            new = [i for i in vrows if i not in nz[j]]
+            cols.append((j, dot, new))
+            nz[j] |= set(vrows)
+        steps.append((k, S, vrows, cols))
+    return steps
+
+
+def _qr(m: int, n: int, damped: bool) -> str:
+    """symgen_k_qr_loops for fixed m, n (damped: lam > 0) written out (same operations)."""
+    sfx = "d" if damped else "u"
+    ld = n + m
+    head = f"static inline symgen_status_t symgen_k_qr_{m}x{n}{sfx}("
+    L = [f"{head}const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)", "{",
+         "    symgen_real s;", "    symgen_real t;", "    symgen_real x0;", "    symgen_real alpha;",
+         "    symgen_real tau;", f"    symgen_real thr[{m}];"]
+    L += [f"    symgen_real b{i}_{j} = A[{j + m * i}];" for j in range(m) for i in range(n)]
+    if damped:
+        L += [f"    symgen_real b{n + j}_{j} = lam;" for j in range(m)]
+    else:
+        L.append("    (void)lam;")
+    for j in range(m):
+        start = "lam * lam" if damped else "SYMGEN_R(0.0) * SYMGEN_R(0.0)"
+        terms = "".join(f" + b{i}_{j} * b{i}_{j}" for i in range(n))
+        L += ["    {", f"        symgen_real nb = ({start}{terms});",
+              "        if (!SYMGEN_IS_FINITE(nb)) {", "            return SYMGEN_ERR_NONFINITE;", "        }",
+              "        if (!(nb > SYMGEN_REAL_TINY)) {", "            nb = SYMGEN_REAL_TINY;", "        }",
+              f"        thr[{j}] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;", "    }"]
+    declared = {(i, j) for j in range(m) for i in range(n)} | ({(n + j, j) for j in range(m)} if damped else set())
+    for k, S, vrows, cols in _qr_pattern(m, n, damped):
+        v = [f"b{i}_{k} * b{i}_{k}" for i in vrows if i > k]
+        L += [f"    x0 = b{k}_{k};", f"    s = {_sum(v + ['x0 * x0'])};",
+              f"    if (!symgen_k_pivot_ok(s, thr[{k}])) {{", "        return SYMGEN_ERR_FACTOR;", "    }",
+              "    alpha = SYMGEN_SQRT(s);", "    if (x0 >= SYMGEN_R(0.0)) {", "        alpha = -alpha;", "    }",
+              f"    b{k}_{k} = x0 - alpha;", f"    tau = SYMGEN_R(-1.0) / (alpha * b{k}_{k});",
+              f"    w->tau[{k}] = tau;", f"    w->L[{k + m * k}] = alpha;", f"    w->rd[{k}] = SYMGEN_R(1.0) / alpha;"]
+        for j, dot, new in cols:
+            L.append(f"    t = {_sum([f'b{i}_{k} * b{i}_{j}' for i in dot])};")
+            L.append("    t = t * tau;")
+            for i in vrows:
+                if i in dot:
+                    L.append(f"    b{i}_{j} = b{i}_{j} - t * b{i}_{k};")
+                else:
+                    decl = "" if (i, j) in declared else "symgen_real "
+                    declared.add((i, j))
+                    L.append(f"    {decl}b{i}_{j} = Z - t * b{i}_{k};")
+            L.append(f"    w->L[{j + m * k}] = b{k}_{j};")
+        L += [CTU_SUPPRESS.replace("    ", "    ", 1) if False else "",]
+        L.pop()
+        for i in S:
+            L.append(f"    w->V[{i + ld * k}] = {f'b{i}_{k}' if i in vrows else 'Z'};")
+    L += ["    return SYMGEN_OK;", "}"]
+    return "\n".join(L)
+
+
+def _qr_apply(m: int, n: int, damped: bool) -> str:
+    """symgen_k_qr_apply_loops for fixed m, n written out (same operations)."""
+    sfx = "d" if damped else "u"
+    ld = n + m
+    steps = _qr_pattern(m, n, damped)
+    head = f"static inline void symgen_k_qr_apply_{m}x{n}{sfx}("
+    L = [f"{head}symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)", "{",
+         "    symgen_real t;", f"    symgen_real *y = w->y;"]
+    L += [f"    symgen_real y{i} = z[{i}];" for i in range(m)]
+    ynz = set(range(m))
+    declared = set(range(m))
+    for k, S, vrows, _cols in reversed(steps):
+        dot = [i for i in vrows if i in ynz]
+        L.append(f"    t = {_sum([f'w->V[{i + ld * k}] * y{i}' for i in dot])};")
+        L.append(f"    t = t * w->tau[{k}];")
+        for i in vrows:
+            if i in ynz:
+                L.append(f"    y{i} = y{i} - t * w->V[{i + ld * k}];")
+            else:
+                L.append(f"    {'' if i in declared else 'symgen_real '}y{i} = Z - t * w->V[{i + ld * k}];")
+                declared.add(i)
+                ynz.add(i)
+    for i in range(ld):
+        L.append(f"    y[{i}] = {f'y{i}' if i in ynz else 'Z'};")
+    L += [f"    qdot[{i}] = y[{i}];" for i in range(n)]
+    L.append("}")
+    return "\n".join(L)
 
 
 def _av(m: int) -> str:
@@ -150,17 +210,14 @@ def _dot(m: int) -> str:
 
 DISPATCH = {
     # name: (return type, parameters without m, arguments, body on a hit)
-    "aat": ("int", "int n, const symgen_real *A, symgen_real *M", "n, A, M", "symgen_k_aat_{m}({args});\n        return 1;"),
-    "chol": ("int", "const symgen_real *Mc, symgen_real *L, symgen_real *rd, symgen_status_t *st", "Mc, L, rd",
-             "*st = symgen_k_chol_{m}({args});\n        return 1;"),
     "forward": ("int", "const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *y",
                 "L, rd, b, y", "symgen_k_forward_{m}({args});\n        return 1;"),
     "backward": ("int", "const symgen_real *L, const symgen_real *rd, const symgen_real *y, symgen_real *x",
                  "L, rd, y, x", "symgen_k_backward_{m}({args});\n        return 1;"),
     "dot": ("int", "const symgen_real *a, const symgen_real *x, symgen_real *out", "a, x",
             "*out = symgen_k_dot_{m}({args});\n        return 1;"),
-    "sigma": ("int", "const symgen_real *Mc, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, "
-              "symgen_real *sigma, symgen_status_t *st", "Mc, L, rd, lambda_c2, sigma",
+    "sigma": ("int", "const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, "
+              "symgen_real *sigma, symgen_status_t *st", "L, rd, lambda_c2, sigma",
               "*st = symgen_k_sigma_{m}({args});\n        return 1;"),
     "av": ("int", "int n, const symgen_real *A, const symgen_real *x, symgen_real *y", "n, A, x, y",
            "symgen_k_av_{m}({args});\n        return 1;"),
@@ -185,6 +242,30 @@ def _dispatch(name: str, sizes) -> str:
     return "\n".join(lines)
 
 
+def _qr_dispatch() -> str:
+    """symgen_k_qr_fixed / symgen_k_qr_apply_fixed: 1 when an unrolled kernel ran for (m, n)."""
+    out = []
+    for name, params, args, ret in (
+            ("qr", "int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w, symgen_status_t *st",
+             "A, lam, w", "*st = "),
+            ("qr_apply", "int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot",
+             "w, z, qdot", "")):
+        lines = [f"static inline int symgen_k_{name}_fixed({params})", "{", "#ifndef SYMGEN_KERNELS_LOOPS_ONLY"]
+        # (the arguments a build without a written-out size does not use)
+        lines += [f"    (void){a.strip()};" for a in params_names(params)]
+        for m, n in QR_SIZES:
+            lines.append(f"#if (SYMGEN_MAX_N >= {n}) && (SYMGEN_MAX_M >= {m})")
+            for damped in QR_DAMPED:
+                cond = "(lam > SYMGEN_R(0.0))" if damped else "!(lam > SYMGEN_R(0.0))"
+                lines += [f"    if ((m == {m}) && (n == {n}) && {cond}) {{",
+                          f"        {ret}symgen_k_{name}_{m}x{n}{'d' if damped else 'u'}({args});",
+                          "        return 1;", "    }"]
+            lines.append("#endif")
+        lines += ["#else"] + [f"    (void){a.strip()};" for a in params_names(params)] + ["#endif", "    return 0;", "}"]
+        out.append("\n".join(lines))
+    return "\n\n".join(out)
+
+
 def render(sizes=SIZES) -> str:
     parts = ["/* Generated by runtime_c/gen_kernels.py; do not edit (regenerate instead).",
              " * The DLS kernels of symgen_linalg.c unrolled for m = " + ", ".join(map(str, sizes))
@@ -194,13 +275,20 @@ def render(sizes=SIZES) -> str:
              '#include "internal.h"', "",
              "#define Z SYMGEN_R(0.0)", ""]
     for m in sizes:
-        for fn in (_aat, _chol, _forward, _backward, _dot, _sigma):
+        for fn in (_forward, _backward, _dot, _sigma):
             parts += [fn(m), ""]
     for m in AV_SIZES:
         parts += [_av(m), ""]
+    for m, n in QR_SIZES:
+        # only where the workspace can hold it (a build for fewer joints never calls it)
+        parts += [f"#if (SYMGEN_MAX_N >= {n}) && (SYMGEN_MAX_M >= {m})"]
+        for damped in QR_DAMPED:
+            parts += [_qr(m, n, damped), "", _qr_apply(m, n, damped), ""]
+        parts += [f"#endif", ""]
     parts += ["/* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */", ""]
     for name in DISPATCH:
         parts += [_dispatch(name, sizes), ""]
+    parts += [_qr_dispatch(), ""]
     parts += ["#undef Z", "", "#endif /* SYMGEN_KERNELS_UNROLLED_H */", ""]
     return "\n".join(parts)
 

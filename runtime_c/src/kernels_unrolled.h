@@ -8,205 +8,6 @@
 
 #define Z SYMGEN_R(0.0)
 
-static inline void symgen_k_aat_6(int n, const symgen_real *A, symgen_real *M)
-{
-    symgen_real m0_0 = Z;
-    symgen_real m1_0 = Z;
-    symgen_real m2_0 = Z;
-    symgen_real m3_0 = Z;
-    symgen_real m4_0 = Z;
-    symgen_real m5_0 = Z;
-    symgen_real m1_1 = Z;
-    symgen_real m2_1 = Z;
-    symgen_real m3_1 = Z;
-    symgen_real m4_1 = Z;
-    symgen_real m5_1 = Z;
-    symgen_real m2_2 = Z;
-    symgen_real m3_2 = Z;
-    symgen_real m4_2 = Z;
-    symgen_real m5_2 = Z;
-    symgen_real m3_3 = Z;
-    symgen_real m4_3 = Z;
-    symgen_real m5_3 = Z;
-    symgen_real m4_4 = Z;
-    symgen_real m5_4 = Z;
-    symgen_real m5_5 = Z;
-    int k;
-    for (k = 0; k < n; ++k) {
-        const symgen_real *a = &A[6 * k];
-        const symgen_real a0 = a[0];
-        const symgen_real a1 = a[1];
-        const symgen_real a2 = a[2];
-        const symgen_real a3 = a[3];
-        const symgen_real a4 = a[4];
-        const symgen_real a5 = a[5];
-        m0_0 += a0 * a0;
-        m1_0 += a1 * a0;
-        m2_0 += a2 * a0;
-        m3_0 += a3 * a0;
-        m4_0 += a4 * a0;
-        m5_0 += a5 * a0;
-        m1_1 += a1 * a1;
-        m2_1 += a2 * a1;
-        m3_1 += a3 * a1;
-        m4_1 += a4 * a1;
-        m5_1 += a5 * a1;
-        m2_2 += a2 * a2;
-        m3_2 += a3 * a2;
-        m4_2 += a4 * a2;
-        m5_2 += a5 * a2;
-        m3_3 += a3 * a3;
-        m4_3 += a4 * a3;
-        m5_3 += a5 * a3;
-        m4_4 += a4 * a4;
-        m5_4 += a5 * a4;
-        m5_5 += a5 * a5;
-    }
-    M[0] = m0_0;
-    M[1] = m1_0;
-    M[2] = m2_0;
-    M[3] = m3_0;
-    M[4] = m4_0;
-    M[5] = m5_0;
-    M[6] = m1_0;
-    M[7] = m1_1;
-    M[8] = m2_1;
-    M[9] = m3_1;
-    M[10] = m4_1;
-    M[11] = m5_1;
-    M[12] = m2_0;
-    M[13] = m2_1;
-    M[14] = m2_2;
-    M[15] = m3_2;
-    M[16] = m4_2;
-    M[17] = m5_2;
-    M[18] = m3_0;
-    M[19] = m3_1;
-    M[20] = m3_2;
-    M[21] = m3_3;
-    M[22] = m4_3;
-    M[23] = m5_3;
-    M[24] = m4_0;
-    M[25] = m4_1;
-    M[26] = m4_2;
-    M[27] = m4_3;
-    M[28] = m4_4;
-    M[29] = m5_4;
-    M[30] = m5_0;
-    M[31] = m5_1;
-    M[32] = m5_2;
-    M[33] = m5_3;
-    M[34] = m5_4;
-    M[35] = m5_5;
-}
-
-static inline symgen_status_t symgen_k_chol_6(const symgen_real *Mc, symgen_real *L, symgen_real *rd)
-{
-    symgen_real scale;
-    symgen_real thr;
-    symgen_real d;
-    symgen_real l0_0;
-    symgen_real l1_0;
-    symgen_real l2_0;
-    symgen_real l3_0;
-    symgen_real l4_0;
-    symgen_real l5_0;
-    symgen_real l1_1;
-    symgen_real l2_1;
-    symgen_real l3_1;
-    symgen_real l4_1;
-    symgen_real l5_1;
-    symgen_real l2_2;
-    symgen_real l3_2;
-    symgen_real l4_2;
-    symgen_real l5_2;
-    symgen_real l3_3;
-    symgen_real l4_3;
-    symgen_real l5_3;
-    symgen_real l4_4;
-    symgen_real l5_4;
-    symgen_real l5_5;
-    const symgen_real trace = (Z + Mc[0] + Mc[7] + Mc[14] + Mc[21] + Mc[28] + Mc[35]);
-    scale = trace / SYMGEN_R(6.0);
-    if (!(scale > SYMGEN_REAL_TINY)) {
-        scale = SYMGEN_REAL_TINY;
-    }
-    thr = SYMGEN_R(SYMGEN_CHOL_PIVOT_REL) * scale;
-    d = Mc[0] - (Z);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l0_0 = SYMGEN_SQRT(d);
-    l1_0 = (Mc[1] - (Z)) / l0_0;
-    l2_0 = (Mc[2] - (Z)) / l0_0;
-    l3_0 = (Mc[3] - (Z)) / l0_0;
-    l4_0 = (Mc[4] - (Z)) / l0_0;
-    l5_0 = (Mc[5] - (Z)) / l0_0;
-    d = Mc[7] - (Z + l1_0 * l1_0);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l1_1 = SYMGEN_SQRT(d);
-    l2_1 = (Mc[8] - (Z + l2_0 * l1_0)) / l1_1;
-    l3_1 = (Mc[9] - (Z + l3_0 * l1_0)) / l1_1;
-    l4_1 = (Mc[10] - (Z + l4_0 * l1_0)) / l1_1;
-    l5_1 = (Mc[11] - (Z + l5_0 * l1_0)) / l1_1;
-    d = Mc[14] - (Z + l2_0 * l2_0 + l2_1 * l2_1);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l2_2 = SYMGEN_SQRT(d);
-    l3_2 = (Mc[15] - (Z + l3_0 * l2_0 + l3_1 * l2_1)) / l2_2;
-    l4_2 = (Mc[16] - (Z + l4_0 * l2_0 + l4_1 * l2_1)) / l2_2;
-    l5_2 = (Mc[17] - (Z + l5_0 * l2_0 + l5_1 * l2_1)) / l2_2;
-    d = Mc[21] - (Z + l3_0 * l3_0 + l3_1 * l3_1 + l3_2 * l3_2);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l3_3 = SYMGEN_SQRT(d);
-    l4_3 = (Mc[22] - (Z + l4_0 * l3_0 + l4_1 * l3_1 + l4_2 * l3_2)) / l3_3;
-    l5_3 = (Mc[23] - (Z + l5_0 * l3_0 + l5_1 * l3_1 + l5_2 * l3_2)) / l3_3;
-    d = Mc[28] - (Z + l4_0 * l4_0 + l4_1 * l4_1 + l4_2 * l4_2 + l4_3 * l4_3);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l4_4 = SYMGEN_SQRT(d);
-    l5_4 = (Mc[29] - (Z + l5_0 * l4_0 + l5_1 * l4_1 + l5_2 * l4_2 + l5_3 * l4_3)) / l4_4;
-    d = Mc[35] - (Z + l5_0 * l5_0 + l5_1 * l5_1 + l5_2 * l5_2 + l5_3 * l5_3 + l5_4 * l5_4);
-    if (!symgen_k_pivot_ok(d, thr)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    l5_5 = SYMGEN_SQRT(d);
-    L[0] = l0_0;
-    L[1] = l1_0;
-    L[2] = l2_0;
-    L[3] = l3_0;
-    L[4] = l4_0;
-    L[5] = l5_0;
-    L[7] = l1_1;
-    L[8] = l2_1;
-    L[9] = l3_1;
-    L[10] = l4_1;
-    L[11] = l5_1;
-    L[14] = l2_2;
-    L[15] = l3_2;
-    L[16] = l4_2;
-    L[17] = l5_2;
-    L[21] = l3_3;
-    L[22] = l4_3;
-    L[23] = l5_3;
-    L[28] = l4_4;
-    L[29] = l5_4;
-    L[35] = l5_5;
-    rd[0] = SYMGEN_R(1.0) / l0_0;
-    rd[1] = SYMGEN_R(1.0) / l1_1;
-    rd[2] = SYMGEN_R(1.0) / l2_2;
-    rd[3] = SYMGEN_R(1.0) / l3_3;
-    rd[4] = SYMGEN_R(1.0) / l4_4;
-    rd[5] = SYMGEN_R(1.0) / l5_5;
-    return SYMGEN_OK;
-}
-
 static inline void symgen_k_forward_6(const symgen_real *L, const symgen_real *rd, const symgen_real *b,
                                       symgen_real *y)
 {
@@ -258,36 +59,86 @@ static inline symgen_real symgen_k_dot_6(const symgen_real *a, const symgen_real
     return (Z + a[0] * x[0] + a[1] * x[1] + a[2] * x[2] + a[3] * x[3] + a[4] * x[4] + a[5] * x[5]);
 }
 
-static inline symgen_status_t symgen_k_sigma_6(const symgen_real *Mc, const symgen_real *L, const symgen_real *rd,
-                                              symgen_real lambda_c2, symgen_real *sigma)
+static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
+                                              symgen_real *sigma)
 {
-    symgen_real x[6];
-    symgen_real y[6];
-    symgen_real z[6];
-    symgen_real x0;
+    symgen_real x_init;
+    symgen_real r;
     symgen_real mu;
-    int i;
     int it;
-    x0 = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(6.0));
-    for (i = 0; i < 6; ++i) {
-        x[i] = x0;
-    }
+    const symgen_real w0_0 = rd[0];
+    const symgen_real w1_1 = rd[1];
+    const symgen_real w0_1 = -(rd[0] * (Z + L[1] * w1_1));
+    const symgen_real w2_2 = rd[2];
+    const symgen_real w1_2 = -(rd[1] * (Z + L[8] * w2_2));
+    const symgen_real w0_2 = -(rd[0] * (Z + L[1] * w1_2 + L[2] * w2_2));
+    const symgen_real w3_3 = rd[3];
+    const symgen_real w2_3 = -(rd[2] * (Z + L[15] * w3_3));
+    const symgen_real w1_3 = -(rd[1] * (Z + L[8] * w2_3 + L[9] * w3_3));
+    const symgen_real w0_3 = -(rd[0] * (Z + L[1] * w1_3 + L[2] * w2_3 + L[3] * w3_3));
+    const symgen_real w4_4 = rd[4];
+    const symgen_real w3_4 = -(rd[3] * (Z + L[22] * w4_4));
+    const symgen_real w2_4 = -(rd[2] * (Z + L[15] * w3_4 + L[16] * w4_4));
+    const symgen_real w1_4 = -(rd[1] * (Z + L[8] * w2_4 + L[9] * w3_4 + L[10] * w4_4));
+    const symgen_real w0_4 = -(rd[0] * (Z + L[1] * w1_4 + L[2] * w2_4 + L[3] * w3_4 + L[4] * w4_4));
+    const symgen_real w5_5 = rd[5];
+    const symgen_real w4_5 = -(rd[4] * (Z + L[29] * w5_5));
+    const symgen_real w3_5 = -(rd[3] * (Z + L[22] * w4_5 + L[23] * w5_5));
+    const symgen_real w2_5 = -(rd[2] * (Z + L[15] * w3_5 + L[16] * w4_5 + L[17] * w5_5));
+    const symgen_real w1_5 = -(rd[1] * (Z + L[8] * w2_5 + L[9] * w3_5 + L[10] * w4_5 + L[11] * w5_5));
+    const symgen_real w0_5 = -(rd[0] * (Z + L[1] * w1_5 + L[2] * w2_5 + L[3] * w3_5 + L[4] * w4_5 + L[5] * w5_5));
+    symgen_real x0;
+    symgen_real x1;
+    symgen_real x2;
+    symgen_real x3;
+    symgen_real x4;
+    symgen_real x5;
+    x_init = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(6.0));
+    x0 = x_init;
+    x1 = x_init;
+    x2 = x_init;
+    x3 = x_init;
+    x4 = x_init;
+    x5 = x_init;
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
-        symgen_real ny;
-        symgen_k_forward_6(L, rd, x, z);
-        symgen_k_backward_6(L, rd, z, y);
-        ny = SYMGEN_SQRT(symgen_k_dot_6(y, y));
+        const symgen_real z0 = (Z + w0_0 * x0);
+        const symgen_real z1 = (Z + w0_1 * x0 + w1_1 * x1);
+        const symgen_real z2 = (Z + w0_2 * x0 + w1_2 * x1 + w2_2 * x2);
+        const symgen_real z3 = (Z + w0_3 * x0 + w1_3 * x1 + w2_3 * x2 + w3_3 * x3);
+        const symgen_real z4 = (Z + w0_4 * x0 + w1_4 * x1 + w2_4 * x2 + w3_4 * x3 + w4_4 * x4);
+        const symgen_real z5 = (Z + w0_5 * x0 + w1_5 * x1 + w2_5 * x2 + w3_5 * x3 + w4_5 * x4 + w5_5 * x5);
+        const symgen_real y0 = (Z + w0_0 * z0 + w0_1 * z1 + w0_2 * z2 + w0_3 * z3 + w0_4 * z4 + w0_5 * z5);
+        const symgen_real y1 = (Z + w1_1 * z1 + w1_2 * z2 + w1_3 * z3 + w1_4 * z4 + w1_5 * z5);
+        const symgen_real y2 = (Z + w2_2 * z2 + w2_3 * z3 + w2_4 * z4 + w2_5 * z5);
+        const symgen_real y3 = (Z + w3_3 * z3 + w3_4 * z4 + w3_5 * z5);
+        const symgen_real y4 = (Z + w4_4 * z4 + w4_5 * z5);
+        const symgen_real y5 = (Z + w5_5 * z5);
+        const symgen_real ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5));
+        symgen_real rn;
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
-        for (i = 0; i < 6; ++i) {
-            x[i] = y[i] / ny;
-        }
+        rn = SYMGEN_R(1.0) / ny;
+        x0 = y0 * rn;
+        x1 = y1 * rn;
+        x2 = y2 * rn;
+        x3 = y3 * rn;
+        x4 = y4 * rn;
+        x5 = y5 * rn;
     }
     mu = SYMGEN_R(0.0);
-    for (i = 0; i < 6; ++i) {
-        mu += x[i] * symgen_k_dot_6(&Mc[6 * i], x);
-    }
+    r = (Z + L[0] * x0 + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5);
+    mu += r * r;
+    r = (Z + L[7] * x1 + L[8] * x2 + L[9] * x3 + L[10] * x4 + L[11] * x5);
+    mu += r * r;
+    r = (Z + L[14] * x2 + L[15] * x3 + L[16] * x4 + L[17] * x5);
+    mu += r * r;
+    r = (Z + L[21] * x3 + L[22] * x4 + L[23] * x5);
+    mu += r * r;
+    r = (Z + L[28] * x4 + L[29] * x5);
+    mu += r * r;
+    r = (Z + L[35] * x5);
+    mu += r * r;
     return symgen_k_sigma_finish(mu, lambda_c2, sigma);
 }
 
@@ -336,40 +187,874 @@ static inline void symgen_k_av_6(int n, const symgen_real *A, const symgen_real 
     y[5] = y5;
 }
 
+#if (SYMGEN_MAX_N >= 6) && (SYMGEN_MAX_M >= 6)
+static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)
+{
+    symgen_real s;
+    symgen_real t;
+    symgen_real x0;
+    symgen_real alpha;
+    symgen_real tau;
+    symgen_real thr[6];
+    symgen_real b0_0 = A[0];
+    symgen_real b1_0 = A[6];
+    symgen_real b2_0 = A[12];
+    symgen_real b3_0 = A[18];
+    symgen_real b4_0 = A[24];
+    symgen_real b5_0 = A[30];
+    symgen_real b0_1 = A[1];
+    symgen_real b1_1 = A[7];
+    symgen_real b2_1 = A[13];
+    symgen_real b3_1 = A[19];
+    symgen_real b4_1 = A[25];
+    symgen_real b5_1 = A[31];
+    symgen_real b0_2 = A[2];
+    symgen_real b1_2 = A[8];
+    symgen_real b2_2 = A[14];
+    symgen_real b3_2 = A[20];
+    symgen_real b4_2 = A[26];
+    symgen_real b5_2 = A[32];
+    symgen_real b0_3 = A[3];
+    symgen_real b1_3 = A[9];
+    symgen_real b2_3 = A[15];
+    symgen_real b3_3 = A[21];
+    symgen_real b4_3 = A[27];
+    symgen_real b5_3 = A[33];
+    symgen_real b0_4 = A[4];
+    symgen_real b1_4 = A[10];
+    symgen_real b2_4 = A[16];
+    symgen_real b3_4 = A[22];
+    symgen_real b4_4 = A[28];
+    symgen_real b5_4 = A[34];
+    symgen_real b0_5 = A[5];
+    symgen_real b1_5 = A[11];
+    symgen_real b2_5 = A[17];
+    symgen_real b3_5 = A[23];
+    symgen_real b4_5 = A[29];
+    symgen_real b5_5 = A[35];
+    (void)lam;
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_0 * b0_0 + b1_0 * b1_0 + b2_0 * b2_0 + b3_0 * b3_0 + b4_0 * b4_0 + b5_0 * b5_0);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[0] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_1 * b0_1 + b1_1 * b1_1 + b2_1 * b2_1 + b3_1 * b3_1 + b4_1 * b4_1 + b5_1 * b5_1);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[1] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_2 * b0_2 + b1_2 * b1_2 + b2_2 * b2_2 + b3_2 * b3_2 + b4_2 * b4_2 + b5_2 * b5_2);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[2] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_3 * b0_3 + b1_3 * b1_3 + b2_3 * b2_3 + b3_3 * b3_3 + b4_3 * b4_3 + b5_3 * b5_3);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[3] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_4 * b0_4 + b1_4 * b1_4 + b2_4 * b2_4 + b3_4 * b3_4 + b4_4 * b4_4 + b5_4 * b5_4);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[4] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (SYMGEN_R(0.0) * SYMGEN_R(0.0) + b0_5 * b0_5 + b1_5 * b1_5 + b2_5 * b2_5 + b3_5 * b3_5 + b4_5 * b4_5 + b5_5 * b5_5);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[5] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    x0 = b0_0;
+    s = (Z + b1_0 * b1_0 + b2_0 * b2_0 + b3_0 * b3_0 + b4_0 * b4_0 + b5_0 * b5_0 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[0])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b0_0 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b0_0);
+    w->tau[0] = tau;
+    w->L[0] = alpha;
+    w->rd[0] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b0_0 * b0_1 + b1_0 * b1_1 + b2_0 * b2_1 + b3_0 * b3_1 + b4_0 * b4_1 + b5_0 * b5_1);
+    t = t * tau;
+    b0_1 = b0_1 - t * b0_0;
+    b1_1 = b1_1 - t * b1_0;
+    b2_1 = b2_1 - t * b2_0;
+    b3_1 = b3_1 - t * b3_0;
+    b4_1 = b4_1 - t * b4_0;
+    b5_1 = b5_1 - t * b5_0;
+    w->L[1] = b0_1;
+    t = (Z + b0_0 * b0_2 + b1_0 * b1_2 + b2_0 * b2_2 + b3_0 * b3_2 + b4_0 * b4_2 + b5_0 * b5_2);
+    t = t * tau;
+    b0_2 = b0_2 - t * b0_0;
+    b1_2 = b1_2 - t * b1_0;
+    b2_2 = b2_2 - t * b2_0;
+    b3_2 = b3_2 - t * b3_0;
+    b4_2 = b4_2 - t * b4_0;
+    b5_2 = b5_2 - t * b5_0;
+    w->L[2] = b0_2;
+    t = (Z + b0_0 * b0_3 + b1_0 * b1_3 + b2_0 * b2_3 + b3_0 * b3_3 + b4_0 * b4_3 + b5_0 * b5_3);
+    t = t * tau;
+    b0_3 = b0_3 - t * b0_0;
+    b1_3 = b1_3 - t * b1_0;
+    b2_3 = b2_3 - t * b2_0;
+    b3_3 = b3_3 - t * b3_0;
+    b4_3 = b4_3 - t * b4_0;
+    b5_3 = b5_3 - t * b5_0;
+    w->L[3] = b0_3;
+    t = (Z + b0_0 * b0_4 + b1_0 * b1_4 + b2_0 * b2_4 + b3_0 * b3_4 + b4_0 * b4_4 + b5_0 * b5_4);
+    t = t * tau;
+    b0_4 = b0_4 - t * b0_0;
+    b1_4 = b1_4 - t * b1_0;
+    b2_4 = b2_4 - t * b2_0;
+    b3_4 = b3_4 - t * b3_0;
+    b4_4 = b4_4 - t * b4_0;
+    b5_4 = b5_4 - t * b5_0;
+    w->L[4] = b0_4;
+    t = (Z + b0_0 * b0_5 + b1_0 * b1_5 + b2_0 * b2_5 + b3_0 * b3_5 + b4_0 * b4_5 + b5_0 * b5_5);
+    t = t * tau;
+    b0_5 = b0_5 - t * b0_0;
+    b1_5 = b1_5 - t * b1_0;
+    b2_5 = b2_5 - t * b2_0;
+    b3_5 = b3_5 - t * b3_0;
+    b4_5 = b4_5 - t * b4_0;
+    b5_5 = b5_5 - t * b5_0;
+    w->L[5] = b0_5;
+    w->V[0] = b0_0;
+    w->V[1] = b1_0;
+    w->V[2] = b2_0;
+    w->V[3] = b3_0;
+    w->V[4] = b4_0;
+    w->V[5] = b5_0;
+    x0 = b1_1;
+    s = (Z + b2_1 * b2_1 + b3_1 * b3_1 + b4_1 * b4_1 + b5_1 * b5_1 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[1])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b1_1 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b1_1);
+    w->tau[1] = tau;
+    w->L[7] = alpha;
+    w->rd[1] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b1_1 * b1_2 + b2_1 * b2_2 + b3_1 * b3_2 + b4_1 * b4_2 + b5_1 * b5_2);
+    t = t * tau;
+    b1_2 = b1_2 - t * b1_1;
+    b2_2 = b2_2 - t * b2_1;
+    b3_2 = b3_2 - t * b3_1;
+    b4_2 = b4_2 - t * b4_1;
+    b5_2 = b5_2 - t * b5_1;
+    w->L[8] = b1_2;
+    t = (Z + b1_1 * b1_3 + b2_1 * b2_3 + b3_1 * b3_3 + b4_1 * b4_3 + b5_1 * b5_3);
+    t = t * tau;
+    b1_3 = b1_3 - t * b1_1;
+    b2_3 = b2_3 - t * b2_1;
+    b3_3 = b3_3 - t * b3_1;
+    b4_3 = b4_3 - t * b4_1;
+    b5_3 = b5_3 - t * b5_1;
+    w->L[9] = b1_3;
+    t = (Z + b1_1 * b1_4 + b2_1 * b2_4 + b3_1 * b3_4 + b4_1 * b4_4 + b5_1 * b5_4);
+    t = t * tau;
+    b1_4 = b1_4 - t * b1_1;
+    b2_4 = b2_4 - t * b2_1;
+    b3_4 = b3_4 - t * b3_1;
+    b4_4 = b4_4 - t * b4_1;
+    b5_4 = b5_4 - t * b5_1;
+    w->L[10] = b1_4;
+    t = (Z + b1_1 * b1_5 + b2_1 * b2_5 + b3_1 * b3_5 + b4_1 * b4_5 + b5_1 * b5_5);
+    t = t * tau;
+    b1_5 = b1_5 - t * b1_1;
+    b2_5 = b2_5 - t * b2_1;
+    b3_5 = b3_5 - t * b3_1;
+    b4_5 = b4_5 - t * b4_1;
+    b5_5 = b5_5 - t * b5_1;
+    w->L[11] = b1_5;
+    w->V[13] = b1_1;
+    w->V[14] = b2_1;
+    w->V[15] = b3_1;
+    w->V[16] = b4_1;
+    w->V[17] = b5_1;
+    x0 = b2_2;
+    s = (Z + b3_2 * b3_2 + b4_2 * b4_2 + b5_2 * b5_2 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[2])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b2_2 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b2_2);
+    w->tau[2] = tau;
+    w->L[14] = alpha;
+    w->rd[2] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b2_2 * b2_3 + b3_2 * b3_3 + b4_2 * b4_3 + b5_2 * b5_3);
+    t = t * tau;
+    b2_3 = b2_3 - t * b2_2;
+    b3_3 = b3_3 - t * b3_2;
+    b4_3 = b4_3 - t * b4_2;
+    b5_3 = b5_3 - t * b5_2;
+    w->L[15] = b2_3;
+    t = (Z + b2_2 * b2_4 + b3_2 * b3_4 + b4_2 * b4_4 + b5_2 * b5_4);
+    t = t * tau;
+    b2_4 = b2_4 - t * b2_2;
+    b3_4 = b3_4 - t * b3_2;
+    b4_4 = b4_4 - t * b4_2;
+    b5_4 = b5_4 - t * b5_2;
+    w->L[16] = b2_4;
+    t = (Z + b2_2 * b2_5 + b3_2 * b3_5 + b4_2 * b4_5 + b5_2 * b5_5);
+    t = t * tau;
+    b2_5 = b2_5 - t * b2_2;
+    b3_5 = b3_5 - t * b3_2;
+    b4_5 = b4_5 - t * b4_2;
+    b5_5 = b5_5 - t * b5_2;
+    w->L[17] = b2_5;
+    w->V[26] = b2_2;
+    w->V[27] = b3_2;
+    w->V[28] = b4_2;
+    w->V[29] = b5_2;
+    x0 = b3_3;
+    s = (Z + b4_3 * b4_3 + b5_3 * b5_3 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[3])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b3_3 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b3_3);
+    w->tau[3] = tau;
+    w->L[21] = alpha;
+    w->rd[3] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b3_3 * b3_4 + b4_3 * b4_4 + b5_3 * b5_4);
+    t = t * tau;
+    b3_4 = b3_4 - t * b3_3;
+    b4_4 = b4_4 - t * b4_3;
+    b5_4 = b5_4 - t * b5_3;
+    w->L[22] = b3_4;
+    t = (Z + b3_3 * b3_5 + b4_3 * b4_5 + b5_3 * b5_5);
+    t = t * tau;
+    b3_5 = b3_5 - t * b3_3;
+    b4_5 = b4_5 - t * b4_3;
+    b5_5 = b5_5 - t * b5_3;
+    w->L[23] = b3_5;
+    w->V[39] = b3_3;
+    w->V[40] = b4_3;
+    w->V[41] = b5_3;
+    x0 = b4_4;
+    s = (Z + b5_4 * b5_4 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[4])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b4_4 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b4_4);
+    w->tau[4] = tau;
+    w->L[28] = alpha;
+    w->rd[4] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b4_4 * b4_5 + b5_4 * b5_5);
+    t = t * tau;
+    b4_5 = b4_5 - t * b4_4;
+    b5_5 = b5_5 - t * b5_4;
+    w->L[29] = b4_5;
+    w->V[52] = b4_4;
+    w->V[53] = b5_4;
+    x0 = b5_5;
+    s = (Z + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[5])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b5_5 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b5_5);
+    w->tau[5] = tau;
+    w->L[35] = alpha;
+    w->rd[5] = SYMGEN_R(1.0) / alpha;
+    w->V[65] = b5_5;
+    return SYMGEN_OK;
+}
+
+static inline void symgen_k_qr_apply_6x6u(symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
+{
+    symgen_real t;
+    symgen_real *y = w->y;
+    symgen_real y0 = z[0];
+    symgen_real y1 = z[1];
+    symgen_real y2 = z[2];
+    symgen_real y3 = z[3];
+    symgen_real y4 = z[4];
+    symgen_real y5 = z[5];
+    t = (Z + w->V[65] * y5);
+    t = t * w->tau[5];
+    y5 = y5 - t * w->V[65];
+    t = (Z + w->V[52] * y4 + w->V[53] * y5);
+    t = t * w->tau[4];
+    y4 = y4 - t * w->V[52];
+    y5 = y5 - t * w->V[53];
+    t = (Z + w->V[39] * y3 + w->V[40] * y4 + w->V[41] * y5);
+    t = t * w->tau[3];
+    y3 = y3 - t * w->V[39];
+    y4 = y4 - t * w->V[40];
+    y5 = y5 - t * w->V[41];
+    t = (Z + w->V[26] * y2 + w->V[27] * y3 + w->V[28] * y4 + w->V[29] * y5);
+    t = t * w->tau[2];
+    y2 = y2 - t * w->V[26];
+    y3 = y3 - t * w->V[27];
+    y4 = y4 - t * w->V[28];
+    y5 = y5 - t * w->V[29];
+    t = (Z + w->V[13] * y1 + w->V[14] * y2 + w->V[15] * y3 + w->V[16] * y4 + w->V[17] * y5);
+    t = t * w->tau[1];
+    y1 = y1 - t * w->V[13];
+    y2 = y2 - t * w->V[14];
+    y3 = y3 - t * w->V[15];
+    y4 = y4 - t * w->V[16];
+    y5 = y5 - t * w->V[17];
+    t = (Z + w->V[0] * y0 + w->V[1] * y1 + w->V[2] * y2 + w->V[3] * y3 + w->V[4] * y4 + w->V[5] * y5);
+    t = t * w->tau[0];
+    y0 = y0 - t * w->V[0];
+    y1 = y1 - t * w->V[1];
+    y2 = y2 - t * w->V[2];
+    y3 = y3 - t * w->V[3];
+    y4 = y4 - t * w->V[4];
+    y5 = y5 - t * w->V[5];
+    y[0] = y0;
+    y[1] = y1;
+    y[2] = y2;
+    y[3] = y3;
+    y[4] = y4;
+    y[5] = y5;
+    y[6] = Z;
+    y[7] = Z;
+    y[8] = Z;
+    y[9] = Z;
+    y[10] = Z;
+    y[11] = Z;
+    qdot[0] = y[0];
+    qdot[1] = y[1];
+    qdot[2] = y[2];
+    qdot[3] = y[3];
+    qdot[4] = y[4];
+    qdot[5] = y[5];
+}
+
+static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)
+{
+    symgen_real s;
+    symgen_real t;
+    symgen_real x0;
+    symgen_real alpha;
+    symgen_real tau;
+    symgen_real thr[6];
+    symgen_real b0_0 = A[0];
+    symgen_real b1_0 = A[6];
+    symgen_real b2_0 = A[12];
+    symgen_real b3_0 = A[18];
+    symgen_real b4_0 = A[24];
+    symgen_real b5_0 = A[30];
+    symgen_real b0_1 = A[1];
+    symgen_real b1_1 = A[7];
+    symgen_real b2_1 = A[13];
+    symgen_real b3_1 = A[19];
+    symgen_real b4_1 = A[25];
+    symgen_real b5_1 = A[31];
+    symgen_real b0_2 = A[2];
+    symgen_real b1_2 = A[8];
+    symgen_real b2_2 = A[14];
+    symgen_real b3_2 = A[20];
+    symgen_real b4_2 = A[26];
+    symgen_real b5_2 = A[32];
+    symgen_real b0_3 = A[3];
+    symgen_real b1_3 = A[9];
+    symgen_real b2_3 = A[15];
+    symgen_real b3_3 = A[21];
+    symgen_real b4_3 = A[27];
+    symgen_real b5_3 = A[33];
+    symgen_real b0_4 = A[4];
+    symgen_real b1_4 = A[10];
+    symgen_real b2_4 = A[16];
+    symgen_real b3_4 = A[22];
+    symgen_real b4_4 = A[28];
+    symgen_real b5_4 = A[34];
+    symgen_real b0_5 = A[5];
+    symgen_real b1_5 = A[11];
+    symgen_real b2_5 = A[17];
+    symgen_real b3_5 = A[23];
+    symgen_real b4_5 = A[29];
+    symgen_real b5_5 = A[35];
+    symgen_real b6_0 = lam;
+    symgen_real b7_1 = lam;
+    symgen_real b8_2 = lam;
+    symgen_real b9_3 = lam;
+    symgen_real b10_4 = lam;
+    symgen_real b11_5 = lam;
+    {
+        symgen_real nb = (lam * lam + b0_0 * b0_0 + b1_0 * b1_0 + b2_0 * b2_0 + b3_0 * b3_0 + b4_0 * b4_0 + b5_0 * b5_0);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[0] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (lam * lam + b0_1 * b0_1 + b1_1 * b1_1 + b2_1 * b2_1 + b3_1 * b3_1 + b4_1 * b4_1 + b5_1 * b5_1);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[1] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (lam * lam + b0_2 * b0_2 + b1_2 * b1_2 + b2_2 * b2_2 + b3_2 * b3_2 + b4_2 * b4_2 + b5_2 * b5_2);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[2] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (lam * lam + b0_3 * b0_3 + b1_3 * b1_3 + b2_3 * b2_3 + b3_3 * b3_3 + b4_3 * b4_3 + b5_3 * b5_3);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[3] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (lam * lam + b0_4 * b0_4 + b1_4 * b1_4 + b2_4 * b2_4 + b3_4 * b3_4 + b4_4 * b4_4 + b5_4 * b5_4);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[4] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    {
+        symgen_real nb = (lam * lam + b0_5 * b0_5 + b1_5 * b1_5 + b2_5 * b2_5 + b3_5 * b3_5 + b4_5 * b4_5 + b5_5 * b5_5);
+        if (!SYMGEN_IS_FINITE(nb)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        if (!(nb > SYMGEN_REAL_TINY)) {
+            nb = SYMGEN_REAL_TINY;
+        }
+        thr[5] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
+    }
+    x0 = b0_0;
+    s = (Z + b1_0 * b1_0 + b2_0 * b2_0 + b3_0 * b3_0 + b4_0 * b4_0 + b5_0 * b5_0 + b6_0 * b6_0 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[0])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b0_0 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b0_0);
+    w->tau[0] = tau;
+    w->L[0] = alpha;
+    w->rd[0] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b0_0 * b0_1 + b1_0 * b1_1 + b2_0 * b2_1 + b3_0 * b3_1 + b4_0 * b4_1 + b5_0 * b5_1);
+    t = t * tau;
+    b0_1 = b0_1 - t * b0_0;
+    b1_1 = b1_1 - t * b1_0;
+    b2_1 = b2_1 - t * b2_0;
+    b3_1 = b3_1 - t * b3_0;
+    b4_1 = b4_1 - t * b4_0;
+    b5_1 = b5_1 - t * b5_0;
+    symgen_real b6_1 = Z - t * b6_0;
+    w->L[1] = b0_1;
+    t = (Z + b0_0 * b0_2 + b1_0 * b1_2 + b2_0 * b2_2 + b3_0 * b3_2 + b4_0 * b4_2 + b5_0 * b5_2);
+    t = t * tau;
+    b0_2 = b0_2 - t * b0_0;
+    b1_2 = b1_2 - t * b1_0;
+    b2_2 = b2_2 - t * b2_0;
+    b3_2 = b3_2 - t * b3_0;
+    b4_2 = b4_2 - t * b4_0;
+    b5_2 = b5_2 - t * b5_0;
+    symgen_real b6_2 = Z - t * b6_0;
+    w->L[2] = b0_2;
+    t = (Z + b0_0 * b0_3 + b1_0 * b1_3 + b2_0 * b2_3 + b3_0 * b3_3 + b4_0 * b4_3 + b5_0 * b5_3);
+    t = t * tau;
+    b0_3 = b0_3 - t * b0_0;
+    b1_3 = b1_3 - t * b1_0;
+    b2_3 = b2_3 - t * b2_0;
+    b3_3 = b3_3 - t * b3_0;
+    b4_3 = b4_3 - t * b4_0;
+    b5_3 = b5_3 - t * b5_0;
+    symgen_real b6_3 = Z - t * b6_0;
+    w->L[3] = b0_3;
+    t = (Z + b0_0 * b0_4 + b1_0 * b1_4 + b2_0 * b2_4 + b3_0 * b3_4 + b4_0 * b4_4 + b5_0 * b5_4);
+    t = t * tau;
+    b0_4 = b0_4 - t * b0_0;
+    b1_4 = b1_4 - t * b1_0;
+    b2_4 = b2_4 - t * b2_0;
+    b3_4 = b3_4 - t * b3_0;
+    b4_4 = b4_4 - t * b4_0;
+    b5_4 = b5_4 - t * b5_0;
+    symgen_real b6_4 = Z - t * b6_0;
+    w->L[4] = b0_4;
+    t = (Z + b0_0 * b0_5 + b1_0 * b1_5 + b2_0 * b2_5 + b3_0 * b3_5 + b4_0 * b4_5 + b5_0 * b5_5);
+    t = t * tau;
+    b0_5 = b0_5 - t * b0_0;
+    b1_5 = b1_5 - t * b1_0;
+    b2_5 = b2_5 - t * b2_0;
+    b3_5 = b3_5 - t * b3_0;
+    b4_5 = b4_5 - t * b4_0;
+    b5_5 = b5_5 - t * b5_0;
+    symgen_real b6_5 = Z - t * b6_0;
+    w->L[5] = b0_5;
+    w->V[0] = b0_0;
+    w->V[1] = b1_0;
+    w->V[2] = b2_0;
+    w->V[3] = b3_0;
+    w->V[4] = b4_0;
+    w->V[5] = b5_0;
+    w->V[6] = b6_0;
+    x0 = b1_1;
+    s = (Z + b2_1 * b2_1 + b3_1 * b3_1 + b4_1 * b4_1 + b5_1 * b5_1 + b6_1 * b6_1 + b7_1 * b7_1 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[1])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b1_1 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b1_1);
+    w->tau[1] = tau;
+    w->L[7] = alpha;
+    w->rd[1] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b1_1 * b1_2 + b2_1 * b2_2 + b3_1 * b3_2 + b4_1 * b4_2 + b5_1 * b5_2 + b6_1 * b6_2);
+    t = t * tau;
+    b1_2 = b1_2 - t * b1_1;
+    b2_2 = b2_2 - t * b2_1;
+    b3_2 = b3_2 - t * b3_1;
+    b4_2 = b4_2 - t * b4_1;
+    b5_2 = b5_2 - t * b5_1;
+    b6_2 = b6_2 - t * b6_1;
+    symgen_real b7_2 = Z - t * b7_1;
+    w->L[8] = b1_2;
+    t = (Z + b1_1 * b1_3 + b2_1 * b2_3 + b3_1 * b3_3 + b4_1 * b4_3 + b5_1 * b5_3 + b6_1 * b6_3);
+    t = t * tau;
+    b1_3 = b1_3 - t * b1_1;
+    b2_3 = b2_3 - t * b2_1;
+    b3_3 = b3_3 - t * b3_1;
+    b4_3 = b4_3 - t * b4_1;
+    b5_3 = b5_3 - t * b5_1;
+    b6_3 = b6_3 - t * b6_1;
+    symgen_real b7_3 = Z - t * b7_1;
+    w->L[9] = b1_3;
+    t = (Z + b1_1 * b1_4 + b2_1 * b2_4 + b3_1 * b3_4 + b4_1 * b4_4 + b5_1 * b5_4 + b6_1 * b6_4);
+    t = t * tau;
+    b1_4 = b1_4 - t * b1_1;
+    b2_4 = b2_4 - t * b2_1;
+    b3_4 = b3_4 - t * b3_1;
+    b4_4 = b4_4 - t * b4_1;
+    b5_4 = b5_4 - t * b5_1;
+    b6_4 = b6_4 - t * b6_1;
+    symgen_real b7_4 = Z - t * b7_1;
+    w->L[10] = b1_4;
+    t = (Z + b1_1 * b1_5 + b2_1 * b2_5 + b3_1 * b3_5 + b4_1 * b4_5 + b5_1 * b5_5 + b6_1 * b6_5);
+    t = t * tau;
+    b1_5 = b1_5 - t * b1_1;
+    b2_5 = b2_5 - t * b2_1;
+    b3_5 = b3_5 - t * b3_1;
+    b4_5 = b4_5 - t * b4_1;
+    b5_5 = b5_5 - t * b5_1;
+    b6_5 = b6_5 - t * b6_1;
+    symgen_real b7_5 = Z - t * b7_1;
+    w->L[11] = b1_5;
+    w->V[13] = b1_1;
+    w->V[14] = b2_1;
+    w->V[15] = b3_1;
+    w->V[16] = b4_1;
+    w->V[17] = b5_1;
+    w->V[18] = b6_1;
+    w->V[19] = b7_1;
+    x0 = b2_2;
+    s = (Z + b3_2 * b3_2 + b4_2 * b4_2 + b5_2 * b5_2 + b6_2 * b6_2 + b7_2 * b7_2 + b8_2 * b8_2 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[2])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b2_2 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b2_2);
+    w->tau[2] = tau;
+    w->L[14] = alpha;
+    w->rd[2] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b2_2 * b2_3 + b3_2 * b3_3 + b4_2 * b4_3 + b5_2 * b5_3 + b6_2 * b6_3 + b7_2 * b7_3);
+    t = t * tau;
+    b2_3 = b2_3 - t * b2_2;
+    b3_3 = b3_3 - t * b3_2;
+    b4_3 = b4_3 - t * b4_2;
+    b5_3 = b5_3 - t * b5_2;
+    b6_3 = b6_3 - t * b6_2;
+    b7_3 = b7_3 - t * b7_2;
+    symgen_real b8_3 = Z - t * b8_2;
+    w->L[15] = b2_3;
+    t = (Z + b2_2 * b2_4 + b3_2 * b3_4 + b4_2 * b4_4 + b5_2 * b5_4 + b6_2 * b6_4 + b7_2 * b7_4);
+    t = t * tau;
+    b2_4 = b2_4 - t * b2_2;
+    b3_4 = b3_4 - t * b3_2;
+    b4_4 = b4_4 - t * b4_2;
+    b5_4 = b5_4 - t * b5_2;
+    b6_4 = b6_4 - t * b6_2;
+    b7_4 = b7_4 - t * b7_2;
+    symgen_real b8_4 = Z - t * b8_2;
+    w->L[16] = b2_4;
+    t = (Z + b2_2 * b2_5 + b3_2 * b3_5 + b4_2 * b4_5 + b5_2 * b5_5 + b6_2 * b6_5 + b7_2 * b7_5);
+    t = t * tau;
+    b2_5 = b2_5 - t * b2_2;
+    b3_5 = b3_5 - t * b3_2;
+    b4_5 = b4_5 - t * b4_2;
+    b5_5 = b5_5 - t * b5_2;
+    b6_5 = b6_5 - t * b6_2;
+    b7_5 = b7_5 - t * b7_2;
+    symgen_real b8_5 = Z - t * b8_2;
+    w->L[17] = b2_5;
+    w->V[26] = b2_2;
+    w->V[27] = b3_2;
+    w->V[28] = b4_2;
+    w->V[29] = b5_2;
+    w->V[30] = b6_2;
+    w->V[31] = b7_2;
+    w->V[32] = b8_2;
+    x0 = b3_3;
+    s = (Z + b4_3 * b4_3 + b5_3 * b5_3 + b6_3 * b6_3 + b7_3 * b7_3 + b8_3 * b8_3 + b9_3 * b9_3 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[3])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b3_3 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b3_3);
+    w->tau[3] = tau;
+    w->L[21] = alpha;
+    w->rd[3] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b3_3 * b3_4 + b4_3 * b4_4 + b5_3 * b5_4 + b6_3 * b6_4 + b7_3 * b7_4 + b8_3 * b8_4);
+    t = t * tau;
+    b3_4 = b3_4 - t * b3_3;
+    b4_4 = b4_4 - t * b4_3;
+    b5_4 = b5_4 - t * b5_3;
+    b6_4 = b6_4 - t * b6_3;
+    b7_4 = b7_4 - t * b7_3;
+    b8_4 = b8_4 - t * b8_3;
+    symgen_real b9_4 = Z - t * b9_3;
+    w->L[22] = b3_4;
+    t = (Z + b3_3 * b3_5 + b4_3 * b4_5 + b5_3 * b5_5 + b6_3 * b6_5 + b7_3 * b7_5 + b8_3 * b8_5);
+    t = t * tau;
+    b3_5 = b3_5 - t * b3_3;
+    b4_5 = b4_5 - t * b4_3;
+    b5_5 = b5_5 - t * b5_3;
+    b6_5 = b6_5 - t * b6_3;
+    b7_5 = b7_5 - t * b7_3;
+    b8_5 = b8_5 - t * b8_3;
+    symgen_real b9_5 = Z - t * b9_3;
+    w->L[23] = b3_5;
+    w->V[39] = b3_3;
+    w->V[40] = b4_3;
+    w->V[41] = b5_3;
+    w->V[42] = b6_3;
+    w->V[43] = b7_3;
+    w->V[44] = b8_3;
+    w->V[45] = b9_3;
+    x0 = b4_4;
+    s = (Z + b5_4 * b5_4 + b6_4 * b6_4 + b7_4 * b7_4 + b8_4 * b8_4 + b9_4 * b9_4 + b10_4 * b10_4 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[4])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b4_4 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b4_4);
+    w->tau[4] = tau;
+    w->L[28] = alpha;
+    w->rd[4] = SYMGEN_R(1.0) / alpha;
+    t = (Z + b4_4 * b4_5 + b5_4 * b5_5 + b6_4 * b6_5 + b7_4 * b7_5 + b8_4 * b8_5 + b9_4 * b9_5);
+    t = t * tau;
+    b4_5 = b4_5 - t * b4_4;
+    b5_5 = b5_5 - t * b5_4;
+    b6_5 = b6_5 - t * b6_4;
+    b7_5 = b7_5 - t * b7_4;
+    b8_5 = b8_5 - t * b8_4;
+    b9_5 = b9_5 - t * b9_4;
+    symgen_real b10_5 = Z - t * b10_4;
+    w->L[29] = b4_5;
+    w->V[52] = b4_4;
+    w->V[53] = b5_4;
+    w->V[54] = b6_4;
+    w->V[55] = b7_4;
+    w->V[56] = b8_4;
+    w->V[57] = b9_4;
+    w->V[58] = b10_4;
+    x0 = b5_5;
+    s = (Z + b6_5 * b6_5 + b7_5 * b7_5 + b8_5 * b8_5 + b9_5 * b9_5 + b10_5 * b10_5 + b11_5 * b11_5 + x0 * x0);
+    if (!symgen_k_pivot_ok(s, thr[5])) {
+        return SYMGEN_ERR_FACTOR;
+    }
+    alpha = SYMGEN_SQRT(s);
+    if (x0 >= SYMGEN_R(0.0)) {
+        alpha = -alpha;
+    }
+    b5_5 = x0 - alpha;
+    tau = SYMGEN_R(-1.0) / (alpha * b5_5);
+    w->tau[5] = tau;
+    w->L[35] = alpha;
+    w->rd[5] = SYMGEN_R(1.0) / alpha;
+    w->V[65] = b5_5;
+    w->V[66] = b6_5;
+    w->V[67] = b7_5;
+    w->V[68] = b8_5;
+    w->V[69] = b9_5;
+    w->V[70] = b10_5;
+    w->V[71] = b11_5;
+    return SYMGEN_OK;
+}
+
+static inline void symgen_k_qr_apply_6x6d(symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
+{
+    symgen_real t;
+    symgen_real *y = w->y;
+    symgen_real y0 = z[0];
+    symgen_real y1 = z[1];
+    symgen_real y2 = z[2];
+    symgen_real y3 = z[3];
+    symgen_real y4 = z[4];
+    symgen_real y5 = z[5];
+    t = (Z + w->V[65] * y5);
+    t = t * w->tau[5];
+    y5 = y5 - t * w->V[65];
+    symgen_real y6 = Z - t * w->V[66];
+    symgen_real y7 = Z - t * w->V[67];
+    symgen_real y8 = Z - t * w->V[68];
+    symgen_real y9 = Z - t * w->V[69];
+    symgen_real y10 = Z - t * w->V[70];
+    symgen_real y11 = Z - t * w->V[71];
+    t = (Z + w->V[52] * y4 + w->V[53] * y5 + w->V[54] * y6 + w->V[55] * y7 + w->V[56] * y8 + w->V[57] * y9 + w->V[58] * y10);
+    t = t * w->tau[4];
+    y4 = y4 - t * w->V[52];
+    y5 = y5 - t * w->V[53];
+    y6 = y6 - t * w->V[54];
+    y7 = y7 - t * w->V[55];
+    y8 = y8 - t * w->V[56];
+    y9 = y9 - t * w->V[57];
+    y10 = y10 - t * w->V[58];
+    t = (Z + w->V[39] * y3 + w->V[40] * y4 + w->V[41] * y5 + w->V[42] * y6 + w->V[43] * y7 + w->V[44] * y8 + w->V[45] * y9);
+    t = t * w->tau[3];
+    y3 = y3 - t * w->V[39];
+    y4 = y4 - t * w->V[40];
+    y5 = y5 - t * w->V[41];
+    y6 = y6 - t * w->V[42];
+    y7 = y7 - t * w->V[43];
+    y8 = y8 - t * w->V[44];
+    y9 = y9 - t * w->V[45];
+    t = (Z + w->V[26] * y2 + w->V[27] * y3 + w->V[28] * y4 + w->V[29] * y5 + w->V[30] * y6 + w->V[31] * y7 + w->V[32] * y8);
+    t = t * w->tau[2];
+    y2 = y2 - t * w->V[26];
+    y3 = y3 - t * w->V[27];
+    y4 = y4 - t * w->V[28];
+    y5 = y5 - t * w->V[29];
+    y6 = y6 - t * w->V[30];
+    y7 = y7 - t * w->V[31];
+    y8 = y8 - t * w->V[32];
+    t = (Z + w->V[13] * y1 + w->V[14] * y2 + w->V[15] * y3 + w->V[16] * y4 + w->V[17] * y5 + w->V[18] * y6 + w->V[19] * y7);
+    t = t * w->tau[1];
+    y1 = y1 - t * w->V[13];
+    y2 = y2 - t * w->V[14];
+    y3 = y3 - t * w->V[15];
+    y4 = y4 - t * w->V[16];
+    y5 = y5 - t * w->V[17];
+    y6 = y6 - t * w->V[18];
+    y7 = y7 - t * w->V[19];
+    t = (Z + w->V[0] * y0 + w->V[1] * y1 + w->V[2] * y2 + w->V[3] * y3 + w->V[4] * y4 + w->V[5] * y5 + w->V[6] * y6);
+    t = t * w->tau[0];
+    y0 = y0 - t * w->V[0];
+    y1 = y1 - t * w->V[1];
+    y2 = y2 - t * w->V[2];
+    y3 = y3 - t * w->V[3];
+    y4 = y4 - t * w->V[4];
+    y5 = y5 - t * w->V[5];
+    y6 = y6 - t * w->V[6];
+    y[0] = y0;
+    y[1] = y1;
+    y[2] = y2;
+    y[3] = y3;
+    y[4] = y4;
+    y[5] = y5;
+    y[6] = y6;
+    y[7] = y7;
+    y[8] = y8;
+    y[9] = y9;
+    y[10] = y10;
+    y[11] = y11;
+    qdot[0] = y[0];
+    qdot[1] = y[1];
+    qdot[2] = y[2];
+    qdot[3] = y[3];
+    qdot[4] = y[4];
+    qdot[5] = y[5];
+}
+
+#endif
+
 /* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */
-
-static inline int symgen_k_aat_fixed(int m, int n, const symgen_real *A, symgen_real *M)
-{
-#ifndef SYMGEN_KERNELS_LOOPS_ONLY
-    if (m == 6) {
-        symgen_k_aat_6(n, A, M);
-        return 1;
-    }
-#else
-    (void)m;
-    (void)n;
-    (void)A;
-    (void)M;
-#endif
-    return 0;
-}
-
-static inline int symgen_k_chol_fixed(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd, symgen_status_t *st)
-{
-#ifndef SYMGEN_KERNELS_LOOPS_ONLY
-    if (m == 6) {
-        *st = symgen_k_chol_6(Mc, L, rd);
-        return 1;
-    }
-#else
-    (void)m;
-    (void)Mc;
-    (void)L;
-    (void)rd;
-    (void)st;
-#endif
-    return 0;
-}
 
 static inline int symgen_k_forward_fixed(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *y)
 {
@@ -421,16 +1106,15 @@ static inline int symgen_k_dot_fixed(int m, const symgen_real *a, const symgen_r
     return 0;
 }
 
-static inline int symgen_k_sigma_fixed(int m, const symgen_real *Mc, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma, symgen_status_t *st)
+static inline int symgen_k_sigma_fixed(int m, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma, symgen_status_t *st)
 {
 #ifndef SYMGEN_KERNELS_LOOPS_ONLY
     if (m == 6) {
-        *st = symgen_k_sigma_6(Mc, L, rd, lambda_c2, sigma);
+        *st = symgen_k_sigma_6(L, rd, lambda_c2, sigma);
         return 1;
     }
 #else
     (void)m;
-    (void)Mc;
     (void)L;
     (void)rd;
     (void)lambda_c2;
@@ -457,6 +1141,66 @@ static inline int symgen_k_av_fixed(int m, int n, const symgen_real *A, const sy
     (void)A;
     (void)x;
     (void)y;
+#endif
+    return 0;
+}
+
+static inline int symgen_k_qr_fixed(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w, symgen_status_t *st)
+{
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
+    (void)m;
+    (void)n;
+    (void)A;
+    (void)lam;
+    (void)w;
+    (void)st;
+#if (SYMGEN_MAX_N >= 6) && (SYMGEN_MAX_M >= 6)
+    if ((m == 6) && (n == 6) && !(lam > SYMGEN_R(0.0))) {
+        *st = symgen_k_qr_6x6u(A, lam, w);
+        return 1;
+    }
+    if ((m == 6) && (n == 6) && (lam > SYMGEN_R(0.0))) {
+        *st = symgen_k_qr_6x6d(A, lam, w);
+        return 1;
+    }
+#endif
+#else
+    (void)m;
+    (void)n;
+    (void)A;
+    (void)lam;
+    (void)w;
+    (void)st;
+#endif
+    return 0;
+}
+
+static inline int symgen_k_qr_apply_fixed(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
+{
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
+    (void)m;
+    (void)n;
+    (void)lam;
+    (void)w;
+    (void)z;
+    (void)qdot;
+#if (SYMGEN_MAX_N >= 6) && (SYMGEN_MAX_M >= 6)
+    if ((m == 6) && (n == 6) && !(lam > SYMGEN_R(0.0))) {
+        symgen_k_qr_apply_6x6u(w, z, qdot);
+        return 1;
+    }
+    if ((m == 6) && (n == 6) && (lam > SYMGEN_R(0.0))) {
+        symgen_k_qr_apply_6x6d(w, z, qdot);
+        return 1;
+    }
+#endif
+#else
+    (void)m;
+    (void)n;
+    (void)lam;
+    (void)w;
+    (void)z;
+    (void)qdot;
 #endif
     return 0;
 }
