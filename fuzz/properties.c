@@ -423,6 +423,20 @@ static void test_playback(void)
 
 /* ---------------------------------------------------------------- introspection */
 
+/* The documented task dimension of a mode row: 3 * popcount(ee_tasks) + 3 unless the base
+ * is free (a row with m > SYMGEN_MAX_M is listed; init refuses it). */
+static int32_t mode_rows(const symgen_mode_info_t *mi)
+{
+    int32_t rows = (mi->base != SYMGEN_BASE_FREE) ? 3 : 0;
+    int bit;
+    for (bit = 0; bit < 31; ++bit) {
+        if ((mi->ee_tasks >> bit) & 1) {
+            rows += 3;
+        }
+    }
+    return rows;
+}
+
 static void test_introspection(void)
 {
     static const int32_t ints[] = {INT32_MIN, -1000, -11, -10, -1, 0, 1, 2, 3, 4, 5, 6, 100, INT32_MAX};
@@ -439,7 +453,7 @@ static void test_introspection(void)
         const symgen_field_t *f = NULL;
         int32_t nf = -1;
         symgen_status_t st = symgen_mode_info(ints[i], &mi);
-        check(status_ok(st) && (st != SYMGEN_OK || (mi.name != NULL && mi.m >= 3 && mi.m <= SYMGEN_MAX_M)),
+        check(status_ok(st) && (st != SYMGEN_OK || (mi.name != NULL && mi.m >= 3 && mi.m == mode_rows(&mi))),
               "mode_info", i, 0);
         check(symgen_status_name((symgen_status_t)ints[i]) != NULL, "status_name", i, 0);
         st = symgen_damping_name(ints[i], &name);
