@@ -290,7 +290,7 @@ def check_robot(meta: dict, robot: Robot, source, overridden: bool = False) -> R
                           f"{how} {robot.source} has sha256 {robot.sha256[:12]}..., the run log was made with "
                           f"{meta['robot_sha256'][:12]}... (the file changed since the run: re-run the planner, "
                           f"or point at the original robot file)")
-    if [l.name for l in robot.links] != meta["joint_names"] or \
+    if [l.name for l in robot.joint_links] != meta["joint_names"] or \
             [k.name for k in robot.joint_kinds] != meta["joint_kinds"]:
         raise RunLogError(source, "meta.joint_names",
                           f"{meta['joint_names']} / {meta['joint_kinds']} are not robot {robot.name}'s joints")
@@ -336,7 +336,7 @@ def make(log: dict, *, robot: Robot, scenario=None, backend: str, dt: float | No
     meta = {
         "format": FORMAT, "version": VERSION, "robot": robot.name, "robot_sha256": robot.sha256,
         "robot_path": str(src.resolve()) if src.is_file() else robot.source,
-        "joint_names": [l.name for l in robot.links], "joint_kinds": [k.name for k in robot.joint_kinds],
+        "joint_names": [l.name for l in robot.joint_links], "joint_kinds": [k.name for k in robot.joint_kinds],
         "scenario": scenario, "backend": backend, "status": status or status_name(code),
         "status_code": code, "dt": float(dt), "mode": None if mode is None else int(mode),
     }

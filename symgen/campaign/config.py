@@ -237,7 +237,7 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOpt
                             f"reaches [{lo:g}, {hi:g}] (use uniform, truncnormal or choice with bounds inside)")
                 continue
         out[key] = dist
-    modes = {m.id for m in DESCRIBED_MODES}
+    modes = {m.id for m in DESCRIBED_MODES if m.ee_count <= sc.k}   # modes 7-9 need two end effectors
     run_modes = {sc.mode}
     if "mode" in out:
         vals = out["mode"].params.get("values")
@@ -270,6 +270,29 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOpt
     return out
 
 
+def serial_chain_problem(robot) -> str | None:
+    """Why a campaign cannot disperse this robot (None: it can). Payloads go into the last
+    link and mass errors are drawn per body of a serial chain written in TOML
+    (symgen/campaign/models.py edits the robot file's [[link]] tables): a tree, several end
+    effectors, mimic joints or a URDF robot have no one last link to carry them."""
+    L = len(robot.links)
+    serial = list(robot.tree.parents) == list(range(-1, L - 1))
+    why = []
+    if getattr(robot, "k", 1) > 1:
+        why.append(f"{robot.k} end effectors ({', '.join(robot.end_effectors)})")
+    if not serial:
+        why.append("a kinematic tree")
+    if robot.n != L:
+        why.append(f"{L - robot.n} mimic joint(s)")
+    if not str(robot.source).endswith(".toml"):
+        why.append("a URDF file")
+    if not why:
+        return None
+    return (f"robot {robot.name} has {' and '.join(why)}: campaigns put the payload into the last link of a serial "
+            "TOML chain and draw mass errors per link of it, so they support serial one-end-effector robots only "
+            "(plan the tree with symgen plan, or optimize it with symgen optimize)")
+
+
 def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "") -> CampaignConfig:
     c = _Checker()
     c.unknown(data, TOP_KEYS, "")
@@ -281,6 +304,9 @@ def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "")
         c.fail("description", f"must be a string, got {description!r}")
     sc = _scenario(c, data["scenario"], base_dir) if "scenario" in data else c.fail(
         "scenario", "missing field (the base scenario: a shipped name or a path)")
+    if sc is not None and serial_chain_problem(sc.robot):
+        c.fail("scenario", serial_chain_problem(sc.robot))
+        raise CampaignConfigError(source, c.problems)
     runs = c.integer(data["runs"], "runs", 1, MAX_RUNS) if "runs" in data else c.fail("runs", "missing field")
     seed = c.integer(data["seed"], "seed", 0, 2**63 - 1) if "seed" in data else c.fail("seed", "missing field")
     batch = c.integer(data.get("batch_size", 0), "batch_size", 0, MAX_BATCH)

@@ -3,8 +3,11 @@
 The planner's loader (`symgen.planning.scenario`) rejects unknown tables, so this module
 takes the `[nlp]` table out of the TOML data, hands the rest to `parse_scenario` (all its
 checks, target resolution and the robot model are reused) and validates `[nlp]` here. The
-planner part of the file must be mode 1 (the NLP reaches the full end-effector pose of
-[target]); with [solver] it describes the DLS run used as the warm start. Defaults below:
+planner part of the file must track full end-effector poses: mode 1 (the NLP reaches the
+pose of [target]) or, on a robot with several end effectors, mode 7, 8 or 9 (the NLP reaches
+the pose of every end effector the mode tracks, from the [[target]] tables; the base is the
+[nlp] problem's business, whatever the mode does with it). With [solver] the planner part
+describes the DLS run used as the warm start. Defaults below:
 
     [nlp]
     problem = "pose+base"           # pose+base | min-disturbance | track (required)
@@ -41,6 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import Checker, parse_toml, read_input_text
+from ..planning.modes import BASE_STEERED, TASK_EE_ORIENTATION, TASK_EE_POSITION
 from ..planning.scenario import Scenario, ScenarioError, parse_scenario, resolve_scenario_path
 from ..rotations import euler_zyx_deg_to_quat
 
@@ -162,6 +166,29 @@ def parse_nlp_table(t, n: int, kinds) -> tuple[dict, list]:
     return {k: v for k, v in kw.items() if v is not None}, c.problems
 
 
+def constrained_end_effectors(mode) -> tuple[int, ...]:
+    """The end effectors (row-block indices) whose full pose the NLP reaches: those the
+    planner mode tracks (their position and orientation both)."""
+    return tuple(e for e in range(mode.ee_count) if mode.ee_bits(e))
+
+
+def nlp_mode_problem(scenario: Scenario) -> str | None:
+    """Why the scenario's planner mode cannot be an NLP's warm start (None: it can). The NLP
+    reaches the full pose of every end effector the mode tracks (mode 1: the first; on a
+    robot with k >= 2 end effectors also modes 7, 8, 9: per-end-effector [[target]] tables)
+    with the base free (the [nlp] problem says what happens to the base)."""
+    md, k = scenario.mode_info, scenario.k
+    poses = {m.id for m in scenario.modes if m.base != BASE_STEERED and m.ee_count <= k
+             and all(m.ee_bits(e) in (0, TASK_EE_POSITION | TASK_EE_ORIENTATION) for e in range(m.ee_count))
+             and any(m.ee_bits(e) for e in range(m.ee_count))}
+    if md.id in poses:
+        return None
+    ids = ", ".join(str(i) for i in sorted(poses))
+    return (f"an NLP scenario's planner part is the DLS warm start and must track full end-effector poses "
+            f"(mode {ids} for robot {scenario.robot.name} with k = {k}): the NLP reaches each tracked end "
+            f"effector's pose; put the base target in [nlp].base_target_euler_zyx_deg (got mode {md.id}, {md.name})")
+
+
 def parse_nlp_scenario(data: dict, source: str, base_dir: Path) -> NLPScenario:
     data = dict(data)
     nlp_table = data.pop("nlp", None)
@@ -178,16 +205,9 @@ def parse_nlp_scenario(data: dict, source: str, base_dir: Path) -> NLPScenario:
         robot = scenario.robot
         kw, more = parse_nlp_table(nlp_table, robot.n, robot.joint_kinds)
         problems.extend(more)
-        if getattr(robot, "k", 1) > 1:
-            problems.append(("robot", f"robot {robot.name} has {robot.k} end effectors "
-                                      f"({', '.join(robot.end_effectors)}); the NLP problems (pose+base, track, "
-                                      "min-disturbance) constrain one end effector: give a robot with one "
-                                      "(a tree with a single [end_effector] works), or plan several end "
-                                      "effectors with symgen plan (modes 7-9)"))
-        if scenario.mode != 1:
-            problems.append(("mode", "an NLP scenario's planner part is the DLS warm start and must be mode 1 "
-                                     "(pose): the NLP reaches the full end-effector pose; put the base target "
-                                     f"in [nlp].base_target_euler_zyx_deg (got mode {scenario.mode})"))
+        why = nlp_mode_problem(scenario)
+        if why:
+            problems.append(("mode", why))
         if not problems:
             n_steps = scenario.steps
             if kw.get("intervals", 40) > n_steps:

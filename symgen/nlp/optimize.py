@@ -12,12 +12,12 @@ import numpy as np
 
 from .. import progress, runlog
 from ..planning.backends import run as run_backend
-from ..planning.preflight import REACH_MARGIN, reach_bound
+from ..planning.preflight import REACH_MARGIN, reach_bound_of
 from ..planning.output import rotation_angles_deg, summarize, wrap_deg
 from ..reference.planner_numpy import Planner
-from ..rotations import matrix_to_euler_zyx, quat_to_matrix, rotation_axis_angle
+from ..rotations import matrix_to_euler_zyx, quat_to_matrix
 from . import warmstart
-from .config import NLPScenario
+from .config import NLPScenario, constrained_end_effectors
 from .problem import Solution, Targets, Transcription
 from .verify import JointTable, integrate, quat_angle_deg
 
@@ -52,19 +52,23 @@ class Result:
 
 
 def targets_of(nsc: NLPScenario) -> Targets:
+    """The NLP's targets: the full pose of every end effector the planner mode tracks
+    (config.constrained_end_effectors), from the scenario's resolved targets."""
     sc, o = nsc.scenario, nsc.nlp
     robot = sc.robot
+    ees = constrained_end_effectors(sc.mode_info)
+    p_all, R_all = sc.targets()
     path = None
     if o.problem == "track":
         planner = Planner(sc)
 
-        def path(t, _p=planner):
-            p_d, R_d = _p.desired(t)
-            return np.asarray(p_d, dtype=float), np.asarray(R_d, dtype=float)
+        def path(t, _p=planner, _e=list(ees)):
+            p_d, R_d = _p.desired_all(t)
+            return np.asarray(p_d, dtype=float)[_e], np.asarray(R_d, dtype=float)[_e]
 
     return Targets(
         theta0=np.array(sc.theta0, dtype=float), quat0=np.array(sc.quat0, dtype=float),
-        p_target=np.array(sc.p_target, dtype=float), R_target=np.array(sc.R_target, dtype=float),
+        p_target=p_all[list(ees)], R_target=R_all[list(ees)], ees=ees,
         quat_base_target=None if o.quat_base_target is None else np.array(o.quat_base_target, dtype=float),
         t_f=sc.t_f, t_s=sc.t_s, lower=robot.lower_limits, upper=robot.upper_limits,
         rate_limit=robot.rate_limits, path=path,
@@ -131,40 +135,46 @@ def verification_grid(nsc: NLPScenario) -> tuple[int, float]:
 
 def run_log(nsc: NLPScenario, ts, theta, qdot, quat, quat_target) -> dict:
     """The planner's run log (docs/planner.md "Run log") of a verified trajectory: pose,
-    achieved task velocity Aqdot = J_g qdot, sigma = smallest singular value of J_g, the
-    planner's straight-line path (p_d, R_d) and its task velocity b = [v_d; w_d]."""
+    the planner mode's task matrix A and right-hand side b along the planner's straight-line
+    paths (p_d, R_d; b without feedback: the paths' task velocity), the achieved task
+    velocity Aqdot = A qdot and sigma = the smallest singular value of A. With k > 1 end
+    effectors the *_ee arrays of every end effector are kept, as the planner's run log does."""
     sc = nsc.scenario
-    model = sc.model
-    K = len(ts)
-    out = model.step.map(K)(quat.T, theta.T)
-    names = model.step.name_out()
-    val = {nm: np.array(v) for nm, v in zip(names, out)}
-    n = sc.robot.n
-    p_e = val["p_e"].T
-    R_e = val["R_e"].reshape(3, K, 3).transpose(1, 0, 2)           # columns of each 3x3 block
-    Jg = val["Jg"].reshape(6, K, n).transpose(1, 0, 2)
-    Aqdot = np.einsum("kij,kj->ki", Jg, qdot)
-    sigma = np.array([np.linalg.svd(J, compute_uv=False).min() for J in Jg])
-    planner = Planner(sc)
-    p_d = np.empty((K, 3))
-    R_d = np.empty((K, 3, 3))
-    b = np.empty((K, 6))
-    d = np.asarray(sc.p_target, dtype=float) - np.asarray(sc.p_e0, dtype=float)
-    u, phi = rotation_axis_angle(np.asarray(sc.R_e0, dtype=float), np.asarray(sc.R_target, dtype=float))
-    for k, t in enumerate(ts):
-        pdk, Rdk = planner.desired(t)
-        p_d[k], R_d[k] = pdk, Rdk
-        _, sdot = planner.profile(t)
-        b[k] = np.concatenate([sdot * d, u * phi * sdot])
+    K, k = len(ts), sc.k
+    planner = Planner(dataclasses.replace(sc, feedback_gain=0.0))
+    m = planner.mode.m
+    p_e, R_e = np.empty((K, k, 3)), np.empty((K, k, 3, 3))
+    p_d, R_d = np.empty((K, k, 3)), np.empty((K, k, 3, 3))
+    b, Aqdot, sigma = np.empty((K, m)), np.empty((K, m)), np.empty(K)
+    for i, t in enumerate(ts):
+        planner.eval_terms(quat[i], theta[i])
+        p_e[i], R_e[i] = planner.poses()
+        p_d[i], R_d[i] = planner.desired_all(t)
+        A, b[i] = planner.task(t)
+        Aqdot[i] = A @ qdot[i]
+        sigma[i] = np.linalg.svd(A, compute_uv=False).min()
     b[-1] = 0.0
-    return {
+    p_t, R_t = sc.targets()
+    log = {
         "t": np.asarray(ts, dtype=float), "status": np.zeros(K, dtype=int),
-        "theta": theta, "qdot": qdot, "quat": quat, "p_e": p_e, "R_e": R_e,
+        "theta": theta, "qdot": qdot, "quat": quat, "p_e": p_e[:, 0].copy(), "R_e": R_e[:, 0].copy(),
         "b": b, "Aqdot": Aqdot, "lam": np.zeros(K), "sigma": sigma,
-        "singular": (sigma < sc.epsilon).astype(int), "p_d": p_d, "R_d": R_d,
-        "p_target": np.array(sc.p_target, dtype=float), "R_target": np.array(sc.R_target, dtype=float),
-        "quat_target": np.array(quat_target, dtype=float),
+        "singular": (sigma < sc.epsilon).astype(int), "p_d": p_d[:, 0].copy(), "R_d": R_d[:, 0].copy(),
     }
+    if k > 1:
+        log.update({"p_e_ee": p_e, "R_e_ee": R_e, "p_d_ee": p_d, "R_d_ee": R_d})
+    log["p_target"], log["R_target"] = np.array(sc.p_target, dtype=float), np.array(sc.R_target, dtype=float)
+    if k > 1:
+        log["p_target_ee"], log["R_target_ee"] = p_t, R_t
+    log["quat_target"] = np.array(quat_target, dtype=float)
+    return log
+
+
+def _ee_path(log: dict, e: int):
+    """End effector e's (p_e, R_e, p_d, R_d) rows of a run log."""
+    if "p_e_ee" in log:
+        return log["p_e_ee"][:, e], log["R_e_ee"][:, e], log["p_d_ee"][:, e], log["R_d_ee"][:, e]
+    return log["p_e"], log["R_e"], log["p_d"], log["R_d"]
 
 
 def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
@@ -184,8 +194,23 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
     if per is not None:
         knot_diff = max(quat_angle_deg(sol.quat[k], quat[k * per]) for k in range(o.intervals + 1))
     pe_nlp, Re_nlp = (np.array(v) for v in tr.pose(np.concatenate([sol.theta[-1], sol.qdot[-1], sol.quat[-1]])))
-    pos_err = float(np.linalg.norm(log["p_e"][-1] - sc.p_target))
-    ori_err = float(rotation_angles_deg(log["R_e"][-1], np.asarray(sc.R_target)))
+    # per constrained end effector (tr.tg.ees): final pose errors, NLP vs verified, tube
+    names = sc.robot.end_effectors if sc.k > 1 else None
+    per = {}
+    for j, e in enumerate(tr.tg.ees):
+        pe, Re, pd, Rd = _ee_path(log, e)
+        d = {
+            "position_error_m": float(np.linalg.norm(pe[-1] - tr.tg.p_target[j])),
+            "orientation_error_deg": float(rotation_angles_deg(Re[-1], tr.tg.R_target[j])),
+            "nlp_position_diff_m": float(np.linalg.norm(pe_nlp[:, j] - pe[-1])),
+            "nlp_orientation_diff_deg": float(rotation_angles_deg(Re_nlp[:, 3 * j:3 * j + 3], Re[-1])),
+        }
+        if o.problem == "track":
+            d["tube_position_m"] = float(np.linalg.norm(pe - pd, axis=1).max())
+            d["tube_orientation_deg"] = float(rotation_angles_deg(Re, Rd).max())
+        per[e] = d
+    pos_err = max(d["position_error_m"] for d in per.values())
+    ori_err = max(d["orientation_error_deg"] for d in per.values())
     base_R = np.array([quat_to_matrix(q) for q in quat])
     eul = np.degrees(np.array([matrix_to_euler_zyx(R) for R in base_R]))
     change = wrap_deg(eul - eul[0])
@@ -204,11 +229,13 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
         "base_euler_zyx_max_change_deg": np.abs(change).max(axis=0).tolist(),
         "base_max_change_deg": float(np.abs(change).max()),
         "nlp_vs_verified_max_quat_diff_deg": knot_diff,
-        "nlp_vs_verified_final_position_diff_m": float(np.linalg.norm(pe_nlp.ravel() - log["p_e"][-1])),
-        "nlp_vs_verified_final_orientation_diff_deg": float(rotation_angles_deg(Re_nlp, log["R_e"][-1])),
+        "nlp_vs_verified_final_position_diff_m": max(d["nlp_position_diff_m"] for d in per.values()),
+        "nlp_vs_verified_final_orientation_diff_deg": max(d["nlp_orientation_diff_deg"] for d in per.values()),
         "max_rate_ratio": float(np.max(np.abs(qdot) / rate_lim)),
         "joint_limit_margin": float(np.min(np.minimum(theta - lo, hi - theta))),
     }
+    if names is not None:      # several end effectors: the numbers above are the worst; each one's here
+        rep["end_effectors"] = {names[e]: d for e, d in per.items()}
     checks = {
         "ee_position": pos_err <= o.verify_position_tol,
         "ee_orientation": ori_err <= o.verify_orientation_tol_deg,
@@ -218,12 +245,12 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
     if o.problem == "pose+base":
         checks["base_attitude"] = base_err <= o.verify_orientation_tol_deg
     if o.problem == "track":
-        path_pos = np.linalg.norm(log["p_e"] - log["p_d"], axis=1)
-        path_ori = rotation_angles_deg(log["R_e"], log["R_d"])
-        rep["tube_max_position_error_m"] = float(path_pos.max())
-        rep["tube_max_orientation_error_deg"] = float(path_ori.max())
-        rep["tube_position_ratio"] = float(path_pos.max() / o.position_tolerance)
-        rep["tube_orientation_ratio"] = float(path_ori.max() / math.degrees(o.orientation_tolerance))
+        path_pos = max(d["tube_position_m"] for d in per.values())
+        path_ori = max(d["tube_orientation_deg"] for d in per.values())
+        rep["tube_max_position_error_m"] = path_pos
+        rep["tube_max_orientation_error_deg"] = path_ori
+        rep["tube_position_ratio"] = float(path_pos / o.position_tolerance)
+        rep["tube_orientation_ratio"] = float(path_ori / math.degrees(o.orientation_tolerance))
         # the tube is imposed at tube_points times per interval: allow TUBE_SLACK between them
         checks["tube"] = max(rep["tube_position_ratio"], rep["tube_orientation_ratio"]) <= 1.0 + TUBE_SLACK
     rep["checks"] = checks
@@ -269,11 +296,14 @@ def optimize(nsc: NLPScenario, verbose: bool = False, planned: runlog.RunLog | N
     from (default: the scenario's [nlp].warm_start; "dls" runs the reference planner)."""
     sc, o = nsc.scenario, nsc.nlp
     tg = targets_of(nsc)
-    bound = reach_bound(sc.robot)
-    if np.linalg.norm(tg.p_target) > bound * REACH_MARGIN:
-        msg = (f"target position {np.round(tg.p_target, 6).tolist()} m is {np.linalg.norm(tg.p_target):.4g} m "
-               f"from the system CoM, beyond the arm's reach bound {bound:.4g} m: not solved")
-        return Result(NLPStatus.UNREACHABLE, msg, _base_summary(nsc, NLPStatus.UNREACHABLE, msg))
+    for j, e in enumerate(tg.ees):
+        bound = reach_bound_of(sc.robot, e)
+        p = tg.p_target[j]
+        if np.linalg.norm(p) > bound * REACH_MARGIN:
+            who = "" if sc.k == 1 else f" of end effector {sc.robot.end_effectors[e]}"
+            msg = (f"target position{who} {np.round(p, 6).tolist()} m is {np.linalg.norm(p):.4g} m "
+                   f"from the system CoM, beyond the arm's reach bound {bound:.4g} m: not solved")
+            return Result(NLPStatus.UNREACHABLE, msg, _base_summary(nsc, NLPStatus.UNREACHABLE, msg))
 
     t_setup = time.perf_counter()
     tr = Transcription(sc.model, tg, o)

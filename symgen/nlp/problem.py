@@ -26,6 +26,8 @@ Transcription over N intervals of length h = t_f / N:
   from the start (Z-Y-X Euler angle changes in deg at the knots), its maximum (epigraph
   variable s >= |delta_j(t_k)| for every angle j and knot k) or its mean square
   (1/t_f int |delta|^2 dt, trapezoid rule), plus smooth_weight times the smoothness term;
+- several end effectors (a tree whose planner mode tracks more than one, `Targets.ees`): the
+  end conditions and the tube below hold for each constrained end effector;
 - `track`: as min-disturbance, and the end effector stays in a tube about the planner's path
   (docs/planner.md "Path profile"): |p_e - p_d(t)| <= tol_p and angle(R_d(t)^T R_e) <= tol_o
   at every knot and at tube_points - 1 equally spaced times inside every interval (there
@@ -82,21 +84,34 @@ def vee_skew(A):
     return 0.5 * ca.vertcat(A[2, 1] - A[1, 2], A[0, 2] - A[2, 0], A[1, 0] - A[0, 1])
 
 
+def path_parameters(p_d, R_d) -> np.ndarray:
+    """The tube's parameters at one time: (p_d, vec(R_d)) of each constrained end effector
+    (p_d (c, 3), R_d (c, 3, 3); one end effector's (3,), (3, 3) also taken)."""
+    p_d = np.asarray(p_d, dtype=float).reshape(-1, 3)
+    R_d = np.asarray(R_d, dtype=float).reshape(-1, 3, 3)
+    return np.concatenate([np.concatenate([p, R.ravel(order="F")]) for p, R in zip(p_d, R_d)])
+
+
 @dataclass
 class Targets:
     """What the NLP is asked for (all resolved, SI units)."""
 
     theta0: np.ndarray
     quat0: np.ndarray
-    p_target: np.ndarray
-    R_target: np.ndarray
+    p_target: np.ndarray                  # (c, 3): the constrained end effectors' positions
+    R_target: np.ndarray                  # (c, 3, 3)
     quat_base_target: np.ndarray | None   # pose+base only
     t_f: float
     t_s: float                            # blend time of the warm start's time law
     lower: np.ndarray
     upper: np.ndarray
     rate_limit: np.ndarray
-    path: Callable | None = None          # track: t -> (p_d, R_d), the planner's path
+    path: Callable | None = None          # track: t -> (p_d (c, 3), R_d (c, 3, 3)), the planner's paths
+    ees: tuple[int, ...] = (0,)           # the constrained end effectors (row-block indices, c of them)
+
+    def __post_init__(self):
+        self.p_target = np.asarray(self.p_target, dtype=float).reshape(len(self.ees), 3)
+        self.R_target = np.asarray(self.R_target, dtype=float).reshape(len(self.ees), 3, 3)
 
 
 @dataclass
@@ -194,7 +209,12 @@ class Transcription:
 
         xs = ca.SX.sym("x", self.nx)
         fk = model.fk(quat=xs[2 * n:], theta=xs[:n])
-        self.pose = ca.Function("pose", [xs], [fk["p_e"], fk["R_e"]], ["x"], ["p_e", "R_e"])
+        # the constrained end effectors' poses: p_e 3 x c, R_e 3 x 3c (columns e, 3e..3e+2
+        # of the model's 3 x k and 3 x 3k outputs)
+        ees = self.tg.ees
+        pe = ca.horzcat(*[fk["p_e"][:, e] for e in ees])
+        Re = ca.horzcat(*[fk["R_e"][:, 3 * e:3 * e + 3] for e in ees])
+        self.pose = ca.Function("pose", [xs], [pe, Re], ["x"], ["p_e", "R_e"])
         self.dev = ca.Function("dev", [xs], [euler_change_deg(xs[2 * n:], self.euler0)], ["x"], ["delta_deg"])
 
     def _stage_functions(self) -> dict:
@@ -231,9 +251,10 @@ class Transcription:
         # end conditions on x_N
         x = ca.SX.sym("x", nx)
         pe, Re = self.pose(x)
-        Rt = ca.DM(tg.R_target)
-        RtRe = ca.mtimes(Rt.T, Re)
-        term = [pe - ca.DM(tg.p_target), vee_skew(RtRe), ca.trace(RtRe)]
+        term = []
+        for j in range(len(tg.ees)):                    # 7 rows per constrained end effector
+            RtRe = ca.mtimes(ca.DM(tg.R_target[j]).T, Re[:, 3 * j:3 * j + 3])
+            term += [pe[:, j] - ca.DM(tg.p_target[j]), vee_skew(RtRe), ca.trace(RtRe)]
         if o.problem == "pose+base":
             qt = tg.quat_base_target
             term.append(quat_mul(ca.DM([qt[0], -qt[1], -qt[2], -qt[3]]), x[2 * n:])[1:])
@@ -247,23 +268,30 @@ class Transcription:
         w = ca.SX.sym("w", 1)
         fns["deviation_integral"] = ca.Function(
             "devint", [qq, w], [w * ca.sumsqr(self.dev(ca.vertcat(ca.SX.zeros(2 * n), qq)))])
-        # tube about the path: p = (p_d, vec(R_d))
-        pr = ca.SX.sym("pr", 12)
-        Rd = ca.reshape(pr[3:], 3, 3)
-        fns["tube"] = ca.Function("tube", [x, pr], [ca.vertcat(ca.sumsqr(pe - pr[:3]), ca.trace(ca.mtimes(Rd.T, Re)))])
+        # tube about the path: p = (p_d, vec(R_d)) per constrained end effector
+        nc = len(tg.ees)
+
+        def tube_rows(pe_, Re_, pr_):
+            rows = []
+            for j in range(nc):
+                Rd = ca.reshape(pr_[12 * j + 3:12 * j + 12], 3, 3)
+                rows += [ca.sumsqr(pe_[:, j] - pr_[12 * j:12 * j + 3]),
+                         ca.trace(ca.mtimes(Rd.T, Re_[:, 3 * j:3 * j + 3]))]
+            return ca.vertcat(*rows)
+
+        pr = ca.SX.sym("pr", 12 * nc)
+        fns["tube"] = ca.Function("tube", [x, pr], [tube_rows(pe, Re, pr)])
         # ... between the knots: theta(tau) exact, q(tau) the normalised linear interpolation
         # of q_k and q_{k+1} (the base turns slowly: its error is second order in the base's
         # rotation over the interval); z = (theta_k, qdot_k, u_k, q_k, q_{k+1}),
         # p = (tau, tau / h, p_d, vec(R_d))
         z = ca.SX.sym("z", 3 * n + 8)
-        pt = ca.SX.sym("pt", 14)
+        pt = ca.SX.sym("pt", 2 + 12 * nc)
         tau_, sig = pt[0], pt[1]
         th_t = z[:n] + z[n:2 * n] * tau_ + z[2 * n:3 * n] * (tau_ * tau_ / 2)
         q_t = (1 - sig) * z[3 * n:3 * n + 4] + sig * z[3 * n + 4:]
         pe_t, Re_t = self.pose(ca.vertcat(th_t, ca.SX.zeros(n), q_t / ca.norm_2(q_t)))
-        Rd_t = ca.reshape(pt[5:], 3, 3)
-        fns["tube_interior"] = ca.Function(
-            "tubei", [z, pt], [ca.vertcat(ca.sumsqr(pe_t - pt[2:5]), ca.trace(ca.mtimes(Rd_t.T, Re_t)))])
+        fns["tube_interior"] = ca.Function("tubei", [z, pt], [tube_rows(pe_t, Re_t, pt[2:])])
         # smoothness: c |u|^2
         uu = ca.SX.sym("u", n)
         c = ca.SX.sym("c", 1)
@@ -330,11 +358,12 @@ class Transcription:
 
         # end conditions
         m_term = fns["terminal"].size1_out(0)
+        c = len(tg.ees)
         hi = np.zeros(m_term)
-        hi[6] = np.inf                                  # tr(R_t^T R_e) >= 0
+        hi[6:7 * c:7] = np.inf                          # tr(R_t^T R_e) >= 0, each end effector
         stage("terminal", [self.ix(N)], None, np.zeros(m_term), hi,
-              names=["ee_position"] * 3 + ["ee_orientation"] * 3 + ["ee_orientation_branch"]
-              + ["base_attitude"] * (m_term - 7))
+              names=(["ee_position"] * 3 + ["ee_orientation"] * 3 + ["ee_orientation_branch"]) * c
+              + ["base_attitude"] * (m_term - 7 * c))
 
         # cost
         c_smooth = (tg.t_f ** 3 / n) * h * (1.0 if o.problem == "pose+base" else o.smooth_weight)
@@ -363,23 +392,21 @@ class Transcription:
         if o.problem == "track" and N > 1:
             P = []
             for k in range(1, N):
-                p_d, R_d = tg.path(self.t[k])
-                P.append(np.concatenate([np.asarray(p_d, dtype=float), np.asarray(R_d, dtype=float).ravel(order="F")]))
+                P.append(path_parameters(*tg.path(self.t[k])))
             min_trace = 1.0 + 2.0 * math.cos(o.orientation_tolerance)
             lo, hi = np.array([-np.inf, min_trace]), np.array([o.position_tolerance ** 2, np.inf])
+            lo, hi = np.tile(lo, c), np.tile(hi, c)
             stage("tube", [self.ix(k) for k in range(1, N)], np.array(P).T, lo, hi,
-                  names=["tube_position", "tube_orientation"])
+                  names=["tube_position", "tube_orientation"] * c)
             if o.tube_points > 1:
                 idx, P = [], []
                 for k in range(N):
                     for j in range(1, o.tube_points):
                         tau_j = h * j / o.tube_points
-                        p_d, R_d = tg.path(self.t[k] + tau_j)
                         idx.append(np.concatenate([self.ith(k), self.iu(k), self.iq(k), self.iq(k + 1)]))
-                        P.append(np.concatenate([[tau_j, tau_j / h], np.asarray(p_d, dtype=float),
-                                                 np.asarray(R_d, dtype=float).ravel(order="F")]))
+                        P.append(np.concatenate([[tau_j, tau_j / h], path_parameters(*tg.path(self.t[k] + tau_j))]))
                 stage("tube_interior", idx, np.array(P).T, lo, hi,
-                      names=["tube_position_between_knots", "tube_orientation_between_knots"])
+                      names=["tube_position_between_knots", "tube_orientation_between_knots"] * c)
 
         self.G = ca.vertcat(*g)
         self.lbg = np.concatenate(lbg)

@@ -14,13 +14,20 @@ from .problem import Transcription, vee_skew
 
 def static_ik(tr: Transcription, quat: np.ndarray, theta_init: np.ndarray, p_t: np.ndarray,
               R_t: np.ndarray, iterations: int = 100, damping: float = 1e-3) -> np.ndarray:
-    """Joint vector putting the end effector at (p_t, R_t) with the base held at `quat`
-    (damped Gauss-Newton on [p_e - p_t; vee(R_t^T R_e)]; best effort, clipped to the limits)."""
+    """Joint vector putting the constrained end effectors (tr.tg.ees) at (p_t (c, 3), R_t
+    (c, 3, 3)) with the base held at `quat` (damped Gauss-Newton on [p_e - p_t; vee(R_t^T
+    R_e)] of each; best effort, clipped to the limits)."""
     n = tr.n
     th = ca.SX.sym("th", n)
-    fk = tr.model.fk(quat=ca.DM(quat), theta=th)
-    Rt = ca.DM(R_t)
-    e = ca.vertcat(fk["p_e"] - ca.DM(p_t), ca.mtimes(Rt, vee_skew(ca.mtimes(Rt.T, fk["R_e"]))))
+    pe, Re = tr.pose(ca.vertcat(th, ca.SX.zeros(n), ca.DM(quat)))
+    p_t = np.asarray(p_t, dtype=float).reshape(-1, 3)
+    R_t = np.asarray(R_t, dtype=float).reshape(-1, 3, 3)
+    rows = []
+    for j in range(p_t.shape[0]):
+        Rt = ca.DM(R_t[j])
+        rows += [pe[:, j] - ca.DM(p_t[j]), ca.mtimes(Rt, vee_skew(ca.mtimes(Rt.T, Re[:, 3 * j:3 * j + 3])))]
+    e = ca.vertcat(*rows)
+    m = e.shape[0]
     fe = ca.Function("ik_err", [th], [e, ca.jacobian(e, th)])
     x = np.array(theta_init, dtype=float)
     lo, hi = tr.tg.lower, tr.tg.upper
@@ -29,7 +36,7 @@ def static_ik(tr: Transcription, quat: np.ndarray, theta_init: np.ndarray, p_t: 
         err = err.ravel()
         if np.linalg.norm(err) < 1e-12:
             break
-        step = J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(6), err)
+        step = J.T @ np.linalg.solve(J @ J.T + damping ** 2 * np.eye(m), err)
         nrm = np.linalg.norm(step)
         if nrm > 0.2:
             step *= 0.2 / nrm

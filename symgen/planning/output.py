@@ -46,10 +46,19 @@ def unit_suffix(unit: str) -> str:
     return "_" + unit.replace("/", "_")
 
 
-def columns(kinds, m: int = 6) -> list[str]:
+def ee_columns(name: str) -> list[str]:
+    """trajectory.csv's columns of end effector `name` (robots with k > 1): pose, desired pose."""
+    return ([f"pe_{name}_{a}_m" for a in "xyz"] + [f"ee_{name}_{a}_deg" for a in "zyx"]
+            + [f"pd_{name}_{a}_m" for a in "xyz"] + [f"ed_{name}_{a}_deg" for a in "zyx"])
+
+
+def columns(kinds, m: int = 6, end_effectors=None) -> list[str]:
     """trajectory.csv columns (docs/output.md) for joints of `kinds` (robot.joint_kinds) and a
     task of dimension m (6 in the paper's modes); every name ends in its unit (joint
-    columns: the kind's display unit, deg / deg/s or m / m/s)."""
+    columns: the kind's display unit, deg / deg/s or m / m/s). `end_effectors`: the names of
+    a robot's k > 1 end effectors, whose columns (ee_columns) follow, in that order (the
+    unnamed pe_/ee_/pd_/ed_ columns are the first end effector's)."""
+    per_ee = [c for name in (end_effectors or ()) for c in ee_columns(name)]
     theta = [f"theta_{i + 1}{unit_suffix(k.display_unit)}" for i, k in enumerate(kinds)]
     qdot = [f"qdot_{i + 1}{unit_suffix(k.display_rate_unit)}" for i, k in enumerate(kinds)]
     return (["t_s", "status"] + theta + qdot
@@ -57,7 +66,7 @@ def columns(kinds, m: int = 6) -> list[str]:
                "pe_x_m", "pe_y_m", "pe_z_m", "ee_z_deg", "ee_y_deg", "ee_x_deg"]
             + [f"b_{i + 1}" for i in range(m)] + [f"Aqdot_{i + 1}" for i in range(m)]
             + ["lambda", "sigma_min", "singular_region", "pd_x_m", "pd_y_m", "pd_z_m",
-               "ed_z_deg", "ed_y_deg", "ed_x_deg"])
+               "ed_z_deg", "ed_y_deg", "ed_x_deg"] + per_ee)
 
 
 def trajectory_table(sc: Scenario, log: dict) -> np.ndarray:
@@ -68,13 +77,16 @@ def trajectory_table(sc: Scenario, log: dict) -> np.ndarray:
         euler_zyx_deg_rows(base_rotations(log)), log["p_e"], euler_zyx_deg_rows(log["R_e"]),
         log["b"], log["Aqdot"], log["lam"], log["sigma"], log["singular"], log["p_d"],
         euler_zyx_deg_rows(log["R_d"]),
-    ])
+    ] + [a for e in range(np.shape(log["p_e_ee"])[1] if "p_e_ee" in log else 0) for a in (
+        log["p_e_ee"][:, e], euler_zyx_deg_rows(log["R_e_ee"][:, e]),
+        log["p_d_ee"][:, e], euler_zyx_deg_rows(log["R_d_ee"][:, e]))])
 
 
 def write_trajectory_csv(path: str | Path, sc: Scenario, log: dict) -> Path:
     path = Path(path)
     table = trajectory_table(sc, log)
-    cols = columns(sc.robot.joint_kinds, np.shape(log["b"])[1])
+    names = list(sc.robot.end_effectors) if "p_e_ee" in log else None
+    cols = columns(sc.robot.joint_kinds, np.shape(log["b"])[1], names)
     ints = {cols.index("status"), cols.index("singular_region")}
     with path.open("w") as f:
         f.write(",".join(cols) + "\n")

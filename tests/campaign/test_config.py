@@ -2,6 +2,8 @@
 naming the file, the field and why."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -95,3 +97,24 @@ def test_draws_stay_in_their_regions(config_dir):
     assert th.min() >= -2 and th.max() <= 2 and th.std() > 0.5
     assert np.abs(base).max() <= 1.0 and 0.3 < base.std() < 0.6
     assert np.linalg.norm(pos, axis=1).max() <= 0.01
+
+
+def test_trees_and_several_end_effectors_are_refused_with_one_line():
+    """Campaign payloads and mass errors need one last link of a serial TOML chain: the
+    dual-arm robot (k = 2, a tree) gets one line on the scenario field saying why, before
+    anything is drawn or written; a URDF tree likewise."""
+    from symgen.campaign.config import CampaignConfigError, parse_config_text, serial_chain_problem
+    from symgen.robot import load_robot
+
+    text = 'name = "da"\nscenario = "dualarm-dual-pose"\nruns = 2\nseed = 1\n'
+    with pytest.raises(CampaignConfigError) as e:
+        parse_config_text(text)
+    problems = dict(e.value.problems)
+    assert list(problems) == ["scenario"], e.value.problems
+    line = problems["scenario"]
+    assert "dualarm" in line and "2 end effectors (left_tool, right_tool)" in line and "kinematic tree" in line
+    assert "\n" not in line
+    urdf = Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf"
+    why = serial_chain_problem(load_robot(urdf, ["tool"]))
+    assert "kinematic tree" in why and "mimic" in why and "URDF" in why
+    assert serial_chain_problem(load_robot("xu2008")) is None

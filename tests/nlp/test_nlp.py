@@ -477,17 +477,3 @@ def test_playback_c_unit(tmp_path, defs):
         subprocess.run(cmd, check=True)      # no sanitizer runtime on this machine
     proc = subprocess.run([str(tmp_path / "h")], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-
-
-def test_several_end_effectors_are_refused_with_a_reason():
-    """The NLP problems constrain one end effector: a robot with k = 2 gets one line naming
-    the robot field, its end effectors and what to use instead (symgen plan, modes 7-9)."""
-    text = (SCENARIOS / "paper-nlp-pose-base.toml").read_text()
-    text = re.sub(r'(?m)^robot = .*$', 'robot = "dualarm"', text)
-    text = re.sub(r"(?m)^theta_deg = .*$", "theta_deg = " + str([0.0, 47.72, -43.82, 0.0, -93.91, 0.0, 30.0] * 2), text)
-    with pytest.raises(ScenarioError) as e:
-        parse_nlp_scenario_text(text, base_dir=SCENARIOS)
-    fields = [f for f, _ in e.value.problems]
-    assert "robot" in fields, e.value.problems
-    line = dict(e.value.problems)["robot"]
-    assert "left_tool, right_tool" in line and "one end effector" in line and "symgen plan" in line
