@@ -26,6 +26,7 @@ import arith_bound  # noqa: E402
 import bench_compare  # noqa: E402
 import bench_options  # noqa: E402
 import bench_scaling  # noqa: E402
+import bench_trees  # noqa: E402
 import callgrind  # noqa: E402
 import common  # noqa: E402
 import flags_study  # noqa: E402
@@ -558,7 +559,7 @@ def render(results: dict) -> str:
          "asserted in tests.", "",
          "Regenerate: `.venv/bin/python bench/run_all.py` (or `make bench`); single parts: "
          "`bench/bench_compare.py`, `bench/arith_bound.py`, `bench/callgrind.py`, `bench/bench_scaling.py`, "
-         "`bench/bench_options.py [--random 12]`, `bench/flags_study.py`.", "",
+         "`bench/bench_options.py [--random 12]`, `bench/flags_study.py`, `bench/bench_trees.py`.", "",
          "## Machine", ""]
     L += _table(["", ""], [["CPU", mi["cpu"]], ["nproc", mi["nproc"]], ["kernel", mi["kernel"]],
                            ["C compiler", mi["cc"]], ["C++ compiler", mi["cxx"]], ["Python", mi["python"]],
@@ -574,6 +575,7 @@ def render(results: dict) -> str:
     L += section_findings(c, cg, opts, ab, sc)
     L += section_compare(c) + section_bound(ab, c) + section_callgrind(cg) + section_scaling(sc)
     L += section_options(opts) + section_flags(fl)
+    L += bench_trees.section(results["trees"]) if "trees" in results else []
     L += [CAMPAIGNS, EARLIER]
     L += section_target() + section_nlp()
     return "\n".join(L).rstrip("\n") + "\n"
@@ -594,6 +596,8 @@ def run(quick: bool = False, save=None) -> dict:
     res["scaling"] = bench_scaling.run((3, 6) if quick else SCALING_NS, quick=quick, make_plot=not quick)
     save(res)
     res["flags"] = flags_study.run(quick=quick)
+    save(res)
+    res["trees"] = bench_trees.run(quick=quick)
     save(res)
     opts = [bench_options.run("xu2008", quick=quick, more=not quick)]
     if not quick:

@@ -17,6 +17,9 @@ Checked:
   mode 7, 7.5e-7 in mode 8);
 - the worst-case stack of symgen_planner_step and symgen_planner_init is bounded (no
   unknown callee, no recursion: target/stack_usage.py) and, with the struct sizes, printed.
+- instructions per symgen_planner_step on each ARM target (QEMU -icount, SysTick
+  calibrated on a spin loop, as target/harness.c counts): one INSN line per case, over
+  every OK step of it; printed (speed is reported, not asserted).
 """
 from __future__ import annotations
 
@@ -94,6 +97,17 @@ def test_target_agrees_with_host(builds, target):
         assert st == -10 and k == host[name][1], (target, name, st, k)
         worst[name] = (float(np.abs(theta - host[name][2]).max()), float(np.abs(quat - host[name][3]).max()))
         assert worst[name][0] <= t_tol and worst[name][1] <= q_tol, (target, name, worst[name])
+    insn = {}
+    for line in (builds / target / "result.txt").read_text().splitlines():
+        w = line.split()
+        if w and w[0] == "INSN":
+            insn[w[1]] = dict(zip(w[2::2], map(float, w[3::2])))
+    assert sorted(insn) == sorted(CASES)
+    for name in CASES:
+        d = insn[name]
+        assert d["steps"] == res[name][1] and 0 < d["min"] <= d["mean"] <= d["max"], (target, name, d)
+    print(f"\n{target}: instructions per step (mean, min, max): "
+          + "; ".join(f"{nm} {d['mean']:,.0f} ({d['min']:,.0f}..{d['max']:,.0f})" for nm, d in sorted(insn.items())))
     stack = json.loads((builds / target / "stack.json").read_text())
     step, init = stack["step"]["symgen_planner_step"], stack["init"]["symgen_planner_init"]
     for what in (step, init):
