@@ -213,3 +213,27 @@ def test_trajectory_csv_has_per_end_effector_columns(dual, tmp_path):
     doc = (REPO / "docs" / "output.md").read_text()
     for c in ee_columns("<name>"):
         assert f"`{c}`" in doc, c
+
+
+@pytest.mark.parametrize("problem", ["pose+base", "track"])
+def test_dual_arm_pose_base_and_track(problem):
+    """The other two problems on the dual arm: pose+base also reaches the base attitude; track
+    keeps each tool in its own tube about its straight-line path (verified per end effector)."""
+    nsc = load_nlp_scenario("dualarm-nlp-dual-pose")
+    o = nsc.nlp
+    if problem == "pose+base":
+        kw = dict(quat_base_target=np.array([1.0, 0.0, 0.0, 0.0]))
+    else:
+        kw = dict(deviation="integral", smooth_weight=o.smooth_weight, position_tolerance=0.01,
+                  orientation_tolerance=math.radians(1.0))
+    nsc = dataclasses.replace(nsc, nlp=NLPOptions(problem=problem, intervals=o.intervals, **kw))
+    res = optimize(nsc)
+    assert res.status == NLPStatus.OK, res.message
+    ver = res.summary["verification"]
+    for pos, ori in _final_pose_errors(nsc, res):
+        assert pos <= POS_TOL and ori <= ORI_TOL_DEG
+    if problem == "pose+base":
+        assert ver["base_final_attitude_error_deg"] <= 1e-5
+    else:
+        for name, d in ver["end_effectors"].items():
+            assert d["tube_position_m"] <= 0.01 * 1.02 and d["tube_orientation_deg"] <= 1.0 * 1.02, (name, d)
