@@ -166,7 +166,10 @@ def run(quick: bool = False) -> dict:
         r["modes"] = {name: sc.mode for name, (sc, _) in c["planners"].items()}
         r.update(pinocchio(c, quick))
         rows.append(r)
-    return {"machine": common.machine_info(), "rounds": 3 if quick else ROUNDS, "rows": rows}
+    # `symgen generate` of the 14-joint dual arm as `make generate` runs it (the process, imports
+    # included; issue 11: <= 30 s), double and float, fresh output folders
+    gen = {p: common.generate("dualarm", common.BUILD / "trees" / f"gen-cli-dualarm-{p}", p) for p in ("double", "float")}
+    return {"machine": common.machine_info(), "rounds": 3 if quick else ROUNDS, "rows": rows, "generate_dualarm_s": gen}
 
 
 def markdown(res: dict) -> str:
@@ -199,7 +202,10 @@ def section(res: dict) -> list[str]:
             "computes one end effector's J_g: for k = 2 its column is the first end effector's only "
             "(a lower bound of its cost for two). `ur5`: example-robot-data's UR5 URDF on a spacecraft "
             "base; `dualarm/left`: symgen/robots/dualarm.toml with one end effector (the same tree as "
-            "`dualarm`).", "", markdown(res), ""]
+            "`dualarm`).", "", markdown(res), "",
+            "`symgen generate dualarm` (n = 14, k = 2; the whole process, as `make generate` runs it): "
+            + ", ".join(f"{p} {t:.2f} s" for p, t in res.get("generate_dualarm_s", {}).items())
+            + " (issue 11: <= 30 s).", ""]
 
 
 def main(argv=None) -> int:
