@@ -237,3 +237,21 @@ def test_dual_arm_pose_base_and_track(problem):
     else:
         for name, d in ver["end_effectors"].items():
             assert d["tube_position_m"] <= 0.01 * 1.02 and d["tube_orientation_deg"] <= 1.0 * 1.02, (name, d)
+
+
+def test_static_ik_warm_start_reaches_every_constrained_end_effector():
+    """The "interpolate" warm start's static inverse kinematics on the dual arm puts both tools
+    at their targets with the base held (checked by the numpy reference, 1e-9 m, 1e-7 deg)."""
+    from symgen.nlp import warmstart
+
+    nsc = load_nlp_scenario("dualarm-nlp-dual-pose")
+    tg = nlp_optimize.targets_of(nsc)
+    tr = Transcription(nsc.scenario.model, tg, nsc.nlp)
+    theta = warmstart.static_ik(tr, tg.quat0, tg.theta0, tg.p_target, tg.R_target)
+    ref = numpy_model(nsc.scenario.robot, tg.quat0, theta)
+    p, R = np.asarray(ref["p_e"]).reshape(3, -1), np.asarray(ref["R_e"]).reshape(3, -1)
+    for j, e in enumerate(tg.ees):
+        assert np.linalg.norm(p[:, e] - tg.p_target[j]) <= 1e-9
+        assert rotation_angles_deg(R[:, 3 * e:3 * e + 3], tg.R_target[j]) <= 1e-7
+    knots = warmstart.interpolate(tr, theta)
+    assert knots[0].shape == (tr.N + 1, 14) and np.allclose(knots[0][-1], theta, atol=1e-12)
