@@ -31,6 +31,7 @@ import callgrind  # noqa: E402
 import common  # noqa: E402
 import flags_study  # noqa: E402
 import pinocchio_cpp  # noqa: E402
+from symgen import progress  # noqa: E402
 
 ROOT = common.ROOT
 TARGET_MD = ROOT / "target" / "BENCHMARKS-target.md"
@@ -581,32 +582,46 @@ def render(results: dict) -> str:
     return "\n".join(L).rstrip("\n") + "\n"
 
 
-def run(quick: bool = False, save=None) -> dict:
-    """Every benchmark; `save(res)` is called after each one (the partial results survive a
-    failure in a later one)."""
-    t0 = time.perf_counter()
-    save = save or (lambda r: None)
-    res = {"machine": common.machine_info()}
-    res["compare"] = bench_compare.run("paper-4.1", quick=quick)
-    save(res)
-    res["callgrind"] = callgrind.run("paper-4.1", quick=quick)
-    save(res)
-    res["bound"] = arith_bound.run("paper-4.1", quick=quick)
-    save(res)
-    res["scaling"] = bench_scaling.run((3, 6) if quick else SCALING_NS, quick=quick, make_plot=not quick)
-    save(res)
-    res["flags"] = flags_study.run(quick=quick)
-    save(res)
-    res["trees"] = bench_trees.run(quick=quick)
-    save(res)
-    opts = [bench_options.run("xu2008", quick=quick, more=not quick)]
-    if not quick:
-        opts += [bench_options.run(None, random_n=12, more=True), bench_options.run(None, random_n=16, more=True)]
-    res["options"] = opts
-    if not quick:
+def stages(quick: bool) -> list[tuple[str, object]]:
+    """The benchmarks in the order they run: (result key, a function giving its result)."""
+    def options():
+        opts = [bench_options.run("xu2008", quick=quick, more=not quick)]
+        if not quick:
+            opts += [bench_options.run(None, random_n=12, more=True), bench_options.run(None, random_n=16, more=True)]
+        return opts
+
+    def nlp():
         import bench_nlp
 
         bench_nlp.main()  # writes bench/nlp_times.json, rendered in the NLP section
+        return None
+
+    out = [("compare", lambda: bench_compare.run("paper-4.1", quick=quick)),
+           ("callgrind", lambda: callgrind.run("paper-4.1", quick=quick)),
+           ("bound", lambda: arith_bound.run("paper-4.1", quick=quick)),
+           ("scaling", lambda: bench_scaling.run((3, 6) if quick else SCALING_NS, quick=quick, make_plot=not quick)),
+           ("flags", lambda: flags_study.run(quick=quick)),
+           ("trees", lambda: bench_trees.run(quick=quick)),
+           ("options", options)]
+    return out if quick else out + [("nlp", nlp)]
+
+
+def run(quick: bool = False, save=None) -> dict:
+    """Every benchmark; `save(res)` is called after each one (the partial results survive a
+    failure in a later one). A progress bar (symgen.progress: on a terminal only) names the
+    benchmark that is running."""
+    t0 = time.perf_counter()
+    save = save or (lambda r: None)
+    res = {"machine": common.machine_info()}
+    todo = stages(quick)
+    with progress.bar(total=len(todo), desc="bench", unit="benchmark") as b:
+        for key, fn in todo:
+            b.update(0, running=key)
+            value = fn()
+            if value is not None:
+                res[key] = value
+            save(res)
+            b.update(1)
     res["elapsed_s"] = time.perf_counter() - t0
     res["loadavg_end"] = common.load_average()
     return res

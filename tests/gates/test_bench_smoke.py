@@ -6,6 +6,7 @@ The Pinocchio C++ program is not compiled here (about a minute): SYMGEN_BENCH_PI
 from __future__ import annotations
 
 import importlib
+import io
 import json
 import shutil
 import sys
@@ -111,3 +112,39 @@ def test_modules_importable_as_scripts():
             assert callable(importlib.import_module(name).main)
     finally:
         sys.path.remove(str(BENCH))
+
+
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+@pytest.mark.parametrize("terminal", [True, False])
+def test_run_all_shows_progress_per_benchmark_on_a_terminal_only(bench, monkeypatch, terminal):
+    """make bench: one bar step per benchmark, naming the one running; nothing off a terminal.
+    The stages are stubbed (the real ones are the other tests here); run() is the real loop."""
+    from symgen import progress
+
+    ra = bench["run_all"]
+    ran = []
+    stub = [(f"stage{i}", (lambda i=i: ran.append(i) or {"i": i})) for i in range(3)]
+    monkeypatch.setattr(ra, "stages", lambda quick: stub)
+    monkeypatch.delenv(progress.NO_PROGRESS, raising=False)
+    err = _Terminal() if terminal else io.StringIO()
+    monkeypatch.setattr(sys, "stderr", err)
+    saved = []
+    res = ra.run(quick=True, save=lambda r: saved.append(dict(r)))
+    assert ran == [0, 1, 2] and [res[f"stage{i}"] for i in range(3)] == [{"i": i} for i in range(3)]
+    assert len(saved) == 3 and "stage0" in saved[0] and "stage2" not in saved[1]
+    text = err.getvalue()
+    if terminal:
+        assert "bench" in text and "3/3" in text and "running=stage2" in text, text
+    else:
+        assert text == ""
+
+
+def test_run_all_stages_cover_every_section(bench):
+    """The stage table holds every result the Markdown renders (quick: without the NLP)."""
+    keys = [k for k, _ in bench["run_all"].stages(False)]
+    assert keys == ["compare", "callgrind", "bound", "scaling", "flags", "trees", "options", "nlp"]
+    assert [k for k, _ in bench["run_all"].stages(True)] == keys[:-1]
