@@ -1,10 +1,13 @@
 /* The velocity-level planner: see symgen.h and docs/planner.md.
  *
  * Validation happens once, at the public functions; the step then runs the kernels of
- * internal.h on validated data, in the workspace planner->scratch. The checks that
- * remain inside a step are the data-dependent ones of docs/planner.md (model output,
- * overflow of A A^T, of b, of the rates, the pivots, the limits), each a combined test
- * (symgen_k_finite) with exactly the statuses of a per-entry test. */
+ * internal.h on validated data, in the workspace planner->scratch. Inside a step the
+ * checks sit where a value can first become non-finite and is an output: the state an RK4
+ * stage starts from, the poses p_e, R_e (info), the rates (qdot, A qdot, w0) and the new
+ * state. A non-finite term the step reads (J_g, H, H_s, J_lm,w) or a non-finite b reaches
+ * the rates (the factor refuses a non-finite row of A; a non-finite b makes qdot
+ * non-finite), so those are not tested on the way: on a failure, stage_failure gives it
+ * the status of docs/planner.md (model output first, then b), as before. */
 #include "internal.h"
 
 #include <stddef.h>
@@ -298,6 +301,23 @@ static int ee_rows(const symgen_planner_scratch_t *sc, int n, int k, int m, int 
     return row;
 }
 
+/* The status of a stage that failed with st once the model had run (docs/planner.md: a
+ * non-finite term is SYMGEN_ERR_MODEL, then a non-finite b SYMGEN_ERR_NONFINITE, otherwise
+ * st), and how far it got for the info (what the checks on the way reported before). */
+static symgen_status_t stage_failure(const symgen_planner_scratch_t *sc, int n, int k, int m,
+                                     symgen_status_t st, int *progress)
+{
+    if (!terms_all_finite(&sc->terms, n, k)) {
+        *progress = PROGRESS_NONE;
+        return SYMGEN_ERR_MODEL;
+    }
+    if (!symgen_k_finite(m, sc->b)) {
+        *progress = PROGRESS_POSE;
+        return SYMGEN_ERR_NONFINITE;
+    }
+    return st;
+}
+
 /* qdot (n entries, in the scratch area) receives the joint rates; the rest of the results
  * go to the scratch area (terms, rep, b, Aqdot, w0). *progress tells how far it got. */
 static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[4],
@@ -326,14 +346,15 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
 
     *progress = PROGRESS_NONE;
 
-    /* 1. step terms, written by the model straight into the scratch area */
-    if (!symgen_k_finite(4, quat) || !symgen_k_finite(n, theta)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
+    /* 1. step terms, written by the model straight into the scratch area (quat, theta
+     * finite: the committed state, or an RK4 stage's state checked by the caller). The
+     * poses are outputs (info) and are checked here; the terms the rates are made of are
+     * checked through the rates (stage_failure). */
     if (pl->model->eval_terms(quat, theta, &sc->terms) != 0) {
         return SYMGEN_ERR_MODEL;
     }
-    if (!terms_all_finite(T, n, k)) {
+    if (!SYMGEN_IS_FINITE(symgen_k_sum(9 * k, T->R_e, symgen_k_sum(3 * k, T->p_e, SYMGEN_R(0.0))))
+        && (!symgen_k_finite(3 * k, T->p_e) || !symgen_k_finite(9 * k, T->R_e))) {
         return SYMGEN_ERR_MODEL;
     }
     *progress = PROGRESS_POSE;
@@ -361,20 +382,20 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     for (e = 0; e < k; ++e) {
         row = ee_rows(sc, n, k, m, e, (int)((mode->ee_tasks >> (2 * e)) & 3), K, a_is_jg, Aw, b, row);
     }
-    if (!symgen_k_finite(m, b)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
 
-    /* 3.-7. damped least squares */
+    /* 3.-7. damped least squares (a non-finite b comes out as a non-finite qdot) */
     opt.damping = pl->config.damping;
     opt.lambda = pl->config.lambda;
     opt.epsilon = pl->config.epsilon;
     opt.lambda_max = pl->config.lambda_max;
     st = symgen_k_dls(m, n, A, b, &opt, &sc->dls, qdot, &sc->rep);
     if (st == SYMGEN_ERR_NONFINITE) {
-        return st;
+        return stage_failure(sc, n, k, m, st, progress);
     }
     *progress = PROGRESS_REPORT;
+    if (st == SYMGEN_ERR_FACTOR) {
+        return stage_failure(sc, n, k, m, st, progress);
+    }
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -383,7 +404,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     symgen_k_av(3, n, T->Jlm_w, qdot, sc->w0);
     chk = symgen_k_sum(m, sc->Aqdot, symgen_k_sum(3, sc->w0, SYMGEN_R(0.0)));
     if (!SYMGEN_IS_FINITE(chk) && (!symgen_k_finite(m, sc->Aqdot) || !symgen_k_finite(3, sc->w0))) {
-        return SYMGEN_ERR_NONFINITE;
+        return stage_failure(sc, n, k, m, SYMGEN_ERR_NONFINITE, progress);
     }
     *progress = PROGRESS_RATES;
 
@@ -702,6 +723,11 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
             }
             for (i = 0; i < 4; ++i) {
                 sc->quat[i] = planner->quat[i] + c * sc->kq[s - 1][i];
+            }
+            /* the stage's state: finite inputs to the model (one sum; can overflow) */
+            if (!SYMGEN_IS_FINITE(symgen_k_sum(4, sc->quat, symgen_k_sum(n, sc->theta, SYMGEN_R(0.0))))
+                && (!symgen_k_finite(4, sc->quat) || !symgen_k_finite(n, sc->theta))) {
+                return SYMGEN_ERR_NONFINITE; /* info keeps stage 1's diagnostics */
             }
             st = stage_rates(planner, sc->quat, sc->theta, sc->qdot[s], &progress);
             if (st != SYMGEN_OK) {

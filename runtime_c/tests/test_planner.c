@@ -390,6 +390,35 @@ static void test_planner_failures(void)
         CHECK_ST(symgen_planner_observe(&pl, &obs), SYMGEN_ERR_MODEL);
         CHECK(obs.p_d[0] == info.p_d[0] && obs.p_e[0] == SYMGEN_R(0.0));
     }
+
+    /* a NaN in any term the step reads, appearing during the run (Euler: at a step's model
+     * evaluation; RK4: at stage 2), with and without feedback (K = 0: p_e, R_e are not in
+     * b): MODEL, the state unchanged; with Euler info has no pose and no sigma */
+    {
+        static const int term_mode[6] = { 1, 1, 1, 3, 2, 4 }; /* H: held, H_s: steered */
+        int term;
+        int integ;
+        int gain;
+        for (term = 0; term < 6; ++term) {
+            for (integ = 0; integ < 2; ++integ) {
+                for (gain = 0; gain < 2; ++gain) {
+                    c = base_config(term_mode[term]);
+                    c.integrator = integ ? SYMGEN_INTEGRATOR_RK4 : SYMGEN_INTEGRATOR_EULER;
+                    if (gain == 0) {
+                        c.feedback_gain = SYMGEN_R(0.0);
+                    }
+                    toy_nan_term = term;
+                    toy_nan_after = 1 + 6; /* init, then 6 evaluations */
+                    CHECK_ST(symgen_planner_init(&pl, &toy_late_nan_model, &c, THETA0, QUAT0), SYMGEN_OK);
+                    st = step_until_failure(&pl, &snap, &info, &k);
+                    CHECK(st == SYMGEN_ERR_MODEL && k == (integ ? 2 : 7));
+                    CHECK(same_state(&pl, &snap));
+                    CHECK(integ || (info.p_e[0] == SYMGEN_R(0.0) && info.sigma == SYMGEN_R(0.0)
+                                    && info.qdot[0] == SYMGEN_R(0.0)));
+                }
+            }
+        }
+    }
 }
 
 void test_planner(void)

@@ -149,6 +149,31 @@ static int nan_eval_terms(const symgen_real quat[4], const symgen_real *theta, s
     return 0;
 }
 
+/* toy_late_nan_model: the toy until toy_nan_after evaluations have run, then a NaN in the
+ * term toy_nan_term (0 J_g, 1 J_lm,w, 2 p_e, 3 R_e, 4 H, 5 H_s) at every evaluation */
+int toy_nan_term = 0;
+int toy_nan_after = 0;
+static int late_nan_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    symgen_real zero = TOY_R(0.0);
+    symgen_real *where[6];
+    if (toy_eval_terms(quat, theta, out) != 0) {
+        return 1;
+    }
+    where[0] = &out->Jg[13];
+    where[1] = &out->Jlm_w[4];
+    where[2] = &out->p_e[1];
+    where[3] = &out->R_e[5];
+    where[4] = &out->H[7];
+    where[5] = &out->Hs[2];
+    if (toy_nan_after > 0) {
+        --toy_nan_after;
+    } else {
+        *where[toy_nan_term] = zero / zero;
+    }
+    return 0;
+}
+
 static int late_fail_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
 {
     if ((theta != 0) && (theta[0] > TOY_R(0.105))) {
@@ -178,6 +203,7 @@ const symgen_model_t toy_model7 = { "toy7", 6, 1, toy_eval_terms, LOWER, UPPER, 
 const symgen_model_t toy_singular_model = { "toy_singular", 6, 1, singular_eval_terms, LOWER, UPPER, RATE };
 const symgen_model_t toy_fail_model = { "toy_fail", 6, 1, fail_eval_terms, LOWER, UPPER, RATE };
 const symgen_model_t toy_nan_model = { "toy_nan", 6, 1, nan_eval_terms, LOWER, UPPER, RATE };
+const symgen_model_t toy_late_nan_model = { "toy_late_nan", 6, 1, late_nan_eval_terms, LOWER, UPPER, RATE };
 const symgen_model_t toy_late_fail_model = { "toy_late_fail", 6, 1, late_fail_eval_terms, LOWER, UPPER, RATE };
 const symgen_model_t toy_slow_model = { "toy_slow", 6, 1, toy_eval_terms, LOWER, UPPER, SLOW };
 const symgen_model_t toy_tiny_rate_model = { "toy_tiny_rate", 6, 1, toy_eval_terms, LOWER, UPPER, TINY_RATE };

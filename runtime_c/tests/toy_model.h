@@ -15,6 +15,10 @@ extern const symgen_model_t toy_model7;         /* n = 7, redundant (if SYMGEN_M
 extern const symgen_model_t toy_singular_model; /* Jg rank 5 (two equal columns) */
 extern const symgen_model_t toy_fail_model;     /* eval_terms always returns 1 */
 extern const symgen_model_t toy_nan_model;      /* eval_terms puts a NaN in Jg */
+extern const symgen_model_t toy_late_nan_model; /* a NaN in term toy_nan_term after
+                                                   toy_nan_after evaluations */
+extern int toy_nan_term;
+extern int toy_nan_after;
 extern const symgen_model_t toy_late_fail_model;/* fails once theta[0] > 0.105 */
 extern const symgen_model_t toy_slow_model;     /* rate limits 0.02 rad/s */
 extern const symgen_model_t toy_tiny_rate_model;/* rate limits 1e-9 rad/s */
