@@ -70,12 +70,17 @@ def _sigma(m: int) -> str:
     """symgen_k_sigma_loops written out (same operations): W = R^-1 from L and rd, then the
     sweeps y = W (W^T x) as independent sums (no substitution chain), x = y * (1 / |y|)."""
     L = [f"static inline symgen_status_t symgen_k_sigma_{m}(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,",
-         f"{' ' * 46}symgen_real *sigma)", "{", "    symgen_real x_init;", "    symgen_real r;",
+         f"{' ' * 46}symgen_real eps, symgen_real *sigma)", "{", "    symgen_real x_init;", "    symgen_real r;",
          "    symgen_real mu;", "    int it;"]
     for j in range(m):
         L.append(f"    const symgen_real w{j}_{j} = rd[{j}];")
         for i in range(j - 1, -1, -1):
             L.append(f"    const symgen_real w{i}_{j} = -(rd[{i}] * {_sum([f'L[{k + m * i}] * w{k}_{j}' for k in range(i + 1, j + 1)])});")
+    L += ["    {", "        /* the bound (symgen_k_sigma_bound): when it shows sigma >= eps, no sweeps */",
+          f"        const symgen_real wf2 = {_sum([f'w{i}_{j} * w{i}_{j}' for j in range(m) for i in range(j + 1)])};",
+          f"        const symgen_real rf2 = {_sum([f'L[{k + m * i}] * L[{k + m * i}]' for i in range(m) for k in range(i, m)])};",
+          f"        if (symgen_k_sigma_bound({m}, wf2, rf2, lambda_c2, eps, sigma)) {{",
+          "            return SYMGEN_OK;", "        }", "    }"]
     L += [f"    symgen_real x{i};" for i in range(m)]
     L += [f"    x_init = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R({m}.0));"] + [f"    x{i} = x_init;" for i in range(m)]
     L += ["    for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {"]
@@ -217,7 +222,7 @@ DISPATCH = {
     "dot": ("int", "const symgen_real *a, const symgen_real *x, symgen_real *out", "a, x",
             "*out = symgen_k_dot_{m}({args});\n        return 1;"),
     "sigma": ("int", "const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, "
-              "symgen_real *sigma, symgen_status_t *st", "L, rd, lambda_c2, sigma",
+              "symgen_real eps, symgen_real *sigma, symgen_status_t *st", "L, rd, lambda_c2, eps, sigma",
               "*st = symgen_k_sigma_{m}({args});\n        return 1;"),
     "av": ("int", "int n, const symgen_real *A, const symgen_real *x, symgen_real *y", "n, A, x, y",
            "symgen_k_av_{m}({args});\n        return 1;"),

@@ -224,7 +224,7 @@ void symgen_k_backward_loops(int m, const symgen_real *L, const symgen_real *rd,
                              symgen_real *x);
 symgen_real symgen_k_dot_loops(int m, const symgen_real *a, const symgen_real *x);
 symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_real *rd,
-                                     symgen_real lambda_c2, symgen_real *sigma);
+                                     symgen_real lambda_c2, symgen_real eps, symgen_real *sigma);
 void symgen_k_av_loops(int m, int n, const symgen_real *A, const symgen_real *x, symgen_real *y);
 
 /* The end of the sigma estimate from the Rayleigh quotient mu of M_c = A A^T + lambda_c2 I:
@@ -242,6 +242,38 @@ static inline symgen_status_t symgen_k_sigma_finish(symgen_real mu, symgen_real 
     return SYMGEN_OK;
 }
 
+/* The bound of docs/planner.md step 4, from W = R^-1 (wf2 = |W|_F^2) and R (rf2 = |R|_F^2):
+ * sigma_min(R)^2 = 1 / |W|_2^2 >= 1 / |W|_F^2, and the computed |W|_F^2 is within a
+ * relative delta = SYMGEN_SIGMA_BOUND_SLACK m^2 u |R|_F |W|_F of the exact one (triangular
+ * inversion: |W - W_computed| <= c_m u |W| |R| |W_computed|, c_m <= m; the sums of squares add
+ * m^2 u). So lo2 = (1 - delta) / wf2 <= sigma_min(R)^2 = sigma^2 + lambda_c2. When
+ * delta <= 1/2 and s2 = lo2 - lambda_c2 satisfies s2 - 4u lo2 >= eps^2 (1 + 4u) (the
+ * subtraction's rounding off, and sqrt(s2) >= eps), sigma >= eps is certain: *sigma =
+ * sqrt(s2) (a lower bound of sigma up to rounding, >= eps) and 1; otherwise 0 (the caller
+ * iterates). The inverse-iteration estimate is >= sigma (a Rayleigh quotient),
+ * so whenever this decides, the estimate would have been >= eps too: the damping decisions
+ * are those of the estimate. */
+#define SYMGEN_SIGMA_BOUND_SLACK 8.0
+static inline int symgen_k_sigma_bound(int m, symgen_real wf2, symgen_real rf2, symgen_real lambda_c2,
+                                       symgen_real eps, symgen_real *sigma)
+{
+    const symgen_real mm = (symgen_real)m;
+    const symgen_real delta = SYMGEN_R(SYMGEN_SIGMA_BOUND_SLACK) * mm * mm * SYMGEN_REAL_EPS * SYMGEN_SQRT(wf2 * rf2);
+    symgen_real lo2;
+    symgen_real s2;
+    if (!(delta <= SYMGEN_R(0.5)) || !(wf2 > SYMGEN_R(0.0))) {
+        return 0;
+    }
+    lo2 = (SYMGEN_R(1.0) - delta) / wf2;
+    s2 = lo2 - lambda_c2;
+    /* the subtraction's rounding (<= u lo2) off, and a margin so that sqrt(s2) >= eps */
+    if (!((s2 - SYMGEN_R(4.0) * SYMGEN_REAL_EPS * lo2) >= eps * eps * (SYMGEN_R(1.0) + SYMGEN_R(4.0) * SYMGEN_REAL_EPS))) {
+        return 0;
+    }
+    *sigma = SYMGEN_SQRT(s2);
+    return 1;
+}
+
 /* Smallest singular value estimate of docs/planner.md step 4 from the factor L (L L^T = M_c
  * = A A^T + lambda_c2 I, reciprocal pivots rd): W = R^-1 = L^-T (W_ii = rd_i,
  * W_ij = -rd_i sum_(k=i+1..j) L_ki W_kj, k ascending); x = [1..1]/sqrt(m);
@@ -249,9 +281,12 @@ static inline symgen_status_t symgen_k_sigma_finish(symgen_real mu, symgen_real 
  * ascending), x = y * (1 / |y|);
  * mu = |L^T x|^2 = x^T M_c x (row i of L^T: sum_(k>=i) L_ki x_k, k ascending; i ascending);
  * *sigma = sqrt(max(mu - lambda_c2, 0)). SYMGEN_ERR_FACTOR if |y| is not finite or
- * vanishes, or mu - lambda_c2 is not finite. */
+ * vanishes, or mu - lambda_c2 is not finite. Before the sweeps: wf2 = sum W_ij^2 (j
+ * ascending, i = 0..j ascending), rf2 = sum L_ki^2 (i ascending, k = i..m-1 ascending); when
+ * symgen_k_sigma_bound(m, wf2, rf2, lambda_c2, eps) decides (sigma >= eps certain) its
+ * bound is *sigma and there are no sweeps (eps = SYMGEN_REAL_MAX: always the sweeps). */
 symgen_status_t symgen_k_sigma(int m, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
-                               symgen_real *sigma);
+                               symgen_real eps, symgen_real *sigma);
 
 /* The damped-least-squares step qdot = A^T (A A^T + lambda^2 I)^-1 b of docs/planner.md
  * steps 3-7. Preconditions: m in 1..SYMGEN_MAX_M, n in 1..SYMGEN_MAX_N,

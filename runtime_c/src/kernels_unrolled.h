@@ -60,7 +60,7 @@ static inline symgen_real symgen_k_dot_6(const symgen_real *a, const symgen_real
 }
 
 static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
-                                              symgen_real *sigma)
+                                              symgen_real eps, symgen_real *sigma)
 {
     symgen_real x_init;
     symgen_real r;
@@ -87,6 +87,14 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symge
     const symgen_real w2_5 = -(rd[2] * (Z + L[15] * w3_5 + L[16] * w4_5 + L[17] * w5_5));
     const symgen_real w1_5 = -(rd[1] * (Z + L[8] * w2_5 + L[9] * w3_5 + L[10] * w4_5 + L[11] * w5_5));
     const symgen_real w0_5 = -(rd[0] * (Z + L[1] * w1_5 + L[2] * w2_5 + L[3] * w3_5 + L[4] * w4_5 + L[5] * w5_5));
+    {
+        /* the bound (symgen_k_sigma_bound): when it shows sigma >= eps, no sweeps */
+        const symgen_real wf2 = (Z + w0_0 * w0_0 + w0_1 * w0_1 + w1_1 * w1_1 + w0_2 * w0_2 + w1_2 * w1_2 + w2_2 * w2_2 + w0_3 * w0_3 + w1_3 * w1_3 + w2_3 * w2_3 + w3_3 * w3_3 + w0_4 * w0_4 + w1_4 * w1_4 + w2_4 * w2_4 + w3_4 * w3_4 + w4_4 * w4_4 + w0_5 * w0_5 + w1_5 * w1_5 + w2_5 * w2_5 + w3_5 * w3_5 + w4_5 * w4_5 + w5_5 * w5_5);
+        const symgen_real rf2 = (Z + L[0] * L[0] + L[1] * L[1] + L[2] * L[2] + L[3] * L[3] + L[4] * L[4] + L[5] * L[5] + L[7] * L[7] + L[8] * L[8] + L[9] * L[9] + L[10] * L[10] + L[11] * L[11] + L[14] * L[14] + L[15] * L[15] + L[16] * L[16] + L[17] * L[17] + L[21] * L[21] + L[22] * L[22] + L[23] * L[23] + L[28] * L[28] + L[29] * L[29] + L[35] * L[35]);
+        if (symgen_k_sigma_bound(6, wf2, rf2, lambda_c2, eps, sigma)) {
+            return SYMGEN_OK;
+        }
+    }
     symgen_real x0;
     symgen_real x1;
     symgen_real x2;
@@ -1106,11 +1114,11 @@ static inline int symgen_k_dot_fixed(int m, const symgen_real *a, const symgen_r
     return 0;
 }
 
-static inline int symgen_k_sigma_fixed(int m, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma, symgen_status_t *st)
+static inline int symgen_k_sigma_fixed(int m, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2, symgen_real eps, symgen_real *sigma, symgen_status_t *st)
 {
 #ifndef SYMGEN_KERNELS_LOOPS_ONLY
     if (m == 6) {
-        *st = symgen_k_sigma_6(L, rd, lambda_c2, sigma);
+        *st = symgen_k_sigma_6(L, rd, lambda_c2, eps, sigma);
         return 1;
     }
 #else
@@ -1118,6 +1126,7 @@ static inline int symgen_k_sigma_fixed(int m, const symgen_real *L, const symgen
     (void)L;
     (void)rd;
     (void)lambda_c2;
+    (void)eps;
     (void)sigma;
     (void)st;
 #endif

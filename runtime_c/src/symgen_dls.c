@@ -34,16 +34,17 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt)
 }
 
 /* Factorise B = [A^T; lam I] (symgen_k_qr: B^T B = M_c = A A^T + lam^2 I, L = R^T); with
- * sigma != NULL also estimate sigma from that factor. SYMGEN_OK, SYMGEN_ERR_NONFINITE (a
+ * sigma != NULL also estimate sigma from that factor (a certified lower bound when that
+ * shows sigma >= eps, the inverse-iteration estimate otherwise: symgen_k_sigma). SYMGEN_OK, SYMGEN_ERR_NONFINITE (a
  * row norm of A overflowed) or SYMGEN_ERR_FACTOR. */
 static symgen_status_t factor_damped(int m, int n, const symgen_real *A, symgen_real lam,
-                                     symgen_dls_work_t *w, symgen_real *sigma)
+                                     symgen_dls_work_t *w, symgen_real eps, symgen_real *sigma)
 {
     const symgen_status_t st = symgen_k_qr(m, n, A, lam, w);
     if (st != SYMGEN_OK) {
         return st;
     }
-    if ((sigma != NULL) && (symgen_k_sigma(m, w->L, w->rd, lam * lam, sigma) != SYMGEN_OK)) {
+    if ((sigma != NULL) && (symgen_k_sigma(m, w->L, w->rd, lam * lam, eps, sigma) != SYMGEN_OK)) {
         return SYMGEN_ERR_FACTOR;
     }
     return SYMGEN_OK;
@@ -64,7 +65,7 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
      * SYMGEN_ERR_NONFINITE, nothing written. */
     if (opt->damping == SYMGEN_DAMPING_CONSTANT) {
         lam = opt->lambda;
-        fst = factor_damped(m, n, A, lam, work, &sigma);
+        fst = factor_damped(m, n, A, lam, work, eps, &sigma);
         if (fst == SYMGEN_ERR_NONFINITE) {
             return fst;
         }
@@ -73,7 +74,7 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
         }
     } else if (opt->damping == SYMGEN_DAMPING_ADAPTIVE) {
         symgen_real lam2 = SYMGEN_R(0.0);
-        fst = factor_damped(m, n, A, SYMGEN_R(0.0), work, &sigma);
+        fst = factor_damped(m, n, A, SYMGEN_R(0.0), work, eps, &sigma);
         if (fst == SYMGEN_ERR_NONFINITE) {
             return fst;
         }
@@ -87,11 +88,11 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
         lam = SYMGEN_SQRT(lam2);
         if (lam > SYMGEN_R(0.0)) {
             /* the damped factor for the solve; sigma stays that of the undamped A */
-            fst = factor_damped(m, n, A, lam, work, NULL);
+            fst = factor_damped(m, n, A, lam, work, eps, NULL);
         }
     } else { /* SYMGEN_DAMPING_NONE */
         lam = SYMGEN_R(0.0);
-        fst = factor_damped(m, n, A, SYMGEN_R(0.0), work, &sigma);
+        fst = factor_damped(m, n, A, SYMGEN_R(0.0), work, eps, &sigma);
         if (fst == SYMGEN_ERR_NONFINITE) {
             return fst;
         }

@@ -192,7 +192,7 @@ void symgen_k_av_loops(int m, int n, const symgen_real *A, const symgen_real *x,
 }
 
 symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_real *rd,
-                                     symgen_real lambda_c2, symgen_real *sigma)
+                                     symgen_real lambda_c2, symgen_real eps, symgen_real *sigma)
 {
     /* W = R^-1 = L^-T (upper triangle, column-major, leading dimension m): W_ii = rd_i,
      * W_ij = -rd_i sum_(k=i+1..j) L_ki W_kj (k ascending) for i < j, rows from the bottom */
@@ -214,6 +214,24 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_r
                 s += L[k + m * i] * W[k + m * j];
             }
             W[i + m * j] = -(rd[i] * s);
+        }
+    }
+    /* the bound: when it shows sigma >= eps, no sweeps */
+    {
+        symgen_real wf2 = SYMGEN_R(0.0);
+        symgen_real rf2 = SYMGEN_R(0.0);
+        for (j = 0; j < m; ++j) {
+            for (i = 0; i <= j; ++i) {
+                wf2 += W[i + m * j] * W[i + m * j];
+            }
+        }
+        for (i = 0; i < m; ++i) {
+            for (k = i; k < m; ++k) {
+                rf2 += L[k + m * i] * L[k + m * i];
+            }
+        }
+        if (symgen_k_sigma_bound(m, wf2, rf2, lambda_c2, eps, sigma)) {
+            return SYMGEN_OK;
         }
     }
     x0 = SYMGEN_R(1.0) / SYMGEN_SQRT((symgen_real)m);
@@ -308,11 +326,11 @@ symgen_real symgen_k_dot(int m, const symgen_real *a, const symgen_real *x)
 }
 
 symgen_status_t symgen_k_sigma(int m, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
-                               symgen_real *sigma)
+                               symgen_real eps, symgen_real *sigma)
 {
     symgen_status_t st = SYMGEN_OK;
-    if (!symgen_k_sigma_fixed(m, L, rd, lambda_c2, sigma, &st)) {
-        st = symgen_k_sigma_loops(m, L, rd, lambda_c2, sigma);
+    if (!symgen_k_sigma_fixed(m, L, rd, lambda_c2, eps, sigma, &st)) {
+        st = symgen_k_sigma_loops(m, L, rd, lambda_c2, eps, sigma);
     }
     return st;
 }

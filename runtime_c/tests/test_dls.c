@@ -70,8 +70,10 @@ void test_dls(void)
     make_svd_matrix(n, s_ok, A);
     o = dls_opt(SYMGEN_DAMPING_CONSTANT, SYMGEN_R(0.05), SYMGEN_R(1e-3), SYMGEN_R(0.0));
     CHECK_ST(dls6(n, A, b, &o, q, &rep), SYMGEN_OK);
-    CHECK(rep.lambda == SYMGEN_R(0.05) && near(rep.sigma, SYMGEN_R(0.2), TOL(1e-9, 1e-3))
-          && rep.singular_region == 0);
+    /* sigma = 0.2 >= eps: the logged value is the bound of docs/planner.md step 4, between
+     * sigma / sqrt(m) and sigma */
+    CHECK(rep.lambda == SYMGEN_R(0.05) && rep.sigma >= SYMGEN_R(0.2) / SYMGEN_R(2.45)
+          && rep.sigma <= SYMGEN_R(0.2) * (SYMGEN_R(1.0) + TOL(1e-9, 1e-4)) && rep.singular_region == 0);
     CHECK(dls_residual(n, A, b, q, SYMGEN_R(0.05)) < TOL(1e-13, 1e-5));
     /* none: exact */
     o = dls_opt(SYMGEN_DAMPING_NONE, SYMGEN_R(0.0), SYMGEN_R(1e-3), SYMGEN_R(0.0));

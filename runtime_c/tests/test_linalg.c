@@ -353,11 +353,11 @@ static void test_sigma(void)
         make_svd_matrix(n, s, A);
         /* lambda_c = 0 */
         CHECK_ST(symgen_k_qr(6, n, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
-        CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.0), &sigma), SYMGEN_OK);
+        CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.0), SYMGEN_REAL_MAX, &sigma), SYMGEN_OK);
         CHECK(near(sigma, SYMGEN_R(0.1), TOL(1e-10, 2e-3)));
         /* lambda_c = 0.1: M_c = M + 0.01 I, the estimate removes the shift */
         CHECK_ST(symgen_k_qr(6, n, A, SYMGEN_R(0.1), &w), SYMGEN_OK);
-        CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.01), &sigma), SYMGEN_OK);
+        CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.01), SYMGEN_REAL_MAX, &sigma), SYMGEN_OK);
         CHECK(near(sigma, SYMGEN_R(0.1), TOL(1e-8, 2e-3)));
     }
     /* a singular A with damping: sigma^2 = max(mu - lambda^2, 0) ~ 0 */
@@ -366,7 +366,7 @@ static void test_sigma(void)
                                     SYMGEN_R(0.5), SYMGEN_R(0.0) };
         make_svd_matrix(6, s0, A);
         CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.01), &w), SYMGEN_OK);
-        CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(1e-4), &sigma), SYMGEN_OK);
+        CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(1e-4), SYMGEN_REAL_MAX, &sigma), SYMGEN_OK);
         CHECK(sigma < TOL(1e-6, 1e-2));
     }
     /* m = 3 (loops): L = diag(2, 1, 0.5), M_c = diag(4, 1, 0.25), sigma = 0.5 */
@@ -377,13 +377,77 @@ static void test_sigma(void)
     rd[0] = SYMGEN_R(0.5);
     rd[1] = SYMGEN_R(1.0);
     rd[2] = SYMGEN_R(2.0);
-    CHECK_ST(symgen_k_sigma(3, L, rd, SYMGEN_R(0.0), &sigma), SYMGEN_OK);
+    CHECK_ST(symgen_k_sigma(3, L, rd, SYMGEN_R(0.0), SYMGEN_REAL_MAX, &sigma), SYMGEN_OK);
     CHECK(near(sigma, SYMGEN_R(0.5), TOL(1e-9, 1e-3))); /* 8 sweeps: error ~ (1/4)^16 */
     /* a non-finite iterate: SYMGEN_ERR_FACTOR, sigma untouched */
     sigma = SENTINEL;
     rd[1] = inf_value();
-    CHECK_ST(symgen_k_sigma(3, L, rd, SYMGEN_R(0.0), &sigma), SYMGEN_ERR_FACTOR);
+    CHECK_ST(symgen_k_sigma(3, L, rd, SYMGEN_R(0.0), SYMGEN_REAL_MAX, &sigma), SYMGEN_ERR_FACTOR);
     CHECK(sigma == SENTINEL);
+}
+
+/* The bound of symgen_k_sigma (docs/planner.md step 4): for A with known singular values
+ * (smallest s_min) and eps across the range, with and without damping, m = 6 (unrolled) and
+ * m = 3 (loops): whenever the result is not the iterated estimate (eps = REAL_MAX) it is a
+ * lower bound of s_min (up to rounding) and >= eps, and the decision sigma < eps is that of
+ * the estimate; the bound is used when eps is well below s_min / sqrt(m). */
+static void test_sigma_bound(void)
+{
+    static const symgen_real smin[4] = { SYMGEN_R(0.3), SYMGEN_R(0.05), SYMGEN_R(4e-3), SYMGEN_R(2e-4) };
+    static const symgen_real lams[2] = { SYMGEN_R(0.0), SYMGEN_R(0.01) };
+    symgen_dls_work_t w;
+    symgen_real A[6 * SYMGEN_MAX_N];
+    int used = 0;
+    int c;
+    int l;
+    int e;
+    int m;
+    for (m = 3; m <= 6; m += 3) {
+        for (c = 0; c < 4; ++c) {
+            symgen_real sv[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
+                                  SYMGEN_R(0.5), SYMGEN_R(0.0) };
+            sv[5] = smin[c];
+            if (m == 3) {
+                sv[2] = smin[c];
+            }
+            make_svd_matrix(6, sv, A);
+            for (l = 0; l < 2; ++l) {
+                symgen_real est;
+                /* m = 3: the first three rows of A (rows of U diag(s) V^T: singular values
+                 * not exactly sv, so the reference is the estimate and the lower bound is
+                 * checked against it) */
+                symgen_real A3[3 * 6];
+                int i;
+                int j;
+                for (j = 0; j < 6; ++j) {
+                    for (i = 0; i < 3; ++i) {
+                        A3[i + 3 * j] = A[i + 6 * j];
+                    }
+                }
+                CHECK_ST(symgen_k_qr(m, 6, (m == 6) ? A : A3, lams[l], &w), SYMGEN_OK);
+                CHECK_ST(symgen_k_sigma(m, w.L, w.rd, lams[l] * lams[l], SYMGEN_REAL_MAX, &est), SYMGEN_OK);
+                for (e = 0; e < 12; ++e) {
+                    const symgen_real eps = SYMGEN_R(1e-5) * (symgen_real)(1 << e);
+                    symgen_real sg = SENTINEL;
+                    CHECK_ST(symgen_k_sigma(m, w.L, w.rd, lams[l] * lams[l], eps, &sg), SYMGEN_OK);
+                    CHECK((sg < eps) == (est < eps));
+                    if (sg != est) {
+                        ++used;
+                        CHECK(sg >= eps * (SYMGEN_R(1.0) - TOL(1e-12, 1e-5)));
+                        CHECK(sg <= est * (SYMGEN_R(1.0) + TOL(1e-12, 1e-5)));
+                        if (m == 6) {
+                            CHECK(sg <= smin[c] * (SYMGEN_R(1.0) + TOL(1e-9, 1e-4)));
+                        }
+                    }
+                    if ((eps * SYMGEN_R(4.0) < est) && (est > SYMGEN_R(10.0) * lams[l]) && (est > TOL(0.0, 1e-3))) {
+                        /* sqrt(m) |W|_F margin (and sigma not drowned in lambda): decided by the bound */
+                        CHECK(sg != est);
+                    }
+                }
+            }
+        }
+    }
+    CHECK(used > 20);
 }
 
 /* ======================================================================== kernels: generated vs loops */
@@ -445,9 +509,14 @@ static void test_kernels_unrolled_vs_loops(void)
     CHECK(memcmp(x1, x2, sizeof x1) == 0);
     symgen_k_forward(6, w.L, w.rd, b, x1);
     CHECK(memcmp(x1, z, sizeof x1) == 0);
-    CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(1e-4), &s1), SYMGEN_OK);
-    CHECK_ST(symgen_k_sigma_loops(6, w.L, w.rd, SYMGEN_R(1e-4), &s2), SYMGEN_OK);
+    CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(1e-4), SYMGEN_REAL_MAX, &s1), SYMGEN_OK);
+    CHECK_ST(symgen_k_sigma_loops(6, w.L, w.rd, SYMGEN_R(1e-4), SYMGEN_REAL_MAX, &s2), SYMGEN_OK);
     CHECK(s1 == s2);
+    /* the bound's path (eps below it): the same bit for bit */
+    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
+    CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.0), SYMGEN_R(1e-3), &s1), SYMGEN_OK);
+    CHECK_ST(symgen_k_sigma_loops(6, w.L, w.rd, SYMGEN_R(0.0), SYMGEN_R(1e-3), &s2), SYMGEN_OK);
+    CHECK(s1 == s2 && s1 < SYMGEN_R(0.01));
     /* the QR factor and its apply (m = n = 6, without and with damping) */
     {
         static symgen_dls_work_t w2;
@@ -483,5 +552,6 @@ void test_linalg(void)
     test_qr_general_m();
     test_task_products();
     test_sigma();
+    test_sigma_bound();
     test_kernels_unrolled_vs_loops();
 }

@@ -193,7 +193,9 @@ static void test_planner_mode1(void)
     CHECK_ST(symgen_planner_step(&pl, &first), SYMGEN_OK);
     CHECK(first.k == 0 && first.t == SYMGEN_R(0.0) && all_eq(6, first.qdot, SYMGEN_R(0.0)));
     CHECK(near_n(3, first.p_d, first.p_e, TOL(1e-15, 1e-6)) && near_n(9, first.R_d, first.R_e, TOL(1e-15, 1e-6)));
-    CHECK(first.sigma >= SYMGEN_R(0.9512) && first.sigma < SYMGEN_R(1.06) && first.lambda == c.lambda && first.singular_region == 0);
+    /* the toy's sigma is in [0.9512, 1.06); above eps the logged value is the bound of
+     * docs/planner.md step 4, in [sigma / sqrt(6), sigma] */
+    CHECK(first.sigma >= SYMGEN_R(0.9512) / SYMGEN_R(2.45) && first.sigma < SYMGEN_R(1.06) && first.lambda == c.lambda && first.singular_region == 0);
     CHECK(pl.k == 1);
 
     /* a middle step: b = [v_d; w_d], A qdot ~ b */

@@ -30,6 +30,8 @@ import numpy as np
 from ..planning.modes import BASE_STEERED, Mode, mode_of
 
 SIGMA_ITERATIONS = 8               # inverse-iteration sweeps of the sigma estimate (step 4)
+SIGMA_BOUND_SLACK = 8.0            # the bound's rounding margin (step 4), as the C runtime
+EPS = float(np.finfo(float).eps)
 PIVOT_RTOL = 1e-13                 # Cholesky pivot threshold, relative to trace(M_c) / m (step 6)
 TINY = np.finfo(float).tiny
 AXIS_EPS = 1e-8                    # axis-angle: |e| below this is a null or a half turn
@@ -206,12 +208,36 @@ def cho_solve(L: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.linalg.solve(L.T, np.linalg.solve(L, x))
 
 
-def sigma_estimate(L: np.ndarray, Mc: np.ndarray, lam_c2: float) -> float | None:
+def sigma_bound(L: np.ndarray, lam_c2: float, eps: float) -> float | None:
+    """The certified lower bound of step 4 when it shows sigma >= eps, else None:
+    sigma_min(L)^2 >= 1 / |L^-1|_F^2 (L^-1 and R^-1 have the same norm), with the rounding
+    margin delta = SLACK m^2 u |L|_F |L^-1|_F (used only when <= 1/2); s2 = (1 - delta) /
+    |L^-1|_F^2 - lam_c2 must satisfy s2 - 4u lo2 >= eps^2 (1 + 4u); then sqrt(s2)."""
+    m = len(L)
+    Li = np.linalg.solve(L, np.eye(m))
+    wf2, rf2 = float(np.sum(Li * Li)), float(np.sum(L * L))
+    if not (wf2 > 0.0 and math.isfinite(wf2 * rf2)):
+        return None
+    delta = SIGMA_BOUND_SLACK * m * m * EPS * math.sqrt(wf2 * rf2)
+    if not delta <= 0.5:
+        return None
+    lo2 = (1.0 - delta) / wf2
+    s2 = lo2 - lam_c2
+    if not (s2 - 4.0 * EPS * lo2 >= eps * eps * (1.0 + 4.0 * EPS)):
+        return None
+    return math.sqrt(s2)
+
+
+def sigma_estimate(L: np.ndarray, Mc: np.ndarray, lam_c2: float, eps: float = math.inf) -> float | None:
     """Smallest singular value of A from the factor L of M_c = A A^T + lam_c2 I: inverse
     iteration from [1, ..., 1] / sqrt(m), SIGMA_ITERATIONS sweeps y = M_c^-1 x, x = y / |y|,
     then the Rayleigh quotient mu = x^T M_c x and sigma = sqrt(max(mu - lam_c2, 0)) (step 4).
     M_c^-1 is formed once from the factor (the two substitutions on the identity), so a
-    sweep is one product. None if the iteration breaks down (|y| zero or not finite)."""
+    sweep is one product. None if the iteration breaks down (|y| zero or not finite).
+    First the bound (sigma_bound): when it shows sigma >= eps it is the value (no sweeps)."""
+    bound = sigma_bound(L, lam_c2, eps)
+    if bound is not None:
+        return bound
     Mc_inv = cho_solve(L, np.eye(len(Mc)))
     x = np.full(len(Mc), 1.0 / math.sqrt(len(Mc)))
     for _ in range(SIGMA_ITERATIONS):
@@ -242,7 +268,7 @@ def damped_factor(M: np.ndarray, damping: str, lam0: float, eps: float, lam_max:
         L = cholesky(M + lam2 * I)
         if L is None or not estimate:
             return L, 0.0
-        sigma = sigma_estimate(L, M + lam2 * I, lam2)
+        sigma = sigma_estimate(L, M + lam2 * I, lam2, eps)
         return (None, 0.0) if sigma is None else (L, sigma)
 
     if damping == "constant":

@@ -107,10 +107,11 @@ def test_c_agrees_with_reference(c_build, name, solver):
 
 
 def test_tolerance_rejects_an_algorithmic_difference(c_build, monkeypatch):
-    """The tolerance is not loose: one inverse-iteration sweep fewer is far outside it."""
+    """The tolerance is not loose: the iterated estimate instead of the bound of
+    docs/planner.md step 4 (paper 4.1, where the bound decides every step) is far outside it."""
     sc = load_scenario("paper-4.1")
     c_log = backends.run(sc, "c", build_dir=c_build)
-    monkeypatch.setattr(ref, "SIGMA_ITERATIONS", ref.SIGMA_ITERATIONS - 1)
+    monkeypatch.setattr(ref, "sigma_bound", lambda L, lam_c2, eps: None)
     r = ratios(c_log, ref.run(sc), conditioning(sc, c_log, sc.mode_info))
     assert r["sigma"] > 1e6 * K_TOL, r
 
