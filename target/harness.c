@@ -15,6 +15,12 @@
  *   max over rows and components of |x - x_ref| / scale_Q, scale_Q = the largest |x_ref|
  *   of Q over the whole reference run ("relative to full scale"; lambda's scale is at
  *   least the scenario's lambda or lambda_max).
+ * sigma is compared on the rows in the singular region (reference flag set), where both
+ * builds log the iterated estimate. Outside it the logged sigma is the certified lower
+ * bound of docs/planner.md step 4 (or the estimate, where the bound's rounding margin,
+ * which depends on the precision, is too wide to decide): its value is not a
+ * precision-independent quantity, and what matters, the decision sigma >= eps, is compared
+ * through the singular-region flag.
  * Rows compared: every recorded row while the statuses agree; a status or singular-region
  * mismatch is counted (and fails the double build).
  *
@@ -427,7 +433,9 @@ static void compare_row(const h_row_t *x, const h_row_t *r, const double sc[Q_CO
     err_update(&c->err[Q_B], SYMGEN_MAX_M, x->b, r->b, sc[Q_B]);
     err_update(&c->err[Q_AQDOT], SYMGEN_MAX_M, x->Aqdot, r->Aqdot, sc[Q_AQDOT]);
     err_update(&c->err[Q_LAMBDA], 1, &x->lambda, &r->lambda, sc[Q_LAMBDA]);
-    err_update(&c->err[Q_SIGMA], 1, &x->sigma, &r->sigma, sc[Q_SIGMA]);
+    if (r->singular) { /* sigma: see the header comment */
+        err_update(&c->err[Q_SIGMA], 1, &x->sigma, &r->sigma, sc[Q_SIGMA]);
+    }
     err_update(&c->err[Q_PE], 3, x->p_e, r->p_e, sc[Q_PE]);
 }
 
@@ -596,7 +604,9 @@ static int run_scenario(int s, int reseed, h_cmp_t *c)
         } else {
             /* a failed step reports lambda, sigma and the pose it was evaluated at */
             err_update(&c->err[Q_LAMBDA], 1, &row.lambda, &ref[k].lambda, scale[Q_LAMBDA]);
-            err_update(&c->err[Q_SIGMA], 1, &row.sigma, &ref[k].sigma, scale[Q_SIGMA]);
+            if (ref[k].singular) {
+                err_update(&c->err[Q_SIGMA], 1, &row.sigma, &ref[k].sigma, scale[Q_SIGMA]);
+            }
             err_update(&c->err[Q_PE], 3, row.p_e, ref[k].p_e, scale[Q_PE]);
             break;
         }

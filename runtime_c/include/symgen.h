@@ -137,6 +137,17 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
 /* Largest number of steps of one run (t_f / dt). */
 #define SYMGEN_MAX_STEPS 2000000000L
 
+/* The longest planner run supported in this precision (docs/planner.md, issue 12): the step
+ * time t_k = k dt is one or two roundings off, |t_k - k dt| <= 2 u k dt, and a run is
+ * supported while every step keeps its own time (error below dt / 2): N <= 1 / (4u) = 2^22
+ * = 4,194,304 steps in float (11.6 h at 100 Hz); in double every N below SYMGEN_MAX_STEPS.
+ * symgen_planner_init refuses a longer run (SYMGEN_ERR_RANGE). */
+#if SYMGEN_REAL_IS_FLOAT
+#define SYMGEN_RUN_MAX_STEPS 4194304L
+#else
+#define SYMGEN_RUN_MAX_STEPS SYMGEN_MAX_STEPS
+#endif
+
 /* Relative tolerance on t_f being a whole multiple of dt: |N dt - t_f| <= rtol t_f
  * (docs/planner.md: 1e-9; the float build uses 1e-6, since 2000 * 0.01f is already
  * 1e-8 off). */
@@ -275,7 +286,7 @@ typedef struct {
  * in the config, theta0, quat0 or the model's limits (SYMGEN_ERR_NONFINITE); ranges
  * (SYMGEN_ERR_RANGE: lower >= upper, rate_limit <= 0, dt <= 0, t_f <= 0,
  * t_s outside (0, t_f/2], t_f not a whole multiple of dt, more than SYMGEN_MAX_STEPS
- * steps, lambda or lambda_max outside [0, 1), lambda_max = 0 with adaptive damping,
+ * steps or N > SYMGEN_RUN_MAX_STEPS (float: 2^22), lambda or lambda_max outside [0, 1), lambda_max = 0 with adaptive damping,
  * epsilon <= 0, feedback_gain < 0, | |quat0| - 1 | or | |quat_base_target| - 1 | > 1e-6,
  * an R_target (of the model's k) not a rotation within 1e-6, theta0 outside [lower, upper], and t_f, t_s so
  * small that the profile's rate v = 1 / (t_f - t_s) or acceleration v / t_s overflows);

@@ -544,7 +544,7 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
         return SYMGEN_ERR_RANGE;
     }
     n_steps = (int32_t)SYMGEN_FLOOR(ratio + SYMGEN_R(0.5));
-    if (n_steps < 1) {
+    if ((n_steps < 1) || ((long)n_steps > SYMGEN_RUN_MAX_STEPS)) {
         return SYMGEN_ERR_RANGE;
     }
     n_dt = (symgen_real)n_steps * cfg.dt;

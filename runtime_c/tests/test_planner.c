@@ -77,6 +77,32 @@ static symgen_status_t step_until_failure(symgen_planner_t *pl, symgen_planner_t
     return st;
 }
 
+/* The longest supported run (symgen.h SYMGEN_RUN_MAX_STEPS): N = 2^22 accepted in both
+ * precisions, N = 2^22 + 4 refused in float (RANGE, *pl untouched) and accepted in double
+ * (dt = 2^-7: t_f = N dt exact in both precisions). */
+static void test_planner_longest_run(void)
+{
+    symgen_config_t c = base_config(1);
+    symgen_planner_t pl;
+    symgen_planner_t snap;
+    int32_t n = -1;
+    c.dt = SYMGEN_R(0.0078125);
+    c.t_f = c.dt * (symgen_real)4194304L;
+    c.t_s = c.t_f / SYMGEN_R(4.0);
+    CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_OK);
+    CHECK_ST(symgen_planner_steps_total(&pl, &n), SYMGEN_OK);
+    CHECK(n == 4194304L);
+    c.t_f = c.dt * (symgen_real)(4194304L + 4L);
+    c.t_s = c.t_f / SYMGEN_R(4.0);
+    memcpy(&snap, &pl, sizeof pl);
+#if SYMGEN_REAL_IS_FLOAT
+    CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_ERR_RANGE);
+    CHECK(memcmp(&snap, &pl, sizeof pl) == 0);
+#else
+    CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_OK);
+#endif
+}
+
 static void test_planner_api_validation(void)
 {
     symgen_config_t c = base_config(1);
@@ -425,6 +451,7 @@ static void test_planner_failures(void)
 
 void test_planner(void)
 {
+    test_planner_longest_run();
     test_planner_api_validation();
     test_planner_mode1();
     test_planner_modes_2_to_5();
