@@ -32,7 +32,7 @@ from ..planning.modes import BASE_STEERED, Mode, mode_of
 SIGMA_ITERATIONS = 8               # inverse-iteration sweeps of the sigma estimate (step 4)
 SIGMA_BOUND_SLACK = 8.0            # the bound's rounding margin (step 4), as the C runtime
 EPS = float(np.finfo(float).eps)
-PIVOT_RTOL = 1e-13                 # Cholesky pivot threshold, relative to trace(M_c) / m (step 6)
+PIVOT_RTOL = 1e-13                 # pivot threshold, relative to |a_k|^2 + lambda_c^2 (step 6)
 TINY = np.finfo(float).tiny
 AXIS_EPS = 1e-8                    # axis-angle: |e| below this is a null or a half turn
 QUAT_SMALL_ANGLE = 1e-8            # Euler: below this |w_0 dt| the increment is [1, v/2]
@@ -191,16 +191,20 @@ def normalised(q):
 # ------------------------------------------------------------------ damped least squares
 
 
-def cholesky(Mc: np.ndarray):
-    """Lower Cholesky factor of Mc, or None when a pivot L_jj^2 is not above
-    PIVOT_RTOL * max(trace(Mc) / m, tiny) or not finite (step 6)."""
-    try:
-        L = np.linalg.cholesky(Mc)
-    except np.linalg.LinAlgError:
+def qr_factor(A: np.ndarray, lam: float):
+    """L = R^T of the QR factor of B = [A^T; lam I] (LAPACK Householder QR through
+    numpy.linalg.qr, independent of the C kernels), so that L L^T = M_c = A A^T + lam^2 I; or
+    None when a pivot R_kk^2 is not finite or not > PIVOT_RTOL * max(|a_k|^2 + lam^2, tiny),
+    a_k row k of A (step 6: the rule relative to each row's own norm, as the C runtime), or
+    when lam = 0 and A has more rows than columns (R_kk = 0 structurally)."""
+    m, n = A.shape
+    if lam == 0.0 and m > n:
         return None
-    pivots = np.diag(L) ** 2
-    threshold = PIVOT_RTOL * max(np.trace(Mc) / len(Mc), TINY)
-    return L if np.all(np.isfinite(pivots)) and np.all(pivots > threshold) else None
+    B = np.vstack([A.T, lam * np.eye(m)]) if lam > 0.0 else A.T
+    R = np.linalg.qr(B, mode="r")[:m, :m]
+    pivots = np.diag(R) ** 2
+    threshold = PIVOT_RTOL * np.maximum(np.sum(A * A, axis=1) + lam * lam, TINY)
+    return R.T.copy() if np.all(np.isfinite(pivots)) and np.all(pivots > threshold) else None
 
 
 def cho_solve(L: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -228,7 +232,7 @@ def sigma_bound(L: np.ndarray, lam_c2: float, eps: float) -> float | None:
     return math.sqrt(s2)
 
 
-def sigma_estimate(L: np.ndarray, Mc: np.ndarray, lam_c2: float, eps: float = math.inf) -> float | None:
+def sigma_estimate(L: np.ndarray, lam_c2: float, eps: float = math.inf) -> float | None:
     """Smallest singular value of A from the factor L of M_c = A A^T + lam_c2 I: inverse
     iteration from [1, ..., 1] / sqrt(m), SIGMA_ITERATIONS sweeps y = M_c^-1 x, x = y / |y|,
     then the Rayleigh quotient mu = x^T M_c x and sigma = sqrt(max(mu - lam_c2, 0)) (step 4).
@@ -238,15 +242,16 @@ def sigma_estimate(L: np.ndarray, Mc: np.ndarray, lam_c2: float, eps: float = ma
     bound = sigma_bound(L, lam_c2, eps)
     if bound is not None:
         return bound
-    Mc_inv = cho_solve(L, np.eye(len(Mc)))
-    x = np.full(len(Mc), 1.0 / math.sqrt(len(Mc)))
+    Mc_inv = cho_solve(L, np.eye(len(L)))
+    x = np.full(len(L), 1.0 / math.sqrt(len(L)))
     for _ in range(SIGMA_ITERATIONS):
         y = Mc_inv @ x
         ny = math.sqrt(y @ y)
         if not (math.isfinite(ny) and ny > 0.0):
             return None
         x = y / ny
-    return math.sqrt(max(float(x @ Mc @ x) - lam_c2, 0.0))
+    Ltx = L.T @ x        # mu = x^T M_c x = |L^T x|^2 (M_c = L L^T)
+    return math.sqrt(max(float(Ltx @ Ltx) - lam_c2, 0.0))
 
 
 @dataclass
@@ -260,15 +265,14 @@ class Solve:
     singular: int
 
 
-def damped_factor(M: np.ndarray, damping: str, lam0: float, eps: float, lam_max: float) -> Solve:
+def damped_factor(A: np.ndarray, damping: str, lam0: float, eps: float, lam_max: float) -> Solve:
     """Steps 4-6: the damping factor, the conditioning estimate and the factor to solve with."""
-    I = np.eye(len(M))
 
     def factor(lam2: float, estimate: bool):
-        L = cholesky(M + lam2 * I)
+        L = qr_factor(A, math.sqrt(lam2))
         if L is None or not estimate:
             return L, 0.0
-        sigma = sigma_estimate(L, M + lam2 * I, lam2, eps)
+        sigma = sigma_estimate(L, lam2, eps)
         return (None, 0.0) if sigma is None else (L, sigma)
 
     if damping == "constant":
@@ -423,10 +427,9 @@ class Planner:
         A, b = self.task(t)
         if not np.isfinite(b).all():
             return Rates(Status.NONFINITE)
-        M = A @ A.T
-        if not np.isfinite(M).all():
+        if not np.isfinite(np.sum(A * A, axis=1)).all():   # a row norm of A overflows
             return Rates(Status.NONFINITE)
-        f = damped_factor(M, sc.damping, sc.lam, sc.epsilon, sc.lambda_max)
+        f = damped_factor(A, sc.damping, sc.lam, sc.epsilon, sc.lambda_max)
         fail = Rates(f.status, lam=f.lam, sigma=f.sigma, singular=f.singular)
         if f.status != Status.OK:
             return fail
