@@ -77,6 +77,32 @@ static symgen_status_t step_until_failure(symgen_planner_t *pl, symgen_planner_t
     return st;
 }
 
+/* The longest supported run (symgen.h SYMGEN_RUN_MAX_STEPS): N = 2^22 accepted in both
+ * precisions, N = 2^22 + 4 refused in float (RANGE, *pl untouched) and accepted in double
+ * (dt = 2^-7: t_f = N dt exact in both precisions). */
+static void test_planner_longest_run(void)
+{
+    symgen_config_t c = base_config(1);
+    symgen_planner_t pl;
+    symgen_planner_t snap;
+    int32_t n = -1;
+    c.dt = SYMGEN_R(0.0078125);
+    c.t_f = c.dt * (symgen_real)4194304L;
+    c.t_s = c.t_f / SYMGEN_R(4.0);
+    CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_OK);
+    CHECK_ST(symgen_planner_steps_total(&pl, &n), SYMGEN_OK);
+    CHECK(n == 4194304L);
+    c.t_f = c.dt * (symgen_real)(4194304L + 4L);
+    c.t_s = c.t_f / SYMGEN_R(4.0);
+    memcpy(&snap, &pl, sizeof pl);
+#if SYMGEN_REAL_IS_FLOAT
+    CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_ERR_RANGE);
+    CHECK(memcmp(&snap, &pl, sizeof pl) == 0);
+#else
+    CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_OK);
+#endif
+}
+
 static void test_planner_api_validation(void)
 {
     symgen_config_t c = base_config(1);
@@ -193,7 +219,9 @@ static void test_planner_mode1(void)
     CHECK_ST(symgen_planner_step(&pl, &first), SYMGEN_OK);
     CHECK(first.k == 0 && first.t == SYMGEN_R(0.0) && all_eq(6, first.qdot, SYMGEN_R(0.0)));
     CHECK(near_n(3, first.p_d, first.p_e, TOL(1e-15, 1e-6)) && near_n(9, first.R_d, first.R_e, TOL(1e-15, 1e-6)));
-    CHECK(first.sigma >= SYMGEN_R(0.9512) && first.sigma < SYMGEN_R(1.06) && first.lambda == c.lambda && first.singular_region == 0);
+    /* the toy's sigma is in [0.9512, 1.06); above eps the logged value is the bound of
+     * docs/planner.md step 4, in [sigma / sqrt(6), sigma] */
+    CHECK(first.sigma >= SYMGEN_R(0.9512) / SYMGEN_R(2.45) && first.sigma < SYMGEN_R(1.06) && first.lambda == c.lambda && first.singular_region == 0);
     CHECK(pl.k == 1);
 
     /* a middle step: b = [v_d; w_d], A qdot ~ b */
@@ -390,10 +418,40 @@ static void test_planner_failures(void)
         CHECK_ST(symgen_planner_observe(&pl, &obs), SYMGEN_ERR_MODEL);
         CHECK(obs.p_d[0] == info.p_d[0] && obs.p_e[0] == SYMGEN_R(0.0));
     }
+
+    /* a NaN in any term the step reads, appearing during the run (Euler: at a step's model
+     * evaluation; RK4: at stage 2), with and without feedback (K = 0: p_e, R_e are not in
+     * b): MODEL, the state unchanged; with Euler info has no pose and no sigma */
+    {
+        static const int term_mode[6] = { 1, 1, 1, 3, 2, 4 }; /* H: held, H_s: steered */
+        int term;
+        int integ;
+        int gain;
+        for (term = 0; term < 6; ++term) {
+            for (integ = 0; integ < 2; ++integ) {
+                for (gain = 0; gain < 2; ++gain) {
+                    c = base_config(term_mode[term]);
+                    c.integrator = integ ? SYMGEN_INTEGRATOR_RK4 : SYMGEN_INTEGRATOR_EULER;
+                    if (gain == 0) {
+                        c.feedback_gain = SYMGEN_R(0.0);
+                    }
+                    toy_nan_term = term;
+                    toy_nan_after = 1 + 6; /* init, then 6 evaluations */
+                    CHECK_ST(symgen_planner_init(&pl, &toy_late_nan_model, &c, THETA0, QUAT0), SYMGEN_OK);
+                    st = step_until_failure(&pl, &snap, &info, &k);
+                    CHECK(st == SYMGEN_ERR_MODEL && k == (integ ? 2 : 7));
+                    CHECK(same_state(&pl, &snap));
+                    CHECK(integ || (info.p_e[0] == SYMGEN_R(0.0) && info.sigma == SYMGEN_R(0.0)
+                                    && info.qdot[0] == SYMGEN_R(0.0)));
+                }
+            }
+        }
+    }
 }
 
 void test_planner(void)
 {
+    test_planner_longest_run();
     test_planner_api_validation();
     test_planner_mode1();
     test_planner_modes_2_to_5();
