@@ -12,6 +12,8 @@ import math
 import numpy as np
 
 MAX_STEPS = 2_000_000_000          # SYMGEN_MAX_STEPS (symgen.h)
+RUN_MAX_STEPS = {8: MAX_STEPS, 4: 2 ** 22}   # SYMGEN_RUN_MAX_STEPS by sizeof(symgen_real): float
+                                             # times t_k = k dt exact to 0.19 dt up to 2^22 steps
 DT_MULTIPLE_RTOL = {8: 1e-9, 4: 1e-6}   # SYMGEN_DT_MULTIPLE_RTOL by sizeof(symgen_real)
 UNIT_TOL = 1e-6                    # SYMGEN_UNIT_TOL: unit quaternions, rotation matrices
 
@@ -66,6 +68,10 @@ def check_config(lib, cfg: dict, theta0, quat0, lower=None, upper=None) -> list[
             out.append(("dt", rng, f"t_f / dt = {ratio:.4g} steps, more than SYMGEN_MAX_STEPS = {MAX_STEPS}"))
         elif math.floor(ratio + 0.5) < 1:
             out.append(("dt", rng, f"must not exceed t_f = {t_f:g}, got {dt:g}"))
+        elif math.floor(ratio + 0.5) > RUN_MAX_STEPS[lib.info["sizeof_real"]]:
+            limit = RUN_MAX_STEPS[lib.info["sizeof_real"]]
+            out.append(("dt", rng, f"t_f / dt = {math.floor(ratio + 0.5)} steps, more than this precision's "
+                                   f"SYMGEN_RUN_MAX_STEPS = {limit} (symgen.h: the longest run a float build times exactly)"))
         elif abs(math.floor(ratio + 0.5) * dt - t_f) > rtol * t_f:
             out.append(("dt", rng, f"t_f = {t_f:g} is not a whole multiple of dt = {dt:g} (relative tolerance {rtol:g})"))
     lam, lam_max, eps = float(cfg["lambda"]), float(cfg["lambda_max"]), float(cfg["epsilon"])

@@ -276,3 +276,19 @@ def test_build_cache_reuses_and_rebuilds(tmp_path):
         bad = tmp_path / "bad.c"
         bad.write_text("this is not C\n")
         build.build_library(None, extra_sources=[bad], cache_dir=tmp_path / "cache")
+
+
+def test_float_longest_run_named_before_c(toy_lib, toy_lib_float):
+    """A float run beyond SYMGEN_RUN_MAX_STEPS (2^22 steps; C init refuses it too) is a named
+    error from the binding; at the limit, and in double, the rule does not fire."""
+    from symgen.cbind.validate import RUN_MAX_STEPS, check_config
+
+    assert RUN_MAX_STEPS[4] == 2 ** 22
+    cfg = {**make_config(1), "t_f": 0.01 * (2 ** 22 + 2)}
+    with pytest.raises(CError) as e:
+        cplanner.run(toy_lib_float, "toy_model", cfg, THETA0, QUAT0)
+    assert e.value.status_name == "SYMGEN_ERR_RANGE" and "SYMGEN_RUN_MAX_STEPS = 4194304" in str(e.value)
+    norm = cplanner._normalise(toy_lib, cfg)
+    assert check_config(toy_lib, norm, THETA0, QUAT0) == []
+    at_limit = cplanner._normalise(toy_lib_float, {**cfg, "t_f": 0.01 * 2 ** 22})
+    assert check_config(toy_lib_float, at_limit, THETA0, QUAT0) == []
