@@ -197,6 +197,21 @@ class Robot:
         """The independent joints' names, in the column order of theta and J_g."""
         return [l.joint_name or l.name for l in self.joint_links]
 
+    def mimic_map(self) -> tuple[np.ndarray, np.ndarray]:
+        """(G, offset): every link's joint coordinate q = G theta + offset (L x n, L; G is the
+        identity and offset zero without mimic joints). The robot data's meaning, shared by
+        the independent references (each computes its own kinematics from it)."""
+        cols = list(self.tree.columns)
+        G = np.zeros((len(self.links), len(cols)))
+        offset = np.zeros(len(self.links))
+        for i, l in enumerate(self.links):
+            if l.mimic is None:
+                G[i, cols.index(i)] = 1.0
+            else:
+                G[i, cols.index(l.mimic.master)] = l.mimic.multiplier
+                offset[i] = l.mimic.offset
+        return G, offset
+
     @property
     def end_effector_frames(self) -> tuple[EndEffector, ...]:
         return self.tree.effectors

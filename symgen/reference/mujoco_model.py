@@ -34,20 +34,6 @@ from ..mjcf import BASE_BODY, ee_site, joint_name, link_body, robot_to_mjcf
 from ..robot import Robot
 
 
-def mimic_map(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
-    """(G, offset): every link's coordinate q = G theta + offset (L x n; identity without mimic)."""
-    cols = [i for i, l in enumerate(robot.links) if l.mimic is None]
-    G = np.zeros((len(robot.links), len(cols)))
-    off = np.zeros(len(robot.links))
-    for i, l in enumerate(robot.links):
-        if l.mimic is None:
-            G[i, cols.index(i)] = 1.0
-        else:
-            G[i, cols.index(l.mimic.master)] = l.mimic.multiplier
-            off[i] = l.mimic.offset
-    return G, off
-
-
 class MujocoReference:
     """A MuJoCo model + data of one robot."""
 
@@ -65,7 +51,7 @@ class MujocoReference:
         jids = [mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_JOINT, joint_name(i + 1)) for i in range(L)]
         self.qadr = np.array([self.model.jnt_qposadr[j] for j in jids], dtype=int)
         self.vadr = np.array([self.model.jnt_dofadr[j] for j in jids], dtype=int)
-        self.G, self.q_off = mimic_map(robot)
+        self.G, self.q_off = robot.mimic_map()
         # qvel of the joints per unit theta_dot: nv-6 x n
         self.Gv = np.zeros((self.model.nv - 6, self.n))
         self.Gv[self.vadr - 6] = self.G
@@ -190,7 +176,7 @@ class MujocoUrdfReference:
         self.ee = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name) for name in robot.end_effectors]
         if min(self.ee) < 0:
             raise KeyError(f"MuJoCo's model of {urdf_path} lacks a body of {robot.end_effectors}")
-        G, off = mimic_map(robot)
+        G, off = robot.mimic_map()
         self.Gq = np.zeros((m.nq - 7, robot.n))
         self.off = np.zeros(m.nq - 7)
         self.Gv = np.zeros((m.nv - 6, robot.n))

@@ -141,15 +141,7 @@ def _tree(robot):
             attach.append(np.asarray(link.attach, dtype=float))
         else:
             attach.append(np.asarray(robot.b0 if par < 0 else robot.links[par].b, dtype=float))
-    independent = [i for i, l in enumerate(robot.links) if l.mimic is None]
-    G = np.zeros((len(robot.links), len(independent)))   # dq_full / dtheta
-    offset = np.zeros(len(robot.links))
-    for i, l in enumerate(robot.links):
-        if l.mimic is None:
-            G[i, independent.index(i)] = 1.0
-        else:
-            G[i, independent.index(l.mimic.master)] = l.mimic.multiplier
-            offset[i] = l.mimic.offset
+    G, offset = robot.mimic_map()   # dq_full / dtheta
     return parents, attach, G, offset
 
 

@@ -103,20 +103,6 @@ def build_pinocchio_model(robot: Robot) -> tuple[pin.Model, list[int]]:
     return model, fids
 
 
-def _mimic_map(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
-    """(G, offset): every link's coordinate q = G theta + offset."""
-    cols = [i for i, l in enumerate(robot.links) if l.mimic is None]
-    G = np.zeros((len(robot.links), len(cols)))
-    off = np.zeros(len(robot.links))
-    for i, l in enumerate(robot.links):
-        if l.mimic is None:
-            G[i, cols.index(i)] = 1.0
-        else:
-            G[i, cols.index(l.mimic.master)] = l.mimic.multiplier
-            off[i] = l.mimic.offset
-    return G, off
-
-
 @dataclass
 class PinocchioState:
     """Everything the reference computes at one (quat, theta), inertial frame at the system CoM."""
@@ -145,7 +131,7 @@ class PinocchioReference:
         self.model, self.ee_frames = build_pinocchio_model(robot)
         self.ee_frame = self.ee_frames[0]
         self.bodies = list(range(2, 2 + len(robot.links)))
-        self.G, off = _mimic_map(robot)
+        self.G, off = robot.mimic_map()
         self.q_of_theta = lambda th: self.G @ th + off
         self.data = self.model.createData()
 
