@@ -26,7 +26,7 @@ venv: $(STAMP)
 
 test: $(STAMP)
 	sh tools/ensure-apt.sh $(TEST_APT)
-	$(PY) -m pytest -q -ra
+	$(PY) -m pytest -q -ra -n auto --dist loadfile
 
 # Generated C for the paper's robot, double and float; committed, byte-identical on rerun.
 GEN_DEPS = symgen/robots/$(ROBOT).toml $(wildcard symgen/templates/*.jinja) \
