@@ -25,6 +25,15 @@ def _random_rotation(rng: np.random.Generator) -> np.ndarray:
     return axis_angle_matrix(axis / np.linalg.norm(axis), rng.uniform(-np.pi, np.pi))
 
 
+def _random_joint(rng, prismatic: bool):
+    """A random unit axis, a joint kind (about a third prismatic when `prismatic`) and its
+    limits (rad or m)."""
+    axis = rng.normal(size=3)
+    axis /= np.linalg.norm(axis)
+    kind = PRISMATIC if prismatic and rng.uniform() < 1 / 3 else REVOLUTE
+    return axis, kind, ((-np.pi, np.pi) if kind.rotates else (-0.5, 0.5))
+
+
 def random_robot(n: int, seed: int = 0, prismatic: bool = False) -> Robot:
     """A random valid n-link robot: random masses, full inertia tensors, offsets, axes and fixed
     rotations. With prismatic=True about a third of the joints are prismatic."""
@@ -32,10 +41,7 @@ def random_robot(n: int, seed: int = 0, prismatic: bool = False) -> Robot:
     base = Body(float(rng.uniform(100, 500)), _random_inertia(rng, 20.0))
     links = []
     for i in range(n):
-        axis = rng.normal(size=3)
-        axis /= np.linalg.norm(axis)
-        kind = PRISMATIC if prismatic and rng.uniform() < 1 / 3 else REVOLUTE
-        lim = (-np.pi, np.pi) if kind.rotates else (-0.5, 0.5)  # rad or m
+        axis, kind, lim = _random_joint(rng, prismatic)
         links.append(
             Link(
                 name=f"L{i + 1}", joint=kind.name, axis=axis, rotation=_random_rotation(rng),
@@ -60,10 +66,7 @@ def random_tree(n_links: int, seed: int = 0, prismatic: bool = False, mimic: boo
     base = Body(float(rng.uniform(100, 500)), _random_inertia(rng, 20.0))
     links = []
     for i in range(n_links):
-        axis = rng.normal(size=3)
-        axis /= np.linalg.norm(axis)
-        kind = PRISMATIC if prismatic and rng.uniform() < 1 / 3 else REVOLUTE
-        lim = (-np.pi, np.pi) if kind.rotates else (-0.5, 0.5)  # rad or m
+        axis, kind, lim = _random_joint(rng, prismatic)
         parent = BASE if i == 0 or rng.uniform() < 0.2 else int(rng.integers(0, i))
         masters = [j for j, l in enumerate(links) if l.mimic is None]
         mim = None
