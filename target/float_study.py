@@ -203,8 +203,9 @@ def compare_runs(sc, d: dict, f: dict) -> dict:
     return res
 
 
-def run_c(sc, gen: Path, precision: str, runtime: Path | None, cache: Path) -> dict:
-    lib = build_library(gen, precision=precision, cache_dir=cache, runtime_dir=runtime)
+def run_c(sc, gen: Path, precision: str, runtime: Path | None, cache: Path, extra_sources=()) -> dict:
+    lib = build_library(gen, precision=precision, cache_dir=cache, runtime_dir=runtime,
+                        extra_sources=extra_sources)
     return cplanner.run(lib, f"{sc.robot.name}_model", backends.c_config(sc), np.array(sc.theta0, dtype=float),
                         np.array(sc.quat0, dtype=float), limits=(sc.robot.lower_limits, sc.robot.upper_limits))
 

@@ -228,6 +228,8 @@ typedef struct {
     symgen_real qdot[4][SYMGEN_MAX_N];             /* joint rates of the stages (Euler: [0]) */
     symgen_real kq[4][4];                          /* quaternion rates of the RK4 stages */
     symgen_real theta[SYMGEN_MAX_N];               /* stage state, then the next state */
+    symgen_real theta_c[SYMGEN_MAX_N];             /* the next state's theta_c */
+    symgen_real dtheta[SYMGEN_MAX_N];              /* the step's theta increment */
     symgen_real quat[4];
 } symgen_planner_scratch_t;
 
@@ -242,6 +244,9 @@ typedef struct {
     /* state */
     symgen_real theta[SYMGEN_MAX_N];
     symgen_real quat[4];
+    /* the excess the rounding of theta's updates added: theta - theta_c is the integrated
+     * joint state to a few ulp (compensated summation, docs/planner.md step 9); 0 after init */
+    symgen_real theta_c[SYMGEN_MAX_N];
     /* the paths, set up at init (one block per end effector) */
     symgen_real p0[3 * SYMGEN_MAX_EE];  /* p_e at the start */
     symgen_real d[3 * SYMGEN_MAX_EE];   /* p_target - p0 */

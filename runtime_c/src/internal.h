@@ -366,11 +366,19 @@ int symgen_k_unit_quat(const symgen_real q[4]);
  * finite (a NaN/Inf w0 dt gives a NaN increment). out may alias q. */
 int symgen_k_attitude_euler(const symgen_real w0[3], symgen_real dt, const symgen_real q[4],
                             symgen_real out[4]);
-/* The classic RK4 combination out_i = x_i + h6 (k1_i + 2 k2_i + 2 k3_i + k4_i) (h6 = dt / 6;
- * the quaternion derivative of a stage is symgen_k_quat_derivative). */
-void symgen_k_rk4_sum(int n, const symgen_real *x, symgen_real h6, const symgen_real *k1,
-                      const symgen_real *k2, const symgen_real *k3, const symgen_real *k4,
-                      symgen_real *out);
+/* The classic RK4 increment dx_i = h6 (k1_i + 2 k2_i + 2 k3_i + k4_i) (h6 = dt / 6; the
+ * quaternion derivative of a stage is symgen_k_quat_derivative). */
+void symgen_k_rk4_increment(int n, symgen_real h6, const symgen_real *k1, const symgen_real *k2,
+                            const symgen_real *k3, const symgen_real *k4, symgen_real *dx);
+/* Compensated (Kahan) summation of a state update: y = dx - c, x_out = x + y rounded and
+ * c_out = (x_out - x) - y, the excess that rounding added, taken off the next update (c = 0
+ * at the start; x_out - c_out is the exact running sum to a few ulp). Without it a state of
+ * size |x| updated N times by small increments drifts by up to N ulp(|x|) / 2 (the roundings
+ * of a slowly varying increment share a sign); with it the drift stays O(ulp) (docs/planner.md
+ * step 9). Must not be compiled with value-unsafe optimisation (-ffast-math,
+ * -fassociative-math), which may fold c_out to 0. x_out may alias x, c_out may alias c. */
+void symgen_k_add_compensated(int n, const symgen_real *x, const symgen_real *c,
+                              const symgen_real *dx, symgen_real *x_out, symgen_real *c_out);
 /* SYMGEN_INTEGRATOR_EULER or _RK4. */
 int symgen_k_valid_integrator(int integrator);
 /* A model's limits (n valid, arrays non-NULL): SYMGEN_ERR_NONFINITE for a NaN/Inf lower,

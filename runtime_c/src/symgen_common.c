@@ -95,13 +95,24 @@ int symgen_k_attitude_euler(const symgen_real w0[3], symgen_real dt, const symge
     return symgen_k_quat_normalize(qp, out);
 }
 
-void symgen_k_rk4_sum(int n, const symgen_real *x, symgen_real h6, const symgen_real *k1,
-                      const symgen_real *k2, const symgen_real *k3, const symgen_real *k4,
-                      symgen_real *out)
+void symgen_k_rk4_increment(int n, symgen_real h6, const symgen_real *k1, const symgen_real *k2,
+                            const symgen_real *k3, const symgen_real *k4, symgen_real *dx)
 {
     int i;
     for (i = 0; i < n; ++i) {
-        out[i] = x[i] + h6 * (k1[i] + SYMGEN_R(2.0) * k2[i] + SYMGEN_R(2.0) * k3[i] + k4[i]);
+        dx[i] = h6 * (k1[i] + SYMGEN_R(2.0) * k2[i] + SYMGEN_R(2.0) * k3[i] + k4[i]);
+    }
+}
+
+void symgen_k_add_compensated(int n, const symgen_real *x, const symgen_real *c,
+                              const symgen_real *dx, symgen_real *x_out, symgen_real *c_out)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        const symgen_real y = dx[i] - c[i];
+        const symgen_real s = x[i] + y;
+        c_out[i] = (s - x[i]) - y;
+        x_out[i] = s;
     }
 }
 

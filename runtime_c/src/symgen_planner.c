@@ -693,10 +693,12 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     }
 
     if (planner->config.integrator == SYMGEN_INTEGRATOR_EULER) {
-        /* eq. (16): theta += dt qdot; q = normalise(exp(w0 dt / 2) * q) */
+        /* eq. (16): theta += dt qdot (compensated); q = normalise(exp(w0 dt / 2) * q) */
         for (i = 0; i < n; ++i) {
-            sc->theta[i] = planner->theta[i] + dt * sc->qdot[0][i];
+            sc->dtheta[i] = dt * sc->qdot[0][i];
         }
+        symgen_k_add_compensated(n, planner->theta, planner->theta_c, sc->dtheta, sc->theta,
+                                 sc->theta_c);
         if (!symgen_k_attitude_euler(sc->w0, dt, planner->quat, sc->quat)) {
             return SYMGEN_ERR_NONFINITE;
         }
@@ -735,9 +737,14 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
             }
             symgen_k_quat_derivative(sc->w0, sc->quat, sc->kq[s]);
         }
-        symgen_k_rk4_sum(n, planner->theta, h6, sc->qdot[0], sc->qdot[1], sc->qdot[2], sc->qdot[3],
-                         sc->theta);
-        symgen_k_rk4_sum(4, planner->quat, h6, sc->kq[0], sc->kq[1], sc->kq[2], sc->kq[3], qsum);
+        symgen_k_rk4_increment(n, h6, sc->qdot[0], sc->qdot[1], sc->qdot[2], sc->qdot[3],
+                               sc->dtheta);
+        symgen_k_add_compensated(n, planner->theta, planner->theta_c, sc->dtheta, sc->theta,
+                                 sc->theta_c);
+        symgen_k_rk4_increment(4, h6, sc->kq[0], sc->kq[1], sc->kq[2], sc->kq[3], qsum);
+        for (i = 0; i < 4; ++i) {
+            qsum[i] = planner->quat[i] + qsum[i];
+        }
         if (!symgen_k_quat_normalize(qsum, sc->quat)) {
             return SYMGEN_ERR_NONFINITE;
         }
@@ -753,6 +760,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
         }
     }
     symgen_k_copy(n, sc->theta, planner->theta);
+    symgen_k_copy(n, sc->theta_c, planner->theta_c);
     symgen_k_copy(4, sc->quat, planner->quat);
     planner->k = planner->k + 1;
     return SYMGEN_OK;

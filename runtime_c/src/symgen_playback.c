@@ -361,7 +361,10 @@ symgen_status_t symgen_playback_step(symgen_playback_t *pb)
                 return SYMGEN_ERR_NONFINITE;
             }
         }
-        symgen_k_rk4_sum(4, pb->quat, dt / SYMGEN_R(6.0), kq[0], kq[1], kq[2], kq[3], q);
+        symgen_k_rk4_increment(4, dt / SYMGEN_R(6.0), kq[0], kq[1], kq[2], kq[3], q);
+        for (i = 0; i < 4; ++i) {
+            q[i] = pb->quat[i] + q[i];
+        }
         if (!symgen_k_quat_normalize(q, qn)) {
             return SYMGEN_ERR_NONFINITE;
         }

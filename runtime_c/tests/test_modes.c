@@ -80,11 +80,18 @@ static void test_planner_test_mode(void)
             double q[6];
             double aq[3];
             symgen_real theta[6];
+            symgen_real theta_c[6];
             symgen_real quat[4];
             symgen_real t = (symgen_real)k * c.dt;
             int j;
             int r;
             CHECK_ST(symgen_planner_get_state(&pl, theta, quat, NULL), SYMGEN_OK);
+            memcpy(theta_c, pl.theta_c, sizeof theta_c);
+            if (k == 0) {
+                for (j = 0; j < 6; ++j) {
+                    CHECK(theta_c[j] == SYMGEN_R(0.0));
+                }
+            }
             CHECK_ST(symgen_model_eval(&toy_model, quat, theta, &T), SYMGEN_OK);
             CHECK_ST(symgen_planner_path(&pl, t, p_d, NULL, v_d, NULL, NULL), SYMGEN_OK);
             for (j = 0; j < 6; ++j) {
@@ -111,12 +118,16 @@ static void test_planner_test_mode(void)
             for (j = 0; j < 6; ++j) {
                 CHECK(SYMGEN_FABS(info.qdot[j] - (symgen_real)q[j]) <= TOL(1e-13, 2e-5));
             }
-            /* Euler: theta_(k+1) = theta_k + dt qdot */
+            /* Euler, compensated: y = dt qdot - c_k, theta_(k+1) = theta_k + y and
+             * c_(k+1) = (theta_(k+1) - theta_k) - y, the excess of that rounding */
             {
                 symgen_real th1[6];
                 CHECK_ST(symgen_planner_get_state(&pl, th1, NULL, NULL), SYMGEN_OK);
                 for (j = 0; j < 6; ++j) {
-                    CHECK(th1[j] == theta[j] + c.dt * info.qdot[j]);
+                    const symgen_real y = c.dt * info.qdot[j] - theta_c[j];
+                    CHECK(th1[j] == theta[j] + y);
+                    CHECK(pl.theta_c[j] == (th1[j] - theta[j]) - y);
+                    CHECK(SYMGEN_FABS(pl.theta_c[j]) <= SYMGEN_REAL_EPS * SYMGEN_FABS(th1[j]));
                 }
             }
             CHECK(info.lambda == c.lambda && info.sigma > SYMGEN_R(0.0));
