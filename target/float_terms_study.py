@@ -10,11 +10,16 @@ each with the double run, with the metrics of target/float_study.py (compare_run
               or down by a hash of the argument (what a libm within 1 ulp may do; picolibc's
               sinf/cosf on the M4F are within 1.18 ulp with 8% not correctly rounded);
   rounded     the model terms computed in DOUBLE and rounded once to float (the most
-              accurate terms a float planner can be given), the rest of the planner float.
+              accurate terms a float planner can be given), the rest of the planner float;
+  double, float inputs
+              the DOUBLE build, given the scenario's inputs rounded to float (theta0, quat0,
+              the targets: what a float build is given; dt, t_f, t_s kept), against the
+              double build: the problem's own sensitivity at float input precision.
 
 If `rounded` is no better than `float`, the error is the float representation of the model
 terms, amplified by the conditioning of the task matrix and integrated open loop where the
-mode leaves the orientation free; no float expression, libm or solve can remove it.
+mode leaves the orientation free; no float expression, libm or solve can remove it. If the
+last column is as large, no planner that holds its inputs in float can get closer.
 --runtime DIR runs with another runtime_c folder (e.g. `git archive <commit> runtime_c`).
 """
 from __future__ import annotations
@@ -30,7 +35,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "target"))
 
+import numpy as np  # noqa: E402
 from float_study import compare_runs, run_c  # noqa: E402
+from symgen.cbind import planner as cplanner  # noqa: E402
+from symgen.cbind.build import build_library  # noqa: E402
+from symgen.planning import backends  # noqa: E402
 from symgen.planning.scenario import load_scenario  # noqa: E402
 
 PERTURBED_LIBM_C = r"""
@@ -121,12 +130,24 @@ def variant_folder(kind: str, name: str, gen_d: Path, gen_f: Path, tmp: Path) ->
     return out, [tmp / kind / f"{name}_d_expr.c", wrapper]
 
 
+def run_double_float_inputs(sc, gen_d: Path, runtime: Path | None, cache: Path) -> dict:
+    """The double build from the scenario's inputs rounded to float (not the timing: the
+    float build checks t_f / dt in its own precision)."""
+    def f32(v):
+        return np.asarray(v, dtype=np.float32).astype(float)
+    cfg = {k: (f32(v) if isinstance(v, (float, np.ndarray)) and k not in ("dt", "t_f", "t_s") else v)
+           for k, v in backends.c_config(sc).items()}
+    lib = build_library(gen_d, precision="double", cache_dir=cache, runtime_dir=runtime)
+    return cplanner.run(lib, f"{sc.robot.name}_model", cfg, f32(sc.theta0), f32(sc.quat0),
+                        limits=(sc.robot.lower_limits, sc.robot.upper_limits))
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenarios", nargs="+", default=[f"paper-4.{i}" for i in range(1, 6)])
     ap.add_argument("--runtime", type=Path, help="runtime_c folder (default: this checkout's)")
     args = ap.parse_args(argv)
-    kinds = ("float", "libm+-1ulp", "rounded")
+    kinds = ("float", "libm+-1ulp", "rounded", "double, float inputs")
     print("| scenario | " + " | ".join(f"{k}: qdot / final mm / final deg" for k in kinds) + " |")
     print("| --- |" + " --- |" * len(kinds))
     with tempfile.TemporaryDirectory(prefix="float_terms-") as tmp:
@@ -141,6 +162,8 @@ def main(argv=None) -> int:
             for kind in kinds:
                 if kind == "float":
                     f = run_c(sc, gen_f, "float", args.runtime, cache)
+                elif kind == "double, float inputs":
+                    f = run_double_float_inputs(sc, gen_d, args.runtime, cache)
                 else:
                     folder, extra = variant_folder(kind, name, gen_d, gen_f, tmp / sname)
                     f = run_c(sc, folder, "float", args.runtime, cache, extra_sources=extra)
