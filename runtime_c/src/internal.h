@@ -122,8 +122,11 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt);
 #define SYMGEN_AXIS_EPS 1e-8
 #endif
 #endif
-/* Below this |v| the exponential increment uses the first-order form [1, v / 2]. */
-#define SYMGEN_EXP_SMALL 1e-8
+/* Up to this (|v| / 2)^2 the exponential increment uses its Taylor series in (|v| / 2)^2
+ * through the 8th power: the first term left out, (|v|/2)^10 / 10!, is below 2.8e-17 of the
+ * result (1/4 double ulp), so the series is as exact as cos and sin, without sqrt, division
+ * or libm (|v| = |w0| dt <= 0.2 rad per step). */
+#define SYMGEN_EXP_SERIES_MAX 1e-2
 
 /* R = R(q / |q|). SYMGEN_ERR_RANGE unless | |q| - 1 | <= 1e-6. */
 symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9]);
@@ -304,9 +307,9 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
 
 /* r = p * q (Hamilton product); r must not alias p or q. */
 void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real r[4]);
-/* dq = exp(v / 2) of a rotation vector v = w dt (docs/planner.md step 9), v finite:
- * [cos(|v|/2), sin(|v|/2) v/|v|] for |v| >= SYMGEN_EXP_SMALL, [1, v/2] (not normalised)
- * below. */
+/* dq = exp(v / 2) = [cos(h), sin(h) v / |v|], h = |v| / 2, of a rotation vector v = w dt
+ * (docs/planner.md step 9), v finite; for h^2 <= SYMGEN_EXP_SERIES_MAX by the Taylor series
+ * of cos(h) and sin(h) / h in h^2 (v = 0 gives [1, 0, 0, 0]). */
 void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4]);
 /* dq = 1/2 [0; w] * q, the time derivative of q under the inertial-frame angular velocity
  * w (q need not be unit); dq must not alias q. */

@@ -27,13 +27,20 @@ int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4])
 
 void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4])
 {
-    const symgen_real nv = SYMGEN_SQRT(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (nv < SYMGEN_R(SYMGEN_EXP_SMALL)) {
-        dq[0] = SYMGEN_R(1.0);
-        dq[1] = v[0] / SYMGEN_R(2.0);
-        dq[2] = v[1] / SYMGEN_R(2.0);
-        dq[3] = v[2] / SYMGEN_R(2.0);
+    const symgen_real z = SYMGEN_R(0.25) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (z <= SYMGEN_R(SYMGEN_EXP_SERIES_MAX)) {
+        /* cos h = sum (-z)^k / (2k)!, sin(h) / h = sum (-z)^k / (2k+1)!, k = 0..4 (Horner) */
+        const symgen_real c = SYMGEN_R(1.0) + z * (SYMGEN_R(-0.5) + z * (SYMGEN_R(1.0) / SYMGEN_R(24.0)
+            + z * (SYMGEN_R(-1.0) / SYMGEN_R(720.0) + z * (SYMGEN_R(1.0) / SYMGEN_R(40320.0)))));
+        const symgen_real s = SYMGEN_R(0.5) * (SYMGEN_R(1.0) + z * (SYMGEN_R(-1.0) / SYMGEN_R(6.0)
+            + z * (SYMGEN_R(1.0) / SYMGEN_R(120.0) + z * (SYMGEN_R(-1.0) / SYMGEN_R(5040.0)
+            + z * (SYMGEN_R(1.0) / SYMGEN_R(362880.0))))));
+        dq[0] = c;
+        dq[1] = s * v[0];
+        dq[2] = s * v[1];
+        dq[3] = s * v[2];
     } else {
+        const symgen_real nv = SYMGEN_SQRT(SYMGEN_R(4.0) * z);
         const symgen_real h = nv / SYMGEN_R(2.0);
         const symgen_real s = SYMGEN_SIN(h);
         dq[0] = SYMGEN_COS(h);

@@ -59,6 +59,28 @@ static void test_quat(void)
     fill(3, v, SYMGEN_R(0.0));
     symgen_k_quat_exp_increment(v, q);
     CHECK(near_n(4, q, id, TOL(0.0, 0.0)));
+    /* the series branch (h^2 <= SYMGEN_EXP_SERIES_MAX) and the sin/cos branch just above it,
+     * against cosl / sinl: within 2 ulp of 1 in every component, 400 rotation vectors from
+     * 1e-12 to 0.4 rad (h = |v| / 2 up to 0.2) */
+    for (i = 0; i < 400; ++i) {
+        const long double mag = 1e-12L * powl(4e11L, (long double)i / 399.0L);
+        const long double ax[3] = {0.48L, -0.6L, 0.64L};
+        long double hh;
+        long double ref[4];
+        int j;
+        for (j = 0; j < 3; ++j) {
+            v[j] = (symgen_real)(mag * ax[j]);
+        }
+        hh = 0.5L * sqrtl((long double)v[0] * v[0] + (long double)v[1] * v[1] + (long double)v[2] * v[2]);
+        ref[0] = cosl(hh);
+        for (j = 0; j < 3; ++j) {
+            ref[j + 1] = (hh > 0.0L) ? sinl(hh) * ((long double)v[j] / (2.0L * hh)) : 0.0L;
+        }
+        symgen_k_quat_exp_increment(v, q);
+        for (j = 0; j < 4; ++j) {
+            CHECK(fabsl((long double)q[j] - ref[j]) <= 2.0L * (long double)SYMGEN_REAL_EPS);
+        }
+    }
 
     /* derivative: 1/2 [0; w] * q */
     v[0] = SYMGEN_R(0.0);
