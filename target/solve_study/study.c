@@ -1,0 +1,108 @@
+/* The four DLS solve candidates (study.h). */
+#include "internal.h"
+#include "study.h"
+
+#include <stddef.h>
+
+const char *const ss_candidate_names[SS_NUM_CANDIDATES] = {"cholesky", "equil_cholesky", "qr", "equil_qr"};
+const ss_solve_fn ss_candidates[SS_NUM_CANDIDATES] = {ss_cholesky, ss_equil_cholesky, ss_qr, ss_equil_qr};
+
+/* Rows of A and b scaled to unit norm as target/float_study.py does:
+ * d_i = 1 / sqrt(0 + A_i0^2 + ... (column order)), As = diag(d) A, bs = d b.
+ * SYMGEN_ERR_NONFINITE when some d_i is not finite (a zero row, or its square sum overflows). */
+static symgen_status_t equilibrate(int m, int n, const symgen_real *A, const symgen_real *b,
+                                   symgen_real *As, symgen_real *bs)
+{
+    int i;
+    int j;
+    for (i = 0; i < m; ++i) {
+        symgen_real s = SYMGEN_R(0.0);
+        symgen_real d;
+        for (j = 0; j < n; ++j) {
+            s += A[i + m * j] * A[i + m * j];
+        }
+        d = SYMGEN_R(1.0) / SYMGEN_SQRT(s);
+        if (!SYMGEN_IS_FINITE(d)) {
+            return SYMGEN_ERR_NONFINITE;
+        }
+        for (j = 0; j < n; ++j) {
+            As[i + m * j] = d * A[i + m * j];
+        }
+        bs[i] = d * b[i];
+    }
+    return SYMGEN_OK;
+}
+
+static void constant_damping(symgen_real lam, symgen_real eps, symgen_dls_options_t *opt)
+{
+    opt->damping = SYMGEN_DAMPING_CONSTANT;
+    opt->lambda = lam;
+    opt->epsilon = eps;
+    opt->lambda_max = SYMGEN_R(0.0);
+}
+
+symgen_status_t ss_cholesky(int m, int n, const symgen_real *A, const symgen_real *b, symgen_real lam,
+                            symgen_real eps, ss_work_t *w, symgen_real *qdot, symgen_real *sigma)
+{
+    symgen_dls_options_t opt;
+    symgen_dls_report_t rep;
+    symgen_status_t st;
+    constant_damping(lam, eps, &opt);
+    rep.sigma = SYMGEN_R(0.0);
+    st = study_cholesky_dls(m, n, A, b, &opt, &w->chol, qdot, &rep);
+    *sigma = rep.sigma;
+    return st;
+}
+
+symgen_status_t ss_equil_cholesky(int m, int n, const symgen_real *A, const symgen_real *b, symgen_real lam,
+                                  symgen_real eps, ss_work_t *w, symgen_real *qdot, symgen_real *sigma)
+{
+    const symgen_status_t st = equilibrate(m, n, A, b, w->As, w->bs);
+    if (st != SYMGEN_OK) {
+        return st;
+    }
+    return ss_cholesky(m, n, w->As, w->bs, lam, eps, w, qdot, sigma);
+}
+
+/* the runtime's own DLS (runtime_c/src/symgen_dls.c), not a copy */
+symgen_status_t ss_qr(int m, int n, const symgen_real *A, const symgen_real *b, symgen_real lam,
+                      symgen_real eps, ss_work_t *w, symgen_real *qdot, symgen_real *sigma)
+{
+    symgen_dls_options_t opt;
+    symgen_dls_report_t rep;
+    symgen_status_t st;
+    constant_damping(lam, eps, &opt);
+    rep.sigma = SYMGEN_R(0.0);
+    st = symgen_k_dls(m, n, A, b, &opt, &w->dls, qdot, &rep);
+    *sigma = rep.sigma;
+    return st;
+}
+
+symgen_status_t ss_equil_qr(int m, int n, const symgen_real *A, const symgen_real *b, symgen_real lam,
+                            symgen_real eps, ss_work_t *w, symgen_real *qdot, symgen_real *sigma)
+{
+    const symgen_status_t st = equilibrate(m, n, A, b, w->As, w->bs);
+    if (st != SYMGEN_OK) {
+        return st;
+    }
+    return ss_qr(m, n, w->As, w->bs, lam, eps, w, qdot, sigma);
+}
+
+symgen_status_t ss_sigma_part(int cand, int m, symgen_real lam, symgen_real eps, const ss_work_t *w,
+                              symgen_real *sigma)
+{
+    if ((cand == SS_CHOLESKY) || (cand == SS_EQUIL_CHOLESKY)) {
+        return study_cholesky_sigma(m, &w->chol, lam * lam, sigma);
+    }
+    return symgen_k_sigma(m, w->dls.L, w->dls.rd, lam * lam, eps, sigma);
+}
+
+unsigned long ss_work_bytes(int cand)
+{
+    unsigned long s = (cand == SS_CHOLESKY || cand == SS_EQUIL_CHOLESKY) ? sizeof(study_chol_work_t)
+                                                                         : sizeof(symgen_dls_work_t);
+    if (cand == SS_EQUIL_CHOLESKY || cand == SS_EQUIL_QR) {
+        s += sizeof(((ss_work_t *)NULL)->As) + sizeof(((ss_work_t *)NULL)->bs);
+    }
+    return s;
+}
