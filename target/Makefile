@@ -186,3 +186,9 @@ measure: m4 m7 host
 
 clean:
 	rm -rf $(B)
+
+# ---- the DLS solve study (issue 12): the four solve candidates side by side on the M4F
+# float build (and the M7 double build) under QEMU: instructions, stack, code size, float
+# error against the host double run of the same candidate, failures on the singular path.
+# `make -C target solve-study` prints the markdown table (target/solve_study/report.py).
+include $(TARGET_DIR)/solve_study/solve_study.mk

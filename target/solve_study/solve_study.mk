@@ -1,0 +1,61 @@
+# Included by target/Makefile (its variables: B, ROOT, TARGET_DIR, PY, CC_*, *_CFLAGS, ...).
+SS_DIR   := $(TARGET_DIR)/solve_study
+SS_B     := $(B)/solve_study
+SS_SCEN  := paper-4.1 paper-4.2 paper-4.3 paper-4.4 paper-4.5 singular-4.5-absolute
+# every SS_EVERY-th row of each double run, and every SS_EVERY_SING-th in the singular region
+SS_EVERY ?= 20
+SS_EVERY_SING ?= 4
+SS_SRC   := $(SS_DIR)/study.c $(SS_DIR)/cholesky_old.c
+SS_HDR   := $(SS_DIR)/study.h $(SS_DIR)/cholesky_old.h $(SS_DIR)/arm_measure.h
+SS_TARGETS ?= m4 m7
+
+.PHONY: solve-study solve-study-run
+
+$(SS_B)/samples.h: $(SS_DIR)/gen_samples.py $(TARGET_DIR)/float_study.py $(SCEN_DEPS) $(RUNTIME_SRC) $(RUNTIME_HDR)
+	@mkdir -p $(@D)
+	$(PY) $(SS_DIR)/gen_samples.py $@ --every $(SS_EVERY) --every-singular $(SS_EVERY_SING) $(SS_SCEN)
+
+$(SS_B)/ss_scenarios.h: $(TARGET_DIR)/gen_scenarios.py $(SCEN_DEPS)
+	@mkdir -p $(@D)
+	$(PY) $(TARGET_DIR)/gen_scenarios.py $@ $(SS_SCEN)
+
+$(SS_B)/host/record: $(SS_DIR)/harness.c $(SS_SRC) $(SS_HDR) $(SS_B)/samples.h $(HOST_OBJS)
+	@mkdir -p $(@D)
+	$(CC_HOST) $(HOST_CFLAGS) -ffp-contract=off -DSS_RECORD -I$(SS_DIR) -I$(SS_B) $(SS_DIR)/harness.c $(SS_SRC) \
+	    $(HOST_OBJS) -lm -o $@
+
+$(SS_B)/ss_reference.h: $(SS_B)/host/record
+	$< > $@.tmp && mv $@.tmp $@
+
+# the float build of the study on the host (no counting; the same comparisons)
+$(SS_B)/host-float/harness: $(SS_DIR)/harness.c $(SS_SRC) $(SS_HDR) $(SS_B)/samples.h $(SS_B)/ss_reference.h \
+                            $(SS_B)/ss_scenarios.h $(HOST_FLOAT_OBJS)
+	@mkdir -p $(@D)
+	$(CC_HOST) $(HOST_FLOAT_CFLAGS) -ffp-contract=off -I$(SS_DIR) -I$(SS_B) $(SS_DIR)/harness.c $(SS_SRC) \
+	    $(HOST_FLOAT_OBJS) -lm -o $@
+
+# one ARM target: $(1) = m4 | m7, $(2) = M4 | M7
+define SS_TARGET
+$$(SS_B)/$(1)/%.o: $$(SS_DIR)/%.c $$(SS_HDR) $$(RUNTIME_HDR)
+	@mkdir -p $$(@D)
+	$$(CC_ARM) $$($(1)_CFLAGS) -I$$(RUNTIME_PRIVATE_INC) --specs=picolibc.specs -fstack-usage -fcallgraph-info=su \
+	    -c $$< -o $$@
+
+$$(SS_B)/$(1)/harness.elf: $$(SS_DIR)/harness.c $$(SS_HDR) $$(patsubst $$(SS_DIR)/%.c,$$(SS_B)/$(1)/%.o,$$(SS_SRC)) \
+                           $$(SS_B)/samples.h $$(SS_B)/ss_reference.h $$(SS_B)/ss_scenarios.h $$(B)/$(1)/libsymgen_planner.a
+	$$(CC_ARM) $$($(1)_CFLAGS) -I$$(RUNTIME_PRIVATE_INC) -I$$(SS_DIR) -I$$(SS_B) -ffp-contract=off $$(SS_DIR)/harness.c \
+	    $$(patsubst $$(SS_DIR)/%.c,$$(SS_B)/$(1)/%.o,$$(SS_SRC)) $$(B)/$(1)/libsymgen_planner.a -lm $$(ARM_LINK) \
+	    -Wl,-Map=$$(SS_B)/$(1)/harness.map -o $$@
+
+$$(SS_B)/$(1)/result.txt: $$(SS_B)/$(1)/harness.elf
+	timeout $$(QEMU_TIMEOUT) $$(QEMU) -M $$($(2)_MACHINE) $$(QEMU_FLAGS) -kernel $$< > $$@.tmp 2>&1; \
+	    rc=$$$$?; mv $$@.tmp $$@; echo "exit $$$$rc" >> $$@; \
+	    if [ $$$$rc -ne 0 ]; then cat $$@; echo "solve study $(1): harness failed (exit $$$$rc)"; exit 1; fi
+endef
+$(eval $(call SS_TARGET,m4,M4))
+$(eval $(call SS_TARGET,m7,M7))
+
+solve-study-run: $(foreach t,$(SS_TARGETS),$(SS_B)/$(t)/result.txt)
+
+solve-study: solve-study-run
+	$(PY) $(SS_DIR)/report.py --build $(B) --targets $(SS_TARGETS) --json $(SS_B)/study.json
