@@ -1,9 +1,9 @@
 """The solve study's tables (issue 12): target/solve_study/harness.c's results on the ARM
 targets plus the static figures of each candidate's call graph.
 
-    python target/solve_study/report.py --build build/target [--targets m4 m7] [--json F]
+    python target/solve_study/report.py --build build/target [--study DIR] [--targets m4 m7] [--json F]
 
-Per target t (build/target/solve_study/<t>/result.txt from QEMU) and candidate root
+Per target t (DIR/<t>/result.txt from QEMU, DIR = build/target/solve_study by default) and candidate root
 (ss_cholesky, ss_equil_cholesky, ss_qr, ss_equil_qr):
   static stack  worst case of the root's call tree from gcc -fstack-usage -fcallgraph-info
                 (target/stack_usage.py over the runtime's and the study's .ci files, library
@@ -72,8 +72,8 @@ def reachable(g: stack_usage.Graph, elf_calls: dict[str, set[str]], root: str) -
     return seen
 
 
-def static_figures(build: Path, target: str) -> dict:
-    ss = build / "solve_study" / target
+def static_figures(build: Path, study: Path, target: str) -> dict:
+    ss = study / target
     g = stack_usage.Graph()
     for p in sorted((build / target / "obj").rglob("*.ci")) + sorted(ss.glob("*.ci")):
         g.load_ci(p)
@@ -148,13 +148,15 @@ def tables(res: dict) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--build", type=Path, required=True)
+    ap.add_argument("--study", type=Path, help="the study's build folder (default BUILD/solve_study)")
     ap.add_argument("--targets", nargs="+", default=["m4"])
     ap.add_argument("--json", type=Path)
     a = ap.parse_args(argv)
+    study = a.study or a.build / "solve_study"
     res = {}
     for t in a.targets:
-        res[t] = {"harness": harness_result(a.build / "solve_study" / t / "result.txt"),
-                  "static": static_figures(a.build, t)}
+        res[t] = {"harness": harness_result(study / t / "result.txt"),
+                  "static": static_figures(a.build, study, t)}
     if a.json:
         a.json.write_text(json.dumps(res, indent=1) + "\n")
     sys.stdout.write(tables(res))

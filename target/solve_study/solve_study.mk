@@ -1,6 +1,6 @@
 # Included by target/Makefile (its variables: B, ROOT, TARGET_DIR, PY, CC_*, *_CFLAGS, ...).
 SS_DIR   := $(TARGET_DIR)/solve_study
-SS_B     := $(B)/solve_study
+SS_B     ?= $(B)/solve_study
 SS_SCEN  := paper-4.1 paper-4.2 paper-4.3 paper-4.4 paper-4.5 singular-4.5-absolute
 # every SS_EVERY-th row of each double run, and every SS_EVERY_SING-th in the singular region
 SS_EVERY ?= 20
@@ -58,4 +58,4 @@ $(eval $(call SS_TARGET,m7,M7))
 solve-study-run: $(foreach t,$(SS_TARGETS),$(SS_B)/$(t)/result.txt)
 
 solve-study: solve-study-run
-	$(PY) $(SS_DIR)/report.py --build $(B) --targets $(SS_TARGETS) --json $(SS_B)/study.json
+	$(PY) $(SS_DIR)/report.py --build $(B) --study $(SS_B) --targets $(SS_TARGETS) --json $(SS_B)/study.json
