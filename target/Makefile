@@ -4,6 +4,8 @@
 #   make -C target host       host reference vectors + callgrind instruction count
 #   make -C target longrun    1,000,000 host planner steps, double and float (quaternion norm, no
 #                             NaN) and the longest supported run's step times
+#   make -C target solve-study the four DLS solve candidates side by side (issue 12):
+#                             target/solve_study/, tables on stdout
 # Needs: tools/ensure-apt.sh gcc-arm-none-eabi libnewlib-arm-none-eabi picolibc-arm-none-eabi
 #        qemu-system-arm valgrind   (the `toolchain` target runs it)
 # Outputs go to build/target/ (git-ignored); nothing here reads outside the repository.

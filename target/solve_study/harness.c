@@ -8,7 +8,8 @@
  * the double reference of the same candidate, and prints one line "RESULT {json}":
  *   per candidate: instructions per call (calls that returned OK), of them the sigma
  *   estimate (ss_sigma_part timed alone on the factor the call left, and the call minus
- *   that: the solve without it), stack painted below the call, workspace bytes; per
+ *   that: the solve without it; and the calls on samples in the singular region), stack
+ *   painted below the call, workspace bytes; per
  *   candidate and scenario: samples, failures (status != OK) in this build and in the
  *   double reference, the largest error max_i |qdot_i - qdot_ref_i| / full scale
  *   (full scale: the largest |qdot_ref| of the candidate over the scenario's samples) over
@@ -126,6 +127,7 @@ typedef struct {
 
 static ss_acc_t acc[SS_NUM_CANDIDATES][SS_NUM_SCENARIOS];
 static ss_stat_t st_call[SS_NUM_CANDIDATES], st_sigma[SS_NUM_CANDIDATES], st_solve[SS_NUM_CANDIDATES];
+static ss_stat_t st_call_sing[SS_NUM_CANDIDATES]; /* the calls on samples in the singular region */
 static uint32_t stack_call[SS_NUM_CANDIDATES];
 
 /* full scale of qdot per candidate and scenario: the largest |qdot_ref| */
@@ -147,7 +149,7 @@ static double scale_of(int c, int scen)
 
 /* one candidate call, measured on ARM */
 static symgen_status_t call(int c, const symgen_real *A, const symgen_real *b, symgen_real lam, symgen_real eps,
-                            symgen_real *q)
+                            int singular, symgen_real *q)
 {
     symgen_real sigma = SYMGEN_R(0.0);
     symgen_status_t st;
@@ -168,6 +170,9 @@ static symgen_status_t call(int c, const symgen_real *A, const symgen_real *b, s
         const double total = am_insns(t);
         double part;
         stat_add(&st_call[c], total);
+        if (singular) {
+            stat_add(&st_call_sing[c], total);
+        }
         am_begin();
         (void)ss_sigma_part(c, SS_M, lam, eps, &work, &s2);
         t = am_end();
@@ -176,6 +181,7 @@ static symgen_status_t call(int c, const symgen_real *A, const symgen_real *b, s
         stat_add(&st_solve[c], total - part);
     }
 #else
+    (void)singular;
     st = ss_candidates[c](SS_M, SS_N, A, b, lam, eps, &work, q, &sigma);
 #endif
     return st;
@@ -203,7 +209,7 @@ static int run_samples(void)
             ss_acc_t *a = &acc[c][x->scen];
             const ss_ref_t *r = &ss_ref[s][c];
             symgen_real q[SS_N];
-            symgen_status_t st = call(c, A, b, (symgen_real)x->lam, (symgen_real)x->eps, q);
+            symgen_status_t st = call(c, A, b, (symgen_real)x->lam, (symgen_real)x->eps, x->singular, q);
             double e = 0.0;
             a->samples++;
             a->sing_samples += x->singular;
@@ -311,6 +317,8 @@ int main(void)
         stat_print("instructions_sigma", &st_sigma[c]);
         printf(", ");
         stat_print("instructions_without_sigma", &st_solve[c]);
+        printf(", ");
+        stat_print("instructions_singular", &st_call_sing[c]);
         printf(", \"scenarios\": [");
         for (s = 0; s < SS_NUM_SCENARIOS; ++s) {
             const ss_acc_t *a = &acc[c][s];

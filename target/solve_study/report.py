@@ -29,7 +29,9 @@ sys.path.insert(0, str(HERE.parent))
 import stack_usage  # noqa: E402
 
 ROOTS = {"cholesky": "ss_cholesky", "equil_cholesky": "ss_equil_cholesky", "qr": "ss_qr", "equil_qr": "ss_equil_qr"}
-LABEL = {"m4": "Cortex-M4F, float (QEMU mps2-an386)", "m7": "Cortex-M7, double (QEMU mps2-an500)"}
+LABEL = {"m4": "Cortex-M4F, float (QEMU mps2-an386)", "m7": "Cortex-M7, double (QEMU mps2-an500)",
+         "m4loops": "Cortex-M4F, float, every DLS kernel as its loops (SYMGEN_KERNELS_LOOPS_ONLY, "
+                    "STUDY_CHOL_LOOPS_ONLY: no generated m = 6 code)"}
 SINGULAR = "singular-4.5-absolute"
 
 
@@ -75,7 +77,8 @@ def reachable(g: stack_usage.Graph, elf_calls: dict[str, set[str]], root: str) -
 def static_figures(build: Path, study: Path, target: str) -> dict:
     ss = study / target
     g = stack_usage.Graph()
-    for p in sorted((build / target / "obj").rglob("*.ci")) + sorted(ss.glob("*.ci")):
+    rt = ss / "obj" if (ss / "obj").is_dir() else build / target / "obj"   # m4loops: its own runtime build
+    for p in sorted(rt.rglob("*.ci")) + sorted(ss.glob("*.ci")):
         g.load_ci(p)
     elf = ss / "harness.elf"
     frames = stack_usage.elf_frames(str(elf), "arm-none-eabi-objdump")
@@ -113,16 +116,23 @@ def tables(res: dict) -> str:
               f"the planner's own solve vs the study's `qr` on every successful step of the six runs: "
               f"{h['bitexact']['checked']} steps, {h['bitexact']['mismatch']} not bit-identical.", "",
               "| candidate | instructions / solve, mean (min-max) | of which the sigma estimate, mean (min-max) "
-              "| solve without it, mean (max) | stack: static worst case, painted (B) | code text (B) "
-              "| workspace (B) |",
-              "| --- | --- | --- | --- | --- | --- | --- |"]
+              "| solve without it, mean (max) | in the singular region, mean (max) "
+              "| stack: static worst case, painted (B) | code text (B) | workspace (B) |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
         for c in h["candidates"]:
             i, s, w = c["instructions"], c["instructions_sigma"], c["instructions_without_sigma"]
+            g = c["instructions_singular"]
             f = st[c["name"]]
             L.append(f"| {c['name']} | {i['mean']:,.0f} ({i['min']:,.0f}-{i['max']:,.0f}) | "
                      f"{s['mean']:,.0f} ({s['min']:,.0f}-{s['max']:,.0f}) | {w['mean']:,.0f} ({w['max']:,.0f}) | "
+                     f"{g['mean']:,.0f} ({g['max']:,.0f}) | "
                      f"{f['stack_static_bytes']:,}, {c['stack_painted_bytes']:,} | {f['text_bytes']:,} | "
                      f"{c['work_bytes']:,} |")
+        if h["precision"] == "double" and all(s["err"] == 0.0 and s["fail"] == s["fail_ref"] == 0
+                                              for c in h["candidates"] for s in c["scenarios"]):
+            L += ["", "Every candidate's qdot on this target equals the host double run's bit for bit on every "
+                  "sample (error 0, no failure).", ""]
+            continue
         names = [s["name"] for s in h["candidates"][0]["scenarios"]]
         L += ["", "Error against the host double run of the same candidate: max |qdot - qdot_double|_inf / full "
               "scale (largest |qdot_double| of the scenario's samples), over the samples where both succeeded; "
