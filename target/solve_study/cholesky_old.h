@@ -1,6 +1,7 @@
 /* The damped-least-squares solve BEFORE issue 12 (Cholesky of M_c = A A^T + lambda^2 I),
  * kept for the solve study only (target/solve_study/): the runtime no longer has it (commit
- * 4219933 replaced it with the Householder QR of [A^T; lambda I]). See cholesky_old.c. */
+ * 4219933 replaced it with the Householder QR of [A^T; lambda I]). See cholesky_old_dls.c
+ * and cholesky_old_linalg.c. */
 #ifndef SOLVE_STUDY_CHOLESKY_OLD_H
 #define SOLVE_STUDY_CHOLESKY_OLD_H
 
@@ -22,10 +23,5 @@ typedef struct {
 symgen_status_t study_cholesky_dls(int m, int n, const symgen_real *A, const symgen_real *b,
                                    const symgen_dls_options_t *opt, study_chol_work_t *work,
                                    symgen_real *qdot, symgen_dls_report_t *report);
-
-/* The old sigma estimate alone on the factor left in *work by study_cholesky_dls (M holds
- * M_c, L and rd its factor): for timing the solve without it. */
-symgen_status_t study_cholesky_sigma(int m, const study_chol_work_t *work, symgen_real lambda_c2,
-                                     symgen_real *sigma);
 
 #endif

@@ -11,7 +11,8 @@
  *   that: the solve without it; and the calls on samples in the singular region), stack
  *   painted below the call, workspace bytes; per
  *   candidate and scenario: samples, failures (status != OK) in this build and in the
- *   double reference, the largest error max_i |qdot_i - qdot_ref_i| / full scale
+ *   double reference (and of this build's failures, those where the factor alone breaks
+ *   down: ss_factor_failed), the largest error max_i |qdot_i - qdot_ref_i| / full scale
  *   (full scale: the largest |qdot_ref| of the candidate over the scenario's samples) over
  *   the samples where both succeeded; the same over the samples in the singular region.
  *   bitexact: the C planner (this build of the runtime) runs every scenario of ss_scenarios.h;
@@ -119,7 +120,7 @@ static void stat_print(const char *name, const ss_stat_t *s)
 }
 
 typedef struct {
-    int samples, fail, fail_ref, compared;
+    int samples, fail, fail_factor, fail_ref, compared;
     double err;
     int sing_samples, sing_fail, sing_fail_ref, sing_compared;
     double sing_err;
@@ -216,6 +217,7 @@ static int run_samples(void)
             if (st != SYMGEN_OK) {
                 a->fail++;
                 a->sing_fail += x->singular;
+                a->fail_factor += ss_factor_failed(c, SS_M, SS_N, A, (symgen_real)x->lam, &work);
             }
             if (r->status != 0) {
                 a->fail_ref++;
@@ -322,11 +324,11 @@ int main(void)
         printf(", \"scenarios\": [");
         for (s = 0; s < SS_NUM_SCENARIOS; ++s) {
             const ss_acc_t *a = &acc[c][s];
-            printf("%s{\"name\": \"%s\", \"samples\": %d, \"fail\": %d, \"fail_ref\": %d, \"compared\": %d, "
+            printf("%s{\"name\": \"%s\", \"samples\": %d, \"fail\": %d, \"fail_factor\": %d, \"fail_ref\": %d, \"compared\": %d, "
                    "\"err\": %.3e, \"sing_samples\": %d, \"sing_fail\": %d, \"sing_fail_ref\": %d, "
                    "\"sing_compared\": %d, \"sing_err\": %.3e}", s ? ", " : "", ss_scenario_names[s], a->samples,
-                   a->fail, a->fail_ref, a->compared, a->err, a->sing_samples, a->sing_fail, a->sing_fail_ref,
-                   a->sing_compared, a->sing_err);
+                   a->fail, a->fail_factor, a->fail_ref, a->compared, a->err, a->sing_samples, a->sing_fail,
+                   a->sing_fail_ref, a->sing_compared, a->sing_err);
         }
         printf("]}");
     }

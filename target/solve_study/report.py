@@ -104,7 +104,9 @@ def cell(s: dict, singular: bool = False) -> str:
         return "-"
     txt = fmt_err(s[pre + "err"]) if s[pre + "compared"] else "no sample"
     if f or fr:
-        txt += f" ({f} of {n} fail" + (f"; double {fr}" if fr else "") + ")"
+        why = ("" if singular or not f else
+               ", in the factor" if s["fail_factor"] == f else f", {s['fail_factor']} in the factor")
+        txt += f" ({f} of {n} fail{why}" + (f"; double {fr}" if fr else "") + ")"
     return txt
 
 
@@ -136,7 +138,8 @@ def tables(res: dict) -> str:
         names = [s["name"] for s in h["candidates"][0]["scenarios"]]
         L += ["", "Error against the host double run of the same candidate: max |qdot - qdot_double|_inf / full "
               "scale (largest |qdot_double| of the scenario's samples), over the samples where both succeeded; "
-              "failures (status not OK: factor breakdown, sigma estimate or non-finite qdot) in parentheses:", "",
+              "failures (status not OK: factor breakdown, sigma estimate or non-finite qdot; \"in the factor\": the "
+              "factor alone breaks down on that input) in parentheses:", "",
               "| candidate | " + " | ".join(names) + " |", "| --- |" + " --- |" * len(names)]
         for c in h["candidates"]:
             L.append(f"| {c['name']} | " + " | ".join(cell(s) for s in c["scenarios"]) + " |")

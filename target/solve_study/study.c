@@ -1,6 +1,7 @@
 /* The four DLS solve candidates (study.h). */
 #include "internal.h"
 #include "study.h"
+#include "cholesky_old_internal.h"
 
 #include <stddef.h>
 
@@ -92,9 +93,26 @@ symgen_status_t ss_sigma_part(int cand, int m, symgen_real lam, symgen_real eps,
                               symgen_real *sigma)
 {
     if ((cand == SS_CHOLESKY) || (cand == SS_EQUIL_CHOLESKY)) {
-        return study_cholesky_sigma(m, &w->chol, lam * lam, sigma);
+        /* the old estimate on the factor study_cholesky_dls left (M holds M_c) */
+        return chol_k_sigma(m, w->chol.M, w->chol.L, w->chol.rd, lam * lam, sigma);
     }
     return symgen_k_sigma(m, w->dls.L, w->dls.rd, lam * lam, eps, sigma);
+}
+
+int ss_factor_failed(int cand, int m, int n, const symgen_real *A, symgen_real lam, ss_work_t *w)
+{
+    const symgen_real *Af = ((cand == SS_EQUIL_CHOLESKY) || (cand == SS_EQUIL_QR)) ? w->As : A;
+    if ((cand == SS_CHOLESKY) || (cand == SS_EQUIL_CHOLESKY)) {
+        /* M_c = A A^T + lam^2 I as study_cholesky_dls forms it (its diagonal + lam^2), factored */
+        const symgen_real lam2 = lam * lam;
+        int i;
+        chol_k_aat(m, n, Af, w->chol.M);
+        for (i = 0; i < m; ++i) {
+            w->chol.M[i + m * i] = w->chol.M[i + m * i] + lam2;
+        }
+        return chol_k_chol(m, w->chol.M, w->chol.L, w->chol.rd) == SYMGEN_ERR_FACTOR;
+    }
+    return symgen_k_qr(m, n, Af, lam, &w->dls) == SYMGEN_ERR_FACTOR;
 }
 
 unsigned long ss_work_bytes(int cand)

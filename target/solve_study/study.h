@@ -4,7 +4,8 @@
  * leading dimension m), right-hand side b and the damping lam (as target/float_study.py
  * defines the candidates: lam is the damping the double run used, given to every candidate
  * as a constant), with the sigma estimate of that DLS step (epsilon eps) as a by-product:
- *   cholesky        the solve before issue 12 (cholesky_old.c, recovered from git)
+ *   cholesky        the solve before issue 12 (cholesky_old_dls.c, cholesky_old_linalg.c,
+ *                   recovered from git)
  *   equil_cholesky  the rows of A and b scaled to unit norm, then cholesky (the damping then
  *                   acts on the scaled problem)
  *   qr              the runtime's own DLS kernel symgen_k_dls (Householder QR of [A^T; lam I]),
@@ -46,6 +47,12 @@ symgen_status_t ss_equil_qr(int m, int n, const symgen_real *A, const symgen_rea
  * (same m, lam, eps): the part of a call's cost that is not the solve. */
 symgen_status_t ss_sigma_part(int cand, int m, symgen_real lam, symgen_real eps, const ss_work_t *w,
                               symgen_real *sigma);
+
+/* After a call that failed: 1 when the candidate's factor alone (Cholesky of A A^T + lam^2 I,
+ * or the runtime's QR of [A^T; lam I], symgen_k_qr) breaks down on the same input (for the
+ * equil_* candidates the scaled A the call left in w->As), 0 when the failure came later
+ * (sigma estimate, non-finite qdot) or earlier (equilibration, overflow). */
+int ss_factor_failed(int cand, int m, int n, const symgen_real *A, symgen_real lam, ss_work_t *w);
 
 /* Workspace bytes each candidate uses (its part of ss_work_t). */
 unsigned long ss_work_bytes(int cand);

@@ -1,24 +1,20 @@
-/* The damped-least-squares solve BEFORE issue 12, for the solve study only.
- *
- * The runtime computed qdot = A^T (A A^T + lambda^2 I)^-1 b by forming M = A A^T, a
- * Cholesky factor of M + lambda^2 I and two triangular solves, until commit 4219933 ("dls:
- * Householder QR of [A^T; lambda I] instead of Cholesky of A A^T") replaced it. The code
- * below is recovered verbatim from git (`git show 4219933^:runtime_c/src/symgen_dls.c`,
- * `...:runtime_c/src/symgen_linalg.c`, `...:runtime_c/src/kernels_unrolled.h`: the loop
- * kernels, their generated m = 6 unrolled forms and the dispatch between them, the
- * factor_shifted helper and symgen_k_dls), with names changed only so that it links beside
- * today's runtime: symgen_k_{aat,chol,forward,backward,dot,sigma,solve,pivot_ok}* ->
- * chol_k_* (file-local), symgen_k_dls -> study_cholesky_dls, symgen_k_sigma_finish ->
- * chol_k_sigma_finish, SYMGEN_CHOL_PIVOT_REL -> STUDY_CHOL_PIVOT_REL,
- * SYMGEN_SIGMA_ITERATIONS -> STUDY_CHOL_SIGMA_ITERATIONS, symgen_dls_work_t ->
- * study_chol_work_t. It lives ONLY here now: the runtime (runtime_c/) does not contain it
- * and nothing in the flight build uses it. */
-#include "internal.h"
-#include "cholesky_old.h"
+/* The DLS kernels of the solve BEFORE issue 12 (Cholesky of A A^T + lambda^2 I), for the
+ * solve study only (target/solve_study/). Commit 4219933 ("dls: Householder QR of
+ * [A^T; lambda I] instead of Cholesky of A A^T") replaced them in the runtime. Recovered
+ * verbatim from git: the loop kernels and their dispatch from
+ * `git show 4219933^:runtime_c/src/symgen_linalg.c`, the generated m = 6 kernels from
+ * `...:runtime_c/src/kernels_unrolled.h`, chol_k_sigma_finish from `...:runtime_c/src/internal.h`.
+ * It lives ONLY here now: the runtime (runtime_c/) does not contain it and nothing in the
+ * flight build uses it. The two files keep the old split (kernels in one translation unit,
+ * the DLS step in another), so the compiler sees what it saw then. The renames, applied
+ * only so that it links beside today's runtime: symgen_k_{aat,chol,forward,backward,dot,
+ * sigma,solve,pivot_ok}* -> chol_k_*, symgen_k_dls -> study_cholesky_dls,
+ * symgen_k_sigma_finish -> chol_k_sigma_finish, SYMGEN_CHOL_PIVOT_REL ->
+ * STUDY_CHOL_PIVOT_REL, SYMGEN_SIGMA_ITERATIONS -> STUDY_CHOL_SIGMA_ITERATIONS,
+ * SYMGEN_KERNELS_LOOPS_ONLY -> STUDY_CHOL_LOOPS_ONLY, symgen_dls_work_t -> study_chol_work_t. */
+#include "cholesky_old_internal.h"
 
-#include <stddef.h>
-
-/* the old pivot rule's constant (runtime_c/src/internal.h at 4219933^) */
+/* the old pivot rule's constant and sweep count (runtime_c/src/internal.h at 4219933^) */
 #ifndef STUDY_CHOL_PIVOT_REL
 #if SYMGEN_REAL_IS_FLOAT
 #define STUDY_CHOL_PIVOT_REL 1e-6
@@ -42,7 +38,6 @@ static inline symgen_status_t chol_k_sigma_finish(symgen_real mu, symgen_real la
     *sigma = SYMGEN_SQRT(s2);
     return SYMGEN_OK;
 }
-
 
 static int chol_k_pivot_ok(symgen_real d, symgen_real thr)
 {
@@ -434,7 +429,7 @@ static inline int chol_k_sigma_fixed(int m, const symgen_real *Mc, const symgen_
     return 0;
 }
 
-static void chol_k_aat_loops(int m, int n, const symgen_real *A, symgen_real *M)
+void chol_k_aat_loops(int m, int n, const symgen_real *A, symgen_real *M)
 {
     int i;
     int j;
@@ -451,7 +446,7 @@ static void chol_k_aat_loops(int m, int n, const symgen_real *A, symgen_real *M)
     }
 }
 
-static symgen_status_t chol_k_chol_loops(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd)
+symgen_status_t chol_k_chol_loops(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd)
 {
     symgen_real trace = SYMGEN_R(0.0);
     symgen_real scale;
@@ -494,7 +489,7 @@ static symgen_status_t chol_k_chol_loops(int m, const symgen_real *Mc, symgen_re
     return SYMGEN_OK;
 }
 
-static void chol_k_forward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
+void chol_k_forward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
                       symgen_real *y)
 {
     int i;
@@ -508,7 +503,7 @@ static void chol_k_forward_loops(int m, const symgen_real *L, const symgen_real 
     }
 }
 
-static void chol_k_backward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *y,
+void chol_k_backward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *y,
                        symgen_real *x)
 {
     int i;
@@ -522,7 +517,7 @@ static void chol_k_backward_loops(int m, const symgen_real *L, const symgen_real
     }
 }
 
-static symgen_real chol_k_dot_loops(int m, const symgen_real *a, const symgen_real *x)
+symgen_real chol_k_dot_loops(int m, const symgen_real *a, const symgen_real *x)
 {
     symgen_real s = SYMGEN_R(0.0);
     int i;
@@ -532,7 +527,7 @@ static symgen_real chol_k_dot_loops(int m, const symgen_real *a, const symgen_re
     return s;
 }
 
-static symgen_status_t chol_k_sigma_loops(int m, const symgen_real *Mc, const symgen_real *L,
+symgen_status_t chol_k_sigma_loops(int m, const symgen_real *Mc, const symgen_real *L,
                                const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma)
 {
     symgen_real x[SYMGEN_MAX_M];
@@ -566,14 +561,14 @@ static symgen_status_t chol_k_sigma_loops(int m, const symgen_real *Mc, const sy
     return chol_k_sigma_finish(mu, lambda_c2, sigma);
 }
 
-static void chol_k_aat(int m, int n, const symgen_real *A, symgen_real *M)
+void chol_k_aat(int m, int n, const symgen_real *A, symgen_real *M)
 {
     if (!chol_k_aat_fixed(m, n, A, M)) {
         chol_k_aat_loops(m, n, A, M);
     }
 }
 
-static symgen_status_t chol_k_chol(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd)
+symgen_status_t chol_k_chol(int m, const symgen_real *Mc, symgen_real *L, symgen_real *rd)
 {
     symgen_status_t st = SYMGEN_OK;
     if (!chol_k_chol_fixed(m, Mc, L, rd, &st)) {
@@ -582,7 +577,7 @@ static symgen_status_t chol_k_chol(int m, const symgen_real *Mc, symgen_real *L,
     return st;
 }
 
-static void chol_k_solve(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
+void chol_k_solve(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
                     symgen_real *x)
 {
     symgen_real z[SYMGEN_MAX_M];
@@ -594,7 +589,7 @@ static void chol_k_solve(int m, const symgen_real *L, const symgen_real *rd, con
     }
 }
 
-static symgen_real chol_k_dot(int m, const symgen_real *a, const symgen_real *x)
+symgen_real chol_k_dot(int m, const symgen_real *a, const symgen_real *x)
 {
     symgen_real s = SYMGEN_R(0.0);
     if (!chol_k_dot_fixed(m, a, x, &s)) {
@@ -603,7 +598,7 @@ static symgen_real chol_k_dot(int m, const symgen_real *a, const symgen_real *x)
     return s;
 }
 
-static symgen_status_t chol_k_sigma(int m, const symgen_real *Mc, const symgen_real *L,
+symgen_status_t chol_k_sigma(int m, const symgen_real *Mc, const symgen_real *L,
                                const symgen_real *rd, symgen_real lambda_c2, symgen_real *sigma)
 {
     symgen_status_t st = SYMGEN_OK;
@@ -611,100 +606,6 @@ static symgen_status_t chol_k_sigma(int m, const symgen_real *Mc, const symgen_r
         st = chol_k_sigma_loops(m, Mc, L, rd, lambda_c2, sigma);
     }
     return st;
-}
-
-static symgen_status_t factor_shifted(int m, study_chol_work_t *w, symgen_real lam2, symgen_real *sigma)
-{
-    int i;
-    for (i = 0; i < m; ++i) {
-        w->M[i + m * i] = w->md[i] + lam2;
-    }
-    if (chol_k_chol(m, w->M, w->L, w->rd) != SYMGEN_OK) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    if ((sigma != NULL) && (chol_k_sigma(m, w->M, w->L, w->rd, lam2, sigma) != SYMGEN_OK)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    return SYMGEN_OK;
-}
-
-symgen_status_t study_cholesky_dls(int m, int n, const symgen_real *A, const symgen_real *b,
-                             const symgen_dls_options_t *opt, study_chol_work_t *work,
-                             symgen_real *qdot, symgen_dls_report_t *report)
-{
-    symgen_real sigma = SYMGEN_R(0.0);
-    symgen_real lam;
-    const symgen_real eps = opt->epsilon;
-    symgen_status_t fst;
-    int i;
-    int k;
-
-    /* 3. M = A A^T (finite entries of A can still overflow) */
-    chol_k_aat(m, n, A, work->M);
-    if (!symgen_k_finite(m * m, work->M)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    for (i = 0; i < m; ++i) {
-        work->md[i] = work->M[i + m * i];
-    }
-
-    /* 4.-6. damping, factor, conditioning */
-    if (opt->damping == SYMGEN_DAMPING_CONSTANT) {
-        lam = opt->lambda;
-        fst = factor_shifted(m, work, opt->lambda * opt->lambda, &sigma);
-        if (fst != SYMGEN_OK) {
-            sigma = SYMGEN_R(0.0);
-        }
-    } else if (opt->damping == SYMGEN_DAMPING_ADAPTIVE) {
-        symgen_real lam2 = SYMGEN_R(0.0);
-        fst = factor_shifted(m, work, SYMGEN_R(0.0), &sigma);
-        if (fst != SYMGEN_OK) {
-            sigma = SYMGEN_R(0.0);
-        }
-        if (!(sigma >= eps)) {
-            symgen_real r = sigma / eps;
-            lam2 = opt->lambda_max * opt->lambda_max * (SYMGEN_R(1.0) - r * r);
-        }
-        lam = SYMGEN_SQRT(lam2);
-        if (lam > SYMGEN_R(0.0)) {
-            /* the damped factor for the solve; sigma stays that of the undamped M */
-            fst = factor_shifted(m, work, lam2, NULL);
-        }
-    } else { /* SYMGEN_DAMPING_NONE */
-        lam = SYMGEN_R(0.0);
-        fst = factor_shifted(m, work, SYMGEN_R(0.0), &sigma);
-        if (fst != SYMGEN_OK) {
-            sigma = SYMGEN_R(0.0);
-        }
-    }
-    report->lambda = lam;
-    report->sigma = sigma;
-    report->singular_region = (sigma < eps) ? 1 : 0;
-
-    if (opt->damping == SYMGEN_DAMPING_NONE) {
-        if ((fst != SYMGEN_OK) || (report->singular_region != 0)) {
-            return SYMGEN_ERR_SINGULAR;
-        }
-    } else if (fst != SYMGEN_OK) {
-        return SYMGEN_ERR_FACTOR;
-    }
-
-    /* 7. y = (M + lambda^2 I)^-1 b, qdot = A^T y. A non-finite y_i makes every qdot_k
-     * non-finite (A_ik y_i is Inf or NaN), so checking qdot covers y. */
-    chol_k_solve(m, work->L, work->rd, b, work->y);
-    for (k = 0; k < n; ++k) {
-        qdot[k] = chol_k_dot(m, &A[m * k], work->y);
-    }
-    if (!symgen_k_finite(n, qdot)) {
-        return SYMGEN_ERR_FACTOR;
-    }
-    return SYMGEN_OK;
-}
-
-symgen_status_t study_cholesky_sigma(int m, const study_chol_work_t *work, symgen_real lambda_c2,
-                                     symgen_real *sigma)
-{
-    return chol_k_sigma(m, work->M, work->L, work->rd, lambda_c2, sigma);
 }
 
 #undef Z
