@@ -219,6 +219,13 @@ static int run_samples(void)
                 a->sing_fail += x->singular;
                 a->fail_factor += ss_factor_failed(c, SS_M, SS_N, A, (symgen_real)x->lam, &work);
             }
+#ifdef SS_DUMP /* one line per call, compared with old_check.c's (make solve-study-oldcheck) */
+            printf("CAND %s %d %d", ss_candidate_names[c], s, (int)st);
+            for (i = 0; i < SS_N; ++i) {
+                printf(" %a", st == SYMGEN_OK ? (double)q[i] : 0.0);
+            }
+            printf("\n");
+#endif
             if (r->status != 0) {
                 a->fail_ref++;
                 a->sing_fail_ref += x->singular;

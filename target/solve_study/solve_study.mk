@@ -73,3 +73,35 @@ solve-study-run: $(foreach t,$(SS_TARGETS),$(SS_B)/$(t)/result.txt)
 
 solve-study: solve-study-run
 	$(PY) $(SS_DIR)/report.py --build $(B) --study $(SS_B) --targets $(SS_TARGETS) --json $(SS_B)/study.json
+
+# The recovered Cholesky against the runtime it came from (needs the git history): the
+# runtime of 4219933^ exported from git, its symgen_k_dls (constant damping) on every
+# sample on the M4F, against the study's cholesky candidate (harness.c -DSS_DUMP): the
+# per-sample status and qdot must be the same bits; prints both instruction counts.
+SS_OLD_REV ?= 4219933^
+SS_OLD     := $(SS_B)/old
+SS_OLD_CFLAGS = $(M4_CPU) $(M4_DEFS) $(WARN) $(OPT) -I$(SS_OLD)/runtime_c/include -I$(SS_OLD)/runtime_c/src \
+                -I$(SS_B) -I$(SS_DIR)
+.PHONY: solve-study-oldcheck
+$(SS_OLD)/stamp:
+	rm -rf $(SS_OLD) && mkdir -p $(SS_OLD)
+	git -C $(ROOT) archive $(SS_OLD_REV) runtime_c | tar -x -C $(SS_OLD)
+	touch $@
+$(SS_OLD)/old_check.elf: $(SS_DIR)/old_check.c $(SS_DIR)/arm_measure.h $(SS_B)/samples.h $(SS_OLD)/stamp
+	$(CC_ARM) $(SS_OLD_CFLAGS) $(SS_DIR)/old_check.c $(SS_OLD)/runtime_c/src/symgen_dls.c \
+	    $(SS_OLD)/runtime_c/src/symgen_linalg.c $(SS_OLD)/runtime_c/src/symgen_common.c \
+	    $(SS_OLD)/runtime_c/src/symgen_quat.c -lm $(ARM_LINK) -o $@
+$(SS_B)/m4/harness_dump.elf: $(SS_DIR)/harness.c $(SS_HDR) $(patsubst $(SS_DIR)/%.c,$(SS_B)/m4/%.o,$(SS_SRC)) \
+                             $(SS_B)/samples.h $(SS_B)/ss_reference.h $(SS_B)/ss_scenarios.h $(B)/m4/libsymgen_planner.a
+	$(CC_ARM) $(m4_CFLAGS) -I$(RUNTIME_PRIVATE_INC) -I$(SS_DIR) -I$(SS_B) -ffp-contract=off -DSS_DUMP $(SS_DIR)/harness.c \
+	    $(patsubst $(SS_DIR)/%.c,$(SS_B)/m4/%.o,$(SS_SRC)) $(B)/m4/libsymgen_planner.a -lm $(ARM_LINK) -o $@
+solve-study-oldcheck: $(SS_OLD)/old_check.elf $(SS_B)/m4/harness_dump.elf $(SS_B)/m4/result.txt
+	timeout $(QEMU_TIMEOUT) $(QEMU) -M $(M4_MACHINE) $(QEMU_FLAGS) -kernel $(SS_OLD)/old_check.elf > $(SS_OLD)/old.txt 2>&1
+	timeout $(QEMU_TIMEOUT) $(QEMU) -M $(M4_MACHINE) $(QEMU_FLAGS) -kernel $(SS_B)/m4/harness_dump.elf > $(SS_OLD)/study.txt 2>&1
+	grep '^CAND cholesky ' $(SS_OLD)/old.txt > $(SS_OLD)/old.cand
+	grep '^CAND cholesky ' $(SS_OLD)/study.txt > $(SS_OLD)/study.cand
+	@if cmp -s $(SS_OLD)/old.cand $(SS_OLD)/study.cand; then \
+	    echo "solve-study-oldcheck: the study's cholesky = the $(SS_OLD_REV) runtime's symgen_k_dls bit for bit on $$(wc -l < $(SS_OLD)/old.cand) samples (M4F)"; \
+	else echo "solve-study-oldcheck: MISMATCH"; diff $(SS_OLD)/old.cand $(SS_OLD)/study.cand | head; exit 1; fi
+	@grep '^OLDCHECK' $(SS_OLD)/old.txt
+	@$(PY) -c "import json,re,sys; r=json.loads(re.search(r'^RESULT (.*)$$', open('$(SS_B)/m4/result.txt').read(), re.M).group(1)); c=r['candidates'][0]; i=c['instructions']; print('study cholesky (ss_cholesky, with its wrapper): instructions mean', i['mean'], 'max', i['max'], 'stack painted', c['stack_painted_bytes'])"
