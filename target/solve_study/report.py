@@ -74,11 +74,11 @@ def reachable(g: stack_usage.Graph, elf_calls: dict[str, set[str]], root: str) -
     return seen
 
 
-def static_figures(build: Path, study: Path, target: str) -> dict:
+def static_figures(build: Path, study: Path, target: str, sources: list[str]) -> dict:
     ss = study / target
     g = stack_usage.Graph()
     rt = ss / "obj" if (ss / "obj").is_dir() else build / target / "obj"   # m4loops: its own runtime build
-    for p in sorted(rt.rglob("*.ci")) + sorted(ss.glob("*.ci")):
+    for p in sorted(rt.rglob("*.ci")) + [ss / f"{name}.ci" for name in sources]:
         g.load_ci(p)
     elf = ss / "harness.elf"
     frames = stack_usage.elf_frames(str(elf), "arm-none-eabi-objdump")
@@ -163,13 +163,15 @@ def main(argv=None) -> int:
     ap.add_argument("--build", type=Path, required=True)
     ap.add_argument("--study", type=Path, help="the study's build folder (default BUILD/solve_study)")
     ap.add_argument("--targets", nargs="+", default=["m4"])
+    ap.add_argument("--sources", nargs="+", default=["study", "cholesky_old_dls", "cholesky_old_linalg"],
+                    help="the study's translation units (their .ci files in DIR/<target>/)")
     ap.add_argument("--json", type=Path)
     a = ap.parse_args(argv)
     study = a.study or a.build / "solve_study"
     res = {}
     for t in a.targets:
         res[t] = {"harness": harness_result(study / t / "result.txt"),
-                  "static": static_figures(a.build, study, t)}
+                  "static": static_figures(a.build, study, t, a.sources)}
     if a.json:
         a.json.write_text(json.dumps(res, indent=1) + "\n")
     sys.stdout.write(tables(res))

@@ -72,7 +72,8 @@ $(eval $(call SS_TARGET,m4loops,M4,$$(m4loops_CFLAGS),$$(SS_B)/m4loops/libsymgen
 solve-study-run: $(foreach t,$(SS_TARGETS),$(SS_B)/$(t)/result.txt)
 
 solve-study: solve-study-run
-	$(PY) $(SS_DIR)/report.py --build $(B) --study $(SS_B) --targets $(SS_TARGETS) --json $(SS_B)/study.json
+	$(PY) $(SS_DIR)/report.py --build $(B) --study $(SS_B) --targets $(SS_TARGETS) \
+	    --sources $(notdir $(basename $(SS_SRC))) --json $(SS_B)/study.json
 
 # The recovered Cholesky against the runtime it came from (needs the git history): the
 # runtime of 4219933^ exported from git, its symgen_k_dls (constant damping) on every
