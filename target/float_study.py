@@ -24,7 +24,9 @@ damping):
    --runtime DIR runs part 2 with another runtime_c folder (e.g. an export of the commit
    before, for the side-by-side "before" figures).
 
-Prints a markdown summary; --out writes every per-case figure as JSON.
+Prints a markdown summary; --out writes every per-case figure as JSON. The same four
+candidates in C on the Cortex-M targets (instructions, stack, code size, the singular path):
+target/solve_study/, `make -C target solve-study`.
 """
 from __future__ import annotations
 

@@ -3,7 +3,8 @@ four candidates (cholesky, equil_cholesky, qr, equil_qr) built for the Cortex-M4
 and run under QEMU on the task matrices of the paper scenarios' double runs.
 
 A reduced run (every 100th row of each double run, every 20th in the singular region) into
-its own folder build/target/solve_study-test; about 30 s from a clean build tree. Checked:
+its own build folder build/solve-study-test (the M4F and host libraries too, so that it
+never races test_target.py's make in build/target); about 30 s from a clean build tree. Checked:
 - the study builds, its harness runs to the end on the M4F and reports pass;
 - the study's "qr" is the runtime planner's solve: on every successful step of the six
   C planner runs on the M4F (float build of the runtime), ss_qr on that step's A, b,
@@ -34,7 +35,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 TARGET = ROOT / "target"
-STUDY = ROOT / "build" / "target" / "solve_study-test"
+# its own build folder (libraries included): no make racing test_target.py's in build/target
+BUILD = ROOT / "build" / "solve-study-test"
+STUDY = BUILD / "solve_study"
 TOOLS = ("arm-none-eabi-gcc", "arm-none-eabi-objdump", "arm-none-eabi-nm", "qemu-system-arm", "make", "gcc")
 CANDIDATES = ("cholesky", "equil_cholesky", "qr", "equil_qr")
 
@@ -45,7 +48,7 @@ pytestmark = pytest.mark.skipif(any(shutil.which(t) is None for t in TOOLS),
 @pytest.fixture(scope="module")
 def result() -> dict:
     cmd = ["make", "-C", str(TARGET), "-j2", f"PY={sys.executable}", "solve-study-run", "SS_TARGETS=m4",
-           f"SS_B={STUDY}", "SS_EVERY=100", "SS_EVERY_SING=20"]
+           f"B={BUILD}", "SS_EVERY=100", "SS_EVERY_SING=20"]
     r = subprocess.run(cmd, capture_output=True, text=True, timeout=900)
     if r.returncode != 0:
         pytest.fail(f"{' '.join(cmd)} exited {r.returncode}\n{r.stdout[-4000:]}\n{r.stderr[-4000:]}")
