@@ -4,6 +4,8 @@
 #   make -C target host       host reference vectors + callgrind instruction count
 #   make -C target longrun    1,000,000 host planner steps, double and float (quaternion norm, no
 #                             NaN) and the longest supported run's step times
+#   make -C target solve-study the four DLS solve candidates side by side (issue 12):
+#                             target/solve_study/, tables on stdout
 # Needs: tools/ensure-apt.sh gcc-arm-none-eabi libnewlib-arm-none-eabi picolibc-arm-none-eabi
 #        qemu-system-arm valgrind   (the `toolchain` target runs it)
 # Outputs go to build/target/ (git-ignored); nothing here reads outside the repository.
@@ -186,3 +188,9 @@ measure: m4 m7 host
 
 clean:
 	rm -rf $(B)
+
+# ---- the DLS solve study (issue 12): the four solve candidates side by side on the M4F
+# float build (and the M7 double build) under QEMU: instructions, stack, code size, float
+# error against the host double run of the same candidate, failures on the singular path.
+# `make -C target solve-study` prints the markdown table (target/solve_study/report.py).
+include $(TARGET_DIR)/solve_study/solve_study.mk
