@@ -25,7 +25,7 @@
  * mismatch is counted (and fails the double build).
  *
  * On ARM it also measures, per planner step, the instructions executed (SysTick under
- * `qemu -icount shift=7`, calibrated against a loop of known length: see count_begin) and
+ * `qemu -icount shift=7`, calibrated against a loop of known length: see am_begin) and
  * the stack used (the stack below the caller is painted before each step and the lowest
  * overwritten word found after it). Results go to stdout as one line "RESULT {json}". */
 #include <math.h>
@@ -93,63 +93,8 @@ static void fill_row(int status, const symgen_planner_t *pl, const symgen_step_i
 
 /* ------------------------------------------------------------------ measurement (ARM) */
 #if defined(__arm__)
-#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
-#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
-#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#include "arm_measure.h"
 #define H_MEASURE 1
-
-static uint32_t tick_start;
-
-static void systick_init(void)
-{
-    SYST_RVR = 0x00FFFFFFu;
-    SYST_CVR = 0u;
-    SYST_CSR = 5u; /* enable, processor clock, no interrupt */
-}
-
-static void count_begin(void)
-{
-    tick_start = SYST_CVR;
-}
-
-/* SysTick ticks since count_begin, modulo 2^24 (the counter is 24 bits and counts down):
- * exact for up to 2^24 ticks, about 5 million instructions at 3.2 ticks each. */
-static uint32_t count_end(void)
-{
-    uint32_t now = SYST_CVR;
-    return (tick_start - now) & 0x00FFFFFFu;
-}
-
-/* Exactly 2 n instructions (subs + bne per iteration). */
-__attribute__((noinline)) static void spin(uint32_t n)
-{
-    __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
-}
-
-static double ticks_per_insn;
-static uint32_t empty_ticks;
-
-/* Under -icount shift=S every instruction takes 2^S ns of virtual time and SysTick counts
- * the board clock, so ticks = instructions * 2^S ns * f_clk: calibrate the ratio with two
- * spin lengths (their difference is exactly 200,000 instructions) and the empty measurement. */
-static void calibrate(void)
-{
-    uint32_t t1, t2;
-    count_begin();
-    spin(100000u);
-    t1 = count_end();
-    count_begin();
-    spin(200000u);
-    t2 = count_end();
-    ticks_per_insn = (double)(t2 - t1) / 200000.0;
-    count_begin();
-    empty_ticks = count_end();
-}
-
-static double insns(uint32_t ticks)
-{
-    return ticks_per_insn > 0.0 ? (double)(ticks - empty_ticks) / ticks_per_insn : 0.0;
-}
 
 typedef struct {
     double min, max, sum;
@@ -174,38 +119,6 @@ static void stat_print(const char *name, const h_stat_t *s)
            s->min, s->max, s->count > 0 ? s->sum / (double)s->count : 0.0, s->count);
 }
 
-/* Stack painting: the words between (SP - H_PAINT_BYTES) and SP - 64 get a pattern before
- * a run; the lowest overwritten word afterwards bounds the stack the calls used. */
-#define H_PAINT_BYTES 8192u
-#define H_PAINT 0xC5A5C5A5u
-
-static uintptr_t current_sp(void)
-{
-    uintptr_t sp;
-    __asm__ volatile("mov %0, sp" : "=r"(sp));
-    return sp;
-}
-
-static uintptr_t paint_top;
-
-__attribute__((noinline)) static void paint_stack(void)
-{
-    volatile uint32_t *p;
-    paint_top = (current_sp() - 64u) & ~(uintptr_t)3u;
-    for (p = (volatile uint32_t *)(paint_top - H_PAINT_BYTES); p < (volatile uint32_t *)paint_top; ++p) {
-        *p = H_PAINT;
-    }
-}
-
-/* Bytes of stack below the caller of paint_stack that were used since. */
-static uint32_t used_stack(uintptr_t caller_sp)
-{
-    const volatile uint32_t *p = (const volatile uint32_t *)(paint_top - H_PAINT_BYTES);
-    while (p < (const volatile uint32_t *)paint_top && *p == H_PAINT) {
-        ++p;
-    }
-    return (uint32_t)(caller_sp - (uintptr_t)p);
-}
 #else
 #define H_MEASURE 0
 #endif
@@ -464,13 +377,13 @@ static symgen_status_t timed_step(symgen_planner_t *pl, symgen_step_info_t *info
     symgen_status_t st;
 #if H_MEASURE
     uint32_t t, used;
-    uintptr_t sp = current_sp();
-    paint_stack();
-    count_begin();
+    uintptr_t sp = am_sp();
+    am_paint();
+    am_begin();
     st = symgen_planner_step(pl, info);
-    t = count_end();
-    stat_add(&st_step, insns(t));
-    used = used_stack(sp);
+    t = am_end();
+    stat_add(&st_step, am_insns(t));
+    used = am_used(sp);
     if (used > stack_step) {
         stack_step = used;
     }
@@ -493,23 +406,23 @@ static void timed_parts_before(const symgen_planner_t *pl)
     symgen_real p_d[3], R_d[9], v_d[3], w_d[3], w0_d[3];
     uint32_t t;
     int rc;
-    count_begin();
+    am_begin();
     rc = xu2008_eval_terms(pl->quat, pl->theta, &last_terms);
-    t = count_end();
+    t = am_end();
     if (rc == 0) {
-        stat_add(&st_eval, insns(t));
+        stat_add(&st_eval, am_insns(t));
     }
-    count_begin();
+    am_begin();
     have_terms = symgen_model_eval(pl->model, pl->quat, pl->theta, &last_terms) == SYMGEN_OK;
-    t = count_end();
+    t = am_end();
     if (have_terms) {
-        stat_add(&st_model, insns(t));
+        stat_add(&st_model, am_insns(t));
     }
-    count_begin();
+    am_begin();
     rc = (int)symgen_planner_path(pl, (symgen_real)pl->k * pl->config.dt, p_d, R_d, v_d, w_d, w0_d);
-    t = count_end();
+    t = am_end();
     if (rc == 0) {
-        stat_add(&st_path, insns(t));
+        stat_add(&st_path, am_insns(t));
     }
 #else
     (void)pl;
@@ -537,11 +450,11 @@ static void timed_parts_after(symgen_planner_t *pl)
     opt.lambda = pl->config.lambda;
     opt.epsilon = pl->config.epsilon;
     opt.lambda_max = pl->config.lambda_max;
-    count_begin();
+    am_begin();
     rc = (int)symgen_k_dls((int)mode->m, H_N, pl->scratch.A, pl->scratch.b, &opt, &work, qdot, &rep);
-    t = count_end();
+    t = am_end();
     if (rc == 0) {
-        stat_add(&st_dls, insns(t));
+        stat_add(&st_dls, am_insns(t));
     }
 #else
     (void)pl;
@@ -640,8 +553,8 @@ int main(void)
     h_cmp_t traj[H_NUM_SCENARIOS], reseed[H_NUM_SCENARIOS];
     int fail_s[H_NUM_SCENARIOS];
 #if H_MEASURE
-    systick_init();
-    calibrate();
+    am_systick_init();
+    am_calibrate();
 #endif
     for (s = 0; s < H_NUM_SCENARIOS; ++s) {
         fail_s[s] = run_scenario(s, 0, &traj[s]);
@@ -669,7 +582,7 @@ int main(void)
     }
     printf("]");
 #if H_MEASURE
-    printf(", \"ticks_per_insn\": %.4f, \"instructions\": {", ticks_per_insn);
+    printf(", \"ticks_per_insn\": %.4f, \"instructions\": {", am_ticks_per_insn);
     stat_print("step", &st_step);
     printf(", ");
     stat_print("eval_terms", &st_eval);

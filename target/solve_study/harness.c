@@ -88,7 +88,7 @@ static void to_real(int n, const double *src, symgen_real *dst)
 
 
 #if defined(__arm__)
-#include "arm_measure.h"
+#include "../arm_measure.h"
 #define SS_MEASURE 1
 #else
 #define SS_MEASURE 0

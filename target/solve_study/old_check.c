@@ -12,7 +12,7 @@
 #include "internal.h"
 #include "samples.h"
 #if defined(__arm__)
-#include "arm_measure.h"
+#include "../arm_measure.h"
 #endif
 
 static symgen_dls_work_t work;

@@ -6,7 +6,7 @@ SS_SCEN  := paper-4.1 paper-4.2 paper-4.3 paper-4.4 paper-4.5 singular-4.5-absol
 SS_EVERY ?= 20
 SS_EVERY_SING ?= 4
 SS_SRC   := $(SS_DIR)/study.c $(SS_DIR)/cholesky_old_dls.c $(SS_DIR)/cholesky_old_linalg.c
-SS_HDR   := $(SS_DIR)/study.h $(SS_DIR)/cholesky_old.h $(SS_DIR)/cholesky_old_internal.h $(SS_DIR)/arm_measure.h
+SS_HDR   := $(SS_DIR)/study.h $(SS_DIR)/cholesky_old.h $(SS_DIR)/cholesky_old_internal.h $(SS_DIR)/../arm_measure.h
 SS_TARGETS ?= m4 m7 m4loops
 
 .PHONY: solve-study solve-study-run
@@ -88,7 +88,7 @@ $(SS_OLD)/stamp:
 	rm -rf $(SS_OLD) && mkdir -p $(SS_OLD)
 	git -C $(ROOT) archive $(SS_OLD_REV) runtime_c | tar -x -C $(SS_OLD)
 	touch $@
-$(SS_OLD)/old_check.elf: $(SS_DIR)/old_check.c $(SS_DIR)/arm_measure.h $(SS_B)/samples.h $(SS_OLD)/stamp
+$(SS_OLD)/old_check.elf: $(SS_DIR)/old_check.c $(SS_DIR)/../arm_measure.h $(SS_B)/samples.h $(SS_OLD)/stamp
 	$(CC_ARM) $(SS_OLD_CFLAGS) $(SS_DIR)/old_check.c $(SS_OLD)/runtime_c/src/symgen_dls.c \
 	    $(SS_OLD)/runtime_c/src/symgen_linalg.c $(SS_OLD)/runtime_c/src/symgen_common.c \
 	    $(SS_OLD)/runtime_c/src/symgen_quat.c -lm $(ARM_LINK) -o $@

@@ -203,10 +203,11 @@ def test_m4_float_within_justified_tolerance(measured):
     the row-equilibrated [A, lambda I]; the QR solve is column-wise backward stable), the
     same status at every step, and (issue 12) joint rates within 1e-3 of full scale and the
     final end-effector position within 1 mm in all five. The final orientation is within
-    0.01 deg in 4.1, 4.2 and 4.4; in 4.3 and 4.5 (modes 2 and 4: the end-effector
-    orientation is not a task there) the float model terms' rounding, amplified by
-    cond_s = 2.3e4 and 3.3e3 and integrated over 20 s, leaves 0.012-0.014 deg: reported,
-    gated at 0.02 deg so that it cannot grow unnoticed."""
+    0.01 deg in 4.1, 4.2, 4.4 and 4.5 (4.5 since the compensated joint update: 0.012 deg
+    before). In 4.3 (mode 2: the end-effector orientation is not a task) it is 0.015 deg:
+    the double planner itself, given the scenario's inputs rounded to float, ends 0.014 deg
+    from its own unrounded run (target/float_terms_study.py), so no float build can be held
+    to 0.01 deg there; gated at 0.02 deg so that it cannot grow unnoticed."""
     m4 = measured["m4"]
     assert m4["pass"] and m4["precision"] == "float"
     _check_accuracy(m4["accuracy"], "m4", require_all_fit=True)
@@ -217,8 +218,9 @@ def test_m4_float_within_justified_tolerance(measured):
               + f" final: {tr['final_pos_mm']:.2g} mm {tr['final_ori_deg']:.2g} deg")
         assert tr["rows"] == len(range(2000)) and tr["status_mismatch"] == 0, s["name"]
         assert tr["qdot"] <= 1e-3 and 0.0 <= tr["final_pos_mm"] <= 1.0, s["name"]
-        assert 0.0 <= tr["final_ori_deg"] <= (0.01 if s["name"] in ("paper-4.1", "paper-4.2", "paper-4.4") else 0.02)
-    assert {s["name"] for s in m4["accuracy"] if s["fit_issue12"]} >= {"paper-4.1", "paper-4.2", "paper-4.4"}
+        assert 0.0 <= tr["final_ori_deg"] <= (0.02 if s["name"] == "paper-4.3" else 0.01), s["name"]
+    assert {s["name"] for s in m4["accuracy"] if s["fit_issue12"]} >= {"paper-4.1", "paper-4.2", "paper-4.4",
+                                                                         "paper-4.5"}
 
 
 def test_harness_rejects_a_difference():

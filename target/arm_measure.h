@@ -1,10 +1,14 @@
-/* Instruction counting and stack painting on the QEMU Cortex-M boards, for the solve study
- * harness (the same method as target/harness.c, which defines its own copy: SysTick under
- * `qemu -icount shift=7` counts instructions exactly once calibrated against a loop of known
- * length; the stack below the caller is painted before a call and the lowest overwritten
- * word found after it). ARM only. */
-#ifndef SOLVE_STUDY_ARM_MEASURE_H
-#define SOLVE_STUDY_ARM_MEASURE_H
+/* Instruction counting and stack painting on the QEMU Cortex-M boards, for target/harness.c
+ * and the solve study (target/solve_study/). ARM only.
+ * - Counting: under `qemu -icount shift=S` every instruction takes 2^S ns of virtual time
+ *   and SysTick counts the board clock, so ticks = instructions * 2^S ns * f_clk.
+ *   am_calibrate measures the ratio with two spin lengths (their difference is exactly
+ *   200,000 instructions) and the empty measurement; am_end is exact for up to 2^24 ticks
+ *   (the counter is 24 bits and counts down), about 5 million instructions at 3.2 ticks each.
+ * - Stack: am_paint fills the words between (SP - AM_PAINT_BYTES) and SP - 64 with a pattern;
+ *   am_used then finds the lowest overwritten word, which bounds the stack used since. */
+#ifndef SYMGEN_TARGET_ARM_MEASURE_H
+#define SYMGEN_TARGET_ARM_MEASURE_H
 
 #include <stdint.h>
 
