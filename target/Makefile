@@ -94,7 +94,7 @@ $(B)/host/%.o: $(ROOT)/%.c $(RUNTIME_HDR)
 	@mkdir -p $(@D)
 	$(CC_HOST) $(HOST_CFLAGS) -c $< -o $@
 
-$(B)/host/harness_record: $(TARGET_DIR)/harness.c $(TARGET_DIR)/portable_libm.c $(B)/scenarios.h $(HOST_OBJS)
+$(B)/host/harness_record: $(TARGET_DIR)/harness.c $(TARGET_DIR)/stat.h $(TARGET_DIR)/portable_libm.c $(B)/scenarios.h $(HOST_OBJS)
 	$(CC_HOST) $(HOST_CFLAGS) -ffp-contract=off -DH_RECORD -DH_STEPS=$(H_STEPS) $(TARGET_DIR)/harness.c \
 	    $(LIBM_SRC) $(HOST_OBJS) -lm -o $@
 
@@ -103,7 +103,7 @@ $(B)/reference.h: $(B)/host/harness_record
 
 # x86 instructions per planner step: the same run with the host's own libm (the flight
 # configuration), under callgrind counting only inside symgen_planner_step.
-$(B)/host/harness_bench: $(TARGET_DIR)/harness.c $(B)/scenarios.h $(HOST_OBJS)
+$(B)/host/harness_bench: $(TARGET_DIR)/harness.c $(TARGET_DIR)/stat.h $(B)/scenarios.h $(HOST_OBJS)
 	$(CC_HOST) $(HOST_CFLAGS) -DH_RECORD -DH_STEPS=$(H_STEPS) $(TARGET_DIR)/harness.c $(HOST_OBJS) -lm -o $@
 
 $(B)/host/callgrind.json: $(B)/host/harness_bench $(TARGET_DIR)/measure.py
@@ -143,7 +143,7 @@ $$(B)/$(1)/libsymgen_planner.a: $$($(1)_OBJS)
 	rm -f $$@
 	$$(AR_ARM) rcs $$@ $$^
 
-$$(B)/$(1)/harness.elf: $$(TARGET_DIR)/harness.c $$(TARGET_DIR)/portable_libm.c $$(B)/scenarios.h $$(B)/reference.h $$(B)/$(1)/libsymgen_planner.a
+$$(B)/$(1)/harness.elf: $$(TARGET_DIR)/harness.c $$(TARGET_DIR)/arm_measure.h $$(TARGET_DIR)/stat.h $$(TARGET_DIR)/portable_libm.c $$(B)/scenarios.h $$(B)/reference.h $$(B)/$(1)/libsymgen_planner.a
 	$$(CC_ARM) $$($(1)_CFLAGS) -I$$(RUNTIME_PRIVATE_INC) -ffp-contract=off -DH_STEPS=$$(H_STEPS) $$(TARGET_DIR)/harness.c \
 	    $$($(2)_LIBM) $$(B)/$(1)/libsymgen_planner.a -lm $$(ARM_LINK) -Wl,-Map=$$(B)/$(1)/harness.map -o $$@
 
@@ -162,7 +162,7 @@ $(1): $$(B)/$(1)/result.txt $$(B)/$(1)/sizing.elf $$(B)/$(1)/sizing_empty.elf
 
 # Self-test of the comparison: the same harness with every qdot off by 1e-11 of full scale
 # must fail (exit status 2).
-$$(B)/$(1)/perturbed.elf: $$(TARGET_DIR)/harness.c $$(TARGET_DIR)/portable_libm.c $$(B)/scenarios.h $$(B)/reference.h $$(B)/$(1)/libsymgen_planner.a
+$$(B)/$(1)/perturbed.elf: $$(TARGET_DIR)/harness.c $$(TARGET_DIR)/arm_measure.h $$(TARGET_DIR)/stat.h $$(TARGET_DIR)/portable_libm.c $$(B)/scenarios.h $$(B)/reference.h $$(B)/$(1)/libsymgen_planner.a
 	$$(CC_ARM) $$($(1)_CFLAGS) -I$$(RUNTIME_PRIVATE_INC) -ffp-contract=off -DH_STEPS=$$(H_STEPS) -DH_PERTURB=1e-11 $$(TARGET_DIR)/harness.c \
 	    $$($(2)_LIBM) $$(B)/$(1)/libsymgen_planner.a -lm $$(ARM_LINK) -o $$@
 selftest-$(1): $$(B)/$(1)/perturbed.elf

@@ -96,28 +96,7 @@ static void fill_row(int status, const symgen_planner_t *pl, const symgen_step_i
 #include "arm_measure.h"
 #define H_MEASURE 1
 
-typedef struct {
-    double min, max, sum;
-    long count;
-} h_stat_t;
-
-static void stat_add(h_stat_t *s, double x)
-{
-    if (s->count == 0 || x < s->min) {
-        s->min = x;
-    }
-    if (s->count == 0 || x > s->max) {
-        s->max = x;
-    }
-    s->sum += x;
-    s->count++;
-}
-
-static void stat_print(const char *name, const h_stat_t *s)
-{
-    printf("\"%s\": {\"min\": %.0f, \"max\": %.0f, \"mean\": %.1f, \"count\": %ld}", name,
-           s->min, s->max, s->count > 0 ? s->sum / (double)s->count : 0.0, s->count);
-}
+#include "stat.h"
 
 #else
 #define H_MEASURE 0
@@ -368,7 +347,7 @@ static int record_mismatch(const h_row_t *x, const h_row_t *r, int k, h_cmp_t *c
     return bad;
 }
 
-static h_stat_t st_step, st_eval;
+static stat_t st_step, st_eval;
 static uint32_t stack_step;
 
 /* One planner step, measured (instructions, stack) on ARM. */
@@ -396,7 +375,7 @@ static symgen_status_t timed_step(symgen_planner_t *pl, symgen_step_info_t *info
 /* Where a step's cost goes: the parts the step is made of, timed alone at the same state
  * (the model evaluation through the validating symgen_model_eval, the path at t_k, and the
  * DLS solve of the step's task matrix and right-hand side). */
-static h_stat_t st_model, st_path, st_dls;
+static stat_t st_model, st_path, st_dls;
 static symgen_terms_t last_terms;
 static int have_terms;
 

@@ -94,30 +94,7 @@ static void to_real(int n, const double *src, symgen_real *dst)
 #define SS_MEASURE 0
 #endif
 
-typedef struct {
-    double min, max, sum;
-    long count;
-} ss_stat_t;
-
-#if SS_MEASURE
-static void stat_add(ss_stat_t *s, double x)
-{
-    if (s->count == 0 || x < s->min) {
-        s->min = x;
-    }
-    if (s->count == 0 || x > s->max) {
-        s->max = x;
-    }
-    s->sum += x;
-    s->count++;
-}
-#endif
-
-static void stat_print(const char *name, const ss_stat_t *s)
-{
-    printf("\"%s\": {\"min\": %.0f, \"max\": %.0f, \"mean\": %.1f, \"count\": %ld}", name, s->min, s->max,
-           s->count > 0 ? s->sum / (double)s->count : 0.0, s->count);
-}
+#include "../stat.h"
 
 typedef struct {
     int samples, fail, fail_factor, fail_ref, compared;
@@ -127,8 +104,8 @@ typedef struct {
 } ss_acc_t;
 
 static ss_acc_t acc[SS_NUM_CANDIDATES][SS_NUM_SCENARIOS];
-static ss_stat_t st_call[SS_NUM_CANDIDATES], st_sigma[SS_NUM_CANDIDATES], st_solve[SS_NUM_CANDIDATES];
-static ss_stat_t st_call_sing[SS_NUM_CANDIDATES]; /* the calls on samples in the singular region */
+static stat_t st_call[SS_NUM_CANDIDATES], st_sigma[SS_NUM_CANDIDATES], st_solve[SS_NUM_CANDIDATES];
+static stat_t st_call_sing[SS_NUM_CANDIDATES]; /* the calls on samples in the singular region */
 static uint32_t stack_call[SS_NUM_CANDIDATES];
 
 /* full scale of qdot per candidate and scenario: the largest |qdot_ref| */

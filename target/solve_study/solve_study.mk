@@ -6,7 +6,7 @@ SS_SCEN  := paper-4.1 paper-4.2 paper-4.3 paper-4.4 paper-4.5 singular-4.5-absol
 SS_EVERY ?= 20
 SS_EVERY_SING ?= 4
 SS_SRC   := $(SS_DIR)/study.c $(SS_DIR)/cholesky_old_dls.c $(SS_DIR)/cholesky_old_linalg.c
-SS_HDR   := $(SS_DIR)/study.h $(SS_DIR)/cholesky_old.h $(SS_DIR)/cholesky_old_internal.h $(SS_DIR)/../arm_measure.h
+SS_HDR   := $(SS_DIR)/study.h $(SS_DIR)/cholesky_old.h $(SS_DIR)/cholesky_old_internal.h $(SS_DIR)/../arm_measure.h $(SS_DIR)/../stat.h
 SS_TARGETS ?= m4 m7 m4loops
 
 .PHONY: solve-study solve-study-run
