@@ -4,7 +4,7 @@
 
 Two parts, over the five paper scenarios and `robots` random robots (symgen.random_robot,
 n = 6 or 7, seed = index) with `paths` random paths each (random mode 1..5, start, 2-5 cm
-and 4-8 deg targets, base steered by a few degrees, 2 s at dt = 0.01, adaptive or constant
+and 4-8 deg targets, base steered by a few degrees, 2 s (--duration) at dt = 0.01, adaptive or constant
 damping):
 
 1. solve: the candidate solves side by side on the task matrices A and right-hand sides b
@@ -218,7 +218,7 @@ SOLVERS = ('damping = "adaptive"\nepsilon = 0.02\nlambda_max = 0.05',
            'damping = "constant"\nlambda = 0.02\nepsilon = 0.02')
 
 
-def random_cases(robots: int, paths: int, tmp: Path):
+def random_cases(robots: int, paths: int, tmp: Path, duration: float = 2.0):
     """(name, scenario, generated double folder, generated float folder) per random path."""
     from symgen.rotations import axis_angle_matrix, matrix_to_euler_zyx
 
@@ -237,7 +237,7 @@ def random_cases(robots: int, paths: int, tmp: Path):
             base = rng.uniform(-10.0, 10.0, 3).tolist()
             head = [f'name = "rand{r}-{p}"', f'robot = "{robot.name}.toml"', f"mode = {mode}", "[initial]",
                     f"theta_deg = {theta}", f"base_euler_zyx_deg = {base}"]
-            tail = ["[timing]", "t_f = 2.0", "t_s = 0.5", "dt = 0.01", "[solver]", SOLVERS[p % 2],
+            tail = ["[timing]", f"t_f = {duration!r}", f"t_s = {duration / 4!r}", "dt = 0.01", "[solver]", SOLVERS[p % 2],
                     'integrator = "euler"', "feedback_gain = 0.0", ""]
             start = parse_scenario_text("\n".join(head + ["[target]", "position_displacement = [0.0, 0.0, 0.0]"]
                                                   + tail).replace(f"mode = {mode}", "mode = 2"),
@@ -319,6 +319,8 @@ def main(argv=None) -> int:
     ap.add_argument("--paths", type=int, default=2)
     ap.add_argument("--runtime", type=Path, help="runtime_c folder for the C runs (default: this checkout's)")
     ap.add_argument("--no-paper", action="store_true")
+    ap.add_argument("--duration", type=float, default=2.0,
+                    help="t_f of the random paths in s (t_s = t_f / 4, dt = 0.01; default 2)")
     ap.add_argument("--out", type=Path)
     args = ap.parse_args(argv)
     results = []
@@ -326,7 +328,7 @@ def main(argv=None) -> int:
         tmp = Path(tmp)
         cache = tmp / "cache"
         cases = ([] if args.no_paper else list(paper_cases()))
-        for name, sc, gen_d, gen_f in cases + list(random_cases(args.robots, args.paths, tmp / "robots")):
+        for name, sc, gen_d, gen_f in cases + list(random_cases(args.robots, args.paths, tmp / "robots", args.duration)):
             d = run_c(sc, gen_d, "double", args.runtime, cache)
             f = run_c(sc, gen_f, "float", args.runtime, cache)
             results.append({"name": name, "mode": sc.mode, "n": sc.robot.n, "damping": sc.damping,
