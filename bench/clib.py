@@ -22,17 +22,19 @@ _dp = ctypes.POINTER(ctypes.c_double)
 DEFAULT_MAX_N = 12   # symgen.h's default SYMGEN_MAX_N
 
 
-def build(gen_dir: Path, tag: str, cc: str | None = None) -> "BenchLib":
+def build(gen_dir: Path, tag: str, cc: str | None = None, runtime_dir: Path | None = None) -> "BenchLib":
     """gen_dir's model + the runtime + the timing loops, by symgen.cbind.build (cached by
     content in bench/build/cbind/); `tag` names the folder of the bench's own files; `cc`
-    another compiler (bench/flags_study.py: a wrapper adding flags)."""
+    another compiler (bench/flags_study.py: a wrapper adding flags); `runtime_dir` another
+    runtime_c/ (bench/runtime_ab.py: an earlier commit's)."""
     from symgen.cbind.build import build_library
 
     man = common.manifest(gen_dir)
     # above the runtime's default bound the generated build files set SYMGEN_MAX_N = n
     # (symgen.codegen.generator.runtime_max_n): the same here
     defines = [f"SYMGEN_MAX_N={man['n']}"] if int(man["n"]) > DEFAULT_MAX_N else []
-    path = build_library(gen_dir, extra_sources=[HARNESS], cache_dir=common.BUILD / "cbind", cc=cc, defines=defines)
+    path = build_library(gen_dir, extra_sources=[HARNESS], cache_dir=common.BUILD / "cbind", cc=cc, defines=defines,
+                         runtime_dir=runtime_dir)
     lib = BenchLib(path, man["robot"], int(man["n"]), common.BUILD / tag)
     lib.defines = defines
     return lib

@@ -3,8 +3,9 @@ unrolled for fixed task dimensions (default m = 6, the paper modes).
 
 The loop kernels (symgen_k_forward, _backward, _dot, _sigma, _av) are the definition; these
 are the same floating-point operations in the same order (every sum from 0, terms in
-ascending index order, multiplications by the reciprocal pivots in the solves), written out
-so that the compiler keeps everything in registers.
+ascending index order unless the loop kernel says otherwise, the long sums over SUM_ACC
+independent accumulators as the loops split them, multiplications by the reciprocal pivots
+in the solves), written out so that the compiler keeps everything in registers.
 They exist because a measurement showed that this pays (runtime_c/README.md "Kernels"):
 the loop kernels cost about 5,000 more x86 instructions per paper step.
 
@@ -24,6 +25,7 @@ SIZES = (6,)          # the DLS kernels (m x m factor, solves, sigma)
 AV_SIZES = (3, 6)     # y = A x for an r x n matrix: the task rows (m = 6) and w_0 = J_lm_w qdot (3)
 QR_SIZES = ((6, 6),)  # (m, n) of the QR factor of [A^T; lambda I] and its apply: the paper robot
                       # (n = 6) in the paper modes; the loops serve every other size
+SUM_ACC = 2           # independent accumulators of the long sums (internal.h SYMGEN_SUM_ACC, issue 13)
 QR_DAMPED = (False, True)  # both variants written out: lambda = 0 (adaptive damping outside the
                       # singular region, damping none) and lambda > 0 (constant damping, the
                       # damped refactorisation). Measured on the M4 (target/BENCHMARKS-target.md):
@@ -41,6 +43,37 @@ CTU_SUPPRESS = "    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] *
 def _sum(terms: list[str]) -> str:
     """0 + t_0 + t_1 + ... (left to right), as the loop `s = 0; s += t_k` computes it."""
     return "(Z" + "".join(f" + {t}" for t in terms) + ")"
+
+
+def _combine(accs: list) -> str:
+    """The accumulators' pairwise combination, in place as symgen_linalg.c's acc_combine does
+    it (K = 4: ((a0 + a1) + (a2 + a3))); None (an accumulator with no term) is left out."""
+    a = list(accs)
+    w = 1
+    while w < len(a):
+        for j in range(0, len(a) - w, 2 * w):
+            x, y = a[j], a[j + w]
+            a[j] = x if y is None else (y if x is None else f"({x} + {y})")
+        w *= 2
+    return a[0]
+
+
+def _acc_sum(terms: list) -> str:
+    """The sum of `terms` (loop order; None for a structural zero) as symgen_linalg.c's
+    loops compute it with SUM_ACC independent accumulators: the term at position p goes to
+    accumulator p mod SUM_ACC, accumulator 0 starts from 0 (Z), the others from their first
+    term, then _combine. Leaving out a structural zero (a +-0 product) or an accumulator of
+    them changes at most the sign of a zero accumulator other than the first, and adding
+    such a zero to the first (never -0: it starts from +0) or to a combination with it is
+    exact: the result is bit for bit that of the loops."""
+    accs = []
+    for j in range(SUM_ACC):
+        ts = [t for p, t in enumerate(terms) if p % SUM_ACC == j and t is not None]
+        if j == 0:
+            accs.append(_sum(ts))
+        else:
+            accs.append(None if not ts else (ts[0] if len(ts) == 1 else "(" + " + ".join(ts) + ")"))
+    return _combine(accs)
 
 
 def _substitute(m: int, name: str, rhs: str, var: str, rows, cols, l_index) -> str:
@@ -75,10 +108,10 @@ def _sigma(m: int) -> str:
     for j in range(m):
         L.append(f"    const symgen_real w{j}_{j} = rd[{j}];")
         for i in range(j - 1, -1, -1):
-            L.append(f"    const symgen_real w{i}_{j} = -(rd[{i}] * {_sum([f'L[{k + m * i}] * w{k}_{j}' for k in range(i + 1, j + 1)])});")
+            L.append(f"    const symgen_real w{i}_{j} = -(rd[{i}] * {_sum([f'L[{k + m * i}] * w{k}_{j}' for k in range(j, i, -1)])});")
     L += ["    {", "        /* the bound (symgen_k_sigma_bound): when it shows sigma >= eps, no sweeps */",
-          f"        const symgen_real wf2 = {_sum([f'w{i}_{j} * w{i}_{j}' for j in range(m) for i in range(j + 1)])};",
-          f"        const symgen_real rf2 = {_sum([f'L[{k + m * i}] * L[{k + m * i}]' for i in range(m) for k in range(i, m)])};",
+          f"        const symgen_real wf2 = {_acc_sum([f'w{i}_{j} * w{i}_{j}' for j in range(m) for i in range(j + 1)])};",
+          f"        const symgen_real rf2 = {_acc_sum([f'L[{k + m * i}] * L[{k + m * i}]' for i in range(m) for k in range(i, m)])};",
           f"        if (symgen_k_sigma_bound({m}, wf2, rf2, lambda_c2, eps, sigma)) {{",
           "            return SYMGEN_OK;", "        }", "    }"]
     L += [f"    symgen_real x{i};" for i in range(m)]
@@ -142,14 +175,15 @@ def _qr(m: int, n: int, damped: bool) -> str:
               f"        thr[{j}] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;", "    }"]
     declared = {(i, j) for j in range(m) for i in range(n)} | ({(n + j, j) for j in range(m)} if damped else set())
     for k, S, vrows, cols in _qr_pattern(m, n, damped):
-        v = [f"b{i}_{k} * b{i}_{k}" for i in vrows if i > k]
-        L += [f"    x0 = b{k}_{k};", f"    s = {_sum(v + ['x0 * x0'])};",
+        v = [f"b{i}_{k} * b{i}_{k}" if i in vrows else None for i in S]
+        L += [f"    x0 = b{k}_{k};", f"    s = {_acc_sum(v)};",
               f"    if (!symgen_k_pivot_ok(s, thr[{k}])) {{", "        return SYMGEN_ERR_FACTOR;", "    }",
               "    alpha = SYMGEN_SQRT(s);", "    if (x0 >= SYMGEN_R(0.0)) {", "        alpha = -alpha;", "    }",
               f"    b{k}_{k} = x0 - alpha;", f"    tau = SYMGEN_R(-1.0) / (alpha * b{k}_{k});",
               f"    w->tau[{k}] = tau;", f"    w->L[{k + m * k}] = alpha;", f"    w->rd[{k}] = SYMGEN_R(1.0) / alpha;"]
         for j, dot, new in cols:
-            L.append(f"    t = {_sum([f'b{i}_{k} * b{i}_{j}' for i in dot])};")
+            part = _acc_sum([f"b{i}_{k} * b{i}_{j}" if i in dot else None for i in S if i > k])
+            L.append(f"    t = {part + f' + b{k}_{k} * b{k}_{j}' if k in dot else part};")
             L.append("    t = t * tau;")
             for i in vrows:
                 if i in dot:
@@ -180,7 +214,7 @@ def _qr_apply(m: int, n: int, damped: bool) -> str:
     declared = set(range(m))
     for k, S, vrows, _cols in reversed(steps):
         dot = [i for i in vrows if i in ynz]
-        L.append(f"    t = {_sum([f'w->V[{i + ld * k}] * y{i}' for i in dot])};")
+        L.append(f"    t = {_acc_sum([f'w->V[{i + ld * k}] * y{i}' if i in dot else None for i in S])};")
         L.append(f"    t = t * w->tau[{k}];")
         for i in vrows:
             if i in ynz:
@@ -278,6 +312,9 @@ def render(sizes=SIZES) -> str:
              " * in the same order as the loop kernels (see gen_kernels.py). Included by symgen_linalg.c only. */",
              "#ifndef SYMGEN_KERNELS_UNROLLED_H", "#define SYMGEN_KERNELS_UNROLLED_H", "",
              '#include "internal.h"', "",
+             f"#if SYMGEN_SUM_ACC != {SUM_ACC}",
+             f"#error \"kernels_unrolled.h is written for SYMGEN_SUM_ACC {SUM_ACC} (runtime_c/gen_kernels.py)\"",
+             "#endif", "",
              "#define Z SYMGEN_R(0.0)", ""]
     for m in sizes:
         for fn in (_forward, _backward, _dot, _sigma):

@@ -100,6 +100,12 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt);
 
 /* Inverse-iteration sweeps of the smallest-singular-value estimate (docs/planner.md step 4). */
 #define SYMGEN_SIGMA_ITERATIONS 8
+/* The long sums of the DLS kernels (the QR factor's column norms and dot products, its
+ * apply, the sigma bound's Frobenius norms) run as this many independent accumulators
+ * (term p into accumulator p mod SYMGEN_SUM_ACC, combined pairwise: ((a0 + a1) + (a2 + a3)))
+ * instead of one serial chain (issue 13); runtime_c/gen_kernels.py SUM_ACC writes the
+ * unrolled kernels for the same number. */
+#define SYMGEN_SUM_ACC 2
 
 /* ---- quaternions and rotations ---- */
 
@@ -178,7 +184,12 @@ void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_re
 
 /* ---- the DLS kernels: task dimension m in 1..SYMGEN_MAX_M, n in 1..SYMGEN_MAX_N ----
  * A is m x n and m x m matrices have leading dimension m. Every sum starts from 0 and adds
- * its terms in ascending index order (docs/planner.md). */
+ * its terms in ascending index order (docs/planner.md), except where a kernel says
+ * otherwise: the QR factor's column norms and dot products, its apply and the sigma bound's
+ * Frobenius norms run as SYMGEN_SUM_ACC independent accumulators, the QR dot products add
+ * the diagonal row's term (the one that waits for the square root) last, and the entries
+ * of W = R^-1 sum k descending (the entry computed last comes last): issue 13, shorter
+ * dependency chains. */
 
 /* The factor of the damped problem without A A^T (docs/planner.md step 6): Householder QR
  * of B = [A^T; lam I] ((n + m) x m, lam >= 0), B = Q [R; 0]. Writes w->V (the reflectors
@@ -276,13 +287,14 @@ static inline int symgen_k_sigma_bound(int m, symgen_real wf2, symgen_real rf2, 
 
 /* Smallest singular value estimate of docs/planner.md step 4 from the factor L (L L^T = M_c
  * = A A^T + lambda_c2 I, reciprocal pivots rd): W = R^-1 = L^-T (W_ii = rd_i,
- * W_ij = -rd_i sum_(k=i+1..j) L_ki W_kj, k ascending); x = [1..1]/sqrt(m);
+ * W_ij = -rd_i sum_(k=i+1..j) L_ki W_kj, k descending); x = [1..1]/sqrt(m);
  * SYMGEN_SIGMA_ITERATIONS times: y = M_c^-1 x = W (W^T x) (each entry one independent sum,
  * ascending), x = y * (1 / |y|);
  * mu = |L^T x|^2 = x^T M_c x (row i of L^T: sum_(k>=i) L_ki x_k, k ascending; i ascending);
  * *sigma = sqrt(max(mu - lambda_c2, 0)). SYMGEN_ERR_FACTOR if |y| is not finite or
  * vanishes, or mu - lambda_c2 is not finite. Before the sweeps: wf2 = sum W_ij^2 (j
- * ascending, i = 0..j ascending), rf2 = sum L_ki^2 (i ascending, k = i..m-1 ascending); when
+ * ascending, i = 0..j ascending), rf2 = sum L_ki^2 (i ascending, k = i..m-1 ascending),
+ * each in that order over SYMGEN_SUM_ACC accumulators; when
  * symgen_k_sigma_bound(m, wf2, rf2, lambda_c2, eps) decides (sigma >= eps certain) its
  * bound is *sigma and there are no sweeps (eps = SYMGEN_REAL_MAX: always the sweeps). */
 symgen_status_t symgen_k_sigma(int m, const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,

@@ -6,6 +6,10 @@
 
 #include "internal.h"
 
+#if SYMGEN_SUM_ACC != 2
+#error "kernels_unrolled.h is written for SYMGEN_SUM_ACC 2 (runtime_c/gen_kernels.py)"
+#endif
+
 #define Z SYMGEN_R(0.0)
 
 static inline void symgen_k_forward_6(const symgen_real *L, const symgen_real *rd, const symgen_real *b,
@@ -71,26 +75,26 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symge
     const symgen_real w0_1 = -(rd[0] * (Z + L[1] * w1_1));
     const symgen_real w2_2 = rd[2];
     const symgen_real w1_2 = -(rd[1] * (Z + L[8] * w2_2));
-    const symgen_real w0_2 = -(rd[0] * (Z + L[1] * w1_2 + L[2] * w2_2));
+    const symgen_real w0_2 = -(rd[0] * (Z + L[2] * w2_2 + L[1] * w1_2));
     const symgen_real w3_3 = rd[3];
     const symgen_real w2_3 = -(rd[2] * (Z + L[15] * w3_3));
-    const symgen_real w1_3 = -(rd[1] * (Z + L[8] * w2_3 + L[9] * w3_3));
-    const symgen_real w0_3 = -(rd[0] * (Z + L[1] * w1_3 + L[2] * w2_3 + L[3] * w3_3));
+    const symgen_real w1_3 = -(rd[1] * (Z + L[9] * w3_3 + L[8] * w2_3));
+    const symgen_real w0_3 = -(rd[0] * (Z + L[3] * w3_3 + L[2] * w2_3 + L[1] * w1_3));
     const symgen_real w4_4 = rd[4];
     const symgen_real w3_4 = -(rd[3] * (Z + L[22] * w4_4));
-    const symgen_real w2_4 = -(rd[2] * (Z + L[15] * w3_4 + L[16] * w4_4));
-    const symgen_real w1_4 = -(rd[1] * (Z + L[8] * w2_4 + L[9] * w3_4 + L[10] * w4_4));
-    const symgen_real w0_4 = -(rd[0] * (Z + L[1] * w1_4 + L[2] * w2_4 + L[3] * w3_4 + L[4] * w4_4));
+    const symgen_real w2_4 = -(rd[2] * (Z + L[16] * w4_4 + L[15] * w3_4));
+    const symgen_real w1_4 = -(rd[1] * (Z + L[10] * w4_4 + L[9] * w3_4 + L[8] * w2_4));
+    const symgen_real w0_4 = -(rd[0] * (Z + L[4] * w4_4 + L[3] * w3_4 + L[2] * w2_4 + L[1] * w1_4));
     const symgen_real w5_5 = rd[5];
     const symgen_real w4_5 = -(rd[4] * (Z + L[29] * w5_5));
-    const symgen_real w3_5 = -(rd[3] * (Z + L[22] * w4_5 + L[23] * w5_5));
-    const symgen_real w2_5 = -(rd[2] * (Z + L[15] * w3_5 + L[16] * w4_5 + L[17] * w5_5));
-    const symgen_real w1_5 = -(rd[1] * (Z + L[8] * w2_5 + L[9] * w3_5 + L[10] * w4_5 + L[11] * w5_5));
-    const symgen_real w0_5 = -(rd[0] * (Z + L[1] * w1_5 + L[2] * w2_5 + L[3] * w3_5 + L[4] * w4_5 + L[5] * w5_5));
+    const symgen_real w3_5 = -(rd[3] * (Z + L[23] * w5_5 + L[22] * w4_5));
+    const symgen_real w2_5 = -(rd[2] * (Z + L[17] * w5_5 + L[16] * w4_5 + L[15] * w3_5));
+    const symgen_real w1_5 = -(rd[1] * (Z + L[11] * w5_5 + L[10] * w4_5 + L[9] * w3_5 + L[8] * w2_5));
+    const symgen_real w0_5 = -(rd[0] * (Z + L[5] * w5_5 + L[4] * w4_5 + L[3] * w3_5 + L[2] * w2_5 + L[1] * w1_5));
     {
         /* the bound (symgen_k_sigma_bound): when it shows sigma >= eps, no sweeps */
-        const symgen_real wf2 = (Z + w0_0 * w0_0 + w0_1 * w0_1 + w1_1 * w1_1 + w0_2 * w0_2 + w1_2 * w1_2 + w2_2 * w2_2 + w0_3 * w0_3 + w1_3 * w1_3 + w2_3 * w2_3 + w3_3 * w3_3 + w0_4 * w0_4 + w1_4 * w1_4 + w2_4 * w2_4 + w3_4 * w3_4 + w4_4 * w4_4 + w0_5 * w0_5 + w1_5 * w1_5 + w2_5 * w2_5 + w3_5 * w3_5 + w4_5 * w4_5 + w5_5 * w5_5);
-        const symgen_real rf2 = (Z + L[0] * L[0] + L[1] * L[1] + L[2] * L[2] + L[3] * L[3] + L[4] * L[4] + L[5] * L[5] + L[7] * L[7] + L[8] * L[8] + L[9] * L[9] + L[10] * L[10] + L[11] * L[11] + L[14] * L[14] + L[15] * L[15] + L[16] * L[16] + L[17] * L[17] + L[21] * L[21] + L[22] * L[22] + L[23] * L[23] + L[28] * L[28] + L[29] * L[29] + L[35] * L[35]);
+        const symgen_real wf2 = ((Z + w0_0 * w0_0 + w1_1 * w1_1 + w1_2 * w1_2 + w0_3 * w0_3 + w2_3 * w2_3 + w0_4 * w0_4 + w2_4 * w2_4 + w4_4 * w4_4 + w1_5 * w1_5 + w3_5 * w3_5 + w5_5 * w5_5) + (w0_1 * w0_1 + w0_2 * w0_2 + w2_2 * w2_2 + w1_3 * w1_3 + w3_3 * w3_3 + w1_4 * w1_4 + w3_4 * w3_4 + w0_5 * w0_5 + w2_5 * w2_5 + w4_5 * w4_5));
+        const symgen_real rf2 = ((Z + L[0] * L[0] + L[2] * L[2] + L[4] * L[4] + L[7] * L[7] + L[9] * L[9] + L[11] * L[11] + L[15] * L[15] + L[17] * L[17] + L[22] * L[22] + L[28] * L[28] + L[35] * L[35]) + (L[1] * L[1] + L[3] * L[3] + L[5] * L[5] + L[8] * L[8] + L[10] * L[10] + L[14] * L[14] + L[16] * L[16] + L[21] * L[21] + L[23] * L[23] + L[29] * L[29]));
         if (symgen_k_sigma_bound(6, wf2, rf2, lambda_c2, eps, sigma)) {
             return SYMGEN_OK;
         }
@@ -302,7 +306,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
         thr[5] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
     }
     x0 = b0_0;
-    s = (Z + b1_0 * b1_0 + b2_0 * b2_0 + b3_0 * b3_0 + b4_0 * b4_0 + b5_0 * b5_0 + x0 * x0);
+    s = ((Z + b0_0 * b0_0 + b2_0 * b2_0 + b4_0 * b4_0) + (b1_0 * b1_0 + b3_0 * b3_0 + b5_0 * b5_0));
     if (!symgen_k_pivot_ok(s, thr[0])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -315,7 +319,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     w->tau[0] = tau;
     w->L[0] = alpha;
     w->rd[0] = SYMGEN_R(1.0) / alpha;
-    t = (Z + b0_0 * b0_1 + b1_0 * b1_1 + b2_0 * b2_1 + b3_0 * b3_1 + b4_0 * b4_1 + b5_0 * b5_1);
+    t = ((Z + b1_0 * b1_1 + b3_0 * b3_1 + b5_0 * b5_1) + (b2_0 * b2_1 + b4_0 * b4_1)) + b0_0 * b0_1;
     t = t * tau;
     b0_1 = b0_1 - t * b0_0;
     b1_1 = b1_1 - t * b1_0;
@@ -324,7 +328,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     b4_1 = b4_1 - t * b4_0;
     b5_1 = b5_1 - t * b5_0;
     w->L[1] = b0_1;
-    t = (Z + b0_0 * b0_2 + b1_0 * b1_2 + b2_0 * b2_2 + b3_0 * b3_2 + b4_0 * b4_2 + b5_0 * b5_2);
+    t = ((Z + b1_0 * b1_2 + b3_0 * b3_2 + b5_0 * b5_2) + (b2_0 * b2_2 + b4_0 * b4_2)) + b0_0 * b0_2;
     t = t * tau;
     b0_2 = b0_2 - t * b0_0;
     b1_2 = b1_2 - t * b1_0;
@@ -333,7 +337,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     b4_2 = b4_2 - t * b4_0;
     b5_2 = b5_2 - t * b5_0;
     w->L[2] = b0_2;
-    t = (Z + b0_0 * b0_3 + b1_0 * b1_3 + b2_0 * b2_3 + b3_0 * b3_3 + b4_0 * b4_3 + b5_0 * b5_3);
+    t = ((Z + b1_0 * b1_3 + b3_0 * b3_3 + b5_0 * b5_3) + (b2_0 * b2_3 + b4_0 * b4_3)) + b0_0 * b0_3;
     t = t * tau;
     b0_3 = b0_3 - t * b0_0;
     b1_3 = b1_3 - t * b1_0;
@@ -342,7 +346,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     b4_3 = b4_3 - t * b4_0;
     b5_3 = b5_3 - t * b5_0;
     w->L[3] = b0_3;
-    t = (Z + b0_0 * b0_4 + b1_0 * b1_4 + b2_0 * b2_4 + b3_0 * b3_4 + b4_0 * b4_4 + b5_0 * b5_4);
+    t = ((Z + b1_0 * b1_4 + b3_0 * b3_4 + b5_0 * b5_4) + (b2_0 * b2_4 + b4_0 * b4_4)) + b0_0 * b0_4;
     t = t * tau;
     b0_4 = b0_4 - t * b0_0;
     b1_4 = b1_4 - t * b1_0;
@@ -351,7 +355,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     b4_4 = b4_4 - t * b4_0;
     b5_4 = b5_4 - t * b5_0;
     w->L[4] = b0_4;
-    t = (Z + b0_0 * b0_5 + b1_0 * b1_5 + b2_0 * b2_5 + b3_0 * b3_5 + b4_0 * b4_5 + b5_0 * b5_5);
+    t = ((Z + b1_0 * b1_5 + b3_0 * b3_5 + b5_0 * b5_5) + (b2_0 * b2_5 + b4_0 * b4_5)) + b0_0 * b0_5;
     t = t * tau;
     b0_5 = b0_5 - t * b0_0;
     b1_5 = b1_5 - t * b1_0;
@@ -367,7 +371,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     w->V[4] = b4_0;
     w->V[5] = b5_0;
     x0 = b1_1;
-    s = (Z + b2_1 * b2_1 + b3_1 * b3_1 + b4_1 * b4_1 + b5_1 * b5_1 + x0 * x0);
+    s = ((Z + b1_1 * b1_1 + b3_1 * b3_1 + b5_1 * b5_1) + (b2_1 * b2_1 + b4_1 * b4_1));
     if (!symgen_k_pivot_ok(s, thr[1])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -380,7 +384,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     w->tau[1] = tau;
     w->L[7] = alpha;
     w->rd[1] = SYMGEN_R(1.0) / alpha;
-    t = (Z + b1_1 * b1_2 + b2_1 * b2_2 + b3_1 * b3_2 + b4_1 * b4_2 + b5_1 * b5_2);
+    t = ((Z + b2_1 * b2_2 + b4_1 * b4_2) + (b3_1 * b3_2 + b5_1 * b5_2)) + b1_1 * b1_2;
     t = t * tau;
     b1_2 = b1_2 - t * b1_1;
     b2_2 = b2_2 - t * b2_1;
@@ -388,7 +392,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     b4_2 = b4_2 - t * b4_1;
     b5_2 = b5_2 - t * b5_1;
     w->L[8] = b1_2;
-    t = (Z + b1_1 * b1_3 + b2_1 * b2_3 + b3_1 * b3_3 + b4_1 * b4_3 + b5_1 * b5_3);
+    t = ((Z + b2_1 * b2_3 + b4_1 * b4_3) + (b3_1 * b3_3 + b5_1 * b5_3)) + b1_1 * b1_3;
     t = t * tau;
     b1_3 = b1_3 - t * b1_1;
     b2_3 = b2_3 - t * b2_1;
@@ -396,7 +400,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     b4_3 = b4_3 - t * b4_1;
     b5_3 = b5_3 - t * b5_1;
     w->L[9] = b1_3;
-    t = (Z + b1_1 * b1_4 + b2_1 * b2_4 + b3_1 * b3_4 + b4_1 * b4_4 + b5_1 * b5_4);
+    t = ((Z + b2_1 * b2_4 + b4_1 * b4_4) + (b3_1 * b3_4 + b5_1 * b5_4)) + b1_1 * b1_4;
     t = t * tau;
     b1_4 = b1_4 - t * b1_1;
     b2_4 = b2_4 - t * b2_1;
@@ -404,7 +408,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     b4_4 = b4_4 - t * b4_1;
     b5_4 = b5_4 - t * b5_1;
     w->L[10] = b1_4;
-    t = (Z + b1_1 * b1_5 + b2_1 * b2_5 + b3_1 * b3_5 + b4_1 * b4_5 + b5_1 * b5_5);
+    t = ((Z + b2_1 * b2_5 + b4_1 * b4_5) + (b3_1 * b3_5 + b5_1 * b5_5)) + b1_1 * b1_5;
     t = t * tau;
     b1_5 = b1_5 - t * b1_1;
     b2_5 = b2_5 - t * b2_1;
@@ -418,7 +422,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     w->V[16] = b4_1;
     w->V[17] = b5_1;
     x0 = b2_2;
-    s = (Z + b3_2 * b3_2 + b4_2 * b4_2 + b5_2 * b5_2 + x0 * x0);
+    s = ((Z + b2_2 * b2_2 + b4_2 * b4_2) + (b3_2 * b3_2 + b5_2 * b5_2));
     if (!symgen_k_pivot_ok(s, thr[2])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -431,21 +435,21 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     w->tau[2] = tau;
     w->L[14] = alpha;
     w->rd[2] = SYMGEN_R(1.0) / alpha;
-    t = (Z + b2_2 * b2_3 + b3_2 * b3_3 + b4_2 * b4_3 + b5_2 * b5_3);
+    t = ((Z + b3_2 * b3_3 + b5_2 * b5_3) + b4_2 * b4_3) + b2_2 * b2_3;
     t = t * tau;
     b2_3 = b2_3 - t * b2_2;
     b3_3 = b3_3 - t * b3_2;
     b4_3 = b4_3 - t * b4_2;
     b5_3 = b5_3 - t * b5_2;
     w->L[15] = b2_3;
-    t = (Z + b2_2 * b2_4 + b3_2 * b3_4 + b4_2 * b4_4 + b5_2 * b5_4);
+    t = ((Z + b3_2 * b3_4 + b5_2 * b5_4) + b4_2 * b4_4) + b2_2 * b2_4;
     t = t * tau;
     b2_4 = b2_4 - t * b2_2;
     b3_4 = b3_4 - t * b3_2;
     b4_4 = b4_4 - t * b4_2;
     b5_4 = b5_4 - t * b5_2;
     w->L[16] = b2_4;
-    t = (Z + b2_2 * b2_5 + b3_2 * b3_5 + b4_2 * b4_5 + b5_2 * b5_5);
+    t = ((Z + b3_2 * b3_5 + b5_2 * b5_5) + b4_2 * b4_5) + b2_2 * b2_5;
     t = t * tau;
     b2_5 = b2_5 - t * b2_2;
     b3_5 = b3_5 - t * b3_2;
@@ -457,7 +461,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     w->V[28] = b4_2;
     w->V[29] = b5_2;
     x0 = b3_3;
-    s = (Z + b4_3 * b4_3 + b5_3 * b5_3 + x0 * x0);
+    s = ((Z + b3_3 * b3_3 + b5_3 * b5_3) + b4_3 * b4_3);
     if (!symgen_k_pivot_ok(s, thr[3])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -470,13 +474,13 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     w->tau[3] = tau;
     w->L[21] = alpha;
     w->rd[3] = SYMGEN_R(1.0) / alpha;
-    t = (Z + b3_3 * b3_4 + b4_3 * b4_4 + b5_3 * b5_4);
+    t = ((Z + b4_3 * b4_4) + b5_3 * b5_4) + b3_3 * b3_4;
     t = t * tau;
     b3_4 = b3_4 - t * b3_3;
     b4_4 = b4_4 - t * b4_3;
     b5_4 = b5_4 - t * b5_3;
     w->L[22] = b3_4;
-    t = (Z + b3_3 * b3_5 + b4_3 * b4_5 + b5_3 * b5_5);
+    t = ((Z + b4_3 * b4_5) + b5_3 * b5_5) + b3_3 * b3_5;
     t = t * tau;
     b3_5 = b3_5 - t * b3_3;
     b4_5 = b4_5 - t * b4_3;
@@ -486,7 +490,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     w->V[40] = b4_3;
     w->V[41] = b5_3;
     x0 = b4_4;
-    s = (Z + b5_4 * b5_4 + x0 * x0);
+    s = ((Z + b4_4 * b4_4) + b5_4 * b5_4);
     if (!symgen_k_pivot_ok(s, thr[4])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -499,7 +503,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     w->tau[4] = tau;
     w->L[28] = alpha;
     w->rd[4] = SYMGEN_R(1.0) / alpha;
-    t = (Z + b4_4 * b4_5 + b5_4 * b5_5);
+    t = (Z + b5_4 * b5_5) + b4_4 * b4_5;
     t = t * tau;
     b4_5 = b4_5 - t * b4_4;
     b5_5 = b5_5 - t * b5_4;
@@ -507,7 +511,7 @@ static inline symgen_status_t symgen_k_qr_6x6u(const symgen_real *A, symgen_real
     w->V[52] = b4_4;
     w->V[53] = b5_4;
     x0 = b5_5;
-    s = (Z + x0 * x0);
+    s = (Z + b5_5 * b5_5);
     if (!symgen_k_pivot_ok(s, thr[5])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -537,29 +541,29 @@ static inline void symgen_k_qr_apply_6x6u(symgen_dls_work_t *w, const symgen_rea
     t = (Z + w->V[65] * y5);
     t = t * w->tau[5];
     y5 = y5 - t * w->V[65];
-    t = (Z + w->V[52] * y4 + w->V[53] * y5);
+    t = ((Z + w->V[52] * y4) + w->V[53] * y5);
     t = t * w->tau[4];
     y4 = y4 - t * w->V[52];
     y5 = y5 - t * w->V[53];
-    t = (Z + w->V[39] * y3 + w->V[40] * y4 + w->V[41] * y5);
+    t = ((Z + w->V[39] * y3 + w->V[41] * y5) + w->V[40] * y4);
     t = t * w->tau[3];
     y3 = y3 - t * w->V[39];
     y4 = y4 - t * w->V[40];
     y5 = y5 - t * w->V[41];
-    t = (Z + w->V[26] * y2 + w->V[27] * y3 + w->V[28] * y4 + w->V[29] * y5);
+    t = ((Z + w->V[26] * y2 + w->V[28] * y4) + (w->V[27] * y3 + w->V[29] * y5));
     t = t * w->tau[2];
     y2 = y2 - t * w->V[26];
     y3 = y3 - t * w->V[27];
     y4 = y4 - t * w->V[28];
     y5 = y5 - t * w->V[29];
-    t = (Z + w->V[13] * y1 + w->V[14] * y2 + w->V[15] * y3 + w->V[16] * y4 + w->V[17] * y5);
+    t = ((Z + w->V[13] * y1 + w->V[15] * y3 + w->V[17] * y5) + (w->V[14] * y2 + w->V[16] * y4));
     t = t * w->tau[1];
     y1 = y1 - t * w->V[13];
     y2 = y2 - t * w->V[14];
     y3 = y3 - t * w->V[15];
     y4 = y4 - t * w->V[16];
     y5 = y5 - t * w->V[17];
-    t = (Z + w->V[0] * y0 + w->V[1] * y1 + w->V[2] * y2 + w->V[3] * y3 + w->V[4] * y4 + w->V[5] * y5);
+    t = ((Z + w->V[0] * y0 + w->V[2] * y2 + w->V[4] * y4) + (w->V[1] * y1 + w->V[3] * y3 + w->V[5] * y5));
     t = t * w->tau[0];
     y0 = y0 - t * w->V[0];
     y1 = y1 - t * w->V[1];
@@ -698,7 +702,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
         thr[5] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;
     }
     x0 = b0_0;
-    s = (Z + b1_0 * b1_0 + b2_0 * b2_0 + b3_0 * b3_0 + b4_0 * b4_0 + b5_0 * b5_0 + b6_0 * b6_0 + x0 * x0);
+    s = ((Z + b0_0 * b0_0 + b2_0 * b2_0 + b4_0 * b4_0 + b6_0 * b6_0) + (b1_0 * b1_0 + b3_0 * b3_0 + b5_0 * b5_0));
     if (!symgen_k_pivot_ok(s, thr[0])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -711,7 +715,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     w->tau[0] = tau;
     w->L[0] = alpha;
     w->rd[0] = SYMGEN_R(1.0) / alpha;
-    t = (Z + b0_0 * b0_1 + b1_0 * b1_1 + b2_0 * b2_1 + b3_0 * b3_1 + b4_0 * b4_1 + b5_0 * b5_1);
+    t = ((Z + b1_0 * b1_1 + b3_0 * b3_1 + b5_0 * b5_1) + (b2_0 * b2_1 + b4_0 * b4_1)) + b0_0 * b0_1;
     t = t * tau;
     b0_1 = b0_1 - t * b0_0;
     b1_1 = b1_1 - t * b1_0;
@@ -721,7 +725,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     b5_1 = b5_1 - t * b5_0;
     symgen_real b6_1 = Z - t * b6_0;
     w->L[1] = b0_1;
-    t = (Z + b0_0 * b0_2 + b1_0 * b1_2 + b2_0 * b2_2 + b3_0 * b3_2 + b4_0 * b4_2 + b5_0 * b5_2);
+    t = ((Z + b1_0 * b1_2 + b3_0 * b3_2 + b5_0 * b5_2) + (b2_0 * b2_2 + b4_0 * b4_2)) + b0_0 * b0_2;
     t = t * tau;
     b0_2 = b0_2 - t * b0_0;
     b1_2 = b1_2 - t * b1_0;
@@ -731,7 +735,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     b5_2 = b5_2 - t * b5_0;
     symgen_real b6_2 = Z - t * b6_0;
     w->L[2] = b0_2;
-    t = (Z + b0_0 * b0_3 + b1_0 * b1_3 + b2_0 * b2_3 + b3_0 * b3_3 + b4_0 * b4_3 + b5_0 * b5_3);
+    t = ((Z + b1_0 * b1_3 + b3_0 * b3_3 + b5_0 * b5_3) + (b2_0 * b2_3 + b4_0 * b4_3)) + b0_0 * b0_3;
     t = t * tau;
     b0_3 = b0_3 - t * b0_0;
     b1_3 = b1_3 - t * b1_0;
@@ -741,7 +745,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     b5_3 = b5_3 - t * b5_0;
     symgen_real b6_3 = Z - t * b6_0;
     w->L[3] = b0_3;
-    t = (Z + b0_0 * b0_4 + b1_0 * b1_4 + b2_0 * b2_4 + b3_0 * b3_4 + b4_0 * b4_4 + b5_0 * b5_4);
+    t = ((Z + b1_0 * b1_4 + b3_0 * b3_4 + b5_0 * b5_4) + (b2_0 * b2_4 + b4_0 * b4_4)) + b0_0 * b0_4;
     t = t * tau;
     b0_4 = b0_4 - t * b0_0;
     b1_4 = b1_4 - t * b1_0;
@@ -751,7 +755,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     b5_4 = b5_4 - t * b5_0;
     symgen_real b6_4 = Z - t * b6_0;
     w->L[4] = b0_4;
-    t = (Z + b0_0 * b0_5 + b1_0 * b1_5 + b2_0 * b2_5 + b3_0 * b3_5 + b4_0 * b4_5 + b5_0 * b5_5);
+    t = ((Z + b1_0 * b1_5 + b3_0 * b3_5 + b5_0 * b5_5) + (b2_0 * b2_5 + b4_0 * b4_5)) + b0_0 * b0_5;
     t = t * tau;
     b0_5 = b0_5 - t * b0_0;
     b1_5 = b1_5 - t * b1_0;
@@ -769,7 +773,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     w->V[5] = b5_0;
     w->V[6] = b6_0;
     x0 = b1_1;
-    s = (Z + b2_1 * b2_1 + b3_1 * b3_1 + b4_1 * b4_1 + b5_1 * b5_1 + b6_1 * b6_1 + b7_1 * b7_1 + x0 * x0);
+    s = ((Z + b1_1 * b1_1 + b3_1 * b3_1 + b5_1 * b5_1 + b7_1 * b7_1) + (b2_1 * b2_1 + b4_1 * b4_1 + b6_1 * b6_1));
     if (!symgen_k_pivot_ok(s, thr[1])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -782,7 +786,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     w->tau[1] = tau;
     w->L[7] = alpha;
     w->rd[1] = SYMGEN_R(1.0) / alpha;
-    t = (Z + b1_1 * b1_2 + b2_1 * b2_2 + b3_1 * b3_2 + b4_1 * b4_2 + b5_1 * b5_2 + b6_1 * b6_2);
+    t = ((Z + b2_1 * b2_2 + b4_1 * b4_2 + b6_1 * b6_2) + (b3_1 * b3_2 + b5_1 * b5_2)) + b1_1 * b1_2;
     t = t * tau;
     b1_2 = b1_2 - t * b1_1;
     b2_2 = b2_2 - t * b2_1;
@@ -792,7 +796,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     b6_2 = b6_2 - t * b6_1;
     symgen_real b7_2 = Z - t * b7_1;
     w->L[8] = b1_2;
-    t = (Z + b1_1 * b1_3 + b2_1 * b2_3 + b3_1 * b3_3 + b4_1 * b4_3 + b5_1 * b5_3 + b6_1 * b6_3);
+    t = ((Z + b2_1 * b2_3 + b4_1 * b4_3 + b6_1 * b6_3) + (b3_1 * b3_3 + b5_1 * b5_3)) + b1_1 * b1_3;
     t = t * tau;
     b1_3 = b1_3 - t * b1_1;
     b2_3 = b2_3 - t * b2_1;
@@ -802,7 +806,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     b6_3 = b6_3 - t * b6_1;
     symgen_real b7_3 = Z - t * b7_1;
     w->L[9] = b1_3;
-    t = (Z + b1_1 * b1_4 + b2_1 * b2_4 + b3_1 * b3_4 + b4_1 * b4_4 + b5_1 * b5_4 + b6_1 * b6_4);
+    t = ((Z + b2_1 * b2_4 + b4_1 * b4_4 + b6_1 * b6_4) + (b3_1 * b3_4 + b5_1 * b5_4)) + b1_1 * b1_4;
     t = t * tau;
     b1_4 = b1_4 - t * b1_1;
     b2_4 = b2_4 - t * b2_1;
@@ -812,7 +816,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     b6_4 = b6_4 - t * b6_1;
     symgen_real b7_4 = Z - t * b7_1;
     w->L[10] = b1_4;
-    t = (Z + b1_1 * b1_5 + b2_1 * b2_5 + b3_1 * b3_5 + b4_1 * b4_5 + b5_1 * b5_5 + b6_1 * b6_5);
+    t = ((Z + b2_1 * b2_5 + b4_1 * b4_5 + b6_1 * b6_5) + (b3_1 * b3_5 + b5_1 * b5_5)) + b1_1 * b1_5;
     t = t * tau;
     b1_5 = b1_5 - t * b1_1;
     b2_5 = b2_5 - t * b2_1;
@@ -830,7 +834,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     w->V[18] = b6_1;
     w->V[19] = b7_1;
     x0 = b2_2;
-    s = (Z + b3_2 * b3_2 + b4_2 * b4_2 + b5_2 * b5_2 + b6_2 * b6_2 + b7_2 * b7_2 + b8_2 * b8_2 + x0 * x0);
+    s = ((Z + b2_2 * b2_2 + b4_2 * b4_2 + b6_2 * b6_2 + b8_2 * b8_2) + (b3_2 * b3_2 + b5_2 * b5_2 + b7_2 * b7_2));
     if (!symgen_k_pivot_ok(s, thr[2])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -843,7 +847,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     w->tau[2] = tau;
     w->L[14] = alpha;
     w->rd[2] = SYMGEN_R(1.0) / alpha;
-    t = (Z + b2_2 * b2_3 + b3_2 * b3_3 + b4_2 * b4_3 + b5_2 * b5_3 + b6_2 * b6_3 + b7_2 * b7_3);
+    t = ((Z + b3_2 * b3_3 + b5_2 * b5_3 + b7_2 * b7_3) + (b4_2 * b4_3 + b6_2 * b6_3)) + b2_2 * b2_3;
     t = t * tau;
     b2_3 = b2_3 - t * b2_2;
     b3_3 = b3_3 - t * b3_2;
@@ -853,7 +857,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     b7_3 = b7_3 - t * b7_2;
     symgen_real b8_3 = Z - t * b8_2;
     w->L[15] = b2_3;
-    t = (Z + b2_2 * b2_4 + b3_2 * b3_4 + b4_2 * b4_4 + b5_2 * b5_4 + b6_2 * b6_4 + b7_2 * b7_4);
+    t = ((Z + b3_2 * b3_4 + b5_2 * b5_4 + b7_2 * b7_4) + (b4_2 * b4_4 + b6_2 * b6_4)) + b2_2 * b2_4;
     t = t * tau;
     b2_4 = b2_4 - t * b2_2;
     b3_4 = b3_4 - t * b3_2;
@@ -863,7 +867,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     b7_4 = b7_4 - t * b7_2;
     symgen_real b8_4 = Z - t * b8_2;
     w->L[16] = b2_4;
-    t = (Z + b2_2 * b2_5 + b3_2 * b3_5 + b4_2 * b4_5 + b5_2 * b5_5 + b6_2 * b6_5 + b7_2 * b7_5);
+    t = ((Z + b3_2 * b3_5 + b5_2 * b5_5 + b7_2 * b7_5) + (b4_2 * b4_5 + b6_2 * b6_5)) + b2_2 * b2_5;
     t = t * tau;
     b2_5 = b2_5 - t * b2_2;
     b3_5 = b3_5 - t * b3_2;
@@ -881,7 +885,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     w->V[31] = b7_2;
     w->V[32] = b8_2;
     x0 = b3_3;
-    s = (Z + b4_3 * b4_3 + b5_3 * b5_3 + b6_3 * b6_3 + b7_3 * b7_3 + b8_3 * b8_3 + b9_3 * b9_3 + x0 * x0);
+    s = ((Z + b3_3 * b3_3 + b5_3 * b5_3 + b7_3 * b7_3 + b9_3 * b9_3) + (b4_3 * b4_3 + b6_3 * b6_3 + b8_3 * b8_3));
     if (!symgen_k_pivot_ok(s, thr[3])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -894,7 +898,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     w->tau[3] = tau;
     w->L[21] = alpha;
     w->rd[3] = SYMGEN_R(1.0) / alpha;
-    t = (Z + b3_3 * b3_4 + b4_3 * b4_4 + b5_3 * b5_4 + b6_3 * b6_4 + b7_3 * b7_4 + b8_3 * b8_4);
+    t = ((Z + b4_3 * b4_4 + b6_3 * b6_4 + b8_3 * b8_4) + (b5_3 * b5_4 + b7_3 * b7_4)) + b3_3 * b3_4;
     t = t * tau;
     b3_4 = b3_4 - t * b3_3;
     b4_4 = b4_4 - t * b4_3;
@@ -904,7 +908,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     b8_4 = b8_4 - t * b8_3;
     symgen_real b9_4 = Z - t * b9_3;
     w->L[22] = b3_4;
-    t = (Z + b3_3 * b3_5 + b4_3 * b4_5 + b5_3 * b5_5 + b6_3 * b6_5 + b7_3 * b7_5 + b8_3 * b8_5);
+    t = ((Z + b4_3 * b4_5 + b6_3 * b6_5 + b8_3 * b8_5) + (b5_3 * b5_5 + b7_3 * b7_5)) + b3_3 * b3_5;
     t = t * tau;
     b3_5 = b3_5 - t * b3_3;
     b4_5 = b4_5 - t * b4_3;
@@ -922,7 +926,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     w->V[44] = b8_3;
     w->V[45] = b9_3;
     x0 = b4_4;
-    s = (Z + b5_4 * b5_4 + b6_4 * b6_4 + b7_4 * b7_4 + b8_4 * b8_4 + b9_4 * b9_4 + b10_4 * b10_4 + x0 * x0);
+    s = ((Z + b4_4 * b4_4 + b6_4 * b6_4 + b8_4 * b8_4 + b10_4 * b10_4) + (b5_4 * b5_4 + b7_4 * b7_4 + b9_4 * b9_4));
     if (!symgen_k_pivot_ok(s, thr[4])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -935,7 +939,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     w->tau[4] = tau;
     w->L[28] = alpha;
     w->rd[4] = SYMGEN_R(1.0) / alpha;
-    t = (Z + b4_4 * b4_5 + b5_4 * b5_5 + b6_4 * b6_5 + b7_4 * b7_5 + b8_4 * b8_5 + b9_4 * b9_5);
+    t = ((Z + b5_4 * b5_5 + b7_4 * b7_5 + b9_4 * b9_5) + (b6_4 * b6_5 + b8_4 * b8_5)) + b4_4 * b4_5;
     t = t * tau;
     b4_5 = b4_5 - t * b4_4;
     b5_5 = b5_5 - t * b5_4;
@@ -953,7 +957,7 @@ static inline symgen_status_t symgen_k_qr_6x6d(const symgen_real *A, symgen_real
     w->V[57] = b9_4;
     w->V[58] = b10_4;
     x0 = b5_5;
-    s = (Z + b6_5 * b6_5 + b7_5 * b7_5 + b8_5 * b8_5 + b9_5 * b9_5 + b10_5 * b10_5 + b11_5 * b11_5 + x0 * x0);
+    s = ((Z + b5_5 * b5_5 + b7_5 * b7_5 + b9_5 * b9_5 + b11_5 * b11_5) + (b6_5 * b6_5 + b8_5 * b8_5 + b10_5 * b10_5));
     if (!symgen_k_pivot_ok(s, thr[5])) {
         return SYMGEN_ERR_FACTOR;
     }
@@ -995,7 +999,7 @@ static inline void symgen_k_qr_apply_6x6d(symgen_dls_work_t *w, const symgen_rea
     symgen_real y9 = Z - t * w->V[69];
     symgen_real y10 = Z - t * w->V[70];
     symgen_real y11 = Z - t * w->V[71];
-    t = (Z + w->V[52] * y4 + w->V[53] * y5 + w->V[54] * y6 + w->V[55] * y7 + w->V[56] * y8 + w->V[57] * y9 + w->V[58] * y10);
+    t = ((Z + w->V[52] * y4 + w->V[54] * y6 + w->V[56] * y8 + w->V[58] * y10) + (w->V[53] * y5 + w->V[55] * y7 + w->V[57] * y9));
     t = t * w->tau[4];
     y4 = y4 - t * w->V[52];
     y5 = y5 - t * w->V[53];
@@ -1004,7 +1008,7 @@ static inline void symgen_k_qr_apply_6x6d(symgen_dls_work_t *w, const symgen_rea
     y8 = y8 - t * w->V[56];
     y9 = y9 - t * w->V[57];
     y10 = y10 - t * w->V[58];
-    t = (Z + w->V[39] * y3 + w->V[40] * y4 + w->V[41] * y5 + w->V[42] * y6 + w->V[43] * y7 + w->V[44] * y8 + w->V[45] * y9);
+    t = ((Z + w->V[39] * y3 + w->V[41] * y5 + w->V[43] * y7 + w->V[45] * y9) + (w->V[40] * y4 + w->V[42] * y6 + w->V[44] * y8));
     t = t * w->tau[3];
     y3 = y3 - t * w->V[39];
     y4 = y4 - t * w->V[40];
@@ -1013,7 +1017,7 @@ static inline void symgen_k_qr_apply_6x6d(symgen_dls_work_t *w, const symgen_rea
     y7 = y7 - t * w->V[43];
     y8 = y8 - t * w->V[44];
     y9 = y9 - t * w->V[45];
-    t = (Z + w->V[26] * y2 + w->V[27] * y3 + w->V[28] * y4 + w->V[29] * y5 + w->V[30] * y6 + w->V[31] * y7 + w->V[32] * y8);
+    t = ((Z + w->V[26] * y2 + w->V[28] * y4 + w->V[30] * y6 + w->V[32] * y8) + (w->V[27] * y3 + w->V[29] * y5 + w->V[31] * y7));
     t = t * w->tau[2];
     y2 = y2 - t * w->V[26];
     y3 = y3 - t * w->V[27];
@@ -1022,7 +1026,7 @@ static inline void symgen_k_qr_apply_6x6d(symgen_dls_work_t *w, const symgen_rea
     y6 = y6 - t * w->V[30];
     y7 = y7 - t * w->V[31];
     y8 = y8 - t * w->V[32];
-    t = (Z + w->V[13] * y1 + w->V[14] * y2 + w->V[15] * y3 + w->V[16] * y4 + w->V[17] * y5 + w->V[18] * y6 + w->V[19] * y7);
+    t = ((Z + w->V[13] * y1 + w->V[15] * y3 + w->V[17] * y5 + w->V[19] * y7) + (w->V[14] * y2 + w->V[16] * y4 + w->V[18] * y6));
     t = t * w->tau[1];
     y1 = y1 - t * w->V[13];
     y2 = y2 - t * w->V[14];
@@ -1031,7 +1035,7 @@ static inline void symgen_k_qr_apply_6x6d(symgen_dls_work_t *w, const symgen_rea
     y5 = y5 - t * w->V[17];
     y6 = y6 - t * w->V[18];
     y7 = y7 - t * w->V[19];
-    t = (Z + w->V[0] * y0 + w->V[1] * y1 + w->V[2] * y2 + w->V[3] * y3 + w->V[4] * y4 + w->V[5] * y5 + w->V[6] * y6);
+    t = ((Z + w->V[0] * y0 + w->V[2] * y2 + w->V[4] * y4 + w->V[6] * y6) + (w->V[1] * y1 + w->V[3] * y3 + w->V[5] * y5));
     t = t * w->tau[0];
     y0 = y0 - t * w->V[0];
     y1 = y1 - t * w->V[1];

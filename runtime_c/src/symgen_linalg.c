@@ -10,6 +10,37 @@ static int symgen_k_pivot_ok(symgen_real d, symgen_real thr)
     return SYMGEN_IS_FINITE(d) && (d > thr);
 }
 
+/* The sums of SYMGEN_SUM_ACC independent accumulators (internal.h): a[0] += a[1], a[2] +=
+ * a[3], ..., then a[0] += a[2], ...: ((a0 + a1) + (a2 + a3)) for 4. */
+static symgen_real acc_combine(symgen_real *a)
+{
+    int w;
+    int j;
+    for (w = 1; w < SYMGEN_SUM_ACC; w *= 2) {
+        for (j = 0; (j + w) < SYMGEN_SUM_ACC; j += 2 * w) {
+            a[j] += a[j + w];
+        }
+    }
+    return a[0];
+}
+
+/* x_lo y_lo + ... + x_hi y_hi (0 for hi < lo): term i into accumulator (i - lo) mod
+ * SYMGEN_SUM_ACC, each from 0, then acc_combine. */
+static symgen_real acc_dot(int lo, int hi, const symgen_real *x, const symgen_real *y)
+{
+    symgen_real a[SYMGEN_SUM_ACC];
+    int p = 0;
+    int i;
+    for (i = 0; i < SYMGEN_SUM_ACC; ++i) {
+        a[i] = SYMGEN_R(0.0);
+    }
+    for (i = lo; i <= hi; ++i) {
+        a[p] += x[i] * y[i];
+        p = ((p + 1) < SYMGEN_SUM_ACC) ? (p + 1) : 0;
+    }
+    return acc_combine(a);
+}
+
 /* the kernels below unrolled for m = 6 (generated: runtime_c/gen_kernels.py) */
 #include "kernels_unrolled.h"
 
@@ -71,7 +102,7 @@ symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_rea
     for (k = 0; k < m; ++k) {
         symgen_real *v = &w->V[ld * k];
         const int hi = lam_rows ? (n + k) : (n - 1);
-        symgen_real s = SYMGEN_R(0.0);
+        symgen_real s;
         symgen_real x0;
         symgen_real alpha;
         symgen_real tau;
@@ -79,10 +110,7 @@ symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_rea
             return SYMGEN_ERR_FACTOR;
         }
         x0 = v[k];
-        for (i = k + 1; i <= hi; ++i) {
-            s += v[i] * v[i];
-        }
-        s += x0 * x0;
+        s = acc_dot(k, hi, v, v);
         /* R_kk^2 = s is the pivot d_k of the Cholesky factor of B^T B = A A^T + lam^2 I */
         if (!symgen_k_pivot_ok(s, thr[k])) {
             return SYMGEN_ERR_FACTOR;
@@ -98,10 +126,8 @@ symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_rea
         w->rd[k] = SYMGEN_R(1.0) / alpha;
         for (j = k + 1; j < m; ++j) {
             symgen_real *c = &w->V[ld * j];
-            symgen_real t = SYMGEN_R(0.0);
-            for (i = k; i <= hi; ++i) {
-                t += v[i] * c[i];
-            }
+            /* the rows below k first: they do not wait for alpha (the square root) */
+            symgen_real t = acc_dot(k + 1, hi, v, c) + v[k] * c[k];
             t *= tau;
             for (i = k; i <= hi; ++i) {
                 c[i] -= t * v[i];
@@ -126,10 +152,7 @@ void symgen_k_qr_apply_loops(int m, int n, symgen_real lam, symgen_dls_work_t *w
     for (k = m - 1; k >= 0; --k) {
         const symgen_real *v = &w->V[ld * k];
         const int hi = lam_rows ? (n + k) : (n - 1);
-        symgen_real t = SYMGEN_R(0.0);
-        for (i = k; i <= hi; ++i) {
-            t += v[i] * y[i];
-        }
+        symgen_real t = acc_dot(k, hi, v, y);
         t *= w->tau[k];
         for (i = k; i <= hi; ++i) {
             y[i] -= t * v[i];
@@ -210,7 +233,8 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_r
         W[j + m * j] = rd[j];
         for (i = j - 1; i >= 0; --i) {
             symgen_real s = SYMGEN_R(0.0);
-            for (k = i + 1; k <= j; ++k) {
+            /* k descending: the entry computed last (W_(i+1)j) comes last in the sum */
+            for (k = j; k > i; --k) {
                 s += L[k + m * i] * W[k + m * j];
             }
             W[i + m * j] = -(rd[i] * s);
@@ -218,18 +242,30 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_r
     }
     /* the bound: when it shows sigma >= eps, no sweeps */
     {
-        symgen_real wf2 = SYMGEN_R(0.0);
-        symgen_real rf2 = SYMGEN_R(0.0);
+        symgen_real wa[SYMGEN_SUM_ACC];
+        symgen_real ra[SYMGEN_SUM_ACC];
+        symgen_real wf2;
+        symgen_real rf2;
+        int p = 0;
+        for (i = 0; i < SYMGEN_SUM_ACC; ++i) {
+            wa[i] = SYMGEN_R(0.0);
+            ra[i] = SYMGEN_R(0.0);
+        }
         for (j = 0; j < m; ++j) {
             for (i = 0; i <= j; ++i) {
-                wf2 += W[i + m * j] * W[i + m * j];
+                wa[p] += W[i + m * j] * W[i + m * j];
+                p = ((p + 1) < SYMGEN_SUM_ACC) ? (p + 1) : 0;
             }
         }
+        p = 0;
         for (i = 0; i < m; ++i) {
             for (k = i; k < m; ++k) {
-                rf2 += L[k + m * i] * L[k + m * i];
+                ra[p] += L[k + m * i] * L[k + m * i];
+                p = ((p + 1) < SYMGEN_SUM_ACC) ? (p + 1) : 0;
             }
         }
+        wf2 = acc_combine(wa);
+        rf2 = acc_combine(ra);
         if (symgen_k_sigma_bound(m, wf2, rf2, lambda_c2, eps, sigma)) {
             return SYMGEN_OK;
         }

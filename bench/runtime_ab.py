@@ -1,0 +1,107 @@
+"""Before / after for a change of the C runtime (issue 13): the planner step of one scenario
+with runtime_c/ of an earlier commit (`--base`, default: the merge base with main) and with
+the working tree's, side by side in one process.
+
+- wall time: both bench libraries (bench/clib.py: the package's library build, -O2
+  -ffp-contract=off, the same generated model) loaded into this process, the two timed
+  interleaved over `--rounds` rounds of `--batches` x 250 steps along the scenario (loop in
+  C, bench/src/bench_timing.c); median and minimum per side, and the paired ratio (median
+  over rounds of before / after within the round);
+- instructions: callgrind over every step of the scenario for each side (exact), with the
+  inclusive per-function breakdown of one step (bench/callgrind.py);
+- agreement: the largest difference of (theta, quat) between the two sides after every
+  batch of the first round (a reordered sum changes the last bits, nothing more).
+
+    .venv/bin/python bench/runtime_ab.py [--base REV] [--scenario paper-4.1] [--rounds 15]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import callgrind  # noqa: E402
+import clib  # noqa: E402
+import common  # noqa: E402
+
+
+def export_runtime(rev: str) -> tuple[str, Path]:
+    """runtime_c/ of commit `rev`, exported into bench/build/ab/<sha>/ (once): (sha, path)."""
+    sha = subprocess.run(["git", "rev-parse", rev], cwd=common.ROOT, capture_output=True, text=True,
+                         check=True).stdout.strip()
+    out = common.BUILD / "ab" / sha[:12]
+    if not (out / "runtime_c" / "sources.mk").is_file():
+        out.mkdir(parents=True, exist_ok=True)
+        arc = subprocess.run(["git", "archive", sha, "runtime_c"], cwd=common.ROOT, capture_output=True,
+                             check=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(out)], input=arc, check=True)
+    return sha, out / "runtime_c"
+
+
+def merge_base() -> str:
+    return subprocess.run(["git", "merge-base", "HEAD", "main"], cwd=common.ROOT, capture_output=True,
+                          text=True, check=True).stdout.strip()
+
+
+def run(base: str, scenario: str, rounds: int, batches: int, count: bool) -> dict:
+    from symgen.planning.scenario import load_scenario
+
+    sc = load_scenario(scenario)
+    gen = common.model_dir(sc.robot.name)
+    sha, old_rt = export_runtime(base)
+    libs = {"before": clib.build(gen, f"ab-before-{sha[:12]}", runtime_dir=old_rt),
+            "after": clib.build(gen, "ab-after")}
+    planners = {k: lib.planner(sc) for k, lib in libs.items()}
+    samples = {k: [] for k in libs}
+    paired = []
+    worst = 0.0
+    for r in range(rounds):
+        med = {}
+        order = list(libs) if r % 2 == 0 else list(libs)[::-1]
+        per = {k: [] for k in libs}
+        for _b in range(batches):
+            for k in order:
+                ns, _ = libs[k].time_steps(planners[k], 250)
+                per[k].append(ns)
+            if r == 0:
+                a = [np.concatenate(libs[k].state(planners[k])[:2]) for k in libs]
+                worst = max(worst, float(np.max(np.abs(a[0] - a[1]))))
+        for k in libs:
+            samples[k] += per[k]
+            med[k] = common.median(per[k])
+        paired.append(med["before"] / med["after"])
+    out = {"scenario": sc.name, "base": sha, "rounds": rounds, "batches": batches,
+           "loadavg": common.load_average(),
+           "state_max_abs_difference_first_round": worst,
+           "paired_ratio_before_over_after": common.median(paired)}
+    for k in libs:
+        out[k] = {"median_ns": common.median(samples[k]), "min_ns": min(samples[k])}
+    if count and callgrind.available() is None:
+        for k, lib in libs.items():
+            c = callgrind.count_step(lib, sc, sc.steps)
+            out[k]["instructions_per_step"] = c["per_step"]
+            out[k]["inclusive_per_step"] = {f: round(v) for f, v in sorted(c["inclusive_per_step"].items(),
+                                                                           key=lambda kv: -kv[1])}
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--base", default=None, help="the 'before' commit (default: merge base with main)")
+    ap.add_argument("--scenario", default="paper-4.1")
+    ap.add_argument("--rounds", type=int, default=15)
+    ap.add_argument("--batches", type=int, default=4)
+    ap.add_argument("--no-callgrind", action="store_true")
+    a = ap.parse_args(argv)
+    res = run(a.base or merge_base(), a.scenario, a.rounds, a.batches, not a.no_callgrind)
+    print(json.dumps(res, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
