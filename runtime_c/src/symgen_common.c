@@ -5,22 +5,6 @@
 
 /* ---- finiteness ---- */
 
-symgen_real symgen_k_sum(int n, const symgen_real *x, symgen_real acc)
-{
-    symgen_real s = acc;
-    int i;
-    for (i = 0; (i + 4) <= n; i += 4) {
-        s += x[i];
-        s += x[i + 1];
-        s += x[i + 2];
-        s += x[i + 3];
-    }
-    for (; i < n; ++i) {
-        s += x[i];
-    }
-    return s;
-}
-
 int symgen_k_finite(int n, const symgen_real *x)
 {
     int i;
