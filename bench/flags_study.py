@@ -49,7 +49,17 @@ HOST_VARIANTS = {
     "O3_fma": ["-O3", "-ffp-contract=fast"],
     "O3_native": ["-O3", "-march=native"],
     "O3_native_fma": ["-O3", "-march=native", "-ffp-contract=fast"],
+    # issue 13: does the generated expression gain from SLP vectorisation? the same without it,
+    # and clang (its own SLP vectoriser) beside gcc
+    "O2_novec": ["-fno-tree-vectorize"],
+    "O3_native_noslp": ["-O3", "-march=native", "-fno-tree-slp-vectorize"],
+    "clang_O2": ["-O2"],
+    "clang_O3_native": ["-O3", "-march=native"],
+    "clang_O3_native_noslp": ["-O3", "-march=native", "-fno-slp-vectorize"],
+    "clang_O3_native_fma": ["-O3", "-march=native", "-ffp-contract=fast"],
 }
+# the variants built by another compiler than the host cc (name prefix: the compiler)
+HOST_CC = {"clang": "clang"}
 TARGET_VARIANTS = {
     "O2": "-O2",
     "O2_fma": "-O2 -ffp-contract=fast",
@@ -65,7 +75,8 @@ def wrapper(name: str, flags: list[str]) -> str:
     """A compiler that is the host cc with `flags` appended (symgen.cbind.build's `cc`)."""
     path = OUT / "cc" / f"cc-{name}"
     path.parent.mkdir(parents=True, exist_ok=True)
-    real = shutil.which(common.CC) or common.CC
+    cc = HOST_CC.get(name.split("_", 1)[0], common.CC)
+    real = shutil.which(cc) or cc
     path.write_text(f"#!/bin/sh\nexec {real} \"$@\" {' '.join(flags)}\n")
     path.chmod(0o755)
     return str(path)
@@ -112,7 +123,8 @@ def host(rounds: int) -> dict:
     libs, res = {}, {}
     for name, flags in HOST_VARIANTS.items():
         libs[name] = lib = clib.build(gen, f"flags-{name}", cc=wrapper(name, flags))
-        res[name] = {"flags": " ".join(["-O2 -std=c99 -ffp-contract=off (package)"] + flags),
+        cc = HOST_CC.get(name.split("_", 1)[0])
+        res[name] = {"flags": " ".join([f"{cc + ': ' if cc else ''}-O2 -std=c99 -ffp-contract=off (package)"] + flags),
                      "contract": check_contract(lib.path, cases)}
         if callgrind.available() is None:
             res[name]["instructions_per_step"] = callgrind.count_step(lib, sc, sc.steps)["per_step"]
@@ -122,16 +134,20 @@ def host(rounds: int) -> dict:
     states = common.random_states(sc.robot, 64)
     samples: dict[str, list[float]] = {name: [] for name in libs}
     jg: dict[str, list[float]] = {name: [] for name in libs}
+    terms: dict[str, list[float]] = {name: [] for name in libs}
     for _ in range(rounds):
         for name, lib in libs.items():
             for _ in range(4):
                 samples[name].append(lib.time_steps(planners[name], 250)[0])
                 jg[name].append(lib.time("jg", states, 8))   # J_g alone (vectorised by -O3 -march=native?)
+                terms[name].append(lib.time("terms", states, 8))   # the step terms: the expression in the step
     for name in libs:
         res[name]["step_ns_median"] = common.median(samples[name])
         res[name]["step_ns_min"] = min(samples[name])
         res[name]["jg_ns_median"] = common.median(jg[name])
         res[name]["jg_ns_min"] = min(jg[name])
+        res[name]["terms_ns_median"] = common.median(terms[name])
+        res[name]["terms_ns_min"] = min(terms[name])
         asm = subprocess.run(["objdump", "-d", str(libs[name].path)], capture_output=True, text=True).stdout
         res[name]["packed_fp_instructions_in_library"] = len(re.findall(r"\bv?(?:add|sub|mul|div)p[sd]\b", asm))
     return {"scenario": "paper-4.1", "rounds": rounds, "variants": res, "loadavg": common.load_average()}

@@ -407,6 +407,7 @@ def section_flags(fl: dict) -> list[str]:
                          common.fmt_ns(v["step_ns_min"]),
                          f"{100 * (v['step_ns_min'] / base['step_ns_min'] - 1):+.0f}%",
                          common.fmt_ns(v["jg_ns_min"]) if "jg_ns_min" in v else "n/a",
+                         common.fmt_ns(v["terms_ns_min"]) if "terms_ns_min" in v else "n/a",
                          v.get("packed_fp_instructions_in_library", "n/a"),
                          _g(v.get("instructions_per_step") and round(v["instructions_per_step"])),
                          v["fma_instructions_in_library"],
@@ -415,7 +416,7 @@ def section_flags(fl: dict) -> list[str]:
               f"One process, the variants interleaved over {h['rounds']} rounds along {h['scenario']}; "
               "contract: the five paper scenarios against the numpy reference planner as "
               "tests/planner/test_planner_reference.py (statuses equal, worst ratio <= K_TOL = 64).", ""]
-        L += _table(["variant", "flags", "step median", "step min", "min vs O2", "J_g min",
+        L += _table(["variant", "flags", "step median", "step min", "min vs O2", "J_g min", "step terms min",
                      "packed FP instructions in the library", "instructions / step",
                      "FMA instructions in the library", "worst ratio (within contract)"], rows) + [""]
     tg = fl.get("targets")

@@ -10,9 +10,12 @@ the working tree's, side by side in one process.
 - instructions: callgrind over every step of the scenario for each side (exact), with the
   inclusive per-function breakdown of one step (bench/callgrind.py);
 - agreement: the largest difference of (theta, quat) between the two sides after every
-  batch of the first round (a reordered sum changes the last bits, nothing more).
+  batch of the first round (a reordered sum changes the last bits, nothing more);
+- with --kernels: the DLS kernels' latency alone (bench/src/dls_latency.c, m = n = 6, each
+  call depending on the previous one's result), built against each side's runtime with the
+  package's flags, the sides run alternately 5 times; the best ns per call of each.
 
-    .venv/bin/python bench/runtime_ab.py [--base REV] [--scenario paper-4.1] [--rounds 15]
+    .venv/bin/python bench/runtime_ab.py [--base REV] [--scenario paper-4.1] [--rounds 15] [--kernels]
 """
 from __future__ import annotations
 
@@ -43,12 +46,36 @@ def export_runtime(rev: str) -> tuple[str, Path]:
     return sha, out / "runtime_c"
 
 
+KERNEL_PARTS = ("qr", "qr_sigma", "dls_constant", "dls_adaptive", "dls_none")
+
+
+def kernels(runtimes: dict, repeats: int = 5) -> dict:
+    """{part: {side: best ns per call}} of bench/src/dls_latency.c against each runtime."""
+    from symgen.cbind.build import runtime_sources
+
+    exes = {}
+    for side, rt in runtimes.items():
+        exe = common.BUILD / "ab" / f"dls_latency-{side}"
+        exe.parent.mkdir(parents=True, exist_ok=True)
+        subprocess.run([common.CC, "-O2", "-std=c99", "-ffp-contract=off", f"-I{rt / 'include'}", f"-I{rt / 'src'}",
+                        str(common.SRC / "dls_latency.c"), *map(str, runtime_sources(rt)), "-o", str(exe), "-lm"],
+                       check=True, capture_output=True, text=True)
+        exes[side] = exe
+    best = {p: {side: float("inf") for side in exes} for p in KERNEL_PARTS}
+    for _ in range(repeats):
+        for p in KERNEL_PARTS:
+            for side, exe in exes.items():
+                out = subprocess.run([str(exe), p], check=True, capture_output=True, text=True).stdout
+                best[p][side] = min(best[p][side], float(out))
+    return best
+
+
 def merge_base() -> str:
     return subprocess.run(["git", "merge-base", "HEAD", "main"], cwd=common.ROOT, capture_output=True,
                           text=True, check=True).stdout.strip()
 
 
-def run(base: str, scenario: str, rounds: int, batches: int, count: bool) -> dict:
+def run(base: str, scenario: str, rounds: int, batches: int, count: bool, with_kernels: bool = False) -> dict:
     from symgen.planning.scenario import load_scenario
 
     sc = load_scenario(scenario)
@@ -87,6 +114,8 @@ def run(base: str, scenario: str, rounds: int, batches: int, count: bool) -> dic
             out[k]["instructions_per_step"] = c["per_step"]
             out[k]["inclusive_per_step"] = {f: round(v) for f, v in sorted(c["inclusive_per_step"].items(),
                                                                            key=lambda kv: -kv[1])}
+    if with_kernels:
+        out["kernels_best_ns"] = kernels({"before": old_rt, "after": common.ROOT / "runtime_c"})
     return out
 
 
@@ -97,8 +126,9 @@ def main(argv=None) -> int:
     ap.add_argument("--rounds", type=int, default=15)
     ap.add_argument("--batches", type=int, default=4)
     ap.add_argument("--no-callgrind", action="store_true")
+    ap.add_argument("--kernels", action="store_true", help="also the DLS kernels' latency alone")
     a = ap.parse_args(argv)
-    res = run(a.base or merge_base(), a.scenario, a.rounds, a.batches, not a.no_callgrind)
+    res = run(a.base or merge_base(), a.scenario, a.rounds, a.batches, not a.no_callgrind, a.kernels)
     print(json.dumps(res, indent=2))
     return 0
 
