@@ -93,6 +93,55 @@ docs/campaigns.md.
 """
 
 # BENCHMARKS.md of commit 288ed65 (make bench on the bench machine before the redesign).
+# Issue 13, branch latency: before/after of the runtime changes, measured by hand with
+# bench/runtime_ab.py and make -C target measure; kept as text, not rerun here.
+LATENCY = """## Issue 13, branch latency: serial chains in the runtime's step
+
+Measured by hand with the commands below (before = commit feb16e9, after = this branch; not
+rerun by `make bench`). The step was 4.5x its arithmetic bound with an IPC of about 2.5, so
+the question was which dependency chains of the runtime are on its critical path. Each
+change was measured on its own and kept only if it paid.
+
+| change | measure | before | after | command |
+| --- | --- | --- | --- | --- |
+| DLS kernels: the QR factor's column norms and dot products, its apply and the sigma bound's Frobenius norms over 2 independent accumulators (`SYMGEN_SUM_ACC`, loops and generated m = 6 alike); the QR dot products add the diagonal row's term (the one that waits for the square root) last; the entries of W = R^-1 sum k descending (the entry computed last comes last) | latency of the damped QR alone (dependent calls, best ns per call) | 186 ns | 162 ns (-13%) | `bench/runtime_ab.py --kernels` |
+|  | QR + sigma bound | 244 ns | 221 ns (-9%) | same |
+|  | whole DLS step, constant / adaptive / no damping | 317 / 258 / 258 ns | 295 / 239 / 247 ns (-7% / -7% / -5%) | same |
+|  | x86 instructions per step (callgrind, 2000 steps of paper-4.1): `symgen_k_qr`, `symgen_k_sigma`, `symgen_k_qr_apply` | 1,491, 408, 357 | 1,509, 407, 357 | `bench/runtime_ab.py` |
+|  | Cortex-M4F float / M7 double, instructions per step (mean) | 7,833 / 7,935 | 7,829 / 7,970 | `make -C target measure` |
+| `symgen_k_sum` inline (internal.h) instead of a function in symgen_common.c: the finiteness sums specialised at each call site | x86 instructions per step | 9,501 | 9,154 (-3.7%) | `bench/runtime_ab.py --base HEAD~` |
+|  | Cortex-M4F float / M7 double, instructions per step (mean, min-max) | 7,829 / 7,970 | **7,588 (7,276-8,531) / 7,729 (7,397-7,939)** | `make -C target measure` |
+|  | M4 / M7 text of the planner, stack per step (static worst case, measured) | 41,536 / 43,152 B; 1,624, 1,188 / 2,836, 2,148 B | 42,080 / 44,016 B; 1,640, 1,204 / 2,860, 2,172 B | same |
+| both, the whole step (paper-4.1, the package's build) | wall time, 41 interleaved rounds of 4 x 250 steps, median (min); paired ratio before / after | 1223 ns (1185 ns) | 1218 ns (1167 ns); 1.008 | `bench/runtime_ab.py --rounds 41` |
+|  | x86 instructions per step | 9,484 | 9,154 (-3.5%) | same |
+
+Not kept (measured, no gain):
+
+- The finiteness sums over 4 independent accumulators (`symgen_k_sum`, entries i mod 4, the
+  call's `acc` added last): wall time unchanged (paired ratio 1.004 over 31 rounds; a version
+  with an indexed accumulator array 0.966) and +140 to +320 x86 instructions per step (GCC
+  vectorises the four sums, with set-up costs on arrays of 3 to 36 entries). The one serial
+  chain of ~100 adds is not on the step's critical path: nothing waits for it but a
+  well-predicted branch, so the out-of-order core runs it beside the rest.
+- 4 accumulators instead of 2 in the DLS kernels: the same latency (whole DLS, constant /
+  adaptive / none: 291 / 235 / 237 ns against 290 / 238 / 232 ns) with more live registers;
+  1 accumulator with only the reorderings (diagonal term last, W k descending): no gain
+  (324 / 275 / 265 ns against 326 / 272 / 269 ns before; that run's calls independent).
+- The sigma estimate after the solve instead of before it (constant damping): no gain
+  (293 ns against 292 ns).
+- `symgen_k_finite` inline too (its sum, the entry test out of line): 9,157 against 9,154
+  instructions per step.
+
+What limits the step now: the DLS kernel is about 290 ns of the 1220 ns and within a few
+cycles of its own chain (per reflector: the column norm, a square root, a subtraction, a
+product, a division, the update; ~60 cycles on this machine, 6 reflectors); the expression
+code (`xu2008_step`, 4,556 of the 9,154 instructions, about 600 ns) is the rest's largest
+part, and no runtime change touches it (compiler flags: the section below and
+docs/firmware-flags.md). The double results of the C planner change in the last bits
+(largest state difference after 1000 steps of paper-4.1: 4.4e-16); the golden logs and
+baselines are re-recorded after the merge, not here.
+"""
+
 EARLIER = """## Earlier measurements (prototypes removed in issue 10)
 
 These prototypes no longer pay and were removed from bench/ in issue 10; their findings are
@@ -575,6 +624,7 @@ def render(results: dict) -> str:
           "and repeatable.", ""]
     L += section_goals(c, cg, sc, fl)
     L += section_findings(c, cg, opts, ab, sc)
+    L += [LATENCY]
     L += section_compare(c) + section_bound(ab, c) + section_callgrind(cg) + section_scaling(sc)
     L += section_options(opts) + section_flags(fl)
     L += bench_trees.section(results["trees"]) if "trees" in results else []
