@@ -32,7 +32,9 @@ ROOT = Path(__file__).resolve().parents[2]
 # What a wheel build reads; build outputs and environments are left out of the copy.
 COPY_IGNORE = shutil.ignore_patterns(".git", ".venv", "build", "dist", "out", "__pycache__", "*.egg-info",
                                      ".pytest_cache", "*.so", "*.o")
-REPO_SKIP = {".git", ".venv"}
+# Folders other tests write while this one runs (pytest-xdist workers: the target and
+# solve-study builds, bench caches, bytecode); git ignores them all (.gitignore).
+REPO_SKIP = {".git", ".venv", "build", "__pycache__", ".pytest_cache"}
 CLEAN_ENV = ("PYTHONPATH", "PYTHONHOME", "PYTHONSTARTUP", "PYTHONUSERBASE", "VIRTUAL_ENV",
              "SYMGEN_CACHE_DIR", "XDG_CACHE_HOME", "XDG_CONFIG_HOME", "XDG_DATA_HOME")
 
