@@ -204,10 +204,11 @@ def test_m4_float_within_justified_tolerance(measured):
     same status at every step, and (issue 12) joint rates within 1e-3 of full scale and the
     final end-effector position within 1 mm in all five. The final orientation is within
     0.01 deg in 4.1, 4.2, 4.4 and 4.5 (4.5 since the compensated joint update: 0.012 deg
-    before). In 4.3 (mode 2: the end-effector orientation is not a task) it is 0.015 deg:
-    the double planner itself, given the scenario's inputs rounded to float, ends 0.014 deg
-    from its own unrounded run (target/float_terms_study.py), so no float build can be held
-    to 0.01 deg there; gated at 0.02 deg so that it cannot grow unnoticed."""
+    before). In 4.3 (mode 2: the end-effector orientation is not a task) it measured 0.0089
+    deg, and 0.015 deg before a rounding-only change of the DLS kernels: the double planner
+    itself, given the scenario's inputs rounded to float, ends 0.014 deg from its own
+    unrounded run (target/float_terms_study.py), so no float build can be guaranteed 0.01
+    deg there; gated at 0.02 deg so that it cannot grow unnoticed."""
     m4 = measured["m4"]
     assert m4["pass"] and m4["precision"] == "float"
     _check_accuracy(m4["accuracy"], "m4", require_all_fit=True)
