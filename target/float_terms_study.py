@@ -142,35 +142,45 @@ def run_double_float_inputs(sc, gen_d: Path, runtime: Path | None, cache: Path) 
                         limits=(sc.robot.lower_limits, sc.robot.upper_limits))
 
 
+KINDS = ("float", "libm+-1ulp", "rounded", "double, float inputs")
+
+
+def study(scenarios, runtime: Path | None = None, kinds=KINDS) -> dict:
+    """{scenario: {kind: compare_runs(...) of that variant against the double run}}."""
+    out = {}
+    with tempfile.TemporaryDirectory(prefix="float_terms-") as tmp:
+        tmp = Path(tmp)
+        cache = tmp / "cache"
+        for sname in scenarios:
+            sc = load_scenario(sname)
+            name = sc.robot.name
+            gen_d, gen_f = ROOT / "generated" / name, ROOT / "generated" / f"{name}_float"
+            d = run_c(sc, gen_d, "double", runtime, cache)
+            out[sname] = {}
+            for kind in kinds:
+                if kind == "float":
+                    f = run_c(sc, gen_f, "float", runtime, cache)
+                elif kind == "double, float inputs":
+                    f = run_double_float_inputs(sc, gen_d, runtime, cache)
+                else:
+                    folder, extra = variant_folder(kind, name, gen_d, gen_f, tmp / sname)
+                    f = run_c(sc, folder, "float", runtime, cache, extra_sources=extra)
+                out[sname][kind] = compare_runs(sc, d, f)
+    return out
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--scenarios", nargs="+", default=[f"paper-4.{i}" for i in range(1, 6)])
     ap.add_argument("--runtime", type=Path, help="runtime_c folder (default: this checkout's)")
     args = ap.parse_args(argv)
-    kinds = ("float", "libm+-1ulp", "rounded", "double, float inputs")
-    print("| scenario | " + " | ".join(f"{k}: qdot / final mm / final deg" for k in kinds) + " |")
-    print("| --- |" + " --- |" * len(kinds))
-    with tempfile.TemporaryDirectory(prefix="float_terms-") as tmp:
-        tmp = Path(tmp)
-        cache = tmp / "cache"
-        for sname in args.scenarios:
-            sc = load_scenario(sname)
-            name = sc.robot.name
-            gen_d, gen_f = ROOT / "generated" / name, ROOT / "generated" / f"{name}_float"
-            d = run_c(sc, gen_d, "double", args.runtime, cache)
-            cells = []
-            for kind in kinds:
-                if kind == "float":
-                    f = run_c(sc, gen_f, "float", args.runtime, cache)
-                elif kind == "double, float inputs":
-                    f = run_double_float_inputs(sc, gen_d, args.runtime, cache)
-                else:
-                    folder, extra = variant_folder(kind, name, gen_d, gen_f, tmp / sname)
-                    f = run_c(sc, folder, "float", args.runtime, cache, extra_sources=extra)
-                c = compare_runs(sc, d, f)
-                cells.append(f"{c['qdot_err']:.2g} / {c.get('pos_err_mm', float('nan')):.2g} / "
-                             f"{c.get('ori_err_deg', float('nan')):.2g}")
-            print(f"| {sname} | " + " | ".join(cells) + " |", flush=True)
+    print("| scenario | " + " | ".join(f"{k}: qdot / final mm / final deg" for k in KINDS) + " |")
+    print("| --- |" + " --- |" * len(KINDS))
+    for sname in args.scenarios:
+        res = study([sname], args.runtime)[sname]
+        cells = [f"{c['qdot_err']:.2g} / {c.get('pos_err_mm', float('nan')):.2g} / "
+                 f"{c.get('ori_err_deg', float('nan')):.2g}" for c in (res[k] for k in KINDS)]
+        print(f"| {sname} | " + " | ".join(cells) + " |", flush=True)
     return 0
 
 
