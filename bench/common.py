@@ -4,6 +4,7 @@ test states, generating a model (the package's CLI).
 """
 from __future__ import annotations
 
+import functools
 import json
 import os
 import platform
@@ -122,14 +123,17 @@ def random_states(robot, K: int, seed: int = 7) -> np.ndarray:
 # ------------------------------------------------------------------ generation
 
 
-def generate(robot_arg: str | Path, out: Path, precision: str = "double", functions: str | None = None) -> float:
+def generate(robot_arg: str | Path, out: Path, precision: str = "double", functions: str | None = None,
+             root: Path = ROOT) -> float:
     """`python -m symgen.cli generate ROBOT --out OUT [--functions F]`, as `make generate`
-    runs it: wall time (s) including interpreter start-up and imports."""
+    runs it, with the symgen package of `root` (default this checkout; bench/runtime_ab.py:
+    an earlier commit's): wall time (s) including interpreter start-up and imports."""
     cmd = [PY, "-m", "symgen.cli", "generate", str(robot_arg), "--out", str(out), "--precision", precision]
     if functions:
         cmd += ["--functions", functions]
+    env = dict(os.environ, PYTHONPATH=str(root))
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True, cwd=ROOT, capture_output=True, text=True)
+    subprocess.run(cmd, check=True, cwd=root, capture_output=True, text=True, env=env)
     return time.perf_counter() - t0
 
 
@@ -151,14 +155,15 @@ def compile_seconds(src: Path, include: list[Path] = (), flags: list[str] | None
     return time.perf_counter() - t0
 
 
+@functools.lru_cache(maxsize=None)
 def model_dir(robot_name: str) -> Path:
     """A generated folder of `robot_name` that exports J_g (the bench times it alone): the
     committed generated/<robot> when its manifest lists Jg, else one generated into
-    bench/build/ with `--functions Jg`."""
+    bench/build/ with `--functions Jg`, once per process (so never a stale model from an
+    earlier run of other code)."""
     gen = ROOT / "generated" / robot_name
     if (gen / "manifest.json").exists() and "Jg" in manifest(gen)["functions"]:
         return gen
     gen = BUILD / f"gen-{robot_name}"
-    if not (gen / "manifest.json").exists() or "Jg" not in manifest(gen)["functions"]:
-        generate(robot_name, gen, functions="Jg")
+    generate(robot_name, gen, functions="Jg")
     return gen

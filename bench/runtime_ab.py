@@ -1,6 +1,8 @@
-"""Before / after for a change of the C runtime (issue 13): the planner step of one scenario
-with runtime_c/ of an earlier commit (`--base`, default: the merge base with main) and with
-the working tree's, side by side in one process.
+"""Before / after for a change of the C runtime or the generated model (issue 13): the
+planner step of one scenario with runtime_c/ and the committed generated/ model of an earlier
+commit (`--base`, default: the merge base with main) and with the working tree's, side by
+side in one process (a robot without a committed model: the working tree's model on both
+sides).
 
 - wall time: both bench libraries (bench/clib.py: the package's library build, -O2
   -ffp-contract=off, the same generated model) loaded into this process, the two timed
@@ -34,14 +36,15 @@ import common  # noqa: E402
 
 
 def export_runtime(rev: str) -> tuple[str, Path]:
-    """runtime_c/ of commit `rev`, exported into bench/build/ab/<sha>/ (once): (sha, path)."""
+    """runtime_c/, symgen/ and pyproject.toml (so that it is a checkout) of commit `rev`,
+    exported into bench/build/ab/<sha>/ (once): (sha, the runtime_c path)."""
     sha = subprocess.run(["git", "rev-parse", rev], cwd=common.ROOT, capture_output=True, text=True,
                          check=True).stdout.strip()
     out = common.BUILD / "ab" / sha[:12]
     if not (out / "runtime_c" / "sources.mk").is_file():
         out.mkdir(parents=True, exist_ok=True)
-        arc = subprocess.run(["git", "archive", sha, "runtime_c"], cwd=common.ROOT, capture_output=True,
-                             check=True).stdout
+        arc = subprocess.run(["git", "archive", sha, "runtime_c", "symgen", "pyproject.toml"], cwd=common.ROOT,
+                             capture_output=True, check=True).stdout
         subprocess.run(["tar", "-x", "-C", str(out)], input=arc, check=True)
     return sha, out / "runtime_c"
 
@@ -81,7 +84,9 @@ def run(base: str, scenario: str, rounds: int, batches: int, count: bool, with_k
     sc = load_scenario(scenario)
     gen = common.model_dir(sc.robot.name)
     sha, old_rt = export_runtime(base)
-    libs = {"before": clib.build(gen, f"ab-before-{sha[:12]}", runtime_dir=old_rt),
+    old_gen = old_rt.parent / f"gen-{sc.robot.name}"
+    common.generate(sc.robot.name, old_gen, functions="Jg", root=old_rt.parent)
+    libs = {"before": clib.build(old_gen, f"ab-before-{sha[:12]}", runtime_dir=old_rt),
             "after": clib.build(gen, "ab-after")}
     planners = {k: lib.planner(sc) for k, lib in libs.items()}
     samples = {k: [] for k in libs}
