@@ -13,8 +13,8 @@ the names `symgen generate` and the repository use:
 3. <repository>/generated/F, when symgen runs from a checkout and that folder was generated
    from this very robot file (sha256; the shipped robots): a same-named robot of one's own
    skips it
-4. the user cache, <cache>/generated/F-<robot sha256[:16]>-<symgen version>, generated there
-   on first use (cache: $SYMGEN_CACHE_DIR/.., else $XDG_CACHE_HOME/symgen, else
+4. the user cache, <cache>/generated/F-<robot sha256[:16]>-<symgen version>-<generator
+   sha256[:12]>, generated there on first use (cache: $SYMGEN_CACHE_DIR/.., else $XDG_CACHE_HOME/symgen, else
    ~/.cache/symgen), so a robot of one's own plans with the C backend without a
    `symgen generate` step.
 
@@ -24,6 +24,8 @@ saying what differs and how to fix it. Nothing is written except the cache entry
 """
 from __future__ import annotations
 
+import functools
+import hashlib
 import json
 import os
 import shutil
@@ -115,13 +117,28 @@ def folder_precision(folder) -> str | None:
     return p if p in PRECISIONS else None
 
 
+PACKAGE = Path(__file__).resolve().parents[1]
+
+
+@functools.lru_cache(maxsize=None)
+def generator_sha256(pkg: Path = PACKAGE) -> str:
+    """sha256 of the symgen package's own source (its .py and template files, by relative
+    path): a checkout or a development install whose model code changed without a version
+    bump must not plan with a model its earlier code wrote into the cache."""
+    h = hashlib.sha256()
+    for f in sorted(p for p in pkg.rglob("*") if p.suffix in (".py", ".jinja") and "__pycache__" not in p.parts):
+        h.update(f.relative_to(pkg).as_posix().encode() + b"\0" + f.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
 def generate_cached(sc: Scenario, precision: str) -> Path:
-    """The robot's model generated into the user cache (once per robot file, precision and
-    symgen version; written to a temporary folder and renamed into place)."""
+    """The robot's model generated into the user cache (once per robot file, precision,
+    symgen version and source; written to a temporary folder and renamed into place)."""
     from ..codegen.generator import generate
 
     root = cache_root()
-    final = root / f"{folder_name(sc.robot.name, precision)}-{(sc.robot.sha256 or 'nosha')[:16]}-{__version__}"
+    final = root / (f"{folder_name(sc.robot.name, precision)}-{(sc.robot.sha256 or 'nosha')[:16]}-{__version__}"
+                    f"-{generator_sha256()[:12]}")
     if (final / "manifest.json").is_file():
         return final
     root.mkdir(parents=True, exist_ok=True)

@@ -154,6 +154,18 @@ def test_search_order_and_the_cache(tmp_path, monkeypatch):
     assert how == "generated into the cache" and folder.parent == tmp_path / "cache" / "generated"
     assert json.loads((folder / "manifest.json").read_text())["robot_sha256"] == edited.robot.sha256
     assert generated.find_generated(edited, "float") == (folder, "generated into the cache")   # reused
+    assert folder.name.endswith("-" + generated.generator_sha256()[:12])
+
+
+def test_cache_key_changes_with_the_generators_source(tmp_path):
+    """A changed model code (a checkout, a development install) gets another cache folder."""
+    pkg = tmp_path / "symgen"
+    shutil.copytree(generated.PACKAGE, pkg, ignore=shutil.ignore_patterns("__pycache__"))
+    assert generated.generator_sha256(pkg) == generated.generator_sha256()
+    model = pkg / "model.py"
+    model.write_text(model.read_text() + "\n# edited\n")
+    edited = generated.generator_sha256.__wrapped__(pkg)
+    assert edited != generated.generator_sha256()
 
 
 def test_python_backend_has_no_float(tmp_path, capsys):
