@@ -37,6 +37,7 @@ from .rotations import ELEMENTARY
 ROBOTS_DIR = Path(__file__).parent / "robots"
 ORTHONORMAL_TOL = 1e-9
 UNIT_AXIS_TOL = 1e-9
+ROUNDING_TOL = 8 * float(np.finfo(float).eps)   # below it an axis is unit, a matrix orthonormal
 INERTIA_REL_TOL = 1e-12
 
 TOP_KEYS = {"name", "description", "base", "link", "end_effector", "arm"}
@@ -324,7 +325,9 @@ class _Checker(Checker):
             return self.fail(fld, "joint axis has zero length")
         if abs(nrm - 1.0) > UNIT_AXIS_TOL:
             return self.fail(fld, f"joint axis must be a unit vector, its norm is {nrm:.12g}")
-        return a
+        # made unit to rounding (the model relies on its rotations being orthogonal); an axis
+        # already unit to a few roundings is kept as written (a file round trip is exact)
+        return a / nrm if abs(nrm - 1.0) > ROUNDING_TOL else a
 
     def rotation(self, v, fld: str):
         """A rotation: a string of elementary rotations 'Rz(90) Rx(-90)' (deg, multiplied left
@@ -360,7 +363,10 @@ class _Checker(Checker):
                 return self.fail(fld, f"rotation matrix is not orthonormal (max |R^T R - I| = {err:.3g})")
             if np.linalg.det(m) < 0:
                 return self.fail(fld, "rotation matrix has determinant -1 (a reflection)")
-            return m
+            # one Newton-Schulz step to the nearest rotation: the error err <= 1e-9 becomes
+            # ~err^2, below rounding (the model relies on its rotations being orthogonal); a
+            # matrix already orthonormal to a few roundings is kept as written
+            return m @ (3.0 * np.eye(3) - m.T @ m) / 2.0 if err > ROUNDING_TOL else m
         return self.fail(fld, f"must be a rotation string like 'Rz(90) Rx(-90)' or a 3x3 matrix, got {v!r}")
 
 

@@ -377,3 +377,22 @@ def test_every_problem_is_its_own_line(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 2 and all(line.startswith(f"symgen check: {path}: ") for line in err), err
     assert {line.split(": ")[2] for line in err} == {"name", "link[1].mass"}
+
+
+def test_near_orthonormal_rotation_and_near_unit_axis_are_made_exact():
+    """Within the 1e-9 the format allows, a matrix is moved to the nearest rotation and an axis
+    divided by its norm (the model relies on orthogonal rotations); one already exact to
+    rounding is kept as written (round trips stay exact, test_round_trip_random_robot)."""
+    c, s = np.cos(0.3), np.sin(0.3)
+    given = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]]) * (1 + 4e-10)
+    rows = ", ".join("[" + ", ".join(repr(float(x)) for x in r) + "]" for r in given)
+    text = VALID.replace(L2_ROT, f"rotation = [{rows}]").replace("axis = [1.0, 0.0, 0.0]", "axis = [1.0000000004, 0.0, 0.0]")
+    assert "axis = [1.0000000004, 0.0, 0.0]" in text and f"rotation = [{rows}]" in text   # both edits made
+    robot = parse_robot_text(text, "near.toml")
+    rot, axis = robot.links[1].rotation, robot.links[1].axis
+    assert np.abs(given.T @ given - np.eye(3)).max() > 5e-10   # the file's matrix is not orthonormal
+    assert np.abs(rot.T @ rot - np.eye(3)).max() <= 4e-16      # the loaded one is, to rounding
+    assert np.abs(rot - given).max() <= 1e-9 and np.linalg.det(rot) > 0
+    assert axis.tolist() == [1.0, 0.0, 0.0]
+    exact = parse_robot_text(VALID, "valid.toml").links[1]
+    assert exact.rotation.tolist() == np.eye(3).tolist() and exact.axis.tolist() == [1.0, 0.0, 0.0]
