@@ -37,10 +37,75 @@ def quat_to_rot(q):
     )
 
 
+EXACT_TOL = 8 * np.finfo(float).eps
+
+
+def exact(a) -> np.ndarray:
+    """A constant direction (rotation entries, unit axes) with the entries within EXACT_TOL of
+    0 or +-1 made exact: cos(pi/2) rounds to 6.1e-17, not 0, and every such entry would cost
+    a multiplication (and an addition) in every product it enters (the values change by
+    less than one rounding of the terms they enter)."""
+    out = np.array(a, dtype=float)
+    for t in (0.0, 1.0, -1.0):
+        out[np.abs(out - t) <= EXACT_TOL] = t
+    return out
+
+
 def axis_rot(axis: np.ndarray, angle):
-    """Rodrigues' rotation about a constant unit axis (zeros in the axis simplify away)."""
-    k = ca.DM(np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]]))
-    return ca.DM.eye(3) + ca.sin(angle) * k + (1 - ca.cos(angle)) * ca.mtimes(k, k)
+    """Rodrigues' rotation about a constant unit axis k, entry by entry:
+    R_ij = delta_ij cos + sin K_ij + (1 - cos) k_i k_j, the terms with a zero constant left
+    out and the diagonal entry of a coordinate axis exactly 1 (cos + (1 - cos))."""
+    k = exact(axis)
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    kk = np.outer(k, k)
+    c, s = ca.cos(angle), ca.sin(angle)
+    one_c = 1 - c
+    rows = []
+    for i in range(3):
+        row = []
+        for j in range(3):
+            if i == j and kk[i, j] == 1.0:
+                row.append(ca.SX(1.0))
+                continue
+            e = ca.SX(0.0)
+            if i == j:
+                e = c
+            if K[i, j] != 0.0:
+                e = e + K[i, j] * s
+            if kk[i, j] != 0.0:
+                e = e + kk[i, j] * one_c
+            row.append(e)
+        rows.append(ca.horzcat(*row))
+    return ca.vertcat(*rows)
+
+
+def rotated_inertia(rot, inertia):
+    """rot inertia rot^T for a rotation `rot` (SX) and a constant inertia, built symmetric:
+    the 6 upper entries, the lower ones the same nodes. A diagonal inertia (principal axes
+    along the body frame) uses rot rot^T = E: rot D rot^T = d0 E + sum_k (d_k - d0) a_k a_k^T
+    (a_k rot's column k), with d0 the value most axes share, so a symmetric body costs one
+    outer product and an asymmetric one two."""
+    D = np.asarray(inertia, dtype=float)
+    if np.count_nonzero(D - np.diag(np.diag(D))) == 0:
+        d = np.diag(D)
+        d0 = max(d, key=lambda v: int(np.count_nonzero(d == v)))
+        terms = [(float(d[k] - d0), rot[:, k]) for k in range(3) if d[k] != d0]
+
+        def entry(i, j):
+            v = d0 if i == j else ca.SX(0.0)
+            for c, u in terms:
+                v = v + (c * u[i]) * u[j]
+            return v
+    else:
+        RD = ca.mtimes(rot, ca.DM(D))
+
+        def entry(i, j):
+            return RD[i, 0] * rot[j, 0] + RD[i, 1] * rot[j, 1] + RD[i, 2] * rot[j, 2]
+    e = {}
+    for i in range(3):
+        for j in range(i, 3):
+            e[i, j] = e[j, i] = entry(i, j)
+    return ca.vertcat(*[ca.horzcat(*[e[i, j] for j in range(3)]) for i in range(3)])
 
 
 def inv3_sym(a):
@@ -109,8 +174,8 @@ def expressions(robot: Robot) -> Expressions:
             A_par = A_list[par]
             p = r_rel[par] + ca.mtimes(A_par, ca.DM(tree.attach[i]))
         q_i = coord(i)
-        pre = ca.mtimes(A_par, ca.DM(link.rotation))
-        k = ca.mtimes(pre, ca.DM(link.axis))
+        pre = ca.mtimes(A_par, ca.DM(exact(link.rotation)))
+        k = ca.mtimes(pre, ca.DM(exact(link.axis)))
         A = ca.mtimes(pre, axis_rot(link.axis, q_i)) if kinds[i].rotates else pre
         r = p + k * q_i if kinds[i].translates else p
         r = r + ca.mtimes(A, ca.DM(link.a))
@@ -123,13 +188,14 @@ def expressions(robot: Robot) -> Expressions:
     for e in ees:
         if e.link == BASE:
             pe_rel.append(ca.mtimes(R0, ca.DM(e.offset)))
-            Re.append(ca.mtimes(R0, ca.DM(e.rotation)))
+            Re.append(ca.mtimes(R0, ca.DM(exact(e.rotation))))
         else:
             pe_rel.append(r_rel[e.link] + ca.mtimes(A_list[e.link], ca.DM(e.offset)))
-            Re.append(ca.mtimes(A_list[e.link], ca.DM(e.rotation)))
+            Re.append(ca.mtimes(A_list[e.link], ca.DM(exact(e.rotation))))
 
     # Centre-of-mass condition: r_g = (m0 r0 + sum m_i r_i) / M = 0.
-    r0 = -sum(m[i] * r_rel[i] for i in range(L)) / M
+    inv_M = 1.0 / M   # a constant: products, not divisions, in the code
+    r0 = -sum(m[i] * r_rel[i] for i in range(L)) * inv_M
     p_j = [r0 + x for x in p_rel]
     r_b = [r0 + x for x in r_rel]
     p_e = [r0 + x for x in pe_rel]
@@ -173,8 +239,8 @@ def expressions(robot: Robot) -> Expressions:
 
     # The paper's per-link form of eq. (2): H_w and H_wphi about the base CoM (exported as
     # Functions of their own; O(n^2) terms, evaluated only where asked for).
-    I0 = ca.mtimes([R0, ca.DM(robot.base.inertia), R0.T])
-    I_w = [ca.mtimes([A_list[i], ca.DM(l.body.inertia), A_list[i].T]) for i, l in enumerate(robot.links)]
+    I0 = rotated_inertia(R0, robot.base.inertia)
+    I_w = [rotated_inertia(A_list[i], l.body.inertia) for i, l in enumerate(robot.links)]
     r_0i = [r_b[i] - r0 for i in range(L)]
     H_w = I0 + sum(I_w[i] + m[i] * ca.mtimes(skew(r_0i[i]).T, skew(r_0i[i])) for i in range(L))
     H_wphi = sum(ca.mtimes(I_w[i], J_R[i]) + m[i] * ca.mtimes(skew(r_0i[i]), J_T[i]) for i in range(L))
@@ -190,7 +256,14 @@ def expressions(robot: Robot) -> Expressions:
     # master's, times its multiplier. tests/model/test_model_numpy.py checks both forms
     # against the independent reference.
     def inertia_about_origin(rot, inertia, mass, r):
-        return ca.mtimes([rot, ca.DM(inertia), rot.T]) + mass * (ca.dot(r, r) * ca.DM.eye(3) - ca.mtimes(r, r.T))
+        """rot inertia rot^T + mass (|r|^2 E - r r^T), symmetric (the upper entries built)."""
+        J = rotated_inertia(rot, inertia)
+        rr = ca.dot(r, r)
+        e = {}
+        for i in range(3):
+            for j in range(i, 3):
+                e[i, j] = e[j, i] = J[i, j] + mass * ((rr - r[i] * r[i]) if i == j else -(r[i] * r[j]))
+        return ca.vertcat(*[ca.horzcat(*[e[i, j] for j in range(3)]) for i in range(3)])
 
     def children_sum(parent, sub):
         """The sums (M, c, I) of the subtrees of `parent`'s children (zeros for a leaf); for
@@ -221,19 +294,34 @@ def expressions(robot: Robot) -> Expressions:
     S = skew(-r0)  # ~r_0g, r_g = 0
     Hs_inv_H = ca.mtimes(inv3_sym(H_s), H)
     J_lm_w = -Hs_inv_H                         # eq. (6)
-    J_lm_v = -(J_Tw / M + ca.mtimes(S, Hs_inv_H))
+    J_lm_v = -(J_Tw * inv_M + ca.mtimes(S, Hs_inv_H))
     J_b_blocks = []
     for pe in p_e:
         p_0e = pe - r0
         J_b_blocks.append(ca.vertcat(ca.horzcat(ca.DM.eye(3), -skew(p_0e)), ca.horzcat(ca.DM.zeros(3, 3), ca.DM.eye(3))))
+    J_b = ca.vertcat(*J_b_blocks)
+
+    # J_g = J_m + J_b [J_lm_v; J_lm_w] (eq. (7)) with eq. (6) substituted. With the origin at
+    # the system CoM, v_e = J_m_v qdot + v_0 + w_0 x (p_e - r_0) and v_0 = w_0 x r_0 -
+    # J_Tw qdot / M, so the linear rows are J_m_v - J_Tw / M + ~p_e Hs^-1 H (r_0 cancels),
+    # and in column j the two products with k_j merge into one:
+    #   k_j x ((p_e - p_j) - (c_j - M_j p_j) / M)   (prismatic: (1 - M_j / M) k_j)
+    # (p_e - p_j, and the 1, only for the joints that move the end effector). The angular rows
+    # are J_m_w + J_lm_w.
+    def col_gv(j, pe, moves):
+        M_j, c_j, _ = sub[j]
+        k = k_list[j]
+        lever = (pe - p_j[j]) - (c_j - M_j * p_j[j]) * inv_M if moves else -(c_j - M_j * p_j[j]) * inv_M
+        return _motion(kinds[j], lambda: ca.cross(k, lever), lambda: ((1.0 if moves else 0.0) - M_j * inv_M) * k)
+
+    J_g_blocks = []
+    for e, (ee, pe) in enumerate(zip(ees, p_e)):
+        moved = tree.chain(ee.link)
+        J_v = ca.horzcat(*[column(c, everything, lambda j: col_gv(j, pe, j in moved)) for c in range(n)])
+        J_g_blocks.append(J_v + ca.mtimes(skew(pe), Hs_inv_H))
+        J_g_blocks.append(J_m_blocks[2 * e + 1] + J_lm_w)
+    J_g = ca.vertcat(*J_g_blocks)
     k_ee = len(p_e)
-    if k_ee == 1:   # the serial graph: one product on the stacked J_m
-        J_b = J_b_blocks[0]
-        J_g = J_m + ca.mtimes(J_b, ca.vertcat(J_lm_v, J_lm_w))  # eq. (7)
-    else:
-        J_b = ca.vertcat(*J_b_blocks)
-        J_g = ca.vertcat(*[ca.vertcat(*J_m_blocks[2 * e: 2 * e + 2])
-                           + ca.mtimes(J_b_blocks[e], ca.vertcat(J_lm_v, J_lm_w)) for e in range(k_ee)])
     G_v = ca.vertcat(H, *[J_g[6 * e: 6 * e + 3, :] for e in range(k_ee)])
     G_w = ca.vertcat(H, *[J_g[6 * e + 3: 6 * e + 6, :] for e in range(k_ee)])
 
