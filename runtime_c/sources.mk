@@ -11,4 +11,5 @@ SYMGEN_RUNTIME_SOURCES := \
     src/symgen_playback.c \
     src/symgen_profile.c \
     src/symgen_quat.c \
-    src/symgen_rotation.c
+    src/symgen_rotation.c \
+    src/symgen_trig.c

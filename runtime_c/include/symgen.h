@@ -509,6 +509,18 @@ typedef struct {
  * unknown `which`, SYMGEN_ERR_NULL). */
 symgen_status_t symgen_struct_fields(int32_t which, const symgen_field_t **fields, int32_t *count);
 
+/* ======================================================================== trig */
+
+/* *s = sin x and *c = cos x of one angle x (rad) with one shared range reduction: about
+ * the cost of one libm sin (the generated model takes cos and sin of every joint angle
+ * from this function). SYMGEN_ERR_NULL for a null pointer, SYMGEN_ERR_NONFINITE for a
+ * NaN/Inf x; nothing is written on either. SYMGEN_OK: *s, *c finite in [-1, 1], within
+ * 1 ulp of sin x, cos x (measured by runtime_c/tests/test_trig.c), sin(-x) = -sin x and
+ * cos(-x) = cos x exactly, sin 0 = 0, cos 0 = 1. |x| up to 2^20 rad (float: 1600 rad) is
+ * reduced by the runtime itself, larger |x| by the libm's sin and cos. s and c must not
+ * alias each other. Source: runtime_c/src/symgen_trig.c. */
+symgen_status_t symgen_sincos(symgen_real x, symgen_real *s, symgen_real *c);
+
 /* ======================================================================== rotation helpers */
 
 /* Conversions between rotation matrices, unit quaternions, Z-Y-X Euler angles and

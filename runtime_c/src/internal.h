@@ -333,6 +333,21 @@ int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4]);
  * u unit, angle finite. */
 void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9]);
 
+/* ---- trig ---- */
+
+/* Up to this |x| symgen_k_sincos reduces the argument itself (the Cody-Waite split of
+ * src/symgen_trig.c is exact there); above it, the libm's sin and cos. */
+#if SYMGEN_REAL_IS_FLOAT
+#define SYMGEN_TRIG_REDUCE_MAX SYMGEN_R(1600.0)
+#else
+#define SYMGEN_TRIG_REDUCE_MAX SYMGEN_R(1048576.0)
+#endif
+
+/* *s = sin x, *c = cos x for a finite x (symgen_sincos without the checks; the NaN/Inf
+ * case goes to the libm). s must not alias c. The one implementation, in
+ * src/symgen_trig.c (algorithm and error analysis there). */
+void symgen_k_sincos(symgen_real x, symgen_real *s, symgen_real *c);
+
 /* ---- the profile ---- */
 
 /* s(t), sdot(t) for validated t_f, t_s and a finite t. */

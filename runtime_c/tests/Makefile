@@ -7,6 +7,8 @@
 #   make -C runtime_c/tests dualee     double and float sized for two end effectors, 16 joints
 #                                      and 15 task rows (-DSYMGEN_MAX_EE=2 -DSYMGEN_MAX_N=16
 #                                      -DSYMGEN_MAX_M=15: the two-end-effector modes run)
+#   make -C runtime_c/tests fma        the trig tests alone (trig_fma_main.c), double and float,
+#                                      with FMA contraction (-ffp-contract=fast -march=native)
 #   make -C runtime_c/tests lint       library sources: flight warning set plus extra warnings
 #                                      (double, float, MAX_N 1 and 64), -fanalyzer, and a
 #                                      grep for allocation / stdio / exit calls
@@ -29,11 +31,11 @@ SRC     := $(LIB_SRC) toy_model.c $(TEST_SRC)
 HDR     := $(wildcard $(RT)/include/*.h) $(wildcard $(RT)/src/*.h) $(wildcard *.h)
 SAN     := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
-.PHONY: all double float asan asan-double asan-float maxn6 dualee lint clean
+.PHONY: all double float asan asan-double asan-float maxn6 dualee fma lint clean
 
 DUAL    := -DSYMGEN_MAX_EE=2 -DSYMGEN_MAX_N=16 -DSYMGEN_MAX_M=15
 
-all: lint double float asan maxn6 dualee
+all: lint double float asan maxn6 dualee fma
 
 $(BUILD):
 	mkdir -p $(BUILD)
@@ -53,6 +55,14 @@ $(BUILD)/test_dualee_float: $(SRC) $(HDR) | $(BUILD)
 $(BUILD)/test_maxn6: $(SRC) $(HDR) | $(BUILD)
 	$(CC) $(CFLAGS_COMMON) -O2 -DSYMGEN_MAX_N=6 $(SRC) -o $@ -lm
 
+# FMA contraction (what a firmware may build with): symgen_k_sincos must stay within its
+# bound; only the trig tests, the other modules compare contracted and uncontracted bits
+FMA_SRC := $(LIB_SRC) toy_model.c test_trig.c trig_fma_main.c
+$(BUILD)/test_trig_fma_double: $(FMA_SRC) $(HDR) | $(BUILD)
+	$(CC) $(WARN) -ffp-contract=fast -march=native -I$(RT)/include -I$(RT)/src -I. -O2 $(FMA_SRC) -o $@ -lm
+$(BUILD)/test_trig_fma_float: $(FMA_SRC) $(HDR) | $(BUILD)
+	$(CC) $(WARN) -ffp-contract=fast -march=native -I$(RT)/include -I$(RT)/src -I. -O2 -DSYMGEN_USE_FLOAT $(FMA_SRC) -o $@ -lm
+
 double: $(BUILD)/test_double
 	$(BUILD)/test_double
 float: $(BUILD)/test_float
@@ -67,6 +77,10 @@ maxn6: $(BUILD)/test_maxn6
 dualee: $(BUILD)/test_dualee_double $(BUILD)/test_dualee_float
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1 $(BUILD)/test_dualee_double
 	$(BUILD)/test_dualee_float
+
+fma: $(BUILD)/test_trig_fma_double $(BUILD)/test_trig_fma_float
+	$(BUILD)/test_trig_fma_double
+	$(BUILD)/test_trig_fma_float
 
 EXTRA_WARN := -Wmissing-prototypes -Wstrict-prototypes -Wcast-qual -Wundef -Wvla \
               -Wredundant-decls -Wswitch-default

@@ -100,6 +100,7 @@ int main(void)
     test_linalg();
     test_quaternions();
     test_rotation_helpers();
+    test_trig();
     test_profile();
     test_dls();
     test_planner_init();

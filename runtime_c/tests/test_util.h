@@ -105,6 +105,7 @@ symgen_status_t run_all(symgen_planner_t *pl, symgen_step_info_t *last_ok, int32
 void test_linalg(void);
 void test_quaternions(void);
 void test_rotation_helpers(void);
+void test_trig(void);
 void test_profile(void);
 void test_dls(void);
 void test_planner(void);
