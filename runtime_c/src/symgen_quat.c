@@ -42,8 +42,10 @@ void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4])
     } else {
         const symgen_real nv = SYMGEN_SQRT(SYMGEN_R(4.0) * z);
         const symgen_real h = nv / SYMGEN_R(2.0);
-        const symgen_real s = SYMGEN_SIN(h);
-        dq[0] = SYMGEN_COS(h);
+        symgen_real s;
+        symgen_real c;
+        symgen_k_sincos(h, &s, &c);
+        dq[0] = c;
         dq[1] = s * (v[0] / nv);
         dq[2] = s * (v[1] / nv);
         dq[3] = s * (v[2] / nv);
@@ -106,6 +108,7 @@ void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_r
     symgen_real K[9];
     symgen_real KK[9];
     symgen_real s;
+    symgen_real c;
     symgen_real c1;
     /* K = skew(u), column-major */
     K[0] = z;
@@ -120,8 +123,8 @@ void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_r
     K[7] = -u[0];
     K[8] = z;
     symgen_k_mat3_mul(K, K, KK); /* every product, the zero entries' too */
-    s = SYMGEN_SIN(angle);
-    c1 = SYMGEN_R(1.0) - SYMGEN_COS(angle);
+    symgen_k_sincos(angle, &s, &c);
+    c1 = SYMGEN_R(1.0) - c;
     /* R_ij = [i == j] + s K_ij + c1 KK_ij */
     R[0] = SYMGEN_R(1.0) + s * K[0] + c1 * KK[0];
     R[1] = z + s * K[1] + c1 * KK[1];

@@ -96,12 +96,9 @@ static symgen_status_t euler_to_matrix(const symgen_real euler[3], symgen_real T
     if (!symgen_k_finite(3, euler)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    ca = SYMGEN_COS(euler[0]);
-    sa = SYMGEN_SIN(euler[0]);
-    cb = SYMGEN_COS(euler[1]);
-    sb = SYMGEN_SIN(euler[1]);
-    cg = SYMGEN_COS(euler[2]);
-    sg = SYMGEN_SIN(euler[2]);
+    symgen_k_sincos(euler[0], &sa, &ca);
+    symgen_k_sincos(euler[1], &sb, &cb);
+    symgen_k_sincos(euler[2], &sg, &cg);
     /* Rz(alpha) Ry(beta) Rx(gamma), column-major */
     T[0] = ca * cb;
     T[1] = sa * cb;
