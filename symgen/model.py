@@ -51,14 +51,13 @@ def exact(a) -> np.ndarray:
     return out
 
 
-def axis_rot(axis: np.ndarray, angle):
-    """Rodrigues' rotation about a constant unit axis k, entry by entry:
-    R_ij = delta_ij cos + sin K_ij + (1 - cos) k_i k_j, the terms with a zero constant left
-    out and the diagonal entry of a coordinate axis exactly 1 (cos + (1 - cos))."""
+def axis_rot(axis: np.ndarray, c, s):
+    """Rodrigues' rotation about a constant unit axis k by the angle whose cosine and sine are
+    c and s, entry by entry: R_ij = delta_ij c + s K_ij + (1 - c) k_i k_j, the terms with a
+    zero constant left out and the diagonal entry of a coordinate axis exactly 1."""
     k = exact(axis)
     K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
     kk = np.outer(k, k)
-    c, s = ca.cos(angle), ca.sin(angle)
     one_c = 1 - c
     rows = []
     for i in range(3):
@@ -139,17 +138,39 @@ class Expressions:
     quat: ca.SX
     theta: ca.SX
     values: dict
+    trig: ca.SX | None = None   # the `trig` input (expressions(robot, trig_input=True)), else None
 
 
-def expressions(robot: Robot) -> Expressions:
+def trig_columns(robot: Robot) -> list[int]:
+    """The joint columns whose cosine and sine the `trig` input carries: those of the links
+    that rotate by their column's coordinate itself (an independent joint, or a mimic joint
+    with multiplier 1 and offset 0); a mimic joint at multiplier * theta + offset keeps its
+    own cos and sin in the expression code."""
+    cols = set()
+    for i, link in enumerate(robot.links):
+        col, mult, off = robot.tree.coord[i]
+        if link.kind.rotates and (mult is None or (mult == 1.0 and off == 0.0)):
+            cols.add(col)
+    return sorted(cols)
+
+
+def expressions(robot: Robot, trig_input: bool = False) -> Expressions:
     """The model's SX expressions on the robot's kinematic tree (symgen.robot: links in
     parent-before-child order, mimic links sharing their master's column, k end effectors).
-    For a serial chain without mimic joints the graph is the serial one, node for node."""
+    For a serial chain without mimic joints the graph is the serial one, node for node.
+
+    trig_input=True (the generated C): a third input `trig` (2n) carries cos theta_j, sin
+    theta_j at trig[2 j], trig[2 j + 1] for the trig_columns, which the generated glue
+    computes with the runtime's symgen_sincos (one range reduction per joint, instead of a
+    libm sin and a libm cos); the expressions then call no sin or cos for those joints. The
+    values are the same functions of (quat, theta)."""
     n = robot.n
     tree = robot.tree
     L = len(robot.links)
     quat = ca.SX.sym("quat", 4)
     theta = ca.SX.sym("theta", n)
+    trig = ca.SX.sym("trig", 2 * n) if trig_input else None
+    from_trig = set(trig_columns(robot)) if trig_input else set()
     m = [l.body.mass for l in robot.links]
     M = robot.total_mass
     kinds = [l.kind for l in robot.links]   # per link (a mimic link moves as its own kind)
@@ -176,7 +197,13 @@ def expressions(robot: Robot) -> Expressions:
         q_i = coord(i)
         pre = ca.mtimes(A_par, ca.DM(exact(link.rotation)))
         k = ca.mtimes(pre, ca.DM(exact(link.axis)))
-        A = ca.mtimes(pre, axis_rot(link.axis, q_i)) if kinds[i].rotates else pre
+        if kinds[i].rotates:
+            col = tree.coord[i][0]
+            plain = tree.coord[i][1] is None or (tree.coord[i][1] == 1.0 and tree.coord[i][2] == 0.0)
+            c_i, s_i = (trig[2 * col], trig[2 * col + 1]) if col in from_trig and plain else (ca.cos(q_i), ca.sin(q_i))
+            A = ca.mtimes(pre, axis_rot(link.axis, c_i, s_i))
+        else:
+            A = pre
         r = p + k * q_i if kinds[i].translates else p
         r = r + ca.mtimes(A, ca.DM(link.a))
         p_rel.append(p)
@@ -330,7 +357,7 @@ def expressions(robot: Robot) -> Expressions:
         p_e=ca.horzcat(*p_e), R_e=ca.horzcat(*Re), Jb=J_b, Jm=J_m, JTw=J_Tw, Hw=H_w, Hwphi=H_wphi,
         Hs=H_s, H=H, Jlm_v=J_lm_v, Jlm_w=J_lm_w, Jg=J_g, Gv=G_v, Gw=G_w,
     )
-    return Expressions(quat, theta, values)
+    return Expressions(quat, theta, values, trig)
 
 
 FK_OUTPUTS = ["r_0", "R_0", "p", "k", "r", "p_e", "R_e"]
@@ -342,7 +369,8 @@ FUNCTION_OUTPUTS = {"fk": FK_OUTPUTS, **{name: [name] for name in MATRIX_FUNCTIO
 
 
 def function(ex: Expressions, name: str, outputs: list[str], symbol: str | None = None) -> ca.Function:
-    """The casadi Function `symbol` (default `name`) of (quat, theta) -> the dense `outputs`.
+    """The casadi Function `symbol` (default `name`) of (quat, theta) -> the dense `outputs`
+    (of (quat, theta, trig) for expressions built with trig_input=True).
 
     Built with CasADi's common-subexpression elimination (`cse`, SXFunction option since
     3.6): the expressions are written for reading, so the same subexpression is often built
@@ -350,8 +378,11 @@ def function(ex: Expressions, name: str, outputs: list[str], symbol: str | None 
     the composite bodies, ...); cse merges nodes that compute the same operation on the
     same operands, which changes no value (measured: step 2053 -> 1998 instructions, fk
     545 -> 507, outputs bit-identical at 2000 random states)."""
-    return ca.Function(symbol or name, [ex.quat, ex.theta], [ca.densify(ex.values[o]) for o in outputs],
-                       INPUTS, outputs, {"cse": True})
+    ins, names = [ex.quat, ex.theta], list(INPUTS)
+    if ex.trig is not None:
+        ins, names = ins + [ex.trig], names + ["trig"]
+    return ca.Function(symbol or name, ins, [ca.densify(ex.values[o]) for o in outputs], names, outputs,
+                       {"cse": True})
 
 
 class Model:

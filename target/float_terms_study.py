@@ -6,9 +6,10 @@ Runs each scenario through the C planner (host builds, symgen.cbind) four ways a
 each with the double run, with the metrics of target/float_study.py (compare_runs):
 
   float       the shipped float build (the float generated code, float runtime);
-  libm+-1ulp  the same with every sinf/cosf result of the expression moved by one ulp, up
-              or down by a hash of the argument (what a libm within 1 ulp may do; picolibc's
-              sinf/cosf on the M4F are within 1.18 ulp with 8% not correctly rounded);
+  libm+-1ulp  the same with every sine and cosine of the model moved by one ulp, up or
+              down by a hash of the argument (what a libm within 1 ulp may do; picolibc's
+              sinf/cosf on the M4F are within 1.18 ulp with 8% not correctly rounded): the
+              joints' symgen_sincos in the glue, and any sinf/cosf left in the expression;
   rounded     the model terms computed in DOUBLE and rounded once to float (the most
               accurate terms a float planner can be given), the rest of the planner float;
   double, float inputs
@@ -57,10 +58,22 @@ static float one_ulp(float x, float y)
 }
 float study_sinf(float x) { return one_ulp(x, sinf(x)); }
 float study_cosf(float x) { return one_ulp(x + 1.0f, cosf(x)); }
+/* the glue's symgen_sincos, moved the same way */
+#include "symgen.h"
+symgen_status_t study_sincos(float x, float *s, float *c)
+{
+    symgen_status_t st = symgen_sincos(x, s, c);
+    if (st == SYMGEN_OK) {
+        *s = one_ulp(x, *s);
+        *c = one_ulp(x + 1.0f, *c);
+    }
+    return st;
+}
 """
 
 ROUNDED_TERMS_C = r"""
 /* NAME_step with the DOUBLE expression: the inputs widened, the outputs rounded once */
+#include <math.h>
 #include "NAME_expr.h"
 #define MAXW 4096
 int NAME_d_step(const double **arg, double **res, int *iw, double *w, int mem);
@@ -89,6 +102,16 @@ int study_rounded_step(const float **arg, float **res)
         r[i] = out + off;
         off += sz[i];
     }
+    if (NAME_d_step_n_in() > 2) {
+        /* the third input, trig: cos and sin of every joint, in double (as the float glue
+           computes them for the joints that rotate; the expression reads no others) */
+        const int *sq = NAME_d_step_sparsity_in(0), *st = NAME_d_step_sparsity_in(1);
+        double *t = in + sq[0] * sq[1] + st[0] * st[1];
+        for (j = 0; j < st[0] * st[1]; ++j) {
+            t[2 * j] = cos((double)arg[1][j]);
+            t[2 * j + 1] = sin((double)arg[1][j]);
+        }
+    }
     if (NAME_d_step(a, r, 0, 0, 0) != 0) {
         return 1;
     }
@@ -111,6 +134,13 @@ def variant_folder(kind: str, name: str, gen_d: Path, gen_f: Path, tmp: Path) ->
         code = re.sub(r"\bsinf\(", "study_sinf(", re.sub(r"\bcosf\(", "study_cosf(", expr.read_text()))
         expr.write_text(code.replace("#include <math.h>", "#include <math.h>\nfloat study_sinf(float);\n"
                                      "float study_cosf(float);", 1))
+        glue = out / f"{name}_model.c"
+        gcode = glue.read_text()
+        if gcode.count("symgen_sincos(") < 1 and not re.search(r"\b(sin|cos)f\(", code):
+            raise SystemExit(f"{glue}: neither symgen_sincos nor sinf/cosf found to perturb")
+        glue.write_text(gcode.replace("symgen_sincos(", "study_sincos(").replace(
+            f'#include "{name}_expr.h"', f'#include "{name}_expr.h"\n'
+            'symgen_status_t study_sincos(float x, float *s, float *c);', 1))
         extra = tmp / kind / "libm.c"
         extra.write_text(PERTURBED_LIBM_C)
         return out, [extra]

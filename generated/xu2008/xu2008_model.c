@@ -24,15 +24,48 @@ const symgen_model_t xu2008_model = {
     xu2008_rate_limit
 };
 
+/* The expression code's input `trig`: trig[2 j] = cos theta_j, trig[2 j + 1] = sin theta_j
+ * for every joint that rotates by theta_j (symgen_sincos: one shared range reduction per
+ * joint, instead of a libm sin and a libm cos); 0 for the others, which it does not read.
+ * SYMGEN_ERR_NONFINITE for a NaN/Inf joint coordinate. */
+static symgen_status_t xu2008_trig(const symgen_real *theta, symgen_real trig[12])
+{
+    symgen_status_t st;
+    st = symgen_sincos(theta[0], &trig[1], &trig[0]);
+    if (st == SYMGEN_OK) {
+        st = symgen_sincos(theta[1], &trig[3], &trig[2]);
+    }
+    if (st == SYMGEN_OK) {
+        st = symgen_sincos(theta[2], &trig[5], &trig[4]);
+    }
+    if (st == SYMGEN_OK) {
+        st = symgen_sincos(theta[3], &trig[7], &trig[6]);
+    }
+    if (st == SYMGEN_OK) {
+        st = symgen_sincos(theta[4], &trig[9], &trig[8]);
+    }
+    if (st == SYMGEN_OK) {
+        st = symgen_sincos(theta[5], &trig[11], &trig[10]);
+    }
+    return st;
+}
+
 int xu2008_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
 {
     const casadi_real *arg[xu2008_step_SZ_ARG];
     casadi_real *res[xu2008_step_SZ_RES];
+    symgen_real trig[12];
+    symgen_status_t st;
     if ((quat == 0) || (theta == 0) || (out == 0)) {
         return SYMGEN_ERR_NULL;
     }
+    st = xu2008_trig(theta, trig);
+    if (st != SYMGEN_OK) {
+        return st;
+    }
     arg[0] = quat;
     arg[1] = theta;
+    arg[2] = trig;
     res[0] = out->Hs;
     res[1] = out->H;
     res[2] = out->Jg;
@@ -47,11 +80,18 @@ int xu2008_eval_step(const symgen_real quat[4], const symgen_real theta[6], symg
 {
     const casadi_real *arg[xu2008_step_SZ_ARG];
     casadi_real *res[xu2008_step_SZ_RES];
+    symgen_real trig[12];
+    symgen_status_t st;
     if ((quat == 0) || (theta == 0) || (Hs == 0) || (H == 0) || (Jg == 0) || (Jlm_w == 0) || (p_e == 0) || (R_e == 0) || (r_0 == 0)) {
         return SYMGEN_ERR_NULL;
     }
+    st = xu2008_trig(theta, trig);
+    if (st != SYMGEN_OK) {
+        return st;
+    }
     arg[0] = quat;
     arg[1] = theta;
+    arg[2] = trig;
     res[0] = Hs;
     res[1] = H;
     res[2] = Jg;
@@ -66,11 +106,18 @@ int xu2008_eval_fk(const symgen_real quat[4], const symgen_real theta[6], symgen
 {
     const casadi_real *arg[xu2008_fk_SZ_ARG];
     casadi_real *res[xu2008_fk_SZ_RES];
+    symgen_real trig[12];
+    symgen_status_t st;
     if ((quat == 0) || (theta == 0) || (r_0 == 0) || (R_0 == 0) || (p == 0) || (k == 0) || (r == 0) || (p_e == 0) || (R_e == 0)) {
         return SYMGEN_ERR_NULL;
     }
+    st = xu2008_trig(theta, trig);
+    if (st != SYMGEN_OK) {
+        return st;
+    }
     arg[0] = quat;
     arg[1] = theta;
+    arg[2] = trig;
     res[0] = r_0;
     res[1] = R_0;
     res[2] = p;

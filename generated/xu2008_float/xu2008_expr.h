@@ -31,7 +31,7 @@ const casadi_int* xu2008_step_sparsity_in(casadi_int i);
 const casadi_int* xu2008_step_sparsity_out(casadi_int i);
 int xu2008_step_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int xu2008_step_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define xu2008_step_SZ_ARG 2
+#define xu2008_step_SZ_ARG 3
 #define xu2008_step_SZ_RES 7
 #define xu2008_step_SZ_IW 0
 #define xu2008_step_SZ_W 0
@@ -49,7 +49,7 @@ const casadi_int* xu2008_fk_sparsity_in(casadi_int i);
 const casadi_int* xu2008_fk_sparsity_out(casadi_int i);
 int xu2008_fk_work(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
 int xu2008_fk_work_bytes(casadi_int *sz_arg, casadi_int* sz_res, casadi_int *sz_iw, casadi_int *sz_w);
-#define xu2008_fk_SZ_ARG 2
+#define xu2008_fk_SZ_ARG 3
 #define xu2008_fk_SZ_RES 7
 #define xu2008_fk_SZ_IW 0
 #define xu2008_fk_SZ_W 0

@@ -144,7 +144,8 @@ def generate(robot: Robot, precision: str = "double", functions=()) -> list[Gene
     sizes = runtime_sizes(robot)
     prefix = robot.name
     with tempfile.TemporaryDirectory(prefix="symgen-cg-") as tmp:
-        c_text, h_text, infos = _casadi_code(prefix, expressions(robot), names, precision, Path(tmp))
+        c_text, h_text, infos = _casadi_code(prefix, expressions(robot, trig_input=True), names, precision,
+                                             Path(tmp))
     c_text = postprocess.mark_unused_parameters(c_text)
     if precision == "float":
         c_text = postprocess.to_single_precision(c_text)

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import jinja2
 
+from ..model import trig_columns
 from ..robot import Robot
 
 TEMPLATES = {  # template -> output name ({p} is the robot prefix)
@@ -46,6 +47,8 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
         },
         "precision": precision,
         "is_float": precision == "float",
+        # the joints whose cos and sin the glue computes for the expression code's `trig` input
+        "trig_columns": trig_columns(robot),
         "functions": functions,
         "opt_in_functions": list(opt_in_functions),
         "max_n": max_n,

@@ -15,9 +15,11 @@ import numpy as np
 import pytest
 
 import symgen
+from symgen.cbind.build import runtime_sources
 from symgen.codegen import generator, postprocess
 from symgen.codegen.render import c_literal
-from symgen.random_robot import random_robot_file
+from symgen.model import trig_columns
+from symgen.random_robot import random_robot_file, random_tree
 
 ROOT = Path(__file__).resolve().parents[2]
 GENERATED = ROOT / "generated"
@@ -92,11 +94,17 @@ def test_float_build_has_no_double_arithmetic():
         code = (GENERATED / "xu2008_float" / name).read_text()
         assert postprocess.double_precision_leftovers(code) == [], name
     code = (GENERATED / "xu2008_float" / "xu2008_expr.c").read_text()
-    assert "sinf(" in code and "cosf(" in code and "30.f" in code
-    assert "#define casadi_real float" in code
-    # the double build is untouched by the float pass
-    dcode = (GENERATED / "xu2008" / "xu2008_expr.c").read_text()
-    assert "sinf(" not in dcode and "sin(" in dcode
+    assert "30.f" in code and "#define casadi_real float" in code
+    # the joints' cos and sin come in through `trig` (symgen_sincos in the glue): xu2008's
+    # expression code calls no sin or cos; a mimic joint at multiplier * theta + offset keeps
+    # its own, which the float pass turns into sinf / cosf and leaves alone in double
+    assert not re.search(r"\b(sin|cos)f?\(", code)
+    tree = random_tree(7, seed=3, mimic=True)
+    assert len(trig_columns(tree)) < tree.n or any(c[1] not in (None, 1.0) for c in tree.tree.coord)
+    fcode = {f.name: f.text for f in generator.generate(tree, "float")}[f"{tree.name}_expr.c"]
+    dcode = {f.name: f.text for f in generator.generate(tree, "double")}[f"{tree.name}_expr.c"]
+    assert "sinf(" in fcode and "cosf(" in fcode and not re.search(r"\b(sin|cos)\(", fcode)
+    assert "sinf(" not in dcode and "sin(" in dcode and "cos(" in dcode
 
 
 def test_float_checker_finds_double_leftovers():
@@ -178,9 +186,11 @@ def test_unknown_function_is_one_line_and_writes_nothing(tmp_path):
 
 
 def _compile_shared(gen_dir: Path, out: Path, extra=()):
-    srcs = sorted(str(p) for p in gen_dir.glob("*.c"))
+    """The generated folder with the runtime (its glue calls symgen_sincos), as its build
+    files combine them."""
+    srcs = sorted(str(p) for p in gen_dir.glob("*.c")) + [str(p) for p in runtime_sources()]
     cmd = ["cc", *STRICT, "-O2", "-fPIC", "-shared", "-ffp-contract=off", f"-I{RUNTIME_INC}",
-           f"-I{gen_dir}", *extra, *srcs, "-o", str(out), "-lm"]
+           f"-I{RUNTIME_INC.parent / 'src'}", f"-I{gen_dir}", *extra, *srcs, "-o", str(out), "-lm"]
     r = subprocess.run(cmd, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     return out
@@ -275,8 +285,11 @@ def test_casadi_external_round_trip(full, tmp_path):
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     ext = ca.external("xu2008_Jg", str(out))
+    assert ext.name_in() == ["quat", "theta", "trig"]
     for q, th in random_states(robot, 20, 3):
-        assert rel_err(ext(q, th), model.Jg(q, th)) <= C_VS_CASADI_TOL
+        # the expression code's third input: cos, sin of each joint (what the glue computes)
+        trig = np.ravel(np.column_stack([np.cos(th), np.sin(th)]))
+        assert rel_err(ext(q, th, trig), model.Jg(q, th)) <= C_VS_CASADI_TOL
 
 
 def test_two_robots_link_into_one_library(tmp_path):
@@ -285,15 +298,19 @@ def test_two_robots_link_into_one_library(tmp_path):
     gen_other = tmp_path / other.name
     generator.write_folder(generator.generate(other, "double"), gen_other)
     srcs = sorted(str(p) for p in (GENERATED / "xu2008").glob("*.c")) + sorted(str(p) for p in gen_other.glob("*.c"))
+    srcs += [str(p) for p in runtime_sources()]
     out = tmp_path / "libboth.so"
-    r = subprocess.run(["cc", *STRICT, "-fPIC", "-shared", f"-I{RUNTIME_INC}", f"-I{GENERATED / 'xu2008'}",
+    r = subprocess.run(["cc", *STRICT, "-fPIC", "-shared", f"-I{RUNTIME_INC}", f"-I{RUNTIME_INC.parent / 'src'}",
+                        f"-I{GENERATED / 'xu2008'}",
                         f"-I{gen_other}", *srcs, "-o", str(out), "-lm"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     lib = ctypes.CDLL(str(out))
     assert lib.xu2008_eval_step and getattr(lib, f"{other.name}_eval_step")
     nm = subprocess.run(["nm", "-g", "--defined-only", str(out)], capture_output=True, text=True).stdout
     syms = [line.split()[-1] for line in nm.splitlines() if line.split()[1] in "TDRB"]
-    assert all(s.startswith(("xu2008_", other.name + "_")) or s.startswith("_") for s in syms), syms
+    # the robots' prefixes, and the one runtime both glues call (symgen_sincos) linked once
+    assert all(s.startswith(("xu2008_", other.name + "_", "symgen_")) or s.startswith("_") for s in syms), syms
+    assert any(s.startswith("xu2008_") for s in syms) and any(s.startswith(other.name + "_") for s in syms)
 
 
 def test_random_robot_codegen_matches_casadi(tmp_path):

@@ -58,7 +58,7 @@ def test_rotated_inertia_uses_one_outer_product_for_a_symmetric_body():
                                   [0.6, 0.0, 0.8], [0.48, -0.6, 0.64]])
 def test_axis_rot_matches_rodrigues(axis):
     q = ca.SX.sym("q")
-    f = ca.Function("f", [q], [model.axis_rot(np.array(axis, dtype=float), q)])
+    f = ca.Function("f", [q], [model.axis_rot(np.array(axis, dtype=float), ca.cos(q), ca.sin(q))])
     for angle in RNG.uniform(-7, 7, N_STATES):
         got = np.array(f(angle))
         assert np.abs(got - axis_angle_matrix(axis, angle)).max() <= 4e-16 * 4
@@ -112,3 +112,49 @@ def test_jg_equals_eq7_composed_from_the_models_own_terms(label):
         want = Jm + Jb @ Jlm   # eq. (7), every end effector's block: J_b is 6k x 6
         got = np.array(m.Jg(q, th))
         assert np.abs(got - want).max() <= 1e-13 * max(1.0, np.abs(want).max())
+
+
+@pytest.mark.parametrize("label", list(ROBOTS))
+def test_trig_input_gives_the_same_terms(label):
+    """The generated C's functions take cos and sin of the joints as a third input (the glue
+    computes them with symgen_sincos): given the same cos and sin values, every output equals
+    the Python Model's, bit for bit (the same graph with an input where cos/sin nodes were)."""
+    import math
+
+    robot = ROBOTS[label]()
+    plain = model.build(robot).functions
+    ex = model.expressions(robot, trig_input=True)
+    cols = model.trig_columns(robot)
+    for c in cols:   # the columns listed are those of links that rotate by theta_c itself
+        links = [i for i, l in enumerate(robot.links) if robot.tree.coord[i][0] == c and l.kind.rotates]
+        assert any(robot.tree.coord[i][1] in (None, 1.0) and robot.tree.coord[i][2] in (None, 0.0) for i in links)
+    rng = np.random.default_rng(len(label) + 7)
+    for name, outs in model.FUNCTION_OUTPUTS.items():
+        f = model.function(ex, name, outs)
+        assert f.name_in() == ["quat", "theta", "trig"]
+        for _ in range(10):
+            q = rng.normal(size=4)
+            th = rng.uniform(-4, 4, robot.n)
+            trig = [0.0] * (2 * robot.n)
+            for c in cols:
+                trig[2 * c], trig[2 * c + 1] = math.cos(th[c]), math.sin(th[c])
+            a, b = plain[name](q, th), f(q, th, trig)
+            a, b = (a, b) if isinstance(a, (list, tuple)) else ([a], [b])
+            for x, y in zip(a, b):
+                assert np.array_equal(np.array(x), np.array(y)), (name, label)
+
+
+def test_trig_columns_leave_out_prismatic_and_scaled_mimic_joints():
+    seen_prismatic = seen_scaled = False
+    for seed in range(12):
+        robot = random_tree(9, seed=seed, prismatic=True, mimic=True)
+        cols = set(model.trig_columns(robot))
+        rot_plain, rot_scaled = set(), set()
+        for i, link in enumerate(robot.links):
+            col, mult, off = robot.tree.coord[i]
+            if link.kind.rotates:
+                (rot_plain if mult is None or (mult == 1.0 and off == 0.0) else rot_scaled).add(col)
+        assert cols == rot_plain
+        seen_prismatic |= len(cols) < robot.n and bool(set(range(robot.n)) - rot_plain - rot_scaled)
+        seen_scaled |= bool(rot_scaled - rot_plain)
+    assert seen_prismatic and seen_scaled   # both cases occurred among the robots checked
