@@ -6,7 +6,12 @@ Any change of the C results fails here until the logs are regenerated on purpose
     python -m symgen.planning.golden --regenerate        (make golden)
 
 Tolerance: per quantity q of the run log, |new - golden| <= 1e-12 * scale_q, scale_q =
-max |golden_q| over the recorded rows (1 for a quantity that is 0 throughout); statuses,
+max |golden_q| over the recorded rows (1 for a quantity that is 0 throughout); sigma is compared
+as (sigma / epsilon)^2 with a scale of at least 1, epsilon the scenario's singular-region
+width: the planner uses sigma only through that ratio (the damping and the singular test),
+and in a structurally rank-deficient task such as dualarm-dual-pose-held sigma is the
+square root of a rounding-level sigma^2, sqrt(eps)-sized noise whose own maximum is no
+scale; statuses,
 singular flags, row counts and the recorded row indices exactly. On the machine that
 wrote the logs the deviation is 0 (the test prints the largest one seen); the 1e-12 room
 is for another libm's last-bit differences in sin/cos/atan2/sqrt only.
@@ -26,8 +31,9 @@ EXACT = ("status", "singular", "rows", "n_rows")
 SEEN: dict[str, float] = {}
 
 
-def deviations(new: dict, golden: dict) -> tuple[dict, list[str]]:
-    """(per-quantity max |new - golden| / scale, mismatches of the exact fields)."""
+def deviations(new: dict, golden: dict, floor: dict | None = None) -> tuple[dict, list[str]]:
+    """(per-quantity max |new - golden| / scale, mismatches of the exact fields); floor:
+    a lower bound of the scale per quantity."""
     bad = [k for k in EXACT if not np.array_equal(new[k], golden[k])]
     dev = {}
     for k, g in golden.items():
@@ -38,6 +44,7 @@ def deviations(new: dict, golden: dict) -> tuple[dict, list[str]]:
             bad.append(f"{k} shape {n.shape} != {g.shape}")
             continue
         scale = float(np.nanmax(np.abs(g))) if np.isfinite(g).any() else 0.0
+        scale = max(scale, (floor or {}).get(k, 0.0))
         diff = np.where(np.isnan(n) & np.isnan(g), 0.0, np.abs(n - g))
         dev[k] = float(np.max(diff, initial=0.0)) / (scale if scale > 0 else 1.0)
     return dev, bad
@@ -58,7 +65,10 @@ def test_c_run_matches_golden(name, solver):
     sc = scenario_variant(name, **solver)
     assert meta["robot_sha256"] == sc.robot.sha256, \
         f"{name}: the golden log was recorded with another version of robot {sc.robot.name}"
-    dev, bad = deviations(subsample(run_c(sc)), golden)
+    new = subsample(run_c(sc))
+    for log in (new, golden):
+        log["sigma"] = (np.asarray(log["sigma"], dtype=float) / float(sc.epsilon)) ** 2
+    dev, bad = deviations(new, golden, {"sigma": 1.0})
     SEEN[case_name(name, solver)] = max(dev.values())
     assert not bad, f"{name} {solver}: {bad} changed (regenerate on purpose: make golden)"
     over = {k: v for k, v in dev.items() if not v <= RTOL}
