@@ -111,12 +111,8 @@
 #endif
 
 /* the exactness of k Pi (i <= 3) for every k below the threshold */
-#if SYMGEN_REAL_IS_FLOAT && (SYMGEN_TRIG_K_BITS + SYMGEN_TRIG_PART_BITS > FLT_MANT_DIG)
-#error "symgen_trig.c: k P1 would not be exact"
-#endif
-#if !SYMGEN_REAL_IS_FLOAT && (SYMGEN_TRIG_K_BITS + SYMGEN_TRIG_PART_BITS > DBL_MANT_DIG)
-#error "symgen_trig.c: k P1 would not be exact"
-#endif
+typedef char symgen_trig_split_exact[(SYMGEN_TRIG_K_BITS + SYMGEN_TRIG_PART_BITS
+                                      <= (SYMGEN_REAL_IS_FLOAT ? FLT_MANT_DIG : DBL_MANT_DIG)) ? 1 : -1];
 
 void symgen_k_sincos(symgen_real x, symgen_real *s, symgen_real *c)
 {
