@@ -11,7 +11,11 @@ paper's xu2008): J_g, the step terms and one planner step, each timed in the rea
   loaded into this same process as shared libraries (ctypes), timing loops in C++.
 
 Every engine's J_g is checked against the C one at every state before anything is timed.
-The engines run interleaved, `rounds` times; each reports its median over all samples.
+The engines run interleaved, `rounds` times, in this process pinned to one CPU; each reports
+its median over all samples. The compiled ones (generated C, Pinocchio C++) are loaded as
+common.COPIES fresh copies of their library file each (placement alone moves a library's time
+by up to 25% on the bench machine, bench/common.py) and report the median over copies of each
+copy's median; paired ratios take the same median within each round.
 
     .venv/bin/python bench/bench_compare.py [--scenario paper-4.1] [--quick] [--json OUT]
 """
@@ -65,9 +69,9 @@ class CasadiBuffer:
         self.eval()
 
 
-def _pinocchio(robot, states, res) -> dict:
-    """{build: pinocchio_cpp.InProcess} of the Pinocchio builds that compiled, loaded into this
-    process beside the C library; the agreement goes to res."""
+def _pinocchio(robot, states, res, copies: int) -> dict:
+    """{build: [pinocchio_cpp.InProcess of each copy]} of the Pinocchio builds that compiled,
+    loaded into this process beside the C library; the notes go to res."""
     why = pinocchio_cpp.missing()
     if why:
         res["notes"].append(f"Pinocchio C++ skipped: {why}")
@@ -75,7 +79,8 @@ def _pinocchio(robot, states, res) -> dict:
     out = {}
     for build in pinocchio_cpp.BUILDS:
         try:
-            out[build] = pinocchio_cpp.InProcess(build, robot, states, common.BUILD / f"pin-{robot.name}")
+            out[build] = [pinocchio_cpp.InProcess(build, robot, states, common.BUILD / f"pin-{robot.name}", copy=i)
+                          for i in range(copies)]
         except RuntimeError as e:
             res["notes"].append(f"Pinocchio C++ {build} build failed: {str(e).splitlines()[0]}")
     return out
@@ -92,6 +97,7 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     robot, model, n = sc.robot, sc.model, sc.robot.n
     states = common.random_states(robot, K)
     lib = clib.build(common.model_dir(robot.name), f"compare-{robot.name}")
+    copies = 2 if quick else common.COPIES
     res: dict = {"robot": robot.name, "n": n, "K": K, "rounds": rounds, "quick": quick, "notes": [],
                  "scenario": {"scenario": sc.name, "mode": sc.mode, "damping": sc.damping,
                               "integrator": sc.integrator, "steps": sc.steps}}
@@ -102,11 +108,11 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     for s, ref in zip(states, jg_c):
         err["numpy"] = max(err["numpy"], float(np.abs(numpy_model(robot, s[:4], s[4:])["Jg"] - ref).max()))
         err["casadi"] = max(err["casadi"], float(np.abs(np.asarray(model.Jg(s[:4], s[4:])) - ref).max()))
-    pins = _pinocchio(robot, states, res)
-    for build, pin in pins.items():
+    pins = _pinocchio(robot, states, res, copies)
+    for build, pin_copies in pins.items():
         for form, one_pass in (("jg", False), ("jg_1pass", True)):
             err[f"pinocchio_{build}{form[2:]}"] = max(float(np.abs(pin.jg(k, one_pass) - ref).max())
-                                                      for k, ref in enumerate(jg_c))
+                                                      for pin in pin_copies for k, ref in enumerate(jg_c))
     res["jg_max_abs_diff_vs_c"] = err
     bad = {k: v for k, v in err.items() if not v < 1e-9}
     if bad:
@@ -116,6 +122,8 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     jg_buffer = CasadiBuffer(model.Jg, n)
     terms_buffer = CasadiBuffer(model.step, n)
     planner = lib.planner(sc)
+    c_copies = clib.copies(lib, copies)
+    c_planners = [planner] + [c.planner(sc) for c in c_copies[1:]]
     c_steps = 50 if quick else 250   # steps per sample: 8 samples per round cover the path
     backend_dir = common.BUILD / "cbind"   # the binding's library cache
     log = run_planner(sc, "c", build_dir=backend_dir)   # builds (or finds) the backend's library outside the timing
@@ -129,49 +137,64 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
 
     c_reps = 2000 if not quick else 10
     samples: dict[str, list[float]] = {}
+    # the engines with copies (common.COPIES placements): their samples per copy as well
+    per_copy: dict[str, list[list[float]]] = {}
     restarts = 0
+    res["copies"] = copies
 
     paired: list[tuple[float, float]] = []   # per round: (Pinocchio J_g / C step, Pinocchio J_g / C J_g)
 
-    def add(key, v):
+    def add(key, v, copy=None):
         samples.setdefault(key, []).append(v)
+        if copy is not None:
+            per_copy.setdefault(key, [[] for _ in range(copies)])[copy].append(v)
 
-    def add_paired(step_ratio, jg_ratio):
-        paired.append((step_ratio, jg_ratio))
+    def this_round(key, count):
+        """the median over copies of each copy's last `count` samples"""
+        return common.median_over_copies([xs[-count:] for xs in per_copy[key]])
 
-    for _ in range(rounds):
-        for _ in range(3):
-            add("jg/c", lib.time("jg", states, max(1, c_reps // K)))
-            add("terms/c", lib.time("terms", states, max(1, c_reps // K)))
-        step_samples = max(1, sc.steps // c_steps) if not quick else 3
-        for _ in range(step_samples):
-            ns, r = lib.time_steps(planner, c_steps)
-            add("step/c", ns)
-            restarts += r
-        add("jg/numpy", _py_time(lambda q, t: numpy_model(robot, q, t)["Jg"], states, n))
-        add("jg/casadi_call", _py_time(lambda q, t: model.Jg(q, t), states, n))
-        add("jg/casadi_buffer", _py_time(jg_buffer, states, n, loops=5))
-        add("terms/casadi_buffer", _py_time(terms_buffer, states, n, loops=5))
-        add("step/c_binding", _run_time(lambda: run_planner(sc, "c", build_dir=backend_dir), sc.steps))
-        add("step/python", _run_time(lambda: run_planner(sc, "python"), sc.steps))
-        for build, pin in pins.items():
-            for _ in range(3):
-                add(f"jg/pinocchio_{build}", pin.time(max(1, c_reps // (4 * K)), one_pass=False))
-                add(f"jg/pinocchio_{build}_1pass", pin.time(max(1, c_reps // (4 * K)), one_pass=True))
-        # paired, within the round: one C step against the strongest Pinocchio J_g
-        strongest = f"jg/pinocchio_{pinocchio_cpp.STRONGEST}_1pass"
-        if strongest in samples:
-            add_paired(common.median(samples[strongest][-3:]) / common.median(samples["step/c"][-step_samples:]),
-                       common.median(samples[strongest][-3:]) / common.median(samples["jg/c"][-3:]))
+    with common.pinned_cpu() as cpu:
+        res["pinned_cpu"] = cpu
+        for _ in range(rounds):
+            for i, c in enumerate(c_copies):
+                for _ in range(3):
+                    add("jg/c", c.time("jg", states, max(1, c_reps // K)), i)
+                    add("terms/c", c.time("terms", states, max(1, c_reps // K)), i)
+            step_samples = max(1, sc.steps // c_steps) if not quick else 3
+            for i, c in enumerate(c_copies):
+                for _ in range(step_samples):
+                    ns, r = c.time_steps(c_planners[i], c_steps)
+                    add("step/c", ns, i)
+                    restarts += r
+            add("jg/numpy", _py_time(lambda q, t: numpy_model(robot, q, t)["Jg"], states, n))
+            add("jg/casadi_call", _py_time(lambda q, t: model.Jg(q, t), states, n))
+            add("jg/casadi_buffer", _py_time(jg_buffer, states, n, loops=5))
+            add("terms/casadi_buffer", _py_time(terms_buffer, states, n, loops=5))
+            add("step/c_binding", _run_time(lambda: run_planner(sc, "c", build_dir=backend_dir), sc.steps))
+            add("step/python", _run_time(lambda: run_planner(sc, "python"), sc.steps))
+            for build, pin_copies in pins.items():
+                for i, pin in enumerate(pin_copies):
+                    for _ in range(3):
+                        add(f"jg/pinocchio_{build}", pin.time(max(1, c_reps // (4 * K)), one_pass=False), i)
+                        add(f"jg/pinocchio_{build}_1pass", pin.time(max(1, c_reps // (4 * K)), one_pass=True), i)
+            # paired, within the round: one C step against the strongest Pinocchio J_g
+            strongest = f"jg/pinocchio_{pinocchio_cpp.STRONGEST}_1pass"
+            if strongest in samples:
+                pin = this_round(strongest, 3)
+                paired.append((pin / this_round("step/c", step_samples), pin / this_round("jg/c", 3)))
 
-    for pin in pins.values():
-        pin.close()
+    for pin_copies in pins.values():
+        for pin in pin_copies:
+            pin.close()
     res["step_restarts"] = restarts
     if paired:
         res["paired_strongest"] = {"pin_over_step": [a for a, _ in paired], "pin_over_jg": [b for _, b in paired],
                                    "pin_over_step_median": common.median([a for a, _ in paired]),
                                    "pin_over_jg_median": common.median([b for _, b in paired])}
-    res["median_ns"] = {k: common.median(v) for k, v in sorted(samples.items())}
+    # engines with copies: the median over copies of each copy's median
+    res["median_ns"] = {k: common.median_over_copies(per_copy[k]) if k in per_copy else common.median(v)
+                        for k, v in sorted(samples.items())}
+    res["per_copy_median_ns"] = {k: [common.median(xs) for xs in v] for k, v in sorted(per_copy.items())}
     res["range_ns"] = {k: common.spread(v) for k, v in sorted(samples.items())}
     res["samples"] = {k: len(v) for k, v in sorted(samples.items())}
     return res

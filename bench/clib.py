@@ -40,6 +40,17 @@ def build(gen_dir: Path, tag: str, cc: str | None = None, runtime_dir: Path | No
     return lib
 
 
+def copies(lib: "BenchLib", k: int = common.COPIES) -> list["BenchLib"]:
+    """`lib` and k - 1 fresh copies of its library file (common.fresh_copy), each loaded as a
+    library of its own: the placements a comparison takes the median over."""
+    out = [lib]
+    for i in range(1, k):
+        c = BenchLib(common.fresh_copy(lib.path, i), lib.prefix, lib.n, lib.workdir)
+        c.defines = lib.defines
+        out.append(c)
+    return out
+
+
 @dataclass
 class Planner:
     """One initialised planner: `initial` (the state after symgen_planner_init) and a `work`

@@ -4,6 +4,7 @@ test states, generating a model (the package's CLI).
 """
 from __future__ import annotations
 
+import contextlib
 import functools
 import json
 import os
@@ -82,6 +83,52 @@ def machine_info() -> dict:
     except ImportError:
         info["pinocchio"] = "not installed"
     return info
+
+
+# ------------------------------------------------------------------ placement
+
+# Copies of each timed shared library (fresh_copy): on the bench machine (a 2-vCPU VM) two
+# byte-identical library files, loaded side by side and timed interleaved, differ in step time
+# by up to 25%, by where their pages land; and one vCPU can run ~15% slower than the other
+# for minutes. A comparison of two builds is therefore one over several copies of each, on one
+# pinned CPU, and reports the median over copies (bench/runtime_ab.py, bench/bench_compare.py).
+COPIES = 4
+
+
+@contextlib.contextmanager
+def pinned_cpu():
+    """Within the block, this process runs on one CPU it may run on (the highest-numbered), so
+    that every engine timed in the block shares the CPU; yields the CPU, or None where
+    affinity is not available. The affinity is restored afterwards."""
+    if not hasattr(os, "sched_setaffinity"):
+        yield None
+        return
+    before = os.sched_getaffinity(0)
+    cpu = max(before)
+    os.sched_setaffinity(0, {cpu})
+    try:
+        yield cpu
+    finally:
+        os.sched_setaffinity(0, before)
+
+
+def fresh_copy(path: Path, i: int) -> Path:
+    """Copy number i of the shared library `path` (i = 0: `path` itself), written as a new file
+    beside it so that the copy's pages are new page-cache pages (a placement of its own)."""
+    path = Path(path)
+    if i == 0:
+        return path
+    dst = path.parent / "copies" / f"{path.stem}.{i}{path.suffix}"
+    dst.parent.mkdir(parents=True, exist_ok=True)
+    tmp = dst.with_name(dst.name + ".tmp")
+    shutil.copyfile(path, tmp)
+    os.replace(tmp, dst)
+    return dst
+
+
+def median_over_copies(per_copy: list[list[float]]) -> float:
+    """The median over copies of each copy's median sample."""
+    return median([median(xs) for xs in per_copy if xs])
 
 
 # ------------------------------------------------------------------ statistics

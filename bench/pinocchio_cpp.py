@@ -123,9 +123,10 @@ class InProcess:
     `states` (K rows quat, theta) of `robot`: timed beside the symgen C library, interleaved,
     in one process (bench/bench_compare.py)."""
 
-    def __init__(self, build: str, robot, states: np.ndarray, stem: Path):
+    def __init__(self, build: str, robot, states: np.ndarray, stem: Path, copy: int = 0):
         model_path, _ = write_inputs(robot, states, stem)
-        self.lib = lib = ctypes.CDLL(str(binary(build, shared=True)))
+        # copy > 0: a fresh copy of the library file, a placement of its own (common.fresh_copy)
+        self.lib = lib = ctypes.CDLL(str(common.fresh_copy(binary(build, shared=True), copy)))
         vp, dp = ctypes.c_void_p, ctypes.POINTER(ctypes.c_double)
         lib.pinb_open.restype, lib.pinb_open.argtypes = vp, [ctypes.c_char_p, dp, ctypes.c_int, ctypes.c_int]
         lib.pinb_jg.restype, lib.pinb_jg.argtypes = ctypes.c_int, [vp, ctypes.c_int, ctypes.c_int, dp]

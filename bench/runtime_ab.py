@@ -5,10 +5,12 @@ side in one process (a robot without a committed model: the working tree's model
 sides).
 
 - wall time: both bench libraries (bench/clib.py: the package's library build, -O2
-  -ffp-contract=off, the same generated model) loaded into this process, the two timed
-  interleaved over `--rounds` rounds of `--batches` x 250 steps along the scenario (loop in
-  C, bench/src/bench_timing.c); median and minimum per side, and the paired ratio (median
-  over rounds of before / after within the round);
+  -ffp-contract=off, the same generated model), each as `--copies` fresh copies of its file
+  (bench/common.py: placement alone moves a library's step time by up to 25% here), loaded
+  into this process pinned to one CPU, every copy timed interleaved over `--rounds` rounds of
+  `--batches` x 250 steps along the scenario (loop in C, bench/src/bench_timing.c); per side
+  the median over copies of each copy's median, the minimum, and the paired ratio (median over
+  rounds of before / after within the round, over all copies);
 - instructions: callgrind over every step of the scenario for each side (exact), with the
   inclusive per-function breakdown of one step (bench/callgrind.py);
 - agreement: the largest difference of (theta, quat) between the two sides after every
@@ -17,7 +19,7 @@ sides).
   call depending on the previous one's result), built against each side's runtime with the
   package's flags, the sides run alternately 5 times; the best ns per call of each.
 
-    .venv/bin/python bench/runtime_ab.py [--base REV] [--scenario paper-4.1] [--rounds 15] [--kernels]
+    .venv/bin/python bench/runtime_ab.py [--base REV] [--scenario paper-4.1] [--rounds 15] [--copies 4] [--kernels]
 """
 from __future__ import annotations
 
@@ -78,7 +80,8 @@ def merge_base() -> str:
                           text=True, check=True).stdout.strip()
 
 
-def run(base: str, scenario: str, rounds: int, batches: int, count: bool, with_kernels: bool = False) -> dict:
+def run(base: str, scenario: str, rounds: int, batches: int, count: bool, with_kernels: bool = False,
+        n_copies: int = common.COPIES) -> dict:
     from symgen.planning.scenario import load_scenario
 
     sc = load_scenario(scenario)
@@ -86,35 +89,37 @@ def run(base: str, scenario: str, rounds: int, batches: int, count: bool, with_k
     sha, old_rt = export_runtime(base)
     old_gen = old_rt.parent / f"gen-{sc.robot.name}"
     common.generate(sc.robot.name, old_gen, functions="Jg", root=old_rt.parent)
-    libs = {"before": clib.build(old_gen, f"ab-before-{sha[:12]}", runtime_dir=old_rt),
-            "after": clib.build(gen, "ab-after")}
-    planners = {k: lib.planner(sc) for k, lib in libs.items()}
-    samples = {k: [] for k in libs}
-    paired = []
-    worst = 0.0
-    for r in range(rounds):
-        med = {}
-        order = list(libs) if r % 2 == 0 else list(libs)[::-1]
-        per = {k: [] for k in libs}
-        for _b in range(batches):
-            for k in order:
-                ns, _ = libs[k].time_steps(planners[k], 250)
-                per[k].append(ns)
-            if r == 0:
-                a = [np.concatenate(libs[k].state(planners[k])[:2]) for k in libs]
-                worst = max(worst, float(np.max(np.abs(a[0] - a[1]))))
+    built = {"before": clib.build(old_gen, f"ab-before-{sha[:12]}", runtime_dir=old_rt),
+             "after": clib.build(gen, "ab-after")}
+    with common.pinned_cpu() as cpu:
+        libs = {k: clib.copies(lib, n_copies) for k, lib in built.items()}
+        planners = {k: [lib.planner(sc) for lib in ls] for k, ls in libs.items()}
+        per_copy = {k: [[] for _ in ls] for k, ls in libs.items()}
+        paired = []
+        worst = 0.0
+        for r in range(rounds):
+            order = list(libs) if r % 2 == 0 else list(libs)[::-1]
+            per = {k: [] for k in libs}
+            for _b in range(batches):
+                for k in order:
+                    for i, lib in enumerate(libs[k]):
+                        ns, _ = lib.time_steps(planners[k][i], 250)
+                        per[k].append(ns)
+                        per_copy[k][i].append(ns)
+                if r == 0:
+                    a = [np.concatenate(libs[k][0].state(planners[k][0])[:2]) for k in libs]
+                    worst = max(worst, float(np.max(np.abs(a[0] - a[1]))))
+            paired.append(common.median(per["before"]) / common.median(per["after"]))
+        out = {"scenario": sc.name, "base": sha, "rounds": rounds, "batches": batches, "copies": n_copies,
+               "pinned_cpu": cpu, "loadavg": common.load_average(),
+               "state_max_abs_difference_first_round": worst,
+               "paired_ratio_before_over_after": common.median(paired)}
         for k in libs:
-            samples[k] += per[k]
-            med[k] = common.median(per[k])
-        paired.append(med["before"] / med["after"])
-    out = {"scenario": sc.name, "base": sha, "rounds": rounds, "batches": batches,
-           "loadavg": common.load_average(),
-           "state_max_abs_difference_first_round": worst,
-           "paired_ratio_before_over_after": common.median(paired)}
-    for k in libs:
-        out[k] = {"median_ns": common.median(samples[k]), "min_ns": min(samples[k])}
+            out[k] = {"median_ns": common.median_over_copies(per_copy[k]),
+                      "min_ns": min(min(xs) for xs in per_copy[k]),
+                      "per_copy_median_ns": [round(common.median(xs), 1) for xs in per_copy[k]]}
     if count and callgrind.available() is None:
-        for k, lib in libs.items():
+        for k, lib in built.items():
             c = callgrind.count_step(lib, sc, sc.steps)
             out[k]["instructions_per_step"] = c["per_step"]
             out[k]["inclusive_per_step"] = {f: round(v) for f, v in sorted(c["inclusive_per_step"].items(),
@@ -130,10 +135,12 @@ def main(argv=None) -> int:
     ap.add_argument("--scenario", default="paper-4.1")
     ap.add_argument("--rounds", type=int, default=15)
     ap.add_argument("--batches", type=int, default=4)
+    ap.add_argument("--copies", type=int, default=common.COPIES,
+                    help="fresh copies of each side's library, timed interleaved (placement)")
     ap.add_argument("--no-callgrind", action="store_true")
     ap.add_argument("--kernels", action="store_true", help="also the DLS kernels' latency alone")
     a = ap.parse_args(argv)
-    res = run(a.base or merge_base(), a.scenario, a.rounds, a.batches, not a.no_callgrind, a.kernels)
+    res = run(a.base or merge_base(), a.scenario, a.rounds, a.batches, not a.no_callgrind, a.kernels, a.copies)
     print(json.dumps(res, indent=2))
     return 0
 
