@@ -142,6 +142,43 @@ docs/firmware-flags.md). The double results of the C planner change in the last 
 baselines are re-recorded after the merge, not here.
 """
 
+# Issue 13, the model's formulation and the runtime's sincos: before/after measured by hand
+# with bench/runtime_ab.py, symgen.cli generate and make -C target measure; kept as text.
+FORMULATION = """## Issue 13: the model's formulation and the runtime's sincos
+
+Measured by hand with the commands below (not rerun by `make bench`): before = commit 9916220
+(before both), between = commit f2fb623 (the formulation), after = the runtime sincos on top.
+Wall times: `bench/runtime_ab.py` times each side as 4 fresh copies of its library file on one
+pinned CPU and reports the median over copies (the 'placement' note below).
+
+| change | measure | before | after | command |
+| --- | --- | --- | --- | --- |
+| cheaper formulation of the step terms (symgen/model.py: inertias rotated symmetric, Rodrigues entry by entry, exact constant directions, 1 / M as a product, J_g with eq. (6) substituted) | CasADi instructions of the step Function (`n_instructions` in manifest.json), xu2008 / dualarm / URDF small_tree | 1,998 / 4,508 / 1,484 | 1,479 / 3,458 / 1,206 (after both) | `python -m symgen.cli generate ROBOT` with each commit's symgen |
+| runtime sincos: `symgen_sincos` (one Cody-Waite reduction, fdlibm kernels, within 1 ulp) for the joints (the expression's `trig` input) and the runtime's own sin/cos pairs | x86 instructions per step (callgrind, all steps of paper-4.1) | 8,258 (f2fb623) | 8,222 | `bench/runtime_ab.py --base f2fb623 --rounds 15` |
+|  | wall time per step, median over copies (paired ratio before / after) | 861 ns | 864 ns (0.99) | same |
+| both | x86 instructions per step; of which the expression function | 9,182; `xu2008_step` 4,556 | 8,222; `xu2008_step` 2,881 + the glue's sincos 725 | `bench/runtime_ab.py --base 9916220 --rounds 3` |
+|  | wall time per step, median over copies (paired ratio) | 982 ns | 867 ns (1.13) | `bench/runtime_ab.py --base 9916220 --rounds 15 --no-callgrind` |
+|  | Cortex-M4F float / M7 double, instructions per step (QEMU, mean) | 7,660 / 7,807 | 6,553 / 6,562 | `make -C target measure` (section "Embedded targets") |
+|  | M4 stack per step, static worst case / measured; planner text | 1,640 / 1,204 B; 42,384 B | 936 / 856 B; 38,960 B | same |
+
+On x86 the sincos change is neutral (glibc's `sincos` is FMA-tuned and GCC already merged
+each joint's sin and cos into one call); it pays on the targets, where picolibc reduced every
+argument of a separate `sinf` and `cosf` in software: M4 6,740 -> 6,553 instructions per step,
+the paper-4.3 / 4.5 final orientation error in float 0.0099 / 0.0012 -> 0.0017 / 0.0018 deg,
+and M7 picolibc and glibc builds now agree exactly. The double results change in the last
+bits (golden logs re-recorded; largest state difference after the first round of paper-4.1:
+2.8e-17 for the sincos, 4.4e-16 for both).
+
+Placement: without the copies, the same runtime_ab of the sincos gave a paired ratio of 0.77
+(835 against 1,083 ns), at equal instruction counts. Byte-identical library files (the same
+commit's build under two cache paths) gave 850 and 1,046 ns side by side in one process; and in
+the run above the 'after' library's own file ran at 1,130 ns while its three fresh copies ran at
+858-868 ns. Which pages a library's file lands on moves its time by up to 25% on this VM (the
+two vCPUs also differed by ~15% for minutes), so every wall-time comparison in this file is a
+median over copies on one pinned CPU, and the callgrind counts (exact) are the figure to trust
+for small changes.
+"""
+
 EARLIER = """## Earlier measurements (prototypes removed in issue 10)
 
 These prototypes no longer pay and were removed from bench/ in issue 10; their findings are
@@ -195,8 +232,13 @@ def section_compare(c: dict) -> list[str]:
     m, rng = c["median_ns"], c["range_ns"]
     L = [f"## 1. The paper's robot ({c['robot']}, n = {c['n']}), side by side", "",
          f"One process run (`bench/bench_compare.py`): {c['K']} random states (unit quaternion, "
-         f"joints uniform in [-1, 1] rad), the engines interleaved over {c['rounds']} rounds; "
-         "median of all samples (each sample averages a whole batch), min-max beside it. "
+         f"joints uniform in [-1, 1] rad), the engines interleaved over {c['rounds']} rounds in one "
+         f"process pinned to CPU {c.get('pinned_cpu', '?')}; "
+         "median of all samples (each sample averages a whole batch), min-max beside it. The "
+         f"compiled engines (generated C, Pinocchio C++) run as {c.get('copies', 1)} fresh copies of "
+         "their library file each and report the median over copies of each copy's median: on this "
+         "machine byte-identical library files differ by up to 25% in time by where their pages "
+         "land (bench/common.py). "
          "Every engine's J_g is checked against the C one first (max abs difference: "
          + ", ".join(f"{k} {v:.1e}" for k, v in sorted(c["jg_max_abs_diff_vs_c"].items())) + ").", ""]
     for what, title in [("jg", "J_g evaluation"), ("terms", "All step terms (Hs, H, Jg, Jlm_w, p_e, R_e, r_0)"),
@@ -624,7 +666,7 @@ def render(results: dict) -> str:
           "and repeatable.", ""]
     L += section_goals(c, cg, sc, fl)
     L += section_findings(c, cg, opts, ab, sc)
-    L += [LATENCY]
+    L += [LATENCY, FORMULATION]
     L += section_compare(c) + section_bound(ab, c) + section_callgrind(cg) + section_scaling(sc)
     L += section_options(opts) + section_flags(fl)
     L += bench_trees.section(results["trees"]) if "trees" in results else []
