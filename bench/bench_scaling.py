@@ -82,27 +82,33 @@ def prepare(n: int, quick: bool) -> tuple[dict, dict]:
     # loaded machine a sample of several ms is mostly preempted at least once (time slices of
     # other processes showed up as 2x and 3.5x steps in the samples), a short one often not,
     # so the minimum over many short samples is the unpreempted cost
-    ctx = {"lib": lib, "states": states, "reps": 2 if quick else max(1, 256 // states.shape[0]), "sc": sc,
-           "planner": lib.planner(sc), "steps": 50 if quick else 100, "robot": robot, "toml": toml,
-           "samples": {"jg_c": [], "terms_c": [], "step_c": []}, "restarts": 0}
+    # the library as fresh copies of its file (placement, bench/common.py): medians over copies
+    copies = clib.copies(lib, 2 if quick else common.COPIES)
+    ctx = {"lib": lib, "copies": copies, "states": states, "reps": 2 if quick else max(1, 256 // states.shape[0]),
+           "sc": sc, "planners": [c.planner(sc) for c in copies], "steps": 50 if quick else 100, "robot": robot,
+           "toml": toml, "samples": {key: [[] for _ in copies] for key in ("jg_c", "terms_c", "step_c")},
+           "restarts": 0}
     return row, ctx
 
 
 def time_round(ctx: dict) -> None:
-    """One sample of each C timing of one robot (run() interleaves the robots)."""
-    lib, st, reps, smp = ctx["lib"], ctx["states"], ctx["reps"], ctx["samples"]
-    smp["jg_c"].append(lib.time("jg", st, reps))
-    smp["terms_c"].append(lib.time("terms", st, reps))
-    ns, r = lib.time_steps(ctx["planner"], ctx["steps"])
-    smp["step_c"].append(ns)
-    ctx["restarts"] += r
+    """One sample of each C timing of each copy of one robot's library (run() interleaves the
+    robots)."""
+    st, reps, smp = ctx["states"], ctx["reps"], ctx["samples"]
+    for i, lib in enumerate(ctx["copies"]):
+        smp["jg_c"][i].append(lib.time("jg", st, reps))
+        smp["terms_c"][i].append(lib.time("terms", st, reps))
+        ns, r = lib.time_steps(ctx["planners"][i], ctx["steps"])
+        smp["step_c"][i].append(ns)
+        ctx["restarts"] += r
 
 
 def finish(row: dict, ctx: dict, quick: bool, pins: dict) -> dict:
     """The timings' statistics, then the counts (callgrind, cache simulation) and Pinocchio."""
     lib, states, reps, sc, robot, n = ctx["lib"], ctx["states"], ctx["reps"], ctx["sc"], ctx["robot"], row["n"]
-    for key, v in ctx["samples"].items():
-        row[f"{key}_ns"], row[f"{key}_min_ns"] = common.median(v), min(v)
+    for key, per_copy in ctx["samples"].items():
+        row[f"{key}_ns"] = common.median_over_copies(per_copy)
+        row[f"{key}_min_ns"] = min(min(v) for v in per_copy)
     row["step_restarts"] = ctx["restarts"]
     row["expr_text_bytes"] = symbol_size(lib.path, f"{robot.name}_step")
     if callgrind.available() is None:
@@ -213,12 +219,15 @@ def run(ns=(3, 6, 9, 12, 14, 16), quick: bool = False, make_plot: bool = True) -
     pins = {} if note else {b: pinocchio_cpp.binary(b) for b in pinocchio_cpp.BUILDS}
     prepared = [prepare(n, quick) for n in ns]
     # the C timings of all robots interleaved, round by round, in this one process: a slow
-    # moment of the shared machine then hits every n alike, not one n's whole sample
-    for _ in range(3 if quick else ROUNDS):
-        for _row, ctx in prepared:
-            time_round(ctx)
+    # moment of the shared machine then hits every n alike, not one n's whole sample; on one
+    # pinned CPU
+    with common.pinned_cpu() as cpu:
+        for _ in range(3 if quick else ROUNDS):
+            for _row, ctx in prepared:
+                time_round(ctx)
     rows = [finish(row, ctx, quick, pins) for row, ctx in prepared]
-    res = {"rows": rows, "seed": SEED, "notes": [note] if note else []}
+    res = {"rows": rows, "seed": SEED, "pinned_cpu": cpu, "copies": len(prepared[0][1]["copies"]) if prepared else 0,
+           "notes": [note] if note else []}
     if make_plot and not quick:
         p = plot(rows)
         res["plot"] = str(p.relative_to(common.ROOT)) if p else None

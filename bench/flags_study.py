@@ -6,9 +6,10 @@ bench/build/flags/flags.json; docs/firmware-flags.md quotes it.
 Host (x86-64): each variant is the package's library (symgen.cbind.build, the runtime + the
 generated xu2008 + bench/src/bench_timing.c) built by a compiler wrapper that appends the
 variant's flags after the package's (`-O2 -ffp-contract=off`; the last -O / -ffp-contract
-wins). All variants are loaded into this one process and timed interleaved (ns per
-`symgen_planner_step` along paper-4.1, loop in C), and counted by callgrind (instructions per
-step; -march=native code too, valgrind runs the AVX2 of this machine). Contract: every paper
+wins). All variants are loaded into this one process, each as common.COPIES fresh copies of its
+library file (placement, bench/common.py), and timed interleaved on one pinned CPU (ns per
+`symgen_planner_step` along paper-4.1, loop in C; the median over copies), and counted by callgrind (instructions per
+step; -march=native code too where valgrind runs it: AVX2 yes, AVX-512 no, n/a then). Contract: every paper
 scenario and random robots in every mode run through each variant and are compared with the
 numpy reference planner exactly as tests/planner/test_planner_reference.py does (statuses
 equal row for row, every quantity within K_TOL = 64 eps cond(M_c) scale; the worst ratio is
@@ -40,6 +41,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import callgrind  # noqa: E402
 import clib  # noqa: E402
 import common  # noqa: E402
+import pinocchio_cpp  # noqa: E402
 
 OUT = common.BUILD / "flags"
 HOST_VARIANTS = {
@@ -127,30 +129,39 @@ def host(rounds: int) -> dict:
         res[name] = {"flags": " ".join([f"{cc + ': ' if cc else ''}-O2 -std=c99 -ffp-contract=off (package)"] + flags),
                      "contract": check_contract(lib.path, cases)}
         if callgrind.available() is None:
-            res[name]["instructions_per_step"] = callgrind.count_step(lib, sc, sc.steps)["per_step"]
+            try:
+                res[name]["instructions_per_step"] = callgrind.count_step(lib, sc, sc.steps)["per_step"]
+            except subprocess.CalledProcessError:
+                # valgrind 3.19 stops with SIGILL on the AVX-512 that -march=native emits on
+                # CPUs that have it: no count for that variant (the table says n/a)
+                res[name]["instructions_per_step"] = None
+                res[name]["callgrind_skipped"] = pinocchio_cpp.NO_VALGRIND
         fma = subprocess.run(["objdump", "-d", str(lib.path)], capture_output=True, text=True).stdout
         res[name]["fma_instructions_in_library"] = len(re.findall(r"\bvfn?m(?:add|sub)\d+[sp][sd]\b", fma))
-    planners = {name: lib.planner(sc) for name, lib in libs.items()}
+    # each variant as common.COPIES fresh copies of its library file (placement: bench/common.py),
+    # timed interleaved on one pinned CPU; the figures are medians over copies
+    copies = {name: clib.copies(lib) for name, lib in libs.items()}
+    planners = {name: [c.planner(sc) for c in cs] for name, cs in copies.items()}
     states = common.random_states(sc.robot, 64)
-    samples: dict[str, list[float]] = {name: [] for name in libs}
-    jg: dict[str, list[float]] = {name: [] for name in libs}
-    terms: dict[str, list[float]] = {name: [] for name in libs}
-    for _ in range(rounds):
-        for name, lib in libs.items():
-            for _ in range(4):
-                samples[name].append(lib.time_steps(planners[name], 250)[0])
-                jg[name].append(lib.time("jg", states, 8))   # J_g alone (vectorised by -O3 -march=native?)
-                terms[name].append(lib.time("terms", states, 8))   # the step terms: the expression in the step
+    samples: dict[str, list[list[float]]] = {name: [[] for _ in cs] for name, cs in copies.items()}
+    jg: dict[str, list[list[float]]] = {name: [[] for _ in cs] for name, cs in copies.items()}
+    terms: dict[str, list[list[float]]] = {name: [[] for _ in cs] for name, cs in copies.items()}
+    with common.pinned_cpu() as cpu:
+        for _ in range(rounds):
+            for name, cs in copies.items():
+                for i, c in enumerate(cs):
+                    for _ in range(4):
+                        samples[name][i].append(c.time_steps(planners[name][i], 250)[0])
+                        jg[name][i].append(c.time("jg", states, 8))   # J_g alone (vectorised by -O3 -march=native?)
+                        terms[name][i].append(c.time("terms", states, 8))   # the step terms: the expression in the step
     for name in libs:
-        res[name]["step_ns_median"] = common.median(samples[name])
-        res[name]["step_ns_min"] = min(samples[name])
-        res[name]["jg_ns_median"] = common.median(jg[name])
-        res[name]["jg_ns_min"] = min(jg[name])
-        res[name]["terms_ns_median"] = common.median(terms[name])
-        res[name]["terms_ns_min"] = min(terms[name])
+        for key, per in (("step", samples), ("jg", jg), ("terms", terms)):
+            res[name][f"{key}_ns_median"] = common.median_over_copies(per[name])
+            res[name][f"{key}_ns_min"] = min(min(xs) for xs in per[name])
         asm = subprocess.run(["objdump", "-d", str(libs[name].path)], capture_output=True, text=True).stdout
         res[name]["packed_fp_instructions_in_library"] = len(re.findall(r"\bv?(?:add|sub|mul|div)p[sd]\b", asm))
-    return {"scenario": "paper-4.1", "rounds": rounds, "variants": res, "loadavg": common.load_average()}
+    return {"scenario": "paper-4.1", "rounds": rounds, "copies": common.COPIES, "pinned_cpu": cpu, "variants": res,
+            "loadavg": common.load_average()}
 
 
 def _harness(path: Path) -> dict:

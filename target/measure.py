@@ -140,7 +140,7 @@ def collect(build: Path, native: Path | None, out: Path) -> dict:
 
 def report(m: dict) -> str:
     L = []
-    L.append("| target | build | instructions / step (mean, min-max) | of which model eval | DLS solve | path | stack / step: static worst case, measured | planner footprint text + data + bss (B) |")
+    L.append("| target | build | instructions / step (mean, min-max) | timed alone at the step's state: `symgen_model_eval`, validating (of it the expression code) | DLS solve | path | stack / step: static worst case, measured | planner footprint text + data + bss (B) |")
     L.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
     for t in ("m4", "m7"):
         e = m[t]
