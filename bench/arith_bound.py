@@ -127,14 +127,16 @@ def instruction_counts(outfile: Path) -> dict[int, int]:
 
 
 _TRIG = re.compile(r"^cfn=(?:__)?(sin|cos|sincos)f?(?:_\w+)?$")
+_RUNTIME_SINCOS = re.compile(r"^cfn=symgen_k_sincos$")   # every symgen_sincos runs through it
 
 
-def trig_calls(outfile: Path) -> int:
-    """Calls of libm's sin / cos / sincos (any variant) recorded in a callgrind file."""
+def trig_calls(outfile: Path, pattern: re.Pattern = _TRIG) -> int:
+    """Calls of the functions `pattern` matches (default: libm's sin / cos / sincos, any
+    variant) recorded in a callgrind file."""
     total, pending = 0, False
     for line in outfile.read_text().splitlines():
         if line.startswith("cfn="):
-            pending = bool(_TRIG.match(line))
+            pending = bool(pattern.match(line))
         elif line.startswith("calls=") and pending:
             total += int(line.split("=", 1)[1].split()[0])
             pending = False
@@ -168,6 +170,7 @@ def count(exe: Path, args: list[str], toggle: str, calls: int, asm: dict[int, st
         if k:
             tot[k] += c
     tot["trig_calls"] = trig_calls(out)
+    tot["runtime_sincos_calls"] = trig_calls(out, _RUNTIME_SINCOS)
     return {k: v / calls for k, v in tot.items()}
 
 

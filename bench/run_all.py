@@ -418,6 +418,13 @@ def section_goals(c: dict, cg: dict, sc: dict, fl: dict) -> list[str]:
         v = tg.get(t, {}).get("instructions_step_mean")
         rows.append([f"{what} <= {goal:,.0f}, the target build (-O2)", _g(v and round(v)),
                      _ok(None if v is None else v <= goal)])
+        # the same with the fewest-instruction flags of the flags study that keep the contract
+        ok = [(x[t]["instructions_step_mean"], name, x["opt"]) for name, x in fl.get("targets", {}).items()
+              if x.get(t, {}).get("within_contract") and x[t].get("instructions_step_mean")]
+        if ok:
+            best, name, opt = min(ok)
+            rows.append([f"{what} <= {goal:,.0f}, the best flags of section 'Compiler flags' within the "
+                         f"contract (`{opt}`)", _g(round(best)), _ok(best <= goal)])
     cl = _cliff(sc["rows"])
     nmax = max(r["n"] for r in sc["rows"])
     rows.append([f"cost per step linear in n up to {nmax}, no cliff: step ns per step instruction within "
@@ -520,14 +527,18 @@ def section_flags(fl: dict) -> list[str]:
                 rows.append([name, t.upper(), f"`{v['opt']}`", _g(x.get("instructions_step_mean") and round(x["instructions_step_mean"])),
                              _g(x.get("instructions_step_max")), _g(x.get("footprint_text")),
                              _g(x.get("stack_step_bytes")),
-                             {True: "yes", False: "NO", None: "n/a"}[x.get("pass")]
+                             {True: "yes", False: "NO", None: "n/a"}[x.get("pass")],
+                             {True: "yes", False: "NO", None: "n/a"}[x.get("within_contract")]
                              + (f" (not fit for float, reported only: {', '.join(unfit)})" if unfit else "")])
         L += [f"### Cortex-M4F float / Cortex-M7 double ({fl['machine']['arm_cc']}, QEMU)", "",
               "`make -C target m4 m7 OPT=...` into bench/build/flags/, every variant compared by the "
               "harness with the same host reference (-O2 -ffp-contract=off); pass = every scenario "
-              "fit for the precision within 4 cond(M_c) u with equal statuses (target/BENCHMARKS-target.md).", ""]
+              "fit for the precision within 4 cond(M_c) u with equal statuses (target/BENCHMARKS-target.md). "
+              "The harness's own check of a double build is stricter (1e-12, equality with the host build up "
+              "to printing), which FMA contraction cannot meet by construction: its verdict and the "
+              "contract's are both shown.", ""]
         L += _table(["variant", "target", "OPT", "instructions / step (mean)", "max", "footprint text (B)",
-                     "stack / step measured (B)", "harness check passes"], rows) + [""]
+                     "stack / step measured (B)", "harness check passes", "within the contract"], rows) + [""]
     return L
 
 
@@ -537,19 +548,27 @@ def section_findings(c: dict, cg: dict, opts: list[dict], ab: dict | None = None
     ab, sc = ab or {}, sc or {}
     if "parts" in ab and "expr_source_trig" in ab:
         e, src = ab["parts"]["expression code (inside the step)"], ab["expr_source_trig"]
+        st = ab["parts"]["step"]
         L.append(f"- sin/cos once per joint: the C source of `{ab['robot']}_step` calls sin {src['sin']} and cos "
-                 f"{src['cos']} times for n = {ab['n']} joints; GCC merges each pair into one sincos, so one "
-                 f"evaluation makes {e['trig_calls']:.0f} libm calls (callgrind).")
+                 f"{src['cos']} times for n = {ab['n']} joints (it takes the joints' cos and sin as its input "
+                 f"`trig`, filled by the generated glue with the runtime's `symgen_sincos`); one expression "
+                 f"evaluation makes {e['trig_calls']:.0f} libm sin/cos calls, one whole step "
+                 f"{st['trig_calls']:.0f} libm calls and {st.get('runtime_sincos_calls', float('nan')):.0f} runtime "
+                 "sincos (one range reduction each: n for the joints, the rest for the runtime's own rotations; "
+                 "callgrind).")
     if "parts" in ab:
         st, tp = ab["parts"]["step"], ab["throughput"]
         m = c["median_ns"]
         if "step/c" in m:
+            below = st["bound_ns"] <= GOAL_STEP_NS
+            verdict = (f"At the bound the step would be below the {GOAL_STEP_NS:.0f} ns goal: what separates it "
+                       "from the goal is latency (dependency chains), not the operation count." if below else
+                       f"Even at the bound the step would be above the {GOAL_STEP_NS:.0f} ns goal: the operation "
+                       "count itself has to fall.")
             L.append(f"- One step does {st['am'] + st['fma']:,.0f} FP add/sub/mul/FMA, {st['div']:.0f} divisions and "
                      f"{st['sqrt']:.0f} square roots: {common.fmt_ns(st['bound_ns'])} at this machine's measured "
                      f"throughput; the measured step ({common.fmt_ns(m['step/c'])}) is "
-                     f"{m['step/c'] / st['bound_ns']:.1f}x that bound. Even at the bound it would not reach the "
-                     f"{GOAL_STEP_NS:.0f} ns goal unless the bound itself is below it "
-                     f"({'it is' if st['bound_ns'] <= GOAL_STEP_NS else 'it is not'}).")
+                     f"{m['step/c'] / st['bound_ns']:.1f}x that bound. " + verdict)
     rows = [r for r in sc.get("rows", []) if r.get("step_instructions") and r.get("expr_text_bytes")]
     if len(rows) >= 2:
         per = ", ".join(f"n = {r['n']}: {1000 * r['step_c_min_ns'] / r['step_instructions']:.0f}" for r in rows)
