@@ -165,7 +165,7 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
     except ImportError:
         return None
     ns = [r["n"] for r in rows]
-    fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+    fig, ax = plt.subplots(1, 3, figsize=(13, 5.2))
     for key, label, style in [("step_c", "C planner step", "o-"), ("terms_c", "C step terms (expr code)", "s--"),
                               ("jg_c", "C J_g", "^-"),
                               ("jg_pin_library", "Pinocchio J_g, 1 pass, library -O2", "v-"),
@@ -178,7 +178,8 @@ def plot(rows: list[dict], path: Path = PNG) -> Path | None:
                 ax[0].plot(ns, [y / 1e3 for y in mins], ".", color=line.get_color(), alpha=0.6)
     ax[0].axhline(0.35, color="gray", lw=0.8, ls=":", label="0.35 us goal (issue 13, one step)")
     ax[0].set(xlabel="joints n", ylabel="us per call", title="Wall time (dots: minimum of the samples)")
-    ax[0].legend(fontsize=8)
+    # below the axes: inside, the legend covered the lines it names
+    ax[0].legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     for key, label, style in [("step_instructions", "C planner step", "o-"),
                               ("step_expr_instructions", "  of which expression code", "s--"),
                               ("jg_c_instructions", "C J_g", "^-"),
