@@ -47,6 +47,9 @@ OUT = common.BUILD / "flags"
 HOST_VARIANTS = {
     "O2": [],                                   # the package's build as it is
     "O2_fma": ["-ffp-contract=fast"],
+    # the package's build binds the library's own calls locally (symgen.cbind.build
+    # LOCAL_BINDING): the same with interposable calls, as before
+    "O2_interposable": ["-fsemantic-interposition"],
     "O3": ["-O3"],
     "O3_fma": ["-O3", "-ffp-contract=fast"],
     "O3_native": ["-O3", "-march=native"],

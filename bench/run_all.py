@@ -169,6 +169,14 @@ and M7 picolibc and glibc builds now agree exactly. The double results change in
 bits (golden logs re-recorded; largest state difference after the first round of paper-4.1:
 2.8e-17 for the sincos, 4.4e-16 for both).
 
+The package's library build now binds the library's own calls locally
+(`-fno-semantic-interposition`, symgen.cbind.build LOCAL_BINDING; the table above was measured
+before it, and runtime_ab builds both sides with the current builder): with it the same
+`bench/runtime_ab.py --base 9916220 --rounds 9` gives 8,973 -> 8,021 x86 instructions per step
+and a paired ratio of 1.17, and `--base f2fb623` 1.02 for the sincos. The flag alone, on this
+runtime: 8,222 -> 8,021 instructions per step, -9% wall time (section "Compiler flags",
+`O2_interposable` against `O2`).
+
 Placement: without the copies, the same runtime_ab of the sincos gave a paired ratio of 0.77
 (835 against 1,083 ns), at equal instruction counts. Byte-identical library files (the same
 commit's build under two cache paths) gave 850 and 1,046 ns side by side in one process; and in
@@ -261,7 +269,7 @@ def section_compare(c: dict) -> list[str]:
           "`symgen.planning.scenario.load_scenario`: the C row is `symgen_planner_step` in a loop "
           "in C (samples of 250 steps along the path, restarted at its end), the binding and Python rows are whole runs of "
           "`symgen.planning.backends.run` divided by the number of steps. The C build is the "
-          "package's own (its library builder: -O2 -std=c99 -ffp-contract=off -fPIC); the "
+          "package's own (its library builder: -O2 -std=c99 -ffp-contract=off -fPIC -fno-semantic-interposition); the "
           "Pinocchio programs are bench/src/pinocchio_bench.cpp on the model of "
           "symgen/reference/pinocchio_model.py (`bench/pinocchio_cpp.py`)."
           + (f" The timed C loop steps the same planner as the C backend: its state after the "

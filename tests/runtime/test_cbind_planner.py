@@ -278,6 +278,37 @@ def test_build_cache_reuses_and_rebuilds(tmp_path):
         build.build_library(None, extra_sources=[bad], cache_dir=tmp_path / "cache")
 
 
+def test_build_local_binding_flag_only_where_accepted(tmp_path):
+    """-fno-semantic-interposition goes into the library build when the compiler takes it, and
+    a compiler that rejects it still builds the library (without it)."""
+    import shutil
+
+    cc = shutil.which("cc") or shutil.which("gcc")
+    log = tmp_path / "calls.log"
+    strict = tmp_path / "strict-cc"
+    strict.write_text("#!/bin/sh\n"
+                      f"echo \"$*\" >> {log}\n"
+                      "for a in \"$@\"; do\n"
+                      f"  if [ \"$a\" = \"{build.LOCAL_BINDING}\" ]; then echo 'unknown flag' >&2; exit 1; fi\n"
+                      "done\n"
+                      f"exec {cc} \"$@\"\n")
+    strict.chmod(0o755)
+    src = tmp_path / "extra.c"
+    src.write_text("int symgen_test_extra(void) { return 3; }\n")
+    assert build._accepts(cc, build.LOCAL_BINDING)
+    assert not build._accepts(str(strict), build.LOCAL_BINDING)
+    assert not build._accepts(cc, "-fsymgen-no-such-flag")
+    lib = build.build_library(None, extra_sources=[src], cache_dir=tmp_path / "cache", cc=str(strict))
+    assert lib.is_file()
+    compile_lines = [line for line in log.read_text().splitlines() if "-shared" in line]
+    assert compile_lines and all(build.LOCAL_BINDING not in line for line in compile_lines)
+    # the accepting compiler gets it (its command is in the error of a failing build)
+    bad = tmp_path / "bad.c"
+    bad.write_text("this is not C\n")
+    with pytest.raises(build.BuildError, match=build.LOCAL_BINDING):
+        build.build_library(None, extra_sources=[bad], cache_dir=tmp_path / "cache", cc=cc)
+
+
 def test_float_longest_run_named_before_c(toy_lib, toy_lib_float):
     """A float run beyond SYMGEN_RUN_MAX_STEPS (2^22 steps; C init refuses it too) is a named
     error from the binding; at the limit, and in double, the rule does not fire."""
