@@ -107,20 +107,24 @@ def prepare(spec: dict, quick: bool) -> dict:
     output.write_folder(generate(robot, "double", ("Jg",)), gen)
     lib = clib.build(gen, f"trees-{tag}")
     states = common.random_states(robot, 8 if quick else 64)
+    # the library as fresh copies of its file (placement, bench/common.py): medians over copies
+    copies = clib.copies(lib, 2 if quick else common.COPIES)
     planners = {}
     for name in spec["scenarios"]:
         sc = mode1_scenario(spec["robot"], robot.end_effectors, robot, tag) if name == "mode1" else load_scenario(name)
-        planners[name] = (sc, planner(lib, sc))
-    return {"spec": spec, "robot": robot, "tag": tag, "lib": lib, "states": states, "planners": planners,
-            "reps": 2 if quick else max(1, 256 // states.shape[0]), "steps": 30 if quick else 100,
-            "samples": {"jg_c": [], **{f"step_{k}": [] for k in planners}}}
+        planners[name] = (sc, [planner(c, sc) for c in copies])
+    return {"spec": spec, "robot": robot, "tag": tag, "lib": lib, "copies": copies, "states": states,
+            "planners": planners, "reps": 2 if quick else max(1, 256 // states.shape[0]),
+            "steps": 30 if quick else 100,
+            "samples": {key: [[] for _ in copies] for key in ["jg_c", *(f"step_{k}" for k in planners)]}}
 
 
 def time_round(ctx: dict) -> None:
-    lib, smp = ctx["lib"], ctx["samples"]
-    smp["jg_c"].append(lib.time("jg", ctx["states"], ctx["reps"]))
-    for name, (_, p) in ctx["planners"].items():
-        smp[f"step_{name}"].append(lib.time_steps(p, ctx["steps"])[0])
+    smp = ctx["samples"]
+    for i, lib in enumerate(ctx["copies"]):
+        smp["jg_c"][i].append(lib.time("jg", ctx["states"], ctx["reps"]))
+        for name, (_, ps) in ctx["planners"].items():
+            smp[f"step_{name}"][i].append(lib.time_steps(ps[i], ctx["steps"])[0])
 
 
 def pinocchio(ctx: dict, quick: bool) -> dict:
@@ -154,15 +158,17 @@ def pinocchio(ctx: dict, quick: bool) -> dict:
 
 def run(quick: bool = False) -> dict:
     ctxs = [prepare(s, quick) for s in _robots()]
-    for _ in range(3 if quick else ROUNDS):
-        for c in ctxs:
-            time_round(c)
+    with common.pinned_cpu():
+        for _ in range(3 if quick else ROUNDS):
+            for c in ctxs:
+                time_round(c)
     rows = []
     for c in ctxs:
         r = {"robot": c["spec"]["label"], "n": c["robot"].n, "k": c["robot"].k,
              "end_effectors": c["robot"].end_effectors}
-        for key, v in c["samples"].items():
-            r[f"{key}_ns"], r[f"{key}_min_ns"] = common.median(v), min(v)
+        for key, per_copy in c["samples"].items():
+            r[f"{key}_ns"] = common.median_over_copies(per_copy)
+            r[f"{key}_min_ns"] = min(min(v) for v in per_copy)
         r["modes"] = {name: sc.mode for name, (sc, _) in c["planners"].items()}
         r.update(pinocchio(c, quick))
         rows.append(r)
@@ -196,7 +202,8 @@ def section(res: dict) -> list[str]:
         return ["## Trees and several end effectors (issue 11)", "", f"not run: {res.get('skipped', '?')}", ""]
     return ["## Trees and several end effectors (issue 11)", "",
             "`.venv/bin/python bench/bench_trees.py` (bench/bench_trees.py; medians of "
-            f"{res['rounds']} interleaved rounds, loops in C / C++, one process). The C planner step along "
+            f"{res['rounds']} interleaved rounds, loops in C / C++, one process pinned to one CPU; the C "
+            "figures are medians over 4 fresh copies of the library file, as in section 1). The C planner step along "
             "each scenario and the generated J_g (6k x n) against n and k, beside Pinocchio C++'s J_g "
             "(computeCentroidalMap + getFrameJacobian, one pass) on the same robot. Pinocchio's program "
             "computes one end effector's J_g: for k = 2 its column is the first end effector's only "
