@@ -72,6 +72,11 @@ TARGET_VARIANTS = {
     "O3_fma": "-O3 -ffp-contract=fast",
     "Os": "-Os",
     "Os_fma": "-Os -ffp-contract=fast",
+    # link-time optimisation: the runtime's calls across its files inlined at link time (the
+    # archive made by gcc-ar, so that the linker's LTO plugin sees its objects)
+    "O2_lto": "-O2 -flto",
+    "O3_lto": "-O3 -flto",
+    "O3_fma_lto": "-O3 -ffp-contract=fast -flto",
 }
 SECTIONS = "-ffunction-sections -fdata-sections"   # target/Makefile's OPT keeps these
 
@@ -202,8 +207,9 @@ def targets(py: str) -> dict:
             for f in ("scenarios.h", "reference.h"):
                 shutil.copy2(base / f, b / f)
                 old += ["-o", str(b / f)]
+        ar = ["AR_ARM=arm-none-eabi-gcc-ar"] if "-flto" in opt.split() else []
         cmd = ["make", "-C", str(common.ROOT / "target"), "-j2", "m4", "m7", f"B={b}", f"OPT={opt} {SECTIONS}",
-               f"PY={py}", *old]
+               f"PY={py}", *ar, *old]
         p = subprocess.run(cmd, capture_output=True, text=True)
         row = {"opt": f"{opt} {SECTIONS}", "make_rc": p.returncode}
         for t in ("m4", "m7"):
