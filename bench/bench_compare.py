@@ -32,6 +32,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import clib  # noqa: E402
 import common  # noqa: E402
+import flags_study  # noqa: E402
 import pinocchio_cpp  # noqa: E402
 
 
@@ -97,14 +98,24 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     robot, model, n = sc.robot, sc.model, sc.robot.n
     states = common.random_states(robot, K)
     lib = clib.build(common.model_dir(robot.name), f"compare-{robot.name}")
+    # the strongest C build measured (bench/flags_study.py): the same sources under its flags,
+    # beside the package's build (the strongest of each, side by side)
+    strong_name = flags_study.strongest_host_variant()
+    strong_flags = flags_study.HOST_VARIANTS[strong_name]
+    strong = clib.build(common.model_dir(robot.name), f"compare-strong-{robot.name}",
+                        cc=flags_study.wrapper(strong_name, strong_flags))
     copies = 2 if quick else common.COPIES
     res: dict = {"robot": robot.name, "n": n, "K": K, "rounds": rounds, "quick": quick, "notes": [],
+                 "c_strongest": {"variant": strong_name,
+                                 "flags": " ".join([flags_study.HOST_CC.get(strong_name.split("_", 1)[0], "cc") + ":",
+                                                    *strong_flags])},
                  "scenario": {"scenario": sc.name, "mode": sc.mode, "damping": sc.damping,
                               "integrator": sc.integrator, "steps": sc.steps}}
 
     # ---------------------------------------------------------------- agreement
     jg_c = [lib.jg(s[:4], s[4:]) for s in states]
-    err = {"numpy": 0.0, "casadi": 0.0}
+    err = {"numpy": 0.0, "casadi": 0.0,
+           "c_strongest": max(float(np.abs(strong.jg(s[:4], s[4:]) - ref).max()) for s, ref in zip(states, jg_c))}
     for s, ref in zip(states, jg_c):
         err["numpy"] = max(err["numpy"], float(np.abs(numpy_model(robot, s[:4], s[4:])["Jg"] - ref).max()))
         err["casadi"] = max(err["casadi"], float(np.abs(np.asarray(model.Jg(s[:4], s[4:])) - ref).max()))
@@ -124,6 +135,8 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     planner = lib.planner(sc)
     c_copies = clib.copies(lib, copies)
     c_planners = [planner] + [c.planner(sc) for c in c_copies[1:]]
+    s_copies = clib.copies(strong, copies)
+    s_planners = [c.planner(sc) for c in s_copies]
     c_steps = 50 if quick else 250   # steps per sample: 8 samples per round cover the path
     backend_dir = common.BUILD / "cbind"   # the binding's library cache
     log = run_planner(sc, "c", build_dir=backend_dir)   # builds (or finds) the backend's library outside the timing
@@ -134,6 +147,13 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
                                                           np.abs(quat - log["quat"][k]).max()))
     if k != c_steps or not d <= 1e-12:
         raise RuntimeError(f"the timed C loop and the C backend disagree after {k} steps: {d}")
+    # the strongest build's step (FMA contraction: not the same bits) along the same path
+    s_copies[0].time_steps(s_planners[0], c_steps)
+    theta_s, quat_s, k_s = s_copies[0].state(s_planners[0])
+    res["step_c_strongest_vs_backend_max_abs_diff"] = d = float(max(np.abs(theta_s - log["theta"][k_s]).max(),
+                                                                   np.abs(quat_s - log["quat"][k_s]).max()))
+    if k_s != c_steps or not d <= 1e-9:
+        raise RuntimeError(f"the strongest C build and the C backend disagree after {k_s} steps: {d}")
 
     c_reps = 2000 if not quick else 10
     samples: dict[str, list[float]] = {}
@@ -142,7 +162,8 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     restarts = 0
     res["copies"] = copies
 
-    paired: list[tuple[float, float]] = []   # per round: (Pinocchio J_g / C step, Pinocchio J_g / C J_g)
+    # per round: Pinocchio J_g / C step, Pinocchio J_g / C J_g, Pinocchio J_g / strongest C step
+    paired: list[tuple[float, float, float]] = []
 
     def add(key, v, copy=None):
         samples.setdefault(key, []).append(v)
@@ -160,12 +181,19 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
                 for _ in range(3):
                     add("jg/c", c.time("jg", states, max(1, c_reps // K)), i)
                     add("terms/c", c.time("terms", states, max(1, c_reps // K)), i)
+            for i, c in enumerate(s_copies):
+                for _ in range(3):
+                    add("jg/c_strongest", c.time("jg", states, max(1, c_reps // K)), i)
+                    add("terms/c_strongest", c.time("terms", states, max(1, c_reps // K)), i)
             step_samples = max(1, sc.steps // c_steps) if not quick else 3
             for i, c in enumerate(c_copies):
                 for _ in range(step_samples):
                     ns, r = c.time_steps(c_planners[i], c_steps)
                     add("step/c", ns, i)
                     restarts += r
+            for i, c in enumerate(s_copies):
+                for _ in range(step_samples):
+                    add("step/c_strongest", c.time_steps(s_planners[i], c_steps)[0], i)
             add("jg/numpy", _py_time(lambda q, t: numpy_model(robot, q, t)["Jg"], states, n))
             add("jg/casadi_call", _py_time(lambda q, t: model.Jg(q, t), states, n))
             add("jg/casadi_buffer", _py_time(jg_buffer, states, n, loops=5))
@@ -181,16 +209,20 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
             strongest = f"jg/pinocchio_{pinocchio_cpp.STRONGEST}_1pass"
             if strongest in samples:
                 pin = this_round(strongest, 3)
-                paired.append((pin / this_round("step/c", step_samples), pin / this_round("jg/c", 3)))
+                paired.append((pin / this_round("step/c", step_samples), pin / this_round("jg/c", 3),
+                               pin / this_round("step/c_strongest", step_samples)))
 
     for pin_copies in pins.values():
         for pin in pin_copies:
             pin.close()
     res["step_restarts"] = restarts
     if paired:
-        res["paired_strongest"] = {"pin_over_step": [a for a, _ in paired], "pin_over_jg": [b for _, b in paired],
-                                   "pin_over_step_median": common.median([a for a, _ in paired]),
-                                   "pin_over_jg_median": common.median([b for _, b in paired])}
+        res["paired_strongest"] = {"pin_over_step": [a for a, _, _ in paired],
+                                   "pin_over_jg": [b for _, b, _ in paired],
+                                   "pin_over_strongest_step": [c for _, _, c in paired],
+                                   "pin_over_step_median": common.median([a for a, _, _ in paired]),
+                                   "pin_over_jg_median": common.median([b for _, b, _ in paired]),
+                                   "pin_over_strongest_step_median": common.median([c for _, _, c in paired])}
     # engines with copies: the median over copies of each copy's median
     res["median_ns"] = {k: common.median_over_copies(per_copy[k]) if k in per_copy else common.median(v)
                         for k, v in sorted(samples.items())}

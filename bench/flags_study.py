@@ -81,6 +81,13 @@ TARGET_VARIANTS = {
 SECTIONS = "-ffunction-sections -fdata-sections"   # target/Makefile's OPT keeps these
 
 
+def strongest_host_variant() -> str:
+    """The host variant bench_compare times as the strongest C build beside the strongest
+    Pinocchio build: the fastest within the contract in the flags study's runs on the bench
+    machine (clang -O3 -march=native with FMA contraction; gcc's when clang is missing)."""
+    return "clang_O3_native_fma" if shutil.which(HOST_CC["clang"]) else "O3_native_fma"
+
+
 def wrapper(name: str, flags: list[str]) -> str:
     """A compiler that is the host cc with `flags` appended (symgen.cbind.build's `cc`)."""
     path = OUT / "cc" / f"cc-{name}"

@@ -259,7 +259,11 @@ def section_compare(c: dict) -> list[str]:
         for k in sorted(keys, key=lambda k: m[k]):
             eng = k.split("/", 1)[1]
             ratio = m[k] / m[base] if base in m else None
-            rows.append([ENGINE_LABELS.get(eng, eng), common.fmt_ns(m[k]),
+            label = ENGINE_LABELS.get(eng, eng)
+            if eng == "c_strongest" and "c_strongest" in c:
+                label = (f"generated C / C runtime, the strongest build measured (`{c['c_strongest']['flags']}` "
+                         "after the package's flags; bench/flags_study.py), loop in C")
+            rows.append([label, common.fmt_ns(m[k]),
                          f"{common.fmt_ns(rng[k][0])} - {common.fmt_ns(rng[k][1])}",
                          "1" if k == base else (_g(ratio) + "x" if ratio else "n/a")])
         L += [f"### {title}", ""] + _table(["engine", "median", "min - max", "vs C"], rows) + [""]
@@ -412,6 +416,12 @@ def section_goals(c: dict, cg: dict, sc: dict, fl: dict) -> list[str]:
                      "-O3 -march=native, 1 pass) >= 3x faster, paired ratio (ratio of minima in brackets)",
                      f"{ps['pin_over_step_median']:.2f}x ({lo[STRONGEST_PIN] / lo['step/c']:.2f}x)",
                      _ok(ps["pin_over_step_median"] >= GOAL_PIN_RATIO)])
+        if "pin_over_strongest_step_median" in ps and "step/c_strongest" in lo:
+            rows.append(["the same with the strongest C build measured "
+                         f"(`{c['c_strongest']['flags']}`; the strongest of each, side by side)",
+                         f"{ps['pin_over_strongest_step_median']:.2f}x "
+                         f"({lo[STRONGEST_PIN] / lo['step/c_strongest']:.2f}x)",
+                         _ok(ps["pin_over_strongest_step_median"] >= GOAL_PIN_RATIO)])
     else:
         rows.append(["one full planner step vs the strongest Pinocchio J_g build >= 3x faster", "n/a",
                      "Pinocchio not built"])
@@ -419,6 +429,12 @@ def section_goals(c: dict, cg: dict, sc: dict, fl: dict) -> list[str]:
                  "build; median, minimum in brackets)",
                  f"{common.fmt_ns(step)} ({common.fmt_ns(lo.get('step/c'))})",
                  _ok(None if step is None else step <= GOAL_STEP_NS)])
+    strong = m.get("step/c_strongest")
+    if strong is not None:
+        rows.append([f"one step on the bench machine <= {GOAL_STEP_NS / 1000:.2f} us, the strongest C build "
+                     f"measured (`{c['c_strongest']['flags']}`)",
+                     f"{common.fmt_ns(strong)} ({common.fmt_ns(lo.get('step/c_strongest'))})",
+                     _ok(strong <= GOAL_STEP_NS)])
     tg = fl.get("targets", {}).get("O2", {})
     for t, goal, what in (("m4", GOAL_M4_INSTR, "Cortex-M4F float, instructions per step (QEMU count, mean)"),
                           ("m7", GOAL_M7_INSTR, "Cortex-M7 double, instructions per step (same ratio: "
