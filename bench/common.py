@@ -13,6 +13,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -120,9 +121,16 @@ def fresh_copy(path: Path, i: int) -> Path:
         return path
     dst = path.parent / "copies" / f"{path.stem}.{i}{path.suffix}"
     dst.parent.mkdir(parents=True, exist_ok=True)
-    tmp = dst.with_name(dst.name + ".tmp")
-    shutil.copyfile(path, tmp)
-    os.replace(tmp, dst)
+    # a temporary of its own (another bench process may be copying the same library), moved
+    # into place atomically: a library mapped by another process keeps its old file
+    fd, tmp = tempfile.mkstemp(prefix=f".{dst.name}-", suffix=".tmp", dir=dst.parent)
+    os.close(fd)
+    try:
+        shutil.copyfile(path, tmp)
+        os.replace(tmp, dst)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
     return dst
 
 
