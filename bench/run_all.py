@@ -174,8 +174,8 @@ The package's library build now binds the library's own calls locally
 before it, and runtime_ab builds both sides with the current builder): with it the same
 `bench/runtime_ab.py --base 9916220 --rounds 9` gives 8,973 -> 8,021 x86 instructions per step
 and a paired ratio of 1.17, and `--base f2fb623` 1.02 for the sincos. The flag alone, on this
-runtime: 8,222 -> 8,021 instructions per step, -9% wall time (section "Compiler flags",
-`O2_interposable` against `O2`).
+runtime: 8,222 -> 8,021 instructions per step and 7% less wall time (section "Compiler flags",
+`O2` against `O2_interposable`, step minima; 863 against 948 ns in a separate run).
 
 Placement: without the copies, the same runtime_ab of the sincos gave a paired ratio of 0.77
 (835 against 1,083 ns), at equal instruction counts. Byte-identical library files (the same

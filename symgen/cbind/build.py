@@ -49,8 +49,8 @@ SOURCE_LINE = re.compile(r"^\s+(src/\S+\.c)")
 BASE_FLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off")
 # The library's calls to its own functions bind to its own definitions, as in a static
 # firmware link: no other library may interpose them, so GCC and clang inline and call
-# directly instead of through the PLT (xu2008 step: 8,222 -> 8,021 x86 instructions, -9% wall
-# time; the results are the same bits: no value-changing optimisation). Added only when the
+# directly instead of through the PLT (xu2008 step: 8,222 -> 8,021 x86 instructions, -7 to -9%
+# wall time; the results are the same bits: no value-changing optimisation). Added only when the
 # compiler accepts it (_accepts).
 LOCAL_BINDING = "-fno-semantic-interposition"
 DEFINE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(=[A-Za-z0-9_.+-]*)?$")
