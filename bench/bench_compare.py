@@ -106,9 +106,7 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
                         cc=flags_study.wrapper(strong_name, strong_flags))
     copies = 2 if quick else common.COPIES
     res: dict = {"robot": robot.name, "n": n, "K": K, "rounds": rounds, "quick": quick, "notes": [],
-                 "c_strongest": {"variant": strong_name,
-                                 "flags": " ".join([flags_study.HOST_CC.get(strong_name.split("_", 1)[0], "cc") + ":",
-                                                    *strong_flags])},
+                 "c_strongest": {"variant": strong_name, "flags": flags_study.variant_label(strong_name, package=False)},
                  "scenario": {"scenario": sc.name, "mode": sc.mode, "damping": sc.damping,
                               "integrator": sc.integrator, "steps": sc.steps}}
 
@@ -137,6 +135,8 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     c_planners = [planner] + [c.planner(sc) for c in c_copies[1:]]
     s_copies = clib.copies(strong, copies)
     s_planners = [c.planner(sc) for c in s_copies]
+    # the C engines timed as copies: the package's build and the strongest build
+    c_engines = {"c": (c_copies, c_planners), "c_strongest": (s_copies, s_planners)}
     c_steps = 50 if quick else 250   # steps per sample: 8 samples per round cover the path
     backend_dir = common.BUILD / "cbind"   # the binding's library cache
     log = run_planner(sc, "c", build_dir=backend_dir)   # builds (or finds) the backend's library outside the timing
@@ -177,23 +177,17 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     with common.pinned_cpu() as cpu:
         res["pinned_cpu"] = cpu
         for _ in range(rounds):
-            for i, c in enumerate(c_copies):
-                for _ in range(3):
-                    add("jg/c", c.time("jg", states, max(1, c_reps // K)), i)
-                    add("terms/c", c.time("terms", states, max(1, c_reps // K)), i)
-            for i, c in enumerate(s_copies):
-                for _ in range(3):
-                    add("jg/c_strongest", c.time("jg", states, max(1, c_reps // K)), i)
-                    add("terms/c_strongest", c.time("terms", states, max(1, c_reps // K)), i)
             step_samples = max(1, sc.steps // c_steps) if not quick else 3
-            for i, c in enumerate(c_copies):
-                for _ in range(step_samples):
-                    ns, r = c.time_steps(c_planners[i], c_steps)
-                    add("step/c", ns, i)
-                    restarts += r
-            for i, c in enumerate(s_copies):
-                for _ in range(step_samples):
-                    add("step/c_strongest", c.time_steps(s_planners[i], c_steps)[0], i)
+            for eng, (libs, planners) in c_engines.items():
+                for i, c in enumerate(libs):
+                    for _ in range(3):
+                        add(f"jg/{eng}", c.time("jg", states, max(1, c_reps // K)), i)
+                        add(f"terms/{eng}", c.time("terms", states, max(1, c_reps // K)), i)
+                for i, c in enumerate(libs):
+                    for _ in range(step_samples):
+                        ns, r = c.time_steps(planners[i], c_steps)
+                        add(f"step/{eng}", ns, i)
+                        restarts += r if eng == "c" else 0
             add("jg/numpy", _py_time(lambda q, t: numpy_model(robot, q, t)["Jg"], states, n))
             add("jg/casadi_call", _py_time(lambda q, t: model.Jg(q, t), states, n))
             add("jg/casadi_buffer", _py_time(jg_buffer, states, n, loops=5))

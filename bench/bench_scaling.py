@@ -107,8 +107,7 @@ def finish(row: dict, ctx: dict, quick: bool, pins: dict) -> dict:
     """The timings' statistics, then the counts (callgrind, cache simulation) and Pinocchio."""
     lib, states, reps, sc, robot, n = ctx["lib"], ctx["states"], ctx["reps"], ctx["sc"], ctx["robot"], row["n"]
     for key, per_copy in ctx["samples"].items():
-        row[f"{key}_ns"] = common.median_over_copies(per_copy)
-        row[f"{key}_min_ns"] = min(min(v) for v in per_copy)
+        row[f"{key}_ns"], row[f"{key}_min_ns"] = common.over_copies(per_copy)
     row["step_restarts"] = ctx["restarts"]
     row["expr_text_bytes"] = symbol_size(lib.path, f"{robot.name}_step")
     if callgrind.available() is None:

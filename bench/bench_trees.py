@@ -167,8 +167,7 @@ def run(quick: bool = False) -> dict:
         r = {"robot": c["spec"]["label"], "n": c["robot"].n, "k": c["robot"].k,
              "end_effectors": c["robot"].end_effectors}
         for key, per_copy in c["samples"].items():
-            r[f"{key}_ns"] = common.median_over_copies(per_copy)
-            r[f"{key}_min_ns"] = min(min(v) for v in per_copy)
+            r[f"{key}_ns"], r[f"{key}_min_ns"] = common.over_copies(per_copy)
         r["modes"] = {name: sc.mode for name, (sc, _) in c["planners"].items()}
         r.update(pinocchio(c, quick))
         rows.append(r)

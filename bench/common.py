@@ -139,6 +139,11 @@ def median_over_copies(per_copy: list[list[float]]) -> float:
     return median([median(xs) for xs in per_copy if xs])
 
 
+def over_copies(per_copy: list[list[float]]) -> tuple[float, float]:
+    """(median over copies of each copy's median, smallest sample of any copy)."""
+    return median_over_copies(per_copy), min(min(xs) for xs in per_copy if xs)
+
+
 # ------------------------------------------------------------------ statistics
 
 

@@ -88,6 +88,14 @@ def strongest_host_variant() -> str:
     return "clang_O3_native_fma" if shutil.which(HOST_CC["clang"]) else "O3_native_fma"
 
 
+def variant_label(name: str, package: bool = True) -> str:
+    """The compiler and flags of host variant `name`, as the tables show them (with the
+    package's own flags in front unless `package` is False)."""
+    cc = HOST_CC.get(name.split("_", 1)[0])
+    base = ["-O2 -std=c99 -ffp-contract=off (package)"] if package else []
+    return " ".join(([f"{cc}:"] if cc else []) + base + HOST_VARIANTS[name])
+
+
 def wrapper(name: str, flags: list[str]) -> str:
     """A compiler that is the host cc with `flags` appended (symgen.cbind.build's `cc`)."""
     path = OUT / "cc" / f"cc-{name}"
@@ -140,8 +148,7 @@ def host(rounds: int) -> dict:
     libs, res = {}, {}
     for name, flags in HOST_VARIANTS.items():
         libs[name] = lib = clib.build(gen, f"flags-{name}", cc=wrapper(name, flags))
-        cc = HOST_CC.get(name.split("_", 1)[0])
-        res[name] = {"flags": " ".join([f"{cc + ': ' if cc else ''}-O2 -std=c99 -ffp-contract=off (package)"] + flags),
+        res[name] = {"flags": variant_label(name),
                      "contract": check_contract(lib.path, cases)}
         if callgrind.available() is None:
             try:
@@ -171,8 +178,7 @@ def host(rounds: int) -> dict:
                         terms[name][i].append(c.time("terms", states, 8))   # the step terms: the expression in the step
     for name in libs:
         for key, per in (("step", samples), ("jg", jg), ("terms", terms)):
-            res[name][f"{key}_ns_median"] = common.median_over_copies(per[name])
-            res[name][f"{key}_ns_min"] = min(min(xs) for xs in per[name])
+            res[name][f"{key}_ns_median"], res[name][f"{key}_ns_min"] = common.over_copies(per[name])
         asm = subprocess.run(["objdump", "-d", str(libs[name].path)], capture_output=True, text=True).stdout
         res[name]["packed_fp_instructions_in_library"] = len(re.findall(r"\bv?(?:add|sub|mul|div)p[sd]\b", asm))
     return {"scenario": "paper-4.1", "rounds": rounds, "copies": common.COPIES, "pinned_cpu": cpu, "variants": res,

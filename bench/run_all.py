@@ -32,6 +32,7 @@ import common  # noqa: E402
 import flags_study  # noqa: E402
 import pinocchio_cpp  # noqa: E402
 from symgen import progress  # noqa: E402
+from symgen.cbind import build as cbind_build  # noqa: E402
 
 ROOT = common.ROOT
 TARGET_MD = ROOT / "target" / "BENCHMARKS-target.md"
@@ -273,7 +274,9 @@ def section_compare(c: dict) -> list[str]:
           "`symgen.planning.scenario.load_scenario`: the C row is `symgen_planner_step` in a loop "
           "in C (samples of 250 steps along the path, restarted at its end), the binding and Python rows are whole runs of "
           "`symgen.planning.backends.run` divided by the number of steps. The C build is the "
-          "package's own (its library builder: -O2 -std=c99 -ffp-contract=off -fPIC -fno-semantic-interposition); the "
+          "package's own (its library builder: "
+          + " ".join(f for f in cbind_build.BASE_FLAGS if f != "-shared")
+          + f" {cbind_build.LOCAL_BINDING}); the "
           "Pinocchio programs are bench/src/pinocchio_bench.cpp on the model of "
           "symgen/reference/pinocchio_model.py (`bench/pinocchio_cpp.py`)."
           + (f" The timed C loop steps the same planner as the C backend: its state after the "

@@ -115,8 +115,8 @@ def run(base: str, scenario: str, rounds: int, batches: int, count: bool, with_k
                "state_max_abs_difference_first_round": worst,
                "paired_ratio_before_over_after": common.median(paired)}
         for k in libs:
-            out[k] = {"median_ns": common.median_over_copies(per_copy[k]),
-                      "min_ns": min(min(xs) for xs in per_copy[k]),
+            med, lo = common.over_copies(per_copy[k])
+            out[k] = {"median_ns": med, "min_ns": lo,
                       "per_copy_median_ns": [round(common.median(xs), 1) for xs in per_copy[k]]}
     if count and callgrind.available() is None:
         for k, lib in built.items():
