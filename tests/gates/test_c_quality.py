@@ -126,13 +126,16 @@ def test_cppcheck(precision):
     assert r.returncode == 0 and not r.stderr.strip(), r.stderr
 
 
-def test_cppcheck_misra_advisory():
+def test_cppcheck_misra_advisory(tmp_path):
     """MISRA C:2012 addon as an advisory report (rule ids only: the rule texts are not
-    shipped with cppcheck); the test records the count and never fails on findings."""
+    shipped with cppcheck); the test records the count and never fails on findings. The
+    addon's dump and ctu-info files go to a fresh build folder: without one cppcheck writes
+    them next to the sources, into generated/, where the up-to-date check of the committed
+    code (run in parallel) would see them."""
     ensure_apt("cppcheck")
     OUT.mkdir(parents=True, exist_ok=True)
     files = RUNTIME_SRC + [GEN["double"] / "xu2008_model.c"]
-    r = run(["cppcheck", "--addon=misra", "--std=c99", "-q", f"-I{RUNTIME_INC}",
+    r = run(["cppcheck", "--addon=misra", "--std=c99", "-q", f"--cppcheck-build-dir={tmp_path}", f"-I{RUNTIME_INC}",
              f"-I{GEN['double']}", "--suppress=missingIncludeSystem", *map(str, files)], check=False)
     report = OUT / "misra-double.txt"
     report.write_text(r.stderr)
