@@ -91,7 +91,9 @@ typedef struct {
     symgen_real r_0[3];                                 /* base CoM position */
 } symgen_terms_t;
 
-/* Returns 0 on success, nonzero if the expression code failed. */
+/* Returns 0 on success, nonzero if the expression code failed. On success it has written
+ * every used entry of *out (the first n columns, the first k end-effector blocks); the
+ * runtime reads nothing else. */
 typedef int (*symgen_eval_terms_fn)(const symgen_real quat[4], const symgen_real *theta,
                                     symgen_terms_t *out);
 
@@ -108,7 +110,7 @@ typedef struct {
 
 /* One validated model evaluation: SYMGEN_ERR_NULL, SYMGEN_ERR_RANGE (model n or k),
  * SYMGEN_ERR_NONFINITE (quat, theta), SYMGEN_ERR_MODEL (eval_terms returned nonzero or
- * a NaN/Inf term). *terms is written only on SYMGEN_OK. */
+ * a NaN/Inf term). *terms is written only on SYMGEN_OK: its used entries, and 0 in the rest. */
 symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real quat[4],
                                   const symgen_real *theta, symgen_terms_t *terms);
 
@@ -253,6 +255,10 @@ typedef struct {
     symgen_real R0e[9 * SYMGEN_MAX_EE]; /* R_e at the start */
     symgen_real u_e[3 * SYMGEN_MAX_EE]; /* axis-angle of R_target R0e^T */
     symgen_real phi_e[SYMGEN_MAX_EE];
+    /* R_d(t) = R0e + sin(s(t) phi_e) P_e + (1 - cos(s(t) phi_e)) Q_e: the Rodrigues terms
+     * P_e = skew(u_e) R0e, Q_e = skew(u_e) P_e, formed at init */
+    symgen_real P_e[9 * SYMGEN_MAX_EE];
+    symgen_real Q_e[9 * SYMGEN_MAX_EE];
     symgen_real R0b[9];              /* R(quat0) */
     symgen_real u_b[3];              /* axis-angle of R(quat_base_target) R0b^T */
     symgen_real phi_b;

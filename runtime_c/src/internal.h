@@ -332,6 +332,14 @@ int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4]);
 /* R = Rot(u, angle) = I + sin(angle) K + (1 - cos(angle)) K K, K = skew(u) (Rodrigues);
  * u unit, angle finite. */
 void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9]);
+/* The terms of the rotation path R(a) = Rot(u, a) R0 (u unit): P = K R0, Q = K K R0 with
+ * K = skew(u), so that R(a) = R0 + sin(a) P + (1 - cos(a)) Q (Rodrigues times R0). */
+void symgen_k_rot_path_terms(const symgen_real u[3], const symgen_real R0[9], symgen_real P[9],
+                             symgen_real Q[9]);
+/* R = R0 + sin(angle) P + (1 - cos(angle)) Q, entry by entry (angle finite): Rot(u, angle) R0
+ * from the terms of symgen_k_rot_path_terms. R must not alias R0, P or Q. */
+void symgen_k_rot_path(const symgen_real R0[9], const symgen_real P[9], const symgen_real Q[9],
+                       symgen_real angle, symgen_real R[9]);
 
 /* ---- trig ---- */
 

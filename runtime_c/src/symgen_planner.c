@@ -23,15 +23,24 @@
 
 /* ---- small local helpers (inputs already validated) ---- */
 
-static void zero_terms(symgen_terms_t *t)
+/* dst = the used part of src (the first n columns, the first k end-effector blocks), the
+ * rest of dst 0: entry by entry, so that only what the model wrote is read (a struct copy
+ * would read the unused tails, and compiles to a memcpy of the whole SYMGEN_MAX-sized
+ * struct, which a small libc runs byte by byte). */
+static void copy_terms(const symgen_terms_t *src, int n, int k, symgen_terms_t *dst)
 {
-    symgen_k_zero(9, t->Hs);
-    symgen_k_zero(3 * SYMGEN_MAX_N, t->H);
-    symgen_k_zero(6 * SYMGEN_MAX_EE * SYMGEN_MAX_N, t->Jg);
-    symgen_k_zero(3 * SYMGEN_MAX_N, t->Jlm_w);
-    symgen_k_zero(3 * SYMGEN_MAX_EE, t->p_e);
-    symgen_k_zero(9 * SYMGEN_MAX_EE, t->R_e);
-    symgen_k_zero(3, t->r_0);
+    symgen_k_copy(9, src->Hs, dst->Hs);
+    symgen_k_copy(3 * n, src->H, dst->H);
+    symgen_k_zero(3 * (SYMGEN_MAX_N - n), &dst->H[3 * n]);
+    symgen_k_copy(6 * k * n, src->Jg, dst->Jg);
+    symgen_k_zero(6 * (SYMGEN_MAX_EE * SYMGEN_MAX_N - k * n), &dst->Jg[6 * k * n]);
+    symgen_k_copy(3 * n, src->Jlm_w, dst->Jlm_w);
+    symgen_k_zero(3 * (SYMGEN_MAX_N - n), &dst->Jlm_w[3 * n]);
+    symgen_k_copy(3 * k, src->p_e, dst->p_e);
+    symgen_k_zero(3 * (SYMGEN_MAX_EE - k), &dst->p_e[3 * k]);
+    symgen_k_copy(9 * k, src->R_e, dst->R_e);
+    symgen_k_zero(9 * (SYMGEN_MAX_EE - k), &dst->R_e[9 * k]);
+    symgen_k_copy(3, src->r_0, dst->r_0);
 }
 
 static void zero_info(symgen_step_info_t *info)
@@ -51,13 +60,22 @@ static void zero_info(symgen_step_info_t *info)
     symgen_k_zero(9 * SYMGEN_MAX_EE, info->R_d);
 }
 
-/* A mode of the table this build can run on a model with k end effectors: m within
- * SYMGEN_MAX_M, no task bit of an end effector e >= k (k in 1..SYMGEN_MAX_EE <= 8). */
-static int valid_mode(int mode, int k)
+/* The row of a mode of the table this build can run on a model with k end effectors (m
+ * within SYMGEN_MAX_M, no task bit of an end effector e >= k; k in 1..SYMGEN_MAX_EE <= 8),
+ * NULL for any other mode. */
+static const symgen_mode_info_t *mode_row(int mode, int k)
 {
     const symgen_mode_info_t *row = symgen_i_mode(mode);
-    return (row != NULL) && (row->m >= 1) && (row->m <= SYMGEN_MAX_M) && (row->ee_tasks >= 0)
-        && ((row->ee_tasks >> (2 * k)) == 0);
+    if ((row != NULL) && (row->m >= 1) && (row->m <= SYMGEN_MAX_M) && (row->ee_tasks >= 0)
+        && ((row->ee_tasks >> (2 * k)) == 0)) {
+        return row;
+    }
+    return NULL;
+}
+
+static int valid_mode(int mode, int k)
+{
+    return mode_row(mode, k) != NULL;
 }
 
 /* The number of end effectors of a validated planner or model: a constant 1 in the default
@@ -77,17 +95,30 @@ static int valid_damping(int damping)
         || (damping == SYMGEN_DAMPING_NONE);
 }
 
-/* A planner that went through a successful init (and was not scribbled over). */
-static symgen_status_t check_planner(const symgen_planner_t *pl)
+/* A planner that went through a successful init (and was not scribbled over); *row (when
+ * row != NULL) receives its mode's row of the table on SYMGEN_OK. */
+static symgen_status_t check_planner_row(const symgen_planner_t *pl, const symgen_mode_info_t **row)
 {
+    const symgen_mode_info_t *r;
     if ((pl->magic != (uint32_t)SYMGEN_PLANNER_MAGIC) || (pl->model == NULL)
         || (pl->model->eval_terms == NULL) || (pl->n < 1) || (pl->n > SYMGEN_MAX_N)
         || (pl->n != pl->model->n) || !valid_k(pl->n_ee) || (pl->n_ee != pl->model->k)
-        || (pl->n_steps < 1) || (pl->k < 0)
-        || (pl->k > pl->n_steps) || !valid_mode(pl->config.mode, pl->n_ee)) {
+        || (pl->n_steps < 1) || (pl->k < 0) || (pl->k > pl->n_steps)) {
         return SYMGEN_ERR_RANGE;
     }
+    r = mode_row(pl->config.mode, pl->n_ee);
+    if (r == NULL) {
+        return SYMGEN_ERR_RANGE;
+    }
+    if (row != NULL) {
+        *row = r;
+    }
     return SYMGEN_OK;
+}
+
+static symgen_status_t check_planner(const symgen_planner_t *pl)
+{
+    return check_planner_row(pl, NULL);
 }
 
 /* The entry check of the functions that take a planner and one output: SYMGEN_ERR_NULL when
@@ -140,14 +171,14 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
     if (!symgen_k_finite(4, quat) || !symgen_k_finite(n, theta)) {
         return SYMGEN_ERR_NONFINITE;
     }
-    zero_terms(&t);
+    /* into a local (terms untouched on a failure); the model writes every used entry */
     if (model->eval_terms(quat, theta, &t) != 0) {
         return SYMGEN_ERR_MODEL;
     }
     if (!terms_all_finite(&t, n, EE_K(model->k))) {
         return SYMGEN_ERR_MODEL;
     }
-    *terms = t;
+    copy_terms(&t, n, EE_K(model->k), terms);
     return SYMGEN_OK;
 }
 
@@ -156,8 +187,9 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
 /* p_d, R_d, v_d, w_d (the k = pl->n_ee end-effector paths: 3, 9, 3, 3 values each) and
  * w0_d at a finite t. Init refuses set-ups whose peak path velocities overflow; these
  * checks hold whatever the data: SYMGEN_ERR_NONFINITE when an angle s(t) phi_e or an
- * output is not finite, SYMGEN_ERR_RANGE when a u_e is not a unit vector. Outputs are then
- * partly written. */
+ * output is not finite. Outputs are then partly written. (R_d is Rot(u_e, s phi_e) R0e from
+ * the terms P_e, Q_e that init forms with the unit axis u_e its symgen_axis_angle returns,
+ * so no per-step test of |u_e| is needed.) */
 static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen_real *p_d,
                                symgen_real *R_d, symgen_real *v_d, symgen_real *w_d,
                                symgen_real w0_d[3])
@@ -175,8 +207,6 @@ static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen
     for (e = 0; e < k; ++e) {
         const int o = 3 * e;
         symgen_real angle;
-        symgen_real nu;
-        symgen_real Rot[9];
         for (i = 0; i < 3; ++i) {
             p_d[o + i] = pl->p0[o + i] + s * pl->d[o + i];
             v_d[o + i] = sdot * pl->d[o + i];
@@ -186,12 +216,8 @@ static symgen_status_t path_at(const symgen_planner_t *pl, symgen_real t, symgen
         if (!SYMGEN_IS_FINITE(angle)) {
             return SYMGEN_ERR_NONFINITE;
         }
-        nu = symgen_k_norm(3, &pl->u_e[o]);
-        if (!(SYMGEN_FABS(nu - SYMGEN_R(1.0)) <= SYMGEN_UNIT_TOL)) {
-            return SYMGEN_ERR_RANGE;
-        }
-        symgen_k_rot_axis_angle(&pl->u_e[o], angle, Rot);
-        symgen_k_mat3_mul(Rot, &pl->R0e[9 * e], &R_d[9 * e]);
+        /* Rot(u_e, angle) R0e from the terms formed at init (u_e unit there) */
+        symgen_k_rot_path(&pl->R0e[9 * e], &pl->P_e[9 * e], &pl->Q_e[9 * e], angle, &R_d[9 * e]);
     }
     /* every output finite: one sum, the per-array tests only when it is not */
     chk = symgen_k_sum(9 * k, R_d, symgen_k_sum(3 * k, p_d, SYMGEN_R(0.0)));
@@ -257,15 +283,13 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
 
 /* ---- steps 1-8 at one (quat, theta) and the path in the scratch area ---- */
 
-/* The end-effector rows of e's task bits into A (leading dimension m, from row `row`) and b:
- * position v_d + K e_p, e_p = p_d - p_e; orientation w_d + K e_o,
- * e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] (the errors are not computed when K = 0). A is not
- * written when a_is_jg (then A is J_g itself). Returns the next row. */
-static int ee_rows(const symgen_planner_scratch_t *sc, int n, int k, int m, int e, int bits,
-                   symgen_real K, int a_is_jg, symgen_real *Aw, symgen_real *b, int row)
+/* The end-effector rows of e's task bits into b (from row `row`): position v_d + K e_p,
+ * e_p = p_d - p_e; orientation w_d + K e_o, e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] (the
+ * errors are not computed when K = 0). Returns the next row. */
+static int ee_rows(const symgen_planner_scratch_t *sc, int e, int bits, symgen_real K, symgen_real *b,
+                   int row)
 {
     const symgen_terms_t *T = &sc->terms;
-    const int ldj = 6 * k; /* J_g is 6k x n */
     const int o = 3 * e;
     int i;
     int j;
@@ -273,9 +297,6 @@ static int ee_rows(const symgen_planner_scratch_t *sc, int n, int k, int m, int 
         for (i = 0; i < 3; ++i) {
             b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->v_d[o + i] + K * (sc->p_d[o + i] - T->p_e[o + i]))
                                              : sc->v_d[o + i];
-            for (j = 0; (j < n) && !a_is_jg; ++j) {
-                Aw[row + i + m * j] = T->Jg[6 * e + i + ldj * j];
-            }
         }
         row += 3;
     }
@@ -292,9 +313,6 @@ static int ee_rows(const symgen_planner_scratch_t *sc, int n, int k, int m, int 
         }
         for (i = 0; i < 3; ++i) {
             b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->w_d[o + i] + K * (SYMGEN_R(0.5) * e_o[i])) : sc->w_d[o + i];
-            for (j = 0; (j < n) && !a_is_jg; ++j) {
-                Aw[row + i + m * j] = T->Jg[6 * e + 3 + i + ldj * j];
-            }
         }
         row += 3;
     }
@@ -320,7 +338,8 @@ static symgen_status_t stage_failure(const symgen_planner_scratch_t *sc, int n, 
 
 /* qdot (n entries, in the scratch area) receives the joint rates; the rest of the results
  * go to the scratch area (terms, rep, b, Aqdot, w0). *progress tells how far it got. */
-static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[4],
+static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_mode_info_t *mode,
+                                   const symgen_real quat[4],
                                    const symgen_real *theta, symgen_real *qdot, int *progress)
 {
     symgen_planner_scratch_t *sc = &pl->scratch;
@@ -328,7 +347,6 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
     const symgen_real K = pl->config.feedback_gain;
     const int n = pl->n;
     const int k = EE_K(pl->n_ee);
-    const symgen_mode_info_t *mode = symgen_i_mode(pl->config.mode); /* valid: check_planner */
     const int m = (int)mode->m;
     /* the rows are those of J_g in its order when the mode has every end-effector task of
      * the model and a free base: then A is J_g itself (no copy) */
@@ -373,14 +391,42 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_real quat[
                 s = -s;
             }
             b[i] = s;
-            for (j = 0; j < n; ++j) {
-                Aw[i + m * j] = T->H[i + 3 * j];
-            }
         }
         row = 3;
     }
     for (e = 0; e < k; ++e) {
-        row = ee_rows(sc, n, k, m, e, (int)((mode->ee_tasks >> (2 * e)) & 3), K, a_is_jg, Aw, b, row);
+        row = ee_rows(sc, e, (int)((mode->ee_tasks >> (2 * e)) & 3), K, b, row);
+    }
+    if (!a_is_jg) {
+        /* A column by column: the 3 rows of H, then per end effector the 3 rows of each task
+         * of J_g (leading dimension 6k), contiguous runs of 3 in both */
+        const int ldj = 6 * k;
+        for (j = 0; j < n; ++j) {
+            symgen_real *a = &Aw[m * j];
+            int r = 0;
+            if (mode->base != SYMGEN_BASE_FREE) {
+                a[0] = T->H[3 * j];
+                a[1] = T->H[3 * j + 1];
+                a[2] = T->H[3 * j + 2];
+                r = 3;
+            }
+            for (e = 0; e < k; ++e) {
+                const int bits = (int)((mode->ee_tasks >> (2 * e)) & 3);
+                const symgen_real *g = &T->Jg[6 * e + ldj * j];
+                if ((bits & SYMGEN_TASK_EE_POSITION) != 0) {
+                    a[r] = g[0];
+                    a[r + 1] = g[1];
+                    a[r + 2] = g[2];
+                    r += 3;
+                }
+                if ((bits & SYMGEN_TASK_EE_ORIENTATION) != 0) {
+                    a[r] = g[3];
+                    a[r + 1] = g[4];
+                    a[r + 2] = g[5];
+                    r += 3;
+                }
+            }
+        }
     }
 
     /* 3.-7. damped least squares (a non-finite b comes out as a non-finite qdot) */
@@ -643,6 +689,10 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     symgen_k_copy(9 * k, terms.R_e, planner->R0e);
     symgen_k_copy(3 * k, u_e, planner->u_e);
     symgen_k_copy(k, phi_e, planner->phi_e);
+    for (e = 0; e < k; ++e) {
+        symgen_k_rot_path_terms(&u_e[3 * e], &terms.R_e[9 * e], &planner->P_e[9 * e],
+                                &planner->Q_e[9 * e]);
+    }
     symgen_k_copy(9, R0b, planner->R0b);
     symgen_k_copy(3, u_b, planner->u_b);
     planner->phi_b = phi_b;
@@ -651,6 +701,7 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
 
 symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_t *info)
 {
+    const symgen_mode_info_t *mode = NULL; /* the mode's row, looked up once per step */
     symgen_planner_scratch_t *sc;
     symgen_real t;
     symgen_real dt;
@@ -659,7 +710,10 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     int n;
     int i;
 
-    st = check_call(planner, info);
+    if ((planner == NULL) || (info == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    st = check_planner_row(planner, &mode);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -686,8 +740,8 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     symgen_k_copy(9 * EE_K(planner->n_ee), sc->R_d, info->R_d);
     symgen_k_zero(9 * (SYMGEN_MAX_EE - EE_K(planner->n_ee)), &info->R_d[9 * EE_K(planner->n_ee)]);
 
-    st = stage_rates(planner, planner->quat, planner->theta, sc->qdot[0], &progress);
-    stage_to_info(sc, n, EE_K(planner->n_ee), (int)symgen_i_mode(planner->config.mode)->m, progress, info);
+    st = stage_rates(planner, mode, planner->quat, planner->theta, sc->qdot[0], &progress);
+    stage_to_info(sc, n, EE_K(planner->n_ee), (int)mode->m, progress, info);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -731,7 +785,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
                 && (!symgen_k_finite(4, sc->quat) || !symgen_k_finite(n, sc->theta))) {
                 return SYMGEN_ERR_NONFINITE; /* info keeps stage 1's diagnostics */
             }
-            st = stage_rates(planner, sc->quat, sc->theta, sc->qdot[s], &progress);
+            st = stage_rates(planner, mode, sc->quat, sc->theta, sc->qdot[s], &progress);
             if (st != SYMGEN_OK) {
                 return st; /* info keeps stage 1's diagnostics */
             }

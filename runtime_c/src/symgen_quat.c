@@ -102,15 +102,10 @@ symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9])
     return SYMGEN_OK;
 }
 
-void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9])
+/* K = skew(u), column-major: K x = u x x */
+static void skew(const symgen_real u[3], symgen_real K[9])
 {
     const symgen_real z = SYMGEN_R(0.0);
-    symgen_real K[9];
-    symgen_real KK[9];
-    symgen_real s;
-    symgen_real c;
-    symgen_real c1;
-    /* K = skew(u), column-major */
     K[0] = z;
     /* (ctuArrayIndex: the cppcheck 2.10 false positive explained in runtime_c/gen_kernels.py) */
     /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */
@@ -122,6 +117,17 @@ void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_r
     K[6] = u[1];
     K[7] = -u[0];
     K[8] = z;
+}
+
+void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9])
+{
+    const symgen_real z = SYMGEN_R(0.0);
+    symgen_real K[9];
+    symgen_real KK[9];
+    symgen_real s;
+    symgen_real c;
+    symgen_real c1;
+    skew(u, K);
     symgen_k_mat3_mul(K, K, KK); /* every product, the zero entries' too */
     symgen_k_sincos(angle, &s, &c);
     c1 = SYMGEN_R(1.0) - c;
@@ -135,6 +141,29 @@ void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_r
     R[6] = z + s * K[6] + c1 * KK[6];
     R[7] = z + s * K[7] + c1 * KK[7];
     R[8] = SYMGEN_R(1.0) + s * K[8] + c1 * KK[8];
+}
+
+void symgen_k_rot_path_terms(const symgen_real u[3], const symgen_real R0[9], symgen_real P[9],
+                             symgen_real Q[9])
+{
+    symgen_real K[9];
+    skew(u, K);
+    symgen_k_mat3_mul(K, R0, P);
+    symgen_k_mat3_mul(K, P, Q);
+}
+
+void symgen_k_rot_path(const symgen_real R0[9], const symgen_real P[9], const symgen_real Q[9],
+                       symgen_real angle, symgen_real R[9])
+{
+    symgen_real s;
+    symgen_real c;
+    symgen_real c1;
+    int i;
+    symgen_k_sincos(angle, &s, &c);
+    c1 = SYMGEN_R(1.0) - c;
+    for (i = 0; i < 9; ++i) {
+        R[i] = R0[i] + s * P[i] + c1 * Q[i];
+    }
 }
 
 /* C = A B^T with every product finite (the one 3x3 product of checked inputs: D of

@@ -185,6 +185,26 @@ static void test_planner_api_validation(void)
         CHECK(memcmp(&t, &tsnap, sizeof t) == 0);
         CHECK_ST(symgen_model_eval(&toy_model, QUAT0, THETA0, &t), SYMGEN_OK);
         CHECK(near(t.p_e[0], SYMGEN_R(0.9), TOL(1e-15, 1e-6)) && t.R_e[0] == SYMGEN_R(1.0));
+        {
+            /* the used entries are the model's, bit for bit; every other entry is 0 (the
+             * output had 0x33 bytes in it before) */
+            symgen_terms_t d;
+            symgen_terms_t z;
+            const int n6 = toy_model.n;
+            memset(&d, 0x44, sizeof d);
+            CHECK(toy_eval_terms(QUAT0, THETA0, &d) == 0);
+            memset(&z, 0, sizeof z);
+            CHECK(memcmp(t.Hs, d.Hs, sizeof t.Hs) == 0 && memcmp(t.r_0, d.r_0, sizeof t.r_0) == 0);
+            CHECK(memcmp(t.H, d.H, sizeof(symgen_real) * (size_t)(3 * n6)) == 0);
+            CHECK(memcmp(t.Jg, d.Jg, sizeof(symgen_real) * (size_t)(6 * n6)) == 0);
+            CHECK(memcmp(t.Jlm_w, d.Jlm_w, sizeof(symgen_real) * (size_t)(3 * n6)) == 0);
+            CHECK(memcmp(t.p_e, d.p_e, 3 * sizeof(symgen_real)) == 0 && memcmp(t.R_e, d.R_e, 9 * sizeof(symgen_real)) == 0);
+            CHECK(memcmp(&t.H[3 * n6], z.H, sizeof(symgen_real) * (size_t)(3 * (SYMGEN_MAX_N - n6))) == 0);
+            CHECK(memcmp(&t.Jg[6 * n6], z.Jg, sizeof(symgen_real) * (size_t)(6 * (SYMGEN_MAX_EE * SYMGEN_MAX_N - n6))) == 0);
+            CHECK(memcmp(&t.Jlm_w[3 * n6], z.Jlm_w, sizeof(symgen_real) * (size_t)(3 * (SYMGEN_MAX_N - n6))) == 0);
+            CHECK(memcmp(&t.p_e[3], z.p_e, sizeof(symgen_real) * (size_t)(3 * (SYMGEN_MAX_EE - 1))) == 0);
+            CHECK(memcmp(&t.R_e[9], z.R_e, sizeof(symgen_real) * (size_t)(9 * (SYMGEN_MAX_EE - 1))) == 0);
+        }
     }
 }
 

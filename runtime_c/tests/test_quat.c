@@ -142,6 +142,27 @@ static void test_rotations(void)
 
     /* axis-angle of Rf R0^T recovers (u, phi) */
     rot_zyx(SYMGEN_R(0.3), SYMGEN_R(-0.4), SYMGEN_R(2.9), R0);
+    {
+        /* the path form R0 + sin(a) P + (1 - cos(a)) Q (P, Q from symgen_k_rot_path_terms)
+         * is Rot(u, a) R0, and a rotation, at 61 angles over [-pi, pi] and beyond */
+        symgen_real P[9];
+        symgen_real QQ[9];
+        symgen_real Rp[9];
+        symgen_real Rr[9];
+        int a;
+        symgen_k_rot_path_terms(u, R0, P, QQ);
+        for (a = -30; a <= 30; ++a) {
+            const symgen_real ang = SYMGEN_R(0.11) * (symgen_real)a;
+            symgen_k_rot_path(R0, P, QQ, ang, Rp);
+            symgen_k_rot_axis_angle(u, ang, R);
+            symgen_k_mat3_mul(R, R0, Rr);
+            CHECK(near_n(9, Rp, Rr, TOL(2e-15, 1e-6))); /* a few ulp of entries up to 1 */
+            CHECK_ST(symgen_rotation_check(Rp), SYMGEN_OK);
+        }
+        symgen_k_rot_path(R0, P, QQ, SYMGEN_R(0.0), Rp);
+        CHECK(near_n(9, Rp, R0, SYMGEN_R(0.0))); /* a = 0: R0 exactly */
+        symgen_k_rot_axis_angle(u, SYMGEN_R(0.7), R);
+    }
     symgen_k_mat3_mul(R, R0, Rf);
     CHECK_ST(symgen_axis_angle(R0, Rf, e, &phi), SYMGEN_OK);
     CHECK(near_n(3, e, u, TOL(1e-14, 1e-5)) && near(phi, SYMGEN_R(0.7), TOL(1e-14, 1e-5)));
