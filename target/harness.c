@@ -409,11 +409,12 @@ static void timed_parts_before(const symgen_planner_t *pl)
 #endif
 }
 
-static void timed_parts_after(symgen_planner_t *pl)
+static void timed_parts_after(symgen_planner_t *pl, const symgen_step_info_t *info)
 {
 #if H_MEASURE
     /* the runtime's own DLS kernel (private header) on the task matrix and right-hand side
-     * the step assembled last (scratch.A, scratch.b: the mode's m rows), into a copy of the
+     * the step assembled last (scratch.A, and b: the info's for Euler, whose one stage writes
+     * it there, scratch.b for RK4's stage 4; the mode's m rows), into a copy of the
      * workspace so that nothing of the planner's state is touched */
     static symgen_dls_work_t work;
     symgen_real qdot[H_N];
@@ -430,7 +431,9 @@ static void timed_parts_after(symgen_planner_t *pl)
     opt.epsilon = pl->config.epsilon;
     opt.lambda_max = pl->config.lambda_max;
     am_begin();
-    rc = (int)symgen_k_dls((int)mode->m, H_N, pl->scratch.A, pl->scratch.b, &opt, &work, qdot, &rep);
+    rc = (int)symgen_k_dls((int)mode->m, H_N, pl->scratch.A,
+                           (pl->config.integrator == SYMGEN_INTEGRATOR_EULER) ? info->b : pl->scratch.b, &opt,
+                           &work, qdot, &rep);
     t = am_end();
     if (rc == 0) {
         stat_add(&st_dls, am_insns(t));
@@ -477,7 +480,7 @@ static int run_scenario(int s, int reseed, h_cmp_t *c)
             timed_parts_before(&pl);
             st = timed_step(&pl, &info);
             if (st == SYMGEN_OK) {
-                timed_parts_after(&pl);
+                timed_parts_after(&pl, &info);
             }
         } else {
             st = symgen_planner_step(&pl, &info);

@@ -224,10 +224,11 @@ typedef struct {
     symgen_real v_d[3 * SYMGEN_MAX_EE];
     symgen_real w_d[3 * SYMGEN_MAX_EE];
     symgen_real w0_d[3];
-    symgen_real b[SYMGEN_MAX_M];                   /* task velocity of the last stage */
-    symgen_real Aqdot[SYMGEN_MAX_M];               /* A qdot of the last stage */
+    symgen_real b[SYMGEN_MAX_M];                   /* task velocity of RK4's last stage (stage 1
+                                                      writes b, A qdot, qdot into the info) */
+    symgen_real Aqdot[SYMGEN_MAX_M];               /* A qdot of RK4's last stage */
     symgen_real w0[3];                             /* base angular velocity of the last stage */
-    symgen_real qdot[4][SYMGEN_MAX_N];             /* joint rates of the stages (Euler: [0]) */
+    symgen_real qdot[3][SYMGEN_MAX_N];             /* joint rates of RK4's stages 2-4 */
     symgen_real kq[4][4];                          /* quaternion rates of the RK4 stages */
     symgen_real theta[SYMGEN_MAX_N];               /* stage state, then the next state */
     symgen_real theta_c[SYMGEN_MAX_N];             /* the next state's theta_c */

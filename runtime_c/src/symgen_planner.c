@@ -286,8 +286,8 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
 /* The end-effector rows of e's task bits into b (from row `row`): position v_d + K e_p,
  * e_p = p_d - p_e; orientation w_d + K e_o, e_o = 1/2 sum_j R_e[:, j] x R_d[:, j] (the
  * errors are not computed when K = 0). Returns the next row. */
-static int ee_rows(const symgen_planner_scratch_t *sc, int e, int bits, symgen_real K, symgen_real *b,
-                   int row)
+static int ee_rows(const symgen_planner_scratch_t *sc, const symgen_real *p_d, const symgen_real *R_d,
+                   int e, int bits, symgen_real K, symgen_real *b, int row)
 {
     const symgen_terms_t *T = &sc->terms;
     const int o = 3 * e;
@@ -295,7 +295,7 @@ static int ee_rows(const symgen_planner_scratch_t *sc, int e, int bits, symgen_r
     int j;
     if ((bits & SYMGEN_TASK_EE_POSITION) != 0) {
         for (i = 0; i < 3; ++i) {
-            b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->v_d[o + i] + K * (sc->p_d[o + i] - T->p_e[o + i]))
+            b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->v_d[o + i] + K * (p_d[o + i] - T->p_e[o + i]))
                                              : sc->v_d[o + i];
         }
         row += 3;
@@ -305,7 +305,7 @@ static int ee_rows(const symgen_planner_scratch_t *sc, int e, int bits, symgen_r
         if (K > SYMGEN_R(0.0)) {
             for (j = 0; j < 3; ++j) {
                 const symgen_real *a = &T->R_e[9 * e + 3 * j];
-                const symgen_real *r = &sc->R_d[9 * e + 3 * j];
+                const symgen_real *r = &R_d[9 * e + 3 * j];
                 e_o[0] += a[1] * r[2] - a[2] * r[1];
                 e_o[1] += a[2] * r[0] - a[0] * r[2];
                 e_o[2] += a[0] * r[1] - a[1] * r[0];
@@ -322,25 +322,37 @@ static int ee_rows(const symgen_planner_scratch_t *sc, int e, int bits, symgen_r
 /* The status of a stage that failed with st once the model had run (docs/planner.md: a
  * non-finite term is SYMGEN_ERR_MODEL, then a non-finite b SYMGEN_ERR_NONFINITE, otherwise
  * st), and how far it got for the info (what the checks on the way reported before). */
-static symgen_status_t stage_failure(const symgen_planner_scratch_t *sc, int n, int k, int m,
-                                     symgen_status_t st, int *progress)
+static symgen_status_t stage_failure(const symgen_planner_scratch_t *sc, const symgen_real *b, int n,
+                                     int k, int m, symgen_status_t st, int *progress)
 {
     if (!terms_all_finite(&sc->terms, n, k)) {
         *progress = PROGRESS_NONE;
         return SYMGEN_ERR_MODEL;
     }
-    if (!symgen_k_finite(m, sc->b)) {
+    if (!symgen_k_finite(m, b)) {
         *progress = PROGRESS_POSE;
         return SYMGEN_ERR_NONFINITE;
     }
     return st;
 }
 
-/* qdot (n entries, in the scratch area) receives the joint rates; the rest of the results
- * go to the scratch area (terms, rep, b, Aqdot, w0). *progress tells how far it got. */
+/* Where a stage reads its path at the stage's time (p_d, R_d; v_d, w_d, w0_d are in the
+ * scratch area) and writes its joint rates (n), task velocity b and A qdot (m each): for the
+ * first stage the caller's info itself (nothing to copy), for RK4's stages 2-4 the scratch
+ * area. */
+typedef struct {
+    const symgen_real *p_d;
+    const symgen_real *R_d;
+    symgen_real *qdot;
+    symgen_real *b;
+    symgen_real *Aqdot;
+} stage_io_t;
+
+/* One stage at (quat, theta): the results go to *io and to the scratch area (terms, rep,
+ * A, w0). *progress tells how far it got. */
 static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_mode_info_t *mode,
-                                   const symgen_real quat[4],
-                                   const symgen_real *theta, symgen_real *qdot, int *progress)
+                                   const symgen_real quat[4], const symgen_real *theta,
+                                   const stage_io_t *io, int *progress)
 {
     symgen_planner_scratch_t *sc = &pl->scratch;
     const symgen_terms_t *T = &sc->terms;
@@ -354,7 +366,8 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_mode_info_
         && (mode->ee_tasks == (int32_t)((1u << (unsigned)(2 * k)) - 1u));
     const symgen_real *A = a_is_jg ? T->Jg : sc->A;
     symgen_real *Aw = sc->A;
-    symgen_real *b = sc->b;
+    symgen_real *b = io->b;
+    symgen_real *qdot = io->qdot;
     symgen_real chk;
     symgen_dls_options_t opt;
     symgen_status_t st;
@@ -395,7 +408,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_mode_info_
         row = 3;
     }
     for (e = 0; e < k; ++e) {
-        row = ee_rows(sc, e, (int)((mode->ee_tasks >> (2 * e)) & 3), K, b, row);
+        row = ee_rows(sc, io->p_d, io->R_d, e, (int)((mode->ee_tasks >> (2 * e)) & 3), K, b, row);
     }
     if (!a_is_jg) {
         /* A column by column: the 3 rows of H, then per end effector the 3 rows of each task
@@ -436,21 +449,21 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_mode_info_
     opt.lambda_max = pl->config.lambda_max;
     st = symgen_k_dls(m, n, A, b, &opt, &sc->dls, qdot, &sc->rep);
     if (st == SYMGEN_ERR_NONFINITE) {
-        return stage_failure(sc, n, k, m, st, progress);
+        return stage_failure(sc, b, n, k, m, st, progress);
     }
     *progress = PROGRESS_REPORT;
     if (st == SYMGEN_ERR_FACTOR) {
-        return stage_failure(sc, n, k, m, st, progress);
+        return stage_failure(sc, b, n, k, m, st, progress);
     }
     if (st != SYMGEN_OK) {
         return st;
     }
     /* A qdot and w0 = Jlm_w qdot, each sum in joint order from 0 (the contract) */
-    symgen_k_av(m, n, A, qdot, sc->Aqdot);
+    symgen_k_av(m, n, A, qdot, io->Aqdot);
     symgen_k_av(3, n, T->Jlm_w, qdot, sc->w0);
-    chk = symgen_k_sum(m, sc->Aqdot, symgen_k_sum(3, sc->w0, SYMGEN_R(0.0)));
-    if (!SYMGEN_IS_FINITE(chk) && (!symgen_k_finite(m, sc->Aqdot) || !symgen_k_finite(3, sc->w0))) {
-        return stage_failure(sc, n, k, m, SYMGEN_ERR_NONFINITE, progress);
+    chk = symgen_k_sum(m, io->Aqdot, symgen_k_sum(3, sc->w0, SYMGEN_R(0.0)));
+    if (!SYMGEN_IS_FINITE(chk) && (!symgen_k_finite(m, io->Aqdot) || !symgen_k_finite(3, sc->w0))) {
+        return stage_failure(sc, b, n, k, m, SYMGEN_ERR_NONFINITE, progress);
     }
     *progress = PROGRESS_RATES;
 
@@ -463,7 +476,9 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_mode_info_
     return SYMGEN_OK;
 }
 
-/* Everything of info but k, t, p_d, R_d from stage 1 (what was computed; 0 otherwise). */
+/* Everything of info but k, t, p_d, R_d from stage 1 (what was computed; 0 otherwise):
+ * stage 1 wrote qdot, b, Aqdot into info itself, so only their unused tails are zeroed, or
+ * all of them when the stage did not get that far. */
 static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int k, int m, int progress,
                           symgen_step_info_t *info)
 {
@@ -487,11 +502,8 @@ static void stage_to_info(const symgen_planner_scratch_t *sc, int n, int k, int 
         info->singular_region = 0;
     }
     if (progress >= PROGRESS_RATES) {
-        symgen_k_copy(n, sc->qdot[0], info->qdot);
         symgen_k_zero(SYMGEN_MAX_N - n, &info->qdot[n]);
-        symgen_k_copy(m, sc->b, info->b);
         symgen_k_zero(SYMGEN_MAX_M - m, &info->b[m]);
-        symgen_k_copy(m, sc->Aqdot, info->Aqdot);
         symgen_k_zero(SYMGEN_MAX_M - m, &info->Aqdot[m]);
     } else {
         symgen_k_zero(SYMGEN_MAX_N, info->qdot);
@@ -703,6 +715,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
 {
     const symgen_mode_info_t *mode = NULL; /* the mode's row, looked up once per step */
     symgen_planner_scratch_t *sc;
+    stage_io_t io;
     symgen_real t;
     symgen_real dt;
     symgen_status_t st;
@@ -726,7 +739,9 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     dt = planner->config.dt;
     t = (symgen_real)planner->k * dt;
 
-    st = path_to_scratch(planner, t);
+    /* stage 1: the path at t into info (p_d, R_d) and the scratch area (v_d, w_d, w0_d);
+     * its rates, b and A qdot straight into info */
+    st = path_at(planner, t, info->p_d, info->R_d, sc->v_d, sc->w_d, sc->w0_d);
     if (st != SYMGEN_OK) {
         zero_info(info);
         info->k = planner->k;
@@ -735,12 +750,14 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     }
     info->k = planner->k;
     info->t = t;
-    symgen_k_copy(3 * EE_K(planner->n_ee), sc->p_d, info->p_d);
     symgen_k_zero(3 * (SYMGEN_MAX_EE - EE_K(planner->n_ee)), &info->p_d[3 * EE_K(planner->n_ee)]);
-    symgen_k_copy(9 * EE_K(planner->n_ee), sc->R_d, info->R_d);
     symgen_k_zero(9 * (SYMGEN_MAX_EE - EE_K(planner->n_ee)), &info->R_d[9 * EE_K(planner->n_ee)]);
-
-    st = stage_rates(planner, mode, planner->quat, planner->theta, sc->qdot[0], &progress);
+    io.p_d = info->p_d;
+    io.R_d = info->R_d;
+    io.qdot = info->qdot;
+    io.b = info->b;
+    io.Aqdot = info->Aqdot;
+    st = stage_rates(planner, mode, planner->quat, planner->theta, &io, &progress);
     stage_to_info(sc, n, EE_K(planner->n_ee), (int)mode->m, progress, info);
     if (st != SYMGEN_OK) {
         return st;
@@ -749,7 +766,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     if (planner->config.integrator == SYMGEN_INTEGRATOR_EULER) {
         /* eq. (16): theta += dt qdot (compensated); q = normalise(exp(w0 dt / 2) * q) */
         for (i = 0; i < n; ++i) {
-            sc->dtheta[i] = dt * sc->qdot[0][i];
+            sc->dtheta[i] = dt * info->qdot[i];
         }
         symgen_k_add_compensated(n, planner->theta, planner->theta_c, sc->dtheta, sc->theta,
                                  sc->theta_c);
@@ -768,6 +785,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
         for (s = 1; s < 4; ++s) {
             /* stages 2, 3 at t + dt/2 from x + (dt/2) k_(s-1), stage 4 at t + dt from x + dt k_3 */
             const symgen_real c = (s < 3) ? h2 : dt;
+            const symgen_real *kp = (s == 1) ? info->qdot : sc->qdot[s - 2]; /* k_(s-1) */
             if (s != 2) {
                 st = path_to_scratch(planner, t + c);
                 if (st != SYMGEN_OK) {
@@ -775,7 +793,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
                 }
             }
             for (i = 0; i < n; ++i) {
-                sc->theta[i] = planner->theta[i] + c * sc->qdot[s - 1][i];
+                sc->theta[i] = planner->theta[i] + c * kp[i];
             }
             for (i = 0; i < 4; ++i) {
                 sc->quat[i] = planner->quat[i] + c * sc->kq[s - 1][i];
@@ -785,13 +803,18 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
                 && (!symgen_k_finite(4, sc->quat) || !symgen_k_finite(n, sc->theta))) {
                 return SYMGEN_ERR_NONFINITE; /* info keeps stage 1's diagnostics */
             }
-            st = stage_rates(planner, mode, sc->quat, sc->theta, sc->qdot[s], &progress);
+            io.p_d = sc->p_d;
+            io.R_d = sc->R_d;
+            io.qdot = sc->qdot[s - 1];
+            io.b = sc->b;
+            io.Aqdot = sc->Aqdot;
+            st = stage_rates(planner, mode, sc->quat, sc->theta, &io, &progress);
             if (st != SYMGEN_OK) {
                 return st; /* info keeps stage 1's diagnostics */
             }
             symgen_k_quat_derivative(sc->w0, sc->quat, sc->kq[s]);
         }
-        symgen_k_rk4_increment(n, h6, sc->qdot[0], sc->qdot[1], sc->qdot[2], sc->qdot[3],
+        symgen_k_rk4_increment(n, h6, info->qdot, sc->qdot[0], sc->qdot[1], sc->qdot[2],
                                sc->dtheta);
         symgen_k_add_compensated(n, planner->theta, planner->theta_c, sc->dtheta, sc->theta,
                                  sc->theta_c);

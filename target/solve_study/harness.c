@@ -240,7 +240,9 @@ static int run_bitexact(void)
         symgen_config_t cfg;
         symgen_real theta0[H_N], quat0[4];
         const symgen_mode_info_t *mode;
-        const int stage = (sc->integrator == H_INTEGRATOR_RK4) ? 3 : 0;
+        /* the last stage's b and rates: the info's for Euler (stage 1 writes them there), the
+         * scratch area's (RK4 stage 4) otherwise */
+        const int rk4 = (sc->integrator == H_INTEGRATOR_RK4);
         int k;
         h_make_config(sc, &cfg);
         to_real(H_N, sc->theta0, theta0);
@@ -263,9 +265,9 @@ static int run_bitexact(void)
             if (symgen_planner_step(&pl, &info) != SYMGEN_OK) {
                 break;
             }
-            if (ss_qr((int)mode->m, H_N, A, pl.scratch.b, pl.scratch.rep.lambda, cfg.epsilon, &work, q,
-                      &sigma) != SYMGEN_OK
-                || memcmp(q, pl.scratch.qdot[stage], sizeof(symgen_real) * (size_t)H_N) != 0) {
+            if (ss_qr((int)mode->m, H_N, A, rk4 ? pl.scratch.b : info.b, pl.scratch.rep.lambda, cfg.epsilon,
+                      &work, q, &sigma) != SYMGEN_OK
+                || memcmp(q, rk4 ? pl.scratch.qdot[2] : info.qdot, sizeof(symgen_real) * (size_t)H_N) != 0) {
                 if (bit_first < 0) {
                     bit_first = 100000 * s + k;
                 }
