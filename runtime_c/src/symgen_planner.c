@@ -827,13 +827,11 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
         }
     }
 
-    /* 10. joint limits, then commit */
-    if (!symgen_k_finite(n, sc->theta)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
+    /* 10. joint limits (a NaN fails the test too), then commit; on a failure a non-finite
+     * theta is SYMGEN_ERR_NONFINITE, whichever joint failed first */
     for (i = 0; i < n; ++i) {
-        if ((sc->theta[i] < planner->model->lower[i]) || (sc->theta[i] > planner->model->upper[i])) {
-            return SYMGEN_ERR_JOINT_LIMIT;
+        if (!((sc->theta[i] >= planner->model->lower[i]) && (sc->theta[i] <= planner->model->upper[i]))) {
+            return symgen_k_finite(n, sc->theta) ? SYMGEN_ERR_JOINT_LIMIT : SYMGEN_ERR_NONFINITE;
         }
     }
     symgen_k_copy(n, sc->theta, planner->theta);
