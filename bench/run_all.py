@@ -188,6 +188,44 @@ median over copies on one pinned CPU, and the callgrind counts (exact) are the f
 for small changes.
 """
 
+STEP_TRIMS = """## Issue 13: less work around the expression code
+
+Measured by hand with the commands below (not rerun by `make bench`): before = commit 0e1873a,
+after = this version. The Cortex-M4F figures were found with `make -C target profile-m4`
+(target/tb_profile.py: where a step's instructions go, per function and source line, from
+QEMU's translation-block log). It showed the step's own bookkeeping around the expression
+code and the DLS (copies, table look-ups, the path's rotation) at 28% of an M4 step: in the
+LTO build, after the first change below, `stage_rates`, `symgen_planner_step` and `path_at`
+ran 1,446 of 5,075 instructions per step (the first 50 steps of each scenario). Each change was measured on
+its own, in this order (M4 float, instructions per step, mean over the 10,000 steps of the
+five paper scenarios; -O2 / `-O3 -ffp-contract=fast -flto`):
+
+| change | M4 -O2 | M4 O3 fma LTO |
+| --- | --- | --- |
+| before (0e1873a) | 6,553 | 5,369 |
+| the path's rotation from Rodrigues terms formed at init: R_d = R0e + sin P + (1 - cos) Q, no Rodrigues matrix, 3x3 product or per-step test of the axis | 6,291 | 5,167 |
+| the mode's row of the task table looked up once per step (a linear search, 3 times per Euler step before) | 6,244 | 5,152 |
+| A assembled column by column, in runs of 3 contiguous entries | 6,164 | 5,104 |
+| stage 1 writes p_d, R_d, qdot, b, A qdot straight into the caller's info (no scratch-to-info copies) | 6,037 | 4,998 |
+| the joint-limit test rejects NaN itself; the finiteness pass over theta only on a failure | **5,994** | **4,953** |
+
+| figure | before (0e1873a) | after | command |
+| --- | --- | --- | --- |
+| x86 instructions per step (callgrind, paper-4.1) | 8,021 | 7,539 (-6.0%) | `bench/runtime_ab.py --base 0e1873a --rounds 9` |
+| wall time per step, paired ratio before / after (4 copies each, one process) | | 1.05 | same |
+| state difference after the first round (paper-4.1) | | 0.0 | same |
+| M7 double, instructions per step, -O2 / `-O3 -flto` | 6,562 / 6,077 | 5,998 / 5,635 | `make -C target measure`; `bench/flags_study.py` |
+| M4 `symgen_model_eval` (validating, the expression code 2,724 of it) | 6,182 | 4,409 | `make -C target measure` |
+| M4 stack per step, static / measured; planner bss | 936 / 856 B; 1,776 B | 976 / 896 B; 1,824 B | same |
+
+`symgen_model_eval` zeroed and copied a whole SYMGEN_MAX-sized terms struct; it now copies
+the used entries and zeroes the rest of the output (the same result). GCC turns those copies
+(a local into the caller's struct, provably disjoint) into memcpy calls, which picolibc runs
+byte by byte: 1,170 of the 4,409 instructions. A 4-way unrolled copy avoided that (3,549) but
+cost the LTO build of the step 60 instructions, so it was not kept. The step itself makes no
+memcpy call (the profile above).
+"""
+
 EARLIER = """## Earlier measurements (prototypes removed in issue 10)
 
 These prototypes no longer pay and were removed from bench/ in issue 10; their findings are
@@ -712,7 +750,7 @@ def render(results: dict) -> str:
           "and repeatable.", ""]
     L += section_goals(c, cg, sc, fl)
     L += section_findings(c, cg, opts, ab, sc)
-    L += [LATENCY, FORMULATION]
+    L += [LATENCY, FORMULATION, STEP_TRIMS]
     L += section_compare(c) + section_bound(ab, c) + section_callgrind(cg) + section_scaling(sc)
     L += section_options(opts) + section_flags(fl)
     L += bench_trees.section(results["trees"]) if "trees" in results else []

@@ -4,6 +4,8 @@
 #   make -C target host       host reference vectors + callgrind instruction count
 #   make -C target longrun    1,000,000 host planner steps, double and float (quaternion norm, no
 #                             NaN) and the longest supported run's step times
+#   make -C target profile-m4 | profile-m7   where a step's instructions go, per function and
+#                             source line (target/tb_profile.py on QEMU's TB log; OPT= as above)
 #   make -C target solve-study the four DLS solve candidates side by side (issue 12):
 #                             target/solve_study/, tables on stdout
 # Needs: tools/ensure-apt.sh gcc-arm-none-eabi libnewlib-arm-none-eabi picolibc-arm-none-eabi
@@ -73,7 +75,8 @@ ARM_LINK = --specs=picolibc.specs --oslib=semihost --crt0=semihost -Wl,--gc-sect
            -Wl,--defsym=__flash=0x0 -Wl,--defsym=__flash_size=0x400000 \
            -Wl,--defsym=__ram=0x20000000 -Wl,--defsym=__ram_size=0x400000
 
-.PHONY: all m4 m7 host longrun toolchain measure clean libs selftest selftest-m4 selftest-m7 libs-m4 libs-m7
+.PHONY: all m4 m7 host longrun toolchain measure clean libs selftest selftest-m4 selftest-m7 libs-m4 libs-m7 \
+        profile-m4 profile-m7
 all: measure
 
 toolchain:
@@ -187,7 +190,21 @@ measure: m4 m7 host
 	    --out $(TARGET_DIR)/measured.json
 
 clean:
-	rm -rf $(B)
+	rm -rf $(B) $(B)-profile
+
+# Where a step's instructions go: the harness for PROFILE_STEPS steps per scenario, built in
+# $(B)-profile (its own reference vectors), run once under QEMU with its translation-block
+# log (-d in_asm,exec,nochain: some 100 MB, deleted after the table), then target/tb_profile.py.
+PROFILE_STEPS ?= 20
+profile-m4: T_MACHINE = $(M4_MACHINE)
+profile-m7: T_MACHINE = $(M7_MACHINE)
+profile-m4 profile-m7: profile-%:
+	$(MAKE) -f $(TARGET_DIR)/Makefile B=$(B)-profile H_STEPS=$(PROFILE_STEPS) $(B)-profile/$*/harness.elf
+	timeout $(QEMU_TIMEOUT) $(QEMU) -M $(T_MACHINE) $(QEMU_FLAGS) -d in_asm,exec,nochain \
+	    -D $(B)-profile/$*/qemu.log -kernel $(B)-profile/$*/harness.elf > $(B)-profile/$*/result.txt 2>&1 || \
+	    { cat $(B)-profile/$*/result.txt; rm -f $(B)-profile/$*/qemu.log; exit 1; }
+	$(PY) $(TARGET_DIR)/tb_profile.py $(B)-profile/$*/qemu.log $(B)-profile/$*/harness.elf --lines; \
+	    rc=$$?; rm -f $(B)-profile/$*/qemu.log; exit $$rc
 
 # ---- the DLS solve study (issue 12): the four solve candidates side by side on the M4F
 # float build (and the M7 double build) under QEMU: instructions, stack, code size, float
