@@ -292,7 +292,6 @@ static int ee_rows(const symgen_planner_scratch_t *sc, const symgen_real *p_d, c
     const symgen_terms_t *T = &sc->terms;
     const int o = 3 * e;
     int i;
-    int j;
     if ((bits & SYMGEN_TASK_EE_POSITION) != 0) {
         for (i = 0; i < 3; ++i) {
             b[row + i] = (K > SYMGEN_R(0.0)) ? (sc->v_d[o + i] + K * (p_d[o + i] - T->p_e[o + i]))
@@ -303,6 +302,7 @@ static int ee_rows(const symgen_planner_scratch_t *sc, const symgen_real *p_d, c
     if ((bits & SYMGEN_TASK_EE_ORIENTATION) != 0) {
         symgen_real e_o[3] = { SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
         if (K > SYMGEN_R(0.0)) {
+            int j;
             for (j = 0; j < 3; ++j) {
                 const symgen_real *a = &T->R_e[9 * e + 3 * j];
                 const symgen_real *r = &R_d[9 * e + 3 * j];
