@@ -62,6 +62,10 @@ HOST_VARIANTS = {
     "clang_O3_native": ["-O3", "-march=native"],
     "clang_O3_native_noslp": ["-O3", "-march=native", "-fno-slp-vectorize"],
     "clang_O3_native_fma": ["-O3", "-march=native", "-ffp-contract=fast"],
+    # a portable FMA build (x86-64-v3: AVX2 and FMA, Haswell and later), whose instructions
+    # valgrind 3.19 can count on an AVX-512 CPU, where it cannot run the -march=native code
+    "O3_v3_fma": ["-O3", "-march=x86-64-v3", "-ffp-contract=fast"],
+    "clang_O3_v3_fma": ["-O3", "-march=x86-64-v3", "-ffp-contract=fast"],
 }
 # the variants built by another compiler than the host cc (name prefix: the compiler)
 HOST_CC = {"clang": "clang"}
