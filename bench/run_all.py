@@ -196,7 +196,7 @@ after = this version. The Cortex-M4F figures were found with `make -C target pro
 QEMU's translation-block log). It showed the step's own bookkeeping around the expression
 code and the DLS (copies, table look-ups, the path's rotation) at 28% of an M4 step: in the
 LTO build, after the first change below, `stage_rates`, `symgen_planner_step` and `path_at`
-ran 1,446 of 5,075 instructions per step (the first 50 steps of each scenario). Each change was measured on
+ran 1,445 of 5,075 instructions per step (the first 50 steps of each scenario). Each change was measured on
 its own, in this order (M4 float, instructions per step, mean over the 10,000 steps of the
 five paper scenarios; -O2 / `-O3 -ffp-contract=fast -flto`):
 
