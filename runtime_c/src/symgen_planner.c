@@ -122,13 +122,14 @@ static symgen_status_t check_planner(const symgen_planner_t *pl)
 }
 
 /* The entry check of the functions that take a planner and one output: SYMGEN_ERR_NULL when
- * either pointer is NULL, else check_planner. */
-static symgen_status_t check_call(const symgen_planner_t *pl, const void *out)
+ * either pointer is NULL, else check_planner_row (row may be NULL). */
+static symgen_status_t check_call(const symgen_planner_t *pl, const void *out,
+                                  const symgen_mode_info_t **row)
 {
     if ((pl == NULL) || (out == NULL)) {
         return SYMGEN_ERR_NULL;
     }
-    return check_planner(pl);
+    return check_planner_row(pl, row);
 }
 
 /* ---- the model ---- */
@@ -723,10 +724,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     int n;
     int i;
 
-    if ((planner == NULL) || (info == NULL)) {
-        return SYMGEN_ERR_NULL;
-    }
-    st = check_planner_row(planner, &mode);
+    st = check_call(planner, info, &mode);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -851,7 +849,7 @@ symgen_status_t symgen_planner_observe(const symgen_planner_t *planner, symgen_s
     symgen_real t;
     symgen_status_t st;
 
-    st = check_call(planner, info);
+    st = check_call(planner, info, NULL);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -900,7 +898,7 @@ symgen_status_t symgen_planner_get_state(const symgen_planner_t *planner, symgen
 symgen_status_t symgen_planner_steps_total(const symgen_planner_t *planner, int32_t *n_steps)
 {
     symgen_status_t st;
-    st = check_call(planner, n_steps);
+    st = check_call(planner, n_steps, NULL);
     if (st != SYMGEN_OK) {
         return st;
     }

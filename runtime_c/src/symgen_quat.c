@@ -121,26 +121,14 @@ static void skew(const symgen_real u[3], symgen_real K[9])
 
 void symgen_k_rot_axis_angle(const symgen_real u[3], symgen_real angle, symgen_real R[9])
 {
-    const symgen_real z = SYMGEN_R(0.0);
+    /* the rotation path from R0 = I: R_ij = [i == j] + s K_ij + (1 - c) (K K)_ij */
+    static const symgen_real I3[9] = { SYMGEN_R(1.0), SYMGEN_R(0.0), SYMGEN_R(0.0),
+                                       SYMGEN_R(0.0), SYMGEN_R(1.0), SYMGEN_R(0.0),
+                                       SYMGEN_R(0.0), SYMGEN_R(0.0), SYMGEN_R(1.0) };
     symgen_real K[9];
     symgen_real KK[9];
-    symgen_real s;
-    symgen_real c;
-    symgen_real c1;
-    skew(u, K);
-    symgen_k_mat3_mul(K, K, KK); /* every product, the zero entries' too */
-    symgen_k_sincos(angle, &s, &c);
-    c1 = SYMGEN_R(1.0) - c;
-    /* R_ij = [i == j] + s K_ij + c1 KK_ij */
-    R[0] = SYMGEN_R(1.0) + s * K[0] + c1 * KK[0];
-    R[1] = z + s * K[1] + c1 * KK[1];
-    R[2] = z + s * K[2] + c1 * KK[2];
-    R[3] = z + s * K[3] + c1 * KK[3];
-    R[4] = SYMGEN_R(1.0) + s * K[4] + c1 * KK[4];
-    R[5] = z + s * K[5] + c1 * KK[5];
-    R[6] = z + s * K[6] + c1 * KK[6];
-    R[7] = z + s * K[7] + c1 * KK[7];
-    R[8] = SYMGEN_R(1.0) + s * K[8] + c1 * KK[8];
+    symgen_k_rot_path_terms(u, I3, K, KK);
+    symgen_k_rot_path(I3, K, KK, angle, R);
 }
 
 void symgen_k_rot_path_terms(const symgen_real u[3], const symgen_real R0[9], symgen_real P[9],
