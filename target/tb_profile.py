@@ -66,8 +66,14 @@ def read_log(path: Path, within: str):
 
 def source_lines(elf: Path, per_pc: collections.Counter) -> collections.Counter:
     addrs = sorted(per_pc)
-    out = subprocess.run(["arm-none-eabi-addr2line", "-e", str(elf), *[hex(a) for a in addrs]],
-                         capture_output=True, text=True, check=True).stdout.splitlines()
+    try:
+        proc = subprocess.run(["arm-none-eabi-addr2line", "-e", str(elf), *[hex(a) for a in addrs]],
+                              capture_output=True, text=True)
+    except OSError as e:
+        raise SystemExit(f"profile: arm-none-eabi-addr2line: {e.strerror}")
+    if proc.returncode != 0:
+        raise SystemExit(f"profile: {elf}: {(proc.stderr.strip().splitlines() or ['arm-none-eabi-addr2line failed'])[-1]}")
+    out = proc.stdout.splitlines()
     lines: collections.Counter = collections.Counter()
     for a, loc in zip(addrs, out):
         path, _, rest = loc.rpartition(":")
