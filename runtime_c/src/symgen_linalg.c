@@ -10,35 +10,117 @@ static int symgen_k_pivot_ok(symgen_real d, symgen_real thr)
     return SYMGEN_IS_FINITE(d) && (d > thr);
 }
 
-/* The sums of SYMGEN_SUM_ACC independent accumulators (internal.h): a[0] += a[1], a[2] +=
- * a[3], ..., then a[0] += a[2], ...: ((a0 + a1) + (a2 + a3)) for 4. */
-static symgen_real acc_combine(symgen_real *a)
+/* The long sums run over SYMGEN_SUM_ACC = 2 independent accumulators (internal.h): the
+ * term at position p of a sum goes to accumulator p mod 2, both start from 0, the result is
+ * a0 + a1. The loops below are written for exactly 2 (two named accumulators, which every
+ * compiler keeps in registers; an accumulator array indexed p mod 2 was kept in memory),
+ * as runtime_c/gen_kernels.py writes the unrolled kernels for the same 2. */
+#if SYMGEN_SUM_ACC != 2
+#error "symgen_linalg.c's loop kernels are written for SYMGEN_SUM_ACC 2"
+#endif
+
+/* x_lo y_lo + ... + x_hi y_hi (0 for hi < lo): terms lo, lo + 2, ... into a0, the others
+ * into a1, in ascending order. */
+static inline symgen_real acc_dot(int lo, int hi, const symgen_real *x, const symgen_real *y)
 {
-    int w;
-    int j;
-    for (w = 1; w < SYMGEN_SUM_ACC; w *= 2) {
-        for (j = 0; (j + w) < SYMGEN_SUM_ACC; j += 2 * w) {
-            a[j] += a[j + w];
-        }
+    symgen_real a0 = SYMGEN_R(0.0);
+    symgen_real a1 = SYMGEN_R(0.0);
+    int i;
+    for (i = lo; i < hi; i += 2) {
+        a0 += x[i] * y[i];
+        a1 += x[i + 1] * y[i + 1];
     }
-    return a[0];
+    if (i == hi) {
+        a0 += x[i] * y[i];
+    }
+    return a0 + a1;
 }
 
-/* x_lo y_lo + ... + x_hi y_hi (0 for hi < lo): term i into accumulator (i - lo) mod
- * SYMGEN_SUM_ACC, each from 0, then acc_combine. */
-static symgen_real acc_dot(int lo, int hi, const symgen_real *x, const symgen_real *y)
+/* The squares of x_0 .. x_(len-1) as the next terms of a longer sum over *a0, *a1 (the
+ * sigma bound's Frobenius norms over a triangle, column by column): *odd says that the
+ * next term goes to *a1; on return it says the same for the term after these. */
+static inline void acc_sq_run(symgen_real *a0, symgen_real *a1, int *odd, const symgen_real *x, int len)
 {
-    symgen_real a[SYMGEN_SUM_ACC];
-    int p = 0;
+    symgen_real s0 = *a0;
+    symgen_real s1 = *a1;
+    int i = 0;
+    if ((*odd != 0) && (len > 0)) {
+        s1 += x[0] * x[0];
+        i = 1;
+    }
+    /* now the term at i goes to s0 */
+    for (; (i + 1) < len; i += 2) {
+        s0 += x[i] * x[i];
+        s1 += x[i + 1] * x[i + 1];
+    }
+    if (i < len) {
+        s0 += x[i] * x[i];
+        *odd = 1;
+    } else if (len > 0) {
+        *odd = 0;
+    }
+    *a0 = s0;
+    *a1 = s1;
+}
+
+/* c_i -= t v_i for i = lo..hi (independent updates: any order gives the same values). */
+static inline void axpy_down(int lo, int hi, symgen_real t, const symgen_real *restrict v,
+                             symgen_real *restrict c)
+{
     int i;
-    for (i = 0; i < SYMGEN_SUM_ACC; ++i) {
-        a[i] = SYMGEN_R(0.0);
+    for (i = lo; i < hi; i += 2) {
+        c[i] -= t * v[i];
+        c[i + 1] -= t * v[i + 1];
     }
-    for (i = lo; i <= hi; ++i) {
-        a[p] += x[i] * y[i];
-        p = ((p + 1) < SYMGEN_SUM_ACC) ? (p + 1) : 0;
+    if (i == hi) {
+        c[i] -= t * v[i];
     }
-    return acc_combine(a);
+}
+
+/* Two columns c, d reflected by v over rows k..hi in one pass over v: per column t =
+ * (acc_dot(k + 1, hi, v, c) + v_k c_k) tau (the rows below k first: they do not wait for
+ * v_k, which waits for the square root), then c -= t v; the operations of reflect_column
+ * for each. */
+static inline void reflect_pair(int k, int hi, symgen_real tau, const symgen_real *restrict v,
+                                symgen_real *restrict c, symgen_real *restrict d)
+{
+    symgen_real c0 = SYMGEN_R(0.0);
+    symgen_real c1 = SYMGEN_R(0.0);
+    symgen_real d0 = SYMGEN_R(0.0);
+    symgen_real d1 = SYMGEN_R(0.0);
+    symgen_real tc;
+    symgen_real td;
+    int i;
+    for (i = k + 1; i < hi; i += 2) {
+        c0 += v[i] * c[i];
+        c1 += v[i + 1] * c[i + 1];
+        d0 += v[i] * d[i];
+        d1 += v[i + 1] * d[i + 1];
+    }
+    if (i == hi) {
+        c0 += v[i] * c[i];
+        d0 += v[i] * d[i];
+    }
+    tc = ((c0 + c1) + v[k] * c[k]) * tau;
+    td = ((d0 + d1) + v[k] * d[k]) * tau;
+    for (i = k; i < hi; i += 2) {
+        c[i] -= tc * v[i];
+        c[i + 1] -= tc * v[i + 1];
+        d[i] -= td * v[i];
+        d[i + 1] -= td * v[i + 1];
+    }
+    if (i == hi) {
+        c[i] -= tc * v[i];
+        d[i] -= td * v[i];
+    }
+}
+
+/* One column c reflected by v over rows k..hi (reflect_pair for one column). */
+static inline void reflect_column(int k, int hi, symgen_real tau, const symgen_real *restrict v,
+                                  symgen_real *restrict c)
+{
+    const symgen_real t = (acc_dot(k + 1, hi, v, c) + v[k] * c[k]) * tau;
+    axpy_down(k, hi, t, v, c);
 }
 
 /* the kernels below unrolled for m = 6 (generated: runtime_c/gen_kernels.py) */
@@ -88,8 +170,12 @@ symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_rea
             v[i] = A[j + m * i];
             nb += v[i] * v[i];
         }
-        for (i = 0; i < m; ++i) {
-            v[n + i] = (i == j) ? lam : SYMGEN_R(0.0);
+        if (lam_rows != 0) { /* the damping rows (read only when lam > 0); one select per
+                              * entry (a plain zero loop becomes a memset call, which a
+                              * small libc runs byte by byte) */
+            for (i = 0; i < m; ++i) {
+                v[n + i] = (i == j) ? lam : SYMGEN_R(0.0);
+            }
         }
         if (!SYMGEN_IS_FINITE(nb)) {
             return SYMGEN_ERR_NONFINITE;
@@ -124,15 +210,19 @@ symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_rea
         w->tau[k] = tau;
         w->L[k + m * k] = alpha;
         w->rd[k] = SYMGEN_R(1.0) / alpha;
-        for (j = k + 1; j < m; ++j) {
+        /* the columns right of k, two at a time (reflect_pair: the rows below k first, they
+         * do not wait for alpha, the square root) */
+        for (j = k + 1; (j + 1) < m; j += 2) {
             symgen_real *c = &w->V[ld * j];
-            /* the rows below k first: they do not wait for alpha (the square root) */
-            symgen_real t = acc_dot(k + 1, hi, v, c) + v[k] * c[k];
-            t *= tau;
-            for (i = k; i <= hi; ++i) {
-                c[i] -= t * v[i];
-            }
+            symgen_real *d = &w->V[ld * (j + 1)];
+            reflect_pair(k, hi, tau, v, c, d);
             w->L[j + m * k] = c[k]; /* L = R^T: L_jk = R_kj */
+            w->L[j + 1 + m * k] = d[k];
+        }
+        if (j < m) {
+            symgen_real *c = &w->V[ld * j];
+            reflect_column(k, hi, tau, v, c);
+            w->L[j + m * k] = c[k];
         }
     }
     return SYMGEN_OK;
@@ -152,11 +242,7 @@ void symgen_k_qr_apply_loops(int m, int n, symgen_real lam, symgen_dls_work_t *w
     for (k = m - 1; k >= 0; --k) {
         const symgen_real *v = &w->V[ld * k];
         const int hi = lam_rows ? (n + k) : (n - 1);
-        symgen_real t = acc_dot(k, hi, v, y);
-        t *= w->tau[k];
-        for (i = k; i <= hi; ++i) {
-            y[i] -= t * v[i];
-        }
+        axpy_down(k, hi, acc_dot(k, hi, v, y) * w->tau[k], v, y);
     }
     for (i = 0; i < n; ++i) {
         qdot[i] = y[i];
@@ -205,7 +291,18 @@ void symgen_k_av_loops(int m, int n, const symgen_real *A, const symgen_real *x,
 {
     int i;
     int j;
-    for (i = 0; i < m; ++i) {
+    /* two rows at a time (each x_j loaded once for both), then the last one */
+    for (i = 0; (i + 1) < m; i += 2) {
+        symgen_real s = SYMGEN_R(0.0);
+        symgen_real t = SYMGEN_R(0.0);
+        for (j = 0; j < n; ++j) {
+            s += A[i + m * j] * x[j];
+            t += A[i + 1 + m * j] * x[j];
+        }
+        y[i] = s;
+        y[i + 1] = t;
+    }
+    if (i < m) {
         symgen_real s = SYMGEN_R(0.0);
         for (j = 0; j < n; ++j) {
             s += A[i + m * j] * x[j];
@@ -230,43 +327,35 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_r
     int k;
     int it;
     for (j = 0; j < m; ++j) {
-        W[j + m * j] = rd[j];
+        symgen_real *wj = &W[m * j];
+        wj[j] = rd[j];
         for (i = j - 1; i >= 0; --i) {
+            const symgen_real *li = &L[m * i];
             symgen_real s = SYMGEN_R(0.0);
             /* k descending: the entry computed last (W_(i+1)j) comes last in the sum */
             for (k = j; k > i; --k) {
-                s += L[k + m * i] * W[k + m * j];
+                s += li[k] * wj[k];
             }
-            W[i + m * j] = -(rd[i] * s);
+            wj[i] = -(rd[i] * s);
         }
     }
-    /* the bound: when it shows sigma >= eps, no sweeps */
+    /* the bound: when it shows sigma >= eps, no sweeps. |W|_F^2 over W's columns (rows
+     * 0..j), |L|_F^2 over L's columns (rows i..m-1), each one sum over 2 accumulators in
+     * that order */
     {
-        symgen_real wa[SYMGEN_SUM_ACC];
-        symgen_real ra[SYMGEN_SUM_ACC];
-        symgen_real wf2;
-        symgen_real rf2;
-        int p = 0;
-        for (i = 0; i < SYMGEN_SUM_ACC; ++i) {
-            wa[i] = SYMGEN_R(0.0);
-            ra[i] = SYMGEN_R(0.0);
-        }
+        symgen_real w0 = SYMGEN_R(0.0);
+        symgen_real w1 = SYMGEN_R(0.0);
+        symgen_real r0 = SYMGEN_R(0.0);
+        symgen_real r1 = SYMGEN_R(0.0);
+        int wodd = 0;
+        int rodd = 0;
         for (j = 0; j < m; ++j) {
-            for (i = 0; i <= j; ++i) {
-                wa[p] += W[i + m * j] * W[i + m * j];
-                p = ((p + 1) < SYMGEN_SUM_ACC) ? (p + 1) : 0;
-            }
+            acc_sq_run(&w0, &w1, &wodd, &W[m * j], j + 1);
         }
-        p = 0;
         for (i = 0; i < m; ++i) {
-            for (k = i; k < m; ++k) {
-                ra[p] += L[k + m * i] * L[k + m * i];
-                p = ((p + 1) < SYMGEN_SUM_ACC) ? (p + 1) : 0;
-            }
+            acc_sq_run(&r0, &r1, &rodd, &L[i + m * i], m - i);
         }
-        wf2 = acc_combine(wa);
-        rf2 = acc_combine(ra);
-        if (symgen_k_sigma_bound(m, wf2, rf2, lambda_c2, eps, sigma)) {
+        if (symgen_k_sigma_bound(m, w0 + w1, r0 + r1, lambda_c2, eps, sigma)) {
             return SYMGEN_OK;
         }
     }

@@ -455,7 +455,8 @@ static void test_sigma_bound(void)
 /* The generated unrolled kernels (m = 6, src/kernels_unrolled.h) and the loop kernels they
  * replace compute the same operations in the same order: equal bit for bit. */
 /* What symgen_k_qr defines, bit for bit: tau, rd, the lower triangle of L and the
- * reflectors in their rows k..hi_k (the loops also leave R and zeros elsewhere in V). */
+ * reflectors in their rows k..hi_k (the loops also leave R elsewhere in V, and with lam > 0
+ * the damping rows' zeros). */
 static int same_factor(int m, int n, symgen_real lam, const symgen_dls_work_t *a, const symgen_dls_work_t *b)
 {
     int i;
