@@ -62,8 +62,11 @@ def kernels(runtimes: dict, repeats: int = 5) -> dict:
     for side, rt in runtimes.items():
         exe = common.BUILD / "ab" / f"dls_latency-{side}"
         exe.parent.mkdir(parents=True, exist_ok=True)
+        # a runtime with model DLS kernels: the paper robot's (this checkout's generated/xu2008)
+        kern = ([str(common.ROOT / "generated" / "xu2008" / "xu2008_dls.c"), f"-I{common.ROOT / 'generated' / 'xu2008'}"]
+                if "SYMGEN_HAS_DLS_KERNELS" in (rt / "include" / "symgen.h").read_text() else [])
         subprocess.run([common.CC, "-O2", "-std=c99", "-ffp-contract=off", f"-I{rt / 'include'}", f"-I{rt / 'src'}",
-                        str(common.SRC / "dls_latency.c"), *map(str, runtime_sources(rt)), "-o", str(exe), "-lm"],
+                        str(common.SRC / "dls_latency.c"), *kern, *map(str, runtime_sources(rt)), "-o", str(exe), "-lm"],
                        check=True, capture_output=True, text=True)
         exes[side] = exe
     best = {p: {side: float("inf") for side in exes} for p in KERNEL_PARTS}

@@ -20,60 +20,20 @@ import argparse
 import sys
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # the symgen package of this checkout
+from symgen.codegen.dls_kernels import SUM_ACC, acc_sum_expr as _acc_sum, sum_expr as _sum  # noqa: E402
+
 OUT = Path(__file__).resolve().parent / "src" / "kernels_unrolled.h"
 SIZES = (6,)          # the DLS kernels (m x m factor, solves, sigma)
 AV_SIZES = (3, 6)     # y = A x for an r x n matrix: the task rows (m = 6) and w_0 = J_lm_w qdot (3)
-QR_SIZES = ((6, 6),)  # (m, n) of the QR factor of [A^T; lambda I] and its apply: the paper robot
-                      # (n = 6) in the paper modes; the loops serve every other size
-SUM_ACC = 2           # independent accumulators of the long sums (internal.h SYMGEN_SUM_ACC, issue 13)
-QR_DAMPED = (False, True)  # both variants written out: lambda = 0 (adaptive damping outside the
-                      # singular region, damping none) and lambda > 0 (constant damping, the
-                      # damped refactorisation). Measured on the M4 (target/BENCHMARKS-target.md):
-                      # the damped variant alone (it serves lambda = 0 too, bit for bit) is 3.4 KB
-                      # less text and 204 more instructions per step; the undamped alone 4.4 KB
-                      # less text and 537 more (the constant-damping steps then run loops)
+# The QR factor of [A^T; lambda I] and its apply depend on n as well: symgen generate writes
+# them for each robot's n (symgen/codegen/dls_kernels.py, the model's `dls` table).
 
 
 # cppcheck 2.10's whole-program pass (ctuArrayIndex) takes a caller's buffer size from the
 # float build and the offset from the double build when it checks all configurations: a
 # false positive; the indices are constants below m and m * m.
 CTU_SUPPRESS = "    /* cppcheck-suppress [ctuArrayIndex, unmatchedSuppression] */"
-
-
-def _sum(terms: list[str]) -> str:
-    """0 + t_0 + t_1 + ... (left to right), as the loop `s = 0; s += t_k` computes it."""
-    return "(Z" + "".join(f" + {t}" for t in terms) + ")"
-
-
-def _combine(accs: list) -> str:
-    """The accumulators' pairwise combination, in place as symgen_linalg.c's acc_combine does
-    it (K = 4: ((a0 + a1) + (a2 + a3))); None (an accumulator with no term) is left out."""
-    a = list(accs)
-    w = 1
-    while w < len(a):
-        for j in range(0, len(a) - w, 2 * w):
-            x, y = a[j], a[j + w]
-            a[j] = x if y is None else (y if x is None else f"({x} + {y})")
-        w *= 2
-    return a[0]
-
-
-def _acc_sum(terms: list) -> str:
-    """The sum of `terms` (loop order; None for a structural zero) as symgen_linalg.c's
-    loops compute it with SUM_ACC independent accumulators: the term at position p goes to
-    accumulator p mod SUM_ACC, accumulator 0 starts from 0 (Z), the others from their first
-    term, then _combine. Leaving out a structural zero (a +-0 product) or an accumulator of
-    them changes at most the sign of a zero accumulator other than the first, and adding
-    such a zero to the first (never -0: it starts from +0) or to a combination with it is
-    exact: the result is bit for bit that of the loops."""
-    accs = []
-    for j in range(SUM_ACC):
-        ts = [t for p, t in enumerate(terms) if p % SUM_ACC == j and t is not None]
-        if j == 0:
-            accs.append(_sum(ts))
-        else:
-            accs.append(None if not ts else (ts[0] if len(ts) == 1 else "(" + " + ".join(ts) + ")"))
-    return _combine(accs)
 
 
 def _substitute(m: int, name: str, rhs: str, var: str, rows, cols, l_index) -> str:
@@ -132,104 +92,6 @@ def _sigma(m: int) -> str:
     return "\n".join(L)
 
 
-def _qr_pattern(m: int, n: int, damped: bool):
-    """The reflectors' rows: per k the support rows (k..hi_k) and which of them can be
-    nonzero in each column as the factorisation proceeds (structural zeros of the damping
-    block are skipped: adding a product with an exact zero does not change a sum that starts
-    from +0 in round-to-nearest, so the result is bit for bit that of the loops)."""
-    nz = [set(range(n)) | ({n + j} if damped else set()) for j in range(m)]
-    steps = []
-    for k in range(m):
-        hi = n + k if damped else n - 1
-        S = [i for i in range(k, hi + 1)]
-        vrows = [i for i in S if i in nz[k]]
-        cols = []
-        for j in range(k + 1, m):
-            dot = [i for i in vrows if i in nz[j]]
-            new = [i for i in vrows if i not in nz[j]]
-            cols.append((j, dot, new))
-            nz[j] |= set(vrows)
-        steps.append((k, S, vrows, cols))
-    return steps
-
-
-def _qr(m: int, n: int, damped: bool) -> str:
-    """symgen_k_qr_loops for fixed m, n (damped: lam > 0) written out (same operations)."""
-    sfx = "d" if damped else "u"
-    ld = n + m
-    head = f"static inline symgen_status_t symgen_k_qr_{m}x{n}{sfx}("
-    L = [f"{head}const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)", "{",
-         "    symgen_real s;", "    symgen_real t;", "    symgen_real x0;", "    symgen_real alpha;",
-         "    symgen_real tau;", f"    symgen_real thr[{m}];"]
-    L += [f"    symgen_real b{i}_{j} = A[{j + m * i}];" for j in range(m) for i in range(n)]
-    if damped:
-        L += [f"    symgen_real b{n + j}_{j} = lam;" for j in range(m)]
-    else:
-        L.append("    (void)lam;")
-    for j in range(m):
-        start = "lam * lam" if damped else "SYMGEN_R(0.0) * SYMGEN_R(0.0)"
-        terms = "".join(f" + b{i}_{j} * b{i}_{j}" for i in range(n))
-        L += ["    {", f"        symgen_real nb = ({start}{terms});",
-              "        if (!SYMGEN_IS_FINITE(nb)) {", "            return SYMGEN_ERR_NONFINITE;", "        }",
-              "        if (!(nb > SYMGEN_REAL_TINY)) {", "            nb = SYMGEN_REAL_TINY;", "        }",
-              f"        thr[{j}] = SYMGEN_R(SYMGEN_PIVOT_REL) * nb;", "    }"]
-    declared = {(i, j) for j in range(m) for i in range(n)} | ({(n + j, j) for j in range(m)} if damped else set())
-    for k, S, vrows, cols in _qr_pattern(m, n, damped):
-        v = [f"b{i}_{k} * b{i}_{k}" if i in vrows else None for i in S]
-        L += [f"    x0 = b{k}_{k};", f"    s = {_acc_sum(v)};",
-              f"    if (!symgen_k_pivot_ok(s, thr[{k}])) {{", "        return SYMGEN_ERR_FACTOR;", "    }",
-              "    alpha = SYMGEN_SQRT(s);", "    if (x0 >= SYMGEN_R(0.0)) {", "        alpha = -alpha;", "    }",
-              f"    b{k}_{k} = x0 - alpha;", f"    tau = SYMGEN_R(-1.0) / (alpha * b{k}_{k});",
-              f"    w->tau[{k}] = tau;", f"    w->L[{k + m * k}] = alpha;", f"    w->rd[{k}] = SYMGEN_R(1.0) / alpha;"]
-        for j, dot, new in cols:
-            part = _acc_sum([f"b{i}_{k} * b{i}_{j}" if i in dot else None for i in S if i > k])
-            L.append(f"    t = {part + f' + b{k}_{k} * b{k}_{j}' if k in dot else part};")
-            L.append("    t = t * tau;")
-            for i in vrows:
-                if i in dot:
-                    L.append(f"    b{i}_{j} = b{i}_{j} - t * b{i}_{k};")
-                else:
-                    decl = "" if (i, j) in declared else "symgen_real "
-                    declared.add((i, j))
-                    L.append(f"    {decl}b{i}_{j} = Z - t * b{i}_{k};")
-            L.append(f"    w->L[{j + m * k}] = b{k}_{j};")
-        L += [CTU_SUPPRESS.replace("    ", "    ", 1) if False else "",]
-        L.pop()
-        for i in S:
-            L.append(f"    w->V[{i + ld * k}] = {f'b{i}_{k}' if i in vrows else 'Z'};")
-    L += ["    return SYMGEN_OK;", "}"]
-    return "\n".join(L)
-
-
-def _qr_apply(m: int, n: int, damped: bool) -> str:
-    """symgen_k_qr_apply_loops for fixed m, n written out (same operations)."""
-    sfx = "d" if damped else "u"
-    ld = n + m
-    steps = _qr_pattern(m, n, damped)
-    head = f"static inline void symgen_k_qr_apply_{m}x{n}{sfx}("
-    L = [f"{head}symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)", "{",
-         "    symgen_real t;", f"    symgen_real *y = w->y;"]
-    L += [f"    symgen_real y{i} = z[{i}];" for i in range(m)]
-    ynz = set(range(m))
-    declared = set(range(m))
-    for k, S, vrows, _cols in reversed(steps):
-        dot = [i for i in vrows if i in ynz]
-        L.append(f"    t = {_acc_sum([f'w->V[{i + ld * k}] * y{i}' if i in dot else None for i in S])};")
-        L.append(f"    t = t * w->tau[{k}];")
-        for i in vrows:
-            if i in ynz:
-                L.append(f"    y{i} = y{i} - t * w->V[{i + ld * k}];")
-            else:
-                L.append(f"    {'' if i in declared else 'symgen_real '}y{i} = Z - t * w->V[{i + ld * k}];")
-                declared.add(i)
-                ynz.add(i)
-    for i in range(ld):
-        L.append(f"    y[{i}] = {f'y{i}' if i in ynz else 'Z'};")
-    L += [f"    qdot[{i}] = y[{i}];" for i in range(n)]
-    L.append("}")
-    return "\n".join(L)
-
-
 def _av(m: int) -> str:
     """y = A x, A m x n (leading dimension m): the m sums accumulate together over the
     columns, each still from 0 in column order."""
@@ -281,30 +143,6 @@ def _dispatch(name: str, sizes) -> str:
     return "\n".join(lines)
 
 
-def _qr_dispatch() -> str:
-    """symgen_k_qr_fixed / symgen_k_qr_apply_fixed: 1 when an unrolled kernel ran for (m, n)."""
-    out = []
-    for name, params, args, ret in (
-            ("qr", "int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w, symgen_status_t *st",
-             "A, lam, w", "*st = "),
-            ("qr_apply", "int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot",
-             "w, z, qdot", "")):
-        lines = [f"static inline int symgen_k_{name}_fixed({params})", "{", "#ifndef SYMGEN_KERNELS_LOOPS_ONLY"]
-        # (the arguments a build without a written-out size does not use)
-        lines += [f"    (void){a.strip()};" for a in params_names(params)]
-        for m, n in QR_SIZES:
-            lines.append(f"#if (SYMGEN_MAX_N >= {n}) && (SYMGEN_MAX_M >= {m})")
-            for damped in QR_DAMPED:
-                cond = "(lam > SYMGEN_R(0.0))" if damped else "!(lam > SYMGEN_R(0.0))"
-                lines += [f"    if ((m == {m}) && (n == {n}) && {cond}) {{",
-                          f"        {ret}symgen_k_{name}_{m}x{n}{'d' if damped else 'u'}({args});",
-                          "        return 1;", "    }"]
-            lines.append("#endif")
-        lines += ["#else"] + [f"    (void){a.strip()};" for a in params_names(params)] + ["#endif", "    return 0;", "}"]
-        out.append("\n".join(lines))
-    return "\n\n".join(out)
-
-
 def render(sizes=SIZES) -> str:
     parts = ["/* Generated by runtime_c/gen_kernels.py; do not edit (regenerate instead).",
              " * The DLS kernels of symgen_linalg.c unrolled for m = " + ", ".join(map(str, sizes))
@@ -321,16 +159,9 @@ def render(sizes=SIZES) -> str:
             parts += [fn(m), ""]
     for m in AV_SIZES:
         parts += [_av(m), ""]
-    for m, n in QR_SIZES:
-        # only where the workspace can hold it (a build for fewer joints never calls it)
-        parts += [f"#if (SYMGEN_MAX_N >= {n}) && (SYMGEN_MAX_M >= {m})"]
-        for damped in QR_DAMPED:
-            parts += [_qr(m, n, damped), "", _qr_apply(m, n, damped), ""]
-        parts += [f"#endif", ""]
     parts += ["/* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */", ""]
     for name in DISPATCH:
         parts += [_dispatch(name, sizes), ""]
-    parts += [_qr_dispatch(), ""]
     parts += ["#undef Z", "", "#endif /* SYMGEN_KERNELS_UNROLLED_H */", ""]
     return "\n".join(parts)
 

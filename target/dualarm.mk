@@ -6,6 +6,8 @@
 # for the M4), every scenario symgen/scenarios/dualarm-*.toml exported with symgen
 # export-config, and tests/runtime/dualarm_harness.c runs them all (one line per case).
 # Sizes: -DSYMGEN_MAX_N=16 -DSYMGEN_MAX_EE=2 -DSYMGEN_MAX_M=15 (issue 11: n = 16, m = 15).
+# DLS_KERNELS: symgen generate --dls-kernels (auto: m = 6 only for n = 14; e.g. 6,9,12,15
+# writes them for every dual-arm mode as well).
 # Outputs: $(B)/<t>/result.txt (the harness output), $(B)/<t>/stack.json (worst-case stack
 # of symgen_planner_step and symgen_planner_init, target/stack_usage.py), $(B)/<t>/size.txt.
 # tests/runtime/test_dualarm_target.py runs this and checks the results.
@@ -21,6 +23,7 @@ SIZE_ARM ?= arm-none-eabi-size
 OBJDUMP_ARM ?= arm-none-eabi-objdump
 QEMU    ?= qemu-system-arm
 QEMU_TIMEOUT ?= 600
+DLS_KERNELS ?= auto
 QEMU_FLAGS = -display none -monitor none -serial none \
              -semihosting-config enable=on,target=native -icount shift=7
 
@@ -52,7 +55,8 @@ all: host m4 m7
 define DA_PRECISION
 $$(B)/gen/$(1)/dualarm/manifest.json: $$(MODEL_DEPS)
 	@mkdir -p $$(@D)
-	cd $$(ROOT) && $$(SYMGEN) generate dualarm --out $$(B)/gen/$(1)/dualarm --precision $(1)
+	cd $$(ROOT) && $$(SYMGEN) generate dualarm --out $$(B)/gen/$(1)/dualarm --precision $(1) \
+	    --dls-kernels $$(DLS_KERNELS)
 
 $$(B)/gen/$(1)/dualarm_cases.h: $$(SCENARIOS) $$(B)/gen/$(1)/dualarm/manifest.json
 	@mkdir -p $$(@D)
@@ -74,7 +78,7 @@ GEN_F = $(B)/gen/float/dualarm
 $(B)/host/harness: $(HARNESS) $(RUNTIME_SRC) $(RUNTIME_HDR) $(B)/gen/double/dualarm_cases.h
 	@mkdir -p $(@D)
 	$(CC_HOST) $(WARN) $(OPT) -ffp-contract=off $(SIZES) -I$(ROOT)/runtime_c/include -I$(ROOT)/runtime_c/src \
-	    -I$(GEN_D) -I$(B)/gen/double $(HARNESS) $(RUNTIME_SRC) $(GEN_D)/dualarm_expr.c $(GEN_D)/dualarm_model.c -lm -o $@
+	    -I$(GEN_D) -I$(B)/gen/double $(HARNESS) $(RUNTIME_SRC) $(GEN_D)/dualarm_expr.c $(GEN_D)/dualarm_model.c $(GEN_D)/dualarm_dls.c -lm -o $@
 $(B)/host/result.txt: $(B)/host/harness
 	$< > $@.tmp && mv $@.tmp $@
 host: $(B)/host/result.txt
@@ -83,7 +87,7 @@ host: $(B)/host/result.txt
 define DA_TARGET
 $(1)_GEN = $$(B)/gen/$(3)/dualarm
 $(1)_CFLAGS = $$($(2)_CPU) $(4) $$(SIZES) $$(WARN) $$(OPT) -g -I$$(ROOT)/runtime_c/include -I$$($(1)_GEN) -I$$(B)/gen/$(3)
-$(1)_SRC = $$(RUNTIME_SRC) $$($(1)_GEN)/dualarm_expr.c $$($(1)_GEN)/dualarm_model.c
+$(1)_SRC = $$(RUNTIME_SRC) $$($(1)_GEN)/dualarm_expr.c $$($(1)_GEN)/dualarm_model.c $$($(1)_GEN)/dualarm_dls.c
 
 $$(B)/$(1)/objs.stamp: $$(RUNTIME_SRC) $$(RUNTIME_HDR) $$(B)/gen/$(3)/dualarm_cases.h
 	@mkdir -p $$(B)/$(1)/obj

@@ -1,7 +1,9 @@
 /* Latency of the DLS kernels (bench/runtime_ab.py --kernels): m = n = 6 (the paper robot),
  * each call's input made to depend on the previous call's output (as in the planner, where
  * the next step's A depends on this step's qdot), so the time is the dependency chain's,
- * not the throughput of independent calls. Linked with one runtime's sources (internal.h).
+ * not the throughput of independent calls. Linked with one runtime's sources (internal.h)
+ * and, for a runtime with model DLS kernels (SYMGEN_HAS_DLS_KERNELS), the paper robot's
+ * generated generated/xu2008/xu2008_dls.c: its m = 6 kernels, as the planner runs them.
  *   dls_latency PART      PART: qr | qr_sigma | dls_constant | dls_adaptive | dls_none
  * prints the best ns per call over ROUNDS samples of CALLS calls. */
 #define _POSIX_C_SOURCE 199309L
@@ -10,6 +12,15 @@
 #include <time.h>
 
 #include "internal.h"
+
+#ifdef SYMGEN_HAS_DLS_KERNELS
+extern const symgen_dls_kernel_t xu2008_dls_kernels[];
+#define QR(A, lam, w) symgen_k_qr(&xu2008_dls_kernels[0], 6, 6, A, lam, w)
+#define DLS(A, b, opt, w, q, rep) symgen_k_dls(&xu2008_dls_kernels[0], 6, 6, A, b, opt, w, q, rep)
+#else
+#define QR(A, lam, w) symgen_k_qr(6, 6, A, lam, w)
+#define DLS(A, b, opt, w, q, rep) symgen_k_dls(6, 6, A, b, opt, w, q, rep)
+#endif
 
 #define ROUNDS 400
 #define CALLS 500
@@ -60,14 +71,14 @@ int main(int argc, char **argv)
         double t;
         for (it = 0; it < CALLS; ++it) {
             if (part <= 1) {
-                symgen_k_qr(6, 6, A, 0.01, &w);
+                QR(A, 0.01, &w);
                 q[0] = w.L[35];
                 if (part == 1) {
                     symgen_k_sigma(6, w.L, w.rd, 1e-4, 0.01, &sg);
                     q[0] = sg;
                 }
             } else {
-                symgen_k_dls(6, 6, A, b, &opt, &w, q, &rep);
+                DLS(A, b, &opt, &w, q, &rep);
             }
             /* the next call depends on this one's result (a change far below A's scale) */
             A[7] = A[7] + 1e-12 * q[0];

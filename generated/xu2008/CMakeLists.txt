@@ -27,7 +27,8 @@ endif()
 
 add_library(xu2008_model STATIC
   "${CMAKE_CURRENT_LIST_DIR}/xu2008_expr.c"
-  "${CMAKE_CURRENT_LIST_DIR}/xu2008_model.c")
+  "${CMAKE_CURRENT_LIST_DIR}/xu2008_model.c"
+  "${CMAKE_CURRENT_LIST_DIR}/xu2008_dls.c")
 set_target_properties(xu2008_model PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
 target_include_directories(xu2008_model PUBLIC "${CMAKE_CURRENT_LIST_DIR}")
 target_link_libraries(xu2008_model PUBLIC symgen_runtime)

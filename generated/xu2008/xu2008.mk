@@ -13,5 +13,5 @@ ifeq ($(SYMGEN_RUNTIME_DIR),)
 $(error xu2008.mk: no symgen runtime in $(XU2008_DIR)/symgen_runtime, $(XU2008_DIR)/../runtime_c or $(XU2008_DIR)/../../runtime_c: regenerate with symgen generate --with-runtime, or set SYMGEN_RUNTIME_DIR)
 endif
 include $(SYMGEN_RUNTIME_DIR)/symgen_runtime.mk
-XU2008_SRC := $(XU2008_DIR)/xu2008_expr.c $(XU2008_DIR)/xu2008_model.c
+XU2008_SRC := $(XU2008_DIR)/xu2008_expr.c $(XU2008_DIR)/xu2008_model.c $(XU2008_DIR)/xu2008_dls.c
 XU2008_CFLAGS := -I$(XU2008_DIR) $(addprefix -I,$(SYMGEN_RUNTIME_INC))

@@ -21,7 +21,9 @@ const symgen_model_t xu2008_model = {
     xu2008_eval_terms,
     xu2008_lower,
     xu2008_upper,
-    xu2008_rate_limit
+    xu2008_rate_limit,
+    XU2008_N_DLS,
+    xu2008_dls_kernels
 };
 
 /* The expression code's input `trig`: trig[2 j] = cos theta_j, trig[2 j + 1] = sin theta_j

@@ -40,8 +40,19 @@
 #define XU2008_fk_SZ_p_e 3
 #define XU2008_fk_SZ_R_e 9
 
-/* The planner's model: n, k, limits and eval_terms (Hs, H, Jg, Jlm_w, p_e, R_e, r_0). */
+/* The planner's model: n, k, limits, eval_terms (Hs, H, Jg, Jlm_w, p_e, R_e, r_0) and the
+ * DLS kernels of xu2008_dls.c. */
 extern const symgen_model_t xu2008_model;
+
+/* Straight-line DLS kernels for n = 6 and the task dimensions m = 6
+ * (each where the build's SYMGEN_MAX_M holds it; the runtime's loops serve every other m):
+ * XU2008_N_DLS entries, then an end marker. */
+#if SYMGEN_MAX_M >= 6
+#define XU2008_N_DLS 1
+#else
+#define XU2008_N_DLS 0
+#endif
+extern const symgen_dls_kernel_t xu2008_dls_kernels[XU2008_N_DLS + 1];
 
 /* Planner step terms at one state. Returns SYMGEN_OK, SYMGEN_ERR_NULL or SYMGEN_ERR_MODEL. */
 int xu2008_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out);

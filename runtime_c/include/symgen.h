@@ -97,6 +97,41 @@ typedef struct {
 typedef int (*symgen_eval_terms_fn)(const symgen_real quat[4], const symgen_real *theta,
                                     symgen_terms_t *out);
 
+/* The damped-least-squares factor of one planner stage: the Householder QR of [A^T;
+ * lambda I] (A the m x n task matrix) and what its solve needs (contents meaningful to the
+ * runtime and to a model's DLS kernels only; V has leading dimension n + m). */
+typedef struct {
+    symgen_real V[(SYMGEN_MAX_N + SYMGEN_MAX_M) * SYMGEN_MAX_M]; /* Householder vectors of [A^T; lambda I] */
+    symgen_real tau[SYMGEN_MAX_M];              /* their factors 2 / (v^T v) */
+    symgen_real L[SYMGEN_MAX_M * SYMGEN_MAX_M]; /* R^T (lower triangle): L L^T = A A^T + lambda^2 I */
+    symgen_real rd[SYMGEN_MAX_M];               /* 1 / L_jj */
+    symgen_real y[SYMGEN_MAX_N + SYMGEN_MAX_M]; /* Q [R^-T b; 0] */
+} symgen_dls_work_t;
+
+/* Straight-line DLS kernels for one task dimension m and the model's n: symgen generate
+ * writes them into <robot>_dls.c for the m of the modes the robot can run. They compute the
+ * runtime's loop kernels (symgen_k_qr_loops, symgen_k_qr_apply_loops in runtime_c/src/
+ * symgen_linalg.c: the definition) operation for operation, so a planner gives the same
+ * results bit for bit with or without them; the runtime runs its loops for any m a model
+ * does not list.
+ * qr_undamped (lam = 0), qr_damped (lam > 0): factorise [A^T; lam I] (A m x n, leading
+ *     dimension m, finite) into *w with the pivot rule's constants pivot_rel and tiny that
+ *     the runtime passes: SYMGEN_OK, SYMGEN_ERR_NONFINITE (a row norm of A overflowed) or
+ *     SYMGEN_ERR_FACTOR.
+ * apply_undamped, apply_damped: qdot (n) = the first n rows of Q [z; 0] with the factor
+ *     the qr function of the same lam wrote. */
+#define SYMGEN_HAS_DLS_KERNELS 1 /* this header has symgen_dls_kernel_t (0.2: the model's `dls`) */
+typedef symgen_status_t (*symgen_dls_qr_fn)(const symgen_real *A, symgen_real lam, symgen_real pivot_rel,
+                                            symgen_real tiny, symgen_dls_work_t *w);
+typedef void (*symgen_dls_apply_fn)(symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot);
+typedef struct {
+    int m;
+    symgen_dls_qr_fn qr_undamped;
+    symgen_dls_qr_fn qr_damped;
+    symgen_dls_apply_fn apply_undamped;
+    symgen_dls_apply_fn apply_damped;
+} symgen_dls_kernel_t;
+
 /* A generated folder (generated/<robot>/) defines one const symgen_model_t <robot>_model. */
 typedef struct {
     const char *name;                /* robot name */
@@ -106,6 +141,10 @@ typedef struct {
     const symgen_real *lower;        /* n joint lower limits (rad or m) */
     const symgen_real *upper;        /* n joint upper limits */
     const symgen_real *rate_limit;   /* n joint rate limits (rad/s or m/s) */
+    int n_dls;                       /* entries of dls, 0..SYMGEN_MAX_M (0: the loops for every m) */
+    const symgen_dls_kernel_t *dls;  /* DLS kernels for n_dls task dimensions (distinct m in
+                                        1..SYMGEN_MAX_M, all functions non-NULL); may be NULL
+                                        when n_dls is 0 */
 } symgen_model_t;
 
 /* One validated model evaluation: SYMGEN_ERR_NULL, SYMGEN_ERR_RANGE (model n or k),
@@ -199,14 +238,8 @@ typedef struct {
 } symgen_config_t;
 
 /* Internal workspace types (members of symgen_planner_t so that the caller owns all the
- * memory; their contents have no meaning to callers). */
-typedef struct {
-    symgen_real V[(SYMGEN_MAX_N + SYMGEN_MAX_M) * SYMGEN_MAX_M]; /* Householder vectors of [A^T; lambda I] */
-    symgen_real tau[SYMGEN_MAX_M];              /* their factors 2 / (v^T v) */
-    symgen_real L[SYMGEN_MAX_M * SYMGEN_MAX_M]; /* R^T (lower triangle): L L^T = A A^T + lambda^2 I */
-    symgen_real rd[SYMGEN_MAX_M];               /* 1 / L_jj */
-    symgen_real y[SYMGEN_MAX_N + SYMGEN_MAX_M]; /* Q [R^-T b; 0] */
-} symgen_dls_work_t;
+ * memory; their contents have no meaning to callers): symgen_dls_work_t is in the model
+ * section above (a model's DLS kernels write it). */
 
 typedef struct {
     symgen_real lambda;      /* damping used (or attempted) */
@@ -242,6 +275,8 @@ typedef struct {
     int32_t k;                       /* steps taken; t_k = k dt */
     int32_t n_steps;                 /* N = round(t_f / dt) */
     int32_t n_ee;                    /* end effectors (= model->k) */
+    int32_t dls;                     /* the mode's DLS kernels: index into model->dls, -1 for
+                                        the runtime's loops (found at init) */
     const symgen_model_t *model;
     symgen_config_t config;
     /* state */

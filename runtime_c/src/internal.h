@@ -206,11 +206,41 @@ void symgen_k_mat3_mul(const symgen_real A[9], const symgen_real B[9], symgen_re
  * stable: the computed factor is exact for a B whose columns (the rows of A) are each
  * perturbed by O(u) of their own norm, so the accuracy depends on the condition number of
  * A with its rows equilibrated, not on cond(A A^T) = cond(A)^2. */
-symgen_status_t symgen_k_qr(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w);
-/* qdot = the first n rows of Q [z; 0] with the reflectors of symgen_k_qr (same lam); uses
- * w->y as scratch. With z = R^-T b this is qdot = A^T (A A^T + lam^2 I)^-1 b. */
-void symgen_k_qr_apply(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z,
-                       symgen_real *qdot);
+/* (the loops; below) */
+symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w);
+void symgen_k_qr_apply_loops(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z,
+                             symgen_real *qdot);
+/* kern: a model's straight-line kernels for this (m, n) (symgen_dls_kernel_t: the same
+ * operations), NULL for the loops; -DSYMGEN_KERNELS_LOOPS_ONLY ignores it. Inline: the
+ * caller calls the kernel itself. */
+static inline symgen_status_t symgen_k_qr(const symgen_dls_kernel_t *kern, int m, int n, const symgen_real *A,
+                                          symgen_real lam, symgen_dls_work_t *w)
+{
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
+    if (kern != NULL) {
+        return ((lam > SYMGEN_R(0.0)) ? kern->qr_damped : kern->qr_undamped)(A, lam, SYMGEN_R(SYMGEN_PIVOT_REL),
+                                                                             SYMGEN_REAL_TINY, w);
+    }
+#else
+    (void)kern;
+#endif
+    return symgen_k_qr_loops(m, n, A, lam, w);
+}
+/* qdot = the first n rows of Q [z; 0] with the reflectors of symgen_k_qr (same lam, same
+ * kern); uses w->y as scratch. With z = R^-T b this is qdot = A^T (A A^T + lam^2 I)^-1 b. */
+static inline void symgen_k_qr_apply(const symgen_dls_kernel_t *kern, int m, int n, symgen_real lam,
+                                     symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
+{
+#ifndef SYMGEN_KERNELS_LOOPS_ONLY
+    if (kern != NULL) {
+        ((lam > SYMGEN_R(0.0)) ? kern->apply_damped : kern->apply_undamped)(w, z, qdot);
+        return;
+    }
+#else
+    (void)kern;
+#endif
+    symgen_k_qr_apply_loops(m, n, lam, w, z, qdot);
+}
 /* z = L^-1 b (forward substitution with the reciprocal pivots rd). z must not alias b. */
 void symgen_k_forward(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *z);
 
@@ -229,9 +259,6 @@ void symgen_k_av(int m, int n, const symgen_real *A, const symgen_real *x, symge
 /* The loop kernels: the definition of the kernels above for any m (each of those runs the
  * generated unrolled code of src/kernels_unrolled.h when there is one for m, these loops
  * otherwise). Exported for the unit tests, which check the two bit for bit. */
-symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w);
-void symgen_k_qr_apply_loops(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z,
-                             symgen_real *qdot);
 void symgen_k_forward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b,
                             symgen_real *y);
 void symgen_k_backward_loops(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *y,
@@ -311,9 +338,12 @@ symgen_status_t symgen_k_sigma(int m, const symgen_real *L, const symgen_real *r
  * Returns SYMGEN_ERR_NONFINITE (a row norm of A overflowed; nothing written), or writes *report and
  * returns SYMGEN_OK (qdot written), SYMGEN_ERR_SINGULAR, SYMGEN_ERR_FACTOR (qdot may have
  * been written with non-finite values when the final solve overflowed). */
-symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_real *b,
-                             const symgen_dls_options_t *opt, symgen_dls_work_t *work,
+symgen_status_t symgen_k_dls(const symgen_dls_kernel_t *kern, int m, int n, const symgen_real *A,
+                             const symgen_real *b, const symgen_dls_options_t *opt, symgen_dls_work_t *work,
                              symgen_real *qdot, symgen_dls_report_t *report);
+/* The index of the model's DLS kernels for task dimension m in model->dls, -1 when it has
+ * none (the loops run); the model's table validated (symgen_i_model_dls). */
+int symgen_i_dls_index(const symgen_model_t *model, int m);
 
 /* ---- quaternions and rotations ---- */
 
@@ -439,6 +469,10 @@ int symgen_k_valid_integrator(int integrator);
 /* A model's limits (n valid, arrays non-NULL): SYMGEN_ERR_NONFINITE for a NaN/Inf lower,
  * upper or rate_limit, SYMGEN_ERR_RANGE unless lower < upper and rate_limit > 0. */
 symgen_status_t symgen_i_model_limits(const symgen_model_t *model);
+/* A model's DLS kernel table: SYMGEN_ERR_RANGE unless n_dls is in 0..SYMGEN_MAX_M and every
+ * entry's m in 1..SYMGEN_MAX_M and distinct, SYMGEN_ERR_NULL for a NULL table (n_dls > 0)
+ * or function. */
+symgen_status_t symgen_i_model_dls(const symgen_model_t *model);
 
 /* ======================================================================== the mode table */
 

@@ -122,3 +122,42 @@ symgen_status_t symgen_i_model_limits(const symgen_model_t *model)
     }
     return SYMGEN_OK;
 }
+
+symgen_status_t symgen_i_model_dls(const symgen_model_t *model)
+{
+    int i;
+    int j;
+    if ((model->n_dls < 0) || (model->n_dls > SYMGEN_MAX_M)) {
+        return SYMGEN_ERR_RANGE;
+    }
+    if ((model->n_dls > 0) && (model->dls == NULL)) {
+        return SYMGEN_ERR_NULL;
+    }
+    for (i = 0; i < model->n_dls; ++i) {
+        const symgen_dls_kernel_t *e = &model->dls[i];
+        if ((e->qr_undamped == NULL) || (e->qr_damped == NULL) || (e->apply_undamped == NULL)
+            || (e->apply_damped == NULL)) {
+            return SYMGEN_ERR_NULL;
+        }
+        if ((e->m < 1) || (e->m > SYMGEN_MAX_M)) {
+            return SYMGEN_ERR_RANGE;
+        }
+        for (j = 0; j < i; ++j) {
+            if (model->dls[j].m == e->m) {
+                return SYMGEN_ERR_RANGE;
+            }
+        }
+    }
+    return SYMGEN_OK;
+}
+
+int symgen_i_dls_index(const symgen_model_t *model, int m)
+{
+    int i;
+    for (i = 0; i < model->n_dls; ++i) {
+        if (model->dls[i].m == m) {
+            return i;
+        }
+    }
+    return -1;
+}

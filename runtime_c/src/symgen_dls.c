@@ -37,10 +37,11 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt)
  * sigma != NULL also estimate sigma from that factor (a certified lower bound when that
  * shows sigma >= eps, the inverse-iteration estimate otherwise: symgen_k_sigma). SYMGEN_OK, SYMGEN_ERR_NONFINITE (a
  * row norm of A overflowed) or SYMGEN_ERR_FACTOR. */
-static symgen_status_t factor_damped(int m, int n, const symgen_real *A, symgen_real lam,
-                                     symgen_dls_work_t *w, symgen_real eps, symgen_real *sigma)
+static inline symgen_status_t factor_damped(const symgen_dls_kernel_t *kern, int m, int n, const symgen_real *A,
+                                            symgen_real lam, symgen_dls_work_t *w, symgen_real eps,
+                                            symgen_real *sigma)
 {
-    const symgen_status_t st = symgen_k_qr(m, n, A, lam, w);
+    const symgen_status_t st = symgen_k_qr(kern, m, n, A, lam, w);
     if (st != SYMGEN_OK) {
         return st;
     }
@@ -50,8 +51,8 @@ static symgen_status_t factor_damped(int m, int n, const symgen_real *A, symgen_
     return SYMGEN_OK;
 }
 
-symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_real *b,
-                             const symgen_dls_options_t *opt, symgen_dls_work_t *work,
+symgen_status_t symgen_k_dls(const symgen_dls_kernel_t *kern, int m, int n, const symgen_real *A,
+                             const symgen_real *b, const symgen_dls_options_t *opt, symgen_dls_work_t *work,
                              symgen_real *qdot, symgen_dls_report_t *report)
 {
     symgen_real sigma = SYMGEN_R(0.0);
@@ -65,7 +66,7 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
      * SYMGEN_ERR_NONFINITE, nothing written. */
     if (opt->damping == SYMGEN_DAMPING_CONSTANT) {
         lam = opt->lambda;
-        fst = factor_damped(m, n, A, lam, work, eps, &sigma);
+        fst = factor_damped(kern, m, n, A, lam, work, eps, &sigma);
         if (fst == SYMGEN_ERR_NONFINITE) {
             return fst;
         }
@@ -74,7 +75,7 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
         }
     } else if (opt->damping == SYMGEN_DAMPING_ADAPTIVE) {
         symgen_real lam2 = SYMGEN_R(0.0);
-        fst = factor_damped(m, n, A, SYMGEN_R(0.0), work, eps, &sigma);
+        fst = factor_damped(kern, m, n, A, SYMGEN_R(0.0), work, eps, &sigma);
         if (fst == SYMGEN_ERR_NONFINITE) {
             return fst;
         }
@@ -88,11 +89,11 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
         lam = SYMGEN_SQRT(lam2);
         if (lam > SYMGEN_R(0.0)) {
             /* the damped factor for the solve; sigma stays that of the undamped A */
-            fst = factor_damped(m, n, A, lam, work, eps, NULL);
+            fst = factor_damped(kern, m, n, A, lam, work, eps, NULL);
         }
     } else { /* SYMGEN_DAMPING_NONE */
         lam = SYMGEN_R(0.0);
-        fst = factor_damped(m, n, A, SYMGEN_R(0.0), work, eps, &sigma);
+        fst = factor_damped(kern, m, n, A, SYMGEN_R(0.0), work, eps, &sigma);
         if (fst == SYMGEN_ERR_NONFINITE) {
             return fst;
         }
@@ -116,7 +117,7 @@ symgen_status_t symgen_k_dls(int m, int n, const symgen_real *A, const symgen_re
      * with L = R^T), then the first n rows of Q [z; 0]. A non-finite z_i makes qdot
      * non-finite (the reflectors mix every z_i into every row), so checking qdot covers z. */
     symgen_k_forward(m, work->L, work->rd, b, z);
-    symgen_k_qr_apply(m, n, lam, work, z, qdot);
+    symgen_k_qr_apply(kern, m, n, lam, work, z, qdot);
     if (!symgen_k_finite(n, qdot)) {
         return SYMGEN_ERR_FACTOR;
     }

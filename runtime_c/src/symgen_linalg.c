@@ -405,23 +405,6 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_r
 /* ---- the kernels the runtime calls: the unrolled (generated) code when there is one for
  * m, the loops otherwise (the same operations either way) ---- */
 
-symgen_status_t symgen_k_qr(int m, int n, const symgen_real *A, symgen_real lam, symgen_dls_work_t *w)
-{
-    symgen_status_t st = SYMGEN_OK;
-    if (!symgen_k_qr_fixed(m, n, A, lam, w, &st)) {
-        st = symgen_k_qr_loops(m, n, A, lam, w);
-    }
-    return st;
-}
-
-void symgen_k_qr_apply(int m, int n, symgen_real lam, symgen_dls_work_t *w, const symgen_real *z,
-                       symgen_real *qdot)
-{
-    if (!symgen_k_qr_apply_fixed(m, n, lam, w, z, qdot)) {
-        symgen_k_qr_apply_loops(m, n, lam, w, z, qdot);
-    }
-}
-
 void symgen_k_forward(int m, const symgen_real *L, const symgen_real *rd, const symgen_real *b, symgen_real *z)
 {
     if (!symgen_k_forward_fixed(m, L, rd, b, z)) {

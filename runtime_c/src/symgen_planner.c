@@ -107,7 +107,8 @@ static symgen_status_t check_planner_row(const symgen_planner_t *pl, const symge
         return SYMGEN_ERR_RANGE;
     }
     r = mode_row(pl->config.mode, pl->n_ee);
-    if (r == NULL) {
+    if ((r == NULL) || (pl->dls < -1) || (pl->dls >= pl->model->n_dls)
+        || ((pl->dls >= 0) && (pl->model->dls[pl->dls].m != (int)r->m))) {
         return SYMGEN_ERR_RANGE;
     }
     if (row != NULL) {
@@ -448,7 +449,8 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_mode_info_
     opt.lambda = pl->config.lambda;
     opt.epsilon = pl->config.epsilon;
     opt.lambda_max = pl->config.lambda_max;
-    st = symgen_k_dls(m, n, A, b, &opt, &sc->dls, qdot, &sc->rep);
+    st = symgen_k_dls((pl->dls >= 0) ? &pl->model->dls[pl->dls] : NULL, m, n, A, b, &opt, &sc->dls, qdot,
+                      &sc->rep);
     if (st == SYMGEN_ERR_NONFINITE) {
         return stage_failure(sc, b, n, k, m, st, progress);
     }
@@ -591,6 +593,10 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     if (st != SYMGEN_OK) {
         return st;
     }
+    st = symgen_i_model_dls(model); /* its DLS kernel table */
+    if (st != SYMGEN_OK) {
+        return st;
+    }
     if (!(cfg.dt > SYMGEN_R(0.0))) {
         return SYMGEN_ERR_RANGE;
     }
@@ -693,6 +699,7 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     planner->k = 0;
     planner->n_steps = n_steps;
     planner->n_ee = (int32_t)k;
+    planner->dls = (int32_t)symgen_i_dls_index(model, (int)mode_row(cfg.mode, k)->m);
     planner->model = model;
     copy_config(&planner->config, &cfg);
     symgen_k_copy(n, th0, planner->theta);

@@ -17,7 +17,7 @@ static symgen_status_t dls6(int n, const symgen_real *A, const symgen_real *b, c
 {
     symgen_dls_work_t work;
     memset(&work, 0, sizeof work);
-    return symgen_k_dls(6, n, A, b, o, &work, q, rep);
+    return symgen_k_dls(NULL, 6, n, A, b, o, &work, q, rep);
 }
 
 /* |(A^T A + lam^2 I) q - A^T b|_inf: the normal equations of the damped problem */

@@ -62,10 +62,10 @@ static symgen_status_t qr_solve(int m, int n, const symgen_real *A, symgen_real 
                                 symgen_dls_work_t *w, symgen_real *q)
 {
     symgen_real z[SYMGEN_MAX_M];
-    symgen_status_t st = symgen_k_qr(m, n, A, lam, w);
+    symgen_status_t st = symgen_k_qr(NULL, m, n, A, lam, w);
     if (st == SYMGEN_OK) {
         symgen_k_forward(m, w->L, w->rd, b, z);
-        symgen_k_qr_apply(m, n, lam, w, z, q);
+        symgen_k_qr_apply(NULL, m, n, lam, w, z, q);
     }
     return st;
 }
@@ -156,16 +156,16 @@ static void test_qr(void)
     }
     /* failures: the zero matrix, a rank-one A without damping, m > n without damping */
     fill(6 * SYMGEN_MAX_N, A, SYMGEN_R(0.0));
-    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+    CHECK_ST(symgen_k_qr(NULL, 6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
     for (j = 0; j < 6; ++j) {
         for (i = 0; i < 6; ++i) {
             A[i + 6 * j] = (symgen_real)(i + 1) * (symgen_real)(j + 1);
         }
     }
-    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
-    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.5), &w), SYMGEN_OK);
+    CHECK_ST(symgen_k_qr(NULL, 6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+    CHECK_ST(symgen_k_qr(NULL, 6, 6, A, SYMGEN_R(0.5), &w), SYMGEN_OK);
     make_svd_matrix(6, s, A);
-    CHECK_ST(symgen_k_qr(6, 3, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+    CHECK_ST(symgen_k_qr(NULL, 6, 3, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
     CHECK_ST(qr_solve(6, 3, A, SYMGEN_R(0.1), b, &w, q), SYMGEN_OK); /* damped m > n works */
     {   /* ... and solves the damped normal equations */
         symgen_real y[6];
@@ -189,15 +189,15 @@ static void test_qr(void)
         }
         A[5] = SYMGEN_R(1.0);
         A[35] = SYMGEN_SQRT(SYMGEN_R(0.1) * thr);
-        CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+        CHECK_ST(symgen_k_qr(NULL, 6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
         A[35] = SYMGEN_SQRT(SYMGEN_R(10.0) * thr);
-        CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
+        CHECK_ST(symgen_k_qr(NULL, 6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
         CHECK(near(SYMGEN_FABS(w.L[35]), A[35], TOL(1e-20, 1e-9)));
     }
     /* a non-finite entry: its row norm is not finite */
     make_svd_matrix(6, s, A);
     A[8] = inf_value();
-    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_NONFINITE);
+    CHECK_ST(symgen_k_qr(NULL, 6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_NONFINITE);
 }
 
 /* A general task dimension (several arms: m up to SYMGEN_MAX_M, loops): the largest m the
@@ -257,7 +257,7 @@ static void test_qr_general_m(void)
         symgen_k_av_loops(m, n, A, q, y);
         CHECK(near_n(m, y, b, TOL(1e-10, 1e-3)));
     } else {
-        CHECK_ST(symgen_k_qr(m, n, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+        CHECK_ST(symgen_k_qr(NULL, m, n, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
     }
 }
 
@@ -352,11 +352,11 @@ static void test_sigma(void)
         const int n = ns[c];
         make_svd_matrix(n, s, A);
         /* lambda_c = 0 */
-        CHECK_ST(symgen_k_qr(6, n, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
+        CHECK_ST(symgen_k_qr(NULL, 6, n, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
         CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.0), SYMGEN_REAL_MAX, &sigma), SYMGEN_OK);
         CHECK(near(sigma, SYMGEN_R(0.1), TOL(1e-10, 2e-3)));
         /* lambda_c = 0.1: M_c = M + 0.01 I, the estimate removes the shift */
-        CHECK_ST(symgen_k_qr(6, n, A, SYMGEN_R(0.1), &w), SYMGEN_OK);
+        CHECK_ST(symgen_k_qr(NULL, 6, n, A, SYMGEN_R(0.1), &w), SYMGEN_OK);
         CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.01), SYMGEN_REAL_MAX, &sigma), SYMGEN_OK);
         CHECK(near(sigma, SYMGEN_R(0.1), TOL(1e-8, 2e-3)));
     }
@@ -365,7 +365,7 @@ static void test_sigma(void)
         const symgen_real s0[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
                                     SYMGEN_R(0.5), SYMGEN_R(0.0) };
         make_svd_matrix(6, s0, A);
-        CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.01), &w), SYMGEN_OK);
+        CHECK_ST(symgen_k_qr(NULL, 6, 6, A, SYMGEN_R(0.01), &w), SYMGEN_OK);
         CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(1e-4), SYMGEN_REAL_MAX, &sigma), SYMGEN_OK);
         CHECK(sigma < TOL(1e-6, 1e-2));
     }
@@ -424,7 +424,7 @@ static void test_sigma_bound(void)
                         A3[i + 3 * j] = A[i + 6 * j];
                     }
                 }
-                CHECK_ST(symgen_k_qr(m, 6, (m == 6) ? A : A3, lams[l], &w), SYMGEN_OK);
+                CHECK_ST(symgen_k_qr(NULL, m, 6, (m == 6) ? A : A3, lams[l], &w), SYMGEN_OK);
                 CHECK_ST(symgen_k_sigma(m, w.L, w.rd, lams[l] * lams[l], SYMGEN_REAL_MAX, &est), SYMGEN_OK);
                 for (e = 0; e < 12; ++e) {
                     const symgen_real eps = SYMGEN_R(1e-5) * (symgen_real)(1 << e);
@@ -454,27 +454,6 @@ static void test_sigma_bound(void)
 
 /* The generated unrolled kernels (m = 6, src/kernels_unrolled.h) and the loop kernels they
  * replace compute the same operations in the same order: equal bit for bit. */
-/* What symgen_k_qr defines, bit for bit: tau, rd, the lower triangle of L and the
- * reflectors in their rows k..hi_k (the loops also leave R elsewhere in V, and with lam > 0
- * the damping rows' zeros). */
-static int same_factor(int m, int n, symgen_real lam, const symgen_dls_work_t *a, const symgen_dls_work_t *b)
-{
-    int i;
-    int k;
-    int ok = (memcmp(a->tau, b->tau, (size_t)m * sizeof a->tau[0]) == 0)
-             && (memcmp(a->rd, b->rd, (size_t)m * sizeof a->rd[0]) == 0);
-    for (k = 0; k < m; ++k) {
-        const int hi = (lam > SYMGEN_R(0.0)) ? (n + k) : (n - 1);
-        for (i = k; i < m; ++i) {
-            ok = ok && (memcmp(&a->L[i + m * k], &b->L[i + m * k], sizeof a->L[0]) == 0);
-        }
-        for (i = k; i <= hi; ++i) {
-            ok = ok && (memcmp(&a->V[i + (n + m) * k], &b->V[i + (n + m) * k], sizeof a->V[0]) == 0);
-        }
-    }
-    return ok;
-}
-
 static void test_kernels_unrolled_vs_loops(void)
 {
     static const symgen_real s[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
@@ -503,7 +482,7 @@ static void test_kernels_unrolled_vs_loops(void)
         CHECK(memcmp(x1, x2, 3 * sizeof x1[0]) == 0);
     }
     memset(&w, 0, sizeof w);
-    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(1e-2), &w), SYMGEN_OK);
+    CHECK_ST(symgen_k_qr(NULL, 6, 6, A, SYMGEN_R(1e-2), &w), SYMGEN_OK);
     symgen_k_solve(6, w.L, w.rd, b, x1);
     symgen_k_forward_loops(6, w.L, w.rd, b, z);
     symgen_k_backward_loops(6, w.L, w.rd, z, x2);
@@ -514,35 +493,13 @@ static void test_kernels_unrolled_vs_loops(void)
     CHECK_ST(symgen_k_sigma_loops(6, w.L, w.rd, SYMGEN_R(1e-4), SYMGEN_REAL_MAX, &s2), SYMGEN_OK);
     CHECK(s1 == s2);
     /* the bound's path (eps below it): the same bit for bit */
-    CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
+    CHECK_ST(symgen_k_qr(NULL, 6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_OK);
     CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.0), SYMGEN_R(1e-3), &s1), SYMGEN_OK);
     CHECK_ST(symgen_k_sigma_loops(6, w.L, w.rd, SYMGEN_R(0.0), SYMGEN_R(1e-3), &s2), SYMGEN_OK);
     CHECK(s1 == s2 && s1 < SYMGEN_R(0.01));
-    /* the QR factor and its apply (m = n = 6, without and with damping) */
-    {
-        static symgen_dls_work_t w2;
-        const symgen_real lams[2] = { SYMGEN_R(0.0), SYMGEN_R(0.03) };
-        int l;
-        for (l = 0; l < 2; ++l) {
-            symgen_real q1[6];
-            symgen_real q2[6];
-            memset(&w, 0, sizeof w);
-            memset(&w2, 0, sizeof w2);
-            CHECK_ST(symgen_k_qr(6, 6, A, lams[l], &w), SYMGEN_OK);
-            CHECK_ST(symgen_k_qr_loops(6, 6, A, lams[l], &w2), SYMGEN_OK);
-            CHECK(same_factor(6, 6, lams[l], &w, &w2));
-            symgen_k_qr_apply(6, 6, lams[l], &w, b, q1);
-            symgen_k_qr_apply_loops(6, 6, lams[l], &w2, b, q2);
-            CHECK(memcmp(q1, q2, sizeof q1) == 0 && memcmp(w.y, w2.y, 12 * sizeof w.y[0]) == 0);
-        }
-        /* overflow of a row norm, a failing pivot: the same status both ways */
-        A[3] = SYMGEN_R(1e30) * SYMGEN_R(1e30) * SYMGEN_R(1e30) * SYMGEN_R(1e-60) * SYMGEN_REAL_MAX;
-        CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_NONFINITE);
-        CHECK_ST(symgen_k_qr_loops(6, 6, A, SYMGEN_R(0.0), &w2), SYMGEN_ERR_NONFINITE);
-        fill(36, A, SYMGEN_R(0.0));
-        CHECK_ST(symgen_k_qr(6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
-        CHECK_ST(symgen_k_qr_loops(6, 6, A, SYMGEN_R(0.0), &w2), SYMGEN_ERR_FACTOR);
-    }
+    /* (the QR factor and its apply have no fixed-size kernels in the runtime: a generated
+     * model's own, <robot>_dls.c, are checked against the loops bit for bit by
+     * tests/runtime/test_dls_kernels.py) */
 }
 
 void test_linalg(void)

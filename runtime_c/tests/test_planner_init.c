@@ -148,6 +148,45 @@ MUTATION(R_target_reflection, x->config.R_target[0] = -x->config.R_target[0];
 MUTATION(model_fails, x->model = toy_fail_model)
 MUTATION(model_nan, x->model = toy_nan_model)
 
+/* DLS kernel tables (symgen_model_t n_dls, dls): for m = n = 6, the loops themselves,
+ * counting their calls (what a generated <robot>_dls.c provides, tests/runtime/
+ * test_dls_kernels.py) */
+static int g_kernel_calls;
+static symgen_status_t kern_qr(const symgen_real *A, symgen_real lam, symgen_real pivot_rel, symgen_real tiny,
+                               symgen_dls_work_t *w)
+{
+    ++g_kernel_calls;
+    return (pivot_rel == SYMGEN_R(SYMGEN_PIVOT_REL)) && (tiny == SYMGEN_REAL_TINY)
+               ? symgen_k_qr_loops(6, 6, A, lam, w) : SYMGEN_ERR_RANGE;
+}
+static void kern_apply_u(symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
+{
+    symgen_k_qr_apply_loops(6, 6, SYMGEN_R(0.0), w, z, qdot);
+}
+static void kern_apply_d(symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot)
+{
+    symgen_k_qr_apply_loops(6, 6, SYMGEN_R(1.0), w, z, qdot); /* (lam > 0: the damped rows) */
+}
+static const symgen_dls_kernel_t DLS_OK[2] = { { 3, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
+                                               { 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d } };
+static const symgen_dls_kernel_t DLS_NULL_FN[4] = { { 6, NULL, kern_qr, kern_apply_u, kern_apply_d },
+                                                    { 6, kern_qr, NULL, kern_apply_u, kern_apply_d },
+                                                    { 6, kern_qr, kern_qr, NULL, kern_apply_d },
+                                                    { 6, kern_qr, kern_qr, kern_apply_u, NULL } };
+static const symgen_dls_kernel_t DLS_BAD_M[3] = { { 0, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
+                                                  { -6, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
+                                                  { SYMGEN_MAX_M + 1, kern_qr, kern_qr, kern_apply_u, kern_apply_d } };
+static const symgen_dls_kernel_t DLS_TWICE[2] = { { 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
+                                                  { 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d } };
+MUTATION(dls_valid, x->model.n_dls = 2; x->model.dls = DLS_OK)
+MUTATION(dls_none_null, x->model.n_dls = 0; x->model.dls = NULL)
+MUTATION(dls_count_negative, x->model.n_dls = -1; x->model.dls = DLS_OK)
+MUTATION(dls_count_above, x->model.n_dls = SYMGEN_MAX_M + 1; x->model.dls = DLS_OK)
+MUTATION(dls_table_null, x->model.n_dls = 1; x->model.dls = NULL)
+MUTATION(dls_fn_null, x->model.n_dls = 1; x->model.dls = &DLS_NULL_FN[i])
+MUTATION(dls_bad_m, x->model.n_dls = 1; x->model.dls = &DLS_BAD_M[i])
+MUTATION(dls_m_twice, x->model.n_dls = 2; x->model.dls = DLS_TWICE)
+
 static const init_row_t ROWS[] = {
     { "valid inputs", none, 1, SYMGEN_OK },
     { "quat0 NULL", null_quat0, 1, SYMGEN_ERR_NULL },
@@ -218,6 +257,14 @@ static const init_row_t ROWS[] = {
     { "R_target a reflection", R_target_reflection, 1, SYMGEN_ERR_RANGE },
     { "model fails", model_fails, 1, SYMGEN_ERR_MODEL },
     { "model returns NaN", model_nan, 1, SYMGEN_ERR_MODEL },
+    { "DLS kernels for m = 3, 6", dls_valid, 1, SYMGEN_OK },
+    { "no DLS kernels, table NULL", dls_none_null, 1, SYMGEN_OK },
+    { "n_dls < 0", dls_count_negative, 1, SYMGEN_ERR_RANGE },
+    { "n_dls > SYMGEN_MAX_M", dls_count_above, 1, SYMGEN_ERR_RANGE },
+    { "n_dls = 1, dls NULL", dls_table_null, 1, SYMGEN_ERR_NULL },
+    { "a DLS kernel function NULL", dls_fn_null, 4, SYMGEN_ERR_NULL },
+    { "a DLS kernel's m outside 1..SYMGEN_MAX_M", dls_bad_m, 3, SYMGEN_ERR_RANGE },
+    { "two DLS kernels for one m", dls_m_twice, 1, SYMGEN_ERR_RANGE },
 };
 
 /* One row at index i: init on a scribbled planner; a failure must leave it unchanged. */
@@ -254,6 +301,37 @@ void test_planner_init(void)
     }
     /* a NULL planner */
     CHECK_ST(symgen_planner_init(NULL, &toy_model, &c0, THETA0, QUAT0), SYMGEN_ERR_NULL);
+    /* a model's DLS kernels: the planner runs the one for its mode's m (and no other), with
+     * the same results as the loops; a planner whose kernel index does not fit its model
+     * is refused */
+    {
+        static symgen_planner_t pk;
+        symgen_model_t mk = toy_model;
+        symgen_step_info_t a;
+        symgen_step_info_t b;
+        int s;
+        int same = 1;
+        mk.n_dls = 2;
+        mk.dls = DLS_OK;
+        CHECK_ST(symgen_planner_init(&pl, &toy_model, &c0, THETA0, QUAT0), SYMGEN_OK);
+        CHECK_ST(symgen_planner_init(&pk, &mk, &c0, THETA0, QUAT0), SYMGEN_OK);
+        CHECK(pl.dls == -1 && pk.dls == 1);
+        g_kernel_calls = 0;
+        for (s = 0; s < 50; ++s) {
+            memset(&a, 0, sizeof a); /* (padding bytes alike) */
+            memset(&b, 0, sizeof b);
+            CHECK_ST(symgen_planner_step(&pl, &a), SYMGEN_OK);
+            CHECK_ST(symgen_planner_step(&pk, &b), SYMGEN_OK);
+            same = same && (memcmp(&a, &b, sizeof a) == 0) && (memcmp(pl.theta, pk.theta, sizeof pl.theta) == 0);
+        }
+        CHECK(same && (g_kernel_calls >= 50));
+        pk.dls = 0; /* the m = 3 entry for a 6-row mode */
+        CHECK_ST(symgen_planner_step(&pk, &b), SYMGEN_ERR_RANGE);
+        pk.dls = 2;
+        CHECK_ST(symgen_planner_step(&pk, &b), SYMGEN_ERR_RANGE);
+        pk.dls = -2;
+        CHECK_ST(symgen_planner_step(&pk, &b), SYMGEN_ERR_RANGE);
+    }
     /* quat0 within the tolerance is kept as given */
     {
         symgen_real q[4];

@@ -1,4 +1,5 @@
-"""`symgen generate ROBOT --out DIR [--precision double|float] [--functions Jg,Gv] [--with-runtime]`."""
+"""`symgen generate ROBOT --out DIR [--precision double|float] [--functions Jg,Gv] [--dls-kernels auto|none|M1,M2]
+[--with-runtime]`."""
 from __future__ import annotations
 
 import argparse
@@ -7,9 +8,9 @@ import sys
 from ..cbind.build import BuildError
 from ..errors import REPORTED, OutputPathError, reports_errors
 from ..robot import load_robot
-from . import bundle, output
-from .generator import (DEFAULT_FUNCTIONS, KNOWN_FUNCTIONS, PRECISIONS, CodegenError, exported_functions,
-                        generate, runtime_max_n)
+from . import bundle, dls_kernels, output
+from .generator import (DEFAULT_FUNCTIONS, KNOWN_FUNCTIONS, PRECISIONS, CodegenError, dls_dimensions,
+                        exported_functions, generate, runtime_max_n)
 
 PROG = "symgen generate"
 OUT_RULE = """\
@@ -45,6 +46,11 @@ def add_arguments(p):
     p.add_argument("--functions", default="", metavar="F1,F2",
                    help=f"also export these functions, comma-separated (always: {', '.join(DEFAULT_FUNCTIONS)}; "
                         f"known: {', '.join(extra)})")
+    p.add_argument("--dls-kernels", default="auto", metavar="M1,M2",
+                   help="the task dimensions m to write straight-line DLS kernels for (<robot>_dls.c; the "
+                        "runtime's loops serve every other m, with the same results): auto (default: the "
+                        f"m of the modes the robot can run, each up to {dls_kernels.MAX_MULADDS} multiply-adds "
+                        "of code), none, or m values such as 6,9")
     p.add_argument("--with-runtime", action="store_true",
                    help=f"also copy the C runtime into DIR/{bundle.RUNTIME_SUBDIR}/: the folder then builds with "
                         "its .mk or CMakeLists.txt and nothing else (see below)")
@@ -55,9 +61,10 @@ def run(args) -> int:
     exported_functions(args.functions)  # the options first: nothing is loaded or written on a typo
     robot = load_robot(args.robot)
     max_n = runtime_max_n(robot)
+    dls_dimensions(robot, args.dls_kernels)   # before anything is written
     output.check_folder(args.out)       # before the (slow) generation; checked again when writing
     runtime = bundle.runtime_files() if args.with_runtime else None
-    files = generate(robot, args.precision, args.functions)
+    files = generate(robot, args.precision, args.functions, args.dls_kernels)
     if runtime is not None:
         files = bundle.with_runtime(files, runtime)
     try:

@@ -28,9 +28,10 @@ def c_literal(x: float, precision: str) -> str:
 
 def context(robot: Robot, precision: str, functions: list[dict], symgen_version: str, casadi_version: str,
             opt_in_functions: list[str] = (), max_n: int | None = None, *, k: int = 1,
-            max_ee: int | None = None, max_m: int | None = None) -> dict:
+            max_ee: int | None = None, max_m: int | None = None, dls_m: list[int] = ()) -> dict:
     """`max_n`, `max_ee`, `max_m`: the SYMGEN_MAX_N, SYMGEN_MAX_EE, SYMGEN_MAX_M the build
-    files set (None: the runtime's default serves); `k` the number of end effectors."""
+    files set (None: the runtime's default serves); `k` the number of end effectors;
+    `dls_m` the task dimensions of <robot>_dls.c's kernels (ascending)."""
     lit = lambda x: c_literal(x, precision)  # noqa: E731
     return {
         "robot": {
@@ -54,6 +55,9 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
         "max_n": max_n,
         "max_ee": max_ee,
         "max_m": max_m,
+        "dls_m": list(dls_m),
+        # per SYMGEN_MAX_M threshold (largest first): how many kernels a build holds
+        "dls_levels": [{"m": m, "count": i + 1} for i, m in reversed(list(enumerate(dls_m)))],
         "runtime_defines": {name: v for name, v in (("SYMGEN_MAX_N", max_n), ("SYMGEN_MAX_EE", max_ee),
                                                      ("SYMGEN_MAX_M", max_m)) if v},
         "symgen_version": symgen_version,

@@ -2,6 +2,7 @@
 #include "internal.h"
 #include "study.h"
 #include "cholesky_old_internal.h"
+#include "xu2008_model.h"
 
 #include <stddef.h>
 
@@ -65,6 +66,15 @@ symgen_status_t ss_equil_cholesky(int m, int n, const symgen_real *A, const symg
     return ss_cholesky(m, n, w->As, w->bs, lam, eps, w, qdot, sigma);
 }
 
+/* The DLS kernels the planner runs for an (m, n): the paper robot's generated ones
+ * (xu2008_dls.c of generated/xu2008 and generated/xu2008_float) for its n, the runtime's
+ * loops otherwise. */
+static const symgen_dls_kernel_t *model_kernel(int m, int n)
+{
+    const int i = (n == xu2008_model.n) ? symgen_i_dls_index(&xu2008_model, m) : -1;
+    return (i >= 0) ? &xu2008_model.dls[i] : NULL;
+}
+
 /* the runtime's own DLS (runtime_c/src/symgen_dls.c), not a copy */
 symgen_status_t ss_qr(int m, int n, const symgen_real *A, const symgen_real *b, symgen_real lam,
                       symgen_real eps, ss_work_t *w, symgen_real *qdot, symgen_real *sigma)
@@ -74,7 +84,7 @@ symgen_status_t ss_qr(int m, int n, const symgen_real *A, const symgen_real *b, 
     symgen_status_t st;
     constant_damping(lam, eps, &opt);
     rep.sigma = SYMGEN_R(0.0);
-    st = symgen_k_dls(m, n, A, b, &opt, &w->dls, qdot, &rep);
+    st = symgen_k_dls(model_kernel(m, n), m, n, A, b, &opt, &w->dls, qdot, &rep);
     *sigma = rep.sigma;
     return st;
 }
@@ -112,7 +122,7 @@ int ss_factor_failed(int cand, int m, int n, const symgen_real *A, symgen_real l
         }
         return chol_k_chol(m, w->chol.M, w->chol.L, w->chol.rd) == SYMGEN_ERR_FACTOR;
     }
-    return symgen_k_qr(m, n, Af, lam, &w->dls) == SYMGEN_ERR_FACTOR;
+    return symgen_k_qr(model_kernel(m, n), m, n, Af, lam, &w->dls) == SYMGEN_ERR_FACTOR;
 }
 
 unsigned long ss_work_bytes(int cand)

@@ -117,7 +117,7 @@ CPPCHECK_SUPPRESS = [
 def test_cppcheck(precision):
     ensure_apt("cppcheck")
     OUT.mkdir(parents=True, exist_ok=True)
-    files = RUNTIME_SRC + [GEN[precision] / "xu2008_model.c"]
+    files = RUNTIME_SRC + [GEN[precision] / "xu2008_model.c", GEN[precision] / "xu2008_dls.c"]
     # (no -j: cppcheck skips the unusedFunction check when it runs in parallel)
     cmd = ["cppcheck", "--enable=all", "--std=c99", "--error-exitcode=1", "--inline-suppr", "-q",
            f"-I{RUNTIME_INC}", f"-I{GEN[precision]}", *DEFS[precision],
@@ -134,7 +134,7 @@ def test_cppcheck_misra_advisory(tmp_path):
     code (run in parallel) would see them."""
     ensure_apt("cppcheck")
     OUT.mkdir(parents=True, exist_ok=True)
-    files = RUNTIME_SRC + [GEN["double"] / "xu2008_model.c"]
+    files = RUNTIME_SRC + [GEN["double"] / "xu2008_model.c", GEN["double"] / "xu2008_dls.c"]
     r = run(["cppcheck", "--addon=misra", "--std=c99", "-q", f"--cppcheck-build-dir={tmp_path}", f"-I{RUNTIME_INC}",
              f"-I{GEN['double']}", "--suppress=missingIncludeSystem", *map(str, files)], check=False)
     report = OUT / "misra-double.txt"
