@@ -226,6 +226,42 @@ cost the LTO build of the step 60 instructions, so it was not kept. The step its
 memcpy call (the profile above).
 """
 
+DLS_KERNELS = """## Issue 13: straight-line DLS kernels for every robot
+
+Measured by hand with the commands below (not rerun by `make bench`): before = commit 4b1a81f,
+after = this version. Until then only m = n = 6 (the paper robot in its modes) had
+straight-line QR kernels, in the runtime; every other robot ran the loop kernels, at about
+2.5x the instructions per operation. `symgen generate` now writes the QR factor of
+[A^T; lambda I] and its apply for the robot's own n into `<robot>_dls.c` (symgen/codegen/
+dls_kernels.py; `--dls-kernels auto|none|M1,M2`), and the loop kernels that remain for the
+other m were rewritten (two named accumulators instead of an array indexed p mod 2, two
+columns per pass). Results are bit for bit the loops' (tests/runtime/test_dls_kernels.py).
+
+| robot, scenario | measure | before | faster loops only (commit 10ee6f9) | after (default kernels) | after, `--dls-kernels 6,9,12,15` | command |
+| --- | --- | --- | --- | --- | --- | --- |
+| random serial arm n = 3, mode 1 (m = 6 > n) | x86 instructions per step (callgrind) | 10,005 | 9,484 | 7,622 | | `bench/bench_scaling.py`'s scenario, 100 steps |
+| random serial arm n = 7, mode 1 | same | 14,478 | 12,859 | 10,931 | | same |
+| random serial arm n = 9, mode 1 | same | 17,482 | 15,314 | 13,383 | | same |
+| random serial arm n = 12, mode 1 | same | 21,950 | 19,026 | 17,012 | | same |
+| dual-arm robot (n = 14), dualarm-pose-balance (m = 9) | Cortex-M4F float, instructions per step (QEMU, mean) | 32,475 | | 27,583 | 19,918 | `make -f target/dualarm.mk [DLS_KERNELS=6,9,12,15]` |
+| dual-arm robot, dualarm-dual-pose (m = 12) | same | 45,846 | | 37,288 | 25,203 | same |
+| dual-arm robot, dualarm-dual-pose-held (m = 15) | same | 82,240 | | 68,972 | 51,726 | same |
+| dual-arm robot, dualarm-pose-balance / dual-pose / dual-pose-held | Cortex-M7 double, same | 31,319 / 43,164 / 75,508 | | 26,283 / 34,364 / 61,857 | 20,633 / 25,963 / 50,623 | same |
+| dual-arm robot | M4 text of `dualarm_dls.o` | | | 21.8 KB (m = 6) | 219 KB | `arm-none-eabi-size` |
+| paper robot (xu2008), the five paper scenarios | Cortex-M4F float -O2 / `-O3 -ffp-contract=fast -flto` | 5,994 / 4,953 | | 6,048 / 4,955 | | `make -C target measure`; `bench/flags_study.py` |
+| paper robot | Cortex-M7 double -O2 | 5,998 | | 6,080 | | same |
+| paper robot, paper-4.1 | x86 instructions per step (callgrind) | 7,539 | | 7,497 | | `bench/runtime_ab.py --base 4b1a81f --rounds 9` |
+| paper robot, paper-4.1 | wall time per step, paired ratio before / after | | | 1.00 (582 / 577 ns median over copies; state difference after the first round 0.0) | | same |
+
+The paper robot pays a little at -O2 on the Cortex-M targets: its kernels, the same code as
+before, are now calls through the model's table (`symgen_dls_kernel_t`, the pivot constants
+as arguments) instead of code inlined into the runtime (M4 +54, M7 +82 instructions per step;
+nothing with LTO). The default size cap (1,000 multiply-adds per kernel, about 26 KB of M4
+text) keeps the dual-arm modes on the faster loops; `--dls-kernels` writes them out for a
+firmware that has the room.
+"""
+
+
 EARLIER = """## Earlier measurements (prototypes removed in issue 10)
 
 These prototypes no longer pay and were removed from bench/ in issue 10; their findings are
@@ -750,7 +786,7 @@ def render(results: dict) -> str:
           "and repeatable.", ""]
     L += section_goals(c, cg, sc, fl)
     L += section_findings(c, cg, opts, ab, sc)
-    L += [LATENCY, FORMULATION, STEP_TRIMS]
+    L += [LATENCY, FORMULATION, STEP_TRIMS, DLS_KERNELS]
     L += section_compare(c) + section_bound(ab, c) + section_callgrind(cg) + section_scaling(sc)
     L += section_options(opts) + section_flags(fl)
     L += bench_trees.section(results["trees"]) if "trees" in results else []

@@ -105,9 +105,9 @@ $$(B)/$(1)/result.txt: $$(B)/$(1)/harness.elf
 	    if [ $$$$rc -ne 0 ]; then cat $$@; echo "$(1): harness failed (exit $$$$rc)"; exit 1; fi
 
 $$(B)/$(1)/stack.json: $$(B)/$(1)/harness.elf $$(ROOT)/target/stack_usage.py
-	( printf '{"step": '; $$(PY) $$(ROOT)/target/stack_usage.py --root symgen_planner_step --indirect dualarm_eval_terms \
+	( printf '{"step": '; $$(PY) $$(ROOT)/target/stack_usage.py --root symgen_planner_step --indirect dualarm_eval_terms --indirect 'dualarm_qr_*' \
 	    --elf $$< --objdump $$(OBJDUMP_ARM) --json $$(B)/$(1)/obj/*.ci; printf ', "init": '; \
-	  $$(PY) $$(ROOT)/target/stack_usage.py --root symgen_planner_init --indirect dualarm_eval_terms \
+	  $$(PY) $$(ROOT)/target/stack_usage.py --root symgen_planner_init --indirect dualarm_eval_terms --indirect 'dualarm_qr_*' \
 	    --elf $$< --objdump $$(OBJDUMP_ARM) --json $$(B)/$(1)/obj/*.ci; printf '}\n' ) > $$@.tmp && mv $$@.tmp $$@
 
 $$(B)/$(1)/size.txt: $$(B)/$(1)/harness.elf

@@ -66,7 +66,8 @@ def static_stack(build: Path, target: str) -> dict:
     elf = stack_usage.elf_frames(str(build / target / "sizing.elf"), "arm-none-eabi-objdump")
     out = {}
     for root in ("symgen_planner_step", "symgen_planner_init"):
-        depth, path, unknown, problems = stack_usage.worst(g, root, ["xu2008_eval_terms"], elf)
+        # the model's function pointers: eval_terms and the DLS kernels (xu2008_dls.c)
+        depth, path, unknown, problems = stack_usage.worst(g, root, ["xu2008_eval_terms", "xu2008_qr_*"], elf)
         out[root] = {"bytes": depth, "path": path, "unknown": unknown, "problems": problems}
     return out
 

@@ -6,8 +6,8 @@
 Every function compiled by us has a .ci node "NAME\\nFILE:LINE:COL\\nN bytes (static)" and
 edges to its callees. The worst case of a function is its own frame plus the largest worst
 case of its callees. Calls through a function pointer ("__indirect_call") resolve to the
-functions given with --indirect (the runtime's only function pointer is the model's
-eval_terms). Callees without a .ci node (libm, libgcc, memcpy...) are measured from the
+functions given with --indirect (the runtime's function pointers are the model's: its
+eval_terms and its DLS kernels, given as a pattern such as 'xu2008_qr_*'). Callees without a .ci node (libm, libgcc, memcpy...) are measured from the
 linked ELF's disassembly when --elf is given (push / vpush / sub sp per function, along its
 bl and tail-call b targets); otherwise, or when the disassembly does not find them, they are
 listed as unknown and the result is a lower bound (the script then exits 3).
@@ -16,6 +16,7 @@ A frame marked "dynamic" (alloca, VLA) or a recursive cycle makes the bound infi
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import json
 import re
 import subprocess
@@ -117,7 +118,21 @@ def _count_regs(regs: str) -> int:
     return n
 
 
+def expand_indirect(graph: Graph, indirect: list[str]) -> list[str]:
+    """--indirect names; one with a * or ? stands for every function of the graph whose name
+    (a static function's title without its "file.c:") matches it (fnmatch), e.g. the
+    generated DLS kernels `xu2008_qr_*`."""
+    out: list[str] = []
+    for pat in indirect:
+        if any(ch in pat for ch in "*?["):
+            out += sorted(t for t in graph.frame if fnmatch.fnmatchcase(t.rsplit(":", 1)[-1], pat))
+        else:
+            out.append(pat)
+    return out
+
+
 def worst(graph: Graph, root: str, indirect: list[str], elf: tuple | None):
+    indirect = expand_indirect(graph, indirect)
     unknown: set[str] = set()
     problems: list[str] = []
     memo: dict[str, tuple[int, list[str]]] = {}
