@@ -890,9 +890,9 @@ static void xu2008_qr_apply_6d(symgen_dls_work_t *w, const symgen_real *z, symge
  * model's n_dls counts the entries before it. */
 const symgen_dls_kernel_t xu2008_dls_kernels[XU2008_N_DLS + 1] = {
 #if SYMGEN_MAX_M >= 6
-    { 6, xu2008_qr_6u, xu2008_qr_6d, xu2008_qr_apply_6u, xu2008_qr_apply_6d },
+    { 6, 6, xu2008_qr_6u, xu2008_qr_6d, xu2008_qr_apply_6u, xu2008_qr_apply_6d },
 #endif
-    { 0, NULL, NULL, NULL, NULL }
+    { 0, 0, NULL, NULL, NULL, NULL }
 };
 
 #undef Z

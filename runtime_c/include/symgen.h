@@ -125,7 +125,8 @@ typedef symgen_status_t (*symgen_dls_qr_fn)(const symgen_real *A, symgen_real la
                                             symgen_real tiny, symgen_dls_work_t *w);
 typedef void (*symgen_dls_apply_fn)(symgen_dls_work_t *w, const symgen_real *z, symgen_real *qdot);
 typedef struct {
-    int m;
+    int m;                           /* task dimension */
+    int n;                           /* joints: the model's n (init refuses any other) */
     symgen_dls_qr_fn qr_undamped;
     symgen_dls_qr_fn qr_damped;
     symgen_dls_apply_fn apply_undamped;
@@ -143,8 +144,8 @@ typedef struct {
     const symgen_real *rate_limit;   /* n joint rate limits (rad/s or m/s) */
     int n_dls;                       /* entries of dls, 0..SYMGEN_MAX_M (0: the loops for every m) */
     const symgen_dls_kernel_t *dls;  /* DLS kernels for n_dls task dimensions (distinct m in
-                                        1..SYMGEN_MAX_M, all functions non-NULL); may be NULL
-                                        when n_dls is 0 */
+                                        1..SYMGEN_MAX_M, n the model's, all functions
+                                        non-NULL); may be NULL when n_dls is 0 */
 } symgen_model_t;
 
 /* One validated model evaluation: SYMGEN_ERR_NULL, SYMGEN_ERR_RANGE (model n or k),

@@ -470,8 +470,8 @@ int symgen_k_valid_integrator(int integrator);
  * upper or rate_limit, SYMGEN_ERR_RANGE unless lower < upper and rate_limit > 0. */
 symgen_status_t symgen_i_model_limits(const symgen_model_t *model);
 /* A model's DLS kernel table: SYMGEN_ERR_RANGE unless n_dls is in 0..SYMGEN_MAX_M and every
- * entry's m in 1..SYMGEN_MAX_M and distinct, SYMGEN_ERR_NULL for a NULL table (n_dls > 0)
- * or function. */
+ * entry's m in 1..SYMGEN_MAX_M and distinct and its n the model's, SYMGEN_ERR_NULL for a
+ * NULL table (n_dls > 0) or function. */
 symgen_status_t symgen_i_model_dls(const symgen_model_t *model);
 
 /* ======================================================================== the mode table */

@@ -139,7 +139,7 @@ symgen_status_t symgen_i_model_dls(const symgen_model_t *model)
             || (e->apply_damped == NULL)) {
             return SYMGEN_ERR_NULL;
         }
-        if ((e->m < 1) || (e->m > SYMGEN_MAX_M)) {
+        if ((e->m < 1) || (e->m > SYMGEN_MAX_M) || (e->n != model->n)) {
             return SYMGEN_ERR_RANGE;
         }
         for (j = 0; j < i; ++j) {

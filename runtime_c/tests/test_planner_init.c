@@ -167,17 +167,17 @@ static void kern_apply_d(symgen_dls_work_t *w, const symgen_real *z, symgen_real
 {
     symgen_k_qr_apply_loops(6, 6, SYMGEN_R(1.0), w, z, qdot); /* (lam > 0: the damped rows) */
 }
-static const symgen_dls_kernel_t DLS_OK[2] = { { 3, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
-                                               { 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d } };
-static const symgen_dls_kernel_t DLS_NULL_FN[4] = { { 6, NULL, kern_qr, kern_apply_u, kern_apply_d },
-                                                    { 6, kern_qr, NULL, kern_apply_u, kern_apply_d },
-                                                    { 6, kern_qr, kern_qr, NULL, kern_apply_d },
-                                                    { 6, kern_qr, kern_qr, kern_apply_u, NULL } };
-static const symgen_dls_kernel_t DLS_BAD_M[3] = { { 0, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
-                                                  { -6, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
-                                                  { SYMGEN_MAX_M + 1, kern_qr, kern_qr, kern_apply_u, kern_apply_d } };
-static const symgen_dls_kernel_t DLS_TWICE[2] = { { 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
-                                                  { 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d } };
+static const symgen_dls_kernel_t DLS_OK[2] = { { 3, 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
+                                               { 6, 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d } };
+static const symgen_dls_kernel_t DLS_NULL_FN[4] = { { 6, 6, NULL, kern_qr, kern_apply_u, kern_apply_d },
+                                                    { 6, 6, kern_qr, NULL, kern_apply_u, kern_apply_d },
+                                                    { 6, 6, kern_qr, kern_qr, NULL, kern_apply_d },
+                                                    { 6, 6, kern_qr, kern_qr, kern_apply_u, NULL } };
+static const symgen_dls_kernel_t DLS_BAD_M[3] = { { 0, 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
+                                                  { -6, 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
+                                                  { SYMGEN_MAX_M + 1, 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d } };
+static const symgen_dls_kernel_t DLS_TWICE[2] = { { 6, 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d },
+                                                  { 6, 6, kern_qr, kern_qr, kern_apply_u, kern_apply_d } };
 MUTATION(dls_valid, x->model.n_dls = 2; x->model.dls = DLS_OK)
 MUTATION(dls_none_null, x->model.n_dls = 0; x->model.dls = NULL)
 MUTATION(dls_count_negative, x->model.n_dls = -1; x->model.dls = DLS_OK)
@@ -186,6 +186,8 @@ MUTATION(dls_table_null, x->model.n_dls = 1; x->model.dls = NULL)
 MUTATION(dls_fn_null, x->model.n_dls = 1; x->model.dls = &DLS_NULL_FN[i])
 MUTATION(dls_bad_m, x->model.n_dls = 1; x->model.dls = &DLS_BAD_M[i])
 MUTATION(dls_m_twice, x->model.n_dls = 2; x->model.dls = DLS_TWICE)
+static const symgen_dls_kernel_t DLS_OTHER_N[1] = { { 6, 7, kern_qr, kern_qr, kern_apply_u, kern_apply_d } };
+MUTATION(dls_other_n, x->model.n_dls = 1; x->model.dls = DLS_OTHER_N)
 
 static const init_row_t ROWS[] = {
     { "valid inputs", none, 1, SYMGEN_OK },
@@ -265,6 +267,7 @@ static const init_row_t ROWS[] = {
     { "a DLS kernel function NULL", dls_fn_null, 4, SYMGEN_ERR_NULL },
     { "a DLS kernel's m outside 1..SYMGEN_MAX_M", dls_bad_m, 3, SYMGEN_ERR_RANGE },
     { "two DLS kernels for one m", dls_m_twice, 1, SYMGEN_ERR_RANGE },
+    { "a DLS kernel for another n", dls_other_n, 1, SYMGEN_ERR_RANGE },
 };
 
 /* One row at index i: init on a scribbled planner; a failure must leave it unchanged. */

@@ -196,9 +196,9 @@ def render(prefix: str, n: int, ms: list[int], precision: str, header: str, bann
             f"const symgen_dls_kernel_t {prefix}_dls_kernels[{prefix.upper()}_N_DLS + 1] = {{"]
     for m in ms:
         out += [f"#if SYMGEN_MAX_M >= {m}",
-                f"    {{ {m}, {prefix}_qr_{m}u, {prefix}_qr_{m}d, {prefix}_qr_apply_{m}u, {prefix}_qr_apply_{m}d }},",
+                f"    {{ {m}, {n}, {prefix}_qr_{m}u, {prefix}_qr_{m}d, {prefix}_qr_apply_{m}u, {prefix}_qr_apply_{m}d }},",
                 "#endif"]
-    out += ["    { 0, NULL, NULL, NULL, NULL }", "};", "", f"#undef {Z}", ""]
+    out += ["    { 0, 0, NULL, NULL, NULL, NULL }", "};", "", f"#undef {Z}", ""]
     return "\n".join(out)
 
 
