@@ -235,7 +235,12 @@ straight-line QR kernels, in the runtime; every other robot ran the loop kernels
 [A^T; lambda I] and its apply for the robot's own n into `<robot>_dls.c` (symgen/codegen/
 dls_kernels.py; `--dls-kernels auto|none|M1,M2`), and the loop kernels that remain for the
 other m were rewritten (two named accumulators instead of an array indexed p mod 2, two
-columns per pass). Results are bit for bit the loops' (tests/runtime/test_dls_kernels.py).
+columns per pass). The runtime's m-only kernels (solves, sigma) are unrolled for every task
+dimension of the mode table (6, 9, 12, 15) in builds whose SYMGEN_MAX_M holds them (up to
+SYMGEN_UNROLL_MAX_M). Results are bit for bit the loops' (tests/runtime/test_dls_kernels.py,
+runtime_c/tests/test_linalg.c). For the dual-arm rows the third column is "faster loops, the
+model's m = 6 kernels" (no kernel of these m), the fourth the default kernels with the
+m-only kernels up to 15.
 
 | robot, scenario | measure | before | faster loops only (commit 10ee6f9) | after (default kernels) | after, `--dls-kernels 6,9,12,15` | command |
 | --- | --- | --- | --- | --- | --- | --- |
@@ -243,10 +248,11 @@ columns per pass). Results are bit for bit the loops' (tests/runtime/test_dls_ke
 | random serial arm n = 7, mode 1 | same | 14,478 | 12,859 | 10,931 | | same |
 | random serial arm n = 9, mode 1 | same | 17,482 | 15,314 | 13,383 | | same |
 | random serial arm n = 12, mode 1 | same | 21,950 | 19,026 | 17,012 | | same |
-| dual-arm robot (n = 14), dualarm-pose-balance (m = 9) | Cortex-M4F float, instructions per step (QEMU, mean) | 32,475 | | 27,583 | 19,918 | `make -f target/dualarm.mk [DLS_KERNELS=6,9,12,15]` |
-| dual-arm robot, dualarm-dual-pose (m = 12) | same | 45,846 | | 37,288 | 25,203 | same |
-| dual-arm robot, dualarm-dual-pose-held (m = 15) | same | 82,240 | | 68,972 | 51,726 | same |
-| dual-arm robot, dualarm-pose-balance / dual-pose / dual-pose-held | Cortex-M7 double, same | 31,319 / 43,164 / 75,508 | | 26,283 / 34,364 / 61,857 | 20,633 / 25,963 / 50,623 | same |
+| dual-arm robot (n = 14), dualarm-pose-balance (m = 9) | Cortex-M4F float, instructions per step (QEMU, mean) | 32,475 | 27,583 | 26,014 | 18,349 | `make -f target/dualarm.mk [DLS_KERNELS=6,9,12,15]` |
+| dual-arm robot, dualarm-dual-pose (m = 12) | same | 45,846 | 37,288 | 34,681 | 22,596 | same |
+| dual-arm robot, dualarm-dual-pose-held (m = 15) | same | 82,240 | 68,972 | 54,423 | 37,177 | same |
+| dual-arm robot, dualarm-pose-balance / dual-pose / dual-pose-held | Cortex-M7 double, same | 31,319 / 43,164 / 75,508 | 26,283 / 34,364 / 61,857 | 24,827 / 31,930 / 49,845 | 19,177 / 23,529 / 38,612 | same |
+| dual-arm build (SYMGEN_MAX_M = 15) | M4 text of symgen_linalg.o | 7,048 B (m-only kernels for m = 6) | | 48,708 B (m = 6, 9, 12, 15; `-DSYMGEN_UNROLL_MAX_M=6` keeps 6,980 B) | | `arm-none-eabi-size` |
 | dual-arm robot | M4 text of `dualarm_dls.o` | | | 21.8 KB (m = 6) | 219 KB | `arm-none-eabi-size` |
 | paper robot (xu2008), the five paper scenarios | Cortex-M4F float -O2 / `-O3 -ffp-contract=fast -flto` | 5,994 / 4,953 | | 6,048 / 4,955 | | `make -C target measure`; `bench/flags_study.py` |
 | paper robot | Cortex-M7 double -O2 | 5,998 | | 6,080 | | same |

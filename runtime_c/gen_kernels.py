@@ -24,7 +24,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))   # the symgen pack
 from symgen.codegen.dls_kernels import SUM_ACC, acc_sum_expr as _acc_sum, sum_expr as _sum  # noqa: E402
 
 OUT = Path(__file__).resolve().parent / "src" / "kernels_unrolled.h"
-SIZES = (6,)          # the DLS kernels (m x m factor, solves, sigma)
+SIZES = (6, 9, 12, 15)  # the m-only DLS kernels (solves, sigma, dot): every task dimension of the
+                        # mode table; those above 6 only in builds whose SYMGEN_MAX_M holds them
+                        # (several end effectors), so a serial arm's firmware carries m = 6 only,
+                        # and up to SYMGEN_UNROLL_MAX_M (internal.h; default SYMGEN_MAX_M)
 AV_SIZES = (3, 6)     # y = A x for an r x n matrix: the task rows (m = 6) and w_0 = J_lm_w qdot (3)
 # The QR factor of [A^T; lambda I] and its apply depend on n as well: symgen generate writes
 # them for each robot's n (symgen/codegen/dls_kernels.py, the model's `dls` table).
@@ -138,7 +141,9 @@ def _dispatch(name: str, sizes) -> str:
     lines = [f"static inline {ret} symgen_k_{name}_fixed(int m, {params})", "{",
              "#ifndef SYMGEN_KERNELS_LOOPS_ONLY"]
     for m in (AV_SIZES if name == "av" else sizes):
-        lines += [f"    if (m == {m}) {{", "        " + body.format(m=m, args=args), "    }"]
+        guard = m > 6 and name != "av"
+        lines += ([f"#if (SYMGEN_MAX_M >= {m}) && (SYMGEN_UNROLL_MAX_M >= {m})"] if guard else []) + [
+            f"    if (m == {m}) {{", "        " + body.format(m=m, args=args), "    }"] + (["#endif"] if guard else [])
     lines += ["#else", "    (void)m;"] + [f"    (void){a.strip()};" for a in params_names(params)] + ["#endif", "    return 0;", "}"]
     return "\n".join(lines)
 
@@ -155,8 +160,10 @@ def render(sizes=SIZES) -> str:
              "#endif", "",
              "#define Z SYMGEN_R(0.0)", ""]
     for m in sizes:
+        parts += [f"#if (SYMGEN_MAX_M >= {m}) && (SYMGEN_UNROLL_MAX_M >= {m})"] if m > 6 else []
         for fn in (_forward, _backward, _dot, _sigma):
             parts += [fn(m), ""]
+        parts += ["#endif", ""] if m > 6 else []
     for m in AV_SIZES:
         parts += [_av(m), ""]
     parts += ["/* Dispatch: 1 when an unrolled kernel ran for this m, 0 otherwise. */", ""]

@@ -11,6 +11,13 @@
  *   -DSYMGEN_MAX_EE=<k>      size the terms, config, path and step info for at most k end
  *                            effectors (default 1, 1..8; a generated model with k > 1 end
  *                            effectors sets it in its build files, with SYMGEN_MAX_M)
+ * Runtime sources only (results do not change, only instructions and code size):
+ *   -DSYMGEN_UNROLL_MAX_M=<m> the largest task dimension whose solve and sigma kernels run
+ *                            as unrolled code (m = 6, 9, 12, 15; default SYMGEN_MAX_M: a
+ *                            build sized for several end effectors carries them all, about
+ *                            42 KB of Cortex-M4 text at 15; set 6 to keep only the paper
+ *                            modes' m = 6)
+ *   -DSYMGEN_KERNELS_LOOPS_ONLY every DLS kernel as its loops (to measure the unrolling)
  *
  * Rules: C99, caller-owned memory, no allocation, no global state, no recursion, bounded
  * loops. Every function returns a status; SYMGEN_OK means every output is finite and in

@@ -107,6 +107,16 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt);
  * unrolled kernels for the same number. */
 #define SYMGEN_SUM_ACC 2
 
+/* The largest task dimension whose m-only DLS kernels (solves, sigma) run as the unrolled
+ * code of kernels_unrolled.h (m = 6, 9, 12, 15; the loops for the others): by default every
+ * size the build holds. The larger ones are big (Cortex-M4 text: m = 9 +6.7 KB, 12 +19.6 KB,
+ * 15 +41.7 KB over the m = 6 build) and pay in the several-end-effector modes (the dual-arm
+ * robot's 15-row mode: -28% instructions per step); a firmware short of flash sets
+ * -DSYMGEN_UNROLL_MAX_M=6 (or 9, 12) for the runtime. */
+#ifndef SYMGEN_UNROLL_MAX_M
+#define SYMGEN_UNROLL_MAX_M SYMGEN_MAX_M
+#endif
+
 /* ---- quaternions and rotations ---- */
 
 /* Quaternions and rotations (docs/planner.md "Conventions").

@@ -497,6 +497,47 @@ static void test_kernels_unrolled_vs_loops(void)
     CHECK_ST(symgen_k_sigma(6, w.L, w.rd, SYMGEN_R(0.0), SYMGEN_R(1e-3), &s1), SYMGEN_OK);
     CHECK_ST(symgen_k_sigma_loops(6, w.L, w.rd, SYMGEN_R(0.0), SYMGEN_R(1e-3), &s2), SYMGEN_OK);
     CHECK(s1 == s2 && s1 < SYMGEN_R(0.01));
+    /* the other sizes of the mode table, where this build holds them (m = 9, 12, 15) */
+    {
+        static const int ms[3] = { 9, 12, 15 };
+        int t;
+        for (t = 0; t < 3; ++t) {
+            const int m = ms[t];
+            static symgen_real Am[SYMGEN_MAX_M * SYMGEN_MAX_M];
+            static symgen_dls_work_t wm;
+            symgen_real bm[SYMGEN_MAX_M];
+            symgen_real y1[SYMGEN_MAX_M];
+            symgen_real y2[SYMGEN_MAX_M];
+            symgen_real zm[SYMGEN_MAX_M];
+            const symgen_real lams[2] = { SYMGEN_R(0.0), SYMGEN_R(0.02) };
+            int l;
+            if (m > SYMGEN_MAX_M) {
+                continue;
+            }
+            for (i = 0; i < m * m; ++i) {
+                Am[i] = SYMGEN_R(0.01) * (symgen_real)((i * 37) % 101) - SYMGEN_R(0.5);
+            }
+            for (i = 0; i < m; ++i) {
+                Am[i + m * i] += SYMGEN_R(2.0);
+                bm[i] = SYMGEN_R(0.1) * (symgen_real)(i + 1) - SYMGEN_R(0.7);
+            }
+            CHECK(symgen_k_dot(m, Am, bm) == symgen_k_dot_loops(m, Am, bm));
+            for (l = 0; l < 2; ++l) {
+                /* lam = 0.02: the bound; lam = 0 with an eps above sigma: the sweeps */
+                const symgen_real eps = (l == 0) ? SYMGEN_R(100.0) : SYMGEN_R(1e-3);
+                CHECK_ST(symgen_k_qr(NULL, m, m, Am, lams[l], &wm), SYMGEN_OK);
+                symgen_k_solve(m, wm.L, wm.rd, bm, y1);
+                symgen_k_forward_loops(m, wm.L, wm.rd, bm, zm);
+                symgen_k_backward_loops(m, wm.L, wm.rd, zm, y2);
+                CHECK(memcmp(y1, y2, (size_t)m * sizeof y1[0]) == 0);
+                symgen_k_forward(m, wm.L, wm.rd, bm, y1);
+                CHECK(memcmp(y1, zm, (size_t)m * sizeof y1[0]) == 0);
+                CHECK_ST(symgen_k_sigma(m, wm.L, wm.rd, lams[l] * lams[l], eps, &s1), SYMGEN_OK);
+                CHECK_ST(symgen_k_sigma_loops(m, wm.L, wm.rd, lams[l] * lams[l], eps, &s2), SYMGEN_OK);
+                CHECK(memcmp(&s1, &s2, sizeof s1) == 0);
+            }
+        }
+    }
     /* (the QR factor and its apply have no fixed-size kernels in the runtime: a generated
      * model's own, <robot>_dls.c, are checked against the loops bit for bit by
      * tests/runtime/test_dls_kernels.py) */
