@@ -252,12 +252,20 @@ m-only kernels up to 15.
 | dual-arm robot, dualarm-dual-pose (m = 12) | same | 45,846 | 37,288 | 34,681 | 22,596 | same |
 | dual-arm robot, dualarm-dual-pose-held (m = 15) | same | 82,240 | 68,972 | 54,423 | 37,177 | same |
 | dual-arm robot, dualarm-pose-balance / dual-pose / dual-pose-held | Cortex-M7 double, same | 31,319 / 43,164 / 75,508 | 26,283 / 34,364 / 61,857 | 24,827 / 31,930 / 49,845 | 19,177 / 23,529 / 38,612 | same |
+| dual-arm robot, pose balance / dual pose / dual pose held, x86 host (the package's build) | step ns (minimum over 2 copies x 15 rounds of 100 steps, one process) | | | 1,574 / 1,898 / 3,052 | 1,779 / 2,276 / 3,654 (slower: 447 KB of x86 kernel code against a 32 KB L1i) | ad-hoc script over bench/bench_trees.py's planner and bench/clib.py's timing loop |
+| the same, default kernels, the runtime's m-only kernels up to 15 (default) / only m = 6 (`-DSYMGEN_UNROLL_MAX_M=6`) | same, 2 copies x 21 rounds | | | 1,554 / 1,915 / 3,045 against 1,650 / 1,985 / 3,269 | | same |
 | dual-arm build (SYMGEN_MAX_M = 15) | M4 text of symgen_linalg.o | 7,048 B (m-only kernels for m = 6) | | 48,708 B (m = 6, 9, 12, 15; `-DSYMGEN_UNROLL_MAX_M=6` keeps 6,980 B) | | `arm-none-eabi-size` |
 | dual-arm robot | M4 text of `dualarm_dls.o` | | | 21.8 KB (m = 6) | 219 KB | `arm-none-eabi-size` |
 | paper robot (xu2008), the five paper scenarios | Cortex-M4F float -O2 / `-O3 -ffp-contract=fast -flto` | 5,994 / 4,953 | | 6,048 / 4,955 | | `make -C target measure`; `bench/flags_study.py` |
 | paper robot | Cortex-M7 double -O2 | 5,998 | | 6,080 | | same |
 | paper robot, paper-4.1 | x86 instructions per step (callgrind) | 7,539 | | 7,497 | | `bench/runtime_ab.py --base 4b1a81f --rounds 9` |
 | paper robot, paper-4.1 | wall time per step, paired ratio before / after | | | 1.00 (582 / 577 ns median over copies; state difference after the first round 0.0) | | same |
+
+The large model kernels pay in instructions (the QEMU counts), not everywhere in time: on the
+x86 host the dual-arm robot's `--dls-kernels 6,9,12,15` build is 13-20% slower than the default
+one (its kernels overflow the instruction cache), while the runtime's m-only kernels up to
+m = 15 (SYMGEN_UNROLL_MAX_M's default) are 3-7% faster than the m = 6 ones alone there too.
+The default cap stays; a firmware measures on its target before asking for more.
 
 The paper robot pays a little at -O2 on the Cortex-M targets: its kernels, the same code as
 before, are now calls through the model's table (`symgen_dls_kernel_t`, the pivot constants
