@@ -254,6 +254,7 @@ m-only kernels up to 15.
 | dual-arm robot, dualarm-pose-balance / dual-pose / dual-pose-held | Cortex-M7 double, same | 31,319 / 43,164 / 75,508 | 26,283 / 34,364 / 61,857 | 24,827 / 31,930 / 49,845 | 19,177 / 23,529 / 38,612 | same |
 | dual-arm robot, pose balance / dual pose / dual pose held, x86 host (the package's build) | step ns (minimum over 2 copies x 15 rounds of 100 steps, one process) | | | 1,574 / 1,898 / 3,052 | 1,779 / 2,276 / 3,654 (slower: 447 KB of x86 kernel code against a 32 KB L1i) | ad-hoc script over bench/bench_trees.py's planner and bench/clib.py's timing loop |
 | the same, default kernels, the runtime's m-only kernels up to 15 (default) / only m = 6 (`-DSYMGEN_UNROLL_MAX_M=6`) | same, 2 copies x 21 rounds | | | 1,554 / 1,915 / 3,045 against 1,650 / 1,985 / 3,269 | | same |
+| random serial arms (seed 1), mode 1, x86 host: `--dls-kernels none` against the default (m = 6), n = 7 / 9 / 12 / 14 / 16 | step ns, minimum (2 copies x 21 rounds of 100 steps, one process) | | | 918 -> 853 / 1,190 -> 1,179 / 1,475 -> 1,474 / 1,658 -> 1,684 / 1,860 -> 1,960 and 1,886 -> 1,982 (two runs) | | ad-hoc script over bench/bench_scaling.py's scenario and bench/clib.py's timing loop |
 | dual-arm build (SYMGEN_MAX_M = 15) | M4 text of symgen_linalg.o | 7,048 B (m-only kernels for m = 6) | | 48,708 B (m = 6, 9, 12, 15; `-DSYMGEN_UNROLL_MAX_M=6` keeps 6,980 B) | | `arm-none-eabi-size` |
 | dual-arm robot | M4 text of `dualarm_dls.o` | | | 21.8 KB (m = 6) | 219 KB | `arm-none-eabi-size` |
 | paper robot (xu2008), the five paper scenarios | Cortex-M4F float -O2 / `-O3 -ffp-contract=fast -flto` | 5,994 / 4,953 | | 6,048 / 4,955 | | `make -C target measure`; `bench/flags_study.py` |
@@ -265,7 +266,11 @@ The large model kernels pay in instructions (the QEMU counts), not everywhere in
 x86 host the dual-arm robot's `--dls-kernels 6,9,12,15` build is 13-20% slower than the default
 one (its kernels overflow the instruction cache), while the runtime's m-only kernels up to
 m = 15 (SYMGEN_UNROLL_MAX_M's default) are 3-7% faster than the m = 6 ones alone there too.
-The default cap stays; a firmware measures on its target before asking for more.
+The same holds for the default kernels at the largest n on this host: with n = 16 (the
+expression code alone is 83 KB of x86 text) a step with the m = 6 kernels is 5% slower than
+with the loops, at n = 9..14 the two are within noise, at n = 7 the kernels are 7% faster;
+on the QEMU-counted Cortex-M targets they save instructions at every n. The default cap stays
+(it is for firmware); a firmware measures on its target before asking for more.
 
 The paper robot pays a little at -O2 on the Cortex-M targets: its kernels, the same code as
 before, are now calls through the model's table (`symgen_dls_kernel_t`, the pivot constants
