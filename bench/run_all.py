@@ -234,8 +234,8 @@ straight-line QR kernels, in the runtime; every other robot ran the loop kernels
 2.5x the instructions per operation. `symgen generate` now writes the QR factor of
 [A^T; lambda I] and its apply for the robot's own n into `<robot>_dls.c` (symgen/codegen/
 dls_kernels.py; `--dls-kernels auto|none|M1,M2`), and the loop kernels that remain for the
-other m were rewritten (two named accumulators instead of an array indexed p mod 2, two
-columns per pass). The runtime's m-only kernels (solves, sigma) are unrolled for every task
+other m were rewritten (two named accumulators instead of an array indexed p mod 2; two
+rows of A x per pass). The runtime's m-only kernels (solves, sigma) are unrolled for every task
 dimension of the mode table (6, 9, 12, 15) in builds whose SYMGEN_MAX_M holds them (up to
 SYMGEN_UNROLL_MAX_M). Results are bit for bit the loops' (tests/runtime/test_dls_kernels.py,
 runtime_c/tests/test_linalg.c). For the dual-arm rows the third column is "faster loops, the

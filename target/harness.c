@@ -431,7 +431,7 @@ static void timed_parts_after(symgen_planner_t *pl, const symgen_step_info_t *in
     opt.epsilon = pl->config.epsilon;
     opt.lambda_max = pl->config.lambda_max;
     am_begin();
-    rc = (int)symgen_k_dls((pl->dls >= 0) ? &pl->model->dls[pl->dls] : NULL, (int)mode->m, H_N, pl->scratch.A,
+    rc = (int)symgen_k_dls(symgen_i_planner_dls(pl), (int)mode->m, H_N, pl->scratch.A,
                            (pl->config.integrator == SYMGEN_INTEGRATOR_EULER) ? info->b : pl->scratch.b, &opt,
                            &work, qdot, &rep);
     t = am_end();

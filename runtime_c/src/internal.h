@@ -351,9 +351,14 @@ symgen_status_t symgen_k_sigma(int m, const symgen_real *L, const symgen_real *r
 symgen_status_t symgen_k_dls(const symgen_dls_kernel_t *kern, int m, int n, const symgen_real *A,
                              const symgen_real *b, const symgen_dls_options_t *opt, symgen_dls_work_t *work,
                              symgen_real *qdot, symgen_dls_report_t *report);
-/* The index of the model's DLS kernels for task dimension m in model->dls, -1 when it has
- * none (the loops run); the model's table validated (symgen_i_model_dls). */
+/* The index of the model's first DLS kernels for task dimension m in model->dls, -1 when it
+ * has none (the loops run); n_dls validated (symgen_i_model_dls). */
 int symgen_i_dls_index(const symgen_model_t *model, int m);
+/* The kernels of a checked planner's mode (its dls index, found at init), NULL for the loops. */
+static inline const symgen_dls_kernel_t *symgen_i_planner_dls(const symgen_planner_t *pl)
+{
+    return (pl->dls >= 0) ? &pl->model->dls[pl->dls] : NULL;
+}
 
 /* ---- quaternions and rotations ---- */
 

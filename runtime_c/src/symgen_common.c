@@ -126,7 +126,6 @@ symgen_status_t symgen_i_model_limits(const symgen_model_t *model)
 symgen_status_t symgen_i_model_dls(const symgen_model_t *model)
 {
     int i;
-    int j;
     if ((model->n_dls < 0) || (model->n_dls > SYMGEN_MAX_M)) {
         return SYMGEN_ERR_RANGE;
     }
@@ -139,13 +138,10 @@ symgen_status_t symgen_i_model_dls(const symgen_model_t *model)
             || (e->apply_damped == NULL)) {
             return SYMGEN_ERR_NULL;
         }
-        if ((e->m < 1) || (e->m > SYMGEN_MAX_M) || (e->n != model->n)) {
+        /* (an m seen before: the lookup finds that earlier entry) */
+        if ((e->m < 1) || (e->m > SYMGEN_MAX_M) || (e->n != model->n)
+            || (symgen_i_dls_index(model, e->m) != i)) {
             return SYMGEN_ERR_RANGE;
-        }
-        for (j = 0; j < i; ++j) {
-            if (model->dls[j].m == e->m) {
-                return SYMGEN_ERR_RANGE;
-            }
         }
     }
     return SYMGEN_OK;

@@ -77,52 +77,6 @@ static inline void axpy_down(int lo, int hi, symgen_real t, const symgen_real *r
     }
 }
 
-/* Two columns c, d reflected by v over rows k..hi in one pass over v: per column t =
- * (acc_dot(k + 1, hi, v, c) + v_k c_k) tau (the rows below k first: they do not wait for
- * v_k, which waits for the square root), then c -= t v; the operations of reflect_column
- * for each. */
-static inline void reflect_pair(int k, int hi, symgen_real tau, const symgen_real *restrict v,
-                                symgen_real *restrict c, symgen_real *restrict d)
-{
-    symgen_real c0 = SYMGEN_R(0.0);
-    symgen_real c1 = SYMGEN_R(0.0);
-    symgen_real d0 = SYMGEN_R(0.0);
-    symgen_real d1 = SYMGEN_R(0.0);
-    symgen_real tc;
-    symgen_real td;
-    int i;
-    for (i = k + 1; i < hi; i += 2) {
-        c0 += v[i] * c[i];
-        c1 += v[i + 1] * c[i + 1];
-        d0 += v[i] * d[i];
-        d1 += v[i + 1] * d[i + 1];
-    }
-    if (i == hi) {
-        c0 += v[i] * c[i];
-        d0 += v[i] * d[i];
-    }
-    tc = ((c0 + c1) + v[k] * c[k]) * tau;
-    td = ((d0 + d1) + v[k] * d[k]) * tau;
-    for (i = k; i < hi; i += 2) {
-        c[i] -= tc * v[i];
-        c[i + 1] -= tc * v[i + 1];
-        d[i] -= td * v[i];
-        d[i + 1] -= td * v[i + 1];
-    }
-    if (i == hi) {
-        c[i] -= tc * v[i];
-        d[i] -= td * v[i];
-    }
-}
-
-/* One column c reflected by v over rows k..hi (reflect_pair for one column). */
-static inline void reflect_column(int k, int hi, symgen_real tau, const symgen_real *restrict v,
-                                  symgen_real *restrict c)
-{
-    const symgen_real t = (acc_dot(k + 1, hi, v, c) + v[k] * c[k]) * tau;
-    axpy_down(k, hi, t, v, c);
-}
-
 /* the kernels below unrolled for m = 6 (generated: runtime_c/gen_kernels.py) */
 #include "kernels_unrolled.h"
 
@@ -210,19 +164,12 @@ symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_rea
         w->tau[k] = tau;
         w->L[k + m * k] = alpha;
         w->rd[k] = SYMGEN_R(1.0) / alpha;
-        /* the columns right of k, two at a time (reflect_pair: the rows below k first, they
-         * do not wait for alpha, the square root) */
-        for (j = k + 1; (j + 1) < m; j += 2) {
+        for (j = k + 1; j < m; ++j) {
             symgen_real *c = &w->V[ld * j];
-            symgen_real *d = &w->V[ld * (j + 1)];
-            reflect_pair(k, hi, tau, v, c, d);
+            /* the rows below k first: they do not wait for alpha (the square root) */
+            const symgen_real t = (acc_dot(k + 1, hi, v, c) + v[k] * c[k]) * tau;
+            axpy_down(k, hi, t, v, c);
             w->L[j + m * k] = c[k]; /* L = R^T: L_jk = R_kj */
-            w->L[j + 1 + m * k] = d[k];
-        }
-        if (j < m) {
-            symgen_real *c = &w->V[ld * j];
-            reflect_column(k, hi, tau, v, c);
-            w->L[j + m * k] = c[k];
         }
     }
     return SYMGEN_OK;

@@ -449,8 +449,7 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_mode_info_
     opt.lambda = pl->config.lambda;
     opt.epsilon = pl->config.epsilon;
     opt.lambda_max = pl->config.lambda_max;
-    st = symgen_k_dls((pl->dls >= 0) ? &pl->model->dls[pl->dls] : NULL, m, n, A, b, &opt, &sc->dls, qdot,
-                      &sc->rep);
+    st = symgen_k_dls(symgen_i_planner_dls(pl), m, n, A, b, &opt, &sc->dls, qdot, &sc->rep);
     if (st == SYMGEN_ERR_NONFINITE) {
         return stage_failure(sc, b, n, k, m, st, progress);
     }

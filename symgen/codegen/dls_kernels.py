@@ -210,9 +210,13 @@ def render(prefix: str, n: int, ms: list[int], precision: str, header: str, bann
 MAX_MULADDS = 1000
 
 
-def task_dimensions(n: int, k: int, max_m: int) -> list[int]:
-    """The m of the task table's modes for k end effectors that a build with SYMGEN_MAX_M =
-    max_m holds and whose kernels stay within MAX_MULADDS, ascending."""
+def mode_dimensions(k: int) -> list[int]:
+    """The task dimensions m of the task table's modes that k end effectors can run, ascending."""
     from ..planning.modes import DESCRIBED_MODES
-    ms = sorted({md.m for md in DESCRIBED_MODES if md.ee_count <= k and md.m <= max_m})
-    return [m for m in ms if muladds(m, n) <= MAX_MULADDS]
+    return sorted({md.m for md in DESCRIBED_MODES if md.ee_count <= k})
+
+
+def task_dimensions(n: int, k: int, max_m: int) -> list[int]:
+    """The m of mode_dimensions(k) that a build with SYMGEN_MAX_M = max_m holds and whose
+    kernels stay within MAX_MULADDS, ascending."""
+    return [m for m in mode_dimensions(k) if m <= max_m and muladds(m, n) <= MAX_MULADDS]

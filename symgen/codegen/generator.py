@@ -148,8 +148,6 @@ def dls_dimensions(robot: Robot, spec=None) -> list[int]:
     within the size cap (symgen.codegen.dls_kernels.task_dimensions); "none": no kernels (the
     runtime's loops for every m); else m values (a list, or one comma-separated string), each
     the task dimension of such a mode: CodegenError naming the option and the valid values."""
-    from ..planning.modes import DESCRIBED_MODES
-
     sizes = runtime_sizes(robot)
     k = robot_k(robot)
     if spec is None or (isinstance(spec, str) and spec.strip() in ("", "auto")):
@@ -157,7 +155,7 @@ def dls_dimensions(robot: Robot, spec=None) -> list[int]:
     if isinstance(spec, str) and spec.strip() == "none":
         return []
     items = [x.strip() for x in spec.split(",") if x.strip()] if isinstance(spec, str) else list(spec)
-    valid = sorted({md.m for md in DESCRIBED_MODES if md.ee_count <= k})
+    valid = dls_kernels.mode_dimensions(k)
     out = set()
     for x in items:
         try:
