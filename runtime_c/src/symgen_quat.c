@@ -12,10 +12,35 @@ void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_re
     r[3] = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
 }
 
+/* |s - 1| up to which symgen_k_quat_normalize takes its near-unit form (s = |q|^2): 2^-27
+ * (float 2^-13), where the form's truncation error 3 e^2 / 8 is below 0.19 (float 0.09)
+ * of the unit roundoff. */
+#if SYMGEN_REAL_IS_FLOAT
+#define SYMGEN_NEAR_UNIT SYMGEN_R(1.220703125e-4)
+#else
+#define SYMGEN_NEAR_UNIT SYMGEN_R(7.450580596923828125e-9)
+#endif
+
 int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4])
 {
-    const symgen_real nq = symgen_k_norm4(q);
+    /* Near-unit q (an integrator's unit attitude times a unit increment: |q|^2 - 1 is a few
+     * ulps): 1 / |q| = (1 + e)^-1/2 = 1 - e/2 + 3 e^2 / 8 - ..., e = |q|^2 - 1 (exact: the
+     * sum is within a factor 2 of 1), so r = 1 - e/2 is 1 / |q| to within 3 e^2 / 8 and
+     * out = q r has one rounding, where q / |q| has two (the square root, the division):
+     * no square root and no division on the attitude's dependency chain. Otherwise the
+     * overflow-safe norm and q / |q|. */
+    const symgen_real s = ((q[0] * q[0] + q[1] * q[1]) + q[2] * q[2]) + q[3] * q[3];
+    const symgen_real e = s - SYMGEN_R(1.0);
+    symgen_real nq;
     int i;
+    if (SYMGEN_FABS(e) <= SYMGEN_NEAR_UNIT) {
+        const symgen_real r = SYMGEN_R(1.0) - SYMGEN_R(0.5) * e;
+        for (i = 0; i < 4; ++i) {
+            out[i] = q[i] * r;
+        }
+        return 1;
+    }
+    nq = symgen_k_norm4(q);
     if (!SYMGEN_IS_FINITE(nq) || !(nq > SYMGEN_R(0.0))) {
         return 0;
     }

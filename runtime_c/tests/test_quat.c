@@ -43,6 +43,32 @@ static void test_quat(void)
     bad[2] = inf_value();
     CHECK(symgen_k_quat_normalize(bad, r) == 0);
     CHECK(all_eq(4, r, SENTINEL));
+    /* near-unit q (the near-unit form, |q|^2 - 1 within 2^-27, float 2^-13) and just beyond
+     * (q / |q|): every component within 1 ulp of 1 of q / |q| in long double, and |out|
+     * within 2 ulp of 1; 600 quaternions, |q|^2 - 1 from +-1e-18 to +-1e-2 */
+    for (i = 0; i < 600; ++i) {
+        const long double mag = 1e-18L * powl(1e16L, (long double)(i / 2) / 299.0L);
+        const long double dir[4] = {0.5L, -0.5L, 0.7L, -0.1L};
+        const long double scale = sqrtl(1.0L + ((i % 2 == 0) ? mag : -mag));
+        long double dn = 0.0L;
+        long double nq = 0.0L;
+        long double no = 0.0L;
+        int j;
+        for (j = 0; j < 4; ++j) {
+            dn += dir[j] * dir[j];
+        }
+        for (j = 0; j < 4; ++j) {
+            q[j] = (symgen_real)(dir[j] / sqrtl(dn) * scale);
+            nq += (long double)q[j] * (long double)q[j];
+        }
+        nq = sqrtl(nq);
+        CHECK(symgen_k_quat_normalize(q, r) == 1);
+        for (j = 0; j < 4; ++j) {
+            CHECK(fabsl((long double)r[j] - (long double)q[j] / nq) <= (long double)SYMGEN_REAL_EPS);
+            no += (long double)r[j] * (long double)r[j];
+        }
+        CHECK(fabsl(sqrtl(no) - 1.0L) <= 2.0L * (long double)SYMGEN_REAL_EPS);
+    }
 
     /* exponential increment */
     v[0] = SYMGEN_R(0.0);
