@@ -161,6 +161,8 @@ def run(scenario: str = "paper-4.1", quick: bool = False, K: int = 64, rounds: i
     per_copy: dict[str, list[list[float]]] = {}
     restarts = 0
     res["copies"] = copies
+    from symgen.cbind import build as cbind_build
+    res["package_host_isa_flags"] = cbind_build.host_isa_flags(cbind_build.find_compiler())
 
     # per round: Pinocchio J_g / C step, Pinocchio J_g / C J_g, Pinocchio J_g / strongest C step
     paired: list[tuple[float, float, float]] = []

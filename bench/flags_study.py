@@ -50,6 +50,10 @@ HOST_VARIANTS = {
     # the package's build binds the library's own calls locally (symgen.cbind.build
     # LOCAL_BINDING): the same with interposable calls, as before
     "O2_interposable": ["-fsemantic-interposition"],
+    # the package's build adds -mavx on an AVX host (symgen.cbind.build HOST_ISA): the same
+    # in x86-64's baseline SSE2 encoding (-mno-sse3 also turns off what -mavx implied above
+    # it; the same instructions, the same bits)
+    "O2_sse2": ["-mno-sse3"],
     "O3": ["-O3"],
     "O3_fma": ["-O3", "-ffp-contract=fast"],
     "O3_native": ["-O3", "-march=native"],
@@ -96,7 +100,10 @@ def variant_label(name: str, package: bool = True) -> str:
     """The compiler and flags of host variant `name`, as the tables show them (with the
     package's own flags in front unless `package` is False)."""
     cc = HOST_CC.get(name.split("_", 1)[0])
-    base = ["-O2 -std=c99 -ffp-contract=off (package)"] if package else []
+    from symgen.cbind import build as cbind_build
+
+    isa = cbind_build.host_isa_flags(cbind_build.find_compiler())
+    base = [f"-O2 -std=c99 -ffp-contract=off{''.join(' ' + f for f in isa)} (package)"] if package else []
     return " ".join(([f"{cc}:"] if cc else []) + base + HOST_VARIANTS[name])
 
 

@@ -30,6 +30,7 @@ import bench_trees  # noqa: E402
 import callgrind  # noqa: E402
 import common  # noqa: E402
 import flags_study  # noqa: E402
+import latency_floor  # noqa: E402
 import pinocchio_cpp  # noqa: E402
 from symgen import progress  # noqa: E402
 from symgen.cbind import build as cbind_build  # noqa: E402
@@ -369,7 +370,10 @@ def section_compare(c: dict) -> list[str]:
           "`symgen.planning.backends.run` divided by the number of steps. The C build is the "
           "package's own (its library builder: "
           + " ".join(f for f in cbind_build.BASE_FLAGS if f != "-shared")
-          + f" {cbind_build.LOCAL_BINDING}); the "
+          + f" {cbind_build.LOCAL_BINDING}"
+          + "".join(f" {f}" for f in c.get("package_host_isa_flags", []))
+          + (" on this AVX host, symgen.cbind.build HOST_ISA" if c.get("package_host_isa_flags") else "")
+          + "); the "
           "Pinocchio programs are bench/src/pinocchio_bench.cpp on the model of "
           "symgen/reference/pinocchio_model.py (`bench/pinocchio_cpp.py`)."
           + (f" The timed C loop steps the same planner as the C backend: its state after the "
@@ -611,6 +615,44 @@ def section_bound(ab: dict, c: dict) -> list[str]:
     return L
 
 
+def section_latency(lf: dict, c: dict) -> list[str]:
+    """bench/latency_floor.py: the step's data-dependent core against the whole step."""
+    if not lf or "best_ns" not in lf:
+        return []
+    L = ["## The step's data-dependent core (latency floor)", "",
+         "`bench/latency_floor.py` (bench/src/latency_floor.c, statically linked; the paper robot "
+         f"along {lf['scenario']}): each part timed as a dependency chain, every call waiting for "
+         "the last one's result; *terms* = the joints' sin/cos and the expression code, *dls* = "
+         "the mode's DLS solve (factor, sigma, solve), *core* = terms, then the DLS on their J_g, "
+         "then the next joints from its qdot (what a step cannot overlap with itself), *step* = "
+         f"`symgen_planner_step`. Best ns per call over {lf['repeats']} alternating runs of each "
+         "build, one process per build (load average " + lf.get("loadavg", "?") + ").", ""]
+    rows = []
+    for label, b in lf["best_ns"].items():
+        rows.append([label, f"`{lf['flags'][label]}`", f"{b['terms']:.0f}", f"{b['dls']:.0f}", f"{b['core']:.0f}",
+                     f"{b['step']:.0f}", f"{100 * b['core'] / b['step']:.0f}%", f"{b['step'] - b['core']:.0f}"])
+    L += _table(["build", "flags", "terms", "dls", "core", "step", "core / step", "step - core"], rows)
+    strong = lf["best_ns"].get("strongest")
+    m = c.get("median_ns", {})
+    pin, step_s = m.get(STRONGEST_PIN), m.get("step/c_strongest")
+    if strong and pin and step_s:
+        floor = step_s * strong["core"] / strong["step"]
+        L += ["", f"- The 3x goal needs a step of at most {pin / GOAL_PIN_RATIO:.0f} ns (the strongest "
+              f"Pinocchio J_g, {pin:.0f} ns in section 1, over 3). The strongest C step there took "
+              f"{step_s:.0f} ns; its core is {100 * strong['core'] / strong['step']:.0f}% of the step here, "
+              f"so with everything outside the core free the step would still take about {floor:.0f} ns "
+              f"({pin / floor:.2f}x; an estimate across the two runs, scaled by this run's core / step). "
+              "Below that needs a faster expression code or DLS chain, not less work around them."]
+    pk = lf["best_ns"].get("package")
+    sse = lf["best_ns"].get("package, SSE2 encoding")
+    if pk and sse:
+        L += [f"- The package's `-mavx` (symgen.cbind.build HOST_ISA) against the same build in x86-64's "
+              f"SSE2 encoding: core {sse['core']:.0f} -> {pk['core']:.0f} ns, step {sse['step']:.0f} -> "
+              f"{pk['step']:.0f} ns, the same bits. In the SSE encodings the core costs more than its two "
+              f"parts ({sse['terms']:.0f} + {sse['dls']:.0f} ns); with VEX it is about their sum."]
+    return L + [""]
+
+
 def section_flags(fl: dict) -> list[str]:
     L = ["## Compiler flags", "",
          "`bench/flags_study.py`: the same code under other flags, checked against the tolerance "
@@ -791,7 +833,7 @@ def render(results: dict) -> str:
          "asserted in tests.", "",
          "Regenerate: `.venv/bin/python bench/run_all.py` (or `make bench`); single parts: "
          "`bench/bench_compare.py`, `bench/arith_bound.py`, `bench/callgrind.py`, `bench/bench_scaling.py`, "
-         "`bench/bench_options.py [--random 12]`, `bench/flags_study.py`, `bench/bench_trees.py`.", "",
+         "`bench/bench_options.py [--random 12]`, `bench/flags_study.py`, `bench/bench_trees.py`, `bench/latency_floor.py`.", "",
          "## Machine", ""]
     L += _table(["", ""], [["CPU", mi["cpu"]], ["nproc", mi["nproc"]], ["kernel", mi["kernel"]],
                            ["C compiler", mi["cc"]], ["C++ compiler", mi["cxx"]], ["Python", mi["python"]],
@@ -807,6 +849,7 @@ def render(results: dict) -> str:
     L += section_findings(c, cg, opts, ab, sc)
     L += [LATENCY, FORMULATION, STEP_TRIMS, DLS_KERNELS]
     L += section_compare(c) + section_bound(ab, c) + section_callgrind(cg) + section_scaling(sc)
+    L += section_latency(results.get("latency", {}), c)
     L += section_options(opts) + section_flags(fl)
     L += bench_trees.section(results["trees"]) if "trees" in results else []
     L += [CAMPAIGNS, EARLIER]
@@ -831,6 +874,7 @@ def stages(quick: bool) -> list[tuple[str, object]]:
     out = [("compare", lambda: bench_compare.run("paper-4.1", quick=quick)),
            ("callgrind", lambda: callgrind.run("paper-4.1", quick=quick)),
            ("bound", lambda: arith_bound.run("paper-4.1", quick=quick)),
+           ("latency", lambda: latency_floor.run(quick=quick)),
            ("scaling", lambda: bench_scaling.run((3, 6) if quick else SCALING_NS, quick=quick, make_plot=not quick)),
            ("flags", lambda: flags_study.run(quick=quick)),
            ("trees", lambda: bench_trees.run(quick=quick)),

@@ -7,6 +7,7 @@ Sources: runtime_c/sources.mk (the one list, SPEC C: lines matching `^\\s+(src/\
 then every *.c of the generated folder, then extra_sources. Flags:
 `cc -std=c99 -O2 -fPIC -shared -ffp-contract=off` (no FMA contraction: host results are
 reproducible) and, when the compiler accepts it, -fno-semantic-interposition (LOCAL_BINDING),
+-mavx on an x86-64 host with AVX (HOST_ISA, host_isa_flags: the same bits, faster),
 -DSYMGEN_USE_FLOAT for precision "float", the build-size macros the generated
 folder's manifest.json lists under "runtime_defines" (SYMGEN_MAX_N, SYMGEN_MAX_EE,
 SYMGEN_MAX_M of a model above the runtime's defaults; a define given by the caller wins),
@@ -26,6 +27,7 @@ import functools
 import hashlib
 import json
 import os
+import platform
 import re
 import shutil
 import subprocess
@@ -53,6 +55,14 @@ BASE_FLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off")
 # wall time; the results are the same bits: no value-changing optimisation). Added only when the
 # compiler accepts it (_accepts).
 LOCAL_BINDING = "-fno-semantic-interposition"
+# On an x86-64 host whose CPU and kernel have AVX (Linux: "avx" among the flags of
+# /proc/cpuinfo, which the kernel lists only when it saves the AVX state), the VEX encoding of
+# the same scalar instructions: -16% step time (paired, one process: 698 -> 587 ns median on
+# the bench machine for paper-4.1; BENCHMARKS.md), the same bits (the same IEEE operations in
+# the same order; -ffp-contract=off still forbids FMA; tests/runtime/test_cbind_planner.py
+# compares run logs of both builds). The flag is in the cache key, so a host without AVX
+# never loads such a library. SYMGEN_CBIND_PORTABLE=1 leaves it out.
+HOST_ISA = "-mavx"
 DEFINE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(=[A-Za-z0-9_.+-]*)?$")
 
 
@@ -98,6 +108,29 @@ def _accepts(compiler: str, flag: str) -> bool:
     except OSError:
         return False
     return proc.returncode == 0 and not proc.stderr.strip()
+
+
+def _cpu_has_avx(cpuinfo: str | Path = "/proc/cpuinfo") -> bool:
+    """Whether the CPU flags in `cpuinfo` (Linux's format: "flags : ..." lines) include avx."""
+    try:
+        text = Path(cpuinfo).read_text(errors="replace")
+    except OSError:
+        return False
+    for line in text.splitlines():
+        key, sep, value = line.partition(":")
+        if sep and key.strip() == "flags":
+            return "avx" in value.split()
+    return False
+
+
+def host_isa_flags(compiler: str) -> list[str]:
+    """[HOST_ISA] when this is an x86-64 host with AVX (_cpu_has_avx), the compiler accepts
+    the flag and SYMGEN_CBIND_PORTABLE is not set to a non-empty value other than 0; [] otherwise."""
+    if os.environ.get("SYMGEN_CBIND_PORTABLE", "") not in ("", "0"):
+        return []
+    if platform.machine().lower() not in ("x86_64", "amd64") or not _cpu_has_avx():
+        return []
+    return [HOST_ISA] if _accepts(compiler, HOST_ISA) else []
 
 
 def _digest(compiler: str, flags: list[str], files: list[Path]) -> str:
@@ -156,7 +189,7 @@ def build_library(generated_dir: str | Path | None = None, *, precision: str = "
             raise ValueError(f"bad define {d!r} (expected NAME or NAME=VALUE)")
     compiler = find_compiler(cc)
     flags = list(BASE_FLAGS) + ([LOCAL_BINDING] if _accepts(compiler, LOCAL_BINDING) else []) \
-        + (["-DSYMGEN_USE_FLOAT"] if precision == "float" else []) \
+        + host_isa_flags(compiler) + (["-DSYMGEN_USE_FLOAT"] if precision == "float" else []) \
         + [f"-D{d}" for d in defines]
     headers = sorted({h for d in includes for h in Path(d).glob("*.h")})
     key = _digest(compiler, flags, sources + headers)

@@ -50,6 +50,19 @@ def test_options_quick(bench):
     assert all(x["max_rel_diff"] < 1e-12 and x["ns"] > 0 for x in v.values())
 
 
+def test_latency_floor_quick(bench):
+    """bench/latency_floor.py builds its driver for each build and times every part (no timing
+    assertion: only that each part ran and was timed); the section renders from it."""
+    bench["latency_floor"] = importlib.import_module("latency_floor")
+    res = bench["latency_floor"].run(quick=True)
+    assert res["scenario"] == "paper-4.1" and "package" in res["best_ns"] and "strongest" in res["best_ns"]
+    for label, parts in res["best_ns"].items():
+        assert set(parts) == {"terms", "dls", "core", "step"} and all(0 < v < 1e7 for v in parts.values()), label
+        assert label in res["flags"]
+    text = "\n".join(bench["run_all"].section_latency(res, {"median_ns": {}}))
+    assert "data-dependent core" in text and "| package |" in text
+
+
 @pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind not installed")
 def test_scaling_and_callgrind_quick(bench):
     res = bench["bench_scaling"].run((2,), quick=True, make_plot=False)
@@ -108,7 +121,7 @@ def test_modules_importable_as_scripts():
     """Each script keeps a main() for `python bench/<script>.py`."""
     sys.path.insert(0, str(BENCH))
     try:
-        for name in ("bench_compare", "bench_options", "bench_scaling", "callgrind", "run_all"):
+        for name in ("bench_compare", "bench_options", "bench_scaling", "callgrind", "latency_floor", "run_all"):
             assert callable(importlib.import_module(name).main)
     finally:
         sys.path.remove(str(BENCH))
@@ -146,5 +159,5 @@ def test_run_all_shows_progress_per_benchmark_on_a_terminal_only(bench, monkeypa
 def test_run_all_stages_cover_every_section(bench):
     """The stage table holds every result the Markdown renders (quick: without the NLP)."""
     keys = [k for k, _ in bench["run_all"].stages(False)]
-    assert keys == ["compare", "callgrind", "bound", "scaling", "flags", "trees", "options", "nlp"]
+    assert keys == ["compare", "callgrind", "bound", "latency", "scaling", "flags", "trees", "options", "nlp"]
     assert [k for k, _ in bench["run_all"].stages(True)] == keys[:-1]

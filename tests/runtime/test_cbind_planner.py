@@ -309,6 +309,45 @@ def test_build_local_binding_flag_only_where_accepted(tmp_path):
         build.build_library(None, extra_sources=[bad], cache_dir=tmp_path / "cache", cc=cc)
 
 
+def test_cpu_avx_detection(tmp_path):
+    """_cpu_has_avx reads the avx token of the flags line (avx2 or avx512f alone are other
+    tokens; a missing or unreadable file is no AVX)."""
+    info = tmp_path / "cpuinfo"
+    info.write_text("processor\t: 0\nflags\t\t: fpu sse2 avx avx2 fma\n")
+    assert build._cpu_has_avx(info)
+    info.write_text("processor\t: 0\nflags\t\t: fpu sse2 sse4_2 avx2x avx512f\n")
+    assert not build._cpu_has_avx(info)
+    info.write_text("processor\t: 0\nFeatures\t: fp asimd\n")      # an ARM host's format
+    assert not build._cpu_has_avx(info)
+    assert not build._cpu_has_avx(tmp_path / "missing")
+
+
+def test_host_isa_flag_in_the_cache_key_and_same_bits(tmp_path, monkeypatch):
+    """-mavx (HOST_ISA) goes into the library build exactly when host_isa_flags says so
+    (SYMGEN_CBIND_PORTABLE=1 leaves it out), the two builds are different library files, and
+    a whole paper-4.1 run log of the paper robot is the same bits from both."""
+    from symgen.planning.backends import run_c
+    from symgen.planning.scenario import load_scenario
+
+    cc = build.find_compiler()
+    monkeypatch.setenv("SYMGEN_CBIND_PORTABLE", "1")
+    assert build.host_isa_flags(cc) == []
+    portable = build.build_library(REPO / "generated" / "xu2008", cache_dir=tmp_path)
+    log_portable = run_c(load_scenario("paper-4.1"), build_dir=tmp_path)
+    monkeypatch.setenv("SYMGEN_CBIND_PORTABLE", "0")
+    flags = build.host_isa_flags(cc)
+    expect = (os.uname().machine in ("x86_64", "amd64") and build._cpu_has_avx()
+              and build._accepts(cc, build.HOST_ISA))
+    assert flags == ([build.HOST_ISA] if expect else [])
+    native = build.build_library(REPO / "generated" / "xu2008", cache_dir=tmp_path)
+    assert (native != portable) == expect
+    log_native = run_c(load_scenario("paper-4.1"), build_dir=tmp_path)
+    assert set(log_native) == set(log_portable)
+    for key, value in log_portable.items():
+        a, b = np.asarray(value), np.asarray(log_native[key])
+        assert a.shape == b.shape and a.tobytes() == b.tobytes(), key
+
+
 def test_float_longest_run_named_before_c(toy_lib, toy_lib_float):
     """A float run beyond SYMGEN_RUN_MAX_STEPS (2^22 steps; C init refuses it too) is a named
     error from the binding; at the limit, and in double, the rule does not fire."""
