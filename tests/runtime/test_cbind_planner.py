@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import os
+import platform
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -336,7 +337,7 @@ def test_host_isa_flag_in_the_cache_key_and_same_bits(tmp_path, monkeypatch):
     log_portable = run_c(load_scenario("paper-4.1"), build_dir=tmp_path)
     monkeypatch.setenv("SYMGEN_CBIND_PORTABLE", "0")
     flags = build.host_isa_flags(cc)
-    expect = (os.uname().machine in ("x86_64", "amd64") and build._cpu_has_avx()
+    expect = (platform.machine().lower() in ("x86_64", "amd64") and build._cpu_has_avx()
               and build._accepts(cc, build.HOST_ISA))
     assert flags == ([build.HOST_ISA] if expect else [])
     native = build.build_library(REPO / "generated" / "xu2008", cache_dir=tmp_path)
