@@ -33,10 +33,14 @@ def build(gen_dir: Path, tag: str, cc: str | None = None, runtime_dir: Path | No
     # above the runtime's default bound the generated build files set SYMGEN_MAX_N = n
     # (symgen.codegen.generator.runtime_max_n): the same here
     defines = [f"SYMGEN_MAX_N={man['n']}"] if int(man["n"]) > DEFAULT_MAX_N else []
-    path = build_library(gen_dir, extra_sources=[HARNESS], cache_dir=common.BUILD / "cbind", cc=cc, defines=defines,
-                         runtime_dir=runtime_dir)
+    kw = dict(extra_sources=[HARNESS], cache_dir=common.BUILD / "cbind", cc=cc, defines=defines,
+              runtime_dir=runtime_dir)
+    path = build_library(gen_dir, **kw)
     lib = BenchLib(path, man["robot"], int(man["n"]), common.BUILD / tag)
     lib.defines = defines
+    # what callgrind counts: the same build without the package's host ISA flags (valgrind
+    # 3.19 cannot decode all of -mavx's VEX forms); the same library where there are none
+    lib.counted_path = build_library(gen_dir, **kw, host_isa=False)
     return lib
 
 
@@ -46,7 +50,7 @@ def copies(lib: "BenchLib", k: int = common.COPIES) -> list["BenchLib"]:
     out = [lib]
     for i in range(1, k):
         c = BenchLib(common.fresh_copy(lib.path, i), lib.prefix, lib.n, lib.workdir)
-        c.defines = lib.defines
+        c.defines, c.counted_path = lib.defines, lib.counted_path
         out.append(c)
     return out
 
@@ -74,6 +78,7 @@ class BenchLib:
 
         self.path, self.prefix, self.n, self.workdir = Path(path), prefix, n, Path(workdir)
         self.defines: list[str] = []   # the -D the library was built with (build())
+        self.counted_path = self.path  # the library callgrind runs (build(): without -mavx)
         self.workdir.mkdir(parents=True, exist_ok=True)
         self.c = load(self.path)          # the binding's view of the library
         self.lib = lib = self.c.dll

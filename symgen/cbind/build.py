@@ -61,7 +61,8 @@ LOCAL_BINDING = "-fno-semantic-interposition"
 # the bench machine for paper-4.1; BENCHMARKS.md), the same bits (the same IEEE operations in
 # the same order; -ffp-contract=off still forbids FMA; tests/runtime/test_cbind_planner.py
 # compares run logs of both builds). The flag is in the cache key, so a host without AVX
-# never loads such a library. SYMGEN_CBIND_PORTABLE=1 leaves it out.
+# never loads such a library. SYMGEN_CBIND_PORTABLE=1 leaves it out, and so does a process
+# under valgrind (_under_valgrind).
 HOST_ISA = "-mavx"
 DEFINE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(=[A-Za-z0-9_.+-]*)?$")
 
@@ -123,10 +124,18 @@ def _cpu_has_avx(cpuinfo: str | Path = "/proc/cpuinfo") -> bool:
     return False
 
 
+def _under_valgrind() -> bool:
+    """Whether this process runs under valgrind (its preload libraries are in LD_PRELOAD):
+    valgrind 3.19's decoder lacks some VEX forms that -mavx code holds (the register form of
+    vmovq, for one) and stops the program with SIGILL."""
+    return "vgpreload" in os.environ.get("LD_PRELOAD", "")
+
+
 def host_isa_flags(compiler: str) -> list[str]:
     """[HOST_ISA] when this is an x86-64 host with AVX (_cpu_has_avx), the compiler accepts
-    the flag and SYMGEN_CBIND_PORTABLE is not set to a non-empty value other than 0; [] otherwise."""
-    if os.environ.get("SYMGEN_CBIND_PORTABLE", "") not in ("", "0"):
+    the flag, the process does not run under valgrind and SYMGEN_CBIND_PORTABLE is not set
+    to a non-empty value other than 0; [] otherwise."""
+    if os.environ.get("SYMGEN_CBIND_PORTABLE", "") not in ("", "0") or _under_valgrind():
         return []
     if platform.machine().lower() not in ("x86_64", "amd64") or not _cpu_has_avx():
         return []
@@ -158,10 +167,11 @@ def manifest_defines(generated_dir: str | Path) -> list[str]:
 
 def build_library(generated_dir: str | Path | None = None, *, precision: str = "double",
                   defines=(), extra_sources=(), cache_dir: str | Path | None = None,
-                  runtime_dir: str | Path | None = None, cc: str | None = None) -> Path:
+                  runtime_dir: str | Path | None = None, cc: str | None = None, host_isa: bool = True) -> Path:
     """Compile (or find in the cache) the runtime + generated_dir/*.c + extra_sources into one
     shared library; returns its path. generated_dir None: the runtime (and extra_sources)
-    only. defines: names or NAME=VALUE (e.g. "SYMGEN_TEST_MODES", "SYMGEN_MAX_N=6")."""
+    only. defines: names or NAME=VALUE (e.g. "SYMGEN_TEST_MODES", "SYMGEN_MAX_N=6").
+    host_isa False: without host_isa_flags (a library for valgrind, or for other hosts)."""
     if precision not in ("double", "float"):
         raise ValueError(f"precision must be 'double' or 'float', got {precision!r}")
     runtime = Path(runtime_dir) if runtime_dir is not None else RUNTIME_DIR
@@ -189,7 +199,7 @@ def build_library(generated_dir: str | Path | None = None, *, precision: str = "
             raise ValueError(f"bad define {d!r} (expected NAME or NAME=VALUE)")
     compiler = find_compiler(cc)
     flags = list(BASE_FLAGS) + ([LOCAL_BINDING] if _accepts(compiler, LOCAL_BINDING) else []) \
-        + host_isa_flags(compiler) + (["-DSYMGEN_USE_FLOAT"] if precision == "float" else []) \
+        + (host_isa_flags(compiler) if host_isa else []) + (["-DSYMGEN_USE_FLOAT"] if precision == "float" else []) \
         + [f"-D{d}" for d in defines]
     headers = sorted({h for d in includes for h in Path(d).glob("*.h")})
     key = _digest(compiler, flags, sources + headers)

@@ -325,8 +325,9 @@ def test_cpu_avx_detection(tmp_path):
 
 def test_host_isa_flag_in_the_cache_key_and_same_bits(tmp_path, monkeypatch):
     """-mavx (HOST_ISA) goes into the library build exactly when host_isa_flags says so
-    (SYMGEN_CBIND_PORTABLE=1 leaves it out), the two builds are different library files, and
-    a whole paper-4.1 run log of the paper robot is the same bits from both."""
+    (SYMGEN_CBIND_PORTABLE=1, host_isa=False and a process under valgrind leave it out), the
+    two builds are different library files, and a whole paper-4.1 run log of the paper robot
+    is the same bits from both."""
     from symgen.planning.backends import run_c
     from symgen.planning.scenario import load_scenario
 
@@ -342,6 +343,11 @@ def test_host_isa_flag_in_the_cache_key_and_same_bits(tmp_path, monkeypatch):
     assert flags == ([build.HOST_ISA] if expect else [])
     native = build.build_library(REPO / "generated" / "xu2008", cache_dir=tmp_path)
     assert (native != portable) == expect
+    assert build.build_library(REPO / "generated" / "xu2008", cache_dir=tmp_path, host_isa=False) == portable
+    # a process under valgrind (its preload in LD_PRELOAD) builds without the flag
+    monkeypatch.setenv("LD_PRELOAD", "/usr/libexec/valgrind/vgpreload_core-amd64-linux.so")
+    assert build.host_isa_flags(cc) == []
+    monkeypatch.delenv("LD_PRELOAD")
     log_native = run_c(load_scenario("paper-4.1"), build_dir=tmp_path)
     assert set(log_native) == set(log_portable)
     for key, value in log_portable.items():
