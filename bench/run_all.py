@@ -390,7 +390,9 @@ def section_callgrind(cg: dict) -> list[str]:
     L = ["## 2. Instruction counts (callgrind)", "",
          "`valgrind --tool=callgrind --toggle-collect=FUNC`: counts only inside FUNC (and what it "
          "calls), exact and repeatable on a noisy machine (`bench/callgrind.py`; the C functions "
-         "in the package's shared library, symbols bound at load time).", ""]
+         "in the package's shared library, symbols bound at load time; built without the host ISA "
+         "flag -mavx where the package adds it, since valgrind 3.19 cannot decode all of its VEX "
+         "forms: the same operations in the SSE2 encoding).", ""]
     if "skipped" in cg:
         return L + [f"Skipped: {cg['skipped']}", ""]
     st = cg["step_c"]
