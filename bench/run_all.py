@@ -638,13 +638,17 @@ def section_latency(lf: dict, c: dict) -> list[str]:
     m = c.get("median_ns", {})
     pin, step_s = m.get(STRONGEST_PIN), m.get("step/c_strongest")
     if strong and pin and step_s:
+        need = pin / GOAL_PIN_RATIO
         floor = step_s * strong["core"] / strong["step"]
-        L += ["", f"- The 3x goal needs a step of at most {pin / GOAL_PIN_RATIO:.0f} ns (the strongest "
-              f"Pinocchio J_g, {pin:.0f} ns in section 1, over 3). The strongest C step there took "
-              f"{step_s:.0f} ns; its core is {100 * strong['core'] / strong['step']:.0f}% of the step here, "
-              f"so with everything outside the core free the step would still take about {floor:.0f} ns "
-              f"({pin / floor:.2f}x; an estimate across the two runs, scaled by this run's core / step). "
-              "Below that needs a faster expression code or DLS chain, not less work around them."]
+        rest = step_s - floor
+        verdict = (f"so the 3x would need the work outside the core cut from about {rest:.0f} ns to at most "
+                   f"{need - floor:.0f} ns" if floor <= need else
+                   "so no cut outside the core reaches the 3x: it needs a faster expression code or DLS chain")
+        L += ["", f"- The 3x goal needs a step of at most {need:.0f} ns (the strongest Pinocchio J_g, "
+              f"{pin:.0f} ns in section 1, over 3). The strongest C step there took {step_s:.0f} ns; its core "
+              f"is {100 * strong['core'] / strong['step']:.0f}% of the step here, so with everything outside "
+              f"the core free the step would take about {floor:.0f} ns ({pin / floor:.2f}x; an estimate "
+              f"across the two runs, scaled by this run's core / step), {verdict}."]
     pk = lf["best_ns"].get("package")
     sse = lf["best_ns"].get("package, SSE2 encoding")
     if pk and sse:
