@@ -60,9 +60,9 @@ LOCAL_BINDING = "-fno-semantic-interposition"
 # the same scalar instructions: -16% step time (bench/flags_study.py, paper-4.1, variant O2
 # against O2_sse2 in one process: 658 against 784 ns median; BENCHMARKS.md), the same bits
 # (the same IEEE operations in the same order; -ffp-contract=off still forbids FMA;
-# tests/runtime/test_cbind_planner.py compares run logs of both builds). The flag is in the cache key, so a host without AVX
-# never loads such a library. SYMGEN_CBIND_PORTABLE=1 leaves it out, and so does a process
-# under valgrind (_under_valgrind).
+# tests/runtime/test_cbind_planner.py compares run logs of both builds). The flag is in the
+# cache key, so a host without AVX never loads such a library. SYMGEN_CBIND_PORTABLE=1 leaves
+# it out, and so does a process under valgrind (_under_valgrind).
 HOST_ISA = "-mavx"
 DEFINE = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(=[A-Za-z0-9_.+-]*)?$")
 
