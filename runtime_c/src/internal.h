@@ -371,8 +371,9 @@ void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4]);
 /* dq = 1/2 [0; w] * q, the time derivative of q under the inertial-frame angular velocity
  * w (q need not be unit); dq must not alias q. */
 void symgen_k_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4]);
-/* out = q / |q|; returns 0 (out not written) when |q| is not finite or not > 0. out may
- * alias q. */
+/* out = q / |q| (for |q|^2 within 2^-27 of 1, float 2^-13, as q (1 - e/2), e = |q|^2 - 1:
+ * the same to within a fifth of the unit roundoff, without a square root or a division);
+ * returns 0 (out not written) when |q| is not finite or not > 0. out may alias q. */
 int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4]);
 /* R = Rot(u, angle) = I + sin(angle) K + (1 - cos(angle)) K K, K = skew(u) (Rodrigues);
  * u unit, angle finite. */
