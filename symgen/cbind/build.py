@@ -58,7 +58,7 @@ LOCAL_BINDING = "-fno-semantic-interposition"
 # On an x86-64 host whose CPU and kernel have AVX (Linux: "avx" among the flags of
 # /proc/cpuinfo, which the kernel lists only when it saves the AVX state), the VEX encoding of
 # the same scalar instructions: -16% step time (bench/flags_study.py, paper-4.1, variant O2
-# against O2_sse2 in one process: 658 against 784 ns median; BENCHMARKS.md), the same bits
+# against O2_sse2 in one process: 561 against 670 ns median; BENCHMARKS.md), the same bits
 # (the same IEEE operations in the same order; -ffp-contract=off still forbids FMA;
 # tests/runtime/test_cbind_planner.py compares run logs of both builds). The flag is in the
 # cache key, so a host without AVX never loads such a library. SYMGEN_CBIND_PORTABLE=1 leaves
