@@ -140,15 +140,13 @@ class BenchLib:
 def _init_planner(blib: BenchLib, sc) -> Planner:
     """symgen_planner_init through the binding (symgen.cbind.planner.CPlanner) with the
     configuration the C backend uses (symgen.planning.backends.c_config)."""
-    from symgen.cbind.planner import CPlanner
+    from symgen.cbind.planner import CPlanner, config_struct
     from symgen.planning.backends import c_config
 
     P = CPlanner(blib.c, f"{blib.prefix}_model", c_config(sc), sc.theta0, sc.quat0)
     # the same config as bytes, for a separate process (callgrind_main.c): the binding's
-    # resolved config written through C's field table (R_target is column-major in C)
-    cfg = blib.c.config()
-    for name, value in P.config.items():
-        cfg[name] = np.asarray(value, dtype=float).reshape(3, 3).ravel(order="F") if name == "R_target" else value
+    # resolved config written through C's field table, as the binding's own init writes it
+    cfg = config_struct(blib.c, P.config)
     size = blib.c.info["sizeof_config"]
     init = (struct.pack("<ii", P.n, size) + ctypes.string_at(cfg.address, size)
             + blib.c.reals(sc.theta0).tobytes() + blib.c.reals(sc.quat0).tobytes())

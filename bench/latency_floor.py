@@ -4,7 +4,8 @@ but its core were free.
 A step's model terms (the expression code) need the state the last step left; its DLS solve
 needs those terms; the next state needs the solve. bench/src/latency_floor.c times these as
 dependency chains, each call waiting for the last one's result, in one process for each
-build (the paper robot along paper-4.1, mode 1: the task matrix is J_g itself):
+build, for a scenario whose mode's task matrix is J_g itself (a free base and every
+end-effector task, e.g. mode 1: paper-4.1, the default, or dualarm-dual-pose):
 
 - terms: the step terms alone (the joints' sin/cos and the expression code);
 - dls:   the mode's DLS solve alone (factor, sigma, forward substitution, apply);
@@ -18,7 +19,7 @@ and with -march=x86-64-v2 (SSE4.2 without AVX); and the strongest host variant o
 bench/flags_study.py. Each binary runs `--repeats` times, alternating; the
 table keeps the best ns per call of each part.
 
-    .venv/bin/python bench/latency_floor.py [--repeats 5]
+    .venv/bin/python bench/latency_floor.py [--scenario paper-4.1] [--repeats 5]
 """
 from __future__ import annotations
 
@@ -55,28 +56,34 @@ def builds() -> dict[str, tuple[str, list[str]]]:
     return out
 
 
-def compile_driver(label: str, cc: str, flags: list[str], gen: Path) -> Path:
+def compile_driver(label: str, cc: str, flags: list[str], gen: Path, defines: list[str]) -> Path:
+    """The driver for gen's model (its build-size defines: the planner file's struct layout)."""
     from symgen.cbind.build import RUNTIME_DIR, runtime_sources
 
-    exe = common.BUILD / "latency-floor" / ("driver-" + "".join(ch if ch.isalnum() else "_" for ch in label))
+    prefix = common.manifest(gen)["robot"]
+    exe = common.BUILD / "latency-floor" / prefix / ("driver-" + "".join(ch if ch.isalnum() else "_" for ch in label))
     exe.parent.mkdir(parents=True, exist_ok=True)
     srcs = [DRIVER, common.SRC / "bench_timing.c", *runtime_sources(), *sorted(gen.glob("*.c"))]
-    cmd = [cc, *flags, f"-I{RUNTIME_DIR / 'include'}", f"-I{RUNTIME_DIR / 'src'}", f"-I{gen}",
+    model = [f'-DLF_MODEL_HEADER="{prefix}_model.h"', f"-DLF_MODEL={prefix}_model", *[f"-D{d}" for d in defines]]
+    cmd = [cc, *flags, *model, f"-I{RUNTIME_DIR / 'include'}", f"-I{RUNTIME_DIR / 'src'}", f"-I{gen}",
            *map(str, srcs), "-o", str(exe), "-lm"]
     subprocess.run(cmd, check=True, capture_output=True, text=True)
     return exe
 
 
-def run(repeats: int = 5, quick: bool = False) -> dict:
+def run(repeats: int = 5, quick: bool = False, scenario: str = "paper-4.1") -> dict:
+    from symgen.cbind.build import manifest_defines
     from symgen.planning.scenario import load_scenario
 
-    sc = load_scenario("paper-4.1")
+    sc = load_scenario(scenario)
     gen = common.model_dir(sc.robot.name)
     lib = clib.build(gen, "latency-floor")
-    init = common.BUILD / "latency-floor" / "planner_init.bin"
+    init = common.BUILD / "latency-floor" / f"planner_init-{sc.name}.bin"
     init.parent.mkdir(parents=True, exist_ok=True)
     init.write_bytes(lib.planner(sc).init)
-    exes = {label: compile_driver(label, cc, fl, gen) for label, (cc, fl) in builds().items()}
+    given = {d.partition("=")[0] for d in lib.defines}
+    defines = [d for d in manifest_defines(gen) if d.partition("=")[0] not in given] + lib.defines
+    exes = {label: compile_driver(label, cc, fl, gen, defines) for label, (cc, fl) in builds().items()}
     best = {label: {p: float("inf") for p in PARTS} for label in exes}
     with common.pinned_cpu():   # the drivers inherit the pinning
         for _ in range(1 if quick else repeats):
@@ -94,8 +101,10 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--scenario", default="paper-4.1",
+                    help="a scenario whose mode's task matrix is J_g (free base, every end-effector task)")
     a = ap.parse_args(argv)
-    print(json.dumps(run(a.repeats, a.quick), indent=2, sort_keys=True))
+    print(json.dumps(run(a.repeats, a.quick, a.scenario), indent=2, sort_keys=True))
     return 0
 
 

@@ -1,7 +1,8 @@
 /* The data-dependent core of one planner step and its two parts, as dependency chains
  * (bench/latency_floor.py, issue 13): how fast a step could be if everything but its core
- * were free. Linked statically with the runtime's sources (internal.h), the paper robot's
- * generated model (xu2008_model.c, xu2008_expr.c, xu2008_dls.c) and bench_timing.c:
+ * were free. Linked statically with the runtime's sources (internal.h), one robot's
+ * generated model and bench_timing.c, the model named at compile time:
+ *   -DLF_MODEL_HEADER='"<robot>_model.h"' -DLF_MODEL=<robot>_model
  *   latency_floor INIT        INIT: bench/clib.py's planner file (as callgrind_main.c)
  * Every part starts from the planner's initial state and makes each call's input depend on
  * the previous call's output (x + 0 y, the 0 read from a volatile: the same values every
@@ -16,14 +17,18 @@
  *   step:  symgen_planner_step (restarted at the path's end, outside the timed calls).
  * The parts are interleaved over ROUNDS rounds of CALLS calls; prints one JSON line: the
  * best ns per call of each. Only for a mode whose task matrix is J_g itself (free base,
- * every end-effector task: paper-4.1's mode 1); exits with 2 otherwise. */
+ * every end-effector task, e.g. mode 1; m = 6 k rows); exits with 2 otherwise. */
 #define _POSIX_C_SOURCE 199309L
 #include <stdint.h>
 #include <stdio.h>
 #include <time.h>
 
 #include "internal.h"
-#include "xu2008_model.h"
+#ifndef LF_MODEL_HEADER
+#define LF_MODEL_HEADER "xu2008_model.h"
+#define LF_MODEL xu2008_model
+#endif
+#include LF_MODEL_HEADER
 
 #define ROUNDS 60
 #define CALLS 400
@@ -51,13 +56,14 @@ static int run_part(int part, symgen_real zero, double *sink)
     const symgen_model_t *model = pl->model;
     const symgen_dls_kernel_t *kern = symgen_i_planner_dls(pl);
     const int n = model->n;
+    const int m = 6 * (int)pl->n_ee;
     static symgen_terms_t t;
     static symgen_dls_work_t w;
     symgen_dls_report_t rep;
     symgen_dls_options_t opt;
     symgen_real theta[SYMGEN_MAX_N];
     symgen_real quat[4];
-    symgen_real b[6];
+    symgen_real b[SYMGEN_MAX_M];
     symgen_real qdot[SYMGEN_MAX_N];
     symgen_real acc = SYMGEN_R(0.0);
     int i;
@@ -73,8 +79,8 @@ static int run_part(int part, symgen_real zero, double *sink)
     for (j = 0; j < 4; ++j) {
         quat[j] = pl->quat[j];
     }
-    for (j = 0; j < 6; ++j) {
-        b[j] = SYMGEN_R(0.01) * (symgen_real)(j + 1);
+    for (j = 0; j < m; ++j) {
+        b[j] = SYMGEN_R(0.01) * (symgen_real)(j % 6 + 1);
     }
     if (part == P_STEP) {
         long restarts = 0;
@@ -93,7 +99,7 @@ static int run_part(int part, symgen_real zero, double *sink)
         }
         if (part == P_TERMS) {
             /* outputs written early and late in the expression code */
-            const symgen_real d = t.Jg[0] + t.Jg[6 * n - 1] + t.Jlm_w[3 * n - 1] + t.Hs[8] + t.p_e[2] + t.R_e[8];
+            const symgen_real d = t.Jg[0] + t.Jg[m * n - 1] + t.Jlm_w[3 * n - 1] + t.Hs[8] + t.p_e[2] + t.R_e[8];
             for (j = 0; j < n; ++j) {
                 theta[j] = pl->theta[j] + zero * d;
             }
@@ -105,12 +111,12 @@ static int run_part(int part, symgen_real zero, double *sink)
                 b[j] = SYMGEN_R(0.01) + zero * t.p_e[j];
             }
         }
-        if (symgen_k_dls(kern, 6, n, t.Jg, b, &opt, &w, qdot, &rep) != SYMGEN_OK) {
+        if (symgen_k_dls(kern, m, n, t.Jg, b, &opt, &w, qdot, &rep) != SYMGEN_OK) {
             return 0;
         }
         if (part == P_DLS) {
-            for (j = 0; j < 6; ++j) {
-                b[j] = SYMGEN_R(0.01) * (symgen_real)(j + 1) + zero * qdot[j % n];
+            for (j = 0; j < m; ++j) {
+                b[j] = SYMGEN_R(0.01) * (symgen_real)(j % 6 + 1) + zero * qdot[j % n];
             }
         } else {
             for (j = 0; j < n; ++j) {
@@ -141,7 +147,7 @@ int main(int argc, char **argv)
         return 2;
     }
     f = fopen(argv[1], "rb");
-    good = (f != NULL) && (fread(head, sizeof head, 1, f) == 1) && (head[0] == XU2008_N)
+    good = (f != NULL) && (fread(head, sizeof head, 1, f) == 1) && (head[0] >= 1) && (head[0] <= SYMGEN_MAX_N)
         && (head[1] == (int32_t)sizeof cfg) && (fread(&cfg, sizeof cfg, 1, f) == 1)
         && (fread(theta0, sizeof theta0[0], (size_t)head[0], f) == (size_t)head[0])
         && (fread(quat0, sizeof quat0[0], 4, f) == 4);
@@ -152,16 +158,16 @@ int main(int argc, char **argv)
         fprintf(stderr, "bad init file %s\n", argv[1]);
         return 2;
     }
-    if (symgen_planner_init(&initial, &xu2008_model, &cfg, theta0, quat0) != SYMGEN_OK) {
+    if (symgen_planner_init(&initial, &LF_MODEL, &cfg, theta0, quat0) != SYMGEN_OK) {
         fprintf(stderr, "symgen_planner_init failed\n");
         return 1;
     }
     {
         const symgen_mode_info_t *mode = symgen_i_mode((int)initial.config.mode);
         const int k = (int)initial.n_ee;
-        if ((mode == NULL) || (mode->base != SYMGEN_BASE_FREE) || (mode->m != 6) || (k != 1)
+        if ((mode == NULL) || (mode->base != SYMGEN_BASE_FREE) || ((int)mode->m != 6 * k)
             || (mode->ee_tasks != (int32_t)((1u << (unsigned)(2 * k)) - 1u))) {
-            fprintf(stderr, "latency_floor: the mode's task matrix is not J_g (6 rows)\n");
+            fprintf(stderr, "latency_floor: the mode's task matrix is not J_g (free base, every end-effector task)\n");
             return 2;
         }
     }

@@ -112,6 +112,22 @@ def _normalise(lib: Library, config: dict) -> dict:
     return cfg
 
 
+def config_struct(lib, cfg: dict):
+    """A symgen_config_t of `lib` (symgen.cbind.library.Library) filled from the binding's
+    config dict: R_target per end effector and column-major as C keeps it, p_target and
+    R_target padded to SYMGEN_MAX_EE blocks (the model's k first)."""
+    c = lib.config()
+    for name, value in cfg.items():
+        if name == "R_target":   # per end effector, column-major in C
+            value = np.asarray(value, dtype=float).reshape(-1, 3, 3).transpose(0, 2, 1).ravel()
+        if name in ("p_target", "R_target"):   # SYMGEN_MAX_EE blocks, the model's k first
+            value = np.asarray(value, dtype=float).ravel()
+            if value.size < c[name].size:
+                value = np.concatenate([value, np.zeros(c[name].size - value.size)])
+        c[name] = value
+    return c
+
+
 class CPlanner:
     """One initialised C planner (symgen_planner_t in a caller-owned buffer)."""
 
@@ -163,15 +179,7 @@ class CPlanner:
 
     def _init(self, cfg: dict) -> None:
         lib = self.lib
-        c = lib.config()
-        for name, value in cfg.items():
-            if name == "R_target":   # per end effector, column-major in C
-                value = np.asarray(value, dtype=float).reshape(-1, 3, 3).transpose(0, 2, 1).ravel()
-            if name in ("p_target", "R_target"):   # SYMGEN_MAX_EE blocks, the model's k first
-                value = np.asarray(value, dtype=float).ravel()
-                if value.size < c[name].size:
-                    value = np.concatenate([value, np.zeros(c[name].size - value.size)])
-            c[name] = value
+        c = config_struct(lib, cfg)
         preal = ctypes.POINTER(lib.real)
         lib.check(lib.dll.symgen_planner_init(self.planner.ptr, ctypes.c_void_p(self.model), c.ptr,
                                               self._theta0.ctypes.data_as(preal),
