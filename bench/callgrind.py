@@ -70,10 +70,10 @@ def run_callgrind(cmd: list[str], toggle: str, outfile: Path, extra=()) -> tuple
 
 def driver(lib: clib.BenchLib) -> Path:
     """bench/src/callgrind_main.c linked with the bench library `lib` as callgrind counts it
-    (lib.counted_path: the build without the package's host ISA flags, which valgrind 3.19
-    cannot decode in full)."""
+    (lib.build_counted(): the build without the package's host ISA flags, which valgrind 3.19
+    cannot decode in full; a cache lookup after its first build)."""
     exe = lib.workdir / "callgrind_main"
-    counted = Path(lib.counted_path)
+    counted = Path(lib.build_counted())
     subprocess.run([common.CC, *common.CFLAGS, *[f"-D{d}" for d in lib.defines], f"-I{RUNTIME_INCLUDE}", "-o", str(exe),
                     str(common.SRC / "callgrind_main.c"), str(counted), f"-Wl,-rpath,{counted.parent}",
                     "-ldl", "-lm"], check=True, capture_output=True, text=True)

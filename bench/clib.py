@@ -39,8 +39,9 @@ def build(gen_dir: Path, tag: str, cc: str | None = None, runtime_dir: Path | No
     lib = BenchLib(path, man["robot"], int(man["n"]), common.BUILD / tag)
     lib.defines = defines
     # what callgrind counts: the same build without the package's host ISA flags (valgrind
-    # 3.19 cannot decode all of -mavx's VEX forms); the same library where there are none
-    lib.counted_path = build_library(gen_dir, **kw, host_isa=False)
+    # 3.19 cannot decode all of -mavx's VEX forms; the same library where there are none),
+    # built when a count first asks for it
+    lib.build_counted = lambda: build_library(gen_dir, **kw, host_isa=False)
     return lib
 
 
@@ -50,7 +51,7 @@ def copies(lib: "BenchLib", k: int = common.COPIES) -> list["BenchLib"]:
     out = [lib]
     for i in range(1, k):
         c = BenchLib(common.fresh_copy(lib.path, i), lib.prefix, lib.n, lib.workdir)
-        c.defines, c.counted_path = lib.defines, lib.counted_path
+        c.defines, c.build_counted = lib.defines, lib.build_counted
         out.append(c)
     return out
 
@@ -78,7 +79,7 @@ class BenchLib:
 
         self.path, self.prefix, self.n, self.workdir = Path(path), prefix, n, Path(workdir)
         self.defines: list[str] = []   # the -D the library was built with (build())
-        self.counted_path = self.path  # the library callgrind runs (build(): without -mavx)
+        self.build_counted = lambda: self.path   # the library callgrind runs (build(): without -mavx)
         self.workdir.mkdir(parents=True, exist_ok=True)
         self.c = load(self.path)          # the binding's view of the library
         self.lib = lib = self.c.dll

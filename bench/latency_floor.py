@@ -83,7 +83,8 @@ def run(repeats: int = 5, quick: bool = False, scenario: str = "paper-4.1") -> d
     init.write_bytes(lib.planner(sc).init)
     given = {d.partition("=")[0] for d in lib.defines}
     defines = [d for d in manifest_defines(gen) if d.partition("=")[0] not in given] + lib.defines
-    exes = {label: compile_driver(label, cc, fl, gen, defines) for label, (cc, fl) in builds().items()}
+    variants = builds()
+    exes = {label: compile_driver(label, cc, fl, gen, defines) for label, (cc, fl) in variants.items()}
     best = {label: {p: float("inf") for p in PARTS} for label in exes}
     with common.pinned_cpu():   # the drivers inherit the pinning
         for _ in range(1 if quick else repeats):
@@ -92,7 +93,7 @@ def run(repeats: int = 5, quick: bool = False, scenario: str = "paper-4.1") -> d
                                                 text=True).stdout)
                 for p in PARTS:
                     best[label][p] = min(best[label][p], out[f"{p}_ns"])
-    flags = {label: f"{Path(cc).name} {' '.join(fl)}" for label, (cc, fl) in builds().items()}
+    flags = {label: f"{Path(cc).name} {' '.join(fl)}" for label, (cc, fl) in variants.items()}
     return {"scenario": sc.name, "repeats": 1 if quick else repeats, "best_ns": best, "flags": flags,
             "loadavg": common.load_average()}
 
