@@ -63,17 +63,51 @@ static inline void acc_sq_run(symgen_real *a0, symgen_real *a1, int *odd, const 
     *a1 = s1;
 }
 
-/* c_i -= t v_i for i = lo..hi (independent updates: any order gives the same values). */
-static inline void axpy_down(int lo, int hi, symgen_real t, const symgen_real *restrict v,
-                             symgen_real *restrict c)
+/* c_i -= t x_i for i = 0..cnt-1 (independent updates: any order gives the same values). */
+static inline void axpy_run(int cnt, symgen_real t, const symgen_real *restrict x, symgen_real *restrict c)
 {
     int i;
-    for (i = lo; i < hi; i += 2) {
-        c[i] -= t * v[i];
-        c[i + 1] -= t * v[i + 1];
+    for (i = 0; i < cnt; ++i) {
+        c[i] -= t * x[i];
     }
-    if (i == hi) {
-        c[i] -= t * v[i];
+}
+
+/* x_0 y_0 + ... + x_(cnt-1) y_(cnt-1) and the same with z, together (x loaded once for
+ * both): each sum over two accumulators, the even terms into the first, the odd ones into
+ * the second, as acc_dot from lo = 0. */
+static inline void acc_dot_pair(int cnt, const symgen_real *x, const symgen_real *y, const symgen_real *z,
+                                symgen_real *dy, symgen_real *dz)
+{
+    symgen_real a0 = SYMGEN_R(0.0);
+    symgen_real a1 = SYMGEN_R(0.0);
+    symgen_real b0 = SYMGEN_R(0.0);
+    symgen_real b1 = SYMGEN_R(0.0);
+    int i;
+    for (i = 0; (i + 1) < cnt; i += 2) {
+        const symgen_real x0 = x[i];
+        const symgen_real x1 = x[i + 1];
+        a0 += x0 * y[i];
+        a1 += x1 * y[i + 1];
+        b0 += x0 * z[i];
+        b1 += x1 * z[i + 1];
+    }
+    if (i < cnt) {
+        a0 += x[i] * y[i];
+        b0 += x[i] * z[i];
+    }
+    *dy = a0 + a1;
+    *dz = b0 + b1;
+}
+
+/* c_i -= t x_i and d_i -= u x_i for i = 0..cnt-1 (x loaded once for both). */
+static inline void axpy_pair(int cnt, symgen_real t, symgen_real u, const symgen_real *restrict x,
+                             symgen_real *restrict c, symgen_real *restrict d)
+{
+    int i;
+    for (i = 0; i < cnt; ++i) {
+        const symgen_real x0 = x[i];
+        c[i] -= t * x0;
+        d[i] -= u * x0;
     }
 }
 
@@ -164,12 +198,28 @@ symgen_status_t symgen_k_qr_loops(int m, int n, const symgen_real *A, symgen_rea
         w->tau[k] = tau;
         w->L[k + m * k] = alpha;
         w->rd[k] = SYMGEN_R(1.0) / alpha;
-        for (j = k + 1; j < m; ++j) {
-            symgen_real *c = &w->V[ld * j];
+        /* the columns right of k two at a time (v loaded once for both; each column's
+         * operations as for one column), then the last one; c, d from row k */
+        for (j = k + 1; (j + 1) < m; j += 2) {
+            symgen_real *c = &w->V[ld * j + k];
+            symgen_real *d = c + ld;
+            symgen_real sc;
+            symgen_real sd;
+            symgen_real t;
+            symgen_real u;
             /* the rows below k first: they do not wait for alpha (the square root) */
-            const symgen_real t = (acc_dot(k + 1, hi, v, c) + v[k] * c[k]) * tau;
-            axpy_down(k, hi, t, v, c);
-            w->L[j + m * k] = c[k]; /* L = R^T: L_jk = R_kj */
+            acc_dot_pair(hi - k, &v[k + 1], &c[1], &d[1], &sc, &sd);
+            t = (sc + v[k] * c[0]) * tau;
+            u = (sd + v[k] * d[0]) * tau;
+            axpy_pair(hi - k + 1, t, u, &v[k], c, d);
+            w->L[j + m * k] = c[0]; /* L = R^T: L_jk = R_kj */
+            w->L[j + 1 + m * k] = d[0];
+        }
+        if (j < m) {
+            symgen_real *c = &w->V[ld * j + k];
+            const symgen_real t = (acc_dot(0, hi - k - 1, &v[k + 1], &c[1]) + v[k] * c[0]) * tau;
+            axpy_run(hi - k + 1, t, &v[k], c);
+            w->L[j + m * k] = c[0];
         }
     }
     return SYMGEN_OK;
@@ -187,9 +237,9 @@ void symgen_k_qr_apply_loops(int m, int n, symgen_real lam, symgen_dls_work_t *w
         y[i] = (i < m) ? z[i] : SYMGEN_R(0.0);
     }
     for (k = m - 1; k >= 0; --k) {
-        const symgen_real *v = &w->V[ld * k];
-        const int hi = lam_rows ? (n + k) : (n - 1);
-        axpy_down(k, hi, acc_dot(k, hi, v, y) * w->tau[k], v, y);
+        const symgen_real *v = &w->V[ld * k + k];
+        const int cnt = (lam_rows ? (n + k) : (n - 1)) - k + 1; /* rows k..hi */
+        axpy_run(cnt, acc_dot(0, cnt - 1, v, &y[k]) * w->tau[k], v, &y[k]);
     }
     for (i = 0; i < n; ++i) {
         qdot[i] = y[i];
