@@ -27,7 +27,7 @@ def build(gen_dir: Path, tag: str, cc: str | None = None, runtime_dir: Path | No
     content in bench/build/cbind/); `tag` names the folder of the bench's own files; `cc`
     another compiler (bench/flags_study.py: a wrapper adding flags); `runtime_dir` another
     runtime_c/ (bench/runtime_ab.py: an earlier commit's)."""
-    from symgen.cbind.build import build_library
+    from symgen.cbind.build import build_library, manifest_defines
 
     man = common.manifest(gen_dir)
     # above the runtime's default bound the generated build files set SYMGEN_MAX_N = n
@@ -37,7 +37,11 @@ def build(gen_dir: Path, tag: str, cc: str | None = None, runtime_dir: Path | No
               runtime_dir=runtime_dir)
     path = build_library(gen_dir, **kw)
     lib = BenchLib(path, man["robot"], int(man["n"]), common.BUILD / tag)
-    lib.defines = defines
+    # every -D the library was built with: these and the manifest's build sizes (SYMGEN_MAX_EE,
+    # SYMGEN_MAX_M of a robot with several end effectors), which build_library adds where
+    # these do not set them; a driver compiled against the library needs the same struct sizes
+    given = {d.partition("=")[0] for d in defines}
+    lib.defines = defines + [d for d in manifest_defines(gen_dir) if d.partition("=")[0] not in given]
     # what callgrind counts: the same build without the package's host ISA flags (valgrind
     # 3.19 cannot decode all of -mavx's VEX forms; the same library where there are none),
     # built when a count first asks for it

@@ -72,7 +72,6 @@ def compile_driver(label: str, cc: str, flags: list[str], gen: Path, defines: li
 
 
 def run(repeats: int = 5, quick: bool = False, scenario: str = "paper-4.1") -> dict:
-    from symgen.cbind.build import manifest_defines
     from symgen.planning.scenario import load_scenario
 
     sc = load_scenario(scenario)
@@ -81,8 +80,7 @@ def run(repeats: int = 5, quick: bool = False, scenario: str = "paper-4.1") -> d
     init = common.BUILD / "latency-floor" / f"planner_init-{sc.name}.bin"
     init.parent.mkdir(parents=True, exist_ok=True)
     init.write_bytes(lib.planner(sc).init)
-    given = {d.partition("=")[0] for d in lib.defines}
-    defines = [d for d in manifest_defines(gen) if d.partition("=")[0] not in given] + lib.defines
+    defines = lib.defines   # every -D of the library (bench/clib.py build), the build sizes too
     variants = builds()
     exes = {label: compile_driver(label, cc, fl, gen, defines) for label, (cc, fl) in variants.items()}
     best = {label: {p: float("inf") for p in PARTS} for label in exes}
