@@ -72,6 +72,20 @@ def test_scaling_and_callgrind_quick(bench):
     assert row["step_restarts"] == 0
 
 
+@pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind not installed")
+def test_callgrind_counts_a_robot_with_two_end_effectors(bench):
+    """The callgrind driver is compiled with every build size of the library (the manifest's
+    SYMGEN_MAX_EE, SYMGEN_MAX_M too), so it reads a dual-arm planner's config (it refused it as
+    a bad init file when only SYMGEN_MAX_N was passed)."""
+    from symgen.planning.scenario import load_scenario
+
+    sc = load_scenario("dualarm-dual-pose")
+    lib = bench["clib"].build(bench["common"].model_dir(sc.robot.name), "callgrind-dualarm")
+    assert {d.partition("=")[0] for d in lib.defines} >= {"SYMGEN_MAX_N", "SYMGEN_MAX_EE", "SYMGEN_MAX_M"}
+    res = bench["callgrind"].count_step(lib, sc, 3)
+    assert res["calls"] == 3 and res["per_step"] > 1000
+
+
 def test_render(bench, tmp_path, monkeypatch):
     """BENCHMARKS.md from a small fake result set: sections, goals, verbatim includes."""
     ra = bench["run_all"]
