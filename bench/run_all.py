@@ -282,6 +282,35 @@ firmware that has the room.
 """
 
 
+LOOP_QR_PAIRS = """## Issue 13: the loop QR kernel's columns in pairs (the dual-arm robot)
+
+Measured by hand with the commands below (not rerun by `make bench`): before = commit 5cd716a,
+after = c27ef42. A robot whose task dimension has no straight-line kernel (the dual-arm robot's
+m = 9, 12, 15 under the default size cap) factors with symgen_k_qr_loops, which was half of
+its Cortex-M7 step (17,929 of 36,515 instructions in the TB profile of 40 steps; most of it
+the integer work of setting up short runs, 15 rows per reflector). The kernel now updates the
+columns right of each reflector two at a time: v is loaded once for both, and each column's
+operations (its dot over two accumulators, its update) are the ones it had alone, so the
+results are the same bits (the M4, M7 and host harness results of the four dual-arm
+scenarios compared with diff; tests/runtime/test_dls_kernels.py, which compares the loops
+with the generated kernels for m = 6, 9, 12 with memcmp). The runs are pointer and count
+loops, the apply's too.
+
+| robot, scenario | measure | before | after | command |
+| --- | --- | --- | --- | --- |
+| dual-arm robot, dualarm-pose-balance / dual-pose / dual-pose-held (m = 9 / 12 / 15) | Cortex-M4F float, instructions per step (QEMU, mean) | 26,860 / 36,490 / 57,624 | 24,940 / 32,960 / 51,927 (-7% / -10% / -10%) | `make -f target/dualarm.mk m4 m7` |
+| the same | Cortex-M7 double, same | 25,675 / 33,744 / 53,055 | 23,746 / 30,205 / 47,345 (-8% / -10% / -11%) | same |
+| dual-arm robot, dualarm-dual-pose | x86 instructions per step (callgrind, the build without -mavx) | 32,227 | 32,593 (+1%) | `bench/runtime_ab.py --base 5cd716a --scenario dualarm-dual-pose` |
+| the same | x86 wall time per step (the package's build), paired ratio before / after | | 1.00 (2,285 / 2,298 ns median over 4 copies; state difference after the first round 0.0) | same |
+| paper robot (xu2008), the five paper scenarios | Cortex-M4F float / Cortex-M7 double -O2 | 6,020 / 6,052 | 6,020 / 6,052 (its modes run the m = 6 kernels) | `make -C target measure` |
+
+Tried and not kept: four columns at a time (a further -0.6% on both targets, for twice the
+code), the pair's update unrolled by two (+3% on both: the integer registers spill), and the
+step Function's outputs reordered for the compiler's register allocation (the best of 60
+orders, R_e, p_e, Jg, Jlm_w, H, r_0, Hs, saves 100 of the paper robot's 6,031 M7 instructions
+and 784 of the dual-arm robot's 33,744, -2.3% at most, for a reordered public signature).
+"""
+
 EARLIER = """## Earlier measurements (prototypes removed in issue 10)
 
 These prototypes no longer pay and were removed from bench/ in issue 10; their findings are
@@ -853,7 +882,7 @@ def render(results: dict) -> str:
           "and repeatable.", ""]
     L += section_goals(c, cg, sc, fl)
     L += section_findings(c, cg, opts, ab, sc)
-    L += [LATENCY, FORMULATION, STEP_TRIMS, DLS_KERNELS]
+    L += [LATENCY, FORMULATION, STEP_TRIMS, DLS_KERNELS, LOOP_QR_PAIRS]
     L += section_compare(c) + section_bound(ab, c) + section_callgrind(cg) + section_scaling(sc)
     L += section_latency(results.get("latency", {}), c)
     L += section_options(opts) + section_flags(fl)
