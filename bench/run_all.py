@@ -300,12 +300,20 @@ loops, the apply's too.
 | --- | --- | --- | --- | --- |
 | dual-arm robot, dualarm-pose-balance / dual-pose / dual-pose-held (m = 9 / 12 / 15) | Cortex-M4F float, instructions per step (QEMU, mean) | 26,860 / 36,490 / 57,624 | 24,940 / 32,960 / 51,927 (-7% / -10% / -10%) | `make -f target/dualarm.mk m4 m7` |
 | the same | Cortex-M7 double, same | 25,675 / 33,744 / 53,055 | 23,746 / 30,205 / 47,345 (-8% / -10% / -11%) | same |
-| dual-arm robot, dualarm-dual-pose | x86 instructions per step (callgrind, the build without -mavx) | 32,227 | 32,593 (+1%) | `bench/runtime_ab.py --base 5cd716a --scenario dualarm-dual-pose` |
-| the same | x86 wall time per step (the package's build), paired ratio before / after | | 1.00 (2,285 / 2,298 ns median over 4 copies; state difference after the first round 0.0) | same |
+| dual-arm robot, dualarm-dual-pose | x86 instructions per step (callgrind, the build without -mavx) | 32,227 | 33,163 (+3%) | `bench/runtime_ab.py --base 5cd716a --scenario dualarm-dual-pose` |
+| the same | x86 wall time of the DLS solve chain (bench/src/latency_floor.c, the package's flags, static drivers against each runtime_c, 30 alternations) | 1,207 ns median | 1,214 ns (no change) | an ad-hoc script over bench/latency_floor.py's driver and builds |
+| the same | x86 wall time per step, the package's build, paired ratio before / after | | 0.94 (3,492 / 3,747 ns median over 4 copies, the machine at 1.5x its usual times; the whole step is noise here: the same old runtime's step took 2,400 and 2,832 ns median in two runs of the driver set above, while the DLS chain stayed within 0.5%) | `bench/runtime_ab.py --base 5cd716a --scenario dualarm-dual-pose` |
 | paper robot (xu2008), the five paper scenarios | Cortex-M4F float / Cortex-M7 double -O2 | 6,020 / 6,052 | 6,020 / 6,052 (its modes run the m = 6 kernels) | `make -C target measure` |
 
+On the x86 host the change does not pay: the DLS chain takes the same time, and the step's
+instructions grow by 3% (the one-column update and the apply lost their unrolling by two,
+which the Cortex-M targets prefer without it).
+
 Tried and not kept: four columns at a time (a further -0.6% on both targets, for twice the
-code), the pair's update unrolled by two (+3% on both: the integer registers spill), and the
+code), the pair's update unrolled by two (+3% on both: the integer registers spill), the
+one-column update unrolled by two again (M7 +0.9%, M4 +0.9%; the x86 DLS chain the same),
+reflector k + 1's norm, square root and divisions moved ahead of reflector k's other
+columns (x86 DLS chain 1,207 -> 1,310 ns median: slower), and the
 step Function's outputs reordered for the compiler's register allocation (the best of 60
 orders, R_e, p_e, Jg, Jlm_w, H, r_0, Hs, saves 100 of the paper robot's 6,031 M7 instructions
 and 784 of the dual-arm robot's 33,744, -2.3% at most, for a reordered public signature).
