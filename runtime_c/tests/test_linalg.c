@@ -200,11 +200,11 @@ static void test_qr(void)
     CHECK_ST(symgen_k_qr(NULL, 6, 6, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_NONFINITE);
 }
 
-/* A general task dimension (several arms: m up to SYMGEN_MAX_M, loops): the largest m the
- * build holds up to 15 and n = min(SYMGEN_MAX_N, m + 2), damped and (n >= m) undamped,
- * against the damped normal equations q = A^T y, y = (b - A q) / lambda^2, and L L^T =
- * A A^T + lambda^2 I; with n < m and lambda = 0 the factor must fail. */
-static void test_qr_general_m(void)
+/* A general task dimension (several arms: m up to SYMGEN_MAX_M, loops): one m and n,
+ * damped and (n >= m) undamped, against the damped normal equations q = A^T y,
+ * y = (b - A q) / lambda^2, and L L^T = A A^T + lambda^2 I; with n < m and lambda = 0 the
+ * factor must fail. */
+static void qr_general_case(int m, int n)
 {
     static symgen_dls_work_t w;
     static symgen_real A[SYMGEN_MAX_M * SYMGEN_MAX_N];
@@ -212,8 +212,6 @@ static void test_qr_general_m(void)
     symgen_real y[SYMGEN_MAX_M];
     symgen_real q[SYMGEN_MAX_N];
     symgen_real r[SYMGEN_MAX_N];
-    const int m = (SYMGEN_MAX_M < 15) ? SYMGEN_MAX_M : 15;
-    const int n = (SYMGEN_MAX_N < m + 2) ? SYMGEN_MAX_N : m + 2;
     const symgen_real lam = SYMGEN_R(0.5);
     uint32_t seed = 12345u;
     int i;
@@ -258,6 +256,24 @@ static void test_qr_general_m(void)
         CHECK(near_n(m, y, b, TOL(1e-10, 1e-3)));
     } else {
         CHECK_ST(symgen_k_qr(NULL, m, n, A, SYMGEN_R(0.0), &w), SYMGEN_ERR_FACTOR);
+    }
+}
+
+/* Every m from 1 to the largest the build holds up to 15 (the loop kernels take the columns
+ * in pairs, so both parities), each with n = m - 2 (m > n: damped only), m and m + 2, within
+ * SYMGEN_MAX_N. */
+static void test_qr_general_m(void)
+{
+    const int m_max = (SYMGEN_MAX_M < 15) ? SYMGEN_MAX_M : 15;
+    int m;
+    int d;
+    for (m = 1; m <= m_max; ++m) {
+        for (d = -2; d <= 2; d += 2) {
+            const int n = m + d;
+            if ((n >= 1) && (n <= SYMGEN_MAX_N)) {
+                qr_general_case(m, n);
+            }
+        }
     }
 }
 
