@@ -4,7 +4,7 @@
 
 - Operations: counted, not estimated. The runtime, the generated model and the bench's
   drivers (bench/src/callgrind_main.c, bench_timing.c) are linked into one static, non-PIE
-  program with the package's own flags (symgen.cbind.build BASE_FLAGS without -fPIC -shared, and tuning_flags;
+  program with the package's own flags (symgen.cbind.build.BASE_FLAGS without -fPIC -shared;
   without its host ISA flags, which valgrind 3.19 cannot decode in full: the same operations),
   so callgrind's instruction addresses are objdump's. `valgrind --tool=callgrind
   --dump-instr=yes --toggle-collect=FUNC` gives how often every instruction inside FUNC (and
@@ -79,9 +79,9 @@ def throughput(reps: int = 40) -> dict:
 
 def static_driver(gen_dir: Path, prefix: str) -> Path:
     """callgrind_main.c + bench_timing.c + the runtime + gen_dir, static and non-PIE."""
-    from symgen.cbind.build import BASE_FLAGS, RUNTIME_DIR, runtime_sources, tuning_flags
+    from symgen.cbind.build import BASE_FLAGS, RUNTIME_DIR, runtime_sources
 
-    flags = [f for f in BASE_FLAGS if f not in ("-fPIC", "-shared")] + tuning_flags(common.CC)
+    flags = [f for f in BASE_FLAGS if f not in ("-fPIC", "-shared")]
     exe = common.BUILD / f"arith-{gen_dir.name}" / "driver"
     exe.parent.mkdir(parents=True, exist_ok=True)
     srcs = [*runtime_sources(), *sorted(gen_dir.glob("*.c")), common.SRC / "bench_timing.c",

@@ -58,10 +58,9 @@ HOST_VARIANTS = {
     "O3_fma": ["-O3", "-ffp-contract=fast"],
     "O3_native": ["-O3", "-march=native"],
     "O3_native_fma": ["-O3", "-march=native", "-ffp-contract=fast"],
-    # issue 13: the package's build turns gcc's vectorizers off (symgen.cbind.build
-    # NO_VECTORIZE): the same with them on, as before; and clang (its own SLP vectoriser)
-    # beside gcc
-    "O2_vec": ["-ftree-vectorize"],
+    # issue 13: does the generated expression gain from SLP vectorisation? the same without it,
+    # and clang (its own SLP vectoriser) beside gcc
+    "O2_novec": ["-fno-tree-vectorize"],
     "O3_native_noslp": ["-O3", "-march=native", "-fno-tree-slp-vectorize"],
     "clang_O2": ["-O2"],
     "clang_O3_native": ["-O3", "-march=native"],
@@ -103,10 +102,8 @@ def variant_label(name: str, package: bool = True) -> str:
     cc = HOST_CC.get(name.split("_", 1)[0])
     from symgen.cbind import build as cbind_build
 
-    compiler = cbind_build.find_compiler()
-    own = [f for f in cbind_build.tuning_flags(compiler) if f != cbind_build.LOCAL_BINDING]
-    own += cbind_build.host_isa_flags(compiler)
-    base = [f"-O2 -std=c99 -ffp-contract=off{''.join(' ' + f for f in own)} (package)"] if package else []
+    isa = cbind_build.host_isa_flags(cbind_build.find_compiler())
+    base = [f"-O2 -std=c99 -ffp-contract=off{''.join(' ' + f for f in isa)} (package)"] if package else []
     return " ".join(([f"{cc}:"] if cc else []) + base + HOST_VARIANTS[name])
 
 

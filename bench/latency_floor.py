@@ -13,7 +13,7 @@ end-effector task, e.g. mode 1: paper-4.1, the default, or dualarm-dual-pose):
          step that no reordering of the code can overlap with itself;
 - step:  symgen_planner_step.
 
-Builds: the package's flags (symgen.cbind.build: BASE_FLAGS, tuning_flags and host_isa_flags, linked
+Builds: the package's flags (symgen.cbind.build: BASE_FLAGS and host_isa_flags, linked
 statically); when the package adds -mavx here, the same without it (SSE2, x86-64's baseline)
 and with -march=x86-64-v2 (SSE4.2 without AVX); and the strongest host variant of
 bench/flags_study.py. Each binary runs `--repeats` times, alternating; the
@@ -40,9 +40,9 @@ PARTS = ("terms", "dls", "core", "step")
 
 def builds() -> dict[str, tuple[str, list[str]]]:
     """label -> (compiler, flags) of the builds to time."""
-    from symgen.cbind.build import BASE_FLAGS, host_isa_flags, tuning_flags
+    from symgen.cbind.build import BASE_FLAGS, host_isa_flags
 
-    base = [f for f in BASE_FLAGS if f not in ("-fPIC", "-shared")] + tuning_flags(common.CC)
+    base = [f for f in BASE_FLAGS if f not in ("-fPIC", "-shared")]
     isa = host_isa_flags(common.CC)
     out = {"package": (common.CC, base + isa)}
     if isa:

@@ -407,7 +407,7 @@ def section_compare(c: dict) -> list[str]:
           "`symgen.planning.backends.run` divided by the number of steps. The C build is the "
           "package's own (its library builder: "
           + " ".join(f for f in cbind_build.BASE_FLAGS if f != "-shared")
-          + "".join(f" {f}" for f in cbind_build.tuning_flags(cbind_build.find_compiler()))
+          + f" {cbind_build.LOCAL_BINDING}"
           + "".join(f" {f}" for f in c.get("package_host_isa_flags", []))
           + (" on this AVX host, symgen.cbind.build HOST_ISA" if c.get("package_host_isa_flags") else "")
           + "); the "

@@ -55,21 +55,6 @@ BASE_FLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off")
 # wall time; the results are the same bits: no value-changing optimisation). Added only when the
 # compiler accepts it (_accepts).
 LOCAL_BINDING = "-fno-semantic-interposition"
-# GCC's loop and straight-line (SLP) vectorizers, on at -O2 since GCC 12 with their cheapest
-# cost model, pack pairs of the step's scalar operations into vector instructions and pay for
-# it in shuffles: without them the step is 5.7% faster for the paper robot (paper-4.1) and 2%
-# for the dual-arm robot (bench/src/latency_floor.c's step, package flags with and without,
-# 20 alternations in one run; BENCHMARKS.md). Vectorizing never changes a value here (no
-# reassociation without -ffast-math: the same IEEE operations in lanes), so the results are the
-# same bits either way (tests/runtime/test_cbind_planner.py). Added where the compiler accepts
-# it (_accepts; clang takes it as -fno-vectorize's alias).
-NO_VECTORIZE = "-fno-tree-vectorize"
-
-
-def tuning_flags(compiler: str) -> list[str]:
-    """The package's optimisation flags beyond BASE_FLAGS that `compiler` accepts: LOCAL_BINDING
-    and NO_VECTORIZE (value-preserving: the same bits as without them)."""
-    return [f for f in (LOCAL_BINDING, NO_VECTORIZE) if _accepts(compiler, f)]
 # On an x86-64 host whose CPU and kernel have AVX (Linux: "avx" among the flags of
 # /proc/cpuinfo, which the kernel lists only when it saves the AVX state), the VEX encoding of
 # the same scalar instructions: -16% step time (bench/flags_study.py, paper-4.1, variant O2
@@ -213,7 +198,7 @@ def build_library(generated_dir: str | Path | None = None, *, precision: str = "
         if not DEFINE.match(str(d)):
             raise ValueError(f"bad define {d!r} (expected NAME or NAME=VALUE)")
     compiler = find_compiler(cc)
-    flags = list(BASE_FLAGS) + tuning_flags(compiler) \
+    flags = list(BASE_FLAGS) + ([LOCAL_BINDING] if _accepts(compiler, LOCAL_BINDING) else []) \
         + (host_isa_flags(compiler) if host_isa else []) + (["-DSYMGEN_USE_FLOAT"] if precision == "float" else []) \
         + [f"-D{d}" for d in defines]
     headers = sorted({h for d in includes for h in Path(d).glob("*.h")})

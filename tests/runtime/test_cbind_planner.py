@@ -310,33 +310,6 @@ def test_build_local_binding_flag_only_where_accepted(tmp_path):
         build.build_library(None, extra_sources=[bad], cache_dir=tmp_path / "cache", cc=cc)
 
 
-def test_no_vectorize_flag_same_bits(tmp_path, monkeypatch):
-    """The package's build turns gcc's vectorizers off (NO_VECTORIZE, where the compiler takes
-    it): a whole paper-4.1 run log and a dual-arm one are the same bits as from a build with
-    them on (a compiler wrapper that appends -ftree-vectorize: the last flag wins)."""
-    from symgen.planning.backends import run_c
-    from symgen.planning.scenario import load_scenario
-
-    cc = build.find_compiler()
-    assert build.NO_VECTORIZE in build.tuning_flags(cc) or not build._accepts(cc, build.NO_VECTORIZE)
-    vec = tmp_path / "cc-vectorize"
-    vec.write_text(f"#!/bin/sh\nexec {cc} \"$@\" -ftree-vectorize\n")
-    vec.chmod(0o755)
-    for name in ("paper-4.1", "dualarm-dual-pose"):
-        monkeypatch.setenv("CC", cc)
-        off = run_c(load_scenario(name), build_dir=tmp_path / "off")
-        monkeypatch.setenv("CC", str(vec))
-        on = run_c(load_scenario(name), build_dir=tmp_path / "on")
-        assert set(on) == set(off), name
-        for key, value in off.items():
-            a, b = np.asarray(value), np.asarray(on[key])
-            assert a.shape == b.shape and a.tobytes() == b.tobytes(), (name, key)
-    # two different libraries were built (the wrapper's path is in the cache key)
-    libs_off = {p.name for p in (tmp_path / "off").rglob("*.so")}
-    libs_on = {p.name for p in (tmp_path / "on").rglob("*.so")}
-    assert libs_off and libs_on and libs_off.isdisjoint(libs_on)
-
-
 def test_cpu_avx_detection(tmp_path):
     """_cpu_has_avx reads the avx token of the flags line (avx2 or avx512f alone are other
     tokens; a missing or unreadable file is no AVX)."""
