@@ -304,6 +304,7 @@ loops, the apply's too.
 | the same | x86 wall time of the DLS solve chain (bench/src/latency_floor.c, the package's flags, static drivers against each runtime_c, 30 alternations) | 1,207 ns median | 1,214 ns (no change) | an ad-hoc script over bench/latency_floor.py's driver and builds |
 | the same | x86 wall time per step, the package's build, paired ratio before / after | | 0.94 (3,492 / 3,747 ns median over 4 copies, the machine at 1.5x its usual times; the whole step is noise here: the same old runtime's step took 2,400 and 2,832 ns median in two runs of the driver set above, while the DLS chain stayed within 0.5%) | `bench/runtime_ab.py --base 5cd716a --scenario dualarm-dual-pose` |
 | paper robot (xu2008), the five paper scenarios | Cortex-M4F float / Cortex-M7 double -O2 | 6,020 / 6,052 | 6,020 / 6,052 (its modes run the m = 6 kernels) | `make -C target measure` |
+| the same | Cortex-M4F float, `-O3 -ffp-contract=fast -flto` | 4,953 | 4,982 (+0.6%: the loops are not run, but LTO inlines differently around them; still under the 5,000 goal) | `make -C target B=... OPT="-O3 -ffp-contract=fast -flto -ffunction-sections -fdata-sections" AR_ARM=arm-none-eabi-gcc-ar` with each symgen_linalg.c |
 
 On the x86 host the change does not pay: the DLS chain takes the same time, and the step's
 instructions grow by 3% (the one-column update and the apply lost their unrolling by two,
