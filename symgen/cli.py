@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 COMMANDS = {
@@ -37,7 +38,16 @@ def main(argv: list[str] | None = None) -> int:
         mod.add_arguments(p)
         modules[name] = mod
     args = parser.parse_args(argv)
-    return int(modules[args.command].run(args) or 0)
+    try:
+        rc = int(modules[args.command].run(args) or 0)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # the reader went away (`symgen check X | head -1`): what was written stays, no
+        # traceback; stdout points at /dev/null so the interpreter's own flush at exit
+        # cannot fail again
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141   # 128 + SIGPIPE, as a shell reports a command stopped by the pipe
+    return rc
 
 
 if __name__ == "__main__":

@@ -15,11 +15,18 @@ SYMGEN_MAX_M of a model above the runtime's defaults; a define given by the call
 -I runtime_c/include -I runtime_c/src (+ the generated and extra folders), -lm.
 
 The library lands in a cache folder (default: $SYMGEN_CACHE_DIR, else
-$XDG_CACHE_HOME/symgen/cbind, else ~/.cache/symgen/cbind) under a name that holds a hash
-of the compiler, the flags and the content of every source and header that goes in, so a
-repeated build with nothing changed is a lookup, and a changed source gets a new file
-(ctypes never sees two different libraries under one path). The .so is written to a
-temporary file in the same folder and moved into place with os.replace (atomic).
+$XDG_CACHE_HOME/symgen/cbind, else ~/.cache/symgen/cbind; a relative value is taken from
+the current folder once, as an absolute path) under a name that holds a hash of the
+compiler, the flags and the content of every source and header that goes in (by file name
+in include-folder order, so two spellings of one folder give one key), so a repeated build
+with nothing changed is a lookup, and a changed source gets a new file (ctypes never sees
+two different libraries under one path). The .so is written to a temporary file in the same
+folder, made readable as the umask allows (a cache shared by several users works for all of
+them) and moved into place with os.replace (atomic). A cache folder that cannot be made or
+written is a BuildError naming it.
+
+The compiler is `cc` (or gcc), or $CC / the `cc` argument split as a shell would
+(`CC="ccache gcc"`): find_compiler returns its words.
 """
 from __future__ import annotations
 
@@ -29,6 +36,7 @@ import json
 import os
 import platform
 import re
+import shlex
 import shutil
 import subprocess
 import tempfile
@@ -87,24 +95,60 @@ def runtime_sources(runtime_dir: str | Path | None = None) -> list[Path]:
 
 
 def default_cache_dir() -> Path:
+    """The libraries' cache folder (absolute): $SYMGEN_CACHE_DIR, else
+    $XDG_CACHE_HOME/symgen/cbind, else ~/.cache/symgen/cbind."""
     if os.environ.get("SYMGEN_CACHE_DIR"):
-        return Path(os.environ["SYMGEN_CACHE_DIR"])
+        return Path(os.environ["SYMGEN_CACHE_DIR"]).expanduser().absolute()
     base = Path(os.environ["XDG_CACHE_HOME"]) if os.environ.get("XDG_CACHE_HOME") else Path.home() / ".cache"
-    return base / "symgen" / "cbind"
+    return (base / "symgen" / "cbind").expanduser().absolute()
 
 
-def find_compiler(cc: str | None = None) -> str:
-    compiler = cc or os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
-    if not compiler or shutil.which(compiler) is None:
-        raise BuildError(f"no C compiler found ({compiler or 'cc, gcc'}; set CC)")
-    return compiler
+def model_cache_dir() -> Path:
+    """The generated models' cache folder (symgen.planning.generated): inside
+    $SYMGEN_CACHE_DIR when it is set ($SYMGEN_CACHE_DIR/generated), else beside the
+    libraries' folder ($XDG_CACHE_HOME/symgen/generated, ~/.cache/symgen/generated)."""
+    if os.environ.get("SYMGEN_CACHE_DIR"):
+        return default_cache_dir() / "generated"
+    return default_cache_dir().parent / "generated"
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def cache_mode(directory: bool = False) -> int:
+    """The permission bits of a new cache file (0o755 for a library or a folder, 0o644 for
+    other files) as the process's umask allows."""
+    return (0o755 if directory else 0o644) & ~_umask()
+
+
+def find_compiler(cc: str | None = None) -> tuple[str, ...]:
+    """The C compiler's command words: `cc` or $CC split as a shell would (a wrapper and
+    its compiler, flags), else cc or gcc on PATH; BuildError when its program is not
+    found."""
+    spec = cc or os.environ.get("CC") or shutil.which("cc") or shutil.which("gcc")
+    try:
+        words = tuple(shlex.split(spec)) if spec else ()
+    except ValueError as e:
+        raise BuildError(f"the C compiler {spec!r} (CC): {e}") from None
+    if not words or shutil.which(words[0]) is None:
+        raise BuildError(f"no C compiler found ({spec or 'cc, gcc'}; set CC)")
+    return words
+
+
+def _words(compiler: str | tuple[str, ...]) -> tuple[str, ...]:
+    """A compiler as its command words: find_compiler's tuple, or one program's path."""
+    return (compiler,) if isinstance(compiler, str) else tuple(compiler)
 
 
 @functools.lru_cache(maxsize=None)
-def _accepts(compiler: str, flag: str) -> bool:
-    """Whether `compiler` compiles a C file with `flag` silently (once per process)."""
+def _accepts(compiler: str | tuple[str, ...], flag: str) -> bool:
+    """Whether `compiler` (its words, or one program) compiles a C file with `flag` silently
+    (once per process)."""
     try:
-        proc = subprocess.run([compiler, flag, "-x", "c", "-c", "-o", os.devnull, "-"], input="int symgen_probe;\n",
+        proc = subprocess.run([*_words(compiler), flag, "-x", "c", "-c", "-o", os.devnull, "-"], input="int symgen_probe;\n",
                               capture_output=True, text=True)
     except OSError:
         return False
@@ -131,7 +175,7 @@ def _under_valgrind() -> bool:
     return "vgpreload" in os.environ.get("LD_PRELOAD", "")
 
 
-def host_isa_flags(compiler: str) -> list[str]:
+def host_isa_flags(compiler: str | tuple[str, ...]) -> list[str]:
     """[HOST_ISA] when this is an x86-64 host with AVX (_cpu_has_avx), the compiler accepts
     the flag, the process does not run under valgrind and SYMGEN_CBIND_PORTABLE is not set
     to a non-empty value other than 0; [] otherwise."""
@@ -139,13 +183,16 @@ def host_isa_flags(compiler: str) -> list[str]:
         return []
     if platform.machine().lower() not in ("x86_64", "amd64") or not _cpu_has_avx():
         return []
-    return [HOST_ISA] if _accepts(compiler, HOST_ISA) else []
+    return [HOST_ISA] if _accepts(_words(compiler), HOST_ISA) else []
 
 
-def _digest(compiler: str, flags: list[str], files: list[Path]) -> str:
+def _digest(compiler: tuple[str, ...], flags: list[str], files: list[Path]) -> str:
     h = hashlib.sha256()
-    version = subprocess.run([compiler, "--version"], capture_output=True, text=True).stdout
-    for part in [compiler, version, *flags]:
+    try:
+        version = subprocess.run([*compiler, "--version"], capture_output=True, text=True).stdout
+    except OSError as e:
+        raise BuildError(f"the C compiler {' '.join(compiler)}: cannot run it ({e.strerror or e})") from None
+    for part in [*compiler, version, *flags]:
         h.update(part.encode() + b"\0")
     for f in files:
         h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
@@ -201,21 +248,35 @@ def build_library(generated_dir: str | Path | None = None, *, precision: str = "
     flags = list(BASE_FLAGS) + ([LOCAL_BINDING] if _accepts(compiler, LOCAL_BINDING) else []) \
         + (host_isa_flags(compiler) if host_isa else []) + (["-DSYMGEN_USE_FLOAT"] if precision == "float" else []) \
         + [f"-D{d}" for d in defines]
-    headers = sorted({h for d in includes for h in Path(d).glob("*.h")})
+    # the headers by name in include-folder order (not by path: a folder's relative and
+    # absolute spellings sort differently), each file once
+    headers = list(dict.fromkeys(h.resolve() for d in includes for h in sorted(Path(d).glob("*.h"))))
     key = _digest(compiler, flags, sources + headers)
     out_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
-    out_dir.mkdir(parents=True, exist_ok=True)
     lib = out_dir / f"lib{name}_{precision}-{key}.so"
     if lib.is_file():
         return lib
-    fd, tmp = tempfile.mkstemp(prefix=f".{lib.stem}-", suffix=".so.tmp", dir=out_dir)
-    os.close(fd)
-    cmd = [compiler, *flags, *[f"-I{p}" for p in includes], *map(str, sources), "-o", tmp, "-lm"]
     try:
-        proc = subprocess.run(cmd, capture_output=True, text=True)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{lib.stem}-", suffix=".so.tmp", dir=out_dir)
+        os.close(fd)
+    except OSError as e:
+        raise BuildError(f"{out_dir}: cannot write the library cache ({e.strerror or e}; set SYMGEN_CACHE_DIR "
+                         f"to a writable folder)") from None
+    cmd = [*compiler, *flags, *[f"-I{p}" for p in includes], *map(str, sources), "-o", tmp, "-lm"]
+    try:
+        try:
+            proc = subprocess.run(cmd, capture_output=True, text=True)
+        except OSError as e:
+            raise BuildError(f"the C compiler {' '.join(compiler)}: cannot run it ({e.strerror or e})") from None
         if proc.returncode != 0:
-            raise BuildError(f"compiling {lib.name} failed:\n{' '.join(cmd)}\n{proc.stderr}")
-        os.replace(tmp, lib)
+            raise BuildError(f"compiling {lib.name} failed (exit status {proc.returncode}):\n{' '.join(cmd)}\n"
+                             f"{proc.stderr}")
+        try:
+            os.chmod(tmp, cache_mode(directory=True))
+            os.replace(tmp, lib)
+        except OSError as e:
+            raise BuildError(f"{out_dir}: cannot write the library cache ({e.strerror or e})") from None
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)

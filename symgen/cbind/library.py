@@ -82,7 +82,12 @@ class Library:
 
     def __init__(self, path: str | Path):
         self.path = Path(path).resolve()
-        self.dll = ctypes.CDLL(str(self.path))
+        try:
+            self.dll = ctypes.CDLL(str(self.path))
+        except OSError as e:   # e.g. another user's unreadable library in a shared cache
+            from .build import BuildError
+
+            raise BuildError(f"{self.path}: cannot load the runtime library ({e})") from None
         d = self.dll
         d.symgen_status_name.restype = ctypes.c_char_p
         d.symgen_status_name.argtypes = [ctypes.c_int]

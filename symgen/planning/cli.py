@@ -41,7 +41,7 @@ def add_arguments(p):
     p.add_argument("--animate", nargs="?", const="animation.gif", default=None, metavar="FILE",
                    help="also write an animation of the robot (base box, arm, end-effector path, target): "
                         "FILE .gif (default animation.gif) or .mp4 (needs ffmpeg), in --out unless a path")
-    p.add_argument("--build-dir", type=Path, default=None, help="C backend: the build cache folder (default $SYMGEN_CACHE_DIR or ~/.cache/symgen/cbind; "
+    p.add_argument("--build-dir", type=Path, default=None, help="C backend: the build cache folder (default $SYMGEN_CACHE_DIR, else $XDG_CACHE_HOME/symgen/cbind, else ~/.cache/symgen/cbind; "
                         "libraries are named by a hash of their sources and flags)")
     p.add_argument("--generated-dir", type=Path, default=None,
                    help="C backend: the robot's generated model folder (default: the first of "
@@ -74,8 +74,11 @@ def _one_line(e: BaseException) -> BaseException:
     """A failed C build reports the compiler's first error, not its whole output."""
     if isinstance(e, BuildError):
         text = str(e).splitlines()
-        first = next((line for line in text[2:] if "error" in line), text[-1] if text else "")   # after the command
-        return BuildError(f"the C build failed: {text[0] if text else ''} {first.strip()}".strip())
+        if len(text) <= 1:
+            return BuildError(f"the C build failed: {text[0] if text else ''}".strip())
+        out = text[2:]   # the compiler's output (after the header line and the command)
+        first = next((line for line in out if "error" in line), next((line for line in out if line.strip()), ""))
+        return BuildError(f"the C build failed: {text[0]} {first.strip()}".strip())
     return e
 
 

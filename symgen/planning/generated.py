@@ -14,9 +14,11 @@ the names `symgen generate` and the repository use:
    from this very robot file (sha256; the shipped robots): a same-named robot of one's own
    skips it
 4. the user cache, <cache>/generated/F-<robot sha256[:16]>-<symgen version>-<generator
-   sha256[:12]>, generated there on first use (cache: $SYMGEN_CACHE_DIR/.., else $XDG_CACHE_HOME/symgen, else
-   ~/.cache/symgen), so a robot of one's own plans with the C backend without a
-   `symgen generate` step.
+   sha256[:12]>, generated there on first use (<cache>/generated: $SYMGEN_CACHE_DIR/generated,
+   else $XDG_CACHE_HOME/symgen/generated, else ~/.cache/symgen/generated;
+   symgen.cbind.build.model_cache_dir), so a robot of one's own plans with the C backend
+   without a `symgen generate` step. A cache folder that cannot be written is a
+   GeneratedError naming it.
 
 A folder given, or found in steps 1-2, must be symgen's output for this robot file and precision (its
 manifest.json's robot, robot_sha256 and precision); otherwise GeneratedError, one line
@@ -53,9 +55,9 @@ def in_checkout() -> bool:
 
 
 def cache_root() -> Path:
-    from ..cbind.build import default_cache_dir
+    from ..cbind.build import model_cache_dir
 
-    return default_cache_dir().parent / "generated"
+    return model_cache_dir()
 
 
 def candidates(sc: Scenario, precision: str) -> list[Path]:
@@ -134,6 +136,7 @@ def generator_sha256(pkg: Path = PACKAGE) -> str:
 def generate_cached(sc: Scenario, precision: str) -> Path:
     """The robot's model generated into the user cache (once per robot file, precision,
     symgen version and source; written to a temporary folder and renamed into place)."""
+    from ..cbind.build import cache_mode
     from ..codegen.generator import generate
 
     root = cache_root()
@@ -141,16 +144,25 @@ def generate_cached(sc: Scenario, precision: str) -> Path:
                     f"-{generator_sha256()[:12]}")
     if (final / "manifest.json").is_file():
         return final
-    root.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}-", dir=root))
+    files = generate(sc.robot, precision)   # before anything is written (a CodegenError writes nothing)
     try:
-        for f in generate(sc.robot, precision):
+        root.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{final.name}-", dir=root))
+    except OSError as e:
+        raise GeneratedError(f"{root}: cannot write the model cache ({e.strerror or e}; set SYMGEN_CACHE_DIR to "
+                             f"a writable folder, or pass --generated-dir)") from None
+    try:
+        for f in files:
             (tmp / f.name).write_text(f.text, encoding="utf-8")
+            os.chmod(tmp / f.name, cache_mode())
+        os.chmod(tmp, cache_mode(directory=True))   # mkdtemp makes it 0700: readable by every user of a shared cache
         try:
             os.rename(tmp, final)
         except OSError:
             if not (final / "manifest.json").is_file():   # not another process's finished copy
                 raise
+    except OSError as e:
+        raise GeneratedError(f"{root}: cannot write the model cache ({e.strerror or e})") from None
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)

@@ -151,7 +151,7 @@ def test_search_order_and_the_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("SYMGEN_CACHE_DIR", str(tmp_path / "cache" / "cbind"))
     edited = load_scenario(scenario(tmp_path, robot=robot))
     folder, how = generated.find_generated(edited, "float")
-    assert how == "generated into the cache" and folder.parent == tmp_path / "cache" / "generated"
+    assert how == "generated into the cache" and folder.parent == tmp_path / "cache" / "cbind" / "generated"
     assert json.loads((folder / "manifest.json").read_text())["robot_sha256"] == edited.robot.sha256
     assert generated.find_generated(edited, "float") == (folder, "generated into the cache")   # reused
     assert folder.name.endswith("-" + generated.generator_sha256()[:12])

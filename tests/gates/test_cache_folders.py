@@ -1,0 +1,137 @@
+"""The C backend's user caches (symgen.cbind.build, symgen.planning.generated) as a user
+meets them: where $SYMGEN_CACHE_DIR puts the libraries and the generated models (inside it,
+also when the value is relative), what a cache folder that cannot be written gives (one
+line, exit status 2, nothing written), the permissions of what goes in (readable by the
+other users of a shared cache, as the umask allows), a compiler given as several words
+($CC="ccache gcc"), a cache key that does not depend on how a folder's path is spelled, and
+a reader that closes the pipe early (`symgen check xu2008 | head -1`)."""
+from __future__ import annotations
+
+import os
+import shutil
+import stat
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from symgen import cli
+from symgen.cbind import build
+from symgen.cbind.library import Library
+from symgen.planning import generated
+from symgen.planning.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture
+def umask_022():
+    old = os.umask(0o022)
+    yield
+    os.umask(old)
+
+
+def _own_scenario(tmp_path: Path) -> Path:
+    """paper-4.2 on an edited copy of the paper's robot file outside the checkout (another
+    sha256, so the repository's generated folder does not apply: the C backend generates
+    into the cache)."""
+    (tmp_path / "robots").mkdir()
+    robot = (ROOT / "symgen" / "robots" / "xu2008.toml").read_text()
+    (tmp_path / "robots" / "xu2008.toml").write_text("# the user's copy\n" + robot)
+    text = (ROOT / "symgen" / "scenarios" / "paper-4.2.toml").read_text()
+    lines = [line for line in text.splitlines() if not line.strip().startswith("robot")]
+    path = tmp_path / "own.toml"
+    path.write_text(f'robot = "{tmp_path / "robots" / "xu2008.toml"}"\n' + "\n".join(lines) + "\n")
+    return path
+
+
+def test_both_caches_are_inside_a_relative_symgen_cache_dir(monkeypatch, tmp_path):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("SYMGEN_CACHE_DIR", "rel/cache")
+    assert build.default_cache_dir() == tmp_path / "rel" / "cache"
+    assert build.model_cache_dir() == tmp_path / "rel" / "cache" / "generated"
+    assert generated.cache_root() == build.model_cache_dir()
+    monkeypatch.delenv("SYMGEN_CACHE_DIR")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert build.model_cache_dir() == tmp_path / "xdg" / "symgen" / "generated"
+
+
+def test_model_cache_entry_is_inside_the_cache_and_readable_by_all(monkeypatch, tmp_path, umask_022):
+    monkeypatch.setenv("SYMGEN_CACHE_DIR", str(tmp_path / "cache"))
+    sc = load_scenario(_own_scenario(tmp_path))
+    folder, how = generated.find_generated(sc, "double")
+    assert how == "generated into the cache"
+    assert folder.parent == tmp_path / "cache" / "generated"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cache", "own.toml", "robots"]   # nothing beside it
+    assert stat.S_IMODE(folder.stat().st_mode) == 0o755   # not mkdtemp's 0700
+    assert {stat.S_IMODE(f.stat().st_mode) for f in folder.iterdir()} == {0o644}
+    lib = build.build_library(folder)
+    assert lib.parent == tmp_path / "cache"
+    assert stat.S_IMODE(lib.stat().st_mode) == 0o755     # not mkstemp's 0600
+
+
+@pytest.mark.parametrize("where", ["a-file", "a-file/below"])
+def test_a_cache_that_cannot_be_written_is_one_line(monkeypatch, tmp_path, capsys, where):
+    (tmp_path / "a-file").write_text("the user's\n")
+    monkeypatch.setenv("SYMGEN_CACHE_DIR", str(tmp_path / where))
+    scen = _own_scenario(tmp_path)
+    for precision in ("double", "float"):
+        rc = cli.main(["plan", "--scenario", str(scen), "--backend", "c", "--precision", precision,
+                       "--out", str(tmp_path / "out"), "--no-figures"])
+        err = capsys.readouterr().err
+        assert rc == 2
+        assert err.count("\n") == 1 and "Traceback" not in err, err
+        assert "cannot write the model cache" in err and str(tmp_path / where) in err, err
+    assert (tmp_path / "a-file").read_text() == "the user's\n"
+    assert not (tmp_path / "out").exists()
+    with pytest.raises(build.BuildError, match="cannot write the library cache"):
+        build.build_library(ROOT / "generated" / "xu2008", cache_dir=tmp_path / where)
+
+
+def test_compiler_given_as_several_words(monkeypatch, tmp_path, capsys):
+    cc = build.find_compiler()
+    monkeypatch.setenv("CC", f"env {' '.join(cc)}")
+    words = build.find_compiler()
+    assert words == ("env", *cc)
+    assert build._accepts(words, "-O2")
+    lib = build.build_library(ROOT / "generated" / "xu2008", cache_dir=tmp_path)
+    assert Library(lib).dll is not None
+    monkeypatch.setenv("CC", "no-such-compiler -g")
+    with pytest.raises(build.BuildError, match=r"no C compiler found \(no-such-compiler -g; set CC\)"):
+        build.find_compiler()
+    rc = cli.main(["plan", "--scenario", "paper-4.2", "--backend", "c", "--out", str(tmp_path / "o"),
+                   "--no-figures", "--build-dir", str(tmp_path / "b")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("no C compiler found") == 1 and err.count("\n") == 1, err
+
+
+def test_failed_compile_is_one_line_without_the_command(monkeypatch, tmp_path, capsys):
+    monkeypatch.setenv("CC", shutil.which("false"))
+    rc = cli.main(["plan", "--scenario", "paper-4.2", "--backend", "c", "--out", str(tmp_path / "o"),
+                   "--no-figures", "--build-dir", str(tmp_path / "b")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "-std=c99" not in err, err
+
+
+def test_library_key_does_not_depend_on_the_folder_spelling(monkeypatch, tmp_path):
+    monkeypatch.chdir(ROOT)
+    a = build.build_library(ROOT / "generated" / "xu2008", cache_dir=tmp_path)
+    b = build.build_library(Path("generated") / "xu2008", cache_dir=tmp_path)
+    c = build.build_library(Path("generated") / ".." / "generated" / "xu2008", cache_dir=tmp_path)
+    assert a == b == c
+    assert len(list(tmp_path.glob("*.so"))) == 1
+
+
+def test_a_library_that_cannot_be_loaded_is_a_build_error(tmp_path):
+    bad = tmp_path / "libnot.so"
+    bad.write_bytes(b"not an ELF file")
+    with pytest.raises(build.BuildError, match="cannot load the runtime library"):
+        Library(bad)
+
+
+def test_reader_closing_the_pipe_early_gives_no_traceback(tmp_path):
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    proc = subprocess.run(f"'{sys.executable}' -m symgen check xu2008 | true", shell=True, cwd=tmp_path,
+                          capture_output=True, text=True, env=env, timeout=120)
+    assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr, proc.stderr
