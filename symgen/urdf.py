@@ -103,9 +103,11 @@ def read_urdf_text(text: str, source: str) -> UModel:
         raise RobotError(source, [("<xml>", f"not well-formed XML: {e}")]) from None
     if root.tag != "robot":
         raise RobotError(source, [(f"<{root.tag}>", "the root element must be <robot>")])
-    try:  # strict parse done: yourdfpy reads the same text (no scene graph, no meshes)
-        u = yourdfpy.URDF.load(io.BytesIO(text.encode()), build_scene_graph=False, load_meshes=False,
-                               build_collision_scene_graph=False, load_collision_meshes=False)
+    try:  # strict parse done: yourdfpy reads the same text (no scene graph, no meshes); an
+        # infinite rpy warns in its cos (the matrix's NaN is reported below, once)
+        with np.errstate(all="ignore"):
+            u = yourdfpy.URDF.load(io.BytesIO(text.encode()), build_scene_graph=False, load_meshes=False,
+                                   build_collision_scene_graph=False, load_collision_meshes=False)
     except Exception as e:  # noqa: BLE001 - yourdfpy raises ValueError, KeyError, its URDFError...
         raise RobotError(source, [("<robot>", f"yourdfpy cannot read it: {type(e).__name__}: {e}")]) from None
     r = u.robot
@@ -126,8 +128,13 @@ def read_urdf_text(text: str, source: str) -> UModel:
         lim = j.limit
         mim = None if j.mimic is None else (j.mimic.joint, float(1.0 if j.mimic.multiplier is None else j.mimic.multiplier),
                                             float(0.0 if j.mimic.offset is None else j.mimic.offset))
-        joints.append(UJoint(j.name, j.type, j.parent, j.child, _tf(j.origin),
-                             np.array([1.0, 0.0, 0.0]) if j.axis is None else np.asarray(j.axis, dtype=float),
+        origin = _tf(j.origin)
+        if not np.all(np.isfinite(origin)):
+            problems.append((_el("joint", j.name, "origin"), "xyz and rpy must be finite numbers"))
+        axis = np.array([1.0, 0.0, 0.0]) if j.axis is None else np.asarray(j.axis, dtype=float).reshape(-1)
+        if axis.shape != (3,):
+            problems.append((_el("joint", j.name, "axis"), f"xyz must be 3 numbers, got {axis.size}"))
+        joints.append(UJoint(j.name, j.type, j.parent, j.child, origin, axis,
                              None if lim is None or lim.lower is None else float(lim.lower),
                              None if lim is None or lim.upper is None else float(lim.upper),
                              None if lim is None or lim.velocity is None else float(lim.velocity), mim))
@@ -438,8 +445,11 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
     `lock`: joint names of the arm held at q = 0 (e.g. gripper fingers): each becomes a fixed
     joint, and so does a mimic joint following a locked one (at q = its offset).
     Paths are relative to the TOML file's folder. RobotError for every problem (a URDF's own
-    problems name the URDF file)."""
+    problems name the URDF file). The robot's sha256 covers the TOML text (`sha`) and every
+    arm's URDF text, in arm order: an edited arm URDF is another robot (a stale generated
+    folder or cache entry is refused, a run log's robot no longer matches)."""
     c = _Checker()
+    arm_sha = []
     if not isinstance(arms, list) or not arms:
         raise RobotError(source, [("arm", "must be a non-empty array of tables ([[arm]])")])
     links = {"base": UInertial(base.mass, np.eye(4), np.asarray(base.inertia, dtype=float))}
@@ -461,7 +471,9 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
         if not path.is_file():
             c.fail(f"{w}.urdf", f"URDF file {path} does not exist (paths are relative to the robot file)")
             continue
-        um = drop_floating_root(read_urdf_text(read_input_text(path, RobotError), str(path)))  # errors name the URDF
+        arm_text = read_input_text(path, RobotError)
+        arm_sha.append(hashlib.sha256(arm_text.encode()).hexdigest())
+        um = drop_floating_root(read_urdf_text(arm_text, str(path)))  # errors name the URDF
         root, _, _ = structure(um, str(path))
         mount = t.get("mount")
         T = None
@@ -507,4 +519,5 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
         ees += [prefix + e for e in enames if e in um.links]
     if c.problems:
         raise RobotError(source, c.problems)
+    sha = hashlib.sha256("\0".join([sha, *arm_sha]).encode()).hexdigest()
     return build_robot(UModel(name, links, joints, where), source, sha, ees, name=name, description=description)

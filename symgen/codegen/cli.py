@@ -38,7 +38,11 @@ OUT_RULE = """\
 def add_arguments(p):
     p.formatter_class = argparse.RawDescriptionHelpFormatter
     p.epilog = OUT_RULE
-    p.add_argument("robot", help="shipped robot name or robot TOML path")
+    p.add_argument("robot", help="shipped robot name, or path to a robot TOML or URDF file")
+    p.add_argument("--end-effector", action="append", metavar="LINK", dest="end_effectors",
+                   help="an end effector (URDF: a link name; TOML: an end-effector or link name); repeat for "
+                        "several, in row-block order (default: the file's, or every leaf link); a scenario "
+                        "plans with the folder only when its end_effectors are these, in this order")
     p.add_argument("--out", required=True, metavar="DIR",
                    help="output folder, e.g. generated/xu2008 (never touches files symgen did not write: see below)")
     p.add_argument("--precision", choices=PRECISIONS, default="double")
@@ -59,7 +63,7 @@ def add_arguments(p):
 @reports_errors(PROG, errors=REPORTED + (CodegenError, BuildError))
 def run(args) -> int:
     exported_functions(args.functions)  # the options first: nothing is loaded or written on a typo
-    robot = load_robot(args.robot)
+    robot = load_robot(args.robot, args.end_effectors)
     max_n = runtime_max_n(robot)
     dls_dimensions(robot, args.dls_kernels)   # before anything is written
     output.check_folder(args.out)       # before the (slow) generation; checked again when writing

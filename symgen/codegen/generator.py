@@ -214,6 +214,9 @@ def _manifest(context: dict, files: list[GeneratedFile]) -> str:
         "casadi_version": context["casadi_version"], "robot": context["robot"]["name"],
         "robot_sha256": context["robot"]["sha256"], "precision": context["precision"],
         "n": context["robot"]["n"],
+        # the end effectors the model was generated for, in J_g's row-block order (a
+        # scenario's end_effectors selection must be the same to plan with the folder)
+        "end_effectors": context["robot"]["end_effectors"],
         # the task dimensions m of <robot>_dls.c's kernels
         "dls_kernels": context["dls_m"],
         # what `--functions` added to the defaults (regenerate with the same list)

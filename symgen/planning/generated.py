@@ -13,15 +13,15 @@ the names `symgen generate` and the repository use:
 3. <repository>/generated/F, when symgen runs from a checkout and that folder was generated
    from this very robot file (sha256; the shipped robots): a same-named robot of one's own
    skips it
-4. the user cache, <cache>/generated/F-<robot sha256[:16]>-<symgen version>-<generator
-   sha256[:12]>, generated there on first use (<cache>/generated: $SYMGEN_CACHE_DIR/generated,
+4. the user cache, <cache>/generated/F-<robot sha256[:16]>-<end effectors' sha256[:8]>-<symgen
+   version>-<generator sha256[:12]>, generated there on first use (<cache>/generated: $SYMGEN_CACHE_DIR/generated,
    else $XDG_CACHE_HOME/symgen/generated, else ~/.cache/symgen/generated;
    symgen.cbind.build.model_cache_dir), so a robot of one's own plans with the C backend
    without a `symgen generate` step. A cache folder that cannot be written is a
    GeneratedError naming it.
 
-A folder given, or found in steps 1-2, must be symgen's output for this robot file and precision (its
-manifest.json's robot, robot_sha256 and precision); otherwise GeneratedError, one line
+A folder given, or found in steps 1-2, must be symgen's output for this robot file, end-effector
+selection and precision (its manifest.json's robot, robot_sha256, end_effectors and precision); otherwise GeneratedError, one line
 saying what differs and how to fix it. Nothing is written except the cache entry of step 4.
 """
 from __future__ import annotations
@@ -92,7 +92,8 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
                              f"{getattr(e, 'strerror', None) or e})") from None
     if not isinstance(meta, dict):
         raise GeneratedError(f"{manifest}: not a symgen generated folder (manifest.json is not an object)")
-    regen = f"regenerate it: symgen generate {robot.source} --out {folder} --precision {precision}"
+    ee_opts = "".join(f" --end-effector {e}" for e in robot.end_effectors)
+    regen = f"regenerate it: symgen generate {robot.source} --out {folder} --precision {precision}{ee_opts}"
     if meta.get("robot") != robot.name:
         raise GeneratedError(f"{folder}: generated for robot {meta.get('robot')!r}, the scenario's robot is "
                              f"{robot.name!r}")
@@ -103,6 +104,13 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
         raise GeneratedError(f"{folder}: stale, generated from another version of {robot.source} "
                              f"(robot sha256 {str(meta.get('robot_sha256'))[:12]}..., the file's is "
                              f"{robot.sha256[:12]}...): {regen}")
+    have = meta.get("end_effectors")
+    if have != list(robot.end_effectors):
+        listed = ", ".join(map(str, have)) if isinstance(have, list) else repr(have)
+        what = ("records no end effectors (an older symgen's)" if have is None
+                else f"was generated for the end effectors {listed}")
+        raise GeneratedError(f"{folder}: {what}, the scenario's are {', '.join(robot.end_effectors)} (in this "
+                             f"order): {regen}")
 
 
 def _manifest_get(folder: Path, key: str):
@@ -140,8 +148,9 @@ def generate_cached(sc: Scenario, precision: str) -> Path:
     from ..codegen.generator import generate
 
     root = cache_root()
-    final = root / (f"{folder_name(sc.robot.name, precision)}-{(sc.robot.sha256 or 'nosha')[:16]}-{__version__}"
-                    f"-{generator_sha256()[:12]}")
+    ees = hashlib.sha256("\0".join(sc.robot.end_effectors).encode()).hexdigest()[:8]   # the selection, in order
+    final = root / (f"{folder_name(sc.robot.name, precision)}-{(sc.robot.sha256 or 'nosha')[:16]}-{ees}-"
+                    f"{__version__}-{generator_sha256()[:12]}")
     if (final / "manifest.json").is_file():
         return final
     files = generate(sc.robot, precision)   # before anything is written (a CodegenError writes nothing)
@@ -181,8 +190,10 @@ def find_generated(sc: Scenario, precision: str = "double", given: str | Path | 
     for folder in candidates(sc, precision):
         if not folder.is_dir():
             continue
-        if folder.parent == checkout and _manifest_get(folder, "robot_sha256") != sc.robot.sha256:
-            continue   # the repository's model of another robot file of that name (e.g. an edited copy)
+        if folder.parent == checkout and (_manifest_get(folder, "robot_sha256") != sc.robot.sha256
+                                          or _manifest_get(folder, "end_effectors") != list(sc.robot.end_effectors)):
+            continue   # the repository's model of another robot file of that name (e.g. an edited copy), or
+            # of other end effectors than the scenario selects
         check_folder(folder, sc, precision)
         return folder, "found"
     folder = generate_cached(sc, precision)

@@ -49,6 +49,14 @@ CASES = [
     ("unknown-end-effector", None, "end effector 'gripper'", "no link named 'gripper' in the URDF", ["tool", "gripper"]),
     ("revolute-without-limit", ('<limit lower="-0.2" upper="0.3" velocity="0.1" effort="50"/>', ""), '<joint name="slide"><limit>', "needs <limit lower=... upper=...>", None),
     ("zero-axis", ('<axis xyz="1 0 0"/>', '<axis xyz="0 0 0"/>'), '<joint name="finger_joint"><axis>', "non-zero", None),
+    ("axis-of-four", ('<axis xyz="0.3 0.4 1.2"/>', '<axis xyz="0.3 0.4 1.2 0"/>'), '<joint name="shoulder"><axis>', "3 numbers, got 4", None),
+    ("axis-of-two", ('<axis xyz="0.3 0.4 1.2"/>', '<axis xyz="0.3 0.4"/>'), '<joint name="shoulder"><axis>', "3 numbers, got 2", None),
+    ("nan-joint-origin", ('<origin xyz="0.5 0.0 0.4" rpy="0 0.3 0"/>', '<origin xyz="0.5 nan 0.4" rpy="0 0.3 0"/>'),
+     '<joint name="shoulder"><origin>', "must be finite", None),
+    ("inf-joint-rpy", ('<origin xyz="0.5 0.0 0.4" rpy="0 0.3 0"/>', '<origin xyz="0.5 0.0 0.4" rpy="0 inf 0"/>'),
+     '<joint name="shoulder"><origin>', "must be finite", None),
+    ("inf-fixed-joint-origin", ('<origin xyz="-0.4 0.2 0.3" rpy="0.3 -0.1 0.2"/>', '<origin xyz="-0.4 0.2 inf" rpy="0.3 -0.1 0.2"/>'),
+     '<joint name="payload_mount"><origin>', "must be finite", None),
 ]
 
 
