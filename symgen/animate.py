@@ -122,9 +122,13 @@ def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int 
     corners = np.array([[(1 if c & 1 else -1) * half[0], (1 if c & 2 else -1) * half[1],
                          (1 if c & 4 else -1) * half[2]] for c in range(8)]) @ axes.T   # base frame
     k_ee, ee_path = geo["k"], geo["path"]
-    p_d = _points(log["p_d"], len(log["t"]), k_ee)
-    target = np.asarray(sc.p_target, dtype=float)
-    target = target if target.ndim == 2 else target.reshape(k_ee, 3).T          # 3 x k
+    # every end effector's desired path and target (the log's p_d, the scenario's p_target
+    # are the first end effector's only)
+    if k_ee > 1 and "p_d_ee" in log:
+        p_d = np.asarray(log["p_d_ee"], dtype=float).transpose(0, 2, 1)       # (rows, 3, k)
+    else:
+        p_d = _points(log["p_d"], len(log["t"]), k_ee)
+    target = np.asarray(sc.targets()[0], dtype=float).reshape(k_ee, 3).T    # 3 x k
     segs = skeleton(sc.robot, geo["links"], k_ee)
 
     pts = [geo["points"].transpose(0, 2, 1).reshape(-1, 3), ee_path.transpose(0, 2, 1).reshape(-1, 3),

@@ -3,6 +3,8 @@ frames that change as the robot moves, the base box with the base's mass and mom
 format or a missing writer is one line before planning, nothing written."""
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from PIL import Image, ImageChops
@@ -93,3 +95,38 @@ def test_end_effector_points_of_every_layout():
     np.testing.assert_array_equal(animate._points(stacked, rows, k), p)
     np.testing.assert_array_equal(animate._points(p, rows, k), p)
     np.testing.assert_array_equal(animate._points(p[:, :, 0], rows, 1)[:, :, 0], p[:, :, 0])
+
+
+@pytest.mark.parametrize("backend", ["python", "c"])
+def test_two_end_effectors_animate_with_both_paths_and_targets(tmp_path, backend, monkeypatch):
+    """The dual-arm robot (k = 2): the animation draws each tool's target (the scenario's
+    targets, not only the first tool's) and its desired path (the run log's p_d_ee)."""
+    from mpl_toolkits.mplot3d import Axes3D
+
+    root = Path(__file__).resolve().parents[2]
+    text = (root / "symgen" / "scenarios" / "dualarm-dual-pose.toml").read_text()
+    scen = tmp_path / "da.toml"
+    scen.write_text(text.replace("t_f = 20.0", "t_f = 10.0").replace("dt = 0.01", "dt = 0.05"))
+    sc = load_scenario(scen)
+    log = run_backend(sc, backend)
+    scattered, plotted = [], []
+    scatter, plot = Axes3D.scatter, Axes3D.plot
+
+    def spy_scatter(self, *args, **kwargs):
+        scattered.append(np.array(args[:3], dtype=float))
+        return scatter(self, *args, **kwargs)
+
+    def spy_plot(self, *args, **kwargs):
+        if kwargs.get("ls") == "--":
+            plotted.append(np.array(args[:3], dtype=float))
+        return plot(self, *args, **kwargs)
+
+    monkeypatch.setattr(Axes3D, "scatter", spy_scatter)
+    monkeypatch.setattr(Axes3D, "plot", spy_plot)
+    path = animate.write_animation(tmp_path / "da.gif", sc, log, frames=4, dpi=40)
+    assert Image.open(path).n_frames == 4
+    p_t, _ = sc.targets()
+    assert len(scattered) == 1 and np.allclose(scattered[0].T, np.asarray(p_t).reshape(2, 3))
+    assert len(plotted) == 2   # one desired path per tool, each the log's
+    for e in range(2):
+        assert np.allclose(plotted[e].T, np.asarray(log["p_d_ee"])[:, e])
