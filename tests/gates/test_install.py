@@ -35,6 +35,8 @@ COPY_IGNORE = shutil.ignore_patterns(".git", ".venv", "build", "dist", "out", "_
 # Folders other tests write while this one runs (pytest-xdist workers: the target and
 # solve-study builds, bench caches, bytecode); git ignores them all (.gitignore).
 REPO_SKIP = {".git", ".venv", "build", "__pycache__", ".pytest_cache"}
+# and files (tests/gates/test_target.py's results, git-ignored)
+REPO_SKIP_FILES = {"target/measured.json"}
 CLEAN_ENV = ("PYTHONPATH", "PYTHONHOME", "PYTHONSTARTUP", "PYTHONUSERBASE", "VIRTUAL_ENV",
              "SYMGEN_CACHE_DIR", "XDG_CACHE_HOME", "XDG_CONFIG_HOME", "XDG_DATA_HOME")
 
@@ -124,7 +126,7 @@ class Installed:
     def assert_untouched(self, cwd: Path, home: Path):
         assert _tree(cwd) == {}, f"written into the working folder: {sorted(_tree(cwd))}"
         assert _tree(home) == {}, f"written into HOME: {sorted(_tree(home))}"
-        changed = _changes(self.repo_before, _tree(ROOT, skip=REPO_SKIP))
+        changed = [c for c in _changes(self.repo_before, _tree(ROOT, skip=REPO_SKIP)) if c not in REPO_SKIP_FILES]
         assert not changed, f"written into the repository: {changed[:20]}"
 
 
