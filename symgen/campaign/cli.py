@@ -39,7 +39,7 @@ def run(args) -> int:
         import pyarrow  # noqa: F401
     except ModuleNotFoundError as e:
         return _fail(f"needs {e.name} (the campaign extra: pip install 'symgen[campaign]')")
-    from .engine import run_campaign
+    from .engine import SchedulerError, run_campaign
     from .store import OutputError
 
     try:
@@ -65,7 +65,7 @@ def run(args) -> int:
         s = run_campaign(cfg, args.out, workers=args.workers, scheduler=args.scheduler,
                          batch_size=args.batch_size, progress=not args.no_progress,
                          figures=not args.no_figures)
-    except OutputError as e:
+    except (OutputError, SchedulerError) as e:
         return _fail(str(e))
     except KeyboardInterrupt:
         print(f"symgen campaign: interrupted; finished batches are in {args.out}/parts: "
@@ -75,7 +75,8 @@ def run(args) -> int:
     counts = ", ".join(f"{k} {v}" for k, v in s["status_counts"].items())
     print(f"{s['campaign']}: {s['runs_completed']} of {s['runs_requested']} runs ({counts}); "
           f"this session ran {e['runs_run']} runs in {e['wall_s']:.1f} s on {e['workers']} worker(s): "
-          f"{e['runs_per_s'] or 0:.1f} runs/s, scheduler overhead {e['scheduler_overhead_pct']}%")
+          f"{e['runs_per_s'] or 0:.1f} runs/s, scheduler overhead "
+          + (f"{e['scheduler_overhead_pct']}%" if e['scheduler_overhead_pct'] is not None else "n/a"))
     print(f"wrote {args.out}/runs.parquet, {args.out}/summary.json"
           + (f", {len(s['figures'])} figures" if s["figures"] else "")
           + (f", {len(s['worst_runs'])} worst runs in {args.out}/worst" if s["worst_runs"] else ""))

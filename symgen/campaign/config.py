@@ -15,9 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import Checker, InputFileError, resolve_input_path, shipped_names
+from ..errors import Checker, InputFileError, read_input_text, resolve_input_path, shipped_names
 from ..planning.modes import DESCRIBED_MODES
-from ..planning.scenario import Scenario, ScenarioError, load_scenario
+from ..planning.scenario import MAX_STEPS, Scenario, ScenarioError, load_scenario
 from .distributions import Distribution, parse as parse_dist
 
 CAMPAIGNS_DIR = Path(__file__).resolve().parent.parent / "campaigns"
@@ -267,6 +267,12 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOpt
             c.fail(f"dispersion.{key}", f"only used with damping = {damping!r}; the base scenario has {sc.damping!r}")
     if "timing.dt" in out and out["timing.dt"].support[1] > sc.t_f:
         c.fail("dispersion.timing.dt", f"draws reach {out['timing.dt'].support[1]:g} s, above t_f = {sc.t_f:g} s")
+    if "timing.dt" in out:   # the smallest draw: within the steps a run may have, as `symgen plan` demands
+        lo = out["timing.dt"].support[0]
+        if not lo > 0 or sc.t_f / lo > MAX_STEPS + 0.5:
+            c.fail("dispersion.timing.dt", f"draws reach down to {lo:g} s: t_f / dt = {sc.t_f:g} / {lo:g} "
+                                           f"= {sc.t_f / lo if lo > 0 else math.inf:.4g} steps, more than the "
+                                           f"{MAX_STEPS:,} a run may have; keep dt >= {sc.t_f / MAX_STEPS:g} s")
     return out
 
 
@@ -329,4 +335,4 @@ def parse_config_text(text: str, source: str = "<string>", base_dir: str | Path 
 def load_config(name_or_path: str | Path) -> CampaignConfig:
     """Load and validate a campaign by shipped name (e.g. 'paper-4.3-dispersion') or path."""
     path = resolve_config_path(name_or_path)
-    return parse_config_text(path.read_text(), str(path), path.resolve().parent)
+    return parse_config_text(read_input_text(path, CampaignConfigError), str(path), path.resolve().parent)

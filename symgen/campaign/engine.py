@@ -16,6 +16,7 @@ batch as they complete, resumable.
 """
 from __future__ import annotations
 
+import hashlib
 import logging
 import math
 import time
@@ -128,13 +129,53 @@ def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
                 cluster.close()
 
 
+class SchedulerError(RuntimeError):
+    """--scheduler names no reachable Dask scheduler (one line)."""
+
+
+def connect(address: str):
+    """A dask.distributed Client of the scheduler at `address` (30 s to connect);
+    SchedulerError when the address is malformed or nothing answers there."""
+    from dask.distributed import Client
+
+    try:
+        return Client(address, timeout="30s")
+    except (OSError, ValueError, TimeoutError, TypeError) as e:
+        raise SchedulerError(" ".join(f"--scheduler {address}: cannot connect: {type(e).__name__}: {e}".split())) \
+            from None
+
+
+def inputs_sha256(cfg: CampaignConfig) -> str:
+    """sha256 over everything a run's result depends on besides the seed: the config text,
+    the base scenario file's text and the robot's sha256 (its file, and a TOML robot's arm
+    URDFs). A folder is resumed only when these are the same (store.prepare)."""
+    h = hashlib.sha256()
+    scen = cfg.scenario.source
+    scen_text = Path(scen).read_bytes() if scen and Path(scen).is_file() else b""
+    for part in (cfg.text_sha256.encode(), scen_text, (cfg.scenario.robot.sha256 or "").encode()):
+        h.update(hashlib.sha256(part).digest())
+    return h.hexdigest()
+
+
 def run_campaign(cfg: CampaignConfig, out, *, workers: int = 2, scheduler: str | None = None,
                  client=None, batch_size: int | None = None, progress: bool = True,
                  figures: bool = True, on_part=None, log=print) -> dict:
     """Run (or resume) the campaign into folder `out`; returns summary.json's content.
     on_part(path, done, total) is called after every part file written (tests use it)."""
     manifest = {"config": cfg.name, "config_source": cfg.source, "config_sha256": cfg.text_sha256,
-                "seed": cfg.seed, "runs_requested": cfg.runs}
+                "inputs_sha256": inputs_sha256(cfg), "seed": cfg.seed, "runs_requested": cfg.runs}
+    own_client = None
+    if scheduler and client is None:   # connected before the folder is made: a bad address writes nothing
+        client = own_client = connect(scheduler)
+    try:
+        return _run(cfg, out, manifest, workers=workers, scheduler=scheduler, client=client, batch_size=batch_size,
+                    progress=progress, figures=figures, on_part=on_part, log=log)
+    finally:
+        if own_client is not None:
+            own_client.close()
+
+
+def _run(cfg, out, manifest, *, workers, scheduler, client, batch_size, progress, figures, on_part, log) -> dict:
     out, resumed = store.prepare(out, manifest)
     store.atomic_write_text(out / "config.toml", Path(cfg.source).read_text())
     sch = store.schema(columns(cfg), INT_COLUMNS)

@@ -23,6 +23,9 @@ FORMAT = "symgen-campaign"
 VERSION = 1
 MANIFEST = "campaign.json"
 PARTS = "parts"
+# every name the campaign writes in its folder, and whether it is a folder
+OWN_NAMES = ((MANIFEST, False), (PARTS, True), ("config.toml", False), ("runs.parquet", False),
+             ("summary.json", False), ("figures", True), ("worst", True))
 
 
 class OutputError(RuntimeError):
@@ -56,8 +59,9 @@ def atomic_write_text(path: Path, text: str) -> Path:
 
 
 def prepare(out: str | Path, manifest: dict) -> tuple[Path, bool]:
-    """Check and create the campaign folder; (path, resumed). `manifest` holds config_sha256
-    and seed, compared with an existing campaign.json."""
+    """Check and create the campaign folder; (path, resumed). `manifest` holds config_sha256,
+    seed and inputs_sha256 (the base scenario and robot too), compared with an existing
+    campaign.json."""
     out = Path(out)
     for parent in [out, *out.parents]:
         if parent.exists() and not parent.is_dir():
@@ -71,17 +75,26 @@ def prepare(out: str | Path, manifest: dict) -> tuple[Path, bool]:
         raise OutputError(f"--out {out}: the folder is not writable")
     path = out / MANIFEST
     resumed = False
+    for name, folder in OWN_NAMES:   # what the campaign writes: refused now, not after the runs
+        p = out / name
+        if p.exists() and p.is_dir() != folder:
+            raise OutputError(f"--out {out}: {p} is a {'file' if folder else 'folder'}, where the campaign writes "
+                              f"its {'folder' if folder else 'file'} {name}; move it away or give another folder")
     if path.is_file():
         try:
             old = json.loads(path.read_text())
         except (OSError, ValueError) as e:
             raise OutputError(f"--out {out}: {MANIFEST} is unreadable ({e}); give another folder") from None
-        if old.get("format") != FORMAT:
+        if not isinstance(old, dict) or old.get("format") != FORMAT:
             raise OutputError(f"--out {out}: {MANIFEST} is not a symgen campaign manifest; give another folder")
         for key in ("config_sha256", "seed"):
             if old.get(key) != manifest[key]:
                 raise OutputError(f"--out {out}: holds a campaign with another {key.replace('_', ' ')} "
                                   f"({old.get(key)!r}, now {manifest[key]!r}); give another folder to start a new one")
+        if "inputs_sha256" in manifest and old.get("inputs_sha256") != manifest["inputs_sha256"]:
+            raise OutputError(f"--out {out}: holds a campaign of other inputs (the base scenario or the robot "
+                              "changed since it started, or it was started by an older symgen); give another folder "
+                              "to start a new one")
         resumed = True
     elif any(out.iterdir()):
         raise OutputError(f"--out {out}: the folder is not empty and holds no {MANIFEST} (not a campaign "

@@ -1,0 +1,124 @@
+"""The campaign folder and its inputs as a user meets them: a folder is resumed only with the
+same inputs (the base scenario and the robot as well as the config and seed), a user's file
+where the campaign writes one of its own names is refused before any run, a manifest that is
+valid JSON but not an object, a config that is not UTF-8, a dispersed dt beyond the steps a
+run may have, and a --scheduler that names no scheduler: each one line, exit status 2,
+nothing written."""
+from __future__ import annotations
+
+import argparse
+import json
+
+import pytest
+
+from symgen.campaign import cli
+
+from conftest import rows, write_config
+
+ONE = """
+[dispersion.initial]
+theta_deg = { dist = "uniform", low = -0.5, high = 0.5 }
+"""
+
+
+def _cli(argv) -> int:
+    p = argparse.ArgumentParser()
+    cli.add_arguments(p)
+    return cli.run(p.parse_args(argv))
+
+
+def _one_line(capsys) -> str:
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    return err
+
+
+def test_resume_refused_when_the_base_scenario_changed(tmp_path, capsys):
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    out = tmp_path / "o"
+    args = ["--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures"]
+    assert _cli(args) == 0
+    before = rows(out / "runs.parquet")
+    assert _cli(args + ["--runs", "3"]) == 0             # same inputs: resumed
+    capsys.readouterr()
+    assert rows(out / "runs.parquet")["index"] == [0, 1, 2]
+    scen = tmp_path / "cfg" / "short-4.3.toml"
+    scen.write_text(scen.read_text() + "\n# edited by the user\n")
+    assert _cli(args + ["--runs", "4"]) == 2
+    assert "other inputs" in _one_line(capsys)
+    assert rows(out / "runs.parquet")["index"] == [0, 1, 2]  # nothing run, nothing rewritten
+    assert {k: v[:2] for k, v in rows(out / "runs.parquet").items()} == before
+
+
+@pytest.mark.parametrize("name, folder", [("figures", True), ("worst", True), ("runs.parquet", False),
+                                          ("summary.json", False)])
+def test_a_user_file_where_the_campaign_writes_is_refused_first(tmp_path, capsys, name, folder):
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    out = tmp_path / "o"
+    args = ["--config", str(cfg), "--out", str(out), "--workers", "0"]
+    assert _cli(args + ["--no-figures"]) == 0
+    capsys.readouterr()
+    mine = out / name
+    if mine.is_dir():
+        for p in sorted(mine.rglob("*"), reverse=True):
+            p.unlink() if p.is_file() else p.rmdir()
+        mine.rmdir()
+    elif mine.exists():
+        mine.unlink()
+    if folder:
+        mine.write_text("the user's\n")
+    else:
+        mine.mkdir()
+        (mine / "x.txt").write_text("the user's\n")
+    summary = (out / "summary.json").read_text() if name != "summary.json" else None
+    assert _cli(args + ["--runs", "3"]) == 2
+    assert name in _one_line(capsys)
+    if folder:
+        assert mine.read_text() == "the user's\n"
+    else:
+        assert (mine / "x.txt").read_text() == "the user's\n"
+    if summary is not None:
+        assert (out / "summary.json").read_text() == summary
+
+
+def test_manifest_that_is_not_an_object(tmp_path, capsys):
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "campaign.json").write_text("[1, 2]\n")
+    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0"]) == 2
+    assert "not a symgen campaign manifest" in _one_line(capsys)
+    assert (out / "campaign.json").read_text() == "[1, 2]\n" and len(list(out.iterdir())) == 1
+
+
+def test_config_not_utf8(tmp_path, capsys):
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    cfg.write_bytes(cfg.read_bytes().replace(b'name = "t"', b'name = "t\xe9"'))
+    assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "is not UTF-8 text" in err and str(cfg) in err, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_dispersed_dt_beyond_the_step_limit(tmp_path, capsys):
+    cfg = write_config(tmp_path / "cfg", '\n[dispersion.timing]\ndt = { dist = "choice", values = [0.01, 1e-7] }\n',
+                       runs=2)
+    assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "dispersion.timing.dt" in err and "1,000,000" in err and "Traceback" not in err, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_scheduler_that_is_not_an_address(tmp_path, capsys):
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--scheduler", "notaurl"]) == 2
+    assert "--scheduler notaurl: cannot connect" in _one_line(capsys)
+    assert not (tmp_path / "o").exists()
+
+
+def test_manifest_records_the_inputs(tmp_path):
+    cfg = write_config(tmp_path / "cfg", ONE, runs=1)
+    out = tmp_path / "o"
+    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures"]) == 0
+    m = json.loads((out / "campaign.json").read_text())
+    assert len(m["inputs_sha256"]) == 64 and m["config_sha256"] != m["inputs_sha256"]
