@@ -43,6 +43,11 @@ if(SYMGEN_LIBM)
 endif()
 
 if(SYMGEN_RUNTIME_TESTS)
+  if(NOT EXISTS "${CMAKE_CURRENT_LIST_DIR}/tests/toy_model.c")
+    message(FATAL_ERROR "SYMGEN_RUNTIME_TESTS: this copy of the runtime (${CMAKE_CURRENT_LIST_DIR}) has no tests/ "
+                        "folder (a generated folder's symgen_runtime/ and the installed package ship the runtime "
+                        "without its tests); build the tests from the symgen repository's runtime_c/")
+  endif()
   enable_testing()
   file(GLOB SYMGEN_RUNTIME_TEST_SOURCES "${CMAKE_CURRENT_LIST_DIR}/tests/test_*.c")
   add_executable(symgen_runtime_tests ${SYMGEN_RUNTIME_TEST_SOURCES} tests/toy_model.c)

@@ -17,7 +17,9 @@ holds the run-log arrays of docs/planner.md "Run log" and one JSON string `meta`
     meta = {"format": "symgen-runlog", "version": 1, "robot": name, "robot_sha256": ...,
             "robot_path": absolute path of the robot file, "joint_names": [...],
             "joint_kinds": ["revolute", ...], "scenario": name or null, "backend": "c"|"python"|"nlp",
-            "status": final status name, "status_code": int, "dt": s, "mode": int or null}
+            "status": final status name, "status_code": int, "dt": s, "mode": int or null,
+            "end_effectors": the robot's end effectors in row-block order (a scenario's own
+            selection is loaded again with it; optional: logs without it have the file's)}
 
 `load` checks everything (shapes, dtypes, finiteness, unit quaternions, the metadata) and, by
 default, loads the robot from robot_path and checks its sha256; any problem raises one
@@ -275,6 +277,9 @@ def _check_meta(meta, n: int, source) -> dict:
         fail("dt", f"must be a finite number > 0, got {dt!r}")
     if meta["mode"] is not None and not _is_int(meta["mode"]):
         fail("mode", f"must be an integer or null, got {meta['mode']!r}")
+    ees = meta.get("end_effectors")   # optional (logs before it was recorded: the robot file's)
+    if ees is not None and not (isinstance(ees, list) and ees and all(isinstance(x, str) for x in ees)):
+        fail("end_effectors", f"must be a non-empty list of strings, got {ees!r}")
     return meta
 
 
@@ -294,6 +299,11 @@ def check_robot(meta: dict, robot: Robot, source, overridden: bool = False) -> R
             [k.name for k in robot.joint_kinds] != meta["joint_kinds"]:
         raise RunLogError(source, "meta.joint_names",
                           f"{meta['joint_names']} / {meta['joint_kinds']} are not robot {robot.name}'s joints")
+    ees = meta.get("end_effectors")
+    if ees is not None and list(robot.end_effectors) != ees:
+        raise RunLogError(source, "meta.end_effectors",
+                          f"the run was made with the end effectors {', '.join(ees)}, the robot has "
+                          f"{', '.join(robot.end_effectors)}")
     return robot
 
 
@@ -306,7 +316,7 @@ def _load_robot(meta: dict, source, robot) -> Robot:
         raise RunLogError(source, fld, f"robot file {path} does not exist (moved? pass the robot file explicitly, "
                                        f"e.g. `symgen simulate --robot FILE`)")
     try:
-        rob = load_robot(path)
+        rob = load_robot(path, meta.get("end_effectors"))   # the run's selection and order
     except (OSError, ValueError) as e:
         raise RunLogError(source, fld, f"cannot load robot file {path}: {str(e).splitlines()[-1].strip()}") from None
     return check_robot(meta, rob, source, overridden=robot is not None)
@@ -339,6 +349,7 @@ def make(log: dict, *, robot: Robot, scenario=None, backend: str, dt: float | No
         "joint_names": [l.name for l in robot.joint_links], "joint_kinds": [k.name for k in robot.joint_kinds],
         "scenario": scenario, "backend": backend, "status": status or status_name(code),
         "status_code": code, "dt": float(dt), "mode": None if mode is None else int(mode),
+        "end_effectors": list(robot.end_effectors),
     }
     _check_meta(meta, arrays["theta"].shape[1], source)
     return RunLog(arrays, meta, source, robot)

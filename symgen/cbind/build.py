@@ -4,7 +4,8 @@
     lib = build_library(None, extra_sources=["toy_model.c"], defines=["SYMGEN_TEST_MODES"])
 
 Sources: runtime_c/sources.mk (the one list, SPEC C: lines matching `^\\s+(src/\\S+\\.c)`),
-then every *.c of the generated folder, then extra_sources. Flags:
+then the generated folder's .c files its manifest lists (generated_sources), then
+extra_sources. Flags:
 `cc -std=c99 -O2 -fPIC -shared -ffp-contract=off` (no FMA contraction: host results are
 reproducible) and, when the compiler accepts it, -fno-semantic-interposition (LOCAL_BINDING),
 -mavx on an x86-64 host with AVX (HOST_ISA, host_isa_flags: the same bits, faster),
@@ -212,6 +213,19 @@ def manifest_defines(generated_dir: str | Path) -> list[str]:
     return [f"{k}={int(v)}" for k, v in sorted(defs.items()) if isinstance(v, int) and DEFINE.match(f"{k}={v}")]
 
 
+def generated_sources(gen: Path) -> list[Path]:
+    """The C sources symgen wrote into the generated folder `gen`: the .c files its
+    manifest.json lists (a user's own .c file beside them is not compiled in), sorted; every
+    *.c when the folder has no readable manifest with a file list."""
+    try:
+        files = json.loads((gen / "manifest.json").read_text()).get("files")
+    except (OSError, ValueError, AttributeError):
+        files = None
+    if isinstance(files, dict):
+        return sorted(gen / f for f in files if f.endswith(".c") and "/" not in f and (gen / f).is_file())
+    return sorted(gen.glob("*.c"))
+
+
 def build_library(generated_dir: str | Path | None = None, *, precision: str = "double",
                   defines=(), extra_sources=(), cache_dir: str | Path | None = None,
                   runtime_dir: str | Path | None = None, cc: str | None = None, host_isa: bool = True) -> Path:
@@ -227,7 +241,7 @@ def build_library(generated_dir: str | Path | None = None, *, precision: str = "
     name = "symgen_runtime"
     if generated_dir is not None:
         gen = Path(generated_dir)
-        gen_sources = sorted(gen.glob("*.c"))
+        gen_sources = generated_sources(gen)
         if not gen_sources:
             raise BuildError(f"{gen}: no C sources in the generated folder (run `symgen generate`)")
         sources += gen_sources

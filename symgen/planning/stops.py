@@ -18,7 +18,10 @@ from .scenario import Scenario
 
 
 def _joint(sc: Scenario, i: int) -> dict:
-    return {"index": i + 1, "name": sc.robot.links[i].name, "kind": sc.robot.joint_kinds[i].name}
+    """Column i's joint: its number from 1, its name (the URDF joint's; a TOML robot's link
+    name), its kind. Column i is the i-th independent joint, not link i (mimic joints and
+    fixed links do not have columns)."""
+    return {"index": i + 1, "name": sc.robot.joint_names[i], "kind": sc.robot.joint_kinds[i].name}
 
 
 def stop_report(sc: Scenario, log: dict) -> dict | None:

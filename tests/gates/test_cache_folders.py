@@ -135,3 +135,13 @@ def test_reader_closing_the_pipe_early_gives_no_traceback(tmp_path):
     proc = subprocess.run(f"'{sys.executable}' -m symgen check xu2008 | true", shell=True, cwd=tmp_path,
                           capture_output=True, text=True, env=env, timeout=120)
     assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr, proc.stderr
+
+
+def test_a_users_c_file_in_the_generated_folder_is_not_compiled(tmp_path):
+    gen = tmp_path / "gen"
+    shutil.copytree(ROOT / "generated" / "xu2008", gen)
+    (gen / "my_notes.c").write_text("this is not C\n")
+    assert [p.name for p in build.generated_sources(gen)] == ["xu2008_dls.c", "xu2008_expr.c", "xu2008_model.c"]
+    lib = build.build_library(gen, cache_dir=tmp_path / "cache")
+    assert Library(lib).dll is not None
+    assert (gen / "my_notes.c").read_text() == "this is not C\n"

@@ -95,3 +95,18 @@ def test_an_edited_arm_urdf_is_another_robot(tmp_path):
     assert load_robot(tmp_path / "sat.toml").sha256 == before
     (tmp_path / "arm.urdf").write_text(ARM.format(x="0.4"))
     assert load_robot(tmp_path / "sat.toml").sha256 != before
+
+
+def test_run_log_keeps_the_selection(tmp_path):
+    """symgen simulate / optimize load the run's robot from its run log: with the scenario's
+    end effectors in its order (meta.end_effectors), not the file's default."""
+    from symgen import runlog
+
+    rev = load_scenario(_scenario(tmp_path, ["right_tool", "left_tool"]))
+    log = backends.run(rev, "python")
+    path = runlog.save(tmp_path / "run", log, robot=rev.robot, scenario=rev, backend="python")
+    back = runlog.load(path)
+    assert back.meta["end_effectors"] == ["right_tool", "left_tool"]
+    assert back.robot.end_effectors == ["right_tool", "left_tool"]
+    with pytest.raises(runlog.RunLogError, match="meta.end_effectors"):
+        runlog.check_robot(back.meta, load_robot("dualarm"), path)
