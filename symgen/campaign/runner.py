@@ -203,7 +203,8 @@ def _plan(cfg: CampaignConfig, rs: RunSetup, row: dict) -> None:
 
     sc = rs.scenario
     lib = planner_library(rs.planner_robot)
-    log = cplanner.run(lib, f"{sc.robot.name}_model", c_config(sc), sc.theta0, sc.quat0)
+    log = cplanner.run(lib, f"{sc.robot.name}_model", c_config(sc), sc.theta0, sc.quat0,
+                       limits=(sc.robot.lower_limits, sc.robot.upper_limits), k=sc.k)   # a refusal names its field
     sc = dataclasses.replace(sc, p_e0=log["p_e"][0].copy(), R_e0=log["R_e"][0].copy())
     s = summarize(sc, log, "c")
     row.update(status=s["status"], status_code=s["status_code"], complete=s["complete"],

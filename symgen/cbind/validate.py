@@ -22,6 +22,34 @@ def _finite(v) -> bool:
     return bool(np.all(np.isfinite(np.asarray(v, dtype=float))))
 
 
+FLT_MAX = float(np.finfo(np.float32).max)
+FLT_MIN = float(np.finfo(np.float32).tiny)   # the smallest normal float
+# the config's positive scalars: a value below FLT_MIN is 0 or a subnormal in a float build
+POSITIVE = ("dt", "t_f", "t_s", "lambda", "epsilon", "lambda_max", "feedback_gain")
+
+
+def _float_problems(cfg: dict, theta0, quat0) -> list[tuple[str, str, str]]:
+    """A float build's cast of the (finite double) config: values beyond FLT_MAX become inf
+    (C: SYMGEN_ERR_NONFINITE), non-zero positive parameters below FLT_MIN become 0 or lose
+    their precision (C would refuse some and silently change others, e.g. lambda = 1e-50
+    planning with lambda = 0)."""
+    out = []
+    for key in ("dt", "t_f", "t_s", "lambda", "epsilon", "lambda_max", "feedback_gain", "p_target",
+                "R_target", "quat_base_target"):
+        v = np.abs(np.asarray(cfg[key], dtype=float))
+        if np.any(v > FLT_MAX):
+            out.append((key, "SYMGEN_ERR_NONFINITE", f"{np.max(v):g} is beyond the float build's range "
+                                                     f"(FLT_MAX = {FLT_MAX:.4g}): it would be infinite"))
+        elif key in POSITIVE and 0 < float(v) < FLT_MIN:
+            out.append((key, "SYMGEN_ERR_RANGE", f"{float(v):g} is below the smallest normal float "
+                                                 f"(FLT_MIN = {FLT_MIN:.4g}): a float build would plan with 0 "
+                                                 "or a value without its precision"))
+    for key, v in (("theta0", theta0), ("quat0", quat0)):
+        if np.any(np.abs(v) > FLT_MAX):
+            out.append((key, "SYMGEN_ERR_NONFINITE", f"beyond the float build's range (FLT_MAX = {FLT_MAX:.4g})"))
+    return out
+
+
 def check_config(lib, cfg: dict, theta0, quat0, lower=None, upper=None) -> list[tuple[str, str, str]]:
     """(field, the C status it would give, why) for every rule of symgen_planner_init the
     config breaks, in C's order; empty when C would accept it (up to its own model checks).
@@ -53,6 +81,10 @@ def check_config(lib, cfg: dict, theta0, quat0, lower=None, upper=None) -> list[
             out.append((key, "SYMGEN_ERR_NONFINITE", f"not finite: {v.tolist()}"))
     if out:
         return out
+    if lib.info["sizeof_real"] == 4:   # the values C gets are these cast to float
+        out += _float_problems(cfg, theta0, quat0)
+        if out:
+            return out
     dt, t_f, t_s = float(cfg["dt"]), float(cfg["t_f"]), float(cfg["t_s"])
     rng = "SYMGEN_ERR_RANGE"
     if not dt > 0:

@@ -122,3 +122,27 @@ def test_manifest_records_the_inputs(tmp_path):
     assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures"]) == 0
     m = json.loads((out / "campaign.json").read_text())
     assert len(m["inputs_sha256"]) == 64 and m["config_sha256"] != m["inputs_sha256"]
+
+
+def test_a_start_beyond_a_joint_limit_names_the_joint(tmp_path):
+    """A drawn start outside a joint's range is a RANGE row whose reason names theta0[i] and
+    the range (the C init refusal, checked with the robot's limits as `symgen plan` does)."""
+    from pathlib import Path
+
+    from symgen.campaign.config import load_config
+    from symgen.campaign.engine import run_campaign
+
+    root = Path(__file__).resolve().parents[2]
+    folder = tmp_path / "cfg"
+    cfg_path = write_config(folder, '\n[dispersion.initial]\ntheta_deg = { dist = "uniform", low = [-0.1, 2.5, -0.1, -0.1, -0.1, -0.1], '
+                                    'high = [0.1, 2.6, 0.1, 0.1, 0.1, 0.1] }\n', runs=2)
+    robot = (root / "symgen" / "robots" / "xu2008.toml").read_text()
+    i = robot.index('name = "B2"')
+    j = robot.index("limits = [-270.0, 270.0]", i)
+    (folder / "tight.toml").write_text(robot[:j] + "limits = [-270.0, 50.0]" + robot[j + len("limits = [-270.0, 270.0]"):])
+    scen = folder / "short-4.3.toml"
+    scen.write_text(scen.read_text().replace('robot = "xu2008"', 'robot = "tight.toml"'))
+    summary = run_campaign(load_config(cfg_path), tmp_path / "o", workers=0, progress=False, figures=False, log=None)
+    assert summary["status_counts"] == {"RANGE": 2}
+    t = rows(tmp_path / "o" / "runs.parquet")
+    assert all("theta0[1]" in r and "outside the joint range" in r for r in t["reason"]), t["reason"]
