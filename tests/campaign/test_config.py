@@ -38,6 +38,7 @@ BAD = [
     ("[dispersion.solver]\nepsilon = { dist = \"normal\", mean = 1e-4, std = 1e-5 }\n", "dispersion.solver.epsilon", "every draw"),
     ("[dispersion.timing]\ndt = { dist = \"choice\", values = [0.01, 5.0] }\n", "dispersion.timing.dt", "above t_f"),
     ("[dispersion]\nmode = { dist = \"choice\", values = [2, 9] }\n", "dispersion.mode.values", "mode ids"),
+    ("[dispersion]\nmode = { dist = \"choice\", values = [2, 7] }\n", "dispersion.mode.values", "mode ids [1, 2, 3, 4, 5]"),
     ("[dispersion]\nmode = { dist = \"uniform\", low = 1, high = 5 }\n", "dispersion.mode.dist", "choice"),
     ("[payload]\nmass = -1.0\n", "payload.mass", ">= 0"),
     ("[payload]\nmass = 1.0\nplanner = \"guess\"\n", "payload.planner", "drawn"),
