@@ -143,6 +143,45 @@ def read_urdf_text(text: str, source: str) -> UModel:
     return UModel(r.name or "robot", links, joints)
 
 
+def _mimic_limits(moving: list, links: list, c, el) -> list:
+    """A mimic joint's own <limit> narrows its master's column (the planner limits the
+    columns only): the master's range is cut to where q = multiplier q_m + offset stays in
+    the mimic's own [lower, upper], and its rate limit to the mimic's velocity / |multiplier|.
+    Every mimic link's range and rate then follow the master's final ones. Mimic limits that
+    no master position meets (the PR2 gripper's, written without the multiplier's sign) are
+    left out: the master's range stands."""
+    import dataclasses
+
+    links = list(links)
+    for i, j in enumerate(moving):
+        mm = links[i].mimic
+        if mm is None:
+            continue
+        master = links[mm.master]
+        (lo, hi), rate = master.limits, master.rate_limit
+        if j.type != "continuous" and j.lower is not None and j.upper is not None:
+            if not (math.isfinite(j.lower) and math.isfinite(j.upper) and j.lower < j.upper):
+                c.fail(el("joint", j.name) + "<limit>", f"lower limit must be below the upper limit, got "
+                                                        f"[{j.lower!r}, {j.upper!r}]")
+                continue
+            a, b = sorted(((j.lower - mm.offset) / mm.multiplier, (j.upper - mm.offset) / mm.multiplier))
+            if max(lo, a) < min(hi, b):
+                lo, hi = max(lo, a), min(hi, b)
+            # else: limits no master position meets (published URDFs have them, e.g. the PR2
+            # gripper's mimic joints, written without the multiplier's sign): not a range,
+            # the master's stands
+        if j.velocity is not None and j.velocity != 0 and math.isfinite(j.velocity) and j.velocity > 0:
+            rate = min(rate, j.velocity / abs(mm.multiplier))
+        links[mm.master] = dataclasses.replace(master, limits=(float(lo), float(hi)), rate_limit=float(rate))
+    for i, lk in enumerate(links):   # each mimic's own range and rate from its master's final ones
+        if lk.mimic is not None:
+            m = links[lk.mimic.master]
+            ends = sorted(lk.mimic.multiplier * x + lk.mimic.offset for x in m.limits)
+            links[i] = dataclasses.replace(lk, limits=(float(ends[0]), float(ends[1])),
+                                           rate_limit=float(abs(lk.mimic.multiplier) * m.rate_limit))
+    return links
+
+
 def _rot_to_4(R, t) -> np.ndarray:
     T = np.eye(4)
     T[:3, :3] = R
@@ -371,6 +410,8 @@ def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str
                               joint_name=j.name))
     if BASE not in bodies and not c.problems:
         c.fail(el("link", root), "the base inertia is invalid")
+    if not c.problems:
+        out_links = _mimic_limits(moving, out_links, c, el)
 
     # ---- end effectors
     leaves = [i for i in range(len(moving)) if not any(p[0] == i for p in parent_T)]

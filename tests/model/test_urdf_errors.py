@@ -86,12 +86,14 @@ def test_valid_file_loads_with_its_limits_masses_and_names():
     assert robot.n == 3 and robot.joint_names == ["shoulder", "elbow", "slide"]
     assert [l.name for l in robot.links] == ["upper", "fore", "slider", "finger"]
     assert robot.end_effectors == ["fore", "finger"]                      # the leaf bodies
-    np.testing.assert_array_equal(robot.lower_limits, [-2.5, -CONTINUOUS_RANGE, -0.2])
-    np.testing.assert_array_equal(robot.upper_limits, [2.5, CONTINUOUS_RANGE, 0.3])
+    # shoulder's own [-2.5, 2.5], cut to where its mimic finger (q = -0.5 q_s + 0.1) stays in
+    # the finger's own [-1, 1]: q_s in [-1.8, 2.2]; the finger's velocity 1.0 / 0.5 leaves 0.5
+    np.testing.assert_allclose(robot.lower_limits, [-1.8, -CONTINUOUS_RANGE, -0.2], rtol=1e-15)
+    np.testing.assert_allclose(robot.upper_limits, [2.2, CONTINUOUS_RANGE, 0.3], rtol=1e-15)
     np.testing.assert_array_equal(robot.rate_limits, [0.5, 0.8, 0.1])
     finger = robot.links[3]
     assert (finger.mimic.master, finger.mimic.multiplier, finger.mimic.offset) == (0, -0.5, 0.1)
-    assert finger.limits == (-0.5 * 2.5 + 0.1, 0.5 * 2.5 + 0.1) and finger.rate_limit == 0.25
+    assert np.allclose(finger.limits, (-1.0, 1.0), rtol=0, atol=1e-15) and finger.rate_limit == 0.25
     assert robot.base.mass == 220.0                                       # base + the fixed payload
     assert math.isclose(np.linalg.norm(robot.links[0].axis), 1.0, rel_tol=1e-15)
     assert robot.name == "small_tree" and c_identifier("symgen-arm") == "r_symgen_arm"
@@ -144,3 +146,20 @@ def test_a_world_link_with_a_floating_joint_marks_the_base(tmp_path):
                                    '<inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>'))
     with pytest.raises(RobotError, match="floating joints are not supported inside the tree"):
         load_robot(heavy)
+
+
+def test_a_mimic_joints_own_limits_narrow_its_master(tmp_path):
+    """finger (q = -0.5 q_shoulder + 0.1) with velocity 0.1: shoulder's rate limit becomes
+    0.1 / 0.5 = 0.2 (from 0.5), so the planner keeps the finger within its own velocity;
+    limits that no shoulder position meets are left out (the master's range stands)."""
+    import numpy as np
+
+    old = '<limit lower="-1.0" upper="1.0" velocity="1.0" effort="1"/>'
+    assert VALID.count(old) == 1
+    path = tmp_path / "slow_finger.urdf"
+    path.write_text(VALID.replace(old, '<limit lower="-1.0" upper="1.0" velocity="0.1" effort="1"/>'))
+    robot = load_robot(path)
+    np.testing.assert_allclose(robot.rate_limits, [0.2, 0.8, 0.1], rtol=1e-15)
+    assert robot.links[3].rate_limit == 0.1
+    path.write_text(VALID.replace(old, '<limit lower="5.0" upper="6.0" velocity="1.0" effort="1"/>'))
+    np.testing.assert_array_equal(load_robot(path).lower_limits[:1], [-2.5])
