@@ -176,6 +176,25 @@ def check_output_folder(path, option: str = "--out") -> Path:
     return folder
 
 
+def check_run_folder(path, names, wrote_by_symgen, option: str = "--out") -> Path:
+    """check_output_folder, and the files a run writes into the folder (`names`): none may be
+    a folder, and when any of them is there already, the folder must hold a previous run's
+    (`wrote_by_symgen(folder)`, e.g. a symgen run log beside them); otherwise they are the
+    user's: OutputPathError, nothing overwritten."""
+    folder = check_output_folder(path, option)
+    out = Path(path)
+    if not out.is_dir():
+        return folder
+    for name in names:
+        if (out / name).is_dir():
+            raise OutputPathError(option, out, f"{out / name} is a folder, where the run writes its file {name}")
+    present = [name for name in names if (out / name).exists()]
+    if present and not wrote_by_symgen(out):
+        raise OutputPathError(option, out, f"holds {', '.join(present)}, which no symgen run wrote there (no "
+                                           "symgen run log beside them): give another folder (nothing is overwritten)")
+    return folder
+
+
 # What a command reports as bad input rather than crashing on. FileNotFoundError covers a
 # robot or scenario named that does not exist (its message names it).
 REPORTED = (InputFileError, OutputPathError, FileNotFoundError)

@@ -384,6 +384,20 @@ def save(path, log, *, robot: Robot | None = None, scenario=None, backend: str |
     return path
 
 
+def wrote_run_folder(folder) -> bool:
+    """Whether `folder` holds a run log symgen wrote (FOLDER/runlog.npz, its meta a
+    symgen-runlog header): the folder is a previous run's, whose files a new run replaces."""
+    path = Path(folder) / FILENAME
+    try:
+        if not (path.is_file() and zipfile.is_zipfile(path)):
+            return False
+        with np.load(path, allow_pickle=False) as npz:
+            meta = json.loads(str(npz[META_KEY]))
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile, EOFError):
+        return False
+    return isinstance(meta, dict) and meta.get("format") == FORMAT
+
+
 def load(path, *, robot: Robot | str | Path | None = None, check_robot_file: bool = True) -> RunLog:
     """Read and check a run log (`path`: a .npz or a folder holding runlog.npz). The robot is
     loaded from meta.robot_path (or `robot`: a Robot or a robot file, e.g. when the file moved)

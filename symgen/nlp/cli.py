@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 
 from .. import runlog
-from ..errors import check_output_folder, reports_errors
+from ..errors import check_run_folder, reports_errors
 from ..joints import display_scales
-from ..planning.output import write_summary, write_trajectory_csv
+from ..planning.output import RUN_FILES, write_summary, write_trajectory_csv
 from ..planning.scenario import available_scenarios
 from .config import load_nlp_scenario
 from .optimize import NLPStatus, optimize
@@ -103,7 +103,8 @@ def write_runlog(path: Path, nsc, res) -> Path:
 
 @reports_errors("symgen optimize", code=2)
 def run(args) -> int:
-    check_output_folder(args.out)   # a file, under a file, not writable: one line before the solve
+    # a file, under a file, not writable, a user's files under the run's names: one line before the solve
+    check_run_folder(args.out, RUN_FILES + ("knots.csv",), runlog.wrote_run_folder)
     nsc = load_nlp_scenario(args.scenario)
     warm = None
     if getattr(args, "warm_start", None) is not None:

@@ -12,12 +12,12 @@ from pathlib import Path
 
 from .. import animate, runlog
 from ..cbind.build import BuildError
-from ..errors import REPORTED, check_output_folder, report
+from ..errors import REPORTED, check_run_folder, report
 from ..cbind.library import CError
 from . import preflight
 from .backends import BACKENDS, run as run_backend
 from .generated import PRECISIONS, GeneratedError, folder_precision
-from .output import summarize, write_summary, write_trajectory_csv
+from .output import RUN_FILES, summarize, write_summary, write_trajectory_csv
 from .scenario import available_scenarios, load_scenario
 
 PROG = "symgen plan"
@@ -92,7 +92,8 @@ def _fmt(v):
 
 def run(args) -> int:
     try:
-        check_output_folder(args.out)
+        # a file, under a file, not writable, or a user's files under the names a run writes
+        check_run_folder(args.out, RUN_FILES, runlog.wrote_run_folder)
         if not args.no_figures and importlib.util.find_spec("matplotlib") is None:
             raise _Usage("the figures need matplotlib: install symgen[plot], or pass --no-figures")
         animation = None if args.animate is None else animate.check(Path(args.out) / args.animate)

@@ -12,6 +12,12 @@ from ..reference.planner_numpy import Status
 from .scenario import Scenario
 from .stops import stop_report
 
+# the files a run (symgen plan, symgen optimize) writes into --out: its tables, run log and
+# figures (symgen.planning.figures; an animation's name is the user's, checked by
+# symgen.animate.check)
+RUN_FILES = ("trajectory.csv", "summary.json", "runlog.npz", "ee_tracking.png", "base_attitude.png", "joints.png",
+             "conditioning.png", "end_effectors.png")
+
 
 def euler_zyx_deg_rows(R: np.ndarray) -> np.ndarray:
     """Z-Y-X Euler angles [z, y, x] in deg of each 3x3 matrix of R (K, 3, 3)."""

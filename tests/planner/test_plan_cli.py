@@ -318,3 +318,29 @@ def test_figures_without_matplotlib_are_one_line_before_planning(tmp_path, capsy
     out = tmp_path / "out"
     rc = plan("--scenario", scenario(tmp_path), "--backend", "python", "--out", out)
     refused(capsys, rc, out, "matplotlib", "--no-figures")
+
+
+def test_a_users_files_under_the_run_names_are_not_overwritten(tmp_path, capsys):
+    """--out holding a file of the user's under one of the names a run writes (no symgen run
+    log beside it): refused in one line, the file kept; a folder where a file goes: refused;
+    a previous run's folder: replaced (the run log shows it is symgen's)."""
+    from symgen import runlog
+    from symgen.planning import figures
+    from symgen.planning.output import RUN_FILES
+
+    assert runlog.FILENAME in RUN_FILES and set(figures.FIGURES) | {"end_effectors.png"} <= set(RUN_FILES)
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "summary.json").write_text("the user's\n")
+    rc = plan("--scenario", "paper-4.2", "--out", out, "--no-figures")
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "summary.json" in err and "nothing is overwritten" in err, err
+    assert (out / "summary.json").read_text() == "the user's\n" and sorted(p.name for p in out.iterdir()) == ["summary.json"]
+    odd = tmp_path / "odd"
+    (odd / "runlog.npz").mkdir(parents=True)
+    rc = plan("--scenario", "paper-4.2", "--out", odd, "--no-figures")
+    assert rc == 2 and "is a folder" in capsys.readouterr().err
+    again = tmp_path / "again"
+    assert plan("--scenario", "paper-4.2", "--out", again, "--no-figures") == 0
+    assert plan("--scenario", "paper-4.2", "--out", again, "--no-figures") == 0
+    capsys.readouterr()
