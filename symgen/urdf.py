@@ -91,6 +91,47 @@ def _tf(m) -> np.ndarray:
     return np.eye(4) if m is None else np.asarray(m, dtype=float)
 
 
+# the numeric attributes symgen reads, per element tag (relative to <link> / <joint>):
+# attribute -> the number of values (1: a scalar)
+_NUMERIC = {
+    "origin": {"xyz": 3, "rpy": 3}, "axis": {"xyz": 3}, "mass": {"value": 1},
+    "inertia": {k: 1 for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")},
+    "limit": {"lower": 1, "upper": 1, "velocity": 1, "effort": 1}, "mimic": {"multiplier": 1, "offset": 1},
+}
+
+
+def _attribute_problems(root) -> list[tuple[str, str]]:
+    """(element, why) for every <link> / <joint> without a name and every numeric attribute
+    of theirs (origin, axis, inertial, limit, mimic) that is not the right count of numbers."""
+    out = []
+    for kind in ("link", "joint"):
+        for el in root.findall(kind):
+            name = el.get("name")
+            if not name:
+                out.append((f"<{kind}>", "has no name attribute"))
+                continue
+            for sub in el.iter():
+                spec = _NUMERIC.get(sub.tag)
+                if spec is None or sub is el:
+                    continue
+                parent = sub.getparent()
+                where = _el(kind, name) + (f"<{parent.tag}>" if parent is not el else "") + f"<{sub.tag}>"
+                for attr, count in spec.items():
+                    raw = sub.get(attr)
+                    if raw is None:
+                        continue
+                    words = raw.split()
+                    try:
+                        [float(w) for w in words]
+                    except ValueError:
+                        out.append((where, f"{attr}={raw!r}: not {'a number' if count == 1 else f'{count} numbers'}"))
+                        continue
+                    if len(words) != count:
+                        out.append((where, f"{attr}={raw!r}: {'a number' if count == 1 else f'{count} numbers'} "
+                                           f"expected, got {len(words)}"))
+    return out
+
+
 def read_urdf_text(text: str, source: str) -> UModel:
     """The URDF text of file `source` as a UModel; RobotError when it is not well-formed XML,
     not a <robot>, or yourdfpy cannot read it."""
@@ -103,6 +144,9 @@ def read_urdf_text(text: str, source: str) -> UModel:
         raise RobotError(source, [("<xml>", f"not well-formed XML: {e}")]) from None
     if root.tag != "robot":
         raise RobotError(source, [(f"<{root.tag}>", "the root element must be <robot>")])
+    attribute_problems = _attribute_problems(root)
+    if attribute_problems:   # named by element before yourdfpy's own messages, which name none
+        raise RobotError(source, attribute_problems)
     try:  # strict parse done: yourdfpy reads the same text (no scene graph, no meshes); an
         # infinite rpy warns in its cos (the matrix's NaN is reported below, once)
         with np.errstate(all="ignore"):
