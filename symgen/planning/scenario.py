@@ -331,7 +331,9 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
     k = len(ee_names) if ee_names else 1
     ee_targets: list[tuple] = [(None, None, None)] * k   # (displacement, absolute, orientation)
     base_f = None
-    if isinstance(data.get("target"), list) and mode is not None:
+    if mode is None or robot is None:
+        pass   # the targets are read against the mode and the robot's end effectors: once those are valid
+    elif isinstance(data.get("target"), list):
         ee_targets, base_f = _ee_targets(c, data["target"], mode, ee_names)
     else:
         tgt = c.table(data, "target", TARGET_KEYS, set())

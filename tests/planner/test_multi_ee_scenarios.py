@@ -147,3 +147,11 @@ def test_unreachable_target_of_one_arm_is_refused_with_its_reach():
     own, whole = preflight.reach_bound_of(sc.robot, 1), preflight.reach_bound(sc.robot)
     assert own < 5.0 < whole       # the whole-tree bound would have let it through
     assert not preflight.problems(parse(8, LEFT + RIGHT))
+
+
+def test_a_bad_robot_or_mode_is_reported_alone():
+    """A robot that does not load, or an unknown mode: that one problem, not follow-on
+    complaints about every [[target]] (which are read against the mode and the robot's end
+    effectors)."""
+    assert set(problems(8, LEFT + RIGHT, HEAD.replace('robot = "dualarm"', 'robot = "no_such_robot"'))) == {"robot"}
+    assert set(problems(6, LEFT + RIGHT)) == {"mode"}
