@@ -148,7 +148,7 @@ def summarize(sc: Scenario, log: dict, backend: str) -> dict:
         "complete": bool(complete),
         "steps": int(K),
         "steps_planned": int(sc.steps),
-        "t_end_s": _r(log["t"][-1]),
+        "t_end_s": _r(K * sc.dt),   # t_k = k dt (a float build's log holds t rounded to float)
         "base_euler_zyx_initial_deg": [_r(x) for x in base_eul[0]],
         "base_euler_zyx_final_deg": [_r(x) for x in base_eul[-1]],
         "base_euler_zyx_max_change_deg": [_r(x) for x in _signed_extreme(base_change)],

@@ -31,7 +31,7 @@ def stop_report(sc: Scenario, log: dict) -> dict | None:
         return None
     k = len(log["t"]) - 1
     status = Status(code)
-    out = {"status": status.name, "status_code": code, "step": k, "time_s": float(log["t"][-1])}
+    out = {"status": status.name, "status_code": code, "step": k, "time_s": float(k * sc.dt)}   # t_k = k dt
     if status in (Status.RATE_LIMIT, Status.JOINT_LIMIT):
         info = Planner(sc).step(log["quat"][-1], log["theta"][-1], k)[0]
         if info.attempted is not None and info.status != status:
