@@ -178,12 +178,13 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
 #define SYMGEN_MODE_ORIENTATION 3
 #define SYMGEN_MODE_POSITION_BASE 4
 #define SYMGEN_MODE_ORIENTATION_BASE 5
-/* Modes with two end effectors (need a model with k >= 2 and SYMGEN_MAX_M >= m). */
+/* Modes of the wider table (need SYMGEN_MAX_M >= m; modes 8 and 9 a model with k >= 2
+ * end effectors; mode 7 runs on any model, a least-squares problem when m = 9 > n). */
 #define SYMGEN_MODE_POSE_BALANCE 7   /* end effector 1 pose, base attitude held: m = 9 */
 #define SYMGEN_MODE_DUAL_POSE 8      /* both poses, base free: m = 12 */
 #define SYMGEN_MODE_DUAL_POSE_HELD 9 /* both poses, base attitude held: m = 15 */
 
-/* Largest number of steps of one run (t_f / dt). */
+/* Largest number of steps of one run: N = round(t_f / dt) <= SYMGEN_MAX_STEPS. */
 #define SYMGEN_MAX_STEPS 2000000000L
 
 /* The longest planner run supported in this precision (docs/planner.md, issue 12): the step
@@ -346,7 +347,7 @@ typedef struct {
  * an R_target (of the model's k) not a rotation within 1e-6, theta0 outside [lower, upper], and t_f, t_s so
  * small that the profile's rate v = 1 / (t_f - t_s) or acceleration v / t_s overflows);
  * then one model evaluation at the start (SYMGEN_ERR_MODEL if it fails or returns
- * NaN/Inf, or an R_e has no unit axis-angle to its R_target); then SYMGEN_ERR_RANGE if a peak
+ * NaN/Inf, or an R_e is not a rotation within 1e-6 or has no unit axis-angle to its R_target); then SYMGEN_ERR_RANGE if a peak
  * path velocity overflows (v |p_target - p_e0| per axis, v phi_e, v phi_b: a target near
  * the largest finite value, or times too short for the path).
  * theta0 holds model->n values; quat0 is kept as given (not renormalised).
@@ -414,8 +415,8 @@ symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real
 #ifndef SYMGEN_PLAYBACK_MAX_KNOTS
 #define SYMGEN_PLAYBACK_MAX_KNOTS 1000000L
 #endif
-#if (SYMGEN_PLAYBACK_MAX_KNOTS < 2) || (SYMGEN_PLAYBACK_MAX_KNOTS > 1000000000L)
-#error "SYMGEN_PLAYBACK_MAX_KNOTS must be in 2..1e9"
+#if (SYMGEN_PLAYBACK_MAX_KNOTS < 2) || (SYMGEN_PLAYBACK_MAX_KNOTS > 2147483647L / SYMGEN_MAX_N)
+#error "SYMGEN_PLAYBACK_MAX_KNOTS must be in 2..INT32_MAX / SYMGEN_MAX_N (the table's num_knots * n entries are int32 indices)"
 #endif
 
 typedef struct {
@@ -460,8 +461,9 @@ symgen_status_t symgen_joint_table_eval(const symgen_joint_table_t *table, symge
 /* Validate and set up: NULL pointers (SYMGEN_ERR_NULL); integrator (SYMGEN_ERR_MODE); the
  * table (symgen_joint_table_check); NaN/Inf in quat0 or dt (SYMGEN_ERR_NONFINITE);
  * SYMGEN_ERR_RANGE for dt <= 0, | |quat0| - 1 | > 1e-6, the table's duration not a whole
- * multiple of dt (relative SYMGEN_DT_MULTIPLE_RTOL) or more than SYMGEN_MAX_STEPS steps;
- * SYMGEN_ERR_MODEL if the model fails at the start state. quat0 is kept as given.
+ * multiple of dt (relative SYMGEN_DT_MULTIPLE_RTOL) or more than SYMGEN_MAX_STEPS steps, or
+ * than SYMGEN_RUN_MAX_STEPS (float: 2^22, as the planner: the step times t_0 + k dt stay
+ * distinct); SYMGEN_ERR_MODEL if the model fails at the start state. quat0 is kept as given.
  * quat0 and table may point into *pb (they are read before *pb is written).
  * On failure *pb is not modified; on success every byte of *pb is defined (padding and
  * theta, qdot past n are 0). */

@@ -604,11 +604,11 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
         return st;
     }
     ratio = cfg.t_f / cfg.dt;
-    if (!(ratio < SYMGEN_R(SYMGEN_MAX_STEPS))) {
+    if (!(ratio < SYMGEN_R(SYMGEN_MAX_STEPS) + SYMGEN_R(0.5))) { /* round(ratio) > SYMGEN_MAX_STEPS */
         return SYMGEN_ERR_RANGE;
     }
     n_steps = (int32_t)SYMGEN_FLOOR(ratio + SYMGEN_R(0.5));
-    if ((n_steps < 1) || ((long)n_steps > SYMGEN_RUN_MAX_STEPS)) {
+    if ((n_steps < 1) || ((long)n_steps > SYMGEN_MAX_STEPS) || ((long)n_steps > SYMGEN_RUN_MAX_STEPS)) {
         return SYMGEN_ERR_RANGE;
     }
     n_dt = (symgen_real)n_steps * cfg.dt;
@@ -645,6 +645,11 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
     k = EE_K(k);
     if ((model->eval_terms(q0, th0, &terms) != 0) || !terms_all_finite(&terms, n, k)) {
         return SYMGEN_ERR_MODEL;
+    }
+    for (e = 0; e < k; ++e) { /* the start orientations are rotations (the paths start there) */
+        if (symgen_rotation_check(&terms.R_e[9 * e]) != SYMGEN_OK) {
+            return SYMGEN_ERR_MODEL;
+        }
     }
     /* the paths */
     for (e = 0; e < k; ++e) {

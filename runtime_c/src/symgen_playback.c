@@ -270,11 +270,11 @@ symgen_status_t symgen_playback_init(symgen_playback_t *pb, const symgen_model_t
     }
     duration = table->t[table->num_knots - 1] - table->t[0];
     ratio = duration / dt;
-    if (!(ratio < SYMGEN_R(SYMGEN_MAX_STEPS))) {
+    if (!(ratio < SYMGEN_R(SYMGEN_MAX_STEPS) + SYMGEN_R(0.5))) { /* round(ratio) > SYMGEN_MAX_STEPS */
         return SYMGEN_ERR_RANGE;
     }
     n_steps = (int32_t)SYMGEN_FLOOR(ratio + SYMGEN_R(0.5));
-    if ((n_steps < 1)
+    if ((n_steps < 1) || ((long)n_steps > SYMGEN_MAX_STEPS) || ((long)n_steps > SYMGEN_RUN_MAX_STEPS)
         || !(SYMGEN_FABS((symgen_real)n_steps * dt - duration) <= SYMGEN_R(SYMGEN_DT_MULTIPLE_RTOL) * duration)) {
         return SYMGEN_ERR_RANGE;
     }

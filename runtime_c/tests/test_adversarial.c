@@ -222,8 +222,82 @@ static void test_playback_bytes(void)
     CHECK(a.n_steps == 10 && a.theta[0] == THETA0[0]);
 }
 
+/* ---- a model whose start R_e is not a rotation: init refuses (the path starts there) ---- */
+
+static int scaled_re_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    int i;
+    const int rc = toy_model.eval_terms(quat, theta, out);
+    for (i = 0; i < 9; ++i) {
+        out->R_e[i] *= SYMGEN_R(2.0);
+    }
+    return rc;
+}
+
+static void test_model_re_not_a_rotation(void)
+{
+    static symgen_planner_t pl;
+    static symgen_planner_t before;
+    symgen_model_t bad = toy_model;
+    symgen_config_t c = base_config(1);
+    bad.eval_terms = scaled_re_terms;
+    memset(&pl, 0x5A, sizeof pl);
+    before = pl;
+    CHECK_ST(symgen_planner_init(&pl, &bad, &c, THETA0, QUAT0), SYMGEN_ERR_MODEL);
+    CHECK(memcmp(&pl, &before, sizeof pl) == 0);
+    CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_OK);
+}
+
+/* ---- the step-count bound applies to N = round(t_f / dt), and a float playback keeps to
+ * SYMGEN_RUN_MAX_STEPS as the planner does ---- */
+
+static symgen_status_t playback_span(symgen_real t_last, symgen_real dt, symgen_playback_t *pb)
+{
+    static symgen_real t[2];
+    static symgen_real theta[12];
+    static const symgen_real qdot[12] = { SYMGEN_R(0.0) };
+    symgen_joint_table_t table;
+    t[0] = SYMGEN_R(0.0);
+    t[1] = t_last;
+    memcpy(theta, THETA0, 6 * sizeof theta[0]);
+    memcpy(&theta[6], THETA0, 6 * sizeof theta[0]);
+    table.n = 6;
+    table.num_knots = 2;
+    table.t = t;
+    table.theta = theta;
+    table.qdot = qdot;
+    return symgen_playback_init(pb, &toy_model, &table, QUAT0, dt, SYMGEN_INTEGRATOR_EULER);
+}
+
+static void test_step_count_bounds(void)
+{
+    static symgen_playback_t pb;
+    static symgen_planner_t pl;
+    symgen_config_t c = base_config(1);
+    /* the longest run this precision supports is accepted, one step more is refused */
+    CHECK_ST(playback_span(SYMGEN_R((double)SYMGEN_RUN_MAX_STEPS * 0.25), SYMGEN_R(0.25), &pb), SYMGEN_OK);
+    CHECK(pb.n_steps == (int32_t)SYMGEN_RUN_MAX_STEPS);
+    CHECK_ST(playback_span(SYMGEN_R((double)SYMGEN_RUN_MAX_STEPS * 0.25 + 0.25), SYMGEN_R(0.25), &pb),
+             SYMGEN_ERR_RANGE);
+#if !SYMGEN_REAL_IS_FLOAT
+    /* N = 2e9 = SYMGEN_MAX_STEPS exactly: accepted as t_f / dt = 2e9 - 0.3 is (both round to it) */
+    c.dt = SYMGEN_R(1.0);
+    c.t_s = SYMGEN_R(1.0);
+    c.t_f = SYMGEN_R(2000000000.0);
+    CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_OK);
+    CHECK(pl.n_steps == 2000000000);
+    c.t_f = SYMGEN_R(2000000001.0);
+    CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_ERR_RANGE);
+#else
+    (void)pl;
+    (void)c;
+#endif
+}
+
 void test_adversarial(void)
 {
+    test_model_re_not_a_rotation();
+    test_step_count_bounds();
     test_alias_init();
     test_path_overflow();
     test_profile_overflow();

@@ -96,7 +96,7 @@ def check_config(lib, cfg: dict, theta0, quat0, lower=None, upper=None) -> list[
     if dt > 0 and t_f > 0:
         ratio = t_f / dt
         rtol = DT_MULTIPLE_RTOL[lib.info["sizeof_real"]]
-        if not ratio < MAX_STEPS:
+        if not ratio < MAX_STEPS + 0.5:
             out.append(("dt", rng, f"t_f / dt = {ratio:.4g} steps, more than SYMGEN_MAX_STEPS = {MAX_STEPS}"))
         elif math.floor(ratio + 0.5) < 1:
             out.append(("dt", rng, f"must not exceed t_f = {t_f:g}, got {dt:g}"))
