@@ -13,6 +13,11 @@
 #define XU2008_NAME "xu2008"
 #define XU2008_TOTAL_MASS 425.0f
 #define XU2008_PRECISION_IS_FLOAT 1
+/* Which model this is: the first 32 bits of sha256(robot file sha256, the end effectors
+ * B6 in this order); an exported config header
+ * (symgen export-config) checks it, so it never builds against another robot file's or
+ * another end-effector selection's model. */
+#define XU2008_MODEL_ID 0x5A5089A7UL
 
 #if XU2008_N > SYMGEN_MAX_N
 #error "xu2008 has 6 joints: build the runtime with -DSYMGEN_MAX_N=6 or more"

@@ -2,6 +2,8 @@
 build files. Templates only do glue; CasADi writes every expression."""
 from __future__ import annotations
 
+import hashlib
+
 from pathlib import Path
 
 import jinja2
@@ -16,6 +18,14 @@ TEMPLATES = {  # template -> output name ({p} is the robot prefix)
     "CMakeLists.txt.jinja": "CMakeLists.txt",
     "README.md.jinja": "README.md",
 }
+
+
+def model_id(robot) -> str:
+    """<ROBOT>_MODEL_ID of the generated model header, as a C hex literal without suffix:
+    the first 32 bits of sha256 over the robot file's sha256 and its end effectors in order
+    (symgen.planning.export_config checks it in a config header)."""
+    text = "\0".join([robot.sha256 or "", *getattr(robot, "end_effectors", ())])
+    return "0x" + hashlib.sha256(text.encode()).hexdigest()[:8].upper()
 
 
 def c_literal(x: float, precision: str) -> str:
@@ -37,6 +47,7 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
         "robot": {
             "name": robot.name, "NAME": robot.name.upper(), "n": robot.n, "k": k,
             "end_effectors": list(getattr(robot, "end_effectors", ())),
+            "model_id": model_id(robot),
             "description": robot.description, "sha256": robot.sha256,
             "total_mass": lit(robot.total_mass),
             "joint_types": [kind.name for kind in robot.joint_kinds],

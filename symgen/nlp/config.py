@@ -25,7 +25,7 @@ describes the DLS run used as the warm start. Defaults below:
     tube_points = 4                 # track: tube checks per interval (the knot and 3 between)
     accel_limit_deg_s2 = 1.0        # optional bound on |qddot|, a number or one per joint
                                     # (deg/s^2; m/s^2 for prismatic joints); default none
-    rate_limit_scale = 1.0          # multiplies the robot's rate limits (> 0)
+    rate_limit_scale = 1.0          # multiplies the robot's rate limits (0 < scale <= 1)
     warm_start = "dls"              # dls (the scenario's planner run) | interpolate
     verify_substeps = 10            # independent check: RK4 steps per interval (>= 10; the
                                     # scenario's dt is used when it is finer and divides h)
@@ -149,6 +149,9 @@ def parse_nlp_table(t, n: int, kinds) -> tuple[dict, list]:
               "verify_orientation_tol_deg"):
         if k in t:
             kw[k] = c.positive(t[k], f"nlp.{k}")
+    if kw.get("rate_limit_scale") is not None and kw["rate_limit_scale"] > 1.0:
+        kw["rate_limit_scale"] = c.fail("nlp.rate_limit_scale", f"must be <= 1 (a fraction of the robot's rate "
+                                                                f"limits, which are the hardware's), got {t['rate_limit_scale']!r}")
     if "orientation_tolerance_deg" in t:
         x = c.positive(t["orientation_tolerance_deg"], "nlp.orientation_tolerance_deg")
         if x is not None and x >= 90:

@@ -196,7 +196,7 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
     pe_nlp, Re_nlp = (np.array(v) for v in tr.pose(np.concatenate([sol.theta[-1], sol.qdot[-1], sol.quat[-1]])))
     # per constrained end effector (tr.tg.ees): final pose errors, NLP vs verified, tube
     names = sc.robot.end_effectors if sc.k > 1 else None
-    per = {}
+    per_ee = {}
     for j, e in enumerate(tr.tg.ees):
         pe, Re, pd, Rd = _ee_path(log, e)
         d = {
@@ -208,9 +208,9 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
         if o.problem == "track":
             d["tube_position_m"] = float(np.linalg.norm(pe - pd, axis=1).max())
             d["tube_orientation_deg"] = float(rotation_angles_deg(Re, Rd).max())
-        per[e] = d
-    pos_err = max(d["position_error_m"] for d in per.values())
-    ori_err = max(d["orientation_error_deg"] for d in per.values())
+        per_ee[e] = d
+    pos_err = max(d["position_error_m"] for d in per_ee.values())
+    ori_err = max(d["orientation_error_deg"] for d in per_ee.values())
     base_R = np.array([quat_to_matrix(q) for q in quat])
     eul = np.degrees(np.array([matrix_to_euler_zyx(R) for R in base_R]))
     change = wrap_deg(eul - eul[0])
@@ -229,13 +229,13 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
         "base_euler_zyx_max_change_deg": np.abs(change).max(axis=0).tolist(),
         "base_max_change_deg": float(np.abs(change).max()),
         "nlp_vs_verified_max_quat_diff_deg": knot_diff,
-        "nlp_vs_verified_final_position_diff_m": max(d["nlp_position_diff_m"] for d in per.values()),
-        "nlp_vs_verified_final_orientation_diff_deg": max(d["nlp_orientation_diff_deg"] for d in per.values()),
+        "nlp_vs_verified_final_position_diff_m": max(d["nlp_position_diff_m"] for d in per_ee.values()),
+        "nlp_vs_verified_final_orientation_diff_deg": max(d["nlp_orientation_diff_deg"] for d in per_ee.values()),
         "max_rate_ratio": float(np.max(np.abs(qdot) / rate_lim)),
         "joint_limit_margin": float(np.min(np.minimum(theta - lo, hi - theta))),
     }
     if names is not None:      # several end effectors: the numbers above are the worst; each one's here
-        rep["end_effectors"] = {names[e]: d for e, d in per.items()}
+        rep["end_effectors"] = {names[e]: d for e, d in per_ee.items()}
     checks = {
         "ee_position": pos_err <= o.verify_position_tol,
         "ee_orientation": ori_err <= o.verify_orientation_tol_deg,
@@ -245,8 +245,8 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
     if o.problem == "pose+base":
         checks["base_attitude"] = base_err <= o.verify_orientation_tol_deg
     if o.problem == "track":
-        path_pos = max(d["tube_position_m"] for d in per.values())
-        path_ori = max(d["tube_orientation_deg"] for d in per.values())
+        path_pos = max(d["tube_position_m"] for d in per_ee.values())
+        path_ori = max(d["tube_orientation_deg"] for d in per_ee.values())
         rep["tube_max_position_error_m"] = path_pos
         rep["tube_max_orientation_error_deg"] = path_ori
         rep["tube_position_ratio"] = float(path_pos / o.position_tolerance)

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..codegen.render import model_id
 from ..errors import REPORTED, OutputPathError, check_output_folder, report
 from . import preflight
 from .backends import c_config
@@ -163,6 +164,9 @@ def render(sc: Scenario, precision: str = "double", prefix: str | None = None) -
 
 #if !defined({R}_N) || {R}_N != {n}
 #error "{p}_CONFIG_INIT was exported for robot {robot.name} (n = {n}): compile it with that robot's generated model"
+#endif
+#if !defined({R}_MODEL_ID) || {R}_MODEL_ID != {model_id(robot)}UL
+#error "{p}_CONFIG_INIT was exported for {robot.name} of robot file sha256 {robot.sha256[:12]}... with the end effectors {', '.join(robot.end_effectors)}: {robot.name}_model.h is of another robot file or end-effector selection (regenerate it, or re-export)"
 #endif
 #if {float_check}
 #error "{p}_CONFIG_INIT was exported in {precision}: this build's symgen_real is {other} (re-export with --precision {other})"

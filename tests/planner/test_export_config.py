@@ -131,3 +131,21 @@ def test_bad_prefix_and_scenario_write_nothing(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no scenario named" in err[0]
     assert list(tmp_path.iterdir()) == []    # nothing written
+
+
+def test_header_refuses_a_model_of_another_selection_or_robot_file(tmp_path):
+    """The header checks <ROBOT>_MODEL_ID: a model generated for the same robot name and n
+    from an edited robot file, or for another end-effector selection, stops the build."""
+    from symgen.codegen.render import model_id
+    from symgen.robot import load_robot
+
+    hdir = tmp_path / "fw"
+    assert main(["export-config", "--scenario", "paper-4.1", "--out", str(hdir / "cfg.h")]) == 0
+    assert f"XU2008_MODEL_ID != {model_id(load_robot('xu2008'))}UL" in (hdir / "cfg.h").read_text()
+    # xu2008 generated for another end effector (the link B5 as the tool): same name, same n
+    other = tmp_path / "other"
+    assert main(["generate", "xu2008", "--out", str(other), "--end-effector", "B5"]) == 0
+    proc, _ = _compile(tmp_path, hdir, other, "double")
+    assert proc.returncode != 0 and "is of another robot file or end-effector selection" in proc.stderr, proc.stderr
+    proc, _ = _compile(tmp_path, hdir, REPO_ROOT / "generated" / "xu2008", "double")
+    assert proc.returncode == 0, proc.stderr
