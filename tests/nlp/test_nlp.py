@@ -67,6 +67,7 @@ def test_pose_base_acceptance(pose_base):
     assert np.allclose(nsc.nlp.quat_base_target, [1, 0, 0, 0])
     v = res.summary["verification"]
     assert v["passed"]
+    assert v["substeps_per_interval"] == v["steps"] // nsc.nlp.intervals   # a count (held a dict)
     assert v["ee_final_position_error_m"] <= 1e-4
     assert v["ee_final_orientation_error_deg"] <= 0.01
     assert v["base_final_attitude_error_deg"] <= 0.01
@@ -95,6 +96,7 @@ def test_min_disturbance_acceptance(min_disturbance):
     assert dls.max() > 1.0                                  # the paper's drift of a few degrees
     v = res.summary["verification"]
     assert v["passed"]
+    assert v["substeps_per_interval"] == v["steps"] // nsc.nlp.intervals   # a count (held a dict)
     assert v["ee_final_position_error_m"] <= 1e-4
     assert v["ee_final_orientation_error_deg"] <= 0.01
     nlp = np.abs(res.summary["base_euler_zyx_max_change_deg"])
@@ -277,6 +279,10 @@ def test_nlp_table_validation():
     np.testing.assert_allclose(nsc.nlp.accel_limit, np.radians(acc), rtol=1e-15, atol=0)
     with pytest.raises(ScenarioError, match=r"nlp.accel_limit_deg_s2: must be a number or a list of 6"):
         parse_nlp_scenario_text(text.replace('problem = "pose+base"', 'problem = "pose+base"\naccel_limit_deg_s2 = [1.0]'),
+                                base_dir=SCENARIOS)
+    # a fraction of the robot's (hardware) rate limits: above 1 would plan beyond them
+    with pytest.raises(ScenarioError, match=r"nlp.rate_limit_scale: must be <= 1"):
+        parse_nlp_scenario_text(text.replace('problem = "pose+base"', 'problem = "pose+base"\nrate_limit_scale = 1.5'),
                                 base_dir=SCENARIOS)
 
 
