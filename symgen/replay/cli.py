@@ -57,7 +57,7 @@ def _fmt(v):
     return "-" if v is None or v == "" else str(v)
 
 
-@reports_errors("symgen simulate", code=2, errors=REPORTED + (ValueError,))
+@reports_errors("symgen simulate", code=2, errors=REPORTED + (ValueError, FloatingPointError))
 def run(args) -> int:
     from . import replay_runlog
 
@@ -67,8 +67,9 @@ def run(args) -> int:
         print("symgen simulate: needs MuJoCo (pip install mujoco==4.0.1)", file=sys.stderr)
         return 2
 
-    if not args.physics_dt > 0:
-        raise ValueError("--physics-dt must be > 0")
+    from .sim import check_options
+
+    check_options(args.physics_dt, args.kp, args.kd)   # before anything is read or written
     check_output_folder(args.out)   # a file, under a file, not writable: one line before the replay
     res = replay_runlog(args.runlog, args.out, robot=args.robot, figures=not args.no_figures,
                         physics_dt=args.physics_dt, kp=args.kp, kd=args.kd, interpolation=args.interpolation,

@@ -33,6 +33,7 @@ trapezoidal paths) and the base velocity that makes the total momentum zero.
 """
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 
@@ -146,15 +147,49 @@ class ComputedTorque:
                     P_arm=np.linalg.norm(arm[:3]), L_arm=np.linalg.norm(arm[3:]))
 
 
+# the most physics steps one replay may take (a run log's span over the physics step)
+MAX_PHYSICS_STEPS = 20_000_000
+
+
+def check_options(physics_dt: float, kp: float, kd: float) -> None:
+    """ValueError naming the option (and its command-line flag) unless the physics step is
+    finite and > 0 and the PD gains finite and >= 0."""
+    if not (math.isfinite(physics_dt) and physics_dt > 0):
+        raise ValueError(f"physics_dt (--physics-dt) must be finite and > 0, got {physics_dt!r}")
+    for name, gain in (("kp", kp), ("kd", kd)):
+        if not (math.isfinite(gain) and gain >= 0):
+            raise ValueError(f"{name} (--{name}) must be finite and >= 0, got {gain!r}")
+
+
+@contextlib.contextmanager
+def _mujoco_warnings_kept(messages: list):
+    """MuJoCo's warnings go into `messages` instead of its default handler, which appends
+    them to MUJOCO_LOG.TXT in the current folder (the user's)."""
+    old = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(lambda text: messages.append(" ".join(str(text).split())))
+    try:
+        yield messages
+    finally:
+        mujoco.set_mju_user_warning(old)
+
+
 def replay(traj: Trajectory, robot: Robot, physics_dt: float = DEFAULT_PHYSICS_DT,
            kp: float = DEFAULT_KP, kd: float = DEFAULT_KD, interpolation: str = "auto",
            integrator: str = "rk4") -> dict:
     """Simulate the trajectory; returns the recorded series at the trajectory's samples
-    (numpy arrays, keys below) plus `info` (settings, runtime)."""
+    (numpy arrays, keys below) plus `info` (settings, runtime). FloatingPointError when the
+    simulation diverges (non-finite state, or MuJoCo resetting an unstable step); MuJoCo's
+    warnings are kept (info["mujoco_warnings"]), not written to MUJOCO_LOG.TXT."""
+    with _mujoco_warnings_kept([]) as messages:
+        out = _replay(traj, robot, physics_dt, kp, kd, interpolation, integrator)
+    out["info"]["mujoco_warnings"] = messages
+    return out
+
+
+def _replay(traj, robot, physics_dt, kp, kd, interpolation, integrator) -> dict:
     if integrator not in INTEGRATORS:
         raise ValueError(f"integrator must be one of {INTEGRATORS}, got {integrator!r}")
-    if not physics_dt > 0:
-        raise ValueError(f"physics_dt must be > 0, got {physics_dt!r}")
+    check_options(physics_dt, kp, kd)
     if traj.n != robot.n:
         raise ValueError(f"trajectory has {traj.n} joints, robot {robot.name} has {robot.n}")
     t0_wall = time.perf_counter()
@@ -171,6 +206,14 @@ def replay(traj: Trajectory, robot: Robot, physics_dt: float = DEFAULT_PHYSICS_D
 
     K = len(traj.t) - 1
     n = robot.n
+    dts = np.diff(traj.t)
+    total = int(np.sum(np.maximum(1, np.ceil(dts / physics_dt - 1e-9)))) if K > 0 else 0
+    if total > MAX_PHYSICS_STEPS:
+        raise ValueError(f"the replay needs {total:,} physics steps ({traj.t[-1] - traj.t[0]:g} s at physics_dt "
+                         f"{physics_dt:g} s), more than {MAX_PHYSICS_STEPS:,}: use a larger physics step")
+    h_used = float(np.max(dts / np.maximum(1, np.ceil(dts / physics_dt - 1e-9)))) if K > 0 else float(physics_dt)
+    bad_qacc = int(mujoco.mjtWarning.mjWARN_BADQACC)
+    warned = int(sim.d.warning[bad_qacc].number)
     rec = {key: [] for key in ("quat", "theta", "theta_dot", "p_e", "R_e", "p_e_ee", "R_e_ee", "P", "L", "com",
                                "w0", "r_0", "P_arm", "L_arm")}
     tau = np.zeros((K + 1, n))
@@ -196,11 +239,16 @@ def replay(traj: Trajectory, robot: Robot, physics_dt: float = DEFAULT_PHYSICS_D
             np.maximum(max_track, np.abs(qpos[7:] - pos_d), out=max_track)
         if not (np.isfinite(qpos).all() and np.isfinite(qvel).all()):
             raise FloatingPointError(f"simulation diverged at t = {traj.t[k + 1]:g} s")
+        if int(sim.d.warning[bad_qacc].number) != warned:   # MuJoCo reset the state (an unstable step)
+            raise FloatingPointError(f"simulation diverged at t = {traj.t[k + 1]:g} s: MuJoCo's integrator found "
+                                     "non-finite accelerations and reset the state (gains too stiff for the "
+                                     "physics step: lower kp / kd or the physics step, or use integrator rk4)")
     out = {key: np.array(v) for key, v in rec.items()}
     out["tau"] = tau
     out["t"] = traj.t.copy()
     out["max_track_substep"] = max_track
-    out["info"] = dict(physics_dt=float(physics_dt), physics_steps=steps, kp=sim.kp, kd=sim.kd,
+    out["info"] = dict(physics_dt=h_used, physics_dt_requested=float(physics_dt), physics_steps=steps,
+                       kp=sim.kp, kd=sim.kd,
                        constraint_evals=sim.constraint_evals,
                        interpolation=spline.kind, integrator=integrator,
                        mujoco_version=mujoco.__version__,

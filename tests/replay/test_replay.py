@@ -398,3 +398,23 @@ def test_initial_state_matches_first_row(runs):
     assert np.linalg.norm(res.sim["com"][0]) <= 1e-15
     assert np.linalg.norm(res.sim["P"][0]) == 0.0 and np.linalg.norm(res.sim["L"][0]) == 0.0
     assert np.linalg.norm(res.sim["p_e"][0] - traj.p_e[0]) <= 1e-12
+
+
+def test_cli_bad_gains_and_a_diverging_mujoco_step(runs, tmp_path, capsys, monkeypatch):
+    """NaN, infinite or negative gains and an infinite physics step are one line (a NaN gain
+    was a traceback); gains too stiff for MuJoCo's own integrator, which resets the state and
+    goes on, are a divergence (was a perfect-looking replay: zero momentum, the joints reset),
+    and its warnings do not land in MUJOCO_LOG.TXT in the user's folder."""
+    log = runlog.save(tmp_path / "m3_1s", truncated(runs[0.01]["plans"] / RUNS[3], 101))
+    monkeypatch.chdir(tmp_path)
+    for opts, needle in ((["--kp", "nan"], "kp (--kp) must be finite"), (["--kd", "inf"], "kd (--kd) must be finite"),
+                         (["--kp", "-100"], ">= 0"), (["--physics-dt", "inf"], "physics_dt (--physics-dt)")):
+        assert symgen_main(["simulate", "--runlog", str(log), "--out", str(tmp_path / "a"), "--no-figures", *opts]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and needle in err and "Traceback" not in err, err
+    assert not (tmp_path / "a").exists()
+    rc = symgen_main(["simulate", "--runlog", str(log), "--out", str(tmp_path / "b"), "--no-figures",
+                      "--integrator", "mujoco", "--kd", "1e9"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "diverged" in err and "reset the state" in err and err.count("\n") == 1, err
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
