@@ -312,6 +312,8 @@ def _load_robot(meta: dict, source, robot) -> Robot:
         return check_robot(meta, robot, source, overridden=True)
     path = Path(robot) if robot is not None else Path(meta["robot_path"])
     fld = "robot (override)" if robot is not None else "meta.robot_path"
+    if path.is_dir():
+        raise RunLogError(source, fld, f"{path} is a folder, not a robot file")
     if not path.is_file():
         raise RunLogError(source, fld, f"robot file {path} does not exist (moved? pass the robot file explicitly, "
                                        f"e.g. `symgen simulate --robot FILE`)")

@@ -108,7 +108,9 @@ def run(args) -> int:
     nsc = load_nlp_scenario(args.scenario)
     warm = None
     if getattr(args, "warm_start", None) is not None:
-        warm = runlog.load(args.warm_start)
+        # the scenario's robot (checked against the log's sha256 and joints): the log's robot
+        # file may have moved since
+        warm = runlog.load(args.warm_start, robot=nsc.scenario.robot)
     res = optimize(nsc, verbose=args.verbose, planned=warm)
     if getattr(args, "c_playback", False) and res.solution is not None and res.log is not None:
         res.summary["c_playback"] = c_playback(nsc, res, args.build_dir, args.generated_dir)

@@ -62,7 +62,8 @@ def add_arguments(p):
 def c_prefix(name: str) -> str:
     """The scenario name as an upper-case C identifier prefix ('paper-4.1' -> 'PAPER_4_1')."""
     p = re.sub(r"[^A-Za-z0-9_]", "_", name).upper()
-    return ("S_" + p) if not p or p[0].isdigit() else p
+    # not starting with a digit or an underscore (_X... is reserved to the implementation)
+    return ("S_" + p) if not p or p[0].isdigit() or p[0] == "_" else p
 
 
 def literal(value: float, precision: str) -> str:

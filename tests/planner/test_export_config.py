@@ -94,6 +94,7 @@ def test_literals_round_trip():
         assert f.endswith("f") and np.float32(float(f[:-1])) == np.float32(v)
     assert literal(1.0, "float") == "1.0f"
     assert c_prefix("paper-4.1") == "PAPER_4_1" and c_prefix("4x") == "S_4X"
+    assert c_prefix("ärm6 µ") == "S__RM6__"   # not _RM6__ (a leading underscore and capital: reserved)
 
 
 @pytest.mark.parametrize("make_out, why", [
