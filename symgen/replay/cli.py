@@ -16,7 +16,8 @@ from .interp import KINDS
 from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
 
 PRINTED = [
-    ("scenario", "scenario"), ("producer", "backend"), ("mode", "mode"), ("robot", "robot"), ("rows", "samples"),
+    ("scenario", "scenario"), ("producer", "backend"), ("producer_status", "backend status"), ("mode", "mode"),
+    ("robot", "robot"), ("rows", "samples"),
     ("sample_dt", "sample dt [s]"), ("physics_dt", "physics step [s]"), ("interpolation", "interpolation"),
     ("max_base_attitude_diff_deg", "max base attitude diff [deg]"),
     ("final_base_attitude_diff_deg", "final base attitude diff [deg]"),

@@ -102,6 +102,9 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
     summary = {
         "runlog": traj.source,
         "producer": traj.meta["backend"],
+        # the producer's own outcome (an NLP without a solution writes its best iterate, every
+        # row complete): the replay checks the physics of what was planned, not its success
+        "producer_status": traj.meta["status"],
         "scenario": traj.meta["scenario"],
         "mode": traj.meta["mode"],
         "robot": robot.name,
