@@ -13,8 +13,9 @@ from pathlib import Path
 import numpy as np
 
 from .. import runlog
-from ..errors import check_run_folder, reports_errors
+from ..errors import REPORTED, check_run_folder, reports_errors
 from ..joints import display_scales
+from ..planning.generated import GeneratedError, find_generated
 from ..planning.output import RUN_FILES, write_summary, write_trajectory_csv
 from ..planning.scenario import available_scenarios
 from .config import load_nlp_scenario
@@ -63,7 +64,6 @@ def write_knots_csv(path: Path, nsc, sol) -> Path:
 def c_playback(nsc, res, build_dir=None, generated_dir=None) -> dict:
     """Play the optimized table in C (RK4 at the verification's dt) and compare it with the
     verification's Python integration of the same table."""
-    from ..planning.generated import GeneratedError, find_generated
     from . import playback
 
     name = nsc.scenario.robot.name
@@ -101,11 +101,13 @@ def write_runlog(path: Path, nsc, res) -> Path:
                        dt=ver["dt_s"], status=res.status.name, status_code=int(res.status))
 
 
-@reports_errors("symgen optimize", code=2)
+@reports_errors("symgen optimize", code=2, errors=REPORTED + (GeneratedError,))
 def run(args) -> int:
     # a file, under a file, not writable, a user's files under the run's names: one line before the solve
     check_run_folder(args.out, RUN_FILES + ("knots.csv",), runlog.wrote_run_folder)
     nsc = load_nlp_scenario(args.scenario)
+    if getattr(args, "c_playback", False) and args.generated_dir is not None:
+        find_generated(nsc.scenario, "double", args.generated_dir)   # a wrong folder: one line before the solve
     warm = None
     if getattr(args, "warm_start", None) is not None:
         # the scenario's robot (checked against the log's sha256 and joints): the log's robot
@@ -156,5 +158,9 @@ def run(args) -> int:
     print("wrote " + ", ".join(str(p) for p in written))
     if res.status != NLPStatus.OK:
         print(f"symgen optimize: {s['status']}: {s['message']}", file=sys.stderr)
+        return 1
+    if "c_playback" in s and not s["c_playback"]["ok"]:
+        print(f"symgen optimize: the C playback failed: {s['c_playback'].get('error') or s['c_playback']}",
+              file=sys.stderr)
         return 1
     return 0

@@ -81,9 +81,10 @@ def candidates(sc: Scenario, precision: str) -> list[Path]:
 def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
     """GeneratedError unless `folder` is symgen's output for this robot and precision."""
     robot = sc.robot
+    ee_opts = "".join(f" --end-effector {e}" for e in robot.end_effectors)
     if not folder.is_dir():
         raise GeneratedError(f"{folder}: no such folder (make it with `symgen generate {robot.source} "
-                             f"--out {folder}{' --precision float' if precision == 'float' else ''}`)")
+                             f"--out {folder}{' --precision float' if precision == 'float' else ''}{ee_opts}`)")
     manifest = folder / "manifest.json"
     try:
         meta = json.loads(manifest.read_text(encoding="utf-8"))
@@ -92,7 +93,6 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
                              f"{getattr(e, 'strerror', None) or e})") from None
     if not isinstance(meta, dict):
         raise GeneratedError(f"{manifest}: not a symgen generated folder (manifest.json is not an object)")
-    ee_opts = "".join(f" --end-effector {e}" for e in robot.end_effectors)
     regen = f"regenerate it: symgen generate {robot.source} --out {folder} --precision {precision}{ee_opts}"
     if meta.get("robot") != robot.name:
         raise GeneratedError(f"{folder}: generated for robot {meta.get('robot')!r}, the scenario's robot is "

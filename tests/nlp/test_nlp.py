@@ -483,3 +483,14 @@ def test_playback_c_unit(tmp_path, defs):
         subprocess.run(cmd, check=True)      # no sanitizer runtime on this machine
     proc = subprocess.run([str(tmp_path / "h")], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stdout + proc.stderr
+
+
+def test_c_playback_with_a_missing_generated_folder_is_refused_before_the_solve(tmp_path, capsys):
+    from symgen.cli import main
+
+    out = tmp_path / "o"
+    rc = main(["optimize", "--scenario", "paper-nlp-pose-base", "--out", str(out), "--c-playback",
+               "--generated-dir", str(tmp_path / "missing")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "no such folder" in err and "--end-effector B6" in err, err
+    assert not out.exists()
