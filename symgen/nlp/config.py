@@ -163,7 +163,10 @@ def parse_nlp_table(t, n: int, kinds) -> tuple[dict, list]:
         if len(vals) != n:
             c.fail("nlp.accel_limit_deg_s2", f"must be a number or a list of {n} numbers, got {v!r}")
         else:
-            xs = [c.positive(x, f"nlp.accel_limit_deg_s2[{i}]") for i, x in enumerate(vals)]
+            if isinstance(v, list):
+                xs = [c.positive(x, f"nlp.accel_limit_deg_s2[{i}]") for i, x in enumerate(vals)]
+            else:   # one number for every joint: checked (and reported) once
+                xs = [c.positive(v, "nlp.accel_limit_deg_s2")] * n
             if all(x is not None for x in xs):
                 kw["accel_limit"] = np.array([k.from_display(float(x)) for k, x in zip(kinds, xs)])
     return {k: v for k, v in kw.items() if v is not None}, c.problems
