@@ -5,6 +5,8 @@
  *   3) user code: owned by the user
  *
  */
+#include "xu2008_expr.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -55,7 +57,7 @@ extern "C" {
   #endif
 #endif
 
-casadi_real casadi_sq(casadi_real x) { return x*x;}
+static casadi_real casadi_sq(casadi_real x) { return x*x;}
 
 /* Configuration this file was compiled with */
 CASADI_SYMBOL_EXPORT void xu2008_expr_casadi_version(int* major, int* minor, int* patch) {

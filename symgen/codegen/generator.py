@@ -186,7 +186,7 @@ def generate(robot: Robot, precision: str = "double", functions=(), dls=None) ->
     with tempfile.TemporaryDirectory(prefix="symgen-cg-") as tmp:
         c_text, h_text, infos = _casadi_code(prefix, expressions(robot, trig_input=True), names, precision,
                                              Path(tmp))
-    c_text = postprocess.mark_unused_parameters(c_text)
+    c_text = postprocess.declared_helpers(postprocess.mark_unused_parameters(c_text), f"{prefix}_expr.h")
     if precision == "float":
         c_text = postprocess.to_single_precision(c_text)
         h_text = postprocess.to_single_precision(h_text)

@@ -69,3 +69,15 @@ def mark_unused_parameters(code: str) -> str:
     if n == 0:
         raise PostprocessError("no CasADi function body found: did the CasADi output format change?")
     return _RELEASE.sub(lambda m: m.group(1) + "  (void)mem;\n", code)
+
+
+def declared_helpers(code: str, header: str) -> str:
+    """CasADi's expression file made warning-free under -Wmissing-prototypes (which flight
+    builds use): it includes its own header (the prototypes of the exported functions), and
+    CasADi's one-line helpers it defines without `static` (casadi_sq, ...) become static (they
+    are its internals, under its CASADI_PREFIX names). Operations unchanged."""
+    lines = code.split("\n")
+    at = next(i for i, line in enumerate(lines) if line.startswith("#ifdef __cplusplus"))
+    lines.insert(at, f'#include "{header}"\n')
+    out = "\n".join(lines)
+    return re.sub(r"^casadi_real (casadi_[a-z0-9_]+)\(", r"static casadi_real \1(", out, flags=re.M)
