@@ -376,6 +376,24 @@ def _known_kind(joint) -> bool:
     return isinstance(joint, str) and joint in joints.KINDS
 
 
+# a robot name prefixes every generated C symbol and file: <name>_step, <name>_model.h, ...
+ROBOT_NAME_MAX = 200
+
+
+def robot_name_problem(name) -> str | None:
+    """Why `name` cannot be a robot name (None: it can): a C identifier starting with a
+    letter, without "__" and not ending with "_" (CasADi refuses a function name holding
+    "__", and the generated <name>_step would), at most ROBOT_NAME_MAX characters (file
+    names such as <name>_model.h stay within the 255 bytes file systems allow)."""
+    if not isinstance(name, str) or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name):
+        return f"must be a C identifier (letters, digits, _; starting with a letter), got {name!r}"
+    if "__" in name or name.endswith("_"):
+        return f"must not hold '__' or end with '_' (the generated names <name>_step, ... would hold '__'), got {name!r}"
+    if len(name) > ROBOT_NAME_MAX:
+        return f"must be at most {ROBOT_NAME_MAX} characters, got {len(name)}"
+    return None
+
+
 def reserved_name_prefix(name: str) -> str | None:
     """The reserved prefix (RESERVED_NAME_PREFIXES) robot name `name` would clash with, or None."""
     low = name.lower() + "_"
@@ -387,8 +405,8 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
     arms = "arm" in data
     c.keys(data, TOP_KEYS, {"name", "base"} | (set() if arms else {"link"}), "")
     name = data.get("name")
-    if name is not None and (not isinstance(name, str) or not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name)):
-        c.fail("name", f"must be a C identifier (letters, digits, _; starting with a letter), got {name!r}")
+    if name is not None and (why := robot_name_problem(name)):
+        c.fail("name", why)
     elif name is not None and (reserved := reserved_name_prefix(name)):
         c.fail("name", f"{name!r} would clash with the {'C runtime' if reserved == 'symgen' else 'CasADi code'}'s "
                        f"names ({reserved}.h, {reserved}_*): a robot name must not be {reserved!r} "

@@ -41,7 +41,7 @@ import numpy as np
 
 from .errors import read_input_text
 from .joints import PRISMATIC, REVOLUTE
-from .robot import BASE, Body, EndEffector, Link, Mimic, Robot, RobotError, _Checker, reserved_name_prefix
+from .robot import BASE, Body, EndEffector, Link, Mimic, Robot, RobotError, _Checker, ROBOT_NAME_MAX, reserved_name_prefix
 
 CONTINUOUS_RANGE = 20 * math.pi      # rad: +-3600 deg, as the xu2008 wrist roll's bookkeeping range
 DEFAULT_RATE_LIMIT = 1.0             # rad/s or m/s, for a joint whose <limit> gives no velocity
@@ -247,7 +247,9 @@ def c_identifier(name: str) -> str:
     s = re.sub(r"[^A-Za-z0-9_]", "_", name) or "robot"
     if not s[0].isalpha() or reserved_name_prefix(s):
         s = "r_" + s
-    return s
+    # runs of '_' as one, none at the end, at most ROBOT_NAME_MAX characters (robot_name_problem)
+    s = re.sub(r"_+", "_", s)[:ROBOT_NAME_MAX].rstrip("_")
+    return s or "robot"
 
 
 def drop_floating_root(um: UModel) -> UModel:

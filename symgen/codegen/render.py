@@ -76,12 +76,23 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
     }
 
 
+def c_comment(text) -> str:
+    """`text` (a user's description or name) safe inside a C block comment: one line, no
+    comment delimiters (a "*/" would end the comment, a "/*" is a -Wcomment error)."""
+    out = " ".join(str(text).split())
+    while "/*" in out or "*/" in out:
+        out = out.replace("/*", "/ *").replace("*/", "* /")
+    return out
+
+
 def _env() -> jinja2.Environment:
-    return jinja2.Environment(
+    env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(Path(__file__).resolve().parent.parent / "templates")),
         undefined=jinja2.StrictUndefined, keep_trailing_newline=True, trim_blocks=True,
         lstrip_blocks=True, autoescape=False,
     )
+    env.filters["c_comment"] = c_comment
+    return env
 
 
 def render_all(ctx: dict):

@@ -334,7 +334,10 @@ class Planner:
             view = self._out[at:at + f.nnz_out(i)]
             self._buf.set_res(i, memoryview(view))
             shape = f.size_out(i)
-            self.terms[f.name_out(i)] = view.reshape(shape, order="F") if shape[1] > 1 else view
+            # matrices keep their shape when they have one column (H, Jg, Jlm_w of a robot with
+            # n = 1); the vectors r_0 and (k = 1) p_e are 1-D
+            vector = f.name_out(i) in ("r_0", "p_e") and shape[1] == 1
+            self.terms[f.name_out(i)] = view if vector else view.reshape(shape, order="F")
             at += f.nnz_out(i)
         self.lower, self.upper = sc.robot.lower_limits, sc.robot.upper_limits
         self.rate_limit = sc.robot.rate_limits
