@@ -405,12 +405,13 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
     arms = "arm" in data
     c.keys(data, TOP_KEYS, {"name", "base"} | (set() if arms else {"link"}), "")
     name = data.get("name")
-    if name is not None and (why := robot_name_problem(name)):
-        c.fail("name", why)
-    elif name is not None and (reserved := reserved_name_prefix(name)):
+    identifier = isinstance(name, str) and re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name) is not None
+    if name is not None and identifier and (reserved := reserved_name_prefix(name)):
         c.fail("name", f"{name!r} would clash with the {'C runtime' if reserved == 'symgen' else 'CasADi code'}'s "
                        f"names ({reserved}.h, {reserved}_*): a robot name must not be {reserved!r} "
                        f"or start with '{reserved}_' (any case)")
+    elif name is not None and (why := robot_name_problem(name)):
+        c.fail("name", why)
     description = data.get("description", "")
     if not isinstance(description, str):
         c.fail("description", "must be a string")
@@ -445,6 +446,8 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
     seen_names: dict[str, int] = {}
     index_of: dict[str, int] = {}   # link name -> its index in `links` (parsed so far)
     raw_of: dict[str, dict] = {}
+    failed: set[str] = set()        # links whose own problems are reported: a later reference to
+    #                                 one is not a problem of its own (no follow-on lines)
     for i, t in enumerate(raw_links):
         w = f"link[{i}]"
         mimic_raw = t.get("mimic") if isinstance(t, dict) else None
@@ -476,6 +479,8 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
                 parent = BASE
             elif isinstance(pn, str) and pn in index_of:
                 parent = index_of[pn]
+            elif isinstance(pn, str) and pn in failed:
+                parent_ok = False
             else:
                 parent_ok = c.fail(f"{w}.parent", f"must be {BASE_NAME!r} or the name of a link listed before this one, "
                                                   f"got {pn!r}") is not None
@@ -490,7 +495,9 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
                 master = mimic_raw.get("master")
                 mult = c.number(mimic_raw.get("multiplier", 1.0), f"{w}.mimic.multiplier")
                 off = c.number(mimic_raw.get("offset", 0.0), f"{w}.mimic.offset")
-                if not (isinstance(master, str) and master in index_of):
+                if isinstance(master, str) and master in failed:
+                    pass
+                elif not (isinstance(master, str) and master in index_of):
                     c.fail(f"{w}.mimic.master", f"must name a link listed before this one, got {master!r}")
                 elif links[index_of[master]].mimic is not None:
                     c.fail(f"{w}.mimic.master", f"{master!r} is itself a mimic joint; name the joint it follows")
@@ -511,6 +518,7 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
             lim, rate = np.zeros(2), 1.0  # replaced by the master's below
         if any(x is None for x in (axis, rot, mass, inertia, a, b, lim, rate)) or not _known_kind(joint) \
                 or not parent_ok or not mimic_ok:
+            failed.add(lname)
             continue
         kind = joint_kind(joint)  # the file gives limits and rates in the kind's display units
         if mimic is not None:
@@ -536,7 +544,7 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
             w = f"end_effector[{j}]"
             if c.keys(t, EE_KEYS, {"link"}, w) is None:
                 continue
-            e = _end_effector(c, t, w, links, index_of, data.get("base", {}), default_link=None)
+            e = _end_effector(c, t, w, links, index_of, data.get("base", {}), default_link=None, failed=failed)
             if e is not None and e.name in names:
                 c.fail(f"{w}.name", f"duplicate end-effector name {e.name!r}")
             elif e is not None:
@@ -546,7 +554,7 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
     elif "end_effector" in data and c.keys(ee, EE_KEYS, set(), "end_effector") is not None:
         if set(ee) - {"rotation"}:   # a link, offset or name: one explicit end effector
             e = _end_effector(c, ee, "end_effector", links, index_of, data.get("base", {}),
-                              default_link=len(links) - 1 if links else None)
+                              default_link=len(links) - 1 if links else None, failed=failed)
             effectors = (e,) if e is not None else ()
         ee_rot = c.rotation(ee.get("rotation", "I"), "end_effector.rotation")
 
@@ -555,8 +563,10 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
     return Robot(name, description, base, b0, tuple(links), ee_rot, source, sha, effectors=effectors)
 
 
-def _end_effector(c: _Checker, t: dict, w: str, links: list, index_of: dict, base_raw, default_link):
-    """One end effector of the file (table `t` at field `w`), or None after recording why."""
+def _end_effector(c: _Checker, t: dict, w: str, links: list, index_of: dict, base_raw, default_link,
+                  failed=frozenset()):
+    """One end effector of the file (table `t` at field `w`), or None after recording why (or
+    silently for a link in `failed`, whose own problems are reported)."""
     lname = t.get("link")
     if lname is None:
         idx = default_link
@@ -566,6 +576,8 @@ def _end_effector(c: _Checker, t: dict, w: str, links: list, index_of: dict, bas
         idx = BASE
     elif isinstance(lname, str) and lname in index_of:
         idx = index_of[lname]
+    elif isinstance(lname, str) and lname in failed:
+        return None
     else:
         return c.fail(f"{w}.link", f"no link named {lname!r} (links: {', '.join([BASE_NAME, *index_of])})")
     rot = c.rotation(t.get("rotation", "I"), f"{w}.rotation")

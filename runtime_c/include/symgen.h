@@ -71,7 +71,7 @@ typedef enum {
     SYMGEN_ERR_RANGE = -3,       /* out-of-range parameter or value */
     SYMGEN_ERR_MODE = -4,        /* unknown mode, damping or integrator */
     SYMGEN_ERR_SINGULAR = -5,    /* exact solve refused near a singularity */
-    SYMGEN_ERR_FACTOR = -6,      /* Cholesky failed although damping was applied */
+    SYMGEN_ERR_FACTOR = -6,      /* the QR factor failed although damping was applied */
     SYMGEN_ERR_RATE_LIMIT = -7,  /* a joint rate exceeds its limit */
     SYMGEN_ERR_JOINT_LIMIT = -8, /* a joint would leave its range */
     SYMGEN_ERR_MODEL = -9,       /* the generated model returned an error */

@@ -31,7 +31,7 @@ def add_arguments(p):
                         "with the robot's generated model); 'python' runs the numpy reference planner "
                         "(symgen/reference/planner_numpy.py: the same algorithm written for clarity, agreeing "
                         "with C to rounding times the task matrix's conditioning) (default: python, "
-                        "c with --precision float)")
+                        "c with --precision float or --generated-dir)")
     p.add_argument("--precision", choices=PRECISIONS, default=None,
                    help="C backend: the precision of the model and runtime build (float: the single-precision "
                         "build flight code may use, run on this computer) (default: the --generated-dir "

@@ -65,7 +65,7 @@ def run(args) -> int:
     try:
         import mujoco  # noqa: F401
     except ModuleNotFoundError:
-        print("symgen simulate: needs MuJoCo (pip install mujoco==4.0.1)", file=sys.stderr)
+        print("symgen simulate: needs MuJoCo (the replay extra: pip install 'symgen[replay]')", file=sys.stderr)
         return 2
 
     from .sim import check_options
