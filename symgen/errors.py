@@ -176,6 +176,21 @@ def check_output_folder(path, option: str = "--out") -> Path:
     return folder
 
 
+def process_umask() -> int:
+    """The process's file-mode creation mask: read from /proc/self/status where Linux lists
+    it (reading changes nothing, so threads creating files meanwhile are not affected), else
+    by setting and restoring it."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def check_run_folder(path, names, wrote_by_symgen, option: str = "--out") -> Path:
     """check_output_folder, and the files a run writes into the folder (`names`): none may be
     a folder, and when any of them is there already, the folder must hold a previous run's

@@ -19,6 +19,8 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
+from ..errors import process_umask
+
 FORMAT = "symgen-campaign"
 VERSION = 1
 MANIFEST = "campaign.json"
@@ -32,12 +34,6 @@ class OutputError(RuntimeError):
     """--out cannot be used (one line: the folder and why)."""
 
 
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
 def atomic_write_bytes(path: Path, data: bytes) -> Path:
     """Write path through a temp file in the same folder + os.replace; the file gets the
     usual permissions (0666 less the umask), not mkstemp's 0600."""
@@ -46,7 +42,7 @@ def atomic_write_bytes(path: Path, data: bytes) -> Path:
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data)
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, 0o666 & ~process_umask())
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):

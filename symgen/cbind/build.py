@@ -113,16 +113,12 @@ def model_cache_dir() -> Path:
     return default_cache_dir().parent / "generated"
 
 
-def _umask() -> int:
-    mask = os.umask(0o022)
-    os.umask(mask)
-    return mask
-
-
 def cache_mode(directory: bool = False) -> int:
     """The permission bits of a new cache file (0o755 for a library or a folder, 0o644 for
     other files) as the process's umask allows."""
-    return (0o755 if directory else 0o644) & ~_umask()
+    from ..errors import process_umask
+
+    return (0o755 if directory else 0o644) & ~process_umask()
 
 
 def find_compiler(cc: str | None = None) -> tuple[str, ...]:
