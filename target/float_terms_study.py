@@ -145,7 +145,10 @@ def variant_folder(kind: str, name: str, gen_d: Path, gen_f: Path, tmp: Path) ->
         extra.write_text(PERTURBED_LIBM_C)
         return out, [extra]
     # rounded: the double expression under a d_ prefix, called from the float glue
-    dcode = (gen_d / f"{name}_expr.c").read_text().replace(f"{name}_", f"{name}_d_")
+    # renamed copy: without its own header's include (the generated file includes
+    # <name>_expr.h for its prototypes; the copy's functions are declared where it is used)
+    dcode = (gen_d / f"{name}_expr.c").read_text().replace(f'#include "{name}_expr.h"\n', "")
+    dcode = dcode.replace(f"{name}_", f"{name}_d_")
     dcode = re.sub(r"\bcasadi_real\b", "double", dcode).replace("#define double double", "")
     (tmp / kind / f"{name}_d_expr.c").write_text(dcode)
     glue = out / f"{name}_model.c"
