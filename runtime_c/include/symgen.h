@@ -347,7 +347,7 @@ typedef struct {
  * an R_target (of the model's k) not a rotation within 1e-6, theta0 outside [lower, upper], and t_f, t_s so
  * small that the profile's rate v = 1 / (t_f - t_s) or acceleration v / t_s overflows);
  * then one model evaluation at the start (SYMGEN_ERR_MODEL if it fails or returns
- * NaN/Inf, or an R_e is not a rotation within 1e-6 or has no unit axis-angle to its R_target); then SYMGEN_ERR_RANGE if a peak
+ * NaN/Inf, or an R_e is not a rotation within 1e-3 or has no unit axis-angle to its R_target); then SYMGEN_ERR_RANGE if a peak
  * path velocity overflows (v |p_target - p_e0| per axis, v phi_e, v phi_b: a target near
  * the largest finite value, or times too short for the path).
  * theta0 holds model->n values; quat0 is kept as given (not renormalised).

@@ -61,6 +61,11 @@
  * orthonormality of an input rotation matrix (docs/planner.md: 1e-6). */
 #define SYMGEN_UNIT_TOL SYMGEN_R(1e-6)
 
+/* Tolerance on the orthonormality of the model's own R_e at init: it catches a model that is
+ * wrong (a scaled or sheared matrix), not rounding, which a float model of a long chain
+ * accumulates beyond SYMGEN_UNIT_TOL (64 products of rotations: ~1e-5). */
+#define SYMGEN_MODEL_ROT_TOL SYMGEN_R(1e-3)
+
 /* ======================================================================== checked functions
  * (what is left of the public symgen_dls.h, symgen_linalg.h, symgen_quat.h,
  * symgen_profile.h; CHANGELOG.md): the validations and set-up computations of
@@ -161,6 +166,8 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
 /* SYMGEN_OK when R is a rotation: |R^T R - I| <= 1e-6 entry-wise and det R > 0;
  * SYMGEN_ERR_RANGE otherwise (SYMGEN_ERR_NONFINITE / SYMGEN_ERR_NULL as usual). */
 symgen_status_t symgen_rotation_check(const symgen_real R[9]);
+/* The same within `tol` (symgen_rotation_check: SYMGEN_UNIT_TOL). */
+symgen_status_t symgen_k_rotation_within(const symgen_real R[9], symgen_real tol);
 
 /* ---- the path profile ---- */
 

@@ -647,7 +647,7 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
         return SYMGEN_ERR_MODEL;
     }
     for (e = 0; e < k; ++e) { /* the start orientations are rotations (the paths start there) */
-        if (symgen_rotation_check(&terms.R_e[9 * e]) != SYMGEN_OK) {
+        if (symgen_k_rotation_within(&terms.R_e[9 * e], SYMGEN_MODEL_ROT_TOL) != SYMGEN_OK) {
             return SYMGEN_ERR_MODEL;
         }
     }

@@ -289,6 +289,11 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
 
 symgen_status_t symgen_rotation_check(const symgen_real R[9])
 {
+    return symgen_k_rotation_within(R, SYMGEN_UNIT_TOL);
+}
+
+symgen_status_t symgen_k_rotation_within(const symgen_real R[9], symgen_real tol)
+{
     symgen_real det;
     int i;
     int j;
@@ -306,7 +311,7 @@ symgen_status_t symgen_rotation_check(const symgen_real R[9])
             for (k = 0; k < 3; ++k) {
                 acc += R[k + 3 * i] * R[k + 3 * j];
             }
-            if (!(SYMGEN_FABS(acc - eye) <= SYMGEN_UNIT_TOL)) {
+            if (!(SYMGEN_FABS(acc - eye) <= tol)) {
                 return SYMGEN_ERR_RANGE;
             }
         }
