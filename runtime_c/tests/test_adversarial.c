@@ -193,12 +193,16 @@ static void dirty_stack(unsigned char pattern)
     }
 }
 
-static symgen_status_t playback_init_after(unsigned char pattern, symgen_playback_t *pb)
+/* A two-knot joint table of toy_model at rest at THETA0 over [0, t_last] (static arrays:
+ * one table at a time). */
+static symgen_joint_table_t two_knot_table(symgen_real t_last)
 {
-    static const symgen_real t[2] = { SYMGEN_R(0.0), SYMGEN_R(1.0) };
+    static symgen_real t[2];
     static symgen_real theta[12];
     static const symgen_real qdot[12] = { SYMGEN_R(0.0) };
     symgen_joint_table_t table;
+    t[0] = SYMGEN_R(0.0);
+    t[1] = t_last;
     memcpy(theta, THETA0, 6 * sizeof theta[0]);
     memcpy(&theta[6], THETA0, 6 * sizeof theta[0]);
     table.n = 6;
@@ -206,6 +210,12 @@ static symgen_status_t playback_init_after(unsigned char pattern, symgen_playbac
     table.t = t;
     table.theta = theta;
     table.qdot = qdot;
+    return table;
+}
+
+static symgen_status_t playback_init_after(unsigned char pattern, symgen_playback_t *pb)
+{
+    const symgen_joint_table_t table = two_knot_table(SYMGEN_R(1.0));
     memset(pb, pattern, sizeof *pb);
     dirty_stack(pattern);
     return symgen_playback_init(pb, &toy_model, &table, QUAT0, SYMGEN_R(0.1), SYMGEN_INTEGRATOR_RK4);
@@ -253,19 +263,7 @@ static void test_model_re_not_a_rotation(void)
 
 static symgen_status_t playback_span(symgen_real t_last, symgen_real dt, symgen_playback_t *pb)
 {
-    static symgen_real t[2];
-    static symgen_real theta[12];
-    static const symgen_real qdot[12] = { SYMGEN_R(0.0) };
-    symgen_joint_table_t table;
-    t[0] = SYMGEN_R(0.0);
-    t[1] = t_last;
-    memcpy(theta, THETA0, 6 * sizeof theta[0]);
-    memcpy(&theta[6], THETA0, 6 * sizeof theta[0]);
-    table.n = 6;
-    table.num_knots = 2;
-    table.t = t;
-    table.theta = theta;
-    table.qdot = qdot;
+    const symgen_joint_table_t table = two_knot_table(t_last);
     return symgen_playback_init(pb, &toy_model, &table, QUAT0, dt, SYMGEN_INTEGRATOR_EULER);
 }
 

@@ -240,7 +240,9 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOpt
     # the modes a run can have: those the robot's end effectors can run (modes 8, 9 need two)
     # whose task rows fit the robot's C build (the campaign plans with C; a serial arm's
     # build holds the paper modes' m = 6, not mode 7's 9)
-    max_m = _build_max_m(sc.robot)
+    from ..codegen.generator import build_max_m
+
+    max_m = build_max_m(sc.robot)
     modes = {m.id for m in DESCRIBED_MODES if m.ee_count <= sc.k and m.m <= max_m}
     if sc.mode not in modes:
         c.fail("scenario", f"mode {sc.mode} of {sc.source} has {next(m.m for m in DESCRIBED_MODES if m.id == sc.mode)} "
@@ -282,14 +284,6 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOpt
                                            f"= {sc.t_f / lo if lo > 0 else math.inf:.4g} steps, more than the "
                                            f"{MAX_STEPS:,} a run may have; keep dt >= {sc.t_f / MAX_STEPS:g} s")
     return out
-
-
-def _build_max_m(robot) -> int:
-    """SYMGEN_MAX_M of the robot's generated build (symgen.codegen.generator.runtime_sizes;
-    the runtime's default when the build files do not set it)."""
-    from ..codegen.generator import _default_max_m, runtime_sizes
-
-    return runtime_sizes(robot).get("SYMGEN_MAX_M") or _default_max_m()
 
 
 def serial_chain_problem(robot) -> str | None:

@@ -142,16 +142,21 @@ def _casadi_code(prefix: str, ex: Expressions, names: list[str], precision: str,
     return c_text, h_text, infos
 
 
+def build_max_m(robot: Robot) -> int:
+    """SYMGEN_MAX_M of the robot's generated build: what its build files set
+    (runtime_sizes), else the runtime header's default."""
+    return runtime_sizes(robot).get("SYMGEN_MAX_M") or _default_max_m()
+
+
 def dls_dimensions(robot: Robot, spec=None) -> list[int]:
     """The task dimensions m of <robot>_dls.c's kernels (ascending). spec None, "" or "auto":
     those of the task table's modes the robot's end effectors can run that the build holds,
     within the size cap (symgen.codegen.dls_kernels.task_dimensions); "none": no kernels (the
     runtime's loops for every m); else m values (a list, or one comma-separated string), each
     the task dimension of such a mode: CodegenError naming the option and the valid values."""
-    sizes = runtime_sizes(robot)
     k = robot_k(robot)
     if spec is None or (isinstance(spec, str) and spec.strip() in ("", "auto")):
-        return dls_kernels.task_dimensions(robot.n, k, sizes.get("SYMGEN_MAX_M") or _default_max_m())
+        return dls_kernels.task_dimensions(robot.n, k, build_max_m(robot))
     if isinstance(spec, str) and spec.strip() == "none":
         return []
     items = [x.strip() for x in spec.split(",") if x.strip()] if isinstance(spec, str) else list(spec)

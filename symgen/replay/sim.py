@@ -207,11 +207,12 @@ def _replay(traj, robot, physics_dt, kp, kd, interpolation, integrator) -> dict:
     K = len(traj.t) - 1
     n = robot.n
     dts = np.diff(traj.t)
-    total = int(np.sum(np.maximum(1, np.ceil(dts / physics_dt - 1e-9)))) if K > 0 else 0
+    nsubs = np.maximum(1.0, np.ceil(dts / physics_dt - 1e-9))   # physics steps per sample interval
+    total = int(np.sum(nsubs))
     if total > MAX_PHYSICS_STEPS:
         raise ValueError(f"the replay needs {total:,} physics steps ({traj.t[-1] - traj.t[0]:g} s at physics_dt "
                          f"{physics_dt:g} s), more than {MAX_PHYSICS_STEPS:,}: use a larger physics step")
-    h_used = float(np.max(dts / np.maximum(1, np.ceil(dts / physics_dt - 1e-9)))) if K > 0 else float(physics_dt)
+    h_used = float(np.max(dts / nsubs)) if K > 0 else float(physics_dt)
     bad_qacc = int(mujoco.mjtWarning.mjWARN_BADQACC)
     warned = int(sim.d.warning[bad_qacc].number)
     rec = {key: [] for key in ("quat", "theta", "theta_dot", "p_e", "R_e", "p_e_ee", "R_e_ee", "P", "L", "com",
@@ -226,8 +227,8 @@ def _replay(traj, robot, physics_dt, kp, kd, interpolation, integrator) -> dict:
         if k == K:
             tau[k] = sim.torque(spline(traj.t[k], K - 1))
             break
-        tk, dtk = traj.t[k], traj.t[k + 1] - traj.t[k]
-        nsub = max(1, math.ceil(dtk / physics_dt - 1e-9))
+        tk, dtk = traj.t[k], dts[k]
+        nsub = int(nsubs[k])
         h = dtk / nsub
         for j in range(nsub):
             t = tk + j * h if j else tk
