@@ -320,6 +320,22 @@ orders, R_e, p_e, Jg, Jlm_w, H, r_0, Hs, saves 100 of the paper robot's 6,031 M7
 and 784 of the dual-arm robot's 33,744, -2.3% at most, for a reordered public signature).
 """
 
+REGISTER_PRESSURE = """## Issue 13: the expression's register pressure on the Cortex-M7 (tried, not kept)
+
+Measured by hand with ad-hoc scripts (not kept, not rerun by `make bench`) on 3337a4a. The M7
+has 16 double registers; in the paper robot's step expression (`xu2008_step`, 1,479 CasADi
+operations) CasADi's order keeps up to 144 values live at once, and of the 2,461 instructions
+gcc makes of it (`-O3 -std=c99`, static count) 949 are stack loads and stores (spills). Four
+ways to lower that were measured; none pays:
+
+| tried | measured | how |
+| --- | --- | --- |
+| the step Function split in two at the kinematics (R_0, the links' rotations, positions and axes stored; the rest computed from them) | CasADi operations 1,479 -> 1,708 (the common subexpressions across the cut are lost); M7 code of the expression (`-O3`, static) 2,691 -> 3,529 (cut at the rotations only: 3,498; rotations and positions: 3,652): worse in every cut | CasADi codegen of both forms, `arm-none-eabi-gcc -O3 -mcpu=cortex-m7`, objdump counts |
+| gcc's options for the expression (24 variants: scheduling, IRA, PRE, sinking, TER, reassociation, dominator optimisations, jump threading) | the one large static gain, `-fno-tree-dominator-opts` (2,568 -> 2,386), is code gcc duplicates around CasADi's `res[i] != 0` checks and never runs: dynamically (QEMU TB profile, 200 steps) 2,164 -> 2,188 instructions per call (worse); under LTO no change (2,277.5 -> 2,277.3) | objdump over the variants; a TB profile as `make -C target profile-m7` |
+| the expression's statements reordered for register pressure (CasADi's code with `live_variables: False`, its statements permuted into another valid order, values bit-identical): greedy top-down (fewest values made live), reverse list scheduling, a Sethi-Ullman depth-first order | static instructions / stack loads and stores, CasADi's order 2,464 / 953; greedy 2,462 / 885; reverse 2,431 / 963; Sethi-Ullman 2,456 / 919. The spills a furthest-next-use allocator with 16 registers would need over each order: 663, 611, 712, 659: no order comes near 16 live values, so the spills stay | a Python scheduler over the Function's instruction list, the C statements permuted, `-O3 -std=c99`, objdump |
+| CasADi's null checks dropped (`arg[i] ? arg[i][j] : 0` -> `arg[i][j]`, `if (res[i] != 0)` removed; this would break CasADi's calling convention for the exported functions) | static 2,461 -> 2,234 instructions, but dynamically (TB profile, `-O2`, 200 steps) `xu2008_step` 2,168.0 -> 2,230.8 instructions per call and the step 6,034.0 -> 6,101.3: worse | the generated xu2008_expr.c edited in a clone, /tmp TB-profile script |
+"""
+
 EARLIER = """## Earlier measurements (prototypes removed in issue 10)
 
 These prototypes no longer pay and were removed from bench/ in issue 10; their findings are
@@ -891,7 +907,7 @@ def render(results: dict) -> str:
           "and repeatable.", ""]
     L += section_goals(c, cg, sc, fl)
     L += section_findings(c, cg, opts, ab, sc)
-    L += [LATENCY, FORMULATION, STEP_TRIMS, DLS_KERNELS, LOOP_QR_PAIRS]
+    L += [LATENCY, FORMULATION, STEP_TRIMS, DLS_KERNELS, LOOP_QR_PAIRS, REGISTER_PRESSURE]
     L += section_compare(c) + section_bound(ab, c) + section_callgrind(cg) + section_scaling(sc)
     L += section_latency(results.get("latency", {}), c)
     L += section_options(opts) + section_flags(fl)
