@@ -5,7 +5,8 @@
 - revolute and continuous joints are revolute, prismatic ones prismatic; each moves one body.
 - A fixed joint merges its child link into the parent's body exactly: masses add, the CoM
   is the mass-weighted mean, the inertias (each rotated from its <inertial> frame into the
-  body frame) add about the common CoM by the parallel-axis theorem. Every merged link
+  body frame) add about the common CoM by the parallel-axis theorem (an <inertial> of mass
+  0 adds its inertia only). Every merged link
   keeps its name as a frame that can be an end effector.
 - A mimic joint (q = multiplier * q_master + offset) moves its body but has no column of its
   own: its master's column absorbs it (symgen.robot.Mimic).
@@ -372,7 +373,9 @@ def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str
 
     pieces: dict[int, list] = {b: [] for b in [BASE] + list(range(len(moving)))}
     for ln, ine in links.items():
-        if ine is not None and ine.mass > 0 and ln in body_of:
+        # a massless <inertial> with a rotational inertia (a rotor, a flywheel written as
+        # mass 0) still adds that inertia: no mass, so no CoM shift and no parallel-axis term
+        if ine is not None and (ine.mass > 0 or np.any(ine.inertia != 0)) and ln in body_of:
             b, T = body_of[ln]
             Ti = T @ ine.origin
             R = Ti[:3, :3]

@@ -99,3 +99,35 @@ def test_real_urdf_comparison_can_fail(tmp_path):
     ref = PinocchioUrdfReference(robot, path)
     q, th = next(random_states(robot, 1, 3))
     assert rel_err(np.array(wrong.Jg(q, th)), ref.evaluate(q, th)["Jg"]) > 1e3 * REL_TOL
+
+
+# a rotor written as mass 0 with a rotational inertia, fixed to the moving link 'fore' (and one
+# on the base): the inertia adds to its body's, with no CoM shift (Pinocchio's parser does so)
+ROTORS = """
+  <link name="rotor"><inertial><origin xyz="0.02 0 0" rpy="0.2 0.4 -0.3"/><mass value="0"/>
+    <inertia ixx="0.05" ixy="0.01" ixz="0" iyy="0.07" iyz="0.002" izz="0.09"/></inertial></link>
+  <joint name="rotor_mount" type="fixed"><parent link="fore"/><child link="rotor"/>
+    <origin xyz="0.1 0.03 0" rpy="0.3 0 0.1"/></joint>
+  <link name="wheel"><inertial><mass value="0"/><inertia ixx="0.4" ixy="0" ixz="0" iyy="0.4" iyz="0" izz="0.8"/></inertial></link>
+  <joint name="wheel_mount" type="fixed"><parent link="base"/><child link="wheel"/><origin xyz="0 0.2 0"/></joint>
+</robot>"""
+
+
+def test_massless_inertial_adds_its_inertia(tmp_path):
+    src = tmp_path / "small_tree_rotors.urdf"
+    src.write_text(SMALL_TREE.read_text().replace("</robot>", ROTORS))
+    path = spacecraft_urdf(src, tmp_path / "small_tree_rotors_on_spacecraft.urdf")
+    ees = ["tool", "payload", "finger"]
+    robot, plain = symgen.load_robot(path, ees), symgen.load_robot(_mounted("small_tree", tmp_path)[0], ees)
+    # the comparison can fail: the rotors change the bodies' inertias, not their masses or CoMs
+    fore = next(i for i, l in enumerate(robot.links) if l.name == "fore")
+    assert robot.links[fore].body.mass == plain.links[fore].body.mass
+    assert np.abs(robot.links[fore].body.inertia - plain.links[fore].body.inertia).max() > 0.04
+    assert np.abs(robot.base.inertia - plain.base.inertia).max() > 0.3
+    model, ref = symgen.build(robot), PinocchioUrdfReference(robot, path)
+    worst = WorstErrors("small_tree with massless rotors vs pinocchio")
+    for q, th in random_states(robot, 50, 79):
+        s = ref.evaluate(q, th)
+        assert np.abs(s["com"]).max() < COM_ABS_TOL, s["com"]
+        worst.check_model(model, q, th, s, TERMS)
+    worst.assert_within(REL_TOL)
