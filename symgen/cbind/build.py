@@ -16,8 +16,9 @@ SYMGEN_MAX_M of a model above the runtime's defaults; a define given by the call
 -I runtime_c/include -I runtime_c/src (+ the generated and extra folders), -lm.
 
 The library lands in a cache folder (default: $SYMGEN_CACHE_DIR, else
-$XDG_CACHE_HOME/symgen/cbind, else ~/.cache/symgen/cbind; a relative value is taken from
-the current folder once, as an absolute path) under a name that holds a hash of the
+$XDG_CACHE_HOME/symgen/cbind when that is absolute (the XDG rule), else
+~/.cache/symgen/cbind; a relative $SYMGEN_CACHE_DIR is taken from the current folder once,
+as an absolute path) under a name that holds a hash of the
 compiler, the flags and the content of every source and header that goes in (by file name
 in include-folder order, so two spellings of one folder give one key), so a repeated build
 with nothing changed is a lookup, and a changed source gets a new file (ctypes never sees
@@ -100,7 +101,9 @@ def default_cache_dir() -> Path:
     $XDG_CACHE_HOME/symgen/cbind, else ~/.cache/symgen/cbind."""
     if os.environ.get("SYMGEN_CACHE_DIR"):
         return Path(os.environ["SYMGEN_CACHE_DIR"]).expanduser().absolute()
-    base = Path(os.environ["XDG_CACHE_HOME"]) if os.environ.get("XDG_CACHE_HOME") else Path.home() / ".cache"
+    xdg = os.environ.get("XDG_CACHE_HOME", "")
+    # the XDG spec: a relative value is invalid and ignored (else the cache lands in the current folder)
+    base = Path(xdg) if os.path.isabs(xdg) else Path.home() / ".cache"
     return (base / "symgen" / "cbind").expanduser().absolute()
 
 
@@ -264,8 +267,12 @@ def build_library(generated_dir: str | Path | None = None, *, precision: str = "
     key = _digest(compiler, flags, sources + headers)
     out_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     lib = out_dir / f"lib{name}_{precision}-{key}.so"
-    if lib.is_file():
-        return lib
+    try:
+        if lib.is_file():
+            return lib
+    except OSError as e:   # Python < 3.12 raises for a folder it may not enter
+        raise BuildError(f"{out_dir}: cannot read the library cache ({e.strerror or e}; set SYMGEN_CACHE_DIR "
+                         f"to a folder you can read and write)") from None
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{lib.stem}-", suffix=".so.tmp", dir=out_dir)

@@ -151,8 +151,12 @@ def generate_cached(sc: Scenario, precision: str) -> Path:
     ees = hashlib.sha256("\0".join(sc.robot.end_effectors).encode()).hexdigest()[:8]   # the selection, in order
     final = root / (f"{folder_name(sc.robot.name, precision)}-{(sc.robot.sha256 or 'nosha')[:16]}-{ees}-"
                     f"{__version__}-{generator_sha256()[:12]}")
-    if (final / "manifest.json").is_file():
-        return final
+    try:
+        if (final / "manifest.json").is_file():
+            return final
+    except OSError as e:   # Python < 3.12 raises for a folder it may not enter
+        raise GeneratedError(f"{root}: cannot read the model cache ({e.strerror or e}; set SYMGEN_CACHE_DIR to "
+                             f"a folder you can read and write, or pass --generated-dir)") from None
     files = generate(sc.robot, precision)   # before anything is written (a CodegenError writes nothing)
     try:
         root.mkdir(parents=True, exist_ok=True)

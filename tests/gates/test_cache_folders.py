@@ -55,6 +55,10 @@ def test_both_caches_are_inside_a_relative_symgen_cache_dir(monkeypatch, tmp_pat
     monkeypatch.delenv("SYMGEN_CACHE_DIR")
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
     assert build.model_cache_dir() == tmp_path / "xdg" / "symgen" / "generated"
+    monkeypatch.setenv("XDG_CACHE_HOME", "xdg")   # relative: invalid by the XDG spec, ignored
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert build.default_cache_dir() == tmp_path / "home" / ".cache" / "symgen" / "cbind"
+    assert build.model_cache_dir() == tmp_path / "home" / ".cache" / "symgen" / "generated"
 
 
 def test_model_cache_entry_is_inside_the_cache_and_readable_by_all(monkeypatch, tmp_path, umask_022):
@@ -87,6 +91,30 @@ def test_a_cache_that_cannot_be_written_is_one_line(monkeypatch, tmp_path, capsy
     assert not (tmp_path / "out").exists()
     with pytest.raises(build.BuildError, match="cannot write the library cache"):
         build.build_library(ROOT / "generated" / "xu2008", cache_dir=tmp_path / where)
+
+
+def test_a_cache_that_cannot_be_read_is_one_line(monkeypatch, tmp_path, capsys):
+    """A cache folder the user may not enter (another user's, umask 077): Python 3.11's
+    Path.is_file raises PermissionError there (as root the folder would be entered, so the
+    refusal is simulated below the cache)."""
+    cache = tmp_path / "theirs"
+    real = Path.is_file
+
+    def is_file(self):
+        if str(self).startswith(str(cache)):
+            raise PermissionError(13, "Permission denied", str(self))
+        return real(self)
+
+    monkeypatch.setattr(Path, "is_file", is_file)
+    monkeypatch.setenv("SYMGEN_CACHE_DIR", str(cache))
+    for args in ([], ["--generated-dir", str(ROOT / "generated" / "xu2008")]):
+        scen = _own_scenario(tmp_path) if not args else "paper-4.1"
+        rc = cli.main(["plan", "--scenario", str(scen), "--backend", "c", "--out", str(tmp_path / "out"),
+                       "--no-figures", *args])
+        err = capsys.readouterr().err
+        assert rc == 2 and err.count("\n") == 1 and "Traceback" not in err, err
+        assert "cannot read the" in err and str(cache) in err, err
+    assert not (tmp_path / "out").exists()
 
 
 def test_compiler_given_as_several_words(monkeypatch, tmp_path, capsys):
