@@ -24,6 +24,13 @@ DESCRIPTION = ("Symbolic free-floating space-robot models: check a robot file, g
 
 
 def main(argv: list[str] | None = None) -> int:
+    for stream in (sys.stdout, sys.stderr):
+        # a name or description the terminal's encoding cannot show (a Latin-1 locale, a
+        # file name that is not UTF-8) is printed escaped, never a UnicodeEncodeError
+        try:
+            stream.reconfigure(errors="backslashreplace")
+        except (AttributeError, ValueError, OSError):
+            pass
     parser = argparse.ArgumentParser(prog="symgen", description=DESCRIPTION)
     sub = parser.add_subparsers(dest="command", required=True)
     modules = {}

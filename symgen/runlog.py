@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputFileError
+from .errors import InputFileError, process_umask
 from .joints import KINDS as JOINT_KINDS
 from .robot import Robot, load_robot
 
@@ -376,9 +376,7 @@ def save(path, log, *, robot: Robot | None = None, scenario=None, backend: str |
             np.savez_compressed(fh, **rl.arrays, **{META_KEY: np.array(json.dumps(rl.meta))})
             fh.flush()
             os.fsync(fh.fileno())
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)        # mkstemp makes 0600; give what open() would
+        os.chmod(tmp, 0o666 & ~process_umask())   # mkstemp makes 0600; give what open() would
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -32,7 +32,7 @@ import shutil
 import tempfile
 from pathlib import Path, PurePosixPath
 
-from ..errors import OutputPathError, check_output_folder
+from ..errors import OutputPathError, check_output_folder, process_umask
 
 MANIFEST = "manifest.json"
 STAGING_PREFIX = ".symgen-staging-"
@@ -117,7 +117,7 @@ def _stage(files: dict[str, bytes], parent: Path, prefix: str) -> Path:
     """A new hidden folder in `parent` holding `files`; removed again if writing fails."""
     tmp = Path(tempfile.mkdtemp(prefix=prefix, dir=parent))
     try:
-        tmp.chmod(0o755)
+        tmp.chmod(0o777 & ~process_umask())   # mkdtemp makes 0700; give what mkdir would
         for name, data in files.items():
             (tmp / name).parent.mkdir(parents=True, exist_ok=True)
             (tmp / name).write_bytes(data)

@@ -78,8 +78,14 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
 
 def c_comment(text) -> str:
     """`text` (a user's description or name) safe inside a C block comment: one line, no
-    comment delimiters (a "*/" would end the comment, a "/*" is a -Wcomment error)."""
-    out = " ".join(str(text).split())
+    comment delimiters (a "*/" would end the comment, a "/*" is a -Wcomment error); the bytes
+    of a file name that are not UTF-8 (Python's surrogate escapes) as \\xNN."""
+    text = str(text)
+    try:
+        text = text.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+    except UnicodeEncodeError:   # a surrogate that stands for no byte
+        text = text.encode("utf-8", "backslashreplace").decode("utf-8")
+    out = " ".join(text.split())
     while "/*" in out or "*/" in out:
         out = out.replace("/*", "/ *").replace("*/", "* /")
     return out

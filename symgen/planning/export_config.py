@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ..codegen.render import c_comment, model_id
-from ..errors import REPORTED, OutputPathError, check_output_folder, report
+from ..errors import REPORTED, OutputPathError, check_output_folder, process_umask, report
 from . import preflight
 from .backends import c_config
 from .generated import PRECISIONS
@@ -221,9 +221,9 @@ def write_atomic(path: Path, text: str) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, "w") as f:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:   # whatever the locale's encoding
             f.write(text)
-        os.chmod(tmp, 0o644)
+        os.chmod(tmp, 0o666 & ~process_umask())   # mkstemp makes 0600; give what open() would
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
