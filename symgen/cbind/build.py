@@ -28,7 +28,8 @@ them) and moved into place with os.replace (atomic). A cache folder that cannot 
 written is a BuildError naming it.
 
 The compiler is `cc` (or gcc), or $CC / the `cc` argument split as a shell would
-(`CC="ccache gcc"`): find_compiler returns its words.
+(`CC="ccache gcc"`): find_compiler returns its words, and refuses options that change
+floating-point results (VALUE_UNSAFE_FLAGS: -ffast-math, -Ofast, ...).
 """
 from __future__ import annotations
 
@@ -124,6 +125,15 @@ def cache_mode(directory: bool = False) -> int:
     return (0o755 if directory else 0o644) & ~process_umask()
 
 
+# Compiler options that change IEEE results (value-unsafe optimisation, flush-to-zero,
+# x87 excess precision): refused in $CC (gcc's -ffast-math also links crtfastmath, which sets
+# flush-to-zero for the whole Python process that loads the library).
+VALUE_UNSAFE_FLAGS = frozenset((
+    "-ffast-math", "-Ofast", "-ffinite-math-only", "-funsafe-math-optimizations", "-fassociative-math",
+    "-freciprocal-math", "-fno-signed-zeros", "-fno-honor-nans", "-fno-honor-infinities", "-fapprox-func",
+    "-ffp-model=fast", "-ffp-model=aggressive", "-menable-unsafe-fp-math", "-mdaz-ftz", "-mfpmath=387"))
+
+
 def find_compiler(cc: str | None = None) -> tuple[str, ...]:
     """The C compiler's command words: `cc` or $CC split as a shell would (a wrapper and
     its compiler, flags), else cc or gcc on PATH; BuildError when its program is not
@@ -135,6 +145,11 @@ def find_compiler(cc: str | None = None) -> tuple[str, ...]:
         raise BuildError(f"the C compiler {spec!r} (CC): {e}") from None
     if not words or shutil.which(words[0]) is None:
         raise BuildError(f"no C compiler found ({spec or 'cc, gcc'}; set CC)")
+    unsafe = [w for w in words[1:] if w in VALUE_UNSAFE_FLAGS]
+    if unsafe:
+        raise BuildError(f"the C compiler {spec!r} (CC): {unsafe[0]} changes the planner's floating-point results "
+                         "(the runtime relies on IEEE arithmetic: its NaN checks, compensated sums and argument "
+                         "reduction; docs/firmware-flags.md); remove it")
     return words
 
 

@@ -125,6 +125,10 @@ def test_compiler_given_as_several_words(monkeypatch, tmp_path, capsys):
     assert build._accepts(words, "-O2")
     lib = build.build_library(ROOT / "generated" / "xu2008", cache_dir=tmp_path)
     assert Library(lib).dll is not None
+    for flag in ("-ffast-math", "-Ofast", "-mdaz-ftz"):   # they change the planner's results
+        monkeypatch.setenv("CC", f"{' '.join(cc)} -O1 {flag}")
+        with pytest.raises(build.BuildError, match=f"CC.*{flag} changes the planner's floating-point results"):
+            build.find_compiler()
     monkeypatch.setenv("CC", "no-such-compiler -g")
     with pytest.raises(build.BuildError, match=r"no C compiler found \(no-such-compiler -g; set CC\)"):
         build.find_compiler()
