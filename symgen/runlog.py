@@ -40,7 +40,7 @@ import numpy as np
 
 from .errors import InputFileError, process_umask
 from .joints import KINDS as JOINT_KINDS
-from .robot import Robot, load_robot
+from .robot import ROBOTS_DIR, Robot, load_robot
 
 FORMAT = "symgen-runlog"
 VERSION = 1
@@ -312,6 +312,14 @@ def _load_robot(meta: dict, source, robot) -> Robot:
         return check_robot(meta, robot, source, overridden=True)
     path = Path(robot) if robot is not None else Path(meta["robot_path"])
     fld = "robot (override)" if robot is not None else "meta.robot_path"
+    if not path.exists():
+        # a shipped robot by name (`--robot xu2008`), or, when the recorded path is gone (a run
+        # made in another install), the shipped robot the log names if it is the same file
+        name = str(robot) if robot is not None else str(meta.get("robot", ""))
+        shipped = ROBOTS_DIR / f"{name}.toml"
+        if name and Path(name).name == name and shipped.is_file() and \
+                (robot is not None or load_robot(shipped).sha256 == meta["robot_sha256"]):
+            path = shipped
     if path.is_dir():
         raise RunLogError(source, fld, f"{path} is a folder, not a robot file")
     if not path.is_file():

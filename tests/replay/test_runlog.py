@@ -235,7 +235,10 @@ def test_robot_file_changed(saved, robot_copy):
 def test_robot_file_moved(saved, robot_copy, tmp_path):
     moved = tmp_path / "elsewhere.toml"
     robot_copy.rename(moved)
-    expect(saved, "meta.robot_path", "does not exist")
+    # the copy was the shipped xu2008, byte for byte: found there (a run log of another install)
+    assert runlog.load(saved).robot.source == str(ROBOTS_DIR / "xu2008.toml")
+    assert runlog.load(saved, robot="xu2008").robot.source == str(ROBOTS_DIR / "xu2008.toml")   # by name
+    expect(rewrite(saved, raw(saved), dict(meta_of(saved), robot="arm")), "meta.robot_path", "does not exist")
     r = runlog.load(saved, robot=moved)                 # the same content elsewhere: accepted
     assert r.robot.source == str(moved)
     moved.write_text(moved.read_text().replace("mass = ", "mass = 1", 1))
