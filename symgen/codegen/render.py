@@ -38,10 +38,12 @@ def c_literal(x: float, precision: str) -> str:
 
 def context(robot: Robot, precision: str, functions: list[dict], symgen_version: str, casadi_version: str,
             opt_in_functions: list[str] = (), max_n: int | None = None, *, k: int = 1,
-            max_ee: int | None = None, max_m: int | None = None, dls_m: list[int] = ()) -> dict:
+            max_ee: int | None = None, max_m: int | None = None, dls_m: list[int] = (),
+            regenerate: str = "") -> dict:
     """`max_n`, `max_ee`, `max_m`: the SYMGEN_MAX_N, SYMGEN_MAX_EE, SYMGEN_MAX_M the build
     files set (None: the runtime's default serves); `k` the number of end effectors;
-    `dls_m` the task dimensions of <robot>_dls.c's kernels (ascending)."""
+    `dls_m` the task dimensions of <robot>_dls.c's kernels (ascending); `regenerate` the
+    `symgen generate` command that writes the folder again (README.md)."""
     lit = lambda x: c_literal(x, precision)  # noqa: E731
     return {
         "robot": {
@@ -73,6 +75,7 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
                                                      ("SYMGEN_MAX_M", max_m)) if v},
         "symgen_version": symgen_version,
         "casadi_version": casadi_version,
+        "regenerate": regenerate,
     }
 
 

@@ -269,3 +269,31 @@ def test_disk_failure_is_one_line_from_the_cli(tmp_path, monkeypatch, capsys):
     assert capsys.readouterr().err.strip().splitlines() == [f"symgen generate: --out {out}: cannot write: "
                                                             "No space left on device"]
     assert list(out.iterdir()) == []
+
+
+@pytest.mark.parametrize("args", [["--end-effector", "tool", "--end-effector", "finger", "--functions", "Jg"], []])
+def test_readme_regenerate_command_writes_the_folder_again(tmp_path, capsys, args):
+    """The README's `regenerate with` command, with its placeholders filled in, writes the same
+    folder (it named the robot by name, which only a shipped robot has, and dropped the
+    end-effector selection)."""
+    import re
+    import shlex
+
+    from symgen.cli import main
+
+    urdf = ROOT / "tests" / "data" / "urdf" / "small_tree.urdf"
+    first = tmp_path / "first"
+    assert main(["generate", str(urdf), "--out", str(first), *args]) == 0, capsys.readouterr().err
+    readme = (first / "README.md").read_text()
+    cmd = re.search(r"regenerate with\s+`(symgen generate [^`]+)`", readme).group(1)
+    assert "<path>/small_tree.urdf" in cmd and str(ROOT) not in readme
+    again = tmp_path / "again"
+    words = [w.replace("<path>", str(urdf.parent)).replace("<this folder>", str(again))
+             for w in shlex.split(cmd.replace("<this folder>", "'<this folder>'"))]
+    assert main(words[1:]) == 0, capsys.readouterr().err
+    assert sorted(p.name for p in again.iterdir()) == sorted(p.name for p in first.iterdir())
+    for p in first.iterdir():
+        assert (again / p.name).read_bytes() == p.read_bytes(), p.name
+    # and a shipped robot by its name
+    assert "`symgen generate xu2008 --out <this folder> --precision double`" in \
+        (ROOT / "generated" / "xu2008" / "README.md").read_text()
