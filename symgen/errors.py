@@ -63,10 +63,24 @@ def read_input_text(path, error=InputFileError) -> str:
     if nul >= 0:
         raise error(str(path), [("<file>", f"is a binary file (NUL byte at offset {nul}), not a text file")])
     try:  # newlines as Path.read_text reads them (a robot's sha256 is of this text)
-        return data.decode("utf-8").replace("\r\n", "\n").replace("\r", "\n")
+        # a byte-order mark (some Windows editors write one) is not part of the text
+        return data.decode("utf-8-sig").replace("\r\n", "\n").replace("\r", "\n")
     except UnicodeDecodeError as e:
         raise error(str(path), [("<file>", f"is not UTF-8 text (byte 0x{data[e.start]:02x} at offset {e.start}); "
                                            "save it as UTF-8")]) from None
+
+
+def not_a_file(path) -> str | None:
+    """None when `path` is a file, else why not: "does not exist", "is a folder", or the
+    system's reason when it cannot look the name up (a name too long, a folder it may not
+    enter: Path.is_file raises OSError for those on Python 3.11)."""
+    try:
+        p = Path(path)
+        if p.is_file():
+            return None
+        return "is a folder" if p.is_dir() else "does not exist"
+    except OSError as e:
+        return f"cannot be looked up ({e.strerror or e})"
 
 
 def shipped_names(folder: Path) -> list[str]:
@@ -79,11 +93,14 @@ def resolve_input_path(name_or_path, folder: Path, what: str, error=InputFileErr
     has a folder part, else the file NAME.toml shipped in `folder`. FileNotFoundError (naming
     the file, or listing the shipped `what`s) when there is none; `error` for a folder."""
     p = Path(name_or_path)
-    if p.suffix == ".toml" or p.exists() or len(p.parts) > 1:
-        if p.is_dir():
+    why = not_a_file(p)
+    if p.suffix == ".toml" or why != "does not exist" or len(p.parts) > 1:
+        if why == "is a folder":
             raise error(str(p), [("<file>", f"is a folder, not a {what} file")])
-        if not p.is_file():
+        if why == "does not exist":
             raise FileNotFoundError(f"{what} file {p} does not exist")
+        if why is not None:
+            raise error(str(p), [("<file>", why)])
         return p
     shipped = Path(folder) / f"{name_or_path}.toml"
     if shipped.is_file():

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import Checker, InputFileError, parse_toml, read_input_text, resolve_input_path, shipped_names
+from .errors import Checker, InputFileError, not_a_file, parse_toml, read_input_text, resolve_input_path, shipped_names
 from . import joints
 from .joints import JointKind, joint_kind, kinds_of
 from .rotations import ELEMENTARY
@@ -617,10 +617,13 @@ def load_robot(name_or_path: str | Path = "xu2008", end_effectors=None) -> Robot
         from .urdf import load_urdf
 
         p = Path(name_or_path)
-        if p.is_dir():
+        why = not_a_file(p)
+        if why == "is a folder":
             raise RobotError(str(p), [("<file>", "is a folder, not a robot file")])
-        if not p.is_file():
+        if why == "does not exist":
             raise FileNotFoundError(f"robot file {p} does not exist")
+        if why is not None:
+            raise RobotError(str(p), [("<file>", why)])
         return load_urdf(p, end_effectors)
     path = resolve_robot_path(name_or_path)
     robot = parse_robot_text(read_input_text(path, RobotError), str(path))

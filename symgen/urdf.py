@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import read_input_text
+from .errors import not_a_file, read_input_text
 from .joints import PRISMATIC, REVOLUTE
 from .robot import BASE, Body, EndEffector, Link, Mimic, Robot, RobotError, _Checker, ROBOT_NAME_MAX, reserved_name_prefix
 
@@ -558,8 +558,9 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
             c.fail(f"{w}.urdf", f"must be a path to a URDF file, got {rel!r}")
             continue
         path = Path(rel) if Path(rel).is_absolute() else Path(source).parent / rel
-        if not path.is_file():
-            c.fail(f"{w}.urdf", f"URDF file {path} does not exist (paths are relative to the robot file)")
+        why = not_a_file(path)
+        if why is not None:
+            c.fail(f"{w}.urdf", f"URDF file {path} {why} (paths are relative to the robot file)")
             continue
         arm_text = read_input_text(path, RobotError)
         arm_sha.append(hashlib.sha256(arm_text.encode()).hexdigest())

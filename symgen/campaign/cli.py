@@ -5,7 +5,7 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from ..errors import InputFileError
+from ..errors import InputFileError, report
 
 
 def add_arguments(p):
@@ -47,8 +47,7 @@ def run(args) -> int:
     except FileNotFoundError as e:
         return _fail(str(e))
     except InputFileError as e:
-        print(e, file=sys.stderr)
-        return 2
+        return report(e, "symgen campaign", 2)
     if args.runs is not None:
         if not 1 <= args.runs <= MAX_RUNS:
             return _fail(f"--runs must be 1..{MAX_RUNS}, got {args.runs}")

@@ -97,13 +97,13 @@ def parse(c, v, fld: str, size: int, *, shapes: bool = False, choice: bool = Tru
         return c.fail(fld, f"must be an inline table like {what}, got {v!r}")
     if shapes:
         kind = v.get("shape")
-        if kind not in SHAPES:
+        if not isinstance(kind, str) or kind not in SHAPES:
             return c.fail(f"{fld}.shape", f"must be one of {', '.join(map(repr, SHAPES))}, got {kind!r}")
         need, allowed = SHAPES[kind], SHAPES[kind] | {"shape"}
     else:
         kind = v.get("dist")
         kinds = [k for k in DISTS if choice or k != "choice"]
-        if kind not in kinds:
+        if not isinstance(kind, str) or kind not in kinds:
             return c.fail(f"{fld}.dist", f"must be one of {', '.join(map(repr, kinds))}, got {kind!r}")
         need, opt = DISTS[kind]
         allowed = need | opt | {"dist"}

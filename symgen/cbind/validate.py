@@ -28,7 +28,7 @@ FLT_MIN = float(np.finfo(np.float32).tiny)   # the smallest normal float
 POSITIVE = ("dt", "t_f", "t_s", "lambda", "epsilon", "lambda_max", "feedback_gain")
 
 
-def _float_problems(cfg: dict, theta0, quat0) -> list[tuple[str, str, str]]:
+def float_problems(cfg: dict, theta0, quat0) -> list[tuple[str, str, str]]:
     """A float build's cast of the (finite double) config: values beyond FLT_MAX become inf
     (C: SYMGEN_ERR_NONFINITE), non-zero positive parameters below FLT_MIN become 0 or lose
     their precision (C would refuse some and silently change others, e.g. lambda = 1e-50
@@ -82,7 +82,7 @@ def check_config(lib, cfg: dict, theta0, quat0, lower=None, upper=None) -> list[
     if out:
         return out
     if lib.info["sizeof_real"] == 4:   # the values C gets are these cast to float
-        out += _float_problems(cfg, theta0, quat0)
+        out += float_problems(cfg, theta0, quat0)
         if out:
             return out
     dt, t_f, t_s = float(cfg["dt"]), float(cfg["t_f"]), float(cfg["t_s"])

@@ -29,9 +29,10 @@ import numpy as np
 from ..codegen.render import c_comment, model_id
 from ..errors import REPORTED, OutputPathError, check_output_folder, process_umask, report
 from . import preflight
-from .backends import c_config
+from ..cbind.validate import float_problems
+from .backends import c_config, scenario_field
 from .generated import PRECISIONS
-from .scenario import Scenario, available_scenarios, load_scenario
+from .scenario import Scenario, ScenarioError, available_scenarios, load_scenario
 
 PROG = "symgen export-config"
 IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -127,6 +128,11 @@ def render(sc: Scenario, precision: str = "double", prefix: str | None = None) -
         raise _Usage(f"--prefix {p!r}: is not a C identifier ([A-Za-z_][A-Za-z0-9_]*)")
     names, fields, source = option_names(sc)
     cfg = c_config(sc)
+    if precision == "float":   # what the float build's init would refuse or silently change
+        problems = float_problems(cfg, sc.theta0, sc.quat0)
+        if problems:
+            raise ScenarioError(sc.source, [(scenario_field(f), f"a float build refuses it: {why} ({status})")
+                                            for f, status, why in problems])
     # column-major, one block per end effector (k > 1: p_target 3k, R_target 9k values)
     cfg["R_target"] = np.asarray(cfg["R_target"], dtype=float).reshape(-1, 3, 3).transpose(0, 2, 1).ravel()
     robot, n = sc.robot, len(sc.theta0)

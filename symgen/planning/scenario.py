@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ..model import Model, build
-from ..errors import Checker, InputFileError, parse_toml, read_input_text, resolve_input_path, shipped_names
+from ..errors import Checker, InputFileError, not_a_file, parse_toml, read_input_text, resolve_input_path, shipped_names
 from ..joints import display_scales
 from ..robot import ROBOTS_DIR, Robot, RobotError, available_robots, load_robot
 from ..rotations import euler_zyx_deg_to_quat, euler_zyx_to_matrix
@@ -177,8 +177,9 @@ def _resolve_robot(value: str, scenario_dir: Path, c: _Checker, end_effectors=No
     try:
         if value.endswith((".toml", ".urdf")) or "/" in value or "\\" in value:
             path = Path(value) if Path(value).is_absolute() else scenario_dir / value
-            if not path.is_file():
-                return c.fail("robot", f"robot file {path} does not exist (paths are relative to the scenario file)")
+            why = not_a_file(path)
+            if why is not None:
+                return c.fail("robot", f"robot file {path} {why} (paths are relative to the scenario file)")
             return load_robot(path, end_effectors)
         if value not in available_robots():
             return c.fail("robot", f"no shipped robot named {value!r} (shipped: {', '.join(available_robots())}); "
@@ -322,7 +323,7 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
                 names = getattr(robot, "joint_names", None) or [l.name for l in robot.links]
                 for i in np.flatnonzero((theta0 < lo) | (theta0 > hi)):
                     c.fail(f"initial.theta_deg[{i}]",
-                           f"{raw[i]:g} is outside the joint range [{lo[i] / scale[i]:g}, {hi[i] / scale[i]:g}] "
+                           f"{raw[i]:g} is outside the joint range [{lo[i] * scale[i]:g}, {hi[i] * scale[i]:g}] "
                            f"of {names[i]} (deg for revolute joints, m for prismatic)")
                     theta0 = None
 
