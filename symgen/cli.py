@@ -5,6 +5,7 @@ Each sub-command lives in its own module, which provides `add_arguments(parser)`
 from __future__ import annotations
 
 import argparse
+import errno
 import importlib
 import os
 import sys
@@ -23,7 +24,25 @@ DESCRIPTION = ("Symbolic free-floating space-robot models: check a robot file, g
                "plan, optimize and replay paths. `symgen COMMAND --help` describes each command.")
 
 
+# OSError numbers that are the machine's state, reported in one line: no space, a file
+# size or quota limit, a read-only file system, no permission, an I/O error
+ENVIRONMENT_ERRNOS = frozenset((errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM,
+                                errno.EIO))
+
+
 def main(argv: list[str] | None = None) -> int:
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        # Ctrl-C (also while the modules load): what was written is whole (symgen.fileio), no
+        # traceback; the status a shell gives a command stopped by SIGINT
+        words = list(sys.argv[1:] if argv is None else argv)
+        cmd = next((w for w in words if not w.startswith("-")), None)
+        print(f"symgen{' ' + cmd if cmd else ''}: interrupted", file=sys.stderr)
+        return 130
+
+
+def _main(argv: list[str] | None) -> int:
     for stream in (sys.stdout, sys.stderr):
         # a name or description the terminal's encoding cannot show (a Latin-1 locale, a
         # file name that is not UTF-8) is printed escaped, never a UnicodeEncodeError
@@ -45,6 +64,7 @@ def main(argv: list[str] | None = None) -> int:
         mod.add_arguments(p)
         modules[name] = mod
     args = parser.parse_args(argv)
+    prog = f"symgen {args.command}"
     try:
         rc = int(modules[args.command].run(args) or 0)
         sys.stdout.flush()
@@ -54,6 +74,15 @@ def main(argv: list[str] | None = None) -> int:
         # cannot fail again
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141   # 128 + SIGPIPE, as a shell reports a command stopped by the pipe
+    except OSError as e:
+        if e.errno not in ENVIRONMENT_ERRNOS:
+            raise
+        # the machine, not the input or symgen: a full disk, a file-size limit, a read-only or
+        # forbidden place (named; what was written is whole, symgen.fileio)
+        where = e.filename or getattr(args, "out", None)
+        where = f"{where}: " if where else ""
+        print(f"{prog}: {where}cannot write: {e.strerror or e}", file=sys.stderr)
+        return 2
     return rc
 
 

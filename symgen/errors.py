@@ -208,7 +208,8 @@ def process_umask() -> int:
     return mask
 
 
-def check_run_folder(path, names, wrote_by_symgen, option: str = "--out") -> Path:
+def check_run_folder(path, names, wrote_by_symgen, option: str = "--out",
+                     evidence: str = "no symgen run log beside them") -> Path:
     """check_output_folder, and the files a run writes into the folder (`names`): none may be
     a folder, and when any of them is there already, the folder must hold a previous run's
     (`wrote_by_symgen(folder)`, e.g. a symgen run log beside them); otherwise they are the
@@ -222,8 +223,8 @@ def check_run_folder(path, names, wrote_by_symgen, option: str = "--out") -> Pat
             raise OutputPathError(option, out, f"{out / name} is a folder, where the run writes its file {name}")
     present = [name for name in names if (out / name).exists()]
     if present and not wrote_by_symgen(out):
-        raise OutputPathError(option, out, f"holds {', '.join(present)}, which no symgen run wrote there (no "
-                                           "symgen run log beside them): give another folder (nothing is overwritten)")
+        raise OutputPathError(option, out, f"holds {', '.join(present)}, which no symgen run wrote there "
+                                           f"({evidence}): give another folder (nothing is overwritten)")
     return folder
 
 

@@ -39,7 +39,10 @@ def run(args) -> int:
         import pyarrow  # noqa: F401
     except ModuleNotFoundError as e:
         return _fail(f"needs {e.name} (the campaign extra: pip install 'symgen[campaign]')")
+    from ..cbind.build import BuildError
+    from ..planning.generated import GeneratedError
     from .engine import SchedulerError, run_campaign
+    from .runner import InputsChanged
     from .store import OutputError
 
     try:
@@ -66,6 +69,9 @@ def run(args) -> int:
                          figures=not args.no_figures)
     except (OutputError, SchedulerError) as e:
         return _fail(str(e))
+    except (InputsChanged, BuildError, GeneratedError) as e:   # the serial run: the machine, not a run
+        return _fail(" ".join(f"{e} (finished batches are in {args.out}/parts: run the same command again "
+                              "to resume)".split()))
     except KeyboardInterrupt:
         print(f"symgen campaign: interrupted; finished batches are in {args.out}/parts: "
               "run the same command again to resume", file=sys.stderr)

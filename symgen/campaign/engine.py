@@ -16,7 +16,6 @@ batch as they complete, resumable.
 """
 from __future__ import annotations
 
-import hashlib
 import logging
 import math
 import time
@@ -26,7 +25,7 @@ from pathlib import Path
 from .. import progress
 from . import report, store
 from .config import CampaignConfig
-from .runner import INT_COLUMNS, columns, run_batch
+from .runner import INT_COLUMNS, columns, inputs_sha256, run_batch
 
 AUTO_BATCH_MAX = 250
 BATCHES_PER_WORKER = 4
@@ -79,9 +78,10 @@ class Progress:
 
 
 def spec_of(cfg: CampaignConfig) -> tuple:
-    """What a worker needs to rebuild the config: (text, source, base_dir, runs, seed)."""
+    """What a worker needs to rebuild the config: (text, source, base_dir, runs, seed,
+    inputs_sha256): the worker checks that the files it reads are the campaign's."""
     path = Path(cfg.source)
-    return (path.read_text(), cfg.source, str(path.resolve().parent), cfg.runs, cfg.seed)
+    return (path.read_text(), cfg.source, str(path.resolve().parent), cfg.runs, cfg.seed, inputs_sha256(cfg))
 
 
 def _serial(spec, batches, on_result):
@@ -143,18 +143,6 @@ def connect(address: str):
     except (OSError, ValueError, TimeoutError, TypeError) as e:
         raise SchedulerError(" ".join(f"--scheduler {address}: cannot connect: {type(e).__name__}: {e}".split())) \
             from None
-
-
-def inputs_sha256(cfg: CampaignConfig) -> str:
-    """sha256 over everything a run's result depends on besides the seed: the config text,
-    the base scenario file's text and the robot's sha256 (its file, and a TOML robot's arm
-    URDFs). A folder is resumed only when these are the same (store.prepare)."""
-    h = hashlib.sha256()
-    scen = cfg.scenario.source
-    scen_text = Path(scen).read_bytes() if scen and Path(scen).is_file() else b""
-    for part in (cfg.text_sha256.encode(), scen_text, (cfg.scenario.robot.sha256 or "").encode()):
-        h.update(hashlib.sha256(part).digest())
-    return h.hexdigest()
 
 
 def run_campaign(cfg: CampaignConfig, out, *, workers: int = 2, scheduler: str | None = None,

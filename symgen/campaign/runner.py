@@ -10,9 +10,11 @@ task) and is what workers execute.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import math
 import time
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
@@ -184,7 +186,14 @@ def run_one(cfg: CampaignConfig, index: int) -> dict:
         row.update(payloads(cfg, draw(cfg, index))[2])
         _plan(cfg, setup(cfg, index), row)
     except Exception as e:   # recorded, the campaign goes on
+        from ..cbind.build import BuildError
         from ..cbind.library import CError
+        from ..planning.generated import GeneratedError
+
+        if isinstance(e, (BuildError, GeneratedError, OSError)):
+            # the machine's (a cache it cannot write, no compiler), not the run's: the task
+            # fails and its runs stay missing for a resume, instead of rows that say EXCEPTION
+            raise
 
         if isinstance(e, CError) and e.status_name:
             row["status"] = e.status_name.removeprefix("SYMGEN_ERR_")
@@ -224,14 +233,39 @@ def _plan(cfg: CampaignConfig, rs: RunSetup, row: dict) -> None:
             row[f"replay.{name}"] = rep[name]
 
 
+def inputs_sha256(cfg: CampaignConfig) -> str:
+    """sha256 over everything a run's result depends on besides the seed: the config text,
+    the base scenario file's text and the robot's sha256 (its file, and a TOML robot's arm
+    URDFs). A folder is resumed only when these are the same (store.prepare)."""
+    h = hashlib.sha256()
+    scen = cfg.scenario.source
+    scen_text = Path(scen).read_bytes() if scen and Path(scen).is_file() else b""
+    for part in (cfg.text_sha256.encode(), scen_text, (cfg.scenario.robot.sha256 or "").encode()):
+        h.update(hashlib.sha256(part).digest())
+    return h.hexdigest()
+
+
+class InputsChanged(RuntimeError):
+    """The files a worker read for the campaign (its config, base scenario, robot) are not the
+    ones the campaign started with: a task fails rather than mix two setups in one table."""
+
+
 @lru_cache(maxsize=4)
-def _config(text: str, source: str, base_dir: str, runs: int, seed: int) -> CampaignConfig:
+def _config(text: str, source: str, base_dir: str, runs: int, seed: int, sha256: str) -> CampaignConfig:
+    """The config a task runs (cached per process by its inputs' sha256, so a worker that
+    outlives one campaign re-reads edited files for the next)."""
     cfg = parse_config_text(text, source, base_dir)
+    have = inputs_sha256(cfg)
+    if have != sha256:
+        raise InputsChanged(f"{source}: the base scenario or robot file this worker reads is not the one the "
+                            f"campaign started with (inputs sha256 {have[:12]}..., the campaign's {sha256[:12]}...): "
+                            "a file changed while the campaign ran, or differs on this machine")
     return dataclasses.replace(cfg, runs=runs, seed=seed)
 
 
 def run_batch(spec: tuple, indices: list[int]) -> dict:
-    """A Dask task: the rows of `indices`. spec = (config text, source, base_dir, runs, seed)."""
+    """A Dask task: the rows of `indices`. spec = engine.spec_of (config text, source,
+    base_dir, runs, seed, inputs sha256)."""
     t0 = time.perf_counter()
     cfg = _config(*spec)
     rows = [run_one(cfg, i) for i in indices]

@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 
 import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
-from ..errors import process_umask
+from ..fileio import atomic_write_bytes, atomic_write_text  # noqa: F401 (store.atomic_write_*: the campaign's writers)
 
 FORMAT = "symgen-campaign"
 VERSION = 1
@@ -32,26 +31,6 @@ OWN_NAMES = ((MANIFEST, False), (PARTS, True), ("config.toml", False), ("runs.pa
 
 class OutputError(RuntimeError):
     """--out cannot be used (one line: the folder and why)."""
-
-
-def atomic_write_bytes(path: Path, data: bytes) -> Path:
-    """Write path through a temp file in the same folder + os.replace; the file gets the
-    usual permissions (0666 less the umask), not mkstemp's 0600."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.chmod(tmp, 0o666 & ~process_umask())
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
-
-
-def atomic_write_text(path: Path, text: str) -> Path:
-    return atomic_write_bytes(path, text.encode())
 
 
 def prepare(out: str | Path, manifest: dict) -> tuple[Path, bool]:

@@ -14,6 +14,7 @@ import numpy as np
 
 from .. import runlog
 from ..errors import REPORTED, check_run_folder, reports_errors
+from ..fileio import atomic_open
 from ..joints import display_scales
 from ..planning.generated import GeneratedError, find_generated
 from ..planning.output import RUN_FILES, write_summary, write_trajectory_csv
@@ -54,7 +55,7 @@ def write_knots_csv(path: Path, nsc, sol) -> Path:
     js = display_scales(nsc.scenario.robot.joint_kinds)
     qdd = np.vstack([sol.qddot, np.zeros((1, sol.qddot.shape[1]))])
     table = np.column_stack([sol.t, sol.theta * js, sol.qdot * js, qdd * js])
-    with path.open("w") as f:
+    with atomic_open(path, "w") as f:
         f.write(",".join(knot_columns(sol.theta.shape[1])) + "\n")
         for row in table:
             f.write(",".join(repr(float(v)) for v in row) + "\n")

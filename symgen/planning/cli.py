@@ -93,7 +93,8 @@ def _fmt(v):
 def run(args) -> int:
     try:
         # a file, under a file, not writable, or a user's files under the names a run writes
-        check_run_folder(args.out, RUN_FILES, runlog.wrote_run_folder)
+        # (and --animate's file, a name in --out: a user's animation.gif is not replaced)
+        check_run_folder(args.out, RUN_FILES + ((args.animate,) if args.animate else ()), runlog.wrote_run_folder)
         if not args.no_figures and importlib.util.find_spec("matplotlib") is None:
             raise _Usage("the figures need matplotlib: install symgen[plot], or pass --no-figures")
         animation = None if args.animate is None else animate.check(Path(args.out) / args.animate)

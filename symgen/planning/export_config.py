@@ -19,15 +19,14 @@ The file is written atomically (a temporary file in the same folder, then os.rep
 """
 from __future__ import annotations
 
-import os
 import re
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from ..codegen.render import c_comment, model_id
-from ..errors import REPORTED, OutputPathError, check_output_folder, process_umask, report
+from ..errors import REPORTED, OutputPathError, check_output_folder, report
+from ..fileio import atomic_write_text
 from . import preflight
 from ..cbind.validate import float_problems
 from .backends import c_config, scenario_field
@@ -225,16 +224,7 @@ def check_output_file(path: Path, option: str = "--out") -> None:
 def write_atomic(path: Path, text: str) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:   # whatever the locale's encoding
-            f.write(text)
-        os.chmod(tmp, 0o666 & ~process_umask())   # mkstemp makes 0600; give what open() would
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+    return atomic_write_text(path, text)   # UTF-8, whatever the locale's encoding
 
 
 def run(args) -> int:

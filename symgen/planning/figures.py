@@ -2,10 +2,12 @@
 end-effector tracking, base attitude, joints, damping and conditioning."""
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 import numpy as np
 
+from ..fileio import atomic_write_bytes
 from ..rotations import quat_to_matrix
 from .output import base_rotations, euler_zyx_deg_rows, joint_scale, rotation_angles_deg
 from ..reference.planner_numpy import RotationPath, Status, Trapezoid
@@ -47,9 +49,10 @@ def _finish(fig, axes, sc: Scenario, log: dict, what: str, path: Path, plt) -> P
         _mark_stop(a, log)
     _title(fig, sc, log, what)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
     plt.close(fig)
-    return path
+    return atomic_write_bytes(path, buf.getvalue())
 
 
 def ee_tracking(sc: Scenario, log: dict, path: Path, plt) -> Path:

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..fileio import atomic_open, atomic_write_text
 from ..joints import display_scales
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix
 from ..reference.planner_numpy import Status
@@ -94,7 +95,7 @@ def write_trajectory_csv(path: str | Path, sc: Scenario, log: dict) -> Path:
     names = list(sc.robot.end_effectors) if "p_e_ee" in log else None
     cols = columns(sc.robot.joint_kinds, np.shape(log["b"])[1], names)
     ints = {cols.index("status"), cols.index("singular_region")}
-    with path.open("w") as f:
+    with atomic_open(path, "w") as f:
         f.write(",".join(cols) + "\n")
         for row in table:
             f.write(",".join(str(int(v)) if j in ints else repr(float(v)) for j, v in enumerate(row)) + "\n")
@@ -203,6 +204,4 @@ def _per_end_effector(sc: Scenario, log: dict) -> list[dict]:
 
 
 def write_summary(path: str | Path, summary: dict) -> Path:
-    path = Path(path)
-    path.write_text(json.dumps(summary, indent=2) + "\n")
-    return path
+    return atomic_write_text(path, json.dumps(summary, indent=2) + "\n")

@@ -28,6 +28,21 @@ from .trajectory import load_trajectory  # noqa: F401
 
 REPLAY_CSV = "replay.csv"
 REPLAY_SUMMARY = "replay_summary.json"
+REPLAY_FIGURES = ("replay_base_attitude.png", "replay_end_effector.png", "replay_momentum.png", "replay_joints.png")
+# every file a replay writes into its folder (symgen.replay.report): checked before it runs
+REPLAY_FILES = (REPLAY_CSV, REPLAY_SUMMARY) + REPLAY_FIGURES
+
+
+def wrote_replay_folder(folder) -> bool:
+    """Whether `folder` holds a replay symgen wrote (its replay_summary.json a JSON object
+    naming the run log and the physics step): its files a new replay replaces."""
+    import json
+
+    try:
+        summary = json.loads((Path(folder) / REPLAY_SUMMARY).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(summary, dict) and {"runlog", "physics_dt", "sample_dt"} <= summary.keys()
 
 
 @dataclass

@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..errors import REPORTED, check_output_folder, reports_errors
+from ..errors import REPORTED, check_run_folder, reports_errors
 from .interp import KINDS
 from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
 
@@ -60,7 +60,7 @@ def _fmt(v):
 
 @reports_errors("symgen simulate", code=2, errors=REPORTED + (ValueError, FloatingPointError))
 def run(args) -> int:
-    from . import replay_runlog
+    from . import REPLAY_FILES, replay_runlog, wrote_replay_folder
 
     try:
         import mujoco  # noqa: F401
@@ -71,7 +71,8 @@ def run(args) -> int:
     from .sim import check_options
 
     check_options(args.physics_dt, args.kp, args.kd)   # before anything is read or written
-    check_output_folder(args.out)   # a file, under a file, not writable: one line before the replay
+    # a file, under a file, not writable, a user's files under the replay's names: one line before it runs
+    check_run_folder(args.out, REPLAY_FILES, wrote_replay_folder, evidence="no symgen replay summary beside them")
     res = replay_runlog(args.runlog, args.out, robot=args.robot, figures=not args.no_figures,
                         physics_dt=args.physics_dt, kp=args.kp, kd=args.kd, interpolation=args.interpolation,
                         integrator=args.integrator)

@@ -1,10 +1,13 @@
 """Replay outputs: replay.csv, replay_summary.json and PNG figures."""
 from __future__ import annotations
 
+import io
 import json
 from pathlib import Path
 
 import numpy as np
+
+from ..fileio import atomic_open, atomic_write_bytes, atomic_write_text
 
 
 def csv_columns(n: int, units: list[str]) -> list[str]:
@@ -39,14 +42,13 @@ def write_csv(path: str | Path, sim: dict, series: dict, scale: np.ndarray) -> P
     cols = csv_columns(n, [])
     assert table.shape[1] == len(cols)
     # %.17g: every double round-trips exactly
-    np.savetxt(path, table, fmt="%.17g", delimiter=",", header=",".join(cols), comments="")
+    with atomic_open(path, "w") as f:
+        np.savetxt(f, table, fmt="%.17g", delimiter=",", header=",".join(cols), comments="")
     return path
 
 
 def write_summary(path: str | Path, summary: dict) -> Path:
-    path = Path(path)
-    path.write_text(json.dumps(summary, indent=2) + "\n")
-    return path
+    return atomic_write_text(path, json.dumps(summary, indent=2) + "\n")
 
 
 def _title(summary: dict) -> str:
@@ -73,10 +75,10 @@ def write_figures(out_dir: str | Path, sim: dict, series: dict, summary: dict) -
     def save(fig, name):
         fig.suptitle(title, fontsize=10)
         fig.tight_layout()
-        p = out_dir / name
-        fig.savefig(p, dpi=110)
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=110)
         plt.close(fig)
-        written.append(p)
+        written.append(atomic_write_bytes(out_dir / name, buf.getvalue()))
 
     # 1. base attitude
     fig, ax = plt.subplots(2, 1, figsize=(9, 7), sharex=True)

@@ -1,0 +1,68 @@
+"""What a worker runs is the campaign's: a worker that outlives one campaign re-reads an
+edited base scenario for the next (its parsed config was cached by the config text alone, so
+a rerun planned the old scenario while the folder recorded the new one), a worker reading
+files other than the campaign's fails its task instead of writing rows of another setup, a
+worker whose machine cannot build the planner fails its task (its runs were recorded as
+EXCEPTION rows and never run again on resume), and a uniform range wider than a double
+holds is refused before anything runs."""
+from __future__ import annotations
+
+import pytest
+
+from conftest import write_config
+from symgen.campaign import engine, runner
+from symgen.campaign.config import load_config
+from symgen.cli import main
+
+
+def _short(config_dir):
+    return write_config(config_dir, "", runs=2, seed=3)
+
+
+def test_a_worker_reads_the_campaigns_files_or_fails(config_dir):
+    path = _short(config_dir)
+    spec = engine.spec_of(load_config(path))
+    first = runner.run_batch(spec, [0])["rows"][0]
+    scen = config_dir / "short-4.3.toml"
+    text = scen.read_text()
+    assert "\nt_f = 2.0\n" in text
+    scen.write_text(text.replace("\nt_f = 2.0\n", "\nt_f = 1.5\n"))
+    edited = load_config(path)
+    assert engine.spec_of(edited)[-1] != spec[-1]
+    runner.run_batch(spec, [1])      # a worker that read the files before the edit keeps the campaign's
+    runner._config.cache_clear()     # a worker that joins after the edit
+    with pytest.raises(runner.InputsChanged, match="not the one the campaign started with"):
+        runner.run_batch(spec, [1])
+    again = runner.run_batch(engine.spec_of(edited), [0])["rows"][0]   # the next campaign: the edit counts
+    assert again["t_end_s"] != first["t_end_s"] or again["steps"] != first["steps"]
+
+
+def test_a_machine_that_cannot_build_fails_the_task_not_the_run(config_dir, tmp_path, capsys, monkeypatch):
+    from symgen.cbind.build import BuildError
+
+    path = _short(config_dir)
+
+    def broken(*a, **k):
+        raise BuildError("/nowhere/cache: cannot write the library cache (Not a directory)")
+
+    monkeypatch.setattr(runner, "planner_library", broken)
+    with pytest.raises(BuildError):
+        runner.run_one(load_config(path), 0)
+    out = tmp_path / "out"
+    rc = main(["campaign", "--config", str(path), "--out", str(out), "--workers", "0", "--no-progress",
+               "--no-figures"])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "cannot write the library cache" in err and "resume" in err, err
+    assert not list((out / "parts").glob("*.parquet"))   # no EXCEPTION rows a resume would take as done
+    monkeypatch.undo()
+    assert main(["campaign", "--config", str(path), "--out", str(out), "--workers", "0", "--no-progress",
+                 "--no-figures"]) == 0
+
+
+def test_a_uniform_range_wider_than_a_double_is_refused(config_dir, tmp_path, capsys):
+    path = write_config(config_dir, '\n[dispersion.initial]\ntheta_deg = { dist = "uniform", low = -1e308, high = 1e308 }\n',
+                        runs=2)
+    rc = main(["campaign", "--config", str(path), "--out", str(tmp_path / "o"), "--workers", "0"])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "dispersion.initial.theta_deg: high - low overflows" in err, err
+    assert not (tmp_path / "o").exists()

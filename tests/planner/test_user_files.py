@@ -1,0 +1,123 @@
+"""The user's files around a run folder, as an audit found them overwritten or half-written:
+`simulate` replaced a user's replay.csv; `plan`, `optimize` and `simulate` wrote through a
+symbolic link in a run folder onto a file elsewhere; `plan --animate` replaced a user's
+animation.gif; an interrupted or failed write left a half-written trajectory.csv (which the
+next run then refused as the user's); Ctrl-C and a full disk were tracebacks. Every output
+is now written whole or not at all (symgen.fileio)."""
+from __future__ import annotations
+
+import contextlib
+import errno
+import os
+from pathlib import Path
+
+import pytest
+
+from symgen import fileio
+from symgen.cli import main
+
+
+def _plan(out: Path, *extra) -> int:
+    return main(["plan", "--scenario", "paper-4.2", "--out", str(out), "--no-figures", *extra])
+
+
+def test_atomic_open_keeps_the_old_file_and_replaces_a_link_not_its_target(tmp_path):
+    path = tmp_path / "t.csv"
+    path.write_text("old\n")
+    with pytest.raises(RuntimeError):
+        with fileio.atomic_open(path, "w") as f:
+            f.write("half")
+            raise RuntimeError("interrupted")
+    assert path.read_text() == "old\n" and sorted(p.name for p in tmp_path.iterdir()) == ["t.csv"]
+    theirs = tmp_path / "elsewhere.csv"
+    theirs.write_text("PRECIOUS\n")
+    link = tmp_path / "link.csv"
+    link.symlink_to(theirs)
+    fileio.atomic_write_text(link, "new\n")
+    assert theirs.read_text() == "PRECIOUS\n" and not link.is_symlink() and link.read_text() == "new\n"
+
+
+def test_plan_replaces_a_link_in_its_run_folder_not_the_file_it_points_at(tmp_path, capsys):
+    run = tmp_path / "run"
+    assert _plan(run) == 0
+    theirs = tmp_path / "precious.csv"
+    theirs.write_text("PRECIOUS\n")
+    (run / "trajectory.csv").unlink()
+    (run / "trajectory.csv").symlink_to(theirs)
+    assert _plan(run) == 0, capsys.readouterr().err
+    assert theirs.read_text() == "PRECIOUS\n"
+    assert not (run / "trajectory.csv").is_symlink() and (run / "trajectory.csv").read_text().startswith("t_s,")
+
+
+def test_plan_animate_keeps_a_users_animation(tmp_path, capsys):
+    talk = tmp_path / "talk"
+    talk.mkdir()
+    (talk / "animation.gif").write_text("my own animation\n")
+    assert _plan(talk, "--animate", "animation.gif") == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "holds animation.gif, which no symgen run wrote there" in err, err
+    assert (talk / "animation.gif").read_text() == "my own animation\n"
+    assert sorted(p.name for p in talk.iterdir()) == ["animation.gif"]
+
+
+def test_an_interrupted_plan_leaves_whole_files_and_one_line(tmp_path, capsys, monkeypatch):
+    run = tmp_path / "run"
+    assert _plan(run) == 0
+    before = {p.name: p.read_bytes() for p in run.iterdir()}
+    from symgen.planning import output
+
+    real = output.atomic_open
+
+    @contextlib.contextmanager
+    def interrupted(path, mode="w"):   # Ctrl-C in the middle of the CSV
+        with real(path, mode) as f:
+            f.write("t_s,sta")
+            raise KeyboardInterrupt
+            yield f
+
+    monkeypatch.setattr(output, "atomic_open", interrupted)
+    rc = main(["plan", "--scenario", "paper-4.1", "--out", str(run), "--no-figures"])
+    err = capsys.readouterr().err
+    assert rc == 130 and err == "symgen plan: interrupted\n", err
+    assert {p.name: p.read_bytes() for p in run.iterdir()} == before   # the previous run, whole
+    monkeypatch.undo()
+    assert _plan(run) == 0   # and the folder is still a run folder
+
+
+def test_a_full_disk_is_one_line(tmp_path, capsys, monkeypatch):
+    from symgen.planning import export_config
+
+    def full(path, text):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(export_config, "atomic_write_text", full)
+    rc = main(["export-config", "--scenario", "paper-4.1", "--out", str(tmp_path / "cfg.h")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "No space left on device" in err, err
+
+
+def test_simulate_keeps_a_users_replay_files(tmp_path, capsys, monkeypatch):
+    pytest.importorskip("mujoco")
+    from symgen.replay import REPLAY_FILES, report
+
+    run, results, sim = tmp_path / "run", tmp_path / "results", tmp_path / "sim"
+    assert main(["plan", "--scenario", "paper-4.2", "--out", str(run), "--no-figures"]) == 0
+    results.mkdir()
+    (results / "replay.csv").write_text("my lab measurements\n")
+    capsys.readouterr()
+    assert main(["simulate", "--runlog", str(run), "--out", str(results), "--no-figures"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "holds replay.csv, which no symgen run wrote there" in err, err
+    assert (results / "replay.csv").read_text() == "my lab measurements\n"
+    assert main(["simulate", "--runlog", str(run), "--out", str(sim)]) == 0       # with its figures
+    assert {p.name for p in sim.iterdir()} <= set(REPLAY_FILES) and len(list(sim.iterdir())) == len(REPLAY_FILES)
+    assert main(["simulate", "--runlog", str(run), "--out", str(sim), "--no-figures"]) == 0   # its own folder
+
+    def too_large(*a, **k):
+        raise OSError(errno.EFBIG, os.strerror(errno.EFBIG))
+
+    monkeypatch.setattr(report, "write_csv", too_large)
+    capsys.readouterr()
+    assert main(["simulate", "--runlog", str(run), "--out", str(sim), "--no-figures"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "File too large" in err and "Traceback" not in err, err
