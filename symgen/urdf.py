@@ -100,10 +100,15 @@ _NUMERIC = {
     "limit": {"lower": 1, "upper": 1, "velocity": 1, "effort": 1}, "mimic": {"multiplier": 1, "offset": 1},
 }
 
+# attributes the URDF format requires (urdfdom refuses a file without them; yourdfpy would
+# read a missing mass as 0 and a missing moment as 1)
+_REQUIRED = {"mass": ("value",), "inertia": ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
+
 
 def _attribute_problems(root) -> list[tuple[str, str]]:
-    """(element, why) for every <link> / <joint> without a name and every numeric attribute
-    of theirs (origin, axis, inertial, limit, mimic) that is not the right count of numbers."""
+    """(element, why) for every <link> / <joint> without a name, every numeric attribute of
+    theirs (origin, axis, inertial, limit, mimic) that is not the right count of numbers, and
+    every required attribute (_REQUIRED) that is missing."""
     out = []
     for kind in ("link", "joint"):
         for el in root.findall(kind):
@@ -117,6 +122,10 @@ def _attribute_problems(root) -> list[tuple[str, str]]:
                     continue
                 parent = sub.getparent()
                 where = _el(kind, name) + (f"<{parent.tag}>" if parent is not el else "") + f"<{sub.tag}>"
+                missing = [a for a in _REQUIRED.get(sub.tag, ()) if sub.get(a) is None]
+                if missing:
+                    out.append((where, f"{', '.join(missing)} missing (the URDF format requires "
+                                       f"{'it' if len(missing) == 1 else 'them'})"))
                 for attr, count in spec.items():
                     raw = sub.get(attr)
                     if raw is None:

@@ -63,6 +63,11 @@ CASES = [
     ("link-without-name", ('<link name="upper">', '<link>'), "<link>", "has no name attribute", None),
     ("inf-fixed-joint-origin", ('<origin xyz="-0.4 0.2 0.3" rpy="0.3 -0.1 0.2"/>', '<origin xyz="-0.4 0.2 inf" rpy="0.3 -0.1 0.2"/>'),
      '<joint name="payload_mount"><origin>', "must be finite", None),
+    # required attributes (yourdfpy read a missing mass as 0 kg and a missing moment as 1)
+    ("mass-without-value", ('<mass value="200.0"/>', '<mass/>'), '<link name="base"><inertial><mass>',
+     "value missing (the URDF format requires it)", None),
+    ("inertia-without-ixx", ('<inertia ixx="20.0" iyy="22.0"', '<inertia iyy="22.0"'),
+     '<link name="base"><inertial><inertia>', "ixx missing (the URDF format requires it)", None),
 ]
 
 
