@@ -117,6 +117,12 @@ def parse_toml(text: str, source: str, error=InputFileError) -> dict:
         raise error(source, [("<toml>", f"not valid TOML: {e}")]) from None
 
 
+# The largest magnitude an input number may have: no robot, scenario or campaign quantity
+# comes near it, and a product of three such values (a mass times a squared length) stays
+# finite in double (1e300; 1e300 itself overflowed to inf in the model's terms or numpy).
+MAX_MAGNITUDE = 1e100
+
+
 class Checker:
     """Collects an input file's problems, (field, why) pairs, while a loader converts its raw
     TOML values: each check returns the converted value, or None after recording why not (so
@@ -137,6 +143,9 @@ class Checker:
             return self.fail(fld, "must be finite, got an integer out of the 64-bit range")
         if not math.isfinite(v):
             return self.fail(fld, f"must be finite, got {v!r}")
+        if abs(v) > MAX_MAGNITUDE:
+            return self.fail(fld, f"must be within +-{MAX_MAGNITUDE:g} (a larger value overflows the model's "
+                                  f"products of lengths and masses), got {v!r}")
         return float(v)
 
     def positive(self, v, fld: str):

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import not_a_file, read_input_text
+from .errors import MAX_MAGNITUDE, not_a_file, read_input_text
 from .joints import PRISMATIC, REVOLUTE
 from .robot import BASE, Body, EndEffector, Link, Mimic, Robot, RobotError, _Checker, ROBOT_NAME_MAX, reserved_name_prefix
 
@@ -132,13 +132,16 @@ def _attribute_problems(root) -> list[tuple[str, str]]:
                         continue
                     words = raw.split()
                     try:
-                        [float(w) for w in words]
+                        values = [float(w) for w in words]
                     except ValueError:
                         out.append((where, f"{attr}={raw!r}: not {'a number' if count == 1 else f'{count} numbers'}"))
                         continue
                     if len(words) != count:
                         out.append((where, f"{attr}={raw!r}: {'a number' if count == 1 else f'{count} numbers'} "
                                            f"expected, got {len(words)}"))
+                    elif any(abs(x) > MAX_MAGNITUDE for x in values if math.isfinite(x)):
+                        out.append((where, f"{attr}={raw!r}: beyond +-{MAX_MAGNITUDE:g} (a larger value "
+                                           "overflows the model's products of lengths and masses)"))
     return out
 
 

@@ -150,12 +150,6 @@ def parse(c, v, fld: str, size: int, *, shapes: bool = False, choice: bool = Tru
         return c.fail(f"{fld}.std", f"must be > 0, got {v['std']!r}")
     if "low" in p and (p["low"] >= p["high"]).any():
         return c.fail(f"{fld}.low", f"must be below high ({v['low']!r} vs {v['high']!r})")
-    if "low" in p:
-        with np.errstate(over="ignore"):
-            wide = ~np.isfinite(p["high"] - p["low"])
-        if wide.any():   # numpy's uniform draw needs high - low as a double
-            return c.fail(fld, f"high - low overflows a double ({v['low']!r} to {v['high']!r}): no quantity "
-                               "of a robot or scenario spans that; narrow the range")
     if kind == "truncnormal":
         for i in range(size):
             mass = _phi((p["high"][i] - p["mean"][i]) / p["std"][i]) - _phi((p["low"][i] - p["mean"][i]) / p["std"][i])

@@ -64,5 +64,7 @@ def test_a_uniform_range_wider_than_a_double_is_refused(config_dir, tmp_path, ca
                         runs=2)
     rc = main(["campaign", "--config", str(path), "--out", str(tmp_path / "o"), "--workers", "0"])
     err = capsys.readouterr().err
-    assert rc == 2 and err.count("\n") == 1 and "dispersion.initial.theta_deg: high - low overflows" in err, err
+    # each bound beyond +-1e100 (errors.MAX_MAGNITUDE), so high - low is a double
+    assert rc == 2 and err.count("\n") == 2 and "dispersion.initial.theta_deg.high: must be within +-1e+100" in err \
+        and "dispersion.initial.theta_deg.low: must be within" in err, err
     assert not (tmp_path / "o").exists()

@@ -85,3 +85,25 @@ def test_float_header_refuses_what_a_float_build_refuses(tmp_path, capsys, line,
     _one_line(capsys, rc, 2, f"{field}: a float build refuses it", "FLT_MIN")
     assert not out.exists()
     assert main(["export-config", "--scenario", str(scen), "--out", str(out)]) == 0   # double takes it
+
+
+def test_numbers_beyond_1e100_are_refused_where_they_are_read(tmp_path, capsys):
+    """1e300 passed the checks, then overflowed (numpy warnings, a MODEL stop, a wrong reason
+    from the URDF's inertia merge)."""
+    robot = tmp_path / "r.toml"
+    text = (ROOT / "symgen" / "robots" / "xu2008.toml").read_text()
+    first_b = next(l for l in text.splitlines() if l.startswith("b = ["))
+    robot.write_text(text.replace(first_b, "b = [1e300, 0.0, 0.0]", 1))
+    rc = main(["check", str(robot)])
+    _one_line(capsys, rc, 1, "base.b[0]: must be within +-1e+100")
+    urdf = tmp_path / "big.urdf"
+    urdf.write_text((ROOT / "tests" / "data" / "urdf" / "small_tree.urdf").read_text()
+                    .replace('<mass value="200.0"/>', '<mass value="1e300"/>', 1))
+    rc = main(["check", str(urdf)])
+    _one_line(capsys, rc, 1, '<link name="base"><inertial><mass>: value=\'1e300\': beyond +-1e+100')
+    scen = tmp_path / "s.toml"
+    lines = (ROOT / "symgen" / "scenarios" / "paper-4.1.toml").read_text().splitlines()
+    scen.write_text("\n".join("position_displacement = [1e300, 0.07, -0.30]" if l.startswith("position_displacement")
+                              else l for l in lines) + "\n")
+    rc = main(["plan", "--scenario", str(scen), "--out", str(tmp_path / "o"), "--no-figures"])
+    _one_line(capsys, rc, 2, "target.position_displacement[0]: must be within +-1e+100")
