@@ -218,7 +218,7 @@ def process_umask() -> int:
 
 
 def check_run_folder(path, names, wrote_by_symgen, option: str = "--out",
-                     evidence: str = "no symgen run log beside them") -> Path:
+                     evidence: str = "no symgen run log or run summary beside them") -> Path:
     """check_output_folder, and the files a run writes into the folder (`names`): none may be
     a folder, and when any of them is there already, the folder must hold a previous run's
     (`wrote_by_symgen(folder)`, e.g. a symgen run log beside them); otherwise they are the

@@ -393,17 +393,21 @@ def save(path, log, *, robot: Robot | None = None, scenario=None, backend: str |
 
 
 def wrote_run_folder(folder) -> bool:
-    """Whether `folder` holds a run log symgen wrote (FOLDER/runlog.npz, its meta a
-    symgen-runlog header): the folder is a previous run's, whose files a new run replaces."""
+    """Whether `folder` holds a run symgen wrote: a run log (FOLDER/runlog.npz, its meta a
+    symgen-runlog header), or the summary.json of a run that made none (an NLP that failed
+    before a trajectory: a JSON object naming the scenario, its file, the robot, the backend
+    and the status).
+    The folder is a previous run's, whose files a new run replaces."""
     path = Path(folder) / FILENAME
     try:
-        if not (path.is_file() and zipfile.is_zipfile(path)):
-            return False
-        with np.load(path, allow_pickle=False) as npz:
-            meta = json.loads(str(npz[META_KEY]))
+        if path.is_file() and zipfile.is_zipfile(path):
+            with np.load(path, allow_pickle=False) as npz:
+                meta = json.loads(str(npz[META_KEY]))
+            return isinstance(meta, dict) and meta.get("format") == FORMAT
+        summary = json.loads((Path(folder) / "summary.json").read_text(encoding="utf-8"))
     except (OSError, ValueError, KeyError, zipfile.BadZipFile, EOFError):
         return False
-    return isinstance(meta, dict) and meta.get("format") == FORMAT
+    return isinstance(summary, dict) and {"scenario", "source", "robot", "backend", "status"} <= summary.keys()
 
 
 def load(path, *, robot: Robot | str | Path | None = None, check_robot_file: bool = True) -> RunLog:

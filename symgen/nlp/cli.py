@@ -17,7 +17,7 @@ from ..errors import REPORTED, check_run_folder, reports_errors
 from ..fileio import atomic_open
 from ..joints import display_scales
 from ..planning.generated import GeneratedError, find_generated
-from ..planning.output import RUN_FILES, write_summary, write_trajectory_csv
+from ..planning.output import RUN_FILES, remove_stale, write_summary, write_trajectory_csv
 from ..planning.scenario import available_scenarios
 from .config import load_nlp_scenario
 from .optimize import NLPStatus, optimize
@@ -130,6 +130,9 @@ def run(args) -> int:
         from ..planning.figures import write_figures
 
         written += write_figures(out, nsc.scenario, res.log)
+    # a previous run's log, tables and figures that this result does not replace (an NLP that
+    # failed before a trajectory): removed, or simulate would replay them as this run's
+    remove_stale(out, RUN_FILES + ("knots.csv",), written)
     s = res.summary
     ip = s["nlp"].get("ipopt", {})
     ver = s.get("verification") or {}

@@ -2,8 +2,11 @@
 and the planner-compatible run log (symgen.runlog) and summary (symgen.planning.output)."""
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
+import signal
+import threading
 import time
 from dataclasses import dataclass, field
 from enum import IntEnum
@@ -291,6 +294,30 @@ def _base_summary(nsc: NLPScenario, status: NLPStatus, message: str) -> dict:
     }
 
 
+@contextlib.contextmanager
+def interruptible():
+    """A Ctrl-C during an IPOPT solve is an interruption: CasADi catches the KeyboardInterrupt
+    raised in its callbacks and returns a failed solve ("NonIpopt_Exception_Thrown"), which
+    was then written over the previous run's outputs as NLP_FAILED. The SIGINT is remembered
+    and raised again once the solve returns (in the main thread; elsewhere no handler is set)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    hit = []
+
+    def handler(signum, frame):
+        hit.append(signum)
+        raise KeyboardInterrupt
+
+    old = signal.signal(signal.SIGINT, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+    if hit:
+        raise KeyboardInterrupt
+
+
 def optimize(nsc: NLPScenario, verbose: bool = False, planned: runlog.RunLog | None = None) -> Result:
     """Solve, verify and summarise one NLP scenario. `planned`: a planner run log to warm-start
     from (default: the scenario's [nlp].warm_start; "dls" runs the reference planner)."""
@@ -316,7 +343,7 @@ def optimize(nsc: NLPScenario, verbose: bool = False, planned: runlog.RunLog | N
         t0 = time.perf_counter()
         tr1 = Transcription(sc.model, tg, dataclasses.replace(o, deviation="integral"))
         t1 = time.perf_counter() - t0
-        with progress.bar(desc="IPOPT presolve", unit="iter", show=not verbose) as b:
+        with interruptible(), progress.bar(desc="IPOPT presolve", unit="iter", show=not verbose) as b:
             sol1 = tr1.solve(tr1.initial_guess(*ws), verbose=verbose, extra_options=progress.ipopt_options(tr1.nlp, b))
         presolve = {k: sol1.stats[k] for k in ("ipopt_status", "iterations", "solve_time_s", "setup_time_s",
                                                "objective", "constraint_violation")}
@@ -328,7 +355,7 @@ def optimize(nsc: NLPScenario, verbose: bool = False, planned: runlog.RunLog | N
         else:
             presolve["used"] = False
     v0 = tr.initial_guess(*ws)
-    with progress.bar(desc="IPOPT", unit="iter", show=not verbose) as b:
+    with interruptible(), progress.bar(desc="IPOPT", unit="iter", show=not verbose) as b:
         sol = tr.solve(v0, verbose=verbose, extra_options=progress.ipopt_options(tr.nlp, b))
     st = sol.stats
     st["transcription_time_s"] = t_setup

@@ -17,7 +17,7 @@ from ..cbind.library import CError
 from . import preflight
 from .backends import BACKENDS, run as run_backend
 from .generated import PRECISIONS, GeneratedError, folder_precision
-from .output import RUN_FILES, summarize, write_summary, write_trajectory_csv
+from .output import RUN_FILES, remove_stale, summarize, write_summary, write_trajectory_csv
 from .scenario import available_scenarios, load_scenario
 
 PROG = "symgen plan"
@@ -121,6 +121,7 @@ def run(args) -> int:
             written += write_figures(out, sc, log)
         if animation is not None:
             written.append(animate.write_animation(animation, sc, log))
+        remove_stale(out, RUN_FILES, written)   # a previous run's figures after --no-figures
     except OSError as e:
         print(f"{PROG}: --out {out}: cannot write: {e.strerror or e}", file=sys.stderr)
         return 2

@@ -203,5 +203,21 @@ def _per_end_effector(sc: Scenario, log: dict) -> list[dict]:
     return rows
 
 
+def remove_stale(out: Path, names, written) -> list[Path]:
+    """Remove the files of a previous run in folder `out` (of `names`, the files a run
+    writes) that this run did not write (`written`), so that the folder never pairs this
+    run's summary with an older run's log, table or figures (plan --no-figures after a run
+    with figures; an NLP that failed before a trajectory). check_run_folder made sure such
+    files are symgen's. Returns the removed paths."""
+    keep = {Path(p).name for p in written}
+    gone = []
+    for name in names:
+        p = Path(out) / name
+        if name not in keep and (p.is_file() or p.is_symlink()):
+            p.unlink()
+            gone.append(p)
+    return gone
+
+
 def write_summary(path: str | Path, summary: dict) -> Path:
     return atomic_write_text(path, json.dumps(summary, indent=2) + "\n")

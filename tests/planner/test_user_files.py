@@ -121,3 +121,44 @@ def test_simulate_keeps_a_users_replay_files(tmp_path, capsys, monkeypatch):
     assert main(["simulate", "--runlog", str(run), "--out", str(sim), "--no-figures"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "File too large" in err and "Traceback" not in err, err
+
+
+def test_a_ctrl_c_that_the_solver_swallows_is_still_an_interruption():
+    """CasADi catches the KeyboardInterrupt raised in IPOPT's callbacks and returns a failed
+    solve, which optimize wrote over the previous outputs as NLP_FAILED."""
+    import signal
+
+    from symgen.nlp.optimize import interruptible
+
+    with pytest.raises(KeyboardInterrupt):
+        with interruptible():
+            try:                     # what CasADi does with it
+                os.kill(os.getpid(), signal.SIGINT)
+                for _ in range(1000):
+                    pass
+            except KeyboardInterrupt:
+                pass
+    with interruptible():            # no Ctrl-C: nothing raised, the handler restored
+        pass
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_a_run_folder_never_pairs_this_runs_summary_with_an_older_runs_files(tmp_path, capsys):
+    """plan --no-figures after a run with figures left the old figures; an NLP that failed
+    before a trajectory left the previous run's run log, which simulate replayed as this
+    run's. The folder of such a failed run stays a run folder (its summary)."""
+    pytest.importorskip("matplotlib")
+    run = tmp_path / "run"
+    assert main(["plan", "--scenario", "paper-4.2", "--out", str(run)]) == 0
+    assert (run / "joints.png").exists()
+    assert _plan(run) == 0
+    assert sorted(p.name for p in run.iterdir()) == ["runlog.npz", "summary.json", "trajectory.csv"]
+    from symgen.planning.scenario import SCENARIOS_DIR
+
+    far = tmp_path / "far.toml"
+    far.write_text("\n".join('position = [5.0, 0.0, 0.9]' if l.startswith("position = ") else l
+                             for l in (SCENARIOS_DIR / "paper-nlp-pose-base.toml").read_text().splitlines()) + "\n")
+    assert main(["optimize", "--scenario", str(far), "--out", str(run), "--no-figures"]) != 0   # UNREACHABLE
+    assert sorted(p.name for p in run.iterdir()) == ["summary.json"]
+    assert _plan(run) == 0   # still a symgen run folder
+    capsys.readouterr()
