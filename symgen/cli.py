@@ -8,7 +8,9 @@ import argparse
 import errno
 import importlib
 import os
+import signal
 import sys
+import threading
 
 COMMANDS = {
     "check": ("symgen.check", "validate a robot file and print a summary"),
@@ -30,16 +32,32 @@ ENVIRONMENT_ERRNOS = frozenset((errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.E
                                 errno.EIO))
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (a batch system's stop, `kill`): unwinds like Ctrl-C, so that temporary files
+    and staging folders are removed on the way out."""
+
+
+def _terminate(signum, frame):
+    raise Terminated
+
+
 def main(argv: list[str] | None = None) -> int:
+    sigterm = None
+    if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:
+        sigterm = signal.signal(signal.SIGTERM, _terminate)
     try:
         return _main(argv)
-    except KeyboardInterrupt:
-        # Ctrl-C (also while the modules load): what was written is whole (symgen.fileio), no
-        # traceback; the status a shell gives a command stopped by SIGINT
+    except KeyboardInterrupt as e:
+        # Ctrl-C or SIGTERM (also while the modules load): what was written is whole
+        # (symgen.fileio), no traceback; the status a shell gives a command stopped so
         words = list(sys.argv[1:] if argv is None else argv)
         cmd = next((w for w in words if not w.startswith("-")), None)
-        print(f"symgen{' ' + cmd if cmd else ''}: interrupted", file=sys.stderr)
-        return 130
+        how, code = ("terminated", 143) if isinstance(e, Terminated) else ("interrupted", 130)
+        print(f"symgen{' ' + cmd if cmd else ''}: {how}", file=sys.stderr)
+        return code
+    finally:
+        if sigterm is not None:
+            signal.signal(signal.SIGTERM, sigterm)
 
 
 def _main(argv: list[str] | None) -> int:

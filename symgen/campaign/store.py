@@ -38,6 +38,8 @@ def prepare(out: str | Path, manifest: dict) -> tuple[Path, bool]:
     seed and inputs_sha256 (the base scenario and robot too), compared with an existing
     campaign.json."""
     out = Path(out)
+    if out.is_symlink() and not out.exists():
+        raise OutputError(f"--out {out}: is a broken symbolic link")
     for parent in [out, *out.parents]:
         if parent.exists() and not parent.is_dir():
             what = "is a file, not a folder" if parent == out else f"cannot be created: {parent} is a file"

@@ -16,7 +16,10 @@ The rule (`symgen generate --help` and docs/api.md say the same):
   file, a folder that cannot be written): OutputPathError, one line, nothing written.
 
 A rerun after an interrupted write is accepted: a file that already holds exactly what is
-about to be written counts as symgen's.
+about to be written counts as symgen's, and so does a file that holds what the interrupted
+write put there (before its renames, a write records the new files' sha256 in a hidden
+journal, PENDING, removed once the new manifest is in place); the hidden staging folders an
+interrupted write leaves (STAGING_PREFIX) are removed.
 
 File names may name a subfolder ("symgen_runtime/src/symgen_planner.c": the runtime copy of
 `generate --with-runtime`, symgen.codegen.bundle): relative, "/"-separated, no "." or ".."
@@ -36,6 +39,7 @@ from ..errors import OutputPathError, check_output_folder, process_umask
 
 MANIFEST = "manifest.json"
 STAGING_PREFIX = ".symgen-staging-"
+PENDING = ".symgen-pending.json"   # the files (name -> sha256) a write in progress puts in place
 
 
 def _sha256(data: bytes) -> str:
@@ -70,6 +74,23 @@ def previous_manifest(out: Path, option: str = "--out") -> dict[str, str] | None
     return files
 
 
+def pending_files(out: Path) -> dict[str, str]:
+    """The files an interrupted write was putting into `out` (its PENDING journal); {} when
+    there is none or it is not one symgen wrote."""
+    try:
+        files = json.loads((out / PENDING).read_text(encoding="utf-8")).get("files")
+    except (OSError, ValueError, AttributeError):
+        return {}
+    ok = isinstance(files, dict) and all(isinstance(k, str) and valid_name(k) and isinstance(v, str)
+                                         for k, v in files.items())
+    return files if ok else {}
+
+
+def _leftovers(out: Path) -> list[Path]:
+    """The hidden staging folders interrupted writes left in `out` (symgen's own)."""
+    return [p for p in out.iterdir() if p.name.startswith(STAGING_PREFIX) and p.is_dir() and not p.is_symlink()]
+
+
 def check_folder(out, option: str = "--out") -> dict[str, str] | None:
     """The checks that need no file contents, run before generating (OutputPathError when
     `out` cannot be written by the rule above). Returns the previous manifest's files, None
@@ -80,7 +101,9 @@ def check_folder(out, option: str = "--out") -> dict[str, str] | None:
         return None
     old = previous_manifest(out, option)
     if old is None:
-        if any(out.iterdir()):
+        # an empty folder, or one whose only entries an interrupted first write left there
+        ours = set(pending_files(out)) | {PENDING} | {p.name for p in _leftovers(out)}
+        if any(p.name not in ours for p in out.iterdir()):
             _fail(out, f"folder is not empty and holds no symgen {MANIFEST} (symgen writes only into a "
                        "new or empty folder, or over its own previous output); choose another folder", option)
         old = {}
@@ -89,9 +112,11 @@ def check_folder(out, option: str = "--out") -> dict[str, str] | None:
 
 def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option: str) -> list[Path]:
     """Check that writing `new` into existing folder `out` (with the previous manifest's
-    files `old`) touches only symgen's files; return the old symgen files to remove."""
+    files `old`, and those an interrupted write was putting in place) touches only symgen's
+    files; return the old symgen files to remove."""
     stale = []
-    for name in sorted((set(old) | set(new)) - {MANIFEST}):  # the manifest itself was checked above
+    pending = pending_files(out)
+    for name in sorted((set(old) | set(pending) | set(new)) - {MANIFEST}):  # the manifest was checked above
         p = out / name
         for d in list(reversed(p.relative_to(out).parents))[1:]:  # the subfolders, outermost first
             if (out / d).is_symlink() or ((out / d).exists() and not (out / d).is_dir()):
@@ -103,10 +128,10 @@ def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option
         data = p.read_bytes()
         if name in new and data == new[name]:
             continue  # already what is about to be written
-        if name not in old:
+        if name not in old and name not in pending:
             _fail(out, f"{name} exists and symgen did not write it (not in its {MANIFEST}); move it away first",
                   option)
-        if _sha256(data) != old[name]:
+        if _sha256(data) not in (old.get(name), pending.get(name)):
             _fail(out, f"{name} was changed since symgen wrote it; move it away or delete it first", option)
         if name not in new:
             stale.append(p)
@@ -136,6 +161,9 @@ def _create(new: dict[str, bytes], out: Path, option: str) -> None:
     try:
         for d in created:
             d.mkdir()
+        for p in existing.iterdir() if existing == out.parent else ():   # an interrupted earlier attempt's
+            if p.name.startswith(f".{out.name}{STAGING_PREFIX}") and p.is_dir() and not p.is_symlink():
+                shutil.rmtree(p, ignore_errors=True)
         tmp = _stage(new, out.parent, f".{out.name}{STAGING_PREFIX}")
         tmp.rename(out)
     except OSError as e:
@@ -174,9 +202,15 @@ def write_folder(files, out, option: str = "--out") -> list[Path]:
         _create(new, out, option)
         return [out / n for n in names]
     stale = _plan_existing(out, new, old, option)
+    for p in _leftovers(out):
+        shutil.rmtree(p, ignore_errors=True)
+    had_journal = (out / PENDING).exists()
     try:
+        _write_journal(out, dict(pending_files(out), **{n: _sha256(d) for n, d in new.items() if n != MANIFEST}))
         tmp = _stage(new, out, STAGING_PREFIX)
     except OSError as e:
+        if not had_journal:   # nothing was put in place: no journal either
+            (out / PENDING).unlink(missing_ok=True)
         _fail(out, f"cannot write: {e.strerror or e}", option)
     try:
         for name in names:
@@ -186,6 +220,19 @@ def write_folder(files, out, option: str = "--out") -> list[Path]:
                 _remove_empty_folders(out, stale)
             (out / name).parent.mkdir(parents=True, exist_ok=True)
             os.replace(tmp / name, out / name)
+        (out / PENDING).unlink()   # the new manifest is in place: the journal is done
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return [out / n for n in names]
+
+
+def _write_journal(out: Path, files: dict[str, str]) -> None:
+    """PENDING: what the renames about to start put in place (with what an earlier
+    interrupted write had put there), written whole (temporary file + rename)."""
+    tmp = out / f"{PENDING}.tmp"
+    try:
+        tmp.write_text(json.dumps({"generator": "symgen", "files": dict(sorted(files.items()))}) + "\n",
+                       encoding="utf-8")
+        os.replace(tmp, out / PENDING)
+    finally:
+        tmp.unlink(missing_ok=True)

@@ -70,6 +70,11 @@ class _Usage(ValueError):
     pass
 
 
+# what a failed build's line names, most telling first
+BUILD_CAUSES = ("No space left on device", "Disk quota exceeded", "File too large", "final link failed",
+                "fatal error", "error:", "error")
+
+
 def _one_line(e: BaseException) -> BaseException:
     """A failed C build reports the compiler's first error, not its whole output."""
     if isinstance(e, BuildError):
@@ -77,7 +82,10 @@ def _one_line(e: BaseException) -> BaseException:
         if len(text) <= 1:
             return BuildError(f"the C build failed: {text[0] if text else ''}".strip())
         out = text[2:]   # the compiler's output (after the header line and the command)
-        first = next((line for line in out if "error" in line), next((line for line in out if line.strip()), ""))
+        # the cause before the consequence: ld's "final link failed: No space left on device"
+        # comes before collect2's "error: ld returned 1 exit status"
+        first = next((line for key in BUILD_CAUSES for line in out if key in line),
+                     next((line for line in out if line.strip()), ""))
         return BuildError(f"the C build failed: {text[0]} {first.strip()}".strip())
     return e
 

@@ -68,3 +68,11 @@ def test_a_uniform_range_wider_than_a_double_is_refused(config_dir, tmp_path, ca
     assert rc == 2 and err.count("\n") == 2 and "dispersion.initial.theta_deg.high: must be within +-1e+100" in err \
         and "dispersion.initial.theta_deg.low: must be within" in err, err
     assert not (tmp_path / "o").exists()
+
+
+def test_a_broken_link_as_the_campaign_folder_is_named_so(config_dir, tmp_path, capsys):
+    link = tmp_path / "link"
+    link.symlink_to(tmp_path / "not-yet")
+    rc = main(["campaign", "--config", str(_short(config_dir)), "--out", str(link), "--workers", "0"])
+    err = capsys.readouterr().err
+    assert rc == 2 and err == f"symgen campaign: --out {link}: is a broken symbolic link\n", err

@@ -251,10 +251,12 @@ def test_an_interrupted_write_leaves_whole_files_and_can_be_rerun(tmp_path, monk
     monkeypatch.setattr(output.os, "replace", real)
     old, new = ({f.name: f.text for f in _files(t)} for t in "ab")
     for name, text in _contents(out).items():  # every file is whole: the old or the new version
-        assert text in (old.get(name), new.get(name), USER_FILES.get(name)), name
-    assert not [p for p in out.iterdir() if p.name.startswith(".")]  # staging removed
+        assert text in (old.get(name), new.get(name), USER_FILES.get(name)) or name == output.PENDING, name
+    # staging removed; the journal of what was being put in place stays for the rerun
+    assert [p.name for p in out.iterdir() if p.name.startswith(".")] == [output.PENDING]
     output.write_folder(_files("b"), out)  # the rerun accepts its own half-done work
     assert {k: v for k, v in _contents(out).items() if k not in USER_FILES} == new
+    assert not (out / output.PENDING).exists()
 
 
 def test_disk_failure_is_one_line_from_the_cli(tmp_path, monkeypatch, capsys):
@@ -297,3 +299,47 @@ def test_readme_regenerate_command_writes_the_folder_again(tmp_path, capsys, arg
     # and a shipped robot by its name
     assert "`symgen generate xu2008 --out <this folder> --precision double`" in \
         (ROOT / "generated" / "xu2008" / "README.md").read_text()
+
+
+@pytest.mark.parametrize("first, then", [(None, "double"), ("double", "float"), ("float", "double")])
+def test_a_rerun_after_an_interrupted_write_is_accepted(tmp_path, capsys, monkeypatch, first, then):
+    """Ctrl-C between the renames left a folder the rerun refused: into an empty folder ("not
+    empty and holds no symgen manifest.json"), or over a previous output of the other
+    precision ("xu2008_dls.c was changed since symgen wrote it"). The rerun now completes
+    and the folder is what a clean write gives."""
+    out = tmp_path / "fw"
+    out.mkdir()
+    if first:
+        assert main(["generate", "xu2008", "--out", str(out), "--precision", first]) == 0
+        (out / "notes.txt").write_text("the user's\n")
+    calls = [0]
+    real = os.replace
+
+    def interrupted(a, b):
+        calls[0] += 1
+        if calls[0] == 4:
+            raise KeyboardInterrupt
+        return real(a, b)
+
+    monkeypatch.setattr(output.os, "replace", interrupted)
+    assert main(["generate", "xu2008", "--out", str(out), "--precision", "float" if then == "double" else "double"]) == 130
+    monkeypatch.undo()
+    assert main(["generate", "xu2008", "--out", str(out), "--precision", then]) == 0, capsys.readouterr().err
+    clean = tmp_path / "clean"
+    assert main(["generate", "xu2008", "--out", str(clean), "--precision", then]) == 0
+    names = sorted(p.name for p in out.iterdir())
+    assert names == sorted([p.name for p in clean.iterdir()] + (["notes.txt"] if first else []))
+    for p in clean.iterdir():
+        assert (out / p.name).read_bytes() == p.read_bytes(), p.name
+    if first:
+        assert (out / "notes.txt").read_text() == "the user's\n"
+
+
+def test_a_users_file_still_keeps_a_folder_without_a_manifest_refused(tmp_path, capsys):
+    out = tmp_path / "fw"
+    out.mkdir()
+    (out / ".symgen-pending.json").write_text('{"generator": "symgen", "files": {"xu2008_expr.c": "0"}}\n')
+    (out / "mine.c").write_text("int x;\n")
+    assert main(["generate", "xu2008", "--out", str(out)]) == 1
+    assert "holds no symgen manifest.json" in capsys.readouterr().err
+    assert sorted(p.name for p in out.iterdir()) == [".symgen-pending.json", "mine.c"]

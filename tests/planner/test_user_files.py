@@ -162,3 +162,17 @@ def test_a_run_folder_never_pairs_this_runs_summary_with_an_older_runs_files(tmp
     assert sorted(p.name for p in run.iterdir()) == ["summary.json"]
     assert _plan(run) == 0   # still a symgen run folder
     capsys.readouterr()
+
+
+def test_a_failed_build_names_its_cause():
+    """On a full disk the build's one line named collect2's consequence, not ld's cause."""
+    from symgen.cbind.build import BuildError
+    from symgen.planning.cli import _one_line
+
+    e = BuildError("compiling libx.so failed (exit status 1):\ncc -o x.so ...\n"
+                   "/usr/bin/ld: final link failed: No space left on device\n"
+                   "collect2: error: ld returned 1 exit status\n")
+    assert "No space left on device" in str(_one_line(e))
+    e = BuildError("compiling libx.so failed (exit status 1):\ncc ...\nx.c: In function 'f':\n"
+                   "x.c:3:1: error: expected ';' before '}' token\n")
+    assert "expected ';'" in str(_one_line(e))
