@@ -301,8 +301,9 @@ def test_readme_regenerate_command_writes_the_folder_again(tmp_path, capsys, arg
         (ROOT / "generated" / "xu2008" / "README.md").read_text()
 
 
-@pytest.mark.parametrize("first, then", [(None, "double"), ("double", "float"), ("float", "double")])
-def test_a_rerun_after_an_interrupted_write_is_accepted(tmp_path, capsys, monkeypatch, first, then):
+@pytest.mark.parametrize("first, interrupted, then", [(None, "float", "double"), ("double", "float", "double"),
+                                                     ("float", "double", "float")])
+def test_a_rerun_after_an_interrupted_write_is_accepted(tmp_path, capsys, monkeypatch, first, interrupted, then):
     """Ctrl-C between the renames left a folder the rerun refused: into an empty folder ("not
     empty and holds no symgen manifest.json"), or over a previous output of the other
     precision ("xu2008_dls.c was changed since symgen wrote it"). The rerun now completes
@@ -317,12 +318,12 @@ def test_a_rerun_after_an_interrupted_write_is_accepted(tmp_path, capsys, monkey
 
     def interrupted(a, b):
         calls[0] += 1
-        if calls[0] == 4:
+        if calls[0] == 6:   # after some files of the new output are in place
             raise KeyboardInterrupt
         return real(a, b)
 
     monkeypatch.setattr(output.os, "replace", interrupted)
-    assert main(["generate", "xu2008", "--out", str(out), "--precision", "float" if then == "double" else "double"]) == 130
+    assert main(["generate", "xu2008", "--out", str(out), "--precision", interrupted]) == 130
     monkeypatch.undo()
     assert main(["generate", "xu2008", "--out", str(out), "--precision", then]) == 0, capsys.readouterr().err
     clean = tmp_path / "clean"
