@@ -316,13 +316,13 @@ def test_a_rerun_after_an_interrupted_write_is_accepted(tmp_path, capsys, monkey
     calls = [0]
     real = os.replace
 
-    def interrupted(a, b):
+    def stop_at_sixth(a, b):
         calls[0] += 1
         if calls[0] == 6:   # after some files of the new output are in place
             raise KeyboardInterrupt
         return real(a, b)
 
-    monkeypatch.setattr(output.os, "replace", interrupted)
+    monkeypatch.setattr(output.os, "replace", stop_at_sixth)
     assert main(["generate", "xu2008", "--out", str(out), "--precision", interrupted]) == 130
     monkeypatch.undo()
     assert main(["generate", "xu2008", "--out", str(out), "--precision", then]) == 0, capsys.readouterr().err
