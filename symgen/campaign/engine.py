@@ -41,9 +41,10 @@ class EngineStats:
     wall_s: float = 0.0
     startup_s: float = 0.0
     lost: list = field(default_factory=list)      # tasks that failed for good (their runs are not in parts)
+    capacity_s: float | None = None   # worker-thread seconds over the run (a cluster's count can change)
 
     def as_dict(self) -> dict:
-        cap = self.wall_s * self.workers
+        cap = self.capacity_s if self.capacity_s is not None else self.wall_s * self.workers
         return {
             "workers": self.workers, "batch_size": self.batch_size, "batches_run": self.batches,
             "runs_run": self.runs, "cluster_startup_s": round(self.startup_s, 3),
@@ -109,8 +110,18 @@ def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
         futures = [client.submit(run_batch, spec, b, key=f"symgen-campaign-{b[0]}-{b[-1]}-{token}",
                                  pure=False) for b in batches]
         t1 = time.perf_counter()
+        # the cluster's threads, sampled at most once a second as results come in: workers
+        # that join or leave during the run (a scaled cluster, a nanny's restart) count for
+        # the time they were there
+        threads = _threads(client, stats.workers)
+        stats.capacity_s, t_sample = 0.0, t1
         try:
             for fut in as_completed(futures):
+                now = time.perf_counter()
+                if now - t_sample >= 1.0:
+                    stats.capacity_s += (now - t_sample) * threads
+                    threads, t_sample = _threads(client, threads), now
+                    stats.workers = max(stats.workers, len(client.scheduler_info().get("workers", {})))
                 try:
                     res = fut.result()
                 except Exception as e:   # the task itself failed (e.g. KilledWorker after retries)
@@ -120,6 +131,7 @@ def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
                 fut.release()
         finally:
             stats.wall_s = time.perf_counter() - t1
+            stats.capacity_s += (t1 + stats.wall_s - t_sample) * threads
             for f in futures:
                 f.cancel()
     finally:
@@ -127,6 +139,14 @@ def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
             client.close()
             if cluster is not None:
                 cluster.close()
+
+
+def _threads(client, default: int) -> int:
+    """The worker threads the cluster has now (`default` when the scheduler does not say)."""
+    try:
+        return sum(client.nthreads().values()) or default
+    except Exception:   # noqa: BLE001 - a scheduler going away: keep the last count
+        return default
 
 
 class SchedulerError(RuntimeError):

@@ -151,3 +151,25 @@ def test_out_safety(tmp_path, cfg_path):
         run_campaign(load_config(write_config(tmp_path / "small2", runs=3, seed=99)), out, workers=0, progress=False)
     assert (out / "runs.parquet").read_bytes() == before
     assert json.loads((out / "campaign.json").read_text())["seed"] == 7
+
+
+def test_a_worker_joining_mid_run_counts_for_its_time(cfg_path, tmp_path):
+    """With the worker count taken once at the start, a worker that joined later made the
+    scheduler overhead negative (-83% measured); the capacity is integrated over the run."""
+    from dask.distributed import Client, LocalCluster
+
+    grown = []
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster, \
+            Client(cluster) as c:
+        def grow(path, done, total):
+            if not grown:
+                cluster.scale(2)
+                c.wait_for_workers(2, timeout=60)
+                grown.append(done)
+
+        s = run_campaign(load_config(cfg_path), tmp_path / "out", client=c, batch_size=2,
+                         progress=False, figures=False, on_part=grow)
+    e = s["engine"]
+    assert grown and e["workers"] == 2, e
+    assert 0.0 <= e["scheduler_overhead_pct"] <= 100.0, e
+    assert e["busy_s"] <= e["wall_s"] * 2
