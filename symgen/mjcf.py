@@ -17,8 +17,10 @@
                 frame at joint i (p_i; for a prismatic joint the frame slides with the
                 joint: p_i + k_i q_i) with orientation A_i, CoM at a_i
   ``joint<i>``  joint i: `hinge` (revolute) or `slide` (prismatic), axis = the link file's
-                `axis` in the link frame; qpos[7 + i - 1] = q_i, link i's own coordinate
-                (for a robot without mimic joints q = theta)
+                `axis` in the link frame; q_i, link i's own coordinate, is at
+                qpos[jnt_qposadr] (MuJoCo numbers the bodies depth-first as they nest: link
+                order when the robot file lists its links depth-first; q = G theta + offset,
+                Robot.mimic_map, q = theta for a serial robot without mimic joints)
   ``ee``        site of the end effector (one end effector): position p_e, orientation
                 R_e = A_L C_e; with k > 1 end effectors ``ee1`` .. ``ee<k>`` (`ee_site`)
   ============  =========================================================================

@@ -1,12 +1,20 @@
 """Physics replay of a joint trajectory in MuJoCo: computed torque on the free-floating robot.
 
 The model is `symgen.mjcf.robot_to_mjcf(robot)` (zero gravity, no contacts, base free
-joint; qpos = [r_0; quat_0; theta], qvel = [v_0 (world); A_0^T w_0; theta_dot]).
+joint; qpos = [r_0; quat_0; q], qvel = [v_0 (world); A_0^T w_0; q_dot], q every link's
+joint coordinate in MuJoCo's order, the bodies depth-first as the tree nests them). The
+trajectory's theta (the independent joints, in the robot's column order) maps to them as
+q = G theta + offset (Robot.mimic_map; MujocoReference's qadr / vadr give each link's
+address): a mimic link follows its master, a robot file that lists its links in another
+order than depth-first is read at the right addresses.
 
 Control law (evaluated at every integrator stage, so the closed loop is integrated as one
 ODE): the desired joint acceleration
     a = theta_ddot_d + K_d (theta_dot_d - theta_dot) + K_p (theta_d - theta)
-is produced by the joint torques of the free-floating inverse dynamics. With the mass
+is produced by the joint torques of the free-floating inverse dynamics (every link's joint
+is driven along q_d = G theta_d + offset, so a mimic link tracks its master's motion, which
+its joint equality also holds; the torques recorded are the generalised forces on theta,
+G^T tau). With the mass
 matrix M and bias c = qfrc_bias (MuJoCo, at the current state) partitioned base b / joints j,
     M_bb qacc_b + M_bj a + c_b = 0          (the base is unactuated)
     tau = M_jb qacc_b + M_jj a + c_j,
@@ -25,7 +33,8 @@ Every interval [t_k, t_k+1] of the trajectory is split into ceil((t_k+1 - t_k) /
 equal steps, so the samples fall on physics steps. The state is recorded at every sample.
 
 The MJCF keeps the robot's joint ranges: a trajectory that leaves them meets MuJoCo's limit
-constraint (counted as `constraint_evals` in the info; 0 for a valid plan).
+constraint (counted as `constraint_evals` in the info; 0 for a valid plan; a mimic joint's
+equality constraint is not counted).
 
 Initial state: theta_0 and the base attitude of the first row; base position such that the
 system CoM is at the origin; joint rates from the interpolant at t_0 (0 for the planner's
@@ -58,7 +67,11 @@ class ComputedTorque:
         self.n = robot.n
         self.kp, self.kd = float(kp), float(kd)
         self.M = np.zeros((self.m.nv, self.m.nv))
-        self.tau = np.zeros(self.n)
+        self.tau = np.zeros(self.n)   # the generalised force on theta (G^T tau of every link's joint)
+        self.Gv = self.ref.Gv         # link joint rates (MuJoCo's dof order) per theta_dot
+        cols = list(robot.tree.columns)
+        self.theta_q = self.ref.qadr[cols]   # theta's addresses in qpos and qvel
+        self.theta_v = self.ref.vadr[cols]
         self._Lbb = np.zeros((6, 6))
         self._qacc_b = np.zeros(6)
         self.constraint_evals = 0  # control-law evaluations with an active joint-limit constraint
@@ -67,8 +80,8 @@ class ComputedTorque:
         """Joint torques at the state in `d` (mj_fwdPosition / mj_fwdVelocity already run)
         that give the joint accelerations of the control law with the base free."""
         m, d, M = self.m, self.d, self.M
-        pos, vel, acc = des
-        a = acc + self.kd * (vel - d.qvel[6:]) + self.kp * (pos - d.qpos[7:])
+        pos, vel, acc = des   # of theta; every link's joint follows them through G
+        a = self.Gv @ acc + self.kd * (self.Gv @ vel - d.qvel[6:]) + self.kp * (self.ref.full_qpos(pos) - d.qpos[7:])
         mujoco.mj_fullM(m, d, M)
         y = M[:, 6:] @ a + d.qfrc_bias           # generalised force for qacc = [0; a]
         Lbb = self._Lbb
@@ -85,12 +98,13 @@ class ComputedTorque:
         d.qvel[:] = qvel
         mujoco.mj_fwdPosition(m, d)
         mujoco.mj_fwdVelocity(m, d)
-        self.tau = self.torque(des)
+        tau = self.torque(des)
+        self.tau = self.Gv.T @ tau
         d.qfrc_applied[:6] = 0.0
-        d.qfrc_applied[6:] = self.tau
+        d.qfrc_applied[6:] = tau
         mujoco.mj_forwardSkip(m, d, mujoco.mjtStage.mjSTAGE_VEL, 1)
-        if d.nefc:  # a joint at its range limit: MuJoCo adds constraint forces
-            self.constraint_evals += 1
+        if d.nefc and np.any(d.efc_type[:d.nefc] == mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT):
+            self.constraint_evals += 1   # a joint at its range limit: MuJoCo adds constraint forces
         return d.qacc.copy()
 
     def rk4_step(self, qpos, qvel, t, h, spline, k):
@@ -140,8 +154,8 @@ class ComputedTorque:
         # (rows of the free joint: linear momentum, angular momentum about the base CoM)
         mujoco.mj_fullM(m, d, self.M)
         arm = self.M[:6, 6:] @ qvel[6:]
-        return dict(quat=qpos[3:7] / np.linalg.norm(qpos[3:7]), theta=qpos[7:].copy(),
-                    theta_dot=qvel[6:].copy(), p_e=p_ee[0].copy(), R_e=R_ee[0].copy(), p_e_ee=p_ee, R_e_ee=R_ee,
+        return dict(quat=qpos[3:7] / np.linalg.norm(qpos[3:7]), theta=qpos[self.theta_q].copy(),
+                    theta_dot=qvel[self.theta_v].copy(), p_e=p_ee[0].copy(), R_e=R_ee[0].copy(), p_e_ee=p_ee, R_e_ee=R_ee,
                     P=P, L=L, com=self.ref.com(),
                     w0=self.ref.base_rotation() @ qvel[3:6], r_0=qpos[:3].copy(),
                     P_arm=np.linalg.norm(arm[:3]), L_arm=np.linalg.norm(arm[3:]))
@@ -201,7 +215,7 @@ def _replay(traj, robot, physics_dt, kp, kd, interpolation, integrator) -> dict:
     ref = sim.ref
     _, thd0, _ = spline(traj.t[0], 0)
     ref.set_state(traj.quat[0], traj.theta[0])
-    qvel = np.concatenate([ref.base_map() @ thd0, thd0])
+    qvel = np.concatenate([ref.base_map() @ thd0, sim.Gv @ thd0])
     qpos = sim.d.qpos.copy()
 
     K = len(traj.t) - 1
@@ -225,7 +239,7 @@ def _replay(traj, robot, physics_dt, kp, kd, interpolation, integrator) -> dict:
         for key in rec:
             rec[key].append(r[key])
         if k == K:
-            tau[k] = sim.torque(spline(traj.t[k], K - 1))
+            tau[k] = sim.Gv.T @ sim.torque(spline(traj.t[k], K - 1))
             break
         tk, dtk = traj.t[k], dts[k]
         nsub = int(nsubs[k])
@@ -237,7 +251,7 @@ def _replay(traj, robot, physics_dt, kp, kd, interpolation, integrator) -> dict:
                 tau[k] = tau_j
             steps += 1
             pos_d = spline(tk + (j + 1) * h, k)[0]
-            np.maximum(max_track, np.abs(qpos[7:] - pos_d), out=max_track)
+            np.maximum(max_track, np.abs(qpos[sim.theta_q] - pos_d), out=max_track)
         if not (np.isfinite(qpos).all() and np.isfinite(qvel).all()):
             raise FloatingPointError(f"simulation diverged at t = {traj.t[k + 1]:g} s")
         if int(sim.d.warning[bad_qacc].number) != warned:   # MuJoCo reset the state (an unstable step)

@@ -32,3 +32,38 @@ def test_dual_arm_plan_replays_in_mujoco(tmp_path):
     moved["p_e_ee"][:, 1, 0] += 0.01
     s2 = replay_runlog(runlog.make(moved, robot=sc.robot, scenario=sc, backend="c"), figures=False).summary
     assert s2["max_ee_position_diff_m"] > 9e-3, s2
+
+
+DATA = SCENARIOS_DIR.parents[1] / "tests" / "data"
+
+
+def _replay_of(tmp_path, text, name):
+    sc = parse_scenario_text(text, str(tmp_path / f"{name}.toml"), DATA)
+    log = backends.run(sc, "c")
+    assert int(log["status"][-1]) == 0, name
+    rl = runlog.make(log, robot=sc.robot, scenario=sc, backend="c")
+    return replay_runlog(rl, tmp_path / name, figures=False).summary
+
+
+def test_a_mimic_joint_and_a_robot_file_not_in_depth_first_order_replay(tmp_path):
+    """The replay read MuJoCo's qpos[7:] as theta: a robot with a mimic joint (one MuJoCo
+    coordinate per link, more than theta's) crashed ("could not broadcast (12,) into (14,)"),
+    and a TOML tree listing its links in another order than depth-first (MuJoCo numbers the
+    bodies depth-first) was driven along the wrong joints (EE 0.4 m, 85 deg off, no error)."""
+    mimic = _replay_of(tmp_path, (
+        f'name = "mimic"\nrobot = "{DATA / "urdf" / "small_tree.urdf"}"\nend_effectors = ["finger"]\nmode = 1\n'
+        "[initial]\ntheta_deg = [10.0, 20.0, 0.05]\n[target]\nposition_displacement = [0.0, 0.0, -0.01]\n"
+        "orientation_euler_zyx_deg = [0.0, 0.0, 0.0]\n"
+        "[timing]\nt_f = 0.5\nt_s = 0.1\ndt = 0.01\n"
+        '[solver]\ndamping = "constant"\nlambda = 0.05\nepsilon = 1e-3\n'), "mimic")
+    order = _replay_of(tmp_path, (
+        'name = "order"\nrobot = "tree_not_depth_first.toml"\nmode = 1\n'
+        "[initial]\ntheta_deg = [10.0, 20.0, 30.0, 0.05, 20.0, 30.0, 20.0, 30.0]\n"
+        "[target]\nposition_displacement = [-0.05, 0.04, -0.06]\norientation_euler_zyx_deg = [-5.0, -25.0, -40.0]\n"
+        "[timing]\nt_f = 1.0\nt_s = 0.25\ndt = 0.01\n"
+        '[solver]\ndamping = "constant"\nlambda = 0.001\nepsilon = 1e-3\nintegrator = "rk4"\n'), "order")
+    for s in (mimic, order):
+        assert s["max_joint_tracking_error"] < 1e-6, s
+        assert s["max_base_attitude_diff_deg"] < 1e-2 and s["max_ee_position_diff_m"] < 1e-4, s
+        assert s["max_linear_momentum"] < 1e-9 and s["max_angular_momentum"] < 1e-9, s
+        assert s["constraint_evals"] == 0, s   # the mimic's joint equality is not a limit
