@@ -236,6 +236,7 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
         "nlp_vs_verified_final_orientation_diff_deg": max(d["nlp_orientation_diff_deg"] for d in per_ee.values()),
         "max_rate_ratio": float(np.max(np.abs(qdot) / rate_lim)),
         "joint_limit_margin": float(np.min(np.minimum(theta - lo, hi - theta))),
+        "joint_limit_worst": sc.robot.joint_names[int(np.argmin(np.min(np.minimum(theta - lo, hi - theta), axis=0)))],
     }
     if names is not None:      # several end effectors: the numbers above are the worst; each one's here
         rep["end_effectors"] = {names[e]: d for e, d in per_ee.items()}
@@ -383,7 +384,12 @@ def optimize(nsc: NLPScenario, verbose: bool = False, planned: runlog.RunLog | N
     if finite:
         log, rep = verify(nsc, tr, sol)
         if status == NLPStatus.OK and not rep["passed"]:
-            failed = [k for k, ok in rep["checks"].items() if not ok]
+            how = {"ee_position": f"{rep['ee_final_position_error_m']:.3g} m",
+                   "ee_orientation": f"{rep['ee_final_orientation_error_deg']:.3g} deg",
+                   "base_attitude": f"{rep['base_final_attitude_error_deg']:.3g} deg",
+                   "rate_limits": f"{rep['max_rate_ratio']:.6g} x the limit",
+                   "joint_limits": f"{rep['joint_limit_worst']} {-rep['joint_limit_margin']:.3g} beyond its limit"}
+            failed = [k + (f" ({how[k]})" if k in how else "") for k, ok in rep["checks"].items() if not ok]
             status, msg = NLPStatus.VERIFICATION_FAILED, "the independent integration misses: " + ", ".join(failed)
 
     if log is not None:

@@ -53,6 +53,17 @@ from .config import NLPOptions
 
 SUCCESS_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 RATE_MARGIN = 1e-6   # knot rates are bounded by (1 - RATE_MARGIN) times the limits
+LIMIT_MARGIN = 1e-6  # joint positions within the limits less LIMIT_MARGIN times each joint's range
+
+
+def position_bounds(tg) -> tuple[np.ndarray, np.ndarray]:
+    """The joint position bounds the NLP uses: the robot's limits moved inwards by
+    LIMIT_MARGIN of each joint's range, so that IPOPT's bound relaxation (about 1e-8 of a
+    bound) cannot leave an optimum that rests on a limit 1e-10 outside it (the verification
+    checks the robot's own limits, strictly); a start closer to a limit than that keeps its
+    own value as the bound."""
+    margin = LIMIT_MARGIN * (tg.upper - tg.lower)
+    return np.minimum(tg.lower + margin, tg.theta0), np.maximum(tg.upper - margin, tg.theta0)
 
 
 def quat_mul(a, b):
@@ -345,7 +356,8 @@ class Transcription:
         # middle control point within the limits (and the knots, by the bounds) keeps it there
         mid = ca.vec(TH[:, :-1] + (h / 2) * QD[:, :-1])
         linear.append(mid)
-        add_rows(mid, np.tile(tg.lower, N), np.tile(tg.upper, N), "joint_limits_between_knots")
+        lo_m, hi_m = position_bounds(tg)
+        add_rows(mid, np.tile(lo_m, N), np.tile(hi_m, N), "joint_limits_between_knots")
         n_linear = sum(x.shape[0] for x in linear)
         # lifted base rates
         stage("rate_knot", [np.concatenate([self.ith(k), self.iwk(k)]) for k in range(N + 1)],
@@ -418,12 +430,13 @@ class Transcription:
         self.jac_g = self._jacobian(blocks, ca.vertcat(*linear), n_linear)
         self.nlp = {"x": V, "f": J, "g": self.G}
 
-        # variable bounds (rates shrunk by a relative margin so that IPOPT's bound
-        # relaxation cannot leave a knot rate above the robot's limit)
+        # variable bounds (rates and positions shrunk by a relative margin so that IPOPT's
+        # bound relaxation cannot leave a knot above the robot's limits)
         lbX = np.full((nx, N + 1), -np.inf)
         ubX = np.full((nx, N + 1), np.inf)
         rate = tg.rate_limit * o.rate_limit_scale * (1.0 - RATE_MARGIN)
-        lbX[:n, :], ubX[:n, :] = tg.lower[:, None], tg.upper[:, None]
+        lo_m, hi_m = position_bounds(tg)
+        lbX[:n, :], ubX[:n, :] = lo_m[:, None], hi_m[:, None]
         lbX[n:2 * n, :], ubX[n:2 * n, :] = -rate[:, None], rate[:, None]
         lbX[2 * n:, :], ubX[2 * n:, :] = -1.5, 1.5
         x0 = np.concatenate([tg.theta0, np.zeros(n), tg.quat0])

@@ -255,3 +255,29 @@ def test_static_ik_warm_start_reaches_every_constrained_end_effector():
         assert rotation_angles_deg(R[:, 3 * e:3 * e + 3], tg.R_target[j]) <= 1e-7
     knots = warmstart.interpolate(tr, theta)
     assert knots[0].shape == (tr.N + 1, 14) and np.allclose(knots[0][-1], theta, atol=1e-12)
+
+
+def test_an_optimum_on_a_joint_limit_passes_its_verification(tmp_path, capsys):
+    """IPOPT's bound relaxation left a converged optimum whose prismatic joint rests on its
+    limit 1e-10 outside it (0.30000000009988 m against 0.3 m), and the strict verification
+    reported VERIFICATION_FAILED; the position bounds are moved inwards by LIMIT_MARGIN of
+    each joint's range (symgen.nlp.problem.position_bounds)."""
+    import json
+
+    from symgen.cli import main
+
+    urdf = Path(__file__).resolve().parents[1] / "data" / "urdf" / "arm7_slide.urdf"
+    scen = tmp_path / "slide.toml"
+    scen.write_text(
+        f'name = "slide"\nrobot = "{urdf}"\nmode = 1\n'
+        "[initial]\ntheta_deg = [10.0, -30.0, 0.1, 40.0, 20.0, 30.0, 10.0]\nbase_euler_zyx_deg = [3.0, -2.0, 1.0]\n"
+        "[target]\nposition_displacement = [-0.08, 0.06, -0.10]\norientation_euler_zyx_deg = [130.0, 15.0, 60.0]\n"
+        "[timing]\nt_f = 8.0\nt_s = 2.0\ndt = 0.01\n"
+        '[solver]\ndamping = "constant"\nlambda = 0.01\nepsilon = 1e-3\nintegrator = "euler"\n'
+        '[nlp]\nproblem = "pose+base"\nbase_target_euler_zyx_deg = [0.0, 0.0, 0.0]\nintervals = 20\n'
+        'warm_start = "dls"\nmax_iter = 300\n')
+    rc = main(["optimize", "--scenario", str(scen), "--out", str(tmp_path / "out"), "--no-figures"])
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert rc == 0 and s["status"] == "OK", (s["status"], s["message"], capsys.readouterr().err)
+    margin = s["verification"]["joint_limit_margin"]
+    assert 0.0 <= margin < 1e-5, margin   # the slide rests on its limit, inside it
