@@ -556,7 +556,7 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
         raise RobotError(source, [("arm", "must be a non-empty array of tables ([[arm]])")])
     links = {"base": UInertial(base.mass, np.eye(4), np.asarray(base.inertia, dtype=float))}
     joints, where, ees = [], {}, []
-    owner = {"base": "the base"}
+    owner = {("link", "base"): "the base"}   # (link | joint, name) -> who has it
     for i, t in enumerate(arms):
         w = f"arm[{i}]"
         if c.keys(t, ARM_KEYS, {"urdf", "mount", "end_effector"}, w) is None:
@@ -604,17 +604,23 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
         if T is None or c.problems:
             continue
         um = _locked(um, set(lock))
-        for kind, names in (("link", list(um.links)), ("joint", [j.name for j in um.joints] + ["mount"])):
+        # the fixed joint that mounts the arm: "mount", unless the arm's URDF has a joint of
+        # that name (links and joints are separate name spaces, as in URDF: a root link
+        # named "mount" is fine)
+        mount_joint = "mount"
+        while mount_joint in {j.name for j in um.joints}:
+            mount_joint += "_"
+        for kind, names in (("link", list(um.links)), ("joint", [j.name for j in um.joints] + [mount_joint])):
             for nm in names:
                 full = prefix + nm
-                if full in owner:
-                    c.fail(f"{w}.prefix", f"{kind} name {full!r} of {path.name} is also in {owner[full]}: "
+                if (kind, full) in owner:
+                    c.fail(f"{w}.prefix", f"{kind} name {full!r} of {path.name} is also in {owner[(kind, full)]}: "
                                           "give the arms different prefixes")
-                owner[full] = f"arm[{i}] ({path.name})"
+                owner[(kind, full)] = f"arm[{i}] ({path.name})"
                 where[full] = f"{w} {path}"
         for ln, ine in um.links.items():
             links[prefix + ln] = ine
-        joints.append(UJoint(prefix + "mount", "fixed", "base", prefix + root, T, np.array([1.0, 0.0, 0.0])))
+        joints.append(UJoint(prefix + mount_joint, "fixed", "base", prefix + root, T, np.array([1.0, 0.0, 0.0])))
         for j in um.joints:
             mim = None if j.mimic is None else (prefix + j.mimic[0], j.mimic[1], j.mimic[2])
             joints.append(UJoint(prefix + j.name, j.type, prefix + j.parent, prefix + j.child, j.origin, j.axis,

@@ -137,3 +137,28 @@ def test_lock_names_a_moving_joint():
     with pytest.raises(RobotError) as e:
         parse_robot_text(text, "servicer.toml")
     assert e.value.problems[0][0] == "arm[0].lock" and "'tool_frame' is not a revolute" in e.value.problems[0][1]
+
+
+def test_an_arm_whose_root_link_or_a_joint_is_named_mount(tmp_path):
+    """The fixed joint that mounts an arm is named `mount` (with the prefix): a root link of
+    that name (a common one) was refused as a name clash with it ("joint name 'left_mount' ...
+    is also in arm[0]", one arm only), and so was a joint of that name. Links and joints are
+    separate name spaces (as in URDF); the mount joint takes another name if the arm has a
+    joint called mount."""
+    text = SMALL_TREE.read_text()
+    root_mount = tmp_path / "root_mount.urdf"
+    root_mount.write_text(text.replace('"base"', '"mount"'))
+    joint_mount = tmp_path / "joint_mount.urdf"
+    joint_mount.write_text(text.replace('name="shoulder"', 'name="mount"').replace('joint="shoulder"', 'joint="mount"'))
+    plain = symgen.load_robot(_write_toml(tmp_path, "plain.toml", SMALL_TREE))
+    for urdf in (root_mount, joint_mount):
+        robot = symgen.load_robot(_write_toml(tmp_path, urdf.stem + ".toml", urdf))
+        assert robot.n == plain.n and robot.k == plain.k
+        np.testing.assert_allclose(robot.masses, plain.masses)
+    assert "left_mount" in symgen.load_robot(_write_toml(tmp_path, "j.toml", joint_mount)).joint_names
+
+
+def _write_toml(folder: Path, name: str, urdf: Path) -> Path:
+    p = folder / name
+    p.write_text(_toml(urdf))
+    return p
