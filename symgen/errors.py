@@ -26,7 +26,23 @@ from pathlib import Path
 import numpy as np
 
 
-class InputFileError(ValueError):
+def _rebuilt(cls, args, state):
+    e = cls.__new__(cls, *args)
+    e.args = args
+    e.__dict__.update(state)
+    return e
+
+
+class PicklableError:
+    """A mixin for exceptions whose __init__ takes other arguments than their `args`: they
+    pickle by state (a worker process's error reaches the parent; multiprocessing.Pool hung
+    for good on an exception it could pickle but not unpickle)."""
+
+    def __reduce__(self):
+        return (_rebuilt, (type(self), self.args, dict(self.__dict__)))
+
+
+class InputFileError(PicklableError, ValueError):
     """An input file is invalid. `problems` lists (field, reason) pairs."""
 
     kind = "input file"
@@ -41,7 +57,7 @@ class InputFileError(ValueError):
         return [f"{self.source}: {fld}: {why}" for fld, why in self.problems]
 
 
-class OutputPathError(ValueError):
+class OutputPathError(PicklableError, ValueError):
     """An output path (`option` PATH) cannot be written as asked; nothing was written or moved."""
 
     def __init__(self, option: str, path, why: str):

@@ -395,6 +395,11 @@ class Model:
         for name, outs in FUNCTION_OUTPUTS.items():
             setattr(self, name, function(self.expr, name, outs))
 
+    def __reduce__(self):
+        # pickled as its robot, built again where it is unpickled (CasADi's SX expressions do
+        # not pickle): a Scenario, which holds its Model, goes to a worker process or Dask
+        return (Model, (self.robot,))
+
     @property
     def functions(self) -> dict[str, ca.Function]:
         return {name: getattr(self, name) for name in FUNCTION_OUTPUTS}

@@ -21,6 +21,7 @@ built; all problems found are reported together, each naming the file, the field
 """
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import math
 import re
@@ -162,6 +163,38 @@ class _Tree:
         return set() if link == BASE else self.ancestors[link]
 
 
+def _feed(h, x, skip=()) -> None:
+    """Feed value `x` (dataclasses, arrays, numbers, strings, containers) into hash `h`,
+    by value and type, fields by name (Robot.content_sha256)."""
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        h.update(type(x).__name__.encode() + b"{")
+        for f in dataclasses.fields(x):
+            if f.name not in skip:
+                h.update(f.name.encode() + b"=")
+                _feed(h, getattr(x, f.name))
+        h.update(b"}")
+    elif isinstance(x, np.ndarray) or isinstance(x, np.generic):
+        a = np.ascontiguousarray(x)
+        if a.dtype.kind in "fiub":   # little-endian on every host: the hash is the machine's as well
+            a = np.ascontiguousarray(a, dtype=a.dtype.newbyteorder("<"))
+        h.update(f"a{a.dtype.str}{a.shape}".encode() + a.tobytes())
+    elif isinstance(x, (list, tuple)):
+        h.update(f"l{len(x)}(".encode())
+        for v in x:
+            _feed(h, v)
+        h.update(b")")
+    elif isinstance(x, dict):
+        h.update(f"d{len(x)}(".encode())
+        for k in sorted(x, key=repr):
+            _feed(h, k)
+            _feed(h, x[k])
+        h.update(b")")
+    elif isinstance(x, float):
+        h.update(b"f" + x.hex().encode())
+    else:   # str, int, bool, None, enums: their repr
+        h.update(b"r" + repr(x).encode() + b";")
+
+
 @dataclass(frozen=True)
 class Robot:
     name: str
@@ -174,6 +207,15 @@ class Robot:
     sha256: str = ""
     extra: dict = field(default_factory=dict)
     effectors: tuple = ()            # EndEffector frames; () = every leaf link (see _Tree)
+
+    def content_sha256(self) -> str:
+        """sha256 of what the model is built from (every field but `source` and `sha256`,
+        arrays by value): `sha256` names the robot file, this the Robot itself, so that a
+        Robot changed in Python (dataclasses.replace, an array written into) is not taken
+        for its file's (the model cache keys on it; symgen.planning.generated)."""
+        h = hashlib.sha256()
+        _feed(h, self, skip=("source", "sha256"))
+        return h.hexdigest()
 
     @property
     def tree(self) -> _Tree:

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import PicklableError
 from ..planning.modes import Mode
 
 SYMGEN_OK = 0
@@ -23,7 +24,7 @@ FIELD_REAL, FIELD_INT32, FIELD_INT, FIELD_PTR_REAL = 1, 2, 3, 4  # SYMGEN_FIELD_
 MAX_ENUM = 64                                    # option values probed for a name: 0..MAX_ENUM
 
 
-class CError(RuntimeError):
+class CError(PicklableError, RuntimeError):
     """A C call returned a non-OK status (`status`: the C integer, `status_name` its name),
     or the library is unusable."""
 

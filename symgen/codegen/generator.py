@@ -245,7 +245,10 @@ def _manifest(context: dict, files: list[GeneratedFile]) -> str:
     m = {
         "generator": "symgen", "symgen_version": context["symgen_version"],
         "casadi_version": context["casadi_version"], "robot": context["robot"]["name"],
-        "robot_sha256": context["robot"]["sha256"], "precision": context["precision"],
+        "robot_sha256": context["robot"]["sha256"],
+        # the Robot the model was built from, by value (a Robot changed in Python keeps its
+        # file's sha256 but not this)
+        "robot_content_sha256": context["robot"]["content_sha256"], "precision": context["precision"],
         "n": context["robot"]["n"],
         # the end effectors the model was generated for, in J_g's row-block order (a
         # scenario's end_effectors selection must be the same to plan with the folder)

@@ -50,7 +50,7 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
             "name": robot.name, "NAME": robot.name.upper(), "n": robot.n, "k": k,
             "end_effectors": list(getattr(robot, "end_effectors", ())),
             "model_id": model_id(robot),
-            "description": robot.description, "sha256": robot.sha256,
+            "description": robot.description, "sha256": robot.sha256, "content_sha256": robot.content_sha256(),
             "total_mass": lit(robot.total_mass),
             "joint_types": [kind.name for kind in robot.joint_kinds],
             "link_names": [l.name for l in robot.links],

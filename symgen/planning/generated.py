@@ -104,6 +104,11 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
         raise GeneratedError(f"{folder}: stale, generated from another version of {robot.source} "
                              f"(robot sha256 {str(meta.get('robot_sha256'))[:12]}..., the file's is "
                              f"{robot.sha256[:12]}...): {regen}")
+    content = meta.get("robot_content_sha256")
+    if content is not None and content != robot.content_sha256():
+        raise GeneratedError(f"{folder}: generated from another {robot.name} than the scenario's (the same file, "
+                             f"sha256 {str(robot.sha256)[:12]}..., but the Robot was changed since it was loaded, "
+                             f"or the folder is an older symgen's): {regen}")
     have = meta.get("end_effectors")
     if have != list(robot.end_effectors):
         listed = ", ".join(map(str, have)) if isinstance(have, list) else repr(have)
@@ -149,7 +154,9 @@ def generate_cached(sc: Scenario, precision: str) -> Path:
 
     root = cache_root()
     ees = hashlib.sha256("\0".join(sc.robot.end_effectors).encode()).hexdigest()[:8]   # the selection, in order
-    final = root / (f"{folder_name(sc.robot.name, precision)}-{(sc.robot.sha256 or 'nosha')[:16]}-{ees}-"
+    # keyed by the Robot's content: a Robot changed in Python (or one without a file) is not
+    # another Robot's model
+    final = root / (f"{folder_name(sc.robot.name, precision)}-{sc.robot.content_sha256()[:16]}-{ees}-"
                     f"{__version__}-{generator_sha256()[:12]}")
     try:
         if (final / "manifest.json").is_file():
@@ -195,9 +202,10 @@ def find_generated(sc: Scenario, precision: str = "double", given: str | Path | 
         if not folder.is_dir():
             continue
         if folder.parent == checkout and (_manifest_get(folder, "robot_sha256") != sc.robot.sha256
+                                          or _manifest_get(folder, "robot_content_sha256") != sc.robot.content_sha256()
                                           or _manifest_get(folder, "end_effectors") != list(sc.robot.end_effectors)):
-            continue   # the repository's model of another robot file of that name (e.g. an edited copy), or
-            # of other end effectors than the scenario selects
+            continue   # the repository's model of another robot file of that name (e.g. an edited copy), of
+            # a Robot changed in Python, or of other end effectors than the scenario selects
         check_folder(folder, sc, precision)
         return folder, "found"
     folder = generate_cached(sc, precision)

@@ -1,0 +1,73 @@
+"""symgen from a user's own Python pipeline (multiprocessing, Dask, their own variants of a
+robot): its errors reach the parent process (an input error raised in a multiprocessing
+worker could be pickled but not unpickled, and Pool.map hung for good), a Scenario pickles
+(its Model held CasADi SX expressions), and a Robot changed in Python plans with its own
+model on the C backend (the model cache keyed on the robot file's sha256, which a changed
+Robot keeps: the C run was the unchanged robot's, 0.36 rad from the Python backend's)."""
+from __future__ import annotations
+
+import dataclasses
+import multiprocessing as mp
+import pickle
+
+import numpy as np
+import pytest
+
+import symgen
+from symgen.cbind.library import CError
+from symgen.cbind.planner import ConfigError
+from symgen.errors import OutputPathError
+from symgen.planning import backends
+from symgen.planning.scenario import ScenarioError, load_scenario
+from symgen.robot import RobotError
+from symgen.runlog import RunLogError
+
+
+class _Lib:
+    statuses = {"SYMGEN_ERR_RANGE": 3}
+
+
+@pytest.mark.parametrize("err", [
+    RobotError("f.toml", [("base", "missing field"), ("link", "missing field")]),
+    ScenarioError("s.toml", [("timing.dt", "must be > 0")]),
+    RunLogError("r.npz", "meta.robot_sha256", "changed"),
+    OutputPathError("--out", "/x", "is a file, not a folder"),
+    CError("symgen_planner_init failed", 3, "SYMGEN_ERR_RANGE"),
+    ConfigError(_Lib(), "dt", "SYMGEN_ERR_RANGE", "must be > 0"),
+])
+def test_errors_pickle_with_their_state(err):
+    back = pickle.loads(pickle.dumps(err))
+    assert type(back) is type(err) and str(back) == str(err) and back.__dict__ == err.__dict__
+
+
+def _load(name):
+    return symgen.load_robot(name).name
+
+
+def test_an_input_error_in_a_worker_process_reaches_the_parent(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('name = "x"\n')
+    with mp.get_context("spawn").Pool(1) as pool:
+        res = pool.map_async(_load, ["xu2008", str(bad)])
+        with pytest.raises(RobotError) as e:
+            res.get(timeout=120)   # hung for good before
+    assert "missing field" in str(e.value)
+
+
+def test_a_scenario_pickles_and_plans_the_same():
+    sc = load_scenario("paper-4.2")
+    back = pickle.loads(pickle.dumps(sc))
+    a, b = backends.run(sc, "python"), backends.run(back, "python")
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+
+
+def test_a_robot_changed_in_python_plans_with_its_own_model(monkeypatch, tmp_path):
+    monkeypatch.setenv("SYMGEN_CACHE_DIR", str(tmp_path / "cache"))
+    sc = load_scenario("paper-4.1")
+    r = sc.robot
+    light = dataclasses.replace(r, base=dataclasses.replace(r.base, mass=r.base.mass * 0.25))
+    assert light.sha256 == r.sha256 and light.content_sha256() != r.content_sha256()
+    sc2 = dataclasses.replace(sc, robot=light, model=symgen.build(light))
+    py, c, c0 = backends.run(sc2, "python"), backends.run(sc2, "c"), backends.run(sc, "c")
+    assert np.abs(py["theta"] - c["theta"]).max() < 1e-12
+    assert np.abs(c["theta"] - c0["theta"]).max() > 1e-3   # not the unchanged robot's run
