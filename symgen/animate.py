@@ -36,11 +36,9 @@ def check(path: str | Path) -> Path:
         raise AnimationError(f"--animate {path}: unknown format {path.suffix or '(none)'!r} "
                              f"(known: {', '.join(FORMATS)})")
     try:
-        import matplotlib
         from matplotlib import animation
     except ImportError:
         raise AnimationError(f"--animate {path}: needs matplotlib: install symgen[plot]") from None
-    matplotlib.use("Agg")
     writer = "pillow" if path.suffix.lower() == ".gif" else "ffmpeg"
     if not animation.writers.is_available(writer):
         raise AnimationError(f"--animate {path}: the {writer} writer is not installed"
@@ -112,8 +110,11 @@ def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int 
     """Render the run `log` of scenario `sc` to `path` (.gif or .mp4); returns the path.
     Written to a temporary name beside it, then renamed (no half-written file)."""
     path = check(path)
-    import matplotlib.pyplot as plt
     from matplotlib import animation
+
+    from .plotting import headless
+
+    plt = headless()   # no backend selected: the user's session keeps its own
 
     steps = len(log["t"]) - 1
     rows = frame_indices(steps, frames)

@@ -208,6 +208,14 @@ class Robot:
     extra: dict = field(default_factory=dict)
     effectors: tuple = ()            # EndEffector frames; () = every leaf link (see _Tree)
 
+    def __eq__(self, other) -> bool:
+        # by value (the dataclass's own == compared arrays with `==` and raised)
+        return isinstance(other, Robot) and (self.source, self.sha256, self.content_sha256()) == \
+            (other.source, other.sha256, other.content_sha256())
+
+    def __hash__(self) -> int:
+        return hash(self.content_sha256())
+
     def content_sha256(self) -> str:
         """sha256 of what the model is built from (every field but `source` and `sha256`,
         arrays by value): `sha256` names the robot file, this the Robot itself, so that a

@@ -33,11 +33,9 @@ def _hist(ax, v, label, ok):
 
 
 def write_figures(cfg, t, folder: Path) -> list[Path]:
-    import matplotlib
+    from ..plotting import headless
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = headless()   # no backend selected: the user's session keeps its own
     folder.mkdir(parents=True, exist_ok=True)
     ok = np.array([s == "OK" for s in t.column("status").to_pylist()])
     title = f"{cfg.name}: {t.num_rows} runs, {ok.mean():.1%} OK"

@@ -19,12 +19,9 @@ COLORS = ("tab:blue", "tab:orange", "tab:green")
 
 
 def _plt():
-    import matplotlib
+    from ..plotting import headless
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    return headless()   # no backend selected: the user's session keeps its own
 
 
 def _unwrap_deg(a: np.ndarray) -> np.ndarray:

@@ -60,11 +60,9 @@ def _title(summary: dict) -> str:
 
 
 def write_figures(out_dir: str | Path, sim: dict, series: dict, summary: dict) -> list[Path]:
-    import matplotlib
+    from ..plotting import headless
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = headless()   # no backend selected: the user's session keeps its own
     out_dir = Path(out_dir)
     t = sim["t"]
     title = _title(summary)

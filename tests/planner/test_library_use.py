@@ -71,3 +71,37 @@ def test_a_robot_changed_in_python_plans_with_its_own_model(monkeypatch, tmp_pat
     py, c, c0 = backends.run(sc2, "python"), backends.run(sc2, "c"), backends.run(sc, "c")
     assert np.abs(py["theta"] - c["theta"]).max() < 1e-12
     assert np.abs(c["theta"] - c0["theta"]).max() > 1e-3   # not the unchanged robot's run
+
+
+def test_figures_and_animations_leave_the_users_matplotlib_backend(tmp_path):
+    """The figure writers called matplotlib.use("Agg"): a notebook's inline backend was
+    switched for the whole session. They draw on pyplot-free Figures now (symgen.plotting)."""
+    import subprocess
+    import sys
+
+    pytest.importorskip("matplotlib")
+    code = f"""
+import sys, matplotlib
+matplotlib.use("svg")
+from symgen import animate
+from symgen.planning import backends
+from symgen.planning.figures import write_figures
+from symgen.planning.scenario import load_scenario
+sc = load_scenario("paper-4.2")
+log = backends.run(sc, "python")
+written = write_figures({str(tmp_path)!r}, sc, log)
+animate.write_animation({str(tmp_path / 'a.gif')!r}, sc, log, frames=3, dpi=30)
+print(matplotlib.get_backend(), "matplotlib.pyplot" in sys.modules, len(written))
+"""
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["svg", "False", "4"], out.stdout
+    assert (tmp_path / "a.gif").read_bytes()[:6] == b"GIF89a"
+
+
+def test_robots_compare_and_hash_by_value():
+    """Robot == Robot raised (the dataclass compared its arrays with ==), and a Robot could
+    not be a dict key or an lru_cache argument."""
+    r1, r2 = symgen.load_robot("xu2008"), symgen.load_robot("xu2008")
+    assert r1 == r2 and r2 in [r1] and {r1: 1}[r2] == 1
+    assert r1 != dataclasses.replace(r1, base=dataclasses.replace(r1.base, mass=2.0))
