@@ -52,6 +52,12 @@
  * IEEE semantics: do not build the runtime with -ffast-math / -ffinite-math-only. */
 #define SYMGEN_IS_FINITE(x) (((x) - (x)) == SYMGEN_R(0.0))
 
+/* ... so a build with value-unsafe floating point is refused, however it was asked for
+ * (-ffast-math, --fast-math, -Ofast, a response file: GCC and Clang define these). */
+#if defined(__FAST_MATH__) || (defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__)
+#error "symgen runtime: built with -ffast-math or -ffinite-math-only; its NaN checks, compensated sums and argument reduction need IEEE arithmetic (docs/firmware-flags.md)"
+#endif
+
 /* Squares that underflow into denormals change a sum of n squares by at most n 2^-1075
  * (float: n 2^-150); relative to a sum at or above this bound (2^-970, float 2^-103) that
  * is n 2^-105 (n 2^-47), far below rounding: symgen_k_norm uses the plain formula there. */

@@ -24,6 +24,7 @@ from pathlib import Path
 
 from .. import progress
 from . import report, store
+from ..errors import read_input_text
 from .config import CampaignConfig
 from .runner import INT_COLUMNS, columns, inputs_sha256, run_batch
 
@@ -82,7 +83,9 @@ def spec_of(cfg: CampaignConfig) -> tuple:
     """What a worker needs to rebuild the config: (text, source, base_dir, runs, seed,
     inputs_sha256): the worker checks that the files it reads are the campaign's."""
     path = Path(cfg.source)
-    return (path.read_text(), cfg.source, str(path.resolve().parent), cfg.runs, cfg.seed, inputs_sha256(cfg))
+    # the text as the config was read (a byte-order mark dropped, CRLF as LF): the worker
+    # parses the same text
+    return (read_input_text(path), cfg.source, str(path.resolve().parent), cfg.runs, cfg.seed, inputs_sha256(cfg))
 
 
 def _serial(spec, batches, on_result):

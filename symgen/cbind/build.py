@@ -131,7 +131,8 @@ def cache_mode(directory: bool = False) -> int:
 VALUE_UNSAFE_FLAGS = frozenset((
     "-ffast-math", "-Ofast", "-ffinite-math-only", "-funsafe-math-optimizations", "-fassociative-math",
     "-freciprocal-math", "-fno-signed-zeros", "-fno-honor-nans", "-fno-honor-infinities", "-fapprox-func",
-    "-ffp-model=fast", "-ffp-model=aggressive", "-menable-unsafe-fp-math", "-mdaz-ftz", "-mfpmath=387"))
+    "-ffp-model=fast", "-ffp-model=aggressive", "-menable-unsafe-fp-math", "-mdaz-ftz", "-mfpmath=387",
+    "--fast-math", "-fsingle-precision-constant"))
 
 
 def find_compiler(cc: str | None = None) -> tuple[str, ...]:
@@ -145,12 +146,28 @@ def find_compiler(cc: str | None = None) -> tuple[str, ...]:
         raise BuildError(f"the C compiler {spec!r} (CC): {e}") from None
     if not words or shutil.which(words[0]) is None:
         raise BuildError(f"no C compiler found ({spec or 'cc, gcc'}; set CC)")
-    unsafe = [w for w in words[1:] if w in VALUE_UNSAFE_FLAGS]
+    unsafe = [w for w in _option_words(words[1:]) if w in VALUE_UNSAFE_FLAGS]
     if unsafe:
         raise BuildError(f"the C compiler {spec!r} (CC): {unsafe[0]} changes the planner's floating-point results "
                          "(the runtime relies on IEEE arithmetic: its NaN checks, compensated sums and argument "
                          "reduction; docs/firmware-flags.md); remove it")
     return words
+
+
+def _option_words(words, depth: int = 0) -> list[str]:
+    """The options of `words`, response files (@FILE, as gcc reads them) expanded. The
+    runtime's own guard (internal.h: __FAST_MATH__) refuses -ffast-math in any spelling
+    at compile time as well."""
+    out = []
+    for w in words:
+        if w.startswith("@") and depth < 8:
+            try:
+                out += _option_words(shlex.split(Path(w[1:]).read_text()), depth + 1)
+            except (OSError, ValueError):
+                out.append(w)
+        else:
+            out.append(w)
+    return out
 
 
 def _words(compiler: str | tuple[str, ...]) -> tuple[str, ...]:

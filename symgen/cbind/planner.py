@@ -246,26 +246,37 @@ def run(lib, model_symbol: str, config: dict, theta0, quat0, limits=None, k: int
     n, m = P.n, P.mode.m
     model_failed = P.lib.statuses["SYMGEN_ERR_MODEL"]
     ee_keys = MULTI_EE_KEYS if k > 1 else ()
-    rows = {key: [] for key in RUN_LOG_KEYS + ee_keys}
+    # the log's arrays, allocated for every row a run can have (K + 1) and cut to the rows
+    # it has: a list of small arrays per step took 5x the memory (2.3 GB for 1e6 steps)
+    cap = P.steps_total + 1
+    rows: dict[str, np.ndarray] = {}
+    count = [0]
+
+    def put(key, value, dtype=float):
+        a = rows.get(key)
+        if a is None:
+            a = rows[key] = np.empty((cap,) + np.shape(value), dtype=dtype)
+        a[count[0]] = value
 
     def record(info, status, theta, quat, moving: bool, lam, sigma, singular, pose_valid=True):
-        rows["t"].append(info["t"])
-        rows["status"].append(int(status))
-        rows["theta"].append(theta)
-        rows["quat"].append(quat)
-        rows["qdot"].append(info["qdot"] if moving else np.zeros(n))
-        rows["b"].append(info["b"] if moving else np.zeros(m))
-        rows["Aqdot"].append(info["Aqdot"] if moving else np.zeros(m))
-        rows["p_e"].append(info["p_e"] if pose_valid else np.full(3, np.nan))
-        rows["R_e"].append(info["R_e"] if pose_valid else np.full((3, 3), np.nan))
-        rows["p_d"].append(info["p_d"])
-        rows["R_d"].append(info["R_d"])
-        rows["lam"].append(float(lam))
-        rows["sigma"].append(float(sigma))
-        rows["singular"].append(int(singular))
+        put("t", info["t"])
+        put("status", int(status), int)
+        put("theta", theta)
+        put("quat", quat)
+        put("qdot", info["qdot"] if moving else np.zeros(n))
+        put("b", info["b"] if moving else np.zeros(m))
+        put("Aqdot", info["Aqdot"] if moving else np.zeros(m))
+        put("p_e", info["p_e"] if pose_valid else np.full(3, np.nan))
+        put("R_e", info["R_e"] if pose_valid else np.full((3, 3), np.nan))
+        put("p_d", info["p_d"])
+        put("R_d", info["R_d"])
+        put("lam", float(lam))
+        put("sigma", float(sigma))
+        put("singular", int(singular), int)
         for key in ee_keys:
             pose = key.startswith(("p_e", "R_e"))
-            rows[key].append(info[key] if pose_valid or not pose else np.full(info[key].shape, np.nan))
+            put(key, info[key] if pose_valid or not pose else np.full(info[key].shape, np.nan))
+        count[0] += 1
 
     stopped = False
     for _ in range(P.steps_total):
@@ -283,9 +294,10 @@ def run(lib, model_symbol: str, config: dict, theta0, quat0, limits=None, k: int
         final = P.observe()
         st = final["status"]
         theta, quat, _k = P.state()
-        prev = (rows["lam"][-1], rows["sigma"][-1], rows["singular"][-1]) if rows["t"] else (0.0, 0.0, 0)
+        i = count[0] - 1
+        prev = (rows["lam"][i], rows["sigma"][i], int(rows["singular"][i])) if count[0] else (0.0, 0.0, 0)
         record(final, st, theta, quat, False, *prev, pose_valid=st == 0)
-    log = {key: np.array(v, dtype=int if key in ("status", "singular") else float) for key, v in rows.items()}
+    log = {key: a[:count[0]].copy() if count[0] < cap else a for key, a in rows.items()}
     p_t = np.asarray(P.config["p_target"], dtype=float).reshape(k, 3)
     R_t = np.asarray(P.config["R_target"], dtype=float).reshape(k, 3, 3)
     log["p_target"], log["R_target"] = p_t[0].copy(), R_t[0].copy()

@@ -17,7 +17,7 @@ from ..errors import REPORTED, check_run_folder, reports_errors
 from ..fileio import atomic_open
 from ..joints import display_scales
 from ..planning.generated import GeneratedError, find_generated
-from ..planning.output import RUN_FILES, remove_stale, write_summary, write_trajectory_csv
+from ..planning.output import OTHER_RUN_FILES, RUN_FILES, remove_stale, start_writing, write_summary, write_trajectory_csv
 from ..planning.scenario import available_scenarios
 from .config import load_nlp_scenario
 from .optimize import NLPStatus, optimize
@@ -105,7 +105,7 @@ def write_runlog(path: Path, nsc, res) -> Path:
 @reports_errors("symgen optimize", code=2, errors=REPORTED + (GeneratedError,))
 def run(args) -> int:
     # a file, under a file, not writable, a user's files under the run's names: one line before the solve
-    check_run_folder(args.out, RUN_FILES + ("knots.csv",), runlog.wrote_run_folder)
+    check_run_folder(args.out, RUN_FILES + OTHER_RUN_FILES, runlog.wrote_run_folder)
     nsc = load_nlp_scenario(args.scenario)
     if getattr(args, "c_playback", False) and args.generated_dir is not None:
         find_generated(nsc.scenario, "double", args.generated_dir)   # a wrong folder: one line before the solve
@@ -119,20 +119,22 @@ def run(args) -> int:
         res.summary["c_playback"] = c_playback(nsc, res, args.build_dir, args.generated_dir)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    start_writing(out)   # the old run log first, the new one last: never a new table beside an old log
     written = []
     if res.log is not None:
-        written.append(write_runlog(out / runlog.FILENAME, nsc, res))
         written.append(write_trajectory_csv(out / "trajectory.csv", nsc.scenario, res.log))
     if res.solution is not None:
         written.append(write_knots_csv(out / "knots.csv", nsc, res.solution))
     written.append(write_summary(out / "summary.json", res.summary))
+    if res.log is not None:
+        written.append(write_runlog(out / runlog.FILENAME, nsc, res))
     if res.log is not None and not args.no_figures:
         from ..planning.figures import write_figures
 
         written += write_figures(out, nsc.scenario, res.log)
     # a previous run's log, tables and figures that this result does not replace (an NLP that
     # failed before a trajectory): removed, or simulate would replay them as this run's
-    remove_stale(out, RUN_FILES + ("knots.csv",), written)
+    remove_stale(out, RUN_FILES + OTHER_RUN_FILES, written)
     s = res.summary
     ip = s["nlp"].get("ipopt", {})
     ver = s.get("verification") or {}

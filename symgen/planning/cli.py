@@ -17,7 +17,7 @@ from ..cbind.library import CError
 from . import preflight
 from .backends import BACKENDS, run as run_backend
 from .generated import PRECISIONS, GeneratedError, folder_precision
-from .output import RUN_FILES, remove_stale, summarize, write_summary, write_trajectory_csv
+from .output import OTHER_RUN_FILES, RUN_FILES, remove_stale, start_writing, summarize, write_summary, write_trajectory_csv
 from .scenario import available_scenarios, load_scenario
 
 PROG = "symgen plan"
@@ -102,7 +102,8 @@ def run(args) -> int:
     try:
         # a file, under a file, not writable, or a user's files under the names a run writes
         # (and --animate's file, a name in --out: a user's animation.gif is not replaced)
-        check_run_folder(args.out, RUN_FILES + ((args.animate,) if args.animate else ()), runlog.wrote_run_folder)
+        check_run_folder(args.out, RUN_FILES + OTHER_RUN_FILES + ((args.animate,) if args.animate else ()),
+                         runlog.wrote_run_folder)
         if not args.no_figures and importlib.util.find_spec("matplotlib") is None:
             raise _Usage("the figures need matplotlib: install symgen[plot], or pass --no-figures")
         animation = None if args.animate is None else animate.check(Path(args.out) / args.animate)
@@ -121,6 +122,7 @@ def run(args) -> int:
     out = Path(args.out)
     try:
         out.mkdir(parents=True, exist_ok=True)
+        start_writing(out)
         written = [write_trajectory_csv(out / "trajectory.csv", sc, log), write_summary(out / "summary.json", summary),
                    runlog.save(out / runlog.FILENAME, log, robot=sc.robot, scenario=sc, backend=label)]
         if not args.no_figures:
@@ -129,7 +131,7 @@ def run(args) -> int:
             written += write_figures(out, sc, log)
         if animation is not None:
             written.append(animate.write_animation(animation, sc, log))
-        remove_stale(out, RUN_FILES, written)   # a previous run's figures after --no-figures
+        remove_stale(out, RUN_FILES + OTHER_RUN_FILES, written)   # a previous run's figures, knots, animation
     except OSError as e:
         print(f"{PROG}: --out {out}: cannot write: {e.strerror or e}", file=sys.stderr)
         return 2

@@ -104,11 +104,6 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
         raise GeneratedError(f"{folder}: stale, generated from another version of {robot.source} "
                              f"(robot sha256 {str(meta.get('robot_sha256'))[:12]}..., the file's is "
                              f"{robot.sha256[:12]}...): {regen}")
-    content = meta.get("robot_content_sha256")
-    if content is not None and content != robot.content_sha256():
-        raise GeneratedError(f"{folder}: generated from another {robot.name} than the scenario's (the same file, "
-                             f"sha256 {str(robot.sha256)[:12]}..., but the Robot was changed since it was loaded, "
-                             f"or the folder is an older symgen's): {regen}")
     have = meta.get("end_effectors")
     if have != list(robot.end_effectors):
         listed = ", ".join(map(str, have)) if isinstance(have, list) else repr(have)
@@ -116,6 +111,11 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
                 else f"was generated for the end effectors {listed}")
         raise GeneratedError(f"{folder}: {what}, the scenario's are {', '.join(robot.end_effectors)} (in this "
                              f"order): {regen}")
+    content = meta.get("robot_content_sha256")
+    if content is not None and content != robot.content_sha256():
+        raise GeneratedError(f"{folder}: generated from another {robot.name} than the scenario's (the same file, "
+                             f"sha256 {str(robot.sha256)[:12]}..., but the Robot was changed since it was loaded): "
+                             f"{regen}")
 
 
 def _manifest_get(folder: Path, key: str):

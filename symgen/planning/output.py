@@ -18,6 +18,8 @@ from .stops import stop_report
 # symgen.animate.check)
 RUN_FILES = ("trajectory.csv", "summary.json", "runlog.npz", "ee_tracking.png", "base_attitude.png", "joints.png",
              "conditioning.png", "end_effectors.png")
+# what else a run folder may hold of symgen's: optimize's knot table, --animate's default file
+OTHER_RUN_FILES = ("knots.csv", "animation.gif")
 
 
 def euler_zyx_deg_rows(R: np.ndarray) -> np.ndarray:
@@ -201,6 +203,13 @@ def _per_end_effector(sc: Scenario, log: dict) -> list[dict]:
             "max_position_change_m": _r(float(np.linalg.norm(pe - pe[0], axis=1).max())),
         })
     return rows
+
+
+def start_writing(out: Path) -> None:
+    """Before a run writes into folder `out`: its previous run log goes first, so that an
+    interrupted write never leaves a new table beside the old run log (which `simulate`
+    would replay as this run's); the previous summary keeps the folder a run folder."""
+    (Path(out) / "runlog.npz").unlink(missing_ok=True)
 
 
 def remove_stale(out: Path, names, written) -> list[Path]:

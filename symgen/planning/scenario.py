@@ -152,10 +152,13 @@ class _Checker(Checker):
 
 
 def run_log_bytes(steps: float, robot: Robot | None) -> float:
-    """About how many bytes the run log of `steps` steps needs (float64 rows: t, status,
-    theta, qdot, quat, p_e, R_e, b, Aqdot (m = 6), lam, sigma, singular, p_d, R_d)."""
+    """About how many bytes the run log of `steps` steps needs (8-byte rows: t, status,
+    theta, qdot, quat, p_e, R_e, b, Aqdot (m = 6k + 3 at most), lam, sigma, singular, p_d,
+    R_d, and with k > 1 end effectors each one's p_e, R_e, p_d, R_d)."""
     n = robot.n if robot is not None else 6
-    return (float(steps) + 1.0) * 8.0 * (1 + 1 + 2 * n + 4 + 3 + 9 + 2 * 6 + 3 + 3 + 9)
+    k = robot.k if robot is not None else 1
+    per_row = 1 + 1 + 2 * n + 4 + 3 + 9 + 2 * (6 * k + 3) + 3 + 3 + 9 + (24 * k if k > 1 else 0)
+    return (float(steps) + 1.0) * 8.0 * per_row
 
 
 def available_scenarios() -> list[str]:
@@ -366,7 +369,8 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
             ratio = t_f / dt
             steps = round(ratio) if ratio <= MAX_STEPS + 0.5 else 0
             if ratio > MAX_STEPS + 0.5:
-                dt = c.fail("timing.dt", f"t_f / dt = {t_f:g} / {dt:g} = {ratio:.4g} steps, more than the "
+                shown = f"{ratio:,.0f}" if ratio < 1e15 else f"{ratio:.4g}"   # 1,000,001, not 1e+06
+                dt = c.fail("timing.dt", f"t_f / dt = {t_f:g} / {dt:g} = {shown} steps, more than the "
                                           f"{MAX_STEPS:,} a run may have (the run log is kept in memory, "
                                           f"about {run_log_bytes(ratio, robot) / 2**30:.3g} GiB); use a larger dt")
             elif steps < 1:

@@ -107,3 +107,15 @@ def test_numbers_beyond_1e100_are_refused_where_they_are_read(tmp_path, capsys):
                               else l for l in lines) + "\n")
     rc = main(["plan", "--scenario", str(scen), "--out", str(tmp_path / "o"), "--no-figures"])
     _one_line(capsys, rc, 2, "target.position_displacement[0]: must be within +-1e+100")
+
+
+def test_a_campaign_config_with_a_byte_order_mark_runs(tmp_path, capsys):
+    """The config was read with its mark dropped, but the runs parsed the raw text again:
+    every run failed ("not valid TOML at line 1")."""
+    pytest.importorskip("dask.distributed")
+    cfg = tmp_path / "c.toml"
+    cfg.write_bytes(b"\xef\xbb\xbf" + b'name = "c"\nscenario = "paper-4.3"\nruns = 2\nseed = 1\n'
+                    b'[dispersion.initial]\ntheta_deg = { dist = "uniform", low = -1.0, high = 1.0 }\n')
+    rc = main(["campaign", "--config", str(cfg), "--out", str(tmp_path / "o"), "--workers", "0", "--no-progress",
+               "--no-figures"])
+    assert rc == 0, capsys.readouterr().err

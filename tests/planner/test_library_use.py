@@ -105,3 +105,27 @@ def test_robots_compare_and_hash_by_value():
     r1, r2 = symgen.load_robot("xu2008"), symgen.load_robot("xu2008")
     assert r1 == r2 and r2 in [r1] and {r1: 1}[r2] == 1
     assert r1 != dataclasses.replace(r1, base=dataclasses.replace(r1.base, mass=2.0))
+
+
+def test_a_long_runs_log_takes_about_its_estimate():
+    """The C backend's run log was a Python list of small arrays per step: 5x its data (2.3 GB
+    for 1e6 steps against the 0.43 GB the step limit's message estimated). Its arrays are
+    allocated once now; the memory traced while it runs stays within 1.5x the estimate."""
+    import re
+    import tracemalloc
+
+    from symgen.planning.scenario import SCENARIOS_DIR, parse_scenario_text, run_log_bytes
+
+    text = re.sub(r"(?m)^dt\s*=.*$", "dt = 0.001", (SCENARIOS_DIR / "paper-4.1.toml").read_text())
+    sc = parse_scenario_text(text, str(SCENARIOS_DIR / "paper-4.1.toml"), SCENARIOS_DIR)
+    backends.run(sc, "c")   # the library built and loaded outside the measurement
+    tracemalloc.start()
+    try:
+        log = backends.run(sc, "c")
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert len(log["t"]) == sc.steps + 1 == 20001
+    data = sum(a.nbytes for a in log.values())
+    assert data <= run_log_bytes(sc.steps, sc.robot)
+    assert peak < 1.5 * run_log_bytes(sc.steps, sc.robot), (peak, data)

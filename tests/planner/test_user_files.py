@@ -79,9 +79,12 @@ def test_an_interrupted_plan_leaves_whole_files_and_one_line(tmp_path, capsys, m
     rc = main(["plan", "--scenario", "paper-4.1", "--out", str(run), "--no-figures"])
     err = capsys.readouterr().err
     assert rc == 130 and err == "symgen plan: interrupted\n", err
-    assert {p.name: p.read_bytes() for p in run.iterdir()} == before   # the previous run, whole
+    # the previous run's files whole, but its run log gone first: an interrupted write never
+    # leaves a new table beside an old run log, which simulate would replay as this run's
+    before.pop("runlog.npz")
+    assert {p.name: p.read_bytes() for p in run.iterdir()} == before
     monkeypatch.undo()
-    assert _plan(run) == 0   # and the folder is still a run folder
+    assert _plan(run) == 0   # and the folder is still a run folder (its summary)
 
 
 def test_a_full_disk_is_one_line(tmp_path, capsys, monkeypatch):
@@ -176,3 +179,48 @@ def test_a_failed_build_names_its_cause():
     e = BuildError("compiling libx.so failed (exit status 1):\ncc ...\nx.c: In function 'f':\n"
                    "x.c:3:1: error: expected ';' before '}' token\n")
     assert "expected ';'" in str(_one_line(e))
+
+
+def test_a_previous_runs_knots_and_animation_do_not_stay_beside_a_new_run(tmp_path, capsys):
+    """optimize's knots.csv and --animate's animation.gif of a previous run stayed beside the
+    next plan's files (the folder holds one run)."""
+    run = tmp_path / "run"
+    assert _plan(run) == 0
+    (run / "knots.csv").write_text("t_s,theta_1_deg\n0.0,1.0\n")   # as a previous optimize left it
+    (run / "animation.gif").write_bytes(b"GIF89a...")                  # as a previous --animate left it
+    assert _plan(run) == 0
+    assert sorted(p.name for p in run.iterdir()) == ["runlog.npz", "summary.json", "trajectory.csv"]
+    fresh = tmp_path / "fresh"
+    fresh.mkdir()
+    (fresh / "knots.csv").write_text("the user's\n")   # in a folder no symgen run wrote: the user's
+    assert _plan(fresh) == 2 and (fresh / "knots.csv").read_text() == "the user's\n"
+    assert "holds knots.csv" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("cc", ["--fast-math", "-fsingle-precision-constant", "@RSP"])
+def test_value_unsafe_compiler_options_in_any_spelling_are_refused(tmp_path, monkeypatch, cc):
+    from symgen.cbind import build
+
+    rsp = tmp_path / "rsp"
+    rsp.write_text("-O2 -ffast-math\n")
+    monkeypatch.setenv("CC", f"{' '.join(build.find_compiler())} {cc.replace('@RSP', '@' + str(rsp))}")
+    with pytest.raises(build.BuildError, match="changes the planner's floating-point results"):
+        build.find_compiler()
+
+
+def test_the_runtime_refuses_to_compile_with_fast_math(tmp_path):
+    """However -ffast-math reaches the compiler (a firmware build, a response file), the
+    runtime's internal.h stops it (__FAST_MATH__)."""
+    import subprocess
+
+    from symgen.cbind import build
+
+    src = tmp_path / "t.c"
+    src.write_text('#include "internal.h"\nint main(void) { return 0; }\n')
+    cc = list(build.find_compiler())
+    inc = [f"-I{build.RUNTIME_DIR / 'include'}", f"-I{build.RUNTIME_DIR / 'src'}"]
+    ok = subprocess.run(cc + ["-std=c99", *inc, "-c", str(src), "-o", str(tmp_path / "t.o")], capture_output=True, text=True)
+    assert ok.returncode == 0, ok.stderr
+    bad = subprocess.run(cc + ["-std=c99", "-ffast-math", *inc, "-c", str(src), "-o", str(tmp_path / "t.o")],
+                         capture_output=True, text=True)
+    assert bad.returncode != 0 and "need IEEE arithmetic" in bad.stderr, bad.stderr
