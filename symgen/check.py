@@ -38,8 +38,25 @@ def summary(robot) -> str:
         lines.append(f"           k = {robot.k} end effectors:")
         lines += [f"             {nm} at {np.array2string(pe[:, j], precision=5)} m"
                   for j, nm in enumerate(robot.end_effectors)]
+    lines.append(f"C runtime  {c_runtime_fit(robot)}")
     lines.append(f"sha256     {robot.sha256}")
     return "\n".join(lines)
+
+
+def c_runtime_fit(robot) -> str:
+    """Whether the C runtime can hold the robot, and the build sizes it needs (a robot
+    beyond them is refused by `generate` and the C backend; the python backend plans it)."""
+    from .codegen.generator import CodegenError, runtime_sizes
+    from .robot import RobotError
+
+    try:
+        sizes = runtime_sizes(robot)
+    except RobotError as e:
+        return f"beyond it: {e.problems[0][1]}; generate and --backend c refuse it (--backend python plans it)"
+    except CodegenError as e:
+        return f"unknown ({e})"
+    return ("fits its default sizes" if not sizes else
+            "fits with " + ", ".join(f"-D{k}={v}" for k, v in sizes.items()) + " (the generated build files set them)")
 
 
 def add_arguments(p):

@@ -417,7 +417,14 @@ def load(path, *, robot: Robot | str | Path | None = None, check_robot_file: boo
     is then None unless `robot` is a Robot)."""
     path = _resolve(path)
     if not path.is_file():
-        raise RunLogError(path, "<file>", "no such file" if not path.exists() else "not a file")
+        why = "no such file" if not path.exists() else "not a file"
+        if not path.exists() and wrote_run_folder(path.parent):   # a run that made no trajectory
+            try:
+                status = json.loads((path.parent / "summary.json").read_text(encoding="utf-8")).get("status")
+            except (OSError, ValueError, AttributeError):
+                status = None
+            why += f": the folder's run made no trajectory (summary.json: status {status})"
+        raise RunLogError(path, "<file>", why)
     if not zipfile.is_zipfile(path):
         raise RunLogError(path, "<file>", "not an .npz archive (not a zip file)")
     try:

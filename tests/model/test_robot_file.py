@@ -241,6 +241,17 @@ def test_cli_check_paper_robot():
     assert np.allclose(offset, [0.06371, 0.00416, 0.04018], atol=1e-5), line
     line = next(ln for ln in out.splitlines() if "end effector at" in ln)
     assert np.allclose(_floats(line.split("at", 1)[1])[:3], [2.12399, -0.01366, 0.67882], atol=1e-5), line
+    assert "C runtime  fits its default sizes" in out
+
+
+def test_check_says_whether_the_c_runtime_holds_the_robot(capsys):
+    """`check` accepted a 65-joint robot silently, which generate and the C backend refuse."""
+    from symgen.check import c_runtime_fit
+
+    assert c_runtime_fit(load_robot("dualarm")).startswith("fits with -DSYMGEN_MAX_N=")
+    big = random_robot(65, seed=1)
+    why = c_runtime_fit(big)
+    assert why.startswith("beyond it: the arm has n = 65 joints; the C runtime supports at most SYMGEN_MAX_N = 64"), why
 
 
 def test_cli_check_bad_file(tmp_path, capsys):

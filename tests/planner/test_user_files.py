@@ -163,6 +163,10 @@ def test_a_run_folder_never_pairs_this_runs_summary_with_an_older_runs_files(tmp
                              for l in (SCENARIOS_DIR / "paper-nlp-pose-base.toml").read_text().splitlines()) + "\n")
     assert main(["optimize", "--scenario", str(far), "--out", str(run), "--no-figures"]) != 0   # UNREACHABLE
     assert sorted(p.name for p in run.iterdir()) == ["summary.json"]
+    from symgen import runlog
+
+    with pytest.raises(runlog.RunLogError, match="made no trajectory .summary.json: status UNREACHABLE"):
+        runlog.load(run)
     assert _plan(run) == 0   # still a symgen run folder
     capsys.readouterr()
 
