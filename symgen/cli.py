@@ -99,7 +99,8 @@ def _main(argv: list[str] | None) -> int:
         # forbidden place (named; what was written is whole, symgen.fileio)
         where = e.filename or getattr(args, "out", None)
         where = f"{where}: " if where else ""
-        print(f"{prog}: {where}cannot write: {e.strerror or e}", file=sys.stderr)
+        what = "cannot write" if e.errno in (errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS) else "cannot access"
+        print(f"{prog}: {where}{what}: {e.strerror or e}", file=sys.stderr)
         return 2
     return rc
 
