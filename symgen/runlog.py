@@ -31,14 +31,14 @@ import importlib
 import json
 import math
 import os
-import tempfile
 import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .errors import InputFileError, process_umask
+from .errors import InputFileError
+from .fileio import atomic_open
 from .joints import KINDS as JOINT_KINDS
 from .robot import ROBOTS_DIR, Robot, load_robot
 
@@ -378,17 +378,10 @@ def save(path, log, *, robot: Robot | None = None, scenario=None, backend: str |
             raise TypeError("save(path, dict, ...) needs robot= and backend=")
         rl = make(log, robot=robot, scenario=scenario, backend=backend, source=str(path), **meta)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            np.savez_compressed(fh, **rl.arrays, **{META_KEY: np.array(json.dumps(rl.meta))})
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~process_umask())   # mkstemp makes 0600; give what open() would
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_open(path, "wb") as fh:
+        np.savez_compressed(fh, **rl.arrays, **{META_KEY: np.array(json.dumps(rl.meta))})
+        fh.flush()
+        os.fsync(fh.fileno())
     return path
 
 

@@ -36,6 +36,7 @@ import tempfile
 from pathlib import Path, PurePosixPath
 
 from ..errors import OutputPathError, check_output_folder, process_umask
+from ..fileio import atomic_write_text
 
 MANIFEST = "manifest.json"
 STAGING_PREFIX = ".symgen-staging-"
@@ -229,10 +230,4 @@ def write_folder(files, out, option: str = "--out") -> list[Path]:
 def _write_journal(out: Path, files: dict[str, str]) -> None:
     """PENDING: what the renames about to start put in place (with what an earlier
     interrupted write had put there), written whole (temporary file + rename)."""
-    tmp = out / f"{PENDING}.tmp"
-    try:
-        tmp.write_text(json.dumps({"generator": "symgen", "files": dict(sorted(files.items()))}) + "\n",
-                       encoding="utf-8")
-        os.replace(tmp, out / PENDING)
-    finally:
-        tmp.unlink(missing_ok=True)
+    atomic_write_text(out / PENDING, json.dumps({"generator": "symgen", "files": dict(sorted(files.items()))}) + "\n")

@@ -220,6 +220,7 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
     base_err = float(rotation_angles_deg(base_R[-1], quat_to_matrix(quat_target)))
     rate_lim = sc.robot.rate_limits * o.rate_limit_scale
     lo, hi = sc.robot.lower_limits, sc.robot.upper_limits
+    margins = np.min(np.minimum(theta - lo, hi - theta), axis=0)   # per joint, the smallest over the run
     rep = {
         "integrator": "rk4",
         "dt_s": dt,
@@ -235,8 +236,8 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
         "nlp_vs_verified_final_position_diff_m": max(d["nlp_position_diff_m"] for d in per_ee.values()),
         "nlp_vs_verified_final_orientation_diff_deg": max(d["nlp_orientation_diff_deg"] for d in per_ee.values()),
         "max_rate_ratio": float(np.max(np.abs(qdot) / rate_lim)),
-        "joint_limit_margin": float(np.min(np.minimum(theta - lo, hi - theta))),
-        "joint_limit_worst": sc.robot.joint_names[int(np.argmin(np.min(np.minimum(theta - lo, hi - theta), axis=0)))],
+        "joint_limit_margin": float(np.min(margins)),
+        "joint_limit_worst": sc.robot.joint_names[int(np.argmin(margins))],
     }
     if names is not None:      # several end effectors: the numbers above are the worst; each one's here
         rep["end_effectors"] = {names[e]: d for e, d in per_ee.items()}

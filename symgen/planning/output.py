@@ -14,8 +14,8 @@ from .scenario import Scenario
 from .stops import stop_report
 
 # the files a run (symgen plan, symgen optimize) writes into --out: its tables, run log and
-# figures (symgen.planning.figures; an animation's name is the user's, checked by
-# symgen.animate.check)
+# figures (symgen.planning.figures; an --animate name other than the default is the user's
+# choice, checked with these by plan)
 RUN_FILES = ("trajectory.csv", "summary.json", "runlog.npz", "ee_tracking.png", "base_attitude.png", "joints.png",
              "conditioning.png", "end_effectors.png")
 # what else a run folder may hold of symgen's: optimize's knot table, --animate's default file
