@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
 
 from ..joints import display_scales
+from ..planning.output import remove_stale
 from ..robot import ROBOTS_DIR
 from ..rotations import matrix_to_euler_zyx, quat_to_euler_zyx_deg
 from . import store, tomlw
@@ -87,32 +89,86 @@ def _scenario_data(cfg, rs, robot_ref: str) -> dict:
     }
 
 
-def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> dict:
-    """folder/scenario.toml of run `index` (+ robot.toml and generated/ when the planner's
-    robot is not the base robot); returns {"scenario": path, "rerun": command}."""
-    from .models import model_folder_name, robot_text
+def run_files(cfg, index: int, folder: Path) -> tuple[dict[str, str], object]:
+    """What `write_run_files` writes into `folder` for run `index`: ({file name: text},
+    the robot of its generated model folder or None when the planner's robot is the base
+    robot's file)."""
+    from .models import robot_text
 
     rs = setup(cfg, index)
-    folder.mkdir(parents=True, exist_ok=True)
     base = cfg.scenario.robot
-    gen_dir = None
+    texts, generated = {}, None
     if rs.planner_robot is base:
         src = Path(str(base.source)).resolve()
         robot_ref = src.stem if src.parent == ROBOTS_DIR.resolve() else str(src)
     else:
         robot_ref = "robot.toml"
-        store.atomic_write_text(folder / "robot.toml", robot_text(rs.planner_robot))
-        if generated:
-            from ..codegen.generator import generate, write_folder
+        texts["robot.toml"] = robot_text(rs.planner_robot)
+        generated = rs.planner_robot
+    texts["scenario.toml"] = tomlw.dumps(
+        _scenario_data(cfg, rs, robot_ref), f"symgen campaign {cfg.name}: run {index}, rerun alone with symgen plan")
+    return texts, generated
 
-            gen_dir = folder / model_folder_name(rs.planner_robot)
-            write_folder(generate(rs.planner_robot), gen_dir)
-    path = store.atomic_write_text(folder / "scenario.toml", tomlw.dumps(
-        _scenario_data(cfg, rs, robot_ref), f"symgen campaign {cfg.name}: run {index}, rerun alone with symgen plan"))
+
+def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> dict:
+    """folder/scenario.toml of run `index` (+ robot.toml and generated/ when the planner's
+    robot is not the base robot); returns {"scenario": path, "rerun": command}."""
+    from .models import model_folder_name
+
+    texts, robot = run_files(cfg, index, folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    gen_dir = None
+    if "robot.toml" in texts:
+        store.atomic_write_text(folder / "robot.toml", texts["robot.toml"])
+    if robot is not None and generated:
+        from ..codegen.generator import generate, write_folder
+
+        gen_dir = folder / model_folder_name(robot)
+        write_folder(generate(robot), gen_dir)
+    path = store.atomic_write_text(folder / "scenario.toml", texts["scenario.toml"])
     cmd = f"symgen plan --scenario {path} --backend c --out {folder / 'plan'}"
     if gen_dir is not None:
         cmd += f" --generated-dir {gen_dir}"
     return {"scenario": str(path), "rerun": cmd}
+
+
+WORST_FOLDER = re.compile(r"run-(\d{7,})")
+
+
+def remove_stale_worst(cfg, worst_dir: Path, keep) -> list[Path]:
+    """The folders of worst runs an earlier finish wrote (worst/run-NNNNNNN) whose run is not
+    among the worst now (`keep`: their indices; a rerun with fewer runs, or more): the files
+    the campaign wrote there go, if unchanged (scenario.toml, robot.toml as the run's draw
+    makes them again, the generated model folder by its manifest), and the folder if it is
+    empty then; a file the user put or changed there (a `plan/` of the rerun command) stays.
+    Returns the removed paths."""
+    from ..codegen.output import remove_folder
+    from .models import model_folder_name
+
+    if worst_dir.is_symlink() or not worst_dir.is_dir():
+        return []
+    gone = []
+    for folder in sorted(worst_dir.iterdir()):
+        m = WORST_FOLDER.fullmatch(folder.name)
+        if not m or int(m.group(1)) in keep or folder.is_symlink() or not folder.is_dir():
+            continue
+        try:
+            texts, robot = run_files(cfg, int(m.group(1)), folder)
+        except Exception:   # the run's draw cannot be made again (its robot is invalid): its files stay
+            continue
+        for name, text in texts.items():
+            p = folder / name
+            if p.is_file() and not p.is_symlink() and p.read_bytes() == text.encode("utf-8"):
+                p.unlink()
+                gone.append(p)
+        if robot is not None:
+            gone += remove_folder(folder / model_folder_name(robot))
+        try:
+            folder.rmdir()
+            gone.append(folder)
+        except OSError:
+            pass   # it holds the user's files
+    return gone
 
 
 def worst_runs(cfg, t: pa.Table) -> list[dict]:
@@ -144,6 +200,18 @@ def worst_runs(cfg, t: pa.Table) -> list[dict]:
     return picks
 
 
+def previous_figures(out: Path) -> list[str]:
+    """The figure files (names in out/figures) the campaign's previous summary.json lists."""
+    try:
+        listed = json.loads((out / "summary.json").read_text(encoding="utf-8")).get("figures")
+    except (OSError, ValueError, AttributeError):
+        return []
+    if not isinstance(listed, list):
+        return []
+    return [Path(p).name for p in listed
+            if isinstance(p, str) and Path(p).parent.name == "figures" and Path(p).suffix == ".png"]
+
+
 def finish(cfg, out: Path, sch, engine: dict, figures: bool = True) -> dict:
     """runs.parquet, summary.json, figures and worst runs from the part files."""
     t = store.read_runs(out, sch, cfg.runs)
@@ -151,6 +219,7 @@ def finish(cfg, out: Path, sch, engine: dict, figures: bool = True) -> dict:
     status = t.column("status").to_pylist()
     counts = {s: status.count(s) for s in sorted(set(status))}
     worst = worst_runs(cfg, t)
+    remove_stale_worst(cfg, out / "worst", {w["index"] for w in worst})
     for w in worst:
         try:
             w.update(write_run_files(cfg, w["index"], out / "worst" / f"run-{w['index']:07d}"))
@@ -172,6 +241,7 @@ def finish(cfg, out: Path, sch, engine: dict, figures: bool = True) -> dict:
         from .figures import write_figures
 
         written = write_figures(cfg, t, out / "figures")
+    remove_stale(out / "figures", previous_figures(out), written)   # e.g. after --no-figures
     summary["figures"] = [str(p) for p in written]
     store.atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
     return summary

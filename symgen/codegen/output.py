@@ -227,6 +227,37 @@ def write_folder(files, out, option: str = "--out") -> list[Path]:
     return [out / n for n in names]
 
 
+def remove_folder(out) -> list[Path]:
+    """Remove symgen's previous output in folder `out` (the files its manifest lists, unchanged
+    since symgen wrote them, and the manifest); a file changed since, or one symgen did not
+    write, stays, and so does a folder still holding one. Nothing happens when `out` holds no
+    symgen manifest. Returns the removed paths."""
+    out = Path(out)
+    if out.is_symlink() or not out.is_dir():
+        return []
+    try:
+        old = previous_manifest(out)
+    except OutputPathError:
+        return []   # a manifest.json that is not symgen's: the folder is not symgen's
+    if old is None:
+        return []
+    gone = []
+    for name, sha in sorted(old.items()):
+        p = out / name
+        through_link = any((out / d).is_symlink() for d in p.relative_to(out).parents)
+        if not through_link and p.is_file() and not p.is_symlink() and _sha256(p.read_bytes()) == sha:
+            p.unlink()
+            gone.append(p)
+    (out / MANIFEST).unlink()
+    gone.append(out / MANIFEST)
+    _remove_empty_folders(out, gone)
+    try:
+        out.rmdir()
+    except OSError:
+        pass   # it holds a file that is not symgen's
+    return gone
+
+
 def _write_journal(out: Path, files: dict[str, str]) -> None:
     """PENDING: what the renames about to start put in place (with what an earlier
     interrupted write had put there), written whole (temporary file + rename)."""

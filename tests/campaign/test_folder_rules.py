@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 
 import pytest
 
 from symgen.campaign import cli
 
-from conftest import rows, write_config
+from conftest import DISPERSED, rows, write_config
 
 ONE = """
 [dispersion.initial]
@@ -146,3 +147,44 @@ def test_a_start_beyond_a_joint_limit_names_the_joint(tmp_path):
     assert summary["status_counts"] == {"RANGE": 2}
     t = rows(tmp_path / "o" / "runs.parquet")
     assert all("theta0[1]" in r and "outside the joint range" in r for r in t["reason"]), t["reason"]
+
+
+def test_a_rerun_with_other_worst_runs_removes_the_earlier_ones_but_not_the_users_files(tmp_path, capsys):
+    """The same campaign folder again with fewer runs: the worst runs' folders of the larger
+    campaign that are not among the worst now go (their scenario.toml, robot.toml and the
+    generated model folder), but a file the user put in one (the rerun command's plan/ output)
+    and a file the user edited stay; figures the rerun does not draw (--no-figures) go."""
+    cfg = write_config(tmp_path / "cfg", DISPERSED, runs=10, seed=3)
+    out = tmp_path / "o"
+    args = ["--config", str(cfg), "--out", str(out), "--workers", "0"]
+    assert _cli(args) == 0
+    first = json.loads((out / "summary.json").read_text())
+    assert {p.name for p in (out / "figures").iterdir()} == {Path(p).name for p in first["figures"]}
+    big = {w["index"] for w in first["worst_runs"]}
+    with_model = [w for w in first["worst_runs"] if "--generated-dir" in (w["rerun"] or "")]
+    assert with_model, "no worst run with its own generated model: the test needs one"
+    assert _cli(args + ["--runs", "2", "--no-figures"]) == 0
+    capsys.readouterr()
+    second = json.loads((out / "summary.json").read_text())
+    small = {w["index"] for w in second["worst_runs"]}
+    assert small <= {0, 1} and big - small, (big, small)
+    # the folders are those of the summary: nothing from the larger campaign
+    assert {p.name for p in (out / "worst").iterdir()} == {f"run-{i:07d}" for i in small}
+    assert second["figures"] == [] and not any((out / "figures").iterdir())
+
+    # the larger campaign again, then a user's file and an edit in two of its stale folders
+    assert _cli(args) == 0
+    stale = sorted(big - small)
+    assert len(stale) >= 2
+    user_file = out / "worst" / f"run-{stale[0]:07d}" / "plan" / "trajectory.csv"
+    user_file.parent.mkdir()
+    user_file.write_text("the user's rerun\n")
+    edited = out / "worst" / f"run-{stale[1]:07d}" / "scenario.toml"
+    edited.write_text(edited.read_text() + "# the user's note\n")
+    assert _cli(args + ["--runs", "2"]) == 0
+    capsys.readouterr()
+    assert user_file.read_text() == "the user's rerun\n"
+    assert sorted(p.name for p in user_file.parent.parent.iterdir()) == ["plan"]   # its symgen files went
+    assert edited.read_text().endswith("# the user's note\n")
+    left = {p.name for p in (out / "worst").iterdir()}
+    assert left == {f"run-{i:07d}" for i in small} | {f"run-{stale[0]:07d}", f"run-{stale[1]:07d}"}
