@@ -28,7 +28,7 @@ from .models import planner_library, variant
 # as NAME[j]
 PLAN_SCALARS = ("steps", "t_end_s", "base_final_attitude_error_deg", "ee_final_position_error_m",
                 "ee_final_orientation_error_deg", "ee_max_path_position_error_m",
-                "ee_max_path_orientation_error_deg", "max_joint_rate_deg_s", "min_conditioning",
+                "ee_max_path_orientation_error_deg", "max_joint_rate_deg_s", "max_joint_rate_m_s", "min_conditioning",
                 "max_damping", "singular_steps")
 PLAN_VECTORS = (("base_euler_zyx_max_change_deg", 3),)
 # replay_summary.json metrics (symgen simulate), prefixed "replay."

@@ -137,9 +137,11 @@ def run(args) -> int:
         return 2
     keys = ["scenario", "backend", "mode", "status", "steps", "t_end_s", "base_euler_zyx_max_change_deg",
             "base_euler_zyx_final_deg", "base_final_attitude_error_deg", "ee_final_position_error_m",
-            "ee_final_orientation_error_deg", "max_joint_rate_deg_s", "min_conditioning", "max_damping",
-            "singular_steps"]
+            "ee_final_orientation_error_deg", "max_joint_rate_deg_s", "max_joint_rate_m_s", "min_conditioning",
+            "max_damping", "singular_steps"]
     for k in keys:
+        if k.startswith("max_joint_rate_") and summary[k] is None:
+            continue   # the robot has no joint of that unit
         print(f"{k:32s} {_fmt(summary[k])}")
     print("wrote " + ", ".join(str(p) for p in written))
     if summary["stop"] is not None:

@@ -115,6 +115,13 @@ def _r(x, digits=12):
     return None if x is None else float(f"{float(x):.{digits}g}")
 
 
+def _max_rate(per_joint: np.ndarray, kinds, unit: str) -> float | None:
+    """The largest of the per-joint rates (display units) of the joints whose rate is in
+    `unit`; None when the robot has no such joint."""
+    rates = [x for x, k in zip(per_joint, kinds) if k.display_rate_unit == unit]
+    return _r(max(rates)) if rates else None
+
+
 def summarize(sc: Scenario, log: dict, backend: str) -> dict:
     K = len(log["t"]) - 1
     status = Status(int(log["status"][-1]))
@@ -164,8 +171,11 @@ def summarize(sc: Scenario, log: dict, backend: str) -> dict:
         "ee_final_orientation_error_deg": _r(ori_err) if sc.tracks_orientation else None,
         "ee_max_path_position_error_m": _r(path_pos.max()) if sc.tracks_position else None,
         "ee_max_path_orientation_error_deg": _r(path_ori.max()) if sc.tracks_orientation else None,
-        "max_joint_rate_deg_s": _r(per_joint.max()),
+        # by unit: a revolute joint's deg/s and a prismatic joint's m/s have no common maximum
+        "max_joint_rate_deg_s": _max_rate(per_joint, sc.robot.joint_kinds, "deg/s"),
+        "max_joint_rate_m_s": _max_rate(per_joint, sc.robot.joint_kinds, "m/s"),
         "max_joint_rate_per_joint_deg_s": [_r(x) for x in per_joint],
+        "joint_rate_units": [k.display_rate_unit for k in sc.robot.joint_kinds],
         "min_conditioning": _r(log["sigma"][steps_rows].min()),
         "max_damping": _r(log["lam"][steps_rows].max()),
         "singular_steps": int(log["singular"][steps_rows].sum()),

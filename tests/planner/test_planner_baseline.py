@@ -21,8 +21,10 @@ from symgen.planning.scenario import load_scenario
 
 RTOL = 1e-12
 # keys added to the summary since the baseline was recorded (nothing recorded to compare):
-# "stop" (issue 14: why a run stopped; tests/planner/test_plan_cli.py)
-ADDED_KEYS = ("stop",)
+# "stop" (issue 14: why a run stopped; tests/planner/test_plan_cli.py); the joint rates by
+# unit (max_joint_rate_m_s, joint_rate_units: tests/planner/test_summary_units.py; every
+# shipped robot is revolute, so max_joint_rate_deg_s keeps its recorded value)
+ADDED_KEYS = ("stop", "max_joint_rate_m_s", "joint_rate_units")
 RECORDED = json.loads(BASELINE.read_text())["summaries"]
 
 

@@ -1,0 +1,80 @@
+"""The summary's joint rates by unit: a robot with revolute and prismatic joints (URDF,
+tests/data/urdf/arm7_slide.urdf) has no common maximum of deg/s and m/s, so
+max_joint_rate_deg_s is over its revolute joints, max_joint_rate_m_s over its prismatic ones
+(null for a robot without), and joint_rate_units names each joint's unit. Checked against the
+run log's qdot (SI), converted here, and the trajectory table's header."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from symgen import runlog
+from symgen.cli import main
+
+DATA = Path(__file__).resolve().parents[1] / "data"
+SCENARIO = """
+name = "slide-units"
+robot = "{robot}"
+mode = 1
+
+[initial]
+theta_deg = [10.0, 20.0, 0.05, -30.0, 15.0, 20.0, 5.0]   # j3_slide in m
+base_euler_zyx_deg = [0.0, 0.0, 0.0]
+
+[target]
+position_displacement = [0.02, -0.03, 0.04]
+orientation_euler_zyx_deg = {ori}
+
+[timing]
+t_f = 1.0
+t_s = 0.25
+dt = 0.01
+
+[solver]
+damping = "constant"
+lambda = 0.01
+epsilon = 1e-3
+integrator = "euler"
+feedback_gain = 0.0
+"""
+
+
+def test_rates_by_unit_on_a_robot_with_a_prismatic_joint(tmp_path, capsys):
+    scen = tmp_path / "s.toml"
+    robot = DATA / "urdf" / "arm7_slide.urdf"
+    scen.write_text(SCENARIO.format(robot=robot, ori=[0.0, 0.0, 0.0]))
+    # the start orientation (theta_deg above), turned by a few degrees
+    from symgen.planning.scenario import load_scenario
+    from symgen.rotations import matrix_to_euler_zyx
+
+    start = np.degrees(matrix_to_euler_zyx(load_scenario(scen).R_e0))
+    scen.write_text(SCENARIO.format(robot=robot, ori=[float(x) for x in start + [3.0, -2.0, 4.0]]))
+    out = tmp_path / "o"
+    rc = main(["plan", "--scenario", str(scen), "--backend", "python", "--out", str(out), "--no-figures"])
+    stdout = capsys.readouterr().out
+    assert rc == 0, stdout
+    s = json.loads((out / "summary.json").read_text())
+    assert s["joint_rate_units"] == ["deg/s", "deg/s", "m/s", "deg/s", "deg/s", "deg/s", "deg/s"]
+    log = runlog.load(out)
+    qdot = np.abs(np.asarray(log.qdot))[:-1]          # rows that are steps (a complete run)
+    per_joint = qdot.max(axis=0)
+    revolute = [0, 1, 3, 4, 5, 6]
+    want_deg = math.degrees(per_joint[revolute].max())
+    want_m = per_joint[2]
+    assert math.isclose(s["max_joint_rate_deg_s"], want_deg, rel_tol=1e-9), (s["max_joint_rate_deg_s"], want_deg)
+    assert math.isclose(s["max_joint_rate_m_s"], want_m, rel_tol=1e-9), (s["max_joint_rate_m_s"], want_m)
+    assert want_m > 0 and want_deg > 0
+    assert "max_joint_rate_m_s" in stdout and "max_joint_rate_deg_s" in stdout
+
+
+def test_a_revolute_robot_has_no_prismatic_rate(tmp_path, capsys):
+    out = tmp_path / "o"
+    assert main(["plan", "--scenario", "paper-4.1", "--backend", "python", "--out", str(out), "--no-figures"]) == 0
+    stdout = capsys.readouterr().out
+    s = json.loads((out / "summary.json").read_text())
+    assert s["max_joint_rate_m_s"] is None and s["joint_rate_units"] == ["deg/s"] * 6
+    assert s["max_joint_rate_deg_s"] == max(s["max_joint_rate_per_joint_deg_s"])
+    assert "max_joint_rate_m_s" not in stdout
