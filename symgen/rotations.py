@@ -45,23 +45,25 @@ def euler_zyx_to_matrix(euler) -> np.ndarray:
 
 
 def matrix_to_euler_zyx(r: np.ndarray) -> np.ndarray:
-    """Z-Y-X Euler angles [alpha, beta, gamma] of R = Rz(alpha) Ry(beta) Rx(gamma), in rad."""
-    beta = np.arctan2(-r[2, 0], np.hypot(r[0, 0], r[1, 0]))
-    alpha = np.arctan2(r[1, 0], r[0, 0])
-    gamma = np.arctan2(r[2, 1], r[2, 2])
-    return np.array([alpha, beta, gamma])
+    """Z-Y-X Euler angles [alpha, beta, gamma] of R = Rz(alpha) Ry(beta) Rx(gamma), in rad
+    (r: one 3x3 matrix, or a stack (..., 3, 3): angles (..., 3))."""
+    r = np.asarray(r, dtype=float)
+    beta = np.arctan2(-r[..., 2, 0], np.hypot(r[..., 0, 0], r[..., 1, 0]))
+    alpha = np.arctan2(r[..., 1, 0], r[..., 0, 0])
+    gamma = np.arctan2(r[..., 2, 1], r[..., 2, 2])
+    return np.stack([alpha, beta, gamma], axis=-1)
 
 
 def quat_to_matrix(q) -> np.ndarray:
-    """Rotation matrix of a quaternion [w, x, y, z] (normalised first)."""
-    w, x, y, z = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+    """Rotation matrix of a quaternion [w, x, y, z] (normalised first); q (..., 4) gives
+    (..., 3, 3)."""
+    q = np.asarray(q, dtype=float)
+    w, x, y, z = np.moveaxis(q / np.sqrt(np.sum(q * q, axis=-1, keepdims=True)), -1, 0)
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], axis=-1),
+        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], axis=-1),
+        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=-1),
+    ], axis=-2)
 
 
 def matrix_to_quat(r: np.ndarray) -> np.ndarray:

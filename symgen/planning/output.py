@@ -24,11 +24,11 @@ OTHER_RUN_FILES = ("knots.csv", "animation.gif")
 
 def euler_zyx_deg_rows(R: np.ndarray) -> np.ndarray:
     """Z-Y-X Euler angles [z, y, x] in deg of each 3x3 matrix of R (K, 3, 3)."""
-    return np.degrees(np.array([matrix_to_euler_zyx(r) for r in R])).reshape(-1, 3)
+    return np.degrees(matrix_to_euler_zyx(np.asarray(R, dtype=float).reshape(-1, 3, 3)))
 
 
 def base_rotations(log: dict) -> np.ndarray:
-    return np.array([quat_to_matrix(q) for q in log["quat"]]).reshape(-1, 3, 3)
+    return quat_to_matrix(np.asarray(log["quat"], dtype=float).reshape(-1, 4))
 
 
 def wrap_deg(a):
@@ -91,6 +91,9 @@ def trajectory_table(sc: Scenario, log: dict) -> np.ndarray:
         log["p_d_ee"][:, e], euler_zyx_deg_rows(log["R_d_ee"][:, e]))])
 
 
+CSV_CHUNK_ROWS = 10000
+
+
 def write_trajectory_csv(path: str | Path, sc: Scenario, log: dict) -> Path:
     path = Path(path)
     table = trajectory_table(sc, log)
@@ -99,8 +102,11 @@ def write_trajectory_csv(path: str | Path, sc: Scenario, log: dict) -> Path:
     ints = {cols.index("status"), cols.index("singular_region")}
     with atomic_open(path, "w") as f:
         f.write(",".join(cols) + "\n")
-        for row in table:
-            f.write(",".join(str(int(v)) if j in ints else repr(float(v)) for j, v in enumerate(row)) + "\n")
+        for start in range(0, table.shape[0], CSV_CHUNK_ROWS):
+            # column by column: Python floats' shortest round-trip repr, the integer columns as ints
+            text = [map(str, col.astype(np.int64).tolist()) if j in ints else map(repr, col.tolist())
+                    for j, col in enumerate(table[start:start + CSV_CHUNK_ROWS].T)]
+            f.write("".join(",".join(row) + "\n" for row in zip(*text)))
     return path
 
 
