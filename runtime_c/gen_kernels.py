@@ -63,11 +63,12 @@ def _backward(m: int) -> str:
 
 
 def _sigma(m: int) -> str:
-    """symgen_k_sigma_loops written out (same operations): W = R^-1 from L and rd, then the
-    sweeps y = W (W^T x) as independent sums (no substitution chain), x = y * (1 / |y|)."""
+    """symgen_k_sigma_loops written out (same operations): W = R^-1 from L and rd, the start
+    e_k0 (k0 the first row of W of the largest norm), then the sweeps y = W (W^T x) as
+    independent sums (no substitution chain), x = y * (1 / |y|); mu = 1 / |y| of the last."""
     L = [f"static inline symgen_status_t symgen_k_sigma_{m}(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,",
-         f"{' ' * 46}symgen_real eps, symgen_real *sigma)", "{", "    symgen_real x_init;", "    symgen_real r;",
-         "    symgen_real mu;", "    int it;"]
+         f"{' ' * 46}symgen_real eps, symgen_real *sigma)", "{", "    symgen_real best;", "    symgen_real s;",
+         "    symgen_real ny;", "    int k0;", "    int it;"]
     for j in range(m):
         L.append(f"    const symgen_real w{j}_{j} = rd[{j}];")
         for i in range(j - 1, -1, -1):
@@ -78,20 +79,22 @@ def _sigma(m: int) -> str:
           f"        if (symgen_k_sigma_bound({m}, wf2, rf2, lambda_c2, eps, sigma)) {{",
           "            return SYMGEN_OK;", "        }", "    }"]
     L += [f"    symgen_real x{i};" for i in range(m)]
-    L += [f"    x_init = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R({m}.0));"] + [f"    x{i} = x_init;" for i in range(m)]
-    L += ["    for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {"]
+    L += ["    /* the start x = e_k0, k0 the first row of W with the largest norm */",
+          "    best = -SYMGEN_R(1.0);", "    k0 = 0;"]
+    for i in range(m):
+        L += [f"    s = {_sum([f'w{i}_{j} * w{i}_{j}' for j in range(i, m)])};", "    if (s > best) {"]
+        L += ["        best = s;"] if i < m - 1 else []   # the last row's is not compared again
+        L += [f"        k0 = {i};", "    }"]
+    L += [f"    x{i} = (k0 == {i}) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);" for i in range(m)]
+    L += ["    ny = SYMGEN_R(0.0);", "    for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {"]
     L += [f"        const symgen_real z{j} = {_sum([f'w{i}_{j} * x{i}' for i in range(j + 1)])};" for j in range(m)]
     L += [f"        const symgen_real y{i} = {_sum([f'w{i}_{j} * z{j}' for j in range(i, m)])};" for i in range(m)]
-    L += [f"        const symgen_real ny = SYMGEN_SQRT({_sum([f'y{i} * y{i}' for i in range(m)])});",
-          "        symgen_real rn;",
+    L += ["        symgen_real rn;",
+          f"        ny = SYMGEN_SQRT({_sum([f'y{i} * y{i}' for i in range(m)])});",
           "        if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {", "            return SYMGEN_ERR_FACTOR;", "        }",
           "        rn = SYMGEN_R(1.0) / ny;"]
     L += [f"        x{i} = y{i} * rn;" for i in range(m)]
-    L += ["    }", "    mu = SYMGEN_R(0.0);"]
-    for i in range(m):
-        L.append(f"    r = {_sum([f'L[{k + m * i}] * x{k}' for k in range(i, m)])};")
-        L.append("    mu += r * r;")
-    L += ["    return symgen_k_sigma_finish(mu, lambda_c2, sigma);", "}"]
+    L += ["    }", "    return symgen_k_sigma_finish(SYMGEN_R(1.0) / ny, lambda_c2, sigma);", "}"]
     return "\n".join(L)
 
 

@@ -338,7 +338,8 @@ typedef struct {
  * (SYMGEN_ERR_NULL, including the model's eval_terms and limit arrays); model n outside
  * 1..SYMGEN_MAX_N or k outside 1..SYMGEN_MAX_EE (SYMGEN_ERR_RANGE); mode (not in the
  * table, more task rows than SYMGEN_MAX_M, or an end effector the model does not have),
- * damping, integrator (SYMGEN_ERR_MODE); NaN/Inf
+ * damping, integrator, damping "none" for a mode of more task rows than the model's n
+ * (a least-squares task: every exact step would be SYMGEN_ERR_SINGULAR) (SYMGEN_ERR_MODE); NaN/Inf
  * in the config, theta0, quat0 or the model's limits (SYMGEN_ERR_NONFINITE); ranges
  * (SYMGEN_ERR_RANGE: lower >= upper, rate_limit <= 0, dt <= 0, t_f <= 0,
  * t_s outside (0, t_f/2], t_f not a whole multiple of dt, more than SYMGEN_MAX_STEPS

@@ -291,7 +291,7 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_r
                                      symgen_real lambda_c2, symgen_real eps, symgen_real *sigma);
 void symgen_k_av_loops(int m, int n, const symgen_real *A, const symgen_real *x, symgen_real *y);
 
-/* The end of the sigma estimate from the Rayleigh quotient mu of M_c = A A^T + lambda_c2 I:
+/* The end of the sigma estimate from mu (1 / |M_c^-1 x|, M_c = A A^T + lambda_c2 I):
  * *sigma = sqrt(max(mu - lambda_c2, 0)); SYMGEN_ERR_FACTOR if that is not finite. */
 static inline symgen_status_t symgen_k_sigma_finish(symgen_real mu, symgen_real lambda_c2, symgen_real *sigma)
 {
@@ -314,7 +314,7 @@ static inline symgen_status_t symgen_k_sigma_finish(symgen_real mu, symgen_real 
  * delta <= 1/2 and s2 = lo2 - lambda_c2 satisfies s2 - 4u lo2 >= eps^2 (1 + 4u) (the
  * subtraction's rounding off, and sqrt(s2) >= eps), sigma >= eps is certain: *sigma =
  * sqrt(s2) (a lower bound of sigma up to rounding, >= eps) and 1; otherwise 0 (the caller
- * iterates). The inverse-iteration estimate is >= sigma (a Rayleigh quotient),
+ * iterates). The inverse-iteration estimate is >= sigma (mu >= mu_min),
  * so whenever this decides, the estimate would have been >= eps too: the damping decisions
  * are those of the estimate. */
 #define SYMGEN_SIGMA_BOUND_SLACK 8.0
@@ -340,10 +340,11 @@ static inline int symgen_k_sigma_bound(int m, symgen_real wf2, symgen_real rf2, 
 
 /* Smallest singular value estimate of docs/planner.md step 4 from the factor L (L L^T = M_c
  * = A A^T + lambda_c2 I, reciprocal pivots rd): W = R^-1 = L^-T (W_ii = rd_i,
- * W_ij = -rd_i sum_(k=i+1..j) L_ki W_kj, k descending); x = [1..1]/sqrt(m);
+ * W_ij = -rd_i sum_(k=i+1..j) L_ki W_kj, k descending); x = e_k0, k0 the first i of the
+ * largest sum_(j>=i) W_ij^2 (j ascending; the largest diagonal entry of M_c^-1);
  * SYMGEN_SIGMA_ITERATIONS times: y = M_c^-1 x = W (W^T x) (each entry one independent sum,
- * ascending), x = y * (1 / |y|);
- * mu = |L^T x|^2 = x^T M_c x (row i of L^T: sum_(k>=i) L_ki x_k, k ascending; i ascending);
+ * ascending), x = y * (1 / |y|); mu = 1 / |y| of the last sweep, so that
+ * mu_min <= mu <= m mu_min whatever the singular vectors (docs/planner.md step 4);
  * *sigma = sqrt(max(mu - lambda_c2, 0)). SYMGEN_ERR_FACTOR if |y| is not finite or
  * vanishes, or mu - lambda_c2 is not finite. Before the sweeps: wf2 = sum W_ij^2 (j
  * ascending, i = 0..j ascending), rf2 = sum L_ki^2 (i ascending, k = i..m-1 ascending),

@@ -66,9 +66,10 @@ static inline symgen_real symgen_k_dot_6(const symgen_real *a, const symgen_real
 static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
                                               symgen_real eps, symgen_real *sigma)
 {
-    symgen_real x_init;
-    symgen_real r;
-    symgen_real mu;
+    symgen_real best;
+    symgen_real s;
+    symgen_real ny;
+    int k0;
     int it;
     const symgen_real w0_0 = rd[0];
     const symgen_real w1_1 = rd[1];
@@ -105,13 +106,45 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symge
     symgen_real x3;
     symgen_real x4;
     symgen_real x5;
-    x_init = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(6.0));
-    x0 = x_init;
-    x1 = x_init;
-    x2 = x_init;
-    x3 = x_init;
-    x4 = x_init;
-    x5 = x_init;
+    /* the start x = e_k0, k0 the first row of W with the largest norm */
+    best = -SYMGEN_R(1.0);
+    k0 = 0;
+    s = (Z + w0_0 * w0_0 + w0_1 * w0_1 + w0_2 * w0_2 + w0_3 * w0_3 + w0_4 * w0_4 + w0_5 * w0_5);
+    if (s > best) {
+        best = s;
+        k0 = 0;
+    }
+    s = (Z + w1_1 * w1_1 + w1_2 * w1_2 + w1_3 * w1_3 + w1_4 * w1_4 + w1_5 * w1_5);
+    if (s > best) {
+        best = s;
+        k0 = 1;
+    }
+    s = (Z + w2_2 * w2_2 + w2_3 * w2_3 + w2_4 * w2_4 + w2_5 * w2_5);
+    if (s > best) {
+        best = s;
+        k0 = 2;
+    }
+    s = (Z + w3_3 * w3_3 + w3_4 * w3_4 + w3_5 * w3_5);
+    if (s > best) {
+        best = s;
+        k0 = 3;
+    }
+    s = (Z + w4_4 * w4_4 + w4_5 * w4_5);
+    if (s > best) {
+        best = s;
+        k0 = 4;
+    }
+    s = (Z + w5_5 * w5_5);
+    if (s > best) {
+        k0 = 5;
+    }
+    x0 = (k0 == 0) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x1 = (k0 == 1) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x2 = (k0 == 2) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x3 = (k0 == 3) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x4 = (k0 == 4) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x5 = (k0 == 5) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    ny = SYMGEN_R(0.0);
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
         const symgen_real z0 = (Z + w0_0 * x0);
         const symgen_real z1 = (Z + w0_1 * x0 + w1_1 * x1);
@@ -125,8 +158,8 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symge
         const symgen_real y3 = (Z + w3_3 * z3 + w3_4 * z4 + w3_5 * z5);
         const symgen_real y4 = (Z + w4_4 * z4 + w4_5 * z5);
         const symgen_real y5 = (Z + w5_5 * z5);
-        const symgen_real ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5));
         symgen_real rn;
+        ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5));
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
@@ -138,20 +171,7 @@ static inline symgen_status_t symgen_k_sigma_6(const symgen_real *L, const symge
         x4 = y4 * rn;
         x5 = y5 * rn;
     }
-    mu = SYMGEN_R(0.0);
-    r = (Z + L[0] * x0 + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5);
-    mu += r * r;
-    r = (Z + L[7] * x1 + L[8] * x2 + L[9] * x3 + L[10] * x4 + L[11] * x5);
-    mu += r * r;
-    r = (Z + L[14] * x2 + L[15] * x3 + L[16] * x4 + L[17] * x5);
-    mu += r * r;
-    r = (Z + L[21] * x3 + L[22] * x4 + L[23] * x5);
-    mu += r * r;
-    r = (Z + L[28] * x4 + L[29] * x5);
-    mu += r * r;
-    r = (Z + L[35] * x5);
-    mu += r * r;
-    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
+    return symgen_k_sigma_finish(SYMGEN_R(1.0) / ny, lambda_c2, sigma);
 }
 
 #if (SYMGEN_MAX_M >= 9) && (SYMGEN_UNROLL_MAX_M >= 9)
@@ -227,9 +247,10 @@ static inline symgen_real symgen_k_dot_9(const symgen_real *a, const symgen_real
 static inline symgen_status_t symgen_k_sigma_9(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
                                               symgen_real eps, symgen_real *sigma)
 {
-    symgen_real x_init;
-    symgen_real r;
-    symgen_real mu;
+    symgen_real best;
+    symgen_real s;
+    symgen_real ny;
+    int k0;
     int it;
     const symgen_real w0_0 = rd[0];
     const symgen_real w1_1 = rd[1];
@@ -293,16 +314,63 @@ static inline symgen_status_t symgen_k_sigma_9(const symgen_real *L, const symge
     symgen_real x6;
     symgen_real x7;
     symgen_real x8;
-    x_init = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(9.0));
-    x0 = x_init;
-    x1 = x_init;
-    x2 = x_init;
-    x3 = x_init;
-    x4 = x_init;
-    x5 = x_init;
-    x6 = x_init;
-    x7 = x_init;
-    x8 = x_init;
+    /* the start x = e_k0, k0 the first row of W with the largest norm */
+    best = -SYMGEN_R(1.0);
+    k0 = 0;
+    s = (Z + w0_0 * w0_0 + w0_1 * w0_1 + w0_2 * w0_2 + w0_3 * w0_3 + w0_4 * w0_4 + w0_5 * w0_5 + w0_6 * w0_6 + w0_7 * w0_7 + w0_8 * w0_8);
+    if (s > best) {
+        best = s;
+        k0 = 0;
+    }
+    s = (Z + w1_1 * w1_1 + w1_2 * w1_2 + w1_3 * w1_3 + w1_4 * w1_4 + w1_5 * w1_5 + w1_6 * w1_6 + w1_7 * w1_7 + w1_8 * w1_8);
+    if (s > best) {
+        best = s;
+        k0 = 1;
+    }
+    s = (Z + w2_2 * w2_2 + w2_3 * w2_3 + w2_4 * w2_4 + w2_5 * w2_5 + w2_6 * w2_6 + w2_7 * w2_7 + w2_8 * w2_8);
+    if (s > best) {
+        best = s;
+        k0 = 2;
+    }
+    s = (Z + w3_3 * w3_3 + w3_4 * w3_4 + w3_5 * w3_5 + w3_6 * w3_6 + w3_7 * w3_7 + w3_8 * w3_8);
+    if (s > best) {
+        best = s;
+        k0 = 3;
+    }
+    s = (Z + w4_4 * w4_4 + w4_5 * w4_5 + w4_6 * w4_6 + w4_7 * w4_7 + w4_8 * w4_8);
+    if (s > best) {
+        best = s;
+        k0 = 4;
+    }
+    s = (Z + w5_5 * w5_5 + w5_6 * w5_6 + w5_7 * w5_7 + w5_8 * w5_8);
+    if (s > best) {
+        best = s;
+        k0 = 5;
+    }
+    s = (Z + w6_6 * w6_6 + w6_7 * w6_7 + w6_8 * w6_8);
+    if (s > best) {
+        best = s;
+        k0 = 6;
+    }
+    s = (Z + w7_7 * w7_7 + w7_8 * w7_8);
+    if (s > best) {
+        best = s;
+        k0 = 7;
+    }
+    s = (Z + w8_8 * w8_8);
+    if (s > best) {
+        k0 = 8;
+    }
+    x0 = (k0 == 0) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x1 = (k0 == 1) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x2 = (k0 == 2) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x3 = (k0 == 3) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x4 = (k0 == 4) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x5 = (k0 == 5) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x6 = (k0 == 6) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x7 = (k0 == 7) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x8 = (k0 == 8) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    ny = SYMGEN_R(0.0);
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
         const symgen_real z0 = (Z + w0_0 * x0);
         const symgen_real z1 = (Z + w0_1 * x0 + w1_1 * x1);
@@ -322,8 +390,8 @@ static inline symgen_status_t symgen_k_sigma_9(const symgen_real *L, const symge
         const symgen_real y6 = (Z + w6_6 * z6 + w6_7 * z7 + w6_8 * z8);
         const symgen_real y7 = (Z + w7_7 * z7 + w7_8 * z8);
         const symgen_real y8 = (Z + w8_8 * z8);
-        const symgen_real ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5 + y6 * y6 + y7 * y7 + y8 * y8));
         symgen_real rn;
+        ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5 + y6 * y6 + y7 * y7 + y8 * y8));
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
@@ -338,26 +406,7 @@ static inline symgen_status_t symgen_k_sigma_9(const symgen_real *L, const symge
         x7 = y7 * rn;
         x8 = y8 * rn;
     }
-    mu = SYMGEN_R(0.0);
-    r = (Z + L[0] * x0 + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5 + L[6] * x6 + L[7] * x7 + L[8] * x8);
-    mu += r * r;
-    r = (Z + L[10] * x1 + L[11] * x2 + L[12] * x3 + L[13] * x4 + L[14] * x5 + L[15] * x6 + L[16] * x7 + L[17] * x8);
-    mu += r * r;
-    r = (Z + L[20] * x2 + L[21] * x3 + L[22] * x4 + L[23] * x5 + L[24] * x6 + L[25] * x7 + L[26] * x8);
-    mu += r * r;
-    r = (Z + L[30] * x3 + L[31] * x4 + L[32] * x5 + L[33] * x6 + L[34] * x7 + L[35] * x8);
-    mu += r * r;
-    r = (Z + L[40] * x4 + L[41] * x5 + L[42] * x6 + L[43] * x7 + L[44] * x8);
-    mu += r * r;
-    r = (Z + L[50] * x5 + L[51] * x6 + L[52] * x7 + L[53] * x8);
-    mu += r * r;
-    r = (Z + L[60] * x6 + L[61] * x7 + L[62] * x8);
-    mu += r * r;
-    r = (Z + L[70] * x7 + L[71] * x8);
-    mu += r * r;
-    r = (Z + L[80] * x8);
-    mu += r * r;
-    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
+    return symgen_k_sigma_finish(SYMGEN_R(1.0) / ny, lambda_c2, sigma);
 }
 
 #endif
@@ -453,9 +502,10 @@ static inline symgen_real symgen_k_dot_12(const symgen_real *a, const symgen_rea
 static inline symgen_status_t symgen_k_sigma_12(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
                                               symgen_real eps, symgen_real *sigma)
 {
-    symgen_real x_init;
-    symgen_real r;
-    symgen_real mu;
+    symgen_real best;
+    symgen_real s;
+    symgen_real ny;
+    int k0;
     int it;
     const symgen_real w0_0 = rd[0];
     const symgen_real w1_1 = rd[1];
@@ -555,19 +605,81 @@ static inline symgen_status_t symgen_k_sigma_12(const symgen_real *L, const symg
     symgen_real x9;
     symgen_real x10;
     symgen_real x11;
-    x_init = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(12.0));
-    x0 = x_init;
-    x1 = x_init;
-    x2 = x_init;
-    x3 = x_init;
-    x4 = x_init;
-    x5 = x_init;
-    x6 = x_init;
-    x7 = x_init;
-    x8 = x_init;
-    x9 = x_init;
-    x10 = x_init;
-    x11 = x_init;
+    /* the start x = e_k0, k0 the first row of W with the largest norm */
+    best = -SYMGEN_R(1.0);
+    k0 = 0;
+    s = (Z + w0_0 * w0_0 + w0_1 * w0_1 + w0_2 * w0_2 + w0_3 * w0_3 + w0_4 * w0_4 + w0_5 * w0_5 + w0_6 * w0_6 + w0_7 * w0_7 + w0_8 * w0_8 + w0_9 * w0_9 + w0_10 * w0_10 + w0_11 * w0_11);
+    if (s > best) {
+        best = s;
+        k0 = 0;
+    }
+    s = (Z + w1_1 * w1_1 + w1_2 * w1_2 + w1_3 * w1_3 + w1_4 * w1_4 + w1_5 * w1_5 + w1_6 * w1_6 + w1_7 * w1_7 + w1_8 * w1_8 + w1_9 * w1_9 + w1_10 * w1_10 + w1_11 * w1_11);
+    if (s > best) {
+        best = s;
+        k0 = 1;
+    }
+    s = (Z + w2_2 * w2_2 + w2_3 * w2_3 + w2_4 * w2_4 + w2_5 * w2_5 + w2_6 * w2_6 + w2_7 * w2_7 + w2_8 * w2_8 + w2_9 * w2_9 + w2_10 * w2_10 + w2_11 * w2_11);
+    if (s > best) {
+        best = s;
+        k0 = 2;
+    }
+    s = (Z + w3_3 * w3_3 + w3_4 * w3_4 + w3_5 * w3_5 + w3_6 * w3_6 + w3_7 * w3_7 + w3_8 * w3_8 + w3_9 * w3_9 + w3_10 * w3_10 + w3_11 * w3_11);
+    if (s > best) {
+        best = s;
+        k0 = 3;
+    }
+    s = (Z + w4_4 * w4_4 + w4_5 * w4_5 + w4_6 * w4_6 + w4_7 * w4_7 + w4_8 * w4_8 + w4_9 * w4_9 + w4_10 * w4_10 + w4_11 * w4_11);
+    if (s > best) {
+        best = s;
+        k0 = 4;
+    }
+    s = (Z + w5_5 * w5_5 + w5_6 * w5_6 + w5_7 * w5_7 + w5_8 * w5_8 + w5_9 * w5_9 + w5_10 * w5_10 + w5_11 * w5_11);
+    if (s > best) {
+        best = s;
+        k0 = 5;
+    }
+    s = (Z + w6_6 * w6_6 + w6_7 * w6_7 + w6_8 * w6_8 + w6_9 * w6_9 + w6_10 * w6_10 + w6_11 * w6_11);
+    if (s > best) {
+        best = s;
+        k0 = 6;
+    }
+    s = (Z + w7_7 * w7_7 + w7_8 * w7_8 + w7_9 * w7_9 + w7_10 * w7_10 + w7_11 * w7_11);
+    if (s > best) {
+        best = s;
+        k0 = 7;
+    }
+    s = (Z + w8_8 * w8_8 + w8_9 * w8_9 + w8_10 * w8_10 + w8_11 * w8_11);
+    if (s > best) {
+        best = s;
+        k0 = 8;
+    }
+    s = (Z + w9_9 * w9_9 + w9_10 * w9_10 + w9_11 * w9_11);
+    if (s > best) {
+        best = s;
+        k0 = 9;
+    }
+    s = (Z + w10_10 * w10_10 + w10_11 * w10_11);
+    if (s > best) {
+        best = s;
+        k0 = 10;
+    }
+    s = (Z + w11_11 * w11_11);
+    if (s > best) {
+        k0 = 11;
+    }
+    x0 = (k0 == 0) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x1 = (k0 == 1) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x2 = (k0 == 2) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x3 = (k0 == 3) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x4 = (k0 == 4) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x5 = (k0 == 5) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x6 = (k0 == 6) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x7 = (k0 == 7) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x8 = (k0 == 8) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x9 = (k0 == 9) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x10 = (k0 == 10) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x11 = (k0 == 11) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    ny = SYMGEN_R(0.0);
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
         const symgen_real z0 = (Z + w0_0 * x0);
         const symgen_real z1 = (Z + w0_1 * x0 + w1_1 * x1);
@@ -593,8 +705,8 @@ static inline symgen_status_t symgen_k_sigma_12(const symgen_real *L, const symg
         const symgen_real y9 = (Z + w9_9 * z9 + w9_10 * z10 + w9_11 * z11);
         const symgen_real y10 = (Z + w10_10 * z10 + w10_11 * z11);
         const symgen_real y11 = (Z + w11_11 * z11);
-        const symgen_real ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5 + y6 * y6 + y7 * y7 + y8 * y8 + y9 * y9 + y10 * y10 + y11 * y11));
         symgen_real rn;
+        ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5 + y6 * y6 + y7 * y7 + y8 * y8 + y9 * y9 + y10 * y10 + y11 * y11));
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
@@ -612,32 +724,7 @@ static inline symgen_status_t symgen_k_sigma_12(const symgen_real *L, const symg
         x10 = y10 * rn;
         x11 = y11 * rn;
     }
-    mu = SYMGEN_R(0.0);
-    r = (Z + L[0] * x0 + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5 + L[6] * x6 + L[7] * x7 + L[8] * x8 + L[9] * x9 + L[10] * x10 + L[11] * x11);
-    mu += r * r;
-    r = (Z + L[13] * x1 + L[14] * x2 + L[15] * x3 + L[16] * x4 + L[17] * x5 + L[18] * x6 + L[19] * x7 + L[20] * x8 + L[21] * x9 + L[22] * x10 + L[23] * x11);
-    mu += r * r;
-    r = (Z + L[26] * x2 + L[27] * x3 + L[28] * x4 + L[29] * x5 + L[30] * x6 + L[31] * x7 + L[32] * x8 + L[33] * x9 + L[34] * x10 + L[35] * x11);
-    mu += r * r;
-    r = (Z + L[39] * x3 + L[40] * x4 + L[41] * x5 + L[42] * x6 + L[43] * x7 + L[44] * x8 + L[45] * x9 + L[46] * x10 + L[47] * x11);
-    mu += r * r;
-    r = (Z + L[52] * x4 + L[53] * x5 + L[54] * x6 + L[55] * x7 + L[56] * x8 + L[57] * x9 + L[58] * x10 + L[59] * x11);
-    mu += r * r;
-    r = (Z + L[65] * x5 + L[66] * x6 + L[67] * x7 + L[68] * x8 + L[69] * x9 + L[70] * x10 + L[71] * x11);
-    mu += r * r;
-    r = (Z + L[78] * x6 + L[79] * x7 + L[80] * x8 + L[81] * x9 + L[82] * x10 + L[83] * x11);
-    mu += r * r;
-    r = (Z + L[91] * x7 + L[92] * x8 + L[93] * x9 + L[94] * x10 + L[95] * x11);
-    mu += r * r;
-    r = (Z + L[104] * x8 + L[105] * x9 + L[106] * x10 + L[107] * x11);
-    mu += r * r;
-    r = (Z + L[117] * x9 + L[118] * x10 + L[119] * x11);
-    mu += r * r;
-    r = (Z + L[130] * x10 + L[131] * x11);
-    mu += r * r;
-    r = (Z + L[143] * x11);
-    mu += r * r;
-    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
+    return symgen_k_sigma_finish(SYMGEN_R(1.0) / ny, lambda_c2, sigma);
 }
 
 #endif
@@ -751,9 +838,10 @@ static inline symgen_real symgen_k_dot_15(const symgen_real *a, const symgen_rea
 static inline symgen_status_t symgen_k_sigma_15(const symgen_real *L, const symgen_real *rd, symgen_real lambda_c2,
                                               symgen_real eps, symgen_real *sigma)
 {
-    symgen_real x_init;
-    symgen_real r;
-    symgen_real mu;
+    symgen_real best;
+    symgen_real s;
+    symgen_real ny;
+    int k0;
     int it;
     const symgen_real w0_0 = rd[0];
     const symgen_real w1_1 = rd[1];
@@ -898,22 +986,99 @@ static inline symgen_status_t symgen_k_sigma_15(const symgen_real *L, const symg
     symgen_real x12;
     symgen_real x13;
     symgen_real x14;
-    x_init = SYMGEN_R(1.0) / SYMGEN_SQRT(SYMGEN_R(15.0));
-    x0 = x_init;
-    x1 = x_init;
-    x2 = x_init;
-    x3 = x_init;
-    x4 = x_init;
-    x5 = x_init;
-    x6 = x_init;
-    x7 = x_init;
-    x8 = x_init;
-    x9 = x_init;
-    x10 = x_init;
-    x11 = x_init;
-    x12 = x_init;
-    x13 = x_init;
-    x14 = x_init;
+    /* the start x = e_k0, k0 the first row of W with the largest norm */
+    best = -SYMGEN_R(1.0);
+    k0 = 0;
+    s = (Z + w0_0 * w0_0 + w0_1 * w0_1 + w0_2 * w0_2 + w0_3 * w0_3 + w0_4 * w0_4 + w0_5 * w0_5 + w0_6 * w0_6 + w0_7 * w0_7 + w0_8 * w0_8 + w0_9 * w0_9 + w0_10 * w0_10 + w0_11 * w0_11 + w0_12 * w0_12 + w0_13 * w0_13 + w0_14 * w0_14);
+    if (s > best) {
+        best = s;
+        k0 = 0;
+    }
+    s = (Z + w1_1 * w1_1 + w1_2 * w1_2 + w1_3 * w1_3 + w1_4 * w1_4 + w1_5 * w1_5 + w1_6 * w1_6 + w1_7 * w1_7 + w1_8 * w1_8 + w1_9 * w1_9 + w1_10 * w1_10 + w1_11 * w1_11 + w1_12 * w1_12 + w1_13 * w1_13 + w1_14 * w1_14);
+    if (s > best) {
+        best = s;
+        k0 = 1;
+    }
+    s = (Z + w2_2 * w2_2 + w2_3 * w2_3 + w2_4 * w2_4 + w2_5 * w2_5 + w2_6 * w2_6 + w2_7 * w2_7 + w2_8 * w2_8 + w2_9 * w2_9 + w2_10 * w2_10 + w2_11 * w2_11 + w2_12 * w2_12 + w2_13 * w2_13 + w2_14 * w2_14);
+    if (s > best) {
+        best = s;
+        k0 = 2;
+    }
+    s = (Z + w3_3 * w3_3 + w3_4 * w3_4 + w3_5 * w3_5 + w3_6 * w3_6 + w3_7 * w3_7 + w3_8 * w3_8 + w3_9 * w3_9 + w3_10 * w3_10 + w3_11 * w3_11 + w3_12 * w3_12 + w3_13 * w3_13 + w3_14 * w3_14);
+    if (s > best) {
+        best = s;
+        k0 = 3;
+    }
+    s = (Z + w4_4 * w4_4 + w4_5 * w4_5 + w4_6 * w4_6 + w4_7 * w4_7 + w4_8 * w4_8 + w4_9 * w4_9 + w4_10 * w4_10 + w4_11 * w4_11 + w4_12 * w4_12 + w4_13 * w4_13 + w4_14 * w4_14);
+    if (s > best) {
+        best = s;
+        k0 = 4;
+    }
+    s = (Z + w5_5 * w5_5 + w5_6 * w5_6 + w5_7 * w5_7 + w5_8 * w5_8 + w5_9 * w5_9 + w5_10 * w5_10 + w5_11 * w5_11 + w5_12 * w5_12 + w5_13 * w5_13 + w5_14 * w5_14);
+    if (s > best) {
+        best = s;
+        k0 = 5;
+    }
+    s = (Z + w6_6 * w6_6 + w6_7 * w6_7 + w6_8 * w6_8 + w6_9 * w6_9 + w6_10 * w6_10 + w6_11 * w6_11 + w6_12 * w6_12 + w6_13 * w6_13 + w6_14 * w6_14);
+    if (s > best) {
+        best = s;
+        k0 = 6;
+    }
+    s = (Z + w7_7 * w7_7 + w7_8 * w7_8 + w7_9 * w7_9 + w7_10 * w7_10 + w7_11 * w7_11 + w7_12 * w7_12 + w7_13 * w7_13 + w7_14 * w7_14);
+    if (s > best) {
+        best = s;
+        k0 = 7;
+    }
+    s = (Z + w8_8 * w8_8 + w8_9 * w8_9 + w8_10 * w8_10 + w8_11 * w8_11 + w8_12 * w8_12 + w8_13 * w8_13 + w8_14 * w8_14);
+    if (s > best) {
+        best = s;
+        k0 = 8;
+    }
+    s = (Z + w9_9 * w9_9 + w9_10 * w9_10 + w9_11 * w9_11 + w9_12 * w9_12 + w9_13 * w9_13 + w9_14 * w9_14);
+    if (s > best) {
+        best = s;
+        k0 = 9;
+    }
+    s = (Z + w10_10 * w10_10 + w10_11 * w10_11 + w10_12 * w10_12 + w10_13 * w10_13 + w10_14 * w10_14);
+    if (s > best) {
+        best = s;
+        k0 = 10;
+    }
+    s = (Z + w11_11 * w11_11 + w11_12 * w11_12 + w11_13 * w11_13 + w11_14 * w11_14);
+    if (s > best) {
+        best = s;
+        k0 = 11;
+    }
+    s = (Z + w12_12 * w12_12 + w12_13 * w12_13 + w12_14 * w12_14);
+    if (s > best) {
+        best = s;
+        k0 = 12;
+    }
+    s = (Z + w13_13 * w13_13 + w13_14 * w13_14);
+    if (s > best) {
+        best = s;
+        k0 = 13;
+    }
+    s = (Z + w14_14 * w14_14);
+    if (s > best) {
+        k0 = 14;
+    }
+    x0 = (k0 == 0) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x1 = (k0 == 1) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x2 = (k0 == 2) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x3 = (k0 == 3) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x4 = (k0 == 4) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x5 = (k0 == 5) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x6 = (k0 == 6) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x7 = (k0 == 7) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x8 = (k0 == 8) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x9 = (k0 == 9) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x10 = (k0 == 10) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x11 = (k0 == 11) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x12 = (k0 == 12) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x13 = (k0 == 13) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    x14 = (k0 == 14) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+    ny = SYMGEN_R(0.0);
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
         const symgen_real z0 = (Z + w0_0 * x0);
         const symgen_real z1 = (Z + w0_1 * x0 + w1_1 * x1);
@@ -945,8 +1110,8 @@ static inline symgen_status_t symgen_k_sigma_15(const symgen_real *L, const symg
         const symgen_real y12 = (Z + w12_12 * z12 + w12_13 * z13 + w12_14 * z14);
         const symgen_real y13 = (Z + w13_13 * z13 + w13_14 * z14);
         const symgen_real y14 = (Z + w14_14 * z14);
-        const symgen_real ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5 + y6 * y6 + y7 * y7 + y8 * y8 + y9 * y9 + y10 * y10 + y11 * y11 + y12 * y12 + y13 * y13 + y14 * y14));
         symgen_real rn;
+        ny = SYMGEN_SQRT((Z + y0 * y0 + y1 * y1 + y2 * y2 + y3 * y3 + y4 * y4 + y5 * y5 + y6 * y6 + y7 * y7 + y8 * y8 + y9 * y9 + y10 * y10 + y11 * y11 + y12 * y12 + y13 * y13 + y14 * y14));
         if (!SYMGEN_IS_FINITE(ny) || !(ny > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_FACTOR;
         }
@@ -967,38 +1132,7 @@ static inline symgen_status_t symgen_k_sigma_15(const symgen_real *L, const symg
         x13 = y13 * rn;
         x14 = y14 * rn;
     }
-    mu = SYMGEN_R(0.0);
-    r = (Z + L[0] * x0 + L[1] * x1 + L[2] * x2 + L[3] * x3 + L[4] * x4 + L[5] * x5 + L[6] * x6 + L[7] * x7 + L[8] * x8 + L[9] * x9 + L[10] * x10 + L[11] * x11 + L[12] * x12 + L[13] * x13 + L[14] * x14);
-    mu += r * r;
-    r = (Z + L[16] * x1 + L[17] * x2 + L[18] * x3 + L[19] * x4 + L[20] * x5 + L[21] * x6 + L[22] * x7 + L[23] * x8 + L[24] * x9 + L[25] * x10 + L[26] * x11 + L[27] * x12 + L[28] * x13 + L[29] * x14);
-    mu += r * r;
-    r = (Z + L[32] * x2 + L[33] * x3 + L[34] * x4 + L[35] * x5 + L[36] * x6 + L[37] * x7 + L[38] * x8 + L[39] * x9 + L[40] * x10 + L[41] * x11 + L[42] * x12 + L[43] * x13 + L[44] * x14);
-    mu += r * r;
-    r = (Z + L[48] * x3 + L[49] * x4 + L[50] * x5 + L[51] * x6 + L[52] * x7 + L[53] * x8 + L[54] * x9 + L[55] * x10 + L[56] * x11 + L[57] * x12 + L[58] * x13 + L[59] * x14);
-    mu += r * r;
-    r = (Z + L[64] * x4 + L[65] * x5 + L[66] * x6 + L[67] * x7 + L[68] * x8 + L[69] * x9 + L[70] * x10 + L[71] * x11 + L[72] * x12 + L[73] * x13 + L[74] * x14);
-    mu += r * r;
-    r = (Z + L[80] * x5 + L[81] * x6 + L[82] * x7 + L[83] * x8 + L[84] * x9 + L[85] * x10 + L[86] * x11 + L[87] * x12 + L[88] * x13 + L[89] * x14);
-    mu += r * r;
-    r = (Z + L[96] * x6 + L[97] * x7 + L[98] * x8 + L[99] * x9 + L[100] * x10 + L[101] * x11 + L[102] * x12 + L[103] * x13 + L[104] * x14);
-    mu += r * r;
-    r = (Z + L[112] * x7 + L[113] * x8 + L[114] * x9 + L[115] * x10 + L[116] * x11 + L[117] * x12 + L[118] * x13 + L[119] * x14);
-    mu += r * r;
-    r = (Z + L[128] * x8 + L[129] * x9 + L[130] * x10 + L[131] * x11 + L[132] * x12 + L[133] * x13 + L[134] * x14);
-    mu += r * r;
-    r = (Z + L[144] * x9 + L[145] * x10 + L[146] * x11 + L[147] * x12 + L[148] * x13 + L[149] * x14);
-    mu += r * r;
-    r = (Z + L[160] * x10 + L[161] * x11 + L[162] * x12 + L[163] * x13 + L[164] * x14);
-    mu += r * r;
-    r = (Z + L[176] * x11 + L[177] * x12 + L[178] * x13 + L[179] * x14);
-    mu += r * r;
-    r = (Z + L[192] * x12 + L[193] * x13 + L[194] * x14);
-    mu += r * r;
-    r = (Z + L[208] * x13 + L[209] * x14);
-    mu += r * r;
-    r = (Z + L[224] * x14);
-    mu += r * r;
-    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
+    return symgen_k_sigma_finish(SYMGEN_R(1.0) / ny, lambda_c2, sigma);
 }
 
 #endif

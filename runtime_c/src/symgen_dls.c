@@ -66,7 +66,8 @@ symgen_status_t symgen_k_dls(const symgen_dls_kernel_t *kern, int m, int n, cons
      * SYMGEN_ERR_NONFINITE, nothing written. */
     if (opt->damping == SYMGEN_DAMPING_CONSTANT) {
         lam = opt->lambda;
-        fst = factor_damped(kern, m, n, A, lam, work, eps, &sigma);
+        /* more task rows than joints: A has rank <= n < m, sigma is 0 (no estimate) */
+        fst = factor_damped(kern, m, n, A, lam, work, eps, (m > n) ? NULL : &sigma);
         if (fst == SYMGEN_ERR_NONFINITE) {
             return fst;
         }

@@ -317,8 +317,7 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_r
     symgen_real x[SYMGEN_MAX_M];
     symgen_real y[SYMGEN_MAX_M];
     symgen_real z[SYMGEN_MAX_M];
-    symgen_real x0;
-    symgen_real mu;
+    symgen_real ny;
     int i;
     int j;
     int k;
@@ -356,12 +355,27 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_r
             return SYMGEN_OK;
         }
     }
-    x0 = SYMGEN_R(1.0) / SYMGEN_SQRT((symgen_real)m);
-    for (i = 0; i < m; ++i) {
-        x[i] = x0;
+    /* the start x = e_k0, k0 the first row of W with the largest norm: (W W^T)_k0k0, the
+     * largest diagonal entry of M_c^-1, is >= trace(M_c^-1) / m >= 1 / (m mu_min) (internal.h) */
+    {
+        symgen_real best = -SYMGEN_R(1.0);
+        int k0 = 0;
+        for (i = 0; i < m; ++i) {
+            symgen_real s = SYMGEN_R(0.0);
+            for (j = i; j < m; ++j) {
+                s += W[i + m * j] * W[i + m * j];
+            }
+            if (s > best) {
+                best = s;
+                k0 = i;
+            }
+        }
+        for (i = 0; i < m; ++i) {
+            x[i] = (i == k0) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
+        }
     }
+    ny = SYMGEN_R(0.0);
     for (it = 0; it < SYMGEN_SIGMA_ITERATIONS; ++it) {
-        symgen_real ny;
         symgen_real r;
         /* y = M_c^-1 x = W (W^T x): two triangular products, every entry an independent sum */
         for (j = 0; j < m; ++j) {
@@ -387,16 +401,8 @@ symgen_status_t symgen_k_sigma_loops(int m, const symgen_real *L, const symgen_r
             x[i] = y[i] * r;
         }
     }
-    /* Rayleigh quotient mu = x^T M_c x = |L^T x|^2 (M_c = L L^T, never formed) */
-    mu = SYMGEN_R(0.0);
-    for (i = 0; i < m; ++i) {
-        symgen_real r = SYMGEN_R(0.0);
-        for (k = i; k < m; ++k) {
-            r += L[k + m * i] * x[k];
-        }
-        mu += r * r;
-    }
-    return symgen_k_sigma_finish(mu, lambda_c2, sigma);
+    /* mu = 1 / |M_c^-1 x| of the last sweep's unit x: mu_min <= mu <= m mu_min (internal.h) */
+    return symgen_k_sigma_finish(SYMGEN_R(1.0) / ny, lambda_c2, sigma);
 }
 
 /* ---- the kernels the runtime calls: the unrolled (generated) code when there is one for

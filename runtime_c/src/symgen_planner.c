@@ -580,6 +580,10 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
         || !symgen_k_valid_integrator(cfg.integrator)) {
         return SYMGEN_ERR_MODE;
     }
+    /* the exact solve of a least-squares task (more rows than joints) would refuse every step */
+    if ((cfg.damping == SYMGEN_DAMPING_NONE) && ((int)mode_row(cfg.mode, k)->m > n)) {
+        return SYMGEN_ERR_MODE;
+    }
     if (!SYMGEN_IS_FINITE(cfg.dt) || !SYMGEN_IS_FINITE(cfg.t_f)
         || !SYMGEN_IS_FINITE(cfg.t_s) || !SYMGEN_IS_FINITE(cfg.lambda)
         || !SYMGEN_IS_FINITE(cfg.epsilon) || !SYMGEN_IS_FINITE(cfg.lambda_max)

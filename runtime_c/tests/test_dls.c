@@ -41,6 +41,97 @@ static symgen_real dls_residual(int n, const symgen_real *A, const symgen_real *
     return worst;
 }
 
+/* A = U diag(s) V^T, 6 x n, U 6 x 6 and V n x n orthogonal (column-major) */
+static void svd_matrix(int n, const symgen_real *U, const symgen_real s[6], const symgen_real *V, symgen_real *A)
+{
+    int i;
+    int j;
+    int k;
+    for (j = 0; j < n; ++j) {
+        for (i = 0; i < 6; ++i) {
+            symgen_real acc = SYMGEN_R(0.0);
+            for (k = 0; k < 6; ++k) {
+                acc += U[i + 6 * k] * s[k] * V[j + n * k];
+            }
+            A[i + 6 * j] = acc;
+        }
+    }
+}
+
+/* The sigma estimate's guarantee (docs/planner.md step 4): with lambda_c = 0 (adaptive and
+ * none damping), sigma_min <= sigma <= sqrt(m) sigma_min whatever A's singular vectors. A
+ * fixed start [1..1]/sqrt(m) had no such bound: a smallest left singular vector orthogonal
+ * to it was never found (an audit's A: sigma 0.02 reported for a true 0.005, so no damping
+ * and no SINGULAR). Here: that A, its mirror images (the smallest singular vector
+ * orthogonal to the ones vector in other index pairs), and A = U S V^T with random U, V and
+ * a spread of singular values. Tolerance: 1e-9 relative (double), 1e-3 (float) on each
+ * side: the rounding of a factor of cond <= 1e3. */
+static void test_sigma_guarantee(void)
+{
+    const symgen_real rt2 = SYMGEN_SQRT(SYMGEN_R(0.5));
+    const symgen_real s_adv[6] = { SYMGEN_R(1.0), SYMGEN_R(1.0), SYMGEN_R(1.0), SYMGEN_R(1.0),
+                                   SYMGEN_R(2e-2), SYMGEN_R(5e-3) };
+    const symgen_real tol = TOL(1e-9, 1e-3);
+    const symgen_real decades[6] = { SYMGEN_R(1.0), SYMGEN_R(0.316227766016838), SYMGEN_R(0.1),
+                                     SYMGEN_R(0.0316227766016838), SYMGEN_R(0.01), SYMGEN_R(0.00316227766016838) };
+    symgen_real U[36];
+    symgen_real V[SYMGEN_MAX_N * SYMGEN_MAX_N];
+    symgen_real A[6 * SYMGEN_MAX_N];
+    symgen_real b[6];
+    symgen_real q[SYMGEN_MAX_N];
+    symgen_dls_options_t o;
+    symgen_dls_report_t rep;
+    int pair;
+    int seed;
+    int i;
+    for (i = 0; i < 6; ++i) {
+        b[i] = SYMGEN_R(0.05) * (symgen_real)(i + 1);
+    }
+    orthogonal(6, 5, V);
+    /* U: the pair (a, a + 1) mixed to (e_a + e_(a+1)) / sqrt 2 (a large singular value) and
+     * (e_a - e_(a+1)) / sqrt 2 (the smallest, orthogonal to [1..1]), the other e_i beside */
+    for (pair = 0; pair < 5; ++pair) {
+        int col = 0;
+        fill(36, U, SYMGEN_R(0.0));
+        for (i = 0; i < 6; ++i) {
+            if (i == pair) {
+                U[pair + 6 * 0] = rt2;
+                U[pair + 1 + 6 * 0] = rt2;
+                U[pair + 6 * 5] = rt2;
+                U[pair + 1 + 6 * 5] = -rt2;
+            } else if (i != pair + 1) {
+                ++col;
+                U[i + 6 * col] = SYMGEN_R(1.0);
+            }
+        }
+        svd_matrix(6, U, s_adv, V, A);
+        o = dls_opt(SYMGEN_DAMPING_ADAPTIVE, SYMGEN_R(0.0), SYMGEN_R(1e-2), SYMGEN_R(0.1));
+        CHECK_ST(dls6(6, A, b, &o, q, &rep), SYMGEN_OK);
+        CHECK(rep.sigma >= SYMGEN_R(5e-3) * (SYMGEN_R(1.0) - tol)
+              && rep.sigma <= SYMGEN_R(5e-3) * SYMGEN_SQRT(SYMGEN_R(6.0)) * (SYMGEN_R(1.0) + tol));
+        CHECK(rep.singular_region == 1 && rep.lambda > SYMGEN_R(0.05));
+        o = dls_opt(SYMGEN_DAMPING_NONE, SYMGEN_R(0.0), SYMGEN_R(1e-2), SYMGEN_R(0.0));
+        CHECK_ST(dls6(6, A, b, &o, q, &rep), SYMGEN_ERR_SINGULAR);
+    }
+    /* random U, V; singular values 1 .. 10^-2.5, the smallest in each position in turn */
+    for (seed = 0; seed < 60; ++seed) {
+        symgen_real sv[6];
+        symgen_real smin = SYMGEN_R(1.0);
+        const int n = 6 + (seed % 2) * ((SYMGEN_MAX_N >= 7) ? 1 : 0);
+        orthogonal(6, 20 + seed, U);
+        orthogonal(n, 90 + seed, V);
+        for (i = 0; i < 6; ++i) {
+            sv[i] = decades[(i * 5 + seed) % 6];
+            smin = (sv[i] < smin) ? sv[i] : smin;
+        }
+        svd_matrix(n, U, sv, V, A);
+        o = dls_opt(SYMGEN_DAMPING_ADAPTIVE, SYMGEN_R(0.0), SYMGEN_R(10.0), SYMGEN_R(0.1)); /* eps: always sweep */
+        CHECK_ST(dls6(n, A, b, &o, q, &rep), SYMGEN_OK);
+        CHECK(rep.sigma >= smin * (SYMGEN_R(1.0) - tol)
+              && rep.sigma <= smin * SYMGEN_SQRT(SYMGEN_R(6.0)) * (SYMGEN_R(1.0) + tol));
+    }
+}
+
 void test_dls(void)
 {
     const symgen_real s_ok[6] = { SYMGEN_R(3.0), SYMGEN_R(2.0), SYMGEN_R(1.5), SYMGEN_R(1.0),
@@ -193,4 +284,6 @@ void test_dls(void)
     CHECK_ST(dls6(n, A, b, &o, q, &rep), SYMGEN_ERR_NONFINITE);
     CHECK(all_eq(SYMGEN_MAX_N, q, SENTINEL) && rep.lambda == SENTINEL && rep.sigma == SENTINEL
           && rep.singular_region == 77);
+
+    test_sigma_guarantee();
 }

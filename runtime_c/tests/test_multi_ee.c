@@ -242,14 +242,21 @@ static void test_init_targets(void)
     /* the one-end-effector modes run on the first end effector of a k = 2 model */
     c = dual_config(SYMGEN_MODE_POSE);
     CHECK_ST(symgen_planner_init(&pl, &toy_dual_model, &c, theta0, QUAT0), SYMGEN_OK);
-    /* an exact solve of more rows than joints is refused (sigma = 0 at every state) */
+    /* an exact solve of more rows than joints is refused at init (sigma = 0 at every state:
+     * every step would be SYMGEN_ERR_SINGULAR), the planner unchanged */
+    memset(&pl, 0x5a, sizeof pl);
+    before = pl;
     c = dual_config(SYMGEN_MODE_DUAL_POSE_HELD);
     c.damping = SYMGEN_DAMPING_NONE;
+    CHECK_ST(symgen_planner_init(&pl, &toy_dual_model, &c, theta0, QUAT0), SYMGEN_ERR_MODE);
+    CHECK(memcmp(&pl, &before, sizeof pl) == 0);
+    /* the same mode damped runs, sigma 0 and the flag set on every step */
+    c.damping = SYMGEN_DAMPING_CONSTANT;
     CHECK_ST(symgen_planner_init(&pl, &toy_dual_model, &c, theta0, QUAT0), SYMGEN_OK);
     {
         symgen_step_info_t info;
-        CHECK_ST(symgen_planner_step(&pl, &info), SYMGEN_ERR_SINGULAR);
-        CHECK(info.least_squares == 1 && info.singular_region == 1);
+        CHECK_ST(symgen_planner_step(&pl, &info), SYMGEN_OK);
+        CHECK(info.least_squares == 1 && info.singular_region == 1 && info.sigma == SYMGEN_R(0.0));
     }
 }
 

@@ -234,8 +234,11 @@ def sigma_bound(L: np.ndarray, lam_c2: float, eps: float) -> float | None:
 
 def sigma_estimate(L: np.ndarray, lam_c2: float, eps: float = math.inf) -> float | None:
     """Smallest singular value of A from the factor L of M_c = A A^T + lam_c2 I: inverse
-    iteration from [1, ..., 1] / sqrt(m), SIGMA_ITERATIONS sweeps y = M_c^-1 x, x = y / |y|,
-    then the Rayleigh quotient mu = x^T M_c x and sigma = sqrt(max(mu - lam_c2, 0)) (step 4).
+    iteration from e_k, k the (first) largest diagonal entry of M_c^-1, SIGMA_ITERATIONS
+    sweeps y = M_c^-1 x, x = y / |y|, then mu = 1 / |y| of the last sweep and sigma =
+    sqrt(max(mu - lam_c2, 0)) (step 4). mu_min <= mu <= m mu_min whatever A's singular
+    vectors: |y| <= 1 / mu_min for a unit x, and |y| >= x^T M_c^-1 x, a Rayleigh quotient
+    of M_c^-1 that the sweeps never decrease from its start (M_c^-1)_kk >= trace / m.
     M_c^-1 is formed once from the factor (the two substitutions on the identity), so a
     sweep is one product. None if the iteration breaks down (|y| zero or not finite).
     First the bound (sigma_bound): when it shows sigma >= eps it is the value (no sweeps)."""
@@ -243,15 +246,17 @@ def sigma_estimate(L: np.ndarray, lam_c2: float, eps: float = math.inf) -> float
     if bound is not None:
         return bound
     Mc_inv = cho_solve(L, np.eye(len(L)))
-    x = np.full(len(L), 1.0 / math.sqrt(len(L)))
+    x = np.zeros(len(L))
+    x[int(np.argmax(np.diag(Mc_inv)))] = 1.0   # the largest diagonal entry of M_c^-1 (the first)
+    ny = 0.0
     for _ in range(SIGMA_ITERATIONS):
         y = Mc_inv @ x
         ny = math.sqrt(y @ y)
         if not (math.isfinite(ny) and ny > 0.0):
             return None
         x = y / ny
-    Ltx = L.T @ x        # mu = x^T M_c x = |L^T x|^2 (M_c = L L^T)
-    return math.sqrt(max(float(Ltx @ Ltx) - lam_c2, 0.0))
+    mu = 1.0 / ny        # 1 / |M_c^-1 x| of the last sweep's unit x: mu_min <= mu <= m mu_min
+    return math.sqrt(max(mu - lam_c2, 0.0))
 
 
 @dataclass
@@ -276,7 +281,8 @@ def damped_factor(A: np.ndarray, damping: str, lam0: float, eps: float, lam_max:
         return (None, 0.0) if sigma is None else (L, sigma)
 
     if damping == "constant":
-        L, sigma = factor(lam0 * lam0, True)
+        # more task rows than joints: A has rank <= n < m, sigma is 0 (no estimate)
+        L, sigma = factor(lam0 * lam0, A.shape[0] <= A.shape[1])
         status = Status.OK if L is not None else Status.FACTOR
         return Solve(status, L, lam0, sigma, int(sigma < eps))
     L, sigma = factor(0.0, True)

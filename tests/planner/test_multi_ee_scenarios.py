@@ -126,7 +126,10 @@ def test_urdf_robot_in_a_scenario_with_chosen_end_effectors():
     c_log, r_log = backends.run(sc, "c"), ref.run(sc)
     np.testing.assert_array_equal(c_log["status"], r_log["status"])
     r = ratios(c_log, r_log, conditioning(sc, c_log, sc.mode_info))
-    r.pop("sigma")      # m > n: the true sigma is 0, both estimates rounding noise (see test_planner_reference)
+    # m > n: A has rank <= n < m, so sigma is 0 at every step, without an estimate (docs/planner.md
+    # step 4; an estimate from the damped factor was up to 1.8e-3 with the flag off on an audit's robot)
+    for log in (c_log, r_log):
+        assert not np.any(np.asarray(log["sigma"])) and np.all(np.asarray(log["singular"]) == 1)
     assert max(r.values()) <= K_TOL, r
     bad = text.replace('end_effectors = ["finger"]', 'end_effectors = ["no_such_link"]')
     with pytest.raises(ScenarioError) as e:

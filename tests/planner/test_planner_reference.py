@@ -74,6 +74,8 @@ def compare(case: str, sc, c_log, ref_log) -> dict:
         bound = np.sqrt(K_TOL * EPS * (s_max ** 2 + np.asarray(c_log["lam"]) ** 2))
         for name, log in (("C", c_log), ("reference", ref_log)):
             assert np.all(np.abs(log["sigma"]) <= bound), f"{case}: {name} sigma above the rounding bound"
+            if sc.damping == "constant":   # no estimate from the damped factor: 0 (docs/planner.md step 4)
+                assert not np.any(np.asarray(log["sigma"])), f"{case}: {name} sigma not 0 with m > n"
         r["sigma"] = 0.0
     worst = max(r, key=r.get)
     WORST[case] = (r[worst], worst)

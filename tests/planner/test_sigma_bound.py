@@ -48,3 +48,43 @@ def test_logged_sigma_against_svd(c_build, name):
             assert int(log["singular"][k]) == int(true < eps), (name, k, s, true)
         assert int(log["singular"][k]) == int(s < eps)
     assert bounded > 0   # the bound was used (the sweeps skipped) on some rows
+
+
+def _svd_matrix(U, s, V):
+    return (U * s) @ V.T
+
+
+@pytest.mark.parametrize("lam", [0.0, 0.01])
+def test_estimate_within_its_guarantee_whatever_the_singular_vectors(lam):
+    """docs/planner.md step 4: mu_min <= mu <= m mu_min (mu = sigma^2 + lambda_c^2) for any A,
+    in the reference as in the C kernel (runtime_c/tests/test_dls.c): the smallest left
+    singular vector orthogonal to [1..1] (where the fixed start [1..1]/sqrt(m) reported the
+    next singular value, 4x the true one), and random singular vectors. epsilon = inf: the
+    sweeps always run. Tolerance 1e-9 relative: rounding at cond <= 1e3."""
+    rng = np.random.default_rng(5)
+    s_adv = np.array([1.0, 1.0, 1.0, 1.0, 2e-2, 5e-3])
+    cases = []
+    for a in range(5):
+        U = np.eye(6)
+        U[:, [0, 5]] = 0.0
+        U[[a, a + 1], 0] = np.sqrt(0.5)
+        U[[a, a + 1], 5] = [np.sqrt(0.5), -np.sqrt(0.5)]
+        others = [i for i in range(6) if i not in (a, a + 1)]
+        for col, i in zip(range(1, 5), others):
+            U[:, col] = np.eye(6)[i]
+        assert np.allclose(U.T @ U, np.eye(6)) and abs(U[:, 5].sum()) < 1e-15
+        cases.append(_svd_matrix(U, s_adv, np.linalg.qr(rng.standard_normal((7, 7)))[0][:, :6]))
+    for _ in range(60):
+        s = 10.0 ** -rng.uniform(0, 3, 6)
+        U = np.linalg.qr(rng.standard_normal((6, 6)))[0]
+        V = np.linalg.qr(rng.standard_normal((7, 7)))[0][:, :6]
+        cases.append(_svd_matrix(U, s, V))
+    for A in cases:
+        smin = float(np.linalg.svd(A, compute_uv=False).min())
+        L = ref.qr_factor(A, lam)
+        sigma = ref.sigma_estimate(L, lam * lam)
+        mu, mu_min = sigma * sigma + lam * lam, smin * smin + lam * lam
+        assert mu_min * (1 - 1e-9) <= mu <= 6 * mu_min * (1 + 1e-9), (smin, sigma, lam)
+    # the audit's matrix: found now (the fixed start gave 0.02)
+    A = cases[0]
+    assert ref.sigma_estimate(ref.qr_factor(A, 0.0), 0.0) <= 5e-3 * np.sqrt(6)
