@@ -150,3 +150,24 @@ def test_header_refuses_a_model_of_another_selection_or_robot_file(tmp_path):
     assert proc.returncode != 0 and "is of another robot file or end-effector selection" in proc.stderr, proc.stderr
     proc, _ = _compile(tmp_path, hdir, REPO_ROOT / "generated" / "xu2008", "double")
     assert proc.returncode == 0, proc.stderr
+
+
+def test_a_users_file_at_out_is_never_replaced(tmp_path, capsys):
+    """--out naming a file symgen did not write (a mistyped --out main.c, a hand-written
+    header) is refused, one line, the file unchanged; a header export-config wrote is
+    replaced (the same command again, or another scenario)."""
+    user = tmp_path / "main.c"
+    user.write_text("int main(void) { return 0; }\n")
+    hand = tmp_path / "cfg.h"
+    hand.write_text("/* my own config */\n#define X 1\n")
+    for path in (user, hand):
+        before = path.read_bytes()
+        assert main(["export-config", "--scenario", "paper-4.1", "--out", str(path)]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and "did not write it" in err[0], err
+        assert path.read_bytes() == before
+    ours = tmp_path / "ours.h"
+    assert main(["export-config", "--scenario", "paper-4.1", "--out", str(ours)]) == 0
+    assert main(["export-config", "--scenario", "paper-4.2", "--out", str(ours)]) == 0
+    capsys.readouterr()
+    assert "paper-4.2" in ours.read_text().splitlines()[1]
