@@ -7,6 +7,7 @@ cannot serve) is one line per problem on stderr, exit code 2, nothing written.""
 from __future__ import annotations
 
 import importlib.util
+import os
 import sys
 from pathlib import Path
 
@@ -98,6 +99,11 @@ def _fmt(v):
     return str(v)
 
 
+def _outside(path: Path, folder: Path) -> bool:
+    """`path` is not in `folder` itself (resolved: '../x.gif' and a subfolder's file are outside)."""
+    return Path(os.path.abspath(path)).parent != Path(os.path.abspath(folder))
+
+
 def run(args) -> int:
     try:
         # a file, under a file, not writable, or a user's files under the names a run writes
@@ -106,7 +112,13 @@ def run(args) -> int:
                          runlog.wrote_run_folder)
         if not args.no_figures and importlib.util.find_spec("matplotlib") is None:
             raise _Usage("the figures need matplotlib: install symgen[plot], or pass --no-figures")
-        animation = None if args.animate is None else animate.check(Path(args.out) / args.animate)
+        # lexically normalised: "../x.gif" names the file beside --out before --out exists too
+        animation = None if args.animate is None else animate.check(Path(os.path.normpath(Path(args.out) / args.animate)))
+        if animation is not None and _outside(animation, Path(args.out)) and (animation.exists() or animation.is_symlink()):
+            # in --out the run folder's rules decide (check_run_folder above); elsewhere there is
+            # no evidence that symgen wrote it: never replace a file of the user's
+            raise _Usage(f"--animate {args.animate}: {animation} exists outside --out {args.out}; symgen replaces a "
+                         "file only in its run folder: move it away or give a new file name")
         args.precision = _precision(args)
         backend = _backend(args)
         sc = load_scenario(args.scenario)

@@ -60,6 +60,23 @@ def test_plan_animate_keeps_a_users_animation(tmp_path, capsys):
     assert sorted(p.name for p in talk.iterdir()) == ["animation.gif"]
 
 
+def test_plan_animate_never_replaces_a_file_outside_its_run_folder(tmp_path, capsys):
+    """--animate FILE outside --out (an absolute path, ../x.gif, a subfolder): an existing
+    file there has no run folder to vouch for it, so it is refused, one line, unchanged and
+    nothing run; a new file there is written."""
+    mine = tmp_path / "mine.gif"
+    mine.write_text("my own animation\n")
+    run = tmp_path / "run"
+    for given in (str(mine), "../mine.gif"):
+        assert _plan(run, "--animate", given) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "exists outside --out" in err, err
+        assert mine.read_text() == "my own animation\n" and not run.exists()
+    new = tmp_path / "new.gif"
+    assert _plan(run, "--animate", str(new)) == 0, capsys.readouterr().err
+    assert new.read_bytes()[:6] in (b"GIF89a", b"GIF87a")
+
+
 def test_an_interrupted_plan_leaves_whole_files_and_one_line(tmp_path, capsys, monkeypatch):
     run = tmp_path / "run"
     assert _plan(run) == 0
