@@ -15,7 +15,8 @@ holds the run-log arrays of docs/planner.md "Run log" and one JSON string `meta`
     p_e_ee, p_d_ee (K+1, k, 3), R_e_ee, R_d_ee (K+1, k, 3, 3), p_target_ee (k, 3), R_target_ee (k, 3, 3)
 
     meta = {"format": "symgen-runlog", "version": 1, "robot": name, "robot_sha256": ...,
-            "robot_path": absolute path of the robot file, "joint_names": [...],
+            "robot_path": absolute path of the robot file, "joint_names": [...] (Robot.joint_names:
+            a URDF's joint names, a TOML link's joint name or link name),
             "joint_kinds": ["revolute", ...], "scenario": name or null, "backend": "c"|"python"|"nlp",
             "status": final status name, "status_code": int, "dt": s, "mode": int or null,
             "end_effectors": the robot's end effectors in row-block order (a scenario's own
@@ -295,7 +296,8 @@ def check_robot(meta: dict, robot: Robot, source, overridden: bool = False) -> R
                           f"{how} {robot.source} has sha256 {robot.sha256[:12]}..., the run log was made with "
                           f"{meta['robot_sha256'][:12]}... (the file changed since the run: re-run the planner, "
                           f"or point at the original robot file)")
-    if [l.name for l in robot.joint_links] != meta["joint_names"] or \
+    # the joints' names (an older symgen wrote their links' names: a URDF's differ)
+    if meta["joint_names"] not in (robot.joint_names, [l.name for l in robot.joint_links]) or \
             [k.name for k in robot.joint_kinds] != meta["joint_kinds"]:
         raise RunLogError(source, "meta.joint_names",
                           f"{meta['joint_names']} / {meta['joint_kinds']} are not robot {robot.name}'s joints")
@@ -356,7 +358,7 @@ def make(log: dict, *, robot: Robot, scenario=None, backend: str, dt: float | No
     meta = {
         "format": FORMAT, "version": VERSION, "robot": robot.name, "robot_sha256": robot.sha256,
         "robot_path": str(src.resolve()) if src.is_file() else robot.source,
-        "joint_names": [l.name for l in robot.joint_links], "joint_kinds": [k.name for k in robot.joint_kinds],
+        "joint_names": robot.joint_names, "joint_kinds": [k.name for k in robot.joint_kinds],
         "scenario": scenario, "backend": backend, "status": status or status_name(code),
         "status_code": code, "dt": float(dt), "mode": None if mode is None else int(mode),
         "end_effectors": list(robot.end_effectors),

@@ -78,3 +78,32 @@ def test_a_revolute_robot_has_no_prismatic_rate(tmp_path, capsys):
     assert s["max_joint_rate_m_s"] is None and s["joint_rate_units"] == ["deg/s"] * 6
     assert s["max_joint_rate_deg_s"] == max(s["max_joint_rate_per_joint_deg_s"])
     assert "max_joint_rate_m_s" not in stdout
+
+
+def test_run_log_names_the_joints_as_the_summary_does(tmp_path, capsys):
+    """A URDF robot's joints have names of their own (not their links'): the run log's
+    meta.joint_names are Robot.joint_names, as the summary's stop.joint.name; a log an
+    older symgen wrote with the link names still loads."""
+    from symgen.planning.scenario import load_scenario
+    from symgen.rotations import matrix_to_euler_zyx
+
+    scen = tmp_path / "s.toml"
+    robot = DATA / "urdf" / "arm7_slide.urdf"
+    scen.write_text(SCENARIO.format(robot=robot, ori=[0.0, 0.0, 0.0]))
+    sc = load_scenario(scen)
+    start = np.degrees(matrix_to_euler_zyx(sc.R_e0))
+    scen.write_text(SCENARIO.format(robot=robot, ori=[float(x) for x in start + [3.0, -2.0, 4.0]]))
+    out = tmp_path / "o"
+    assert main(["plan", "--scenario", str(scen), "--backend", "python", "--out", str(out), "--no-figures"]) == 0
+    capsys.readouterr()
+    meta = json.loads(str(np.load(out / "runlog.npz")["meta"]))
+    assert meta["joint_names"] == sc.robot.joint_names
+    assert meta["joint_names"] != [l.name for l in sc.robot.joint_links]    # the URDF's joint names differ
+    # an older symgen's log: its links' names
+    data = dict(np.load(out / "runlog.npz"))
+    meta["joint_names"] = [l.name for l in sc.robot.joint_links]
+    data["meta"] = np.array(json.dumps(meta))
+    old = tmp_path / "old"
+    old.mkdir()
+    np.savez(old / "runlog.npz", **data)
+    assert runlog.load(old / "runlog.npz").theta.shape[1] == 7
