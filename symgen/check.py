@@ -23,8 +23,10 @@ def summary(robot) -> str:
         f"joints     n = {robot.n}  [{joints}]",
     ]
     if mimics:
-        lines.append("mimic      " + ", ".join(f"{l.joint_name or l.name} = {l.mimic.multiplier:g} * "
-                                               f"{ml.joint_name or ml.name} + {l.mimic.offset:g}" for l, ml in mimics))
+        # the offset in the file's unit (deg for a revolute joint, m for a prismatic one)
+        lines.append("mimic      " + ", ".join(
+            f"{l.joint_name or l.name} = {l.mimic.multiplier:g} * {ml.joint_name or ml.name} + "
+            f"{l.mimic.offset * l.kind.display_scale:g} {l.kind.display_unit}" for l, ml in mimics))
     if len(robot.links) != robot.n or any(p != i - 1 for i, p in enumerate(robot.tree.parents)):
         lines.append(f"tree       {len(robot.links)} moving links, {len(robot.tree.children[-1])} on the base")
     lines += [

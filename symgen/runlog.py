@@ -288,14 +288,29 @@ def _is_int(v) -> bool:
     return isinstance(v, int) and not isinstance(v, bool)
 
 
+def _same_file(a, b) -> bool:
+    """Robot file paths `a` and `b` name one file (False when either is unknown)."""
+    if not a or not b:
+        return False
+    try:
+        return Path(str(a)).resolve() == Path(str(b)).resolve()
+    except (OSError, RuntimeError, ValueError):
+        return False
+
+
 def check_robot(meta: dict, robot: Robot, source, overridden: bool = False) -> Robot:
     """RunLogError unless `robot` is the one the log was made with (sha256, joints)."""
     if robot.sha256 != meta["robot_sha256"]:
         how = "the given robot" if overridden else "the robot file"
+        made = f"{meta['robot_sha256'][:12]}..."
+        if _same_file(robot.source, meta.get("robot_path")):
+            why = "the file changed since the run: re-run the planner, or point at the original robot file"
+        else:   # another robot file altogether
+            why = (f"the run was made with robot {meta.get('robot')!r} of {meta.get('robot_path')}, not this "
+                   "one: give the run log of this robot, or that robot")
         raise RunLogError(source, "meta.robot_sha256",
                           f"{how} {robot.source} has sha256 {robot.sha256[:12]}..., the run log was made with "
-                          f"{meta['robot_sha256'][:12]}... (the file changed since the run: re-run the planner, "
-                          f"or point at the original robot file)")
+                          f"{made} ({why})")
     # the joints' names (an older symgen wrote their links' names: a URDF's differ)
     if meta["joint_names"] not in (robot.joint_names, [l.name for l in robot.joint_links]) or \
             [k.name for k in robot.joint_kinds] != meta["joint_kinds"]:

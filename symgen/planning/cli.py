@@ -58,10 +58,13 @@ def _precision(args) -> str:
     return args.precision or "double"
 
 
-def _backend(args) -> str:
+def _backend(args, given_precision=None) -> str:
+    """The backend; `given_precision` is the --precision the user gave (None: the folder's)."""
     backend = args.backend or ("c" if args.precision == "float" or args.generated_dir is not None else "python")
     if backend == "python" and args.precision != "double":
-        raise _Usage(f"--precision {args.precision} needs --backend c (the python reference planner computes in double)")
+        what = (f"--precision {args.precision}" if given_precision is not None else
+                f"--generated-dir {args.generated_dir} (a {args.precision} model: its manifest)")
+        raise _Usage(f"{what} needs --backend c (the python reference planner computes in double)")
     if backend == "python" and args.generated_dir is not None:
         raise _Usage("--generated-dir is for --backend c (the python backend builds its model in memory)")
     return backend
@@ -119,8 +122,9 @@ def run(args) -> int:
             # no evidence that symgen wrote it: never replace a file of the user's
             raise _Usage(f"--animate {args.animate}: {animation} exists outside --out {args.out}; symgen replaces a "
                          "file only in its run folder: move it away or give a new file name")
+        given_precision = args.precision
         args.precision = _precision(args)
-        backend = _backend(args)
+        backend = _backend(args, given_precision)
         sc = load_scenario(args.scenario)
         preflight.check(sc)
         for field, why in preflight.warnings(sc):

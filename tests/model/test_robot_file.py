@@ -3,6 +3,7 @@ names the file, the field path and the reason; valid files round-trip; robots lo
 and by path; `symgen check` prints the summary."""
 from __future__ import annotations
 
+import math
 import re
 import subprocess
 import sys
@@ -407,3 +408,16 @@ def test_near_orthonormal_rotation_and_near_unit_axis_are_made_exact():
     assert axis.tolist() == [1.0, 0.0, 0.0]
     exact = parse_robot_text(VALID, "valid.toml").links[1]
     assert exact.rotation.tolist() == np.eye(3).tolist() and exact.axis.tolist() == [1.0, 0.0, 0.0]
+
+
+def test_check_shows_a_mimic_offset_in_the_files_units():
+    """symgen check prints a mimic joint's offset with its unit, in the display unit of the
+    joint (deg for a revolute joint), not a bare number in rad."""
+    from symgen.check import summary
+    from symgen.robot import load_robot
+
+    robot = load_robot(REPO / "tests" / "data" / "urdf" / "small_tree.urdf")
+    line = next(ln for ln in summary(robot).splitlines() if ln.startswith("mimic"))
+    mimic = next(l for l in robot.links if l.mimic is not None)
+    want = math.degrees(mimic.mimic.offset)
+    assert want != 0 and f"+ {want:g} deg" in line, line

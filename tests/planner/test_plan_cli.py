@@ -344,3 +344,13 @@ def test_a_users_files_under_the_run_names_are_not_overwritten(tmp_path, capsys)
     assert plan("--scenario", "paper-4.2", "--out", again, "--no-figures") == 0
     assert plan("--scenario", "paper-4.2", "--out", again, "--no-figures") == 0
     capsys.readouterr()
+
+
+def test_a_float_model_folder_with_the_python_backend_names_the_folder(tmp_path, capsys):
+    """--generated-dir of a float model with --backend python: the message names the option
+    the user gave (the folder, whose manifest says float), not a --precision they did not."""
+    folder = Path(__file__).resolve().parents[2] / "generated" / "xu2008_float"
+    rc = symgen_main(["plan", "--scenario", "paper-4.1", "--generated-dir", str(folder), "--backend", "python",
+               "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "--generated-dir" in err and "--precision" not in err, err

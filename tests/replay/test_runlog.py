@@ -288,3 +288,15 @@ def test_round_trip_several_end_effectors(tmp_path):
     bad["p_target_ee"] = np.asarray(log["p_target_ee"])[:1]
     with pytest.raises(runlog.RunLogError, match="p_target_ee"):
         runlog.make(bad, robot=sc.robot, scenario=sc, backend="c")
+
+
+def test_another_robot_is_named_as_such(saved, tmp_path):
+    """A run log given with another robot than its own (optimize --warm-start of another
+    robot's run, simulate --robot): the message says whose run it is, not that the file
+    changed."""
+    other = tmp_path / "other.toml"
+    other.write_text((ROBOTS_DIR / "xu2008.toml").read_text().replace('name = "xu2008"', 'name = "other"'))
+    with pytest.raises(runlog.RunLogError) as e:
+        runlog.load(saved, robot=other)
+    msg = str(e.value)
+    assert "meta.robot_sha256" in msg and "changed since the run" not in msg and "'xu2008'" in msg, msg
