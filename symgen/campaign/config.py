@@ -286,16 +286,22 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOpt
     return out
 
 
-def serial_chain_problem(robot) -> str | None:
-    """Why a campaign cannot disperse this robot (None: it can). Payloads go into the last
-    link and mass errors are drawn per body of a serial chain written in TOML
-    (symgen/campaign/models.py edits the robot file's [[link]] tables): a tree, several end
-    effectors, mimic joints or a URDF robot have no one last link to carry them."""
+def serial_chain_problem(robot, edits_robot: bool = True) -> str | None:
+    """Why a campaign cannot run on this robot (None: it can). A campaign disperses and ranks
+    one end effector's target, so a robot of several end effectors is refused. Payloads go
+    into the last link and mass errors are drawn per body of a serial chain written in TOML
+    (symgen/campaign/models.py edits the robot file's [[link]] tables): with `edits_robot`
+    (a [payload] or mass_error dispersion) a tree, mimic joints or a URDF robot are refused
+    too; without, any one-end-effector robot runs."""
+    if getattr(robot, "k", 1) > 1:
+        return (f"robot {robot.name} has {robot.k} end effectors ({', '.join(robot.end_effectors)}): a campaign "
+                "disperses and ranks one end effector's target (plan it with symgen plan, or optimize it with "
+                "symgen optimize)")
+    if not edits_robot:
+        return None
     L = len(robot.links)
     serial = list(robot.tree.parents) == list(range(-1, L - 1))
     why = []
-    if getattr(robot, "k", 1) > 1:
-        why.append(f"{robot.k} end effectors ({', '.join(robot.end_effectors)})")
     if not serial:
         why.append("a kinematic tree")
     if robot.n != L:
@@ -304,9 +310,9 @@ def serial_chain_problem(robot) -> str | None:
         why.append("a URDF file")
     if not why:
         return None
-    return (f"robot {robot.name} has {' and '.join(why)}: campaigns put the payload into the last link of a serial "
-            "TOML chain and draw mass errors per link of it, so they support serial one-end-effector robots only "
-            "(plan the tree with symgen plan, or optimize it with symgen optimize)")
+    return (f"robot {robot.name} has {' and '.join(why)}: a campaign's payload and mass errors go into the "
+            "links of a serial TOML chain (the payload into its last link), so they need such a robot; "
+            "a campaign without [payload] and mass_error dispersions runs on it")
 
 
 def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "") -> CampaignConfig:
@@ -320,8 +326,8 @@ def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "")
         c.fail("description", f"must be a string, got {description!r}")
     sc = _scenario(c, data["scenario"], base_dir) if "scenario" in data else c.fail(
         "scenario", "missing field (the base scenario: a shipped name or a path)")
-    if sc is not None and serial_chain_problem(sc.robot):
-        c.fail("scenario", serial_chain_problem(sc.robot))
+    if sc is not None and serial_chain_problem(sc.robot, edits_robot=False):   # several end effectors
+        c.fail("scenario", serial_chain_problem(sc.robot, edits_robot=False))
         raise CampaignConfigError(source, c.problems)
     runs = c.integer(data["runs"], "runs", 1, MAX_RUNS) if "runs" in data else c.fail("runs", "missing field")
     seed = c.integer(data["seed"], "seed", 0, 2**63 - 1) if "seed" in data else c.fail("seed", "missing field")
@@ -329,6 +335,9 @@ def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "")
     payload = _payload(c, data["payload"]) if "payload" in data else None
     replay = _replay(c, data.get("replay", {}))
     disp = _dispersions(c, data.get("dispersion", {}), sc, payload, replay)
+    edits = payload is not None or any(key.startswith("mass_error.") for key in disp)
+    if sc is not None and not c.problems and serial_chain_problem(sc.robot, edits):
+        c.fail("payload" if payload is not None else "dispersion.mass_error", serial_chain_problem(sc.robot, edits))
     if c.problems:
         raise CampaignConfigError(source, c.problems)
     return CampaignConfig(name, description, source, text_sha256, sc, runs, seed, batch, payload, replay, disp)

@@ -113,9 +113,10 @@ def test_trees_and_several_end_effectors_are_refused_with_one_line():
     problems = dict(e.value.problems)
     assert list(problems) == ["scenario"], e.value.problems
     line = problems["scenario"]
-    assert "dualarm" in line and "2 end effectors (left_tool, right_tool)" in line and "kinematic tree" in line
+    assert "dualarm" in line and "2 end effectors (left_tool, right_tool)" in line
     assert "\n" not in line
     urdf = Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf"
     why = serial_chain_problem(load_robot(urdf, ["tool"]))
     assert "kinematic tree" in why and "mimic" in why and "URDF" in why
+    assert serial_chain_problem(load_robot(urdf, ["tool"]), edits_robot=False) is None   # nothing to edit
     assert serial_chain_problem(load_robot("xu2008")) is None

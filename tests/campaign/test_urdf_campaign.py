@@ -1,0 +1,92 @@
+"""A campaign on the user's URDF robot: without a payload or mass errors (which edit a
+serial TOML chain's links) any one-end-effector robot runs, here a URDF arm with a
+prismatic and a continuous joint (tests/data/urdf/arm7_slide.urdf); its worst runs rerun
+alone with `symgen plan` to the campaign's numbers; with a [payload] it is one line on the
+payload field, before any run."""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from symgen.campaign import cli
+from symgen.planning.backends import run as run_backend
+from symgen.planning.output import summarize
+from symgen.planning.scenario import load_scenario
+from symgen.rotations import matrix_to_euler_zyx
+
+from conftest import rows
+
+URDF = Path(__file__).resolve().parents[1] / "data" / "urdf" / "arm7_slide.urdf"
+SCENARIO = """
+name = "arm7-pose"
+robot = "{robot}"
+mode = 2
+[initial]
+theta_deg = [10.0, 20.0, 0.05, -30.0, 15.0, 20.0, 5.0]
+base_euler_zyx_deg = [0.0, 0.0, 0.0]
+[target]
+position_displacement = [0.01, -0.01, 0.01]
+[timing]
+t_f = 4.0
+t_s = 1.0
+dt = 0.01
+[solver]
+damping = "adaptive"
+lambda_max = 0.05
+epsilon = 1e-3
+"""
+CONFIG = """
+name = "arm7"
+scenario = "arm7.toml"
+runs = 6
+seed = 4
+[dispersion.initial]
+theta_deg = {{ dist = "uniform", low = [-2.0, -2.0, -0.005, -2.0, -2.0, -2.0, -2.0], high = [2.0, 2.0, 0.005, 2.0, 2.0, 2.0, 2.0] }}   # j3_slide in m
+[dispersion.target]
+position_m = {{ shape = "ball", radius = 0.01 }}
+{extra}
+"""
+
+
+def _cli(argv) -> int:
+    p = argparse.ArgumentParser()
+    cli.add_arguments(p)
+    return cli.run(p.parse_args(argv))
+
+
+def test_a_campaign_on_a_urdf_robot(tmp_path, capsys):
+    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=URDF))
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CONFIG.format(extra=""))
+    out = tmp_path / "o"
+    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures"]) == 0, \
+        capsys.readouterr().err
+    r = rows(out / "runs.parquet")
+    assert r["index"] == list(range(6)) and set(r["status"]) <= {"OK", "RATE_LIMIT", "JOINT_LIMIT"}
+    assert r["status"].count("OK") >= 3, (r["status"], r["reason"])
+    assert all(np.isfinite(r["ee_final_position_error_m"][i]) for i in range(6) if r["status"][i] == "OK")
+    s = json.loads((out / "summary.json").read_text())
+    for w in s["worst_runs"][:2]:
+        sc = load_scenario(w["scenario"])
+        assert sc.robot.source == str(URDF) or Path(sc.robot.source).resolve() == URDF.resolve()
+        plan = summarize(sc, run_backend(sc, "c"), "c")
+        i = w["index"]
+        assert plan["status"] == r["status"][i]
+        assert math.isclose(plan["ee_final_position_error_m"], r["ee_final_position_error_m"][i],
+                            rel_tol=1e-6, abs_tol=1e-12)
+
+
+def test_a_payload_on_a_urdf_robot_is_one_line(tmp_path, capsys):
+    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=URDF))
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CONFIG.format(extra="[payload]\nmass = 1.0\n"))
+    out = tmp_path / "o"
+    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "payload" in err and "URDF" in err, err
+    assert not out.exists()
