@@ -8,6 +8,9 @@ from pathlib import Path
 from ..errors import InputFileError, report
 
 
+DEFAULT_WORKERS = 2
+
+
 def add_arguments(p):
     p.add_argument("--config", required=True, metavar="NAME_OR_FILE",
                    help="a shipped campaign (symgen/campaigns/NAME.toml) or a campaign TOML file")
@@ -16,7 +19,9 @@ def add_arguments(p):
     p.add_argument("--runs", type=int, default=None, help="number of runs (default: the config's `runs`)")
     p.add_argument("--seed", type=int, default=None, help="campaign seed (default: the config's `seed`)")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--workers", type=int, default=2,
+    # default None (2 below): argparse takes a given value equal to the default as not given,
+    # so "--workers 2 --scheduler ADDR" passed the mutual exclusion
+    g.add_argument("--workers", type=int, default=None,
                    help="worker processes of the LocalCluster started here (default 2; 0: run serially, no Dask)")
     g.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                    help="run on an existing Dask cluster (its workers need symgen importable)")
@@ -59,6 +64,8 @@ def run(args) -> int:
         if not 0 <= args.seed < 2**63:
             return _fail(f"--seed must be 0..2^63-1, got {args.seed}")
         cfg = dataclasses.replace(cfg, seed=args.seed)
+    if args.workers is None:
+        args.workers = DEFAULT_WORKERS
     if args.workers < 0:
         return _fail(f"--workers must be >= 0, got {args.workers}")
     if args.batch_size is not None and args.batch_size < 1:

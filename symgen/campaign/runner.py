@@ -168,8 +168,11 @@ def setup(cfg: CampaignConfig, index: int) -> RunSetup:
 def _status_reason(summary: dict, sc) -> str:
     if summary["status"] == "OK":
         return "" if summary["complete"] else f"stopped after {summary['steps']} of {sc.steps} steps"
-    return (f"planner stopped with {summary['status']} at t = {summary['t_end_s']:g} s "
-            f"(step {summary['steps']} of {sc.steps})")
+    text = f"planner stopped with {summary['status']} at t = {summary['t_end_s']:g} s (step {summary['steps']} of {sc.steps})"
+    stop = summary.get("stop") or {}
+    if "joint" in stop:   # which joint, as symgen plan says it
+        text += ": " + stop["message"].split(": ", 1)[1]
+    return text
 
 
 def run_one(cfg: CampaignConfig, index: int) -> dict:

@@ -15,6 +15,7 @@ base's `base_euler_zyx_deg` then goes in a `[[target]]` table of its own without
 """
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -180,6 +181,8 @@ def _resolve_robot(value: str, scenario_dir: Path, c: _Checker, end_effectors=No
     try:
         if value.endswith((".toml", ".urdf")) or "/" in value or "\\" in value:
             path = Path(value) if Path(value).is_absolute() else scenario_dir / value
+            with contextlib.suppress(OSError, RuntimeError):   # "sc/../robots/r.urdf": its folder resolved
+                path = path.parent.resolve() / path.name
             why = not_a_file(path)
             if why is not None:
                 return c.fail("robot", f"robot file {path} {why} (paths are relative to the scenario file)")

@@ -37,7 +37,8 @@ def add_arguments(p):
                    help="runlog.npz written by `symgen plan` or `symgen optimize` (or the folder holding it)")
     p.add_argument("--out", required=True, type=Path, help="output folder (created if needed)")
     p.add_argument("--robot", default=None, type=Path, metavar="FILE",
-                   help="robot TOML file to use instead of the run log's robot_path (e.g. the file moved); "
+                   help="robot file (TOML or URDF, or a shipped robot's name) to use instead of the run "
+                        "log's robot_path (e.g. the file moved); "
                         "it must have the sha256 the run log records")
     p.add_argument("--physics-dt", type=float, default=DEFAULT_PHYSICS_DT,
                    help=f"largest physics step [s] (default {DEFAULT_PHYSICS_DT:g}); each sample interval "

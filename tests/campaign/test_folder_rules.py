@@ -188,3 +188,12 @@ def test_a_rerun_with_other_worst_runs_removes_the_earlier_ones_but_not_the_user
     assert edited.read_text().endswith("# the user's note\n")
     left = {p.name for p in (out / "worst").iterdir()}
     assert left == {f"run-{i:07d}" for i in small} | {f"run-{stale[0]:07d}", f"run-{stale[1]:07d}"}
+
+
+def test_workers_and_scheduler_exclude_each_other_whatever_the_count(capsys):
+    """--workers 2 (the default's value) with --scheduler was accepted (argparse takes a
+    given value equal to the default as not given); every count is refused with it now."""
+    for n in ("2", "3"):
+        with pytest.raises(SystemExit) as e:
+            _cli(["--config", "c.toml", "--out", "o", "--workers", n, "--scheduler", "tcp://127.0.0.1:1"])
+        assert e.value.code == 2 and "not allowed with argument" in capsys.readouterr().err

@@ -90,3 +90,21 @@ def test_a_payload_on_a_urdf_robot_is_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "payload" in err and "URDF" in err, err
     assert not out.exists()
+
+
+def test_a_stopped_runs_reason_names_the_joint(tmp_path, capsys):
+    """runs.parquet's reason for a RATE_LIMIT / JOINT_LIMIT stop names the joint and the
+    amount, as symgen plan does (it said only the status and the time)."""
+    fast = SCENARIO.replace("[0.01, -0.01, 0.01]", "[0.1, -0.1, 0.1]").replace("t_f = 4.0", "t_f = 1.0") \
+        .replace("t_s = 1.0", "t_s = 0.25")
+    (tmp_path / "arm7.toml").write_text(fast.format(robot=URDF))
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CONFIG.format(extra=""))
+    out = tmp_path / "o"
+    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures"]) == 0
+    capsys.readouterr()
+    r = rows(out / "runs.parquet")
+    stopped = [i for i, s in enumerate(r["status"]) if s in ("RATE_LIMIT", "JOINT_LIMIT")]
+    assert stopped, r["status"]
+    for i in stopped:
+        assert "beyond its" in r["reason"][i] and "(j" in r["reason"][i], r["reason"][i]

@@ -107,3 +107,17 @@ def test_run_log_names_the_joints_as_the_summary_does(tmp_path, capsys):
     old.mkdir()
     np.savez(old / "runlog.npz", **data)
     assert runlog.load(old / "runlog.npz").theta.shape[1] == 7
+
+
+def test_a_robot_path_through_dot_dot_is_named_plainly(tmp_path):
+    """robot = "../robots/arm.urdf" in a scenario: the robot's source (summary.json's
+    robot_source, the run log's robot_path, messages) is the file's plain path, not
+    ".../sc/../robots/arm.urdf"."""
+    from symgen.planning.scenario import load_scenario
+
+    (tmp_path / "robots").mkdir()
+    (tmp_path / "sc").mkdir()
+    (tmp_path / "robots" / "arm7.urdf").write_bytes((DATA / "urdf" / "arm7_slide.urdf").read_bytes())
+    (tmp_path / "sc" / "s.toml").write_text(SCENARIO.format(robot="../robots/arm7.urdf", ori=[0.0, 0.0, 0.0]))
+    src = load_scenario(tmp_path / "sc" / "s.toml").robot.source
+    assert str(src) == str((tmp_path / "robots" / "arm7.urdf").resolve()) and ".." not in str(src), src
