@@ -45,6 +45,10 @@
 #define XU2008_fk_SZ_p_e 3
 #define XU2008_fk_SZ_R_e 9
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* The planner's model: n, k, limits, eval_terms (Hs, H, Jg, Jlm_w, p_e, R_e, r_0) and the
  * DLS kernels of xu2008_dls.c. */
 extern const symgen_model_t xu2008_model;
@@ -66,5 +70,9 @@ int xu2008_eval_terms(const symgen_real quat[4], const symgen_real *theta, symge
  * hold the *_SZ_* reals above. They return SYMGEN_OK, SYMGEN_ERR_NULL or SYMGEN_ERR_MODEL. */
 int xu2008_eval_step(const symgen_real quat[4], const symgen_real theta[6], symgen_real Hs[9], symgen_real H[18], symgen_real Jg[36], symgen_real Jlm_w[18], symgen_real p_e[3], symgen_real R_e[9], symgen_real r_0[3]);
 int xu2008_eval_fk(const symgen_real quat[4], const symgen_real theta[6], symgen_real r_0[3], symgen_real R_0[9], symgen_real p[18], symgen_real k[18], symgen_real r[18], symgen_real p_e[3], symgen_real R_e[9]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* XU2008_MODEL_H */

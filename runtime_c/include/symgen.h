@@ -30,6 +30,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* C linkage for C++ firmware (the runtime is compiled as C) */
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* ======================================================================== build options */
 
 #ifndef SYMGEN_MAX_N
@@ -586,7 +591,8 @@ symgen_status_t symgen_sincos(symgen_real x, symgen_real *s, symgen_real *c);
  * Every function: SYMGEN_ERR_NULL for a null pointer, SYMGEN_ERR_NONFINITE for NaN/Inf
  * in an input, SYMGEN_ERR_RANGE as stated. SYMGEN_OK means the output is finite and in its
  * domain: a rotation (|R^T R - I| <= 1e-6 entry-wise, det R > 0), a unit quaternion
- * (| |q| - 1 | <= 1e-6) with w >= 0, alpha and gamma in [-pi, pi], beta in [-pi/2, pi/2].
+ * (| |q| - 1 | <= 1e-6) with w >= 0, alpha and gamma in [-pi, pi], beta in [-pi/2, pi/2]
+ * (pi as rounded to symgen_real: in float up to 3.14159274f, (float)pi, just above pi).
  * The output is written only on SYMGEN_OK (and after every input was read: it may alias
  * an input). Source: runtime_c/src/symgen_rotation.c. */
 
@@ -608,5 +614,9 @@ symgen_status_t symgen_rot_quat_to_euler_zyx(const symgen_real q[4], symgen_real
 /* Rodrigues: the rotation by `angle` (rad, finite) about `axis` (normalised first).
  * SYMGEN_ERR_RANGE unless | |axis| - 1 | <= 1e-6. */
 symgen_status_t symgen_rot_axis_angle_to_matrix(const symgen_real axis[3], symgen_real angle, symgen_real R[9]);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* SYMGEN_H */

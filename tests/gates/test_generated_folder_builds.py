@@ -162,3 +162,31 @@ def test_no_runtime_anywhere_is_one_line_saying_what_to_do(tmp_path):
         (fw / "CMakeLists.txt").write_text(CMAKE)
         cfg = _run(["cmake", "-S", fw, "-B", tmp_path / "build"], tmp_path)
         assert cfg.returncode != 0 and "no symgen runtime" in cfg.stderr and "--with-runtime" in cfg.stderr
+
+
+FIRMWARE_CXX_MK = """\
+include {lib}/xu2008.mk
+CFLAGS = -std=c99 -O2 -ffp-contract=off -Wall -Wextra -Werror $(XU2008_CFLAGS) -I.
+CXXFLAGS = -std=c++20 -O2 -ffp-contract=off -Wall -Wextra -Werror $(XU2008_CFLAGS) -I.
+OBJ = $(patsubst %.c,%.o,$(XU2008_SRC) $(SYMGEN_RUNTIME_SRC))
+firmware: main.o $(OBJ)
+\t$(CXX) $^ -o $@ -lm
+main.o: main.cpp
+\t$(CXX) $(CXXFLAGS) -c $< -o $@
+%.o: %.c
+\t$(CC) $(CFLAGS) -c $< -o $@
+"""
+
+
+@pytest.mark.skipif(shutil.which("c++") is None, reason="needs a C++ compiler")
+def test_cxx_firmware_links_the_c_runtime(tmp_path):
+    """C++ firmware: symgen.h and <robot>_model.h declare C linkage (extern "C"), so a C++
+    main links against the runtime and model compiled as C (an audit's g++ build failed with
+    undefined references to the mangled names). The export-config header's designated
+    initializers need C++20 (docs/output.md)."""
+    fw = _firmware_tree(tmp_path, "double")
+    (fw / "main.c").rename(fw / "main.cpp")
+    (fw / "Makefile").write_text(FIRMWARE_CXX_MK.format(lib="lib/xu2008"))
+    b = _run(["make", "-s", "firmware", "CXX=c++", "CC=cc"], fw)
+    assert b.returncode == 0, b.stdout + b.stderr
+    _check(_firmware_state(fw / "firmware", fw), _plan_state(tmp_path, "double"), "double")
