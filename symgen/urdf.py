@@ -607,17 +607,21 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
         # the fixed joint that mounts the arm: "mount", unless the arm's URDF has a joint of
         # that name (links and joints are separate name spaces, as in URDF: a root link
         # named "mount" is fine)
-        mount_joint = "mount"
-        while mount_joint in {j.name for j in um.joints}:
+        mount_joint = "mount"   # (and not another arm's mount joint: symgen's name, never a clash)
+        while mount_joint in {j.name for j in um.joints} or ("joint", prefix + mount_joint) in owner:
             mount_joint += "_"
+        clashes = {}   # the arm that already has the name -> this arm's names it has too
         for kind, names in (("link", list(um.links)), ("joint", [j.name for j in um.joints] + [mount_joint])):
             for nm in names:
                 full = prefix + nm
                 if (kind, full) in owner:
-                    c.fail(f"{w}.prefix", f"{kind} name {full!r} of {path.name} is also in {owner[(kind, full)]}: "
-                                          "give the arms different prefixes")
+                    clashes.setdefault(owner[(kind, full)], []).append(f"{kind} {full!r}")
                 owner[(kind, full)] = f"arm[{i}] ({path.name})"
                 where[full] = f"{w} {path}"
+        for other, names in clashes.items():   # one line per pair of arms
+            shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+            c.fail(f"{w}.prefix", f"{len(names)} link and joint names of {path.name} with prefix {prefix!r} are also "
+                                  f"in {other} ({shown}): give the arms different prefixes")
         for ln, ine in um.links.items():
             links[prefix + ln] = ine
         joints.append(UJoint(prefix + mount_joint, "fixed", "base", prefix + root, T, np.array([1.0, 0.0, 0.0])))

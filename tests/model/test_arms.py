@@ -162,3 +162,27 @@ def _write_toml(folder: Path, name: str, urdf: Path) -> Path:
     p = folder / name
     p.write_text(_toml(urdf))
     return p
+
+
+def test_a_shared_prefix_is_one_line_per_pair_of_arms(tmp_path):
+    """Two arms of one URDF with the same prefix: one problem naming how many names clash and
+    a few of them (there were 20 lines, one per name, one of them symgen's own mount
+    joint); two different URDFs without a prefix mount without a clash of the mount joints."""
+    text = _toml(SMALL_TREE).replace('prefix = "right_"', 'prefix = "left_"')
+    with pytest.raises(RobotError) as e:
+        parse_robot_text(text, str(tmp_path / "s.toml"))
+    assert len(e.value.problems) == 1, e.value.problems
+    field, why = e.value.problems[0]
+    assert field == "arm[1].prefix" and "also in arm[0]" in why and "more" in why and "mount" not in why, why
+    import re
+
+    copies = []
+    for tag in ("a", "b"):   # the same arm under names of its own: no prefix needed
+        text = re.sub(r'(name|link|joint)="([^"]+)"', lambda m: f'{m.group(1)}="{tag}_{m.group(2)}"',
+                      SMALL_TREE.read_text())
+        copies.append(tmp_path / f"{tag}.urdf")
+        copies[-1].write_text(text)
+    mounts = [("", MOUNTS[0][1], MOUNTS[0][2], ["a_tool"]), ("", MOUNTS[1][1], MOUNTS[1][2], ["b_tool"])]
+    two = "\n".join(_toml(copies[0], mounts[:1]).splitlines() + _toml(copies[1], mounts[1:]).splitlines()[4:]) + "\n"
+    robot = parse_robot_text(two, str(tmp_path / "two.toml"))
+    assert robot.end_effectors == ["a_tool", "b_tool"] and robot.n == 6
