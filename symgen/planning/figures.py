@@ -164,9 +164,12 @@ def conditioning(sc: Scenario, log: dict, path: Path, plt) -> Path:
         if sing.any():
             a.fill_between(t, 0, 1, where=sing, transform=a.get_xaxis_transform(),
                            color="red", alpha=0.12, lw=0, label="singular region")
-    steps = sing[:-1] if int(log["status"][-1]) == 0 else sing   # a complete run's last row is a copy
+    if "singular_steps" in log:   # the whole run's (plotted_log), the rows drawn may be fewer
+        steps = int(log["singular_steps"])
+    else:
+        steps = int((sing[:-1] if int(log["status"][-1]) == 0 else sing).sum())   # a complete run's last row is a copy
     return _finish(fig, axs, sc, log,
-                   f"conditioning and damping ({sc.damping}; {int(steps.sum())} singular-region steps)", path, plt)
+                   f"conditioning and damping ({sc.damping}; {steps} singular-region steps)", path, plt)
 
 
 def end_effectors(sc: Scenario, log: dict, path: Path, plt) -> Path:
@@ -216,9 +219,81 @@ FIGURES = {
 }
 
 
+# A figure is about 1,000 pixels wide: a longer run is plotted on at most about PLOT_ROWS of
+# its rows, PLOT_BUCKETS consecutive groups of rows each giving its first and last row and the
+# rows of every plotted series' smallest and largest value in it (so every peak, such as a
+# rate spike at a singularity, is drawn as it is), and every row where the singular-region
+# flag or the status changes. A 10^6-step run's four figures took 85 s and 1.6 GB.
+PLOT_BUCKETS = 1000
+PLOT_ROWS = 4 * PLOT_BUCKETS
+
+
+def _series(log: dict, n: int) -> list[np.ndarray]:
+    """The plotted quantities of a log of n rows as (n, c) arrays: every logged array of n
+    rows, and the derived ones the figures draw (path deviations, base rotation)."""
+    out = [np.asarray(v, dtype=float).reshape(n, -1) for k, v in log.items()
+           if isinstance(v, np.ndarray) and v.ndim >= 1 and len(v) == n and k != "t" and v.dtype.kind in "fiub"]
+    if "p_e" in log and "p_d" in log:
+        out.append(np.linalg.norm(np.asarray(log["p_e"]) - np.asarray(log["p_d"]), axis=1)[:, None])
+    if "R_e" in log and "R_d" in log:
+        out.append(rotation_angles_deg(np.asarray(log["R_e"]), np.asarray(log["R_d"]))[:, None])
+    if "quat" in log:
+        R0 = base_rotations(log)
+        out += [rotation_angles_deg(R0, R0[0])[:, None], euler_zyx_deg_rows(R0)]
+    if "p_e_ee" in log:
+        out.append(np.linalg.norm(np.asarray(log["p_e_ee"]) - np.asarray(log["p_d_ee"]), axis=2))
+        out.append(rotation_angles_deg(np.asarray(log["R_e_ee"]), np.asarray(log["R_d_ee"])))
+    return out
+
+
+def plotted_rows(log: dict) -> np.ndarray | None:
+    """The rows of `log` the figures draw (sorted), None for all of them (PLOT_ROWS or fewer)."""
+    n = len(log["t"])
+    if n <= PLOT_ROWS:
+        return None
+    size = -(-n // PLOT_BUCKETS)                     # rows per bucket (the last one may be short)
+    starts = np.arange(0, n, size)
+    keep = [starts, np.minimum(starts + size, n) - 1, [n - 1]]
+    full = (n // size) * size
+    for x in _series(log, n):
+        head = x[:full].reshape(-1, size, x.shape[1])
+        for smallest in (True, False):
+            keep.append((_extreme(head, smallest) + starts[: len(head)][:, None]).ravel())
+            if full < n:
+                keep.append(full + _extreme(x[None, full:], smallest)[0])
+    for key in ("singular", "status"):
+        if key in log:
+            v = np.asarray(log[key])
+            keep.append(np.flatnonzero(v[1:] != v[:-1]) + 1)
+            keep.append(np.flatnonzero(v[1:] != v[:-1]))
+    return np.unique(np.concatenate([np.asarray(k, dtype=np.int64).ravel() for k in keep]))
+
+
+def _extreme(x: np.ndarray, smallest: bool) -> np.ndarray:
+    """Per bucket and column of x (buckets, rows, c): the row of the smallest (or largest)
+    value, NaN ignored (a bucket of NaN only: its first row)."""
+    filled = np.where(np.isnan(x), np.inf if smallest else -np.inf, x)
+    return np.argmin(filled, axis=1) if smallest else np.argmax(filled, axis=1)
+
+
+def plotted_log(log: dict) -> dict:
+    """`log` with its per-row arrays taken at plotted_rows (the log itself when short), and
+    `singular_steps`, the whole run's count of singular-region steps (a title says it)."""
+    rows = plotted_rows(log)
+    sing = np.asarray(log["singular"], dtype=bool)
+    steps = int((sing[:-1] if int(log["status"][-1]) == 0 else sing).sum())   # a complete run's last row is a copy
+    if rows is None:
+        return dict(log, singular_steps=steps)
+    n = len(log["t"])
+    out = {k: (v[rows] if isinstance(v, np.ndarray) and v.ndim >= 1 and len(v) == n else v) for k, v in log.items()}
+    out["singular_steps"] = steps
+    return out
+
+
 def write_figures(out_dir: str | Path, sc: Scenario, log: dict) -> list[Path]:
     plt = _plt()
     out = Path(out_dir)
+    log = plotted_log(log)
     written = [fn(sc, log, out / name, plt) for name, fn in FIGURES.items()]
     if "p_e_ee" in log:
         written.append(end_effectors(sc, log, out / "end_effectors.png", plt))
