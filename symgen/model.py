@@ -392,8 +392,15 @@ class Model:
     def __init__(self, robot: Robot):
         self.robot = robot
         self.expr = expressions(robot)
-        for name, outs in FUNCTION_OUTPUTS.items():
-            setattr(self, name, function(self.expr, name, outs))
+
+    def __getattr__(self, name: str):
+        """A Function is built on first use (then kept): a planner run needs fk and step of
+        the 14, and building them all took 1.0 s of a plan's start at n = 32."""
+        if name in FUNCTION_OUTPUTS and "expr" in self.__dict__:
+            f = function(self.expr, name, FUNCTION_OUTPUTS[name])
+            setattr(self, name, f)
+            return f
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def __reduce__(self):
         # pickled as its robot, built again where it is unpickled (CasADi's SX expressions do
