@@ -469,4 +469,27 @@ def load(path, *, robot: Robot | str | Path | None = None, check_robot_file: boo
         rob = _load_robot(meta, path, robot)
     elif isinstance(robot, Robot):
         rob = robot
+    if rob is not None:
+        _check_joint_limits(arrays["theta"], rob, path)
     return RunLog(arrays, meta, str(path), rob)
+
+
+# joint values beyond a limit by more than this (relative to the range, at least 1 rad or m)
+# are no run's: the planner stops before a limit (JOINT_LIMIT), the NLP bounds its knots
+# inside them; a float build's log may hold a value rounded across its limit
+LIMIT_RTOL = 1e-6
+
+
+def _check_joint_limits(theta: np.ndarray, robot: Robot, path) -> None:
+    """RunLogError naming the first row and joint whose value is beyond the robot's limits."""
+    lo, hi = np.asarray(robot.lower_limits, dtype=float), np.asarray(robot.upper_limits, dtype=float)
+    tol = LIMIT_RTOL * np.maximum(hi - lo, 1.0)
+    bad = (theta < lo - tol) | (theta > hi + tol)
+    if not bad.any():
+        return
+    k, j = (int(x) for x in np.argwhere(bad)[0])
+    kind = robot.joint_kinds[j]
+    sc, u = kind.display_scale, kind.display_unit
+    raise RunLogError(path, "theta", f"row {k}: joint {j + 1} ({robot.joint_names[j]}) at {theta[k, j] * sc:.6g} {u} "
+                                     f"is beyond its limits [{lo[j] * sc:.6g}, {hi[j] * sc:.6g}] {u} of robot "
+                                     f"{robot.name} ({int(bad.sum())} values are): no symgen run leaves them")

@@ -300,3 +300,21 @@ def test_another_robot_is_named_as_such(saved, tmp_path):
         runlog.load(saved, robot=other)
     msg = str(e.value)
     assert "meta.robot_sha256" in msg and "changed since the run" not in msg and "'xu2008'" in msg, msg
+
+
+def test_joints_beyond_the_robots_limits_are_refused(saved):
+    """A run log whose joints leave the robot's limits (edited, or made by another tool) was
+    replayed as it was; no symgen run leaves them (the planner stops before, the NLP bounds
+    its knots inside): refused naming the row, the joint and its limits in its unit. Within
+    LIMIT_RTOL of a limit (a float build's rounding) it loads."""
+    a = raw(saved)
+    robot = load_robot("xu2008")
+    theta = a["theta"].copy()
+    k, j = 7, 2
+    theta[k, j] = robot.upper_limits[j] + 0.1
+    a["theta"] = theta
+    msg = expect(rewrite(saved, a), "theta", f"row {k}: joint {j + 1} (")
+    assert "deg" in msg and "beyond its limits" in msg
+    theta[k, j] = robot.upper_limits[j] * (1 + 1e-9)
+    a["theta"] = theta
+    assert runlog.load(rewrite(saved, a)).theta[k, j] == theta[k, j]
