@@ -28,6 +28,7 @@ empty is removed, one that still holds a file of the user's is kept.
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import os
@@ -188,10 +189,45 @@ def _remove_empty_folders(out: Path, removed: list[Path]) -> None:
             pass  # not empty: it holds a file that is not symgen's (or a new one)
 
 
+@contextlib.contextmanager
+def _folder_lock(out: Path):
+    """Hold an exclusive lock for writing folder `out` (flock on a file of the user's cache
+    named by the resolved path, so two writes into one folder at once take turns: each sees
+    the other's finished output, where both failed with "No such file or directory"). No
+    lock where there is none to take (no fcntl, a cache that cannot be written): the write
+    goes on as before."""
+    fd = None
+    try:
+        import fcntl
+
+        from ..cbind.build import default_cache_dir
+
+        key = hashlib.sha256(str(Path(out).resolve()).encode("utf-8", "surrogateescape")).hexdigest()[:24]
+        folder = default_cache_dir() / ".locks"
+        folder.mkdir(parents=True, exist_ok=True)
+        fd = os.open(folder / f"{key}.lock", os.O_RDWR | os.O_CREAT, 0o666)
+        fcntl.flock(fd, fcntl.LOCK_EX)
+    except (ImportError, OSError, RuntimeError):
+        if fd is not None:
+            os.close(fd)
+        fd = None
+    try:
+        yield
+    finally:
+        if fd is not None:
+            os.close(fd)   # releases the lock
+
+
 def write_folder(files, out, option: str = "--out") -> list[Path]:
     """Write the generated `files` (objects with .name and .text) into folder `out` by the
     rule above; return the paths written. OutputPathError (nothing written) when refused;
-    another OSError only when the disk fails mid-way (every file is still whole)."""
+    another OSError only when the disk fails mid-way (every file is still whole). Two
+    writes into one folder at once take turns (_folder_lock)."""
+    with _folder_lock(Path(out)):
+        return _write_folder(files, out, option)
+
+
+def _write_folder(files, out, option: str) -> list[Path]:
     out = Path(out)  # as given: messages name it so (a relative path's parents end at ".")
     new = {f.name: f.text.encode("utf-8") for f in files}
     bad = [n for n in new if not valid_name(n)]

@@ -344,3 +344,28 @@ def test_a_users_file_still_keeps_a_folder_without_a_manifest_refused(tmp_path, 
     assert main(["generate", "xu2008", "--out", str(out)]) == 1
     assert "holds no symgen manifest.json" in capsys.readouterr().err
     assert sorted(p.name for p in out.iterdir()) == [".symgen-pending.json", "mine.c"]
+
+
+def test_two_writes_into_one_folder_take_turns(tmp_path, monkeypatch):
+    """While one write into a folder holds its lock, another (a second `symgen generate`
+    into the same --out) waits for it instead of failing mid-way ("cannot create the folder:
+    Directory not empty" or "No such file or directory", 1 in 5 tries before), then writes
+    over the finished output. The lock is held here; the second write runs in a process."""
+    import subprocess
+    import sys
+    import time
+
+    from symgen.codegen import output
+
+    monkeypatch.setenv("SYMGEN_CACHE_DIR", str(tmp_path / "cache"))
+    out = tmp_path / "gen"
+    code = ("import sys; from symgen.cli import main; "
+            f"sys.exit(main(['generate', 'xu2008', '--out', {str(out)!r}]))")
+    with output._folder_lock(out):
+        proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True, env=dict(os.environ, SYMGEN_CACHE_DIR=str(tmp_path / "cache")))
+        time.sleep(3.0)                      # long enough to generate (about 1 s) if it did not wait
+        assert proc.poll() is None and not out.exists(), "the second write did not wait for the lock"
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 0, stderr
+    assert (out / "manifest.json").is_file()
