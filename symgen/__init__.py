@@ -1,5 +1,24 @@
-"""symgen: symbolic free-floating space-robot models exported as flight-style C."""
-from .robot import Robot, RobotError, load_robot  # noqa: F401
-from .model import Model, build  # noqa: F401
+"""symgen: symbolic free-floating space-robot models exported as flight-style C.
+
+`symgen.Robot`, `RobotError`, `load_robot` (symgen.robot) and `Model`, `build`
+(symgen.model) are imported on first use: the `symgen` command starts with nothing heavier
+than its own module loaded, so a Ctrl-C while numpy and CasADi load is its one-line
+"interrupted" (symgen.cli.main), not an import traceback."""
+import importlib
 
 __version__ = "0.1.0"
+
+_LAZY = {"Robot": ".robot", "RobotError": ".robot", "load_robot": ".robot", "Model": ".model", "build": ".model"}
+__all__ = sorted(_LAZY) + ["__version__"]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name], __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))

@@ -245,3 +245,17 @@ def test_the_runtime_refuses_to_compile_with_fast_math(tmp_path):
     bad = subprocess.run(cc + ["-std=c99", "-ffast-math", *inc, "-c", str(src), "-o", str(tmp_path / "t.o")],
                          capture_output=True, text=True)
     assert bad.returncode != 0 and "need IEEE arithmetic" in bad.stderr, bad.stderr
+
+
+def test_the_command_starts_without_the_heavy_imports():
+    """`symgen` enters its Ctrl-C handler (symgen.cli.main) before numpy and CasADi load:
+    importing symgen.cli loads neither (the package's names are imported on first use), so a
+    Ctrl-C in the first fraction of a second is "interrupted", exit 130, not an import
+    traceback (as it was in the 0.2 s numpy took)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, symgen.cli; heavy = [m for m in ('numpy', 'casadi', 'scipy') if m in sys.modules]; "
+            "print(heavy); import symgen; symgen.load_robot; symgen.build; print(symgen.Robot.__name__)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and r.stdout.split("\n")[:2] == ["[]", "Robot"], r.stdout + r.stderr
