@@ -620,8 +620,9 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
                 where[full] = f"{w} {path}"
         for other, names in clashes.items():   # one line per pair of arms
             shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
-            c.fail(f"{w}.prefix", f"{len(names)} link and joint names of {path.name} with prefix {prefix!r} are also "
-                                  f"in {other} ({shown}): give the arms different prefixes")
+            count = "1 name" if len(names) == 1 else f"{len(names)} link and joint names"
+            c.fail(f"{w}.prefix", f"{count} of {path.name} with prefix {prefix!r} {'is' if len(names) == 1 else 'are'} "
+                                  f"also in {other} ({shown}): give the arms different prefixes")
         for ln, ine in um.links.items():
             links[prefix + ln] = ine
         joints.append(UJoint(prefix + mount_joint, "fixed", "base", prefix + root, T, np.array([1.0, 0.0, 0.0])))

@@ -3,6 +3,7 @@
 `symgen plan`)."""
 from __future__ import annotations
 
+import functools
 import json
 import math
 import re
@@ -13,7 +14,7 @@ import pyarrow as pa
 
 from ..joints import display_scales
 from ..planning.output import remove_stale
-from ..robot import ROBOTS_DIR
+from ..robot import ROBOTS_DIR, load_robot, parse_robot_text
 from ..rotations import matrix_to_euler_zyx, quat_to_euler_zyx_deg
 from . import store, tomlw
 from .runner import draw_columns, metric_columns, setup
@@ -61,7 +62,9 @@ def ee_error(cfg, t: pa.Table) -> tuple[str, np.ndarray]:
     return name, _values(t, name)
 
 
-def _scenario_data(cfg, rs, robot_ref: str) -> dict:
+def _scenario_data(cfg, rs, robot_ref: str, default_ees: list[str]) -> dict:
+    """The scenario file of run rs; `default_ees`: the end effectors of the robot file it
+    names (robot_ref) when a scenario chooses none."""
     sc = rs.scenario
     scale = display_scales(sc.robot.joint_kinds)
     target = {}
@@ -77,10 +80,12 @@ def _scenario_data(cfg, rs, robot_ref: str) -> dict:
     if sc.damping == "adaptive":
         solver["lambda_max"] = sc.lambda_max
     solver.update(integrator=sc.integrator, feedback_gain=sc.feedback_gain)
+    # the base scenario's choice of end effectors, when it is not the robot file's own
+    ees = {"end_effectors": list(sc.robot.end_effectors)} if list(sc.robot.end_effectors) != default_ees else {}
     return {
         "name": sc.name,
         "description": f"run {rs.index} of campaign {cfg.name} (seed {cfg.seed}), base scenario {cfg.scenario.name}",
-        "robot": robot_ref, "mode": int(sc.mode),
+        "robot": robot_ref, **ees, "mode": int(sc.mode),
         "initial": {"theta_deg": [float(x) for x in sc.theta0 * scale],
                     "base_euler_zyx_deg": [float(x) for x in quat_to_euler_zyx_deg(sc.quat0)]},
         "target": target,
@@ -101,13 +106,27 @@ def run_files(cfg, index: int, folder: Path) -> tuple[dict[str, str], object]:
     if rs.planner_robot is base:
         src = Path(str(base.source)).resolve()
         robot_ref = src.stem if src.parent == ROBOTS_DIR.resolve() else str(src)
+        default_ees = _file_end_effectors(str(src), base.sha256)
     else:
         robot_ref = "robot.toml"
         texts["robot.toml"] = robot_text(rs.planner_robot)
+        default_ees = list(parse_robot_text(texts["robot.toml"], "robot.toml").end_effectors)
         generated = rs.planner_robot
     texts["scenario.toml"] = tomlw.dumps(
-        _scenario_data(cfg, rs, robot_ref), f"symgen campaign {cfg.name}: run {index}, rerun alone with symgen plan")
+        _scenario_data(cfg, rs, robot_ref, default_ees),
+        f"symgen campaign {cfg.name}: run {index}, rerun alone with symgen plan")
     return texts, generated
+
+
+class KeptUserFile(RuntimeError):
+    """A worst run's file that the campaign would write holds something else (the user's)."""
+
+
+@functools.lru_cache(maxsize=8)
+def _file_end_effectors(path: str, sha256: str) -> list[str]:
+    """The end effectors of the robot file `path` as it is loaded without a choice (sha256:
+    the cache key of its content)."""
+    return list(load_robot(path).end_effectors)
 
 
 def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> dict:
@@ -116,6 +135,11 @@ def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> di
     from .models import model_folder_name
 
     texts, robot = run_files(cfg, index, folder)
+    for name, text in texts.items():   # an earlier finish's file, changed since: the user's now
+        p = folder / name
+        if (p.exists() or p.is_symlink()) and not (p.is_file() and p.read_bytes() == text.encode("utf-8")):
+            raise KeptUserFile(f"{p}: changed since the campaign wrote it, or not the campaign's: kept (no rerun "
+                               "command; move it away and finish the campaign again for one)")
     folder.mkdir(parents=True, exist_ok=True)
     gen_dir = None
     if "robot.toml" in texts:
@@ -163,6 +187,8 @@ def remove_stale_worst(cfg, worst_dir: Path, keep) -> list[Path]:
                 gone.append(p)
         if robot is not None:
             gone += remove_folder(folder / model_folder_name(robot))
+        if not any(p.parent == folder or folder in p.parents for p in gone):
+            continue   # nothing of the campaign's was there (a folder the user made): left as it is
         try:
             folder.rmdir()
             gone.append(folder)
@@ -223,6 +249,8 @@ def finish(cfg, out: Path, sch, engine: dict, figures: bool = True) -> dict:
     for w in worst:
         try:
             w.update(write_run_files(cfg, w["index"], out / "worst" / f"run-{w['index']:07d}"))
+        except KeptUserFile as e:
+            w.update(scenario=None, rerun=None, note=str(e))
         except Exception as e:   # e.g. the run's robot itself is invalid: nothing to rerun
             w.update(scenario=None, rerun=None, note=" ".join(f"no scenario file: {type(e).__name__}: {e}".split()))
     summary = {

@@ -7,6 +7,7 @@ cannot serve) is one line per problem on stderr, exit code 2, nothing written.""
 from __future__ import annotations
 
 import importlib.util
+import json
 import os
 import sys
 from pathlib import Path
@@ -102,6 +103,16 @@ def _fmt(v):
     return str(v)
 
 
+def previous_animation(out: Path) -> str | None:
+    """The animation file name the folder's summary.json (a previous run's) records, if any."""
+    try:
+        name = json.loads((Path(out) / "summary.json").read_text(encoding="utf-8")).get("animation")
+    except (OSError, ValueError, AttributeError):
+        return None
+    ok = isinstance(name, str) and Path(name).name == name and Path(name).suffix.lower() in animate.FORMATS
+    return name if ok else None
+
+
 def _outside(path: Path, folder: Path) -> bool:
     """`path` is not in `folder` itself (resolved: '../x.gif' and a subfolder's file are outside)."""
     return Path(os.path.abspath(path)).parent != Path(os.path.abspath(folder))
@@ -122,6 +133,15 @@ def run(args) -> int:
             # no evidence that symgen wrote it: never replace a file of the user's
             raise _Usage(f"--animate {args.animate}: {animation} exists outside --out {args.out}; symgen replaces a "
                          "file only in its run folder: move it away or give a new file name")
+        if animation is not None and not _outside(animation, Path(args.out)) \
+                and animation.name not in OTHER_RUN_FILES and (animation.exists() or animation.is_symlink()) \
+                and previous_animation(Path(args.out)) != animation.name:
+            # a name of the user's choice: the run log vouches for the run's own files only;
+            # this one is symgen's when the previous run's summary.json names it
+            raise _Usage(f"--animate {args.animate}: {animation} exists and no symgen run wrote it there (the "
+                         "folder's summary.json does not name it): move it away or give another name")
+        if animation is not None and not animation.parent.is_dir() and _outside(animation, Path(args.out)):
+            raise _Usage(f"--animate {args.animate}: the folder {animation.parent} does not exist")
         given_precision = args.precision
         args.precision = _precision(args)
         backend = _backend(args, given_precision)
@@ -136,6 +156,9 @@ def run(args) -> int:
     label = backend if args.precision == "double" else f"{backend}-{args.precision}"
     summary = summarize(sc, log, label)
     out = Path(args.out)
+    before = previous_animation(out)   # a previous run's animation of another name: stale below
+    if animation is not None and not _outside(animation, out):
+        summary["animation"] = animation.name
     try:
         out.mkdir(parents=True, exist_ok=True)
         start_writing(out)
@@ -147,7 +170,8 @@ def run(args) -> int:
             written += write_figures(out, sc, log)
         if animation is not None:
             written.append(animate.write_animation(animation, sc, log))
-        remove_stale(out, RUN_FILES + OTHER_RUN_FILES, written)   # a previous run's figures, knots, animation
+        # a previous run's figures, knots, animation
+        remove_stale(out, RUN_FILES + OTHER_RUN_FILES + ((before,) if before else ()), written)
     except OSError as e:
         print(f"{PROG}: --out {out}: cannot write: {e.strerror or e}", file=sys.stderr)
         return 2

@@ -224,13 +224,15 @@ def check_output_file(path: Path, option: str = "--out") -> None:
     except OutputPathError as e:
         raise OutputPathError(option, path, f"{path.parent}: {e.why}" if e.path == str(path.parent) else e.why) from None
     if path.exists() or path.is_symlink():
+        if not path.is_file():   # a FIFO or a device: never opened (a FIFO would block for good)
+            raise OutputPathError(option, path, "exists and is not a regular file; give the header file to write")
         try:
             with open(path, "rb") as f:
                 head = f.read(len(HEADER_MARK))
         except OSError as e:
             raise OutputPathError(option, path, f"exists and cannot be read ({e.strerror or e}); symgen replaces "
                                                 "only a header it wrote") from None
-        if not path.is_file() or head != HEADER_MARK.encode():
+        if head != HEADER_MARK.encode():
             raise OutputPathError(option, path, "exists and symgen export-config did not write it (it does not "
                                                 "begin with its header comment); move it away or give another file")
 

@@ -197,3 +197,24 @@ def test_workers_and_scheduler_exclude_each_other_whatever_the_count(capsys):
         with pytest.raises(SystemExit) as e:
             _cli(["--config", "c.toml", "--out", "o", "--workers", n, "--scheduler", "tcp://127.0.0.1:1"])
         assert e.value.code == 2 and "not allowed with argument" in capsys.readouterr().err
+
+
+def test_a_worst_runs_file_the_user_changed_is_kept_and_said(tmp_path, capsys):
+    """The campaign again, its worst runs the same: a scenario.toml the user edited in one
+    of their folders was replaced silently; it is kept, and summary.json says so for that
+    run (no rerun command). An empty folder the user made under worst/ stays."""
+    cfg = write_config(tmp_path / "cfg", ONE, runs=4, seed=5)
+    out = tmp_path / "o"
+    args = ["--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures"]
+    assert _cli(args) == 0
+    first = json.loads((out / "summary.json").read_text())["worst_runs"][0]
+    mine = Path(first["scenario"])
+    mine.write_text(mine.read_text() + "# my own edit\n")
+    empty = out / "worst" / "run-0000099"
+    empty.mkdir()
+    assert _cli(args) == 0
+    capsys.readouterr()
+    assert mine.read_text().endswith("# my own edit\n") and empty.is_dir()
+    again = {w["index"]: w for w in json.loads((out / "summary.json").read_text())["worst_runs"]}
+    w = again[first["index"]]
+    assert w["rerun"] is None and "changed since the campaign wrote it" in w["note"], w

@@ -108,3 +108,32 @@ def test_a_stopped_runs_reason_names_the_joint(tmp_path, capsys):
     assert stopped, r["status"]
     for i in stopped:
         assert "beyond its" in r["reason"][i] and "(j" in r["reason"][i], r["reason"][i]
+
+
+def test_worst_runs_keep_the_scenarios_choice_of_end_effector(tmp_path, capsys):
+    """A base scenario that chooses an end effector (`end_effectors = ["finger"]` of
+    small_tree.urdf, whose own first one is "fore"): the worst runs' scenario files name it
+    too, so their rerun plans the same end effector (they planned the robot file's first:
+    1.41 deg in the campaign, 79 deg in a rerun, in an audit)."""
+    tree = URDF.parent / "small_tree.urdf"
+    (tmp_path / "tree.toml").write_text(
+        f'name = "tree"\nrobot = "{tree}"\nend_effectors = ["finger"]\nmode = 2\n'
+        "[initial]\ntheta_deg = [10.0, 20.0, 0.05]\n[target]\nposition_displacement = [0.0, 0.0, -0.01]\n"
+        "[timing]\nt_f = 0.5\nt_s = 0.1\ndt = 0.01\n"
+        '[solver]\ndamping = "constant"\nlambda = 0.05\nepsilon = 1e-3\n')
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('name = "tree"\nscenario = "tree.toml"\nruns = 4\nseed = 2\n[dispersion.target]\n'
+                   'position_m = { shape = "ball", radius = 0.005 }\n')
+    out = tmp_path / "o"
+    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures"]) == 0, \
+        capsys.readouterr().err
+    capsys.readouterr()
+    r = rows(out / "runs.parquet")
+    s = json.loads((out / "summary.json").read_text())
+    assert s["worst_runs"]
+    for w in s["worst_runs"]:
+        sc = load_scenario(w["scenario"])
+        assert sc.robot.end_effectors == ["finger"]
+        plan = summarize(sc, run_backend(sc, "c"), "c")
+        assert math.isclose(plan["ee_final_position_error_m"], r["ee_final_position_error_m"][w["index"]],
+                            rel_tol=1e-6, abs_tol=1e-12)

@@ -171,3 +171,15 @@ def test_a_users_file_at_out_is_never_replaced(tmp_path, capsys):
     assert main(["export-config", "--scenario", "paper-4.2", "--out", str(ours)]) == 0
     capsys.readouterr()
     assert "paper-4.2" in ours.read_text().splitlines()[1]
+
+
+def test_a_fifo_at_out_is_refused_without_opening_it(tmp_path, capsys):
+    """--out naming a FIFO: one line, at once (reading it to look for the header comment
+    blocked for good)."""
+    import os
+
+    fifo = tmp_path / "f.h"
+    os.mkfifo(fifo)
+    assert main(["export-config", "--scenario", "paper-4.1", "--out", str(fifo)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "not a regular file" in err[0], err

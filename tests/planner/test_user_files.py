@@ -259,3 +259,28 @@ def test_the_command_starts_without_the_heavy_imports():
             "print(heavy); import symgen; symgen.load_robot; symgen.build; print(symgen.Robot.__name__)")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0 and r.stdout.split("\n")[:2] == ["[]", "Robot"], r.stdout + r.stderr
+
+
+def test_plan_animate_with_a_name_of_its_own_in_a_run_folder(tmp_path, capsys):
+    """--animate NAME in a folder that holds a run: the run log vouches for the run's own
+    files, not for any name, so a user's NAME there is refused (it was replaced); the
+    summary.json of a run made with --animate NAME names it, so the same command again
+    replaces it, and a later run without it removes it. A missing folder in FILE is one
+    line before anything is planned."""
+    run = tmp_path / "run"
+    assert _plan(run) == 0
+    (run / "notes.gif").write_text("USER\n")
+    assert _plan(run, "--animate", "notes.gif") == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "no symgen run wrote it there" in err, err
+    assert (run / "notes.gif").read_text() == "USER\n"
+    assert _plan(run, "--animate", "talk.gif") == 0
+    assert _plan(run, "--animate", "talk.gif") == 0, capsys.readouterr().err      # its own: replaced
+    import json
+    assert json.loads((run / "summary.json").read_text())["animation"] == "talk.gif"
+    assert _plan(run) == 0
+    assert not (run / "talk.gif").exists() and (run / "notes.gif").read_text() == "USER\n"
+    capsys.readouterr()
+    assert _plan(tmp_path / "run2", "--animate", str(tmp_path / "nodir" / "x.gif")) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "does not exist" in err and not (tmp_path / "run2").exists(), err
