@@ -200,6 +200,16 @@ def _size(key: str, n: int) -> int:
             "target.orientation_deg": 3, "mass_error.mass_rel": n + 1, "mass_error.inertia_rel": n + 1}.get(key, 1)
 
 
+def _one_number_for_two_units(table, robot) -> bool:
+    """A theta_deg distribution with a nonzero parameter given as one number for every
+    joint, on a robot with revolute and prismatic joints: the same number as deg and as m."""
+    units = {k.display_unit for k in robot.joint_kinds}
+    if len(units) < 2 or not isinstance(table, dict):
+        return False
+    return any(isinstance(table.get(p), (int, float)) and not isinstance(table.get(p), bool) and table.get(p) != 0
+               for p in ("low", "high", "mean", "std"))
+
+
 def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOptions) -> dict:
     if not isinstance(d, dict):
         c.fail("dispersion", f"must be a table [dispersion], got {d!r}")
@@ -227,6 +237,11 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOpt
         fld = f"dispersion.{key}"
         dist = parse_dist(c, raw[key], fld, _size(key, sc.robot.n), shapes=key in REGION_KEYS)
         if dist is None:
+            continue
+        if key == "initial.theta_deg" and _one_number_for_two_units(raw[key], sc.robot):
+            prismatic = [nm for nm, k in zip(sc.robot.joint_names, sc.robot.joint_kinds) if k.display_unit == "m"]
+            c.fail(fld, f"one number for every joint, but the joints have two units (deg, and m for the prismatic "
+                        f"{', '.join(prismatic)}): give each parameter as a list, one value per joint")
             continue
         lo, hi = dist.support
         if key in BOUNDS:

@@ -137,3 +137,18 @@ def test_worst_runs_keep_the_scenarios_choice_of_end_effector(tmp_path, capsys):
         plan = summarize(sc, run_backend(sc, "c"), "c")
         assert math.isclose(plan["ee_final_position_error_m"], r["ee_final_position_error_m"][w["index"]],
                             rel_tol=1e-6, abs_tol=1e-12)
+
+
+def test_one_number_for_joints_of_two_units_is_one_line(tmp_path, capsys):
+    """theta_deg = { low = -2.0, high = 2.0 } on a robot with a prismatic joint drew +-2 m for
+    it (every run then failed RANGE at its start): one line asking for a list per joint."""
+    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=URDF))
+    cfg = tmp_path / "c.toml"
+    text = CONFIG.format(extra="")
+    start = text.index("theta_deg = ")
+    text = text[:start] + 'theta_deg = { dist = "uniform", low = -2.0, high = 2.0 }\n' + text[text.index("[dispersion.target]"):]
+    cfg.write_text(text)
+    assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "dispersion.initial.theta_deg" in err and "j3_slide" in err, err
+    assert not (tmp_path / "o").exists()
