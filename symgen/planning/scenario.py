@@ -16,7 +16,6 @@ base's `base_euler_zyx_deg` then goes in a `[[target]]` table of its own without
 from __future__ import annotations
 
 import contextlib
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 

@@ -11,13 +11,11 @@ import math
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from symgen.campaign import cli
 from symgen.planning.backends import run as run_backend
 from symgen.planning.output import summarize
 from symgen.planning.scenario import load_scenario
-from symgen.rotations import matrix_to_euler_zyx
 
 from conftest import rows
 
