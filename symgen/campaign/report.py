@@ -94,8 +94,8 @@ def _scenario_data(cfg, rs, robot_ref: str, default_ees: list[str]) -> dict:
     }
 
 
-def run_files(cfg, index: int, folder: Path) -> tuple[dict[str, str], object]:
-    """What `write_run_files` writes into `folder` for run `index`: ({file name: text},
+def run_files(cfg, index: int) -> tuple[dict[str, str], object]:
+    """What `write_run_files` writes into a worst run's folder for run `index`: ({file name: text},
     the robot of its generated model folder or None when the planner's robot is the base
     robot's file)."""
     from .models import robot_text
@@ -134,7 +134,7 @@ def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> di
     robot is not the base robot); returns {"scenario": path, "rerun": command}."""
     from .models import model_folder_name
 
-    texts, robot = run_files(cfg, index, folder)
+    texts, robot = run_files(cfg, index)
     for name, text in texts.items():   # an earlier finish's file, changed since: the user's now
         p = folder / name
         if (p.exists() or p.is_symlink()) and not (p.is_file() and p.read_bytes() == text.encode("utf-8")):
@@ -177,7 +177,7 @@ def remove_stale_worst(cfg, worst_dir: Path, keep) -> list[Path]:
         if not m or int(m.group(1)) in keep or folder.is_symlink() or not folder.is_dir():
             continue
         try:
-            texts, robot = run_files(cfg, int(m.group(1)), folder)
+            texts, robot = run_files(cfg, int(m.group(1)))
         except Exception:   # the run's draw cannot be made again (its robot is invalid): its files stay
             continue
         for name, text in texts.items():
