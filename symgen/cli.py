@@ -12,6 +12,8 @@ import signal
 import sys
 import threading
 
+from .interrupts import Terminated, stop_words, terminate  # noqa: F401 (symgen.cli.Terminated)
+
 COMMANDS = {
     "check": ("symgen.check", "validate a robot file and print a summary"),
     "generate": ("symgen.codegen.cli", "generate C code for a robot"),
@@ -32,19 +34,10 @@ ENVIRONMENT_ERRNOS = frozenset((errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.E
                                 errno.EIO))
 
 
-class Terminated(KeyboardInterrupt):
-    """SIGTERM (a batch system's stop, `kill`): unwinds like Ctrl-C, so that temporary files
-    and staging folders are removed on the way out."""
-
-
-def _terminate(signum, frame):
-    raise Terminated
-
-
 def main(argv: list[str] | None = None) -> int:
     sigterm = None
     if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:
-        sigterm = signal.signal(signal.SIGTERM, _terminate)
+        sigterm = signal.signal(signal.SIGTERM, terminate)
     try:
         return _main(argv)
     except KeyboardInterrupt as e:
@@ -52,7 +45,7 @@ def main(argv: list[str] | None = None) -> int:
         # (symgen.fileio), no traceback; the status a shell gives a command stopped so
         words = list(sys.argv[1:] if argv is None else argv)
         cmd = next((w for w in words if not w.startswith("-")), None)
-        how, code = ("terminated", 143) if isinstance(e, Terminated) else ("interrupted", 130)
+        how, code = stop_words(e)
         print(f"symgen{' ' + cmd if cmd else ''}: {how}", file=sys.stderr)
         return code
     finally:

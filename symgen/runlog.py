@@ -480,6 +480,10 @@ def load(path, *, robot: Robot | str | Path | None = None, check_robot_file: boo
 LIMIT_RTOL = 1e-6
 
 
+def _values(count: int) -> str:
+    return "1 value is" if count == 1 else f"{count} values are"
+
+
 def _check_joint_limits(theta: np.ndarray, robot: Robot, path) -> None:
     """RunLogError naming the first row and joint whose value is beyond the robot's limits."""
     lo, hi = np.asarray(robot.lower_limits, dtype=float), np.asarray(robot.upper_limits, dtype=float)
@@ -492,4 +496,4 @@ def _check_joint_limits(theta: np.ndarray, robot: Robot, path) -> None:
     sc, u = kind.display_scale, kind.display_unit
     raise RunLogError(path, "theta", f"row {k}: joint {j + 1} ({robot.joint_names[j]}) at {theta[k, j] * sc:.6g} {u} "
                                      f"is beyond its limits [{lo[j] * sc:.6g}, {hi[j] * sc:.6g}] {u} of robot "
-                                     f"{robot.name} ({int(bad.sum())} values are): no symgen run leaves them")
+                                     f"{robot.name} ({_values(int(bad.sum()))} beyond): no symgen run leaves them")

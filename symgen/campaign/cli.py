@@ -79,10 +79,13 @@ def run(args) -> int:
     except (InputsChanged, BuildError, GeneratedError) as e:   # the serial run: the machine, not a run
         return _fail(" ".join(f"{e} (finished batches are in {args.out}/parts: run the same command again "
                               "to resume)".split()))
-    except KeyboardInterrupt:
-        print(f"symgen campaign: interrupted; finished batches are in {args.out}/parts: "
+    except KeyboardInterrupt as e:   # Ctrl-C, or SIGTERM (symgen.interrupts.Terminated): as every command says them
+        from ..interrupts import stop_words
+
+        how, code = stop_words(e)
+        print(f"symgen campaign: {how}; finished batches are in {args.out}/parts: "
               "run the same command again to resume", file=sys.stderr)
-        return 130
+        return code
     e = s["engine"]
     counts = ", ".join(f"{k} {v}" for k, v in s["status_counts"].items())
     print(f"{s['campaign']}: {s['runs_completed']} of {s['runs_requested']} runs ({counts}); "

@@ -27,6 +27,7 @@ from .verify import JointTable, integrate, quat_angle_deg
 TUBE_SLACK = 0.02     # track: the verified path may leave the tube by 2 % between the checked times
 LIMIT_STATUSES = ("Maximum_Iterations_Exceeded", "Maximum_CpuTime_Exceeded", "Maximum_WallTime_Exceeded")
 INFEASIBLE_STATUSES = ("Infeasible_Problem_Detected",)
+VERIFY_LIMIT_RTOL = 1e-9   # a joint within this of its limit (relative to its range, >= 1) is at it
 
 
 class NLPStatus(IntEnum):
@@ -78,6 +79,15 @@ def targets_of(nsc: NLPScenario) -> Targets:
     )
 
 
+def _same_start(logged, start, backend: str) -> bool:
+    """A run log's first row is the scenario's start: to 1e-12, or, for a float build's log
+    (backend "...-float"), its start rounded to float to 1e-12."""
+    start = np.asarray(start, dtype=float)
+    if np.allclose(logged, start, rtol=0, atol=1e-12):
+        return True
+    return str(backend).endswith("-float") and np.allclose(logged, start.astype(np.float32), rtol=0, atol=1e-12)
+
+
 def planner_run(nsc: NLPScenario, planned: runlog.RunLog | None = None) -> tuple[runlog.RunLog, dict]:
     """The DLS planner's run of the scenario as a RunLog: `planned` (a run log of `symgen plan`,
     checked to be of this scenario's robot, start and horizon) or the Python reference planner
@@ -90,8 +100,8 @@ def planner_run(nsc: NLPScenario, planned: runlog.RunLog | None = None) -> tuple
     why = None
     if planned.robot_sha256 != sc.robot.sha256:
         why = f"robot sha256 {planned.robot_sha256[:12]}... is not the scenario robot's {sc.robot.sha256[:12]}..."
-    elif not np.allclose(planned.theta[0], sc.theta0, rtol=0, atol=1e-12) or \
-            not np.allclose(planned.quat[0], sc.quat0, rtol=0, atol=1e-12):
+    elif not (_same_start(planned.theta[0], sc.theta0, planned.backend)
+              and _same_start(planned.quat[0], sc.quat0, planned.backend)):
         why = "its first row is not the scenario's start (theta0, quat0)"
     elif planned.complete and abs(planned.t[-1] - sc.t_f) > 1e-9 * max(1.0, sc.t_f):
         why = f"it ends at t = {planned.t[-1]:g} s, the scenario at t_f = {sc.t_f:g} s"
@@ -245,7 +255,8 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
         "ee_position": pos_err <= o.verify_position_tol,
         "ee_orientation": ori_err <= o.verify_orientation_tol_deg,
         "rate_limits": rep["max_rate_ratio"] <= 1.0,
-        "joint_limits": rep["joint_limit_margin"] >= 0.0,
+        # at a limit to rounding (a start exactly on it: 4.7e-11 rad beyond after the solve)
+        "joint_limits": bool(np.all(margins >= -VERIFY_LIMIT_RTOL * np.maximum(hi - lo, 1.0))),
     }
     if o.problem == "pose+base":
         checks["base_attitude"] = base_err <= o.verify_orientation_tol_deg

@@ -131,8 +131,8 @@ def run(args) -> int:
         if animation is not None and _outside(animation, Path(args.out)) and (animation.exists() or animation.is_symlink()):
             # in --out the run folder's rules decide (check_run_folder above); elsewhere there is
             # no evidence that symgen wrote it: never replace a file of the user's
-            raise _Usage(f"--animate {args.animate}: {animation} exists outside --out {args.out}; symgen replaces a "
-                         "file only in its run folder: move it away or give a new file name")
+            raise _Usage(f"--animate {args.animate}: {animation} exists and is not directly in --out {args.out}; "
+                         "symgen replaces a file only in its run folder itself: move it away or give a new file name")
         if animation is not None and not _outside(animation, Path(args.out)) \
                 and animation.name not in OTHER_RUN_FILES and (animation.exists() or animation.is_symlink()) \
                 and previous_animation(Path(args.out)) != animation.name:

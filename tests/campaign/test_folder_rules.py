@@ -218,3 +218,25 @@ def test_a_worst_runs_file_the_user_changed_is_kept_and_said(tmp_path, capsys):
     again = {w["index"]: w for w in json.loads((out / "summary.json").read_text())["worst_runs"]}
     w = again[first["index"]]
     assert w["rerun"] is None and "changed since the campaign wrote it" in w["note"], w
+
+
+def test_sigterm_during_the_runs_says_terminated(tmp_path):
+    """SIGTERM (a batch system's stop) while a campaign runs: "terminated", exit 143, as
+    every command says it (the campaign said "interrupted", 130, the Ctrl-C words)."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2000, seed=5)
+    out = tmp_path / "o"
+    proc = subprocess.Popen([sys.executable, "-m", "symgen.cli", "campaign", "--config", str(cfg), "--out", str(out),
+                             "--workers", "0", "--no-figures", "--no-progress"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    while not (out / "campaign.json").exists() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.1)                       # the runs have begun once the folder is set up
+    time.sleep(1.0)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 143 and "terminated" in err and "Traceback" not in err, (proc.returncode, err)

@@ -70,7 +70,7 @@ def test_plan_animate_never_replaces_a_file_outside_its_run_folder(tmp_path, cap
     for given in (str(mine), "../mine.gif"):
         assert _plan(run, "--animate", given) == 2
         err = capsys.readouterr().err
-        assert err.count("\n") == 1 and "exists outside --out" in err, err
+        assert err.count("\n") == 1 and "is not directly in --out" in err, err
         assert mine.read_text() == "my own animation\n" and not run.exists()
     new = tmp_path / "new.gif"
     assert _plan(run, "--animate", str(new)) == 0, capsys.readouterr().err
