@@ -350,9 +350,12 @@ def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "")
     payload = _payload(c, data["payload"]) if "payload" in data else None
     replay = _replay(c, data.get("replay", {}))
     disp = _dispersions(c, data.get("dispersion", {}), sc, payload, replay)
-    edits = payload is not None or any(key.startswith("mass_error.") for key in disp)
-    if sc is not None and not c.problems and serial_chain_problem(sc.robot, edits):
-        c.fail("payload" if payload is not None else "dispersion.mass_error", serial_chain_problem(sc.robot, edits))
+    mass_error = any(key.startswith("mass_error.") for key in disp)
+    why = serial_chain_problem(sc.robot, True) if sc is not None and not c.problems else None
+    if why is not None:   # each table that edits the robot's bodies: a line of its own
+        for fld, used in (("payload", payload is not None), ("dispersion.mass_error", mass_error)):
+            if used:
+                c.fail(fld, why)
     if c.problems:
         raise CampaignConfigError(source, c.problems)
     return CampaignConfig(name, description, source, text_sha256, sc, runs, seed, batch, payload, replay, disp)

@@ -150,3 +150,13 @@ def test_one_number_for_joints_of_two_units_is_one_line(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "dispersion.initial.theta_deg" in err and "j3_slide" in err, err
     assert not (tmp_path / "o").exists()
+
+
+def test_payload_and_mass_errors_on_a_urdf_robot_are_a_line_each(tmp_path, capsys):
+    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=URDF))
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CONFIG.format(extra="[payload]\nmass = 1.0\n[replay]\nenabled = true\n"
+                                       "[dispersion.mass_error]\nmass_rel = { dist = \"uniform\", low = -0.1, high = 0.1 }\n"))
+    assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 2 and ": payload: " in err and ": dispersion.mass_error: " in err, err
