@@ -559,6 +559,7 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
     owner = {("link", "base"): "the base"}   # (link | joint, name) -> who has it
     for i, t in enumerate(arms):
         w = f"arm[{i}]"
+        before = len(c.problems)   # this arm's own problems stop its assembly, not the next arm's
         if c.keys(t, ARM_KEYS, {"urdf", "mount", "end_effector"}, w) is None:
             continue
         rel = t.get("urdf")
@@ -601,7 +602,7 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
         for x in lock:
             if x not in by_name or by_name[x].type not in MOVING:
                 c.fail(f"{w}.lock", f"{x!r} is not a revolute, continuous or prismatic joint of {path}")
-        if T is None or c.problems:
+        if T is None or len(c.problems) > before:
             continue
         um = _locked(um, set(lock))
         # the fixed joint that mounts the arm: "mount", unless the arm's URDF has a joint of

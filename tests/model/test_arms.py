@@ -186,3 +186,12 @@ def test_a_shared_prefix_is_one_line_per_pair_of_arms(tmp_path):
     two = "\n".join(_toml(copies[0], mounts[:1]).splitlines() + _toml(copies[1], mounts[1:]).splitlines()[4:]) + "\n"
     robot = parse_robot_text(two, str(tmp_path / "two.toml"))
     assert robot.end_effectors == ["a_tool", "b_tool"] and robot.n == 6
+
+
+def test_three_arms_of_one_prefix_are_reported_together(tmp_path):
+    """A clash in arm[1] no longer hides arm[2]'s: each arm that repeats a prefix is a line."""
+    three = MOUNTS + [("left_", [0.8, 0.0, -0.5], [0.0, 0.0, 0.0], ["tool"])]
+    text = _toml(SMALL_TREE, three).replace('prefix = "right_"', 'prefix = "left_"')
+    with pytest.raises(RobotError) as e:
+        parse_robot_text(text, str(tmp_path / "s.toml"))
+    assert [f for f, _ in e.value.problems] == ["arm[1].prefix", "arm[2].prefix"], e.value.problems
