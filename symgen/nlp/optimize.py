@@ -27,7 +27,6 @@ from .verify import JointTable, integrate, quat_angle_deg
 TUBE_SLACK = 0.02     # track: the verified path may leave the tube by 2 % between the checked times
 LIMIT_STATUSES = ("Maximum_Iterations_Exceeded", "Maximum_CpuTime_Exceeded", "Maximum_WallTime_Exceeded")
 INFEASIBLE_STATUSES = ("Infeasible_Problem_Detected",)
-VERIFY_LIMIT_RTOL = 1e-9   # a joint within this of its limit (relative to its range, >= 1) is at it
 
 
 class NLPStatus(IntEnum):
@@ -255,8 +254,8 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
         "ee_position": pos_err <= o.verify_position_tol,
         "ee_orientation": ori_err <= o.verify_orientation_tol_deg,
         "rate_limits": rep["max_rate_ratio"] <= 1.0,
-        # at a limit to rounding (a start exactly on it: 4.7e-11 rad beyond after the solve)
-        "joint_limits": bool(np.all(margins >= -VERIFY_LIMIT_RTOL * np.maximum(hi - lo, 1.0))),
+        # strict: the C playback refuses a knot beyond a limit by any amount
+        "joint_limits": rep["joint_limit_margin"] >= 0.0,
     }
     if o.problem == "pose+base":
         checks["base_attitude"] = base_err <= o.verify_orientation_tol_deg

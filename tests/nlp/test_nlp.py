@@ -496,28 +496,6 @@ def test_c_playback_with_a_missing_generated_folder_is_refused_before_the_solve(
     assert not out.exists()
 
 
-def test_a_start_exactly_at_a_joint_limit_passes_the_verification(tmp_path):
-    """paper-nlp-track on xu2008 with B1's range [0, 270] deg (the start, B1 = 0, exactly on
-    its lower limit) and B2's upper limit 57 deg: IPOPT solves it, and the verification's
-    joint check allows rounding at a limit (VERIFY_LIMIT_RTOL of the range): it failed with
-    "B1 4.7e-11 beyond its limit"."""
-    from symgen.robot import ROBOTS_DIR
-    from symgen.planning.scenario import SCENARIOS_DIR
-
-    text = (ROBOTS_DIR / "xu2008.toml").read_text().replace('name = "xu2008"', 'name = "xulim"')
-    parts = text.split("limits = [-270.0, 270.0]")
-    assert len(parts) >= 3
-    text = parts[0] + "limits = [0.0, 270.0]" + parts[1] + "limits = [-270.0, 57.0]" + \
-        "limits = [-270.0, 270.0]".join(parts[2:])
-    (tmp_path / "xulim.toml").write_text(text)
-    scen = (SCENARIOS_DIR / "paper-nlp-track.toml").read_text().replace('robot = "xu2008"', 'robot = "xulim.toml"')
-    assert 'robot = "xulim.toml"' in scen
-    (tmp_path / "s.toml").write_text(scen)
-    res = optimize(load_nlp_scenario(tmp_path / "s.toml"))
-    assert res.status == NLPStatus.OK, res.summary.get("message", res.status)
-    assert res.summary["verification"]["joint_limit_margin"] > -1e-9
-
-
 def test_a_float_builds_run_log_is_a_warm_start_of_its_scenario():
     """A float build's run log starts at the scenario's start rounded to float: it is that
     scenario's run (it was refused: "its first row is not the scenario's start")."""
