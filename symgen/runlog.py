@@ -345,6 +345,13 @@ def _load_robot(meta: dict, source, robot) -> Robot:
     try:
         rob = load_robot(path, meta.get("end_effectors"))   # the run's selection and order
     except (OSError, ValueError) as e:
+        # another robot's file lacks the run's end effectors: say whose run it is first
+        try:
+            other = load_robot(path)
+        except (OSError, ValueError):
+            other = None
+        if other is not None:
+            check_robot(meta, other, source, overridden=robot is not None)   # RunLogError: another robot
         raise RunLogError(source, fld, f"cannot load robot file {path}: {str(e).splitlines()[-1].strip()}") from None
     return check_robot(meta, rob, source, overridden=robot is not None)
 

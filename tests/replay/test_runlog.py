@@ -318,3 +318,23 @@ def test_joints_beyond_the_robots_limits_are_refused(saved):
     theta[k, j] = robot.upper_limits[j] * (1 + 1e-9)
     a["theta"] = theta
     assert runlog.load(rewrite(saved, a)).theta[k, j] == theta[k, j]
+
+
+def test_another_robot_without_the_runs_end_effectors_is_named_as_another_robot(tmp_path):
+    """simulate --robot OTHER where OTHER lacks the run's end-effector links: the line says
+    the run is another robot's (sha256), not "no link named ..." of the other file."""
+    from symgen.planning import backends
+    from symgen.planning.scenario import parse_scenario_text, SCENARIOS_DIR
+
+    urdf = Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf"
+    text = (f'name = "u"\nrobot = "{urdf}"\nend_effectors = ["finger"]\nmode = 2\n'
+            "[initial]\ntheta_deg = [10.0, 20.0, 0.05]\n[target]\nposition_displacement = [0.0, 0.0, -0.01]\n"
+            "[timing]\nt_f = 0.2\nt_s = 0.05\ndt = 0.01\n"
+            '[solver]\ndamping = "constant"\nlambda = 0.05\nepsilon = 1e-3\n')
+    sc = parse_scenario_text(text, str(tmp_path / "u.toml"), SCENARIOS_DIR)
+    saved = runlog.save(tmp_path / "run" / "runlog.npz", backends.run(sc, "python"), robot=sc.robot, scenario=sc,
+                        backend="python")
+    with pytest.raises(RunLogError) as e:
+        runlog.load(saved, robot=ROBOTS_DIR / "xu2008.toml")
+    msg = str(e.value)
+    assert "meta.robot_sha256" in msg and "no link named" not in msg, msg
