@@ -85,11 +85,14 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
     s["P_norm"] = np.linalg.norm(sim["P"], axis=1)
     s["L_norm"] = np.linalg.norm(sim["L"], axis=1)
     s["com_norm"] = np.linalg.norm(sim["com"], axis=1)
+    per_ee = None
     if "p_e_ee" in traj:   # several end effectors: the largest difference over all of them
         k = traj["p_e_ee"].shape[1]
-        s["ee_pos_diff"] = np.max([np.linalg.norm(sim["p_e_ee"][:, e] - traj["p_e_ee"][:, e], axis=1)
-                                   for e in range(k)], axis=0)
-        s["ee_att_diff"] = np.max([rot_angle_deg(sim["R_e_ee"][:, e], traj["R_e_ee"][:, e]) for e in range(k)], axis=0)
+        pos = [np.linalg.norm(sim["p_e_ee"][:, e] - traj["p_e_ee"][:, e], axis=1) for e in range(k)]
+        att = [rot_angle_deg(sim["R_e_ee"][:, e], traj["R_e_ee"][:, e]) for e in range(k)]
+        s["ee_pos_diff"], s["ee_att_diff"] = np.max(pos, axis=0), np.max(att, axis=0)
+        per_ee = {name: {"max_position_diff_m": float(np.max(pos[e])), "max_attitude_diff_deg": float(np.max(att[e]))}
+                  for e, name in enumerate(robot.end_effectors[:k])}
     else:
         s["ee_pos_diff"] = np.linalg.norm(sim["p_e"] - traj.p_e, axis=1)
         s["ee_att_diff"] = rot_angle_deg(sim["R_e"], traj.R_e)
@@ -138,4 +141,6 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
                       "max |P|, |L| of the joint motion with the base held still; *_rel = max / scale",
         "wall_time_s": float(info["wall_time_s"]),
     }
+    if per_ee is not None:   # several end effectors: each one's (the max_ee_* above are the largest)
+        summary["end_effectors"] = per_ee
     return s, summary

@@ -19,16 +19,6 @@ def csv_columns(n: int, units: list[str]) -> list[str]:
                "P_x", "P_y", "P_z", "L_x", "L_y", "L_z", "com_x", "com_y", "com_z"])
 
 
-CSV_DOC = """replay.csv columns (one row per trajectory sample; 'sim' = MuJoCo, 'plan' = the trajectory's producer):
-t [s]; theta_i sim joint coordinate [deg | m]; theta_err_i = sim - plan [deg | m];
-tau_i joint torque (force) at the sample [N m | N]; q_w..q_z sim base quaternion;
-base_*_deg sim base Z-Y-X Euler angles; dbase_*_deg = sim - plan Euler angles;
-base_att_diff_deg angle of R0_sim R0_plan^T; base_change_deg angle of R0_sim(t) R0_sim(0)^T;
-pe_* sim EE position [m]; ee_*_deg sim EE Z-Y-X Euler angles; ee_pos_diff_m |pe_sim - pe_plan|;
-ee_att_diff_deg angle of Re_sim Re_plan^T; P_* total linear momentum [kg m/s];
-L_* total angular momentum about the system CoM [kg m^2/s]; com_* system CoM [m] (world)."""
-
-
 def write_csv(path: str | Path, sim: dict, series: dict, scale: np.ndarray) -> Path:
     """replay.csv; `scale`: per-joint SI -> display factors (symgen.joints.display_scales)."""
     path = Path(path)

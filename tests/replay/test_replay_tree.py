@@ -32,6 +32,11 @@ def test_dual_arm_plan_replays_in_mujoco(tmp_path):
     moved["p_e_ee"][:, 1, 0] += 0.01
     s2 = replay_runlog(runlog.make(moved, robot=sc.robot, scenario=sc, backend="c"), figures=False).summary
     assert s2["max_ee_position_diff_m"] > 9e-3, s2
+    # and says which one: each end effector's own maxima
+    assert list(s2["end_effectors"]) == list(sc.robot.end_effectors)
+    first, second = (s2["end_effectors"][name] for name in sc.robot.end_effectors)
+    assert first["max_position_diff_m"] < 1e-4 < 9e-3 < second["max_position_diff_m"], s2["end_effectors"]
+    assert s["end_effectors"][sc.robot.end_effectors[1]]["max_position_diff_m"] < 1e-4
 
 
 DATA = SCENARIOS_DIR.parents[1] / "tests" / "data"
