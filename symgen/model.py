@@ -8,6 +8,7 @@ frame.
 """
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 
 import casadi as ca
@@ -385,6 +386,9 @@ def function(ex: Expressions, name: str, outputs: list[str], symbol: str | None 
                        {"cse": True})
 
 
+_BUILD_LOCK = threading.RLock()   # Model.__getattr__: one build of a Function at a time
+
+
 class Model:
     """casadi Functions of one robot: fk, Hs, H, Jg, Gv, Gw, Jlm_v, Jlm_w, Jb, Jm, JTw, Hw,
     Hwphi and `step` (all planner inputs in one call). Every Function takes `quat`, `theta`."""
@@ -394,13 +398,18 @@ class Model:
         self.expr = expressions(robot)
 
     def __getattr__(self, name: str):
-        """A Function is built on first use (then kept): a planner run needs fk and step of
-        the 14, and building them all took 1.0 s of a plan's start at n = 32."""
+        """A Function is built on first use (then kept: threads that ask at once get the one
+        Function): a planner run needs fk and step of the 14, and building them all took
+        1.0 s of a plan's start at n = 32."""
         if name in FUNCTION_OUTPUTS and "expr" in self.__dict__:
-            f = function(self.expr, name, FUNCTION_OUTPUTS[name])
-            setattr(self, name, f)
-            return f
+            with _BUILD_LOCK:
+                if name not in self.__dict__:
+                    self.__dict__[name] = function(self.expr, name, FUNCTION_OUTPUTS[name])
+            return self.__dict__[name]
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def __dir__(self):
+        return sorted(set(super().__dir__()) | set(FUNCTION_OUTPUTS))
 
     def __reduce__(self):
         # pickled as its robot, built again where it is unpickled (CasADi's SX expressions do

@@ -125,3 +125,31 @@ def test_robot_joint_kinds_as_documented():
     assert [k.name for k in robot.joint_kinds] == [l.joint for l in robot.links] == ["revolute", "prismatic"]
     assert [k.unit for k in robot.joint_kinds] == ["rad", "m"]
     assert "`joint_kinds` | tuple of JointKind" in _section("## Robot")
+
+
+def test_the_package_and_its_models_as_a_library_sees_them():
+    """With the package's names imported on first use (symgen/__init__.py) and a Model's
+    Functions built on first use (symgen.model.Model): `import symgen` still reaches every
+    submodule (symgen.robot.parse_robot_text as docs/api.md writes it: it was an
+    AttributeError), dir(model) lists the Functions, and threads asking for one at once get
+    the one Function (each built its own)."""
+    import concurrent.futures
+    import subprocess
+    import sys
+    import threading
+
+    code = ("import symgen; r = symgen.robot.parse_robot_text(open(symgen.robot.ROBOTS_DIR / 'xu2008.toml').read(), "
+            "source='<string>'); print(r.name, symgen.errors.InputFileError.__name__, symgen.joints.JointKind.__name__)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0 and out.stdout.split() == ["xu2008", "InputFileError", "JointKind"], out.stderr
+    model = symgen.build(symgen.load_robot("xu2008"))
+    assert {"Jg", "Gv", "step", "fk"} <= set(dir(model))
+    barrier = threading.Barrier(8)
+
+    def first_use(_):
+        barrier.wait()
+        return model.Gw
+
+    with concurrent.futures.ThreadPoolExecutor(8) as ex:
+        got = list(ex.map(first_use, range(8)))
+    assert all(f is model.Gw for f in got)
