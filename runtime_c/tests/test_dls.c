@@ -41,23 +41,6 @@ static symgen_real dls_residual(int n, const symgen_real *A, const symgen_real *
     return worst;
 }
 
-/* A = U diag(s) V^T, 6 x n, U 6 x 6 and V n x n orthogonal (column-major) */
-static void svd_matrix(int n, const symgen_real *U, const symgen_real s[6], const symgen_real *V, symgen_real *A)
-{
-    int i;
-    int j;
-    int k;
-    for (j = 0; j < n; ++j) {
-        for (i = 0; i < 6; ++i) {
-            symgen_real acc = SYMGEN_R(0.0);
-            for (k = 0; k < 6; ++k) {
-                acc += U[i + 6 * k] * s[k] * V[j + n * k];
-            }
-            A[i + 6 * j] = acc;
-        }
-    }
-}
-
 /* The sigma estimate's guarantee (docs/planner.md step 4): with lambda_c = 0 (adaptive and
  * none damping), sigma_min <= sigma <= sqrt(m) sigma_min whatever A's singular vectors. A
  * fixed start [1..1]/sqrt(m) had no such bound: a smallest left singular vector orthogonal

@@ -55,16 +55,11 @@ void orthogonal(int n, int seed, symgen_real *Q)
     }
 }
 
-/* A (6 x n) = U diag(s) V^T[0:6, :] with known singular values s (6). n >= 6. */
-void make_svd_matrix(int n, const symgen_real s[6], symgen_real *A)
+void svd_matrix(int n, const symgen_real *U, const symgen_real s[6], const symgen_real *V, symgen_real *A)
 {
-    symgen_real U[36];
-    symgen_real V[SYMGEN_MAX_N * SYMGEN_MAX_N];
     int i;
     int j;
     int k;
-    orthogonal(6, 1, U);
-    orthogonal(n, 2, V);
     for (j = 0; j < n; ++j) {
         for (i = 0; i < 6; ++i) {
             symgen_real acc = SYMGEN_R(0.0);
@@ -74,6 +69,16 @@ void make_svd_matrix(int n, const symgen_real s[6], symgen_real *A)
             A[i + 6 * j] = acc;
         }
     }
+}
+
+/* A (6 x n) = U diag(s) V^T[0:6, :] with known singular values s (6). n >= 6. */
+void make_svd_matrix(int n, const symgen_real s[6], symgen_real *A)
+{
+    symgen_real U[36];
+    symgen_real V[SYMGEN_MAX_N * SYMGEN_MAX_N];
+    orthogonal(6, 1, U);
+    orthogonal(n, 2, V);
+    svd_matrix(n, U, s, V, A);
 }
 
 void rot_zyx(symgen_real a, symgen_real b, symgen_real g, symgen_real R[9])

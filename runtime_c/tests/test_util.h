@@ -88,6 +88,8 @@ void matmul(int r, int m, int c, const symgen_real *A, const symgen_real *B, sym
 void orthogonal(int n, int seed, symgen_real *Q);
 /* A (6 x n) = U diag(s) V^T[0:6, :] with known singular values s (6). n >= 6. */
 void make_svd_matrix(int n, const symgen_real s[6], symgen_real *A);
+/* A (6 x n) = U diag(s) V^T[0:6, :] for given orthogonal U (6 x 6) and V (n x n), column-major. */
+void svd_matrix(int n, const symgen_real *U, const symgen_real s[6], const symgen_real *V, symgen_real *A);
 /* R = Rz(a) Ry(b) Rx(g). */
 void rot_zyx(symgen_real a, symgen_real b, symgen_real g, symgen_real R[9]);
 

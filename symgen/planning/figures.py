@@ -164,10 +164,8 @@ def conditioning(sc: Scenario, log: dict, path: Path, plt) -> Path:
         if sing.any():
             a.fill_between(t, 0, 1, where=sing, transform=a.get_xaxis_transform(),
                            color="red", alpha=0.12, lw=0, label="singular region")
-    if "singular_steps" in log:   # the whole run's (plotted_log), the rows drawn may be fewer
-        steps = int(log["singular_steps"])
-    else:
-        steps = int((sing[:-1] if int(log["status"][-1]) == 0 else sing).sum())   # a complete run's last row is a copy
+    # the whole run's (plotted_log): the rows drawn may be fewer
+    steps = int(log["singular_steps"]) if "singular_steps" in log else singular_steps(log)
     return _finish(fig, axs, sc, log,
                    f"conditioning and damping ({sc.damping}; {steps} singular-region steps)", path, plt)
 
@@ -277,12 +275,17 @@ def _extreme(x: np.ndarray, smallest: bool) -> np.ndarray:
     return np.argmin(filled, axis=1) if smallest else np.argmax(filled, axis=1)
 
 
+def singular_steps(log: dict) -> int:
+    """The run's steps in the singular region (a complete run's last row is a copy, no step)."""
+    sing = np.asarray(log["singular"], dtype=bool)
+    return int((sing[:-1] if int(log["status"][-1]) == 0 else sing).sum())
+
+
 def plotted_log(log: dict) -> dict:
     """`log` with its per-row arrays taken at plotted_rows (the log itself when short), and
     `singular_steps`, the whole run's count of singular-region steps (a title says it)."""
     rows = plotted_rows(log)
-    sing = np.asarray(log["singular"], dtype=bool)
-    steps = int((sing[:-1] if int(log["status"][-1]) == 0 else sing).sum())   # a complete run's last row is a copy
+    steps = singular_steps(log)
     if rows is None:
         return dict(log, singular_steps=steps)
     n = len(log["t"])
