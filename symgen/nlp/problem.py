@@ -57,13 +57,14 @@ LIMIT_MARGIN = 1e-6  # joint positions within the limits less LIMIT_MARGIN times
 
 
 def position_bounds(tg) -> tuple[np.ndarray, np.ndarray]:
-    """The joint position bounds the NLP uses: the robot's limits moved inwards by
-    LIMIT_MARGIN of each joint's range, so that IPOPT's bound relaxation (about 1e-8 of a
-    bound) cannot leave an optimum that rests on a limit 1e-10 outside it (the verification
-    checks the robot's own limits, strictly); a start closer to a limit than that keeps its
-    own value as the bound."""
+    """The joint position bounds the NLP uses after the start: the robot's limits moved
+    inwards by LIMIT_MARGIN of each joint's range, so that IPOPT's bound relaxation (about
+    1e-8 of a bound) cannot leave an optimum that rests on a limit 1e-10 outside it (the
+    verification checks the robot's own limits, strictly). The start is fixed by its own
+    bounds; a start closer to a limit than the margin leaves the limit by the first knot
+    (at rest there, theta_1 - theta_0 = h^2 qddot_0 / 2)."""
     margin = LIMIT_MARGIN * (tg.upper - tg.lower)
-    return np.minimum(tg.lower + margin, tg.theta0), np.maximum(tg.upper - margin, tg.theta0)
+    return tg.lower + margin, tg.upper - margin
 
 
 def quat_mul(a, b):
@@ -357,7 +358,10 @@ class Transcription:
         mid = ca.vec(TH[:, :-1] + (h / 2) * QD[:, :-1])
         linear.append(mid)
         lo_m, hi_m = position_bounds(tg)
-        add_rows(mid, np.tile(lo_m, N), np.tile(hi_m, N), "joint_limits_between_knots")
+        lo_mid, hi_mid = np.tile(lo_m, N), np.tile(hi_m, N)
+        # interval 0 starts at rest, so its middle control point is the start itself
+        lo_mid[:n], hi_mid[:n] = np.minimum(lo_m, tg.theta0), np.maximum(hi_m, tg.theta0)
+        add_rows(mid, lo_mid, hi_mid, "joint_limits_between_knots")
         n_linear = sum(x.shape[0] for x in linear)
         # lifted base rates
         stage("rate_knot", [np.concatenate([self.ith(k), self.iwk(k)]) for k in range(N + 1)],

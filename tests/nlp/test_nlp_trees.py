@@ -281,3 +281,38 @@ def test_an_optimum_on_a_joint_limit_passes_its_verification(tmp_path, capsys):
     assert rc == 0 and s["status"] == "OK", (s["status"], s["message"], capsys.readouterr().err)
     margin = s["verification"]["joint_limit_margin"]
     assert 0.0 <= margin < 1e-5, margin   # the slide rests on its limit, inside it
+
+
+def test_a_start_exactly_on_a_joint_limit_passes_its_verification(tmp_path, capsys):
+    """A start exactly on a joint limit kept that limit itself as the bound of every knot
+    (the margin of position_bounds was dropped for the whole path), so an optimum that
+    rested there ended 9.8e-11 rad beyond it: VERIFICATION_FAILED. Only the start keeps
+    its own value now; the knots after it are within the moved-in bounds."""
+    import json
+
+    from symgen.cli import main
+
+    robots = Path(__file__).resolve().parents[2] / "symgen" / "robots"
+    text = (robots / "xu2008.toml").read_text()
+    head, *links = text.split("[[link]]")
+    # B2 (the second link) starts at 47.72 deg: its upper limit is put exactly there
+    links[1] = links[1].replace("limits = [-270.0, 270.0]", "limits = [-270.0, 47.72]", 1)
+    assert "47.72]" in links[1]
+    (tmp_path / "robot.toml").write_text("[[link]]".join([head.replace('name = "xu2008"', 'name = "xu_limit"'),
+                                                          *links]))
+    scen = tmp_path / "limit.toml"
+    scen.write_text(
+        'name = "limit"\nrobot = "robot.toml"\nmode = 1\n'
+        "[initial]\ntheta_deg = [0.0, 47.72, -43.82, 0.0, -93.91, 0.0]\nbase_euler_zyx_deg = [0.0, 0.0, 0.0]\n"
+        "[target]\nposition_displacement = [-0.05, 0.07, -0.30]\norientation_euler_zyx_deg = [31.44, -20.31, 153.12]\n"
+        "[timing]\nt_f = 20.0\nt_s = 5.0\ndt = 0.01\n"
+        '[solver]\ndamping = "constant"\nlambda = 0.01\nepsilon = 1e-3\nintegrator = "euler"\n'
+        '[nlp]\nproblem = "min-disturbance"\ndeviation = "integral"\nsmooth_weight = 1e-6\nintervals = 20\n'
+        'rk4_substeps = 4\nwarm_start = "dls"\nmax_iter = 1000\n')
+    rc = main(["optimize", "--scenario", str(scen), "--out", str(tmp_path / "out"), "--no-figures"])
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert rc == 0 and s["status"] == "OK", (s["status"], s["message"], capsys.readouterr().err)
+    v = s["verification"]
+    assert v["joint_limit_margin"] >= 0.0 and v["joint_limit_worst"] == "B2", v
+    knots = np.loadtxt(tmp_path / "out" / "knots.csv", delimiter=",", skiprows=1)
+    assert knots[0, 2] == 47.72 and knots[1:, 2].max() < 47.72, knots[:, 2].max()
