@@ -91,6 +91,10 @@ def compare(traj: Trajectory, sim: dict, robot) -> tuple[dict, dict]:
         pos = [np.linalg.norm(sim["p_e_ee"][:, e] - traj["p_e_ee"][:, e], axis=1) for e in range(k)]
         att = [rot_angle_deg(sim["R_e_ee"][:, e], traj["R_e_ee"][:, e]) for e in range(k)]
         s["ee_pos_diff"], s["ee_att_diff"] = np.max(pos, axis=0), np.max(att, axis=0)
+        # each end effector's own, for replay.csv's per-end-effector columns
+        s["ee_names"] = list(robot.end_effectors[:k])
+        s["ee_pos_diff_ee"], s["ee_att_diff_ee"] = np.stack(pos, axis=1), np.stack(att, axis=1)
+        s["ee_euler_sim_ee"] = np.stack([matrices_to_euler_deg(sim["R_e_ee"][:, e]) for e in range(k)], axis=1)
         per_ee = {name: {"max_position_diff_m": float(np.max(pos[e])), "max_attitude_diff_deg": float(np.max(att[e]))}
                   for e, name in enumerate(robot.end_effectors[:k])}
     else:

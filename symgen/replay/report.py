@@ -10,26 +10,42 @@ import numpy as np
 from ..fileio import atomic_open, atomic_write_bytes, atomic_write_text
 
 
-def csv_columns(n: int, units: list[str]) -> list[str]:
+def ee_columns(name: str) -> list[str]:
+    """replay.csv's columns of end effector `name` (robots with k > 1): the sim pose and its
+    differences from the plan."""
+    return ([f"pe_{name}_{a}" for a in "xyz"] + [f"ee_{name}_{a}_deg" for a in "zyx"]
+            + [f"ee_{name}_pos_diff_m", f"ee_{name}_att_diff_deg"])
+
+
+def csv_columns(n: int, end_effectors=None) -> list[str]:
+    """replay.csv's columns (docs/output.md) for n joints; `end_effectors`: the names of a
+    robot's k > 1 end effectors, whose columns (ee_columns) follow in that order (the
+    unnamed pe_/ee_ columns are the first end effector's, the diff columns the largest over
+    all of them)."""
     return (["t"] + [f"theta_{i}" for i in range(1, n + 1)] + [f"theta_err_{i}" for i in range(1, n + 1)]
             + [f"tau_{i}" for i in range(1, n + 1)]
             + ["q_w", "q_x", "q_y", "q_z", "base_z_deg", "base_y_deg", "base_x_deg",
                "dbase_z_deg", "dbase_y_deg", "dbase_x_deg", "base_att_diff_deg", "base_change_deg",
                "pe_x", "pe_y", "pe_z", "ee_z_deg", "ee_y_deg", "ee_x_deg", "ee_pos_diff_m", "ee_att_diff_deg",
-               "P_x", "P_y", "P_z", "L_x", "L_y", "L_z", "com_x", "com_y", "com_z"])
+               "P_x", "P_y", "P_z", "L_x", "L_y", "L_z", "com_x", "com_y", "com_z"]
+            + [c for name in (end_effectors or ()) for c in ee_columns(name)])
 
 
 def write_csv(path: str | Path, sim: dict, series: dict, scale: np.ndarray) -> Path:
     """replay.csv; `scale`: per-joint SI -> display factors (symgen.joints.display_scales)."""
     path = Path(path)
     n = sim["theta"].shape[1]
+    names = series.get("ee_names")
+    per_ee = [a for e in range(len(names or ())) for a in (
+        sim["p_e_ee"][:, e], series["ee_euler_sim_ee"][:, e], series["ee_pos_diff_ee"][:, e],
+        series["ee_att_diff_ee"][:, e])]
     table = np.column_stack([
         sim["t"], sim["theta"] * scale, series["theta_err"], sim["tau"], sim["quat"], series["base_euler_sim"],
         series["base_euler_diff"], series["base_att_diff"], series["base_change_sim"], sim["p_e"],
         series["ee_euler_sim"], series["ee_pos_diff"], series["ee_att_diff"], sim["P"], sim["L"],
         sim["com"],
-    ])
-    cols = csv_columns(n, [])
+    ] + per_ee)
+    cols = csv_columns(n, names)
     assert table.shape[1] == len(cols)
     # %.17g: every double round-trips exactly
     with atomic_open(path, "w") as f:

@@ -30,13 +30,33 @@ def test_dual_arm_plan_replays_in_mujoco(tmp_path):
     moved = dict(log)
     moved["p_e_ee"] = np.array(log["p_e_ee"])
     moved["p_e_ee"][:, 1, 0] += 0.01
-    s2 = replay_runlog(runlog.make(moved, robot=sc.robot, scenario=sc, backend="c"), figures=False).summary
+    s2 = replay_runlog(runlog.make(moved, robot=sc.robot, scenario=sc, backend="c"), tmp_path / "moved",
+                       figures=False).summary
     assert s2["max_ee_position_diff_m"] > 9e-3, s2
     # and says which one: each end effector's own maxima
     assert list(s2["end_effectors"]) == list(sc.robot.end_effectors)
     first, second = (s2["end_effectors"][name] for name in sc.robot.end_effectors)
     assert first["max_position_diff_m"] < 1e-4 < 9e-3 < second["max_position_diff_m"], s2["end_effectors"]
     assert s["end_effectors"][sc.robot.end_effectors[1]]["max_position_diff_m"] < 1e-4
+    # replay.csv has each end effector's pose and differences (it had the first one's pose only)
+    a, b = sc.robot.end_effectors
+    for folder, worst_second in (("replay", 1e-4), ("moved", 9e-3)):
+        path = tmp_path / folder / "replay.csv"
+        header = path.read_text().splitlines()[0].split(",")
+        data = np.loadtxt(path, delimiter=",", skiprows=1)
+        col = {c: data[:, i] for i, c in enumerate(header)}
+        assert len(header) == len(set(header)) and data.shape[1] == len(header)
+        for e, name in enumerate((a, b)):   # the sim's poses: the plan's within the replay's accuracy
+            for i, c in enumerate("xyz"):
+                np.testing.assert_allclose(col[f"pe_{name}_{c}"], rl["p_e_ee"][:, e, i], atol=1e-4)
+        assert col[f"ee_{a}_pos_diff_m"].max() < 1e-4
+        assert (col[f"ee_{b}_pos_diff_m"].max() > 9e-3) == (worst_second > 1e-4)
+        np.testing.assert_array_equal(col["ee_pos_diff_m"], np.maximum(col[f"ee_{a}_pos_diff_m"],
+                                                                        col[f"ee_{b}_pos_diff_m"]))
+        for c in ("x", "y", "z"):   # the unnamed pose columns are the first end effector's
+            np.testing.assert_array_equal(col[f"pe_{c}"], col[f"pe_{a}_{c}"])
+            np.testing.assert_allclose(col[f"ee_{c}_deg"], col[f"ee_{a}_{c}_deg"], atol=1e-12)
+        assert np.abs(col[f"ee_{a}_z_deg"] - col[f"ee_{b}_z_deg"]).max() > 1.0   # two tools, two poses
 
 
 DATA = SCENARIOS_DIR.parents[1] / "tests" / "data"
