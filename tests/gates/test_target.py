@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import platform
 import shutil
 import subprocess
 import sys
@@ -249,7 +250,11 @@ def test_budgets(measured):
         }
         assert not e["stack_static"]["symgen_planner_step"]["unknown"], "stack walk incomplete"
         assert not e["stack_static"]["symgen_planner_step"]["problems"]
-    figures["x86"] = {"ir_per_step": measured["x86"]["ir_per_step"]}
+    if platform.machine().lower() in ("x86_64", "amd64"):
+        figures["x86"] = {"ir_per_step": measured["x86"]["ir_per_step"]}
+    else:   # the host count is budgeted in x86-64 instructions; another ISA's is only shown
+        print(f"host ({platform.machine()}) callgrind Ir per step: {measured['x86']['ir_per_step']:,.0f} "
+              "(no budget: target/budgets.json's is x86-64's)")
     over = []
     for t, figs in figures.items():
         for k, v in figs.items():
