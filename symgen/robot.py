@@ -218,11 +218,16 @@ class Robot:
 
     def content_sha256(self) -> str:
         """sha256 of what the model is built from (every field but `source` and `sha256`,
-        arrays by value): `sha256` names the robot file, this the Robot itself, so that a
+        arrays by value, the end effectors as resolved): `sha256` names the robot file's
+        bytes, this the Robot itself (a comment or CRLF in the file does not change it), so that a
         Robot changed in Python (dataclasses.replace, an array written into) is not taken
         for its file's (the model cache keys on it; symgen.planning.generated)."""
         h = hashlib.sha256()
-        _feed(h, self, skip=("source", "sha256"))
+        _feed(h, self, skip=("source", "sha256", "effectors"))
+        # the end effectors as resolved: the file's default selection named explicitly
+        # (`--end-effector B6`) is the same Robot as the default itself
+        h.update(b"effectors=")
+        _feed(h, self.tree.effectors)
         return h.hexdigest()
 
     @property

@@ -11,17 +11,19 @@ the names `symgen generate` and the repository use:
 1. <scenario file's folder>/generated/F
 2. <robot file's folder>/generated/F (when the robot file lives elsewhere)
 3. <repository>/generated/F, when symgen runs from a checkout and that folder was generated
-   from this very robot file (sha256; the shipped robots): a same-named robot of one's own
-   skips it
-4. the user cache, <cache>/generated/F-<robot sha256[:16]>-<end effectors' sha256[:8]>-<symgen
+   from this very robot (its content sha256; the shipped robots): a same-named robot of one's
+   own skips it
+4. the user cache, <cache>/generated/F-<robot content sha256[:16]>-<end effectors' sha256[:8]>-<symgen
    version>-<generator sha256[:12]>, generated there on first use (<cache>/generated: $SYMGEN_CACHE_DIR/generated,
    else $XDG_CACHE_HOME/symgen/generated, else ~/.cache/symgen/generated;
    symgen.cbind.build.model_cache_dir), so a robot of one's own plans with the C backend
    without a `symgen generate` step. A cache folder that cannot be written is a
    GeneratedError naming it.
 
-A folder given, or found in steps 1-2, must be symgen's output for this robot file, end-effector
-selection and precision (its manifest.json's robot, robot_sha256, end_effectors and precision); otherwise GeneratedError, one line
+A folder given, or found in steps 1-2, must be symgen's output for this robot, end-effector
+selection and precision (its manifest.json's robot, robot_content_sha256 (robot_sha256 in an
+older manifest without it), end_effectors and precision: a robot file edited only in
+comments, line endings or layout keeps its folder); otherwise GeneratedError, one line
 saying what differs and how to fix it. Nothing is written except the cache entry of step 4.
 """
 from __future__ import annotations
@@ -100,7 +102,12 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
     if meta.get("precision") != precision:
         raise GeneratedError(f"{folder}: generated in {meta.get('precision')} precision, --precision {precision} "
                              f"asked for (pass --precision {meta.get('precision')}, or {regen})")
-    if robot.sha256 and meta.get("robot_sha256") != robot.sha256:
+    content = meta.get("robot_content_sha256")
+    # the model is the Robot's: a robot file that differs only in comments, line endings or
+    # layout (the same content) keeps its folder; a manifest without the content hash (an
+    # older symgen's) is compared by the file's bytes
+    if (robot.sha256 and meta.get("robot_sha256") != robot.sha256
+            and (content is None or content != robot.content_sha256())):
         raise GeneratedError(f"{folder}: stale, generated from another version of {robot.source} "
                              f"(robot sha256 {str(meta.get('robot_sha256'))[:12]}..., the file's is "
                              f"{robot.sha256[:12]}...): {regen}")
@@ -111,7 +118,6 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
                 else f"was generated for the end effectors {listed}")
         raise GeneratedError(f"{folder}: {what}, the scenario's are {', '.join(robot.end_effectors)} (in this "
                              f"order): {regen}")
-    content = meta.get("robot_content_sha256")
     if content is not None and content != robot.content_sha256():
         raise GeneratedError(f"{folder}: generated from another {robot.name} than the scenario's (the same file, "
                              f"sha256 {str(robot.sha256)[:12]}..., but the Robot was changed since it was loaded): "
@@ -201,8 +207,7 @@ def find_generated(sc: Scenario, precision: str = "double", given: str | Path | 
     for folder in candidates(sc, precision):
         if not folder.is_dir():
             continue
-        if folder.parent == checkout and (_manifest_get(folder, "robot_sha256") != sc.robot.sha256
-                                          or _manifest_get(folder, "robot_content_sha256") != sc.robot.content_sha256()
+        if folder.parent == checkout and (_manifest_get(folder, "robot_content_sha256") != sc.robot.content_sha256()
                                           or _manifest_get(folder, "end_effectors") != list(sc.robot.end_effectors)):
             continue   # the repository's model of another robot file of that name (e.g. an edited copy), of
             # a Robot changed in Python, or of other end effectors than the scenario selects

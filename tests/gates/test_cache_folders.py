@@ -34,11 +34,13 @@ def umask_022():
 
 def _own_scenario(tmp_path: Path) -> Path:
     """paper-4.2 on an edited copy of the paper's robot file outside the checkout (another
-    sha256, so the repository's generated folder does not apply: the C backend generates
-    into the cache)."""
+    robot: a rate limit changed, so the repository's generated folder does not apply: the C
+    backend generates into the cache)."""
     (tmp_path / "robots").mkdir()
     robot = (ROOT / "symgen" / "robots" / "xu2008.toml").read_text()
-    (tmp_path / "robots" / "xu2008.toml").write_text("# the user's copy\n" + robot)
+    edited = robot.replace("rate_limit = 30.0", "rate_limit = 29.0", 1)
+    assert edited != robot
+    (tmp_path / "robots" / "xu2008.toml").write_text("# the user's copy\n" + edited)
     text = (ROOT / "symgen" / "scenarios" / "paper-4.2.toml").read_text()
     lines = [line for line in text.splitlines() if not line.strip().startswith("robot")]
     path = tmp_path / "own.toml"

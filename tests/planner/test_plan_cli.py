@@ -135,11 +135,58 @@ def test_stale_folder_is_one_line(tmp_path, capsys):
     gen = tmp_path / "generated" / "xu2008"     # the scenario folder's generated/ comes first
     shutil.copytree(REPO / "generated" / "xu2008", gen)
     meta = json.loads((gen / "manifest.json").read_text())
-    meta["robot_sha256"] = "0" * 64
+    meta["robot_sha256"] = "0" * 64            # another version of the file: other bytes, other content
+    meta["robot_content_sha256"] = "1" * 64
     (gen / "manifest.json").write_text(json.dumps(meta))
     out = tmp_path / "out"
     rc = plan("--scenario", scenario(tmp_path), "--backend", "c", "--out", out)
     refused(capsys, rc, out, str(gen), "stale", "symgen generate")
+    del meta["robot_content_sha256"]            # an older manifest: compared by the file's bytes
+    (gen / "manifest.json").write_text(json.dumps(meta))
+    rc = plan("--scenario", scenario(tmp_path), "--backend", "c", "--out", out)
+    refused(capsys, rc, out, str(gen), "stale", "symgen generate")
+
+
+def test_a_comment_in_the_robot_file_keeps_its_model(tmp_path, monkeypatch, capsys):
+    """The cache entry is named by the robot's content but was checked against the file's
+    bytes: a comment (or CRLF, a BOM, a copy elsewhere) made every later C plan fail as
+    "stale", and the `symgen generate` command it printed was refused in turn. The same
+    content is the same model, in the cache and in a folder of one's own."""
+    monkeypatch.setenv("SYMGEN_CACHE_DIR", str(tmp_path / "cache"))
+    robot = tmp_path / "arm.toml"
+    robot.write_text(XU.read_text().replace('name = "xu2008"', 'name = "arm"', 1))
+    first = load_scenario(scenario(tmp_path, robot=robot))
+    folder, how = generated.find_generated(first, "double")
+    assert how == "generated into the cache"
+    robot.write_text("# my note\r\n" + robot.read_text().replace("\n", "\r\n"))
+    again = load_scenario(scenario(tmp_path, robot=robot))
+    assert again.robot.sha256 != first.robot.sha256
+    assert generated.find_generated(again, "double") == (folder, "generated into the cache")
+    out = tmp_path / "out"
+    assert plan("--scenario", scenario(tmp_path, robot=robot), "--backend", "c", "--out", out, "--no-figures") == 0
+    # a folder of one's own generated before the edit, given or found beside the scenario
+    assert symgen_main(["generate", str(robot), "--out", str(tmp_path / "mine")]) == 0
+    robot.write_text(robot.read_text() + "# another note\n")
+    assert plan("--scenario", scenario(tmp_path, robot=robot), "--generated-dir", tmp_path / "mine",
+                "--out", tmp_path / "out2", "--no-figures") == 0, capsys.readouterr().err
+    # a real edit is still stale
+    robot.write_text(robot.read_text().replace("rate_limit = 30.0", "rate_limit = 29.0", 1))
+    out3 = tmp_path / "out3"
+    rc = plan("--scenario", scenario(tmp_path, robot=robot), "--generated-dir", tmp_path / "mine", "--out", out3)
+    refused(capsys, rc, out3, "stale", "symgen generate")
+
+
+def test_the_default_end_effector_named_is_the_default(tmp_path, capsys):
+    """`symgen generate xu2008 --end-effector B6` (the file's own end effector) made a folder
+    every scenario of that robot refused ("the Robot was changed since it was loaded"), and
+    the command it printed to fix it was that same one."""
+    gen = tmp_path / "g"
+    assert symgen_main(["generate", "xu2008", "--out", str(gen), "--end-effector", "B6"]) == 0
+    out = tmp_path / "out"
+    assert plan("--scenario", scenario(tmp_path), "--generated-dir", gen, "--out", out, "--no-figures") == 0, \
+        capsys.readouterr().err
+    assert json.loads((gen / "manifest.json").read_text())["robot_content_sha256"] == \
+        load_scenario(scenario(tmp_path)).robot.content_sha256()
 
 
 def test_search_order_and_the_cache(tmp_path, monkeypatch):
