@@ -105,10 +105,18 @@ def shipped_names(folder: Path) -> list[str]:
 
 
 def resolve_input_path(name_or_path, folder: Path, what: str, error=InputFileError) -> Path:
-    """The input file a command-line argument names: a path when it ends in .toml, exists or
-    has a folder part, else the file NAME.toml shipped in `folder`. FileNotFoundError (naming
-    the file, or listing the shipped `what`s) when there is none; `error` for a folder."""
+    """The input file a command-line argument names: a bare NAME (no folder part, not
+    ending in .toml) that a shipped file NAME.toml in `folder` has is that shipped file,
+    whatever the current folder holds of that name (a run folder `--out paper-4.1` must
+    not hide the scenario paper-4.1; write ./NAME for a file of one's own of that name);
+    anything else is a path. FileNotFoundError (naming the file, or listing the shipped
+    `what`s) when there is none; `error` for a folder."""
     p = Path(name_or_path)
+    s = str(name_or_path)
+    bare = "/" not in s and os.sep not in s and p.suffix != ".toml"   # ./NAME is a path
+    shipped = Path(folder) / f"{name_or_path}.toml"
+    if bare and shipped.is_file():
+        return shipped
     why = not_a_file(p)
     if p.suffix == ".toml" or why != "does not exist" or len(p.parts) > 1:
         if why == "is a folder":
@@ -118,9 +126,6 @@ def resolve_input_path(name_or_path, folder: Path, what: str, error=InputFileErr
         if why is not None:
             raise error(str(p), [("<file>", why)])
         return p
-    shipped = Path(folder) / f"{name_or_path}.toml"
-    if shipped.is_file():
-        return shipped
     raise FileNotFoundError(f"no {what} named {name_or_path!r}; shipped {what}s: {', '.join(shipped_names(folder))}")
 
 

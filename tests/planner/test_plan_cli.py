@@ -401,3 +401,24 @@ def test_a_float_model_folder_with_the_python_backend_names_the_folder(tmp_path,
                "--out", str(tmp_path / "o")])
     err = capsys.readouterr().err
     assert rc == 2 and err.count("\n") == 1 and "--generated-dir" in err and "--precision" not in err, err
+
+
+def test_a_run_folder_named_like_the_shipped_scenario_does_not_hide_it(tmp_path, monkeypatch, capsys):
+    """`plan --scenario paper-4.1 --out paper-4.1` ran once; the second time the run folder in
+    the current folder was taken for the scenario ("is a folder, not a scenario file"), and a
+    file ./xu2008 was read instead of the shipped robot. A bare shipped name is the shipped
+    file; ./NAME is the path."""
+    monkeypatch.chdir(tmp_path)
+    for _ in range(2):
+        assert plan("--scenario", "paper-4.1", "--backend", "python", "--out", "paper-4.1", "--no-figures") == 0, \
+            capsys.readouterr().err
+    assert symgen_main(["generate", "xu2008", "--out", "xu2008"]) == 0
+    assert symgen_main(["generate", "xu2008", "--out", "xu2008", "--precision", "float"]) == 0, capsys.readouterr().err
+    capsys.readouterr()
+    (tmp_path / "paper-4.2").write_text("not a scenario\n")
+    assert errors.resolve_input_path("paper-4.2", REPO / "symgen" / "scenarios", "scenario").name == "paper-4.2.toml"
+    with pytest.raises(ScenarioError, match="not valid TOML"):   # ./NAME: the file of one's own
+        load_scenario("./paper-4.2")
+    rc = plan("--scenario", "./paper-4.1", "--out", tmp_path / "o")
+    err = capsys.readouterr().err
+    assert rc == 2 and "is a folder, not a scenario file" in err, err
