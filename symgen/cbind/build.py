@@ -101,11 +101,22 @@ def default_cache_dir() -> Path:
     """The libraries' cache folder (absolute): $SYMGEN_CACHE_DIR, else
     $XDG_CACHE_HOME/symgen/cbind, else ~/.cache/symgen/cbind."""
     if os.environ.get("SYMGEN_CACHE_DIR"):
-        return Path(os.environ["SYMGEN_CACHE_DIR"]).expanduser().absolute()
+        try:
+            return Path(os.environ["SYMGEN_CACHE_DIR"]).expanduser().absolute()
+        except RuntimeError:   # ~ with no home directory to expand it to
+            raise BuildError(f"SYMGEN_CACHE_DIR={os.environ['SYMGEN_CACHE_DIR']}: no home directory to expand "
+                             "~ to; give an absolute folder") from None
     xdg = os.environ.get("XDG_CACHE_HOME", "")
     # the XDG spec: a relative value is invalid and ignored (else the cache lands in the current folder)
-    base = Path(xdg) if os.path.isabs(xdg) else Path.home() / ".cache"
-    return (base / "symgen" / "cbind").expanduser().absolute()
+    if os.path.isabs(xdg):
+        base = Path(xdg)
+    else:
+        try:
+            base = Path.home() / ".cache"
+        except (RuntimeError, KeyError):   # no $HOME and no passwd entry (a container's uid)
+            raise BuildError("no cache folder: $HOME is not set and this user has no home directory; set "
+                             "SYMGEN_CACHE_DIR (or XDG_CACHE_HOME) to a writable folder") from None
+    return (base / "symgen" / "cbind").absolute()
 
 
 def model_cache_dir() -> Path:

@@ -179,3 +179,28 @@ def test_a_users_c_file_in_the_generated_folder_is_not_compiled(tmp_path):
     lib = build.build_library(gen, cache_dir=tmp_path / "cache")
     assert Library(lib).dll is not None
     assert (gen / "my_notes.c").read_text() == "this is not C\n"
+
+
+def test_no_home_directory_is_one_line_and_the_python_backend_runs(monkeypatch, tmp_path, capsys):
+    """HOME unset for a uid without a passwd entry (a container's): Path.home() raised
+    RuntimeError, a traceback in plan (both backends), export-config and optimize, and a
+    campaign whose every run was EXCEPTION. Now one line naming the variables to set; the
+    Python backend and export-config go on with the runtime's names unknown (as without a
+    compiler)."""
+    for var in ("SYMGEN_CACHE_DIR", "XDG_CACHE_HOME", "HOME"):
+        monkeypatch.delenv(var, raising=False)
+
+    def no_home():
+        raise RuntimeError("Could not determine home directory.")
+
+    monkeypatch.setattr(Path, "home", staticmethod(no_home))
+    with pytest.raises(build.BuildError, match="SYMGEN_CACHE_DIR"):
+        build.default_cache_dir()
+    monkeypatch.chdir(tmp_path)
+    rc = cli.main(["plan", "--scenario", "paper-4.1", "--backend", "c", "--out", "c", "--no-figures"])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1 and "no cache folder" in err and "SYMGEN_CACHE_DIR" in err, err
+    assert not (tmp_path / "c").exists()
+    assert cli.main(["plan", "--scenario", "paper-4.1", "--backend", "python", "--out", "py", "--no-figures"]) == 0
+    assert cli.main(["export-config", "--scenario", "paper-4.1", "--out", "cfg.h"]) == 0
+    assert "Traceback" not in capsys.readouterr().err
