@@ -228,7 +228,7 @@ def process_umask() -> int:
     it (reading changes nothing, so threads creating files meanwhile are not affected), else
     by setting and restoring it."""
     try:
-        for line in Path("/proc/self/status").read_text().splitlines():
+        for line in Path("/proc/self/status").read_text(encoding="utf-8").splitlines():
             if line.startswith("Umask:"):
                 return int(line.split()[1], 8)
     except (OSError, ValueError, IndexError):

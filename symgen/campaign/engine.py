@@ -188,7 +188,7 @@ def run_campaign(cfg: CampaignConfig, out, *, workers: int = 2, scheduler: str |
 
 def _run(cfg, out, manifest, *, workers, scheduler, client, batch_size, progress, figures, on_part, log) -> dict:
     out, resumed = store.prepare(out, manifest)
-    store.atomic_write_text(out / "config.toml", Path(cfg.source).read_text())
+    store.atomic_write_text(out / "config.toml", read_input_text(cfg.source))
     sch = store.schema(columns(cfg), INT_COLUMNS)
     done = {i for i in store.done_indices(out) if i < cfg.runs}
     pending = [i for i in range(cfg.runs) if i not in done]

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import read_input_text
 from ..robot import Robot, parse_robot_text
 from . import tomlw
 
@@ -38,7 +39,7 @@ def _inertia_matrix(d: dict) -> np.ndarray:
 
 @lru_cache(maxsize=8)
 def _robot_data(source: str, sha256: str) -> dict:
-    return tomllib.loads(Path(source).read_text())
+    return tomllib.loads(read_input_text(source))
 
 
 def robot_data(robot: Robot) -> dict:
@@ -99,7 +100,7 @@ _TEXTS: dict = {}
 
 def robot_text(robot: Robot) -> str:
     """The TOML text of a robot made by `variant` in this process, or of a robot file."""
-    return _TEXTS.get(robot.sha256) or Path(str(robot.source)).read_text()
+    return _TEXTS.get(robot.sha256) or read_input_text(str(robot.source))
 
 
 def model_folder_name(robot: Robot) -> str:

@@ -59,7 +59,7 @@ def prepare(out: str | Path, manifest: dict) -> tuple[Path, bool]:
                               f"its {'folder' if folder else 'file'} {name}; move it away or give another folder")
     if path.is_file():
         try:
-            old = json.loads(path.read_text())
+            old = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, ValueError) as e:
             raise OutputError(f"--out {out}: {MANIFEST} is unreadable ({e}); give another folder") from None
         if not isinstance(old, dict) or old.get("format") != FORMAT:

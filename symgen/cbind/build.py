@@ -88,7 +88,7 @@ def runtime_sources(runtime_dir: str | Path | None = None) -> list[Path]:
     mk = runtime / "sources.mk"
     if not mk.is_file():
         raise BuildError(f"{mk}: the runtime's source list is missing")
-    sources = [runtime / m.group(1) for line in mk.read_text().splitlines() if (m := SOURCE_LINE.match(line))]
+    sources = [runtime / m.group(1) for line in mk.read_text(encoding="utf-8").splitlines() if (m := SOURCE_LINE.match(line))]
     if not sources:
         raise BuildError(f"{mk}: no source lines (expected lines like '    src/symgen_planner.c \\')")
     missing = [str(s) for s in sources if not s.is_file()]
@@ -173,7 +173,7 @@ def _option_words(words, depth: int = 0) -> list[str]:
     for w in words:
         if w.startswith("@") and depth < 8:
             try:
-                out += _option_words(shlex.split(Path(w[1:]).read_text()), depth + 1)
+                out += _option_words(shlex.split(Path(w[1:]).read_text(encoding="utf-8")), depth + 1)
             except (OSError, ValueError):
                 out.append(w)
         else:
@@ -246,7 +246,7 @@ def manifest_defines(generated_dir: str | Path) -> list[str]:
     """NAME=VALUE of the build-size macros the generated folder's manifest asks for ([] when
     it has none or no readable manifest: the compiler then names what is missing)."""
     try:
-        m = json.loads((Path(generated_dir) / "manifest.json").read_text())
+        m = json.loads((Path(generated_dir) / "manifest.json").read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return []
     defs = m.get("runtime_defines") if isinstance(m, dict) else None
@@ -260,7 +260,7 @@ def generated_sources(gen: Path) -> list[Path]:
     manifest.json lists (a user's own .c file beside them is not compiled in), sorted; every
     *.c when the folder has no readable manifest with a file list."""
     try:
-        files = json.loads((gen / "manifest.json").read_text()).get("files")
+        files = json.loads((gen / "manifest.json").read_text(encoding="utf-8")).get("files")
     except (OSError, ValueError, AttributeError):
         files = None
     if isinstance(files, dict):

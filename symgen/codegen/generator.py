@@ -137,8 +137,8 @@ def _casadi_code(prefix: str, ex: Expressions, names: list[str], precision: str,
         cg.add(f)
         infos.append(_function_info(prefix, name, f))
     cg.generate(str(workdir) + os.sep)
-    c_text = (workdir / f"{prefix}_expr.c").read_text()
-    h_text = (workdir / f"{prefix}_expr.h").read_text()
+    c_text = (workdir / f"{prefix}_expr.c").read_text(encoding="utf-8")
+    h_text = (workdir / f"{prefix}_expr.h").read_text(encoding="utf-8")
     return c_text, h_text, infos
 
 

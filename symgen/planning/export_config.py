@@ -81,7 +81,7 @@ def literal(value: float, precision: str) -> str:
 
 
 def _header_macros(header: Path) -> dict[str, int]:
-    return {m.group(1): int(m.group(2)) for m in DEFINE.finditer(header.read_text())}
+    return {m.group(1): int(m.group(2)) for m in DEFINE.finditer(header.read_text(encoding="utf-8"))}
 
 
 def option_names(sc: Scenario) -> tuple[dict[str, str], tuple[str, ...], str]:

@@ -50,7 +50,7 @@ def case_name(name: str, solver: dict) -> str:
 def scenario_variant(name: str, **solver) -> Scenario:
     """A shipped scenario with some [solver] values replaced."""
     path = SCENARIOS_DIR / f"{name}.toml"
-    text = path.read_text()
+    text = path.read_text(encoding="utf-8")
     for k, v in solver.items():
         text, count = re.subn(rf"(?m)^{k} = .*$", f"{k} = {json.dumps(v)}", text)
         if count != 1:
@@ -129,7 +129,7 @@ def write_baseline(path: Path = BASELINE, only_missing: bool = False) -> Path:
                     "recorded when they are added (--baseline --only-missing)",
             "summaries": {}}
     if only_missing and path.is_file():
-        data["summaries"] = json.loads(path.read_text())["summaries"]
+        data["summaries"] = json.loads(path.read_text(encoding="utf-8"))["summaries"]
         missing = [n for n in shipped_scenarios() if n not in data["summaries"]]
         data["summaries"].update(baseline_summaries(names=missing))
     else:

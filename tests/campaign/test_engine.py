@@ -173,3 +173,23 @@ def test_a_worker_joining_mid_run_counts_for_its_time(cfg_path, tmp_path):
     assert grown and e["workers"] == 2, e
     assert 0.0 <= e["scheduler_overhead_pct"] <= 100.0, e
     assert e["busy_s"] <= e["wall_s"] * 2
+
+
+def test_a_robot_file_with_a_byte_order_mark_runs_its_payload_campaign(tmp_path):
+    """A robot file saved with a UTF-8 BOM (and CRLF), which check and plan read, made every
+    run that builds a payload variant EXCEPTION (TOMLDecodeError at line 1, column 1): the
+    campaign read the file without the input reader's BOM handling."""
+    from pathlib import Path
+
+    import symgen
+
+    cfg = tmp_path / "cfg"
+    path = write_config(cfg, runs=4)
+    robot = Path(symgen.__file__).parent / "robots" / "xu2008.toml"
+    (cfg / "bom.toml").write_bytes(b"\xef\xbb\xbf" + robot.read_text().replace("\n", "\r\n").encode())
+    scen = cfg / "short-4.3.toml"
+    scen.write_text(scen.read_text().replace('robot = "xu2008"', 'robot = "bom.toml"'))
+    s = run_campaign(load_config(path), tmp_path / "out", workers=0, progress=False, figures=False)
+    r = rows(tmp_path / "out" / "runs.parquet")
+    assert s["status_counts"] == {"OK": 4}, (s["status_counts"], r["reason"])
+    assert (tmp_path / "out" / "config.toml").read_text() == path.read_text()
