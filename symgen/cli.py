@@ -53,7 +53,61 @@ def main(argv: list[str] | None = None) -> int:
             signal.signal(signal.SIGTERM, sigterm)
 
 
+def _standard_streams() -> None:
+    """A closed standard stream (`symgen plan ... >&-`) is /dev/null: Python leaves
+    sys.stdout None (a traceback at the first flush), and the next file opened would take
+    the free descriptor 1 or 2, so that output meant for the terminal went into it."""
+    for fd in (0, 1, 2):
+        try:
+            os.fstat(fd)
+        except OSError:
+            got = os.open(os.devnull, os.O_RDWR)
+            if got != fd:
+                os.dup2(got, fd)
+                os.close(got)
+    if sys.stdout is None:
+        sys.stdout = open(os.devnull, "w", encoding="utf-8")
+    if sys.stderr is None:
+        sys.stderr = open(os.devnull, "w", encoding="utf-8")
+
+
+class _WatchedStream:
+    """sys.stdout as the command writes it, remembering the OSError a write or flush of it
+    raised: a full stdout (`> /dev/full`, a full disk under a redirected log) is then said of
+    stdout, not of --out."""
+
+    def __init__(self, stream):
+        self._stream = stream
+        self.failed = None
+
+    def write(self, text):
+        try:
+            return self._stream.write(text)
+        except OSError as e:
+            self.failed = e
+            raise
+
+    def flush(self):
+        try:
+            return self._stream.flush()
+        except OSError as e:
+            self.failed = e
+            raise
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
+def _quiet_stdout() -> None:
+    """stdout pointed at /dev/null, so the interpreter's flush at exit cannot fail again."""
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
 def _main(argv: list[str] | None) -> int:
+    _standard_streams()
     for stream in (sys.stdout, sys.stderr):
         # a name or description the terminal's encoding cannot show (a Latin-1 locale, a
         # file name that is not UTF-8) is printed escaped, never a UnicodeEncodeError
@@ -76,8 +130,18 @@ def _main(argv: list[str] | None) -> int:
         modules[name] = mod
     args = parser.parse_args(argv)
     prog = f"symgen {args.command}"
+    plain, sys.stdout = sys.stdout, _WatchedStream(sys.stdout)
     try:
-        rc = int(modules[args.command].run(args) or 0)
+        return _run(modules[args.command], args, prog)
+    finally:
+        watched, sys.stdout = sys.stdout, plain
+        if isinstance(watched, _WatchedStream) and watched.failed is not None:
+            _quiet_stdout()
+
+
+def _run(module, args, prog: str) -> int:
+    try:
+        rc = int(module.run(args) or 0)
         sys.stdout.flush()
     except BrokenPipeError:
         # the reader went away (`symgen check X | head -1`): what was written stays, no
@@ -90,7 +154,9 @@ def _main(argv: list[str] | None) -> int:
             raise
         # the machine, not the input or symgen: a full disk, a file-size limit, a read-only or
         # forbidden place (named; what was written is whole, symgen.fileio)
-        where = e.filename or getattr(args, "out", None)
+        # stdout itself (its files are whole), else the file named, else --out
+        failed = getattr(sys.stdout, "failed", None)
+        where = e.filename or ("stdout" if failed is e else getattr(args, "out", None))
         where = f"{where}: " if where else ""
         what = "cannot write" if e.errno in (errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS) else "cannot access"
         print(f"{prog}: {where}{what}: {e.strerror or e}", file=sys.stderr)

@@ -171,6 +171,26 @@ def test_reader_closing_the_pipe_early_gives_no_traceback(tmp_path):
     assert "Traceback" not in proc.stderr and "BrokenPipe" not in proc.stderr, proc.stderr
 
 
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+def test_a_full_or_closed_stdout_is_said_of_stdout(tmp_path):
+    """stdout closed (`>&-`) was a traceback (sys.stdout None); a full stdout (`> /dev/full`)
+    was blamed on --out ("run: cannot write", the run folder whole) with "Exception ignored"
+    lines and exit 120."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    cmd = f"'{sys.executable}' -m symgen plan --scenario paper-4.1 --backend python --no-figures --out"
+    full = subprocess.run(f"{cmd} run > /dev/full", shell=True, cwd=tmp_path, capture_output=True, text=True,
+                          env=env, timeout=300)
+    assert full.returncode == 2 and full.stderr == "symgen plan: stdout: cannot write: No space left on device\n", \
+        full.stderr
+    assert sorted(p.name for p in (tmp_path / "run").iterdir()) == ["runlog.npz", "summary.json", "trajectory.csv"]
+    closed = subprocess.run(f"{cmd} run2 >&-", shell=True, cwd=tmp_path, capture_output=True, text=True,
+                            env=env, timeout=300)
+    assert closed.returncode == 0 and closed.stderr == "", closed.stderr
+    # nothing meant for the terminal went into the run's files (descriptor 1 was free)
+    assert (tmp_path / "run2" / "summary.json").read_text().startswith("{")
+    assert "wrote" not in (tmp_path / "run2" / "trajectory.csv").read_text()
+
+
 def test_a_users_c_file_in_the_generated_folder_is_not_compiled(tmp_path):
     gen = tmp_path / "gen"
     shutil.copytree(ROOT / "generated" / "xu2008", gen)
