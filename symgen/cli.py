@@ -29,9 +29,10 @@ DESCRIPTION = ("Symbolic free-floating space-robot models: check a robot file, g
 
 
 # OSError numbers that are the machine's state, reported in one line: no space, a file
-# size or quota limit, a read-only file system, no permission, an I/O error
+# size or quota limit, a read-only file system, no permission, an I/O error, a name longer
+# than the file system takes
 ENVIRONMENT_ERRNOS = frozenset((errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS, errno.EACCES, errno.EPERM,
-                                errno.EIO))
+                                errno.EIO, errno.ENAMETOOLONG))
 
 
 def main(argv: list[str] | None = None) -> int:

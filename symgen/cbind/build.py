@@ -97,6 +97,9 @@ def runtime_sources(runtime_dir: str | Path | None = None) -> list[Path]:
     return sources
 
 
+CACHE_NAME_CHARS = 48   # of a robot's (or generated folder's) name in a cache file or folder name
+
+
 def default_cache_dir() -> Path:
     """The libraries' cache folder (absolute): $SYMGEN_CACHE_DIR, else
     $XDG_CACHE_HOME/symgen/cbind, else ~/.cache/symgen/cbind."""
@@ -309,7 +312,9 @@ def build_library(generated_dir: str | Path | None = None, *, precision: str = "
     headers = list(dict.fromkeys(h.resolve() for d in includes for h in sorted(Path(d).glob("*.h"))))
     key = _digest(compiler, flags, sources + headers)
     out_dir = Path(cache_dir) if cache_dir is not None else default_cache_dir()
-    lib = out_dir / f"lib{name}_{precision}-{key}.so"
+    # the name only helps a person find it (the key identifies it): cut so that the library
+    # and its temporary file stay within a file system's 255 bytes for a 200-character robot name
+    lib = out_dir / f"lib{name[:CACHE_NAME_CHARS]}_{precision}-{key}.so"
     try:
         if lib.is_file():
             return lib

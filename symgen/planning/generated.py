@@ -155,15 +155,17 @@ def generator_sha256(pkg: Path = PACKAGE) -> str:
 def generate_cached(sc: Scenario, precision: str) -> Path:
     """The robot's model generated into the user cache (once per robot file, precision,
     symgen version and source; written to a temporary folder and renamed into place)."""
-    from ..cbind.build import cache_mode
+    from ..cbind.build import CACHE_NAME_CHARS, cache_mode
     from ..codegen.generator import generate
 
     root = cache_root()
     ees = hashlib.sha256("\0".join(sc.robot.end_effectors).encode()).hexdigest()[:8]   # the selection, in order
     # keyed by the Robot's content: a Robot changed in Python (or one without a file) is not
     # another Robot's model
-    final = root / (f"{folder_name(sc.robot.name, precision)}-{sc.robot.content_sha256()[:16]}-{ees}-"
-                    f"{__version__}-{generator_sha256()[:12]}")
+    # the name cut (CACHE_NAME_CHARS; the hashes identify the entry): a 200-character robot
+    # name stays within a file system's 255 bytes, the temporary folder's too
+    final = root / (f"{folder_name(sc.robot.name[:CACHE_NAME_CHARS], precision)}-{sc.robot.content_sha256()[:16]}-"
+                    f"{ees}-{__version__}-{generator_sha256()[:12]}")
     try:
         if (final / "manifest.json").is_file():
             return final

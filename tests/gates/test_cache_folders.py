@@ -7,6 +7,7 @@ other users of a shared cache, as the umask allows), a compiler given as several
 a reader that closes the pipe early (`symgen check xu2008 | head -1`)."""
 from __future__ import annotations
 
+import json
 import os
 import shutil
 import stat
@@ -224,3 +225,39 @@ def test_no_home_directory_is_one_line_and_the_python_backend_runs(monkeypatch, 
     assert cli.main(["plan", "--scenario", "paper-4.1", "--backend", "python", "--out", "py", "--no-figures"]) == 0
     assert cli.main(["export-config", "--scenario", "paper-4.1", "--out", "cfg.h"]) == 0
     assert "Traceback" not in capsys.readouterr().err
+
+
+def test_a_200_character_robot_name_plans_in_both_precisions(monkeypatch, tmp_path, capsys):
+    """ROBOT_NAME_MAX (200) keeps the generated files' names within 255 bytes, but the cache's
+    names added about 80 characters: `plan --backend c` of a 165- to 200-character name
+    failed with "cannot write the model cache (File name too long)", blaming the cache.
+    The cache names carry a cut name (the hashes identify them), the precisions apart."""
+    from symgen.robot import ROBOT_NAME_MAX
+
+    monkeypatch.setenv("SYMGEN_CACHE_DIR", str(tmp_path / "cache"))
+    name = "a" * ROBOT_NAME_MAX
+    robot = tmp_path / "long.toml"
+    robot.write_text((ROOT / "symgen" / "robots" / "xu2008.toml").read_text()
+                     .replace('name = "xu2008"', f'name = "{name}"', 1))
+    text = (ROOT / "symgen" / "scenarios" / "paper-4.1.toml").read_text().replace('robot = "xu2008"', 'robot = "long.toml"')
+    (tmp_path / "long-4.1.toml").write_text(text.replace("t_f = 20.0", "t_f = 2.0").replace("t_s = 5.0", "t_s = 0.5"))
+    for precision, label in (("double", "c"), ("float", "c-float")):
+        out = tmp_path / f"out-{precision}"
+        rc = cli.main(["plan", "--scenario", str(tmp_path / "long-4.1.toml"), "--backend", "c", "--precision", precision,
+                       "--out", str(out), "--no-figures"])
+        err = capsys.readouterr().err
+        assert rc in (0, 1) and "Traceback" not in err and "too long" not in err, err
+        assert json.loads((out / "summary.json").read_text())["backend"] == label
+    models = sorted(p.name for p in (tmp_path / "cache" / "generated").iterdir())
+    assert len(models) == 2 and all(len(m) < 128 for m in models) and models[1].startswith("a" * 48 + "_float-"), models
+
+
+def test_an_out_path_too_long_for_the_file_system_is_one_line(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    long = "e" * 256
+    for argv in (["generate", "xu2008", "--out", long], ["export-config", "--scenario", "paper-4.1", "--out", long + ".h"],
+                 ["plan", "--scenario", "paper-4.1", "--backend", "python", "--out", long]):
+        rc = cli.main(argv)
+        err = capsys.readouterr().err
+        assert rc == 2 and err.count("\n") == 1 and "File name too long" in err and "Traceback" not in err, err
+    assert list(tmp_path.iterdir()) == []
