@@ -28,8 +28,15 @@ add_library(symgen_runtime STATIC ${SYMGEN_RUNTIME_SOURCES})
 set_target_properties(symgen_runtime PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(symgen_runtime PUBLIC "${CMAKE_CURRENT_LIST_DIR}/include"
                            PRIVATE "${CMAKE_CURRENT_LIST_DIR}/src")
-target_compile_definitions(symgen_runtime PUBLIC SYMGEN_MAX_N=${SYMGEN_RUNTIME_MAX_N}
-                           SYMGEN_MAX_EE=${SYMGEN_RUNTIME_MAX_EE} SYMGEN_MAX_M=${SYMGEN_RUNTIME_MAX_M})
+# The sizes are properties of the target, read when the build files are written: a robot's
+# generated CMakeLists.txt added after this one raises them (several robots in one firmware:
+# the largest of each, on the first configure).
+set_target_properties(symgen_runtime PROPERTIES SYMGEN_MAX_N "${SYMGEN_RUNTIME_MAX_N}"
+                      SYMGEN_MAX_EE "${SYMGEN_RUNTIME_MAX_EE}" SYMGEN_MAX_M "${SYMGEN_RUNTIME_MAX_M}")
+target_compile_definitions(symgen_runtime PUBLIC
+                           "SYMGEN_MAX_N=$<TARGET_PROPERTY:symgen_runtime,SYMGEN_MAX_N>"
+                           "SYMGEN_MAX_EE=$<TARGET_PROPERTY:symgen_runtime,SYMGEN_MAX_EE>"
+                           "SYMGEN_MAX_M=$<TARGET_PROPERTY:symgen_runtime,SYMGEN_MAX_M>")
 if(SYMGEN_RUNTIME_FLOAT)
   target_compile_definitions(symgen_runtime PUBLIC SYMGEN_USE_FLOAT)
 endif()
