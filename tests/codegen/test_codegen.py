@@ -391,11 +391,11 @@ def test_robot_above_the_default_max_n_is_generated_with_its_bound(above_default
     assert f"-DSYMGEN_MAX_N={n}" in note[0]
     name = f"random{n}_3"
     mk = (gen / f"{name}.mk").read_text()
-    assert f"SYMGEN_MAX_N ?= {n}" in mk and "-DSYMGEN_MAX_N=$(SYMGEN_MAX_N)" in mk
-    assert f'set(SYMGEN_RUNTIME_MAX_N "{n}"' in (gen / "CMakeLists.txt").read_text()
+    assert f"-ge {n} && echo $(SYMGEN_MAX_N) || echo {n}),{n})" in mk and "-DSYMGEN_MAX_N=$(SYMGEN_MAX_N)" in mk
+    assert f'"N;{n}"' in (gen / "CMakeLists.txt").read_text()
     assert f"-DSYMGEN_MAX_N={n}" in (gen / "README.md").read_text()
     # the shipped robots need no bound of their own
-    assert "SYMGEN_MAX_N" not in (GENERATED / "xu2008" / "xu2008.mk").read_text()
+    assert "SYMGEN_MAX_N :=" not in (GENERATED / "xu2008" / "xu2008.mk").read_text()
 
 
 def test_robot_above_the_default_max_n_builds_with_its_make_fragment(above_default, tmp_path):
@@ -462,14 +462,16 @@ def test_two_end_effectors_set_max_ee_and_max_m(dualarm_gen):
     m = json.loads((dualarm_gen / "manifest.json").read_text())
     assert m["runtime_defines"] == {"SYMGEN_MAX_N": 14, "SYMGEN_MAX_EE": 2, "SYMGEN_MAX_M": 15}
     mk = (dualarm_gen / "dualarm.mk").read_text()
-    for flag in ("SYMGEN_MAX_EE ?= 2", "SYMGEN_MAX_M ?= 15", "-DSYMGEN_MAX_EE=$(SYMGEN_MAX_EE)",
-                 "-DSYMGEN_MAX_M=$(SYMGEN_MAX_M)"):
+    # each size raised to the robot's (never lowered: several robots' fragments, the largest)
+    for flag in ("SYMGEN_MAX_EE := $(if $(SYMGEN_MAX_EE),", "-ge 2 && echo $(SYMGEN_MAX_EE) || echo 2),2)",
+                 "SYMGEN_MAX_M := $(if $(SYMGEN_MAX_M),", "-ge 15 && echo $(SYMGEN_MAX_M) || echo 15),15)",
+                 "-DSYMGEN_MAX_EE=$(SYMGEN_MAX_EE)", "-DSYMGEN_MAX_M=$(SYMGEN_MAX_M)"):
         assert flag in mk, flag
     h = (dualarm_gen / "dualarm_model.h").read_text()
     assert "#define DUALARM_NEE 2" in h and "0: left_tool" in h and "1: right_tool" in h
     # the serial robot keeps the defaults: no runtime_defines, no bounds in its fragment
     assert "runtime_defines" not in json.loads((GENERATED / "xu2008" / "manifest.json").read_text())
-    assert "SYMGEN_MAX_EE" not in (GENERATED / "xu2008" / "xu2008.mk").read_text()
+    assert "SYMGEN_MAX_EE :=" not in (GENERATED / "xu2008" / "xu2008.mk").read_text()
 
 
 def test_two_end_effectors_build_with_the_make_fragment(dualarm_gen, tmp_path):
@@ -499,5 +501,7 @@ def test_two_end_effectors_build_with_the_cmake_file(dualarm_gen, tmp_path):
     assert cfg.returncode == 0, cfg.stdout + cfg.stderr
     b = subprocess.run(["cmake", "--build", str(build)], capture_output=True, text=True)
     assert b.returncode == 0, b.stdout + b.stderr
-    cache = (build / "CMakeCache.txt").read_text()
-    assert "SYMGEN_RUNTIME_MAX_EE:STRING=2" in cache and "SYMGEN_RUNTIME_MAX_M:STRING=15" in cache
+    # the runtime's compile definitions carry the robot's sizes (raised target properties)
+    flags = [f.read_text() for f in build.rglob("flags.make")]
+    assert flags and all("-DSYMGEN_MAX_EE=2" in f and "-DSYMGEN_MAX_M=15" in f and "-DSYMGEN_MAX_N=14" in f
+                         for f in flags), flags
