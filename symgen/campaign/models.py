@@ -111,6 +111,22 @@ def model_folder_name(robot: Robot) -> str:
 
 _LIBS: dict = {}
 _GEN_ROOT: list = []
+_MODELS: dict = {}
+MODELS_KEPT = 32   # symbolic models kept per process (the payload levels of a campaign are few)
+
+
+def planner_model(robot: Robot):
+    """The symbolic model (symgen.model.Model) of a robot made by `variant`, built once per
+    process (the reference planner re-evaluates a stop with it)."""
+    key = robot.content_sha256()
+    model = _MODELS.get(key)
+    if model is None:
+        from ..model import build
+
+        if len(_MODELS) >= MODELS_KEPT:
+            _MODELS.pop(next(iter(_MODELS)))
+        model = _MODELS[key] = build(robot)
+    return model
 
 
 def planner_library(robot: Robot, cache_dir=None):

@@ -22,7 +22,7 @@ from ..joints import display_scales
 from ..planning.output import summarize
 from ..rotations import axis_angle_matrix, euler_zyx_deg_to_quat, euler_zyx_to_matrix, quat_to_euler_zyx_deg
 from .config import DISPERSION_KEYS, CampaignConfig, parse_config_text
-from .models import planner_library, variant
+from .models import planner_library, planner_model, variant
 
 # summary.json metrics (symgen plan) kept per run, under the same names; list-valued ones
 # as NAME[j]
@@ -161,7 +161,10 @@ def setup(cfg: CampaignConfig, index: int) -> RunSetup:
         if not _same_payload(true_payload, planner_payload) or mrel is not None or irel is not None:
             true_robot = variant(base.robot, payload=true_payload, mass_rel=mrel, inertia_rel=irel,
                                  label=f"true robot of run {index}")
-    sc = dataclasses.replace(base, robot=planner_robot, name=f"{cfg.name}-run-{index}", **sc_fields)
+    # the planner robot's own model: a stop is re-evaluated with it (the base robot's model
+    # named the wrong rate for every run whose planner carries a payload)
+    model = base.model if planner_robot is base.robot else planner_model(planner_robot)
+    sc = dataclasses.replace(base, robot=planner_robot, model=model, name=f"{cfg.name}-run-{index}", **sc_fields)
     return RunSetup(index, d, sc, planner_robot, true_robot, derived)
 
 

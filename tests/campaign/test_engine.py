@@ -193,3 +193,25 @@ def test_a_robot_file_with_a_byte_order_mark_runs_its_payload_campaign(tmp_path)
     r = rows(tmp_path / "out" / "runs.parquet")
     assert s["status_counts"] == {"OK": 4}, (s["status_counts"], r["reason"])
     assert (tmp_path / "out" / "config.toml").read_text() == path.read_text()
+
+
+def test_a_stop_is_explained_with_the_planner_robot_of_its_run(tmp_path):
+    """The run's scenario kept the base robot's symbolic model, with which the stop's joint
+    and rate are re-evaluated: every RATE_LIMIT run whose planner carries a payload named a
+    rate on the wrong side of its limit (paper-4.3-dispersion: "rate +355.248 deg/s beyond
+    its limit 360 deg/s", its own rerun +360.128). The model is the planner robot's."""
+    from symgen.campaign.runner import setup
+
+    path = write_config(tmp_path / "cfg", """
+[payload]
+mass = 0.0
+mass_quantum = 0.01
+
+[dispersion.payload]
+mass_kg = { dist = "uniform", low = 0.05, high = 0.3 }
+""", runs=6)
+    cfg = load_config(path)
+    for index in range(6):
+        rs = setup(cfg, index)
+        assert rs.planner_robot is not cfg.scenario.robot
+        assert rs.scenario.model.robot is rs.planner_robot
