@@ -16,6 +16,7 @@ batch as they complete, resumable.
 """
 from __future__ import annotations
 
+import contextlib
 import logging
 import math
 import time
@@ -93,7 +94,31 @@ def _serial(spec, batches, on_result):
         on_result(run_batch(spec, b))
 
 
+@contextlib.contextmanager
+def _quiet_distributed():
+    """distributed's own log lines off while the campaign runs: a scheduler that goes away
+    printed some 30 lines of client errors before the campaign's one line, which says what
+    failed (the lost tasks) itself."""
+    names = ["distributed"] + [n for n in logging.root.manager.loggerDict if n.startswith("distributed.")]
+    loggers = [logging.getLogger(n) for n in names]   # the children too: dask's config sets their levels
+    old = [lg.level for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        for lg, level in zip(loggers, old):
+            lg.setLevel(level)
+
+
 def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
+    import dask.distributed  # noqa: F401 - its loggers exist before they are quietened
+
+    with _quiet_distributed():
+        _dask_run(spec, batches, on_result, workers=workers, scheduler=scheduler, client=client, stats=stats)
+
+
+def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats):
     from dask.distributed import Client, LocalCluster, as_completed
 
     cluster = None
@@ -101,10 +126,11 @@ def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
     own = client is None
     if own:
         if scheduler:
-            client = Client(scheduler, timeout="30s")
+            client = connect(scheduler)
         else:
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=":0", silence_logs=logging.ERROR)
+            with _workers_ignore_ctrl_c():
+                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                       dashboard_address=":0", silence_logs=logging.ERROR)
             client = Client(cluster)
     try:
         stats.workers = len(client.scheduler_info().get("workers", {})) or workers
@@ -144,10 +170,30 @@ def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
                 cluster.close()
 
 
-def _threads(client, default: int) -> int:
-    """The worker threads the cluster has now (`default` when the scheduler does not say)."""
+@contextlib.contextmanager
+def _workers_ignore_ctrl_c():
+    """SIGINT ignored while the local cluster's worker processes start, so that they inherit
+    it: a terminal's Ctrl-C reaches the whole process group, and each worker printed its
+    KeyboardInterrupt traceback (some 60 lines) before the campaign's one line. The campaign
+    process gets it, closes the cluster, and its workers with it."""
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        return sum(client.nthreads().values()) or default
+        yield
+    finally:
+        signal.signal(signal.SIGINT, old)
+
+
+def _threads(client, default: int) -> int:
+    """The worker threads the cluster has now (0 while it has no workers: no capacity then;
+    `default` when the scheduler does not say)."""
+    try:
+        return int(sum(client.nthreads().values()))
     except Exception:   # noqa: BLE001 - a scheduler going away: keep the last count
         return default
 
@@ -156,16 +202,43 @@ class SchedulerError(RuntimeError):
     """--scheduler names no reachable Dask scheduler (one line)."""
 
 
+CONNECT_TIMEOUT_S = 30.0
+
+
 def connect(address: str):
-    """A dask.distributed Client of the scheduler at `address` (30 s to connect);
-    SchedulerError when the address is malformed or nothing answers there."""
+    """A dask.distributed Client of the scheduler at `address` (CONNECT_TIMEOUT_S to
+    connect); SchedulerError when the address is empty or malformed, nothing answers there,
+    or what answers is no Dask scheduler (an HTTP server, the dashboard's port: Client's own
+    timeout never fired there, the command hung), within a few seconds more."""
+    import threading
+
     from dask.distributed import Client
 
-    try:
-        return Client(address, timeout="30s")
-    except (OSError, ValueError, TimeoutError, TypeError) as e:
+    if not str(address).strip():
+        raise SchedulerError("--scheduler: the address is empty (an unset variable?); give tcp://HOST:PORT, or "
+                             "--workers N for a local cluster")
+    got: dict = {}
+
+    def attempt():
+        try:
+            got["client"] = Client(address, timeout=f"{CONNECT_TIMEOUT_S:g}s")
+        except BaseException as e:   # noqa: BLE001 - handed to the caller's thread
+            got["error"] = e
+
+    thread = threading.Thread(target=attempt, name="symgen-campaign-connect", daemon=True)
+    thread.start()
+    thread.join(CONNECT_TIMEOUT_S + 5.0)
+    if thread.is_alive():
+        raise SchedulerError(f"--scheduler {address}: no Dask scheduler answered within {CONNECT_TIMEOUT_S + 5.0:g} s "
+                             "(is it another service's port, e.g. the dashboard's? `dask scheduler` prints "
+                             "\"Scheduler at: tcp://...\")")
+    e = got.get("error")
+    if isinstance(e, (OSError, ValueError, TimeoutError, TypeError)):
         raise SchedulerError(" ".join(f"--scheduler {address}: cannot connect: {type(e).__name__}: {e}".split())) \
             from None
+    if e is not None:
+        raise e
+    return got["client"]
 
 
 def run_campaign(cfg: CampaignConfig, out, *, workers: int = 2, scheduler: str | None = None,
@@ -176,24 +249,30 @@ def run_campaign(cfg: CampaignConfig, out, *, workers: int = 2, scheduler: str |
     manifest = {"config": cfg.name, "config_source": cfg.source, "config_sha256": cfg.text_sha256,
                 "inputs_sha256": inputs_sha256(cfg), "seed": cfg.seed, "runs_requested": cfg.runs}
     own_client = None
-    if scheduler and client is None:   # connected before the folder is made: a bad address writes nothing
+    if scheduler is not None and client is None:   # connected before the folder is made: a bad address writes nothing
         client = own_client = connect(scheduler)
-    try:
+    if client is None:
         return _run(cfg, out, manifest, workers=workers, scheduler=scheduler, client=client, batch_size=batch_size,
                     progress=progress, figures=figures, on_part=on_part, log=log)
-    finally:
-        if own_client is not None:
-            own_client.close()
+    with _quiet_distributed():   # to the end: closing a client whose scheduler went away logs errors too
+        try:
+            return _run(cfg, out, manifest, workers=workers, scheduler=scheduler, client=client,
+                        batch_size=batch_size, progress=progress, figures=figures, on_part=on_part, log=log)
+        finally:
+            if own_client is not None:
+                own_client.close()
 
 
 def _run(cfg, out, manifest, *, workers, scheduler, client, batch_size, progress, figures, on_part, log) -> dict:
-    out, resumed = store.prepare(out, manifest)
-    store.atomic_write_text(out / "config.toml", read_input_text(cfg.source))
     sch = store.schema(columns(cfg), INT_COLUMNS)
+    out, resumed = store.prepare(out, manifest, sch)
+    store.atomic_write_text(out / "config.toml", read_input_text(cfg.source))
     done = {i for i in store.done_indices(out) if i < cfg.runs}
     pending = [i for i in range(cfg.runs) if i not in done]
     distributed = bool(scheduler) or client is not None or workers > 0
     nworkers = workers if distributed else 1
+    if client is not None:   # a cluster's own size (--scheduler): its worker threads, not --workers' default
+        nworkers = _threads(client, nworkers) or nworkers
     size = batch_size or cfg.batch_size or auto_batch_size(len(pending), nworkers)
     batches = batches_of(pending, size)
     stats = EngineStats(workers=nworkers, batch_size=size)

@@ -33,10 +33,12 @@ class OutputError(RuntimeError):
     """--out cannot be used (one line: the folder and why)."""
 
 
-def prepare(out: str | Path, manifest: dict) -> tuple[Path, bool]:
+def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tuple[Path, bool]:
     """Check and create the campaign folder; (path, resumed). `manifest` holds config_sha256,
     seed and inputs_sha256 (the base scenario and robot too), compared with an existing
-    campaign.json."""
+    campaign.json; `sch`, the result table's schema, with the columns of its part files (a
+    symgen with other result columns started it: its runs would be counted as done but
+    could not be read into the table)."""
     out = Path(out)
     if out.is_symlink() and not out.exists():
         raise OutputError(f"--out {out}: is a broken symbolic link")
@@ -72,6 +74,19 @@ def prepare(out: str | Path, manifest: dict) -> tuple[Path, bool]:
             raise OutputError(f"--out {out}: holds a campaign of other inputs (the base scenario or the robot "
                               "changed since it started, or it was started by an older symgen); give another folder "
                               "to start a new one")
+        if sch is not None:
+            for part in part_files(out):
+                try:
+                    names = pq.read_schema(part).names
+                except (OSError, pa.ArrowException):
+                    continue   # unreadable: its runs run again
+                if names != sch.names:
+                    missing = [c for c in sch.names if c not in names]
+                    extra = [c for c in names if c not in sch.names]
+                    what = "; ".join(x for x in (f"without {', '.join(missing)}" if missing else "",
+                                                 f"with {', '.join(extra)}" if extra else "") if x) or "in another order"
+                    raise OutputError(f"--out {out}: {part} holds another symgen's result columns ({what}): its runs "
+                                      "cannot be merged with this one's; give another folder to start a new campaign")
         resumed = True
     elif any(out.iterdir()):
         raise OutputError(f"--out {out}: the folder is not empty and holds no {MANIFEST} (not a campaign "

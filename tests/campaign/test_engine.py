@@ -215,3 +215,60 @@ mass_kg = { dist = "uniform", low = 0.05, high = 0.3 }
         rs = setup(cfg, index)
         assert rs.planner_robot is not cfg.scenario.robot
         assert rs.scenario.model.robot is rs.planner_robot
+
+
+def test_parts_of_another_symgens_columns_are_refused_not_dropped(tmp_path):
+    """A campaign started by an older symgen (its parts without a column added since, e.g.
+    max_joint_rate_m_s) was resumed: its runs counted as done, but the table skipped parts of
+    another schema, so they were missing from runs.parquet for good, exit 0. Such a folder is
+    refused, in one line, before anything is written."""
+    import pyarrow.parquet as pq
+
+    path = write_config(tmp_path / "cfg", runs=6)
+    out = tmp_path / "out"
+    run_campaign(load_config(path), out, workers=0, batch_size=3, progress=False, figures=False)
+    part = sorted((out / "parts").glob("part-*.parquet"))[0]
+    pq.write_table(pq.read_table(part).drop(["max_joint_rate_m_s"]), part)
+    before = {p.name: p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()}
+    cfg = load_config(path)
+    with pytest.raises(OutputError, match=r"another symgen's result columns \(without max_joint_rate_m_s\)"):
+        run_campaign(__import__("dataclasses").replace(cfg, runs=8), out, workers=0, progress=False, figures=False)
+    assert {p.name: p.read_bytes() for p in sorted(out.rglob("*")) if p.is_file()} == before
+
+
+def test_the_automatic_batch_size_counts_the_clusters_workers(tmp_path):
+    """With --scheduler the automatic batch size took --workers' default (2) for the cluster's
+    size: 48 runs on 6 workers were 8 batches of 6, where "about 4 batches per worker" is 24
+    of 2, and a 64-worker cluster left most of its workers idle."""
+    from dask.distributed import Client, LocalCluster
+
+    path = write_config(tmp_path / "cfg", runs=24)
+    with LocalCluster(n_workers=3, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster, \
+            Client(cluster) as c:
+        c.wait_for_workers(3, timeout=60)
+        s = run_campaign(load_config(path), tmp_path / "out", client=c, progress=False, figures=False)
+    assert s["runs_completed"] == 24
+    assert s["engine"]["batch_size"] == 2 and s["engine"]["batches_run"] == 12, s["engine"]
+
+
+def test_ctrl_c_in_a_terminal_is_one_line_with_local_workers(tmp_path):
+    """A terminal's Ctrl-C reaches the whole process group: each local Dask worker printed
+    its KeyboardInterrupt traceback (67 lines in all) before the campaign's one line. The
+    workers start with SIGINT ignored; the campaign closes them."""
+    import subprocess
+    import sys
+    import time
+
+    path = write_config(tmp_path / "cfg", runs=4000)
+    out = tmp_path / "out"
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    proc = subprocess.Popen([sys.executable, "-m", "symgen", "campaign", "--config", str(path), "--out", str(out),
+                             "--workers", "2", "--batch-size", "5", "--no-figures", "--no-progress"],
+                            start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and not list((out / "parts").glob("part-*.parquet")) and proc.poll() is None:
+        time.sleep(0.2)
+    time.sleep(1.0)   # batches running on both workers
+    os.killpg(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and err.count("\n") == 1 and "interrupted" in err, err

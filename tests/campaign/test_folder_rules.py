@@ -117,6 +117,35 @@ def test_scheduler_that_is_not_an_address(tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
+def test_scheduler_that_is_empty_or_not_a_dask_scheduler(tmp_path, capsys, monkeypatch):
+    """`--scheduler ""` (a job script's unset $DASK_ADDR) ran a local cluster on the login
+    node; an address where an HTTP server answers (the dashboard's port, pasted by mistake)
+    hung for good: Client's own timeout never fired. Each is one line, nothing written."""
+    import http.server
+    import threading
+
+    from symgen.campaign import engine
+
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--scheduler", ""]) == 2
+    assert "--scheduler: the address is empty" in _one_line(capsys)
+    class Quiet(http.server.SimpleHTTPRequestHandler):
+        def log_message(self, *args):
+            pass
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Quiet)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    monkeypatch.setattr(engine, "CONNECT_TIMEOUT_S", 2.0)
+    try:
+        addr = f"tcp://127.0.0.1:{server.server_address[1]}"
+        assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--scheduler", addr]) == 2
+        line = _one_line(capsys)
+        assert f"--scheduler {addr}:" in line and ("no Dask scheduler answered" in line or "cannot connect" in line), line
+    finally:
+        server.shutdown()
+    assert not (tmp_path / "o").exists()
+
+
 def test_manifest_records_the_inputs(tmp_path):
     cfg = write_config(tmp_path / "cfg", ONE, runs=1)
     out = tmp_path / "o"
