@@ -62,11 +62,30 @@ def add_arguments(p):
                         "non-identifier characters as '_')")
 
 
-def c_prefix(name: str) -> str:
-    """The scenario name as an upper-case C identifier prefix ('paper-4.1' -> 'PAPER_4_1')."""
+def prefix_problem(p: str, robot_name: str) -> str | None:
+    """Why `p` cannot prefix the header's macros (None when it can): not a C identifier, a
+    reserved identifier, the runtime's SYMGEN namespace (P_MAX_N would be SYMGEN_MAX_N's
+    name), or the robot's own (P_N would be the generated header's <ROBOT>_N)."""
+    if not IDENT.match(p):
+        return "is not a C identifier ([A-Za-z_][A-Za-z0-9_]*)"
+    if p.startswith("__") or (p[0] == "_" and p[1:2].isupper()):
+        return "is a reserved identifier (C99 7.1.3: _ and an upper-case letter, or __)"
+    if p.upper().startswith("SYMGEN"):
+        return "is in the runtime's SYMGEN namespace (its macros, e.g. SYMGEN_MAX_N, would be redefined)"
+    if p.upper() == robot_name.upper():
+        return (f"is the robot's own prefix ({robot_name.upper()}_N and the other macros of "
+                f"{robot_name}_model.h would be redefined)")
+    return None
+
+
+def c_prefix(name: str, robot_name: str = "") -> str:
+    """The scenario name as an upper-case C identifier prefix ('paper-4.1' -> 'PAPER_4_1'),
+    with S_ in front when it would start with a digit or an underscore, or would be in the
+    runtime's or the robot's namespace (prefix_problem)."""
     p = re.sub(r"[^A-Za-z0-9_]", "_", name).upper()
-    # not starting with a digit or an underscore (_X... is reserved to the implementation)
-    return ("S_" + p) if not p or p[0].isdigit() or p[0] == "_" else p
+    if not p or p[0].isdigit() or p[0] == "_" or prefix_problem(p, robot_name):
+        p = "S_" + p
+    return p
 
 
 def literal(value: float, precision: str) -> str:
@@ -125,9 +144,10 @@ def _array(values, precision: str) -> str:
 
 def render(sc: Scenario, precision: str = "double", prefix: str | None = None) -> str:
     """The header text of scenario `sc`."""
-    p = prefix if prefix is not None else c_prefix(sc.name)
-    if not IDENT.match(p):
-        raise _Usage(f"--prefix {p!r}: is not a C identifier ([A-Za-z_][A-Za-z0-9_]*)")
+    p = prefix if prefix is not None else c_prefix(sc.name, sc.robot.name)
+    why = prefix_problem(p, sc.robot.name)
+    if why:
+        raise _Usage(f"--prefix {p!r}: {why}")
     names, fields, source = option_names(sc)
     cfg = c_config(sc)
     if precision == "float":   # what the float build's init would refuse or silently change

@@ -95,6 +95,8 @@ def test_literals_round_trip():
     assert literal(1.0, "float") == "1.0f"
     assert c_prefix("paper-4.1") == "PAPER_4_1" and c_prefix("4x") == "S_4X"
     assert c_prefix("ärm6 µ") == "S__RM6__"   # not _RM6__ (a leading underscore and capital: reserved)
+    # the runtime's namespace and the robot's own: S_ in front
+    assert c_prefix("symgen-max", "xu2008") == "S_SYMGEN_MAX" and c_prefix("xu2008", "xu2008") == "S_XU2008"
 
 
 @pytest.mark.parametrize("make_out, why", [
@@ -128,6 +130,13 @@ def test_bad_prefix_and_scenario_write_nothing(tmp_path, capsys):
     assert main(["export-config", "--scenario", "paper-4.1", "--out", str(tmp_path / "c.h"), "--prefix", "1bad"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "not a C identifier" in err[0]
+    # a prefix in the runtime's SYMGEN_ namespace (SYMGEN_MAX_N redefined, silently 6 for the
+    # rest of the file without -Werror), a reserved one, the robot's own (XU2008_N)
+    for bad, why in (("SYMGEN_MAX", "runtime's SYMGEN namespace"), ("symgen_x", "runtime's SYMGEN namespace"),
+                     ("__A", "reserved identifier"), ("_Cfg", "reserved identifier"), ("XU2008", "robot's own prefix")):
+        assert main(["export-config", "--scenario", "paper-4.1", "--out", str(tmp_path / "c.h"), "--prefix", bad]) == 2
+        err = capsys.readouterr().err.strip().splitlines()
+        assert len(err) == 1 and f"--prefix {bad!r}: " in err[0] and why in err[0], err
     assert main(["export-config", "--scenario", "no-such", "--out", str(tmp_path / "c.h")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "no scenario named" in err[0]
