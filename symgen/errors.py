@@ -115,7 +115,7 @@ def resolve_input_path(name_or_path, folder: Path, what: str, error=InputFileErr
     s = str(name_or_path)
     bare = "/" not in s and os.sep not in s and p.suffix != ".toml"   # ./NAME is a path
     shipped = Path(folder) / f"{name_or_path}.toml"
-    if bare and shipped.is_file():
+    if bare and not_a_file(shipped) is None:   # (a name too long to look up is no shipped one)
         return shipped
     why = not_a_file(p)
     if p.suffix == ".toml" or why != "does not exist" or len(p.parts) > 1:

@@ -45,3 +45,15 @@ def atomic_write_text(path, text: str) -> Path:
     with atomic_open(path, "w") as f:
         f.write(text)
     return Path(path)
+
+
+def csv_header(names) -> str:
+    """A CSV header line (with its newline) of column `names`, quoted as the csv module
+    quotes (only a name holding a comma, a quote or a line break: an end effector's name is
+    any text), so that every CSV reader finds one column per name."""
+    import csv
+    import io
+
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow(list(names))
+    return buf.getvalue()

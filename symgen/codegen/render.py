@@ -81,7 +81,8 @@ def context(robot: Robot, precision: str, functions: list[dict], symgen_version:
 
 def c_comment(text) -> str:
     """`text` (a user's description or name) safe inside a C block comment: one line, no
-    comment delimiters (a "*/" would end the comment, a "/*" is a -Wcomment error); the bytes
+    comment delimiters (a "*/" would end the comment, a "/*" is a -Wcomment error), no
+    trigraphs ("??/"); the bytes
     of a file name that are not UTF-8 (Python's surrogate escapes) as \\xNN."""
     text = str(text)
     try:
@@ -91,6 +92,10 @@ def c_comment(text) -> str:
     out = " ".join(text.split())
     while "/*" in out or "*/" in out:
         out = out.replace("/*", "/ *").replace("*/", "* /")
+    # nor a trigraph (C99 5.2.1.1: ??/ is a backslash even in a comment; gcc -Wtrigraphs
+    # is an error under -Werror, and C++17 no longer has them)
+    while "??" in out:
+        out = out.replace("??", "? ?")
     return out
 
 

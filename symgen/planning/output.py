@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fileio import atomic_open, atomic_write_text
+from ..fileio import atomic_open, atomic_write_text, csv_header
 from ..joints import display_scales
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix
 from ..reference.planner_numpy import Status
@@ -101,7 +101,7 @@ def write_trajectory_csv(path: str | Path, sc: Scenario, log: dict) -> Path:
     cols = columns(sc.robot.joint_kinds, np.shape(log["b"])[1], names)
     ints = {cols.index("status"), cols.index("singular_region")}
     with atomic_open(path, "w") as f:
-        f.write(",".join(cols) + "\n")
+        f.write(csv_header(cols))
         for start in range(0, table.shape[0], CSV_CHUNK_ROWS):
             # column by column: Python floats' shortest round-trip repr, the integer columns as ints
             text = [map(str, col.astype(np.int64).tolist()) if j in ints else map(repr, col.tolist())

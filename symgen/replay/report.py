@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fileio import atomic_open, atomic_write_bytes, atomic_write_text
+from ..fileio import atomic_open, atomic_write_bytes, atomic_write_text, csv_header
 
 
 def ee_columns(name: str) -> list[str]:
@@ -49,7 +49,8 @@ def write_csv(path: str | Path, sim: dict, series: dict, scale: np.ndarray) -> P
     assert table.shape[1] == len(cols)
     # %.17g: every double round-trips exactly
     with atomic_open(path, "w") as f:
-        np.savetxt(f, table, fmt="%.17g", delimiter=",", header=",".join(cols), comments="")
+        f.write(csv_header(cols))
+        np.savetxt(f, table, fmt="%.17g", delimiter=",")
     return path
 
 

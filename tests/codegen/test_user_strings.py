@@ -62,14 +62,16 @@ def test_urdf_names_are_sanitised_into_valid_ones(raw, expect):
 
 def test_comment_delimiters_in_texts_do_not_break_the_c(tmp_path):
     path = tmp_path / "odd.toml"
-    path.write_text(robot_text(name="odd", description="meshes in meshes/*.stl; ends */ here", link="tool*/x"))
+    # and a trigraph: "??/" is a backslash even in a comment (gcc -Wtrigraphs under -Werror)
+    path.write_text(robot_text(name="odd", description="meshes in meshes/*.stl; ends */ here ??/", link="tool*/x??="))
     out = tmp_path / "gen"
     assert main(["generate", str(path), "--out", str(out)]) == 0
     header = (out / "odd_model.h").read_text()
-    assert "meshes/ *.stl" in header and "/*.stl" not in header
+    assert "meshes/ *.stl" in header and "/*.stl" not in header and "??" not in header
     main_c = tmp_path / "m.c"
     main_c.write_text('#include "odd_model.h"\nint main(void) { return odd_model.n == 1 ? 0 : 1; }\n')
-    cmd = ["cc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wcomment", "-Werror", f"-I{ROOT / 'runtime_c' / 'include'}",
+    cmd = ["cc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Wcomment", "-Wtrigraphs", "-Werror",
+           f"-I{ROOT / 'runtime_c' / 'include'}",
            f"-I{out}", "-c", str(main_c), "-o", str(tmp_path / "m.o")]
     proc = subprocess.run(cmd, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr

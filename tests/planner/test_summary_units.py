@@ -121,3 +121,34 @@ def test_a_robot_path_through_dot_dot_is_named_plainly(tmp_path):
     (tmp_path / "sc" / "s.toml").write_text(SCENARIO.format(robot="../robots/arm7.urdf", ori=[0.0, 0.0, 0.0]))
     src = load_scenario(tmp_path / "sc" / "s.toml").robot.source
     assert str(src) == str((tmp_path / "robots" / "arm7.urdf").resolve()) and ".." not in str(src), src
+
+
+def test_end_effector_names_with_commas_quotes_or_newlines_keep_one_column_each(tmp_path):
+    """Any text names an end effector; trajectory.csv's header joined the names with commas
+    unquoted, so 'left tool, "x"' split into columns and a newline into rows (101 header
+    fields for a first row of 2). The header is quoted as the csv module quotes."""
+    import csv
+
+    from symgen.planning.output import write_trajectory_csv
+    from symgen.planning.scenario import SCENARIOS_DIR, load_scenario
+
+    robot = (SCENARIOS_DIR.parent / "robots" / "dualarm.toml").read_text()
+    odd = {"left_tool": 'left tool, "x"', "right_tool": "right\ntool"}
+    for old, new in odd.items():
+        robot = robot.replace(f'name = "{old}"', "name = " + '"' + new.replace('"', '\\"').replace("\n", "\\n") + '"')
+    (tmp_path / "dualarm.toml").write_text(robot)
+    text = (SCENARIOS_DIR / "dualarm-dual-pose.toml").read_text()
+    for old, new in odd.items():
+        text = text.replace(f'"{old}"', '"' + new.replace('"', '\\"').replace("\n", "\\n") + '"')
+    text = text.replace('robot = "dualarm"', 'robot = "dualarm.toml"').replace("t_f = 20.0", "t_f = 0.2")
+    (tmp_path / "odd.toml").write_text(text.replace("t_s = 5.0", "t_s = 0.05"))
+    sc = load_scenario(tmp_path / "odd.toml")
+    assert list(sc.robot.end_effectors) == list(odd.values())
+    from symgen.planning.backends import run
+
+    log = run(sc, "python")
+    path = write_trajectory_csv(tmp_path / "trajectory.csv", sc, log)
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    assert len(rows) == len(log["t"]) + 1 and {len(r) for r in rows} == {len(rows[0])}
+    assert 'pe_left tool, "x"_x_m' in rows[0] and "pe_right\ntool_x_m" in rows[0]
