@@ -7,6 +7,7 @@ import functools
 import json
 import math
 import re
+import shlex
 from pathlib import Path
 
 import numpy as np
@@ -150,9 +151,10 @@ def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> di
         gen_dir = folder / model_folder_name(robot)
         write_folder(generate(robot), gen_dir)
     path = store.atomic_write_text(folder / "scenario.toml", texts["scenario.toml"])
-    cmd = f"symgen plan --scenario {path} --backend c --out {folder / 'plan'}"
+    q = shlex.quote   # a command to paste into a shell: an --out with a space stays one word
+    cmd = f"symgen plan --scenario {q(str(path))} --backend c --out {q(str(folder / 'plan'))}"
     if gen_dir is not None:
-        cmd += f" --generated-dir {gen_dir}"
+        cmd += f" --generated-dir {q(str(gen_dir))}"
     return {"scenario": str(path), "rerun": cmd}
 
 

@@ -32,6 +32,7 @@ import functools
 import hashlib
 import json
 import os
+import shlex
 import shutil
 import tempfile
 from pathlib import Path
@@ -83,10 +84,12 @@ def candidates(sc: Scenario, precision: str) -> list[Path]:
 def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
     """GeneratedError unless `folder` is symgen's output for this robot and precision."""
     robot = sc.robot
-    ee_opts = "".join(f" --end-effector {e}" for e in robot.end_effectors)
+    # the command as one to paste into a shell (a path with a space, a name with a quote)
+    ee_opts = "".join(f" --end-effector {shlex.quote(e)}" for e in robot.end_effectors)
+    src, where = shlex.quote(str(robot.source)), shlex.quote(str(folder))
     if not folder.is_dir():
-        raise GeneratedError(f"{folder}: no such folder (make it with `symgen generate {robot.source} "
-                             f"--out {folder}{' --precision float' if precision == 'float' else ''}{ee_opts}`)")
+        raise GeneratedError(f"{folder}: no such folder (make it with `symgen generate {src} "
+                             f"--out {where}{' --precision float' if precision == 'float' else ''}{ee_opts}`)")
     manifest = folder / "manifest.json"
     try:
         meta = json.loads(manifest.read_text(encoding="utf-8"))
@@ -95,7 +98,7 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
                              f"{getattr(e, 'strerror', None) or e})") from None
     if not isinstance(meta, dict):
         raise GeneratedError(f"{manifest}: not a symgen generated folder (manifest.json is not an object)")
-    regen = f"regenerate it: symgen generate {robot.source} --out {folder} --precision {precision}{ee_opts}"
+    regen = f"regenerate it: symgen generate {src} --out {where} --precision {precision}{ee_opts}"
     if meta.get("robot") != robot.name:
         raise GeneratedError(f"{folder}: generated for robot {meta.get('robot')!r}, the scenario's robot is "
                              f"{robot.name!r}")

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import shlex
 
 import pytest
 
@@ -45,8 +46,9 @@ def test_worst_runs_rerun_alone(small):
     for w in kinds.values():
         sc = load_scenario(w["scenario"])
         gen = None
-        if "--generated-dir" in w["rerun"]:
-            gen = w["rerun"].split("--generated-dir ")[1]
+        words = shlex.split(w["rerun"])   # the command as a shell reads it
+        if "--generated-dir" in words:
+            gen = words[words.index("--generated-dir") + 1]
         plan = summarize(sc, run_backend(sc, "c", generated_dir=gen), "c")
         i = w["index"]
         assert plan["status"] == r["status"][i]

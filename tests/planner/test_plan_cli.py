@@ -422,3 +422,20 @@ def test_a_run_folder_named_like_the_shipped_scenario_does_not_hide_it(tmp_path,
     rc = plan("--scenario", "./paper-4.1", "--out", tmp_path / "o")
     err = capsys.readouterr().err
     assert rc == 2 and "is a folder, not a scenario file" in err, err
+
+
+def test_the_command_a_refusal_suggests_pastes_into_a_shell(tmp_path, capsys):
+    """The `symgen generate` command of a refusal had its paths unquoted: a folder with a space
+    split into two words when pasted."""
+    import shlex
+
+    spaced = tmp_path / "my robots"
+    spaced.mkdir()
+    robot = spaced / "arm one.toml"
+    robot.write_text(XU.read_text())
+    gen = tmp_path / "my gen" / "xu2008"
+    out = tmp_path / "out"
+    rc = plan("--scenario", scenario(spaced, robot=robot), "--generated-dir", gen, "--out", out)
+    line = refused(capsys, rc, out, "no such folder")
+    words = shlex.split(line.split("`")[1])
+    assert words[:3] == ["symgen", "generate", str(robot)] and words[words.index("--out") + 1] == str(gen), words
