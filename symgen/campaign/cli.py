@@ -37,7 +37,7 @@ def _fail(msg: str) -> int:
 
 
 def run(args) -> int:
-    from .config import MAX_RUNS, load_config
+    from .config import MAX_RUNS, load_config, warnings
 
     try:
         import dask.distributed  # noqa: F401
@@ -56,6 +56,8 @@ def run(args) -> int:
         return _fail(str(e))
     except InputFileError as e:
         return report(e, "symgen campaign", 2)
+    for field, why in warnings(cfg):
+        print(f"symgen campaign: warning: {cfg.source}: {field}: {why}", file=sys.stderr)
     if args.runs is not None:
         if not 1 <= args.runs <= MAX_RUNS:
             return _fail(f"--runs must be 1..{MAX_RUNS}, got {args.runs}")

@@ -104,6 +104,21 @@ class _Checker(Checker):
             self.fail(f"{prefix}{k}", f"unknown field (allowed: {', '.join(sorted(allowed))})")
 
 
+def warnings(cfg: CampaignConfig) -> list[tuple[str, str]]:
+    """(field, why) of a valid config that will run, but not as its author likely meant."""
+    out = []
+    p = cfg.payload
+    if p is None or p.planner != "drawn":
+        return out
+    why = ("0 with a dispersed payload {what}: every run's planner model is its own (a compile of some seconds "
+           "and a library in the cache per run); a quantum (e.g. {example}) shares the models between runs")
+    if p.mass_quantum == 0 and ({"payload.mass_kg", "payload.mass_rel"} & set(cfg.dispersions)):
+        out.append(("payload.mass_quantum", why.format(what="mass", example="mass_quantum = 0.01 kg")))
+    if p.inertia_quantum_rel == 0 and "payload.inertia_rel" in cfg.dispersions:
+        out.append(("payload.inertia_quantum_rel", why.format(what="inertia", example="inertia_quantum_rel = 0.02")))
+    return out
+
+
 def available_campaigns() -> list[str]:
     return shipped_names(CAMPAIGNS_DIR)
 

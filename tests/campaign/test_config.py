@@ -120,3 +120,30 @@ def test_trees_and_several_end_effectors_are_refused_with_one_line():
     assert "kinematic tree" in why and "mimic" in why and "URDF" in why
     assert serial_chain_problem(load_robot(urdf, ["tool"]), edits_robot=False) is None   # nothing to edit
     assert serial_chain_problem(load_robot("xu2008")) is None
+
+
+def test_an_exact_payload_quantum_is_warned_of(tmp_path):
+    """mass_quantum defaults to 0 (exact): with a dispersed payload every run compiled its own
+    planner model (24 runs 47.7 s against about 0.1 s a run, one library per run in the
+    cache), silently. The config is valid; the campaign says so before it starts."""
+    from symgen.campaign.config import warnings
+
+    exact = write_config(tmp_path / "a", """
+[payload]
+mass = 0.0
+
+[dispersion.payload]
+mass_kg = { dist = "uniform", low = 0.0, high = 0.03 }
+inertia_rel = { dist = "uniform", low = -0.1, high = 0.1 }
+""", runs=2)
+    assert [f for f, _ in warnings(load_config(exact))] == ["payload.mass_quantum", "payload.inertia_quantum_rel"]
+    assert warnings(load_config(write_config(tmp_path / "b", runs=2))) == []   # quantised: none
+    nominal = write_config(tmp_path / "c", """
+[payload]
+mass = 0.0
+planner = "nominal"
+
+[dispersion.payload]
+mass_kg = { dist = "uniform", low = 0.0, high = 0.03 }
+""", runs=2)
+    assert warnings(load_config(nominal)) == []   # the planner's model is the nominal one: no compile per run
