@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputFileError
 from ..joints import display_scales
 from ..planning.output import summarize
 from ..rotations import axis_angle_matrix, euler_zyx_deg_to_quat, euler_zyx_to_matrix, quat_to_euler_zyx_deg
@@ -273,6 +274,14 @@ def run_batch(spec: tuple, indices: list[int]) -> dict:
     """A Dask task: the rows of `indices`. spec = engine.spec_of (config text, source,
     base_dir, runs, seed, inputs sha256)."""
     t0 = time.perf_counter()
-    cfg = _config(*spec)
+    try:
+        cfg = _config(*spec)
+    except (OSError, InputFileError) as e:   # a worker that does not see the client's files
+        import socket
+
+        why = " ".join(str(e).split())
+        raise InputsChanged(f"worker {socket.gethostname()}: cannot read the campaign's inputs ({why}); every worker "
+                            "must see the config, base scenario and robot files at the paths the client "
+                            "gave") from None
     rows = [run_one(cfg, i) for i in indices]
     return {"rows": rows, "busy_s": time.perf_counter() - t0, "first": int(indices[0])}

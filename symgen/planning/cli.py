@@ -91,7 +91,7 @@ def _one_line(e: BaseException) -> BaseException:
         # comes before collect2's "error: ld returned 1 exit status"
         first = next((line for key in BUILD_CAUSES for line in out if key in line),
                      next((line for line in out if line.strip()), ""))
-        return BuildError(f"the C build failed: {text[0]} {first.strip()}".strip())
+        return BuildError(f"the C build failed: {text[0]} {first.strip() or '(the compiler printed nothing)'}")
     return e
 
 

@@ -76,3 +76,20 @@ def test_a_broken_link_as_the_campaign_folder_is_named_so(config_dir, tmp_path, 
     rc = main(["campaign", "--config", str(_short(config_dir)), "--out", str(link), "--workers", "0"])
     err = capsys.readouterr().err
     assert rc == 2 and err == f"symgen campaign: --out {link}: is a broken symbolic link\n", err
+
+
+def test_a_worker_that_does_not_see_the_files_says_so(config_dir, tmp_path):
+    """A worker on a machine without the client's files failed its tasks with "scenario file
+    ... does not exist (paths are relative to the campaign file)", which the client's files
+    contradict: it names the worker and what every worker must see."""
+    import shutil
+    import socket
+
+    path = _short(config_dir)
+    spec = engine.spec_of(load_config(path))
+    moved = tmp_path / "elsewhere"
+    shutil.move(str(config_dir), moved)   # the files are not where the client saw them
+    runner._config.cache_clear()
+    with pytest.raises(runner.InputsChanged, match=f"worker {socket.gethostname()}: cannot read the campaign's "
+                                                   "inputs .* every worker must see"):
+        runner.run_batch(spec, [0])
