@@ -36,6 +36,18 @@ def _fail(msg: str) -> int:
     return 2
 
 
+def _resume_note(out, before: str, after: str) -> str:
+    """Where the finished batches go, once the campaign made its folder (nothing is said of
+    a folder that a stop before it, e.g. while connecting, never made)."""
+    parts = Path(out) / "parts"
+    try:
+        if parts.is_dir():
+            return f"{before}finished batches are in {parts}: run the same command again to resume{after}"
+    except OSError:
+        pass
+    return ""
+
+
 def run(args) -> int:
     from .config import MAX_RUNS, load_config, warnings
 
@@ -85,12 +97,11 @@ def run(args) -> int:
         from ..interrupts import stop_words
 
         how, code = stop_words(e)
-        print(f"symgen campaign: {how}; finished batches are in {args.out}/parts: "
-              "run the same command again to resume", file=sys.stderr)
+        print(f"symgen campaign: {how}{_resume_note(args.out, '; ', '')}", file=sys.stderr)
         return code
     e = s["engine"]
     counts = ", ".join(f"{k} {v}" for k, v in s["status_counts"].items())
-    print(f"{s['campaign']}: {s['runs_completed']} of {s['runs_requested']} runs ({counts}); "
+    print(f"{s['campaign']}: {s['runs_completed']} of {s['runs_requested']} runs{f' ({counts})' if counts else ''}; "
           f"this session ran {e['runs_run']} runs in {e['wall_s']:.1f} s on {e['workers']} worker(s): "
           f"{e['runs_per_s'] or 0:.1f} runs/s, scheduler overhead "
           + (f"{e['scheduler_overhead_pct']}%" if e['scheduler_overhead_pct'] is not None else "n/a"))

@@ -269,3 +269,12 @@ def test_sigterm_during_the_runs_says_terminated(tmp_path):
     proc.send_signal(signal.SIGTERM)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 143 and "terminated" in err and "Traceback" not in err, (proc.returncode, err)
+
+
+def test_a_stop_before_the_folder_exists_names_no_parts_folder(tmp_path):
+    """A Ctrl-C or SIGTERM while connecting to a scheduler said "finished batches are in
+    OUT/parts" of a folder never made; the note is given once the campaign made it."""
+    out = tmp_path / "out"
+    assert cli._resume_note(out, "; ", "") == ""
+    (out / "parts").mkdir(parents=True)
+    assert cli._resume_note(out, "; ", "") == f"; finished batches are in {out / 'parts'}: run the same command again to resume"
