@@ -124,15 +124,17 @@ def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats):
     cluster = None
     t0 = time.perf_counter()
     own = client is None
-    if own:
-        if scheduler:
-            client = connect(scheduler)
-        else:
-            with _workers_ignore_ctrl_c():
-                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                       dashboard_address=":0", silence_logs=logging.ERROR)
-            client = Client(cluster)
     try:
+        if own:
+            if scheduler:
+                client = connect(scheduler)
+            else:
+                # the workers ignore a terminal's Ctrl-C (symgen.campaign.worker_setup): this process
+                # gets it and closes them
+                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                       dashboard_address=":0", silence_logs=logging.ERROR,
+                                       preload=["symgen.campaign.worker_setup"])
+                client = Client(cluster)
         stats.workers = len(client.scheduler_info().get("workers", {})) or workers
         stats.startup_s = time.perf_counter() - t0
         token = f"{spec[3]}-{spec[4]}-{time.time_ns()}"
@@ -165,28 +167,10 @@ def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats):
                 f.cancel()
     finally:
         if own:
-            client.close()
+            if client is not None:
+                client.close()
             if cluster is not None:
                 cluster.close()
-
-
-@contextlib.contextmanager
-def _workers_ignore_ctrl_c():
-    """SIGINT ignored while the local cluster's worker processes start, so that they inherit
-    it: a terminal's Ctrl-C reaches the whole process group, and each worker printed its
-    KeyboardInterrupt traceback (some 60 lines) before the campaign's one line. The campaign
-    process gets it, closes the cluster, and its workers with it."""
-    import signal
-    import threading
-
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, old)
 
 
 def _threads(client, default: int) -> int:

@@ -251,10 +251,30 @@ def test_the_automatic_batch_size_counts_the_clusters_workers(tmp_path):
     assert s["engine"]["batch_size"] == 2 and s["engine"]["batches_run"] == 12, s["engine"]
 
 
+def test_the_local_workers_ignore_sigint_and_the_campaign_does_not():
+    """The local cluster's workers ignore SIGINT (symgen.campaign.worker_setup, a Dask
+    preload); the campaign process's own handler is never touched (a first version ignored
+    SIGINT in it while the cluster started, and a Ctrl-C then was lost: the campaign ran on)."""
+    from dask.distributed import Client, LocalCluster
+
+    from symgen.campaign import worker_setup
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=":0",
+                      preload=["symgen.campaign.worker_setup"]) as cluster, Client(cluster) as c:
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+        ignored = c.run(lambda: signal.getsignal(signal.SIGINT) == signal.SIG_IGN)
+        assert list(ignored.values()) == [True], ignored
+    worker_setup.dask_setup(None)   # and in this process, the main thread's, as a preload does
+    try:
+        assert signal.getsignal(signal.SIGINT) == signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
 def test_ctrl_c_in_a_terminal_is_one_line_with_local_workers(tmp_path):
     """A terminal's Ctrl-C reaches the whole process group: each local Dask worker printed
     its KeyboardInterrupt traceback (67 lines in all) before the campaign's one line. The
-    workers start with SIGINT ignored; the campaign closes them."""
+    workers ignore SIGINT (a preload); the campaign closes them."""
     import subprocess
     import sys
     import time
