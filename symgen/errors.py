@@ -104,6 +104,12 @@ def shipped_names(folder: Path) -> list[str]:
     return sorted(p.stem for p in Path(folder).glob("*.toml"))
 
 
+def is_bare_name(s: str) -> bool:
+    """True for an argument that can name a shipped file: no folder part, not ending in
+    .toml (./NAME is a path)."""
+    return "/" not in s and os.sep not in s and not s.endswith(".toml")
+
+
 def resolve_input_path(name_or_path, folder: Path, what: str, error=InputFileError) -> Path:
     """The input file a command-line argument names: a bare NAME (no folder part, not
     ending in .toml) that a shipped file NAME.toml in `folder` has is that shipped file,
@@ -112,11 +118,8 @@ def resolve_input_path(name_or_path, folder: Path, what: str, error=InputFileErr
     anything else is a path. FileNotFoundError (naming the file, or listing the shipped
     `what`s) when there is none; `error` for a folder."""
     p = Path(name_or_path)
-    s = str(name_or_path)
-    bare = "/" not in s and os.sep not in s and p.suffix != ".toml"   # ./NAME is a path
-    shipped = Path(folder) / f"{name_or_path}.toml"
-    if bare and not_a_file(shipped) is None:   # (a name too long to look up is no shipped one)
-        return shipped
+    if is_bare_name(str(name_or_path)) and not_a_file(Path(folder) / f"{name_or_path}.toml") is None:
+        return Path(folder) / f"{name_or_path}.toml"   # (a name too long to look up is no shipped one)
     why = not_a_file(p)
     if p.suffix == ".toml" or why != "does not exist" or len(p.parts) > 1:
         if why == "is a folder":

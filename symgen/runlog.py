@@ -38,7 +38,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import InputFileError
+from .errors import InputFileError, is_bare_name, not_a_file
 from .fileio import atomic_open
 from .joints import KINDS as JOINT_KINDS
 from .robot import ROBOTS_DIR, Robot, load_robot
@@ -329,7 +329,9 @@ def _load_robot(meta: dict, source, robot) -> Robot:
         return check_robot(meta, robot, source, overridden=True)
     path = Path(robot) if robot is not None else Path(meta["robot_path"])
     fld = "robot (override)" if robot is not None else "meta.robot_path"
-    if not path.exists():
+    if robot is not None and is_bare_name(str(robot)) and not_a_file(ROBOTS_DIR / f"{robot}.toml") is None:
+        path = ROBOTS_DIR / f"{robot}.toml"   # a bare shipped name is the shipped robot, as everywhere
+    elif not path.exists():
         # a shipped robot by name (`--robot xu2008`), or, when the recorded path is gone (a run
         # made in another install), the shipped robot the log names if it is the same file
         name = str(robot) if robot is not None else str(meta.get("robot", ""))

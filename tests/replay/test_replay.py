@@ -359,6 +359,18 @@ def test_cli_simulate_outputs(runs, tmp_path, capsys):
         assert (out / png).stat().st_size > 10_000
 
 
+def test_robot_given_by_its_shipped_name_beside_a_folder_of_that_name(runs, tmp_path, capsys, monkeypatch):
+    """`simulate --robot xu2008` where the current folder holds a folder xu2008 (a `symgen
+    generate xu2008 --out xu2008`) said "xu2008 is a folder, not a robot file": a bare
+    shipped name is the shipped robot, as for every other command."""
+    log = runlog.save(tmp_path / "m3", truncated(runs[0.01]["plans"] / RUNS[3], 21))
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "xu2008").mkdir()
+    assert symgen_main(["simulate", "--runlog", str(log), "--robot", "xu2008", "--out", "sim", "--no-figures"]) == 0, \
+        capsys.readouterr().err
+    assert json.loads((tmp_path / "sim" / REPLAY_SUMMARY).read_text())["robot_source"].endswith("robots/xu2008.toml")
+
+
 def test_cli_refuses_what_is_not_a_run_log(runs, tmp_path, capsys):
     """The CSV is for people: a trajectory.csv, a plan folder without runlog.npz, a missing
     file and a one-row run log all exit 2 with one line naming the file."""
