@@ -31,15 +31,15 @@ target_include_directories(symgen_runtime PUBLIC "${CMAKE_CURRENT_LIST_DIR}/incl
 # The sizes are properties of the target, read when the build files are written: a robot's
 # generated CMakeLists.txt added after this one raises them (several robots in one firmware:
 # the largest of each, on the first configure).
+# The precision likewise: a float robot's CMakeLists.txt added after this one sets it.
 set_target_properties(symgen_runtime PROPERTIES SYMGEN_MAX_N "${SYMGEN_RUNTIME_MAX_N}"
-                      SYMGEN_MAX_EE "${SYMGEN_RUNTIME_MAX_EE}" SYMGEN_MAX_M "${SYMGEN_RUNTIME_MAX_M}")
+                      SYMGEN_MAX_EE "${SYMGEN_RUNTIME_MAX_EE}" SYMGEN_MAX_M "${SYMGEN_RUNTIME_MAX_M}"
+                      SYMGEN_FLOAT "${SYMGEN_RUNTIME_FLOAT}")
 target_compile_definitions(symgen_runtime PUBLIC
                            "SYMGEN_MAX_N=$<TARGET_PROPERTY:symgen_runtime,SYMGEN_MAX_N>"
                            "SYMGEN_MAX_EE=$<TARGET_PROPERTY:symgen_runtime,SYMGEN_MAX_EE>"
-                           "SYMGEN_MAX_M=$<TARGET_PROPERTY:symgen_runtime,SYMGEN_MAX_M>")
-if(SYMGEN_RUNTIME_FLOAT)
-  target_compile_definitions(symgen_runtime PUBLIC SYMGEN_USE_FLOAT)
-endif()
+                           "SYMGEN_MAX_M=$<TARGET_PROPERTY:symgen_runtime,SYMGEN_MAX_M>"
+                           "$<$<BOOL:$<TARGET_PROPERTY:symgen_runtime,SYMGEN_FLOAT>>:SYMGEN_USE_FLOAT>")
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(symgen_runtime PRIVATE
     -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Wdouble-promotion -ffp-contract=off)

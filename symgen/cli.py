@@ -160,7 +160,10 @@ def _run(module, args, prog: str) -> int:
         where = e.filename or ("stdout" if failed is e else getattr(args, "out", None))
         where = f"{where}: " if where else ""
         what = "cannot write" if e.errno in (errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.EROFS) else "cannot access"
-        print(f"{prog}: {where}{what}: {e.strerror or e}", file=sys.stderr)
+        try:
+            print(f"{prog}: {where}{what}: {e.strerror or e}", file=sys.stderr)
+        except OSError:   # stderr itself is full (`2> /dev/full`): the status says it
+            pass
         return 2
     return rc
 

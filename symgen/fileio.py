@@ -57,3 +57,12 @@ def csv_header(names) -> str:
     buf = io.StringIO()
     csv.writer(buf, lineterminator="\n").writerow(list(names))
     return buf.getvalue()
+
+
+def shell_word(path) -> str:
+    """`path` as one word of a POSIX shell command to paste: quoted (a space, a quote, a $),
+    and a relative path that starts with '-' as ./-... (else it reads as an option)."""
+    import shlex
+
+    s = str(path)
+    return shlex.quote("./" + s if s.startswith("-") else s)

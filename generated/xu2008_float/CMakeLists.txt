@@ -24,6 +24,8 @@ set(SYMGEN_RUNTIME_FLOAT ON CACHE BOOL "single-precision runtime" FORCE)
 if(NOT TARGET symgen_runtime)
   add_subdirectory("${SYMGEN_RUNTIME_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/symgen_runtime")
 endif()
+# a float model: the runtime is built in float (also when it was added before this folder)
+set_target_properties(symgen_runtime PROPERTIES SYMGEN_FLOAT ON)
 
 add_library(xu2008_model STATIC
   "${CMAKE_CURRENT_LIST_DIR}/xu2008_expr.c"

@@ -15,5 +15,6 @@ endif
 include $(SYMGEN_RUNTIME_DIR)/symgen_runtime.mk
 XU2008_SRC := $(XU2008_DIR)/xu2008_expr.c $(XU2008_DIR)/xu2008_model.c $(XU2008_DIR)/xu2008_dls.c
 # The sizes SYMGEN_MAX_N / _EE / _M, when this or another robot's fragment (or you) set them,
-# are in the _CFLAGS of every robot: give every file that includes symgen.h the same flags.
+# are in the _CFLAGS of every robot: give every file that includes symgen.h the same flags
+# (several robots: include every fragment first, then add their _CFLAGS).
 XU2008_CFLAGS = -I$(XU2008_DIR) $(addprefix -I,$(SYMGEN_RUNTIME_INC)) -DSYMGEN_USE_FLOAT$(if $(SYMGEN_MAX_N), -DSYMGEN_MAX_N=$(SYMGEN_MAX_N))$(if $(SYMGEN_MAX_EE), -DSYMGEN_MAX_EE=$(SYMGEN_MAX_EE))$(if $(SYMGEN_MAX_M), -DSYMGEN_MAX_M=$(SYMGEN_MAX_M))

@@ -7,12 +7,12 @@ import functools
 import json
 import math
 import re
-import shlex
 from pathlib import Path
 
 import numpy as np
 import pyarrow as pa
 
+from ..fileio import shell_word
 from ..joints import display_scales
 from ..planning.output import remove_stale
 from ..robot import ROBOTS_DIR, load_robot, parse_robot_text
@@ -151,10 +151,10 @@ def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> di
         gen_dir = folder / model_folder_name(robot)
         write_folder(generate(robot), gen_dir)
     path = store.atomic_write_text(folder / "scenario.toml", texts["scenario.toml"])
-    q = shlex.quote   # a command to paste into a shell: an --out with a space stays one word
-    cmd = f"symgen plan --scenario {q(str(path))} --backend c --out {q(str(folder / 'plan'))}"
+    q = shell_word   # a command to paste into a shell: an --out with a space stays one word
+    cmd = f"symgen plan --scenario {q(path)} --backend c --out {q(folder / 'plan')}"
     if gen_dir is not None:
-        cmd += f" --generated-dir {q(str(gen_dir))}"
+        cmd += f" --generated-dir {q(gen_dir)}"
     return {"scenario": str(path), "rerun": cmd}
 
 

@@ -115,10 +115,18 @@ def default_cache_dir() -> Path:
         base = Path(xdg)
     else:
         try:
-            base = Path.home() / ".cache"
-        except (RuntimeError, KeyError):   # no $HOME and no passwd entry (a container's uid)
-            raise BuildError("no cache folder: $HOME is not set and this user has no home directory; set "
-                             "SYMGEN_CACHE_DIR (or XDG_CACHE_HOME) to a writable folder") from None
+            if os.environ.get("HOME", None) == "":   # HOME="": Path.home() is "/" then; the passwd entry's
+                import pwd
+
+                home = Path(pwd.getpwuid(os.getuid()).pw_dir)
+            else:
+                home = Path.home()
+        except (RuntimeError, KeyError, ImportError):   # no $HOME and no passwd entry (a container's uid)
+            home = None
+        if home is None or not home.is_absolute():   # HOME="" too: not the current folder
+            raise BuildError("no cache folder: $HOME is not set (or empty) and this user has no home directory; "
+                             "set SYMGEN_CACHE_DIR (or XDG_CACHE_HOME) to a writable folder") from None
+        base = home / ".cache"
     return (base / "symgen" / "cbind").absolute()
 
 

@@ -38,6 +38,7 @@ import tempfile
 from pathlib import Path
 
 from .. import __version__
+from ..fileio import shell_word
 from .scenario import Scenario
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -85,8 +86,8 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
     """GeneratedError unless `folder` is symgen's output for this robot and precision."""
     robot = sc.robot
     # the command as one to paste into a shell (a path with a space, a name with a quote)
-    ee_opts = "".join(f" --end-effector {shlex.quote(e)}" for e in robot.end_effectors)
-    src, where = shlex.quote(str(robot.source)), shlex.quote(str(folder))
+    ee_opts = "".join(f" --end-effector{'=' if e.startswith('-') else ' '}{shlex.quote(e)}" for e in robot.end_effectors)
+    src, where = shell_word(robot.source), shell_word(folder)
     if not folder.is_dir():
         raise GeneratedError(f"{folder}: no such folder (make it with `symgen generate {src} "
                              f"--out {where}{' --precision float' if precision == 'float' else ''}{ee_opts}`)")

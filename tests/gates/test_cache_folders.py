@@ -190,6 +190,11 @@ def test_a_full_or_closed_stdout_is_said_of_stdout(tmp_path):
     # nothing meant for the terminal went into the run's files (descriptor 1 was free)
     assert (tmp_path / "run2" / "summary.json").read_text().startswith("{")
     assert "wrote" not in (tmp_path / "run2" / "trajectory.csv").read_text()
+    # bad input with a full stderr: the bad input's status, 2 (was 1, a traceback's, on a stderr
+    # that could not show it)
+    bad = subprocess.run(f"'{sys.executable}' -m symgen plan --scenario no-such-scenario --out x 2> /dev/full",
+                         shell=True, cwd=tmp_path, capture_output=True, text=True, env=env, timeout=300)
+    assert bad.returncode == 2 and not (tmp_path / "x").exists(), bad.stdout
 
 
 def test_a_users_c_file_in_the_generated_folder_is_not_compiled(tmp_path):
@@ -217,6 +222,15 @@ def test_no_home_directory_is_one_line_and_the_python_backend_runs(monkeypatch, 
     monkeypatch.setattr(Path, "home", staticmethod(no_home))
     with pytest.raises(build.BuildError, match="SYMGEN_CACHE_DIR"):
         build.default_cache_dir()
+    # HOME="" (set, empty): Path.home() is "/" then, and a cache went to /.cache; the passwd
+    # entry's home is taken, and without one it is the same one line
+    import pwd
+
+    monkeypatch.setenv("HOME", "")
+    monkeypatch.setattr(pwd, "getpwuid", lambda uid: (_ for _ in ()).throw(KeyError(uid)))
+    with pytest.raises(build.BuildError, match="SYMGEN_CACHE_DIR"):
+        build.default_cache_dir()
+    monkeypatch.delenv("HOME")
     monkeypatch.chdir(tmp_path)
     rc = cli.main(["plan", "--scenario", "paper-4.1", "--backend", "c", "--out", "c", "--no-figures"])
     err = capsys.readouterr().err

@@ -58,6 +58,7 @@ int main(void)
 }
 """
 
+ROOT = Path(__file__).resolve().parents[2]
 WARN = "-std=c99 -O2 -Wall -Wextra -Wpedantic -Wconversion -Wshadow -Werror"
 
 
@@ -123,3 +124,36 @@ def test_cmake_files_of_two_robots_on_the_first_configure(firmware, tmp_path, or
     b = subprocess.run(["cmake", "--build", str(build)], capture_output=True, text=True)
     assert b.returncode == 0, b.stdout + b.stderr
     assert _ran(build / "firmware") == EXPECT
+
+
+MAIN_FLOAT_C = MAIN_C.replace('#include "big_model.h"\n', "").replace(
+    '''    printf("%s, big n = %d; SYMGEN_MAX_N=%d''', '''    printf("%s, float %d; SYMGEN_MAX_N=%d''').replace(
+    "(int)big_model.n, (int)SYMGEN_MAX_N", "(int)SYMGEN_REAL_IS_FLOAT, (int)SYMGEN_MAX_N")
+
+
+@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")
+def test_cmake_runtime_added_first_then_float_robots(tmp_path):
+    """The user adds the runtime first (add_subdirectory(runtime_c), double by default), then
+    two float robots: the first configure stopped at the models' headers ("xu2008 was
+    generated in float: define SYMGEN_USE_FLOAT"), as the runtime's precision was fixed when it
+    was added. The precision is a property of the runtime target, which a float robot sets."""
+    fw = tmp_path / "fw"
+    for robot in ("xu2008", "dualarm"):
+        assert symgen_main(["generate", robot, "--out", str(fw / "lib" / robot), "--precision", "float"]) == 0
+    shutil.copytree(ROOT / "runtime_c", fw / "runtime_c", ignore=shutil.ignore_patterns("tests", "build"))
+    for scen, prefix, name in (("paper-4.1", "XU", "xu.h"), ("dualarm-dual-pose", "DA", "da.h")):
+        assert symgen_main(["export-config", "--scenario", scen, "--out", str(fw / name), "--prefix", prefix,
+                            "--precision", "float"]) == 0
+    (fw / "main.c").write_text(MAIN_FLOAT_C)
+    (fw / "CMakeLists.txt").write_text(
+        "cmake_minimum_required(VERSION 3.13)\nproject(firmware C)\nadd_subdirectory(runtime_c)\n"
+        "add_subdirectory(lib/xu2008)\nadd_subdirectory(lib/dualarm)\nadd_executable(firmware main.c)\n"
+        "target_include_directories(firmware PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})\n"
+        "target_link_libraries(firmware PRIVATE xu2008_model dualarm_model)\n")
+    build = fw / "build"
+    cfg = subprocess.run(["cmake", "-S", str(fw), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release"],
+                         capture_output=True, text=True)
+    assert cfg.returncode == 0, cfg.stdout + cfg.stderr
+    b = subprocess.run(["cmake", "--build", str(build)], capture_output=True, text=True)
+    assert b.returncode == 0, b.stdout + b.stderr
+    assert _ran(build / "firmware") == "both done, float 1; SYMGEN_MAX_N=14 SYMGEN_MAX_EE=2 SYMGEN_MAX_M=15"

@@ -439,3 +439,7 @@ def test_the_command_a_refusal_suggests_pastes_into_a_shell(tmp_path, capsys):
     line = refused(capsys, rc, out, "no such folder")
     words = shlex.split(line.split("`")[1])
     assert words[:3] == ["symgen", "generate", str(robot)] and words[words.index("--out") + 1] == str(gen), words
+    # a relative folder that starts with '-' is ./-..., not an option
+    rc = plan("--scenario", scenario(spaced, robot=robot), "--generated-dir=-gen", "--out", out)
+    words = shlex.split(refused(capsys, rc, out, "no such folder").split("`")[1])
+    assert words[words.index("--out") + 1] == "./-gen", words
