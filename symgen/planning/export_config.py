@@ -20,6 +20,7 @@ The file is written atomically (a temporary file in the same folder, then os.rep
 from __future__ import annotations
 
 import re
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -53,7 +54,7 @@ class _Usage(ValueError):
 def add_arguments(p):
     p.add_argument("--scenario", required=True,
                    help="shipped scenario name (" + ", ".join(available_scenarios()) + ") or path to a scenario TOML file")
-    p.add_argument("--out", required=True, type=Path, help="the header file to write (e.g. cfg.h)")
+    p.add_argument("--out", required=True, type=Path, help="the header file to write (e.g. cfg.h; - for stdout)")
     p.add_argument("--precision", choices=PRECISIONS, default="double",
                    help="symgen_real of the firmware build: double (%%.17g literals) or float (f literals) "
                         "(default: double)")
@@ -266,8 +267,10 @@ def write_atomic(path: Path, text: str) -> Path:
 def run(args) -> int:
     from ..cbind.library import CError
 
+    to_stdout = str(args.out) == "-"   # the header on stdout (a build script's pipe), nothing written
     try:
-        check_output_file(args.out)
+        if not to_stdout:
+            check_output_file(args.out)
         if args.prefix is not None and not IDENT.match(args.prefix):
             raise _Usage(f"--prefix {args.prefix!r}: is not a C identifier ([A-Za-z_][A-Za-z0-9_]*)")
         sc = load_scenario(args.scenario)
@@ -275,6 +278,9 @@ def run(args) -> int:
         text = render(sc, args.precision, args.prefix)
     except REPORTED + (_Usage, CError) as e:
         return report(e, PROG, 2)
+    if to_stdout:
+        sys.stdout.write(text)
+        return 0
     try:
         write_atomic(args.out, text)
     except OSError as e:

@@ -192,3 +192,13 @@ def test_a_fifo_at_out_is_refused_without_opening_it(tmp_path, capsys):
     assert main(["export-config", "--scenario", "paper-4.1", "--out", str(fifo)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "not a regular file" in err[0], err
+
+
+def test_out_dash_is_stdout(tmp_path, capsys, monkeypatch):
+    """`--out -` wrote a file named "-"; it is the header on stdout (a build script's pipe),
+    the same text a file gets, and nothing is written."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["export-config", "--scenario", "paper-4.1", "--out", "-"]) == 0
+    printed = capsys.readouterr().out
+    assert main(["export-config", "--scenario", "paper-4.1", "--out", "cfg.h"]) == 0
+    assert printed == (tmp_path / "cfg.h").read_text() and sorted(p.name for p in tmp_path.iterdir()) == ["cfg.h"]
