@@ -174,10 +174,11 @@ def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats):
 
 
 def _threads(client, default: int) -> int:
-    """The worker threads the cluster has now (0 while it has no workers: no capacity then;
-    `default` when the scheduler does not say)."""
+    """The worker threads the cluster has now (`default` when the scheduler does not say, or
+    has no workers: the capacity is sampled only as results come in, so a 0 there would
+    count a worker that joined and ran since the last sample for none of that time)."""
     try:
-        return int(sum(client.nthreads().values()))
+        return int(sum(client.nthreads().values())) or default
     except Exception:   # noqa: BLE001 - a scheduler going away: keep the last count
         return default
 
