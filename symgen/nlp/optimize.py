@@ -411,6 +411,9 @@ def optimize(nsc: NLPScenario, verbose: bool = False, planned: runlog.RunLog | N
             "integrator": "rk4 (verification of the optimized joint table)",
             "damping": None, "lambda": None, "lambda_max": None, "feedback_gain": None,
             "steps_planned": int(len(log["t"]) - 1),
+            # the verification's own times: its step is the scenario's dt only when that divides
+            # an interval (summarize's K dt was 0.7 s of a 6 s run at 7 intervals)
+            "t_end_s": float(log["t"][-1]),
         })
         # the summary's end-effector numbers are the verified ones; the NLP always reaches the pose
         summary["nlp"] = _nlp_section(nsc)

@@ -316,3 +316,11 @@ def test_a_start_exactly_on_a_joint_limit_passes_its_verification(tmp_path, caps
     assert v["joint_limit_margin"] >= 0.0 and v["joint_limit_worst"] == "B2", v
     knots = np.loadtxt(tmp_path / "out" / "knots.csv", delimiter=",", skiprows=1)
     assert knots[0, 2] == 47.72 and knots[1:, 2].max() < 47.72, knots[:, 2].max()
+    assert s["t_end_s"] == 20.0 and s["steps"] == s["steps_planned"]
+    # 7 intervals: the verification's step (20/7/k s) is not the scenario's dt, and t_end_s
+    # was K dt of the scenario's dt (0.7 s of a 6 s run in an audit)
+    scen.write_text(scen.read_text().replace("intervals = 20", "intervals = 7"))
+    assert main(["optimize", "--scenario", str(scen), "--out", str(tmp_path / "out7"), "--no-figures"]) in (0, 1)
+    s7 = json.loads((tmp_path / "out7" / "summary.json").read_text())
+    t = np.loadtxt(tmp_path / "out7" / "trajectory.csv", delimiter=",", skiprows=1)[:, 0]
+    assert s7["t_end_s"] == pytest.approx(20.0, abs=1e-9) and t[-1] == pytest.approx(20.0, abs=1e-9), s7["t_end_s"]
