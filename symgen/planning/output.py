@@ -224,8 +224,10 @@ def _per_end_effector(sc: Scenario, log: dict) -> list[dict]:
 def start_writing(out: Path) -> None:
     """Before a run writes into folder `out`: its previous run log goes first, so that an
     interrupted write never leaves a new table beside the old run log (which `simulate`
-    would replay as this run's); the previous summary keeps the folder a run folder."""
-    (Path(out) / "runlog.npz").unlink(missing_ok=True)
+    would replay as this run's), and so do its figures (an interrupted rerun left the new
+    tables beside the old run's figures); the previous summary keeps the folder a run folder."""
+    for name in ("runlog.npz",) + tuple(n for n in RUN_FILES if n.endswith(".png")):
+        (Path(out) / name).unlink(missing_ok=True)
 
 
 def remove_stale(out: Path, names, written) -> list[Path]:

@@ -443,3 +443,24 @@ def test_the_command_a_refusal_suggests_pastes_into_a_shell(tmp_path, capsys):
     rc = plan("--scenario", scenario(spaced, robot=robot), "--generated-dir=-gen", "--out", out)
     words = shlex.split(refused(capsys, rc, out, "no such folder").split("`")[1])
     assert words[words.index("--out") + 1] == "./-gen", words
+
+
+def test_an_interrupted_rerun_leaves_no_figures_of_the_previous_run(tmp_path, monkeypatch, capsys):
+    """A rerun into a run folder stopped (Ctrl-C) after its tables and before its figures left
+    the new tables beside the previous run's figures, which nothing marked as older. The
+    previous figures go before anything is written, as its run log does."""
+    from symgen.planning import figures
+
+    out = tmp_path / "out"
+    first = scenario(tmp_path, name="first")
+    assert plan("--scenario", first, "--backend", "python", "--out", out) == 0
+    assert (out / "ee_tracking.png").is_file()
+
+    def stopped(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(figures, "write_figures", stopped)
+    second = scenario(tmp_path, name="second", t_f=0.5)
+    assert plan("--scenario", second, "--backend", "python", "--out", out) == 130
+    assert not list(out.glob("*.png")), sorted(p.name for p in out.iterdir())
+    assert json.loads((out / "summary.json").read_text())["scenario"] == "second"
