@@ -148,7 +148,7 @@ def _run(module, args, prog: str) -> int:
         # the reader went away (`symgen check X | head -1`): what was written stays, no
         # traceback; stdout points at /dev/null so the interpreter's own flush at exit
         # cannot fail again
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        _quiet_stdout()
         return 141   # 128 + SIGPIPE, as a shell reports a command stopped by the pipe
     except OSError as e:
         if e.errno not in ENVIRONMENT_ERRNOS:

@@ -82,6 +82,17 @@ def _ran(exe: Path) -> str:
     return run.stdout.strip()
 
 
+def _cmake_ran(fw: Path) -> str:
+    """Configure (once: the first configure must build) and build fw/, run its firmware."""
+    build = fw / "build"
+    cfg = subprocess.run(["cmake", "-S", str(fw), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release"],
+                         capture_output=True, text=True)
+    assert cfg.returncode == 0, cfg.stdout + cfg.stderr
+    b = subprocess.run(["cmake", "--build", str(build)], capture_output=True, text=True)
+    assert b.returncode == 0, b.stdout + b.stderr
+    return _ran(build / "firmware")
+
+
 @pytest.fixture(scope="module")
 def firmware(tmp_path_factory):
     return _firmware(tmp_path_factory.mktemp("two_robots"))
@@ -117,13 +128,7 @@ def test_cmake_files_of_two_robots_on_the_first_configure(firmware, tmp_path, or
         + "".join(f"add_subdirectory(lib/{r})\n" for r in order)
         + "add_executable(firmware main.c)\ntarget_include_directories(firmware PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})\n"
         + f"target_link_libraries(firmware PRIVATE {' '.join(f'{r}_model' for r in order)})\n")
-    build = fw / "build"
-    cfg = subprocess.run(["cmake", "-S", str(fw), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release"],
-                         capture_output=True, text=True)
-    assert cfg.returncode == 0, cfg.stdout + cfg.stderr
-    b = subprocess.run(["cmake", "--build", str(build)], capture_output=True, text=True)
-    assert b.returncode == 0, b.stdout + b.stderr
-    assert _ran(build / "firmware") == EXPECT
+    assert _cmake_ran(fw) == EXPECT
 
 
 MAIN_FLOAT_C = MAIN_C.replace('#include "big_model.h"\n', "").replace(
@@ -150,10 +155,4 @@ def test_cmake_runtime_added_first_then_float_robots(tmp_path):
         "add_subdirectory(lib/xu2008)\nadd_subdirectory(lib/dualarm)\nadd_executable(firmware main.c)\n"
         "target_include_directories(firmware PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})\n"
         "target_link_libraries(firmware PRIVATE xu2008_model dualarm_model)\n")
-    build = fw / "build"
-    cfg = subprocess.run(["cmake", "-S", str(fw), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release"],
-                         capture_output=True, text=True)
-    assert cfg.returncode == 0, cfg.stdout + cfg.stderr
-    b = subprocess.run(["cmake", "--build", str(build)], capture_output=True, text=True)
-    assert b.returncode == 0, b.stdout + b.stderr
-    assert _ran(build / "firmware") == "both done, float 1; SYMGEN_MAX_N=14 SYMGEN_MAX_EE=2 SYMGEN_MAX_M=15"
+    assert _cmake_ran(fw) == "both done, float 1; SYMGEN_MAX_N=14 SYMGEN_MAX_EE=2 SYMGEN_MAX_M=15"
