@@ -250,7 +250,14 @@ def run_campaign(cfg: CampaignConfig, out, *, workers: int = 2, scheduler: str |
 
 def _run(cfg, out, manifest, *, workers, scheduler, client, batch_size, progress, figures, on_part, log) -> dict:
     sch = store.schema(columns(cfg), INT_COLUMNS)
-    out, resumed = store.prepare(out, manifest, sch)
+    out, resumed, lock = store.prepare(out, manifest, sch)
+    with lock:
+        return _run_locked(cfg, out, resumed, sch, workers=workers, scheduler=scheduler, client=client,
+                           batch_size=batch_size, progress=progress, figures=figures, on_part=on_part, log=log)
+
+
+def _run_locked(cfg, out, resumed, sch, *, workers, scheduler, client, batch_size, progress, figures, on_part,
+                log) -> dict:
     store.atomic_write_text(out / "config.toml", read_input_text(cfg.source))
     done = {i for i in store.done_indices(out) if i < cfg.runs}
     pending = [i for i in range(cfg.runs) if i not in done]

@@ -1,6 +1,7 @@
 """The campaign folder: its safety checks, the manifest, the Parquet part files.
 
     DIR/campaign.json        what campaign this folder holds (config name, sha256, seed, runs)
+    DIR/campaign.lock        held (flock) while a campaign runs into the folder: a second one is refused
     DIR/config.toml          the config text
     DIR/parts/part-FIRST-LAST.parquet   one per finished batch, written atomically
     DIR/runs.parquet, DIR/summary.json, DIR/figures/, DIR/worst/   (symgen.campaign.report)
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+import socket
 from pathlib import Path
 
 import pyarrow as pa
@@ -24,21 +26,76 @@ FORMAT = "symgen-campaign"
 VERSION = 1
 MANIFEST = "campaign.json"
 PARTS = "parts"
+LOCK = "campaign.lock"
 # every name the campaign writes in its folder, and whether it is a folder
 OWN_NAMES = ((MANIFEST, False), (PARTS, True), ("config.toml", False), ("runs.parquet", False),
-             ("summary.json", False), ("figures", True), ("worst", True))
+             ("summary.json", False), ("figures", True), ("worst", True), (LOCK, False))
 
 
 class OutputError(RuntimeError):
     """--out cannot be used (one line: the folder and why)."""
 
 
-def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tuple[Path, bool]:
-    """Check and create the campaign folder; (path, resumed). `manifest` holds config_sha256,
-    seed and inputs_sha256 (the base scenario and robot too), compared with an existing
-    campaign.json; `sch`, the result table's schema, with the columns of its part files (a
-    symgen with other result columns started it: its runs would be counted as done but
-    could not be read into the table)."""
+class FolderLock:
+    """DIR/campaign.lock, held with flock(2) while one campaign runs into DIR: two clients on
+    one folder (a job started twice, a resume while the first still runs) would both compute
+    every run. The kernel drops the lock when its process ends, however it ends, so a killed
+    campaign leaves nothing to clean up; the file (holding the holder's host and pid, for the
+    message) stays. Where the file system has no locks (ENOLCK, an NFS without lockd) the
+    campaign runs without one."""
+
+    def __init__(self, out: Path):
+        self.fd = None
+        path = out / LOCK
+        try:
+            import fcntl
+        except ImportError:   # no flock on this system: no lock
+            return
+        try:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_CLOEXEC", 0), 0o666)
+        except OSError as e:
+            raise OutputError(f"--out {out}: cannot create {LOCK} ({e.strerror or e})") from None
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            try:
+                text = os.read(fd, 200).decode("utf-8", "replace")
+                holder = "".join(c for c in (text.splitlines() or [""])[0] if c.isprintable()).strip()
+            except OSError:
+                holder = ""
+            os.close(fd)
+            raise OutputError(f"--out {out}: another symgen campaign is running into this folder"
+                              f"{f' ({holder})' if holder else ''}; wait for it to end or give another "
+                              "folder") from None
+        except OSError:   # no locks on this file system
+            os.close(fd)
+            return
+        self.fd = fd
+        try:
+            os.ftruncate(fd, 0)
+            os.write(fd, f"host {socket.gethostname()}, pid {os.getpid()}\n".encode())
+        except OSError:
+            pass
+
+    def release(self):
+        if self.fd is not None:
+            os.close(self.fd)   # closing the only descriptor drops the flock
+            self.fd = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.release()
+
+
+def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tuple[Path, bool, FolderLock]:
+    """Check and create the campaign folder and take its lock; (path, resumed, lock), the
+    lock held until its release(). `manifest` holds config_sha256, seed and inputs_sha256
+    (the base scenario and robot too), compared with an existing campaign.json; `sch`, the
+    result table's schema, with the columns of its part files (a symgen with other result
+    columns started it: its runs would be counted as done but could not be read into the
+    table)."""
     out = Path(out)
     if out.is_symlink() and not out.exists():
         raise OutputError(f"--out {out}: is a broken symbolic link")
@@ -88,15 +145,17 @@ def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tu
                     raise OutputError(f"--out {out}: {part} holds another symgen's result columns ({what}): its runs "
                                       "cannot be merged with this one's; give another folder to start a new campaign")
         resumed = True
-    elif any(out.iterdir()):
+    elif any(p.name != LOCK for p in out.iterdir()):   # (a lock alone: a start that wrote nothing else)
         raise OutputError(f"--out {out}: the folder is not empty and holds no {MANIFEST} (not a campaign "
                           "folder); give a new or empty folder (nothing is deleted)")
+    lock = FolderLock(out)   # after the checks: a refused folder gets no lock file
     try:
         atomic_write_text(path, json.dumps({"format": FORMAT, "version": VERSION, **manifest}, indent=2) + "\n")
         (out / PARTS).mkdir(exist_ok=True)
     except OSError as e:
+        lock.release()
         raise OutputError(f"--out {out}: cannot write ({e.strerror or e})") from None
-    return out, resumed
+    return out, resumed, lock
 
 
 def schema(columns: list[str], int_columns: set) -> pa.Schema:

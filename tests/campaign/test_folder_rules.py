@@ -278,3 +278,60 @@ def test_a_stop_before_the_folder_exists_names_no_parts_folder(tmp_path):
     assert cli._resume_note(out, "; ", "") == ""
     (out / "parts").mkdir(parents=True)
     assert cli._resume_note(out, "; ", "") == f"; finished batches are in {out / 'parts'}: run the same command again to resume"
+
+
+def test_a_second_campaign_into_a_running_ones_folder_is_refused(tmp_path, capsys):
+    """Two clients on one --out (a job started twice, a resume while the first still runs)
+    both computed every run. The first holds campaign.lock (flock) while it runs: the
+    second is one line naming the holder, exit 2, and writes nothing (its other --runs is
+    not recorded); once the holder is gone (here killed: the kernel drops its lock), the
+    same command resumes."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    out = tmp_path / "o"
+    args = ["--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures"]
+    assert _cli(args) == 0
+    capsys.readouterr()
+    manifest = (out / "campaign.json").read_bytes()
+    config = (out / "config.toml").stat().st_mtime_ns
+    holder = subprocess.Popen([sys.executable, "-c", "import fcntl, os, sys, time\n"
+                               "fd = os.open(sys.argv[1], os.O_RDWR)\n"
+                               "fcntl.flock(fd, fcntl.LOCK_EX)\n"
+                               "os.write(fd, b'host h, pid 1234\\n')\n"
+                               "print('held', flush=True)\n"
+                               "time.sleep(300)\n", str(out / "campaign.lock")],
+                              stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        assert _cli(args + ["--runs", "3"]) == 2
+        err = _one_line(capsys)
+        assert "another symgen campaign is running into this folder (host h, pid 1234)" in err, err
+        assert (out / "campaign.json").read_bytes() == manifest
+        assert (out / "config.toml").stat().st_mtime_ns == config
+        assert rows(out / "runs.parquet")["index"] == [0, 1]
+    finally:
+        holder.send_signal(signal.SIGKILL)
+        holder.wait(timeout=60)
+    t0 = time.monotonic()
+    assert _cli(args + ["--runs", "3"]) == 0, capsys.readouterr().err
+    assert time.monotonic() - t0 < 120
+    assert rows(out / "runs.parquet")["index"] == [0, 1, 2]
+
+
+def test_a_refused_folder_gets_no_lock_file_and_a_lone_lock_file_is_no_users_file(tmp_path, capsys):
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine\n")
+    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0"]) == 2
+    assert "not empty" in _one_line(capsys)
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+    empty = tmp_path / "e"
+    empty.mkdir()
+    (empty / "campaign.lock").write_text("host h, pid 1\n")   # a start that wrote nothing else
+    assert _cli(["--config", str(cfg), "--out", str(empty), "--workers", "0", "--no-figures"]) == 0
+    assert rows(empty / "runs.parquet")["index"] == [0, 1]
