@@ -203,6 +203,17 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
 #define SYMGEN_RUN_MAX_STEPS SYMGEN_MAX_STEPS
 #endif
 
+/* The largest time of a playback's table in steps of its dt: max(|t_0|, |t_last|) <=
+ * SYMGEN_RUN_MAX_TIME_STEPS dt. A step time t_0 + k dt is off by u |t_k| + u k dt, and with
+ * N <= SYMGEN_RUN_MAX_STEPS that stays below dt / 2 while |t| <= dt / (4u): 2^22 in float,
+ * 2^51 in double. A float table whose times start far from 0 (a mission clock at 1e6 s)
+ * would give repeated step times; symgen_playback_init refuses it (start the table at 0). */
+#if SYMGEN_REAL_IS_FLOAT
+#define SYMGEN_RUN_MAX_TIME_STEPS 4194304.0
+#else
+#define SYMGEN_RUN_MAX_TIME_STEPS 2251799813685248.0
+#endif
+
 /* Relative tolerance on t_f being a whole multiple of dt: |N dt - t_f| <= rtol t_f
  * (docs/planner.md: 1e-9; the float build uses 1e-6, since 2000 * 0.01f is already
  * 1e-8 off). */
@@ -469,7 +480,8 @@ symgen_status_t symgen_joint_table_eval(const symgen_joint_table_t *table, symge
  * SYMGEN_ERR_RANGE for dt <= 0, | |quat0| - 1 | > 1e-6, the table's duration not a whole
  * multiple of dt (relative SYMGEN_DT_MULTIPLE_RTOL) or more than SYMGEN_MAX_STEPS steps, or
  * than SYMGEN_RUN_MAX_STEPS (float: 2^22, as the planner: the step times t_0 + k dt stay
- * distinct); SYMGEN_ERR_MODEL if the model fails at the start state. quat0 is kept as given.
+ * distinct), or a table time beyond SYMGEN_RUN_MAX_TIME_STEPS dt in magnitude (float: a
+ * table must start near 0 for the same reason); SYMGEN_ERR_MODEL if the model fails at the start state. quat0 is kept as given.
  * quat0 and table may point into *pb (they are read before *pb is written).
  * On failure *pb is not modified; on success every byte of *pb is defined (padding and
  * theta, qdot past n are 0). */

@@ -275,7 +275,9 @@ symgen_status_t symgen_playback_init(symgen_playback_t *pb, const symgen_model_t
     }
     n_steps = (int32_t)SYMGEN_FLOOR(ratio + SYMGEN_R(0.5));
     if ((n_steps < 1) || ((long)n_steps > SYMGEN_MAX_STEPS) || ((long)n_steps > SYMGEN_RUN_MAX_STEPS)
-        || !(SYMGEN_FABS((symgen_real)n_steps * dt - duration) <= SYMGEN_R(SYMGEN_DT_MULTIPLE_RTOL) * duration)) {
+        || !(SYMGEN_FABS((symgen_real)n_steps * dt - duration) <= SYMGEN_R(SYMGEN_DT_MULTIPLE_RTOL) * duration)
+        || !(SYMGEN_FABS(table->t[0]) <= SYMGEN_R(SYMGEN_RUN_MAX_TIME_STEPS) * dt)
+        || !(SYMGEN_FABS(table->t[table->num_knots - 1]) <= SYMGEN_R(SYMGEN_RUN_MAX_TIME_STEPS) * dt)) {
         return SYMGEN_ERR_RANGE;
     }
     /* built in a zeroed local (its padding and the entries past n included) and copied out

@@ -195,13 +195,13 @@ static void dirty_stack(unsigned char pattern)
 
 /* A two-knot joint table of toy_model at rest at THETA0 over [0, t_last] (static arrays:
  * one table at a time). */
-static symgen_joint_table_t two_knot_table(symgen_real t_last)
+static symgen_joint_table_t two_knot_table(symgen_real t_first, symgen_real t_last)
 {
     static symgen_real t[2];
     static symgen_real theta[12];
     static const symgen_real qdot[12] = { SYMGEN_R(0.0) };
     symgen_joint_table_t table;
-    t[0] = SYMGEN_R(0.0);
+    t[0] = t_first;
     t[1] = t_last;
     memcpy(theta, THETA0, 6 * sizeof theta[0]);
     memcpy(&theta[6], THETA0, 6 * sizeof theta[0]);
@@ -215,7 +215,7 @@ static symgen_joint_table_t two_knot_table(symgen_real t_last)
 
 static symgen_status_t playback_init_after(unsigned char pattern, symgen_playback_t *pb)
 {
-    const symgen_joint_table_t table = two_knot_table(SYMGEN_R(1.0));
+    const symgen_joint_table_t table = two_knot_table(SYMGEN_R(0.0), SYMGEN_R(1.0));
     memset(pb, pattern, sizeof *pb);
     dirty_stack(pattern);
     return symgen_playback_init(pb, &toy_model, &table, QUAT0, SYMGEN_R(0.1), SYMGEN_INTEGRATOR_RK4);
@@ -263,8 +263,58 @@ static void test_model_re_not_a_rotation(void)
 
 static symgen_status_t playback_span(symgen_real t_last, symgen_real dt, symgen_playback_t *pb)
 {
-    const symgen_joint_table_t table = two_knot_table(t_last);
+    const symgen_joint_table_t table = two_knot_table(SYMGEN_R(0.0), t_last);
     return symgen_playback_init(pb, &toy_model, &table, QUAT0, dt, SYMGEN_INTEGRATOR_EULER);
+}
+
+/* ---- a table whose times start far from 0 (a mission clock): refused where t_0 + k dt
+ * would repeat (float at 1e6 s with dt = 0.01: 840 of 1000 step times did), run with
+ * distinct step times where the precision holds them ---- */
+
+static void test_playback_far_from_zero(void)
+{
+    static symgen_playback_t pb;
+    static symgen_playback_t before;
+    const symgen_real dt = SYMGEN_R(0.25);
+    const symgen_real edge = SYMGEN_R(SYMGEN_RUN_MAX_TIME_STEPS) * dt; /* a power of 2: exact */
+    symgen_joint_table_t table;
+    symgen_real t_prev;
+    symgen_real t;
+    int32_t k;
+    int sign;
+    for (sign = -1; sign <= 1; sign += 2) {
+        /* beyond the bound by one dt (t_last for +, t_0 for -): refused, *pb untouched */
+        table = (sign > 0) ? two_knot_table(edge - SYMGEN_R(8.0) * dt, edge + dt)
+                           : two_knot_table(-edge - dt, -edge + SYMGEN_R(8.0) * dt);
+        memset(&pb, 0x3C, sizeof pb);
+        before = pb;
+        CHECK_ST(symgen_playback_init(&pb, &toy_model, &table, QUAT0, dt, SYMGEN_INTEGRATOR_RK4), SYMGEN_ERR_RANGE);
+        CHECK(memcmp(&pb, &before, sizeof pb) == 0);
+        /* on the bound: accepted, and every step keeps a time of its own, k dt from t_0 */
+        table = (sign > 0) ? two_knot_table(edge - SYMGEN_R(8.0) * dt, edge)
+                           : two_knot_table(-edge, -edge + SYMGEN_R(8.0) * dt);
+        CHECK_ST(symgen_playback_init(&pb, &toy_model, &table, QUAT0, dt, SYMGEN_INTEGRATOR_RK4), SYMGEN_OK);
+        CHECK(pb.n_steps == 8);
+        t_prev = pb.t;
+        for (k = 1; k <= 8; ++k) {
+            CHECK_ST(symgen_playback_step(&pb), SYMGEN_OK);
+            CHECK_ST(symgen_playback_get_state(&pb, &t, NULL, NULL, NULL, NULL), SYMGEN_OK);
+            CHECK(t > t_prev);
+            CHECK(SYMGEN_FABS((t - table.t[0]) - (symgen_real)k * dt) <= dt / SYMGEN_R(2.0));
+            t_prev = t;
+        }
+        CHECK_ST(symgen_playback_step(&pb), SYMGEN_ERR_DONE);
+    }
+#if SYMGEN_REAL_IS_FLOAT
+    table = two_knot_table(SYMGEN_R(1.0e6), SYMGEN_R(1.0e6) + SYMGEN_R(10.0));
+    CHECK_ST(symgen_playback_init(&pb, &toy_model, &table, QUAT0, SYMGEN_R(0.01), SYMGEN_INTEGRATOR_EULER),
+             SYMGEN_ERR_RANGE);
+#else
+    table = two_knot_table(SYMGEN_R(1.0e6), SYMGEN_R(1.0e6) + SYMGEN_R(10.0));
+    CHECK_ST(symgen_playback_init(&pb, &toy_model, &table, QUAT0, SYMGEN_R(0.01), SYMGEN_INTEGRATOR_EULER),
+             SYMGEN_OK);
+    CHECK(pb.n_steps == 1000);
+#endif
 }
 
 static void test_step_count_bounds(void)
@@ -296,6 +346,7 @@ void test_adversarial(void)
 {
     test_model_re_not_a_rotation();
     test_step_count_bounds();
+    test_playback_far_from_zero();
     test_alias_init();
     test_path_overflow();
     test_profile_overflow();
