@@ -20,8 +20,11 @@ the names `symgen generate` and the repository use:
    without a `symgen generate` step. A cache folder that cannot be written is a
    GeneratedError naming it.
 
-A folder given, or found in steps 1-2, must be symgen's output for this robot, end-effector
-selection and precision (its manifest.json's robot, robot_content_sha256 (robot_sha256 in an
+A folder found in steps 1-3 whose manifest records other end effectors (or another order) is
+skipped: it is the model of the scenarios that select those (a scenario planning one arm of a
+two-arm robot whose generated/F holds both), and this scenario's model is the next folder's,
+the cache's at the latest. A folder given, or found in steps 1-2, must be symgen's output for
+this robot, end-effector selection and precision (its manifest.json's robot, robot_content_sha256 (robot_sha256 in an
 older manifest without it), end_effectors and precision: a robot file edited only in
 comments, line endings or layout keeps its folder); otherwise GeneratedError, one line
 saying what differs and how to fix it. Nothing is written except the cache entry of step 4.
@@ -213,10 +216,13 @@ def find_generated(sc: Scenario, precision: str = "double", given: str | Path | 
     for folder in candidates(sc, precision):
         if not folder.is_dir():
             continue
-        if folder.parent == checkout and (_manifest_get(folder, "robot_content_sha256") != sc.robot.content_sha256()
-                                          or _manifest_get(folder, "end_effectors") != list(sc.robot.end_effectors)):
-            continue   # the repository's model of another robot file of that name (e.g. an edited copy), of
-            # a Robot changed in Python, or of other end effectors than the scenario selects
+        if folder.parent == checkout and _manifest_get(folder, "robot_content_sha256") != sc.robot.content_sha256():
+            continue   # the repository's model of another robot file of that name (e.g. an edited copy), or
+            # of a Robot changed in Python
+        ees = _manifest_get(folder, "end_effectors")
+        if isinstance(ees, list) and ees != list(sc.robot.end_effectors):
+            continue   # a model of other end effectors (the robot file's two arms, the scenario one of
+            # them): the scenarios that select those plan with it, this one with the next folder's
         check_folder(folder, sc, precision)
         return folder, "found"
     folder = generate_cached(sc, precision)

@@ -110,3 +110,28 @@ def test_run_log_keeps_the_selection(tmp_path):
     assert back.robot.end_effectors == ["right_tool", "left_tool"]
     with pytest.raises(runlog.RunLogError, match="meta.end_effectors"):
         runlog.check_robot(back.meta, load_robot("dualarm"), path)
+
+
+def test_a_found_folder_of_another_selection_is_skipped_not_refused(tmp_path, monkeypatch, capsys):
+    """A user's generated/F beside the scenario holds the two-arm model (the robot file's
+    default); a scenario that selects other end effectors (here the reversed order; one arm
+    in an audit) was refused with a `symgen generate` command that would overwrite that
+    folder, and a campaign's printed rerun command failed the same way. It plans with the
+    cache's model of its own selection; the default-selection scenario keeps the folder."""
+    monkeypatch.setenv("SYMGEN_CACHE_DIR", str(tmp_path / "cache"))
+    folder = tmp_path / "generated" / "dualarm"
+    assert cli.main(["generate", "dualarm", "--out", str(folder)]) == 0, capsys.readouterr().err
+    default = load_scenario(_scenario(tmp_path, None, "default.toml"))
+    rev = load_scenario(_scenario(tmp_path, ["right_tool", "left_tool"]))
+    assert generated.find_generated(default, "double") == (folder, "found")
+    f_rev, how = generated.find_generated(rev, "double")
+    assert how == "generated into the cache" and f_rev.parent == tmp_path / "cache" / "generated"
+    assert json.loads((f_rev / "manifest.json").read_text())["end_effectors"] == ["right_tool", "left_tool"]
+    before = {p.name: p.read_bytes() for p in folder.iterdir()}
+    out = tmp_path / "run"
+    assert cli.main(["plan", "--scenario", str(tmp_path / "sel.toml"), "--backend", "c", "--out", str(out),
+                     "--no-figures"]) == 0, capsys.readouterr().err
+    assert {p.name: p.read_bytes() for p in folder.iterdir()} == before
+    # given explicitly, the folder of the other selection is still refused (the user named it)
+    with pytest.raises(GeneratedError, match="was generated for the end effectors left_tool, right_tool"):
+        generated.find_generated(rev, "double", folder)
