@@ -119,29 +119,39 @@ def base_attitude(sc: Scenario, log: dict, path: Path, plt) -> Path:
 
 
 def joints(sc: Scenario, log: dict, path: Path, plt) -> Path:
+    """Joint coordinates and rates, one column of panels per display unit (deg for revolute
+    joints, m for prismatic ones: a robot with both kinds gets two, so metres are never
+    drawn on a degree axis), each with the rate limits of its joints."""
+    from ..joints import display_units
+
     t = log["t"]
     js = joint_scale(sc)
-    fig, axs = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+    units = display_units(sc.robot.joint_kinds)
+    groups = list(dict.fromkeys(units))   # first-seen order: the robot's first joint's unit on the left
+    fig, axs = plt.subplots(2, len(groups), figsize=(10 if len(groups) == 1 else 13, 7), sharex=True, squeeze=False)
     names = list(getattr(sc.robot, "joint_names", None) or [l.name for l in sc.robot.links])
     cmap = plt.get_cmap("tab10")
     # a stopped run's last row has no rates (the refused step): leave it out of the rate plot
     r = slice(None, -1) if int(log["status"][-1]) != 0 else slice(None)
-    for i in range(sc.robot.n):
-        axs[0].plot(t, log["theta"][:, i] * js[i], color=cmap(i), label=names[i])
-        axs[1].plot(t[r], log["qdot"][r, i] * js[i], color=cmap(i), label=names[i])
-    limits = np.unique(sc.robot.rate_limits * js)
-    rmax = np.abs(log["qdot"] * js).max()
-    for lim in limits[limits < 3 * max(rmax, 1e-300)]:
-        for sign in (1, -1):
-            axs[1].axhline(sign * lim, color="red", ls="--", lw=0.8)
-    axs[0].set_ylabel("joint angle / deg")
-    axs[1].set_ylabel("joint rate / deg/s")
-    axs[1].set_xlabel("t / s")
-    axs[1].set_title(f"max |rate| = {rmax:.3g} deg/s (rate limits: "
-                     + ", ".join(f"{x:g}" for x in limits) + ", dashed when in range)", fontsize=10)
-    for a in axs:
-        a.legend(fontsize=8, ncol=min(sc.robot.n, 6), loc="best")
-    return _finish(fig, axs, sc, log, "joint angles and rates", path, plt)
+    for g, unit in enumerate(groups):
+        cols = [i for i in range(sc.robot.n) if units[i] == unit]
+        for i in cols:
+            axs[0, g].plot(t, log["theta"][:, i] * js[i], color=cmap(i % 10), label=names[i])
+            axs[1, g].plot(t[r], log["qdot"][r, i] * js[i], color=cmap(i % 10), label=names[i])
+        limits = np.unique(sc.robot.rate_limits[cols] * js[cols])
+        rmax = float(np.abs(log["qdot"][:, cols] * js[cols]).max())
+        for lim in limits[limits < 3 * max(rmax, 1e-300)]:
+            for sign in (1, -1):
+                axs[1, g].axhline(sign * lim, color="red", ls="--", lw=0.8)
+        kind = "joint angle" if unit == "deg" else "joint position"
+        axs[0, g].set_ylabel(f"{kind} / {unit}")
+        axs[1, g].set_ylabel(f"{kind.replace('angle', 'rate').replace('position', 'rate')} / {unit}/s")
+        axs[1, g].set_xlabel("t / s")
+        axs[1, g].set_title(f"max |rate| = {rmax:.3g} {unit}/s (rate limits: "
+                            + ", ".join(f"{x:g}" for x in limits) + ", dashed when in range)", fontsize=10)
+        for a in axs[:, g]:
+            a.legend(fontsize=8, ncol=min(len(cols), 6), loc="best")
+    return _finish(fig, list(axs.ravel()), sc, log, "joint angles and rates", path, plt)
 
 
 def conditioning(sc: Scenario, log: dict, path: Path, plt) -> Path:

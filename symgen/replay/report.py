@@ -153,7 +153,9 @@ def write_figures(out_dir: str | Path, sim: dict, series: dict, summary: dict) -
     ax[0].set_title(f"joint tracking at the samples, max {summary['max_joint_tracking_error']:.2g} {u}", fontsize=9)
     ax[0].legend(fontsize=8, ncol=min(n, 6))
     ax[0].grid(alpha=0.3)
-    ax[1].set_ylabel("joint torque [N m]")
+    # a revolute joint's torque in N m, a prismatic joint's force in N
+    efforts = " | ".join(dict.fromkeys("N" if x == "m" else "N m" for x in units)) or "N m"
+    ax[1].set_ylabel(f"joint torque [{efforts}]" if efforts == "N m" else f"joint torque / force [{efforts}]")
     ax[1].set_xlabel("t [s]")
     ax[1].legend(fontsize=8, ncol=min(n, 6))
     ax[1].grid(alpha=0.3)

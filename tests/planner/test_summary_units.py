@@ -152,3 +152,45 @@ def test_end_effector_names_with_commas_quotes_or_newlines_keep_one_column_each(
         rows = list(csv.reader(f))
     assert len(rows) == len(log["t"]) + 1 and {len(r) for r in rows} == {len(rows[0])}
     assert 'pe_left tool, "x"_x_m' in rows[0] and "pe_right\ntool_x_m" in rows[0]
+
+
+def test_the_joints_figure_draws_metres_on_a_metre_axis(tmp_path):
+    """joints.png drew the prismatic joint's m and m/s on the "deg" and "deg/s" axes, with its
+    0.1 m/s limit dashed at +-0.1 among deg/s rates (an audit's two-arm robot): a robot with
+    both kinds has a column of panels per unit, each with its own joints and limits."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from symgen.planning import backends, figures
+    from symgen.planning.scenario import load_scenario
+
+    scen = tmp_path / "s.toml"
+    scen.write_text(SCENARIO.format(robot=DATA / "urdf" / "arm7_slide.urdf", ori="[0.0, 0.0, 0.0]"))
+    sc = load_scenario(scen)
+    log = backends.run(sc, "python")
+    drawn = []
+    real_finish = figures._finish
+
+    def finish(fig, axes, *a):
+        drawn.append([(ax.get_ylabel(), [ln.get_label() for ln in ax.get_lines() if not ln.get_label().startswith("_")],
+                       [ln.get_ydata()[0] for ln in ax.get_lines() if ln.get_label().startswith("_")])
+                      for ax in axes])
+        return real_finish(fig, axes, *a)
+
+    figures._finish, keep = finish, figures._finish
+    try:
+        figures.joints(sc, log, tmp_path / "joints.png", plt)
+    finally:
+        figures._finish = keep
+    (deg_pos, deg_names, _), (m_pos, m_names, _), (deg_rate, _, deg_lims), (m_rate, _, m_lims) = drawn[0]
+    names = list(sc.robot.joint_names)
+    assert deg_pos == "joint angle / deg" and deg_rate == "joint rate / deg/s"
+    assert m_pos == "joint position / m" and m_rate == "joint rate / m/s"
+    assert m_names == ["j3_slide"] and deg_names == [n for n in names if n != "j3_slide"]
+    slide = names.index("j3_slide")
+    # the dashed limits of each column are its own joints' (the slide's in m/s, not among deg/s)
+    assert not any(math.isclose(abs(y), sc.robot.rate_limits[slide]) for y in deg_lims)
+    assert m_lims and all(math.isclose(abs(y), sc.robot.rate_limits[slide]) for y in m_lims), m_lims
+    assert (tmp_path / "joints.png").stat().st_size > 10000
