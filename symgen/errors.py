@@ -242,11 +242,13 @@ def process_umask() -> int:
 
 
 def check_run_folder(path, names, wrote_by_symgen, option: str = "--out",
-                     evidence: str = "no symgen run log or run summary beside them") -> Path:
+                     evidence: str = "no symgen run log or run summary beside them",
+                     summary: str = "summary.json") -> Path:
     """check_output_folder, and the files a run writes into the folder (`names`): none may be
     a folder, and when any of them is there already, the folder must hold a previous run's
-    (`wrote_by_symgen(folder)`, e.g. a symgen run log beside them); otherwise they are the
-    user's: OutputPathError, nothing overwritten."""
+    (`wrote_by_symgen(folder)`, e.g. a symgen run log beside them) and each must still be what
+    that run wrote (the sha256 its `summary` records: symgen.fileio.record_written); otherwise
+    they are the user's: OutputPathError, nothing overwritten."""
     folder = check_output_folder(path, option)
     out = Path(path)
     if not out.is_dir():
@@ -259,6 +261,14 @@ def check_run_folder(path, names, wrote_by_symgen, option: str = "--out",
     if present and not wrote_by_symgen(out):
         raise OutputPathError(option, out, f"holds {', '.join(present)}, which no symgen run wrote there "
                                            f"({evidence}): give another folder (nothing is overwritten)")
+    from .fileio import changed_since_written
+
+    changed = changed_since_written(out, summary, present)
+    if changed:
+        raise OutputPathError(option, out, f"{', '.join(changed)} changed since the symgen run that wrote "
+                                           f"{'it' if len(changed) == 1 else 'them'} (not the sha256 its "
+                                           f"{summary} records): move {'it' if len(changed) == 1 else 'them'} "
+                                           "away or give another folder (nothing is overwritten)")
     return folder
 
 

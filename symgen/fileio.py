@@ -66,3 +66,62 @@ def shell_word(path) -> str:
 
     s = str(path)
     return shlex.quote("./" + s if s.startswith("-") else s)
+
+
+# A run folder's summary (summary.json, replay_summary.json) records the sha256 of the other
+# files the run wrote beside it, under this key: the next run into the folder replaces or
+# removes only files that still have that content, and refuses one the user changed since
+# (an edited figure or table saved over symgen's), as `symgen generate` does for its folder.
+WRITTEN_KEY = "files_sha256"
+
+
+def file_sha256(path) -> str:
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def record_written(summary_path, written) -> Path:
+    """Add WRITTEN_KEY to the JSON object at `summary_path`: {name: sha256} of each file of
+    `written` in the summary's folder (not itself, nor a file written elsewhere, e.g. an
+    --animate path beside the folder). Rewritten atomically; called once every file is."""
+    import json
+
+    summary_path = Path(summary_path)
+    folder = Path(os.path.abspath(summary_path.parent))
+    record = {}
+    for p in map(Path, written):
+        if Path(os.path.abspath(p)).parent == folder and p.name != summary_path.name and p.is_file():
+            record[p.name] = file_sha256(p)
+    summary = json.loads(summary_path.read_text(encoding="utf-8"))
+    summary[WRITTEN_KEY] = dict(sorted(record.items()))
+    return atomic_write_text(summary_path, json.dumps(summary, indent=2) + "\n")
+
+
+def changed_since_written(folder, summary_name: str, names) -> list[str]:
+    """Those of `names` in `folder` that its summary `summary_name` records (WRITTEN_KEY)
+    with another sha256 than the file has now: changed since symgen wrote them. A file the
+    record does not name (an older symgen's folder), or a symbolic link (replaced itself,
+    never written through), is not reported."""
+    import json
+
+    try:
+        record = json.loads((Path(folder) / summary_name).read_text(encoding="utf-8")).get(WRITTEN_KEY)
+    except (OSError, ValueError, AttributeError):
+        return []
+    if not isinstance(record, dict):
+        return []
+    changed = []
+    for name in names:
+        p = Path(folder) / name
+        if name in record and p.is_file() and not p.is_symlink():
+            try:
+                if file_sha256(p) != record[name]:
+                    changed.append(name)
+            except OSError:
+                changed.append(name)   # unreadable: not provably symgen's
+    return changed

@@ -14,6 +14,7 @@ import numpy as np
 
 from .. import runlog
 from ..errors import REPORTED, check_run_folder, reports_errors
+from ..fileio import record_written
 from ..fileio import atomic_open
 from ..joints import display_scales
 from ..planning.generated import GeneratedError, find_generated
@@ -135,6 +136,7 @@ def run(args) -> int:
     # a previous run's log, tables and figures that this result does not replace (an NLP that
     # failed before a trajectory): removed, or simulate would replay them as this run's
     remove_stale(out, RUN_FILES + OTHER_RUN_FILES, written)
+    record_written(out / "summary.json", written)   # what the next run may replace
     s = res.summary
     ip = s["nlp"].get("ipopt", {})
     ver = s.get("verification") or {}

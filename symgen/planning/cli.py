@@ -15,6 +15,7 @@ from pathlib import Path
 from .. import animate, runlog
 from ..cbind.build import BuildError
 from ..errors import REPORTED, check_run_folder, report
+from ..fileio import record_written
 from ..cbind.library import CError
 from . import preflight
 from .backends import BACKENDS, run as run_backend
@@ -172,6 +173,7 @@ def run(args) -> int:
             written.append(animate.write_animation(animation, sc, log))
         # a previous run's figures, knots, animation
         remove_stale(out, RUN_FILES + OTHER_RUN_FILES + ((before,) if before else ()), written)
+        record_written(out / "summary.json", written)   # what the next run may replace
     except OSError as e:
         print(f"{PROG}: --out {out}: cannot write: {e.strerror or e}", file=sys.stderr)
         return 2

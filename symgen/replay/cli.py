@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 
 from ..errors import REPORTED, check_run_folder, reports_errors
+from ..fileio import record_written
 from ..planning.output import remove_stale
 from .interp import KINDS
 from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
@@ -62,7 +63,7 @@ def _fmt(v):
 
 @reports_errors("symgen simulate", code=2, errors=REPORTED + (ValueError, FloatingPointError))
 def run(args) -> int:
-    from . import REPLAY_FILES, replay_runlog, wrote_replay_folder
+    from . import REPLAY_FILES, REPLAY_SUMMARY, replay_runlog, wrote_replay_folder
 
     try:
         import mujoco  # noqa: F401
@@ -74,11 +75,13 @@ def run(args) -> int:
 
     check_options(args.physics_dt, args.kp, args.kd)   # before anything is read or written
     # a file, under a file, not writable, a user's files under the replay's names: one line before it runs
-    check_run_folder(args.out, REPLAY_FILES, wrote_replay_folder, evidence="no symgen replay summary beside them")
+    check_run_folder(args.out, REPLAY_FILES, wrote_replay_folder, evidence="no symgen replay summary beside them",
+                     summary=REPLAY_SUMMARY)
     res = replay_runlog(args.runlog, args.out, robot=args.robot, figures=not args.no_figures,
                         physics_dt=args.physics_dt, kp=args.kp, kd=args.kd, interpolation=args.interpolation,
                         integrator=args.integrator)
     remove_stale(args.out, REPLAY_FILES, res.written)   # a previous replay's figures after --no-figures
+    record_written(Path(args.out) / REPLAY_SUMMARY, res.written)   # what the next replay may replace
     for key, label in PRINTED:
         print(f"{label:42s} {_fmt(res.summary.get(key))}")
     print("wrote " + ", ".join(str(p) for p in res.written))

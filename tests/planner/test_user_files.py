@@ -284,3 +284,48 @@ def test_plan_animate_with_a_name_of_its_own_in_a_run_folder(tmp_path, capsys):
     assert _plan(tmp_path / "run2", "--animate", str(tmp_path / "nodir" / "x.gif")) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "does not exist" in err and not (tmp_path / "run2").exists(), err
+
+
+def test_a_rerun_keeps_a_run_file_the_user_changed(tmp_path, capsys):
+    """A figure the user replaced with their own (an annotated joints.png) was deleted by the
+    next `plan --no-figures` into the folder, and a table they edited replaced, though a
+    run's own files may only be replaced while they are what the run wrote. The summary
+    records each file's sha256 (files_sha256); a changed file is refused in one line and
+    nothing is written; unchanged, the folder is rerun as before; a link is no user data."""
+    pytest.importorskip("matplotlib")
+    import json
+
+    out = tmp_path / "run"
+    assert main(["plan", "--scenario", "paper-4.2", "--out", str(out)]) == 0
+    record = json.loads((out / "summary.json").read_text())["files_sha256"]
+    assert {"trajectory.csv", "runlog.npz", "joints.png"} <= record.keys() and "summary.json" not in record
+    assert all(fileio.file_sha256(out / n) == h for n, h in record.items())
+    for name, content in (("joints.png", b"my annotated figure"), ("trajectory.csv", b"t_s\n0.0\n")):
+        keep = (out / name).read_bytes()
+        (out / name).write_bytes(content)
+        before = {p.name: p.read_bytes() for p in out.iterdir()}
+        capsys.readouterr()
+        assert _plan(out) == 2                                    # --no-figures would remove joints.png
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and f"{name} changed since the symgen run that wrote it" in err, err
+        assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+        (out / name).write_bytes(keep)                            # put back: symgen's again
+    assert _plan(out) == 0
+    assert not (out / "joints.png").exists()                      # the previous run's figure, removed
+    assert json.loads((out / "summary.json").read_text())["files_sha256"].keys() == {"trajectory.csv", "runlog.npz"}
+
+
+def test_a_replay_rerun_keeps_a_replay_file_the_user_changed(tmp_path, capsys):
+    pytest.importorskip("mujoco")
+    import json
+
+    run, sim = tmp_path / "run", tmp_path / "sim"
+    assert _plan(run) == 0
+    assert main(["simulate", "--runlog", str(run), "--out", str(sim), "--no-figures"]) == 0
+    assert "replay.csv" in json.loads((sim / "replay_summary.json").read_text())["files_sha256"]
+    (sim / "replay.csv").write_text("my lab measurements\n")
+    capsys.readouterr()
+    assert main(["simulate", "--runlog", str(run), "--out", str(sim), "--no-figures"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "replay.csv changed since" in err and "replay_summary.json records" in err, err
+    assert (sim / "replay.csv").read_text() == "my lab measurements\n"
