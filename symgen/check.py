@@ -40,9 +40,27 @@ def summary(robot) -> str:
         lines.append(f"           k = {robot.k} end effectors:")
         lines += [f"             {nm} at {np.array2string(pe[:, j], precision=5)} m"
                   for j, nm in enumerate(robot.end_effectors)]
+    fixed = fixed_frames(robot)
+    if fixed:
+        # a URDF's default end effectors are its leaf bodies' link frames: a tool frame on a
+        # fixed joint (tool0, a flange) is not one unless selected
+        shown = ", ".join(fixed[:8]) + (f", ... ({len(fixed)} in all)" if len(fixed) > 8 else "")
+        lines.append(f"frames     end effector{'s' if robot.k > 1 else ''} {', '.join(robot.end_effectors)}; links merged "
+                     f"by fixed joints, end effectors only with --end-effector LINK: {shown}")
     lines.append(f"C runtime  {c_runtime_fit(robot)}")
     lines.append(f"sha256     {robot.sha256}")
     return "\n".join(lines)
+
+
+def fixed_frames(robot) -> list[str]:
+    """A URDF robot's links merged into a body by fixed joints (not the root link), in file
+    order: each is an end effector only when named (the default is every leaf body)."""
+    extra = getattr(robot, "extra", None) or {}
+    frames = extra.get("frames") if isinstance(extra, dict) else None
+    if not frames:
+        return []
+    moving = {l.name for l in robot.links}
+    return [f for f in frames if f not in moving and f != extra.get("urdf_root") and f not in robot.end_effectors]
 
 
 def c_runtime_fit(robot) -> str:

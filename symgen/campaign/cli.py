@@ -102,7 +102,9 @@ def run(args) -> int:
     e = s["engine"]
     counts = ", ".join(f"{k} {v}" for k, v in s["status_counts"].items())
     print(f"{s['campaign']}: {s['runs_completed']} of {s['runs_requested']} runs{f' ({counts})' if counts else ''}; "
-          f"this session ran {e['runs_run']} runs in {e['wall_s']:.1f} s on {e['workers']} worker(s): "
+          f"this session ran {e['runs_run']} runs in {e['wall_s']:.1f} s "
+          + ("in this process (--workers 0)" if args.workers == 0 and not args.scheduler
+             else f"on {e['workers']} worker{'' if e['workers'] == 1 else 's'}") + ": "
           f"{e['runs_per_s'] or 0:.1f} runs/s, scheduler overhead "
           + (f"{e['scheduler_overhead_pct']}%" if e['scheduler_overhead_pct'] is not None else "n/a"))
     print(f"wrote {args.out}/runs.parquet, {args.out}/summary.json"

@@ -338,7 +338,10 @@ def parse_scenario(data: dict, source: str, base_dir: Path) -> Scenario:
     ee_targets: list[tuple] = [(None, None, None)] * k   # (displacement, absolute, orientation)
     base_f = None
     if mode is None or robot is None:
-        pass   # the targets are read against the mode and the robot's end effectors: once those are valid
+        # the targets are read against the mode and the robot's end effectors, once those are
+        # valid; a scenario with neither [target] nor [[target]] is said now (every mode has one)
+        if "target" not in data:
+            c.fail("target", "missing table")
     elif isinstance(data.get("target"), list):
         ee_targets, base_f = _ee_targets(c, data["target"], mode, ee_names)
     else:

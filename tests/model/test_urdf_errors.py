@@ -174,3 +174,20 @@ def test_a_mimic_joints_own_limits_narrow_its_master(tmp_path):
     assert robot.links[3].rate_limit == 0.1
     path.write_text(VALID.replace(old, '<limit lower="5.0" upper="6.0" velocity="1.0" effort="1"/>'))
     np.testing.assert_array_equal(load_robot(path).lower_limits[:1], [-2.5])
+
+
+def test_check_names_the_fixed_frames_that_are_not_end_effectors(capsys):
+    """A URDF's default end effector is its leaf body's link frame (l7 here), not the tool
+    frame on a fixed joint below it (an audit's robot planned 0.1 m short of its tool): check
+    names the default and the merged links that --end-effector can select."""
+    from symgen.cli import main
+
+    path = Path(__file__).resolve().parents[1] / "data" / "urdf" / "arm7_slide.urdf"
+    assert main(["check", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "frames     end effector l7; links merged by fixed joints, end effectors only with --end-effector " \
+           "LINK: tool\n" in out, out
+    assert main(["check", str(path), "--end-effector", "tool"]) == 0
+    assert "frames" not in capsys.readouterr().out   # tool is the end effector: nothing else merged
+    assert main(["check", "xu2008"]) == 0
+    assert "frames" not in capsys.readouterr().out   # a TOML robot has no merged links

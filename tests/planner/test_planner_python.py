@@ -405,3 +405,12 @@ def test_symgen_plan_cli_errors(tmp_path, capsys):
     rc = symgen_main(["plan", "--scenario", SINGULAR_EXACT, "--out", str(tmp_path / "s"), "--no-figures"])
     assert rc == 1
     assert json.loads((tmp_path / "s" / "summary.json").read_text())["status"] != "OK"
+
+
+def test_a_missing_target_is_listed_with_the_other_missing_tables():
+    """A scenario without robot and without [target] listed robot, initial, timing and solver
+    but not the target (it was read only once the robot was valid): the user fixed four
+    problems to meet a fifth."""
+    with pytest.raises(ScenarioError) as e:
+        parse_scenario_text('name = "x"\nmode = 1\n', "bare.toml", SCENARIOS_DIR)
+    assert [f for f, _ in e.value.problems] == ["robot", "initial", "target", "timing", "solver"], e.value.problems
