@@ -102,6 +102,23 @@ def record_written(summary_path, written) -> Path:
     return atomic_write_text(summary_path, json.dumps(summary, indent=2) + "\n")
 
 
+def forget_written(summary_path) -> None:
+    """Drop WRITTEN_KEY from the summary at `summary_path` before a run writes its first file:
+    a run interrupted after it replaced a table but before its new summary would otherwise
+    leave the old record beside the new file, and every later run would take that file for
+    one the user changed."""
+    import json
+
+    summary_path = Path(summary_path)
+    try:
+        summary = json.loads(summary_path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return
+    if isinstance(summary, dict) and WRITTEN_KEY in summary:
+        del summary[WRITTEN_KEY]
+        atomic_write_text(summary_path, json.dumps(summary, indent=2) + "\n")
+
+
 def changed_since_written(folder, summary_name: str, names) -> list[str]:
     """Those of `names` in `folder` that its summary `summary_name` records (WRITTEN_KEY)
     with another sha256 than the file has now: changed since symgen wrote them. A file the

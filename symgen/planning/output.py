@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fileio import atomic_open, atomic_write_text, csv_header
+from ..fileio import atomic_open, atomic_write_text, csv_header, forget_written
 from ..joints import display_scales
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix
 from ..reference.planner_numpy import Status
@@ -226,6 +226,7 @@ def start_writing(out: Path) -> None:
     interrupted write never leaves a new table beside the old run log (which `simulate`
     would replay as this run's), and so do its figures (an interrupted rerun left the new
     tables beside the old run's figures); the previous summary keeps the folder a run folder."""
+    forget_written(Path(out) / "summary.json")   # the record of the files this run replaces
     for name in ("runlog.npz",) + tuple(n for n in RUN_FILES if n.endswith(".png")):
         (Path(out) / name).unlink(missing_ok=True)
 

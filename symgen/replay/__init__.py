@@ -70,8 +70,11 @@ def replay_trajectory(traj: RunLog, robot: Robot, out_dir=None, figures: bool = 
     if out_dir is not None:
         from .report import write_csv, write_figures, write_summary
 
+        from ..fileio import forget_written
+
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
+        forget_written(out / REPLAY_SUMMARY)   # the record of the files this replay replaces
         res.written.append(write_csv(out / REPLAY_CSV, sim, series, display_scales(robot.joint_kinds)))
         res.written.append(write_summary(out / REPLAY_SUMMARY, summary))
         if figures:

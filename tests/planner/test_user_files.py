@@ -99,9 +99,35 @@ def test_an_interrupted_plan_leaves_whole_files_and_one_line(tmp_path, capsys, m
     # the previous run's files whole, but its run log gone first: an interrupted write never
     # leaves a new table beside an old run log, which simulate would replay as this run's
     before.pop("runlog.npz")
-    assert {p.name: p.read_bytes() for p in run.iterdir()} == before
+    after = {p.name: p.read_bytes() for p in run.iterdir()}
+    # the summary's record of the files it vouched for goes first too (symgen.fileio.forget_written)
+    import json
+
+    old_summary = json.loads(before.pop("summary.json"))
+    old_summary.pop("files_sha256")
+    assert json.loads(after.pop("summary.json")) == old_summary
+    assert after == before
     monkeypatch.undo()
     assert _plan(run) == 0   # and the folder is still a run folder (its summary)
+
+
+def test_a_plan_interrupted_after_its_new_table_is_not_refused_next_time(tmp_path, capsys, monkeypatch):
+    """Ctrl-C after the new trajectory.csv was in place but before the new summary: the old
+    summary's record (files_sha256) beside the new table would have made every later run
+    take the table for one the user changed. The record goes before the first write."""
+    from symgen.planning import cli as plan_cli
+
+    run = tmp_path / "run"
+    assert _plan(run) == 0
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(plan_cli, "write_summary", interrupted)
+    assert main(["plan", "--scenario", "paper-4.1", "--out", str(run), "--no-figures"]) == 130
+    capsys.readouterr()
+    monkeypatch.undo()
+    assert _plan(run) == 0, capsys.readouterr().err
 
 
 def test_a_full_disk_is_one_line(tmp_path, capsys, monkeypatch):
