@@ -54,7 +54,11 @@ def summary(robot) -> str:
 
 def fixed_frames(robot) -> list[str]:
     """A URDF robot's links merged into a body by fixed joints (not the root link), in file
-    order: each is an end effector only when named (the default is every leaf body)."""
+    order: each is an end effector only when named (the default is every leaf body). Only a
+    robot loaded from a URDF file: a TOML robot's [[arm]] URDFs are merged, and their fixed
+    links are no end-effector names of the TOML robot."""
+    if not str(getattr(robot, "source", "")).lower().endswith(".urdf"):
+        return []
     extra = getattr(robot, "extra", None) or {}
     frames = extra.get("frames") if isinstance(extra, dict) else None
     if not frames:

@@ -588,7 +588,9 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
                 T = _rot_to_4(rpy_matrix(np.radians(rpy)), xyz)
         eo = t.get("end_effector")
         enames = [eo] if isinstance(eo, str) else eo
-        if not (isinstance(enames, list) and enames and all(isinstance(x, str) for x in enames)):
+        if eo is None:
+            enames = []   # the missing field is reported with the table's keys
+        elif not (isinstance(enames, list) and enames and all(isinstance(x, str) for x in enames)):
             c.fail(f"{w}.end_effector", f"must be a link name of the arm or a list of them, got {eo!r}")
             enames = []
         for e in enames:

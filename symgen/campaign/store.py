@@ -51,8 +51,12 @@ class FolderLock:
             import fcntl
         except ImportError:   # no flock on this system: no lock
             return
+        if path.is_symlink():   # never written through (a user's file elsewhere)
+            raise OutputError(f"--out {out}: {path} is a symbolic link, where the campaign keeps its lock; "
+                              "move it away or give another folder")
         try:
-            fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_CLOEXEC", 0), 0o666)
+            fd = os.open(path, os.O_RDWR | os.O_CREAT | getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NOFOLLOW", 0),
+                         0o666)
         except OSError as e:
             raise OutputError(f"--out {out}: cannot create {LOCK} ({e.strerror or e})") from None
         try:
@@ -87,6 +91,19 @@ class FolderLock:
 
     def __exit__(self, *exc):
         self.release()
+
+
+def _lone_lock(path: Path) -> bool:
+    """Whether `path` (campaign.lock in a folder without campaign.json) is a lock a campaign
+    left (a regular file, empty or "host H, pid P"), not a user's file of that name."""
+    import re
+
+    try:
+        if path.is_symlink() or not path.is_file() or path.stat().st_size > 300:
+            return False
+        return re.fullmatch(r"(host .*, pid \d+\n?)?", path.read_text(encoding="utf-8")) is not None
+    except (OSError, ValueError):
+        return False
 
 
 def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tuple[Path, bool, FolderLock]:
@@ -145,7 +162,7 @@ def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tu
                     raise OutputError(f"--out {out}: {part} holds another symgen's result columns ({what}): its runs "
                                       "cannot be merged with this one's; give another folder to start a new campaign")
         resumed = True
-    elif any(p.name != LOCK for p in out.iterdir()):   # (a lock alone: a start that wrote nothing else)
+    elif any(p.name != LOCK or not _lone_lock(p) for p in out.iterdir()):   # a lock alone: a start that wrote nothing else
         raise OutputError(f"--out {out}: the folder is not empty and holds no {MANIFEST} (not a campaign "
                           "folder); give a new or empty folder (nothing is deleted)")
     lock = FolderLock(out)   # after the checks: a refused folder gets no lock file

@@ -123,8 +123,10 @@ def run(args) -> int:
     try:
         # a file, under a file, not writable, or a user's files under the names a run writes
         # (and --animate's file, a name in --out: a user's animation.gif is not replaced)
-        check_run_folder(args.out, RUN_FILES + OTHER_RUN_FILES + ((args.animate,) if args.animate else ()),
-                         runlog.wrote_run_folder)
+        # (and the previous run's animation of a name of its own, which this run replaces or removes)
+        previous = previous_animation(Path(args.out))
+        check_run_folder(args.out, RUN_FILES + OTHER_RUN_FILES + ((args.animate,) if args.animate else ())
+                         + ((previous,) if previous else ()), runlog.wrote_run_folder)
         if not args.no_figures and importlib.util.find_spec("matplotlib") is None:
             raise _Usage("the figures need matplotlib: install symgen[plot], or pass --no-figures")
         # lexically normalised: "../x.gif" names the file beside --out before --out exists too

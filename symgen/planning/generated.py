@@ -123,8 +123,12 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
         listed = ", ".join(map(str, have)) if isinstance(have, list) else repr(have)
         what = ("records no end effectors (an older symgen's)" if have is None
                 else f"was generated for the end effectors {listed}")
+        # the folder is the model of its own selection (other scenarios may plan with it): the
+        # fix writes this selection's model elsewhere, never over it
+        other = shell_word(folder.parent / (folder.name + "_" + "_".join(robot.end_effectors)))
         raise GeneratedError(f"{folder}: {what}, the scenario's are {', '.join(robot.end_effectors)} (in this "
-                             f"order): {regen}")
+                             f"order): plan without --generated-dir (the cache gets this selection's model), or "
+                             f"write one elsewhere: symgen generate {src} --out {other} --precision {precision}{ee_opts}")
     if content is not None and content != robot.content_sha256():
         raise GeneratedError(f"{folder}: generated from another {robot.name} than the scenario's (the same file, "
                              f"sha256 {str(robot.sha256)[:12]}..., but the Robot was changed since it was loaded): "

@@ -330,6 +330,20 @@ def test_a_refused_folder_gets_no_lock_file_and_a_lone_lock_file_is_no_users_fil
     assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0"]) == 2
     assert "not empty" in _one_line(capsys)
     assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
+    # a campaign.lock that is a link, or a user's file of that name: refused, never written through
+    notes = tmp_path / "notes.txt"
+    notes.write_text("my notes\n")
+    for what in ("link", "file"):
+        folder = tmp_path / what
+        folder.mkdir()
+        if what == "link":
+            (folder / "campaign.lock").symlink_to(notes)
+        else:
+            (folder / "campaign.lock").write_text("my lock notes\n")
+        assert _cli(["--config", str(cfg), "--out", str(folder), "--workers", "0"]) == 2
+        assert "not empty" in _one_line(capsys)
+        assert notes.read_text() == "my notes\n" and sorted(p.name for p in folder.iterdir()) == ["campaign.lock"]
+    assert (tmp_path / "file" / "campaign.lock").read_text() == "my lock notes\n"
     empty = tmp_path / "e"
     empty.mkdir()
     (empty / "campaign.lock").write_text("host h, pid 1\n")   # a start that wrote nothing else

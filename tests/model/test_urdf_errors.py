@@ -188,6 +188,24 @@ def test_check_names_the_fixed_frames_that_are_not_end_effectors(capsys):
     assert "frames     end effector l7; links merged by fixed joints, end effectors only with --end-effector " \
            "LINK: tool\n" in out, out
     assert main(["check", str(path), "--end-effector", "tool"]) == 0
-    assert "frames" not in capsys.readouterr().out   # tool is the end effector: nothing else merged
+    assert "\nframes " not in capsys.readouterr().out   # tool is the end effector: nothing else merged
     assert main(["check", "xu2008"]) == 0
-    assert "frames" not in capsys.readouterr().out   # a TOML robot has no merged links
+    assert "\nframes " not in capsys.readouterr().out   # a TOML robot has no merged links
+
+
+def test_check_lists_no_frames_of_a_toml_robots_arm_urdf(tmp_path, capsys):
+    """A TOML robot's [[arm]] URDF (its fixed tool frame merged) listed that frame as an
+    --end-effector the TOML robot then refused ("no end effector or link named 'tool'")."""
+    from symgen.cli import main
+
+    arm = Path(__file__).resolve().parents[1] / "data" / "urdf" / "arm7_slide.urdf"
+    (tmp_path / "sat.toml").write_text(
+        'name = "sat"\n[base]\nmass = 100.0\ninertia = { ixx = 10.0, iyy = 10.0, izz = 10.0, ixy = 0.0, '
+        f'ixz = 0.0, iyz = 0.0 }}\n[[arm]]\nurdf = "{arm}"\nmount = {{ xyz = [0.5, 0.0, 0.0] }}\n')
+    assert main(["check", str(tmp_path / "sat.toml")]) == 1     # no end_effector: one line, not two
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "arm[0].end_effector: missing field" in err, err
+    with open(tmp_path / "sat.toml", "a") as f:
+        f.write('end_effector = "l7"\n')
+    assert main(["check", str(tmp_path / "sat.toml")]) == 0, capsys.readouterr().err
+    assert "\nframes " not in capsys.readouterr().out

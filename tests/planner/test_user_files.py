@@ -339,6 +339,17 @@ def test_a_rerun_keeps_a_run_file_the_user_changed(tmp_path, capsys):
     assert _plan(out) == 0
     assert not (out / "joints.png").exists()                      # the previous run's figure, removed
     assert json.loads((out / "summary.json").read_text())["files_sha256"].keys() == {"trajectory.csv", "runlog.npz"}
+    # an animation of a name of the run's own (summary.json "animation"), edited: a rerun with
+    # another name, or none, would remove it
+    assert _plan(out, "--animate", "talk.gif") == 0
+    with open(out / "talk.gif", "ab") as f:
+        f.write(b"my frame")
+    capsys.readouterr()
+    for extra in (("--animate", "other.gif"), ()):
+        assert _plan(out, *extra) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "talk.gif changed since the symgen run that wrote it" in err, err
+        assert (out / "talk.gif").read_bytes().endswith(b"my frame") and not (out / "other.gif").exists()
 
 
 def test_a_replay_rerun_keeps_a_replay_file_the_user_changed(tmp_path, capsys):
