@@ -130,9 +130,12 @@ def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats):
                 client = connect(scheduler)
             else:
                 # the workers ignore a terminal's Ctrl-C (symgen.campaign.worker_setup): this process
-                # gets it and closes them
+                # gets it and closes them. Their log lines are off (CRITICAL, as this process's:
+                # _quiet_distributed): a worker caught mid-heartbeat by that close printed a
+                # 30-line "Failed to communicate with scheduler" traceback before the campaign's
+                # one line on a loaded machine; what fails is said by the campaign (lost tasks)
                 cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                       dashboard_address=":0", silence_logs=logging.ERROR,
+                                       dashboard_address=":0", silence_logs=logging.CRITICAL,
                                        preload=["symgen.campaign.worker_setup"])
                 client = Client(cluster)
         stats.workers = len(client.scheduler_info().get("workers", {})) or workers
