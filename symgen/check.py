@@ -19,7 +19,7 @@ def summary(robot) -> str:
     mimics = [(l, robot.links[l.mimic.master]) for l in robot.links if l.mimic is not None]
     lines = [
         f"robot      {robot.name}  ({robot.source})",
-        f"           {robot.description}",
+        *([f"           {robot.description}"] if str(robot.description).strip() else []),
         f"joints     n = {robot.n}  [{joints}]",
     ]
     if mimics:

@@ -164,7 +164,7 @@ def run(args) -> int:
         summary["animation"] = animation.name
     try:
         out.mkdir(parents=True, exist_ok=True)
-        start_writing(out)
+        start_writing(out, (before,) if before else ())
         written = [write_trajectory_csv(out / "trajectory.csv", sc, log), write_summary(out / "summary.json", summary),
                    runlog.save(out / runlog.FILENAME, log, robot=sc.robot, scenario=sc, backend=label)]
         if not args.no_figures:

@@ -221,13 +221,15 @@ def _per_end_effector(sc: Scenario, log: dict) -> list[dict]:
     return rows
 
 
-def start_writing(out: Path) -> None:
+def start_writing(out: Path, also=()) -> None:
     """Before a run writes into folder `out`: its previous run log goes first, so that an
     interrupted write never leaves a new table beside the old run log (which `simulate`
     would replay as this run's), and so do its figures (an interrupted rerun left the new
-    tables beside the old run's figures); the previous summary keeps the folder a run folder."""
+    tables beside the old run's figures) and `also` (the previous run's animation of a name
+    of its own: once the new summary no longer names it, no run would remove it); the
+    previous summary keeps the folder a run folder."""
     forget_written(Path(out) / "summary.json")   # the record of the files this run replaces
-    for name in ("runlog.npz",) + tuple(n for n in RUN_FILES if n.endswith(".png")):
+    for name in ("runlog.npz",) + tuple(n for n in RUN_FILES if n.endswith(".png")) + tuple(also):
         (Path(out) / name).unlink(missing_ok=True)
 
 

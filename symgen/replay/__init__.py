@@ -75,6 +75,8 @@ def replay_trajectory(traj: RunLog, robot: Robot, out_dir=None, figures: bool = 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         forget_written(out / REPLAY_SUMMARY)   # the record of the files this replay replaces
+        for name in REPLAY_FIGURES:   # (as plan's: an interrupted rerun left the old figures beside the new table)
+            (out / name).unlink(missing_ok=True)
         res.written.append(write_csv(out / REPLAY_CSV, sim, series, display_scales(robot.joint_kinds)))
         res.written.append(write_summary(out / REPLAY_SUMMARY, summary))
         if figures:

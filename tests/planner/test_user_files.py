@@ -366,3 +366,34 @@ def test_a_replay_rerun_keeps_a_replay_file_the_user_changed(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "replay.csv changed since" in err and "replay_summary.json records" in err, err
     assert (sim / "replay.csv").read_text() == "my lab measurements\n"
+
+
+def test_an_interrupted_rerun_leaves_no_earlier_figures_nor_an_orphaned_animation(tmp_path, capsys, monkeypatch):
+    """A re-audit: an interrupted `simulate` rerun left the previous replay's figures beside
+    its new table (plan removes its own first); an interrupted `plan` rerun whose new summary
+    no longer named the previous run's own-named animation left that file for good (no run
+    removed it, and `--animate` of that name was refused as the user's). Both go before the
+    first write now."""
+    pytest.importorskip("matplotlib")
+    pytest.importorskip("mujoco")
+    from symgen.planning import cli as plan_cli
+    from symgen.replay import REPLAY_FIGURES, report
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    run = tmp_path / "run"
+    assert _plan(run, "--animate", "mine.gif") == 0
+    with monkeypatch.context() as m:
+        m.setattr(plan_cli, "write_summary", interrupted)
+        assert _plan(run) == 130
+    assert not (run / "mine.gif").exists()
+    assert _plan(run, "--animate", "mine.gif") == 0, capsys.readouterr().err
+    sim = tmp_path / "sim"
+    assert main(["simulate", "--runlog", str(run), "--out", str(sim)]) == 0
+    assert all((sim / f).exists() for f in REPLAY_FIGURES)
+    with monkeypatch.context() as m:
+        m.setattr(report, "write_summary", interrupted)
+        assert main(["simulate", "--runlog", str(run), "--out", str(sim)]) == 130
+    assert not any((sim / f).exists() for f in REPLAY_FIGURES)
+    assert main(["simulate", "--runlog", str(run), "--out", str(sim), "--no-figures"]) == 0, capsys.readouterr().err
