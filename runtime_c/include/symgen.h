@@ -481,7 +481,8 @@ symgen_status_t symgen_joint_table_eval(const symgen_joint_table_t *table, symge
  * multiple of dt (relative SYMGEN_DT_MULTIPLE_RTOL) or more than SYMGEN_MAX_STEPS steps, or
  * than SYMGEN_RUN_MAX_STEPS (float: 2^22, as the planner: the step times t_0 + k dt stay
  * distinct), or a table time beyond SYMGEN_RUN_MAX_TIME_STEPS dt in magnitude (float: a
- * table must start near 0 for the same reason); SYMGEN_ERR_MODEL if the model fails at the start state. quat0 is kept as given.
+ * table must start near 0 for the same reason); SYMGEN_ERR_MODEL if the model fails at the
+ * start state. quat0 is kept as given.
  * quat0 and table may point into *pb (they are read before *pb is written).
  * On failure *pb is not modified; on success every byte of *pb is defined (padding and
  * theta, qdot past n are 0). */

@@ -305,12 +305,12 @@ static void test_playback_far_from_zero(void)
         }
         CHECK_ST(symgen_playback_step(&pb), SYMGEN_ERR_DONE);
     }
-#if SYMGEN_REAL_IS_FLOAT
+    /* the audit's case: a mission clock at 1e6 s, dt = 0.01 s (1e8 dt: beyond 2^22, within 2^51) */
     table = two_knot_table(SYMGEN_R(1.0e6), SYMGEN_R(1.0e6) + SYMGEN_R(10.0));
+#if SYMGEN_REAL_IS_FLOAT
     CHECK_ST(symgen_playback_init(&pb, &toy_model, &table, QUAT0, SYMGEN_R(0.01), SYMGEN_INTEGRATOR_EULER),
              SYMGEN_ERR_RANGE);
 #else
-    table = two_knot_table(SYMGEN_R(1.0e6), SYMGEN_R(1.0e6) + SYMGEN_R(10.0));
     CHECK_ST(symgen_playback_init(&pb, &toy_model, &table, QUAT0, SYMGEN_R(0.01), SYMGEN_INTEGRATOR_EULER),
              SYMGEN_OK);
     CHECK(pb.n_steps == 1000);

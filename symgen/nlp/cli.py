@@ -14,8 +14,7 @@ import numpy as np
 
 from .. import runlog
 from ..errors import REPORTED, check_run_folder, reports_errors
-from ..fileio import record_written
-from ..fileio import atomic_open
+from ..fileio import atomic_open, record_written
 from ..joints import display_scales
 from ..planning.generated import GeneratedError, find_generated
 from ..planning.output import OTHER_RUN_FILES, RUN_FILES, remove_stale, start_writing, write_summary, write_trajectory_csv

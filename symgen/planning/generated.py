@@ -24,8 +24,8 @@ A folder found in steps 1-3 whose manifest records other end effectors (or anoth
 skipped: it is the model of the scenarios that select those (a scenario planning one arm of a
 two-arm robot whose generated/F holds both), and this scenario's model is the next folder's,
 the cache's at the latest. A folder given, or found in steps 1-2, must be symgen's output for
-this robot, end-effector selection and precision (its manifest.json's robot, robot_content_sha256 (robot_sha256 in an
-older manifest without it), end_effectors and precision: a robot file edited only in
+this robot, end-effector selection and precision (its manifest.json's robot,
+robot_content_sha256 (robot_sha256 in an older manifest without it), end_effectors and precision: a robot file edited only in
 comments, line endings or layout keeps its folder); otherwise GeneratedError, one line
 saying what differs and how to fix it. Nothing is written except the cache entry of step 4.
 """

@@ -68,9 +68,8 @@ def replay_trajectory(traj: RunLog, robot: Robot, out_dir=None, figures: bool = 
     series, summary = compare(traj, sim, robot)
     res = ReplayResult(summary, series, sim, traj, robot)
     if out_dir is not None:
-        from .report import write_csv, write_figures, write_summary
-
         from ..fileio import forget_written
+        from .report import write_csv, write_figures, write_summary
 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
