@@ -142,3 +142,30 @@ def changed_since_written(folder, summary_name: str, names) -> list[str]:
             except OSError:
                 changed.append(name)   # unreadable: not provably symgen's
     return changed
+
+
+@contextlib.contextmanager
+def writing_into(folder):
+    """flock(2) on the run folder itself (no file of its own in it) while a run writes into
+    it: two runs into one folder at once (parallel jobs of a Makefile) wrote their files
+    interleaved, a table of one beside the summary of the other; now the second waits for
+    the first to finish writing and then replaces its files whole. A file system without
+    locks (an NFS that refuses flock on a folder) writes without one."""
+    try:
+        import fcntl
+    except ImportError:   # no flock on this system
+        yield
+        return
+    try:
+        fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0) | getattr(os, "O_CLOEXEC", 0))
+    except OSError:
+        yield
+        return
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX)
+        except OSError:
+            pass   # no locks here: as before
+        yield
+    finally:
+        os.close(fd)   # drops the lock

@@ -14,7 +14,7 @@ import numpy as np
 
 from .. import runlog
 from ..errors import REPORTED, check_run_folder, reports_errors
-from ..fileio import atomic_open, record_written
+from ..fileio import atomic_open, record_written, writing_into
 from ..joints import display_scales
 from ..planning.generated import GeneratedError, find_generated
 from ..planning.output import OTHER_RUN_FILES, RUN_FILES, remove_stale, start_writing, write_summary, write_trajectory_csv
@@ -102,6 +102,28 @@ def write_runlog(path: Path, nsc, res) -> Path:
                        dt=ver["dt_s"], status=res.status.name, status_code=int(res.status))
 
 
+def _write_run(out: Path, nsc, res, figures: bool) -> list[Path]:
+    """The result's files into run folder `out` (its lock held); returns what it wrote."""
+    start_writing(out)   # the old run log first, the new one last: never a new table beside an old log
+    written = []
+    if res.log is not None:
+        written.append(write_trajectory_csv(out / "trajectory.csv", nsc.scenario, res.log))
+    if res.solution is not None:
+        written.append(write_knots_csv(out / "knots.csv", nsc, res.solution))
+    written.append(write_summary(out / "summary.json", res.summary))
+    if res.log is not None:
+        written.append(write_runlog(out / runlog.FILENAME, nsc, res))
+    if res.log is not None and figures:
+        from ..planning.figures import write_figures
+
+        written += write_figures(out, nsc.scenario, res.log)
+    # a previous run's log, tables and figures that this result does not replace (an NLP that
+    # failed before a trajectory): removed, or simulate would replay them as this run's
+    remove_stale(out, RUN_FILES + OTHER_RUN_FILES, written)
+    record_written(out / "summary.json", written)   # what the next run may replace
+    return written
+
+
 @reports_errors("symgen optimize", code=2, errors=REPORTED + (GeneratedError,))
 def run(args) -> int:
     # a file, under a file, not writable, a user's files under the run's names: one line before the solve
@@ -119,23 +141,8 @@ def run(args) -> int:
         res.summary["c_playback"] = c_playback(nsc, res, args.build_dir, args.generated_dir)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    start_writing(out)   # the old run log first, the new one last: never a new table beside an old log
-    written = []
-    if res.log is not None:
-        written.append(write_trajectory_csv(out / "trajectory.csv", nsc.scenario, res.log))
-    if res.solution is not None:
-        written.append(write_knots_csv(out / "knots.csv", nsc, res.solution))
-    written.append(write_summary(out / "summary.json", res.summary))
-    if res.log is not None:
-        written.append(write_runlog(out / runlog.FILENAME, nsc, res))
-    if res.log is not None and not args.no_figures:
-        from ..planning.figures import write_figures
-
-        written += write_figures(out, nsc.scenario, res.log)
-    # a previous run's log, tables and figures that this result does not replace (an NLP that
-    # failed before a trajectory): removed, or simulate would replay them as this run's
-    remove_stale(out, RUN_FILES + OTHER_RUN_FILES, written)
-    record_written(out / "summary.json", written)   # what the next run may replace
+    with writing_into(out):   # a second run into the folder waits for this one's files
+        written = _write_run(out, nsc, res, figures=not args.no_figures)
     s = res.summary
     ip = s["nlp"].get("ipopt", {})
     ver = s.get("verification") or {}

@@ -15,7 +15,7 @@ from pathlib import Path
 from .. import animate, runlog
 from ..cbind.build import BuildError
 from ..errors import REPORTED, check_run_folder, report
-from ..fileio import record_written
+from ..fileio import record_written, writing_into
 from ..cbind.library import CError
 from . import preflight
 from .backends import BACKENDS, run as run_backend
@@ -159,23 +159,24 @@ def run(args) -> int:
     label = backend if args.precision == "double" else f"{backend}-{args.precision}"
     summary = summarize(sc, log, label)
     out = Path(args.out)
-    before = previous_animation(out)   # a previous run's animation of another name: stale below
     if animation is not None and not _outside(animation, out):
         summary["animation"] = animation.name
     try:
         out.mkdir(parents=True, exist_ok=True)
-        start_writing(out, (before,) if before else ())
-        written = [write_trajectory_csv(out / "trajectory.csv", sc, log), write_summary(out / "summary.json", summary),
-                   runlog.save(out / runlog.FILENAME, log, robot=sc.robot, scenario=sc, backend=label)]
-        if not args.no_figures:
-            from .figures import write_figures
+        with writing_into(out):   # a second run into the folder waits for this one's files
+            before = previous_animation(out)   # a previous run's animation of another name: stale below
+            start_writing(out, (before,) if before else ())
+            written = [write_trajectory_csv(out / "trajectory.csv", sc, log), write_summary(out / "summary.json", summary),
+                       runlog.save(out / runlog.FILENAME, log, robot=sc.robot, scenario=sc, backend=label)]
+            if not args.no_figures:
+                from .figures import write_figures
 
-            written += write_figures(out, sc, log)
-        if animation is not None:
-            written.append(animate.write_animation(animation, sc, log))
-        # a previous run's figures, knots, animation
-        remove_stale(out, RUN_FILES + OTHER_RUN_FILES + ((before,) if before else ()), written)
-        record_written(out / "summary.json", written)   # what the next run may replace
+                written += write_figures(out, sc, log)
+            if animation is not None:
+                written.append(animate.write_animation(animation, sc, log))
+            # a previous run's figures, knots, animation
+            remove_stale(out, RUN_FILES + OTHER_RUN_FILES + ((before,) if before else ()), written)
+            record_written(out / "summary.json", written)   # what the next run may replace
     except OSError as e:
         print(f"{PROG}: --out {out}: cannot write: {e.strerror or e}", file=sys.stderr)
         return 2

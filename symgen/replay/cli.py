@@ -12,8 +12,6 @@ import sys
 from pathlib import Path
 
 from ..errors import REPORTED, check_run_folder, reports_errors
-from ..fileio import record_written
-from ..planning.output import remove_stale
 from .interp import KINDS
 from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
 
@@ -80,8 +78,6 @@ def run(args) -> int:
     res = replay_runlog(args.runlog, args.out, robot=args.robot, figures=not args.no_figures,
                         physics_dt=args.physics_dt, kp=args.kp, kd=args.kd, interpolation=args.interpolation,
                         integrator=args.integrator)
-    remove_stale(args.out, REPLAY_FILES, res.written)   # a previous replay's figures after --no-figures
-    record_written(Path(args.out) / REPLAY_SUMMARY, res.written)   # what the next replay may replace
     for key, label in PRINTED:
         print(f"{label:42s} {_fmt(res.summary.get(key))}")
     print("wrote " + ", ".join(str(p) for p in res.written))

@@ -397,3 +397,36 @@ def test_an_interrupted_rerun_leaves_no_earlier_figures_nor_an_orphaned_animatio
         assert main(["simulate", "--runlog", str(run), "--out", str(sim)]) == 130
     assert not any((sim / f).exists() for f in REPLAY_FIGURES)
     assert main(["simulate", "--runlog", str(run), "--out", str(sim), "--no-figures"]) == 0, capsys.readouterr().err
+
+
+def test_a_second_run_into_a_folder_waits_for_the_first_ones_writes(tmp_path):
+    """Two runs into one folder at once (a Makefile's parallel jobs) wrote their files
+    interleaved: in 1 of 6 races a re-audit found one scenario's trajectory.csv beside the
+    other's summary.json and run log. A run holds flock(2) on the folder while it writes
+    (symgen.fileio.writing_into): here a holder has it, and `plan` (about 2 s of work) writes
+    nothing until the holder lets go, then its whole run."""
+    import subprocess
+    import sys
+    import time
+
+    run = tmp_path / "run"
+    run.mkdir()
+    holder = subprocess.Popen([sys.executable, "-c", "import fcntl, os, sys, time\n"
+                               "fd = os.open(sys.argv[1], os.O_RDONLY)\n"
+                               "fcntl.flock(fd, fcntl.LOCK_EX)\n"
+                               "print('held', flush=True)\n"
+                               "sys.stdin.readline()\n", str(run)],
+                              stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        plan = subprocess.Popen([sys.executable, "-m", "symgen", "plan", "--scenario", "paper-4.2", "--out", str(run),
+                                 "--no-figures"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(12.0)   # the plan itself takes about 2 s
+        assert plan.poll() is None and list(run.iterdir()) == [], (plan.poll(), list(run.iterdir()))
+    finally:
+        holder.stdin.write("\n")
+        holder.stdin.flush()
+        holder.wait(timeout=60)
+    out, err = plan.communicate(timeout=300)
+    assert plan.returncode == 0, err
+    assert sorted(p.name for p in run.iterdir()) == ["runlog.npz", "summary.json", "trajectory.csv"]
