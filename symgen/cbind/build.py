@@ -240,6 +240,45 @@ def host_isa_flags(compiler: str | tuple[str, ...]) -> list[str]:
     return [HOST_ISA] if _accepts(_words(compiler), HOST_ISA) else []
 
 
+def complete_library(path: Path) -> bool:
+    """Whether the cached library at `path` is whole: an ELF file as long as its headers say
+    (the section header table and every loadable segment inside the file). A library cut
+    short outside symgen (a full disk while copying a cache, a partial rsync) loaded and then
+    crashed the process with SIGBUS on the first call into the missing pages; such a file is
+    built again. A file that is not ELF counts as whole only where libraries are not ELF
+    (macOS)."""
+    import struct
+    import sys
+
+    try:
+        with open(path, "rb") as f:
+            head = f.read(64)
+            size = os.fstat(f.fileno()).st_size
+            if head[:4] != b"\x7fELF" or len(head) < 52:
+                return head[:4] != b"\x7fELF" and sys.platform == "darwin"
+            end = "<" if head[5] == 1 else ">"
+            if head[4] == 2:   # ELF64
+                phoff, shoff = struct.unpack_from(end + "QQ", head, 0x20)
+                phentsize, phnum, shentsize, shnum = struct.unpack_from(end + "HHHH", head, 0x36)
+                load = end + "IIQQQQ"   # p_type, p_flags, p_offset, p_vaddr, p_paddr, p_filesz
+            else:              # ELF32
+                phoff, shoff = struct.unpack_from(end + "II", head, 0x1C)
+                phentsize, phnum, shentsize, shnum = struct.unpack_from(end + "HHHH", head, 0x2A)
+                load = end + "IIIIII"   # p_type, p_offset, p_vaddr, p_paddr, p_filesz, p_memsz
+            if shoff + shentsize * max(shnum, 1 if shoff else 0) > size or phoff + phentsize * phnum > size:
+                return False
+            f.seek(phoff)
+            table = f.read(phentsize * phnum)
+            for i in range(phnum):
+                fields = struct.unpack_from(load, table, i * phentsize)
+                offset, filesz = (fields[2], fields[5]) if head[4] == 2 else (fields[1], fields[4])
+                if fields[0] == 1 and offset + filesz > size:   # PT_LOAD beyond the end
+                    return False
+            return True
+    except (OSError, struct.error):
+        return False
+
+
 def _digest(compiler: tuple[str, ...], flags: list[str], files: list[Path]) -> str:
     h = hashlib.sha256()
     try:
@@ -324,8 +363,8 @@ def build_library(generated_dir: str | Path | None = None, *, precision: str = "
     # and its temporary file stay within a file system's 255 bytes for a 200-character robot name
     lib = out_dir / f"lib{name[:CACHE_NAME_CHARS]}_{precision}-{key}.so"
     try:
-        if lib.is_file():
-            return lib
+        if lib.is_file() and complete_library(lib):
+            return lib   # (a library cut short is built again and replaced below)
     except OSError as e:   # Python < 3.12 raises for a folder it may not enter
         raise BuildError(f"{out_dir}: cannot read the library cache ({e.strerror or e}; set SYMGEN_CACHE_DIR "
                          f"to a folder you can read and write)") from None

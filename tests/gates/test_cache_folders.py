@@ -158,6 +158,32 @@ def test_library_key_does_not_depend_on_the_folder_spelling(monkeypatch, tmp_pat
     assert len(list(tmp_path.glob("*.so"))) == 1
 
 
+def test_a_cached_library_cut_short_is_built_again(tmp_path):
+    """A cached library truncated outside symgen (a full disk while copying a cache, a
+    partial rsync) was loaded and the process died of SIGBUS (exit 135) on the first call
+    into the missing pages. build_library checks that the file is as long as its ELF headers
+    say, and builds it again otherwise; the planner then runs."""
+    import subprocess
+    import sys
+
+    lib = build.build_library(ROOT / "generated" / "xu2008", cache_dir=tmp_path)
+    whole = lib.stat().st_size
+    assert build.complete_library(lib)
+    for size in (whole - 1, whole // 3, 10):
+        with open(lib, "r+b") as f:
+            f.truncate(size)
+        assert not build.complete_library(lib)
+        assert build.build_library(ROOT / "generated" / "xu2008", cache_dir=tmp_path) == lib
+        assert lib.stat().st_size == whole and build.complete_library(lib)
+    with open(lib, "r+b") as f:
+        f.truncate(whole // 3)
+    env = {**os.environ, "SYMGEN_CACHE_DIR": str(tmp_path)}
+    r = subprocess.run([sys.executable, "-m", "symgen", "plan", "--scenario", "paper-4.2", "--backend", "c",
+                        "--out", str(tmp_path / "run"), "--no-figures", "--build-dir", str(tmp_path)],
+                       capture_output=True, text=True, env=env, timeout=600)
+    assert r.returncode == 0, (r.returncode, r.stderr)
+
+
 def test_a_library_that_cannot_be_loaded_is_a_build_error(tmp_path):
     bad = tmp_path / "libnot.so"
     bad.write_bytes(b"not an ELF file")
