@@ -47,6 +47,13 @@ def atomic_write_text(path, text: str) -> Path:
     return Path(path)
 
 
+def atomic_write_json(path, obj) -> Path:
+    """`obj` as indented JSON text with a final newline (the summaries, manifests)."""
+    import json
+
+    return atomic_write_text(path, json.dumps(obj, indent=2) + "\n")
+
+
 def csv_header(names) -> str:
     """A CSV header line (with its newline) of column `names`, quoted as the csv module
     quotes (only a name holding a comma, a quote or a line break: an end effector's name is
@@ -99,24 +106,27 @@ def record_written(summary_path, written) -> Path:
             record[p.name] = file_sha256(p)
     summary = json.loads(summary_path.read_text(encoding="utf-8"))
     summary[WRITTEN_KEY] = dict(sorted(record.items()))
-    return atomic_write_text(summary_path, json.dumps(summary, indent=2) + "\n")
+    return atomic_write_json(summary_path, summary)
 
 
-def forget_written(summary_path) -> None:
-    """Drop WRITTEN_KEY from the summary at `summary_path` before a run writes its first file:
-    a run interrupted after it replaced a table but before its new summary would otherwise
-    leave the old record beside the new file, and every later run would take that file for
-    one the user changed."""
+def start_rewrite(folder, summary_name: str, first=()) -> None:
+    """Before a run writes its first file into run folder `folder`: drop WRITTEN_KEY from
+    its summary `summary_name` (a run interrupted after it replaced a table but before its
+    new summary would otherwise leave the old record beside the new file, and every later
+    run would take that file for one the user changed), then remove the files `first` (what
+    must never stay beside a half-written new run: the old run log, figures, an animation)."""
     import json
 
-    summary_path = Path(summary_path)
+    summary_path = Path(folder) / summary_name
     try:
         summary = json.loads(summary_path.read_text(encoding="utf-8"))
     except (OSError, ValueError):
-        return
+        summary = None
     if isinstance(summary, dict) and WRITTEN_KEY in summary:
         del summary[WRITTEN_KEY]
-        atomic_write_text(summary_path, json.dumps(summary, indent=2) + "\n")
+        atomic_write_json(summary_path, summary)
+    for name in first:
+        (Path(folder) / name).unlink(missing_ok=True)
 
 
 def changed_since_written(folder, summary_name: str, names) -> list[str]:

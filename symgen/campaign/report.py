@@ -273,5 +273,5 @@ def finish(cfg, out: Path, sch, engine: dict, figures: bool = True) -> dict:
         written = write_figures(cfg, t, out / "figures")
     remove_stale(out / "figures", previous_figures(out), written)   # e.g. after --no-figures
     summary["figures"] = [str(p) for p in written]
-    store.atomic_write_text(out / "summary.json", json.dumps(summary, indent=2) + "\n")
+    store.atomic_write_json(out / "summary.json", summary)
     return summary

@@ -20,7 +20,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
-from ..fileio import atomic_write_bytes, atomic_write_text  # noqa: F401 (store.atomic_write_*: the campaign's writers)
+from ..fileio import atomic_write_bytes, atomic_write_json, atomic_write_text  # noqa: F401 (store.atomic_write_*: the campaign's writers)
 
 FORMAT = "symgen-campaign"
 VERSION = 1
@@ -167,7 +167,7 @@ def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tu
                           "folder); give a new or empty folder (nothing is deleted)")
     lock = FolderLock(out)   # after the checks: a refused folder gets no lock file
     try:
-        atomic_write_text(path, json.dumps({"format": FORMAT, "version": VERSION, **manifest}, indent=2) + "\n")
+        atomic_write_json(path, {"format": FORMAT, "version": VERSION, **manifest})
         (out / PARTS).mkdir(exist_ok=True)
     except OSError as e:
         lock.release()

@@ -143,9 +143,8 @@ def joints(sc: Scenario, log: dict, path: Path, plt) -> Path:
         for lim in limits[limits < 3 * max(rmax, 1e-300)]:
             for sign in (1, -1):
                 axs[1, g].axhline(sign * lim, color="red", ls="--", lw=0.8)
-        kind = "joint angle" if unit == "deg" else "joint position"
-        axs[0, g].set_ylabel(f"{kind} / {unit}")
-        axs[1, g].set_ylabel(f"{kind.replace('angle', 'rate').replace('position', 'rate')} / {unit}/s")
+        axs[0, g].set_ylabel(f"{'joint angle' if unit == 'deg' else 'joint position'} / {unit}")
+        axs[1, g].set_ylabel(f"joint rate / {unit}/s")
         axs[1, g].set_xlabel("t / s")
         axs[1, g].set_title(f"max |rate| = {rmax:.3g} {unit}/s (rate limits: "
                             + ", ".join(f"{x:g}" for x in limits) + ", dashed when in range)", fontsize=10)

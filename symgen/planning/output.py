@@ -1,12 +1,11 @@
 """Run outputs: trajectory.csv (docs/planner.md "Logged per row") and summary.json."""
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
-from ..fileio import atomic_open, atomic_write_text, csv_header, forget_written
+from ..fileio import atomic_open, atomic_write_json, csv_header, start_rewrite
 from ..joints import display_scales
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix
 from ..reference.planner_numpy import Status
@@ -228,9 +227,7 @@ def start_writing(out: Path, also=()) -> None:
     tables beside the old run's figures) and `also` (the previous run's animation of a name
     of its own: once the new summary no longer names it, no run would remove it); the
     previous summary keeps the folder a run folder."""
-    forget_written(Path(out) / "summary.json")   # the record of the files this run replaces
-    for name in ("runlog.npz",) + tuple(n for n in RUN_FILES if n.endswith(".png")) + tuple(also):
-        (Path(out) / name).unlink(missing_ok=True)
+    start_rewrite(out, "summary.json", ("runlog.npz",) + tuple(n for n in RUN_FILES if n.endswith(".png")) + tuple(also))
 
 
 def remove_stale(out: Path, names, written) -> list[Path]:
@@ -250,4 +247,4 @@ def remove_stale(out: Path, names, written) -> list[Path]:
 
 
 def write_summary(path: str | Path, summary: dict) -> Path:
-    return atomic_write_text(path, json.dumps(summary, indent=2) + "\n")
+    return atomic_write_json(path, summary)

@@ -68,15 +68,15 @@ def replay_trajectory(traj: RunLog, robot: Robot, out_dir=None, figures: bool = 
     series, summary = compare(traj, sim, robot)
     res = ReplayResult(summary, series, sim, traj, robot)
     if out_dir is not None:
-        from ..fileio import forget_written, record_written, writing_into
+        from ..fileio import record_written, start_rewrite, writing_into
         from .report import write_csv, write_figures, write_summary
 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
         with writing_into(out):   # a second replay into the folder waits for this one's files
-            forget_written(out / REPLAY_SUMMARY)   # the record of the files this replay replaces
-            for name in REPLAY_FIGURES:   # (as plan's: an interrupted rerun left the old figures beside the new table)
-                (out / name).unlink(missing_ok=True)
+            # the record of the files this replay replaces, and its figures (as plan's: an
+            # interrupted rerun left the old figures beside the new table)
+            start_rewrite(out, REPLAY_SUMMARY, REPLAY_FIGURES)
             res.written.append(write_csv(out / REPLAY_CSV, sim, series, display_scales(robot.joint_kinds)))
             res.written.append(write_summary(out / REPLAY_SUMMARY, summary))
             if figures:

@@ -2,12 +2,11 @@
 from __future__ import annotations
 
 import io
-import json
 from pathlib import Path
 
 import numpy as np
 
-from ..fileio import atomic_open, atomic_write_bytes, atomic_write_text, csv_header
+from ..fileio import atomic_open, atomic_write_bytes, atomic_write_json, csv_header
 
 
 def ee_columns(name: str) -> list[str]:
@@ -55,7 +54,7 @@ def write_csv(path: str | Path, sim: dict, series: dict, scale: np.ndarray) -> P
 
 
 def write_summary(path: str | Path, summary: dict) -> Path:
-    return atomic_write_text(path, json.dumps(summary, indent=2) + "\n")
+    return atomic_write_json(path, summary)
 
 
 def _title(summary: dict) -> str:

@@ -324,26 +324,21 @@ def test_a_second_campaign_into_a_running_ones_folder_is_refused(tmp_path, capsy
 
 def test_a_refused_folder_gets_no_lock_file_and_a_lone_lock_file_is_no_users_file(tmp_path, capsys):
     cfg = write_config(tmp_path / "cfg", ONE, runs=2)
-    out = tmp_path / "o"
-    out.mkdir()
-    (out / "notes.txt").write_text("mine\n")
-    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0"]) == 2
-    assert "not empty" in _one_line(capsys)
-    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
-    # a campaign.lock that is a link, or a user's file of that name: refused, never written through
+    # a user's file; a campaign.lock that is a link, or a user's file of that name: refused,
+    # no lock file added, never written through
     notes = tmp_path / "notes.txt"
     notes.write_text("my notes\n")
-    for what in ("link", "file"):
+    for what, name in (("user", "notes.txt"), ("link", "campaign.lock"), ("file", "campaign.lock")):
         folder = tmp_path / what
         folder.mkdir()
         if what == "link":
-            (folder / "campaign.lock").symlink_to(notes)
+            (folder / name).symlink_to(notes)
         else:
-            (folder / "campaign.lock").write_text("my lock notes\n")
+            (folder / name).write_text("mine\n")
         assert _cli(["--config", str(cfg), "--out", str(folder), "--workers", "0"]) == 2
         assert "not empty" in _one_line(capsys)
-        assert notes.read_text() == "my notes\n" and sorted(p.name for p in folder.iterdir()) == ["campaign.lock"]
-    assert (tmp_path / "file" / "campaign.lock").read_text() == "my lock notes\n"
+        assert notes.read_text() == "my notes\n" and sorted(p.name for p in folder.iterdir()) == [name]
+    assert (tmp_path / "file" / "campaign.lock").read_text() == "mine\n"
     empty = tmp_path / "e"
     empty.mkdir()
     (empty / "campaign.lock").write_text("host h, pid 1\n")   # a start that wrote nothing else
