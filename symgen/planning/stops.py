@@ -73,9 +73,16 @@ def message(stop: dict) -> str:
     text = f"stopped with {stop['status']} at step {stop['step']}, t = {stop['time_s']:.6g} s"
     if "joint" in stop:
         j, u = stop["joint"], stop["unit"]
-        if stop["bound"] == "rate":
-            what = f"rate {stop['value']:+.6g} {u} beyond its limit {stop['limit']:.6g} {u}"
+        quantity = (f"rate {stop['value']:+.6g} {u}" if stop["bound"] == "rate"
+                    else f"next value {stop['value']:.6g} {u}")
+        limit = ("its limit" if stop["bound"] == "rate" else f"its {stop['bound']} limit") + f" {stop['limit']:.6g} {u}"
+        if "reevaluated_status" in stop:
+            # the reference's re-evaluation of the step did not stop there (rounding at the
+            # limit, or a float run whose state the double re-evaluation continues otherwise):
+            # its value is the nearest to a limit, not one past it
+            what = (f"closest to {limit}: the step re-evaluated in double gives {quantity} "
+                    f"({stop['reevaluated_status']})")
         else:
-            what = f"next value {stop['value']:.6g} {u} beyond its {stop['bound']} limit {stop['limit']:.6g} {u}"
+            what = f"{quantity} beyond {limit}"
         text += f": joint {j['index']} ({j['name']}) {what}"
     return text

@@ -261,6 +261,23 @@ def test_joint_limit_stop_names_the_joint_and_bound(tmp_path, capsys):
     assert f"JOINT_LIMIT at step {stop['step']}" in capsys.readouterr().err
 
 
+def test_stop_message_of_a_step_the_reevaluation_does_not_stop_says_so():
+    """A stop whose re-evaluation in double did not stop there (an audit's float run: the
+    re-evaluated value 171.778 deg is inside the 171.887 deg limit) is not "beyond" it."""
+    from symgen.planning.stops import message
+
+    stop = {"status": "JOINT_LIMIT", "step": 1616, "time_s": 16.16, "reevaluated_status": "OK",
+            "joint": {"index": 7, "name": "j7", "kind": "revolute"}, "value": 171.778,
+            "limit": 171.887, "bound": "upper", "unit": "deg"}
+    text = message(stop)
+    assert "beyond" not in text, text
+    assert ("joint 7 (j7) closest to its upper limit 171.887 deg: the step re-evaluated in double "
+            "gives next value 171.778 deg (OK)") in text, text
+    rate = dict(stop, status="RATE_LIMIT", bound="rate", value=-0.49, limit=0.5, unit="deg/s")
+    assert "closest to its limit 0.5 deg/s: the step re-evaluated in double gives rate -0.49 deg/s" in message(rate)
+    assert "beyond its limit 0.5 deg/s" in message({k: v for k, v in rate.items() if k != "reevaluated_status"})
+
+
 # ------------------------------------------------------------------ refused before planning
 
 
