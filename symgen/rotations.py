@@ -7,6 +7,8 @@ Conventions used throughout symgen:
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 
@@ -107,17 +109,22 @@ def orientation_error_eq11(r0: np.ndarray, rf: np.ndarray):
 
 
 def rotation_axis_angle(r0: np.ndarray, rf: np.ndarray):
-    """Exact axis-angle (inertial frame) of rf = Rot(axis, angle) r0, angle in [0, pi]."""
-    d = rf @ r0.T
+    """Exact axis-angle (inertial frame) of rf = Rot(axis, angle) r0, angle in [0, pi]
+    (docs/planner.md "Path profile"). Up to 90 deg the axis is e / |e|, e = vee of the
+    skew part of D = rf r0^T; beyond, where e / |e| loses the axis as sin(angle) -> 0, it is
+    the symmetric part's column (D + D^T)/2 - c I = (1 - c) u u^T of the largest diagonal
+    entry, with the sign of e (the short way; an exact half turn keeps the column's)."""
+    d = np.asarray(rf, dtype=float) @ np.asarray(r0, dtype=float).T
     e = 0.5 * np.array([d[2, 1] - d[1, 2], d[0, 2] - d[2, 0], d[1, 0] - d[0, 1]])
     c = 0.5 * (np.trace(d) - 1.0)
-    angle = float(np.arctan2(np.linalg.norm(e), c))
-    if np.linalg.norm(e) > 1e-8:
-        return e / np.linalg.norm(e), angle
-    if c > 0:
-        return np.array([1.0, 0.0, 0.0]), 0.0
-    # angle = pi: axis from the symmetric part, d = 2 u u^T - I
-    m = 0.5 * (d + np.eye(3))
-    j = int(np.argmax(np.diag(m)))
-    u = m[:, j] / np.sqrt(m[j, j])
-    return u / np.linalg.norm(u), angle
+    ne = float(np.linalg.norm(e))
+    angle = math.atan2(ne, c)
+    if c >= 0.0:
+        return (e / ne, angle) if ne > 0.0 else (np.array([1.0, 0.0, 0.0]), 0.0)
+    j = int(np.argmax(np.diag(d)))
+    col = 0.5 * (d[:, j] + d[j, :])
+    col[j] -= c
+    if not col[j] > 0.0:
+        raise ValueError("rotation_axis_angle: rf r0^T is not a rotation")
+    u = col / np.linalg.norm(col)
+    return (-u if u @ e < 0.0 else u), angle

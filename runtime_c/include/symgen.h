@@ -290,6 +290,7 @@ typedef struct {
     symgen_real kq[4][4];                          /* quaternion rates of the RK4 stages */
     symgen_real theta[SYMGEN_MAX_N];               /* stage state, then the next state */
     symgen_real theta_c[SYMGEN_MAX_N];             /* the next state's theta_c */
+    symgen_real quat_c[4];                         /* the next state's quat_c */
     symgen_real dtheta[SYMGEN_MAX_N];              /* the step's theta increment */
     symgen_real quat[4];
 } symgen_planner_scratch_t;
@@ -310,6 +311,8 @@ typedef struct {
     /* the excess the rounding of theta's updates added: theta - theta_c is the integrated
      * joint state to a few ulp (compensated summation, docs/planner.md step 9); 0 after init */
     symgen_real theta_c[SYMGEN_MAX_N];
+    /* the same for the attitude: quat - quat_c is the integrated attitude to a few ulp */
+    symgen_real quat_c[4];
     /* the paths, set up at init (one block per end effector) */
     symgen_real p0[3 * SYMGEN_MAX_EE];  /* p_e at the start */
     symgen_real d[3 * SYMGEN_MAX_EE];   /* p_target - p0 */
@@ -456,6 +459,8 @@ typedef struct {
     /* state at step k */
     symgen_real t;
     symgen_real quat[4];
+    symgen_real quat_c[4];    /* quat - quat_c is the integrated attitude to a few ulp
+                                 (compensated summation, docs/planner.md step 9); 0 at init */
     symgen_real theta[SYMGEN_MAX_N];
     symgen_real qdot[SYMGEN_MAX_N];
     symgen_real w0[3];        /* base angular velocity at the state (inertial frame) */

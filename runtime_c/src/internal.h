@@ -47,10 +47,14 @@
 #define SYMGEN_PI SYMGEN_R(3.14159265358979323846)
 #endif
 
-/* True when x is neither NaN nor +-Inf. Written as x - x == 0 (NaN - NaN and Inf - Inf
- * are NaN) so that it needs no isfinite() and no promotion in the float build. Requires
- * IEEE semantics: do not build the runtime with -ffast-math / -ffinite-math-only. */
-#define SYMGEN_IS_FINITE(x) (((x) - (x)) == SYMGEN_R(0.0))
+/* True when x, as a symgen_real, is neither NaN nor +-Inf. Written as x - x == 0 (NaN - NaN
+ * and Inf - Inf are NaN) so that it needs no isfinite() and no promotion in the float
+ * build. The cast rounds an expression a compiler evaluates in a wider type
+ * (FLT_EVAL_METHOD 1 or 2: x87, s390x float) to symgen_real first, so that a value that
+ * overflows symgen_real is not finite (C99 5.2.4.2.2: casts remove the excess range; GCC
+ * in -std=c99 does, docs/firmware-flags.md). Requires IEEE semantics: do not build the
+ * runtime with -ffast-math / -ffinite-math-only. */
+#define SYMGEN_IS_FINITE(x) ((((symgen_real)(x)) - ((symgen_real)(x))) == SYMGEN_R(0.0))
 
 /* ... so a build with value-unsafe floating point is refused, however it was asked for
  * (-ffast-math, --fast-math, -Ofast, a response file: GCC and Clang define these). */
@@ -139,15 +143,14 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt);
  * The checked functions validate their inputs (NULL, NaN/Inf, and the documented ranges)
  * and write their outputs only on SYMGEN_OK; outputs may alias inputs. */
 
-/* Below this |e| = |vee((D - D^T) / 2)| the axis-angle of D is a null or a half turn
- * (docs/planner.md: 1e-8). In float, e of a rounded half turn is ~1e-7 of noise and
- * e / |e| is meaningless well above 1e-8, so the float build uses 1e-4. */
-#ifndef SYMGEN_AXIS_EPS
+/* |s - 1| up to which symgen_k_quat_normalize and symgen_k_quat_advance take their near-unit
+ * form (s = |q|^2): 2^-27
+ * (float 2^-13), where the form's truncation error 3 e^2 / 8 is below 0.19 (float 0.09)
+ * of the unit roundoff. */
 #if SYMGEN_REAL_IS_FLOAT
-#define SYMGEN_AXIS_EPS 1e-4
+#define SYMGEN_NEAR_UNIT SYMGEN_R(1.220703125e-4)
 #else
-#define SYMGEN_AXIS_EPS 1e-8
-#endif
+#define SYMGEN_NEAR_UNIT SYMGEN_R(7.450580596923828125e-9)
 #endif
 /* Up to this (|v| / 2)^2 the exponential increment uses its Taylor series in (|v| / 2)^2
  * through the 8th power: the first term left out, (|v|/2)^10 / 10!, is below 2.8e-17 of the
@@ -378,10 +381,12 @@ static inline const symgen_dls_kernel_t *symgen_i_planner_dls(const symgen_plann
 
 /* r = p * q (Hamilton product); r must not alias p or q. */
 void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_real r[4]);
-/* dq = exp(v / 2) = [cos(h), sin(h) v / |v|], h = |v| / 2, of a rotation vector v = w dt
- * (docs/planner.md step 9), v finite; for h^2 <= SYMGEN_EXP_SERIES_MAX by the Taylor series
- * of cos(h) and sin(h) / h in h^2 (v = 0 gives [1, 0, 0, 0]). */
-void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4]);
+/* dq = exp(v / 2) - [1, 0, 0, 0] = [cos(h) - 1, sin(h) v / |v|], h = |v| / 2, of a rotation
+ * vector v = w dt (docs/planner.md step 9), v finite; for h^2 <= SYMGEN_EXP_SERIES_MAX by the
+ * Taylor series of cos(h) - 1 and sin(h) / h in h^2 (v = 0 gives [0, 0, 0, 0]). The increment
+ * exp(v / 2) * q - q of an attitude q is then dq * q, without the cancellation of
+ * (1 + small) - 1. */
+void symgen_k_quat_expm1(const symgen_real v[3], symgen_real dq[4]);
 /* dq = 1/2 [0; w] * q, the time derivative of q under the inertial-frame angular velocity
  * w (q need not be unit); dq must not alias q. */
 void symgen_k_quat_derivative(const symgen_real w[3], const symgen_real q[4], symgen_real dq[4]);
@@ -476,11 +481,20 @@ symgen_real symgen_k_norm(int n, const symgen_real *x);
 /* |q| (symgen_k_norm) and | |q| - 1 | <= SYMGEN_UNIT_TOL. */
 symgen_real symgen_k_norm4(const symgen_real q[4]);
 int symgen_k_unit_quat(const symgen_real q[4]);
+/* One attitude update (docs/planner.md step 9): the stored attitude q with its compensation
+ * qc (the excess the rounding of earlier updates added: q - qc is the integrated attitude to
+ * a few ulp) and the increment d (exact q_next - q): out = normalise(q + d) as q + y with
+ * y = d - (e/2)(q + d) - qc, e = |q + d|^2 - 1, out_c = (out - q) - y (a compensated sum;
+ * q + d far from unit: normalised by its norm, out_c = 0). Returns 0 (outputs not written)
+ * when a result is not finite. The outputs must not alias the inputs. */
+int symgen_k_quat_advance(const symgen_real q[4], const symgen_real qc[4], const symgen_real d[4],
+                          symgen_real out[4], symgen_real out_c[4]);
 /* The Euler attitude update of docs/planner.md step 9 (eq. (16)):
- * out = normalise(exp(w0 dt / 2) * q). Returns 0 (out not written) when the result is not
- * finite (a NaN/Inf w0 dt gives a NaN increment). out may alias q. */
+ * out = normalise(exp(w0 dt / 2) * q) by symgen_k_quat_advance with d = (exp(w0 dt / 2) - 1) * q.
+ * Returns 0 (outputs not written) when the result is not finite (a NaN/Inf w0 dt gives a NaN
+ * increment). The outputs must not alias the inputs. */
 int symgen_k_attitude_euler(const symgen_real w0[3], symgen_real dt, const symgen_real q[4],
-                            symgen_real out[4]);
+                            const symgen_real qc[4], symgen_real out[4], symgen_real out_c[4]);
 /* The classic RK4 increment dx_i = h6 (k1_i + 2 k2_i + 2 k3_i + k4_i) (h6 = dt / 6; the
  * quaternion derivative of a stage is symgen_k_quat_derivative). */
 void symgen_k_rk4_increment(int n, symgen_real h6, const symgen_real *k1, const symgen_real *k2,

@@ -63,20 +63,67 @@ int symgen_k_unit_quat(const symgen_real q[4])
 
 /* ---- the attitude integrator (docs/planner.md step 9) ---- */
 
+/* one component of symgen_k_quat_advance's compensated sum */
+static void advance_component(symgen_real q, symgen_real qc, symgen_real d, symgen_real p,
+                              symgen_real he, symgen_real *out, symgen_real *out_c)
+{
+    const symgen_real y = (d - he * p) - qc;
+    const symgen_real s = q + y;
+    *out_c = (s - q) - y;
+    *out = s;
+}
+
+int symgen_k_quat_advance(const symgen_real q[4], const symgen_real qc[4], const symgen_real d[4],
+                          symgen_real out[4], symgen_real out_c[4])
+{
+    /* e = |q + d|^2 - 1 (q + d rounded: e only scales along q, which the attitude ignores);
+     * the four components written out (a loop costs a fifth more on the M4F at -O2) */
+    const symgen_real p0 = q[0] + d[0];
+    const symgen_real p1 = q[1] + d[1];
+    const symgen_real p2 = q[2] + d[2];
+    const symgen_real p3 = q[3] + d[3];
+    const symgen_real e = ((p0 * p0 + p1 * p1) + p2 * p2) + p3 * p3 - SYMGEN_R(1.0);
+    symgen_real he;
+    if (!(SYMGEN_FABS(e) <= SYMGEN_NEAR_UNIT)) {
+        /* far from unit, or not finite (a NaN/Inf increment): q + d normalised (0 when not
+         * finite), the compensation restarted */
+        symgen_real p[4];
+        p[0] = p0;
+        p[1] = p1;
+        p[2] = p2;
+        p[3] = p3;
+        if (!symgen_k_quat_normalize(p, out)) {
+            return 0;
+        }
+        symgen_k_zero(4, out_c);
+        return 1;
+    }
+    /* q + d - (e/2) (q + d) is (q + d) / |q + d| to within 3 e^2 / 8; added to q in one
+     * compensated sum (docs/planner.md step 9). Finite: e is, so q + d is, and q and qc are
+     * (a committed state), so every term is. */
+    he = SYMGEN_R(0.5) * e;
+    advance_component(q[0], qc[0], d[0], p0, he, &out[0], &out_c[0]);
+    advance_component(q[1], qc[1], d[1], p1, he, &out[1], &out_c[1]);
+    advance_component(q[2], qc[2], d[2], p2, he, &out[2], &out_c[2]);
+    advance_component(q[3], qc[3], d[3], p3, he, &out[3], &out_c[3]);
+    return 1;
+}
+
 int symgen_k_attitude_euler(const symgen_real w0[3], symgen_real dt, const symgen_real q[4],
-                            symgen_real out[4])
+                            const symgen_real qc[4], symgen_real out[4], symgen_real out_c[4])
 {
     symgen_real v[3];
-    symgen_real dq[4];
-    symgen_real qp[4];
+    symgen_real em1[4];
+    symgen_real d[4];
     int i;
     for (i = 0; i < 3; ++i) {
         v[i] = w0[i] * dt;
     }
-    /* a NaN/Inf v (or |v|) gives a NaN increment: the normalisation then fails */
-    symgen_k_quat_exp_increment(v, dq);
-    symgen_k_quat_mul(dq, q, qp);
-    return symgen_k_quat_normalize(qp, out);
+    /* exp(v/2) * q - q = (exp(v/2) - 1) * q; a NaN/Inf v (or |v|) gives a NaN increment,
+     * which the advance refuses */
+    symgen_k_quat_expm1(v, em1);
+    symgen_k_quat_mul(em1, q, d);
+    return symgen_k_quat_advance(q, qc, d, out, out_c);
 }
 
 void symgen_k_rk4_increment(int n, symgen_real h6, const symgen_real *k1, const symgen_real *k2,

@@ -777,13 +777,14 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     }
 
     if (planner->config.integrator == SYMGEN_INTEGRATOR_EULER) {
-        /* eq. (16): theta += dt qdot (compensated); q = normalise(exp(w0 dt / 2) * q) */
+        /* eq. (16): theta += dt qdot; q = normalise(exp(w0 dt / 2) * q) (both compensated) */
         for (i = 0; i < n; ++i) {
             sc->dtheta[i] = dt * info->qdot[i];
         }
         symgen_k_add_compensated(n, planner->theta, planner->theta_c, sc->dtheta, sc->theta,
                                  sc->theta_c);
-        if (!symgen_k_attitude_euler(sc->w0, dt, planner->quat, sc->quat)) {
+        if (!symgen_k_attitude_euler(sc->w0, dt, planner->quat, planner->quat_c, sc->quat,
+                                     sc->quat_c)) {
             return SYMGEN_ERR_NONFINITE;
         }
     } else {
@@ -791,7 +792,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
          * rate makes the next stage's state (or the sum) non-finite, which is caught there */
         const symgen_real h2 = dt / SYMGEN_R(2.0);
         const symgen_real h6 = dt / SYMGEN_R(6.0);
-        symgen_real qsum[4];
+        symgen_real dq[4]; /* the RK4 attitude increment */
         int s;
 
         symgen_k_quat_derivative(sc->w0, planner->quat, sc->kq[0]);
@@ -831,11 +832,8 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
                                sc->dtheta);
         symgen_k_add_compensated(n, planner->theta, planner->theta_c, sc->dtheta, sc->theta,
                                  sc->theta_c);
-        symgen_k_rk4_increment(4, h6, sc->kq[0], sc->kq[1], sc->kq[2], sc->kq[3], qsum);
-        for (i = 0; i < 4; ++i) {
-            qsum[i] = planner->quat[i] + qsum[i];
-        }
-        if (!symgen_k_quat_normalize(qsum, sc->quat)) {
+        symgen_k_rk4_increment(4, h6, sc->kq[0], sc->kq[1], sc->kq[2], sc->kq[3], dq);
+        if (!symgen_k_quat_advance(planner->quat, planner->quat_c, dq, sc->quat, sc->quat_c)) {
             return SYMGEN_ERR_NONFINITE;
         }
     }
@@ -850,6 +848,7 @@ symgen_status_t symgen_planner_step(symgen_planner_t *planner, symgen_step_info_
     symgen_k_copy(n, sc->theta, planner->theta);
     symgen_k_copy(n, sc->theta_c, planner->theta_c);
     symgen_k_copy(4, sc->quat, planner->quat);
+    symgen_k_copy(4, sc->quat_c, planner->quat_c);
     planner->k = planner->k + 1;
     return SYMGEN_OK;
 }

@@ -313,6 +313,7 @@ symgen_status_t symgen_playback_step(symgen_playback_t *pb)
     symgen_real qd[SYMGEN_MAX_N];
     symgen_real w[3];
     symgen_real qn[4];
+    symgen_real qnc[4];
     symgen_real t;
     symgen_real t1;
     symgen_real dt;
@@ -333,7 +334,7 @@ symgen_status_t symgen_playback_step(symgen_playback_t *pb)
     t1 = step_time(pb, pb->k + 1);
     if (pb->integrator == SYMGEN_INTEGRATOR_EULER) {
         /* the planner's Euler update (docs/planner.md step 9) */
-        if (!symgen_k_attitude_euler(pb->w0, dt, pb->quat, qn)) {
+        if (!symgen_k_attitude_euler(pb->w0, dt, pb->quat, pb->quat_c, qn, qnc)) {
             return SYMGEN_ERR_NONFINITE;
         }
     } else {
@@ -364,10 +365,7 @@ symgen_status_t symgen_playback_step(symgen_playback_t *pb)
             }
         }
         symgen_k_rk4_increment(4, dt / SYMGEN_R(6.0), kq[0], kq[1], kq[2], kq[3], q);
-        for (i = 0; i < 4; ++i) {
-            q[i] = pb->quat[i] + q[i];
-        }
-        if (!symgen_k_quat_normalize(q, qn)) {
+        if (!symgen_k_quat_advance(pb->quat, pb->quat_c, q, qn, qnc)) {
             return SYMGEN_ERR_NONFINITE;
         }
     }
@@ -391,6 +389,7 @@ symgen_status_t symgen_playback_step(symgen_playback_t *pb)
     pb->k += 1;
     pb->t = t1;
     symgen_k_copy(4, qn, pb->quat);
+    symgen_k_copy(4, qnc, pb->quat_c);
     symgen_k_copy(pb->n, th, pb->theta);
     symgen_k_copy(pb->n, qd, pb->qdot);
     symgen_k_copy(3, w, pb->w0);

@@ -12,15 +12,6 @@ void symgen_k_quat_mul(const symgen_real p[4], const symgen_real q[4], symgen_re
     r[3] = p[0] * q[3] + p[1] * q[2] - p[2] * q[1] + p[3] * q[0];
 }
 
-/* |s - 1| up to which symgen_k_quat_normalize takes its near-unit form (s = |q|^2): 2^-27
- * (float 2^-13), where the form's truncation error 3 e^2 / 8 is below 0.19 (float 0.09)
- * of the unit roundoff. */
-#if SYMGEN_REAL_IS_FLOAT
-#define SYMGEN_NEAR_UNIT SYMGEN_R(1.220703125e-4)
-#else
-#define SYMGEN_NEAR_UNIT SYMGEN_R(7.450580596923828125e-9)
-#endif
-
 int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4])
 {
     /* Near-unit q (an integrator's unit attitude times a unit increment: |q|^2 - 1 is a few
@@ -50,17 +41,18 @@ int symgen_k_quat_normalize(const symgen_real q[4], symgen_real out[4])
     return 1;
 }
 
-void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4])
+void symgen_k_quat_expm1(const symgen_real v[3], symgen_real dq[4])
 {
     const symgen_real z = SYMGEN_R(0.25) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     if (z <= SYMGEN_R(SYMGEN_EXP_SERIES_MAX)) {
-        /* cos h = sum (-z)^k / (2k)!, sin(h) / h = sum (-z)^k / (2k+1)!, k = 0..4 (Horner) */
-        const symgen_real c = SYMGEN_R(1.0) + z * (SYMGEN_R(-0.5) + z * (SYMGEN_R(1.0) / SYMGEN_R(24.0)
+        /* cos h - 1 = sum_(k>=1) (-z)^k / (2k)!, sin(h) / h = sum (-z)^k / (2k+1)!, k up to
+         * 4 (Horner; cos h - 1 without the cancellation of forming cos h first) */
+        const symgen_real cm1 = z * (SYMGEN_R(-0.5) + z * (SYMGEN_R(1.0) / SYMGEN_R(24.0)
             + z * (SYMGEN_R(-1.0) / SYMGEN_R(720.0) + z * (SYMGEN_R(1.0) / SYMGEN_R(40320.0)))));
         const symgen_real s = SYMGEN_R(0.5) * (SYMGEN_R(1.0) + z * (SYMGEN_R(-1.0) / SYMGEN_R(6.0)
             + z * (SYMGEN_R(1.0) / SYMGEN_R(120.0) + z * (SYMGEN_R(-1.0) / SYMGEN_R(5040.0)
             + z * (SYMGEN_R(1.0) / SYMGEN_R(362880.0))))));
-        dq[0] = c;
+        dq[0] = cm1;
         dq[1] = s * v[0];
         dq[2] = s * v[1];
         dq[3] = s * v[2];
@@ -70,7 +62,7 @@ void symgen_k_quat_exp_increment(const symgen_real v[3], symgen_real dq[4])
         symgen_real s;
         symgen_real c;
         symgen_k_sincos(h, &s, &c);
-        dq[0] = c;
+        dq[0] = c - SYMGEN_R(1.0); /* exact for c >= 1/2 (Sterbenz): every h below 1.04 */
         dq[1] = s * (v[0] / nv);
         dq[2] = s * (v[1] / nv);
         dq[3] = s * (v[2] / nv);
@@ -217,8 +209,6 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
     symgen_real c;
     symgen_real ang;
     symgen_status_t st;
-    int i;
-    int j;
     if ((R0 == NULL) || (Rf == NULL) || (u == NULL) || (phi == NULL)) {
         return SYMGEN_ERR_NULL;
     }
@@ -236,45 +226,53 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
         return SYMGEN_ERR_NONFINITE; /* differences of finite entries of D overflowed */
     }
     ne = symgen_k_norm(3, e); /* scaled: no zero axis when the squares overflow */
-    if (ne > SYMGEN_R(SYMGEN_AXIS_EPS)) {
-        ang = SYMGEN_ATAN2(ne, c);
-        ue[0] = e[0] / ne;
-        ue[1] = e[1] / ne;
-        ue[2] = e[2] / ne;
-    } else if (c > SYMGEN_R(0.0)) {
-        ang = SYMGEN_R(0.0);
-        ue[0] = SYMGEN_R(1.0);
-        ue[1] = SYMGEN_R(0.0);
-        ue[2] = SYMGEN_R(0.0);
+    ang = SYMGEN_ATAN2(ne, c);
+    if (!(c < SYMGEN_R(0.0))) {
+        /* up to 90 degrees: u = e / |e|; its error (the rounding of D over sin phi) moves the
+         * rotation by 2 sin(phi/2) / sin(phi) = 1 / cos(phi/2) <= sqrt(2) times that
+         * rounding; no rotation: u = x */
+        if (ne > SYMGEN_R(0.0)) {
+            ue[0] = e[0] / ne;
+            ue[1] = e[1] / ne;
+            ue[2] = e[2] / ne;
+        } else {
+            ue[0] = SYMGEN_R(1.0);
+            ue[1] = SYMGEN_R(0.0);
+            ue[2] = SYMGEN_R(0.0);
+        }
     } else {
-        /* half turn: (D + I) / 2 = u u^T */
-        symgen_real m[9];
-        symgen_real sq;
+        /* beyond 90 degrees e / |e| loses the axis as sin phi -> 0; the symmetric part does
+         * not: (D + D^T) / 2 - c I = (1 - c) u u^T with 1 - c >= 1. u is its column of the
+         * largest diagonal entry, normalised, with the sign of e (u . e = sin phi >= 0; an
+         * exact half turn, e = 0, keeps that column's sign) */
+        symgen_real m[3];
+        symgen_real dm;
         symgen_real nu;
         int jm = 0;
-        for (j = 0; j < 3; ++j) {
-            for (i = 0; i < 3; ++i) {
-                symgen_real eye = (i == j) ? SYMGEN_R(1.0) : SYMGEN_R(0.0);
-                m[i + 3 * j] = SYMGEN_R(0.5) * (D[i + 3 * j] + eye);
-            }
-        }
+        int i;
+        int j;
         for (j = 1; j < 3; ++j) {
-            if (m[j + 3 * j] > m[jm + 3 * jm]) {
+            if (D[j + 3 * j] > D[jm + 3 * jm]) {
                 jm = j;
             }
         }
-        if (!(m[jm + 3 * jm] > SYMGEN_R(0.0))) {
+        for (i = 0; i < 3; ++i) {
+            m[i] = SYMGEN_R(0.5) * (D[i + 3 * jm] + D[jm + 3 * i]);
+        }
+        dm = m[jm] - c;
+        m[jm] = dm;
+        if (!(dm > SYMGEN_R(0.0))) {
             return SYMGEN_ERR_RANGE; /* not a rotation */
         }
-        sq = SYMGEN_SQRT(m[jm + 3 * jm]);
+        nu = symgen_k_norm(3, m);
         for (i = 0; i < 3; ++i) {
-            ue[i] = m[i + 3 * jm] / sq;
+            ue[i] = m[i] / nu;
         }
-        nu = symgen_k_norm(3, ue);
-        for (i = 0; i < 3; ++i) {
-            ue[i] = ue[i] / nu;
+        if (((ue[0] * e[0] + ue[1] * e[1]) + ue[2] * e[2]) < SYMGEN_R(0.0)) {
+            for (i = 0; i < 3; ++i) {
+                ue[i] = -ue[i];
+            }
         }
-        ang = SYMGEN_PI;
     }
     if (!symgen_k_finite(3, ue) || !SYMGEN_IS_FINITE(ang)) {
         return SYMGEN_ERR_NONFINITE;

@@ -127,7 +127,7 @@ static void test_qr(void)
                 CHECK(lower_near(6, LLt, M, TOL(1e-13, 1e-5)));
             }
             for (j = 0; j < 6; ++j) {
-                CHECK(w.rd[j] == SYMGEN_R(1.0) / w.L[j + 6 * j]);
+                CHECK(w.rd[j] == (symgen_real)(SYMGEN_R(1.0) / w.L[j + 6 * j]));
             }
         }
     }

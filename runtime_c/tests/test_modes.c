@@ -124,9 +124,11 @@ static void test_planner_test_mode(void)
                 symgen_real th1[6];
                 CHECK_ST(symgen_planner_get_state(&pl, th1, NULL, NULL), SYMGEN_OK);
                 for (j = 0; j < 6; ++j) {
-                    const symgen_real y = c.dt * info.qdot[j] - theta_c[j];
-                    CHECK(th1[j] == theta[j] + y);
-                    CHECK(pl.theta_c[j] == (th1[j] - theta[j]) - y);
+                    /* (each operation rounded by a cast, as the runtime's assignments round
+                     * it: a compiler may evaluate this expression wider, FLT_EVAL_METHOD) */
+                    const symgen_real y = (symgen_real)((symgen_real)(c.dt * info.qdot[j]) - theta_c[j]);
+                    CHECK(th1[j] == (symgen_real)(theta[j] + y));
+                    CHECK(pl.theta_c[j] == (symgen_real)((symgen_real)(th1[j] - theta[j]) - y));
                     CHECK(SYMGEN_FABS(pl.theta_c[j]) <= SYMGEN_REAL_EPS * SYMGEN_FABS(th1[j]));
                 }
             }

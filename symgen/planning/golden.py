@@ -4,7 +4,9 @@
     python -m symgen.planning.golden --baseline       # rewrite tests/planner/baseline_summaries.json
 
 - tests/planner/baseline_summaries.json: the summary (symgen.planning.output.summarize) of
-  every shipped scenario through both backends, recorded before the issue-10 redesign; the
+  every shipped scenario through both backends, recorded before the issue-10 redesign and
+  re-recorded only for an intended change of the numerics (the last, 25 December: the
+  compensated attitude update and the axis-angle beyond 90 deg of docs/planner.md); the
   C summaries must stay the same to 1e-12 (tests/planner/test_planner_baseline.py).
 - tests/planner/golden/<case>.npz: the C backend's run log of every planner case, every
   GOLDEN_STRIDE-th row plus the last one (tests/planner/test_planner_golden.py fails on any
@@ -125,6 +127,8 @@ def write_baseline(path: Path = BASELINE, only_missing: bool = False) -> Path:
     """Rewrite the baseline (only_missing: add the shipped scenarios it lacks, keep the rest)."""
     path.parent.mkdir(parents=True, exist_ok=True)
     data = {"note": "summaries of the shipped scenarios, recorded before the issue-10 redesign "
+                    "and re-recorded only for an intended change of the numerics (the last: the "
+                    "compensated attitude update, 25 December) "
                     "(python -m symgen.planning.golden --baseline); scenarios added later are "
                     "recorded when they are added (--baseline --only-missing)",
             "summaries": {}}

@@ -28,13 +28,13 @@ from enum import IntEnum
 import numpy as np
 
 from ..planning.modes import BASE_STEERED, Mode, mode_of
+from ..rotations import rotation_axis_angle
 
 SIGMA_ITERATIONS = 8               # inverse-iteration sweeps of the sigma estimate (step 4)
 SIGMA_BOUND_SLACK = 8.0            # the bound's rounding margin (step 4), as the C runtime
 EPS = float(np.finfo(float).eps)
 PIVOT_RTOL = 1e-13                 # pivot threshold, relative to |a_k|^2 + lambda_c^2 (step 6)
 TINY = np.finfo(float).tiny
-AXIS_EPS = 1e-8                    # axis-angle: |e| below this is a null or a half turn
 QUAT_SMALL_ANGLE = 1e-8            # Euler: below this |w_0 dt| the increment is [1, v/2]
 
 
@@ -75,22 +75,6 @@ def quat_matrix(q) -> np.ndarray:
     return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
                      [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
-def axis_angle(R0, Rf) -> tuple[np.ndarray, float]:
-    """(u, phi) with Rf = Rot(u, phi) R0, phi in [0, pi] (docs/planner.md "Path profile")."""
-    D = np.asarray(Rf, dtype=float) @ np.asarray(R0, dtype=float).T
-    e = 0.5 * np.array([D[2, 1] - D[1, 2], D[0, 2] - D[2, 0], D[1, 0] - D[0, 1]])
-    c = 0.5 * (np.trace(D) - 1.0)
-    ne = float(np.linalg.norm(e))
-    if ne > AXIS_EPS:
-        return e / ne, math.atan2(ne, c)
-    if c > 0.0:
-        return np.array([1.0, 0.0, 0.0]), 0.0
-    S = 0.5 * (D + np.eye(3))                 # = u u^T for a half turn
-    j = int(np.argmax(np.diag(S)))
-    u = S[:, j] / math.sqrt(S[j, j])
-    return u / np.linalg.norm(u), math.pi
 
 
 # ------------------------------------------------------------------ paths
@@ -148,7 +132,7 @@ class RotationPath:
     def __init__(self, r0, rf):
         self.r0 = np.array(r0, dtype=float)
         self.rf = np.array(rf, dtype=float)
-        self.axis, self.angle = axis_angle(self.r0, self.rf)
+        self.axis, self.angle = rotation_axis_angle(self.r0, self.rf)
 
     def rotation(self, s: float) -> np.ndarray:
         return rotation(self.axis, s * self.angle) @ self.r0

@@ -1,6 +1,8 @@
 """Behaviour kept (issue 10): every shipped scenario's summary through the C backend equals
 the one recorded before the redesign (tests/planner/baseline_summaries.json, written by
-`python -m symgen.planning.golden --baseline` on the pre-redesign code).
+`python -m symgen.planning.golden --baseline` on the pre-redesign code, and re-recorded only
+for an intended change of the numerics: on 25 December the compensated attitude update moved
+the dual-arm summaries by up to 3.2e-11 relative and the base attitudes' 1e-14 deg noise).
 
 Tolerance: per numeric field, |new - recorded| <= 1e-12 * max(|new|, |recorded|) (relative,
 no absolute floor: a recorded 0 must stay 0); strings, booleans and integers exactly.

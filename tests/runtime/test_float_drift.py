@@ -52,3 +52,46 @@ def test_final_orientation_within_issue_bound(runs):
     _, angle = rotation_axis_angle(d["R_e"][-1].reshape(3, 3), u @ vt)
     # issue 12's bound is 0.01 deg (0.0116 before the compensated sum; measured 0.0015 after)
     assert math.degrees(angle) <= 0.005
+
+
+def test_attitude_integration_does_not_drift_in_float(tmp_path):
+    """The base attitude's update is compensated too (docs/planner.md step 9): paper-4.1 at
+    dt = 1 ms (20,000 steps), where the increments are a few float ulp. Uncompensated, the
+    float run ended 1.4e-3 deg from the double run in the base attitude (measured, host
+    build); compensated 9.8e-7 deg (measured)."""
+    from symgen.planning.golden import scenario_variant
+
+    sc = scenario_variant("paper-4.1", dt=0.001)
+    d, f = _run(sc, "double", tmp_path), _run(sc, "float", tmp_path)
+    assert len(f["t"]) == len(d["t"]) == 20001 and (f["status"] == 0).all()
+    qd, qf = d["quat"][-1], f["quat"][-1].astype(float)
+    # the angle between the attitudes, 2 |vec(qd^* qf)|
+    w = float(qd @ qf)
+    angle = 2.0 * np.linalg.norm(qf - w * qd)
+    assert math.degrees(angle) <= 1e-4
+
+
+def test_near_half_turn_float_goes_the_short_way(tmp_path):
+    """An end-effector target a hair short of a half turn (pi - 1e-5 rad about the tool's z)
+    is planned the short way in float as in double (docs/planner.md "Path profile"). Before,
+    the float build took the axis of a rotation within 1e-4 rad of pi from the diagonal with
+    an arbitrary sign, and its joint rates had the opposite sign of the double build's
+    (difference 2.0 times their scale, measured; now 2.7e-7)."""
+    sc = load_scenario("paper-4.1")
+    lib = {p: build_library(REPO / "generated" / f"xu2008{'' if p == 'double' else '_float'}",
+                            precision=p, cache_dir=tmp_path) for p in ("double", "float")}
+    cfg = backends.c_config(sc)
+    start = cplanner.run(lib["double"], "xu2008_model", dict(cfg, t_f=0.2, t_s=0.1, dt=0.1),
+                         np.array(sc.theta0, dtype=float), np.array(sc.quat0, dtype=float))
+    p0, R0 = start["p_e"][0], start["R_e"][0].reshape(3, 3)
+    z = R0[:, 2]
+    K = np.array([[0.0, -z[2], z[1]], [z[2], 0.0, -z[0]], [-z[1], z[0], 0.0]])
+    a = math.pi - 1e-5
+    Rot = np.eye(3) + math.sin(a) * K + (1.0 - math.cos(a)) * (K @ K)
+    cfg = dict(cfg, p_target=p0, R_target=Rot @ R0, t_f=2.0, t_s=0.5, dt=0.01)
+    runs = {p: cplanner.run(lib[p], "xu2008_model", cfg, np.array(sc.theta0, dtype=float),
+                            np.array(sc.quat0, dtype=float)) for p in ("double", "float")}
+    qd_d, qd_f = runs["double"]["qdot"][1:50], runs["float"]["qdot"][1:50].astype(float)
+    scale = np.abs(qd_d).max()
+    assert scale > 1e-3                                       # the wrist turns
+    assert np.abs(qd_f - qd_d).max() <= 1e-4 * scale

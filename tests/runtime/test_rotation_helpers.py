@@ -11,6 +11,7 @@ w >= 0). The statuses, untouched outputs and aliasing are checked in C
 from __future__ import annotations
 
 import ctypes
+import math
 
 import numpy as np
 import pytest
@@ -137,6 +138,43 @@ def test_axis_angle_to_matrix(lib):
         assert st == 0
         worst = max(worst, np.abs(R - _cm(rotations.axis_angle_matrix(u_in / np.linalg.norm(u_in), a_in))).max())
     assert worst <= TOL[precision]["mat"], worst
+
+
+def test_axis_angle_of_two_rotations(lib):
+    """symgen_axis_angle (the planner's path axis, docs/planner.md "Path profile") and the
+    reference's rotations.rotation_axis_angle recover (u, phi) of Rf = Rot(u, phi) R0 at
+    random angles and at distances from a half turn down to what the precision resolves,
+    with the axis's sign (the short way). Tolerances (C; the reference 1e-12 on both): on
+    phi double 1e-12, float 2e-6; on u the same over sin(phi) up to 90 deg (e / |e|: R's
+    rounding over sin phi) and the same beyond (the symmetric part's axis is as accurate as
+    R; before, the float build's axis within 1e-4 rad of pi had an arbitrary sign and an
+    error of half the distance)."""
+    precision, c = lib
+    rng = np.random.default_rng(5)
+    axes = _random_quats(rng)[:, :3]
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    dist = 10.0 ** rng.uniform(-5 if precision == "float" else -12, 0, N)
+    angles = np.where(np.arange(N) % 2 == 0, rng.uniform(1e-3, np.pi, N), np.pi - dist)
+    R0s = [rotations.quat_to_matrix(q) for q in _random_quats(rng)]
+    tol = TOL[precision]["mat"]
+    fn = c.so.symgen_axis_angle
+    fn.restype = ctypes.c_int
+    worst = 0.0
+    for u, phi, R0 in zip(axes, angles, R0s):
+        Rf = rotations.axis_angle_matrix(u, phi) @ R0
+        r0 = np.ascontiguousarray(_cm(R0), dtype=c.dtype)
+        rf = np.ascontiguousarray(_cm(Rf), dtype=c.dtype)
+        uc = np.zeros(3, dtype=c.dtype)
+        phic = c.real(0.0)
+        ptr = ctypes.POINTER(c.real)
+        st = fn(r0.ctypes.data_as(ptr), rf.ctypes.data_as(ptr), uc.ctypes.data_as(ptr), ctypes.byref(phic))
+        assert st == 0
+        up, phip = rotations.rotation_axis_angle(R0, Rf)
+        assert np.abs(up - u).max() <= 1e-12 and abs(phip - phi) <= 1e-12, (u, phi, up, phip)
+        err = max(np.abs(uc.astype(float) - u).max() * math.sin(min(phi, np.pi / 2)), abs(phic.value - phi))
+        worst = max(worst, err)
+        assert err <= tol, (precision, phi, np.pi - phi, u, uc, phic.value)
+    print(f"{precision}: worst axis / angle error {worst:.2e}")
 
 
 def test_out_of_domain_inputs_are_refused_untouched(lib):
