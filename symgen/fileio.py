@@ -12,11 +12,11 @@ from __future__ import annotations
 
 import contextlib
 import os
+import stat
 import tempfile
 from pathlib import Path
 
-from .errors import process_umask
-
+from .errors import OutputPathError, process_umask
 
 @contextlib.contextmanager
 def atomic_open(path, mode: str = "w"):
@@ -33,6 +33,66 @@ def atomic_open(path, mode: str = "w"):
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+class NotRegularFile(OutputPathError):
+    """A file symgen reads back from a folder it writes (a summary, a manifest, a journal) is
+    not a regular file: a FIFO there blocked the command for good on reading it."""
+
+    def __init__(self, path, kind: str):
+        self.option, self.path, self.kind = "", str(path), kind
+        self.why = f"is not a regular file ({kind}), where symgen reads back a file of its own; move it away"
+        ValueError.__init__(self, f"{path}: {self.why}")
+
+
+def file_kind(mode: int) -> str:
+    """What a stat mode that is not a regular file's is, in words."""
+    return ("a named pipe (FIFO)" if stat.S_ISFIFO(mode) else "a socket" if stat.S_ISSOCK(mode)
+            else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a folder" if stat.S_ISDIR(mode)
+            else "not a regular file")
+
+
+def open_regular(path):
+    """`path` opened for reading bytes, if it is a regular file (a symbolic link to one is
+    followed, as open() does): NotRegularFile for a FIFO, a device or a socket, never waiting
+    on one (O_NONBLOCK, then fstat); IsADirectoryError for a folder; OSError as open() raises
+    it when there is none or it cannot be read."""
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
+    except OSError as e:
+        if e.errno == getattr(__import__("errno"), "ENXIO", None):   # a socket: no open() at all
+            raise NotRegularFile(path, "a socket") from None
+        raise
+    try:
+        mode = os.fstat(fd).st_mode
+        if stat.S_ISDIR(mode):
+            raise IsADirectoryError(21, "Is a directory", str(path))
+        if not stat.S_ISREG(mode):
+            raise NotRegularFile(path, file_kind(mode))
+        os.set_blocking(fd, True)
+        return os.fdopen(fd, "rb")
+    except BaseException:
+        os.close(fd)
+        raise
+
+
+def read_regular_bytes(path) -> bytes:
+    """The bytes of regular file `path` (open_regular's errors)."""
+    with open_regular(path) as f:
+        return f.read()
+
+
+def read_json(path):
+    """The JSON value in the file `path` symgen wrote (a summary, a manifest); None when there
+    is none, it cannot be read or is not UTF-8 JSON; NotRegularFile when it is no regular file."""
+    import json
+
+    try:
+        return json.loads(read_regular_bytes(path).decode("utf-8"))
+    except NotRegularFile:
+        raise
+    except (OSError, ValueError):
+        return None
 
 
 def atomic_write_bytes(path, data: bytes) -> Path:
@@ -86,7 +146,7 @@ def file_sha256(path) -> str:
     import hashlib
 
     h = hashlib.sha256()
-    with open(path, "rb") as f:
+    with open_regular(path) as f:
         for block in iter(lambda: f.read(1 << 20), b""):
             h.update(block)
     return h.hexdigest()
@@ -104,7 +164,7 @@ def record_written(summary_path, written) -> Path:
     for p in map(Path, written):
         if Path(os.path.abspath(p)).parent == folder and p.name != summary_path.name and p.is_file():
             record[p.name] = file_sha256(p)
-    summary = json.loads(summary_path.read_text(encoding="utf-8"))
+    summary = json.loads(read_regular_bytes(summary_path).decode("utf-8"))
     summary[WRITTEN_KEY] = dict(sorted(record.items()))
     return atomic_write_json(summary_path, summary)
 
@@ -115,13 +175,8 @@ def start_rewrite(folder, summary_name: str, first=()) -> None:
     new summary would otherwise leave the old record beside the new file, and every later
     run would take that file for one the user changed), then remove the files `first` (what
     must never stay beside a half-written new run: the old run log, figures, an animation)."""
-    import json
-
     summary_path = Path(folder) / summary_name
-    try:
-        summary = json.loads(summary_path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        summary = None
+    summary = read_json(summary_path)
     if isinstance(summary, dict) and WRITTEN_KEY in summary:
         del summary[WRITTEN_KEY]
         atomic_write_json(summary_path, summary)
@@ -134,12 +189,8 @@ def changed_since_written(folder, summary_name: str, names) -> list[str]:
     with another sha256 than the file has now: changed since symgen wrote them. A file the
     record does not name (an older symgen's folder), or a symbolic link (replaced itself,
     never written through), is not reported."""
-    import json
-
-    try:
-        record = json.loads((Path(folder) / summary_name).read_text(encoding="utf-8")).get(WRITTEN_KEY)
-    except (OSError, ValueError, AttributeError):
-        return []
+    summary = read_json(Path(folder) / summary_name)
+    record = summary.get(WRITTEN_KEY) if isinstance(summary, dict) else None
     if not isinstance(record, dict):
         return []
     changed = []

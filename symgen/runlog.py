@@ -39,7 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputFileError, is_bare_name, not_a_file
-from .fileio import atomic_open
+from .fileio import NotRegularFile, atomic_open, open_regular, read_json
 from .joints import KINDS as JOINT_KINDS
 from .robot import ROBOTS_DIR, Robot, load_robot
 
@@ -419,13 +419,17 @@ def wrote_run_folder(folder) -> bool:
     The folder is a previous run's, whose files a new run replaces."""
     path = Path(folder) / FILENAME
     try:
-        if path.is_file() and zipfile.is_zipfile(path):
-            with np.load(path, allow_pickle=False) as npz:
-                meta = json.loads(str(npz[META_KEY]))
-            return isinstance(meta, dict) and meta.get("format") == FORMAT
-        summary = json.loads((Path(folder) / "summary.json").read_text(encoding="utf-8"))
+        if path.is_file():
+            with open_regular(path) as f:
+                if zipfile.is_zipfile(f):
+                    with np.load(f, allow_pickle=False) as npz:
+                        meta = json.loads(str(npz[META_KEY]))
+                    return isinstance(meta, dict) and meta.get("format") == FORMAT
+    except NotRegularFile:
+        raise
     except (OSError, ValueError, KeyError, zipfile.BadZipFile, EOFError):
         return False
+    summary = read_json(Path(folder) / "summary.json")
     return isinstance(summary, dict) and {"scenario", "source", "robot", "backend", "status"} <= summary.keys()
 
 
@@ -438,10 +442,8 @@ def load(path, *, robot: Robot | str | Path | None = None, check_robot_file: boo
     if not path.is_file():
         why = "no such file" if not path.exists() else "not a file"
         if not path.exists() and wrote_run_folder(path.parent):   # a run that made no trajectory
-            try:
-                status = json.loads((path.parent / "summary.json").read_text(encoding="utf-8")).get("status")
-            except (OSError, ValueError, AttributeError):
-                status = None
+            summary = read_json(path.parent / "summary.json")
+            status = summary.get("status") if isinstance(summary, dict) else None
             why += f": the folder's run made no trajectory (summary.json: status {status})"
         raise RunLogError(path, "<file>", why)
     if not zipfile.is_zipfile(path):

@@ -90,3 +90,26 @@ def random_states(robot, count, seed, rates: bool = False):
 # A small valid robot file: one revolute and one prismatic link, every optional field used.
 # Each line that a test edits is unique in this text (tests/model/test_robot_file.py).
 TWO_LINK_ROBOT = (Path(__file__).parent / "data" / "two_link_robot.toml").read_text()
+
+
+def symgen_subprocess(argv, cwd=None, timeout: float = 60):
+    """`python -m symgen ARGV` in a new process, as the installed CLI runs (a command that
+    blocks, on a FIFO say, fails the test at `timeout` s instead of hanging the suite)."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, PYTHONPATH=str(Path(symgen.__file__).resolve().parents[1]))
+    return subprocess.run([sys.executable, "-m", "symgen", *map(str, argv)], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def folder_state(folder) -> dict:
+    """Every entry under `folder`: name -> its kind and, for a regular file, its bytes."""
+    import stat
+
+    state = {}
+    for p in sorted(Path(folder).rglob("*")):
+        st = p.lstat()
+        state[p.relative_to(folder).as_posix()] = p.read_bytes() if stat.S_ISREG(st.st_mode) else stat.S_IFMT(st.st_mode)
+    return state

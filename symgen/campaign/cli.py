@@ -60,6 +60,7 @@ def run(args) -> int:
     from ..planning.generated import GeneratedError
     from .engine import SchedulerError, run_campaign
     from .runner import InputsChanged
+    from ..fileio import NotRegularFile
     from .store import OutputError
 
     try:
@@ -88,7 +89,7 @@ def run(args) -> int:
         s = run_campaign(cfg, args.out, workers=args.workers, scheduler=args.scheduler,
                          batch_size=args.batch_size, progress=not args.no_progress,
                          figures=not args.no_figures)
-    except (OutputError, SchedulerError) as e:
+    except (OutputError, SchedulerError, NotRegularFile) as e:
         return _fail(str(e))
     except (InputsChanged, BuildError, GeneratedError) as e:   # the serial run: the machine, not a run
         return _fail(" ".join(f"{e} (finished batches are in {args.out}/parts: run the same command again "

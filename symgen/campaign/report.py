@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import functools
-import json
 import math
 import re
 from pathlib import Path
@@ -12,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 
-from ..fileio import shell_word
+from ..fileio import read_json, read_regular_bytes, shell_word
 from ..joints import display_scales
 from ..planning.output import remove_stale
 from ..robot import ROBOTS_DIR, load_robot, parse_robot_text
@@ -138,7 +137,7 @@ def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> di
     texts, robot = run_files(cfg, index)
     for name, text in texts.items():   # an earlier finish's file, changed since: the user's now
         p = folder / name
-        if (p.exists() or p.is_symlink()) and not (p.is_file() and p.read_bytes() == text.encode("utf-8")):
+        if (p.exists() or p.is_symlink()) and not (p.is_file() and read_regular_bytes(p) == text.encode("utf-8")):
             raise KeptUserFile(f"{p}: changed since the campaign wrote it, or not the campaign's: kept (no rerun "
                                "command; move it away and finish the campaign again for one)")
     folder.mkdir(parents=True, exist_ok=True)
@@ -184,7 +183,7 @@ def remove_stale_worst(cfg, worst_dir: Path, keep) -> list[Path]:
             continue
         for name, text in texts.items():
             p = folder / name
-            if p.is_file() and not p.is_symlink() and p.read_bytes() == text.encode("utf-8"):
+            if p.is_file() and not p.is_symlink() and read_regular_bytes(p) == text.encode("utf-8"):
                 p.unlink()
                 gone.append(p)
         if robot is not None:
@@ -230,10 +229,8 @@ def worst_runs(cfg, t: pa.Table) -> list[dict]:
 
 def previous_figures(out: Path) -> list[str]:
     """The figure files (names in out/figures) the campaign's previous summary.json lists."""
-    try:
-        listed = json.loads((out / "summary.json").read_text(encoding="utf-8")).get("figures")
-    except (OSError, ValueError, AttributeError):
-        return []
+    summary = read_json(out / "summary.json")
+    listed = summary.get("figures") if isinstance(summary, dict) else None
     if not isinstance(listed, list):
         return []
     return [Path(p).name for p in listed

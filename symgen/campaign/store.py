@@ -20,7 +20,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
-from ..fileio import atomic_write_bytes, atomic_write_json, atomic_write_text  # noqa: F401 (store.atomic_write_*: the campaign's writers)
+from ..fileio import atomic_write_bytes, atomic_write_json, atomic_write_text, file_kind  # noqa: F401 (store.atomic_write_*: the campaign's writers)
 
 FORMAT = "symgen-campaign"
 VERSION = 1
@@ -133,6 +133,11 @@ def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tu
         if p.exists() and p.is_dir() != folder:
             raise OutputError(f"--out {out}: {p} is a {'file' if folder else 'folder'}, where the campaign writes "
                               f"its {'folder' if folder else 'file'} {name}; move it away or give another folder")
+    for p in [out / name for name, folder in OWN_NAMES if not folder] + part_files(out):
+        # a FIFO is never read (a campaign blocked on its summary.json for good after its runs)
+        if p.exists() and not p.is_dir() and not p.is_file():
+            raise OutputError(f"--out {out}: {p} is not a regular file ({file_kind(p.stat().st_mode)}), where the "
+                              "campaign keeps a file of its own; move it away or give another folder")
     if path.is_file():
         try:
             old = json.loads(path.read_text(encoding="utf-8"))

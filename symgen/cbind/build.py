@@ -35,7 +35,6 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import json
 import os
 import platform
 import re
@@ -44,6 +43,8 @@ import shutil
 import subprocess
 import tempfile
 from pathlib import Path
+
+from ..fileio import read_json
 
 
 def _find_runtime_dir() -> Path:
@@ -295,10 +296,7 @@ def _digest(compiler: tuple[str, ...], flags: list[str], files: list[Path]) -> s
 def manifest_defines(generated_dir: str | Path) -> list[str]:
     """NAME=VALUE of the build-size macros the generated folder's manifest asks for ([] when
     it has none or no readable manifest: the compiler then names what is missing)."""
-    try:
-        m = json.loads((Path(generated_dir) / "manifest.json").read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return []
+    m = read_json(Path(generated_dir) / "manifest.json")
     defs = m.get("runtime_defines") if isinstance(m, dict) else None
     if not isinstance(defs, dict):
         return []
@@ -309,10 +307,8 @@ def generated_sources(gen: Path) -> list[Path]:
     """The C sources symgen wrote into the generated folder `gen`: the .c files its
     manifest.json lists (a user's own .c file beside them is not compiled in), sorted; every
     *.c when the folder has no readable manifest with a file list."""
-    try:
-        files = json.loads((gen / "manifest.json").read_text(encoding="utf-8")).get("files")
-    except (OSError, ValueError, AttributeError):
-        files = None
+    m = read_json(gen / "manifest.json")
+    files = m.get("files") if isinstance(m, dict) else None
     if isinstance(files, dict):
         return sorted(gen / f for f in files if f.endswith(".c") and "/" not in f and (gen / f).is_file())
     return sorted(gen.glob("*.c"))

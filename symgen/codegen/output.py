@@ -37,7 +37,7 @@ import tempfile
 from pathlib import Path, PurePosixPath
 
 from ..errors import OutputPathError, check_output_folder, process_umask
-from ..fileio import atomic_write_text
+from ..fileio import atomic_write_text, read_json, read_regular_bytes
 
 MANIFEST = "manifest.json"
 STAGING_PREFIX = ".symgen-staging-"
@@ -65,10 +65,7 @@ def previous_manifest(out: Path, option: str = "--out") -> dict[str, str] | None
     path = out / MANIFEST
     if not path.exists():
         return None
-    try:
-        m = json.loads(path.read_bytes().decode("utf-8"))
-    except (OSError, UnicodeDecodeError, ValueError):
-        m = None
+    m = read_json(path)
     files = m.get("files") if isinstance(m, dict) and m.get("generator") == "symgen" else None
     if not (isinstance(files, dict) and all(isinstance(k, str) and isinstance(v, str) for k, v in files.items())
             and all(valid_name(k) for k in files)):
@@ -79,10 +76,8 @@ def previous_manifest(out: Path, option: str = "--out") -> dict[str, str] | None
 def pending_files(out: Path) -> dict[str, str]:
     """The files an interrupted write was putting into `out` (its PENDING journal); {} when
     there is none or it is not one symgen wrote."""
-    try:
-        files = json.loads((out / PENDING).read_text(encoding="utf-8")).get("files")
-    except (OSError, ValueError, AttributeError):
-        return {}
+    journal = read_json(out / PENDING)
+    files = journal.get("files") if isinstance(journal, dict) else None
     ok = isinstance(files, dict) and all(isinstance(k, str) and valid_name(k) and isinstance(v, str)
                                          for k, v in files.items())
     return files if ok else {}
@@ -127,7 +122,7 @@ def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option
             continue
         if p.is_symlink() or not p.is_file():
             _fail(out, f"{name} is not a regular file; move it away first", option)
-        data = p.read_bytes()
+        data = read_regular_bytes(p)
         if name in new and data == new[name]:
             continue  # already what is about to be written
         if name not in old and name not in pending:
@@ -281,7 +276,7 @@ def remove_folder(out) -> list[Path]:
     for name, sha in sorted(old.items()):
         p = out / name
         through_link = any((out / d).is_symlink() for d in p.relative_to(out).parents)
-        if not through_link and p.is_file() and not p.is_symlink() and _sha256(p.read_bytes()) == sha:
+        if not through_link and p.is_file() and not p.is_symlink() and _sha256(read_regular_bytes(p)) == sha:
             p.unlink()
             gone.append(p)
     (out / MANIFEST).unlink()

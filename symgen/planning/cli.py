@@ -7,7 +7,6 @@ cannot serve) is one line per problem on stderr, exit code 2, nothing written.""
 from __future__ import annotations
 
 import importlib.util
-import json
 import os
 import sys
 from pathlib import Path
@@ -15,7 +14,7 @@ from pathlib import Path
 from .. import animate, runlog
 from ..cbind.build import BuildError
 from ..errors import REPORTED, check_run_folder, report
-from ..fileio import record_written, writing_into
+from ..fileio import read_json, record_written, writing_into
 from ..cbind.library import CError
 from . import preflight
 from .backends import BACKENDS, run as run_backend
@@ -106,10 +105,8 @@ def _fmt(v):
 
 def previous_animation(out: Path) -> str | None:
     """The animation file name the folder's summary.json (a previous run's) records, if any."""
-    try:
-        name = json.loads((Path(out) / "summary.json").read_text(encoding="utf-8")).get("animation")
-    except (OSError, ValueError, AttributeError):
-        return None
+    summary = read_json(Path(out) / "summary.json")
+    name = summary.get("animation") if isinstance(summary, dict) else None
     ok = isinstance(name, str) and Path(name).name == name and Path(name).suffix.lower() in animate.FORMATS
     return name if ok else None
 

@@ -27,7 +27,7 @@ import numpy as np
 
 from ..codegen.render import c_comment, model_id
 from ..errors import REPORTED, OutputPathError, check_output_folder, report
-from ..fileio import atomic_write_text
+from ..fileio import NotRegularFile, atomic_write_text, open_regular
 from . import preflight
 from ..cbind.validate import float_problems
 from .backends import c_config, scenario_field
@@ -245,11 +245,11 @@ def check_output_file(path: Path, option: str = "--out") -> None:
     except OutputPathError as e:
         raise OutputPathError(option, path, f"{path.parent}: {e.why}" if e.path == str(path.parent) else e.why) from None
     if path.exists() or path.is_symlink():
-        if not path.is_file():   # a FIFO or a device: never opened (a FIFO would block for good)
-            raise OutputPathError(option, path, "exists and is not a regular file; give the header file to write")
         try:
-            with open(path, "rb") as f:
+            with open_regular(path) as f:   # a FIFO or a device: never waited on (a FIFO blocked for good)
                 head = f.read(len(HEADER_MARK))
+        except NotRegularFile:
+            raise OutputPathError(option, path, "exists and is not a regular file; give the header file to write") from None
         except OSError as e:
             raise OutputPathError(option, path, f"exists and cannot be read ({e.strerror or e}); symgen replaces "
                                                 "only a header it wrote") from None

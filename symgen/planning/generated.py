@@ -41,7 +41,7 @@ import tempfile
 from pathlib import Path
 
 from .. import __version__
-from ..fileio import shell_word
+from ..fileio import NotRegularFile, read_json, read_regular_bytes, shell_word
 from .scenario import Scenario
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
@@ -96,8 +96,10 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
                              f"--out {where}{' --precision float' if precision == 'float' else ''}{ee_opts}`)")
     manifest = folder / "manifest.json"
     try:
-        meta = json.loads(manifest.read_text(encoding="utf-8"))
+        meta = json.loads(read_regular_bytes(manifest).decode("utf-8"))
     except (OSError, ValueError) as e:
+        if isinstance(e, NotRegularFile):
+            raise
         raise GeneratedError(f"{manifest}: not a symgen generated folder (manifest.json unreadable: "
                              f"{getattr(e, 'strerror', None) or e})") from None
     if not isinstance(meta, dict):
@@ -137,10 +139,8 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
 
 def _manifest_get(folder: Path, key: str):
     """manifest.json's `key` (None when the folder has no readable manifest)."""
-    try:
-        return json.loads((Path(folder) / "manifest.json").read_text(encoding="utf-8")).get(key)
-    except (OSError, ValueError, AttributeError):
-        return None
+    m = read_json(Path(folder) / "manifest.json")
+    return m.get(key) if isinstance(m, dict) else None
 
 
 def folder_precision(folder) -> str | None:

@@ -36,12 +36,9 @@ REPLAY_FILES = (REPLAY_CSV, REPLAY_SUMMARY) + REPLAY_FIGURES
 def wrote_replay_folder(folder) -> bool:
     """Whether `folder` holds a replay symgen wrote (its replay_summary.json a JSON object
     naming the run log and the physics step): its files a new replay replaces."""
-    import json
+    from ..fileio import read_json
 
-    try:
-        summary = json.loads((Path(folder) / REPLAY_SUMMARY).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return False
+    summary = read_json(Path(folder) / REPLAY_SUMMARY)
     return isinstance(summary, dict) and {"runlog", "physics_dt", "sample_dt"} <= summary.keys()
 
 

@@ -344,3 +344,26 @@ def test_a_refused_folder_gets_no_lock_file_and_a_lone_lock_file_is_no_users_fil
     (empty / "campaign.lock").write_text("host h, pid 1\n")   # a start that wrote nothing else
     assert _cli(["--config", str(cfg), "--out", str(empty), "--workers", "0", "--no-figures"]) == 0
     assert rows(empty / "runs.parquet")["index"] == [0, 1]
+
+
+@pytest.mark.parametrize("name", ["summary.json", "runs.parquet"])
+def test_a_fifo_where_the_campaign_keeps_a_file_is_refused_first(tmp_path, name):
+    """A FIFO named summary.json in a campaign's --out: the campaign read it (the previous
+    figures) with a plain open after its runs and blocked for good. Refused before any run,
+    one line naming it, exit 2, the folder as it was."""
+    import os
+
+    from _helpers import folder_state, symgen_subprocess
+
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    out = tmp_path / "o"
+    args = ["--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures", "--no-progress"]
+    assert _cli(args) == 0
+    (out / name).unlink()
+    os.mkfifo(out / name)
+    before = folder_state(out)
+    res = symgen_subprocess(["campaign", *args, "--runs", "3"])
+    err = res.stderr.strip().splitlines()
+    assert res.returncode == 2 and len(err) == 1, res.stderr
+    assert err[0].startswith(f"symgen campaign: --out {out}: {out / name} is not a regular file (a named pipe"), err
+    assert folder_state(out) == before

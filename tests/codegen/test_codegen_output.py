@@ -369,3 +369,20 @@ def test_two_writes_into_one_folder_take_turns(tmp_path, monkeypatch):
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 0, stderr
     assert (out / "manifest.json").is_file()
+
+
+@pytest.mark.parametrize("name", [output.MANIFEST, output.PENDING])
+def test_a_fifo_under_a_name_generate_reads_back_is_refused_at_once(tmp_path, name):
+    """A FIFO named manifest.json (or its journal, .symgen-pending.json) in --out: generate
+    read it with a plain open and blocked for good. One line naming it, the folder as it was."""
+    from _helpers import folder_state, symgen_subprocess
+
+    out = tmp_path / "g"
+    out.mkdir()
+    os.mkfifo(out / name)
+    before = folder_state(out)
+    res = symgen_subprocess(["generate", "xu2008", "--out", out])
+    err = res.stderr.strip().splitlines()
+    assert res.returncode == 1 and len(err) == 1, res.stderr
+    assert err[0].startswith(f"symgen generate: {out / name}: is not a regular file (a named pipe"), err
+    assert folder_state(out) == before

@@ -430,3 +430,19 @@ def test_a_second_run_into_a_folder_waits_for_the_first_ones_writes(tmp_path):
     out, err = plan.communicate(timeout=300)
     assert plan.returncode == 0, err
     assert sorted(p.name for p in run.iterdir()) == ["runlog.npz", "summary.json", "trajectory.csv"]
+
+
+def test_a_fifo_under_a_name_plan_reads_back_is_refused_at_once(tmp_path):
+    """A FIFO named summary.json in --out: plan read it (the previous run's animation name)
+    with a plain open and blocked for good. One line naming it, exit 2, the folder as it was."""
+    from _helpers import folder_state, symgen_subprocess
+
+    out = tmp_path / "f"
+    out.mkdir()
+    os.mkfifo(out / "summary.json")
+    before = folder_state(out)
+    res = symgen_subprocess(["plan", "--scenario", "paper-4.1", "--out", out, "--no-figures"])
+    err = res.stderr.strip().splitlines()
+    assert res.returncode == 2 and len(err) == 1, res.stderr
+    assert err[0].startswith(f"symgen plan: {out / 'summary.json'}: is not a regular file (a named pipe"), err
+    assert folder_state(out) == before

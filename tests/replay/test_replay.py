@@ -20,6 +20,7 @@ predicting none); the ratio of the two is close to 10 (first order). Measured
 """
 import json
 import math
+import os
 import re
 from pathlib import Path
 
@@ -430,3 +431,22 @@ def test_cli_bad_gains_and_a_diverging_mujoco_step(runs, tmp_path, capsys, monke
     err = capsys.readouterr().err
     assert rc == 2 and "diverged" in err and "reset the state" in err and err.count("\n") == 1, err
     assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
+
+
+def test_a_fifo_under_a_name_simulate_reads_back_is_refused_at_once(heavy_plan, tmp_path):
+    """A FIFO named replay_summary.json in --out: simulate read it (is the folder a previous
+    replay's?) with a plain open and blocked for good. One line naming it, exit 2, the folder
+    as it was."""
+    from _helpers import folder_state, symgen_subprocess
+
+    folder, log = heavy_plan
+    out = tmp_path / "s"
+    out.mkdir()
+    os.mkfifo(out / "replay_summary.json")
+    before = folder_state(out)
+    res = symgen_subprocess(["simulate", "--runlog", log.parent, "--out", out, "--no-figures"])
+    err = res.stderr.strip().splitlines()
+    assert res.returncode == 2 and len(err) == 1, res.stderr
+    assert err[0].startswith(f"symgen simulate: {out / 'replay_summary.json'}: is not a regular file (a named "
+                             "pipe"), err
+    assert folder_state(out) == before
