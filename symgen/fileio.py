@@ -13,10 +13,80 @@ from __future__ import annotations
 import contextlib
 import os
 import stat
-import tempfile
+import time
 from pathlib import Path
 
 from .errors import OutputPathError, process_umask
+
+# atomic_open's temporary file for NAME: .NAME-XXXXXXXX.tmp beside it (X: a hex digit), the
+# name part cut to fit NAME_MAX bytes (a legal name of 250 bytes failed "File name too
+# long"). One definition for the writer (atomic_open) and the cleaner (remove_stale_temps):
+# a write that a SIGKILL cut short leaves its temporary file, which the next write of NAME
+# into the folder removes.
+NAME_MAX = 255
+TEMP_SUFFIX = ".tmp"
+TEMP_RANDOM_HEX = 8
+# a temporary file older than this (not written to since) is a dead write's, where no lock
+# tells that no live one is writing it; in a folder whose lock this process holds
+# (writing_into), every temporary file of NAME is a dead write's
+STALE_TEMP_AGE_S = 3600.0
+_held_folders: set[str] = set()
+
+
+def temp_prefix(name: str) -> str:
+    """What the temporary file of `name` starts with: "." and the name (its first bytes
+    when the whole temporary name would be longer than NAME_MAX) and "-"."""
+    room = NAME_MAX - 2 - TEMP_RANDOM_HEX - len(TEMP_SUFFIX)
+    return "." + os.fsdecode(os.fsencode(name)[:room]) + "-"
+
+
+def is_temp_of(entry: str, name: str) -> bool:
+    """Whether file name `entry` is one atomic_open gives a temporary file of `name`."""
+    prefix = temp_prefix(name)
+    rand = entry[len(prefix):-len(TEMP_SUFFIX)]
+    return (entry.startswith(prefix) and entry.endswith(TEMP_SUFFIX) and len(rand) == TEMP_RANDOM_HEX
+            and all(c in "0123456789abcdef" for c in rand))
+
+
+def remove_stale_temps(folder, name: str) -> list[Path]:
+    """Remove the temporary files of `name` in `folder` that dead writes left (a SIGKILL: the
+    finally of atomic_open never ran): regular files of exactly is_temp_of's names, every one
+    in a folder whose lock this process holds (writing_into), else only those older than
+    STALE_TEMP_AGE_S (a live write in another process may be filling a newer one). Returns
+    the removed paths."""
+    folder = Path(folder)
+    held = os.path.abspath(folder) in _held_folders
+    gone = []
+    try:
+        entries = list(os.scandir(folder))
+    except OSError:
+        return gone
+    for entry in entries:
+        if not is_temp_of(entry.name, name):
+            continue
+        try:
+            st = entry.stat(follow_symlinks=False)
+            if stat.S_ISREG(st.st_mode) and (held or time.time() - st.st_mtime > STALE_TEMP_AGE_S):
+                os.unlink(entry.path)
+                gone.append(Path(entry.path))
+        except OSError:
+            pass   # gone meanwhile, or not ours to remove: left as it is
+    return gone
+
+
+def _create_temp(path: Path) -> tuple[int, str]:
+    """A new temporary file for `path` (O_EXCL, mode 0600 until it is complete)."""
+    import secrets
+
+    flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
+    for _ in range(100):
+        tmp = str(path.parent / f"{temp_prefix(path.name)}{secrets.token_hex(TEMP_RANDOM_HEX // 2)}{TEMP_SUFFIX}")
+        try:
+            return os.open(tmp, flags, 0o600), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(f"no free temporary file name for {path}")
+
 
 @contextlib.contextmanager
 def atomic_open(path, mode: str = "w"):
@@ -24,7 +94,8 @@ def atomic_open(path, mode: str = "w"):
     if mode not in ("w", "wb"):
         raise ValueError(f"mode must be 'w' or 'wb', got {mode!r}")
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", suffix=".tmp", dir=path.parent)
+    remove_stale_temps(path.parent, path.name)
+    fd, tmp = _create_temp(path)
     try:
         with os.fdopen(fd, mode, **({"encoding": "utf-8"} if mode == "w" else {})) as f:
             yield f
@@ -222,11 +293,29 @@ def writing_into(folder):
     except OSError:
         yield
         return
+    with holding(folder, fd):
+        yield
+
+
+@contextlib.contextmanager
+def holding(folder, fd: int):
+    """flock(2) LOCK_EX on descriptor `fd` (of folder `folder`, or of a lock file for it)
+    until the block ends, then `fd` is closed. While the lock is held, atomic_open removes
+    every temporary file of the name it writes that it finds in the folder (no live write
+    can be filling one: every write into the folder takes the lock)."""
+    import fcntl
+
+    key = os.path.abspath(folder)
+    mine = False
     try:
         try:
             fcntl.flock(fd, fcntl.LOCK_EX)
+            mine = key not in _held_folders
+            _held_folders.add(key)
         except OSError:
             pass   # no locks here: as before
         yield
     finally:
+        if mine:
+            _held_folders.discard(key)
         os.close(fd)   # drops the lock

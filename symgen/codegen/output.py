@@ -37,7 +37,7 @@ import tempfile
 from pathlib import Path, PurePosixPath
 
 from ..errors import OutputPathError, check_output_folder, process_umask
-from ..fileio import atomic_write_text, read_json, read_regular_bytes
+from ..fileio import atomic_write_text, holding, is_temp_of, read_json, read_regular_bytes
 
 MANIFEST = "manifest.json"
 STAGING_PREFIX = ".symgen-staging-"
@@ -99,8 +99,10 @@ def check_folder(out, option: str = "--out") -> dict[str, str] | None:
     old = previous_manifest(out, option)
     if old is None:
         # an empty folder, or one whose only entries an interrupted first write left there
+        # (and the temporary file of a journal a SIGKILL cut short: the next write removes it)
         ours = set(pending_files(out)) | {PENDING} | {p.name for p in _leftovers(out)}
-        if any(p.name not in ours for p in out.iterdir()):
+        if any(p.name not in ours and not (is_temp_of(p.name, PENDING) and p.is_file() and not p.is_symlink())
+               for p in out.iterdir()):
             _fail(out, f"folder is not empty and holds no symgen {MANIFEST} (symgen writes only into a "
                        "new or empty folder, or over its own previous output); choose another folder", option)
         old = {}
@@ -193,7 +195,7 @@ def _folder_lock(out: Path):
     goes on as before."""
     fd = None
     try:
-        import fcntl
+        import fcntl  # noqa: F401 (none: no lock)
 
         from ..cbind.build import default_cache_dir
 
@@ -201,16 +203,13 @@ def _folder_lock(out: Path):
         folder = default_cache_dir() / ".locks"
         folder.mkdir(parents=True, exist_ok=True)
         fd = os.open(folder / f"{key}.lock", os.O_RDWR | os.O_CREAT, 0o666)
-        fcntl.flock(fd, fcntl.LOCK_EX)
     except (ImportError, OSError, RuntimeError):
-        if fd is not None:
-            os.close(fd)
         fd = None
-    try:
+    if fd is None:
         yield
-    finally:
-        if fd is not None:
-            os.close(fd)   # releases the lock
+        return
+    with holding(out, fd):   # also: atomic_open removes a dead write's temporary files in `out`
+        yield
 
 
 def write_folder(files, out, option: str = "--out") -> list[Path]:

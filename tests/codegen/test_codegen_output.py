@@ -386,3 +386,22 @@ def test_a_fifo_under_a_name_generate_reads_back_is_refused_at_once(tmp_path, na
     assert res.returncode == 1 and len(err) == 1, res.stderr
     assert err[0].startswith(f"symgen generate: {out / name}: is not a regular file (a named pipe"), err
     assert folder_state(out) == before
+
+
+def test_generate_into_an_empty_folder_after_a_kill_while_writing_its_journal(tmp_path):
+    """A SIGKILL while generate wrote its journal into an empty folder left
+    ..symgen-pending.json-XXXXXXXX.tmp, and every rerun was refused ("folder is not empty and
+    holds no symgen manifest.json", not naming it). It is symgen's own: the rerun writes the
+    folder and removes it; a user's file of a similar name is still refused."""
+    out = tmp_path / "g"
+    out.mkdir()
+    tmp = out / f".{output.PENDING}-0123abcd.tmp"
+    tmp.write_text('{"generator": "sym')
+    rc, err, _ = _generate_cli("xu2008", "--out", out)
+    assert rc == 0, err
+    assert not tmp.exists() and (out / output.MANIFEST).is_file()
+    other = tmp_path / "h"
+    other.mkdir()
+    (other / f".{output.PENDING}-0123abcd.tmp.orig").write_text("mine\n")
+    rc, err, _ = _generate_cli("xu2008", "--out", other)
+    assert rc == 1 and "folder is not empty" in err[0], err

@@ -202,3 +202,20 @@ def test_out_dash_is_stdout(tmp_path, capsys, monkeypatch):
     printed = capsys.readouterr().out
     assert main(["export-config", "--scenario", "paper-4.1", "--out", "cfg.h"]) == 0
     assert printed == (tmp_path / "cfg.h").read_text() and sorted(p.name for p in tmp_path.iterdir()) == ["cfg.h"]
+
+
+def test_a_rerun_removes_an_old_temporary_file_beside_the_header(tmp_path, capsys):
+    """A SIGKILL while writing cfg.h left .cfg.h-XXXXXXXX.tmp beside it for good. The next
+    write of cfg.h removes one no write has touched for an hour (export-config holds no lock:
+    a newer one may be another export's, still being written); other names stay."""
+    import os
+
+    old, new = tmp_path / ".cfg.h-0123abcd.tmp", tmp_path / ".cfg.h-89abcdef.tmp"
+    theirs = tmp_path / ".cfg.h-0123abcd.tmp~"
+    for p in (old, new, theirs):
+        p.write_text("/* partial")
+    os.utime(old, (1e9, 1e9))
+    os.utime(theirs, (1e9, 1e9))
+    assert main(["export-config", "--scenario", "paper-4.1", "--out", str(tmp_path / "cfg.h")]) == 0
+    capsys.readouterr()
+    assert not old.exists() and new.exists() and theirs.exists()

@@ -446,3 +446,20 @@ def test_a_fifo_under_a_name_plan_reads_back_is_refused_at_once(tmp_path):
     assert res.returncode == 2 and len(err) == 1, res.stderr
     assert err[0].startswith(f"symgen plan: {out / 'summary.json'}: is not a regular file (a named pipe"), err
     assert folder_state(out) == before
+
+
+def test_a_rerun_removes_the_temporary_files_a_killed_run_left(tmp_path, capsys):
+    """A SIGKILL during a write left .trajectory.csv-XXXXXXXX.tmp (or a partial run log's)
+    in the folder, and no rerun removed it. The next run removes those of the names it
+    writes (it holds the folder's lock: no live write fills them); a user's file of a
+    similar name stays."""
+    out = tmp_path / "run"
+    out.mkdir()
+    stale = [out / ".trajectory.csv-0123abcd.tmp", out / ".runlog.npz-deadbeef.tmp"]
+    kept = [out / ".trajectory.csv-0123abcd.tmp.bak", out / ".trajectory.csv-0123ABCD.tmp",
+            out / ".trajectory.csv-0123abc.tmp", out / ".notes.txt-0123abcd.tmp"]
+    for p in stale + kept:
+        p.write_text("partial\n")
+    assert _plan(out) == 0
+    capsys.readouterr()
+    assert not any(p.exists() for p in stale) and all(p.read_text() == "partial\n" for p in kept)
