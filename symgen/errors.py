@@ -87,14 +87,19 @@ def read_input_text(path, error=InputFileError) -> str:
 
 
 def not_a_file(path) -> str | None:
-    """None when `path` is a file, else why not: "does not exist", "is a folder", or the
+    """None when `path` is a file, else why not: "does not exist", "is a folder", "is not a
+    regular file (a named pipe (FIFO))" (a pipe, `<(cat FILE)`, was reported missing), or the
     system's reason when it cannot look the name up (a name too long, a folder it may not
     enter: Path.is_file raises OSError for those on Python 3.11)."""
+    from .fileio import file_kind
+
     try:
         p = Path(path)
         if p.is_file():
             return None
-        return "is a folder" if p.is_dir() else "does not exist"
+        if p.is_dir():
+            return "is a folder"
+        return f"is not a regular file ({file_kind(p.stat().st_mode)})" if p.exists() else "does not exist"
     except OSError as e:
         return f"cannot be looked up ({e.strerror or e})"
 

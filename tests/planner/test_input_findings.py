@@ -119,3 +119,18 @@ def test_a_campaign_config_with_a_byte_order_mark_runs(tmp_path, capsys):
     rc = main(["campaign", "--config", str(cfg), "--out", str(tmp_path / "o"), "--workers", "0", "--no-progress",
                "--no-figures"])
     assert rc == 0, capsys.readouterr().err
+
+
+def test_a_pipe_given_as_the_scenario_is_not_reported_missing(tmp_path, capsys, monkeypatch):
+    """`--scenario <(cat FILE)` (/dev/fd/63, a pipe) printed "scenario file /dev/fd/63 does
+    not exist", a FIFO ./f5 "no scenario named './f5'": they exist, and are not regular files."""
+    import os
+
+    from symgen.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    os.mkfifo(tmp_path / "f5")
+    assert main(["plan", "--scenario", "./f5", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["symgen plan: f5: <file>: is not a regular file (a named pipe (FIFO))"], err
+    assert not (tmp_path / "o").exists()
