@@ -12,7 +12,7 @@ from symgen import runlog
 from symgen.cbind.build import BASE_FLAGS, RUNTIME_DIR, runtime_sources
 from symgen.cli import main
 from symgen.planning.backends import REPO_ROOT
-from symgen.planning.export_config import c_prefix, literal
+from symgen.planning.export_config import HEADER_MARK, c_prefix, literal
 
 pytestmark = pytest.mark.skipif(shutil.which("cc") is None, reason="needs a C compiler")
 
@@ -219,3 +219,17 @@ def test_a_rerun_removes_an_old_temporary_file_beside_the_header(tmp_path, capsy
     assert main(["export-config", "--scenario", "paper-4.1", "--out", str(tmp_path / "cfg.h")]) == 0
     capsys.readouterr()
     assert not old.exists() and new.exists() and theirs.exists()
+
+
+def test_a_header_name_near_the_name_limit_is_written(tmp_path, capsys):
+    """--out of a 252-byte name (legal: NAME_MAX is 255) failed "File name too long": its
+    temporary file's name .NAME-XXXXXXXX.tmp was longer. The temporary name's NAME part is
+    cut to fit, and a stale one of that cut name is still recognised."""
+    from symgen import fileio
+
+    out = tmp_path / ("a" * 250 + ".h")
+    assert main(["export-config", "--scenario", "paper-4.1", "--out", str(out)]) == 0
+    capsys.readouterr()
+    assert out.read_text().startswith(HEADER_MARK) and sorted(p.name for p in tmp_path.iterdir()) == [out.name]
+    stale = fileio.temp_prefix(out.name) + "0123abcd" + fileio.TEMP_SUFFIX
+    assert len(stale.encode()) <= 255 and fileio.is_temp_of(stale, out.name)
