@@ -11,7 +11,9 @@ mkstemp's 0600.
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
+import secrets
 import stat
 import time
 from pathlib import Path
@@ -76,8 +78,6 @@ def remove_stale_temps(folder, name: str) -> list[Path]:
 
 def _create_temp(path: Path) -> tuple[int, str]:
     """A new temporary file for `path` (O_EXCL, mode 0600 until it is complete)."""
-    import secrets
-
     flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
     for _ in range(100):
         tmp = str(path.parent / f"{temp_prefix(path.name)}{secrets.token_hex(TEMP_RANDOM_HEX // 2)}{TEMP_SUFFIX}")
@@ -131,7 +131,7 @@ def open_regular(path):
     try:
         fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
     except OSError as e:
-        if e.errno == getattr(__import__("errno"), "ENXIO", None):   # a socket: no open() at all
+        if e.errno == errno.ENXIO:   # a socket: no open() at all
             raise NotRegularFile(path, "a socket") from None
         raise
     try:
