@@ -231,6 +231,13 @@ def check_output_folder(path, option: str = "--out") -> Path:
     return folder
 
 
+def write_failure(e: OSError) -> str:
+    """"cannot write: FILE: why" of an OSError met while writing (the destination a rename
+    failed on, else the file), "cannot write: why" when it names none."""
+    name = getattr(e, "filename2", None) or e.filename
+    return f"cannot write: {name}: {e.strerror or e}" if name else f"cannot write: {e.strerror or e}"
+
+
 def process_umask() -> int:
     """The process's file-mode creation mask: read from /proc/self/status where Linux lists
     it (reading changes nothing, so threads creating files meanwhile are not affected), else

@@ -36,7 +36,7 @@ import shutil
 import tempfile
 from pathlib import Path, PurePosixPath
 
-from ..errors import OutputPathError, check_output_folder, process_umask
+from ..errors import OutputPathError, check_output_folder, process_umask, write_failure
 from ..fileio import atomic_write_text, holding, is_temp_of, read_json, read_regular_bytes
 
 MANIFEST = "manifest.json"
@@ -115,11 +115,21 @@ def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option
     files; return the old symgen files to remove."""
     stale = []
     pending = pending_files(out)
+    out_dev = out.stat().st_dev
     for name in sorted((set(old) | set(pending) | set(new)) - {MANIFEST}):  # the manifest was checked above
         p = out / name
         for d in list(reversed(p.relative_to(out).parents))[1:]:  # the subfolders, outermost first
             if (out / d).is_symlink() or ((out / d).exists() and not (out / d).is_dir()):
                 _fail(out, f"{d.as_posix()} is not a folder; move it away first", option)
+            if (out / d).is_dir():
+                # the files are renamed into place from a staging folder in `out`: a subfolder
+                # on another file system (a mount point) or one that cannot be written would
+                # fail mid-way, after the files before it were replaced
+                if (out / d).stat().st_dev != out_dev:
+                    _fail(out, f"{d.as_posix()} is on another file system than the folder (a mount point); "
+                               "symgen renames its files into place and cannot there", option)
+                if not os.access(out / d, os.W_OK | os.X_OK):
+                    _fail(out, f"{d.as_posix()} cannot be written (read-only or no permission)", option)
         if not (p.exists() or p.is_symlink()):
             continue
         if p.is_symlink() or not p.is_file():
@@ -242,7 +252,7 @@ def _write_folder(files, out, option: str) -> list[Path]:
     except OSError as e:
         if not had_journal:   # nothing was put in place: no journal either
             (out / PENDING).unlink(missing_ok=True)
-        _fail(out, f"cannot write: {e.strerror or e}", option)
+        _fail(out, write_failure(e), option)
     try:
         for name in names:
             if name == MANIFEST:

@@ -405,3 +405,50 @@ def test_generate_into_an_empty_folder_after_a_kill_while_writing_its_journal(tm
     (other / f".{output.PENDING}-0123abcd.tmp.orig").write_text("mine\n")
     rc, err, _ = _generate_cli("xu2008", "--out", other)
     assert rc == 1 and "folder is not empty" in err[0], err
+
+
+@pytest.mark.parametrize("case", ["read-only", "another file system"])
+def test_a_subfolder_that_cannot_take_the_renames_is_refused_before_any(tmp_path, monkeypatch, case):
+    """An audit's `generate --with-runtime` over a folder whose symgen_runtime/ was a read-only
+    bind mount replaced the top-level files, then failed "cannot write: Invalid cross-device
+    link" naming no file, and left the folder mixed (new files, old manifest and runtime).
+    Such a subfolder is now refused in one line before any rename (as root, and without a
+    mount in CI, the two cases are simulated: os.access, and a st_dev of another device)."""
+    names = ("arm_model.c", "README.md", "symgen_runtime/symgen.h")
+    out = tmp_path / "gen"
+    output.write_folder(_files("v1", names), out)
+    before = _snapshot(out)
+    sub = str(out / "symgen_runtime")
+    if case == "read-only":
+        real_access = os.access
+        monkeypatch.setattr(output.os, "access", lambda p, mode, **k: False if str(p) == sub else real_access(p, mode, **k))
+        why = "symgen_runtime cannot be written (read-only or no permission)"
+    else:
+        real_stat = Path.stat
+
+        class Other:
+            def __init__(self, st):
+                self.st_dev, self.st_mode = st.st_dev + 1, st.st_mode
+
+        monkeypatch.setattr(Path, "stat", lambda self, **k: Other(real_stat(self, **k)) if str(self) == sub
+                            else real_stat(self, **k))
+        why = "symgen_runtime is on another file system than the folder (a mount point)"
+    with pytest.raises(OutputPathError) as e:
+        output.write_folder(_files("v2", names), out)
+    assert why in str(e.value) and "\n" not in str(e.value)
+    monkeypatch.undo()
+    assert _snapshot(out) == before
+
+
+def test_a_rename_that_fails_mid_way_names_the_file(tmp_path, monkeypatch, capsys):
+    out = tmp_path / "gen"
+    out.mkdir()
+
+    def cross_device(src, dst, *a, **k):
+        raise OSError(18, "Invalid cross-device link", str(src), None, str(dst))
+
+    monkeypatch.setattr(output.os, "replace", cross_device)
+    assert main(["generate", "xu2008", "--out", str(out)]) == 1
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith(f"symgen generate: --out {out}: cannot write: {out}/") and line.endswith(
+        ": Invalid cross-device link"), line
