@@ -2,8 +2,10 @@
 same folder, which replaces the path (os.replace) once it is complete. An interrupted or
 failed write (Ctrl-C, a full disk) leaves the previous file, or none; a path that is a
 symbolic link is replaced itself, never written through to the file it points at (a user's
-file elsewhere). The file gets the permissions open() would give (0666 less the umask), not
-mkstemp's 0600.
+file elsewhere). The file gets the permissions open() would give: an existing regular
+file's own (a cfg.h at 0640 stays 0640; its owner, too, where the process may set it), else
+0666 less the umask. A hard link to the old file keeps the old content (a rename replaces the
+name, not the file).
 
     with atomic_open(out / "trajectory.csv", "w") as f: f.write(...)
     atomic_write_bytes(out / "joints.png", png)
@@ -88,6 +90,24 @@ def _create_temp(path: Path) -> tuple[int, str]:
     raise FileExistsError(f"no free temporary file name for {path}")
 
 
+def _keep_mode(path: Path, tmp: str) -> None:
+    """Give the temporary file `tmp` what open() would leave `path` with: an existing regular
+    file's permission bits (not its set-id bits; and owner and group, where this process may
+    set them), else 0666 less the umask."""
+    try:
+        st = os.stat(path, follow_symlinks=False)
+    except OSError:
+        st = None
+    if st is None or not stat.S_ISREG(st.st_mode):
+        os.chmod(tmp, 0o666 & ~process_umask())
+        return
+    os.chmod(tmp, stat.S_IMODE(st.st_mode) & 0o777)   # not set-id bits a write would clear
+    try:
+        os.chown(tmp, st.st_uid, st.st_gid)
+    except OSError:
+        pass   # not ours to give away: the writer's, as open() of a new file would
+
+
 @contextlib.contextmanager
 def atomic_open(path, mode: str = "w"):
     """A file object for `path` ("w": UTF-8 text, "wb": bytes) that replaces it on success."""
@@ -99,7 +119,7 @@ def atomic_open(path, mode: str = "w"):
     try:
         with os.fdopen(fd, mode, **({"encoding": "utf-8"} if mode == "w" else {})) as f:
             yield f
-        os.chmod(tmp, 0o666 & ~process_umask())
+        _keep_mode(path, tmp)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):

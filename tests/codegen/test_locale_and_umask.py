@@ -64,3 +64,14 @@ def test_outputs_follow_the_umask(tmp_path, capsys, umask_077):
     assert stat.S_IMODE((tmp_path / "cfg2.h").stat().st_mode) == 0o644
     assert main(["generate", "xu2008", "--out", str(tmp_path / "gen2")]) == 0
     assert stat.S_IMODE((tmp_path / "gen2").stat().st_mode) == 0o755
+
+
+def test_a_replaced_file_keeps_its_permissions(tmp_path, capsys):
+    """An audit's cfg.h at 0640 in a firmware tree became 0644 (the umask's) when export-config
+    replaced it; a replaced file keeps its own permission bits, a new one gets the umask's."""
+    out = tmp_path / "cfg.h"
+    assert main(["export-config", "--scenario", "paper-4.1", "--out", str(out)]) == 0
+    out.chmod(0o640)
+    assert main(["export-config", "--scenario", "paper-4.2", "--out", str(out)]) == 0, capsys.readouterr().err
+    assert stat.S_IMODE(out.stat().st_mode) == 0o640
+    assert b"paper-4.2" in out.read_bytes()
