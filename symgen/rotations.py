@@ -108,23 +108,37 @@ def orientation_error_eq11(r0: np.ndarray, rf: np.ndarray):
     return e / s, float(np.arcsin(min(s, 1.0)))
 
 
+# within this of a half turn (sin of the angle) the axis takes a fixed sign, not e's
+# (runtime_c/src/internal.h SYMGEN_HALF_TURN_EPS, the same value)
+HALF_TURN_EPS = 1e-5
+
+
 def rotation_axis_angle(r0: np.ndarray, rf: np.ndarray):
-    """Exact axis-angle (inertial frame) of rf = Rot(axis, angle) r0, angle in [0, pi]
-    (docs/planner.md "Path profile"). Up to 90 deg the axis is e / |e|, e = vee of the
+    """Exact axis-angle (inertial frame) of rf = Rot(axis, angle) r0, angle in
+    [0, pi + HALF_TURN_EPS] (docs/planner.md "Path profile"). Up to 90 deg the axis is e / |e|, e = vee of the
     skew part of D = rf r0^T; beyond, where e / |e| loses the axis as sin(angle) -> 0, it is
     the symmetric part's column (D + D^T)/2 - c I = (1 - c) u u^T of the largest diagonal
-    entry, with the sign of e (the short way; an exact half turn keeps the column's)."""
+    entry, with the sign of e (the short way), except within HALF_TURN_EPS of a half turn,
+    where e's sign is rounding noise: there the sign that makes the first component above
+    1/4 positive, and an angle in [pi - HALF_TURN_EPS, pi + HALF_TURN_EPS], as the C runtime
+    in both precisions."""
     d = np.asarray(rf, dtype=float) @ np.asarray(r0, dtype=float).T
     e = 0.5 * np.array([d[2, 1] - d[1, 2], d[0, 2] - d[2, 0], d[1, 0] - d[0, 1]])
     c = 0.5 * (np.trace(d) - 1.0)
     ne = float(np.linalg.norm(e))
-    angle = math.atan2(ne, c)
     if c >= 0.0:
-        return (e / ne, angle) if ne > 0.0 else (np.array([1.0, 0.0, 0.0]), 0.0)
+        return (e / ne, math.atan2(ne, c)) if ne > 0.0 else (np.array([1.0, 0.0, 0.0]), 0.0)
     j = int(np.argmax(np.diag(d)))
     col = 0.5 * (d[:, j] + d[j, :])
     col[j] -= c
     if not col[j] > 0.0:
         raise ValueError("rotation_axis_angle: rf r0^T is not a rotation")
     u = col / np.linalg.norm(col)
-    return (-u if u @ e < 0.0 else u), angle
+    se = float(u @ e)
+    if abs(se) > HALF_TURN_EPS:
+        flip = se < 0.0
+    else:   # a sign no rounding changes: the first component above 1/4 positive
+        flip = u[next(k for k in range(3) if k == 2 or abs(u[k]) > 0.25)] < 0.0
+    if flip:
+        u, se = -u, -se
+    return u, math.pi - math.atan2(se, -c)

@@ -226,8 +226,8 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
         return SYMGEN_ERR_NONFINITE; /* differences of finite entries of D overflowed */
     }
     ne = symgen_k_norm(3, e); /* scaled: no zero axis when the squares overflow */
-    ang = SYMGEN_ATAN2(ne, c);
     if (!(c < SYMGEN_R(0.0))) {
+        ang = SYMGEN_ATAN2(ne, c);
         /* up to 90 degrees: u = e / |e|; its error (the rounding of D over sin phi) moves the
          * rotation by 2 sin(phi/2) / sin(phi) = 1 / cos(phi/2) <= sqrt(2) times that
          * rounding; no rotation: u = x */
@@ -243,11 +243,16 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
     } else {
         /* beyond 90 degrees e / |e| loses the axis as sin phi -> 0; the symmetric part does
          * not: (D + D^T) / 2 - c I = (1 - c) u u^T with 1 - c >= 1. u is its column of the
-         * largest diagonal entry, normalised, with the sign of e (u . e = sin phi >= 0; an
-         * exact half turn, e = 0, keeps that column's sign) */
+         * largest diagonal entry, normalised, with the sign that makes u . e = sin phi
+         * positive: the short way. Within SYMGEN_HALF_TURN_EPS of a half turn the sign of
+         * e is rounding noise, which differs between the builds; there u takes a sign no
+         * rounding changes, so float and double keep the same u, with phi = pi - atan2(u . e,
+         * -c) in [pi - eps, pi + eps] (at most eps past a half turn: the same rotation) */
         symgen_real m[3];
         symgen_real dm;
         symgen_real nu;
+        symgen_real se;
+        int flip;
         int jm = 0;
         int i;
         int j;
@@ -268,11 +273,25 @@ symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[
         for (i = 0; i < 3; ++i) {
             ue[i] = m[i] / nu;
         }
-        if (((ue[0] * e[0] + ue[1] * e[1]) + ue[2] * e[2]) < SYMGEN_R(0.0)) {
+        se = (ue[0] * e[0] + ue[1] * e[1]) + ue[2] * e[2];
+        if (!(SYMGEN_FABS(se) <= SYMGEN_R(SYMGEN_HALF_TURN_EPS))) {
+            flip = se < SYMGEN_R(0.0);
+        } else {
+            /* the band: a sign no rounding changes, the first component above 1/4 positive
+             * (one is: |u| = 1), not the column's (ties of the diagonal pick another one) */
+            int k = 0;
+            while ((k < 2) && !(SYMGEN_FABS(ue[k]) > SYMGEN_R(0.25))) {
+                ++k;
+            }
+            flip = ue[k] < SYMGEN_R(0.0);
+        }
+        if (flip) {
             for (i = 0; i < 3; ++i) {
                 ue[i] = -ue[i];
             }
+            se = -se;
         }
+        ang = SYMGEN_PI - SYMGEN_ATAN2(se, -c);
     }
     if (!symgen_k_finite(3, ue) || !SYMGEN_IS_FINITE(ang)) {
         return SYMGEN_ERR_NONFINITE;

@@ -71,12 +71,16 @@ def test_attitude_integration_does_not_drift_in_float(tmp_path):
     assert math.degrees(angle) <= 1e-4
 
 
-def test_near_half_turn_float_goes_the_short_way(tmp_path):
-    """An end-effector target a hair short of a half turn (pi - 1e-5 rad about the tool's z)
-    is planned the short way in float as in double (docs/planner.md "Path profile"). Before,
-    the float build took the axis of a rotation within 1e-4 rad of pi from the diagonal with
-    an arbitrary sign, and its joint rates had the opposite sign of the double build's
-    (difference 2.0 times their scale, measured; now 2.7e-7)."""
+@pytest.mark.parametrize("short", [1e-4, 2e-5, 3e-6, 0.0])
+def test_near_half_turn_float_turns_the_way_double_does(tmp_path, short):
+    """An end-effector target at or a hair short of a half turn (pi - short rad about the
+    tool's z) is planned the same way in float as in double (docs/planner.md "Path
+    profile"): the short way above SYMGEN_HALF_TURN_EPS (1e-5) from pi, a fixed sign within
+    it. Before, the float build took the axis within 1e-4 rad of pi from the diagonal with an
+    arbitrary sign: at pi - 1e-5 its joint rates had the opposite sign of the double build's
+    (difference 2.0 times their scale, measured; 2.7e-7 after the fix). A first fix that took
+    e's sign down to exact half turns made an exact half turn flip between the builds (an
+    audit: 4 of 7 base axes, 3 of 8 end-effector axes)."""
     sc = load_scenario("paper-4.1")
     lib = {p: build_library(REPO / "generated" / f"xu2008{'' if p == 'double' else '_float'}",
                             precision=p, cache_dir=tmp_path) for p in ("double", "float")}
@@ -86,7 +90,7 @@ def test_near_half_turn_float_goes_the_short_way(tmp_path):
     p0, R0 = start["p_e"][0], start["R_e"][0].reshape(3, 3)
     z = R0[:, 2]
     K = np.array([[0.0, -z[2], z[1]], [z[2], 0.0, -z[0]], [-z[1], z[0], 0.0]])
-    a = math.pi - 1e-5
+    a = math.pi - short
     Rot = np.eye(3) + math.sin(a) * K + (1.0 - math.cos(a)) * (K @ K)
     cfg = dict(cfg, p_target=p0, R_target=Rot @ R0, t_f=2.0, t_s=0.5, dt=0.01)
     runs = {p: cplanner.run(lib[p], "xu2008_model", cfg, np.array(sc.theta0, dtype=float),

@@ -144,7 +144,8 @@ def test_axis_angle_of_two_rotations(lib):
     """symgen_axis_angle (the planner's path axis, docs/planner.md "Path profile") and the
     reference's rotations.rotation_axis_angle recover (u, phi) of Rf = Rot(u, phi) R0 at
     random angles and at distances from a half turn down to what the precision resolves,
-    with the axis's sign (the short way). Tolerances (C; the reference 1e-12 on both): on
+    with the axis's sign (the short way; within rotations.HALF_TURN_EPS of a half turn a
+    fixed sign, the same in float and double, past pi when it flips). Tolerances (C; the reference 1e-12 on both): on
     phi double 1e-12, float 2e-6; on u the same over sin(phi) up to 90 deg (e / |e|: R's
     rounding over sin phi) and the same beyond (the symmetric part's axis is as accurate as
     R; before, the float build's axis within 1e-4 rad of pi had an arbitrary sign and an
@@ -153,7 +154,8 @@ def test_axis_angle_of_two_rotations(lib):
     rng = np.random.default_rng(5)
     axes = _random_quats(rng)[:, :3]
     axes /= np.linalg.norm(axes, axis=1, keepdims=True)
-    dist = 10.0 ** rng.uniform(-5 if precision == "float" else -12, 0, N)
+    # float: down to 3e-6, inside the half-turn band (1e-5) but above float's noise (~3e-7)
+    dist = 10.0 ** rng.uniform(-5.5 if precision == "float" else -12, 0, N)
     angles = np.where(np.arange(N) % 2 == 0, rng.uniform(1e-3, np.pi, N), np.pi - dist)
     R0s = [rotations.quat_to_matrix(q) for q in _random_quats(rng)]
     tol = TOL[precision]["mat"]
@@ -169,6 +171,14 @@ def test_axis_angle_of_two_rotations(lib):
         ptr = ctypes.POINTER(c.real)
         st = fn(r0.ctypes.data_as(ptr), rf.ctypes.data_as(ptr), uc.ctypes.data_as(ptr), ctypes.byref(phic))
         assert st == 0
+        margin = 0.05 if precision == "float" else 1e-6   # the rounding of u . e near the band's edge
+        if abs(math.sin(phi) / rotations.HALF_TURN_EPS - 1.0) <= margin:
+            continue
+        if math.sin(phi) < rotations.HALF_TURN_EPS:
+            # within the half-turn band: the fixed sign (first component above 1/4 positive),
+            # the same rotation as Rot(u, phi) with the angle past pi when it flips
+            k = next(k for k in range(3) if k == 2 or abs(u[k]) > 0.25)
+            u, phi = (-u, 2 * np.pi - phi) if u[k] < 0 else (u, phi)
         up, phip = rotations.rotation_axis_angle(R0, Rf)
         assert np.abs(up - u).max() <= 1e-12 and abs(phip - phi) <= 1e-12, (u, phi, up, phip)
         err = max(np.abs(uc.astype(float) - u).max() * math.sin(min(phi, np.pi / 2)), abs(phic.value - phi))
