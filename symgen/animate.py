@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .fileio import atomic_path
 from .rotations import matrix_to_euler_zyx, quat_to_matrix
 
 FORMATS = (".gif", ".mp4")
@@ -180,13 +181,8 @@ def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int 
         anim = animation.FuncAnimation(fig, draw, frames=len(rows), blit=False)
         writer = animation.PillowWriter(fps=fps) if path.suffix.lower() == ".gif" else \
             animation.FFMpegWriter(fps=fps)
-        tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-        try:
-            anim.save(str(tmp), writer=writer, dpi=dpi)
-            tmp.replace(path)
-        finally:
-            if tmp.exists():
-                tmp.unlink()
+        with atomic_path(path) as tmp:   # whole or not at all, never through a link
+            anim.save(tmp, writer=writer, dpi=dpi)
     finally:
         plt.close(fig)
     return path

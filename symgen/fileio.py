@@ -40,16 +40,20 @@ _held_folders: set[str] = set()
 def temp_prefix(name: str) -> str:
     """What the temporary file of `name` starts with: "." and the name (its first bytes
     when the whole temporary name would be longer than NAME_MAX) and "-"."""
-    room = NAME_MAX - 2 - TEMP_RANDOM_HEX - len(TEMP_SUFFIX)
+    room = NAME_MAX - 2 - TEMP_RANDOM_HEX - len(TEMP_SUFFIX) - len(os.fsencode(Path(name).suffix))
     return "." + os.fsdecode(os.fsencode(name)[:room]) + "-"
 
 
 def is_temp_of(entry: str, name: str) -> bool:
-    """Whether file name `entry` is one atomic_open gives a temporary file of `name`."""
+    """Whether file name `entry` is one atomic_open (or atomic_path: the name's own suffix
+    after .tmp) gives a temporary file of `name`."""
     prefix = temp_prefix(name)
-    rand = entry[len(prefix):-len(TEMP_SUFFIX)]
-    return (entry.startswith(prefix) and entry.endswith(TEMP_SUFFIX) and len(rand) == TEMP_RANDOM_HEX
-            and all(c in "0123456789abcdef" for c in rand))
+    for tail in (TEMP_SUFFIX, TEMP_SUFFIX + Path(name).suffix):
+        rand = entry[len(prefix):len(entry) - len(tail)]
+        if (entry.startswith(prefix) and entry.endswith(tail) and len(rand) == TEMP_RANDOM_HEX
+                and all(c in "0123456789abcdef" for c in rand)):
+            return True
+    return False
 
 
 def remove_stale_temps(folder, name: str) -> list[Path]:
@@ -78,11 +82,14 @@ def remove_stale_temps(folder, name: str) -> list[Path]:
     return gone
 
 
-def _create_temp(path: Path) -> tuple[int, str]:
-    """A new temporary file for `path` (O_EXCL, mode 0600 until it is complete)."""
+def _create_temp(path: Path, keep_suffix: bool = False) -> tuple[int, str]:
+    """A new temporary file for `path` (O_EXCL, never through a symbolic link, mode 0600
+    until it is complete); keep_suffix: its name ends in path's suffix too (.tmp.gif), for a
+    writer that picks the format by the name."""
     flags = os.O_RDWR | os.O_CREAT | os.O_EXCL | getattr(os, "O_NOFOLLOW", 0) | getattr(os, "O_CLOEXEC", 0)
+    tail = TEMP_SUFFIX + (path.suffix if keep_suffix else "")
     for _ in range(100):
-        tmp = str(path.parent / f"{temp_prefix(path.name)}{secrets.token_hex(TEMP_RANDOM_HEX // 2)}{TEMP_SUFFIX}")
+        tmp = str(path.parent / f"{temp_prefix(path.name)}{secrets.token_hex(TEMP_RANDOM_HEX // 2)}{tail}")
         try:
             return os.open(tmp, flags, 0o600), tmp
         except FileExistsError:
@@ -123,6 +130,25 @@ def atomic_open(path, mode: str = "w"):
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
+            os.unlink(tmp)
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """The path of a new, empty temporary file beside `path` (named as atomic_open's, with
+    path's suffix after .tmp) for a writer that takes a file name (an animation writer that
+    picks the format by the suffix); it replaces `path` when the block ends without an
+    error, and is removed otherwise."""
+    path = Path(path)
+    remove_stale_temps(path.parent, path.name)
+    fd, tmp = _create_temp(path, keep_suffix=True)
+    os.close(fd)
+    try:
+        yield tmp
+        _keep_mode(path, tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.lexists(tmp):
             os.unlink(tmp)
 
 

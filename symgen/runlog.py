@@ -341,9 +341,12 @@ def _load_robot(meta: dict, source, robot) -> Robot:
             path = shipped
     if path.is_dir():
         raise RunLogError(source, fld, f"{path} is a folder, not a robot file")
-    if not path.is_file():
+    why = not_a_file(path)
+    if why == "does not exist" and robot is None:
         raise RunLogError(source, fld, f"robot file {path} does not exist (moved? pass the robot file explicitly, "
                                        f"e.g. `symgen simulate --robot FILE`)")
+    if why is not None:   # the --robot given (the hint above would name the option itself)
+        raise RunLogError(source, fld, f"robot file {path} {why}")
     try:
         rob = load_robot(path, meta.get("end_effectors"))   # the run's selection and order
     except (OSError, ValueError) as e:

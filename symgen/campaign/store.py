@@ -20,7 +20,7 @@ import pyarrow as pa
 import pyarrow.compute as pc
 import pyarrow.parquet as pq
 
-from ..fileio import atomic_write_bytes, atomic_write_json, atomic_write_text, file_kind  # noqa: F401 (store.atomic_write_*: the campaign's writers)
+from ..fileio import atomic_write_bytes, atomic_write_json, atomic_write_text, file_kind, read_regular_bytes  # noqa: F401 (store.atomic_write_*: the campaign's writers)
 
 FORMAT = "symgen-campaign"
 VERSION = 1
@@ -156,8 +156,8 @@ def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tu
         if sch is not None:
             for part in part_files(out):
                 try:
-                    names = pq.read_schema(part).names
-                except (OSError, pa.ArrowException):
+                    names = pq.read_schema(pa.BufferReader(read_regular_bytes(part))).names
+                except (OSError, ValueError, pa.ArrowException):
                     continue   # unreadable: its runs run again
                 if names != sch.names:
                     missing = [c for c in sch.names if c not in names]
@@ -199,6 +199,14 @@ def write_part(out: Path, rows: list[dict], sch: pa.Schema) -> Path:
     return atomic_write_bytes(path, buf.getvalue().to_pybytes())
 
 
+def read_part(path: Path, columns=None) -> pa.Table:
+    """A part file's table, read by Python and parsed from memory: pyarrow's own file
+    opening fails on a path that is not UTF-8 (a campaign --out of a non-UTF-8 name raised
+    UnicodeEncodeError after its runs), and never waits on a FIFO (NotRegularFile, a
+    ValueError)."""
+    return pq.read_table(pa.BufferReader(read_regular_bytes(path)), columns=columns)
+
+
 def part_files(out: Path) -> list[Path]:
     return sorted((Path(out) / PARTS).glob("part-*.parquet"))
 
@@ -208,8 +216,8 @@ def done_indices(out: Path) -> set[int]:
     done = set()
     for p in part_files(out):
         try:
-            done.update(pq.read_table(p, columns=["index"]).column("index").to_pylist())
-        except (OSError, pa.ArrowException):
+            done.update(read_part(p, columns=["index"]).column("index").to_pylist())
+        except (OSError, ValueError, pa.ArrowException):
             continue
     return done
 
@@ -220,8 +228,8 @@ def read_runs(out: Path, sch: pa.Schema, runs: int) -> pa.Table:
     tables, seen = [], set()
     for p in part_files(out):
         try:
-            t = pq.read_table(p)
-        except (OSError, pa.ArrowException):
+            t = read_part(p)
+        except (OSError, ValueError, pa.ArrowException):
             continue
         if t.schema.names != sch.names:
             continue

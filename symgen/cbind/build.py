@@ -44,7 +44,7 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-from ..fileio import read_json
+from ..fileio import NotRegularFile, read_json, read_regular_bytes
 
 
 def _find_runtime_dir() -> Path:
@@ -289,7 +289,12 @@ def _digest(compiler: tuple[str, ...], flags: list[str], files: list[Path]) -> s
     for part in [*compiler, version, *flags]:
         h.update(part.encode() + b"\0")
     for f in files:
-        h.update(f.name.encode() + b"\0" + f.read_bytes() + b"\0")
+        try:
+            data = read_regular_bytes(f)
+        except NotRegularFile as e:   # a FIFO named *.h in the folder waited for a writer for good
+            raise BuildError(f"{f}: is not a regular file ({e.kind}); the build reads every source and header "
+                             "there: move it away") from None
+        h.update(f.name.encode() + b"\0" + data + b"\0")
     return h.hexdigest()[:20]
 
 
@@ -310,7 +315,12 @@ def generated_sources(gen: Path) -> list[Path]:
     m = read_json(gen / "manifest.json")
     files = m.get("files") if isinstance(m, dict) else None
     if isinstance(files, dict):
-        return sorted(gen / f for f in files if f.endswith(".c") and "/" not in f and (gen / f).is_file())
+        listed = sorted(gen / f for f in files if f.endswith(".c") and "/" not in f)
+        odd = [p for p in listed if (p.exists() or p.is_symlink()) and not p.is_file()]
+        if odd:   # a FIFO or folder in place of a generated source: the build lacked the model
+            raise BuildError(f"{odd[0]}: is not a regular file, where symgen generated a C source; "
+                             "run `symgen generate` again")
+        return [p for p in listed if p.is_file()]
     return sorted(gen.glob("*.c"))
 
 

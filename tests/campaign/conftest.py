@@ -48,9 +48,9 @@ def write_config(folder: Path, body: str = DISPERSED, *, name: str = "t", runs: 
 
 def rows(path: Path) -> dict:
     """runs.parquet as {column: list}, without the timing column (not a result)."""
-    import pyarrow.parquet as pq
+    from symgen.campaign.store import read_part
 
-    t = pq.read_table(path)
+    t = read_part(Path(path))   # (a path of any name: pyarrow's own opening needs UTF-8)
     return {c: t.column(c).to_pylist() for c in t.column_names if c != "run_time_s"}
 
 

@@ -367,3 +367,20 @@ def test_a_fifo_where_the_campaign_keeps_a_file_is_refused_first(tmp_path, name)
     assert res.returncode == 2 and len(err) == 1, res.stderr
     assert err[0].startswith(f"symgen campaign: --out {out}: {out / name} is not a regular file (a named pipe"), err
     assert folder_state(out) == before
+
+
+def test_a_campaign_folder_of_a_non_utf8_name_runs_and_resumes(tmp_path, capsys):
+    """A re-audit: `--out $'cnu\\xff'` ran every run, then raised pyarrow's UnicodeEncodeError
+    (a traceback) reading its part files back, and again on every rerun. The parts are read by
+    Python and parsed from memory (store.read_part)."""
+    import os
+
+    from symgen.cli import main   # as the command runs: its output streams escape the name
+
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    out = tmp_path / os.fsdecode(b"cnu\xff")
+    args = ["campaign", "--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures"]
+    assert main(args) == 0, capsys.readouterr().err
+    assert rows(out / "runs.parquet")["index"] == [0, 1]
+    assert main(args + ["--runs", "3"]) == 0, capsys.readouterr().err
+    assert rows(out / "runs.parquet")["index"] == [0, 1, 2]

@@ -3,6 +3,7 @@ frames that change as the robot moves, the base box with the base's mass and mom
 format or a missing writer is one line before planning, nothing written."""
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +12,7 @@ from PIL import Image, ImageChops
 
 from symgen import animate
 from symgen.cli import main
+from symgen.fileio import holding
 from symgen.planning.backends import run as run_backend
 from symgen.planning.scenario import load_scenario
 
@@ -34,6 +36,26 @@ def test_gif_has_the_frames_and_they_move(tmp_path, run41):
         frames.append(im.convert("RGB"))
     assert ImageChops.difference(*frames).getbbox() is not None   # the arm moved between first and last
     assert [p.name for p in tmp_path.iterdir()] == ["a.gif"]       # no temporary file left
+
+
+def test_the_animation_is_written_whole_and_never_through_a_link(tmp_path, run41):
+    """The animation went through a fixed temporary name (.a.tmp.gif): a symbolic link there
+    (an audit's, to a user's file elsewhere) was written through, the user's file became the
+    GIF and a.gif the link. It goes through fileio.atomic_path now (a new file, O_EXCL and
+    O_NOFOLLOW, random name): the user's file and the link stay; a temporary file a killed
+    write left is removed."""
+    sc, log = run41
+    mine = tmp_path / "mine.txt"
+    mine.write_text("precious\n")
+    (tmp_path / ".a.tmp.gif").symlink_to(mine)
+    stale = tmp_path / ".a.gif-0123abcd.tmp.gif"
+    stale.write_bytes(b"GIF89a half")
+    with holding(tmp_path, os.open(tmp_path, os.O_RDONLY)):   # as plan holds its folder
+        path = animate.write_animation(tmp_path / "a.gif", sc, log, frames=4, dpi=40)
+    assert mine.read_text() == "precious\n" and (tmp_path / ".a.tmp.gif").is_symlink()
+    assert not path.is_symlink() and Image.open(path).format == "GIF"
+    assert not stale.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".a.tmp.gif", "a.gif", "mine.txt"]
 
 
 def test_frame_rows_cover_the_run():

@@ -246,6 +246,19 @@ def test_robot_file_moved(saved, robot_copy, tmp_path):
     expect(saved, "robot (override)", "does not exist", robot=tmp_path / "nope.toml")
 
 
+def test_a_robot_given_that_is_no_file_says_what_it_is(saved, tmp_path):
+    """A re-audit: `simulate --robot r.toml` with r.toml a FIFO (or `<(cat ...)`) said the
+    file does not exist and suggested passing --robot, the option given."""
+    import os
+
+    fifo = tmp_path / "r.toml"
+    os.mkfifo(fifo)
+    msg = expect(saved, "robot (override)", "is not a regular file (a named pipe (FIFO))", robot=fifo)
+    assert "--robot" not in msg
+    msg = expect(saved, "robot (override)", "does not exist", robot=tmp_path / "nope.toml")
+    assert "--robot" not in msg
+
+
 def test_robot_object_override_is_checked(saved, robot_copy):
     other = load_robot("xu2008")
     assert other.sha256 == runlog.load(saved, robot=other).robot_sha256
