@@ -44,7 +44,6 @@ import subprocess
 import tempfile
 from pathlib import Path
 
-from ..fileio import NotRegularFile, read_json, read_regular_bytes
 
 
 def _find_runtime_dir() -> Path:
@@ -281,6 +280,10 @@ def complete_library(path: Path) -> bool:
 
 
 def _digest(compiler: tuple[str, ...], flags: list[str], files: list[Path]) -> str:
+    # (the package's helpers imported here, not at the top: this module loads alone, as
+    # tests/gates/test_install.py does in an installed layout)
+    from ..fileio import NotRegularFile, read_regular_bytes
+
     h = hashlib.sha256()
     try:
         version = subprocess.run([*compiler, "--version"], capture_output=True, text=True).stdout
@@ -301,6 +304,8 @@ def _digest(compiler: tuple[str, ...], flags: list[str], files: list[Path]) -> s
 def manifest_defines(generated_dir: str | Path) -> list[str]:
     """NAME=VALUE of the build-size macros the generated folder's manifest asks for ([] when
     it has none or no readable manifest: the compiler then names what is missing)."""
+    from ..fileio import read_json
+
     m = read_json(Path(generated_dir) / "manifest.json")
     defs = m.get("runtime_defines") if isinstance(m, dict) else None
     if not isinstance(defs, dict):
@@ -312,6 +317,8 @@ def generated_sources(gen: Path) -> list[Path]:
     """The C sources symgen wrote into the generated folder `gen`: the .c files its
     manifest.json lists (a user's own .c file beside them is not compiled in), sorted; every
     *.c when the folder has no readable manifest with a file list."""
+    from ..fileio import read_json
+
     m = read_json(gen / "manifest.json")
     files = m.get("files") if isinstance(m, dict) else None
     if isinstance(files, dict):

@@ -101,10 +101,14 @@ def check_folder(out, option: str = "--out") -> dict[str, str] | None:
         # an empty folder, or one whose only entries an interrupted first write left there
         # (and the temporary file of a journal a SIGKILL cut short: the next write removes it)
         ours = set(pending_files(out)) | {PENDING} | {p.name for p in _leftovers(out)}
-        if any(p.name not in ours and not (is_temp_of(p.name, PENDING) and p.is_file() and not p.is_symlink())
-               for p in out.iterdir()):
-            _fail(out, f"folder is not empty and holds no symgen {MANIFEST} (symgen writes only into a "
-                       "new or empty folder, or over its own previous output); choose another folder", option)
+        others = sorted(p.name for p in out.iterdir() if p.name not in ours
+                        and not (is_temp_of(p.name, PENDING) and p.is_file() and not p.is_symlink()))
+        if others:
+            # (the entries named: a hidden one, a dead write's temporary file, was not visible)
+            held = ", ".join(others[:3]) + (f" and {len(others) - 3} more" if len(others) > 3 else "")
+            _fail(out, f"folder is not empty (it holds {held}) and holds no symgen {MANIFEST} (symgen writes "
+                       "only into a new or empty folder, or over its own previous output); choose another folder",
+                  option)
         old = {}
     return old
 

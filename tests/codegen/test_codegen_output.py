@@ -60,7 +60,8 @@ def test_generate_into_a_users_folder_leaves_main_c_and_notes_intact(tmp_path):
     before, around = _snapshot(fw), sorted(p.name for p in tmp_path.iterdir())
     rc, err, out = _generate_cli("xu2008", "--out", fw)
     assert rc == 1 and out == "" and len(err) == 1, err
-    assert err[0] == (f"symgen generate: --out {fw}: folder is not empty and holds no symgen manifest.json "
+    assert err[0] == (f"symgen generate: --out {fw}: folder is not empty (it holds main.c, notes.txt) and "
+                      "holds no symgen manifest.json "
                       "(symgen writes only into a new or empty folder, or over its own previous output); "
                       "choose another folder"), err
     assert _snapshot(fw) == before and sorted(p.name for p in tmp_path.iterdir()) == around
