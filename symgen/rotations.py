@@ -115,8 +115,8 @@ HALF_TURN_EPS = 1e-5
 
 def rotation_axis_angle(r0: np.ndarray, rf: np.ndarray):
     """Exact axis-angle (inertial frame) of rf = Rot(axis, angle) r0, angle in
-    [0, pi + HALF_TURN_EPS] (docs/planner.md "Path profile"). Up to 90 deg the axis is e / |e|, e = vee of the
-    skew part of D = rf r0^T; beyond, where e / |e| loses the axis as sin(angle) -> 0, it is
+    [0, pi + HALF_TURN_EPS] (docs/planner.md "Path profile"). Up to 90 deg the axis is
+    e / |e|, e = vee of the skew part of D = rf r0^T; beyond, where e / |e| loses the axis as sin(angle) -> 0, it is
     the symmetric part's column (D + D^T)/2 - c I = (1 - c) u u^T of the largest diagonal
     entry, with the sign of e (the short way), except within HALF_TURN_EPS of a half turn,
     where e's sign is rounding noise: there the sign that makes the first component above

@@ -1,6 +1,13 @@
 /* Quaternions and rotations. */
 #include "test_util.h"
 
+/* |v| in long double (the references' precision) */
+static long double norm3l(const symgen_real v[3])
+{
+    return sqrtl((long double)v[0] * (long double)v[0] + (long double)v[1] * (long double)v[1]
+                 + (long double)v[2] * (long double)v[2]);
+}
+
 static void test_quat(void)
 {
     const symgen_real qi[4] = { SYMGEN_R(0.0), SYMGEN_R(1.0), SYMGEN_R(0.0), SYMGEN_R(0.0) };
@@ -81,7 +88,8 @@ static void test_quat(void)
     v[1] = SYMGEN_R(-4e-9);
     v[2] = SYMGEN_R(0.0);
     symgen_k_quat_expm1(v, q); /* the series' first terms, exact as rounded */
-    CHECK(q[0] == (symgen_real)(SYMGEN_R(-0.5) * (symgen_real)(SYMGEN_R(0.25) * (symgen_real)(v[0] * v[0] + v[1] * v[1])))
+    CHECK(q[0] == (symgen_real)(SYMGEN_R(-0.5)
+                                * (symgen_real)(SYMGEN_R(0.25) * (symgen_real)(v[0] * v[0] + v[1] * v[1])))
           && q[1] == v[0] / SYMGEN_R(2.0) && q[2] == v[1] / SYMGEN_R(2.0) && q[3] == SYMGEN_R(0.0));
     fill(3, v, SYMGEN_R(0.0));
     symgen_k_quat_expm1(v, q);
@@ -99,7 +107,7 @@ static void test_quat(void)
         for (j = 0; j < 3; ++j) {
             v[j] = (symgen_real)(mag * ax[j]);
         }
-        hh = 0.5L * sqrtl((long double)v[0] * (long double)v[0] + (long double)v[1] * (long double)v[1] + (long double)v[2] * (long double)v[2]);
+        hh = 0.5L * norm3l(v);
         ref[0] = -2.0L * sinl(0.5L * hh) * sinl(0.5L * hh); /* cos h - 1 */
         for (j = 0; j < 3; ++j) {
             ref[j + 1] = (hh > 0.0L) ? sinl(hh) * ((long double)v[j] / (2.0L * hh)) : 0.0L;
@@ -179,11 +187,11 @@ static void test_attitude_drift(void)
     CHECK(ok);
     /* exact: exp(w t / 2) * q0 at t = n dt (in long double from the rounded w and dt) */
     h = 0.5L * (long double)n_steps * (long double)dt
-        * sqrtl((long double)w[0] * (long double)w[0] + (long double)w[1] * (long double)w[1] + (long double)w[2] * (long double)w[2]);
+        * norm3l(w);
     {
         long double p[4];
         long double lq0[4];
-        long double nw = sqrtl((long double)w[0] * (long double)w[0] + (long double)w[1] * (long double)w[1] + (long double)w[2] * (long double)w[2]);
+        long double nw = norm3l(w);
         p[0] = cosl(h);
         for (i = 0; i < 3; ++i) {
             p[1 + i] = sinl(h) * ((long double)w[i] / nw);
@@ -207,7 +215,8 @@ static void test_attitude_drift(void)
         err += r * r;
     }
     err = 2.0L * sqrtl(err);
-    printf("attitude drift over %ld steps: %.3Le rad (%.1Lf eps)\n", n_steps, err, err / (long double)SYMGEN_REAL_EPS);
+    printf("attitude drift over %ld steps: %.3Le rad (%.1Lf eps)\n", n_steps, err,
+           err / (long double)SYMGEN_REAL_EPS);
     CHECK(err <= 64.0L * (long double)SYMGEN_REAL_EPS);
     CHECK(fabsl(sqrtl(dot * dot) - 1.0L) <= 4.0L * (long double)SYMGEN_REAL_EPS); /* still unit */
 }
