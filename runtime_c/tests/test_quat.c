@@ -186,8 +186,7 @@ static void test_attitude_drift(void)
     }
     CHECK(ok);
     /* exact: exp(w t / 2) * q0 at t = n dt (in long double from the rounded w and dt) */
-    h = 0.5L * (long double)n_steps * (long double)dt
-        * norm3l(w);
+    h = 0.5L * (long double)n_steps * (long double)dt * norm3l(w);
     {
         long double p[4];
         long double lq0[4];
