@@ -12,6 +12,8 @@ Pillow (always there with matplotlib); MP4 through ffmpeg when it is installed.
 """
 from __future__ import annotations
 
+import subprocess
+
 from pathlib import Path
 
 import numpy as np
@@ -181,8 +183,14 @@ def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int 
         anim = animation.FuncAnimation(fig, draw, frames=len(rows), blit=False)
         writer = animation.PillowWriter(fps=fps) if path.suffix.lower() == ".gif" else \
             animation.FFMpegWriter(fps=fps)
-        with atomic_path(path) as tmp:   # whole or not at all, never through a link
-            anim.save(tmp, writer=writer, dpi=dpi)
+        try:
+            with atomic_path(path) as tmp:   # whole or not at all, never through a link
+                anim.save(tmp, writer=writer, dpi=dpi)
+        except (subprocess.CalledProcessError, BrokenPipeError) as e:
+            # the writer's program failed (an ffmpeg without the codec): one line, no file
+            what = f"exit status {e.returncode}" if isinstance(e, subprocess.CalledProcessError) else "its pipe broke"
+            raise AnimationError(f"--animate {path.name}: {path}: the {type(writer).__name__} writer failed "
+                                 f"({what}); no animation written") from None
     finally:
         plt.close(fig)
     return path

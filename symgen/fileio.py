@@ -97,7 +97,7 @@ def _create_temp(path: Path, keep_suffix: bool = False) -> tuple[int, str]:
     raise FileExistsError(f"no free temporary file name for {path}")
 
 
-def _keep_mode(path: Path, tmp: str) -> None:
+def keep_mode(path, tmp) -> None:
     """Give the temporary file `tmp` what open() would leave `path` with: an existing regular
     file's permission bits (not its set-id bits; and owner and group, where this process may
     set them), else 0666 less the umask."""
@@ -126,7 +126,7 @@ def atomic_open(path, mode: str = "w"):
     try:
         with os.fdopen(fd, mode, **({"encoding": "utf-8"} if mode == "w" else {})) as f:
             yield f
-        _keep_mode(path, tmp)
+        keep_mode(path, tmp)
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
@@ -145,7 +145,7 @@ def atomic_path(path):
     os.close(fd)
     try:
         yield tmp
-        _keep_mode(path, tmp)
+        keep_mode(path, tmp)
         os.replace(tmp, path)
     finally:
         if os.path.lexists(tmp):

@@ -323,11 +323,14 @@ def generated_sources(gen: Path) -> list[Path]:
     files = m.get("files") if isinstance(m, dict) else None
     if isinstance(files, dict):
         listed = sorted(gen / f for f in files if f.endswith(".c") and "/" not in f)
-        odd = [p for p in listed if (p.exists() or p.is_symlink()) and not p.is_file()]
-        if odd:   # a FIFO or folder in place of a generated source: the build lacked the model
-            raise BuildError(f"{odd[0]}: is not a regular file, where symgen generated a C source; "
-                             "run `symgen generate` again")
-        return [p for p in listed if p.is_file()]
+        for p in listed:   # else the library lacks part of the model ("undefined symbol ...")
+            if not (p.exists() or p.is_symlink()):
+                raise BuildError(f"{p}: missing, though the folder's manifest.json lists it; run `symgen "
+                                 "generate` into the folder again")
+            if not p.is_file():
+                raise BuildError(f"{p}: is not a regular file, where symgen generated a C source; move it away, "
+                                 "then run `symgen generate` into the folder again")
+        return listed
     return sorted(gen.glob("*.c"))
 
 

@@ -32,12 +32,13 @@ import contextlib
 import hashlib
 import json
 import os
+import re
 import shutil
 import tempfile
 from pathlib import Path, PurePosixPath
 
 from ..errors import OutputPathError, check_output_folder, process_umask, write_failure
-from ..fileio import atomic_write_text, holding, is_temp_of, read_json, read_regular_bytes
+from ..fileio import atomic_write_text, holding, is_temp_of, keep_mode, read_json, read_regular_bytes
 
 MANIFEST = "manifest.json"
 STAGING_PREFIX = ".symgen-staging-"
@@ -105,12 +106,29 @@ def check_folder(out, option: str = "--out") -> dict[str, str] | None:
                         and not (is_temp_of(p.name, PENDING) and p.is_file() and not p.is_symlink()))
         if others:
             # (the entries named: a hidden one, a dead write's temporary file, was not visible)
-            held = ", ".join(others[:3]) + (f" and {len(others) - 3} more" if len(others) > 3 else "")
+            held = ", ".join(n if n.isprintable() else repr(n) for n in others[:3]) \
+                + (f" and {len(others) - 3} more" if len(others) > 3 else "")   # (a newline, an escape: quoted)
             _fail(out, f"folder is not empty (it holds {held}) and holds no symgen {MANIFEST} (symgen writes "
                        "only into a new or empty folder, or over its own previous output); choose another folder",
                   option)
         old = {}
     return old
+
+
+def mount_points() -> set[str]:
+    """The mount points of this process (Linux: /proc/self/mountinfo, field 5, octal
+    escapes decoded); empty where there is no such file."""
+    try:
+        with open("/proc/self/mountinfo", "rb") as f:
+            text = f.read()
+    except OSError:
+        return set()
+    found = set()
+    for line in text.splitlines():
+        fields = line.split(b" ")
+        if len(fields) > 4:
+            found.add(os.fsdecode(re.sub(rb"\\([0-7]{3})", lambda m: bytes([int(m.group(1), 8)]), fields[4])))
+    return found
 
 
 def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option: str) -> list[Path]:
@@ -120,6 +138,7 @@ def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option
     stale = []
     pending = pending_files(out)
     out_dev = out.stat().st_dev
+    mounts = mount_points()
     for name in sorted((set(old) | set(pending) | set(new)) - {MANIFEST}):  # the manifest was checked above
         p = out / name
         for d in list(reversed(p.relative_to(out).parents))[1:]:  # the subfolders, outermost first
@@ -127,9 +146,10 @@ def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option
                 _fail(out, f"{d.as_posix()} is not a folder; move it away first", option)
             if (out / d).is_dir():
                 # the files are renamed into place from a staging folder in `out`: a subfolder
-                # on another file system (a mount point) or one that cannot be written would
-                # fail mid-way, after the files before it were replaced
-                if (out / d).stat().st_dev != out_dev:
+                # on another file system or mount (a bind mount of the same file system has
+                # the same st_dev; rename(2) across it still fails) or one that cannot be
+                # written would fail mid-way, after the files before it were replaced
+                if (out / d).stat().st_dev != out_dev or os.path.realpath(out / d) in mounts:
                     _fail(out, f"{d.as_posix()} is on another file system than the folder (a mount point); "
                                "symgen renames its files into place and cannot there", option)
                 if not os.access(out / d, os.W_OK | os.X_OK):
@@ -264,6 +284,7 @@ def _write_folder(files, out, option: str) -> list[Path]:
                     p.unlink()
                 _remove_empty_folders(out, stale)
             (out / name).parent.mkdir(parents=True, exist_ok=True)
+            keep_mode(out / name, tmp / name)   # a replaced file keeps its permissions and owner
             os.replace(tmp / name, out / name)
         (out / PENDING).unlink()   # the new manifest is in place: the journal is done
     finally:

@@ -16,7 +16,7 @@ import numpy as np
 from .. import progress, runlog
 from ..planning.backends import run as run_backend
 from ..planning.preflight import REACH_MARGIN, reach_bound_of
-from ..planning.output import rotation_angles_deg, summarize, wrap_deg
+from ..planning.output import rotation_angles_deg, signed_extreme, summarize, wrap_deg
 from ..reference.planner_numpy import Planner
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix
 from . import warmstart
@@ -121,7 +121,7 @@ def warm_start(nsc: NLPScenario, tr: Transcription, planned: runlog.RunLog | Non
         info["dls_status"] = runlog.status_name(code)
         if log.complete and abs(log.t[-1] - sc.t_f) <= 1e-9 * max(1.0, sc.t_f):
             eul = np.degrees(np.array([matrix_to_euler_zyx(quat_to_matrix(q)) for q in log.quat]))
-            info["dls_base_euler_zyx_max_change_deg"] = np.abs(wrap_deg(eul - eul[0])).max(axis=0).tolist()
+            info["dls_base_euler_zyx_max_change_deg"] = signed_extreme(wrap_deg(eul - eul[0])).tolist()
             info["used"] = "dls"
             return warmstart.from_samples(tr, log.t, log.qdot), info
         info["fallback_reason"] = f"the DLS run stopped at t = {log.t[-1]:.2f} s with {info['dls_status']}"
@@ -239,7 +239,7 @@ def verify(nsc: NLPScenario, tr: Transcription, sol: Solution):
         "ee_final_position_error_m": pos_err,
         "ee_final_orientation_error_deg": ori_err,
         "base_final_attitude_error_deg": base_err,
-        "base_euler_zyx_max_change_deg": np.abs(change).max(axis=0).tolist(),
+        "base_euler_zyx_max_change_deg": signed_extreme(change).tolist(),   # signed, as the summary's
         "base_max_change_deg": float(np.abs(change).max()),
         "nlp_vs_verified_max_quat_diff_deg": knot_diff,
         "nlp_vs_verified_final_position_diff_m": max(d["nlp_position_diff_m"] for d in per_ee.values()),

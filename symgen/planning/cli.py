@@ -163,20 +163,23 @@ def run(args) -> int:
         with writing_into(out):   # a second run into the folder waits for this one's files
             before = previous_animation(out)   # a previous run's animation of another name: stale below
             start_writing(out, (before,) if before else ())
-            written = [write_trajectory_csv(out / "trajectory.csv", sc, log), write_summary(out / "summary.json", summary),
-                       runlog.save(out / runlog.FILENAME, log, robot=sc.robot, scenario=sc, backend=label)]
+            # the animation first: its writer can fail (an ffmpeg without the codec), and the
+            # summary must not name an animation that is not there
+            written = [] if animation is None else [animate.write_animation(animation, sc, log)]
+            written += [write_trajectory_csv(out / "trajectory.csv", sc, log), write_summary(out / "summary.json", summary),
+                        runlog.save(out / runlog.FILENAME, log, robot=sc.robot, scenario=sc, backend=label)]
             if not args.no_figures:
                 from .figures import write_figures
 
                 written += write_figures(out, sc, log)
-            if animation is not None:
-                written.append(animate.write_animation(animation, sc, log))
             # a previous run's figures, knots, animation
             remove_stale(out, RUN_FILES + OTHER_RUN_FILES + ((before,) if before else ()), written)
             record_written(out / "summary.json", written)   # what the next run may replace
     except OSError as e:
         print(f"{PROG}: --out {out}: cannot write: {e.strerror or e}", file=sys.stderr)
         return 2
+    except animate.AnimationError as e:
+        return report(_one_line(e), PROG, 2)
     keys = ["scenario", "backend", "mode", "status", "steps", "t_end_s", "base_euler_zyx_max_change_deg",
             "base_euler_zyx_final_deg", "base_final_attitude_error_deg", "ee_final_position_error_m",
             "ee_final_orientation_error_deg", "max_joint_rate_deg_s", "max_joint_rate_m_s", "min_conditioning",

@@ -109,7 +109,7 @@ def write_trajectory_csv(path: str | Path, sc: Scenario, log: dict) -> Path:
     return path
 
 
-def _signed_extreme(d: np.ndarray) -> np.ndarray:
+def signed_extreme(d: np.ndarray) -> np.ndarray:
     """Per column, the entry of largest magnitude (with its sign)."""
     idx = np.argmax(np.abs(d), axis=0)
     return d[idx, np.arange(d.shape[1])]
@@ -166,7 +166,7 @@ def summarize(sc: Scenario, log: dict, backend: str) -> dict:
         "t_end_s": _r(K * sc.dt),   # t_k = k dt (a float build's log holds t rounded to float)
         "base_euler_zyx_initial_deg": [_r(x) for x in base_eul[0]],
         "base_euler_zyx_final_deg": [_r(x) for x in base_eul[-1]],
-        "base_euler_zyx_max_change_deg": [_r(x) for x in _signed_extreme(base_change)],
+        "base_euler_zyx_max_change_deg": [_r(x) for x in signed_extreme(base_change)],
         "base_final_attitude_error_deg": _r(rotation_angles_deg(R0[-1], R0_target)),
         "ee_final_position_m": [_r(x) for x in log["p_e"][-1]],
         "ee_final_euler_zyx_deg": [_r(x) for x in euler_zyx_deg_rows(log["R_e"][-1:])[0]],

@@ -408,7 +408,7 @@ def test_generate_into_an_empty_folder_after_a_kill_while_writing_its_journal(tm
     assert rc == 1 and "folder is not empty" in err[0], err
 
 
-@pytest.mark.parametrize("case", ["read-only", "another file system"])
+@pytest.mark.parametrize("case", ["read-only", "another file system", "a bind mount"])
 def test_a_subfolder_that_cannot_take_the_renames_is_refused_before_any(tmp_path, monkeypatch, case):
     """An audit's `generate --with-runtime` over a folder whose symgen_runtime/ was a read-only
     bind mount replaced the top-level files, then failed "cannot write: Invalid cross-device
@@ -420,7 +420,12 @@ def test_a_subfolder_that_cannot_take_the_renames_is_refused_before_any(tmp_path
     output.write_folder(_files("v1", names), out)
     before = _snapshot(out)
     sub = str(out / "symgen_runtime")
-    if case == "read-only":
+    if case == "a bind mount":
+        # a bind mount of the same file system: the same st_dev, rename(2) across it fails
+        # all the same (a re-audit); found in the process's mount table
+        monkeypatch.setattr(output, "mount_points", lambda: {"/", os.path.realpath(sub)})
+        why = "symgen_runtime is on another file system than the folder (a mount point)"
+    elif case == "read-only":
         real_access = os.access
         monkeypatch.setattr(output.os, "access", lambda p, mode, **k: False if str(p) == sub else real_access(p, mode, **k))
         why = "symgen_runtime cannot be written (read-only or no permission)"
@@ -453,3 +458,29 @@ def test_a_rename_that_fails_mid_way_names_the_file(tmp_path, monkeypatch, capsy
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert line.startswith(f"symgen generate: --out {out}: cannot write: {out}/") and line.endswith(
         ": Invalid cross-device link"), line
+
+
+def test_a_regenerated_file_keeps_its_permissions(tmp_path):
+    """A re-audit: generate over its own folder made a file the user had locked down (0640,
+    0444) 0644 again; a replaced file keeps its permission bits, as the atomic writes do."""
+    import stat
+
+    out = tmp_path / "gen"
+    output.write_folder(_files("v1"), out)
+    (out / "arm_model.c").chmod(0o640)
+    (out / "README.md").chmod(0o444)
+    output.write_folder(_files("v2"), out)
+    assert (out / "arm_model.c").read_text() == "/* arm_model.c v2 */\n"
+    assert stat.S_IMODE((out / "arm_model.c").stat().st_mode) == 0o640
+    assert stat.S_IMODE((out / "README.md").stat().st_mode) == 0o444
+
+
+def test_odd_entry_names_in_a_refused_folder_are_quoted(tmp_path):
+    """A re-audit: a name holding a newline broke the one-line refusal (and could print a fake
+    success line); it is quoted."""
+    out = tmp_path / "gen"
+    out.mkdir()
+    (out / "x\nsymgen generate: xu2008 (double) -> gen (9 files)").write_text("")
+    with pytest.raises(OutputPathError) as e:
+        output.write_folder(_files("v1"), out)
+    assert "\n" not in str(e.value) and "'x\\nsymgen generate" in str(e.value), str(e.value)

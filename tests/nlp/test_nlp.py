@@ -99,8 +99,11 @@ def test_min_disturbance_acceptance(min_disturbance):
     assert v["substeps_per_interval"] == v["steps"] // nsc.nlp.intervals   # a count (held a dict)
     assert v["ee_final_position_error_m"] <= 1e-4
     assert v["ee_final_orientation_error_deg"] <= 0.01
+    # the verification's value is signed like the summary's (it was |.|, the same name with
+    # two meanings in one summary.json: a re-audit), and the same
+    assert np.allclose(res.summary["base_euler_zyx_max_change_deg"], v["base_euler_zyx_max_change_deg"],
+                       rtol=1e-9, atol=1e-12)
     nlp = np.abs(res.summary["base_euler_zyx_max_change_deg"])
-    assert np.allclose(nlp, v["base_euler_zyx_max_change_deg"], rtol=1e-9, atol=1e-12)
     print(f"max base change per Euler angle: DLS {dls.round(4)} deg, NLP {nlp.round(5)} deg, "
           f"ratio {(dls / nlp).round(1)}")
     assert np.all(nlp * 10.0 <= dls)

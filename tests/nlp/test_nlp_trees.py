@@ -62,7 +62,7 @@ def test_dual_arm_reaches_both_poses_with_less_base_disturbance(dual):
     for pos, ori in errs:
         assert pos <= POS_TOL and ori <= ORI_TOL_DEG, errs
     # the DLS warm start (mode 8, base free) moves the base; the optimum must move it less
-    dls = max(res.summary["nlp"]["warm_start"]["dls_base_euler_zyx_max_change_deg"])
+    dls = max(np.abs(res.summary["nlp"]["warm_start"]["dls_base_euler_zyx_max_change_deg"]))
     assert ver["base_max_change_deg"] < dls / 10, (ver["base_max_change_deg"], dls)
     # the run log has every end effector, as the planner's does
     assert res.log["p_e_ee"].shape[1:] == (2, 3) and res.log["b"].shape[1] == 12

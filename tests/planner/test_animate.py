@@ -81,6 +81,25 @@ def test_plan_animate_writes_the_gif_beside_the_run(tmp_path, capsys):
     assert im.format == "GIF" and im.n_frames == 60
 
 
+def test_a_failing_mp4_writer_is_one_line_and_no_animation_is_named(tmp_path, capsys, monkeypatch):
+    """A re-audit: an ffmpeg that fails (a build without the codec; here a stand-in that answers
+    -version and exits 1) gave matplotlib's traceback, and summary.json named an a.mp4 that
+    was not there. One line, exit 2, no animation, no temporary file left."""
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    fake = bin_dir / "ffmpeg"
+    fake.write_text('#!/bin/sh\nif [ "$1" = "-version" ]; then echo "ffmpeg version 0"; exit 0; fi\n'
+                    'cat > /dev/null; exit 1\n')
+    fake.chmod(0o755)
+    monkeypatch.setenv("PATH", f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
+    out = tmp_path / "run"
+    assert main(["plan", "--scenario", "paper-4.2", "--out", str(out), "--no-figures", "--animate", "a.mp4"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "Traceback" not in err[0], err
+    assert err[0].startswith(f"symgen plan: --animate a.mp4: {out / 'a.mp4'}: the FFMpegWriter writer failed"), err
+    assert sorted(p.name for p in out.iterdir()) == [], sorted(p.name for p in out.iterdir())
+
+
 @pytest.mark.parametrize("name, why", [("a.avi", "unknown format '.avi'"), ("a", "unknown format '(none)'")])
 def test_bad_format_is_one_line_before_planning(tmp_path, capsys, name, why):
     out = tmp_path / "run"

@@ -465,7 +465,7 @@ def test_a_rerun_removes_the_temporary_files_a_killed_run_left(tmp_path, capsys)
     assert not any(p.exists() for p in stale) and all(p.read_text() == "partial\n" for p in kept)
 
 
-@pytest.mark.parametrize("fifo", ["notes.h", "xu2008_model.c"])
+@pytest.mark.parametrize("fifo", ["notes.h", "xu2008_model.c", "missing:xu2008_dls.c"])
 def test_a_fifo_in_the_generated_dir_is_named_not_waited_on(tmp_path, fifo):
     """A re-audit: a FIFO named *.h in a --generated-dir folder hung plan (the build's cache
     key reads every header there), and one in place of a generated .c file was skipped, so
@@ -475,11 +475,15 @@ def test_a_fifo_in_the_generated_dir_is_named_not_waited_on(tmp_path, fifo):
 
     gen = tmp_path / "g"
     assert symgen_subprocess(["generate", "xu2008", "--out", gen], timeout=300).returncode == 0
+    missing = fifo.startswith("missing:")
+    fifo = fifo.partition(":")[2] or fifo
     if (gen / fifo).exists():
         (gen / fifo).unlink()
-    os.mkfifo(gen / fifo)
+    if not missing:   # (a re-audit: a listed source deleted built a library without it too)
+        os.mkfifo(gen / fifo)
     res = symgen_subprocess(["plan", "--scenario", "paper-4.1", "--backend", "c", "--generated-dir", gen,
                              "--out", tmp_path / "run", "--no-figures"], timeout=300)
     err = res.stderr.strip().splitlines()
     assert res.returncode == 2 and len(err) == 1, res.stderr
-    assert f"{gen / fifo}: is not a regular file" in err[0], err
+    why = "missing, though the folder's manifest.json lists it" if missing else "is not a regular file"
+    assert f"{gen / fifo}: {why}" in err[0], err
