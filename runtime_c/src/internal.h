@@ -167,14 +167,16 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt);
 /* R = R(q / |q|). SYMGEN_ERR_RANGE unless | |q| - 1 | <= 1e-6. */
 symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9]);
 
-/* Exact axis-angle (u, phi), phi in [0, pi], of D = Rf R0^T, so Rf = Rot(u, phi) R0
- * (docs/planner.md "Path profile"): e = vee((D - D^T)/2), c = (tr D - 1)/2,
- * phi = atan2(|e|, c), u = e/|e| if |e| > 1e-8; else if c > 0: phi = 0, u = [1, 0, 0];
- * else phi = pi exactly and u = column j of (D + I)/2 divided by the square root of its
- * diagonal entry j (j the largest diagonal entry, first on ties), normalised. The norms
- * are scaled (symgen_k_norm: no zero axis when |e|^2 overflows). SYMGEN_ERR_NONFINITE for
+/* Exact axis-angle (u, phi) of D = Rf R0^T, so Rf = Rot(u, phi) R0 (docs/planner.md "Path
+ * profile"): e = vee((D - D^T)/2), c = (tr D - 1)/2. Up to 90 degrees (c >= 0): u = e/|e|,
+ * phi = atan2(|e|, c) (e = 0: phi = 0, u = [1, 0, 0]). Beyond: u = the column of
+ * (D + D^T)/2 - c I of the largest diagonal entry (first on ties), normalised, with the sign
+ * that makes u . e positive, or within SYMGEN_HALF_TURN_EPS of a half turn the sign that
+ * makes u's first component above 1/4 positive; phi = pi - atan2(u . e, -c). The norms are
+ * scaled (symgen_k_norm: no zero axis when |e|^2 overflows). SYMGEN_ERR_NONFINITE for
  * NaN/Inf inputs or when D, e or c overflow; SYMGEN_ERR_RANGE when no unit axis results
- * (D far from a rotation). On SYMGEN_OK u is unit within 1e-6 and phi in [0, pi]. */
+ * (D far from a rotation). On SYMGEN_OK u is unit within 1e-6 and phi in
+ * [0, pi + SYMGEN_HALF_TURN_EPS]. */
 symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[9],
                                   symgen_real u[3], symgen_real *phi);
 
