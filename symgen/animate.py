@@ -12,6 +12,7 @@ Pillow (always there with matplotlib); MP4 through ffmpeg when it is installed.
 """
 from __future__ import annotations
 
+import contextlib
 import subprocess
 
 from pathlib import Path
@@ -112,7 +113,23 @@ def _geometry(sc, log: dict, rows: np.ndarray) -> dict:
 def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int = 15, dpi: int = 80) -> Path:
     """Render the run `log` of scenario `sc` to `path` (.gif or .mp4); returns the path.
     Written to a temporary name beside it, then renamed (no half-written file)."""
+    with rendered(path, sc, log, frames, fps, dpi) as p:
+        return p
+
+
+@contextlib.contextmanager
+def rendered(path: str | Path, sc, log: dict, frames: int = 60, fps: int = 15, dpi: int = 80):
+    """Render the animation first, into a temporary file beside `path` (AnimationError when its
+    writer fails: nothing else was touched yet), then run the block (a run's other files);
+    `path` is replaced by the rendering when the block ends without an error."""
     path = check(path)
+    with atomic_path(path) as tmp:   # whole or not at all, never through a link
+        _render(tmp, path, sc, log, frames, fps, dpi)
+        yield path
+
+
+def _render(tmp: str, path: Path, sc, log: dict, frames: int, fps: int, dpi: int) -> None:
+    """The animation of the run into the file `tmp` (its writer chosen by `path`'s suffix)."""
     from matplotlib import animation
 
     from .plotting import headless
@@ -184,8 +201,7 @@ def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int 
         writer = animation.PillowWriter(fps=fps) if path.suffix.lower() == ".gif" else \
             animation.FFMpegWriter(fps=fps)
         try:
-            with atomic_path(path) as tmp:   # whole or not at all, never through a link
-                anim.save(tmp, writer=writer, dpi=dpi)
+            anim.save(tmp, writer=writer, dpi=dpi)
         except (subprocess.CalledProcessError, BrokenPipeError) as e:
             # the writer's program failed (an ffmpeg without the codec): one line, no file
             what = f"exit status {e.returncode}" if isinstance(e, subprocess.CalledProcessError) else "its pipe broke"
@@ -193,4 +209,3 @@ def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int 
                                  f"({what}); no animation written") from None
     finally:
         plt.close(fig)
-    return path

@@ -373,7 +373,9 @@ typedef struct {
  * theta0 holds model->n values; quat0 is kept as given (not renormalised).
  * Aliasing: theta0, quat0 and config may point into *planner (e.g. re-initialising from
  * planner->theta, planner->quat, &planner->config, with or without a mode change): init
- * copies them before it writes anything, so this works.
+ * copies them before it writes anything, so this works. A re-init restarts theta_c and
+ * quat_c at 0: the few ulp of correction they held are dropped (planner->theta and
+ * planner->quat are the state to a few ulp).
  * On failure *planner is not modified (not even its scratch area); on success every byte
  * of *planner is defined (padding, theta past n and the scratch area are 0). */
 symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_model_t *model,

@@ -25,7 +25,9 @@ OUT_RULE = """\
   - Refused, with nothing written: a non-empty DIR without a symgen manifest (e.g. `.` in a
     project folder), a file, a path under a file, a folder that cannot be written, and a
     previous output in which a file symgen would replace or remove was changed since, or
-    a file symgen would write that its manifest does not list.
+    a file symgen would write that its manifest does not list, and a subfolder or file
+    that is a mount point or on another file system, or a subfolder that cannot be written
+    (the renames could not cross it). A replaced file keeps its permission bits.
 
 --with-runtime: the folder builds on its own
   The C runtime's sources, headers and build files are copied into DIR/symgen_runtime/ (and

@@ -32,7 +32,6 @@ import contextlib
 import hashlib
 import json
 import os
-import re
 import shutil
 import tempfile
 from pathlib import Path, PurePosixPath
@@ -115,20 +114,25 @@ def check_folder(out, option: str = "--out") -> dict[str, str] | None:
     return old
 
 
-def mount_points() -> set[str]:
-    """The mount points of this process (Linux: /proc/self/mountinfo, field 5, octal
-    escapes decoded); empty where there is no such file."""
+def mount_id(path) -> int | None:
+    """The id of the mount `path` is on (Linux: /proc/self/fdinfo's mnt_id of a descriptor of
+    it; exact where st_dev is not: a bind mount of the same file system shares its st_dev,
+    and an overmounted mount point is no longer what the path reaches); None where there is
+    no such information."""
     try:
-        with open("/proc/self/mountinfo", "rb") as f:
-            text = f.read()
+        fd = os.open(path, getattr(os, "O_PATH", os.O_RDONLY) | getattr(os, "O_CLOEXEC", 0))
     except OSError:
-        return set()
-    found = set()
-    for line in text.splitlines():
-        fields = line.split(b" ")
-        if len(fields) > 4:
-            found.add(os.fsdecode(re.sub(rb"\\([0-7]{3})", lambda m: bytes([int(m.group(1), 8)]), fields[4])))
-    return found
+        return None
+    try:
+        with open(f"/proc/self/fdinfo/{fd}", "rb") as f:
+            for line in f:
+                if line.startswith(b"mnt_id:"):
+                    return int(line.split()[1])
+    except (OSError, ValueError, IndexError):
+        return None
+    finally:
+        os.close(fd)
+    return None
 
 
 def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option: str) -> list[Path]:
@@ -137,8 +141,11 @@ def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option
     files; return the old symgen files to remove."""
     stale = []
     pending = pending_files(out)
-    out_dev = out.stat().st_dev
-    mounts = mount_points()
+    out_dev, out_mnt = out.stat().st_dev, mount_id(out)
+
+    def elsewhere(q: Path) -> bool:   # on another file system or mount than `out`
+        mnt = mount_id(q) if out_mnt is not None else None
+        return q.stat().st_dev != out_dev or (mnt is not None and mnt != out_mnt)
     for name in sorted((set(old) | set(pending) | set(new)) - {MANIFEST}):  # the manifest was checked above
         p = out / name
         for d in list(reversed(p.relative_to(out).parents))[1:]:  # the subfolders, outermost first
@@ -149,15 +156,19 @@ def _plan_existing(out: Path, new: dict[str, bytes], old: dict[str, str], option
                 # on another file system or mount (a bind mount of the same file system has
                 # the same st_dev; rename(2) across it still fails) or one that cannot be
                 # written would fail mid-way, after the files before it were replaced
-                if (out / d).stat().st_dev != out_dev or os.path.realpath(out / d) in mounts:
+                if elsewhere(out / d):
                     _fail(out, f"{d.as_posix()} is on another file system than the folder (a mount point); "
-                               "symgen renames its files into place and cannot there", option)
+                               "symgen replaces its files by renaming, which cannot cross one: unmount it or "
+                               "generate into another folder", option)
                 if not os.access(out / d, os.W_OK | os.X_OK):
                     _fail(out, f"{d.as_posix()} cannot be written (read-only or no permission)", option)
         if not (p.exists() or p.is_symlink()):
             continue
         if p.is_symlink() or not p.is_file():
             _fail(out, f"{name} is not a regular file; move it away first", option)
+        if elsewhere(p):   # a file bind-mounted over a generated one: rename(2) over it fails
+            _fail(out, f"{name} is a mount point; symgen replaces its files by renaming, which cannot "
+                       "cross one: unmount it or generate into another folder", option)
         data = read_regular_bytes(p)
         if name in new and data == new[name]:
             continue  # already what is about to be written

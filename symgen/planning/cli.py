@@ -6,6 +6,7 @@ Bad input (scenario, robot, --out, generated folder, a target out of reach, a mo
 cannot serve) is one line per problem on stderr, exit code 2, nothing written."""
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import os
 import sys
@@ -162,16 +163,20 @@ def run(args) -> int:
         out.mkdir(parents=True, exist_ok=True)
         with writing_into(out):   # a second run into the folder waits for this one's files
             before = previous_animation(out)   # a previous run's animation of another name: stale below
-            start_writing(out, (before,) if before else ())
-            # the animation first: its writer can fail (an ffmpeg without the codec), and the
-            # summary must not name an animation that is not there
-            written = [] if animation is None else [animate.write_animation(animation, sc, log)]
-            written += [write_trajectory_csv(out / "trajectory.csv", sc, log), write_summary(out / "summary.json", summary),
-                        runlog.save(out / runlog.FILENAME, log, robot=sc.robot, scenario=sc, backend=label)]
-            if not args.no_figures:
-                from .figures import write_figures
+            # the animation is rendered first, into its temporary file: its writer can fail (an
+            # ffmpeg without the codec), and then the previous run is still whole; it replaces
+            # its file after the run's other files are written
+            with animate.rendered(animation, sc, log) if animation is not None else contextlib.nullcontext():
+                start_writing(out, (before,) if before else ())
+                written = [write_trajectory_csv(out / "trajectory.csv", sc, log),
+                           write_summary(out / "summary.json", summary),
+                           runlog.save(out / runlog.FILENAME, log, robot=sc.robot, scenario=sc, backend=label)]
+                if not args.no_figures:
+                    from .figures import write_figures
 
-                written += write_figures(out, sc, log)
+                    written += write_figures(out, sc, log)
+            if animation is not None:
+                written.append(animation)
             # a previous run's figures, knots, animation
             remove_stale(out, RUN_FILES + OTHER_RUN_FILES + ((before,) if before else ()), written)
             record_written(out / "summary.json", written)   # what the next run may replace

@@ -34,17 +34,20 @@ def stop_report(sc: Scenario, log: dict) -> dict | None:
     out = {"status": status.name, "status_code": code, "step": k, "time_s": float(k * sc.dt)}   # t_k = k dt
     if status in (Status.RATE_LIMIT, Status.JOINT_LIMIT):
         info = Planner(sc).step(log["quat"][-1], log["theta"][-1], k)[0]
-        if info.attempted is not None and info.status != status:
-            out["reevaluated_status"] = info.status.name
-        if info.attempted is None:   # re-evaluated as OK: the step's values from the planner itself
+        if info.attempted is not None:
+            # what `attempted` holds follows the re-evaluated status (a C run's JOINT_LIMIT may
+            # re-evaluate as RATE_LIMIT: then they are rates)
+            kind, attempted = info.status, info.attempted
+            if info.status != status:
+                out["reevaluated_status"] = info.status.name
+        else:   # re-evaluated as OK: the step's values from the planner itself
             info = Planner(sc).rates(log["quat"][-1], log["theta"][-1], k * sc.dt)
+            kind = status
             attempted = info.qdot if status == Status.RATE_LIMIT else (
                 None if info.qdot is None else log["theta"][-1] + sc.dt * info.qdot)
             out["reevaluated_status"] = info.status.name
-        else:
-            attempted = info.attempted
         if attempted is not None:
-            out.update(_rate(sc, attempted) if status == Status.RATE_LIMIT else _range(sc, attempted))
+            out.update(_rate(sc, attempted) if kind == Status.RATE_LIMIT else _range(sc, attempted))
     out["message"] = message(out)
     return out
 
@@ -76,13 +79,13 @@ def message(stop: dict) -> str:
         quantity = (f"rate {stop['value']:+.6g} {u}" if stop["bound"] == "rate"
                     else f"next value {stop['value']:.6g} {u}")
         limit = ("its limit" if stop["bound"] == "rate" else f"its {stop['bound']} limit") + f" {stop['limit']:.6g} {u}"
+        v, lim = stop["value"], stop["limit"]
+        past = abs(v) > lim if stop["bound"] == "rate" else (v > lim if stop["bound"] == "upper" else v < lim)
+        # (the reference's re-evaluation of the step may not stop there: rounding at the limit,
+        # or a float run whose state the double re-evaluation continues otherwise; then the
+        # value is the one nearest to a limit, not past it)
+        what = f"{quantity} beyond {limit}" if past else f"closest to {limit}: {quantity}"
         if "reevaluated_status" in stop:
-            # the reference's re-evaluation of the step did not stop there (rounding at the
-            # limit, or a float run whose state the double re-evaluation continues otherwise):
-            # its value is the nearest to a limit, not one past it
-            what = (f"closest to {limit}: the step re-evaluated in double gives {quantity} "
-                    f"({stop['reevaluated_status']})")
-        else:
-            what = f"{quantity} beyond {limit}"
+            what += f" (the step re-evaluated in double: {stop['reevaluated_status']})"
         text += f": joint {j['index']} ({j['name']}) {what}"
     return text

@@ -423,7 +423,8 @@ def test_a_subfolder_that_cannot_take_the_renames_is_refused_before_any(tmp_path
     if case == "a bind mount":
         # a bind mount of the same file system: the same st_dev, rename(2) across it fails
         # all the same (a re-audit); found in the process's mount table
-        monkeypatch.setattr(output, "mount_points", lambda: {"/", os.path.realpath(sub)})
+        real_id = output.mount_id
+        monkeypatch.setattr(output, "mount_id", lambda p: (real_id(p) or 0) + 1 if str(p) == sub else real_id(p))
         why = "symgen_runtime is on another file system than the folder (a mount point)"
     elif case == "read-only":
         real_access = os.access

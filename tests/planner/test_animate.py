@@ -93,11 +93,16 @@ def test_a_failing_mp4_writer_is_one_line_and_no_animation_is_named(tmp_path, ca
     fake.chmod(0o755)
     monkeypatch.setenv("PATH", f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
     out = tmp_path / "run"
+    assert main(["plan", "--scenario", "paper-4.2", "--out", str(out), "--no-figures", "--animate"]) == 0
+    capsys.readouterr()
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
     assert main(["plan", "--scenario", "paper-4.2", "--out", str(out), "--no-figures", "--animate", "a.mp4"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "Traceback" not in err[0], err
     assert err[0].startswith(f"symgen plan: --animate a.mp4: {out / 'a.mp4'}: the FFMpegWriter writer failed"), err
-    assert sorted(p.name for p in out.iterdir()) == [], sorted(p.name for p in out.iterdir())
+    # rendered before the folder is touched: the previous run (its animation too) is whole
+    # (a second re-audit: the previous run log and animation were gone)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
 @pytest.mark.parametrize("name, why", [("a.avi", "unknown format '.avi'"), ("a", "unknown format '(none)'")])

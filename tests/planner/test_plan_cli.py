@@ -271,11 +271,14 @@ def test_stop_message_of_a_step_the_reevaluation_does_not_stop_says_so():
             "limit": 171.887, "bound": "upper", "unit": "deg"}
     text = message(stop)
     assert "beyond" not in text, text
-    assert ("joint 7 (j7) closest to its upper limit 171.887 deg: the step re-evaluated in double "
-            "gives next value 171.778 deg (OK)") in text, text
+    assert ("joint 7 (j7) closest to its upper limit 171.887 deg: next value 171.778 deg "
+            "(the step re-evaluated in double: OK)") in text, text
     rate = dict(stop, status="RATE_LIMIT", bound="rate", value=-0.49, limit=0.5, unit="deg/s")
-    assert "closest to its limit 0.5 deg/s: the step re-evaluated in double gives rate -0.49 deg/s" in message(rate)
-    assert "beyond its limit 0.5 deg/s" in message({k: v for k, v in rate.items() if k != "reevaluated_status"})
+    assert "closest to its limit 0.5 deg/s: rate -0.49 deg/s (the step re-evaluated in double: OK)" in message(rate)
+    # a JOINT_LIMIT run that re-evaluates as RATE_LIMIT: the rate is past its limit, and says so
+    past = dict(rate, status="JOINT_LIMIT", value=-0.51, reevaluated_status="RATE_LIMIT")
+    assert "rate -0.51 deg/s beyond its limit 0.5 deg/s (the step re-evaluated in double: RATE_LIMIT)" in message(past)
+    assert "beyond its limit 0.5 deg/s" in message(dict(rate, value=0.6, reevaluated_status="OK"))
 
 
 # ------------------------------------------------------------------ refused before planning
