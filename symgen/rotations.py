@@ -109,8 +109,8 @@ def orientation_error_eq11(r0: np.ndarray, rf: np.ndarray):
 
 
 # within this of a half turn (sin of the angle) the axis takes a fixed sign, not e's
-# (runtime_c/src/internal.h SYMGEN_HALF_TURN_EPS, the same value)
-HALF_TURN_EPS = 1e-5
+# (runtime_c/src/internal.h SYMGEN_HALF_TURN_EPS, the same value and why it is not round)
+HALF_TURN_EPS = 4.5e-6
 
 
 def rotation_axis_angle(r0: np.ndarray, rf: np.ndarray):

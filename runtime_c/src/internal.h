@@ -145,10 +145,12 @@ symgen_status_t symgen_dls_options_check(const symgen_dls_options_t *opt);
 
 /* Within this of a half turn (|sin phi|) symgen_axis_angle gives the axis a fixed sign (the
  * first component above 1/4 positive) instead of e's, which is rounding noise there
- * (float: ~3e-7);
- * the same in both precisions and in the reference (symgen.rotations.HALF_TURN_EPS), so that
- * float and double plan the same way (docs/planner.md "Path profile"). */
-#define SYMGEN_HALF_TURN_EPS 1e-5
+ * (float: ~3e-7); the same in both precisions and in the reference
+ * (symgen.rotations.HALF_TURN_EPS), so that float and double plan the same way
+ * (docs/planner.md "Path profile"). Only within float's noise of the band's edge can they
+ * still decide differently: the edge is put where no round value lies (1e-5 rad, 4e-6 and
+ * 5e-6 rad, 0.0002 and 0.0003 deg are each at least 5e-7 away). */
+#define SYMGEN_HALF_TURN_EPS 4.5e-6
 /* |s - 1| up to which symgen_k_quat_normalize and symgen_k_quat_advance take their near-unit
  * form (s = |q|^2): 2^-27
  * (float 2^-13), where the form's truncation error 3 e^2 / 8 is below 0.19 (float 0.09)

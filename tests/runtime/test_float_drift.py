@@ -71,12 +71,13 @@ def test_attitude_integration_does_not_drift_in_float(tmp_path):
     assert math.degrees(angle) <= 1e-4
 
 
-@pytest.mark.parametrize("short", [1e-4, 2e-5, 3e-6, 0.0])
+@pytest.mark.parametrize("short", [1e-4, 1e-5, 2e-5, 3e-6, 1e-7, 0.0])
 def test_near_half_turn_float_turns_the_way_double_does(tmp_path, short):
     """An end-effector target at or a hair short of a half turn (pi - short rad about the
     tool's z) is planned the same way in float as in double (docs/planner.md "Path
-    profile"): the short way above SYMGEN_HALF_TURN_EPS (1e-5) from pi, a fixed sign within
-    it. Before, the float build took the axis within 1e-4 rad of pi from the diagonal with an
+    profile"): the short way above SYMGEN_HALF_TURN_EPS (4.5e-6) from pi, a fixed sign within
+    it (with the band's edge at 1e-5, the first version of the band, pi - 1e-5 flipped
+    between the builds again: the edge is now where no round value lies). Before, the float build took the axis within 1e-4 rad of pi from the diagonal with an
     arbitrary sign: at pi - 1e-5 its joint rates had the opposite sign of the double build's
     (difference 2.0 times their scale, measured; 2.7e-7 after the fix). A first fix that took
     e's sign down to exact half turns made an exact half turn flip between the builds (an

@@ -154,8 +154,8 @@ def test_axis_angle_of_two_rotations(lib):
     rng = np.random.default_rng(5)
     axes = _random_quats(rng)[:, :3]
     axes /= np.linalg.norm(axes, axis=1, keepdims=True)
-    # float: down to 3e-6, inside the half-turn band (1e-5) but above float's noise (~3e-7)
-    dist = 10.0 ** rng.uniform(-5.5 if precision == "float" else -12, 0, N)
+    # float: down to 1.6e-6, inside the half-turn band (4.5e-6) but above float's noise (~3e-7)
+    dist = 10.0 ** rng.uniform(-5.8 if precision == "float" else -12, 0, N)
     angles = np.where(np.arange(N) % 2 == 0, rng.uniform(1e-3, np.pi, N), np.pi - dist)
     R0s = [rotations.quat_to_matrix(q) for q in _random_quats(rng)]
     tol = TOL[precision]["mat"]
@@ -171,7 +171,7 @@ def test_axis_angle_of_two_rotations(lib):
         ptr = ctypes.POINTER(c.real)
         st = fn(r0.ctypes.data_as(ptr), rf.ctypes.data_as(ptr), uc.ctypes.data_as(ptr), ctypes.byref(phic))
         assert st == 0
-        margin = 0.05 if precision == "float" else 1e-6   # the rounding of u . e near the band's edge
+        margin = 0.2 if precision == "float" else 1e-6   # the rounding of u . e near the band's edge
         if abs(math.sin(phi) / rotations.HALF_TURN_EPS - 1.0) <= margin:
             continue
         if math.sin(phi) < rotations.HALF_TURN_EPS:
