@@ -116,21 +116,30 @@ def keep_mode(path, tmp) -> None:
 
 
 @contextlib.contextmanager
+def _replacing(path: Path, keep_suffix: bool = False):
+    """(descriptor, name) of a new temporary file beside `path` (a dead write's ones of its
+    name removed first); it replaces `path` when the block ends without an error, with the
+    mode open() would leave, and is removed otherwise. The one core of atomic_open and
+    atomic_path."""
+    remove_stale_temps(path.parent, path.name)
+    fd, tmp = _create_temp(path, keep_suffix)
+    try:
+        yield fd, tmp
+        keep_mode(path, tmp)
+        os.replace(tmp, path)
+    finally:
+        if os.path.lexists(tmp):
+            os.unlink(tmp)
+
+
+@contextlib.contextmanager
 def atomic_open(path, mode: str = "w"):
     """A file object for `path` ("w": UTF-8 text, "wb": bytes) that replaces it on success."""
     if mode not in ("w", "wb"):
         raise ValueError(f"mode must be 'w' or 'wb', got {mode!r}")
-    path = Path(path)
-    remove_stale_temps(path.parent, path.name)
-    fd, tmp = _create_temp(path)
-    try:
+    with _replacing(Path(path)) as (fd, _tmp):
         with os.fdopen(fd, mode, **({"encoding": "utf-8"} if mode == "w" else {})) as f:
             yield f
-        keep_mode(path, tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 @contextlib.contextmanager
@@ -139,17 +148,9 @@ def atomic_path(path):
     path's suffix after .tmp) for a writer that takes a file name (an animation writer that
     picks the format by the suffix); it replaces `path` when the block ends without an
     error, and is removed otherwise."""
-    path = Path(path)
-    remove_stale_temps(path.parent, path.name)
-    fd, tmp = _create_temp(path, keep_suffix=True)
-    os.close(fd)
-    try:
+    with _replacing(Path(path), keep_suffix=True) as (fd, tmp):
+        os.close(fd)
         yield tmp
-        keep_mode(path, tmp)
-        os.replace(tmp, path)
-    finally:
-        if os.path.lexists(tmp):
-            os.unlink(tmp)
 
 
 class NotRegularFile(OutputPathError):
