@@ -373,8 +373,12 @@ symgen_status_t symgen_k_sigma(int m, const symgen_real *L, const symgen_real *r
  * valid (symgen_dls_options_check). Uses *work as scratch (the QR factor of [A^T; lambda I];
  * contents undefined afterwards); A A^T is never formed.
  * Returns SYMGEN_ERR_NONFINITE (a row norm of A overflowed; nothing written), or writes *report and
- * returns SYMGEN_OK (qdot written), SYMGEN_ERR_SINGULAR, SYMGEN_ERR_FACTOR (qdot may have
- * been written with non-finite values when the final solve overflowed). */
+ * returns SYMGEN_OK (qdot written), SYMGEN_ERR_SINGULAR or SYMGEN_ERR_FACTOR (the factor
+ * failed). On SYMGEN_OK qdot is NOT checked: the final solve can overflow, and the caller
+ * must treat a non-finite qdot as SYMGEN_ERR_FACTOR. The planner does so through A qdot
+ * (m >= 1), which every non-finite qdot_j makes non-finite (a NaN or Inf times any a_ij is
+ * NaN or Inf): a finite A qdot proves qdot finite, and only a non-finite one is looked at
+ * (issue 13: checks on the outputs once). */
 symgen_status_t symgen_k_dls(const symgen_dls_kernel_t *kern, int m, int n, const symgen_real *A,
                              const symgen_real *b, const symgen_dls_options_t *opt, symgen_dls_work_t *work,
                              symgen_real *qdot, symgen_dls_report_t *report);

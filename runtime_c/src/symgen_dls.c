@@ -116,11 +116,9 @@ symgen_status_t symgen_k_dls(const symgen_dls_kernel_t *kern, int m, int n, cons
 
     /* 7. qdot = A^T (A A^T + lam^2 I)^-1 b = Q_1 R^-T b: z = R^-T b (forward substitution
      * with L = R^T), then the first n rows of Q [z; 0]. A non-finite z_i makes qdot
-     * non-finite (the reflectors mix every z_i into every row), so checking qdot covers z. */
+     * non-finite (the reflectors mix every z_i into every row). qdot is not checked here:
+     * the caller checks A qdot, which a non-finite qdot makes non-finite (internal.h). */
     symgen_k_forward(m, work->L, work->rd, b, z);
     symgen_k_qr_apply(kern, m, n, lam, work, z, qdot);
-    if (!symgen_k_finite(n, qdot)) {
-        return SYMGEN_ERR_FACTOR;
-    }
     return SYMGEN_OK;
 }

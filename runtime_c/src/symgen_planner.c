@@ -460,12 +460,19 @@ static symgen_status_t stage_rates(symgen_planner_t *pl, const symgen_mode_info_
     if (st != SYMGEN_OK) {
         return st;
     }
-    /* A qdot and w0 = Jlm_w qdot, each sum in joint order from 0 (the contract) */
+    /* A qdot and w0 = Jlm_w qdot, each sum in joint order from 0 (the contract). The solve's
+     * check: a non-finite qdot makes A qdot non-finite (symgen_k_dls, m >= 1), so qdot is
+     * tested only when the sum is not finite; non-finite, it is the solve's FACTOR. */
     symgen_k_av(m, n, A, qdot, io->Aqdot);
     symgen_k_av(3, n, T->Jlm_w, qdot, sc->w0);
     chk = symgen_k_sum(m, io->Aqdot, symgen_k_sum(3, sc->w0, SYMGEN_R(0.0)));
-    if (!SYMGEN_IS_FINITE(chk) && (!symgen_k_finite(m, io->Aqdot) || !symgen_k_finite(3, sc->w0))) {
-        return stage_failure(sc, b, n, k, m, SYMGEN_ERR_NONFINITE, progress);
+    if (!SYMGEN_IS_FINITE(chk)) {
+        if (!symgen_k_finite(n, qdot)) {
+            return stage_failure(sc, b, n, k, m, SYMGEN_ERR_FACTOR, progress);
+        }
+        if (!symgen_k_finite(m, io->Aqdot) || !symgen_k_finite(3, sc->w0)) {
+            return stage_failure(sc, b, n, k, m, SYMGEN_ERR_NONFINITE, progress);
+        }
     }
     *progress = PROGRESS_RATES;
 

@@ -425,6 +425,26 @@ static void test_planner_failures(void)
     CHECK(same_state(&pl, &snap) && pl.theta[0] <= SYMGEN_R(0.102));
     CHECK(pl.theta[0] + c.dt * info.qdot[0] > SYMGEN_R(0.102));
 
+    /* FACTOR when the solve overflows with every term and b finite (Euler: the pose and the
+     * report are in info, the rates are 0; RK4: at a later stage), the state unchanged */
+    {
+        int rk4;
+        for (rk4 = 0; rk4 < 2; ++rk4) {
+            c = base_config(1);
+            c.feedback_gain = SYMGEN_R(1.0);
+            c.integrator = (rk4 != 0) ? SYMGEN_INTEGRATOR_RK4 : SYMGEN_INTEGRATOR_EULER;
+            CHECK_ST(symgen_planner_init(&pl, &toy_overflow_model, &c, THETA0, QUAT0), SYMGEN_OK);
+            st = step_until_failure(&pl, &snap, &info, &k);
+            CHECK(st == SYMGEN_ERR_FACTOR && k > 1 && k < 400);
+            CHECK(same_state(&pl, &snap));
+            CHECK((rk4 != 0) || (all_eq(SYMGEN_MAX_N, info.qdot, SYMGEN_R(0.0)) && all_eq(SYMGEN_MAX_M, info.b, SYMGEN_R(0.0))
+                                  && all_eq(SYMGEN_MAX_M, info.Aqdot, SYMGEN_R(0.0)) && info.sigma > SYMGEN_R(0.0)
+                                  && info.lambda == c.lambda && info.p_e[0] > SYMGEN_R(1e30)));
+            CHECK_ST(symgen_planner_step(&pl, &info), SYMGEN_ERR_FACTOR);
+            CHECK(same_state(&pl, &snap));
+        }
+    }
+
     /* MODEL during the run: info keeps t, p_d, R_d; p_e is 0 */
     c = base_config(1);
     CHECK_ST(symgen_planner_init(&pl, &toy_late_fail_model, &c, THETA0, QUAT0), SYMGEN_OK);

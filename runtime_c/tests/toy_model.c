@@ -1,6 +1,7 @@
 /* Toy models for the runtime tests: see toy_model.h. */
 #include "toy_model.h"
 
+#include <float.h>
 #include <math.h>
 
 /* the toy model needs only the public header (it is also built outside the runtime's
@@ -9,9 +10,11 @@
 #if SYMGEN_REAL_IS_FLOAT
 #define TOY_SIN(x) sinf(x)
 #define TOY_COS(x) cosf(x)
+#define TOY_REAL_MAX FLT_MAX
 #else
 #define TOY_SIN(x) sin(x)
 #define TOY_COS(x) cos(x)
+#define TOY_REAL_MAX DBL_MAX
 #endif
 
 static const symgen_real HS_DIAG[3] = { TOY_R(3.0), TOY_R(2.8), TOY_R(3.2) };
@@ -182,6 +185,27 @@ static int late_fail_eval_terms(const symgen_real quat[4], const symgen_real *th
     return toy_eval_terms(quat, theta, out);
 }
 
+/* toy_overflow_model: once theta[0] > 0.105, p_e[0] is a tenth of the largest real (finite,
+ * and so is b = v_d + K (p_d - p_e)) and the position rows of J_g are scaled by 1e-3: the
+ * DLS solve (about 500 b) overflows while every term and b are finite */
+static int overflow_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    int i;
+    int j;
+    if (toy_eval_terms(quat, theta, out) != 0) {
+        return 1;
+    }
+    if (theta[0] > TOY_R(0.105)) {
+        out->p_e[0] = TOY_REAL_MAX / TOY_R(10.0);
+        for (j = 0; j < 6; ++j) {
+            for (i = 0; i < 3; ++i) {
+                out->Jg[i + 6 * j] *= TOY_R(1e-3);
+            }
+        }
+    }
+    return 0;
+}
+
 #define WIDE TOY_R(10.0)
 static const symgen_real LOWER[7] = { -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE, -WIDE };
 static const symgen_real UPPER[7] = { WIDE, WIDE, WIDE, WIDE, WIDE, WIDE, WIDE };
@@ -204,6 +228,7 @@ const symgen_model_t toy_singular_model = { "toy_singular", 6, 1, singular_eval_
 const symgen_model_t toy_fail_model = { "toy_fail", 6, 1, fail_eval_terms, LOWER, UPPER, RATE, 0, NULL };
 const symgen_model_t toy_nan_model = { "toy_nan", 6, 1, nan_eval_terms, LOWER, UPPER, RATE, 0, NULL };
 const symgen_model_t toy_late_nan_model = { "toy_late_nan", 6, 1, late_nan_eval_terms, LOWER, UPPER, RATE, 0, NULL };
+const symgen_model_t toy_overflow_model = { "toy_overflow", 6, 1, overflow_eval_terms, LOWER, UPPER, RATE, 0, NULL };
 const symgen_model_t toy_late_fail_model = { "toy_late_fail", 6, 1, late_fail_eval_terms, LOWER, UPPER, RATE, 0, NULL };
 const symgen_model_t toy_slow_model = { "toy_slow", 6, 1, toy_eval_terms, LOWER, UPPER, SLOW, 0, NULL };
 const symgen_model_t toy_tiny_rate_model = { "toy_tiny_rate", 6, 1, toy_eval_terms, LOWER, UPPER, TINY_RATE, 0, NULL };

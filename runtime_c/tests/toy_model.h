@@ -19,6 +19,8 @@ extern const symgen_model_t toy_late_nan_model; /* a NaN in term toy_nan_term af
                                                    toy_nan_after evaluations */
 extern int toy_nan_term;
 extern int toy_nan_after;
+extern const symgen_model_t toy_overflow_model; /* the DLS solve overflows once theta[0] > 0.105
+                                                   (terms and b finite) */
 extern const symgen_model_t toy_late_fail_model;/* fails once theta[0] > 0.105 */
 extern const symgen_model_t toy_slow_model;     /* rate limits 0.02 rad/s */
 extern const symgen_model_t toy_tiny_rate_model;/* rate limits 1e-9 rad/s */
