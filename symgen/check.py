@@ -2,10 +2,20 @@
 print a summary."""
 from __future__ import annotations
 
+import sys
+
 import numpy as np
 
 from .errors import reports_errors
 from .robot import load_robot
+
+# Values that are valid but more likely a unit mistake (`check` warns; nothing refuses them):
+# a revolute range within +-RAD_LIKE_DEG deg (radians where degrees are expected), a
+# prismatic range or rate beyond SI_LIKE_MM (millimetres where metres are expected), a
+# revolute rate beyond FAST_DEG_S deg/s (URDF: degrees per second where rad/s are expected)
+RAD_LIKE_DEG = 6.3
+SI_LIKE_MM = 10.0
+FAST_DEG_S = 720.0
 
 
 def summary(robot) -> str:
@@ -47,9 +57,48 @@ def summary(robot) -> str:
         shown = ", ".join(fixed[:8]) + (f", ... ({len(fixed)} in all)" if len(fixed) > 8 else "")
         lines.append(f"frames     end effector{'s' if robot.k > 1 else ''} {', '.join(robot.end_effectors)}; links merged "
                      f"by fixed joints, end effectors only with --end-effector LINK: {shown}")
+    lines += limit_lines(robot)
     lines.append(f"C runtime  {c_runtime_fit(robot)}")
     lines.append(f"sha256     {robot.sha256}")
     return "\n".join(lines)
+
+
+def _independent(robot):
+    return [l for l in robot.links if l.mimic is None]
+
+
+def limit_lines(robot) -> list[str]:
+    """Each independent joint's range and rate limit in the units of robot and scenario files
+    (deg, deg/s; m, m/s), whatever the file gave (a URDF gives rad), one line per joint."""
+    rows = []
+    for l in _independent(robot):
+        k = l.kind
+        lo, hi = (k.to_display(x) for x in l.limits)
+        rows.append((l.joint_name or l.name, f"[{lo:.6g}, {hi:.6g}] {k.display_unit}",
+                     f"{k.to_display(l.rate_limit):.6g} {k.display_rate_unit}"))
+    w0 = max(len(r[0]) for r in rows)
+    w1 = max(len(r[1]) for r in rows)
+    return [f"{'limits' if i == 0 else '':<11}{nm:<{w0}}  {rng:<{w1}}  rate {rate}" for i, (nm, rng, rate) in enumerate(rows)]
+
+
+def unit_warnings(robot) -> list[tuple[str, str]]:
+    """(field, why) of limits that are valid but look like a unit mistake."""
+    out = []
+    for l in _independent(robot):
+        name = l.joint_name or l.name
+        rng = [float(l.kind.to_display(x)) for x in l.limits]
+        if l.kind.rotates and max(abs(x) for x in rng) <= RAD_LIKE_DEG:
+            out.append((name, f"revolute range [{rng[0]:.6g}, {rng[1]:.6g}] deg within +-{RAD_LIKE_DEG:g} deg: "
+                              "radians where degrees are expected (robot TOML files give deg, URDF rad)?"))
+        if l.kind.translates and max(abs(x) for x in l.limits) > SI_LIKE_MM:
+            out.append((name, f"prismatic range {list(l.limits)} m beyond +-{SI_LIKE_MM:g} m: millimetres where "
+                              "metres are expected?"))
+        if l.kind.translates and l.rate_limit > SI_LIKE_MM:
+            out.append((name, f"rate limit {l.rate_limit:g} m/s: millimetres per second where m/s are expected?"))
+        if l.kind.rotates and l.kind.to_display(l.rate_limit) > FAST_DEG_S:
+            out.append((name, f"rate limit {l.kind.to_display(l.rate_limit):.6g} deg/s, above {FAST_DEG_S:g} deg/s: "
+                              "a unit mistake (robot TOML files give deg/s, URDF velocity rad/s)?"))
+    return out
 
 
 def fixed_frames(robot) -> list[str]:
@@ -92,5 +141,8 @@ def add_arguments(p):
 
 @reports_errors("symgen check")
 def run(args) -> int:
-    print(summary(load_robot(args.robot, getattr(args, "end_effectors", None))))
+    robot = load_robot(args.robot, getattr(args, "end_effectors", None))
+    print(summary(robot))
+    for field, why in unit_warnings(robot):
+        print(f"symgen check: warning: {robot.source}: {field}: {why}", file=sys.stderr)
     return 0

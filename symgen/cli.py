@@ -47,7 +47,8 @@ def main(argv: list[str] | None = None) -> int:
         words = list(sys.argv[1:] if argv is None else argv)
         cmd = next((w for w in words if not w.startswith("-")), None)
         how, code = stop_words(e)
-        print(f"symgen{' ' + cmd if cmd else ''}: {how}", file=sys.stderr)
+        note = getattr(e, "symgen_note", None)   # what the stop left, when a command says it
+        print(f"symgen{' ' + cmd if cmd else ''}: {how}{'; ' + note if note else ''}", file=sys.stderr)
         return code
     finally:
         if sigterm is not None:

@@ -115,6 +115,16 @@ def is_bare_name(s: str) -> bool:
     return "/" not in s and os.sep not in s and not s.endswith(".toml")
 
 
+def did_you_mean(name: str, options) -> str:
+    """ "did you mean 'x'? " for the option closest to a mistyped `name` (difflib, similarity
+    at least 0.8: 'r_tol' finds 'r_tool', 'gripper' does not find 'upper'), "" when none is
+    that close: the start of the bracket of an unknown-name message."""
+    import difflib
+
+    close = difflib.get_close_matches(name, list(options), n=1, cutoff=0.8)
+    return f"did you mean {close[0]!r}? " if close else ""
+
+
 def resolve_input_path(name_or_path, folder: Path, what: str, error=InputFileError) -> Path:
     """The input file a command-line argument names: a bare NAME (no folder part, not
     ending in .toml) that a shipped file NAME.toml in `folder` has is that shipped file,

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import Checker, InputFileError, not_a_file, parse_toml, read_input_text, resolve_input_path, shipped_names
+from .errors import Checker, InputFileError, did_you_mean, not_a_file, parse_toml, read_input_text, resolve_input_path, shipped_names
 from . import joints
 from .joints import JointKind, joint_kind, kinds_of
 from .rotations import ELEMENTARY
@@ -701,7 +701,8 @@ def select_end_effectors(robot: Robot, names) -> Robot:
             chosen.append(EndEffector(nm, i, np.asarray(robot.links[i].b, dtype=float), np.asarray(robot.ee_rotation)))
         else:
             problems.append((f"end effector {nm!r}", f"no end effector or link named {nm!r} "
-                                                     f"(end effectors: {', '.join(have)}; links: {', '.join(links)})"))
+                                                     f"({did_you_mean(nm, [*have, *links])}end effectors: "
+                                                     f"{', '.join(have)}; links: {', '.join(links)})"))
     if not chosen and not problems:
         problems.append(("end effector", "the list of end effectors is empty"))
     if len(set(e.name for e in chosen)) != len(chosen):

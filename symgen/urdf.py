@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import MAX_MAGNITUDE, not_a_file, read_input_text
+from .errors import MAX_MAGNITUDE, did_you_mean, not_a_file, read_input_text
 from .joints import PRISMATIC, REVOLUTE
 from .robot import BASE, Body, EndEffector, Link, Mimic, Robot, RobotError, _Checker, ROBOT_NAME_MAX, reserved_name_prefix
 
@@ -149,7 +149,10 @@ def read_urdf_text(text: str, source: str) -> UModel:
     """The URDF text of file `source` as a UModel; RobotError when it is not well-formed XML,
     not a <robot>, or yourdfpy cannot read it."""
     from lxml import etree
-    import yourdfpy
+
+    from . import interrupts
+    with interrupts.remembered(raise_inside=False):   # trimesh's import catches BaseException
+        import yourdfpy
 
     try:
         root = etree.fromstring(text.encode(), parser=etree.XMLParser(remove_blank_text=True))
@@ -480,10 +483,13 @@ def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str
     if not names:
         c.fail("<robot>", "no moving joint: nothing to plan for (the tree has only fixed joints)")
     ees, seen = [], set()
+    ends = [ln for ln in body_of if not any(j.parent == ln for j in joints)]   # tool frames included
     for ename in names:
         if ename not in body_of:
-            sample = ", ".join(repr(moving[i].child) for i in leaves[:6])
-            c.fail(f"end effector {ename!r}", f"no link named {ename!r} in the URDF (leaf links: {sample}{', ...' if len(leaves) > 6 else ''})")
+            sample = ", ".join(repr(ln) for ln in ends[:6])
+            c.fail(f"end effector {ename!r}", f"no link named {ename!r} in the URDF ({did_you_mean(ename, body_of)}"
+                                              f"links without children: {sample}{', ...' if len(ends) > 6 else ''}; "
+                                              "any link can be one)")
             continue
         if ename in seen:
             c.fail(f"end effector {ename!r}", "named twice")

@@ -298,6 +298,9 @@ def _write_folder(files, out, option: str) -> list[Path]:
             keep_mode(out / name, tmp / name)   # a replaced file keeps its permissions and owner
             os.replace(tmp / name, out / name)
         (out / PENDING).unlink()   # the new manifest is in place: the journal is done
+    except KeyboardInterrupt as e:   # Ctrl-C or SIGTERM between the renames: said in its line
+        e.symgen_note = f"{out} is partly replaced (every file whole); the same command again completes it"
+        raise
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return [out / n for n in names]

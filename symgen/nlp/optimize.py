@@ -2,18 +2,15 @@
 and the planner-compatible run log (symgen.runlog) and summary (symgen.planning.output)."""
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import math
-import signal
-import threading
 import time
 from dataclasses import dataclass, field
 from enum import IntEnum
 
 import numpy as np
 
-from .. import progress, runlog
+from .. import interrupts, progress, runlog
 from ..planning.backends import run as run_backend
 from ..planning.preflight import REACH_MARGIN, reach_bound_of
 from ..planning.output import rotation_angles_deg, signed_extreme, summarize, wrap_deg
@@ -306,28 +303,12 @@ def _base_summary(nsc: NLPScenario, status: NLPStatus, message: str) -> dict:
     }
 
 
-@contextlib.contextmanager
 def interruptible():
-    """A Ctrl-C during an IPOPT solve is an interruption: CasADi catches the KeyboardInterrupt
-    raised in its callbacks and returns a failed solve ("NonIpopt_Exception_Thrown"), which
-    was then written over the previous run's outputs as NLP_FAILED. The SIGINT is remembered
-    and raised again once the solve returns (in the main thread; elsewhere no handler is set)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    hit = []
-
-    def handler(signum, frame):
-        hit.append(signum)
-        raise KeyboardInterrupt
-
-    old = signal.signal(signal.SIGINT, handler)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, old)
-    if hit:
-        raise KeyboardInterrupt
+    """A Ctrl-C (or SIGTERM) during an IPOPT solve is an interruption: CasADi catches the
+    KeyboardInterrupt raised in its callbacks and returns a failed solve
+    ("NonIpopt_Exception_Thrown"), which was then written over the previous run's outputs as
+    NLP_FAILED. The signal is remembered and raised again once the solve returns."""
+    return interrupts.remembered(raise_inside=True)
 
 
 def optimize(nsc: NLPScenario, verbose: bool = False, planned: runlog.RunLog | None = None) -> Result:

@@ -191,9 +191,11 @@ def _resolve_robot(value: str, scenario_dir: Path, c: _Checker, end_effectors=No
                                    "give a path ending in .toml or .urdf for a robot file")
         return load_robot(ROBOTS_DIR / f"{value}.toml", end_effectors)
     except (RobotError, InputFileError) as e:
-        field = "end_effectors" if end_effectors is not None and "end" in " ".join(e.lines()).lower() \
-            and "effector" in " ".join(e.lines()).lower() else "robot"
-        return c.fail(field, "the robot file is invalid: " + "; ".join(e.lines()))
+        # only unknown end-effector names: the scenario's list is wrong, not the robot file
+        problems = getattr(e, "problems", None) or [("robot", "")]
+        if end_effectors is not None and all(fld.startswith("end effector") for fld, _ in problems):
+            return c.fail("end_effectors", "; ".join(e.lines()))
+        return c.fail("robot", "the robot file is invalid: " + "; ".join(e.lines()))
 
 
 def _mode_target(c: _Checker, tgt: dict, key: str, needed: bool, where: str, need_why: str = "",

@@ -324,7 +324,11 @@ def test_a_rerun_after_an_interrupted_write_is_accepted(tmp_path, capsys, monkey
         return real(a, b)
 
     monkeypatch.setattr(output.os, "replace", stop_at_sixth)
+    capsys.readouterr()
     assert main(["generate", "xu2008", "--out", str(out), "--precision", interrupted]) == 130
+    # the line says what the stop left and how to finish (an audit: no hint before)
+    assert capsys.readouterr().err == (f"symgen generate: interrupted; {out} is partly replaced (every file whole); "
+                                       "the same command again completes it\n")
     monkeypatch.undo()
     assert main(["generate", "xu2008", "--out", str(out), "--precision", then]) == 0, capsys.readouterr().err
     clean = tmp_path / "clean"

@@ -255,6 +255,34 @@ def test_check_says_whether_the_c_runtime_holds_the_robot(capsys):
     assert why.startswith("beyond it: the arm has n = 65 joints; the C runtime supports at most SYMGEN_MAX_N = 64"), why
 
 
+def test_check_prints_the_limits_and_warns_of_values_in_the_wrong_unit(tmp_path, capsys):
+    """An audit's robot files with a revolute range written in radians (read as deg), a
+    prismatic range in mm and a rate in mm/s passed `check` silently, and its summary showed
+    no limits to spot them in. Each joint's range and rate limit is now a line of the
+    summary (deg, m), and such values are warnings (stderr; still exit 0)."""
+    import symgen.robot as robot_mod
+    from symgen.cli import main
+
+    assert main(["check", "xu2008"]) == 0
+    out, err = capsys.readouterr()
+    assert "limits     B1  [-270, 270] deg    rate 30 deg/s\n" in out and \
+           "           B6  [-3600, 3600] deg  rate 360 deg/s\n" in out, out
+    assert err == ""
+    text = (robot_mod.ROBOTS_DIR / "xu2008.toml").read_text()
+    assert text.count("limits = [-270.0, 270.0]") == 5 and text.count("rate_limit = 30.0") == 5
+    path = tmp_path / "rad.toml"
+    path.write_text(text.replace("limits = [-270.0, 270.0]", "limits = [-2.96, 2.96]", 1)
+                    .replace("rate_limit = 30.0", "rate_limit = 1000.0", 1))
+    assert main(["check", str(path)]) == 0
+    out, err = capsys.readouterr()
+    assert "limits     B1  [-2.96, 2.96] deg  rate 1000 deg/s" in out, out
+    assert err.splitlines() == [
+        f"symgen check: warning: {path}: B1: revolute range [-2.96, 2.96] deg within +-6.3 deg: radians where degrees "
+        "are expected (robot TOML files give deg, URDF rad)?",
+        f"symgen check: warning: {path}: B1: rate limit 1000 deg/s, above 720 deg/s: a unit mistake (robot TOML files "
+        "give deg/s, URDF velocity rad/s)?"], err
+
+
 def test_cli_check_bad_file(tmp_path, capsys):
     from symgen.cli import main
 

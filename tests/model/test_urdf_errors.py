@@ -209,3 +209,18 @@ def test_check_lists_no_frames_of_a_toml_robots_arm_urdf(tmp_path, capsys):
         f.write('end_effector = "l7"\n')
     assert main(["check", str(tmp_path / "sat.toml")]) == 0, capsys.readouterr().err
     assert "\nframes " not in capsys.readouterr().out
+
+
+def test_an_unknown_end_effector_names_the_closest_link_and_the_childless_ones(capsys):
+    """The list gave the leaf links of the moving joints ('fore', 'finger'), not the tool
+    frames fixed to them ('tool'), which are what one usually names; and no suggestion."""
+    from symgen.cli import main
+
+    path = Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf"
+    assert main(["check", str(path), "--end-effector", "tol"]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1, err
+    assert "end effector 'tol': no link named 'tol' in the URDF (did you mean 'tool'? links without children: " \
+           "'payload', 'tool', 'finger'; any link can be one)" in err, err
+    assert main(["check", str(path), "--end-effector", "gripper"]) == 1
+    assert "did you mean" not in capsys.readouterr().err    # nothing close: no guess

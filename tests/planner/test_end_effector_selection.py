@@ -135,3 +135,17 @@ def test_a_found_folder_of_another_selection_is_skipped_not_refused(tmp_path, mo
     # given explicitly, the folder of the other selection is still refused (the user named it)
     with pytest.raises(GeneratedError, match="was generated for the end effectors left_tool, right_tool"):
         generated.find_generated(rev, "double", folder)
+
+
+def test_a_mistyped_end_effector_is_the_scenarios_field_not_an_invalid_robot(tmp_path, capsys):
+    """An audit's scenario with end_effectors = [..., "r_tol"] was told "end_effectors: the
+    robot file is invalid: ... (leaf links: ...)", the robot file being fine and the list
+    leaving out the tool frames it could have named. The line now blames the field, and
+    names the closest link and the childless links (tool frames included)."""
+    path = _scenario(tmp_path, ["left_tool", "right_tol"])
+    rc = cli.main(["plan", "--scenario", str(path), "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1, err
+    assert "sel.toml: end_effectors: " in err and "invalid" not in err, err
+    assert "did you mean 'right_tool'?" in err, err
+    assert not (tmp_path / "out").exists()

@@ -1,0 +1,61 @@
+"""A Ctrl-C or SIGTERM while a URDF command imports yourdfpy was lost (an audit): trimesh's
+import, which yourdfpy runs (0.8 s), catches BaseException, so the KeyboardInterrupt or
+Terminated raised in it vanished and the command ran to its end with exit 0. The signal is
+now remembered during that import and raised once it returns (symgen.interrupts.remembered).
+
+The test makes the swallowing deterministic: an import hook sends the signal at trimesh's
+import and catches BaseException around it, as trimesh does."""
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from symgen import interrupts
+
+URDF = Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf"
+
+SWALLOWING_IMPORT = r'''
+import importlib.abc, os, signal, sys
+
+class Swallow(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path, target=None):
+        if name == "trimesh":
+            sys.meta_path.remove(self)
+            try:                      # what trimesh's import does with an interrupt
+                os.kill(os.getpid(), getattr(signal, sys.argv[2]))
+                for _ in range(100000):
+                    pass
+            except BaseException:
+                pass
+        return None
+
+sys.meta_path.insert(0, Swallow())
+from symgen.cli import main
+sys.exit(main(["check", sys.argv[1]]))
+'''
+
+
+@pytest.mark.parametrize("sig, words, code", [("SIGINT", "interrupted", 130), ("SIGTERM", "terminated", 143)])
+def test_a_signal_during_the_urdf_import_stops_the_command(sig, words, code):
+    p = subprocess.run([sys.executable, "-c", SWALLOWING_IMPORT, str(URDF), sig], capture_output=True,
+                       text=True, timeout=120)
+    assert (p.returncode, p.stderr, p.stdout) == (code, f"symgen check: {words}\n", ""), (p.returncode, p.stderr)
+
+
+def test_remembered_raises_after_the_block_and_restores_the_handlers():
+    import os
+
+    with pytest.raises(KeyboardInterrupt):
+        with interrupts.remembered(raise_inside=False):
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(100000):   # the handler runs here and raises nothing
+                pass
+            ran_on = True
+    assert ran_on
+    with interrupts.remembered(raise_inside=False):   # no signal: nothing raised
+        pass
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
