@@ -33,6 +33,14 @@ def _rebuilt(cls, args, state):
     return e
 
 
+def shown(name) -> str:
+    """A path or file name as a one-line message shows it: as it is, or quoted (repr) when it
+    holds a newline, an escape or another character that is not printable, which would
+    break the message's one line or the terminal."""
+    text = str(name)
+    return text if text.isprintable() else repr(text)
+
+
 class PicklableError:
     """A mixin for exceptions whose __init__ takes other arguments than their `args`: they
     pickle by state (a worker process's error reaches the parent; multiprocessing.Pool hung
@@ -54,7 +62,7 @@ class InputFileError(PicklableError, ValueError):
 
     def lines(self) -> list[str]:
         """One self-contained line per problem: FILE: FIELD: WHY."""
-        return [f"{self.source}: {fld}: {why}" for fld, why in self.problems]
+        return [f"{shown(self.source)}: {fld}: {why}" for fld, why in self.problems]
 
 
 class OutputPathError(PicklableError, ValueError):
@@ -62,7 +70,7 @@ class OutputPathError(PicklableError, ValueError):
 
     def __init__(self, option: str, path, why: str):
         self.option, self.path, self.why = option, str(path), why
-        super().__init__(f"{option} {path}: {why}")
+        super().__init__(f"{option} {shown(path)}: {why}")
 
     def lines(self) -> list[str]:
         return [str(self)]

@@ -5,7 +5,7 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from ..errors import InputFileError, report
+from ..errors import InputFileError, report, shown
 
 
 DEFAULT_WORKERS = 2
@@ -108,9 +108,9 @@ def run(args) -> int:
              else f"on {e['workers']} worker{'' if e['workers'] == 1 else 's'}") + ": "
           f"{e['runs_per_s'] or 0:.1f} runs/s, scheduler overhead "
           + (f"{e['scheduler_overhead_pct']}%" if e['scheduler_overhead_pct'] is not None else "n/a"))
-    print(f"wrote {args.out}/runs.parquet, {args.out}/summary.json"
+    print(f"wrote {shown(f'{args.out}/runs.parquet')}, {shown(f'{args.out}/summary.json')}"
           + (f", {len(s['figures'])} figures" if s["figures"] else "")
-          + (f", {len(s['worst_runs'])} worst runs in {args.out}/worst" if s["worst_runs"] else ""))
+          + (f", {len(s['worst_runs'])} worst runs in {shown(f'{args.out}/worst')}" if s["worst_runs"] else ""))
     if e["tasks_failed"]:
         print(f"symgen campaign: {len(e['tasks_failed'])} task(s) failed for good (first: {e['tasks_failed'][0]}); "
               "their runs are missing: run the same command again to resume", file=sys.stderr)

@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from ..cbind.build import BuildError
-from ..errors import REPORTED, OutputPathError, reports_errors, write_failure
+from ..errors import REPORTED, OutputPathError, reports_errors, shown, write_failure
 from ..robot import load_robot
 from . import bundle, dls_kernels, output
 from .generator import (DEFAULT_FUNCTIONS, KNOWN_FUNCTIONS, PRECISIONS, CodegenError, dls_dimensions,
@@ -77,7 +77,7 @@ def run(args) -> int:
         output.write_folder(files, args.out)
     except OSError as e:  # the disk failed mid-way: every file is still whole
         raise OutputPathError("--out", args.out, write_failure(e)) from None
-    print(f"{PROG}: {robot.name} ({args.precision}) -> {args.out} ({len(files)} files)")
+    print(f"{PROG}: {robot.name} ({args.precision}) -> {shown(args.out)} ({len(files)} files)")
     if max_n is not None:
         print(f"{PROG}: note: {robot.name} has n = {robot.n} joints, above the runtime's default SYMGEN_MAX_N; "
               f"the generated {robot.name}.mk and CMakeLists.txt set SYMGEN_MAX_N = {max_n}: compile every file "

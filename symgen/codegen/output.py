@@ -36,7 +36,7 @@ import shutil
 import tempfile
 from pathlib import Path, PurePosixPath
 
-from ..errors import OutputPathError, check_output_folder, process_umask, write_failure
+from ..errors import OutputPathError, check_output_folder, process_umask, shown, write_failure
 from ..fileio import atomic_write_text, holding, is_temp_of, keep_mode, read_json, read_regular_bytes
 
 MANIFEST = "manifest.json"
@@ -105,7 +105,7 @@ def check_folder(out, option: str = "--out") -> dict[str, str] | None:
                         and not (is_temp_of(p.name, PENDING) and p.is_file() and not p.is_symlink()))
         if others:
             # (the entries named: a hidden one, a dead write's temporary file, was not visible)
-            held = ", ".join(n if n.isprintable() else repr(n) for n in others[:3]) \
+            held = ", ".join(shown(n) for n in others[:3]) \
                 + (f" and {len(others) - 3} more" if len(others) > 3 else "")   # (a newline, an escape: quoted)
             _fail(out, f"folder is not empty (it holds {held}) and holds no symgen {MANIFEST} (symgen writes "
                        "only into a new or empty folder, or over its own previous output); choose another folder",

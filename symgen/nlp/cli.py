@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import runlog
-from ..errors import REPORTED, check_run_folder, reports_errors
+from ..errors import REPORTED, check_run_folder, reports_errors, shown
 from ..fileio import atomic_open, record_written, writing_into
 from ..joints import display_scales
 from ..planning.generated import GeneratedError, find_generated
@@ -169,7 +169,7 @@ def run(args) -> int:
         lines.append(("C playback vs verification (max |dq|)", cp.get("max_quat_diff", cp.get("error"))))
     for k, v in lines:
         print(f"{k:46s} {_fmt(v)}")
-    print("wrote " + ", ".join(str(p) for p in written))
+    print("wrote " + ", ".join(shown(p) for p in written))
     if res.status != NLPStatus.OK:
         print(f"symgen optimize: {s['status']}: {s['message']}", file=sys.stderr)
         return 1

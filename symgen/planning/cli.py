@@ -14,7 +14,7 @@ from pathlib import Path
 
 from .. import animate, runlog
 from ..cbind.build import BuildError
-from ..errors import REPORTED, check_run_folder, report
+from ..errors import REPORTED, check_run_folder, report, shown
 from ..fileio import read_json, record_written, writing_into
 from ..cbind.library import CError
 from . import preflight
@@ -193,7 +193,7 @@ def run(args) -> int:
         if k.startswith("max_joint_rate_") and summary[k] is None:
             continue   # the robot has no joint of that unit
         print(f"{k:32s} {_fmt(summary[k])}")
-    print("wrote " + ", ".join(str(p) for p in written))
+    print("wrote " + ", ".join(shown(p) for p in written))
     if summary["stop"] is not None:
         print(f"{PROG}: {sc.source}: {summary['stop']['message']}", file=sys.stderr)
     return 0 if summary["complete"] else 1

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..codegen.render import c_comment, model_id
-from ..errors import REPORTED, OutputPathError, check_output_folder, report
+from ..errors import REPORTED, OutputPathError, check_output_folder, report, shown
 from ..fileio import NotRegularFile, atomic_write_text, open_regular
 from . import preflight
 from ..cbind.validate import float_problems
@@ -285,5 +285,5 @@ def run(args) -> int:
         write_atomic(args.out, text)
     except OSError as e:
         return report(OutputPathError("--out", args.out, f"cannot write: {e.strerror or e}"), PROG, 2)
-    print(f"wrote {args.out}")
+    print(f"wrote {shown(args.out)}")
     return 0

@@ -11,7 +11,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ..errors import REPORTED, check_run_folder, reports_errors
+from ..errors import REPORTED, check_run_folder, reports_errors, shown
 from .interp import KINDS
 from .defaults import DEFAULT_KD, DEFAULT_KP, DEFAULT_PHYSICS_DT, INTEGRATORS
 
@@ -80,5 +80,5 @@ def run(args) -> int:
                         integrator=args.integrator)
     for key, label in PRINTED:
         print(f"{label:42s} {_fmt(res.summary.get(key))}")
-    print("wrote " + ", ".join(str(p) for p in res.written))
+    print("wrote " + ", ".join(shown(p) for p in res.written))
     return 0

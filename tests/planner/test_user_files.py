@@ -487,3 +487,21 @@ def test_a_fifo_in_the_generated_dir_is_named_not_waited_on(tmp_path, fifo):
     assert res.returncode == 2 and len(err) == 1, res.stderr
     why = "missing, though the folder's manifest.json lists it" if missing else "is not a regular file"
     assert f"{gen / fifo}: {why}" in err[0], err
+
+
+def test_a_path_with_a_newline_is_quoted_in_every_one_line_message(tmp_path, capsys):
+    """An --out path holding a newline broke refusals and the "wrote ..." line into two
+    lines (a re-audit; entry names were quoted already). Paths that are not printable are
+    shown quoted (symgen.errors.shown)."""
+    from symgen.errors import InputFileError, OutputPathError
+
+    odd = tmp_path / "a\nb"
+    assert OutputPathError("--out", odd, "why").lines() == [f"--out {str(odd)!r}: why"]
+    assert InputFileError(str(odd), [("field", "why")]).lines() == [f"{str(odd)!r}: field: why"]
+    assert _plan(odd / "run") == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[-1].startswith(f"wrote {str(odd / 'run' / 'trajectory.csv')!r}, "), out[-1]
+    (odd / "run" / "trajectory.csv").write_text("mine\n")     # the user's edit: refused, one line
+    assert _plan(odd / "run") == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and repr(str(odd / "run")) in err, err
