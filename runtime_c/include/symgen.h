@@ -411,7 +411,10 @@ symgen_status_t symgen_planner_steps_total(const symgen_planner_t *planner, int3
  * v_d, w_d (end effectors: 3, 9, 3, 3 values per end effector of the model, as the
  * config's targets) and w_0d (base). Any output may be NULL to skip it.
  * SYMGEN_OK means every output is finite; SYMGEN_ERR_NONFINITE (nothing written) if one
- * is not (init refuses the set-ups where that can happen short of the last rounding). */
+ * is not (init refuses the set-ups where that can happen short of the last rounding).
+ * R_d = Rot(u, s phi) R_e(start) is a rotation as far as the model's start R_e is one:
+ * to rounding for a generated model; init accepts an R_e within 1e-3 of a rotation (a
+ * float model of a long chain rounds beyond 1e-6), and R_d keeps that error. */
 symgen_status_t symgen_planner_path(const symgen_planner_t *planner, symgen_real t,
                                     symgen_real *p_d, symgen_real *R_d, symgen_real *v_d,
                                     symgen_real *w_d, symgen_real w0_d[3]);
@@ -489,7 +492,8 @@ symgen_status_t symgen_joint_table_eval(const symgen_joint_table_t *table, symge
  * than SYMGEN_RUN_MAX_STEPS (float: 2^22, as the planner: the step times t_0 + k dt stay
  * distinct), or a table time beyond SYMGEN_RUN_MAX_TIME_STEPS dt in magnitude (float: a
  * table must start near 0 for the same reason); SYMGEN_ERR_MODEL if the model fails at the
- * start state. quat0 is kept as given.
+ * start state, SYMGEN_ERR_NONFINITE if the start base rate w_0 = J_lm_w qdot overflows.
+ * quat0 is kept as given.
  * quat0 and table may point into *pb (they are read before *pb is written).
  * On failure *pb is not modified; on success every byte of *pb is defined (padding and
  * theta, qdot past n are 0). */
@@ -502,7 +506,8 @@ symgen_status_t symgen_playback_init(symgen_playback_t *pb, const symgen_model_t
  * SYMGEN_ERR_MODEL if a model evaluation fails; SYMGEN_ERR_RATE_LIMIT if an interpolated
  * rate (at any RK4 stage or the new state) exceeds the model's rate limit;
  * SYMGEN_ERR_JOINT_LIMIT if the new theta leaves [lower, upper]; SYMGEN_ERR_NONFINITE for
- * a NaN/Inf result. On any failure the state is unchanged. */
+ * a NaN/Inf result (the new w0 included: finite terms times finite rates can overflow). On
+ * any failure the state is unchanged. */
 symgen_status_t symgen_playback_step(symgen_playback_t *pb);
 
 /* Copy the state out; any output may be NULL to skip it (but not all of them). */

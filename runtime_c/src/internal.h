@@ -177,8 +177,12 @@ symgen_status_t symgen_quat_to_matrix(const symgen_real q[4], symgen_real R[9]);
  * makes u's first component above 1/4 positive; phi = pi - atan2(u . e, -c). The norms are
  * scaled (symgen_k_norm: no zero axis when |e|^2 overflows). SYMGEN_ERR_NONFINITE for
  * NaN/Inf inputs or when D, e or c overflow; SYMGEN_ERR_RANGE when no unit axis results
- * (D far from a rotation). On SYMGEN_OK u is unit within 1e-6 and phi in
- * [0, pi + SYMGEN_HALF_TURN_EPS]. */
+ * (D far from a rotation). On SYMGEN_OK u is unit within 1e-6 and phi is in
+ * [0, pi + SYMGEN_HALF_TURN_EPS] when R0 and Rf are rotations to rounding; a D off a
+ * rotation (e and c inconsistent) can put phi beyond that in the half-turn band (a fuzzing
+ * audit: pi + 3.6e-3 for an Rf that symgen_rotation_check refuses; through the planner,
+ * whose R0 is within SYMGEN_MODEL_ROT_TOL of a rotation, 2.7e-11 beyond). A turn of
+ * pi + d about u is the turn of pi - d about -u: the path is the same. */
 symgen_status_t symgen_axis_angle(const symgen_real R0[9], const symgen_real Rf[9],
                                   symgen_real u[3], symgen_real *phi);
 

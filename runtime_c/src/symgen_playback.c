@@ -123,7 +123,8 @@ static int rates_ok(const symgen_model_t *model, int32_t n, const symgen_real *q
     return ok;
 }
 
-/* w_0 = J_lm_w(q, theta) qdot, summed k = 0..n-1. */
+/* w_0 = J_lm_w(q, theta) qdot, summed k = 0..n-1; SYMGEN_ERR_NONFINITE when a sum overflows
+ * (finite terms can: an audit's fuzzed model; w0 is then written but not OK). */
 static symgen_status_t base_rate(const symgen_model_t *model, int32_t n, const symgen_real q[4],
                                  const symgen_real *theta, const symgen_real *qdot, symgen_real w0[3])
 {
@@ -141,7 +142,7 @@ static symgen_status_t base_rate(const symgen_model_t *model, int32_t n, const s
         }
         w0[r] = acc;
     }
-    return SYMGEN_OK;
+    return symgen_k_finite(3, w0) ? SYMGEN_OK : SYMGEN_ERR_NONFINITE;
 }
 
 /* Interpolate at t and evaluate w_0 there (rates checked against the limits). */
@@ -301,7 +302,7 @@ symgen_status_t symgen_playback_init(symgen_playback_t *pb, const symgen_model_t
     symgen_k_copy(p.n, table->qdot, p.qdot);
     st = base_rate(model, p.n, p.quat, p.theta, p.qdot, p.w0);
     if (st != SYMGEN_OK) {
-        return SYMGEN_ERR_MODEL;
+        return (st == SYMGEN_ERR_NONFINITE) ? SYMGEN_ERR_NONFINITE : SYMGEN_ERR_MODEL;
     }
     bytes_copy((const unsigned char *)&p, (unsigned char *)pb, sizeof p);
     return SYMGEN_OK;

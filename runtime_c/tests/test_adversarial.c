@@ -317,6 +317,65 @@ static void test_playback_far_from_zero(void)
 #endif
 }
 
+/* ---- a model whose J_lm_w is finite but so large that w0 = J_lm_w qdot overflows once
+ * theta_0 > 0.5 (a fuzzing audit: the playback stepped to it with SYMGEN_OK and an infinite
+ * w0, and every later step failed); init there, or a step onto it: NONFINITE, *pb kept ---- */
+
+static int big_wrate_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    const int rc = toy_model.eval_terms(quat, theta, out);
+    if ((rc == 0) && (theta[0] > SYMGEN_R(0.5))) {
+        out->Jlm_w[0] = SYMGEN_REAL_MAX;
+    }
+    return rc;
+}
+
+static void test_playback_base_rate_overflow(void)
+{
+    static symgen_playback_t pb;
+    static symgen_playback_t before;
+    static symgen_real t[2] = { SYMGEN_R(0.0), SYMGEN_R(1.0) };
+    static symgen_real theta[12];
+    static symgen_real qdot[12];
+    symgen_model_t big = toy_model;
+    symgen_joint_table_t table;
+    int32_t k;
+    int i;
+    big.eval_terms = big_wrate_terms;
+    /* joint 0 from 0.1 to 2.1 at 2 rad/s (|w0_0| = 2 J_lm_w[0] overflows past 0.5) */
+    memcpy(theta, THETA0, 6 * sizeof theta[0]);
+    memcpy(&theta[6], THETA0, 6 * sizeof theta[0]);
+    theta[6] = theta[0] + SYMGEN_R(2.0);
+    for (i = 0; i < 12; ++i) {
+        qdot[i] = SYMGEN_R(0.0);
+    }
+    qdot[0] = SYMGEN_R(2.0);
+    qdot[6] = SYMGEN_R(2.0);
+    table.n = 6;
+    table.num_knots = 2;
+    table.t = t;
+    table.theta = theta;
+    table.qdot = qdot;
+    CHECK_ST(symgen_playback_init(&pb, &big, &table, QUAT0, SYMGEN_R(0.05), SYMGEN_INTEGRATOR_EULER), SYMGEN_OK);
+    for (k = 0; k < 20; ++k) {
+        before = pb;
+        if (symgen_playback_step(&pb) != SYMGEN_OK) {
+            break;
+        }
+        CHECK(SYMGEN_IS_FINITE(pb.w0[0]));
+    }
+    CHECK(k > 0 && k < 20 && pb.theta[0] <= SYMGEN_R(0.5));
+    CHECK_ST(symgen_playback_step(&pb), SYMGEN_ERR_NONFINITE);
+    CHECK(memcmp(&pb, &before, sizeof pb) == 0);
+    /* a start state there: init refuses it, *pb untouched */
+    theta[0] = SYMGEN_R(1.0);
+    memset(&pb, 0x5A, sizeof pb);
+    before = pb;
+    CHECK_ST(symgen_playback_init(&pb, &big, &table, QUAT0, SYMGEN_R(0.05), SYMGEN_INTEGRATOR_EULER),
+             SYMGEN_ERR_NONFINITE);
+    CHECK(memcmp(&pb, &before, sizeof pb) == 0);
+}
+
 static void test_step_count_bounds(void)
 {
     static symgen_playback_t pb;
@@ -344,6 +403,7 @@ static void test_step_count_bounds(void)
 
 void test_adversarial(void)
 {
+    test_playback_base_rate_overflow();
     test_model_re_not_a_rotation();
     test_step_count_bounds();
     test_playback_far_from_zero();
