@@ -225,7 +225,12 @@ def _one_number_for_two_units(table, robot) -> bool:
                for p in ("low", "high", "mean", "std"))
 
 
-def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOptions) -> dict:
+def _number_text(v) -> int | float:
+    """A TOML number as written: 42 for 42 or 42.0 (a mode id), 1.5 as it is."""
+    return int(v) if float(v).is_integer() else float(v)
+
+
+def _dispersions(c: _Checker, d, sc: Scenario | None, has_payload: bool, replay: ReplayOptions) -> dict:
     if not isinstance(d, dict):
         c.fail("dispersion", f"must be a table [dispersion], got {d!r}")
         return {}
@@ -285,7 +290,7 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOpt
             c.fail("dispersion.mode.dist", "mode must be drawn with dist = 'choice'")
             del out["mode"]
         elif any(v not in modes for v in vals):
-            c.fail("dispersion.mode.values", f"must be mode ids {sorted(modes)}, got {[float(v) for v in vals]}")
+            c.fail("dispersion.mode.values", f"must be mode ids {sorted(modes)}, got {[_number_text(v) for v in vals]}")
             del out["mode"]
         else:
             run_modes = {int(v) for v in vals}
@@ -295,7 +300,7 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, payload, replay: ReplayOpt
     if "target.orientation_deg" in out and not any(by_id[m].tracks_orientation for m in run_modes):
         c.fail("dispersion.target.orientation_deg", f"mode(s) {sorted(run_modes)} do not track the end-effector orientation")
     for key in ("payload.mass_rel", "payload.mass_kg", "payload.inertia_rel"):
-        if key in out and payload is None:
+        if key in out and not has_payload:
             c.fail(f"dispersion.{key}", "needs a [payload] table (the nominal payload)")
     for key in ("mass_error.mass_rel", "mass_error.inertia_rel"):
         if key in out and not replay.enabled:
@@ -364,7 +369,8 @@ def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "")
     batch = c.integer(data.get("batch_size", 0), "batch_size", 0, MAX_BATCH)
     payload = _payload(c, data["payload"]) if "payload" in data else None
     replay = _replay(c, data.get("replay", {}))
-    disp = _dispersions(c, data.get("dispersion", {}), sc, payload, replay)
+    # a [payload] table whose own fields were refused still is one (no "needs a [payload] table")
+    disp = _dispersions(c, data.get("dispersion", {}), sc, "payload" in data, replay)
     mass_error = any(key.startswith("mass_error.") for key in disp)
     why = serial_chain_problem(sc.robot, True) if sc is not None and not c.problems else None
     if why is not None:   # each table that edits the robot's bodies: a line of its own

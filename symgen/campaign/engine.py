@@ -23,11 +23,11 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .. import progress
+from .. import interrupts, progress
 from . import report, store
 from ..errors import read_input_text
 from .config import CampaignConfig
-from .runner import INT_COLUMNS, columns, inputs_sha256, run_batch
+from .runner import INT_COLUMNS, code_sha256, columns, inputs_sha256, run_batch
 
 AUTO_BATCH_MAX = 250
 BATCHES_PER_WORKER = 4
@@ -82,11 +82,13 @@ class Progress:
 
 def spec_of(cfg: CampaignConfig) -> tuple:
     """What a worker needs to rebuild the config: (text, source, base_dir, runs, seed,
-    inputs_sha256): the worker checks that the files it reads are the campaign's."""
+    inputs_sha256, code_sha256): the worker checks that the files it reads are the campaign's
+    and that it imports the same symgen."""
     path = Path(cfg.source)
     # the text as the config was read (a byte-order mark dropped, CRLF as LF): the worker
     # parses the same text
-    return (read_input_text(path), cfg.source, str(path.resolve().parent), cfg.runs, cfg.seed, inputs_sha256(cfg))
+    return (read_input_text(path), cfg.source, str(path.resolve().parent), cfg.runs, cfg.seed, inputs_sha256(cfg),
+            code_sha256())
 
 
 def _serial(spec, batches, on_result):
@@ -111,14 +113,14 @@ def _quiet_distributed():
             lg.setLevel(level)
 
 
-def _dask(spec, batches, on_result, *, workers, scheduler, client, stats):
+def _dask(spec, batches, on_result, *, workers, scheduler, client, stats, log=None):
     import dask.distributed  # noqa: F401 - its loggers exist before they are quietened
 
     with _quiet_distributed():
-        _dask_run(spec, batches, on_result, workers=workers, scheduler=scheduler, client=client, stats=stats)
+        _dask_run(spec, batches, on_result, workers=workers, scheduler=scheduler, client=client, stats=stats, log=log)
 
 
-def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats):
+def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats, log=None):
     from dask.distributed import Client, LocalCluster, as_completed
 
     cluster = None
@@ -138,7 +140,12 @@ def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats):
                                        dashboard_address=":0", silence_logs=logging.CRITICAL,
                                        preload=["symgen.campaign.worker_setup"])
                 client = Client(cluster)
-        stats.workers = len(client.scheduler_info().get("workers", {})) or workers
+        have = len(client.scheduler_info().get("workers", {}))
+        if have == 0 and cluster is None and log:   # a scheduler of its own: the tasks wait for workers
+            where = scheduler or "the scheduler"
+            log(f"--scheduler {where}: no workers yet; the runs wait for them (`dask worker {where}` on each "
+                "machine)" if scheduler else "the scheduler has no workers yet; the runs wait for them")
+        stats.workers = have or (workers if cluster is not None else 0)   # a bare scheduler's: as they join
         stats.startup_s = time.perf_counter() - t0
         token = f"{spec[3]}-{spec[4]}-{time.time_ns()}"
         futures = [client.submit(run_batch, spec, b, key=f"symgen-campaign-{b[0]}-{b[-1]}-{token}",
@@ -147,7 +154,7 @@ def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats):
         # the cluster's threads, sampled at most once a second as results come in: workers
         # that join or leave during the run (a scaled cluster, a nanny's restart) count for
         # the time they were there
-        threads = _threads(client, stats.workers)
+        threads = _threads(client, stats.workers or workers)   # none yet: --workers, not 0 (the wait counts)
         stats.capacity_s, t_sample = 0.0, t1
         try:
             for fut in as_completed(futures):
@@ -166,6 +173,7 @@ def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats):
         finally:
             stats.wall_s = time.perf_counter() - t1
             stats.capacity_s += (t1 + stats.wall_s - t_sample) * threads
+            stats.workers = max(stats.workers, _workers(client))
             for f in futures:
                 f.cancel()
     finally:
@@ -174,6 +182,14 @@ def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats):
                 client.close()
             if cluster is not None:
                 cluster.close()
+
+
+def _workers(client) -> int:
+    """The workers the scheduler has now (0 when it does not answer)."""
+    try:
+        return len(client.scheduler_info().get("workers", {}))
+    except Exception:   # noqa: BLE001 - a scheduler going away
+        return 0
 
 
 def _threads(client, default: int) -> int:
@@ -290,7 +306,8 @@ def _run_locked(cfg, out, resumed, sch, *, workers, scheduler, client, batch_siz
     try:
         if batches:
             if distributed:
-                _dask(spec, batches, on_result, workers=workers, scheduler=scheduler, client=client, stats=stats)
+                _dask(spec, batches, on_result, workers=workers, scheduler=scheduler, client=client, stats=stats,
+                      log=log)
             else:
                 t1 = time.perf_counter()
                 try:
@@ -299,4 +316,8 @@ def _run_locked(cfg, out, resumed, sch, *, workers, scheduler, client, batch_siz
                     stats.wall_s = time.perf_counter() - t1
     finally:
         bar.close()
-    return report.finish(cfg, out, sch, stats.as_dict(), figures=figures)
+    # the tables, figures and worst runs' folders (CasADi builds their models): a Ctrl-C or
+    # SIGTERM there ended with exit 0 and no word now and then (an audit), as if the code
+    # in between swallowed it; it is remembered and raised when finish returns
+    with interrupts.remembered(raise_inside=True):
+        return report.finish(cfg, out, sch, stats.as_dict(), figures=figures)

@@ -254,7 +254,34 @@ def inputs_sha256(cfg: CampaignConfig) -> str:
 
 class InputsChanged(RuntimeError):
     """The files a worker read for the campaign (its config, base scenario, robot) are not the
-    ones the campaign started with: a task fails rather than mix two setups in one table."""
+    ones the campaign started with, or the symgen it imports is not the campaign's: a task
+    fails rather than mix two setups in one table."""
+
+
+@lru_cache(maxsize=1)
+def code_sha256() -> str:
+    """sha256 of the symgen this process imports: every file of the package (its Python,
+    templates, shipped robots and scenarios; a wheel's copy of the C runtime) and the C
+    runtime's sources it builds from (a checkout's runtime_c/), by relative path. A worker
+    of another symgen (another version, an edited checkout) gives other rows: the campaign
+    compares this with the client's (docs/campaigns.md: the workers import the same symgen)."""
+    import os
+
+    from ..cbind.build import RUNTIME_DIR
+
+    h = hashlib.sha256()
+    for root in (Path(__file__).resolve().parents[1], Path(RUNTIME_DIR).resolve()):
+        if not root.is_dir():
+            continue
+        for dirpath, dirnames, filenames in os.walk(root):
+            dirnames[:] = sorted(d for d in dirnames if d != "__pycache__")
+            for name in sorted(filenames):
+                if name.endswith((".pyc", ".pyo")):
+                    continue
+                path = Path(dirpath) / name
+                h.update(str(path.relative_to(root)).encode() + b"\0")
+                h.update(hashlib.sha256(path.read_bytes()).digest())
+    return h.hexdigest()
 
 
 @lru_cache(maxsize=4)
@@ -272,10 +299,18 @@ def _config(text: str, source: str, base_dir: str, runs: int, seed: int, sha256:
 
 def run_batch(spec: tuple, indices: list[int]) -> dict:
     """A Dask task: the rows of `indices`. spec = engine.spec_of (config text, source,
-    base_dir, runs, seed, inputs sha256)."""
+    base_dir, runs, seed, inputs sha256, the client's code_sha256)."""
     t0 = time.perf_counter()
+    if spec[6] != code_sha256():
+        import socket
+
+        from .. import __file__ as package_file, __version__
+
+        raise InputsChanged(f"worker {socket.gethostname()}: imports another symgen than the campaign's (version "
+                            f"{__version__} from {Path(package_file).parent}, code sha256 {code_sha256()[:12]}..., "
+                            f"the campaign's {spec[6][:12]}...): every worker must import the same symgen")
     try:
-        cfg = _config(*spec)
+        cfg = _config(*spec[:6])
     except (OSError, InputFileError) as e:   # a worker that does not see the client's files
         import socket
 

@@ -78,6 +78,19 @@ def test_every_problem_reported_at_once(config_dir):
     assert len(e.value.problems) == 2
 
 
+def test_a_refused_payload_field_is_the_only_line(config_dir):
+    """A negative payload.mass_quantum also gave "dispersion.payload.mass_kg: needs a
+    [payload] table" (an audit), the table being there; a mode id was shown as 42.0."""
+    path = write_config(config_dir)
+    path.write_text(path.read_text().replace("mass_quantum = 0.02", "mass_quantum = -0.1"))
+    with pytest.raises(CampaignConfigError) as e:
+        load_config(path)
+    assert [f for f, _ in e.value.problems] == ["payload.mass_quantum"], e.value.problems
+    path = write_config(config_dir, "[dispersion]\nmode = { dist = \"choice\", values = [1, 42] }\n")
+    with pytest.raises(CampaignConfigError, match=r"must be mode ids \[1, 2, 3, 4, 5\], got \[1, 42\]"):
+        load_config(path)
+
+
 def test_draws_depend_only_on_seed_and_index(config_dir):
     a = load_config(write_config(config_dir / "a", runs=10, seed=5))
     b = load_config(write_config(config_dir / "b", runs=1000, seed=5))

@@ -292,3 +292,52 @@ def test_ctrl_c_in_a_terminal_is_one_line_with_local_workers(tmp_path):
     os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130 and err.count("\n") == 1 and "interrupted" in err, err
+
+
+def test_a_scheduler_without_workers_says_the_runs_wait(tmp_path):
+    """A campaign on a scheduler with no workers (an audit: its workers had exited with the
+    previous scheduler) waited ten minutes without a word. It now says that the runs wait
+    for workers, and runs once one joins."""
+    import threading
+
+    from dask.distributed import Client, LocalCluster
+
+    said = []
+    path = write_config(tmp_path / "cfg", runs=4)
+    with LocalCluster(n_workers=0, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster, \
+            Client(cluster) as c:
+        joins = threading.Timer(2.0, lambda: cluster.scale(1))
+        joins.start()
+        try:
+            s = run_campaign(load_config(path), tmp_path / "out", client=c, progress=False, figures=False,
+                             log=said.append)
+        finally:
+            joins.cancel()
+    assert said == ["the scheduler has no workers yet; the runs wait for them"], said
+    assert s["runs_completed"] == 4
+
+
+def test_an_interrupt_swallowed_while_the_report_is_written_still_stops(tmp_path, monkeypatch):
+    """A Ctrl-C just after runs.parquet was written ended the campaign with exit 0 and no
+    word now and then (an audit; the worst runs' folders build their models with CasADi).
+    The interrupt is remembered there and raised when the report is done."""
+    from symgen.campaign import report
+
+    real = report.write_run_files
+    calls = []
+
+    def swallowing(*a, **k):
+        calls.append(1)
+        try:                          # what a library that catches the interrupt does
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(100000):
+                pass
+        except KeyboardInterrupt:
+            pass
+        return real(*a, **k)
+
+    monkeypatch.setattr(report, "write_run_files", swallowing)
+    with pytest.raises(KeyboardInterrupt):
+        run_campaign(load_config(write_config(tmp_path / "cfg", runs=3)), tmp_path / "out", workers=0,
+                     progress=False, figures=False)
+    assert calls

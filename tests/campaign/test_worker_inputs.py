@@ -28,7 +28,7 @@ def test_a_worker_reads_the_campaigns_files_or_fails(config_dir):
     assert "\nt_f = 2.0\n" in text
     scen.write_text(text.replace("\nt_f = 2.0\n", "\nt_f = 1.5\n"))
     edited = load_config(path)
-    assert engine.spec_of(edited)[-1] != spec[-1]
+    assert engine.spec_of(edited)[5] != spec[5]
     runner.run_batch(spec, [1])      # a worker that read the files before the edit keeps the campaign's
     runner._config.cache_clear()     # a worker that joins after the edit
     with pytest.raises(runner.InputsChanged, match="not the one the campaign started with"):
@@ -93,3 +93,21 @@ def test_a_worker_that_does_not_see_the_files_says_so(config_dir, tmp_path):
     with pytest.raises(runner.InputsChanged, match=f"worker {socket.gethostname()}: cannot read the campaign's "
                                                    "inputs .* every worker must see"):
         runner.run_batch(spec, [0])
+
+
+def test_a_worker_of_another_symgen_fails_its_task(config_dir):
+    """A worker that imports another symgen (an audit: a copy with another version, on
+    PYTHONPATH) ran the campaign's tasks with rc 0 and no word: its rows came from other
+    code. The task compares the client's code sha256 (symgen.campaign.runner.code_sha256)."""
+    import socket
+
+    from symgen import __version__
+
+    spec = engine.spec_of(load_config(_short(config_dir)))
+    assert spec[6] == runner.code_sha256() and len(spec[6]) == 64
+    assert runner.run_batch(spec, [0])["rows"]
+    other = spec[:6] + ("0" * 64,)
+    with pytest.raises(runner.InputsChanged, match=f"worker {socket.gethostname()}: imports another symgen than the "
+                                                   f"campaign's \\(version {__version__} from .* every worker must import "
+                                                   "the same symgen"):
+        runner.run_batch(other, [0])
