@@ -258,29 +258,32 @@ class InputsChanged(RuntimeError):
     fails rather than mix two setups in one table."""
 
 
+# the package's data files besides its Python (pyproject.toml [tool.setuptools.package-data],
+# what a wheel carries: a stray file in a checkout is not code)
+CODE_DATA = ("robots/*.toml", "scenarios/*.toml", "campaigns/*.toml", "templates/*.jinja")
+
+
 @lru_cache(maxsize=1)
 def code_sha256() -> str:
     """sha256 of the symgen this process imports: every file of the package (its Python,
-    templates, shipped robots and scenarios; a wheel's copy of the C runtime) and the C
-    runtime's sources it builds from (a checkout's runtime_c/), by relative path. A worker
-    of another symgen (another version, an edited checkout) gives other rows: the campaign
-    compares this with the client's (docs/campaigns.md: the workers import the same symgen)."""
-    import os
-
+    templates, shipped robots and scenarios) and the C runtime files its library is built
+    from (headers, sources, sources.mk: runtime_c/ of a checkout or a wheel's copy, the same
+    by relative path), so a checkout and a wheel of one commit agree. A worker of another
+    symgen (another version, an edited checkout) gives other rows: each task compares this
+    with the client's (docs/campaigns.md: the workers import the same symgen)."""
     from ..cbind.build import RUNTIME_DIR
 
+    package = Path(__file__).resolve().parents[1]
+    runtime = Path(RUNTIME_DIR).resolve()
+    files = [("p", f, package) for f in package.rglob("*.py") if runtime not in f.parents]
+    for pattern in CODE_DATA:
+        files += [("p", f, package) for f in package.glob(pattern)]
+    for pattern in ("include/*.h", "src/*.c", "src/*.h", "sources.mk"):
+        files += [("r", f, runtime) for f in runtime.glob(pattern)]
     h = hashlib.sha256()
-    for root in (Path(__file__).resolve().parents[1], Path(RUNTIME_DIR).resolve()):
-        if not root.is_dir():
-            continue
-        for dirpath, dirnames, filenames in os.walk(root):
-            dirnames[:] = sorted(d for d in dirnames if d != "__pycache__")
-            for name in sorted(filenames):
-                if name.endswith((".pyc", ".pyo")):
-                    continue
-                path = Path(dirpath) / name
-                h.update(str(path.relative_to(root)).encode() + b"\0")
-                h.update(hashlib.sha256(path.read_bytes()).digest())
+    for tag, path, root in sorted(files, key=lambda x: (x[0], x[1].relative_to(x[2]).as_posix())):
+        h.update(f"{tag}:{path.relative_to(root).as_posix()}\0".encode())
+        h.update(hashlib.sha256(path.read_bytes()).digest())
     return h.hexdigest()
 
 

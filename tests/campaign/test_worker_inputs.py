@@ -111,3 +111,38 @@ def test_a_worker_of_another_symgen_fails_its_task(config_dir):
                                                    f"campaign's \\(version {__version__} from .* every worker must import "
                                                    "the same symgen"):
         runner.run_batch(other, [0])
+
+
+def test_the_code_sha256_is_a_wheels_files_by_relative_path(tmp_path):
+    """A checkout and a wheel of one commit give one code sha256: the package's Python and
+    its package data (the patterns pyproject.toml ships), the C runtime's build inputs by
+    path relative to the runtime folder; a stray file in the checkout is not code."""
+    import shutil
+    import subprocess
+    import sys
+    import tomllib
+    from pathlib import Path
+
+    root = Path(runner.__file__).resolve().parents[2]
+    shipped = tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["symgen"]
+    assert tuple(shipped) == runner.CODE_DATA
+    wheel = tmp_path / "wheel"   # the layout of an installed wheel: the runtime inside the package
+    shutil.copytree(root / "symgen", wheel / "symgen", ignore=shutil.ignore_patterns("__pycache__"))
+    for pattern in ("include/*.h", "src/*.c", "src/*.h", "sources.mk"):
+        for f in (root / "runtime_c").glob(pattern):
+            dest = wheel / "symgen" / "_runtime_c" / f.relative_to(root / "runtime_c")
+            dest.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy(f, dest)
+    (wheel / "symgen" / "notes.txt.orig").write_text("a stray file\n")
+
+    def sha(where):
+        return subprocess.run([sys.executable, "-c", "from symgen.campaign.runner import code_sha256; "
+                               "import symgen.cbind.build as b; print(code_sha256(), b.RUNTIME_DIR)"],
+                              cwd=tmp_path, env={**__import__("os").environ, "PYTHONPATH": str(where)},
+                              capture_output=True, text=True, check=True).stdout.split()
+
+    in_wheel = sha(wheel)
+    assert in_wheel[1] == str(wheel / "symgen" / "_runtime_c"), in_wheel
+    assert in_wheel[0] == runner.code_sha256()
+    (wheel / "symgen" / "_runtime_c" / "src" / "symgen_dls.c").write_text("/* edited */\n")
+    assert sha(wheel)[0] != runner.code_sha256()
