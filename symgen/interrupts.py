@@ -34,9 +34,10 @@ def remembered(raise_inside: bool):
     runs (0.8 s in which a Ctrl-C or SIGTERM was lost and the command ran to its end), and
     CasADi's IPOPT callbacks (a Ctrl-C there returned a failed solve).
     raise_inside: also raise at the signal, as without the block (a solve stops there);
-    otherwise the block runs to its end first. Only the handlers that raise are replaced
-    (SIGINT's default, SIGTERM's `terminate`), in the main thread only (elsewhere no
-    handler can be set): another program's own handling is left alone."""
+    otherwise the block runs to its end first. An error the block raises after the signal
+    (the interrupt turned into a RuntimeError) is the stop too. Only the handlers that raise
+    are replaced (SIGINT's default, SIGTERM's `terminate`), in the main thread only
+    (elsewhere no handler can be set): another program's own handling is left alone."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -47,14 +48,21 @@ def remembered(raise_inside: bool):
         if raise_inside:
             raise Terminated if signum == signal.SIGTERM else KeyboardInterrupt
 
+    def stop() -> KeyboardInterrupt:
+        return Terminated() if hit[0] == signal.SIGTERM else KeyboardInterrupt()
+
     old = {}
     for signum, raising in ((signal.SIGINT, signal.default_int_handler), (signal.SIGTERM, terminate)):
         if signal.getsignal(signum) is raising:
             old[signum] = signal.signal(signum, handler)
     try:
         yield
+    except BaseException as e:
+        if hit and not isinstance(e, KeyboardInterrupt):   # the stop turned into another error
+            raise stop() from e
+        raise
     finally:
         for signum, h in old.items():
             signal.signal(signum, h)
     if hit:
-        raise Terminated if hit[0] == signal.SIGTERM else KeyboardInterrupt
+        raise stop()

@@ -59,3 +59,21 @@ def test_remembered_raises_after_the_block_and_restores_the_handlers():
     with interrupts.remembered(raise_inside=False):   # no signal: nothing raised
         pass
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_an_interrupt_turned_into_another_error_is_still_the_stop():
+    import os
+
+    with pytest.raises(KeyboardInterrupt) as e:
+        with interrupts.remembered(raise_inside=True):
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+                for _ in range(100000):
+                    pass
+            except KeyboardInterrupt:
+                raise RuntimeError("KeyboardInterrupt") from None   # what a C++ wrapper may do
+    assert type(e.value) is KeyboardInterrupt and isinstance(e.value.__cause__, RuntimeError)
+    with pytest.raises(ValueError):   # no signal: the block's own error as it is
+        with interrupts.remembered(raise_inside=True):
+            raise ValueError("x")
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
