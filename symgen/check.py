@@ -143,6 +143,13 @@ def add_arguments(p):
 def run(args) -> int:
     robot = load_robot(args.robot, getattr(args, "end_effectors", None))
     print(summary(robot))
-    for field, why in unit_warnings(robot):
+    warned = unit_warnings(robot)
+    if str(robot.source).lower().endswith(".urdf"):
+        from .errors import read_input_text
+        from .urdf import degree_like_rpys
+
+        warned += [(where, f"rpy={raw!r} beyond a full turn: degrees where the URDF format takes radians?")
+                   for where, raw in degree_like_rpys(read_input_text(robot.source))]
+    for field, why in warned:
         print(f"symgen check: warning: {robot.source}: {field}: {why}", file=sys.stderr)
     return 0

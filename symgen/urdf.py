@@ -105,6 +105,32 @@ _NUMERIC = {
 _REQUIRED = {"mass": ("value",), "inertia": ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")}
 
 
+def degree_like_rpys(text: str) -> list[tuple[str, str]]:
+    """(element, rpy) of every <origin> of a well-formed URDF text whose rpy has a component
+    beyond a full turn (2 pi rad): degrees where the URDF format takes radians, most likely
+    (`symgen check` warns of them; they are valid)."""
+    from lxml import etree
+
+    try:
+        root = etree.fromstring(text.encode(), parser=etree.XMLParser(remove_blank_text=True))
+    except etree.XMLSyntaxError:
+        return []
+    out = []
+    for kind in ("link", "joint"):
+        for el in root.findall(kind):
+            for origin in el.iter("origin"):
+                raw = origin.get("rpy")
+                try:
+                    values = [float(w) for w in (raw or "").split()]
+                except ValueError:
+                    continue
+                if any(math.isfinite(v) and abs(v) > 2.0 * math.pi + 1e-9 for v in values):
+                    parent = origin.getparent()
+                    out.append((_el(kind, el.get("name") or "?") + (f"<{parent.tag}>" if parent is not el else "")
+                                + "<origin>", raw))
+    return out
+
+
 def _attribute_problems(root) -> list[tuple[str, str]]:
     """(element, why) for every <link> / <joint> without a name, every numeric attribute of
     theirs (origin, axis, inertial, limit, mimic) that is not the right count of numbers, and

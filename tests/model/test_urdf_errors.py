@@ -224,3 +224,21 @@ def test_an_unknown_end_effector_names_the_closest_link_and_the_childless_ones(c
            "'payload', 'tool', 'finger'; any link can be one)" in err, err
     assert main(["check", str(path), "--end-effector", "gripper"]) == 1
     assert "did you mean" not in capsys.readouterr().err    # nothing close: no guess
+
+
+def test_check_warns_of_an_rpy_in_degrees(tmp_path, capsys):
+    """An audit's URDF origin rpy="90 0 0" (degrees; the format takes radians) passed check
+    silently: it is a warning now (valid, exit 0), naming the element."""
+    from symgen.cli import main
+
+    old = '<origin xyz="0.5 0.0 0.4" rpy="0 0.3 0"/>'
+    assert VALID.count(old) == 1
+    path = tmp_path / "deg.urdf"
+    path.write_text(VALID.replace(old, '<origin xyz="0.5 0.0 0.4" rpy="90 0.3 0"/>'))
+    assert main(["check", str(path)]) == 0
+    err = capsys.readouterr().err
+    assert err == (f"symgen check: warning: {path}: <joint name=\"shoulder\"><origin>: rpy='90 0.3 0' beyond a "
+                   "full turn: degrees where the URDF format takes radians?\n"), err
+    path.write_text(VALID)
+    assert main(["check", str(path)]) == 0
+    assert capsys.readouterr().err == ""
