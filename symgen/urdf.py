@@ -88,6 +88,13 @@ def _el(kind: str, name: str, sub: str = "") -> str:
     return f'<{kind} name="{name}">' + (f"<{sub}>" if sub else "")
 
 
+def _sub_el(kind: str, name: str, el, sub) -> str:
+    """The element `sub` inside <kind name=...> `el`, by its path (one level of nesting:
+    <joint name="j"><origin>, <link name="l"><inertial><origin>)."""
+    parent = sub.getparent()
+    return _el(kind, name) + (f"<{parent.tag}>" if parent is not el else "") + f"<{sub.tag}>"
+
+
 def _tf(m) -> np.ndarray:
     return np.eye(4) if m is None else np.asarray(m, dtype=float)
 
@@ -125,9 +132,7 @@ def degree_like_rpys(text: str) -> list[tuple[str, str]]:
                 except ValueError:
                     continue
                 if any(math.isfinite(v) and abs(v) > 2.0 * math.pi + 1e-9 for v in values):
-                    parent = origin.getparent()
-                    out.append((_el(kind, el.get("name") or "?") + (f"<{parent.tag}>" if parent is not el else "")
-                                + "<origin>", raw))
+                    out.append((_sub_el(kind, el.get("name") or "?", el, origin), raw))
     return out
 
 
@@ -146,8 +151,7 @@ def _attribute_problems(root) -> list[tuple[str, str]]:
                 spec = _NUMERIC.get(sub.tag)
                 if spec is None or sub is el:
                     continue
-                parent = sub.getparent()
-                where = _el(kind, name) + (f"<{parent.tag}>" if parent is not el else "") + f"<{sub.tag}>"
+                where = _sub_el(kind, name, el, sub)
                 missing = [a for a in _REQUIRED.get(sub.tag, ()) if sub.get(a) is None]
                 if missing:
                     out.append((where, f"{', '.join(missing)} missing (the URDF format requires "
@@ -509,9 +513,9 @@ def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str
     if not names:
         c.fail("<robot>", "no moving joint: nothing to plan for (the tree has only fixed joints)")
     ees, seen = [], set()
-    ends = [ln for ln in body_of if not any(j.parent == ln for j in joints)]   # tool frames included
     for ename in names:
         if ename not in body_of:
+            ends = [ln for ln in body_of if not any(j.parent == ln for j in joints)]   # tool frames included
             sample = ", ".join(repr(ln) for ln in ends[:6])
             c.fail(f"end effector {ename!r}", f"no link named {ename!r} in the URDF ({did_you_mean(ename, body_of)}"
                                               f"links without children: {sample}{', ...' if len(ends) > 6 else ''}; "

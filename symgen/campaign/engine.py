@@ -142,8 +142,7 @@ def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats, lo
                 client = Client(cluster)
         have = len(client.scheduler_info().get("workers", {}))
         if have == 0 and cluster is None and log:   # a scheduler of its own: the tasks wait for workers
-            where = scheduler or "the scheduler"
-            log(f"--scheduler {where}: no workers yet; the runs wait for them (`dask worker {where}` on each "
+            log(f"--scheduler {scheduler}: no workers yet; the runs wait for them (`dask worker {scheduler}` on each "
                 "machine)" if scheduler else "the scheduler has no workers yet; the runs wait for them")
         stats.workers = have or (workers if cluster is not None else 0)   # a bare scheduler's: as they join
         stats.startup_s = time.perf_counter() - t0
@@ -162,7 +161,7 @@ def _dask_run(spec, batches, on_result, *, workers, scheduler, client, stats, lo
                 if now - t_sample >= 1.0:
                     stats.capacity_s += (now - t_sample) * threads
                     threads, t_sample = _threads(client, threads), now
-                    stats.workers = max(stats.workers, len(client.scheduler_info().get("workers", {})))
+                    stats.workers = max(stats.workers, _workers(client))
                 try:
                     res = fut.result()
                 except Exception as e:   # the task itself failed (e.g. KilledWorker after retries)

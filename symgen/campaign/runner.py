@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import math
+import socket
 import time
 from functools import lru_cache
 from pathlib import Path
@@ -305,8 +306,6 @@ def run_batch(spec: tuple, indices: list[int]) -> dict:
     base_dir, runs, seed, inputs sha256, the client's code_sha256)."""
     t0 = time.perf_counter()
     if spec[6] != code_sha256():
-        import socket
-
         from .. import __file__ as package_file, __version__
 
         raise InputsChanged(f"worker {socket.gethostname()}: imports another symgen than the campaign's (version "
@@ -315,8 +314,6 @@ def run_batch(spec: tuple, indices: list[int]) -> dict:
     try:
         cfg = _config(*spec[:6])
     except (OSError, InputFileError) as e:   # a worker that does not see the client's files
-        import socket
-
         why = " ".join(str(e).split())
         raise InputsChanged(f"worker {socket.gethostname()}: cannot read the campaign's inputs ({why}); every worker "
                             "must see the config, base scenario and robot files at the paths the client "

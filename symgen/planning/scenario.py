@@ -192,8 +192,7 @@ def _resolve_robot(value: str, scenario_dir: Path, c: _Checker, end_effectors=No
         return load_robot(ROBOTS_DIR / f"{value}.toml", end_effectors)
     except (RobotError, InputFileError) as e:
         # only unknown end-effector names: the scenario's list is wrong, not the robot file
-        problems = getattr(e, "problems", None) or [("robot", "")]
-        if end_effectors is not None and all(fld.startswith("end effector") for fld, _ in problems):
+        if end_effectors is not None and e.problems and all(fld.startswith("end effector") for fld, _ in e.problems):
             return c.fail("end_effectors", "; ".join(e.lines()))
         return c.fail("robot", "the robot file is invalid: " + "; ".join(e.lines()))
 
