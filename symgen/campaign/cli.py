@@ -25,6 +25,9 @@ def add_arguments(p):
                    help="worker processes of the LocalCluster started here (default 2; 0: run serially, no Dask)")
     g.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                    help="run on an existing Dask cluster (its workers need symgen importable)")
+    g.add_argument("--scheduler-file", default=None, metavar="FILE",
+                   help="the same, the address read from the file `dask scheduler --scheduler-file FILE` "
+                        "writes (waited for, as the workers do)")
     p.add_argument("--batch-size", type=int, default=None,
                    help="runs per Dask task (default: the config's batch_size, else automatic)")
     p.add_argument("--no-figures", action="store_true", help="write runs.parquet and summary.json only")
@@ -58,7 +61,7 @@ def run(args) -> int:
         return _fail(f"needs {e.name} (the campaign extra: pip install 'symgen[campaign]')")
     from ..cbind.build import BuildError
     from ..planning.generated import GeneratedError
-    from .engine import SchedulerError, run_campaign
+    from .engine import SchedulerError, address_from_file, run_campaign
     from .runner import InputsChanged
     from ..fileio import NotRegularFile
     from .store import OutputError
@@ -86,10 +89,16 @@ def run(args) -> int:
     if args.batch_size is not None and args.batch_size < 1:
         return _fail(f"--batch-size must be >= 1, got {args.batch_size}")
     try:
+        if args.scheduler_file is not None:
+            args.scheduler = address_from_file(args.scheduler_file)
         s = run_campaign(cfg, args.out, workers=args.workers, scheduler=args.scheduler,
                          batch_size=args.batch_size, progress=not args.no_progress,
                          figures=not args.no_figures)
-    except (OutputError, SchedulerError, NotRegularFile) as e:
+    except SchedulerError as e:
+        return _fail(f"{e} (the address of --scheduler-file {shown(args.scheduler_file)}: a scheduler that "
+                     "exited leaves its file behind)" if args.scheduler_file is not None and args.scheduler
+                     else str(e))
+    except (OutputError, NotRegularFile) as e:
         return _fail(str(e))
     except (InputsChanged, BuildError, GeneratedError) as e:   # the serial run: the machine, not a run
         return _fail(" ".join(f"{e} (finished batches are in {args.out}/parts: run the same command again "

@@ -244,6 +244,47 @@ def connect(address: str):
     return got["client"]
 
 
+def address_from_file(path) -> str:
+    """The scheduler address in a Dask scheduler file (`dask scheduler --scheduler-file F`
+    writes it: a JSON object whose "address" is tcp://HOST:PORT). A job script that starts
+    the scheduler and the campaign together may find no file yet, or a half-written one: it
+    is read again until it holds an address, for CONNECT_TIMEOUT_S (as Dask's own Client
+    does). SchedulerError (one line: the file and why) when it never does, or when it is a
+    folder, a FIFO or unreadable (said at once)."""
+    import json
+
+    from ..errors import shown
+    from ..fileio import NotRegularFile, read_regular_bytes
+
+    name = f"--scheduler-file {shown(path)}"
+    if not str(path).strip():
+        raise SchedulerError("--scheduler-file: the file name is empty (an unset variable?); give the file "
+                             "`dask scheduler --scheduler-file FILE` writes")
+    deadline = time.monotonic() + CONNECT_TIMEOUT_S
+    while True:
+        try:
+            obj = json.loads(read_regular_bytes(path).decode("utf-8"))
+            why = ("holds no \"address\" (is it a Dask scheduler file?)" if not isinstance(obj, dict)
+                   or "address" not in obj else None)
+        except FileNotFoundError:
+            why = "does not exist (is the scheduler started with --scheduler-file on this path?)"
+        except (IsADirectoryError, NotRegularFile):
+            raise SchedulerError(f"{name}: is not a regular file; give the file `dask scheduler "
+                                 "--scheduler-file FILE` writes") from None
+        except OSError as e:
+            raise SchedulerError(f"{name}: cannot read it: {e.strerror or e}") from None
+        except ValueError:   # not UTF-8 JSON: perhaps being written
+            why = "is not JSON (is it a Dask scheduler file?)"
+        if why is None:
+            address = obj["address"]
+            if not isinstance(address, str) or not address.strip():
+                raise SchedulerError(f"{name}: \"address\" is {json.dumps(address)}, not tcp://HOST:PORT")
+            return address
+        if time.monotonic() >= deadline:
+            raise SchedulerError(f"{name}: {why}; waited {CONNECT_TIMEOUT_S:g} s")
+        time.sleep(0.1)
+
+
 def run_campaign(cfg: CampaignConfig, out, *, workers: int = 2, scheduler: str | None = None,
                  client=None, batch_size: int | None = None, progress: bool = True,
                  figures: bool = True, on_part=None, log=print) -> dict:

@@ -63,6 +63,47 @@ def test_two_workers_equal_serial_bit_for_bit(serial, cfg_path, client, tmp_path
     assert rows(tmp_path / "out" / "runs.parquet") == rows(serial[0] / "runs.parquet")
 
 
+def test_scheduler_file_runs_on_that_cluster(serial, cfg_path, tmp_path, capsys):
+    """`symgen campaign --scheduler-file F` as a cluster job script runs it: `dask scheduler
+    --scheduler-file F` and `dask worker --scheduler-file F` started alongside, the campaign
+    started before the scheduler has written F (it waits for it). The rows equal the serial
+    run's."""
+    import argparse
+    import subprocess
+    import sys
+    import threading
+
+    from symgen.campaign import cli
+
+    f = tmp_path / "scheduler.json"
+    p = argparse.ArgumentParser()
+    cli.add_arguments(p)
+    out = tmp_path / "out"
+    procs = []
+
+    def start():   # after the campaign began waiting
+        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler", "--host",
+                                       "127.0.0.1", "--port", "0", "--dashboard-address", ":0",
+                                       "--scheduler-file", str(f)], stderr=subprocess.DEVNULL))
+        procs.append(subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", "--nworkers", "1",
+                                       "--nthreads", "1", "--no-dashboard", "--scheduler-file", str(f)],
+                                      stderr=subprocess.DEVNULL))
+
+    timer = threading.Timer(1.0, start)
+    timer.start()
+    try:
+        assert cli.run(p.parse_args(["--config", str(cfg_path), "--out", str(out), "--scheduler-file", str(f),
+                                     "--batch-size", "50", "--no-figures", "--no-progress"])) == 0
+    finally:
+        timer.join()
+        for proc in reversed(procs):
+            proc.terminate()
+            proc.wait(timeout=60)
+    said = capsys.readouterr().out
+    assert "on 1 worker:" in said, said
+    assert rows(out / "runs.parquet") == rows(serial[0] / "runs.parquet")
+
+
 def test_resumed_campaign_equals_uninterrupted(serial, cfg_path, tmp_path):
     out = tmp_path / "out"
 

@@ -146,6 +146,48 @@ def test_scheduler_that_is_empty_or_not_a_dask_scheduler(tmp_path, capsys, monke
     assert not (tmp_path / "o").exists()
 
 
+def test_scheduler_file_that_holds_no_reachable_scheduler(tmp_path, capsys, monkeypatch):
+    """--scheduler-file (the file `dask scheduler --scheduler-file F` writes, as cluster job
+    scripts start Dask): a file that never appears or never holds an address is waited for,
+    then one line naming it and why; a folder is said at once; a file whose scheduler has
+    exited (its address answers nothing) says so. Nothing is written."""
+    import socket
+    import time
+
+    from symgen.campaign import engine
+
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    monkeypatch.setattr(engine, "CONNECT_TIMEOUT_S", 0.5)
+    f = tmp_path / "sched.json"
+    args = ["--config", str(cfg), "--out", str(tmp_path / "o"), "--scheduler-file", str(f)]
+    t0 = time.monotonic()
+    assert _cli(args) == 2
+    line = _one_line(capsys)
+    assert f"--scheduler-file {f}: does not exist" in line and "waited 0.5 s" in line, line
+    assert time.monotonic() - t0 >= 0.5
+    for text, why in [("{not json", "is not JSON"), ('{"type": "Scheduler"}', 'holds no "address"'),
+                      ('["tcp://x:1"]', 'holds no "address"'), ('{"address": 7}', '"address" is 7')]:
+        f.write_text(text)
+        assert _cli(args) == 2
+        line = _one_line(capsys)
+        assert line.startswith(f"symgen campaign: --scheduler-file {f}: {why}"), line
+    assert _cli(args[:-1] + [str(tmp_path)]) == 2
+    assert "is not a regular file" in _one_line(capsys)
+    with socket.socket() as s:   # a port nothing listens on: the scheduler has exited
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    f.write_text(json.dumps({"type": "Scheduler", "address": f"tcp://127.0.0.1:{port}"}))
+    assert _cli(args) == 2
+    line = _one_line(capsys)
+    assert f"--scheduler tcp://127.0.0.1:{port}: cannot connect" in line and \
+        f"the address of --scheduler-file {f}: a scheduler that exited leaves its file behind" in line, line
+    assert not (tmp_path / "o").exists()
+    with pytest.raises(SystemExit):   # one cluster: --scheduler-file excludes --scheduler and --workers
+        _cli(args + ["--scheduler", "tcp://127.0.0.1:1"])
+    with pytest.raises(SystemExit):
+        _cli(args + ["--workers", "2"])
+
+
 def test_manifest_records_the_inputs(tmp_path):
     cfg = write_config(tmp_path / "cfg", ONE, runs=1)
     out = tmp_path / "o"
