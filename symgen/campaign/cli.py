@@ -1,6 +1,7 @@
 """`symgen campaign`: run (or resume) a Monte Carlo campaign on Dask (docs/campaigns.md)."""
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import sys
 from pathlib import Path
@@ -31,7 +32,21 @@ def add_arguments(p):
     p.add_argument("--batch-size", type=int, default=None,
                    help="runs per Dask task (default: the config's batch_size, else automatic)")
     p.add_argument("--no-figures", action="store_true", help="write runs.parquet and summary.json only")
+    p.add_argument("--run-files", type=_indices, default=None, metavar="INDEX[,INDEX...]",
+                   help="run nothing: write these runs' scenario files (any runs of --out, as runs.parquet's "
+                        "index column numbers them) into OUT/run-files/run-NNNNNNN and print their rerun commands")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _indices(text: str) -> list[int]:
+    """--run-files' value: run indices, comma-separated."""
+    try:
+        got = [int(w) for w in text.split(",")]
+    except ValueError:
+        got = []
+    if not got or min(got) < 0:
+        raise argparse.ArgumentTypeError(f"{text!r}: give run indices >= 0, comma-separated (e.g. 17,4096)")
+    return got
 
 
 def _fail(msg: str) -> int:
@@ -61,7 +76,7 @@ def run(args) -> int:
         return _fail(f"needs {e.name} (the campaign extra: pip install 'symgen[campaign]')")
     from ..cbind.build import BuildError
     from ..planning.generated import GeneratedError
-    from .engine import SchedulerError, address_from_file, run_campaign
+    from .engine import SchedulerError, address_from_file, run_campaign, write_chosen_runs
     from .runner import InputsChanged
     from ..fileio import NotRegularFile
     from .store import OutputError
@@ -88,6 +103,14 @@ def run(args) -> int:
         return _fail(f"--workers must be >= 0, got {args.workers}")
     if args.batch_size is not None and args.batch_size < 1:
         return _fail(f"--batch-size must be >= 1, got {args.batch_size}")
+    if args.run_files is not None:
+        try:
+            written = write_chosen_runs(cfg, args.out, args.run_files)
+        except (OutputError, NotRegularFile) as e:
+            return _fail(str(e))
+        for w in written:
+            print(f"run {w['index']}: {w['rerun']}")
+        return 0
     try:
         if args.scheduler_file is not None:
             args.scheduler = address_from_file(args.scheduler_file)

@@ -285,13 +285,51 @@ def address_from_file(path) -> str:
         time.sleep(0.1)
 
 
+def _manifest(cfg: CampaignConfig) -> dict:
+    return {"config": cfg.name, "config_source": cfg.source, "config_sha256": cfg.text_sha256,
+            "inputs_sha256": inputs_sha256(cfg), "seed": cfg.seed, "runs_requested": cfg.runs}
+
+
+RUN_FILES = "run-files"
+
+
+def write_chosen_runs(cfg: CampaignConfig, out, indices) -> list[dict]:
+    """The scenario files of runs `indices` of the campaign in folder `out` (any runs it
+    holds, not only the worst: `--run-files`), each in out/run-files/run-NNNNNNN as the worst
+    runs' are (report.write_run_files: scenario.toml, and robot.toml and its generated model
+    when the planner's robot is not the base robot); runs nothing. Everything is checked
+    before anything is written: the folder holds this config's campaign (seed and inputs),
+    every index is one of its runs, and no file there was changed since the campaign wrote
+    it (OutputError, one line). Returns [{"index", "scenario", "rerun"}] in the order given."""
+    out = Path(out)
+    store.same_campaign(out, _manifest(cfg))
+    done = store.done_indices(out)
+    missing = [i for i in indices if i not in done]
+    if missing:
+        have = f"runs 0 to {max(done)}, {len(done)} of them done" if done else "no finished runs yet"
+        raise store.OutputError(f"--run-files: run {', '.join(map(str, missing))} is not in {out} ({have})")
+    top = out / RUN_FILES
+    if top.is_symlink() or (top.exists() and not top.is_dir()):
+        raise store.OutputError(f"--out {out}: {top} is not a folder, where --run-files writes its folder "
+                                f"{RUN_FILES}; move it away")
+    indices = list(dict.fromkeys(indices))
+    for i in indices:   # the user's changed files are refused before any run's files are written
+        try:
+            report.check_run_files(cfg, i, top / f"run-{i:07d}")
+        except report.KeptUserFile as e:
+            raise store.OutputError(f"--run-files: {e}") from None
+        except (ValueError, RuntimeError) as e:   # as finish says it: e.g. the run's robot itself is invalid
+            raise store.OutputError(" ".join(f"--run-files: run {i}: no scenario file: {type(e).__name__}: "
+                                             f"{e}".split())) from None
+    return [{"index": i, **report.write_run_files(cfg, i, top / f"run-{i:07d}")} for i in indices]
+
+
 def run_campaign(cfg: CampaignConfig, out, *, workers: int = 2, scheduler: str | None = None,
                  client=None, batch_size: int | None = None, progress: bool = True,
                  figures: bool = True, on_part=None, log=print) -> dict:
     """Run (or resume) the campaign into folder `out`; returns summary.json's content.
     on_part(path, done, total) is called after every part file written (tests use it)."""
-    manifest = {"config": cfg.name, "config_source": cfg.source, "config_sha256": cfg.text_sha256,
-                "inputs_sha256": inputs_sha256(cfg), "seed": cfg.seed, "runs_requested": cfg.runs}
+    manifest = _manifest(cfg)
     own_client = None
     if scheduler is not None and client is None:   # connected before the folder is made: a bad address writes nothing
         client = own_client = connect(scheduler)

@@ -129,17 +129,26 @@ def _file_end_effectors(path: str, sha256: str) -> list[str]:
     return list(load_robot(path).end_effectors)
 
 
+def check_run_files(cfg, index: int, folder: Path) -> tuple[dict[str, str], object]:
+    """run_files(cfg, index); KeptUserFile when a file of them in `folder` holds something
+    else than the campaign would write (an earlier write's file changed since: the user's)."""
+    texts, robot = run_files(cfg, index)
+    if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
+        raise KeptUserFile(f"{folder}: not a folder of the campaign's: kept (no rerun command; move it away)")
+    for name, text in texts.items():
+        p = folder / name
+        if (p.exists() or p.is_symlink()) and not (p.is_file() and read_regular_bytes(p) == text.encode("utf-8")):
+            raise KeptUserFile(f"{p}: changed since the campaign wrote it, or not the campaign's: kept (no rerun "
+                               "command; move it away and write it again for one)")
+    return texts, robot
+
+
 def write_run_files(cfg, index: int, folder: Path, generated: bool = True) -> dict:
     """folder/scenario.toml of run `index` (+ robot.toml and generated/ when the planner's
     robot is not the base robot); returns {"scenario": path, "rerun": command}."""
     from .models import model_folder_name
 
-    texts, robot = run_files(cfg, index)
-    for name, text in texts.items():   # an earlier finish's file, changed since: the user's now
-        p = folder / name
-        if (p.exists() or p.is_symlink()) and not (p.is_file() and read_regular_bytes(p) == text.encode("utf-8")):
-            raise KeptUserFile(f"{p}: changed since the campaign wrote it, or not the campaign's: kept (no rerun "
-                               "command; move it away and finish the campaign again for one)")
+    texts, robot = check_run_files(cfg, index, folder)
     folder.mkdir(parents=True, exist_ok=True)
     gen_dir = None
     if "robot.toml" in texts:

@@ -106,6 +106,28 @@ def _lone_lock(path: Path) -> bool:
         return False
 
 
+def same_campaign(out: Path, manifest: dict) -> None:
+    """OutputError (one line) unless folder `out` holds a campaign of this config, seed and
+    inputs (its campaign.json against `manifest`)."""
+    path = out / MANIFEST
+    try:
+        old = json.loads(read_regular_bytes(path).decode("utf-8"))
+    except FileNotFoundError:
+        raise OutputError(f"--out {out}: holds no {MANIFEST} (not a campaign folder)") from None
+    except (OSError, ValueError) as e:
+        raise OutputError(f"--out {out}: {MANIFEST} is unreadable ({e}); give another folder") from None
+    if not isinstance(old, dict) or old.get("format") != FORMAT:
+        raise OutputError(f"--out {out}: {MANIFEST} is not a symgen campaign manifest; give another folder")
+    for key in ("config_sha256", "seed"):
+        if old.get(key) != manifest[key]:
+            raise OutputError(f"--out {out}: holds a campaign with another {key.replace('_', ' ')} "
+                              f"({old.get(key)!r}, now {manifest[key]!r}); give another folder to start a new one")
+    if "inputs_sha256" in manifest and old.get("inputs_sha256") != manifest["inputs_sha256"]:
+        raise OutputError(f"--out {out}: holds a campaign of other inputs (the base scenario or the robot "
+                          "changed since it started, or it was started by an older symgen); give another folder "
+                          "to start a new one")
+
+
 def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tuple[Path, bool, FolderLock]:
     """Check and create the campaign folder and take its lock; (path, resumed, lock), the
     lock held until its release(). `manifest` holds config_sha256, seed and inputs_sha256
@@ -139,20 +161,7 @@ def prepare(out: str | Path, manifest: dict, sch: pa.Schema | None = None) -> tu
             raise OutputError(f"--out {out}: {p} is not a regular file ({file_kind(p.stat().st_mode)}), where the "
                               "campaign keeps a file of its own; move it away or give another folder")
     if path.is_file():
-        try:
-            old = json.loads(path.read_text(encoding="utf-8"))
-        except (OSError, ValueError) as e:
-            raise OutputError(f"--out {out}: {MANIFEST} is unreadable ({e}); give another folder") from None
-        if not isinstance(old, dict) or old.get("format") != FORMAT:
-            raise OutputError(f"--out {out}: {MANIFEST} is not a symgen campaign manifest; give another folder")
-        for key in ("config_sha256", "seed"):
-            if old.get(key) != manifest[key]:
-                raise OutputError(f"--out {out}: holds a campaign with another {key.replace('_', ' ')} "
-                                  f"({old.get(key)!r}, now {manifest[key]!r}); give another folder to start a new one")
-        if "inputs_sha256" in manifest and old.get("inputs_sha256") != manifest["inputs_sha256"]:
-            raise OutputError(f"--out {out}: holds a campaign of other inputs (the base scenario or the robot "
-                              "changed since it started, or it was started by an older symgen); give another folder "
-                              "to start a new one")
+        same_campaign(out, manifest)
         if sch is not None:
             for part in part_files(out):
                 try:

@@ -289,6 +289,20 @@ def test_a_worst_runs_file_the_user_changed_is_kept_and_said(tmp_path, capsys):
     again = {w["index"]: w for w in json.loads((out / "summary.json").read_text())["worst_runs"]}
     w = again[first["index"]]
     assert w["rerun"] is None and "changed since the campaign wrote it" in w["note"], w
+    # a worst run's folder replaced by a link to the user's folder: never written through
+    other = again[next(i for i in again if i != first["index"])]
+    folder = Path(other["scenario"]).parent
+    for p in folder.iterdir():
+        p.unlink()
+    folder.rmdir()
+    theirs = tmp_path / "theirs"
+    theirs.mkdir()
+    folder.symlink_to(theirs, target_is_directory=True)
+    assert _cli(args) == 0
+    capsys.readouterr()
+    assert list(theirs.iterdir()) == []
+    w = {w["index"]: w for w in json.loads((out / "summary.json").read_text())["worst_runs"]}[other["index"]]
+    assert w["rerun"] is None and "not a folder of the campaign's" in w["note"], w
 
 
 def test_sigterm_during_the_runs_says_terminated(tmp_path):

@@ -56,6 +56,55 @@ def test_worst_runs_rerun_alone(small):
             assert math.isclose(plan[key], r[key][i], rel_tol=1e-6, abs_tol=1e-9), (key, plan[key], r[key][i])
 
 
+def test_run_files_of_any_run_rerun_alone(small, capsys):
+    """--run-files N,M writes the scenario files of any runs of the folder (not only the
+    worst) and prints their rerun commands, which plan the runs' rows again; the same again
+    is a no-op. Refused before anything is written, one line: a run the folder does not hold,
+    another seed, a file the user changed there. Nothing runs."""
+    path, out, s = small
+    worst = {w["index"] for w in s["worst_runs"]}
+    r = rows(out / "runs.parquet")
+    # runs that are not among the worst, one with a payload model (--generated-dir), one without
+    pick = [next(i for i in range(30) if i not in worst and r["payload.planner_mass_kg"][i] > 0),
+            next(i for i in range(30) if i not in worst and r["payload.planner_mass_kg"][i] == 0)]
+    parts = sorted(p.name for p in (out / "parts").iterdir())
+    args = ["--config", str(path), "--out", str(out), "--run-files", ",".join(map(str, pick))]
+    assert _cli(args) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [ln.split(":")[0] for ln in lines] == [f"run {i}" for i in pick], lines
+    assert ("--generated-dir" in lines[0]) and ("--generated-dir" not in lines[1]), lines
+    for i, line in zip(pick, lines):
+        words = shlex.split(line.split(": ", 1)[1])
+        assert words[:2] == ["symgen", "plan"]
+        assert words[words.index("--scenario") + 1] == str(out / "run-files" / f"run-{i:07d}" / "scenario.toml")
+        sc = load_scenario(words[words.index("--scenario") + 1])
+        gen = words[words.index("--generated-dir") + 1] if "--generated-dir" in words else None
+        plan = summarize(sc, run_backend(sc, "c", generated_dir=gen), "c")
+        assert plan["status"] == r["status"][i]
+        for key in ("steps", "ee_final_position_error_m", "base_final_attitude_error_deg", "max_joint_rate_deg_s"):
+            assert math.isclose(plan[key], r[key][i], rel_tol=1e-6, abs_tol=1e-9), (key, plan[key], r[key][i])
+    assert sorted(p.name for p in (out / "parts").iterdir()) == parts     # nothing ran
+    assert _cli(args) == 0 and capsys.readouterr().out.splitlines() == lines
+    before = {p: p.read_bytes() for p in (out / "run-files").rglob("*") if p.is_file()}
+
+    def refused(argv, why):
+        assert _cli(argv) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and why in err and "Traceback" not in err, err
+        assert {p: p.read_bytes() for p in (out / "run-files").rglob("*") if p.is_file()} == before
+
+    refused(args[:-1] + [f"{pick[1]},30"], "--run-files: run 30 is not in")
+    refused(args + ["--seed", "12"], "another seed")
+    edited = out / "run-files" / f"run-{pick[0]:07d}" / "scenario.toml"
+    edited.write_text(edited.read_text() + "# mine\n")
+    before[edited] = edited.read_bytes()
+    new = next(i for i in range(30) if i not in pick)
+    refused(args[:-1] + [f"{new},{pick[0]}"], "changed since the campaign wrote it")
+    assert not (out / "run-files" / f"run-{new:07d}").exists()   # checked before any run's files were written
+    with pytest.raises(SystemExit):
+        _cli(args[:-1] + ["3,x"])
+
+
 def test_replay_shows_mass_property_errors(tmp_path):
     body = """
 [replay]
