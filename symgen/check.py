@@ -2,6 +2,7 @@
 print a summary."""
 from __future__ import annotations
 
+import math
 import sys
 
 import numpy as np
@@ -10,10 +11,13 @@ from .errors import reports_errors
 from .robot import load_robot
 
 # Values that are valid but more likely a unit mistake (`check` warns; nothing refuses them):
-# a revolute range within +-RAD_LIKE_DEG deg (radians where degrees are expected), a
-# prismatic range or rate beyond SI_LIKE_MM (millimetres where metres are expected), a
+# a revolute range within +-RAD_LIKE_DEG deg in a robot TOML file's [[link]] tables (radians
+# where degrees are expected), a revolute range beyond +-DEG_LIKE_RAD rad in a URDF (degrees
+# where radians are expected: +-170 read as 27 turns; 2 turns leave multi-turn wrists alone),
+# a prismatic range or rate beyond SI_LIKE_MM (millimetres where metres are expected), a
 # revolute rate beyond FAST_DEG_S deg/s (URDF: degrees per second where rad/s are expected)
 RAD_LIKE_DEG = 6.3
+DEG_LIKE_RAD = 4.0 * math.pi
 SI_LIKE_MM = 10.0
 FAST_DEG_S = 720.0
 
@@ -35,8 +39,9 @@ def summary(robot) -> str:
     if mimics:
         # the offset in the file's unit (deg for a revolute joint, m for a prismatic one)
         lines.append("mimic      " + ", ".join(
-            f"{l.joint_name or l.name} = {l.mimic.multiplier:g} * {ml.joint_name or ml.name} + "
-            f"{l.mimic.offset * l.kind.display_scale:g} {l.kind.display_unit}" for l, ml in mimics))
+            f"{l.joint_name or l.name} = {l.mimic.multiplier:g} * {ml.joint_name or ml.name} "
+            f"{'-' if l.mimic.offset < 0 else '+'} {abs(l.mimic.offset) * l.kind.display_scale:g} {l.kind.display_unit}"
+            for l, ml in mimics))
     if len(robot.links) != robot.n or any(p != i - 1 for i, p in enumerate(robot.tree.parents)):
         lines.append(f"tree       {len(robot.links)} moving links, {len(robot.tree.children[-1])} on the base")
     lines += [
@@ -83,13 +88,22 @@ def limit_lines(robot) -> list[str]:
 
 def unit_warnings(robot) -> list[tuple[str, str]]:
     """(field, why) of limits that are valid but look like a unit mistake."""
+    from .urdf import CONTINUOUS_RANGE
+
+    # a URDF robot, or a TOML base with [[arm]] URDFs (built by symgen.urdf, which records its
+    # root link): the file gave its ranges in rad; a TOML robot's [[link]] tables in deg
+    in_rad = "urdf_root" in (getattr(robot, "extra", None) or {})
     out = []
     for l in _independent(robot):
         name = l.joint_name or l.name
         rng = [float(l.kind.to_display(x)) for x in l.limits]
-        if l.kind.rotates and max(abs(x) for x in rng) <= RAD_LIKE_DEG:
+        if l.kind.rotates and not in_rad and max(abs(x) for x in rng) <= RAD_LIKE_DEG:
             out.append((name, f"revolute range [{rng[0]:.6g}, {rng[1]:.6g}] deg within +-{RAD_LIKE_DEG:g} deg: "
-                              "radians where degrees are expected (robot TOML files give deg, URDF rad)?"))
+                              "radians where a robot TOML file's [[link]] takes degrees?"))
+        if l.kind.rotates and in_rad and max(abs(x) for x in l.limits) > DEG_LIKE_RAD \
+                and tuple(l.limits) != (-CONTINUOUS_RANGE, CONTINUOUS_RANGE):   # a continuous joint's own
+            out.append((name, f"revolute range [{l.limits[0]:.6g}, {l.limits[1]:.6g}] rad, beyond +-2 turns: "
+                              "degrees where the URDF format takes radians?"))
         if l.kind.translates and max(abs(x) for x in l.limits) > SI_LIKE_MM:
             out.append((name, f"prismatic range {list(l.limits)} m beyond +-{SI_LIKE_MM:g} m: millimetres where "
                               "metres are expected?"))

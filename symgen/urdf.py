@@ -324,7 +324,18 @@ def structure(um: UModel, source: str, el=None) -> tuple[str, list, dict]:
     child_of: dict[str, UJoint] = {}
     for j in joints:
         w = el("joint", j.name)
-        if j.type in UNSUPPORTED:
+        if j.type == "floating" and j.parent in links and all(k.child != j.parent for k in joints):
+            # from the root: dropped with its link only when that link marks the floating base
+            # (drop_floating_root); this one has mass or other joints
+            ine = links[j.parent]
+            others = sum(k.parent == j.parent for k in joints) - 1
+            why = " and ".join(x for x in ("it has mass" if ine is not None and ine.mass != 0 else "",
+                                           f"it has {others} other joint{'s' if others > 1 else ''}" if others else "")
+                               if x)
+            c.fail(w, f"a floating joint from root link {j.parent!r} is dropped with that link only when it is "
+                      f"massless and this is its only joint, but {why}: the base floats by itself in symgen, so "
+                      f"remove the link, or make the base the root")
+        elif j.type in UNSUPPORTED:
             c.fail(w, f"{j.type} joints are not supported inside the tree: only the root link floats "
                       "(revolute, continuous, prismatic and fixed joints are)")
         elif j.type not in MOVING and j.type != "fixed":
@@ -617,7 +628,7 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
         root, _, _ = structure(um, str(path))
         mount = t.get("mount")
         T = None
-        if c.keys(mount, MOUNT_KEYS, set(), f"{w}.mount") is not None:
+        if mount is not None and c.keys(mount, MOUNT_KEYS, set(), f"{w}.mount") is not None:   # missing: said
             xyz = c.vector(mount.get("xyz", [0.0, 0.0, 0.0]), f"{w}.mount.xyz")
             rpy = c.vector(mount.get("rpy", [0.0, 0.0, 0.0]), f"{w}.mount.rpy")
             if xyz is not None and rpy is not None:

@@ -277,8 +277,8 @@ def test_check_prints_the_limits_and_warns_of_values_in_the_wrong_unit(tmp_path,
     out, err = capsys.readouterr()
     assert "limits     B1  [-2.96, 2.96] deg  rate 1000 deg/s" in out, out
     assert err.splitlines() == [
-        f"symgen check: warning: {path}: B1: revolute range [-2.96, 2.96] deg within +-6.3 deg: radians where degrees "
-        "are expected (robot TOML files give deg, URDF rad)?",
+        f"symgen check: warning: {path}: B1: revolute range [-2.96, 2.96] deg within +-6.3 deg: radians where a robot "
+        "TOML file's [[link]] takes degrees?",
         f"symgen check: warning: {path}: B1: rate limit 1000 deg/s, above 720 deg/s: a unit mistake (robot TOML files "
         "give deg/s, URDF velocity rad/s)?"], err
 

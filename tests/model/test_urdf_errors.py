@@ -155,8 +155,18 @@ def test_a_world_link_with_a_floating_joint_marks_the_base(tmp_path):
     heavy = tmp_path / "heavy_world.urdf"
     heavy.write_text(world.replace('<link name="world"/>', '<link name="world"><inertial><mass value="1"/>'
                                    '<inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>'))
-    with pytest.raises(RobotError, match="floating joints are not supported inside the tree"):
+    # an audit: these said "not supported inside the tree" of a joint at the root
+    with pytest.raises(RobotError, match="<joint name=\"float\">: a floating joint from root link 'world' is dropped "
+                                         "with that link only when it is massless and this is its only joint, but "
+                                         "it has mass: "):
         load_robot(heavy)
+    busy = tmp_path / "busy_world.urdf"
+    busy.write_text(world.replace('<link name="base">', '<link name="mast"><inertial><mass value="1"/><inertia '
+                                  'ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>\n  <joint '
+                                  'name="w_mast" type="fixed"><parent link="world"/><child link="mast"/></joint>\n  '
+                                  '<link name="base">', 1))
+    with pytest.raises(RobotError, match="only joint, but it has 1 other joint: "):
+        load_robot(busy)
 
 
 def test_a_mimic_joints_own_limits_narrow_its_master(tmp_path):
@@ -242,3 +252,50 @@ def test_check_warns_of_an_rpy_in_degrees(tmp_path, capsys):
     path.write_text(VALID)
     assert main(["check", str(path)]) == 0
     assert capsys.readouterr().err == ""
+
+
+def test_check_warns_of_a_urdf_range_in_degrees_and_not_of_a_small_one_in_radians(tmp_path, capsys):
+    """An audit: a URDF's correct +-0.05 rad range got "radians where degrees are expected"
+    (the TOML [[link]] rule), and a range written in degrees (+-170, read as 27 turns) none.
+    A URDF's, and a TOML base's [[arm]] URDF's, range beyond +-2 turns is the warning now;
+    a small one is none; a continuous joint's own range is none."""
+    from symgen.cli import main
+
+    arm = (Path(__file__).resolve().parents[1] / "data" / "urdf" / "arm7_slide.urdf").read_text()
+    old = '<limit lower="-2.9" upper="2.9" velocity="1.0" effort="100"/>'
+    assert arm.count(old) == 1
+    path = tmp_path / "deg.urdf"
+    path.write_text(arm.replace(old, '<limit lower="-170" upper="170" velocity="1.0" effort="100"/>'))
+    assert main(["check", str(path)]) == 0
+    err = capsys.readouterr().err
+    assert err == (f"symgen check: warning: {path}: j1: revolute range [-170, 170] rad, beyond +-2 turns: "
+                   "degrees where the URDF format takes radians?\n"), err
+    path.write_text(arm.replace(old, '<limit lower="-0.05" upper="0.05" velocity="1.0" effort="100"/>'))
+    assert main(["check", str(path)]) == 0
+    assert capsys.readouterr().err == ""
+    sat = tmp_path / "sat.toml"
+    sat.write_text('name = "sat"\n[base]\nmass = 100.0\ninertia = { ixx = 10.0, iyy = 10.0, izz = 10.0, ixy = 0.0, '
+                   f'ixz = 0.0, iyz = 0.0 }}\n[[arm]]\nurdf = "{path}"\nmount = {{ xyz = [0.5, 0.0, 0.0] }}\nend_effector = "l7"\n')
+    assert main(["check", str(sat)]) == 0
+    assert capsys.readouterr().err == ""
+    path.write_text(arm.replace(old, '<limit lower="-90" upper="90" velocity="1.0" effort="100"/>'))
+    assert main(["check", str(sat)]) == 0
+    assert "j1: revolute range [-90, 90] rad, beyond +-2 turns" in capsys.readouterr().err
+    # an [[arm]] without its mount: one line (it was two, the second "must be a table, got NoneType")
+    sat.write_text(sat.read_text().replace("mount = { xyz = [0.5, 0.0, 0.0] }\n", ""))
+    assert main(["check", str(sat)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "arm[0].mount: missing field" in err, err
+
+
+def test_check_shows_a_negative_mimic_offset_with_its_sign(tmp_path, capsys):
+    """`check` showed a negative offset as "+ -5.72958 deg" (an audit)."""
+    from symgen.cli import main
+
+    old = '<mimic joint="shoulder" multiplier="-0.5" offset="0.1"/>'
+    assert VALID.count(old) == 1
+    for offset, shown in (("0.1", "+ 5.72958 deg"), ("-0.1", "- 5.72958 deg")):
+        path = tmp_path / "m.urdf"
+        path.write_text(VALID.replace(old, old.replace('"0.1"', f'"{offset}"')))
+        assert main(["check", str(path)]) == 0
+        assert f"\nmimic      finger_joint = -0.5 * shoulder {shown}\n" in capsys.readouterr().out
