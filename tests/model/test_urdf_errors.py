@@ -239,19 +239,22 @@ def test_an_unknown_end_effector_names_the_closest_link_and_the_childless_ones(c
 def test_check_warns_of_an_rpy_in_degrees(tmp_path, capsys):
     """An audit's URDF origin rpy="90 0 0" (degrees; the format takes radians) passed check
     silently: it is a warning now (valid, exit 0), naming the element."""
-    from symgen.cli import main
-
     old = '<origin xyz="0.5 0.0 0.4" rpy="0 0.3 0"/>'
     assert VALID.count(old) == 1
     path = tmp_path / "deg.urdf"
-    path.write_text(VALID.replace(old, '<origin xyz="0.5 0.0 0.4" rpy="90 0.3 0"/>'))
-    assert main(["check", str(path)]) == 0
-    err = capsys.readouterr().err
+    err = _checked(path, VALID.replace(old, '<origin xyz="0.5 0.0 0.4" rpy="90 0.3 0"/>'), capsys)
     assert err == (f"symgen check: warning: {path}: <joint name=\"shoulder\"><origin>: rpy='90 0.3 0' beyond a "
                    "full turn: degrees where the URDF format takes radians?\n"), err
-    path.write_text(VALID)
+    assert _checked(path, VALID, capsys) == ""
+
+
+def _checked(path, text, capsys) -> str:
+    """`symgen check` of `text` written to `path`: exit 0 (warnings are no errors); its stderr."""
+    from symgen.cli import main
+
+    path.write_text(text)
     assert main(["check", str(path)]) == 0
-    assert capsys.readouterr().err == ""
+    return capsys.readouterr().err
 
 
 def test_check_warns_of_a_urdf_range_in_degrees_and_not_of_a_small_one_in_radians(tmp_path, capsys):
@@ -265,14 +268,11 @@ def test_check_warns_of_a_urdf_range_in_degrees_and_not_of_a_small_one_in_radian
     old = '<limit lower="-2.9" upper="2.9" velocity="1.0" effort="100"/>'
     assert arm.count(old) == 1
     path = tmp_path / "deg.urdf"
-    path.write_text(arm.replace(old, '<limit lower="-170" upper="170" velocity="1.0" effort="100"/>'))
-    assert main(["check", str(path)]) == 0
-    err = capsys.readouterr().err
+    err = _checked(path, arm.replace(old, '<limit lower="-170" upper="170" velocity="1.0" effort="100"/>'), capsys)
     assert err == (f"symgen check: warning: {path}: j1: revolute range [-170, 170] rad, beyond +-2 turns: "
                    "degrees where the URDF format takes radians?\n"), err
-    path.write_text(arm.replace(old, '<limit lower="-0.05" upper="0.05" velocity="1.0" effort="100"/>'))
-    assert main(["check", str(path)]) == 0
-    assert capsys.readouterr().err == ""
+    assert _checked(path, arm.replace(old, '<limit lower="-0.05" upper="0.05" velocity="1.0" effort="100"/>'),
+                    capsys) == ""
     sat = tmp_path / "sat.toml"
     sat.write_text('name = "sat"\n[base]\nmass = 100.0\ninertia = { ixx = 10.0, iyy = 10.0, izz = 10.0, ixy = 0.0, '
                    f'ixz = 0.0, iyz = 0.0 }}\n[[arm]]\nurdf = "{path}"\nmount = {{ xyz = [0.5, 0.0, 0.0] }}\nend_effector = "l7"\n')
