@@ -325,6 +325,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     model.lower = fz_lower;
     model.upper = fz_upper;
     model.rate_limit = fz_rate;
+    model.abi = SYMGEN_ABI;
     /* the generated model's DLS kernels where n is the generated one's (init refuses them
      * for another n: that refusal is a unit test's, runtime_c/tests/test_planner_init.c) */
     model.n_dls = (n == XU2008_N) ? xu2008_model.n_dls : 0;

@@ -648,9 +648,11 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
             c.fail(f"{w}.lock", f"must be a list of joint names, got {lock!r}")
             lock = []
         by_name = {j.name: j for j in um.joints}
-        for x in lock:
+        for n, x in enumerate(lock):
             if x not in by_name or by_name[x].type not in MOVING:
                 c.fail(f"{w}.lock", f"{x!r} is not a revolute, continuous or prismatic joint of {path}")
+            elif x in lock[:n]:
+                c.fail(f"{w}.lock", f"{x!r} is listed twice (a typo for another joint?)")
         if T is None or len(c.problems) > before:
             continue
         um = _locked(um, set(lock))

@@ -19,6 +19,9 @@
  * another end-effector selection's model. */
 #define XU2008_MODEL_ID 0x5A5089A7UL
 
+#ifndef SYMGEN_ABI
+#error "xu2008 needs the runtime of the symgen that generated it (symgen.h with SYMGEN_ABI, symgen_finite)"
+#endif
 #if XU2008_N > SYMGEN_MAX_N
 #error "xu2008 has 6 joints: build the runtime with -DSYMGEN_MAX_N=6 or more"
 #endif
@@ -63,11 +66,17 @@ extern const symgen_model_t xu2008_model;
 #endif
 extern const symgen_dls_kernel_t xu2008_dls_kernels[XU2008_N_DLS + 1];
 
-/* Planner step terms at one state. Returns SYMGEN_OK, SYMGEN_ERR_NULL or SYMGEN_ERR_MODEL. */
+/* The runtime's hook (the model's eval_terms): planner step terms at one state, unchecked.
+ * Returns SYMGEN_ERR_NULL, SYMGEN_ERR_NONFINITE (a NaN/Inf rotating joint's theta),
+ * SYMGEN_ERR_MODEL, else SYMGEN_OK with outputs that may be NaN/Inf: the runtime tests them
+ * once per step. For a checked evaluation call symgen_model_eval(&xu2008_model, ...). */
 int xu2008_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out);
 
 /* Dense wrappers, one per generated function: every output pointer must be non-NULL and
- * hold the *_SZ_* reals above. They return SYMGEN_OK, SYMGEN_ERR_NULL or SYMGEN_ERR_MODEL. */
+ * hold the *_SZ_* reals above. They return SYMGEN_ERR_NULL, SYMGEN_ERR_NONFINITE (a NaN/Inf
+ * in quat or theta), SYMGEN_ERR_MODEL (a finite input gave a NaN/Inf output: a quaternion
+ * far from unit, such as 0 0 0 0, or an overflow), or SYMGEN_OK with every output finite.
+ * On an error the outputs hold no result (they may have been written). */
 int xu2008_eval_step(const symgen_real quat[4], const symgen_real theta[6], symgen_real Hs[9], symgen_real H[18], symgen_real Jg[36], symgen_real Jlm_w[18], symgen_real p_e[3], symgen_real R_e[9], symgen_real r_0[3]);
 int xu2008_eval_fk(const symgen_real quat[4], const symgen_real theta[6], symgen_real r_0[3], symgen_real R_0[9], symgen_real p[18], symgen_real k[18], symgen_real r[18], symgen_real p_e[3], symgen_real R_e[9]);
 

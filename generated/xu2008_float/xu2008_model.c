@@ -23,7 +23,8 @@ const symgen_model_t xu2008_model = {
     xu2008_upper,
     xu2008_rate_limit,
     XU2008_N_DLS,
-    xu2008_dls_kernels
+    xu2008_dls_kernels,
+    SYMGEN_ABI
 };
 
 /* The expression code's input `trig`: trig[2 j] = cos theta_j, trig[2 j + 1] = sin theta_j
@@ -87,6 +88,9 @@ int xu2008_eval_step(const symgen_real quat[4], const symgen_real theta[6], symg
     if ((quat == 0) || (theta == 0) || (Hs == 0) || (H == 0) || (Jg == 0) || (Jlm_w == 0) || (p_e == 0) || (R_e == 0) || (r_0 == 0)) {
         return SYMGEN_ERR_NULL;
     }
+    if ((symgen_finite(4, quat) != SYMGEN_OK) || (symgen_finite(6, theta) != SYMGEN_OK)) {
+        return SYMGEN_ERR_NONFINITE;
+    }
     st = xu2008_trig(theta, trig);
     if (st != SYMGEN_OK) {
         return st;
@@ -101,7 +105,21 @@ int xu2008_eval_step(const symgen_real quat[4], const symgen_real theta[6], symg
     res[4] = p_e;
     res[5] = R_e;
     res[6] = r_0;
-    return (xu2008_step(arg, res, 0, 0, 0) == 0) ? SYMGEN_OK : SYMGEN_ERR_MODEL;
+    if (xu2008_step(arg, res, 0, 0, 0) != 0) {
+        return SYMGEN_ERR_MODEL;
+    }
+    /* a finite input with a non-finite output: a quaternion far from unit (0 0 0 0), an
+     * overflow */
+    if ((symgen_finite(9, Hs) != SYMGEN_OK)
+        || (symgen_finite(18, H) != SYMGEN_OK)
+        || (symgen_finite(36, Jg) != SYMGEN_OK)
+        || (symgen_finite(18, Jlm_w) != SYMGEN_OK)
+        || (symgen_finite(3, p_e) != SYMGEN_OK)
+        || (symgen_finite(9, R_e) != SYMGEN_OK)
+        || (symgen_finite(3, r_0) != SYMGEN_OK)) {
+        return SYMGEN_ERR_MODEL;
+    }
+    return SYMGEN_OK;
 }
 
 int xu2008_eval_fk(const symgen_real quat[4], const symgen_real theta[6], symgen_real r_0[3], symgen_real R_0[9], symgen_real p[18], symgen_real k[18], symgen_real r[18], symgen_real p_e[3], symgen_real R_e[9])
@@ -112,6 +130,9 @@ int xu2008_eval_fk(const symgen_real quat[4], const symgen_real theta[6], symgen
     symgen_status_t st;
     if ((quat == 0) || (theta == 0) || (r_0 == 0) || (R_0 == 0) || (p == 0) || (k == 0) || (r == 0) || (p_e == 0) || (R_e == 0)) {
         return SYMGEN_ERR_NULL;
+    }
+    if ((symgen_finite(4, quat) != SYMGEN_OK) || (symgen_finite(6, theta) != SYMGEN_OK)) {
+        return SYMGEN_ERR_NONFINITE;
     }
     st = xu2008_trig(theta, trig);
     if (st != SYMGEN_OK) {
@@ -127,5 +148,19 @@ int xu2008_eval_fk(const symgen_real quat[4], const symgen_real theta[6], symgen
     res[4] = r;
     res[5] = p_e;
     res[6] = R_e;
-    return (xu2008_fk(arg, res, 0, 0, 0) == 0) ? SYMGEN_OK : SYMGEN_ERR_MODEL;
+    if (xu2008_fk(arg, res, 0, 0, 0) != 0) {
+        return SYMGEN_ERR_MODEL;
+    }
+    /* a finite input with a non-finite output: a quaternion far from unit (0 0 0 0), an
+     * overflow */
+    if ((symgen_finite(3, r_0) != SYMGEN_OK)
+        || (symgen_finite(9, R_0) != SYMGEN_OK)
+        || (symgen_finite(18, p) != SYMGEN_OK)
+        || (symgen_finite(18, k) != SYMGEN_OK)
+        || (symgen_finite(18, r) != SYMGEN_OK)
+        || (symgen_finite(3, p_e) != SYMGEN_OK)
+        || (symgen_finite(9, R_e) != SYMGEN_OK)) {
+        return SYMGEN_ERR_MODEL;
+    }
+    return SYMGEN_OK;
 }

@@ -66,6 +66,13 @@ typedef double symgen_real;
 #define SYMGEN_REAL_IS_FLOAT 0
 #endif
 
+/* The sizes a file is compiled with (SYMGEN_MAX_N, SYMGEN_MAX_M, SYMGEN_MAX_EE and the
+ * precision) as one number. A generated model records its own (symgen_model_t.abi), and
+ * every runtime function that takes a model refuses one of other sizes (SYMGEN_ERR_MODEL)
+ * before it calls it: their structs differ, and the model would write out of bounds. */
+#define SYMGEN_ABI ((int32_t)SYMGEN_MAX_N + (int32_t)100 * (int32_t)SYMGEN_MAX_M \
+                    + (int32_t)10000 * (int32_t)SYMGEN_MAX_EE + (int32_t)100000 * (int32_t)sizeof(symgen_real))
+
 /* ======================================================================== status */
 
 /* Returned by every runtime function: 0 is success, errors are negative. */
@@ -158,6 +165,8 @@ typedef struct {
     const symgen_dls_kernel_t *dls;  /* DLS kernels for n_dls task dimensions (distinct m in
                                         1..SYMGEN_MAX_M, n the model's, all functions
                                         non-NULL); may be NULL when n_dls is 0 */
+    int32_t abi;                     /* SYMGEN_ABI as the model was compiled (the runtime
+                                        refuses another: SYMGEN_ERR_MODEL) */
 } symgen_model_t;
 
 /* One validated model evaluation: SYMGEN_ERR_NULL, SYMGEN_ERR_RANGE (model n or k),
@@ -537,6 +546,30 @@ typedef struct {
 /* SYMGEN_ERR_NULL or SYMGEN_OK (*info written). */
 symgen_status_t symgen_build_info(symgen_build_info_t *info);
 
+/* SYMGEN_OK when the file that calls it was compiled with the runtime's sizes and precision
+ * (the same -DSYMGEN_MAX_N, _M, _EE and SYMGEN_USE_FLOAT: its planner, config, step info,
+ * playback, terms and model structs are the runtime's size), else SYMGEN_ERR_RANGE: the
+ * runtime would read and write that file's structs out of bounds. A model of other sizes is
+ * refused by the runtime itself (symgen_model_t.abi); the runtime cannot see the size of a
+ * caller's struct, so call this once at start-up from each file that holds symgen structs. */
+static inline symgen_status_t symgen_build_matches(void)
+{
+    symgen_build_info_t bi;
+    if (symgen_build_info(&bi) != SYMGEN_OK) {
+        return SYMGEN_ERR_RANGE;
+    }
+    return ((bi.sizeof_real == (int32_t)sizeof(symgen_real)) && (bi.max_n == SYMGEN_MAX_N)
+            && (bi.max_m == SYMGEN_MAX_M) && (bi.max_ee == SYMGEN_MAX_EE)
+            && (bi.sizeof_planner == (int32_t)sizeof(symgen_planner_t))
+            && (bi.sizeof_config == (int32_t)sizeof(symgen_config_t))
+            && (bi.sizeof_step_info == (int32_t)sizeof(symgen_step_info_t))
+            && (bi.sizeof_playback == (int32_t)sizeof(symgen_playback_t))
+            && (bi.sizeof_terms == (int32_t)sizeof(symgen_terms_t))
+            && (bi.sizeof_model == (int32_t)sizeof(symgen_model_t))
+            && (bi.sizeof_joint_table == (int32_t)sizeof(symgen_joint_table_t)))
+               ? SYMGEN_OK : SYMGEN_ERR_RANGE;
+}
+
 /* The mode (task) table. Row order of A and b: base rows first (when present), then for
  * each end effector e = 0, 1, ... its position rows, then its orientation rows. ee_tasks
  * holds two bits per end effector: SYMGEN_TASK_EE_POSITION << (2 e) selects J_g rows
@@ -591,6 +624,13 @@ typedef struct {
 /* *fields = the table of struct `which`, *count its length (SYMGEN_ERR_RANGE for an
  * unknown `which`, SYMGEN_ERR_NULL). */
 symgen_status_t symgen_struct_fields(int32_t which, const symgen_field_t **fields, int32_t *count);
+
+/* ======================================================================== checks */
+
+/* SYMGEN_OK when x[0..n-1] are all finite (n = 0: none), SYMGEN_ERR_NONFINITE when one is
+ * NaN or Inf, SYMGEN_ERR_NULL for x NULL with n > 0, SYMGEN_ERR_RANGE for n < 0. The
+ * generated models' dense wrappers test their inputs and outputs with it. */
+symgen_status_t symgen_finite(int32_t n, const symgen_real *x);
 
 /* ======================================================================== trig */
 

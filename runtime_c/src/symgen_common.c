@@ -20,6 +20,20 @@ int symgen_k_finite(int n, const symgen_real *x)
     return ok;
 }
 
+symgen_status_t symgen_finite(int32_t n, const symgen_real *x)
+{
+    if (n < 0) {
+        return SYMGEN_ERR_RANGE;
+    }
+    if (n == 0) {
+        return SYMGEN_OK;
+    }
+    if (x == NULL) {
+        return SYMGEN_ERR_NULL;
+    }
+    return symgen_k_finite((int)n, x) ? SYMGEN_OK : SYMGEN_ERR_NONFINITE;
+}
+
 /* ---- quaternions ---- */
 
 symgen_real symgen_k_norm(int n, const symgen_real *x)

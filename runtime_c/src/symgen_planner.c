@@ -166,6 +166,9 @@ symgen_status_t symgen_model_eval(const symgen_model_t *model, const symgen_real
         || (model->eval_terms == NULL)) {
         return SYMGEN_ERR_NULL;
     }
+    if (model->abi != SYMGEN_ABI) { /* compiled with other sizes: its terms are not ours */
+        return SYMGEN_ERR_MODEL;
+    }
     n = model->n;
     if ((n < 1) || (n > SYMGEN_MAX_N) || !valid_k(model->k)) {
         return SYMGEN_ERR_RANGE;
@@ -571,6 +574,9 @@ symgen_status_t symgen_planner_init(symgen_planner_t *planner, const symgen_mode
         || (quat0 == NULL) || (model->eval_terms == NULL) || (model->lower == NULL)
         || (model->upper == NULL) || (model->rate_limit == NULL)) {
         return SYMGEN_ERR_NULL;
+    }
+    if (model->abi != SYMGEN_ABI) { /* compiled with other sizes: its terms and kernels are not ours */
+        return SYMGEN_ERR_MODEL;
     }
     n = model->n;
     k = model->k;   /* checked below; EE_K(k) once valid */

@@ -32,6 +32,9 @@ static symgen_status_t check_model(const symgen_model_t *model)
         || (model->upper == NULL) || (model->rate_limit == NULL)) {
         return SYMGEN_ERR_NULL;
     }
+    if (model->abi != SYMGEN_ABI) { /* compiled with other sizes: its terms are not ours */
+        return SYMGEN_ERR_MODEL;
+    }
     if ((model->n < 1) || (model->n > SYMGEN_MAX_N)) {
         return SYMGEN_ERR_RANGE;
     }

@@ -71,6 +71,23 @@ void test_abi(void)
     CHECK(bi.alignof_joint_table >= (int32_t)sizeof(int32_t));
     CHECK(bi.alignof_joint_table <= bi.alignof_planner); /* the binding's buffers are planner-aligned */
     CHECK((bi.sizeof_joint_table % bi.alignof_joint_table) == 0);
+    CHECK_ST(symgen_build_matches(), SYMGEN_OK);
+    CHECK(SYMGEN_ABI == SYMGEN_MAX_N + 100 * SYMGEN_MAX_M + 10000 * SYMGEN_MAX_EE + 100000 * (int32_t)sizeof(symgen_real));
+
+    /* symgen_finite */
+    {
+        symgen_real x[3] = {SYMGEN_R(1.0), SYMGEN_R(-2.0), SYMGEN_R(0.0)};
+        volatile symgen_real zero = SYMGEN_R(0.0);
+        CHECK_ST(symgen_finite(3, x), SYMGEN_OK);
+        CHECK_ST(symgen_finite(0, NULL), SYMGEN_OK);
+        CHECK_ST(symgen_finite(1, NULL), SYMGEN_ERR_NULL);
+        CHECK_ST(symgen_finite(-1, x), SYMGEN_ERR_RANGE);
+        x[1] = SYMGEN_R(1.0) / zero;
+        CHECK_ST(symgen_finite(3, x), SYMGEN_ERR_NONFINITE);
+        CHECK_ST(symgen_finite(1, x), SYMGEN_OK);   /* only the first n */
+        x[1] = zero / zero;
+        CHECK_ST(symgen_finite(3, x), SYMGEN_ERR_NONFINITE);
+    }
 
     /* status names */
     CHECK(strcmp(symgen_status_name(SYMGEN_OK), "SYMGEN_OK") == 0);

@@ -258,6 +258,59 @@ static void test_model_re_not_a_rotation(void)
     CHECK_ST(symgen_planner_init(&pl, &toy_model, &c, THETA0, QUAT0), SYMGEN_OK);
 }
 
+/* ---- a model compiled with other sizes (SYMGEN_MAX_N, _M, _EE, precision) than the
+ * runtime: its terms and kernels have another layout (an audit: a stack overflow inside the
+ * model at init, or OK then SYMGEN_ERR_FACTOR). Refused by every function that takes a
+ * model, before it calls the model, the state unchanged. ---- */
+
+static int abi_calls;
+
+static int counting_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
+{
+    ++abi_calls;
+    return toy_model.eval_terms(quat, theta, out);
+}
+
+static void test_model_of_other_sizes(void)
+{
+    static symgen_planner_t pl;
+    static symgen_planner_t before;
+    static symgen_playback_t pb;
+    static symgen_playback_t pb_before;
+    static symgen_terms_t terms;
+    static symgen_terms_t terms_before;
+    symgen_model_t other = toy_model;
+    symgen_config_t c = base_config(1);
+    const symgen_joint_table_t table = two_knot_table(SYMGEN_R(0.0), SYMGEN_R(1.0));
+    const int32_t abis[4] = {0, SYMGEN_ABI + 1, SYMGEN_ABI - 100, SYMGEN_ABI + 10000};
+    int i;
+    other.eval_terms = counting_terms;
+    abi_calls = 0;
+    for (i = 0; i < 4; ++i) {
+        other.abi = abis[i];
+        memset(&pl, 0x5A, sizeof pl);
+        before = pl;
+        CHECK_ST(symgen_planner_init(&pl, &other, &c, THETA0, QUAT0), SYMGEN_ERR_MODEL);
+        CHECK(memcmp(&pl, &before, sizeof pl) == 0);
+        memset(&terms, 0x33, sizeof terms);
+        terms_before = terms;
+        CHECK_ST(symgen_model_eval(&other, QUAT0, THETA0, &terms), SYMGEN_ERR_MODEL);
+        CHECK(memcmp(&terms, &terms_before, sizeof terms) == 0);
+        CHECK_ST(symgen_joint_table_check(&table, &other), SYMGEN_ERR_MODEL);
+        memset(&pb, 0x3C, sizeof pb);
+        pb_before = pb;
+        CHECK_ST(symgen_playback_init(&pb, &other, &table, QUAT0, SYMGEN_R(0.1), SYMGEN_INTEGRATOR_RK4),
+                 SYMGEN_ERR_MODEL);
+        CHECK(memcmp(&pb, &pb_before, sizeof pb) == 0);
+    }
+    CHECK(abi_calls == 0);
+    other.abi = SYMGEN_ABI;
+    CHECK_ST(symgen_planner_init(&pl, &other, &c, THETA0, QUAT0), SYMGEN_OK);
+    CHECK(abi_calls > 0);
+    /* this file's sizes are the runtime's */
+    CHECK_ST(symgen_build_matches(), SYMGEN_OK);
+}
+
 /* ---- the step-count bound applies to N = round(t_f / dt), and a float playback keeps to
  * SYMGEN_RUN_MAX_STEPS as the planner does ---- */
 
@@ -405,6 +458,7 @@ void test_adversarial(void)
 {
     test_playback_base_rate_overflow();
     test_model_re_not_a_rotation();
+    test_model_of_other_sizes();
     test_step_count_bounds();
     test_playback_far_from_zero();
     test_alias_init();

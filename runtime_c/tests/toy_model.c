@@ -218,21 +218,21 @@ static const symgen_real TINY_RATE[6] = { TOY_R(1e-9), TOY_R(1e-9), TOY_R(1e-9),
 static const symgen_real TIGHT_UPPER[6] = { TOY_R(0.102), WIDE, WIDE, WIDE, WIDE, WIDE };
 static const symgen_real TIGHT_LOWER[6] = { TOY_R(-1.0), -WIDE, -WIDE, -WIDE, -WIDE, -WIDE };
 
-const symgen_model_t toy_model = { "toy", 6, 1, toy_eval_terms, LOWER, UPPER, RATE, 0, NULL };
+const symgen_model_t toy_model = { "toy", 6, 1, toy_eval_terms, LOWER, UPPER, RATE, 0, NULL, SYMGEN_ABI };
 #if SYMGEN_MAX_N >= 7
-const symgen_model_t toy_model7 = { "toy7", 7, 1, toy7_eval_terms, LOWER, UPPER, RATE, 0, NULL };
+const symgen_model_t toy_model7 = { "toy7", 7, 1, toy7_eval_terms, LOWER, UPPER, RATE, 0, NULL, SYMGEN_ABI };
 #else
-const symgen_model_t toy_model7 = { "toy7", 6, 1, toy_eval_terms, LOWER, UPPER, RATE, 0, NULL };
+const symgen_model_t toy_model7 = { "toy7", 6, 1, toy_eval_terms, LOWER, UPPER, RATE, 0, NULL, SYMGEN_ABI };
 #endif
-const symgen_model_t toy_singular_model = { "toy_singular", 6, 1, singular_eval_terms, LOWER, UPPER, RATE, 0, NULL };
-const symgen_model_t toy_fail_model = { "toy_fail", 6, 1, fail_eval_terms, LOWER, UPPER, RATE, 0, NULL };
-const symgen_model_t toy_nan_model = { "toy_nan", 6, 1, nan_eval_terms, LOWER, UPPER, RATE, 0, NULL };
-const symgen_model_t toy_late_nan_model = { "toy_late_nan", 6, 1, late_nan_eval_terms, LOWER, UPPER, RATE, 0, NULL };
-const symgen_model_t toy_overflow_model = { "toy_overflow", 6, 1, overflow_eval_terms, LOWER, UPPER, RATE, 0, NULL };
-const symgen_model_t toy_late_fail_model = { "toy_late_fail", 6, 1, late_fail_eval_terms, LOWER, UPPER, RATE, 0, NULL };
-const symgen_model_t toy_slow_model = { "toy_slow", 6, 1, toy_eval_terms, LOWER, UPPER, SLOW, 0, NULL };
-const symgen_model_t toy_tiny_rate_model = { "toy_tiny_rate", 6, 1, toy_eval_terms, LOWER, UPPER, TINY_RATE, 0, NULL };
-const symgen_model_t toy_tight_model = { "toy_tight", 6, 1, toy_eval_terms, TIGHT_LOWER, TIGHT_UPPER, RATE, 0, NULL };
+const symgen_model_t toy_singular_model = { "toy_singular", 6, 1, singular_eval_terms, LOWER, UPPER, RATE, 0, NULL, SYMGEN_ABI };
+const symgen_model_t toy_fail_model = { "toy_fail", 6, 1, fail_eval_terms, LOWER, UPPER, RATE, 0, NULL, SYMGEN_ABI };
+const symgen_model_t toy_nan_model = { "toy_nan", 6, 1, nan_eval_terms, LOWER, UPPER, RATE, 0, NULL, SYMGEN_ABI };
+const symgen_model_t toy_late_nan_model = { "toy_late_nan", 6, 1, late_nan_eval_terms, LOWER, UPPER, RATE, 0, NULL, SYMGEN_ABI };
+const symgen_model_t toy_overflow_model = { "toy_overflow", 6, 1, overflow_eval_terms, LOWER, UPPER, RATE, 0, NULL, SYMGEN_ABI };
+const symgen_model_t toy_late_fail_model = { "toy_late_fail", 6, 1, late_fail_eval_terms, LOWER, UPPER, RATE, 0, NULL, SYMGEN_ABI };
+const symgen_model_t toy_slow_model = { "toy_slow", 6, 1, toy_eval_terms, LOWER, UPPER, SLOW, 0, NULL, SYMGEN_ABI };
+const symgen_model_t toy_tiny_rate_model = { "toy_tiny_rate", 6, 1, toy_eval_terms, LOWER, UPPER, TINY_RATE, 0, NULL, SYMGEN_ABI };
+const symgen_model_t toy_tight_model = { "toy_tight", 6, 1, toy_eval_terms, TIGHT_LOWER, TIGHT_UPPER, RATE, 0, NULL, SYMGEN_ABI };
 
 #if (SYMGEN_MAX_EE >= 2) && (SYMGEN_MAX_N >= 12)
 /* Two end effectors (k = 2): end effector 0 is the 6-joint toy on joints 0-5, end effector 1
@@ -312,7 +312,7 @@ static const symgen_real RATE16[16] = { TOY_R(5.0), TOY_R(5.0), TOY_R(5.0), TOY_
                                         TOY_R(5.0), TOY_R(5.0), TOY_R(5.0), TOY_R(5.0),
                                         TOY_R(5.0), TOY_R(5.0), TOY_R(5.0), TOY_R(5.0),
                                         TOY_R(5.0), TOY_R(5.0), TOY_R(5.0), TOY_R(5.0) };
-const symgen_model_t toy_dual_model = { "toy_dual", 12, 2, dual_eval_terms, LOWER16, UPPER16, RATE16, 0, NULL };
+const symgen_model_t toy_dual_model = { "toy_dual", 12, 2, dual_eval_terms, LOWER16, UPPER16, RATE16, 0, NULL, SYMGEN_ABI };
 
 #if SYMGEN_MAX_N >= 16
 static int dual16_eval_terms(const symgen_real quat[4], const symgen_real *theta, symgen_terms_t *out)
@@ -323,6 +323,6 @@ static int dual16_eval_terms(const symgen_real quat[4], const symgen_real *theta
     eval_dual(theta, 16, out);
     return 0;
 }
-const symgen_model_t toy_dual16_model = { "toy_dual16", 16, 2, dual16_eval_terms, LOWER16, UPPER16, RATE16, 0, NULL };
+const symgen_model_t toy_dual16_model = { "toy_dual16", 16, 2, dual16_eval_terms, LOWER16, UPPER16, RATE16, 0, NULL, SYMGEN_ABI };
 #endif
 #endif

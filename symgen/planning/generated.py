@@ -109,8 +109,14 @@ def check_folder(folder: Path, sc: Scenario, precision: str) -> None:
         raise GeneratedError(f"{folder}: generated for robot {meta.get('robot')!r}, the scenario's robot is "
                              f"{robot.name!r}")
     if meta.get("precision") != precision:
+        # the folder is a model of the other precision (a firmware may build with it): the fix
+        # writes this precision's next to it, never over it (an audit's double folder)
+        beside = shell_word(folder.parent / folder_name(robot.name, precision))
+        if beside == where:
+            beside = shell_word(folder.parent / f"{folder.name}_{precision}")
         raise GeneratedError(f"{folder}: generated in {meta.get('precision')} precision, --precision {precision} "
-                             f"asked for (pass --precision {meta.get('precision')}, or {regen})")
+                             f"asked for (pass --precision {meta.get('precision')}, or write a {precision} model "
+                             f"beside it: symgen generate {src} --out {beside} --precision {precision}{ee_opts})")
     content = meta.get("robot_content_sha256")
     # the model is the Robot's: a robot file that differs only in comments, line endings or
     # layout (the same content) keeps its folder; a manifest without the content hash (an

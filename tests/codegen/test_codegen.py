@@ -211,14 +211,33 @@ def full(tmp_path_factory):
     return out
 
 
-def _eval_wrapper(lib, robot, fname, f, q, th, ctype):
+def _eval_wrapper(lib, robot, fname, f, q, th, ctype, status=0):
     dt = np.float64 if ctype is ctypes.c_double else np.float32
     qa, ta = np.ascontiguousarray(q, dt), np.ascontiguousarray(th, dt)
     outs = [np.zeros(f.sparsity_out(i).numel(), dt) for i in range(f.n_out())]
     ptr = lambda a: a.ctypes.data_as(ctypes.POINTER(ctype))  # noqa: E731
     rc = getattr(lib, f"{robot.name}_eval_{fname}")(ptr(qa), ptr(ta), *[ptr(o) for o in outs])
-    assert rc == 0
+    assert rc == status, (fname, rc)
     return outs
+
+
+def test_wrappers_return_ok_only_with_finite_outputs(full):
+    """An audit: the dense wrappers returned SYMGEN_OK with NaN outputs for a quaternion of
+    zeros (a dropped star-tracker sample) or with a NaN in it. A NaN/Inf input is now
+    SYMGEN_ERR_NONFINITE (-2), for any joint (only rotating ones were caught); a finite input with a
+    non-finite output SYMGEN_ERR_MODEL (-9); SYMGEN_OK has every output finite."""
+    robot = symgen.load_robot("xu2008")
+    model = symgen.build(robot)
+    for precision, ctype in (("double", ctypes.c_double), ("float", ctypes.c_float)):
+        lib = ctypes.CDLL(str(full[precision]))
+        q, th = next(iter(random_states(robot, 1, 4)))
+        for fname, f in model.functions.items():
+            for got in _eval_wrapper(lib, robot, fname, f, q, th, ctype):
+                assert np.isfinite(got).all()
+            _eval_wrapper(lib, robot, fname, f, np.zeros(4), th, ctype, status=-9)
+            for bad in (np.nan, np.inf):
+                _eval_wrapper(lib, robot, fname, f, np.r_[q[:3], bad], th, ctype, status=-2)
+                _eval_wrapper(lib, robot, fname, f, q, np.r_[th[:-1], bad], ctype, status=-2)
 
 
 def test_generated_c_matches_casadi(full):

@@ -137,6 +137,11 @@ def test_lock_names_a_moving_joint():
     with pytest.raises(RobotError) as e:
         parse_robot_text(text, "servicer.toml")
     assert e.value.problems[0][0] == "arm[0].lock" and "'tool_frame' is not a revolute" in e.value.problems[0][1]
+    # a joint listed twice (an audit's ["j2", "j2"], passed without a word): a typo for another
+    text = _toml(SMALL_TREE).replace('prefix = "left_"', 'prefix = "left_"\nlock = ["elbow", "elbow"]')
+    with pytest.raises(RobotError) as e:
+        parse_robot_text(text, "servicer.toml")
+    assert e.value.problems == [("arm[0].lock", "'elbow' is listed twice (a typo for another joint?)")], e.value.problems
 
 
 def test_an_arm_whose_root_link_or_a_joint_is_named_mount(tmp_path):

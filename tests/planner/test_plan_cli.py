@@ -128,7 +128,12 @@ def test_wrong_precision_folder_is_one_line(tmp_path, capsys):
     out = tmp_path / "out"
     rc = plan("--scenario", scenario(tmp_path), "--precision", "float", "--generated-dir",
               REPO / "generated" / "xu2008", "--out", out)
-    refused(capsys, rc, out, "generated in double precision", "--precision float")
+    line = refused(capsys, rc, out, "generated in double precision", "--precision float")
+    # the fix it suggests writes the float model beside the double folder, never over it (an
+    # audit: `--out firmware/lib/servicer_double` would have turned a firmware's double model
+    # into a float one)
+    assert f"--out {REPO / 'generated' / 'xu2008_float'} --precision float" in line, line
+    assert f"--out {REPO / 'generated' / 'xu2008'} " not in line, line
 
 
 def test_stale_folder_is_one_line(tmp_path, capsys):
