@@ -79,15 +79,17 @@ int xu2008_eval_terms(const symgen_real quat[4], const symgen_real *theta, symge
     return (xu2008_step(arg, res, 0, 0, 0) == 0) ? SYMGEN_OK : SYMGEN_ERR_MODEL;
 }
 
-int xu2008_eval_step(const symgen_real quat[4], const symgen_real theta[6], symgen_real Hs[9], symgen_real H[18], symgen_real Jg[36], symgen_real Jlm_w[18], symgen_real p_e[3], symgen_real R_e[9], symgen_real r_0[3])
+/* One dense wrapper's evaluation: quat and theta tested, trig, the expression function f
+ * with arg (its SZ_ARG entries) and res (its n_res outputs, numel[i] reals each, written by
+ * f), the outputs tested. */
+static symgen_status_t xu2008_dense(
+    int (*f)(const casadi_real **, casadi_real **, casadi_int *, casadi_real *, int),
+    const symgen_real quat[4], const symgen_real *theta, const casadi_real **arg, casadi_real **res,
+    const int32_t *numel, int n_res)
 {
-    const casadi_real *arg[xu2008_step_SZ_ARG];
-    casadi_real *res[xu2008_step_SZ_RES];
     symgen_real trig[12];
     symgen_status_t st;
-    if ((quat == 0) || (theta == 0) || (Hs == 0) || (H == 0) || (Jg == 0) || (Jlm_w == 0) || (p_e == 0) || (R_e == 0) || (r_0 == 0)) {
-        return SYMGEN_ERR_NULL;
-    }
+    int i;
     if ((symgen_finite(4, quat) != SYMGEN_OK) || (symgen_finite(6, theta) != SYMGEN_OK)) {
         return SYMGEN_ERR_NONFINITE;
     }
@@ -98,6 +100,27 @@ int xu2008_eval_step(const symgen_real quat[4], const symgen_real theta[6], symg
     arg[0] = quat;
     arg[1] = theta;
     arg[2] = trig;
+    if (f(arg, res, 0, 0, 0) != 0) {
+        return SYMGEN_ERR_MODEL;
+    }
+    /* a finite input with a non-finite output: a quaternion far from unit (0 0 0 0), an
+     * overflow */
+    for (i = 0; i < n_res; ++i) {
+        if (symgen_finite(numel[i], res[i]) != SYMGEN_OK) {
+            return SYMGEN_ERR_MODEL;
+        }
+    }
+    return SYMGEN_OK;
+}
+
+int xu2008_eval_step(const symgen_real quat[4], const symgen_real theta[6], symgen_real Hs[9], symgen_real H[18], symgen_real Jg[36], symgen_real Jlm_w[18], symgen_real p_e[3], symgen_real R_e[9], symgen_real r_0[3])
+{
+    static const int32_t numel[7] = { 9, 18, 36, 18, 3, 9, 3 };
+    const casadi_real *arg[xu2008_step_SZ_ARG];
+    casadi_real *res[xu2008_step_SZ_RES];
+    if ((quat == 0) || (theta == 0) || (Hs == 0) || (H == 0) || (Jg == 0) || (Jlm_w == 0) || (p_e == 0) || (R_e == 0) || (r_0 == 0)) {
+        return SYMGEN_ERR_NULL;
+    }
     res[0] = Hs;
     res[1] = H;
     res[2] = Jg;
@@ -105,42 +128,17 @@ int xu2008_eval_step(const symgen_real quat[4], const symgen_real theta[6], symg
     res[4] = p_e;
     res[5] = R_e;
     res[6] = r_0;
-    if (xu2008_step(arg, res, 0, 0, 0) != 0) {
-        return SYMGEN_ERR_MODEL;
-    }
-    /* a finite input with a non-finite output: a quaternion far from unit (0 0 0 0), an
-     * overflow */
-    if ((symgen_finite(9, Hs) != SYMGEN_OK)
-        || (symgen_finite(18, H) != SYMGEN_OK)
-        || (symgen_finite(36, Jg) != SYMGEN_OK)
-        || (symgen_finite(18, Jlm_w) != SYMGEN_OK)
-        || (symgen_finite(3, p_e) != SYMGEN_OK)
-        || (symgen_finite(9, R_e) != SYMGEN_OK)
-        || (symgen_finite(3, r_0) != SYMGEN_OK)) {
-        return SYMGEN_ERR_MODEL;
-    }
-    return SYMGEN_OK;
+    return xu2008_dense(xu2008_step, quat, theta, arg, res, numel, 7);
 }
 
 int xu2008_eval_fk(const symgen_real quat[4], const symgen_real theta[6], symgen_real r_0[3], symgen_real R_0[9], symgen_real p[18], symgen_real k[18], symgen_real r[18], symgen_real p_e[3], symgen_real R_e[9])
 {
+    static const int32_t numel[7] = { 3, 9, 18, 18, 18, 3, 9 };
     const casadi_real *arg[xu2008_fk_SZ_ARG];
     casadi_real *res[xu2008_fk_SZ_RES];
-    symgen_real trig[12];
-    symgen_status_t st;
     if ((quat == 0) || (theta == 0) || (r_0 == 0) || (R_0 == 0) || (p == 0) || (k == 0) || (r == 0) || (p_e == 0) || (R_e == 0)) {
         return SYMGEN_ERR_NULL;
     }
-    if ((symgen_finite(4, quat) != SYMGEN_OK) || (symgen_finite(6, theta) != SYMGEN_OK)) {
-        return SYMGEN_ERR_NONFINITE;
-    }
-    st = xu2008_trig(theta, trig);
-    if (st != SYMGEN_OK) {
-        return st;
-    }
-    arg[0] = quat;
-    arg[1] = theta;
-    arg[2] = trig;
     res[0] = r_0;
     res[1] = R_0;
     res[2] = p;
@@ -148,19 +146,5 @@ int xu2008_eval_fk(const symgen_real quat[4], const symgen_real theta[6], symgen
     res[4] = r;
     res[5] = p_e;
     res[6] = R_e;
-    if (xu2008_fk(arg, res, 0, 0, 0) != 0) {
-        return SYMGEN_ERR_MODEL;
-    }
-    /* a finite input with a non-finite output: a quaternion far from unit (0 0 0 0), an
-     * overflow */
-    if ((symgen_finite(3, r_0) != SYMGEN_OK)
-        || (symgen_finite(9, R_0) != SYMGEN_OK)
-        || (symgen_finite(18, p) != SYMGEN_OK)
-        || (symgen_finite(18, k) != SYMGEN_OK)
-        || (symgen_finite(18, r) != SYMGEN_OK)
-        || (symgen_finite(3, p_e) != SYMGEN_OK)
-        || (symgen_finite(9, R_e) != SYMGEN_OK)) {
-        return SYMGEN_ERR_MODEL;
-    }
-    return SYMGEN_OK;
+    return xu2008_dense(xu2008_fk, quat, theta, arg, res, numel, 7);
 }
