@@ -7,7 +7,7 @@ import sys
 
 import numpy as np
 
-from .errors import reports_errors
+from .errors import reports_errors, shown
 from .robot import load_robot
 
 # Values that are valid but more likely a unit mistake (`check` warns; nothing refuses them):
@@ -18,21 +18,40 @@ from .robot import load_robot
 # revolute rate beyond FAST_DEG_S deg/s (URDF: degrees per second where rad/s are expected)
 RAD_LIKE_DEG = 6.3
 DEG_LIKE_RAD = 4.0 * math.pi
+# an end effector or joint farther than MM_LIKE_SPAN_M from the system CoM at the zero pose:
+# lengths in millimetres (the largest manipulators flown span some 17 m)
+MM_LIKE_SPAN_M = 100.0
 SI_LIKE_MM = 10.0
 FAST_DEG_S = 720.0
 
 
-def summary(robot) -> str:
+def zero_pose(robot) -> dict:
+    """The model's fk at the zero pose (base attitude identity, theta = 0; origin at the
+    system CoM)."""
     from .model import build
 
-    m = build(robot)
-    fk = m.fk(quat=np.array([1.0, 0.0, 0.0, 0.0]), theta=np.zeros(robot.n))
+    return build(robot).fk(quat=np.array([1.0, 0.0, 0.0, 0.0]), theta=np.zeros(robot.n))
+
+
+def span_warnings(robot, fk) -> list[tuple[str, str]]:
+    """(field, why) when a joint, a link CoM or an end effector is farther than
+    MM_LIKE_SPAN_M from the system CoM at the zero pose (`fk`: zero_pose's)."""
+    pts = np.hstack([np.array(fk[k]).reshape(3, -1, order="F") for k in ("p", "r", "p_e")])
+    far = float(np.linalg.norm(pts, axis=0).max())
+    if far <= MM_LIKE_SPAN_M:
+        return []
+    return [("<lengths>", f"a point of the robot is {far:.6g} m from its CoM at the zero pose, beyond "
+                          f"{MM_LIKE_SPAN_M:g} m: millimetres where metres are expected?")]
+
+
+def summary(robot, fk=None) -> str:
+    fk = zero_pose(robot) if fk is None else fk
     r0 = np.array(fk["r_0"]).ravel()
     pe = np.array(fk["p_e"]).reshape(3, robot.k, order="F")
     joints = ", ".join(f"{nm}:{k.name[0]}" for nm, k in zip(robot.joint_names, robot.joint_kinds))
     mimics = [(l, robot.links[l.mimic.master]) for l in robot.links if l.mimic is not None]
     lines = [
-        f"robot      {robot.name}  ({robot.source})",
+        f"robot      {robot.name}  ({shown(robot.source)})",
         *([f"           {robot.description}"] if str(robot.description).strip() else []),
         f"joints     n = {robot.n}  [{joints}]",
     ]
@@ -59,9 +78,9 @@ def summary(robot) -> str:
     if fixed:
         # a URDF's default end effectors are its leaf bodies' link frames: a tool frame on a
         # fixed joint (tool0, a flange) is not one unless selected
-        shown = ", ".join(fixed[:8]) + (f", ... ({len(fixed)} in all)" if len(fixed) > 8 else "")
+        listed = ", ".join(fixed[:8]) + (f", ... ({len(fixed)} in all)" if len(fixed) > 8 else "")
         lines.append(f"frames     end effector{'s' if robot.k > 1 else ''} {', '.join(robot.end_effectors)}; links merged "
-                     f"by fixed joints, end effectors only with --end-effector LINK: {shown}")
+                     f"by fixed joints, end effectors only with --end-effector LINK: {listed}")
     lines += limit_lines(robot)
     lines.append(f"C runtime  {c_runtime_fit(robot)}")
     lines.append(f"sha256     {robot.sha256}")
@@ -156,8 +175,9 @@ def add_arguments(p):
 @reports_errors("symgen check")
 def run(args) -> int:
     robot = load_robot(args.robot, getattr(args, "end_effectors", None))
-    print(summary(robot))
-    warned = unit_warnings(robot)
+    fk = zero_pose(robot)
+    print(summary(robot, fk))
+    warned = unit_warnings(robot) + span_warnings(robot, fk)
     if str(robot.source).lower().endswith(".urdf"):
         from .errors import read_input_text
         from .urdf import degree_like_rpys
@@ -165,5 +185,5 @@ def run(args) -> int:
         warned += [(where, f"rpy={raw!r} beyond a full turn: degrees where the URDF format takes radians?")
                    for where, raw in degree_like_rpys(read_input_text(robot.source))]
     for field, why in warned:
-        print(f"symgen check: warning: {robot.source}: {field}: {why}", file=sys.stderr)
+        print(f"symgen check: warning: {shown(robot.source)}: {field}: {why}", file=sys.stderr)
     return 0

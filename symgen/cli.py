@@ -12,7 +12,7 @@ import signal
 import sys
 import threading
 
-from .interrupts import Terminated, stop_words, terminate  # noqa: F401 (symgen.cli.Terminated)
+from .interrupts import Stops, Terminated, stop_words, terminate  # noqa: F401 (symgen.cli.Terminated)
 
 COMMANDS = {
     "check": ("symgen.check", "validate a robot file and print a summary"),
@@ -36,23 +36,45 @@ ENVIRONMENT_ERRNOS = frozenset((errno.ENOSPC, errno.EFBIG, errno.EDQUOT, errno.E
 
 
 def main(argv: list[str] | None = None) -> int:
-    sigterm = None
-    if threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGTERM) == signal.SIG_DFL:
-        sigterm = signal.signal(signal.SIGTERM, terminate)
+    # Ctrl-C and SIGTERM raise (KeyboardInterrupt, Terminated) and are remembered: one that
+    # code swallowed (a clean-up callback's "Exception ignored", CasADi's argument
+    # conversion, an audit: exit 0 after the signal, the run finished) or turned into another
+    # error (CasADi's SystemError, a 40-line traceback) is still the stop. Only a default
+    # handler is replaced (a shell's SIG_IGN for a background job is kept).
+    stops, old = Stops(), {}
+    if threading.current_thread() is threading.main_thread():
+        for signum, default in ((signal.SIGINT, signal.default_int_handler), (signal.SIGTERM, signal.SIG_DFL)):
+            if signal.getsignal(signum) == default:
+                old[signum] = signal.signal(signum, stops)
+    stop = None
     try:
-        return _main(argv)
+        rc = _main(argv)
     except KeyboardInterrupt as e:
-        # Ctrl-C or SIGTERM (also while the modules load): what was written is whole
-        # (symgen.fileio), no traceback; the status a shell gives a command stopped so
-        words = list(sys.argv[1:] if argv is None else argv)
-        cmd = next((w for w in words if not w.startswith("-")), None)
-        how, code = stop_words(e)
-        note = getattr(e, "symgen_note", None)   # what the stop left, when a command says it
-        print(f"symgen{' ' + cmd if cmd else ''}: {how}{'; ' + note if note else ''}", file=sys.stderr)
-        return code
+        stop = e
+    except Exception as e:
+        if not stops.hit:
+            raise
+        stop = stops.stop()
+        stop.__cause__ = e
     finally:
-        if sigterm is not None:
-            signal.signal(signal.SIGTERM, sigterm)
+        stops.raising = False   # a signal while the handlers are put back: remembered only
+        for signum, h in old.items():
+            signal.signal(signum, h)
+    if stop is None:
+        if not stops.hit or rc in (130, 143):   # no signal, or a command that said its stop itself
+            return rc
+        stop = stops.stop()
+    # Ctrl-C or SIGTERM (also while the modules load): what was written is whole
+    # (symgen.fileio), no traceback; the status a shell gives a command stopped so
+    words = list(sys.argv[1:] if argv is None else argv)
+    cmd = next((w for w in words if not w.startswith("-")), None)
+    how, code = stop_words(stop)
+    note = getattr(stop, "symgen_note", None)   # what the stop left, when a command says it
+    try:
+        print(f"symgen{' ' + cmd if cmd else ''}: {how}{'; ' + note if note else ''}", file=sys.stderr)
+    except OSError:
+        pass
+    return code
 
 
 def _standard_streams() -> None:

@@ -20,6 +20,34 @@ def terminate(signum, frame):
     raise Terminated
 
 
+class Stops:
+    """The SIGINT and SIGTERM handler of a whole command (symgen.cli.main installs it): it
+    raises KeyboardInterrupt or Terminated where the main thread is, as Python's own and
+    `terminate` do, and remembers the signal. Code that swallows the exception (a clean-up
+    callback's "Exception ignored in ...", CasADi's conversion of arguments, which discards
+    an error raised in a callback) cannot lose the stop then: the command line asks `hit`
+    when the command returns or fails. `raising` False: only remember (while the handlers
+    are put back)."""
+
+    def __init__(self):
+        self.hit: list[int] = []
+        self.raising = True
+
+    def __call__(self, signum, frame):
+        self.hit.append(signum)
+        if self.raising:
+            raise Terminated if signum == signal.SIGTERM else KeyboardInterrupt
+
+    def stop(self) -> KeyboardInterrupt:
+        """The exception of the first signal remembered."""
+        return Terminated() if self.hit[0] == signal.SIGTERM else KeyboardInterrupt()
+
+
+def _raises(handler) -> bool:
+    """A handler that raises at the signal: Python's SIGINT default, `terminate`, a Stops."""
+    return handler is signal.default_int_handler or handler is terminate or isinstance(handler, Stops)
+
+
 def stop_words(e: BaseException) -> tuple[str, int]:
     """("terminated", 143) for SIGTERM, ("interrupted", 130) for Ctrl-C: what the command
     prints and the status a shell gives a command stopped so."""
@@ -36,7 +64,8 @@ def remembered(raise_inside: bool):
     raise_inside: also raise at the signal, as without the block (a solve stops there);
     otherwise the block runs to its end first. An error the block raises after the signal
     (the interrupt turned into a RuntimeError) is the stop too. Only the handlers that raise
-    are replaced (SIGINT's default, SIGTERM's `terminate`), in the main thread only
+    are replaced (SIGINT's default, SIGTERM's `terminate`, the command's Stops, which is told
+    of the signal too), in the main thread only
     (elsewhere no handler can be set): another program's own handling is left alone."""
     if threading.current_thread() is not threading.main_thread():
         yield
@@ -45,6 +74,8 @@ def remembered(raise_inside: bool):
 
     def handler(signum, frame):
         hit.append(signum)
+        if isinstance(old.get(signum), Stops):   # the command's record too
+            old[signum].hit.append(signum)
         if raise_inside:
             raise Terminated if signum == signal.SIGTERM else KeyboardInterrupt
 
@@ -52,8 +83,8 @@ def remembered(raise_inside: bool):
         return Terminated() if hit[0] == signal.SIGTERM else KeyboardInterrupt()
 
     old = {}
-    for signum, raising in ((signal.SIGINT, signal.default_int_handler), (signal.SIGTERM, terminate)):
-        if signal.getsignal(signum) is raising:
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        if _raises(signal.getsignal(signum)):
             old[signum] = signal.signal(signum, handler)
     try:
         yield

@@ -299,3 +299,21 @@ def test_check_shows_a_negative_mimic_offset_with_its_sign(tmp_path, capsys):
         path.write_text(VALID.replace(old, old.replace('"0.1"', f'"{offset}"')))
         assert main(["check", str(path)]) == 0
         assert f"\nmimic      finger_joint = -0.5 * shoulder {shown}\n" in capsys.readouterr().out
+
+
+def test_check_warns_of_lengths_in_millimetres_and_quotes_a_non_printable_path(tmp_path, capsys):
+    """An audit: a URDF's xyz written in mm (an end effector 570 m away) passed check
+    silently, and the new warnings printed a path holding a newline over two lines."""
+    import re
+
+    mm = re.sub(r'xyz="([^"]*)"', lambda m: 'xyz="' + " ".join(f"{1000 * float(w):g}" for w in m.group(1).split())
+                + '"', VALID)
+    assert mm != VALID
+    path = tmp_path / "mm.urdf"
+    err = _checked(path, mm, capsys)
+    assert "<lengths>: a point of the robot is " in err and "beyond 100 m: millimetres where metres are expected?" in err, err
+    odd = tmp_path / "new\nline"
+    odd.mkdir()
+    err = _checked(odd / "mm.urdf", mm, capsys)
+    assert err.count("\n") == 1 and f"symgen check: warning: {str(odd / 'mm.urdf')!r}: <lengths>" in err, err
+    assert _checked(path, VALID, capsys) == ""

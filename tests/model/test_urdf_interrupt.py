@@ -77,3 +77,45 @@ def test_an_interrupt_turned_into_another_error_is_still_the_stop():
         with interrupts.remembered(raise_inside=True):
             raise ValueError("x")
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+SWALLOWED_ELSEWHERE = r'''
+import os, signal, sys
+from symgen import check
+from symgen.cli import main
+
+real = check.summary
+
+def summary(robot, fk=None):   # a callback that swallows the interrupt (CasADi's argument conversion,
+    try:              # a weakref clean-up's "Exception ignored"), or turns it into another error
+        os.kill(os.getpid(), getattr(signal, sys.argv[2]))
+        for _ in range(100000):
+            pass
+    except BaseException:
+        if sys.argv[3] == "other":
+            raise SystemError("<function DM.__array__> returned a result with an exception set")
+    return real(robot, fk)
+
+check.summary = summary
+sys.exit(main(["check", sys.argv[1]]))
+'''
+
+
+@pytest.mark.parametrize("how", ["swallowed", "other"])
+@pytest.mark.parametrize("sig, words, code", [("SIGINT", "interrupted", 130), ("SIGTERM", "terminated", 143)])
+def test_a_signal_swallowed_anywhere_in_a_command_still_stops_it(sig, words, code, how):
+    """An audit: a Ctrl-C or SIGTERM that code swallowed outside the guarded places (a
+    clean-up callback, CasADi while it builds the model) was lost, exit 0; one turned into
+    CasADi's SystemError was a 40-line traceback. The command line remembers every signal:
+    the command ends with the stop's line and status."""
+    p = subprocess.run([sys.executable, "-c", SWALLOWED_ELSEWHERE, str(URDF), sig, how], capture_output=True,
+                       text=True, timeout=120)
+    assert (p.returncode, p.stderr) == (code, f"symgen check: {words}\n"), (p.returncode, p.stderr)
+
+
+def test_main_puts_the_handlers_back():
+    from symgen.cli import main
+
+    before = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
+    assert main(["check", str(URDF)]) == 0
+    assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == before
