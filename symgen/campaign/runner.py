@@ -301,6 +301,19 @@ def _config(text: str, source: str, base_dir: str, runs: int, seed: int, sha256:
     return dataclasses.replace(cfg, runs=runs, seed=seed)
 
 
+def _this_worker() -> str:
+    """This Dask worker as a message names it: its name and address (several workers share a
+    host), with the host; only the host outside a worker (the serial campaign)."""
+    try:
+        from distributed import get_worker
+
+        w = get_worker()
+        name = f"{w.name} " if str(w.name) != str(w.address) else ""
+        return f"{name}at {w.address} on {socket.gethostname()}"
+    except (ImportError, ValueError):   # not inside a worker's task
+        return socket.gethostname()
+
+
 def run_batch(spec: tuple, indices: list[int]) -> dict:
     """A Dask task: the rows of `indices`. spec = engine.spec_of (config text, source,
     base_dir, runs, seed, inputs sha256, the client's code_sha256)."""
@@ -308,14 +321,14 @@ def run_batch(spec: tuple, indices: list[int]) -> dict:
     if spec[6] != code_sha256():
         from .. import __file__ as package_file, __version__
 
-        raise InputsChanged(f"worker {socket.gethostname()}: imports another symgen than the campaign's (version "
+        raise InputsChanged(f"worker {_this_worker()}: imports another symgen than the campaign's (version "
                             f"{__version__} from {Path(package_file).parent}, code sha256 {code_sha256()[:12]}..., "
                             f"the campaign's {spec[6][:12]}...): every worker must import the same symgen")
     try:
         cfg = _config(*spec[:6])
     except (OSError, InputFileError) as e:   # a worker that does not see the client's files
         why = " ".join(str(e).split())
-        raise InputsChanged(f"worker {socket.gethostname()}: cannot read the campaign's inputs ({why}); every worker "
+        raise InputsChanged(f"worker {_this_worker()}: cannot read the campaign's inputs ({why}); every worker "
                             "must see the config, base scenario and robot files at the paths the client "
                             "gave") from None
     rows = [run_one(cfg, i) for i in indices]

@@ -111,6 +111,15 @@ def test_a_worker_of_another_symgen_fails_its_task(config_dir):
                                                    f"campaign's \\(version {__version__} from .* every worker must import "
                                                    "the same symgen"):
         runner.run_batch(other, [0])
+    # inside a worker the line names it (an audit: the host alone, with several workers on it)
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0") as cluster, \
+            Client(cluster) as client:
+        address = next(iter(client.scheduler_info()["workers"]))
+        with pytest.raises(runner.InputsChanged, match=f"worker .*at {address} on {socket.gethostname()}: imports "
+                                                       "another symgen"):
+            client.submit(runner.run_batch, other, [0], pure=False).result()
 
 
 def test_the_code_sha256_is_a_wheels_files_by_relative_path(tmp_path):
