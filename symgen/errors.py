@@ -125,12 +125,17 @@ def is_bare_name(s: str) -> bool:
 
 def did_you_mean(name: str, options) -> str:
     """ "did you mean 'x'? " for the option closest to a mistyped `name` (difflib, similarity
-    at least 0.8: 'r_tol' finds 'r_tool', 'gripper' does not find 'upper'), "" when none is
+    at least 0.8, case ignored: 'r_tol' and 'R_TOOL' find 'r_tool', 'gripper' does not find
+    'upper'), "" when none is
     that close: the start of the bracket of an unknown-name message."""
     import difflib
 
-    close = difflib.get_close_matches(name, list(options), n=1, cutoff=0.8)
-    return f"did you mean {close[0]!r}? " if close else ""
+    options = list(options)
+    by_fold = {}
+    for o in options:   # compared without case ('R_TOOL' finds 'r_tool'), shown as written
+        by_fold.setdefault(str(o).casefold(), o)
+    close = difflib.get_close_matches(str(name).casefold(), list(by_fold), n=1, cutoff=0.8)
+    return f"did you mean {by_fold[close[0]]!r}? " if close else ""
 
 
 def resolve_input_path(name_or_path, folder: Path, what: str, error=InputFileError) -> Path:

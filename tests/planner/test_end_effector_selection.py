@@ -149,3 +149,7 @@ def test_a_mistyped_end_effector_is_the_scenarios_field_not_an_invalid_robot(tmp
     assert "sel.toml: end_effectors: " in err and "invalid" not in err, err
     assert "did you mean 'right_tool'?" in err, err
     assert not (tmp_path / "out").exists()
+    # the case is ignored in the guess ('RIGHT_TOOL' found nothing, an audit)
+    path = _scenario(tmp_path, ["left_tool", "RIGHT_TOOL"])
+    assert cli.main(["plan", "--scenario", str(path), "--out", str(tmp_path / "out")]) == 2
+    assert "did you mean 'right_tool'?" in capsys.readouterr().err
