@@ -123,19 +123,24 @@ def is_bare_name(s: str) -> bool:
     return "/" not in s and os.sep not in s and not s.endswith(".toml")
 
 
-def did_you_mean(name: str, options) -> str:
-    """ "did you mean 'x'? " for the option closest to a mistyped `name` (difflib, similarity
-    at least 0.8, case ignored: 'r_tol' and 'R_TOOL' find 'r_tool', 'gripper' does not find
-    'upper'), "" when none is
-    that close: the start of the bracket of an unknown-name message."""
+def closest(name: str, options):
+    """The option closest to a mistyped `name` (difflib, similarity at least 0.8, case
+    ignored: 'r_tol' and 'R_TOOL' find 'r_tool', 'gripper' does not find 'upper'), as
+    written; None when none is that close."""
     import difflib
 
-    options = list(options)
     by_fold = {}
-    for o in options:   # compared without case ('R_TOOL' finds 'r_tool'), shown as written
+    for o in options:
         by_fold.setdefault(str(o).casefold(), o)
     close = difflib.get_close_matches(str(name).casefold(), list(by_fold), n=1, cutoff=0.8)
-    return f"did you mean {by_fold[close[0]]!r}? " if close else ""
+    return by_fold[close[0]] if close else None
+
+
+def did_you_mean(name: str, options) -> str:
+    """ "did you mean 'x'? " for closest(name, options), "" when there is none: the start of
+    the bracket of an unknown-name message."""
+    close = closest(name, options)
+    return f"did you mean {close!r}? " if close is not None else ""
 
 
 def resolve_input_path(name_or_path, folder: Path, what: str, error=InputFileError) -> Path:

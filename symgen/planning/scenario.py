@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from ..model import Model, build
-from ..errors import Checker, InputFileError, not_a_file, parse_toml, read_input_text, resolve_input_path, shipped_names
+from ..errors import Checker, InputFileError, closest, did_you_mean, not_a_file, parse_toml, read_input_text, resolve_input_path, shipped_names
 from ..joints import display_scales
 from ..robot import ROBOTS_DIR, Robot, RobotError, available_robots, load_robot
 from ..rotations import euler_zyx_deg_to_quat, euler_zyx_to_matrix
@@ -264,7 +264,11 @@ def _ee_targets(c: _Checker, tables: list, mode: int, ee_names: list[str]):
                                  "base_euler_zyx_deg goes in a [[target]] table of its own)")
         name = t["end_effector"]
         if name not in ee_names:
-            c.fail(f"{w}.end_effector", f"no end effector named {name!r} (the robot has {', '.join(ee_names) or 'one, unnamed'})")
+            guess = closest(str(name), ee_names)
+            c.fail(f"{w}.end_effector", f"no end effector named {name!r} ({did_you_mean(str(name), ee_names)}"
+                                        f"the robot has {', '.join(ee_names) or 'one, unnamed'})")
+            if guess is not None:   # the table meant for it: no second line saying its target is missing
+                seen.setdefault(ee_names.index(guess), i)
             continue
         e = ee_names.index(name)
         if e in seen:

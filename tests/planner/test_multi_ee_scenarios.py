@@ -58,6 +58,12 @@ def test_shipped_dualarm_scenarios_resolve_every_end_effector():
 
 def test_target_errors_name_the_field():
     assert "no end effector named 'elbow'" in problems(8, LEFT.replace("left_tool", "elbow") + RIGHT)["target[0].end_effector"]
+    # a typo (an audit's "left_tol"): the closest name, and no second line that left_tool's
+    # target is missing
+    typo = problems(8, LEFT.replace("left_tool", "left_tol") + RIGHT)
+    assert typo == {"target[0].end_effector": "no end effector named 'left_tol' (did you mean 'left_tool'? the robot "
+                                              "has left_tool, right_tool)"}, typo
+    assert "target" in problems(8, LEFT.replace("left_tool", "elbow") + RIGHT)   # nothing close: both said
     assert "already has a target" in problems(8, LEFT + LEFT + RIGHT)["target[1].end_effector"]
     assert "right_tool" in problems(8, LEFT)["target"]
     assert "does not track 'right_tool'" in problems(7, LEFT + RIGHT)["target[1].end_effector"]
