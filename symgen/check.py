@@ -184,6 +184,30 @@ def run(args) -> int:
 
         warned += [(where, f"rpy={raw!r} beyond a full turn: degrees where the URDF format takes radians?")
                    for where, raw in degree_like_rpys(read_input_text(robot.source))]
+    elif "urdf_root" in (getattr(robot, "extra", None) or {}):   # a TOML base with [[arm]] URDFs
+        import tomllib
+
+        from .errors import read_input_text
+
+        warned += radian_like_mounts(tomllib.loads(read_input_text(robot.source)))
     for field, why in warned:
         print(f"symgen check: warning: {shown(robot.source)}: {field}: {why}", file=sys.stderr)
     return 0
+
+
+def radian_like_mounts(data: dict) -> list[tuple[str, str]]:
+    """(field, why) of each [[arm]] mount rpy (degrees in a robot TOML file) that looks like
+    radians: a component that is not a whole degree but within 1e-4 of a nonzero multiple of
+    pi/4 (1.5708 for 90 deg), and none beyond a full turn."""
+    out = []
+    arms = data.get("arm") if isinstance(data, dict) else None
+    for i, arm in enumerate(arms if isinstance(arms, list) else []):
+        rpy = arm.get("mount", {}).get("rpy") if isinstance(arm, dict) and isinstance(arm.get("mount"), dict) else None
+        if not (isinstance(rpy, list) and rpy and all(isinstance(x, (int, float)) for x in rpy)):
+            continue
+        q = [x / (math.pi / 4.0) for x in rpy]
+        if all(abs(x) <= 2.0 * math.pi + 1e-9 for x in rpy) and any(
+                x != round(x) and round(v) != 0 and abs(v - round(v)) < 1e-4 for x, v in zip(rpy, q)):
+            out.append((f"arm[{i}].mount.rpy", f"{rpy} deg: radians where a robot TOML file takes degrees "
+                                                f"({[round(math.degrees(x), 6) for x in rpy]} deg?)"))
+    return out

@@ -281,6 +281,15 @@ def test_check_warns_of_a_urdf_range_in_degrees_and_not_of_a_small_one_in_radian
     path.write_text(arm.replace(old, '<limit lower="-90" upper="90" velocity="1.0" effort="100"/>'))
     assert main(["check", str(sat)]) == 0
     assert "j1: revolute range [-90, 90] rad, beyond +-2 turns" in capsys.readouterr().err
+    # an [[arm]] mount rpy in radians (an audit's [0, 1.5707963, 0]: 1.6 deg), not in degrees
+    path.write_text(arm)
+    for rpy, warned in (("[0.0, 1.5707963, 0.0]", True), ("[0.0, 90.0, 0.0]", False), ("[0.0, 1.5, 0.0]", False)):
+        sat.write_text(sat.read_text().replace("mount = { xyz = [0.5, 0.0, 0.0] }",
+                                               f"mount = {{ xyz = [0.5, 0.0, 0.0], rpy = {rpy} }}"))
+        err = _checked(sat, sat.read_text(), capsys)
+        assert (err == f"symgen check: warning: {sat}: arm[0].mount.rpy: {rpy} deg: radians where a robot TOML "
+                       "file takes degrees ([0.0, 89.999998, 0.0] deg?)\n") if warned else err == "", err
+        sat.write_text(sat.read_text().replace(f", rpy = {rpy}", ""))
     # an [[arm]] without its mount: one line (it was two, the second "must be a table, got NoneType")
     sat.write_text(sat.read_text().replace("mount = { xyz = [0.5, 0.0, 0.0] }\n", ""))
     assert main(["check", str(sat)]) == 1
