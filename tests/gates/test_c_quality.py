@@ -213,8 +213,10 @@ def test_no_malloc_free_printf_in_host_library():
                  "printf", "fprintf", "sprintf", "snprintf", "vprintf", "vfprintf", "puts",
                  "putchar", "fputs", "fputc", "fwrite", "fopen", "exit", "abort", "__assert_fail"}
     assert not external & forbidden, sorted(external & forbidden)
+    # and the linker's own _GLOBAL_OFFSET_TABLE_ (the assembler names it where PIE code takes
+    # an external function's address: the generated wrappers hand their CasADi function on)
     allowed = {"sin", "cos", "sincos", "sqrt", "atan2", "hypot", "floor", "fabs", "memcpy", "memset",
-               "memmove"}
+               "memmove", "_GLOBAL_OFFSET_TABLE_"}
     assert external <= allowed, sorted(external - allowed)
 
 
