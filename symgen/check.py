@@ -7,7 +7,7 @@ import sys
 
 import numpy as np
 
-from .errors import reports_errors, shown
+from .errors import read_input_text, reports_errors, shown
 from .robot import load_robot
 
 # Values that are valid but more likely a unit mistake (`check` warns; nothing refuses them):
@@ -91,6 +91,12 @@ def _independent(robot):
     return [l for l in robot.links if l.mimic is None]
 
 
+def _from_urdf(robot) -> bool:
+    """A URDF robot, or a TOML base with [[arm]] URDFs (both built by symgen.urdf, which
+    records the root link): its ranges were given in rad, a TOML robot's [[link]] in deg."""
+    return "urdf_root" in (getattr(robot, "extra", None) or {})
+
+
 def limit_lines(robot) -> list[str]:
     """Each independent joint's range and rate limit in the units of robot and scenario files
     (deg, deg/s; m, m/s), whatever the file gave (a URDF gives rad), one line per joint."""
@@ -109,9 +115,7 @@ def unit_warnings(robot) -> list[tuple[str, str]]:
     """(field, why) of limits that are valid but look like a unit mistake."""
     from .urdf import CONTINUOUS_RANGE
 
-    # a URDF robot, or a TOML base with [[arm]] URDFs (built by symgen.urdf, which records its
-    # root link): the file gave its ranges in rad; a TOML robot's [[link]] tables in deg
-    in_rad = "urdf_root" in (getattr(robot, "extra", None) or {})
+    in_rad = _from_urdf(robot)
     out = []
     for l in _independent(robot):
         name = l.joint_name or l.name
@@ -179,15 +183,12 @@ def run(args) -> int:
     print(summary(robot, fk))
     warned = unit_warnings(robot) + span_warnings(robot, fk)
     if str(robot.source).lower().endswith(".urdf"):
-        from .errors import read_input_text
         from .urdf import degree_like_rpys
 
         warned += [(where, f"rpy={raw!r} beyond a full turn: degrees where the URDF format takes radians?")
                    for where, raw in degree_like_rpys(read_input_text(robot.source))]
-    elif "urdf_root" in (getattr(robot, "extra", None) or {}):   # a TOML base with [[arm]] URDFs
+    elif _from_urdf(robot):   # a TOML base with [[arm]] URDFs
         import tomllib
-
-        from .errors import read_input_text
 
         warned += radian_like_mounts(tomllib.loads(read_input_text(robot.source)))
     for field, why in warned:
