@@ -220,6 +220,7 @@ def connect(address: str):
     if not str(address).strip():
         raise SchedulerError("--scheduler: the address is empty (an unset variable?); give tcp://HOST:PORT, or "
                              "--workers N for a local cluster")
+    _resolve(address)
     got: dict = {}
 
     def attempt():
@@ -242,6 +243,32 @@ def connect(address: str):
     if e is not None:
         raise e
     return got["client"]
+
+
+def _resolve(address: str) -> None:
+    """SchedulerError at once when a tcp:// or tls:// address names a host that does not
+    resolve (a typo, a cluster's node name off the cluster): Client tried it for
+    CONNECT_TIMEOUT_S and said "timed out". Other schemes, and malformed addresses, are
+    Client's to judge."""
+    import socket
+
+    from distributed.comm import parse_address
+    from distributed.comm.addressing import parse_host_port
+
+    try:
+        scheme, loc = parse_address(address)
+        if scheme not in ("tcp", "tls"):
+            return
+        host, port = parse_host_port(loc)
+    except (ValueError, TypeError):
+        return
+    try:
+        socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
+    except socket.gaierror as e:
+        raise SchedulerError(f"--scheduler {address}: cannot connect: the host {host!r} is not known here "
+                             f"({e.strerror})") from None
+    except (OSError, UnicodeError):
+        return
 
 
 def address_from_file(path) -> str:

@@ -117,6 +117,26 @@ def test_scheduler_that_is_not_an_address(tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
+def test_scheduler_on_an_unknown_host_says_so_at_once(tmp_path, capsys, monkeypatch):
+    """A mistyped host name waited CONNECT_TIMEOUT_S and said "Timed out trying to
+    connect"; it is one line naming the host, before any wait (the timeout is raised here so
+    that a wait would show as a failure, not as a slow test)."""
+    import time
+
+    from symgen.campaign import engine
+
+    monkeypatch.setattr(engine, "CONNECT_TIMEOUT_S", 120.0)
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    t0 = time.monotonic()
+    assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--scheduler",
+                 "tcp://no-such-host.invalid:8786"]) == 2
+    line = _one_line(capsys)
+    assert time.monotonic() - t0 < 60.0, line
+    assert "--scheduler tcp://no-such-host.invalid:8786: cannot connect: the host 'no-such-host.invalid' is not known" \
+        in line, line
+    assert not (tmp_path / "o").exists()
+
+
 def test_scheduler_that_is_empty_or_not_a_dask_scheduler(tmp_path, capsys, monkeypatch):
     """`--scheduler ""` (a job script's unset $DASK_ADDR) ran a local cluster on the login
     node; an address where an HTTP server answers (the dashboard's port, pasted by mistake)
