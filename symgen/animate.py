@@ -8,7 +8,7 @@ for a serial arm the polyline r_0 -> joint 1 -> ... -> joint n -> p_e), each end
 effector's path so far, the desired paths (dashed) and the targets (stars); the title carries the time and the base's Z-Y-X Euler angles. GIF through
 Pillow (always there with matplotlib); MP4 through ffmpeg when it is installed.
 
-    write_animation(path, sc, log, frames=60, fps=15)
+    write_animation(path, sc, log, frames=60, fps=FPS)
 """
 from __future__ import annotations
 
@@ -24,6 +24,9 @@ from .rotations import matrix_to_euler_zyx, quat_to_matrix
 
 FORMATS = (".gif", ".mp4")
 DEFAULT_NAME = "animation.gif"
+# frames per second: 80 ms a frame, which a GIF stores exactly (its frame delays are in
+# hundredths of a second: 15/s was stored as 60 ms and played at 16.7/s)
+FPS = 12.5
 # the 12 edges of a box, as pairs of corner indices (corners: the sign bits of x, y, z)
 _EDGES = [(a, b) for a in range(8) for b in range(a + 1, 8) if bin(a ^ b).count("1") == 1]
 
@@ -110,7 +113,7 @@ def _geometry(sc, log: dict, rows: np.ndarray) -> dict:
     return geo
 
 
-def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int = 15, dpi: int = 80) -> Path:
+def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: float = FPS, dpi: int = 80) -> Path:
     """Render the run `log` of scenario `sc` to `path` (.gif or .mp4); returns the path.
     Written to a temporary name beside it, then renamed (no half-written file)."""
     with rendered(path, sc, log, frames, fps, dpi) as p:
@@ -118,7 +121,7 @@ def write_animation(path: str | Path, sc, log: dict, frames: int = 60, fps: int 
 
 
 @contextlib.contextmanager
-def rendered(path: str | Path, sc, log: dict, frames: int = 60, fps: int = 15, dpi: int = 80):
+def rendered(path: str | Path, sc, log: dict, frames: int = 60, fps: float = FPS, dpi: int = 80):
     """Render the animation first, into a temporary file beside `path` (AnimationError when its
     writer fails: nothing else was touched yet), then run the block (a run's other files);
     `path` is replaced by the rendering when the block ends without an error."""
@@ -128,7 +131,7 @@ def rendered(path: str | Path, sc, log: dict, frames: int = 60, fps: int = 15, d
         yield path
 
 
-def _render(tmp: str, path: Path, sc, log: dict, frames: int, fps: int, dpi: int) -> None:
+def _render(tmp: str, path: Path, sc, log: dict, frames: int, fps: float, dpi: int) -> None:
     """The animation of the run into the file `tmp` (its writer chosen by `path`'s suffix)."""
     from matplotlib import animation
 

@@ -301,8 +301,14 @@ def check_run_folder(path, names, wrote_by_symgen, option: str = "--out",
     if present and not wrote_by_symgen(out):
         raise OutputPathError(option, out, f"holds {', '.join(present)}, which no symgen run wrote there "
                                            f"({evidence}): give another folder (nothing is overwritten)")
-    from .fileio import changed_since_written
+    from .fileio import changed_since_written, not_in_record
 
+    unnamed = not_in_record(out, summary, [name for name in present if name != summary])
+    if unnamed:
+        they = "it" if len(unnamed) == 1 else "them"
+        raise OutputPathError(option, out, f"holds {', '.join(unnamed)}, which the symgen run there did not write "
+                                           f"(its {summary} does not name {they}): move {they} away or give "
+                                           "another folder (nothing is overwritten)")
     changed = changed_since_written(out, summary, present)
     if changed:
         raise OutputPathError(option, out, f"{', '.join(changed)} changed since the symgen run that wrote "

@@ -302,14 +302,37 @@ def start_rewrite(folder, summary_name: str, first=()) -> None:
         (Path(folder) / name).unlink(missing_ok=True)
 
 
+def written_record(folder, summary_name: str) -> dict | None:
+    """The WRITTEN_KEY record ({name: sha256}) of the summary `summary_name` in `folder`, or
+    None when there is none (no summary, an older symgen's, a run interrupted after
+    start_rewrite)."""
+    summary = read_json(Path(folder) / summary_name)
+    record = summary.get(WRITTEN_KEY) if isinstance(summary, dict) else None
+    return record if isinstance(record, dict) else None
+
+
+def not_in_record(folder, summary_name: str, names) -> list[str]:
+    """Those of `names` that are regular files in `folder` although its summary's record
+    (WRITTEN_KEY) does not name them: a completed run records every file of its names it
+    wrote and removes the others (symgen.planning.output.remove_stale; a replay removes its
+    figures first), so such a file was put there since, by someone else (a figure saved
+    into a --no-figures run's folder). Nothing is reported without a record (an older
+    symgen's folder, an interrupted run: the caller's other evidence decides), nor for a
+    symbolic link (replaced itself, never written through)."""
+    record = written_record(folder, summary_name)
+    if record is None:
+        return []
+    return [name for name in names
+            if name not in record and (Path(folder) / name).is_file() and not (Path(folder) / name).is_symlink()]
+
+
 def changed_since_written(folder, summary_name: str, names) -> list[str]:
     """Those of `names` in `folder` that its summary `summary_name` records (WRITTEN_KEY)
     with another sha256 than the file has now: changed since symgen wrote them. A file the
-    record does not name (an older symgen's folder), or a symbolic link (replaced itself,
-    never written through), is not reported."""
-    summary = read_json(Path(folder) / summary_name)
-    record = summary.get(WRITTEN_KEY) if isinstance(summary, dict) else None
-    if not isinstance(record, dict):
+    record does not name (not_in_record), or a symbolic link (replaced itself, never written
+    through), is not reported."""
+    record = written_record(folder, summary_name)
+    if record is None:
         return []
     changed = []
     for name in names:

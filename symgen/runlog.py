@@ -214,7 +214,7 @@ def _check_arrays(arrays: dict, source) -> dict:
     t = out["t"]
     if t.size > 1 and not np.all(np.diff(t) > 0):
         k = int(np.flatnonzero(np.diff(t) <= 0)[0])
-        fail("t", f"not strictly increasing (row {k + 1}: {t[k + 1]!r} after {t[k]!r})")
+        fail("t", f"not strictly increasing (row {k + 1}: {float(t[k + 1])!r} after {float(t[k])!r})")
     for key in ("quat", "quat_target"):
         if key in out:
             q = out[key].reshape(-1, 4)

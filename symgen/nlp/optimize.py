@@ -295,11 +295,17 @@ def _nlp_section(nsc: NLPScenario) -> dict:
 
 
 def _base_summary(nsc: NLPScenario, status: NLPStatus, message: str) -> dict:
+    """The summary of an NLP that made no trajectory (unreachable, or a non-finite last
+    iterate): the keys of a run's summary that do not describe a trajectory, `stop` null
+    (docs/nlp.md) and `verification` null (nothing to verify)."""
     sc = nsc.scenario
     return {
         "scenario": sc.name, "description": sc.description, "source": nsc.source,
-        "robot": sc.robot.name, "backend": "nlp", "status": status.name, "status_code": int(status),
-        "complete": status == NLPStatus.OK, "message": message, "nlp": _nlp_section(nsc),
+        "robot": sc.robot.name, "robot_source": str(sc.robot.source), "robot_sha256": sc.robot.sha256,
+        "backend": "nlp", "mode": sc.mode, "mode_description": sc.mode_info.description,
+        "status": status.name, "status_code": int(status),
+        "complete": status == NLPStatus.OK, "stop": None, "message": message, "nlp": _nlp_section(nsc),
+        "verification": None,
     }
 
 

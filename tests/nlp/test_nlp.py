@@ -209,6 +209,9 @@ def test_unreachable_target_is_refused(tmp_path):
     assert rc == 1
     assert s["status"] == "UNREACHABLE" and s["status_code"] == int(NLPStatus.UNREACHABLE)
     assert s["complete"] is False and "reach" in s["message"]
+    # the keys docs/nlp.md and docs/output.md give every summary (an audit: they were missing)
+    assert s["stop"] is None and s["verification"] is None and s["mode"] == 1, s
+    assert s["robot_sha256"] == load_scenario(str(p)).robot.sha256 and s["robot_source"], s
 
 
 def test_rate_limits_too_tight(tmp_path):

@@ -35,6 +35,13 @@ def test_gif_has_the_frames_and_they_move(tmp_path, run41):
         im.seek(i)
         frames.append(im.convert("RGB"))
     assert ImageChops.difference(*frames).getbbox() is not None   # the arm moved between first and last
+    # it plays at the documented rate (docs/output.md: 12.5 frames/s, 80 ms a frame): an audit
+    # found 15/s stored as 60 ms (a GIF's delays are in hundredths of a second)
+    durations = []
+    for i in range(im.n_frames):
+        im.seek(i)
+        durations.append(im.info["duration"])
+    assert durations == [1000 / animate.FPS] * 8 == [80] * 8, durations
     assert [p.name for p in tmp_path.iterdir()] == ["a.gif"]       # no temporary file left
 
 

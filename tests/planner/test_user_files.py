@@ -231,10 +231,15 @@ def test_a_failed_build_names_its_cause():
 def test_a_previous_runs_knots_and_animation_do_not_stay_beside_a_new_run(tmp_path, capsys):
     """optimize's knots.csv and --animate's animation.gif of a previous run stayed beside the
     next plan's files (the folder holds one run)."""
+    import json
+
     run = tmp_path / "run"
     assert _plan(run) == 0
     (run / "knots.csv").write_text("t_s,theta_1_deg\n0.0,1.0\n")   # as a previous optimize left it
     (run / "animation.gif").write_bytes(b"GIF89a...")                  # as a previous --animate left it
+    summary = json.loads((run / "summary.json").read_text())
+    summary["files_sha256"].update({n: fileio.file_sha256(run / n) for n in ("knots.csv", "animation.gif")})
+    (run / "summary.json").write_text(json.dumps(summary))             # and recorded, as that run did
     assert _plan(run) == 0
     assert sorted(p.name for p in run.iterdir()) == ["runlog.npz", "summary.json", "trajectory.csv"]
     fresh = tmp_path / "fresh"
@@ -298,7 +303,7 @@ def test_plan_animate_with_a_name_of_its_own_in_a_run_folder(tmp_path, capsys):
     (run / "notes.gif").write_text("USER\n")
     assert _plan(run, "--animate", "notes.gif") == 2
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "no symgen run wrote it there" in err, err
+    assert err.count("\n") == 1 and "holds notes.gif, which the symgen run there did not write" in err, err
     assert (run / "notes.gif").read_text() == "USER\n"
     assert _plan(run, "--animate", "talk.gif") == 0
     assert _plan(run, "--animate", "talk.gif") == 0, capsys.readouterr().err      # its own: replaced
@@ -350,6 +355,45 @@ def test_a_rerun_keeps_a_run_file_the_user_changed(tmp_path, capsys):
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and "talk.gif changed since the symgen run that wrote it" in err, err
         assert (out / "talk.gif").read_bytes().endswith(b"my frame") and not (out / "other.gif").exists()
+
+
+def test_a_rerun_keeps_a_file_of_a_run_name_that_the_previous_run_did_not_write(tmp_path, capsys):
+    """An audit: a figure the user saved into a `--no-figures` run's folder (joints.png), or
+    a knots.csv of theirs beside a plan run, was overwritten by the next run with figures
+    (or removed by the next plan), exit 0: the previous run's record (files_sha256) lists
+    every file it wrote, so a run-named file it does not list is the user's. One line,
+    nothing written; moved away, the folder reruns."""
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "run"
+    assert _plan(out) == 0
+    for name, content in (("joints.png", b"my own figure"), ("knots.csv", b"t_s\n0.0\n")):
+        (out / name).write_bytes(content)
+        before = {p.name: p.read_bytes() for p in out.iterdir()}
+        for extra in ((), ("--no-figures",)):
+            capsys.readouterr()
+            assert main(["plan", "--scenario", "paper-4.2", "--out", str(out), *extra]) == 2
+            err = capsys.readouterr().err
+            assert err.count("\n") == 1 and f"holds {name}, which the symgen run there did not write" in err, err
+            assert "summary.json does not name it" in err and "Traceback" not in err, err
+            assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+        (out / name).unlink()
+    assert main(["plan", "--scenario", "paper-4.2", "--out", str(out)]) == 0
+    assert (out / "joints.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_a_replay_rerun_keeps_a_replay_file_the_previous_replay_did_not_write(tmp_path, capsys):
+    pytest.importorskip("mujoco")
+    pytest.importorskip("matplotlib")
+    run, sim = tmp_path / "run", tmp_path / "sim"
+    assert _plan(run) == 0
+    assert main(["simulate", "--runlog", str(run), "--out", str(sim), "--no-figures"]) == 0
+    (sim / "replay_joints.png").write_bytes(b"my own figure")
+    capsys.readouterr()
+    assert main(["simulate", "--runlog", str(run), "--out", str(sim)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "holds replay_joints.png, which the symgen run there did not write" in err, err
+    assert "replay_summary.json does not name it" in err, err
+    assert (sim / "replay_joints.png").read_bytes() == b"my own figure"
 
 
 def test_a_replay_rerun_keeps_a_replay_file_the_user_changed(tmp_path, capsys):

@@ -190,8 +190,8 @@ def test_row_checks(saved):
     s[10] = -5
     expect(rewrite(saved, dict(a, status=s)), "status", "row 10 is -5")
     t = a["t"].copy()
-    t[3] = t[2]
-    expect(rewrite(saved, dict(a, t=t)), "t", "not strictly increasing (row 3")
+    t[3] = t[2] - 0.005
+    expect(rewrite(saved, dict(a, t=t)), "t", f"not strictly increasing (row 3: {float(t[3])!r} after {float(t[2])!r})")
     q = a["quat"].copy()
     q[4] *= 1.01
     expect(rewrite(saved, dict(a, quat=q)), "quat", "row 4 has norm 1.01")
