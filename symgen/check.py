@@ -91,12 +91,6 @@ def _independent(robot):
     return [l for l in robot.links if l.mimic is None]
 
 
-def _from_urdf(robot) -> bool:
-    """A URDF robot, or a TOML base with [[arm]] URDFs (both built by symgen.urdf, which
-    records the root link): its ranges were given in rad, a TOML robot's [[link]] in deg."""
-    return "urdf_root" in (getattr(robot, "extra", None) or {})
-
-
 def limit_lines(robot) -> list[str]:
     """Each independent joint's range and rate limit in the units of robot and scenario files
     (deg, deg/s; m, m/s), whatever the file gave (a URDF gives rad), one line per joint."""
@@ -115,7 +109,7 @@ def unit_warnings(robot) -> list[tuple[str, str]]:
     """(field, why) of limits that are valid but look like a unit mistake."""
     from .urdf import CONTINUOUS_RANGE
 
-    in_rad = _from_urdf(robot)
+    in_rad = robot.from_urdf
     out = []
     for l in _independent(robot):
         name = l.joint_name or l.name
@@ -187,7 +181,7 @@ def run(args) -> int:
 
         warned += [(where, f"rpy={raw!r} beyond a full turn: degrees where the URDF format takes radians?")
                    for where, raw in degree_like_rpys(read_input_text(robot.source))]
-    elif _from_urdf(robot):   # a TOML base with [[arm]] URDFs
+    elif robot.from_urdf:   # a TOML base with [[arm]] URDFs
         import tomllib
 
         warned += radian_like_mounts(tomllib.loads(read_input_text(robot.source)))

@@ -283,6 +283,13 @@ class Robot:
         return len(self.tree.effectors)
 
     @property
+    def from_urdf(self) -> bool:
+        """A URDF robot, or a TOML base carrying [[arm]] URDFs (both built by symgen.urdf,
+        which records the root link): its links are the URDF's, not [[link]] tables (ranges
+        in rad; nothing for a campaign to edit in the robot file)."""
+        return "urdf_root" in (self.extra or {})
+
+    @property
     def chain_lengths(self) -> np.ndarray:
         """(k,): per end effector an upper bound on |p_e - r_0| over every joint value: the
         sum along its chain of |c_i| + |a_i| (+ the largest |q_i| of a prismatic joint),
@@ -485,11 +492,10 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
             if k in data:
                 c.fail(k, "a robot file with [[arm]] tables describes its links and end effectors in the "
                           "arms (each arm's end_effector), not here")
-        if c.problems or base is None:
-            raise RobotError(source, c.problems)
         from .urdf import robot_from_arms
 
-        return robot_from_arms(data["arm"], name, description, base, source, sha)
+        # the base's problems and the arms' together (base is None only when it has one)
+        return robot_from_arms(data["arm"], name, description, base, source, sha, problems=c.problems)
 
     links = []
     raw_links = data.get("link", [])

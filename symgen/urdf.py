@@ -42,7 +42,7 @@ import numpy as np
 
 from .errors import MAX_MAGNITUDE, did_you_mean, not_a_file, read_input_text
 from .joints import PRISMATIC, REVOLUTE
-from .robot import BASE, Body, EndEffector, Link, Mimic, Robot, RobotError, _Checker, ROBOT_NAME_MAX, reserved_name_prefix
+from .robot import BASE, BASE_NAME, Body, EndEffector, Link, Mimic, Robot, RobotError, _Checker, ROBOT_NAME_MAX, reserved_name_prefix
 
 CONTINUOUS_RANGE = 20 * math.pi      # rad: +-3600 deg, as the xu2008 wrist roll's bookkeeping range
 DEFAULT_RATE_LIMIT = 1.0             # rad/s or m/s, for a joint whose <limit> gives no velocity
@@ -585,7 +585,8 @@ def _locked(um: UModel, lock: set) -> UModel:
     return UModel(um.name, um.links, joints, um.where)
 
 
-def robot_from_arms(arms, name: str, description: str, base: Body, source: str, sha: str) -> Robot:
+def robot_from_arms(arms, name: str, description: str, base: Body | None, source: str, sha: str,
+                    problems=()) -> Robot:
     """A TOML base (`base`: mass, inertia about its CoM, base frame) carrying URDF arms: each
     arm table {urdf, mount = {xyz (m), rpy (deg)}, end_effector (a link name or a list),
     prefix} mounts its URDF's root link at `mount` in the base CoM frame through a fixed
@@ -596,12 +597,15 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
     Paths are relative to the TOML file's folder. RobotError for every problem (a URDF's own
     problems name the URDF file). The robot's sha256 covers the TOML text (`sha`) and every
     arm's URDF text, in arm order: an edited arm URDF is another robot (a stale generated
-    folder or cache entry is refused, a run log's robot no longer matches)."""
+    folder or cache entry is refused, a run log's robot no longer matches). `problems`: those
+    the TOML file's other tables have (`base` is None when [base] has one), reported together
+    with the arms'."""
     c = _Checker()
+    c.problems.extend(problems)
     arm_sha = []
     if not isinstance(arms, list) or not arms:
-        raise RobotError(source, [("arm", "must be a non-empty array of tables ([[arm]])")])
-    links = {"base": UInertial(base.mass, np.eye(4), np.asarray(base.inertia, dtype=float))}
+        raise RobotError(source, [*c.problems, ("arm", "must be a non-empty array of tables ([[arm]])")])
+    links = {} if base is None else {"base": UInertial(base.mass, np.eye(4), np.asarray(base.inertia, dtype=float))}
     joints, where, ees = [], {}, []
     owner = {("link", "base"): "the base"}   # (link | joint, name) -> who has it
     for i, t in enumerate(arms):
@@ -642,7 +646,8 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
             enames = []
         for e in enames:
             if e not in um.links:
-                c.fail(f"{w}.end_effector", f"no link named {e!r} in {path}")
+                c.fail(f"{w}.end_effector", f"no link named {e!r} in {path} ({did_you_mean(e, um.links)}"
+                                            "any of its links can be one)")
         lock = t.get("lock", [])
         if not (isinstance(lock, list) and all(isinstance(x, str) for x in lock)):
             c.fail(f"{w}.lock", f"must be a list of joint names, got {lock!r}")
@@ -673,6 +678,11 @@ def robot_from_arms(arms, name: str, description: str, base: Body, source: str, 
         for other, names in clashes.items():   # one line per pair of arms
             shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
             count = "1 name" if len(names) == 1 else f"{len(names)} link and joint names"
+            if other == "the base":   # one arm alone can meet it: ROS-Industrial's frame link "base"
+                c.fail(f"{w}.prefix", f"{shown} of {path.name} (with prefix {prefix!r}) is the name of the base's own "
+                                      f"link ({BASE_NAME!r}): give this arm {'another' if prefix else 'a'} prefix "
+                                      f"(e.g. prefix = \"arm{i}_\")")
+                continue
             c.fail(f"{w}.prefix", f"{count} of {path.name} with prefix {prefix!r} {'is' if len(names) == 1 else 'are'} "
                                   f"also in {other} ({shown}): give the arms different prefixes")
         for ln, ine in um.links.items():

@@ -341,8 +341,8 @@ def serial_chain_problem(robot, edits_robot: bool = True) -> str | None:
         why.append("a kinematic tree")
     if robot.n != L:
         why.append(f"{L - robot.n} mimic joint(s)")
-    if not str(robot.source).endswith(".toml"):
-        why.append("a URDF file")
+    if robot.from_urdf:
+        why.append("[[arm]] URDF arms" if str(robot.source).endswith(".toml") else "a URDF file")
     if not why:
         return None
     return (f"robot {robot.name} has {' and '.join(why)}: a campaign's payload and mass errors go into the "

@@ -11,6 +11,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from symgen.campaign import cli
 from symgen.planning.backends import run as run_backend
@@ -160,3 +161,27 @@ def test_payload_and_mass_errors_on_a_urdf_robot_are_a_line_each(tmp_path, capsy
     assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 2 and ": payload: " in err and ": dispersion.mass_error: " in err, err
+
+
+@pytest.mark.parametrize("extra,field", [
+    ("[payload]\nmass = 1.0\n", "payload"),
+    ("[replay]\nenabled = true\n[dispersion.mass_error]\nmass_rel = { dist = \"uniform\", low = -0.1, high = 0.1 }\n",
+     "dispersion.mass_error"),
+])
+def test_payload_or_mass_errors_on_a_toml_base_with_urdf_arms_are_one_line(tmp_path, capsys, extra, field):
+    """An audit: on a TOML base carrying [[arm]] URDFs (a .toml file without [[link]]
+    tables), a payload or mass errors passed the check and every run was EXCEPTION
+    (KeyError: 'link'), exit 0, with worst runs listed and no folder for them. It is the
+    URDF robot's one line, nothing written."""
+    robot = tmp_path / "servicer.toml"
+    robot.write_text('name = "servicer"\n[base]\nmass = 500.0\ninertia = { ixx = 50.0, iyy = 55.0, izz = 60.0, ixy = 0.0, ixz = 0.0, iyz = 0.0 }\n'
+                     f'\n[[arm]]\nurdf = "{URDF}"\nmount = {{ xyz = [0.8, 0.0, 0.5], rpy = [0.0, 0.0, 0.0] }}\n'
+                     'end_effector = "tool"\nprefix = "a_"\n')
+    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=robot))
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CONFIG.format(extra=extra))
+    out = tmp_path / "o"
+    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f": {field}: " in err and "[[arm]] URDF arms" in err, err
+    assert "Traceback" not in err and not out.exists(), err

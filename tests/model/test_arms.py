@@ -85,7 +85,12 @@ def test_relative_urdf_path(tmp_path):
 
 @pytest.mark.parametrize("edit,field,reason", [
     (('prefix = "right_"', 'prefix = "left_"'), "arm[1].prefix", "give the arms different prefixes"),
-    (('end_effector = ["tool"]', 'end_effector = ["toool"]'), "arm[0].end_effector", "no link named 'toool'"),
+    (('end_effector = ["tool"]', 'end_effector = ["toool"]'), "arm[0].end_effector",
+     "small_tree.urdf (did you mean 'tool'? any of its links can be one)"),
+    # an audit: a single UR or Kinova arm (a link named "base") was told "give the arms different prefixes"
+    (('prefix = "left_"', 'prefix = ""'), "arm[0].prefix",
+     "link 'base' of small_tree.urdf (with prefix '') is the name of the base's own link ('base'): give this arm a "
+     "prefix"),
     (("mount = { xyz = [0.8, 0.3, 0.5]", "mount = { xyz = [0.8, 0.3]"), "arm[0].mount.xyz", "must have 3 entries"),
     (('name = "servicer"', 'name = "servicer"\n[[link]]\nname = "x"'), "link", "describes its links and end effectors in the arms"),
 ])
@@ -95,6 +100,17 @@ def test_bad_arm_tables(edit, field, reason, tmp_path):
     with pytest.raises(RobotError) as e:
         parse_robot_text(text.replace(*edit), "servicer.toml")
     assert any(f == field and reason in why for f, why in e.value.problems), e.value.problems
+
+
+def test_the_base_tables_and_the_arms_problems_are_reported_together():
+    """An audit: a [base] inertia without its products of inertia was reported alone; the
+    arms' problems came one fix later."""
+    text = _toml(SMALL_TREE).replace(", ixy = 0.5, ixz = -0.3, iyz = 0.2", "").replace('["tool"]', '["toool"]', 1)
+    with pytest.raises(RobotError) as e:
+        parse_robot_text(text, "servicer.toml")
+    fields = [f for f, _ in e.value.problems]
+    assert fields == ["base.inertia.ixy", "base.inertia.ixz", "base.inertia.iyz", "arm[0].end_effector"], \
+        e.value.problems
 
 
 def test_missing_and_bad_arm_urdf(tmp_path):
