@@ -1,11 +1,12 @@
-"""Random valid robots and kinematic trees (for tests and scaling benchmarks) and a TOML
-writer for any Robot."""
+"""Random valid robots and kinematic trees (for tests and scaling benchmarks), also through
+the file format (symgen.robot_toml)."""
 from __future__ import annotations
 
 import numpy as np
 
 from .joints import PRISMATIC, REVOLUTE
-from .robot import BASE, BASE_NAME, Body, EndEffector, Link, Mimic, Robot, parse_robot_text
+from .robot import BASE, Body, EndEffector, Link, Mimic, Robot, parse_robot_text
+from .robot_toml import robot_to_toml
 from .rotations import axis_angle_matrix
 
 
@@ -95,50 +96,6 @@ def random_tree(n_links: int, seed: int = 0, prismatic: bool = False, mimic: boo
                     for i in chosen)
     return Robot(f"tree{n_links}_{seed}", "random test tree", base, rng.uniform(-0.5, 0.5, 3),
                  tuple(links), np.eye(3), source=f"<random tree n={n_links} seed={seed}>", effectors=ees)
-
-
-def _vec(v) -> str:
-    return "[" + ", ".join(repr(float(x)) for x in v) + "]"
-
-
-def _mat(m) -> str:
-    return "[" + ", ".join(_vec(r) for r in m) + "]"
-
-
-def _inertia(m) -> str:
-    f = [repr(float(m[i, j])) for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))]
-    return f"{{ ixx = {f[0]}, iyy = {f[1]}, izz = {f[2]}, ixy = {f[3]}, ixz = {f[4]}, iyz = {f[5]} }}"
-
-
-def robot_to_toml(robot: Robot) -> str:
-    """The robot file text for a Robot (round-trips exactly through parse_robot_text)."""
-    out = [f'name = "{robot.name}"', f'description = "{robot.description}"', "", "[base]",
-           f"mass = {float(robot.base.mass)!r}", f"inertia = {_inertia(robot.base.inertia)}", f"b = {_vec(robot.b0)}"]
-    names = [l.name for l in robot.links]
-    for i, l in enumerate(robot.links):
-        disp = l.kind.to_display  # robot files give limits and rates in display units
-        out += ["", "[[link]]", f'name = "{l.name}"', f'joint = "{l.joint}"', f"axis = {_vec(l.axis)}",
-                f"rotation = {_mat(l.rotation)}", f"mass = {float(l.body.mass)!r}",
-                f"inertia = {_inertia(l.body.inertia)}", f"a = {_vec(l.a)}", f"b = {_vec(l.b)}"]
-        if l.parent is not None and l.parent != i - 1:
-            out.append(f'parent = "{BASE_NAME if l.parent == BASE else names[l.parent]}"')
-        if l.attach is not None:
-            out.append(f"attach = {_vec(l.attach)}")
-        if l.mimic is not None:
-            m = l.mimic
-            out.append(f'mimic = {{ master = "{names[m.master]}", multiplier = {float(m.multiplier)!r}, '
-                       f"offset = {float(disp(m.offset))!r} }}")
-        else:
-            out += [f"limits = {_vec(disp(np.array(l.limits)))}", f"rate_limit = {float(disp(l.rate_limit))!r}"]
-    if robot.effectors:
-        for e in robot.effectors:
-            out += ["", "[[end_effector]]", f'name = "{e.name}"',
-                    f'link = "{BASE_NAME if e.link == BASE else names[e.link]}"',
-                    f"offset = {_vec(e.offset)}", f"rotation = {_mat(e.rotation)}"]
-        out.append("")
-    else:
-        out += ["", "[end_effector]", f"rotation = {_mat(robot.ee_rotation)}", ""]
-    return "\n".join(out)
 
 
 def random_tree_file(n_links: int, seed: int = 0, prismatic: bool = False, mimic: bool = False,

@@ -44,7 +44,7 @@ INERTIA_REL_TOL = 1e-12
 TOP_KEYS = {"name", "description", "base", "link", "end_effector", "arm"}
 BASE_KEYS = {"mass", "inertia", "b"}
 LINK_KEYS = {"name", "joint", "axis", "rotation", "mass", "inertia", "a", "b", "limits", "rate_limit",
-             "parent", "attach", "mimic"}
+             "parent", "attach", "mimic", "joint_name"}
 EE_KEYS = {"rotation", "link", "offset", "name"}
 MIMIC_KEYS = {"master", "multiplier", "offset"}
 BASE = -1              # the parent index of a link attached to the base
@@ -505,6 +505,7 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
     if "link" in data and isinstance(data["link"], list) and len(raw_links) == 0:
         c.fail("link", "the arm needs at least one link (n = 0)")
     seen_names: dict[str, int] = {}
+    seen_joints: dict[str, int] = {}   # joint names (joint_name, else the link's name) -> link index
     index_of: dict[str, int] = {}   # link name -> its index in `links` (parsed so far)
     raw_of: dict[str, dict] = {}
     failed: set[str] = set()        # links whose own problems are reported: a later reference to
@@ -524,6 +525,15 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
         elif lname in seen_names:
             c.fail(f"{w}.name", f"duplicate link name {lname!r} (also link[{seen_names[lname]}])")
         seen_names.setdefault(lname, i)
+        jname = t.get("joint_name")
+        if "joint_name" in t and (not isinstance(jname, str) or not jname.strip()):
+            c.fail(f"{w}.joint_name", f"must be a non-empty string, got {jname!r}")
+            jname = None
+        elif (jname or lname) in seen_joints and (jname or seen_names[lname] == i):   # (a duplicate link: said)
+            c.fail(f"{w}.joint_name" if jname else f"{w}.name",
+                   f"the joint name {jname or lname!r} is also link[{seen_joints[jname or lname]}]'s (a link's "
+                   "joint is named by joint_name, else by the link's name)")
+        seen_joints.setdefault(jname or lname, i)
         joint = t.get("joint")
         if "joint" in t and not _known_kind(joint):
             c.fail(f"{w}.joint", f"must be one of {tuple(joints.KINDS)}, got {joint!r}")
@@ -592,7 +602,7 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
         index_of[lname] = len(links)
         raw_of[lname] = t
         links.append(Link(lname, joint, axis, rot, Body(mass, inertia), a, b, limits, rate_si,
-                          parent=parent, attach=attach, mimic=mimic))
+                          parent=parent, attach=attach, mimic=mimic, joint_name=jname))
 
     ee = data.get("end_effector", {})
     ee_rot = np.eye(3)

@@ -49,7 +49,8 @@ from symgen.cbind.build import build_library  # noqa: E402
 from symgen.codegen import generator  # noqa: E402
 from symgen.planning import backends  # noqa: E402
 from symgen.planning.scenario import load_scenario, parse_scenario_text  # noqa: E402
-from symgen.random_robot import random_robot, robot_to_toml  # noqa: E402
+from symgen.random_robot import random_robot  # noqa: E402
+from symgen.robot_toml import robot_to_toml  # noqa: E402
 from symgen.reference.planner_numpy import Planner  # noqa: E402
 
 PAPER = ("paper-4.1", "paper-4.2", "paper-4.3", "paper-4.4", "paper-4.5")

@@ -39,8 +39,8 @@ DISPERSION_KEYS = (
     "payload.mass_rel",            # payload mass = nominal * (1 + draw) (+ payload.mass_kg)
     "payload.mass_kg",             # payload mass offset (kg) added; a negative total lightens the end body
     "payload.inertia_rel",         # payload inertia = nominal * (1 + draw)
-    "mass_error.mass_rel",         # n + 1 draws: true mass of base, link 1..n = model * (1 + draw)
-    "mass_error.inertia_rel",      # n + 1 draws: true inertia = model * (1 + draw)
+    "mass_error.mass_rel",         # L + 1 draws: true mass of the base, then each link = model * (1 + draw)
+    "mass_error.inertia_rel",      # L + 1 draws: true inertia = model * (1 + draw)
     "timing.dt",                   # dt (s), snapped to t_f / round(t_f / dt)
     "solver.lambda",               # constant damping factor
     "solver.lambda_max",           # adaptive damping ceiling
@@ -210,9 +210,12 @@ def _replay(c: _Checker, r) -> ReplayOptions:
     return ReplayOptions(enabled, opts)
 
 
-def _size(key: str, n: int) -> int:
-    return {"initial.theta_deg": n, "initial.base_euler_zyx_deg": 3, "target.position_m": 3,
-            "target.orientation_deg": 3, "mass_error.mass_rel": n + 1, "mass_error.inertia_rel": n + 1}.get(key, 1)
+def _size(key: str, robot) -> int:
+    """Entries of a dispersion: theta one per joint (n), a mass error one per body (the base
+    and every link: L + 1, which is n + 1 without mimic joints)."""
+    bodies = len(robot.links) + 1
+    return {"initial.theta_deg": robot.n, "initial.base_euler_zyx_deg": 3, "target.position_m": 3,
+            "target.orientation_deg": 3, "mass_error.mass_rel": bodies, "mass_error.inertia_rel": bodies}.get(key, 1)
 
 
 def _one_number_for_two_units(table, robot) -> bool:
@@ -255,7 +258,7 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, has_payload: bool, replay:
         if key not in raw:
             continue
         fld = f"dispersion.{key}"
-        dist = parse_dist(c, raw[key], fld, _size(key, sc.robot.n), shapes=key in REGION_KEYS)
+        dist = parse_dist(c, raw[key], fld, _size(key, sc.robot), shapes=key in REGION_KEYS)
         if dist is None:
             continue
         if key == "initial.theta_deg" and _one_number_for_two_units(raw[key], sc.robot):
@@ -321,33 +324,15 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, has_payload: bool, replay:
     return out
 
 
-def serial_chain_problem(robot, edits_robot: bool = True) -> str | None:
+def robot_problem(robot) -> str | None:
     """Why a campaign cannot run on this robot (None: it can). A campaign disperses and ranks
-    one end effector's target, so a robot of several end effectors is refused. Payloads go
-    into the last link and mass errors are drawn per body of a serial chain written in TOML
-    (symgen/campaign/models.py edits the robot file's [[link]] tables): with `edits_robot`
-    (a [payload] or mass_error dispersion) a tree, mimic joints or a URDF robot are refused
-    too; without, any one-end-effector robot runs."""
+    one end effector's target, so a robot of several end effectors is refused. Any robot of
+    one runs, with a payload and mass errors too (symgen/campaign/models.py edits its bodies)."""
     if getattr(robot, "k", 1) > 1:
         return (f"robot {robot.name} has {robot.k} end effectors ({', '.join(robot.end_effectors)}): a campaign "
                 "disperses and ranks one end effector's target (plan it with symgen plan, or optimize it with "
                 "symgen optimize)")
-    if not edits_robot:
-        return None
-    L = len(robot.links)
-    serial = list(robot.tree.parents) == list(range(-1, L - 1))
-    why = []
-    if not serial:
-        why.append("a kinematic tree")
-    if robot.n != L:
-        why.append(f"{L - robot.n} mimic joint(s)")
-    if robot.from_urdf:
-        why.append("[[arm]] URDF arms" if str(robot.source).endswith(".toml") else "a URDF file")
-    if not why:
-        return None
-    return (f"robot {robot.name} has {' and '.join(why)}: a campaign's payload and mass errors go into the "
-            "links of a serial TOML chain (the payload into its last link), so they need such a robot; "
-            "a campaign without [payload] and mass_error dispersions runs on it")
+    return None
 
 
 def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "") -> CampaignConfig:
@@ -361,8 +346,8 @@ def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "")
         c.fail("description", f"must be a string, got {description!r}")
     sc = _scenario(c, data["scenario"], base_dir) if "scenario" in data else c.fail(
         "scenario", "missing field (the base scenario: a shipped name or a path)")
-    if sc is not None and serial_chain_problem(sc.robot, edits_robot=False):   # several end effectors
-        c.fail("scenario", serial_chain_problem(sc.robot, edits_robot=False))
+    if sc is not None and robot_problem(sc.robot):   # several end effectors
+        c.fail("scenario", robot_problem(sc.robot))
         raise CampaignConfigError(source, c.problems)
     runs = c.integer(data["runs"], "runs", 1, MAX_RUNS) if "runs" in data else c.fail("runs", "missing field")
     seed = c.integer(data["seed"], "seed", 0, 2**63 - 1) if "seed" in data else c.fail("seed", "missing field")
@@ -371,12 +356,6 @@ def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "")
     replay = _replay(c, data.get("replay", {}))
     # a [payload] table whose own fields were refused still is one (no "needs a [payload] table")
     disp = _dispersions(c, data.get("dispersion", {}), sc, "payload" in data, replay)
-    mass_error = any(key.startswith("mass_error.") for key in disp)
-    why = serial_chain_problem(sc.robot, True) if sc is not None and not c.problems else None
-    if why is not None:   # each table that edits the robot's bodies: a line of its own
-        for fld, used in (("payload", payload is not None), ("dispersion.mass_error", mass_error)):
-            if used:
-                c.fail(fld, why)
     if c.problems:
         raise CampaignConfigError(source, c.problems)
     return CampaignConfig(name, description, source, text_sha256, sc, runs, seed, batch, payload, replay, disp)

@@ -1,8 +1,8 @@
 """Robot variants of a campaign run and their compiled C planners.
 
 A payload at the end effector, or a mass-property error, is a different robot: the payload
-is merged into the last link's body (mass, CoM, inertia by the parallel-axis theorem), the
-mass errors scale the masses and inertias of the bodies. The planner's robot and the true
+is merged into the body of the end effector's link (mass, CoM, inertia by the parallel-axis
+theorem), the mass errors scale the masses and inertias of the bodies. The planner's robot and the true
 robot (what the MuJoCo replay simulates) can differ (docs/campaigns.md "Models").
 
 The planner's robot needs its own generated model and C library: `planner_library(robot)`
@@ -14,82 +14,81 @@ campaign needs few distinct models.
 from __future__ import annotations
 
 import tempfile
-import tomllib
-from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import read_input_text
-from ..robot import Robot, parse_robot_text
-from . import tomlw
-
-INERTIA_KEYS = ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
+from ..robot import BASE, Body, Robot, parse_robot_text
+from ..robot_toml import robot_to_toml
 
 
-def _inertia_dict(I: np.ndarray) -> dict:
-    return {"ixx": float(I[0, 0]), "iyy": float(I[1, 1]), "izz": float(I[2, 2]),
-            "ixy": float(I[0, 1]), "ixz": float(I[0, 2]), "iyz": float(I[1, 2])}
+def _moved(v, c):
+    return None if v is None else np.asarray(v, dtype=float) - c
 
 
-def _inertia_matrix(d: dict) -> np.ndarray:
-    v = {k: float(d.get(k, 0.0)) for k in INERTIA_KEYS}
-    return np.array([[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]], [v["ixz"], v["iyz"], v["izz"]]])
+def add_payload(robot: Robot, mass: float, inertia: np.ndarray, com: np.ndarray) -> Robot:
+    """`robot` with a rigid payload (mass kg, inertia about its CoM, its CoM at `com` from the
+    end-effector point, in the frame of the end effector's link) merged into the body of its
+    (first) end effector's link: the base when the end effector is on the base. The merged
+    body's CoM moves by c (mass-weighted): that body's a and b, and every attachment and end
+    effector on it, are given from the new CoM, so every joint and end-effector point stays
+    where it was; the inertia by the parallel-axis theorem."""
+    import dataclasses
 
-
-@lru_cache(maxsize=8)
-def _robot_data(source: str, sha256: str) -> dict:
-    return tomllib.loads(read_input_text(source))
-
-
-def robot_data(robot: Robot) -> dict:
-    """The robot file's TOML data (a fresh copy)."""
-    import copy
-
-    return copy.deepcopy(_robot_data(str(robot.source), robot.sha256))
-
-
-def add_payload(data: dict, mass: float, inertia: np.ndarray, com: np.ndarray) -> None:
-    """Merge a point-attached rigid payload (mass kg, inertia about its CoM, CoM at com from the
-    end-effector point, last link frame) into the last link of robot data `data`, in place."""
-    link = data["link"][-1]
-    m, I = float(link["mass"]), _inertia_matrix(link.get("inertia", {}))
-    a, b = np.array(link["a"], dtype=float), np.array(link["b"], dtype=float)
-    r = b + np.asarray(com, dtype=float)          # payload CoM from the link's CoM
+    e = robot.end_effector_frames[0]
+    on_base = e.link == BASE
+    body = robot.base if on_base else robot.links[e.link].body
+    m, I = float(body.mass), np.asarray(body.inertia, dtype=float)
+    r = np.asarray(e.offset, dtype=float) + np.asarray(com, dtype=float)   # payload CoM from the body's CoM
     mt = m + mass
     if not mt > 0:
-        raise ValueError(f"payload of {mass:g} kg leaves the last link {link.get('name', '')} with mass {mt:g} kg")
-    c = mass * r / mt                             # new CoM from the old CoM
+        where = "the base" if on_base else f"the end effector's link {robot.links[e.link].name}"
+        raise ValueError(f"payload of {mass:g} kg leaves {where} with mass {mt:g} kg")
+    c = mass * r / mt                             # the new CoM from the old CoM
     d = r - c
     E = np.eye(3)
     It = I + m * (c @ c * E - np.outer(c, c)) + np.asarray(inertia, dtype=float) + mass * (d @ d * E - np.outer(d, d))
-    link["mass"] = mt
-    link["inertia"] = _inertia_dict(It)
-    link["a"] = [float(x) for x in a + c]
-    link["b"] = [float(x) for x in b - c]
+    merged = Body(mt, 0.5 * (It + It.T))
+    links = list(robot.links)
+    for i, l in enumerate(links):   # the joints attached to the merged body, from its new CoM
+        if robot.tree.parents[i] == e.link and l.attach is not None:
+            links[i] = dataclasses.replace(l, attach=_moved(l.attach, c))
+    effectors = tuple(dataclasses.replace(x, offset=_moved(x.offset, c)) if x.link == e.link else x
+                      for x in robot.effectors)
+    if on_base:
+        return dataclasses.replace(robot, base=merged, b0=_moved(robot.b0, c), links=tuple(links), effectors=effectors)
+    l = links[e.link]
+    links[e.link] = dataclasses.replace(l, body=merged, a=np.asarray(l.a, dtype=float) + c, b=_moved(l.b, c))
+    return dataclasses.replace(robot, links=tuple(links), effectors=effectors)
 
 
-def scale_masses(data: dict, mass_rel: np.ndarray | None, inertia_rel: np.ndarray | None) -> None:
-    """Body j (0 = base, 1..n links) mass *= 1 + mass_rel[j], inertia *= 1 + inertia_rel[j]."""
-    bodies = [data["base"]] + list(data["link"])
-    for j, body in enumerate(bodies):
-        if mass_rel is not None:
-            body["mass"] = float(body["mass"]) * (1.0 + float(mass_rel[j]))
-        if inertia_rel is not None:
-            I = _inertia_matrix(body.get("inertia", {})) * (1.0 + float(inertia_rel[j]))
-            body["inertia"] = _inertia_dict(I)
+def scale_masses(robot: Robot, mass_rel: np.ndarray | None, inertia_rel: np.ndarray | None) -> Robot:
+    """`robot` with body j's (0 = base, 1..L = robot.links in order) mass *= 1 + mass_rel[j]
+    and inertia *= 1 + inertia_rel[j]."""
+    import dataclasses
+
+    def body(b: Body, j: int) -> Body:
+        mass = float(b.mass) * (1.0 + float(mass_rel[j])) if mass_rel is not None else float(b.mass)
+        inertia = np.asarray(b.inertia, dtype=float)
+        return Body(mass, inertia * (1.0 + float(inertia_rel[j])) if inertia_rel is not None else inertia)
+
+    links = tuple(dataclasses.replace(l, body=body(l.body, j + 1)) for j, l in enumerate(robot.links))
+    return dataclasses.replace(robot, base=body(robot.base, 0), links=links)
 
 
 def variant(robot: Robot, *, payload=None, mass_rel=None, inertia_rel=None, label: str = "") -> Robot:
     """The robot with mass errors applied, then a payload (mass, inertia, com) merged in; the
-    robot itself when nothing changes. Its source is a label, its sha256 that of its text."""
+    robot itself when nothing changes. Any robot (TOML chain or tree, URDF, TOML base with
+    [[arm]] URDFs): the variant is written as a robot file (symgen.robot_toml) and parsed
+    back, so that it is what that file gives (a worst run's folder holds it, robot_text) and
+    passes the file's checks. Its source is a label, its sha256 that of its text."""
     if payload is None and mass_rel is None and inertia_rel is None:
         return robot
-    data = robot_data(robot)
-    scale_masses(data, mass_rel, inertia_rel)
+    out = scale_masses(robot, mass_rel, inertia_rel)
     if payload is not None:
-        add_payload(data, *payload)
-    text = tomlw.dumps(data, f"{robot.name} variant: {label}" if label else "")
+        out = add_payload(out, *payload)
+    text = robot_to_toml(out, f"{robot.name} variant: {label}" if label else "")
     out = parse_robot_text(text, f"<{robot.name} variant: {label}>")
     _TEXTS[out.sha256] = text
     return out

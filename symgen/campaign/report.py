@@ -16,7 +16,8 @@ from ..joints import display_scales
 from ..planning.output import remove_stale
 from ..robot import ROBOTS_DIR, load_robot, parse_robot_text
 from ..rotations import matrix_to_euler_zyx, quat_to_euler_zyx_deg
-from . import store, tomlw
+from . import store
+from .. import tomlw
 from .runner import draw_columns, metric_columns, setup
 
 QUANTILES = (0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99)

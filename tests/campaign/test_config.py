@@ -113,11 +113,12 @@ def test_draws_stay_in_their_regions(config_dir):
     assert np.linalg.norm(pos, axis=1).max() <= 0.01
 
 
-def test_trees_and_several_end_effectors_are_refused_with_one_line():
-    """Campaign payloads and mass errors need one last link of a serial TOML chain: the
-    dual-arm robot (k = 2, a tree) gets one line on the scenario field saying why, before
-    anything is drawn or written; a URDF tree likewise."""
-    from symgen.campaign.config import CampaignConfigError, parse_config_text, serial_chain_problem
+def test_several_end_effectors_are_refused_with_one_line():
+    """A campaign disperses and ranks one end effector's target: the dual-arm robot (k = 2)
+    gets one line on the scenario field saying why, before anything is drawn or written. A
+    URDF tree of one end effector runs, with a payload and mass errors too
+    (tests/campaign/test_models.py, test_urdf_campaign.py)."""
+    from symgen.campaign.config import CampaignConfigError, parse_config_text, robot_problem
     from symgen.robot import load_robot
 
     text = 'name = "da"\nscenario = "dualarm-dual-pose"\nruns = 2\nseed = 1\n'
@@ -129,10 +130,8 @@ def test_trees_and_several_end_effectors_are_refused_with_one_line():
     assert "dualarm" in line and "2 end effectors (left_tool, right_tool)" in line
     assert "\n" not in line
     urdf = Path(__file__).resolve().parents[1] / "data" / "urdf" / "small_tree.urdf"
-    why = serial_chain_problem(load_robot(urdf, ["tool"]))
-    assert "kinematic tree" in why and "mimic" in why and "URDF" in why
-    assert serial_chain_problem(load_robot(urdf, ["tool"]), edits_robot=False) is None   # nothing to edit
-    assert serial_chain_problem(load_robot("xu2008")) is None
+    assert robot_problem(load_robot(urdf, ["tool"])) is None and robot_problem(load_robot("xu2008")) is None
+    assert "2 end effectors (fore, finger)" in robot_problem(load_robot(urdf))
 
 
 def test_an_exact_payload_quantum_is_warned_of(tmp_path):

@@ -1,8 +1,7 @@
-"""A campaign on the user's URDF robot: without a payload or mass errors (which edit a
-serial TOML chain's links) any one-end-effector robot runs, here a URDF arm with a
-prismatic and a continuous joint (tests/data/urdf/arm7_slide.urdf); its worst runs rerun
-alone with `symgen plan` to the campaign's numbers; with a [payload] it is one line on the
-payload field, before any run."""
+"""A campaign on the user's URDF robot: any one-end-effector robot runs, here a URDF arm with
+a prismatic and a continuous joint (tests/data/urdf/arm7_slide.urdf), also with a payload
+and mass errors, and mounted on a TOML base by [[arm]]; its worst runs rerun alone with
+`symgen plan` to the campaign's numbers."""
 from __future__ import annotations
 
 import argparse
@@ -80,17 +79,6 @@ def test_a_campaign_on_a_urdf_robot(tmp_path, capsys):
                             rel_tol=1e-6, abs_tol=1e-12)
 
 
-def test_a_payload_on_a_urdf_robot_is_one_line(tmp_path, capsys):
-    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=URDF))
-    cfg = tmp_path / "c.toml"
-    cfg.write_text(CONFIG.format(extra="[payload]\nmass = 1.0\n"))
-    out = tmp_path / "o"
-    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0"]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "payload" in err and "URDF" in err, err
-    assert not out.exists()
-
-
 def test_a_stopped_runs_reason_names_the_joint(tmp_path, capsys):
     """runs.parquet's reason for a RATE_LIMIT / JOINT_LIMIT stop names the joint and the
     amount, as symgen plan does (it said only the status and the time)."""
@@ -153,35 +141,55 @@ def test_one_number_for_joints_of_two_units_is_one_line(tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
-def test_payload_and_mass_errors_on_a_urdf_robot_are_a_line_each(tmp_path, capsys):
-    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=URDF))
-    cfg = tmp_path / "c.toml"
-    cfg.write_text(CONFIG.format(extra="[payload]\nmass = 1.0\n[replay]\nenabled = true\n"
-                                       "[dispersion.mass_error]\nmass_rel = { dist = \"uniform\", low = -0.1, high = 0.1 }\n"))
-    assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 2 and ": payload: " in err and ": dispersion.mass_error: " in err, err
+ARMS_BASE = """name = "servicer"
+[base]
+mass = 300.0
+inertia = {{ ixx = 40.0, iyy = 45.0, izz = 50.0, ixy = 0.0, ixz = 0.0, iyz = 0.0 }}
+
+[[arm]]
+urdf = "{urdf}"
+mount = {{ xyz = [0.0, 0.0, 0.0], rpy = [0.0, 0.0, 0.0] }}
+end_effector = "tool"
+prefix = "a_"
+"""
 
 
-@pytest.mark.parametrize("extra,field", [
-    ("[payload]\nmass = 1.0\n", "payload"),
-    ("[replay]\nenabled = true\n[dispersion.mass_error]\nmass_rel = { dist = \"uniform\", low = -0.1, high = 0.1 }\n",
-     "dispersion.mass_error"),
-])
-def test_payload_or_mass_errors_on_a_toml_base_with_urdf_arms_are_one_line(tmp_path, capsys, extra, field):
-    """An audit: on a TOML base carrying [[arm]] URDFs (a .toml file without [[link]]
-    tables), a payload or mass errors passed the check and every run was EXCEPTION
-    (KeyError: 'link'), exit 0, with worst runs listed and no folder for them. It is the
-    URDF robot's one line, nothing written."""
-    robot = tmp_path / "servicer.toml"
-    robot.write_text('name = "servicer"\n[base]\nmass = 500.0\ninertia = { ixx = 50.0, iyy = 55.0, izz = 60.0, ixy = 0.0, ixz = 0.0, iyz = 0.0 }\n'
-                     f'\n[[arm]]\nurdf = "{URDF}"\nmount = {{ xyz = [0.8, 0.0, 0.5], rpy = [0.0, 0.0, 0.0] }}\n'
-                     'end_effector = "tool"\nprefix = "a_"\n')
-    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=robot))
+@pytest.mark.parametrize("robot", ["urdf", "arms"])
+def test_payload_and_mass_errors_on_a_urdf_robot(tmp_path, capsys, robot):
+    """A payload and mass errors on a URDF robot, and on a TOML base carrying it by [[arm]]
+    (refused until an audit found the [[arm]] robot's runs all EXCEPTION, KeyError 'link'):
+    every run plans and replays its variant, and a worst run's folder (its robot.toml:
+    symgen.robot_toml) plans that run's row again. The variants' numbers against an
+    independent reference: tests/campaign/test_models.py."""
+    pytest.importorskip("mujoco")
+    if robot == "arms":
+        (tmp_path / "servicer.toml").write_text(ARMS_BASE.format(urdf=URDF))
+        path = tmp_path / "servicer.toml"
+    else:
+        path = URDF
+    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=path))
     cfg = tmp_path / "c.toml"
-    cfg.write_text(CONFIG.format(extra=extra))
+    cfg.write_text(CONFIG.format(extra="[payload]\nmass = 2.0\ncom = [0.0, 0.0, 0.05]\nmass_quantum = 0.1\n"
+                                       "[replay]\nenabled = true\n[dispersion.payload]\n"
+                                       "mass_rel = { dist = \"uniform\", low = -0.2, high = 0.2 }\n"
+                                       "[dispersion.mass_error]\n"
+                                       "mass_rel = { dist = \"uniform\", low = -0.05, high = 0.05 }\n"))
     out = tmp_path / "o"
-    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0"]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and f": {field}: " in err and "[[arm]] URDF arms" in err, err
-    assert "Traceback" not in err and not out.exists(), err
+    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0", "--no-figures"]) == 0, \
+        capsys.readouterr().err
+    r = rows(out / "runs.parquet")
+    assert r["status"].count("OK") >= 4, (r["status"], r["reason"])
+    assert len({round(m, 9) for m in r["payload.planner_mass_kg"]}) > 1            # the draws reach the planner
+    assert len(r["mass_error.mass_rel[7]"]) == 6                                    # the base and 7 links
+    assert all(np.isfinite(x) for x, s in zip(r["replay.max_base_attitude_diff_deg"], r["status"]) if s == "OK")
+    s = json.loads((out / "summary.json").read_text())
+    for w in s["worst_runs"][:2]:
+        sc = load_scenario(w["scenario"])
+        i = w["index"]
+        assert Path(sc.robot.source).name == "robot.toml" and sc.robot.joint_names[0] == ("a_" if robot == "arms" else "") + "j1"
+        assert sc.robot.total_mass == pytest.approx(load_scenario(str(tmp_path / "arm7.toml")).robot.total_mass
+                                                    + r["payload.planner_mass_kg"][i], rel=1e-12)
+        plan = summarize(sc, run_backend(sc, "c"), "c")
+        assert plan["status"] == r["status"][i]
+        assert math.isclose(plan["ee_final_position_error_m"], r["ee_final_position_error_m"][i],
+                            rel_tol=1e-6, abs_tol=1e-12)

@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from symgen.random_robot import random_robot, robot_to_toml
+from symgen.random_robot import random_robot
+from symgen.robot_toml import robot_to_toml
 from symgen.robot import RobotError, available_robots, load_robot, parse_robot_text
 
 from _helpers import TWO_LINK_ROBOT
@@ -95,6 +96,9 @@ CASES = [
     ("name-digit", ('name = "testbot"', 'name = "1bot"'), "name", "must be a C identifier"),
     ("name-number", ('name = "testbot"', "name = 7"), "name", "must be a C identifier"),
     ("link-name-number", ('name = "L2"', "name = 2"), "link[1].name", "must be a non-empty string"),
+    ("joint-name-empty", ('name = "L2"', 'name = "L2"\njoint_name = " "'), "link[1].joint_name", "must be a non-empty string"),
+    ("joint-name-twice", ('name = "L2"', 'name = "L2"\njoint_name = "L1"'), "link[1].joint_name",
+     "the joint name 'L1' is also link[0]'s"),
     ("description-type", ('description = "two-link test robot"', "description = 1"), "description", "must be a string"),
     ("string-for-number", ("mass = 5.0\n", 'mass = "5.0"\n'), "link[0].mass", "must be a number, got '5.0'"),
     ("bool-for-number", ("rate_limit = 10.0", "rate_limit = true"), "link[0].rate_limit", "must be a number, got True"),
@@ -187,6 +191,15 @@ def test_round_trip_random_robot(n, seed, prismatic):
     _assert_same_robot(back, robot)
     assert robot_to_toml(back) == text  # the text is a fixed point too
     _assert_same_robot(parse_robot_text(robot_to_toml(back)), back)
+
+
+def test_a_links_joint_name():
+    """joint_name names a link's joint (a URDF's joint names, kept by symgen.robot_toml);
+    default the link's name."""
+    text = VALID.replace('name = "L2"', 'name = "L2"\njoint_name = "elbow"', 1)
+    robot = parse_robot_text(text)
+    assert robot.joint_names == ["L1", "elbow"] and robot.links[1].name == "L2"
+    assert parse_robot_text(robot_to_toml(robot)).joint_names == ["L1", "elbow"]
 
 
 def test_round_trip_paper_robot():

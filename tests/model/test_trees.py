@@ -11,7 +11,8 @@ import pytest
 
 import symgen
 from _helpers import TWO_LINK_ROBOT, WorstErrors, random_states, rel_err
-from symgen.random_robot import random_tree, random_tree_file, robot_to_toml
+from symgen.random_robot import random_tree, random_tree_file
+from symgen.robot_toml import robot_to_toml
 from symgen.reference.numpy_model import numpy_model
 from symgen.robot import RobotError, parse_robot_text
 

@@ -39,7 +39,8 @@ from symgen.cbind.build import build_library
 from symgen.planning import backends
 from symgen.planning.modes import DESCRIBED_MODES, PAPER_MODES
 from symgen.planning.scenario import SCENARIOS_DIR, available_scenarios, load_scenario, parse_scenario_text
-from symgen.random_robot import random_robot, robot_to_toml
+from symgen.random_robot import random_robot
+from symgen.robot_toml import robot_to_toml
 from symgen.rotations import axis_angle_matrix, matrix_to_euler_zyx
 
 K_TOL = 64.0

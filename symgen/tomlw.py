@@ -1,4 +1,4 @@
-"""A small TOML writer for the files a campaign writes out (the worst runs' scenario and robot
+"""A small TOML writer for the files symgen writes out (a campaign's worst runs' scenario and robot
 files): strings, booleans, numbers, lists of those, inline tables of those, tables and arrays
 of tables. Floats are written with repr (round-trip exact)."""
 from __future__ import annotations
