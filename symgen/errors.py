@@ -293,7 +293,13 @@ def check_run_folder(path, names, wrote_by_symgen, option: str = "--out",
     out = Path(path)
     if not out.is_dir():
         return folder
-    names = list(dict.fromkeys(names))   # each once (--animate animation.gif is also a default name)
+    from .fileio import record_key
+
+    # each once (--animate animation.gif is also a default name; ./clip.gif is clip.gif)
+    seen: dict = {}
+    for name in names:
+        seen.setdefault(record_key(out, name) or name, name)
+    names = list(seen.values())
     for name in names:
         if (out / name).is_dir():
             raise OutputPathError(option, out, f"{out / name} is a folder, where the run writes its file {name}")

@@ -322,8 +322,20 @@ def not_in_record(folder, summary_name: str, names) -> list[str]:
     record = written_record(folder, summary_name)
     if record is None:
         return []
-    return [name for name in names
-            if name not in record and (Path(folder) / name).is_file() and not (Path(folder) / name).is_symlink()]
+    out = []
+    for name in names:
+        p, key = Path(folder) / name, record_key(folder, name)
+        if key is not None and key not in record and p.is_file() and not p.is_symlink():
+            out.append(name)
+    return out
+
+
+def record_key(folder, name) -> str | None:
+    """The record's key of `name` (as given: "clip.gif", "./clip.gif", an absolute path into
+    `folder`): its file name when the path is directly in `folder`, else None (not the run
+    folder's file)."""
+    p = Path(os.path.normpath(Path(os.path.abspath(folder)) / name))
+    return p.name if p.parent == Path(os.path.normpath(os.path.abspath(folder))) else None
 
 
 def changed_since_written(folder, summary_name: str, names) -> list[str]:
@@ -336,10 +348,10 @@ def changed_since_written(folder, summary_name: str, names) -> list[str]:
         return []
     changed = []
     for name in names:
-        p = Path(folder) / name
-        if name in record and p.is_file() and not p.is_symlink():
+        p, key = Path(folder) / name, record_key(folder, name)
+        if key in record and p.is_file() and not p.is_symlink():
             try:
-                if file_sha256(p) != record[name]:
+                if file_sha256(p) != record[key]:
                     changed.append(name)
             except OSError:
                 changed.append(name)   # unreadable: not provably symgen's

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .robot import BASE, Robot
+from .robot import BASE, Robot, check_robot
 
 INPUTS = ["quat", "theta"]
 
@@ -165,6 +165,7 @@ def expressions(robot: Robot, trig_input: bool = False) -> Expressions:
     computes with the runtime's symgen_sincos (one range reduction per joint, instead of a
     libm sin and a libm cos); the expressions then call no sin or cos for those joints. The
     values are the same functions of (quat, theta)."""
+    check_robot(robot)   # a Robot made or changed in Python: the file's checks (TypeError, RobotError)
     n = robot.n
     tree = robot.tree
     L = len(robot.links)

@@ -701,11 +701,64 @@ def load_robot(name_or_path: str | Path = "xu2008", end_effectors=None) -> Robot
     return robot if end_effectors is None else select_end_effectors(robot, end_effectors)
 
 
+def check_robot(robot) -> None:
+    """A Robot made or changed in Python (dataclasses.replace) gets the checks a robot file's
+    values get (_Checker: unit axes, rotations, positive masses, physical inertias, finite
+    vectors, ordered limits, positive rates), since the model relies on them (a doubled axis
+    gave a non-rotation R_e). TypeError for what is no Robot; RobotError naming the fields
+    (link[i].axis, base.mass, ...) otherwise. symgen.model.expressions calls it."""
+    if not isinstance(robot, Robot):
+        raise TypeError(f"a symgen Robot is needed (symgen.load_robot(path) reads one), got {type(robot).__name__}"
+                        + (f" {robot!r}" if isinstance(robot, (str, Path)) else ""))
+    c = _Checker()
+
+    def vec(v, fld):
+        return c.vector([float(x) for x in np.asarray(v, dtype=float).ravel()], fld)
+
+    def rot(m, fld):
+        m = np.asarray(m, dtype=float)
+        if m.shape != (3, 3):
+            return c.fail(fld, f"rotation matrix must be 3 x 3, got shape {m.shape}")
+        return c.rotation([[float(x) for x in r] for r in m], fld)
+
+    def body(b, fld):
+        c.positive(float(b.mass), f"{fld}.mass")
+        ine = np.asarray(b.inertia, dtype=float)
+        if ine.shape != (3, 3) or not np.all(np.isfinite(ine)):
+            c.fail(f"{fld}.inertia", "must be a finite 3 x 3 matrix")
+        else:
+            c.inertia_matrix(ine, f"{fld}.inertia")
+
+    body(robot.base, "base")
+    vec(robot.b0, "base.b")
+    rot(robot.ee_rotation, "end_effector.rotation")
+    for i, l in enumerate(robot.links):
+        w = f"link[{i}]"
+        c.axis([float(x) for x in np.asarray(l.axis, dtype=float).ravel()], f"{w}.axis")
+        rot(l.rotation, f"{w}.rotation")
+        body(l.body, w)
+        vec(l.a, f"{w}.a")
+        vec(l.b, f"{w}.b")
+        if l.attach is not None:
+            vec(l.attach, f"{w}.attach")
+        lo, hi = (float(x) for x in l.limits)
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            c.fail(f"{w}.limits", f"lower limit must be below the upper limit (both finite), got {[lo, hi]}")
+        c.positive(float(l.rate_limit), f"{w}.rate_limit")
+    for j, e in enumerate(robot.effectors):
+        vec(e.offset, f"end_effector[{j}].offset")
+        rot(e.rotation, f"end_effector[{j}].rotation")
+    if c.problems:
+        raise RobotError(robot.source, c.problems)
+
+
 def select_end_effectors(robot: Robot, names) -> Robot:
     """`robot` with the end effectors `names` (in this order): each one of the robot's end
     effectors or a link (at its b, rotation ee_rotation). RobotError naming unknown ones."""
     import dataclasses
 
+    if isinstance(names, str):   # one name ("tool"), not its letters
+        names = [names]
     have = {e.name: e for e in robot.end_effector_frames}
     links = {l.name: i for i, l in enumerate(robot.links)}
     chosen, problems = [], []

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import MAX_MAGNITUDE, did_you_mean, not_a_file, read_input_text
+from .errors import MAX_MAGNITUDE, did_you_mean, not_a_file, read_input_text, shown
 from .joints import PRISMATIC, REVOLUTE
 from .robot import BASE, BASE_NAME, Body, EndEffector, Link, Mimic, Robot, RobotError, _Checker, ROBOT_NAME_MAX, reserved_name_prefix
 
@@ -520,6 +520,8 @@ def build_robot(um: UModel, source: str, sha: str, end_effectors=None, name: str
 
     # ---- end effectors
     leaves = [i for i in range(len(moving)) if not any(p[0] == i for p in parent_T)]
+    if isinstance(end_effectors, str):   # one name ("tool"), not its letters
+        end_effectors = [end_effectors]
     names = list(end_effectors) if end_effectors else [moving[i].child for i in leaves]
     if not names:
         c.fail("<robot>", "no moving joint: nothing to plan for (the tree has only fixed joints)")
@@ -585,6 +587,23 @@ def _locked(um: UModel, lock: set) -> UModel:
     return UModel(um.name, um.links, joints, um.where)
 
 
+class ArmsError(RobotError):
+    """The problems of a TOML base with [[arm]] URDFs and of those URDF files themselves
+    (`others`, each a RobotError naming its URDF), reported together: a broken arm URDF hid
+    the [base] table's and the other arms' problems (an audit)."""
+
+    def __init__(self, source: str, problems, others):
+        self.others = list(others)
+        super().__init__(source, list(problems) + [p for e in self.others for p in e.problems])
+
+    def lines(self) -> list[str]:
+        own = [f"{shown(self.source)}: {fld}: {why}" for fld, why in self.problems[:self._own()]]
+        return own + [line for e in self.others for line in e.lines()]
+
+    def _own(self) -> int:
+        return len(self.problems) - sum(len(e.problems) for e in self.others)
+
+
 def robot_from_arms(arms, name: str, description: str, base: Body | None, source: str, sha: str,
                     problems=()) -> Robot:
     """A TOML base (`base`: mass, inertia about its CoM, base frame) carrying URDF arms: each
@@ -607,6 +626,7 @@ def robot_from_arms(arms, name: str, description: str, base: Body | None, source
         raise RobotError(source, [*c.problems, ("arm", "must be a non-empty array of tables ([[arm]])")])
     links = {} if base is None else {"base": UInertial(base.mass, np.eye(4), np.asarray(base.inertia, dtype=float))}
     joints, where, ees = [], {}, []
+    others: list[RobotError] = []   # the arms' URDF files' own errors
     owner = {("link", "base"): "the base"}   # (link | joint, name) -> who has it
     for i, t in enumerate(arms):
         w = f"arm[{i}]"
@@ -626,10 +646,14 @@ def robot_from_arms(arms, name: str, description: str, base: Body | None, source
         if why is not None:
             c.fail(f"{w}.urdf", f"URDF file {path} {why} (paths are relative to the robot file)")
             continue
-        arm_text = read_input_text(path, RobotError)
-        arm_sha.append(hashlib.sha256(arm_text.encode()).hexdigest())
-        um = drop_floating_root(read_urdf_text(arm_text, str(path)))  # errors name the URDF
-        root, _, _ = structure(um, str(path))
+        try:   # its errors name the URDF: kept, and reported with the TOML file's own
+            arm_text = read_input_text(path, RobotError)
+            arm_sha.append(hashlib.sha256(arm_text.encode()).hexdigest())
+            um = drop_floating_root(read_urdf_text(arm_text, str(path)))
+            root, _, _ = structure(um, str(path))
+        except RobotError as e:
+            others.append(e)
+            continue
         mount = t.get("mount")
         T = None
         if mount is not None and c.keys(mount, MOUNT_KEYS, set(), f"{w}.mount") is not None:   # missing: said
@@ -693,6 +717,8 @@ def robot_from_arms(arms, name: str, description: str, base: Body | None, source
             joints.append(UJoint(prefix + j.name, j.type, prefix + j.parent, prefix + j.child, j.origin, j.axis,
                                  j.lower, j.upper, j.velocity, mim))
         ees += [prefix + e for e in enames if e in um.links]
+    if others:
+        raise ArmsError(source, c.problems, others)
     if c.problems:
         raise RobotError(source, c.problems)
     sha = hashlib.sha256("\0".join([sha, *arm_sha]).encode()).hexdigest()

@@ -237,8 +237,13 @@ def connect(address: str):
                              "(is it another service's port, e.g. the dashboard's? `dask scheduler` prints "
                              "\"Scheduler at: tcp://...\")")
     e = got.get("error")
+    if isinstance(e, MemoryError):   # a service that speaks first (an SSH banner): read as a frame length
+        raise SchedulerError(f"--scheduler {address}: what answers there is no Dask scheduler (it sent another "
+                             "protocol's bytes; `dask scheduler` prints \"Scheduler at: tcp://...\")") from None
     if isinstance(e, (OSError, ValueError, TimeoutError, TypeError)):
-        raise SchedulerError(" ".join(f"--scheduler {address}: cannot connect: {type(e).__name__}: {e}".split())) \
+        hint = (" (nothing accepted the connection: is the scheduler running, and is this its port? Dask retries a "
+                "refused port until the timeout)" if "Timed out trying to connect" in str(e) else "")
+        raise SchedulerError(" ".join(f"--scheduler {address}: cannot connect: {type(e).__name__}: {e}{hint}".split())) \
             from None
     if e is not None:
         raise e

@@ -17,7 +17,8 @@ from ..errors import REPORTED, check_run_folder, reports_errors, shown
 from ..fileio import atomic_open, record_written, writing_into
 from ..joints import display_scales
 from ..planning.generated import GeneratedError, find_generated
-from ..planning.output import OTHER_RUN_FILES, RUN_FILES, remove_stale, start_writing, write_summary, write_trajectory_csv
+from ..planning.output import (OTHER_RUN_FILES, RUN_FILES, previous_animation, remove_stale, start_writing,
+                               write_summary, write_trajectory_csv)
 from ..planning.scenario import available_scenarios
 from .config import load_nlp_scenario
 from .optimize import NLPStatus, optimize
@@ -104,7 +105,9 @@ def write_runlog(path: Path, nsc, res) -> Path:
 
 def _write_run(out: Path, nsc, res, figures: bool) -> list[Path]:
     """The result's files into run folder `out` (its lock held); returns what it wrote."""
-    start_writing(out)   # the old run log first, the new one last: never a new table beside an old log
+    before = previous_animation(out)   # a previous plan's --animate NAME: not this run's, removed below
+    also = (before,) if before else ()
+    start_writing(out, also)   # the old run log first, the new one last: never a new table beside an old log
     written = []
     if res.log is not None:
         written.append(write_trajectory_csv(out / "trajectory.csv", nsc.scenario, res.log))
@@ -119,7 +122,7 @@ def _write_run(out: Path, nsc, res, figures: bool) -> list[Path]:
         written += write_figures(out, nsc.scenario, res.log)
     # a previous run's log, tables and figures that this result does not replace (an NLP that
     # failed before a trajectory): removed, or simulate would replay them as this run's
-    remove_stale(out, RUN_FILES + OTHER_RUN_FILES, written)
+    remove_stale(out, RUN_FILES + OTHER_RUN_FILES + also, written)
     record_written(out / "summary.json", written)   # what the next run may replace
     return written
 
@@ -127,7 +130,9 @@ def _write_run(out: Path, nsc, res, figures: bool) -> list[Path]:
 @reports_errors("symgen optimize", code=2, errors=REPORTED + (GeneratedError,))
 def run(args) -> int:
     # a file, under a file, not writable, a user's files under the run's names: one line before the solve
-    check_run_folder(args.out, RUN_FILES + OTHER_RUN_FILES, runlog.wrote_run_folder)
+    previous = previous_animation(Path(args.out))   # it replaces (removes) that one too: it must be symgen's
+    check_run_folder(args.out, RUN_FILES + OTHER_RUN_FILES + ((previous,) if previous else ()),
+                     runlog.wrote_run_folder)
     nsc = load_nlp_scenario(args.scenario)
     if getattr(args, "c_playback", False) and args.generated_dir is not None:
         find_generated(nsc.scenario, "double", args.generated_dir)   # a wrong folder: one line before the solve

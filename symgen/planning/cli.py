@@ -15,12 +15,13 @@ from pathlib import Path
 from .. import animate, runlog
 from ..cbind.build import BuildError
 from ..errors import REPORTED, check_run_folder, report, shown
-from ..fileio import read_json, record_written, writing_into
+from ..fileio import record_written, writing_into
 from ..cbind.library import CError
 from . import preflight
 from .backends import BACKENDS, run as run_backend
 from .generated import PRECISIONS, GeneratedError, folder_precision
-from .output import OTHER_RUN_FILES, RUN_FILES, remove_stale, start_writing, summarize, write_summary, write_trajectory_csv
+from .output import (OTHER_RUN_FILES, RUN_FILES, previous_animation, remove_stale, start_writing, summarize,
+                     write_summary, write_trajectory_csv)
 from .scenario import available_scenarios, load_scenario
 
 PROG = "symgen plan"
@@ -102,14 +103,6 @@ def _fmt(v):
     if isinstance(v, list):
         return "[" + ", ".join(_fmt(x) for x in v) + "]"
     return str(v)
-
-
-def previous_animation(out: Path) -> str | None:
-    """The animation file name the folder's summary.json (a previous run's) records, if any."""
-    summary = read_json(Path(out) / "summary.json")
-    name = summary.get("animation") if isinstance(summary, dict) else None
-    ok = isinstance(name, str) and Path(name).name == name and Path(name).suffix.lower() in animate.FORMATS
-    return name if ok else None
 
 
 def _outside(path: Path, folder: Path) -> bool:

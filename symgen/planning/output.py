@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fileio import atomic_open, atomic_write_json, csv_header, start_rewrite
+from ..fileio import atomic_open, atomic_write_json, csv_header, read_json, start_rewrite
 from ..joints import display_scales
 from ..rotations import matrix_to_euler_zyx, quat_to_matrix
 from ..reference.planner_numpy import Status
@@ -218,6 +218,17 @@ def _per_end_effector(sc: Scenario, log: dict) -> list[dict]:
             "max_position_change_m": _r(float(np.linalg.norm(pe - pe[0], axis=1).max())),
         })
     return rows
+
+
+def previous_animation(out: Path) -> str | None:
+    """The animation file name the folder's summary.json (a previous plan --animate's)
+    records, if any: a file of the run's that a rerun (plan or optimize) replaces or removes."""
+    from ..animate import FORMATS
+
+    summary = read_json(Path(out) / "summary.json")
+    name = summary.get("animation") if isinstance(summary, dict) else None
+    ok = isinstance(name, str) and Path(name).name == name and Path(name).suffix.lower() in FORMATS
+    return name if ok else None
 
 
 def start_writing(out: Path, also=()) -> None:

@@ -110,6 +110,14 @@ class Scenario:
     # per end effector: "displacement", "absolute" or "" (None: position_target_kind)
     position_target_kinds: tuple[str, ...] | None = None
 
+    def __post_init__(self):
+        # a Scenario given another robot (dataclasses.replace(sc, robot=...)) and not its model:
+        # the Python backend planned the old robot with the old model while the C backend
+        # generated the new one (an audit). The model follows the robot; the targets resolved
+        # at load stay as they are.
+        if self.model.robot is not self.robot and self.model.robot.content_sha256() != self.robot.content_sha256():
+            object.__setattr__(self, "model", build(self.robot))
+
     @property
     def mode_info(self) -> Mode:
         return mode_of(self.mode, self.modes)

@@ -137,6 +137,39 @@ def test_scheduler_on_an_unknown_host_says_so_at_once(tmp_path, capsys, monkeypa
     assert not (tmp_path / "o").exists()
 
 
+def test_scheduler_address_of_a_service_that_speaks_first(tmp_path, capsys):
+    """A re-audit: a port where a service sends its banner first (SSH) was a traceback
+    (Dask read the banner as a frame length: ArrayMemoryError, 2.82 EiB), exit 1. One line."""
+    import socket
+    import threading
+
+    srv = socket.socket()
+    srv.bind(("127.0.0.1", 0))
+    srv.listen(8)
+    stop = threading.Event()
+
+    def serve():
+        srv.settimeout(0.2)
+        while not stop.is_set():
+            try:
+                conn, _ = srv.accept()
+            except OSError:
+                continue
+            with conn:
+                conn.sendall(b"SSH-2.0-OpenSSH_9.2p1 Debian-2\r\n")
+
+    threading.Thread(target=serve, daemon=True).start()
+    cfg = write_config(tmp_path / "cfg", ONE, runs=2)
+    addr = f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+    try:
+        assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--scheduler", addr]) == 2
+    finally:
+        stop.set()
+    line = _one_line(capsys)
+    assert f"--scheduler {addr}: what answers there is no Dask scheduler" in line, line
+    assert not (tmp_path / "o").exists()
+
+
 def test_scheduler_that_is_empty_or_not_a_dask_scheduler(tmp_path, capsys, monkeypatch):
     """`--scheduler ""` (a job script's unset $DASK_ADDR) ran a local cluster on the login
     node; an address where an HTTP server answers (the dashboard's port, pasted by mistake)

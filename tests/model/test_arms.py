@@ -113,6 +113,21 @@ def test_the_base_tables_and_the_arms_problems_are_reported_together():
         e.value.problems
 
 
+def test_a_broken_arm_urdf_is_reported_with_the_tomls_own_problems(tmp_path):
+    """A re-audit: an arm URDF that is no XML hid the [base] table's and the other arms'
+    problems (only its own line was printed)."""
+    bad = tmp_path / "bad.urdf"
+    bad.write_text(SMALL_TREE.read_text().replace("</robot>", "</robo"))
+    text = _toml(SMALL_TREE).replace(f"mass = {BASE['mass']}", "mass = -5.0", 1)
+    text = text.replace(f'urdf = "{SMALL_TREE}"', f'urdf = "{bad}"', 1).replace('["tool", "finger"]', '["tol"]', 1)
+    assert text.count(str(bad)) == 1   # arm 0 broken, arm 1 a typo
+    with pytest.raises(RobotError) as e:
+        parse_robot_text(text, "servicer.toml")
+    lines = e.value.lines()
+    assert [x.split(": ")[1] for x in lines[:2]] == ["base.mass", "arm[1].end_effector"], lines
+    assert len(lines) == 3 and lines[2].startswith(f"{bad}: <xml>: not well-formed XML"), lines
+
+
 def test_missing_and_bad_arm_urdf(tmp_path):
     with pytest.raises(RobotError) as e:
         parse_robot_text(_toml(tmp_path / "none.urdf"), "servicer.toml")

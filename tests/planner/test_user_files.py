@@ -381,6 +381,38 @@ def test_a_rerun_keeps_a_file_of_a_run_name_that_the_previous_run_did_not_write(
     assert (out / "joints.png").read_bytes().startswith(b"\x89PNG")
 
 
+def test_animate_given_as_a_path_into_the_run_folder_reruns(tmp_path, capsys):
+    """A re-audit: the record check took `--animate ./clip.gif` (or an absolute path into
+    --out) for another file than the record's clip.gif and refused every rerun."""
+    out = tmp_path / "run"
+    for name in ("./clip.gif", str(out / "clip.gif")):
+        assert _plan(out, "--animate", name) == 0, capsys.readouterr().err
+    with open(out / "clip.gif", "ab") as f:
+        f.write(b"my frame")
+    capsys.readouterr()
+    assert _plan(out, "--animate", "./clip.gif") == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "./clip.gif changed since the symgen run that wrote it" in err, err
+
+
+def test_optimize_replaces_a_previous_plans_own_named_animation(tmp_path, capsys):
+    """A re-audit: optimize into a folder of `plan --animate clip.gif` kept clip.gif beside
+    its own run (whose summary names no animation), and the next `plan --animate clip.gif`
+    was refused as if the user had put it there. Here an unreachable NLP (refused before it
+    solves: it writes its summary only)."""
+    from symgen.planning.scenario import SCENARIOS_DIR
+
+    out = tmp_path / "run"
+    assert _plan(out, "--animate", "clip.gif") == 0
+    text = (SCENARIOS_DIR / "paper-nlp-pose-base.toml").read_text()
+    assert text.count("position = [1.51068, 0.05634, 0.71712]") == 1
+    far = tmp_path / "far.toml"
+    far.write_text(text.replace("position = [1.51068, 0.05634, 0.71712]", "position = [5.0, 0.0, 0.0]"))
+    assert main(["optimize", "--scenario", str(far), "--out", str(out), "--no-figures"]) == 1
+    assert sorted(p.name for p in out.iterdir()) == ["summary.json"]
+    assert _plan(out, "--animate", "clip.gif") == 0, capsys.readouterr().err
+
+
 def test_a_replay_rerun_keeps_a_replay_file_the_previous_replay_did_not_write(tmp_path, capsys):
     pytest.importorskip("mujoco")
     pytest.importorskip("matplotlib")
