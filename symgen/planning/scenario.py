@@ -62,6 +62,9 @@ def steers_base(mode: int) -> bool:
     return mode_of(mode).steers_base
 
 
+QUAT0_UNIT_TOL = 1e-6   # | |quat0| - 1 | the C runtime's init accepts (SYMGEN_UNIT_TOL)
+
+
 class ScenarioError(InputFileError):
     """A scenario file is invalid. `problems` lists (field, reason) pairs."""
 
@@ -117,6 +120,19 @@ class Scenario:
         # at load stay as they are.
         if self.model.robot is not self.robot and self.model.robot.content_sha256() != self.robot.content_sha256():
             object.__setattr__(self, "model", build(self.robot))
+        # a start set with dataclasses.replace: both backends refuse the same starts (Python
+        # normalised a non-unit quaternion the C refused; a NaN or a short theta0 was numpy's
+        # error), with the C runtime's tolerance on |q| (SYMGEN_UNIT_TOL)
+        problems = []
+        th, q = np.asarray(self.theta0, dtype=float), np.asarray(self.quat0, dtype=float)
+        if th.shape != (self.robot.n,) or not np.all(np.isfinite(th)):
+            problems.append(("initial.theta_deg", f"theta0 must be {self.robot.n} finite joint values, got "
+                                                  f"shape {th.shape}{'' if np.all(np.isfinite(th)) else ' with NaN/Inf'}"))
+        if q.shape != (4,) or not np.all(np.isfinite(q)) or abs(float(np.linalg.norm(q)) - 1.0) > QUAT0_UNIT_TOL:
+            problems.append(("initial.base_euler_zyx_deg", f"quat0 must be a finite unit quaternion [w x y z] "
+                                                           f"(|q| within {QUAT0_UNIT_TOL:g} of 1), got {q.tolist()}"))
+        if problems:
+            raise ScenarioError(self.source, problems)
 
     @property
     def mode_info(self) -> Mode:

@@ -69,3 +69,21 @@ def test_one_end_effector_name_as_a_string(path):
     """end_effectors="tool" was taken letter by letter (five 'no link named' lines)."""
     name = "B6" if path == "xu2008" else "tool"
     assert symgen.load_robot(path, name).end_effectors == [name]
+
+
+@pytest.mark.parametrize("change,field", [
+    (dict(quat0=np.array([2.0, 0.0, 0.0, 0.0])), "initial.base_euler_zyx_deg"),
+    (dict(quat0=np.array([np.nan, 0.0, 0.0, 1.0])), "initial.base_euler_zyx_deg"),
+    (dict(theta0=np.full(6, np.nan)), "initial.theta_deg"),
+    (dict(theta0=np.zeros(5)), "initial.theta_deg"),
+])
+def test_a_start_set_in_python_is_refused_alike_for_both_backends(change, field):
+    """Python normalised a non-unit quat0 the C refused; a NaN theta0 was a ValueError about a
+    rotation, a short one numpy's broadcast error. A ScenarioError naming the field now, as
+    the C backend's."""
+    from symgen.planning.scenario import ScenarioError
+
+    sc = load_scenario("paper-4.1")
+    with pytest.raises(ScenarioError) as e:
+        dataclasses.replace(sc, **change)
+    assert [f for f, _ in e.value.problems] == [field], e.value.problems
