@@ -286,7 +286,7 @@ class Robot:
     def from_urdf(self) -> bool:
         """A URDF robot, or a TOML base carrying [[arm]] URDFs (both built by symgen.urdf,
         which records the root link): its links are the URDF's, not [[link]] tables (ranges
-        in rad; nothing for a campaign to edit in the robot file)."""
+        in rad; an end effector names a URDF link, whose frame a campaign payload is given in)."""
         return "urdf_root" in (self.extra or {})
 
     @property

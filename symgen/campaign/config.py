@@ -66,8 +66,8 @@ class CampaignConfigError(InputFileError):
 @dataclass(frozen=True)
 class Payload:
     mass: float                   # kg, nominal
-    inertia: np.ndarray           # 3x3 about its CoM, last link frame (kg m^2), nominal
-    com: np.ndarray               # payload CoM from the end-effector point, last link frame (m)
+    inertia: np.ndarray           # 3x3 about its CoM, the end effector's link frame (kg m^2), nominal
+    com: np.ndarray               # payload CoM from the end-effector point, that frame (m; models.add_payload)
     planner: str                  # "drawn": the planner's model carries the run's payload; "nominal"
     mass_quantum: float           # kg: planner-model payload mass = draw rounded to a multiple (0: exact)
     inertia_quantum_rel: float    # planner-model inertia_rel = draw rounded to a multiple (0: exact)
@@ -258,7 +258,9 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, has_payload: bool, replay:
         if key not in raw:
             continue
         fld = f"dispersion.{key}"
-        dist = parse_dist(c, raw[key], fld, _size(key, sc.robot), shapes=key in REGION_KEYS)
+        bodies = (f" (one per body: the base, then the robot's {len(sc.robot.links)} links in order, mimic links "
+                  "included)") if key.startswith("mass_error.") else ""
+        dist = parse_dist(c, raw[key], fld, _size(key, sc.robot), shapes=key in REGION_KEYS, entries=bodies)
         if dist is None:
             continue
         if key == "initial.theta_deg" and _one_number_for_two_units(raw[key], sc.robot):
@@ -324,6 +326,70 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, has_payload: bool, replay:
     return out
 
 
+def _extremes(dist, size: int):
+    """The per-entry extreme draws of a bounded distribution: a list of arrays (size,), the
+    lows and the highs; None when a draw is unbounded (a normal)."""
+    if dist is None:
+        return [np.zeros(size)]
+    p = dist.params
+    if dist.kind in ("uniform", "truncnormal"):
+        return [np.broadcast_to(np.asarray(p["low"], dtype=float), (size,)),
+                np.broadcast_to(np.asarray(p["high"], dtype=float), (size,))]
+    if dist.kind == "choice":
+        vals = np.asarray(p["values"], dtype=float)
+        return [np.full(size, vals.min()), np.full(size, vals.max())]
+    return None
+
+
+def _variant_problems(sc, payload, disp) -> list:
+    """[(field, why)] for the robot variants the runs would make (symgen.campaign.models)
+    that are no robot, at the extreme draws of bounded dispersions: a payload that leaves the
+    end body massless, or takes more inertia off it than it has; mass errors beyond a file's
+    range; a robot a robot file cannot hold. Such runs were EXCEPTION, exit 0 (an audit)."""
+    import itertools
+
+    from ..robot import RobotError
+    from .models import variant
+
+    bodies = len(sc.robot.links) + 1
+    has_me = any(k.startswith("mass_error.") for k in disp)
+    pm = [(None, 0.0)]   # (payload mass, its inertia_rel); None: no payload
+    if payload is not None:
+        rel, kg, irel = (_extremes(disp.get(k), 1) for k in ("payload.mass_rel", "payload.mass_kg", "payload.inertia_rel"))
+        if rel is None or kg is None or irel is None:   # unbounded: the nominal payload only
+            rel, kg, irel = [np.zeros(1)], [np.zeros(1)], [np.zeros(1)]
+        pm = sorted({(payload.mass * (1.0 + float(r[0])) + float(k[0]), float(i[0]))
+                     for r, k, i in itertools.product(rel, kg, irel)})
+    me = [(None, None)]
+    if has_me:
+        mr, ir = _extremes(disp.get("mass_error.mass_rel"), bodies), _extremes(disp.get("mass_error.inertia_rel"), bodies)
+        if mr is not None and ir is not None:
+            me = [(m if "mass_error.mass_rel" in disp else None, i if "mass_error.inertia_rel" in disp else None)
+                  for m, i in itertools.product(mr, ir)]
+    problems = []
+    payload_keys = [k for k in ("payload.mass_kg", "payload.mass_rel", "payload.inertia_rel") if k in disp]
+    for with_me in (False, True) if has_me else (False,):
+        for (mass, irel), (mrel, inrel) in itertools.product(pm, me if with_me else [(None, None)]):
+            if mass is None and mrel is None and inrel is None:
+                continue
+            load = None if mass is None else (mass, payload.inertia * (1.0 + irel), payload.com)
+            try:
+                variant(sc.robot, payload=load, mass_rel=mrel, inertia_rel=inrel, label="config check")
+            except (ValueError, RobotError) as e:
+                why = e.lines()[0] if isinstance(e, RobotError) else str(e)
+                if with_me:
+                    with_load = f" (with a payload of {mass:g} kg)" if mass is not None else ""
+                    problems.append(("dispersion.mass_error", f"at the bounds of its draws{with_load} the mass errors "
+                                                              f"make no robot: {why}"))
+                elif payload_keys:
+                    problems.append((f"dispersion.{payload_keys[0]}", f"draws reach a payload of {mass:g} kg, which "
+                                                                      f"makes no robot: {why}"))
+                else:
+                    problems.append(("payload", f"a payload of {mass:g} kg makes no robot: {why}"))
+                return problems
+    return problems
+
+
 def robot_problem(robot) -> str | None:
     """Why a campaign cannot run on this robot (None: it can). A campaign disperses and ranks
     one end effector's target, so a robot of several end effectors is refused. Any robot of
@@ -356,6 +422,9 @@ def parse_config(data: dict, source: str, base_dir: Path, text_sha256: str = "")
     replay = _replay(c, data.get("replay", {}))
     # a [payload] table whose own fields were refused still is one (no "needs a [payload] table")
     disp = _dispersions(c, data.get("dispersion", {}), sc, "payload" in data, replay)
+    if not c.problems and sc is not None:
+        for fld, why in _variant_problems(sc, payload, disp):
+            c.fail(fld, why)
     if c.problems:
         raise CampaignConfigError(source, c.problems)
     return CampaignConfig(name, description, source, text_sha256, sc, runs, seed, batch, payload, replay, disp)

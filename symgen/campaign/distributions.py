@@ -77,18 +77,20 @@ class Distribution:
         raise AssertionError(self.kind)
 
 
-def _numbers(c, v, fld: str, size: int):
-    """A number or a list of `size` numbers -> array (size,), or None after c.fail."""
+def _numbers(c, v, fld: str, size: int, entries: str = ""):
+    """A number or a list of `size` numbers -> array (size,), or None after c.fail.
+    `entries`: what the entries are, for the message (" (one per body: ...)")."""
     if isinstance(v, list):
         if len(v) != size:
-            return c.fail(fld, f"must be a number or a list of {size} numbers, got {len(v)} entries")
+            return c.fail(fld, f"must be a number or a list of {size} numbers{entries}, got {len(v)} entries")
         vals = [c.number(x, f"{fld}[{i}]") for i, x in enumerate(v)]
         return None if any(x is None for x in vals) else np.array(vals, dtype=float)
     x = c.number(v, fld)
     return None if x is None else np.full(size, x)
 
 
-def parse(c, v, fld: str, size: int, *, shapes: bool = False, choice: bool = True) -> Distribution | None:
+def parse(c, v, fld: str, size: int, *, shapes: bool = False, choice: bool = True,
+          entries: str = "") -> Distribution | None:
     """Check the inline table `v` at field `fld` (problems go to checker c) for a quantity of
     `size` entries. shapes: the table is a region {shape = "box"|"ball"} instead of a dist."""
     if not isinstance(v, dict):
@@ -141,7 +143,7 @@ def parse(c, v, fld: str, size: int, *, shapes: bool = False, choice: bool = Tru
         if r <= 0:
             return c.fail(f"{fld}.radius", f"must be > 0, got {r!r}")
         return Distribution(kind, size, {"radius": r})
-    p = {k: _numbers(c, v[k], f"{fld}.{k}", size) for k in sorted(need)}
+    p = {k: _numbers(c, v[k], f"{fld}.{k}", size, entries) for k in sorted(need)}
     if any(x is None for x in p.values()):
         return None
     if kind == "box" and (p["half_width"] < 0).any():

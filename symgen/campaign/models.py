@@ -29,18 +29,24 @@ def _moved(v, c):
 
 def add_payload(robot: Robot, mass: float, inertia: np.ndarray, com: np.ndarray) -> Robot:
     """`robot` with a rigid payload (mass kg, inertia about its CoM, its CoM at `com` from the
-    end-effector point, in the frame of the end effector's link) merged into the body of its
-    (first) end effector's link: the base when the end effector is on the base. The merged
-    body's CoM moves by c (mass-weighted): that body's a and b, and every attachment and end
-    effector on it, are given from the new CoM, so every joint and end-effector point stays
-    where it was; the inertia by the parallel-axis theorem."""
+    end-effector point) merged into the body that carries its (first) end effector: the base
+    when the end effector is on the base. `com` and `inertia` are in the frame of the link the
+    end effector names: a TOML robot's [[link]] (its frame, not C_e's); a URDF link's own frame
+    (a tool frame fixed to a moving link, e.g. panda_hand: turned into the body's frame by the
+    end effector's rotation). The merged body's CoM moves by c (mass-weighted): that body's a
+    and b, and every attachment and end effector on it, are given from the new CoM, so every
+    joint and end-effector point stays where it was; the inertia by the parallel-axis theorem."""
     import dataclasses
 
     e = robot.end_effector_frames[0]
     on_base = e.link == BASE
     body = robot.base if on_base else robot.links[e.link].body
     m, I = float(body.mass), np.asarray(body.inertia, dtype=float)
-    r = np.asarray(e.offset, dtype=float) + np.asarray(com, dtype=float)   # payload CoM from the body's CoM
+    com, inertia = np.asarray(com, dtype=float), np.asarray(inertia, dtype=float)
+    if robot.from_urdf:   # the URDF link's frame -> the body's
+        Rl = np.asarray(e.rotation, dtype=float)
+        com, inertia = Rl @ com, Rl @ inertia @ Rl.T
+    r = np.asarray(e.offset, dtype=float) + com   # payload CoM from the body's CoM
     mt = m + mass
     if not mt > 0:
         where = "the base" if on_base else f"the end effector's link {robot.links[e.link].name}"
@@ -48,7 +54,7 @@ def add_payload(robot: Robot, mass: float, inertia: np.ndarray, com: np.ndarray)
     c = mass * r / mt                             # the new CoM from the old CoM
     d = r - c
     E = np.eye(3)
-    It = I + m * (c @ c * E - np.outer(c, c)) + np.asarray(inertia, dtype=float) + mass * (d @ d * E - np.outer(d, d))
+    It = I + m * (c @ c * E - np.outer(c, c)) + inertia + mass * (d @ d * E - np.outer(d, d))
     merged = Body(mt, 0.5 * (It + It.T))
     links = list(robot.links)
     for i, l in enumerate(links):   # the joints attached to the merged body, from its new CoM

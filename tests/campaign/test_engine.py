@@ -151,14 +151,16 @@ def test_killed_worker_loses_no_results(serial, cfg_path, tmp_path):
 
 def test_failed_runs_are_recorded_and_the_campaign_goes_on(tmp_path):
     # joint 1 far off, and payloads that make the last link's mass negative (an exception
-    # while building the robot) or too light to plan with
+    # while building the robot) or too light to plan with: an unbounded draw, which the
+    # config check cannot make at its bounds (a bounded one is refused before any run:
+    # tests/campaign/test_urdf_campaign.py)
     path = write_config(tmp_path / "cfg", """
 [payload]
 mass = 0.0
 mass_quantum = 0.5
 
 [dispersion.payload]
-mass_kg = { dist = "uniform", low = -3.0, high = 0.0 }
+mass_kg = { dist = "normal", mean = -1.5, std = 1.0 }
 """, runs=20)
     s = run_campaign(load_config(path), tmp_path / "out", workers=0, progress=False, figures=True)
     r = rows(tmp_path / "out" / "runs.parquet")
@@ -169,7 +171,8 @@ mass_kg = { dist = "uniform", low = -3.0, high = 0.0 }
         assert r["reason"][i], r["status"][i]
     exc = [i for i, st in enumerate(r["status"]) if st == "EXCEPTION"]
     assert all(r["reason"][i].startswith(("ValueError: payload", "RobotError: invalid robot file")) for i in exc)
-    assert all(r["payload.planner_mass_kg"][i] <= -2.0 for i in exc if "leaves the last link" in r["reason"][i])
+    leaves = [i for i in exc if "leaves the end effector's link B6" in r["reason"][i]]
+    assert leaves and all(r["payload.planner_mass_kg"][i] <= -2.0 for i in leaves)
     assert all(r["payload.true_mass_kg"][i] is not None for i in exc)      # the draws are kept
     assert any(w["why"] == "failed" for w in s["worst_runs"])
     assert (tmp_path / "out" / "figures" / "success_vs_parameters.png").is_file()

@@ -25,12 +25,12 @@ TERMS = ("r_0", "R_0", "p_e", "R_e", "Hs", "H", "Jg")
 # each URDF link's body (0 = the base; i = robot.links[i - 1]): the fixed links merged into one
 BODY_OF = {"base": "base", "payload": "base", "upper": "upper", "fore": "fore", "tool": "fore",
            "slider": "slider", "finger": "finger"}
-TOOL_IN_FORE = np.array([0.3, 0.0, 0.05])   # the fixed joint tool_frame's origin in fore's frame
 
 
 def _reference_urdf(out: Path, scale: dict, payload) -> Path:
     """small_tree.urdf with every inertial's mass and inertia times scale[its body], and the
-    payload (mass, inertia, com from the tool point in fore's frame) as a link fixed to fore."""
+    payload (mass, inertia, com from the tool point, in tool's frame: docs/campaigns.md) as a
+    link fixed to tool (a frame fixed to fore, turned by rpy (0, 90 deg, 0))."""
     from lxml import etree
 
     tree = etree.parse(str(SMALL_TREE))
@@ -46,12 +46,12 @@ def _reference_urdf(out: Path, scale: dict, payload) -> Path:
         for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"):
             ine.set(k, repr(float(ine.get(k)) * f))
     mass, I, com = payload
-    xyz = " ".join(repr(float(x)) for x in TOOL_IN_FORE + com)
+    xyz = " ".join(repr(float(x)) for x in com)
     inertia = " ".join(f'{k}="{float(I[i, j])!r}"' for k, (i, j) in
                        zip(("ixx", "iyy", "izz", "ixy", "ixz", "iyz"), ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))))
     for el in etree.fromstring(
             f'<x><link name="carried"><inertial><origin xyz="{xyz}" rpy="0 0 0"/><mass value="{mass!r}"/>'
-            f'<inertia {inertia}/></inertial></link><joint name="carried_mount" type="fixed"><parent link="fore"/>'
+            f'<inertia {inertia}/></inertial></link><joint name="carried_mount" type="fixed"><parent link="tool"/>'
             f'<child link="carried"/><origin xyz="0 0 0" rpy="0 0 0"/></joint></x>'):
         root.append(el)
     tree.write(str(out))

@@ -193,3 +193,27 @@ def test_payload_and_mass_errors_on_a_urdf_robot(tmp_path, capsys, robot):
         assert plan["status"] == r["status"][i]
         assert math.isclose(plan["ee_final_position_error_m"], r["ee_final_position_error_m"][i],
                             rel_tol=1e-6, abs_tol=1e-12)
+
+
+@pytest.mark.parametrize("extra,field,why", [
+    ("[payload]\nmass = 0.0\n[dispersion.payload]\nmass_kg = { dist = \"uniform\", low = -7.5, high = 0.0 }\n",
+     "dispersion.payload.mass_kg", "draws reach a payload of -7.5 kg, which makes no robot: payload of -7.5 kg leaves "
+                                   "the end effector's link l7 with mass -6.7 kg"),
+    ("[replay]\nenabled = true\n[dispersion.mass_error]\nmass_rel = { dist = \"uniform\", low = 1e98, high = 1e99 }\n",
+     "dispersion.mass_error", "at the bounds of its draws the mass errors make no robot: "),
+    ("[replay]\nenabled = true\n[dispersion.mass_error]\nmass_rel = { dist = \"uniform\", low = -0.1, "
+     "high = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1] }\n",
+     "dispersion.mass_error.mass_rel.high", "a list of 8 numbers (one per body: the base, then the robot's 7 links"),
+])
+def test_variants_that_are_no_robot_are_refused_before_any_run(tmp_path, capsys, extra, field, why):
+    """An audit: a payload.mass_kg draw that leaves the end body massless, or mass errors of
+    1e99, passed the check and every run was EXCEPTION, exit 0, with a results folder. The
+    variants at the bounds of bounded draws are made at the check: one line, nothing written."""
+    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=URDF))
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(CONFIG.format(extra=extra))
+    out = tmp_path / "o"
+    assert _cli(["--config", str(cfg), "--out", str(out), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and f": {field}: " in err and why in err and "Traceback" not in err, err
+    assert not out.exists()
