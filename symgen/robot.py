@@ -508,6 +508,7 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
     seen_joints: dict[str, int] = {}   # joint names (joint_name, else the link's name) -> link index
     index_of: dict[str, int] = {}   # link name -> its index in `links` (parsed so far)
     raw_of: dict[str, dict] = {}
+    pending: list = []              # (index, field, master name) of each mimic link, resolved after the loop
     failed: set[str] = set()        # links whose own problems are reported: a later reference to
     #                                 one is not a problem of its own (no follow-on lines)
     for i, t in enumerate(raw_links):
@@ -566,14 +567,14 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
                 master = mimic_raw.get("master")
                 mult = c.number(mimic_raw.get("multiplier", 1.0), f"{w}.mimic.multiplier")
                 off = c.number(mimic_raw.get("offset", 0.0), f"{w}.mimic.offset")
-                if isinstance(master, str) and master in failed:
-                    pass
-                elif not (isinstance(master, str) and master in index_of):
-                    c.fail(f"{w}.mimic.master", f"must name a link listed before this one, got {master!r}")
-                elif links[index_of[master]].mimic is not None:
-                    c.fail(f"{w}.mimic.master", f"{master!r} is itself a mimic joint; name the joint it follows")
+                if not isinstance(master, str) or not master.strip():
+                    c.fail(f"{w}.mimic.master", f"must name a link of this robot, got {master!r}")
+                elif master == lname:
+                    c.fail(f"{w}.mimic.master", f"{master!r} is this link: a joint cannot follow itself")
                 elif mult is not None and off is not None and _known_kind(joint):
-                    mimic = Mimic(index_of[master], mult, joint_kind(joint).from_display(off))
+                    # resolved once every link is read (below): the master may come later (a
+                    # URDF's links in its loader's order, written out by symgen.robot_toml)
+                    mimic = Mimic(-1, mult, joint_kind(joint).from_display(off))
                     mimic_ok = True
             for k in ("limits", "rate_limit"):
                 if k in t:
@@ -593,9 +594,8 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
             continue
         kind = joint_kind(joint)  # the file gives limits and rates in the kind's display units
         if mimic is not None:
-            ml = links[mimic.master]
-            ends = sorted(mimic.multiplier * x + mimic.offset for x in ml.limits)
-            limits, rate_si = (ends[0], ends[1]), abs(mimic.multiplier) * ml.rate_limit
+            limits, rate_si = (0.0, 0.0), 0.0   # the master's, once it is known (below)
+            pending.append((len(links), w, mimic_raw.get("master")))
         else:
             limits = (kind.from_display(float(lim[0])), kind.from_display(float(lim[1])))
             rate_si = kind.from_display(rate)
@@ -603,6 +603,22 @@ def _parse(data: dict, source: str, sha: str) -> Robot:
         raw_of[lname] = t
         links.append(Link(lname, joint, axis, rot, Body(mass, inertia), a, b, limits, rate_si,
                           parent=parent, attach=attach, mimic=mimic, joint_name=jname))
+
+    for i, w, master in pending:   # every mimic's master: a link of the robot (earlier or later), no mimic
+        if master in failed:
+            continue   # its own problems are reported
+        if master not in index_of:
+            c.fail(f"{w}.mimic.master", f"must name a link of this robot, got {master!r} "
+                                        f"({did_you_mean(master, index_of)}links: {', '.join(index_of)})")
+            continue
+        ml = links[index_of[master]]
+        if ml.mimic is not None:
+            c.fail(f"{w}.mimic.master", f"{master!r} is itself a mimic joint; name the joint it follows")
+            continue
+        m = dataclasses.replace(links[i].mimic, master=index_of[master])
+        ends = sorted(m.multiplier * x + m.offset for x in ml.limits)
+        links[i] = dataclasses.replace(links[i], mimic=m, limits=(ends[0], ends[1]),
+                                       rate_limit=abs(m.multiplier) * ml.rate_limit)
 
     ee = data.get("end_effector", {})
     ee_rot = np.eye(3)
@@ -741,6 +757,8 @@ def check_robot(robot) -> None:
         vec(l.b, f"{w}.b")
         if l.attach is not None:
             vec(l.attach, f"{w}.attach")
+        if l.mimic is not None:
+            continue   # its limits and rate are its master's, mapped (a URDF's loader judges them)
         lo, hi = (float(x) for x in l.limits)
         if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
             c.fail(f"{w}.limits", f"lower limit must be below the upper limit (both finite), got {[lo, hi]}")

@@ -102,3 +102,16 @@ def test_a_payload_that_leaves_the_body_massless_is_refused():
     robot = symgen.load_robot(SMALL_TREE, ["tool"])
     with pytest.raises(ValueError, match="end effector's link fore with mass"):
         variant(robot, payload=(-2.0, np.zeros((3, 3)), np.zeros(3)))
+
+
+def test_a_variant_of_a_urdf_whose_mimic_comes_before_its_master():
+    """A re-audit: a URDF whose mimic joint is listed before its master (tiago_pro) could not
+    be written as a robot file (a [[link]] mimic had to name an earlier link), so its payload
+    and mass-error campaigns were refused. The file's mimic may name a later link now."""
+    robot = symgen.load_robot(SMALL_TREE.parent / "mimic_first.urdf", ["fa"])
+    fb = next(i for i, l in enumerate(robot.links) if l.name == "fb")
+    assert robot.links[fb].mimic is not None and robot.links[fb].mimic.master > fb
+    v = variant(robot, mass_rel=np.full(len(robot.links) + 1, 0.1), label="mimic first")
+    back = parse_robot_text(robot_text(v), "robot.toml")
+    assert back.links[fb].mimic.master == robot.links[fb].mimic.master and back.links[fb].limits == (-1.0, 1.0)
+    assert back.joint_names == robot.joint_names and back.total_mass == pytest.approx(1.1 * robot.total_mass)

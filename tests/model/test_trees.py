@@ -184,7 +184,7 @@ offset = [0.0, 0.0, 1.0]
 
 @pytest.mark.parametrize("edit,field,reason", [
     (('parent = "base"', 'parent = "L9"'), "link[2].parent", "must be 'base' or the name of a link listed before"),
-    (('master = "L3"', 'master = "L7"'), "link[3].mimic.master", "must name a link listed before"),
+    (('master = "L3"', 'master = "L7"'), "link[3].mimic.master", "must name a link of this robot, got 'L7'"),
     (('name = "L3"', 'name = "base"'), "link[2].name", "names the base"),
     (("a = [0.0, 0.0, 0.05]\n", "a = [0.0, 0.0, 0.05]\nlimits = [-1.0, 1.0]\n"), "link[3].limits", "no limits of its own"),
     (("attach = [-0.5, 0.0, 0.2]", "attach = [-0.5, 0.0]"), "link[2].attach", "must have 3 entries"),
@@ -244,3 +244,31 @@ def test_chain_lengths_bound_every_end_effector():
             d = np.linalg.norm(ref["p_e"].reshape(3, -1) - ref["r_0"][:, None], axis=0)
             worst = max(worst, float((d / robot.chain_lengths).max()))
         assert 0.3 < worst <= 1.0, (rid, worst)
+
+
+def test_a_mimic_may_follow_a_link_listed_after_it():
+    """A [[link]] mimic may name a later link (a URDF's loader order, written out by
+    symgen.robot_toml): the same robot as with the master first; an unknown master and the
+    link itself are one line each."""
+    def text(first, second):
+        return "\n".join(['name = "fwd"', "[base]", "mass = 100.0",
+                          "inertia = { ixx = 10.0, iyy = 10.0, izz = 10.0, ixy = 0.0, ixz = 0.0, iyz = 0.0 }",
+                          "b = [0.0, 0.0, 0.5]", first, second, ""])
+
+    link = ('[[link]]\nname = "{name}"\njoint = "revolute"\nmass = 1.0\nparent = "base"\n'
+            'inertia = {{ ixx = 0.02, iyy = 0.02, izz = 0.01, ixy = 0.0, ixz = 0.0, iyz = 0.0 }}\n'
+            'a = [0.0, 0.0, 0.05]\nb = [0.0, 0.0, 0.1]\n{extra}')
+    master = link.format(name="M", extra="limits = [-90.0, 60.0]\nrate_limit = 20.0\n")
+    follower = link.format(name="F", extra='mimic = { master = "M", multiplier = -2.0, offset = 5.0 }\n')
+    fwd = parse_robot_text(text(follower, master), "fwd.toml")
+    f = fwd.links[0]
+    assert f.mimic.master == 1 and fwd.n == 1 and fwd.joint_names == ["M"]
+    assert np.allclose(np.degrees(f.limits), [-115.0, 185.0]) and np.isclose(np.degrees(f.rate_limit), 40.0)
+    usual = parse_robot_text(text(master, follower), "usual.toml")
+    assert np.allclose(np.degrees(usual.links[1].limits), np.degrees(f.limits))
+    for bad, why in (('master = "M"', "must name a link of this robot, got 'Q'"),
+                     ('master = "M"', "'F' is this link: a joint cannot follow itself")):
+        wrong = follower.replace(bad, 'master = "Q"' if "'Q'" in why else 'master = "F"')
+        with pytest.raises(RobotError) as e:
+            parse_robot_text(text(wrong, master), "bad.toml")
+        assert any(fld == "link[0].mimic.master" and why in w for fld, w in e.value.problems), e.value.problems
