@@ -326,15 +326,23 @@ def _dispersions(c: _Checker, d, sc: Scenario | None, has_payload: bool, replay:
     return out
 
 
+EXTREME_STDS = 8.0   # a truncnormal's draws beyond mean +- this many std: below 1.3e-15 a draw
+
+
 def _extremes(dist, size: int):
     """The per-entry extreme draws of a bounded distribution: a list of arrays (size,), the
-    lows and the highs; None when a draw is unbounded (a normal)."""
+    lows and the highs (a truncnormal's within EXTREME_STDS of its mean: bounds set far out
+    to mean "unbounded" were refused, though no run would draw them); None when a draw is
+    unbounded (a normal)."""
     if dist is None:
         return [np.zeros(size)]
     p = dist.params
     if dist.kind in ("uniform", "truncnormal"):
-        return [np.broadcast_to(np.asarray(p["low"], dtype=float), (size,)),
-                np.broadcast_to(np.asarray(p["high"], dtype=float), (size,))]
+        lo, hi = (np.broadcast_to(np.asarray(p[k], dtype=float), (size,)) for k in ("low", "high"))
+        if dist.kind == "truncnormal":
+            mean, std = (np.broadcast_to(np.asarray(p[k], dtype=float), (size,)) for k in ("mean", "std"))
+            lo, hi = np.maximum(lo, mean - EXTREME_STDS * std), np.minimum(hi, mean + EXTREME_STDS * std)
+        return [lo, hi]
     if dist.kind == "choice":
         vals = np.asarray(p["values"], dtype=float)
         return [np.full(size, vals.min()), np.full(size, vals.max())]

@@ -195,6 +195,24 @@ def test_payload_and_mass_errors_on_a_urdf_robot(tmp_path, capsys, robot):
                             rel_tol=1e-6, abs_tol=1e-12)
 
 
+def test_a_truncnormal_is_checked_where_its_draws_can_be(tmp_path, capsys):
+    """A re-audit: a truncnormal payload draw with bounds 150 std out ("effectively
+    unbounded") was refused at its bound (-3 kg, a massless end body), though no run would
+    draw it; within 8 std of its mean the check makes no such robot, so the campaign runs.
+    The same distribution with its mean there is refused."""
+    (tmp_path / "arm7.toml").write_text(SCENARIO.format(robot=URDF))
+    cfg = tmp_path / "c.toml"
+    far = "[payload]\nmass = 0.0\n[dispersion.payload]\nmass_kg = {{ dist = \"truncnormal\", mean = {mean}, " \
+          "std = 0.02, low = -3.0, high = 3.0 }}\n"
+    cfg.write_text(CONFIG.format(extra=far.format(mean=0.1)).replace("runs = 6", "runs = 2"))
+    assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o"), "--workers", "0", "--no-figures"]) == 0, \
+        capsys.readouterr().err
+    cfg.write_text(CONFIG.format(extra=far.format(mean=-2.0)).replace("runs = 6", "runs = 2"))
+    assert _cli(["--config", str(cfg), "--out", str(tmp_path / "o2"), "--workers", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "dispersion.payload.mass_kg: draws reach a payload of -2.16 kg" in err and not (tmp_path / "o2").exists(), err
+
+
 @pytest.mark.parametrize("extra,field,why", [
     ("[payload]\nmass = 0.0\n[dispersion.payload]\nmass_kg = { dist = \"uniform\", low = -7.5, high = 0.0 }\n",
      "dispersion.payload.mass_kg", "draws reach a payload of -7.5 kg, which makes no robot: payload of -7.5 kg leaves "
