@@ -322,11 +322,17 @@ def not_in_record(folder, summary_name: str, names) -> list[str]:
     record = written_record(folder, summary_name)
     if record is None:
         return []
+    return [name for name, key, _ in _regular_files(folder, names) if key is not None and key not in record]
+
+
+def _regular_files(folder, names) -> list:
+    """(name, record_key, path) of those of `names` that are regular files in `folder` (a
+    symbolic link is replaced itself, never written through: no file of a record's)."""
     out = []
     for name in names:
-        p, key = Path(folder) / name, record_key(folder, name)
-        if key is not None and key not in record and p.is_file() and not p.is_symlink():
-            out.append(name)
+        p = Path(folder) / name
+        if p.is_file() and not p.is_symlink():
+            out.append((name, record_key(folder, name), p))
     return out
 
 
@@ -347,9 +353,8 @@ def changed_since_written(folder, summary_name: str, names) -> list[str]:
     if record is None:
         return []
     changed = []
-    for name in names:
-        p, key = Path(folder) / name, record_key(folder, name)
-        if key in record and p.is_file() and not p.is_symlink():
+    for name, key, p in _regular_files(folder, names):
+        if key in record:
             try:
                 if file_sha256(p) != record[key]:
                     changed.append(name)

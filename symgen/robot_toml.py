@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import tomlw
-from .robot import BASE, BASE_NAME, Robot
+from .robot import BASE, BASE_NAME, INERTIA_KEYS, Robot
 
 
 def _vec(v) -> list:
@@ -22,8 +22,7 @@ def _mat(m) -> list:
 
 def _inertia(m) -> dict:
     m = np.asarray(m, dtype=float)
-    return {k: float(m[i, j]) for k, (i, j) in
-            zip(("ixx", "iyy", "izz", "ixy", "ixz", "iyz"), ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)))}
+    return {k: float(m[i, j]) for k, (i, j) in zip(INERTIA_KEYS, ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)))}
 
 
 def robot_tables(robot: Robot) -> dict:

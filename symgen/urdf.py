@@ -593,15 +593,12 @@ class ArmsError(RobotError):
     the [base] table's and the other arms' problems (an audit)."""
 
     def __init__(self, source: str, problems, others):
-        self.others = list(others)
-        super().__init__(source, list(problems) + [p for e in self.others for p in e.problems])
+        self.own, self.others = list(problems), list(others)
+        super().__init__(source, self.own + [p for e in self.others for p in e.problems])
 
     def lines(self) -> list[str]:
-        own = [f"{shown(self.source)}: {fld}: {why}" for fld, why in self.problems[:self._own()]]
-        return own + [line for e in self.others for line in e.lines()]
-
-    def _own(self) -> int:
-        return len(self.problems) - sum(len(e.problems) for e in self.others)
+        return [f"{shown(self.source)}: {fld}: {why}" for fld, why in self.own] + \
+            [line for e in self.others for line in e.lines()]
 
 
 def robot_from_arms(arms, name: str, description: str, base: Body | None, source: str, sha: str,

@@ -18,12 +18,12 @@ import numpy as np
 from ..errors import Checker, InputFileError, read_input_text, resolve_input_path, shipped_names
 from ..planning.modes import DESCRIBED_MODES
 from ..planning.scenario import MAX_STEPS, Scenario, ScenarioError, load_scenario
+from ..robot import INERTIA_KEYS
 from .distributions import Distribution, parse as parse_dist
 
 CAMPAIGNS_DIR = Path(__file__).resolve().parent.parent / "campaigns"
 TOP_KEYS = {"name", "description", "scenario", "runs", "seed", "batch_size", "payload", "replay", "dispersion"}
 PAYLOAD_KEYS = {"mass", "inertia", "com", "planner", "mass_quantum", "inertia_quantum_rel"}
-INERTIA_KEYS = ("ixx", "iyy", "izz", "ixy", "ixz", "iyz")
 REPLAY_KEYS = {"enabled", "physics_dt", "kp", "kd", "integrator"}
 MAX_RUNS = 10_000_000
 MAX_BATCH = 100_000
